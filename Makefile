@@ -1,0 +1,30 @@
+# Two commands on a fresh machine:  `make run`  and  `make test`.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test test-all venv clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+## the main job: set up (if needed) and run the built-in demo
+run: $(STAMP)
+	$(BIN)/cranedyn run --out results
+
+## the default test suite (slow cases excluded); what CI runs
+test: $(STAMP)
+	$(BIN)/python -m pytest -n 2 -m "not slow"
+
+## everything, including the slow verification cases
+test-all: $(STAMP)
+	$(BIN)/python -m pytest -n 2
+
+clean:
+	rm -rf $(VENV) results .pytest_cache

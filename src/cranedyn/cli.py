@@ -1,0 +1,44 @@
+"""The ``cranedyn`` command line: thin, it parses arguments and calls the package's rooms.
+
+Each room that offers commands has a ``cli`` module with ``add_parser(subparsers)``
+that registers its sub-command and sets ``func`` on it; ``main`` only dispatches.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import __version__
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="cranedyn",
+        description="Flexible multibody dynamics of tower cranes (SI units).",
+    )
+    parser.add_argument("--version", action="version", version=f"cranedyn {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    from .cable import cli as cable_cli
+    from .structure import cli as structure_cli
+
+    cable_cli.add_parser(sub)
+    structure_cli.add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 0
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        print("cranedyn: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,15 @@
+"""The ALE-ANCF cable element and standalone cable problems (MODEL.md §1)."""
+
+from .element import Quadrature, elastic_forces
+from .model import Cable, CableModel, CableResult, constant_motion
+from .section import CableSection
+
+__all__ = [
+    "Cable",
+    "CableModel",
+    "CableResult",
+    "CableSection",
+    "Quadrature",
+    "constant_motion",
+    "elastic_forces",
+]

@@ -1,0 +1,313 @@
+"""The ALE-ANCF cable element: elastic forces, tangent stiffness, axial damping, inertia.
+
+Element unknowns per element: four nodal vectors q_e = [r_1, r_1', r_2, r_2'] (3 each,
+m and -), flattened as index 3 k + i (k: nodal vector, i: x, y, z). The material
+coordinates s_1, s_2 of the element are known functions of time (MODEL.md §1).
+
+Elastic model (Gerstmayr & Irschik, MODEL.md §1). With a = r', b = r'' at a point and
+the invariants c = a.a, d = b.b, e = a.b, the energy density is
+
+    W(c, d, e) = EA/2 (sqrt(c) - 1)^2 + EI/2 (c d - e^2) c^(-m),
+
+because |a x b|^2 = c d - e^2 and K^2 = |a x b|^2 / g^2 with g = c (paper, m = 2) or
+g = c^(3/2) (exact curvature, m = 3). Writing K^2 this way (not K = |a x b| / g) keeps
+W smooth at zero curvature, where |a x b| has no derivative. Chain rule, W_x = dW/dx:
+
+    dW/da = 2 W_c a + W_e b,          dW/db = 2 W_d b + W_e a
+    H_aa = 4 W_cc a a^T + 2 W_ce (a b^T + b a^T) + W_ee b b^T + 2 W_c I
+    H_ab = 4 W_cd a b^T + 2 W_ce a a^T + 2 W_de b b^T + W_ee b a^T + W_e I     (d2W/da db)
+    H_bb = 4 W_dd b b^T + 2 W_de (a b^T + b a^T) + W_ee a a^T + 2 W_d I
+
+and with a = sum N_p,k q_k, b = sum N_pp,k q_k, dp = l dxi:
+
+    Q_el,k = l ∫ (N_p,k dW/da + N_pp,k dW/db) dxi
+    K_el,kj = l ∫ (N_p,k N_p,j H_aa + N_p,k N_pp,j H_ab + N_pp,k N_p,j H_ab^T + N_pp,k N_pp,j H_bb) dxi
+
+The partials of W are generated symbolically (``generate.py``).
+
+Gauss orders (defaults, both settable). Axial: 5 points. For small strain
+W_a ~ EA/8 (c - 1)^2 and c is a quartic in xi (a = r' is quadratic), so the energy is
+a polynomial of degree 8, integrated exactly by 5 points (exact to degree 9); fewer
+points under-integrate the stretching energy of curved states. Bending: 4 points; the
+numerator c d - e^2 = |a x b|^2 is of degree 6 (a x b is cubic), exact with 4 points
+(degree 7) when c is nearly constant, as it is at rope strains (< 1 %).
+
+Axial Kelvin-Voigt damping: a viscous axial force D eps_dot (D in N s) with the
+material strain rate eps_dot = u . (da/dt at fixed p), u = a/|a|, where
+da/dt|_p = sum N_p,k qd_k + sum (dN_p,k/ds1 s1d + dN_p,k/ds2 s2d) q_k includes the
+convective part of sliding material. Its generalised force Q_d,k = l ∫ D eps_dot N_p,k u dxi,
+with tangents (P = (I - u u^T)/|a|, C_j = convective coefficient of q_j):
+
+    dQ_d,k/dqd_j = l ∫ D N_p,k N_p,j u u^T
+    dQ_d,k/dq_j  = l ∫ D [N_p,k N_p,j u (P da/dt)^T + N_p,k C_j u u^T + eps_dot N_p,k N_p,j P]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from . import _generated as gen
+
+
+def gauss_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre points and weights on [0, 1] (n points, exact to degree 2n - 1)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+@dataclass(frozen=True)
+class Quadrature:
+    """Gauss orders of the elastic integrals (points per element)."""
+
+    axial: int = 5
+    bending: int = 4
+
+    def __post_init__(self):
+        for name in ("axial", "bending"):
+            n = getattr(self, name)
+            if not (isinstance(n, int) and 1 <= n <= 20):
+                raise ValueError(f"quadrature.{name} = {n!r}: must be an integer in [1, 20]")
+
+
+@njit(cache=True)
+def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
+    """Accumulate Q (ne,4,3), K (ne,12,12), U (ne,) over one Gauss rule.
+
+    qe (ne,4,3) nodal vectors; Na, Nb (ne,ng,4) N_p and N_pp at the points; wl (ne,ng)
+    weights times element length [m]; EA, EI (ne,) [N], [N m^2].
+    """
+    ne, ng = wl.shape
+    a = np.empty(3)
+    b = np.empty(3)
+    ga = np.empty(3)
+    gb = np.empty(3)
+    Haa = np.empty((3, 3))
+    Hab = np.empty((3, 3))
+    Hbb = np.empty((3, 3))
+    for el in range(ne):
+        for g in range(ng):
+            for i in range(3):
+                a[i] = 0.0
+                b[i] = 0.0
+                for k in range(4):
+                    a[i] += Na[el, g, k] * qe[el, k, i]
+                    b[i] += Nb[el, g, k] * qe[el, k, i]
+            c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+            d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
+            e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(
+                c, d, e, EA[el], EI[el], m
+            )
+            for i in range(3):
+                ga[i] = 2.0 * Wc * a[i] + We * b[i]
+                gb[i] = 2.0 * Wd * b[i] + We * a[i]
+                for j in range(3):
+                    Haa[i, j] = (
+                        4.0 * Wcc * a[i] * a[j]
+                        + 2.0 * Wce * (a[i] * b[j] + b[i] * a[j])
+                        + Wee * b[i] * b[j]
+                    )
+                    Hab[i, j] = (
+                        4.0 * Wcd * a[i] * b[j]
+                        + 2.0 * Wce * a[i] * a[j]
+                        + 2.0 * Wde * b[i] * b[j]
+                        + Wee * b[i] * a[j]
+                    )
+                    Hbb[i, j] = (
+                        4.0 * Wdd * b[i] * b[j]
+                        + 2.0 * Wde * (a[i] * b[j] + b[i] * a[j])
+                        + Wee * a[i] * a[j]
+                    )
+                Haa[i, i] += 2.0 * Wc
+                Hab[i, i] += We
+                Hbb[i, i] += 2.0 * Wd
+            w = wl[el, g]
+            U[el] += w * W
+            for k in range(4):
+                nak = Na[el, g, k]
+                nbk = Nb[el, g, k]
+                for i in range(3):
+                    Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
+                for j in range(4):
+                    naj = Na[el, g, j]
+                    nbj = Nb[el, g, j]
+                    caa = w * nak * naj
+                    cab = w * nak * nbj
+                    cba = w * nbk * naj
+                    cbb = w * nbk * nbj
+                    for i in range(3):
+                        for jj in range(3):
+                            K[el, 3 * k + i, 3 * j + jj] += (
+                                caa * Haa[i, jj]
+                                + cab * Hab[i, jj]
+                                + cba * Hab[jj, i]
+                                + cbb * Hbb[i, jj]
+                            )
+
+
+@njit(cache=True)
+def _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C):
+    """Accumulate the axial Kelvin-Voigt force and its tangents (see module docstring)."""
+    ne, ng = wl.shape
+    a = np.empty(3)
+    ad = np.empty(3)
+    u = np.empty(3)
+    Pad = np.empty(3)
+    P = np.empty((3, 3))
+    for el in range(ne):
+        if D[el] == 0.0:
+            continue
+        for g in range(ng):
+            for i in range(3):
+                a[i] = 0.0
+                ad[i] = 0.0
+                for k in range(4):
+                    a[i] += Na[el, g, k] * qe[el, k, i]
+                    ad[i] += Na[el, g, k] * qde[el, k, i] + Cv[el, g, k] * qe[el, k, i]
+            na = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+            for i in range(3):
+                u[i] = a[i] / na
+            epsd = u[0] * ad[0] + u[1] * ad[1] + u[2] * ad[2]
+            for i in range(3):
+                for j in range(3):
+                    P[i, j] = -u[i] * u[j] / na
+                P[i, i] += 1.0 / na
+            for i in range(3):
+                Pad[i] = P[i, 0] * ad[0] + P[i, 1] * ad[1] + P[i, 2] * ad[2]
+            w = wl[el, g] * D[el]
+            for k in range(4):
+                nak = Na[el, g, k]
+                for i in range(3):
+                    Q[el, k, i] += w * epsd * nak * u[i]
+                for j in range(4):
+                    naj = Na[el, g, j]
+                    cvj = Cv[el, g, j]
+                    for i in range(3):
+                        for jj in range(3):
+                            C[el, 3 * k + i, 3 * j + jj] += w * nak * naj * u[i] * u[jj]
+                            K[el, 3 * k + i, 3 * j + jj] += w * (
+                                nak * naj * u[i] * Pad[jj]
+                                + nak * cvj * u[i] * u[jj]
+                                + epsd * nak * naj * P[i, jj]
+                            )
+
+
+def _at_points(fun, xi, l):
+    """fun(xi, l) evaluated for every element and point: (ne, ng, 4)."""
+    return fun(xi[None, :], l[:, None])
+
+
+def elastic_forces(qe, l, EA, EI, curvature="paper", quadrature=Quadrature()):
+    """Elastic forces of all elements at once.
+
+    qe (ne,4,3) nodal vectors [m, -]; l (ne,) unstretched lengths [m]; EA [N], EI [N m^2]
+    scalars or (ne,). curvature: "paper" (K = |r' x r''| / |r'|^2) or "exact" (/|r'|^3).
+    Returns Q (ne,4,3) [N], K (ne,12,12) [N/m], U (ne,) strain energy [J].
+    """
+    qe = np.ascontiguousarray(qe, dtype=float)
+    ne = qe.shape[0]
+    l = np.asarray(l, dtype=float).reshape(ne)
+    EA = np.broadcast_to(np.asarray(EA, dtype=float), (ne,)).copy()
+    EI = np.broadcast_to(np.asarray(EI, dtype=float), (ne,)).copy()
+    m = {"paper": 2.0, "exact": 3.0}.get(curvature)
+    if m is None:
+        raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+    Q = np.zeros((ne, 4, 3))
+    K = np.zeros((ne, 12, 12))
+    U = np.zeros(ne)
+    zero = np.zeros(ne)
+    for n, EAp, EIp in ((quadrature.axial, EA, zero), (quadrature.bending, zero, EI)):
+        xi, w = gauss_rule(n)
+        Na = _at_points(gen.shape_N_p, xi, l)
+        Nb = _at_points(gen.shape_N_pp, xi, l)
+        wl = w[None, :] * l[:, None]
+        _elastic_kernel(qe, Na, Nb, wl, EAp, EIp, m, Q, K, U)
+    return Q, K, U
+
+
+def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5):
+    """Axial Kelvin-Voigt damping of all elements.
+
+    qe, qde (ne,4,3) nodal vectors and their rates; l (ne,) [m]; D (ne,) damping
+    coefficient [N s] (axial force per unit strain rate); s1d, s2d (ne,) material
+    coordinate rates [m/s]. Returns Q (ne,4,3) [N], K = dQ/dq (ne,12,12), C = dQ/dqd.
+    """
+    qe = np.ascontiguousarray(qe, dtype=float)
+    qde = np.ascontiguousarray(qde, dtype=float)
+    ne = qe.shape[0]
+    xi, w = gauss_rule(n_gauss)
+    l = np.asarray(l, dtype=float).reshape(ne)
+    Na = _at_points(gen.shape_N_p, xi, l)
+    Cv = (
+        _at_points(gen.shape_dNp_ds1, xi, l) * np.asarray(s1d, float).reshape(ne)[:, None, None]
+        + _at_points(gen.shape_dNp_ds2, xi, l) * np.asarray(s2d, float).reshape(ne)[:, None, None]
+    )
+    wl = w[None, :] * l[:, None]
+    Q = np.zeros((ne, 4, 3))
+    K = np.zeros((ne, 12, 12))
+    C = np.zeros((ne, 12, 12))
+    D = np.broadcast_to(np.asarray(D, dtype=float), (ne,)).copy()
+    _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C)
+    return Q, K, C
+
+
+def axial_strain(qe, l, xi):
+    """Axial strain eps = |r'| - 1 at local points xi (ng,) of every element: (ne, ng)."""
+    Na = _at_points(gen.shape_N_p, np.atleast_1d(np.asarray(xi, float)), np.asarray(l, float))
+    a = np.einsum("egk,eki->egi", Na, qe)
+    return np.linalg.norm(a, axis=-1) - 1.0
+
+
+# ---------------------------------------------------------------------------- inertia
+
+
+def mass_coefficients(l, rhoA):
+    """Scalar consistent mass rhoA l ∫ N_k N_j dxi (ne,4,4) [kg, kg m, kg m^2]."""
+    return np.asarray(rhoA, float)[..., None, None] * gen.matrix_mass(l)
+
+
+def ale_coefficients(l, rhoA, s1d, s2d, s1dd, s2dd):
+    """Scalar ALE inertia matrices (ne,4,4): Q_AG = Gd qd + Gq q per element (⊗ I3).
+
+    Gd = 2 rhoA (G1 s1d + G2 s2d) [kg/s], Gq = rhoA (H11 s1d^2 + 2 H12 s1d s2d +
+    H22 s2d^2 + G1 s1dd + G2 s2dd) [kg/s^2]; both vanish for fixed material coordinates.
+    """
+    rhoA = np.asarray(rhoA, float)[..., None, None]
+    s1d, s2d = np.asarray(s1d, float)[..., None, None], np.asarray(s2d, float)[..., None, None]
+    s1dd, s2dd = np.asarray(s1dd, float)[..., None, None], np.asarray(s2dd, float)[..., None, None]
+    G1, G2 = gen.matrix_G1(l), gen.matrix_G2(l)
+    Gd = 2.0 * rhoA * (G1 * s1d + G2 * s2d)
+    Gq = rhoA * (
+        gen.matrix_H11(l) * s1d**2
+        + 2.0 * gen.matrix_H12(l) * s1d * s2d
+        + gen.matrix_H22(l) * s2d**2
+        + G1 * s1dd
+        + G2 * s2dd
+    )
+    return Gd, Gq
+
+
+def material_point_kinematics(qe, qde, qdde, l, xi, s1d, s2d, s1dd, s2dd):
+    """Position, velocity and acceleration of material points (MODEL.md §1).
+
+    For one element: qe, qde, qdde (4,3); xi (n,) local points; returns r, v, a (n,3)
+    in m, m/s, m/s^2, with v = S qd + (dS/ds1 s1d + dS/ds2 s2d) q and
+    a = S qdd + 2 Sdot qd + Sddot q.
+    """
+    xi = np.atleast_1d(np.asarray(xi, float))
+    N = gen.shape_N(xi, l)
+    Nd = gen.shape_dN_ds1(xi, l) * s1d + gen.shape_dN_ds2(xi, l) * s2d
+    Ndd = (
+        gen.shape_d2N_ds1ds1(xi, l) * s1d**2
+        + 2.0 * gen.shape_d2N_ds1ds2(xi, l) * s1d * s2d
+        + gen.shape_d2N_ds2ds2(xi, l) * s2d**2
+        + gen.shape_dN_ds1(xi, l) * s1dd
+        + gen.shape_dN_ds2(xi, l) * s2dd
+    )
+    r = N @ qe
+    v = N @ qde + Nd @ qe
+    a = N @ qdde + 2.0 * Nd @ qde + Ndd @ qe
+    return r, v, a

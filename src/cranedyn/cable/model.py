@@ -1,0 +1,394 @@
+"""Standalone cable problems: a chain of ALE-ANCF elements with supports, loads and masses.
+
+``Cable`` is the mutable builder a user scripts; ``build()`` freezes it into a
+``CableModel`` (the MuJoCo-style immutable model description), which is a
+``MechanicalSystem`` the integrators step: positions and velocities live in the
+integrator's ``State``, never in the model.
+
+Global coordinates: 6 per node, [r (3) m, r' (3) -]; node i's material coordinate
+s_i(t) [m] (unstretched arc length) is constant or a prescribed function of time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..integrate.dynamics import State, StepStats, consistent_state, simulate
+from ..integrate.newton import NewtonOptions
+from ..integrate.scheme import AlphaScheme
+from ..integrate.static import solve_static
+from ..integrate.system import Forces, Prescribed
+from . import _generated as gen
+from .assembly import ChainPattern, gather, kron_i3, scatter
+from .element import (
+    Quadrature,
+    ale_coefficients,
+    axial_strain,
+    damping_forces,
+    elastic_forces,
+    mass_coefficients,
+)
+from .section import CableSection
+
+# A motion law: t [s] -> (value, rate, second rate), each array-like of the right shape.
+Motion = Callable[[float], tuple]
+
+GRAVITY = (0.0, 0.0, -9.81)
+
+
+def constant_motion(value) -> Motion:
+    """A motion law holding ``value`` fixed."""
+    x = np.array(value, dtype=float)
+    z = np.zeros_like(x)
+    return lambda t: (x, z, z)
+
+
+@dataclass
+class _Prescription:
+    node: int
+    part: str  # "position" or "gradient"
+    motion: Motion
+
+
+class Cable:
+    """Builder of a standalone cable problem (all quantities SI).
+
+    Example::
+
+        sec = CableSection.circular(radius=0.01, E=50e9, rho=7850)
+        cab = Cable.straight((0, 0, 0), (0, 0, -60), n_elements=20, section=sec)
+        cab.fix(0, position=True)                 # pinned top
+        cab.add_point_mass(-1, 3103.0)            # hook [kg]
+        cab.set_gravity()                         # (0, 0, -9.81) m/s^2
+        model = cab.build()
+        q = model.static_equilibrium()
+        result = model.simulate(model.state(q), t_end=10.0, dt=0.01)
+    """
+
+    def __init__(self, positions, gradients, material, section: CableSection,
+                 curvature: str = "paper", quadrature: Quadrature = Quadrature()):
+        self.positions = np.array(positions, dtype=float)
+        self.gradients = np.array(gradients, dtype=float)
+        nn = self.positions.shape[0]
+        if self.positions.shape != (nn, 3) or nn < 2:
+            raise ValueError("positions must have shape (n_nodes >= 2, 3) [m]")
+        if self.gradients.shape != (nn, 3):
+            raise ValueError(f"gradients must have shape ({nn}, 3)")
+        if callable(material):
+            self.material: Motion = material
+        else:
+            s0 = np.array(material, dtype=float)
+            if s0.shape != (nn,):
+                raise ValueError(f"material coordinates must have shape ({nn},) [m]")
+            self.material = constant_motion(s0)
+        s, _, _ = self.material(0.0)
+        if np.any(np.diff(np.asarray(s)) <= 0):
+            raise ValueError("material coordinates must increase strictly along the cable")
+        if curvature not in ("paper", "exact"):
+            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+        self.section = section
+        self.curvature = curvature
+        self.quadrature = quadrature
+        self.point_masses = np.zeros(nn)
+        self.point_loads: list[tuple[int, Callable[[float], np.ndarray]]] = []
+        self.gravity = np.zeros(3)
+        self.prescriptions: list[_Prescription] = []
+
+    @property
+    def n_nodes(self) -> int:
+        return self.positions.shape[0]
+
+    @classmethod
+    def straight(cls, start, end, n_elements: int, section: CableSection, **kw) -> "Cable":
+        """A stress-free straight cable from ``start`` to ``end`` [m] with n equal elements."""
+        if not (isinstance(n_elements, int) and n_elements >= 1):
+            raise ValueError(f"n_elements = {n_elements!r}: must be an integer >= 1")
+        a, b = np.array(start, float), np.array(end, float)
+        L = float(np.linalg.norm(b - a))
+        if L <= 0:
+            raise ValueError("start and end must differ (cable length > 0)")
+        xi = np.linspace(0.0, 1.0, n_elements + 1)
+        pos = a[None, :] + xi[:, None] * (b - a)[None, :]
+        grad = np.repeat(((b - a) / L)[None, :], n_elements + 1, axis=0)
+        return cls(pos, grad, xi * L, section, **kw)
+
+    def _node(self, node: int) -> int:
+        n = node + self.n_nodes if node < 0 else node
+        if not (0 <= n < self.n_nodes):
+            raise ValueError(f"node = {node}: must be in [-{self.n_nodes}, {self.n_nodes - 1}]")
+        return n
+
+    def fix(self, node: int, position: bool = True, gradient: bool = False) -> "Cable":
+        """Hold the node's position and/or gradient at their initial values."""
+        n = self._node(node)
+        if position:
+            self.prescribe(n, position=constant_motion(self.positions[n]))
+        if gradient:
+            self.prescribe(n, gradient=constant_motion(self.gradients[n]))
+        return self
+
+    def prescribe(self, node: int, position: Motion | None = None,
+                  gradient: Motion | None = None) -> "Cable":
+        """Prescribe the node's position [m] and/or gradient [-] as t -> (x, xd, xdd)."""
+        n = self._node(node)
+        for part, motion in (("position", position), ("gradient", gradient)):
+            if motion is None:
+                continue
+            if any(p.node == n and p.part == part for p in self.prescriptions):
+                raise ValueError(f"node {n} {part} is already prescribed")
+            self.prescriptions.append(_Prescription(n, part, motion))
+        return self
+
+    def add_point_mass(self, node: int, mass: float) -> "Cable":
+        """A point mass [kg] on the node (translational inertia and weight)."""
+        if not (np.isfinite(mass) and mass >= 0):
+            raise ValueError(f"point mass = {mass!r}: must be >= 0 [kg]")
+        self.point_masses[self._node(node)] += mass
+        return self
+
+    def add_point_load(self, node: int, force) -> "Cable":
+        """A dead load on the node: a (3,) force [N] or a function t -> (3,) force."""
+        f = force if callable(force) else (lambda t, F=np.array(force, float): F)
+        if np.shape(f(0.0)) != (3,):
+            raise ValueError("point load must be a 3-vector [N]")
+        self.point_loads.append((self._node(node), f))
+        return self
+
+    def set_gravity(self, g: Sequence[float] = GRAVITY) -> "Cable":
+        """Uniform gravitational acceleration [m/s^2] on the cable and point masses."""
+        self.gravity = np.array(g, dtype=float)
+        return self
+
+    def set_material_motion(self, motion: Motion) -> "Cable":
+        """Prescribe all nodes' material coordinates: t -> (s, sd, sdd), each (n_nodes,) [m]."""
+        s, sd, sdd = motion(0.0)
+        if np.shape(s) != (self.n_nodes,):
+            raise ValueError(f"material motion must return arrays of shape ({self.n_nodes},)")
+        self.material = motion
+        return self
+
+    def build(self) -> "CableModel":
+        q0 = np.concatenate([self.positions, self.gradients], axis=1).ravel()
+        return CableModel(
+            q0=q0,
+            material=self.material,
+            section=self.section,
+            curvature=self.curvature,
+            quadrature=self.quadrature,
+            point_masses=self.point_masses.copy(),
+            point_loads=tuple(self.point_loads),
+            gravity=self.gravity.copy(),
+            prescriptions=tuple(self.prescriptions),
+        )
+
+
+@dataclass(frozen=True)
+class CableModel:
+    """Immutable description of a cable problem; implements ``MechanicalSystem``."""
+
+    q0: np.ndarray  # (6 n_nodes,) reference coordinates [m, -]
+    material: Motion  # t -> (s, sd, sdd) (n_nodes,) [m, m/s, m/s^2]
+    section: CableSection
+    curvature: str
+    quadrature: Quadrature
+    point_masses: np.ndarray  # (n_nodes,) [kg]
+    point_loads: tuple
+    gravity: np.ndarray  # (3,) [m/s^2]
+    prescriptions: tuple
+    pattern: ChainPattern = field(init=False, repr=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "pattern", ChainPattern(self.n_elements))
+        idx = []
+        for p in self.prescriptions:
+            off = 0 if p.part == "position" else 3
+            idx.extend(6 * p.node + off + np.arange(3))
+        object.__setattr__(self, "_prescribed_index", np.array(idx, dtype=int))
+
+    # ------------------------------------------------------------------ sizes
+    @property
+    def n_nodes(self) -> int:
+        return self.q0.size // 6
+
+    @property
+    def n_elements(self) -> int:
+        return self.n_nodes - 1
+
+    @property
+    def ndof(self) -> int:
+        return self.q0.size
+
+    # --------------------------------------------------------------- material
+    def material_state(self, t: float):
+        """(s, sd, sdd) of every node and the element lengths l = s2 - s1 [m]."""
+        s, sd, sdd = (np.asarray(x, dtype=float) for x in self.material(t))
+        l = np.diff(s)
+        if np.any(l <= 0):
+            bad = int(np.argmin(l))
+            raise ValueError(f"element {bad} has non-positive length {l[bad]:.3g} m at t = {t:.6g} s")
+        return s, sd, sdd, l
+
+    # ----------------------------------------------------- MechanicalSystem API
+    def mass(self, t: float) -> sp.csr_matrix:
+        """Consistent mass matrix [kg, kg m, kg m^2] including point masses."""
+        _, _, _, l = self.material_state(t)
+        M = self.pattern.matrix(kron_i3(mass_coefficients(l, self.section.rhoA)))
+        diag = np.zeros(self.ndof)
+        diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
+        return M + sp.diags(diag)
+
+    def external_forces(self, t: float) -> np.ndarray:
+        """Gravity on cable and point masses plus point loads [N], global vector."""
+        _, _, _, l = self.material_state(t)
+        fe = self.section.rhoA * gen.vector_load(l)[:, :, None] * self.gravity[None, None, :]
+        F = scatter(fe, self.n_nodes)
+        nodes = F.reshape(-1, 6)
+        nodes[:, :3] += self.point_masses[:, None] * self.gravity[None, :]
+        for node, f in self.point_loads:
+            nodes[node, :3] += f(t)
+        return F
+
+    def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
+        """F = Q_el + Q_AG + Q_damp - lambda Q_ext [N] and tangents K = dF/dq, C = dF/dv."""
+        s, sd, sdd, l = self.material_state(t)
+        ne = self.n_elements
+        qe, ve = gather(q, ne), gather(v, ne)
+        sec = self.section
+        Q, K, _ = elastic_forces(qe, l, sec.EA, sec.EI, self.curvature, self.quadrature)
+        C = np.zeros_like(K)
+        if np.any(sd != 0) or np.any(sdd != 0):
+            Gd, Gq = ale_coefficients(l, sec.rhoA, sd[:-1], sd[1:], sdd[:-1], sdd[1:])
+            Q = Q + np.einsum("ekj,eji->eki", Gd, ve) + np.einsum("ekj,eji->eki", Gq, qe)
+            K = K + kron_i3(Gq)
+            C = C + kron_i3(Gd)
+        if sec.damping > 0:
+            Qd, Kd, Cd = damping_forces(qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:])
+            Q, K, C = Q + Qd, K + Kd, C + Cd
+        F = scatter(Q, self.n_nodes) - load_factor * self.external_forces(t)
+        return Forces(F, self.pattern.matrix(K), self.pattern.matrix(C))
+
+    def prescribed(self, t: float) -> Prescribed:
+        vals = [p.motion(t) for p in self.prescriptions]
+        if not vals:
+            e = np.zeros(0)
+            return Prescribed(self._prescribed_index, e, e, e)
+        return Prescribed(
+            self._prescribed_index,
+            np.concatenate([np.asarray(x[0], float) for x in vals]),
+            np.concatenate([np.asarray(x[1], float) for x in vals]),
+            np.concatenate([np.asarray(x[2], float) for x in vals]),
+        )
+
+    # ------------------------------------------------------------- quantities
+    def positions(self, q: np.ndarray) -> np.ndarray:
+        """Node positions (..., n_nodes, 3) [m] of coordinates q (..., ndof)."""
+        return np.asarray(q).reshape(q.shape[:-1] + (self.n_nodes, 6))[..., :3]
+
+    def gradients(self, q: np.ndarray) -> np.ndarray:
+        """Node gradients r' (..., n_nodes, 3) [-]."""
+        return np.asarray(q).reshape(q.shape[:-1] + (self.n_nodes, 6))[..., 3:]
+
+    def tension(self, t: float, q: np.ndarray, xi=(0.5,)) -> np.ndarray:
+        """Axial force EA eps (n_elements, len(xi)) [N] at local points xi of each element."""
+        _, _, _, l = self.material_state(t)
+        return self.section.EA * axial_strain(gather(q, self.n_elements), l, xi)
+
+    def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict:
+        """Kinetic, gravitational potential and strain energy [J] of the cable and point masses.
+
+        The kinetic energy includes the convective velocity of sliding material
+        (MODEL.md §1); the potential energy of gravity is -f_g . q, exact because the
+        consistent gravity load is linear in q; point loads are not included (their
+        work is the user's to account for).
+        """
+        s, sd, sdd, l = self.material_state(t)
+        ne = self.n_elements
+        qe, ve = gather(q, ne), gather(v, ne)
+        sec = self.section
+        Mc = gen.matrix_mass(l)
+        s1d, s2d = sd[:-1, None, None], sd[1:, None, None]
+        G = gen.matrix_G1(l) * s1d + gen.matrix_G2(l) * s2d
+        P12 = gen.matrix_P12(l)
+        P = (gen.matrix_P11(l) * s1d**2 + (P12 + np.swapaxes(P12, 1, 2)) * s1d * s2d
+             + gen.matrix_P22(l) * s2d**2)
+        T = 0.5 * sec.rhoA * (
+            np.einsum("eki,ekj,eji->", ve, Mc, ve)
+            + 2.0 * np.einsum("eki,ekj,eji->", ve, G, qe)
+            + np.einsum("eki,ekj,eji->", qe, P, qe)
+        )
+        vn = v.reshape(-1, 6)[:, :3]
+        T += 0.5 * float(np.sum(self.point_masses * np.sum(vn * vn, axis=1)))
+        fg = sec.rhoA * gen.vector_load(l)[:, :, None] * self.gravity[None, None, :]
+        Vg = -float(np.dot(scatter(fg, self.n_nodes), q))
+        Vg -= float(np.sum(self.point_masses * (q.reshape(-1, 6)[:, :3] @ self.gravity)))
+        _, _, U = elastic_forces(qe, l, sec.EA, sec.EI, self.curvature, self.quadrature)
+        return {"kinetic": float(T), "gravity": Vg, "strain": float(U.sum())}
+
+    def total_mass(self, t: float = 0.0) -> float:
+        """Cable mass between the first and last material coordinates plus point masses [kg]."""
+        s, _, _, _ = self.material_state(t)
+        return float(self.section.rhoA * (s[-1] - s[0]) + self.point_masses.sum())
+
+    # ------------------------------------------------------------ conveniences
+    def state(self, q: np.ndarray | None = None, v: np.ndarray | None = None, t: float = 0.0) -> State:
+        """A consistent integrator state (accelerations from the equations of motion)."""
+        q = self.q0 if q is None else q
+        v = np.zeros(self.ndof) if v is None else v
+        return consistent_state(self, t, q, v)
+
+    def static_equilibrium(self, t: float = 0.0, load_steps: int = 1, q0=None,
+                           options: NewtonOptions = NewtonOptions()) -> np.ndarray:
+        """Equilibrium coordinates under the loads at t (Newton with load stepping)."""
+        return solve_static(self, self.q0 if q0 is None else q0, t, load_steps, options)
+
+    def simulate(self, state: State, t_end: float, dt: float, scheme: AlphaScheme | None = None,
+                 output_every: int = 1, options: NewtonOptions = NewtonOptions()) -> "CableResult":
+        """Integrate to t_end [s] with fixed step dt [s]; returns the stored outputs."""
+        outs, _, stats = simulate(self, state, t_end, dt, scheme, options, output_every)
+        return CableResult.from_states(self, outs, stats)
+
+
+@dataclass(frozen=True)
+class CableResult:
+    """Outputs of a cable simulation.
+
+    t (nt,) [s]; q, v (nt, ndof); s (nt, n_nodes) material coordinates [m];
+    positions / velocities (nt, n_nodes, 3) are those of the mesh nodes [m, m/s]
+    (for a node with moving s this is the node's velocity, not the material's).
+    """
+
+    model: CableModel
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    s: np.ndarray
+    stats: StepStats
+
+    @classmethod
+    def from_states(cls, model: CableModel, states, stats) -> "CableResult":
+        t = np.array([st.t for st in states])
+        return cls(
+            model,
+            t,
+            np.array([st.q for st in states]),
+            np.array([st.v for st in states]),
+            np.array([model.material(tt)[0] for tt in t], dtype=float),
+            stats,
+        )
+
+    @property
+    def positions(self) -> np.ndarray:
+        return self.model.positions(self.q)
+
+    @property
+    def velocities(self) -> np.ndarray:
+        return self.model.positions(self.v)
+
+    def energies(self) -> dict:
+        """Energies [J] at every output time, arrays (nt,)."""
+        rows = [self.model.energies(t, q, v) for t, q, v in zip(self.t, self.q, self.v)]
+        return {k: np.array([r[k] for r in rows]) for k in rows[0]}

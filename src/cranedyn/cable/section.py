@@ -1,0 +1,49 @@
+"""Cross-section data of a cable (rope) in SI units."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class CableSection:
+    """Section stiffness and mass of a cable.
+
+    EA: axial stiffness [N]; EI: bending stiffness [N m^2]; rhoA: mass per unit
+    unstretched length [kg/m]; damping: axial Kelvin-Voigt coefficient D [N s], the
+    axial force per unit strain rate (D = EA * tau with tau a retardation time [s]).
+    """
+
+    EA: float
+    EI: float
+    rhoA: float
+    damping: float = 0.0
+
+    def __post_init__(self):
+        for name, lo in (("EA", 0.0), ("EI", 0.0), ("rhoA", 0.0)):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > lo):
+                raise ValueError(f"section.{name} = {v!r}: must be a finite number > {lo}")
+        if not (math.isfinite(self.damping) and self.damping >= 0.0):
+            raise ValueError(f"section.damping = {self.damping!r}: must be finite and >= 0")
+
+    @classmethod
+    def circular(
+        cls,
+        radius: float,
+        E: float,
+        rho: float,
+        bending_factor: float = 1.0,
+        damping_time: float = 0.0,
+    ) -> "CableSection":
+        """Solid circular section of radius [m], Young's modulus E [Pa], density rho [kg/m^3].
+
+        bending_factor scales I = pi r^4 / 4 (a stranded wire rope bends far more easily
+        than a solid bar; 1 = solid). damping_time tau [s] gives D = EA tau.
+        """
+        if not (radius > 0 and math.isfinite(radius)):
+            raise ValueError(f"radius = {radius!r}: must be > 0 [m]")
+        A = math.pi * radius**2
+        I = math.pi * radius**4 / 4.0 * bending_factor
+        return cls(EA=E * A, EI=E * I, rhoA=rho * A, damping=E * A * damping_time)

@@ -1,0 +1,56 @@
+"""What an integrator needs from a mechanical system, and nothing more.
+
+A system has n generalised coordinates q with equations of motion
+
+    M(t) qdd + F(t, q, v) = 0,       F = internal + inertial(ALE) - external forces,
+
+of which some coordinates are prescribed functions of time (eliminated). The
+integrators in this package see the system only through this protocol, as OpenSees'
+integrators see elements only through their residual, tangent and mass.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import scipy.sparse as sp
+
+
+@dataclass(frozen=True)
+class Forces:
+    """F(t, q, v) [N] with its tangents K = dF/dq [N/m] and C = dF/dv [N s/m] (sparse)."""
+
+    F: np.ndarray
+    K: sp.spmatrix
+    C: sp.spmatrix
+
+
+@dataclass(frozen=True)
+class Prescribed:
+    """Coordinates prescribed at one instant: indices and their values, rates, accelerations."""
+
+    index: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+
+class MechanicalSystem(Protocol):
+    ndof: int
+
+    def mass(self, t: float) -> sp.spmatrix: ...
+
+    def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces: ...
+
+    def prescribed(self, t: float) -> Prescribed: ...
+
+
+class ConvergenceError(RuntimeError):
+    """Newton did not converge; carries the time and the last residual norm."""
+
+    def __init__(self, message: str, t: float | None = None, residual: float | None = None):
+        super().__init__(message)
+        self.t = t
+        self.residual = residual

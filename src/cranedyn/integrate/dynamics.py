@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import scipy.sparse as sp
 
-from .newton import NewtonOptions, newton, sparse_lu_solve
+from .newton import NewtonOptions, newton, residual_scale, sparse_lu_solve
 from .scheme import AlphaScheme, generalized_alpha
 from .system import ConvergenceError, MechanicalSystem
 
@@ -95,7 +95,8 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
         f = system.forces(t1, q, v)
         R = (M @ qdd + f.F)[free]
         J = M_ff + gp * sp.csr_matrix(f.C)[free][:, free] + bp * sp.csr_matrix(f.K)[free][:, free]
-        scale = float(np.max(np.abs(f.F))) if f.F.size else 1.0
+        K = sp.csr_matrix(f.K)
+        scale = residual_scale(np.concatenate([f.F, M @ qdd]), K, q, options.tol_r)
         return R, J, scale
 
     qdd_f, rep = newton(evaluate, state.qdd[free], bp, options, solve=solve, t=t1)

@@ -18,7 +18,8 @@ class NewtonOptions:
 
     Converged when the update of the unknown, mapped to positions, is below
     ``tol_q`` [m] in the max norm *and* the residual is below ``tol_r`` times the
-    force scale of the problem (max of |internal|, |external| and 1 N).
+    force scale of the problem (max of the force terms and 1 N) plus the round-off
+    floor of evaluating stiff forces, 100 eps_mach |K|_max |q|_max.
     """
 
     tol_q: float = 1e-10
@@ -37,6 +38,19 @@ def sparse_lu_solve(A: sp.spmatrix, b: np.ndarray) -> np.ndarray:
     return spla.splu(sp.csc_matrix(A)).solve(b)
 
 
+def residual_scale(forces: np.ndarray, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float:
+    """Force scale [N] for the residual test: max |force term| plus the round-off floor.
+
+    Stiff terms (EA/l ~ 1e8 N/m) are evaluated with relative round-off eps_mach, so a
+    residual cannot drop below ~eps |K| |q|; the floor is divided by tol_r because the
+    test multiplies the scale by tol_r.
+    """
+    fmax = float(np.max(np.abs(forces))) if forces.size else 0.0
+    kmax = float(np.max(np.abs(K.data))) if getattr(K, "nnz", 0) else 0.0
+    qmax = max(float(np.max(np.abs(q))) if q.size else 0.0, 1.0)
+    return max(fmax, 1.0) + 100.0 * np.finfo(float).eps * kmax * qmax / tol_r
+
+
 @dataclass
 class NewtonReport:
     iterations: int
@@ -53,7 +67,8 @@ def newton(
 ) -> tuple[np.ndarray, NewtonReport]:
     """Solve R(x) = 0 from x0.
 
-    evaluate(x) -> (R, dR/dx, force_scale); position_factor maps an update of x to
+    evaluate(x) -> (R, dR/dx, force_scale) where force_scale [N] already includes the
+    round-off floor (see ``residual_scale``); position_factor maps an update of x to
     positions (h^2 beta' for accelerations, 1 for statics).
     """
     x = np.array(x0, dtype=float)
@@ -64,7 +79,7 @@ def newton(
         rnorm = float(np.max(np.abs(R))) if R.size else 0.0
         if not np.isfinite(rnorm):
             break
-        if dq <= options.tol_q and rnorm <= options.tol_r * max(scale, 1.0):
+        if dq <= options.tol_q and rnorm <= options.tol_r * scale:
             return x, NewtonReport(it, rnorm)
         if it == options.max_iter:
             break

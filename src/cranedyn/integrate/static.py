@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .newton import NewtonOptions, newton, sparse_lu_solve
+from .newton import NewtonOptions, newton, residual_scale, sparse_lu_solve
 from .system import ConvergenceError, MechanicalSystem
 
 
@@ -33,8 +33,9 @@ def solve_static(system: MechanicalSystem, q0: np.ndarray, t: float = 0.0, load_
             x = qstart.copy()
             x[free] = xf
             f = system.forces(t, x, v, load_factor=lam)
-            scale = float(np.max(np.abs(f.F))) if f.F.size else 1.0
-            return f.F[free], sp.csr_matrix(f.K)[free][:, free], scale
+            K = sp.csr_matrix(f.K)
+            scale = residual_scale(f.F, K, x, options.tol_r)
+            return f.F[free], K[free][:, free], scale
 
         xf, _ = newton(evaluate, qstart[free], 1.0, options, solve=solve, t=t)
         x = qstart.copy()

@@ -108,7 +108,8 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
              scheme: AlphaScheme | None = None, options: NewtonOptions = NewtonOptions(),
              output_every: int = 1, max_halvings: int = 6, on_output=None,
              solve=sparse_lu_solve):
-    """Integrate from state.t to t_end [s] with fixed step h [s].
+    """Integrate from state.t to t_end [s] with fixed step h [s] (the last step is
+    shortened if t_end is not a whole number of steps away).
 
     On a Newton failure the step is retried as two half steps, recursively, up to
     ``max_halvings`` times; then ConvergenceError is raised carrying ``last_state``.
@@ -126,8 +127,13 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     outputs = [state]
     if on_output:
         on_output(state)
-    n_steps = int(round((t_end - state.t) / h))
-    t0 = state.t
+    # whole steps of h, then one shorter step if t_end is not a multiple of h
+    span = t_end - state.t
+    n_whole = int(np.floor(span / h + 1e-9))
+    times = [state.t + k * h for k in range(1, n_whole + 1)]
+    if span - n_whole * h > 1e-9 * h:
+        times.append(t_end)
+    n_steps = len(times)
 
     def advance(s, dt, depth):
         try:
@@ -143,9 +149,9 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
             mid = advance(s, dt / 2, depth + 1)
             return advance(mid, dt / 2, depth + 1)
 
-    for k in range(1, n_steps + 1):
-        state = advance(state, t0 + k * h - state.t, 0)
-        state = replace(state, t=t0 + k * h)
+    for k, t_next in enumerate(times, start=1):
+        state = advance(state, t_next - state.t, 0)
+        state = replace(state, t=t_next)  # no drift of t from summed half steps
         stats.steps += 1
         if k % output_every == 0 or k == n_steps:
             outputs.append(state)

@@ -1,0 +1,1 @@
+"""Results on disk: NetCDF (xarray, every variable with units), JSON summaries."""

@@ -1,0 +1,41 @@
+"""The command line as a user drives it (subprocess)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def cranedyn(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "cranedyn.cli", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=600)
+
+
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["structure", "--help"]])
+def test_help(args):
+    r = cranedyn(*args)
+    assert r.returncode == 0, r.stderr
+    assert "usage:" in r.stdout
+
+
+def test_run_demo_writes_results(tmp_path):
+    r = cranedyn("run", "--out", str(tmp_path / "out"), "--t-end", "20", "--elements", "4")
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    # 4 elements, one full period: still well inside the issue's 0.5 %
+    assert abs(summary["period_relative_error"]) < 5e-3
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "out" / "results.nc") as ds:
+        assert ds["position"].attrs["units"] == "m"
+        assert ds.sizes["node"] == 5
+
+
+@pytest.mark.parametrize("args,field", [(["--elements", "0"], "elements"),
+                                        (["--amplitude", "2"], "amplitude"),
+                                        (["--dt", "-1"], "dt")])
+def test_bad_input_is_a_clear_error(tmp_path, args, field):
+    r = cranedyn("run", "--out", str(tmp_path), *args)
+    assert r.returncode == 2
+    assert field in r.stderr and "Traceback" not in r.stderr

@@ -159,6 +159,51 @@ def shape_dNp_ds2(xi, l):
     return out
 
 
+
+
+def shape_d2Np_ds1ds1(xi, l):
+    """d2(N_p)_k/ds1^2 at fixed p.  Returns shape (..., 4)."""
+    xi = np.asarray(xi, dtype=float)
+    l = np.asarray(l, dtype=float)
+    xi, l = np.broadcast_arrays(xi, l)
+    out = np.empty(xi.shape + (4,))
+    out[..., 0] = 72*xi**2/l**3 - 108*xi/l**3 + 36/l**3
+    out[..., 1] = 18*xi**2/l**2 - 32*xi/l**2 + 14/l**2
+    out[..., 2] = -72*xi**2/l**3 + 108*xi/l**3 - 36/l**3
+    out[..., 3] = 18*xi**2/l**2 - 28*xi/l**2 + 10/l**2
+    return out
+
+
+
+
+def shape_d2Np_ds1ds2(xi, l):
+    """d2(N_p)_k/ds1 ds2 at fixed p.  Returns shape (..., 4)."""
+    xi = np.asarray(xi, dtype=float)
+    l = np.asarray(l, dtype=float)
+    xi, l = np.broadcast_arrays(xi, l)
+    out = np.empty(xi.shape + (4,))
+    out[..., 0] = -72*xi**2/l**3 + 72*xi/l**3 - 12/l**3
+    out[..., 1] = -18*xi**2/l**2 + 20*xi/l**2 - 4/l**2
+    out[..., 2] = 72*xi**2/l**3 - 72*xi/l**3 + 12/l**3
+    out[..., 3] = -18*xi**2/l**2 + 16*xi/l**2 - 2/l**2
+    return out
+
+
+
+
+def shape_d2Np_ds2ds2(xi, l):
+    """d2(N_p)_k/ds2^2 at fixed p.  Returns shape (..., 4)."""
+    xi = np.asarray(xi, dtype=float)
+    l = np.asarray(l, dtype=float)
+    xi, l = np.broadcast_arrays(xi, l)
+    out = np.empty(xi.shape + (4,))
+    out[..., 0] = 72*xi**2/l**3 - 36*xi/l**3
+    out[..., 1] = 18*xi**2/l**2 - 8*xi/l**2
+    out[..., 2] = -72*xi**2/l**3 + 36*xi/l**3
+    out[..., 3] = 18*xi**2/l**2 - 4*xi/l**2
+    return out
+
+
 def matrix_mass(l):
     """Consistent mass l ∫ N_k N_j dxi [m].  Returns shape (..., 4, 4)."""
     l = np.asarray(l, dtype=float)

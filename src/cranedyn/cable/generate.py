@@ -37,8 +37,9 @@ so that Q_AG = rhoA [ 2 (G1 s1d + G2 s2d) qd + (H11 s1d^2 + 2 H12 s1d s2d + H22 
 + G1 s1dd + G2 s2dd) q ].
 
 Pointwise functions of (xi, l) are generated for N, its derivatives in p (N_p = N_xi/l,
-N_pp = N_xixi/l^2), dN/ds_a, d2N/ds_a ds_b and d(N_p)/ds_a (the convective part of
-the material rate of r', used by axial Kelvin-Voigt damping).
+N_pp = N_xixi/l^2), dN/ds_a, d2N/ds_a ds_b, and d(N_p)/ds_a, d2(N_p)/ds_a ds_b (the
+convective parts of the material rates of r', used by axial Kelvin-Voigt damping and
+by remeshing, which places a new node at a moving material point).
 
 The bending energy density as a function of the invariants c = r'.r', d = r''.r'',
 e = r'.r'' is W_b = EI/2 (c d - e^2) c^(-m) (m = 2: the paper's K = |r' x r''|/|r'|^2;
@@ -86,6 +87,9 @@ def shape_derivatives():
     fixed_p = [_at_fixed_p(n) for n in Np]
     dNp1 = [_back(sp.diff(f, s1)) for f in fixed_p]
     dNp2 = [_back(sp.diff(f, s2)) for f in fixed_p]
+    dNp11 = [_back(sp.diff(f, s1, 2)) for f in fixed_p]
+    dNp12 = [_back(sp.diff(f, s1, s2)) for f in fixed_p]
+    dNp22 = [_back(sp.diff(f, s2, 2)) for f in fixed_p]
     return {
         "N": N,
         "N_p": Np,
@@ -97,6 +101,9 @@ def shape_derivatives():
         "d2N_ds2ds2": dN22,
         "dNp_ds1": dNp1,
         "dNp_ds2": dNp2,
+        "d2Np_ds1ds1": dNp11,
+        "d2Np_ds1ds2": dNp12,
+        "d2Np_ds2ds2": dNp22,
     }
 
 
@@ -229,6 +236,9 @@ def render() -> str:
         "d2N_ds2ds2": "d2N_k/ds2^2 at fixed p.",
         "dNp_ds1": "d(N_p)_k/ds1 at fixed p (convective rate of r').",
         "dNp_ds2": "d(N_p)_k/ds2 at fixed p.",
+        "d2Np_ds1ds1": "d2(N_p)_k/ds1^2 at fixed p.",
+        "d2Np_ds1ds2": "d2(N_p)_k/ds1 ds2 at fixed p.",
+        "d2Np_ds2ds2": "d2(N_p)_k/ds2^2 at fixed p.",
     }
     for name, exprs in pw.items():
         src.append(_emit_pointwise("shape_" + name, exprs, docs[name]))

@@ -4,10 +4,11 @@ from .dynamics import State, consistent_state, simulate, step
 from .newton import NewtonOptions
 from .scheme import AlphaScheme, generalized_alpha, newmark
 from .static import solve_static
-from .system import ConvergenceError, Forces, MechanicalSystem, Prescribed
+from .system import Constraints, ConvergenceError, Forces, MechanicalSystem, Prescribed
 
 __all__ = [
     "AlphaScheme",
+    "Constraints",
     "ConvergenceError",
     "Forces",
     "MechanicalSystem",

@@ -1,13 +1,18 @@
 """Implicit time stepping of a MechanicalSystem with an AlphaScheme and Newton.
 
-Unknown of a step: the true accelerations qdd_{n+1} of the free coordinates. With
-r = (1 - alpha_f)/(1 - alpha_m), beta' = h^2 beta r and gamma' = h gamma r (see
-``scheme.py``) the residual and its exact Jacobian are
+Unknowns of a step: the true accelerations qdd_{n+1} of the free coordinates and, for
+a constrained system, the multipliers lambda_{n+1}. With r = (1 - alpha_f)/(1 - alpha_m),
+beta' = h^2 beta r and gamma' = h gamma r (see ``scheme.py``):
 
-    R(qdd) = M qdd + F(t_{n+1}, q(qdd), v(qdd)),     dR/dqdd = M + gamma' C + beta' K.
+    R_1 = M qdd + F(t, q(qdd), v(qdd)) + Phi_q^T lambda = 0
+    R_2 = Phi(t, q(qdd)) / beta' = 0                     (index 3, scaled)
 
-Prescribed coordinates take their exact q, v, qdd at t_{n+1}; their algorithmic
-acceleration follows the scheme's recursion so that it stays consistent.
+    d(R_1, R_2)/d(qdd, lambda) = [[M + gamma' C + beta' K, Phi_q^T], [Phi_q, 0]].
+
+Dividing the position-level constraint by beta' makes its Jacobian Phi_q, of the same
+order as the other blocks (Bottasso, Bauchau & Cardona's scaling); its residual is then
+a position error over beta'. Prescribed coordinates take their exact q, v, qdd at
+t_{n+1}; their algorithmic acceleration follows the scheme's recursion.
 """
 
 from __future__ import annotations
@@ -19,18 +24,23 @@ import scipy.sparse as sp
 
 from .newton import NewtonOptions, newton, residual_scale, sparse_lu_solve
 from .scheme import AlphaScheme, generalized_alpha
-from .system import ConvergenceError, MechanicalSystem
+from .system import ConvergenceError, MechanicalSystem, constraints_of
 
 
 @dataclass(frozen=True)
 class State:
-    """Integrator state at time t [s]: q [m, -], v, qdd (true), a (algorithmic) accelerations."""
+    """Integrator state at time t [s].
+
+    q (n,) coordinates; v (n,) rates; qdd (n,) true and a (n,) algorithmic
+    accelerations; lam (m,) Lagrange multipliers (constraint forces) [N].
+    """
 
     t: float
     q: np.ndarray
     v: np.ndarray
     qdd: np.ndarray
     a: np.ndarray
+    lam: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 @dataclass
@@ -47,9 +57,19 @@ def _free_mask(n: int, index: np.ndarray) -> np.ndarray:
     return free
 
 
+def saddle_matrix(A_ff: sp.spmatrix, G_f: sp.spmatrix | None) -> sp.csr_matrix:
+    """[[A, G^T], [G, 0]] (or A alone when there are no constraints)."""
+    if G_f is None or G_f.shape[0] == 0:
+        return sp.csr_matrix(A_ff)
+    return sp.csr_matrix(sp.bmat([[A_ff, G_f.T], [G_f, None]]))
+
+
 def consistent_state(system: MechanicalSystem, t: float, q: np.ndarray, v: np.ndarray,
                      solve=sparse_lu_solve) -> State:
-    """State at t with accelerations solved from the equations of motion (a = qdd)."""
+    """State at t with accelerations (and multipliers) from the equations of motion.
+
+    Solves [[M, Phi_q^T], [Phi_q, 0]] [qdd; lambda] = [-F; gamma]; sets a = qdd.
+    """
     q = np.array(q, dtype=float)
     v = np.array(v, dtype=float)
     pres = system.prescribed(t)
@@ -59,9 +79,17 @@ def consistent_state(system: MechanicalSystem, t: float, q: np.ndarray, v: np.nd
     free = _free_mask(system.ndof, pres.index)
     M = sp.csr_matrix(system.mass(t))
     f = system.forces(t, q, v)
-    rhs = -(f.F + M @ qdd)
-    qdd[free] = solve(M[free][:, free], rhs[free])
-    return State(t, q, v, qdd, qdd.copy())
+    con = constraints_of(system, t, q, v)
+    rhs = -(f.F + M @ qdd)[free]
+    if con is None:
+        qdd[free] = solve(M[free][:, free], rhs)
+        return State(t, q, v, qdd, qdd.copy())
+    G = sp.csr_matrix(con.jac)
+    rhs_c = con.gamma - G[:, ~free] @ qdd[~free]
+    x = solve(saddle_matrix(M[free][:, free], G[:, free]), np.concatenate([rhs, rhs_c]))
+    nf = int(free.sum())
+    qdd[free] = x[:nf]
+    return State(t, q, v, qdd, qdd.copy(), x[nf:].copy())
 
 
 def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
@@ -71,6 +99,7 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
     t1 = state.t + h
     pres = system.prescribed(t1)
     free = _free_mask(system.ndof, pres.index)
+    nf = int(free.sum())
     bp, gp = scheme.iteration_factors(h)
     M = sp.csr_matrix(system.mass(t1))
     M_ff = M[free][:, free]
@@ -80,40 +109,49 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
     a_base = (af * state.qdd - am * state.a) / (1.0 - am)
     r = (1.0 - af) / (1.0 - am)
 
-    def unpack(qdd_f):
+    def unpack(x):
         qdd = np.empty(system.ndof)
-        qdd[free] = qdd_f
+        qdd[free] = x[:nf]
         qdd[pres.index] = pres.a
         a = a_base + r * qdd
         q = q_base + h * h * beta * a
         v = v_base + h * gamma * a
         q[pres.index], v[pres.index] = pres.q, pres.v
-        return qdd, a, q, v
+        return qdd, a, q, v, x[nf:]
 
-    def evaluate(qdd_f):
-        qdd, _, q, v = unpack(qdd_f)
+    def evaluate(x):
+        qdd, _, q, v, lam = unpack(x)
         f = system.forces(t1, q, v)
-        R = (M @ qdd + f.F)[free]
-        J = M_ff + gp * sp.csr_matrix(f.C)[free][:, free] + bp * sp.csr_matrix(f.K)[free][:, free]
         K = sp.csr_matrix(f.K)
+        R = M @ qdd + f.F
+        con = constraints_of(system, t1, q, v)
+        A = M_ff + gp * sp.csr_matrix(f.C)[free][:, free] + bp * K[free][:, free]
         scale = residual_scale(np.concatenate([f.F, M @ qdd]), K, q, options.tol_r)
-        return R, J, scale
+        if con is None:
+            return R[free], A, scale
+        G = sp.csr_matrix(con.jac)
+        R = R + G.T @ lam
+        return np.concatenate([R[free], con.phi / bp]), saddle_matrix(A, G[:, free]), scale
 
-    qdd_f, rep = newton(evaluate, state.qdd[free], bp, options, solve=solve, t=t1)
-    qdd, a, q, v = unpack(qdd_f)
-    return State(t1, q, v, qdd, a), rep.iterations
+    x0 = np.concatenate([state.qdd[free], state.lam])
+    x, rep = newton(evaluate, x0, lambda dx: bp * (np.max(np.abs(dx[:nf])) if nf else 0.0),
+                    options, solve=solve, t=t1)
+    qdd, a, q, v, lam = unpack(x)
+    return State(t1, q, v, qdd, a, lam.copy()), rep.iterations
 
 
 def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
              scheme: AlphaScheme | None = None, options: NewtonOptions = NewtonOptions(),
              output_every: int = 1, max_halvings: int = 6, on_output=None,
-             solve=sparse_lu_solve):
+             solve=sparse_lu_solve, after_step=None):
     """Integrate from state.t to t_end [s] with fixed step h [s] (the last step is
     shortened if t_end is not a whole number of steps away).
 
     On a Newton failure the step is retried as two half steps, recursively, up to
     ``max_halvings`` times; then ConvergenceError is raised carrying ``last_state``.
-    on_output(state) is called at the start and every ``output_every`` steps.
+    on_output(system, state) is called at the start and every ``output_every`` steps.
+    after_step(system, state) -> (system, state), if given, runs after every step and
+    may replace both (remeshing: a new model with the state mapped onto it).
     Returns (list of output states, final state, StepStats).
     """
     if not (h > 0 and np.isfinite(h)):
@@ -126,7 +164,7 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     stats = StepStats()
     outputs = [state]
     if on_output:
-        on_output(state)
+        on_output(system, state)
     # whole steps of h, then one shorter step if t_end is not a multiple of h
     span = t_end - state.t
     n_whole = int(np.floor(span / h + 1e-9))
@@ -153,8 +191,10 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
         state = advance(state, t_next - state.t, 0)
         state = replace(state, t=t_next)  # no drift of t from summed half steps
         stats.steps += 1
+        if after_step is not None:
+            system, state = after_step(system, state)
         if k % output_every == 0 or k == n_steps:
             outputs.append(state)
             if on_output:
-                on_output(state)
+                on_output(system, state)
     return outputs, state, stats

@@ -60,7 +60,7 @@ class NewtonReport:
 def newton(
     evaluate: Callable[[np.ndarray], tuple[np.ndarray, sp.spmatrix, float]],
     x0: np.ndarray,
-    position_factor: float,
+    position_change,
     options: NewtonOptions,
     solve=sparse_lu_solve,
     t: float | None = None,
@@ -68,8 +68,8 @@ def newton(
     """Solve R(x) = 0 from x0.
 
     evaluate(x) -> (R, dR/dx, force_scale) where force_scale [N] already includes the
-    round-off floor (see ``residual_scale``); position_factor maps an update of x to
-    positions (h^2 beta' for accelerations, 1 for statics).
+    round-off floor (see ``residual_scale``); position_change(dx) is the max-norm change
+    of the positions [m] that the update dx makes.
     """
     x = np.array(x0, dtype=float)
     rnorm = np.inf
@@ -87,7 +87,7 @@ def newton(
         if not np.all(np.isfinite(dx)):
             break
         x += dx
-        dq = position_factor * (float(np.max(np.abs(dx))) if dx.size else 0.0)
+        dq = float(position_change(dx))
     raise ConvergenceError(
         f"Newton did not converge in {options.max_iter} iterations"
         + (f" at t = {t:.6g} s" if t is not None else "")

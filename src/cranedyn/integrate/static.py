@@ -1,23 +1,26 @@
-"""Static equilibrium F(t, q, 0; lambda) = 0 by Newton with adaptive load stepping."""
+"""Static equilibrium F(t, q, 0; lambda_load) + Phi_q^T mu = 0, Phi = 0 by Newton with
+adaptive load stepping (mu: constraint multipliers, present for constrained systems)."""
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
 
+from .dynamics import saddle_matrix
 from .newton import NewtonOptions, newton, residual_scale, sparse_lu_solve
-from .system import ConvergenceError, MechanicalSystem
+from .system import ConvergenceError, MechanicalSystem, constraints_of
 
 
 def solve_static(system: MechanicalSystem, q0: np.ndarray, t: float = 0.0, load_steps: int = 1,
                  options: NewtonOptions = NewtonOptions(), min_increment: float = 1e-4,
-                 solve=sparse_lu_solve) -> np.ndarray:
+                 solve=sparse_lu_solve, return_multipliers: bool = False):
     """Equilibrium positions under the loads at time t [s], starting from q0.
 
-    The load factor lambda goes from 0 to 1 in ``load_steps`` equal increments; an
-    increment whose Newton iteration fails is halved (down to ``min_increment``) and
-    the step after a success grows again. Raises ConvergenceError naming the load
-    factor reached if equilibrium cannot be found.
+    The load factor goes from 0 to 1 in ``load_steps`` equal increments; an increment
+    whose Newton iteration fails is halved (down to ``min_increment``) and the next
+    one grows back towards the original size. Raises ConvergenceError naming the load
+    factor reached if equilibrium cannot be found. With return_multipliers, returns
+    (q, multipliers [N]).
     """
     if not (isinstance(load_steps, int) and load_steps >= 1):
         raise ValueError(f"load_steps = {load_steps!r}: must be an integer >= 1")
@@ -26,27 +29,36 @@ def solve_static(system: MechanicalSystem, q0: np.ndarray, t: float = 0.0, load_
     q[pres.index] = pres.q
     free = np.ones(system.ndof, dtype=bool)
     free[pres.index] = False
+    nf = int(free.sum())
     v = np.zeros(system.ndof)
+    con0 = constraints_of(system, t, q, v)
+    mu = np.zeros(0 if con0 is None else con0.phi.size)
 
-    def solve_at(lam, qstart):
-        def evaluate(xf):
-            x = qstart.copy()
-            x[free] = xf
-            f = system.forces(t, x, v, load_factor=lam)
+    def solve_at(lam, qstart, mustart):
+        def evaluate(x):
+            qq = qstart.copy()
+            qq[free] = x[:nf]
+            f = system.forces(t, qq, v, load_factor=lam)
             K = sp.csr_matrix(f.K)
-            scale = residual_scale(f.F, K, x, options.tol_r)
-            return f.F[free], K[free][:, free], scale
+            scale = residual_scale(f.F, K, qq, options.tol_r)
+            con = constraints_of(system, t, qq, v)
+            if con is None:
+                return f.F[free], K[free][:, free], scale
+            G = sp.csr_matrix(con.jac)
+            R = f.F + G.T @ x[nf:]
+            return np.concatenate([R[free], con.phi]), saddle_matrix(K[free][:, free], G[:, free]), scale
 
-        xf, _ = newton(evaluate, qstart[free], 1.0, options, solve=solve, t=t)
-        x = qstart.copy()
-        x[free] = xf
-        return x
+        x, _ = newton(evaluate, np.concatenate([qstart[free], mustart]),
+                      lambda dx: np.max(np.abs(dx[:nf])) if nf else 0.0, options, solve=solve, t=t)
+        qq = qstart.copy()
+        qq[free] = x[:nf]
+        return qq, x[nf:].copy()
 
     lam, dlam = 0.0, 1.0 / load_steps
     while lam < 1.0 - 1e-14:
         target = min(1.0, lam + dlam)
         try:
-            q = solve_at(target, q)
+            q, mu = solve_at(target, q, mu)
             lam = target
             dlam = min(2.0 * dlam, 1.0 / load_steps)
         except ConvergenceError as err:
@@ -58,4 +70,4 @@ def solve_static(system: MechanicalSystem, q0: np.ndarray, t: float = 0.0, load_
                     t=t,
                     residual=err.residual,
                 ) from err
-    return q
+    return (q, mu) if return_multipliers else q

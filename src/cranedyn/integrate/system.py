@@ -4,9 +4,11 @@ A system has n generalised coordinates q with equations of motion
 
     M(t) qdd + F(t, q, v) = 0,       F = internal + inertial(ALE) - external forces,
 
-of which some coordinates are prescribed functions of time (eliminated). The
-integrators in this package see the system only through this protocol, as OpenSees'
-integrators see elements only through their residual, tangent and mass.
+of which some coordinates are prescribed functions of time (eliminated). A system may
+also have holonomic constraints Phi(t, q) = 0 (m equations) imposed with Lagrange
+multipliers lambda, which add Phi_q^T lambda to the forces (the index-3 DAE of MODEL.md
+§4). The integrators in this package see the system only through this protocol, as
+OpenSees' integrators see elements only through their residual, tangent and mass.
 """
 
 from __future__ import annotations
@@ -37,6 +39,25 @@ class Prescribed:
     a: np.ndarray
 
 
+@dataclass(frozen=True)
+class Constraints:
+    """Phi(t, q) (m,) [m], its Jacobian Phi_q (m, n) (sparse) and the acceleration-level
+    right-hand side gamma (m,) [m/s^2] with Phi_q qdd = gamma (for consistent initial
+    accelerations). The constraints are taken linear in q (Phi_q independent of q), so
+    Phi_q^T lambda adds nothing to the tangent; that holds for the trolley constraint.
+    """
+
+    phi: np.ndarray
+    jac: sp.spmatrix
+    gamma: np.ndarray
+
+
+def constraints_of(system, t: float, q: np.ndarray, v: np.ndarray) -> Constraints | None:
+    """The system's constraints at (t, q, v), or None for an unconstrained system."""
+    fun = getattr(system, "constraints", None)
+    return None if fun is None else fun(t, q, v)
+
+
 class MechanicalSystem(Protocol):
     ndof: int
 
@@ -45,6 +66,8 @@ class MechanicalSystem(Protocol):
     def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces: ...
 
     def prescribed(self, t: float) -> Prescribed: ...
+
+    # optional: def constraints(self, t, q, v) -> Constraints
 
 
 class ConvergenceError(RuntimeError):

@@ -1,0 +1,31 @@
+"""The crane's steel structure: 3D Timoshenko beam FE model, the T8063 generator,
+static and modal solves, the reduced (modal + static-correction) model and stresses.
+
+SI units throughout (m, kg, s, N, Pa). The public interface (see docs/structure.md):
+
+    model = t8063(**overrides)            # or build_tower_crane(T8063) / TowerCraneParams(...)
+    K, M = assemble(model)                # scipy.sparse CSR, 6 DOFs per node
+    res = static_solve(model, f)          # res.u, res.reactions
+    omega, Phi = modes(model, n)          # mass-normalised, shift-invert Lanczos
+    red = reduce(model, n_modes=100, static_correction=True, damping_ratio=0.01)
+    X_P, J, dJdx = red.track_jacobian(x)  # trolley point on the jib, u_P = J eta
+    red.node_displacement("cab", eta); red.stresses(eta); red.von_mises(u_full)
+"""
+
+from .assembly import assemble, distributed_load, gravity_load, nodal_load, point_load
+from .crane import T8063, T8063_SIZES, TowerCraneParams, build_tower_crane, make_section, t8063
+from .describe import describe_modes
+from .material import Q345, Material
+from .modal import ReducedStructure, reduce
+from .model import StructureModel, Track
+from .sections import Section, angle, box, circular_hollow, solid_round
+from .solve import StaticResult, modes, static_solve
+from .stress import StressResult, element_end_forces, section_forces, von_mises
+
+__all__ = [
+    "assemble", "distributed_load", "gravity_load", "nodal_load", "point_load",
+    "T8063", "T8063_SIZES", "TowerCraneParams", "build_tower_crane", "make_section", "t8063",
+    "describe_modes", "Q345", "Material", "ReducedStructure", "reduce", "StructureModel", "Track",
+    "Section", "angle", "box", "circular_hollow", "solid_round", "StaticResult", "modes", "static_solve",
+    "StressResult", "element_end_forces", "section_forces", "von_mises",
+]

@@ -1,0 +1,17 @@
+"""Scenario files (TOML, validated with pydantic v2) and the built-in scenarios.
+
+``load_scenario(path)``, ``load_scenario_text(text, base_dir)``, ``builtin_names()``,
+``builtin_scenario(name)``, ``builtin_toml(name)``, ``scenario_to_toml(scenario)``;
+``Scenario.motion_laws(z_track)`` gives ``(trolley_law, rope_length_law)``.
+See docs/scenarios.md.
+"""
+
+from . import loadchart
+from .builtin import builtin_names, builtin_scenario, builtin_toml
+from .schema import (Scenario, ScenarioError, check_scenario, load_scenario,
+                     load_scenario_text, scenario_to_toml)
+
+__all__ = [
+    "Scenario", "ScenarioError", "load_scenario", "load_scenario_text", "scenario_to_toml",
+    "builtin_names", "builtin_scenario", "builtin_toml", "check_scenario", "loadchart",
+]

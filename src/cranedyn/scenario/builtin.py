@@ -1,0 +1,141 @@
+"""Built-in scenarios: the paper's two envelope paths (MODEL.md section 6).
+
+The paper (Yu & Li 2025, section 5) does not give its paths exactly; these model its
+description (exact numbers also in docs/scenarios.md):
+
+* ``paper-straight``: 60 m rope of 60 elements (Ls = 1 m); the payload rises along a
+  straight line from 60 m to 40 m below the track while the trolley runs out from
+  x = 14 m to x = 44 m at 1 m/s (jerk-limited S-curve on x: a_max = 0.5 m/s^2,
+  j_max = 0.5 m/s^3, start at t = 1 s, end at t = 34 s); the rope shortens 60 m -> 40 m.
+* ``paper-curve``: the payload descends along a cubic Bezier curve from 60 m to 65 m
+  below the track (horizontal tangents at both ends) while the trolley runs out from
+  14 m to 50 m at 1 m/s (same profile, t = 1 s .. 40 s); the rope lengthens 60 -> 65 m.
+
+Heights are given relative to the track height at the path's start (``heights =
+"track"``), so the initial rope is exactly 60 m whatever the structure's track height.
+"""
+
+from __future__ import annotations
+
+import pathlib
+
+from .schema import Scenario, load_scenario_text
+
+__all__ = ["builtin_names", "builtin_scenario", "builtin_toml", "BUILTIN_DIR"]
+
+BUILTIN_DIR = pathlib.Path(__file__).resolve().parent
+
+_COMMON_HEAD = """\
+[structure]
+model = "T8063"            # reduced T8063 lattice model ("rigid": straight rigid track)
+n_modes = 100              # retained modes (paper: 100)
+static_correction = true   # add static-correction (Ritz) vectors
+damping_ratio = 0.01       # modal damping ratio
+track_height = 66.5        # m, rope top point height (rigid track; motion validation)
+
+[rope]                     # paper Table 2
+radius = 0.01              # m
+E = 50e9                   # Pa, effective Young's modulus
+rho = 7850.0               # kg/m^3
+bending_factor = 1.0       # factor on EI
+damping_time = 0.0         # s, Kelvin-Voigt (off)
+element_length = 1.0       # m, Ls: 60 m rope = 60 elements
+split_factor = 1.5         # split above 1.5 Ls (paper)
+merge_factor = 0.5         # merge below 0.5 Ls (paper)
+curvature = "paper"
+
+[hook]
+hook_mass = 3102.9561671763504   # kg, T8063 trolley+hook self-weight 30.44 kN / 9.81
+payload_mass = 0.0               # kg, no payload: the hook self-weight hangs (paper)
+
+[trolley]
+mass = 0.0                 # kg, the paper puts the trolley weight into the hook
+initial_position = 14.0    # m along the jib (paper)
+"""
+
+_COMMON_TAIL = """\
+[solver]
+scheme = "generalized-alpha"
+dt = 0.01                  # s
+rho_inf = 0.8
+beta = 0.3025              # newmark only
+gamma = 0.6                # newmark only
+newton_tol = 1e-8
+max_iter = 25
+max_step_halvings = 6
+
+[output]
+every = 0.05               # s
+netcdf = true
+paraview = false
+"""
+
+_TOML = {
+    "paper-straight": f"""\
+# Built-in scenario "paper-straight" (Yu & Li 2025, section 5, Fig. 6a; path modelled on
+# its description): the payload rises along a straight line while the trolley runs out
+# from 14 m at 1 m/s; the 60 m rope shortens to 40 m (elements 60 -> 40).
+
+[scenario]
+name = "paper-straight"
+description = "Payload rises on a straight line (rope 60 m -> 40 m) while the trolley runs out from 14 m to 44 m at 1 m/s"
+t_end = 45.0               # s: move from 1 s to 34 s, then 11 s of residual sway
+
+{_COMMON_HEAD}
+[motion.path]
+type = "straight"
+heights = "track"          # z relative to the track height at the start: -60 = 60 m rope
+start = [14.0, -60.0]      # m, (x, z)
+end = [44.0, -40.0]        # m
+along = "x"                # the profile drives x: the trolley runs at 1 m/s
+v_max = 1.0                # m/s
+a_max = 0.5                # m/s^2
+j_max = 0.5                # m/s^3 (S-curve: 3 s ramps)
+t_start = 1.0              # s
+
+{_COMMON_TAIL}""",
+    "paper-curve": f"""\
+# Built-in scenario "paper-curve" (Yu & Li 2025, section 5, Fig. 6b; path modelled on its
+# description): the payload descends along a smooth curve while the trolley runs out
+# from 14 m at 1 m/s; the 60 m rope lengthens to 65 m (elements 60 -> 65).
+
+[scenario]
+name = "paper-curve"
+description = "Payload descends along a cubic Bezier curve (rope 60 m -> 65 m) while the trolley runs out from 14 m to 50 m at 1 m/s"
+t_end = 50.0               # s: move from 1 s to 40 s, then 10 s of residual sway
+
+{_COMMON_HEAD}
+[motion.path]
+type = "curve"
+heights = "track"          # z relative to the track height at the start
+# cubic Bezier control points (x, z) in m: equally spaced x, so x(u) is linear and
+# z = -60 - 5 (3u^2 - 2u^3): horizontal at both ends, steepest (0.21) in the middle
+points = [[14.0, -60.0], [26.0, -60.0], [38.0, -65.0], [50.0, -65.0]]
+along = "x"                # the profile drives x: the trolley runs at 1 m/s
+v_max = 1.0                # m/s
+a_max = 0.5                # m/s^2
+j_max = 0.5                # m/s^3
+t_start = 1.0              # s
+
+{_COMMON_TAIL}""",
+}
+
+
+def builtin_names() -> list[str]:
+    """Names of the built-in scenarios."""
+    return list(_TOML)
+
+
+def builtin_toml(name: str) -> str:
+    """The complete, commented TOML text of a built-in scenario."""
+    try:
+        return _TOML[name]
+    except KeyError:
+        raise KeyError(f"unknown built-in scenario {name!r}; available: "
+                       f"{', '.join(_TOML)}") from None
+
+
+def builtin_scenario(name: str) -> Scenario:
+    """A built-in scenario, validated."""
+    return load_scenario_text(builtin_toml(name), base_dir=BUILTIN_DIR,
+                              source=f"(built-in {name!r})")

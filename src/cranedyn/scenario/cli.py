@@ -1,0 +1,69 @@
+"""``cranedyn scenarios``: list, show and check scenarios.
+
+* ``cranedyn scenarios`` (or ``scenarios list``): the built-in scenarios;
+* ``cranedyn scenarios show NAME``: print the complete, commented TOML of a built-in
+  (redirect it to a file to start a scenario of your own);
+* ``cranedyn scenarios check FILE``: validate a scenario file; prints a summary of the
+  motion, or every problem found (exit status 2).
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("scenarios", help="list, show and check scenarios",
+                       description=__doc__.split("\n\n", 1)[1] if __doc__ else None,
+                       formatter_class=lambda prog: __import__("argparse")
+                       .RawDescriptionHelpFormatter(prog))
+    p.set_defaults(func=_list)
+    ssub = p.add_subparsers(dest="scenarios_command", metavar="ACTION")
+    pl = ssub.add_parser("list", help="list the built-in scenarios")
+    pl.set_defaults(func=_list)
+    ps = ssub.add_parser("show", help="print the TOML of a built-in scenario")
+    ps.add_argument("name", help="built-in scenario name (see `cranedyn scenarios`)")
+    ps.set_defaults(func=_show)
+    pc = ssub.add_parser("check", help="validate a scenario TOML file")
+    pc.add_argument("file", help="scenario file (.toml)")
+    pc.set_defaults(func=_check)
+
+
+def _list(args) -> int:
+    from .builtin import builtin_names, builtin_scenario
+    for name in builtin_names():
+        s = builtin_scenario(name)
+        print(f"{name:16s} {s.scenario.description}")
+    return 0
+
+
+def _show(args) -> int:
+    from .builtin import builtin_names, builtin_toml
+    try:
+        sys.stdout.write(builtin_toml(args.name))
+    except KeyError:
+        print(f"cranedyn scenarios show: unknown scenario {args.name!r}; available: "
+              f"{', '.join(builtin_names())}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _check(args) -> int:
+    import numpy as np
+
+    from .schema import ScenarioError, load_scenario
+    try:
+        s = load_scenario(args.file)
+    except ScenarioError as err:
+        print(f"cranedyn scenarios check: {err}", file=sys.stderr)
+        return 2
+    trolley, rope = s.motion_laws()
+    t = np.linspace(0.0, s.scenario.t_end, 2001)
+    x = trolley.sample(t)[0]
+    L = rope.sample(t)[0]
+    print(f"{args.file}: valid scenario {s.scenario.name!r}")
+    print(f"  t_end {s.scenario.t_end:g} s, dt {s.solver.dt:g} s ({s.solver.scheme})")
+    print(f"  trolley {x[0]:.3f} m -> {x[-1]:.3f} m (range {x.min():.3f} .. {x.max():.3f} m)")
+    print(f"  rope    {L[0]:.3f} m -> {L[-1]:.3f} m (range {L.min():.3f} .. {L.max():.3f} m)")
+    print(f"  motion ends at t = {max(trolley.t_end, rope.t_end):g} s")
+    return 0

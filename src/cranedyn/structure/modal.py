@@ -1,0 +1,255 @@
+"""Reduced (modal + static-correction) model of the structure, in diagonal form (SI).
+
+The full model K u'' ... is reduced with u = Phi eta, where the basis is
+
+1. the lowest ``n_modes`` eigenmodes (mass-normalised), and optionally
+2. static-correction (Ritz) vectors: the static responses K^-1 f to unit vertical loads
+   at every trolley-track station (and, optionally, to other directions and to gravity),
+   made M-orthonormal to the modes and to each other by Gram-Schmidt in the M inner
+   product (Psi = U - Phi (Phi^T M U) - ..., twice), a vector being dropped when less
+   than ``rank_tol`` of its M-norm is left (it is then in the span already).
+
+The small eigenproblem (B^T K B) q = lambda (B^T M B) q in the span of B = [Phi, Psi]
+puts the basis in diagonal form: Phi_red^T M Phi_red = I and Phi_red^T K Phi_red =
+diag(omega^2). By Rayleigh-Ritz, since the exact modes lie in the span, the lowest
+``n_modes`` Ritz values are exactly the full model's; the correction vectors are
+M-orthogonal to them, so they become "pseudo-modes" above omega_{n_modes+1}. A static
+load anywhere in the span of the correction loads (any vertical load on the track:
+it is a linear combination of station loads) is then reproduced exactly by
+eta = diag(omega^-2) Phi^T f.
+
+Modal damping: C_red = diag(2 zeta omega), zeta = ``damping_ratio`` for every column.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse.linalg as spla
+
+from .assembly import assemble, gravity_load
+from .model import NDOF_NODE, StructureModel
+from .solve import modes
+from .stress import StressResult, von_mises
+
+_DIRS = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass(frozen=True, eq=False)
+class ReducedStructure:
+    """The structure in modal coordinates eta (nm,): M = I, K = diag(omega^2), C = diag(2 zeta omega).
+
+    model      the full StructureModel
+    Phi        (ndof, nm) basis, mass-normalised [m/sqrt(kg), rad/sqrt(kg)]
+    omega      (nm,) circular frequencies [rad/s], ascending
+    zeta       (nm,) modal damping ratios [-]
+    f_gravity  (nm,) modal gravity load Phi^T f_g [N sqrt(kg)... i.e. N m / (m sqrt(kg))]
+               (self-weight + point masses, counterweight included; g = ``g``)
+    n_modes    number of true eigenmodes (the first columns); the rest are pseudo-modes
+    g          gravity [m/s^2] used for f_gravity
+    """
+
+    model: StructureModel
+    Phi: np.ndarray
+    omega: np.ndarray
+    zeta: np.ndarray
+    f_gravity: np.ndarray
+    n_modes: int
+    g: float = 9.81
+
+    @property
+    def n(self) -> int:
+        """Number of reduced coordinates (modes + pseudo-modes)."""
+        return self.Phi.shape[1]
+
+    @property
+    def n_static(self) -> int:
+        return self.n - self.n_modes
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        return self.omega / (2 * np.pi)
+
+    def stiffness(self) -> np.ndarray:
+        """diag(omega^2) (nm,) [1/s^2]."""
+        return self.omega**2
+
+    def damping(self) -> np.ndarray:
+        """diag(2 zeta omega) (nm,) [1/s]."""
+        return 2 * self.zeta * self.omega
+
+    # --- loads and static responses -----------------------------------------------------------
+    def modal_force(self, f_full: np.ndarray) -> np.ndarray:
+        """Phi^T f (nm,) of a full load vector (ndof,) [N, N m]."""
+        return self.Phi.T @ np.asarray(f_full, float)
+
+    def static_response(self, f_modal: np.ndarray) -> np.ndarray:
+        """eta = f / omega^2 (the reduced static solution) (nm,)."""
+        return np.asarray(f_modal, float) / self.omega**2
+
+    @property
+    def eta_gravity(self) -> np.ndarray:
+        """Static modal response to gravity (nm,)."""
+        return self.static_response(self.f_gravity)
+
+    def full_displacement(self, eta: np.ndarray) -> np.ndarray:
+        """u = Phi eta (ndof,) [m, rad]."""
+        return self.Phi @ np.asarray(eta, float)
+
+    # --- kinematics of points -------------------------------------------------------------------
+    def _rows(self, nodes, weights) -> np.ndarray:
+        """Weighted translational rows sum_k w_k Phi[node_k, 0:3] -> (3, nm)."""
+        P = self.Phi.reshape(self.model.n_nodes, NDOF_NODE, -1)
+        return np.einsum("k,kij->ij", np.asarray(weights, float), P[np.asarray(nodes, int), :3])
+
+    def point_jacobian(self, name_or_index) -> tuple[np.ndarray, np.ndarray]:
+        """Undeformed position X (3,) [m] and modal Jacobian J (3, nm): u_P = J eta."""
+        nodes, w = self.model.point(name_or_index)
+        return self.model.point_position(name_or_index), self._rows(nodes, w)
+
+    def node_displacement(self, name_or_index, eta: np.ndarray) -> np.ndarray:
+        """Translation (3,) [m] of a node (index) or named point for the modal state eta."""
+        return self.point_jacobian(name_or_index)[1] @ np.asarray(eta, float)
+
+    def track_jacobian(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Trolley point on the track at coordinate x [m] (MODEL.md sec. 4).
+
+        Returns X_P (3,) [m] the undeformed position, J (3, nm) with u_P = J eta, and
+        dJ/dx (3, nm) [1/m] (piecewise constant: (Phi_b - Phi_a)/l_ab on segment a-b).
+        The deformed position is r_P = X_P + J eta; its velocity for a moving trolley is
+        r_P_dot = J eta_dot + (dX_P/dx + dJ/dx eta) x_dot.
+        """
+        tr = self.model.track
+        if tr is None:
+            raise ValueError("this model has no trolley track")
+        nodes, w, dw = tr.point_weights(x)
+        X = w @ self.model.nodes[nodes]
+        return X, self._rows(nodes, w), self._rows(nodes, dw)
+
+    def track_tangent(self, x: float) -> np.ndarray:
+        """dX_P/dx (3,) of the undeformed track at x (unit x for a straight jib)."""
+        tr = self.model.track
+        nodes, _, dw = tr.point_weights(x)
+        return dw @ self.model.nodes[nodes]
+
+    # --- stresses -------------------------------------------------------------------------------
+    def stresses(self, eta: np.ndarray, self_weight: float = 1.0) -> StressResult:
+        """Element forces and von Mises stresses for the modal state eta.
+
+        self_weight: 1 when eta includes the response to gravity (the coupled model's
+        state, measured from the unloaded geometry), 0 for a gravity-free load case.
+        """
+        return von_mises(self.model, self.full_displacement(eta), self_weight)
+
+    def von_mises(self, u_full: np.ndarray, self_weight: float = 1.0) -> StressResult:
+        """As ``stresses`` for a full displacement vector (ndof,)."""
+        return von_mises(self.model, u_full, self_weight)
+
+
+def static_correction_loads(model: StructureModel, directions=("z",), stride: int = 1) -> np.ndarray:
+    """Unit loads (ndof, s) at the track stations (every ``stride``-th, ends kept), one per direction."""
+    tr = model.track
+    if tr is None:
+        raise ValueError("static correction needs a model with a trolley track")
+    idx = list(range(0, len(tr.x), max(1, int(stride))))
+    if idx[-1] != len(tr.x) - 1:
+        idx.append(len(tr.x) - 1)
+    cols = []
+    for d in directions:
+        if d not in _DIRS:
+            raise ValueError(f"correction direction must be one of {sorted(_DIRS)}, got {d!r}")
+        for i in idx:
+            f = np.zeros(model.ndof)
+            for n, w in zip(tr.nodes[i], tr.weights[i]):
+                f[NDOF_NODE * n + _DIRS[d]] += w
+            cols.append(f)
+    return np.array(cols).T
+
+
+def _m_orthonormal_complement(U: np.ndarray, M, Phi: np.ndarray, tol: float) -> np.ndarray:
+    """M-orthonormal basis of span(U) minus span(Phi), by Gram-Schmidt in the M inner product.
+
+    Each vector is orthogonalised twice ("twice is enough", Parlett) against the modes
+    and the vectors accepted so far; it is dropped when what is left of it is below
+    ``tol`` of its own M-norm (then it lies in the span already, to that accuracy: a
+    static load it represents is still reproduced to ~tol). Per-vector relative
+    tolerances keep the smooth, nearly parallel responses of neighbouring track stations,
+    which a Gram-matrix eigen-decomposition (condition squared) would lose.
+    """
+    MPhi = M @ Phi
+    ndof, s = U.shape
+    Q = np.zeros((ndof, s))
+    MQ = np.zeros((ndof, s))
+    k = 0
+    for j in range(s):
+        v = U[:, j].copy()
+        n0 = np.sqrt(v @ (M @ v))
+        if n0 == 0:
+            continue
+        for _ in range(2):
+            v -= Phi @ (MPhi.T @ v)
+            v -= Q[:, :k] @ (MQ[:, :k].T @ v)
+        Mv = M @ v
+        nv = np.sqrt(max(v @ Mv, 0.0))
+        if nv > tol * n0:
+            Q[:, k] = v / nv
+            MQ[:, k] = Mv / nv
+            k += 1
+    return Q[:, :k]
+
+
+def reduce(model: StructureModel, n_modes: int = 100, static_correction: bool = True,
+           damping_ratio: float = 0.01, directions=("z",), gravity_correction: bool = True,
+           stride: int = 1, g: float = 9.81, rank_tol: float = 1e-9,
+           K=None, M=None, eig: tuple | None = None) -> ReducedStructure:
+    """Build the ReducedStructure (see the module docstring).
+
+    n_modes            number of eigenmodes kept (paper: 100)
+    static_correction  add the static responses to unit loads at the track stations
+    directions         load directions of the correction vectors ('z' = vertical; 'x', 'y' allowed)
+    gravity_correction also add the static response to gravity (so that the reduced
+                       static deflection under self-weight is exact)
+    stride             use every stride-th track station (1 = all)
+    damping_ratio      modal damping ratio for every column
+    K, M, eig          optional precomputed assemble(model) and modes(model, n_modes)
+                       (omega, Phi), to share work between several reductions
+    """
+    if not 0 <= damping_ratio < 1:
+        raise ValueError(f"damping_ratio must be in [0, 1), got {damping_ratio}")
+    if K is None or M is None:
+        K, M = assemble(model)
+    if eig is None:
+        omega, Phi = modes(model, n_modes, K, M)
+    else:
+        omega, Phi = eig
+        if Phi.shape != (model.ndof, n_modes):
+            raise ValueError(f"eig: Phi must be ({model.ndof}, {n_modes}), got {Phi.shape}")
+        omega, Phi = np.array(omega, float), np.array(Phi, float)
+    fg = gravity_load(model, g, M=M)
+    if static_correction or gravity_correction:
+        loads = []
+        if static_correction:
+            loads.append(static_correction_loads(model, directions, stride))
+        if gravity_correction:
+            loads.append(fg[:, None])
+        F = np.hstack(loads)
+        free = model.free_dofs()
+        lu = spla.splu(K[free][:, free].tocsc())
+        U = np.zeros_like(F)
+        U[free] = lu.solve(np.ascontiguousarray(F[free]))
+        Psi = _m_orthonormal_complement(U, M, Phi, rank_tol)
+        B = np.hstack([Phi, Psi])
+        Kr = B.T @ (K @ B)
+        Mr = B.T @ (M @ B)
+        w2, Q = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
+        Phi_r = B @ Q
+        # keep the sign convention of the true modes (largest component positive)
+        big = np.argmax(np.abs(Phi_r), axis=0)
+        Phi_r *= np.where(Phi_r[big, np.arange(Phi_r.shape[1])] < 0, -1.0, 1.0)
+        omega = np.sqrt(np.maximum(w2, 0.0))
+        Phi = Phi_r
+    zeta = np.full(len(omega), float(damping_ratio))
+    Phi.setflags(write=False)
+    return ReducedStructure(model, Phi, omega, zeta, Phi.T @ fg, n_modes, g)

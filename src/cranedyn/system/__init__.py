@@ -1,0 +1,9 @@
+"""The coupled crane: structure + hoisting rope + trolley constraint (MODEL.md §2, §4, §5)."""
+
+from .crane import CraneModel, CraneParts
+from .rope import RemeshRule, RopeMesh
+from .simulation import CraneRun, run, static_start
+from .track import RigidTrack
+
+__all__ = ["CraneModel", "CraneParts", "CraneRun", "RemeshRule", "RigidTrack", "RopeMesh", "run",
+           "static_start"]

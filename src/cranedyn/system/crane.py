@@ -1,0 +1,213 @@
+"""The coupled crane: reduced structure + hoisting rope + trolley constraint (MODEL.md §4).
+
+Coordinates x = [eta (n_s), q (6 n_nodes)]: the structure's modal coordinates and the
+rope's nodal coordinates. The trolley point on the deformed track,
+
+    r_P(eta, t) = X_P(x_T) + d + J(x_T) eta           (x_T(t): trolley law, d: sheave offset)
+
+(``ReducedStructure.track_jacobian``), is tied to the rope's top node Q by
+
+    Phi = r_Q - r_P = 0,   Phi_x = [-J, I_Q],   gamma = (X_P' + J' eta) x_T'' + 2 J' x_T' eta'
+
+(J'' = 0: J is piecewise linear in x_T), with Lagrange multipliers lambda: the force the
+rope's top node receives from the trolley is -lambda, and the structure receives
+J^T lambda. J(x_T) is re-evaluated at every Newton iterate, since x_T(t) moves the point
+across track elements and eta changes.
+
+Structure: eta'' + 2 zeta omega eta' + omega^2 eta = f_gravity + J^T lambda (+ trolley).
+An optional trolley mass m_T rides at r_P: its kinetic energy m_T |r_P'|^2 / 2 adds
+m_T J^T J to the modal mass and the forces m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T''
+- g); the drive force that accelerates it along the track acts on the jib at P (the
+drive is taken as mounted on the trolley's track), so the structure feels the
+trolley's full inertia.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..cable import _generated as gen
+from ..cable.element import Quadrature
+from ..cable.model import CableModel
+from ..cable.section import CableSection
+from ..integrate.system import Constraints, Forces, Prescribed
+from .rope import RemeshRule, RopeMesh, rope_model
+
+
+@dataclass(frozen=True)
+class CraneParts:
+    """Everything that does not change when the rope is remeshed (SI units).
+
+    structure: ReducedStructure or RigidTrack; trolley_law(t) -> (x, xd, xdd) [m];
+    rope_length(t) -> (L, Ld, Ldd) free rope length [m]; hook_mass: hook + payload [kg]
+    at the rope's bottom node; trolley_mass [kg]; sheave_offset (3,) [m] from the track
+    point to the rope's top point.
+    """
+
+    structure: object
+    section: CableSection
+    trolley_law: object
+    rope_length: object
+    hook_mass: float
+    trolley_mass: float = 0.0
+    gravity: tuple = (0.0, 0.0, -9.81)
+    sheave_offset: tuple = (0.0, 0.0, 0.0)
+    rule: RemeshRule = RemeshRule()
+    curvature: str = "paper"
+    quadrature: Quadrature = Quadrature()
+
+
+@dataclass(frozen=True)
+class CraneModel:
+    """The coupled crane on one rope mesh; a constrained ``MechanicalSystem``."""
+
+    parts: CraneParts
+    mesh: RopeMesh
+    rope: CableModel = field(init=False, repr=False)
+
+    def __post_init__(self):
+        p = self.parts
+        object.__setattr__(self, "rope", rope_model(self.mesh, p.section, p.rope_length,
+                                                    p.hook_mass, p.gravity, p.curvature,
+                                                    p.quadrature))
+
+    # ------------------------------------------------------------------ layout
+    @property
+    def n_struct(self) -> int:
+        return int(self.parts.structure.n)
+
+    @property
+    def ndof(self) -> int:
+        return self.n_struct + self.rope.ndof
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(eta, rope coordinates) views of a system vector."""
+        return x[: self.n_struct], x[self.n_struct:]
+
+    def with_mesh(self, mesh: RopeMesh) -> "CraneModel":
+        return CraneModel(self.parts, mesh)
+
+    # ------------------------------------------------------------- kinematics
+    def trolley_point(self, t: float, eta: np.ndarray):
+        """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
+        x, xd, xdd = self.parts.trolley_law(t)
+        X, J, dJ = self.parts.structure.track_jacobian(float(x))
+        rP = X + np.asarray(self.parts.sheave_offset) + J @ eta
+        return rP, J, dJ, self.parts.structure.track_tangent(float(x)), (x, xd, xdd)
+
+    # ----------------------------------------------------- MechanicalSystem API
+    def mass(self, t: float) -> sp.csr_matrix:
+        n = self.n_struct
+        Ms = sp.identity(n, format="csr")
+        mT = self.parts.trolley_mass
+        if mT > 0 and n:
+            x = self.parts.trolley_law(t)[0]
+            J = self.parts.structure.track_jacobian(float(x))[1]
+            Ms = sp.csr_matrix(np.eye(n) + mT * J.T @ J)
+        return sp.csr_matrix(sp.block_diag([Ms, self.rope.mass(t)]))
+
+    def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
+        eta, q = self.split(x)
+        etad, qd = self.split(v)
+        st = self.parts.structure
+        n = self.n_struct
+        fr = self.rope.forces(t, q, qd, load_factor)
+        k = st.omega**2
+        c = 2.0 * st.zeta * st.omega
+        Fs = k * eta + c * etad - load_factor * st.f_gravity
+        Ks = sp.diags(k) if n else sp.csr_matrix((0, 0))
+        Cs = sp.diags(c) if n else sp.csr_matrix((0, 0))
+        mT = self.parts.trolley_mass
+        if mT > 0 and n:
+            _, J, dJ, dX, (xT, xd, xdd) = self.trolley_point(t, eta)
+            g = np.asarray(self.parts.gravity)
+            Fs = Fs + mT * J.T @ (2 * dJ @ etad * xd + (dX + dJ @ eta) * xdd - load_factor * g)
+            Ks = Ks + sp.csr_matrix(mT * xdd * J.T @ dJ)
+            Cs = Cs + sp.csr_matrix(2 * mT * xd * J.T @ dJ)
+        return Forces(np.concatenate([Fs, fr.F]), sp.block_diag([Ks, fr.K], format="csr"),
+                      sp.block_diag([Cs, fr.C], format="csr"))
+
+    def prescribed(self, t: float) -> Prescribed:
+        e = np.zeros(0)
+        return Prescribed(np.zeros(0, dtype=int), e, e, e)
+
+    def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
+        eta, q = self.split(x)
+        etad, _ = self.split(v)
+        rP, J, dJ, dX, (xT, xd, xdd) = self.trolley_point(t, eta)
+        n = self.n_struct
+        jac = np.zeros((3, self.ndof))
+        jac[:, :n] = -J
+        jac[:, n:n + 3] = np.eye(3)
+        gamma = (dX + dJ @ eta) * xdd + 2.0 * xd * dJ @ etad
+        return Constraints(q[:3] - rP, sp.csr_matrix(jac), gamma)
+
+    # ------------------------------------------------------------- quantities
+    def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
+        """Energies [J]: rope (kinetic, gravity, strain incl. hook), structure (kinetic,
+        strain + gravity potential in modal form), trolley kinetic and gravity."""
+        eta, q = self.split(x)
+        etad, qd = self.split(v)
+        st = self.parts.structure
+        e = self.rope.energies(t, q, qd)
+        out = {"rope_kinetic": e["kinetic"], "rope_gravity": e["gravity"], "rope_strain": e["strain"]}
+        out["structure_kinetic"] = 0.5 * float(etad @ etad)
+        out["structure_potential"] = float(0.5 * eta @ (st.omega**2 * eta) - st.f_gravity @ eta)
+        mT = self.parts.trolley_mass
+        rP, J, dJ, dX, (xT, xd, xdd) = self.trolley_point(t, eta)
+        vP = J @ etad + (dX + dJ @ eta) * xd
+        out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
+        out["trolley_gravity"] = -mT * float(np.asarray(self.parts.gravity) @ rP)
+        out["total"] = sum(out.values())
+        return out
+
+    def drive_power(self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray,
+                    xdd: np.ndarray | None = None) -> dict:
+        """Power [W] the drives put into the system, and the structure's damping loss.
+
+        From the energy balance of the rope between the sheave and the hook (material
+        coordinates, Leibniz's rule for the moving upper limit s_top) and of the
+        structure, with F = -lambda the force of the trolley on the rope's top node:
+
+            dE/dt = P_trolley + P_hoist - D,
+            P_trolley = F . (X_P' + J' eta) x_T'  (+ the trolley mass's share)
+            P_hoist   = -s_top' (F . r_Q' + e_top)
+            D         = eta'^T diag(2 zeta omega) eta'
+
+        with e_top = rhoA |v_mat|^2 / 2 - rhoA g . r_Q + strain energy density at the top
+        node and v_mat = r_Q' - r_Q' s_top' the material velocity there: rope paid out
+        brings its energy in, rope reeled in takes it out. Rope Kelvin-Voigt damping is
+        not included in D.
+        """
+        eta, q = self.split(x)
+        etad, qd = self.split(v)
+        st = self.parts.structure
+        _, J, dJ, dX, (xT, xd, xdd_T) = self.trolley_point(t, eta)
+        F = -np.asarray(lam, float)
+        tangent = dX + dJ @ eta
+        p_trolley = float(F @ tangent) * xd
+        mT = self.parts.trolley_mass
+        if mT > 0:
+            etadd = np.zeros_like(eta) if xdd is None else self.split(xdd)[0]
+            aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
+            p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
+        s, sd, _ = (np.asarray(a) for a in self.rope.material(t))
+        rQ, dQ = q[:3], q[3:6]
+        vmat = qd[:3] - dQ * sd[0]
+        sec = self.rope.section
+        # strain energy density at xi = 0 of the top element: one-point "rule" at xi = 0
+        qe = q[:12].reshape(1, 4, 3)
+        l0 = np.array([s[1] - s[0]])
+        Na = gen.shape_N_p(np.array([0.0]), l0[:, None])
+        Nb = gen.shape_N_pp(np.array([0.0]), l0[:, None])
+        a, b = Na[0, 0] @ qe[0], Nb[0, 0] @ qe[0]
+        c = a @ a
+        K2 = (c * (b @ b) - (a @ b) ** 2) / c ** (2.0 if self.parts.curvature == "paper" else 3.0)
+        w_strain = 0.5 * sec.EA * (np.sqrt(c) - 1.0) ** 2 + 0.5 * sec.EI * K2
+        e_top = 0.5 * sec.rhoA * float(vmat @ vmat) - sec.rhoA * float(np.asarray(self.parts.gravity) @ rQ) + w_strain
+        p_hoist = -float(sd[0]) * (float(F @ dQ) + e_top)
+        damping = float(etad @ (2.0 * st.zeta * st.omega * etad))
+        return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}

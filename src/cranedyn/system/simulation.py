@@ -1,0 +1,156 @@
+"""Running the coupled crane: static start, time loop with remeshing, recorded outputs.
+
+The loop is ``integrate.simulate`` with an ``after_step`` hook that remeshes the rope
+(``rope.split_top`` / ``rope.merge_top``) and hands the integrator a new model with
+the state mapped onto it, so Newmark / generalized-alpha keep their history across a
+remesh. Energies are measured just before and just after each remesh.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..integrate.dynamics import State, StepStats, consistent_state, simulate
+from ..integrate.newton import NewtonOptions
+from ..integrate.scheme import AlphaScheme
+from ..integrate.static import solve_static
+from .crane import CraneModel, CraneParts
+from .rope import RopeMesh, merge_top, split_top
+
+
+def straight_rope_guess(model: CraneModel, t: float, eta: np.ndarray) -> np.ndarray:
+    """System vector with the rope hanging straight down from the trolley point."""
+    rP = model.trolley_point(t, eta)[0]
+    s = model.rope.material(t)[0]
+    nodes = np.zeros((s.size, 6))
+    nodes[:, :3] = rP[None, :] - (s - s[0])[:, None] * np.array([0.0, 0.0, 1.0])
+    nodes[:, 3:] = (0.0, 0.0, -1.0)
+    return np.concatenate([eta, nodes.ravel()])
+
+
+def static_start(model: CraneModel, t: float = 0.0, load_steps: int = 2,
+                 options: NewtonOptions = NewtonOptions()) -> State:
+    """Static equilibrium of the whole crane under gravity at t, as an integrator state.
+
+    The drives' rates at t enter only through the consistent accelerations; start the
+    laws at rest for a true equilibrium start.
+    """
+    x0 = straight_rope_guess(model, t, np.array(model.parts.structure.eta_gravity))
+    x = solve_static(model, x0, t, load_steps, options)
+    return consistent_state(model, t, x, np.zeros(model.ndof))
+
+
+@dataclass
+class RemeshEvent:
+    t: float  # [s]
+    kind: str  # "split" or "merge"
+    n_elements: int  # after the event
+    energy_before: float  # [J]
+    energy_after: float  # [J]
+
+    @property
+    def energy_jump(self) -> float:
+        return self.energy_after - self.energy_before
+
+
+@dataclass
+class Remesher:
+    """The after_step hook: split/merge the rope's top element when it leaves its range."""
+
+    events: list = field(default_factory=list)
+
+    def __call__(self, model: CraneModel, state: State):
+        rule = model.parts.rule
+        while True:
+            s, sd, sdd = (np.asarray(a) for a in model.rope.material(state.t))
+            l0 = s[1] - s[0]
+            if l0 > rule.split * rule.Ls:
+                kind = "split"
+            elif l0 < rule.merge * rule.Ls and model.mesh.n_elements > 1:
+                kind = "merge"
+            else:
+                return model, state
+            e0 = model.energies(state.t, state.q, state.v)["total"]
+            n = model.n_struct
+            arrays = tuple(x[n:] for x in (state.q, state.v, state.qdd, state.a))
+            if kind == "split":
+                mesh, new = split_top(model.mesh, rule, arrays, s[0], sd[0], sdd[0])
+            else:
+                mesh, new = merge_top(model.mesh, arrays)
+            head = tuple(x[:n] for x in (state.q, state.v, state.qdd, state.a))
+            q, v, qdd, a = (np.concatenate([h, r]) for h, r in zip(head, new))
+            model = model.with_mesh(mesh)
+            state = replace(state, q=q, v=v, qdd=qdd, a=a)
+            e1 = model.energies(state.t, state.q, state.v)["total"]
+            self.events.append(RemeshEvent(state.t, kind, mesh.n_elements, e0, e1))
+
+
+@dataclass
+class WorkMeter:
+    """Integrates the drives' power over every step (trapezoidal rule) [J]."""
+
+    work: dict = field(default_factory=lambda: {"trolley": 0.0, "hoist": 0.0,
+                                                "structure_damping": 0.0})
+    _last: tuple | None = None
+
+    def power(self, model: CraneModel, state: State) -> dict:
+        return model.drive_power(state.t, state.q, state.v, state.lam, state.qdd)
+
+    def start(self, model: CraneModel, state: State) -> None:
+        self._last = (state.t, self.power(model, state))
+
+    def __call__(self, model: CraneModel, state: State):
+        p = self.power(model, state)
+        if self._last is not None:
+            t0, p0 = self._last
+            for k in self.work:
+                self.work[k] += 0.5 * (state.t - t0) * (p0[k] + p[k])
+        self._last = (state.t, p)
+        return model, state
+
+    @property
+    def net(self) -> float:
+        """Work of the drives minus the structure's damping loss [J]."""
+        return self.work["trolley"] + self.work["hoist"] - self.work["structure_damping"]
+
+
+@dataclass
+class CraneRun:
+    """What a run produced: the output states with their models, remesh events, stats."""
+
+    states: list  # [(CraneModel, State)] at the output times
+    events: list
+    stats: StepStats
+    work: list  # cumulative work dicts [J] at the output times
+    final_model: CraneModel
+    final_state: State
+
+
+def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: AlphaScheme,
+        output_every: int = 1, options: NewtonOptions = NewtonOptions(), max_halvings: int = 6,
+        state: State | None = None, on_output=None) -> CraneRun:
+    """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s]."""
+    model = CraneModel(parts, mesh)
+    if state is None:
+        state = static_start(model, 0.0, options=options)
+    recorded, work = [], []
+    remesher, meter = Remesher(), WorkMeter()
+    meter.start(model, state)
+
+    def record(m, s):
+        recorded.append((m, s))
+        work.append(dict(meter.work))
+        if on_output:
+            on_output(m, s)
+
+    def after_step(m, s):
+        # the work is metered on the state before remeshing; a remesh leaves the
+        # physical state (and so the power) unchanged up to its reported energy jump
+        meter(m, s)
+        return remesher(m, s)
+
+    _, final, stats = simulate(model, state, t_end, dt, scheme, options, output_every,
+                               max_halvings, on_output=record, after_step=after_step)
+    return CraneRun(recorded, remesher.events, stats, work, recorded[-1][0], final)

@@ -1,0 +1,78 @@
+"""Stress recovery vs hand formulas (axial, bending, shear, torsion) and reduced vs full."""
+
+import numpy as np
+import pytest
+
+from cranedyn.structure.assembly import gravity_load, nodal_load
+from cranedyn.structure.sections import angle, box, circular_hollow
+from cranedyn.structure.solve import static_solve
+from cranedyn.structure.stress import section_forces, von_mises
+
+from .helpers import line_model
+
+
+def test_cantilever_root_stress_bending_and_shear():
+    sec = box("b", 0.4, 0.25, 0.012, 0.02)
+    L, P = 3.0, 5e4
+    m = line_model(L, 6, sec)
+    u = static_solve(m, nodal_load(m, 6, force=(0, 0, -P))).u
+    F = section_forces(m, u)
+    # root section (end 1 of element 0): shear Vz = -P... sign: the part beyond pulls down
+    assert F[0, 0, 2] == pytest.approx(-P, rel=1e-10)
+    assert abs(F[0, 0, 4]) == pytest.approx(P * L, rel=1e-10)  # |My| = P L
+    s = von_mises(m, u)
+    sig = P * L * 0.2 / sec.Iy  # extreme fibre z = h/2
+    tau = P / sec.Avz
+    assert s.sigma_vm[0] == pytest.approx(np.sqrt(sig**2 + 3 * tau**2), rel=1e-10)
+    assert s.sigma_vm.argmax() == 0  # the root element is the most stressed
+
+
+def test_axial_and_torsion_stress():
+    sec = circular_hollow("c", 0.2, 0.01)
+    m = line_model(2.0, 3, sec)
+    u = static_solve(m, nodal_load(m, 3, force=(1e5, 0, 0))).u
+    s = von_mises(m, u)
+    assert np.allclose(s.sigma_vm, 1e5 / sec.A, rtol=1e-10)
+    assert np.allclose(s.sigma_axial, 1e5 / sec.A, rtol=1e-10)  # tension positive
+    u = static_solve(m, nodal_load(m, 3, moment=(2e4, 0, 0))).u
+    s = von_mises(m, u)
+    tau = 2e4 * 0.1 / sec.J  # T r / J
+    assert np.allclose(s.sigma_vm, np.sqrt(3) * tau, rtol=1e-10)
+
+
+def test_angle_minor_axis_bending_peaks_at_heel_or_toes():
+    sec = angle("L", 0.1, 0.01)
+    m = line_model(1.5, 4, sec)
+    P = 2e3
+    u = static_solve(m, nodal_load(m, 4, force=(0, 0, -P))).u  # bending about local y (minor)
+    s = von_mises(m, u)
+    z = np.array(sec.points)[:, 1]
+    sig = P * 1.5 * np.abs(z).max() / sec.Iy
+    tau = P / sec.Avz
+    assert s.sigma_vm[0] == pytest.approx(np.sqrt(sig**2 + 3 * tau**2), rel=1e-10)
+
+
+def test_self_weight_end_forces():
+    """Under self-weight the end forces must balance the member's weight: clamped-clamped beam,
+    root moment w L^2/12 (independent closed form), with self_weight=1; without the
+    correction the FE end moments would be zero (nodes do not rotate)."""
+    sec = box("b", 0.3, 0.2, 0.01, 0.015)
+    L = 4.0
+    m = line_model(L, 1, sec, fixed_nodes=(0, 1))
+    u = static_solve(m, gravity_load(m)).u
+    w = 7850 * sec.A * 9.81
+    F = section_forces(m, u, self_weight=1.0)
+    assert abs(F[0, 0, 4]) == pytest.approx(w * L**2 / 12, rel=1e-10)
+    assert abs(F[0, 0, 2]) == pytest.approx(w * L / 2, rel=1e-10)
+
+
+def test_reduced_stresses_equal_full(crane, reduced):
+    m, K, M = crane
+    from cranedyn.structure.assembly import point_load
+    f = gravity_load(m, M=M) + point_load(m, "jib_tip", (0, 0, -36e3))
+    u = static_solve(m, f, K).u
+    s_full = von_mises(m, u, self_weight=1.0)
+    eta = reduced.static_response(reduced.modal_force(f))
+    s_red = reduced.stresses(eta, self_weight=1.0)
+    # the correction basis spans both loads exactly: only round-off (1e-6 of the peak) differs
+    assert np.allclose(s_red.sigma_vm, s_full.sigma_vm, rtol=0, atol=1e-6 * s_full.sigma_vm.max())

@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-## the main job: set up (if needed) and run the built-in demo
+## the main job: set up (if needed) and run the paper's T8063 straight-path scenario
 run: $(STAMP)
 	$(BIN)/cranedyn run --out results
 

@@ -12,15 +12,15 @@ def cranedyn(*args, cwd=None):
                           text=True, cwd=cwd, timeout=600)
 
 
-@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["structure", "--help"]])
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["demo", "--help"], ["structure", "--help"]])
 def test_help(args):
     r = cranedyn(*args)
     assert r.returncode == 0, r.stderr
     assert "usage:" in r.stdout
 
 
-def test_run_demo_writes_results(tmp_path):
-    r = cranedyn("run", "--out", str(tmp_path / "out"), "--t-end", "20", "--elements", "4")
+def test_demo_writes_results(tmp_path):
+    r = cranedyn("demo", "--out", str(tmp_path / "out"), "--t-end", "20", "--elements", "4")
     assert r.returncode == 0, r.stderr
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     # 4 elements, one full period: still well inside the 0.5 %
@@ -36,6 +36,6 @@ def test_run_demo_writes_results(tmp_path):
                                         (["--amplitude", "2"], "amplitude"),
                                         (["--dt", "-1"], "dt")])
 def test_bad_input_is_a_clear_error(tmp_path, args, field):
-    r = cranedyn("run", "--out", str(tmp_path), *args)
+    r = cranedyn("demo", "--out", str(tmp_path), *args)
     assert r.returncode == 2
     assert field in r.stderr and "Traceback" not in r.stderr

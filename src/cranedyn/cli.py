@@ -19,10 +19,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"cranedyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    from . import run_cli
     from .cable import cli as cable_cli
     from .scenario import cli as scenario_cli
     from .structure import cli as structure_cli
 
+    run_cli.add_parser(sub)
     cable_cli.add_parser(sub)
     scenario_cli.add_parser(sub)
     structure_cli.add_parser(sub)

@@ -1,4 +1,4 @@
-"""``cranedyn run``: for now the built-in cable demo (later issues make it the crane)."""
+"""``cranedyn demo rope-pendulum``: the built-in standalone cable demo."""
 
 from __future__ import annotations
 
@@ -11,12 +11,12 @@ from .. import __version__
 
 def add_parser(sub) -> None:
     p = sub.add_parser(
-        "run",
-        help="run the main job (for now: the built-in 60 m rope pendulum demo)",
+        "demo",
+        help="the standalone cable demo: the 60 m rope pendulum",
         description="Run the built-in cable demo: the T8063's 60 m hoisting rope with its "
         "30.44 kN hook swinging from the trolley; prints the period against the "
         "heavy-string reference and saves results.nc and summary.json.\n\n"
-        "example: cranedyn run --out results --elements 20",
+        "example: cranedyn demo --out demo --elements 20",
         formatter_class=lambda prog: __import__("argparse").RawDescriptionHelpFormatter(prog),
     )
     p.add_argument("--out", default="results", help="output folder (default: results)")
@@ -35,7 +35,7 @@ def _run(args) -> int:
     try:
         demo = rope_pendulum(args.elements, args.t_end, args.dt, args.amplitude)
     except ValueError as err:
-        print(f"cranedyn run: error: {err}", file=sys.stderr)
+        print(f"cranedyn demo: error: {err}", file=sys.stderr)
         return 2
     out = pathlib.Path(args.out)
     nc = write_cable_netcdf(demo.result, out / "results.nc",

@@ -16,6 +16,7 @@ from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
+from ..integrate.system import ConvergenceError
 from .crane import CraneModel, CraneParts
 from .rope import RopeMesh, merge_top, split_top
 
@@ -131,7 +132,11 @@ class CraneRun:
 def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: AlphaScheme,
         output_every: int = 1, options: NewtonOptions = NewtonOptions(), max_halvings: int = 6,
         state: State | None = None, on_output=None) -> CraneRun:
-    """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s]."""
+    """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s].
+
+    on_output(model, state, work) is called at every output with the cumulative work
+    of the drives [J]. A ConvergenceError keeps what was recorded in ``err.run``.
+    """
     model = CraneModel(parts, mesh)
     if state is None:
         state = static_start(model, 0.0, options=options)
@@ -143,7 +148,7 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
         recorded.append((m, s))
         work.append(dict(meter.work))
         if on_output:
-            on_output(m, s)
+            on_output(m, s, work[-1])
 
     def after_step(m, s):
         # the work is metered on the state before remeshing; a remesh leaves the
@@ -151,6 +156,11 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
         meter(m, s)
         return remesher(m, s)
 
-    _, final, stats = simulate(model, state, t_end, dt, scheme, options, output_every,
-                               max_halvings, on_output=record, after_step=after_step)
+    try:
+        _, final, stats = simulate(model, state, t_end, dt, scheme, options, output_every,
+                                   max_halvings, on_output=record, after_step=after_step)
+    except ConvergenceError as err:
+        err.run = CraneRun(recorded, remesher.events, StepStats(), work, recorded[-1][0],
+                           recorded[-1][1])
+        raise
     return CraneRun(recorded, remesher.events, stats, work, recorded[-1][0], final)

@@ -1,0 +1,90 @@
+"""Scenario in, results out: the application layer between the CLI and the physics.
+
+``run_scenario`` builds the crane from a validated scenario, starts from static
+equilibrium, integrates with remeshing, records the outputs, and writes results.nc,
+timeseries.csv, summary.json and scenario.toml. Whatever happens (a solver failure,
+Ctrl-C), the outputs recorded so far are written, valid and readable, and the summary
+says how the run ended.
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import time
+from dataclasses import dataclass
+
+from .integrate.system import ConvergenceError
+from .io.crane_results import Recorder, write_results
+from .scenario import Scenario, scenario_to_toml
+from .scenario.build import build
+from .system.crane import CraneModel
+from .system.simulation import run, static_start
+
+
+@dataclass
+class RunOutcome:
+    status: str  # "completed", "solver-failure" or "interrupted"
+    summary: dict
+    files: dict
+    message: str = ""
+
+
+def _motion_end(setup) -> float:
+    ends = [getattr(law, "t_end", math.inf) for law in (setup.parts.trolley_law, setup.parts.rope_length)]
+    finite = [e for e in ends if math.isfinite(e)]
+    return max(finite) if finite else setup.scenario.scenario.t_end
+
+
+def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = True,
+                 t_stop: float | None = None) -> RunOutcome:
+    """Run a scenario to its end time (or t_stop [s], earlier); progress(t, t_end,
+    n_elements, wall) is called at every output."""
+    t_setup = time.perf_counter()
+    setup = build(scenario, use_cache=use_cache)
+    model = CraneModel(setup.parts, setup.mesh)
+    state0 = static_start(model, 0.0, options=setup.options)
+    setup_time = time.perf_counter() - t_setup
+    sv = scenario.solver
+    t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
+    every = max(1, int(round(scenario.output.every / sv.dt)))
+    recorder = Recorder(setup.path)
+    t_run = time.perf_counter()
+
+    def on_output(m, s, work):
+        recorder(m, s, work)
+        if progress:
+            progress(s.t, t_end, m.mesh.n_elements, time.perf_counter() - t_run)
+
+    status, message, result = "completed", "", None
+    try:
+        result = run(setup.parts, setup.mesh, t_end, sv.dt, setup.scheme, every, setup.options,
+                     sv.max_step_halvings, state=state0, on_output=on_output)
+    except ConvergenceError as err:
+        status, message = "solver-failure", str(err)
+        result = getattr(err, "run", None)
+    except KeyboardInterrupt:
+        status, message = "interrupted", "interrupted by the user (Ctrl-C)"
+    wall = time.perf_counter() - t_run
+    t_reached = recorder.rows[-1]["time"] if recorder.rows else 0.0
+    extra = {
+        "status": status,
+        "message": message,
+        "scenario": scenario.scenario.name,
+        "cranedyn_steps": result.stats.steps if result and status == "completed" else None,
+        "newton_iterations": result.stats.newton_iterations if result and status == "completed" else None,
+        "step_halvings": result.stats.step_halvings if result and status == "completed" else None,
+        "remeshes": len(result.events) if result else None,
+        "max_remesh_energy_jump_J": max((abs(e.energy_jump) for e in result.events), default=0.0) if result else None,
+        "wall_time_s": wall,
+        "setup_time_s": setup_time,
+        "real_time_factor": t_reached / wall if wall > 0 else math.inf,
+        "dt_s": sv.dt,
+        "structure_modes": int(setup.parts.structure.n),
+        "track_height_m": setup.track_height,
+        "allowable_stress_Pa": 345e6 / 1.5,
+    }
+    summary = recorder.summary(_motion_end(setup), extra)
+    files = write_results(pathlib.Path(out_dir), recorder, summary, scenario_to_toml(scenario, inline_tables=True),
+                          attrs={"scenario": scenario.scenario.name, "status": status})
+    return RunOutcome(status, summary, files, message)

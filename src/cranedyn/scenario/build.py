@@ -1,0 +1,111 @@
+"""From a validated Scenario to the coupled crane's parts, mesh and integrator.
+
+The reduced T8063 structure takes seconds to build (the eigen-solve and the static
+corrections); it is cached on disk, keyed by everything it depends on, in
+``$CRANEDYN_CACHE`` (default ``~/.cache/cranedyn``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import pathlib
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import __version__
+from ..cable.section import CableSection
+from ..integrate.newton import NewtonOptions
+from ..integrate.scheme import AlphaScheme, generalized_alpha, newmark
+from ..system.crane import CraneParts
+from ..system.rope import RemeshRule, RopeMesh
+from ..system.track import RigidTrack
+from .schema import Scenario
+
+GRAVITY = 9.81  # [m/s^2], the paper's Tables 1 and 2
+
+
+def cache_dir() -> pathlib.Path:
+    return pathlib.Path(os.environ.get("CRANEDYN_CACHE", pathlib.Path.home() / ".cache" / "cranedyn"))
+
+
+def reduced_t8063(n_modes: int, static_correction: bool, damping_ratio: float, use_cache: bool = True):
+    """The reduced T8063 structure, from the disk cache when it is there."""
+    from ..structure import reduce, t8063
+    from ..structure.crane import T8063, params_dict
+    from ..structure.modal import ReducedStructure
+
+    model = t8063()
+    key = {"params": params_dict(T8063), "n_modes": n_modes, "static_correction": static_correction,
+           "damping_ratio": damping_ratio, "g": GRAVITY, "cranedyn": __version__}
+    digest = hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:20]
+    path = cache_dir() / f"t8063-{digest}.npz"
+    if use_cache and path.exists():
+        try:
+            d = np.load(path)
+            return ReducedStructure(model, d["Phi"], d["omega"], d["zeta"], d["f_gravity"],
+                                    int(d["n_modes"]), GRAVITY)
+        except (OSError, KeyError, ValueError):
+            pass  # unreadable cache entry: rebuild it
+    red = reduce(model, n_modes=n_modes, static_correction=static_correction,
+                 damping_ratio=damping_ratio, g=GRAVITY)
+    if use_cache:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(".tmp.npz")
+            np.savez(tmp, Phi=red.Phi, omega=red.omega, zeta=red.zeta, f_gravity=red.f_gravity,
+                     n_modes=red.n_modes)
+            tmp.replace(path)
+        except OSError:
+            pass  # a read-only home is no reason to fail a run
+    return red
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What a run needs, built from a scenario."""
+
+    scenario: Scenario
+    parts: CraneParts
+    mesh: RopeMesh
+    scheme: AlphaScheme
+    options: NewtonOptions
+    track_height: float  # [m] height of the rope's top point at the start
+    path: object  # the ideal payload path (x, z)(t)
+
+
+def build(scenario: Scenario, use_cache: bool = True) -> Setup:
+    st = scenario.structure
+    if st.model == "rigid":
+        structure = RigidTrack(st.track_height)
+    else:
+        structure = reduced_t8063(st.n_modes, st.static_correction, st.damping_ratio, use_cache)
+    # the track height where the motion starts: paths given relative to the track use it
+    trolley_probe, _ = scenario.motion_laws(st.track_height)
+    x0 = trolley_probe(0.0)[0]
+    z_track = float(structure.track_jacobian(x0)[0][2])
+    trolley, rope_length = scenario.motion_laws(z_track)
+    r = scenario.rope
+    section = CableSection.circular(radius=r.radius, E=r.E, rho=r.rho, bending_factor=r.bending_factor,
+                                    damping_time=r.damping_time)
+    rule = RemeshRule(r.element_length, r.split_factor, r.merge_factor)
+    parts = CraneParts(
+        structure=structure,
+        section=section,
+        trolley_law=trolley,
+        rope_length=rope_length,
+        hook_mass=scenario.hook.hook_mass + scenario.hook.payload_mass,
+        trolley_mass=scenario.trolley.mass,
+        gravity=(0.0, 0.0, -GRAVITY),
+        rule=rule,
+        curvature=r.curvature,
+    )
+    L0 = rope_length(0.0)[0]
+    n0 = max(1, int(round(L0 / rule.Ls)))
+    mesh = RopeMesh.initial(L0, rule, n0 if abs(L0 / n0 - rule.Ls) <= 0.5 * rule.Ls else None)
+    sv = scenario.solver
+    scheme = generalized_alpha(sv.rho_inf) if sv.scheme == "generalized-alpha" else newmark(sv.beta, sv.gamma)
+    options = NewtonOptions(tol_r=sv.newton_tol, max_iter=sv.max_iter)
+    return Setup(scenario, parts, mesh, scheme, options, z_track, scenario.payload_path(z_track))

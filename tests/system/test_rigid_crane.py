@@ -173,3 +173,31 @@ def test_remeshing_conserves_mass_keeps_payload_continuous_and_small_energy_jump
         near |= np.abs(tm - ev.t) <= 2.5 * h
     far = ~near & (np.min([np.abs(tm - ev.t) for ev in r.events], axis=0) > 5 * h)
     assert dacc[near].max() < 2.0 * dacc[far].max()
+
+
+def _hook_path(Ls, dt, t_end=8.0):
+    """Hook positions and the horizontal rope force at the trolley, every 0.08 s."""
+    # trolley runs out while the rope is paid out from 20 m: remeshing throughout
+    p = parts(ConstantSpeed(20.0, 1.0, ramp=2.0), ConstantSpeed(20.0, 0.5, ramp=2.0), Ls=Ls)
+    r = run(p, RopeMesh.initial(20.0, p.rule, int(round(20.0 / Ls))), t_end, dt,
+            generalized_alpha(0.8), output_every=int(round(0.08 / dt)))
+    hook = np.array([m.rope.positions(s.q)[-1] for m, s in r.states])
+    return hook, np.array([s.lam[0] for _, s in r.states]), len(r.events)
+
+
+def test_results_converge_as_dt_and_Ls_are_refined():
+    # self-convergence against the finest solution (Ls = 0.5 m, dt = 5 ms)
+    ref_hook, ref_fx, n_ev = _hook_path(0.5, 0.005)
+    assert n_ev >= 6
+
+    def rms(a, b):
+        return np.sqrt(np.mean(np.sum(np.atleast_2d((a - b).T).T ** 2, axis=-1)))
+
+    # time step: generalized-alpha is second order; measured 5.2e-4, 1.6e-4 m
+    d_dt = [rms(_hook_path(0.5, dt)[0], ref_hook) for dt in (0.04, 0.02)]
+    assert d_dt[1] < 0.5 * d_dt[0] and d_dt[1] < 0.01  # well under a centimetre RMS
+    # element length: the hook's path is tension dominated and does not see Ls (the
+    # differences are ~1e-10 m); the rope's transverse waves do, in the horizontal
+    # force at the trolley: measured 0.020, 0.0040, 0.0013 N RMS for Ls = 4, 2, 1 m
+    d_Ls = [rms(_hook_path(Ls, 0.005)[1], ref_fx) for Ls in (4.0, 2.0, 1.0)]
+    assert d_Ls[1] < 0.5 * d_Ls[0] and d_Ls[2] < 0.7 * d_Ls[1]

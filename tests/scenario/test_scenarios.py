@@ -119,7 +119,7 @@ def test_law_style_with_csv(tmp_path):
     trolley, rope = s.motion_laws()
     assert isinstance(trolley, JerkLimited)
     assert rope(10.0)[0] == pytest.approx(55.0)
-    assert s.payload_path()(10.0)[0][1] == pytest.approx(66.5 - 55.0)
+    assert s.payload_path()(10.0)[0][1] == pytest.approx(68.0 - 55.0)
     # round trip, relative CSV and inline
     assert load_scenario_text(scenario_to_toml(s), tmp_path) == s
     inline = scenario_to_toml(s, inline_tables=True)
@@ -163,7 +163,7 @@ def test_rope_too_short_along_path():
 
 
 def test_payload_below_ground():
-    text = LAWS.replace('type = "table"\ncsv = "hoist.csv"', 'type = "constant"\nvalue = 68.0')
+    text = LAWS.replace('type = "table"\ncsv = "hoist.csv"', 'type = "constant"\nvalue = 69.0')
     _one(text, "motion.hoist", "below the ground")
 
 

@@ -19,6 +19,7 @@ from .. import __version__
 from ..cable.section import CableSection
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme, generalized_alpha, newmark
+from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
 from ..system.rope import RemeshRule, RopeMesh
 from ..system.track import RigidTrack
@@ -63,6 +64,25 @@ def reduced_t8063(n_modes: int, static_correction: bool, damping_ratio: float, u
     return red
 
 
+def self_weight_track(structure):
+    """Height of the rope's top point along the track, x -> (z, dz/dx, d2z/dx2) [m, -, 1/m].
+
+    The crane as erected stands deflected under its own weight (real jibs are built
+    with a camber for it); the operator's "trolley height" is that of this state, so
+    the ideal rope length L = z_track(x_T) - z_payload uses the track's height under
+    self-weight (the hook's own load is not included: its sag is a path error the
+    platform is there to show). The track is piecewise linear: d2z/dx2 = 0.
+    """
+    eta_g = np.asarray(structure.eta_gravity, float)
+
+    def z_track(x):
+        X, J, dJ = structure.track_jacobian(float(x))
+        dX = structure.track_tangent(float(x))
+        return float(X[2] + J[2] @ eta_g), float(dX[2] + dJ[2] @ eta_g), 0.0
+
+    return z_track
+
+
 @dataclass(frozen=True)
 class Setup:
     """What a run needs, built from a scenario."""
@@ -72,7 +92,7 @@ class Setup:
     mesh: RopeMesh
     scheme: AlphaScheme
     options: NewtonOptions
-    track_height: float  # [m] height of the rope's top point at the start
+    track_height: float  # [m] height of the rope's top point at the start (self-weight state)
     path: object  # the ideal payload path (x, z)(t)
 
 
@@ -82,10 +102,9 @@ def build(scenario: Scenario, use_cache: bool = True) -> Setup:
         structure = RigidTrack(st.track_height)
     else:
         structure = reduced_t8063(st.n_modes, st.static_correction, st.damping_ratio, use_cache)
-    # the track height where the motion starts: paths given relative to the track use it
-    trolley_probe, _ = scenario.motion_laws(st.track_height)
-    x0 = trolley_probe(0.0)[0]
-    z_track = float(structure.track_jacobian(x0)[0][2])
+        if st.as_built:
+            structure = AsBuilt(structure)
+    z_track = self_weight_track(structure)
     trolley, rope_length = scenario.motion_laws(z_track)
     r = scenario.rope
     section = CableSection.circular(radius=r.radius, E=r.E, rho=r.rho, bending_factor=r.bending_factor,
@@ -108,4 +127,5 @@ def build(scenario: Scenario, use_cache: bool = True) -> Setup:
     sv = scenario.solver
     scheme = generalized_alpha(sv.rho_inf) if sv.scheme == "generalized-alpha" else newmark(sv.beta, sv.gamma)
     options = NewtonOptions(tol_r=sv.newton_tol, max_iter=sv.max_iter)
-    return Setup(scenario, parts, mesh, scheme, options, z_track, scenario.payload_path(z_track))
+    z0 = z_track(trolley(0.0)[0])[0]
+    return Setup(scenario, parts, mesh, scheme, options, z0, scenario.payload_path(z_track))

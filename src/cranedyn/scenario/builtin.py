@@ -31,7 +31,8 @@ model = "T8063"            # reduced T8063 lattice model ("rigid": straight rigi
 n_modes = 100              # retained modes (paper: 100)
 static_correction = true   # add static-correction (Ritz) vectors
 damping_ratio = 0.01       # modal damping ratio
-track_height = 66.5        # m, rope top point height (rigid track; motion validation)
+as_built = true            # erected plumb, jib cambered: self-weight deflection built out
+track_height = 68.0        # m, rope top point height (rigid track; motion validation)
 
 [rope]                     # paper Table 2
 radius = 0.01              # m

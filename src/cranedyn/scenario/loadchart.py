@@ -30,7 +30,7 @@ JIB_LENGTH = 80.0             # m, jib length = maximum working radius
 JIB_MIN_RADIUS = 2.5          # m, innermost trolley position (trolley stops near the mast)
 JIB_MAX_RADIUS = 80.0         # m, outermost trolley position (jib tip)
 MAX_LIFT_HEIGHT = 66.0        # m, maximum hook height
-TRACK_HEIGHT = 66.5           # m, default height of the rope's top point on a rigid track
+TRACK_HEIGHT = 68.0           # m, height of the rope's top point: the T8063 model's track
 
 # --- hoisting rope length limits --------------------------------------------------------
 MIN_ROPE_LENGTH = 2.0         # m, shortest free rope (hook block just below the trolley)

@@ -80,6 +80,10 @@ class StructureSection(_Section):
     static_correction: bool = F(True, "Add static-correction (Ritz) vectors to the modes",
                                 allowed="true/false")
     damping_ratio: float = F(0.01, "Modal damping ratio", allowed="0 .. 0.2", ge=0, le=0.2)
+    as_built: bool = F(True, "The crane is erected plumb with a cambered jib: its "
+                       "self-weight deflection is built out, so displacements and the "
+                       "trolley's track are measured from the self-weight state "
+                       "(stresses still include self-weight)", allowed="true/false")
     track_height: float = F(lc.TRACK_HEIGHT, "Height of the rope's top point on the "
                             "trolley track (rigid model; also used to validate the motion "
                             "of any model)", "m", "0 < h <= 200", gt=0, le=200)

@@ -39,3 +39,11 @@ def test_bad_input_is_a_clear_error(tmp_path, args, field):
     r = cranedyn("demo", "--out", str(tmp_path), *args)
     assert r.returncode == 2
     assert field in r.stderr and "Traceback" not in r.stderr
+
+
+def test_verify_prints_the_table_and_passes(tmp_path):
+    r = cranedyn("verify", "--quick", "--json", str(tmp_path / "v.json"))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "reference" in r.stdout and "passed, 0 failed" in r.stdout
+    rows = json.loads((tmp_path / "v.json").read_text())
+    assert len(rows) >= 6 and all(row["passed"] for row in rows)

@@ -19,7 +19,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"cranedyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    from . import run_cli
+    from . import run_cli, verify_cli, viz_cli
     from .cable import cli as cable_cli
     from .scenario import cli as scenario_cli
     from .structure import cli as structure_cli
@@ -28,6 +28,8 @@ def build_parser() -> argparse.ArgumentParser:
     cable_cli.add_parser(sub)
     scenario_cli.add_parser(sub)
     structure_cli.add_parser(sub)
+    verify_cli.add_parser(sub)
+    viz_cli.add_parser(sub)
     return parser
 
 

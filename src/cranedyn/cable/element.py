@@ -45,6 +45,7 @@ with tangents (P = (I - u u^T)/|a|, C_j = convective coefficient of q_j):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numba import njit
@@ -52,10 +53,18 @@ from numba import njit
 from . import _generated as gen
 
 
+@lru_cache(maxsize=64)
+def _gauss_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
+    x, w = np.polynomial.legendre.leggauss(n)
+    xi, wi = 0.5 * (x + 1.0), 0.5 * w
+    xi.flags.writeable = False
+    wi.flags.writeable = False
+    return xi, wi
+
+
 def gauss_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre points and weights on [0, 1] (n points, exact to degree 2n - 1)."""
-    x, w = np.polynomial.legendre.leggauss(n)
-    return 0.5 * (x + 1.0), 0.5 * w
+    return _gauss_rule(int(n))
 
 
 @dataclass(frozen=True)
@@ -195,6 +204,110 @@ def _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C):
                             )
 
 
+@njit(cache=True)
+def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
+    """One Gauss rule of ``_elastic_kernel`` without the energy, assembling only the
+    upper block triangle of K (K is symmetric: the Hessian of U; mirrored by the caller).
+
+    With EI = 0 (the axial rule) W depends on c alone, so W_d, W_e and every second
+    partial but W_cc vanish: dW/db = 0, H_ab = H_bb = 0, and only the a-a coupling is
+    accumulated (the terms skipped are exact zeros)."""
+    ne, ng = wl.shape
+    axial_only = EI == 0.0
+    a = np.empty(3)
+    b = np.empty(3)
+    ga = np.empty(3)
+    gb = np.empty(3)
+    Haa = np.empty((3, 3))
+    Hab = np.empty((3, 3))
+    Hbb = np.empty((3, 3))
+    for el in range(ne):
+        for g in range(ng):
+            for i in range(3):
+                a[i] = 0.0
+                b[i] = 0.0
+                for k in range(4):
+                    a[i] += Na[el, g, k] * qe[el, k, i]
+                    b[i] += Nb[el, g, k] * qe[el, k, i]
+            c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+            d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
+            e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, EA, EI, m)
+            w = wl[el, g]
+            if axial_only:
+                for i in range(3):
+                    ga[i] = 2.0 * Wc * a[i]
+                    for j in range(3):
+                        Haa[i, j] = 4.0 * Wcc * a[i] * a[j]
+                    Haa[i, i] += 2.0 * Wc
+                for k in range(4):
+                    nak = Na[el, g, k]
+                    for i in range(3):
+                        Q[el, k, i] += w * (nak * ga[i])
+                    for j in range(k, 4):
+                        caa = w * nak * Na[el, g, j]
+                        for i in range(3):
+                            for jj in range(3):
+                                K[el, 3 * k + i, 3 * j + jj] += caa * Haa[i, jj]
+                continue
+            for i in range(3):
+                ga[i] = 2.0 * Wc * a[i] + We * b[i]
+                gb[i] = 2.0 * Wd * b[i] + We * a[i]
+                for j in range(3):
+                    Haa[i, j] = (
+                        4.0 * Wcc * a[i] * a[j]
+                        + 2.0 * Wce * (a[i] * b[j] + b[i] * a[j])
+                        + Wee * b[i] * b[j]
+                    )
+                    Hab[i, j] = (
+                        4.0 * Wcd * a[i] * b[j]
+                        + 2.0 * Wce * a[i] * a[j]
+                        + 2.0 * Wde * b[i] * b[j]
+                        + Wee * b[i] * a[j]
+                    )
+                    Hbb[i, j] = (
+                        4.0 * Wdd * b[i] * b[j]
+                        + 2.0 * Wde * (a[i] * b[j] + b[i] * a[j])
+                        + Wee * a[i] * a[j]
+                    )
+                Haa[i, i] += 2.0 * Wc
+                Hab[i, i] += We
+                Hbb[i, i] += 2.0 * Wd
+            for k in range(4):
+                nak = Na[el, g, k]
+                nbk = Nb[el, g, k]
+                for i in range(3):
+                    Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
+                for j in range(k, 4):
+                    naj = Na[el, g, j]
+                    nbj = Nb[el, g, j]
+                    caa = w * nak * naj
+                    cab = w * nak * nbj
+                    cba = w * nbk * naj
+                    cbb = w * nbk * nbj
+                    for i in range(3):
+                        for jj in range(3):
+                            K[el, 3 * k + i, 3 * j + jj] += (
+                                caa * Haa[i, jj]
+                                + cab * Hab[i, jj]
+                                + cba * Hab[jj, i]
+                                + cbb * Hbb[i, jj]
+                            )
+
+
+@njit(cache=True)
+def _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, Q, K):
+    """Q (ne,4,3) and K (ne,12,12) of the axial rule (EA only) plus the bending rule
+    (EI only), as two ``_elastic_kernel`` calls would give them (without U)."""
+    _accumulate_rule(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, Q, K)
+    _accumulate_rule(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, Q, K)
+    ne = qe.shape[0]
+    for el in range(ne):
+        for r in range(12):
+            for c in range(r // 3 * 3):
+                K[el, r, c] = K[el, c, r]
+
+
 def _at_points(fun, xi, l):
     """fun(xi, l) evaluated for every element and point: (ne, ng, 4)."""
     return fun(xi[None, :], l[:, None])
@@ -226,6 +339,74 @@ def elastic_forces(qe, l, EA, EI, curvature="paper", quadrature=Quadrature()):
         wl = w[None, :] * l[:, None]
         _elastic_kernel(qe, Na, Nb, wl, EAp, EIp, m, Q, K, U)
     return Q, K, U
+
+
+class LengthTables:
+    """Per-element tables that depend on the element lengths only, kept up to date.
+
+    Shape-function derivatives at the Gauss points of both elastic rules, the
+    quadrature weights times length, the scalar consistent mass (⊗ I3, per unit rhoA)
+    and the consistent load vector. ``update(l)`` recomputes only the elements whose
+    length changed since the last call (in the hoisting rope: the top element), so a
+    time step does not re-evaluate the generated polynomials for the whole rope.
+    """
+
+    def __init__(self, quadrature: "Quadrature"):
+        self.quadrature = quadrature
+        self.l = None
+
+    def _compute(self, l):
+        out = {}
+        for key, n in (("a", self.quadrature.axial), ("b", self.quadrature.bending)):
+            xi, w = gauss_rule(n)
+            out["Na_" + key] = _at_points(gen.shape_N_p, xi, l)
+            out["Nb_" + key] = _at_points(gen.shape_N_pp, xi, l)
+            out["wl_" + key] = w[None, :] * l[:, None]
+        m = gen.matrix_mass(l)
+        out["mass12"] = np.einsum("...kj,ab->...kajb", m, np.eye(3)).reshape(l.shape + (12, 12))
+        out["load"] = gen.vector_load(l)
+        for name in ("G1", "G2", "H11", "H12", "H22"):
+            out[name] = getattr(gen, "matrix_" + name)(l)
+        return out
+
+    def update(self, l: np.ndarray) -> "LengthTables":
+        l = np.asarray(l, dtype=float)
+        if self.l is None or self.l.shape != l.shape:
+            for k, v in self._compute(l).items():
+                setattr(self, k, v)
+            self.l = l.copy()
+            self.zero = np.zeros(l.shape)
+            return self
+        changed = np.flatnonzero(l != self.l)
+        if changed.size:
+            for k, v in self._compute(l[changed]).items():
+                getattr(self, k)[changed] = v
+            self.l[changed] = l[changed]
+        return self
+
+    def ale(self, act, rhoA, s1d, s2d, s1dd, s2dd):
+        """``ale_coefficients`` of the elements ``act`` from the tables."""
+        rhoA = float(rhoA)
+        s1d, s2d = s1d[:, None, None], s2d[:, None, None]
+        s1dd, s2dd = s1dd[:, None, None], s2dd[:, None, None]
+        G1, G2 = self.G1[act], self.G2[act]
+        Gd = 2.0 * rhoA * (G1 * s1d + G2 * s2d)
+        Gq = rhoA * (self.H11[act] * s1d**2 + 2.0 * self.H12[act] * s1d * s2d
+                     + self.H22[act] * s2d**2 + G1 * s1dd + G2 * s2dd)
+        return Gd, Gq
+
+    def elastic(self, qe, EA, EI, curvature="paper"):
+        """Q (ne,4,3), K (ne,12,12) as ``elastic_forces`` for the current lengths."""
+        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
+        if m is None:
+            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+        qe = np.ascontiguousarray(qe, dtype=float)
+        ne = qe.shape[0]
+        Q = np.zeros((ne, 4, 3))
+        K = np.zeros((ne, 12, 12))
+        _elastic_kernel_2rules(qe, self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
+                               float(EA), float(EI), m, Q, K)
+        return Q, K
 
 
 def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5):

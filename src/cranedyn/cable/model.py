@@ -25,6 +25,7 @@ from ..integrate.system import Forces, Prescribed
 from . import _generated as gen
 from .assembly import ChainPattern, gather, kron_i3, scatter
 from .element import (
+    LengthTables,
     Quadrature,
     ale_coefficients,
     axial_strain,
@@ -203,6 +204,10 @@ class CableModel:
 
     def __post_init__(self):
         object.__setattr__(self, "pattern", ChainPattern(self.n_elements))
+        # per-instance caches (not fields): element tables by length, last material state
+        object.__setattr__(self, "_tables", LengthTables(self.quadrature))
+        object.__setattr__(self, "_material_cache", [None, None])
+        object.__setattr__(self, "_external_cache", [None, None])
         idx = []
         for p in self.prescriptions:
             off = 0 if p.part == "position" else 3
@@ -224,52 +229,89 @@ class CableModel:
 
     # --------------------------------------------------------------- material
     def material_state(self, t: float):
-        """(s, sd, sdd) of every node and the element lengths l = s2 - s1 [m]."""
+        """(s, sd, sdd) of every node and the element lengths l = s2 - s1 [m].
+
+        The last evaluation is memoised (the material law is a pure function of t and
+        a Newton step evaluates it at one t several times); do not modify the arrays.
+        """
+        cache = self._material_cache
+        if cache[0] == t:
+            return cache[1]
         s, sd, sdd = (np.asarray(x, dtype=float) for x in self.material(t))
         l = np.diff(s)
         if np.any(l <= 0):
             bad = int(np.argmin(l))
             raise ValueError(f"element {bad} has non-positive length {l[bad]:.3g} m at t = {t:.6g} s")
-        return s, sd, sdd, l
+        out = (s, sd, sdd, l)
+        cache[0], cache[1] = t, out
+        return out
+
+    def mass_blocks(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Element mass blocks (ne, 12, 12) [kg, kg m, kg m^2] and the nodal point-mass
+        diagonal (6 n_nodes,): M = sum of chained blocks + diag (read-only arrays)."""
+        _, _, _, l = self.material_state(t)
+        tab = self._tables.update(l)
+        diag = np.zeros(self.ndof)
+        diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
+        return self.section.rhoA * tab.mass12, diag
+
+    def element_forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0):
+        """F (global vector) [N] with the element tangent blocks K, C (ne, 12, 12); C is
+        None when it is zero. ``forces`` assembles the blocks into sparse matrices."""
+        s, sd, sdd, l = self.material_state(t)
+        ne = self.n_elements
+        qe, ve = gather(q, ne), gather(v, ne)
+        sec = self.section
+        tab = self._tables.update(l)
+        Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)
+        C = None
+        moving = (sd[:-1] != 0) | (sd[1:] != 0) | (sdd[:-1] != 0) | (sdd[1:] != 0)
+        if moving.any():
+            # ALE terms vanish for elements whose ends have fixed material coordinates
+            act = np.flatnonzero(moving)
+            Gd, Gq = tab.ale(act, sec.rhoA, sd[act], sd[act + 1], sdd[act], sdd[act + 1])
+            Q[act] += np.einsum("ekj,eji->eki", Gd, ve[act]) + np.einsum("ekj,eji->eki", Gq, qe[act])
+            K[act] += kron_i3(Gq)
+            C = np.zeros_like(K)
+            C[act] = kron_i3(Gd)
+        if sec.damping > 0:
+            Qd, Kd, Cd = damping_forces(qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:])
+            Q, K = Q + Qd, K + Kd
+            C = Cd if C is None else C + Cd
+        F = scatter(Q, self.n_nodes)
+        if load_factor != 0.0:
+            F -= load_factor * self.external_forces(t)
+        return F, K, C
 
     # ----------------------------------------------------- MechanicalSystem API
     def mass(self, t: float) -> sp.csr_matrix:
         """Consistent mass matrix [kg, kg m, kg m^2] including point masses."""
-        _, _, _, l = self.material_state(t)
-        M = self.pattern.matrix(kron_i3(mass_coefficients(l, self.section.rhoA)))
-        diag = np.zeros(self.ndof)
-        diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
-        return M + sp.diags(diag)
+        blocks, diag = self.mass_blocks(t)
+        return self.pattern.matrix(blocks) + sp.diags(diag)
 
     def external_forces(self, t: float) -> np.ndarray:
-        """Gravity on cable and point masses plus point loads [N], global vector."""
+        """Gravity on cable and point masses plus point loads [N], global vector
+        (memoised for the last t; do not modify)."""
+        cache = self._external_cache
+        if cache[0] == t:
+            return cache[1]
         _, _, _, l = self.material_state(t)
-        fe = self.section.rhoA * gen.vector_load(l)[:, :, None] * self.gravity[None, None, :]
+        load = self._tables.update(l).load
+        fe = self.section.rhoA * load[:, :, None] * self.gravity[None, None, :]
         F = scatter(fe, self.n_nodes)
         nodes = F.reshape(-1, 6)
         nodes[:, :3] += self.point_masses[:, None] * self.gravity[None, :]
         for node, f in self.point_loads:
             nodes[node, :3] += f(t)
+        F.flags.writeable = False
+        cache[0], cache[1] = t, F
         return F
 
     def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
         """F = Q_el + Q_AG + Q_damp - lambda Q_ext [N] and tangents K = dF/dq, C = dF/dv."""
-        s, sd, sdd, l = self.material_state(t)
-        ne = self.n_elements
-        qe, ve = gather(q, ne), gather(v, ne)
-        sec = self.section
-        Q, K, _ = elastic_forces(qe, l, sec.EA, sec.EI, self.curvature, self.quadrature)
-        C = np.zeros_like(K)
-        if np.any(sd != 0) or np.any(sdd != 0):
-            Gd, Gq = ale_coefficients(l, sec.rhoA, sd[:-1], sd[1:], sdd[:-1], sdd[1:])
-            Q = Q + np.einsum("ekj,eji->eki", Gd, ve) + np.einsum("ekj,eji->eki", Gq, qe)
-            K = K + kron_i3(Gq)
-            C = C + kron_i3(Gd)
-        if sec.damping > 0:
-            Qd, Kd, Cd = damping_forces(qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:])
-            Q, K, C = Q + Qd, K + Kd, C + Cd
-        F = scatter(Q, self.n_nodes) - load_factor * self.external_forces(t)
-        return Forces(F, self.pattern.matrix(K), self.pattern.matrix(C))
+        F, K, C = self.element_forces(t, q, v, load_factor)
+        Cm = self.pattern.matrix(np.zeros_like(K) if C is None else C)
+        return Forces(F, self.pattern.matrix(K), Cm)
 
     def prescribed(self, t: float) -> Prescribed:
         vals = [p.motion(t) for p in self.prescriptions]

@@ -98,6 +98,9 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
     am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
     t1 = state.t + h
     pres = system.prescribed(t1)
+    if (pres.index.size == 0 and solve is sparse_lu_solve
+            and getattr(system, "step_operator", None) is not None):
+        return _structured_step(system, state, h, scheme, options, t1)
     free = _free_mask(system.ndof, pres.index)
     nf = int(free.sum())
     bp, gp = scheme.iteration_factors(h)
@@ -138,6 +141,45 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
                     options, solve=solve, t=t1)
     qdd, a, q, v, lam = unpack(x)
     return State(t1, q, v, qdd, a, lam.copy()), rep.iterations
+
+
+def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
+                     options: NewtonOptions, t1: float) -> tuple[State, int]:
+    """``step`` through the system's ``StepOperator`` (no prescribed coordinates):
+    the same residual, Jacobian and convergence test, with a structured solver."""
+    am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
+    bp, gp = scheme.iteration_factors(h)
+    op = system.step_operator(t1)
+    n = system.ndof
+    q_base = state.q + h * state.v + h * h * (0.5 - beta) * state.a
+    v_base = state.v + h * (1.0 - gamma) * state.a
+    a_base = (af * state.qdd - am * state.a) / (1.0 - am)
+    r = (1.0 - af) / (1.0 - am)
+
+    def evaluate(x):
+        qdd = x[:n]
+        a = a_base + r * qdd
+        q = q_base + h * h * beta * a
+        v = v_base + h * gamma * a
+        F, kmax = op.forces(q, v)
+        Mq = op.mass_times(qdd)
+        R = Mq + F
+        scale = residual_scale(np.concatenate([F, Mq]), kmax, q, options.tol_r)
+        con = op.constraints(q, v)
+        if con is None:
+            return R, op.jacobian(gp, bp), scale
+        phi, G = con
+        R += G.T @ x[n:]
+        return np.concatenate([R, phi / bp]), op.jacobian(gp, bp), scale
+
+    x0 = np.concatenate([state.qdd, state.lam])
+    x, rep = newton(evaluate, x0, lambda dx: bp * (np.max(np.abs(dx[:n])) if n else 0.0),
+                    options, t=t1)
+    qdd = x[:n].copy()
+    a = a_base + r * qdd
+    q = q_base + h * h * beta * a
+    v = v_base + h * gamma * a
+    return State(t1, q, v, qdd, a, x[n:].copy()), rep.iterations
 
 
 def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,

@@ -33,8 +33,11 @@ class NewtonOptions:
             raise ValueError(f"newton.max_iter = {self.max_iter!r}: must be an integer >= 1")
 
 
-def sparse_lu_solve(A: sp.spmatrix, b: np.ndarray) -> np.ndarray:
-    """Direct sparse solve (SuperLU)."""
+def sparse_lu_solve(A, b: np.ndarray) -> np.ndarray:
+    """Direct sparse solve (SuperLU); a structured Jacobian (any non-sparse object with
+    a ``solve`` method, e.g. ``linear.BorderedBandedSolver``) solves itself."""
+    if not sp.issparse(A) and hasattr(A, "solve"):
+        return A.solve(b)
     return spla.splu(sp.csc_matrix(A)).solve(b)
 
 
@@ -46,7 +49,10 @@ def residual_scale(forces: np.ndarray, K: sp.spmatrix, q: np.ndarray, tol_r: flo
     test multiplies the scale by tol_r.
     """
     fmax = float(np.max(np.abs(forces))) if forces.size else 0.0
-    kmax = float(np.max(np.abs(K.data))) if getattr(K, "nnz", 0) else 0.0
+    if isinstance(K, float):  # max |K| given directly (structured tangents)
+        kmax = K
+    else:
+        kmax = float(np.max(np.abs(K.data))) if getattr(K, "nnz", 0) else 0.0
     qmax = max(float(np.max(np.abs(q))) if q.size else 0.0, 1.0)
     return max(fmax, 1.0) + 100.0 * np.finfo(float).eps * kmax * qmax / tol_r
 

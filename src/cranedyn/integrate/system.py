@@ -70,6 +70,30 @@ class MechanicalSystem(Protocol):
     # optional: def constraints(self, t, q, v) -> Constraints
 
 
+class StepOperator(Protocol):
+    """Optional fast path: what a system offers for the Newton iterations of one step.
+
+    A system with no prescribed coordinates may provide ``step_operator(t) ->
+    StepOperator``, the step's equations at the fixed time t in a structured form;
+    ``dynamics.step`` then uses it instead of the sparse ``mass`` / ``forces`` /
+    ``constraints`` (which still define the same equations: the operator must give
+    the same residual and Jacobian, only faster). Vectors are full system vectors.
+    """
+
+    def mass_times(self, qdd: np.ndarray) -> np.ndarray: ...  # M(t) qdd
+
+    def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float]: ...
+    # F(t, q, v) and max |K| (the round-off floor of the residual test); keeps the
+    # tangents K, C at (q, v) for the next ``jacobian`` call
+
+    def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None: ...
+    # (Phi (m,), Phi_q (m, n) dense) or None
+
+    def jacobian(self, gp: float, bp: float): ...
+    # an object with solve(b) for [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]]
+    # (K, C of the last ``forces`` call)
+
+
 class ConvergenceError(RuntimeError):
     """Newton did not converge; carries the time and the last residual norm."""
 

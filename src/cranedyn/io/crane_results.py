@@ -44,6 +44,68 @@ SERIES = [
 ]
 
 
+class StressMap:
+    """Peak von Mises stresses of the reduced structure, set up once per structure.
+
+    ``structure.stress.von_mises`` computes, for a full displacement u, the local end
+    forces f = k_local T u_e - f_sw and then the stresses at the recovery points.
+    Everything but the last step is linear in eta and fixed for a run, so the map is
+    precomputed: f = (k_local T) (Phi eta)[dofs] - f_sw with k_local T, the dof index
+    and f_sw stored, and the section groups' point tables kept. The result is the
+    same as ``ReducedStructure.stresses(eta)`` (to round-off; tests/perf checks it).
+    """
+
+    def __init__(self, structure, self_weight: float = 1.0, g: float = 9.81):
+        from ..structure.assembly import element_dofs, element_geometry, local_matrices
+
+        model = structure.model
+        self.Phi = np.ascontiguousarray(structure.Phi)
+        _, _, T = element_geometry(model)
+        kl, ml = local_matrices(model)
+        self.kT = np.ascontiguousarray(np.matmul(kl, T))
+        self.dofs = element_dofs(model)
+        rz = np.zeros((model.n_elements, 12))
+        rz[:, 2] = rz[:, 8] = 1.0
+        self.f_sw = (self_weight * (-g) * np.einsum("eij,ej->ei", np.matmul(ml, T), rz)
+                     if self_weight else np.zeros((model.n_elements, 12)))
+        # per-element section data, recovery points padded (by repeating the first
+        # point) to a common count, so one vectorised expression covers all members
+        secnames = np.array(model.element_section)
+        e = model.n_elements
+        kmax = max(len(sec.points) for sec in model.sections.values())
+        self.y = np.zeros((e, kmax))
+        self.z = np.zeros((e, kmax))
+        cols = {k: np.zeros(e) for k in ("A", "Iy", "Iz", "Wt", "Avy", "Avz")}
+        for name, sec in model.sections.items():
+            idx = np.flatnonzero(secnames == name)
+            if not len(idx):
+                continue
+            P = np.asarray(sec.points, float)
+            P = np.concatenate([P, np.repeat(P[:1], kmax - len(P), axis=0)])
+            self.y[idx], self.z[idx] = P[:, 0], P[:, 1]
+            for k, v in (("A", sec.A), ("Iy", sec.Iy), ("Iz", sec.Iz), ("Wt", sec.torsion_modulus),
+                         ("Avy", sec.Avy), ("Avz", sec.Avz)):
+                cols[k][idx] = v
+        self.A, self.Iy, self.Iz = cols["A"][:, None], cols["Iy"][:, None, None], cols["Iz"][:, None, None]
+        self.Wt, self.Avy, self.Avz = cols["Wt"][:, None], cols["Avy"][:, None], cols["Avz"][:, None]
+        self.n_elements = e
+
+    def end_forces(self, eta: np.ndarray) -> np.ndarray:
+        """Local end forces (e, 12) [N, N m], as ``stress.element_end_forces``."""
+        ue = (self.Phi @ np.asarray(eta, float))[self.dofs]
+        return np.matmul(self.kT, ue[:, :, None])[:, :, 0] - self.f_sw
+
+    def von_mises(self, eta: np.ndarray) -> np.ndarray:
+        """Peak von Mises stress (e,) [Pa] of every member."""
+        f = self.end_forces(eta)
+        F = np.stack([-f[:, :6], f[:, 6:]], axis=1)  # (e, 2, 6)
+        N, Vy, Vz, Tq, My, Mz = (F[:, :, c] for c in range(6))
+        sig = ((N / self.A)[..., None] + My[..., None] * self.z[:, None, :] / self.Iy
+               - Mz[..., None] * self.y[:, None, :] / self.Iz)
+        tau = np.abs(Tq) / self.Wt + np.hypot(Vy / self.Avy, Vz / self.Avz)
+        return np.sqrt(sig**2 + 3 * tau[..., None] ** 2).max(axis=(1, 2))
+
+
 @dataclass
 class Recorder:
     """Collects output rows; ``path`` gives the ideal payload (x, z) at t."""
@@ -54,6 +116,13 @@ class Recorder:
     rope_nodes: list = field(default_factory=list)
     peak_stress_element: list = field(default_factory=list)
     started: float = field(default_factory=time.perf_counter)
+    _stress_map: tuple = field(default=(None, None), repr=False)
+
+    def stress_map(self, structure) -> StressMap:
+        """The precomputed stress map of this structure (built on first use)."""
+        if self._stress_map[0] is not structure:
+            self._stress_map = (structure, StressMap(structure))
+        return self._stress_map[1]
 
     def __call__(self, model, state, work: dict) -> None:
         st = model.parts.structure
@@ -74,9 +143,8 @@ class Recorder:
         if st.n:
             tip = st.node_displacement("jib_tip", eta)
             cab = st.node_displacement("cab", eta)
-            stress = st.stresses(eta)
-            vm = np.asarray(stress.sigma_vm)
-            k = int(np.nanargmax(vm.reshape(vm.shape[0], -1).max(axis=1)))
+            vm = self.stress_map(st).von_mises(eta)
+            k = int(np.nanargmax(vm))
             row.update(jib_tip_dx=tip[0], jib_tip_dz=tip[2], cab_dx=cab[0], cab_dz=cab[2],
                        max_von_mises=float(np.nanmax(vm)))
             self.peak_stress_element.append(k)

@@ -33,6 +33,15 @@ from ..cable import _generated as gen
 from ..cable.element import Quadrature
 from ..cable.model import CableModel
 from ..cable.section import CableSection
+from ..integrate.linear import (
+    CHAIN_BANDWIDTH,
+    BorderedBandedSolver,
+    add_band_diagonal,
+    add_chain_blocks,
+    band_storage,
+    chain_absmax,
+    chain_matvec,
+)
 from ..integrate.system import Constraints, Forces, Prescribed
 from .rope import RemeshRule, RopeMesh, rope_model
 
@@ -73,6 +82,7 @@ class CraneModel:
         object.__setattr__(self, "rope", rope_model(self.mesh, p.section, p.rope_length,
                                                     p.hook_mass, p.gravity, p.curvature,
                                                     p.quadrature))
+        object.__setattr__(self, "_track_cache", [None, None])
 
     # ------------------------------------------------------------------ layout
     @property
@@ -91,12 +101,27 @@ class CraneModel:
         return CraneModel(self.parts, mesh)
 
     # ------------------------------------------------------------- kinematics
-    def trolley_point(self, t: float, eta: np.ndarray):
-        """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
+    def track_at(self, t: float):
+        """(X_P + sheave offset, J, dJ/dx, X_P', (x, xd, xdd)) at t: everything of the
+        trolley point that depends on t only (memoised for the last t; read-only)."""
+        cache = self._track_cache
+        if cache[0] == t:
+            return cache[1]
         x, xd, xdd = self.parts.trolley_law(t)
         X, J, dJ = self.parts.structure.track_jacobian(float(x))
-        rP = X + np.asarray(self.parts.sheave_offset) + J @ eta
-        return rP, J, dJ, self.parts.structure.track_tangent(float(x)), (x, xd, xdd)
+        out = (X + np.asarray(self.parts.sheave_offset), J, dJ,
+               self.parts.structure.track_tangent(float(x)), (x, xd, xdd))
+        cache[0], cache[1] = t, out
+        return out
+
+    def trolley_point(self, t: float, eta: np.ndarray):
+        """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
+        X0, J, dJ, dX, law = self.track_at(t)
+        return X0 + J @ eta, J, dJ, dX, law
+
+    def step_operator(self, t: float) -> "CraneStepOperator":
+        """The structured Newton operator of a step ending at t (``integrate.system.StepOperator``)."""
+        return CraneStepOperator(self, t)
 
     # ----------------------------------------------------- MechanicalSystem API
     def mass(self, t: float) -> sp.csr_matrix:
@@ -104,8 +129,7 @@ class CraneModel:
         Ms = sp.identity(n, format="csr")
         mT = self.parts.trolley_mass
         if mT > 0 and n:
-            x = self.parts.trolley_law(t)[0]
-            J = self.parts.structure.track_jacobian(float(x))[1]
+            J = self.track_at(t)[1]
             Ms = sp.csr_matrix(np.eye(n) + mT * J.T @ J)
         return sp.csr_matrix(sp.block_diag([Ms, self.rope.mass(t)]))
 
@@ -194,7 +218,7 @@ class CraneModel:
             etadd = np.zeros_like(eta) if xdd is None else self.split(xdd)[0]
             aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
-        s, sd, _ = (np.asarray(a) for a in self.rope.material(t))
+        s, sd, _, _ = self.rope.material_state(t)
         rQ, dQ = q[:3], q[3:6]
         vmat = qd[:3] - dQ * sd[0]
         sec = self.rope.section
@@ -211,3 +235,81 @@ class CraneModel:
         p_hoist = -float(sd[0]) * (float(F @ dQ) + e_top)
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad))
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
+
+
+class CraneStepOperator:
+    """The crane's equations at the end time t of a step, for Newton (``StepOperator``).
+
+    Same residual and Jacobian as ``CraneModel.mass`` / ``forces`` / ``constraints``,
+    kept in structured form: the rope's tangents as element blocks (banded), the
+    structure's as diagonals (plus the trolley mass's rank-3 terms), the constraint as
+    3 dense rows; ``jacobian`` hands them to ``integrate.linear.BorderedBandedSolver``.
+    What depends on t only (rope mass, trolley point and its Jacobian) is computed once.
+    """
+
+    def __init__(self, model: CraneModel, t: float):
+        self.model, self.t = model, t
+        rope, st = model.rope, model.parts.structure
+        self.ns, self.nr = model.n_struct, rope.ndof
+        self.Mb, self.pm = rope.mass_blocks(t)
+        self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = model.track_at(t)
+        self.k = np.asarray(st.omega, float) ** 2
+        self.c = 2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float)
+        self.fg = np.asarray(st.f_gravity, float)
+        self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
+        self.g = np.asarray(model.parts.gravity, float)
+        G = np.zeros((3, self.ns + self.nr))
+        G[:, :self.ns] = -self.J
+        G[:, self.ns:self.ns + 3] = np.eye(3)
+        self.G = G
+        abM = band_storage(self.nr)
+        add_chain_blocks(abM, self.Mb, 1.0, CHAIN_BANDWIDTH)
+        add_band_diagonal(abM, self.pm, 1.0, CHAIN_BANDWIDTH)
+        self.abM = abM
+        self._K = self._C = None
+
+    def mass_times(self, qdd):
+        ns = self.ns
+        out = np.empty(ns + self.nr)
+        es = qdd[:ns]
+        out[:ns] = es
+        if self.mT > 0:
+            out[:ns] += self.mT * (self.J.T @ (self.J @ es))
+        qr = qdd[ns:]
+        rope = self.pm * qr
+        chain_matvec(self.Mb, qr, rope)
+        out[ns:] = rope
+        return out
+
+    def forces(self, x, v):
+        ns = self.ns
+        eta, q = x[:ns], x[ns:]
+        etad, qd = v[:ns], v[ns:]
+        Fr, Kb, Cb = self.model.rope.element_forces(self.t, q, qd)
+        Fs = self.k * eta + self.c * etad - self.fg
+        kmax_s = float(np.max(np.abs(self.k))) if ns else 0.0
+        if self.mT > 0:
+            J, dJ, mT = self.J, self.dJ, self.mT
+            Fs = Fs + mT * J.T @ (2 * dJ @ etad * self.xd + (self.dX + dJ @ eta) * self.xdd - self.g)
+            kmax_s = float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
+        abK = band_storage(self.nr)
+        add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
+        self._K, self._C = abK, Cb
+        kmax = max(kmax_s, float(chain_absmax(abK, CHAIN_BANDWIDTH)))
+        return np.concatenate([Fs, Fr]), kmax
+
+    def constraints(self, x, v):
+        rP = self.X0 + self.J @ x[:self.ns]
+        return x[self.ns:self.ns + 3] - rP, self.G
+
+    def jacobian(self, gp, bp):
+        ab = self.abM + bp * self._K
+        if self._C is not None:
+            add_chain_blocks(ab, self._C, gp, CHAIN_BANDWIDTH)
+        d = 1.0 + gp * self.c + bp * self.k
+        U = W = None
+        if self.mT > 0:
+            U = self.J.T
+            W = self.mT * (self.J + (2.0 * gp * self.xd + bp * self.xdd) * self.dJ)
+        return BorderedBandedSolver(d, np.asfortranarray(ab), self.G[:, :self.ns],
+                                    self.G[:, self.ns:], U, W)

@@ -65,7 +65,7 @@ class Remesher:
     def __call__(self, model: CraneModel, state: State):
         rule = model.parts.rule
         while True:
-            s, sd, sdd = (np.asarray(a) for a in model.rope.material(state.t))
+            s, sd, sdd, _ = model.rope.material_state(state.t)
             l0 = s[1] - s[0]
             if l0 > rule.split * rule.Ls:
                 kind = "split"

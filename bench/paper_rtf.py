@@ -1,0 +1,84 @@
+"""Real-time factor of the ``paper-straight`` scenario (T8063, 100 modes + static
+correction, 60-element rope with remeshing, 45 s), end to end (integration, recording
+with stresses at every output, writing results.nc/CSV) excluding the one-time set-up
+(model build from the disk cache and static equilibrium), and the time-step study:
+the payload-path change when the step is halved (RMS over the common output times).
+
+Run: .venv/bin/python bench/paper_rtf.py [--dt 0.05 0.025 0.0125] [--t-end 45]
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import tempfile
+import time
+
+import _common
+import numpy as np
+
+from cranedyn.runner import run_scenario
+from cranedyn.scenario import builtin_toml
+from cranedyn.scenario.schema import load_scenario_text
+
+
+def scenario(dt: float, every: float):
+    text = builtin_toml("paper-straight")
+    text = re.sub(r"(?m)^dt = [0-9.e-]+", f"dt = {dt!r}", text)
+    text = re.sub(r"(?m)^every = [0-9.e-]+", f"every = {every!r}", text)
+    return load_scenario_text(text)
+
+
+def one(dt: float, every: float, t_end: float | None, repeat: int):
+    best = None
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            res = run_scenario(scenario(dt, every), out, t_stop=t_end)
+            total = time.perf_counter() - t0
+            ts = np.genfromtxt(f"{out}/timeseries.csv", delimiter=",", skip_header=1)
+        s = res.summary
+        run_wall = total - s["setup_time_s"]
+        if best is None or run_wall < best["wall_s"]:
+            best = {"dt_s": dt, "output_every_s": every, "t_end_s": float(s["t_end_reached_s"]),
+                    "status": res.status, "steps": s["cranedyn_steps"],
+                    "newton_per_step": s["newton_iterations"] / s["cranedyn_steps"],
+                    "remeshes": s["remeshes"], "setup_s": s["setup_time_s"],
+                    "integration_wall_s": s["wall_time_s"], "wall_s": run_wall,
+                    "ms_per_step": 1e3 * run_wall / s["cranedyn_steps"],
+                    "real_time_factor": s["t_end_reached_s"] / run_wall, "rmse_m": s["rmse_m"],
+                    "_ts": ts}
+    return best
+
+
+def path_change(a, b):
+    """RMS distance [m] of the payload (x, y, z) between two runs at their common times."""
+    ta, tb = np.round(a["_ts"][:, 0], 9), np.round(b["_ts"][:, 0], 9)
+    common, ia, ib = np.intersect1d(ta, tb, return_indices=True)
+    d = a["_ts"][ia, 1:4] - b["_ts"][ib, 1:4]
+    return float(np.sqrt(np.mean(np.sum(d * d, axis=1)))), int(common.size)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--dt", type=float, nargs="+", default=[0.05, 0.025, 0.0125])
+    ap.add_argument("--every", type=float, default=0.05, help="output interval [s]")
+    ap.add_argument("--t-end", type=float, default=None)
+    ap.add_argument("--repeat", type=int, default=2)
+    a = ap.parse_args()
+    runs = [one(dt, max(a.every, dt), a.t_end, a.repeat) for dt in sorted(a.dt, reverse=True)]
+    for r in runs:
+        half = next((h for h in runs if abs(h["dt_s"] - r["dt_s"] / 2) < 1e-12), None)
+        if half is not None:
+            r["path_change_when_halved_m"], r["compared_points"] = path_change(r, half)
+    rows = [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items() if k != "_ts"}
+            for r in runs]
+    print(_common.table(rows, ["dt_s", "steps", "newton_per_step", "remeshes", "ms_per_step",
+                               "real_time_factor", "rmse_m", "path_change_when_halved_m"]))
+    clean = [{k: v for k, v in r.items() if k != "_ts"} for r in runs]
+    print("->", _common.write("paper_rtf", {"scenario": "paper-straight", "target_real_time_factor": 50,
+                                            "accuracy_criterion_m": 0.01, "runs": clean}))
+
+
+if __name__ == "__main__":
+    main()

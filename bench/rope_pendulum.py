@@ -1,0 +1,60 @@
+"""Rope-only pendulum per-step cost: rigid track, 60-element rope (60 m, hook 3103 kg),
+trolley running out at 1 m/s, 20 s at dt = 0.01 s, generalized-alpha (rho_inf 0.8).
+
+Target (issue): <= 0.2 ms per step. Run: .venv/bin/python bench/rope_pendulum.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import _common  # noqa: F401  (threads)
+import numpy as np
+
+from cranedyn.cable import CableSection
+from cranedyn.integrate import generalized_alpha
+from cranedyn.motion.profiles import Constant, ConstantSpeed
+from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run, static_start
+
+ROPE = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
+M_HOOK = 30440.0 / 9.81
+
+
+def setup(n_elements: int = 60, length: float = 60.0):
+    p = CraneParts(RigidTrack(66.5), ROPE, ConstantSpeed(14.0, 1.0, ramp=2.0), Constant(length),
+                   M_HOOK, rule=RemeshRule(length / n_elements))
+    mesh = RopeMesh.initial(length, p.rule, n_elements)
+    return p, mesh, static_start(CraneModel(p, mesh))
+
+
+def per_step(n_elements=60, t_end=20.0, dt=0.01, repeat=3):
+    p, mesh, st = setup(n_elements)
+    best, res = float("inf"), None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        res = run(p, mesh, t_end, dt, generalized_alpha(0.8), output_every=10**9, state=st)
+        best = min(best, time.perf_counter() - t0)
+    steps = res.stats.steps
+    return {"n_elements": n_elements, "t_end_s": t_end, "dt_s": dt, "steps": steps,
+            "newton_iterations_per_step": res.stats.newton_iterations / steps,
+            "wall_s": best, "ms_per_step": 1e3 * best / steps, "real_time_factor": t_end / best,
+            "hook_final_m": [float(x) for x in res.final_model.rope.positions(res.final_state.q)[-1]]}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--t-end", type=float, default=20.0)
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args()
+    r = per_step(60, a.t_end, 0.01, a.repeat)
+    r.update(target_ms_per_step=0.2)
+    print(_common.table([{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()
+                          if not isinstance(v, list)}],
+                        ["n_elements", "steps", "newton_iterations_per_step", "ms_per_step",
+                         "real_time_factor", "target_ms_per_step"]))
+    print("->", _common.write("rope_pendulum", r))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+"""ParaView time series of a crane run: ``export_vtk(folder)`` -> folder/paraview/crane.pvd.
+
+For every exported output time i (every ``every``-th) it writes, with meshio:
+
+structure_NNNNN.vtu  (flexible structure only) the beam elements as VTK line cells on
+                     the model's node coordinates [m], with point data
+                     ``displacement`` [m] (u = Phi (eta - eta_ref), from the reference
+                     state: the as-built self-weight state, whose positions are the node
+                     coordinates, when ``[structure] as_built = true``, else the stress-free
+                     geometry; the same as the recorded jib_tip_dz and cab_dx; apply
+                     ParaView's "Warp By Vector" to see the deformed shape) and
+                     ``velocity`` [m/s] (Phi d eta/dt, d eta/dt by finite differences in
+                     time of the recorded eta: second-order central inside, one-sided at
+                     the ends), and cell data ``von_mises`` [Pa] (peak von Mises stress of
+                     each element, ``ReducedStructure.stresses(eta).sigma_vm``).
+rope_NNNNN.vtu       the rope nodes at their actual positions [m] (top first) joined by
+                     line cells (one per rope element: a polyline), with point data
+                     ``displacement`` [m] (from the node's position at the first output,
+                     nodes matched from the hook end since remeshing happens at the top;
+                     NaN for a node created since) and ``velocity`` [m/s] (finite
+                     differences in time of the same node's positions).
+
+crane.pvd lists them as a collection: one DataSet per file with its ``timestep`` [s]
+and ``part`` (0 structure, 1 rope), so ParaView shows both as one animated multiblock.
+"""
+
+from __future__ import annotations
+
+import pathlib
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+PVD_NAME = "crane.pvd"
+
+
+def _pvd(entries) -> str:
+    """The .pvd XML for entries (timestep, part, file name)."""
+    lines = ['<?xml version="1.0"?>',
+             '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
+             "  <Collection>"]
+    for t, part, name in entries:
+        lines.append(f'    <DataSet timestep="{t:.9g}" group="" part="{part}" file={quoteattr(name)}/>')
+    lines += ["  </Collection>", "</VTKFile>", ""]
+    return "\n".join(lines)
+
+
+def export_vtk(folder, every: int = 1, out_dir=None, results=None) -> pathlib.Path:
+    """Write the ParaView time series of a results folder; returns the .pvd path.
+
+    every: export every N-th output time (the last one always included).
+    out_dir: target folder (default folder/paraview); old .vtu/.pvd files there are removed.
+    ResultsError (cranedyn.viz.data) if the folder is missing or unreadable."""
+    import meshio
+
+    from ..viz.data import load_results
+
+    if int(every) < 1:
+        raise ValueError(f"every = {every}: must be a positive integer")
+    r = results if results is not None else load_results(folder)
+    out = pathlib.Path(out_dir) if out_dir is not None else r.folder / "paraview"
+    out.mkdir(parents=True, exist_ok=True)
+    for old in list(out.glob("structure_*.vtu")) + list(out.glob("rope_*.vtu")) + [out / PVD_NAME]:
+        if old.exists():
+            old.unlink()
+    t = r.time
+    idx = list(range(0, len(t), int(every)))
+    if idx[-1] != len(t) - 1:
+        idx.append(len(t) - 1)
+    st = r.structure
+    entries = []
+    if st is not None:
+        X = np.asarray(st.model.nodes, float)
+        cells = [("line", np.asarray(st.model.elements, int))]
+    for i in idx:
+        if st is not None:
+            name = f"structure_{i:05d}.vtu"
+            meshio.Mesh(X, cells,
+                        point_data={"displacement": r.node_displacements(i),
+                                    "velocity": r.node_velocities(i)},
+                        cell_data={"von_mises": [r.von_mises(i)]}).write(out / name)
+            entries.append((t[i], 0, name))
+        pos, disp, vel = r.rope_fields(i)
+        n = len(pos)
+        seg = np.column_stack([np.arange(n - 1), np.arange(1, n)]) if n > 1 else np.zeros((0, 2), int)
+        name = f"rope_{i:05d}.vtu"
+        meshio.Mesh(pos, [("line", seg)], point_data={"displacement": disp, "velocity": vel}).write(out / name)
+        entries.append((t[i], 1, name))
+    pvd = out / PVD_NAME
+    pvd.write_text(_pvd(entries))
+    return pvd
+
+
+def read_pvd(path) -> list[tuple[float, int, str]]:
+    """(timestep, part, file) of each DataSet of a .pvd file."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(path).getroot()
+    return [(float(d.get("timestep")), int(d.get("part", 0)), d.get("file"))
+            for d in root.iter("DataSet")]

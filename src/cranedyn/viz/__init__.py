@@ -1,0 +1,71 @@
+"""Figures and animations of crane results (``cranedyn plot``), Agg backend.
+
+``plot_results(folder)`` reads a ``cranedyn run`` output folder and writes PNG figures
+into ``folder/figures``; see docs/outputs.md for the list.
+"""
+
+from __future__ import annotations
+
+import pathlib
+
+from .data import ResultsError, Results, load_results
+
+__all__ = ["plot_results", "load_results", "Results", "ResultsError", "FIGURES"]
+
+# file stems of the figures, in the order written (structure ones skipped for a rigid track)
+FIGURES = ["payload_path_xz", "payload_xz_time", "payload_height", "rope_length_elements",
+           "rope_tension", "cab_dx", "jib_tip_dz", "von_mises_history", "energies",
+           "snapshots", "von_mises_field"]
+STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_field"}
+
+
+def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120,
+                 scale: float | None = None, snapshots: int = 6, max_frames: int = 120,
+                 notes: list | None = None) -> list[pathlib.Path]:
+    """Write the figures of a results folder into folder/figures; returns the paths written.
+
+    animate: also an animation (figures/animation.gif; PNG frames without pillow).
+    scale: structure displacement scale of the crane pictures (default: automatic).
+    notes: a list to which messages about skipped figures are appended.
+    ResultsError if the folder is missing or unreadable."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import figures as F
+    from . import snapshots as S
+
+    r = load_results(folder)
+    notes = r.notes if notes is None else notes
+    out = r.folder / "figures"
+    out.mkdir(parents=True, exist_ok=True)
+    if r.has_structure:
+        r.structure  # noqa: B018 - rebuild now so that a bad scenario.toml fails early and clearly
+    else:
+        notes.append("rigid-track run: no structure, so cab_dx, jib_tip_dz, von_mises_history "
+                     "and von_mises_field are skipped (snapshots show the track line)")
+    written = []
+
+    def save(stem, fig):
+        if fig is None:
+            return
+        p = out / f"{stem}.{fmt}"
+        fig.savefig(p, dpi=dpi)
+        plt.close(fig)
+        written.append(p)
+
+    for stem, fn in F.SERIES_FIGURES.items():
+        save(stem, fn(r))
+    fig, used = S.snapshot_sheet(r, snapshots, scale)
+    save("snapshots", fig)
+    fig, _ = S.von_mises_field(r, scale if scale is not None else used if r.has_structure else None)
+    save("von_mises_field", fig)
+    if animate:
+        from .animate import animate as _animate, have_pillow
+
+        if not have_pillow():
+            notes.append("pillow is not installed: the animation is written as PNG frames "
+                         "in figures/frames/ instead of a GIF")
+        written += _animate(r, out, max_frames=max_frames, scale=scale)
+    return written

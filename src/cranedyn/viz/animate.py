@@ -1,0 +1,99 @@
+"""Animation of the crane and rope in the x-z plane: a GIF (matplotlib PillowWriter),
+or, without pillow, a numbered PNG frame sequence."""
+
+from __future__ import annotations
+
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import Normalize  # noqa: E402
+
+from .data import Results  # noqa: E402
+from .snapshots import DISP_CMAP, _segments, auto_scale, draw_crane  # noqa: E402
+
+
+def have_pillow() -> bool:
+    try:
+        import PIL  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def frame_indices(r: Results, max_frames: int) -> list[int]:
+    nt = len(r.time)
+    stride = max(1, int(np.ceil(nt / max(1, max_frames))))
+    idx = list(range(0, nt, stride))
+    if idx[-1] != nt - 1:
+        idx.append(nt - 1)
+    return idx
+
+
+def animate(r: Results, out: pathlib.Path, max_frames: int = 120, scale: float | None = None,
+            dpi: int = 80) -> list[pathlib.Path]:
+    """Write out/animation.gif (or out/frames/frame_NNNN.png without pillow); returns the paths."""
+    idx = frame_indices(r, max_frames)
+    if r.structure is not None and scale is None:
+        scale = auto_scale(r, idx[:: max(1, len(idx) // 10)])
+    scale = 1.0 if scale is None else scale
+    norm = None
+    if r.structure is not None:
+        umax = max(float(np.linalg.norm(r.node_displacements(i), axis=1).max()) for i in idx)
+        norm = Normalize(0.0, umax if umax > 0 else 1.0)
+    fig, ax = plt.subplots(figsize=(8.0, 6.0), constrained_layout=True)
+    lc = draw_crane(ax, r, idx[0], scale, norm, trace=False)
+    ideal, = ax.plot(r.series("ideal_x"), r.series("ideal_z"), color="0.5", ls="--", lw=0.8)
+    trace, = ax.plot([], [], color="C3", lw=0.8)
+    rope_line, hook, top = ax.lines[-3], ax.lines[-2], ax.lines[-1]
+    if lc is not None:
+        fig.colorbar(lc, ax=ax, shrink=0.8).set_label(f"structure displacement |u| [m]\nfrom {r.reference_state}")
+        what = f"structure displacements x {scale:g}, rope true scale"
+    else:
+        what = "rigid track, rope true scale"
+    title = ax.set_title("")
+    t = r.time
+    px, pz = r.series("payload_x"), r.series("payload_z")
+
+    def update(i):
+        if lc is not None:
+            un = np.linalg.norm(r.node_displacements(i), axis=1)
+            e = r.structure.model.elements
+            v = 0.5 * (un[e[:, 0]] + un[e[:, 1]])
+            order = np.argsort(v)
+            lc.set_segments(_segments(r, i, scale)[order])
+            lc.set_array(v[order])
+        rope = r.rope(i)
+        rope_line.set_data(rope[:, 0], rope[:, 2])
+        hook.set_data([rope[-1, 0]], [rope[-1, 2]])
+        top.set_data([rope[0, 0]], [rope[0, 2]])
+        trace.set_data(px[: i + 1], pz[: i + 1])
+        title.set_text(f"{r.name}: t = {t[i]:.2f} s ({what})")
+
+    dt = (t[idx[1]] - t[idx[0]]) if len(idx) > 1 else 0.1
+    fps = float(min(20.0, max(1.0, 1.0 / dt)))
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    if have_pillow():
+        from matplotlib.animation import PillowWriter
+
+        gif = out / "animation.gif"
+        writer = PillowWriter(fps=fps)
+        with writer.saving(fig, str(gif), dpi):
+            for i in idx:
+                update(i)
+                writer.grab_frame()
+        paths.append(gif)
+    else:
+        frames = out / "frames"
+        frames.mkdir(exist_ok=True)
+        for k, i in enumerate(idx):
+            update(i)
+            p = frames / f"frame_{k:04d}.png"
+            fig.savefig(p, dpi=dpi)
+            paths.append(p)
+    plt.close(fig)
+    return paths

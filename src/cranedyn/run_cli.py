@@ -12,7 +12,8 @@ def add_parser(sub) -> None:
         "run",
         help="run a crane scenario (default: the built-in paper-straight T8063 case)",
         description="Run a scenario file or a built-in scenario and write results.nc, "
-        "timeseries.csv, summary.json and scenario.toml into --out.\n\n"
+        "timeseries.csv, summary.json and scenario.toml into --out, then the figures into "
+        "--out/figures (as `cranedyn plot` does) unless --no-plots.\n\n"
         "examples:\n  cranedyn run                          # paper-straight, into results/\n"
         "  cranedyn run paper-curve --out curve\n  cranedyn run my_case.toml --out my_case",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -24,6 +25,8 @@ def add_parser(sub) -> None:
                    help="stop early at this time [s] (0 < t <= scenario.t_end)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-cache", action="store_true", help="rebuild the structure's modes")
+    p.add_argument("--no-plots", action="store_true", help="write no figures (see `cranedyn plot`)")
+    p.add_argument("--animate", action="store_true", help="also an animation (figures/animation.gif)")
     p.set_defaults(func=_run)
 
 
@@ -60,11 +63,13 @@ def _run(args) -> int:
         from tqdm import tqdm
 
         bar = tqdm(total=t_stop, unit="s", desc=scenario.scenario.name,
-                   bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.2f}/{total:.1f} s {postfix}")
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.2f}/{total:.1f} s{postfix}")
 
-        def progress(t, t_end, n_el, wall):
-            bar.n = t
-            bar.set_postfix_str(f"rope elements {n_el}, real-time factor {t / max(wall, 1e-9):.2f}")
+        def progress(p):
+            bar.set_postfix_str(f"steps {p.steps}, Newton {p.newton_iterations}, "
+                                f"rope elements {p.rope_elements}, real time x{p.real_time_factor:.1f}",
+                                refresh=False)
+            bar.update(p.t - bar.n)  # redraws at most every bar.mininterval
 
     outcome = run_scenario(scenario, args.out, progress if bar else None, use_cache=not args.no_cache,
                            t_stop=t_stop)
@@ -80,4 +85,24 @@ def _run(args) -> int:
     print(f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "
           f"{s['real_time_factor']:.2f}, remeshes {s['remeshes']}")
     print(f"  results in            {pathlib.Path(args.out).resolve()}")
-    return 0 if outcome.status == "completed" else 1
+    if "paraview" in outcome.files:
+        print(f"  ParaView series       {outcome.files['paraview'].resolve()}")
+    if outcome.status != "completed":
+        print(f"cranedyn run: the results up to t = {s['t_end_reached_s']:.3f} s are written and "
+              f"readable; the run did not finish ({outcome.status})", file=sys.stderr)
+    if not args.no_plots:
+        _plots(args)
+    return {"completed": 0, "interrupted": 130}.get(outcome.status, 1)
+
+
+def _plots(args) -> None:
+    """The figures of the run; a plotting problem is reported but never loses the results."""
+    from .viz import ResultsError, plot_results
+
+    try:
+        paths = plot_results(args.out, animate=args.animate)
+    except (ResultsError, ValueError, OSError) as err:
+        print(f"cranedyn run: warning: no figures ({err}); the results are unaffected", file=sys.stderr)
+        return
+    if paths:
+        print(f"  figures in            {paths[0].parent.resolve()} ({len(paths)} files)")

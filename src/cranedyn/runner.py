@@ -14,12 +14,30 @@ import pathlib
 import time
 from dataclasses import dataclass
 
+from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
 from .io.crane_results import Recorder, write_results
 from .scenario import Scenario, scenario_to_toml
 from .scenario.build import build
 from .system.crane import CraneModel
 from .system.simulation import run, static_start
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where a run stands, passed to the progress callback at every output."""
+
+    t: float  # simulated time reached [s]
+    t_end: float  # end time of the run [s]
+    steps: int  # time steps taken (a halved step counts once)
+    newton_iterations: int  # Newton iterations so far
+    rope_elements: int  # current number of rope elements
+    wall: float  # wall time since the start of integration [s]
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return self.t / self.wall if self.wall > 0 else math.inf
 
 
 @dataclass
@@ -38,8 +56,8 @@ def _motion_end(setup) -> float:
 
 def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = True,
                  t_stop: float | None = None) -> RunOutcome:
-    """Run a scenario to its end time (or t_stop [s], earlier); progress(t, t_end,
-    n_elements, wall) is called at every output."""
+    """Run a scenario to its end time (or t_stop [s], earlier); progress(Progress) is
+    called at every output."""
     t_setup = time.perf_counter()
     setup = build(scenario, use_cache=use_cache)
     model = CraneModel(setup.parts, setup.mesh)
@@ -49,17 +67,19 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
     t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
     every = max(1, int(round(scenario.output.every / sv.dt)))
     recorder = Recorder(setup.path)
+    stats = StepStats()
     t_run = time.perf_counter()
 
     def on_output(m, s, work):
         recorder(m, s, work)
         if progress:
-            progress(s.t, t_end, m.mesh.n_elements, time.perf_counter() - t_run)
+            progress(Progress(s.t, t_end, stats.steps, stats.newton_iterations, m.mesh.n_elements,
+                              time.perf_counter() - t_run))
 
     status, message, result = "completed", "", None
     try:
         result = run(setup.parts, setup.mesh, t_end, sv.dt, setup.scheme, every, setup.options,
-                     sv.max_step_halvings, state=state0, on_output=on_output)
+                     sv.max_step_halvings, state=state0, on_output=on_output, stats=stats)
     except ConvergenceError as err:
         status, message = "solver-failure", str(err)
         result = getattr(err, "run", None)
@@ -71,9 +91,9 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
         "status": status,
         "message": message,
         "scenario": scenario.scenario.name,
-        "cranedyn_steps": result.stats.steps if result and status == "completed" else None,
-        "newton_iterations": result.stats.newton_iterations if result and status == "completed" else None,
-        "step_halvings": result.stats.step_halvings if result and status == "completed" else None,
+        "cranedyn_steps": stats.steps,
+        "newton_iterations": stats.newton_iterations,
+        "step_halvings": stats.step_halvings,
         "remeshes": len(result.events) if result else None,
         "max_remesh_energy_jump_J": max((abs(e.energy_jump) for e in result.events), default=0.0) if result else None,
         "wall_time_s": wall,
@@ -87,4 +107,10 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
     summary = recorder.summary(_motion_end(setup), extra)
     files = write_results(pathlib.Path(out_dir), recorder, summary, scenario_to_toml(scenario, inline_tables=True),
                           attrs={"scenario": scenario.scenario.name, "status": status})
+    if scenario.output.paraview and recorder.rows:
+        from .io.vtk import export_vtk
+
+        o = scenario.output
+        every = 1 if o.paraview_every is None else max(1, int(round(o.paraview_every / o.every)))
+        files["paraview"] = export_vtk(out_dir, every=every)
     return RunOutcome(status, summary, files, message)

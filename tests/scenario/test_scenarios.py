@@ -327,7 +327,7 @@ def test_cli(capsys, tmp_path):
 
 def test_no_silent_coercion():
     _one(STRAIGHT.replace("radius = 0.01", 'radius = "0.01"'), "rope.radius", "valid number")
-    _one(STRAIGHT.replace("netcdf = true", 'netcdf = "yes"'), "output.netcdf", "boolean")
+    _one(STRAIGHT.replace("paraview = false", 'paraview = "no"'), "output.paraview", "boolean")
     s = load_scenario_text(STRAIGHT.replace("t_end = 45.0", "t_end = 45"), ".")
     assert s.scenario.t_end == 45.0          # an integer is a valid float
 

@@ -185,7 +185,8 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
 def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
              scheme: AlphaScheme | None = None, options: NewtonOptions = NewtonOptions(),
              output_every: int = 1, max_halvings: int = 6, on_output=None,
-             solve=sparse_lu_solve, after_step=None):
+             solve=sparse_lu_solve, after_step=None, stats: StepStats | None = None,
+             keep_outputs: bool = True):
     """Integrate from state.t to t_end [s] with fixed step h [s] (the last step is
     shortened if t_end is not a whole number of steps away).
 
@@ -194,7 +195,11 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     on_output(system, state) is called at the start and every ``output_every`` steps.
     after_step(system, state) -> (system, state), if given, runs after every step and
     may replace both (remeshing: a new model with the state mapped onto it).
-    Returns (list of output states, final state, StepStats).
+    ``stats``, if given, is updated in place as the steps go (progress reports, and the
+    counts survive an exception).
+    Returns (list of output states, final state, StepStats); with keep_outputs=False
+    the list holds the last output state only (bounded memory for long runs that
+    consume their outputs through on_output).
     """
     if not (h > 0 and np.isfinite(h)):
         raise ValueError(f"time step = {h!r}: must be > 0 [s]")
@@ -203,7 +208,7 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     if not (isinstance(output_every, int) and output_every >= 1):
         raise ValueError(f"output_every = {output_every!r}: must be an integer >= 1")
     scheme = scheme or generalized_alpha()
-    stats = StepStats()
+    stats = StepStats() if stats is None else stats
     outputs = [state]
     if on_output:
         on_output(system, state)
@@ -236,7 +241,10 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
         if after_step is not None:
             system, state = after_step(system, state)
         if k % output_every == 0 or k == n_steps:
-            outputs.append(state)
+            if keep_outputs:
+                outputs.append(state)
+            else:
+                outputs[-1] = state
             if on_output:
                 on_output(system, state)
     return outputs, state, stats

@@ -67,8 +67,7 @@ max_step_halvings = 6
 
 [output]
 every = 0.05               # s
-netcdf = true
-paraview = false
+paraview = false           # true: also paraview/crane.pvd (as `cranedyn export --vtk`)
 """
 
 _TOML = {

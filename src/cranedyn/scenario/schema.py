@@ -314,10 +314,12 @@ class SolverSection(_Section):
 
 class OutputSection(_Section):
     every: float = F(0.05, "Output interval", "s", ">= solver.dt and <= t_end", gt=0)
-    netcdf: bool = F(True, "Write results.nc", allowed="true/false")
-    paraview: bool = F(False, "Write ParaView (VTU/PVD) snapshots", allowed="true/false")
-    paraview_every: Optional[float] = F(None, "ParaView snapshot interval (none: every)",
-                                        "s", ">= solver.dt", gt=0)
+    # results.nc is always written: plots, exports and reruns read it
+    paraview: bool = F(False, "Also write the ParaView series (paraview/crane.pvd) at the end",
+                       allowed="true/false")
+    paraview_every: Optional[float] = F(None, "ParaView snapshot interval, rounded to a multiple "
+                                        "of output.every (none: every output)",
+                                        "s", ">= output.every", gt=0)
 
 
 # --------------------------------------------------------------------------------------
@@ -552,9 +554,9 @@ def check_scenario(s: Scenario) -> list[str]:
     if o.every < dt * (1 - 1e-9) or o.every > t_end:
         errors.append(f"output.every: {_fmt(o.every, 's')}; allowed: solver.dt "
                       f"({_fmt(dt, 's')}) <= every <= t_end ({_fmt(t_end, 's')})")
-    if o.paraview_every is not None and o.paraview_every < dt * (1 - 1e-9):
+    if o.paraview_every is not None and o.paraview_every < o.every * (1 - 1e-9):
         errors.append(f"output.paraview_every: {_fmt(o.paraview_every, 's')}; allowed: "
-                      f">= solver.dt ({_fmt(dt, 's')})")
+                      f">= output.every ({_fmt(o.every, 's')})")
     return errors
 
 

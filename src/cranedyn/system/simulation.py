@@ -131,12 +131,19 @@ class CraneRun:
 
 def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: AlphaScheme,
         output_every: int = 1, options: NewtonOptions = NewtonOptions(), max_halvings: int = 6,
-        state: State | None = None, on_output=None) -> CraneRun:
+        state: State | None = None, on_output=None, stats: StepStats | None = None,
+        keep_states: bool | None = None) -> CraneRun:
     """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s].
 
     on_output(model, state, work) is called at every output with the cumulative work
     of the drives [J]. A ConvergenceError keeps what was recorded in ``err.run``.
+    ``stats`` (a StepStats), if given, is updated live: steps and Newton iterations so far.
+    keep_states: keep every output (model, state) and work dict in the CraneRun;
+    default: only when there is no on_output (a run that streams its outputs keeps
+    the last one only, so its memory does not grow with the simulated time).
     """
+    keep = on_output is None if keep_states is None else bool(keep_states)
+    stats = StepStats() if stats is None else stats
     model = CraneModel(parts, mesh)
     if state is None:
         state = static_start(model, 0.0, options=options)
@@ -145,6 +152,9 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
     meter.start(model, state)
 
     def record(m, s):
+        if not keep:
+            recorded.clear()
+            work.clear()
         recorded.append((m, s))
         work.append(dict(meter.work))
         if on_output:
@@ -158,9 +168,10 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
 
     try:
         _, final, stats = simulate(model, state, t_end, dt, scheme, options, output_every,
-                                   max_halvings, on_output=record, after_step=after_step)
+                                   max_halvings, on_output=record, after_step=after_step,
+                                   stats=stats, keep_outputs=keep)
     except ConvergenceError as err:
-        err.run = CraneRun(recorded, remesher.events, StepStats(), work, recorded[-1][0],
+        err.run = CraneRun(recorded, remesher.events, stats, work, recorded[-1][0],
                            recorded[-1][1])
         raise
     return CraneRun(recorded, remesher.events, stats, work, recorded[-1][0], final)

@@ -5,6 +5,11 @@
   (redirect it to a file to start a scenario of your own);
 * ``cranedyn scenarios check FILE``: validate a scenario file; prints a summary of the
   motion, or every problem found (exit status 2).
+
+examples:
+  cranedyn scenarios
+  cranedyn scenarios show paper-straight > my_case.toml
+  cranedyn scenarios check my_case.toml && cranedyn run my_case.toml --out my_case
 """
 
 from __future__ import annotations

@@ -12,11 +12,21 @@ def cranedyn(*args, cwd=None):
                           text=True, cwd=cwd, timeout=600)
 
 
-@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["demo", "--help"], ["structure", "--help"]])
-def test_help(args):
-    r = cranedyn(*args)
+COMMANDS = ["run", "demo", "scenarios", "structure", "verify", "plot", "export", "compare"]
+
+
+def test_help_lists_every_command():
+    r = cranedyn("--help")
     assert r.returncode == 0, r.stderr
-    assert "usage:" in r.stdout
+    for c in COMMANDS:
+        assert f"    {c}" in r.stdout, c
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_with_examples(command):
+    r = cranedyn(command, "--help")
+    assert r.returncode == 0, r.stderr
+    assert "usage:" in r.stdout and "example" in r.stdout.lower()
 
 
 def test_demo_writes_results(tmp_path):

@@ -21,6 +21,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     from . import run_cli, verify_cli, viz_cli
     from .cable import cli as cable_cli
+    from .control import cli as control_cli
     from .scenario import cli as scenario_cli
     from .structure import cli as structure_cli
 
@@ -30,6 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     structure_cli.add_parser(sub)
     verify_cli.add_parser(sub)
     viz_cli.add_parser(sub)
+    control_cli.add_parser(sub)
     return parser
 
 

@@ -1,0 +1,102 @@
+"""``cranedyn compare``: several controllers on one scenario, a table and overlay plots.
+
+Register it with ``add_parser(sub)`` (as ``cranedyn.cli`` does for the other rooms).
+A bad scenario, controller or model name is a one-line error and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import pathlib
+import sys
+
+__all__ = ["add_parser"]
+
+_BASELINE_NAMES = ("open-loop", "zv", "zvd", "smoother", "lowpass", "pd", "lqr")
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "compare",
+        help="run several controllers on one scenario; table + overlay plots",
+        description="Run controllers in closed loop on one scenario, on the flexible crane "
+        "(ALE-ANCF rope on the scenario's structure) and on the rigid reference pendulum "
+        "(same geometry), and write OUT/<model>/<controller>/{summary.json,timeseries.csv}, "
+        "OUT/comparison.{md,csv,json} (every metric of every run and the flexible - rigid "
+        "differences) and the overlay plots OUT/{sway,payload,trolley_speed,residual_sway}.png "
+        "(see docs/control.md). Controllers: " + ", ".join(_BASELINE_NAMES) + ".\n\n"
+        "examples:\n"
+        "  cranedyn compare paper-straight --out cmp\n"
+        "  cranedyn compare paper-curve --controllers open-loop,zv,zvd,lqr --models rigid\n"
+        "  cranedyn compare paper-straight --rigid-structure --element-length 6 --dt 0.05 "
+        "--out cmp-fast   # quick look\n"
+        "  cranedyn compare my-case.toml --period 0.05 --t-end 90",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("scenario", nargs="?", default="paper-straight",
+                   help="built-in scenario name or TOML file (default: paper-straight)")
+    p.add_argument("--out", default="compare-out", metavar="DIR",
+                   help="output folder (default: compare-out)")
+    p.add_argument("--controllers", default="open-loop,zv,zvd,smoother,pd,lqr",
+                   help="comma-separated baselines (default: open-loop,zv,zvd,smoother,pd,lqr)")
+    p.add_argument("--models", default="flexible,rigid",
+                   help="comma-separated plants: flexible, rigid (default: both)")
+    p.add_argument("--period", type=float, default=0.1, help="control period [s] (default: 0.1)")
+    p.add_argument("--t-end", default="auto",
+                   help="simulated time [s]; 'auto' (default): motion end + 3 sway periods, "
+                   "at least the scenario's t_end; 'scenario': the scenario's t_end")
+    p.add_argument("--rigid-structure", action="store_true",
+                   help="rigid straight track instead of the T8063 structure (faster)")
+    p.add_argument("--element-length", type=float, metavar="LS",
+                   help="rope element length Ls [m] (coarser = faster)")
+    p.add_argument("--dt", type=float, help="integrator time step [s] (default: the scenario's)")
+    p.add_argument("--no-plots", action="store_true", help="tables only")
+    p.set_defaults(func=_compare)
+
+
+def _fail(msg: str) -> int:
+    print(f"cranedyn compare: error: {msg}", file=sys.stderr)
+    return 2
+
+
+def _compare(args) -> int:
+    from ..scenario import ScenarioError
+    from .compare import BASELINES, compare
+
+    names = [n.strip() for n in args.controllers.split(",") if n.strip()]
+    bad = [n for n in names if n not in BASELINES]
+    if not names or bad:
+        return _fail(f"unknown controller(s) {bad or names}; available: {', '.join(BASELINES)}")
+    models = tuple(m.strip() for m in args.models.split(",") if m.strip())
+    badm = [m for m in models if m not in ("flexible", "rigid")]
+    if not models or badm:
+        return _fail(f"unknown model(s) {badm or list(models)}; available: flexible, rigid")
+    if not (args.period > 0 and math.isfinite(args.period)):
+        return _fail(f"--period = {args.period}: must be > 0 [s]")
+    if args.t_end == "auto":
+        t_end = "auto"
+    elif args.t_end == "scenario":
+        t_end = None
+    else:
+        try:
+            t_end = float(args.t_end)
+        except ValueError:
+            return _fail(f"--t-end = {args.t_end!r}: a time in s, 'auto' or 'scenario'")
+        if not t_end > 0:
+            return _fail(f"--t-end = {t_end}: must be > 0 [s]")
+    ov = {}
+    if args.rigid_structure:
+        ov["structure.model"] = "rigid"
+    if args.element_length:
+        ov["rope.element_length"] = args.element_length
+    if args.dt:
+        ov["solver.dt"] = args.dt
+    try:
+        compare(args.scenario, {n: BASELINES[n] for n in names}, args.out, models, args.period,
+                ov, plots=not args.no_plots, t_end=t_end)
+    except (ScenarioError, FileNotFoundError, ValueError) as err:
+        return _fail(" ".join(str(err).split()) or repr(err))
+    print((pathlib.Path(args.out) / "comparison.md").read_text(), end="")
+    print(f"cranedyn compare: results in {args.out}")
+    return 0

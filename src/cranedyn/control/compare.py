@@ -1,0 +1,170 @@
+"""Run several controllers on one scenario, on the flexible crane and the rigid
+reference, and write a table and overlay plots.
+
+Command line: ``cranedyn compare`` (:mod:`cranedyn.control.cli`; also
+``python -m cranedyn.control.compare``)::
+
+    cranedyn compare paper-straight --out compare-out \\
+        [--controllers open-loop,zv,zvd,smoother,pd,lqr] [--models flexible,rigid] \\
+        [--period 0.1] [--rigid-structure] [--element-length 3] [--dt 0.05] [--t-end auto]
+
+Writes ``<out>/<model>/<controller>/{summary.json,timeseries.csv}``,
+``<out>/comparison.{json,csv,md}`` (every metric of every run, plus flexible - rigid
+differences) and the plots ``sway.png``, ``payload.png``, ``trolley_speed.png``,
+``residual_sway.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+
+import numpy as np
+
+from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
+from .loop import ClosedLoop, _jsonable
+from .metrics import METRIC_KEYS, compare_summaries
+from .shapers import InputShaper, Smoother
+
+__all__ = ["BASELINES", "compare", "main"]
+
+BASELINES = {
+    "open-loop": OpenLoop,
+    "zv": lambda: InputShaper("ZV"),
+    "zvd": lambda: InputShaper("ZVD"),
+    "smoother": Smoother,
+    "lowpass": lambda: Smoother("lowpass"),
+    "pd": PDSwayDamping,
+    "lqr": LQRSwayDamping,
+}
+
+TABLE_KEYS = ("tracking_rmse", "peak_sway_deg", "residual_sway_deg", "settling_time",
+              "final_position_error", "effort", "peak_tip_deflection", "peak_stress")
+
+
+def compare(scenario, controllers=None, out_dir="compare-out", models=("flexible", "rigid"),
+            period: float = 0.1, overrides=None, plots: bool = True, t_end="auto",
+            **loop_kw) -> dict:
+    """Run each controller (name -> factory returning a fresh controller; default
+    :data:`BASELINES`) on each model; returns {model: {name: LoopResult}} and writes the
+    files listed in the module docstring. ``t_end``: simulated time [s]; 'auto': the
+    motion end plus three sway periods (:meth:`ClosedLoop.settle_t_end`), or the
+    scenario's t_end if later; None: the scenario's t_end."""
+    controllers = controllers or BASELINES
+    out = pathlib.Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    results: dict = {}
+    for model in models:
+        loop = ClosedLoop.from_scenario(scenario, period, model, overrides, **loop_kw)
+        if t_end == "auto":
+            loop.set_t_end(loop.settle_t_end())
+        elif t_end is not None:
+            loop.set_t_end(float(t_end))
+        results[model] = {}
+        for name, factory in controllers.items():
+            ctrl = factory()
+            res = loop.run(ctrl)
+            res.name = name
+            res.summary["controller"] = name
+            res.write(out / model / name)
+            results[model][name] = res
+    rows = [res.summary for m in results.values() for res in m.values()]
+    diffs = {}
+    if "flexible" in results and "rigid" in results:
+        for name in results["flexible"]:
+            if name in results["rigid"]:
+                diffs[name] = compare_summaries(results["rigid"][name].summary,
+                                                results["flexible"][name].summary)
+    (out / "comparison.json").write_text(json.dumps(
+        _jsonable({"runs": rows, "flexible_minus_rigid": diffs}), indent=2) + "\n")
+    _write_tables(out, rows, diffs)
+    if plots:
+        _plots(out, results)
+    return results
+
+
+def _fmt(v):
+    if isinstance(v, (int, float, np.floating)):
+        v = float(v)
+        return "nan" if not math.isfinite(v) else f"{v:.4g}"
+    return str(v)
+
+
+def _write_tables(out, rows, diffs):
+    head = ["controller", "plant"] + list(TABLE_KEYS)
+    lines = [",".join(head)] + [",".join(_fmt(r.get(k, math.nan)) for k in head) for r in rows]
+    (out / "comparison.csv").write_text("\n".join(lines) + "\n")
+    md = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    md += ["| " + " | ".join(_fmt(r.get(k, math.nan)) for k in head) + " |" for r in rows]
+    if diffs:
+        keys = [k for k in TABLE_KEYS if k in METRIC_KEYS]
+        md += ["", "Flexible minus rigid:", "", "| controller | " + " | ".join(keys) + " |",
+               "|" + "---|" * (len(keys) + 1)]
+        md += ["| " + name + " | " + " | ".join(_fmt(d.get(k, math.nan)) for k in keys) + " |"
+               for name, d in diffs.items()]
+    (out / "comparison.md").write_text("\n".join(md) + "\n")
+
+
+def _plots(out, results):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    styles = {"flexible": "-", "rigid": "--"}
+    names = list(next(iter(results.values())))
+    colors = {n: f"C{i}" for i, n in enumerate(names)}
+
+    def overlay(fname, key_fn, ylabel):
+        fig, ax = plt.subplots(figsize=(9, 4.5))
+        for model, runs in results.items():
+            for name, res in runs.items():
+                ax.plot(res["t"], key_fn(res), styles.get(model, ":"), color=colors[name],
+                        lw=1.2, label=f"{name} ({model})")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+        fig.tight_layout()
+        fig.savefig(out / fname, dpi=110)
+        plt.close(fig)
+
+    overlay("sway.png", lambda r: np.degrees(r["sway_angle"]), "sway angle [deg]")
+    overlay("trolley_speed.png", lambda r: r["trolley_speed"], "trolley speed [m/s]")
+
+    def track_err(r):
+        p = r.info.path
+        t = np.minimum(r["t"], p.t_end) if math.isfinite(p.t_end) else r["t"]
+        ideal = p.sample(t)[0]
+        return np.hypot(r["payload_x"] - ideal[:, 0], r["payload_z"] - ideal[:, 1])
+
+    overlay("payload.png", track_err, "payload distance from the ideal path [m]")
+    fig, ax = plt.subplots(figsize=(8, 4))
+    w = 0.8 / max(1, len(results))
+    for i, (model, runs) in enumerate(results.items()):
+        vals = [runs[n].summary.get("residual_sway_deg", math.nan) for n in names]
+        ax.bar(np.arange(len(names)) + i * w, vals, w, label=model)
+    ax.set_xticks(np.arange(len(names)) + 0.5 * w * (len(results) - 1))
+    ax.set_xticklabels(names)
+    ax.set_ylabel("residual sway [deg]")
+    ax.set_yscale("log")
+    ax.legend()
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    fig.savefig(out / "residual_sway.png", dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    """``python -m cranedyn.control.compare ...``: the same as ``cranedyn compare ...``."""
+    import argparse as _ap
+    from .cli import add_parser
+    parser = _ap.ArgumentParser(prog="python -m cranedyn.control")
+    sub = parser.add_subparsers(dest="command")
+    add_parser(sub)
+    args = parser.parse_args(["compare", *(argv if argv is not None else __import__("sys").argv[1:])])
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

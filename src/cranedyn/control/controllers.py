@@ -1,0 +1,165 @@
+"""Controllers: any callable ``controller(t, measurements) -> command``; or subclass
+:class:`Controller` to be told about the crane (``reset(info)``) before a run.
+
+Commands: a dict with any of ``trolley_speed`` [m/s] / ``trolley_accel`` [m/s^2] and
+``hoist_speed`` [m/s] / ``hoist_accel`` [m/s^2] (hoist: rate of the free rope length,
+positive lowers the hook), or a tuple ``(trolley_speed, hoist_speed)``.
+
+Baselines here: :class:`OpenLoop` (the scenario's own motion laws as a controller),
+:class:`LQRSwayDamping` (gain-scheduled LQR on the linearised pendulum, rope angle
+feedback) and :class:`PDSwayDamping`. Input shapers and command smoothers, which wrap
+another controller, are in :mod:`cranedyn.control.shapers`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import solve_continuous_are
+
+
+__all__ = ["Controller", "FunctionController", "OpenLoop", "LQRSwayDamping", "PDSwayDamping",
+           "lqr_gain", "as_controller"]
+
+
+class Controller:
+    """Base class. ``reset(info)`` is called before a run with a :class:`LoopInfo`
+    (period, limits, the scenario's reference laws, masses, g); ``__call__(t, m)``
+    returns the command for the period starting at t."""
+
+    name = "controller"
+
+    def reset(self, info) -> None:
+        self.info = info
+
+    def __call__(self, t: float, m) -> dict:  # pragma: no cover
+        raise NotImplementedError
+
+
+class FunctionController(Controller):
+    """Wrap a plain function ``fn(t, measurements) -> command``."""
+
+    def __init__(self, fn, name: str | None = None):
+        self.fn = fn
+        self.name = name or getattr(fn, "__name__", "function")
+
+    def __call__(self, t, m):
+        return self.fn(t, m)
+
+
+def as_controller(c) -> Controller:
+    return c if isinstance(c, Controller) else FunctionController(c)
+
+
+class _Reference:
+    """Feed-forward from the scenario's laws: the constant acceleration over the period
+    [t, t+T] that brings the speed from v_ref(t) to v_ref(t+T) (exact speeds at the
+    control instants; positions to O(jerk T^3) per period)."""
+
+    def ref(self, law, t):
+        T = self.info.period
+        x, v, _ = law(t)
+        v1 = law(t + T)[1]
+        return x, v, (v1 - v) / T
+
+
+class OpenLoop(Controller, _Reference):
+    """The scenario's open-loop motion (trolley law and rope-length law) as accelerations."""
+
+    name = "open-loop"
+
+    def __call__(self, t, m):
+        return {"trolley_accel": self.ref(self.info.trolley_ref, t)[2],
+                "hoist_accel": self.ref(self.info.hoist_ref, t)[2]}
+
+
+def lqr_gain(L: float, g: float = 9.81, q=(1.0, 1.0, 100.0, 10.0), r: float = 1.0,
+             corr: float = 1.0) -> np.ndarray:
+    """LQR gain K (4,) of the linearised pendulum crane, states [x, x', theta, theta'],
+    input the trolley acceleration u:  x'' = u,  L theta'' = -g theta - u  (u = -K s).
+    ``corr`` multiplies g/L (rope-mass correction)."""
+    w2 = g / L * corr
+    A = np.array([[0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1], [0, 0, -w2, 0]], float)
+    B = np.array([[0.0], [1.0], [0.0], [-1.0 / L]])
+    Q = np.diag(np.asarray(q, float))
+    R = np.array([[float(r)]])
+    P = solve_continuous_are(A, B, Q, R)
+    return (np.linalg.solve(R, B.T @ P)).ravel()
+
+
+class _SwayFeedback(Controller, _Reference):
+    angle_key = "sway_angle"
+
+    def reset(self, info):
+        super().reset(info)
+        self._last = None
+
+    def _angle(self, t, m):
+        th = float(m[self.angle_key])
+        if "sway_rate" in m and self.angle_key == "sway_angle":
+            thd = float(m["sway_rate"])
+        else:  # backward difference of the measured angle
+            thd = 0.0 if self._last is None else (th - self._last) / self.info.period
+        self._last = th
+        return th, thd
+
+
+class LQRSwayDamping(_SwayFeedback):
+    """Tracking of the scenario's trolley law with LQR sway damping.
+
+    u = a_ref - K(L) [x - x_ref, x' - x_ref', theta, theta'], K from :func:`lqr_gain`,
+    re-computed as the measured rope length L changes (gain scheduling); the hoist
+    follows its law open loop. Uses measurements trolley_position, trolley_speed,
+    rope_length and ``angle_key`` (sway_angle, or rope_angle) with sway_rate if present.
+    """
+
+    name = "lqr"
+
+    def __init__(self, q=(1.0, 1.0, 1000.0, 1000.0), r: float = 4.0, angle_key: str = "sway_angle"):
+        self.q, self.r, self.angle_key = tuple(q), float(r), angle_key
+        self._cache: dict = {}
+
+    def gain(self, L):
+        key = round(L, 1)
+        if key not in self._cache:
+            self._cache[key] = lqr_gain(L, self.info.g, self.q, self.r)
+        return self._cache[key]
+
+    def __call__(self, t, m):
+        xr, vr, ar = self.ref(self.info.trolley_ref, t)
+        th, thd = self._angle(t, m)
+        e = np.array([m["trolley_position"] - xr, m["trolley_speed"] - vr, th, thd])
+        u = ar - float(self.gain(float(m["rope_length"])) @ e)
+        return {"trolley_accel": u, "hoist_accel": self.ref(self.info.hoist_ref, t)[2]}
+
+
+class PDSwayDamping(LQRSwayDamping):
+    """Fixed-structure PD feedback on the rope angle plus PD tracking of the trolley:
+
+        u = a_ref - kx (x - x_ref) - kv (x' - x_ref') - kp theta - kd theta'
+
+    with the four gains placed (``scipy.signal.place_poles``) so that the linearised
+    pendulum crane has its sway pair at damping ratio ``zeta`` (at the undamped
+    frequency sqrt(g/L)) and the trolley poles at ``-trolley_pole`` and
+    ``-1.5 trolley_pole`` [1/s]; re-placed as the measured rope length changes."""
+
+    name = "pd"
+
+    def __init__(self, zeta: float = 0.5, trolley_pole: float = 0.4, angle_key: str = "sway_angle"):
+        self.zeta, self.p, self.angle_key = float(zeta), float(trolley_pole), angle_key
+        self._cache = {}
+
+    def gain(self, L):
+        from scipy.signal import place_poles
+        key = round(L, 1)
+        if key not in self._cache:
+            g = self.info.g
+            w = math.sqrt(g / L)
+            A = np.array([[0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1], [0, 0, -w * w, 0]], float)
+            B = np.array([[0.0], [1.0], [0.0], [-1.0 / L]])
+            z = self.zeta
+            wd = w * math.sqrt(max(1.0 - z * z, 1e-6))
+            poles = [complex(-z * w, wd), complex(-z * w, -wd), -self.p, -1.5 * self.p]
+            self._cache[key] = place_poles(A, B, poles).gain_matrix.ravel()
+        return self._cache[key]

@@ -1,0 +1,282 @@
+"""Speed-controlled drives with acceleration limits, an optional first-order lag and
+position limits, as exact piecewise laws (trolley: x_T [m]; hoist: free rope length L [m]).
+
+A :class:`SpeedDrive` holds (position, speed) at the start of a control period. Given a
+command held over the period ``[t_k, t_k + T]`` it appends *segments* to its history:
+
+* speed command, no lag (``tau = 0``): constant acceleration ``+-a_max`` until the
+  commanded speed is reached, then constant speed;
+* speed command with lag ``tau > 0``: ``dv/dt = clip((v_c - v)/tau, -a_max, a_max)``,
+  i.e. a saturated ramp while ``|v_c - v| > a_max tau`` and then the exact exponential
+  ``v = v_c + (v_1 - v_c) exp(-(t - t_1)/tau)``;
+* acceleration command: constant acceleration ``clip(a_c, +-a_max)`` until the speed
+  reaches ``+-v_max``, then constant speed.
+
+Commanded speeds are clipped to ``+-v_max``. Position limits ``[x_min, x_max]`` are
+enforced like a crane's limit switches with a deceleration zone: when the drive would
+no longer stop before the limit at ``a_max`` (``x + v|v|/(2 a_max)`` reaching it) it
+brakes at ``a_max`` and stops exactly at the limit; it then holds until commanded away.
+Every intervention is recorded in :attr:`SpeedDrive.events` (time, kind, value).
+
+``drive(t) -> (x, xd, xdd)`` evaluates the law at any time since the drive's start
+(the history is kept), so the drives plug into ``CraneParts.trolley_law`` /
+``CraneParts.rope_length`` directly.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+__all__ = ["DriveLimits", "SpeedDrive", "Segment", "TROLLEY_LIMITS", "HOIST_LIMITS"]
+
+
+@dataclass(frozen=True)
+class DriveLimits:
+    """Limits of one drive (SI units).
+
+    v_max [m/s], a_max [m/s^2], tau [s] first-order speed lag (0: none),
+    x_min / x_max [m] position limits (trolley travel or free rope length).
+    """
+
+    v_max: float = 1.0
+    a_max: float = 0.5
+    tau: float = 0.0
+    x_min: float = -math.inf
+    x_max: float = math.inf
+
+    def __post_init__(self):
+        if not (self.v_max > 0 and self.a_max > 0 and self.tau >= 0):
+            raise ValueError(f"drive limits: need v_max > 0, a_max > 0, tau >= 0, got {self}")
+        if not (self.x_max > self.x_min):
+            raise ValueError(f"drive limits: x_max = {self.x_max} must exceed x_min = {self.x_min}")
+
+
+# T8063-like drives: trolley up to 1 m/s (the paper's trolley speed), hoist 1 m/s
+TROLLEY_LIMITS = DriveLimits(v_max=1.2, a_max=0.6, x_min=2.5, x_max=80.0)
+HOIST_LIMITS = DriveLimits(v_max=1.2, a_max=0.6, x_min=2.0, x_max=70.0)
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One piece of the law from t0: constant acceleration ``a`` (kind 'acc') or an
+    exponential approach to ``vc`` with time constant ``tau`` (kind 'exp')."""
+
+    t0: float
+    x0: float
+    v0: float
+    kind: str = "acc"
+    a: float = 0.0
+    vc: float = 0.0
+    tau: float = 0.0
+
+    def eval(self, t: float) -> tuple[float, float, float]:
+        d = t - self.t0
+        if self.kind == "acc":
+            return (self.x0 + self.v0 * d + 0.5 * self.a * d * d, self.v0 + self.a * d, self.a)
+        e = math.exp(-d / self.tau)
+        dv = self.v0 - self.vc
+        return (self.x0 + self.vc * d + dv * self.tau * (1.0 - e), self.vc + dv * e,
+                -dv / self.tau * e)
+
+
+class SpeedDrive:
+    """A speed-controlled drive; see the module docstring. ``x0`` [m] initial position,
+    ``v0`` [m/s] initial speed, ``t0`` [s] start time."""
+
+    def __init__(self, limits: DriveLimits, x0: float, v0: float = 0.0, t0: float = 0.0,
+                 name: str = "drive"):
+        self.limits = limits
+        self.name = name
+        self._segs: list[Segment] = [Segment(float(t0), float(x0), float(v0))]
+        self._t0s: list[float] = [float(t0)]
+        self.t = float(t0)  # end of the planned law
+        self.events: list[tuple[float, str, float]] = []
+        self.command_history: list[tuple[float, str, float]] = []  # (t_k, mode, value)
+        self._held = 0  # +1 / -1: stopped at x_max / x_min
+
+    # ------------------------------------------------------------------ evaluation
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        i = max(0, bisect.bisect_right(self._t0s, float(t)) - 1)
+        return self._segs[i].eval(float(t))
+
+    def segment_at(self, t: float) -> Segment:
+        """The segment in force at t (the later one at a breakpoint)."""
+        return self._segs[max(0, bisect.bisect_right(self._t0s, float(t)) - 1)]
+
+    def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        out = np.array([self(float(ti)) for ti in np.atleast_1d(t)])
+        return out[:, 0], out[:, 1], out[:, 2]
+
+    @property
+    def state(self) -> tuple[float, float]:
+        """(position, speed) at the end of the planned law (time ``self.t``)."""
+        x, v, _ = self(self.t)
+        return x, v
+
+    @property
+    def segments(self) -> list[Segment]:
+        return list(self._segs)
+
+    def _push(self, seg: Segment):
+        if seg.t0 <= self._t0s[-1] + 1e-15:
+            self._segs[-1] = seg
+            self._t0s[-1] = seg.t0
+        else:
+            self._segs.append(seg)
+            self._t0s.append(seg.t0)
+
+    # ------------------------------------------------------------------ planning
+    def _plan(self, t0: float, t1: float, x: float, v: float, mode: str, value: float) -> list[Segment]:
+        lim = self.limits
+        segs: list[Segment] = []
+        t = t0
+        if mode == "acc":
+            a = float(np.clip(value, -lim.a_max, lim.a_max))
+            if abs(a) < 1e-15 or (a > 0 and v >= lim.v_max) or (a < 0 and v <= -lim.v_max):
+                segs.append(Segment(t, x, v, "acc", 0.0))
+                return segs
+            vt = math.copysign(lim.v_max, a)
+            tr = (vt - v) / a
+            segs.append(Segment(t, x, v, "acc", a))
+            if t + tr < t1:
+                s = segs[-1]
+                xe, ve, _ = s.eval(t + tr)
+                segs.append(Segment(t + tr, xe, vt, "acc", 0.0))
+            return segs
+        vc = float(np.clip(value, -lim.v_max, lim.v_max))
+        if lim.tau <= 0:
+            dv = vc - v
+            if abs(dv) < 1e-14:
+                return [Segment(t, x, vc, "acc", 0.0)]
+            a = math.copysign(lim.a_max, dv)
+            tr = dv / a
+            segs.append(Segment(t, x, v, "acc", a))
+            if t + tr < t1:
+                xe, _, _ = segs[-1].eval(t + tr)
+                segs.append(Segment(t + tr, xe, vc, "acc", 0.0))
+            return segs
+        dv = vc - v
+        band = lim.a_max * lim.tau
+        if abs(dv) > band:
+            a = math.copysign(lim.a_max, dv)
+            tr = (abs(dv) - band) / lim.a_max
+            segs.append(Segment(t, x, v, "acc", a))
+            if t + tr >= t1:
+                return segs
+            t = t + tr
+            x, v, _ = segs[-1].eval(t)
+        segs.append(Segment(t, x, v, "exp", vc=vc, tau=lim.tau))
+        return segs
+
+    def _brake_check(self, segs: list[Segment], t1: float) -> list[Segment]:
+        """Insert braking at a_max so that the position limits are not passed."""
+        lim = self.limits
+        A = lim.a_max
+        sides = [(+1, lim.x_max), (-1, lim.x_min)]
+        sides = [(sg, X) for sg, X in sides if math.isfinite(X)]
+        if not sides:
+            return segs
+
+        def g(s: Segment, t: float, sg: int, X: float) -> float:
+            # how far past the limit the drive would stop, braking now (outward motion only)
+            x, v, _ = s.eval(t)
+            vo = max(sg * v, 0.0)
+            return sg * (x - X) + vo * vo / (2 * A)
+
+        out: list[Segment] = []
+        for i, s in enumerate(segs):
+            te = segs[i + 1].t0 if i + 1 < len(segs) else t1
+            hit = None
+            for sg, X in sides:
+                d = min(1e-7, 0.5 * (te - s.t0))
+                if g(s, s.t0, sg, X) >= -1e-12:
+                    if sg * s.eval(s.t0 + d)[1] > 0 or g(s, s.t0 + d, sg, X) > 1e-12:
+                        tb = s.t0
+                    elif g(s, te, sg, X) > 0:
+                        tb = brentq(lambda tt: g(s, tt, sg, X), s.t0 + d, te, xtol=1e-13)
+                    else:
+                        continue
+                elif g(s, te, sg, X) > 0:
+                    tb = brentq(lambda tt: g(s, tt, sg, X), s.t0, te, xtol=1e-13)
+                else:
+                    continue
+                if hit is None or tb < hit[0]:
+                    hit = (tb, sg, X)
+            if hit is None:
+                out.append(s)
+                continue
+            tb, sg, X = hit
+            name = "x_max" if sg > 0 else "x_min"
+            xb, vb, _ = s.eval(tb)
+            if s.t0 < tb:
+                out.append(s)
+            if sg * vb <= 1e-12:
+                out.append(Segment(tb, xb, 0.0, "acc", 0.0))
+                self._held = sg
+                self.events.append((tb, f"hold_at_{name}", xb))
+                return out
+            out.append(Segment(tb, xb, vb, "acc", -sg * A))
+            if not (self.events and self.events[-1][1] == f"brake_to_{name}"):
+                self.events.append((tb, f"brake_to_{name}", xb))
+            ts = tb + abs(vb) / A
+            if ts < t1:
+                xs, _, _ = out[-1].eval(ts)
+                out.append(Segment(ts, xs, 0.0, "acc", 0.0))
+                self._held = sg
+                self.events.append((ts, f"stop_at_{name}", xs))
+            return out
+        return out
+
+    def command(self, t0: float, t1: float, speed: float | None = None,
+                accel: float | None = None) -> None:
+        """Plan the law over [t0, t1] for a speed (or acceleration) command held there."""
+        if not t1 > t0:
+            raise ValueError(f"{self.name}: period end {t1} must exceed its start {t0}")
+        if abs(t0 - self.t) > 1e-9:
+            raise ValueError(f"{self.name}: command starts at {t0}, the law ends at {self.t}")
+        if accel is not None:
+            mode, value = "acc", float(accel)
+        else:
+            mode, value = "speed", float(0.0 if speed is None else speed)
+        if not math.isfinite(value):
+            raise ValueError(f"{self.name}: command {value!r} is not finite")
+        self.command_history.append((t0, mode, value))
+        x, v = self.state
+        # at a limit: do not move further out
+        if self._held:
+            outward = (value > 0) if self._held > 0 else (value < 0)
+            if mode == "speed" and outward and abs(v) < 1e-12:
+                value = 0.0
+            elif mode == "acc" and outward and abs(v) < 1e-12:
+                value = 0.0
+            if not outward and abs(value) > 0:
+                self._held = 0
+        segs = self._plan(t0, t1, x, v, mode, value)
+        if not self._held:
+            segs = self._brake_check(segs, t1)
+        for s in segs:
+            self._push(s)
+        self.t = float(t1)
+
+    @property
+    def at_limit(self) -> bool:
+        """True while the drive holds at a position limit."""
+        return bool(self._held)
+
+
+def speed_variation(drive: SpeedDrive, t0: float, t1: float) -> float:
+    """Integral of |acceleration| [m/s] of a drive's law over [t0, t1] (exact: the speed
+    is monotonic within each segment)."""
+    segs = drive.segments
+    total = 0.0
+    for i, s in enumerate(segs):
+        a = max(s.t0, t0)
+        b = min(segs[i + 1].t0 if i + 1 < len(segs) else math.inf, t1)
+        if b > a:
+            total += abs(s.eval(b)[1] - s.eval(a)[1])
+    return total

@@ -1,0 +1,397 @@
+"""The closed loop: a plant (flexible crane or rigid pendulum) advanced by control periods.
+
+::
+
+    loop = ClosedLoop.from_scenario("paper-straight", period=0.1)
+    meas = loop.reset(seed=0)
+    while not loop.done:
+        meas = loop.step(controller(loop.t, meas))
+    result = loop.result()          # time series + summary metrics
+
+Each period ``[t_k, t_k + T]``: the controller's command (speeds or accelerations) is
+handed to the two :class:`~cranedyn.control.drives.SpeedDrive` objects, which plan their
+exact laws over the period; then the plant is integrated to ``t_k + T`` (the flexible
+crane with ``system.simulation.run`` at the scenario's time step ``dt``, independent of
+``T``; the rope mesh and the integrator state carry over, remeshing included); then the
+sensors measure. Commands are dicts with any of ``trolley_speed`` [m/s],
+``trolley_accel`` [m/s^2], ``hoist_speed`` [m/s] (rate of the free rope length: positive
+pays rope out, lowering the hook), ``hoist_accel`` [m/s^2]; a 2-tuple is
+``(trolley_speed, hoist_speed)``; a missing drive keeps its previous command.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..scenario.schema import Scenario
+from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, SpeedDrive
+from .sensors import Measurements, SensorSuite, angle_and_rate
+
+__all__ = ["ClosedLoop", "LoopInfo", "LoopResult", "FlexiblePlant", "normalize_command",
+           "scenario_variant", "load_any_scenario"]
+
+
+# ----------------------------------------------------------------------------- scenarios
+def load_any_scenario(scenario) -> Scenario:
+    """A Scenario from a Scenario, a built-in name or a TOML file path."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    from ..scenario import builtin_names, builtin_scenario, load_scenario
+    if str(scenario) in builtin_names():
+        return builtin_scenario(str(scenario))
+    return load_scenario(scenario)
+
+
+def scenario_variant(scenario, overrides: dict | None = None) -> Scenario:
+    """A validated copy of ``scenario`` with dotted-key overrides, e.g.
+    ``{"structure.model": "rigid", "rope.element_length": 3.0, "solver.dt": 0.05}``."""
+    s = load_any_scenario(scenario)
+    if not overrides:
+        return s
+    d = s.model_dump(mode="python", exclude_none=True)
+    for key, value in overrides.items():
+        parts = key.split(".")
+        node = d
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+        node[parts[-1]] = value
+    return Scenario.model_validate(d, context={"base_dir": str(s.base_dir)})
+
+
+# ----------------------------------------------------------------------------- commands
+COMMAND_KEYS = ("trolley_speed", "trolley_accel", "hoist_speed", "hoist_accel")
+
+
+def normalize_command(cmd) -> dict:
+    """A command as a dict of :data:`COMMAND_KEYS` (None -> {})."""
+    if cmd is None:
+        return {}
+    if isinstance(cmd, dict):
+        bad = [k for k in cmd if k not in COMMAND_KEYS]
+        if bad:
+            raise ValueError(f"unknown command key(s) {bad}; allowed: {', '.join(COMMAND_KEYS)}")
+        for drive in ("trolley", "hoist"):
+            if f"{drive}_speed" in cmd and f"{drive}_accel" in cmd and \
+                    cmd[f"{drive}_speed"] is not None and cmd[f"{drive}_accel"] is not None:
+                raise ValueError(f"command: give {drive}_speed or {drive}_accel, not both")
+        return {k: float(v) for k, v in cmd.items() if v is not None}
+    if hasattr(cmd, "__len__") and len(cmd) == 2:
+        return {"trolley_speed": float(cmd[0]), "hoist_speed": float(cmd[1])}
+    raise TypeError(f"command {cmd!r}: give a dict with keys {COMMAND_KEYS} or "
+                    f"(trolley_speed, hoist_speed)")
+
+
+@dataclass(frozen=True)
+class LoopInfo:
+    """What a controller may know about the crane and the task (handed to ``reset``)."""
+
+    period: float  # [s]
+    t_end: float  # [s]
+    g: float  # [m/s^2]
+    hook_mass: float  # [kg] hook + payload
+    rope_mass_per_length: float  # [kg/m]
+    track_height: float  # [m]
+    trolley_limits: DriveLimits
+    hoist_limits: DriveLimits
+    trolley_ref: object  # MotionLaw x_T(t) of the scenario (the open-loop path)
+    hoist_ref: object  # MotionLaw L(t)
+    path: object  # ideal payload path (x, z)(t)
+    motion_end: float  # [s] end of the scenario's motion
+    x0: float  # [m] initial trolley position
+    L0: float  # [m] initial rope length
+
+    def target(self) -> tuple[float, float]:
+        """Payload target (x, z) [m]: the end of the ideal path."""
+        t = self.motion_end if math.isfinite(self.motion_end) else self.t_end
+        p = self.path(t)
+        return float(p[0][0]), float(p[0][1])
+
+
+# ----------------------------------------------------------------------------- plants
+class FlexiblePlant:
+    """The ALE-ANCF rope on the reduced crane structure (or a rigid track) with drives."""
+
+    kind = "flexible"
+
+    def __init__(self, setup, trolley_limits: DriveLimits = TROLLEY_LIMITS,
+                 hoist_limits: DriveLimits = HOIST_LIMITS, dt: float | None = None,
+                 stress: bool = True):
+        self.setup = setup
+        self.trolley_limits = trolley_limits
+        self.hoist_limits = hoist_limits
+        self.dt = float(dt or setup.scenario.solver.dt)
+        self.stress_enabled = stress
+        self.g = -float(setup.parts.gravity[2])
+
+    @property
+    def structure(self):
+        return self.setup.parts.structure
+
+    def reset(self):
+        from ..system.crane import CraneModel
+        from ..system.simulation import static_start
+        su = self.setup
+        x0 = float(su.parts.trolley_law(0.0)[0])
+        L0 = float(su.parts.rope_length(0.0)[0])
+        self.trolley = SpeedDrive(self.trolley_limits, x0, 0.0, 0.0, "trolley")
+        self.hoist = SpeedDrive(self.hoist_limits, L0, 0.0, 0.0, "hoist")
+        self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
+        self.model = CraneModel(self.parts, su.mesh)
+        self.state = static_start(self.model, 0.0, options=su.options)
+        self.t = 0.0
+        self.remesh_events = []
+        self.work = {"trolley": 0.0, "hoist": 0.0, "structure_damping": 0.0}
+        self.steps = 0
+        self._peak_tip = (0.0, None)  # (|deflection|, eta)
+
+    def advance(self, t1: float):
+        from ..system.simulation import run
+        su = self.setup
+        r = run(self.parts, self.model.mesh, t1, self.dt, su.scheme, output_every=10**9,
+                options=su.options, max_halvings=su.scenario.solver.max_step_halvings,
+                state=self.state)
+        self.model = r.final_model
+        self.state = replace(r.final_state, t=float(t1))
+        self.t = float(t1)
+        self.remesh_events.extend(r.events)
+        self.steps += r.stats.steps
+        for k in self.work:
+            self.work[k] += r.work[-1][k]
+
+    def truth(self) -> dict:
+        m, s, t = self.model, self.state, self.t
+        eta, q = m.split(s.q)
+        etad, qd = m.split(s.v)
+        rP, J, dJ, dX, (xT, xd, xdd) = m.trolley_point(t, eta)
+        vP = J @ etad + (dX + dJ @ eta) * xd
+        nodes, vel = q.reshape(-1, 6), qd.reshape(-1, 6)
+        p, pv = nodes[-1, :3], vel[-1, :3]
+        th, thd = angle_and_rate(p[0] - rP[0], rP[2] - p[2], pv[0] - vP[0], vP[2] - pv[2])
+        grad = nodes[0, 3:6]
+        L, Ld, _ = self.hoist(t)
+        tip = 0.0
+        st = self.structure
+        if getattr(st, "n", 0) and hasattr(st, "node_displacement"):
+            tip = float(st.node_displacement("jib_tip", eta)[2])
+            if abs(tip) >= self._peak_tip[0]:
+                self._peak_tip = (abs(tip), eta.copy())
+        return {"t": t, "trolley_position": xT, "trolley_speed": xd, "rope_length": L,
+                "rope_speed": Ld, "rope_angle": math.atan2(grad[0], -grad[2]),
+                "sway_angle": th, "sway_rate": thd, "payload_x": float(p[0]),
+                "payload_z": float(p[2]), "tension": float(np.linalg.norm(s.lam)),
+                "tip_deflection": tip, "n_elements": m.mesh.n_elements}
+
+    def peak_stress(self) -> dict:
+        """Peak von Mises stress [Pa] at the state of peak jib-tip deflection and at the end
+        (NaN on a rigid track)."""
+        st = self.structure
+        if not (self.stress_enabled and getattr(st, "n", 0) and hasattr(st, "stresses")):
+            return {"peak_stress": math.nan, "final_stress": math.nan}
+        eta_end = self.model.split(self.state.q)[0]
+        eta_pk = self._peak_tip[1] if self._peak_tip[1] is not None else eta_end
+        s_pk = st.stresses(eta_pk).peak()[0]
+        s_end = st.stresses(eta_end).peak()[0]
+        return {"peak_stress": max(s_pk, s_end), "final_stress": s_end}
+
+    def extras(self) -> dict:
+        ev = self.remesh_events
+        return {"work_trolley": self.work["trolley"], "work_hoist": self.work["hoist"],
+                "structure_damping_loss": self.work["structure_damping"],
+                "integrator_steps": self.steps, "remesh_events": len(ev),
+                "max_remesh_energy_jump": max((abs(e.energy_jump) for e in ev), default=0.0)}
+
+
+# ----------------------------------------------------------------------------- loop
+@dataclass
+class LoopResult:
+    """Time series at the control instants (arrays by key) plus the summary metrics."""
+
+    series: dict
+    commands: list
+    events: list
+    info: LoopInfo
+    plant: str
+    summary: dict = field(default_factory=dict)
+    name: str = ""
+
+    def __getitem__(self, key):
+        return self.series[key]
+
+    def write(self, out_dir) -> pathlib.Path:
+        """Write ``summary.json`` and ``timeseries.csv`` into out_dir."""
+        out = pathlib.Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
+        keys = [k for k in self.series if np.ndim(self.series[k]) == 1]
+        data = np.column_stack([self.series[k] for k in keys])
+        np.savetxt(out / "timeseries.csv", data, delimiter=",", header=",".join(keys),
+                   comments="", fmt="%.10g")
+        return out
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, (np.floating, float)):
+        return None if not math.isfinite(float(x)) else float(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    return x
+
+
+class ClosedLoop:
+    """Advance a plant by control periods while a controller sets the drives' commands."""
+
+    def __init__(self, plant, period: float = 0.1, sensors=None, t_end: float | None = None,
+                 seed=None):
+        if not (period > 0 and math.isfinite(period)):
+            raise ValueError(f"control period = {period!r}: must be > 0 [s]")
+        self.plant = plant
+        self.period = float(period)
+        self.sensors = sensors if isinstance(sensors, SensorSuite) else SensorSuite(sensors)
+        sc = plant.setup.scenario
+        self.t_end = float(t_end if t_end is not None else sc.scenario.t_end)
+        self.seed = seed
+        su = plant.setup
+        tl, rl = su.parts.trolley_law, su.parts.rope_length
+        motion_end = max(getattr(tl, "t_end", math.inf), getattr(rl, "t_end", math.inf))
+        self.info = LoopInfo(self.period, self.t_end, plant.g, su.parts.hook_mass,
+                             su.parts.section.rhoA, su.track_height, plant.trolley_limits,
+                             plant.hoist_limits, tl, rl, su.path, motion_end,
+                             float(tl(0.0)[0]), float(rl(0.0)[0]))
+        self._k = None
+
+    @classmethod
+    def from_scenario(cls, scenario="paper-straight", period: float = 0.1, model: str = "flexible",
+                      overrides: dict | None = None, sensors=None, trolley_limits=TROLLEY_LIMITS,
+                      hoist_limits=HOIST_LIMITS, t_end=None, seed=None, dt=None,
+                      use_cache: bool = True, stress: bool = True) -> "ClosedLoop":
+        """Build the loop on a scenario (object, built-in name or TOML path).
+
+        model: 'flexible' (the ALE-ANCF crane of the scenario) or 'rigid' (the rigid
+        reference pendulum, same geometry); overrides: dotted keys for
+        :func:`scenario_variant`; dt: integrator step (default: the scenario's).
+        """
+        from ..scenario.build import build
+        sc = scenario_variant(scenario, overrides)
+        setup = build(sc, use_cache=use_cache)
+        if model == "flexible":
+            plant = FlexiblePlant(setup, trolley_limits, hoist_limits, dt, stress)
+        elif model == "rigid":
+            from .rigid import RigidPlant
+            plant = RigidPlant(setup, trolley_limits, hoist_limits)
+        else:
+            raise ValueError(f"model = {model!r}: 'flexible' or 'rigid'")
+        return cls(plant, period, sensors, t_end, seed)
+
+    # ------------------------------------------------------------------ stepping
+    @property
+    def t(self) -> float:
+        return self.plant.t
+
+    @property
+    def done(self) -> bool:
+        return self._k is not None and self.t >= self.t_end - 1e-9 * self.period
+
+    @property
+    def k(self) -> int:
+        return self._k
+
+    def set_t_end(self, t_end: float) -> None:
+        """Change the simulated time [s] (before ``reset``/``run``)."""
+        if not (t_end > 0 and math.isfinite(t_end)):
+            raise ValueError(f"t_end = {t_end!r}: must be > 0 [s]")
+        self.t_end = float(t_end)
+        self.info = replace(self.info, t_end=self.t_end)
+
+    def settle_t_end(self, periods: float = 3.0) -> float:
+        """A t_end that leaves every baseline time to finish: the later of the
+        scenario's t_end and the motion end plus ``periods`` sway periods at the
+        longest rope length of the reference (a ZVD shaper alone adds one period)."""
+        info = self.info
+        me = info.motion_end if math.isfinite(info.motion_end) else self.t_end
+        ts = np.linspace(0.0, me, 201)
+        L_max = max(float(info.hoist_ref(float(x))[0]) for x in ts)
+        return max(self.t_end, me + periods * 2 * math.pi * math.sqrt(L_max / info.g))
+
+    def reset(self, seed=None) -> Measurements:
+        """Static start at t = 0; returns the first measurements."""
+        self.plant.reset()
+        self.sensors.reset(self.period, self.seed if seed is None else seed)
+        self._k = 0
+        self._cmd = {"trolley": ("speed", 0.0), "hoist": ("speed", 0.0)}
+        self._truth = []
+        self._meas = []
+        self._commands = []
+        truth = self.plant.truth()
+        meas = self.sensors.measure(truth)
+        self._truth.append(truth)
+        self._meas.append(meas)
+        return meas
+
+    def step(self, command) -> Measurements:
+        """Hold ``command`` over one control period; returns the measurements at its end."""
+        if self._k is None:
+            raise RuntimeError("call reset() before step()")
+        cmd = normalize_command(command)
+        for drive in ("trolley", "hoist"):
+            if f"{drive}_accel" in cmd:
+                self._cmd[drive] = ("accel", cmd[f"{drive}_accel"])
+            elif f"{drive}_speed" in cmd:
+                self._cmd[drive] = ("speed", cmd[f"{drive}_speed"])
+        t0 = self.plant.t
+        t1 = (self._k + 1) * self.period
+        for drive in ("trolley", "hoist"):
+            mode, value = self._cmd[drive]
+            d = getattr(self.plant, drive)
+            d.command(t0, t1, **({"accel": value} if mode == "accel" else {"speed": value}))
+        self._commands.append({"t": t0, **{f"{k}_{m}": v for k, (m, v) in self._cmd.items()}})
+        self.plant.advance(t1)
+        self._k += 1
+        truth = self.plant.truth()
+        meas = self.sensors.measure(truth)
+        self._truth.append(truth)
+        self._meas.append(meas)
+        return meas
+
+    @property
+    def truth(self) -> dict:
+        """The true values at the current instant."""
+        return self._truth[-1]
+
+    @property
+    def limit_events(self) -> list:
+        return [(t, f"{d.name}:{kind}", x) for d in (self.plant.trolley, self.plant.hoist)
+                for (t, kind, x) in d.events]
+
+    def run(self, controller, seed=None, on_period=None) -> LoopResult:
+        """Reset, then run ``controller(t, measurements) -> command`` to t_end."""
+        if hasattr(controller, "reset"):
+            controller.reset(self.info)
+        meas = self.reset(seed)
+        while not self.done:
+            cmd = controller(self.t, meas)
+            meas = self.step(cmd)
+            if on_period is not None:
+                on_period(self, meas)
+        name = (getattr(controller, "name", None) or getattr(controller, "__name__", None)
+                or type(controller).__name__)
+        return self.result(name=str(name))
+
+    def result(self, name: str = "") -> LoopResult:
+        from .metrics import summarize
+        keys = list(self._truth[0])
+        series = {k: np.array([tr[k] for tr in self._truth]) for k in keys}
+        for k in self._meas[0]:
+            series[f"meas_{k}"] = np.array([m[k] for m in self._meas])
+        res = LoopResult(series, list(self._commands), self.limit_events, self.info,
+                         self.plant.kind, name=name)
+        res.summary = summarize(res, self.plant)
+        return res

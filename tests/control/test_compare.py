@@ -1,0 +1,59 @@
+"""`cranedyn compare` and the flexible T8063 crane against the rigid reference."""
+
+import json
+import math
+
+import pytest
+
+from cranedyn.cli import main
+from cranedyn.control import InputShaper, OpenLoop
+from cranedyn.control.compare import compare
+
+
+def test_compare_cli_writes_table_and_plots(tmp_path, capsys):
+    out = tmp_path / "cmp"
+    rc = main(["compare", "paper-straight", "--models", "rigid", "--controllers",
+               "open-loop,zv,pd", "--rigid-structure", "--element-length", "6", "--out", str(out)])
+    assert rc == 0
+    table = capsys.readouterr().out
+    assert "| zv | rigid |" in table
+    for f in ("comparison.md", "comparison.csv", "comparison.json", "sway.png", "payload.png",
+              "trolley_speed.png", "residual_sway.png", "rigid/zv/summary.json",
+              "rigid/pd/timeseries.csv"):
+        assert (out / f).is_file(), f
+    runs = json.loads((out / "comparison.json").read_text())["runs"]
+    res = {r["controller"]: r["residual_sway_deg"] for r in runs}
+    assert res["zv"] < 0.1 * res["open-loop"] and res["pd"] < 0.1 * res["open-loop"]
+    # t_end 'auto': motion end (34 s) + 3 sway periods at 60 m
+    assert runs[0]["t_end"] == pytest.approx(34 + 3 * 2 * math.pi * math.sqrt(60 / 9.81), abs=0.1)
+
+
+@pytest.mark.parametrize("args", [["--controllers", "zz"], ["--models", "stiff"],
+                                  ["--period", "0"], ["--t-end", "soon"], ["no-such-case"]])
+def test_compare_cli_errors(tmp_path, capsys, args):
+    rc = main(["compare", *args, "--out", str(tmp_path / "x")])
+    assert rc == 2
+    assert "cranedyn compare: error:" in capsys.readouterr().err
+
+
+def test_t8063_flexible_versus_rigid(tmp_path):
+    """The one run on the flexible T8063 crane (coarse rope Ls = 6 m, dt = 0.05 s): open
+    loop and ZV on the flexible crane and on the rigid reference, flexible - rigid
+    differences reported. Checks: the ZV shaper still removes >= 90 % of the open
+    loop's residual sway on the flexible crane; the jib tip deflects (static hook load
+    ~0.1 m, tenths of a metre per MODEL.md section 3) and the member stress stays under
+    the Q345 yield 345 MPa."""
+    res = compare("paper-straight", {"open-loop": OpenLoop, "zv": lambda: InputShaper("ZV")},
+                  tmp_path / "t8063", ("flexible", "rigid"), 0.1,
+                  {"rope.element_length": 6.0, "solver.dt": 0.05}, plots=False)
+    f, r = res["flexible"], res["rigid"]
+    assert f["zv"].summary["residual_sway_deg"] < 0.1 * f["open-loop"].summary["residual_sway_deg"]
+    for name in ("open-loop", "zv"):
+        s = f[name].summary
+        assert 0.01 < s["peak_tip_deflection"] < 1.0
+        assert 0 < s["peak_stress"] < 345e6
+        assert r[name].summary["peak_tip_deflection"] == 0.0
+        assert math.isnan(r[name].summary["peak_stress"])
+    diff = json.loads((tmp_path / "t8063" / "comparison.json").read_text())["flexible_minus_rigid"]
+    assert set(diff) == {"open-loop", "zv"}
+    assert "residual_sway_deg" in diff["zv"]

@@ -5,7 +5,8 @@ a pendulum of length L(t) hanging from the trolley x_T(t):
 
     L theta'' + 2 L' theta' + g sin(theta) = -x_T'' cos(theta),   x = x_T + L sin(theta),
 
-solved here with SciPy to 1e-10 (independent of cranedyn's elements). The flexible
+solved with SciPy's DOP853 to 1e-10 (verify.references.variable_length_pendulum,
+independent of cranedyn's elements). The flexible
 crane differs by the rope's elastic stretch (0.12 m on 60 m), the rope's own mass (2 %
 of the hook's: the effective pendulum is ~0.7 % shorter, its period ~0.35 % shorter)
 and the jib's deflection under the moving hook (slowly varying, 0.35 m at most). The
@@ -17,26 +18,20 @@ The pointwise bound, 0.12 m, allows a period difference of 0.6 %.
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 from cranedyn.runner import run_scenario
 from cranedyn.scenario import builtin_scenario
 from cranedyn.scenario.build import build
+from cranedyn.verify.references import variable_length_pendulum
 
 G = 9.81
 
 
 def rigid_pendulum_x(trolley, rope, t):
-    def f(s, y):
-        th, om = y
-        _, _, xdd = trolley(s)
-        L, Ld, _ = rope(s)
-        return [om, -(G * np.sin(th) + xdd * np.cos(th) + 2 * Ld * om) / L]
-
-    sol = solve_ivp(f, (0.0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-12, max_step=0.05)
-    x = np.array([trolley(s)[0] for s in t])
-    L = np.array([rope(s)[0] for s in t])
-    return x + L * np.sin(sol.y[0])
+    """Payload x [m] of the rigid pendulum hanging from the trolley, from rest at t = 0."""
+    sol = variable_length_pendulum(t, lambda s: rope(s)[0], lambda s: rope(s)[1], lambda s: rope(s)[2],
+                                   lambda s: trolley(s)[2], 0.0, 0.0, g=G, rtol=1e-10, atol=1e-12)
+    return np.array([trolley(s)[0] for s in t]) + sol.x_rel
 
 
 def test_swing_matches_the_rigid_pendulum(tmp_path):

@@ -140,6 +140,63 @@ def _energy_balance():
     return float(w["trolley"] + w["hoist"] - w["structure_damping"]), float(dE)
 
 
+def _timoshenko_tip():
+    from ..structure.assembly import nodal_load
+    from ..structure.material import Q345
+    from ..structure.model import StructureModel
+    from ..structure.sections import box
+    from ..structure.solve import static_solve
+
+    sec = box("b", 0.5, 0.3, 0.01, 0.02)  # stubby: the shear term is ~11 % of the total
+    L, P, n = 2.0, 1e5, 4
+    X = np.linspace(0.0, L, n + 1)[:, None] * np.array([1.0, 0.0, 0.0])
+    el = np.column_stack([np.arange(n), np.arange(1, n + 1)])
+    m = StructureModel(X, el, [sec.name] * n, np.tile([0.0, 0.0, 1.0], (n, 1)), {sec.name: sec},
+                       supports=[(0, (1, 1, 1, 1, 1, 1))])
+    u = static_solve(m, nodal_load(m, n, force=(0.0, 0.0, -P))).u.reshape(-1, 6)[n]
+    return P * L**3 / (3 * Q345.E * sec.Iy) + P * L / (Q345.G * sec.Avz), float(-u[2])
+
+
+def _zv_rigid_pendulum():
+    import math
+
+    from ..control import ClosedLoop, InputShaper, OpenLoop
+
+    # the built-in move levelled (rope 60 m throughout) on the rigid reference pendulum;
+    # ZV tuned to sqrt(g/L): the residual left is the control-period sampling and the
+    # pendulum's nonlinearity, below 1e-3 of the open loop's (tests/control/test_shapers.py)
+    over = {"structure.model": "rigid", "rope.element_length": 6.0, "solver.dt": 0.05,
+            "motion.path.end": [34.0, -60.0], "scenario.t_end": 60.0}
+    loop = ClosedLoop.from_scenario("paper-straight", 0.1, "rigid", over)
+    ol = loop.run(OpenLoop()).summary["residual_sway_deg"]
+    zv = loop.run(InputShaper("ZV", frequency=math.sqrt(9.81 / 60.0))).summary["residual_sway_deg"]
+    return 0.0, float(zv / ol)
+
+
+def _paper_sway_vs_pendulum():
+    import tempfile
+
+    import xarray as xr
+
+    from ..runner import run_scenario
+    from ..scenario import builtin_scenario
+    from ..scenario.build import build
+    from .references import variable_length_pendulum
+
+    sc = builtin_scenario("paper-straight")
+    parts = build(sc).parts
+    tl, rl = parts.trolley_law, parts.rope_length
+    with tempfile.TemporaryDirectory() as out:
+        run_scenario(sc, out, t_stop=20.0)
+        with xr.open_dataset(f"{out}/results.nc") as ds:
+            t, x, xi = ds["time"].values, ds["payload_x"].values, ds["ideal_x"].values
+    sol = variable_length_pendulum(t, lambda s: rl(s)[0], lambda s: rl(s)[1], lambda s: rl(s)[2],
+                                   lambda s: tl(s)[2], 0.0, 0.0, rtol=1e-10, atol=1e-12)
+    x_rigid = np.array([tl(s)[0] for s in t]) + sol.x_rel
+    rms = lambda e: float(np.sqrt(np.mean(e**2)))  # noqa: E731
+    return rms(x_rigid - xi), rms(x - xi)
+
+
 CASES = [
     Case("cable tangent stiffness", "central differences (rel. error)", "-", 1e-6, True, _tangent_fd),
     Case("hanging 60 m rope + hook: elongation", "(m g L + rhoA g L^2/2)/EA", "m", 1e-4, True, _hanging_rope),
@@ -147,7 +204,11 @@ CASES = [
     Case("60 m rope pendulum period", "heavy extensible string (Bessel/shooting)", "s", 5e-3, True, _pendulum),
     Case("T8063 track deflection, 36 kN at 80 m", "full FE static solution", "m", 1e-6, True, _track_deflection),
     Case("T8063 crane statics: rope force at trolley", "hook + rope weight", "N", 1e-9, True, _crane_static),
+    Case("Timoshenko cantilever tip deflection", "P L^3/3EI + P L/kGA", "m", 1e-9, True, _timoshenko_tip),
     Case("hoisting crane energy change (10 s)", "work of trolley + hoist drives", "J", 1e-4, False, _energy_balance),
+    Case("ZV shaper, rigid pendulum: residual/open loop", "0 (linear theory)", "-", 1e-3, False, _zv_rigid_pendulum),
+    Case("paper-straight sway (x RMS, 20 s)", "variable-length pendulum ODE", "m", 3e-2, False,
+         _paper_sway_vs_pendulum),
 ]
 
 

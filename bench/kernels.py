@@ -3,7 +3,9 @@ second (axial rule 5 points + bending rule 4 points), a hanging-rope-like state.
 
 Compares ``LengthTables.elastic`` (the per-step path: cached shape tables, fused
 kernel, symmetric assembly) with ``element.elastic_forces`` (the stand-alone API that
-also returns the strain energy and rebuilds the tables). Run:
+also returns the strain energy and rebuilds the tables), and gives the forces-only
+kernel (``LengthTables.elastic_forces_only``: Newton's residual check on a converged
+iterate, no tangent). Run:
 .venv/bin/python bench/kernels.py
 """
 
@@ -40,8 +42,11 @@ def main():
         n = max(1, 12000 // ne)
         t_new = _common.best_of(lambda: tab.elastic(qe, SEC.EA, SEC.EI), repeat=7, number=n)
         t_old = _common.best_of(lambda: elastic_forces(qe, l, SEC.EA, SEC.EI), repeat=7, number=n)
+        tab.elastic_forces_only(qe, SEC.EA, SEC.EI)
+        t_f = _common.best_of(lambda: tab.elastic_forces_only(qe, SEC.EA, SEC.EI), repeat=7, number=n)
         rows.append({"n_elements": ne, "step_path_us": round(1e6 * t_new, 1),
                      "step_path_elements_per_s": round(ne / t_new),
+                     "forces_only_us": round(1e6 * t_f, 1),
                      "elastic_forces_us": round(1e6 * t_old, 1),
                      "elastic_forces_elements_per_s": round(ne / t_old)})
     print(_common.table(rows, list(rows[0])))

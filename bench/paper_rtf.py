@@ -4,7 +4,11 @@ with stresses at every output, writing results.nc/CSV) excluding the one-time se
 (model build from the disk cache and static equilibrium), and the time-step study:
 the payload-path change when the step is halved (RMS over the common output times).
 
-Run: .venv/bin/python bench/paper_rtf.py [--dt 0.05 0.025 0.0125] [--t-end 45]
+dt = 0.1 s is the largest step the scenario schema allows; halving it moves the payload
+path by ~2 mm RMS (< 1 cm), so it is the step the real-time target is measured at.
+Output every max(--every, dt) s (the scenario's 0.05 s, so every step at dt = 0.1 s).
+
+Run: .venv/bin/python bench/paper_rtf.py [--dt 0.1 0.05 0.025] [--t-end 45]
 """
 
 from __future__ import annotations
@@ -61,7 +65,7 @@ def path_change(a, b):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--dt", type=float, nargs="+", default=[0.05, 0.025, 0.0125])
+    ap.add_argument("--dt", type=float, nargs="+", default=[0.1, 0.05, 0.025])
     ap.add_argument("--every", type=float, default=0.05, help="output interval [s]")
     ap.add_argument("--t-end", type=float, default=None)
     ap.add_argument("--repeat", type=int, default=2)

@@ -7,7 +7,14 @@ that registers its sub-command and sets ``func`` on it; ``main`` only dispatches
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+
+# One BLAS thread per run unless the user says otherwise: the per-step products are
+# small (a few MB) and thread hand-offs cost more than they save; studies parallelise
+# across runs instead.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 from . import __version__
 

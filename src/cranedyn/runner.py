@@ -66,7 +66,8 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
     sv = scenario.solver
     t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
     every = max(1, int(round(scenario.output.every / sv.dt)))
-    recorder = Recorder(setup.path)
+    # streamed to out_dir/results.nc.part as it goes: a hard-killed run leaves that file
+    recorder = Recorder(setup.path, out_dir=out_dir)
     stats = StepStats()
     t_run = time.perf_counter()
 

@@ -46,6 +46,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from math import sqrt
 
 import numpy as np
 from numba import njit
@@ -81,6 +82,53 @@ class Quadrature:
                 raise ValueError(f"quadrature.{name} = {n!r}: must be an integer in [1, 20]")
 
 
+@njit(cache=True, inline="always")
+def _point_vectors(qe, Na, Nb, el, g, a, b):
+    """a = r_p, b = r_pp of element el at Gauss point g (written into a, b) and the
+    invariants c = a.a, d = b.b, e = a.b."""
+    for i in range(3):
+        a[i] = 0.0
+        b[i] = 0.0
+        for k in range(4):
+            a[i] += Na[el, g, k] * qe[el, k, i]
+            b[i] += Nb[el, g, k] * qe[el, k, i]
+    c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+    d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
+    e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    return c, d, e
+
+
+@njit(cache=True, inline="always")
+def _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb):
+    """Gradient (ga, gb) and Hessian blocks of W(c, d, e) with respect to a = r_p and
+    b = r_pp at one point, c = a.a, d = b.b, e = a.b (chain rule; written into the
+    arrays passed):  dW/da = 2 W_c a + W_e b,  dW/db = 2 W_d b + W_e a, and
+    H_aa = 4 W_cc a a^T + 2 W_ce (a b^T + b a^T) + W_ee b b^T + 2 W_c I, etc."""
+    for i in range(3):
+        ga[i] = 2.0 * Wc * a[i] + We * b[i]
+        gb[i] = 2.0 * Wd * b[i] + We * a[i]
+        for j in range(3):
+            Haa[i, j] = (
+                4.0 * Wcc * a[i] * a[j]
+                + 2.0 * Wce * (a[i] * b[j] + b[i] * a[j])
+                + Wee * b[i] * b[j]
+            )
+            Hab[i, j] = (
+                4.0 * Wcd * a[i] * b[j]
+                + 2.0 * Wce * a[i] * a[j]
+                + 2.0 * Wde * b[i] * b[j]
+                + Wee * b[i] * a[j]
+            )
+            Hbb[i, j] = (
+                4.0 * Wdd * b[i] * b[j]
+                + 2.0 * Wde * (a[i] * b[j] + b[i] * a[j])
+                + Wee * a[i] * a[j]
+            )
+        Haa[i, i] += 2.0 * Wc
+        Hab[i, i] += We
+        Hbb[i, i] += 2.0 * Wd
+
+
 @njit(cache=True)
 def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
     """Accumulate Q (ne,4,3), K (ne,12,12), U (ne,) over one Gauss rule.
@@ -98,41 +146,11 @@ def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
     Hbb = np.empty((3, 3))
     for el in range(ne):
         for g in range(ng):
-            for i in range(3):
-                a[i] = 0.0
-                b[i] = 0.0
-                for k in range(4):
-                    a[i] += Na[el, g, k] * qe[el, k, i]
-                    b[i] += Nb[el, g, k] * qe[el, k, i]
-            c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-            d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
-            e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+            c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
             W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(
                 c, d, e, EA[el], EI[el], m
             )
-            for i in range(3):
-                ga[i] = 2.0 * Wc * a[i] + We * b[i]
-                gb[i] = 2.0 * Wd * b[i] + We * a[i]
-                for j in range(3):
-                    Haa[i, j] = (
-                        4.0 * Wcc * a[i] * a[j]
-                        + 2.0 * Wce * (a[i] * b[j] + b[i] * a[j])
-                        + Wee * b[i] * b[j]
-                    )
-                    Hab[i, j] = (
-                        4.0 * Wcd * a[i] * b[j]
-                        + 2.0 * Wce * a[i] * a[j]
-                        + 2.0 * Wde * b[i] * b[j]
-                        + Wee * b[i] * a[j]
-                    )
-                    Hbb[i, j] = (
-                        4.0 * Wdd * b[i] * b[j]
-                        + 2.0 * Wde * (a[i] * b[j] + b[i] * a[j])
-                        + Wee * a[i] * a[j]
-                    )
-                Haa[i, i] += 2.0 * Wc
-                Hab[i, i] += We
-                Hbb[i, i] += 2.0 * Wd
+            _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb)
             w = wl[el, g]
             U[el] += w * W
             for k in range(4):
@@ -205,6 +223,17 @@ def _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C):
 
 
 @njit(cache=True)
+def _axial_partials(c, EA):
+    """(W, W_c, W_cc) of ``gen.energy_partials(c, d, e, EA, 0, m)``: with EI = 0 every
+    bending term is an exact zero, so these are the same numbers, without the powers
+    of c that only the bending terms need (the axial rule's points)."""
+    W = (1 / 2) * EA * (sqrt(c) - 1) ** 2
+    W_c = (1 / 2) * EA - 1 / 2 * EA / sqrt(c)
+    W_cc = (1 / 4) * EA / c ** (3 / 2)
+    return W, W_c, W_cc
+
+
+@njit(cache=True)
 def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
     """One Gauss rule of ``_elastic_kernel`` without the energy, assembling only the
     upper block triangle of K (K is symmetric: the Hessian of U; mirrored by the caller).
@@ -223,18 +252,10 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
     Hbb = np.empty((3, 3))
     for el in range(ne):
         for g in range(ng):
-            for i in range(3):
-                a[i] = 0.0
-                b[i] = 0.0
-                for k in range(4):
-                    a[i] += Na[el, g, k] * qe[el, k, i]
-                    b[i] += Nb[el, g, k] * qe[el, k, i]
-            c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-            d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
-            e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, EA, EI, m)
+            c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
             w = wl[el, g]
             if axial_only:
+                W, Wc, Wcc = _axial_partials(c, EA)
                 for i in range(3):
                     ga[i] = 2.0 * Wc * a[i]
                     for j in range(3):
@@ -250,29 +271,8 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
                             for jj in range(3):
                                 K[el, 3 * k + i, 3 * j + jj] += caa * Haa[i, jj]
                 continue
-            for i in range(3):
-                ga[i] = 2.0 * Wc * a[i] + We * b[i]
-                gb[i] = 2.0 * Wd * b[i] + We * a[i]
-                for j in range(3):
-                    Haa[i, j] = (
-                        4.0 * Wcc * a[i] * a[j]
-                        + 2.0 * Wce * (a[i] * b[j] + b[i] * a[j])
-                        + Wee * b[i] * b[j]
-                    )
-                    Hab[i, j] = (
-                        4.0 * Wcd * a[i] * b[j]
-                        + 2.0 * Wce * a[i] * a[j]
-                        + 2.0 * Wde * b[i] * b[j]
-                        + Wee * b[i] * a[j]
-                    )
-                    Hbb[i, j] = (
-                        4.0 * Wdd * b[i] * b[j]
-                        + 2.0 * Wde * (a[i] * b[j] + b[i] * a[j])
-                        + Wee * a[i] * a[j]
-                    )
-                Haa[i, i] += 2.0 * Wc
-                Hab[i, i] += We
-                Hbb[i, i] += 2.0 * Wd
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, EA, EI, m)
+            _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb)
             for k in range(4):
                 nak = Na[el, g, k]
                 nbk = Nb[el, g, k]
@@ -306,6 +306,95 @@ def _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, Q,
         for r in range(12):
             for c in range(r // 3 * 3):
                 K[el, r, c] = K[el, c, r]
+
+
+@njit(cache=True)
+def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, Q):
+    """Q of one Gauss rule as ``_accumulate_rule`` accumulates it (same expressions,
+    same order, so the same numbers), without the tangent: a Newton residual check."""
+    ne, ng = wl.shape
+    axial_only = EI == 0.0
+    a = np.empty(3)
+    b = np.empty(3)
+    ga = np.empty(3)
+    gb = np.empty(3)
+    for el in range(ne):
+        for g in range(ng):
+            c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
+            w = wl[el, g]
+            if axial_only:
+                W, Wc, Wcc = _axial_partials(c, EA)
+                for i in range(3):
+                    ga[i] = 2.0 * Wc * a[i]
+                for k in range(4):
+                    nak = Na[el, g, k]
+                    for i in range(3):
+                        Q[el, k, i] += w * (nak * ga[i])
+                continue
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, EA, EI, m)
+            for i in range(3):
+                ga[i] = 2.0 * Wc * a[i] + We * b[i]
+                gb[i] = 2.0 * Wd * b[i] + We * a[i]
+            for k in range(4):
+                nak = Na[el, g, k]
+                nbk = Nb[el, g, k]
+                for i in range(3):
+                    Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
+
+
+@njit(cache=True)
+def _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C):
+    """ALE inertia of the elements ``act`` (MODEL.md §1; ``LengthTables.ale``):
+    Q += Gd ve + Gq qe, K += Gq ⊗ I3, C = Gd ⊗ I3 (C zero on entry) with
+    Gd = 2 rhoA (G1 s1d + G2 s2d), Gq = rhoA (H11 s1d^2 + 2 H12 s1d s2d + H22 s2d^2
+    + G1 s1dd + G2 s2dd) from the length tables; K, C may be empty (forces only)."""
+    gd = np.empty((4, 4))
+    gq = np.empty((4, 4))
+    tangent = K.shape[0] > 0
+    for e in act:
+        s1d, s2d, s1dd, s2dd = sd[e], sd[e + 1], sdd[e], sdd[e + 1]
+        for k in range(4):
+            for j in range(4):
+                g1, g2 = G1[e, k, j], G2[e, k, j]
+                gd[k, j] = 2.0 * rhoA * (g1 * s1d + g2 * s2d)
+                gq[k, j] = rhoA * (H11[e, k, j] * s1d**2 + 2.0 * H12[e, k, j] * s1d * s2d
+                                   + H22[e, k, j] * s2d**2 + g1 * s1dd + g2 * s2dd)
+        for k in range(4):
+            for i in range(3):
+                acc_d = 0.0
+                acc_q = 0.0
+                for j in range(4):
+                    acc_d += gd[k, j] * ve[e, j, i]
+                    acc_q += gq[k, j] * qe[e, j, i]
+                Q[e, k, i] += acc_d + acc_q
+        if tangent:
+            for k in range(4):
+                for j in range(4):
+                    for i in range(3):
+                        K[e, 3 * k + i, 3 * j + i] += gq[k, j]
+                        C[e, 3 * k + i, 3 * j + i] = gd[k, j]
+
+
+@njit(cache=True)
+def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, U):
+    """Accumulate the strain energy U (ne,) over one Gauss rule, as ``_elastic_kernel``
+    does (same point values and order), without the forces and tangent."""
+    ne, ng = wl.shape
+    for el in range(ne):
+        for g in range(ng):
+            a0 = a1 = a2 = b0 = b1 = b2 = 0.0
+            for k in range(4):
+                a0 += Na[el, g, k] * qe[el, k, 0]
+                a1 += Na[el, g, k] * qe[el, k, 1]
+                a2 += Na[el, g, k] * qe[el, k, 2]
+                b0 += Nb[el, g, k] * qe[el, k, 0]
+                b1 += Nb[el, g, k] * qe[el, k, 1]
+                b2 += Nb[el, g, k] * qe[el, k, 2]
+            c = a0 * a0 + a1 * a1 + a2 * a2
+            d = b0 * b0 + b1 * b1 + b2 * b2
+            e = a0 * b0 + a1 * b1 + a2 * b2
+            W = gen.energy_partials(c, d, e, EA, EI, m)[0]
+            U[el] += wl[el, g] * W
 
 
 def _at_points(fun, xi, l):
@@ -363,6 +452,7 @@ class LengthTables:
             out["Nb_" + key] = _at_points(gen.shape_N_pp, xi, l)
             out["wl_" + key] = w[None, :] * l[:, None]
         m = gen.matrix_mass(l)
+        out["mass4"] = m
         out["mass12"] = np.einsum("...kj,ab->...kajb", m, np.eye(3)).reshape(l.shape + (12, 12))
         out["load"] = gen.vector_load(l)
         for name in ("G1", "G2", "H11", "H12", "H22"):
@@ -407,6 +497,53 @@ class LengthTables:
         _elastic_kernel_2rules(qe, self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
                                float(EA), float(EI), m, Q, K)
         return Q, K
+
+
+    def elastic_forces_only(self, qe, EA, EI, curvature="paper"):
+        """Q (ne,4,3) of ``elastic`` without the tangent (a residual evaluation)."""
+        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
+        if m is None:
+            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+        qe = np.ascontiguousarray(qe, dtype=float)
+        Q = np.zeros((qe.shape[0], 4, 3))
+        _accumulate_rule_forces(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, Q)
+        _accumulate_rule_forces(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, Q)
+        return Q
+
+    def add_ale(self, act, rhoA, sd, sdd, qe, ve, Q, K=None, C=None):
+        """Add the ALE inertia of the elements ``act`` to Q (and to K, C when given;
+        C must be zero there): the values of ``ale`` applied as ``CableModel`` does."""
+        empty = np.zeros((0, 12, 12))
+        _add_ale(np.asarray(act, np.int64), float(rhoA), np.asarray(sd, float), np.asarray(sdd, float),
+                 self.G1, self.G2, self.H11, self.H12, self.H22, qe, ve, Q,
+                 empty if K is None else K, empty if C is None else C)
+
+    def kinetic_matrices(self):
+        """(P11, P12, P22) (ne,4,4) of the current lengths: only the kinetic energy
+        needs them, so they are kept apart and brought up to date on demand."""
+        names = ("P11", "P12", "P22")
+        l = self.l
+        if getattr(self, "_lP", None) is None or self._lP.shape != l.shape:
+            self._P = tuple(getattr(gen, "matrix_" + n)(l) for n in names)
+            self._lP = l.copy()
+        else:
+            changed = np.flatnonzero(l != self._lP)
+            if changed.size:
+                for P, n in zip(self._P, names):
+                    P[changed] = getattr(gen, "matrix_" + n)(l[changed])
+                self._lP[changed] = l[changed]
+        return self._P
+
+    def strain_energy(self, qe, EA, EI, curvature="paper"):
+        """Strain energy U (ne,) [J] as ``elastic_forces`` gives it, for the current lengths."""
+        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
+        if m is None:
+            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+        qe = np.ascontiguousarray(qe, dtype=float)
+        U = np.zeros(qe.shape[0])
+        _strain_energy_kernel(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, U)
+        _strain_energy_kernel(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, U)
+        return U
 
 
 def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5):

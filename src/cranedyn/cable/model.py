@@ -23,7 +23,7 @@ from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Forces, Prescribed
 from . import _generated as gen
-from .assembly import ChainPattern, gather, kron_i3, scatter
+from .assembly import ChainPattern, gather, scatter
 from .element import (
     LengthTables,
     Quadrature,
@@ -255,29 +255,33 @@ class CableModel:
         diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
         return self.section.rhoA * tab.mass12, diag
 
-    def element_forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0):
+    def element_forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0,
+                       tangent: bool = True):
         """F (global vector) [N] with the element tangent blocks K, C (ne, 12, 12); C is
-        None when it is zero. ``forces`` assembles the blocks into sparse matrices."""
+        None when it is zero. ``forces`` assembles the blocks into sparse matrices.
+        tangent=False: F alone (K = C = None), the same numbers, for a residual check."""
         s, sd, sdd, l = self.material_state(t)
         ne = self.n_elements
         qe, ve = gather(q, ne), gather(v, ne)
         sec = self.section
         tab = self._tables.update(l)
-        Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)
+        if tangent:
+            Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)
+        else:
+            Q, K = tab.elastic_forces_only(qe, sec.EA, sec.EI, self.curvature), None
         C = None
         moving = (sd[:-1] != 0) | (sd[1:] != 0) | (sdd[:-1] != 0) | (sdd[1:] != 0)
         if moving.any():
             # ALE terms vanish for elements whose ends have fixed material coordinates
             act = np.flatnonzero(moving)
-            Gd, Gq = tab.ale(act, sec.rhoA, sd[act], sd[act + 1], sdd[act], sdd[act + 1])
-            Q[act] += np.einsum("ekj,eji->eki", Gd, ve[act]) + np.einsum("ekj,eji->eki", Gq, qe[act])
-            K[act] += kron_i3(Gq)
-            C = np.zeros_like(K)
-            C[act] = kron_i3(Gd)
+            C = np.zeros_like(K) if tangent else None
+            tab.add_ale(act, sec.rhoA, sd, sdd, qe, ve, Q, K, C)
         if sec.damping > 0:
             Qd, Kd, Cd = damping_forces(qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:])
-            Q, K = Q + Qd, K + Kd
-            C = Cd if C is None else C + Cd
+            Q = Q + Qd
+            if tangent:
+                K = K + Kd
+                C = Cd if C is None else C + Cd
         F = scatter(Q, self.n_nodes)
         if load_factor != 0.0:
             F -= load_factor * self.external_forces(t)
@@ -351,23 +355,25 @@ class CableModel:
         ne = self.n_elements
         qe, ve = gather(q, ne), gather(v, ne)
         sec = self.section
-        Mc = gen.matrix_mass(l)
-        s1d, s2d = sd[:-1, None, None], sd[1:, None, None]
-        G = gen.matrix_G1(l) * s1d + gen.matrix_G2(l) * s2d
-        P12 = gen.matrix_P12(l)
-        P = (gen.matrix_P11(l) * s1d**2 + (P12 + np.swapaxes(P12, 1, 2)) * s1d * s2d
-             + gen.matrix_P22(l) * s2d**2)
-        T = 0.5 * sec.rhoA * (
-            np.einsum("eki,ekj,eji->", ve, Mc, ve)
-            + 2.0 * np.einsum("eki,ekj,eji->", ve, G, qe)
-            + np.einsum("eki,ekj,eji->", qe, P, qe)
-        )
+        tab = self._tables.update(l)  # the generated matrices of these lengths, cached
+        T = np.einsum("eki,ekj,eji->", ve, tab.mass4, ve)
+        # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
+        act = np.flatnonzero((sd[:-1] != 0) | (sd[1:] != 0))
+        if act.size:
+            s1d, s2d = sd[act, None, None], sd[act + 1, None, None]
+            G = tab.G1[act] * s1d + tab.G2[act] * s2d
+            P11, P12, P22 = (x[act] for x in tab.kinetic_matrices())
+            P = (P11 * s1d**2 + (P12 + np.swapaxes(P12, 1, 2)) * s1d * s2d
+                 + P22 * s2d**2)
+            T += 2.0 * np.einsum("eki,ekj,eji->", ve[act], G, qe[act])
+            T += np.einsum("eki,ekj,eji->", qe[act], P, qe[act])
+        T *= 0.5 * sec.rhoA
         vn = v.reshape(-1, 6)[:, :3]
         T += 0.5 * float(np.sum(self.point_masses * np.sum(vn * vn, axis=1)))
-        fg = sec.rhoA * gen.vector_load(l)[:, :, None] * self.gravity[None, None, :]
+        fg = sec.rhoA * tab.load[:, :, None] * self.gravity[None, None, :]
         Vg = -float(np.dot(scatter(fg, self.n_nodes), q))
         Vg -= float(np.sum(self.point_masses * (q.reshape(-1, 6)[:, :3] @ self.gravity)))
-        _, _, U = elastic_forces(qe, l, sec.EA, sec.EI, self.curvature, self.quadrature)
+        U = tab.strain_energy(qe, sec.EA, sec.EI, self.curvature)
         return {"kinetic": float(T), "gravity": Vg, "strain": float(U.sum())}
 
     def total_mass(self, t: float = 0.0) -> float:

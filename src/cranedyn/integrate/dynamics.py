@@ -156,25 +156,37 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
     a_base = (af * state.qdd - am * state.a) / (1.0 - am)
     r = (1.0 - af) / (1.0 - am)
 
-    def evaluate(x):
+    def equations(x, tangent):
         qdd = x[:n]
         a = a_base + r * qdd
         q = q_base + h * h * beta * a
         v = v_base + h * gamma * a
-        F, kmax = op.forces(q, v)
+        if tangent:
+            F, kmax = op.forces(q, v)
+        else:  # residual only: no tangents, and no round-off floor (it needs max |K|)
+            F, kmax = op.residual_forces(q, v), 0.0
         Mq = op.mass_times(qdd)
         R = Mq + F
         scale = residual_scale(np.concatenate([F, Mq]), kmax, q, options.tol_r)
         con = op.constraints(q, v)
-        if con is None:
-            return R, op.jacobian(gp, bp), scale
-        phi, G = con
-        R += G.T @ x[n:]
-        return np.concatenate([R, phi / bp]), op.jacobian(gp, bp), scale
+        if con is not None:
+            phi, G = con
+            R += G.T @ x[n:]
+            R = np.concatenate([R, phi / bp])
+        return R, scale
+
+    def evaluate(x):
+        R, scale = equations(x, True)
+        return R, op.jacobian(gp, bp), scale
+
+    residual = None
+    if getattr(op, "residual_forces", None) is not None:
+        def residual(x):
+            return equations(x, False)
 
     x0 = np.concatenate([state.qdd, state.lam])
     x, rep = newton(evaluate, x0, lambda dx: bp * (np.max(np.abs(dx[:n])) if n else 0.0),
-                    options, t=t1)
+                    options, t=t1, residual=residual)
     qdd = x[:n].copy()
     a = a_base + r * qdd
     q = q_base + h * h * beta * a

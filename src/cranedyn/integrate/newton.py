@@ -70,17 +70,30 @@ def newton(
     options: NewtonOptions,
     solve=sparse_lu_solve,
     t: float | None = None,
+    residual=None,
 ) -> tuple[np.ndarray, NewtonReport]:
     """Solve R(x) = 0 from x0.
 
     evaluate(x) -> (R, dR/dx, force_scale) where force_scale [N] already includes the
     round-off floor (see ``residual_scale``); position_change(dx) is the max-norm change
     of the positions [m] that the update dx makes.
+
+    residual(x) -> (R, lower_scale), optional: the same R without the Jacobian and a
+    lower bound of force_scale (the force terms without the round-off floor, which
+    needs the tangent). Once the update is below tol_q, R is first checked with it: if
+    it passes against the lower bound, it passes the full test too, and the Jacobian
+    that the converged iterate would never use is not formed. Otherwise ``evaluate``
+    decides, as without ``residual``.
     """
     x = np.array(x0, dtype=float)
     rnorm = np.inf
     dq = np.inf
     for it in range(options.max_iter + 1):
+        if residual is not None and dq <= options.tol_q:
+            R, lower = residual(x)
+            rnorm = float(np.max(np.abs(R))) if R.size else 0.0
+            if rnorm <= options.tol_r * lower:
+                return x, NewtonReport(it, rnorm)
         R, J, scale = evaluate(x)
         rnorm = float(np.max(np.abs(R))) if R.size else 0.0
         if not np.isfinite(rnorm):

@@ -1,9 +1,17 @@
 """Recording a crane run and writing it: NetCDF (xarray, units on every variable),
 a CSV of the main time series, summary.json and the exact scenario used.
 
-The recorder is called at every output time with the current model and state; it
-keeps scalars and small arrays only (the rope's nodes padded to the largest count
-seen), so writing partial results after a failure or Ctrl-C is always possible.
+The recorder is called at every output time with the current model and state. Its
+memory is bounded: it buffers a few hundred output rows and then appends them to a
+NetCDF file (h5netcdf) along an unlimited time dimension (the rope-node dimension is
+unlimited too: node positions are NaN-padded to the largest count seen), flushing the
+file after every append. The file is ``results.nc.part`` in the output folder when the
+recorder is given one (``Recorder(path, out_dir=...)``), otherwise in a private
+temporary folder; ``write_results`` appends the last rows, sets the run's attributes
+and moves it to ``results.nc``. So the outputs of a run that fails or is interrupted
+(Ctrl-C) are always written, valid and readable, and a run killed outright leaves a
+readable ``results.nc.part`` up to its last flush. ``summary`` and the CSV are computed
+from the file in chunks, never from all rows in memory.
 """
 
 from __future__ import annotations
@@ -11,11 +19,15 @@ from __future__ import annotations
 import json
 import math
 import pathlib
+import shutil
+import tempfile
 import time
-from dataclasses import dataclass, field
+import weakref
+from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr
+from numba import njit
 
 from .. import __version__
 
@@ -52,7 +64,7 @@ class StressMap:
     Everything but the last step is linear in eta and fixed for a run, so the map is
     precomputed: f = (k_local T) (Phi eta)[dofs] - f_sw with k_local T, the dof index
     and f_sw stored, and the section groups' point tables kept. The result is the
-    same as ``ReducedStructure.stresses(eta)`` (to round-off; tests/perf checks it).
+    same as ``ReducedStructure.stresses(eta)`` (to round-off).
     """
 
     def __init__(self, structure, self_weight: float = 1.0, g: float = 9.81):
@@ -86,9 +98,11 @@ class StressMap:
             for k, v in (("A", sec.A), ("Iy", sec.Iy), ("Iz", sec.Iz), ("Wt", sec.torsion_modulus),
                          ("Avy", sec.Avy), ("Avz", sec.Avz)):
                 cols[k][idx] = v
-        self.A, self.Iy, self.Iz = cols["A"][:, None], cols["Iy"][:, None, None], cols["Iz"][:, None, None]
-        self.Wt, self.Avy, self.Avz = cols["Wt"][:, None], cols["Avy"][:, None], cols["Avz"][:, None]
         self.n_elements = e
+        self._props = np.ascontiguousarray(np.column_stack([cols[k] for k in ("A", "Iy", "Iz", "Wt", "Avy", "Avz")]))
+        self.dofs = np.ascontiguousarray(self.dofs, dtype=np.int64)
+        self._yI = np.ascontiguousarray(self.y / cols["Iz"][:, None])
+        self._zI = np.ascontiguousarray(self.z / cols["Iy"][:, None])
 
     def end_forces(self, eta: np.ndarray) -> np.ndarray:
         """Local end forces (e, 12) [N, N m], as ``stress.element_end_forces``."""
@@ -96,27 +110,235 @@ class StressMap:
         return np.matmul(self.kT, ue[:, :, None])[:, :, 0] - self.f_sw
 
     def von_mises(self, eta: np.ndarray) -> np.ndarray:
-        """Peak von Mises stress (e,) [Pa] of every member."""
-        f = self.end_forces(eta)
-        F = np.stack([-f[:, :6], f[:, 6:]], axis=1)  # (e, 2, 6)
-        N, Vy, Vz, Tq, My, Mz = (F[:, :, c] for c in range(6))
-        sig = ((N / self.A)[..., None] + My[..., None] * self.z[:, None, :] / self.Iy
-               - Mz[..., None] * self.y[:, None, :] / self.Iz)
-        tau = np.abs(Tq) / self.Wt + np.hypot(Vy / self.Avy, Vz / self.Avz)
-        return np.sqrt(sig**2 + 3 * tau[..., None] ** 2).max(axis=(1, 2))
+        """Peak von Mises stress (e,) [Pa] of every member.
+
+        u = Phi eta is one BLAS product; the rest (gathering each member's dofs, its
+        end forces and the stresses at its recovery points) is one compiled loop over
+        the members (``_member_von_mises``), with the expressions of ``stress.von_mises``
+        (equal to round-off).
+        """
+        u = self.Phi @ np.asarray(eta, float)
+        out = np.empty(self.n_elements)
+        _member_von_mises(u, self.dofs, self.kT, self.f_sw, self._props, self._yI, self._zI, out)
+        return out
 
 
-@dataclass
+@njit(cache=True)
+def _member_von_mises(u, dofs, kT, f_sw, props, yI, zI, out):
+    """Peak von Mises stress of every member from the full displacement u.
+
+    props (e, 6): A, Iy, Iz, torsion modulus, Avy, Avz; yI = y / Iz, zI = z / Iy (e, k)
+    of the recovery points (y, z) (the bending stress M z / I as M (z / I): equal to
+    round-off, and no division in the loop over the points).
+    End forces f = kT u_e - f_sw; end 1 carries -f[0:6], end 2 f[6:12] (section forces
+    N, Vy, Vz, T, My, Mz); a NaN stress at any point makes the member's peak NaN.
+    """
+    e, kmax = yI.shape
+    f = np.empty(12)
+    ue = np.empty(12)
+    for el in range(e):
+        for j in range(12):
+            ue[j] = u[dofs[el, j]]
+        for i in range(12):
+            acc = 0.0
+            for j in range(12):
+                acc += kT[el, i, j] * ue[j]
+            f[i] = acc - f_sw[el, i]
+        A, Iy, Iz, Wt, Avy, Avz = props[el, 0], props[el, 1], props[el, 2], props[el, 3], props[el, 4], props[el, 5]
+        # sqrt is monotonic: the peak of sqrt(x) is sqrt(peak of x), the same number
+        best = -np.inf
+        nan = False
+        for end in range(2):
+            o = 6 * end
+            sg = -1.0 if end == 0 else 1.0
+            N, Vy, Vz = sg * f[o], sg * f[o + 1], sg * f[o + 2]
+            Tq, My, Mz = sg * f[o + 3], sg * f[o + 4], sg * f[o + 5]
+            tau = abs(Tq) / Wt + np.hypot(Vy / Avy, Vz / Avz)
+            s_n = N / A
+            t3 = 3 * tau**2
+            for k in range(kmax):
+                sig = s_n + My * zI[el, k] - Mz * yI[el, k]
+                x = sig**2 + t3
+                nan |= x != x
+                best = max(best, x)
+        out[el] = np.nan if nan else np.sqrt(best)
+
+
+def _h5(var):
+    """The h5py dataset of an h5netcdf variable (the variable itself if it has none)."""
+    return getattr(var, "_h5ds", var)
+
+
+class _Store:
+    """Output rows appended to a NetCDF-4 file (h5netcdf) along an unlimited time dimension."""
+
+    CHUNK = 256  # rows per HDF5 chunk of the time series (= the recorder's flush_every)
+    # HDF5 chunk cache per dataset: appends write whole chunks, so a small cache will do
+    # (the default 1 MiB per dataset would hold ~20 MiB of recent chunks for nothing)
+    CACHE_BYTES = 2**17
+
+    def __init__(self, path: pathlib.Path):
+        self.path = pathlib.Path(path)
+        self.f = None
+        self.n = 0  # rows on disk
+        self.n_nodes = 0  # size of the rope_node dimension
+        self.n_modes = None
+        self.closed = False
+
+    def _create(self, n_modes: int) -> None:
+        import h5netcdf
+        import h5py
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        f = h5netcdf.File(self.path, "w", rdcc_nbytes=self.CACHE_BYTES)
+        f.dimensions = {"time": None, "rope_node": None, "xyz": 3}
+        v = f.create_variable("time", ("time",), float, chunks=(self.CHUNK,))
+        v.attrs["units"] = "s"
+        f.create_variable("xyz", ("xyz",), data=np.array(["x", "y", "z"], dtype=object),
+                          dtype=h5py.string_dtype())
+        for name, u, ln in SERIES:
+            v = f.create_variable(name, ("time",), float, chunks=(self.CHUNK,))
+            v.attrs.update(units=u, long_name=ln)
+        v = f.create_variable("rope_position", ("time", "rope_node", "xyz"), float,
+                              fillvalue=np.nan, chunks=(64, 64, 3))
+        v.attrs.update(units="m", long_name="rope node positions (top first; NaN-padded)")
+        if n_modes:
+            f.dimensions["mode"] = n_modes
+            v = f.create_variable("eta", ("time", "mode"), float, chunks=(64, n_modes))
+            v.attrs.update(units="m kg^0.5", long_name="modal coordinates of the structure")
+        v = f.create_variable("peak_stress_element", ("time",), np.int64, chunks=(self.CHUNK,))
+        v.attrs.update(units="1", long_name="element with the peak von Mises stress")
+        f.attrs.update(software="cranedyn", cranedyn_version=__version__)
+        self.f, self.n_modes = f, n_modes
+
+    def append(self, rows: list, peak: list, eta: list, nodes: list) -> None:
+        if self.closed:
+            raise RuntimeError(f"{self.path} is complete: a finished recorder takes no more rows")
+        if self.f is None:
+            self._create(eta[0].size if eta else 0)
+        f, i0, k = self.f, self.n, len(rows)
+        i1 = i0 + k
+        f.resize_dimension("time", i1)
+        nmax = max(len(x) for x in nodes)
+        if nmax > self.n_nodes:
+            f.resize_dimension("rope_node", nmax)
+            self.n_nodes = nmax
+        v = {name: _h5(var) for name, var in f.variables.items()}
+        v["time"][i0:i1] = np.array([r["time"] for r in rows], float)
+        for name, _, _ in SERIES:
+            v[name][i0:i1] = np.array([r[name] for r in rows], float)
+        block = np.full((k, nmax, 3), np.nan)
+        for j, x in enumerate(nodes):
+            block[j, : len(x)] = x
+        v["rope_position"][i0:i1, :nmax] = block
+        if self.n_modes:
+            v["eta"][i0:i1] = np.array(eta)
+        v["peak_stress_element"][i0:i1] = np.array(peak, np.int64)
+        f.flush()  # h5netcdf's own metadata
+        f._h5file.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
+        self.n = i1
+
+    def read(self, names, i0: int, i1: int) -> dict:
+        """Columns ``names`` of rows i0:i1 (flushed rows only)."""
+        f = self._reader()
+        # the h5py datasets directly: h5netcdf's indexing checks every unlimited
+        # dimension's size on each access, which costs more than the read itself
+        return {n: np.asarray(_h5(f.variables[n])[i0:i1]) for n in names}
+
+    def _reader(self):
+        if self.f is None and self.closed and self.path.exists():
+            import h5netcdf
+
+            self.f = h5netcdf.File(self.path, "r", rdcc_nbytes=self.CACHE_BYTES)
+        return self.f
+
+    def finish(self, target: pathlib.Path, attrs: dict) -> None:
+        """Set the global attributes, close and move the file to ``target``."""
+        if self.f is None and not self.closed:
+            self._create(0)
+        if self.closed:  # finished before: only move the file
+            if self.f is not None:
+                self.f.close()
+        else:
+            self.f.attrs.update(attrs)
+            self.f.close()
+        self.f, self.closed = None, True
+        target = pathlib.Path(target)
+        if target != self.path:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.move(str(self.path), str(target))
+            self.path = target
+
+
+def _discard(store: _Store, tmp) -> None:
+    if store.f is not None:
+        try:
+            store.f.close()
+        except Exception:  # noqa: BLE001 - best effort at clean-up
+            pass
+        store.f = None
+    if tmp is not None:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+class RowView(Sequence):
+    """The recorded rows (dicts: time and the SERIES scalars), read back from the
+    file where they were flushed: ``len``, indexing and iteration as a list."""
+
+    def __init__(self, recorder: "Recorder"):
+        self._rec = recorder
+
+    def __len__(self) -> int:
+        return self._rec._store.n + len(self._rec._buf)
+
+    def __getitem__(self, i):
+        n = len(self)
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(n))]
+        i = i + n if i < 0 else i
+        if not 0 <= i < n:
+            raise IndexError("row index out of range")
+        st = self._rec._store
+        if i >= st.n:
+            return self._rec._buf[i - st.n][0]
+        if i == 0:
+            return self._rec._first
+        if i == n - 1:
+            return self._rec._last
+        cols = st.read(["time"] + [s[0] for s in SERIES], i, i + 1)
+        return {k: float(v[0]) for k, v in cols.items()}
+
+    def __iter__(self):
+        names = ["time"] + [s[0] for s in SERIES]
+        for cols in self._rec.columns(names):
+            for j in range(cols["time"].size):
+                yield {k: float(v[j]) for k, v in cols.items()}
+
+
 class Recorder:
-    """Collects output rows; ``path`` gives the ideal payload (x, z) at t."""
+    """Records the output rows of a run; ``path`` gives the ideal payload (x, z) at t.
 
-    path: object
-    rows: list = field(default_factory=list)
-    eta: list = field(default_factory=list)
-    rope_nodes: list = field(default_factory=list)
-    peak_stress_element: list = field(default_factory=list)
-    started: float = field(default_factory=time.perf_counter)
-    _stress_map: tuple = field(default=(None, None), repr=False)
+    out_dir: stream to ``out_dir/results.nc.part`` (else a private temporary folder);
+    flush_every: rows kept in memory before they are appended to the file.
+    """
+
+    def __init__(self, path, out_dir=None, flush_every: int = 256):
+        self.path = path
+        self.started = time.perf_counter()
+        self.flush_every = int(flush_every)
+        tmp = None
+        if out_dir is None:
+            tmp = tempfile.mkdtemp(prefix="cranedyn-run-")
+            file = pathlib.Path(tmp) / "results.nc.part"
+        else:
+            file = pathlib.Path(out_dir) / "results.nc.part"
+        self._store = _Store(file)
+        # a recorder dropped unfinished closes its file (and removes a private folder)
+        weakref.finalize(self, _discard, self._store, tmp)
+        self._buf = []  # (row, peak element, eta, rope nodes) not yet on disk
+        self._first = self._last = None  # rows 0 and -1 (kept: the runner looks at them)
+        self.rows = RowView(self)
+        self._stress_map = (None, None)
 
     def stress_map(self, structure) -> StressMap:
         """The precomputed stress map of this structure (built on first use)."""
@@ -127,15 +349,16 @@ class Recorder:
     def __call__(self, model, state, work: dict) -> None:
         st = model.parts.structure
         eta, q = model.split(state.q)
-        hook = model.rope.positions(q)[-1]
+        nodes = model.rope.positions(q)
+        hook = nodes[-1]
         (xi, zi), _, _ = self.path(state.t)
-        L = model.parts.rope_length(state.t)[0]
+        L = model.rope_length_at(state.t)[0]
         row = {
             "time": state.t,
             "payload_x": hook[0], "payload_y": hook[1], "payload_z": hook[2],
             "ideal_x": float(xi), "ideal_z": float(zi),
             "path_error": float(np.linalg.norm(hook - np.array([xi, 0.0, zi]))),
-            "trolley_x": model.parts.trolley_law(state.t)[0],
+            "trolley_x": model.track_at(state.t)[4][0],
             "rope_length": L,
             "rope_elements": model.mesh.n_elements,
             "rope_tension": float(np.linalg.norm(state.lam)),
@@ -147,62 +370,97 @@ class Recorder:
             k = int(np.nanargmax(vm))
             row.update(jib_tip_dx=tip[0], jib_tip_dz=tip[2], cab_dx=cab[0], cab_dz=cab[2],
                        max_von_mises=float(np.nanmax(vm)))
-            self.peak_stress_element.append(k)
         else:
             row.update(jib_tip_dx=0.0, jib_tip_dz=0.0, cab_dx=0.0, cab_dz=0.0, max_von_mises=np.nan)
-            self.peak_stress_element.append(-1)
+            k = -1
         e = model.energies(state.t, state.q, state.v)
         row["energy_total"] = e["total"]
         row["energy_kinetic"] = e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"]
         row["work_trolley"] = work["trolley"]
         row["work_hoist"] = work["hoist"]
         row["work_damping"] = work["structure_damping"]
-        self.rows.append(row)
-        self.eta.append(np.array(eta))
-        self.rope_nodes.append(model.rope.positions(q).copy())
+        self._buf.append((row, k, np.array(eta), nodes.copy()))
+        if self._first is None:
+            self._first = row
+        self._last = row
+        if len(self._buf) >= self.flush_every:
+            self.flush()
+
+    def flush(self) -> None:
+        """Append the buffered rows to the file (and flush it to disk)."""
+        if self._buf:
+            rows, peak, eta, nodes = zip(*self._buf)
+            self._store.append(list(rows), list(peak), list(eta), list(nodes))
+            self._buf.clear()
+
+    def columns(self, names, chunk: int = 8192):
+        """Yield dicts of column arrays (names from time, SERIES, peak_stress_element),
+        ``chunk`` rows at a time, over all rows recorded so far."""
+        self.flush()
+        n = self._store.n
+        for i0 in range(0, n, chunk):
+            yield self._store.read(names, i0, min(n, i0 + chunk))
 
     # ------------------------------------------------------------------ output
     def dataset(self, attrs: dict | None = None) -> xr.Dataset:
-        t = np.array([r["time"] for r in self.rows])
-        data = {name: ("time", np.array([r[name] for r in self.rows], float), {"units": u, "long_name": ln})
+        """All rows as an xarray Dataset (loads everything: for short runs and tests)."""
+        names = ["time"] + [n for n, _, _ in SERIES] + ["peak_stress_element", "rope_position"]
+        self.flush()
+        has_eta = bool(self._store.n_modes) if self._store.n else False
+        if has_eta:
+            names.append("eta")
+        cols = self._store.read(names, 0, self._store.n) if self._store.n else {}
+        t = cols.get("time", np.zeros(0))
+        data = {name: ("time", cols.get(name, np.zeros(0)), {"units": u, "long_name": ln})
                 for name, u, ln in SERIES}
-        nmax = max(len(n) for n in self.rope_nodes)
-        nodes = np.full((len(t), nmax, 3), np.nan)
-        for i, n in enumerate(self.rope_nodes):
-            nodes[i, : len(n)] = n
-        data["rope_position"] = (("time", "rope_node", "xyz"), nodes,
+        data["rope_position"] = (("time", "rope_node", "xyz"), cols.get("rope_position", np.zeros((0, 0, 3))),
                                  {"units": "m", "long_name": "rope node positions (top first; NaN-padded)"})
-        if self.eta and self.eta[0].size:
-            data["eta"] = (("time", "mode"), np.array(self.eta),
+        if has_eta:
+            data["eta"] = (("time", "mode"), cols["eta"],
                            {"units": "m kg^0.5", "long_name": "modal coordinates of the structure"})
-        data["peak_stress_element"] = ("time", np.array(self.peak_stress_element),
+        data["peak_stress_element"] = ("time", cols.get("peak_stress_element", np.zeros(0, np.int64)),
                                        {"units": "1", "long_name": "element with the peak von Mises stress"})
         return xr.Dataset(data, coords={"time": ("time", t, {"units": "s"}), "xyz": ["x", "y", "z"]},
                           attrs={"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})})
 
     def summary(self, motion_end: float, extra: dict | None = None) -> dict:
-        t = np.array([r["time"] for r in self.rows])
-        err = np.array([r["path_error"] for r in self.rows])
-        during = t <= motion_end + 1e-9
-
-        def rmse(mask):
-            return float(np.sqrt(np.mean(err[mask] ** 2))) if mask.any() else math.nan
-
-        def peak(name):
-            v = np.array([r[name] for r in self.rows], float)
-            return float(v[np.nanargmax(np.abs(v))]) if np.isfinite(v).any() else math.nan
-
+        """Path-error RMS, peaks and extent of the run, computed over the file in chunks."""
+        peaks = ("jib_tip_dz", "cab_dx", "max_von_mises", "rope_tension")
+        sq = [0.0, 0.0]  # sum of squared path errors: all, during the motion
+        cnt = [0, 0]
+        emax = math.nan
+        best = {k: math.nan for k in peaks}
+        t_last = 0.0
+        for c in self.columns(["time", "path_error", *peaks]):
+            t, err = c["time"], c["path_error"]
+            during = t <= motion_end + 1e-9
+            sq[0] += float(np.sum(err**2))
+            cnt[0] += err.size
+            sq[1] += float(np.sum(err[during] ** 2))
+            cnt[1] += int(during.sum())
+            if np.isfinite(err).any():
+                m = float(np.nanmax(err))
+                emax = m if not (emax >= m) else emax
+            for k in peaks:
+                v = np.asarray(c[k], float)
+                if np.isfinite(v).any():
+                    cand = float(v[np.nanargmax(np.abs(v))])
+                    if not (abs(best[k]) >= abs(cand)):
+                        best[k] = cand
+            t_last = float(t[-1])
+        n = len(self.rows)
         out = {
-            "rmse_m": rmse(np.ones_like(during)),
-            "rmse_during_motion_m": rmse(during),
-            "max_path_error_m": float(np.nanmax(err)) if err.size else math.nan,
-            "peak_jib_tip_dz_m": peak("jib_tip_dz"),
-            "peak_cab_dx_m": peak("cab_dx"),
-            "peak_von_mises_Pa": peak("max_von_mises"),
-            "peak_rope_tension_N": peak("rope_tension"),
-            "rope_elements_first_last": [int(self.rows[0]["rope_elements"]), int(self.rows[-1]["rope_elements"])],
-            "t_end_reached_s": float(t[-1]) if t.size else 0.0,
-            "comparison_points": int(t.size),
+            "rmse_m": math.sqrt(sq[0] / cnt[0]) if cnt[0] else math.nan,
+            "rmse_during_motion_m": math.sqrt(sq[1] / cnt[1]) if cnt[1] else math.nan,
+            "max_path_error_m": emax,
+            "peak_jib_tip_dz_m": best["jib_tip_dz"],
+            "peak_cab_dx_m": best["cab_dx"],
+            "peak_von_mises_Pa": best["max_von_mises"],
+            "peak_rope_tension_N": best["rope_tension"],
+            "rope_elements_first_last": ([int(self.rows[0]["rope_elements"]), int(self.rows[-1]["rope_elements"])]
+                                         if n else [0, 0]),
+            "t_end_reached_s": t_last if n else 0.0,
+            "comparison_points": n,
         }
         out.update(extra or {})
         return out
@@ -210,20 +468,22 @@ class Recorder:
 
 def write_results(out: pathlib.Path, recorder: Recorder, summary: dict, scenario_toml: str,
                   attrs: dict | None = None) -> dict:
-    """results.nc, timeseries.csv, summary.json and scenario.toml in ``out``; returns paths."""
+    """results.nc, timeseries.csv, summary.json and scenario.toml in ``out``; returns paths.
+
+    results.nc is the recorder's file, completed and moved (so this can be called once
+    per recorder); the CSV is written from it in chunks."""
+    out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    ds = recorder.dataset(attrs)
-    nc = out / "results.nc"
-    tmp = out / "results.nc.tmp"
-    ds.to_netcdf(tmp, engine="h5netcdf")
-    tmp.replace(nc)
-    csv = out / "timeseries.csv"
     cols = ["time"] + [n for n, _, _ in SERIES]
     units = ["s"] + [u for _, u, _ in SERIES]
+    csv = out / "timeseries.csv"
     with csv.open("w") as f:
         f.write(",".join(f"{c} [{u}]" for c, u in zip(cols, units)) + "\n")
-        for r in recorder.rows:
-            f.write(",".join(f"{float(r[c]):.9g}" for c in cols) + "\n")
+        for chunk in recorder.columns(cols):
+            table = np.column_stack([np.asarray(chunk[c], float) for c in cols])
+            f.writelines(",".join(f"{x:.9g}" for x in r) + "\n" for r in table.tolist())
+    nc = out / "results.nc"
+    recorder._store.finish(nc, {"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})})
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
     (out / "scenario.toml").write_text(f"# cranedyn {__version__}: the exact scenario of this run\n"
                                        + scenario_toml)

@@ -36,6 +36,11 @@ class AsBuilt:
         _, _, dJ = self.base.track_jacobian(x)
         return self.base.track_tangent(x) - dJ @ self._eta_g
 
+    def track_frame(self, x: float):
+        """(X_P, J, dJ/dx, dX_P/dx) at x: ``track_jacobian`` and ``track_tangent`` together."""
+        X, J, dJ = self.base.track_jacobian(x)
+        return X - J @ self._eta_g, J, dJ, self.base.track_tangent(x) - dJ @ self._eta_g
+
     def node_displacement(self, name_or_index, eta: np.ndarray) -> np.ndarray:
         """Translation (3,) [m] of a point from its as-built (self-weight) position."""
         return self.base.node_displacement(name_or_index, np.asarray(eta, float) - self._eta_g)

@@ -79,10 +79,12 @@ class CraneModel:
 
     def __post_init__(self):
         p = self.parts
-        object.__setattr__(self, "rope", rope_model(self.mesh, p.section, p.rope_length,
+        object.__setattr__(self, "_track_cache", [None, None])
+        object.__setattr__(self, "_length_cache", [None, None])
+        object.__setattr__(self, "_top_shape_cache", [None, None])
+        object.__setattr__(self, "rope", rope_model(self.mesh, p.section, self.rope_length_at,
                                                     p.hook_mass, p.gravity, p.curvature,
                                                     p.quadrature))
-        object.__setattr__(self, "_track_cache", [None, None])
 
     # ------------------------------------------------------------------ layout
     @property
@@ -108,11 +110,24 @@ class CraneModel:
         if cache[0] == t:
             return cache[1]
         x, xd, xdd = self.parts.trolley_law(t)
-        X, J, dJ = self.parts.structure.track_jacobian(float(x))
-        out = (X + np.asarray(self.parts.sheave_offset), J, dJ,
-               self.parts.structure.track_tangent(float(x)), (x, xd, xdd))
+        st = self.parts.structure
+        if hasattr(st, "track_frame"):  # all four in one go (fewer track look-ups)
+            X, J, dJ, dX = st.track_frame(float(x))
+        else:
+            X, J, dJ = st.track_jacobian(float(x))
+            dX = st.track_tangent(float(x))
+        out = (X + np.asarray(self.parts.sheave_offset), J, dJ, dX, (x, xd, xdd))
         cache[0], cache[1] = t, out
         return out
+
+    def rope_length_at(self, t: float):
+        """The free-length law (L, Ld, Ldd) at t (memoised for the last t: a step, its
+        remeshing check, work meter and recorder all evaluate it at the same t)."""
+        cache = self._length_cache
+        if cache[0] != t:
+            cache[1] = self.parts.rope_length(t)
+            cache[0] = t
+        return cache[1]
 
     def trolley_point(self, t: float, eta: np.ndarray):
         """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
@@ -170,6 +185,16 @@ class CraneModel:
         return Constraints(q[:3] - rP, sp.csr_matrix(jac), gamma)
 
     # ------------------------------------------------------------- quantities
+    def _top_shape(self, l0: float):
+        """N_p, N_pp (1, 1, 4) at xi = 0 of a top element of length l0 (memoised for
+        the last l0: the work meter asks at every step)."""
+        cache = self._top_shape_cache
+        if cache[0] != l0:
+            l = np.array([l0])
+            cache[1] = (gen.shape_N_p(np.array([0.0]), l[:, None]), gen.shape_N_pp(np.array([0.0]), l[:, None]))
+            cache[0] = l0
+        return cache[1]
+
     def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
         """Energies [J]: rope (kinetic, gravity, strain incl. hook), structure (kinetic,
         strain + gravity potential in modal form), trolley kinetic and gravity."""
@@ -224,9 +249,7 @@ class CraneModel:
         sec = self.rope.section
         # strain energy density at xi = 0 of the top element: one-point "rule" at xi = 0
         qe = q[:12].reshape(1, 4, 3)
-        l0 = np.array([s[1] - s[0]])
-        Na = gen.shape_N_p(np.array([0.0]), l0[:, None])
-        Nb = gen.shape_N_pp(np.array([0.0]), l0[:, None])
+        Na, Nb = self._top_shape(s[1] - s[0])
         a, b = Na[0, 0] @ qe[0], Nb[0, 0] @ qe[0]
         c = a @ a
         K2 = (c * (b @ b) - (a @ b) ** 2) / c ** (2.0 if self.parts.curvature == "paper" else 3.0)
@@ -281,22 +304,37 @@ class CraneStepOperator:
         out[ns:] = rope
         return out
 
+    def _structure_forces(self, eta, etad):
+        Fs = self.k * eta + self.c * etad - self.fg
+        if self.mT > 0:
+            J, dJ, mT = self.J, self.dJ, self.mT
+            Fs = Fs + mT * J.T @ (2 * dJ @ etad * self.xd + (self.dX + dJ @ eta) * self.xdd - self.g)
+        return Fs
+
     def forces(self, x, v):
         ns = self.ns
         eta, q = x[:ns], x[ns:]
         etad, qd = v[:ns], v[ns:]
         Fr, Kb, Cb = self.model.rope.element_forces(self.t, q, qd)
-        Fs = self.k * eta + self.c * etad - self.fg
+        Fs = self._structure_forces(eta, etad)
         kmax_s = float(np.max(np.abs(self.k))) if ns else 0.0
         if self.mT > 0:
             J, dJ, mT = self.J, self.dJ, self.mT
-            Fs = Fs + mT * J.T @ (2 * dJ @ etad * self.xd + (self.dX + dJ @ eta) * self.xdd - self.g)
             kmax_s = float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
         abK = band_storage(self.nr)
         add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
         self._K, self._C = abK, Cb
         kmax = max(kmax_s, float(chain_absmax(abK, CHAIN_BANDWIDTH)))
         return np.concatenate([Fs, Fr]), kmax
+
+    def residual_forces(self, x, v):
+        """F of ``forces`` without the tangents (a residual check; the tangents of the
+        last ``forces`` call are kept)."""
+        ns = self.ns
+        eta, q = x[:ns], x[ns:]
+        etad, qd = v[:ns], v[ns:]
+        Fr, _, _ = self.model.rope.element_forces(self.t, q, qd, tangent=False)
+        return np.concatenate([self._structure_forces(eta, etad), Fr])
 
     def constraints(self, x, v):
         rP = self.X0 + self.J @ x[:self.ns]

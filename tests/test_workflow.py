@@ -85,7 +85,7 @@ BAD = [  # (edit of the built-in paper-straight TOML, field named, words of the 
     (("element_length = 1.0 ", "element_length = -1.0 "), "rope.element_length", "0.05 .. 10"),
     (("payload_mass = 0.0 ", "payload_mass = 1e5 "), "hook.payload_mass", "load chart"),
     (("end = [44.0", "end = [95.0"), "motion.path", "leaves the jib"),
-    (("dt = 0.01 ", "dt = 2.0 "), "solver.dt", "dt <= 0.1"),
+    (("dt = 0.05 ", "dt = 2.0 "), "solver.dt", "dt <= 0.1"),
     (("[solver]", "[solver\n"), "line", "TOML"),
 ]
 
@@ -106,7 +106,10 @@ def test_bad_scenario_is_a_clear_error(edit, field, words, tmp_path):
 def test_interrupted_run_leaves_readable_partial_results(tmp_path):
     """Ctrl-C (SIGINT) mid-run: exit status 130, results up to the last output, readable."""
     out = tmp_path / "res"
-    p = subprocess.Popen([*CMD, "run", "--t-end", "40", "--out", str(out), "--no-plots"],
+    # dt = 0.01 s: slow enough (~10 s of wall time) that the signal lands mid-run
+    slow = tmp_path / "slow.toml"
+    slow.write_text(cranedyn("scenarios", "show", "paper-straight").stdout.replace("dt = 0.05 ", "dt = 0.01 "))
+    p = subprocess.Popen([*CMD, "run", str(slow), "--t-end", "40", "--out", str(out), "--no-plots"],
                          stderr=subprocess.PIPE, stdout=subprocess.PIPE)
     os.set_blocking(p.stderr.fileno(), False)
     seen, t0 = b"", time.monotonic()
@@ -114,7 +117,7 @@ def test_interrupted_run_leaves_readable_partial_results(tmp_path):
         assert p.poll() is None and time.monotonic() - t0 < 300, seen.decode(errors="replace")
         seen += p.stderr.read() or b""
         time.sleep(0.05)
-    time.sleep(1.0)
+    time.sleep(0.5)
     p.send_signal(signal.SIGINT)
     stdout, stderr = p.communicate(timeout=120)
     assert p.returncode == 130, (stdout + stderr).decode(errors="replace")

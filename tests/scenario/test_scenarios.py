@@ -194,10 +194,9 @@ def test_trolley_outside_jib():
 
 def test_dt_too_coarse():
     fast = STRAIGHT.replace("a_max = 0.5", "a_max = 2.0").replace("j_max = 0.5", "j_max = 8.0")
-    load_scenario_text(fast, ".")   # dt = 0.01 is fine
-    _one(fast.replace("dt = 0.01", "dt = 0.05"), "solver.dt", "acceleration phase",
-         "dt <= phase/20")
-    _one(STRAIGHT.replace("dt = 0.01", "dt = 0.5"), "solver.dt", "0 < dt <= 0.1")
+    load_scenario_text(fast.replace("dt = 0.05", "dt = 0.01"), ".")   # dt = 0.01 is fine
+    _one(fast, "solver.dt", "acceleration phase", "dt <= phase/20")   # the built-in 0.05 is not
+    _one(STRAIGHT.replace("dt = 0.05", "dt = 0.5"), "solver.dt", "0 < dt <= 0.1")
 
 
 def test_dt_pendulum_rule():
@@ -319,7 +318,7 @@ def test_cli(capsys, tmp_path):
     f.write_text(out)
     a = p.parse_args(["scenarios", "check", str(f)])
     assert a.func(a) == 0 and "valid scenario" in capsys.readouterr().out
-    f.write_text(out.replace("dt = 0.01", "dt = 1.0"))
+    f.write_text(out.replace("dt = 0.05", "dt = 1.0"))
     assert a.func(a) == 2 and "solver.dt" in capsys.readouterr().err
     a = p.parse_args(["scenarios", "show", "nope"])
     assert a.func(a) == 2

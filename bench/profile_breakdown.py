@@ -37,6 +37,7 @@ TIMED = [
     (sim.Remesher, "__call__", "remesher"),
     (results.Recorder, "__call__", "recorder (one output)"),
     (results.StressMap, "von_mises", "> stresses"),
+    (results.StressMap, "von_mises_block", "> stresses (per output, computed per block of rows)"),
     (crane.CraneModel, "energies", "> energies"),
 ]
 

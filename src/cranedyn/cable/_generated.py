@@ -24,6 +24,17 @@ def shape_N(xi, l):
     return out
 
 
+@njit(cache=True)
+def shape_N_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_N`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 2*xi3[g] - 3*xi2[g] + 1
+        out[g, 1] = l*xi3[g] - 2*l*xi2[g] + l*xi[g]
+        out[g, 2] = -2*xi3[g] + 3*xi2[g]
+        out[g, 3] = l*xi3[g] - l*xi2[g]
+
+
 
 
 def shape_N_p(xi, l):
@@ -37,6 +48,17 @@ def shape_N_p(xi, l):
     out[..., 2] = -6*xi**2/l + 6*xi/l
     out[..., 3] = 3*xi**2 - 2*xi
     return out
+
+
+@njit(cache=True)
+def shape_N_p_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_N_p`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 6*xi2[g]/l - 6*xi[g]/l
+        out[g, 1] = 3*xi2[g] - 4*xi[g] + 1
+        out[g, 2] = -6*xi2[g]/l + 6*xi[g]/l
+        out[g, 3] = 3*xi2[g] - 2*xi[g]
 
 
 
@@ -54,6 +76,17 @@ def shape_N_pp(xi, l):
     return out
 
 
+@njit(cache=True)
+def shape_N_pp_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_N_pp`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 12*xi[g]/l2 - 6/l2
+        out[g, 1] = 6*xi[g]/l - 4/l
+        out[g, 2] = -12*xi[g]/l2 + 6/l2
+        out[g, 3] = 6*xi[g]/l - 2/l
+
+
 
 
 def shape_dN_ds1(xi, l):
@@ -67,6 +100,17 @@ def shape_dN_ds1(xi, l):
     out[..., 2] = -6*xi**3/l + 12*xi**2/l - 6*xi/l
     out[..., 3] = 2*xi**3 - 4*xi**2 + 2*xi
     return out
+
+
+@njit(cache=True)
+def shape_dN_ds1_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_dN_ds1`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 6*xi3[g]/l - 12*xi2[g]/l + 6*xi[g]/l
+        out[g, 1] = 2*xi3[g] - 5*xi2[g] + 4*xi[g] - 1
+        out[g, 2] = -6*xi3[g]/l + 12*xi2[g]/l - 6*xi[g]/l
+        out[g, 3] = 2*xi3[g] - 4*xi2[g] + 2*xi[g]
 
 
 
@@ -84,6 +128,17 @@ def shape_dN_ds2(xi, l):
     return out
 
 
+@njit(cache=True)
+def shape_dN_ds2_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_dN_ds2`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = -6*xi3[g]/l + 6*xi2[g]/l
+        out[g, 1] = -2*xi3[g] + 2*xi2[g]
+        out[g, 2] = 6*xi3[g]/l - 6*xi2[g]/l
+        out[g, 3] = -2*xi3[g] + xi2[g]
+
+
 
 
 def shape_d2N_ds1ds1(xi, l):
@@ -97,6 +152,17 @@ def shape_d2N_ds1ds1(xi, l):
     out[..., 2] = -24*xi**3/l**2 + 54*xi**2/l**2 - 36*xi/l**2 + 6/l**2
     out[..., 3] = 6*xi**3/l - 14*xi**2/l + 10*xi/l - 2/l
     return out
+
+
+@njit(cache=True)
+def shape_d2N_ds1ds1_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_d2N_ds1ds1`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 24*xi3[g]/l2 - 54*xi2[g]/l2 + 36*xi[g]/l2 - 6/l2
+        out[g, 1] = 6*xi3[g]/l - 16*xi2[g]/l + 14*xi[g]/l - 4/l
+        out[g, 2] = -24*xi3[g]/l2 + 54*xi2[g]/l2 - 36*xi[g]/l2 + 6/l2
+        out[g, 3] = 6*xi3[g]/l - 14*xi2[g]/l + 10*xi[g]/l - 2/l
 
 
 
@@ -114,6 +180,17 @@ def shape_d2N_ds1ds2(xi, l):
     return out
 
 
+@njit(cache=True)
+def shape_d2N_ds1ds2_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_d2N_ds1ds2`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = -24*xi3[g]/l2 + 36*xi2[g]/l2 - 12*xi[g]/l2
+        out[g, 1] = -6*xi3[g]/l + 10*xi2[g]/l - 4*xi[g]/l
+        out[g, 2] = 24*xi3[g]/l2 - 36*xi2[g]/l2 + 12*xi[g]/l2
+        out[g, 3] = -6*xi3[g]/l + 8*xi2[g]/l - 2*xi[g]/l
+
+
 
 
 def shape_d2N_ds2ds2(xi, l):
@@ -127,6 +204,17 @@ def shape_d2N_ds2ds2(xi, l):
     out[..., 2] = -24*xi**3/l**2 + 18*xi**2/l**2
     out[..., 3] = 6*xi**3/l - 2*xi**2/l
     return out
+
+
+@njit(cache=True)
+def shape_d2N_ds2ds2_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_d2N_ds2ds2`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 24*xi3[g]/l2 - 18*xi2[g]/l2
+        out[g, 1] = 6*xi3[g]/l - 4*xi2[g]/l
+        out[g, 2] = -24*xi3[g]/l2 + 18*xi2[g]/l2
+        out[g, 3] = 6*xi3[g]/l - 2*xi2[g]/l
 
 
 
@@ -144,6 +232,17 @@ def shape_dNp_ds1(xi, l):
     return out
 
 
+@njit(cache=True)
+def shape_dNp_ds1_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_dNp_ds1`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 18*xi2[g]/l2 - 24*xi[g]/l2 + 6/l2
+        out[g, 1] = 6*xi2[g]/l - 10*xi[g]/l + 4/l
+        out[g, 2] = -18*xi2[g]/l2 + 24*xi[g]/l2 - 6/l2
+        out[g, 3] = 6*xi2[g]/l - 8*xi[g]/l + 2/l
+
+
 
 
 def shape_dNp_ds2(xi, l):
@@ -157,6 +256,17 @@ def shape_dNp_ds2(xi, l):
     out[..., 2] = 18*xi**2/l**2 - 12*xi/l**2
     out[..., 3] = -6*xi**2/l + 2*xi/l
     return out
+
+
+@njit(cache=True)
+def shape_dNp_ds2_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_dNp_ds2`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = -18*xi2[g]/l2 + 12*xi[g]/l2
+        out[g, 1] = -6*xi2[g]/l + 4*xi[g]/l
+        out[g, 2] = 18*xi2[g]/l2 - 12*xi[g]/l2
+        out[g, 3] = -6*xi2[g]/l + 2*xi[g]/l
 
 
 
@@ -174,6 +284,17 @@ def shape_d2Np_ds1ds1(xi, l):
     return out
 
 
+@njit(cache=True)
+def shape_d2Np_ds1ds1_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_d2Np_ds1ds1`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 72*xi2[g]/l3 - 108*xi[g]/l3 + 36/l3
+        out[g, 1] = 18*xi2[g]/l2 - 32*xi[g]/l2 + 14/l2
+        out[g, 2] = -72*xi2[g]/l3 + 108*xi[g]/l3 - 36/l3
+        out[g, 3] = 18*xi2[g]/l2 - 28*xi[g]/l2 + 10/l2
+
+
 
 
 def shape_d2Np_ds1ds2(xi, l):
@@ -189,6 +310,17 @@ def shape_d2Np_ds1ds2(xi, l):
     return out
 
 
+@njit(cache=True)
+def shape_d2Np_ds1ds2_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_d2Np_ds1ds2`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = -72*xi2[g]/l3 + 72*xi[g]/l3 - 12/l3
+        out[g, 1] = -18*xi2[g]/l2 + 20*xi[g]/l2 - 4/l2
+        out[g, 2] = 72*xi2[g]/l3 - 72*xi[g]/l3 + 12/l3
+        out[g, 3] = -18*xi2[g]/l2 + 16*xi[g]/l2 - 2/l2
+
+
 
 
 def shape_d2Np_ds2ds2(xi, l):
@@ -202,6 +334,17 @@ def shape_d2Np_ds2ds2(xi, l):
     out[..., 2] = -72*xi**2/l**3 + 36*xi/l**3
     out[..., 3] = 18*xi**2/l**2 - 4*xi/l**2
     return out
+
+
+@njit(cache=True)
+def shape_d2Np_ds2ds2_1(xi, xi2, xi3, l, l2, l3, out):
+    """``shape_d2Np_ds2ds2`` of one element of length l at the points xi (ng,) into out (ng, 4);
+    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""
+    for g in range(xi.shape[0]):
+        out[g, 0] = 72*xi2[g]/l3 - 36*xi[g]/l3
+        out[g, 1] = 18*xi2[g]/l2 - 8*xi[g]/l2
+        out[g, 2] = -72*xi2[g]/l3 + 36*xi[g]/l3
+        out[g, 3] = 18*xi2[g]/l2 - 4*xi[g]/l2
 
 
 def matrix_mass(l):
@@ -227,6 +370,27 @@ def matrix_mass(l):
     return out
 
 
+@njit(cache=True)
+def matrix_mass_1(l, l2, l3, out):
+    """``matrix_mass`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = (13/35)*l
+    out[0, 1] = (11/210)*l2
+    out[0, 2] = (9/70)*l
+    out[0, 3] = -13/420*l2
+    out[1, 0] = (11/210)*l2
+    out[1, 1] = (1/105)*l3
+    out[1, 2] = (13/420)*l2
+    out[1, 3] = -1/140*l3
+    out[2, 0] = (9/70)*l
+    out[2, 1] = (13/420)*l2
+    out[2, 2] = (13/35)*l
+    out[2, 3] = -11/210*l2
+    out[3, 0] = -13/420*l2
+    out[3, 1] = -1/140*l3
+    out[3, 2] = -11/210*l2
+    out[3, 3] = (1/105)*l3
+
+
 def matrix_G1(l):
     """l ∫ N_k dN_j/ds1 dxi.  Returns shape (..., 4, 4)."""
     l = np.asarray(l, dtype=float)
@@ -248,6 +412,27 @@ def matrix_G1(l):
     out[..., 3, 2] = (3/70)*l
     out[..., 3, 3] = -1/70*l**2
     return out
+
+
+@njit(cache=True)
+def matrix_G1_1(l, l2, l3, out):
+    """``matrix_G1`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = 0.3142857142857143
+    out[0, 1] = -17/105*l
+    out[0, 2] = -0.3142857142857143
+    out[0, 3] = (11/105)*l
+    out[1, 0] = (2/35)*l
+    out[1, 1] = -1/70*l2
+    out[1, 2] = -2/35*l
+    out[1, 3] = (2/105)*l2
+    out[2, 0] = 0.18571428571428572
+    out[2, 1] = -1/210*l
+    out[2, 2] = -0.18571428571428572
+    out[2, 3] = (13/210)*l
+    out[3, 0] = -3/70*l
+    out[3, 1] = (1/420)*l2
+    out[3, 2] = (3/70)*l
+    out[3, 3] = -1/70*l2
 
 
 def matrix_G2(l):
@@ -273,6 +458,27 @@ def matrix_G2(l):
     return out
 
 
+@njit(cache=True)
+def matrix_G2_1(l, l2, l3, out):
+    """``matrix_G2`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = 0.18571428571428572
+    out[0, 1] = (13/210)*l
+    out[0, 2] = -0.18571428571428572
+    out[0, 3] = -1/210*l
+    out[1, 0] = (3/70)*l
+    out[1, 1] = (1/70)*l2
+    out[1, 2] = -3/70*l
+    out[1, 3] = -1/420*l2
+    out[2, 0] = 0.3142857142857143
+    out[2, 1] = (11/105)*l
+    out[2, 2] = -0.3142857142857143
+    out[2, 3] = -17/105*l
+    out[3, 0] = -2/35*l
+    out[3, 1] = -2/105*l2
+    out[3, 2] = (2/35)*l
+    out[3, 3] = (1/70)*l2
+
+
 def matrix_H11(l):
     """l ∫ N_k d2N_j/ds1^2 dxi.  Returns shape (..., 4, 4)."""
     l = np.asarray(l, dtype=float)
@@ -294,6 +500,27 @@ def matrix_H11(l):
     out[..., 3, 2] = 0.07142857142857142
     out[..., 3, 3] = -1/105*l
     return out
+
+
+@njit(cache=True)
+def matrix_H11_1(l, l2, l3, out):
+    """``matrix_H11`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = -(12/35)/l
+    out[0, 1] = -0.7523809523809524
+    out[0, 2] = (12/35)/l
+    out[0, 3] = -0.21904761904761905
+    out[1, 0] = 0.02857142857142857
+    out[1, 1] = -8/105*l
+    out[1, 2] = -0.02857142857142857
+    out[1, 3] = -1/105*l
+    out[2, 0] = (12/35)/l
+    out[2, 1] = -0.08095238095238096
+    out[2, 2] = -(12/35)/l
+    out[2, 3] = 0.05238095238095238
+    out[3, 0] = -0.07142857142857142
+    out[3, 1] = (1/42)*l
+    out[3, 2] = 0.07142857142857142
+    out[3, 3] = -1/105*l
 
 
 def matrix_H12(l):
@@ -319,6 +546,27 @@ def matrix_H12(l):
     return out
 
 
+@njit(cache=True)
+def matrix_H12_1(l, l2, l3, out):
+    """``matrix_H12`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = -(9/35)/l
+    out[0, 1] = -0.14761904761904762
+    out[0, 2] = (9/35)/l
+    out[0, 3] = 0.01904761904761905
+    out[1, 0] = -0.02857142857142857
+    out[1, 1] = -1/42*l
+    out[1, 2] = 0.02857142857142857
+    out[1, 3] = (1/105)*l
+    out[2, 0] = (9/35)/l
+    out[2, 1] = -0.01904761904761905
+    out[2, 2] = -(9/35)/l
+    out[2, 3] = 0.14761904761904762
+    out[3, 0] = -0.02857142857142857
+    out[3, 1] = (1/105)*l
+    out[3, 2] = 0.02857142857142857
+    out[3, 3] = -1/42*l
+
+
 def matrix_H22(l):
     """l ∫ N_k d2N_j/ds2^2 dxi.  Returns shape (..., 4, 4)."""
     l = np.asarray(l, dtype=float)
@@ -340,6 +588,27 @@ def matrix_H22(l):
     out[..., 3, 2] = -0.02857142857142857
     out[..., 3, 3] = -8/105*l
     return out
+
+
+@njit(cache=True)
+def matrix_H22_1(l, l2, l3, out):
+    """``matrix_H22`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = -(12/35)/l
+    out[0, 1] = -0.05238095238095238
+    out[0, 2] = (12/35)/l
+    out[0, 3] = 0.08095238095238096
+    out[1, 0] = -0.07142857142857142
+    out[1, 1] = -1/105*l
+    out[1, 2] = 0.07142857142857142
+    out[1, 3] = (1/42)*l
+    out[2, 0] = (12/35)/l
+    out[2, 1] = 0.21904761904761905
+    out[2, 2] = -(12/35)/l
+    out[2, 3] = 0.7523809523809524
+    out[3, 0] = 0.02857142857142857
+    out[3, 1] = -1/105*l
+    out[3, 2] = -0.02857142857142857
+    out[3, 3] = -8/105*l
 
 
 def matrix_P11(l):
@@ -365,6 +634,27 @@ def matrix_P11(l):
     return out
 
 
+@njit(cache=True)
+def matrix_P11_1(l, l2, l3, out):
+    """``matrix_P11`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = (12/35)/l
+    out[0, 1] = -0.08571428571428572
+    out[0, 2] = -(12/35)/l
+    out[0, 3] = 0.11428571428571428
+    out[1, 0] = -0.08571428571428572
+    out[1, 1] = (11/105)*l
+    out[1, 2] = 0.08571428571428572
+    out[1, 3] = -1/35*l
+    out[2, 0] = -(12/35)/l
+    out[2, 1] = 0.08571428571428572
+    out[2, 2] = (12/35)/l
+    out[2, 3] = -0.11428571428571428
+    out[3, 0] = 0.11428571428571428
+    out[3, 1] = -1/35*l
+    out[3, 2] = -0.11428571428571428
+    out[3, 3] = (4/105)*l
+
+
 def matrix_P12(l):
     """l ∫ dN_k/ds1 dN_j/ds2 dxi.  Returns shape (..., 4, 4)."""
     l = np.asarray(l, dtype=float)
@@ -386,6 +676,27 @@ def matrix_P12(l):
     out[..., 3, 2] = -0.08571428571428572
     out[..., 3, 3] = -1/210*l
     return out
+
+
+@njit(cache=True)
+def matrix_P12_1(l, l2, l3, out):
+    """``matrix_P12`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = (9/35)/l
+    out[0, 1] = 0.08571428571428572
+    out[0, 2] = -(9/35)/l
+    out[0, 3] = -0.014285714285714285
+    out[1, 0] = -0.014285714285714285
+    out[1, 1] = -1/210*l
+    out[1, 2] = 0.014285714285714285
+    out[1, 3] = -1/210*l
+    out[2, 0] = -(9/35)/l
+    out[2, 1] = -0.08571428571428572
+    out[2, 2] = (9/35)/l
+    out[2, 3] = 0.014285714285714285
+    out[3, 0] = 0.08571428571428572
+    out[3, 1] = (1/35)*l
+    out[3, 2] = -0.08571428571428572
+    out[3, 3] = -1/210*l
 
 
 def matrix_P22(l):
@@ -411,6 +722,27 @@ def matrix_P22(l):
     return out
 
 
+@njit(cache=True)
+def matrix_P22_1(l, l2, l3, out):
+    """``matrix_P22`` of one element of length l into out (4, 4); l2, l3: l**2, l**3."""
+    out[0, 0] = (12/35)/l
+    out[0, 1] = 0.11428571428571428
+    out[0, 2] = -(12/35)/l
+    out[0, 3] = -0.08571428571428572
+    out[1, 0] = 0.11428571428571428
+    out[1, 1] = (4/105)*l
+    out[1, 2] = -0.11428571428571428
+    out[1, 3] = -1/35*l
+    out[2, 0] = -(12/35)/l
+    out[2, 1] = -0.11428571428571428
+    out[2, 2] = (12/35)/l
+    out[2, 3] = 0.08571428571428572
+    out[3, 0] = -0.08571428571428572
+    out[3, 1] = -1/35*l
+    out[3, 2] = 0.08571428571428572
+    out[3, 3] = (11/105)*l
+
+
 def vector_load(l):
     """l ∫ N_k dxi [m, m^2, m, m^2].  Returns shape (..., 4)."""
     l = np.asarray(l, dtype=float)
@@ -420,6 +752,15 @@ def vector_load(l):
     out[..., 2] = (1/2)*l
     out[..., 3] = -1/12*l**2
     return out
+
+
+@njit(cache=True)
+def vector_load_1(l, l2, l3, out):
+    """``vector_load`` of one element of length l into out (4,); l2, l3: l**2, l**3."""
+    out[0] = (1/2)*l
+    out[1] = (1/12)*l2
+    out[2] = (1/2)*l
+    out[3] = -1/12*l2
 
 
 def vector_g1(l):
@@ -433,6 +774,15 @@ def vector_g1(l):
     return out
 
 
+@njit(cache=True)
+def vector_g1_1(l, l2, l3, out):
+    """``vector_g1`` of one element of length l into out (4,); l2, l3: l**2, l**3."""
+    out[0] = 0.5
+    out[1] = -1/6*l
+    out[2] = -0.5
+    out[3] = (1/6)*l
+
+
 def vector_g2(l):
     """l ∫ dN_k/ds2 dxi.  Returns shape (..., 4)."""
     l = np.asarray(l, dtype=float)
@@ -442,6 +792,15 @@ def vector_g2(l):
     out[..., 2] = -0.5
     out[..., 3] = -1/6*l
     return out
+
+
+@njit(cache=True)
+def vector_g2_1(l, l2, l3, out):
+    """``vector_g2`` of one element of length l into out (4,); l2, l3: l**2, l**3."""
+    out[0] = 0.5
+    out[1] = (1/6)*l
+    out[2] = -0.5
+    out[3] = -1/6*l
 
 
 @njit(cache=True, fastmath=False)

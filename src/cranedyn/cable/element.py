@@ -430,6 +430,52 @@ def elastic_forces(qe, l, EA, EI, curvature="paper", quadrature=Quadrature()):
     return Q, K, U
 
 
+class PointRule:
+    """Points xi (ng,) and their powers xi^2, xi^3 as numpy computes them (the inputs of
+    the generated compiled twins ``gen.*_1``), with weights w (ng,)."""
+
+    def __init__(self, xi, w=None):
+        self.xi = np.ascontiguousarray(xi, dtype=float)
+        self.xi2 = self.xi**2
+        self.xi3 = self.xi**3
+        self.w = None if w is None else np.ascontiguousarray(w, dtype=float)
+
+    def shapes(self, fun_1, l: float, out=None):
+        """fun_1 (a compiled twin ``gen.shape_*_1``) at these points for one length l:
+        (ng, 4), the same numbers as ``_at_points(gen.shape_*, xi, [l])[0]``."""
+        out = np.empty((self.xi.size, 4)) if out is None else out
+        fun_1(self.xi, self.xi2, self.xi3, l, l * l, float(np.power(l, 3)), out)
+        return out
+
+
+@njit(cache=True)
+def _element_tables(l, l3, ra, rb, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, mass4, mass12, load,
+                    G1, G2, H11, H12, H22):
+    """``LengthTables._compute`` of one element of length l (l3 = l**3 from numpy) into
+    its rows of the tables; ra, rb: (xi, xi^2, xi^3, w) of the axial and bending rules.
+    The generated twins evaluate the same expressions, so the numbers are the same;
+    mass12 = mass4 ⊗ I3 (+0.0 off the diagonal, as ``np.einsum`` gives it)."""
+    l2 = l * l
+    for r, Na, Nb, wl in ((ra, Na_a, Nb_a, wl_a), (rb, Na_b, Nb_b, wl_b)):
+        xi, xi2, xi3, w = r
+        gen.shape_N_p_1(xi, xi2, xi3, l, l2, l3, Na)
+        gen.shape_N_pp_1(xi, xi2, xi3, l, l2, l3, Nb)
+        for g in range(w.shape[0]):
+            wl[g] = w[g] * l
+    gen.matrix_mass_1(l, l2, l3, mass4)
+    for k in range(4):
+        for j in range(4):
+            for a in range(3):
+                for b in range(3):
+                    mass12[3 * k + a, 3 * j + b] = mass4[k, j] if a == b else 0.0
+    gen.vector_load_1(l, l2, l3, load)
+    gen.matrix_G1_1(l, l2, l3, G1)
+    gen.matrix_G2_1(l, l2, l3, G2)
+    gen.matrix_H11_1(l, l2, l3, H11)
+    gen.matrix_H12_1(l, l2, l3, H12)
+    gen.matrix_H22_1(l, l2, l3, H22)
+
+
 class LengthTables:
     """Per-element tables that depend on the element lengths only, kept up to date.
 
@@ -437,12 +483,15 @@ class LengthTables:
     quadrature weights times length, the scalar consistent mass (⊗ I3, per unit rhoA)
     and the consistent load vector. ``update(l)`` recomputes only the elements whose
     length changed since the last call (in the hoisting rope: the top element), so a
-    time step does not re-evaluate the generated polynomials for the whole rope.
+    time step does not re-evaluate the generated polynomials for the whole rope; one
+    changed element goes through the compiled twins of the generated functions
+    (``_element_tables``: the same numbers without numpy's per-call overhead).
     """
 
     def __init__(self, quadrature: "Quadrature"):
         self.quadrature = quadrature
         self.l = None
+        self._rules = tuple(PointRule(*gauss_rule(n)) for n in (quadrature.axial, quadrature.bending))
 
     def _compute(self, l):
         out = {}
@@ -468,7 +517,15 @@ class LengthTables:
             self.zero = np.zeros(l.shape)
             return self
         changed = np.flatnonzero(l != self.l)
-        if changed.size:
+        if changed.size == 1:
+            i = int(changed[0])
+            li = float(l[i])
+            ra, rb = ((r.xi, r.xi2, r.xi3, r.w) for r in self._rules)
+            _element_tables(li, float(np.power(li, 3)), ra, rb, self.Na_a[i], self.Nb_a[i], self.wl_a[i],
+                            self.Na_b[i], self.Nb_b[i], self.wl_b[i], self.mass4[i], self.mass12[i],
+                            self.load[i], self.G1[i], self.G2[i], self.H11[i], self.H12[i], self.H22[i])
+            self.l[i] = li
+        elif changed.size:
             for k, v in self._compute(l[changed]).items():
                 getattr(self, k)[changed] = v
             self.l[changed] = l[changed]
@@ -528,7 +585,14 @@ class LengthTables:
             self._lP = l.copy()
         else:
             changed = np.flatnonzero(l != self._lP)
-            if changed.size:
+            if changed.size == 1:  # the compiled twins: the same numbers, no numpy overhead
+                i = int(changed[0])
+                li = float(l[i])
+                l3 = float(np.power(li, 3))
+                for P, n in zip(self._P, names):
+                    getattr(gen, "matrix_" + n + "_1")(li, li * li, l3, P[i])
+                self._lP[i] = li
+            elif changed.size:
                 for P, n in zip(self._P, names):
                     P[changed] = getattr(gen, "matrix_" + n)(l[changed])
                 self._lP[changed] = l[changed]

@@ -50,6 +50,7 @@ Their first and second partial derivatives in (c, d, e) are generated too.
 from __future__ import annotations
 
 import pathlib
+import re
 
 import sympy as sp
 
@@ -171,6 +172,42 @@ def _code(expr) -> str:
     return sp.pycode(expr, fully_qualified_modules=False)
 
 
+# Compiled twins of the numpy functions, for one element (the hoisting rope's top element
+# changes length at every step: numpy's per-call overhead on one-element arrays would
+# dominate). They evaluate the same printed expressions, with every power replaced by
+# a precomputed value (``_powers_as_names``), so the arithmetic is the same operation
+# for operation; the powers xi**3, l**3 come from numpy (its pow is not the C
+# library's, and differs in the last bit), xi**2 and l**2 are products (numpy squares).
+_POWERS = [(r"\bxi\*\*3\b", "xi3[g]"), (r"\bxi\*\*2\b", "xi2[g]"), (r"\bxi\b", "xi[g]"),
+           (r"\bl\*\*3\b", "l3"), (r"\bl\*\*2\b", "l2")]
+
+
+def _powers_as_names(code: str) -> str:
+    for pattern, name in _POWERS:
+        code = re.sub(pattern, name, code)
+    if "**" in code:
+        raise ValueError(f"a power the compiled twins do not precompute: {code}")
+    return code
+
+
+def _emit_pointwise_compiled(name, exprs):
+    lines = ["@njit(cache=True)", f"def {name}_1(xi, xi2, xi3, l, l2, l3, out):",
+             f'    """``{name}`` of one element of length l at the points xi (ng,) into out (ng, 4);',
+             "    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them.\"\"\"",
+             "    for g in range(xi.shape[0]):"]
+    for k, ex in enumerate(exprs):
+        lines.append(f"        out[g, {k}] = {_powers_as_names(_code(sp.expand(ex)))}")
+    return "\n".join(lines) + "\n\n\n"
+
+
+def _emit_array_compiled(name, entries, shape):
+    lines = ["@njit(cache=True)", f"def {name}_1(l, l2, l3, out):",
+             f'    """``{name}`` of one element of length l into out {shape}; l2, l3: l**2, l**3."""']
+    for idx, ex in entries:
+        lines.append(f"    out[{idx}] = {_powers_as_names(_code(ex))}")
+    return "\n".join(lines) + "\n\n\n"
+
+
 def _emit_pointwise(name, exprs, doc):
     lines = ["\n", f"def {name}(xi, l):", f'    """{doc}  Returns shape (..., 4)."""']
     lines.append("    xi = np.asarray(xi, dtype=float)")
@@ -180,7 +217,7 @@ def _emit_pointwise(name, exprs, doc):
     for k, ex in enumerate(exprs):
         lines.append(f"    out[..., {k}] = {_code(sp.expand(ex))}")
     lines.append("    return out")
-    return "\n".join(lines) + "\n\n\n"
+    return "\n".join(lines) + "\n\n\n" + _emit_pointwise_compiled(name, exprs)
 
 
 def _emit_matrix(name, mat, doc):
@@ -191,7 +228,8 @@ def _emit_matrix(name, mat, doc):
         for j in range(4):
             lines.append(f"    out[..., {k}, {j}] = {_code(mat[k][j])}")
     lines.append("    return out")
-    return "\n".join(lines) + "\n\n\n"
+    entries = [(f"{k}, {j}", mat[k][j]) for k in range(4) for j in range(4)]
+    return "\n".join(lines) + "\n\n\n" + _emit_array_compiled(name, entries, "(4, 4)")
 
 
 def _emit_vector(name, vec, doc):
@@ -201,7 +239,8 @@ def _emit_vector(name, vec, doc):
     for k in range(4):
         lines.append(f"    out[..., {k}] = {_code(vec[k])}")
     lines.append("    return out")
-    return "\n".join(lines) + "\n\n\n"
+    entries = [(f"{k}", vec[k]) for k in range(4)]
+    return "\n".join(lines) + "\n\n\n" + _emit_array_compiled(name, entries, "(4,)")
 
 
 def _emit_energy(parts):

@@ -207,6 +207,7 @@ class CableModel:
         # per-instance caches (not fields): element tables by length, last material state
         object.__setattr__(self, "_tables", LengthTables(self.quadrature))
         object.__setattr__(self, "_material_cache", [None, None])
+        object.__setattr__(self, "_moving_cache", [None, None])
         object.__setattr__(self, "_external_cache", [None, None])
         idx = []
         for p in self.prescriptions:
@@ -246,6 +247,16 @@ class CableModel:
         cache[0], cache[1] = t, out
         return out
 
+    def moving_elements(self, t: float) -> np.ndarray:
+        """Indices of the elements with a moving end (s' or s'' nonzero at either node):
+        the ALE terms vanish for the others (memoised for the last t; do not modify)."""
+        cache = self._moving_cache
+        if cache[0] != t:
+            _, sd, sdd, _ = self.material_state(t)
+            cache[1] = np.flatnonzero((sd[:-1] != 0) | (sd[1:] != 0) | (sdd[:-1] != 0) | (sdd[1:] != 0))
+            cache[0] = t
+        return cache[1]
+
     def mass_blocks(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Element mass blocks (ne, 12, 12) [kg, kg m, kg m^2] and the nodal point-mass
         diagonal (6 n_nodes,): M = sum of chained blocks + diag (read-only arrays)."""
@@ -270,10 +281,8 @@ class CableModel:
         else:
             Q, K = tab.elastic_forces_only(qe, sec.EA, sec.EI, self.curvature), None
         C = None
-        moving = (sd[:-1] != 0) | (sd[1:] != 0) | (sdd[:-1] != 0) | (sdd[1:] != 0)
-        if moving.any():
-            # ALE terms vanish for elements whose ends have fixed material coordinates
-            act = np.flatnonzero(moving)
+        act = self.moving_elements(t)  # ALE terms vanish for elements with fixed ends
+        if act.size:
             C = np.zeros_like(K) if tangent else None
             tab.add_ale(act, sec.rhoA, sd, sdd, qe, ve, Q, K, C)
         if sec.damping > 0:

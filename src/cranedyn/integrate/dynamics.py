@@ -161,13 +161,17 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
         a = a_base + r * qdd
         q = q_base + h * h * beta * a
         v = v_base + h * gamma * a
+        Mq = op.mass_times(qdd)
         if tangent:
             F, kmax = op.forces(q, v)
+
+            def scale():  # only the convergence test needs it (see ``newton``)
+                k = kmax() if callable(kmax) else kmax
+                return residual_scale((F, Mq), k, q, options.tol_r)
         else:  # residual only: no tangents, and no round-off floor (it needs max |K|)
-            F, kmax = op.residual_forces(q, v), 0.0
-        Mq = op.mass_times(qdd)
+            F = op.residual_forces(q, v)
+            scale = residual_scale((F, Mq), 0.0, q, options.tol_r)
         R = Mq + F
-        scale = residual_scale(np.concatenate([F, Mq]), kmax, q, options.tol_r)
         con = op.constraints(q, v)
         if con is not None:
             phi, G = con

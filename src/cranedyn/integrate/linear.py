@@ -38,14 +38,26 @@ def band_storage(n: int, bw: int = CHAIN_BANDWIDTH) -> np.ndarray:
 
 @njit(cache=True)
 def add_chain_blocks(ab, blocks, factor, bw):
-    """ab += factor * (chained element blocks (ne, 12, 12), element e at offset 6 e)."""
+    """ab += factor * (chained element blocks (ne, 12, 12), element e at offset 6 e).
+    (Column by column: a column of ab is contiguous in its Fortran order.)"""
     ne = blocks.shape[0]
     d = 2 * bw
     for e in range(ne):
         o = 6 * e
-        for i in range(12):
-            for j in range(12):
+        for j in range(12):
+            for i in range(12):
                 ab[d + i - j, o + j] += factor * blocks[e, i, j]
+
+
+@njit(cache=True)
+def band_newton_matrix(abM, abK, bp, C, gp, bw, out):
+    """out = abM + bp abK, then += gp (chained blocks C (ne, 12, 12); C may be empty):
+    the rope block M + gp C + bp K of the Newton matrix in band storage, in one pass
+    (the same operations as ``abM + bp * abK`` followed by ``add_chain_blocks``)."""
+    for j in range(abM.shape[1]):
+        for r in range(abM.shape[0]):
+            out[r, j] = abM[r, j] + bp * abK[r, j]
+    add_chain_blocks(out, C, gp, bw)
 
 
 @njit(cache=True)
@@ -73,8 +85,8 @@ def chain_matvec(blocks, x, out):
 def chain_absmax(ab, bw):
     """max |a_ij| of the matrix held in band storage (the fill-in rows excluded)."""
     m = 0.0
-    for r in range(bw, ab.shape[0]):
-        for j in range(ab.shape[1]):
+    for j in range(ab.shape[1]):  # column by column (contiguous in Fortran order)
+        for r in range(bw, ab.shape[0]):
             v = abs(ab[r, j])
             if v > m:
                 m = v

@@ -41,14 +41,16 @@ def sparse_lu_solve(A, b: np.ndarray) -> np.ndarray:
     return spla.splu(sp.csc_matrix(A)).solve(b)
 
 
-def residual_scale(forces: np.ndarray, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float:
+def residual_scale(forces, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float:
     """Force scale [N] for the residual test: max |force term| plus the round-off floor.
 
-    Stiff terms (EA/l ~ 1e8 N/m) are evaluated with relative round-off eps_mach, so a
-    residual cannot drop below ~eps |K| |q|; the floor is divided by tol_r because the
-    test multiplies the scale by tol_r.
+    forces: an array of the force terms, or a tuple of such arrays (the same scale as
+    their concatenation). Stiff terms (EA/l ~ 1e8 N/m) are evaluated with relative
+    round-off eps_mach, so a residual cannot drop below ~eps |K| |q|; the floor is
+    divided by tol_r because the test multiplies the scale by tol_r.
     """
-    fmax = float(np.max(np.abs(forces))) if forces.size else 0.0
+    parts = forces if isinstance(forces, tuple) else (forces,)
+    fmax = max((float(np.max(np.abs(f))) for f in parts if f.size), default=0.0)
     if isinstance(K, float):  # max |K| given directly (structured tangents)
         kmax = K
     else:
@@ -75,8 +77,10 @@ def newton(
     """Solve R(x) = 0 from x0.
 
     evaluate(x) -> (R, dR/dx, force_scale) where force_scale [N] already includes the
-    round-off floor (see ``residual_scale``); position_change(dx) is the max-norm change
-    of the positions [m] that the update dx makes.
+    round-off floor (see ``residual_scale``), a float or a function of no arguments
+    that returns it (called only when the update is small enough for the test to need
+    it); position_change(dx) is the max-norm change of the positions [m] that the
+    update dx makes.
 
     residual(x) -> (R, lower_scale), optional: the same R without the Jacobian and a
     lower bound of force_scale (the force terms without the round-off floor, which
@@ -98,7 +102,7 @@ def newton(
         rnorm = float(np.max(np.abs(R))) if R.size else 0.0
         if not np.isfinite(rnorm):
             break
-        if dq <= options.tol_q and rnorm <= options.tol_r * scale:
+        if dq <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
             return x, NewtonReport(it, rnorm)
         if it == options.max_iter:
             break

@@ -83,8 +83,9 @@ class StepOperator(Protocol):
     def mass_times(self, qdd: np.ndarray) -> np.ndarray: ...  # M(t) qdd
 
     def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float]: ...
-    # F(t, q, v) and max |K| (the round-off floor of the residual test); keeps the
-    # tangents K, C at (q, v) for the next ``jacobian`` call
+    # F(t, q, v) and max |K| (the round-off floor of the residual test), a float or a
+    # function of no arguments returning it (evaluated only if the test needs it);
+    # keeps the tangents K, C at (q, v) for the next ``jacobian`` call
 
     def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None: ...
     # (Phi (m,), Phi_q (m, n) dense) or None

@@ -110,58 +110,80 @@ class StressMap:
         return np.matmul(self.kT, ue[:, :, None])[:, :, 0] - self.f_sw
 
     def von_mises(self, eta: np.ndarray) -> np.ndarray:
-        """Peak von Mises stress (e,) [Pa] of every member.
+        """Peak von Mises stress (e,) [Pa] of every member (``von_mises_block`` of one eta)."""
+        return self.von_mises_block(np.asarray(eta, float)[None, :])[0]
 
-        u = Phi eta is one BLAS product; the rest (gathering each member's dofs, its
-        end forces and the stresses at its recovery points) is one compiled loop over
-        the members (``_member_von_mises``), with the expressions of ``stress.von_mises``
-        (equal to round-off).
+    def von_mises_block(self, etas: np.ndarray) -> np.ndarray:
+        """Peak von Mises stresses (k, e) [Pa] of every member for k modal states (k, n).
+
+        U = Phi [eta_1 ... eta_k] is one BLAS-3 product (Phi, 6.4 MB for the T8063
+        model, is read once per block instead of once per state); the rest (gathering
+        each member's dofs, its end forces and the stresses at its recovery points) is
+        one compiled loop over the members (``_member_von_mises``), with the expressions
+        of ``stress.von_mises`` (equal to round-off).
         """
-        u = self.Phi @ np.asarray(eta, float)
-        out = np.empty(self.n_elements)
-        _member_von_mises(u, self.dofs, self.kT, self.f_sw, self._props, self._yI, self._zI, out)
+        etas = np.asarray(etas, float)
+        U = np.ascontiguousarray(self.Phi @ etas.T)  # (ndof, k): the states' columns
+        out = np.empty((etas.shape[0], self.n_elements))
+        _member_von_mises(U, self.dofs, self.kT, self.f_sw, self._props, self._yI, self._zI, out)
         return out
 
 
 @njit(cache=True)
-def _member_von_mises(u, dofs, kT, f_sw, props, yI, zI, out):
-    """Peak von Mises stress of every member from the full displacement u.
+def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
+    """Peak von Mises stress out[c, el] of every member el for the displacement columns
+    U[:, c] (c = 0 .. k-1).
 
-    props (e, 6): A, Iy, Iz, torsion modulus, Avy, Avz; yI = y / Iz, zI = z / Iy (e, k)
+    props (e, 6): A, Iy, Iz, torsion modulus, Avy, Avz; yI = y / Iz, zI = z / Iy (e, p)
     of the recovery points (y, z) (the bending stress M z / I as M (z / I): equal to
     round-off, and no division in the loop over the points).
-    End forces f = kT u_e - f_sw; end 1 carries -f[0:6], end 2 f[6:12] (section forces
-    N, Vy, Vz, T, My, Mz); a NaN stress at any point makes the member's peak NaN.
+    Member by member, for all columns at once (kT[el] and the member's rows of U are
+    read once per block; the loops over the columns vectorise):
+    end forces f = kT u_e - f_sw; end 1 carries -f[0:6], end 2 f[6:12] (section forces
+    N, Vy, Vz, T, My, Mz); at a recovery point sigma = N/A + My z/Iy - Mz y/Iz,
+    tau = |T|/W_t + hypot(Vy/Avy, Vz/Avz) and sigma_vm = sqrt(sigma^2 + 3 tau^2); a NaN
+    stress at any point makes the member's peak NaN.
     """
-    e, kmax = yI.shape
-    f = np.empty(12)
-    ue = np.empty(12)
+    k = U.shape[1]
+    e, npt = yI.shape
+    f = np.empty((12, k))
+    best = np.empty(k)  # peak of sigma^2 + 3 tau^2 (sqrt is monotonic: taken at the end)
+    nan = np.empty(k, np.bool_)
+    s_n = np.empty(k)
+    t3 = np.empty(k)
+    My = np.empty(k)
+    Mz = np.empty(k)
     for el in range(e):
-        for j in range(12):
-            ue[j] = u[dofs[el, j]]
+        f[:] = 0.0
         for i in range(12):
-            acc = 0.0
             for j in range(12):
-                acc += kT[el, i, j] * ue[j]
-            f[i] = acc - f_sw[el, i]
-        A, Iy, Iz, Wt, Avy, Avz = props[el, 0], props[el, 1], props[el, 2], props[el, 3], props[el, 4], props[el, 5]
-        # sqrt is monotonic: the peak of sqrt(x) is sqrt(peak of x), the same number
-        best = -np.inf
-        nan = False
+                a = kT[el, i, j]
+                row = dofs[el, j]
+                for c in range(k):
+                    f[i, c] += a * U[row, c]
+            for c in range(k):
+                f[i, c] -= f_sw[el, i]
+        A, Wt, Avy, Avz = props[el, 0], props[el, 3], props[el, 4], props[el, 5]
+        best[:] = -np.inf
+        nan[:] = False
         for end in range(2):
             o = 6 * end
             sg = -1.0 if end == 0 else 1.0
-            N, Vy, Vz = sg * f[o], sg * f[o + 1], sg * f[o + 2]
-            Tq, My, Mz = sg * f[o + 3], sg * f[o + 4], sg * f[o + 5]
-            tau = abs(Tq) / Wt + np.hypot(Vy / Avy, Vz / Avz)
-            s_n = N / A
-            t3 = 3 * tau**2
-            for k in range(kmax):
-                sig = s_n + My * zI[el, k] - Mz * yI[el, k]
-                x = sig**2 + t3
-                nan |= x != x
-                best = max(best, x)
-        out[el] = np.nan if nan else np.sqrt(best)
+            for c in range(k):
+                tau = abs(sg * f[o + 3, c]) / Wt + np.hypot(sg * f[o + 1, c] / Avy, sg * f[o + 2, c] / Avz)
+                s_n[c] = sg * f[o, c] / A
+                t3[c] = 3 * tau**2
+                My[c] = sg * f[o + 4, c]
+                Mz[c] = sg * f[o + 5, c]
+            for p in range(npt):
+                zp, yp = zI[el, p], yI[el, p]
+                for c in range(k):
+                    sig = s_n[c] + My[c] * zp - Mz[c] * yp
+                    x = sig**2 + t3[c]
+                    nan[c] |= x != x
+                    best[c] = max(best[c], x)
+        for c in range(k):
+            out[c, el] = np.nan if nan[c] else np.sqrt(best[c])
 
 
 def _h5(var):
@@ -299,6 +321,7 @@ class RowView(Sequence):
         if not 0 <= i < n:
             raise IndexError("row index out of range")
         st = self._rec._store
+        self._rec._resolve_stresses()  # the buffered rows' stress columns, if pending
         if i >= st.n:
             return self._rec._buf[i - st.n][0]
         if i == 0:
@@ -320,6 +343,11 @@ class Recorder:
 
     out_dir: stream to ``out_dir/results.nc.part`` (else a private temporary folder);
     flush_every: rows kept in memory before they are appended to the file.
+
+    The member stresses (``max_von_mises``, ``peak_stress_element``) of the buffered
+    rows are computed together, when the buffer is flushed or a buffered row is read
+    (``StressMap.von_mises_block``: one matrix-matrix product for the block instead of
+    one matrix-vector product per row; the same values).
     """
 
     def __init__(self, path, out_dir=None, flush_every: int = 256):
@@ -335,7 +363,9 @@ class Recorder:
         self._store = _Store(file)
         # a recorder dropped unfinished closes its file (and removes a private folder)
         weakref.finalize(self, _discard, self._store, tmp)
-        self._buf = []  # (row, peak element, eta, rope nodes) not yet on disk
+        self._buf = []  # [row, peak element, eta, rope nodes] not yet on disk
+        self._pending = []  # buffered entries whose stresses are still to be computed
+        self._pending_structure = None  # their structure
         self._first = self._last = None  # rows 0 and -1 (kept: the runner looks at them)
         self.rows = RowView(self)
         self._stress_map = (None, None)
@@ -366,10 +396,9 @@ class Recorder:
         if st.n:
             tip = st.node_displacement("jib_tip", eta)
             cab = st.node_displacement("cab", eta)
-            vm = self.stress_map(st).von_mises(eta)
-            k = int(np.nanargmax(vm))
             row.update(jib_tip_dx=tip[0], jib_tip_dz=tip[2], cab_dx=cab[0], cab_dz=cab[2],
-                       max_von_mises=float(np.nanmax(vm)))
+                       max_von_mises=np.nan)  # with the block (``_resolve_stresses``)
+            k = -1
         else:
             row.update(jib_tip_dx=0.0, jib_tip_dz=0.0, cab_dx=0.0, cab_dz=0.0, max_von_mises=np.nan)
             k = -1
@@ -379,15 +408,35 @@ class Recorder:
         row["work_trolley"] = work["trolley"]
         row["work_hoist"] = work["hoist"]
         row["work_damping"] = work["structure_damping"]
-        self._buf.append((row, k, np.array(eta), nodes.copy()))
+        entry = [row, k, np.array(eta), nodes.copy()]
+        self._buf.append(entry)
+        if st.n:
+            if st is not self._pending_structure:
+                self._resolve_stresses()
+                self._pending_structure = st
+            self._pending.append(entry)
         if self._first is None:
             self._first = row
         self._last = row
         if len(self._buf) >= self.flush_every:
             self.flush()
 
+    def _resolve_stresses(self) -> None:
+        """max_von_mises and peak_stress_element of the pending rows, as one block."""
+        if not self._pending:
+            return
+        vm = self.stress_map(self._pending_structure).von_mises_block(
+            np.array([entry[2] for entry in self._pending]))
+        peak = np.nanmax(vm, axis=1)
+        where = np.nanargmax(vm, axis=1)
+        for entry, p, k in zip(self._pending, peak.tolist(), where.tolist()):
+            entry[0]["max_von_mises"] = p
+            entry[1] = k
+        self._pending.clear()
+
     def flush(self) -> None:
         """Append the buffered rows to the file (and flush it to disk)."""
+        self._resolve_stresses()
         if self._buf:
             rows, peak, eta, nodes = zip(*self._buf)
             self._store.append(list(rows), list(peak), list(eta), list(nodes))

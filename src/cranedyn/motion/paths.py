@@ -353,13 +353,25 @@ def drives_from_path(path: Path, z_track) -> tuple[MotionLaw, MotionLaw]:
     ``z_track``: see :func:`track_function`.
     """
     zt = track_function(z_track)
+    memo = [None, None]
+
+    def sample(t):
+        """path.sample(t), memoised for the last single time (both laws ask at each t)."""
+        t = np.asarray(t, dtype=float)
+        if t.size != 1:
+            return path.sample(t)
+        key = (t.shape, float(t.reshape(-1)[0]))
+        if memo[0] != key:
+            memo[1] = path.sample(t)
+            memo[0] = key
+        return memo[1]
 
     def trolley(t):
-        p, pd, pdd = path.sample(t)
+        p, pd, pdd = sample(t)
         return p[:, 0], pd[:, 0], pdd[:, 0]
 
     def rope(t):
-        p, pd, pdd = path.sample(t)
+        p, pd, pdd = sample(t)
         x, xd, xdd = p[:, 0], pd[:, 0], pdd[:, 0]
         z, z1, z2 = zt(x)
         return (z - p[:, 1], z1 * xd - pd[:, 1], z2 * xd ** 2 + z1 * xdd - pdd[:, 1])

@@ -19,6 +19,7 @@ they hold the start value; after the last phase they continue with the final vel
 
 from __future__ import annotations
 
+import bisect
 import math
 from typing import Callable, Sequence
 
@@ -110,6 +111,8 @@ class PiecewiseJerk(MotionLaw):
             x = float(x_final)
         self._t0 = np.array(t0s); self._x0 = np.array(x0s); self._v0 = np.array(v0s)
         self._a0 = np.array(a0s); self._j = np.array(js)
+        self._t0_list = t0s  # for the scalar form (``_at``)
+        self._coef = list(zip(x0s, v0s, a0s, js))
         self._phases = phases
         self._x_end, self._v_end = x, v
         self._x_begin, self._v_begin = float(x0), float(v0)
@@ -142,8 +145,28 @@ class PiecewiseJerk(MotionLaw):
             out.append(cur)
         return out
 
+    def _at(self, t: float) -> tuple[float, float, float]:
+        """(x, xd, xdd) at one time t: ``sample``'s expressions on Python floats (the
+        same numbers; tau^3 as a numpy power, like the array form), without the
+        array overhead (a law is evaluated at one t per time step)."""
+        if t < self.t_start:
+            return self._x_begin, self._v_begin, 0.0
+        if t >= self._t_last:
+            return self._x_end + self._v_end * (t - self._t_last), self._v_end, 0.0
+        k = min(max(bisect.bisect_right(self._t0_list, t) - 1, 0), len(self._t0_list) - 1)
+        x0, v, a, j = self._coef[k]
+        tau = t - self._t0_list[k]
+        tau3 = float(np.power(tau, 3))  # numpy's power (Python's ** rounds differently)
+        return (x0 + v * tau + a * (tau * tau) / 2.0 + j * tau3 / 6.0,
+                v + a * tau + j * (tau * tau) / 2.0, a + j * tau)
+
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        return self._at(float(t))
+
     def sample(self, t):
         t = np.asarray(t, dtype=float)
+        if t.size == 1:  # the common case of one time: scalar form
+            return tuple(np.full(t.shape, v) for v in self._at(float(t.reshape(-1)[0])))
         x = np.empty(t.shape); xd = np.empty(t.shape); xdd = np.zeros(t.shape)
         before = t < self.t_start
         after = t >= self._t_last

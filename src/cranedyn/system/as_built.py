@@ -24,23 +24,37 @@ class AsBuilt:
     def __init__(self, structure):
         self.base = structure
         self._eta_g = np.asarray(structure.eta_gravity, float)
+        self._frame_x, self._frame = None, None  # memo of track_frame
+        self._point_rows = {}  # name or node -> J (3, nm) of base.point_jacobian
 
     def __getattr__(self, name):
         return getattr(self.base, name)
 
+    def track_frame(self, x: float):
+        """(X_P, J, dJ/dx, dX_P/dx) at x, shifted to the as-built track (read-only arrays).
+
+        Memoised for the last x: within a time step the rope-length law (through the
+        track height z_track(x_T)) and the trolley point ask at the same x_T(t)."""
+        x = float(x)
+        if self._frame_x != x:
+            X, J, dJ = self.base.track_jacobian(x)
+            frame = (X - J @ self._eta_g, J, dJ, self.base.track_tangent(x) - dJ @ self._eta_g)
+            for a in frame:
+                a.flags.writeable = False
+            self._frame_x, self._frame = x, frame
+        return self._frame
+
     def track_jacobian(self, x: float):
-        X, J, dJ = self.base.track_jacobian(x)
-        return X - J @ self._eta_g, J, dJ
+        return self.track_frame(x)[:3]
 
     def track_tangent(self, x: float) -> np.ndarray:
-        _, _, dJ = self.base.track_jacobian(x)
-        return self.base.track_tangent(x) - dJ @ self._eta_g
-
-    def track_frame(self, x: float):
-        """(X_P, J, dJ/dx, dX_P/dx) at x: ``track_jacobian`` and ``track_tangent`` together."""
-        X, J, dJ = self.base.track_jacobian(x)
-        return X - J @ self._eta_g, J, dJ, self.base.track_tangent(x) - dJ @ self._eta_g
+        return self.track_frame(x)[3]
 
     def node_displacement(self, name_or_index, eta: np.ndarray) -> np.ndarray:
-        """Translation (3,) [m] of a point from its as-built (self-weight) position."""
-        return self.base.node_displacement(name_or_index, np.asarray(eta, float) - self._eta_g)
+        """Translation (3,) [m] of a point from its as-built (self-weight) position:
+        J (eta - eta_g), as ``base.node_displacement`` of eta - eta_g, with the point's
+        modal Jacobian J kept (the recorder asks for the same points at every output)."""
+        J = self._point_rows.get(name_or_index)
+        if J is None:
+            J = self._point_rows[name_or_index] = self.base.point_jacobian(name_or_index)[1]
+        return J @ (np.asarray(eta, float) - self._eta_g)

@@ -30,7 +30,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..cable import _generated as gen
-from ..cable.element import Quadrature
+from ..cable.element import PointRule, Quadrature
 from ..cable.model import CableModel
 from ..cable.section import CableSection
 from ..integrate.linear import (
@@ -38,12 +38,17 @@ from ..integrate.linear import (
     BorderedBandedSolver,
     add_band_diagonal,
     add_chain_blocks,
+    band_newton_matrix,
     band_storage,
     chain_absmax,
     chain_matvec,
 )
 from ..integrate.system import Constraints, Forces, Prescribed
 from .rope import RemeshRule, RopeMesh, rope_model
+
+
+_TOP_POINT = PointRule([0.0])  # xi = 0: the top node of the top element
+_NO_BLOCKS = np.zeros((0, 12, 12))  # no damping-matrix blocks
 
 
 @dataclass(frozen=True)
@@ -190,8 +195,8 @@ class CraneModel:
         the last l0: the work meter asks at every step)."""
         cache = self._top_shape_cache
         if cache[0] != l0:
-            l = np.array([l0])
-            cache[1] = (gen.shape_N_p(np.array([0.0]), l[:, None]), gen.shape_N_pp(np.array([0.0]), l[:, None]))
+            l0 = float(l0)
+            cache[1] = tuple(_TOP_POINT.shapes(f, l0).reshape(1, 1, 4) for f in (gen.shape_N_p_1, gen.shape_N_pp_1))
             cache[0] = l0
         return cache[1]
 
@@ -317,15 +322,22 @@ class CraneStepOperator:
         etad, qd = v[:ns], v[ns:]
         Fr, Kb, Cb = self.model.rope.element_forces(self.t, q, qd)
         Fs = self._structure_forces(eta, etad)
-        kmax_s = float(np.max(np.abs(self.k))) if ns else 0.0
-        if self.mT > 0:
-            J, dJ, mT = self.J, self.dJ, self.mT
-            kmax_s = float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
         abK = band_storage(self.nr)
         add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
         self._K, self._C = abK, Cb
-        kmax = max(kmax_s, float(chain_absmax(abK, CHAIN_BANDWIDTH)))
+
+        def kmax():  # max |K|, for the round-off floor: only the convergence test needs it
+            return max(self._structure_absmax(), float(chain_absmax(abK, CHAIN_BANDWIDTH)))
+
         return np.concatenate([Fs, Fr]), kmax
+
+    def _structure_absmax(self) -> float:
+        """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
+        m_T x_T'' J^T J' when there is one)."""
+        if self.mT > 0:
+            J, dJ, mT = self.J, self.dJ, self.mT
+            return float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
+        return float(np.max(np.abs(self.k))) if self.ns else 0.0
 
     def residual_forces(self, x, v):
         """F of ``forces`` without the tangents (a residual check; the tangents of the
@@ -341,9 +353,9 @@ class CraneStepOperator:
         return x[self.ns:self.ns + 3] - rP, self.G
 
     def jacobian(self, gp, bp):
-        ab = self.abM + bp * self._K
-        if self._C is not None:
-            add_chain_blocks(ab, self._C, gp, CHAIN_BANDWIDTH)
+        ab = np.empty(self.abM.shape, order="F")
+        band_newton_matrix(self.abM, self._K, bp, _NO_BLOCKS if self._C is None else self._C, gp,
+                           CHAIN_BANDWIDTH, ab)
         d = 1.0 + gp * self.c + bp * self.k
         U = W = None
         if self.mT > 0:

@@ -3,7 +3,7 @@ import pytest
 from cranedyn.runner import run_scenario
 from cranedyn.scenario import builtin_scenario, load_scenario, scenario_to_toml
 
-T_STOP = 1.0  # s: a short run, 21 outputs
+T_STOP = 3.0  # s: a short run, 61 outputs; the trolley starts at 1 s
 
 
 @pytest.fixture(scope="session")

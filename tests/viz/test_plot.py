@@ -71,7 +71,9 @@ def test_peak_tip_time(flex_dir):
     dz = r.series("jib_tip_dz")
     assert abs(dz[i]) == np.max(np.abs(dz))
     # the recorded peak stress is the maximum of the field drawn in Fig. 13
-    assert r.von_mises(i).max() == pytest.approx(r.series("max_von_mises")[i], rel=1e-12)
+    # recorded per block of outputs (a matrix-matrix product: another summation order);
+    # member strains are differences of displacements ~1e3 x larger: round-off ~1e-11
+    assert r.von_mises(i).max() == pytest.approx(r.series("max_von_mises")[i], rel=1e-10)
 
 
 def test_nice_scale():

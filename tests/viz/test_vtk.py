@@ -35,7 +35,7 @@ def test_structure_vtu(flex_dir, flex_vtk):
     r = load_results(flex_dir)
     st = r.structure
     n, e = st.model.nodes.shape[0], st.model.elements.shape[0]
-    eta_dot = np.gradient(r.eta, r.time, axis=0)
+    eta_dot = r.ds["eta_dot"].values  # the integrator's modal velocities, as recorded
     for i in _indices(len(r.time)):
         m = meshio.read(flex_vtk.parent / f"structure_{i:05d}.vtu")
         assert m.points.shape == (n, 3)
@@ -49,7 +49,9 @@ def test_structure_vtu(flex_dir, flex_vtk):
         vm = m.cell_data["von_mises"][0]
         assert vm.shape == (e,)
         np.testing.assert_allclose(vm, st.stresses(r.eta[i]).sigma_vm, rtol=1e-12)
-        assert np.nanmax(vm) == pytest.approx(r.series("max_von_mises")[i], rel=1e-12)
+        # recorded per block of outputs (a matrix-matrix product: another summation order);
+        # member strains are differences of displacements ~1e3 x larger: round-off ~1e-11
+        assert np.nanmax(vm) == pytest.approx(r.series("max_von_mises")[i], rel=1e-10)
         # the named points agree with the recorded series
         for name, series in (("jib_tip", "jib_tip_dz"), ("cab", "cab_dx")):
             nodes, w = st.model.point(name)
@@ -84,17 +86,26 @@ def test_rope_vtu(flex_dir, flex_vtk):
         assert np.isfinite(m.point_data["velocity"]).all()
 
 
-def test_rope_velocity_finite_difference(flex_dir):
+def test_recorded_velocities_are_the_time_derivatives(flex_dir):
+    """The recorded velocities (rope nodes, modal) against central differences of the
+    recorded positions. The difference is the differences' truncation error,
+    h^2/6 x_ttt with h = 0.05 s: the hook follows the trolley's jerk-limited start
+    (jerk 0.5 m/s^3), x_ttt <= ~1 m/s^3, so ~4e-4 m/s; the bound 2e-3 m/s is 5x that
+    (speeds reach ~0.5 m/s here, so a wrong velocity would show)."""
     r = load_results(flex_dir)
     t, rp = r.time, r.ds["rope_position"].values
-    i = len(t) // 2
-    _, _, vel = r.rope_fields(i)
-    ne = int(r.series("rope_elements")[i])
-    expect = (rp[i + 1, : ne + 1] - rp[i - 1, : ne + 1]) / (t[i + 1] - t[i - 1])  # uniform steps
-    np.testing.assert_allclose(vel, expect, rtol=1e-9, atol=1e-12)
-    hook_v = vel[-1]
-    dx = np.gradient(r.series("payload_x"), t)[i]
-    assert hook_v[0] == pytest.approx(dx, rel=1e-6, abs=1e-9)
+    h = t[1] - t[0]
+    for i in range(1, len(t) - 1):
+        ne = int(r.series("rope_elements")[i])
+        _, _, vel = r.rope_fields(i)
+        fd = (rp[i + 1, : ne + 1] - rp[i - 1, : ne + 1]) / (2 * h)
+        np.testing.assert_allclose(vel, fd, rtol=0, atol=2e-3)
+    top_v = r.ds["rope_velocity"].values[:, 0]  # the trolley point
+    assert np.abs(top_v[:, 0]).max() > 0.2  # the crane does move in this window
+    # modal velocities: the structure's slow response, same argument on eta [m kg^0.5]
+    eta_fd = (r.eta[2:] - r.eta[:-2]) / (2 * h)
+    scale = np.abs(r.ds["eta_dot"].values).max()
+    assert np.abs(r.ds["eta_dot"].values[1:-1] - eta_fd).max() < 0.05 * scale
 
 
 def test_rigid_vtk(rigid_dir):

@@ -56,6 +56,16 @@ SERIES = [
 ]
 
 
+# the per-node and per-mode fields: name -> (units, long_name)
+ROPE_FIELDS = {
+    "rope_position": ("m", "rope node positions (top first; NaN-padded)"),
+    "rope_velocity": ("m/s", "rope node velocities (top first; NaN-padded)"),
+}
+MODAL_FIELDS = {
+    "eta": ("m kg^0.5", "modal coordinates of the structure"),
+    "eta_dot": ("m kg^0.5/s", "modal velocities of the structure"),
+}
+
 class StressMap:
     """Peak von Mises stresses of the reduced structure, set up once per structure.
 
@@ -221,19 +231,22 @@ class _Store:
         for name, u, ln in SERIES:
             v = f.create_variable(name, ("time",), float, chunks=(self.CHUNK,))
             v.attrs.update(units=u, long_name=ln)
-        v = f.create_variable("rope_position", ("time", "rope_node", "xyz"), float,
-                              fillvalue=np.nan, chunks=(64, 64, 3))
-        v.attrs.update(units="m", long_name="rope node positions (top first; NaN-padded)")
+        for name, (u, ln) in ROPE_FIELDS.items():
+            v = f.create_variable(name, ("time", "rope_node", "xyz"), float,
+                                  fillvalue=np.nan, chunks=(64, 64, 3))
+            v.attrs.update(units=u, long_name=ln)
         if n_modes:
             f.dimensions["mode"] = n_modes
-            v = f.create_variable("eta", ("time", "mode"), float, chunks=(64, n_modes))
-            v.attrs.update(units="m kg^0.5", long_name="modal coordinates of the structure")
+            for name, (u, ln) in MODAL_FIELDS.items():
+                v = f.create_variable(name, ("time", "mode"), float, chunks=(64, n_modes))
+                v.attrs.update(units=u, long_name=ln)
         v = f.create_variable("peak_stress_element", ("time",), np.int64, chunks=(self.CHUNK,))
         v.attrs.update(units="1", long_name="element with the peak von Mises stress")
         f.attrs.update(software="cranedyn", cranedyn_version=__version__)
         self.f, self.n_modes = f, n_modes
 
-    def append(self, rows: list, peak: list, eta: list, nodes: list) -> None:
+    def append(self, rows: list, peak: list, eta: list, nodes: list, eta_dot: list,
+               node_v: list) -> None:
         if self.closed:
             raise RuntimeError(f"{self.path} is complete: a finished recorder takes no more rows")
         if self.f is None:
@@ -249,12 +262,14 @@ class _Store:
         v["time"][i0:i1] = np.array([r["time"] for r in rows], float)
         for name, _, _ in SERIES:
             v[name][i0:i1] = np.array([r[name] for r in rows], float)
-        block = np.full((k, nmax, 3), np.nan)
-        for j, x in enumerate(nodes):
-            block[j, : len(x)] = x
-        v["rope_position"][i0:i1, :nmax] = block
+        for name, per_row in (("rope_position", nodes), ("rope_velocity", node_v)):
+            block = np.full((k, nmax, 3), np.nan)
+            for j, x in enumerate(per_row):
+                block[j, : len(x)] = x
+            v[name][i0:i1, :nmax] = block
         if self.n_modes:
             v["eta"][i0:i1] = np.array(eta)
+            v["eta_dot"][i0:i1] = np.array(eta_dot)
         v["peak_stress_element"][i0:i1] = np.array(peak, np.int64)
         f.flush()  # h5netcdf's own metadata
         f._h5file.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
@@ -379,6 +394,7 @@ class Recorder:
     def __call__(self, model, state, work: dict) -> None:
         st = model.parts.structure
         eta, q = model.split(state.q)
+        eta_dot, qd = model.split(state.v)
         nodes = model.rope.positions(q)
         hook = nodes[-1]
         (xi, zi), _, _ = self.path(state.t)
@@ -408,7 +424,9 @@ class Recorder:
         row["work_trolley"] = work["trolley"]
         row["work_hoist"] = work["hoist"]
         row["work_damping"] = work["structure_damping"]
-        entry = [row, k, np.array(eta), nodes.copy()]
+        # node velocities: the time derivative of the node coordinates (positions() is a
+        # linear selection); for the top node that is the trolley point's velocity
+        entry = [row, k, np.array(eta), nodes.copy(), np.array(eta_dot), model.rope.positions(qd).copy()]
         self._buf.append(entry)
         if st.n:
             if st is not self._pending_structure:
@@ -438,8 +456,8 @@ class Recorder:
         """Append the buffered rows to the file (and flush it to disk)."""
         self._resolve_stresses()
         if self._buf:
-            rows, peak, eta, nodes = zip(*self._buf)
-            self._store.append(list(rows), list(peak), list(eta), list(nodes))
+            rows, peak, eta, nodes, eta_dot, node_v = zip(*self._buf)
+            self._store.append(list(rows), list(peak), list(eta), list(nodes), list(eta_dot), list(node_v))
             self._buf.clear()
 
     def columns(self, names, chunk: int = 8192):
@@ -453,20 +471,21 @@ class Recorder:
     # ------------------------------------------------------------------ output
     def dataset(self, attrs: dict | None = None) -> xr.Dataset:
         """All rows as an xarray Dataset (loads everything: for short runs and tests)."""
-        names = ["time"] + [n for n, _, _ in SERIES] + ["peak_stress_element", "rope_position"]
+        names = ["time"] + [n for n, _, _ in SERIES] + ["peak_stress_element", *ROPE_FIELDS]
         self.flush()
         has_eta = bool(self._store.n_modes) if self._store.n else False
         if has_eta:
-            names.append("eta")
+            names += list(MODAL_FIELDS)
         cols = self._store.read(names, 0, self._store.n) if self._store.n else {}
         t = cols.get("time", np.zeros(0))
         data = {name: ("time", cols.get(name, np.zeros(0)), {"units": u, "long_name": ln})
                 for name, u, ln in SERIES}
-        data["rope_position"] = (("time", "rope_node", "xyz"), cols.get("rope_position", np.zeros((0, 0, 3))),
-                                 {"units": "m", "long_name": "rope node positions (top first; NaN-padded)"})
+        for name, (u, ln) in ROPE_FIELDS.items():
+            data[name] = (("time", "rope_node", "xyz"), cols.get(name, np.zeros((0, 0, 3))),
+                          {"units": u, "long_name": ln})
         if has_eta:
-            data["eta"] = (("time", "mode"), cols["eta"],
-                           {"units": "m kg^0.5", "long_name": "modal coordinates of the structure"})
+            for name, (u, ln) in MODAL_FIELDS.items():
+                data[name] = (("time", "mode"), cols[name], {"units": u, "long_name": ln})
         data["peak_stress_element"] = ("time", cols.get("peak_stress_element", np.zeros(0, np.int64)),
                                        {"units": "1", "long_name": "element with the peak von Mises stress"})
         return xr.Dataset(data, coords={"time": ("time", t, {"units": "s"}), "xyz": ["x", "y", "z"]},

@@ -9,16 +9,17 @@ structure_NNNNN.vtu  (flexible structure only) the beam elements as VTK line cel
                      coordinates, when ``[structure] as_built = true``, else the stress-free
                      geometry; the same as the recorded jib_tip_dz and cab_dx; apply
                      ParaView's "Warp By Vector" to see the deformed shape) and
-                     ``velocity`` [m/s] (Phi d eta/dt, d eta/dt by finite differences in
-                     time of the recorded eta: second-order central inside, one-sided at
-                     the ends), and cell data ``von_mises`` [Pa] (peak von Mises stress of
+                     ``velocity`` [m/s] (Phi eta_dot, the recorded modal velocities; finite
+                     differences in time of eta for results recorded without them), and
+                     cell data ``von_mises`` [Pa] (peak von Mises stress of
                      each element, ``ReducedStructure.stresses(eta).sigma_vm``).
 rope_NNNNN.vtu       the rope nodes at their actual positions [m] (top first) joined by
                      line cells (one per rope element: a polyline), with point data
                      ``displacement`` [m] (from the node's position at the first output,
                      nodes matched from the hook end since remeshing happens at the top;
-                     NaN for a node created since) and ``velocity`` [m/s] (finite
-                     differences in time of the same node's positions).
+                     NaN for a node created since) and ``velocity`` [m/s] (the recorded
+                     node velocities; finite differences of the same node's positions for
+                     results recorded without them).
 
 crane.pvd lists them as a collection: one DataSet per file with its ``timestep`` [s]
 and ``part`` (0 structure, 1 rope), so ParaView shows both as one animated multiblock.

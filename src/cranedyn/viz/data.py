@@ -141,14 +141,18 @@ class Results:
 
     @functools.cached_property
     def eta_dot(self) -> np.ndarray:
-        """d eta/dt by finite differences in time (2nd-order central inside, one-sided at the ends)."""
+        """d eta/dt [m kg^0.5/s]: the integrator's, as recorded (``eta_dot``); for results
+        written before it was recorded, finite differences in time (2nd-order central
+        inside, one-sided at the ends)."""
+        if "eta_dot" in self.ds.data_vars:
+            return np.asarray(self.ds["eta_dot"].values, float)
         eta, t = self.eta, self.time
         if len(t) < 2:
             return np.zeros_like(eta)
         return np.gradient(eta, t, axis=0)
 
     def node_velocities(self, i: int) -> np.ndarray:
-        """Node velocities (n_nodes, 3) [m/s] at output i (finite differences of eta)."""
+        """Node velocities (n_nodes, 3) [m/s] at output i (Phi eta_dot)."""
         st = self.structure
         return st.full_displacement(self.eta_dot[i]).reshape(st.model.n_nodes, -1)[:, :3]
 
@@ -188,15 +192,20 @@ class Results:
 
         displacement: from the node's position at the first output (nodes matched from the
         hook end, the top node with the top node); NaN for a node that did not exist then.
-        velocity: finite differences in time of the positions of the same node (central,
-        second order, where both neighbours in time have it, else one-sided; NaN if neither)."""
+        velocity: the integrator's node velocities as recorded (``rope_velocity``); for
+        results written before it was recorded, finite differences in time of the
+        positions of the same node (central, second order, where both neighbours in time
+        have it, else one-sided; NaN if neither)."""
         hp = self._rope_below_top
         n = int(np.isfinite(hp[i]).all(axis=1).sum())  # nodes below the top
         j = np.arange(n)
         top = self._rope_top[:, None, :]  # the top node is always the trolley point
         pos = np.vstack([top[i], hp[i, :n][::-1]])
         disp = np.vstack([top[i] - top[0], (hp[i, :n] - hp[0, :n])[::-1]])
-        vel = np.vstack([self._fd(top, i, np.array([0])), self._fd(hp, i, j)[::-1]])
+        if "rope_velocity" in self.ds.data_vars:
+            vel = np.asarray(self.ds["rope_velocity"].values[i, : n + 1], float)
+        else:
+            vel = np.vstack([self._fd(top, i, np.array([0])), self._fd(hp, i, j)[::-1]])
         return pos, disp, vel
 
     def _fd(self, p: np.ndarray, i: int, j: np.ndarray) -> np.ndarray:

@@ -126,7 +126,7 @@ def test_interrupted_run_leaves_readable_partial_results(tmp_path):
     assert summary["status"] == "interrupted"
     assert 0 < summary["t_end_reached_s"] < 40
     _readable(out, summary["t_end_reached_s"])
-    assert summary["cranedyn_steps"] >= 1
+    assert summary["cranedyn_steps"] >= 1 and isinstance(summary["remeshes"], int)
 
 
 def test_plot_and_export_reread(tmp_path):
@@ -144,3 +144,39 @@ def test_plot_and_export_reread(tmp_path):
     assert rope.points.shape == (61, 3)  # 60 elements
     assert {"displacement", "velocity"} <= set(rope.point_data)
     assert cranedyn("plot", str(tmp_path / "missing")).returncode == 2
+
+
+def test_no_static_equilibrium_is_a_clear_error(tmp_path):
+    """max_iter = 1 cannot reach the static start: exit 1 with the fields to change."""
+    text = cranedyn("scenarios", "show", "paper-straight").stdout
+    f = tmp_path / "tight.toml"
+    f.write_text(text.replace("max_iter = 25", "max_iter = 1").replace("max_step_halvings = 6",
+                                                                       "max_step_halvings = 0"))
+    r = cranedyn("run", str(f), "--out", str(tmp_path / "out"), "--quiet")
+    assert r.returncode == 1
+    assert "static equilibrium" in r.stderr and "solver.max_iter" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_solver_failure_mid_run_leaves_readable_results(tmp_path, monkeypatch):
+    """A Newton failure after some outputs (injected at t >= 0.5 s: the runner's handling
+    is under test, not the solver) ends the run with everything up to it written."""
+    from cranedyn import runner
+    from cranedyn.integrate.system import ConvergenceError
+    from cranedyn.scenario import builtin_scenario
+
+    real_run = runner.run
+
+    def failing_run(*args, on_output, **kw):
+        def out(m, s, work):
+            if s.t >= 0.5 - 1e-9:
+                raise ConvergenceError("injected failure", t=s.t)
+            on_output(m, s, work)
+        return real_run(*args, on_output=out, **kw)
+
+    monkeypatch.setattr(runner, "run", failing_run)
+    res = runner.run_scenario(builtin_scenario("paper-straight"), tmp_path, t_stop=2.0)
+    assert res.status == "solver-failure" and "injected" in res.message
+    s = _readable(tmp_path, 0.45)
+    assert s["status"] == "solver-failure" and s["cranedyn_steps"] == 10  # 0.5 s / 0.05 s
+    assert not (tmp_path / "results.nc.part").exists()

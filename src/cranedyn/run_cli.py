@@ -45,7 +45,7 @@ def load(name_or_path: str):
 
 
 def _run(args) -> int:
-    from .runner import run_scenario
+    from .runner import StartError, run_scenario
     from .scenario import ScenarioError
 
     try:
@@ -71,8 +71,14 @@ def _run(args) -> int:
                                 refresh=False)
             bar.update(p.t - bar.n)  # redraws at most every bar.mininterval
 
-    outcome = run_scenario(scenario, args.out, progress if bar else None, use_cache=not args.no_cache,
-                           t_stop=t_stop)
+    try:
+        outcome = run_scenario(scenario, args.out, progress if bar else None,
+                               use_cache=not args.no_cache, t_stop=t_stop)
+    except StartError as err:
+        if bar:
+            bar.close()
+        print(f"cranedyn run: error: {err}", file=sys.stderr)
+        return 1
     if bar:
         bar.close()
     s = outcome.summary

@@ -40,6 +40,10 @@ class Progress:
         return self.t / self.wall if self.wall > 0 else math.inf
 
 
+class StartError(RuntimeError):
+    """The run could not start: no static equilibrium at t = 0 (nothing to write)."""
+
+
 @dataclass
 class RunOutcome:
     status: str  # "completed", "solver-failure" or "interrupted"
@@ -57,18 +61,24 @@ def _motion_end(setup) -> float:
 def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = True,
                  t_stop: float | None = None) -> RunOutcome:
     """Run a scenario to its end time (or t_stop [s], earlier); progress(Progress) is
-    called at every output."""
+    called at every output. StartError if there is no static equilibrium to start from;
+    any later failure or Ctrl-C ends the run with the results so far written."""
     t_setup = time.perf_counter()
     setup = build(scenario, use_cache=use_cache)
     model = CraneModel(setup.parts, setup.mesh)
-    state0 = static_start(model, 0.0, options=setup.options)
+    try:
+        state0 = static_start(model, 0.0, options=setup.options)
+    except ConvergenceError as err:
+        raise StartError(f"no static equilibrium to start from: {err}; allowed: raise "
+                         f"solver.max_iter (now {scenario.solver.max_iter}) or relax "
+                         f"solver.newton_tol (now {scenario.solver.newton_tol:g})") from None
     setup_time = time.perf_counter() - t_setup
     sv = scenario.solver
     t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
     every = max(1, int(round(scenario.output.every / sv.dt)))
     # streamed to out_dir/results.nc.part as it goes: a hard-killed run leaves that file
     recorder = Recorder(setup.path, out_dir=out_dir)
-    stats = StepStats()
+    stats, events = StepStats(), []  # filled as the run goes: valid however it ends
     t_run = time.perf_counter()
 
     def on_output(m, s, work):
@@ -77,13 +87,13 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
             progress(Progress(s.t, t_end, stats.steps, stats.newton_iterations, m.mesh.n_elements,
                               time.perf_counter() - t_run))
 
-    status, message, result = "completed", "", None
+    status, message = "completed", ""
     try:
-        result = run(setup.parts, setup.mesh, t_end, sv.dt, setup.scheme, every, setup.options,
-                     sv.max_step_halvings, state=state0, on_output=on_output, stats=stats)
+        run(setup.parts, setup.mesh, t_end, sv.dt, setup.scheme, every, setup.options,
+                     sv.max_step_halvings, state=state0, on_output=on_output, stats=stats,
+                     events=events)
     except ConvergenceError as err:
         status, message = "solver-failure", str(err)
-        result = getattr(err, "run", None)
     except KeyboardInterrupt:
         status, message = "interrupted", "interrupted by the user (Ctrl-C)"
     wall = time.perf_counter() - t_run
@@ -95,8 +105,8 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
         "cranedyn_steps": stats.steps,
         "newton_iterations": stats.newton_iterations,
         "step_halvings": stats.step_halvings,
-        "remeshes": len(result.events) if result else None,
-        "max_remesh_energy_jump_J": max((abs(e.energy_jump) for e in result.events), default=0.0) if result else None,
+        "remeshes": len(events),
+        "max_remesh_energy_jump_J": max((abs(e.energy_jump) for e in events), default=0.0),
         "wall_time_s": wall,
         "setup_time_s": setup_time,
         "real_time_factor": t_reached / wall if wall > 0 else math.inf,

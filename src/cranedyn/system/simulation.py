@@ -132,12 +132,13 @@ class CraneRun:
 def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: AlphaScheme,
         output_every: int = 1, options: NewtonOptions = NewtonOptions(), max_halvings: int = 6,
         state: State | None = None, on_output=None, stats: StepStats | None = None,
-        keep_states: bool | None = None) -> CraneRun:
+        keep_states: bool | None = None, events: list | None = None) -> CraneRun:
     """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s].
 
     on_output(model, state, work) is called at every output with the cumulative work
     of the drives [J]. A ConvergenceError keeps what was recorded in ``err.run``.
-    ``stats`` (a StepStats), if given, is updated live: steps and Newton iterations so far.
+    ``stats`` (a StepStats), if given, is updated live: steps and Newton iterations so far;
+    ``events`` (a list), if given, receives the RemeshEvents as they happen.
     keep_states: keep every output (model, state) and work dict in the CraneRun;
     default: only when there is no on_output (a run that streams its outputs keeps
     the last one only, so its memory does not grow with the simulated time).
@@ -148,7 +149,7 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
     if state is None:
         state = static_start(model, 0.0, options=options)
     recorded, work = [], []
-    remesher, meter = Remesher(), WorkMeter()
+    remesher, meter = Remesher([] if events is None else events), WorkMeter()
     meter.start(model, state)
 
     def record(m, s):

@@ -180,3 +180,13 @@ def test_solver_failure_mid_run_leaves_readable_results(tmp_path, monkeypatch):
     s = _readable(tmp_path, 0.45)
     assert s["status"] == "solver-failure" and s["cranedyn_steps"] == 10  # 0.5 s / 0.05 s
     assert not (tmp_path / "results.nc.part").exists()
+
+
+@pytest.mark.parametrize("command", [["run", "--t-end", "0.1"], ["compare", "paper-straight"]])
+def test_output_folder_that_cannot_be_made(command, tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    r = cranedyn(*command, "--out", str(blocker / "sub"), "--quiet" if command[0] == "run" else "--no-plots")
+    assert r.returncode == 2
+    assert "--out" in r.stderr and "cannot make the output folder" in r.stderr
+    assert "Traceback" not in r.stderr

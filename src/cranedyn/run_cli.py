@@ -45,6 +45,7 @@ def load(name_or_path: str):
 
 
 def _run(args) -> int:
+    from .io.folders import make_output_folder
     from .runner import StartError, run_scenario
     from .scenario import ScenarioError
 
@@ -57,6 +58,11 @@ def _run(args) -> int:
     if not (0 < t_stop <= scenario.scenario.t_end):
         print(f"cranedyn run: error: --t-end = {args.t_end}: must be in (0, "
               f"{scenario.scenario.t_end}] s (the scenario's t_end)", file=sys.stderr)
+        return 2
+    try:
+        make_output_folder(args.out)
+    except ValueError as err:
+        print(f"cranedyn run: error: {err}", file=sys.stderr)
         return 2
     bar = None
     if not args.quiet:

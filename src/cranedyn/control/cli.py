@@ -61,6 +61,7 @@ def _fail(msg: str) -> int:
 
 
 def _compare(args) -> int:
+    from ..io.folders import make_output_folder
     from ..scenario import ScenarioError
     from .compare import BASELINES, compare
 
@@ -93,6 +94,7 @@ def _compare(args) -> int:
     if args.dt:
         ov["solver.dt"] = args.dt
     try:
+        make_output_folder(args.out)
         compare(args.scenario, {n: BASELINES[n] for n in names}, args.out, models, args.period,
                 ov, plots=not args.no_plots, t_end=t_end)
     except (ScenarioError, FileNotFoundError, ValueError) as err:

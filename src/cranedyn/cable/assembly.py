@@ -9,23 +9,49 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
+
+
+@njit(cache=True)
+def _gather(x, out):
+    """out[e, k, i] = x[6 e + 3 k + i]: element e's coordinates are the slice 6e .. 6e+11."""
+    ne = out.shape[0]
+    for e in range(ne):
+        for k in range(4):
+            for i in range(3):
+                out[e, k, i] = x[6 * e + 3 * k + i]
+
+
+@njit(cache=True)
+def _scatter(fe, out):
+    """out = 0; out[6e .. 6e+5] += fe[e, :6]; then out[6e+6 .. 6e+11] += fe[e, 6:]
+    (the element's first node for all elements, then its second node)."""
+    ne = fe.shape[0]
+    out[:] = 0.0
+    for e in range(ne):
+        for k in range(6):
+            out[6 * e + k] += fe[e, k]
+    for e in range(ne):
+        for k in range(6):
+            out[6 * e + 6 + k] += fe[e, 6 + k]
 
 
 def gather(x: np.ndarray, n_elements: int) -> np.ndarray:
     """Global vector (6 n_nodes,) -> element nodal vectors (ne, 4, 3)."""
-    nodes = x.reshape(-1, 6)
-    return np.concatenate([nodes[:n_elements], nodes[1 : n_elements + 1]], axis=1).reshape(
-        n_elements, 4, 3
-    )
+    if x.size % 6 or x.size < 6 * (n_elements + 1):
+        raise ValueError(f"vector of size {x.size}: needs 6 (n_elements + 1) = {6 * (n_elements + 1)}")
+    out = np.empty((n_elements, 4, 3))
+    _gather(np.ascontiguousarray(x, dtype=float), out)
+    return out
 
 
 def scatter(fe: np.ndarray, n_nodes: int) -> np.ndarray:
     """Element vectors (ne, 12) or (ne, 4, 3) -> summed global vector (6 n_nodes,)."""
-    fe = fe.reshape(-1, 12)
-    ne = fe.shape[0]
-    out = np.zeros(6 * n_nodes)
-    out[: 6 * ne] += fe[:, :6].ravel()
-    out[6 : 6 * (ne + 1)] += fe[:, 6:].ravel()
+    fe = np.ascontiguousarray(fe, dtype=float).reshape(-1, 12)
+    if 6 * (fe.shape[0] + 1) > 6 * n_nodes:
+        raise ValueError(f"{fe.shape[0]} elements do not fit {n_nodes} nodes")
+    out = np.empty(6 * n_nodes)
+    _scatter(fe, out)
     return out
 
 

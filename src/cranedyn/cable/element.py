@@ -476,6 +476,22 @@ def _element_tables(l, l3, ra, rb, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, mass4, ma
     gen.matrix_H22_1(l, l2, l3, H22)
 
 
+@njit(cache=True)
+def _changed(l, old):
+    """Indices i with l[i] != old[i] (as np.flatnonzero(l != old))."""
+    n = 0
+    for i in range(l.shape[0]):
+        if l[i] != old[i]:
+            n += 1
+    out = np.empty(n, dtype=np.int64)
+    n = 0
+    for i in range(l.shape[0]):
+        if l[i] != old[i]:
+            out[n] = i
+            n += 1
+    return out
+
+
 class LengthTables:
     """Per-element tables that depend on the element lengths only, kept up to date.
 
@@ -491,6 +507,7 @@ class LengthTables:
     def __init__(self, quadrature: "Quadrature"):
         self.quadrature = quadrature
         self.l = None
+        self.version = 0  # incremented whenever ``update`` changes a table
         self._rules = tuple(PointRule(*gauss_rule(n)) for n in (quadrature.axial, quadrature.bending))
 
     def _compute(self, l):
@@ -515,8 +532,9 @@ class LengthTables:
                 setattr(self, k, v)
             self.l = l.copy()
             self.zero = np.zeros(l.shape)
+            self.version += 1
             return self
-        changed = np.flatnonzero(l != self.l)
+        changed = _changed(l, self.l)
         if changed.size == 1:
             i = int(changed[0])
             li = float(l[i])
@@ -525,10 +543,12 @@ class LengthTables:
                             self.Na_b[i], self.Nb_b[i], self.wl_b[i], self.mass4[i], self.mass12[i],
                             self.load[i], self.G1[i], self.G2[i], self.H11[i], self.H12[i], self.H22[i])
             self.l[i] = li
+            self.version += 1
         elif changed.size:
             for k, v in self._compute(l[changed]).items():
                 getattr(self, k)[changed] = v
             self.l[changed] = l[changed]
+            self.version += 1
         return self
 
     def ale(self, act, rhoA, s1d, s2d, s1dd, s2dd):

@@ -16,6 +16,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
@@ -46,6 +47,31 @@ def constant_motion(value) -> Motion:
     x = np.array(value, dtype=float)
     z = np.zeros_like(x)
     return lambda t: (x, z, z)
+
+
+@njit(cache=True)
+def _element_lengths(s):
+    """l_e = s_{e+1} - s_e (as np.diff) and the first e with l_e <= 0 (-1 if none)."""
+    l = np.empty(s.shape[0] - 1)
+    bad = -1
+    for e in range(l.shape[0]):
+        l[e] = s[e + 1] - s[e]
+        if bad < 0 and l[e] <= 0.0:
+            bad = e
+    return l, bad
+
+
+@njit(cache=True)
+def _moving_elements(sd, sdd):
+    """Indices e with s' or s'' nonzero at node e or e + 1 (the elements with a moving end)."""
+    ne = sd.shape[0] - 1
+    out = np.empty(ne, dtype=np.int64)
+    n = 0
+    for e in range(ne):
+        if sd[e] != 0 or sd[e + 1] != 0 or sdd[e] != 0 or sdd[e + 1] != 0:
+            out[n] = e
+            n += 1
+    return out[:n].copy()
 
 
 @dataclass
@@ -209,6 +235,8 @@ class CableModel:
         object.__setattr__(self, "_material_cache", [None, None])
         object.__setattr__(self, "_moving_cache", [None, None])
         object.__setattr__(self, "_external_cache", [None, None])
+        object.__setattr__(self, "_tables_cache", [None, None])
+        object.__setattr__(self, "_mass_cache", [None, None])
         idx = []
         for p in self.prescriptions:
             off = 0 if p.part == "position" else 3
@@ -239,13 +267,22 @@ class CableModel:
         if cache[0] == t:
             return cache[1]
         s, sd, sdd = (np.asarray(x, dtype=float) for x in self.material(t))
-        l = np.diff(s)
-        if np.any(l <= 0):
+        l, bad = _element_lengths(np.ascontiguousarray(s))
+        if bad >= 0:
             bad = int(np.argmin(l))
             raise ValueError(f"element {bad} has non-positive length {l[bad]:.3g} m at t = {t:.6g} s")
         out = (s, sd, sdd, l)
         cache[0], cache[1] = t, out
         return out
+
+    def length_tables(self, t: float) -> LengthTables:
+        """The element tables of the lengths at t (``LengthTables.update``; memoised for
+        the last t, as ``material_state`` is: the lengths are a function of t)."""
+        cache = self._tables_cache
+        if cache[0] != t:
+            cache[1] = self._tables.update(self.material_state(t)[3])
+            cache[0] = t
+        return cache[1]
 
     def moving_elements(self, t: float) -> np.ndarray:
         """Indices of the elements with a moving end (s' or s'' nonzero at either node):
@@ -253,18 +290,23 @@ class CableModel:
         cache = self._moving_cache
         if cache[0] != t:
             _, sd, sdd, _ = self.material_state(t)
-            cache[1] = np.flatnonzero((sd[:-1] != 0) | (sd[1:] != 0) | (sdd[:-1] != 0) | (sdd[1:] != 0))
+            cache[1] = _moving_elements(np.ascontiguousarray(sd), np.ascontiguousarray(sdd))
             cache[0] = t
         return cache[1]
 
     def mass_blocks(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Element mass blocks (ne, 12, 12) [kg, kg m, kg m^2] and the nodal point-mass
         diagonal (6 n_nodes,): M = sum of chained blocks + diag (read-only arrays)."""
-        _, _, _, l = self.material_state(t)
-        tab = self._tables.update(l)
-        diag = np.zeros(self.ndof)
-        diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
-        return self.section.rhoA * tab.mass12, diag
+        tab = self.length_tables(t)
+        cache = self._mass_cache  # the same arrays while the tables do not change
+        if cache[0] != tab.version:
+            diag = np.zeros(self.ndof)
+            diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
+            blocks = self.section.rhoA * tab.mass12
+            blocks.flags.writeable = False
+            diag.flags.writeable = False
+            cache[0], cache[1] = tab.version, (blocks, diag)
+        return cache[1]
 
     def element_forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0,
                        tangent: bool = True):
@@ -275,7 +317,7 @@ class CableModel:
         ne = self.n_elements
         qe, ve = gather(q, ne), gather(v, ne)
         sec = self.section
-        tab = self._tables.update(l)
+        tab = self.length_tables(t)
         if tangent:
             Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)
         else:
@@ -304,12 +346,15 @@ class CableModel:
 
     def external_forces(self, t: float) -> np.ndarray:
         """Gravity on cable and point masses plus point loads [N], global vector
-        (memoised for the last t; do not modify)."""
+        (memoised: for the last t, or without point loads for the current lengths;
+        read-only)."""
         cache = self._external_cache
-        if cache[0] == t:
+        tab = self.length_tables(t)
+        # without point loads (functions of t) the forces depend on the lengths only
+        key = ("lengths", tab.version) if not self.point_loads else t
+        if cache[0] == key:
             return cache[1]
-        _, _, _, l = self.material_state(t)
-        load = self._tables.update(l).load
+        load = tab.load
         fe = self.section.rhoA * load[:, :, None] * self.gravity[None, None, :]
         F = scatter(fe, self.n_nodes)
         nodes = F.reshape(-1, 6)
@@ -317,7 +362,7 @@ class CableModel:
         for node, f in self.point_loads:
             nodes[node, :3] += f(t)
         F.flags.writeable = False
-        cache[0], cache[1] = t, F
+        cache[0], cache[1] = key, F
         return F
 
     def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
@@ -364,7 +409,7 @@ class CableModel:
         ne = self.n_elements
         qe, ve = gather(q, ne), gather(v, ne)
         sec = self.section
-        tab = self._tables.update(l)  # the generated matrices of these lengths, cached
+        tab = self.length_tables(t)  # the generated matrices of these lengths, cached
         T = np.einsum("eki,ekj,eji->", ve, tab.mass4, ve)
         # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
         act = np.flatnonzero((sd[:-1] != 0) | (sd[1:] != 0))

@@ -21,8 +21,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
-from .newton import NewtonOptions, newton, residual_scale, sparse_lu_solve
+from .newton import NewtonOptions, absmax, force_scale, newton, residual_scale, sparse_lu_solve
 from .scheme import AlphaScheme, generalized_alpha
 from .system import ConvergenceError, MechanicalSystem, constraints_of
 
@@ -143,6 +144,55 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
     return State(t1, q, v, qdd, a, lam.copy()), rep.iterations
 
 
+@njit(cache=True)
+def _alpha_predictor(h, am, af, beta, gamma, q, v, qdd, a, base):
+    """The parts of the new q, v, a that the state at t_n fixes (``scheme.py``), rows of
+    base (3, n): q_base = q + h v + h^2 (1/2 - beta) a, v_base = v + h (1 - gamma) a,
+    a_base = (alpha_f qdd - alpha_m a) / (1 - alpha_m)."""
+    cq = h * h * (0.5 - beta)
+    cv = h * (1.0 - gamma)
+    for i in range(q.shape[0]):
+        base[0, i] = q[i] + h * v[i] + cq * a[i]
+        base[1, i] = v[i] + cv * a[i]
+        base[2, i] = (af * qdd[i] - am * a[i]) / (1.0 - am)
+
+
+@njit(cache=True)
+def _alpha_corrector(qdd, r, cq, cv, base, qva):
+    """q, v, a (rows of qva (3, n)) of the true accelerations qdd (the first n entries
+    of the unknown): a = a_base + r qdd, q = q_base + h^2 beta a, v = v_base + h gamma a
+    (r = (1 - alpha_f)/(1 - alpha_m), cq = h^2 beta, cv = h gamma)."""
+    for i in range(qva.shape[1]):
+        a = base[2, i] + r * qdd[i]
+        qva[0, i] = base[0, i] + cq * a
+        qva[1, i] = base[1, i] + cv * a
+        qva[2, i] = a
+
+
+@njit(cache=True)
+def _saddle_residual(Mq, F, G, lam, phi, bp, q, R):
+    """R = [M qdd + F + Phi_q^T lambda; Phi / beta'] (G = Phi_q (m, n); m = 0: no
+    constraint rows); returns the force scale max(max |F|, max |M qdd|) and max |q|
+    (the inputs of ``newton.force_scale``)."""
+    n = Mq.shape[0]
+    m = G.shape[0]
+    fmax = 0.0
+    qmax = 0.0
+    for i in range(n):
+        fmax = max(fmax, abs(F[i]), abs(Mq[i]))
+        qmax = max(qmax, abs(q[i]))
+        acc = 0.0
+        for c in range(m):
+            acc += G[c, i] * lam[c]
+        R[i] = Mq[i] + F[i] + acc
+    for c in range(m):
+        R[n + c] = phi[c] / bp
+    return fmax, qmax
+
+
+_NO_ROWS = np.zeros((0, 0))
+
+
 def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
                      options: NewtonOptions, t1: float) -> tuple[State, int]:
     """``step`` through the system's ``StepOperator`` (no prescribed coordinates):
@@ -151,32 +201,35 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
     bp, gp = scheme.iteration_factors(h)
     op = system.step_operator(t1)
     n = system.ndof
-    q_base = state.q + h * state.v + h * h * (0.5 - beta) * state.a
-    v_base = state.v + h * (1.0 - gamma) * state.a
-    a_base = (af * state.qdd - am * state.a) / (1.0 - am)
+    base = np.empty((3, n))
+    _alpha_predictor(h, am, af, beta, gamma, state.q, state.v, state.qdd, state.a, base)
     r = (1.0 - af) / (1.0 - am)
+    cq, cv = h * h * beta, h * gamma
+    qva = np.empty((3, n))  # q, v, a of the current iterate
+    q, v = qva[0], qva[1]
+    tol_r = options.tol_r
 
     def equations(x, tangent):
         qdd = x[:n]
-        a = a_base + r * qdd
-        q = q_base + h * h * beta * a
-        v = v_base + h * gamma * a
+        _alpha_corrector(qdd, r, cq, cv, base, qva)
         Mq = op.mass_times(qdd)
         if tangent:
             F, kmax = op.forces(q, v)
-
-            def scale():  # only the convergence test needs it (see ``newton``)
-                k = kmax() if callable(kmax) else kmax
-                return residual_scale((F, Mq), k, q, options.tol_r)
         else:  # residual only: no tangents, and no round-off floor (it needs max |K|)
-            F = op.residual_forces(q, v)
-            scale = residual_scale((F, Mq), 0.0, q, options.tol_r)
-        R = Mq + F
+            F, kmax = op.residual_forces(q, v), 0.0
         con = op.constraints(q, v)
-        if con is not None:
+        if con is None:
+            R = np.empty(n)
+            fmax, qmax = _saddle_residual(Mq, F, _NO_ROWS, x[n:], x[n:], bp, q, R)
+        else:
             phi, G = con
-            R += G.T @ x[n:]
-            R = np.concatenate([R, phi / bp])
+            R = np.empty(n + phi.shape[0])
+            fmax, qmax = _saddle_residual(Mq, F, G, x[n:], phi, bp, q, R)
+        if not tangent:
+            return R, force_scale(fmax, 0.0, qmax, tol_r)
+
+        def scale():  # only the convergence test needs it (see ``newton``)
+            return force_scale(fmax, kmax() if callable(kmax) else kmax, qmax, tol_r)
         return R, scale
 
     def evaluate(x):
@@ -189,13 +242,11 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
             return equations(x, False)
 
     x0 = np.concatenate([state.qdd, state.lam])
-    x, rep = newton(evaluate, x0, lambda dx: bp * (np.max(np.abs(dx[:n])) if n else 0.0),
-                    options, t=t1, residual=residual)
+    x, rep = newton(evaluate, x0, lambda dx: bp * absmax(dx[:n]), options, t=t1,
+                    residual=residual)
     qdd = x[:n].copy()
-    a = a_base + r * qdd
-    q = q_base + h * h * beta * a
-    v = v_base + h * gamma * a
-    return State(t1, q, v, qdd, a, x[n:].copy()), rep.iterations
+    _alpha_corrector(qdd, r, cq, cv, base, qva)
+    return State(t1, qva[0].copy(), qva[1].copy(), qdd, qva[2].copy(), x[n:].copy()), rep.iterations
 
 
 def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
@@ -252,7 +303,8 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
 
     for k, t_next in enumerate(times, start=1):
         state = advance(state, t_next - state.t, 0)
-        state = replace(state, t=t_next)  # no drift of t from summed half steps
+        if state.t != t_next:
+            state = replace(state, t=t_next)  # no drift of t from summed half steps
         stats.steps += 1
         if after_step is not None:
             system, state = after_step(system, state)

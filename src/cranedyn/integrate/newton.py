@@ -8,6 +8,7 @@ from typing import Callable
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from numba import njit
 
 from .system import ConvergenceError
 
@@ -41,6 +42,25 @@ def sparse_lu_solve(A, b: np.ndarray) -> np.ndarray:
     return spla.splu(sp.csc_matrix(A)).solve(b)
 
 
+@njit(cache=True)
+def absmax(x):
+    """max_i |x_i| (0 for an empty x), NaN if some x_i is NaN (as np.max(np.abs(x)))."""
+    m = 0.0
+    for i in range(x.shape[0]):
+        v = abs(x[i])
+        if v != v:
+            return v
+        if v > m:
+            m = v
+    return m
+
+
+def force_scale(fmax: float, kmax: float, qmax: float, tol_r: float) -> float:
+    """``residual_scale`` from the maxima: max(fmax, 1) + 100 eps kmax max(qmax, 1) / tol_r,
+    with fmax = max |force term| [N], kmax = max |K| [N/m], qmax = max |q| [m]."""
+    return max(fmax, 1.0) + 100.0 * np.finfo(float).eps * kmax * max(qmax, 1.0) / tol_r
+
+
 def residual_scale(forces, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float:
     """Force scale [N] for the residual test: max |force term| plus the round-off floor.
 
@@ -55,8 +75,7 @@ def residual_scale(forces, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float
         kmax = K
     else:
         kmax = float(np.max(np.abs(K.data))) if getattr(K, "nnz", 0) else 0.0
-    qmax = max(float(np.max(np.abs(q))) if q.size else 0.0, 1.0)
-    return max(fmax, 1.0) + 100.0 * np.finfo(float).eps * kmax * qmax / tol_r
+    return force_scale(fmax, kmax, float(np.max(np.abs(q))) if q.size else 0.0, tol_r)
 
 
 @dataclass
@@ -95,11 +114,11 @@ def newton(
     for it in range(options.max_iter + 1):
         if residual is not None and dq <= options.tol_q:
             R, lower = residual(x)
-            rnorm = float(np.max(np.abs(R))) if R.size else 0.0
+            rnorm = absmax(R)
             if rnorm <= options.tol_r * lower:
                 return x, NewtonReport(it, rnorm)
         R, J, scale = evaluate(x)
-        rnorm = float(np.max(np.abs(R))) if R.size else 0.0
+        rnorm = absmax(R)
         if not np.isfinite(rnorm):
             break
         if dq <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
@@ -107,7 +126,7 @@ def newton(
         if it == options.max_iter:
             break
         dx = -solve(J, R)
-        if not np.all(np.isfinite(dx)):
+        if not np.isfinite(absmax(dx)):
             break
         x += dx
         dq = float(position_change(dx))

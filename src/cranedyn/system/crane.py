@@ -25,9 +25,11 @@ trolley's full inertia.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from math import sqrt
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 from ..cable import _generated as gen
 from ..cable.element import PointRule, Quadrature
@@ -49,6 +51,41 @@ from .rope import RemeshRule, RopeMesh, rope_model
 
 _TOP_POINT = PointRule([0.0])  # xi = 0: the top node of the top element
 _NO_BLOCKS = np.zeros((0, 12, 12))  # no damping-matrix blocks
+_EMPTY = np.zeros(0)
+_EMPTY.flags.writeable = False
+_NONE_PRESCRIBED = Prescribed(np.zeros(0, dtype=int), _EMPTY, _EMPTY, _EMPTY)  # nothing is
+_NONE_PRESCRIBED.index.flags.writeable = False  # prescribed in the crane (at any t)
+
+
+@njit(cache=True)
+def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m):
+    """P_hoist = -s_top' (F . r_Q' + e_top) (``CraneModel.drive_power``), with
+    e_top = rhoA |v_mat|^2 / 2 - rhoA g . r_Q + W at xi = 0 of the top element,
+    v_mat = r_Q' - (dr/ds)_Q s_top', W = EA/2 (|a| - 1)^2 + EI/2 (c d - e^2) / c^m
+    (a = r_p = sum N_p,k q_k, b = r_pp; c = a.a, d = b.b, e = a.b; m = 2 paper, 3 exact).
+    q, qd: the rope's coordinates and rates; Na, Nb (4,): N_p, N_pp at xi = 0."""
+    a0 = a1 = a2 = b0 = b1 = b2 = 0.0
+    for k in range(4):
+        a0 += Na[k] * q[3 * k]
+        a1 += Na[k] * q[3 * k + 1]
+        a2 += Na[k] * q[3 * k + 2]
+        b0 += Nb[k] * q[3 * k]
+        b1 += Nb[k] * q[3 * k + 1]
+        b2 += Nb[k] * q[3 * k + 2]
+    c = a0 * a0 + a1 * a1 + a2 * a2
+    d = b0 * b0 + b1 * b1 + b2 * b2
+    e = a0 * b0 + a1 * b1 + a2 * b2
+    w_strain = 0.5 * EA * (sqrt(c) - 1.0) ** 2 + 0.5 * EI * ((c * d - e ** 2) / c ** m)
+    vv = 0.0
+    gr = 0.0
+    fd = 0.0
+    for i in range(3):
+        vm = qd[i] - q[3 + i] * sd0
+        vv += vm * vm
+        gr += g[i] * q[i]
+        fd += F[i] * q[3 + i]
+    e_top = 0.5 * rhoA * vv - rhoA * gr + w_strain
+    return -sd0 * (fd + e_top)
 
 
 @dataclass(frozen=True)
@@ -87,6 +124,9 @@ class CraneModel:
         object.__setattr__(self, "_track_cache", [None, None])
         object.__setattr__(self, "_length_cache", [None, None])
         object.__setattr__(self, "_top_shape_cache", [None, None])
+        object.__setattr__(self, "_mass_band_cache", [None, None])
+        object.__setattr__(self, "_rigid_G", [None])  # Phi_x without structure modes
+        object.__setattr__(self, "_struct_terms", [None])
         object.__setattr__(self, "rope", rope_model(self.mesh, p.section, self.rope_length_at,
                                                     p.hook_mass, p.gravity, p.curvature,
                                                     p.quadrature))
@@ -139,6 +179,47 @@ class CraneModel:
         X0, J, dJ, dX, law = self.track_at(t)
         return X0 + J @ eta, J, dJ, dX, law
 
+    def rope_mass_band(self, t: float):
+        """(mass blocks, point-mass diagonal, their sum in band storage) of the rope at t;
+        the band matrix is re-summed only when ``mass_blocks`` hands out new arrays
+        (the element lengths changed). Read-only."""
+        Mb, pm = self.rope.mass_blocks(t)
+        cache = self._mass_band_cache
+        if cache[0] is not Mb:
+            abM = band_storage(self.rope.ndof)
+            add_chain_blocks(abM, Mb, 1.0, CHAIN_BANDWIDTH)
+            add_band_diagonal(abM, pm, 1.0, CHAIN_BANDWIDTH)
+            abM.flags.writeable = False
+            cache[0], cache[1] = Mb, abM
+        return Mb, pm, cache[1]
+
+    def structure_terms(self):
+        """(omega^2, 2 zeta omega, f_gravity) of the modes and the gravity vector g, as
+        float arrays (made once per model; read-only)."""
+        if self._struct_terms[0] is None:
+            st = self.parts.structure
+            terms = (np.asarray(st.omega, float) ** 2,
+                     2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float),
+                     np.array(st.f_gravity, float), np.array(self.parts.gravity, float))
+            for x in terms:
+                x.flags.writeable = False
+            self._struct_terms[0] = terms
+        return self._struct_terms[0]
+
+    def constraint_jacobian(self, J: np.ndarray) -> np.ndarray:
+        """Phi_x = [-J, I_Q] (3, ndof) dense, of the track Jacobian J (3, n_s); without
+        structure modes (J empty) the same array every time (read-only)."""
+        n = self.n_struct
+        if n == 0 and self._rigid_G[0] is not None:
+            return self._rigid_G[0]
+        G = np.zeros((3, self.ndof))
+        G[:, :n] = -J
+        G[:, n:n + 3] = np.eye(3)
+        if n == 0:
+            G.flags.writeable = False
+            self._rigid_G[0] = G
+        return G
+
     def step_operator(self, t: float) -> "CraneStepOperator":
         """The structured Newton operator of a step ending at t (``integrate.system.StepOperator``)."""
         return CraneStepOperator(self, t)
@@ -175,8 +256,7 @@ class CraneModel:
                       sp.block_diag([Cs, fr.C], format="csr"))
 
     def prescribed(self, t: float) -> Prescribed:
-        e = np.zeros(0)
-        return Prescribed(np.zeros(0, dtype=int), e, e, e)
+        return _NONE_PRESCRIBED
 
     def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
         eta, q = self.split(x)
@@ -249,19 +329,12 @@ class CraneModel:
             aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
         s, sd, _, _ = self.rope.material_state(t)
-        rQ, dQ = q[:3], q[3:6]
-        vmat = qd[:3] - dQ * sd[0]
         sec = self.rope.section
-        # strain energy density at xi = 0 of the top element: one-point "rule" at xi = 0
-        qe = q[:12].reshape(1, 4, 3)
         Na, Nb = self._top_shape(s[1] - s[0])
-        a, b = Na[0, 0] @ qe[0], Nb[0, 0] @ qe[0]
-        c = a @ a
-        K2 = (c * (b @ b) - (a @ b) ** 2) / c ** (2.0 if self.parts.curvature == "paper" else 3.0)
-        w_strain = 0.5 * sec.EA * (np.sqrt(c) - 1.0) ** 2 + 0.5 * sec.EI * K2
-        e_top = 0.5 * sec.rhoA * float(vmat @ vmat) - sec.rhoA * float(np.asarray(self.parts.gravity) @ rQ) + w_strain
-        p_hoist = -float(sd[0]) * (float(F @ dQ) + e_top)
-        damping = float(etad @ (2.0 * st.zeta * st.omega * etad))
+        p_hoist = _hoist_power(q, qd, F, float(sd[0]), Na[0, 0], Nb[0, 0], sec.EA, sec.EI, sec.rhoA,
+                               self.structure_terms()[3],
+                               2.0 if self.parts.curvature == "paper" else 3.0)
+        damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
 
@@ -277,27 +350,21 @@ class CraneStepOperator:
 
     def __init__(self, model: CraneModel, t: float):
         self.model, self.t = model, t
-        rope, st = model.rope, model.parts.structure
+        rope = model.rope
         self.ns, self.nr = model.n_struct, rope.ndof
-        self.Mb, self.pm = rope.mass_blocks(t)
+        self.Mb, self.pm, self.abM = model.rope_mass_band(t)
         self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = model.track_at(t)
-        self.k = np.asarray(st.omega, float) ** 2
-        self.c = 2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float)
-        self.fg = np.asarray(st.f_gravity, float)
+        self.k, self.c, self.fg, self.g = model.structure_terms()
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
-        self.g = np.asarray(model.parts.gravity, float)
-        G = np.zeros((3, self.ns + self.nr))
-        G[:, :self.ns] = -self.J
-        G[:, self.ns:self.ns + 3] = np.eye(3)
-        self.G = G
-        abM = band_storage(self.nr)
-        add_chain_blocks(abM, self.Mb, 1.0, CHAIN_BANDWIDTH)
-        add_band_diagonal(abM, self.pm, 1.0, CHAIN_BANDWIDTH)
-        self.abM = abM
+        self.G = model.constraint_jacobian(self.J)
         self._K = self._C = None
 
     def mass_times(self, qdd):
         ns = self.ns
+        if ns == 0:  # the rope alone: pm qdd + chained blocks
+            out = self.pm * qdd
+            chain_matvec(self.Mb, qdd, out)
+            return out
         out = np.empty(ns + self.nr)
         es = qdd[:ns]
         out[:ns] = es
@@ -321,7 +388,6 @@ class CraneStepOperator:
         eta, q = x[:ns], x[ns:]
         etad, qd = v[:ns], v[ns:]
         Fr, Kb, Cb = self.model.rope.element_forces(self.t, q, qd)
-        Fs = self._structure_forces(eta, etad)
         abK = band_storage(self.nr)
         add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
         self._K, self._C = abK, Cb
@@ -329,7 +395,7 @@ class CraneStepOperator:
         def kmax():  # max |K|, for the round-off floor: only the convergence test needs it
             return max(self._structure_absmax(), float(chain_absmax(abK, CHAIN_BANDWIDTH)))
 
-        return np.concatenate([Fs, Fr]), kmax
+        return self._with_structure(eta, etad, Fr), kmax
 
     def _structure_absmax(self) -> float:
         """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
@@ -346,6 +412,13 @@ class CraneStepOperator:
         eta, q = x[:ns], x[ns:]
         etad, qd = v[:ns], v[ns:]
         Fr, _, _ = self.model.rope.element_forces(self.t, q, qd, tangent=False)
+        return self._with_structure(eta, etad, Fr)
+
+    def _with_structure(self, eta, etad, Fr):
+        """[F_s; F_r]: the rope's forces Fr behind the structure's (Fr itself when there
+        are no structure modes)."""
+        if self.ns == 0:
+            return Fr
         return np.concatenate([self._structure_forces(eta, etad), Fr])
 
     def constraints(self, x, v):

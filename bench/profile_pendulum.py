@@ -1,0 +1,60 @@
+"""Where the time of a rope-pendulum step goes (``rope_pendulum.py``'s run): wall-clock
+timers around the main functions of the step (``profile_breakdown.instrument``), in µs
+per time step; inclusive, as in ``profile_breakdown.py`` (a ">" row is part of the row
+above it with one ">" less). The timers add ≈ 1 µs per timed call.
+
+Run: .venv/bin/python bench/profile_pendulum.py [--t-end 20]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import _common
+import profile_breakdown
+import rope_pendulum
+
+import cranedyn.cable.element as element
+import cranedyn.io.crane_results as results
+import cranedyn.system.crane as crane
+from cranedyn.integrate import generalized_alpha
+from cranedyn.system import run
+
+# the rows of ``profile_breakdown.TIMED`` that a rope-only run has (no recorder), with
+# the kernels and M qdd under the rows they belong to
+EXTRA = {
+    ">> forces + tangents": [(element.LengthTables, "elastic", ">>> elastic kernel (forces + tangent)")],
+    ">> forces only (converged check)": [
+        (element.LengthTables, "elastic_forces_only", ">>> elastic kernel (forces only)"),
+        (crane.CraneStepOperator, "mass_times", ">> M qdd"),
+    ],
+}
+TIMED = []
+for owner, name, label in profile_breakdown.TIMED:
+    if owner not in (results.Recorder, results.StressMap) and name != "energies":
+        TIMED += [(owner, name, label)] + EXTRA.get(label, [])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--t-end", type=float, default=20.0)
+    a = ap.parse_args()
+    p, mesh, st = rope_pendulum.setup(60)
+    scheme = generalized_alpha(0.8)
+    run(p, mesh, 1.0, 0.01, scheme, output_every=10**9, state=st)  # compile / load kernels
+    acc = {}
+    profile_breakdown.TIMED[:] = TIMED
+    profile_breakdown.instrument(acc)
+    t0 = time.perf_counter()
+    res = run(p, mesh, a.t_end, 0.01, scheme, output_every=10**9, state=st)
+    total = time.perf_counter() - t0
+    n = res.stats.steps
+    rows = [{"part": k, "us_per_step": round(1e6 * v / n, 1)} for _, _, k in TIMED if (v := acc.get(k))]
+    rows.append({"part": "total (with timers)", "us_per_step": round(1e6 * total / n, 1)})
+    print(_common.table(rows, ["part", "us_per_step"]))
+    print("->", _common.write("profile_pendulum", {"steps": n, "rows": rows}))
+
+
+if __name__ == "__main__":
+    main()

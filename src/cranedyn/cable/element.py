@@ -129,6 +129,33 @@ def _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, H
         Hbb[i, i] += 2.0 * Wd
 
 
+@njit(cache=True, inline="always")
+def _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, upper_only):
+    """Add one Gauss point's share (weight w) to Q and K of element el:
+    Q_k += w (N_a,k ga + N_b,k gb),  K_kj += w (N_a,k N_a,j H_aa + N_a,k N_b,j H_ab
+    + N_b,k N_a,j H_ab^T + N_b,k N_b,j H_bb) for node pairs j >= k only if upper_only."""
+    for k in range(4):
+        nak = Na[el, g, k]
+        nbk = Nb[el, g, k]
+        for i in range(3):
+            Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
+        for j in range(k if upper_only else 0, 4):
+            naj = Na[el, g, j]
+            nbj = Nb[el, g, j]
+            caa = w * nak * naj
+            cab = w * nak * nbj
+            cba = w * nbk * naj
+            cbb = w * nbk * nbj
+            for i in range(3):
+                for jj in range(3):
+                    K[el, 3 * k + i, 3 * j + jj] += (
+                        caa * Haa[i, jj]
+                        + cab * Hab[i, jj]
+                        + cba * Hab[jj, i]
+                        + cbb * Hbb[i, jj]
+                    )
+
+
 @njit(cache=True)
 def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
     """Accumulate Q (ne,4,3), K (ne,12,12), U (ne,) over one Gauss rule.
@@ -153,26 +180,7 @@ def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
             _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb)
             w = wl[el, g]
             U[el] += w * W
-            for k in range(4):
-                nak = Na[el, g, k]
-                nbk = Nb[el, g, k]
-                for i in range(3):
-                    Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
-                for j in range(4):
-                    naj = Na[el, g, j]
-                    nbj = Nb[el, g, j]
-                    caa = w * nak * naj
-                    cab = w * nak * nbj
-                    cba = w * nbk * naj
-                    cbb = w * nbk * nbj
-                    for i in range(3):
-                        for jj in range(3):
-                            K[el, 3 * k + i, 3 * j + jj] += (
-                                caa * Haa[i, jj]
-                                + cab * Hab[i, jj]
-                                + cba * Hab[jj, i]
-                                + cbb * Hbb[i, jj]
-                            )
+            _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, False)
 
 
 @njit(cache=True)
@@ -273,26 +281,7 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
                 continue
             W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, EA, EI, m)
             _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb)
-            for k in range(4):
-                nak = Na[el, g, k]
-                nbk = Nb[el, g, k]
-                for i in range(3):
-                    Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
-                for j in range(k, 4):
-                    naj = Na[el, g, j]
-                    nbj = Nb[el, g, j]
-                    caa = w * nak * naj
-                    cab = w * nak * nbj
-                    cba = w * nbk * naj
-                    cbb = w * nbk * nbj
-                    for i in range(3):
-                        for jj in range(3):
-                            K[el, 3 * k + i, 3 * j + jj] += (
-                                caa * Haa[i, jj]
-                                + cab * Hab[i, jj]
-                                + cba * Hab[jj, i]
-                                + cbb * Hbb[i, jj]
-                            )
+            _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, True)
 
 
 @njit(cache=True)

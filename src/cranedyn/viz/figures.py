@@ -90,41 +90,35 @@ def rope_length_elements(r: Results):
     return fig
 
 
-def rope_tension(r: Results):
-    t = r.time
+def _history(r: Results, name: str, factor: float, ylabel: str, color: str, title: str):
+    """One recorded series vs time, scaled by ``factor`` (units in ``ylabel``)."""
     fig, ax = _fig()
-    ax.plot(t, r.series("rope_tension") / 1e3, color="C1", lw=1.4)
+    ax.plot(r.time, r.series(name) * factor, color=color, lw=1.4)
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("rope tension at the trolley [kN]")
+    ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
-    _title(fig, r, "rope tension")
+    _title(fig, r, title)
     return fig
+
+
+def rope_tension(r: Results):
+    return _history(r, "rope_tension", 1e-3, "rope tension at the trolley [kN]", "C1", "rope tension")
 
 
 def cab_dx(r: Results):
     """Fig. 9: x displacement of the driver's cab."""
     if not r.has_structure:
         return None
-    fig, ax = _fig()
-    ax.plot(r.time, r.series("cab_dx") * 1e3, color="C4", lw=1.4)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("cab displacement x [mm]")
-    ax.grid(alpha=0.3)
-    _title(fig, r, "driver's cab x displacement (cf. paper Fig. 9)")
-    return fig
+    return _history(r, "cab_dx", 1e3, "cab displacement x [mm]", "C4",
+                    "driver's cab x displacement (cf. paper Fig. 9)")
 
 
 def jib_tip_dz(r: Results):
     """Fig. 10: z displacement of the jib tip."""
     if not r.has_structure:
         return None
-    fig, ax = _fig()
-    ax.plot(r.time, r.series("jib_tip_dz") * 1e3, color="C5", lw=1.4)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("jib tip displacement z [mm]")
-    ax.grid(alpha=0.3)
-    _title(fig, r, "jib tip z displacement (cf. paper Fig. 10)")
-    return fig
+    return _history(r, "jib_tip_dz", 1e3, "jib tip displacement z [mm]", "C5",
+                    "jib tip z displacement (cf. paper Fig. 10)")
 
 
 def von_mises_history(r: Results):

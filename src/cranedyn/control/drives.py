@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-__all__ = ["DriveLimits", "SpeedDrive", "Segment", "TROLLEY_LIMITS", "HOIST_LIMITS"]
+__all__ = ["DriveLimits", "SpeedDrive", "Segment", "TROLLEY_LIMITS", "HOIST_LIMITS", "drives_at_rest"]
 
 
 @dataclass(frozen=True)
@@ -280,3 +280,12 @@ def speed_variation(drive: SpeedDrive, t0: float, t1: float) -> float:
         if b > a:
             total += abs(s.eval(b)[1] - s.eval(a)[1])
     return total
+
+
+def drives_at_rest(parts, trolley_limits: DriveLimits, hoist_limits: DriveLimits):
+    """(trolley, hoist) SpeedDrives at rest at the scenario's t = 0 trolley position [m]
+    and free rope length [m] (``parts``: the CraneParts of the scenario's set-up)."""
+    x0 = float(parts.trolley_law(0.0)[0])
+    L0 = float(parts.rope_length(0.0)[0])
+    return (SpeedDrive(trolley_limits, x0, 0.0, 0.0, "trolley"),
+            SpeedDrive(hoist_limits, L0, 0.0, 0.0, "hoist"))

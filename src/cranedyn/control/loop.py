@@ -29,7 +29,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..scenario.schema import Scenario
-from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, SpeedDrive
+from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate
 
 __all__ = ["ClosedLoop", "LoopInfo", "LoopResult", "FlexiblePlant", "normalize_command",
@@ -136,10 +136,7 @@ class FlexiblePlant:
         from ..system.crane import CraneModel
         from ..system.simulation import static_start
         su = self.setup
-        x0 = float(su.parts.trolley_law(0.0)[0])
-        L0 = float(su.parts.rope_length(0.0)[0])
-        self.trolley = SpeedDrive(self.trolley_limits, x0, 0.0, 0.0, "trolley")
-        self.hoist = SpeedDrive(self.hoist_limits, L0, 0.0, 0.0, "hoist")
+        self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
         self.model = CraneModel(self.parts, su.mesh)
         self.state = static_start(self.model, 0.0, options=su.options)

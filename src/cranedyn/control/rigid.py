@@ -20,7 +20,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .drives import HOIST_LIMITS, TROLLEY_LIMITS, SpeedDrive
+from .drives import HOIST_LIMITS, TROLLEY_LIMITS, drives_at_rest
 
 __all__ = ["RigidPlant", "pendulum_frequency"]
 
@@ -53,10 +53,7 @@ class RigidPlant:
 
     def reset(self):
         su = self.setup
-        x0 = float(su.parts.trolley_law(0.0)[0])
-        L0 = float(su.parts.rope_length(0.0)[0])
-        self.trolley = SpeedDrive(self.trolley_limits, x0, 0.0, 0.0, "trolley")
-        self.hoist = SpeedDrive(self.hoist_limits, L0, 0.0, 0.0, "hoist")
+        self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.t = 0.0
         self.y = np.zeros(2)  # theta [rad], theta' [rad/s]
         self.nfev = 0

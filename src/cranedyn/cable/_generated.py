@@ -821,3 +821,37 @@ def energy_partials(c, d, e, EA, EI, m):
     W_de = 0.0
     W_ee = -EI*c**(-m)
     return W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_dd, W_de, W_ee
+
+
+@njit(cache=True, fastmath=False)
+def bending_partials_paper(c, d, e, EI):
+    """``energy_partials(c, d, e, 0, EI, 2)`` (the bending part at m = 2) in
+    ic = 1/c with integer powers: (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee);
+    W_dd = W_de = 0."""
+    ic = 1.0 / c
+    W = (1/2)*EI*ic*(d - e**2*ic)
+    W_c = -1/2*EI*ic**2*(d - 2*e**2*ic)
+    W_d = (1/2)*EI*ic
+    W_e = -EI*e*ic**2
+    W_cc = EI*ic**3*(d - 3*e**2*ic)
+    W_cd = -1/2*EI*ic**2
+    W_ce = 2*EI*e*ic**3
+    W_ee = -EI*ic**2
+    return W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee
+
+
+@njit(cache=True, fastmath=False)
+def bending_partials_exact(c, d, e, EI):
+    """``energy_partials(c, d, e, 0, EI, 3)`` (the bending part at m = 3) in
+    ic = 1/c with integer powers: (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee);
+    W_dd = W_de = 0."""
+    ic = 1.0 / c
+    W = (1/2)*EI*ic**2*(d - e**2*ic)
+    W_c = -1/2*EI*ic**3*(2*d - 3*e**2*ic)
+    W_d = (1/2)*EI*ic**2
+    W_e = -EI*e*ic**3
+    W_cc = 3*EI*ic**4*(d - 2*e**2*ic)
+    W_cd = -EI*ic**3
+    W_ce = 3*EI*e*ic**4
+    W_ee = -EI*ic**3
+    return W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee

@@ -52,6 +52,7 @@ import numpy as np
 from numba import njit
 
 from . import _generated as gen
+from .assembly import _gather, _scatter
 
 
 @lru_cache(maxsize=64)
@@ -230,15 +231,25 @@ def _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C):
                             )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _axial_partials(c, EA):
     """(W, W_c, W_cc) of ``gen.energy_partials(c, d, e, EA, 0, m)``: with EI = 0 every
-    bending term is an exact zero, so these are the same numbers, without the powers
-    of c that only the bending terms need (the axial rule's points)."""
-    W = (1 / 2) * EA * (sqrt(c) - 1) ** 2
-    W_c = (1 / 2) * EA - 1 / 2 * EA / sqrt(c)
-    W_cc = (1 / 4) * EA / c ** (3 / 2)
+    bending term is an exact zero, so these are the same functions, with one sqrt and no
+    pow(): W = EA/2 (sqrt c - 1)^2, W_c = EA/2 (1 - 1/sqrt c), W_cc = EA/4 c^(-3/2)."""
+    sc = sqrt(c)
+    W = 0.5 * EA * (sc - 1.0) ** 2
+    W_c = 0.5 * EA - 0.5 * EA / sc
+    W_cc = 0.25 * EA / (c * sc)
     return W, W_c, W_cc
+
+
+@njit(cache=True, inline="always")
+def _bending_partials(c, d, e, EI, m):
+    """(W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee) of the bending energy at m = 2 (paper)
+    or m = 3 (exact) from the generated integer-power forms; W_dd = W_de = 0."""
+    if m == 2.0:
+        return gen.bending_partials_paper(c, d, e, EI)
+    return gen.bending_partials_exact(c, d, e, EI)
 
 
 @njit(cache=True)
@@ -279,8 +290,8 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
                             for jj in range(3):
                                 K[el, 3 * k + i, 3 * j + jj] += caa * Haa[i, jj]
                 continue
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, EA, EI, m)
-            _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb)
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _bending_partials(c, d, e, EI, m)
+            _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, 0.0, 0.0, Wee, ga, gb, Haa, Hab, Hbb)
             _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, True)
 
 
@@ -320,7 +331,7 @@ def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, Q):
                     for i in range(3):
                         Q[el, k, i] += w * (nak * ga[i])
                 continue
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, EA, EI, m)
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _bending_partials(c, d, e, EI, m)
             for i in range(3):
                 ga[i] = 2.0 * Wc * a[i] + We * b[i]
                 gb[i] = 2.0 * Wd * b[i] + We * a[i]
@@ -364,10 +375,42 @@ def _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C):
                         C[e, 3 * k + i, 3 * j + i] = gd[k, j]
 
 
+_NO_BLOCKS = np.zeros((0, 12, 12))
+
+
+@njit(cache=True)
+def _chain_forces(q, v, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, act, rhoA, sd, sdd,
+                  G1, G2, H11, H12, H22, fext, load_factor, F, K, C):
+    """``LengthTables.chain_forces`` in one compiled call: gather the element vectors
+    of q, v (6 per node), the elastic forces of both Gauss rules (with the tangent K
+    when K is not empty), the ALE inertia of the elements ``act`` (with C when not
+    empty), scattered into F, minus load_factor * fext. The same kernels in the same
+    order as the separate calls (``gather``, ``elastic``/``elastic_forces_only``,
+    ``add_ale``, ``scatter``), so the same numbers."""
+    ne = wl_a.shape[0]
+    qe = np.empty((ne, 4, 3))
+    ve = np.empty((ne, 4, 3))
+    _gather(q, qe)
+    _gather(v, ve)
+    Q = np.zeros((ne, 4, 3))
+    if K.shape[0] > 0:
+        _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, Q, K)
+    else:
+        _accumulate_rule_forces(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, Q)
+        _accumulate_rule_forces(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, Q)
+    if act.shape[0] > 0:
+        _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C)
+    _scatter(Q.reshape(ne, 12), F)
+    if load_factor != 0.0:
+        for i in range(F.shape[0]):
+            F[i] -= load_factor * fext[i]
+
+
 @njit(cache=True)
 def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, U):
-    """Accumulate the strain energy U (ne,) over one Gauss rule, as ``_elastic_kernel``
-    does (same point values and order), without the forces and tangent."""
+    """Accumulate the strain energy U (ne,) over one Gauss rule at the points of
+    ``_accumulate_rule``, with its partials (axial: EI = 0; bending: EA = 0; both: the
+    general ``gen.energy_partials``), without the forces and tangent."""
     ne, ng = wl.shape
     for el in range(ne):
         for g in range(ng):
@@ -382,7 +425,12 @@ def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, U):
             c = a0 * a0 + a1 * a1 + a2 * a2
             d = b0 * b0 + b1 * b1 + b2 * b2
             e = a0 * b0 + a1 * b1 + a2 * b2
-            W = gen.energy_partials(c, d, e, EA, EI, m)[0]
+            if EI == 0.0:
+                W = _axial_partials(c, EA)[0]
+            elif EA == 0.0:
+                W = _bending_partials(c, d, e, EI, m)[0]
+            else:
+                W = gen.energy_partials(c, d, e, EA, EI, m)[0]
             U[el] += wl[el, g] * W
 
 
@@ -575,6 +623,26 @@ class LengthTables:
         _accumulate_rule_forces(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, Q)
         _accumulate_rule_forces(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, Q)
         return Q
+
+    def chain_forces(self, q, v, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor,
+                     tangent=True):
+        """Global elastic + ALE forces F (6 n_nodes,) [N] of the chained elements at q, v
+        (6 per node), minus load_factor * fext, with the element tangent blocks
+        K = dF/dq and C = dF/dv (ne, 12, 12; C None when no element moves), or K = C =
+        None with tangent=False; one compiled call (``_chain_forces``)."""
+        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
+        if m is None:
+            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+        ne = self.l.shape[0]
+        F = np.empty(6 * (ne + 1))
+        K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
+        C = np.zeros((ne, 12, 12)) if tangent and act.size else _NO_BLOCKS
+        _chain_forces(q, v, self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
+                      float(EA), float(EI), m, act, float(rhoA), sd, sdd, self.G1, self.G2,
+                      self.H11, self.H12, self.H22, fext, float(load_factor), F, K, C)
+        if not tangent:
+            return F, None, None
+        return F, K, (C if act.size else None)
 
     def add_ale(self, act, rhoA, sd, sdd, qe, ve, Q, K=None, C=None):
         """Add the ALE inertia of the elements ``act`` to Q (and to K, C when given;

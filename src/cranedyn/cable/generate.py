@@ -44,7 +44,10 @@ by remeshing, which places a new node at a moving material point).
 The bending energy density as a function of the invariants c = r'.r', d = r''.r'',
 e = r'.r'' is W_b = EI/2 (c d - e^2) c^(-m) (m = 2: the paper's K = |r' x r''|/|r'|^2;
 m = 3: the exact curvature |r' x r''|/|r'|^3), and the axial one W_a = EA/2 (sqrt(c) - 1)^2.
-Their first and second partial derivatives in (c, d, e) are generated too.
+Their first and second partial derivatives in (c, d, e) are generated too: for any m
+(``energy_partials``, the reference), and for the bending part alone at m = 2 and m = 3
+as polynomials in ic = 1/c (``bending_partials_paper`` / ``_exact``: integer powers, no
+pow() per Gauss point; W_dd = W_de = 0 there, so they are not returned).
 """
 
 from __future__ import annotations
@@ -147,6 +150,27 @@ def energy_partials():
         for n2 in names[i:]:
             out["W_" + n1 + n2] = sp.simplify(sp.diff(W, var[n1], var[n2]))
     return out
+
+
+BENDING_KEYS = ["W", "W_c", "W_d", "W_e", "W_cc", "W_cd", "W_ce", "W_ee"]
+CURVATURE_EXPONENT = {"paper": 2, "exact": 3}
+
+
+def bending_partials(m_value: int):
+    """The partials of W_bending = EI/2 (c d - e^2) c^(-m) at a fixed integer m, written
+    in ic = 1/c (polynomials in ic, d, e); W_dd = W_de = 0 identically."""
+    ic = sp.Symbol("ic", positive=True)
+    Wb = EI / 2 * (c * d - e**2) * c ** (-m_value)
+    var = {"c": c, "d": d, "e": e}
+    out = {"W": Wb}
+    for n1, v1 in var.items():
+        out["W_" + n1] = sp.diff(Wb, v1)
+    names = list(var)
+    for i, n1 in enumerate(names):
+        for n2 in names[i:]:
+            out["W_" + n1 + n2] = sp.diff(Wb, var[n1], var[n2])
+    assert out["W_dd"] == 0 and out["W_de"] == 0
+    return {k: sp.factor(sp.expand(out[k].subs(c, 1 / ic))) for k in BENDING_KEYS}
 
 
 # ----------------------------------------------------------------------------- emit
@@ -260,6 +284,23 @@ def _emit_energy(parts):
     return "\n".join(lines) + "\n"
 
 
+def _emit_bending(name, m_value, parts):
+    lines = [
+        "",
+        "",
+        "@njit(cache=True, fastmath=False)",
+        f"def bending_partials_{name}(c, d, e, EI):",
+        f'    """``energy_partials(c, d, e, 0, EI, {m_value})`` (the bending part at m = {m_value}) in',
+        "    ic = 1/c with integer powers: (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee);",
+        '    W_dd = W_de = 0."""',
+        "    ic = 1.0 / c",
+    ]
+    for k in BENDING_KEYS:
+        lines.append(f"    {k} = {_code(parts[k])}")
+    lines.append("    return " + ", ".join(BENDING_KEYS))
+    return "\n".join(lines) + "\n"
+
+
 def render() -> str:
     pw = shape_derivatives()
     mats, vecs = element_matrices(pw)
@@ -302,6 +343,8 @@ def render() -> str:
     for name, vec in vecs.items():
         src.append(_emit_vector("vector_" + name, vec, vdocs[name]))
     src.append(_emit_energy(energy_partials()))
+    for name, m_value in CURVATURE_EXPONENT.items():
+        src.append(_emit_bending(name, m_value, bending_partials(m_value)))
     return "".join(src)
 
 

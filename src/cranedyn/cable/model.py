@@ -36,6 +36,8 @@ from .element import (
 )
 from .section import CableSection
 
+_NO_LOAD = np.zeros(0)
+
 # A motion law: t [s] -> (value, rate, second rate), each array-like of the right shape.
 Motion = Callable[[float], tuple]
 
@@ -315,9 +317,15 @@ class CableModel:
         tangent=False: F alone (K = C = None), the same numbers, for a residual check."""
         s, sd, sdd, l = self.material_state(t)
         ne = self.n_elements
-        qe, ve = gather(q, ne), gather(v, ne)
         sec = self.section
         tab = self.length_tables(t)
+        if sec.damping == 0 and q.dtype == v.dtype == np.float64 and q.flags.c_contiguous \
+                and v.flags.c_contiguous and q.size == v.size == self.ndof:
+            # the time stepper's path: everything in one compiled call, the same numbers
+            fext = self.external_forces(t) if load_factor != 0.0 else _NO_LOAD
+            return tab.chain_forces(q, v, sec.EA, sec.EI, self.curvature, self.moving_elements(t),
+                                    sec.rhoA, sd, sdd, fext, load_factor, tangent)
+        qe, ve = gather(q, ne), gather(v, ne)
         if tangent:
             Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)
         else:

@@ -23,7 +23,15 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
-from .newton import NewtonOptions, absmax, force_scale, newton, residual_scale, sparse_lu_solve
+from .newton import (
+    JacobianCache,
+    NewtonOptions,
+    absmax,
+    force_scale,
+    newton,
+    residual_scale,
+    sparse_lu_solve,
+)
 from .scheme import AlphaScheme, generalized_alpha
 from .system import ConvergenceError, MechanicalSystem, constraints_of
 
@@ -50,6 +58,7 @@ class StepStats:
     newton_iterations: int = 0
     step_halvings: int = 0
     iterations_per_step: list = field(default_factory=list)
+    jacobians: int = 0  # step Jacobians formed (and factorised)
 
 
 def _free_mask(n: int, index: np.ndarray) -> np.ndarray:
@@ -94,14 +103,18 @@ def consistent_state(system: MechanicalSystem, t: float, q: np.ndarray, v: np.nd
 
 
 def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
-         options: NewtonOptions = NewtonOptions(), solve=sparse_lu_solve) -> tuple[State, int]:
-    """One step of size h [s]; returns the new state and the Newton iterations used."""
+         options: NewtonOptions = NewtonOptions(), solve=sparse_lu_solve,
+         cache: JacobianCache | None = None) -> tuple[State, int, int]:
+    """One step of size h [s]; returns the new state, the Newton iterations used and the
+    Jacobians formed.
+    cache: the ``JacobianCache`` of a modified Newton run (``options.reuse_jacobian``;
+    systems with a ``step_operator`` only, the others take full Newton steps)."""
     am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
     t1 = state.t + h
     pres = system.prescribed(t1)
     if (pres.index.size == 0 and solve is sparse_lu_solve
             and getattr(system, "step_operator", None) is not None):
-        return _structured_step(system, state, h, scheme, options, t1)
+        return _structured_step(system, state, h, scheme, options, t1, cache)
     free = _free_mask(system.ndof, pres.index)
     nf = int(free.sum())
     bp, gp = scheme.iteration_factors(h)
@@ -141,7 +154,7 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
     x, rep = newton(evaluate, x0, lambda dx: bp * (np.max(np.abs(dx[:nf])) if nf else 0.0),
                     options, solve=solve, t=t1)
     qdd, a, q, v, lam = unpack(x)
-    return State(t1, q, v, qdd, a, lam.copy()), rep.iterations
+    return State(t1, q, v, qdd, a, lam.copy()), rep.iterations, rep.jacobians
 
 
 @njit(cache=True)
@@ -194,7 +207,8 @@ _NO_ROWS = np.zeros((0, 0))
 
 
 def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
-                     options: NewtonOptions, t1: float) -> tuple[State, int]:
+                     options: NewtonOptions, t1: float,
+                     cache: JacobianCache | None = None) -> tuple[State, int, int]:
     """``step`` through the system's ``StepOperator`` (no prescribed coordinates):
     the same residual, Jacobian and convergence test, with a structured solver."""
     am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
@@ -242,11 +256,13 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
             return equations(x, False)
 
     x0 = np.concatenate([state.qdd, state.lam])
+    reuse = (cache, system, h) if cache is not None and residual is not None else None
     x, rep = newton(evaluate, x0, lambda dx: bp * absmax(dx[:n]), options, t=t1,
-                    residual=residual)
+                    residual=residual, reuse=reuse)
     qdd = x[:n].copy()
     _alpha_corrector(qdd, r, cq, cv, base, qva)
-    return State(t1, qva[0].copy(), qva[1].copy(), qdd, qva[2].copy(), x[n:].copy()), rep.iterations
+    return (State(t1, qva[0].copy(), qva[1].copy(), qdd, qva[2].copy(), x[n:].copy()),
+            rep.iterations, rep.jacobians)
 
 
 def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
@@ -276,6 +292,7 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
         raise ValueError(f"output_every = {output_every!r}: must be an integer >= 1")
     scheme = scheme or generalized_alpha()
     stats = StepStats() if stats is None else stats
+    cache = JacobianCache() if options.reuse_jacobian else None
     outputs = [state]
     if on_output:
         on_output(system, state)
@@ -289,8 +306,9 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
 
     def advance(s, dt, depth):
         try:
-            s1, its = step(system, s, dt, scheme, options, solve)
+            s1, its, jacobians = step(system, s, dt, scheme, options, solve, cache)
             stats.newton_iterations += its
+            stats.jacobians += jacobians
             stats.iterations_per_step.append(its)
             return s1
         except ConvergenceError as err:

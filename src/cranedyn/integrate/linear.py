@@ -10,21 +10,28 @@ The Newton matrix of a step (``dynamics.py``) of the crane, in the unknowns
 
 with m = 3 constraint rows. ``BorderedBandedSolver`` solves it without forming it:
 
-    y = A^{-1} b,  Y = A^{-1} G^T       (A_s: diagonal + Woodbury; A_r: one banded LU, m + 1 rhs)
+    y = A^{-1} b,  Y = A^{-1} G^T       (A_s: diagonal + Woodbury; A_r: one banded factorisation)
     S = G Y  (m x m Schur complement),  lambda = S^{-1} (G y - c),  x = y - Y lambda.
 
-The cost is linear in the rope's nodes (banded LU, O(n_r bw^2)) and in the modes
-(O(n_s m)), instead of a sparse LU of the whole saddle matrix. The rope's banded
+The cost is linear in the rope's nodes (banded factorisation, O(n_r bw^2)) and in the
+modes (O(n_s m)), instead of a sparse LU of the whole saddle matrix. The rope's banded
 matrix is summed straight from its element blocks (``add_chain_blocks``), with no
-COO/CSR step. LAPACK's dgbsv does partial pivoting, so A_r need not be symmetric
-(the ALE and damping terms are not).
+COO/CSR step. A_r need not be symmetric (the ALE and damping terms are not).
+
+The crane's constraint acts on the rope's top node, its first 3 coordinates
+(G_r = [I_3, 0]). Factorising A_r from the bottom up (A_r = U L, ``band_ul``) then
+leaves G_r A_r^-1 G_r^T = (A_r^-1)[:3, :3] in the leading 3x3 blocks of the factors, so
+a solve is one factorisation and two banded substitutions, with no extra right-hand
+sides. It exchanges no rows; a pivot smaller than ``PIVOT_THRESHOLD`` times its column
+(not met by the mass-dominated Newton matrices of a time step, but possible in
+principle) sends the solve to the partially pivoted band LU (``band_lu``, LAPACK
+dgbtf2's algorithm).
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from scipy.linalg import lapack
 
 # half bandwidth of chained 12x12 blocks overlapping by 6 coordinates
 CHAIN_BANDWIDTH = 11
@@ -157,51 +164,227 @@ def band_lu_solve(ab, bw, ipiv, B):
                     B[i, c] -= f * B[j, c]
 
 
+# threshold pivoting (as in sparse direct solvers): a pivot is accepted without a row
+# exchange when |a_jj| >= PIVOT_THRESHOLD max_i |a_ij| in its column; otherwise the
+# solver falls back to the partially pivoted LU.
+PIVOT_THRESHOLD = 0.1
+
+
 @njit(cache=True)
-def _bordered_solve(d, ab, bw, G_s, G_r, b, out):
-    """``BorderedBandedSolver.solve`` for a diagonal A_s (no low-rank part)."""
-    ns = d.shape[0]
-    nr = ab.shape[1]
-    m = G_s.shape[0]
-    ipiv = np.empty(nr, dtype=np.int64)
-    if not band_lu(ab, bw, ipiv):
-        return False
-    Y = np.empty((nr, m + 1))
-    for i in range(nr):
-        Y[i, 0] = b[ns + i]
-        for c in range(m):
-            Y[i, c + 1] = G_r[c, i]
-    band_lu_solve(ab, bw, ipiv, Y)
-    S = np.zeros((m, m))
-    g = np.zeros(m)
+def band_ul(ab, bw, threshold):
+    """In-place UL factorisation A = U L without row exchanges, eliminating from the last
+    unknown up (``band_storage`` layout): U unit upper (its entries above the diagonal
+    stored in place of A's), L lower with the pivots on the diagonal. False, with ab
+    partly overwritten, if a pivot fails the threshold test |a_jj| >= threshold |a_ij|.
+
+    Eliminating from the bottom leaves the top-left block of A^-1 in the leading blocks
+    of the factors: (A^-1)[:m, :m] = L[:m, :m]^-1 U[:m, :m]^-1 (``ul_leading_inverse``),
+    which is the Schur complement that constraint rows on the first m unknowns need."""
+    n = ab.shape[1]
+    kv = 2 * bw
+    for j in range(n - 1, -1, -1):
+        i0 = max(0, j - bw)
+        piv = ab[kv, j]
+        big = 0.0
+        for i in range(i0, j):
+            big = max(big, abs(ab[kv + i - j, j]))
+        if not abs(piv) >= threshold * big or piv == 0.0:
+            return False
+        for i in range(i0, j):
+            ab[kv + i - j, j] /= piv
+        for c in range(i0, j):
+            f = ab[kv + j - c, c]
+            if f != 0.0:
+                for i in range(i0, j):
+                    ab[kv + i - c, c] -= ab[kv + i - j, j] * f
+    return True
+
+
+@njit(cache=True)
+def ul_solve(ab, bw, x):
+    """x <- A^-1 x with the factors of ``band_ul``: z = U^-1 x (bottom up), then L^-1 z."""
+    n = ab.shape[1]
+    kv = 2 * bw
+    for j in range(n - 1, -1, -1):
+        xj = x[j]
+        if xj != 0.0:
+            for i in range(max(0, j - bw), j):
+                x[i] -= ab[kv + i - j, j] * xj
+    for j in range(n):
+        acc = x[j]
+        for c in range(max(0, j - bw), j):
+            acc -= ab[kv + j - c, c] * x[c]
+        x[j] = acc / ab[kv, j]
+
+
+@njit(cache=True)
+def ul_leading_inverse(ab, bw, m):
+    """(A^-1)[:m, :m] from the factors of ``band_ul`` (m <= bw + 1): L_mm^-1 U_mm^-1."""
+    kv = 2 * bw
+    Z = np.zeros((m, m))  # U_mm^-1, column by column (unit upper triangular)
+    for k in range(m):
+        Z[k, k] = 1.0
+        for j in range(k, -1, -1):
+            for i in range(j):
+                Z[i, k] -= ab[kv + i - j, j] * Z[j, k]
+    for k in range(m):  # L_mm^-1 Z (forward substitution)
+        for j in range(m):
+            acc = Z[j, k]
+            for c in range(j):
+                acc -= ab[kv + j - c, c] * Z[c, k]
+            Z[j, k] = acc / ab[kv, j]
+    return Z
+
+
+@njit(cache=True)
+def _solve_small(S, g):
+    """S^-1 g for a small dense S (Gaussian elimination with partial pivoting, on
+    copies); NaN if S is singular."""
+    m = g.shape[0]
+    A = S.copy()
+    x = g.copy()
+    for j in range(m):
+        p = j
+        for r in range(j + 1, m):
+            if abs(A[r, j]) > abs(A[p, j]):
+                p = r
+        if A[p, j] == 0.0:
+            x[:] = np.nan
+            return x
+        if p != j:
+            for c in range(m):
+                A[j, c], A[p, c] = A[p, c], A[j, c]
+            x[j], x[p] = x[p], x[j]
+        for r in range(j + 1, m):
+            f = A[r, j] / A[j, j]
+            for c in range(j, m):
+                A[r, c] -= f * A[j, c]
+            x[r] -= f * x[j]
+    for j in range(m - 1, -1, -1):
+        acc = x[j]
+        for c in range(j + 1, m):
+            acc -= A[j, c] * x[c]
+        x[j] = acc / A[j, j]
+    return x
+
+
+@njit(cache=True)
+def _schur_structure(d, G_s, S):
+    """S += G_s D^-1 G_s^T (the structure's share of the Schur complement, A_s = D)."""
+    m, ns = G_s.shape
     for r in range(m):
-        acc = 0.0
         for i in range(ns):
             gi = G_s[r, i] / d[i]
-            acc += gi * b[i]
             for c in range(m):
                 S[r, c] += gi * G_s[c, i]
-        for i in range(nr):
-            gr = G_r[r, i]
-            if gr != 0.0:
-                acc += gr * Y[i, 0]
-                for c in range(m):
-                    S[r, c] += gr * Y[i, c + 1]
-        g[r] = acc - b[ns + nr + r]
-    lam = np.linalg.solve(S, g) if m else g
+
+
+@njit(cache=True)
+def _factor_leading(d, ul, bw, G_s, threshold):
+    """UL factors of A_r in place (``band_ul``) and the Schur complement
+    S = G_s D^-1 G_s^T + (A_r^-1)[:m, :m] of constraint rows G_r = [I_m, 0];
+    (False, S) if a pivot fails the threshold test."""
+    m = G_s.shape[0]
+    if not band_ul(ul, bw, threshold):
+        return False, np.zeros((m, m))
+    S = ul_leading_inverse(ul, bw, m)
+    _schur_structure(d, G_s, S)
+    return True, S
+
+
+@njit(cache=True)
+def _solve_leading(d, ul, bw, G_s, S, b, out):
+    """The bordered solve with the factors of ``_factor_leading`` (two banded solves):
+
+        y_r = A_r^-1 b_r,  lambda = S^-1 (G_s D^-1 b_s + y_r[:m] - c),
+        x_r = A_r^-1 (b_r - [lambda; 0]),  x_s = D^-1 (b_s - G_s^T lambda)."""
+    ns = d.shape[0]
+    nr = ul.shape[1]
+    m = G_s.shape[0]
+    y = b[ns:ns + nr].copy()
+    ul_solve(ul, bw, y)
+    g = np.empty(m)
+    for r in range(m):
+        acc = y[r] - b[ns + nr + r]
+        for i in range(ns):
+            acc += G_s[r, i] / d[i] * b[i]
+        g[r] = acc
+    lam = _solve_small(S, g)
+    x = b[ns:ns + nr].copy()
+    for r in range(m):
+        x[r] -= lam[r]
+    ul_solve(ul, bw, x)
+    _finish(d, G_s, b, x, lam, out)
+
+
+@njit(cache=True)
+def _finish(d, G_s, b, x_r, lam, out):
+    """out = [D^-1 (b_s - G_s^T lambda); x_r; lambda]."""
+    ns = d.shape[0]
+    nr = x_r.shape[0]
+    m = lam.shape[0]
     for i in range(ns):
         acc = b[i]
         for c in range(m):
             acc -= G_s[c, i] * lam[c]
         out[i] = acc / d[i]
     for i in range(nr):
-        acc = Y[i, 0]
-        for c in range(m):
-            acc -= Y[i, c + 1] * lam[c]
-        out[ns + i] = acc
+        out[ns + i] = x_r[i]
     for c in range(m):
         out[ns + nr + c] = lam[c]
-    return True
+
+
+@njit(cache=True)
+def _factor_lu(ab, bw, G_r, ipiv):
+    """Pivoted LU of A_r in place (``band_lu``) and Y = A_r^-1 G_r^T (n_r, m), with
+    S_r = G_r Y (m, m); (False, ...) if A_r is singular."""
+    nr = ab.shape[1]
+    m = G_r.shape[0]
+    Y = np.empty((nr, m))
+    S = np.zeros((m, m))
+    if not band_lu(ab, bw, ipiv):
+        return False, Y, S
+    for i in range(nr):
+        for c in range(m):
+            Y[i, c] = G_r[c, i]
+    band_lu_solve(ab, bw, ipiv, Y)
+    for r in range(m):
+        for i in range(nr):
+            gr = G_r[r, i]
+            if gr != 0.0:
+                for c in range(m):
+                    S[r, c] += gr * Y[i, c]
+    return True, Y, S
+
+
+@njit(cache=True)
+def _solve_lu(d, ab, bw, ipiv, G_s, G_r, Y, S, b, out):
+    """The bordered solve with the factors of ``_factor_lu`` (A_s = D, S including the
+    structure's share): y = A_r^-1 b_r, lambda = S^-1 (G_s D^-1 b_s + G_r y - c),
+    x_r = y - Y lambda, x_s = D^-1 (b_s - G_s^T lambda)."""
+    ns = d.shape[0]
+    nr = ab.shape[1]
+    m = G_s.shape[0]
+    y = np.empty((nr, 1))
+    for i in range(nr):
+        y[i, 0] = b[ns + i]
+    band_lu_solve(ab, bw, ipiv, y)
+    g = np.empty(m)
+    for r in range(m):
+        acc = -b[ns + nr + r]
+        for i in range(ns):
+            acc += G_s[r, i] / d[i] * b[i]
+        for i in range(nr):
+            acc += G_r[r, i] * y[i, 0]
+        g[r] = acc
+    lam = _solve_small(S, g)
+    x = np.empty(nr)
+    for i in range(nr):
+        acc = y[i, 0]
+        for c in range(m):
+            acc -= Y[i, c] * lam[c]
+        x[i] = acc
+    _finish(d, G_s, b, x, lam, out)
 
 
 class BorderedBandedSolver:
@@ -209,19 +392,29 @@ class BorderedBandedSolver:
 
     d (n_s,) the diagonal of A_s; U (n_s, k), W (k, n_s) its low-rank part or None;
     ab the band storage of A_r (``band_storage``; overwritten by the factorisation);
-    G_s (m, n_s), G_r (m, n_r) dense constraint rows. Factorises on the first solve.
+    G_s (m, n_s), G_r (m, n_r) dense constraint rows. Factorises on the first solve and
+    keeps the factors, so that further solves (a modified Newton iteration that reuses
+    the Jacobian) cost two banded substitutions.
+
+    leading_rows=True declares G_r = [I_m, 0] (the constraint acts on the rope's first m
+    coordinates, its top node): then, for a diagonal A_s, one UL factorisation without
+    row exchanges gives the Schur complement directly (``_factor_leading``), with the
+    pivoted LU as the fallback when a pivot fails the threshold test.
     """
 
-    def __init__(self, d, ab, G_s, G_r, U=None, W=None, bw: int = CHAIN_BANDWIDTH):
+    def __init__(self, d, ab, G_s, G_r, U=None, W=None, bw: int = CHAIN_BANDWIDTH,
+                 leading_rows: bool = False):
         self.d = np.asarray(d, float)
         self.ab = ab
         self.G_s = G_s
         self.G_r = G_r
+        self.leading_rows = leading_rows
         self.U, self.W = U, W
         self.bw = bw
         self.n_s = self.d.size
         self.n_r = ab.shape[1]
         self.m = G_s.shape[0]
+        self._kind = None  # "ul", "lu" or "singular" once factorised
 
     def _solve_s(self, B):
         """A_s^{-1} B for B (n_s, k) (diagonal plus Woodbury for the low-rank part)."""
@@ -232,38 +425,58 @@ class BorderedBandedSolver:
             Y = Y - DU @ np.linalg.solve(cap, self.W @ Y)
         return Y
 
+    def _factorise(self):
+        if self.leading_rows and self.U is None and self.m:
+            ul = self.ab.copy(order="F")  # the LU fallback needs the matrix intact
+            ok, S = _factor_leading(self.d, ul, self.bw, self.G_s, PIVOT_THRESHOLD)
+            if ok:
+                self._kind, self._ul, self._S = "ul", ul, S
+                return
+        self._ipiv = np.empty(self.n_r, dtype=np.int64)
+        G_r = np.ascontiguousarray(self.G_r)
+        ok, self._Y, S = _factor_lu(self.ab, self.bw, G_r, self._ipiv)
+        if not ok:
+            self._kind = "singular"
+            return
+        self._G_r = G_r
+        if self.U is None:
+            _schur_structure(self.d, self.G_s, S)
+        elif self.n_s:
+            self._Ys = self._solve_s(self.G_s.T)  # A_s^-1 G_s^T (Woodbury)
+            S = S + self.G_s @ self._Ys
+        self._S = S
+        self._kind = "lu"
+
     def solve(self, b: np.ndarray) -> np.ndarray:
-        ns, nr, m = self.n_s, self.n_r, self.m
+        if self._kind is None:
+            self._factorise()
         b = np.asarray(b, float)
-        if self.U is None and m:
-            out = np.empty_like(b)
-            if not _bordered_solve(self.d, self.ab, self.bw, self.G_s, self.G_r, b, out):
-                out[:] = np.nan  # singular: Newton reports non-convergence
-            return out
-        bs, br, c = b[:ns], b[ns:ns + nr], b[ns + nr:]
-        # rope block: one banded LU with the residual and the m constraint columns
-        rhs = np.empty((nr, m + 1), order="F")
-        rhs[:, 0] = br
-        rhs[:, 1:] = self.G_r.T
-        _, _, yr, info = lapack.dgbsv(self.bw, self.bw, self.ab, rhs, overwrite_ab=1, overwrite_b=1)
-        if info != 0:
-            return np.full(b.shape, np.nan)  # singular: Newton reports non-convergence
         out = np.empty_like(b)
-        if ns:
-            ys = self._solve_s(np.column_stack([bs, self.G_s.T]))
-            S = self.G_s @ ys[:, 1:] + self.G_r @ yr[:, 1:]
-            g = self.G_s @ ys[:, 0] + self.G_r @ yr[:, 0] - c
+        if self._kind == "singular":
+            out[:] = np.nan  # Newton reports non-convergence
+        elif self._kind == "ul":
+            _solve_leading(self.d, self._ul, self.bw, self.G_s, self._S, b, out)
+        elif self.U is None:
+            _solve_lu(self.d, self.ab, self.bw, self._ipiv, self.G_s, self._G_r, self._Y, self._S,
+                      b, out)
         else:
-            S = self.G_r @ yr[:, 1:]
-            g = self.G_r @ yr[:, 0] - c
-        if m:
-            lam = np.linalg.solve(S, g)
-            out[ns + nr:] = lam
-            out[ns:ns + nr] = yr[:, 0] - yr[:, 1:] @ lam
-            if ns:
-                out[:ns] = ys[:, 0] - ys[:, 1:] @ lam
-        else:
-            out[ns:ns + nr] = yr[:, 0]
-            if ns:
-                out[:ns] = ys[:, 0]
+            self._solve_woodbury(b, out)
         return out
+
+    def _solve_woodbury(self, b, out):
+        """The bordered solve with a low-rank A_s (numpy; the trolley-mass case)."""
+        ns, nr, m = self.n_s, self.n_r, self.m
+        bs, br, c = b[:ns], b[ns:ns + nr], b[ns + nr:]
+        yr = br.reshape(nr, 1).copy()
+        band_lu_solve(self.ab, self.bw, self._ipiv, yr)
+        yr = yr[:, 0]
+        g = self._G_r @ yr - c
+        ys = None
+        if ns:
+            ys = self._solve_s(bs.reshape(ns, 1))[:, 0]
+            g = g + self.G_s @ ys
+        lam = np.linalg.solve(self._S, g) if m else g
+        out[ns + nr:] = lam
+        out[ns:ns + nr] = yr - self._Y @ lam
+        if ns:
+            out[:ns] = ys - self._Ys @ lam

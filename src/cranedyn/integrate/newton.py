@@ -21,15 +21,26 @@ class NewtonOptions:
     ``tol_q`` [m] in the max norm *and* the residual is below ``tol_r`` times the
     force scale of the problem (max of the force terms and 1 N) plus the round-off
     floor of evaluating stiff forces, 100 eps_mach |K|_max |q|_max.
+
+    reuse_jacobian: modified Newton. The factorised Jacobian is kept across iterations
+    and time steps (``JacobianCache``) and formed anew only when an update shrinks by
+    less than ``REUSE_CONTRACTION`` times the one before, when the step size or the
+    system (a remeshed rope) changes, or when the full convergence test needs it. The
+    convergence test is the same, so the converged states are as accurate; each
+    iteration costs a residual and two substitutions instead of a tangent and a
+    factorisation, at the price of a few more iterations.
     """
 
     tol_q: float = 1e-10
     tol_r: float = 1e-8
     max_iter: int = 25
+    reuse_jacobian: bool = False
 
     def __post_init__(self):
         if not (self.tol_q > 0 and self.tol_r > 0):
             raise ValueError("newton tolerances must be > 0")
+        if not isinstance(self.reuse_jacobian, bool):
+            raise ValueError(f"newton.reuse_jacobian = {self.reuse_jacobian!r}: must be true or false")
         if not (isinstance(self.max_iter, int) and self.max_iter >= 1):
             raise ValueError(f"newton.max_iter = {self.max_iter!r}: must be an integer >= 1")
 
@@ -78,10 +89,38 @@ def residual_scale(forces, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float
     return force_scale(fmax, kmax, float(np.max(np.abs(q))) if q.size else 0.0, tol_r)
 
 
+# modified Newton forms a new Jacobian when an update is not at least this many times
+# smaller than the one before (a stale tangent converges linearly, at the rate
+# |I - J_old^-1 J|; full Newton shrinks the updates far faster)
+REUSE_CONTRACTION = 0.05
+
+
+class JacobianCache:
+    """The last factorised Jacobian of a Newton solve and what it belongs to (the system
+    and the step size), for modified Newton (``NewtonOptions.reuse_jacobian``).
+    ``evaluations`` counts the Jacobians formed."""
+
+    def __init__(self):
+        self.J = None
+        self.key = None
+        self.evaluations = 0
+
+    def get(self, system, h):
+        key = self.key  # steps t_(n+1) - t_n differ from h in the last bits: same step size
+        if key is not None and key[0] is system and abs(key[1] - h) <= 1e-9 * h:
+            return self.J
+        return None
+
+    def put(self, system, h, J):
+        self.J, self.key = J, (system, h)
+        self.evaluations += 1
+
+
 @dataclass
 class NewtonReport:
     iterations: int
     residual: float
+    jacobians: int = 0  # Jacobians formed (evaluate calls)
 
 
 def newton(
@@ -92,6 +131,7 @@ def newton(
     solve=sparse_lu_solve,
     t: float | None = None,
     residual=None,
+    reuse=None,
 ) -> tuple[np.ndarray, NewtonReport]:
     """Solve R(x) = 0 from x0.
 
@@ -107,7 +147,12 @@ def newton(
     it passes against the lower bound, it passes the full test too, and the Jacobian
     that the converged iterate would never use is not formed. Otherwise ``evaluate``
     decides, as without ``residual``.
+
+    reuse = (cache, system, h): modified Newton with the Jacobian kept in the
+    ``JacobianCache`` (``residual`` required); see ``NewtonOptions``.
     """
+    if reuse is not None:
+        return _modified_newton(evaluate, x0, position_change, options, solve, t, residual, *reuse)
     x = np.array(x0, dtype=float)
     rnorm = np.inf
     dq = np.inf
@@ -116,13 +161,13 @@ def newton(
             R, lower = residual(x)
             rnorm = absmax(R)
             if rnorm <= options.tol_r * lower:
-                return x, NewtonReport(it, rnorm)
+                return x, NewtonReport(it, rnorm, it)
         R, J, scale = evaluate(x)
         rnorm = absmax(R)
         if not np.isfinite(rnorm):
             break
         if dq <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
-            return x, NewtonReport(it, rnorm)
+            return x, NewtonReport(it, rnorm, it + 1)
         if it == options.max_iter:
             break
         dx = -solve(J, R)
@@ -130,10 +175,62 @@ def newton(
             break
         x += dx
         dq = float(position_change(dx))
-    raise ConvergenceError(
+    raise _not_converged(options, t, rnorm)
+
+
+def _not_converged(options, t, rnorm):
+    return ConvergenceError(
         f"Newton did not converge in {options.max_iter} iterations"
         + (f" at t = {t:.6g} s" if t is not None else "")
         + f" (last residual {rnorm:.3e} N)",
         t=t,
         residual=rnorm,
     )
+
+
+def _modified_newton(evaluate, x0, position_change, options, solve, t, residual, cache, system, h):
+    """``newton`` with a reused Jacobian (see ``NewtonOptions.reuse_jacobian``): the same
+    convergence test; a new Jacobian when the cached one does not belong to (system, h),
+    when an update contracts by less than ``REUSE_CONTRACTION``, when an update is not
+    finite, or when the residual passes only the full test (its round-off floor needs
+    the tangent)."""
+    x = np.array(x0, dtype=float)
+    J = cache.get(system, h)
+    formed = cache.evaluations
+    rnorm = np.inf
+    dq = np.inf
+    for it in range(options.max_iter + 1):
+        if J is None:
+            R, J, scale = evaluate(x)
+            cache.put(system, h, J)
+            fresh = True
+            rnorm = absmax(R)
+            if not np.isfinite(rnorm):
+                break
+            if dq <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
+                return x, NewtonReport(it, rnorm, cache.evaluations - formed)
+        else:
+            fresh = False
+            R, lower = residual(x)
+            rnorm = absmax(R)
+            if not np.isfinite(rnorm):
+                break
+            if dq <= options.tol_q:
+                if rnorm <= options.tol_r * lower:
+                    return x, NewtonReport(it, rnorm, cache.evaluations - formed)
+                J = None  # the full test decides, with a fresh tangent
+                continue
+        if it == options.max_iter:
+            break
+        dx = -solve(J, R)
+        dq_new = float(position_change(dx)) if np.isfinite(absmax(dx)) else np.inf
+        if not fresh and not dq_new <= dq:  # the stale tangent diverges: start again from x
+            J = None
+            continue
+        if not np.isfinite(dq_new):
+            break
+        x += dx
+        if dq_new > REUSE_CONTRACTION * dq:
+            J = None
+        dq = dq_new
+    raise _not_converged(options, t, rnorm)

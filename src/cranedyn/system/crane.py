@@ -435,4 +435,4 @@ class CraneStepOperator:
             U = self.J.T
             W = self.mT * (self.J + (2.0 * gp * self.xd + bp * self.xdd) * self.dJ)
         return BorderedBandedSolver(d, np.asfortranarray(ab), self.G[:, :self.ns],
-                                    self.G[:, self.ns:], U, W)
+                                    self.G[:, self.ns:], U, W, leading_rows=True)

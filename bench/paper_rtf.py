@@ -8,7 +8,10 @@ dt = 0.1 s is the largest step the scenario schema allows; halving it moves the 
 path by ~2 mm RMS (< 1 cm), so it is the step the real-time target is measured at.
 Output every max(--every, dt) s (the scenario's 0.05 s, so every step at dt = 0.1 s).
 
-Run: .venv/bin/python bench/paper_rtf.py [--dt 0.1 0.05 0.025] [--t-end 45]
+Both Newton variants (``solver.newton`` = "full", the default, and "modified") are run
+at every dt, with the payload-path difference between them.
+
+Run: .venv/bin/python bench/paper_rtf.py [--dt 0.1 0.05 0.025] [--t-end 45] [--newton full modified]
 """
 
 from __future__ import annotations
@@ -26,25 +29,26 @@ from cranedyn.scenario import builtin_toml
 from cranedyn.scenario.schema import load_scenario_text
 
 
-def scenario(dt: float, every: float):
+def scenario(dt: float, every: float, newton: str = "full"):
     text = builtin_toml("paper-straight")
+    text = re.sub(r"(?m)^newton = \"full\"", f"newton = \"{newton}\"", text)
     text = re.sub(r"(?m)^dt = [0-9.e-]+", f"dt = {dt!r}", text)
     text = re.sub(r"(?m)^every = [0-9.e-]+", f"every = {every!r}", text)
     return load_scenario_text(text)
 
 
-def one(dt: float, every: float, t_end: float | None, repeat: int):
+def one(dt: float, every: float, t_end: float | None, repeat: int, newton: str = "full"):
     best = None
     for _ in range(repeat):
         with tempfile.TemporaryDirectory() as out:
             t0 = time.perf_counter()
-            res = run_scenario(scenario(dt, every), out, t_stop=t_end)
+            res = run_scenario(scenario(dt, every, newton), out, t_stop=t_end)
             total = time.perf_counter() - t0
             ts = np.genfromtxt(f"{out}/timeseries.csv", delimiter=",", skip_header=1)
         s = res.summary
         run_wall = total - s["setup_time_s"]
         if best is None or run_wall < best["wall_s"]:
-            best = {"dt_s": dt, "output_every_s": every, "t_end_s": float(s["t_end_reached_s"]),
+            best = {"newton": newton, "dt_s": dt, "output_every_s": every, "t_end_s": float(s["t_end_reached_s"]),
                     "status": res.status, "steps": s["cranedyn_steps"],
                     "newton_per_step": s["newton_iterations"] / s["cranedyn_steps"],
                     "remeshes": s["remeshes"], "setup_s": s["setup_time_s"],
@@ -69,16 +73,24 @@ def main():
     ap.add_argument("--every", type=float, default=0.05, help="output interval [s]")
     ap.add_argument("--t-end", type=float, default=None)
     ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--newton", nargs="+", choices=["full", "modified"], default=["full", "modified"],
+                    help="Newton variants (solver.newton) to run at every dt")
     a = ap.parse_args()
-    runs = [one(dt, max(a.every, dt), a.t_end, a.repeat) for dt in sorted(a.dt, reverse=True)]
+    runs = [one(dt, max(a.every, dt), a.t_end, a.repeat, nw)
+            for nw in a.newton for dt in sorted(a.dt, reverse=True)]
     for r in runs:
-        half = next((h for h in runs if abs(h["dt_s"] - r["dt_s"] / 2) < 1e-12), None)
+        same = [h for h in runs if h["newton"] == r["newton"]]
+        half = next((h for h in same if abs(h["dt_s"] - r["dt_s"] / 2) < 1e-12), None)
         if half is not None:
             r["path_change_when_halved_m"], r["compared_points"] = path_change(r, half)
+        full = next((h for h in runs if h["newton"] == "full" and h["dt_s"] == r["dt_s"]), None)
+        if full is not None and r["newton"] != "full":
+            r["path_difference_to_full_newton_m"] = path_change(r, full)[0]
     rows = [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items() if k != "_ts"}
             for r in runs]
-    print(_common.table(rows, ["dt_s", "steps", "newton_per_step", "remeshes", "ms_per_step",
-                               "real_time_factor", "rmse_m", "path_change_when_halved_m"]))
+    print(_common.table(rows, ["newton", "dt_s", "steps", "newton_per_step", "remeshes", "ms_per_step",
+                               "real_time_factor", "rmse_m", "path_change_when_halved_m",
+                               "path_difference_to_full_newton_m"]))
     clean = [{k: v for k, v in r.items() if k != "_ts"} for r in runs]
     print("->", _common.write("paper_rtf", {"scenario": "paper-straight", "target_real_time_factor": 50,
                                             "accuracy_criterion_m": 0.01, "runs": clean}))

@@ -3,7 +3,7 @@ timers around the main functions of the step (``profile_breakdown.instrument``),
 per time step; inclusive, as in ``profile_breakdown.py`` (a ">" row is part of the row
 above it with one ">" less). The timers add ≈ 1 µs per timed call.
 
-Run: .venv/bin/python bench/profile_pendulum.py [--t-end 20]
+Run: .venv/bin/python bench/profile_pendulum.py [--t-end 20] [--reuse-jacobian]
 """
 
 from __future__ import annotations
@@ -19,14 +19,14 @@ import cranedyn.cable.element as element
 import cranedyn.io.crane_results as results
 import cranedyn.system.crane as crane
 from cranedyn.integrate import generalized_alpha
+from cranedyn.integrate.newton import NewtonOptions
 from cranedyn.system import run
 
 # the rows of ``profile_breakdown.TIMED`` that a rope-only run has (no recorder), with
 # the kernels and M qdd under the rows they belong to
 EXTRA = {
-    ">> forces + tangents": [(element.LengthTables, "elastic", ">>> elastic kernel (forces + tangent)")],
+    ">> forces + tangents": [(element.LengthTables, "chain_forces", ">>> rope force kernel (forces + tangents, forces only)")],
     ">> forces only (converged check)": [
-        (element.LengthTables, "elastic_forces_only", ">>> elastic kernel (forces only)"),
         (crane.CraneStepOperator, "mass_times", ">> M qdd"),
     ],
 }
@@ -39,21 +39,24 @@ for owner, name, label in profile_breakdown.TIMED:
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--t-end", type=float, default=20.0)
+    ap.add_argument("--reuse-jacobian", action="store_true", help="modified Newton")
     a = ap.parse_args()
+    options = NewtonOptions(reuse_jacobian=a.reuse_jacobian)
     p, mesh, st = rope_pendulum.setup(60)
     scheme = generalized_alpha(0.8)
-    run(p, mesh, 1.0, 0.01, scheme, output_every=10**9, state=st)  # compile / load kernels
+    run(p, mesh, 1.0, 0.01, scheme, output_every=10**9, state=st, options=options)  # compile / load
     acc = {}
     profile_breakdown.TIMED[:] = TIMED
     profile_breakdown.instrument(acc)
     t0 = time.perf_counter()
-    res = run(p, mesh, a.t_end, 0.01, scheme, output_every=10**9, state=st)
+    res = run(p, mesh, a.t_end, 0.01, scheme, output_every=10**9, state=st, options=options)
     total = time.perf_counter() - t0
     n = res.stats.steps
     rows = [{"part": k, "us_per_step": round(1e6 * v / n, 1)} for _, _, k in TIMED if (v := acc.get(k))]
     rows.append({"part": "total (with timers)", "us_per_step": round(1e6 * total / n, 1)})
     print(_common.table(rows, ["part", "us_per_step"]))
-    print("->", _common.write("profile_pendulum", {"steps": n, "rows": rows}))
+    name = "profile_pendulum" + ("_reuse" if a.reuse_jacobian else "")
+    print("->", _common.write(name, {"steps": n, "reuse_jacobian": a.reuse_jacobian, "rows": rows}))
 
 
 if __name__ == "__main__":

@@ -1,7 +1,12 @@
 """Rope-only pendulum per-step cost: rigid track, 60-element rope (60 m, hook 3103 kg),
 trolley running out at 1 m/s, 20 s at dt = 0.01 s, generalized-alpha (rho_inf 0.8).
 
-Target (issue): <= 0.2 ms per step. Run: .venv/bin/python bench/rope_pendulum.py
+Target (issue): <= 0.2 ms per step. Both Newton variants are measured, back to back:
+full Newton (a tangent and a factorisation per iteration, the default) and modified
+Newton (``NewtonOptions(reuse_jacobian=True)``: the factorised Jacobian kept across
+iterations and steps), with the difference of their final hook positions.
+
+Run: .venv/bin/python bench/rope_pendulum.py [--t-end 20] [--repeat 3]
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ import numpy as np
 
 from cranedyn.cable import CableSection
 from cranedyn.integrate import generalized_alpha
+from cranedyn.integrate.newton import NewtonOptions
 from cranedyn.motion.profiles import Constant, ConstantSpeed
 from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run, static_start
 
@@ -28,16 +34,20 @@ def setup(n_elements: int = 60, length: float = 60.0):
     return p, mesh, static_start(CraneModel(p, mesh))
 
 
-def per_step(n_elements=60, t_end=20.0, dt=0.01, repeat=3):
+def per_step(n_elements=60, t_end=20.0, dt=0.01, repeat=3, reuse_jacobian=False):
     p, mesh, st = setup(n_elements)
+    options = NewtonOptions(reuse_jacobian=reuse_jacobian)
     best, res = float("inf"), None
     for _ in range(repeat):
         t0 = time.perf_counter()
-        res = run(p, mesh, t_end, dt, generalized_alpha(0.8), output_every=10**9, state=st)
+        res = run(p, mesh, t_end, dt, generalized_alpha(0.8), output_every=10**9, state=st,
+                  options=options)
         best = min(best, time.perf_counter() - t0)
     steps = res.stats.steps
-    return {"n_elements": n_elements, "t_end_s": t_end, "dt_s": dt, "steps": steps,
+    return {"newton": "modified (reuse_jacobian)" if reuse_jacobian else "full",
+            "n_elements": n_elements, "t_end_s": t_end, "dt_s": dt, "steps": steps,
             "newton_iterations_per_step": res.stats.newton_iterations / steps,
+            "jacobians_per_step": res.stats.jacobians / steps,
             "wall_s": best, "ms_per_step": 1e3 * best / steps, "real_time_factor": t_end / best,
             "hook_final_m": [float(x) for x in res.final_model.rope.positions(res.final_state.q)[-1]]}
 
@@ -47,13 +57,18 @@ def main():
     ap.add_argument("--t-end", type=float, default=20.0)
     ap.add_argument("--repeat", type=int, default=3)
     a = ap.parse_args()
-    r = per_step(60, a.t_end, 0.01, a.repeat)
-    r.update(target_ms_per_step=0.2)
+    rows = [per_step(60, a.t_end, 0.01, a.repeat, reuse) for reuse in (False, True)]
+    for r in rows:
+        r.update(target_ms_per_step=0.2)
+    hook = np.array([r["hook_final_m"] for r in rows])
     print(_common.table([{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()
-                          if not isinstance(v, list)}],
-                        ["n_elements", "steps", "newton_iterations_per_step", "ms_per_step",
-                         "real_time_factor", "target_ms_per_step"]))
-    print("->", _common.write("rope_pendulum", r))
+                          if not isinstance(v, list)} for r in rows],
+                        ["newton", "n_elements", "steps", "newton_iterations_per_step",
+                         "jacobians_per_step", "ms_per_step", "real_time_factor",
+                         "target_ms_per_step"]))
+    diff = float(np.abs(hook[0] - hook[1]).max())
+    print(f"final hook position, full vs modified Newton: {diff:.2e} m apart")
+    print("->", _common.write("rope_pendulum", {"runs": rows, "hook_difference_m": diff}))
 
 
 if __name__ == "__main__":

@@ -206,6 +206,11 @@ def _saddle_residual(Mq, F, G, lam, phi, bp, q, R):
 _NO_ROWS = np.zeros((0, 0))
 
 
+def _self_solve(J, b):
+    """A StepOperator's Jacobian is a structured solver: it solves itself."""
+    return J.solve(b)
+
+
 def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
                      options: NewtonOptions, t1: float,
                      cache: JacobianCache | None = None) -> tuple[State, int, int]:
@@ -257,8 +262,8 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
 
     x0 = np.concatenate([state.qdd, state.lam])
     reuse = (cache, system, h) if cache is not None and residual is not None else None
-    x, rep = newton(evaluate, x0, lambda dx: bp * absmax(dx[:n]), options, t=t1,
-                    residual=residual, reuse=reuse)
+    x, rep = newton(evaluate, x0, lambda dx: bp * absmax(dx[:n]), options, solve=_self_solve,
+                    t=t1, residual=residual, reuse=reuse)
     qdd = x[:n].copy()
     _alpha_corrector(qdd, r, cq, cv, base, qva)
     return (State(t1, qva[0].copy(), qva[1].copy(), qdd, qva[2].copy(), x[n:].copy()),

@@ -20,9 +20,9 @@ COO/CSR step. A_r need not be symmetric (the ALE and damping terms are not).
 
 The crane's constraint acts on the rope's top node, its first 3 coordinates
 (G_r = [I_3, 0]). Factorising A_r from the bottom up (A_r = U L, ``band_ul``) then
-leaves G_r A_r^-1 G_r^T = (A_r^-1)[:3, :3] in the leading 3x3 blocks of the factors, so
-a solve is one factorisation and two banded substitutions, with no extra right-hand
-sides. It exchanges no rows; a pivot smaller than ``PIVOT_THRESHOLD`` times its column
+leaves G_r A_r^-1 G_r^T = (A_r^-1)[:3, :3] in the leading 3x3 blocks of the factors;
+a first solve takes two banded substitutions; from the second solve on (modified Newton
+solves many times with one factorisation) Y = A_r^-1 G_r^T is kept and each takes one. It exchanges no rows; a pivot smaller than ``PIVOT_THRESHOLD`` times its column
 (not met by the mass-dominated Newton matrices of a time step, but possible in
 principle) sends the solve to the partially pivoted band LU (``band_lu``, LAPACK
 dgbtf2's algorithm).
@@ -73,6 +73,14 @@ def add_band_diagonal(ab, diag, factor, bw):
     d = 2 * bw
     for j in range(diag.shape[0]):
         ab[d, j] += factor * diag[j]
+
+
+@njit(cache=True)
+def chain_mass_times(blocks, diag, x):
+    """diag * x + (chained element blocks) @ x (a new array): the rope's M x."""
+    out = diag * x
+    chain_matvec(blocks, x, out)
+    return out
 
 
 @njit(cache=True)
@@ -282,8 +290,8 @@ def _schur_structure(d, G_s, S):
 @njit(cache=True)
 def _factor_leading(d, ul, bw, G_s, threshold):
     """UL factors of A_r in place (``band_ul``) and the Schur complement
-    S = G_s D^-1 G_s^T + (A_r^-1)[:m, :m] of constraint rows G_r = [I_m, 0];
-    (False, S) if a pivot fails the threshold test."""
+    S = G_s D^-1 G_s^T + (A_r^-1)[:m, :m] of constraint rows G_r = [I_m, 0] (from the
+    leading blocks of the factors); (False, S) if a pivot fails the threshold test."""
     m = G_s.shape[0]
     if not band_ul(ul, bw, threshold):
         return False, np.zeros((m, m))
@@ -293,11 +301,28 @@ def _factor_leading(d, ul, bw, G_s, threshold):
 
 
 @njit(cache=True)
-def _solve_leading(d, ul, bw, G_s, S, b, out):
-    """The bordered solve with the factors of ``_factor_leading`` (two banded solves):
+def _leading_columns(ul, bw, m):
+    """Y = A_r^-1 [I_m; 0] (n_r, m) from the factors of ``band_ul``."""
+    nr = ul.shape[1]
+    Y = np.zeros((nr, m))
+    y = np.empty(nr)
+    for c in range(m):
+        y[:] = 0.0
+        y[c] = 1.0
+        ul_solve(ul, bw, y)
+        Y[:, c] = y
+    return Y
+
+
+@njit(cache=True)
+def _solve_leading(d, ul, bw, G_s, S, Y, b, out):
+    """The bordered solve with the factors of ``_factor_leading``:
 
         y_r = A_r^-1 b_r,  lambda = S^-1 (G_s D^-1 b_s + y_r[:m] - c),
-        x_r = A_r^-1 (b_r - [lambda; 0]),  x_s = D^-1 (b_s - G_s^T lambda)."""
+        x_r = A_r^-1 (b_r - [lambda; 0]) = y_r - Y lambda,  x_s = D^-1 (b_s - G_s^T lambda);
+
+    x_r by a second banded substitution when Y is empty (a single solve), else from
+    Y = A_r^-1 [I_m; 0] (``_leading_columns``: repeated solves, one substitution each)."""
     ns = d.shape[0]
     nr = ul.shape[1]
     m = G_s.shape[0]
@@ -310,11 +335,18 @@ def _solve_leading(d, ul, bw, G_s, S, b, out):
             acc += G_s[r, i] / d[i] * b[i]
         g[r] = acc
     lam = _solve_small(S, g)
-    x = b[ns:ns + nr].copy()
-    for r in range(m):
-        x[r] -= lam[r]
-    ul_solve(ul, bw, x)
-    _finish(d, G_s, b, x, lam, out)
+    if Y.shape[0] == 0:
+        y[:] = b[ns:ns + nr]
+        for r in range(m):
+            y[r] -= lam[r]
+        ul_solve(ul, bw, y)
+    else:
+        for i in range(nr):
+            acc = y[i]
+            for c in range(m):
+                acc -= Y[i, c] * lam[c]
+            y[i] = acc
+    _finish(d, G_s, b, y, lam, out)
 
 
 @njit(cache=True)
@@ -387,6 +419,9 @@ def _solve_lu(d, ab, bw, ipiv, G_s, G_r, Y, S, b, out):
     _finish(d, G_s, b, x, lam, out)
 
 
+_NO_COLUMNS = np.zeros((0, 0))
+
+
 class BorderedBandedSolver:
     """Solver of the bordered block system above; ``solve(b)`` (b: (n_s + n_r + m,)).
 
@@ -394,7 +429,7 @@ class BorderedBandedSolver:
     ab the band storage of A_r (``band_storage``; overwritten by the factorisation);
     G_s (m, n_s), G_r (m, n_r) dense constraint rows. Factorises on the first solve and
     keeps the factors, so that further solves (a modified Newton iteration that reuses
-    the Jacobian) cost two banded substitutions.
+    the Jacobian) cost one banded substitution each.
 
     leading_rows=True declares G_r = [I_m, 0] (the constraint acts on the rope's first m
     coordinates, its top node): then, for a diagonal A_s, one UL factorisation without
@@ -430,7 +465,7 @@ class BorderedBandedSolver:
             ul = self.ab.copy(order="F")  # the LU fallback needs the matrix intact
             ok, S = _factor_leading(self.d, ul, self.bw, self.G_s, PIVOT_THRESHOLD)
             if ok:
-                self._kind, self._ul, self._S = "ul", ul, S
+                self._kind, self._ul, self._S, self._Y = "ul", ul, S, _NO_COLUMNS
                 return
         self._ipiv = np.empty(self.n_r, dtype=np.int64)
         G_r = np.ascontiguousarray(self.G_r)
@@ -450,17 +485,21 @@ class BorderedBandedSolver:
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kind is None:
             self._factorise()
+            self._solves = 0
         b = np.asarray(b, float)
         out = np.empty_like(b)
         if self._kind == "singular":
             out[:] = np.nan  # Newton reports non-convergence
         elif self._kind == "ul":
-            _solve_leading(self.d, self._ul, self.bw, self.G_s, self._S, b, out)
+            if self._Y is _NO_COLUMNS and self._solves:  # solved again: keep Y from now on
+                self._Y = _leading_columns(self._ul, self.bw, self.m)
+            _solve_leading(self.d, self._ul, self.bw, self.G_s, self._S, self._Y, b, out)
         elif self.U is None:
             _solve_lu(self.d, self.ab, self.bw, self._ipiv, self.G_s, self._G_r, self._Y, self._S,
                       b, out)
         else:
             self._solve_woodbury(b, out)
+        self._solves += 1
         return out
 
     def _solve_woodbury(self, b, out):

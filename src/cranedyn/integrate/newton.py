@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from math import isfinite
 from typing import Callable
 
 import numpy as np
@@ -34,7 +35,7 @@ class NewtonOptions:
     tol_q: float = 1e-10
     tol_r: float = 1e-8
     max_iter: int = 25
-    reuse_jacobian: bool = False
+    reuse_jacobian: bool = True
 
     def __post_init__(self):
         if not (self.tol_q > 0 and self.tol_r > 0):
@@ -53,6 +54,9 @@ def sparse_lu_solve(A, b: np.ndarray) -> np.ndarray:
     return spla.splu(sp.csc_matrix(A)).solve(b)
 
 
+_EPS = float(np.finfo(float).eps)
+
+
 @njit(cache=True)
 def absmax(x):
     """max_i |x_i| (0 for an empty x), NaN if some x_i is NaN (as np.max(np.abs(x)))."""
@@ -69,7 +73,7 @@ def absmax(x):
 def force_scale(fmax: float, kmax: float, qmax: float, tol_r: float) -> float:
     """``residual_scale`` from the maxima: max(fmax, 1) + 100 eps kmax max(qmax, 1) / tol_r,
     with fmax = max |force term| [N], kmax = max |K| [N/m], qmax = max |q| [m]."""
-    return max(fmax, 1.0) + 100.0 * np.finfo(float).eps * kmax * max(qmax, 1.0) / tol_r
+    return max(fmax, 1.0) + 100.0 * _EPS * kmax * max(qmax, 1.0) / tol_r
 
 
 def residual_scale(forces, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float:
@@ -164,14 +168,14 @@ def newton(
                 return x, NewtonReport(it, rnorm, it)
         R, J, scale = evaluate(x)
         rnorm = absmax(R)
-        if not np.isfinite(rnorm):
+        if not isfinite(rnorm):
             break
         if dq <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
             return x, NewtonReport(it, rnorm, it + 1)
         if it == options.max_iter:
             break
         dx = -solve(J, R)
-        if not np.isfinite(absmax(dx)):
+        if not isfinite(absmax(dx)):
             break
         x += dx
         dq = float(position_change(dx))
@@ -205,7 +209,7 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
             cache.put(system, h, J)
             fresh = True
             rnorm = absmax(R)
-            if not np.isfinite(rnorm):
+            if not isfinite(rnorm):
                 break
             if dq <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
                 return x, NewtonReport(it, rnorm, cache.evaluations - formed)
@@ -213,7 +217,7 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
             fresh = False
             R, lower = residual(x)
             rnorm = absmax(R)
-            if not np.isfinite(rnorm):
+            if not isfinite(rnorm):
                 break
             if dq <= options.tol_q:
                 if rnorm <= options.tol_r * lower:
@@ -223,11 +227,11 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
         if it == options.max_iter:
             break
         dx = -solve(J, R)
-        dq_new = float(position_change(dx)) if np.isfinite(absmax(dx)) else np.inf
+        dq_new = float(position_change(dx)) if isfinite(absmax(dx)) else np.inf
         if not fresh and not dq_new <= dq:  # the stale tangent diverges: start again from x
             J = None
             continue
-        if not np.isfinite(dq_new):
+        if not isfinite(dq_new):
             break
         x += dx
         if dq_new > REUSE_CONTRACTION * dq:

@@ -126,6 +126,7 @@ def build(scenario: Scenario, use_cache: bool = True) -> Setup:
     mesh = RopeMesh.initial(L0, rule, n0 if abs(L0 / n0 - rule.Ls) <= 0.5 * rule.Ls else None)
     sv = scenario.solver
     scheme = generalized_alpha(sv.rho_inf) if sv.scheme == "generalized-alpha" else newmark(sv.beta, sv.gamma)
-    options = NewtonOptions(tol_r=sv.newton_tol, max_iter=sv.max_iter)
+    options = NewtonOptions(tol_r=sv.newton_tol, max_iter=sv.max_iter,
+                            reuse_jacobian=sv.newton == "modified")
     z0 = z_track(trolley(0.0)[0])[0]
     return Setup(scenario, parts, mesh, scheme, options, z0, scenario.payload_path(z_track))

@@ -63,6 +63,7 @@ beta = 0.3025              # newmark only
 gamma = 0.6                # newmark only
 newton_tol = 1e-8
 max_iter = 25
+newton = "modified"        # or "full": a new tangent at every iteration (docs/performance.md)
 max_step_halvings = 6
 
 [output]

@@ -298,6 +298,11 @@ class SolverSection(_Section):
     newton_tol: float = F(1e-8, "Newton tolerance (relative residual)", "-",
                           "0 < tol <= 1e-2", gt=0, le=1e-2)
     max_iter: int = F(25, "Newton iterations per step", "-", "1 .. 200", ge=1, le=200)
+    newton: Literal["full", "modified"] = F(
+        "modified", "Newton variant: 'full' forms and factorises the tangent at every iteration; "
+        "'modified' keeps the factorised Jacobian across iterations and steps and forms it "
+        "anew when the updates stop shrinking fast (the same convergence test; see "
+        "docs/performance.md)", allowed="'full' or 'modified'")
     max_step_halvings: int = F(6, "Step halvings on a Newton failure", "-", "0 .. 20",
                                ge=0, le=20)
 

@@ -43,6 +43,7 @@ from ..integrate.linear import (
     band_newton_matrix,
     band_storage,
     chain_absmax,
+    chain_mass_times,
     chain_matvec,
 )
 from ..integrate.system import Constraints, Forces, Prescribed
@@ -362,9 +363,7 @@ class CraneStepOperator:
     def mass_times(self, qdd):
         ns = self.ns
         if ns == 0:  # the rope alone: pm qdd + chained blocks
-            out = self.pm * qdd
-            chain_matvec(self.Mb, qdd, out)
-            return out
+            return chain_mass_times(self.Mb, self.pm, qdd)
         out = np.empty(ns + self.nr)
         es = qdd[:ns]
         out[:ns] = es
@@ -422,7 +421,7 @@ class CraneStepOperator:
         return np.concatenate([self._structure_forces(eta, etad), Fr])
 
     def constraints(self, x, v):
-        rP = self.X0 + self.J @ x[:self.ns]
+        rP = self.X0 + self.J @ x[:self.ns] if self.ns else self.X0  # rigid track: X0
         return x[self.ns:self.ns + 3] - rP, self.G
 
     def jacobian(self, gp, bp):

@@ -45,6 +45,7 @@ with tangents (P = (I - u u^T)/|a|, C_j = convective coefficient of q_j):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 from functools import lru_cache
 from math import sqrt
 
@@ -406,6 +407,42 @@ def _chain_forces(q, v, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, act, rhoA
             F[i] -= load_factor * fext[i]
 
 
+class ChainForceData(NamedTuple):
+    """What ``chain_forces_kernel`` needs besides q, v: the length tables (``LengthTables``),
+    the section, the curvature exponent m, the moving elements ``act`` with the material
+    rates sd, sdd [m/s, m/s^2] of the nodes, and the external load fext [N] with its
+    factor. A time step builds it once per t (numba takes it as one argument)."""
+
+    Na_a: np.ndarray
+    Nb_a: np.ndarray
+    wl_a: np.ndarray
+    Na_b: np.ndarray
+    Nb_b: np.ndarray
+    wl_b: np.ndarray
+    EA: float
+    EI: float
+    m: float
+    act: np.ndarray
+    rhoA: float
+    sd: np.ndarray
+    sdd: np.ndarray
+    G1: np.ndarray
+    G2: np.ndarray
+    H11: np.ndarray
+    H12: np.ndarray
+    H22: np.ndarray
+    fext: np.ndarray
+    load_factor: float
+
+
+@njit(cache=True)
+def chain_forces_kernel(q, v, d, F, K, C):
+    """``_chain_forces`` with its data in a ``ChainForceData`` d."""
+    _chain_forces(q, v, d.Na_a, d.Nb_a, d.wl_a, d.Na_b, d.Nb_b, d.wl_b, d.EA, d.EI, d.m, d.act,
+                  d.rhoA, d.sd, d.sdd, d.G1, d.G2, d.H11, d.H12, d.H22, d.fext, d.load_factor,
+                  F, K, C)
+
+
 @njit(cache=True)
 def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, U):
     """Accumulate the strain energy U (ne,) over one Gauss rule at the points of
@@ -624,25 +661,31 @@ class LengthTables:
         _accumulate_rule_forces(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, Q)
         return Q
 
-    def chain_forces(self, q, v, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor,
-                     tangent=True):
-        """Global elastic + ALE forces F (6 n_nodes,) [N] of the chained elements at q, v
-        (6 per node), minus load_factor * fext, with the element tangent blocks
-        K = dF/dq and C = dF/dv (ne, 12, 12; C None when no element moves), or K = C =
-        None with tangent=False; one compiled call (``_chain_forces``)."""
+    def chain_data(self, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor) -> ChainForceData:
+        """The ``ChainForceData`` of the current tables (act: int64 indices; sd, sdd, fext:
+        float arrays)."""
         m = {"paper": 2.0, "exact": 3.0}.get(curvature)
         if m is None:
             raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
-        ne = self.l.shape[0]
+        return ChainForceData(self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
+                              float(EA), float(EI), m, act, float(rhoA), sd, sdd, self.G1, self.G2,
+                              self.H11, self.H12, self.H22, fext, float(load_factor))
+
+    @staticmethod
+    def chain_forces(q, v, data: ChainForceData, tangent=True):
+        """Global elastic + ALE forces F (6 n_nodes,) [N] of the chained elements at q, v
+        (6 per node), minus load_factor * fext, with the element tangent blocks
+        K = dF/dq and C = dF/dv (ne, 12, 12; C None when no element moves), or K = C =
+        None with tangent=False; one compiled call (``chain_forces_kernel``)."""
+        ne = data.wl_a.shape[0]
         F = np.empty(6 * (ne + 1))
+        moving = data.act.size > 0
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
-        C = np.zeros((ne, 12, 12)) if tangent and act.size else _NO_BLOCKS
-        _chain_forces(q, v, self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
-                      float(EA), float(EI), m, act, float(rhoA), sd, sdd, self.G1, self.G2,
-                      self.H11, self.H12, self.H22, fext, float(load_factor), F, K, C)
+        C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
+        chain_forces_kernel(q, v, data, F, K, C)
         if not tangent:
             return F, None, None
-        return F, K, (C if act.size else None)
+        return F, K, (C if moving else None)
 
     def add_ale(self, act, rhoA, sd, sdd, qe, ve, Q, K=None, C=None):
         """Add the ALE inertia of the elements ``act`` to Q (and to K, C when given;

@@ -51,6 +51,41 @@ def constant_motion(value) -> Motion:
     return lambda t: (x, z, z)
 
 
+class ForcesAt:
+    """``CableModel.element_forces`` at a fixed t: call it as (q, v, tangent) -> (F, K, C).
+
+    The length tables, material rates, moving elements and loads of t are looked up
+    once, into ``data`` (``ChainForceData``; None with Kelvin-Voigt damping, which takes
+    the general path). The same numbers as ``element_forces``; if the model's tables
+    have moved on to another t meanwhile (``valid`` false), it falls back to
+    ``element_forces``.
+    """
+
+    def __init__(self, model: "CableModel", t: float, load_factor: float = 1.0):
+        self.model, self.t, self.load_factor = model, t, load_factor
+        _, sd, sdd, _ = model.material_state(t)
+        self._tables = tab = model.length_tables(t)
+        self._version = tab.version
+        self.data = None
+        if model.section.damping == 0:
+            sec = model.section
+            fext = model.external_forces(t) if load_factor != 0.0 else _NO_LOAD
+            self.data = tab.chain_data(sec.EA, sec.EI, model.curvature, model.moving_elements(t),
+                                       sec.rhoA, np.ascontiguousarray(sd), np.ascontiguousarray(sdd),
+                                       fext, load_factor)
+
+    @property
+    def valid(self) -> bool:
+        """True while ``data`` holds the tables of t."""
+        return self.data is not None and self._tables.version == self._version
+
+    def __call__(self, q, v, tangent=True):
+        if self.valid and q.dtype == v.dtype == np.float64 and q.flags.c_contiguous \
+                and v.flags.c_contiguous and q.size == v.size == self.model.ndof:
+            return LengthTables.chain_forces(q, v, self.data, tangent)
+        return self.model.element_forces(self.t, q, v, self.load_factor, tangent)
+
+
 @njit(cache=True)
 def _element_lengths(s):
     """l_e = s_{e+1} - s_e (as np.diff) and the first e with l_e <= 0 (-1 if none)."""
@@ -238,7 +273,7 @@ class CableModel:
         object.__setattr__(self, "_moving_cache", [None, None])
         object.__setattr__(self, "_external_cache", [None, None])
         object.__setattr__(self, "_tables_cache", [None, None])
-        object.__setattr__(self, "_mass_cache", [None, None])
+        object.__setattr__(self, "_mass_cache", [None, None, None])
         idx = []
         for p in self.prescriptions:
             off = 0 if p.part == "position" else 3
@@ -305,10 +340,22 @@ class CableModel:
             diag = np.zeros(self.ndof)
             diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
             blocks = self.section.rhoA * tab.mass12
-            blocks.flags.writeable = False
-            diag.flags.writeable = False
-            cache[0], cache[1] = tab.version, (blocks, diag)
+            scalar = self.section.rhoA * tab.mass4
+            for x in (blocks, scalar, diag):
+                x.flags.writeable = False
+            cache[0], cache[1], cache[2] = tab.version, (blocks, diag), scalar
         return cache[1]
+
+    def mass_scalar_blocks(self, t: float) -> np.ndarray:
+        """The element mass blocks of ``mass_blocks`` as their scalar factors m (ne, 4, 4)
+        [kg, kg m, kg m^2]: a block is m ⊗ I3 (read-only; 3x fewer products in M x)."""
+        self.mass_blocks(t)
+        return self._mass_cache[2]
+
+    def forces_at(self, t: float, load_factor: float = 1.0) -> "ForcesAt":
+        """``element_forces`` at a fixed t (``ForcesAt``), with what depends on t alone
+        looked up once: a time step evaluates it at every Newton iterate."""
+        return ForcesAt(self, t, load_factor)
 
     def element_forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0,
                        tangent: bool = True):
@@ -323,8 +370,10 @@ class CableModel:
                 and v.flags.c_contiguous and q.size == v.size == self.ndof:
             # the time stepper's path: everything in one compiled call, the same numbers
             fext = self.external_forces(t) if load_factor != 0.0 else _NO_LOAD
-            return tab.chain_forces(q, v, sec.EA, sec.EI, self.curvature, self.moving_elements(t),
-                                    sec.rhoA, sd, sdd, fext, load_factor, tangent)
+            data = tab.chain_data(sec.EA, sec.EI, self.curvature, self.moving_elements(t), sec.rhoA,
+                                  np.ascontiguousarray(sd), np.ascontiguousarray(sdd), fext,
+                                  load_factor)
+            return tab.chain_forces(q, v, data, tangent)
         qe, ve = gather(q, ne), gather(v, ne)
         if tangent:
             Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)

@@ -228,9 +228,17 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
     q, v = qva[0], qva[1]
     tol_r = options.tol_r
 
+    fused = getattr(op, "saddle_residual", None)
+
     def equations(x, tangent):
         qdd = x[:n]
         _alpha_corrector(qdd, r, cq, cv, base, qva)
+        out = fused(qdd, q, v, x[n:], bp, tangent) if fused is not None else None
+        if out is not None:  # the operator's one-call residual: the same equations
+            R, fmax, qmax, kmax = out
+            if not tangent:
+                return R, force_scale(fmax, 0.0, qmax, tol_r)
+            return R, lambda: force_scale(fmax, kmax(), qmax, tol_r)
         Mq = op.mass_times(qdd)
         if tangent:
             F, kmax = op.forces(q, v)

@@ -76,10 +76,20 @@ def add_band_diagonal(ab, diag, factor, bw):
 
 
 @njit(cache=True)
-def chain_mass_times(blocks, diag, x):
-    """diag * x + (chained element blocks) @ x (a new array): the rope's M x."""
+def chain_kron_matvec(scalar_blocks, diag, x):
+    """diag * x + (chained blocks m ⊗ I3) @ x (a new array), m = scalar_blocks (ne, 4, 4):
+    the rope's M x, with the products ``chain_matvec`` of the 12x12 blocks would give
+    (the same sums, without the zero entries of the Kronecker blocks)."""
     out = diag * x
-    chain_matvec(blocks, x, out)
+    ne = scalar_blocks.shape[0]
+    for e in range(ne):
+        o = 6 * e
+        for k in range(4):
+            for a in range(3):
+                acc = 0.0
+                for j in range(4):
+                    acc += scalar_blocks[e, k, j] * x[o + 3 * j + a]
+                out[o + 3 * k + a] += acc
     return out
 
 

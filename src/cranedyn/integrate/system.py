@@ -94,6 +94,13 @@ class StepOperator(Protocol):
     # an object with solve(b) for [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]]
     # (K, C of the last ``forces`` call)
 
+    # optional: residual_forces(q, v) -> F, the forces without the tangents (a
+    # residual check; the tangents of the last ``forces`` call are kept)
+    # optional: saddle_residual(qdd, q, v, lam, bp, tangent) -> (R, max(|F|, |M qdd|),
+    # max |q|, kmax function or None) or None: the whole step residual
+    # [M qdd + F + Phi_q^T lam; Phi / bp] in one call (``tangent``: keeping K, C as
+    # ``forces`` does); None where the operator has no such path
+
 
 class ConvergenceError(RuntimeError):
     """Newton did not converge; carries the time and the last residual norm."""

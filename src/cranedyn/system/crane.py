@@ -32,7 +32,7 @@ import scipy.sparse as sp
 from numba import njit
 
 from ..cable import _generated as gen
-from ..cable.element import PointRule, Quadrature
+from ..cable.element import PointRule, Quadrature, chain_forces_kernel
 from ..cable.model import CableModel
 from ..cable.section import CableSection
 from ..integrate.linear import (
@@ -43,15 +43,14 @@ from ..integrate.linear import (
     band_newton_matrix,
     band_storage,
     chain_absmax,
-    chain_mass_times,
-    chain_matvec,
+    chain_kron_matvec,
 )
 from ..integrate.system import Constraints, Forces, Prescribed
 from .rope import RemeshRule, RopeMesh, rope_model
 
 
 _TOP_POINT = PointRule([0.0])  # xi = 0: the top node of the top element
-_NO_BLOCKS = np.zeros((0, 12, 12))  # no damping-matrix blocks
+_NO_BLOCKS = np.zeros((0, 12, 12))  # no blocks (no damping matrix, or no tangent)
 _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
 _NONE_PRESCRIBED = Prescribed(np.zeros(0, dtype=int), _EMPTY, _EMPTY, _EMPTY)  # nothing is
@@ -339,6 +338,47 @@ class CraneModel:
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
 
+@njit(cache=True)
+def _saddle_residual_fused(rope, Mm, pm, k, c, fg, X0, J, qdd, q, v, lam, bp, R, K, C):
+    """``CraneStepOperator.saddle_residual`` without a trolley mass, in one compiled call:
+
+        R = [M qdd + F + Phi_q^T lambda; Phi / beta'],   Phi_q = [-J, I_Q],
+        F = [omega^2 eta + 2 zeta omega eta' - f_g;  F_rope(q, q')],
+        Phi = r_Q - (X_P + J eta)
+
+    (the rope's forces by ``chain_forces_kernel`` into K, C when they are not empty; its
+    M qdd from the scalar mass blocks Mm ⊗ I3 plus the point masses pm). Returns
+    max(max |F|, max |M qdd|) and max |x| (the inputs of ``newton.force_scale``), as
+    ``dynamics._saddle_residual`` does."""
+    ns = k.shape[0]
+    nr = pm.shape[0]
+    n = ns + nr
+    Fr = np.empty(nr)
+    chain_forces_kernel(q[ns:], v[ns:], rope, Fr, K, C)
+    Mr = chain_kron_matvec(Mm, pm, qdd[ns:])
+    fmax = 0.0
+    qmax = 0.0
+    for i in range(ns):
+        F = k[i] * q[i] + c[i] * v[i] - fg[i]
+        acc = 0.0
+        for r in range(3):
+            acc += -J[r, i] * lam[r]
+        R[i] = qdd[i] + F + acc
+        fmax = max(fmax, abs(F), abs(qdd[i]))
+        qmax = max(qmax, abs(q[i]))
+    for i in range(nr):
+        acc = lam[i] if i < 3 else 0.0
+        R[ns + i] = Mr[i] + Fr[i] + acc
+        fmax = max(fmax, abs(Fr[i]), abs(Mr[i]))
+        qmax = max(qmax, abs(q[ns + i]))
+    for r in range(3):
+        rP = X0[r]
+        for i in range(ns):
+            rP += J[r, i] * q[i]
+        R[n + r] = (q[ns + r] - rP) / bp
+    return fmax, qmax
+
+
 class CraneStepOperator:
     """The crane's equations at the end time t of a step, for Newton (``StepOperator``).
 
@@ -354,25 +394,24 @@ class CraneStepOperator:
         rope = model.rope
         self.ns, self.nr = model.n_struct, rope.ndof
         self.Mb, self.pm, self.abM = model.rope_mass_band(t)
+        self.Mm = rope.mass_scalar_blocks(t)
         self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = model.track_at(t)
         self.k, self.c, self.fg, self.g = model.structure_terms()
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
         self.G = model.constraint_jacobian(self.J)
+        self._rope_forces = rope.forces_at(t)
         self._K = self._C = None
 
     def mass_times(self, qdd):
         ns = self.ns
         if ns == 0:  # the rope alone: pm qdd + chained blocks
-            return chain_mass_times(self.Mb, self.pm, qdd)
+            return chain_kron_matvec(self.Mm, self.pm, qdd)
         out = np.empty(ns + self.nr)
         es = qdd[:ns]
         out[:ns] = es
         if self.mT > 0:
             out[:ns] += self.mT * (self.J.T @ (self.J @ es))
-        qr = qdd[ns:]
-        rope = self.pm * qr
-        chain_matvec(self.Mb, qr, rope)
-        out[ns:] = rope
+        out[ns:] = chain_kron_matvec(self.Mm, self.pm, qdd[ns:])
         return out
 
     def _structure_forces(self, eta, etad):
@@ -386,7 +425,7 @@ class CraneStepOperator:
         ns = self.ns
         eta, q = x[:ns], x[ns:]
         etad, qd = v[:ns], v[ns:]
-        Fr, Kb, Cb = self.model.rope.element_forces(self.t, q, qd)
+        Fr, Kb, Cb = self._rope_forces(q, qd)
         abK = band_storage(self.nr)
         add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
         self._K, self._C = abK, Cb
@@ -404,13 +443,41 @@ class CraneStepOperator:
             return float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
         return float(np.max(np.abs(self.k))) if self.ns else 0.0
 
+    def saddle_residual(self, qdd, x, v, lam, bp, tangent):
+        """The step residual R = [M qdd + F + Phi_q^T lambda; Phi / beta'] at the iterate
+        (qdd, x, v, lam) in one compiled call, with (as ``dynamics._saddle_residual``)
+        max(max |F|, max |M qdd|), max |x| and, with the tangent, the function giving
+        max |K| (``forces``); None where only the general path applies (a trolley mass,
+        rope damping), and ``dynamics`` then composes ``mass_times`` / ``forces`` /
+        ``constraints``."""
+        rf = self._rope_forces
+        if self.mT > 0 or not rf.valid:
+            return None
+        ne = self.Mm.shape[0]
+        moving = rf.data.act.size > 0
+        K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
+        C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
+        R = np.empty(x.shape[0] + 3)
+        fmax, qmax = _saddle_residual_fused(rf.data, self.Mm, self.pm, self.k, self.c, self.fg,
+                                            self.X0, self.J, qdd, x, v, lam, bp, R, K, C)
+        if not tangent:
+            return R, fmax, qmax, None
+        abK = band_storage(self.nr)
+        add_chain_blocks(abK, K, 1.0, CHAIN_BANDWIDTH)
+        self._K, self._C = abK, (C if moving else None)
+
+        def kmax():  # max |K|, for the round-off floor: only the convergence test needs it
+            return max(self._structure_absmax(), float(chain_absmax(abK, CHAIN_BANDWIDTH)))
+
+        return R, fmax, qmax, kmax
+
     def residual_forces(self, x, v):
         """F of ``forces`` without the tangents (a residual check; the tangents of the
         last ``forces`` call are kept)."""
         ns = self.ns
         eta, q = x[:ns], x[ns:]
         etad, qd = v[:ns], v[ns:]
-        Fr, _, _ = self.model.rope.element_forces(self.t, q, qd, tangent=False)
+        Fr, _, _ = self._rope_forces(q, qd, False)
         return self._with_structure(eta, etad, Fr)
 
     def _with_structure(self, eta, etad, Fr):

@@ -193,16 +193,29 @@ def _not_converged(options, t, rnorm):
 
 
 def _modified_newton(evaluate, x0, position_change, options, solve, t, residual, cache, system, h):
-    """``newton`` with a reused Jacobian (see ``NewtonOptions.reuse_jacobian``): the same
-    convergence test; a new Jacobian when the cached one does not belong to (system, h),
-    when an update contracts by less than ``REUSE_CONTRACTION``, when an update is not
-    finite, or when the residual passes only the full test (its round-off floor needs
-    the tangent)."""
+    """``newton`` with a reused Jacobian (see ``NewtonOptions.reuse_jacobian``).
+
+    A new Jacobian when the cached one does not belong to (system, h), when an update
+    contracts by less than ``REUSE_CONTRACTION``, when an update is not finite, or when
+    the residual passes only the full test (its round-off floor needs the tangent).
+
+    Convergence: the same residual test as ``newton``, and the distance to the solution
+    below tol_q [m]. Reused Jacobians converge linearly: with a contraction rate
+    theta < 1 the iterate after the update dx_k is within theta / (1 - theta) |dx_k| of
+    the solution (the a-posteriori bound of a contraction, used in the simplified
+    Newton of implicit Runge-Kutta codes, Hairer & Wanner IV.8). The rate of the
+    iterations still to come is not known; the measured |dx_k| / |dx_(k-1)| can be far
+    smaller (the first update of a step takes out the smooth part of the error), so
+    theta is taken as the larger of it and ``REUSE_CONTRACTION``, the rate beyond which
+    the Jacobian is renewed. Before a rate is measured, |dx_k| itself is the bound, as
+    in ``newton``.
+    """
     x = np.array(x0, dtype=float)
     J = cache.get(system, h)
     formed = cache.evaluations
     rnorm = np.inf
-    dq = np.inf
+    dq = np.inf   # the last update, mapped to positions [m]
+    err = np.inf  # the bound of the distance to the solution [m]
     for it in range(options.max_iter + 1):
         if J is None:
             R, J, scale = evaluate(x)
@@ -211,7 +224,7 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
             rnorm = absmax(R)
             if not isfinite(rnorm):
                 break
-            if dq <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
+            if err <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
                 return x, NewtonReport(it, rnorm, cache.evaluations - formed)
         else:
             fresh = False
@@ -219,7 +232,7 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
             rnorm = absmax(R)
             if not isfinite(rnorm):
                 break
-            if dq <= options.tol_q:
+            if err <= options.tol_q:
                 if rnorm <= options.tol_r * lower:
                     return x, NewtonReport(it, rnorm, cache.evaluations - formed)
                 J = None  # the full test decides, with a fresh tangent
@@ -234,6 +247,11 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
         if not isfinite(dq_new):
             break
         x += dx
+        if isfinite(dq):  # a contraction rate is measured (see the docstring)
+            theta = max(dq_new / dq if dq > 0.0 else 0.0, REUSE_CONTRACTION)
+            err = dq_new * theta / (1.0 - theta) if theta < 1.0 else dq_new
+        else:
+            err = dq_new
         if dq_new > REUSE_CONTRACTION * dq:
             J = None
         dq = dq_new

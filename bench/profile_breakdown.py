@@ -29,6 +29,7 @@ TIMED = [
     (dyn, "_structured_step", "step (Newton step incl. operator set-up)"),
     (crane.CraneModel, "step_operator", "> step operator set-up (laws, mass, track)"),
     (dyn, "newton", "> newton"),
+    (crane.CraneStepOperator, "saddle_residual", ">> step residual (one compiled call; forces, M qdd, constraint)"),
     (crane.CraneStepOperator, "forces", ">> forces + tangents"),
     (crane.CraneStepOperator, "residual_forces", ">> forces only (converged check)"),
     (crane.CraneStepOperator, "jacobian", ">> jacobian assembly"),

@@ -2,11 +2,11 @@
 trolley running out at 1 m/s, 20 s at dt = 0.01 s, generalized-alpha (rho_inf 0.8).
 
 Target (issue): <= 0.2 ms per step. Both Newton variants are measured, back to back:
-full Newton (a tangent and a factorisation per iteration, the default) and modified
-Newton (``NewtonOptions(reuse_jacobian=True)``: the factorised Jacobian kept across
+full Newton (a tangent and a factorisation per iteration) and modified Newton (the
+default, ``NewtonOptions(reuse_jacobian=True)``: the factorised Jacobian kept across
 iterations and steps), with the difference of their final hook positions.
 
-Run: .venv/bin/python bench/rope_pendulum.py [--t-end 20] [--repeat 3]
+Run: .venv/bin/python bench/rope_pendulum.py [--t-end 20] [--repeat 5]
 """
 
 from __future__ import annotations
@@ -34,30 +34,37 @@ def setup(n_elements: int = 60, length: float = 60.0):
     return p, mesh, static_start(CraneModel(p, mesh))
 
 
-def per_step(n_elements=60, t_end=20.0, dt=0.01, repeat=3, reuse_jacobian=False):
+def per_step(n_elements=60, t_end=20.0, dt=0.01, repeat=5):
+    """Both Newton variants, ``repeat`` runs each, interleaved (a shared machine's load
+    drifts: each variant sees the same); the fastest run of each counts."""
     p, mesh, st = setup(n_elements)
-    options = NewtonOptions(reuse_jacobian=reuse_jacobian)
-    best, res = float("inf"), None
+    best = {}
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        res = run(p, mesh, t_end, dt, generalized_alpha(0.8), output_every=10**9, state=st,
-                  options=options)
-        best = min(best, time.perf_counter() - t0)
-    steps = res.stats.steps
-    return {"newton": "modified (reuse_jacobian)" if reuse_jacobian else "full",
-            "n_elements": n_elements, "t_end_s": t_end, "dt_s": dt, "steps": steps,
-            "newton_iterations_per_step": res.stats.newton_iterations / steps,
-            "jacobians_per_step": res.stats.jacobians / steps,
-            "wall_s": best, "ms_per_step": 1e3 * best / steps, "real_time_factor": t_end / best,
-            "hook_final_m": [float(x) for x in res.final_model.rope.positions(res.final_state.q)[-1]]}
+        for reuse in (False, True):
+            t0 = time.perf_counter()
+            res = run(p, mesh, t_end, dt, generalized_alpha(0.8), output_every=10**9, state=st,
+                      options=NewtonOptions(reuse_jacobian=reuse))
+            wall = time.perf_counter() - t0
+            if reuse not in best or wall < best[reuse][0]:
+                best[reuse] = (wall, res)
+    rows = []
+    for reuse, (wall, res) in best.items():
+        steps = res.stats.steps
+        rows.append({"newton": "modified (default)" if reuse else "full",
+                     "n_elements": n_elements, "t_end_s": t_end, "dt_s": dt, "steps": steps,
+                     "newton_iterations_per_step": res.stats.newton_iterations / steps,
+                     "jacobians_per_step": res.stats.jacobians / steps,
+                     "wall_s": wall, "ms_per_step": 1e3 * wall / steps, "real_time_factor": t_end / wall,
+                     "hook_final_m": [float(x) for x in res.final_model.rope.positions(res.final_state.q)[-1]]})
+    return rows
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--t-end", type=float, default=20.0)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args()
-    rows = [per_step(60, a.t_end, 0.01, a.repeat, reuse) for reuse in (False, True)]
+    rows = per_step(60, a.t_end, 0.01, a.repeat)
     for r in rows:
         r.update(target_ms_per_step=0.2)
     hook = np.array([r["hook_final_m"] for r in rows])

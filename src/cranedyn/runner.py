@@ -104,6 +104,7 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
         "scenario": scenario.scenario.name,
         "cranedyn_steps": stats.steps,
         "newton_iterations": stats.newton_iterations,
+        "jacobians": stats.jacobians,
         "step_halvings": stats.step_halvings,
         "remeshes": len(events),
         "max_remesh_energy_jump_J": max((abs(e.energy_jump) for e in events), default=0.0),

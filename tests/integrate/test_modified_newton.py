@@ -37,9 +37,11 @@ def test_modified_newton_gives_the_full_newton_trajectory(both_runs):
     full, mod = both_runs
     assert len(full.events) == len(mod.events) >= 2  # merges happened in both
     assert [e.t for e in full.events] == [e.t for e in mod.events]
-    # Each step is converged to |update| <= tol_q = 1e-10 m by both variants, from
-    # different iterates; the difference a step leaves is of that order and is carried,
-    # not amplified (the scheme is stable), over 600 steps: bounded by 600 tol_q = 6e-8 m.
+    # Each step leaves both variants within tol_q = 1e-10 m of the step's solution (full
+    # Newton: the last update is below tol_q and converging quadratically; modified: its
+    # contraction bound is, ``newton._modified_newton``); the difference a step leaves is
+    # carried, not amplified (the scheme is stable), over 600 steps: <= 600 tol_q = 6e-8 m.
+    # (Measured: 1.4e-9 m.)
     worst = 0.0
     for (mf, sf), (mm, sm) in zip(full.states, mod.states):
         assert mf.mesh == mm.mesh

@@ -99,15 +99,33 @@ def residual_scale(forces, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float
 REUSE_CONTRACTION = 0.05
 
 
+# a step that starts on the previous steps' Jacobian and has to renew it anyway makes the
+# next steps start on a fresh one: 1, 2, 4, ... steps after consecutive failures, at most
+# this many (the Jacobian then changes too fast from step to step to be carried over)
+MAX_FRESH_STARTS = 32
+
+
 class JacobianCache:
     """The last factorised Jacobian of a Newton solve and what it belongs to (the system
     and the step size), for modified Newton (``NewtonOptions.reuse_jacobian``).
-    ``evaluations`` counts the Jacobians formed."""
+    ``evaluations`` counts the Jacobians formed; ``fresh_starts`` is the number of steps
+    still to start on a fresh Jacobian, ``backoff`` the length of the last such run."""
 
     def __init__(self):
         self.J = None
         self.key = None
         self.evaluations = 0
+        self.fresh_starts = 0
+        self.backoff = 0
+
+    def carried_over(self, renewed: bool):
+        """Record how a step that started on a carried-over Jacobian went: renewed (the
+        Jacobian had to be formed anew within the step) or not."""
+        if renewed:
+            self.backoff = min(max(2 * self.backoff, 1), MAX_FRESH_STARTS)
+            self.fresh_starts = self.backoff
+        else:
+            self.backoff = 0
 
     def get(self, system, h):
         key = self.key  # steps t_(n+1) - t_n differ from h in the last bits: same step size
@@ -197,7 +215,9 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
 
     A new Jacobian when the cached one does not belong to (system, h), when an update
     contracts by less than ``REUSE_CONTRACTION``, when an update is not finite, or when
-    the residual passes only the full test (its round-off floor needs the tangent).
+    the residual passes only the full test (its round-off floor needs the tangent); and
+    at the start of a step while carrying the Jacobian over from step to step has been
+    failing (``JacobianCache.carried_over``, ``MAX_FRESH_STARTS``).
 
     Convergence: the same residual test as ``newton``, and the distance to the solution
     below tol_q [m]. Reused Jacobians converge linearly: with a contraction rate
@@ -212,6 +232,10 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
     """
     x = np.array(x0, dtype=float)
     J = cache.get(system, h)
+    if J is not None and cache.fresh_starts > 0:  # carrying it over has been failing
+        cache.fresh_starts -= 1
+        J = None
+    carried = J is not None
     formed = cache.evaluations
     rnorm = np.inf
     dq = np.inf   # the last update, mapped to positions [m]
@@ -225,6 +249,8 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
             if not isfinite(rnorm):
                 break
             if err <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
+                if carried:
+                    cache.carried_over(renewed=True)
                 return x, NewtonReport(it, rnorm, cache.evaluations - formed)
         else:
             fresh = False
@@ -234,6 +260,8 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
                 break
             if err <= options.tol_q:
                 if rnorm <= options.tol_r * lower:
+                    if carried:
+                        cache.carried_over(renewed=cache.evaluations > formed)
                     return x, NewtonReport(it, rnorm, cache.evaluations - formed)
                 J = None  # the full test decides, with a fresh tangent
                 continue

@@ -4,7 +4,7 @@ of the recording, in ms per time step; inclusive: a ">" row is part of the row a
 it with one ">" less (the step contains the Newton loop, which contains the force
 evaluations ...; the recorder contains the stresses and energies).
 
-Run: .venv/bin/python bench/profile_breakdown.py [--dt 0.1] [--t-end 45]
+Run: .venv/bin/python bench/profile_breakdown.py [--dt 0.1] [--t-end 45] [--newton modified]
 (``PYTHONPATH=<other checkout>/src`` times another version: functions it lacks are skipped.)
 """
 
@@ -63,8 +63,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--dt", type=float, default=0.1)
     ap.add_argument("--t-end", type=float, default=45.0)
+    ap.add_argument("--newton", choices=["full", "modified"], default="modified", help="solver.newton")
     a = ap.parse_args()
-    sc = paper_rtf.scenario(a.dt, max(a.dt, 0.05))
+    sc = paper_rtf.scenario(a.dt, max(a.dt, 0.05), a.newton)
     with tempfile.TemporaryDirectory() as out:
         run_scenario(sc, out, t_stop=1.0)  # compile / load kernels
     acc = {}

@@ -98,3 +98,17 @@ def test_a_stale_jacobian_is_replaced_and_the_solve_converges():
     xf, _ = newton(evaluate, np.array([3.0]), lambda dx: abs(dx[0]), NewtonOptions(tol_q=1e-12, reuse_jacobian=False),
                    solve=lambda J, b: J.solve(b), residual=residual)
     assert abs(x[0] - xf[0]) <= 1e-12
+
+
+def test_failing_carry_over_backs_off_to_fresh_starts():
+    from cranedyn.integrate.newton import MAX_FRESH_STARTS
+    cache = JacobianCache()
+    runs = []
+    for _ in range(7):  # consecutive steps whose carried-over Jacobian had to be renewed
+        cache.carried_over(renewed=True)
+        runs.append(cache.fresh_starts)
+    assert runs == [1, 2, 4, 8, 16, 32, 32] and MAX_FRESH_STARTS == 32
+    cache.carried_over(renewed=False)  # carried over and converged on it: back to reuse
+    assert cache.backoff == 0
+    cache.carried_over(renewed=True)
+    assert cache.fresh_starts == 1

@@ -85,6 +85,21 @@ def test_track_jacobian_derivative_and_continuity(reduced):
         reduced.track_jacobian(81.0)
 
 
+def test_track_jacobian_equals_the_weighted_node_rows(reduced):
+    # the station interpolation against the definition: r_P = sum_k w_k(x) r_node_k with
+    # the point weights of the track (MODEL.md sec. 4); the same sums in another order
+    tr = reduced.model.track
+    P = reduced.Phi.reshape(reduced.model.n_nodes, 6, -1)[:, :3]
+    for x in np.linspace(tr.x_min, tr.x_max, 37):
+        nodes, w, dw = tr.point_weights(x)
+        X, J, dJ = reduced.track_jacobian(x)
+        np.testing.assert_allclose(X, w @ reduced.model.nodes[nodes], rtol=1e-14, atol=1e-12)
+        np.testing.assert_allclose(J, np.einsum("k,kij->ij", w, P[nodes]), rtol=0, atol=1e-14 * np.abs(P).max())
+        np.testing.assert_allclose(dJ, np.einsum("k,kij->ij", dw, P[nodes]), rtol=0,
+                                   atol=1e-12 * np.abs(dJ).max())
+        np.testing.assert_allclose(reduced.track_tangent(x), dw @ reduced.model.nodes[nodes], atol=1e-12)
+
+
 def test_locate_gives_element_and_weight(crane):
     m = crane[0]
     a, xi, l = m.track.locate(40.0)

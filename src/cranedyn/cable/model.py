@@ -51,6 +51,61 @@ def constant_motion(value) -> Motion:
     return lambda t: (x, z, z)
 
 
+_NO_TABLE = np.zeros((0, 4, 4))
+
+
+@njit(cache=True)
+def _energy_sums(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm):
+    """The sums of ``CableModel.energies`` (6 coordinates per node; element e's nodal
+    vectors are q[6e + 3k + i], k = 0..3):
+
+        T = (sum_e ve^T M4 ve + sum_(e in act) [2 ve^T G qe + qe^T P qe],  sum_n m_n |v_n|^2)
+        V = (sum_e sum_k f_k g . q_ek,  sum_n m_n g . r_n)
+
+    with G = G1 s1' + G2 s2', P = P11 s1'^2 + (P12 + P12^T) s1' s2' + P22 s2'^2 (per unit
+    rhoA; T, V before the factors rhoA/2 and -rhoA)."""
+    ne = mass4.shape[0]
+    Te = 0.0
+    Ve = 0.0
+    for e in range(ne):
+        o = 6 * e
+        for k in range(4):
+            gk = 0.0
+            for i in range(3):
+                gk += g[i] * q[o + 3 * k + i]
+            Ve += load[e, k] * gk
+            for j in range(4):
+                vv = 0.0
+                for i in range(3):
+                    vv += v[o + 3 * k + i] * v[o + 3 * j + i]
+                Te += mass4[e, k, j] * vv
+    for e in act:
+        o = 6 * e
+        s1d, s2d = sd[e], sd[e + 1]
+        for k in range(4):
+            for j in range(4):
+                Gkj = G1[e, k, j] * s1d + G2[e, k, j] * s2d
+                Pkj = (P11[e, k, j] * s1d * s1d + (P12[e, k, j] + P12[e, j, k]) * s1d * s2d
+                       + P22[e, k, j] * s2d * s2d)
+                vq = 0.0
+                qq = 0.0
+                for i in range(3):
+                    vq += v[o + 3 * k + i] * q[o + 3 * j + i]
+                    qq += q[o + 3 * k + i] * q[o + 3 * j + i]
+                Te += 2.0 * Gkj * vq + Pkj * qq
+    Tp = 0.0
+    Vp = 0.0
+    for n in range(pm.shape[0]):
+        vv = 0.0
+        gq = 0.0
+        for i in range(3):
+            vv += v[6 * n + i] * v[6 * n + i]
+            gq += g[i] * q[6 * n + i]
+        Tp += pm[n] * vv
+        Vp += pm[n] * gq
+    return (Te, Tp), (Ve, Vp)
+
+
 class ForcesAt:
     """``CableModel.element_forces`` at a fixed t: call it as (q, v, tangent) -> (F, K, C).
 
@@ -464,28 +519,18 @@ class CableModel:
         """
         s, sd, sdd, l = self.material_state(t)
         ne = self.n_elements
-        qe, ve = gather(q, ne), gather(v, ne)
+        q = np.ascontiguousarray(q, dtype=float)
+        v = np.ascontiguousarray(v, dtype=float)
         sec = self.section
         tab = self.length_tables(t)  # the generated matrices of these lengths, cached
-        T = np.einsum("eki,ekj,eji->", ve, tab.mass4, ve)
         # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
-        act = np.flatnonzero((sd[:-1] != 0) | (sd[1:] != 0))
-        if act.size:
-            s1d, s2d = sd[act, None, None], sd[act + 1, None, None]
-            G = tab.G1[act] * s1d + tab.G2[act] * s2d
-            P11, P12, P22 = (x[act] for x in tab.kinetic_matrices())
-            P = (P11 * s1d**2 + (P12 + np.swapaxes(P12, 1, 2)) * s1d * s2d
-                 + P22 * s2d**2)
-            T += 2.0 * np.einsum("eki,ekj,eji->", ve[act], G, qe[act])
-            T += np.einsum("eki,ekj,eji->", qe[act], P, qe[act])
-        T *= 0.5 * sec.rhoA
-        vn = v.reshape(-1, 6)[:, :3]
-        T += 0.5 * float(np.sum(self.point_masses * np.sum(vn * vn, axis=1)))
-        fg = sec.rhoA * tab.load[:, :, None] * self.gravity[None, None, :]
-        Vg = -float(np.dot(scatter(fg, self.n_nodes), q))
-        Vg -= float(np.sum(self.point_masses * (q.reshape(-1, 6)[:, :3] @ self.gravity)))
-        U = tab.strain_energy(qe, sec.EA, sec.EI, self.curvature)
-        return {"kinetic": float(T), "gravity": Vg, "strain": float(U.sum())}
+        act = self.moving_elements(t)
+        P11, P12, P22 = tab.kinetic_matrices() if act.size else (_NO_TABLE,) * 3
+        T, Vg = _energy_sums(q, v, tab.mass4, tab.load, self.gravity, act, np.ascontiguousarray(sd),
+                             tab.G1, tab.G2, P11, P12, P22, self.point_masses)
+        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, self.curvature)
+        return {"kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1], "gravity": -sec.rhoA * Vg[0] - Vg[1],
+                "strain": float(U.sum())}
 
     def total_mass(self, t: float = 0.0) -> float:
         """Cable mass between the first and last material coordinates plus point masses [kg]."""

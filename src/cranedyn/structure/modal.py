@@ -24,6 +24,7 @@ Modal damping: C_red = diag(2 zeta omega), zeta = ``damping_ratio`` for every co
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
@@ -113,26 +114,39 @@ class ReducedStructure:
         """Translation (3,) [m] of a node (index) or named point for the modal state eta."""
         return self.point_jacobian(name_or_index)[1] @ np.asarray(eta, float)
 
+    @cached_property
+    def _track_stations(self):
+        """Per track station k: its undeformed position X_k (n_st, 3) [m] and modal rows
+        J_k (n_st, 3, nm) (the station's weighted nodes), computed once: the trolley
+        point interpolates them linearly (``track_jacobian``)."""
+        tr = self.model.track
+        if tr is None:
+            raise ValueError("this model has no trolley track")
+        X = np.array([np.asarray(w, float) @ self.model.nodes[np.asarray(n, int)]
+                      for n, w in zip(tr.nodes, tr.weights)])
+        J = np.array([self._rows(n, w) for n, w in zip(tr.nodes, tr.weights)])
+        return X, J
+
     def track_jacobian(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Trolley point on the track at coordinate x [m] (MODEL.md sec. 4).
 
         Returns X_P (3,) [m] the undeformed position, J (3, nm) with u_P = J eta, and
         dJ/dx (3, nm) [1/m] (piecewise constant: (Phi_b - Phi_a)/l_ab on segment a-b).
         The deformed position is r_P = X_P + J eta; its velocity for a moving trolley is
-        r_P_dot = J eta_dot + (dX_P/dx + dJ/dx eta) x_dot.
+        r_P_dot = J eta_dot + (dX_P/dx + dJ/dx eta) x_dot. The point's weights are
+        linear in x between stations a, b, so X_P and J interpolate the stations':
+        J = (1 - xi) J_a + xi J_b (``_track_stations``).
         """
-        tr = self.model.track
-        if tr is None:
-            raise ValueError("this model has no trolley track")
-        nodes, w, dw = tr.point_weights(x)
-        X = w @ self.model.nodes[nodes]
-        return X, self._rows(nodes, w), self._rows(nodes, dw)
+        X, J = self._track_stations
+        a, xi, l_ab = self.model.track.locate(x)
+        return ((1.0 - xi) * X[a] + xi * X[a + 1], (1.0 - xi) * J[a] + xi * J[a + 1],
+                (J[a + 1] - J[a]) / l_ab)
 
     def track_tangent(self, x: float) -> np.ndarray:
         """dX_P/dx (3,) of the undeformed track at x (unit x for a straight jib)."""
-        tr = self.model.track
-        nodes, _, dw = tr.point_weights(x)
-        return dw @ self.model.nodes[nodes]
+        X, _ = self._track_stations
+        a, _, l_ab = self.model.track.locate(x)
+        return (X[a + 1] - X[a]) / l_ab
 
     # --- stresses -------------------------------------------------------------------------------
     def stresses(self, eta: np.ndarray, self_weight: float = 1.0) -> StressResult:

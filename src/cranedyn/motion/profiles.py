@@ -389,5 +389,10 @@ class FunctionLaw(MotionLaw):
                 np.broadcast_to(np.asarray(xd, float), t.shape).copy(),
                 np.broadcast_to(np.asarray(xdd, float), t.shape).copy())
 
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        # one time: the function's first values, without ``sample``'s broadcast copies
+        x, xd, xdd = self._fn(np.asarray([t], dtype=float))
+        return (float(np.ravel(x)[0]), float(np.ravel(xd)[0]), float(np.ravel(xdd)[0]))
+
     def __repr__(self) -> str:
         return f"{self._name}(t_start={self.t_start}, t_end={self.t_end})"

@@ -3,7 +3,7 @@ timers around the main functions of the step (``profile_breakdown.instrument``),
 per time step; inclusive, as in ``profile_breakdown.py`` (a ">" row is part of the row
 above it with one ">" less). The timers add ≈ 1 µs per timed call.
 
-Run: .venv/bin/python bench/profile_pendulum.py [--t-end 20] [--reuse-jacobian]
+Run: .venv/bin/python bench/profile_pendulum.py [--t-end 20] [--newton modified|full]
 """
 
 from __future__ import annotations
@@ -39,9 +39,10 @@ for owner, name, label in profile_breakdown.TIMED:
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--t-end", type=float, default=20.0)
-    ap.add_argument("--reuse-jacobian", action="store_true", help="modified Newton")
+    ap.add_argument("--newton", choices=["full", "modified"], default="modified",
+                    help="Newton variant (modified: the default, NewtonOptions(reuse_jacobian=True))")
     a = ap.parse_args()
-    options = NewtonOptions(reuse_jacobian=a.reuse_jacobian)
+    options = NewtonOptions(reuse_jacobian=a.newton == "modified")
     p, mesh, st = rope_pendulum.setup(60)
     scheme = generalized_alpha(0.8)
     run(p, mesh, 1.0, 0.01, scheme, output_every=10**9, state=st, options=options)  # compile / load
@@ -55,8 +56,8 @@ def main():
     rows = [{"part": k, "us_per_step": round(1e6 * v / n, 1)} for _, _, k in TIMED if (v := acc.get(k))]
     rows.append({"part": "total (with timers)", "us_per_step": round(1e6 * total / n, 1)})
     print(_common.table(rows, ["part", "us_per_step"]))
-    name = "profile_pendulum" + ("_reuse" if a.reuse_jacobian else "")
-    print("->", _common.write(name, {"steps": n, "reuse_jacobian": a.reuse_jacobian, "rows": rows}))
+    name = "profile_pendulum" + ("_full_newton" if a.newton == "full" else "")
+    print("->", _common.write(name, {"steps": n, "newton": a.newton, "rows": rows}))
 
 
 if __name__ == "__main__":

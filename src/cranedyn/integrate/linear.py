@@ -78,8 +78,7 @@ def add_band_diagonal(ab, diag, factor, bw):
 @njit(cache=True)
 def chain_kron_matvec(scalar_blocks, diag, x):
     """diag * x + (chained blocks m ⊗ I3) @ x (a new array), m = scalar_blocks (ne, 4, 4):
-    the rope's M x, with the products ``chain_matvec`` of the 12x12 blocks would give
-    (the same sums, without the zero entries of the Kronecker blocks)."""
+    the rope's M x (the sums of the 12x12 blocks m ⊗ I3 without their zero entries)."""
     out = diag * x
     ne = scalar_blocks.shape[0]
     for e in range(ne):
@@ -91,19 +90,6 @@ def chain_kron_matvec(scalar_blocks, diag, x):
                     acc += scalar_blocks[e, k, j] * x[o + 3 * j + a]
                 out[o + 3 * k + a] += acc
     return out
-
-
-@njit(cache=True)
-def chain_matvec(blocks, x, out):
-    """out += (chained element blocks) @ x."""
-    ne = blocks.shape[0]
-    for e in range(ne):
-        o = 6 * e
-        for i in range(12):
-            acc = 0.0
-            for j in range(12):
-                acc += blocks[e, i, j] * x[o + j]
-            out[o + i] += acc
 
 
 @njit(cache=True)

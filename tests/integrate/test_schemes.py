@@ -35,7 +35,7 @@ def numerical_amplification(scheme, omega, h):
     for j in range(3):
         x = np.eye(3)[j]
         st = State(0.0, x[:1].copy(), x[1:2].copy(), -sysm.k * x[:1], x[2:].copy())
-        new, _, _ = step(sysm, st, h, scheme)
+        new, _ = step(sysm, st, h, scheme)
         A[:, j] = [new.q[0], new.v[0], new.a[0]]
     return A
 

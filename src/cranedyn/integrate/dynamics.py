@@ -104,11 +104,18 @@ def consistent_state(system: MechanicalSystem, t: float, q: np.ndarray, v: np.nd
 
 def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
          options: NewtonOptions = NewtonOptions(), solve=sparse_lu_solve,
-         cache: JacobianCache | None = None) -> tuple[State, int, int]:
-    """One step of size h [s]; returns the new state, the Newton iterations used and the
-    Jacobians formed.
-    cache: the ``JacobianCache`` of a modified Newton run (``options.reuse_jacobian``;
-    systems with a ``step_operator`` only, the others take full Newton steps)."""
+         cache: JacobianCache | None = None) -> tuple[State, int]:
+    """One step of size h [s]; returns the new state and the Newton iterations used.
+    cache: the ``JacobianCache`` that carries the Jacobian from step to step in modified
+    Newton (``options.reuse_jacobian``, systems with a ``step_operator``); without one
+    the step takes full Newton iterations."""
+    new, iterations, _ = _step(system, state, h, scheme, options, solve, cache)
+    return new, iterations
+
+
+def _step(system, state: State, h: float, scheme: AlphaScheme, options: NewtonOptions,
+          solve, cache: JacobianCache | None) -> tuple[State, int, int]:
+    """``step``, also returning the number of Jacobians formed."""
     am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
     t1 = state.t + h
     pres = system.prescribed(t1)
@@ -319,7 +326,7 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
 
     def advance(s, dt, depth):
         try:
-            s1, its, jacobians = step(system, s, dt, scheme, options, solve, cache)
+            s1, its, jacobians = _step(system, s, dt, scheme, options, solve, cache)
             stats.newton_iterations += its
             stats.jacobians += jacobians
             stats.iterations_per_step.append(its)

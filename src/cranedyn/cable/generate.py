@@ -267,9 +267,17 @@ def _emit_vector(name, vec, doc):
     return "\n".join(lines) + "\n\n\n" + _emit_array_compiled(name, entries, "(4,)")
 
 
+def _emit_scalar_function(head, keys, parts):
+    """A compiled scalar function: the ``head`` lines (decorator, signature, docstring,
+    set-up), then ``k = <expression>`` for each key and the return of all keys."""
+    lines = list(head) + [f"    {k} = {_code(parts[k])}" for k in keys]
+    lines.append("    return " + ", ".join(keys))
+    return "\n".join(lines) + "\n"
+
+
 def _emit_energy(parts):
     keys = ["W", "W_c", "W_d", "W_e", "W_cc", "W_cd", "W_ce", "W_dd", "W_de", "W_ee"]
-    lines = [
+    return _emit_scalar_function([
         "@njit(cache=True, fastmath=False)",
         "def energy_partials(c, d, e, EA, EI, m):",
         '    """Strain energy density W(c, d, e) [J/m] and its partials, c = r\'.r\', d = r\'\'.r\'\', e = r\'.r\'\'.',
@@ -277,15 +285,11 @@ def _emit_energy(parts):
         "    W = EA/2 (sqrt(c) - 1)^2 + EI/2 (c d - e^2) c^(-m);  returns",
         "    (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_dd, W_de, W_ee).",
         '    """',
-    ]
-    for k in keys:
-        lines.append(f"    {k} = {_code(parts[k])}")
-    lines.append("    return " + ", ".join(keys))
-    return "\n".join(lines) + "\n"
+    ], keys, parts)
 
 
 def _emit_bending(name, m_value, parts):
-    lines = [
+    return _emit_scalar_function([
         "",
         "",
         "@njit(cache=True, fastmath=False)",
@@ -294,11 +298,7 @@ def _emit_bending(name, m_value, parts):
         "    ic = 1/c with integer powers: (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee);",
         '    W_dd = W_de = 0."""',
         "    ic = 1.0 / c",
-    ]
-    for k in BENDING_KEYS:
-        lines.append(f"    {k} = {_code(parts[k])}")
-    lines.append("    return " + ", ".join(BENDING_KEYS))
-    return "\n".join(lines) + "\n"
+    ], BENDING_KEYS, parts)
 
 
 def render() -> str:

@@ -23,13 +23,16 @@ class NewtonOptions:
     force scale of the problem (max of the force terms and 1 N) plus the round-off
     floor of evaluating stiff forces, 100 eps_mach |K|_max |q|_max.
 
-    reuse_jacobian: modified Newton. The factorised Jacobian is kept across iterations
-    and time steps (``JacobianCache``) and formed anew only when an update shrinks by
-    less than ``REUSE_CONTRACTION`` times the one before, when the step size or the
-    system (a remeshed rope) changes, or when the full convergence test needs it. The
-    convergence test is the same, so the converged states are as accurate; each
-    iteration costs a residual and two substitutions instead of a tangent and a
-    factorisation, at the price of a few more iterations.
+    reuse_jacobian (default true): modified Newton in time steps whose system has a step
+    operator (``dynamics.simulate``). The factorised Jacobian is kept across iterations
+    and time steps (``JacobianCache``) and formed anew when an update shrinks by less
+    than ``REUSE_CONTRACTION`` times the one before, when the step size or the system
+    (a remeshed rope) changes, when the full residual test needs it, and at the start
+    of steps while carrying it over keeps failing. The residual test is the same, and
+    the distance to the solution is bounded through the measured contraction
+    (``_modified_newton``), so the converged states are as accurate. Each iteration
+    costs a residual and one banded substitution instead of a tangent and a
+    factorisation, at the price of a few more iterations. False: full Newton.
     """
 
     tol_q: float = 1e-10

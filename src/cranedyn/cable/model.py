@@ -135,10 +135,15 @@ class ForcesAt:
         return self.data is not None and self._tables.version == self._version
 
     def __call__(self, q, v, tangent=True):
-        if self.valid and q.dtype == v.dtype == np.float64 and q.flags.c_contiguous \
-                and v.flags.c_contiguous and q.size == v.size == self.model.ndof:
+        if self.valid and _compiled_path_vectors(q, v, self.model.ndof):
             return LengthTables.chain_forces(q, v, self.data, tangent)
         return self.model.element_forces(self.t, q, v, self.load_factor, tangent)
+
+
+def _compiled_path_vectors(q, v, ndof: int) -> bool:
+    """q, v are what the compiled force kernel takes: contiguous float vectors of ndof."""
+    return (q.dtype == v.dtype == np.float64 and q.flags.c_contiguous and v.flags.c_contiguous
+            and q.size == v.size == ndof)
 
 
 @njit(cache=True)
@@ -421,14 +426,8 @@ class CableModel:
         ne = self.n_elements
         sec = self.section
         tab = self.length_tables(t)
-        if sec.damping == 0 and q.dtype == v.dtype == np.float64 and q.flags.c_contiguous \
-                and v.flags.c_contiguous and q.size == v.size == self.ndof:
-            # the time stepper's path: everything in one compiled call, the same numbers
-            fext = self.external_forces(t) if load_factor != 0.0 else _NO_LOAD
-            data = tab.chain_data(sec.EA, sec.EI, self.curvature, self.moving_elements(t), sec.rhoA,
-                                  np.ascontiguousarray(sd), np.ascontiguousarray(sdd), fext,
-                                  load_factor)
-            return tab.chain_forces(q, v, data, tangent)
+        if sec.damping == 0 and _compiled_path_vectors(q, v, self.ndof):
+            return ForcesAt(self, t, load_factor)(q, v, tangent)  # one compiled call
         qe, ve = gather(q, ne), gather(v, ne)
         if tangent:
             Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)

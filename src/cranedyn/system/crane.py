@@ -393,7 +393,7 @@ class CraneStepOperator:
         self.model, self.t = model, t
         rope = model.rope
         self.ns, self.nr = model.n_struct, rope.ndof
-        self.Mb, self.pm, self.abM = model.rope_mass_band(t)
+        _, self.pm, self.abM = model.rope_mass_band(t)
         self.Mm = rope.mass_scalar_blocks(t)
         self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = model.track_at(t)
         self.k, self.c, self.fg, self.g = model.structure_terms()

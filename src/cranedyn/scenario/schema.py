@@ -108,6 +108,17 @@ class RopeSection(_Section):
                             gt=0, lt=1)
     curvature: Literal["paper", "exact"] = F("paper", "Bending curvature measure",
                                              allowed="'paper' or 'exact'")
+    tension_only: bool = F(True, "A rope cannot push: the axial force is a smoothed "
+                           "max(EA eps, 0) of the axial strain eps, so the rope goes slack "
+                           "in compression (false: the linear law EA eps in tension and "
+                           "compression)", allowed="true/false")
+    slack_strain: float = F(1e-4, "Half-width delta of the strain interval -delta < eps < "
+                            "delta over which the tension-only law blends from 0 to EA eps "
+                            "(C1 in the force, for Newton)", "-", "0 < delta <= 1e-2",
+                            gt=0, le=1e-2)
+    breaking_strain: float = F(0.02, "Axial strain at which the rope breaks: a run that "
+                               "reaches it ends with status 'rope-overloaded'", "-",
+                               "0 < eps <= 0.2", gt=0, le=0.2)
 
     @model_validator(mode="after")
     def _split_merge(self):

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import Normalize  # noqa: E402
 
 from .data import Results  # noqa: E402
-from .snapshots import DISP_CMAP, _segments, auto_scale, draw_crane  # noqa: E402
+from .snapshots import _segments, auto_scale, draw_crane, draw_rope, set_rope  # noqa: E402
 
 
 def have_pillow() -> bool:
@@ -45,10 +45,12 @@ def animate(r: Results, out: pathlib.Path, max_frames: int = 120, scale: float |
         umax = max(float(np.linalg.norm(r.node_displacements(i), axis=1).max()) for i in idx)
         norm = Normalize(0.0, umax if umax > 0 else 1.0)
     fig, ax = plt.subplots(figsize=(8.0, 6.0), constrained_layout=True)
-    lc = draw_crane(ax, r, idx[0], scale, norm, trace=False)
-    ideal, = ax.plot(r.series("ideal_x"), r.series("ideal_z"), color="0.5", ls="--", lw=0.8)
+    lc = draw_crane(ax, r, idx[0], scale, norm, trace=False, rope=False)
+    ax.plot(r.series("ideal_x"), r.series("ideal_z"), color="0.5", ls="--", lw=0.8)
     trace, = ax.plot([], [], color="C3", lw=0.8)
-    rope_line, hook, top = ax.lines[-3], ax.lines[-2], ax.lines[-1]
+    # hold the rope's own artists (not a slice of ax.lines, whose order depends on what
+    # was drawn before) so that each frame moves the rope, the hook and the trolley
+    rope_artists = draw_rope(ax, r.rope(idx[0]))
     if lc is not None:
         fig.colorbar(lc, ax=ax, shrink=0.8).set_label(f"structure displacement |u| [m]\nfrom {r.reference_state}")
         what = f"structure displacements x {scale:g}, rope true scale"
@@ -66,10 +68,7 @@ def animate(r: Results, out: pathlib.Path, max_frames: int = 120, scale: float |
             order = np.argsort(v)
             lc.set_segments(_segments(r, i, scale)[order])
             lc.set_array(v[order])
-        rope = r.rope(i)
-        rope_line.set_data(rope[:, 0], rope[:, 2])
-        hook.set_data([rope[-1, 0]], [rope[-1, 2]])
-        top.set_data([rope[0, 0]], [rope[0, 2]])
+        set_rope(rope_artists, r.rope(i))
         trace.set_data(px[: i + 1], pz[: i + 1])
         title.set_text(f"{r.name}: t = {t[i]:.2f} s ({what})")
 

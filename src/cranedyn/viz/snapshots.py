@@ -82,11 +82,31 @@ def _limits(r: Results, ax):
     ax.set_aspect("equal")
 
 
+def draw_rope(ax, rope: np.ndarray):
+    """Draw the rope (n, 3) [m] in the x-z plane: the rope line, the hook marker at its
+    end, the trolley marker at its top. Returns those three Line2D artists (line, hook,
+    trolley) so an animation can move exactly them."""
+    line, = ax.plot(rope[:, 0], rope[:, 2], color="k", lw=1.2)
+    hook, = ax.plot(rope[-1, 0], rope[-1, 2], "s", color="k", ms=4)
+    trolley, = ax.plot(rope[0, 0], rope[0, 2], "v", color="C1", ms=5)
+    return line, hook, trolley
+
+
+def set_rope(artists, rope: np.ndarray) -> None:
+    """Move the artists of ``draw_rope`` to the rope (n, 3) [m]."""
+    line, hook, trolley = artists
+    line.set_data(rope[:, 0], rope[:, 2])
+    hook.set_data(rope[[-1], 0], rope[[-1], 2])
+    trolley.set_data(rope[[0], 0], rope[[0], 2])
+
+
 def draw_crane(ax, r: Results, i: int, scale: float, norm=None, cmap=DISP_CMAP, values=None,
-               lw: float = 0.9, trace: bool = True):
+               lw: float = 0.9, trace: bool = True, rope: bool = True):
     """Draw output i in the x-z plane; returns the structure's LineCollection (or None).
 
-    values: per-element colour values (default |u| mean of the element's end nodes [m])."""
+    values: per-element colour values (default |u| mean of the element's end nodes [m]).
+    rope: also draw the rope, hook and trolley (``draw_rope``); an animation passes False
+    and draws them itself so that it holds their artists."""
     lc = None
     if r.structure is not None:
         seg = _segments(r, i, scale)
@@ -104,10 +124,8 @@ def draw_crane(ax, r: Results, i: int, scale: float, norm=None, cmap=DISP_CMAP, 
     if trace:
         ax.plot(r.series("ideal_x"), r.series("ideal_z"), color="0.5", ls="--", lw=0.8)
         ax.plot(r.series("payload_x")[: i + 1], r.series("payload_z")[: i + 1], color="C3", lw=0.8)
-    rope = r.rope(i)
-    ax.plot(rope[:, 0], rope[:, 2], color="k", lw=1.2)
-    ax.plot(rope[-1, 0], rope[-1, 2], "s", color="k", ms=4)
-    ax.plot(rope[0, 0], rope[0, 2], "v", color="C1", ms=5)
+    if rope:
+        draw_rope(ax, r.rope(i))
     _limits(r, ax)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("z [m]")

@@ -1,0 +1,66 @@
+"""``cranedyn demo`` writes into its own folder and never overwrites a ``cranedyn run``.
+
+Regression (issue 11): the demo's default --out was ``results``, the default folder
+of ``cranedyn run``, so ``cranedyn demo`` replaced a run's results.nc and summary.json.
+"""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+DEMO = ["demo", "--t-end", "2", "--elements", "2", "--dt", "0.05"]  # seconds of work, not minutes
+
+
+def cranedyn(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "cranedyn.cli", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=600)
+
+
+def _fake_run_folder(folder):
+    """What `cranedyn run` leaves: results.nc, summary.json (with "scenario"), scenario.toml."""
+    folder.mkdir()
+    (folder / "results.nc").write_bytes(b"run results: must survive")
+    (folder / "summary.json").write_text(json.dumps({"scenario": "paper-straight", "rmse_m": 0.43}))
+    (folder / "scenario.toml").write_text("[scenario]\nname = 'paper-straight'\n")
+    return {p.name: p.read_bytes() for p in folder.iterdir()}
+
+
+def test_default_folder_is_not_the_run_folder(tmp_path):
+    before = _fake_run_folder(tmp_path / "results")  # a `cranedyn run` with its default --out
+    r = cranedyn(*DEMO, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "demo-results" / "summary.json").read_text())["case"] == "rope-pendulum"
+    assert (tmp_path / "demo-results" / "results.nc").is_file()
+    assert {p.name: p.read_bytes() for p in (tmp_path / "results").iterdir()} == before
+
+
+@pytest.mark.parametrize("keep", ["results.nc", "summary.json"])
+def test_refuses_a_run_folder(tmp_path, keep):
+    run = tmp_path / "run"
+    before = _fake_run_folder(run)
+    for p in run.iterdir():  # either file alone marks a run's folder
+        if p.name != keep:
+            p.unlink()
+            before.pop(p.name)
+    r = cranedyn(*DEMO, "--out", str(run))
+    assert r.returncode == 2
+    assert "--out" in r.stderr and keep in r.stderr and "Traceback" not in r.stderr
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before
+
+
+def test_rerun_into_its_own_folder_is_allowed(tmp_path):
+    out = tmp_path / "d"
+    assert cranedyn(*DEMO, "--out", str(out)).returncode == 0
+    r = cranedyn(*DEMO, "--out", str(out))  # a demo's own folder: refreshed, not refused
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("sub", ["", "sub"])
+def test_out_is_a_file_or_under_one(tmp_path, sub):
+    f = tmp_path / "f"
+    f.write_text("x")
+    r = cranedyn(*DEMO, "--out", str(f / sub) if sub else str(f))
+    assert r.returncode == 2 and "--out" in r.stderr and "Traceback" not in r.stderr
+    assert f.read_text() == "x"

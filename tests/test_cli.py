@@ -57,3 +57,42 @@ def test_verify_prints_the_table_and_passes(tmp_path):
     assert "reference" in r.stdout and "passed, 0 failed" in r.stdout
     rows = json.loads((tmp_path / "v.json").read_text())
     assert len(rows) >= 6 and all(row["passed"] for row in rows)
+
+
+# --- issue 11: defects a user found -------------------------------------------------
+
+# (--help is left out: argparse itself swallows the OSError of its own prints)
+@pytest.mark.parametrize("argv", [["structure", "info", "--json"], ["scenarios"],
+                                  ["scenarios", "show", "paper-straight"]])
+def test_broken_pipe_is_quiet(argv):
+    """`cranedyn ... | head`: the reader goes away before cranedyn writes. Our end of
+    the pipe is closed at once, so every write of the command meets a closed pipe
+    whatever its size (deterministic, unlike a real `head` racing the writer)."""
+    p = subprocess.Popen([sys.executable, "-m", "cranedyn.cli", *argv], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE)
+    p.stdout.close()
+    err = p.stderr.read().decode()
+    rc = p.wait(timeout=600)
+    assert "Traceback" not in err and "BrokenPipe" not in err and "Exception ignored" not in err, err
+    assert rc == 141  # 128 + SIGPIPE, as a shell reports for `cat` in the same place
+
+
+def test_verify_help_states_the_case_counts():
+    """No hard-coded run time ("about a minute" for what takes seconds): the help gives
+    the case counts, read from the case list."""
+    from cranedyn.verify.cases import CASES
+
+    r = cranedyn("verify", "--help")
+    assert r.returncode == 0
+    text = " ".join(r.stdout.split())
+    assert f"only the {sum(c.quick for c in CASES)} fast cases of the {len(CASES)}" in text
+    assert "about a minute" not in text.split("--quick")[-1]
+
+
+@pytest.mark.parametrize("target", ["dir", "missing/v.json"])
+def test_verify_json_bad_target_fails_before_running(tmp_path, target):
+    (tmp_path / "dir").mkdir()
+    r = cranedyn("verify", "--quick", "--json", str(tmp_path / target))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "--json" in r.stderr
+    assert "passed" not in r.stdout  # refused up front, not after the cases ran

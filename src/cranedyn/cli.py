@@ -42,17 +42,37 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# Exit status when the reader of stdout went away (``cranedyn ... | head``): 128 +
+# SIGPIPE (13), what a shell reports for a C tool killed by SIGPIPE in the same place,
+# so ``set -o pipefail`` scripts treat cranedyn like ``cat``/``seq``. Quiet: no message.
+EXIT_BROKEN_PIPE = 141
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not getattr(args, "func", None):
-        parser.print_help()
-        return 0
     try:
-        return int(args.func(args) or 0)
+        parser = build_parser()
+        args = parser.parse_args(argv)  # --help prints here: inside the try too
+        if not getattr(args, "func", None):
+            parser.print_help()
+            rc = 0
+        else:
+            rc = int(args.func(args) or 0)
+        # a closed pipe shows at the flush; at interpreter exit it would be an
+        # "Exception ignored" message instead of this quiet exit
+        sys.stdout.flush()
+        return rc
     except KeyboardInterrupt:
         print("cranedyn: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The Python docs' recipe (library/signal, "Note on SIGPIPE"): point stdout at
+        # devnull so the final flush at exit cannot raise again.
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError):  # stdout without a file descriptor (embedded use)
+            pass
+        return EXIT_BROKEN_PIPE
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -4,25 +4,66 @@ from __future__ import annotations
 
 import argparse
 import json
+import pathlib
+import sys
+
+
+def _counts() -> tuple[int, int]:
+    """(fast cases, all cases), read from the case list so the help never goes stale.
+    cranedyn.verify.cases imports only numpy at module level (the solvers are imported
+    inside each case), so this costs nothing noticeable at parser build time."""
+    from .verify.cases import CASES
+
+    return sum(c.quick for c in CASES), len(CASES)
 
 
 def add_parser(sub) -> None:
+    n_quick, n_all = _counts()
+    # Measured (2-core machine, shared): warm, --quick 5.7 s and all cases 8.6 s wall;
+    # the first run after installing also compiles the Numba kernels: --quick 13 s
+    # wall, then all cases 20 s of CPU, 67 s wall on the loaded machine. No fixed time is printed: it depends on the machine and
+    # on that cache, so the help states the case counts and the orders of magnitude.
     p = sub.add_parser(
         "verify",
         help="run the verification cases and print case, reference, cranedyn, error, pass/fail",
-        description="Compare cranedyn with independent references (closed forms, ODEs solved "
-        "to tight tolerance, the full FE model, finite differences, energy balance).\n\n"
+        description="Compare cranedyn with independent references (closed forms, ODEs solved\n"
+        "to tight tolerance, the full FE model, finite differences, energy balance).\n"
+        f"All {n_all} cases take seconds once the Numba kernels are compiled and cached; the\n"
+        "first run after installing compiles them too (up to about a minute on 2 cores).\n\n"
         "examples:\n  cranedyn verify --quick\n  cranedyn verify --json verify.json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--quick", action="store_true", help="only the fast cases (about a minute)")
+    p.add_argument("--quick", action="store_true",
+                   help=f"only the {n_quick} fast cases of the {n_all} (skips the crane and "
+                   "shaper time histories)")
     p.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     p.set_defaults(func=_verify)
+
+
+def _fail(msg: str) -> int:
+    print(f"cranedyn verify: error: {msg}", file=sys.stderr)
+    return 2
+
+
+def _json_target_problem(name: str) -> str | None:
+    """Why --json FILE cannot be written (None if it looks writable); checked before
+    the cases run so a bad path costs no waiting."""
+    path = pathlib.Path(name)
+    if path.is_dir():
+        return f"--json = {name!r} is a folder; give a file name, e.g. {str(path / 'verify.json')!r}"
+    parent = path.parent
+    if not parent.is_dir():
+        return f"--json = {name!r}: the folder {str(parent)!r} does not exist"
+    return None
 
 
 def _verify(args) -> int:
     from .verify.cases import run_cases
 
+    if args.json:
+        why = _json_target_problem(args.json)
+        if why:
+            return _fail(why)
     rows = run_cases(quick=args.quick)
     w = max(len(o.case.name) for o in rows)
     print(f"{'case':<{w}}  {'reference':>14}  {'cranedyn':>14}  {'error':>9}  {'tol':>7}  result")
@@ -32,10 +73,13 @@ def _verify(args) -> int:
     n_fail = sum(not o.passed for o in rows)
     print(f"{len(rows) - n_fail} passed, {n_fail} failed")
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump([{"case": o.case.name, "reference_kind": o.case.reference, "unit": o.case.unit,
-                        "reference": o.reference, "cranedyn": o.value, "error": o.error,
-                        "tolerance": o.case.tolerance, "passed": o.passed, "seconds": o.seconds}
-                       for o in rows], f, indent=2)
+        try:
+            with open(args.json, "w") as f:
+                json.dump([{"case": o.case.name, "reference_kind": o.case.reference, "unit": o.case.unit,
+                            "reference": o.reference, "cranedyn": o.value, "error": o.error,
+                            "tolerance": o.case.tolerance, "passed": o.passed, "seconds": o.seconds}
+                           for o in rows], f, indent=2)
+        except OSError as e:
+            return _fail(f"--json = {args.json!r}: cannot write it ({e.strerror or e}); the table above "
+                         "is complete")
     return 0 if n_fail == 0 else 1
-

@@ -116,10 +116,37 @@ def info(args) -> int:
     return 0
 
 
+def _file_problem(name: str, fmt: str) -> str | None:
+    """Why FILE cannot take --format fmt (None if it can); checked before the model is
+    built so that a typo costs nothing. Write errors left over (permissions, a full
+    disk) are caught when writing."""
+    from pathlib import Path
+
+    from .export import VTK_FORMATS, vtk_format
+
+    path = Path(name)
+    if path.is_dir():
+        return f"FILE {name!r} is a folder; give a file name"
+    if not path.parent.is_dir():
+        return f"cannot write FILE {name!r}: the folder {str(path.parent)!r} does not exist"
+    if fmt == "vtk":
+        try:
+            vtk_format(path)
+        except ValueError as e:
+            return f"FILE {e}"
+    elif path.suffix.lower() in VTK_FORMATS:
+        return (f"FILE {name!r} has a VTK extension but --format json writes JSON; "
+                f"name it .json, or give --format vtk")
+    return None
+
+
 def export(args) -> int:
     from .export import write_json, write_vtk
     from .stress import von_mises
 
+    why = _file_problem(args.file, args.format)
+    if why:
+        return _error(why)
     m = _model(args.preset)
     try:
         if args.format == "json":
@@ -132,7 +159,8 @@ def export(args) -> int:
                 u, sw = _static_case(m, args.load, args.tip_load)
                 s = von_mises(m, u, self_weight=sw)
                 write_vtk(m, args.file, u=u, von_mises=s.sigma_vm)
-            print(f"wrote {args.file} (VTK line cells, load case {args.load!r})")
+            kind = "XML .vtu" if args.file.lower().endswith(".vtu") else "legacy .vtk"
+            print(f"wrote {args.file} (VTK line cells, {kind}, load case {args.load!r})")
     except OSError as e:
         return _error(f"cannot write FILE {args.file!r}: {e.strerror or e}")
     return 0
@@ -166,12 +194,14 @@ def add_parser(sub) -> None:
     pi.set_defaults(func=info)
 
     pe = ss.add_parser("export", help="write the model as JSON (fixed schema) or VTK",
-                       description="Write the model: --format json gives the fixed schema of docs/structure.md; "
-                                   "--format vtk gives line cells with displacement and von Mises fields of a "
-                                   "static load case for ParaView.",
-                       epilog="example: cranedyn structure export --format vtk crane.vtk --load gravity+tip",
+                       description="Write the model: --format json gives the fixed schema of docs/structure.md;\n"
+                                   "--format vtk gives line cells with displacement and von Mises fields of a\n"
+                                   "static load case for ParaView, as XML if FILE ends in .vtu, legacy VTK if\n"
+                                   "it ends in .vtk (any other extension is refused).",
+                       epilog="example: cranedyn structure export --format vtk crane.vtu --load gravity+tip\n"
+                              "example: cranedyn structure export --format json crane.json",
                        formatter_class=fmt)
-    pe.add_argument("file", metavar="FILE", help="output file")
+    pe.add_argument("file", metavar="FILE", help="output file (.json; .vtu or .vtk for --format vtk)")
     pe.add_argument("--format", choices=FORMATS, required=True, help="json or vtk")
     pe.add_argument("--preset", choices=PRESETS, default="T8063", help="crane preset (default T8063)")
     pe.add_argument("--load", choices=LOADS, default="gravity+tip",

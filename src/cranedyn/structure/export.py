@@ -97,9 +97,26 @@ def read_json(path) -> StructureModel:
     return from_json_dict(json.loads(Path(path).read_text()))
 
 
+# File extension -> meshio format: the file is always what its name says, because
+# ParaView (and meshio.read) choose the reader from the extension.
+VTK_FORMATS = {".vtu": "vtu", ".vtk": "vtk"}  # XML UnstructuredGrid, legacy VTK
+
+
+def vtk_format(path) -> str:
+    """The meshio format for ``path``'s extension; ValueError naming the allowed ones."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in VTK_FORMATS:
+        raise ValueError(f"{str(path)!r}: a VTK file must end in .vtu (XML, what ParaView "
+                         f"prefers) or .vtk (legacy), not {suffix or 'no extension'!r}")
+    return VTK_FORMATS[suffix]
+
+
 def write_vtk(model: StructureModel, path, u: np.ndarray | None = None, von_mises: np.ndarray | None = None,
               extra_point_data: dict | None = None, extra_cell_data: dict | None = None) -> Path:
     """Write the model as VTK line cells (meshio); fields for ParaView.
+
+    The format follows the extension: .vtu is XML UnstructuredGrid (binary, zlib),
+    .vtk is legacy VTK; any other extension is a ValueError (nothing written).
 
     point data: 'displacement' (n,3) [m] and 'rotation' (n,3) [rad] from u (ndof,),
     'displacement_magnitude' [m]; cell data: 'von_mises' [Pa], 'section' (index into
@@ -108,6 +125,7 @@ def write_vtk(model: StructureModel, path, u: np.ndarray | None = None, von_mise
     import meshio
 
     path = Path(path)
+    file_format = vtk_format(path)
     pd, cd = {}, {}
     if u is not None:
         U = np.asarray(u, float).reshape(model.n_nodes, 6)
@@ -126,5 +144,5 @@ def write_vtk(model: StructureModel, path, u: np.ndarray | None = None, von_mise
     for k, v in (extra_cell_data or {}).items():
         cd[k] = [np.asarray(v)]
     mesh = meshio.Mesh(model.nodes, [("line", model.elements.astype(np.int64))], point_data=pd, cell_data=cd)
-    mesh.write(path, file_format="vtk")  # legacy VTK, whatever the suffix
+    mesh.write(path, file_format=file_format)
     return path

@@ -8,8 +8,8 @@ dt = 0.1 s is the largest step the scenario schema allows; halving it moves the 
 path by ~2 mm RMS (< 1 cm), so it is the step the real-time target is measured at.
 Output every max(--every, dt) s (the scenario's 0.05 s, so every step at dt = 0.1 s).
 
-Both Newton variants (``solver.newton`` = "full", the default, and "modified") are run
-at every dt, with the payload-path difference between them.
+Both Newton variants (``solver.newton`` = "modified", the default, and "full") are run
+at every dt, with the payload-path difference between them (docs/performance.md).
 
 Run: .venv/bin/python bench/paper_rtf.py [--dt 0.1 0.05 0.025] [--t-end 45] [--newton full modified]
 """
@@ -29,7 +29,7 @@ from cranedyn.scenario import builtin_toml
 from cranedyn.scenario.schema import load_scenario_text
 
 
-def scenario(dt: float, every: float, newton: str = "full"):
+def scenario(dt: float, every: float, newton: str = "modified"):
     text = builtin_toml("paper-straight")
     text = re.sub(r"(?m)^newton = \"[a-z]+\"", f"newton = \"{newton}\"", text)
     text = re.sub(r"(?m)^dt = [0-9.e-]+", f"dt = {dt!r}", text)
@@ -37,7 +37,7 @@ def scenario(dt: float, every: float, newton: str = "full"):
     return load_scenario_text(text)
 
 
-def one(dt: float, every: float, t_end: float | None, newton: str = "full"):
+def one(dt: float, every: float, t_end: float | None, newton: str = "modified"):
     """One run: its figures (wall times in s, excluding the set-up) and time series."""
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()

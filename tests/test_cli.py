@@ -96,3 +96,18 @@ def test_verify_json_bad_target_fails_before_running(tmp_path, target):
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "--json" in r.stderr
     assert "passed" not in r.stdout  # refused up front, not after the cases ran
+
+
+def test_bench_paper_rtf_names_the_real_newton_default():
+    """bench/paper_rtf.py's docstring said full Newton is the default; the schema's is
+    modified Newton. Read both, so the text cannot drift from the code again."""
+    import pathlib
+    import re
+
+    from cranedyn.scenario.schema import SolverSection
+
+    default = SolverSection.model_fields["newton"].default
+    text = (pathlib.Path(__file__).parents[1] / "bench" / "paper_rtf.py").read_text()
+    doc = text.split('"""')[1]
+    named = re.findall(r'"(\w+)", the default', doc)
+    assert named == [default], (named, default)

@@ -53,7 +53,7 @@ def _json_target_problem(name: str) -> str | None:
         return f"--json = {name!r} is a folder; give a file name, e.g. {str(path / 'verify.json')!r}"
     parent = path.parent
     if not parent.is_dir():
-        return f"--json = {name!r}: the folder {str(parent)!r} does not exist"
+        return f"--json = {name!r}: {str(parent)!r} is not an existing folder"
     return None
 
 

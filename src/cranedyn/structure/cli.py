@@ -128,7 +128,7 @@ def _file_problem(name: str, fmt: str) -> str | None:
     if path.is_dir():
         return f"FILE {name!r} is a folder; give a file name"
     if not path.parent.is_dir():
-        return f"cannot write FILE {name!r}: the folder {str(path.parent)!r} does not exist"
+        return f"cannot write FILE {name!r}: {str(path.parent)!r} is not an existing folder"
     if fmt == "vtk":
         try:
             vtk_format(path)

@@ -27,7 +27,7 @@ def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120
     animate: also an animation (figures/animation.gif; PNG frames without pillow).
     scale: structure displacement scale of the crane pictures (default: automatic).
     notes: a list to which messages about skipped figures are appended.
-    ResultsError if the folder is missing or unreadable."""
+    ResultsError if the folder is missing or unreadable, or a figure cannot be written."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -39,7 +39,11 @@ def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120
     r = load_results(folder)
     notes = r.notes if notes is None else notes
     out = r.folder / "figures"
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:  # e.g. a file named "figures": say so, before any work
+        raise ResultsError(f"cannot make the figures folder {str(out)!r} ({err.strerror or err}); "
+                           f"move what is there out of the way") from None
     if r.has_structure:
         r.structure  # noqa: B018 - rebuild now so that a bad scenario.toml fails early and clearly
     else:
@@ -51,8 +55,12 @@ def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120
         if fig is None:
             return
         p = out / f"{stem}.{fmt}"
-        fig.savefig(p, dpi=dpi)
-        plt.close(fig)
+        try:
+            fig.savefig(p, dpi=dpi)
+        except OSError as err:
+            raise ResultsError(f"cannot write {str(p)!r} ({err.strerror or err})") from None
+        finally:
+            plt.close(fig)
         written.append(p)
 
     for stem, fn in F.SERIES_FIGURES.items():
@@ -67,5 +75,9 @@ def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120
         if not have_pillow():
             notes.append("pillow is not installed: the animation is written as PNG frames "
                          "in figures/frames/ instead of a GIF")
-        written += _animate(r, out, max_frames=max_frames, scale=scale)
+        try:
+            written += _animate(r, out, max_frames=max_frames, scale=scale)
+        except OSError as err:
+            raise ResultsError(f"cannot write the animation in {str(out)!r} "
+                               f"({err.strerror or err})") from None
     return written

@@ -64,3 +64,21 @@ def test_out_is_a_file_or_under_one(tmp_path, sub):
     r = cranedyn(*DEMO, "--out", str(f / sub) if sub else str(f))
     assert r.returncode == 2 and "--out" in r.stderr and "Traceback" not in r.stderr
     assert f.read_text() == "x"
+
+
+def test_short_run_has_no_nan_period(tmp_path):
+    """--t-end shorter than the two upward zero crossings (~1.25 periods, ~19 s) cannot
+    measure a period: the summary says null (strict JSON, not NaN) and the output says
+    why, instead of printing 'nan s' and '+nan %'."""
+    out = tmp_path / "d"
+    r = cranedyn(*DEMO, "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    printed = r.stdout.replace(str(out), "OUT")  # tmp_path holds the test's name
+    assert "nan" not in printed.lower() and "not measured" in printed
+
+    def no_nan(c):
+        raise AssertionError(f"{c} in summary.json")
+
+    s = json.loads((out / "summary.json").read_text(), parse_constant=no_nan)
+    assert s["period_s"] is None and s["period_relative_error"] is None
+    assert s["period_reference_s"] > 15  # the reference is known whatever the run length

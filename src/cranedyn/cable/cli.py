@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import pathlib
 import sys
 
@@ -83,14 +84,17 @@ def _run(args) -> int:
     except ValueError as err:
         print(f"cranedyn demo: error: {err}", file=sys.stderr)
         return 2
-    err = demo.period / demo.period_reference - 1.0
+    # the period needs two upward zero crossings of the hook, the second at ~1.25
+    # periods (~19 s): a shorter run measures none, reported as null, not NaN
+    measured = math.isfinite(demo.period)
+    err = demo.period / demo.period_reference - 1.0 if measured else None
     summary = {
         "case": DEMO_CASE,
         "cranedyn_version": __version__,
         "elements": args.elements,
         "dt_s": args.dt,
         "t_end_s": args.t_end,
-        "period_s": demo.period,
+        "period_s": demo.period if measured else None,
         "period_reference_s": demo.period_reference,
         "period_relative_error": err,
         "steps": demo.result.stats.steps,
@@ -108,9 +112,14 @@ def _run(args) -> int:
               f"({e.strerror or e})", file=sys.stderr)
         return 2
     print("cranedyn rope pendulum: 60 m rope (r = 10 mm, E = 50 GPa), hook 30.44 kN")
-    print(f"  period        {demo.period:.5f} s")
+    if measured:
+        print(f"  period        {demo.period:.5f} s")
+    else:
+        print(f"  period        not measured: --t-end = {args.t_end:g} s holds fewer than two "
+              f"upward zero crossings (give --t-end > {1.3 * demo.period_reference:.0f} s)")
     print(f"  reference     {demo.period_reference:.5f} s  (heavy extensible string)")
-    print(f"  error         {100 * err:+.4f} %")
+    if measured:
+        print(f"  error         {100 * err:+.4f} %")
     print(f"  steps         {demo.result.stats.steps}  "
           f"(Newton iterations {demo.result.stats.newton_iterations}), wall {demo.wall_time:.2f} s")
     print(f"  results       {nc}  and  {out / 'summary.json'}")

@@ -89,6 +89,10 @@ def _export(args) -> int:
         pvd = export_vtk(args.folder, every=args.every)
     except ResultsError as err:
         return _fail("export", str(err))
+    except OSError as err:  # e.g. DIR/paraview is a file, or the folder is read-only
+        where = f" ({err.filename})" if err.filename else ""
+        return _fail("export", f"cannot write the ParaView series{where}: {err.strerror or err}; "
+                     f"allowed: a results folder whose paraview/ can be created and written")
     n = len(list(pvd.parent.glob("*.vtu")))
     print(f"cranedyn export: {n} .vtu files and {pvd.name} in {pvd.parent}")
     print(f"  open {pvd} in ParaView (structure: Warp By Vector 'displacement')")

@@ -51,3 +51,13 @@ def test_not_a_run_folder(tmp_path, make):
     for cmd in (["plot", str(folder)], ["export", str(folder), "--vtk"]):
         r = cranedyn(*cmd)
         assert r.returncode == 2 and "results.nc" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_export_paraview_path_is_a_file(rigid_dir, tmp_path):
+    """``export --vtk`` into a results folder whose paraview/ is a file: named, exit 2
+    (it was a FileExistsError traceback from io/vtk.py)."""
+    run = _copy(rigid_dir, tmp_path / "run")
+    (run / "paraview").write_text("not a folder")
+    r = cranedyn("export", str(run), "--vtk")
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "paraview" in r.stderr and "Traceback" not in r.stderr

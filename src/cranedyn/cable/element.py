@@ -159,11 +159,12 @@ def _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, upper_only):
 
 
 @njit(cache=True)
-def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
+def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, slack, Q, K, U):
     """Accumulate Q (ne,4,3), K (ne,12,12), U (ne,) over one Gauss rule.
 
     qe (ne,4,3) nodal vectors; Na, Nb (ne,ng,4) N_p and N_pp at the points; wl (ne,ng)
-    weights times element length [m]; EA, EI (ne,) [N], [N m^2].
+    weights times element length [m]; EA, EI (ne,) [N], [N m^2]; slack: the axial
+    law's delta (0: linear, ``axial_force``).
     """
     ne, ng = wl.shape
     a = np.empty(3)
@@ -176,8 +177,8 @@ def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
     for el in range(ne):
         for g in range(ng):
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(
-                c, d, e, EA[el], EI[el], m
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = energy_partials(
+                c, d, e, EA[el], EI[el], m, slack
             )
             _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb)
             w = wl[el, g]
@@ -186,8 +187,10 @@ def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, Q, K, U):
 
 
 @njit(cache=True)
-def _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C):
-    """Accumulate the axial Kelvin-Voigt force and its tangents (see module docstring)."""
+def _damping_kernel(qe, qde, Na, Cv, wl, D, slack, Q, K, C):
+    """Accumulate the axial Kelvin-Voigt force and its tangents (see module docstring),
+    gated by the axial law's g(eps) = N'(eps)/EA (``axial_force``; 1 for the linear law):
+    a slack rope has no internal friction to push with."""
     ne, ng = wl.shape
     a = np.empty(3)
     ad = np.empty(3)
@@ -208,13 +211,20 @@ def _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C):
             for i in range(3):
                 u[i] = a[i] / na
             epsd = u[0] * ad[0] + u[1] * ad[1] + u[2] * ad[2]
+            gate, dgate = 1.0, 0.0
+            if slack != 0.0:
+                gate = axial_force(na - 1.0, 1.0, slack)[1]
+                if gate == 0.0:
+                    continue  # slack: no force, no tangent
+                dgate = 1.0 / (2.0 * slack) if gate < 1.0 else 0.0
             for i in range(3):
                 for j in range(3):
                     P[i, j] = -u[i] * u[j] / na
                 P[i, i] += 1.0 / na
             for i in range(3):
                 Pad[i] = P[i, 0] * ad[0] + P[i, 1] * ad[1] + P[i, 2] * ad[2]
-            w = wl[el, g] * D[el]
+            w = wl[el, g] * D[el] * gate
+            wg = wl[el, g] * D[el] * dgate * epsd  # d(gate)/d(eps) eps_dot, deps/da = u
             for k in range(4):
                 nak = Na[el, g, k]
                 for i in range(3):
@@ -229,19 +239,68 @@ def _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C):
                                 nak * naj * u[i] * Pad[jj]
                                 + nak * cvj * u[i] * u[jj]
                                 + epsd * nak * naj * P[i, jj]
-                            )
+                            ) + wg * nak * naj * u[i] * u[jj]
 
 
 @njit(cache=True, inline="always")
-def _axial_partials(c, EA):
-    """(W, W_c, W_cc) of ``gen.energy_partials(c, d, e, EA, 0, m)``: with EI = 0 every
-    bending term is an exact zero, so these are the same functions, with one sqrt and no
-    pow(): W = EA/2 (sqrt c - 1)^2, W_c = EA/2 (1 - 1/sqrt c), W_cc = EA/4 c^(-3/2)."""
+def axial_force(eps, EA, slack):
+    """(N, dN/deps) [N, N] of the axial law at strain eps [-]: the one definition of it.
+
+    slack = 0: the linear law N = EA eps (a bar: it pushes in compression). slack =
+    delta > 0: the tension-only rope law (a rope cannot push), C1 in eps:
+
+        N = EA eps                      eps >= delta
+        N = EA (eps + delta)^2 / (4 delta)    |eps| < delta
+        N = 0                           eps <= -delta
+    """
+    if slack == 0.0 or eps >= slack:
+        return EA * eps, EA
+    if eps <= -slack:
+        return 0.0, 0.0
+    s = eps + slack
+    return EA * s * s / (4.0 * slack), EA * s / (2.0 * slack)
+
+
+@njit(cache=True, inline="always")
+def _axial_partials(c, EA, slack):
+    """(W, W_c, W_cc) of the axial energy density W(c) [J/m], c = r'.r', eps = sqrt(c) - 1,
+    W = integral of N(eps) (``axial_force``), W_c = N / (2 sqrt c),
+    W_cc = N'(eps) / (4 c) - N / (4 c^(3/2)).
+
+    In the linear branch (slack = 0, or eps >= delta) these are the expressions of
+    ``gen.energy_partials(c, d, e, EA, 0, m)`` operation for operation,
+    W = EA/2 (sqrt c - 1)^2, W_c = EA/2 (1 - 1/sqrt c), W_cc = EA/4 c^(-3/2), so a rope
+    in tension gets the same forces and tangent with or without the tension-only law.
+    The energy is W = int_{-delta}^{eps} N: zero while slack, EA (eps + delta)^3 /
+    (12 delta) in the blend and EA eps^2/2 + EA delta^2/6 in tension (the constant
+    makes it continuous; it has no force)."""
     sc = sqrt(c)
-    W = 0.5 * EA * (sc - 1.0) ** 2
-    W_c = 0.5 * EA - 0.5 * EA / sc
-    W_cc = 0.25 * EA / (c * sc)
-    return W, W_c, W_cc
+    eps = sc - 1.0
+    if slack == 0.0 or eps >= slack:
+        W = 0.5 * EA * (sc - 1.0) ** 2
+        if slack != 0.0:
+            W += EA * slack * slack / 6.0
+        W_c = 0.5 * EA - 0.5 * EA / sc
+        W_cc = 0.25 * EA / (c * sc)
+        return W, W_c, W_cc
+    if eps <= -slack:
+        return 0.0, 0.0, 0.0
+    s = eps + slack
+    N = EA * s * s / (4.0 * slack)
+    dN = EA * s / (2.0 * slack)
+    W = EA * s * s * s / (12.0 * slack)
+    return W, N / (2.0 * sc), dN / (4.0 * c) - N / (4.0 * c * sc)
+
+
+@njit(cache=True, inline="always")
+def energy_partials(c, d, e, EA, EI, m, slack):
+    """(W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_dd, W_de, W_ee) of the energy density at
+    any curvature exponent m: the axial law (``_axial_partials``) plus the generated
+    bending partials (``gen.energy_partials`` with EA = 0, whose axial terms are exact
+    zeros then). The general reference of ``elastic_forces``."""
+    Wa, Wac, Wacc = _axial_partials(c, EA, slack)
+    W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = gen.energy_partials(c, d, e, 0.0, EI, m)
+    return W + Wa, Wc + Wac, Wd, We, Wcc + Wacc, Wcd, Wce, Wdd, Wde, Wee
 
 
 @njit(cache=True, inline="always")
@@ -254,7 +313,7 @@ def _bending_partials(c, d, e, EI, m):
 
 
 @njit(cache=True)
-def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
+def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q, K):
     """One Gauss rule of ``_elastic_kernel`` without the energy, assembling only the
     upper block triangle of K (K is symmetric: the Hessian of U; mirrored by the caller).
 
@@ -275,7 +334,7 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
             w = wl[el, g]
             if axial_only:
-                W, Wc, Wcc = _axial_partials(c, EA)
+                W, Wc, Wcc = _axial_partials(c, EA, slack)
                 for i in range(3):
                     ga[i] = 2.0 * Wc * a[i]
                     for j in range(3):
@@ -297,11 +356,11 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, Q, K):
 
 
 @njit(cache=True)
-def _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, Q, K):
+def _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, slack, Q, K):
     """Q (ne,4,3) and K (ne,12,12) of the axial rule (EA only) plus the bending rule
     (EI only), as two ``_elastic_kernel`` calls would give them (without U)."""
-    _accumulate_rule(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, Q, K)
-    _accumulate_rule(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, Q, K)
+    _accumulate_rule(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, slack, Q, K)
+    _accumulate_rule(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, slack, Q, K)
     ne = qe.shape[0]
     for el in range(ne):
         for r in range(12):
@@ -310,7 +369,7 @@ def _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, Q,
 
 
 @njit(cache=True)
-def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, Q):
+def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, slack, Q):
     """Q of one Gauss rule as ``_accumulate_rule`` accumulates it (same expressions,
     same order, so the same numbers), without the tangent: a Newton residual check."""
     ne, ng = wl.shape
@@ -324,7 +383,7 @@ def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, Q):
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
             w = wl[el, g]
             if axial_only:
-                W, Wc, Wcc = _axial_partials(c, EA)
+                W, Wc, Wcc = _axial_partials(c, EA, slack)
                 for i in range(3):
                     ga[i] = 2.0 * Wc * a[i]
                 for k in range(4):
@@ -380,7 +439,7 @@ _NO_BLOCKS = np.zeros((0, 12, 12))
 
 
 @njit(cache=True)
-def _chain_forces(q, v, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, act, rhoA, sd, sdd,
+def _chain_forces(q, v, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, slack, act, rhoA, sd, sdd,
                   G1, G2, H11, H12, H22, fext, load_factor, F, K, C):
     """``LengthTables.chain_forces`` in one compiled call: gather the element vectors
     of q, v (6 per node), the elastic forces of both Gauss rules (with the tangent K
@@ -395,10 +454,10 @@ def _chain_forces(q, v, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, act, rhoA
     _gather(v, ve)
     Q = np.zeros((ne, 4, 3))
     if K.shape[0] > 0:
-        _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, Q, K)
+        _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, slack, Q, K)
     else:
-        _accumulate_rule_forces(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, Q)
-        _accumulate_rule_forces(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, Q)
+        _accumulate_rule_forces(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, slack, Q)
+        _accumulate_rule_forces(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, slack, Q)
     if act.shape[0] > 0:
         _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C)
     _scatter(Q.reshape(ne, 12), F)
@@ -409,7 +468,8 @@ def _chain_forces(q, v, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, act, rhoA
 
 class ChainForceData(NamedTuple):
     """What ``chain_forces_kernel`` needs besides q, v: the length tables (``LengthTables``),
-    the section, the curvature exponent m, the moving elements ``act`` with the material
+    the section, the curvature exponent m, the axial law's slack strain delta (0:
+    linear; ``axial_force``), the moving elements ``act`` with the material
     rates sd, sdd [m/s, m/s^2] of the nodes, and the external load fext [N] with its
     factor. A time step builds it once per t (numba takes it as one argument)."""
 
@@ -422,6 +482,7 @@ class ChainForceData(NamedTuple):
     EA: float
     EI: float
     m: float
+    slack: float
     act: np.ndarray
     rhoA: float
     sd: np.ndarray
@@ -438,16 +499,16 @@ class ChainForceData(NamedTuple):
 @njit(cache=True)
 def chain_forces_kernel(q, v, d, F, K, C):
     """``_chain_forces`` with its data in a ``ChainForceData`` d."""
-    _chain_forces(q, v, d.Na_a, d.Nb_a, d.wl_a, d.Na_b, d.Nb_b, d.wl_b, d.EA, d.EI, d.m, d.act,
+    _chain_forces(q, v, d.Na_a, d.Nb_a, d.wl_a, d.Na_b, d.Nb_b, d.wl_b, d.EA, d.EI, d.m, d.slack, d.act,
                   d.rhoA, d.sd, d.sdd, d.G1, d.G2, d.H11, d.H12, d.H22, d.fext, d.load_factor,
                   F, K, C)
 
 
 @njit(cache=True)
-def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, U):
+def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, slack, U):
     """Accumulate the strain energy U (ne,) over one Gauss rule at the points of
     ``_accumulate_rule``, with its partials (axial: EI = 0; bending: EA = 0; both: the
-    general ``gen.energy_partials``), without the forces and tangent."""
+    general ``energy_partials``), without the forces and tangent."""
     ne, ng = wl.shape
     for el in range(ne):
         for g in range(ng):
@@ -463,12 +524,20 @@ def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, U):
             d = b0 * b0 + b1 * b1 + b2 * b2
             e = a0 * b0 + a1 * b1 + a2 * b2
             if EI == 0.0:
-                W = _axial_partials(c, EA)[0]
+                W = _axial_partials(c, EA, slack)[0]
             elif EA == 0.0:
                 W = _bending_partials(c, d, e, EI, m)[0]
             else:
-                W = gen.energy_partials(c, d, e, EA, EI, m)[0]
+                W = energy_partials(c, d, e, EA, EI, m, slack)[0]
             U[el] += wl[el, g] * W
+
+
+def _slack(slack) -> float:
+    """The axial law's delta as a float, checked (0: linear; > 0: tension-only)."""
+    slack = float(slack)
+    if not (slack >= 0.0 and np.isfinite(slack)):
+        raise ValueError(f"slack = {slack!r}: must be a finite strain >= 0 (0: linear law)")
+    return slack
 
 
 def _at_points(fun, xi, l):
@@ -476,11 +545,13 @@ def _at_points(fun, xi, l):
     return fun(xi[None, :], l[:, None])
 
 
-def elastic_forces(qe, l, EA, EI, curvature="paper", quadrature=Quadrature()):
+def elastic_forces(qe, l, EA, EI, curvature="paper", quadrature=Quadrature(), slack=0.0):
     """Elastic forces of all elements at once.
 
     qe (ne,4,3) nodal vectors [m, -]; l (ne,) unstretched lengths [m]; EA [N], EI [N m^2]
     scalars or (ne,). curvature: "paper" (K = |r' x r''| / |r'|^2) or "exact" (/|r'|^3).
+    slack: the axial law's half-width delta [-] (``axial_force``; 0: the linear law,
+    > 0: tension-only; ``CableSection.slack``).
     Returns Q (ne,4,3) [N], K (ne,12,12) [N/m], U (ne,) strain energy [J].
     """
     qe = np.ascontiguousarray(qe, dtype=float)
@@ -500,7 +571,7 @@ def elastic_forces(qe, l, EA, EI, curvature="paper", quadrature=Quadrature()):
         Na = _at_points(gen.shape_N_p, xi, l)
         Nb = _at_points(gen.shape_N_pp, xi, l)
         wl = w[None, :] * l[:, None]
-        _elastic_kernel(qe, Na, Nb, wl, EAp, EIp, m, Q, K, U)
+        _elastic_kernel(qe, Na, Nb, wl, EAp, EIp, m, _slack(slack), Q, K, U)
     return Q, K, U
 
 
@@ -636,7 +707,7 @@ class LengthTables:
                      + self.H22[act] * s2d**2 + G1 * s1dd + G2 * s2dd)
         return Gd, Gq
 
-    def elastic(self, qe, EA, EI, curvature="paper"):
+    def elastic(self, qe, EA, EI, curvature="paper", slack=0.0):
         """Q (ne,4,3), K (ne,12,12) as ``elastic_forces`` for the current lengths."""
         m = {"paper": 2.0, "exact": 3.0}.get(curvature)
         if m is None:
@@ -646,29 +717,32 @@ class LengthTables:
         Q = np.zeros((ne, 4, 3))
         K = np.zeros((ne, 12, 12))
         _elastic_kernel_2rules(qe, self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
-                               float(EA), float(EI), m, Q, K)
+                               float(EA), float(EI), m, _slack(slack), Q, K)
         return Q, K
 
 
-    def elastic_forces_only(self, qe, EA, EI, curvature="paper"):
+    def elastic_forces_only(self, qe, EA, EI, curvature="paper", slack=0.0):
         """Q (ne,4,3) of ``elastic`` without the tangent (a residual evaluation)."""
         m = {"paper": 2.0, "exact": 3.0}.get(curvature)
         if m is None:
             raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
         qe = np.ascontiguousarray(qe, dtype=float)
         Q = np.zeros((qe.shape[0], 4, 3))
-        _accumulate_rule_forces(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, Q)
-        _accumulate_rule_forces(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, Q)
+        slack = _slack(slack)
+        _accumulate_rule_forces(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, slack, Q)
+        _accumulate_rule_forces(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, slack, Q)
         return Q
 
-    def chain_data(self, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor) -> ChainForceData:
+    def chain_data(self, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor,
+                   slack=0.0) -> ChainForceData:
         """The ``ChainForceData`` of the current tables (act: int64 indices; sd, sdd, fext:
         float arrays)."""
         m = {"paper": 2.0, "exact": 3.0}.get(curvature)
         if m is None:
             raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
         return ChainForceData(self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
-                              float(EA), float(EI), m, act, float(rhoA), sd, sdd, self.G1, self.G2,
+                              float(EA), float(EI), m, _slack(slack), act, float(rhoA), sd, sdd,
+                              self.G1, self.G2,
                               self.H11, self.H12, self.H22, fext, float(load_factor))
 
     @staticmethod
@@ -718,24 +792,28 @@ class LengthTables:
                 self._lP[changed] = l[changed]
         return self._P
 
-    def strain_energy(self, qe, EA, EI, curvature="paper"):
+    def strain_energy(self, qe, EA, EI, curvature="paper", slack=0.0):
         """Strain energy U (ne,) [J] as ``elastic_forces`` gives it, for the current lengths."""
         m = {"paper": 2.0, "exact": 3.0}.get(curvature)
         if m is None:
             raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
         qe = np.ascontiguousarray(qe, dtype=float)
         U = np.zeros(qe.shape[0])
-        _strain_energy_kernel(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, U)
-        _strain_energy_kernel(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, U)
+        slack = _slack(slack)
+        _strain_energy_kernel(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, slack, U)
+        _strain_energy_kernel(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, slack, U)
         return U
 
 
-def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5):
+def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5, slack=0.0):
     """Axial Kelvin-Voigt damping of all elements.
 
     qe, qde (ne,4,3) nodal vectors and their rates; l (ne,) [m]; D (ne,) damping
     coefficient [N s] (axial force per unit strain rate); s1d, s2d (ne,) material
-    coordinate rates [m/s]. Returns Q (ne,4,3) [N], K = dQ/dq (ne,12,12), C = dQ/dqd.
+    coordinate rates [m/s]; slack: the axial law's delta (0: linear, the damping acts
+    at any strain; > 0: tension-only, the damping force D eps_dot is scaled by
+    g(eps) = N'(eps)/EA, 1 in tension, 0 while slack). Returns Q (ne,4,3) [N],
+    K = dQ/dq (ne,12,12), C = dQ/dqd.
     """
     qe = np.ascontiguousarray(qe, dtype=float)
     qde = np.ascontiguousarray(qde, dtype=float)
@@ -752,7 +830,7 @@ def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5):
     K = np.zeros((ne, 12, 12))
     C = np.zeros((ne, 12, 12))
     D = np.broadcast_to(np.asarray(D, dtype=float), (ne,)).copy()
-    _damping_kernel(qe, qde, Na, Cv, wl, D, Q, K, C)
+    _damping_kernel(qe, qde, Na, Cv, wl, D, _slack(slack), Q, K, C)
     return Q, K, C
 
 
@@ -761,6 +839,21 @@ def axial_strain(qe, l, xi):
     Na = _at_points(gen.shape_N_p, np.atleast_1d(np.asarray(xi, float)), np.asarray(l, float))
     a = np.einsum("egk,eki->egi", Na, qe)
     return np.linalg.norm(a, axis=-1) - 1.0
+
+
+@njit(cache=True)
+def _axial_forces(eps, EA, slack, out):
+    for i in range(eps.shape[0]):
+        out[i] = axial_force(eps[i], EA, slack)[0]
+
+
+def axial_forces(eps, EA, slack=0.0):
+    """The axial force N(eps) [N] of the axial law (``axial_force``) at strains eps [-]
+    (any shape): EA eps (slack = 0) or the tension-only law with delta = slack."""
+    eps = np.asarray(eps, dtype=float)
+    out = np.empty(eps.size)
+    _axial_forces(np.ascontiguousarray(eps).reshape(-1), float(EA), _slack(slack), out)
+    return out.reshape(eps.shape)
 
 
 # ---------------------------------------------------------------------------- inertia

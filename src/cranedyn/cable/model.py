@@ -29,6 +29,7 @@ from .element import (
     LengthTables,
     Quadrature,
     ale_coefficients,
+    axial_forces,
     axial_strain,
     damping_forces,
     elastic_forces,
@@ -127,7 +128,7 @@ class ForcesAt:
             fext = model.external_forces(t) if load_factor != 0.0 else _NO_LOAD
             self.data = tab.chain_data(sec.EA, sec.EI, model.curvature, model.moving_elements(t),
                                        sec.rhoA, np.ascontiguousarray(sd), np.ascontiguousarray(sdd),
-                                       fext, load_factor)
+                                       fext, load_factor, sec.slack)
 
     @property
     def valid(self) -> bool:
@@ -430,16 +431,17 @@ class CableModel:
             return ForcesAt(self, t, load_factor)(q, v, tangent)  # one compiled call
         qe, ve = gather(q, ne), gather(v, ne)
         if tangent:
-            Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature)
+            Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature, sec.slack)
         else:
-            Q, K = tab.elastic_forces_only(qe, sec.EA, sec.EI, self.curvature), None
+            Q, K = tab.elastic_forces_only(qe, sec.EA, sec.EI, self.curvature, sec.slack), None
         C = None
         act = self.moving_elements(t)  # ALE terms vanish for elements with fixed ends
         if act.size:
             C = np.zeros_like(K) if tangent else None
             tab.add_ale(act, sec.rhoA, sd, sdd, qe, ve, Q, K, C)
         if sec.damping > 0:
-            Qd, Kd, Cd = damping_forces(qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:])
+            Qd, Kd, Cd = damping_forces(qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:],
+                                        slack=sec.slack)
             Q = Q + Qd
             if tangent:
                 K = K + Kd
@@ -504,9 +506,12 @@ class CableModel:
         return np.asarray(q).reshape(q.shape[:-1] + (self.n_nodes, 6))[..., 3:]
 
     def tension(self, t: float, q: np.ndarray, xi=(0.5,)) -> np.ndarray:
-        """Axial force EA eps (n_elements, len(xi)) [N] at local points xi of each element."""
+        """Axial force N(eps) (n_elements, len(xi)) [N] at local points xi of each element:
+        the section's axial law (``axial_forces``; EA eps for the linear one, zero where
+        a tension-only rope is slack)."""
         _, _, _, l = self.material_state(t)
-        return self.section.EA * axial_strain(gather(q, self.n_elements), l, xi)
+        sec = self.section
+        return axial_forces(axial_strain(gather(q, self.n_elements), l, xi), sec.EA, sec.slack)
 
     def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict:
         """Kinetic, gravitational potential and strain energy [J] of the cable and point masses.
@@ -527,7 +532,7 @@ class CableModel:
         P11, P12, P22 = tab.kinetic_matrices() if act.size else (_NO_TABLE,) * 3
         T, Vg = _energy_sums(q, v, tab.mass4, tab.load, self.gravity, act, np.ascontiguousarray(sd),
                              tab.G1, tab.G2, P11, P12, P22, self.point_masses)
-        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, self.curvature)
+        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, self.curvature, sec.slack)
         return {"kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1], "gravity": -sec.rhoA * Vg[0] - Vg[1],
                 "strain": float(U.sum())}
 

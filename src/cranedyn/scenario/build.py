@@ -108,7 +108,8 @@ def build(scenario: Scenario, use_cache: bool = True) -> Setup:
     trolley, rope_length = scenario.motion_laws(z_track)
     r = scenario.rope
     section = CableSection.circular(radius=r.radius, E=r.E, rho=r.rho, bending_factor=r.bending_factor,
-                                    damping_time=r.damping_time)
+                                    damping_time=r.damping_time, tension_only=r.tension_only,
+                                    slack_strain=r.slack_strain)
     rule = RemeshRule(r.element_length, r.split_factor, r.merge_factor)
     parts = CraneParts(
         structure=structure,

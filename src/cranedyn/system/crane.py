@@ -25,14 +25,13 @@ trolley's full inertia.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from math import sqrt
 
 import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
 from ..cable import _generated as gen
-from ..cable.element import PointRule, Quadrature, chain_forces_kernel
+from ..cable.element import PointRule, Quadrature, _axial_partials, chain_forces_kernel
 from ..cable.model import CableModel
 from ..cable.section import CableSection
 from ..integrate.linear import (
@@ -58,11 +57,12 @@ _NONE_PRESCRIBED.index.flags.writeable = False  # prescribed in the crane (at an
 
 
 @njit(cache=True)
-def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m):
+def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
     """P_hoist = -s_top' (F . r_Q' + e_top) (``CraneModel.drive_power``), with
     e_top = rhoA |v_mat|^2 / 2 - rhoA g . r_Q + W at xi = 0 of the top element,
-    v_mat = r_Q' - (dr/ds)_Q s_top', W = EA/2 (|a| - 1)^2 + EI/2 (c d - e^2) / c^m
-    (a = r_p = sum N_p,k q_k, b = r_pp; c = a.a, d = b.b, e = a.b; m = 2 paper, 3 exact).
+    v_mat = r_Q' - (dr/ds)_Q s_top', W = W_axial(c) + EI/2 (c d - e^2) / c^m
+    (a = r_p = sum N_p,k q_k, b = r_pp; c = a.a, d = b.b, e = a.b; m = 2 paper, 3 exact;
+    W_axial: the section's axial law, ``cable.element._axial_partials``).
     q, qd: the rope's coordinates and rates; Na, Nb (4,): N_p, N_pp at xi = 0."""
     a0 = a1 = a2 = b0 = b1 = b2 = 0.0
     for k in range(4):
@@ -75,7 +75,7 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m):
     c = a0 * a0 + a1 * a1 + a2 * a2
     d = b0 * b0 + b1 * b1 + b2 * b2
     e = a0 * b0 + a1 * b1 + a2 * b2
-    w_strain = 0.5 * EA * (sqrt(c) - 1.0) ** 2 + 0.5 * EI * ((c * d - e ** 2) / c ** m)
+    w_strain = _axial_partials(c, EA, slack)[0] + 0.5 * EI * ((c * d - e ** 2) / c ** m)
     vv = 0.0
     gr = 0.0
     fd = 0.0
@@ -333,7 +333,7 @@ class CraneModel:
         Na, Nb = self._top_shape(s[1] - s[0])
         p_hoist = _hoist_power(q, qd, F, float(sd[0]), Na[0, 0], Nb[0, 0], sec.EA, sec.EI, sec.rhoA,
                                self.structure_terms()[3],
-                               2.0 if self.parts.curvature == "paper" else 3.0)
+                               2.0 if self.parts.curvature == "paper" else 3.0, sec.slack)
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 

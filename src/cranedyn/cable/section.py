@@ -14,7 +14,9 @@ class CableSection:
     unstretched length [kg/m]; damping: axial Kelvin-Voigt coefficient D [N s], the
     axial force per unit strain rate (D = EA * tau with tau a retardation time [s]).
 
-    tension_only: a rope cannot push. True (the default): the axial force is the
+    tension_only: a rope cannot push. True (the scenario default, rope.tension_only;
+    False here, so the element stays the plain ANCF cable/beam of the verification
+    cases, whose stress-free state must carry no force): the axial force is the
     tension-only law N(eps) of ``cable.element.axial_force`` -- EA eps above the strain
     slack_strain = delta [-], zero below -delta, a C1 quadratic blend between -- so the
     rope goes slack in compression; False: the linear law N = EA eps in tension and
@@ -25,7 +27,7 @@ class CableSection:
     EI: float
     rhoA: float
     damping: float = 0.0
-    tension_only: bool = True
+    tension_only: bool = False
     slack_strain: float = 1e-4
 
     def __post_init__(self):
@@ -54,7 +56,7 @@ class CableSection:
         rho: float,
         bending_factor: float = 1.0,
         damping_time: float = 0.0,
-        tension_only: bool = True,
+        tension_only: bool = False,
         slack_strain: float = 1e-4,
     ) -> "CableSection":
         """Solid circular section of radius [m], Young's modulus E [Pa], density rho [kg/m^3].

@@ -196,7 +196,7 @@ def test_dt_too_coarse():
     fast = STRAIGHT.replace("a_max = 0.5", "a_max = 2.0").replace("j_max = 0.5", "j_max = 8.0")
     load_scenario_text(fast.replace("dt = 0.05", "dt = 0.01"), ".")   # dt = 0.01 is fine
     _one(fast, "solver.dt", "acceleration phase", "dt <= phase/20")   # the built-in 0.05 is not
-    _one(STRAIGHT.replace("dt = 0.05", "dt = 0.5"), "solver.dt", "0 < dt <= 0.1")
+    _one(STRAIGHT.replace("dt = 0.05", "dt = 0.5"), "solver.dt", "1e-05 <= dt <= 0.1")
 
 
 def test_dt_pendulum_rule():

@@ -17,6 +17,7 @@ t_{n+1}; their algorithmic acceleration follows the scheme's recursion.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -317,12 +318,14 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     if on_output:
         on_output(system, state)
     # whole steps of h, then one shorter step if t_end is not a multiple of h
-    span = t_end - state.t
+    # (generated one at a time: a list of every step time would take memory in
+    # proportion to t_end/h before the first step)
+    span, t0 = t_end - state.t, state.t
     n_whole = int(np.floor(span / h + 1e-9))
-    times = [state.t + k * h for k in range(1, n_whole + 1)]
-    if span - n_whole * h > 1e-9 * h:
-        times.append(t_end)
-    n_steps = len(times)
+    short = span - n_whole * h > 1e-9 * h
+    n_steps = n_whole + short
+    times = itertools.chain((t0 + k * h for k in range(1, n_whole + 1)),
+                            (t_end,) if short else ())
 
     def advance(s, dt, depth):
         try:

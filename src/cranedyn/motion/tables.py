@@ -24,12 +24,21 @@ Interpolation (``kind``):
 
 Outside ``[t[0], t[-1]]`` every kind holds the end value with zero velocity and
 acceleration.  All kinds pass exactly through the knots.
+
+Limits on CSV files (refused with a :class:`TableError` before anything else is read):
+a regular file only (not a directory, FIFO, device or socket; checked on the opened
+file, so a FIFO never blocks), at most ``MAX_TABLE_BYTES`` (16 MiB) and
+``MAX_TABLE_ROWS`` (100 000) data rows, UTF-8 text (a leading byte-order mark is
+ignored).  Error messages never quote a file that does not look like a CSV table: the
+header found is shown only when it is a short line of printable text with a comma.
 """
 
 from __future__ import annotations
 
 import csv
+import os
 import pathlib
+import stat
 from typing import Sequence
 
 import numpy as np
@@ -37,10 +46,24 @@ from scipy.interpolate import CubicSpline, make_interp_spline
 
 from .profiles import MotionLaw
 
-__all__ = ["Table", "TableError", "read_csv_columns", "TABLE_KINDS", "MIN_ROWS"]
+__all__ = ["Table", "TableError", "read_csv_columns", "read_text_file", "TABLE_KINDS",
+           "MIN_ROWS", "MAX_TABLE_ROWS", "MAX_TABLE_BYTES"]
 
 TABLE_KINDS = ("rest", "clamped", "natural")
 MIN_ROWS = 3
+# 100 000 rows is a 1000 s move sampled every 10 ms; 16 MiB holds them with room for
+# comments and extra columns.  Inlined into a scenario.toml (about 26 bytes a value),
+# the largest tables still fit the scenario file limit (scenario.schema).
+MAX_TABLE_ROWS = 100_000
+MAX_TABLE_BYTES = 16 * 2**20
+# the header line shown in an error only when it looks like one (see _looks_like_header)
+_MAX_HEADER_SHOWN = 200
+_MAX_CELL_SHOWN = 24
+
+_LINE_CHARS = {9: None, 10: None, 13: None}  # tab, newline, carriage return: allowed
+_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+          (stat.S_ISSOCK, "a socket"))
 
 
 class TableError(ValueError):
@@ -69,24 +92,96 @@ def _check_time_values(t: np.ndarray, values: dict[str, np.ndarray], where: str)
                          f"t = {t[i + 1]!r} after t = {t[i]!r}")
 
 
+def read_text_file(path, max_bytes: int, where: str, error=TableError,
+                   unreadable: str = "{where}: cannot be read ({reason})") -> str:
+    """The UTF-8 text of the regular file ``path`` (at most ``max_bytes`` bytes).
+
+    Opened without blocking (a FIFO with no writer does not hang) and checked with
+    ``fstat`` on the open file, so what is read is what was checked: a directory, FIFO,
+    device or socket, a file over ``max_bytes`` or text that is not UTF-8 raises
+    ``error(message)`` (``where`` names the file in the message; ``unreadable`` is the
+    message when the operating system refuses it).  A leading UTF-8 byte-order mark is
+    dropped."""
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(os.fspath(path), flags)
+    except (OSError, ValueError) as err:  # ValueError: a NUL in the path
+        raise error(unreadable.format(where=where, reason=getattr(err, "strerror", None)
+                                      or err)) from None
+    too_big = (f"{where}: larger than {max_bytes} bytes ({max_bytes / 2**20:g} MiB); "
+               f"allowed: at most {max_bytes} bytes")
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            kind = next((k for test, k in _KINDS if test(st.st_mode)), "not a plain file")
+            raise error(f"{where}: is {kind}; allowed: a regular file")
+        if st.st_size > max_bytes:
+            raise error(too_big.replace("larger than", f"{st.st_size} bytes, larger than"))
+        chunks, n = [], 0
+        while n <= max_bytes:  # the file may grow after fstat: read no more than allowed
+            b = os.read(fd, max_bytes + 1 - n)
+            if not b:
+                break
+            chunks.append(b)
+            n += len(b)
+    except OSError as err:
+        raise error(unreadable.format(where=where, reason=err.strerror or err)) from None
+    finally:
+        os.close(fd)
+    if n > max_bytes:
+        raise error(too_big)
+    data = b"".join(chunks)
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise error(f"{where}: not UTF-8 text (byte {err.start}); allowed: UTF-8 "
+                    f"text") from None
+
+
+def _looks_like_header(line: str) -> bool:
+    """A short line of printable text with a comma: a CSV header worth quoting (so an
+    error never prints a line of some other file, e.g. a password or key file)."""
+    return (len(line) <= _MAX_HEADER_SHOWN and line.isprintable() and "," in line)
+
+
 def read_csv_columns(path, columns: Sequence[str]) -> dict[str, np.ndarray]:
-    """Read the named columns of a CSV file with a header line (see module doc)."""
+    """Read the named columns of a CSV file with a header line (see module doc and its
+    limits: a regular UTF-8 file of at most ``MAX_TABLE_BYTES`` bytes and
+    ``MAX_TABLE_ROWS`` data rows)."""
     path = pathlib.Path(path)
     where = f"CSV file {str(path)!r}"
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise TableError(f"{where}: cannot be read ({err.strerror or err})") from None
+    text = read_text_file(path, MAX_TABLE_BYTES, where)
+    want = ",".join(columns)
+    bad = None
+    if not text.translate(_LINE_CHARS).isprintable():  # at C speed; locate it only if bad
+        bad = next(i for i, ch in enumerate(text) if not (ch.isprintable() or ch in "\t\r\n"))
+    if bad is not None:
+        raise TableError(f"{where}: not a CSV table (a control or non-printable character "
+                         f"U+{ord(text[bad]):04X} at character {bad}); expected a header "
+                         f"line {want!r} and rows of numbers")
     lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
-        raise TableError(f"{where}: empty; expected a header line "
-                         f"{','.join(columns)!r} and data rows")
-    rows = list(csv.reader(lines))
+        raise TableError(f"{where}: empty; expected a header line {want!r} and data rows")
+    if len(lines) - 1 > MAX_TABLE_ROWS:
+        raise TableError(f"{where}: {len(lines) - 1} data rows; allowed: at most "
+                         f"{MAX_TABLE_ROWS}")
+    head = lines[0].strip()
+    if not _looks_like_header(head):
+        raise TableError(f"{where}: not a CSV table (its first line is not a "
+                         f"comma-separated header); expected a header line {want!r}")
+    try:
+        rows = list(csv.reader(lines))
+    except csv.Error as err:  # e.g. a field over the csv module's size limit
+        raise TableError(f"{where}: not a CSV table ({err}); expected a header line "
+                         f"{want!r} and rows of numbers") from None
     header = [h.strip() for h in rows[0]]
     missing = [c for c in columns if c not in header]
     if missing:
-        raise TableError(f"{where}: missing column(s) {missing} in the header {header}; "
-                         f"required columns: {list(columns)} (header line, SI units)")
+        raise TableError(f"{where}: missing column(s) {missing} in the header {head!r}; "
+                         f"required columns: {list(columns)} (header line {want!r}, SI "
+                         f"units)")
     idx = {c: header.index(c) for c in columns}
     data: dict[str, list[float]] = {c: [] for c in columns}
     for r, row in enumerate(rows[1:], start=2):
@@ -98,7 +193,9 @@ def read_csv_columns(path, columns: Sequence[str]) -> dict[str, np.ndarray]:
             try:
                 data[c].append(float(cell))
             except ValueError:
-                raise TableError(f"{where}: data row {r}, column {c!r}: {cell!r} is not a "
+                shown = (repr(cell) if len(cell) <= _MAX_CELL_SHOWN
+                         else f"a {len(cell)}-character value")
+                raise TableError(f"{where}: data row {r}, column {c!r}: {shown} is not a "
                                  f"number") from None
     return {c: np.asarray(v, dtype=float) for c, v in data.items()}
 

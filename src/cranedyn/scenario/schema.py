@@ -13,29 +13,47 @@ from __future__ import annotations
 import json
 import math
 import pathlib
+import re
 import tomllib
 import typing
 from typing import Annotated, Any, Literal, Optional, Union
 
 import numpy as np
-from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, ValidationError,
-                      ValidationInfo, model_validator)
+from pydantic import (AfterValidator, BaseModel, ConfigDict, Field, PrivateAttr,
+                      ValidationError, ValidationInfo, model_validator)
 
 from ..motion import (Constant, ConstantSpeed, CurvePath, DrivesPath, JerkLimited,
                       MotionLaw, OffsetPath, Path, StraightPath, Table, TablePath,
                       Trapezoidal, drives_from_path, track_function)
-from ..motion.tables import TableError
+from ..motion.tables import TableError, read_text_file
 from . import loadchart as lc
 
 __all__ = [
     "Scenario", "ScenarioError", "load_scenario", "load_scenario_text", "scenario_to_toml",
-    "DT_PHASE_FRACTION", "DT_PERIOD_FRACTION",
+    "DT_PHASE_FRACTION", "DT_PERIOD_FRACTION", "DT_MIN", "MAX_SCENARIO_BYTES",
+    "MAX_NESTING", "MAX_NAME_CHARS", "MAX_TEXT_CHARS",
 ]
 
 # time-step rule: dt <= (shortest acceleration phase) / 20 and dt <= (pendulum period of
 # the shortest rope) / 40; for tables dt <= the shortest knot spacing
 DT_PHASE_FRACTION = 20
 DT_PERIOD_FRACTION = 40
+
+# Smallest time step [s].  The state holds absolute positions (up to ~100 m), whose
+# round-off is eps*100 m = 2.2e-14 m; a step moves a node by about g*dt^2/2 under
+# gravity.  At dt = 1e-5 s that is 4.9e-10 m, 2e4 times the round-off, so accelerations
+# are still resolved to ~1e-4; at dt = 1e-7 s only to ~20 % (and t + dt == t for
+# dt < eps*t).  No crane motion needs a step below 1e-5 s (the dt rules ask for
+# phase/20 and period/40, i.e. milliseconds).
+DT_MIN = 1e-5
+# Input limits (docs/scenarios.md "Limits"): the file size covers the largest tables
+# inlined into a written scenario.toml (motion.tables.MAX_TABLE_ROWS rows).
+MAX_SCENARIO_BYTES = 16 * 2**20
+MAX_NESTING = 8          # arrays/tables inside each other (the schema needs 4)
+MAX_NAME_CHARS = 200
+MAX_TEXT_CHARS = 10_000  # description, csv path, column name
+_MAX_SHOWN_ERRORS = 40   # further problems are counted, not listed
+_MAX_SHOWN_INPUT = 60    # characters of a bad value quoted in a message
 
 
 class ScenarioError(ValueError):
@@ -45,7 +63,10 @@ class ScenarioError(ValueError):
         self.errors = [errors] if isinstance(errors, str) else list(errors)
         self.source = source
         head = f"invalid scenario{f' {source}' if source else ''}"
-        super().__init__(head + ":\n  - " + "\n  - ".join(self.errors))
+        shown = self.errors[:_MAX_SHOWN_ERRORS]
+        if len(self.errors) > len(shown):
+            shown = shown + [f"... and {len(self.errors) - len(shown)} more problems"]
+        super().__init__(head + ":\n  - " + "\n  - ".join(shown))
 
 
 def F(default: Any, desc: str, unit: str = "-", allowed: str = "", **kw):
@@ -60,13 +81,46 @@ def F(default: Any, desc: str, unit: str = "-", allowed: str = "", **kw):
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # allow_inf_nan=False: no key takes inf or nan (TOML has them; a nan would slip
+    # through every range check, as nan < x and nan > x are both false)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+# --- strings: written to terminals, files and scenario.toml --------------------------
+def _char_name(ch: str) -> str:
+    return f"U+{ord(ch):04X}"
+
+
+def _text_check(allowed_extra: str, max_chars: int, what: str):
+    """An AfterValidator: ``str.isprintable()`` characters (plus ``allowed_extra``), at
+    most ``max_chars``; the message says which character and where."""
+    def check(v: str) -> str:
+        if len(v) > max_chars:
+            raise ValueError(f"{len(v)} characters; allowed: at most {max_chars} {what}")
+        if not v.translate({ord(c): None for c in allowed_extra}).isprintable():
+            i, ch = next((i, c) for i, c in enumerate(v)
+                         if not (c.isprintable() or c in allowed_extra))
+            raise ValueError(f"contains the non-printable character {_char_name(ch)} at "
+                             f"character {i + 1}; allowed: {what}")
+        return v
+    return AfterValidator(check)
+
+
+_NAME_CHARS = (f"printable characters (letters, digits, punctuation, spaces; no control "
+               f"characters, tabs or newlines), 1 .. {MAX_NAME_CHARS} characters")
+NameStr = Annotated[str, _text_check("", MAX_NAME_CHARS, _NAME_CHARS)]
+TextStr = Annotated[str, _text_check("\n\t", MAX_TEXT_CHARS,
+                                     "printable characters, newlines and tabs")]
+PathStr = Annotated[str, _text_check("", MAX_TEXT_CHARS, "printable characters")]
 
 
 # --------------------------------------------------------------------------------------
 class ScenarioSection(_Section):
-    name: str = F(..., "Scenario name", allowed="non-empty string", min_length=1)
-    description: str = F("", "Free text")
+    name: NameStr = F(..., "Scenario name (shown in terminals and written to files)",
+                      allowed=f"1 .. {MAX_NAME_CHARS} printable characters (no control "
+                      "characters, tabs or newlines)", min_length=1)
+    description: TextStr = F("", "Free text", allowed="printable characters, newlines and "
+                             f"tabs; at most {MAX_TEXT_CHARS} characters")
     t_end: float = F(..., "Simulated time", "s", "0 < t_end <= 3600, and not shorter than "
                      "the motion", gt=0, le=3600)
 
@@ -194,9 +248,11 @@ TableKind = Literal["rest", "clamped", "natural"]
 
 class TableLaw(_Section):
     type: Literal["table"]
-    csv: Optional[str] = F(None, "CSV file (header line 't,x', SI units) relative to the "
-                           "scenario file", allowed="a readable CSV file; or give t and x")
-    column: str = F("x", "Value column of the CSV file")
+    csv: Optional[PathStr] = F(None, "CSV file (header line 't,x', SI units) relative to "
+                               "the scenario file", allowed="a readable CSV file (regular "
+                               "file, <= 16 MiB, <= 100000 rows); or give t and x")
+    column: PathStr = F("x", "Value column of the CSV file", allowed="a column name of "
+                        "printable characters", min_length=1)
     t: Optional[tuple[float, ...]] = F(None, "Inline time values (instead of csv)", "s",
                                        "strictly increasing, >= 3 values")
     x: Optional[tuple[float, ...]] = F(None, "Inline values (instead of csv)", "m",
@@ -251,8 +307,9 @@ class CurvePathSpec(_ProfileMixin):
 
 class TablePathSpec(_Section):
     type: Literal["table"]
-    csv: Optional[str] = F(None, "CSV file with header 't,x,z' (SI units) relative to the "
-                           "scenario file", allowed="a readable CSV file; or give t, x, z")
+    csv: Optional[PathStr] = F(None, "CSV file with header 't,x,z' (SI units) relative to "
+                               "the scenario file", allowed="a readable CSV file (regular "
+                               "file, <= 16 MiB, <= 100000 rows); or give t, x, z")
     t: Optional[tuple[float, ...]] = F(None, "Inline times", "s", "strictly increasing")
     x: Optional[tuple[float, ...]] = F(None, "Inline x values", "m")
     z: Optional[tuple[float, ...]] = F(None, "Inline z values", "m")
@@ -299,8 +356,11 @@ class SolverSection(_Section):
     scheme: Literal["generalized-alpha", "newmark"] = F(
         "generalized-alpha", "Time integration scheme",
         allowed="'generalized-alpha' or 'newmark'")
-    dt: float = F(0.01, "Time step", "s", "0 < dt <= 0.1 and resolving the motion (see "
-                  "docs)", gt=0, le=0.1)
+    dt: float = F(0.05, "Time step (the default is the built-ins' step, checked by their "
+                  "convergence study; a faster motion or a finer table needs a smaller one: "
+                  "the dt rules say which)", "s",
+                  f"{DT_MIN:g} <= dt <= 0.1 and resolving the motion (see docs)",
+                  ge=DT_MIN, le=0.1)
     rho_inf: float = F(0.8, "Spectral radius at infinite frequency (generalized-alpha)",
                        "-", "0 .. 1", ge=0, le=1)
     beta: float = F(0.3025, "Newmark beta", "-", ">= (gamma + 0.5)^2 / 4, <= 1", gt=0, le=1)
@@ -451,6 +511,13 @@ def _fmt(v: float, unit: str = "") -> str:
     return f"{v:.6g}{(' ' + unit) if unit else ''}"
 
 
+def _default_note(section: BaseModel, name: str, key: str) -> str:
+    """' (the default; set [name] key = ...)' when ``key`` was not written in the file."""
+    if key in section.model_fields_set:
+        return ""
+    return f" (the default: not set in the file; set [{name}] {key} = ...)"
+
+
 def check_scenario(s: Scenario) -> list[str]:
     """Cross-field checks of a scenario (rules in docs/scenarios.md); returns messages."""
     errors: list[str] = []
@@ -473,6 +540,8 @@ def check_scenario(s: Scenario) -> list[str]:
             return errors
         trolley, rope = built
     dt, t_end = s.solver.dt, s.scenario.t_end
+    # a value the user never wrote is named as the default, with the key to set
+    dt_s = _fmt(dt, "s") + _default_note(s.solver, "solver", "dt")
 
     # motion end
     t_motion = max(trolley.t_end, rope.t_end)
@@ -538,20 +607,20 @@ def check_scenario(s: Scenario) -> list[str]:
     if phases:
         pmin = min(phases)
         if dt > pmin / DT_PHASE_FRACTION * (1 + 1e-9):
-            errors.append(f"solver.dt: {_fmt(dt, 's')} cannot resolve the shortest "
+            errors.append(f"solver.dt: {dt_s} cannot resolve the shortest "
                           f"acceleration phase of the motion ({_fmt(pmin, 's')}); allowed: "
                           f"dt <= phase/{DT_PHASE_FRACTION} = "
                           f"{_fmt(pmin / DT_PHASE_FRACTION, 's')}")
     spacings = [getattr(law, "min_knot_spacing", math.inf) for law in (trolley, rope)]
     smin = min(spacings)
     if math.isfinite(smin) and dt > smin * (1 + 1e-9):
-        errors.append(f"solver.dt: {_fmt(dt, 's')} is larger than the shortest time interval "
+        errors.append(f"solver.dt: {dt_s} is larger than the shortest time interval "
                       f"of the motion table ({_fmt(smin, 's')}); allowed: dt <= "
                       f"{_fmt(smin, 's')}")
     Lmin = float(np.clip(L.min(), rlo, None))
     T_pend = 2 * math.pi * math.sqrt(Lmin / lc.G)
     if dt > T_pend / DT_PERIOD_FRACTION * (1 + 1e-9):
-        errors.append(f"solver.dt: {_fmt(dt, 's')} cannot resolve the pendulum swing of the "
+        errors.append(f"solver.dt: {dt_s} cannot resolve the pendulum swing of the "
                       f"shortest rope (L = {_fmt(Lmin, 'm')}, period {_fmt(T_pend, 's')}); "
                       f"allowed: dt <= period/{DT_PERIOD_FRACTION} = "
                       f"{_fmt(T_pend / DT_PERIOD_FRACTION, 's')}")
@@ -568,8 +637,9 @@ def check_scenario(s: Scenario) -> list[str]:
     # output
     o = s.output
     if o.every < dt * (1 - 1e-9) or o.every > t_end:
-        errors.append(f"output.every: {_fmt(o.every, 's')}; allowed: solver.dt "
-                      f"({_fmt(dt, 's')}) <= every <= t_end ({_fmt(t_end, 's')})")
+        errors.append(f"output.every: {_fmt(o.every, 's')}"
+                      f"{_default_note(o, 'output', 'every')}; allowed: solver.dt "
+                      f"({dt_s}) <= every <= t_end ({_fmt(t_end, 's')})")
     if o.paraview_every is not None and o.paraview_every < o.every * (1 - 1e-9):
         errors.append(f"output.paraview_every: {_fmt(o.paraview_every, 's')}; allowed: "
                       f">= output.every ({_fmt(o.every, 's')})")
@@ -637,6 +707,12 @@ def _resolve(loc) -> tuple[Any, Any]:
     return model, field
 
 
+def _shown(v) -> str:
+    """repr of a bad value for a message: escaped (safe on a terminal) and short."""
+    r = repr(v)
+    return r if len(r) <= _MAX_SHOWN_INPUT else r[:_MAX_SHOWN_INPUT - 3] + "..."
+
+
 def _convert(err: ValidationError) -> list[str]:
     msgs: list[str] = []
     for e in err.errors():
@@ -657,8 +733,8 @@ def _convert(err: ValidationError) -> list[str]:
         if typ == "extra_forbidden":
             model, _ = _resolve(loc[:-1] + ("__none__",))
             allowed = ", ".join(model.model_fields) if model is not None else "?"
-            msgs.append(f"{name}: unknown key (value {e.get('input')!r}); allowed keys here: "
-                        f"{allowed}")
+            msgs.append(f"{name}: unknown key (value {_shown(e.get('input'))}); allowed keys "
+                        f"here: {allowed}")
             continue
         if typ == "missing":
             msgs.append(f"{name}: missing required key")
@@ -671,6 +747,10 @@ def _convert(err: ValidationError) -> list[str]:
             msgs.append(f"{name}: missing key 'type'; allowed: {ctx.get('expected_tags', '')}")
             continue
         _, field = _resolve(loc)
+        if typ == "value_error":  # our own checks (strings): the message says what is allowed
+            msg = str(e.get("msg", "")).removeprefix("Value error, ")
+            msgs.append(f"{name}: {msg} (got {_shown(e.get('input'))})")
+            continue
         allowed = ""
         if field is not None and isinstance(field.json_schema_extra, dict):
             a = field.json_schema_extra.get("allowed") or ""
@@ -678,17 +758,100 @@ def _convert(err: ValidationError) -> list[str]:
             allowed = f"; allowed: {a}" if a else ""
             if u and u != "-":
                 allowed += f" [{u}]"
-        msgs.append(f"{name}: {e.get('msg')} (got {e.get('input')!r}){allowed}")
+        msgs.append(f"{name}: {e.get('msg')} (got {_shown(e.get('input'))}){allowed}")
     return msgs
 
 
-def load_scenario_text(text: str, base_dir=".", source: str | None = None) -> Scenario:
-    """Parse and validate a scenario from TOML text; CSV paths are relative to
-    ``base_dir``.  Raises :class:`ScenarioError`."""
+# the TOML tokens that matter for nesting; strings and comments are skipped whole
+_NEST_TOKEN = re.compile(r'"""|\'\'\'|["\'#\[\]{}]')
+_STRING_END = {
+    '"': re.compile(r'(?:[^"\\\n]|\\.)*"'),
+    "'": re.compile(r"[^'\n]*'"),
+    '"""': re.compile(r'(?:[^\\]|\\.)*?"""(?:"{0,2})', re.S),
+    "'''": re.compile(r".*?'''(?:'{0,2})", re.S),
+}
+
+
+def _nesting_line(text: str, limit: int) -> int | None:
+    """The line where arrays / inline tables first nest deeper than ``limit`` (a scan of
+    the brackets outside strings and comments, so that the TOML parser, which recurses
+    once per level, never sees a deep file); None if they never do."""
+    depth, i, n = 0, 0, len(text)
+    while i < n:
+        m = _NEST_TOKEN.search(text, i)
+        if m is None:
+            return None
+        tok, j = m.group(), m.end()
+        if tok == "#":
+            k = text.find("\n", j)
+            i = n if k < 0 else k + 1
+        elif tok in _STRING_END:
+            e = _STRING_END[tok].match(text, j)
+            if e is None:
+                return None  # unterminated string: the parser reports it
+            i = e.end()
+        elif tok in "[{":
+            depth += 1
+            if depth > limit:
+                return text.count("\n", 0, m.start()) + 1
+            i = j
+        else:
+            depth = max(depth - 1, 0)
+            i = j
+    return None
+
+
+def _deep_key(data, limit: int) -> tuple | None:
+    """The key path of a value nested deeper than ``limit`` (dotted keys and [a.b.c]
+    headers nest without brackets), found without recursion; None if there is none."""
+    stack = [(data, (), 0)]
+    while stack:
+        v, keys, d = stack.pop()
+        if d > limit:
+            return keys
+        items = v.items() if isinstance(v, dict) else enumerate(v)
+        for k, c in items:
+            if isinstance(c, (dict, list)):
+                stack.append((c, keys + (k,), d + 1))
+    return None
+
+
+def _parse_toml(text: str, source: str | None) -> dict:
+    """tomllib.loads with every failure as a ScenarioError (no traceback ever)."""
+    if len(text) > MAX_SCENARIO_BYTES:
+        raise ScenarioError(f"scenario file: {len(text)} characters; allowed: at most "
+                            f"{MAX_SCENARIO_BYTES} ({MAX_SCENARIO_BYTES // 2**20} MiB)",
+                            source)
+    text = text.removeprefix("\ufeff")  # a byte-order mark (some Windows editors write one)
+    line = _nesting_line(text, MAX_NESTING)
+    if line is not None:
+        raise ScenarioError(f"line {line}: arrays or inline tables nested more than "
+                            f"{MAX_NESTING} deep; allowed: at most {MAX_NESTING} levels "
+                            f"(a scenario needs 4)", source)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"TOML syntax error: {err}", source) from None
+    except (RecursionError, MemoryError):  # pragma: no cover - the scan above comes first
+        raise ScenarioError(f"scenario file: nested too deeply for the TOML parser; "
+                            f"allowed: at most {MAX_NESTING} levels", source) from None
+    except ValueError as err:  # an integer of more than sys.get_int_max_str_digits()
+        m = re.search(r"\d{1000,}", text)
+        where = f"line {text.count(chr(10), 0, m.start()) + 1}" if m else "scenario file"
+        raise ScenarioError(f"{where}: a number the TOML parser cannot read ({err}); "
+                            f"allowed: numbers of fewer than 1000 digits", source) from None
+    keys = _deep_key(data, MAX_NESTING)
+    if keys is not None:
+        shown = ".".join(str(k) for k in keys[:MAX_NESTING + 1])
+        raise ScenarioError(f"{shown}...: keys nested more than {MAX_NESTING} deep; allowed: "
+                            f"at most {MAX_NESTING} levels (a scenario needs 4)", source)
+    return data
+
+
+def load_scenario_text(text: str, base_dir=".", source: str | None = None) -> Scenario:
+    """Parse and validate a scenario from TOML text; CSV paths are relative to
+    ``base_dir``.  Raises :class:`ScenarioError` (for any text whatsoever)."""
+    data = _parse_toml(text, source)
     # validate the JSON image of the TOML data in strict mode: no silent coercion of
     # strings to numbers or booleans (TOML dates become strings and are rejected)
     blob = json.dumps(data, default=str)
@@ -702,17 +865,45 @@ def load_scenario_text(text: str, base_dir=".", source: str | None = None) -> Sc
 
 
 def load_scenario(path) -> Scenario:
-    """Load and validate a scenario TOML file (CSV paths relative to its folder)."""
+    """Load and validate a scenario TOML file (CSV paths relative to its folder).
+
+    Only a regular file of at most ``MAX_SCENARIO_BYTES`` bytes of UTF-8 text is read
+    (a directory, FIFO, device or socket is refused before reading)."""
     path = pathlib.Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise ScenarioError(f"cannot read scenario file {str(path)!r}: "
-                            f"{err.strerror or err}") from None
+    where = f"scenario file {str(path)!r}"
+    text = read_text_file(path, MAX_SCENARIO_BYTES, where,
+                          error=lambda msg: ScenarioError(msg, str(path)),
+                          unreadable="cannot read {where}: {reason}")
     return load_scenario_text(text, base_dir=path.resolve().parent, source=str(path))
 
 
 # --- TOML writer ------------------------------------------------------------------------
+_TOML_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n",
+                 "\f": "\\f", "\r": "\\r"}
+
+
+def _toml_string(v: str) -> str:
+    """A TOML basic string that reads back as ``v``: quotes, backslashes and the short
+    escapes written as such, every other non-printable character (control characters,
+    DEL, C1, format and separator characters) as \\uXXXX / \\UXXXXXXXX, so the text is
+    printable whatever the string; printable unicode is kept as it is."""
+    if v.isprintable() and '"' not in v and "\\" not in v:
+        return '"' + v + '"'
+    out = []
+    for ch in v:
+        if ch in _TOML_ESCAPES:
+            out.append(_TOML_ESCAPES[ch])
+        elif ch.isprintable():
+            out.append(ch)
+        elif 0xD800 <= ord(ch) <= 0xDFFF:
+            raise ValueError(f"cannot write the lone surrogate U+{ord(ch):04X} to TOML")
+        elif ord(ch) <= 0xFFFF:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(f"\\U{ord(ch):08X}")
+    return '"' + "".join(out) + '"'
+
+
 def _toml_value(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -725,7 +916,7 @@ def _toml_value(v) -> str:
             return "inf" if v > 0 else "-inf"
         return repr(v)
     if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+        return _toml_string(v)
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     if isinstance(v, dict):
@@ -764,7 +955,8 @@ def scenario_to_toml(scenario: Scenario, inline_tables: bool = False) -> str:
         if "path" in mo and mo["path"].get("type") == "table" and "csv" in mo["path"]:
             mo["path"] = _inline_table_data(dict(mo["path"]), scenario.base_dir,
                                             ["t", "x", "z"])
-    lines = [f"# cranedyn scenario {scenario.scenario.name!r} (all keys written out, SI units)"]
+    lines = [f"# cranedyn scenario {_toml_string(scenario.scenario.name)} (all keys written "
+             f"out, SI units)"]
     for section in ("scenario", "structure", "rope", "hook", "trolley", "motion", "solver",
                     "output"):
         body = d.get(section, {})

@@ -17,11 +17,40 @@ from __future__ import annotations
 import sys
 
 
+_DESCRIPTION = """\
+List the built-in scenarios, print the complete TOML of one, or check a scenario file.
+
+  cranedyn scenarios               list the built-in scenarios
+  cranedyn scenarios show NAME     print the complete, commented TOML of a built-in
+                                   (redirect it to a file to start a scenario of your own)
+  cranedyn scenarios check FILE    validate a scenario file: a summary of the motion, or
+                                   every problem found, each naming its key (exit status 2)
+
+Every key with its unit, default and allowed range: docs/scenarios.md.
+
+examples:
+  cranedyn scenarios
+  cranedyn scenarios show paper-straight > my_case.toml
+  cranedyn scenarios check my_case.toml && cranedyn run my_case.toml --out my_case
+"""
+
+_CHECK_DESCRIPTION = """\
+Validate a scenario file: exit status 0 and a summary of the motion, or exit status 2
+and every problem found, each naming its key, the value found and what is allowed.
+Only a regular file of UTF-8 text of at most 16 MiB is read (a CSV table: at most
+16 MiB and 100000 rows); see docs/scenarios.md, "Limits".
+
+example:
+  cranedyn scenarios check my_case.toml
+"""
+
+
 def add_parser(sub) -> None:
+    import argparse
+
     p = sub.add_parser("scenarios", help="list, show and check scenarios",
-                       description=__doc__.split("\n\n", 1)[1] if __doc__ else None,
-                       formatter_class=lambda prog: __import__("argparse")
-                       .RawDescriptionHelpFormatter(prog))
+                       description=_DESCRIPTION,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     p.set_defaults(func=_list)
     ssub = p.add_subparsers(dest="scenarios_command", metavar="ACTION")
     pl = ssub.add_parser("list", help="list the built-in scenarios")
@@ -29,7 +58,10 @@ def add_parser(sub) -> None:
     ps = ssub.add_parser("show", help="print the TOML of a built-in scenario")
     ps.add_argument("name", help="built-in scenario name (see `cranedyn scenarios`)")
     ps.set_defaults(func=_show)
-    pc = ssub.add_parser("check", help="validate a scenario TOML file")
+    pc = ssub.add_parser(
+        "check", help="validate a scenario TOML file",
+        description=_CHECK_DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     pc.add_argument("file", help="scenario file (.toml)")
     pc.set_defaults(func=_check)
 

@@ -91,10 +91,10 @@ def _check(args) -> int:
     from .schema import ScenarioError, load_scenario
     try:
         s = load_scenario(args.file)
+        trolley, rope = s.motion_laws()  # (reads the CSV tables again)
     except ScenarioError as err:
         print(f"cranedyn scenarios check: {err}", file=sys.stderr)
         return 2
-    trolley, rope = s.motion_laws()
     t = np.linspace(0.0, s.scenario.t_end, 2001)
     x = trolley.sample(t)[0]
     L = rope.sample(t)[0]

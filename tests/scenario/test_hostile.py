@@ -138,12 +138,13 @@ def test_special_files_as_the_scenario(tmp_path):
 @pytest.mark.parametrize("text, key", [
     ("a = " + "{b = " * 2000 + "1" + "}" * 2000, "line 1"),
     ("a = " + "[" * 3000 + "]" * 3000, "line 1"),
-    ("\n" * 4 + "a = " + "[" * (S.MAX_NESTING + 1) + "]" * (S.MAX_NESTING + 1), "line 5"),
+    ("\n" * 4 + "a = " + "[" * (S.MAX_NESTING + 1) + "]" * (S.MAX_NESTING + 1), "a.0.0.0"),
+    ("a = " + "[" * 100 + "]" * 100, "a.0.0.0"),   # parsed, then refused by key
     ("x." * 3000 + "y = 1", "x.x.x"),
     ("[" + "x." * 3000 + "y]", "x.x.x"),
     ("[[" + "x." * 3000 + "y]]", "x.x.x"),
 ])
-def test_deep_nesting_is_refused_before_the_parser_recurses(text, key):
+def test_deep_nesting_is_refused_by_line_or_key(text, key):
     joined = refused(key, "nested more than", f"at most {S.MAX_NESTING}", text=text)
     assert len(joined) < 500                  # the key path is cut short, not 3000 deep
 

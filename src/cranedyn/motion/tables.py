@@ -28,7 +28,7 @@ acceleration.  All kinds pass exactly through the knots.
 Limits on CSV files (refused with a :class:`TableError` before anything else is read):
 a regular file only (not a directory, FIFO, device or socket; checked on the opened
 file, so a FIFO never blocks), at most ``MAX_TABLE_BYTES`` (16 MiB) and
-``MAX_TABLE_ROWS`` (100 000) data rows, UTF-8 text (a leading byte-order mark is
+``MAX_TABLE_ROWS`` (50 000) data rows, UTF-8 text (a leading byte-order mark is
 ignored).  Error messages never quote a file that does not look like a CSV table: the
 header found is shown only when it is a short line of printable text with a comma.
 """
@@ -51,10 +51,10 @@ __all__ = ["Table", "TableError", "read_csv_columns", "read_text_file", "TABLE_K
 
 TABLE_KINDS = ("rest", "clamped", "natural")
 MIN_ROWS = 3
-# 100 000 rows is a 1000 s move sampled every 10 ms; 16 MiB holds them with room for
+# 50 000 rows is a 500 s move sampled every 10 ms; 16 MiB holds them with room for
 # comments and extra columns.  Inlined into a scenario.toml (about 26 bytes a value),
 # the largest tables still fit the scenario file limit (scenario.schema).
-MAX_TABLE_ROWS = 100_000
+MAX_TABLE_ROWS = 50_000
 MAX_TABLE_BYTES = 16 * 2**20
 # the header line shown in an error only when it looks like one (see _looks_like_header)
 _MAX_HEADER_SHOWN = 200

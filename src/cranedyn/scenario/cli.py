@@ -37,8 +37,8 @@ examples:
 _CHECK_DESCRIPTION = """\
 Validate a scenario file: exit status 0 and a summary of the motion, or exit status 2
 and every problem found, each naming its key, the value found and what is allowed.
-Only a regular file of UTF-8 text of at most 16 MiB is read (a CSV table: at most
-16 MiB and 100000 rows); see docs/scenarios.md, "Limits".
+Only a regular file of UTF-8 text of at most 8 MiB is read (a CSV table: at most
+16 MiB and 50000 rows); see docs/scenarios.md, "Limits".
 
 example:
   cranedyn scenarios check my_case.toml

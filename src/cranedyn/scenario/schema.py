@@ -42,13 +42,16 @@ DT_PERIOD_FRACTION = 40
 # Smallest time step [s].  The state holds absolute positions (up to ~100 m), whose
 # round-off is eps*100 m = 2.2e-14 m; a step moves a node by about g*dt^2/2 under
 # gravity.  At dt = 1e-5 s that is 4.9e-10 m, 2e4 times the round-off, so accelerations
-# are still resolved to ~1e-4; at dt = 1e-7 s only to ~20 % (and t + dt == t for
+# are still resolved to ~1e-4; at dt = 1e-7 s to ~50 % only (and t + dt == t for
 # dt < eps*t).  No crane motion needs a step below 1e-5 s (the dt rules ask for
 # phase/20 and period/40, i.e. milliseconds).
 DT_MIN = 1e-5
 # Input limits (docs/scenarios.md "Limits"): the file size covers the largest tables
-# inlined into a written scenario.toml (motion.tables.MAX_TABLE_ROWS rows).
-MAX_SCENARIO_BYTES = 16 * 2**20
+# inlined into a written scenario.toml (motion.tables.MAX_TABLE_ROWS rows), and keeps
+# the time to refuse the worst junk (tomllib and pydantic on millions of tiny arrays)
+# to tens of seconds.
+MAX_SCENARIO_BYTES = 8 * 2**20  # hand-written files are a few kB; 4 inlined columns of
+                                # MAX_TABLE_ROWS values (<= 26 B each) are 5.2 MB
 MAX_NESTING = 8          # arrays/tables inside each other (the schema needs 4)
 MAX_NAME_CHARS = 200
 MAX_TEXT_CHARS = 10_000  # description, csv path, column name
@@ -250,7 +253,7 @@ class TableLaw(_Section):
     type: Literal["table"]
     csv: Optional[PathStr] = F(None, "CSV file (header line 't,x', SI units) relative to "
                                "the scenario file", allowed="a readable CSV file (regular "
-                               "file, <= 16 MiB, <= 100000 rows); or give t and x")
+                               "file, <= 16 MiB, <= 50000 rows); or give t and x")
     column: PathStr = F("x", "Value column of the CSV file", allowed="a column name of "
                         "printable characters", min_length=1)
     t: Optional[tuple[float, ...]] = F(None, "Inline time values (instead of csv)", "s",
@@ -309,7 +312,7 @@ class TablePathSpec(_Section):
     type: Literal["table"]
     csv: Optional[PathStr] = F(None, "CSV file with header 't,x,z' (SI units) relative to "
                                "the scenario file", allowed="a readable CSV file (regular "
-                               "file, <= 16 MiB, <= 100000 rows); or give t, x, z")
+                               "file, <= 16 MiB, <= 50000 rows); or give t, x, z")
     t: Optional[tuple[float, ...]] = F(None, "Inline times", "s", "strictly increasing")
     x: Optional[tuple[float, ...]] = F(None, "Inline x values", "m")
     z: Optional[tuple[float, ...]] = F(None, "Inline z values", "m")
@@ -774,8 +777,7 @@ _STRING_END = {
 
 def _nesting_line(text: str, limit: int) -> int | None:
     """The line where arrays / inline tables first nest deeper than ``limit`` (a scan of
-    the brackets outside strings and comments, so that the TOML parser, which recurses
-    once per level, never sees a deep file); None if they never do."""
+    the brackets outside strings and comments); None if they never do."""
     depth, i, n = 0, 0, len(text)
     while i < n:
         m = _NEST_TOKEN.search(text, i)
@@ -823,18 +825,18 @@ def _parse_toml(text: str, source: str | None) -> dict:
                             f"{MAX_SCENARIO_BYTES} ({MAX_SCENARIO_BYTES // 2**20} MiB)",
                             source)
     text = text.removeprefix("\ufeff")  # a byte-order mark (some Windows editors write one)
-    line = _nesting_line(text, MAX_NESTING)
-    if line is not None:
-        raise ScenarioError(f"line {line}: arrays or inline tables nested more than "
-                            f"{MAX_NESTING} deep; allowed: at most {MAX_NESTING} levels "
-                            f"(a scenario needs 4)", source)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"TOML syntax error: {err}", source) from None
-    except (RecursionError, MemoryError):  # pragma: no cover - the scan above comes first
-        raise ScenarioError(f"scenario file: nested too deeply for the TOML parser; "
-                            f"allowed: at most {MAX_NESTING} levels", source) from None
+    except (RecursionError, MemoryError):
+        # tomllib recurses once per level of arrays / inline tables (a few hundred deep
+        # exhaust the stack; Python unwinds it cleanly): say where it happened
+        line = _nesting_line(text, MAX_NESTING)
+        where = f"line {line}" if line is not None else "scenario file"
+        raise ScenarioError(f"{where}: arrays or inline tables nested more than "
+                            f"{MAX_NESTING} deep; allowed: at most {MAX_NESTING} levels (a "
+                            f"scenario needs 4)", source) from None
     except ValueError as err:  # an integer of more than sys.get_int_max_str_digits()
         m = re.search(r"\d{1000,}", text)
         where = f"line {text.count(chr(10), 0, m.start()) + 1}" if m else "scenario file"

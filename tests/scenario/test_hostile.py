@@ -149,6 +149,16 @@ def test_deep_nesting_is_refused_by_line_or_key(text, key):
     assert len(joined) < 500                  # the key path is cut short, not 3000 deep
 
 
+def test_arrays_longer_than_a_table_are_refused_by_key():
+    # validation reports every bad element: 2.8e6 of them took 175 s and 4 GB; the
+    # length limit keeps the worst case to MAX_TABLE_ROWS-long arrays
+    text = toml(with_(LAWS, "motion.hoist", {"type": "table", "t": [""] * (MAX_TABLE_ROWS + 1),
+                                             "x": [1.0]}))
+    refused("motion.hoist.t", f"at most {MAX_TABLE_ROWS}", text=text)
+    many = {f"k{i}": [0.0] * MAX_TABLE_ROWS for i in range(5)}
+    refused("scenario file", "values in all", text=toml({"junk": many}))
+
+
 def test_brackets_in_strings_and_comments_are_not_nesting():
     deep = "[{" * 50
     text = STRAIGHT.replace(

@@ -803,14 +803,28 @@ def _nesting_line(text: str, limit: int) -> int | None:
     return None
 
 
-def _deep_key(data, limit: int) -> tuple | None:
-    """The key path of a value nested deeper than ``limit`` (dotted keys and [a.b.c]
-    headers nest without brackets), found without recursion; None if there is none."""
-    stack = [(data, (), 0)]
+def _shape_problem(data) -> str | None:
+    """What is wrong with the shape of the parsed data, found without recursion: a value
+    nested deeper than MAX_NESTING (dotted keys and [a.b.c] headers nest without
+    brackets), an array longer than a table may be, or more values in all than a
+    scenario can hold (so that validation, which reports every bad element, stays
+    bounded in time and memory); None if nothing is."""
+    from ..motion.tables import MAX_TABLE_ROWS
+    max_values = 4 * MAX_TABLE_ROWS + 10_000  # four inline table columns and the rest
+    stack, n_values = [(data, (), 0)], 0
     while stack:
         v, keys, d = stack.pop()
-        if d > limit:
-            return keys
+        shown = ".".join(str(k) for k in keys[:MAX_NESTING + 1])
+        if d > MAX_NESTING:
+            return (f"{shown}...: keys nested more than {MAX_NESTING} deep; allowed: at "
+                    f"most {MAX_NESTING} levels (a scenario needs 4)")
+        n_values += len(v)
+        if isinstance(v, list) and len(v) > MAX_TABLE_ROWS:
+            return (f"{shown}: an array of {len(v)} values; allowed: at most "
+                    f"{MAX_TABLE_ROWS} (the longest table)")
+        if n_values > max_values:
+            return (f"scenario file: more than {max_values} values in all; allowed: at "
+                    f"most {max_values} (four table columns of {MAX_TABLE_ROWS})")
         items = v.items() if isinstance(v, dict) else enumerate(v)
         for k, c in items:
             if isinstance(c, (dict, list)):
@@ -842,11 +856,9 @@ def _parse_toml(text: str, source: str | None) -> dict:
         where = f"line {text.count(chr(10), 0, m.start()) + 1}" if m else "scenario file"
         raise ScenarioError(f"{where}: a number the TOML parser cannot read ({err}); "
                             f"allowed: numbers of fewer than 1000 digits", source) from None
-    keys = _deep_key(data, MAX_NESTING)
-    if keys is not None:
-        shown = ".".join(str(k) for k in keys[:MAX_NESTING + 1])
-        raise ScenarioError(f"{shown}...: keys nested more than {MAX_NESTING} deep; allowed: "
-                            f"at most {MAX_NESTING} levels (a scenario needs 4)", source)
+    problem = _shape_problem(data)
+    if problem is not None:
+        raise ScenarioError(problem, source)
     return data
 
 

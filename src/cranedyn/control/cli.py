@@ -1,7 +1,11 @@
 """``cranedyn compare``: several controllers on one scenario, a table and overlay plots.
 
 Register it with ``add_parser(sub)`` (as ``cranedyn.cli`` does for the other rooms).
-A bad scenario, controller or model name is a one-line error and exit status 2.
+A bad scenario, controller or model name is a one-line error and exit status 2. A run
+whose physics fails (solver failure, plausibility limit) does not stop the comparison:
+its row says so (status column and a note under the table), every table and plot is
+still written, and the exit status is 1 (as for ``cranedyn run``); 0 when every run
+completed.
 """
 
 from __future__ import annotations
@@ -95,10 +99,17 @@ def _compare(args) -> int:
         ov["solver.dt"] = args.dt
     try:
         make_output_folder(args.out)
-        compare(args.scenario, {n: BASELINES[n] for n in names}, args.out, models, args.period,
-                ov, plots=not args.no_plots, t_end=t_end)
+        results = compare(args.scenario, {n: BASELINES[n] for n in names}, args.out, models,
+                          args.period, ov, plots=not args.no_plots, t_end=t_end)
     except (ScenarioError, FileNotFoundError, ValueError) as err:
         return _fail(" ".join(str(err).split()) or repr(err))
     print((pathlib.Path(args.out) / "comparison.md").read_text(), end="")
     print(f"cranedyn compare: results in {args.out}")
+    failed = [f"{name} ({model}): {res.status} after t = {res.failure['t']:.4g} s"
+              for model, runs in results.items() for name, res in runs.items()
+              if res.failure is not None]
+    if failed:
+        print(f"cranedyn compare: {len(failed)} run(s) ended early, their results up to the "
+              "failure are written: " + "; ".join(failed), file=sys.stderr)
+        return 1
     return 0

@@ -42,6 +42,12 @@ BASELINES = {
 TABLE_KEYS = ("tracking_rmse", "peak_sway_deg", "residual_sway_deg", "settling_time",
               "final_position_error", "effort", "peak_tip_deflection", "peak_stress")
 
+# column titles of comparison.md, with the unit of each metric (docs/control.md, Metrics)
+TABLE_TITLES = {"tracking_rmse": "tracking RMSE [m]", "peak_sway_deg": "peak sway [deg]",
+                "residual_sway_deg": "residual sway [deg]", "settling_time": "settling time [s]",
+                "final_position_error": "final position error [m]", "effort": "effort [m/s]",
+                "peak_tip_deflection": "peak tip deflection [m]", "peak_stress": "peak stress [Pa]"}
+
 
 def compare(scenario, controllers=None, out_dir="compare-out", models=("flexible", "rigid"),
             period: float = 0.1, overrides=None, plots: bool = True, t_end="auto",
@@ -84,25 +90,56 @@ def compare(scenario, controllers=None, out_dir="compare-out", models=("flexible
     return results
 
 
-def _fmt(v):
+def _fmt(v, nan="nan"):
     if isinstance(v, (int, float, np.floating)):
         v = float(v)
-        return "nan" if not math.isfinite(v) else f"{v:.4g}"
+        return nan if not math.isfinite(v) else f"{v:.4g}"
     return str(v)
 
 
 def _write_tables(out, rows, diffs):
-    head = ["controller", "plant"] + list(TABLE_KEYS)
+    """comparison.csv (the summary keys as columns, machine-readable: NaN stays 'nan')
+    and comparison.md (titles with units; every n/a cell and every failed run points
+    to a numbered note under the table saying why)."""
+    head = ["controller", "plant"] + list(TABLE_KEYS) + ["status"]
     lines = [",".join(head)] + [",".join(_fmt(r.get(k, math.nan)) for k in head) for r in rows]
     (out / "comparison.csv").write_text("\n".join(lines) + "\n")
-    md = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    md += ["| " + " | ".join(_fmt(r.get(k, math.nan)) for k in head) + " |" for r in rows]
+    notes: list[str] = []
+
+    def ref(text):
+        if text not in notes:
+            notes.append(text)
+        return f"[{notes.index(text) + 1}]"
+
+    def cell(r, k):
+        v = r.get(k, math.nan)
+        if isinstance(v, (int, float, np.floating)) and not math.isfinite(float(v)):
+            why = (r.get("notes") or {}).get(k)
+            return "n/a " + ref(f"{k}: {why}") if why else "n/a"
+        return _fmt(v)
+
+    def status(r):
+        st = r.get("status", "completed")
+        if st == "completed":
+            return st
+        return f"{st} at t = {_fmt(r.get('t_failed', math.nan))} s " + ref(
+            f"{r.get('controller', '')} ({r.get('plant', '')}): {r.get('message', '')}; "
+            "the metrics cover the run up to that instant")
+
+    titles = ["controller", "plant"] + [TABLE_TITLES.get(k, k) for k in TABLE_KEYS] + ["status"]
+    md = ["| " + " | ".join(titles) + " |", "|" + "---|" * len(titles)]
+    md += ["| " + " | ".join([str(r.get("controller", "")), str(r.get("plant", ""))]
+                             + [cell(r, k) for k in TABLE_KEYS] + [status(r)]) + " |"
+           for r in rows]
     if diffs:
         keys = [k for k in TABLE_KEYS if k in METRIC_KEYS]
-        md += ["", "Flexible minus rigid:", "", "| controller | " + " | ".join(keys) + " |",
+        md += ["", "Flexible minus rigid (n/a: the metric is n/a on either plant):", "",
+               "| controller | " + " | ".join(TABLE_TITLES.get(k, k) for k in keys) + " |",
                "|" + "---|" * (len(keys) + 1)]
-        md += ["| " + name + " | " + " | ".join(_fmt(d.get(k, math.nan)) for k in keys) + " |"
-               for name, d in diffs.items()]
+        md += ["| " + name + " | " + " | ".join(_fmt(d.get(k, math.nan), "n/a") for k in keys)
+               + " |" for name, d in diffs.items()]
+    if notes:
+        md += [""] + [f"[{i + 1}] {text}" for i, text in enumerate(notes)]
     (out / "comparison.md").write_text("\n".join(md) + "\n")
 
 

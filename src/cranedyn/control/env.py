@@ -6,16 +6,41 @@ simulation (flexible ALE-ANCF crane, or the rigid reference with ``model="rigid"
 * Action: ``Box(-1, 1, (2,))`` (``(1,)`` with ``control_hoist=False``): trolley and hoist
   commands normalised by the drives' v_max (``action="speed"``) or a_max
   (``action="accel"``). Without hoist control the hoist follows the scenario's law.
+  An action of another shape, or one that cannot be read as numbers, is a ValueError
+  naming the expected shape; a NaN or infinite entry is a ValueError (outside the
+  space; Gymnasium lets an env reject such actions); finite entries outside [-1, 1]
+  are clipped to it (the drives saturate). No action inside the space ever raises.
 * Observation: ``Box`` float32 of the chosen measurements (default trolley position and
   speed, rope length and speed, sway angle and rate) followed by ``ref_trolley_error``
   = x_ref(t) - x_T and ``ref_rope_error`` = L_ref(t) - L, the scenario's laws being the
-  reference; values are clipped to the documented bounds.
+  reference; values are clipped to the documented bounds, so an observation is always
+  finite and inside ``observation_space``.
 * Reward per step (true values, not the noisy measurements):
   ``-(w_track |r_payload - r_ideal(t)|^2 [m^2] + w_sway theta^2 [rad^2]
   + w_effort (a_T^2 + a_H^2)/a_max^2) * period``, with a_T, a_H the drives' mean
-  accelerations over the step and r_ideal the scenario's ideal payload path.
-* Terminated when a drive reaches a position limit (trolley travel, rope length) or
-  |sway| exceeds ``max_sway_deg``; truncated at the scenario's t_end.
+  accelerations over the step and r_ideal the scenario's ideal payload path; a step
+  that terminates the episode also gets ``-terminal_penalty`` (default 0: with this
+  all-negative reward an early end otherwise pays, so set it when training).
+* Episode end (``info["reason"]``, ``info["status"]``, ``info["message"]`` on the last
+  step only):
+
+  - ``terminated`` (a terminal, failed state of the crane task): ``"drive-limit"``
+    (a drive stopped at a position limit: trolley travel, rope length; status the
+    event, e.g. ``"trolley:stop_at_x_max"``), ``"max-sway"`` (|sway| > max_sway_deg),
+    ``"plausibility-limit"`` (``cranedyn.system.limits.LimitReached``: status
+    ``"rope-overloaded"``, ``"hook-on-ground"``, ...) and ``"physics-failure"``
+    (the physics could not continue: status ``"solver-failure"`` for a
+    ConvergenceError, ``"non-finite-state"``, ``"physics-error"`` for any other
+    exception). On a plausibility limit or a physics failure the step did not
+    happen: the observation returned is the last good one (the start of the step),
+    the reward is ``-terminal_penalty`` and ``info`` adds ``error`` (the exception
+    type) and ``t_failed`` [s]; ``step`` does not raise.
+  - ``truncated``: ``"time-limit"``, t_end reached (the observation has no clock, so
+    the time limit is outside the MDP); not set when the same step terminates.
+* After the episode ended, ``step`` raises RuntimeError ("call reset()"): Gymnasium
+  leaves stepping a finished episode undefined; this makes the misuse loud.
+  ``reset`` after any end (a failure included) gives a fresh start, bit-identical for
+  the same seed.
 * Seeding: ``reset(seed=...)`` seeds the sensor noise; the physics is deterministic, so
   seeded runs are bit-identical.
 """
@@ -29,7 +54,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS
-from .loop import ClosedLoop
+from .loop import ClosedLoop, PlantFailure
 from .sensors import Sensor
 
 __all__ = ["TowerCraneEnv", "DEFAULT_OBSERVATIONS"]
@@ -55,23 +80,45 @@ class TowerCraneEnv(gym.Env):
                  control_hoist: bool = True, noise: dict | None = None, delay: dict | None = None,
                  w_track: float = 1.0, w_sway: float = 100.0, w_effort: float = 0.01,
                  max_sway_deg: float = 20.0, t_end: float | None = None,
-                 trolley_limits=TROLLEY_LIMITS, hoist_limits=HOIST_LIMITS, render_mode=None):
+                 trolley_limits=TROLLEY_LIMITS, hoist_limits=HOIST_LIMITS, render_mode=None,
+                 terminal_penalty: float = 0.0):
+        # check the settings before the (costly) set-up: a clear error naming the argument
         if action not in ("speed", "accel"):
             raise ValueError(f"action = {action!r}: 'speed' or 'accel'")
+        period = _number("period", period, "> 0 [s]", lambda v: v > 0)
+        if t_end is not None:
+            t_end = _number("t_end", t_end, f">= period = {period:g} [s] (or None: the "
+                            "scenario's)", lambda v: v >= period)
+        max_sway_deg = _number("max_sway_deg", max_sway_deg, "in (0, 180] [deg]",
+                               lambda v: 0 < v <= 180)
+        weights = [_number(k, v, ">= 0", lambda v: v >= 0) for k, v in
+                   (("w_track", w_track), ("w_sway", w_sway), ("w_effort", w_effort),
+                    ("terminal_penalty", terminal_penalty))]
+        bad = [k for k in observations if k not in _BOUNDS or k.startswith("ref_")]
+        if bad or not len(observations):
+            allowed = ", ".join(k for k in _BOUNDS if not k.startswith("ref_"))
+            raise ValueError(f"observations {bad or list(observations)}: choose from {allowed}")
         noise, delay = dict(noise or {}), dict(delay or {})
         sensors = {k: Sensor(noise.get(k, 0.0), delay.get(k, 0.0)) for k in observations}
         self.loop = ClosedLoop.from_scenario(scenario, period, model, overrides, sensors,
                                              trolley_limits, hoist_limits, t_end)
+        if not self.loop.t_end >= period:
+            raise ValueError(f"period = {period:g} s: must not exceed the scenario's t_end "
+                             f"= {self.loop.t_end:g} s")
         self.obs_keys = tuple(observations) + ("ref_trolley_error", "ref_rope_error")
         hi = np.array([_BOUNDS[k] for k in self.obs_keys], np.float32)
         self.observation_space = spaces.Box(-hi, hi, dtype=np.float32)
         n = 2 if control_hoist else 1
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
-        self.action_mode, self.control_hoist = action, control_hoist
-        self.w = (float(w_track), float(w_sway), float(w_effort))
+        self.action_mode, self.control_hoist = action, bool(control_hoist)
+        self.w = tuple(weights[:3])
+        self.terminal_penalty = weights[3]
         self.max_sway = math.radians(max_sway_deg)
         self.render_mode = render_mode
         self._n_events = 0
+        self._ended = None  # None: never reset; False: running; else the end's info dict
+        self._last_obs = None
+        self._last_info = None
 
     def _obs(self, meas) -> np.ndarray:
         info = self.loop.info
@@ -89,10 +136,42 @@ class TowerCraneEnv(gym.Env):
         noise_seed = int(self.np_random.integers(2**31 - 1))
         meas = self.loop.reset(seed=noise_seed)
         self._n_events = 0
-        return self._obs(meas), {"t": self.loop.t}
+        self._ended = False
+        self._last_obs = self._obs(meas)
+        self._last_info = {"t": self.loop.t}
+        return self._last_obs.copy(), dict(self._last_info)
+
+    def _action(self, action) -> np.ndarray:
+        """The action as float64 in [-1, 1]: see the module docstring."""
+        shape = self.action_space.shape
+        what = "(trolley, hoist)" if self.control_hoist else "(trolley,)"
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"action {action!r}: expected numbers of shape {shape} "
+                             f"{what}") from err
+        if a.shape != shape:
+            raise ValueError(f"action of shape {a.shape}: expected shape {shape} {what}, "
+                             f"each in [-1, 1] ({self.action_mode} / the drive's "
+                             f"{'v_max' if self.action_mode == 'speed' else 'a_max'})")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action {a.tolist()}: NaN or infinite entries are outside the "
+                             "action space Box(-1, 1)")
+        return np.clip(a, -1.0, 1.0)
+
+    def _end(self, info: dict, reason: str, status: str, message: str) -> dict:
+        info.update(reason=reason, status=status, message=message)
+        self._ended = dict(info)
+        return info
 
     def step(self, action):
-        a = np.clip(np.asarray(action, np.float64).ravel(), -1.0, 1.0)
+        if self._ended is None:
+            raise RuntimeError("call reset() before step()")
+        if self._ended:
+            e = self._ended
+            raise RuntimeError(f"the episode ended at t = {e['t']:.6g} s ({e['reason']}: "
+                               f"{e['status']}): call reset() before step()")
+        a = self._action(action)
         lp = self.loop
         info = lp.info
         T = info.period
@@ -111,7 +190,10 @@ class TowerCraneEnv(gym.Env):
             L0, L1 = info.hoist_ref(t0)[1], info.hoist_ref(t0 + T)[1]
             cmd["hoist_accel"] = (L1 - L0) / T
         v0 = (lp.plant.trolley(t0)[1], lp.plant.hoist(t0)[1])
-        meas = lp.step(cmd)
+        try:
+            meas = lp.step(cmd)
+        except PlantFailure as err:
+            return self._failed(err.failure)
         tr = lp.truth
         aT = (tr["trolley_speed"] - v0[0]) / T
         aH = (tr["rope_speed"] - v0[1]) / T
@@ -120,11 +202,54 @@ class TowerCraneEnv(gym.Env):
         wt, ws, we = self.w
         effort = (aT / tl.a_max) ** 2 + (aH / hl.a_max) ** 2
         reward = -(wt * e2 + ws * tr["sway_angle"] ** 2 + we * effort) * T
+        obs = self._obs(meas)
+        if not (math.isfinite(reward) and np.all(np.isfinite(obs))):  # pragma: no cover
+            # the loop checks the state is finite; a finite state this far out (a reward
+            # overflowing) is as much a failed simulation
+            return self._failed({"reason": "physics-failure", "status": "non-finite-state",
+                                 "error": "", "t": t0, "t_failed": lp.t,
+                                 "message": f"non-finite reward {reward!r} at t = {lp.t:.6g} s"})
         events = lp.limit_events
         new = [e for e in events[self._n_events:] if ("stop_at" in e[1] or "hold_at" in e[1])]
         self._n_events = len(events)
-        terminated = bool(new) or abs(tr["sway_angle"]) > self.max_sway
-        truncated = (not terminated) and lp.done
         info_out = {"t": lp.t, "tracking_error": math.sqrt(e2), "sway_angle": tr["sway_angle"],
                     "limit_events": new}
-        return self._obs(meas), float(reward), terminated, truncated, info_out
+        terminated = truncated = False
+        if new:
+            terminated = True
+            self._end(info_out, "drive-limit", new[0][1],
+                      "; ".join(f"{name} at t = {t:.6g} s (position {x:.6g} m)"
+                                for t, name, x in new))
+        elif abs(tr["sway_angle"]) > self.max_sway:
+            terminated = True
+            self._end(info_out, "max-sway", "max-sway",
+                      f"|sway| = {math.degrees(abs(tr['sway_angle'])):.4g} deg exceeds "
+                      f"max_sway_deg = {math.degrees(self.max_sway):.4g} deg")
+        elif lp.done:
+            truncated = True
+            self._end(info_out, "time-limit", "time-limit", f"t_end = {lp.t_end:.6g} s reached")
+        if terminated:
+            reward -= self.terminal_penalty
+        self._last_obs, self._last_info = obs, {k: v for k, v in info_out.items()
+                                                if k in ("t", "tracking_error", "sway_angle")}
+        return obs, float(reward), terminated, truncated, info_out
+
+    def _failed(self, failure: dict):
+        """End the episode on a failure of the physics: the last good observation, a
+        reward of -terminal_penalty, terminated (see the module docstring)."""
+        info = dict(self._last_info, limit_events=[], error=failure.get("error", ""),
+                    t_failed=failure.get("t_failed", math.nan))
+        info["t"] = failure["t"]
+        self._end(info, failure["reason"], failure["status"], failure["message"])
+        return self._last_obs.copy(), -float(self.terminal_penalty), True, False, info
+
+
+def _number(name: str, value, allowed: str, ok) -> float:
+    """value as a float, or a ValueError naming the argument and the allowed range."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r}: must be a number {allowed}") from None
+    if not (math.isfinite(v) and ok(v)):
+        raise ValueError(f"{name} = {value!r}: must be finite and {allowed}")
+    return v

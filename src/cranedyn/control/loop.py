@@ -17,6 +17,16 @@ sensors measure. Commands are dicts with any of ``trolley_speed`` [m/s],
 ``trolley_accel`` [m/s^2], ``hoist_speed`` [m/s] (rate of the free rope length: positive
 pays rope out, lowering the hook), ``hoist_accel`` [m/s^2]; a 2-tuple is
 ``(trolley_speed, hoist_speed)``; a missing drive keeps its previous command.
+
+A physics failure ends the run without losing it: when ``plant.advance`` raises (a
+:class:`~cranedyn.integrate.system.ConvergenceError`, a plausibility limit
+``cranedyn.system.limits.LimitReached`` or any other exception from the physics) or
+the plant's state at the end of the period is not finite, ``step`` records the failure
+in :attr:`ClosedLoop.failure`, keeps the series up to the last good instant (the start
+of the failed period) and raises :class:`PlantFailure` (the original exception chained
+as ``__cause__``); ``done`` is then true and a further ``step`` is a RuntimeError until
+``reset``. :meth:`ClosedLoop.run` catches it and returns the :class:`LoopResult` up to
+the failure with ``status`` / ``message`` set (also in ``summary``).
 """
 
 from __future__ import annotations
@@ -32,8 +42,8 @@ from ..scenario.schema import Scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate
 
-__all__ = ["ClosedLoop", "LoopInfo", "LoopResult", "FlexiblePlant", "normalize_command",
-           "scenario_variant", "load_any_scenario"]
+__all__ = ["ClosedLoop", "LoopInfo", "LoopResult", "FlexiblePlant", "PlantFailure",
+           "describe_failure", "normalize_command", "scenario_variant", "load_any_scenario"]
 
 
 # ----------------------------------------------------------------------------- scenarios
@@ -203,6 +213,77 @@ class FlexiblePlant:
                 "max_remesh_energy_jump": max((abs(e.energy_jump) for e in ev), default=0.0)}
 
 
+# ----------------------------------------------------------------------------- failures
+def _limit_reached_class():
+    """``cranedyn.system.limits.LimitReached`` where that module exists (it is added by
+    the plausibility-limits work), else None: this module works before and after."""
+    try:
+        from ..system.limits import LimitReached
+    except ImportError:
+        return None
+    return LimitReached
+
+
+def _one_line(text: str, limit: int = 500) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def describe_failure(err: BaseException, t: float) -> dict:
+    """What ended a run, from the exception raised while advancing the plant from the
+    last good instant t [s]:
+
+    * ``reason``: ``"plausibility-limit"`` (a ``LimitReached``, or any exception that
+      carries a string ``status``, e.g. a fake one in a test before that class exists)
+      or ``"physics-failure"`` (anything else);
+    * ``status``: the limit's status (``"rope-overloaded"``, ``"hook-on-ground"``, ...),
+      ``"solver-failure"`` for a ConvergenceError (Newton did not converge even with the
+      step halvings), ``"non-finite-state"`` (see :class:`NonFiniteState`) or
+      ``"physics-error"`` for any other exception;
+    * ``message``: one line for a human (exception type and text); ``error``: the
+      exception's type name; ``t`` [s]: the last good instant; ``t_failed`` [s]: the
+      time the physics reports (the limit's or Newton's time), else NaN.
+    """
+    from ..integrate.system import ConvergenceError
+    LimitReached = _limit_reached_class()
+    status = getattr(err, "status", None)
+    if (LimitReached is not None and isinstance(err, LimitReached)) or isinstance(status, str):
+        reason, status = "plausibility-limit", str(status)
+    elif isinstance(err, ConvergenceError):
+        reason, status = "physics-failure", "solver-failure"
+    elif isinstance(err, NonFiniteState):
+        reason, status = "physics-failure", "non-finite-state"
+    else:
+        reason, status = "physics-failure", "physics-error"
+    msg = getattr(err, "message", None) if isinstance(getattr(err, "message", None), str) else None
+    t_failed = getattr(err, "t", None)
+    try:
+        t_failed = float(t_failed)
+    except (TypeError, ValueError):
+        t_failed = math.nan
+    return {"reason": reason, "status": status, "error": type(err).__name__,
+            "message": _one_line(f"{type(err).__name__}: {msg or err}"), "t": float(t),
+            "t_failed": t_failed}
+
+
+class NonFiniteState(ArithmeticError):
+    """The plant's state at the end of a control period has non-finite values."""
+
+
+class PlantFailure(RuntimeError):
+    """The plant could not be advanced over a control period (see
+    :func:`describe_failure` for the fields, all also attributes: ``reason``,
+    ``status``, ``message``, ``error``, ``t`` [s], ``t_failed`` [s]). The exception
+    from the physics is chained as ``__cause__``."""
+
+    def __init__(self, failure: dict):
+        super().__init__(f"{failure['status']} after t = {failure['t']:.6g} s: "
+                         f"{failure['message']}")
+        self.failure = dict(failure)
+        for k, v in failure.items():
+            setattr(self, k, v)
+
+
 # ----------------------------------------------------------------------------- loop
 @dataclass
 class LoopResult:
@@ -215,6 +296,8 @@ class LoopResult:
     plant: str
     summary: dict = field(default_factory=dict)
     name: str = ""
+    status: str = "completed"  # or the failure's status (see describe_failure)
+    failure: dict | None = None  # describe_failure(...) when the run ended early
 
     def __getitem__(self, key):
         return self.series[key]
@@ -264,6 +347,7 @@ class ClosedLoop:
                              plant.hoist_limits, tl, rl, su.path, motion_end,
                              float(tl(0.0)[0]), float(rl(0.0)[0]))
         self._k = None
+        self.failure: dict | None = None  # describe_failure(...) once the plant failed
 
     @classmethod
     def from_scenario(cls, scenario="paper-straight", period: float = 0.1, model: str = "flexible",
@@ -291,11 +375,17 @@ class ClosedLoop:
     # ------------------------------------------------------------------ stepping
     @property
     def t(self) -> float:
+        """[s] the current instant (after a failure: the last good instant)."""
+        if self.failure is not None:
+            return self.failure["t"]
         return self.plant.t
 
     @property
     def done(self) -> bool:
-        return self._k is not None and self.t >= self.t_end - 1e-9 * self.period
+        """True once t_end is reached or the plant failed (see :attr:`failure`)."""
+        if self._k is None:
+            return False
+        return self.failure is not None or self.t >= self.t_end - 1e-9 * self.period
 
     @property
     def k(self) -> int:
@@ -323,6 +413,7 @@ class ClosedLoop:
         self.plant.reset()
         self.sensors.reset(self.period, self.seed if seed is None else seed)
         self._k = 0
+        self.failure = None
         self._cmd = {"trolley": ("speed", 0.0), "hoist": ("speed", 0.0)}
         self._truth = []
         self._meas = []
@@ -334,10 +425,20 @@ class ClosedLoop:
         return meas
 
     def step(self, command) -> Measurements:
-        """Hold ``command`` over one control period; returns the measurements at its end."""
+        """Hold ``command`` over one control period; returns the measurements at its end.
+
+        Raises :class:`PlantFailure` when the physics fails over the period (the run
+        up to the last good instant is kept; see the module docstring)."""
         if self._k is None:
             raise RuntimeError("call reset() before step()")
+        if self.failure is not None:
+            raise RuntimeError(f"the run ended at t = {self.failure['t']:.6g} s "
+                               f"({self.failure['status']}): call reset() before step()")
         cmd = normalize_command(command)
+        bad = [k for k, v in cmd.items() if not math.isfinite(v)]
+        if bad:  # the caller's error, not the physics': a clear error, the run goes on
+            raise ValueError(f"command {', '.join(f'{k} = {cmd[k]!r}' for k in bad)}: "
+                             "must be finite [m/s or m/s^2]")
         for drive in ("trolley", "hoist"):
             if f"{drive}_accel" in cmd:
                 self._cmd[drive] = ("accel", cmd[f"{drive}_accel"])
@@ -345,14 +446,27 @@ class ClosedLoop:
                 self._cmd[drive] = ("speed", cmd[f"{drive}_speed"])
         t0 = self.plant.t
         t1 = (self._k + 1) * self.period
-        for drive in ("trolley", "hoist"):
-            mode, value = self._cmd[drive]
-            d = getattr(self.plant, drive)
-            d.command(t0, t1, **({"accel": value} if mode == "accel" else {"speed": value}))
-        self._commands.append({"t": t0, **{f"{k}_{m}": v for k, (m, v) in self._cmd.items()}})
-        self.plant.advance(t1)
+        command_rec = {"t": t0, **{f"{k}_{m}": v for k, (m, v) in self._cmd.items()}}
+        try:
+            # the drives' planning is part of the plant's law over the period: a failure
+            # there (a root search at a position limit) ends the run like the physics'
+            for drive in ("trolley", "hoist"):
+                mode, value = self._cmd[drive]
+                d = getattr(self.plant, drive)
+                d.command(t0, t1, **({"accel": value} if mode == "accel" else {"speed": value}))
+            self.plant.advance(t1)
+            truth = self.plant.truth()
+            bad = [k for k, v in truth.items()
+                   if isinstance(v, (float, np.floating)) and not math.isfinite(v)]
+            if bad:
+                raise NonFiniteState(f"non-finite {', '.join(bad)} at t = {t1:.6g} s")
+        except Exception as err:  # the physics, whatever it raised: end the run, keep it
+            # the last good instant is t0 (the plant keeps its state there on a raise;
+            # a non-finite state is not recorded)
+            self.failure = dict(describe_failure(err, t0), command=command_rec)
+            raise PlantFailure(self.failure) from err
+        self._commands.append(command_rec)
         self._k += 1
-        truth = self.plant.truth()
         meas = self.sensors.measure(truth)
         self._truth.append(truth)
         self._meas.append(meas)
@@ -369,13 +483,18 @@ class ClosedLoop:
                 for (t, kind, x) in d.events]
 
     def run(self, controller, seed=None, on_period=None) -> LoopResult:
-        """Reset, then run ``controller(t, measurements) -> command`` to t_end."""
+        """Reset, then run ``controller(t, measurements) -> command`` to t_end, or until
+        the physics fails: then the result holds the series up to the last good instant
+        and ``status`` / ``failure`` say what happened (never raises for the physics)."""
         if hasattr(controller, "reset"):
             controller.reset(self.info)
         meas = self.reset(seed)
         while not self.done:
             cmd = controller(self.t, meas)
-            meas = self.step(cmd)
+            try:
+                meas = self.step(cmd)
+            except PlantFailure:
+                break  # recorded in self.failure; the result is marked with it
             if on_period is not None:
                 on_period(self, meas)
         name = (getattr(controller, "name", None) or getattr(controller, "__name__", None)
@@ -389,6 +508,8 @@ class ClosedLoop:
         for k in self._meas[0]:
             series[f"meas_{k}"] = np.array([m[k] for m in self._meas])
         res = LoopResult(series, list(self._commands), self.limit_events, self.info,
-                         self.plant.kind, name=name)
+                         self.plant.kind, name=name,
+                         status="completed" if self.failure is None else self.failure["status"],
+                         failure=None if self.failure is None else dict(self.failure))
         res.summary = summarize(res, self.plant)
         return res

@@ -22,7 +22,12 @@ All from the time series at the control instants (``LoopResult.series``):
 * ``peak_tip_deflection`` [m]: max |vertical jib-tip displacement| (0 on a rigid track);
   ``peak_stress`` [Pa]: von Mises peak at the state of peak tip deflection and at the
   end (NaN on a rigid track);
-* ``limit_events``: the drives' limit interventions.
+* ``limit_events``: the drives' limit interventions;
+* ``status``: ``"completed"`` or, when the physics failed (``LoopResult.failure``), its
+  status (``"solver-failure"``, ``"rope-overloaded"``, ...), with ``message`` and
+  ``t_failed`` [s]; the metrics then cover the run up to the last good instant;
+* ``notes``: {metric: why it is NaN} for every NaN metric (e.g. ``residual_sway_deg``
+  when the run ends before the motion does: there is no residual window).
 """
 
 from __future__ import annotations
@@ -107,7 +112,39 @@ def summarize(res, plant=None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG) -
         out.update(plant.peak_stress())
         out.update(plant.extras())
     out["limit_events"] = [{"t": float(a), "event": b, "value": float(c)} for a, b, c in res.events]
+    failure = getattr(res, "failure", None)
+    out["status"] = getattr(res, "status", "completed")
+    out["message"] = failure["message"] if failure else ""
+    out["t_failed"] = failure["t"] if failure else math.nan
+    out["notes"] = nan_notes(out, info.motion_end, failure)
     return out
+
+
+def nan_notes(summary: dict, motion_end: float, failure: dict | None = None) -> dict:
+    """{metric: one line saying why it is NaN} for the NaN metrics of a summary."""
+    t_end = summary["t_end"]
+    early = (f"the run failed at t = {t_end:.4g} s ({failure['status']})" if failure
+             else f"the run ends at t_end = {t_end:.4g} s")
+    notes = {}
+
+    def nan(k):
+        v = summary.get(k)
+        return isinstance(v, float) and math.isnan(v)
+
+    if nan("residual_sway_deg"):
+        me = f"{motion_end:.4g} s" if math.isfinite(motion_end) else "?"
+        notes["residual_sway_deg"] = (f"n/a: {early}, before the motion ends ({me}): no "
+                                      "residual window; give t_end past the motion end + a "
+                                      "settle window (cranedyn compare --t-end auto)")
+    if nan("settling_after_stop"):
+        notes["settling_after_stop"] = (f"n/a: the drives still move at the last instant, "
+                                        f"t = {t_end:.4g} s (no stop instant)")
+    for k in ("peak_stress", "final_stress"):
+        if nan(k):
+            notes[k] = ("n/a: no structure stresses (rigid track or rigid plant)"
+                        if summary.get("peak_tip_deflection", 0.0) == 0.0 or
+                        summary.get("plant") == "rigid" else "n/a: stress output disabled")
+    return notes
 
 
 def compare_summaries(a: dict, b: dict, keys=METRIC_KEYS) -> dict:

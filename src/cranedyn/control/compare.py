@@ -115,7 +115,10 @@ def _write_tables(out, rows, diffs):
         v = r.get(k, math.nan)
         if isinstance(v, (int, float, np.floating)) and not math.isfinite(float(v)):
             why = (r.get("notes") or {}).get(k)
-            return "n/a " + ref(f"{k}: {why}") if why else "n/a"
+            if not why:
+                return "n/a"
+            why = why[len("n/a: "):] if why.startswith("n/a: ") else why
+            return "n/a " + ref(f"{TABLE_TITLES.get(k, k)}: {why}")
         return _fmt(v)
 
     def status(r):

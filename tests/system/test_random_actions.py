@@ -49,3 +49,33 @@ def test_random_actions_stay_physical(seed):
     assert trunc and plant.t == pytest.approx(45.0)
     assert peak_eps < breaking
     assert peak_T < sec.EA * breaking
+
+
+def test_flexible_seed1_slack_step_is_not_a_spurious_root():
+    """Flexible T8063 (Ls = 1 m), seed 1: the rope goes slack at t = 19.1 s. Without the
+    step energy check (``CraneModel.step_energy_check``) a step that fails at 0.05 s is
+    halved and the two steps of 0.025 s from t = 19.15 s converge to a folded rope
+    (strain -0.85, 187 kN at the sheave) with 1.1e5 J more energy than the drives put
+    in (28 J); the run then raised ConvergenceError at t = 19.32 s. With the check that
+    step is rejected and halved again, and the episode passes the slack phase. Bounds:
+    over t <= 20.4 s the rope stays within its breaking strain (2 %) and nowhere
+    folds (strain > -0.5: a 1 m element is at most half its length; the folded state
+    had -0.85); the measured minimum is -3e-3 (docs/crane.md)."""
+    env = gymnasium.make("cranedyn/TowerCrane-v0", period=0.2, t_end=20.4)
+    env.reset(seed=1)
+    env.action_space.seed(1)
+    plant = env.unwrapped.loop.plant
+    breaking = plant.setup.scenario.rope.breaking_strain
+    eps_min, eps_max = math.inf, -math.inf
+    while True:
+        _, _, term, trunc, _ = env.step(env.action_space.sample())  # raises on failure
+        m, s = plant.model, plant.state
+        rope = m.rope
+        eps = axial_strain(gather(m.split(s.q)[1], rope.n_elements), rope.material_state(s.t)[3],
+                           np.array([0.0, 0.5, 1.0]))
+        eps_min, eps_max = min(eps_min, eps.min()), max(eps_max, eps.max())
+        if term or trunc:
+            break
+    assert plant.t == pytest.approx(20.4)
+    assert eps_max < breaking
+    assert eps_min > -0.5

@@ -293,6 +293,9 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     """Integrate from state.t to t_end [s] with fixed step h [s] (the last step is
     shortened if t_end is not a whole number of steps away).
 
+    A system with ``step_energy_check(state0, state1) -> (excess, bound)`` [J] has every
+    converged step checked: a step whose energy grows beyond the external work by more
+    than ``bound`` is treated as a Newton failure.
     On a Newton failure the step is retried as two half steps, recursively, up to
     ``max_halvings`` times; then ConvergenceError is raised carrying ``last_state``.
     on_output(system, state) is called at the start and every ``output_every`` steps.
@@ -327,6 +330,16 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     def advance(s, dt, depth):
         try:
             s1, its, jacobians = _step(system, s, dt, scheme, options, solve, cache)
+            # a converged step can still be a spurious root of the step equations (a
+            # slack rope: docs/crane.md, "Random actions: root cause"); a system that
+            # can check its energy balance rejects it, and the step is halved
+            check = getattr(system, "step_energy_check", None)
+            if check is not None:
+                excess, bound = check(s, s1)
+                if not excess <= bound:
+                    raise ConvergenceError(
+                        f"step to t = {s1.t:.6g} s rejected: energy grows {excess:.3e} J beyond "
+                        f"the drives' work (bound {bound:.3e} J)", t=s1.t, residual=float("nan"))
             stats.newton_iterations += its
             stats.jacobians += jacobians
             stats.iterations_per_step.append(its)

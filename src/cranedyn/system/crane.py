@@ -337,6 +337,40 @@ class CraneModel:
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
+    def step_energy_check(self, s0, s1) -> tuple[float, float]:
+        """(excess, bound) [J] of a time step from state s0 to s1 (``dynamics.simulate``).
+
+        excess = E(s1) - E(s0) - W, with W the drives' net work over the step by the
+        trapezoidal rule of ``drive_power`` (as ``simulation.WorkMeter``). A physical step
+        of generalized-alpha dissipates (excess <= 0) up to the metering error of W;
+        bound = ENERGY_CHECK_TOL times the energy in motion and rope strain (both
+        states, gravity excluded: its level is arbitrary) plus |W|, plus 1 J. A
+        converged step beyond it is a spurious root of the step equations: measured on
+        the flexible random-action episode, seed 1, t = 19.15 -> 19.20 s, slack rope:
+        two steps of 0.025 s converge to a folded rope (strain -0.85) with +1.1e5 J
+        against 28 J of drive work, while 1, 4, 8, 16 or 64 steps over the same 0.05 s
+        give |excess| <= 1.5 J (docs/crane.md, "Random actions: root cause").
+        """
+        e0 = self.energies(s0.t, s0.q, s0.v)
+        e1 = self.energies(s1.t, s1.q, s1.v)
+        p0 = self.drive_power(s0.t, s0.q, s0.v, s0.lam, s0.qdd)
+        p1 = self.drive_power(s1.t, s1.q, s1.v, s1.lam, s1.qdd)
+        h = s1.t - s0.t
+        W = 0.5 * h * sum(p0[k] + p1[k] for k in ("trolley", "hoist")) \
+            - 0.5 * h * (p0["structure_damping"] + p1["structure_damping"])
+        moving = sum(e[k] for e in (e0, e1) for k in ("rope_kinetic", "structure_kinetic",
+                                                         "trolley_kinetic", "rope_strain"))
+        return e1["total"] - e0["total"] - W, ENERGY_CHECK_TOL * (moving + abs(W)) + 1.0
+
+
+# relative tolerance of CraneModel.step_energy_check. Measured on the 8 flexible
+# random-action episodes (7434 checked steps): the spurious roots are 1e5-4e5 J against
+# bounds of 1e3-4e3 J (~100x), so the check separates them with a wide margin; in
+# slack phases some steps also gain 10-100 J, near the bound, at every step size down to
+# 0.05/64 s (the stiff slack-taut switching of docs/crane.md): the check does not cure
+# those, it only ends such a run with a clear error instead of a diverged one.
+ENERGY_CHECK_TOL = 1e-2
+
 
 @njit(cache=True)
 def _saddle_residual_fused(rope, Mm, pm, k, c, fg, X0, J, qdd, q, v, lam, bp, R, K, C):

@@ -33,6 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .structure import cli as structure_cli
 
     run_cli.add_parser(sub)
+    run_cli.add_recover_parser(sub)
     cable_cli.add_parser(sub)
     scenario_cli.add_parser(sub)
     structure_cli.add_parser(sub)

@@ -13,7 +13,14 @@ def add_parser(sub) -> None:
         help="run a crane scenario (default: the built-in paper-straight T8063 case)",
         description="Run a scenario file or a built-in scenario and write results.nc, "
         "timeseries.csv, summary.json and scenario.toml into --out, then the figures into "
-        "--out/figures (as `cranedyn plot` does) unless --no-plots.\n\n"
+        "--out/figures (as `cranedyn plot` does) unless --no-plots. An earlier run's outputs in "
+        "--out are replaced; a folder another run is writing is refused.\n\n"
+        "exit status: 0 completed, 1 solver failure, 2 refused before the run (bad input, "
+        "folder not writable, not enough free space, folder locked), 3 a plausibility limit "
+        "reached (rope/structure overloaded, hook on the ground/at the sheave), 4 the "
+        "results could not be written (disk full), 128+N interrupted by signal N (130 "
+        "Ctrl-C, 143 SIGTERM, 129 SIGHUP); every ending but 2 writes the results so far "
+        "and a summary.json saying how (docs/outputs.md).\n\n"
         "examples:\n  cranedyn run                          # paper-straight, into results/\n"
         "  cranedyn run paper-curve --out curve\n  cranedyn run my_case.toml --out my_case",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -45,8 +52,7 @@ def load(name_or_path: str):
 
 
 def _run(args) -> int:
-    from .io.folders import make_output_folder
-    from .runner import StartError, run_scenario
+    from .runner import RunRefused, StartError, describe, run_scenario
     from .scenario import ScenarioError
 
     try:
@@ -58,11 +64,6 @@ def _run(args) -> int:
     if not (0 < t_stop <= scenario.scenario.t_end):
         print(f"cranedyn run: error: --t-end = {args.t_end}: must be in (0, "
               f"{scenario.scenario.t_end}] s (the scenario's t_end)", file=sys.stderr)
-        return 2
-    try:
-        make_output_folder(args.out)
-    except ValueError as err:
-        print(f"cranedyn run: error: {err}", file=sys.stderr)
         return 2
     bar = None
     if not args.quiet:
@@ -77,34 +78,43 @@ def _run(args) -> int:
                                 refresh=False)
             bar.update(p.t - bar.n)  # redraws at most every bar.mininterval
 
+    def warn(msg):
+        print(f"cranedyn run: warning: {msg}", file=sys.stderr)
+
     try:
         outcome = run_scenario(scenario, args.out, progress if bar else None,
-                               use_cache=not args.no_cache, t_stop=t_stop)
+                               use_cache=not args.no_cache, t_stop=t_stop, warn=warn)
+    except RunRefused as err:
+        if bar:
+            bar.close()
+        print(f"cranedyn run: error: {err}", file=sys.stderr)
+        return 2
     except StartError as err:
         if bar:
             bar.close()
         print(f"cranedyn run: error: {err}", file=sys.stderr)
         return 1
-    if bar:
-        bar.close()
+    finally:
+        if bar:
+            bar.close()
     s = outcome.summary
-    print(f"cranedyn run {scenario.scenario.name}: {outcome.status}"
-          + (f" ({outcome.message})" if outcome.message else ""))
-    print(f"  payload path RMSE     {s['rmse_m']:.4f} m   (paper: 0.4255 m straight, 0.4765 m curve)")
-    print(f"  peak jib-tip dz       {s['peak_jib_tip_dz_m']:.4f} m")
-    print(f"  peak von Mises        {s['peak_von_mises_Pa'] / 1e6:.1f} MPa (allowable "
-          f"{s['allowable_stress_Pa'] / 1e6:.0f} MPa = 345/1.5)")
-    print(f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "
-          f"{s['real_time_factor']:.2f}, remeshes {s['remeshes']}")
-    print(f"  results in            {pathlib.Path(args.out).resolve()}")
-    if "paraview" in outcome.files:
-        print(f"  ParaView series       {outcome.files['paraview'].resolve()}")
+    print("\n".join(describe(outcome, scenario, args.out)))
     if outcome.status != "completed":
-        print(f"cranedyn run: the results up to t = {s['t_end_reached_s']:.3f} s are written and "
-              f"readable; the run did not finish ({outcome.status})", file=sys.stderr)
-    if not args.no_plots:
+        lost = s.get("files_not_written") or {}
+        if lost:
+            for name, why in lost.items():
+                print(f"cranedyn run: {name} not written: {why}", file=sys.stderr)
+        what = ("the results up to t = " + f"{s.get('t_end_reached_s') or 0.0:.3f} s are written and readable"
+                if "results.nc" not in lost else "the results could not be completed")
+        print(f"cranedyn run: {what}; the run did not finish ({outcome.status}, exit status "
+              f"{outcome.exit_code}; docs/outputs.md)", file=sys.stderr)
+    if args.no_plots:
+        pass
+    elif outcome.signal is not None or outcome.status in ("out-of-disk", "write-failure"):
+        print(f"  figures               skipped (run `cranedyn plot {args.out}`)")
+    else:
         _plots(args)
-    return {"completed": 0, "interrupted": 130}.get(outcome.status, 1)
+    return outcome.exit_code
 
 
 def _plots(args) -> None:
@@ -118,3 +128,36 @@ def _plots(args) -> None:
         return
     if paths:
         print(f"  figures in            {paths[0].parent.resolve()} ({len(paths)} files)")
+
+
+def add_recover_parser(sub) -> None:
+    """``cranedyn recover DIR``: the results folder of a run that was killed."""
+    p = sub.add_parser(
+        "recover",
+        help="turn a killed run's results.nc.part into a results folder (status 'killed')",
+        description="A run killed outright (SIGKILL, out of memory, a crash) leaves "
+        "DIR/results.nc.part (its outputs up to the last flush), scenario.toml and a "
+        "summary.json that still says 'running'. `recover` writes results.nc, "
+        "timeseries.csv and a summary.json whose status is 'killed' from it (a folder "
+        "that a live run still holds is refused).\n\n"
+        "exit status: 0 recovered, 1 results.nc.part unreadable, 2 nothing to recover "
+        "(no such folder, no results.nc.part, the run finished, or it is still running).\n\n"
+        "examples:\n  cranedyn recover results\n"
+        "  cranedyn recover my_case && cranedyn plot my_case",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("folder", help="the output folder of the killed run")
+    p.set_defaults(func=_recover)
+
+
+def _recover(args) -> int:
+    from .io.recover import RecoverError, recover
+
+    try:
+        s = recover(args.folder)
+    except RecoverError as err:
+        print(f"cranedyn recover: error: {err}", file=sys.stderr)
+        return err.exit
+    print(f"cranedyn recover {args.folder}: killed run recovered up to t = {s['t_end_reached_s']:.3f} s "
+          f"({s['comparison_points']} outputs): results.nc, timeseries.csv, summary.json")
+    return 0

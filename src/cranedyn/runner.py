@@ -1,26 +1,59 @@
 """Scenario in, results out: the application layer between the CLI and the physics.
 
-``run_scenario`` builds the crane from a validated scenario, starts from static
-equilibrium, integrates with remeshing, records the outputs, and writes results.nc,
-timeseries.csv, summary.json and scenario.toml. Whatever happens (a solver failure,
-Ctrl-C), the outputs recorded so far are written, valid and readable, and the summary
-says how the run ended.
+``run_scenario`` checks the output folder (writable, free space, not locked by another
+run), builds the crane from a validated scenario, starts from static equilibrium,
+integrates with remeshing, records the outputs, and writes results.nc, timeseries.csv,
+summary.json and scenario.toml. Every way a run can end leaves valid, readable results
+and a summary whose ``status`` says how (docs/outputs.md):
+
+    completed | solver-failure | interrupted | out-of-disk | write-failure |
+    structure-overloaded | rope-overloaded | hook-on-ground | hook-at-sheave
+
+(and "killed", written by ``cranedyn recover`` for a run that could not say it itself).
+SIGINT, SIGTERM and SIGHUP are caught by handlers that only set a flag; the time loop
+looks at it between steps (``system.simulation.run``'s ``should_stop``), so nothing is
+ever raised inside compiled code, and the run ends "interrupted" with its results.
 """
 
 from __future__ import annotations
 
+import datetime
+import errno
 import math
+import os
 import pathlib
+import signal
+import socket
+import sys
+import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
-from .io.crane_results import Recorder, write_results
+from .io.crane_results import (
+    SUMMARY_RESERVE,
+    Recorder,
+    estimate_bytes,
+    reserve_summary,
+    scenario_file_text,
+    write_csv,
+    write_summary,
+)
+from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
+from .io.lock import FolderLocked, RunLock
 from .scenario import Scenario, scenario_to_toml
 from .scenario.build import build
 from .system.crane import CraneModel
-from .system.simulation import run, static_start
+from .system.limits import STATUSES as LIMIT_STATUSES
+from .system.limits import LimitReached
+from .system.simulation import RunStopped, run, static_start
+
+# exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
+EXIT_CODES = {"completed": 0, "solver-failure": 1, "out-of-disk": 4, "write-failure": 4,
+              **{s: 3 for s in LIMIT_STATUSES}}
+REFUSED_EXIT = 2  # the run was refused before it started (bad input, folder, lock, space)
+STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
 
 
 @dataclass(frozen=True)
@@ -40,16 +73,84 @@ class Progress:
         return self.t / self.wall if self.wall > 0 else math.inf
 
 
+class RunRefused(ValueError):
+    """The run was refused before anything ran: the output folder cannot be written,
+    has too little free space, or another run is writing it (exit status 2)."""
+
+
 class StartError(RuntimeError):
-    """The run could not start: no static equilibrium at t = 0 (nothing to write)."""
+    """The run could not start: no static equilibrium at t = 0. The folder holds the
+    (empty) results and a summary saying so; ``outcome`` is the RunOutcome."""
+
+    outcome = None
 
 
 @dataclass
 class RunOutcome:
-    status: str  # "completed", "solver-failure" or "interrupted"
+    status: str  # see the module docstring
     summary: dict
     files: dict
     message: str = ""
+    exit_code: int = 0  # of `cranedyn run` (EXIT_CODES; 128 + signal when interrupted)
+    signal: int | None = None  # the signal that interrupted the run
+    warnings: list = field(default_factory=list)  # lines for a human (also in the summary)
+
+
+class StopSignals:
+    """SIGINT, SIGTERM, SIGHUP handlers that only record the first signal (a context
+    manager; the previous handlers come back on exit). Calling the object is the
+    time loop's ``should_stop``: the signal's name once one has arrived, else None.
+    Outside the main thread (where Python cannot install handlers) it does nothing."""
+
+    def __init__(self, signals=STOP_SIGNALS):
+        self.signals = tuple(signals)
+        self.received = None  # the first signal number received
+        self._previous = {}
+
+    def _handler(self, signum, frame):  # only sets the flag: never raises
+        if self.received is None:
+            self.received = signum
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for s in self.signals:
+                try:
+                    self._previous[s] = signal.signal(s, self._handler)
+                except (ValueError, OSError):
+                    pass
+        return self
+
+    def __exit__(self, *exc):
+        for s, h in self._previous.items():
+            signal.signal(s, h if h is not None else signal.SIG_DFL)
+        self._previous.clear()
+        return False
+
+    @property
+    def name(self) -> str | None:
+        return signal.Signals(self.received).name if self.received is not None else None
+
+    def __call__(self):
+        return self.name
+
+
+class _WriteFailed(Exception):
+    """The recorder could not write (wraps the OSError or h5py error)."""
+
+    def __init__(self, err: BaseException):
+        super().__init__(str(err))
+        self.err = err
+
+
+def _write_status(err: BaseException) -> str:
+    """"out-of-disk" for a full disk or quota, else "write-failure"."""
+    e = err
+    while e is not None:
+        if getattr(e, "errno", None) in (errno.ENOSPC, errno.EDQUOT) or "No space left" in str(e) \
+                or "errno = 28" in str(e):
+            return "out-of-disk"
+        e = e.__cause__ or e.__context__
+    return "write-failure"
 
 
 def _motion_end(setup) -> float:
@@ -58,49 +159,184 @@ def _motion_end(setup) -> float:
     return max(finite) if finite else setup.scenario.scenario.t_end
 
 
+def _needed_bytes(setup, t_end: float, every: int, dt: float) -> float:
+    """What the run will write [B], with room to spare (x1.25, + 1 MiB, + the summary)."""
+    n_rows = int(math.floor(t_end / (every * dt) + 1e-9)) + 2
+    import numpy as np
+
+    ts = np.linspace(0.0, t_end, 201)
+    L_max = max(float(setup.parts.rope_length(float(t))[0]) for t in ts)
+    rule = setup.parts.rule
+    n_nodes = int(math.ceil(L_max / (rule.merge * rule.Ls))) + 2
+    return 1.25 * estimate_bytes(n_rows, n_nodes, int(setup.parts.structure.n)) + 2**20 + SUMMARY_RESERVE
+
+
+def _is_paper_builtin(scenario) -> str | None:
+    """The built-in's name if ``scenario`` is one of the paper's built-ins unchanged."""
+    from .scenario import builtin_names, builtin_scenario
+
+    name = scenario.scenario.name
+    if name in builtin_names():
+        try:
+            return name if builtin_scenario(name) == scenario else None
+        except Exception:  # noqa: BLE001 - only a printout depends on it
+            return None
+    return None
+
+
+def _stderr_warning(msg: str) -> None:
+    print(f"cranedyn: warning: {msg}", file=sys.stderr)
+
+
 def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = True,
-                 t_stop: float | None = None) -> RunOutcome:
-    """Run a scenario to its end time (or t_stop [s], earlier); progress(Progress) is
-    called at every output. StartError if there is no static equilibrium to start from;
-    any later failure or Ctrl-C ends the run with the results so far written."""
+                 t_stop: float | None = None, should_stop=None, handle_signals: bool = True,
+                 warn=None, option: str = "--out") -> RunOutcome:
+    """Run a scenario to its end time (or t_stop [s], earlier) into out_dir.
+
+    progress(Progress) is called at every output. should_stop: an extra zero-argument
+    callable asked between steps (a truthy reason stops the run, "interrupted").
+    handle_signals: catch SIGINT/SIGTERM/SIGHUP for the duration (main thread only) and
+    end the run "interrupted" with its results (``outcome.signal``; from Python, check
+    ``outcome.status``: no KeyboardInterrupt is raised). warn(str) receives warnings
+    (default: printed to stderr).
+
+    RunRefused (nothing was run, nothing in the folder touched) if the folder cannot be
+    made or written, lacks free space for the estimated outputs, or another run holds
+    its lock. StartError if there is no static equilibrium (the folder says so). Any
+    other ending returns a RunOutcome with the results written.
+    """
+    warn = warn or _stderr_warning
+    out = pathlib.Path(out_dir)
+    try:
+        make_output_folder(out, option)
+        check_writable(out, option)
+    except ValueError as err:
+        raise RunRefused(str(err)) from None
+    lock = RunLock(out)
+    try:
+        lock.acquire()
+    except FolderLocked as err:
+        raise RunRefused(f"{option} = {str(out)!r}: {err.reason}") from None
+    except OSError as err:
+        raise RunRefused(f"{option} = {str(out)!r}: cannot make the run lock ({err.strerror or err})") from None
+    notes = []
+    if lock.stale:
+        notes.append(lock.stale_message())
+        warn(notes[-1])
+    signals = StopSignals() if handle_signals else StopSignals(())
+    try:
+        with signals:
+            def stop():
+                return signals() or (should_stop() if should_stop is not None else None)
+            return _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes,
+                               option)
+    finally:
+        lock.release()
+
+
+def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes, option):
     t_setup = time.perf_counter()
     setup = build(scenario, use_cache=use_cache)
-    model = CraneModel(setup.parts, setup.mesh)
-    try:
-        state0 = static_start(model, 0.0, options=setup.options)
-    except ConvergenceError as err:
-        raise StartError(f"no static equilibrium to start from: {err}; allowed: raise "
-                         f"solver.max_iter (now {scenario.solver.max_iter}) or relax "
-                         f"solver.newton_tol (now {scenario.solver.newton_tol:g})") from None
-    setup_time = time.perf_counter() - t_setup
     sv = scenario.solver
     t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
     every = max(1, int(round(scenario.output.every / sv.dt)))
-    # streamed to out_dir/results.nc.part as it goes: a hard-killed run leaves that file
-    recorder = Recorder(setup.path, out_dir=out_dir)
+    try:
+        check_free_space(out, _needed_bytes(setup, t_end, every, sv.dt), option)
+    except ValueError as err:
+        raise RunRefused(str(err)) from None
+    # the folder is this run's from here on: an earlier run's outputs go, the scenario
+    # and a "running" summary are written first (they survive a kill; the summary's
+    # room is reserved for the final one)
+    clear_run_outputs(out)
+    started = datetime.datetime.now().astimezone().isoformat(timespec="seconds")
+    toml = scenario_to_toml(scenario, inline_tables=True)
+    try:
+        (out / "scenario.toml").write_text(scenario_file_text(toml))
+        reserve_summary(out, {"status": "running", "scenario": scenario.scenario.name,
+                              "pid": os.getpid(), "host": socket.gethostname(), "started": started,
+                              "message": "the run is in progress (or was killed: `cranedyn recover DIR`)"})
+    except OSError as err:
+        clear_run_outputs(out)
+        raise RunRefused(f"{option} = {str(out)!r}: cannot write the run's first files "
+                         f"({err.strerror or err})") from None
+
+    model = CraneModel(setup.parts, setup.mesh)
+    # streamed to out/results.nc.part as it goes: a hard-killed run leaves that file
+    recorder = Recorder(setup.path, out_dir=out)
     stats, events = StepStats(), []  # filled as the run goes: valid however it ends
+    status, message, reached, error = "completed", "", [], None
+    state0 = None
+    try:
+        state0 = static_start(model, 0.0, options=setup.options)
+    except Exception as err:  # noqa: BLE001 - any failure of the static start
+        status = "solver-failure"
+        hint = ""
+        if isinstance(err, ConvergenceError):
+            hint = (f"; allowed: raise solver.max_iter (now {sv.max_iter}) or relax "
+                    f"solver.newton_tol (now {sv.newton_tol:g})")
+        message = f"no static equilibrium to start from: {err}{hint}"
+        error = {"type": type(err).__name__, "message": str(err), "phase": "static start"}
+    setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
+    bar = [progress]
 
     def on_output(m, s, work):
-        recorder(m, s, work)
-        if progress:
-            progress(Progress(s.t, t_end, stats.steps, stats.newton_iterations, m.mesh.n_elements,
-                              time.perf_counter() - t_run))
+        try:
+            recorder(m, s, work)
+        except Exception as err:  # noqa: BLE001 - a disk that refuses the rows ends the run
+            raise _WriteFailed(err) from err
+        if bar[0]:
+            try:
+                bar[0](Progress(s.t, t_end, stats.steps, stats.newton_iterations, m.mesh.n_elements,
+                                time.perf_counter() - t_run))
+            except OSError:  # a terminal that went away (SIGHUP) is no reason to stop
+                bar[0] = None
 
-    status, message = "completed", ""
-    try:
-        run(setup.parts, setup.mesh, t_end, sv.dt, setup.scheme, every, setup.options,
-                     sv.max_step_halvings, state=state0, on_output=on_output, stats=stats,
-                     events=events)
-    except ConvergenceError as err:
-        status, message = "solver-failure", str(err)
-    except KeyboardInterrupt:
-        status, message = "interrupted", "interrupted by the user (Ctrl-C)"
+    sig = None
+    if state0 is not None:
+        try:
+            run(setup.parts, setup.mesh, t_end, sv.dt, setup.scheme, every, setup.options,
+                sv.max_step_halvings, state=state0, on_output=on_output, stats=stats,
+                events=events, limits=setup.limits, should_stop=stop)
+        except LimitReached as err:
+            status, message, reached = err.status, err.message, err.reached
+        except RunStopped as err:
+            status, sig = "interrupted", signals.received
+            message = f"interrupted by {err.reason}" + (" (Ctrl-C)" if err.reason == "SIGINT" else "")
+        except _WriteFailed as err:
+            status, message = _write_status(err.err), f"cannot write the results: {err.err}"
+            error = {"type": type(err.err).__name__, "message": str(err.err), "phase": "recording"}
+        except ConvergenceError as err:
+            status, message = "solver-failure", str(err)
+            error = {"type": type(err).__name__, "message": str(err), "phase": "time loop"}
+        except KeyboardInterrupt:  # no handlers (not the main thread)
+            status, message, sig = "interrupted", "interrupted by the user (Ctrl-C)", signal.SIGINT
+        except Exception as err:  # noqa: BLE001 - any failure of the physics ends the run cleanly
+            status = "solver-failure"
+            message = f"{type(err).__name__}: {err}"
+            error = {"type": type(err).__name__, "message": str(err), "phase": "time loop"}
     wall = time.perf_counter() - t_run
-    t_reached = recorder.rows[-1]["time"] if recorder.rows else 0.0
+
+    # ------------------------------------------------------------- writing
+    write_failed = status in ("out-of-disk", "write-failure")
+    if not write_failed:
+        try:
+            recorder.flush()
+        except Exception as err:  # noqa: BLE001
+            status, message = _write_status(err), f"cannot write the results: {err}"
+            error = {"type": type(err).__name__, "message": str(err), "phase": "writing"}
+            write_failed, reached = True, []
+    rows_lost = recorder.abort() if write_failed else 0
+
+    structure = setup.parts.structure
+    fy = setup.limits.yield_stress
+    allowable = (fy if fy is not None else 345e6) / 1.5
     extra = {
         "status": status,
         "message": message,
+        "exit_code": EXIT_CODES.get(status, 128 + int(sig) if sig is not None else 1),
+        "signal": signal.Signals(sig).name if sig is not None else None,
+        "error": error,
         "scenario": scenario.scenario.name,
         "cranedyn_steps": stats.steps,
         "newton_iterations": stats.newton_iterations,
@@ -110,19 +346,104 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
         "max_remesh_energy_jump_J": max((abs(e.energy_jump) for e in events), default=0.0),
         "wall_time_s": wall,
         "setup_time_s": setup_time,
-        "real_time_factor": t_reached / wall if wall > 0 else math.inf,
         "dt_s": sv.dt,
-        "structure_modes": int(setup.parts.structure.n),
+        "structure_modes": int(structure.n),
         "track_height_m": setup.track_height,
-        "allowable_stress_Pa": 345e6 / 1.5,
+        "allowable_stress_Pa": allowable,
+        "limits": setup.limits.as_dict(),
+        "limits_reached": [r.as_dict() for r in reached],
+        "warnings": [],
+        "rows_lost": rows_lost,
+        "started": started,
+        "pid": os.getpid(),
     }
-    summary = recorder.summary(_motion_end(setup), extra)
-    files = write_results(pathlib.Path(out_dir), recorder, summary, scenario_to_toml(scenario, inline_tables=True),
-                          attrs={"scenario": scenario.scenario.name, "status": status})
-    if scenario.output.paraview and recorder.rows:
+    if status == "interrupted" and extra["exit_code"] == 1:
+        extra["exit_code"] = 130
+    try:
+        summary = recorder.summary(_motion_end(setup), extra, allowable_stress=allowable if structure.n else None)
+    except Exception as err:  # noqa: BLE001 - an unreadable file after a failed write
+        summary = {"t_end_reached_s": 0.0, "comparison_points": 0, **extra,
+                   "message": f"{message}; the recorded outputs could not be read back ({err})"}
+    t_reached = summary.get("t_end_reached_s") or 0.0
+    summary["real_time_factor"] = t_reached / wall if wall > 0 else math.inf
+    first_over = summary.pop("first_above_allowable_s", None)
+    if first_over is not None and status not in ("structure-overloaded",):
+        summary["warnings"].append({
+            "kind": "stress-above-allowable", "t_s": first_over,
+            "message": f"a member stress exceeds the allowable {allowable / 1e6:.0f} MPa (fy / 1.5) "
+                       f"from t = {first_over:.3f} s (peak {summary['peak_von_mises_Pa'] / 1e6:.1f} MPa, "
+                       f"below yield): the run went on"})
+    summary["warnings"] += [{"kind": "stale-lock", "message": n} for n in notes]
+
+    files, not_written = {}, {}
+    try:
+        files["csv"] = write_csv(out, recorder)
+    except Exception as err:  # noqa: BLE001
+        not_written["timeseries.csv"] = str(err)
+    nc = out / "results.nc"
+    if write_failed and not recorder.file_readable():
+        not_written["results.nc"] = (f"{recorder.file.name} could not be completed and is not "
+                                     f"readable after the failed write")
+    else:
+        try:
+            recorder._store.finish(nc, {"software": "cranedyn", "scenario": scenario.scenario.name,
+                                        "status": status}, update_closed=not write_failed)
+            files["netcdf"] = nc
+        except Exception as err:  # noqa: BLE001
+            not_written["results.nc"] = str(err)
+    files["scenario"] = out / "scenario.toml"
+    if not_written:
+        summary["files_not_written"] = not_written
+    try:
+        files["summary"] = write_summary(out, summary)
+    except Exception as err:  # noqa: BLE001
+        not_written["summary.json"] = str(err)
+        warn(f"summary.json could not be written ({err})")
+    if scenario.output.paraview and not write_failed and "netcdf" in files and summary.get("comparison_points"):
         from .io.vtk import export_vtk
 
         o = scenario.output
-        every = 1 if o.paraview_every is None else max(1, int(round(o.paraview_every / o.every)))
-        files["paraview"] = export_vtk(out_dir, every=every)
-    return RunOutcome(status, summary, files, message)
+        pv_every = 1 if o.paraview_every is None else max(1, int(round(o.paraview_every / o.every)))
+        try:
+            files["paraview"] = export_vtk(out, every=pv_every)
+        except OSError as err:
+            warn(f"no ParaView series ({err}); the results are unaffected")
+    lines = [w["message"] for w in summary["warnings"] if w["kind"] != "stale-lock"]
+    outcome = RunOutcome(status, summary, files, message, summary["exit_code"], sig, lines)
+    if state0 is None:
+        e = StartError(message)
+        e.outcome = outcome
+        raise e
+    return outcome
+
+
+def describe(outcome: RunOutcome, scenario, out_dir) -> list:
+    """The summary printout of a run (lines), as `cranedyn run` prints it."""
+    s = outcome.summary
+
+    def num(key, scale=1.0, fmt=".4f"):
+        v = s.get(key)
+        return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v / scale:{fmt}}"
+
+    lines = [f"cranedyn run {scenario.scenario.name}: {outcome.status}"
+             + (f" ({outcome.message})" if outcome.message else "")]
+    paper = {"paper-straight": "0.4255", "paper-curve": "0.4765"}.get(_is_paper_builtin(scenario) or "")
+    lines.append(f"  payload path RMSE     {num('rmse_m')} m"
+                 + (f"   (paper's Fig. 7: {paper} m over the full {scenario.scenario.t_end:g} s)"
+                    if paper else ""))
+    if s.get("structure_modes"):
+        lines.append(f"  peak jib-tip dz       {num('peak_jib_tip_dz_m')} m")
+        lines.append(f"  peak von Mises        {num('peak_von_mises_Pa', 1e6, '.1f')} MPa (allowable "
+                     f"{s['allowable_stress_Pa'] / 1e6:.0f} MPa = fy/1.5)")
+    else:
+        lines.append("  structure             no structure (rigid track)")
+    for r in s.get("limits_reached", []):
+        lines.append(f"  limit reached         {r['message']}")
+    for w in outcome.warnings:
+        lines.append(f"  warning               {w}")
+    lines.append(f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "
+                 f"{num('real_time_factor', fmt='.2f')}, remeshes {s['remeshes']}")
+    lines.append(f"  results in            {pathlib.Path(out_dir).resolve()}")
+    if "paraview" in outcome.files:
+        lines.append(f"  ParaView series       {outcome.files['paraview'].resolve()}")
+    return lines

@@ -10,14 +10,19 @@ recorder is given one (``Recorder(path, out_dir=...)``), otherwise in a private
 temporary folder; ``write_results`` appends the last rows, sets the run's attributes
 and moves it to ``results.nc``. So the outputs of a run that fails or is interrupted
 (Ctrl-C) are always written, valid and readable, and a run killed outright leaves a
-readable ``results.nc.part`` up to its last flush. ``summary`` and the CSV are computed
-from the file in chunks, never from all rows in memory.
+readable ``results.nc.part`` up to its last flush (every ``flush_every`` rows or
+``flush_seconds`` of wall time, whichever comes first; ``cranedyn recover`` turns it
+into a results folder). ``summary`` and the CSV are computed from the file in chunks,
+never from all rows in memory. A write that fails mid-run (a full disk) is handled by
+``Recorder.abort``: the file is closed at its last complete append, so it stays
+readable. summary.json is strict JSON: NaN and infinities are written as null.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
 import shutil
 import tempfile
@@ -123,8 +128,10 @@ class StressMap:
         """Peak von Mises stress (e,) [Pa] of every member (``von_mises_block`` of one eta)."""
         return self.von_mises_block(np.asarray(eta, float)[None, :])[0]
 
-    def von_mises_block(self, etas: np.ndarray) -> np.ndarray:
-        """Peak von Mises stresses (k, e) [Pa] of every member for k modal states (k, n).
+    def von_mises_block(self, etas: np.ndarray, self_weight: bool = True) -> np.ndarray:
+        """Peak von Mises stresses (k, e) [Pa] of every member for k modal states (k, n)
+        (self_weight=False: without the members' own distributed weight, the stresses
+        of the modal displacements alone: ``system.limits`` bounds with them).
 
         U = Phi [eta_1 ... eta_k] is one BLAS-3 product (Phi, 6.4 MB for the T8063
         model, is read once per block instead of once per state); the rest (gathering
@@ -135,8 +142,27 @@ class StressMap:
         etas = np.asarray(etas, float)
         U = np.ascontiguousarray(self.Phi @ etas.T)  # (ndof, k): the states' columns
         out = np.empty((etas.shape[0], self.n_elements))
-        _member_von_mises(U, self.dofs, self.kT, self.f_sw, self._props, self._yI, self._zI, out)
+        f_sw = self.f_sw if self_weight else np.zeros_like(self.f_sw)
+        _member_von_mises(U, self.dofs, self.kT, f_sw, self._props, self._yI, self._zI, out)
         return out
+
+
+_STRESS_MAPS: list = []  # [(weakref to a structure, its StressMap)], the last few used
+
+
+def stress_map(structure) -> StressMap:
+    """The StressMap of ``structure``, built once and shared (the recorder and the
+    plausibility limits of a run use the same one)."""
+    for ref, sm in _STRESS_MAPS:
+        if ref() is structure:
+            return sm
+    sm = StressMap(structure)
+    try:
+        ref = weakref.ref(structure)
+    except TypeError:  # not weak-referenceable: not cached
+        return sm
+    _STRESS_MAPS[:] = [(r, m) for r, m in _STRESS_MAPS[-3:] if r() is not None] + [(ref, sm)]
+    return sm
 
 
 @njit(cache=True)
@@ -275,6 +301,36 @@ class _Store:
         f._h5file.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
         self.n = i1
 
+    def abort(self) -> None:
+        """After a failed append: cut the file back to the rows of the last complete
+        append and close it (best effort: a file system that refuses even that leaves
+        the file as it was at the last flush). Reads still work afterwards."""
+        if self.f is not None:
+            try:
+                if self.f.dimensions["time"].size != self.n:
+                    self.f.resize_dimension("time", self.n)
+            except Exception:  # noqa: BLE001 - the disk may refuse anything now
+                pass
+            try:
+                self.f.close()
+            except Exception:  # noqa: BLE001
+                pass
+            self.f = None
+        self.closed = True
+
+    def readable(self) -> bool:
+        """Whether the file on disk opens and its time axis reads (after an abort)."""
+        if not self.path.exists():
+            return self.n == 0
+        try:
+            import h5netcdf
+
+            with h5netcdf.File(self.path, "r") as f:
+                np.asarray(_h5(f.variables["time"])[: self.n])
+            return True
+        except Exception:  # noqa: BLE001 - any failure means: not readable
+            return False
+
     def read(self, names, i0: int, i1: int) -> dict:
         """Columns ``names`` of rows i0:i1 (flushed rows only)."""
         f = self._reader()
@@ -289,13 +345,22 @@ class _Store:
             self.f = h5netcdf.File(self.path, "r", rdcc_nbytes=self.CACHE_BYTES)
         return self.f
 
-    def finish(self, target: pathlib.Path, attrs: dict) -> None:
-        """Set the global attributes, close and move the file to ``target``."""
+    def finish(self, target: pathlib.Path, attrs: dict, update_closed: bool = True) -> None:
+        """Set the global attributes, close and move the file to ``target``.
+        A store closed before (``abort``, a recovered file) gets its attributes set
+        by reopening it, unless update_closed is false (after a failed write: the
+        file is only moved)."""
         if self.f is None and not self.closed:
             self._create(0)
         if self.closed:  # finished before: only move the file
             if self.f is not None:
                 self.f.close()
+                self.f = None
+            if update_closed and attrs and self.path.exists():
+                import h5netcdf
+
+                with h5netcdf.File(self.path, "a") as f:
+                    f.attrs.update(attrs)
         else:
             self.f.attrs.update(attrs)
             self.f.close()
@@ -365,10 +430,14 @@ class Recorder:
     one matrix-vector product per row; the same values).
     """
 
-    def __init__(self, path, out_dir=None, flush_every: int = 256):
+    def __init__(self, path, out_dir=None, flush_every: int = 256, flush_seconds: float = 10.0):
         self.path = path
         self.started = time.perf_counter()
         self.flush_every = int(flush_every)
+        # a slow run also flushes every flush_seconds [s] of wall time, so a run that is
+        # killed loses at most that much of its outputs
+        self.flush_seconds = float(flush_seconds)
+        self._flushed_at = self.started
         tmp = None
         if out_dir is None:
             tmp = tempfile.mkdtemp(prefix="cranedyn-run-")
@@ -388,7 +457,7 @@ class Recorder:
     def stress_map(self, structure) -> StressMap:
         """The precomputed stress map of this structure (built on first use)."""
         if self._stress_map[0] is not structure:
-            self._stress_map = (structure, StressMap(structure))
+            self._stress_map = (structure, stress_map(structure))
         return self._stress_map[1]
 
     def __call__(self, model, state, work: dict) -> None:
@@ -436,7 +505,7 @@ class Recorder:
         if self._first is None:
             self._first = row
         self._last = row
-        if len(self._buf) >= self.flush_every:
+        if len(self._buf) >= self.flush_every or time.perf_counter() - self._flushed_at >= self.flush_seconds:
             self.flush()
 
     def _resolve_stresses(self) -> None:
@@ -455,10 +524,65 @@ class Recorder:
     def flush(self) -> None:
         """Append the buffered rows to the file (and flush it to disk)."""
         self._resolve_stresses()
-        if self._buf:
+        self._flushed_at = time.perf_counter()
+        if self._buf and not self._store.closed:
             rows, peak, eta, nodes, eta_dot, node_v = zip(*self._buf)
             self._store.append(list(rows), list(peak), list(eta), list(nodes), list(eta_dot), list(node_v))
             self._buf.clear()
+
+    def abort(self) -> int:
+        """After a failed write (OSError from ``flush``): drop the rows not on disk, cut
+        the file back to its last complete append and close it. Returns the number of
+        output rows lost. The rows on disk stay readable (``rows``, ``summary``)."""
+        lost = len(self._buf)
+        self._buf.clear()
+        self._pending.clear()
+        self._store.abort()
+        n = self._store.n
+        self._last = None
+        if n and self._store.readable():
+            cols = self._store.read(["time"] + [s[0] for s in SERIES], n - 1, n)
+            self._last = {k: float(v[0]) for k, v in cols.items()}
+        else:
+            self._first = None
+        return lost
+
+    @property
+    def file(self) -> pathlib.Path:
+        """The file the rows go to (results.nc.part until ``write_results``)."""
+        return self._store.path
+
+    def file_readable(self) -> bool:
+        return self._store.readable()
+
+    @classmethod
+    def from_file(cls, file, path=None) -> "Recorder":
+        """A finished recorder over an existing results file (``results.nc.part`` of a
+        killed run): its rows are the first ``n`` whose time is finite and increasing
+        (rows beyond an interrupted append are cut off, in the file too)."""
+        import h5netcdf
+
+        rec = cls(path, out_dir=pathlib.Path(file).parent)
+        st = rec._store
+        st.path = pathlib.Path(file)
+        with h5netcdf.File(st.path, "a") as f:
+            t = np.asarray(_h5(f.variables["time"])[:], float) if "time" in f.variables else np.zeros(0)
+            ok = np.isfinite(t) & (np.abs(t) < 1e30)  # netCDF fill values are 9.97e36
+            n = int(np.argmin(ok)) if not ok.all() else t.size
+            if n > 1:
+                inc = np.diff(t[:n]) > 0
+                n = 1 + (int(np.argmin(inc)) if not inc.all() else n - 1)
+            if n != t.size:
+                f.resize_dimension("time", n)
+            st.n = n
+            st.n_modes = f.dimensions["mode"].size if "mode" in f.dimensions else 0
+            st.n_nodes = f.dimensions["rope_node"].size if "rope_node" in f.dimensions else 0
+        st.closed = True
+        if n:
+            names = ["time"] + [s[0] for s in SERIES]
+            rec._first = {k: float(v[0]) for k, v in st.read(names, 0, 1).items()}
+            rec._last = {k: float(v[0]) for k, v in st.read(names, n - 1, n).items()}
+        return rec
 
     def columns(self, names, chunk: int = 8192):
         """Yield dicts of column arrays (names from time, SERIES, peak_stress_element),
@@ -491,9 +615,13 @@ class Recorder:
         return xr.Dataset(data, coords={"time": ("time", t, {"units": "s"}), "xyz": ["x", "y", "z"]},
                           attrs={"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})})
 
-    def summary(self, motion_end: float, extra: dict | None = None) -> dict:
-        """Path-error RMS, peaks and extent of the run, computed over the file in chunks."""
+    def summary(self, motion_end: float, extra: dict | None = None,
+                allowable_stress: float | None = None) -> dict:
+        """Path-error RMS, peaks and extent of the run, computed over the file in chunks;
+        with ``allowable_stress`` [Pa] also the first output time at which the peak
+        member stress exceeds it (``first_above_allowable_s``, None if never)."""
         peaks = ("jib_tip_dz", "cab_dx", "max_von_mises", "rope_tension")
+        first_over = None
         sq = [0.0, 0.0]  # sum of squared path errors: all, during the motion
         cnt = [0, 0]
         emax = math.nan
@@ -515,6 +643,10 @@ class Recorder:
                     cand = float(v[np.nanargmax(np.abs(v))])
                     if not (abs(best[k]) >= abs(cand)):
                         best[k] = cand
+            if allowable_stress is not None and first_over is None:
+                over = np.asarray(c["max_von_mises"], float) > allowable_stress
+                if over.any():
+                    first_over = float(t[np.argmax(over)])
             t_last = float(t[-1])
         n = len(self.rows)
         out = {
@@ -530,29 +662,118 @@ class Recorder:
             "t_end_reached_s": t_last if n else 0.0,
             "comparison_points": n,
         }
+        if allowable_stress is not None:
+            out["first_above_allowable_s"] = first_over
         out.update(extra or {})
         return out
 
 
-def write_results(out: pathlib.Path, recorder: Recorder, summary: dict, scenario_toml: str,
+def strict_json(obj):
+    """``obj`` with every NaN / infinity replaced by None (JSON null) and numpy scalars
+    and arrays made plain Python, so that ``json.dumps(..., allow_nan=False)`` holds."""
+    if isinstance(obj, dict):
+        return {str(k): strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [strict_json(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return strict_json(obj.tolist())
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, pathlib.PurePath):
+        return str(obj)
+    return obj
+
+
+def dump_summary(summary: dict) -> str:
+    """summary.json's text: strict JSON (NaN -> null)."""
+    return json.dumps(strict_json(summary), indent=2, allow_nan=False)
+
+
+SUMMARY_RESERVE = 64 * 1024  # [B] summary.json's room, claimed when a run starts
+
+
+def write_summary(out, summary: dict) -> pathlib.Path:
+    """Write out/summary.json (strict JSON). The file written at the start of a run
+    (``reserve_summary``) is overwritten in place, so the final summary needs no new
+    disk space when it fits the reserve (a run that fills the disk still says how it
+    ended)."""
+    path = pathlib.Path(out) / "summary.json"
+    data = (dump_summary(summary) + "\n").encode()
+    try:
+        fd = os.open(path, os.O_WRONLY)
+    except FileNotFoundError:
+        path.write_bytes(data)
+        return path
+    try:
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view):]
+        os.ftruncate(fd, len(data))
+    finally:
+        os.close(fd)
+    return path
+
+
+def reserve_summary(out, summary: dict) -> pathlib.Path:
+    """summary.json at the start of a run (``summary``: its status "running"), padded
+    with white space (still valid JSON) to SUMMARY_RESERVE bytes: see ``write_summary``."""
+    path = pathlib.Path(out) / "summary.json"
+    text = (dump_summary(summary) + "\n").encode()
+    path.write_bytes(text + b" " * max(0, SUMMARY_RESERVE - len(text) - 1) + b"\n")
+    return path
+
+
+def scenario_file_text(scenario_toml: str) -> str:
+    return f"# cranedyn {__version__}: the exact scenario of this run\n" + scenario_toml
+
+
+def write_csv(out, recorder: Recorder) -> pathlib.Path:
+    """out/timeseries.csv from the recorder's file, in chunks (removed again if the
+    write fails part-way: no truncated CSV is left)."""
+    cols = ["time"] + [n for n, _, _ in SERIES]
+    units = ["s"] + [u for _, u, _ in SERIES]
+    csv = pathlib.Path(out) / "timeseries.csv"
+    try:
+        with csv.open("w") as f:
+            f.write(",".join(f"{c} [{u}]" for c, u in zip(cols, units)) + "\n")
+            for chunk in recorder.columns(cols):
+                table = np.column_stack([np.asarray(chunk[c], float) for c in cols])
+                f.writelines(",".join(f"{x:.9g}" for x in r) + "\n" for r in table.tolist())
+    except OSError:
+        try:
+            csv.unlink()
+        except OSError:
+            pass
+        raise
+    return csv
+
+
+def write_results(out: pathlib.Path, recorder: Recorder, summary: dict, scenario_toml: str | None,
                   attrs: dict | None = None) -> dict:
     """results.nc, timeseries.csv, summary.json and scenario.toml in ``out``; returns paths.
 
     results.nc is the recorder's file, completed and moved (so this can be called once
-    per recorder); the CSV is written from it in chunks."""
+    per recorder); the CSV is written from it in chunks. scenario_toml None: keep the
+    scenario.toml already there (written when the run started)."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    cols = ["time"] + [n for n, _, _ in SERIES]
-    units = ["s"] + [u for _, u, _ in SERIES]
-    csv = out / "timeseries.csv"
-    with csv.open("w") as f:
-        f.write(",".join(f"{c} [{u}]" for c, u in zip(cols, units)) + "\n")
-        for chunk in recorder.columns(cols):
-            table = np.column_stack([np.asarray(chunk[c], float) for c in cols])
-            f.writelines(",".join(f"{x:.9g}" for x in r) + "\n" for r in table.tolist())
+    csv = write_csv(out, recorder)
     nc = out / "results.nc"
     recorder._store.finish(nc, {"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})})
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
-    (out / "scenario.toml").write_text(f"# cranedyn {__version__}: the exact scenario of this run\n"
-                                       + scenario_toml)
+    write_summary(out, summary)
+    if scenario_toml is not None:
+        (out / "scenario.toml").write_text(scenario_file_text(scenario_toml))
     return {"netcdf": nc, "csv": csv, "summary": out / "summary.json", "scenario": out / "scenario.toml"}
+
+
+def estimate_bytes(n_rows: int, n_nodes: int, n_modes: int) -> float:
+    """Bytes [B] that results.nc and timeseries.csv of n_rows outputs take (rope node
+    fields chunked by 64 rows x 64 nodes, as ``_Store`` writes them; ~13 characters a
+    CSV number)."""
+    rows64 = 64 * math.ceil(max(n_rows, 1) / 64)
+    nodes64 = 64 * math.ceil(max(n_nodes, 1) / 64)
+    nc = 8 * rows64 * (len(SERIES) + 2 + 2 * nodes64 * 3 + 2 * n_modes)
+    csv = 13 * n_rows * (len(SERIES) + 1)
+    return float(nc + csv + 2**16)  # + metadata

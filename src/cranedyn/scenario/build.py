@@ -21,6 +21,7 @@ from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme, generalized_alpha, newmark
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
+from ..system.limits import PlausibilityLimits
 from ..system.rope import RemeshRule, RopeMesh
 from ..system.track import RigidTrack
 from .schema import Scenario
@@ -94,6 +95,8 @@ class Setup:
     options: NewtonOptions
     track_height: float  # [m] height of the rope's top point at the start (self-weight state)
     path: object  # the ideal payload path (x, z)(t)
+    # the run's plausibility limits (rope breaking strain, member yield, ground, sheave)
+    limits: PlausibilityLimits = PlausibilityLimits()
 
 
 def build(scenario: Scenario, use_cache: bool = True) -> Setup:
@@ -129,4 +132,5 @@ def build(scenario: Scenario, use_cache: bool = True) -> Setup:
     options = NewtonOptions(tol_r=sv.newton_tol, max_iter=sv.max_iter,
                             reuse_jacobian=sv.newton == "modified")
     z0 = z_track(trolley(0.0)[0])[0]
-    return Setup(scenario, parts, mesh, scheme, options, z0, scenario.payload_path(z_track))
+    return Setup(scenario, parts, mesh, scheme, options, z0, scenario.payload_path(z_track),
+                 limits=PlausibilityLimits.from_scenario(scenario, structure))

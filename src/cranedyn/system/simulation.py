@@ -16,9 +16,20 @@ from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
-from ..integrate.system import ConvergenceError
 from .crane import CraneModel, CraneParts
+from .limits import LimitChecker, LimitReached, PlausibilityLimits
 from .rope import RopeMesh, merge_top, split_top
+
+
+class RunStopped(Exception):
+    """The run was asked to stop (``should_stop`` returned a reason) between two steps;
+    ``reason`` is that string, ``run`` what was recorded up to and including the state
+    at which it stopped."""
+
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = str(reason)
+        self.run = None
 
 
 def straight_rope_guess(model: CraneModel, t: float, eta: np.ndarray) -> np.ndarray:
@@ -132,7 +143,8 @@ class CraneRun:
 def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: AlphaScheme,
         output_every: int = 1, options: NewtonOptions = NewtonOptions(), max_halvings: int = 6,
         state: State | None = None, on_output=None, stats: StepStats | None = None,
-        keep_states: bool | None = None, events: list | None = None) -> CraneRun:
+        keep_states: bool | None = None, events: list | None = None,
+        limits: PlausibilityLimits | None = None, should_stop=None) -> CraneRun:
     """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s].
 
     on_output(model, state, work) is called at every output with the cumulative work
@@ -142,6 +154,14 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
     keep_states: keep every output (model, state) and work dict in the CraneRun;
     default: only when there is no on_output (a run that streams its outputs keeps
     the last one only, so its memory does not grow with the simulated time).
+
+    limits: the PlausibilityLimits checked at the start state and after every step; the
+    first state that reaches one is recorded (an extra output if it is not an output
+    step) and ``LimitReached`` is raised. should_stop: a zero-argument callable asked
+    at the start and after every step (never inside a step, so never inside compiled
+    code); when it returns a truthy reason the state reached is recorded and
+    ``RunStopped(reason)`` is raised. Either exception, and any other exception from
+    the physics, carries what was recorded in ``err.run`` (as ConvergenceError does).
     """
     keep = on_output is None if keep_states is None else bool(keep_states)
     stats = StepStats() if stats is None else stats
@@ -151,6 +171,7 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
     recorded, work = [], []
     remesher, meter = Remesher([] if events is None else events), WorkMeter()
     meter.start(model, state)
+    checker = LimitChecker(limits, parts.structure) if limits is not None else None
 
     def record(m, s):
         if not keep:
@@ -161,18 +182,49 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
         if on_output:
             on_output(m, s, work[-1])
 
+    def end_here(m, s, err):
+        """Record (m, s) unless it is already the last output, and raise err."""
+        if not (recorded and recorded[-1][1].t == s.t):
+            record(m, s)
+        raise err
+
+    def checks(m, s):
+        if checker is not None:
+            reached = checker.check(m, s)
+            if reached:
+                end_here(m, s, LimitReached(reached))
+        if should_stop is not None:
+            reason = should_stop()
+            if reason:
+                end_here(m, s, RunStopped(reason))
+
     def after_step(m, s):
         # the work is metered on the state before remeshing; a remesh leaves the
         # physical state (and so the power) unchanged up to its reported energy jump
         meter(m, s)
-        return remesher(m, s)
+        m, s = remesher(m, s)
+        checks(m, s)
+        return m, s
+
+    started = False
+
+    def on_start_or_output(m, s):
+        nonlocal started
+        record(m, s)
+        if not started:  # the start state: checked before the first step
+            started = True
+            checks(m, s)
 
     try:
         _, final, stats = simulate(model, state, t_end, dt, scheme, options, output_every,
-                                   max_halvings, on_output=record, after_step=after_step,
-                                   stats=stats, keep_outputs=keep)
-    except ConvergenceError as err:
-        err.run = CraneRun(recorded, remesher.events, stats, work, recorded[-1][0],
-                           recorded[-1][1])
+                                   max_halvings, on_output=on_start_or_output,
+                                   after_step=after_step, stats=stats, keep_outputs=keep)
+    except Exception as err:
+        if recorded:
+            try:
+                err.run = CraneRun(recorded, remesher.events, stats, work, recorded[-1][0],
+                                   recorded[-1][1])
+            except AttributeError:  # an exception type that takes no attributes
+                pass
         raise
     return CraneRun(recorded, remesher.events, stats, work, recorded[-1][0], final)

@@ -1,0 +1,103 @@
+"""``cranedyn recover DIR``: the results folder of a run that could not finish it itself.
+
+A run killed outright (SIGKILL, the OOM killer, a power cut) leaves ``results.nc.part``
+(the outputs up to its last flush, every 256 outputs or 10 s of wall time),
+``scenario.toml`` (written when the run started) and a ``summary.json`` that still says
+"running". ``recover`` turns that into a results folder as a finished run leaves it:
+``results.nc`` (rows beyond an interrupted append cut off), ``timeseries.csv`` and a
+``summary.json`` whose status is "killed", with the figures of merit of the rows kept.
+The solver statistics of the lost run are unknown (null).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+
+from .crane_results import Recorder, write_results
+from .lock import FolderLocked, RunLock
+
+
+class RecoverError(RuntimeError):
+    """Nothing to recover, or it cannot be (``exit`` is the exit status to use)."""
+
+    def __init__(self, message: str, exit: int = 1):
+        super().__init__(message)
+        self.exit = exit
+
+
+def _scenario(folder: pathlib.Path):
+    """(scenario name, motion end [s]) from folder/scenario.toml (None, inf if unknown)."""
+    path = folder / "scenario.toml"
+    if not path.exists():
+        return None, math.inf, "no scenario.toml"
+    try:
+        from ..scenario import load_scenario
+
+        sc = load_scenario(path)
+    except Exception as err:  # noqa: BLE001 - recover what can be recovered
+        return None, math.inf, f"scenario.toml unreadable ({err})"
+    try:
+        ends = [getattr(law, "t_end", math.inf) for law in sc.motion_laws()]
+        finite = [e for e in ends if math.isfinite(e)]
+        end = max(finite) if finite else sc.scenario.t_end
+    except Exception:  # noqa: BLE001
+        end = math.inf
+    return sc, end, ""
+
+
+def recover(folder) -> dict:
+    """Recover ``folder`` (see the module docstring); returns the summary written.
+    RecoverError (exit 2) if there is nothing to recover or a run is still writing it."""
+    out = pathlib.Path(folder)
+    if not out.is_dir():
+        raise RecoverError(f"{folder}: no such folder", exit=2)
+    part = out / "results.nc.part"
+    if not part.exists():
+        if (out / "results.nc").exists():
+            raise RecoverError(f"{folder}: nothing to recover: the run finished and wrote results.nc "
+                               f"(see summary.json)", exit=2)
+        raise RecoverError(f"{folder}: nothing to recover: no results.nc.part (a run that was killed "
+                           f"before its first flush leaves none)", exit=2)
+    lock = RunLock(out)
+    try:
+        lock.acquire()
+    except FolderLocked as err:
+        raise RecoverError(f"{err}: it is not dead, so there is nothing to recover yet", exit=2) from None
+    try:
+        try:
+            previous = json.loads((out / "summary.json").read_text())
+        except (OSError, ValueError):
+            previous = {}
+        sc, motion_end, why = _scenario(out)
+        try:
+            rec = Recorder.from_file(part, path=None)
+        except Exception as err:  # noqa: BLE001 - an HDF5 file cut mid-write
+            raise RecoverError(f"{part}: not readable ({type(err).__name__}: {err}); the run was "
+                               f"probably killed while writing it, and nothing can be recovered") from None
+        t_last = rec.rows[-1]["time"] if len(rec.rows) else 0.0
+        extra = {
+            "status": "killed",
+            "message": (f"the run ended without writing its results (killed: SIGKILL, out of memory, "
+                        f"a crash); recovered by `cranedyn recover` from results.nc.part up to "
+                        f"t = {t_last:.3f} s (outputs after the last flush are lost)"),
+            "exit_code": None, "signal": None, "error": None,
+            "scenario": sc.scenario.name if sc is not None else previous.get("scenario"),
+            "cranedyn_steps": None, "newton_iterations": None, "jacobians": None,
+            "step_halvings": None, "remeshes": None, "max_remesh_energy_jump_J": None,
+            "wall_time_s": None, "setup_time_s": None, "real_time_factor": None,
+            "dt_s": sc.solver.dt if sc is not None else None,
+            "limits_reached": [], "warnings": [], "rows_lost": None,
+            "started": previous.get("started"), "pid": previous.get("pid"),
+            "recovered": True,
+        }
+        if why:
+            extra["warnings"].append({"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"})
+        summary = rec.summary(motion_end, extra)
+        write_results(out, rec, summary, None, attrs={"status": "killed", "recovered": 1,
+                                                      **({"scenario": extra["scenario"]}
+                                                         if extra["scenario"] else {})})
+        return summary
+    finally:
+        lock.release()

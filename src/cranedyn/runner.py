@@ -142,6 +142,15 @@ class _WriteFailed(Exception):
         self.err = err
 
 
+def _write_message(err: BaseException) -> str:
+    """One line for a human about a failed write (HDF5's messages span lines)."""
+    status = _write_status(err)
+    head = str(err).splitlines()[0] if str(err) else type(err).__name__
+    head = head if len(head) <= 160 else head[:157] + "..."
+    why = "the disk is full" if status == "out-of-disk" else "a write failed"
+    return f"cannot write the results: {why} ({type(err).__name__}: {head})"
+
+
 def _write_status(err: BaseException) -> str:
     """"out-of-disk" for a full disk or quota, else "write-failure"."""
     e = err
@@ -304,7 +313,7 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
             status, sig = "interrupted", signals.received
             message = f"interrupted by {err.reason}" + (" (Ctrl-C)" if err.reason == "SIGINT" else "")
         except _WriteFailed as err:
-            status, message = _write_status(err.err), f"cannot write the results: {err.err}"
+            status, message = _write_status(err.err), _write_message(err.err)
             error = {"type": type(err.err).__name__, "message": str(err.err), "phase": "recording"}
         except ConvergenceError as err:
             status, message = "solver-failure", str(err)
@@ -323,7 +332,7 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
         try:
             recorder.flush()
         except Exception as err:  # noqa: BLE001
-            status, message = _write_status(err), f"cannot write the results: {err}"
+            status, message = _write_status(err), _write_message(err)
             error = {"type": type(err).__name__, "message": str(err), "phase": "writing"}
             write_failed, reached = True, []
     rows_lost = recorder.abort() if write_failed else 0
@@ -421,19 +430,21 @@ def describe(outcome: RunOutcome, scenario, out_dir) -> list:
     """The summary printout of a run (lines), as `cranedyn run` prints it."""
     s = outcome.summary
 
-    def num(key, scale=1.0, fmt=".4f"):
+    def num(key, scale=1.0, fmt=".4f", unit=""):
         v = s.get(key)
-        return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v / scale:{fmt}}"
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            return "n/a"
+        return f"{v / scale:{fmt}}" + (f" {unit}" if unit else "")
 
     lines = [f"cranedyn run {scenario.scenario.name}: {outcome.status}"
              + (f" ({outcome.message})" if outcome.message else "")]
     paper = {"paper-straight": "0.4255", "paper-curve": "0.4765"}.get(_is_paper_builtin(scenario) or "")
-    lines.append(f"  payload path RMSE     {num('rmse_m')} m"
+    lines.append(f"  payload path RMSE     {num('rmse_m', unit='m')}"
                  + (f"   (paper's Fig. 7: {paper} m over the full {scenario.scenario.t_end:g} s)"
                     if paper else ""))
     if s.get("structure_modes"):
-        lines.append(f"  peak jib-tip dz       {num('peak_jib_tip_dz_m')} m")
-        lines.append(f"  peak von Mises        {num('peak_von_mises_Pa', 1e6, '.1f')} MPa (allowable "
+        lines.append(f"  peak jib-tip dz       {num('peak_jib_tip_dz_m', unit='m')}")
+        lines.append(f"  peak von Mises        {num('peak_von_mises_Pa', 1e6, '.1f', 'MPa')} (allowable "
                      f"{s['allowable_stress_Pa'] / 1e6:.0f} MPa = fy/1.5)")
     else:
         lines.append("  structure             no structure (rigid track)")

@@ -505,7 +505,10 @@ class Recorder:
         if self._first is None:
             self._first = row
         self._last = row
-        if len(self._buf) >= self.flush_every or time.perf_counter() - self._flushed_at >= self.flush_seconds:
+        # the first row is written at once: the file and its layout exist on disk from
+        # the start of the run (while its free space is known to be there)
+        if (len(self._buf) >= self.flush_every or self._store.n == 0
+                or time.perf_counter() - self._flushed_at >= self.flush_seconds):
             self.flush()
 
     def _resolve_stresses(self) -> None:

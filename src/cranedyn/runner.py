@@ -33,6 +33,7 @@ from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
 from .io.crane_results import (
     SUMMARY_RESERVE,
+    Ballast,
     Recorder,
     estimate_bytes,
     reserve_summary,
@@ -168,8 +169,10 @@ def _motion_end(setup) -> float:
     return max(finite) if finite else setup.scenario.scenario.t_end
 
 
-def _needed_bytes(setup, t_end: float, every: int, dt: float) -> float:
-    """What the run will write [B], with room to spare (x1.25, + 1 MiB, + the summary)."""
+def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, int]:
+    """What the run will write [B], with room to spare (x1.25, + 1 MiB, + the summary),
+    and the size of its reserve file [B] (the CSV's share + 1 MiB for HDF5's metadata,
+    at most 64 MiB; part of the total)."""
     n_rows = int(math.floor(t_end / (every * dt) + 1e-9)) + 2
     import numpy as np
 
@@ -177,7 +180,9 @@ def _needed_bytes(setup, t_end: float, every: int, dt: float) -> float:
     L_max = max(float(setup.parts.rope_length(float(t))[0]) for t in ts)
     rule = setup.parts.rule
     n_nodes = int(math.ceil(L_max / (rule.merge * rule.Ls))) + 2
-    return 1.25 * estimate_bytes(n_rows, n_nodes, int(setup.parts.structure.n)) + 2**20 + SUMMARY_RESERVE
+    total = 1.25 * estimate_bytes(n_rows, n_nodes, int(setup.parts.structure.n)) + 2**20 + SUMMARY_RESERVE
+    csv = estimate_bytes(n_rows, 0, 0) - estimate_bytes(0, 0, 0)
+    return total, int(min(csv + 2**20, 64 * 2**20))
 
 
 def _is_paper_builtin(scenario) -> str | None:
@@ -249,8 +254,9 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
     sv = scenario.solver
     t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
     every = max(1, int(round(scenario.output.every / sv.dt)))
+    need, reserve = _needed_bytes(setup, t_end, every, sv.dt)
     try:
-        check_free_space(out, _needed_bytes(setup, t_end, every, sv.dt), option)
+        check_free_space(out, need, option)
     except ValueError as err:
         raise RunRefused(str(err)) from None
     # the folder is this run's from here on: an earlier run's outputs go, the scenario
@@ -268,10 +274,22 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
         clear_run_outputs(out)
         raise RunRefused(f"{option} = {str(out)!r}: cannot write the run's first files "
                          f"({err.strerror or err})") from None
+    ballast = Ballast(out, reserve)
+    try:
+        return _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, signals,
+                            warn, notes, started, ballast)
+    finally:
+        ballast.release()
+
+
+def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, signals, warn, notes,
+                 started, ballast):
+    sv = scenario.solver
 
     model = CraneModel(setup.parts, setup.mesh)
     # streamed to out/results.nc.part as it goes: a hard-killed run leaves that file
     recorder = Recorder(setup.path, out_dir=out)
+    recorder._store.on_error = ballast.release  # a failed append gets the reserve's room
     stats, events = StepStats(), []  # filled as the run goes: valid however it ends
     status, message, reached, error = "completed", "", [], None
     state0 = None
@@ -328,6 +346,7 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
 
     # ------------------------------------------------------------- writing
     write_failed = status in ("out-of-disk", "write-failure")
+    ballast.release()  # its room is for the final writes (and for closing the file)
     if not write_failed:
         try:
             recorder.flush()

@@ -242,6 +242,7 @@ class _Store:
         self.n_nodes = 0  # size of the rope_node dimension
         self.n_modes = None
         self.closed = False
+        self.on_error = None  # called when an append fails, before the error propagates
 
     def _create(self, n_modes: int) -> None:
         import h5netcdf
@@ -273,6 +274,16 @@ class _Store:
 
     def append(self, rows: list, peak: list, eta: list, nodes: list, eta_dot: list,
                node_v: list) -> None:
+        try:
+            self._append(rows, peak, eta, nodes, eta_dot, node_v)
+        except BaseException:
+            # before this frame's h5py objects are freed (freeing them makes HDF5 write
+            # again): give HDF5 room, if the owner has some (the runner's reserve file)
+            if self.on_error is not None:
+                self.on_error()
+            raise
+
+    def _append(self, rows, peak, eta, nodes, eta_dot, node_v) -> None:
         if self.closed:
             raise RuntimeError(f"{self.path} is complete: a finished recorder takes no more rows")
         if self.f is None:
@@ -303,8 +314,11 @@ class _Store:
 
     def abort(self) -> None:
         """After a failed append: cut the file back to the rows of the last complete
-        append and close it (best effort: a file system that refuses even that leaves
-        the file as it was at the last flush). Reads still work afterwards."""
+        append and close it. On a full disk, HDF5 needs a little room to close the file
+        (its metadata): the runner frees its reserve file first (``Ballast``). A file
+        that still cannot be closed is left as it was at its last flush (``readable``
+        says whether that opens); its h5py objects are kept alive, so that freeing them
+        does not make HDF5 retry the failing writes."""
         if self.f is not None:
             try:
                 if self.f.dimensions["time"].size != self.n:
@@ -314,7 +328,7 @@ class _Store:
             try:
                 self.f.close()
             except Exception:  # noqa: BLE001
-                pass
+                _UNCLOSABLE.append(self.f)
             self.f = None
         self.closed = True
 
@@ -370,6 +384,41 @@ class _Store:
             target.parent.mkdir(parents=True, exist_ok=True)
             shutil.move(str(self.path), str(target))
             self.path = target
+
+
+_UNCLOSABLE: list = []  # h5netcdf files whose close failed (see ``_Store.abort``)
+
+
+class Ballast:
+    """A reserve file of ``size`` bytes in the output folder, claimed when a run starts
+    (the free space was checked) and given back (``release``) just before the final
+    writes or when a write fails mid-run: on a disk that filled up in between, that is
+    the room to close results.nc cleanly and write the CSV of the rows kept."""
+
+    NAME = ".cranedyn-reserve"
+
+    def __init__(self, folder, size: int):
+        self.path = pathlib.Path(folder) / self.NAME
+        self.size = int(size)
+        try:
+            fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+            try:
+                try:
+                    os.posix_fallocate(fd, 0, self.size)
+                except (AttributeError, OSError):
+                    block = b"\0" * 2**16
+                    for _ in range(0, self.size, len(block)):
+                        os.write(fd, block)
+            finally:
+                os.close(fd)
+        except OSError:
+            self.release()  # no room for it: the run goes on without a reserve
+
+    def release(self) -> None:
+        try:
+            self.path.unlink()
+        except OSError:
+            pass
 
 
 def _discard(store: _Store, tmp) -> None:

@@ -9,7 +9,8 @@ import shutil
 
 # the files a run writes (``io.crane_results.write_results``) and the partial file of a
 # run in progress; figures/ and paraview/ hold the plots and the ParaView series
-RUN_FILES = ("results.nc", "results.nc.part", "timeseries.csv", "summary.json", "scenario.toml")
+RUN_FILES = ("results.nc", "results.nc.part", "timeseries.csv", "summary.json", "scenario.toml",
+             ".cranedyn-reserve")
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".gif", ".jpg")
 
 

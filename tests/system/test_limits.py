@@ -174,3 +174,20 @@ def test_a_1e6_kg_payload_ends_structure_overloaded_at_the_start(tmp_path):
 
     with xr.open_dataset(tmp_path / "results.nc") as ds:
         assert ds.sizes["time"] == 1 and ds.attrs["status"] == "structure-overloaded"
+
+
+def test_stress_above_allowable_is_a_warning_not_an_ending(tmp_path):
+    """20 t on the hook at 14 m: the peak member stress (~270 MPa by the 1e6 kg case's
+    slope) is over the allowable fy/1.5 = 230 MPa, under yield: the run goes on and its
+    summary says so."""
+    from cranedyn.runner import run_scenario
+    from cranedyn.scenario import builtin_scenario
+
+    sc = builtin_scenario("paper-straight")
+    sc = sc.model_copy(update={"hook": sc.hook.model_copy(update={"payload_mass": 2e4})})
+    res = run_scenario(sc, tmp_path, t_stop=0.2)
+    s = res.summary
+    assert res.status == "completed" and s["limits_reached"] == []
+    assert 230e6 < s["peak_von_mises_Pa"] < 345e6
+    assert [w["kind"] for w in s["warnings"]] == ["stress-above-allowable"]
+    assert s["warnings"][0]["t_s"] == 0.0

@@ -66,6 +66,7 @@ def recover(folder) -> dict:
     except FolderLocked as err:
         raise RecoverError(f"{err}: it is not dead, so there is nothing to recover yet", exit=2) from None
     try:
+        (out / ".cranedyn-reserve").unlink(missing_ok=True)  # the killed run's reserve file
         try:
             previous = json.loads((out / "summary.json").read_text())
         except (OSError, ValueError):

@@ -303,6 +303,10 @@ def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, si
                     f"solver.newton_tol (now {sv.newton_tol:g})")
         message = f"no static equilibrium to start from: {err}{hint}"
         error = {"type": type(err).__name__, "message": str(err), "phase": "static start"}
+    if state0 is not None:  # the limits' one-time set-up (stress map): set-up, not run
+        from .system.limits import LimitChecker
+
+        LimitChecker(setup.limits, setup.parts.structure).prepare()
     setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
     bar = [progress]

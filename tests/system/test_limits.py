@@ -191,3 +191,25 @@ def test_stress_above_allowable_is_a_warning_not_an_ending(tmp_path):
     assert 230e6 < s["peak_von_mises_Pa"] < 345e6
     assert [w["kind"] for w in s["warnings"]] == ["stress-above-allowable"]
     assert s["warnings"][0]["t_s"] == 0.0
+
+
+def test_rope_strain_bound_is_never_below_the_strain_at_any_point():
+    """The nodal bound of limits.py against |r'| - 1 sampled densely (201 points per
+    element) on random, strongly curved and stretched elements."""
+    from cranedyn.cable.assembly import gather
+    from cranedyn.cable.element import axial_strain
+    from cranedyn.system.limits import _rope_strain_bound
+
+    rng = np.random.default_rng(3)
+    xi = np.linspace(0.0, 1.0, 201)
+    for _ in range(50):
+        ne = 5
+        l = rng.uniform(0.2, 2.0, ne)
+        x = np.concatenate([[0.0], np.cumsum(l)])
+        q = np.zeros((ne + 1, 6))
+        q[:, 0] = x * (1 + rng.uniform(-0.05, 0.05))
+        q[:, 1:3] = rng.normal(0, 0.1, (ne + 1, 2))
+        q[:, 3:] = [1.0, 0.0, 0.0] + rng.normal(0, 0.2, (ne + 1, 3))
+        q = q.ravel()
+        dense = axial_strain(gather(q, ne), l, xi).max()
+        assert _rope_strain_bound(q, l) >= dense - 1e-12  # round-off only

@@ -119,6 +119,17 @@ class StressMap:
         self._yI = np.ascontiguousarray(self.y / cols["Iz"][:, None])
         self._zI = np.ascontiguousarray(self.z / cols["Iy"][:, None])
 
+    def mode_seminorms(self) -> np.ndarray:
+        """s_i (n,) [Pa per unit eta_i]: the peak von Mises stress over all members of
+        mode i alone, without self-weight (the slopes of ``system.limits``' stress
+        bound). ~30 ms for the T8063 model; computed once per map."""
+        s = getattr(self, "_mode_seminorms", None)
+        if s is None:
+            s = np.max(self.von_mises_block(np.eye(self.Phi.shape[1]), self_weight=False), axis=1)
+            s.flags.writeable = False
+            self._mode_seminorms = s
+        return s
+
     def end_forces(self, eta: np.ndarray) -> np.ndarray:
         """Local end forces (e, 12) [N, N m], as ``stress.element_end_forces``."""
         ue = (self.Phi @ np.asarray(eta, float))[self.dofs]

@@ -6,9 +6,16 @@ integrating a physically meaningless state to "completed".
 Checked after every time step (and at the static start) by ``system.simulation.run``:
 
 * ``rope-overloaded``: the rope's axial strain eps = |r'| - 1 above ``breaking_strain``
-  [-], at every node (the ANCF gradients: free) and at the Gauss points of the axial
-  rule of every element (``cable.element.axial_strain``; ~0.1 ms per step for 60
-  elements).
+  [-], at every node (the ANCF gradients) and at the Gauss points of the axial rule of
+  every element (``cable.element.axial_strain``, ~0.1 ms for 60 elements: a tenth of a
+  paper-straight step, so not at every step). The cubic Hermite element's gradient is
+  r'(xi) = d + b(xi) (r1' - d) + c(xi) (r2' - d) with d = (r2 - r1) / l, b = (1 - xi)(1 - 3 xi),
+  c = xi (3 xi - 2) and |b| + |c| <= 1 on [0, 1], so
+
+      |r'(xi)| <= |d| + max(|r1' - d|, |r2' - d|)   everywhere in the element,
+
+  a rigorous bound from the nodes alone (a compiled loop, ~2 us). Only when it reaches
+  1 + breaking_strain are the Gauss-point strains computed.
 * ``structure-overloaded``: a member's peak von Mises stress above ``yield_stress`` [Pa]
   (the structure material's fy). Exact member stresses cost ~1 ms per state (the
   ``StressMap`` of the recorder), so they are not computed at every step: the peak
@@ -41,10 +48,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 # statuses, in the order of precedence when several are reached at once
 STATUSES = ("structure-overloaded", "rope-overloaded", "hook-on-ground", "hook-at-sheave")
 
+_EMPTY = np.zeros(0)
 GROUND_Z = 0.0  # [m] the ground (T8063 mast foot; the rigid track's height is above it)
 MIN_ROPE_LENGTH = 1.0  # [m] half the shortest free rope a scenario may ask for (2 m)
 
@@ -119,36 +128,55 @@ class LimitChecker:
     # ---------------------------------------------------------------- checks
     def check(self, model, state) -> list:
         """Every limit reached by ``state`` of ``model`` (a list of Reached, ordered by
-        ``STATUSES``; empty if none)."""
+        ``STATUSES``; empty if none). One compiled screening pass (the two bounds, the
+        hook's height and distance to the top node) decides; the exact member stresses
+        and Gauss-point strains are computed only when a bound reaches its limit."""
         lim, t = self.limits, float(state.t)
         eta, q = model.split(state.q)
+        l = model.rope.material_state(state.t)[3]
+        structural = lim.yield_stress is not None and model.n_struct > 0
+        if structural:
+            _, s = self._stress_data()
+            ref = self._eta0 if self._eta0 is not None and math.isfinite(self._peak0) else None
+        else:
+            s, ref = _EMPTY, None
+        # the rope's top node is the trolley point (the constraint, to Newton's
+        # tolerance): the hook's distance to the sheave needs no track look-up
+        eps_bound, dvm, hook_z, hook_d = _screen(q, l, eta if structural else _EMPTY,
+                                                 ref if ref is not None else _EMPTY, s)
         out = []
-        if lim.yield_stress is not None and model.n_struct:
-            peak = self._peak_stress_if_over(np.asarray(eta, float), lim.yield_stress)
+        if structural:
+            fy = lim.yield_stress
+            peak = None
+            if ref is None or not self._peak0 + dvm < fy * (1.0 - 1e-9):  # margin: round-off
+                peak = self.peak_stress(np.asarray(eta, float))
+                peak = None if peak <= fy else peak
             if peak is not None:
-                out.append(Reached("structure-overloaded", t, peak, lim.yield_stress,
+                out.append(Reached("structure-overloaded", t, peak, fy,
                                    f"a structure member is over its yield stress: von Mises "
-                                   f"{peak / 1e6:.1f} MPa > {lim.yield_stress / 1e6:.0f} MPa at t = {t:.3f} s"))
-        if lim.breaking_strain is not None:
+                                   f"{peak / 1e6:.1f} MPa > {fy / 1e6:.0f} MPa at t = {t:.3f} s"))
+        if lim.breaking_strain is not None and not eps_bound < lim.breaking_strain:
             eps = self.max_rope_strain(model, state)
             if not eps <= lim.breaking_strain:
                 out.append(Reached("rope-overloaded", t, eps, lim.breaking_strain,
                                    f"the rope is overloaded: axial strain {eps:.4g} > breaking strain "
                                    f"{lim.breaking_strain:.4g} at t = {t:.3f} s"))
-        if lim.ground_z is not None or lim.min_rope_length is not None:
-            hook = model.rope.positions(q)[-1]
-            if lim.ground_z is not None and not hook[2] >= lim.ground_z:
-                out.append(Reached("hook-on-ground", t, float(hook[2]), lim.ground_z,
-                                   f"the hook is on the ground: z = {hook[2]:.3f} m < {lim.ground_z:.3f} m "
-                                   f"at t = {t:.3f} s"))
-            if lim.min_rope_length is not None:
-                rP = model.trolley_point(state.t, eta)[0]
-                d = float(np.linalg.norm(hook - rP))
-                if not d >= lim.min_rope_length:
-                    out.append(Reached("hook-at-sheave", t, d, lim.min_rope_length,
-                                       f"the hook is at the sheave: {d:.3f} m from the trolley point "
-                                       f"< {lim.min_rope_length:.3f} m at t = {t:.3f} s"))
+        if lim.ground_z is not None and not hook_z >= lim.ground_z:
+            out.append(Reached("hook-on-ground", t, hook_z, lim.ground_z,
+                               f"the hook is on the ground: z = {hook_z:.3f} m < {lim.ground_z:.3f} m "
+                               f"at t = {t:.3f} s"))
+        if lim.min_rope_length is not None and not hook_d >= lim.min_rope_length:
+            out.append(Reached("hook-at-sheave", t, hook_d, lim.min_rope_length,
+                               f"the hook is at the sheave: {hook_d:.3f} m from the trolley point "
+                               f"< {lim.min_rope_length:.3f} m at t = {t:.3f} s"))
         return out
+
+    def prepare(self) -> "LimitChecker":
+        """Do the one-time work now (the stress map and its mode seminorms, ~40 ms for
+        the T8063 model, shared by every run on the same structure object)."""
+        if self.limits.yield_stress is not None and getattr(self._structure, "n", 0):
+            self._stress_data()
+        return self
 
     def max_rope_strain(self, model, state) -> float:
         """Largest axial strain [-] of the rope over its nodes and the Gauss points of
@@ -172,8 +200,7 @@ class LimitChecker:
 
             sm = stress_map(self._structure)
             # s_i: peak von Mises of mode i alone over all members, without self-weight
-            s = np.max(sm.von_mises_block(np.eye(sm.Phi.shape[1]), self_weight=False), axis=1)
-            self._stress = (sm, s)
+            self._stress = (sm, sm.mode_seminorms())
         return self._stress
 
     def peak_stress(self, eta: np.ndarray) -> float:
@@ -186,13 +213,41 @@ class LimitChecker:
         self._eta0, self._peak0 = eta.copy(), peak
         return peak
 
-    def _peak_stress_if_over(self, eta: np.ndarray, fy: float) -> float | None:
-        """The exact peak stress if it is over fy (or NaN), else None; exact stresses
-        only when the bound from the last exact evaluation reaches fy."""
-        sm, s = self._stress_data()
-        if self._eta0 is not None and math.isfinite(self._peak0):
-            bound = self._peak0 + float(s @ np.abs(eta - self._eta0))
-            if bound < fy * (1.0 - 1e-9):  # margin: the exact peak's own round-off (~1e-13)
-                return None
-        peak = self.peak_stress(eta)
-        return None if peak <= fy else peak
+
+@njit(cache=True)
+def _rope_strain_bound(q, l):
+    """An upper bound of the axial strain |r'| - 1 anywhere on the rope (module doc):
+    max over the elements of |d| + max(|r1' - d|, |r2' - d|) - 1, d = (r2 - r1) / l,
+    for nodal coordinates q (6 per node: r, r') and element lengths l [m]. NaN in, NaN out."""
+    ne = l.shape[0]
+    best = -np.inf
+    for e in range(ne):
+        i, j = 6 * e, 6 * (e + 1)
+        dn = 0.0
+        u1 = 0.0
+        u2 = 0.0
+        for k in range(3):
+            d = (q[j + k] - q[i + k]) / l[e]
+            dn += d * d
+            u1 += (q[i + 3 + k] - d) ** 2
+            u2 += (q[j + 3 + k] - d) ** 2
+        b = np.sqrt(dn) + np.sqrt(max(u1, u2)) - 1.0
+        if b != b:
+            return np.nan
+        best = max(best, b)
+    return best
+
+
+@njit(cache=True)
+def _screen(q, l, eta, eta0, s):
+    """One pass over a state: (rope strain bound [-], bound of the peak member stress's
+    change from eta0 [Pa] = s . |eta - eta0| (0 without a reference), hook z [m], hook's
+    distance to the rope's top node [m]). q: the rope's coordinates (6 per node)."""
+    dvm = 0.0
+    for i in range(eta0.shape[0]):
+        dvm += s[i] * abs(eta[i] - eta0[i])
+    j = q.shape[0] - 6
+    d2 = 0.0
+    for k in range(3):
+        d2 += (q[j + k] - q[k]) ** 2
+    return _rope_strain_bound(q, l), dvm, q[j + 2], np.sqrt(d2)

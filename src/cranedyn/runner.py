@@ -250,7 +250,10 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
 
 def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes, option):
     t_setup = time.perf_counter()
-    setup = build(scenario, use_cache=use_cache)
+    try:
+        setup = build(scenario, use_cache=use_cache)
+    except ValueError as err:  # a scenario the crane cannot be built from: bad input
+        raise RunRefused(f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}") from None
     sv = scenario.solver
     t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
     every = max(1, int(round(scenario.output.every / sv.dt)))

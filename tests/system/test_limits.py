@@ -4,12 +4,11 @@ reached, with the results so far; the stress bound that keeps the check cheap is
 import numpy as np
 import pytest
 
+from cranedyn.cable import CableSection
 from cranedyn.integrate import generalized_alpha
 from cranedyn.motion.profiles import Constant, ConstantSpeed
 from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run, static_start
 from cranedyn.system.limits import LimitChecker, LimitReached, PlausibilityLimits
-
-from cranedyn.cable import CableSection
 
 ROPE = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
 M_HOOK = 30440.0 / 9.81  # [kg]

@@ -50,12 +50,12 @@ SLOW = textwrap.dedent("""\
     every = 0.05
     """)
 
-# rope.element_length = 0.05 m, hoisting 12 m -> 5 m at up to 1 m/s, dt = 0.05 s: valid
-# for `scenarios check`, but the top element shrinks by |L'| dt per step, and once that
-# exceeds merge_factor * Ls = 0.025 m (|L'| > 0.5 m/s, t ~ 1.5 s into the 0.5 m/s^2
-# ramp) it can pass through zero length within one step, before the remesher (which runs
-# after each step) merges it: the rope model raises ValueError("element 0 has
-# non-positive length"), a failure that is not Newton's
+# rope.element_length = 0.05 m, hoisting 12 m -> 5 m at up to 1 m/s, dt = 0.05 s: the
+# issue's case. The top element shrinks by |L'| dt per step, and once that exceeds
+# merge_factor * Ls = 0.025 m (|L'| > 0.5 m/s, t ~ 1.5 s into the 0.5 m/s^2 ramp) it can
+# pass through zero length within one step, before the remesher (which runs after each
+# step) merges it: the rope model raised ValueError("element 0 has non-positive
+# length"). The scenario rules now refuse it (|L'| dt <= merge_factor Ls / 2).
 HOIST_SHORT_ELEMENTS = textwrap.dedent("""\
     [scenario]
     name = "hoist-short-elements"
@@ -193,15 +193,27 @@ def test_sigint_at_random_moments_never_raises_inside_compiled_code(tmp_path):
 
 # ---------------------------------------------------------------- failures
 
-def test_exception_from_the_physics_is_a_solver_failure_with_results(tmp_path):
-    r = subprocess.run([*CMD, "run", str(write(tmp_path, HOIST_SHORT_ELEMENTS)), "--out", str(tmp_path / "o"),
-                        "--quiet", "--no-plots"], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 1, r.stderr
-    assert "Traceback" not in r.stderr
-    s = readable(tmp_path / "o")
-    assert s["status"] == "solver-failure"
-    assert s["error"]["type"] == "ValueError" and "non-positive length" in s["error"]["message"]
-    assert s["t_end_reached_s"] > 1.0  # the outputs before the failure are there
+def test_rope_flow_per_step_is_refused_before_the_run(tmp_path):
+    """The issue's case passed `scenarios check` and died at t = 1.85 s with an empty
+    folder; it is now refused up front, naming solver.dt and the allowed step."""
+    f = write(tmp_path, HOIST_SHORT_ELEMENTS)
+    for args in (["scenarios", "check", str(f)],
+                 ["run", str(f), "--out", str(tmp_path / "o"), "--quiet", "--no-plots"]):
+        r = subprocess.run([*CMD, *args], capture_output=True, text=True, timeout=300)
+        assert r.returncode == 2, r.stderr
+        assert "Traceback" not in r.stderr
+        assert "solver.dt" in r.stderr and "merge length" in r.stderr and "dt <= 0.0125 s" in r.stderr
+
+
+def test_rope_flow_at_the_allowed_step_runs_through_the_merges(tmp_path):
+    """The same hoist at the largest allowed step (|L'| dt = 0.0125 m = half the merge
+    length) merges element after element without reaching a zero length."""
+    from cranedyn.runner import run_scenario
+
+    text = HOIST_SHORT_ELEMENTS.replace("dt = 0.05", "dt = 0.0125")
+    res = run_scenario(load_scenario_text(text), tmp_path, t_stop=3.0)
+    assert res.status == "completed", res.message
+    assert res.summary["remeshes"] > 20  # the hoist reels in ~1 m by t = 3 s: ~40 merges
 
 
 def test_injected_exception_inside_a_step(tmp_path, monkeypatch):

@@ -1,4 +1,4 @@
-"""Element-level verification of the ALE-ANCF cable element (MODEL.md §1)."""
+"""Element-level verification of the ALE-ANCF cable element (docs/model.md §1)."""
 
 import numpy as np
 import pytest
@@ -195,7 +195,7 @@ def test_material_point_velocity_and_acceleration_vs_time_differences():
 
 
 def test_node_fixed_in_space_with_sliding_rope_has_tangential_material_velocity():
-    # MODEL.md §1's check: at xi = 0, v = qd_1 - r_1' s1_dot
+    # docs/model.md §1's check: at xi = 0, v = qd_1 - r_1' s1_dot
     l, s1d = 1.4, 0.8
     q = np.array([[0, 0, 0], [0.6, 0, 0.8], [0.6 * l, 0, 0.8 * l], [0.6, 0, 0.8]], float)
     _, v, _ = material_point_kinematics(q, 0 * q, 0 * q, l, [0.0], s1d, 0.0, 0.0, 0.0)

@@ -46,7 +46,7 @@ def test_integer_power_bending_partials_equal_the_general_ones(curvature, m):
 
 
 def test_rope_energies_equal_the_element_integrals():
-    # CableModel.energies sums in one compiled pass what these einsums state (MODEL.md §1):
+    # CableModel.energies sums in one compiled pass what these einsums state (docs/model.md §1):
     # T = rhoA/2 sum_e [ve^T M ve + 2 ve^T G qe + qe^T P qe] + sum_n m_n |v_n|^2 / 2 and
     # V_g = -rhoA sum_e f_e . g q_e - sum_n m_n g . r_n, on a rope whose top element slides
     from cranedyn.cable.assembly import gather

@@ -41,7 +41,7 @@ def test_t8063_flexible_versus_rigid(tmp_path):
     loop and ZV on the flexible crane and on the rigid reference, flexible - rigid
     differences reported. Checks: the ZV shaper still removes >= 90 % of the open
     loop's residual sway on the flexible crane; the jib tip deflects (static hook load
-    ~0.1 m, tenths of a metre per MODEL.md section 3) and the member stress stays under
+    ~0.1 m, tenths of a metre per docs/model.md section 3) and the member stress stays under
     the Q345 yield 345 MPa."""
     res = compare("paper-straight", {"open-loop": OpenLoop, "zv": lambda: InputShaper("ZV")},
                   tmp_path / "t8063", ("flexible", "rigid"), 0.1,

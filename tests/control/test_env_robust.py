@@ -324,6 +324,17 @@ def test_bad_settings_are_clear_errors(kw, name):
     assert "\n" not in str(ei.value)
 
 
+def test_hoist_speed_too_fast_for_the_rope_mesh_is_a_clear_error():
+    """A controller may command the hoist's top speed every step: with 0.15 m elements
+    (merge length 0.075 m) and dt = 0.05 s, 1.2 m/s moves 0.06 m of rope per step, more
+    than half the merge length (the scenario rule of docs/scenarios.md; the scenario's
+    own hoist law, 0.67 m/s, passes it), so the env is refused when it is made instead
+    of failing mid-episode."""
+    ov = dict(RIGID_TRACK, **{"rope.element_length": 0.15, "solver.dt": 0.05})
+    with pytest.raises(ValueError, match=r"^hoist_limits\.v_max.*merge length.*allowed: dt <="):
+        TowerCraneEnv(model="flexible", overrides=ov, t_end=10.0)
+
+
 # ----------------------------------------------------------------------------- the long one
 VARIANTS = {  # model, overrides
     "rigid": ("rigid", RIGID_TRACK),

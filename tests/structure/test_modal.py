@@ -87,7 +87,7 @@ def test_track_jacobian_derivative_and_continuity(reduced):
 
 def test_track_jacobian_equals_the_weighted_node_rows(reduced):
     # the station interpolation against the definition: r_P = sum_k w_k(x) r_node_k with
-    # the point weights of the track (MODEL.md sec. 4); the same sums in another order
+    # the point weights of the track (docs/model.md sec. 4); the same sums in another order
     tr = reduced.model.track
     P = reduced.Phi.reshape(reduced.model.n_nodes, 6, -1)[:, :3]
     for x in np.linspace(tr.x_min, tr.x_max, 37):

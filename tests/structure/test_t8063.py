@@ -1,4 +1,4 @@
-"""T8063 sanity checks (MODEL.md sec. 3) and equilibrium of the crane model."""
+"""T8063 sanity checks (docs/model.md sec. 3) and equilibrium of the crane model."""
 
 import time
 
@@ -59,7 +59,7 @@ def test_first_mast_bending_mode_and_descriptions(crane):
     mast_x = [fi for fi, d in zip(f, desc) if d.startswith("1st mast bending in x")]
     mast_y = [fi for fi, d in zip(f, desc) if d.startswith("1st mast bending in y")]
     assert mast_x and mast_y
-    assert 0.2 <= mast_x[0] <= 0.5 and 0.2 <= mast_y[0] <= 0.5  # MODEL.md sec. 3
+    assert 0.2 <= mast_x[0] <= 0.5 and 0.2 <= mast_y[0] <= 0.5  # docs/model.md sec. 3
     assert any("jib vertical bending" in d for d in desc)
     assert f[0] > 0.05  # the slewing (mast torsion) mode is the lowest, ~0.1 Hz
 

@@ -118,7 +118,7 @@ def test_hoisting_at_constant_speed_matches_variable_length_pendulum():
 
 @pytest.mark.parametrize("speed", [-0.5, 0.5])
 def test_energy_balance_equals_work_of_drives(speed):
-    # kinetic + gravity + strain energy change = trolley work + hoist work (MODEL.md §2;
+    # kinetic + gravity + strain energy change = trolley work + hoist work (docs/model.md §2;
     # derivation in CraneModel.drive_power); trapezoidal Newmark, no damping
     p = parts(ConstantSpeed(14.0, 1.0, ramp=2.0), ConstantSpeed(40.0, speed, ramp=1.0))
     r = run(p, RopeMesh.initial(40.0, p.rule, 40), 10.0, 0.01, newmark(), output_every=100)

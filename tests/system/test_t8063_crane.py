@@ -31,7 +31,7 @@ def test_static_crane_deflection_equals_full_static_solution(structure, x_trolle
     np.testing.assert_allclose(st.lam, [0.0, 0.0, -weight], rtol=1e-9, atol=1e-6 * weight)
 
     # the full FE model under gravity + the same force at the trolley point, spread on
-    # the track stations with the interpolation weights of MODEL.md §4
+    # the track stations with the interpolation weights of docs/model.md §4
     sm = structure.model
     K, _ = assemble(sm)
     f = gravity_load(sm)

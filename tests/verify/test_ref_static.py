@@ -14,7 +14,7 @@ from scipy.integrate import quad, solve_ivp
 from cranedyn.verify import references as R
 
 G = 9.81
-# Example rope of the paper (MODEL.md, Table 2): 60 m, radius 10 mm, steel, E = 50 GPa
+# Example rope of the paper (docs/model.md, Table 2): 60 m, radius 10 mm, steel, E = 50 GPa
 L_EX = 60.0
 RHOA_EX = 7850.0 * math.pi * 0.01**2
 EA_EX = 50e9 * math.pi * 0.01**2

@@ -1,4 +1,4 @@
-"""The ALE-ANCF cable element and standalone cable problems (MODEL.md §1)."""
+"""The ALE-ANCF cable element and standalone cable problems (docs/model.md §1)."""
 
 from .element import Quadrature, elastic_forces
 from .model import Cable, CableModel, CableResult, constant_motion

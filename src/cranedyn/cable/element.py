@@ -2,9 +2,9 @@
 
 Element unknowns per element: four nodal vectors q_e = [r_1, r_1', r_2, r_2'] (3 each,
 m and -), flattened as index 3 k + i (k: nodal vector, i: x, y, z). The material
-coordinates s_1, s_2 of the element are known functions of time (MODEL.md §1).
+coordinates s_1, s_2 of the element are known functions of time (docs/model.md §1).
 
-Elastic model (Gerstmayr & Irschik, MODEL.md §1). With a = r', b = r'' at a point and
+Elastic model (Gerstmayr & Irschik, docs/model.md §1). With a = r', b = r'' at a point and
 the invariants c = a.a, d = b.b, e = a.b, the energy density is
 
     W(c, d, e) = EA/2 (sqrt(c) - 1)^2 + EI/2 (c d - e^2) c^(-m),
@@ -404,7 +404,7 @@ def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, slack, Q):
 
 @njit(cache=True)
 def _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C):
-    """ALE inertia of the elements ``act`` (MODEL.md §1; ``LengthTables.ale``):
+    """ALE inertia of the elements ``act`` (docs/model.md §1; ``LengthTables.ale``):
     Q += Gd ve + Gq qe, K += Gq ⊗ I3, C = Gd ⊗ I3 (C zero on entry) with
     Gd = 2 rhoA (G1 s1d + G2 s2d), Gq = rhoA (H11 s1d^2 + 2 H12 s1d s2d + H22 s2d^2
     + G1 s1dd + G2 s2dd) from the length tables; K, C may be empty (forces only)."""
@@ -886,7 +886,7 @@ def ale_coefficients(l, rhoA, s1d, s2d, s1dd, s2dd):
 
 
 def material_point_kinematics(qe, qde, qdde, l, xi, s1d, s2d, s1dd, s2dd):
-    """Position, velocity and acceleration of material points (MODEL.md §1).
+    """Position, velocity and acceleration of material points (docs/model.md §1).
 
     For one element: qe, qde, qdde (4,3); xi (n,) local points; returns r, v, a (n,3)
     in m, m/s, m/s^2, with v = S qd + (dS/ds1 s1d + dS/ds2 s2d) q and

@@ -517,7 +517,7 @@ class CableModel:
         """Kinetic, gravitational potential and strain energy [J] of the cable and point masses.
 
         The kinetic energy includes the convective velocity of sliding material
-        (MODEL.md §1); the potential energy of gravity is -f_g . q, exact because the
+        (docs/model.md §1); the potential energy of gravity is -f_g . q, exact because the
         consistent gravity load is linear in q; point loads are not included (their
         work is the user's to account for).
         """

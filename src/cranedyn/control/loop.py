@@ -137,6 +137,16 @@ class FlexiblePlant:
         self.dt = float(dt or setup.scenario.solver.dt)
         self.stress_enabled = stress
         self.g = -float(setup.parts.gravity[2])
+        # the scenario rule of docs/scenarios.md (rope flow per step <= half the merge
+        # length), here for the hoist drive's top speed, which a controller may command
+        rule = setup.parts.rule
+        l_merge = rule.merge * rule.Ls
+        if hoist_limits.v_max * self.dt > 0.5 * l_merge * (1 + 1e-9):
+            raise ValueError(
+                f"hoist_limits.v_max = {hoist_limits.v_max:g} m/s with dt = {self.dt:g} s moves "
+                f"{hoist_limits.v_max * self.dt:g} m of rope per step, more than half the merge "
+                f"length rope.merge_factor*rope.element_length = {l_merge:g} m; allowed: "
+                f"dt <= {0.5 * l_merge / hoist_limits.v_max:g} s or a longer rope.element_length")
 
     @property
     def structure(self):

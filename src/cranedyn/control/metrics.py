@@ -3,7 +3,7 @@
 All from the time series at the control instants (``LoopResult.series``):
 
 * ``tracking_rmse`` [m]: RMSE between the payload (x, z) and the scenario's ideal path
-  at the control instants (MODEL.md §6), over the whole run (the path holds its end
+  at the control instants (docs/model.md §6), over the whole run (the path holds its end
   point after the motion);
 * ``peak_sway_deg``: max |sway angle| over the run; ``residual_sway_deg``: max |sway|
   in the residual window ``[t_residual, t_end]``. ``t_stop`` is the instant the drives

@@ -1,4 +1,4 @@
-"""Time integration and nonlinear solution: schemes, Newton, statics (MODEL.md §5)."""
+"""Time integration and nonlinear solution: schemes, Newton, statics (docs/model.md §5)."""
 
 from .dynamics import State, consistent_state, simulate, step
 from .newton import NewtonOptions

@@ -58,7 +58,9 @@ class StepStats:
     steps: int = 0
     newton_iterations: int = 0
     step_halvings: int = 0
-    iterations_per_step: list = field(default_factory=list)
+    # the most Newton iterations one step took (a counter, not a per-step list: memory
+    # must not grow with the number of steps)
+    max_iterations_per_step: int = 0
     jacobians: int = 0  # step Jacobians formed (and factorised)
 
 
@@ -345,7 +347,7 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
                         f"the drives' work (bound {bound:.3e} J)", t=s1.t, residual=float("nan"))
             stats.newton_iterations += its
             stats.jacobians += jacobians
-            stats.iterations_per_step.append(its)
+            stats.max_iterations_per_step = max(stats.max_iterations_per_step, its)
             return s1
         except ConvergenceError as err:
             if depth >= max_halvings:

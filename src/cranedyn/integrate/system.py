@@ -6,7 +6,7 @@ A system has n generalised coordinates q with equations of motion
 
 of which some coordinates are prescribed functions of time (eliminated). A system may
 also have holonomic constraints Phi(t, q) = 0 (m equations) imposed with Lagrange
-multipliers lambda, which add Phi_q^T lambda to the forces (the index-3 DAE of MODEL.md
+multipliers lambda, which add Phi_q^T lambda to the forces (the index-3 DAE of docs/model.md
 §4). The integrators in this package see the system only through this protocol, as
 OpenSees' integrators see elements only through their residual, tangent and mass.
 """

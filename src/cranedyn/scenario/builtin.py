@@ -1,4 +1,4 @@
-"""Built-in scenarios: the paper's two envelope paths (MODEL.md section 6).
+"""Built-in scenarios: the paper's two envelope paths (docs/model.md section 6).
 
 The paper (Yu & Li 2025, section 5) does not give its paths exactly; these model its
 description (exact numbers also in docs/scenarios.md):

@@ -1,6 +1,6 @@
 """T8063 flat-top tower crane: jib geometry limits and load chart (one place for all).
 
-Known data (paper, section 5; MODEL.md section 3): jib 80 m, maximum lifting height 66 m,
+Known data (paper, section 5; docs/model.md section 3): jib 80 m, maximum lifting height 66 m,
 rated load moment 4100 kN m, maximum load 125 kN, 36 kN at the 80 m radius, trolley +
 hook self-weight 30.44 kN.  The manufacturer's real load chart is not public; the chart
 used here is a model through those points:

@@ -561,7 +561,7 @@ def check_scenario(s: Scenario) -> list[str]:
              if math.isfinite(b) and 0 <= b <= t_hi]
     t = np.unique(np.concatenate([np.linspace(0.0, t_hi, n), np.asarray(extra, float)]))
     x, _, _ = trolley.sample(t)
-    L, _, _ = rope.sample(t)
+    L, Ld, _ = rope.sample(t)
 
     def first_bad(mask):
         i = int(np.argmax(mask))
@@ -627,6 +627,20 @@ def check_scenario(s: Scenario) -> list[str]:
                       f"shortest rope (L = {_fmt(Lmin, 'm')}, period {_fmt(T_pend, 's')}); "
                       f"allowed: dt <= period/{DT_PERIOD_FRACTION} = "
                       f"{_fmt(T_pend / DT_PERIOD_FRACTION, 's')}")
+
+    # rope flow per step: the remesher merges the top element after a step once it is
+    # shorter than merge_factor*Ls, so in one step it must not lose more than half of
+    # that (it then never gets shorter than merge_factor*Ls/2 and never reaches zero
+    # length, which would end the run: docs/scenarios.md, "Time step")
+    r = s.rope
+    flow_max = float(np.max(np.abs(Ld))) if Ld.size else 0.0
+    l_merge = r.merge_factor * r.element_length
+    if flow_max * dt > 0.5 * l_merge * (1 + 1e-9):
+        errors.append(f"solver.dt: {dt_s} lets the hoist move {_fmt(flow_max * dt, 'm')} of "
+                      f"rope per step (|dL/dt| up to {_fmt(flow_max, 'm/s')}), more than half "
+                      f"the merge length rope.merge_factor*rope.element_length = "
+                      f"{_fmt(l_merge, 'm')}; allowed: dt <= {_fmt(0.5 * l_merge / flow_max, 's')}"
+                      f", or a longer rope.element_length")
 
     # trolley initial position cross-check
     ip = s.trolley.initial_position

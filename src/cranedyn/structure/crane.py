@@ -1,6 +1,6 @@
 """Parametric flat-top tower crane lattice; the defaults give the paper's T8063.
 
-Coordinates (MODEL.md): origin at the mast base centre, x along the jib (positive
+Coordinates (docs/model.md): origin at the mast base centre, x along the jib (positive
 towards the jib tip), z up, y out of the working plane; SI units. The jib root is at
 the mast axis: the jib's trolley coordinate x is measured from the slewing axis.
 

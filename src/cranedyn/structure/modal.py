@@ -128,7 +128,7 @@ class ReducedStructure:
         return X, J
 
     def track_jacobian(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Trolley point on the track at coordinate x [m] (MODEL.md sec. 4).
+        """Trolley point on the track at coordinate x [m] (docs/model.md sec. 4).
 
         Returns X_P (3,) [m] the undeformed position, J (3, nm) with u_P = J eta, and
         dJ/dx (3, nm) [1/m] (piecewise constant: (Phi_b - Phi_a)/l_ab on segment a-b).

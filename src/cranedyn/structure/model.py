@@ -32,7 +32,7 @@ class Track:
     its displacement sum_k w_k u_{n_k}. The trolley's coordinate ``x`` [m] is the
     global x of the point (distance from the mast axis along the jib); between stations
     a and b = a+1 the point is r_P = (1 - xi) r_a + xi r_b, xi = (x - x_a)/l_ab
-    (MODEL.md sec. 4).
+    (docs/model.md sec. 4).
 
     x        (s,)   station coordinates [m], strictly increasing
     nodes    (s,k)  node indices of each station

@@ -1,4 +1,4 @@
-"""The coupled crane: structure + hoisting rope + trolley constraint (MODEL.md §2, §4, §5)."""
+"""The coupled crane: structure + hoisting rope + trolley constraint (docs/model.md §2, §4, §5)."""
 
 from .crane import CraneModel, CraneParts
 from .rope import RemeshRule, RopeMesh

@@ -1,4 +1,4 @@
-"""The coupled crane: reduced structure + hoisting rope + trolley constraint (MODEL.md §4).
+"""The coupled crane: reduced structure + hoisting rope + trolley constraint (docs/model.md §4).
 
 Coordinates x = [eta (n_s), q (6 n_nodes)]: the structure's modal coordinates and the
 rope's nodal coordinates. The trolley point on the deformed track,

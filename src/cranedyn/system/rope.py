@@ -3,7 +3,7 @@
 Material coordinate p grows downwards from the trolley sheave (top node, point Q) to
 the hook (bottom node, p = s_end, constant). The top node's material coordinate
 s_top(t) = s_end - L(t) follows the hoist (L: free rope length [m]); every other node
-is Lagrangian. Only the top element [s_top, s_1] changes length (MODEL.md §2):
+is Lagrangian. Only the top element [s_top, s_1] changes length (docs/model.md §2):
 
 * split, when it is longer than ``split * Ls``: a node is placed at the material
   point p = s_1 - Ls, giving a fixed element of length Ls below a shorter variable one;

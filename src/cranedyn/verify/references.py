@@ -76,7 +76,7 @@ def hanging_rope_tension(p, L: float, rhoA: float, m_tip: float, g: float = G_DE
 
     Material coordinate ``p`` [m] is the *unstretched* arc length measured from
     the top support (p = 0) down to the tip mass (p = L), as in the platform's
-    hoisting rope (MODEL.md section 2: p grows downwards).  The rope has mass
+    hoisting rope (docs/model.md section 2: p grows downwards).  The rope has mass
     ``rhoA`` [kg/m] per unit *unstretched* length, so the weight of the material
     below p does not depend on the stretch and the static tension is exact:
 
@@ -93,7 +93,7 @@ def hanging_rope_elongation(L: float, rhoA: float, m_tip: float, EA: float, g: f
 
     Strain eps = |dr/dp| - 1 with p the unstretched arc length, constitutive law
     N = EA eps (linear in the Green-Cauchy-type engineering strain of the
-    ANCF cable, MODEL.md section 1).  Integrating eps = N(p)/EA over 0..L:
+    ANCF cable, docs/model.md section 1).  Integrating eps = N(p)/EA over 0..L:
 
         Delta = int_0^L N(p)/EA dp = (m_tip g L + rhoA g L^2 / 2) / EA
 

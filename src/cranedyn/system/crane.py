@@ -337,30 +337,38 @@ class CraneModel:
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
-    def step_energy_check(self, s0, s1) -> tuple[float, float]:
-        """(excess, bound) [J] of a time step from state s0 to s1 (``dynamics.simulate``).
+    def energy_account(self, s) -> tuple[float, float, float]:
+        """(E, E_moving, P) of state s: the total mechanical energy [J], the energy in
+        motion and rope strain [J] (kinetic + rope strain, gravity excluded: its level is
+        arbitrary) and the drives' net power [W] (trolley + hoist - structural damping),
+        for ``step_energy_excess``."""
+        e = self.energies(s.t, s.q, s.v)
+        p = self.drive_power(s.t, s.q, s.v, s.lam, s.qdd)
+        moving = e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
+        return e["total"], moving, p["trolley"] + p["hoist"] - p["structure_damping"]
 
-        excess = E(s1) - E(s0) - W, with W the drives' net work over the step by the
-        trapezoidal rule of ``drive_power`` (as ``simulation.WorkMeter``). A physical step
-        of generalized-alpha dissipates (excess <= 0) up to the metering error of W;
-        bound = ENERGY_CHECK_TOL times the energy in motion and rope strain (both
-        states, gravity excluded: its level is arbitrary) plus |W|, plus 1 J. A
-        converged step beyond it is a spurious root of the step equations: measured on
-        the flexible random-action episode, seed 1, t = 19.15 -> 19.20 s, slack rope:
-        two steps of 0.025 s converge to a folded rope (strain -0.85) with +1.1e5 J
-        against 28 J of drive work, while 1, 4, 8, 16 or 64 steps over the same 0.05 s
-        give |excess| <= 1.5 J (docs/crane.md, "Random actions: root cause").
+    @staticmethod
+    def step_energy_excess(a0, a1, h: float) -> tuple[float, float]:
+        """(excess, bound) [J] of a time step of h [s] between states with the energy
+        accounts a0 and a1 (``energy_account``), for ``dynamics.simulate``.
+
+        excess = E1 - E0 - W, with W the drives' net work over the step by the
+        trapezoidal rule (as ``simulation.WorkMeter``). A physical step of
+        generalized-alpha dissipates (excess <= 0) up to the metering error of W;
+        bound = ENERGY_CHECK_TOL times the energy in motion and rope strain of both
+        states plus |W|, plus 1 J. A converged step beyond it is a spurious root of the
+        step equations: measured on the flexible random-action episode, seed 1,
+        t = 19.15 -> 19.20 s, slack rope: two steps of 0.025 s converge to a folded rope
+        (strain -0.85) with +1.1e5 J against 28 J of drive work, while 1, 4, 8, 16 or 64
+        steps over the same 0.05 s give |excess| <= 1.5 J (docs/crane.md, "Random
+        actions: root cause").
         """
-        e0 = self.energies(s0.t, s0.q, s0.v)
-        e1 = self.energies(s1.t, s1.q, s1.v)
-        p0 = self.drive_power(s0.t, s0.q, s0.v, s0.lam, s0.qdd)
-        p1 = self.drive_power(s1.t, s1.q, s1.v, s1.lam, s1.qdd)
-        h = s1.t - s0.t
-        W = 0.5 * h * sum(p0[k] + p1[k] for k in ("trolley", "hoist")) \
-            - 0.5 * h * (p0["structure_damping"] + p1["structure_damping"])
-        moving = sum(e[k] for e in (e0, e1) for k in ("rope_kinetic", "structure_kinetic",
-                                                         "trolley_kinetic", "rope_strain"))
-        return e1["total"] - e0["total"] - W, ENERGY_CHECK_TOL * (moving + abs(W)) + 1.0
+        W = 0.5 * h * (a0[2] + a1[2])
+        return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0
+
+    def step_energy_check(self, s0, s1) -> tuple[float, float]:
+        """(excess, bound) [J] of the step from state s0 to s1 (``step_energy_excess``)."""
+        return self.step_energy_excess(self.energy_account(s0), self.energy_account(s1), s1.t - s0.t)
 
 
 # relative tolerance of CraneModel.step_energy_check. Measured on the 8 flexible

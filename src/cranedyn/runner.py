@@ -466,7 +466,7 @@ def describe(outcome: RunOutcome, scenario, out_dir) -> list:
              + (f" ({outcome.message})" if outcome.message else "")]
     paper = {"paper-straight": "0.4255", "paper-curve": "0.4765"}.get(_is_paper_builtin(scenario) or "")
     lines.append(f"  payload path RMSE     {num('rmse_m', unit='m')}"
-                 + (f"   (paper's Fig. 7: {paper} m over the full {scenario.scenario.t_end:g} s)"
+                 + (f"   (Yu & Li 2025 report {paper} m for this path)"
                     if paper else ""))
     if s.get("structure_modes"):
         lines.append(f"  peak jib-tip dz       {num('peak_jib_tip_dz_m', unit='m')}")

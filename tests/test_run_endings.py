@@ -439,7 +439,7 @@ def test_paper_figure_only_for_the_paper_builtins(tmp_path):
     assert "0.4765" in "\n".join(describe(out, builtin_scenario("paper-curve"), tmp_path))
     changed = straight.model_copy(update={"hook": straight.hook.model_copy(update={"payload_mass": 500.0})})
     text = "\n".join(describe(out, changed, tmp_path))  # same name, not the paper's case
-    assert "0.4255" not in text and "Fig. 7" not in text
+    assert "0.4255" not in text and "Yu & Li" not in text
 
 
 def test_a_new_run_replaces_an_earlier_runs_outputs(tmp_path):

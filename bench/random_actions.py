@@ -23,7 +23,7 @@ import argparse
 import math
 import time
 
-import _common  # noqa: F401  (one BLAS thread)
+import _common  # one BLAS thread; results written by _common.write
 import gymnasium
 import numpy as np
 
@@ -127,6 +127,9 @@ def main(argv=None):
     bad = sum(1 for r in rows if not r["outcome"] in ("truncated", "terminated"))
     print(f"{bad} of {len(rows)} episodes raised; worst peak tension "
           f"{max(r['peak_tension'] for r in rows) / 1e3:.2f} kN")
+    path = _common.write("random_actions_quick" if args.quick else "random_actions",
+                         {"overrides": overrides, "period_s": period, "episodes": rows})
+    print(f"-> {path}")
 
 
 if __name__ == "__main__":

@@ -23,7 +23,8 @@ import pathlib
 import numpy as np
 
 from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
-from .loop import ClosedLoop, _jsonable
+from ..io.crane_results import strict_json
+from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries
 from .shapers import InputShaper, Smoother
 
@@ -83,7 +84,7 @@ def compare(scenario, controllers=None, out_dir="compare-out", models=("flexible
                 diffs[name] = compare_summaries(results["rigid"][name].summary,
                                                 results["flexible"][name].summary)
     (out / "comparison.json").write_text(json.dumps(
-        _jsonable({"runs": rows, "flexible_minus_rigid": diffs}), indent=2) + "\n")
+        strict_json({"runs": rows, "flexible_minus_rigid": diffs}), indent=2, allow_nan=False) + "\n")
     _write_tables(out, rows, diffs)
     if plots:
         _plots(out, results)

@@ -38,6 +38,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..io.crane_results import strict_json
 from ..scenario.schema import Scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate
@@ -316,24 +317,12 @@ class LoopResult:
         """Write ``summary.json`` and ``timeseries.csv`` into out_dir."""
         out = pathlib.Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
+        (out / "summary.json").write_text(json.dumps(strict_json(self.summary), indent=2, allow_nan=False) + "\n")
         keys = [k for k in self.series if np.ndim(self.series[k]) == 1]
         data = np.column_stack([self.series[k] for k in keys])
         np.savetxt(out / "timeseries.csv", data, delimiter=",", header=",".join(keys),
                    comments="", fmt="%.10g")
         return out
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, (np.floating, float)):
-        return None if not math.isfinite(float(x)) else float(x)
-    if isinstance(x, (np.integer,)):
-        return int(x)
-    return x
 
 
 class ClosedLoop:

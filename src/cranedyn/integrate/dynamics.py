@@ -292,14 +292,14 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
              scheme: AlphaScheme | None = None, options: NewtonOptions = NewtonOptions(),
              output_every: int = 1, max_halvings: int = 6, on_output=None,
              solve=sparse_lu_solve, after_step=None, stats: StepStats | None = None,
-             keep_outputs: bool = True):
+             keep_outputs: bool = True, step_check=None):
     """Integrate from state.t to t_end [s] with fixed step h [s] (the last step is
     shortened if t_end is not a whole number of steps away).
 
-    A system with ``energy_account(state)`` and ``step_energy_excess(account0, account1,
-    h) -> (excess, bound)`` [J] has every converged step checked: a step whose energy
-    grows beyond the external work by more than ``bound`` is treated as a Newton
-    failure (the account of a step's end state is kept for the next step's check).
+    step_check(system, state0, state1) -> (excess, bound) [J], if given, is asked after
+    every converged step: a step whose energy grows beyond the external work by more
+    than ``bound`` is treated as a Newton failure (``system.simulation.EnergyAccounts``
+    for the crane).
     On a Newton failure the step is retried as two half steps, recursively, up to
     ``max_halvings`` times; then ConvergenceError is raised carrying ``last_state``.
     on_output(system, state) is called at the start and every ``output_every`` steps.
@@ -333,26 +333,14 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     times = itertools.chain((t0 + k * h for k in range(1, n_whole + 1)),
                             (t_end,) if short else ())
 
-    # the energy account of the last checked state, with the objects it belongs to
-    # (held, so their identity cannot be reused): (system, q, v, t, account)
-    last_account = [None]
-
-    def account_of(s):
-        m = last_account[0]
-        if m is not None and m[0] is system and m[1] is s.q and m[2] is s.v and m[3] == s.t:
-            return m[4]
-        return system.energy_account(s)
-
     def advance(s, dt, depth):
         try:
             s1, its, jacobians = _step(system, s, dt, scheme, options, solve, cache)
             # a converged step can still be a spurious root of the step equations (a
             # slack rope: docs/crane.md, "Random actions: root cause"); a system that
             # can check its energy balance rejects it, and the step is halved
-            if hasattr(system, "step_energy_excess"):
-                a1 = system.energy_account(s1)
-                excess, bound = system.step_energy_excess(account_of(s), a1, s1.t - s.t)
-                last_account[0] = (system, s1.q, s1.v, s1.t, a1)
+            if step_check is not None:
+                excess, bound = step_check(system, s, s1)
                 if not excess <= bound:
                     raise ConvergenceError(
                         f"step to t = {s1.t:.6g} s rejected: energy grows {excess:.3e} J beyond "

@@ -337,33 +337,36 @@ class CraneModel:
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
-    def energy_account(self, s) -> tuple[float, float, float]:
+    def energy_account(self, s) -> tuple[float, float, dict]:
         """(E, E_moving, P) of state s: the total mechanical energy [J], the energy in
         motion and rope strain [J] (kinetic + rope strain, gravity excluded: its level is
-        arbitrary) and the drives' net power [W] (trolley + hoist - structural damping),
-        for ``step_energy_excess``."""
+        arbitrary) and the drives' powers [W] (``drive_power``), for
+        ``step_energy_excess`` and the work meter."""
         e = self.energies(s.t, s.q, s.v)
         p = self.drive_power(s.t, s.q, s.v, s.lam, s.qdd)
         moving = e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
-        return e["total"], moving, p["trolley"] + p["hoist"] - p["structure_damping"]
+        return e["total"], moving, p
 
     @staticmethod
     def step_energy_excess(a0, a1, h: float) -> tuple[float, float]:
         """(excess, bound) [J] of a time step of h [s] between states with the energy
-        accounts a0 and a1 (``energy_account``), for ``dynamics.simulate``.
+        accounts a0 and a1 (``energy_account``), for ``dynamics.simulate``'s step check.
 
-        excess = E1 - E0 - W, with W the drives' net work over the step by the
-        trapezoidal rule (as ``simulation.WorkMeter``). A physical step of
-        generalized-alpha dissipates (excess <= 0) up to the metering error of W;
-        bound = ENERGY_CHECK_TOL times the energy in motion and rope strain of both
-        states plus |W|, plus 1 J. A converged step beyond it is a spurious root of the
-        step equations: measured on the flexible random-action episode, seed 1,
+        excess = E1 - E0 - W, with W the drives' net work over the step (trolley + hoist
+        - structural damping) by the trapezoidal rule (as ``simulation.WorkMeter``). A
+        physical step of generalized-alpha dissipates (excess <= 0) up to the metering
+        error of W; bound = ENERGY_CHECK_TOL times the energy in motion and rope strain
+        of both states plus |W|, plus 1 J. A converged step beyond it is a spurious root
+        of the step equations: measured on the flexible random-action episode, seed 1,
         t = 19.15 -> 19.20 s, slack rope: two steps of 0.025 s converge to a folded rope
         (strain -0.85) with +1.1e5 J against 28 J of drive work, while 1, 4, 8, 16 or 64
         steps over the same 0.05 s give |excess| <= 1.5 J (docs/crane.md, "Random
         actions: root cause").
         """
-        W = 0.5 * h * (a0[2] + a1[2])
+        def net(p):
+            return p["trolley"] + p["hoist"] - p["structure_damping"]
+
+        W = 0.5 * h * (net(a0[2]) + net(a1[2]))
         return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0
 
     def step_energy_check(self, s0, s1) -> tuple[float, float]:

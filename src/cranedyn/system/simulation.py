@@ -99,15 +99,42 @@ class Remesher:
             self.events.append(RemeshEvent(state.t, kind, mesh.n_elements, e0, e1))
 
 
+class EnergyAccounts:
+    """The step check of ``dynamics.simulate`` for the crane (``CraneModel.energy_account``,
+    ``step_energy_excess``), keeping the account of the last state it saw so that each
+    step costs one energy and one power evaluation: the next step's check starts from
+    it, and the work meter reads the step's end power from it."""
+
+    def __init__(self):
+        self._last = None  # (model, q, v, t, account): the objects held, so ids stay theirs
+
+    def account(self, model: CraneModel, state: State) -> tuple:
+        m = self._last
+        if m is not None and m[0] is model and m[1] is state.q and m[2] is state.v and m[3] == state.t:
+            return m[4]
+        a = model.energy_account(state)
+        self._last = (model, state.q, state.v, state.t, a)
+        return a
+
+    def __call__(self, model: CraneModel, s0: State, s1: State) -> tuple[float, float]:
+        a0 = self.account(model, s0)
+        return model.step_energy_excess(a0, self.account(model, s1), s1.t - s0.t)
+
+
 @dataclass
 class WorkMeter:
-    """Integrates the drives' power over every step (trapezoidal rule) [J]."""
+    """Integrates the drives' power over every step (trapezoidal rule) [J]; with
+    ``accounts`` (EnergyAccounts), the power of a state the step check has seen is
+    read from there."""
 
     work: dict = field(default_factory=lambda: {"trolley": 0.0, "hoist": 0.0,
                                                 "structure_damping": 0.0})
     _last: tuple | None = None
+    accounts: EnergyAccounts | None = None
 
     def power(self, model: CraneModel, state: State) -> dict:
+        if self.accounts is not None:
+            return self.accounts.account(model, state)[2]
         return model.drive_power(state.t, state.q, state.v, state.lam, state.qdd)
 
     def start(self, model: CraneModel, state: State) -> None:
@@ -169,7 +196,8 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
     if state is None:
         state = static_start(model, 0.0, options=options)
     recorded, work = [], []
-    remesher, meter = Remesher([] if events is None else events), WorkMeter()
+    accounts = EnergyAccounts()
+    remesher, meter = Remesher([] if events is None else events), WorkMeter(accounts=accounts)
     meter.start(model, state)
     checker = LimitChecker(limits, parts.structure) if limits is not None else None
 
@@ -218,7 +246,8 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
     try:
         _, final, stats = simulate(model, state, t_end, dt, scheme, options, output_every,
                                    max_halvings, on_output=on_start_or_output,
-                                   after_step=after_step, stats=stats, keep_outputs=keep)
+                                   after_step=after_step, stats=stats, keep_outputs=keep,
+                                   step_check=accounts)
     except Exception as err:
         if recorded:
             try:

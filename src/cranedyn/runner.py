@@ -43,6 +43,7 @@ from .io.crane_results import (
 )
 from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
 from .io.lock import FolderLocked, RunLock
+from .motion import motion_end
 from .scenario import Scenario, scenario_to_toml
 from .scenario.build import build
 from .system.crane import CraneModel
@@ -164,9 +165,7 @@ def _write_status(err: BaseException) -> str:
 
 
 def _motion_end(setup) -> float:
-    ends = [getattr(law, "t_end", math.inf) for law in (setup.parts.trolley_law, setup.parts.rope_length)]
-    finite = [e for e in ends if math.isfinite(e)]
-    return max(finite) if finite else setup.scenario.scenario.t_end
+    return motion_end((setup.parts.trolley_law, setup.parts.rope_length), setup.scenario.scenario.t_end)
 
 
 def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, int]:

@@ -15,6 +15,7 @@ import json
 import math
 import pathlib
 
+from ..motion import motion_end
 from .crane_results import Recorder, write_results
 from .lock import FolderLocked, RunLock
 
@@ -39,9 +40,7 @@ def _scenario(folder: pathlib.Path):
     except Exception as err:  # noqa: BLE001 - recover what can be recovered
         return None, math.inf, f"scenario.toml unreadable ({err})"
     try:
-        ends = [getattr(law, "t_end", math.inf) for law in sc.motion_laws()]
-        finite = [e for e in ends if math.isfinite(e)]
-        end = max(finite) if finite else sc.scenario.t_end
+        end = motion_end(sc.motion_laws(), sc.scenario.t_end)
     except Exception:  # noqa: BLE001
         end = math.inf
     return sc, end, ""

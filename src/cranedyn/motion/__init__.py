@@ -13,12 +13,12 @@ vectorised ``sample(t_array)``.
 from .paths import (CurvePath, DrivesPath, OffsetPath, Path, StraightPath, TablePath,
                     drives_from_path, track_function)
 from .profiles import (Constant, ConstantSpeed, FunctionLaw, JerkLimited, MotionLaw,
-                       PiecewiseJerk, Trapezoidal)
+                       PiecewiseJerk, Trapezoidal, motion_end)
 from .tables import Table, TableError, read_csv_columns
 
 __all__ = [
     "MotionLaw", "Constant", "PiecewiseJerk", "Trapezoidal", "JerkLimited", "ConstantSpeed",
     "FunctionLaw", "Table", "TableError", "read_csv_columns",
     "Path", "StraightPath", "CurvePath", "TablePath", "OffsetPath", "DrivesPath",
-    "drives_from_path", "track_function",
+    "drives_from_path", "track_function", "motion_end",
 ]

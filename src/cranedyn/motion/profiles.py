@@ -33,9 +33,17 @@ __all__ = [
     "JerkLimited",
     "ConstantSpeed",
     "FunctionLaw",
+    "motion_end",
 ]
 
 _TINY = 1e-12
+
+
+def motion_end(laws, default: float) -> float:
+    """When the motion ends [s]: the latest finite ``t_end`` of the laws (a law that
+    never stops has t_end = inf), or ``default`` if none stops."""
+    finite = [e for e in (getattr(law, "t_end", math.inf) for law in laws) if math.isfinite(e)]
+    return max(finite) if finite else float(default)
 
 
 class MotionLaw:

@@ -18,8 +18,10 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(BIN)/cranedyn run --out results
 
-## the default test suite (slow cases excluded); what CI runs
+## lint, format check and the default test suite (slow cases excluded); what CI runs
 test: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 	$(BIN)/python -m pytest -n 2 -m "not slow"
 
 ## everything, including the slow verification cases

@@ -32,13 +32,22 @@ def best_of(fn, repeat: int = 5, number: int = 1) -> float:
 
 def machine() -> dict:
     try:
-        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                             cwd=pathlib.Path(__file__).parent).stdout.strip()
+        rev = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            cwd=pathlib.Path(__file__).parent,
+        ).stdout.strip()
     except OSError:
         rev = ""
-    return {"python": platform.python_version(), "machine": platform.machine(),
-            "processor": platform.processor(), "cpu_count": os.cpu_count(), "git_head": rev,
-            "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    return {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "processor": platform.processor(),
+        "cpu_count": os.cpu_count(),
+        "git_head": rev,
+        "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    }
 
 
 def write(name: str, data: dict) -> pathlib.Path:

@@ -11,9 +11,9 @@ iterate, no tangent). Run:
 
 from __future__ import annotations
 
-import _common
 import numpy as np
 
+import _common
 from cranedyn.cable.element import LengthTables, Quadrature, elastic_forces
 from cranedyn.cable.section import CableSection
 
@@ -43,12 +43,19 @@ def main():
         t_new = _common.best_of(lambda: tab.elastic(qe, SEC.EA, SEC.EI), repeat=7, number=n)
         t_old = _common.best_of(lambda: elastic_forces(qe, l, SEC.EA, SEC.EI), repeat=7, number=n)
         tab.elastic_forces_only(qe, SEC.EA, SEC.EI)
-        t_f = _common.best_of(lambda: tab.elastic_forces_only(qe, SEC.EA, SEC.EI), repeat=7, number=n)
-        rows.append({"n_elements": ne, "step_path_us": round(1e6 * t_new, 1),
-                     "step_path_elements_per_s": round(ne / t_new),
-                     "forces_only_us": round(1e6 * t_f, 1),
-                     "elastic_forces_us": round(1e6 * t_old, 1),
-                     "elastic_forces_elements_per_s": round(ne / t_old)})
+        t_f = _common.best_of(
+            lambda: tab.elastic_forces_only(qe, SEC.EA, SEC.EI), repeat=7, number=n
+        )
+        rows.append(
+            {
+                "n_elements": ne,
+                "step_path_us": round(1e6 * t_new, 1),
+                "step_path_elements_per_s": round(ne / t_new),
+                "forces_only_us": round(1e6 * t_f, 1),
+                "elastic_forces_us": round(1e6 * t_old, 1),
+                "elastic_forces_elements_per_s": round(ne / t_old),
+            }
+        )
     print(_common.table(rows, list(rows[0])))
     print("->", _common.write("kernels", {"quadrature": {"axial": 5, "bending": 4}, "rows": rows}))
 

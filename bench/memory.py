@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import subprocess
 import sys
 
@@ -49,8 +48,13 @@ print(json.dumps({"t_end_s": T, "outputs": r.summary["comparison_points"], "stat
 
 def measure(T: float, every: float, dt: float) -> dict:
     env = dict(os.environ)
-    out = subprocess.run([sys.executable, "-c", CHILD, str(T), str(every), str(dt)], capture_output=True,
-                         text=True, env=env, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", CHILD, str(T), str(every), str(dt)],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -66,11 +70,24 @@ def main():
     slope = (last["peak_rss_MiB"] - first["peak_rss_MiB"]) / span if span > 0 else 0.0
     fmt = [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()} for r in rows]
     print(_common.table(fmt, list(fmt[0])))
-    print(f"peak RSS growth {slope * 1024:.1f} KiB per simulated second -> "
-          f"{slope * 3600:.1f} MiB over a 1-hour run (output every {a.every} s)")
-    print("->", _common.write("memory", {"scenario": "paper-straight", "dt_s": a.dt, "output_every_s": a.every,
-                                         "rows": rows, "rss_growth_MiB_per_s": slope,
-                                         "extrapolated_growth_1h_MiB": slope * 3600}))
+    print(
+        f"peak RSS growth {slope * 1024:.1f} KiB per simulated second -> "
+        f"{slope * 3600:.1f} MiB over a 1-hour run (output every {a.every} s)"
+    )
+    print(
+        "->",
+        _common.write(
+            "memory",
+            {
+                "scenario": "paper-straight",
+                "dt_s": a.dt,
+                "output_every_s": a.every,
+                "rows": rows,
+                "rss_growth_MiB_per_s": slope,
+                "extrapolated_growth_1h_MiB": slope * 3600,
+            },
+        ),
+    )
 
 
 if __name__ == "__main__":

@@ -21,9 +21,9 @@ import re
 import tempfile
 import time
 
-import _common
 import numpy as np
 
+import _common
 from cranedyn.runner import run_scenario
 from cranedyn.scenario import builtin_toml
 from cranedyn.scenario.schema import load_scenario_text
@@ -31,7 +31,7 @@ from cranedyn.scenario.schema import load_scenario_text
 
 def scenario(dt: float, every: float, newton: str = "modified"):
     text = builtin_toml("paper-straight")
-    text = re.sub(r"(?m)^newton = \"[a-z]+\"", f"newton = \"{newton}\"", text)
+    text = re.sub(r"(?m)^newton = \"[a-z]+\"", f'newton = "{newton}"', text)
     text = re.sub(r"(?m)^dt = [0-9.e-]+", f"dt = {dt!r}", text)
     text = re.sub(r"(?m)^every = [0-9.e-]+", f"every = {every!r}", text)
     return load_scenario_text(text)
@@ -46,15 +46,24 @@ def one(dt: float, every: float, t_end: float | None, newton: str = "modified"):
         ts = np.genfromtxt(f"{out}/timeseries.csv", delimiter=",", skip_header=1)
     s = res.summary
     run_wall = total - s["setup_time_s"]
-    return {"newton": newton, "dt_s": dt, "output_every_s": every, "t_end_s": float(s["t_end_reached_s"]),
-            "status": res.status, "steps": s["cranedyn_steps"],
-            "newton_per_step": s["newton_iterations"] / s["cranedyn_steps"],
-            "jacobians_per_step": s["jacobians"] / s["cranedyn_steps"],
-            "remeshes": s["remeshes"], "setup_s": s["setup_time_s"],
-            "integration_wall_s": s["wall_time_s"], "wall_s": run_wall,
-            "ms_per_step": 1e3 * run_wall / s["cranedyn_steps"],
-            "real_time_factor": s["t_end_reached_s"] / run_wall, "rmse_m": s["rmse_m"],
-            "_ts": ts}
+    return {
+        "newton": newton,
+        "dt_s": dt,
+        "output_every_s": every,
+        "t_end_s": float(s["t_end_reached_s"]),
+        "status": res.status,
+        "steps": s["cranedyn_steps"],
+        "newton_per_step": s["newton_iterations"] / s["cranedyn_steps"],
+        "jacobians_per_step": s["jacobians"] / s["cranedyn_steps"],
+        "remeshes": s["remeshes"],
+        "setup_s": s["setup_time_s"],
+        "integration_wall_s": s["wall_time_s"],
+        "wall_s": run_wall,
+        "ms_per_step": 1e3 * run_wall / s["cranedyn_steps"],
+        "real_time_factor": s["t_end_reached_s"] / run_wall,
+        "rmse_m": s["rmse_m"],
+        "_ts": ts,
+    }
 
 
 def best_of(configs, t_end, repeat):
@@ -82,12 +91,22 @@ def main():
     ap.add_argument("--dt", type=float, nargs="+", default=[0.1, 0.05, 0.025])
     ap.add_argument("--every", type=float, default=0.05, help="output interval [s]")
     ap.add_argument("--t-end", type=float, default=None)
-    ap.add_argument("--repeat", type=int, default=4, help="runs of each config (the fastest counts)")
-    ap.add_argument("--newton", nargs="+", choices=["full", "modified"], default=["full", "modified"],
-                    help="Newton variants (solver.newton) to run at every dt")
+    ap.add_argument(
+        "--repeat", type=int, default=4, help="runs of each config (the fastest counts)"
+    )
+    ap.add_argument(
+        "--newton",
+        nargs="+",
+        choices=["full", "modified"],
+        default=["full", "modified"],
+        help="Newton variants (solver.newton) to run at every dt",
+    )
     a = ap.parse_args()
-    runs = best_of([(dt, max(a.every, dt), nw) for nw in a.newton for dt in sorted(a.dt, reverse=True)],
-                   a.t_end, a.repeat)
+    runs = best_of(
+        [(dt, max(a.every, dt), nw) for nw in a.newton for dt in sorted(a.dt, reverse=True)],
+        a.t_end,
+        a.repeat,
+    )
     for r in runs:
         same = [h for h in runs if h["newton"] == r["newton"]]
         half = next((h for h in same if abs(h["dt_s"] - r["dt_s"] / 2) < 1e-12), None)
@@ -96,15 +115,41 @@ def main():
         full = next((h for h in runs if h["newton"] == "full" and h["dt_s"] == r["dt_s"]), None)
         if full is not None and r["newton"] != "full":
             r["path_difference_to_full_newton_m"] = path_change(r, full)[0]
-    rows = [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items() if k != "_ts"}
-            for r in runs]
-    print(_common.table(rows, ["newton", "dt_s", "steps", "newton_per_step", "jacobians_per_step",
-                               "remeshes", "ms_per_step",
-                               "real_time_factor", "rmse_m", "path_change_when_halved_m",
-                               "path_difference_to_full_newton_m"]))
+    rows = [
+        {k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items() if k != "_ts"}
+        for r in runs
+    ]
+    print(
+        _common.table(
+            rows,
+            [
+                "newton",
+                "dt_s",
+                "steps",
+                "newton_per_step",
+                "jacobians_per_step",
+                "remeshes",
+                "ms_per_step",
+                "real_time_factor",
+                "rmse_m",
+                "path_change_when_halved_m",
+                "path_difference_to_full_newton_m",
+            ],
+        )
+    )
     clean = [{k: v for k, v in r.items() if k != "_ts"} for r in runs]
-    print("->", _common.write("paper_rtf", {"scenario": "paper-straight", "target_real_time_factor": 50,
-                                            "accuracy_criterion_m": 0.01, "runs": clean}))
+    print(
+        "->",
+        _common.write(
+            "paper_rtf",
+            {
+                "scenario": "paper-straight",
+                "target_real_time_factor": 50,
+                "accuracy_criterion_m": 0.01,
+                "runs": clean,
+            },
+        ),
+    )
 
 
 if __name__ == "__main__":

@@ -15,13 +15,12 @@ import tempfile
 import time
 
 import _common
-import paper_rtf
-
 import cranedyn.integrate.dynamics as dyn
 import cranedyn.integrate.linear as linear
 import cranedyn.io.crane_results as results
 import cranedyn.system.crane as crane
 import cranedyn.system.simulation as sim
+import paper_rtf
 from cranedyn.runner import run_scenario
 
 # (owner, attribute, label), outermost first
@@ -29,7 +28,11 @@ TIMED = [
     (dyn, "_structured_step", "step (Newton step incl. operator set-up)"),
     (crane.CraneModel, "step_operator", "> step operator set-up (laws, mass, track)"),
     (dyn, "newton", "> newton"),
-    (crane.CraneStepOperator, "saddle_residual", ">> step residual (one compiled call; forces, M qdd, constraint)"),
+    (
+        crane.CraneStepOperator,
+        "saddle_residual",
+        ">> step residual (one compiled call; forces, M qdd, constraint)",
+    ),
     (crane.CraneStepOperator, "forces", ">> forces + tangents"),
     (crane.CraneStepOperator, "residual_forces", ">> forces only (converged check)"),
     (crane.CraneStepOperator, "jacobian", ">> jacobian assembly"),
@@ -63,7 +66,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--dt", type=float, default=0.1)
     ap.add_argument("--t-end", type=float, default=45.0)
-    ap.add_argument("--newton", choices=["full", "modified"], default="modified", help="solver.newton")
+    ap.add_argument(
+        "--newton", choices=["full", "modified"], default="modified", help="solver.newton"
+    )
     a = ap.parse_args()
     sc = paper_rtf.scenario(a.dt, max(a.dt, 0.05), a.newton)
     with tempfile.TemporaryDirectory() as out:
@@ -77,14 +82,36 @@ def main():
     s = r.summary
     n = s["cranedyn_steps"]
     after = total - s["setup_time_s"] - s["wall_time_s"]
-    rows = [{"part": k, "ms_per_step": round(1e3 * v / n, 3)} for _, _, k in TIMED if (v := acc.get(k))]
-    rows.append({"part": "writing results (summary, CSV, NetCDF)", "ms_per_step": round(1e3 * after / n, 3)})
-    rows.append({"part": "total excluding set-up", "ms_per_step": round(1e3 * (total - s["setup_time_s"]) / n, 3)})
-    print(f"paper-straight dt = {a.dt} s, {n} steps, {s['newton_iterations']} Newton iterations, "
-          f"timers on (a few % overhead)")
+    rows = [
+        {"part": k, "ms_per_step": round(1e3 * v / n, 3)} for _, _, k in TIMED if (v := acc.get(k))
+    ]
+    rows.append(
+        {"part": "writing results (summary, CSV, NetCDF)", "ms_per_step": round(1e3 * after / n, 3)}
+    )
+    rows.append(
+        {
+            "part": "total excluding set-up",
+            "ms_per_step": round(1e3 * (total - s["setup_time_s"]) / n, 3),
+        }
+    )
+    print(
+        f"paper-straight dt = {a.dt} s, {n} steps, {s['newton_iterations']} Newton iterations, "
+        f"timers on (a few % overhead)"
+    )
     print(_common.table(rows, ["part", "ms_per_step"]))
-    print("->", _common.write("profile_breakdown", {"dt_s": a.dt, "t_end_s": a.t_end, "steps": n,
-                                                    "newton_iterations": s["newton_iterations"], "rows": rows}))
+    print(
+        "->",
+        _common.write(
+            "profile_breakdown",
+            {
+                "dt_s": a.dt,
+                "t_end_s": a.t_end,
+                "steps": n,
+                "newton_iterations": s["newton_iterations"],
+                "rows": rows,
+            },
+        ),
+    )
 
 
 if __name__ == "__main__":

@@ -12,12 +12,11 @@ import argparse
 import time
 
 import _common
-import profile_breakdown
-import rope_pendulum
-
 import cranedyn.cable.element as element
 import cranedyn.io.crane_results as results
 import cranedyn.system.crane as crane
+import profile_breakdown
+import rope_pendulum
 from cranedyn.integrate import generalized_alpha
 from cranedyn.integrate.newton import NewtonOptions
 from cranedyn.system import run
@@ -25,7 +24,13 @@ from cranedyn.system import run
 # the rows of ``profile_breakdown.TIMED`` that a rope-only run has (no recorder), with
 # the kernels and M qdd under the rows they belong to
 EXTRA = {
-    ">> forces + tangents": [(element.LengthTables, "chain_forces", ">>> rope force kernel (forces + tangents, forces only)")],
+    ">> forces + tangents": [
+        (
+            element.LengthTables,
+            "chain_forces",
+            ">>> rope force kernel (forces + tangents, forces only)",
+        )
+    ],
     ">> forces only (converged check)": [
         (crane.CraneStepOperator, "mass_times", ">> M qdd"),
     ],
@@ -39,8 +44,12 @@ for owner, name, label in profile_breakdown.TIMED:
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--t-end", type=float, default=20.0)
-    ap.add_argument("--newton", choices=["full", "modified"], default="modified",
-                    help="Newton variant (modified: the default, NewtonOptions(reuse_jacobian=True))")
+    ap.add_argument(
+        "--newton",
+        choices=["full", "modified"],
+        default="modified",
+        help="Newton variant (modified: the default, NewtonOptions(reuse_jacobian=True))",
+    )
     a = ap.parse_args()
     options = NewtonOptions(reuse_jacobian=a.newton == "modified")
     p, mesh, st = rope_pendulum.setup(60)
@@ -53,7 +62,9 @@ def main():
     res = run(p, mesh, a.t_end, 0.01, scheme, output_every=10**9, state=st, options=options)
     total = time.perf_counter() - t0
     n = res.stats.steps
-    rows = [{"part": k, "us_per_step": round(1e6 * v / n, 1)} for _, _, k in TIMED if (v := acc.get(k))]
+    rows = [
+        {"part": k, "us_per_step": round(1e6 * v / n, 1)} for _, _, k in TIMED if (v := acc.get(k))
+    ]
     rows.append({"part": "total (with timers)", "us_per_step": round(1e6 * total / n, 1)})
     print(_common.table(rows, ["part", "us_per_step"]))
     name = "profile_pendulum" + ("_full_newton" if a.newton == "full" else "")

@@ -23,10 +23,10 @@ import argparse
 import math
 import time
 
-import _common  # one BLAS thread; results written by _common.write
 import gymnasium
 import numpy as np
 
+import _common  # one BLAS thread; results written by _common.write
 import cranedyn.control  # noqa: F401  (registers the env id)
 from cranedyn.cable.assembly import gather
 from cranedyn.cable.element import axial_strain, gauss_rule
@@ -57,15 +57,23 @@ def episode(seed: int, overrides, period: float, t_end: float | None, trace: boo
     base = env.unwrapped
     plant = base.loop.plant
     w_hook = base.loop.info.hook_mass * base.loop.info.g
-    out = {"seed": seed, "outcome": "truncated", "t": 0.0, "peak_tension": 0.0,
-           "eps_min": math.inf, "eps_max": -math.inf, "max_jump": 0.0, "w_hook": w_hook}
+    out = {
+        "seed": seed,
+        "outcome": "truncated",
+        "t": 0.0,
+        "peak_tension": 0.0,
+        "eps_min": math.inf,
+        "eps_max": -math.inf,
+        "max_jump": 0.0,
+        "w_hook": w_hook,
+    }
     last_T = None
     t0 = time.perf_counter()
     while True:
         a = env.action_space.sample()
         try:
-            _, _, term, trunc, info = env.step(a)
-        except Exception as err:  # noqa: BLE001  (the point: what the physics raises)
+            _, _, term, trunc, _info = env.step(a)
+        except Exception as err:
             out["outcome"] = f"{type(err).__name__}: {str(err)[:90]}"
             out["t"] = plant.t
             break
@@ -82,10 +90,12 @@ def episode(seed: int, overrides, period: float, t_end: float | None, trace: boo
         if trace:
             L, Ld, Ldd = plant.hoist(plant.t)
             x, xd, xdd = plant.trolley(plant.t)
-            print(f"  t {tr['t']:6.2f}  x {x:6.2f} {xd:+.2f} {xdd:+.2f}  L {L:6.2f} {Ld:+.2f} "
-                  f"{Ldd:+.2f}  sway {math.degrees(tr['sway_angle']):+7.2f} deg  "
-                  f"T {T / 1e3:9.2f} kN  eps [{e0:+.2e}, {e1:+.2e}]  ne {tr['n_elements']}  "
-                  f"a {a[0]:+.2f} {a[1]:+.2f}")
+            print(
+                f"  t {tr['t']:6.2f}  x {x:6.2f} {xd:+.2f} {xdd:+.2f}  L {L:6.2f} {Ld:+.2f} "
+                f"{Ldd:+.2f}  sway {math.degrees(tr['sway_angle']):+7.2f} deg  "
+                f"T {T / 1e3:9.2f} kN  eps [{e0:+.2e}, {e1:+.2e}]  ne {tr['n_elements']}  "
+                f"a {a[0]:+.2f} {a[1]:+.2f}"
+            )
         if term or trunc:
             out["outcome"] = "terminated" if term else "truncated"
             break
@@ -96,12 +106,21 @@ def episode(seed: int, overrides, period: float, t_end: float | None, trace: boo
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="rigid track, Ls = 6 m (issue 11's quick variant)")
+    ap.add_argument(
+        "--quick", action="store_true", help="rigid track, Ls = 6 m (issue 11's quick variant)"
+    )
     ap.add_argument("--seeds", type=int, nargs="*", default=list(range(8)))
     ap.add_argument("--period", type=float, default=None, help="control period [s] (default 0.2)")
-    ap.add_argument("--t-end", type=float, default=None, help="episode length [s] (default: scenario)")
-    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
-                    help="further scenario overrides, e.g. rope.tension_only=false")
+    ap.add_argument(
+        "--t-end", type=float, default=None, help="episode length [s] (default: scenario)"
+    )
+    ap.add_argument(
+        "--set",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="further scenario overrides, e.g. rope.tension_only=false",
+    )
     ap.add_argument("--trace", action="store_true")
     args = ap.parse_args(argv)
     overrides = dict(QUICK) if args.quick else {}
@@ -120,15 +139,21 @@ def main(argv=None):
     for k in args.seeds:
         r = episode(k, overrides, period, args.t_end, args.trace)
         rows.append(r)
-        print(f"seed {k}: {r['outcome']:<40s} t {r['t']:6.2f} s  peak T {r['peak_tension'] / 1e3:9.2f} kN "
-              f"({r['peak_tension'] / r['w_hook']:6.2f} x hook weight)  eps [{r['eps_min']:+.2e}, "
-              f"{r['eps_max']:+.2e}]  max step jump {r['max_jump'] / 1e3:8.2f} kN  ({r['wall']:.1f} s wall)",
-              flush=True)
-    bad = sum(1 for r in rows if not r["outcome"] in ("truncated", "terminated"))
-    print(f"{bad} of {len(rows)} episodes raised; worst peak tension "
-          f"{max(r['peak_tension'] for r in rows) / 1e3:.2f} kN")
-    path = _common.write("random_actions_quick" if args.quick else "random_actions",
-                         {"overrides": overrides, "period_s": period, "episodes": rows})
+        print(
+            f"seed {k}: {r['outcome']:<40s} t {r['t']:6.2f} s  peak T {r['peak_tension'] / 1e3:9.2f} kN "
+            f"({r['peak_tension'] / r['w_hook']:6.2f} x hook weight)  eps [{r['eps_min']:+.2e}, "
+            f"{r['eps_max']:+.2e}]  max step jump {r['max_jump'] / 1e3:8.2f} kN  ({r['wall']:.1f} s wall)",
+            flush=True,
+        )
+    bad = sum(1 for r in rows if r["outcome"] not in ("truncated", "terminated"))
+    print(
+        f"{bad} of {len(rows)} episodes raised; worst peak tension "
+        f"{max(r['peak_tension'] for r in rows) / 1e3:.2f} kN"
+    )
+    path = _common.write(
+        "random_actions_quick" if args.quick else "random_actions",
+        {"overrides": overrides, "period_s": period, "episodes": rows},
+    )
     print(f"-> {path}")
 
 

@@ -12,9 +12,9 @@ import re
 import tempfile
 import time
 
-import _common
 import numpy as np
 
+import _common
 import rope_pendulum
 from cranedyn.integrate import generalized_alpha
 from cranedyn.runner import run_scenario
@@ -33,9 +33,16 @@ def elements_curve(sizes, t_end=1.0, dt=0.01):
             res = run(p, mesh, t_end, dt, generalized_alpha(0.8), output_every=10**9, state=st)
             best = min(best, time.perf_counter() - t0)
         its = res.stats.newton_iterations
-        rows.append({"n_elements": ne, "ndof": 6 * (ne + 1) + 3, "steps": res.stats.steps,
-                     "newton_per_step": its / res.stats.steps, "ms_per_step": 1e3 * best / res.stats.steps,
-                     "ms_per_newton_evaluation": 1e3 * best / (its + res.stats.steps)})
+        rows.append(
+            {
+                "n_elements": ne,
+                "ndof": 6 * (ne + 1) + 3,
+                "steps": res.stats.steps,
+                "newton_per_step": its / res.stats.steps,
+                "ms_per_step": 1e3 * best / res.stats.steps,
+                "ms_per_newton_evaluation": 1e3 * best / (its + res.stats.steps),
+            }
+        )
     return rows
 
 
@@ -52,13 +59,19 @@ def modes_curve(sizes, t_end=1.0):
                 total = time.perf_counter() - t0
             s = res.summary
             if best is None or s["wall_time_s"] < best["integration_wall_s"]:
-                best = {"n_modes": nm, "n_struct": s["structure_modes"], "steps": s["cranedyn_steps"],
-                        "newton_per_step": s["newton_iterations"] / s["cranedyn_steps"],
-                        "setup_s": s["setup_time_s"], "integration_wall_s": s["wall_time_s"],
-                        "ms_per_step": 1e3 * s["wall_time_s"] / s["cranedyn_steps"],
-                        "ms_per_newton_evaluation": 1e3 * s["wall_time_s"]
-                        / (s["newton_iterations"] + s["cranedyn_steps"]),
-                        "total_s": total}
+                best = {
+                    "n_modes": nm,
+                    "n_struct": s["structure_modes"],
+                    "steps": s["cranedyn_steps"],
+                    "newton_per_step": s["newton_iterations"] / s["cranedyn_steps"],
+                    "setup_s": s["setup_time_s"],
+                    "integration_wall_s": s["wall_time_s"],
+                    "ms_per_step": 1e3 * s["wall_time_s"] / s["cranedyn_steps"],
+                    "ms_per_newton_evaluation": 1e3
+                    * s["wall_time_s"]
+                    / (s["newton_iterations"] + s["cranedyn_steps"]),
+                    "total_s": total,
+                }
         rows.append(best)
     return rows
 
@@ -79,17 +92,25 @@ def main():
         fmt = [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()} for r in er]
         print(_common.table(fmt, list(fmt[0])))
         x = [r["n_elements"] for r in er]
-        out["elements"] = {"rows": er, "exponent_ms_per_step": exponent(x, [r["ms_per_step"] for r in er]),
-                           "exponent_ms_per_evaluation": exponent(x, [r["ms_per_newton_evaluation"] for r in er])}
-        print(f"elements: cost ~ n^{out['elements']['exponent_ms_per_step']:.2f} per step, "
-              f"n^{out['elements']['exponent_ms_per_evaluation']:.2f} per Newton evaluation")
+        out["elements"] = {
+            "rows": er,
+            "exponent_ms_per_step": exponent(x, [r["ms_per_step"] for r in er]),
+            "exponent_ms_per_evaluation": exponent(x, [r["ms_per_newton_evaluation"] for r in er]),
+        }
+        print(
+            f"elements: cost ~ n^{out['elements']['exponent_ms_per_step']:.2f} per step, "
+            f"n^{out['elements']['exponent_ms_per_evaluation']:.2f} per Newton evaluation"
+        )
     if a.modes:
         mr = modes_curve(a.modes, a.t_end)
         fmt = [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()} for r in mr]
         print(_common.table(fmt, list(fmt[0])))
         x = [r["n_struct"] for r in mr]
-        out["modes"] = {"rows": mr, "exponent_ms_per_step": exponent(x, [r["ms_per_step"] for r in mr]),
-                        "exponent_ms_per_evaluation": exponent(x, [r["ms_per_newton_evaluation"] for r in mr])}
+        out["modes"] = {
+            "rows": mr,
+            "exponent_ms_per_step": exponent(x, [r["ms_per_step"] for r in mr]),
+            "exponent_ms_per_evaluation": exponent(x, [r["ms_per_newton_evaluation"] for r in mr]),
+        }
         print(f"modes: cost ~ n_struct^{out['modes']['exponent_ms_per_step']:.2f} per step")
     print("->", _common.write("scaling", out))
 

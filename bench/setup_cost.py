@@ -37,7 +37,9 @@ print(json.dumps({"import_s": t_import, "setup_time_s": r.summary["setup_time_s"
 
 def child(env) -> dict:
     t0 = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True, env=env, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", CHILD], capture_output=True, text=True, env=env, check=True
+    )
     r = json.loads(out.stdout.strip().splitlines()[-1])
     r["process_wall_s"] = time.perf_counter() - t0
     return r
@@ -45,14 +47,22 @@ def child(env) -> dict:
 
 def main():
     with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, CRANEDYN_CACHE=os.path.join(cache, "cranedyn"),
-                   NUMBA_CACHE_DIR=os.path.join(cache, "numba"))
+        env = dict(
+            os.environ,
+            CRANEDYN_CACHE=os.path.join(cache, "cranedyn"),
+            NUMBA_CACHE_DIR=os.path.join(cache, "numba"),
+        )
         cold = {"case": "cold (empty caches)", **child(env)}
         warm = {"case": "warm (cached)", **child(env)}
     rows = [cold, warm]
     fmt = [{k: (f"{v:.3g}" if isinstance(v, float) else v) for k, v in r.items()} for r in rows]
     print(_common.table(fmt, list(fmt[0])))
-    print("->", _common.write("setup_cost", {"scenario": "paper-straight", "target_setup_s": 10.0, "rows": rows}))
+    print(
+        "->",
+        _common.write(
+            "setup_cost", {"scenario": "paper-straight", "target_setup_s": 10.0, "rows": rows}
+        ),
+    )
 
 
 if __name__ == "__main__":

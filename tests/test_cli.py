@@ -8,8 +8,13 @@ import pytest
 
 
 def cranedyn(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "cranedyn.cli", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "cranedyn.cli", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=600,
+    )
 
 
 COMMANDS = ["run", "demo", "scenarios", "structure", "verify", "plot", "export", "compare"]
@@ -42,9 +47,14 @@ def test_demo_writes_results(tmp_path):
         assert ds.sizes["node"] == 5
 
 
-@pytest.mark.parametrize("args,field", [(["--elements", "0"], "elements"),
-                                        (["--amplitude", "2"], "amplitude"),
-                                        (["--dt", "-1"], "dt")])
+@pytest.mark.parametrize(
+    "args,field",
+    [
+        (["--elements", "0"], "elements"),
+        (["--amplitude", "2"], "amplitude"),
+        (["--dt", "-1"], "dt"),
+    ],
+)
 def test_bad_input_is_a_clear_error(tmp_path, args, field):
     r = cranedyn("demo", "--out", str(tmp_path), *args)
     assert r.returncode == 2
@@ -61,19 +71,27 @@ def test_verify_prints_the_table_and_passes(tmp_path):
 
 # --- issue 11: defects a user found -------------------------------------------------
 
+
 # (--help is left out: argparse itself swallows the OSError of its own prints)
-@pytest.mark.parametrize("argv", [["structure", "info", "--json"], ["scenarios"],
-                                  ["scenarios", "show", "paper-straight"]])
+@pytest.mark.parametrize(
+    "argv",
+    [["structure", "info", "--json"], ["scenarios"], ["scenarios", "show", "paper-straight"]],
+)
 def test_broken_pipe_is_quiet(argv):
     """`cranedyn ... | head`: the reader goes away before cranedyn writes. Our end of
     the pipe is closed at once, so every write of the command meets a closed pipe
     whatever its size (deterministic, unlike a real `head` racing the writer)."""
-    p = subprocess.Popen([sys.executable, "-m", "cranedyn.cli", *argv], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "cranedyn.cli", *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
     p.stdout.close()
     err = p.stderr.read().decode()
     rc = p.wait(timeout=600)
-    assert "Traceback" not in err and "BrokenPipe" not in err and "Exception ignored" not in err, err
+    assert "Traceback" not in err and "BrokenPipe" not in err and "Exception ignored" not in err, (
+        err
+    )
     assert rc == 141  # 128 + SIGPIPE, as a shell reports for `cat` in the same place
 
 

@@ -89,8 +89,11 @@ def write(tmp_path, text, name="case.toml"):
 
 
 def start(scenario_file, out, *extra):
-    p = subprocess.Popen([*CMD, "run", str(scenario_file), "--out", str(out), "--no-plots", *extra],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p = subprocess.Popen(
+        [*CMD, "run", str(scenario_file), "--out", str(out), "--no-plots", *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
     os.set_blocking(p.stderr.fileno(), False)
     return p
 
@@ -114,7 +117,9 @@ def finish(p, timeout=120):
 def readable(folder):
     """summary.json (strict JSON), results.nc and timeseries.csv agree on how far it got."""
     text = (folder / "summary.json").read_text()
-    summary = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
+    summary = json.loads(
+        text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}")
+    )
     t = summary["t_end_reached_s"]
     with xr.open_dataset(folder / "results.nc") as ds:
         n = ds.sizes["time"]
@@ -130,8 +135,12 @@ def readable(folder):
 
 # ---------------------------------------------------------------- signals
 
-@pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGHUP, 129), (signal.SIGINT, 130)],
-                         ids=["SIGTERM", "SIGHUP", "SIGINT"])
+
+@pytest.mark.parametrize(
+    "sig,code",
+    [(signal.SIGTERM, 143), (signal.SIGHUP, 129), (signal.SIGINT, 130)],
+    ids=["SIGTERM", "SIGHUP", "SIGINT"],
+)
 def test_signal_mid_run_writes_results_and_exit_status(sig, code, tmp_path):
     out = tmp_path / "res"
     p = start(write(tmp_path, SLOW), out)
@@ -170,8 +179,12 @@ def test_sigint_at_random_moments_never_raises_inside_compiled_code(tmp_path):
     nor a KeyboardInterrupt."""
     n = 10
     script = write(tmp_path, SIGINT_LOOP, "loop.py")
-    p = subprocess.Popen([sys.executable, str(script), str(write(tmp_path, SLOW)), str(tmp_path), str(n)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(
+        [sys.executable, str(script), str(write(tmp_path, SLOW)), str(tmp_path), str(n)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     rng = random.Random(7)
     ends = []
     t0 = time.monotonic()
@@ -193,16 +206,21 @@ def test_sigint_at_random_moments_never_raises_inside_compiled_code(tmp_path):
 
 # ---------------------------------------------------------------- failures
 
+
 def test_rope_flow_per_step_is_refused_before_the_run(tmp_path):
     """The issue's case passed `scenarios check` and died at t = 1.85 s with an empty
     folder; it is now refused up front, naming solver.dt and the allowed step."""
     f = write(tmp_path, HOIST_SHORT_ELEMENTS)
-    for args in (["scenarios", "check", str(f)],
-                 ["run", str(f), "--out", str(tmp_path / "o"), "--quiet", "--no-plots"]):
+    for args in (
+        ["scenarios", "check", str(f)],
+        ["run", str(f), "--out", str(tmp_path / "o"), "--quiet", "--no-plots"],
+    ):
         r = subprocess.run([*CMD, *args], capture_output=True, text=True, timeout=300)
         assert r.returncode == 2, r.stderr
         assert "Traceback" not in r.stderr
-        assert "solver.dt" in r.stderr and "merge length" in r.stderr and "dt <= 0.0125 s" in r.stderr
+        assert (
+            "solver.dt" in r.stderr and "merge length" in r.stderr and "dt <= 0.0125 s" in r.stderr
+        )
 
 
 def test_rope_flow_at_the_allowed_step_runs_through_the_merges(tmp_path):
@@ -262,8 +280,11 @@ def test_out_of_disk_mid_run_keeps_what_was_written(tmp_path, monkeypatch):
 
 def _tmpfs(path, size):
     path.mkdir()
-    r = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)],
+        capture_output=True,
+        text=True,
+    )
     if r.returncode != 0:
         pytest.skip(f"cannot mount a tmpfs here ({r.stderr.strip()})")
 
@@ -276,9 +297,17 @@ def test_real_full_disk(tmp_path):
     _tmpfs(mnt, "2m")
     try:
         case = write(tmp_path, SLOW)
-        r = subprocess.run([*CMD, "run", str(case), "--out", str(mnt / "a"), "--quiet"],
-                           capture_output=True, text=True, timeout=300)
-        assert r.returncode == 2 and "not enough free space" in r.stderr and "Traceback" not in r.stderr
+        r = subprocess.run(
+            [*CMD, "run", str(case), "--out", str(mnt / "a"), "--quiet"],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert (
+            r.returncode == 2
+            and "not enough free space" in r.stderr
+            and "Traceback" not in r.stderr
+        )
         assert not any((mnt / "a").iterdir())  # nothing ran
         subprocess.run(["umount", str(mnt)], check=True)
         _tmpfs(tmp_path / "mnt2", "32m")
@@ -313,8 +342,12 @@ def test_unwritable_folder_is_refused_before_the_run(where, tmp_path):
         (tmp_path / "f").write_text("")
         out, words = str(tmp_path / "f" / "sub"), "cannot make the output folder"
     t0 = time.monotonic()
-    r = subprocess.run([*CMD, "run", str(write(tmp_path, SLOW)), "--out", out, "--quiet"],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [*CMD, "run", str(write(tmp_path, SLOW)), "--out", out, "--quiet"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 2 and words in r.stderr and "--out" in r.stderr, r.stderr
     assert "Traceback" not in r.stderr and r.stdout == ""  # no summary: nothing ran
     assert time.monotonic() - t0 < 60
@@ -339,19 +372,24 @@ def test_unwritable_folder_in_process(tmp_path, monkeypatch):
 
 # ---------------------------------------------------------------- the lock
 
+
 def test_two_runs_into_one_folder(tmp_path):
     out = tmp_path / "res"
     case = write(tmp_path, SLOW)
     first = start(case, out)
     wait_for_steps(first)
-    r = subprocess.run([*CMD, "run", str(case), "--out", str(out), "--quiet", "--no-plots"],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [*CMD, "run", str(case), "--out", str(out), "--quiet", "--no-plots"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 2, r.stdout + r.stderr
     assert f"pid {first.pid}" in r.stderr and "another cranedyn run" in r.stderr
     lock = json.loads((out / "cranedyn.lock").read_text())
     assert lock["pid"] == first.pid and lock["host"] and lock["started"]
     first.send_signal(signal.SIGTERM)
-    rc, stdout, stderr = finish(first)
+    rc, _stdout, stderr = finish(first)
     assert rc == 143, stderr
     s = readable(out)  # the first run's results, untouched by the second
     assert s["pid"] == first.pid and s["status"] == "interrupted"
@@ -362,8 +400,9 @@ def test_stale_lock_is_taken_over_with_a_warning(tmp_path):
 
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
-    (tmp_path / "cranedyn.lock").write_text(json.dumps({"pid": dead.pid, "host": "elsewhere",
-                                                        "started": "2020-01-01T00:00:00"}))
+    (tmp_path / "cranedyn.lock").write_text(
+        json.dumps({"pid": dead.pid, "host": "elsewhere", "started": "2020-01-01T00:00:00"})
+    )
     warnings = []
     res = run_scenario(load_scenario_text(SLOW), tmp_path, t_stop=0.1, warn=warnings.append)
     assert res.status == "completed"
@@ -388,6 +427,7 @@ def test_lock_held_by_a_live_process_is_refused(tmp_path):
 
 # ---------------------------------------------------------------- SIGKILL and recover
 
+
 def test_recover_after_sigkill(tmp_path):
     out = tmp_path / "res"
     p = start(write(tmp_path, SLOW), out)
@@ -407,10 +447,14 @@ def test_recover_after_sigkill(tmp_path):
     # nothing left to recover
     again = subprocess.run([*CMD, "recover", str(out)], capture_output=True, text=True, timeout=120)
     assert again.returncode == 2 and "nothing to recover" in again.stderr
-    assert "examples" in subprocess.run([*CMD, "recover", "--help"], capture_output=True, text=True).stdout
+    assert (
+        "examples"
+        in subprocess.run([*CMD, "recover", "--help"], capture_output=True, text=True).stdout
+    )
 
 
 # ---------------------------------------------------------------- summaries and printout
+
 
 def test_rigid_run_summary_is_strict_json_and_says_no_structure(tmp_path):
     from cranedyn.runner import describe, run_scenario
@@ -430,14 +474,23 @@ def test_paper_figure_only_for_the_paper_builtins(tmp_path):
     from cranedyn.runner import RunOutcome, describe
     from cranedyn.scenario import builtin_scenario
 
-    summary = {"rmse_m": 0.1, "peak_jib_tip_dz_m": -0.1, "peak_von_mises_Pa": 1.8e8,
-               "allowable_stress_Pa": 2.3e8, "structure_modes": 110, "wall_time_s": 1.0,
-               "real_time_factor": 2.0, "remeshes": 0}
+    summary = {
+        "rmse_m": 0.1,
+        "peak_jib_tip_dz_m": -0.1,
+        "peak_von_mises_Pa": 1.8e8,
+        "allowable_stress_Pa": 2.3e8,
+        "structure_modes": 110,
+        "wall_time_s": 1.0,
+        "real_time_factor": 2.0,
+        "remeshes": 0,
+    }
     out = RunOutcome("completed", summary, {})
     straight = builtin_scenario("paper-straight")
     assert "0.4255" in "\n".join(describe(out, straight, tmp_path))
     assert "0.4765" in "\n".join(describe(out, builtin_scenario("paper-curve"), tmp_path))
-    changed = straight.model_copy(update={"hook": straight.hook.model_copy(update={"payload_mass": 500.0})})
+    changed = straight.model_copy(
+        update={"hook": straight.hook.model_copy(update={"payload_mass": 500.0})}
+    )
     text = "\n".join(describe(out, changed, tmp_path))  # same name, not the paper's case
     assert "0.4255" not in text and "Yu & Li" not in text
 
@@ -451,8 +504,22 @@ def test_a_new_run_replaces_an_earlier_runs_outputs(tmp_path):
     (out / "paraview").mkdir()
     (out / "paraview" / "crane.pvd").write_text("old")
     (out / "notes.txt").write_text("mine")
-    r = subprocess.run([*CMD, "run", str(write(tmp_path, SLOW)), "--out", str(out), "--t-end", "0.1",
-                        "--quiet", "--no-plots"], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            *CMD,
+            "run",
+            str(write(tmp_path, SLOW)),
+            "--out",
+            str(out),
+            "--t-end",
+            "0.1",
+            "--quiet",
+            "--no-plots",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     assert not (out / "figures").exists() and not (out / "paraview").exists()
     assert (out / "notes.txt").read_text() == "mine"

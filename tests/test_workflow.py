@@ -44,11 +44,19 @@ def test_default_run_writes_results_and_figures(tmp_path):
     out = tmp_path / "res"
     s = _readable(out, 0.5)
     assert s["scenario"] == "paper-straight" and s["status"] == "completed"
-    for line in ("payload path RMSE", "peak jib-tip dz", "peak von Mises", "wall time", "results in"):
+    for line in (
+        "payload path RMSE",
+        "peak jib-tip dz",
+        "peak von Mises",
+        "wall time",
+        "results in",
+    ):
         assert line in r.stdout
     assert "paper-straight" in (out / "scenario.toml").read_text()
     pngs = sorted(p.name for p in (out / "figures").glob("*.png"))
-    assert {"payload_path_xz.png", "jib_tip_dz.png", "snapshots.png", "von_mises_field.png"} <= set(pngs)
+    assert {"payload_path_xz.png", "jib_tip_dz.png", "snapshots.png", "von_mises_field.png"} <= set(
+        pngs
+    )
 
 
 @pytest.mark.parametrize("name", builtin_names())
@@ -63,10 +71,15 @@ def test_show_output_is_a_scenario_that_runs(tmp_path):
     show = cranedyn("scenarios", "show", "paper-curve")
     assert show.returncode == 0
     f = tmp_path / "mine.toml"
-    f.write_text(show.stdout.replace('name = "paper-curve"', 'name = "mine"')
-                 .replace("paraview = false", "paraview = true\nparaview_every = 0.1"))
+    f.write_text(
+        show.stdout.replace('name = "paper-curve"', 'name = "mine"').replace(
+            "paraview = false", "paraview = true\nparaview_every = 0.1"
+        )
+    )
     assert cranedyn("scenarios", "check", str(f)).returncode == 0
-    r = cranedyn("run", str(f), "--t-end", "0.2", "--out", str(tmp_path / "o"), "--quiet", "--no-plots")
+    r = cranedyn(
+        "run", str(f), "--t-end", "0.2", "--out", str(tmp_path / "o"), "--quiet", "--no-plots"
+    )
     assert r.returncode == 0, r.stderr
     assert _readable(tmp_path / "o", 0.2)["scenario"] == "mine"
     # the scenario written next to the results is itself a valid scenario
@@ -80,7 +93,11 @@ def test_show_output_is_a_scenario_that_runs(tmp_path):
 
 
 BAD = [  # (edit of the built-in paper-straight TOML, field named, words of the message)
-    (("hook_mass = 3102.9561671763504", 'hook_mass = 3102.9\ncolour = "red"'), "hook.colour", "unknown key"),
+    (
+        ("hook_mass = 3102.9561671763504", 'hook_mass = 3102.9\ncolour = "red"'),
+        "hook.colour",
+        "unknown key",
+    ),
     (("t_end = 45.0 ", 't_end = "long" '), "scenario.t_end", "valid number"),
     (("element_length = 1.0 ", "element_length = -1.0 "), "rope.element_length", "0.05 .. 10"),
     (("payload_mass = 0.0 ", "payload_mass = 1e5 "), "hook.payload_mass", "load chart"),
@@ -108,9 +125,14 @@ def test_interrupted_run_leaves_readable_partial_results(tmp_path):
     out = tmp_path / "res"
     # dt = 0.01 s: slow enough (~10 s of wall time) that the signal lands mid-run
     slow = tmp_path / "slow.toml"
-    slow.write_text(cranedyn("scenarios", "show", "paper-straight").stdout.replace("dt = 0.05 ", "dt = 0.01 "))
-    p = subprocess.Popen([*CMD, "run", str(slow), "--t-end", "40", "--out", str(out), "--no-plots"],
-                         stderr=subprocess.PIPE, stdout=subprocess.PIPE)
+    slow.write_text(
+        cranedyn("scenarios", "show", "paper-straight").stdout.replace("dt = 0.05 ", "dt = 0.01 ")
+    )
+    p = subprocess.Popen(
+        [*CMD, "run", str(slow), "--t-end", "40", "--out", str(out), "--no-plots"],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+    )
     os.set_blocking(p.stderr.fileno(), False)
     seen, t0 = b"", time.monotonic()
     while b"steps 1" not in seen:  # the progress bar says the integration has started
@@ -131,7 +153,10 @@ def test_interrupted_run_leaves_readable_partial_results(tmp_path):
 
 def test_plot_and_export_reread(tmp_path):
     out = tmp_path / "res"
-    assert cranedyn("run", "--t-end", "0.2", "--out", str(out), "--quiet", "--no-plots").returncode == 0
+    assert (
+        cranedyn("run", "--t-end", "0.2", "--out", str(out), "--quiet", "--no-plots").returncode
+        == 0
+    )
     r = cranedyn("plot", str(out))
     assert r.returncode == 0, r.stderr
     import matplotlib.image as mpimg
@@ -150,8 +175,11 @@ def test_no_static_equilibrium_is_a_clear_error(tmp_path):
     """max_iter = 1 cannot reach the static start: exit 1 with the fields to change."""
     text = cranedyn("scenarios", "show", "paper-straight").stdout
     f = tmp_path / "tight.toml"
-    f.write_text(text.replace("max_iter = 25", "max_iter = 1").replace("max_step_halvings = 6",
-                                                                       "max_step_halvings = 0"))
+    f.write_text(
+        text.replace("max_iter = 25", "max_iter = 1").replace(
+            "max_step_halvings = 6", "max_step_halvings = 0"
+        )
+    )
     r = cranedyn("run", str(f), "--out", str(tmp_path / "out"), "--quiet")
     assert r.returncode == 1
     assert "static equilibrium" in r.stderr and "solver.max_iter" in r.stderr
@@ -172,6 +200,7 @@ def test_solver_failure_mid_run_leaves_readable_results(tmp_path, monkeypatch):
             if s.t >= 0.5 - 1e-9:
                 raise ConvergenceError("injected failure", t=s.t)
             on_output(m, s, work)
+
         return real_run(*args, on_output=out, **kw)
 
     monkeypatch.setattr(runner, "run", failing_run)
@@ -186,7 +215,9 @@ def test_solver_failure_mid_run_leaves_readable_results(tmp_path, monkeypatch):
 def test_output_folder_that_cannot_be_made(command, tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("")
-    r = cranedyn(*command, "--out", str(blocker / "sub"), "--quiet" if command[0] == "run" else "--no-plots")
+    r = cranedyn(
+        *command, "--out", str(blocker / "sub"), "--quiet" if command[0] == "run" else "--no-plots"
+    )
     assert r.returncode == 2
     assert "--out" in r.stderr and "cannot make the output folder" in r.stderr
     assert "Traceback" not in r.stderr

@@ -16,7 +16,7 @@ import sys
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-from . import __version__
+from . import __version__  # noqa: E402 (after the thread settings, which must come first)
 
 
 def build_parser() -> argparse.ArgumentParser:

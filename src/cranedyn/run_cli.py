@@ -25,15 +25,25 @@ def add_parser(sub) -> None:
         "  cranedyn run paper-curve --out curve\n  cranedyn run my_case.toml --out my_case",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("scenario", nargs="?", default="paper-straight",
-                   help="scenario TOML file or built-in name (see `cranedyn scenarios`)")
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        default="paper-straight",
+        help="scenario TOML file or built-in name (see `cranedyn scenarios`)",
+    )
     p.add_argument("--out", default="results", help="output folder (default: results)")
-    p.add_argument("--t-end", type=float, default=None,
-                   help="stop early at this time [s] (0 < t <= scenario.t_end)")
+    p.add_argument(
+        "--t-end",
+        type=float,
+        default=None,
+        help="stop early at this time [s] (0 < t <= scenario.t_end)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-cache", action="store_true", help="rebuild the structure's modes")
     p.add_argument("--no-plots", action="store_true", help="write no figures (see `cranedyn plot`)")
-    p.add_argument("--animate", action="store_true", help="also an animation (figures/animation.gif)")
+    p.add_argument(
+        "--animate", action="store_true", help="also an animation (figures/animation.gif)"
+    )
     p.set_defaults(func=_run)
 
 
@@ -47,7 +57,8 @@ def load(name_or_path: str):
     if not path.exists():
         raise FileNotFoundError(
             f"scenario {name_or_path!r}: no such file and not a built-in "
-            f"(built-ins: {', '.join(builtin_names())})")
+            f"(built-ins: {', '.join(builtin_names())})"
+        )
     return load_scenario(path)
 
 
@@ -62,28 +73,43 @@ def _run(args) -> int:
         return 2
     t_stop = scenario.scenario.t_end if args.t_end is None else args.t_end
     if not (0 < t_stop <= scenario.scenario.t_end):
-        print(f"cranedyn run: error: --t-end = {args.t_end}: must be in (0, "
-              f"{scenario.scenario.t_end}] s (the scenario's t_end)", file=sys.stderr)
+        print(
+            f"cranedyn run: error: --t-end = {args.t_end}: must be in (0, "
+            f"{scenario.scenario.t_end}] s (the scenario's t_end)",
+            file=sys.stderr,
+        )
         return 2
     bar = None
     if not args.quiet:
         from tqdm import tqdm
 
-        bar = tqdm(total=t_stop, unit="s", desc=scenario.scenario.name,
-                   bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.2f}/{total:.1f} s{postfix}")
+        bar = tqdm(
+            total=t_stop,
+            unit="s",
+            desc=scenario.scenario.name,
+            bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.2f}/{total:.1f} s{postfix}",
+        )
 
         def progress(p):
-            bar.set_postfix_str(f"steps {p.steps}, Newton {p.newton_iterations}, "
-                                f"rope elements {p.rope_elements}, real time x{p.real_time_factor:.1f}",
-                                refresh=False)
+            bar.set_postfix_str(
+                f"steps {p.steps}, Newton {p.newton_iterations}, "
+                f"rope elements {p.rope_elements}, real time x{p.real_time_factor:.1f}",
+                refresh=False,
+            )
             bar.update(p.t - bar.n)  # redraws at most every bar.mininterval
 
     def warn(msg):
         print(f"cranedyn run: warning: {msg}", file=sys.stderr)
 
     try:
-        outcome = run_scenario(scenario, args.out, progress if bar else None,
-                               use_cache=not args.no_cache, t_stop=t_stop, warn=warn)
+        outcome = run_scenario(
+            scenario,
+            args.out,
+            progress if bar else None,
+            use_cache=not args.no_cache,
+            t_stop=t_stop,
+            warn=warn,
+        )
     except RunRefused as err:
         if bar:
             bar.close()
@@ -104,10 +130,17 @@ def _run(args) -> int:
         if lost:
             for name, why in lost.items():
                 print(f"cranedyn run: {name} not written: {why}", file=sys.stderr)
-        what = ("the results up to t = " + f"{s.get('t_end_reached_s') or 0.0:.3f} s are written and readable"
-                if "results.nc" not in lost else "the results could not be completed")
-        print(f"cranedyn run: {what}; the run did not finish ({outcome.status}, exit status "
-              f"{outcome.exit_code}; docs/outputs.md)", file=sys.stderr)
+        what = (
+            "the results up to t = "
+            + f"{s.get('t_end_reached_s') or 0.0:.3f} s are written and readable"
+            if "results.nc" not in lost
+            else "the results could not be completed"
+        )
+        print(
+            f"cranedyn run: {what}; the run did not finish ({outcome.status}, exit status "
+            f"{outcome.exit_code}; docs/outputs.md)",
+            file=sys.stderr,
+        )
     if args.no_plots:
         pass
     elif outcome.signal is not None or outcome.status in ("out-of-disk", "write-failure"):
@@ -124,7 +157,10 @@ def _plots(args) -> None:
     try:
         paths = plot_results(args.out, animate=args.animate)
     except (ResultsError, ValueError, OSError) as err:
-        print(f"cranedyn run: warning: no figures ({err}); the results are unaffected", file=sys.stderr)
+        print(
+            f"cranedyn run: warning: no figures ({err}); the results are unaffected",
+            file=sys.stderr,
+        )
         return
     if paths:
         print(f"  figures in            {paths[0].parent.resolve()} ({len(paths)} files)")
@@ -158,6 +194,8 @@ def _recover(args) -> int:
     except RecoverError as err:
         print(f"cranedyn recover: error: {err}", file=sys.stderr)
         return err.exit
-    print(f"cranedyn recover {args.folder}: killed run recovered up to t = {s['t_end_reached_s']:.3f} s "
-          f"({s['comparison_points']} outputs): results.nc, timeseries.csv, summary.json")
+    print(
+        f"cranedyn recover {args.folder}: killed run recovered up to t = {s['t_end_reached_s']:.3f} s "
+        f"({s['comparison_points']} outputs): results.nc, timeseries.csv, summary.json"
+    )
     return 0

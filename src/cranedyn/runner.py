@@ -17,6 +17,7 @@ ever raised inside compiled code, and the run ends "interrupted" with its result
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import errno
 import math
@@ -52,10 +53,17 @@ from .system.limits import LimitReached
 from .system.simulation import RunStopped, run, static_start
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
-EXIT_CODES = {"completed": 0, "solver-failure": 1, "out-of-disk": 4, "write-failure": 4,
-              **{s: 3 for s in LIMIT_STATUSES}}
+EXIT_CODES = {
+    "completed": 0,
+    "solver-failure": 1,
+    "out-of-disk": 4,
+    "write-failure": 4,
+    **{s: 3 for s in LIMIT_STATUSES},
+}
 REFUSED_EXIT = 2  # the run was refused before it started (bad input, folder, lock, space)
-STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
+STOP_SIGNALS = tuple(
+    getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n)
+)
 
 
 @dataclass(frozen=True)
@@ -116,10 +124,8 @@ class StopSignals:
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
             for s in self.signals:
-                try:
+                with contextlib.suppress(ValueError, OSError):
                     self._previous[s] = signal.signal(s, self._handler)
-                except (ValueError, OSError):
-                    pass
         return self
 
     def __exit__(self, *exc):
@@ -154,32 +160,41 @@ def _write_message(err: BaseException) -> str:
 
 
 def _write_status(err: BaseException) -> str:
-    """"out-of-disk" for a full disk or quota, else "write-failure"."""
+    """ "out-of-disk" for a full disk or quota, else "write-failure"."""
     e = err
     while e is not None:
-        if getattr(e, "errno", None) in (errno.ENOSPC, errno.EDQUOT) or "No space left" in str(e) \
-                or "errno = 28" in str(e):
+        if (
+            getattr(e, "errno", None) in (errno.ENOSPC, errno.EDQUOT)
+            or "No space left" in str(e)
+            or "errno = 28" in str(e)
+        ):
             return "out-of-disk"
         e = e.__cause__ or e.__context__
     return "write-failure"
 
 
 def _motion_end(setup) -> float:
-    return motion_end((setup.parts.trolley_law, setup.parts.rope_length), setup.scenario.scenario.t_end)
+    return motion_end(
+        (setup.parts.trolley_law, setup.parts.rope_length), setup.scenario.scenario.t_end
+    )
 
 
 def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, int]:
     """What the run will write [B], with room to spare (x1.25, + 1 MiB, + the summary),
     and the size of its reserve file [B] (the CSV's share + 1 MiB for HDF5's metadata,
     at most 64 MiB; part of the total)."""
-    n_rows = int(math.floor(t_end / (every * dt) + 1e-9)) + 2
+    n_rows = math.floor(t_end / (every * dt) + 1e-9) + 2
     import numpy as np
 
     ts = np.linspace(0.0, t_end, 201)
     L_max = max(float(setup.parts.rope_length(float(t))[0]) for t in ts)
     rule = setup.parts.rule
-    n_nodes = int(math.ceil(L_max / (rule.merge * rule.Ls))) + 2
-    total = 1.25 * estimate_bytes(n_rows, n_nodes, int(setup.parts.structure.n)) + 2**20 + SUMMARY_RESERVE
+    n_nodes = math.ceil(L_max / (rule.merge * rule.Ls)) + 2
+    total = (
+        1.25 * estimate_bytes(n_rows, n_nodes, int(setup.parts.structure.n))
+        + 2**20
+        + SUMMARY_RESERVE
+    )
     csv = estimate_bytes(n_rows, 0, 0) - estimate_bytes(0, 0, 0)
     return total, int(min(csv + 2**20, 64 * 2**20))
 
@@ -192,7 +207,7 @@ def _is_paper_builtin(scenario) -> str | None:
     if name in builtin_names():
         try:
             return name if builtin_scenario(name) == scenario else None
-        except Exception:  # noqa: BLE001 - only a printout depends on it
+        except Exception:
             return None
     return None
 
@@ -201,9 +216,17 @@ def _stderr_warning(msg: str) -> None:
     print(f"cranedyn: warning: {msg}", file=sys.stderr)
 
 
-def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = True,
-                 t_stop: float | None = None, should_stop=None, handle_signals: bool = True,
-                 warn=None, option: str = "--out") -> RunOutcome:
+def run_scenario(
+    scenario: Scenario,
+    out_dir,
+    progress=None,
+    use_cache: bool = True,
+    t_stop: float | None = None,
+    should_stop=None,
+    handle_signals: bool = True,
+    warn=None,
+    option: str = "--out",
+) -> RunOutcome:
     """Run a scenario to its end time (or t_stop [s], earlier) into out_dir.
 
     progress(Progress) is called at every output. should_stop: an extra zero-argument
@@ -231,7 +254,9 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
     except FolderLocked as err:
         raise RunRefused(f"{option} = {str(out)!r}: {err.reason}") from None
     except OSError as err:
-        raise RunRefused(f"{option} = {str(out)!r}: cannot make the run lock ({err.strerror or err})") from None
+        raise RunRefused(
+            f"{option} = {str(out)!r}: cannot make the run lock ({err.strerror or err})"
+        ) from None
     notes = []
     if lock.stale:
         notes.append(lock.stale_message())
@@ -239,10 +264,13 @@ def run_scenario(scenario: Scenario, out_dir, progress=None, use_cache: bool = T
     signals = StopSignals() if handle_signals else StopSignals(())
     try:
         with signals:
+
             def stop():
                 return signals() or (should_stop() if should_stop is not None else None)
-            return _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes,
-                               option)
+
+            return _run_locked(
+                scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes, option
+            )
     finally:
         lock.release()
 
@@ -252,10 +280,12 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
     try:
         setup = build(scenario, use_cache=use_cache)
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
-        raise RunRefused(f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}") from None
+        raise RunRefused(
+            f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
+        ) from None
     sv = scenario.solver
     t_end = scenario.scenario.t_end if t_stop is None else min(t_stop, scenario.scenario.t_end)
-    every = max(1, int(round(scenario.output.every / sv.dt)))
+    every = max(1, round(scenario.output.every / sv.dt))
     need, reserve = _needed_bytes(setup, t_end, every, sv.dt)
     try:
         check_free_space(out, need, option)
@@ -269,23 +299,58 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
     toml = scenario_to_toml(scenario, inline_tables=True)
     try:
         (out / "scenario.toml").write_text(scenario_file_text(toml))
-        reserve_summary(out, {"status": "running", "scenario": scenario.scenario.name,
-                              "pid": os.getpid(), "host": socket.gethostname(), "started": started,
-                              "message": "the run is in progress (or was killed: `cranedyn recover DIR`)"})
+        reserve_summary(
+            out,
+            {
+                "status": "running",
+                "scenario": scenario.scenario.name,
+                "pid": os.getpid(),
+                "host": socket.gethostname(),
+                "started": started,
+                "message": "the run is in progress (or was killed: `cranedyn recover DIR`)",
+            },
+        )
     except OSError as err:
         clear_run_outputs(out)
-        raise RunRefused(f"{option} = {str(out)!r}: cannot write the run's first files "
-                         f"({err.strerror or err})") from None
+        raise RunRefused(
+            f"{option} = {str(out)!r}: cannot write the run's first files ({err.strerror or err})"
+        ) from None
     ballast = Ballast(out, reserve)
     try:
-        return _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, signals,
-                            warn, notes, started, ballast)
+        return _run_started(
+            scenario,
+            out,
+            progress,
+            setup,
+            t_setup,
+            t_end,
+            every,
+            stop,
+            signals,
+            warn,
+            notes,
+            started,
+            ballast,
+        )
     finally:
         ballast.release()
 
 
-def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, signals, warn, notes,
-                 started, ballast):
+def _run_started(
+    scenario,
+    out,
+    progress,
+    setup,
+    t_setup,
+    t_end,
+    every,
+    stop,
+    signals,
+    warn,
+    notes,
+    started,
+    ballast,
+):
     sv = scenario.solver
 
     model = CraneModel(setup.parts, setup.mesh)
@@ -297,12 +362,14 @@ def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, si
     state0 = None
     try:
         state0 = static_start(model, 0.0, options=setup.options)
-    except Exception as err:  # noqa: BLE001 - any failure of the static start
+    except Exception as err:
         status = "solver-failure"
         hint = ""
         if isinstance(err, ConvergenceError):
-            hint = (f"; allowed: raise solver.max_iter (now {sv.max_iter}) or relax "
-                    f"solver.newton_tol (now {sv.newton_tol:g})")
+            hint = (
+                f"; allowed: raise solver.max_iter (now {sv.max_iter}) or relax "
+                f"solver.newton_tol (now {sv.newton_tol:g})"
+            )
         message = f"no static equilibrium to start from: {err}{hint}"
         error = {"type": type(err).__name__, "message": str(err), "phase": "static start"}
     if state0 is not None:  # the limits' one-time set-up (stress map): set-up, not run
@@ -316,26 +383,49 @@ def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, si
     def on_output(m, s, work):
         try:
             recorder(m, s, work)
-        except Exception as err:  # noqa: BLE001 - a disk that refuses the rows ends the run
+        except Exception as err:
             raise _WriteFailed(err) from err
         if bar[0]:
             try:
-                bar[0](Progress(s.t, t_end, stats.steps, stats.newton_iterations, m.mesh.n_elements,
-                                time.perf_counter() - t_run))
+                bar[0](
+                    Progress(
+                        s.t,
+                        t_end,
+                        stats.steps,
+                        stats.newton_iterations,
+                        m.mesh.n_elements,
+                        time.perf_counter() - t_run,
+                    )
+                )
             except OSError:  # a terminal that went away (SIGHUP) is no reason to stop
                 bar[0] = None
 
     sig = None
     if state0 is not None:
         try:
-            run(setup.parts, setup.mesh, t_end, sv.dt, setup.scheme, every, setup.options,
-                sv.max_step_halvings, state=state0, on_output=on_output, stats=stats,
-                events=events, limits=setup.limits, should_stop=stop)
+            run(
+                setup.parts,
+                setup.mesh,
+                t_end,
+                sv.dt,
+                setup.scheme,
+                every,
+                setup.options,
+                sv.max_step_halvings,
+                state=state0,
+                on_output=on_output,
+                stats=stats,
+                events=events,
+                limits=setup.limits,
+                should_stop=stop,
+            )
         except LimitReached as err:
             status, message, reached = err.status, err.message, err.reached
         except RunStopped as err:
             status, sig = "interrupted", signals.received
-            message = f"interrupted by {err.reason}" + (" (Ctrl-C)" if err.reason == "SIGINT" else "")
+            message = f"interrupted by {err.reason}" + (
+                " (Ctrl-C)" if err.reason == "SIGINT" else ""
+            )
         except _WriteFailed as err:
             status, message = _write_status(err.err), _write_message(err.err)
             error = {"type": type(err.err).__name__, "message": str(err.err), "phase": "recording"}
@@ -344,7 +434,7 @@ def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, si
             error = {"type": type(err).__name__, "message": str(err), "phase": "time loop"}
         except KeyboardInterrupt:  # no handlers (not the main thread)
             status, message, sig = "interrupted", "interrupted by the user (Ctrl-C)", signal.SIGINT
-        except Exception as err:  # noqa: BLE001 - any failure of the physics ends the run cleanly
+        except Exception as err:
             status = "solver-failure"
             message = f"{type(err).__name__}: {err}"
             error = {"type": type(err).__name__, "message": str(err), "phase": "time loop"}
@@ -356,7 +446,7 @@ def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, si
     if not write_failed:
         try:
             recorder.flush()
-        except Exception as err:  # noqa: BLE001
+        except Exception as err:
             status, message = _write_status(err), _write_message(err)
             error = {"type": type(err).__name__, "message": str(err), "phase": "writing"}
             write_failed, reached = True, []
@@ -394,50 +484,70 @@ def _run_started(scenario, out, progress, setup, t_setup, t_end, every, stop, si
     if status == "interrupted" and extra["exit_code"] == 1:
         extra["exit_code"] = 130
     try:
-        summary = recorder.summary(_motion_end(setup), extra, allowable_stress=allowable if structure.n else None)
-    except Exception as err:  # noqa: BLE001 - an unreadable file after a failed write
-        summary = {"t_end_reached_s": 0.0, "comparison_points": 0, **extra,
-                   "message": f"{message}; the recorded outputs could not be read back ({err})"}
+        summary = recorder.summary(
+            _motion_end(setup), extra, allowable_stress=allowable if structure.n else None
+        )
+    except Exception as err:
+        summary = {
+            "t_end_reached_s": 0.0,
+            "comparison_points": 0,
+            **extra,
+            "message": f"{message}; the recorded outputs could not be read back ({err})",
+        }
     t_reached = summary.get("t_end_reached_s") or 0.0
     summary["real_time_factor"] = t_reached / wall if wall > 0 else math.inf
     first_over = summary.pop("first_above_allowable_s", None)
     if first_over is not None and status not in ("structure-overloaded",):
-        summary["warnings"].append({
-            "kind": "stress-above-allowable", "t_s": first_over,
-            "message": f"a member stress exceeds the allowable {allowable / 1e6:.0f} MPa (fy / 1.5) "
-                       f"from t = {first_over:.3f} s (peak {summary['peak_von_mises_Pa'] / 1e6:.1f} MPa, "
-                       f"below yield): the run went on"})
+        summary["warnings"].append(
+            {
+                "kind": "stress-above-allowable",
+                "t_s": first_over,
+                "message": f"a member stress exceeds the allowable {allowable / 1e6:.0f} MPa (fy / 1.5) "
+                f"from t = {first_over:.3f} s (peak {summary['peak_von_mises_Pa'] / 1e6:.1f} MPa, "
+                f"below yield): the run went on",
+            }
+        )
     summary["warnings"] += [{"kind": "stale-lock", "message": n} for n in notes]
 
     files, not_written = {}, {}
     try:
         files["csv"] = write_csv(out, recorder)
-    except Exception as err:  # noqa: BLE001
+    except Exception as err:
         not_written["timeseries.csv"] = str(err)
     nc = out / "results.nc"
     if write_failed and not recorder.file_readable():
-        not_written["results.nc"] = (f"{recorder.file.name} could not be completed and is not "
-                                     f"readable after the failed write")
+        not_written["results.nc"] = (
+            f"{recorder.file.name} could not be completed and is not "
+            f"readable after the failed write"
+        )
     else:
         try:
-            recorder._store.finish(nc, {"software": "cranedyn", "scenario": scenario.scenario.name,
-                                        "status": status}, update_closed=not write_failed)
+            recorder._store.finish(
+                nc,
+                {"software": "cranedyn", "scenario": scenario.scenario.name, "status": status},
+                update_closed=not write_failed,
+            )
             files["netcdf"] = nc
-        except Exception as err:  # noqa: BLE001
+        except Exception as err:
             not_written["results.nc"] = str(err)
     files["scenario"] = out / "scenario.toml"
     if not_written:
         summary["files_not_written"] = not_written
     try:
         files["summary"] = write_summary(out, summary)
-    except Exception as err:  # noqa: BLE001
+    except Exception as err:
         not_written["summary.json"] = str(err)
         warn(f"summary.json could not be written ({err})")
-    if scenario.output.paraview and not write_failed and "netcdf" in files and summary.get("comparison_points"):
+    if (
+        scenario.output.paraview
+        and not write_failed
+        and "netcdf" in files
+        and summary.get("comparison_points")
+    ):
         from .io.vtk import export_vtk
 
         o = scenario.output
-        pv_every = 1 if o.paraview_every is None else max(1, int(round(o.paraview_every / o.every)))
+        pv_every = 1 if o.paraview_every is None else max(1, round(o.paraview_every / o.every))
         try:
             files["paraview"] = export_vtk(out, every=pv_every)
         except OSError as err:
@@ -461,24 +571,33 @@ def describe(outcome: RunOutcome, scenario, out_dir) -> list:
             return "n/a"
         return f"{v / scale:{fmt}}" + (f" {unit}" if unit else "")
 
-    lines = [f"cranedyn run {scenario.scenario.name}: {outcome.status}"
-             + (f" ({outcome.message})" if outcome.message else "")]
-    paper = {"paper-straight": "0.4255", "paper-curve": "0.4765"}.get(_is_paper_builtin(scenario) or "")
-    lines.append(f"  payload path RMSE     {num('rmse_m', unit='m')}"
-                 + (f"   (Yu & Li 2025 report {paper} m for this path)"
-                    if paper else ""))
+    lines = [
+        f"cranedyn run {scenario.scenario.name}: {outcome.status}"
+        + (f" ({outcome.message})" if outcome.message else "")
+    ]
+    paper = {"paper-straight": "0.4255", "paper-curve": "0.4765"}.get(
+        _is_paper_builtin(scenario) or ""
+    )
+    lines.append(
+        f"  payload path RMSE     {num('rmse_m', unit='m')}"
+        + (f"   (Yu & Li 2025 report {paper} m for this path)" if paper else "")
+    )
     if s.get("structure_modes"):
         lines.append(f"  peak jib-tip dz       {num('peak_jib_tip_dz_m', unit='m')}")
-        lines.append(f"  peak von Mises        {num('peak_von_mises_Pa', 1e6, '.1f', 'MPa')} (allowable "
-                     f"{s['allowable_stress_Pa'] / 1e6:.0f} MPa = fy/1.5)")
+        lines.append(
+            f"  peak von Mises        {num('peak_von_mises_Pa', 1e6, '.1f', 'MPa')} (allowable "
+            f"{s['allowable_stress_Pa'] / 1e6:.0f} MPa = fy/1.5)"
+        )
     else:
         lines.append("  structure             no structure (rigid track)")
     for r in s.get("limits_reached", []):
         lines.append(f"  limit reached         {r['message']}")
     for w in outcome.warnings:
         lines.append(f"  warning               {w}")
-    lines.append(f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "
-                 f"{num('real_time_factor', fmt='.2f')}, remeshes {s['remeshes']}")
+    lines.append(
+        f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "
+        f"{num('real_time_factor', fmt='.2f')}, remeshes {s['remeshes']}"
+    )
     lines.append(f"  results in            {pathlib.Path(out_dir).resolve()}")
     if "paraview" in outcome.files:
         lines.append(f"  ParaView series       {outcome.files['paraview'].resolve()}")

@@ -33,9 +33,12 @@ def add_parser(sub) -> None:
         "examples:\n  cranedyn verify --quick\n  cranedyn verify --json verify.json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--quick", action="store_true",
-                   help=f"only the {n_quick} fast cases of the {n_all} (skips the crane and "
-                   "shaper time histories)")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"only the {n_quick} fast cases of the {n_all} (skips the crane and "
+        "shaper time histories)",
+    )
     p.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     p.set_defaults(func=_verify)
 
@@ -50,7 +53,9 @@ def _json_target_problem(name: str) -> str | None:
     the cases run so a bad path costs no waiting."""
     path = pathlib.Path(name)
     if path.is_dir():
-        return f"--json = {name!r} is a folder; give a file name, e.g. {str(path / 'verify.json')!r}"
+        return (
+            f"--json = {name!r} is a folder; give a file name, e.g. {str(path / 'verify.json')!r}"
+        )
     parent = path.parent
     if not parent.is_dir():
         return f"--json = {name!r}: {str(parent)!r} is not an existing folder"
@@ -68,18 +73,36 @@ def _verify(args) -> int:
     w = max(len(o.case.name) for o in rows)
     print(f"{'case':<{w}}  {'reference':>14}  {'cranedyn':>14}  {'error':>9}  {'tol':>7}  result")
     for o in rows:
-        print(f"{o.case.name:<{w}}  {o.reference:>14.7g}  {o.value:>14.7g}  {o.error:>9.2e}  "
-              f"{o.case.tolerance:>7.0e}  {'pass' if o.passed else 'FAIL'}   [{o.case.unit}; vs {o.case.reference}]")
+        print(
+            f"{o.case.name:<{w}}  {o.reference:>14.7g}  {o.value:>14.7g}  {o.error:>9.2e}  "
+            f"{o.case.tolerance:>7.0e}  {'pass' if o.passed else 'FAIL'}   [{o.case.unit}; vs {o.case.reference}]"
+        )
     n_fail = sum(not o.passed for o in rows)
     print(f"{len(rows) - n_fail} passed, {n_fail} failed")
     if args.json:
         try:
             with open(args.json, "w") as f:
-                json.dump([{"case": o.case.name, "reference_kind": o.case.reference, "unit": o.case.unit,
-                            "reference": o.reference, "cranedyn": o.value, "error": o.error,
-                            "tolerance": o.case.tolerance, "passed": o.passed, "seconds": o.seconds}
-                           for o in rows], f, indent=2)
+                json.dump(
+                    [
+                        {
+                            "case": o.case.name,
+                            "reference_kind": o.case.reference,
+                            "unit": o.case.unit,
+                            "reference": o.reference,
+                            "cranedyn": o.value,
+                            "error": o.error,
+                            "tolerance": o.case.tolerance,
+                            "passed": o.passed,
+                            "seconds": o.seconds,
+                        }
+                        for o in rows
+                    ],
+                    f,
+                    indent=2,
+                )
         except OSError as e:
-            return _fail(f"--json = {args.json!r}: cannot write it ({e.strerror or e}); the table above "
-                         "is complete")
+            return _fail(
+                f"--json = {args.json!r}: cannot write it ({e.strerror or e}); the table above "
+                "is complete"
+            )
     return 0 if n_fail == 0 else 1

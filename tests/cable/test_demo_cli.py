@@ -14,8 +14,13 @@ DEMO = ["demo", "--t-end", "2", "--elements", "2", "--dt", "0.05"]  # seconds of
 
 
 def cranedyn(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "cranedyn.cli", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "cranedyn.cli", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=600,
+    )
 
 
 def _fake_run_folder(folder):
@@ -31,7 +36,10 @@ def test_default_folder_is_not_the_run_folder(tmp_path):
     before = _fake_run_folder(tmp_path / "results")  # a `cranedyn run` with its default --out
     r = cranedyn(*DEMO, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert json.loads((tmp_path / "demo-results" / "summary.json").read_text())["case"] == "rope-pendulum"
+    assert (
+        json.loads((tmp_path / "demo-results" / "summary.json").read_text())["case"]
+        == "rope-pendulum"
+    )
     assert (tmp_path / "demo-results" / "results.nc").is_file()
     assert {p.name: p.read_bytes() for p in (tmp_path / "results").iterdir()} == before
 

@@ -37,8 +37,12 @@ def upward_crossings(t, x):
 
 def test_rope_pendulum_period():
     model, q = rope_pendulum()
-    res = model.simulate(model.state(rotate_about_y(model, q, 0.02)), t_end=35.0, dt=0.02,
-                         scheme=generalized_alpha(0.9))
+    res = model.simulate(
+        model.state(rotate_about_y(model, q, 0.02)),
+        t_end=35.0,
+        dt=0.02,
+        scheme=generalized_alpha(0.9),
+    )
     tc = upward_crossings(res.t, res.positions[:, -1, 0])
     period = np.mean(np.diff(tc))
     # reference: heavy extensible string with tip mass (Bessel / shooting), small
@@ -53,8 +57,9 @@ def test_rope_pendulum_period():
 
 def test_trapezoidal_newmark_conserves_energy_of_free_swing():
     model, q = rope_pendulum()
-    res = model.simulate(model.state(rotate_about_y(model, q, 0.1)), t_end=20.0, dt=0.02,
-                         scheme=newmark(0.25, 0.5))
+    res = model.simulate(
+        model.state(rotate_about_y(model, q, 0.1)), t_end=20.0, dt=0.02, scheme=newmark(0.25, 0.5)
+    )
     E = res.energies()
     total = E["kinetic"] + E["gravity"] + E["strain"]
     swing = E["kinetic"].max()
@@ -76,8 +81,12 @@ def test_generalized_alpha_damps_only_high_frequencies():
         tip = res.positions[:, -1]
         d = np.linalg.norm(tip, axis=1) - d_static
         w = len(d) // 6
-        return (np.abs(d[:w]).max(), np.abs(d[-w:]).max(),
-                np.abs(tip[: 2 * w, 0]).max(), np.abs(tip[-2 * w:, 0]).max())
+        return (
+            np.abs(d[:w]).max(),
+            np.abs(d[-w:]).max(),
+            np.abs(tip[: 2 * w, 0]).max(),
+            np.abs(tip[-2 * w :, 0]).max(),
+        )
 
     b0, b1, s0, s1 = amplitudes(generalized_alpha(0.5))
     assert b1 < 0.2 * b0  # the high-frequency bounce is damped out
@@ -121,7 +130,7 @@ def test_axially_moving_string_frequencies(speed_ratio):
     sec_T = 1e6 * eps
     rho = 1.0 / (1 + eps)
     c = np.sqrt(sec_T / rho)
-    model, sec, _ = _sliding_string(v_material=speed_ratio * c, span=span, eps=eps)
+    model, _sec, _ = _sliding_string(v_material=speed_ratio * c, span=span, eps=eps)
     t = 0.0
     pres = model.prescribed(t)
     free = np.ones(model.ndof, bool)
@@ -145,9 +154,14 @@ def test_axially_moving_string_frequencies(speed_ratio):
 def test_prescribed_top_motion_is_followed_exactly():
     cab = Cable.straight((0, 0, 0), (0, 0, -20.0), 6, ROPE)
     amp, om = 0.5, 1.3
-    cab.prescribe(0, position=lambda t: (np.array([amp * np.sin(om * t), 0, 0]),
-                                          np.array([amp * om * np.cos(om * t), 0, 0]),
-                                          np.array([-amp * om**2 * np.sin(om * t), 0, 0])))
+    cab.prescribe(
+        0,
+        position=lambda t: (
+            np.array([amp * np.sin(om * t), 0, 0]),
+            np.array([amp * om * np.cos(om * t), 0, 0]),
+            np.array([-amp * om**2 * np.sin(om * t), 0, 0]),
+        ),
+    )
     cab.add_point_mass(-1, 500.0).set_gravity()
     model = cab.build()
     q = model.static_equilibrium()

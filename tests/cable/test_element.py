@@ -54,7 +54,7 @@ def test_tangent_matches_central_differences(curvature, EA, EI, seed):
     # round-off ~ eps |Q| / h ~ 1e-11 relative: 1e-6 leaves a wide margin, yet a
     # wrong term (e.g. the paper's EA-for-EI typo) is off by O(1).
     qe, l = random_state(np.random.default_rng(seed))
-    Q, K, U = elastic_forces(qe, l, EA, EI, curvature)
+    _Q, K, _U = elastic_forces(qe, l, EA, EI, curvature)
     Kfd = fd_jacobian(lambda x: elastic_forces(x, l, EA, EI, curvature)[0], qe, 1e-5)
     err = np.abs(K - Kfd).max() / np.abs(K).max()
     assert err < 1e-6
@@ -64,14 +64,16 @@ def test_tangent_matches_central_differences(curvature, EA, EI, seed):
 @pytest.mark.parametrize("curvature", ["paper", "exact"])
 def test_force_is_energy_gradient(curvature):
     qe, l = random_state(np.random.default_rng(7))
-    Q, _, U = elastic_forces(qe, l, EA_ROPE, EI_ROPE, curvature)
+    Q, _, _U = elastic_forces(qe, l, EA_ROPE, EI_ROPE, curvature)
     h = 1e-6
     for i in range(12):
         dq = np.zeros((qe.shape[0], 12))
         dq[:, i] = h
         dq = dq.reshape(qe.shape)
-        dU = (elastic_forces(qe + dq, l, EA_ROPE, EI_ROPE, curvature)[2]
-              - elastic_forces(qe - dq, l, EA_ROPE, EI_ROPE, curvature)[2]) / (2 * h)
+        dU = (
+            elastic_forces(qe + dq, l, EA_ROPE, EI_ROPE, curvature)[2]
+            - elastic_forces(qe - dq, l, EA_ROPE, EI_ROPE, curvature)[2]
+        ) / (2 * h)
         np.testing.assert_allclose(dU, Q.reshape(-1, 12)[:, i], rtol=0, atol=1e-6 * np.abs(Q).max())
 
 
@@ -81,7 +83,7 @@ def test_damping_tangents_match_central_differences():
     qde = rng.normal(size=qe.shape)
     D = rng.uniform(1.0, 5.0, qe.shape[0])
     s1d, s2d = rng.normal(size=qe.shape[0]), rng.normal(size=qe.shape[0])
-    Q, K, C = damping_forces(qe, qde, l, D, s1d, s2d)
+    _Q, K, C = damping_forces(qe, qde, l, D, s1d, s2d)
     Kfd = fd_jacobian(lambda x: damping_forces(x, qde, l, D, s1d, s2d)[0], qe, 1e-6)
     Cfd = fd_jacobian(lambda x: damping_forces(qe, x, l, D, s1d, s2d)[0], qde, 1e-6)
     assert np.abs(K - Kfd).max() / np.abs(K).max() < 1e-6
@@ -228,5 +230,5 @@ def test_ale_terms_vanish_for_fixed_material():
 
 
 def test_quadrature_orders_are_validated():
-    with pytest.raises(ValueError, match="quadrature.axial"):
+    with pytest.raises(ValueError, match=r"quadrature\.axial"):
         Quadrature(axial=0)

@@ -49,14 +49,20 @@ def test_rope_energies_equal_the_element_integrals():
     # CableModel.energies sums in one compiled pass what these einsums state (docs/model.md §1):
     # T = rhoA/2 sum_e [ve^T M ve + 2 ve^T G qe + qe^T P qe] + sum_n m_n |v_n|^2 / 2 and
     # V_g = -rhoA sum_e f_e . g q_e - sum_n m_n g . r_n, on a rope whose top element slides
+    from cranedyn.cable import CableSection
     from cranedyn.cable.assembly import gather
     from cranedyn.motion.profiles import ConstantSpeed
     from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh
-    from cranedyn.cable import CableSection
 
     rope = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
-    parts = CraneParts(RigidTrack(66.5), rope, ConstantSpeed(14.0, 1.0), ConstantSpeed(20.0, 0.7),
-                       3000.0, rule=RemeshRule(2.0))
+    parts = CraneParts(
+        RigidTrack(66.5),
+        rope,
+        ConstantSpeed(14.0, 1.0),
+        ConstantSpeed(20.0, 0.7),
+        3000.0,
+        rule=RemeshRule(2.0),
+    )
     model = CraneModel(parts, RopeMesh.initial(20.0, parts.rule)).rope
     t = 3.0
     rng = np.random.default_rng(5)
@@ -69,12 +75,21 @@ def test_rope_energies_equal_the_element_integrals():
     G = tab.G1 * s1d + tab.G2 * s2d
     P11, P12, P22 = tab.kinetic_matrices()
     P = P11 * s1d**2 + (P12 + np.swapaxes(P12, 1, 2)) * s1d * s2d + P22 * s2d**2
-    T = 0.5 * rope.rhoA * (np.einsum("eki,ekj,eji->", ve, tab.mass4, ve)
-                           + 2 * np.einsum("eki,ekj,eji->", ve, G, qe) + np.einsum("eki,ekj,eji->", qe, P, qe))
+    T = (
+        0.5
+        * rope.rhoA
+        * (
+            np.einsum("eki,ekj,eji->", ve, tab.mass4, ve)
+            + 2 * np.einsum("eki,ekj,eji->", ve, G, qe)
+            + np.einsum("eki,ekj,eji->", qe, P, qe)
+        )
+    )
     vn, rn = v.reshape(-1, 6)[:, :3], q.reshape(-1, 6)[:, :3]
     T += 0.5 * np.sum(model.point_masses * np.sum(vn * vn, axis=1))
     g = model.gravity
-    V = -rope.rhoA * np.einsum("ek,eki,i->", tab.load, qe, g) - np.sum(model.point_masses * (rn @ g))
+    V = -rope.rhoA * np.einsum("ek,eki,i->", tab.load, qe, g) - np.sum(
+        model.point_masses * (rn @ g)
+    )
     e = model.energies(t, q, v)
     assert sd[0] != 0.0  # the convective terms take part
     assert e["kinetic"] == pytest.approx(T, rel=ROUND_OFF)

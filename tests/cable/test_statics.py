@@ -36,8 +36,9 @@ def test_uniform_stretch_gives_tension_EA_eps_everywhere(curvature):
     u, s = _random_chain(rng)
     eps = 2.5e-3
     pos = (1 + eps) * s[:, None] * u
-    model = Cable(pos, np.repeat((1 + eps) * u[None], s.size, 0), s, ROPE,
-                  curvature=curvature).build()
+    model = Cable(
+        pos, np.repeat((1 + eps) * u[None], s.size, 0), s, ROPE, curvature=curvature
+    ).build()
     N = model.tension(0.0, model.q0, xi=np.linspace(0, 1, 7))
     np.testing.assert_allclose(N, ROPE.EA * eps, rtol=1e-10)
     F = model.forces(0.0, model.q0, np.zeros(model.ndof)).F.reshape(-1, 6)
@@ -67,8 +68,9 @@ def test_hanging_rope_with_end_mass(n_elements):
     xi = np.array([0.0, 1.0])
     N = model.tension(0.0, q, xi=xi)
     p_pts = p[:-1, None] + xi[None, :] * np.diff(p)[:, None]
-    np.testing.assert_allclose(N, hanging_rope_tension(p_pts, L, ROPE.rhoA, M_HOOK, g=9.81),
-                               rtol=1e-8)
+    np.testing.assert_allclose(
+        N, hanging_rope_tension(p_pts, L, ROPE.rhoA, M_HOOK, g=9.81), rtol=1e-8
+    )
 
 
 def _cantilever_tip_error(n_elements, P, EA, EI=1.0, L=1.0):

@@ -70,19 +70,25 @@ def test_energy_density_partials_match_central_differences(eps):
     EA = EA_ROPE
     c = (1 + eps) ** 2
     h = 1e-9
-    W, Wc, Wcc = _axial_partials(c, EA, DELTA)
+    _W, Wc, Wcc = _axial_partials(c, EA, DELTA)
     Wp, Wcp, _ = _axial_partials(c + h, EA, DELTA)
     Wm, Wcm, _ = _axial_partials(c - h, EA, DELTA)
     scale = EA * max(abs(eps), DELTA)
     assert abs((Wp - Wm) / (2 * h) - Wc) <= 1e-6 * scale
     assert abs((Wcp - Wcm) / (2 * h) - Wcc) <= 1e-6 * EA
     # W_c = N / (2 sqrt c): the force of the law
-    assert Wc == pytest.approx(axial_force(eps, EA, DELTA)[0] / (2 * np.sqrt(c)), rel=1e-9, abs=1e-9)
+    assert Wc == pytest.approx(
+        axial_force(eps, EA, DELTA)[0] / (2 * np.sqrt(c)), rel=1e-9, abs=1e-9
+    )
 
 
 def test_energy_values_of_the_three_branches():
     EA = EA_ROPE
-    for eps, W in ((-2e-3, 0.0), (0.0, EA * DELTA**2 / 12), (3e-3, EA * 3e-3**2 / 2 + EA * DELTA**2 / 6)):
+    for eps, W in (
+        (-2e-3, 0.0),
+        (0.0, EA * DELTA**2 / 12),
+        (3e-3, EA * 3e-3**2 / 2 + EA * DELTA**2 / 6),
+    ):
         got = _axial_partials((1 + eps) ** 2, EA, DELTA)[0]
         # (1 + eps)^2 then sqrt - 1 round eps to ~1e-16 absolute: relative 1e-9 suffices
         assert got == pytest.approx(W, rel=1e-9, abs=1e-12 * EA * DELTA**2)
@@ -109,8 +115,10 @@ def test_element_tangent_and_energy_match_central_differences(regime, seed):
             dq = np.zeros(12)
             dq[i] = h
             dq = dq.reshape(1, 4, 3)
-            dU[i] = (elastic_forces(qe + dq, l, EA_ROPE, EI, slack=DELTA)[2][0]
-                     - elastic_forces(qe - dq, l, EA_ROPE, EI, slack=DELTA)[2][0]) / (2 * h)
+            dU[i] = (
+                elastic_forces(qe + dq, l, EA_ROPE, EI, slack=DELTA)[2][0]
+                - elastic_forces(qe - dq, l, EA_ROPE, EI, slack=DELTA)[2][0]
+            ) / (2 * h)
         qscale = max(np.abs(Q).max(), EA_ROPE * DELTA)
         # U ~ EA eps^2 l: round-off eps_mach U / h ~ 1e-4 of EA delta at most
         assert np.abs(dU - Q.ravel()).max() <= 1e-5 * qscale
@@ -129,10 +137,13 @@ def test_linear_law_reproduces_the_previous_element_exactly():
     for c in rng.uniform(0.8, 1.2, 20):
         W, Wc, Wcc = _axial_partials(c, EA_ROPE, 0.0)
         sc = np.sqrt(c)
-        assert (W, Wc, Wcc) == (0.5 * EA_ROPE * (sc - 1.0) ** 2, 0.5 * EA_ROPE - 0.5 * EA_ROPE / sc,
-                                0.25 * EA_ROPE / (c * sc))
+        assert (W, Wc, Wcc) == (
+            0.5 * EA_ROPE * (sc - 1.0) ** 2,
+            0.5 * EA_ROPE - 0.5 * EA_ROPE / sc,
+            0.25 * EA_ROPE / (c * sc),
+        )
         ref = gen.energy_partials(c, 0.0, 0.0, EA_ROPE, 0.0, 2.0)
-        assert W == ref[0] and Wc == ref[1]
+        assert ref[0] == W and Wc == ref[1]
         assert Wcc == pytest.approx(ref[4], rel=4e-16)  # c**1.5 vs c*sqrt(c): one ulp
     qe, l = _straight_element(3e-3, 2e-4, np.random.default_rng(6))
     tab = LengthTables(Quadrature()).update(l)
@@ -176,7 +187,7 @@ def test_gated_damping_tangents_match_central_differences(regime):
     qde = 0.1 * rng.normal(size=qe.shape)
     D = np.array([EA_ROPE * 0.01])
     s1d, s2d = [0.3], [0.0]
-    Q, K, C = damping_forces(qe, qde, l, D, s1d, s2d, slack=DELTA)
+    _Q, K, C = damping_forces(qe, qde, l, D, s1d, s2d, slack=DELTA)
     Kfd = fd_jacobian(lambda x: damping_forces(x, qde, l, D, s1d, s2d, slack=DELTA)[0], qe, 1e-8)
     Cfd = fd_jacobian(lambda x: damping_forces(qe, x, l, D, s1d, s2d, slack=DELTA)[0], qde, 1e-6)
     assert np.abs(K - Kfd).max() <= 1e-5 * np.abs(K).max()

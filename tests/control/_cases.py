@@ -48,5 +48,12 @@ def mean_period(t, y):
     return 2.0 * float(np.mean(np.diff(z))), z
 
 
-__all__ = ["G", "RIGID_TRACK", "CONSTANT_L", "linear_residual", "max_linear_residual",
-           "zero_crossings", "mean_period"]
+__all__ = [
+    "CONSTANT_L",
+    "RIGID_TRACK",
+    "G",
+    "linear_residual",
+    "max_linear_residual",
+    "mean_period",
+    "zero_crossings",
+]

@@ -48,6 +48,7 @@ def test_lowpass_attenuation_is_the_first_order_one():
     open loop's residual, up to the nonlinear floor (~1e-3 deg) and the Rayleigh
     mistuning of tau (0.4 %, changing |H| by 0.2 %): 1 % tolerance."""
     from ._cases import CONSTANT_L
+
     loop = ClosedLoop.from_scenario("paper-straight", 0.1, "rigid", CONSTANT_L)
     ol = loop.run(BASELINES["open-loop"]()).summary["residual_sway_deg"]
     lp = loop.run(BASELINES["lowpass"]()).summary["residual_sway_deg"]

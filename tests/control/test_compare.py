@@ -12,14 +12,35 @@ from cranedyn.control.compare import compare
 
 def test_compare_cli_writes_table_and_plots(tmp_path, capsys):
     out = tmp_path / "cmp"
-    rc = main(["compare", "paper-straight", "--models", "rigid", "--controllers",
-               "open-loop,zv,pd", "--rigid-structure", "--element-length", "6", "--out", str(out)])
+    rc = main(
+        [
+            "compare",
+            "paper-straight",
+            "--models",
+            "rigid",
+            "--controllers",
+            "open-loop,zv,pd",
+            "--rigid-structure",
+            "--element-length",
+            "6",
+            "--out",
+            str(out),
+        ]
+    )
     assert rc == 0
     table = capsys.readouterr().out
     assert "| zv | rigid |" in table
-    for f in ("comparison.md", "comparison.csv", "comparison.json", "sway.png", "payload.png",
-              "trolley_speed.png", "residual_sway.png", "rigid/zv/summary.json",
-              "rigid/pd/timeseries.csv"):
+    for f in (
+        "comparison.md",
+        "comparison.csv",
+        "comparison.json",
+        "sway.png",
+        "payload.png",
+        "trolley_speed.png",
+        "residual_sway.png",
+        "rigid/zv/summary.json",
+        "rigid/pd/timeseries.csv",
+    ):
         assert (out / f).is_file(), f
     runs = json.loads((out / "comparison.json").read_text())["runs"]
     res = {r["controller"]: r["residual_sway_deg"] for r in runs}
@@ -28,8 +49,16 @@ def test_compare_cli_writes_table_and_plots(tmp_path, capsys):
     assert runs[0]["t_end"] == pytest.approx(34 + 3 * 2 * math.pi * math.sqrt(60 / 9.81), abs=0.1)
 
 
-@pytest.mark.parametrize("args", [["--controllers", "zz"], ["--models", "stiff"],
-                                  ["--period", "0"], ["--t-end", "soon"], ["no-such-case"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--controllers", "zz"],
+        ["--models", "stiff"],
+        ["--period", "0"],
+        ["--t-end", "soon"],
+        ["no-such-case"],
+    ],
+)
 def test_compare_cli_errors(tmp_path, capsys, args):
     rc = main(["compare", *args, "--out", str(tmp_path / "x")])
     assert rc == 2
@@ -43,9 +72,15 @@ def test_t8063_flexible_versus_rigid(tmp_path):
     loop's residual sway on the flexible crane; the jib tip deflects (static hook load
     ~0.1 m, tenths of a metre per docs/model.md section 3) and the member stress stays under
     the Q345 yield 345 MPa."""
-    res = compare("paper-straight", {"open-loop": OpenLoop, "zv": lambda: InputShaper("ZV")},
-                  tmp_path / "t8063", ("flexible", "rigid"), 0.1,
-                  {"rope.element_length": 6.0, "solver.dt": 0.05}, plots=False)
+    res = compare(
+        "paper-straight",
+        {"open-loop": OpenLoop, "zv": lambda: InputShaper("ZV")},
+        tmp_path / "t8063",
+        ("flexible", "rigid"),
+        0.1,
+        {"rope.element_length": 6.0, "solver.dt": 0.05},
+        plots=False,
+    )
     f, r = res["flexible"], res["rigid"]
     assert f["zv"].summary["residual_sway_deg"] < 0.1 * f["open-loop"].summary["residual_sway_deg"]
     for name in ("open-loop", "zv"):

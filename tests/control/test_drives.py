@@ -18,7 +18,7 @@ def test_speed_step_ramps_at_the_acceleration_limit():
     d = SpeedDrive(lim, x0=10.0)
     for k in range(40):  # a 0.8 m/s command held for 4 s in 0.1 s periods
         d.command(0.1 * k, 0.1 * (k + 1), speed=0.8)
-    t, x, v, a = _dense(d, 0.0, 4.0)
+    t, _x, v, a = _dense(d, 0.0, 4.0)
     # the ramp takes v/a_max = 1.6 s at exactly a_max, then constant speed
     assert np.all(np.abs(a) <= lim.a_max * (1 + 1e-12))
     ramp = t < 1.6 - 1e-9
@@ -48,7 +48,7 @@ def test_first_order_lag_is_the_exact_exponential():
     d.command(0.0, 6.0, speed=1.5)
     # saturated while |v_c - v| > a_max tau = 0.5: up to v = 1.0 at t = 1.0 s,
     # then v = 1.5 - 0.5 exp(-(t - 1)/0.5), whose slope at t = 1 s is a_max (continuous)
-    t, x, v, a = _dense(d, 0.0, 6.0, 6001)
+    t, _x, v, a = _dense(d, 0.0, 6.0, 6001)
     assert np.all(np.abs(a) <= lim.a_max * (1 + 1e-12))
     late = t > 1.0
     assert np.allclose(v[late], 1.5 - 0.5 * np.exp(-(t[late] - 1.0) / 0.5), atol=1e-12, rtol=0)
@@ -63,7 +63,7 @@ def test_position_limit_brakes_and_stops_exactly_at_the_limit():
     T = 0.1
     for k in range(200):  # keep commanding full speed outward for 20 s
         d.command(k * T, (k + 1) * T, speed=1.0)
-    t, x, v, a = _dense(d, 0.0, 20.0, 20001)
+    _t, x, _v, a = _dense(d, 0.0, 20.0, 20001)
     assert x.max() <= 20.0 + 1e-12
     assert d(20.0)[0] == pytest.approx(20.0, abs=1e-9)
     assert d(20.0)[1] == 0.0

@@ -21,8 +21,9 @@ def _make(model="flexible", **kw):
 
 @pytest.mark.parametrize("model", ["flexible", "rigid"])
 def test_env_passes_check_env(model):
-    env = _make(model, noise={"sway_angle": 0.002, "trolley_position": 0.01},
-                delay={"sway_angle": 0.2})
+    env = _make(
+        model, noise={"sway_angle": 0.002, "trolley_position": 0.01}, delay={"sway_angle": 0.2}
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # check_env's warnings are failures too
         check_env(env.unwrapped, skip_render_check=True)
@@ -35,7 +36,7 @@ def _rollout(env, seed, n=20):
     out, rewards = [obs], []
     for k in range(n):
         a = np.array([0.6 * np.sin(0.3 * k), 0.0], np.float32)
-        obs, r, term, trunc, info = env.step(a)
+        obs, r, term, trunc, _info = env.step(a)
         out.append(obs)
         rewards.append(r)
         if term or trunc:
@@ -57,7 +58,7 @@ def test_env_terminates_on_a_limit():
     env = _make("rigid", t_end=80.0, control_hoist=False)
     env.reset(seed=0)
     for _ in range(800):  # full speed out: the trolley reaches x_max = 80 m
-        obs, r, term, trunc, info = env.step(np.array([1.0], np.float32))
+        _obs, _r, term, trunc, info = env.step(np.array([1.0], np.float32))
         if term or trunc:
             break
     assert term and not trunc

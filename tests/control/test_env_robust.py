@@ -86,8 +86,12 @@ def run_random_episode(env, seed):
 
 # 20 quick episodes: the rigid pendulum and the flexible rope on a rigid track (Ls = 6 m),
 # speed and acceleration actions, with and without hoist control; 10 s each
-QUICK = [(model, action, hoist) for model in ("rigid", "flexible")
-         for action in ("speed", "accel") for hoist in (True, False)]
+QUICK = [
+    (model, action, hoist)
+    for model in ("rigid", "flexible")
+    for action in ("speed", "accel")
+    for hoist in (True, False)
+]
 
 
 @pytest.mark.parametrize("model,action,hoist", QUICK)
@@ -106,8 +110,10 @@ def test_random_actions_never_raise_t8063(seed):
     env = gym.make(ENV_ID, t_end=22.0)
     reason, status, _ = run_random_episode(env, seed)
     if reason in FAILURE_REASONS:
-        assert status in {"solver-failure", "physics-error", "non-finite-state"} or \
-            reason == "plausibility-limit"
+        assert (
+            status in {"solver-failure", "physics-error", "non-finite-state"}
+            or reason == "plausibility-limit"
+        )
 
 
 # ----------------------------------------------------------------------------- forced failures
@@ -126,13 +132,24 @@ def _failing_advance(plant, exc, after: int):
 
 
 @pytest.mark.parametrize("model", ["rigid", "flexible"])
-@pytest.mark.parametrize("exc,reason,status", [
-    (ConvergenceError("Newton did not converge in 25 iterations at t = 1.13 s", t=1.13,
-                      residual=2e-3), "physics-failure", "solver-failure"),
-    (ValueError("math domain error"), "physics-failure", "physics-error"),
-    (FakeLimitReached("rope-overloaded", 1.15, 0.03, 0.02), "plausibility-limit",
-     "rope-overloaded"),
-])
+@pytest.mark.parametrize(
+    "exc,reason,status",
+    [
+        (
+            ConvergenceError(
+                "Newton did not converge in 25 iterations at t = 1.13 s", t=1.13, residual=2e-3
+            ),
+            "physics-failure",
+            "solver-failure",
+        ),
+        (ValueError("math domain error"), "physics-failure", "physics-error"),
+        (
+            FakeLimitReached("rope-overloaded", 1.15, 0.03, 0.02),
+            "plausibility-limit",
+            "rope-overloaded",
+        ),
+    ],
+)
 def test_forced_failure_ends_the_episode_cleanly(monkeypatch, model, exc, reason, status):
     env = _make(model, terminal_penalty=5.0)
     base = env.unwrapped
@@ -164,13 +181,15 @@ def test_real_limit_reached_is_read_when_it_exists(monkeypatch):
     signature is not part of the contract; the contract fixes the attributes)."""
     limits = pytest.importorskip("cranedyn.system.limits")
     err = limits.LimitReached.__new__(limits.LimitReached)
-    for k, v in dict(status="hook-on-ground", t=0.3, value=-0.1, limit=0.0,
-                     message="hook on the ground").items():
+    for k, v in dict(
+        status="hook-on-ground", t=0.3, value=-0.1, limit=0.0, message="hook on the ground"
+    ).items():
         object.__setattr__(err, k, v)
     env = _make("rigid")
     env.reset(seed=0)
-    monkeypatch.setattr(env.unwrapped.loop.plant, "advance",
-                        _failing_advance(env.unwrapped.loop.plant, err, 0))
+    monkeypatch.setattr(
+        env.unwrapped.loop.plant, "advance", _failing_advance(env.unwrapped.loop.plant, err, 0)
+    )
     _, _, term, trunc, info = env.step(np.zeros(2, np.float32))
     assert term and not trunc
     assert (info["reason"], info["status"]) == ("plausibility-limit", "hook-on-ground")
@@ -229,8 +248,21 @@ def test_compare_marks_a_failed_run(monkeypatch, tmp_path, capsys):
 
     monkeypatch.setattr(RigidPlant, "advance", advance)
     out = tmp_path / "cmp"
-    rc = main(["compare", "--models", "rigid", "--controllers", "open-loop,zv",
-               "--rigid-structure", "--element-length", "6", "--out", str(out), "--no-plots"])
+    rc = main(
+        [
+            "compare",
+            "--models",
+            "rigid",
+            "--controllers",
+            "open-loop,zv",
+            "--rigid-structure",
+            "--element-length",
+            "6",
+            "--out",
+            str(out),
+            "--no-plots",
+        ]
+    )
     assert rc == 1  # every file written, but not every run completed
     cap = capsys.readouterr()
     assert "2 run(s) ended early" in cap.err
@@ -243,22 +275,44 @@ def test_compare_marks_a_failed_run(monkeypatch, tmp_path, capsys):
 def test_compare_table_says_why_residual_sway_is_na(tmp_path):
     """t_end 20 s ends before the motion does (34 s): no residual window, and the table
     says so instead of printing a bare nan; titles carry the units."""
-    compare("paper-straight", {"open-loop": OpenLoop}, tmp_path, ("rigid",), 0.1,
-            RIGID_TRACK, plots=False, t_end=20.0)
+    compare(
+        "paper-straight",
+        {"open-loop": OpenLoop},
+        tmp_path,
+        ("rigid",),
+        0.1,
+        RIGID_TRACK,
+        plots=False,
+        t_end=20.0,
+    )
     md = (tmp_path / "comparison.md").read_text()
     assert "residual sway [deg]" in md and "tracking RMSE [m]" in md and "peak stress [Pa]" in md
     row = next(line for line in md.splitlines() if line.startswith("| open-loop | rigid |"))
     assert "nan" not in row and "n/a [1]" in row and "completed" in row
-    assert "[1] residual sway [deg]: the run ends at t_end = 20 s, before the motion ends (34 s)" in md
+    assert (
+        "[1] residual sway [deg]: the run ends at t_end = 20 s, before the motion ends (34 s)" in md
+    )
     s = json.loads((tmp_path / "comparison.json").read_text())["runs"][0]
-    assert s["residual_sway_deg"] is None and "before the motion ends" in s["notes"]["residual_sway_deg"]
+    assert (
+        s["residual_sway_deg"] is None
+        and "before the motion ends" in s["notes"]["residual_sway_deg"]
+    )
 
 
 # ----------------------------------------------------------------------------- actions
-@pytest.mark.parametrize("hoist,bad", [
-    (True, np.zeros(3)), (True, np.zeros(1)), (True, np.zeros((1, 2))), (True, 0.5),
-    (True, "left"), (True, None), (False, np.zeros(2)), (False, 0.5),
-])
+@pytest.mark.parametrize(
+    "hoist,bad",
+    [
+        (True, np.zeros(3)),
+        (True, np.zeros(1)),
+        (True, np.zeros((1, 2))),
+        (True, 0.5),
+        (True, "left"),
+        (True, None),
+        (False, np.zeros(2)),
+        (False, 0.5),
+    ],
+)
 def test_wrong_action_shapes_are_clear_errors(hoist, bad):
     env = TowerCraneEnv(model="rigid", overrides=RIGID_TRACK, t_end=10.0, control_hoist=hoist)
     env.reset(seed=0)
@@ -297,7 +351,7 @@ def test_after_truncation_step_raises_and_reset_restarts():
     env = _make("rigid", t_end=1.0)
     obs0, _ = env.reset(seed=3)
     for _ in range(5):
-        obs, r, term, trunc, info = env.step(np.array([0.5, 0.0], np.float32))
+        _obs, _r, term, trunc, info = env.step(np.array([0.5, 0.0], np.float32))
     assert trunc and not term and info["reason"] == "time-limit"
     with pytest.raises(RuntimeError, match=r"time-limit.*call reset\(\)"):
         env.step(np.array([0.5, 0.0], np.float32))
@@ -305,18 +359,30 @@ def test_after_truncation_step_raises_and_reset_restarts():
 
 
 # ----------------------------------------------------------------------------- settings
-@pytest.mark.parametrize("kw,name", [
-    ({"t_end": math.nan}, "t_end"), ({"t_end": -1.0}, "t_end"), ({"t_end": math.inf}, "t_end"),
-    ({"t_end": 0.1}, "t_end"),  # shorter than one period (0.2 s)
-    ({"max_sway_deg": math.nan}, "max_sway_deg"), ({"max_sway_deg": 0.0}, "max_sway_deg"),
-    ({"max_sway_deg": 181.0}, "max_sway_deg"), ({"max_sway_deg": "wide"}, "max_sway_deg"),
-    ({"period": math.nan}, "period"), ({"period": 0.0}, "period"), ({"period": -0.2}, "period"),
-    ({"period": math.inf}, "period"), ({"period": 100.0, "t_end": None}, "period"),
-    ({"w_track": -1.0}, "w_track"), ({"w_sway": math.nan}, "w_sway"),
-    ({"w_effort": math.inf}, "w_effort"), ({"terminal_penalty": -1.0}, "terminal_penalty"),
-    ({"observations": ("sway_angle", "hook_colour")}, "observations"),
-    ({"action": "torque"}, "action"),
-])
+@pytest.mark.parametrize(
+    "kw,name",
+    [
+        ({"t_end": math.nan}, "t_end"),
+        ({"t_end": -1.0}, "t_end"),
+        ({"t_end": math.inf}, "t_end"),
+        ({"t_end": 0.1}, "t_end"),  # shorter than one period (0.2 s)
+        ({"max_sway_deg": math.nan}, "max_sway_deg"),
+        ({"max_sway_deg": 0.0}, "max_sway_deg"),
+        ({"max_sway_deg": 181.0}, "max_sway_deg"),
+        ({"max_sway_deg": "wide"}, "max_sway_deg"),
+        ({"period": math.nan}, "period"),
+        ({"period": 0.0}, "period"),
+        ({"period": -0.2}, "period"),
+        ({"period": math.inf}, "period"),
+        ({"period": 100.0, "t_end": None}, "period"),
+        ({"w_track": -1.0}, "w_track"),
+        ({"w_sway": math.nan}, "w_sway"),
+        ({"w_effort": math.inf}, "w_effort"),
+        ({"terminal_penalty": -1.0}, "terminal_penalty"),
+        ({"observations": ("sway_angle", "hook_colour")}, "observations"),
+        ({"action": "torque"}, "action"),
+    ],
+)
 def test_bad_settings_are_clear_errors(kw, name):
     kw = dict({"model": "rigid", "overrides": RIGID_TRACK, "t_end": 10.0}, **kw)
     with pytest.raises(ValueError, match=rf"^{name}\b.*(must|choose|'speed')") as ei:
@@ -358,8 +424,7 @@ def test_random_actions_never_raise_many(capsys):
         v, a, h = combos[i % len(combos)]
         if (v, a, h) not in envs:
             model, ov = VARIANTS[v]
-            envs[v, a, h] = gym.make(ENV_ID, model=model, overrides=ov, action=a,
-                                     control_hoist=h)
+            envs[v, a, h] = gym.make(ENV_ID, model=model, overrides=ov, action=a, control_hoist=h)
         reason, status, _ = run_random_episode(envs[v, a, h], 1000 + i)
         counts[reason, status] += 1
         per_variant[v][reason, status] += 1

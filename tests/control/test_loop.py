@@ -6,8 +6,14 @@ import math
 import numpy as np
 import pytest
 
-from cranedyn.control import (ClosedLoop, FunctionController, OpenLoop, PDSwayDamping, Sensor,
-                              SensorSuite)
+from cranedyn.control import (
+    ClosedLoop,
+    FunctionController,
+    OpenLoop,
+    PDSwayDamping,
+    Sensor,
+    SensorSuite,
+)
 from cranedyn.control.metrics import METRIC_KEYS
 
 from ._cases import RIGID_TRACK
@@ -15,8 +21,9 @@ from ._cases import RIGID_TRACK
 
 @pytest.fixture(scope="module")
 def rigid_loop():
-    return ClosedLoop.from_scenario("paper-straight", period=0.1, model="rigid",
-                                    overrides=RIGID_TRACK, t_end=20.0)
+    return ClosedLoop.from_scenario(
+        "paper-straight", period=0.1, model="rigid", overrides=RIGID_TRACK, t_end=20.0
+    )
 
 
 def test_sensor_delay_shifts_by_exactly_the_delay():
@@ -32,8 +39,12 @@ def test_sensor_delay_shifts_by_exactly_the_delay():
 
 
 def test_sensor_delay_in_the_loop(rigid_loop):
-    loop = ClosedLoop(rigid_loop.plant, 0.1, {"sway_angle": Sensor(delay=0.5),
-                                              "trolley_position": Sensor()}, t_end=10.0)
+    loop = ClosedLoop(
+        rigid_loop.plant,
+        0.1,
+        {"sway_angle": Sensor(delay=0.5), "trolley_position": Sensor()},
+        t_end=10.0,
+    )
     r = loop.run(OpenLoop())
     th, m = r["sway_angle"], r["meas_sway_angle"]
     assert np.abs(th).max() > 0.01  # the signal moves
@@ -44,9 +55,11 @@ def test_sensor_delay_in_the_loop(rigid_loop):
 def test_sensor_noise_is_seeded_and_has_its_std():
     s = SensorSuite({"sway_angle": Sensor(noise=0.01)})
     n = 4000
+
     def draw(seed):
         s.reset(0.1, seed)
         return np.array([s.measure({"sway_angle": 0.0})["sway_angle"] for _ in range(n)])
+
     a, b, c = draw(5), draw(5), draw(6)
     assert np.array_equal(a, b) and not np.array_equal(a, c)
     # sample std of n normal draws: relative standard error 1/sqrt(2n) = 1.1 %; 5 sigma
@@ -56,11 +69,16 @@ def test_sensor_noise_is_seeded_and_has_its_std():
 
 def test_seeded_runs_are_bit_identical_with_noise():
     """Flexible rope (rigid track, coarse), PD sway damping fed by noisy, delayed sensors."""
-    sensors = {"trolley_position": Sensor(noise=0.005), "trolley_speed": Sensor(noise=0.01),
-               "rope_length": Sensor(noise=0.01), "sway_angle": Sensor(noise=0.002, delay=0.1),
-               "sway_rate": Sensor(noise=0.002)}
-    loop = ClosedLoop.from_scenario("paper-straight", 0.1, "flexible", RIGID_TRACK, sensors,
-                                    t_end=8.0)
+    sensors = {
+        "trolley_position": Sensor(noise=0.005),
+        "trolley_speed": Sensor(noise=0.01),
+        "rope_length": Sensor(noise=0.01),
+        "sway_angle": Sensor(noise=0.002, delay=0.1),
+        "sway_rate": Sensor(noise=0.002),
+    }
+    loop = ClosedLoop.from_scenario(
+        "paper-straight", 0.1, "flexible", RIGID_TRACK, sensors, t_end=8.0
+    )
     r1 = loop.run(PDSwayDamping(), seed=123)
     r2 = loop.run(PDSwayDamping(), seed=123)
     r3 = loop.run(PDSwayDamping(), seed=124)
@@ -121,7 +139,7 @@ def test_limits_are_enforced_and_reported():
     # full speed out and reel in for 60 s: both commands would pass their limits
     r = loop.run(lambda t, m: {"trolley_speed": 5.0, "hoist_speed": -5.0})
     x_max_seen = r["trolley_position"].max()
-    assert loop.info.x0 + 1.2 * 60 > x_max and loop.info.L0 - 1.2 * 60 < lo
+    assert loop.info.x0 + 1.2 * 60 > x_max and lo > loop.info.L0 - 1.2 * 60
     assert r["trolley_position"][-1] == pytest.approx(x_max, abs=1e-9)
     assert r["rope_length"][-1] == pytest.approx(lo, abs=1e-9)
     assert x_max_seen <= x_max + 1e-9

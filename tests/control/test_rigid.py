@@ -25,7 +25,7 @@ def test_rigid_pendulum_period_is_the_small_angle_one():
     late = r["t"] > 3.0
     P, z = mean_period(r["t"][late], r["sway_angle"][late])
     assert len(z) >= 8
-    assert P == pytest.approx(2 * math.pi * math.sqrt(L / G), rel=5e-5)
+    assert pytest.approx(2 * math.pi * math.sqrt(L / G), rel=5e-5) == P
     # its amplitude: the speed step dv = 0.2 m/s (ramps of 1/3 s at 0.6 m/s^2, short
     # against the period) gives theta0 ~ dv w / g; the two ramps 1 s apart partly
     # cancel: exact linear value |1 - e^{i w 1 s}| * (sinc of the ramp) ~ 0.40 * dv w/g
@@ -40,7 +40,8 @@ def test_pendulum_frequency():
     assert pendulum_frequency(60.0, G) == pytest.approx(math.sqrt(G / 60.0), rel=1e-15)
     # Rayleigh: (M + m/2) / (M + m/3); a rope as heavy as the hook: 1.5/1.333 -> 1.125
     assert pendulum_frequency(60.0, G, 100.0, 100.0) == pytest.approx(
-        math.sqrt(G / 60.0 * 1.125), rel=1e-15)
+        math.sqrt(G / 60.0 * 1.125), rel=1e-15
+    )
     with pytest.raises(ValueError):
         pendulum_frequency(0.0)
 
@@ -64,7 +65,7 @@ def test_flexible_rope_hangs_lower_by_its_static_stretch(both):
     loop = both["flexible"][0]
     sec = loop.plant.setup.parts.section
     M, L = loop.info.hook_mass, 60.0
-    stretch = (M * G * L + sec.rhoA * G * L ** 2 / 2) / sec.EA
+    stretch = (M * G * L + sec.rhoA * G * L**2 / 2) / sec.EA
     dz = both["rigid"][1]["payload_z"][0] - both["flexible"][1]["payload_z"][0]
     assert dz == pytest.approx(stretch, abs=1e-6)
     # and the tension at the trolley is the weight of hook + rope
@@ -86,14 +87,14 @@ def test_flexible_sway_period_versus_rigid(both):
     sec = loop.plant.setup.parts.section
     M, L = loop.info.hook_mass, 60.0
     m = sec.rhoA * L
-    stretch = (M * G * L + sec.rhoA * G * L ** 2 / 2) / sec.EA
+    stretch = (M * G * L + sec.rhoA * G * L**2 / 2) / sec.EA
     late = rl["t"] > 25.0
     Pr, _ = mean_period(rl["t"][late], rl["sway_angle"][late])
     Pf, _ = mean_period(rf["t"][late], rf["sway_angle"][late])
     amp_r = np.abs(rl["sway_angle"][late]).max()
     amp_f = np.abs(rf["sway_angle"][late]).max()
-    assert Pr == pytest.approx(2 * math.pi * math.sqrt(L / G) * (1 + amp_r ** 2 / 16), rel=2e-5)
-    expected = 2 * math.pi / pendulum_frequency(L + stretch, G, M, m) * (1 + amp_f ** 2 / 16)
+    assert Pr == pytest.approx(2 * math.pi * math.sqrt(L / G) * (1 + amp_r**2 / 16), rel=2e-5)
+    expected = 2 * math.pi / pendulum_frequency(L + stretch, G, M, m) * (1 + amp_f**2 / 16)
     assert Pf == pytest.approx(expected, rel=5e-4)
     # the difference is reported run for run
     d = compare_summaries(rl.summary, rf.summary)

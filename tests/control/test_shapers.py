@@ -15,19 +15,23 @@ def _vibration(A, tau, omega, zeta):
     of natural frequency omega (Singer & Seering 1990)."""
     wd = omega * math.sqrt(1 - zeta * zeta)
     e = np.exp(zeta * omega * tau)
-    return math.hypot(np.sum(A * e * np.cos(wd * tau)), np.sum(A * e * np.sin(wd * tau))) / np.sum(A)
+    return math.hypot(np.sum(A * e * np.cos(wd * tau)), np.sum(A * e * np.sin(wd * tau))) / np.sum(
+        A
+    )
 
 
 @pytest.mark.parametrize("zeta", [0.0, 0.05, 0.2])
 def test_impulses_are_the_textbook_ones(zeta):
     w = 0.4
-    K = math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2))
-    Td = 2 * math.pi / (w * math.sqrt(1 - zeta ** 2))
+    K = math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2))
+    Td = 2 * math.pi / (w * math.sqrt(1 - zeta**2))
     A, t = shaper_impulses("ZV", w, zeta)
-    assert A == pytest.approx([1 / (1 + K), K / (1 + K)], abs=1e-15)
+    assert pytest.approx([1 / (1 + K), K / (1 + K)], abs=1e-15) == A
     assert t == pytest.approx([0.0, Td / 2], abs=1e-12)
     A, t = shaper_impulses("zvd", w, zeta)
-    assert A == pytest.approx([1 / (1 + K) ** 2, 2 * K / (1 + K) ** 2, K ** 2 / (1 + K) ** 2], abs=1e-15)
+    assert (
+        pytest.approx([1 / (1 + K) ** 2, 2 * K / (1 + K) ** 2, K**2 / (1 + K) ** 2], abs=1e-15) == A
+    )
     assert t == pytest.approx([0.0, Td / 2, Td], abs=1e-12)
     # the defining properties: zero vibration at omega (ZV, ZVD) and zero derivative
     # with respect to omega (ZVD): central difference with h = 1e-4 w, error O(h^2)
@@ -101,7 +105,7 @@ def test_shaper_residual_on_the_rigid_pendulum_is_near_zero(kind):
     win = r["t"] >= t_shaped
     res = float(np.abs(r["sway_angle"][win]).max())
     lin = max_linear_residual(loop.plant.trolley, L, w, t_shaped, t_end)
-    samp_bound = (1.0 - A[0]) * 4 * 0.5 * T ** 2 / (8 * L)
+    samp_bound = (1.0 - A[0]) * 4 * 0.5 * T**2 / (8 * L)
     assert lin <= samp_bound
     nl = _nonlinear_bound(r, loop.plant.trolley, L)
     assert res <= lin + nl
@@ -138,6 +142,6 @@ def test_moving_average_smoother_nulls_the_sway_at_constant_length():
     t_smooth = loop.info.motion_end + W
     win = r["t"] >= t_smooth
     lin = max_linear_residual(loop.plant.trolley, L, w, t_smooth, float(r["t"][-1]))
-    assert lin <= 1.0 * 4 * 0.5 * T ** 2 / (8 * L)
+    assert lin <= 1.0 * 4 * 0.5 * T**2 / (8 * L)
     nl = _nonlinear_bound(r, loop.plant.trolley, L)
     assert float(np.abs(r["sway_angle"][win]).max()) <= lin + nl

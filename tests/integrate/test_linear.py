@@ -22,7 +22,7 @@ def chain_matrix(rng, ne, dominance=5.0):
     L.add_chain_blocks(ab, blocks, 1.0, BW)
     A = np.zeros((n, n))
     for e in range(ne):
-        A[6 * e:6 * e + 12, 6 * e:6 * e + 12] += blocks[e]
+        A[6 * e : 6 * e + 12, 6 * e : 6 * e + 12] += blocks[e]
     diag = dominance * np.abs(A).sum(axis=1)
     L.add_band_diagonal(ab, diag, 1.0, BW)
     return ab, A + np.diag(diag)
@@ -33,11 +33,11 @@ def dense_saddle(d, A_r, G_s, G_r, U=None, W=None):
     A_s = np.diag(d) + (U @ W if U is not None else 0.0)
     K = np.zeros((ns + nr + m, ns + nr + m))
     K[:ns, :ns] = A_s
-    K[ns:ns + nr, ns:ns + nr] = A_r
-    K[:ns, ns + nr:] = G_s.T
-    K[ns:ns + nr, ns + nr:] = G_r.T
-    K[ns + nr:, :ns] = G_s
-    K[ns + nr:, ns:ns + nr] = G_r
+    K[ns : ns + nr, ns : ns + nr] = A_r
+    K[:ns, ns + nr :] = G_s.T
+    K[ns : ns + nr, ns + nr :] = G_r.T
+    K[ns + nr :, :ns] = G_s
+    K[ns + nr :, ns : ns + nr] = G_r
     return K
 
 

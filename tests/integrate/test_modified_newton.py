@@ -10,7 +10,15 @@ from cranedyn.cable import CableSection
 from cranedyn.integrate import generalized_alpha
 from cranedyn.integrate.newton import JacobianCache, NewtonOptions, newton
 from cranedyn.motion.profiles import ConstantSpeed
-from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run, static_start
+from cranedyn.system import (
+    CraneModel,
+    CraneParts,
+    RemeshRule,
+    RigidTrack,
+    RopeMesh,
+    run,
+    static_start,
+)
 
 FULL = NewtonOptions(reuse_jacobian=False)
 MODIFIED = NewtonOptions(reuse_jacobian=True)
@@ -20,8 +28,14 @@ def hoisting_crane():
     """Rigid track, 20 m of rope in 2 m elements reeled in at 1 m/s while the trolley
     runs out at 1 m/s: merges every 2 s, so the mesh (the system) changes under Newton."""
     rope = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
-    parts = CraneParts(RigidTrack(66.5), rope, ConstantSpeed(14.0, 1.0, ramp=2.0),
-                       ConstantSpeed(20.0, -1.0, ramp=2.0), 3000.0, rule=RemeshRule(2.0))
+    parts = CraneParts(
+        RigidTrack(66.5),
+        rope,
+        ConstantSpeed(14.0, 1.0, ramp=2.0),
+        ConstantSpeed(20.0, -1.0, ramp=2.0),
+        3000.0,
+        rule=RemeshRule(2.0),
+    )
     mesh = RopeMesh.initial(20.0, parts.rule)
     return parts, mesh, static_start(CraneModel(parts, mesh))
 
@@ -29,8 +43,10 @@ def hoisting_crane():
 @pytest.fixture(scope="module")
 def both_runs():
     parts, mesh, st = hoisting_crane()
-    return [run(parts, mesh, 6.0, 0.01, generalized_alpha(0.8), output_every=10, state=st,
-                options=o) for o in (FULL, MODIFIED)]
+    return [
+        run(parts, mesh, 6.0, 0.01, generalized_alpha(0.8), output_every=10, state=st, options=o)
+        for o in (FULL, MODIFIED)
+    ]
 
 
 def test_modified_newton_gives_the_full_newton_trajectory(both_runs):
@@ -62,8 +78,8 @@ def test_cache_key_is_the_system_and_the_step_size():
     cache, system = JacobianCache(), object()
     cache.put(system, 0.01, "J")
     assert cache.get(system, 0.01 * (1 + 1e-12)) == "J"  # t_(n+1) - t_n, last-bit changes
-    assert cache.get(system, 0.005) is None               # a halved step
-    assert cache.get(object(), 0.01) is None              # a remeshed rope: a new system
+    assert cache.get(system, 0.005) is None  # a halved step
+    assert cache.get(object(), 0.01) is None  # a remeshed rope: a new system
     assert cache.evaluations == 1
 
 
@@ -91,17 +107,31 @@ def test_a_stale_jacobian_is_replaced_and_the_solve_converges():
     opts = NewtonOptions(tol_q=1e-12, reuse_jacobian=True)
     cache, system = JacobianCache(), object()
     cache.put(system, 1.0, _Dense(-5.0))
-    x, rep = newton(evaluate, np.array([3.0]), lambda dx: abs(dx[0]), opts, solve=lambda J, b: J.solve(b),
-                    residual=residual, reuse=(cache, system, 1.0))
+    x, rep = newton(
+        evaluate,
+        np.array([3.0]),
+        lambda dx: abs(dx[0]),
+        opts,
+        solve=lambda J, b: J.solve(b),
+        residual=residual,
+        reuse=(cache, system, 1.0),
+    )
     assert x[0] == pytest.approx(2.0, abs=1e-12)
     assert rep.jacobians >= 1 and cache.evaluations == 1 + rep.jacobians
-    xf, _ = newton(evaluate, np.array([3.0]), lambda dx: abs(dx[0]), NewtonOptions(tol_q=1e-12, reuse_jacobian=False),
-                   solve=lambda J, b: J.solve(b), residual=residual)
+    xf, _ = newton(
+        evaluate,
+        np.array([3.0]),
+        lambda dx: abs(dx[0]),
+        NewtonOptions(tol_q=1e-12, reuse_jacobian=False),
+        solve=lambda J, b: J.solve(b),
+        residual=residual,
+    )
     assert abs(x[0] - xf[0]) <= 1e-12
 
 
 def test_failing_carry_over_backs_off_to_fresh_starts():
     from cranedyn.integrate.newton import MAX_FRESH_STARTS
+
     cache = JacobianCache()
     runs = []
     for _ in range(7):  # consecutive steps whose carried-over Jacobian had to be renewed

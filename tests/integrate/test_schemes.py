@@ -65,9 +65,19 @@ def test_generalized_alpha_is_second_order():
     omega, T = 2 * np.pi, 5.25  # q(T) = 0: the phase error shows linearly
     errs = []
     for h in (0.025, 0.0125, 0.00625):  # whole numbers of steps to T
-        outs, _, _ = simulate(Oscillator(omega), State(0.0, np.array([1.0]), np.array([0.0]),
-                                                        np.array([-omega**2]), np.array([-omega**2])),
-                              T, h, generalized_alpha(0.7))
+        outs, _, _ = simulate(
+            Oscillator(omega),
+            State(
+                0.0,
+                np.array([1.0]),
+                np.array([0.0]),
+                np.array([-(omega**2)]),
+                np.array([-(omega**2)]),
+            ),
+            T,
+            h,
+            generalized_alpha(0.7),
+        )
         errs.append(abs(outs[-1].q[0] - np.cos(omega * T)))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all((orders > 1.8) & (orders < 2.3)), orders

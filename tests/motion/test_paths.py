@@ -3,19 +3,27 @@
 import numpy as np
 import pytest
 
-from cranedyn.motion import (CurvePath, DrivesPath, StraightPath, TablePath,
-                             drives_from_path, track_function)
+from cranedyn.motion import (
+    CurvePath,
+    DrivesPath,
+    StraightPath,
+    TablePath,
+    drives_from_path,
+    track_function,
+)
 
 
 def _fd_check(sample, t0, t1, n=4001, tol=1e-5):
     """Derivatives returned by sample() vs central differences of the values."""
     t = np.linspace(t0, t1, n)
     h = 1e-5
-    x, xd, xdd = sample(t)
+    _x, xd, xdd = sample(t)
     xp, xdp, _ = sample(t + h)
     xm, xdm, _ = sample(t - h)
     assert np.max(np.abs((xp - xm) / (2 * h) - xd)) < tol
-    assert np.max(np.abs((xdp - xdm) / (2 * h) - xdd)) < 10 * tol  # xdd is continuous, the jerk jumps
+    assert (
+        np.max(np.abs((xdp - xdm) / (2 * h) - xdd)) < 10 * tol
+    )  # xdd is continuous, the jerk jumps
 
 
 def test_straight_path_along_x():
@@ -56,7 +64,7 @@ def test_curve_path(along):
     # points lie on the Bezier: x linear in u here, so z = 6.5 - 5 (3u^2 - 2u^3)
     P, _, _ = c.sample(np.linspace(0, c.t_end, 301))
     u = (P[:, 0] - 14.0) / 36.0
-    assert np.allclose(P[:, 1], 6.5 - 5 * (3 * u ** 2 - 2 * u ** 3), atol=1e-9)
+    assert np.allclose(P[:, 1], 6.5 - 5 * (3 * u**2 - 2 * u**3), atol=1e-9)
 
 
 def test_curve_path_rejects_non_monotonic_x():
@@ -77,10 +85,10 @@ def test_table_path(tmp_path):
 
 def _track(x):
     # a sagging track: z, dz/dx, d2z/dx2
-    return 66.5 - 1e-3 * x ** 2, -2e-3 * x, -2e-3
+    return 66.5 - 1e-3 * x**2, -2e-3 * x, -2e-3
 
 
-@pytest.mark.parametrize("z_track", [66.5, _track, lambda x: 66.5 - 1e-3 * x ** 2])
+@pytest.mark.parametrize("z_track", [66.5, _track, lambda x: 66.5 - 1e-3 * x**2])
 def test_drives_from_path(z_track):
     c = CurvePath(CTRL, v_max=1.0, a_max=0.5, j_max=0.5, t_start=1.0)
     trolley, rope = drives_from_path(c, z_track)

@@ -1,5 +1,6 @@
 """Closed-form motion profiles: consistency of x, xd, xdd, limits, continuity."""
 
+import itertools
 import math
 
 import numpy as np
@@ -35,12 +36,13 @@ def test_constant():
     assert np.all(x == 3.5) and np.all(xd == 0) and np.all(xdd == 0)
 
 
-@pytest.mark.parametrize("start,end,v,a", [(0.0, 10.0, 1.0, 0.5), (5.0, -3.0, 2.0, 1.0),
-                                           (0.0, 0.5, 1.0, 0.5)])
+@pytest.mark.parametrize(
+    "start,end,v,a", [(0.0, 10.0, 1.0, 0.5), (5.0, -3.0, 2.0, 1.0), (0.0, 0.5, 1.0, 0.5)]
+)
 def test_trapezoidal_consistency_and_limits(start, end, v, a):
     law = Trapezoidal(start, end, v, a, t_start=1.0)
     # xdd jumps: the trapezoid rule errs by up to a*h/2 at each jump
-    t, x, xd, xdd = _consistency(law, 0.0, law.t_end + 2.0, tol_v=1e-3)
+    _t, _x, xd, xdd = _consistency(law, 0.0, law.t_end + 2.0, tol_v=1e-3)
     assert np.max(np.abs(xd)) <= v + 1e-12
     assert np.max(np.abs(xdd)) <= a + 1e-12
     assert law(0.5) == (start, 0.0, 0.0)
@@ -51,23 +53,26 @@ def test_trapezoidal_consistency_and_limits(start, end, v, a):
 
 def test_trapezoidal_durations():
     law = Trapezoidal(0.0, 10.0, 1.0, 0.5)
-    assert math.isclose(law.duration, 10.0 / 1.0 + 1.0 / 0.5)   # D/V + V/A
-    tri = Trapezoidal(0.0, 0.5, 1.0, 0.5)                          # v_max not reached
+    assert math.isclose(law.duration, 10.0 / 1.0 + 1.0 / 0.5)  # D/V + V/A
+    tri = Trapezoidal(0.0, 0.5, 1.0, 0.5)  # v_max not reached
     assert math.isclose(tri.duration, 2 * math.sqrt(0.5 / 0.5))
     assert math.isclose(tri.v_peak, math.sqrt(0.5 * 0.5))
 
 
-@pytest.mark.parametrize("D,v,a,j", [
-    (30.0, 1.0, 0.5, 0.5),     # full 7 phases
-    (30.0, 1.0, 0.5, 0.2),     # a_max not reached (v*j < a^2)
-    (1.0, 1.0, 0.5, 0.5),      # v_max not reached, a_max just reached (boundary)
-    (5.0, 2.0, 0.5, 0.5),      # v_max not reached, a_max reached
-    (0.2, 1.0, 0.5, 0.5),      # neither reached
-    (-12.0, 2.0, 1.0, 3.0),    # moving backwards
-])
+@pytest.mark.parametrize(
+    "D,v,a,j",
+    [
+        (30.0, 1.0, 0.5, 0.5),  # full 7 phases
+        (30.0, 1.0, 0.5, 0.2),  # a_max not reached (v*j < a^2)
+        (1.0, 1.0, 0.5, 0.5),  # v_max not reached, a_max just reached (boundary)
+        (5.0, 2.0, 0.5, 0.5),  # v_max not reached, a_max reached
+        (0.2, 1.0, 0.5, 0.5),  # neither reached
+        (-12.0, 2.0, 1.0, 3.0),  # moving backwards
+    ],
+)
 def test_jerk_limited_consistency_limits_continuity(D, v, a, j):
     law = JerkLimited(10.0, 10.0 + D, v, a, j, t_start=0.5)
-    t, x, xd, xdd = _consistency(law, 0.0, law.t_end + 1.0)
+    t, _x, xd, xdd = _consistency(law, 0.0, law.t_end + 1.0)
     assert np.max(np.abs(xd)) <= v * (1 + 1e-12)
     assert np.max(np.abs(xdd)) <= a * (1 + 1e-12)
     jerk = np.diff(xdd) / np.diff(t)
@@ -100,7 +105,7 @@ def test_jerk_limited_tends_to_trapezoidal():
     for j in (1.0, 10.0, 100.0, 1000.0):
         xj, vj, _ = JerkLimited(0.0, 10.0, 1.0, 0.5, j).sample(t)
         errs.append(max(np.max(np.abs(xj - xt)), np.max(np.abs(vj - vt))))
-    assert all(e2 < e1 for e1, e2 in zip(errs, errs[1:]))
+    assert all(e2 < e1 for e1, e2 in itertools.pairwise(errs))
     assert errs[-1] < 1e-3
     jl = JerkLimited(0.0, 10.0, 1.0, 0.5, 1e6)
     assert jl.duration == pytest.approx(trap.duration, rel=1e-5)
@@ -109,13 +114,13 @@ def test_jerk_limited_tends_to_trapezoidal():
 def test_constant_speed_ramp():
     law = ConstantSpeed(14.0, 1.0, t_start=1.0, ramp=2.0)
     assert math.isinf(law.t_end)
-    t, x, xd, xdd = _consistency(law, 0.0, 20.0)
+    _t, _x, _xd, xdd = _consistency(law, 0.0, 20.0)
     assert law(0.0) == (14.0, 0.0, 0.0)
-    assert xdd[0] == 0.0                                  # no infinite start acceleration
-    assert np.max(np.abs(xdd)) == pytest.approx(1.0, rel=1e-3)   # 2 V / ramp
+    assert xdd[0] == 0.0  # no infinite start acceleration
+    assert np.max(np.abs(xdd)) == pytest.approx(1.0, rel=1e-3)  # 2 V / ramp
     x10, v10, a10 = law(10.0)
     assert v10 == pytest.approx(1.0) and a10 == 0.0
-    assert x10 == pytest.approx(14.0 + 1.0 + (10.0 - 3.0))       # ramp covers V T/2
+    assert x10 == pytest.approx(14.0 + 1.0 + (10.0 - 3.0))  # ramp covers V T/2
     _continuity(law, law.breakpoints)
 
 

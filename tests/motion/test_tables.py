@@ -39,11 +39,11 @@ def test_rest_kind_is_continuous_at_the_ends():
     tab = Table(T, X, kind="rest")
     for te in (T[0], T[-1]):
         for side in (-1e-9, 1e-9):
-            x, xd, xdd = tab(te + side)
+            _x, xd, xdd = tab(te + side)
             assert abs(xd) < 1e-6 and abs(xdd) < 1e-5
     clamped = Table(T, X, kind="clamped")
-    assert abs(clamped(T[0] + 1e-9)[1]) < 1e-6          # zero end velocity
-    assert abs(clamped(T[0] + 1e-9)[2]) > 1e-3          # ... but a jump in acceleration
+    assert abs(clamped(T[0] + 1e-9)[1]) < 1e-6  # zero end velocity
+    assert abs(clamped(T[0] + 1e-9)[2]) > 1e-3  # ... but a jump in acceleration
 
 
 def test_bad_tables():
@@ -64,15 +64,18 @@ def test_csv_roundtrip(tmp_path):
     assert np.allclose(tab.sample(np.array(T))[0], X)
 
 
-@pytest.mark.parametrize("text,match", [
-    ("t,y\n0,1\n1,2\n2,3\n", "missing column"),
-    ("t,x\n0,1\n1,abc\n2,3\n", "not a number"),
-    ("t,x\n0,1\n2,2\n1,3\n", "strictly"),
-    ("t,x\n0,1\n1,2\n", "too few rows"),
-    ("t,x\n0,1\n1,nan\n2,3\n", "non-finite"),
-    ("", "empty"),
-    ("t,x\n0,1\n1\n2,3\n", "fields"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("t,y\n0,1\n1,2\n2,3\n", "missing column"),
+        ("t,x\n0,1\n1,abc\n2,3\n", "not a number"),
+        ("t,x\n0,1\n2,2\n1,3\n", "strictly"),
+        ("t,x\n0,1\n1,2\n", "too few rows"),
+        ("t,x\n0,1\n1,nan\n2,3\n", "non-finite"),
+        ("", "empty"),
+        ("t,x\n0,1\n1\n2,3\n", "fields"),
+    ],
+)
 def test_bad_csv(tmp_path, text, match):
     p = tmp_path / "bad.csv"
     p.write_text(text)

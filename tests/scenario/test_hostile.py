@@ -31,9 +31,17 @@ CMD = [sys.executable, "-m", "cranedyn.cli"]
 LAWS = {
     "scenario": {"name": "laws", "t_end": 40.0},
     "structure": {"model": "rigid"},
-    "motion": {"trolley": {"type": "jerk_limited", "start": 14.0, "end": 34.0,
-                           "v_max": 1.0, "a_max": 0.5, "j_max": 0.5},
-               "hoist": {"type": "table", "csv": "hoist.csv"}},
+    "motion": {
+        "trolley": {
+            "type": "jerk_limited",
+            "start": 14.0,
+            "end": 34.0,
+            "v_max": 1.0,
+            "a_max": 0.5,
+            "j_max": 0.5,
+        },
+        "hoist": {"type": "table", "csv": "hoist.csv"},
+    },
 }
 HOIST_CSV = "t,x\n0,60\n10,55\n20,50\n30,50\n"
 
@@ -50,6 +58,7 @@ def toml(data: dict) -> str:
 def with_(data: dict, key: str, value) -> dict:
     """A deep copy of ``data`` with ``section.key`` (dotted) set to ``value``."""
     import copy
+
     d = copy.deepcopy(data)
     *path, last = key.split(".")
     node = d
@@ -97,7 +106,7 @@ def test_binary_junk_and_raw_control_characters(tmp_path):
     f = tmp_path / "junk.toml"
     for _ in range(5):
         f.write_bytes(rng.integers(0, 256, 4096, dtype=np.uint8).tobytes())
-        errors_of(path=f)            # refused (as not UTF-8 or a TOML error), no traceback
+        errors_of(path=f)  # refused (as not UTF-8 or a TOML error), no traceback
     for ch in ("\x00", "\x1b", "\x7f", "\r"):
         errs = errors_of(STRAIGHT.replace("[rope]", f"[rope]{ch}"))
         assert errs[0].startswith("TOML syntax error") and "line" in errs[0], errs
@@ -116,17 +125,16 @@ def test_bom_and_crlf_are_read(tmp_path):
 # --- size and special files ----------------------------------------------------------
 def test_huge_file_refused_before_reading(tmp_path):
     f = tmp_path / "huge.toml"
-    with open(f, "wb") as fh:                 # sparse: no 17 MiB written to the disk
+    with open(f, "wb") as fh:  # sparse: no 17 MiB written to the disk
         fh.truncate(S.MAX_SCENARIO_BYTES + 1)
     refused("scenario file", "larger than", f"at most {S.MAX_SCENARIO_BYTES} bytes", path=f)
-    refused("scenario file", "characters; allowed: at most",
-            text="#" * (S.MAX_SCENARIO_BYTES + 1))
+    refused("scenario file", "characters; allowed: at most", text="#" * (S.MAX_SCENARIO_BYTES + 1))
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
 def test_special_files_as_the_scenario(tmp_path):
     fifo = tmp_path / "fifo.toml"
-    os.mkfifo(fifo)                           # no writer: reading it would block for ever
+    os.mkfifo(fifo)  # no writer: reading it would block for ever
     refused("scenario file", "is a FIFO", "regular file", path=fifo)
     refused("scenario file", "is a directory", path=tmp_path)
     if os.path.exists("/dev/zero"):
@@ -135,25 +143,29 @@ def test_special_files_as_the_scenario(tmp_path):
 
 
 # --- nesting ---------------------------------------------------------------------------
-@pytest.mark.parametrize("text, key", [
-    ("a = " + "{b = " * 2000 + "1" + "}" * 2000, "line 1"),
-    ("a = " + "[" * 3000 + "]" * 3000, "line 1"),
-    ("\n" * 4 + "a = " + "[" * (S.MAX_NESTING + 1) + "]" * (S.MAX_NESTING + 1), "a.0.0.0"),
-    ("a = " + "[" * 100 + "]" * 100, "a.0.0.0"),   # parsed, then refused by key
-    ("x." * 3000 + "y = 1", "x.x.x"),
-    ("[" + "x." * 3000 + "y]", "x.x.x"),
-    ("[[" + "x." * 3000 + "y]]", "x.x.x"),
-])
+@pytest.mark.parametrize(
+    "text, key",
+    [
+        ("a = " + "{b = " * 2000 + "1" + "}" * 2000, "line 1"),
+        ("a = " + "[" * 3000 + "]" * 3000, "line 1"),
+        ("\n" * 4 + "a = " + "[" * (S.MAX_NESTING + 1) + "]" * (S.MAX_NESTING + 1), "a.0.0.0"),
+        ("a = " + "[" * 100 + "]" * 100, "a.0.0.0"),  # parsed, then refused by key
+        ("x." * 3000 + "y = 1", "x.x.x"),
+        ("[" + "x." * 3000 + "y]", "x.x.x"),
+        ("[[" + "x." * 3000 + "y]]", "x.x.x"),
+    ],
+)
 def test_deep_nesting_is_refused_by_line_or_key(text, key):
     joined = refused(key, "nested more than", f"at most {S.MAX_NESTING}", text=text)
-    assert len(joined) < 500                  # the key path is cut short, not 3000 deep
+    assert len(joined) < 500  # the key path is cut short, not 3000 deep
 
 
 def test_arrays_longer_than_a_table_are_refused_by_key():
     # validation reports every bad element: 2.8e6 of them took 175 s and 4 GB; the
     # length limit keeps the worst case to MAX_TABLE_ROWS-long arrays
-    text = toml(with_(LAWS, "motion.hoist", {"type": "table", "t": [""] * (MAX_TABLE_ROWS + 1),
-                                             "x": [1.0]}))
+    text = toml(
+        with_(LAWS, "motion.hoist", {"type": "table", "t": [""] * (MAX_TABLE_ROWS + 1), "x": [1.0]})
+    )
     refused("motion.hoist.t", f"at most {MAX_TABLE_ROWS}", text=text)
     many = {f"k{i}": [0.0] * MAX_TABLE_ROWS for i in range(5)}
     refused("scenario file", "values in all", text=toml({"junk": many}))
@@ -162,27 +174,35 @@ def test_arrays_longer_than_a_table_are_refused_by_key():
 def test_brackets_in_strings_and_comments_are_not_nesting():
     deep = "[{" * 50
     text = STRAIGHT.replace(
-        'description = "', f'# {deep}\ndescription = "{deep} \\" {deep}').replace(
-        "[rope]", f"[rope]\n# '''{deep}\"\"\"")
-    s = load_scenario_text(text.replace('curvature = "paper"',
-                                        f"curvature = 'paper' # {deep}"), ".")
+        'description = "', f'# {deep}\ndescription = "{deep} \\" {deep}'
+    ).replace("[rope]", f"[rope]\n# '''{deep}\"\"\"")
+    s = load_scenario_text(
+        text.replace('curvature = "paper"', f"curvature = 'paper' # {deep}"), "."
+    )
     assert s.scenario.description.startswith(deep)
     for q in ('"""', "'''"):
-        ml = STRAIGHT.replace('description = "Payload', f'description = {q}{deep}\n{q}\n'
-                                                          f'x_unused = "Payload')
+        ml = STRAIGHT.replace(
+            'description = "Payload', f'description = {q}{deep}\n{q}\nx_unused = "Payload'
+        )
         refused("scenario.x_unused", "unknown key", text=ml)  # parsed through, then the real error
 
 
 def test_huge_integer_names_its_line():
     text = STRAIGHT.replace("n_modes = 100", "n_modes = " + "9" * 5000)
-    line = STRAIGHT[:STRAIGHT.index("n_modes")].count("\n") + 1
+    line = STRAIGHT[: STRAIGHT.index("n_modes")].count("\n") + 1
     refused(f"line {line}", "number", text=text)
 
 
 # --- every key: wrong type and out of range --------------------------------------------
-SECTIONS = {"scenario": S.ScenarioSection, "structure": S.StructureSection,
-            "rope": S.RopeSection, "hook": S.HookSection, "trolley": S.TrolleySection,
-            "solver": S.SolverSection, "output": S.OutputSection}
+SECTIONS = {
+    "scenario": S.ScenarioSection,
+    "structure": S.StructureSection,
+    "rope": S.RopeSection,
+    "hook": S.HookSection,
+    "trolley": S.TrolleySection,
+    "solver": S.SolverSection,
+    "output": S.OutputSection,
+}
 
 
 def _bad_values(model, name):
@@ -194,7 +214,8 @@ def _bad_values(model, name):
     ann = args[0] if type(None) in typing.get_args(ann) else ann
     if typing.get_origin(ann) is typing.Literal or ann is str:
         return [(1.5, "type"), ([], "type")] + (
-            [("no-such-choice", "choice")] if typing.get_origin(ann) is typing.Literal else [])
+            [("no-such-choice", "choice")] if typing.get_origin(ann) is typing.Literal else []
+        )
     if ann is bool:
         return [("yes", "type"), (1, "type")]
     out = [("1.0", "type"), (True, "type"), (float("inf"), "finite"), (float("nan"), "finite")]
@@ -203,23 +224,39 @@ def _bad_values(model, name):
     for m in f.metadata:
         if isinstance(m, (at.Ge, at.Gt)):
             lo = m.ge if isinstance(m, at.Ge) else m.gt
-            out.append((lo - 1 if ann is int else
-                        (lo if isinstance(m, at.Gt) else math.nextafter(lo, -math.inf)), "range"))
+            out.append(
+                (
+                    lo - 1
+                    if ann is int
+                    else (lo if isinstance(m, at.Gt) else math.nextafter(lo, -math.inf)),
+                    "range",
+                )
+            )
         if isinstance(m, (at.Le, at.Lt)):
             hi = m.le if isinstance(m, at.Le) else m.lt
-            out.append((hi + 1 if ann is int else
-                        (hi if isinstance(m, at.Lt) else math.nextafter(hi, math.inf)), "range"))
+            out.append(
+                (
+                    hi + 1
+                    if ann is int
+                    else (hi if isinstance(m, at.Lt) else math.nextafter(hi, math.inf)),
+                    "range",
+                )
+            )
     return out
 
 
-CASES = [(sec, name, v, why) for sec, model in SECTIONS.items()
-         for name in model.model_fields for v, why in _bad_values(model, name)]
+CASES = [
+    (sec, name, v, why)
+    for sec, model in SECTIONS.items()
+    for name in model.model_fields
+    for v, why in _bad_values(model, name)
+]
 
 
 def test_every_key_refuses_a_wrong_type_and_its_range_ends():
     assert len(CASES) > 150
     missed = []
-    for sec, name, value, why in CASES:
+    for sec, name, value, _why in CASES:
         try:
             load_scenario_text(toml(with_(BASE, f"{sec}.{name}", value)))
         except ScenarioError as err:
@@ -240,19 +277,37 @@ def test_unknown_keys_and_sections_are_named():
     assert "more problems" in str(err) and len(str(err)) < 20_000  # counted, not listed
 
 
-@pytest.mark.parametrize("key, value", [
-    ("motion.path.v_max", -1.0), ("motion.path.start", "a"), ("motion.path.start", [1.0]),
-    ("motion.path.end", [float("nan"), 1.0]), ("motion.path.type", "spiral"),
-    ("motion.path.along", 3), ("motion.path.points", [[1.0, 2.0]]),
-])
+@pytest.mark.parametrize(
+    "key, value",
+    [
+        ("motion.path.v_max", -1.0),
+        ("motion.path.start", "a"),
+        ("motion.path.start", [1.0]),
+        ("motion.path.end", [float("nan"), 1.0]),
+        ("motion.path.type", "spiral"),
+        ("motion.path.along", 3),
+        ("motion.path.points", [[1.0, 2.0]]),
+    ],
+)
 def test_motion_keys(key, value):
     refused("motion.path", text=toml(with_(BASE, key, value)))
 
 
 # --- strings ---------------------------------------------------------------------------
-@pytest.mark.parametrize("name", ["a\x00b", "a\x1b[2Jb", "two\nlines", "tab\there", "del\x7f",
-                                  "rtl\u202eoverride", "x" * (S.MAX_NAME_CHARS + 1), "",
-                                  "nbsp\u00a0"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "a\x00b",
+        "a\x1b[2Jb",
+        "two\nlines",
+        "tab\there",
+        "del\x7f",
+        "rtl\u202eoverride",
+        "x" * (S.MAX_NAME_CHARS + 1),
+        "",
+        "nbsp\u00a0",
+    ],
+)
 def test_names_are_printable(name):
     joined = refused("scenario.name", text=toml(with_(BASE, "scenario.name", name)))
     assert "\x1b" not in joined and "\x00" not in joined  # shown escaped
@@ -260,16 +315,25 @@ def test_names_are_printable(name):
 
 def test_printable_unicode_names_and_multiline_descriptions_load():
     name = 'Kran "Süd" \\ 起重机 🏗'
-    s = load_scenario_text(toml(with_(with_(BASE, "scenario.name", name),
-                                      "scenario.description", "line 1\nline 2\tend")))
+    s = load_scenario_text(
+        toml(
+            with_(with_(BASE, "scenario.name", name), "scenario.description", "line 1\nline 2\tend")
+        )
+    )
     assert s.scenario.name == name and "\n" in s.scenario.description
-    refused("scenario.description", "U+001B",
-            text=toml(with_(BASE, "scenario.description", "a\x1bb")))
+    refused(
+        "scenario.description", "U+001B", text=toml(with_(BASE, "scenario.description", "a\x1bb"))
+    )
 
 
-@pytest.mark.parametrize("key, value", [("motion.hoist.csv", "a\x00b.csv"),
-                                        ("motion.hoist.column", "x\x01"),
-                                        ("motion.hoist.column", "")])
+@pytest.mark.parametrize(
+    "key, value",
+    [
+        ("motion.hoist.csv", "a\x00b.csv"),
+        ("motion.hoist.column", "x\x01"),
+        ("motion.hoist.column", ""),
+    ],
+)
 def test_csv_strings(tmp_path, key, value):
     refused(key, text=toml(with_(LAWS, key, value)), base_dir=tmp_path)
 
@@ -279,16 +343,25 @@ def test_csv_strings(tmp_path, key, value):
 def test_special_files_as_a_table(tmp_path):
     os.mkfifo(tmp_path / "fifo.csv")
     (tmp_path / "dir.csv").mkdir()
-    for csv, kind in [("fifo.csv", "is a FIFO"), ("dir.csv", "is a directory"),
-                      ("/dev/zero", "is a character device")]:
+    for csv, kind in [
+        ("fifo.csv", "is a FIFO"),
+        ("dir.csv", "is a directory"),
+        ("/dev/zero", "is a character device"),
+    ]:
         if csv.startswith("/") and not os.path.exists(csv):
             continue
-        refused("motion.hoist", kind, "regular file", text=laws_with_csv(tmp_path, csv),
-                base_dir=tmp_path)
+        refused(
+            "motion.hoist",
+            kind,
+            "regular file",
+            text=laws_with_csv(tmp_path, csv),
+            base_dir=tmp_path,
+        )
     with open(tmp_path / "huge.csv", "wb") as fh:
         fh.truncate(MAX_TABLE_BYTES + 1)
-    refused("motion.hoist", "larger than", text=laws_with_csv(tmp_path, "huge.csv"),
-            base_dir=tmp_path)
+    refused(
+        "motion.hoist", "larger than", text=laws_with_csv(tmp_path, "huge.csv"), base_dir=tmp_path
+    )
 
 
 def test_a_file_that_is_not_a_table_is_never_quoted(tmp_path):
@@ -301,25 +374,40 @@ def test_a_file_that_is_not_a_table_is_never_quoted(tmp_path):
     }
     files = dict(secrets)
     if os.path.isfile("/etc/passwd") and os.access("/etc/passwd", os.R_OK):
-        files["/etc/passwd"] = open("/etc/passwd", encoding="utf-8", errors="replace").read()
+        with open("/etc/passwd", encoding="utf-8", errors="replace") as fh:
+            files["/etc/passwd"] = fh.read()
     for fname, content in files.items():
         if not fname.startswith("/"):
             (tmp_path / fname).write_text(content, encoding="utf-8")
-        joined = refused("motion.hoist", "not a CSV table",
-                         text=laws_with_csv(tmp_path, fname), base_dir=tmp_path)
+        joined = refused(
+            "motion.hoist",
+            "not a CSV table",
+            text=laws_with_csv(tmp_path, fname),
+            base_dir=tmp_path,
+        )
         for line in content.splitlines()[:3]:
             for word in line.replace(",", " ").replace(":", " ").split():
                 if len(word) >= 6 and word not in joined.split("'")[1]:  # (not the path)
                     assert word not in joined, (fname, word, joined)
     (tmp_path / "bad.csv").write_bytes(b"t,x\n0,60\n\xff\xfe,1\n")
-    refused("motion.hoist", "not UTF-8 text (byte 9)", text=laws_with_csv(tmp_path, "bad.csv"),
-            base_dir=tmp_path)
+    refused(
+        "motion.hoist",
+        "not UTF-8 text (byte 9)",
+        text=laws_with_csv(tmp_path, "bad.csv"),
+        base_dir=tmp_path,
+    )
 
 
 def test_a_table_with_a_wrong_header_says_what_it_must_be(tmp_path):
     (tmp_path / "hoist.csv").write_text("t,length\n0,60\n10,55\n20,50\n")
-    refused("motion.hoist", "missing column", "'t,length'", "header line 't,x'",
-            text=toml(LAWS), base_dir=tmp_path)
+    refused(
+        "motion.hoist",
+        "missing column",
+        "'t,length'",
+        "header line 't,x'",
+        text=toml(LAWS),
+        base_dir=tmp_path,
+    )
 
 
 def test_table_rows_cells_and_fields(tmp_path):
@@ -372,6 +460,7 @@ def test_check_memory_does_not_grow_with_t_end_over_dt():
 def test_simulate_allocates_nothing_per_step_up_front():
     from cranedyn.integrate import generalized_alpha, simulate
     from cranedyn.integrate.dynamics import State
+
     sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "integrate"))
     from test_schemes import Oscillator
 
@@ -387,20 +476,28 @@ def test_simulate_allocates_nothing_per_step_up_front():
                 raise Stop
 
         omega = 2 * np.pi
-        s0 = State(0.0, np.array([1.0]), np.array([0.0]), np.array([-omega**2]),
-                   np.array([-omega**2]))
+        s0 = State(
+            0.0, np.array([1.0]), np.array([0.0]), np.array([-(omega**2)]), np.array([-(omega**2)])
+        )
         tracemalloc.start()
         try:
             with pytest.raises(Stop):
-                simulate(Oscillator(omega), s0, t_end, 1e-5, generalized_alpha(0.8),
-                         on_output=on_output, keep_outputs=False)
+                simulate(
+                    Oscillator(omega),
+                    s0,
+                    t_end,
+                    1e-5,
+                    generalized_alpha(0.8),
+                    on_output=on_output,
+                    keep_outputs=False,
+                )
             peak = tracemalloc.get_traced_memory()[1]
         finally:
             tracemalloc.stop()
         assert len(calls) == 4 and calls[-1] == pytest.approx(3e-5)
         return peak
 
-    peak_until_stopped(1e-3)             # first call: imports and caches
+    peak_until_stopped(1e-3)  # first call: imports and caches
     short, long = peak_until_stopped(1e-3), peak_until_stopped(100.0)
     # 1e7 steps of 1e-5 s: a list of their times was 1e7 * 32 B = 320 MB; the three
     # steps taken are the same in both runs, so the peaks must agree to within noise
@@ -409,16 +506,18 @@ def test_simulate_allocates_nothing_per_step_up_front():
 
 # --- the command line: exit 2, the key named, never a traceback ---------------------------
 def cranedyn(*args, cwd=None, timeout=120):
-    return subprocess.run([*CMD, *args], capture_output=True, text=True, cwd=cwd,
-                          timeout=timeout)
+    return subprocess.run([*CMD, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
 def test_cli_refuses_hostile_files_with_exit_2(tmp_path):
     (tmp_path / "bin.toml").write_bytes(b"\x00\xff" * 100)
     (tmp_path / "deep.toml").write_text("a = " + "[" * 3000 + "]" * 3000)
     (tmp_path / "zero.toml").write_text(laws_with_csv(tmp_path, "/dev/zero"))
-    files = {"bin.toml": "not UTF-8 text (byte 1)", "deep.toml": "nested more than",
-             "zero.toml": "motion.hoist: CSV file '/dev/zero': is a character device"}
+    files = {
+        "bin.toml": "not UTF-8 text (byte 1)",
+        "deep.toml": "nested more than",
+        "zero.toml": "motion.hoist: CSV file '/dev/zero': is a character device",
+    }
     if hasattr(os, "mkfifo"):
         os.mkfifo(tmp_path / "fifo.toml")
         files["fifo.toml"] = "is a FIFO"
@@ -437,20 +536,37 @@ def test_cli_short_run_at_the_smallest_dt_has_bounded_memory(tmp_path):
     # cut to 5 steps must not allocate anything per step or output up front
     d = with_(with_(BASE, "solver.dt", S.DT_MIN), "scenario.t_end", 3600.0)
     d = with_(with_(d, "output.every", S.DT_MIN), "structure.model", "rigid")
-    d = with_(with_(d, "rope.element_length", 6.0), "scenario.name",
-              'Kran "Süd" \\ 起重机')
+    d = with_(with_(d, "rope.element_length", 6.0), "scenario.name", 'Kran "Süd" \\ 起重机')
     (tmp_path / "tiny.toml").write_text(toml(d), encoding="utf-8")
-    code = ("import resource, sys; from cranedyn.cli import main; rc = main(sys.argv[1:]); "
-            "print('maxrss_kB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); "
-            "sys.exit(rc)")
-    r = subprocess.run([sys.executable, "-c", code, "run", "tiny.toml", "--t-end", "5e-5",
-                        "--out", "out", "--quiet", "--no-plots"], capture_output=True,
-                       text=True, cwd=tmp_path, timeout=600)
+    code = (
+        "import resource, sys; from cranedyn.cli import main; rc = main(sys.argv[1:]); "
+        "print('maxrss_kB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); "
+        "sys.exit(rc)"
+    )
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            code,
+            "run",
+            "tiny.toml",
+            "--t-end",
+            "5e-5",
+            "--out",
+            "out",
+            "--quiet",
+            "--no-plots",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr
     rss = int(r.stdout.split("maxrss_kB")[1].split()[0]) * 1024
     # imports (numpy, scipy, numba, netCDF) take a few hundred MB; one float per step or
     # output of the hour would add 2.9 GB
     assert rss < 1.5e9, rss
-    back = load_scenario(tmp_path / "out" / "scenario.toml")   # written, read back
+    back = load_scenario(tmp_path / "out" / "scenario.toml")  # written, read back
     assert back.model_dump() == load_scenario(tmp_path / "tiny.toml").model_dump()

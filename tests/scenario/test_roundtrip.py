@@ -22,14 +22,19 @@ from cranedyn.scenario import ScenarioError, load_scenario_text, loadchart, scen
 from cranedyn.scenario import schema as S
 
 # each example validates three times (~10-30 ms); 60 examples keep the test near 5 s
-SETTINGS = settings(max_examples=60, deadline=None, database=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+SETTINGS = settings(
+    max_examples=60,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
 SMALL = settings(max_examples=300, deadline=None, database=None)
 
 # characters of names and descriptions: every printable code point (unicode letters,
 # symbols, emoji, quotes, backslashes); descriptions also newlines and tabs
-PRINTABLE = st.characters(categories=["L", "M", "N", "P", "S"], include_characters=" "
-                          ).filter(str.isprintable)  # (the filter: unicode versions)
+PRINTABLE = st.characters(categories=["L", "M", "N", "P", "S"], include_characters=" ").filter(
+    str.isprintable
+)  # (the filter: unicode versions)
 NAMES = st.text(PRINTABLE, min_size=1, max_size=40)
 TEXTS = st.text(st.one_of(PRINTABLE, st.sampled_from("\n\t")), max_size=80)
 
@@ -58,12 +63,19 @@ def _field_strategy(model, name):
             elif isinstance(m, at.Lt):
                 hi, hi_open = m.lt, True
         if ann is int:
-            s = st.integers(lo + lo_open if lo is not None else None,
-                            hi - hi_open if hi is not None else None)
+            s = st.integers(
+                lo + lo_open if lo is not None else None, hi - hi_open if hi is not None else None
+            )
         else:
             assert ann is float, (model.__name__, name, ann)
-            s = st.floats(lo, hi, exclude_min=lo_open, exclude_max=hi_open,
-                          allow_nan=False, allow_infinity=False)
+            s = st.floats(
+                lo,
+                hi,
+                exclude_min=lo_open,
+                exclude_max=hi_open,
+                allow_nan=False,
+                allow_infinity=False,
+            )
     return st.one_of(st.none(), s) if optional else s
 
 
@@ -79,8 +91,7 @@ def _section(model, **override):
 def rope_sections(draw):
     d = draw(_section(S.RopeSection))
     # cross rule: split_factor >= merge_factor + 1
-    d["split_factor"] = draw(st.floats(max(d["merge_factor"] + 1, math.nextafter(1.0, 2.0)),
-                                       3.0))
+    d["split_factor"] = draw(st.floats(max(d["merge_factor"] + 1, math.nextafter(1.0, 2.0)), 3.0))
     return d
 
 
@@ -91,11 +102,11 @@ def solver_sections(draw, dt):
     return d
 
 
-def _x():          # trolley positions on the jib, away from its ends (spline overshoot)
+def _x():  # trolley positions on the jib, away from its ends (spline overshoot)
     return st.floats(loadchart.JIB_MIN_RADIUS + 3, loadchart.JIB_MAX_RADIUS - 3)
 
 
-def _ropes(h):     # free rope lengths between the shortest rope and the ground
+def _ropes(h):  # free rope lengths between the shortest rope and the ground
     return st.floats(loadchart.MIN_ROPE_LENGTH + 1, min(loadchart.MAX_ROPE_LENGTH, h) - 1)
 
 
@@ -113,14 +124,21 @@ def tables(draw, values, n_cols=1):
 
 @st.composite
 def laws(draw, values, csv_dir, csv_names, label):
-    kind = draw(st.sampled_from(["constant", "trapezoidal", "jerk_limited",
-                                 "constant_speed", "table"]))
+    kind = draw(
+        st.sampled_from(["constant", "trapezoidal", "jerk_limited", "constant_speed", "table"])
+    )
     if kind == "constant":
         return {"type": "constant", "value": draw(values)}
     a, b = draw(values), draw(values)
     if kind in ("trapezoidal", "jerk_limited"):
-        d = {"type": kind, "start": a, "end": b, "v_max": draw(st.floats(0.05, 2.0)),
-             "a_max": draw(st.floats(0.05, 2.0)), "t_start": draw(st.floats(0.0, 20.0))}
+        d = {
+            "type": kind,
+            "start": a,
+            "end": b,
+            "v_max": draw(st.floats(0.05, 2.0)),
+            "a_max": draw(st.floats(0.05, 2.0)),
+            "t_start": draw(st.floats(0.0, 20.0)),
+        }
         if kind == "jerk_limited":
             d["j_max"] = draw(st.floats(0.05, 5.0))
         return d
@@ -128,15 +146,22 @@ def laws(draw, values, csv_dir, csv_names, label):
         speed = draw(st.floats(0.05, 2.0)) * (1 if b >= a else -1)
         ramp = draw(st.floats(0.2, 5.0))
         assume(abs(b - a) >= abs(speed) * ramp)
-        return {"type": kind, "start": a, "speed": speed, "ramp": ramp,
-                "t_start": draw(st.floats(0.0, 20.0)), "distance": abs(b - a)}
+        return {
+            "type": kind,
+            "start": a,
+            "speed": speed,
+            "ramp": ramp,
+            "t_start": draw(st.floats(0.0, 20.0)),
+            "distance": abs(b - a),
+        }
     t, (x,) = draw(tables([values]))
     d = {"type": "table", "kind": draw(st.sampled_from(["rest", "clamped", "natural"]))}
     if csv_dir is not None and draw(st.booleans()):
         column = draw(st.sampled_from(["x", "length", "pos_m", "Länge"]))
         fname = draw(csv_names) + f"-{label}.csv"
-        (csv_dir / fname).write_text(f"t,{column}\n" + "".join(
-            f"{ti!r},{xi!r}\n" for ti, xi in zip(t, x)), encoding="utf-8")
+        (csv_dir / fname).write_text(
+            f"t,{column}\n" + "".join(f"{ti!r},{xi!r}\n" for ti, xi in zip(t, x)), encoding="utf-8"
+        )
         d.update(csv=fname, column=column)
     else:
         d.update(t=t, x=x)
@@ -151,20 +176,30 @@ def paths(draw, h, csv_dir, csv_names):
     zs = _ropes(h).map((lambda L: h - L) if heights == "ground" else (lambda L: -L))
     if kind == "table":
         t, (x, z) = draw(tables([_x(), zs]))
-        d = {"type": "table", "heights": heights,
-             "kind": draw(st.sampled_from(["rest", "clamped", "natural"]))}
+        d = {
+            "type": "table",
+            "heights": heights,
+            "kind": draw(st.sampled_from(["rest", "clamped", "natural"])),
+        }
         if csv_dir is not None and draw(st.booleans()):
             fname = draw(csv_names) + "-path.csv"
-            (csv_dir / fname).write_text("t,x,z\n" + "".join(
-                f"{a!r},{b!r},{c!r}\n" for a, b, c in zip(t, x, z)), encoding="utf-8")
+            (csv_dir / fname).write_text(
+                "t,x,z\n" + "".join(f"{a!r},{b!r},{c!r}\n" for a, b, c in zip(t, x, z)),
+                encoding="utf-8",
+            )
             d["csv"] = fname
         else:
             d.update(t=t, x=x, z=z)
         return d
-    d = {"type": kind, "heights": heights, "along": draw(st.sampled_from(["x", "arc"])),
-         "v_max": draw(st.floats(0.05, 2.0)), "a_max": draw(st.floats(0.05, 2.0)),
-         "j_max": draw(st.one_of(st.none(), st.floats(0.05, 5.0))),
-         "t_start": draw(st.floats(0.0, 20.0))}
+    d = {
+        "type": kind,
+        "heights": heights,
+        "along": draw(st.sampled_from(["x", "arc"])),
+        "v_max": draw(st.floats(0.05, 2.0)),
+        "a_max": draw(st.floats(0.05, 2.0)),
+        "j_max": draw(st.one_of(st.none(), st.floats(0.05, 5.0))),
+        "t_start": draw(st.floats(0.0, 20.0)),
+    }
     if d["j_max"] is None:
         del d["j_max"]
     x0, x1 = sorted(draw(st.lists(_x(), min_size=2, max_size=2, unique=True)))
@@ -182,18 +217,24 @@ def paths(draw, h, csv_dir, csv_names):
 def scenario_texts(draw, csv_dir):
     """(TOML text of a scenario, whether it names CSV files) with every key drawn."""
     # file names with spaces, quotes, backslashes and unicode exercise the string escapes
-    csv_names = st.text(st.characters(categories=["L", "M", "N", "P", "S"],
-                                      include_characters=" ", exclude_characters="/\\")
-                        .filter(str.isprintable), min_size=1, max_size=12).map(
-        lambda s: "f" + s)  # never "." / ".." / a leading "-"
-    structure = draw(_section(S.StructureSection,
-                              track_height=st.floats(loadchart.MIN_ROPE_LENGTH + 3, 200.0)))
+    csv_names = st.text(
+        st.characters(
+            categories=["L", "M", "N", "P", "S"], include_characters=" ", exclude_characters="/\\"
+        ).filter(str.isprintable),
+        min_size=1,
+        max_size=12,
+    ).map(lambda s: "f" + s)  # never "." / ".." / a leading "-"
+    structure = draw(
+        _section(S.StructureSection, track_height=st.floats(loadchart.MIN_ROPE_LENGTH + 3, 200.0))
+    )
     h = structure["track_height"]
     if draw(st.booleans()):
         motion = {"path": draw(paths(h, csv_dir, csv_names))}
     else:
-        motion = {"trolley": draw(laws(_x(), csv_dir, csv_names, "trolley")),
-                  "hoist": draw(laws(_ropes(h), csv_dir, csv_names, "hoist"))}
+        motion = {
+            "trolley": draw(laws(_x(), csv_dir, csv_names, "trolley")),
+            "hoist": draw(laws(_ropes(h), csv_dir, csv_names, "hoist")),
+        }
     # dt small enough for any drawn motion (phases >= ~0.02 s, knots >= 0.5 s apart)
     dt = draw(st.floats(S.DT_MIN, 1e-3))
     t_end = draw(st.floats(60.0, 3600.0))  # most drawn motions end within a minute
@@ -202,14 +243,24 @@ def scenario_texts(draw, csv_dir):
         "scenario": {"name": draw(NAMES), "description": draw(TEXTS), "t_end": t_end},
         "structure": structure,
         "rope": draw(rope_sections()),
-        "hook": draw(_section(S.HookSection, payload_mass=st.floats(
-            0.0, 0.99 * loadchart.capacity_mass(loadchart.JIB_MAX_RADIUS)))),
+        "hook": draw(
+            _section(
+                S.HookSection,
+                payload_mass=st.floats(
+                    0.0, 0.99 * loadchart.capacity_mass(loadchart.JIB_MAX_RADIUS)
+                ),
+            )
+        ),
         "trolley": draw(_section(S.TrolleySection, initial_position=None)),
         "motion": motion,
         "solver": draw(solver_sections(dt)),
-        "output": draw(_section(S.OutputSection, every=st.just(every),
-                                paraview_every=st.one_of(st.none(),
-                                                         st.floats(every, 10 * every)))),
+        "output": draw(
+            _section(
+                S.OutputSection,
+                every=st.just(every),
+                paraview_every=st.one_of(st.none(), st.floats(every, 10 * every)),
+            )
+        ),
     }
     for sec in data.values():
         for k in [k for k, v in sec.items() if v is None]:
@@ -220,17 +271,24 @@ def scenario_texts(draw, csv_dir):
 def _write_plain_toml(data: dict) -> str:
     """The drawn data as TOML, written independently of scenario_to_toml (tomllib's
     reading of this text is the reference)."""
+
     def val(v):
         if isinstance(v, bool):
             return "true" if v else "false"
         if isinstance(v, (int, float)):
             return repr(v)
         if isinstance(v, str):
-            return '"' + "".join(ch if ch.isprintable() and ch not in '"\\'
-                                 else f"\\U{ord(ch):08X}" for ch in v) + '"'
+            return (
+                '"'
+                + "".join(
+                    ch if ch.isprintable() and ch not in '"\\' else f"\\U{ord(ch):08X}" for ch in v
+                )
+                + '"'
+            )
         if isinstance(v, list):
             return "[" + ", ".join(val(x) for x in v) + "]"
         return "{" + ", ".join(f"{k} = {val(x)}" for k, x in v.items()) + "}"
+
     lines = []
     for name, sec in data.items():
         lines.append(f"[{name}]")
@@ -241,13 +299,19 @@ def _write_plain_toml(data: dict) -> str:
 def _inlined(dump: dict, base: pathlib.Path) -> dict:
     """What inline_tables=True must give: every csv reference replaced by its columns."""
     from cranedyn.motion.tables import read_csv_columns
+
     mo = dump["motion"]
     for key in ("trolley", "hoist"):
         law = mo.get(key)
         if law and law["type"] == "table" and law.get("csv") is not None:
             cols = read_csv_columns(base / law["csv"], ["t", law["column"]])
-            mo[key] = {**law, "csv": None, "column": "x", "t": tuple(cols["t"].tolist()),
-                       "x": tuple(cols[law["column"]].tolist())}
+            mo[key] = {
+                **law,
+                "csv": None,
+                "column": "x",
+                "t": tuple(cols["t"].tolist()),
+                "x": tuple(cols[law["column"]].tolist()),
+            }
     p = mo.get("path")
     if p and p["type"] == "table" and p.get("csv") is not None:
         cols = read_csv_columns(base / p["csv"], ["t", "x", "z"])
@@ -292,5 +356,6 @@ def test_any_string_is_written_as_a_toml_string_that_reads_back(v):
 @given(st.floats(allow_nan=True, allow_infinity=True))
 def test_any_float_is_written_exactly(x):
     y = tomllib.loads(f"a = {S._toml_value(x)}")["a"]
-    assert (math.isnan(x) and math.isnan(y)) or (y == x and math.copysign(1, y) ==
-                                                   math.copysign(1, x))
+    assert (math.isnan(x) and math.isnan(y)) or (
+        y == x and math.copysign(1, y) == math.copysign(1, x)
+    )

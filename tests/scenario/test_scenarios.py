@@ -4,11 +4,20 @@ import math
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from cranedyn.motion import JerkLimited, MotionLaw
-from cranedyn.scenario import (Scenario, ScenarioError, builtin_names, builtin_scenario,
-                               builtin_toml, load_scenario, load_scenario_text, loadchart,
-                               scenario_to_toml)
+from cranedyn.scenario import (
+    Scenario,
+    ScenarioError,
+    builtin_names,
+    builtin_scenario,
+    builtin_toml,
+    load_scenario,
+    load_scenario_text,
+    loadchart,
+    scenario_to_toml,
+)
 
 STRAIGHT = builtin_toml("paper-straight")
 
@@ -74,7 +83,7 @@ def test_builtin_loads_and_round_trips(name, tmp_path):
     f.write_text(out)
     s2 = load_scenario(f)
     assert s2.model_dump() == s.model_dump()
-    with pytest.raises(Exception):
+    with pytest.raises(ValidationError):
         s.scenario = None  # frozen
 
 
@@ -84,7 +93,7 @@ def test_paper_straight_motion():
     assert isinstance(trolley, MotionLaw)
     assert trolley(0.0) == pytest.approx((14.0, 0.0, 0.0))
     assert rope(0.0) == pytest.approx((60.0, 0.0, 0.0))
-    assert trolley(20.0)[1] == pytest.approx(1.0)           # 1 m/s
+    assert trolley(20.0)[1] == pytest.approx(1.0)  # 1 m/s
     assert rope(s.scenario.t_end)[0] == pytest.approx(40.0)  # 60 -> 40 m
     assert trolley.t_end == pytest.approx(34.0)
     assert s.scenario.t_end - trolley.t_end >= 10.0
@@ -92,7 +101,7 @@ def test_paper_straight_motion():
     L = rope.sample(np.linspace(0, s.scenario.t_end, 1000))[0]
     assert np.all(np.diff(L) <= 1e-12)
     # another track height: the rope still starts at 60 m (heights relative to track)
-    t2, r2 = s.motion_laws(z_track=67.8)
+    _t2, r2 = s.motion_laws(z_track=67.8)
     assert r2(0.0)[0] == pytest.approx(60.0)
     p = s.payload_path(67.8)
     assert p(0.0)[0] == pytest.approx([14.0, 7.8])
@@ -130,36 +139,61 @@ def test_law_style_with_csv(tmp_path):
 
 # --- bad inputs -------------------------------------------------------------------------
 def test_unknown_key():
-    errs = _one(STRAIGHT.replace("radius = 0.01", "radius = 0.01\nfoo = 3"),
-                "rope.foo", "unknown key", "element_length")
+    errs = _one(
+        STRAIGHT.replace("radius = 0.01", "radius = 0.01\nfoo = 3"),
+        "rope.foo",
+        "unknown key",
+        "element_length",
+    )
     assert len(errs) == 1
-    _one(STRAIGHT.replace('type = "straight"', 'type = "straight"\nspeed = 2'),
-         "motion.path.speed", "unknown key")
+    _one(
+        STRAIGHT.replace('type = "straight"', 'type = "straight"\nspeed = 2'),
+        "motion.path.speed",
+        "unknown key",
+    )
     _one(STRAIGHT + "\n[extra]\na = 1\n", "extra: unknown key")
 
 
 def test_wrong_type():
-    _one(STRAIGHT.replace("radius = 0.01", 'radius = "thick"'),
-         "rope.radius", "valid number", "'thick'", "0 < r <= 0.1")
+    _one(
+        STRAIGHT.replace("radius = 0.01", 'radius = "thick"'),
+        "rope.radius",
+        "valid number",
+        "'thick'",
+        "0 < r <= 0.1",
+    )
     _one(STRAIGHT.replace("n_modes = 100", "n_modes = 10.5"), "structure.n_modes", "1 .. 400")
-    _one(STRAIGHT.replace('model = "T8063"', 'model = "T7000"'), "structure.model",
-         "'T8063' or 'rigid'")
+    _one(
+        STRAIGHT.replace('model = "T8063"', 'model = "T7000"'),
+        "structure.model",
+        "'T8063' or 'rigid'",
+    )
 
 
 def test_negative_lengths():
-    _one(STRAIGHT.replace("radius = 0.01", "radius = -0.01"), "rope.radius", "-0.01",
-         "greater than 0")
-    _one(STRAIGHT.replace("element_length = 1.0", "element_length = -1.0"),
-         "rope.element_length", "0.05 .. 10")
+    _one(
+        STRAIGHT.replace("radius = 0.01", "radius = -0.01"),
+        "rope.radius",
+        "-0.01",
+        "greater than 0",
+    )
+    _one(
+        STRAIGHT.replace("element_length = 1.0", "element_length = -1.0"),
+        "rope.element_length",
+        "0.05 .. 10",
+    )
     # a negative rope length in a hoist law
-    text = LAWS.replace('type = "table"\ncsv = "hoist.csv"',
-                        'type = "constant"\nvalue = -5.0')
+    text = LAWS.replace('type = "table"\ncsv = "hoist.csv"', 'type = "constant"\nvalue = -5.0')
     _one(text, "motion.hoist", "rope length", "-5", "allowed: 2.0 m .. 70.0 m")
 
 
 def test_rope_too_short_along_path():
-    _one(STRAIGHT.replace("end = [44.0, -40.0]", "end = [44.0, -1.0]"),
-         "motion.path", "rope length", "2.0 m .. 70.0 m")
+    _one(
+        STRAIGHT.replace("end = [44.0, -40.0]", "end = [44.0, -1.0]"),
+        "motion.path",
+        "rope length",
+        "2.0 m .. 70.0 m",
+    )
 
 
 def test_payload_below_ground():
@@ -170,59 +204,80 @@ def test_payload_below_ground():
 def test_payload_above_load_chart():
     # 9000 kg = 88.3 kN: fine up to 40.6 m, but the path runs out to 44 m
     q44 = loadchart.capacity(44.0)
-    assert 88.29e3 > q44 and loadchart.capacity(32.0) == 125e3
-    _one(STRAIGHT.replace("payload_mass = 0.0", "payload_mass = 9000.0"),
-         "hook.payload_mass", "load chart", "radius 44 m", f"{q44 / 1e3:.6g} kN")
+    assert q44 < 88.29e3 and loadchart.capacity(32.0) == 125e3
+    _one(
+        STRAIGHT.replace("payload_mass = 0.0", "payload_mass = 9000.0"),
+        "hook.payload_mass",
+        "load chart",
+        "radius 44 m",
+        f"{q44 / 1e3:.6g} kN",
+    )
     # the same payload on a path that stays inside 30 m is allowed
-    ok = STRAIGHT.replace("payload_mass = 0.0", "payload_mass = 9000.0").replace(
-        "end = [44.0, -40.0]", "end = [30.0, -40.0]").replace("t_end = 45.0", "t_end = 35.0")
+    ok = (
+        STRAIGHT.replace("payload_mass = 0.0", "payload_mass = 9000.0")
+        .replace("end = [44.0, -40.0]", "end = [30.0, -40.0]")
+        .replace("t_end = 45.0", "t_end = 35.0")
+    )
     load_scenario_text(ok, ".")
 
 
 def test_trolley_outside_jib():
-    _one(STRAIGHT.replace("end = [44.0, -40.0]", "end = [84.0, -40.0]").replace(
-        "t_end = 45.0", "t_end = 90.0"), "motion.path", "leaves the jib", "2.5 m .. 80.0 m")
+    _one(
+        STRAIGHT.replace("end = [44.0, -40.0]", "end = [84.0, -40.0]").replace(
+            "t_end = 45.0", "t_end = 90.0"
+        ),
+        "motion.path",
+        "leaves the jib",
+        "2.5 m .. 80.0 m",
+    )
     laws = LAWS.replace('type = "table"\ncsv = "hoist.csv"', 'type = "constant"\nvalue = 50.0')
-    _one(laws.replace("start = 14.0", "start = 1.0"), "motion.trolley", "leaves the jib",
-         "x_T = 1 m")
+    _one(
+        laws.replace("start = 14.0", "start = 1.0"), "motion.trolley", "leaves the jib", "x_T = 1 m"
+    )
     # constant speed forever: leaves the jib before t_end
-    text = laws.replace('type = "jerk_limited"\nstart = 14.0\nend = 34.0\nv_max = 1.0\n'
-                        'a_max = 0.5\nj_max = 0.5',
-                        'type = "constant_speed"\nstart = 60.0\nspeed = 1.0')
+    text = laws.replace(
+        'type = "jerk_limited"\nstart = 14.0\nend = 34.0\nv_max = 1.0\na_max = 0.5\nj_max = 0.5',
+        'type = "constant_speed"\nstart = 60.0\nspeed = 1.0',
+    )
     _one(text, "motion.trolley", "leaves the jib")
 
 
 def test_dt_too_coarse():
     fast = STRAIGHT.replace("a_max = 0.5", "a_max = 2.0").replace("j_max = 0.5", "j_max = 8.0")
-    load_scenario_text(fast.replace("dt = 0.05", "dt = 0.01"), ".")   # dt = 0.01 is fine
-    _one(fast, "solver.dt", "acceleration phase", "dt <= phase/20")   # the built-in 0.05 is not
+    load_scenario_text(fast.replace("dt = 0.05", "dt = 0.01"), ".")  # dt = 0.01 is fine
+    _one(fast, "solver.dt", "acceleration phase", "dt <= phase/20")  # the built-in 0.05 is not
     _one(STRAIGHT.replace("dt = 0.05", "dt = 0.5"), "solver.dt", "1e-05 <= dt <= 0.1")
 
 
 def test_dt_pendulum_rule():
     text = LAWS.replace('type = "table"\ncsv = "hoist.csv"', 'type = "constant"\nvalue = 2.0')
-    text = text.replace("[motion.trolley]", "[solver]\ndt = 0.1\n\n[output]\nevery = 0.1\n\n"
-                        "[motion.trolley]").replace("a_max = 0.5\nj_max = 0.5",
-                                                    "a_max = 0.1\nj_max = 0.1")
+    text = text.replace(
+        "[motion.trolley]", "[solver]\ndt = 0.1\n\n[output]\nevery = 0.1\n\n[motion.trolley]"
+    ).replace("a_max = 0.5\nj_max = 0.5", "a_max = 0.1\nj_max = 0.1")
     text = text.replace("t_end = 40.0", "t_end = 60.0")
     _one(text, "solver.dt", "pendulum", "period/40")
 
 
 def test_t_end_shorter_than_motion():
-    _one(STRAIGHT.replace("t_end = 45.0", "t_end = 30.0"), "scenario.t_end",
-         "shorter than the motion", "t_end >= 34 s")
+    _one(
+        STRAIGHT.replace("t_end = 45.0", "t_end = 30.0"),
+        "scenario.t_end",
+        "shorter than the motion",
+        "t_end >= 34 s",
+    )
     _one(STRAIGHT.replace("t_end = 45.0", "t_end = -1.0"), "scenario.t_end", "greater than 0")
 
 
 def test_both_or_neither_motion_style():
-    both = STRAIGHT.replace("[solver]", "[motion.trolley]\ntype = \"constant\"\nvalue = 14.0\n"
-                            "\n[solver]")
+    both = STRAIGHT.replace(
+        "[solver]", '[motion.trolley]\ntype = "constant"\nvalue = 14.0\n\n[solver]'
+    )
     _one(both, "motion:", "not both")
     start = STRAIGHT.index("[motion.path]")
     end = STRAIGHT.index("[solver]")
     neither = STRAIGHT[:start] + "[motion]\n\n" + STRAIGHT[end:]
     _one(neither, "motion:", "missing trolley and hoist")
-    only = LAWS[:LAWS.index("[motion.hoist]")]
+    only = LAWS[: LAWS.index("[motion.hoist]")]
     _one(only, "motion:", "missing hoist")
     _one(STRAIGHT[:start] + STRAIGHT[end:], "motion: missing required key")
 
@@ -233,9 +288,14 @@ def test_bad_csv(tmp_path):
     (tmp_path / "hoist.csv").write_text("t,x\n0,60\n10,55\n5,50\n")
     _one(LAWS, "motion.hoist", "strictly", base_dir=tmp_path)
     _one(LAWS, "motion.hoist", "cannot be read", base_dir=tmp_path / "nowhere")
-    _one(LAWS.replace('csv = "hoist.csv"', 'csv = "hoist.csv"\nt = [0.0, 1.0, 2.0]\n'
-                      'x = [60.0, 59.0, 58.0]'), "motion.hoist", "either csv",
-         base_dir=tmp_path)
+    _one(
+        LAWS.replace(
+            'csv = "hoist.csv"', 'csv = "hoist.csv"\nt = [0.0, 1.0, 2.0]\nx = [60.0, 59.0, 58.0]'
+        ),
+        "motion.hoist",
+        "either csv",
+        base_dir=tmp_path,
+    )
 
 
 def test_dt_vs_table_spacing(tmp_path):
@@ -244,8 +304,11 @@ def test_dt_vs_table_spacing(tmp_path):
 
 
 def test_unknown_law_type_and_missing_parameter():
-    _one(STRAIGHT.replace('type = "straight"', 'type = "zigzag"'), "motion.path",
-         "'straight', 'curve', 'table'")
+    _one(
+        STRAIGHT.replace('type = "straight"', 'type = "zigzag"'),
+        "motion.path",
+        "'straight', 'curve', 'table'",
+    )
     _one(STRAIGHT.replace("v_max = 1.0", ""), "motion.path.v_max", "missing")
 
 
@@ -254,15 +317,22 @@ def test_newmark_and_rope_relations():
     load_scenario_text(nm, ".")
     _one(nm.replace("beta = 0.3025", "beta = 0.25"), "solver.beta", "(gamma + 0.5)^2/4")
     _one(nm.replace("gamma = 0.6", "gamma = 0.4"), "solver.gamma", "0.5 .. 1")
-    _one(STRAIGHT.replace("split_factor = 1.5", "split_factor = 1.2"), "rope.split_factor",
-         "merge_factor + 1")
+    _one(
+        STRAIGHT.replace("split_factor = 1.5", "split_factor = 1.2"),
+        "rope.split_factor",
+        "merge_factor + 1",
+    )
     _one(STRAIGHT.replace("merge_factor = 0.5", "merge_factor = 1.5"), "rope.merge_factor")
 
 
 def test_output_and_initial_position():
     _one(STRAIGHT.replace("every = 0.05", "every = 0.001"), "output.every", "solver.dt")
-    _one(STRAIGHT.replace("initial_position = 14.0", "initial_position = 15.0"),
-         "trolley.initial_position", "15 m", "14 m")
+    _one(
+        STRAIGHT.replace("initial_position = 14.0", "initial_position = 15.0"),
+        "trolley.initial_position",
+        "15 m",
+        "14 m",
+    )
 
 
 def test_toml_syntax_error_and_missing_file(tmp_path):
@@ -282,21 +352,23 @@ def test_load_chart():
     q = loadchart.capacity
     assert q(10.0) == 125e3 and q(loadchart.R_FULL_LOAD) == pytest.approx(125e3)
     assert q(80.0) == pytest.approx(36e3)
-    assert loadchart.R_FULL_LOAD == pytest.approx(32.8)
+    assert pytest.approx(32.8) == loadchart.R_FULL_LOAD
     assert q(50.0) == pytest.approx(2386.5169e3 / (50.0 - 13.70787), rel=1e-6)
     r = np.linspace(2.5, 80, 500)
     Q = q(r)
-    assert np.all(np.diff(Q) <= 1e-9)                       # non-increasing
+    assert np.all(np.diff(Q) <= 1e-9)  # non-increasing
     assert np.all(Q * r <= loadchart.RATED_MOMENT * (1 + 1e-12))  # never above the moment
     assert q(85.0) == 0.0 and q(1.0) == 0.0
-    assert loadchart.HOOK_MASS == pytest.approx(30440 / 9.81)
+    assert pytest.approx(30440 / 9.81) == loadchart.HOOK_MASS
     assert math.isclose(loadchart.capacity_mass(80.0), 36e3 / 9.81)
 
 
 # --- docs and CLI ---------------------------------------------------------------------
 def test_docs_cover_every_key():
     import pathlib
+
     from cranedyn.scenario.schema import keys_markdown
+
     doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "scenarios.md").read_text()
     for line in keys_markdown().splitlines():
         if line.startswith("| `"):
@@ -305,7 +377,9 @@ def test_docs_cover_every_key():
 
 def test_cli(capsys, tmp_path):
     import argparse
+
     from cranedyn.scenario import cli
+
     p = argparse.ArgumentParser()
     cli.add_parser(p.add_subparsers())
     a = p.parse_args(["scenarios"])
@@ -328,15 +402,17 @@ def test_no_silent_coercion():
     _one(STRAIGHT.replace("radius = 0.01", 'radius = "0.01"'), "rope.radius", "valid number")
     _one(STRAIGHT.replace("paraview = false", 'paraview = "no"'), "output.paraview", "boolean")
     s = load_scenario_text(STRAIGHT.replace("t_end = 45.0", "t_end = 45"), ".")
-    assert s.scenario.t_end == 45.0          # an integer is a valid float
+    assert s.scenario.t_end == 45.0  # an integer is a valid float
 
 
 def test_table_path_scenario(tmp_path):
     (tmp_path / "path.csv").write_text("t,x,z\n0,14,-60\n10,20,-55\n20,30,-50\n30,30,-50\n")
     start = STRAIGHT.index("[motion.path]")
     end = STRAIGHT.index("[solver]")
-    text = (STRAIGHT[:start] + '[motion.path]\ntype = "table"\ncsv = "path.csv"\n'
-            'heights = "track"\n\n' + STRAIGHT[end:]).replace("t_end = 45.0", "t_end = 40.0")
+    text = (
+        STRAIGHT[:start] + '[motion.path]\ntype = "table"\ncsv = "path.csv"\n'
+        'heights = "track"\n\n' + STRAIGHT[end:]
+    ).replace("t_end = 45.0", "t_end = 40.0")
     s = load_scenario_text(text, tmp_path)
     trolley, rope = s.motion_laws(70.0)
     assert trolley(10.0)[0] == pytest.approx(20.0) and rope(10.0)[0] == pytest.approx(55.0)

@@ -29,4 +29,6 @@ def reduced(crane, full_modes):
 def truncated(crane, full_modes):
     """Plain modal truncation (100 modes, no correction vectors)."""
     m, K, M = crane
-    return reduce(m, n_modes=100, static_correction=False, gravity_correction=False, K=K, M=M, eig=full_modes)
+    return reduce(
+        m, n_modes=100, static_correction=False, gravity_correction=False, K=K, M=M, eig=full_modes
+    )

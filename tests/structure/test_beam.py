@@ -54,7 +54,7 @@ def test_rigid_body_modes_give_zero_force_in_any_orientation():
 
 
 def test_mass_and_rigid_translation_kinetic_energy_exact():
-    k, m = _one()
+    _k, m = _one()
     rx = _rigid_modes(np.zeros(3), np.array([L0, 0, 0]))
     mass = RHO * SEC.A * L0
     for i in range(3):  # r^T M r = rho A L for each translation (2 T / v^2)
@@ -62,21 +62,49 @@ def test_mass_and_rigid_translation_kinetic_energy_exact():
     # rotation about the local x axis through the element: rotary inertia rho Ip L
     assert rx[:, 3] @ m @ rx[:, 3] == pytest.approx(RHO * SEC.Ip * L0, rel=1e-13)
     # rigid rotation about local z at node 1: int rho A x^2 dx + rho Iz L (rotary)
-    assert rx[:, 5] @ m @ rx[:, 5] == pytest.approx(RHO * SEC.A * L0**3 / 3 + RHO * SEC.Iz * L0, rel=1e-12)
+    assert rx[:, 5] @ m @ rx[:, 5] == pytest.approx(
+        RHO * SEC.A * L0**3 / 3 + RHO * SEC.Iz * L0, rel=1e-12
+    )
 
 
 def _fk_shape(xi, L, P):
     """Friedman & Kosmatka (1993) exact interpolation for v and theta (order v1, th1, v2, th2)."""
     c = 1 / (1 + P)
-    Nv = c * np.array([2 * xi**3 - 3 * xi**2 - P * xi + 1 + P,
-                       L * (xi**3 - (2 + P / 2) * xi**2 + (1 + P / 2) * xi),
-                       -2 * xi**3 + 3 * xi**2 + P * xi,
-                       L * (xi**3 - (1 - P / 2) * xi**2 - P / 2 * xi)])
-    Nt = c * np.array([6 / L * (xi**2 - xi), 3 * xi**2 - (4 + P) * xi + 1 + P,
-                       -6 / L * (xi**2 - xi), 3 * xi**2 - (2 - P) * xi])
-    dNv = c * np.array([6 * xi**2 - 6 * xi - P, L * (3 * xi**2 - (4 + P) * xi + 1 + P / 2),
-                        -6 * xi**2 + 6 * xi + P, L * (3 * xi**2 - (2 - P) * xi - P / 2)]) / L
-    dNt = c * np.array([6 / L * (2 * xi - 1), 6 * xi - (4 + P), -6 / L * (2 * xi - 1), 6 * xi - (2 - P)]) / L
+    Nv = c * np.array(
+        [
+            2 * xi**3 - 3 * xi**2 - P * xi + 1 + P,
+            L * (xi**3 - (2 + P / 2) * xi**2 + (1 + P / 2) * xi),
+            -2 * xi**3 + 3 * xi**2 + P * xi,
+            L * (xi**3 - (1 - P / 2) * xi**2 - P / 2 * xi),
+        ]
+    )
+    Nt = c * np.array(
+        [
+            6 / L * (xi**2 - xi),
+            3 * xi**2 - (4 + P) * xi + 1 + P,
+            -6 / L * (xi**2 - xi),
+            3 * xi**2 - (2 - P) * xi,
+        ]
+    )
+    dNv = (
+        c
+        * np.array(
+            [
+                6 * xi**2 - 6 * xi - P,
+                L * (3 * xi**2 - (4 + P) * xi + 1 + P / 2),
+                -6 * xi**2 + 6 * xi + P,
+                L * (3 * xi**2 - (2 - P) * xi - P / 2),
+            ]
+        )
+        / L
+    )
+    dNt = (
+        c
+        * np.array(
+            [6 / L * (2 * xi - 1), 6 * xi - (4 + P), -6 / L * (2 * xi - 1), 6 * xi - (2 - P)]
+        )
+        / L
+    )
     return Nv, Nt, dNv, dNt
 
 
@@ -101,8 +129,9 @@ def test_bending_blocks_equal_quadrature_of_the_interpolation():
     assert np.allclose(m[np.ix_(idx, idx)], mq, rtol=1e-11, atol=1e-11 * np.abs(mq).max())
 
 
-def _frame(rot=np.eye(3)):
+def _frame(rot=None):
     """A small non-planar 3-member frame, optionally rotated rigidly by rot."""
+    rot = np.eye(3) if rot is None else rot
     X = np.array([[0, 0, 0], [0, 0, 3.0], [2.5, 0.4, 3.0], [2.5, 2.0, 2.0]]) @ rot.T
     el = np.array([[0, 1], [1, 2], [2, 3]])
     vxz = np.array([[1.0, 0.3, 0.0], [0.0, 0.2, 1.0], [0.0, 0.0, 1.0]]) @ rot.T
@@ -139,7 +168,7 @@ def test_assembled_rigid_translation_mass():
 
 
 def test_local_axes_follow_vecxz_convention():
-    L, R = beam.local_axes(np.zeros((1, 3)), np.array([[0.0, 0, 2.0]]), np.array([[1.0, 0, 0]]))
+    _L, R = beam.local_axes(np.zeros((1, 3)), np.array([[0.0, 0, 2.0]]), np.array([[1.0, 0, 0]]))
     # vertical member, vecxz = +X: local y = vecxz x x = X x Z = -Y, z = x x y = +X (OpenSees)
     assert np.allclose(R[0], [[0, 0, 1], [0, -1, 0], [1, 0, 0]])
     with pytest.raises(ValueError):

@@ -79,15 +79,25 @@ def timoshenko_cantilever_freqs(sec, L, k=3):
     EI, kGA, rA, rI = E * sec.Iy, G * sec.Avz, RHO * sec.A, RHO * sec.Iy
 
     def det(om):
-        A = np.array([[0, 1, 0, 0], [-rA * om**2 / kGA, 0, 0, 1], [0, 0, 0, 1],
-                      [0, -kGA / EI, (kGA - rI * om**2) / EI, 0]])
+        A = np.array(
+            [
+                [0, 1, 0, 0],
+                [-rA * om**2 / kGA, 0, 0, 1],
+                [0, 0, 0, 1],
+                [0, -kGA / EI, (kGA - rI * om**2) / EI, 0],
+            ]
+        )
         Y = expm(A * L)
         return Y[3, 1] * (Y[1, 3] - Y[2, 3]) - Y[3, 3] * (Y[1, 1] - Y[2, 1])
 
     om_eb1 = BETA_L[0] ** 2 / L**2 * np.sqrt(EI / rA)
     grid = np.linspace(0.3 * om_eb1, 40 * om_eb1, 400)
     vals = np.array([det(o) for o in grid])
-    roots = [brentq(det, a, b, xtol=1e-12 * b) for a, b, va, vb in zip(grid, grid[1:], vals, vals[1:]) if va * vb < 0]
+    roots = [
+        brentq(det, a, b, xtol=1e-12 * b)
+        for a, b, va, vb in zip(grid, grid[1:], vals, vals[1:])
+        if va * vb < 0
+    ]
     return np.array(roots[:k]) / (2 * np.pi)
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from cranedyn.cli import main
-from cranedyn.structure import assemble, modes
+from cranedyn.structure import assemble
 from cranedyn.structure.export import SCHEMA_KEYS, read_json, to_json_dict, write_json, write_vtk
 
 
@@ -61,13 +61,16 @@ def test_cli_export(tmp_path, capsys):
     assert read_json(g).n_elements > 1000
 
 
-@pytest.mark.parametrize("argv,needle", [
-    (["structure", "info", "--modes", "0"], "--modes"),
-    (["structure", "info", "--preset", "T9999"], "--preset"),
-    (["structure", "export", "--format", "xml", "x"], "--format"),
-    (["structure", "export", "--format", "json", "/nonexistent-dir/x.json"], "FILE"),
-    (["structure"], "SUBCOMMAND"),
-])
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["structure", "info", "--modes", "0"], "--modes"),
+        (["structure", "info", "--preset", "T9999"], "--preset"),
+        (["structure", "export", "--format", "xml", "x"], "--format"),
+        (["structure", "export", "--format", "json", "/nonexistent-dir/x.json"], "FILE"),
+        (["structure"], "SUBCOMMAND"),
+    ],
+)
 def test_cli_bad_input_exits_2_without_traceback(argv, needle, capsys):
     try:
         rc = main(argv)

@@ -16,12 +16,13 @@ from cranedyn.structure.export import write_vtk
 
 
 def cranedyn(*args):
-    return subprocess.run([sys.executable, "-m", "cranedyn.cli", *args], capture_output=True,
-                          text=True, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "cranedyn.cli", *args], capture_output=True, text=True, timeout=600
+    )
 
 
 LEGACY = b"# vtk DataFile"  # first bytes of a legacy VTK file (VTK file-format spec)
-XML = b"<VTKFile"           # root element of a VTK XML file
+XML = b"<VTKFile"  # root element of a VTK XML file
 
 
 def _header(path) -> bytes:
@@ -60,14 +61,17 @@ def test_write_vtk_refuses_other_extensions(crane, tmp_path):
     assert not (tmp_path / "m.txt").exists()
 
 
-@pytest.mark.parametrize("fmt,name,needle", [
-    ("vtk", "crane.txt", ".vtk"),        # no VTK extension
-    ("vtk", "crane", ".vtu"),            # no extension at all
-    ("json", "crane.vtu", ".json"),      # a VTK name for the JSON schema
-    ("vtk", "DIR", "FILE"),              # a folder
-    ("vtk", "FILE/x.vtk", "FILE"),       # under a file: unwritable even for root
-    ("json", "missing/x.json", "FILE"),  # folder does not exist
-])
+@pytest.mark.parametrize(
+    "fmt,name,needle",
+    [
+        ("vtk", "crane.txt", ".vtk"),  # no VTK extension
+        ("vtk", "crane", ".vtu"),  # no extension at all
+        ("json", "crane.vtu", ".json"),  # a VTK name for the JSON schema
+        ("vtk", "DIR", "FILE"),  # a folder
+        ("vtk", "FILE/x.vtk", "FILE"),  # under a file: unwritable even for root
+        ("json", "missing/x.json", "FILE"),  # folder does not exist
+    ],
+)
 def test_cli_bad_file_is_exit_2(tmp_path, fmt, name, needle):
     (tmp_path / "DIR").mkdir()
     (tmp_path / "FILE").write_text("x")

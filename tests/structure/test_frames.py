@@ -1,6 +1,8 @@
 """A 3D portal frame (a four-legged table) vs a slope-deflection hand calculation, and
 support-reaction equilibrium under gravity."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -16,8 +18,19 @@ E = Q345.E
 def _rigid_axial(sec: Section) -> Section:
     """The same bending section with axial and shear stiffness x1e6: the hand calculation
     below is classical slope-deflection (no axial or shear deformation)."""
-    return Section(sec.name, sec.kind, sec.dims, sec.A * 1e6, sec.Iy, sec.Iz, sec.J, sec.Avy * 1e6, sec.Avz * 1e6,
-                   sec.points, sec.torsion_modulus)
+    return Section(
+        sec.name,
+        sec.kind,
+        sec.dims,
+        sec.A * 1e6,
+        sec.Iy,
+        sec.Iz,
+        sec.J,
+        sec.Avy * 1e6,
+        sec.Avz * 1e6,
+        sec.points,
+        sec.torsion_modulus,
+    )
 
 
 def _table(h, bx, by, col, beam, n_col=1, n_beam=1):
@@ -36,16 +49,24 @@ def _table(h, bx, by, col, beam, n_col=1, n_beam=1):
     def member(a, b, n, sec, v):
         pa, pb = np.array(nodes[a]), np.array(nodes[b])
         ids = [a] + [add(tuple(pa + (pb - pa) * k / n)) for k in range(1, n)] + [b]
-        for i, j in zip(ids, ids[1:]):
-            els.append((i, j)); secs.append(sec); vxz.append(v)
+        for i, j in itertools.pairwise(ids):
+            els.append((i, j))
+            secs.append(sec)
+            vxz.append(v)
 
     for b_, t_ in zip(base, top):
         member(b_, t_, n_col, "col", (1.0, 0.0, 0.0))  # local z = +X: Iy bends in the y-z plane
     for a, b in zip(top, top[1:] + top[:1]):
         member(a, b, n_beam, "beam", (0.0, 0.0, 1.0))  # local z up: Iy is the in-plane stiffness
     sections = {"col": col, "beam": beam}
-    return StructureModel(np.array(nodes), np.array(els), secs, np.array(vxz), sections,
-                          supports=[(b, (1,) * 6) for b in base]), top
+    return StructureModel(
+        np.array(nodes),
+        np.array(els),
+        secs,
+        np.array(vxz),
+        sections,
+        supports=[(b, (1,) * 6) for b in base],
+    ), top
 
 
 def _slope_deflection_sway(H, h, b, EIc, EIb):
@@ -79,7 +100,9 @@ def test_portal_sway_vs_slope_deflection(n_col, n_beam):
     d_hand, th_hand = _slope_deflection_sway(H / 2, h, bx, E * col.Iy, E * beam.Iy)
     # slope-deflection neglects axial/shear strain, which the x1e6 stiffer sections make ~1e-6
     assert u[top, 0] == pytest.approx(np.full(4, d_hand), rel=1e-5)
-    assert u[top, 4] == pytest.approx(np.full(4, th_hand), rel=1e-5)  # column tops tilt +z -> +x: +ry
+    assert u[top, 4] == pytest.approx(
+        np.full(4, th_hand), rel=1e-5
+    )  # column tops tilt +z -> +x: +ry
     # load in y: the columns now bend about local z (EI_z); the beams along y bend in plane (EI_y)
     f = np.zeros(mdl.ndof)
     for t in top:
@@ -94,8 +117,15 @@ def test_reactions_balance_weight_and_moment():
     col = box("col", 0.3, 0.25, 0.01, 0.015)
     beam = box("beam", 0.45, 0.2, 0.008, 0.014)
     mdl, top = _table(4.0, 6.0, 5.0, col, beam, 3, 4)
-    mdl = StructureModel(mdl.nodes, mdl.elements, mdl.element_section, mdl.vecxz, mdl.sections,
-                         supports=mdl.supports, point_masses=[(top[1], 500.0)])
+    mdl = StructureModel(
+        mdl.nodes,
+        mdl.elements,
+        mdl.element_section,
+        mdl.vecxz,
+        mdl.sections,
+        supports=mdl.supports,
+        point_masses=[(top[1], 500.0)],
+    )
     f = gravity_load(mdl)
     res = static_solve(mdl, f)
     R = res.reactions.reshape(-1, 6)

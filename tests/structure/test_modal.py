@@ -27,7 +27,7 @@ def test_lowest_frequencies_equal_full(crane, full_modes, reduced, truncated):
 
 
 def test_diagonal_form(crane, reduced):
-    m, K, M = crane
+    _m, K, M = crane
     P = reduced.Phi
     assert np.allclose(P.T @ (M @ P), np.eye(reduced.n), atol=1e-9)
     KK = P.T @ (K @ P)
@@ -63,13 +63,14 @@ def test_gravity_static_response(crane, reduced):
     for p in ("jib_tip", "cab", "mast_top", "counter_jib_end"):
         n, w = m.point(p)
         assert np.asarray(w) @ ur.reshape(-1, 6)[list(n), :3] == pytest.approx(
-            np.asarray(w) @ u.reshape(-1, 6)[list(n), :3], rel=1e-7, abs=1e-9)
+            np.asarray(w) @ u.reshape(-1, 6)[list(n), :3], rel=1e-7, abs=1e-9
+        )
 
 
 def test_track_jacobian_derivative_and_continuity(reduced):
     m = reduced.model
     for x in (5.3, 33.3, 79.1):
-        X, J, dJ = reduced.track_jacobian(x)
+        X, _J, dJ = reduced.track_jacobian(x)
         h = 1e-4  # inside one segment J is linear in x: central differences are exact
         Xp, Jp, _ = reduced.track_jacobian(x + h)
         Xm, Jm, _ = reduced.track_jacobian(x - h)
@@ -94,10 +95,15 @@ def test_track_jacobian_equals_the_weighted_node_rows(reduced):
         nodes, w, dw = tr.point_weights(x)
         X, J, dJ = reduced.track_jacobian(x)
         np.testing.assert_allclose(X, w @ reduced.model.nodes[nodes], rtol=1e-14, atol=1e-12)
-        np.testing.assert_allclose(J, np.einsum("k,kij->ij", w, P[nodes]), rtol=0, atol=1e-14 * np.abs(P).max())
-        np.testing.assert_allclose(dJ, np.einsum("k,kij->ij", dw, P[nodes]), rtol=0,
-                                   atol=1e-12 * np.abs(dJ).max())
-        np.testing.assert_allclose(reduced.track_tangent(x), dw @ reduced.model.nodes[nodes], atol=1e-12)
+        np.testing.assert_allclose(
+            J, np.einsum("k,kij->ij", w, P[nodes]), rtol=0, atol=1e-14 * np.abs(P).max()
+        )
+        np.testing.assert_allclose(
+            dJ, np.einsum("k,kij->ij", dw, P[nodes]), rtol=0, atol=1e-12 * np.abs(dJ).max()
+        )
+        np.testing.assert_allclose(
+            reduced.track_tangent(x), dw @ reduced.model.nodes[nodes], atol=1e-12
+        )
 
 
 def test_locate_gives_element_and_weight(crane):

@@ -29,24 +29,29 @@ def test_chs_textbook():
     D, t = 0.2731, 0.02
     s = circular_hollow("c", D, t)
     d = D - 2 * t
-    assert s.A == pytest.approx(np.pi * (D**2 - d**2) / 4, rel=1e-14)
+    assert pytest.approx(np.pi * (D**2 - d**2) / 4, rel=1e-14) == s.A
     assert s.Iy == s.Iz == pytest.approx(np.pi * (D**4 - d**4) / 64, rel=1e-14)
-    assert s.J == pytest.approx(np.pi * (D**4 - d**4) / 32, rel=1e-14)
+    assert pytest.approx(np.pi * (D**4 - d**4) / 32, rel=1e-14) == s.J
     assert s.torsion_modulus == pytest.approx(s.J / (D / 2), rel=1e-14)  # tau = T r / J at r = D/2
     # thin-wall limit of Cowper's kappa: 2(1+nu)/(4+3nu) = 0.530 for nu = 0.3
     thin = circular_hollow("t", 1.0, 1e-4)
     assert thin.Avy / thin.A == pytest.approx(2 * 1.3 / 4.9, rel=1e-3)
     # against a pixel integration of the annulus (tolerance: O(1/n) boundary error)
-    A, _, _, Iy, Iz, _ = _grid_integrate(lambda y, z: (y**2 + z**2 <= (D / 2) ** 2) & (y**2 + z**2 >= (d / 2) ** 2),
-                                         -D / 2, D / 2, -D / 2, D / 2)
-    assert A == pytest.approx(s.A, rel=5e-3) and Iy == pytest.approx(s.Iy, rel=5e-3)
+    A, _, _, Iy, _Iz, _ = _grid_integrate(
+        lambda y, z: (y**2 + z**2 <= (D / 2) ** 2) & (y**2 + z**2 >= (d / 2) ** 2),
+        -D / 2,
+        D / 2,
+        -D / 2,
+        D / 2,
+    )
+    assert pytest.approx(s.A, rel=5e-3) == A and Iy == pytest.approx(s.Iy, rel=5e-3)
 
 
 def test_solid_round_textbook():
     s = solid_round("r", 0.05)
-    assert s.A == pytest.approx(np.pi * 0.05**2 / 4, rel=1e-14)
+    assert pytest.approx(np.pi * 0.05**2 / 4, rel=1e-14) == s.A
     assert s.Iy == pytest.approx(np.pi * 0.05**4 / 64, rel=1e-14)
-    assert s.J == pytest.approx(np.pi * 0.05**4 / 32, rel=1e-14)
+    assert pytest.approx(np.pi * 0.05**4 / 32, rel=1e-14) == s.J
     assert s.Avz / s.A == pytest.approx(6 * 1.3 / (7 + 1.8), rel=1e-14)  # Cowper: 0.886
     assert s.torsion_modulus == pytest.approx(np.pi * 0.05**3 / 16, rel=1e-14)
 
@@ -54,16 +59,21 @@ def test_solid_round_textbook():
 def test_box_textbook_and_bredt():
     h, b, tw, tf = 0.4, 0.3, 0.012, 0.02
     s = box("b", h, b, tw, tf)
-    assert s.A == pytest.approx(b * h - (b - 2 * tw) * (h - 2 * tf), rel=1e-14)
+    assert pytest.approx(b * h - (b - 2 * tw) * (h - 2 * tf), rel=1e-14) == s.A
     assert s.Iy == pytest.approx((b * h**3 - (b - 2 * tw) * (h - 2 * tf) ** 3) / 12, rel=1e-14)
     assert s.Iz == pytest.approx((h * b**3 - (h - 2 * tf) * (b - 2 * tw) ** 3) / 12, rel=1e-14)
-    A, _, _, Iy, Iz, _ = _grid_integrate(lambda y, z: ~((np.abs(y) < b / 2 - tw) & (np.abs(z) < h / 2 - tf)),
-                                         -b / 2, b / 2, -h / 2, h / 2)
+    A, _, _, Iy, Iz, _ = _grid_integrate(
+        lambda y, z: ~((np.abs(y) < b / 2 - tw) & (np.abs(z) < h / 2 - tf)),
+        -b / 2,
+        b / 2,
+        -h / 2,
+        h / 2,
+    )
     assert (A, Iy, Iz) == pytest.approx((s.A, s.Iy, s.Iz), rel=5e-3)
     # thin square tube: Bredt's J = 4 Am^2 t / perimeter = a^3 t (mid-line side a)
     a, t = 0.3, 0.003
     sq = box("sq", a + t, a + t, t)
-    assert sq.J == pytest.approx(a**3 * t, rel=1e-12)
+    assert pytest.approx(a**3 * t, rel=1e-12) == sq.J
     # exact St-Venant J of a thin square tube differs from Bredt by O(t/a): ~1 % here
     assert sq.Avz == pytest.approx(sq.A / 2, rel=1e-12)  # EN 1993: A h/(b+h)
 
@@ -73,8 +83,10 @@ def test_angle_vs_numerical_integration(b, t):
     s = angle("L", b, t)
     p = angle_leg_axes(b, t)
     # pixel integration of the L shape in leg axes (heel at the origin)
-    A, uc, vc, Ivv, Iuu, Iuv = _grid_integrate(lambda u, v: (u <= t) | (v <= t), 0, b, 0, b, n=3000)
-    assert A == pytest.approx(s.A, rel=2e-3)
+    A, uc, _vc, Ivv, Iuu, Iuv = _grid_integrate(
+        lambda u, v: (u <= t) | (v <= t), 0, b, 0, b, n=3000
+    )
+    assert pytest.approx(s.A, rel=2e-3) == A
     assert uc == pytest.approx(p["c"], rel=2e-3)
     assert Iuu == pytest.approx(p["I_leg"], rel=5e-3)
     # principal values = eigenvalues of the numerical inertia tensor
@@ -93,12 +105,12 @@ def test_angle_vs_handbook():
     # ~0.3 cm^2 of area near the heel: agreement within 3 % is what the fillet allows.
     s = angle("L100x10", 0.1, 0.01)
     p = angle_leg_axes(0.1, 0.01)
-    assert s.A == pytest.approx(19.2e-4, rel=0.03)
+    assert pytest.approx(19.2e-4, rel=0.03) == s.A
     assert p["c"] == pytest.approx(2.82e-2, rel=0.03)
     assert p["I_leg"] == pytest.approx(177e-8, rel=0.03)
     assert s.Iz == pytest.approx(280e-8, rel=0.03)
     assert s.Iy == pytest.approx(73.0e-8, rel=0.03)
-    assert s.J == pytest.approx((2 * 0.1 - 0.01) * 0.01**3 / 3, rel=1e-14)
+    assert pytest.approx((2 * 0.1 - 0.01) * 0.01**3 / 3, rel=1e-14) == s.J
 
 
 def test_bad_dimensions_raise():

@@ -69,6 +69,7 @@ def test_self_weight_end_forces():
 def test_reduced_stresses_equal_full(crane, reduced):
     m, K, M = crane
     from cranedyn.structure.assembly import point_load
+
     f = gravity_load(m, M=M) + point_load(m, "jib_tip", (0, 0, -36e3))
     u = static_solve(m, f, K).u
     s_full = von_mises(m, u, self_weight=1.0)

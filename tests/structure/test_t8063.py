@@ -5,7 +5,15 @@ import time
 import numpy as np
 import pytest
 
-from cranedyn.structure import describe_modes, gravity_load, modes, point_load, static_solve, t8063, von_mises
+from cranedyn.structure import (
+    describe_modes,
+    gravity_load,
+    modes,
+    point_load,
+    static_solve,
+    t8063,
+    von_mises,
+)
 from cranedyn.structure.assembly import rigid_translation
 from cranedyn.structure.crane import TowerCraneParams
 
@@ -24,7 +32,9 @@ def test_counts_and_geometry(crane):
     assert m.track.x_min == pytest.approx(1.0) and m.track.x_max == pytest.approx(80.0)
     # every section is used and every element length is positive
     assert set(m.element_section) == set(m.sections)
-    assert m.element_lengths().min() > 0.05  # the shortest: 0.1 m head-beam stubs between mast and jib chords
+    assert (
+        m.element_lengths().min() > 0.05
+    )  # the shortest: 0.1 m head-beam stubs between mast and jib chords
 
 
 def test_mass_and_rigid_kinetic_energy(crane):
@@ -33,7 +43,9 @@ def test_mass_and_rigid_kinetic_energy(crane):
     for d in np.eye(3):
         r = rigid_translation(m, d)
         assert r @ (M @ r) == pytest.approx(total, rel=1e-12)
-    cw = sum(mm for (n, mm), lab in zip(m.point_masses, m.point_mass_labels) if lab == "counterweight")
+    cw = sum(
+        mm for (n, mm), lab in zip(m.point_masses, m.point_mass_labels) if lab == "counterweight"
+    )
     assert cw * 9.81 == pytest.approx(100e3, rel=1e-12)
     assert 1.0e5 < total < 2.5e5  # 100-250 t: the order of an 80 m flat-top crane with 66 m of mast
 
@@ -94,5 +106,6 @@ def test_bad_parameters_name_the_field():
         t8063(sizes={"jib_post": ("tee", 0.1, 0.01)})
     p = TowerCraneParams(jib_length=50.0, counter_jib_length=15.0, mast_height=30.0)
     from cranedyn.structure import build_tower_crane
+
     small = build_tower_crane(p)
     assert small.point_position("jib_tip")[0] == pytest.approx(50.0)

@@ -7,7 +7,15 @@ import pytest
 from cranedyn.cable import CableSection
 from cranedyn.integrate import generalized_alpha
 from cranedyn.motion.profiles import Constant, ConstantSpeed
-from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run, static_start
+from cranedyn.system import (
+    CraneModel,
+    CraneParts,
+    RemeshRule,
+    RigidTrack,
+    RopeMesh,
+    run,
+    static_start,
+)
 from cranedyn.system.limits import LimitChecker, LimitReached, PlausibilityLimits
 
 ROPE = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
@@ -18,7 +26,7 @@ G = 9.81
 
 def rigid(trolley, hoist, L0):
     p = CraneParts(RigidTrack(H), ROPE, trolley, hoist, M_HOOK, rule=RemeshRule(1.0))
-    return p, RopeMesh.initial(L0, p.rule, int(round(L0)))
+    return p, RopeMesh.initial(L0, p.rule, round(L0))
 
 
 def first_exceedance(err, value_of, below: bool):
@@ -72,7 +80,9 @@ def test_rope_strain_at_the_static_start_is_the_hanging_weight_over_EA():
     p, mesh = rigid(Constant(20.0), Constant(L), L)
     model = CraneModel(p, mesh)
     st = static_start(model)
-    eps = LimitChecker(PlausibilityLimits(breaking_strain=1.0), p.structure).max_rope_strain(model, st)
+    eps = LimitChecker(PlausibilityLimits(breaking_strain=1.0), p.structure).max_rope_strain(
+        model, st
+    )
     expected = (M_HOOK + ROPE.rhoA * L) * G / ROPE.EA
     assert eps == pytest.approx(expected, rel=1e-6)
     # a breaking strain below it: ends at the static start (t = 0), with that state kept
@@ -108,6 +118,7 @@ def test_no_limit_reached_is_todays_run():
 
 
 # ---------------------------------------------------------------- the T8063 structure
+
 
 @pytest.fixture(scope="module")
 def t8063_setup():
@@ -145,8 +156,18 @@ def test_structure_overload_found_on_its_step_not_an_output_later(t8063_setup):
     peak0 = chk.peak_stress(model.split(s0.q)[0])
     lim = PlausibilityLimits(yield_stress=peak0 + 2e6)  # 2 MPa above the start
     with pytest.raises(LimitReached) as e:
-        run(su.parts, su.mesh, 10.0, su.scenario.solver.dt, su.scheme, 1, su.options, state=s0,
-            keep_states=True, limits=lim)
+        run(
+            su.parts,
+            su.mesh,
+            10.0,
+            su.scenario.solver.dt,
+            su.scheme,
+            1,
+            su.options,
+            state=s0,
+            keep_states=True,
+            limits=lim,
+        )
     err = e.value
     assert err.status == "structure-overloaded" and err.t > 0
     first_exceedance(err, lambda m, s: chk.peak_stress(m.split(s.q)[0]), below=False)

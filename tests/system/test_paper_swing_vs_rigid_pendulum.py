@@ -29,8 +29,18 @@ G = 9.81
 
 def rigid_pendulum_x(trolley, rope, t):
     """Payload x [m] of the rigid pendulum hanging from the trolley, from rest at t = 0."""
-    sol = variable_length_pendulum(t, lambda s: rope(s)[0], lambda s: rope(s)[1], lambda s: rope(s)[2],
-                                   lambda s: trolley(s)[2], 0.0, 0.0, g=G, rtol=1e-10, atol=1e-12)
+    sol = variable_length_pendulum(
+        t,
+        lambda s: rope(s)[0],
+        lambda s: rope(s)[1],
+        lambda s: rope(s)[2],
+        lambda s: trolley(s)[2],
+        0.0,
+        0.0,
+        g=G,
+        rtol=1e-10,
+        atol=1e-12,
+    )
     return np.array([trolley(s)[0] for s in t]) + sol.x_rel
 
 
@@ -44,7 +54,10 @@ def test_swing_matches_the_rigid_pendulum(tmp_path):
     with xr.open_dataset(tmp_path / "results.nc") as ds:
         t = ds["time"].values
         ex_flex = ds["payload_x"].values - ds["ideal_x"].values
-        ex_rigid = rigid_pendulum_x(setup.parts.trolley_law, setup.parts.rope_length, t) - ds["ideal_x"].values
+        ex_rigid = (
+            rigid_pendulum_x(setup.parts.trolley_law, setup.parts.rope_length, t)
+            - ds["ideal_x"].values
+        )
     rms_flex, rms_rigid = np.sqrt(np.mean(ex_flex**2)), np.sqrt(np.mean(ex_rigid**2))
     assert rms_rigid > 0.5  # the unshaped start does excite a metre-scale swing
     assert rms_flex == pytest.approx(rms_rigid, rel=0.03)

@@ -41,8 +41,10 @@ def test_random_actions_stay_physical(seed):
         m, s = plant.model, plant.state
         _, q = m.split(s.q)
         l = m.rope.material_state(plant.t)[3]
-        peak_eps = max(peak_eps, float(axial_strain(gather(q, m.rope.n_elements), l,
-                                                    np.linspace(0, 1, 7)).max()))
+        peak_eps = max(
+            peak_eps,
+            float(axial_strain(gather(q, m.rope.n_elements), l, np.linspace(0, 1, 7)).max()),
+        )
         peak_T = max(peak_T, base.loop.truth["tension"])
         if term or trunc:
             break
@@ -71,8 +73,11 @@ def test_flexible_seed1_slack_step_is_not_a_spurious_root():
         _, _, term, trunc, _ = env.step(env.action_space.sample())  # raises on failure
         m, s = plant.model, plant.state
         rope = m.rope
-        eps = axial_strain(gather(m.split(s.q)[1], rope.n_elements), rope.material_state(s.t)[3],
-                           np.array([0.0, 0.5, 1.0]))
+        eps = axial_strain(
+            gather(m.split(s.q)[1], rope.n_elements),
+            rope.material_state(s.t)[3],
+            np.array([0.0, 0.5, 1.0]),
+        )
         eps_min, eps_max = min(eps_min, eps.min()), max(eps_max, eps.max())
         if term or trunc:
             break

@@ -6,7 +6,15 @@ import pytest
 from cranedyn.cable import Cable, CableSection
 from cranedyn.integrate import generalized_alpha, newmark
 from cranedyn.motion.profiles import Constant, ConstantSpeed
-from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run, static_start
+from cranedyn.system import (
+    CraneModel,
+    CraneParts,
+    RemeshRule,
+    RigidTrack,
+    RopeMesh,
+    run,
+    static_start,
+)
 from cranedyn.verify.references import hanging_string_frequencies, variable_length_pendulum
 
 ROPE = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
@@ -40,20 +48,33 @@ def test_rigid_crane_equals_standalone_cable_with_prescribed_top():
     r = run(p, mesh, 4.0, 0.01, generalized_alpha(0.8), output_every=10)
     assert not r.events
 
-    model = r.states[0][0]
-    s_top = lambda t: (mesh.s_end - hoist(t)[0], -hoist(t)[1], -hoist(t)[2])
+    r.states[0][0]
+
+    def s_top(t):
+        return (mesh.s_end - hoist(t)[0], -hoist(t)[1], -hoist(t)[2])
+
     s_fixed = np.array(mesh.s_fixed)
     cab = Cable(np.zeros((7, 3)), np.zeros((7, 3)), np.concatenate([[0.0], s_fixed]), ROPE)
-    cab.set_material_motion(lambda t: (np.concatenate([[s_top(t)[0]], s_fixed]),
-                                       np.concatenate([[s_top(t)[1]], 0 * s_fixed]),
-                                       np.concatenate([[s_top(t)[2]], 0 * s_fixed])))
-    cab.prescribe(0, position=lambda t: (np.array([trolley(t)[0], 0, H]),
-                                         np.array([trolley(t)[1], 0, 0]),
-                                         np.array([trolley(t)[2], 0, 0])))
+    cab.set_material_motion(
+        lambda t: (
+            np.concatenate([[s_top(t)[0]], s_fixed]),
+            np.concatenate([[s_top(t)[1]], 0 * s_fixed]),
+            np.concatenate([[s_top(t)[2]], 0 * s_fixed]),
+        )
+    )
+    cab.prescribe(
+        0,
+        position=lambda t: (
+            np.array([trolley(t)[0], 0, H]),
+            np.array([trolley(t)[1], 0, 0]),
+            np.array([trolley(t)[2], 0, 0]),
+        ),
+    )
     cab.add_point_mass(-1, M_HOOK).set_gravity((0, 0, -9.81))
     standalone = cab.build()
-    res = standalone.simulate(standalone.state(r.states[0][1].q), 4.0, 0.01,
-                              generalized_alpha(0.8), output_every=10)
+    res = standalone.simulate(
+        standalone.state(r.states[0][1].q), 4.0, 0.01, generalized_alpha(0.8), output_every=10
+    )
     hook_crane = np.array([m.rope.positions(s.q)[-1] for m, s in r.states])
     # identical discrete equations, solved to Newton's 1e-10 m tolerance
     np.testing.assert_allclose(hook_crane, res.positions[:, -1], atol=1e-8)
@@ -76,7 +97,14 @@ def test_free_swing_period_of_60m_rope_with_hook():
     from cranedyn.integrate import consistent_state
 
     x0 = rotate_about(model, st.q, np.array([30.0, 0, H]), 0.02)
-    r = run(p, model.mesh, 33.0, 0.02, generalized_alpha(0.9), state=consistent_state(model, 0.0, x0, 0 * x0))
+    r = run(
+        p,
+        model.mesh,
+        33.0,
+        0.02,
+        generalized_alpha(0.9),
+        state=consistent_state(model, 0.0, x0, 0 * x0),
+    )
     t = np.array([s.t for _, s in r.states])
     xh = np.array([m.rope.positions(s.q)[-1, 0] for m, s in r.states]) - 30.0
     i = np.where((xh[:-1] < 0) & (xh[1:] >= 0))[0]
@@ -100,16 +128,30 @@ def test_hoisting_at_constant_speed_matches_variable_length_pendulum():
 
     theta0 = 0.05
     x0 = rotate_about(model, st.q, np.array([30.0, 0, H]), theta0)
-    r = run(p, model.mesh, 20.0, 0.01, generalized_alpha(0.9), output_every=5,
-            state=consistent_state(model, 0.0, x0, 0 * x0))
+    r = run(
+        p,
+        model.mesh,
+        20.0,
+        0.01,
+        generalized_alpha(0.9),
+        output_every=5,
+        state=consistent_state(model, 0.0, x0, 0 * x0),
+    )
     t = np.array([s.t for _, s in r.states])
     hook = np.array([m.rope.positions(s.q)[-1] for m, s in r.states])
     theta = np.arctan2(hook[:, 0] - 30.0, H - hook[:, 2])  # from the vertical, + towards +x
     assert theta[0] == pytest.approx(-theta0, rel=1e-6)
     eps = M_HOOK * 9.81 / light.EA
     ref = variable_length_pendulum(
-        t, lambda tt: (1 + eps) * hoist(tt)[0], lambda tt: (1 + eps) * hoist(tt)[1],
-        lambda tt: (1 + eps) * hoist(tt)[2], lambda tt: 0.0, theta[0], 0.0, g=9.81)
+        t,
+        lambda tt: (1 + eps) * hoist(tt)[0],
+        lambda tt: (1 + eps) * hoist(tt)[1],
+        lambda tt: (1 + eps) * hoist(tt)[2],
+        lambda tt: 0.0,
+        theta[0],
+        0.0,
+        g=9.81,
+    )
     # about 2 periods; the residual differences (rope mass, bending, stretch varying
     # with the swing) are ~1e-4 of the amplitude per period
     assert np.abs(theta - ref.theta).max() < 2e-3 * theta0
@@ -155,7 +197,9 @@ def test_remeshing_conserves_mass_keeps_payload_continuous_and_small_energy_jump
     for m, s in r.states[::50]:
         sm = m.rope.material(s.t)[0]
         assert ROPE.rhoA * (sm[-1] - sm[0]) == pytest.approx(ROPE.rhoA * hoist(s.t)[0], rel=1e-12)
-        assert m.rope.total_mass(s.t) == pytest.approx(ROPE.rhoA * hoist(s.t)[0] + M_HOOK, rel=1e-12)
+        assert m.rope.total_mass(s.t) == pytest.approx(
+            ROPE.rhoA * hoist(s.t)[0] + M_HOOK, rel=1e-12
+        )
     # a split reproduces the cubic exactly: no energy change but round-off; a merge
     # replaces two cubics by one: a small jump (measured ~1e-7 J here)
     E_scale = M_HOOK * 9.81 * 30.0
@@ -179,8 +223,14 @@ def _hook_path(Ls, dt, t_end=8.0):
     """Hook positions and the horizontal rope force at the trolley, every 0.08 s."""
     # trolley runs out while the rope is paid out from 20 m: remeshing throughout
     p = parts(ConstantSpeed(20.0, 1.0, ramp=2.0), ConstantSpeed(20.0, 0.5, ramp=2.0), Ls=Ls)
-    r = run(p, RopeMesh.initial(20.0, p.rule, int(round(20.0 / Ls))), t_end, dt,
-            generalized_alpha(0.8), output_every=int(round(0.08 / dt)))
+    r = run(
+        p,
+        RopeMesh.initial(20.0, p.rule, round(20.0 / Ls)),
+        t_end,
+        dt,
+        generalized_alpha(0.8),
+        output_every=round(0.08 / dt),
+    )
     hook = np.array([m.rope.positions(s.q)[-1] for m, s in r.states])
     return hook, np.array([s.lam[0] for _, s in r.states]), len(r.events)
 

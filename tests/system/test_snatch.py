@@ -42,7 +42,7 @@ def _snatch(t_end, dt, tension_only=True):
     sec = CableSection(EA=EA, EI=1e-3, rhoA=RHOA, tension_only=tension_only, slack_strain=DELTA)
     n = 10
     # nodes at the shortened positions: the chord is L0 - h, the material length L0
-    top = np.zeros(3)
+    np.zeros(3)
     z = -np.linspace(0.0, L0 - H, n + 1)
     pos = np.column_stack([np.zeros(n + 1), np.zeros(n + 1), z])
     grad = np.tile([0.0, 0.0, -(L0 - H) / L0], (n + 1, 1))
@@ -63,7 +63,7 @@ def test_hook_falls_freely_while_the_rope_is_slack():
     # acceleration). 1e-6 m of a 0.5 m fall; an axial force of the linear law would be
     # 50 kN here (last test), 1e5 times more.
     t_free = np.sqrt(2 * (H - 2 * DELTA * L0) / G)
-    model, res = _snatch(t_free, 1e-3)
+    _model, res = _snatch(t_free, 1e-3)
     z = res.positions[:, -1, 2]
     z0 = -(L0 - H)
     assert np.abs(z - (z0 - G * res.t**2 / 2)).max() < 1e-6
@@ -81,4 +81,4 @@ def test_peak_force_of_the_catch_is_the_closed_form():
     # the hook down at once, F = EA h / L0 = 50 kN of compression at release
     model_lin, res_lin = _snatch(0.01, 1e-3, tension_only=False)
     N0 = model_lin.tension(0.0, res_lin.q[0], xi=(1.0,))[-1, 0]
-    assert N0 == pytest.approx(-EA * H / L0, rel=1e-9)
+    assert pytest.approx(-EA * H / L0, rel=1e-9) == N0

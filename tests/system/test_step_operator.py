@@ -25,8 +25,15 @@ def t8063():
 
 def crane(structure, trolley_mass=0.0):
     # trolley running out and rope paid out at t = 3 s: the top element slides (ALE terms)
-    p = CraneParts(structure, ROPE, ConstantSpeed(14.0, 1.0, ramp=2.0), ConstantSpeed(30.0, 0.5, ramp=2.0),
-                   3000.0, trolley_mass=trolley_mass, rule=RemeshRule(2.0))
+    p = CraneParts(
+        structure,
+        ROPE,
+        ConstantSpeed(14.0, 1.0, ramp=2.0),
+        ConstantSpeed(30.0, 0.5, ramp=2.0),
+        3000.0,
+        trolley_mass=trolley_mass,
+        rule=RemeshRule(2.0),
+    )
     model = CraneModel(p, RopeMesh.initial(30.0, p.rule))
     st = static_start(model)
     rng = np.random.default_rng(0)

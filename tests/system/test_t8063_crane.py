@@ -21,7 +21,9 @@ def structure():
 
 @pytest.mark.parametrize("x_trolley", [14.0, 47.3, 80.0])
 def test_static_crane_deflection_equals_full_static_solution(structure, x_trolley):
-    p = CraneParts(structure, ROPE, Constant(x_trolley), Constant(60.0), M_HOOK, rule=RemeshRule(1.0))
+    p = CraneParts(
+        structure, ROPE, Constant(x_trolley), Constant(60.0), M_HOOK, rule=RemeshRule(1.0)
+    )
     model = CraneModel(p, RopeMesh.initial(60.0, p.rule, 20))
     st = static_start(model)
     eta = st.q[: structure.n]
@@ -39,14 +41,18 @@ def test_static_crane_deflection_equals_full_static_solution(structure, x_trolle
     for n, wk in zip(nodes, w):
         f[6 * n + 2] -= wk * weight
     u = static_solve(sm, f, K=K).u
-    full = {name: np.asarray(sm.point(name)[1]) @ u.reshape(-1, 6)[np.asarray(sm.point(name)[0]), :3]
-            for name in ("jib_tip", "cab")}
+    full = {
+        name: np.asarray(sm.point(name)[1]) @ u.reshape(-1, 6)[np.asarray(sm.point(name)[0]), :3]
+        for name in ("jib_tip", "cab")
+    }
     reduced = {name: structure.node_displacement(name, eta) for name in ("jib_tip", "cab")}
     # with static-correction vectors for gravity and every track station the reduced
     # static response is exact (issue 3); what remains is the rope's tiny lateral
     # force from the jib's rotation under load (< 1e-6 of the weight)
     for name in full:
-        np.testing.assert_allclose(reduced[name], full[name], atol=1e-6 * np.abs(full[name]).max() + 1e-9)
+        np.testing.assert_allclose(
+            reduced[name], full[name], atol=1e-6 * np.abs(full[name]).max() + 1e-9
+        )
     assert abs(full["jib_tip"][2]) > 0.5  # a real deflection is being compared
 
 

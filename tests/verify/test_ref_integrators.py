@@ -82,10 +82,13 @@ def test_generalized_alpha_second_order_accuracy(rho):
         d1 = R.algorithmic_dissipation(amp(0.02, rho), 0.02)
         d2 = R.algorithmic_dissipation(amp(0.04, rho), 0.04)
         assert math.log2(d2.damping_ratio / d1.damping_ratio) == pytest.approx(3.0, abs=0.05)
-        assert math.log2(d2.period_elongation / d1.period_elongation) == pytest.approx(2.0, abs=0.05)
+        assert math.log2(d2.period_elongation / d1.period_elongation) == pytest.approx(
+            2.0, abs=0.05
+        )
         # per-step amplitude ratio consistent with xi_bar
-        assert d1.amplitude_ratio == pytest.approx(math.exp(-d1.damping_ratio * 0.02 / (1 + d1.period_elongation)),
-                                                   rel=1e-14)
+        assert d1.amplitude_ratio == pytest.approx(
+            math.exp(-d1.damping_ratio * 0.02 / (1 + d1.period_elongation)), rel=1e-14
+        )
     a = R.arnold_bruls_amplitude_ratio(np.array([0.02, 1e6]), rho)
     assert a[0] < 1.0
     assert a[1] == pytest.approx(rho, abs=2.5e-4) or math.isnan(a[1])
@@ -97,15 +100,17 @@ def _ab_step_loop(omega, h, n, q0, v0, rho):
     af = rho / (rho + 1)
     gm = 0.5 + af - am
     b = 0.25 * (gm + 0.5) ** 2
-    q, v, qdd = q0, v0, -omega**2 * q0
+    q, v, qdd = q0, v0, -(omega**2) * q0
     a = qdd
     out = [q]
     for _ in range(n):
         # q1 = q + h v + h^2 (1/2 - b) a + h^2 b a1 ; a1 = ((1-af) qdd1 + af qdd - am a)/(1-am),
         # qdd1 = -omega^2 q1  => linear in q1
         c = h * h * b / (1 - am)
-        q1 = (q + h * v + h * h * (0.5 - b) * a + c * (af * qdd - am * a)) / (1 + c * (1 - af) * omega**2)
-        qdd1 = -omega**2 * q1
+        q1 = (q + h * v + h * h * (0.5 - b) * a + c * (af * qdd - am * a)) / (
+            1 + c * (1 - af) * omega**2
+        )
+        qdd1 = -(omega**2) * q1
         a1 = ((1 - af) * qdd1 + af * qdd - am * a) / (1 - am)
         v = v + h * ((1 - gm) * a + gm * a1)
         q, qdd, a = q1, qdd1, a1

@@ -9,7 +9,10 @@ from scipy.special import ellipk
 from cranedyn.verify import references as R
 
 G = 9.81
-zero = lambda t: 0.0
+
+
+def zero(t):
+    return 0.0
 
 
 def const(c):
@@ -25,7 +28,9 @@ def test_constant_length_finite_amplitude_period(theta0):
     """
     L = 20.0
     T = 4.0 * math.sqrt(L / G) * ellipk(math.sin(theta0 / 2) ** 2)
-    s = R.variable_length_pendulum(np.array([0.0, T / 4, T / 2, T]), const(L), zero, zero, zero, theta0, 0.0)
+    s = R.variable_length_pendulum(
+        np.array([0.0, T / 4, T / 2, T]), const(L), zero, zero, zero, theta0, 0.0
+    )
     assert s.theta[3] == pytest.approx(theta0, abs=1e-9)
     assert s.theta_dot[3] == pytest.approx(0.0, abs=1e-9)
     assert s.theta[1] == pytest.approx(0.0, abs=1e-9)
@@ -33,7 +38,9 @@ def test_constant_length_finite_amplitude_period(theta0):
     assert s.tension_per_mass[1] == pytest.approx(G * (3 - 2 * math.cos(theta0)), rel=1e-9)
     assert s.tension_per_mass[0] == pytest.approx(G * math.cos(theta0), abs=1e-9)
     # a 0.1 % error in the period would be detected
-    s2 = R.variable_length_pendulum(np.array([0.0, 1.001 * T]), const(L), zero, zero, zero, theta0, 0.0)
+    s2 = R.variable_length_pendulum(
+        np.array([0.0, 1.001 * T]), const(L), zero, zero, zero, theta0, 0.0
+    )
     assert abs(s2.theta_dot[1]) > 1e-6
 
 
@@ -47,7 +54,9 @@ def test_constant_pivot_acceleration_is_tilted_gravity():
     ge = math.hypot(G, a)
     th_e = -math.atan2(a, G)
     T = 4.0 * math.sqrt(L / ge) * ellipk(math.sin(A / 2) ** 2)
-    s = R.variable_length_pendulum(np.array([0.0, T / 2, T]), const(L), zero, zero, const(a), th_e + A, 0.0)
+    s = R.variable_length_pendulum(
+        np.array([0.0, T / 2, T]), const(L), zero, zero, const(a), th_e + A, 0.0
+    )
     assert s.theta[2] == pytest.approx(th_e + A, abs=1e-9)
     assert s.theta[1] == pytest.approx(th_e - A, abs=1e-9)
     assert s.tension_per_mass[0] == pytest.approx(ge * math.cos(A), rel=1e-10)
@@ -67,13 +76,26 @@ def test_tension_and_equation_vs_differentiated_trajectory():
     """
     L0, dL, W = 30.0, 5.0, 0.3
     Ap, Wp = 1.5, 0.5
-    Lf = lambda t: L0 + dL * math.sin(W * t)
-    Ldf = lambda t: dL * W * math.cos(W * t)
-    Lddf = lambda t: -dL * W**2 * math.sin(W * t)
-    xp = lambda t: Ap * math.sin(Wp * t)
-    xpdd = lambda t: -Ap * Wp**2 * math.sin(Wp * t)
+
+    def Lf(t):
+        return L0 + dL * math.sin(W * t)
+
+    def Ldf(t):
+        return dL * W * math.cos(W * t)
+
+    def Lddf(t):
+        return -dL * W**2 * math.sin(W * t)
+
+    def xp(t):
+        return Ap * math.sin(Wp * t)
+
+    def xpdd(t):
+        return -Ap * Wp**2 * math.sin(Wp * t)
+
     h = 1e-2
-    c = np.array([1 / 90, -3 / 20, 3 / 2, -49 / 18, 3 / 2, -3 / 20, 1 / 90])  # 2nd derivative, O(h^6)
+    c = np.array(
+        [1 / 90, -3 / 20, 3 / 2, -49 / 18, 3 / 2, -3 / 20, 1 / 90]
+    )  # 2nd derivative, O(h^6)
     for tc in [3.0, 11.0, 17.5]:
         t = np.concatenate([[0.0], tc + h * np.arange(-3, 4)])
         s = R.variable_length_pendulum(t, Lf, Ldf, Lddf, xpdd, 0.3, -0.05)
@@ -124,7 +146,9 @@ def test_adiabatic_invariant_slow_hoisting():
     assert amp_end / 0.01 == pytest.approx((L1 / L0) ** -0.75, rel=1e-2)
     # fast ramp (20 s): invariant visibly violated
     t = np.linspace(0.0, 20.0, 2001)
-    s = R.variable_length_pendulum(t, lambda t: L0 + 100 * v * t, const(100 * v), zero, zero, 0.01, 0.0)
+    s = R.variable_length_pendulum(
+        t, lambda t: L0 + 100 * v * t, const(100 * v), zero, zero, 0.01, 0.0
+    )
     E = 0.5 * s.L**2 * s.theta_dot**2 + G * s.L * (1 - np.cos(s.theta))
     J = E / np.sqrt(G / s.L)
     assert abs(J[-1] / J[0] - 1) > 2e-2

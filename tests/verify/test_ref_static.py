@@ -33,8 +33,14 @@ def test_rope_elongation_closed_form_vs_ode():
     """
     L, rhoA, m, EA = L_EX, RHOA_EX, M_EX, EA_EX
     N_top = G * (m + rhoA * L)
-    sol = solve_ivp(lambda p, y: [-rhoA * G, 1.0 + y[0] / EA], (0.0, L), [N_top, 0.0],
-                    method="DOP853", rtol=1e-13, atol=1e-12)
+    sol = solve_ivp(
+        lambda p, y: [-rhoA * G, 1.0 + y[0] / EA],
+        (0.0, L),
+        [N_top, 0.0],
+        method="DOP853",
+        rtol=1e-13,
+        atol=1e-12,
+    )
     N_bot, z_bot = sol.y[:, -1]
     assert N_bot == pytest.approx(m * G, rel=1e-12)
     d = R.hanging_rope_elongation(L, rhoA, m, EA)
@@ -46,12 +52,21 @@ def test_rope_elongation_closed_form_vs_ode():
 
 def test_rope_elongation_limits_and_quadrature():
     # massless rope: Hooke's law for a bar, m g L / EA
-    assert R.hanging_rope_elongation(10.0, 0.0, 100.0, 1e6) == pytest.approx(100 * G * 10 / 1e6, rel=1e-15)
+    assert R.hanging_rope_elongation(10.0, 0.0, 100.0, 1e6) == pytest.approx(
+        100 * G * 10 / 1e6, rel=1e-15
+    )
     # no tip mass: textbook rhoA g L^2 / (2 EA)
-    assert R.hanging_rope_elongation(10.0, 2.0, 0.0, 1e6) == pytest.approx(2 * G * 100 / 2e6, rel=1e-15)
+    assert R.hanging_rope_elongation(10.0, 2.0, 0.0, 1e6) == pytest.approx(
+        2 * G * 100 / 2e6, rel=1e-15
+    )
     # quadrature of the tension law
-    q, _ = quad(lambda p: float(R.hanging_rope_tension(p, L_EX, RHOA_EX, M_EX)) / EA_EX, 0.0, L_EX,
-                epsabs=0, epsrel=1e-13)
+    q, _ = quad(
+        lambda p: float(R.hanging_rope_tension(p, L_EX, RHOA_EX, M_EX)) / EA_EX,
+        0.0,
+        L_EX,
+        epsabs=0,
+        epsrel=1e-13,
+    )
     assert q == pytest.approx(R.hanging_rope_elongation(L_EX, RHOA_EX, M_EX, EA_EX), rel=1e-12)
     N = R.hanging_rope_tension(np.array([0.0, L_EX]), L_EX, RHOA_EX, M_EX)
     assert N[0] == pytest.approx(G * (M_EX + RHOA_EX * L_EX), rel=1e-15)
@@ -81,8 +96,12 @@ def test_elastica_published_values():
 
     Tabulated to 5 decimals => tolerance 5e-6 (half a unit of the last digit).
     """
-    table = {1.0: (0.05643, 0.30172), 2.0: (0.16064, 0.49346),
-             5.0: (0.38763, 0.71379), 10.0: (0.55500, 0.81061)}
+    table = {
+        1.0: (0.05643, 0.30172),
+        2.0: (0.16064, 0.49346),
+        5.0: (0.38763, 0.71379),
+        10.0: (0.55500, 0.81061),
+    }
     for a2, (dx, dz) in table.items():
         got = R.elastica_cantilever_tip(a2, 1.0, 1.0)
         assert got[0] == pytest.approx(dx, abs=5e-6)
@@ -99,7 +118,9 @@ def test_elastica_small_load_limit():
         dz_lin = P * L**3 / (3 * EI)
         for method in ("elliptic", "shooting"):
             dx, dz = R.elastica_cantilever_tip(P, L, EI, method=method)
-            assert dz / dz_lin - 1.0 == pytest.approx(-12.0 / 105.0 * a2**2, abs=0.03 * a2**4 + 1e-9)
+            assert dz / dz_lin - 1.0 == pytest.approx(
+                -12.0 / 105.0 * a2**2, abs=0.03 * a2**4 + 1e-9
+            )
             assert dx == pytest.approx(a2**2 * L / 15.0, rel=1e-3)
     # series branch vs closed form where both are accurate (switch at a2 = 0.02)
     for a2 in [0.02, 0.03, 0.05]:
@@ -109,7 +130,9 @@ def test_elastica_small_load_limit():
         assert dx == pytest.approx(dxs, abs=1e-13)
         assert dz == pytest.approx(dzs, abs=1e-13)
     # sign convention: negative load mirrors
-    assert R.elastica_cantilever_tip(-1.0, 1.0, 1.0)[1] == pytest.approx(-0.30172077379981, abs=1e-12)
+    assert R.elastica_cantilever_tip(-1.0, 1.0, 1.0)[1] == pytest.approx(
+        -0.30172077379981, abs=1e-12
+    )
 
 
 def test_elastica_tip_moment():
@@ -130,4 +153,6 @@ def test_elastica_tip_moment():
     dx, dz = R.elastica_cantilever_tip_moment(M, L, EI)
     assert dx == pytest.approx(L, rel=1e-14) and dz == pytest.approx(2 * L / math.pi, rel=1e-14)
     M = 1e-7
-    assert R.elastica_cantilever_tip_moment(M, L, EI)[1] == pytest.approx(M * L**2 / (2 * EI), rel=1e-12)
+    assert R.elastica_cantilever_tip_moment(M, L, EI)[1] == pytest.approx(
+        M * L**2 / (2 * EI), rel=1e-12
+    )

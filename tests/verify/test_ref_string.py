@@ -148,6 +148,6 @@ def test_example_rope_pendulum_periods():
     assert T_rigid == pytest.approx(15.538926, abs=1e-6)
     assert T_in == pytest.approx(15.478864, abs=1e-6)
     assert T_ext == pytest.approx(15.494212, abs=1e-6)
-    assert T_1 == pytest.approx(15.492232, abs=1e-6)
+    assert pytest.approx(15.492232, abs=1e-6) == T_1
     mu = RHOA_EX * L_EX / M_EX
     assert abs(T_1 / T_ext - 1) < mu**2  # mu^2 = 2.3e-3; actual 1.3e-4

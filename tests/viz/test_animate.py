@@ -20,8 +20,17 @@ def _frames(monkeypatch, folder, tmp_path, max_frames=4):
     seen = []
 
     def record(fig, fname, **kw):  # stands in for savefig: capture, draw nothing
-        seen.append([(np.asarray(ln.get_xdata(), float), np.asarray(ln.get_ydata(), float),
-                      ln.get_marker(), ln.get_linestyle()) for ln in fig.axes[0].lines])
+        seen.append(
+            [
+                (
+                    np.asarray(ln.get_xdata(), float),
+                    np.asarray(ln.get_ydata(), float),
+                    ln.get_marker(),
+                    ln.get_linestyle(),
+                )
+                for ln in fig.axes[0].lines
+            ]
+        )
 
     monkeypatch.setattr(A, "have_pillow", lambda: False)
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", record)
@@ -32,8 +41,13 @@ def _frames(monkeypatch, folder, tmp_path, max_frames=4):
 
 def _has(lines, x, y, marker, solid):
     for lx, ly, m, ls in lines:
-        if lx.shape == np.shape(x) and np.array_equal(lx, x) and np.array_equal(ly, y) and m == marker \
-                and ((ls == "-") if solid else (ls in ("None", "", " ", "none"))):
+        if (
+            lx.shape == np.shape(x)
+            and np.array_equal(lx, x)
+            and np.array_equal(ly, y)
+            and m == marker
+            and ((ls == "-") if solid else (ls in ("None", "", " ", "none")))
+        ):
             return True
     return False
 
@@ -48,9 +62,15 @@ def test_each_frame_draws_its_rope_trolley_and_hook(which, request, monkeypatch,
     for k in (0, len(idx) - 1):
         i, lines = idx[k], seen[k]
         rope = r.rope(i)
-        assert _has(lines, rope[:, 0], rope[:, 2], "None", solid=True), f"frame {k}: rope of t = {r.time[i]}"
-        assert _has(lines, rope[[0], 0], rope[[0], 2], "v", solid=False), f"frame {k}: trolley marker"
-        assert _has(lines, rope[[-1], 0], rope[[-1], 2], "s", solid=False), f"frame {k}: hook marker"
+        assert _has(lines, rope[:, 0], rope[:, 2], "None", solid=True), (
+            f"frame {k}: rope of t = {r.time[i]}"
+        )
+        assert _has(lines, rope[[0], 0], rope[[0], 2], "v", solid=False), (
+            f"frame {k}: trolley marker"
+        )
+        assert _has(lines, rope[[-1], 0], rope[[-1], 2], "s", solid=False), (
+            f"frame {k}: hook marker"
+        )
         # no triangle marker drawn on the rope's interior nodes
         assert all(len(lx) <= 1 for lx, _, m, _ in lines if m == "v")
     # and the first frame's rope is no longer on the axes in the last frame

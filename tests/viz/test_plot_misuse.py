@@ -8,8 +8,9 @@ import pytest
 
 
 def cranedyn(*args):
-    return subprocess.run([sys.executable, "-m", "cranedyn.cli", *args], capture_output=True,
-                          text=True, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "cranedyn.cli", *args], capture_output=True, text=True, timeout=600
+    )
 
 
 def _copy(src, dst):
@@ -45,8 +46,23 @@ def test_not_a_run_folder(tmp_path, make):
     if make == "empty":
         folder.mkdir()
     else:
-        d = subprocess.run([sys.executable, "-m", "cranedyn.cli", "demo", "--out", str(folder),
-                            "--t-end", "0.2", "--dt", "0.1", "--elements", "1"], capture_output=True)
+        d = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "cranedyn.cli",
+                "demo",
+                "--out",
+                str(folder),
+                "--t-end",
+                "0.2",
+                "--dt",
+                "0.1",
+                "--elements",
+                "1",
+            ],
+            capture_output=True,
+        )
         assert d.returncode == 0
     for cmd in (["plot", str(folder)], ["export", str(folder), "--vtk"]):
         r = cranedyn(*cmd)

@@ -56,7 +56,9 @@ def test_structure_vtu(flex_dir, flex_vtk):
         for name, series in (("jib_tip", "jib_tip_dz"), ("cab", "cab_dx")):
             nodes, w = st.model.point(name)
             d = np.asarray(w) @ m.point_data["displacement"][list(nodes)]
-            assert d["xyz".index(series[-1])] == pytest.approx(r.series(series)[i], rel=1e-9, abs=1e-12)
+            assert d["xyz".index(series[-1])] == pytest.approx(
+                r.series(series)[i], rel=1e-9, abs=1e-12
+            )
 
 
 def test_reference_state(flex_dir):
@@ -78,11 +80,15 @@ def test_rope_vtu(flex_dir, flex_vtk):
         assert m.points.shape == (ne + 1, 3)
         np.testing.assert_allclose(m.points, rp[i, : ne + 1])
         assert [c.type for c in m.cells] == ["line"]
-        np.testing.assert_array_equal(m.cells[0].data, np.column_stack([np.arange(ne), np.arange(1, ne + 1)]))
+        np.testing.assert_array_equal(
+            m.cells[0].data, np.column_stack([np.arange(ne), np.arange(1, ne + 1)])
+        )
         assert m.point_data["displacement"].shape == (ne + 1, 3)
         assert m.point_data["velocity"].shape == (ne + 1, 3)
         # no remeshing in this short run: displacement from the first output, node by node
-        np.testing.assert_allclose(m.point_data["displacement"], rp[i, : ne + 1] - rp[0, : ne + 1], atol=1e-12)
+        np.testing.assert_allclose(
+            m.point_data["displacement"], rp[i, : ne + 1] - rp[0, : ne + 1], atol=1e-12
+        )
         assert np.isfinite(m.point_data["velocity"]).all()
 
 

@@ -39,7 +39,9 @@ def _scatter(fe, out):
 def gather(x: np.ndarray, n_elements: int) -> np.ndarray:
     """Global vector (6 n_nodes,) -> element nodal vectors (ne, 4, 3)."""
     if x.size % 6 or x.size < 6 * (n_elements + 1):
-        raise ValueError(f"vector of size {x.size}: needs 6 (n_elements + 1) = {6 * (n_elements + 1)}")
+        raise ValueError(
+            f"vector of size {x.size}: needs 6 (n_elements + 1) = {6 * (n_elements + 1)}"
+        )
     out = np.empty((n_elements, 4, 3))
     _gather(np.ascontiguousarray(x, dtype=float), out)
     return out

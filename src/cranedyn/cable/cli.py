@@ -9,7 +9,6 @@ import sys
 
 from .. import __version__
 
-
 # Not `results`, the default of `cranedyn run`: the demo must never replace a run.
 DEFAULT_OUT = "demo-results"
 DEMO_CASE = "rope-pendulum"  # the "case" key of the demo's own summary.json
@@ -37,9 +36,11 @@ def check_out(folder) -> str | None:
         return None
     held = [n for n in ("results.nc", "summary.json") if (out / n).exists()]
     if held:
-        return (f"--out = {str(folder)!r} already holds {' and '.join(held)} of a `cranedyn run` "
-                f"(or of something other than this demo), which the demo would overwrite; "
-                f"give another --out (default: {DEFAULT_OUT})")
+        return (
+            f"--out = {str(folder)!r} already holds {' and '.join(held)} of a `cranedyn run` "
+            f"(or of something other than this demo), which the demo would overwrite; "
+            f"give another --out (default: {DEFAULT_OUT})"
+        )
     return None
 
 
@@ -55,14 +56,18 @@ def add_parser(sub) -> None:
         "example: cranedyn demo --out demo --elements 20",
         formatter_class=lambda prog: __import__("argparse").RawDescriptionHelpFormatter(prog),
     )
-    p.add_argument("--out", default=DEFAULT_OUT,
-                   help=f"output folder (default: {DEFAULT_OUT}); a `cranedyn run` results folder "
-                   "is refused, never overwritten")
+    p.add_argument(
+        "--out",
+        default=DEFAULT_OUT,
+        help=f"output folder (default: {DEFAULT_OUT}); a `cranedyn run` results folder "
+        "is refused, never overwritten",
+    )
     p.add_argument("--elements", type=int, default=10, help="rope elements (default 10)")
     p.add_argument("--t-end", type=float, default=35.0, help="simulated time [s] (default 35)")
     p.add_argument("--dt", type=float, default=0.02, help="time step [s] (default 0.02)")
-    p.add_argument("--amplitude", type=float, default=0.02,
-                   help="initial swing angle [rad] (default 0.02)")
+    p.add_argument(
+        "--amplitude", type=float, default=0.02, help="initial swing angle [rad] (default 0.02)"
+    )
     p.set_defaults(func=_run)
 
 
@@ -105,22 +110,32 @@ def _run(args) -> int:
     # even if writing results.nc fails half-way
     try:
         (out / "summary.json").write_text(json.dumps(summary, indent=2))
-        nc = write_cable_netcdf(demo.result, out / "results.nc",
-                                attrs={"case": DEMO_CASE, "cranedyn_version": __version__})
+        nc = write_cable_netcdf(
+            demo.result,
+            out / "results.nc",
+            attrs={"case": DEMO_CASE, "cranedyn_version": __version__},
+        )
     except OSError as e:
-        print(f"cranedyn demo: error: --out = {str(args.out)!r}: cannot write the results "
-              f"({e.strerror or e})", file=sys.stderr)
+        print(
+            f"cranedyn demo: error: --out = {str(args.out)!r}: cannot write the results "
+            f"({e.strerror or e})",
+            file=sys.stderr,
+        )
         return 2
     print("cranedyn rope pendulum: 60 m rope (r = 10 mm, E = 50 GPa), hook 30.44 kN")
     if measured:
         print(f"  period        {demo.period:.5f} s")
     else:
-        print(f"  period        not measured: --t-end = {args.t_end:g} s holds fewer than two "
-              f"upward zero crossings (give --t-end > {1.3 * demo.period_reference:.0f} s)")
+        print(
+            f"  period        not measured: --t-end = {args.t_end:g} s holds fewer than two "
+            f"upward zero crossings (give --t-end > {1.3 * demo.period_reference:.0f} s)"
+        )
     print(f"  reference     {demo.period_reference:.5f} s  (heavy extensible string)")
     if measured:
         print(f"  error         {100 * err:+.4f} %")
-    print(f"  steps         {demo.result.stats.steps}  "
-          f"(Newton iterations {demo.result.stats.newton_iterations}), wall {demo.wall_time:.2f} s")
+    print(
+        f"  steps         {demo.result.stats.steps}  "
+        f"(Newton iterations {demo.result.stats.newton_iterations}), wall {demo.wall_time:.2f} s"
+    )
     print(f"  results       {nc}  and  {out / 'summary.json'}")
     return 0

@@ -13,14 +13,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import G
 from ..integrate import generalized_alpha
 from ..verify.references import hanging_string_frequencies
 from .model import Cable, CableResult
 from .section import CableSection
 
 ROPE_LENGTH = 60.0  # [m]
-HOOK_MASS = 30440.0 / 9.81  # [kg]
-GRAVITY = 9.81  # [m/s^2]
+HOOK_MASS = 30440.0 / G  # [kg]
+GRAVITY = G  # [m/s^2]
 
 
 @dataclass(frozen=True)
@@ -32,8 +33,13 @@ class DemoResult:
     amplitude: float  # initial swing angle [rad]
 
 
-def rope_pendulum(n_elements: int = 10, t_end: float = 35.0, dt: float = 0.02,
-                  amplitude: float = 0.02, rho_inf: float = 0.9) -> DemoResult:
+def rope_pendulum(
+    n_elements: int = 10,
+    t_end: float = 35.0,
+    dt: float = 0.02,
+    amplitude: float = 0.02,
+    rho_inf: float = 0.9,
+) -> DemoResult:
     """Run the demo; lengths m, times s, angle rad."""
     if not (isinstance(n_elements, int) and 1 <= n_elements <= 1000):
         raise ValueError(f"elements = {n_elements!r}: must be an integer in [1, 1000]")
@@ -56,6 +62,7 @@ def rope_pendulum(n_elements: int = 10, t_end: float = 35.0, dt: float = 0.02,
     i = np.where((x[:-1] < 0) & (x[1:] >= 0))[0]
     crossings = res.t[i] - x[i] * (res.t[i + 1] - res.t[i]) / (x[i + 1] - x[i])
     period = float(np.mean(np.diff(crossings))) if crossings.size >= 2 else float("nan")
-    omega = hanging_string_frequencies(ROPE_LENGTH, rope.rhoA, HOOK_MASS, g=GRAVITY,
-                                       EA=rope.EA, n=1)[0]
+    omega = hanging_string_frequencies(
+        ROPE_LENGTH, rope.rhoA, HOOK_MASS, g=GRAVITY, EA=rope.EA, n=1
+    )[0]
     return DemoResult(res, period, float(2 * np.pi / omega), wall, amplitude)

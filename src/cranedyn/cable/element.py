@@ -45,9 +45,9 @@ with tangents (P = (I - u u^T)/|a|, C_j = convective coefficient of q_j):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
 from functools import lru_cache
 from math import sqrt
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -151,10 +151,7 @@ def _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, upper_only):
             for i in range(3):
                 for jj in range(3):
                     K[el, 3 * k + i, 3 * j + jj] += (
-                        caa * Haa[i, jj]
-                        + cab * Hab[i, jj]
-                        + cba * Hab[jj, i]
-                        + cbb * Hbb[i, jj]
+                        caa * Haa[i, jj] + cab * Hab[i, jj] + cba * Hab[jj, i] + cbb * Hbb[i, jj]
                     )
 
 
@@ -180,7 +177,9 @@ def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, slack, Q, K, U):
             W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = energy_partials(
                 c, d, e, EA[el], EI[el], m, slack
             )
-            _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb)
+            _point_derivatives(
+                a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb
+            )
             w = wl[el, g]
             U[el] += w * W
             _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, False)
@@ -235,11 +234,15 @@ def _damping_kernel(qe, qde, Na, Cv, wl, D, slack, Q, K, C):
                     for i in range(3):
                         for jj in range(3):
                             C[el, 3 * k + i, 3 * j + jj] += w * nak * naj * u[i] * u[jj]
-                            K[el, 3 * k + i, 3 * j + jj] += w * (
-                                nak * naj * u[i] * Pad[jj]
-                                + nak * cvj * u[i] * u[jj]
-                                + epsd * nak * naj * P[i, jj]
-                            ) + wg * nak * naj * u[i] * u[jj]
+                            K[el, 3 * k + i, 3 * j + jj] += (
+                                w
+                                * (
+                                    nak * naj * u[i] * Pad[jj]
+                                    + nak * cvj * u[i] * u[jj]
+                                    + epsd * nak * naj * P[i, jj]
+                                )
+                                + wg * nak * naj * u[i] * u[jj]
+                            )
 
 
 @njit(cache=True, inline="always")
@@ -334,7 +337,7 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q, K):
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
             w = wl[el, g]
             if axial_only:
-                W, Wc, Wcc = _axial_partials(c, EA, slack)
+                _W, Wc, Wcc = _axial_partials(c, EA, slack)
                 for i in range(3):
                     ga[i] = 2.0 * Wc * a[i]
                     for j in range(3):
@@ -350,8 +353,10 @@ def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q, K):
                             for jj in range(3):
                                 K[el, 3 * k + i, 3 * j + jj] += caa * Haa[i, jj]
                 continue
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _bending_partials(c, d, e, EI, m)
-            _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, 0.0, 0.0, Wee, ga, gb, Haa, Hab, Hbb)
+            _W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _bending_partials(c, d, e, EI, m)
+            _point_derivatives(
+                a, b, Wc, Wd, We, Wcc, Wcd, Wce, 0.0, 0.0, Wee, ga, gb, Haa, Hab, Hbb
+            )
             _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, True)
 
 
@@ -383,7 +388,7 @@ def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, slack, Q):
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
             w = wl[el, g]
             if axial_only:
-                W, Wc, Wcc = _axial_partials(c, EA, slack)
+                _W, Wc, _Wcc = _axial_partials(c, EA, slack)
                 for i in range(3):
                     ga[i] = 2.0 * Wc * a[i]
                 for k in range(4):
@@ -391,7 +396,7 @@ def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, slack, Q):
                     for i in range(3):
                         Q[el, k, i] += w * (nak * ga[i])
                 continue
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _bending_partials(c, d, e, EI, m)
+            _W, Wc, Wd, We, _Wcc, _Wcd, _Wce, _Wee = _bending_partials(c, d, e, EI, m)
             for i in range(3):
                 ga[i] = 2.0 * Wc * a[i] + We * b[i]
                 gb[i] = 2.0 * Wd * b[i] + We * a[i]
@@ -417,8 +422,13 @@ def _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C):
             for j in range(4):
                 g1, g2 = G1[e, k, j], G2[e, k, j]
                 gd[k, j] = 2.0 * rhoA * (g1 * s1d + g2 * s2d)
-                gq[k, j] = rhoA * (H11[e, k, j] * s1d**2 + 2.0 * H12[e, k, j] * s1d * s2d
-                                   + H22[e, k, j] * s2d**2 + g1 * s1dd + g2 * s2dd)
+                gq[k, j] = rhoA * (
+                    H11[e, k, j] * s1d**2
+                    + 2.0 * H12[e, k, j] * s1d * s2d
+                    + H22[e, k, j] * s2d**2
+                    + g1 * s1dd
+                    + g2 * s2dd
+                )
         for k in range(4):
             for i in range(3):
                 acc_d = 0.0
@@ -439,8 +449,34 @@ _NO_BLOCKS = np.zeros((0, 12, 12))
 
 
 @njit(cache=True)
-def _chain_forces(q, v, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, slack, act, rhoA, sd, sdd,
-                  G1, G2, H11, H12, H22, fext, load_factor, F, K, C):
+def _chain_forces(
+    q,
+    v,
+    Na_a,
+    Nb_a,
+    wl_a,
+    Na_b,
+    Nb_b,
+    wl_b,
+    EA,
+    EI,
+    m,
+    slack,
+    act,
+    rhoA,
+    sd,
+    sdd,
+    G1,
+    G2,
+    H11,
+    H12,
+    H22,
+    fext,
+    load_factor,
+    F,
+    K,
+    C,
+):
     """``LengthTables.chain_forces`` in one compiled call: gather the element vectors
     of q, v (6 per node), the elastic forces of both Gauss rules (with the tangent K
     when K is not empty), the ALE inertia of the elements ``act`` (with C when not
@@ -499,9 +535,34 @@ class ChainForceData(NamedTuple):
 @njit(cache=True)
 def chain_forces_kernel(q, v, d, F, K, C):
     """``_chain_forces`` with its data in a ``ChainForceData`` d."""
-    _chain_forces(q, v, d.Na_a, d.Nb_a, d.wl_a, d.Na_b, d.Nb_b, d.wl_b, d.EA, d.EI, d.m, d.slack, d.act,
-                  d.rhoA, d.sd, d.sdd, d.G1, d.G2, d.H11, d.H12, d.H22, d.fext, d.load_factor,
-                  F, K, C)
+    _chain_forces(
+        q,
+        v,
+        d.Na_a,
+        d.Nb_a,
+        d.wl_a,
+        d.Na_b,
+        d.Nb_b,
+        d.wl_b,
+        d.EA,
+        d.EI,
+        d.m,
+        d.slack,
+        d.act,
+        d.rhoA,
+        d.sd,
+        d.sdd,
+        d.G1,
+        d.G2,
+        d.H11,
+        d.H12,
+        d.H22,
+        d.fext,
+        d.load_factor,
+        F,
+        K,
+        C,
+    )
 
 
 @njit(cache=True)
@@ -594,8 +655,9 @@ class PointRule:
 
 
 @njit(cache=True)
-def _element_tables(l, l3, ra, rb, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, mass4, mass12, load,
-                    G1, G2, H11, H12, H22):
+def _element_tables(
+    l, l3, ra, rb, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, mass4, mass12, load, G1, G2, H11, H12, H22
+):
     """``LengthTables._compute`` of one element of length l (l3 = l**3 from numpy) into
     its rows of the tables; ra, rb: (xi, xi^2, xi^3, w) of the axial and bending rules.
     The generated twins evaluate the same expressions, so the numbers are the same;
@@ -649,11 +711,13 @@ class LengthTables:
     (``_element_tables``: the same numbers without numpy's per-call overhead).
     """
 
-    def __init__(self, quadrature: "Quadrature"):
+    def __init__(self, quadrature: Quadrature):
         self.quadrature = quadrature
         self.l = None
         self.version = 0  # incremented whenever ``update`` changes a table
-        self._rules = tuple(PointRule(*gauss_rule(n)) for n in (quadrature.axial, quadrature.bending))
+        self._rules = tuple(
+            PointRule(*gauss_rule(n)) for n in (quadrature.axial, quadrature.bending)
+        )
 
     def _compute(self, l):
         out = {}
@@ -670,7 +734,7 @@ class LengthTables:
             out[name] = getattr(gen, "matrix_" + name)(l)
         return out
 
-    def update(self, l: np.ndarray) -> "LengthTables":
+    def update(self, l: np.ndarray) -> LengthTables:
         l = np.asarray(l, dtype=float)
         if self.l is None or self.l.shape != l.shape:
             for k, v in self._compute(l).items():
@@ -684,9 +748,26 @@ class LengthTables:
             i = int(changed[0])
             li = float(l[i])
             ra, rb = ((r.xi, r.xi2, r.xi3, r.w) for r in self._rules)
-            _element_tables(li, float(np.power(li, 3)), ra, rb, self.Na_a[i], self.Nb_a[i], self.wl_a[i],
-                            self.Na_b[i], self.Nb_b[i], self.wl_b[i], self.mass4[i], self.mass12[i],
-                            self.load[i], self.G1[i], self.G2[i], self.H11[i], self.H12[i], self.H22[i])
+            _element_tables(
+                li,
+                float(np.power(li, 3)),
+                ra,
+                rb,
+                self.Na_a[i],
+                self.Nb_a[i],
+                self.wl_a[i],
+                self.Na_b[i],
+                self.Nb_b[i],
+                self.wl_b[i],
+                self.mass4[i],
+                self.mass12[i],
+                self.load[i],
+                self.G1[i],
+                self.G2[i],
+                self.H11[i],
+                self.H12[i],
+                self.H22[i],
+            )
             self.l[i] = li
             self.version += 1
         elif changed.size:
@@ -703,8 +784,13 @@ class LengthTables:
         s1dd, s2dd = s1dd[:, None, None], s2dd[:, None, None]
         G1, G2 = self.G1[act], self.G2[act]
         Gd = 2.0 * rhoA * (G1 * s1d + G2 * s2d)
-        Gq = rhoA * (self.H11[act] * s1d**2 + 2.0 * self.H12[act] * s1d * s2d
-                     + self.H22[act] * s2d**2 + G1 * s1dd + G2 * s2dd)
+        Gq = rhoA * (
+            self.H11[act] * s1d**2
+            + 2.0 * self.H12[act] * s1d * s2d
+            + self.H22[act] * s2d**2
+            + G1 * s1dd
+            + G2 * s2dd
+        )
         return Gd, Gq
 
     def elastic(self, qe, EA, EI, curvature="paper", slack=0.0):
@@ -716,10 +802,22 @@ class LengthTables:
         ne = qe.shape[0]
         Q = np.zeros((ne, 4, 3))
         K = np.zeros((ne, 12, 12))
-        _elastic_kernel_2rules(qe, self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
-                               float(EA), float(EI), m, _slack(slack), Q, K)
+        _elastic_kernel_2rules(
+            qe,
+            self.Na_a,
+            self.Nb_a,
+            self.wl_a,
+            self.Na_b,
+            self.Nb_b,
+            self.wl_b,
+            float(EA),
+            float(EI),
+            m,
+            _slack(slack),
+            Q,
+            K,
+        )
         return Q, K
-
 
     def elastic_forces_only(self, qe, EA, EI, curvature="paper", slack=0.0):
         """Q (ne,4,3) of ``elastic`` without the tangent (a residual evaluation)."""
@@ -733,17 +831,37 @@ class LengthTables:
         _accumulate_rule_forces(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, slack, Q)
         return Q
 
-    def chain_data(self, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor,
-                   slack=0.0) -> ChainForceData:
+    def chain_data(
+        self, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor, slack=0.0
+    ) -> ChainForceData:
         """The ``ChainForceData`` of the current tables (act: int64 indices; sd, sdd, fext:
         float arrays)."""
         m = {"paper": 2.0, "exact": 3.0}.get(curvature)
         if m is None:
             raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
-        return ChainForceData(self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b,
-                              float(EA), float(EI), m, _slack(slack), act, float(rhoA), sd, sdd,
-                              self.G1, self.G2,
-                              self.H11, self.H12, self.H22, fext, float(load_factor))
+        return ChainForceData(
+            self.Na_a,
+            self.Nb_a,
+            self.wl_a,
+            self.Na_b,
+            self.Nb_b,
+            self.wl_b,
+            float(EA),
+            float(EI),
+            m,
+            _slack(slack),
+            act,
+            float(rhoA),
+            sd,
+            sdd,
+            self.G1,
+            self.G2,
+            self.H11,
+            self.H12,
+            self.H22,
+            fext,
+            float(load_factor),
+        )
 
     @staticmethod
     def chain_forces(q, v, data: ChainForceData, tangent=True):
@@ -765,9 +883,22 @@ class LengthTables:
         """Add the ALE inertia of the elements ``act`` to Q (and to K, C when given;
         C must be zero there): the values of ``ale`` applied as ``CableModel`` does."""
         empty = np.zeros((0, 12, 12))
-        _add_ale(np.asarray(act, np.int64), float(rhoA), np.asarray(sd, float), np.asarray(sdd, float),
-                 self.G1, self.G2, self.H11, self.H12, self.H22, qe, ve, Q,
-                 empty if K is None else K, empty if C is None else C)
+        _add_ale(
+            np.asarray(act, np.int64),
+            float(rhoA),
+            np.asarray(sd, float),
+            np.asarray(sdd, float),
+            self.G1,
+            self.G2,
+            self.H11,
+            self.H12,
+            self.H22,
+            qe,
+            ve,
+            Q,
+            empty if K is None else K,
+            empty if C is None else C,
+        )
 
     def kinetic_matrices(self):
         """(P11, P12, P22) (ne,4,4) of the current lengths: only the kinetic energy

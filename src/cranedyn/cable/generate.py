@@ -202,8 +202,13 @@ def _code(expr) -> str:
 # a precomputed value (``_powers_as_names``), so the arithmetic is the same operation
 # for operation; the powers xi**3, l**3 come from numpy (its pow is not the C
 # library's, and differs in the last bit), xi**2 and l**2 are products (numpy squares).
-_POWERS = [(r"\bxi\*\*3\b", "xi3[g]"), (r"\bxi\*\*2\b", "xi2[g]"), (r"\bxi\b", "xi[g]"),
-           (r"\bl\*\*3\b", "l3"), (r"\bl\*\*2\b", "l2")]
+_POWERS = [
+    (r"\bxi\*\*3\b", "xi3[g]"),
+    (r"\bxi\*\*2\b", "xi2[g]"),
+    (r"\bxi\b", "xi[g]"),
+    (r"\bl\*\*3\b", "l3"),
+    (r"\bl\*\*2\b", "l2"),
+]
 
 
 def _powers_as_names(code: str) -> str:
@@ -215,18 +220,24 @@ def _powers_as_names(code: str) -> str:
 
 
 def _emit_pointwise_compiled(name, exprs):
-    lines = ["@njit(cache=True)", f"def {name}_1(xi, xi2, xi3, l, l2, l3, out):",
-             f'    """``{name}`` of one element of length l at the points xi (ng,) into out (ng, 4);',
-             "    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them.\"\"\"",
-             "    for g in range(xi.shape[0]):"]
+    lines = [
+        "@njit(cache=True)",
+        f"def {name}_1(xi, xi2, xi3, l, l2, l3, out):",
+        f'    """``{name}`` of one element of length l at the points xi (ng,) into out (ng, 4);',
+        '    xi2, xi3, l2, l3: xi**2, xi**3, l**2, l**3 as numpy computes them."""',
+        "    for g in range(xi.shape[0]):",
+    ]
     for k, ex in enumerate(exprs):
         lines.append(f"        out[g, {k}] = {_powers_as_names(_code(sp.expand(ex)))}")
     return "\n".join(lines) + "\n\n\n"
 
 
 def _emit_array_compiled(name, entries, shape):
-    lines = ["@njit(cache=True)", f"def {name}_1(l, l2, l3, out):",
-             f'    """``{name}`` of one element of length l into out {shape}; l2, l3: l**2, l**3."""']
+    lines = [
+        "@njit(cache=True)",
+        f"def {name}_1(l, l2, l3, out):",
+        f'    """``{name}`` of one element of length l into out {shape}; l2, l3: l**2, l**3."""',
+    ]
     for idx, ex in entries:
         lines.append(f"    out[{idx}] = {_powers_as_names(_code(ex))}")
     return "\n".join(lines) + "\n\n\n"
@@ -277,28 +288,36 @@ def _emit_scalar_function(head, keys, parts):
 
 def _emit_energy(parts):
     keys = ["W", "W_c", "W_d", "W_e", "W_cc", "W_cd", "W_ce", "W_dd", "W_de", "W_ee"]
-    return _emit_scalar_function([
-        "@njit(cache=True, fastmath=False)",
-        "def energy_partials(c, d, e, EA, EI, m):",
-        '    """Strain energy density W(c, d, e) [J/m] and its partials, c = r\'.r\', d = r\'\'.r\'\', e = r\'.r\'\'.',
-        "",
-        "    W = EA/2 (sqrt(c) - 1)^2 + EI/2 (c d - e^2) c^(-m);  returns",
-        "    (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_dd, W_de, W_ee).",
-        '    """',
-    ], keys, parts)
+    return _emit_scalar_function(
+        [
+            "@njit(cache=True, fastmath=False)",
+            "def energy_partials(c, d, e, EA, EI, m):",
+            "    \"\"\"Strain energy density W(c, d, e) [J/m] and its partials, c = r'.r', d = r''.r'', e = r'.r''.",
+            "",
+            "    W = EA/2 (sqrt(c) - 1)^2 + EI/2 (c d - e^2) c^(-m);  returns",
+            "    (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_dd, W_de, W_ee).",
+            '    """',
+        ],
+        keys,
+        parts,
+    )
 
 
 def _emit_bending(name, m_value, parts):
-    return _emit_scalar_function([
-        "",
-        "",
-        "@njit(cache=True, fastmath=False)",
-        f"def bending_partials_{name}(c, d, e, EI):",
-        f'    """``energy_partials(c, d, e, 0, EI, {m_value})`` (the bending part at m = {m_value}) in',
-        "    ic = 1/c with integer powers: (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee);",
-        '    W_dd = W_de = 0."""',
-        "    ic = 1.0 / c",
-    ], BENDING_KEYS, parts)
+    return _emit_scalar_function(
+        [
+            "",
+            "",
+            "@njit(cache=True, fastmath=False)",
+            f"def bending_partials_{name}(c, d, e, EI):",
+            f'    """``energy_partials(c, d, e, 0, EI, {m_value})`` (the bending part at m = {m_value}) in',
+            "    ic = 1/c with integer powers: (W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee);",
+            '    W_dd = W_de = 0."""',
+            "    ic = 1.0 / c",
+        ],
+        BENDING_KEYS,
+        parts,
+    )
 
 
 def render() -> str:

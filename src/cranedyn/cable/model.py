@@ -11,29 +11,26 @@ s_i(t) [m] (unstretched arc length) is constant or a prescribed function of time
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
+from ..constants import GRAVITY_VECTOR
 from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Forces, Prescribed
-from . import _generated as gen
 from .assembly import ChainPattern, gather, scatter
 from .element import (
     LengthTables,
     Quadrature,
-    ale_coefficients,
     axial_forces,
     axial_strain,
     damping_forces,
-    elastic_forces,
-    mass_coefficients,
 )
 from .section import CableSection
 
@@ -42,7 +39,7 @@ _NO_LOAD = np.zeros(0)
 # A motion law: t [s] -> (value, rate, second rate), each array-like of the right shape.
 Motion = Callable[[float], tuple]
 
-GRAVITY = (0.0, 0.0, -9.81)
+GRAVITY = GRAVITY_VECTOR
 
 
 def constant_motion(value) -> Motion:
@@ -86,8 +83,11 @@ def _energy_sums(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm):
         for k in range(4):
             for j in range(4):
                 Gkj = G1[e, k, j] * s1d + G2[e, k, j] * s2d
-                Pkj = (P11[e, k, j] * s1d * s1d + (P12[e, k, j] + P12[e, j, k]) * s1d * s2d
-                       + P22[e, k, j] * s2d * s2d)
+                Pkj = (
+                    P11[e, k, j] * s1d * s1d
+                    + (P12[e, k, j] + P12[e, j, k]) * s1d * s2d
+                    + P22[e, k, j] * s2d * s2d
+                )
                 vq = 0.0
                 qq = 0.0
                 for i in range(3):
@@ -117,7 +117,7 @@ class ForcesAt:
     ``element_forces``.
     """
 
-    def __init__(self, model: "CableModel", t: float, load_factor: float = 1.0):
+    def __init__(self, model: CableModel, t: float, load_factor: float = 1.0):
         self.model, self.t, self.load_factor = model, t, load_factor
         _, sd, sdd, _ = model.material_state(t)
         self._tables = tab = model.length_tables(t)
@@ -126,9 +126,18 @@ class ForcesAt:
         if model.section.damping == 0:
             sec = model.section
             fext = model.external_forces(t) if load_factor != 0.0 else _NO_LOAD
-            self.data = tab.chain_data(sec.EA, sec.EI, model.curvature, model.moving_elements(t),
-                                       sec.rhoA, np.ascontiguousarray(sd), np.ascontiguousarray(sdd),
-                                       fext, load_factor, sec.slack)
+            self.data = tab.chain_data(
+                sec.EA,
+                sec.EI,
+                model.curvature,
+                model.moving_elements(t),
+                sec.rhoA,
+                np.ascontiguousarray(sd),
+                np.ascontiguousarray(sdd),
+                fext,
+                load_factor,
+                sec.slack,
+            )
 
     @property
     def valid(self) -> bool:
@@ -143,8 +152,12 @@ class ForcesAt:
 
 def _compiled_path_vectors(q, v, ndof: int) -> bool:
     """q, v are what the compiled force kernel takes: contiguous float vectors of ndof."""
-    return (q.dtype == v.dtype == np.float64 and q.flags.c_contiguous and v.flags.c_contiguous
-            and q.size == v.size == ndof)
+    return (
+        q.dtype == v.dtype == np.float64
+        and q.flags.c_contiguous
+        and v.flags.c_contiguous
+        and q.size == v.size == ndof
+    )
 
 
 @njit(cache=True)
@@ -194,8 +207,15 @@ class Cable:
         result = model.simulate(model.state(q), t_end=10.0, dt=0.01)
     """
 
-    def __init__(self, positions, gradients, material, section: CableSection,
-                 curvature: str = "paper", quadrature: Quadrature = Quadrature()):
+    def __init__(
+        self,
+        positions,
+        gradients,
+        material,
+        section: CableSection,
+        curvature: str = "paper",
+        quadrature: Quadrature = Quadrature(),
+    ):
         self.positions = np.array(positions, dtype=float)
         self.gradients = np.array(gradients, dtype=float)
         nn = self.positions.shape[0]
@@ -228,7 +248,7 @@ class Cable:
         return self.positions.shape[0]
 
     @classmethod
-    def straight(cls, start, end, n_elements: int, section: CableSection, **kw) -> "Cable":
+    def straight(cls, start, end, n_elements: int, section: CableSection, **kw) -> Cable:
         """A stress-free straight cable from ``start`` to ``end`` [m] with n equal elements."""
         if not (isinstance(n_elements, int) and n_elements >= 1):
             raise ValueError(f"n_elements = {n_elements!r}: must be an integer >= 1")
@@ -247,7 +267,7 @@ class Cable:
             raise ValueError(f"node = {node}: must be in [-{self.n_nodes}, {self.n_nodes - 1}]")
         return n
 
-    def fix(self, node: int, position: bool = True, gradient: bool = False) -> "Cable":
+    def fix(self, node: int, position: bool = True, gradient: bool = False) -> Cable:
         """Hold the node's position and/or gradient at their initial values."""
         n = self._node(node)
         if position:
@@ -256,8 +276,9 @@ class Cable:
             self.prescribe(n, gradient=constant_motion(self.gradients[n]))
         return self
 
-    def prescribe(self, node: int, position: Motion | None = None,
-                  gradient: Motion | None = None) -> "Cable":
+    def prescribe(
+        self, node: int, position: Motion | None = None, gradient: Motion | None = None
+    ) -> Cable:
         """Prescribe the node's position [m] and/or gradient [-] as t -> (x, xd, xdd)."""
         n = self._node(node)
         for part, motion in (("position", position), ("gradient", gradient)):
@@ -268,35 +289,42 @@ class Cable:
             self.prescriptions.append(_Prescription(n, part, motion))
         return self
 
-    def add_point_mass(self, node: int, mass: float) -> "Cable":
+    def add_point_mass(self, node: int, mass: float) -> Cable:
         """A point mass [kg] on the node (translational inertia and weight)."""
         if not (np.isfinite(mass) and mass >= 0):
             raise ValueError(f"point mass = {mass!r}: must be >= 0 [kg]")
         self.point_masses[self._node(node)] += mass
         return self
 
-    def add_point_load(self, node: int, force) -> "Cable":
+    def add_point_load(self, node: int, force) -> Cable:
         """A dead load on the node: a (3,) force [N] or a function t -> (3,) force."""
-        f = force if callable(force) else (lambda t, F=np.array(force, float): F)
+        if callable(force):
+            f = force
+        else:
+            F = np.array(force, float)
+
+            def f(t: float) -> np.ndarray:
+                return F
+
         if np.shape(f(0.0)) != (3,):
             raise ValueError("point load must be a 3-vector [N]")
         self.point_loads.append((self._node(node), f))
         return self
 
-    def set_gravity(self, g: Sequence[float] = GRAVITY) -> "Cable":
+    def set_gravity(self, g: Sequence[float] = GRAVITY) -> Cable:
         """Uniform gravitational acceleration [m/s^2] on the cable and point masses."""
         self.gravity = np.array(g, dtype=float)
         return self
 
-    def set_material_motion(self, motion: Motion) -> "Cable":
+    def set_material_motion(self, motion: Motion) -> Cable:
         """Prescribe all nodes' material coordinates: t -> (s, sd, sdd), each (n_nodes,) [m]."""
-        s, sd, sdd = motion(0.0)
+        s, _sd, _sdd = motion(0.0)
         if np.shape(s) != (self.n_nodes,):
             raise ValueError(f"material motion must return arrays of shape ({self.n_nodes},)")
         self.material = motion
         return self
 
-    def build(self) -> "CableModel":
+    def build(self) -> CableModel:
         q0 = np.concatenate([self.positions, self.gradients], axis=1).ravel()
         return CableModel(
             q0=q0,
@@ -368,7 +396,9 @@ class CableModel:
         l, bad = _element_lengths(np.ascontiguousarray(s))
         if bad >= 0:
             bad = int(np.argmin(l))
-            raise ValueError(f"element {bad} has non-positive length {l[bad]:.3g} m at t = {t:.6g} s")
+            raise ValueError(
+                f"element {bad} has non-positive length {l[bad]:.3g} m at t = {t:.6g} s"
+            )
         out = (s, sd, sdd, l)
         cache[0], cache[1] = t, out
         return out
@@ -413,17 +443,18 @@ class CableModel:
         self.mass_blocks(t)
         return self._mass_cache[2]
 
-    def forces_at(self, t: float, load_factor: float = 1.0) -> "ForcesAt":
+    def forces_at(self, t: float, load_factor: float = 1.0) -> ForcesAt:
         """``element_forces`` at a fixed t (``ForcesAt``), with what depends on t alone
         looked up once: a time step evaluates it at every Newton iterate."""
         return ForcesAt(self, t, load_factor)
 
-    def element_forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0,
-                       tangent: bool = True):
+    def element_forces(
+        self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0, tangent: bool = True
+    ):
         """F (global vector) [N] with the element tangent blocks K, C (ne, 12, 12); C is
         None when it is zero. ``forces`` assembles the blocks into sparse matrices.
         tangent=False: F alone (K = C = None), the same numbers, for a residual check."""
-        s, sd, sdd, l = self.material_state(t)
+        _s, sd, sdd, l = self.material_state(t)
         ne = self.n_elements
         sec = self.section
         tab = self.length_tables(t)
@@ -440,8 +471,9 @@ class CableModel:
             C = np.zeros_like(K) if tangent else None
             tab.add_ale(act, sec.rhoA, sd, sdd, qe, ve, Q, K, C)
         if sec.damping > 0:
-            Qd, Kd, Cd = damping_forces(qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:],
-                                        slack=sec.slack)
+            Qd, Kd, Cd = damping_forces(
+                qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:], slack=sec.slack
+            )
             Q = Q + Qd
             if tangent:
                 K = K + Kd
@@ -521,7 +553,7 @@ class CableModel:
         consistent gravity load is linear in q; point loads are not included (their
         work is the user's to account for).
         """
-        s, sd, sdd, l = self.material_state(t)
+        _s, sd, _sdd, _l = self.material_state(t)
         ne = self.n_elements
         q = np.ascontiguousarray(q, dtype=float)
         v = np.ascontiguousarray(v, dtype=float)
@@ -530,11 +562,27 @@ class CableModel:
         # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
         act = self.moving_elements(t)
         P11, P12, P22 = tab.kinetic_matrices() if act.size else (_NO_TABLE,) * 3
-        T, Vg = _energy_sums(q, v, tab.mass4, tab.load, self.gravity, act, np.ascontiguousarray(sd),
-                             tab.G1, tab.G2, P11, P12, P22, self.point_masses)
+        T, Vg = _energy_sums(
+            q,
+            v,
+            tab.mass4,
+            tab.load,
+            self.gravity,
+            act,
+            np.ascontiguousarray(sd),
+            tab.G1,
+            tab.G2,
+            P11,
+            P12,
+            P22,
+            self.point_masses,
+        )
         U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, self.curvature, sec.slack)
-        return {"kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1], "gravity": -sec.rhoA * Vg[0] - Vg[1],
-                "strain": float(U.sum())}
+        return {
+            "kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1],
+            "gravity": -sec.rhoA * Vg[0] - Vg[1],
+            "strain": float(U.sum()),
+        }
 
     def total_mass(self, t: float = 0.0) -> float:
         """Cable mass between the first and last material coordinates plus point masses [kg]."""
@@ -542,19 +590,29 @@ class CableModel:
         return float(self.section.rhoA * (s[-1] - s[0]) + self.point_masses.sum())
 
     # ------------------------------------------------------------ conveniences
-    def state(self, q: np.ndarray | None = None, v: np.ndarray | None = None, t: float = 0.0) -> State:
+    def state(
+        self, q: np.ndarray | None = None, v: np.ndarray | None = None, t: float = 0.0
+    ) -> State:
         """A consistent integrator state (accelerations from the equations of motion)."""
         q = self.q0 if q is None else q
         v = np.zeros(self.ndof) if v is None else v
         return consistent_state(self, t, q, v)
 
-    def static_equilibrium(self, t: float = 0.0, load_steps: int = 1, q0=None,
-                           options: NewtonOptions = NewtonOptions()) -> np.ndarray:
+    def static_equilibrium(
+        self, t: float = 0.0, load_steps: int = 1, q0=None, options: NewtonOptions = NewtonOptions()
+    ) -> np.ndarray:
         """Equilibrium coordinates under the loads at t (Newton with load stepping)."""
         return solve_static(self, self.q0 if q0 is None else q0, t, load_steps, options)
 
-    def simulate(self, state: State, t_end: float, dt: float, scheme: AlphaScheme | None = None,
-                 output_every: int = 1, options: NewtonOptions = NewtonOptions()) -> "CableResult":
+    def simulate(
+        self,
+        state: State,
+        t_end: float,
+        dt: float,
+        scheme: AlphaScheme | None = None,
+        output_every: int = 1,
+        options: NewtonOptions = NewtonOptions(),
+    ) -> CableResult:
         """Integrate to t_end [s] with fixed step dt [s]; returns the stored outputs."""
         outs, _, stats = simulate(self, state, t_end, dt, scheme, options, output_every)
         return CableResult.from_states(self, outs, stats)
@@ -577,7 +635,7 @@ class CableResult:
     stats: StepStats
 
     @classmethod
-    def from_states(cls, model: CableModel, states, stats) -> "CableResult":
+    def from_states(cls, model: CableModel, states, stats) -> CableResult:
         t = np.array([st.t for st in states])
         return cls(
             model,

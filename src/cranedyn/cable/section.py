@@ -40,7 +40,9 @@ class CableSection:
         if not isinstance(self.tension_only, bool):
             raise ValueError(f"section.tension_only = {self.tension_only!r}: must be true or false")
         if not (math.isfinite(self.slack_strain) and 0.0 < self.slack_strain <= 1e-2):
-            raise ValueError(f"section.slack_strain = {self.slack_strain!r}: must be in (0, 1e-2] [-]")
+            raise ValueError(
+                f"section.slack_strain = {self.slack_strain!r}: must be in (0, 1e-2] [-]"
+            )
 
     @property
     def slack(self) -> float:
@@ -58,7 +60,7 @@ class CableSection:
         damping_time: float = 0.0,
         tension_only: bool = False,
         slack_strain: float = 1e-4,
-    ) -> "CableSection":
+    ) -> CableSection:
         """Solid circular section of radius [m], Young's modulus E [Pa], density rho [kg/m^3].
 
         bending_factor scales I = pi r^4 / 4 (a stranded wire rope bends far more easily
@@ -69,5 +71,11 @@ class CableSection:
             raise ValueError(f"radius = {radius!r}: must be > 0 [m]")
         A = math.pi * radius**2
         I = math.pi * radius**4 / 4.0 * bending_factor
-        return cls(EA=E * A, EI=E * I, rhoA=rho * A, damping=E * A * damping_time,
-                   tension_only=tension_only, slack_strain=slack_strain)
+        return cls(
+            EA=E * A,
+            EI=E * I,
+            rhoA=rho * A,
+            damping=E * A * damping_time,
+            tension_only=tension_only,
+            slack_strain=slack_strain,
+        )

@@ -6,8 +6,14 @@ See docs/control.md. ``import cranedyn.control`` registers the Gymnasium id
 ``cranedyn/TowerCrane-v0``.
 """
 
-from .controllers import (Controller, FunctionController, LQRSwayDamping, OpenLoop,
-                          PDSwayDamping, lqr_gain)
+from .controllers import (
+    Controller,
+    FunctionController,
+    LQRSwayDamping,
+    OpenLoop,
+    PDSwayDamping,
+    lqr_gain,
+)
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, SpeedDrive
 from .loop import ClosedLoop, LoopInfo, LoopResult, scenario_variant
 from .metrics import compare_summaries, summarize
@@ -15,12 +21,34 @@ from .rigid import RigidPlant, pendulum_frequency
 from .sensors import MEASUREMENTS, Measurements, Sensor, SensorSuite
 from .shapers import InputShaper, Smoother, shaper_impulses
 
-__all__ = ["Controller", "FunctionController", "LQRSwayDamping", "OpenLoop", "PDSwayDamping",
-           "lqr_gain", "DriveLimits", "SpeedDrive", "TROLLEY_LIMITS", "HOIST_LIMITS",
-           "ClosedLoop", "LoopInfo", "LoopResult", "scenario_variant", "summarize",
-           "compare_summaries", "RigidPlant", "pendulum_frequency", "MEASUREMENTS",
-           "Measurements", "Sensor", "SensorSuite", "InputShaper", "Smoother",
-           "shaper_impulses", "ENV_ID"]
+__all__ = [
+    "ENV_ID",
+    "HOIST_LIMITS",
+    "MEASUREMENTS",
+    "TROLLEY_LIMITS",
+    "ClosedLoop",
+    "Controller",
+    "DriveLimits",
+    "FunctionController",
+    "InputShaper",
+    "LQRSwayDamping",
+    "LoopInfo",
+    "LoopResult",
+    "Measurements",
+    "OpenLoop",
+    "PDSwayDamping",
+    "RigidPlant",
+    "Sensor",
+    "SensorSuite",
+    "Smoother",
+    "SpeedDrive",
+    "compare_summaries",
+    "lqr_gain",
+    "pendulum_frequency",
+    "scenario_variant",
+    "shaper_impulses",
+    "summarize",
+]
 
 ENV_ID = "cranedyn/TowerCrane-v0"
 

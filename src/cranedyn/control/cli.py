@@ -38,22 +38,43 @@ def add_parser(sub) -> None:
         "  cranedyn compare my-case.toml --period 0.05 --t-end 90",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("scenario", nargs="?", default="paper-straight",
-                   help="built-in scenario name or TOML file (default: paper-straight)")
-    p.add_argument("--out", default="compare-out", metavar="DIR",
-                   help="output folder (default: compare-out)")
-    p.add_argument("--controllers", default="open-loop,zv,zvd,smoother,pd,lqr",
-                   help="comma-separated baselines (default: open-loop,zv,zvd,smoother,pd,lqr)")
-    p.add_argument("--models", default="flexible,rigid",
-                   help="comma-separated plants: flexible, rigid (default: both)")
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        default="paper-straight",
+        help="built-in scenario name or TOML file (default: paper-straight)",
+    )
+    p.add_argument(
+        "--out", default="compare-out", metavar="DIR", help="output folder (default: compare-out)"
+    )
+    p.add_argument(
+        "--controllers",
+        default="open-loop,zv,zvd,smoother,pd,lqr",
+        help="comma-separated baselines (default: open-loop,zv,zvd,smoother,pd,lqr)",
+    )
+    p.add_argument(
+        "--models",
+        default="flexible,rigid",
+        help="comma-separated plants: flexible, rigid (default: both)",
+    )
     p.add_argument("--period", type=float, default=0.1, help="control period [s] (default: 0.1)")
-    p.add_argument("--t-end", default="auto",
-                   help="simulated time [s]; 'auto' (default): motion end + 3 sway periods, "
-                   "at least the scenario's t_end; 'scenario': the scenario's t_end")
-    p.add_argument("--rigid-structure", action="store_true",
-                   help="rigid straight track instead of the T8063 structure (faster)")
-    p.add_argument("--element-length", type=float, metavar="LS",
-                   help="rope element length Ls [m] (coarser = faster)")
+    p.add_argument(
+        "--t-end",
+        default="auto",
+        help="simulated time [s]; 'auto' (default): motion end + 3 sway periods, "
+        "at least the scenario's t_end; 'scenario': the scenario's t_end",
+    )
+    p.add_argument(
+        "--rigid-structure",
+        action="store_true",
+        help="rigid straight track instead of the T8063 structure (faster)",
+    )
+    p.add_argument(
+        "--element-length",
+        type=float,
+        metavar="LS",
+        help="rope element length Ls [m] (coarser = faster)",
+    )
     p.add_argument("--dt", type=float, help="integrator time step [s] (default: the scenario's)")
     p.add_argument("--no-plots", action="store_true", help="tables only")
     p.set_defaults(func=_compare)
@@ -99,17 +120,31 @@ def _compare(args) -> int:
         ov["solver.dt"] = args.dt
     try:
         make_output_folder(args.out)
-        results = compare(args.scenario, {n: BASELINES[n] for n in names}, args.out, models,
-                          args.period, ov, plots=not args.no_plots, t_end=t_end)
+        results = compare(
+            args.scenario,
+            {n: BASELINES[n] for n in names},
+            args.out,
+            models,
+            args.period,
+            ov,
+            plots=not args.no_plots,
+            t_end=t_end,
+        )
     except (ScenarioError, FileNotFoundError, ValueError) as err:
         return _fail(" ".join(str(err).split()) or repr(err))
     print((pathlib.Path(args.out) / "comparison.md").read_text(), end="")
     print(f"cranedyn compare: results in {args.out}")
-    failed = [f"{name} ({model}): {res.status} after t = {res.failure['t']:.4g} s"
-              for model, runs in results.items() for name, res in runs.items()
-              if res.failure is not None]
+    failed = [
+        f"{name} ({model}): {res.status} after t = {res.failure['t']:.4g} s"
+        for model, runs in results.items()
+        for name, res in runs.items()
+        if res.failure is not None
+    ]
     if failed:
-        print(f"cranedyn compare: {len(failed)} run(s) ended early, their results up to the "
-              "failure are written: " + "; ".join(failed), file=sys.stderr)
+        print(
+            f"cranedyn compare: {len(failed)} run(s) ended early, their results up to the "
+            "failure are written: " + "; ".join(failed),
+            file=sys.stderr,
+        )
         return 1
     return 0

@@ -22,8 +22,8 @@ import pathlib
 
 import numpy as np
 
-from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
 from ..io.crane_results import strict_json
+from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
 from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries
 from .shapers import InputShaper, Smoother
@@ -40,19 +40,41 @@ BASELINES = {
     "lqr": LQRSwayDamping,
 }
 
-TABLE_KEYS = ("tracking_rmse", "peak_sway_deg", "residual_sway_deg", "settling_time",
-              "final_position_error", "effort", "peak_tip_deflection", "peak_stress")
+TABLE_KEYS = (
+    "tracking_rmse",
+    "peak_sway_deg",
+    "residual_sway_deg",
+    "settling_time",
+    "final_position_error",
+    "effort",
+    "peak_tip_deflection",
+    "peak_stress",
+)
 
 # column titles of comparison.md, with the unit of each metric (docs/control.md, Metrics)
-TABLE_TITLES = {"tracking_rmse": "tracking RMSE [m]", "peak_sway_deg": "peak sway [deg]",
-                "residual_sway_deg": "residual sway [deg]", "settling_time": "settling time [s]",
-                "final_position_error": "final position error [m]", "effort": "effort [m/s]",
-                "peak_tip_deflection": "peak tip deflection [m]", "peak_stress": "peak stress [Pa]"}
+TABLE_TITLES = {
+    "tracking_rmse": "tracking RMSE [m]",
+    "peak_sway_deg": "peak sway [deg]",
+    "residual_sway_deg": "residual sway [deg]",
+    "settling_time": "settling time [s]",
+    "final_position_error": "final position error [m]",
+    "effort": "effort [m/s]",
+    "peak_tip_deflection": "peak tip deflection [m]",
+    "peak_stress": "peak stress [Pa]",
+}
 
 
-def compare(scenario, controllers=None, out_dir="compare-out", models=("flexible", "rigid"),
-            period: float = 0.1, overrides=None, plots: bool = True, t_end="auto",
-            **loop_kw) -> dict:
+def compare(
+    scenario,
+    controllers=None,
+    out_dir="compare-out",
+    models=("flexible", "rigid"),
+    period: float = 0.1,
+    overrides=None,
+    plots: bool = True,
+    t_end="auto",
+    **loop_kw,
+) -> dict:
     """Run each controller (name -> factory returning a fresh controller; default
     :data:`BASELINES`) on each model; returns {model: {name: LoopResult}} and writes the
     files listed in the module docstring. ``t_end``: simulated time [s]; 'auto': the
@@ -81,10 +103,15 @@ def compare(scenario, controllers=None, out_dir="compare-out", models=("flexible
     if "flexible" in results and "rigid" in results:
         for name in results["flexible"]:
             if name in results["rigid"]:
-                diffs[name] = compare_summaries(results["rigid"][name].summary,
-                                                results["flexible"][name].summary)
-    (out / "comparison.json").write_text(json.dumps(
-        strict_json({"runs": rows, "flexible_minus_rigid": diffs}), indent=2, allow_nan=False) + "\n")
+                diffs[name] = compare_summaries(
+                    results["rigid"][name].summary, results["flexible"][name].summary
+                )
+    (out / "comparison.json").write_text(
+        json.dumps(
+            strict_json({"runs": rows, "flexible_minus_rigid": diffs}), indent=2, allow_nan=False
+        )
+        + "\n"
+    )
     _write_tables(out, rows, diffs)
     if plots:
         _plots(out, results)
@@ -118,7 +145,7 @@ def _write_tables(out, rows, diffs):
             why = (r.get("notes") or {}).get(k)
             if not why:
                 return "n/a"
-            why = why[len("n/a: "):] if why.startswith("n/a: ") else why
+            why = why[len("n/a: ") :] if why.startswith("n/a: ") else why
             return "n/a " + ref(f"{TABLE_TITLES.get(k, k)}: {why}")
         return _fmt(v)
 
@@ -128,20 +155,34 @@ def _write_tables(out, rows, diffs):
             return st
         return f"{st} at t = {_fmt(r.get('t_failed', math.nan))} s " + ref(
             f"{r.get('controller', '')} ({r.get('plant', '')}): {r.get('message', '')}; "
-            "the metrics cover the run up to that instant")
+            "the metrics cover the run up to that instant"
+        )
 
     titles = ["controller", "plant"] + [TABLE_TITLES.get(k, k) for k in TABLE_KEYS] + ["status"]
     md = ["| " + " | ".join(titles) + " |", "|" + "---|" * len(titles)]
-    md += ["| " + " | ".join([str(r.get("controller", "")), str(r.get("plant", ""))]
-                             + [cell(r, k) for k in TABLE_KEYS] + [status(r)]) + " |"
-           for r in rows]
+    md += [
+        "| "
+        + " | ".join(
+            [str(r.get("controller", "")), str(r.get("plant", ""))]
+            + [cell(r, k) for k in TABLE_KEYS]
+            + [status(r)]
+        )
+        + " |"
+        for r in rows
+    ]
     if diffs:
         keys = [k for k in TABLE_KEYS if k in METRIC_KEYS]
-        md += ["", "Flexible minus rigid (n/a: the metric is n/a on either plant):", "",
-               "| controller | " + " | ".join(TABLE_TITLES.get(k, k) for k in keys) + " |",
-               "|" + "---|" * (len(keys) + 1)]
-        md += ["| " + name + " | " + " | ".join(_fmt(d.get(k, math.nan), "n/a") for k in keys)
-               + " |" for name, d in diffs.items()]
+        md += [
+            "",
+            "Flexible minus rigid (n/a: the metric is n/a on either plant):",
+            "",
+            "| controller | " + " | ".join(TABLE_TITLES.get(k, k) for k in keys) + " |",
+            "|" + "---|" * (len(keys) + 1),
+        ]
+        md += [
+            "| " + name + " | " + " | ".join(_fmt(d.get(k, math.nan), "n/a") for k in keys) + " |"
+            for name, d in diffs.items()
+        ]
     if notes:
         md += [""] + [f"[{i + 1}] {text}" for i, text in enumerate(notes)]
     (out / "comparison.md").write_text("\n".join(md) + "\n")
@@ -149,6 +190,7 @@ def _write_tables(out, rows, diffs):
 
 def _plots(out, results):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -160,8 +202,14 @@ def _plots(out, results):
         fig, ax = plt.subplots(figsize=(9, 4.5))
         for model, runs in results.items():
             for name, res in runs.items():
-                ax.plot(res["t"], key_fn(res), styles.get(model, ":"), color=colors[name],
-                        lw=1.2, label=f"{name} ({model})")
+                ax.plot(
+                    res["t"],
+                    key_fn(res),
+                    styles.get(model, ":"),
+                    color=colors[name],
+                    lw=1.2,
+                    label=f"{name} ({model})",
+                )
         ax.set_xlabel("t [s]")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
@@ -199,11 +247,15 @@ def _plots(out, results):
 def main(argv=None) -> int:
     """``python -m cranedyn.control.compare ...``: the same as ``cranedyn compare ...``."""
     import argparse as _ap
+
     from .cli import add_parser
+
     parser = _ap.ArgumentParser(prog="python -m cranedyn.control")
     sub = parser.add_subparsers(dest="command")
     add_parser(sub)
-    args = parser.parse_args(["compare", *(argv if argv is not None else __import__("sys").argv[1:])])
+    args = parser.parse_args(
+        ["compare", *(argv if argv is not None else __import__("sys").argv[1:])]
+    )
     return int(args.func(args) or 0)
 
 

@@ -18,9 +18,17 @@ import math
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
+from ..constants import G
 
-__all__ = ["Controller", "FunctionController", "OpenLoop", "LQRSwayDamping", "PDSwayDamping",
-           "lqr_gain", "as_controller"]
+__all__ = [
+    "Controller",
+    "FunctionController",
+    "LQRSwayDamping",
+    "OpenLoop",
+    "PDSwayDamping",
+    "as_controller",
+    "lqr_gain",
+]
 
 
 class Controller:
@@ -70,12 +78,15 @@ class OpenLoop(Controller, _Reference):
     name = "open-loop"
 
     def __call__(self, t, m):
-        return {"trolley_accel": self.ref(self.info.trolley_ref, t)[2],
-                "hoist_accel": self.ref(self.info.hoist_ref, t)[2]}
+        return {
+            "trolley_accel": self.ref(self.info.trolley_ref, t)[2],
+            "hoist_accel": self.ref(self.info.hoist_ref, t)[2],
+        }
 
 
-def lqr_gain(L: float, g: float = 9.81, q=(1.0, 1.0, 100.0, 10.0), r: float = 1.0,
-             corr: float = 1.0) -> np.ndarray:
+def lqr_gain(
+    L: float, g: float = G, q=(1.0, 1.0, 100.0, 10.0), r: float = 1.0, corr: float = 1.0
+) -> np.ndarray:
     """LQR gain K (4,) of the linearised pendulum crane, states [x, x', theta, theta'],
     input the trolley acceleration u:  x'' = u,  L theta'' = -g theta - u  (u = -K s).
     ``corr`` multiplies g/L (rope-mass correction)."""
@@ -152,6 +163,7 @@ class PDSwayDamping(LQRSwayDamping):
 
     def gain(self, L):
         from scipy.signal import place_poles
+
         key = round(L, 1)
         if key not in self._cache:
             g = self.info.g

@@ -32,7 +32,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-__all__ = ["DriveLimits", "SpeedDrive", "Segment", "TROLLEY_LIMITS", "HOIST_LIMITS", "drives_at_rest"]
+__all__ = [
+    "HOIST_LIMITS",
+    "TROLLEY_LIMITS",
+    "DriveLimits",
+    "Segment",
+    "SpeedDrive",
+    "drives_at_rest",
+]
 
 
 @dataclass(frozen=True)
@@ -80,16 +87,20 @@ class Segment:
             return (self.x0 + self.v0 * d + 0.5 * self.a * d * d, self.v0 + self.a * d, self.a)
         e = math.exp(-d / self.tau)
         dv = self.v0 - self.vc
-        return (self.x0 + self.vc * d + dv * self.tau * (1.0 - e), self.vc + dv * e,
-                -dv / self.tau * e)
+        return (
+            self.x0 + self.vc * d + dv * self.tau * (1.0 - e),
+            self.vc + dv * e,
+            -dv / self.tau * e,
+        )
 
 
 class SpeedDrive:
     """A speed-controlled drive; see the module docstring. ``x0`` [m] initial position,
     ``v0`` [m/s] initial speed, ``t0`` [s] start time."""
 
-    def __init__(self, limits: DriveLimits, x0: float, v0: float = 0.0, t0: float = 0.0,
-                 name: str = "drive"):
+    def __init__(
+        self, limits: DriveLimits, x0: float, v0: float = 0.0, t0: float = 0.0, name: str = "drive"
+    ):
         self.limits = limits
         self.name = name
         self._segs: list[Segment] = [Segment(float(t0), float(x0), float(v0))]
@@ -131,7 +142,9 @@ class SpeedDrive:
             self._t0s.append(seg.t0)
 
     # ------------------------------------------------------------------ planning
-    def _plan(self, t0: float, t1: float, x: float, v: float, mode: str, value: float) -> list[Segment]:
+    def _plan(
+        self, t0: float, t1: float, x: float, v: float, mode: str, value: float
+    ) -> list[Segment]:
         lim = self.limits
         segs: list[Segment] = []
         t = t0
@@ -145,7 +158,7 @@ class SpeedDrive:
             segs.append(Segment(t, x, v, "acc", a))
             if t + tr < t1:
                 s = segs[-1]
-                xe, ve, _ = s.eval(t + tr)
+                xe, _ve, _ = s.eval(t + tr)
                 segs.append(Segment(t + tr, xe, vt, "acc", 0.0))
             return segs
         vc = float(np.clip(value, -lim.v_max, lim.v_max))
@@ -232,8 +245,9 @@ class SpeedDrive:
             return out
         return out
 
-    def command(self, t0: float, t1: float, speed: float | None = None,
-                accel: float | None = None) -> None:
+    def command(
+        self, t0: float, t1: float, speed: float | None = None, accel: float | None = None
+    ) -> None:
         """Plan the law over [t0, t1] for a speed (or acceleration) command held there."""
         if not t1 > t0:
             raise ValueError(f"{self.name}: period end {t1} must exceed its start {t0}")
@@ -250,9 +264,9 @@ class SpeedDrive:
         # at a limit: do not move further out
         if self._held:
             outward = (value > 0) if self._held > 0 else (value < 0)
-            if mode == "speed" and outward and abs(v) < 1e-12:
-                value = 0.0
-            elif mode == "acc" and outward and abs(v) < 1e-12:
+            if (mode == "speed" and outward and abs(v) < 1e-12) or (
+                mode == "acc" and outward and abs(v) < 1e-12
+            ):
                 value = 0.0
             if not outward and abs(value) > 0:
                 self._held = 0
@@ -287,5 +301,7 @@ def drives_at_rest(parts, trolley_limits: DriveLimits, hoist_limits: DriveLimits
     and free rope length [m] (``parts``: the CraneParts of the scenario's set-up)."""
     x0 = float(parts.trolley_law(0.0)[0])
     L0 = float(parts.rope_length(0.0)[0])
-    return (SpeedDrive(trolley_limits, x0, 0.0, 0.0, "trolley"),
-            SpeedDrive(hoist_limits, L0, 0.0, 0.0, "hoist"))
+    return (
+        SpeedDrive(trolley_limits, x0, 0.0, 0.0, "trolley"),
+        SpeedDrive(hoist_limits, L0, 0.0, 0.0, "hoist"),
+    )

@@ -48,6 +48,7 @@ simulation (flexible ALE-ANCF crane, or the rigid reference with ``model="rigid"
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -57,15 +58,32 @@ from .drives import HOIST_LIMITS, TROLLEY_LIMITS
 from .loop import ClosedLoop, PlantFailure
 from .sensors import Sensor
 
-__all__ = ["TowerCraneEnv", "DEFAULT_OBSERVATIONS"]
+__all__ = ["DEFAULT_OBSERVATIONS", "TowerCraneEnv"]
 
-DEFAULT_OBSERVATIONS = ("trolley_position", "trolley_speed", "rope_length", "rope_speed",
-                        "sway_angle", "sway_rate")
+DEFAULT_OBSERVATIONS = (
+    "trolley_position",
+    "trolley_speed",
+    "rope_length",
+    "rope_speed",
+    "sway_angle",
+    "sway_rate",
+)
 
-_BOUNDS = {"trolley_position": 200.0, "trolley_speed": 10.0, "rope_length": 200.0,
-           "rope_speed": 10.0, "rope_angle": math.pi, "sway_angle": math.pi,
-           "sway_rate": 20.0, "payload_x": 500.0, "payload_z": 500.0, "tension": 1e7,
-           "tip_deflection": 10.0, "ref_trolley_error": 200.0, "ref_rope_error": 200.0}
+_BOUNDS = {
+    "trolley_position": 200.0,
+    "trolley_speed": 10.0,
+    "rope_length": 200.0,
+    "rope_speed": 10.0,
+    "rope_angle": math.pi,
+    "sway_angle": math.pi,
+    "sway_rate": 20.0,
+    "payload_x": 500.0,
+    "payload_z": 500.0,
+    "tension": 1e7,
+    "tip_deflection": 10.0,
+    "ref_trolley_error": 200.0,
+    "ref_rope_error": 200.0,
+}
 
 
 class TowerCraneEnv(gym.Env):
@@ -73,38 +91,66 @@ class TowerCraneEnv(gym.Env):
     ``overrides``: dotted scenario keys (e.g. a rigid, coarse variant); ``noise`` /
     ``delay``: per-measurement sensor noise std / delay [s]."""
 
-    metadata = {"render_modes": []}
+    metadata: ClassVar[dict] = {"render_modes": []}
 
-    def __init__(self, scenario="paper-straight", model: str = "flexible", overrides=None,
-                 period: float = 0.2, observations=DEFAULT_OBSERVATIONS, action: str = "speed",
-                 control_hoist: bool = True, noise: dict | None = None, delay: dict | None = None,
-                 w_track: float = 1.0, w_sway: float = 100.0, w_effort: float = 0.01,
-                 max_sway_deg: float = 20.0, t_end: float | None = None,
-                 trolley_limits=TROLLEY_LIMITS, hoist_limits=HOIST_LIMITS, render_mode=None,
-                 terminal_penalty: float = 0.0):
+    def __init__(
+        self,
+        scenario="paper-straight",
+        model: str = "flexible",
+        overrides=None,
+        period: float = 0.2,
+        observations=DEFAULT_OBSERVATIONS,
+        action: str = "speed",
+        control_hoist: bool = True,
+        noise: dict | None = None,
+        delay: dict | None = None,
+        w_track: float = 1.0,
+        w_sway: float = 100.0,
+        w_effort: float = 0.01,
+        max_sway_deg: float = 20.0,
+        t_end: float | None = None,
+        trolley_limits=TROLLEY_LIMITS,
+        hoist_limits=HOIST_LIMITS,
+        render_mode=None,
+        terminal_penalty: float = 0.0,
+    ):
         # check the settings before the (costly) set-up: a clear error naming the argument
         if action not in ("speed", "accel"):
             raise ValueError(f"action = {action!r}: 'speed' or 'accel'")
         period = _number("period", period, "> 0 [s]", lambda v: v > 0)
         if t_end is not None:
-            t_end = _number("t_end", t_end, f">= period = {period:g} [s] (or None: the "
-                            "scenario's)", lambda v: v >= period)
-        max_sway_deg = _number("max_sway_deg", max_sway_deg, "in (0, 180] [deg]",
-                               lambda v: 0 < v <= 180)
-        weights = [_number(k, v, ">= 0", lambda v: v >= 0) for k, v in
-                   (("w_track", w_track), ("w_sway", w_sway), ("w_effort", w_effort),
-                    ("terminal_penalty", terminal_penalty))]
+            t_end = _number(
+                "t_end",
+                t_end,
+                f">= period = {period:g} [s] (or None: the scenario's)",
+                lambda v: v >= period,
+            )
+        max_sway_deg = _number(
+            "max_sway_deg", max_sway_deg, "in (0, 180] [deg]", lambda v: 0 < v <= 180
+        )
+        weights = [
+            _number(k, v, ">= 0", lambda v: v >= 0)
+            for k, v in (
+                ("w_track", w_track),
+                ("w_sway", w_sway),
+                ("w_effort", w_effort),
+                ("terminal_penalty", terminal_penalty),
+            )
+        ]
         bad = [k for k in observations if k not in _BOUNDS or k.startswith("ref_")]
         if bad or not len(observations):
             allowed = ", ".join(k for k in _BOUNDS if not k.startswith("ref_"))
             raise ValueError(f"observations {bad or list(observations)}: choose from {allowed}")
         noise, delay = dict(noise or {}), dict(delay or {})
         sensors = {k: Sensor(noise.get(k, 0.0), delay.get(k, 0.0)) for k in observations}
-        self.loop = ClosedLoop.from_scenario(scenario, period, model, overrides, sensors,
-                                             trolley_limits, hoist_limits, t_end)
+        self.loop = ClosedLoop.from_scenario(
+            scenario, period, model, overrides, sensors, trolley_limits, hoist_limits, t_end
+        )
         if not self.loop.t_end >= period:
-            raise ValueError(f"period = {period:g} s: must not exceed the scenario's t_end "
-                             f"= {self.loop.t_end:g} s")
+            raise ValueError(
+                f"period = {period:g} s: must not exceed the scenario's t_end "
+                f"= {self.loop.t_end:g} s"
+            )
         self.obs_keys = tuple(observations) + ("ref_trolley_error", "ref_rope_error")
         hi = np.array([_BOUNDS[k] for k in self.obs_keys], np.float32)
         self.observation_space = spaces.Box(-hi, hi, dtype=np.float32)
@@ -148,15 +194,20 @@ class TowerCraneEnv(gym.Env):
         try:
             a = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError) as err:
-            raise ValueError(f"action {action!r}: expected numbers of shape {shape} "
-                             f"{what}") from err
+            raise ValueError(
+                f"action {action!r}: expected numbers of shape {shape} {what}"
+            ) from err
         if a.shape != shape:
-            raise ValueError(f"action of shape {a.shape}: expected shape {shape} {what}, "
-                             f"each in [-1, 1] ({self.action_mode} / the drive's "
-                             f"{'v_max' if self.action_mode == 'speed' else 'a_max'})")
+            raise ValueError(
+                f"action of shape {a.shape}: expected shape {shape} {what}, "
+                f"each in [-1, 1] ({self.action_mode} / the drive's "
+                f"{'v_max' if self.action_mode == 'speed' else 'a_max'})"
+            )
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"action {a.tolist()}: NaN or infinite entries are outside the "
-                             "action space Box(-1, 1)")
+            raise ValueError(
+                f"action {a.tolist()}: NaN or infinite entries are outside the "
+                "action space Box(-1, 1)"
+            )
         return np.clip(a, -1.0, 1.0)
 
     def _end(self, info: dict, reason: str, status: str, message: str) -> dict:
@@ -169,8 +220,10 @@ class TowerCraneEnv(gym.Env):
             raise RuntimeError("call reset() before step()")
         if self._ended:
             e = self._ended
-            raise RuntimeError(f"the episode ended at t = {e['t']:.6g} s ({e['reason']}: "
-                               f"{e['status']}): call reset() before step()")
+            raise RuntimeError(
+                f"the episode ended at t = {e['t']:.6g} s ({e['reason']}: "
+                f"{e['status']}): call reset() before step()"
+            )
         a = self._action(action)
         lp = self.loop
         info = lp.info
@@ -206,39 +259,63 @@ class TowerCraneEnv(gym.Env):
         if not (math.isfinite(reward) and np.all(np.isfinite(obs))):  # pragma: no cover
             # the loop checks the state is finite; a finite state this far out (a reward
             # overflowing) is as much a failed simulation
-            return self._failed({"reason": "physics-failure", "status": "non-finite-state",
-                                 "error": "", "t": t0, "t_failed": lp.t,
-                                 "message": f"non-finite reward {reward!r} at t = {lp.t:.6g} s"})
+            return self._failed(
+                {
+                    "reason": "physics-failure",
+                    "status": "non-finite-state",
+                    "error": "",
+                    "t": t0,
+                    "t_failed": lp.t,
+                    "message": f"non-finite reward {reward!r} at t = {lp.t:.6g} s",
+                }
+            )
         events = lp.limit_events
-        new = [e for e in events[self._n_events:] if ("stop_at" in e[1] or "hold_at" in e[1])]
+        new = [e for e in events[self._n_events :] if ("stop_at" in e[1] or "hold_at" in e[1])]
         self._n_events = len(events)
-        info_out = {"t": lp.t, "tracking_error": math.sqrt(e2), "sway_angle": tr["sway_angle"],
-                    "limit_events": new}
+        info_out = {
+            "t": lp.t,
+            "tracking_error": math.sqrt(e2),
+            "sway_angle": tr["sway_angle"],
+            "limit_events": new,
+        }
         terminated = truncated = False
         if new:
             terminated = True
-            self._end(info_out, "drive-limit", new[0][1],
-                      "; ".join(f"{name} at t = {t:.6g} s (position {x:.6g} m)"
-                                for t, name, x in new))
+            self._end(
+                info_out,
+                "drive-limit",
+                new[0][1],
+                "; ".join(f"{name} at t = {t:.6g} s (position {x:.6g} m)" for t, name, x in new),
+            )
         elif abs(tr["sway_angle"]) > self.max_sway:
             terminated = True
-            self._end(info_out, "max-sway", "max-sway",
-                      f"|sway| = {math.degrees(abs(tr['sway_angle'])):.4g} deg exceeds "
-                      f"max_sway_deg = {math.degrees(self.max_sway):.4g} deg")
+            self._end(
+                info_out,
+                "max-sway",
+                "max-sway",
+                f"|sway| = {math.degrees(abs(tr['sway_angle'])):.4g} deg exceeds "
+                f"max_sway_deg = {math.degrees(self.max_sway):.4g} deg",
+            )
         elif lp.done:
             truncated = True
             self._end(info_out, "time-limit", "time-limit", f"t_end = {lp.t_end:.6g} s reached")
         if terminated:
             reward -= self.terminal_penalty
-        self._last_obs, self._last_info = obs, {k: v for k, v in info_out.items()
-                                                if k in ("t", "tracking_error", "sway_angle")}
+        self._last_obs, self._last_info = (
+            obs,
+            {k: v for k, v in info_out.items() if k in ("t", "tracking_error", "sway_angle")},
+        )
         return obs, float(reward), terminated, truncated, info_out
 
     def _failed(self, failure: dict):
         """End the episode on a failure of the physics: the last good observation, a
         reward of -terminal_penalty, terminated (see the module docstring)."""
-        info = dict(self._last_info, limit_events=[], error=failure.get("error", ""),
-                    t_failed=failure.get("t_failed", math.nan))
+        info = dict(
+            self._last_info,
+            limit_events=[],
+            error=failure.get("error", ""),
+            t_failed=failure.get("t_failed", math.nan),
+        )
         info["t"] = failure["t"]
         self._end(info, failure["reason"], failure["status"], failure["message"])
         return self._last_obs.copy(), -float(self.terminal_penalty), True, False, info

@@ -43,8 +43,17 @@ from ..scenario.schema import Scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate
 
-__all__ = ["ClosedLoop", "LoopInfo", "LoopResult", "FlexiblePlant", "PlantFailure",
-           "describe_failure", "normalize_command", "scenario_variant", "load_any_scenario"]
+__all__ = [
+    "ClosedLoop",
+    "FlexiblePlant",
+    "LoopInfo",
+    "LoopResult",
+    "PlantFailure",
+    "describe_failure",
+    "load_any_scenario",
+    "normalize_command",
+    "scenario_variant",
+]
 
 
 # ----------------------------------------------------------------------------- scenarios
@@ -53,6 +62,7 @@ def load_any_scenario(scenario) -> Scenario:
     if isinstance(scenario, Scenario):
         return scenario
     from ..scenario import builtin_names, builtin_scenario, load_scenario
+
     if str(scenario) in builtin_names():
         return builtin_scenario(str(scenario))
     return load_scenario(scenario)
@@ -87,14 +97,19 @@ def normalize_command(cmd) -> dict:
         if bad:
             raise ValueError(f"unknown command key(s) {bad}; allowed: {', '.join(COMMAND_KEYS)}")
         for drive in ("trolley", "hoist"):
-            if f"{drive}_speed" in cmd and f"{drive}_accel" in cmd and \
-                    cmd[f"{drive}_speed"] is not None and cmd[f"{drive}_accel"] is not None:
+            if (
+                f"{drive}_speed" in cmd
+                and f"{drive}_accel" in cmd
+                and cmd[f"{drive}_speed"] is not None
+                and cmd[f"{drive}_accel"] is not None
+            ):
                 raise ValueError(f"command: give {drive}_speed or {drive}_accel, not both")
         return {k: float(v) for k, v in cmd.items() if v is not None}
     if hasattr(cmd, "__len__") and len(cmd) == 2:
         return {"trolley_speed": float(cmd[0]), "hoist_speed": float(cmd[1])}
-    raise TypeError(f"command {cmd!r}: give a dict with keys {COMMAND_KEYS} or "
-                    f"(trolley_speed, hoist_speed)")
+    raise TypeError(
+        f"command {cmd!r}: give a dict with keys {COMMAND_KEYS} or (trolley_speed, hoist_speed)"
+    )
 
 
 @dataclass(frozen=True)
@@ -129,9 +144,14 @@ class FlexiblePlant:
 
     kind = "flexible"
 
-    def __init__(self, setup, trolley_limits: DriveLimits = TROLLEY_LIMITS,
-                 hoist_limits: DriveLimits = HOIST_LIMITS, dt: float | None = None,
-                 stress: bool = True):
+    def __init__(
+        self,
+        setup,
+        trolley_limits: DriveLimits = TROLLEY_LIMITS,
+        hoist_limits: DriveLimits = HOIST_LIMITS,
+        dt: float | None = None,
+        stress: bool = True,
+    ):
         self.setup = setup
         self.trolley_limits = trolley_limits
         self.hoist_limits = hoist_limits
@@ -147,7 +167,8 @@ class FlexiblePlant:
                 f"hoist_limits.v_max = {hoist_limits.v_max:g} m/s with dt = {self.dt:g} s moves "
                 f"{hoist_limits.v_max * self.dt:g} m of rope per step, more than half the merge "
                 f"length rope.merge_factor*rope.element_length = {l_merge:g} m; allowed: "
-                f"dt <= {0.5 * l_merge / hoist_limits.v_max:g} s or a longer rope.element_length")
+                f"dt <= {0.5 * l_merge / hoist_limits.v_max:g} s or a longer rope.element_length"
+            )
 
     @property
     def structure(self):
@@ -156,6 +177,7 @@ class FlexiblePlant:
     def reset(self):
         from ..system.crane import CraneModel
         from ..system.simulation import static_start
+
         su = self.setup
         self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
@@ -169,10 +191,19 @@ class FlexiblePlant:
 
     def advance(self, t1: float):
         from ..system.simulation import run
+
         su = self.setup
-        r = run(self.parts, self.model.mesh, t1, self.dt, su.scheme, output_every=10**9,
-                options=su.options, max_halvings=su.scenario.solver.max_step_halvings,
-                state=self.state)
+        r = run(
+            self.parts,
+            self.model.mesh,
+            t1,
+            self.dt,
+            su.scheme,
+            output_every=10**9,
+            options=su.options,
+            max_halvings=su.scenario.solver.max_step_halvings,
+            state=self.state,
+        )
         self.model = r.final_model
         self.state = replace(r.final_state, t=float(t1))
         self.t = float(t1)
@@ -185,7 +216,7 @@ class FlexiblePlant:
         m, s, t = self.model, self.state, self.t
         eta, q = m.split(s.q)
         etad, qd = m.split(s.v)
-        rP, J, dJ, dX, (xT, xd, xdd) = m.trolley_point(t, eta)
+        rP, J, dJ, dX, (xT, xd, _xdd) = m.trolley_point(t, eta)
         vP = J @ etad + (dX + dJ @ eta) * xd
         nodes, vel = q.reshape(-1, 6), qd.reshape(-1, 6)
         p, pv = nodes[-1, :3], vel[-1, :3]
@@ -198,11 +229,21 @@ class FlexiblePlant:
             tip = float(st.node_displacement("jib_tip", eta)[2])
             if abs(tip) >= self._peak_tip[0]:
                 self._peak_tip = (abs(tip), eta.copy())
-        return {"t": t, "trolley_position": xT, "trolley_speed": xd, "rope_length": L,
-                "rope_speed": Ld, "rope_angle": math.atan2(grad[0], -grad[2]),
-                "sway_angle": th, "sway_rate": thd, "payload_x": float(p[0]),
-                "payload_z": float(p[2]), "tension": float(np.linalg.norm(s.lam)),
-                "tip_deflection": tip, "n_elements": m.mesh.n_elements}
+        return {
+            "t": t,
+            "trolley_position": xT,
+            "trolley_speed": xd,
+            "rope_length": L,
+            "rope_speed": Ld,
+            "rope_angle": math.atan2(grad[0], -grad[2]),
+            "sway_angle": th,
+            "sway_rate": thd,
+            "payload_x": float(p[0]),
+            "payload_z": float(p[2]),
+            "tension": float(np.linalg.norm(s.lam)),
+            "tip_deflection": tip,
+            "n_elements": m.mesh.n_elements,
+        }
 
     def peak_stress(self) -> dict:
         """Peak von Mises stress [Pa] at the state of peak jib-tip deflection and at the end
@@ -218,10 +259,14 @@ class FlexiblePlant:
 
     def extras(self) -> dict:
         ev = self.remesh_events
-        return {"work_trolley": self.work["trolley"], "work_hoist": self.work["hoist"],
-                "structure_damping_loss": self.work["structure_damping"],
-                "integrator_steps": self.steps, "remesh_events": len(ev),
-                "max_remesh_energy_jump": max((abs(e.energy_jump) for e in ev), default=0.0)}
+        return {
+            "work_trolley": self.work["trolley"],
+            "work_hoist": self.work["hoist"],
+            "structure_damping_loss": self.work["structure_damping"],
+            "integrator_steps": self.steps,
+            "remesh_events": len(ev),
+            "max_remesh_energy_jump": max((abs(e.energy_jump) for e in ev), default=0.0),
+        }
 
 
 # ----------------------------------------------------------------------------- failures
@@ -237,7 +282,7 @@ def _limit_reached_class():
 
 def _one_line(text: str, limit: int = 500) -> str:
     text = " ".join(str(text).split())
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def describe_failure(err: BaseException, t: float) -> dict:
@@ -256,6 +301,7 @@ def describe_failure(err: BaseException, t: float) -> dict:
       time the physics reports (the limit's or Newton's time), else NaN.
     """
     from ..integrate.system import ConvergenceError
+
     LimitReached = _limit_reached_class()
     status = getattr(err, "status", None)
     if (LimitReached is not None and isinstance(err, LimitReached)) or isinstance(status, str):
@@ -272,9 +318,14 @@ def describe_failure(err: BaseException, t: float) -> dict:
         t_failed = float(t_failed)
     except (TypeError, ValueError):
         t_failed = math.nan
-    return {"reason": reason, "status": status, "error": type(err).__name__,
-            "message": _one_line(f"{type(err).__name__}: {msg or err}"), "t": float(t),
-            "t_failed": t_failed}
+    return {
+        "reason": reason,
+        "status": status,
+        "error": type(err).__name__,
+        "message": _one_line(f"{type(err).__name__}: {msg or err}"),
+        "t": float(t),
+        "t_failed": t_failed,
+    }
 
 
 class NonFiniteState(ArithmeticError):
@@ -288,8 +339,9 @@ class PlantFailure(RuntimeError):
     from the physics is chained as ``__cause__``."""
 
     def __init__(self, failure: dict):
-        super().__init__(f"{failure['status']} after t = {failure['t']:.6g} s: "
-                         f"{failure['message']}")
+        super().__init__(
+            f"{failure['status']} after t = {failure['t']:.6g} s: {failure['message']}"
+        )
         self.failure = dict(failure)
         for k, v in failure.items():
             setattr(self, k, v)
@@ -317,19 +369,28 @@ class LoopResult:
         """Write ``summary.json`` and ``timeseries.csv`` into out_dir."""
         out = pathlib.Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(strict_json(self.summary), indent=2, allow_nan=False) + "\n")
+        (out / "summary.json").write_text(
+            json.dumps(strict_json(self.summary), indent=2, allow_nan=False) + "\n"
+        )
         keys = [k for k in self.series if np.ndim(self.series[k]) == 1]
         data = np.column_stack([self.series[k] for k in keys])
-        np.savetxt(out / "timeseries.csv", data, delimiter=",", header=",".join(keys),
-                   comments="", fmt="%.10g")
+        np.savetxt(
+            out / "timeseries.csv",
+            data,
+            delimiter=",",
+            header=",".join(keys),
+            comments="",
+            fmt="%.10g",
+        )
         return out
 
 
 class ClosedLoop:
     """Advance a plant by control periods while a controller sets the drives' commands."""
 
-    def __init__(self, plant, period: float = 0.1, sensors=None, t_end: float | None = None,
-                 seed=None):
+    def __init__(
+        self, plant, period: float = 0.1, sensors=None, t_end: float | None = None, seed=None
+    ):
         if not (period > 0 and math.isfinite(period)):
             raise ValueError(f"control period = {period!r}: must be > 0 [s]")
         self.plant = plant
@@ -341,18 +402,41 @@ class ClosedLoop:
         su = plant.setup
         tl, rl = su.parts.trolley_law, su.parts.rope_length
         motion_end = max(getattr(tl, "t_end", math.inf), getattr(rl, "t_end", math.inf))
-        self.info = LoopInfo(self.period, self.t_end, plant.g, su.parts.hook_mass,
-                             su.parts.section.rhoA, su.track_height, plant.trolley_limits,
-                             plant.hoist_limits, tl, rl, su.path, motion_end,
-                             float(tl(0.0)[0]), float(rl(0.0)[0]))
+        self.info = LoopInfo(
+            self.period,
+            self.t_end,
+            plant.g,
+            su.parts.hook_mass,
+            su.parts.section.rhoA,
+            su.track_height,
+            plant.trolley_limits,
+            plant.hoist_limits,
+            tl,
+            rl,
+            su.path,
+            motion_end,
+            float(tl(0.0)[0]),
+            float(rl(0.0)[0]),
+        )
         self._k = None
         self.failure: dict | None = None  # describe_failure(...) once the plant failed
 
     @classmethod
-    def from_scenario(cls, scenario="paper-straight", period: float = 0.1, model: str = "flexible",
-                      overrides: dict | None = None, sensors=None, trolley_limits=TROLLEY_LIMITS,
-                      hoist_limits=HOIST_LIMITS, t_end=None, seed=None, dt=None,
-                      use_cache: bool = True, stress: bool = True) -> "ClosedLoop":
+    def from_scenario(
+        cls,
+        scenario="paper-straight",
+        period: float = 0.1,
+        model: str = "flexible",
+        overrides: dict | None = None,
+        sensors=None,
+        trolley_limits=TROLLEY_LIMITS,
+        hoist_limits=HOIST_LIMITS,
+        t_end=None,
+        seed=None,
+        dt=None,
+        use_cache: bool = True,
+        stress: bool = True,
+    ) -> ClosedLoop:
         """Build the loop on a scenario (object, built-in name or TOML path).
 
         model: 'flexible' (the ALE-ANCF crane of the scenario) or 'rigid' (the rigid
@@ -360,12 +444,14 @@ class ClosedLoop:
         :func:`scenario_variant`; dt: integrator step (default: the scenario's).
         """
         from ..scenario.build import build
+
         sc = scenario_variant(scenario, overrides)
         setup = build(sc, use_cache=use_cache)
         if model == "flexible":
             plant = FlexiblePlant(setup, trolley_limits, hoist_limits, dt, stress)
         elif model == "rigid":
             from .rigid import RigidPlant
+
             plant = RigidPlant(setup, trolley_limits, hoist_limits)
         else:
             raise ValueError(f"model = {model!r}: 'flexible' or 'rigid'")
@@ -431,13 +517,17 @@ class ClosedLoop:
         if self._k is None:
             raise RuntimeError("call reset() before step()")
         if self.failure is not None:
-            raise RuntimeError(f"the run ended at t = {self.failure['t']:.6g} s "
-                               f"({self.failure['status']}): call reset() before step()")
+            raise RuntimeError(
+                f"the run ended at t = {self.failure['t']:.6g} s "
+                f"({self.failure['status']}): call reset() before step()"
+            )
         cmd = normalize_command(command)
         bad = [k for k, v in cmd.items() if not math.isfinite(v)]
         if bad:  # the caller's error, not the physics': a clear error, the run goes on
-            raise ValueError(f"command {', '.join(f'{k} = {cmd[k]!r}' for k in bad)}: "
-                             "must be finite [m/s or m/s^2]")
+            raise ValueError(
+                f"command {', '.join(f'{k} = {cmd[k]!r}' for k in bad)}: "
+                "must be finite [m/s or m/s^2]"
+            )
         for drive in ("trolley", "hoist"):
             if f"{drive}_accel" in cmd:
                 self._cmd[drive] = ("accel", cmd[f"{drive}_accel"])
@@ -455,8 +545,11 @@ class ClosedLoop:
                 d.command(t0, t1, **({"accel": value} if mode == "accel" else {"speed": value}))
             self.plant.advance(t1)
             truth = self.plant.truth()
-            bad = [k for k, v in truth.items()
-                   if isinstance(v, (float, np.floating)) and not math.isfinite(v)]
+            bad = [
+                k
+                for k, v in truth.items()
+                if isinstance(v, (float, np.floating)) and not math.isfinite(v)
+            ]
             if bad:
                 raise NonFiniteState(f"non-finite {', '.join(bad)} at t = {t1:.6g} s")
         except Exception as err:  # the physics, whatever it raised: end the run, keep it
@@ -478,8 +571,11 @@ class ClosedLoop:
 
     @property
     def limit_events(self) -> list:
-        return [(t, f"{d.name}:{kind}", x) for d in (self.plant.trolley, self.plant.hoist)
-                for (t, kind, x) in d.events]
+        return [
+            (t, f"{d.name}:{kind}", x)
+            for d in (self.plant.trolley, self.plant.hoist)
+            for (t, kind, x) in d.events
+        ]
 
     def run(self, controller, seed=None, on_period=None) -> LoopResult:
         """Reset, then run ``controller(t, measurements) -> command`` to t_end, or until
@@ -496,19 +592,29 @@ class ClosedLoop:
                 break  # recorded in self.failure; the result is marked with it
             if on_period is not None:
                 on_period(self, meas)
-        name = (getattr(controller, "name", None) or getattr(controller, "__name__", None)
-                or type(controller).__name__)
+        name = (
+            getattr(controller, "name", None)
+            or getattr(controller, "__name__", None)
+            or type(controller).__name__
+        )
         return self.result(name=str(name))
 
     def result(self, name: str = "") -> LoopResult:
         from .metrics import summarize
+
         keys = list(self._truth[0])
         series = {k: np.array([tr[k] for tr in self._truth]) for k in keys}
         for k in self._meas[0]:
             series[f"meas_{k}"] = np.array([m[k] for m in self._meas])
-        res = LoopResult(series, list(self._commands), self.limit_events, self.info,
-                         self.plant.kind, name=name,
-                         status="completed" if self.failure is None else self.failure["status"],
-                         failure=None if self.failure is None else dict(self.failure))
+        res = LoopResult(
+            series,
+            list(self._commands),
+            self.limit_events,
+            self.info,
+            self.plant.kind,
+            name=name,
+            status="completed" if self.failure is None else self.failure["status"],
+            failure=None if self.failure is None else dict(self.failure),
+        )
         res.summary = summarize(res, self.plant)
         return res

@@ -38,13 +38,22 @@ import numpy as np
 
 from .drives import speed_variation
 
-__all__ = ["summarize", "compare_summaries", "residual_window_start", "METRIC_KEYS"]
+__all__ = ["METRIC_KEYS", "compare_summaries", "residual_window_start", "summarize"]
 
 SWAY_THRESHOLD_DEG = 0.5
 
-METRIC_KEYS = ("tracking_rmse", "peak_sway_deg", "residual_sway_deg", "settling_time",
-               "settling_after_stop", "final_position_error", "final_trolley_error", "effort",
-               "peak_tip_deflection", "peak_stress")
+METRIC_KEYS = (
+    "tracking_rmse",
+    "peak_sway_deg",
+    "residual_sway_deg",
+    "settling_time",
+    "settling_after_stop",
+    "final_position_error",
+    "final_trolley_error",
+    "effort",
+    "peak_tip_deflection",
+    "peak_stress",
+)
 
 
 # [m/s] a drive slower than this counts as stopped: a drive still shedding a speed s
@@ -69,22 +78,26 @@ def summarize(res, plant=None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG) -
     t = s["t"]
     th = np.degrees(s["sway_angle"])
     p = np.column_stack([s["payload_x"], s["payload_z"]])
-    ideal = info.path.sample(np.minimum(t, info.path.t_end if math.isfinite(info.path.t_end)
-                                        else t))[0]
+    ideal = info.path.sample(
+        np.minimum(t, info.path.t_end if math.isfinite(info.path.t_end) else t)
+    )[0]
     err = np.linalg.norm(p - ideal, axis=1)
     t_stop = residual_window_start(t, s["trolley_speed"], s["rope_speed"], info.motion_end)
     if math.isfinite(t_stop):
         t_res = t_stop
     else:
         w_end = math.sqrt(info.g / float(s["rope_length"][-1]))
-        t_res = max(float(t[-1]) - 2 * math.pi / w_end,
-                    info.motion_end if math.isfinite(info.motion_end) else float(t[0]))
+        t_res = max(
+            float(t[-1]) - 2 * math.pi / w_end,
+            info.motion_end if math.isfinite(info.motion_end) else float(t[0]),
+        )
     after = t >= t_res - 1e-9
     over = np.nonzero(np.abs(th) > sway_threshold_deg)[0]
     settle = float(t[over[-1]]) if over.size else 0.0
     target = np.array(info.target())
-    x_target = float(info.trolley_ref(info.motion_end if math.isfinite(info.motion_end)
-                                      else t[-1])[0])
+    x_target = float(
+        info.trolley_ref(info.motion_end if math.isfinite(info.motion_end) else t[-1])[0]
+    )
     out = {
         "controller": res.name,
         "plant": res.plant,
@@ -93,7 +106,7 @@ def summarize(res, plant=None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG) -
         "t_stop": t_stop if math.isfinite(t_stop) else math.nan,
         "drives_stopped": bool(math.isfinite(t_stop)),
         "t_residual": float(t_res),
-        "tracking_rmse": float(np.sqrt(np.mean(err ** 2))),
+        "tracking_rmse": float(np.sqrt(np.mean(err**2))),
         "max_tracking_error": float(err.max()),
         "peak_sway_deg": float(np.abs(th).max()),
         "residual_sway_deg": float(np.abs(th[after]).max()) if after.any() else math.nan,
@@ -123,8 +136,11 @@ def summarize(res, plant=None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG) -
 def nan_notes(summary: dict, motion_end: float, failure: dict | None = None) -> dict:
     """{metric: one line saying why it is NaN} for the NaN metrics of a summary."""
     t_end = summary["t_end"]
-    early = (f"the run failed at t = {t_end:.4g} s ({failure['status']})" if failure
-             else f"the run ends at t_end = {t_end:.4g} s")
+    early = (
+        f"the run failed at t = {t_end:.4g} s ({failure['status']})"
+        if failure
+        else f"the run ends at t_end = {t_end:.4g} s"
+    )
     notes = {}
 
     def nan(k):
@@ -133,17 +149,22 @@ def nan_notes(summary: dict, motion_end: float, failure: dict | None = None) -> 
 
     if nan("residual_sway_deg"):
         me = f"{motion_end:.4g} s" if math.isfinite(motion_end) else "?"
-        notes["residual_sway_deg"] = (f"n/a: {early}, before the motion ends ({me}): no "
-                                      "residual window; give t_end past the motion end + a "
-                                      "settle window (cranedyn compare --t-end auto)")
+        notes["residual_sway_deg"] = (
+            f"n/a: {early}, before the motion ends ({me}): no "
+            "residual window; give t_end past the motion end + a "
+            "settle window (cranedyn compare --t-end auto)"
+        )
     if nan("settling_after_stop"):
-        notes["settling_after_stop"] = (f"n/a: the drives still move at the last instant, "
-                                        f"t = {t_end:.4g} s (no stop instant)")
+        notes["settling_after_stop"] = (
+            f"n/a: the drives still move at the last instant, t = {t_end:.4g} s (no stop instant)"
+        )
     for k in ("peak_stress", "final_stress"):
         if nan(k):
-            notes[k] = ("n/a: no structure stresses (rigid track or rigid plant)"
-                        if summary.get("peak_tip_deflection", 0.0) == 0.0 or
-                        summary.get("plant") == "rigid" else "n/a: stress output disabled")
+            notes[k] = (
+                "n/a: no structure stresses (rigid track or rigid plant)"
+                if summary.get("peak_tip_deflection", 0.0) == 0.0 or summary.get("plant") == "rigid"
+                else "n/a: stress output disabled"
+            )
     return notes
 
 

@@ -20,13 +20,15 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..constants import G
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, drives_at_rest
 
 __all__ = ["RigidPlant", "pendulum_frequency"]
 
 
-def pendulum_frequency(L: float, g: float = 9.81, hook_mass: float = 1.0,
-                       rope_mass: float = 0.0) -> float:
+def pendulum_frequency(
+    L: float, g: float = G, hook_mass: float = 1.0, rope_mass: float = 0.0
+) -> float:
     """Angular frequency [rad/s] of the first sway mode of a rope of length L [m] with a
     hook mass [kg] at its end: sqrt(g/L) for a massless rope, with Rayleigh's correction
     (M + m/2)/(M + m/3) for a rope of mass m [kg] (uniform, inextensible)."""
@@ -41,8 +43,14 @@ class RigidPlant:
 
     kind = "rigid"
 
-    def __init__(self, setup, trolley_limits=TROLLEY_LIMITS, hoist_limits=HOIST_LIMITS,
-                 rtol: float = 1e-9, atol: float = 1e-12):
+    def __init__(
+        self,
+        setup,
+        trolley_limits=TROLLEY_LIMITS,
+        hoist_limits=HOIST_LIMITS,
+        rtol: float = 1e-9,
+        atol: float = 1e-12,
+    ):
         self.setup = setup
         self.trolley_limits = trolley_limits
         self.hoist_limits = hoist_limits
@@ -66,15 +74,22 @@ class RigidPlant:
 
     def advance(self, t1: float):
         t0 = self.t
-        bps = sorted({s.t0 for d in (self.trolley, self.hoist) for s in d.segments
-                      if t0 + 1e-12 < s.t0 < t1 - 1e-12})
+        bps = sorted(
+            {
+                s.t0
+                for d in (self.trolley, self.hoist)
+                for s in d.segments
+                if t0 + 1e-12 < s.t0 < t1 - 1e-12
+            }
+        )
         y = self.y
         for a, b in zip([t0] + bps, bps + [t1]):
             # evaluate the laws strictly inside (a, b): their acceleration is constant-form there
             mid = 0.5 * (a + b)
             segs = (self.trolley.segment_at(mid), self.hoist.segment_at(mid))
-            sol = solve_ivp(self._rhs, (a, b), y, method="DOP853", rtol=self.rtol,
-                            atol=self.atol, args=segs)
+            sol = solve_ivp(
+                self._rhs, (a, b), y, method="DOP853", rtol=self.rtol, atol=self.atol, args=segs
+            )
             if not sol.success:  # pragma: no cover
                 raise RuntimeError(f"rigid pendulum: {sol.message}")
             y = sol.y[:, -1]
@@ -89,10 +104,21 @@ class RigidPlant:
         L, Ld, Ldd = self.hoist(t)
         px, pz = x + L * math.sin(th), self.z - L * math.cos(th)
         T = self.m * (self.g * math.cos(th) + L * om * om - Ldd - xdd * math.sin(th))
-        return {"t": t, "trolley_position": x, "trolley_speed": xd, "rope_length": L,
-                "rope_speed": Ld, "rope_angle": th, "sway_angle": th, "sway_rate": om,
-                "payload_x": px, "payload_z": pz, "tension": T, "tip_deflection": 0.0,
-                "n_elements": 0}
+        return {
+            "t": t,
+            "trolley_position": x,
+            "trolley_speed": xd,
+            "rope_length": L,
+            "rope_speed": Ld,
+            "rope_angle": th,
+            "sway_angle": th,
+            "sway_rate": om,
+            "payload_x": px,
+            "payload_z": pz,
+            "tension": T,
+            "tip_deflection": 0.0,
+            "n_elements": 0,
+        }
 
     def peak_stress(self) -> dict:
         return {"peak_stress": math.nan, "final_stress": math.nan}

@@ -32,11 +32,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MEASUREMENTS", "Sensor", "SensorSuite", "Measurements"]
+__all__ = ["MEASUREMENTS", "Measurements", "Sensor", "SensorSuite"]
 
-MEASUREMENTS = ("trolley_position", "trolley_speed", "rope_length", "rope_speed",
-                "rope_angle", "sway_angle", "sway_rate", "payload_x", "payload_z",
-                "tension", "tip_deflection")
+MEASUREMENTS = (
+    "trolley_position",
+    "trolley_speed",
+    "rope_length",
+    "rope_speed",
+    "rope_angle",
+    "sway_angle",
+    "sway_rate",
+    "payload_x",
+    "payload_z",
+    "tension",
+    "tip_deflection",
+)
 
 
 @dataclass(frozen=True)
@@ -87,7 +97,7 @@ class SensorSuite:
 
     def reset(self, period: float, seed=None) -> None:
         self.rng = np.random.default_rng(seed)
-        self._n = {k: int(round(s.delay / period)) for k, s in self.sensors.items()}
+        self._n = {k: round(s.delay / period) for k, s in self.sensors.items()}
         self._fifo = {k: deque(maxlen=n + 1) for k, n in self._n.items()}
 
     def measure(self, truth: dict) -> Measurements:

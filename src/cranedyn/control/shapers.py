@@ -30,7 +30,7 @@ import numpy as np
 from .controllers import Controller, OpenLoop, as_controller
 from .rigid import pendulum_frequency
 
-__all__ = ["InputShaper", "Smoother", "shaper_impulses", "PiecewiseConstant"]
+__all__ = ["InputShaper", "PiecewiseConstant", "Smoother", "shaper_impulses"]
 
 
 def shaper_impulses(kind: str, omega: float, zeta: float = 0.0):
@@ -58,14 +58,14 @@ class PiecewiseConstant:
     def append(self, value: float):
         T = self.T
         self.u.append(float(value))
-        self.c3.append(self.c3[-1] + self.c2[-1] * T + self.c1[-1] * T * T / 2 + value * T ** 3 / 6)
+        self.c3.append(self.c3[-1] + self.c2[-1] * T + self.c1[-1] * T * T / 2 + value * T**3 / 6)
         self.c2.append(self.c2[-1] + self.c1[-1] * T + 0.5 * value * T * T)
         self.c1.append(self.c1[-1] + value * T)
 
     def _loc(self, t):
         if t <= 0 or not self.u:
             return None
-        j = min(int(math.floor(t / self.T + 1e-9)), len(self.u) - 1)
+        j = min(math.floor(t / self.T + 1e-9), len(self.u) - 1)
         return j, t - j * self.T
 
     def I1(self, t: float) -> float:
@@ -87,7 +87,7 @@ class PiecewiseConstant:
         if loc is None:
             return 0.0
         j, d = loc
-        return self.c3[j] + self.c2[j] * d + self.c1[j] * d * d / 2 + self.u[j] * d ** 3 / 6
+        return self.c3[j] + self.c2[j] * d + self.c1[j] * d * d / 2 + self.u[j] * d**3 / 6
 
 
 class _Filter(Controller):
@@ -116,6 +116,7 @@ class _Filter(Controller):
 
     def __call__(self, t, m):
         from .loop import normalize_command
+
         self._t = t
         cmd = dict(normalize_command(self.base(t, m)))
         T = self.info.period
@@ -124,10 +125,15 @@ class _Filter(Controller):
             if f"{d}_accel" in cmd:
                 mode, u = "accel", cmd.pop(f"{d}_accel")
             else:
-                mode, u = "speed", cmd.pop(f"{d}_speed", self._sig[d].u[-1] if self._sig[d].u else 0.0)
+                mode, u = (
+                    "speed",
+                    cmd.pop(f"{d}_speed", self._sig[d].u[-1] if self._sig[d].u else 0.0),
+                )
             if self._mode.setdefault(d, mode) != mode:
-                raise ValueError(f"{type(self).__name__}: the base controller switched the "
-                                 f"{d} command between speed and acceleration")
+                raise ValueError(
+                    f"{type(self).__name__}: the base controller switched the "
+                    f"{d} command between speed and acceleration"
+                )
             sig = self._sig[d]
             sig.append(u)
             if mode == "accel":
@@ -159,12 +165,24 @@ class InputShaper(_Filter):
     i pi / sqrt(1 - zeta^2) behind the present (for constant omega: the textbook
     i pi / omega_d); 'instant' uses the present omega for all delays."""
 
-    def __init__(self, kind: str = "ZV", base=None, zeta: float = 0.0, frequency: float | None = None,
-                 drives=("trolley",), tuning: str = "phase"):
+    def __init__(
+        self,
+        kind: str = "ZV",
+        base=None,
+        zeta: float = 0.0,
+        frequency: float | None = None,
+        drives=("trolley",),
+        tuning: str = "phase",
+    ):
         super().__init__(base, drives)
         if tuning not in ("phase", "instant"):
             raise ValueError(f"shaper tuning {tuning!r}: 'phase' or 'instant'")
-        self.kind, self.zeta, self.frequency, self.tuning = kind.upper(), float(zeta), frequency, tuning
+        self.kind, self.zeta, self.frequency, self.tuning = (
+            kind.upper(),
+            float(zeta),
+            frequency,
+            tuning,
+        )
         shaper_impulses(self.kind, 1.0, self.zeta)  # validate
         self.name = self.kind.lower()
 
@@ -186,17 +204,21 @@ class InputShaper(_Filter):
         A, tau = shaper_impulses(self.kind, w, self.zeta)
         if self.tuning == "phase" and not self.frequency:
             if not self._hist_t or t > self._hist_t[-1]:
-                phi0 = (self._hist_phi[-1] + self._hist_w[-1] * (t - self._hist_t[-1])
-                        if self._hist_t else 0.0)
+                phi0 = (
+                    self._hist_phi[-1] + self._hist_w[-1] * (t - self._hist_t[-1])
+                    if self._hist_t
+                    else 0.0
+                )
                 self._hist_t.append(t)
                 self._hist_w.append(w)
                 self._hist_phi.append(phi0)
             T = self.info.period
             t1 = t + T
             phi1 = self._hist_phi[-1] + w * T
-            wd_ratio = math.sqrt(1.0 - self.zeta ** 2)
-            tau = np.array([t1 - self._phase_time(phi1 - i * math.pi / wd_ratio)
-                            for i in range(len(A))])
+            wd_ratio = math.sqrt(1.0 - self.zeta**2)
+            tau = np.array(
+                [t1 - self._phase_time(phi1 - i * math.pi / wd_ratio) for i in range(len(A))]
+            )
         self._memo = (t, (A, tau))
         return A, tau
 
@@ -219,7 +241,9 @@ class InputShaper(_Filter):
 
     def filtered_mean(self, sig, t0, t1, m):
         A, tau = self.impulses(m)
-        return float(sum(a * (sig.I1(t1 - ti) - sig.I1(t0 - ti)) for a, ti in zip(A, tau))) / (t1 - t0)
+        return float(sum(a * (sig.I1(t1 - ti) - sig.I1(t0 - ti)) for a, ti in zip(A, tau))) / (
+            t1 - t0
+        )
 
 
 class Smoother(_Filter):
@@ -230,8 +254,14 @@ class Smoother(_Filter):
     at omega; kind 'lowpass': first-order low-pass with time constant ``tau`` [s]
     (default: one pendulum period / (2 pi))."""
 
-    def __init__(self, kind: str = "moving_average", base=None, window: float | None = None,
-                 tau: float | None = None, drives=("trolley",)):
+    def __init__(
+        self,
+        kind: str = "moving_average",
+        base=None,
+        window: float | None = None,
+        tau: float | None = None,
+        drives=("trolley",),
+    ):
         super().__init__(base, drives)
         if kind not in ("moving_average", "lowpass"):
             raise ValueError(f"smoother kind {kind!r}: 'moving_average' or 'lowpass'")

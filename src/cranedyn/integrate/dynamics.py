@@ -77,8 +77,9 @@ def saddle_matrix(A_ff: sp.spmatrix, G_f: sp.spmatrix | None) -> sp.csr_matrix:
     return sp.csr_matrix(sp.bmat([[A_ff, G_f.T], [G_f, None]]))
 
 
-def consistent_state(system: MechanicalSystem, t: float, q: np.ndarray, v: np.ndarray,
-                     solve=sparse_lu_solve) -> State:
+def consistent_state(
+    system: MechanicalSystem, t: float, q: np.ndarray, v: np.ndarray, solve=sparse_lu_solve
+) -> State:
     """State at t with accelerations (and multipliers) from the equations of motion.
 
     Solves [[M, Phi_q^T], [Phi_q, 0]] [qdd; lambda] = [-F; gamma]; sets a = qdd.
@@ -105,9 +106,15 @@ def consistent_state(system: MechanicalSystem, t: float, q: np.ndarray, v: np.nd
     return State(t, q, v, qdd, qdd.copy(), x[nf:].copy())
 
 
-def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
-         options: NewtonOptions = NewtonOptions(), solve=sparse_lu_solve,
-         cache: JacobianCache | None = None) -> tuple[State, int]:
+def step(
+    system: MechanicalSystem,
+    state: State,
+    h: float,
+    scheme: AlphaScheme,
+    options: NewtonOptions = NewtonOptions(),
+    solve=sparse_lu_solve,
+    cache: JacobianCache | None = None,
+) -> tuple[State, int]:
     """One step of size h [s]; returns the new state and the Newton iterations used.
     cache: the ``JacobianCache`` that carries the Jacobian from step to step in modified
     Newton (``options.reuse_jacobian``, systems with a ``step_operator``); without one
@@ -116,14 +123,24 @@ def step(system: MechanicalSystem, state: State, h: float, scheme: AlphaScheme,
     return new, iterations
 
 
-def _step(system, state: State, h: float, scheme: AlphaScheme, options: NewtonOptions,
-          solve, cache: JacobianCache | None) -> tuple[State, int, int]:
+def _step(
+    system,
+    state: State,
+    h: float,
+    scheme: AlphaScheme,
+    options: NewtonOptions,
+    solve,
+    cache: JacobianCache | None,
+) -> tuple[State, int, int]:
     """``step``, also returning the number of Jacobians formed."""
     am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
     t1 = state.t + h
     pres = system.prescribed(t1)
-    if (pres.index.size == 0 and solve is sparse_lu_solve
-            and getattr(system, "step_operator", None) is not None):
+    if (
+        pres.index.size == 0
+        and solve is sparse_lu_solve
+        and getattr(system, "step_operator", None) is not None
+    ):
         return _structured_step(system, state, h, scheme, options, t1, cache)
     free = _free_mask(system.ndof, pres.index)
     nf = int(free.sum())
@@ -161,8 +178,14 @@ def _step(system, state: State, h: float, scheme: AlphaScheme, options: NewtonOp
         return np.concatenate([R[free], con.phi / bp]), saddle_matrix(A, G[:, free]), scale
 
     x0 = np.concatenate([state.qdd[free], state.lam])
-    x, rep = newton(evaluate, x0, lambda dx: bp * (np.max(np.abs(dx[:nf])) if nf else 0.0),
-                    options, solve=solve, t=t1)
+    x, rep = newton(
+        evaluate,
+        x0,
+        lambda dx: bp * (np.max(np.abs(dx[:nf])) if nf else 0.0),
+        options,
+        solve=solve,
+        t=t1,
+    )
     qdd, a, q, v, lam = unpack(x)
     return State(t1, q, v, qdd, a, lam.copy()), rep.iterations, rep.jacobians
 
@@ -221,9 +244,15 @@ def _self_solve(J, b):
     return J.solve(b)
 
 
-def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
-                     options: NewtonOptions, t1: float,
-                     cache: JacobianCache | None = None) -> tuple[State, int, int]:
+def _structured_step(
+    system,
+    state: State,
+    h: float,
+    scheme: AlphaScheme,
+    options: NewtonOptions,
+    t1: float,
+    cache: JacobianCache | None = None,
+) -> tuple[State, int, int]:
     """``step`` through the system's ``StepOperator`` (no prescribed coordinates):
     the same residual, Jacobian and convergence test, with a structured solver."""
     am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
@@ -267,6 +296,7 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
 
         def scale():  # only the convergence test needs it (see ``newton``)
             return force_scale(fmax, kmax() if callable(kmax) else kmax, qmax, tol_r)
+
         return R, scale
 
     def evaluate(x):
@@ -275,24 +305,47 @@ def _structured_step(system, state: State, h: float, scheme: AlphaScheme,
 
     residual = None
     if getattr(op, "residual_forces", None) is not None:
+
         def residual(x):
             return equations(x, False)
 
     x0 = np.concatenate([state.qdd, state.lam])
     reuse = (cache, system, h) if cache is not None and residual is not None else None
-    x, rep = newton(evaluate, x0, lambda dx: bp * absmax(dx[:n]), options, solve=_self_solve,
-                    t=t1, residual=residual, reuse=reuse)
+    x, rep = newton(
+        evaluate,
+        x0,
+        lambda dx: bp * absmax(dx[:n]),
+        options,
+        solve=_self_solve,
+        t=t1,
+        residual=residual,
+        reuse=reuse,
+    )
     qdd = x[:n].copy()
     _alpha_corrector(qdd, r, cq, cv, base, qva)
-    return (State(t1, qva[0].copy(), qva[1].copy(), qdd, qva[2].copy(), x[n:].copy()),
-            rep.iterations, rep.jacobians)
+    return (
+        State(t1, qva[0].copy(), qva[1].copy(), qdd, qva[2].copy(), x[n:].copy()),
+        rep.iterations,
+        rep.jacobians,
+    )
 
 
-def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
-             scheme: AlphaScheme | None = None, options: NewtonOptions = NewtonOptions(),
-             output_every: int = 1, max_halvings: int = 6, on_output=None,
-             solve=sparse_lu_solve, after_step=None, stats: StepStats | None = None,
-             keep_outputs: bool = True, step_check=None):
+def simulate(
+    system: MechanicalSystem,
+    state: State,
+    t_end: float,
+    h: float,
+    scheme: AlphaScheme | None = None,
+    options: NewtonOptions = NewtonOptions(),
+    output_every: int = 1,
+    max_halvings: int = 6,
+    on_output=None,
+    solve=sparse_lu_solve,
+    after_step=None,
+    stats: StepStats | None = None,
+    keep_outputs: bool = True,
+    step_check=None,
+):
     """Integrate from state.t to t_end [s] with fixed step h [s] (the last step is
     shortened if t_end is not a whole number of steps away).
 
@@ -330,8 +383,7 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
     n_whole = int(np.floor(span / h + 1e-9))
     short = span - n_whole * h > 1e-9 * h
     n_steps = n_whole + short
-    times = itertools.chain((t0 + k * h for k in range(1, n_whole + 1)),
-                            (t_end,) if short else ())
+    times = itertools.chain((t0 + k * h for k in range(1, n_whole + 1)), (t_end,) if short else ())
 
     def advance(s, dt, depth):
         try:
@@ -344,7 +396,10 @@ def simulate(system: MechanicalSystem, state: State, t_end: float, h: float,
                 if not excess <= bound:
                     raise ConvergenceError(
                         f"step to t = {s1.t:.6g} s rejected: energy grows {excess:.3e} J beyond "
-                        f"the drives' work (bound {bound:.3e} J)", t=s1.t, residual=float("nan"))
+                        f"the drives' work (bound {bound:.3e} J)",
+                        t=s1.t,
+                        residual=float("nan"),
+                    )
             stats.newton_iterations += its
             stats.jacobians += jacobians
             stats.max_iterations_per_step = max(stats.max_iterations_per_step, its)

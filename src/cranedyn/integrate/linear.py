@@ -322,7 +322,7 @@ def _solve_leading(d, ul, bw, G_s, S, Y, b, out):
     ns = d.shape[0]
     nr = ul.shape[1]
     m = G_s.shape[0]
-    y = b[ns:ns + nr].copy()
+    y = b[ns : ns + nr].copy()
     ul_solve(ul, bw, y)
     g = np.empty(m)
     for r in range(m):
@@ -332,7 +332,7 @@ def _solve_leading(d, ul, bw, G_s, S, Y, b, out):
         g[r] = acc
     lam = _solve_small(S, g)
     if Y.shape[0] == 0:
-        y[:] = b[ns:ns + nr]
+        y[:] = b[ns : ns + nr]
         for r in range(m):
             y[r] -= lam[r]
         ul_solve(ul, bw, y)
@@ -433,8 +433,9 @@ class BorderedBandedSolver:
     pivoted LU as the fallback when a pivot fails the threshold test.
     """
 
-    def __init__(self, d, ab, G_s, G_r, U=None, W=None, bw: int = CHAIN_BANDWIDTH,
-                 leading_rows: bool = False):
+    def __init__(
+        self, d, ab, G_s, G_r, U=None, W=None, bw: int = CHAIN_BANDWIDTH, leading_rows: bool = False
+    ):
         self.d = np.asarray(d, float)
         self.ab = ab
         self.G_s = G_s
@@ -491,8 +492,9 @@ class BorderedBandedSolver:
                 self._Y = _leading_columns(self._ul, self.bw, self.m)
             _solve_leading(self.d, self._ul, self.bw, self.G_s, self._S, self._Y, b, out)
         elif self.U is None:
-            _solve_lu(self.d, self.ab, self.bw, self._ipiv, self.G_s, self._G_r, self._Y, self._S,
-                      b, out)
+            _solve_lu(
+                self.d, self.ab, self.bw, self._ipiv, self.G_s, self._G_r, self._Y, self._S, b, out
+            )
         else:
             self._solve_woodbury(b, out)
         self._solves += 1
@@ -501,7 +503,7 @@ class BorderedBandedSolver:
     def _solve_woodbury(self, b, out):
         """The bordered solve with a low-rank A_s (numpy; the trolley-mass case)."""
         ns, nr, m = self.n_s, self.n_r, self.m
-        bs, br, c = b[:ns], b[ns:ns + nr], b[ns + nr:]
+        bs, br, c = b[:ns], b[ns : ns + nr], b[ns + nr :]
         yr = br.reshape(nr, 1).copy()
         band_lu_solve(self.ab, self.bw, self._ipiv, yr)
         yr = yr[:, 0]
@@ -511,7 +513,7 @@ class BorderedBandedSolver:
             ys = self._solve_s(bs.reshape(ns, 1))[:, 0]
             g = g + self.G_s @ ys
         lam = np.linalg.solve(self._S, g) if m else g
-        out[ns + nr:] = lam
-        out[ns:ns + nr] = yr - self._Y @ lam
+        out[ns + nr :] = lam
+        out[ns : ns + nr] = yr - self._Y @ lam
         if ns:
             out[:ns] = ys - self._Ys @ lam

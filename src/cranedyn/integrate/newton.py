@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from math import isfinite
-from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
@@ -44,7 +44,9 @@ class NewtonOptions:
         if not (self.tol_q > 0 and self.tol_r > 0):
             raise ValueError("newton tolerances must be > 0")
         if not isinstance(self.reuse_jacobian, bool):
-            raise ValueError(f"newton.reuse_jacobian = {self.reuse_jacobian!r}: must be true or false")
+            raise ValueError(
+                f"newton.reuse_jacobian = {self.reuse_jacobian!r}: must be true or false"
+            )
         if not (isinstance(self.max_iter, int) and self.max_iter >= 1):
             raise ValueError(f"newton.max_iter = {self.max_iter!r}: must be an integer >= 1")
 
@@ -241,7 +243,7 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
     carried = J is not None
     formed = cache.evaluations
     rnorm = np.inf
-    dq = np.inf   # the last update, mapped to positions [m]
+    dq = np.inf  # the last update, mapped to positions [m]
     err = np.inf  # the bound of the distance to the solution [m]
     for it in range(options.max_iter + 1):
         if J is None:
@@ -251,7 +253,9 @@ def _modified_newton(evaluate, x0, position_change, options, solve, t, residual,
             rnorm = absmax(R)
             if not isfinite(rnorm):
                 break
-            if err <= options.tol_q and rnorm <= options.tol_r * (scale() if callable(scale) else scale):
+            if err <= options.tol_q and rnorm <= options.tol_r * (
+                scale() if callable(scale) else scale
+            ):
                 if carried:
                     cache.carried_over(renewed=True)
                 return x, NewtonReport(it, rnorm, cache.evaluations - formed)

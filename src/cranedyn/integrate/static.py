@@ -11,9 +11,16 @@ from .newton import NewtonOptions, newton, residual_scale, sparse_lu_solve
 from .system import ConvergenceError, MechanicalSystem, constraints_of
 
 
-def solve_static(system: MechanicalSystem, q0: np.ndarray, t: float = 0.0, load_steps: int = 1,
-                 options: NewtonOptions = NewtonOptions(), min_increment: float = 1e-4,
-                 solve=sparse_lu_solve, return_multipliers: bool = False):
+def solve_static(
+    system: MechanicalSystem,
+    q0: np.ndarray,
+    t: float = 0.0,
+    load_steps: int = 1,
+    options: NewtonOptions = NewtonOptions(),
+    min_increment: float = 1e-4,
+    solve=sparse_lu_solve,
+    return_multipliers: bool = False,
+):
     """Equilibrium positions under the loads at time t [s], starting from q0.
 
     The load factor goes from 0 to 1 in ``load_steps`` equal increments; an increment
@@ -46,10 +53,20 @@ def solve_static(system: MechanicalSystem, q0: np.ndarray, t: float = 0.0, load_
                 return f.F[free], K[free][:, free], scale
             G = sp.csr_matrix(con.jac)
             R = f.F + G.T @ x[nf:]
-            return np.concatenate([R[free], con.phi]), saddle_matrix(K[free][:, free], G[:, free]), scale
+            return (
+                np.concatenate([R[free], con.phi]),
+                saddle_matrix(K[free][:, free], G[:, free]),
+                scale,
+            )
 
-        x, _ = newton(evaluate, np.concatenate([qstart[free], mustart]),
-                      lambda dx: np.max(np.abs(dx[:nf])) if nf else 0.0, options, solve=solve, t=t)
+        x, _ = newton(
+            evaluate,
+            np.concatenate([qstart[free], mustart]),
+            lambda dx: np.max(np.abs(dx[:nf])) if nf else 0.0,
+            options,
+            solve=solve,
+            t=t,
+        )
         qq = qstart.copy()
         qq[free] = x[:nf]
         return qq, x[nf:].copy()

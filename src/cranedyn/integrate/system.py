@@ -63,7 +63,9 @@ class MechanicalSystem(Protocol):
 
     def mass(self, t: float) -> sp.spmatrix: ...
 
-    def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces: ...
+    def forces(
+        self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0
+    ) -> Forces: ...
 
     def prescribed(self, t: float) -> Prescribed: ...
 
@@ -83,14 +85,17 @@ class StepOperator(Protocol):
     def mass_times(self, qdd: np.ndarray) -> np.ndarray: ...  # M(t) qdd
 
     def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float]: ...
+
     # F(t, q, v) and max |K| (the round-off floor of the residual test), a float or a
     # function of no arguments returning it (evaluated only if the test needs it);
     # keeps the tangents K, C at (q, v) for the next ``jacobian`` call
 
     def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None: ...
+
     # (Phi (m,), Phi_q (m, n) dense) or None
 
     def jacobian(self, gp: float, bp: float): ...
+
     # an object with solve(b) for [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]]
     # (K, C of the last ``forces`` call)
 

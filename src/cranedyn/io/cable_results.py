@@ -17,16 +17,31 @@ def cable_dataset(result: CableResult, attrs: dict | None = None) -> xr.Dataset:
     E = result.energies()
     ds = xr.Dataset(
         {
-            "position": (("time", "node", "xyz"), result.positions, {"units": "m",
-                         "long_name": "node position"}),
-            "velocity": (("time", "node", "xyz"), result.velocities, {"units": "m s-1",
-                         "long_name": "node velocity"}),
-            "gradient": (("time", "node", "xyz"), model.gradients(result.q), {"units": "1",
-                         "long_name": "node gradient dr/dp"}),
-            "material_coordinate": (("time", "node"), result.s, {"units": "m",
-                                    "long_name": "unstretched arc length at the node"}),
-            "tension": (("time", "element"), tension, {"units": "N",
-                        "long_name": "axial force EA*eps at element midpoint"}),
+            "position": (
+                ("time", "node", "xyz"),
+                result.positions,
+                {"units": "m", "long_name": "node position"},
+            ),
+            "velocity": (
+                ("time", "node", "xyz"),
+                result.velocities,
+                {"units": "m s-1", "long_name": "node velocity"},
+            ),
+            "gradient": (
+                ("time", "node", "xyz"),
+                model.gradients(result.q),
+                {"units": "1", "long_name": "node gradient dr/dp"},
+            ),
+            "material_coordinate": (
+                ("time", "node"),
+                result.s,
+                {"units": "m", "long_name": "unstretched arc length at the node"},
+            ),
+            "tension": (
+                ("time", "element"),
+                tension,
+                {"units": "N", "long_name": "axial force EA*eps at element midpoint"},
+            ),
             "kinetic_energy": ("time", E["kinetic"], {"units": "J"}),
             "gravity_potential_energy": ("time", E["gravity"], {"units": "J"}),
             "strain_energy": ("time", E["strain"], {"units": "J"}),
@@ -40,7 +55,9 @@ def cable_dataset(result: CableResult, attrs: dict | None = None) -> xr.Dataset:
     return ds
 
 
-def write_cable_netcdf(result: CableResult, path: str | pathlib.Path, attrs: dict | None = None) -> pathlib.Path:
+def write_cable_netcdf(
+    result: CableResult, path: str | pathlib.Path, attrs: dict | None = None
+) -> pathlib.Path:
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     cable_dataset(result, attrs).to_netcdf(path, engine="h5netcdf")

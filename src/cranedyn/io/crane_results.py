@@ -20,6 +20,7 @@ readable. summary.json is strict JSON: NaN and infinities are written as null.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -35,6 +36,7 @@ import xarray as xr
 from numba import njit
 
 from .. import __version__
+from ..constants import G
 
 # (name, unit, long name) of the scalar series, in CSV column order
 SERIES = [
@@ -71,6 +73,7 @@ MODAL_FIELDS = {
     "eta_dot": ("m kg^0.5/s", "modal velocities of the structure"),
 }
 
+
 class StressMap:
     """Peak von Mises stresses of the reduced structure, set up once per structure.
 
@@ -82,7 +85,7 @@ class StressMap:
     same as ``ReducedStructure.stresses(eta)`` (to round-off).
     """
 
-    def __init__(self, structure, self_weight: float = 1.0, g: float = 9.81):
+    def __init__(self, structure, self_weight: float = 1.0, g: float = G):
         from ..structure.assembly import element_dofs, element_geometry, local_matrices
 
         model = structure.model
@@ -93,8 +96,11 @@ class StressMap:
         self.dofs = element_dofs(model)
         rz = np.zeros((model.n_elements, 12))
         rz[:, 2] = rz[:, 8] = 1.0
-        self.f_sw = (self_weight * (-g) * np.einsum("eij,ej->ei", np.matmul(ml, T), rz)
-                     if self_weight else np.zeros((model.n_elements, 12)))
+        self.f_sw = (
+            self_weight * (-g) * np.einsum("eij,ej->ei", np.matmul(ml, T), rz)
+            if self_weight
+            else np.zeros((model.n_elements, 12))
+        )
         # per-element section data, recovery points padded (by repeating the first
         # point) to a common count, so one vectorised expression covers all members
         secnames = np.array(model.element_section)
@@ -110,11 +116,19 @@ class StressMap:
             P = np.asarray(sec.points, float)
             P = np.concatenate([P, np.repeat(P[:1], kmax - len(P), axis=0)])
             self.y[idx], self.z[idx] = P[:, 0], P[:, 1]
-            for k, v in (("A", sec.A), ("Iy", sec.Iy), ("Iz", sec.Iz), ("Wt", sec.torsion_modulus),
-                         ("Avy", sec.Avy), ("Avz", sec.Avz)):
+            for k, v in (
+                ("A", sec.A),
+                ("Iy", sec.Iy),
+                ("Iz", sec.Iz),
+                ("Wt", sec.torsion_modulus),
+                ("Avy", sec.Avy),
+                ("Avz", sec.Avz),
+            ):
                 cols[k][idx] = v
         self.n_elements = e
-        self._props = np.ascontiguousarray(np.column_stack([cols[k] for k in ("A", "Iy", "Iz", "Wt", "Avy", "Avz")]))
+        self._props = np.ascontiguousarray(
+            np.column_stack([cols[k] for k in ("A", "Iy", "Iz", "Wt", "Avy", "Avz")])
+        )
         self.dofs = np.ascontiguousarray(self.dofs, dtype=np.int64)
         self._yI = np.ascontiguousarray(self.y / cols["Iz"][:, None])
         self._zI = np.ascontiguousarray(self.z / cols["Iy"][:, None])
@@ -217,7 +231,9 @@ def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
             o = 6 * end
             sg = -1.0 if end == 0 else 1.0
             for c in range(k):
-                tau = abs(sg * f[o + 3, c]) / Wt + np.hypot(sg * f[o + 1, c] / Avy, sg * f[o + 2, c] / Avz)
+                tau = abs(sg * f[o + 3, c]) / Wt + np.hypot(
+                    sg * f[o + 1, c] / Avy, sg * f[o + 2, c] / Avz
+                )
                 s_n[c] = sg * f[o, c] / A
                 t3[c] = 3 * tau**2
                 My[c] = sg * f[o + 4, c]
@@ -264,14 +280,16 @@ class _Store:
         f.dimensions = {"time": None, "rope_node": None, "xyz": 3}
         v = f.create_variable("time", ("time",), float, chunks=(self.CHUNK,))
         v.attrs["units"] = "s"
-        f.create_variable("xyz", ("xyz",), data=np.array(["x", "y", "z"], dtype=object),
-                          dtype=h5py.string_dtype())
+        f.create_variable(
+            "xyz", ("xyz",), data=np.array(["x", "y", "z"], dtype=object), dtype=h5py.string_dtype()
+        )
         for name, u, ln in SERIES:
             v = f.create_variable(name, ("time",), float, chunks=(self.CHUNK,))
             v.attrs.update(units=u, long_name=ln)
         for name, (u, ln) in ROPE_FIELDS.items():
-            v = f.create_variable(name, ("time", "rope_node", "xyz"), float,
-                                  fillvalue=np.nan, chunks=(64, 64, 3))
+            v = f.create_variable(
+                name, ("time", "rope_node", "xyz"), float, fillvalue=np.nan, chunks=(64, 64, 3)
+            )
             v.attrs.update(units=u, long_name=ln)
         if n_modes:
             f.dimensions["mode"] = n_modes
@@ -283,8 +301,9 @@ class _Store:
         f.attrs.update(software="cranedyn", cranedyn_version=__version__)
         self.f, self.n_modes = f, n_modes
 
-    def append(self, rows: list, peak: list, eta: list, nodes: list, eta_dot: list,
-               node_v: list) -> None:
+    def append(
+        self, rows: list, peak: list, eta: list, nodes: list, eta_dot: list, node_v: list
+    ) -> None:
         try:
             self._append(rows, peak, eta, nodes, eta_dot, node_v)
         except BaseException:
@@ -334,11 +353,11 @@ class _Store:
             try:
                 if self.f.dimensions["time"].size != self.n:
                     self.f.resize_dimension("time", self.n)
-            except Exception:  # noqa: BLE001 - the disk may refuse anything now
+            except Exception:
                 pass
             try:
                 self.f.close()
-            except Exception:  # noqa: BLE001
+            except Exception:
                 _UNCLOSABLE.append(self.f)
             self.f = None
         self.closed = True
@@ -353,7 +372,7 @@ class _Store:
             with h5netcdf.File(self.path, "r") as f:
                 np.asarray(_h5(f.variables["time"])[: self.n])
             return True
-        except Exception:  # noqa: BLE001 - any failure means: not readable
+        except Exception:
             return False
 
     def read(self, names, i0: int, i1: int) -> dict:
@@ -426,18 +445,14 @@ class Ballast:
             self.release()  # no room for it: the run goes on without a reserve
 
     def release(self) -> None:
-        try:
+        with contextlib.suppress(OSError):
             self.path.unlink()
-        except OSError:
-            pass
 
 
 def _discard(store: _Store, tmp) -> None:
     if store.f is not None:
-        try:
+        with contextlib.suppress(Exception):
             store.f.close()
-        except Exception:  # noqa: BLE001 - best effort at clean-up
-            pass
         store.f = None
     if tmp is not None:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -447,7 +462,7 @@ class RowView(Sequence):
     """The recorded rows (dicts: time and the SERIES scalars), read back from the
     file where they were flushed: ``len``, indexing and iteration as a list."""
 
-    def __init__(self, recorder: "Recorder"):
+    def __init__(self, recorder: Recorder):
         self._rec = recorder
 
     def __len__(self) -> int:
@@ -530,8 +545,11 @@ class Recorder:
         L = model.rope_length_at(state.t)[0]
         row = {
             "time": state.t,
-            "payload_x": hook[0], "payload_y": hook[1], "payload_z": hook[2],
-            "ideal_x": float(xi), "ideal_z": float(zi),
+            "payload_x": hook[0],
+            "payload_y": hook[1],
+            "payload_z": hook[2],
+            "ideal_x": float(xi),
+            "ideal_z": float(zi),
             "path_error": float(np.linalg.norm(hook - np.array([xi, 0.0, zi]))),
             "trolley_x": model.track_at(state.t)[4][0],
             "rope_length": L,
@@ -541,8 +559,13 @@ class Recorder:
         if st.n:
             tip = st.node_displacement("jib_tip", eta)
             cab = st.node_displacement("cab", eta)
-            row.update(jib_tip_dx=tip[0], jib_tip_dz=tip[2], cab_dx=cab[0], cab_dz=cab[2],
-                       max_von_mises=np.nan)  # with the block (``_resolve_stresses``)
+            row.update(
+                jib_tip_dx=tip[0],
+                jib_tip_dz=tip[2],
+                cab_dx=cab[0],
+                cab_dz=cab[2],
+                max_von_mises=np.nan,
+            )  # with the block (``_resolve_stresses``)
             k = -1
         else:
             row.update(jib_tip_dx=0.0, jib_tip_dz=0.0, cab_dx=0.0, cab_dz=0.0, max_von_mises=np.nan)
@@ -555,7 +578,14 @@ class Recorder:
         row["work_damping"] = work["structure_damping"]
         # node velocities: the time derivative of the node coordinates (positions() is a
         # linear selection); for the top node that is the trolley point's velocity
-        entry = [row, k, np.array(eta), nodes.copy(), np.array(eta_dot), model.rope.positions(qd).copy()]
+        entry = [
+            row,
+            k,
+            np.array(eta),
+            nodes.copy(),
+            np.array(eta_dot),
+            model.rope.positions(qd).copy(),
+        ]
         self._buf.append(entry)
         if st.n:
             if st is not self._pending_structure:
@@ -567,8 +597,11 @@ class Recorder:
         self._last = row
         # the first row is written at once: the file and its layout exist on disk from
         # the start of the run (while its free space is known to be there)
-        if (len(self._buf) >= self.flush_every or self._store.n == 0
-                or time.perf_counter() - self._flushed_at >= self.flush_seconds):
+        if (
+            len(self._buf) >= self.flush_every
+            or self._store.n == 0
+            or time.perf_counter() - self._flushed_at >= self.flush_seconds
+        ):
             self.flush()
 
     def _resolve_stresses(self) -> None:
@@ -576,7 +609,8 @@ class Recorder:
         if not self._pending:
             return
         vm = self.stress_map(self._pending_structure).von_mises_block(
-            np.array([entry[2] for entry in self._pending]))
+            np.array([entry[2] for entry in self._pending])
+        )
         peak = np.nanmax(vm, axis=1)
         where = np.nanargmax(vm, axis=1)
         for entry, p, k in zip(self._pending, peak.tolist(), where.tolist()):
@@ -590,7 +624,9 @@ class Recorder:
         self._flushed_at = time.perf_counter()
         if self._buf and not self._store.closed:
             rows, peak, eta, nodes, eta_dot, node_v = zip(*self._buf)
-            self._store.append(list(rows), list(peak), list(eta), list(nodes), list(eta_dot), list(node_v))
+            self._store.append(
+                list(rows), list(peak), list(eta), list(nodes), list(eta_dot), list(node_v)
+            )
             self._buf.clear()
 
     def abort(self) -> int:
@@ -619,7 +655,7 @@ class Recorder:
         return self._store.readable()
 
     @classmethod
-    def from_file(cls, file, path=None) -> "Recorder":
+    def from_file(cls, file, path=None) -> Recorder:
         """A finished recorder over an existing results file (``results.nc.part`` of a
         killed run): its rows are the first ``n`` whose time is finite and increasing
         (rows beyond an interrupted append are cut off, in the file too)."""
@@ -629,7 +665,11 @@ class Recorder:
         st = rec._store
         st.path = pathlib.Path(file)
         with h5netcdf.File(st.path, "a") as f:
-            t = np.asarray(_h5(f.variables["time"])[:], float) if "time" in f.variables else np.zeros(0)
+            t = (
+                np.asarray(_h5(f.variables["time"])[:], float)
+                if "time" in f.variables
+                else np.zeros(0)
+            )
             ok = np.isfinite(t) & (np.abs(t) < 1e30)  # netCDF fill values are 9.97e36
             n = int(np.argmin(ok)) if not ok.all() else t.size
             if n > 1:
@@ -665,21 +705,33 @@ class Recorder:
             names += list(MODAL_FIELDS)
         cols = self._store.read(names, 0, self._store.n) if self._store.n else {}
         t = cols.get("time", np.zeros(0))
-        data = {name: ("time", cols.get(name, np.zeros(0)), {"units": u, "long_name": ln})
-                for name, u, ln in SERIES}
+        data = {
+            name: ("time", cols.get(name, np.zeros(0)), {"units": u, "long_name": ln})
+            for name, u, ln in SERIES
+        }
         for name, (u, ln) in ROPE_FIELDS.items():
-            data[name] = (("time", "rope_node", "xyz"), cols.get(name, np.zeros((0, 0, 3))),
-                          {"units": u, "long_name": ln})
+            data[name] = (
+                ("time", "rope_node", "xyz"),
+                cols.get(name, np.zeros((0, 0, 3))),
+                {"units": u, "long_name": ln},
+            )
         if has_eta:
             for name, (u, ln) in MODAL_FIELDS.items():
                 data[name] = (("time", "mode"), cols[name], {"units": u, "long_name": ln})
-        data["peak_stress_element"] = ("time", cols.get("peak_stress_element", np.zeros(0, np.int64)),
-                                       {"units": "1", "long_name": "element with the peak von Mises stress"})
-        return xr.Dataset(data, coords={"time": ("time", t, {"units": "s"}), "xyz": ["x", "y", "z"]},
-                          attrs={"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})})
+        data["peak_stress_element"] = (
+            "time",
+            cols.get("peak_stress_element", np.zeros(0, np.int64)),
+            {"units": "1", "long_name": "element with the peak von Mises stress"},
+        )
+        return xr.Dataset(
+            data,
+            coords={"time": ("time", t, {"units": "s"}), "xyz": ["x", "y", "z"]},
+            attrs={"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})},
+        )
 
-    def summary(self, motion_end: float, extra: dict | None = None,
-                allowable_stress: float | None = None) -> dict:
+    def summary(
+        self, motion_end: float, extra: dict | None = None, allowable_stress: float | None = None
+    ) -> dict:
         """Path-error RMS, peaks and extent of the run, computed over the file in chunks;
         with ``allowable_stress`` [Pa] also the first output time at which the peak
         member stress exceeds it (``first_above_allowable_s``, None if never)."""
@@ -720,8 +772,11 @@ class Recorder:
             "peak_cab_dx_m": best["cab_dx"],
             "peak_von_mises_Pa": best["max_von_mises"],
             "peak_rope_tension_N": best["rope_tension"],
-            "rope_elements_first_last": ([int(self.rows[0]["rope_elements"]), int(self.rows[-1]["rope_elements"])]
-                                         if n else [0, 0]),
+            "rope_elements_first_last": (
+                [int(self.rows[0]["rope_elements"]), int(self.rows[-1]["rope_elements"])]
+                if n
+                else [0, 0]
+            ),
             "t_end_reached_s": t_last if n else 0.0,
             "comparison_points": n,
         }
@@ -772,7 +827,7 @@ def write_summary(out, summary: dict) -> pathlib.Path:
     try:
         view = memoryview(data)
         while view:
-            view = view[os.write(fd, view):]
+            view = view[os.write(fd, view) :]
         os.ftruncate(fd, len(data))
     finally:
         os.close(fd)
@@ -805,16 +860,19 @@ def write_csv(out, recorder: Recorder) -> pathlib.Path:
                 table = np.column_stack([np.asarray(chunk[c], float) for c in cols])
                 f.writelines(",".join(f"{x:.9g}" for x in r) + "\n" for r in table.tolist())
     except OSError:
-        try:
+        with contextlib.suppress(OSError):
             csv.unlink()
-        except OSError:
-            pass
         raise
     return csv
 
 
-def write_results(out: pathlib.Path, recorder: Recorder, summary: dict, scenario_toml: str | None,
-                  attrs: dict | None = None) -> dict:
+def write_results(
+    out: pathlib.Path,
+    recorder: Recorder,
+    summary: dict,
+    scenario_toml: str | None,
+    attrs: dict | None = None,
+) -> dict:
     """results.nc, timeseries.csv, summary.json and scenario.toml in ``out``; returns paths.
 
     results.nc is the recorder's file, completed and moved (so this can be called once
@@ -824,11 +882,18 @@ def write_results(out: pathlib.Path, recorder: Recorder, summary: dict, scenario
     out.mkdir(parents=True, exist_ok=True)
     csv = write_csv(out, recorder)
     nc = out / "results.nc"
-    recorder._store.finish(nc, {"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})})
+    recorder._store.finish(
+        nc, {"software": "cranedyn", "cranedyn_version": __version__, **(attrs or {})}
+    )
     write_summary(out, summary)
     if scenario_toml is not None:
         (out / "scenario.toml").write_text(scenario_file_text(scenario_toml))
-    return {"netcdf": nc, "csv": csv, "summary": out / "summary.json", "scenario": out / "scenario.toml"}
+    return {
+        "netcdf": nc,
+        "csv": csv,
+        "summary": out / "summary.json",
+        "scenario": out / "scenario.toml",
+    }
 
 
 def estimate_bytes(n_rows: int, n_nodes: int, n_modes: int) -> float:

@@ -3,14 +3,21 @@ for want of one, and cleared of an earlier run's outputs so a folder never mixes
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pathlib
 import shutil
 
 # the files a run writes (``io.crane_results.write_results``) and the partial file of a
 # run in progress; figures/ and paraview/ hold the plots and the ParaView series
-RUN_FILES = ("results.nc", "results.nc.part", "timeseries.csv", "summary.json", "scenario.toml",
-             ".cranedyn-reserve")
+RUN_FILES = (
+    "results.nc",
+    "results.nc.part",
+    "timeseries.csv",
+    "summary.json",
+    "scenario.toml",
+    ".cranedyn-reserve",
+)
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".gif", ".jpg")
 
 
@@ -20,8 +27,10 @@ def make_output_folder(path, option: str = "--out") -> pathlib.Path:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as err:
-        raise ValueError(f"{option} = {str(path)!r}: cannot make the output folder ({err.strerror}); "
-                         f"allowed: a folder that is or can be created") from None
+        raise ValueError(
+            f"{option} = {str(path)!r}: cannot make the output folder ({err.strerror}); "
+            f"allowed: a folder that is or can be created"
+        ) from None
     return out
 
 
@@ -38,12 +47,12 @@ def check_writable(path, option: str = "--out") -> None:
             os.close(fd)
         probe.unlink()
     except OSError as err:
-        try:
+        with contextlib.suppress(OSError):
             probe.unlink()
-        except OSError:
-            pass
-        raise ValueError(f"{option} = {str(path)!r}: cannot write into the output folder "
-                         f"({err.strerror or err}); allowed: a writable folder") from None
+        raise ValueError(
+            f"{option} = {str(path)!r}: cannot write into the output folder "
+            f"({err.strerror or err}); allowed: a writable folder"
+        ) from None
 
 
 def check_free_space(path, need_bytes: float, option: str = "--out") -> None:
@@ -54,9 +63,11 @@ def check_free_space(path, need_bytes: float, option: str = "--out") -> None:
     except OSError:
         return  # no figure to check against: the writes will tell
     if free < need_bytes:
-        raise ValueError(f"{option} = {str(path)!r}: not enough free space: {free / 2**20:.1f} MiB free, "
-                         f"the run needs about {need_bytes / 2**20:.1f} MiB; allowed: a folder on a "
-                         f"file system with room (or a shorter run / larger output.every)")
+        raise ValueError(
+            f"{option} = {str(path)!r}: not enough free space: {free / 2**20:.1f} MiB free, "
+            f"the run needs about {need_bytes / 2**20:.1f} MiB; allowed: a folder on a "
+            f"file system with room (or a shorter run / larger output.every)"
+        )
 
 
 def clear_run_outputs(path) -> list:
@@ -87,8 +98,6 @@ def clear_run_outputs(path) -> list:
             if p.is_file() and p.suffix.lower() in (".pvd", ".vtu"):
                 rm(p)
     for d in (figs / "frames", figs, pv):
-        try:
+        with contextlib.suppress(OSError):
             d.rmdir()  # only if now empty
-        except OSError:
-            pass
     return removed

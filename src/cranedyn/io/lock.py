@@ -34,9 +34,11 @@ class FolderLocked(RuntimeError):
 
     def __init__(self, folder, owner: dict):
         self.folder, self.owner = pathlib.Path(folder), owner
-        self.reason = (f"another cranedyn run is writing this folder (pid {owner.get('pid', '?')} "
-                       f"on {owner.get('host', '?')}, started {owner.get('started', '?')}); allowed: "
-                       f"wait for it, stop it, or choose another --out folder")
+        self.reason = (
+            f"another cranedyn run is writing this folder (pid {owner.get('pid', '?')} "
+            f"on {owner.get('host', '?')}, started {owner.get('started', '?')}); allowed: "
+            f"wait for it, stop it, or choose another --out folder"
+        )
         super().__init__(f"{folder}: {self.reason}")
 
 
@@ -75,7 +77,7 @@ class RunLock:
         self.stale = None  # the record of a stale lock taken over (a dict), if any
 
     # ---------------------------------------------------------------- acquire
-    def acquire(self) -> "RunLock":
+    def acquire(self) -> RunLock:
         """Take the lock; FolderLocked if another live run holds it. A stale lock is
         taken over (``self.stale`` set: the caller warns)."""
         for _ in range(20):  # retries only if the file is replaced under us (a race)
@@ -98,14 +100,22 @@ class RunLock:
                 os.close(fd)
                 continue
             previous = _read(self.path)
-            if locked_ok is None and previous and previous.get("pid") != os.getpid() \
-                    and previous.get("host") == socket.gethostname() and pid_alive(previous.get("pid")):
+            if (
+                locked_ok is None
+                and previous
+                and previous.get("pid") != os.getpid()
+                and previous.get("host") == socket.gethostname()
+                and pid_alive(previous.get("pid"))
+            ):
                 os.close(fd)  # no flock on this file system: trust a live pid
                 raise FolderLocked(self.folder, previous)
             if previous.get("pid") is not None:
                 self.stale = previous
-            record = {"pid": os.getpid(), "host": socket.gethostname(),
-                      "started": datetime.datetime.now().astimezone().isoformat(timespec="seconds")}
+            record = {
+                "pid": os.getpid(),
+                "host": socket.gethostname(),
+                "started": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
+            }
             os.ftruncate(fd, 0)
             os.pwrite(fd, (json.dumps(record) + "\n").encode(), 0)
             os.fsync(fd)
@@ -128,9 +138,11 @@ class RunLock:
 
     def stale_message(self) -> str:
         s = self.stale or {}
-        return (f"{self.path}: a stale lock of pid {s.get('pid', '?')} on {s.get('host', '?')} "
-                f"(started {s.get('started', '?')}), a run that ended without releasing it "
-                f"(killed?): taken over")
+        return (
+            f"{self.path}: a stale lock of pid {s.get('pid', '?')} on {s.get('host', '?')} "
+            f"(started {s.get('started', '?')}), a run that ended without releasing it "
+            f"(killed?): taken over"
+        )
 
     # ---------------------------------------------------------------- release
     def release(self) -> None:

@@ -37,11 +37,11 @@ def _scenario(folder: pathlib.Path):
         from ..scenario import load_scenario
 
         sc = load_scenario(path)
-    except Exception as err:  # noqa: BLE001 - recover what can be recovered
+    except Exception as err:
         return None, math.inf, f"scenario.toml unreadable ({err})"
     try:
         end = motion_end(sc.motion_laws(), sc.scenario.t_end)
-    except Exception:  # noqa: BLE001
+    except Exception:
         end = math.inf
     return sc, end, ""
 
@@ -55,15 +55,23 @@ def recover(folder) -> dict:
     part = out / "results.nc.part"
     if not part.exists():
         if (out / "results.nc").exists():
-            raise RecoverError(f"{folder}: nothing to recover: the run finished and wrote results.nc "
-                               f"(see summary.json)", exit=2)
-        raise RecoverError(f"{folder}: nothing to recover: no results.nc.part (a run that was killed "
-                           f"before its first flush leaves none)", exit=2)
+            raise RecoverError(
+                f"{folder}: nothing to recover: the run finished and wrote results.nc "
+                f"(see summary.json)",
+                exit=2,
+            )
+        raise RecoverError(
+            f"{folder}: nothing to recover: no results.nc.part (a run that was killed "
+            f"before its first flush leaves none)",
+            exit=2,
+        )
     lock = RunLock(out)
     try:
         lock.acquire()
     except FolderLocked as err:
-        raise RecoverError(f"{err}: it is not dead, so there is nothing to recover yet", exit=2) from None
+        raise RecoverError(
+            f"{err}: it is not dead, so there is nothing to recover yet", exit=2
+        ) from None
     try:
         (out / ".cranedyn-reserve").unlink(missing_ok=True)  # the killed run's reserve file
         try:
@@ -73,31 +81,56 @@ def recover(folder) -> dict:
         sc, motion_end, why = _scenario(out)
         try:
             rec = Recorder.from_file(part, path=None)
-        except Exception as err:  # noqa: BLE001 - an HDF5 file cut mid-write
-            raise RecoverError(f"{part}: not readable ({type(err).__name__}: {err}); the run was "
-                               f"probably killed while writing it, and nothing can be recovered") from None
+        except Exception as err:
+            raise RecoverError(
+                f"{part}: not readable ({type(err).__name__}: {err}); the run was "
+                f"probably killed while writing it, and nothing can be recovered"
+            ) from None
         t_last = rec.rows[-1]["time"] if len(rec.rows) else 0.0
         extra = {
             "status": "killed",
-            "message": (f"the run ended without writing its results (killed: SIGKILL, out of memory, "
-                        f"a crash); recovered by `cranedyn recover` from results.nc.part up to "
-                        f"t = {t_last:.3f} s (outputs after the last flush are lost)"),
-            "exit_code": None, "signal": None, "error": None,
+            "message": (
+                f"the run ended without writing its results (killed: SIGKILL, out of memory, "
+                f"a crash); recovered by `cranedyn recover` from results.nc.part up to "
+                f"t = {t_last:.3f} s (outputs after the last flush are lost)"
+            ),
+            "exit_code": None,
+            "signal": None,
+            "error": None,
             "scenario": sc.scenario.name if sc is not None else previous.get("scenario"),
-            "cranedyn_steps": None, "newton_iterations": None, "jacobians": None,
-            "step_halvings": None, "remeshes": None, "max_remesh_energy_jump_J": None,
-            "wall_time_s": None, "setup_time_s": None, "real_time_factor": None,
+            "cranedyn_steps": None,
+            "newton_iterations": None,
+            "jacobians": None,
+            "step_halvings": None,
+            "remeshes": None,
+            "max_remesh_energy_jump_J": None,
+            "wall_time_s": None,
+            "setup_time_s": None,
+            "real_time_factor": None,
             "dt_s": sc.solver.dt if sc is not None else None,
-            "limits_reached": [], "warnings": [], "rows_lost": None,
-            "started": previous.get("started"), "pid": previous.get("pid"),
+            "limits_reached": [],
+            "warnings": [],
+            "rows_lost": None,
+            "started": previous.get("started"),
+            "pid": previous.get("pid"),
             "recovered": True,
         }
         if why:
-            extra["warnings"].append({"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"})
+            extra["warnings"].append(
+                {"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"}
+            )
         summary = rec.summary(motion_end, extra)
-        write_results(out, rec, summary, None, attrs={"status": "killed", "recovered": 1,
-                                                      **({"scenario": extra["scenario"]}
-                                                         if extra["scenario"] else {})})
+        write_results(
+            out,
+            rec,
+            summary,
+            None,
+            attrs={
+                "status": "killed",
+                "recovered": 1,
+                **({"scenario": extra["scenario"]} if extra["scenario"] else {}),
+            },
+        )
         return summary
     finally:
         lock.release()

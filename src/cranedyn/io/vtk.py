@@ -37,11 +37,15 @@ PVD_NAME = "crane.pvd"
 
 def _pvd(entries) -> str:
     """The .pvd XML for entries (timestep, part, file name)."""
-    lines = ['<?xml version="1.0"?>',
-             '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
-             "  <Collection>"]
+    lines = [
+        '<?xml version="1.0"?>',
+        '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
+        "  <Collection>",
+    ]
     for t, part, name in entries:
-        lines.append(f'    <DataSet timestep="{t:.9g}" group="" part="{part}" file={quoteattr(name)}/>')
+        lines.append(
+            f'    <DataSet timestep="{t:.9g}" group="" part="{part}" file={quoteattr(name)}/>'
+        )
     lines += ["  </Collection>", "</VTKFile>", ""]
     return "\n".join(lines)
 
@@ -76,16 +80,25 @@ def export_vtk(folder, every: int = 1, out_dir=None, results=None) -> pathlib.Pa
     for i in idx:
         if st is not None:
             name = f"structure_{i:05d}.vtu"
-            meshio.Mesh(X, cells,
-                        point_data={"displacement": r.node_displacements(i),
-                                    "velocity": r.node_velocities(i)},
-                        cell_data={"von_mises": [r.von_mises(i)]}).write(out / name)
+            meshio.Mesh(
+                X,
+                cells,
+                point_data={
+                    "displacement": r.node_displacements(i),
+                    "velocity": r.node_velocities(i),
+                },
+                cell_data={"von_mises": [r.von_mises(i)]},
+            ).write(out / name)
             entries.append((t[i], 0, name))
         pos, disp, vel = r.rope_fields(i)
         n = len(pos)
-        seg = np.column_stack([np.arange(n - 1), np.arange(1, n)]) if n > 1 else np.zeros((0, 2), int)
+        seg = (
+            np.column_stack([np.arange(n - 1), np.arange(1, n)]) if n > 1 else np.zeros((0, 2), int)
+        )
         name = f"rope_{i:05d}.vtu"
-        meshio.Mesh(pos, [("line", seg)], point_data={"displacement": disp, "velocity": vel}).write(out / name)
+        meshio.Mesh(pos, [("line", seg)], point_data={"displacement": disp, "velocity": vel}).write(
+            out / name
+        )
         entries.append((t[i], 1, name))
     pvd = out / PVD_NAME
     pvd.write_text(_pvd(entries))
@@ -97,5 +110,7 @@ def read_pvd(path) -> list[tuple[float, int, str]]:
     import xml.etree.ElementTree as ET
 
     root = ET.parse(path).getroot()
-    return [(float(d.get("timestep")), int(d.get("part", 0)), d.get("file"))
-            for d in root.iter("DataSet")]
+    return [
+        (float(d.get("timestep")), int(d.get("part", 0)), d.get("file"))
+        for d in root.iter("DataSet")
+    ]

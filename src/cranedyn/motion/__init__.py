@@ -10,15 +10,46 @@ A scalar law is a callable ``law(t) -> (x, xd, xdd)`` with ``t_start``, ``t_end`
 vectorised ``sample(t_array)``.
 """
 
-from .paths import (CurvePath, DrivesPath, OffsetPath, Path, StraightPath, TablePath,
-                    drives_from_path, track_function)
-from .profiles import (Constant, ConstantSpeed, FunctionLaw, JerkLimited, MotionLaw,
-                       PiecewiseJerk, Trapezoidal, motion_end)
+from .paths import (
+    CurvePath,
+    DrivesPath,
+    OffsetPath,
+    Path,
+    StraightPath,
+    TablePath,
+    drives_from_path,
+    track_function,
+)
+from .profiles import (
+    Constant,
+    ConstantSpeed,
+    FunctionLaw,
+    JerkLimited,
+    MotionLaw,
+    PiecewiseJerk,
+    Trapezoidal,
+    motion_end,
+)
 from .tables import Table, TableError, read_csv_columns
 
 __all__ = [
-    "MotionLaw", "Constant", "PiecewiseJerk", "Trapezoidal", "JerkLimited", "ConstantSpeed",
-    "FunctionLaw", "Table", "TableError", "read_csv_columns",
-    "Path", "StraightPath", "CurvePath", "TablePath", "OffsetPath", "DrivesPath",
-    "drives_from_path", "track_function", "motion_end",
+    "Constant",
+    "ConstantSpeed",
+    "CurvePath",
+    "DrivesPath",
+    "FunctionLaw",
+    "JerkLimited",
+    "MotionLaw",
+    "OffsetPath",
+    "Path",
+    "PiecewiseJerk",
+    "StraightPath",
+    "Table",
+    "TableError",
+    "TablePath",
+    "Trapezoidal",
+    "drives_from_path",
+    "motion_end",
+    "read_csv_columns",
+    "track_function",
 ]

@@ -20,7 +20,7 @@ with derivatives by the chain rule.
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -28,8 +28,14 @@ from .profiles import FunctionLaw, JerkLimited, MotionLaw, Trapezoidal
 from .tables import Table, read_csv_columns
 
 __all__ = [
-    "Path", "StraightPath", "CurvePath", "TablePath", "OffsetPath", "DrivesPath",
-    "drives_from_path", "track_function",
+    "CurvePath",
+    "DrivesPath",
+    "OffsetPath",
+    "Path",
+    "StraightPath",
+    "TablePath",
+    "drives_from_path",
+    "track_function",
 ]
 
 
@@ -63,8 +69,9 @@ class Path:
         return self(self.t_end)[0]
 
 
-def _profile(length_from: float, length_to: float, v_max, a_max, j_max, t_start, profile,
-             who: str) -> MotionLaw:
+def _profile(
+    length_from: float, length_to: float, v_max, a_max, j_max, t_start, profile, who: str
+) -> MotionLaw:
     if profile is not None:
         return profile
     if v_max is None or a_max is None:
@@ -103,9 +110,17 @@ class StraightPath(_ProfiledPath):
     follows linearly; ``along="arc"``: it drives the arc length from 0 to ``|p1 - p0|``.
     """
 
-    def __init__(self, p0: Sequence[float], p1: Sequence[float], v_max: float | None = None,
-                 a_max: float | None = None, j_max: float | None = None, t_start: float = 0.0,
-                 along: str = "x", profile: MotionLaw | None = None):
+    def __init__(
+        self,
+        p0: Sequence[float],
+        p1: Sequence[float],
+        v_max: float | None = None,
+        a_max: float | None = None,
+        j_max: float | None = None,
+        t_start: float = 0.0,
+        along: str = "x",
+        profile: MotionLaw | None = None,
+    ):
         self.p0 = np.asarray(p0, dtype=float).reshape(2)
         self.p1 = np.asarray(p1, dtype=float).reshape(2)
         if not (np.isfinite(self.p0).all() and np.isfinite(self.p1).all()):
@@ -115,19 +130,22 @@ class StraightPath(_ProfiledPath):
         self.along = along
         if along == "x":
             if d[0] == 0.0:
-                raise ValueError("StraightPath: along='x' needs x0 != x1 (a vertical path); "
-                                 "use along='arc'")
+                raise ValueError(
+                    "StraightPath: along='x' needs x0 != x1 (a vertical path); use along='arc'"
+                )
             self._dir = d / d[0]  # dp/dx
             self._s0 = self.p0[0]
-            self.law = _profile(self.p0[0], self.p1[0], v_max, a_max, j_max, t_start, profile,
-                                "StraightPath")
+            self.law = _profile(
+                self.p0[0], self.p1[0], v_max, a_max, j_max, t_start, profile, "StraightPath"
+            )
         elif along == "arc":
             if self.length == 0.0:
                 raise ValueError("StraightPath: p0 and p1 coincide")
             self._dir = d / self.length
             self._s0 = 0.0
-            self.law = _profile(0.0, self.length, v_max, a_max, j_max, t_start, profile,
-                                "StraightPath")
+            self.law = _profile(
+                0.0, self.length, v_max, a_max, j_max, t_start, profile, "StraightPath"
+            )
         else:
             raise ValueError(f"StraightPath: along must be 'x' or 'arc', got {along!r}")
 
@@ -144,7 +162,7 @@ def _bernstein_curve(P: np.ndarray, u: np.ndarray) -> np.ndarray:
         return np.zeros((u.size, 2))
     out = np.zeros((u.size, 2))
     for i in range(m + 1):
-        b = math.comb(m, i) * u ** i * (1 - u) ** (m - i)
+        b = math.comb(m, i) * u**i * (1 - u) ** (m - i)
         out += b[:, None] * P[i]
     return out
 
@@ -165,9 +183,17 @@ class CurvePath(_ProfiledPath):
     ``g = s(u)``.
     """
 
-    def __init__(self, points: Sequence[Sequence[float]], v_max: float | None = None,
-                 a_max: float | None = None, j_max: float | None = None, t_start: float = 0.0,
-                 along: str = "x", profile: MotionLaw | None = None, n_table: int = 2001):
+    def __init__(
+        self,
+        points: Sequence[Sequence[float]],
+        v_max: float | None = None,
+        a_max: float | None = None,
+        j_max: float | None = None,
+        t_start: float = 0.0,
+        along: str = "x",
+        profile: MotionLaw | None = None,
+        n_table: int = 2001,
+    ):
         P = np.asarray(points, dtype=float)
         if P.ndim != 2 or P.shape[1] != 2 or P.shape[0] < 3:
             raise ValueError("CurvePath: points must be a list of at least 3 (x, z) pairs")
@@ -175,8 +201,8 @@ class CurvePath(_ProfiledPath):
             raise ValueError("CurvePath: points must be finite")
         self.points = P
         m = P.shape[0] - 1
-        self._P1 = m * np.diff(P, axis=0)                  # control points of B'
-        self._P2 = (m - 1) * np.diff(self._P1, axis=0)     # control points of B''
+        self._P1 = m * np.diff(P, axis=0)  # control points of B'
+        self._P2 = (m - 1) * np.diff(self._P1, axis=0)  # control points of B''
         if along not in ("x", "arc"):
             raise ValueError(f"CurvePath: along must be 'x' or 'arc', got {along!r}")
         self.along = along
@@ -185,8 +211,10 @@ class CurvePath(_ProfiledPath):
         if along == "x":
             xd = d1[:, 0]
             if not ((xd > 0).all() or (xd < 0).all()):
-                raise ValueError("CurvePath: along='x' needs x strictly monotonic along the "
-                                 "curve (x'(u) changes sign or vanishes); use along='arc'")
+                raise ValueError(
+                    "CurvePath: along='x' needs x strictly monotonic along the "
+                    "curve (x'(u) changes sign or vanishes); use along='arc'"
+                )
             self._sgn = 1.0 if xd[0] > 0 else -1.0
             self._gg = self._sgn * _bernstein_curve(P, self._ug)[:, 0]
             s_from, s_to = P[0, 0], P[-1, 0]
@@ -249,11 +277,11 @@ class CurvePath(_ProfiledPath):
         _g, g1, g2 = self._g(u)
         s_sign = self._sgn
         ud = s_sign * sd / g1
-        udd = (s_sign * sdd - g2 * ud ** 2) / g1
+        udd = (s_sign * sdd - g2 * ud**2) / g1
         B = _bernstein_curve(self.points, u)
         B1 = _bernstein_curve(self._P1, u)
         B2 = _bernstein_curve(self._P2, u)
-        return B, B1 * ud[:, None], B2 * (ud ** 2)[:, None] + B1 * udd[:, None]
+        return B, B1 * ud[:, None], B2 * (ud**2)[:, None] + B1 * udd[:, None]
 
 
 class TablePath(Path):
@@ -266,7 +294,7 @@ class TablePath(Path):
         self.t_start, self.t_end = self.x_law.t_start, self.x_law.t_end
 
     @classmethod
-    def from_csv(cls, path, kind: str = "rest") -> "TablePath":
+    def from_csv(cls, path, kind: str = "rest") -> TablePath:
         cols = read_csv_columns(path, ["t", "x", "z"])
         return cls(cols["t"], cols["x"], cols["z"], kind=kind, name=f"CSV file {str(path)!r}")
 
@@ -374,10 +402,14 @@ def drives_from_path(path: Path, z_track) -> tuple[MotionLaw, MotionLaw]:
         p, pd, pdd = sample(t)
         x, xd, xdd = p[:, 0], pd[:, 0], pdd[:, 0]
         z, z1, z2 = zt(x)
-        return (z - p[:, 1], z1 * xd - pd[:, 1], z2 * xd ** 2 + z1 * xdd - pdd[:, 1])
+        return (z - p[:, 1], z1 * xd - pd[:, 1], z2 * xd**2 + z1 * xdd - pdd[:, 1])
 
-    kw = dict(t_start=path.t_start, t_end=path.t_end, accel_phases=path.accel_phases,
-              breakpoints=path.breakpoints)
+    kw = dict(
+        t_start=path.t_start,
+        t_end=path.t_end,
+        accel_phases=path.accel_phases,
+        breakpoints=path.breakpoints,
+    )
     tl = FunctionLaw(trolley, name="PathTrolley", **kw)
     rl = FunctionLaw(rope, name="PathRopeLength", **kw)
     spacing = getattr(path, "min_knot_spacing", None)
@@ -406,5 +438,5 @@ class DrivesPath(Path):
         z, z1, z2 = self._zt(x)
         zp = z - L
         zpd = z1 * xd - Ld
-        zpdd = z2 * xd ** 2 + z1 * xdd - Ldd
+        zpdd = z2 * xd**2 + z1 * xdd - Ldd
         return (np.stack([x, zp], -1), np.stack([xd, zpd], -1), np.stack([xdd, zpdd], -1))

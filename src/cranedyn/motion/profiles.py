@@ -21,18 +21,18 @@ from __future__ import annotations
 
 import bisect
 import math
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 __all__ = [
-    "MotionLaw",
     "Constant",
-    "PiecewiseJerk",
-    "Trapezoidal",
-    "JerkLimited",
     "ConstantSpeed",
     "FunctionLaw",
+    "JerkLimited",
+    "MotionLaw",
+    "PiecewiseJerk",
+    "Trapezoidal",
     "motion_end",
 ]
 
@@ -103,22 +103,35 @@ class PiecewiseJerk(MotionLaw):
     the previous phase's final acceleration for a continuous-acceleration law).
     """
 
-    def __init__(self, x0: float, v0: float, t_start: float,
-                 phases: Sequence[tuple[float, float, float]], x_final: float | None = None):
+    def __init__(
+        self,
+        x0: float,
+        v0: float,
+        t_start: float,
+        phases: Sequence[tuple[float, float, float]],
+        x_final: float | None = None,
+    ):
         self.t_start = float(t_start)
         phases = [(float(d), float(a), float(j)) for d, a, j in phases if d > _TINY]
         t0s, x0s, v0s, a0s, js = [], [], [], [], []
         t, x, v = self.t_start, float(x0), float(v0)
         for d, a, j in phases:
-            t0s.append(t); x0s.append(x); v0s.append(v); a0s.append(a); js.append(j)
-            x = x + v * d + a * d * d / 2.0 + j * d ** 3 / 6.0
+            t0s.append(t)
+            x0s.append(x)
+            v0s.append(v)
+            a0s.append(a)
+            js.append(j)
+            x = x + v * d + a * d * d / 2.0 + j * d**3 / 6.0
             v = v + a * d + j * d * d / 2.0
             t = t + d
         if x_final is not None:
             # remove the round-off of the integration: the law ends exactly at x_final
             x = float(x_final)
-        self._t0 = np.array(t0s); self._x0 = np.array(x0s); self._v0 = np.array(v0s)
-        self._a0 = np.array(a0s); self._j = np.array(js)
+        self._t0 = np.array(t0s)
+        self._x0 = np.array(x0s)
+        self._v0 = np.array(v0s)
+        self._a0 = np.array(a0s)
+        self._j = np.array(js)
         self._t0_list = t0s  # for the scalar form (``_at``)
         self._coef = list(zip(x0s, v0s, a0s, js))
         self._phases = phases
@@ -165,8 +178,11 @@ class PiecewiseJerk(MotionLaw):
         x0, v, a, j = self._coef[k]
         tau = t - self._t0_list[k]
         tau3 = float(np.power(tau, 3))  # numpy's power (Python's ** rounds differently)
-        return (x0 + v * tau + a * (tau * tau) / 2.0 + j * tau3 / 6.0,
-                v + a * tau + j * (tau * tau) / 2.0, a + j * tau)
+        return (
+            x0 + v * tau + a * (tau * tau) / 2.0 + j * tau3 / 6.0,
+            v + a * tau + j * (tau * tau) / 2.0,
+            a + j * tau,
+        )
 
     def __call__(self, t: float) -> tuple[float, float, float]:
         return self._at(float(t))
@@ -175,7 +191,9 @@ class PiecewiseJerk(MotionLaw):
         t = np.asarray(t, dtype=float)
         if t.size == 1:  # the common case of one time: scalar form
             return tuple(np.full(t.shape, v) for v in self._at(float(t.reshape(-1)[0])))
-        x = np.empty(t.shape); xd = np.empty(t.shape); xdd = np.zeros(t.shape)
+        x = np.empty(t.shape)
+        xd = np.empty(t.shape)
+        xdd = np.zeros(t.shape)
         before = t < self.t_start
         after = t >= self._t_last
         mid = ~(before | after)
@@ -187,9 +205,11 @@ class PiecewiseJerk(MotionLaw):
             tm = t[mid]
             k = np.clip(np.searchsorted(self._t0, tm, side="right") - 1, 0, self._t0.size - 1)
             tau = tm - self._t0[k]
-            j = self._j[k]; a = self._a0[k]; v = self._v0[k]
-            x[mid] = self._x0[k] + v * tau + a * tau ** 2 / 2.0 + j * tau ** 3 / 6.0
-            xd[mid] = v + a * tau + j * tau ** 2 / 2.0
+            j = self._j[k]
+            a = self._a0[k]
+            v = self._v0[k]
+            x[mid] = self._x0[k] + v * tau + a * tau**2 / 2.0 + j * tau**3 / 6.0
+            xd[mid] = v + a * tau + j * tau**2 / 2.0
             xdd[mid] = a + j * tau
         return x, xd, xdd
 
@@ -216,8 +236,7 @@ class Trapezoidal(PiecewiseJerk):
     peak ``sqrt(D a_max)``.  The acceleration jumps between ``0`` and ``+-a_max``.
     """
 
-    def __init__(self, start: float, end: float, v_max: float, a_max: float,
-                 t_start: float = 0.0):
+    def __init__(self, start: float, end: float, v_max: float, a_max: float, t_start: float = 0.0):
         c = "Trapezoidal"
         self.start = _check_finite("start", c, start)
         self.end = _check_finite("end", c, end)
@@ -248,8 +267,10 @@ class Trapezoidal(PiecewiseJerk):
         return self.t_end - self.t_start
 
     def __repr__(self) -> str:
-        return (f"Trapezoidal(start={self.start}, end={self.end}, v_max={self.v_max}, "
-                f"a_max={self.a_max}, t_start={self.t_start})")
+        return (
+            f"Trapezoidal(start={self.start}, end={self.end}, v_max={self.v_max}, "
+            f"a_max={self.a_max}, t_start={self.t_start})"
+        )
 
 
 def s_curve_phases(D: float, V: float, A: float, J: float) -> tuple[float, float, float, float]:
@@ -271,7 +292,7 @@ def s_curve_phases(D: float, V: float, A: float, J: float) -> tuple[float, float
 
     tj, ta = accel_times(V)
     d_acc = V * (2 * tj + ta)  # accelerating + decelerating distance at peak V
-    if D >= d_acc:
+    if d_acc <= D:
         return tj, ta, (D - d_acc) / V, V
     # v_max not reached: peak velocity vp with vp * (2 Tj + Ta)(vp) = D
     vp = A / 2.0 * (-A / J + math.sqrt((A / J) ** 2 + 4.0 * D / A))
@@ -290,8 +311,15 @@ class JerkLimited(PiecewiseJerk):
     ``v_max`` not reached).  As ``j_max -> inf`` it tends to :class:`Trapezoidal`.
     """
 
-    def __init__(self, start: float, end: float, v_max: float, a_max: float, j_max: float,
-                 t_start: float = 0.0):
+    def __init__(
+        self,
+        start: float,
+        end: float,
+        v_max: float,
+        a_max: float,
+        j_max: float,
+        t_start: float = 0.0,
+    ):
         c = "JerkLimited"
         self.start = _check_finite("start", c, start)
         self.end = _check_finite("end", c, end)
@@ -307,9 +335,13 @@ class JerkLimited(PiecewiseJerk):
         self.v_peak, self.a_peak = vp, ap
         self.Tj, self.Ta, self.Tv = tj, ta, tv
         phases = [
-            (tj, 0.0, s * J), (ta, s * ap, 0.0), (tj, s * ap, -s * J),
+            (tj, 0.0, s * J),
+            (ta, s * ap, 0.0),
+            (tj, s * ap, -s * J),
             (tv, 0.0, 0.0),
-            (tj, 0.0, -s * J), (ta, -s * ap, 0.0), (tj, -s * ap, s * J),
+            (tj, 0.0, -s * J),
+            (ta, -s * ap, 0.0),
+            (tj, -s * ap, s * J),
         ]
         super().__init__(self.start, 0.0, t_start, phases, x_final=self.end)
         self.t_end = self._t_last
@@ -319,8 +351,10 @@ class JerkLimited(PiecewiseJerk):
         return self.t_end - self.t_start
 
     def __repr__(self) -> str:
-        return (f"JerkLimited(start={self.start}, end={self.end}, v_max={self.v_max}, "
-                f"a_max={self.a_max}, j_max={self.j_max}, t_start={self.t_start})")
+        return (
+            f"JerkLimited(start={self.start}, end={self.end}, v_max={self.v_max}, "
+            f"a_max={self.a_max}, j_max={self.j_max}, t_start={self.t_start})"
+        )
 
 
 class ConstantSpeed(PiecewiseJerk):
@@ -334,17 +368,25 @@ class ConstantSpeed(PiecewiseJerk):
     ``|speed| * ramp``); without it the law never stops (``t_end = inf``).
     """
 
-    def __init__(self, start: float, speed: float, t_start: float = 0.0, ramp: float = 2.0,
-                 distance: float | None = None):
+    def __init__(
+        self,
+        start: float,
+        speed: float,
+        t_start: float = 0.0,
+        ramp: float = 2.0,
+        distance: float | None = None,
+    ):
         c = "ConstantSpeed"
         self.start = _check_finite("start", c, start)
         self.speed = _check_finite("speed", c, speed)
         if self.speed == 0.0:
-            raise ValueError("ConstantSpeed: speed must be non-zero (use Constant for a fixed value)")
+            raise ValueError(
+                "ConstantSpeed: speed must be non-zero (use Constant for a fixed value)"
+            )
         self.ramp = _check_positive("ramp", c, ramp)
         t_start = _check_finite("t_start", c, t_start)
         V, T = self.speed, self.ramp
-        j = 4.0 * V / T ** 2
+        j = 4.0 * V / T**2
         ap = 2.0 * V / T
         phases = [(T / 2, 0.0, j), (T / 2, ap, -j)]
         self.distance = None if distance is None else _check_positive("distance", c, distance)
@@ -353,7 +395,8 @@ class ConstantSpeed(PiecewiseJerk):
             if self.distance < abs(V) * T * (1 - 1e-12):
                 raise ValueError(
                     f"ConstantSpeed: distance {self.distance} m is shorter than the two ramps "
-                    f"|speed|*ramp = {abs(V) * T} m; lower ramp or use Trapezoidal/JerkLimited")
+                    f"|speed|*ramp = {abs(V) * T} m; lower ramp or use Trapezoidal/JerkLimited"
+                )
             cruise = max(self.distance - abs(V) * T, 0.0) / abs(V)
             phases += [(cruise, 0.0, 0.0), (T / 2, 0.0, -j), (T / 2, -ap, j)]
             x_final = self.start + math.copysign(self.distance, V)
@@ -365,16 +408,24 @@ class ConstantSpeed(PiecewiseJerk):
             self.t_end = math.inf
 
     def __repr__(self) -> str:
-        return (f"ConstantSpeed(start={self.start}, speed={self.speed}, t_start={self.t_start}, "
-                f"ramp={self.ramp}, distance={self.distance})")
+        return (
+            f"ConstantSpeed(start={self.start}, speed={self.speed}, t_start={self.t_start}, "
+            f"ramp={self.ramp}, distance={self.distance})"
+        )
 
 
 class FunctionLaw(MotionLaw):
     """A law from a vectorised function ``fn(t_array) -> (x, xd, xdd)``."""
 
-    def __init__(self, fn: Callable, t_start: float, t_end: float,
-                 accel_phases: Sequence[float] = (), breakpoints: Sequence[float] | None = None,
-                 name: str = "FunctionLaw"):
+    def __init__(
+        self,
+        fn: Callable,
+        t_start: float,
+        t_end: float,
+        accel_phases: Sequence[float] = (),
+        breakpoints: Sequence[float] | None = None,
+        name: str = "FunctionLaw",
+    ):
         self._fn = fn
         self.t_start = float(t_start)
         self.t_end = float(t_end)
@@ -393,9 +444,11 @@ class FunctionLaw(MotionLaw):
     def sample(self, t):
         t = np.asarray(t, dtype=float)
         x, xd, xdd = self._fn(t)
-        return (np.broadcast_to(np.asarray(x, float), t.shape).copy(),
-                np.broadcast_to(np.asarray(xd, float), t.shape).copy(),
-                np.broadcast_to(np.asarray(xdd, float), t.shape).copy())
+        return (
+            np.broadcast_to(np.asarray(x, float), t.shape).copy(),
+            np.broadcast_to(np.asarray(xd, float), t.shape).copy(),
+            np.broadcast_to(np.asarray(xdd, float), t.shape).copy(),
+        )
 
     def __call__(self, t: float) -> tuple[float, float, float]:
         # one time: the function's first values, without ``sample``'s broadcast copies

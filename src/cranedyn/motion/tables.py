@@ -39,15 +39,23 @@ import csv
 import os
 import pathlib
 import stat
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from scipy.interpolate import CubicSpline, make_interp_spline
 
 from .profiles import MotionLaw
 
-__all__ = ["Table", "TableError", "read_csv_columns", "read_text_file", "TABLE_KINDS",
-           "MIN_ROWS", "MAX_TABLE_ROWS", "MAX_TABLE_BYTES"]
+__all__ = [
+    "MAX_TABLE_BYTES",
+    "MAX_TABLE_ROWS",
+    "MIN_ROWS",
+    "TABLE_KINDS",
+    "Table",
+    "TableError",
+    "read_csv_columns",
+    "read_text_file",
+]
 
 TABLE_KINDS = ("rest", "clamped", "natural")
 MIN_ROWS = 3
@@ -61,9 +69,13 @@ _MAX_HEADER_SHOWN = 200
 _MAX_CELL_SHOWN = 24
 
 _LINE_CHARS = {9: None, 10: None, 13: None}  # tab, newline, carriage return: allowed
-_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-          (stat.S_ISSOCK, "a socket"))
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISFIFO, "a FIFO (named pipe)"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
 
 
 class TableError(ValueError):
@@ -75,25 +87,35 @@ def _check_time_values(t: np.ndarray, values: dict[str, np.ndarray], where: str)
         raise TableError(f"{where}: t must be a 1-D sequence")
     n = t.size
     if n < MIN_ROWS:
-        raise TableError(f"{where}: too few rows ({n}); a motion table needs at least "
-                         f"{MIN_ROWS} rows")
+        raise TableError(
+            f"{where}: too few rows ({n}); a motion table needs at least {MIN_ROWS} rows"
+        )
     for name, v in {"t": t, **values}.items():
         if v.shape != t.shape:
             raise TableError(f"{where}: column {name!r} has {v.size} values but t has {n}")
         bad = ~np.isfinite(v)
         if bad.any():
             i = int(np.argmax(bad))
-            raise TableError(f"{where}: column {name!r} has a non-finite value ({v[i]!r}) "
-                             f"in row {i + 1}; all values must be finite numbers")
+            raise TableError(
+                f"{where}: column {name!r} has a non-finite value ({v[i]!r}) "
+                f"in row {i + 1}; all values must be finite numbers"
+            )
     dt = np.diff(t)
     if (dt <= 0).any():
         i = int(np.argmax(dt <= 0))
-        raise TableError(f"{where}: time must increase strictly; row {i + 2} has "
-                         f"t = {t[i + 1]!r} after t = {t[i]!r}")
+        raise TableError(
+            f"{where}: time must increase strictly; row {i + 2} has "
+            f"t = {t[i + 1]!r} after t = {t[i]!r}"
+        )
 
 
-def read_text_file(path, max_bytes: int, where: str, error=TableError,
-                   unreadable: str = "{where}: cannot be read ({reason})") -> str:
+def read_text_file(
+    path,
+    max_bytes: int,
+    where: str,
+    error=TableError,
+    unreadable: str = "{where}: cannot be read ({reason})",
+) -> str:
     """The UTF-8 text of the regular file ``path`` (at most ``max_bytes`` bytes).
 
     Opened without blocking (a FIFO with no writer does not hang) and checked with
@@ -106,10 +128,13 @@ def read_text_file(path, max_bytes: int, where: str, error=TableError,
     try:
         fd = os.open(os.fspath(path), flags)
     except (OSError, ValueError) as err:  # ValueError: a NUL in the path
-        raise error(unreadable.format(where=where, reason=getattr(err, "strerror", None)
-                                      or err)) from None
-    too_big = (f"{where}: larger than {max_bytes} bytes ({max_bytes / 2**20:g} MiB); "
-               f"allowed: at most {max_bytes} bytes")
+        raise error(
+            unreadable.format(where=where, reason=getattr(err, "strerror", None) or err)
+        ) from None
+    too_big = (
+        f"{where}: larger than {max_bytes} bytes ({max_bytes / 2**20:g} MiB); "
+        f"allowed: at most {max_bytes} bytes"
+    )
     try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
@@ -136,14 +161,13 @@ def read_text_file(path, max_bytes: int, where: str, error=TableError,
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as err:
-        raise error(f"{where}: not UTF-8 text (byte {err.start}); allowed: UTF-8 "
-                    f"text") from None
+        raise error(f"{where}: not UTF-8 text (byte {err.start}); allowed: UTF-8 text") from None
 
 
 def _looks_like_header(line: str) -> bool:
     """A short line of printable text with a comma: a CSV header worth quoting (so an
     error never prints a line of some other file, e.g. a password or key file)."""
-    return (len(line) <= _MAX_HEADER_SHOWN and line.isprintable() and "," in line)
+    return len(line) <= _MAX_HEADER_SHOWN and line.isprintable() and "," in line
 
 
 def read_csv_columns(path, columns: Sequence[str]) -> dict[str, np.ndarray]:
@@ -158,45 +182,54 @@ def read_csv_columns(path, columns: Sequence[str]) -> dict[str, np.ndarray]:
     if not text.translate(_LINE_CHARS).isprintable():  # at C speed; locate it only if bad
         bad = next(i for i, ch in enumerate(text) if not (ch.isprintable() or ch in "\t\r\n"))
     if bad is not None:
-        raise TableError(f"{where}: not a CSV table (a control or non-printable character "
-                         f"U+{ord(text[bad]):04X} at character {bad}); expected a header "
-                         f"line {want!r} and rows of numbers")
+        raise TableError(
+            f"{where}: not a CSV table (a control or non-printable character "
+            f"U+{ord(text[bad]):04X} at character {bad}); expected a header "
+            f"line {want!r} and rows of numbers"
+        )
     lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
         raise TableError(f"{where}: empty; expected a header line {want!r} and data rows")
     if len(lines) - 1 > MAX_TABLE_ROWS:
-        raise TableError(f"{where}: {len(lines) - 1} data rows; allowed: at most "
-                         f"{MAX_TABLE_ROWS}")
+        raise TableError(f"{where}: {len(lines) - 1} data rows; allowed: at most {MAX_TABLE_ROWS}")
     head = lines[0].strip()
     if not _looks_like_header(head):
-        raise TableError(f"{where}: not a CSV table (its first line is not a "
-                         f"comma-separated header); expected a header line {want!r}")
+        raise TableError(
+            f"{where}: not a CSV table (its first line is not a "
+            f"comma-separated header); expected a header line {want!r}"
+        )
     try:
         rows = list(csv.reader(lines))
     except csv.Error as err:  # e.g. a field over the csv module's size limit
-        raise TableError(f"{where}: not a CSV table ({err}); expected a header line "
-                         f"{want!r} and rows of numbers") from None
+        raise TableError(
+            f"{where}: not a CSV table ({err}); expected a header line {want!r} and rows of numbers"
+        ) from None
     header = [h.strip() for h in rows[0]]
     missing = [c for c in columns if c not in header]
     if missing:
-        raise TableError(f"{where}: missing column(s) {missing} in the header {head!r}; "
-                         f"required columns: {list(columns)} (header line {want!r}, SI "
-                         f"units)")
+        raise TableError(
+            f"{where}: missing column(s) {missing} in the header {head!r}; "
+            f"required columns: {list(columns)} (header line {want!r}, SI "
+            f"units)"
+        )
     idx = {c: header.index(c) for c in columns}
     data: dict[str, list[float]] = {c: [] for c in columns}
     for r, row in enumerate(rows[1:], start=2):
         for c, i in idx.items():
             if i >= len(row):
-                raise TableError(f"{where}: data row {r} has {len(row)} fields, expected "
-                                 f"{len(header)}")
+                raise TableError(
+                    f"{where}: data row {r} has {len(row)} fields, expected {len(header)}"
+                )
             cell = row[i].strip()
             try:
                 data[c].append(float(cell))
             except ValueError:
-                shown = (repr(cell) if len(cell) <= _MAX_CELL_SHOWN
-                         else f"a {len(cell)}-character value")
-                raise TableError(f"{where}: data row {r}, column {c!r}: {shown} is not a "
-                                 f"number") from None
+                shown = (
+                    repr(cell) if len(cell) <= _MAX_CELL_SHOWN else f"a {len(cell)}-character value"
+                )
+                raise TableError(
+                    f"{where}: data row {r}, column {c!r}: {shown} is not a number"
+                ) from None
     return {c: np.asarray(v, dtype=float) for c, v in data.items()}
 
 
@@ -217,8 +250,9 @@ class Table(MotionLaw):
         t = np.asarray(t, dtype=float).ravel()
         x = np.asarray(x, dtype=float).ravel()
         if kind not in TABLE_KINDS:
-            raise TableError(f"{name}: unknown table kind {kind!r}; allowed: "
-                             f"{', '.join(TABLE_KINDS)}")
+            raise TableError(
+                f"{name}: unknown table kind {kind!r}; allowed: {', '.join(TABLE_KINDS)}"
+            )
         _check_time_values(t, {"x": x}, name)
         self.t_knots, self.x_knots, self.kind = t, x, kind
         self._s = _interpolant(t, x, kind)
@@ -227,7 +261,7 @@ class Table(MotionLaw):
         self.t_start, self.t_end = float(t[0]), float(t[-1])
 
     @classmethod
-    def from_csv(cls, path, column: str = "x", kind: str = "rest") -> "Table":
+    def from_csv(cls, path, column: str = "x", kind: str = "rest") -> Table:
         cols = read_csv_columns(path, ["t", column])
         return cls(cols["t"], cols[column], kind=kind, name=f"CSV file {str(path)!r}")
 
@@ -250,14 +284,15 @@ class Table(MotionLaw):
         inside = (t >= self.t_start) & (t <= self.t_end)
         x = np.asarray(self._s(tc), dtype=float)
         # exact end values outside the table (and at the end knots)
-        x = np.where(t <= self.t_start, self.x_knots[0],
-                     np.where(t >= self.t_end, self.x_knots[-1], x))
+        x = np.where(
+            t <= self.t_start, self.x_knots[0], np.where(t >= self.t_end, self.x_knots[-1], x)
+        )
         xd = np.where(inside, self._ds(tc), 0.0)
         xdd = np.where(inside, self._dds(tc), 0.0)
         return x, np.asarray(xd, float), np.asarray(xdd, float)
 
     def __repr__(self) -> str:
-        return (f"Table({self.t_knots.size} rows, t = {self.t_start}..{self.t_end} s, "
-                f"kind={self.kind!r})")
-
-
+        return (
+            f"Table({self.t_knots.size} rows, t = {self.t_start}..{self.t_end} s, "
+            f"kind={self.kind!r})"
+        )

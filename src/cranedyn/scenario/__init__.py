@@ -8,10 +8,24 @@ See docs/scenarios.md.
 
 from . import loadchart
 from .builtin import builtin_names, builtin_scenario, builtin_toml
-from .schema import (Scenario, ScenarioError, check_scenario, load_scenario,
-                     load_scenario_text, scenario_to_toml)
+from .schema import (
+    Scenario,
+    ScenarioError,
+    check_scenario,
+    load_scenario,
+    load_scenario_text,
+    scenario_to_toml,
+)
 
 __all__ = [
-    "Scenario", "ScenarioError", "load_scenario", "load_scenario_text", "scenario_to_toml",
-    "builtin_names", "builtin_scenario", "builtin_toml", "check_scenario", "loadchart",
+    "Scenario",
+    "ScenarioError",
+    "builtin_names",
+    "builtin_scenario",
+    "builtin_toml",
+    "check_scenario",
+    "load_scenario",
+    "load_scenario_text",
+    "loadchart",
+    "scenario_to_toml",
 ]

@@ -21,7 +21,7 @@ import pathlib
 
 from .schema import Scenario, load_scenario_text
 
-__all__ = ["builtin_names", "builtin_scenario", "builtin_toml", "BUILTIN_DIR"]
+__all__ = ["BUILTIN_DIR", "builtin_names", "builtin_scenario", "builtin_toml"]
 
 BUILTIN_DIR = pathlib.Path(__file__).resolve().parent
 
@@ -132,11 +132,13 @@ def builtin_toml(name: str) -> str:
     try:
         return _TOML[name]
     except KeyError:
-        raise KeyError(f"unknown built-in scenario {name!r}; available: "
-                       f"{', '.join(_TOML)}") from None
+        raise KeyError(
+            f"unknown built-in scenario {name!r}; available: {', '.join(_TOML)}"
+        ) from None
 
 
 def builtin_scenario(name: str) -> Scenario:
     """A built-in scenario, validated."""
-    return load_scenario_text(builtin_toml(name), base_dir=BUILTIN_DIR,
-                              source=f"(built-in {name!r})")
+    return load_scenario_text(
+        builtin_toml(name), base_dir=BUILTIN_DIR, source=f"(built-in {name!r})"
+    )

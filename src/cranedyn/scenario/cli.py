@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import sys
 
-
 _DESCRIPTION = """\
 List the built-in scenarios, print the complete TOML of one, or check a scenario file.
 
@@ -48,9 +47,12 @@ example:
 def add_parser(sub) -> None:
     import argparse
 
-    p = sub.add_parser("scenarios", help="list, show and check scenarios",
-                       description=_DESCRIPTION,
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "scenarios",
+        help="list, show and check scenarios",
+        description=_DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.set_defaults(func=_list)
     ssub = p.add_subparsers(dest="scenarios_command", metavar="ACTION")
     pl = ssub.add_parser("list", help="list the built-in scenarios")
@@ -59,15 +61,18 @@ def add_parser(sub) -> None:
     ps.add_argument("name", help="built-in scenario name (see `cranedyn scenarios`)")
     ps.set_defaults(func=_show)
     pc = ssub.add_parser(
-        "check", help="validate a scenario TOML file",
+        "check",
+        help="validate a scenario TOML file",
         description=_CHECK_DESCRIPTION,
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     pc.add_argument("file", help="scenario file (.toml)")
     pc.set_defaults(func=_check)
 
 
 def _list(args) -> int:
     from .builtin import builtin_names, builtin_scenario
+
     for name in builtin_names():
         s = builtin_scenario(name)
         print(f"{name:16s} {s.scenario.description}")
@@ -76,11 +81,15 @@ def _list(args) -> int:
 
 def _show(args) -> int:
     from .builtin import builtin_names, builtin_toml
+
     try:
         sys.stdout.write(builtin_toml(args.name))
     except KeyError:
-        print(f"cranedyn scenarios show: unknown scenario {args.name!r}; available: "
-              f"{', '.join(builtin_names())}", file=sys.stderr)
+        print(
+            f"cranedyn scenarios show: unknown scenario {args.name!r}; available: "
+            f"{', '.join(builtin_names())}",
+            file=sys.stderr,
+        )
         return 2
     return 0
 
@@ -89,6 +98,7 @@ def _check(args) -> int:
     import numpy as np
 
     from .schema import ScenarioError, load_scenario
+
     try:
         s = load_scenario(args.file)
         trolley, rope = s.motion_laws()  # (reads the CSV tables again)

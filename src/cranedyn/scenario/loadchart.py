@@ -23,29 +23,29 @@ from __future__ import annotations
 
 import numpy as np
 
-G = 9.81                      # m/s^2, gravity (paper Table 1)
+from ..constants import G
 
 # --- jib geometry (T8063) -------------------------------------------------------------
-JIB_LENGTH = 80.0             # m, jib length = maximum working radius
-JIB_MIN_RADIUS = 2.5          # m, innermost trolley position (trolley stops near the mast)
-JIB_MAX_RADIUS = 80.0         # m, outermost trolley position (jib tip)
-MAX_LIFT_HEIGHT = 66.0        # m, maximum hook height
-TRACK_HEIGHT = 68.0           # m, height of the rope's top point: the T8063 model's track
+JIB_LENGTH = 80.0  # m, jib length = maximum working radius
+JIB_MIN_RADIUS = 2.5  # m, innermost trolley position (trolley stops near the mast)
+JIB_MAX_RADIUS = 80.0  # m, outermost trolley position (jib tip)
+MAX_LIFT_HEIGHT = 66.0  # m, maximum hook height
+TRACK_HEIGHT = 68.0  # m, height of the rope's top point: the T8063 model's track
 
 # --- hoisting rope length limits --------------------------------------------------------
-MIN_ROPE_LENGTH = 2.0         # m, shortest free rope (hook block just below the trolley)
-MAX_ROPE_LENGTH = 70.0        # m, hook height 66 m down to the ground plus a 4 m margin
+MIN_ROPE_LENGTH = 2.0  # m, shortest free rope (hook block just below the trolley)
+MAX_ROPE_LENGTH = 70.0  # m, hook height 66 m down to the ground plus a 4 m margin
 
 # --- load chart -------------------------------------------------------------------------
-MAX_LOAD = 125e3              # N, maximum lifting capacity
-RATED_MOMENT = 4100e3         # N m, rated load moment
-TIP_LOAD = 36e3               # N, capacity at the 80 m radius
-HOOK_SELF_WEIGHT = 30.44e3    # N, trolley + hook self-weight
-HOOK_MASS = HOOK_SELF_WEIGHT / G   # kg, 3102.96 kg
+MAX_LOAD = 125e3  # N, maximum lifting capacity
+RATED_MOMENT = 4100e3  # N m, rated load moment
+TIP_LOAD = 36e3  # N, capacity at the 80 m radius
+HOOK_SELF_WEIGHT = 30.44e3  # N, trolley + hook self-weight
+HOOK_MASS = HOOK_SELF_WEIGHT / G  # kg, 3102.96 kg
 
-R_FULL_LOAD = RATED_MOMENT / MAX_LOAD                                    # 32.8 m
+R_FULL_LOAD = RATED_MOMENT / MAX_LOAD  # 32.8 m
 R0 = (MAX_LOAD * R_FULL_LOAD - TIP_LOAD * JIB_MAX_RADIUS) / (MAX_LOAD - TIP_LOAD)  # m
-A_CHART = TIP_LOAD * (JIB_MAX_RADIUS - R0)                               # N m
+A_CHART = TIP_LOAD * (JIB_MAX_RADIUS - R0)  # N m
 
 
 def capacity(r):

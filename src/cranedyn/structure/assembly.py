@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from ..constants import G
 from . import beam
 from .model import NDOF_NODE, StructureModel
 
@@ -41,7 +42,9 @@ def _scatter(model: StructureModel, ke: np.ndarray) -> sp.csr_matrix:
     return sp.csr_matrix((ke.ravel(), (rows, cols)), shape=(n, n))
 
 
-def assemble(model: StructureModel, point_masses: bool = True) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+def assemble(
+    model: StructureModel, point_masses: bool = True
+) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """Global stiffness K [N/m, ...] and consistent mass M [kg, ...] (ndof x ndof, CSR).
 
     Supports are *not* applied here (see solve.py); point masses are added to the three
@@ -54,7 +57,7 @@ def assemble(model: StructureModel, point_masses: bool = True) -> tuple[sp.csr_m
     if point_masses and model.point_masses:
         d = np.zeros(model.ndof)
         for node, m in model.point_masses:
-            d[NDOF_NODE * node:NDOF_NODE * node + 3] += m
+            d[NDOF_NODE * node : NDOF_NODE * node + 3] += m
         M = (M + sp.diags(d)).tocsr()
     # symmetrise the round-off of the triple products
     K = ((K + K.T) * 0.5).tocsr()
@@ -69,8 +72,9 @@ def rigid_translation(model: StructureModel, direction) -> np.ndarray:
     return r.ravel()
 
 
-def gravity_load(model: StructureModel, g: float = 9.81, M: sp.spmatrix | None = None,
-                 point_masses: bool = True) -> np.ndarray:
+def gravity_load(
+    model: StructureModel, g: float = G, M: sp.spmatrix | None = None, point_masses: bool = True
+) -> np.ndarray:
     """Consistent gravity load f = -g M r_z [N, N m] (self-weight and point masses).
 
     For a consistent mass matrix M r_z is exactly the work-equivalent nodal load of a
@@ -82,18 +86,25 @@ def gravity_load(model: StructureModel, g: float = 9.81, M: sp.spmatrix | None =
     return -g * (M @ rigid_translation(model, (0.0, 0.0, 1.0)))
 
 
-def nodal_load(model: StructureModel, node: int, force=(0.0, 0.0, 0.0), moment=(0.0, 0.0, 0.0),
-               f: np.ndarray | None = None) -> np.ndarray:
+def nodal_load(
+    model: StructureModel,
+    node: int,
+    force=(0.0, 0.0, 0.0),
+    moment=(0.0, 0.0, 0.0),
+    f: np.ndarray | None = None,
+) -> np.ndarray:
     """Add a nodal force [N] and moment [N m] (global axes) to f (new zero vector if None)."""
     f = np.zeros(model.ndof) if f is None else f
     if not 0 <= node < model.n_nodes:
         raise ValueError(f"node {node} outside [0, {model.n_nodes})")
-    f[NDOF_NODE * node:NDOF_NODE * node + 3] += force
-    f[NDOF_NODE * node + 3:NDOF_NODE * node + 6] += moment
+    f[NDOF_NODE * node : NDOF_NODE * node + 3] += force
+    f[NDOF_NODE * node + 3 : NDOF_NODE * node + 6] += moment
     return f
 
 
-def point_load(model: StructureModel, name_or_index, force, f: np.ndarray | None = None) -> np.ndarray:
+def point_load(
+    model: StructureModel, name_or_index, force, f: np.ndarray | None = None
+) -> np.ndarray:
     """Add a force [N] at a (named, weighted) point: node k receives w_k * force."""
     f = np.zeros(model.ndof) if f is None else f
     nodes, w = model.point(name_or_index)

@@ -62,7 +62,9 @@ def local_axes(xi: np.ndarray, xj: np.ndarray, vecxz: np.ndarray) -> tuple[np.nd
     ey = np.cross(np.asarray(vecxz, float), ex)
     ny = np.linalg.norm(ey, axis=1)
     if np.any(ny < 1e-8 * np.linalg.norm(vecxz, axis=1)):
-        raise ValueError(f"vecxz parallel to element axis: {np.flatnonzero(ny < 1e-8)[:10].tolist()}")
+        raise ValueError(
+            f"vecxz parallel to element axis: {np.flatnonzero(ny < 1e-8)[:10].tolist()}"
+        )
     ey /= ny[:, None]
     ez = np.cross(ex, ey)
     return L, np.stack([ex, ey, ez], axis=1)
@@ -73,7 +75,7 @@ def transformation(R: np.ndarray) -> np.ndarray:
     e = R.shape[0]
     T = np.zeros((e, 12, 12))
     for b in range(4):
-        T[:, 3 * b:3 * b + 3, 3 * b:3 * b + 3] = R
+        T[:, 3 * b : 3 * b + 3, 3 * b : 3 * b + 3] = R
     return T
 
 
@@ -107,8 +109,13 @@ def _bending_mass(rhoA, rhoI, EI, kGA, L, sign):
     r22 = (2 / 15 + P / 6 + P**2 / 3) * L**2
     r24 = (-1 / 30 - P / 6 + P**2 / 6) * L**2
     M = np.empty(L.shape + (4, 4))
-    M[:, 0] = np.stack([m * m11 + r * r11, s * (m * m12 + r * r12), m * m13 - r * r11, s * (-m * m14 + r * r12)], -1)
-    M[:, 1] = np.stack([M[:, 0, 1], m * m22 + r * r22, s * (m * m14 - r * r12), -m * m24 + r * r24], -1)
+    M[:, 0] = np.stack(
+        [m * m11 + r * r11, s * (m * m12 + r * r12), m * m13 - r * r11, s * (-m * m14 + r * r12)],
+        -1,
+    )
+    M[:, 1] = np.stack(
+        [M[:, 0, 1], m * m22 + r * r22, s * (m * m14 - r * r12), -m * m24 + r * r24], -1
+    )
     M[:, 2] = np.stack([M[:, 0, 2], M[:, 1, 2], m * m11 + r * r11, -s * (m * m12 + r * r12)], -1)
     M[:, 3] = np.stack([M[:, 0, 3], M[:, 1, 3], M[:, 2, 3], m * m22 + r * r22], -1)
     return M
@@ -121,7 +128,9 @@ def _place(out, block, idx):
 
 def local_stiffness(E, G, A, Iy, Iz, J, Avy, Avz, L) -> np.ndarray:
     """Local Timoshenko stiffness matrices (e,12,12) [N/m, N, N m]; all inputs (e,) arrays, SI."""
-    E, G, A, Iy, Iz, J, Avy, Avz, L = np.broadcast_arrays(*map(np.atleast_1d, (E, G, A, Iy, Iz, J, Avy, Avz, L)))
+    E, G, A, Iy, Iz, J, Avy, Avz, L = np.broadcast_arrays(
+        *map(np.atleast_1d, (E, G, A, Iy, Iz, J, Avy, Avz, L))
+    )
     k = np.zeros(L.shape + (12, 12))
     _place(k, (E * A / L)[:, None, None] * np.array([[1.0, -1.0], [-1.0, 1.0]]), _UX)
     _place(k, (G * J / L)[:, None, None] * np.array([[1.0, -1.0], [-1.0, 1.0]]), _RX)
@@ -132,7 +141,9 @@ def local_stiffness(E, G, A, Iy, Iz, J, Avy, Avz, L) -> np.ndarray:
 
 def local_mass(rho, E, G, A, Iy, Iz, Avy, Avz, L) -> np.ndarray:
     """Local consistent mass matrices (e,12,12) [kg, kg m, kg m^2] with rotary inertia."""
-    rho, E, G, A, Iy, Iz, Avy, Avz, L = np.broadcast_arrays(*map(np.atleast_1d, (rho, E, G, A, Iy, Iz, Avy, Avz, L)))
+    rho, E, G, A, Iy, Iz, Avy, Avz, L = np.broadcast_arrays(
+        *map(np.atleast_1d, (rho, E, G, A, Iy, Iz, Avy, Avz, L))
+    )
     m = np.zeros(L.shape + (12, 12))
     two = np.array([[2.0, 1.0], [1.0, 2.0]]) / 6
     _place(m, (rho * A * L)[:, None, None] * two, _UX)

@@ -30,6 +30,7 @@ def _float(name):
             return float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"must be a number [N], got {text!r}") from None
+
     return conv
 
 
@@ -39,7 +40,8 @@ def _error(msg: str) -> int:
 
 
 def _model(preset: str):
-    from .crane import PRESETS as P, build_tower_crane
+    from .crane import PRESETS as P
+    from .crane import build_tower_crane
 
     return build_tower_crane(P[preset])
 
@@ -86,14 +88,24 @@ def info(args) -> int:
         "mass_total_kg": m.total_mass(),
         "mass_steel_kg": m.steel_mass(),
         "mass_by_part_kg": m.group_mass(),
-        "point_masses_kg": {lab: float(sum(mm for (n, mm), l in zip(m.point_masses, m.point_mass_labels) if l == lab))
-                            for lab in dict.fromkeys(m.point_mass_labels)},
-        "modes": [{"n": k + 1, "f_hz": float(w[k] / (2 * np.pi)), "description": desc[k][0]} for k in range(len(w))],
+        "point_masses_kg": {
+            lab: float(
+                sum(mm for (n, mm), l in zip(m.point_masses, m.point_mass_labels) if l == lab)
+            )
+            for lab in dict.fromkeys(m.point_mass_labels)
+        },
+        "modes": [
+            {"n": k + 1, "f_hz": float(w[k] / (2 * np.pi)), "description": desc[k][0]}
+            for k in range(len(w))
+        ],
         "tip_load_N": args.tip_load,
         "jib_tip_deflection_m": tip,
         "peak_von_mises_Pa": peak,
-        "peak_von_mises_member": {"element": ipk, "section": m.element_section[ipk],
-                                  "group": m.element_group[ipk]},
+        "peak_von_mises_member": {
+            "element": ipk,
+            "section": m.element_section[ipk],
+            "group": m.element_group[ipk],
+        },
         "allowable_Pa": m.material.allowable(1.5),
         "named_points": {k: m.point_position(k).tolist() for k in m.named_points},
         "track_x_range_m": [m.track.x_min, m.track.x_max],
@@ -103,16 +115,24 @@ def info(args) -> int:
         print(json.dumps(out, indent=1))
         return 0
     print(f"{args.preset}: {m.n_nodes} nodes, {m.n_elements} elements, {m.ndof} DOFs")
-    print(f"mass: {m.total_mass() / 1e3:.1f} t total, steel {m.steel_mass() / 1e3:.1f} t ("
-          + ", ".join(f"{k} {v / 1e3:.1f} t" for k, v in m.group_mass().items()) + ")")
-    print("point masses: " + ", ".join(f"{k} {v / 1e3:.2f} t" for k, v in out["point_masses_kg"].items()))
+    print(
+        f"mass: {m.total_mass() / 1e3:.1f} t total, steel {m.steel_mass() / 1e3:.1f} t ("
+        + ", ".join(f"{k} {v / 1e3:.1f} t" for k, v in m.group_mass().items())
+        + ")"
+    )
+    print(
+        "point masses: "
+        + ", ".join(f"{k} {v / 1e3:.2f} t" for k, v in out["point_masses_kg"].items())
+    )
     print(f"lowest {len(w)} modes (build + eigen-solve {t_modes:.1f} s):")
     for md in out["modes"]:
         print(f"  {md['n']:3d}  {md['f_hz']:8.3f} Hz  {md['description']}")
     print(f"jib-tip deflection under {args.tip_load / 1e3:.1f} kN at the tip: {tip:.3f} m")
-    print(f"peak von Mises, self-weight + {args.tip_load / 1e3:.1f} kN at the tip: {peak / 1e6:.0f} MPa "
-          f"({m.element_section[ipk]}, {m.element_group[ipk]}); allowable 345/1.5 = "
-          f"{m.material.allowable(1.5) / 1e6:.0f} MPa")
+    print(
+        f"peak von Mises, self-weight + {args.tip_load / 1e3:.1f} kN at the tip: {peak / 1e6:.0f} MPa "
+        f"({m.element_section[ipk]}, {m.element_group[ipk]}); allowable 345/1.5 = "
+        f"{m.material.allowable(1.5) / 1e6:.0f} MPa"
+    )
     return 0
 
 
@@ -135,8 +155,10 @@ def _file_problem(name: str, fmt: str) -> str | None:
         except ValueError as e:
             return f"FILE {e}"
     elif path.suffix.lower() in VTK_FORMATS:
-        return (f"FILE {name!r} has a VTK extension but --format json writes JSON; "
-                f"name it .json, or give --format vtk")
+        return (
+            f"FILE {name!r} has a VTK extension but --format json writes JSON; "
+            f"name it .json, or give --format vtk"
+        )
     return None
 
 
@@ -168,9 +190,13 @@ def export(args) -> int:
 
 def add_parser(sub) -> None:
     fmt = argparse.RawDescriptionHelpFormatter
-    p = sub.add_parser("structure", help="the crane's steel structure (beam FE model)",
-                       description="The steel structure: 3D Timoshenko-beam lattice of the tower crane (SI units).",
-                       epilog="example: cranedyn structure info --modes 12", formatter_class=fmt)
+    p = sub.add_parser(
+        "structure",
+        help="the crane's steel structure (beam FE model)",
+        description="The steel structure: 3D Timoshenko-beam lattice of the tower crane (SI units).",
+        epilog="example: cranedyn structure info --modes 12",
+        formatter_class=fmt,
+    )
     ss = p.add_subparsers(dest="structure_command", metavar="SUBCOMMAND")
 
     def bad(args) -> int:
@@ -179,33 +205,64 @@ def add_parser(sub) -> None:
 
     p.set_defaults(func=bad)
 
-    pi = ss.add_parser("info", help="model size, mass, lowest modes and sanity figures",
-                       description="Print the model's size, mass, lowest natural frequencies with a short "
-                                   "description of each mode, the jib-tip deflection under the tip load and "
-                                   "the peak von Mises stress under self-weight + tip load.",
-                       epilog="example: cranedyn structure info --preset T8063 --modes 12 --json",
-                       formatter_class=fmt)
-    pi.add_argument("--preset", choices=PRESETS, default="T8063", help="crane preset (default T8063)")
-    pi.add_argument("--modes", type=_positive_int, default=10, metavar="N",
-                    help="number of modes to compute, 1..500 (default 10)")
-    pi.add_argument("--tip-load", type=_float("--tip-load"), default=36e3, metavar="N",
-                    help="vertical load at the jib tip [N] for the sanity figures (default 36000)")
+    pi = ss.add_parser(
+        "info",
+        help="model size, mass, lowest modes and sanity figures",
+        description="Print the model's size, mass, lowest natural frequencies with a short "
+        "description of each mode, the jib-tip deflection under the tip load and "
+        "the peak von Mises stress under self-weight + tip load.",
+        epilog="example: cranedyn structure info --preset T8063 --modes 12 --json",
+        formatter_class=fmt,
+    )
+    pi.add_argument(
+        "--preset", choices=PRESETS, default="T8063", help="crane preset (default T8063)"
+    )
+    pi.add_argument(
+        "--modes",
+        type=_positive_int,
+        default=10,
+        metavar="N",
+        help="number of modes to compute, 1..500 (default 10)",
+    )
+    pi.add_argument(
+        "--tip-load",
+        type=_float("--tip-load"),
+        default=36e3,
+        metavar="N",
+        help="vertical load at the jib tip [N] for the sanity figures (default 36000)",
+    )
     pi.add_argument("--json", action="store_true", help="print JSON instead of text")
     pi.set_defaults(func=info)
 
-    pe = ss.add_parser("export", help="write the model as JSON (fixed schema) or VTK",
-                       description="Write the model: --format json gives the fixed schema of docs/structure.md;\n"
-                                   "--format vtk gives line cells with displacement and von Mises fields of a\n"
-                                   "static load case for ParaView, as XML if FILE ends in .vtu, legacy VTK if\n"
-                                   "it ends in .vtk (any other extension is refused).",
-                       epilog="example: cranedyn structure export --format vtk crane.vtu --load gravity+tip\n"
-                              "example: cranedyn structure export --format json crane.json",
-                       formatter_class=fmt)
-    pe.add_argument("file", metavar="FILE", help="output file (.json; .vtu or .vtk for --format vtk)")
+    pe = ss.add_parser(
+        "export",
+        help="write the model as JSON (fixed schema) or VTK",
+        description="Write the model: --format json gives the fixed schema of docs/structure.md;\n"
+        "--format vtk gives line cells with displacement and von Mises fields of a\n"
+        "static load case for ParaView, as XML if FILE ends in .vtu, legacy VTK if\n"
+        "it ends in .vtk (any other extension is refused).",
+        epilog="example: cranedyn structure export --format vtk crane.vtu --load gravity+tip\n"
+        "example: cranedyn structure export --format json crane.json",
+        formatter_class=fmt,
+    )
+    pe.add_argument(
+        "file", metavar="FILE", help="output file (.json; .vtu or .vtk for --format vtk)"
+    )
     pe.add_argument("--format", choices=FORMATS, required=True, help="json or vtk")
-    pe.add_argument("--preset", choices=PRESETS, default="T8063", help="crane preset (default T8063)")
-    pe.add_argument("--load", choices=LOADS, default="gravity+tip",
-                    help="static load case for the VTK fields (default gravity+tip)")
-    pe.add_argument("--tip-load", type=_float("--tip-load"), default=36e3, metavar="N",
-                    help="vertical load at the jib tip [N] (default 36000)")
+    pe.add_argument(
+        "--preset", choices=PRESETS, default="T8063", help="crane preset (default T8063)"
+    )
+    pe.add_argument(
+        "--load",
+        choices=LOADS,
+        default="gravity+tip",
+        help="static load case for the VTK fields (default gravity+tip)",
+    )
+    pe.add_argument(
+        "--tip-load",
+        type=_float("--tip-load"),
+        default=36e3,
+        metavar="N",
+        help="vertical load at the jib tip [N] (default 36000)",
+    )
     pe.set_defaults(func=export)

@@ -28,16 +28,18 @@ points and makes the trolley track finer.
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, fields, replace
-from typing import Mapping
 
 import numpy as np
 
-from .material import Material, Q345
+from ..constants import G
+from .material import Q345, Material
 from .model import StructureModel, Track
 from .sections import Section, angle, box, circular_hollow, solid_round
 
-G_ACC = 9.81
+G_ACC = G
 
 #: Member sizes [m]: ('chs', D, t), ('box', h, b, tw, tf), ('angle', b, t), ('solid_round', D).
 T8063_SIZES: dict[str, tuple] = {
@@ -89,54 +91,83 @@ class TowerCraneParams:
     """
 
     name: str = "T8063"
-    jib_length: float = 80.0           # jib tip x [m] (max working radius)
-    counter_jib_length: float = 22.0   # counter-jib end at x = -22 m
-    mast_height: float = 66.0          # mast base to mast top (slewing ring seat) [m]
-    mast_width: float = 2.0            # square mast, chord centre to centre [m]
-    mast_panel: float = 1.5            # bracing panel height [m] (3 m mast sections, 2 panels)
-    mast_section_length: float = 3.0   # plan diagonals at these joints [m]
-    mast_lower_fraction: float = 0.5   # share of the height with the reinforced chords
-    head_height: float = 2.0           # mast top to jib bottom chords [m]
-    jib_width: float = 1.8             # bottom chord spacing [m]
-    jib_height: float = 2.4            # bottom chords to top chord [m]
-    jib_panel: float = 1.8             # jib panel length [m]
+    jib_length: float = 80.0  # jib tip x [m] (max working radius)
+    counter_jib_length: float = 22.0  # counter-jib end at x = -22 m
+    mast_height: float = 66.0  # mast base to mast top (slewing ring seat) [m]
+    mast_width: float = 2.0  # square mast, chord centre to centre [m]
+    mast_panel: float = 1.5  # bracing panel height [m] (3 m mast sections, 2 panels)
+    mast_section_length: float = 3.0  # plan diagonals at these joints [m]
+    mast_lower_fraction: float = 0.5  # share of the height with the reinforced chords
+    head_height: float = 2.0  # mast top to jib bottom chords [m]
+    jib_width: float = 1.8  # bottom chord spacing [m]
+    jib_height: float = 2.4  # bottom chords to top chord [m]
+    jib_panel: float = 1.8  # jib panel length [m]
     jib_zones: tuple = (20.0, 40.0, 60.0)
-    cj_width: float = 1.8              # counter-jib bottom chord spacing [m] (= jib_width: chords run through)
+    cj_width: float = 1.8  # counter-jib bottom chord spacing [m] (= jib_width: chords run through)
     cj_height: float = 1.8
     cj_panel: float = 1.75
-    chord_subdivisions: int = 2        # elements per chord per panel
-    counterweight: float = 100e3       # [N], on the last two counter-jib frames
-    winch_mass: float = 3000.0         # hoist winch [kg] at x = winch_x on the counter-jib
+    chord_subdivisions: int = 2  # elements per chord per panel
+    counterweight: float = 100e3  # [N], on the last two counter-jib frames
+    winch_mass: float = 3000.0  # hoist winch [kg] at x = winch_x on the counter-jib
     winch_x: float = -5.0
-    slewing_mass: float = 2500.0       # slewing mechanism, ring, cabinet [kg] on the head top
-    cab_mass: float = 1500.0           # driver's cab [kg]
-    cab_offset: tuple = (0.6, -1.2, 1.0)  # cab node relative to the head's front-left corner at the mast top [m]
+    slewing_mass: float = 2500.0  # slewing mechanism, ring, cabinet [kg] on the head top
+    cab_mass: float = 1500.0  # driver's cab [kg]
+    cab_offset: tuple = (
+        0.6,
+        -1.2,
+        1.0,
+    )  # cab node relative to the head's front-left corner at the mast top [m]
     material: Material = Q345
     sizes: Mapping[str, tuple] = field(default_factory=lambda: dict(T8063_SIZES))
 
     def validate(self) -> None:
         """Raise ValueError naming the bad field and its allowed range."""
-        pos = ["jib_length", "counter_jib_length", "mast_height", "mast_width", "mast_panel", "head_height",
-               "jib_width", "jib_height", "jib_panel", "cj_width", "cj_height", "cj_panel", "mast_section_length"]
+        pos = [
+            "jib_length",
+            "counter_jib_length",
+            "mast_height",
+            "mast_width",
+            "mast_panel",
+            "head_height",
+            "jib_width",
+            "jib_height",
+            "jib_panel",
+            "cj_width",
+            "cj_height",
+            "cj_panel",
+            "mast_section_length",
+        ]
         for f in pos:
             if not getattr(self, f) > 0:
                 raise ValueError(f"{f} must be > 0 [m], got {getattr(self, f)}")
         if not 1 <= int(self.chord_subdivisions) <= 8:
-            raise ValueError(f"chord_subdivisions must be an integer in 1..8, got {self.chord_subdivisions}")
+            raise ValueError(
+                f"chord_subdivisions must be an integer in 1..8, got {self.chord_subdivisions}"
+            )
         if not 0 <= self.mast_lower_fraction <= 1:
-            raise ValueError(f"mast_lower_fraction must be in [0, 1], got {self.mast_lower_fraction}")
+            raise ValueError(
+                f"mast_lower_fraction must be in [0, 1], got {self.mast_lower_fraction}"
+            )
         for f in ("counterweight", "winch_mass", "slewing_mass", "cab_mass"):
             if getattr(self, f) < 0:
                 raise ValueError(f"{f} must be >= 0, got {getattr(self, f)}")
         if self.jib_width > self.mast_width or self.cj_width > self.mast_width:
-            raise ValueError("jib_width and cj_width must be <= mast_width (the chords sit on the head frame)")
+            raise ValueError(
+                "jib_width and cj_width must be <= mast_width (the chords sit on the head frame)"
+            )
         if self.jib_length <= self.mast_width or self.counter_jib_length <= self.mast_width:
-            raise ValueError("jib_length and counter_jib_length must exceed mast_width/2 + one panel")
+            raise ValueError(
+                "jib_length and counter_jib_length must exceed mast_width/2 + one panel"
+            )
         if not -self.counter_jib_length <= self.winch_x <= -self.mast_width / 2:
-            raise ValueError(f"winch_x must be in [-counter_jib_length, -mast_width/2], got {self.winch_x}")
+            raise ValueError(
+                f"winch_x must be in [-counter_jib_length, -mast_width/2], got {self.winch_x}"
+            )
         missing = set(T8063_SIZES) - set(self.sizes)
         if missing:
-            raise ValueError(f"sizes lacks roles {sorted(missing)}; allowed roles: {sorted(T8063_SIZES)}")
+            raise ValueError(
+                f"sizes lacks roles {sorted(missing)}; allowed roles: {sorted(T8063_SIZES)}"
+            )
         for role, spec in self.sizes.items():
             make_section(role, spec, self.material.nu)
 
@@ -181,7 +212,7 @@ class _Builder:
         ex = (pb - pa) / np.linalg.norm(pb - pa)
         if vecxz is None:  # local z as close to global z as possible; global x for vertical members
             vecxz = (0.0, 0.0, 1.0) if abs(ex[2]) < 0.9 else (1.0, 0.0, 0.0)
-        for i, j in zip(ids, ids[1:]):
+        for i, j in itertools.pairwise(ids):
             self.el.append((i, j))
             self.sec.append(sec)
             self.vxz.append(tuple(vecxz))
@@ -189,14 +220,32 @@ class _Builder:
         return ids
 
 
-def _arm(B: _Builder, p: TowerCraneParams, sign: int, x0: float, length: float, width: float, height: float,
-         panel: float, z0: float, prefix: str, grp: str, zone_of):
+def _arm(
+    B: _Builder,
+    p: TowerCraneParams,
+    sign: int,
+    x0: float,
+    length: float,
+    width: float,
+    height: float,
+    panel: float,
+    z0: float,
+    prefix: str,
+    grp: str,
+    zone_of,
+):
     """A triangular lattice arm from x = sign*x0 to x = sign*length. Returns frame node ids
     [(left, right, top), ...], the bottom chord node lists (left, right) and their element ids."""
-    n = max(1, int(round((length - x0) / panel)))
+    n = max(1, round((length - x0) / panel))
     xs = x0 + (length - x0) * np.arange(n + 1) / n
-    frames = [(B.node((sign * x, -width / 2, z0)), B.node((sign * x, width / 2, z0)),
-               B.node((sign * x, 0.0, z0 + height))) for x in xs]
+    frames = [
+        (
+            B.node((sign * x, -width / 2, z0)),
+            B.node((sign * x, width / 2, z0)),
+            B.node((sign * x, 0.0, z0 + height)),
+        )
+        for x in xs
+    ]
     ns = int(p.chord_subdivisions)
     left, right, left_el, right_el = [frames[0][0]], [frames[0][1]], [], []
     for i in range(n):
@@ -242,10 +291,10 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
     corners = [(a, a), (-a, a), (-a, -a), (a, -a)]
 
     # ---- mast ---------------------------------------------------------------------------
-    nm = max(1, int(round(H / p.mast_panel)))
+    nm = max(1, round(H / p.mast_panel))
     zs = H * np.arange(nm + 1) / nm
     lvl = [[B.node((cx, cy, z)) for cx, cy in corners] for z in zs]
-    plan_every = max(1, int(round(p.mast_section_length / (H / nm))))
+    plan_every = max(1, round(p.mast_section_length / (H / nm)))
     ns = int(p.chord_subdivisions)
     for k in range(nm):
         lower = 0.5 * (zs[k] + zs[k + 1]) < p.mast_lower_fraction * H
@@ -255,8 +304,14 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
             # (-cx, -cy, 0), so that its bisector points to the mast axis
             spec = p.sizes["mast_chord_lower" if lower else "mast_chord_upper"]
             vxz = (-cx, -cy, 0.0) if spec[0] == "angle" else (1.0, 0.0, 0.0)
-            B.member(lvl[k][c], lvl[k + 1][c], "mast_chord_lower" if lower else "mast_chord_upper", "mast", ns,
-                     vecxz=vxz)
+            B.member(
+                lvl[k][c],
+                lvl[k + 1][c],
+                "mast_chord_lower" if lower else "mast_chord_upper",
+                "mast",
+                ns,
+                vecxz=vxz,
+            )
             c1 = (c + 1) % 4
             if k % 2 == 0:
                 B.member(lvl[k][c], lvl[k + 1][c1], "mast_diagonal", "mast")
@@ -282,7 +337,7 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
     B.member(htop[1], htop[0], "head_beam", "head")  # y = +a, from -x to +x
     B.member(htop[2], htop[3], "head_beam", "head")  # y = -a
     for chain in ([htop[3], jl, jr, htop[0]], [htop[2], cl, cr, htop[1]]):
-        for u, v in zip(chain, chain[1:]):
+        for u, v in itertools.pairwise(chain):
             B.member(u, v, "head_beam", "head")
     B.member(htop[0], htop[2], "head_brace", "head")  # plan diagonal of the turntable
     # arm bottom chords run through the head (the main girder of a flat-top crane)
@@ -297,10 +352,34 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
         z = min(z, 4)
         return f"jib_top_{z}", f"jib_bottom_{z}"
 
-    jf, (left, right), (left_el, right_el), jxs = _arm(B, p, +1, a, p.jib_length, p.jib_width, p.jib_height,
-                                                       p.jib_panel, zj, "jib_", "jib", jib_zone)
-    cf, _, _, cxs = _arm(B, p, -1, a, p.counter_jib_length, p.cj_width, p.cj_height, p.cj_panel, zj, "cj_",
-                         "counter_jib", lambda x: ("cj_top", "cj_bottom"))
+    jf, (left, right), (left_el, right_el), _jxs = _arm(
+        B,
+        p,
+        +1,
+        a,
+        p.jib_length,
+        p.jib_width,
+        p.jib_height,
+        p.jib_panel,
+        zj,
+        "jib_",
+        "jib",
+        jib_zone,
+    )
+    cf, _, _, cxs = _arm(
+        B,
+        p,
+        -1,
+        a,
+        p.counter_jib_length,
+        p.cj_width,
+        p.cj_height,
+        p.cj_panel,
+        zj,
+        "cj_",
+        "counter_jib",
+        lambda x: ("cj_top", "cj_bottom"),
+    )
     B.member(cf[0][2], jf[0][2], "top_tie", "head")  # top chords joined across the head
     # the root frames' top nodes braced down to all four turntable corners: the x-z
     # components of these struts take the top-chord pull of the jib (and counter-jib)
@@ -340,9 +419,13 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
     stations = np.column_stack([left, right])
     xs = X[stations[:, 0], 0]
     assert np.allclose(xs, X[stations[:, 1], 0])
-    track = Track(x=xs, nodes=stations, weights=np.full(stations.shape, 0.5),
-                  chord_elements=np.column_stack([left_el, right_el]),
-                  description="centreline of the two jib bottom chords; wheels share the load equally")
+    track = Track(
+        x=xs,
+        nodes=stations,
+        weights=np.full(stations.shape, 0.5),
+        chord_elements=np.column_stack([left_el, right_el]),
+        description="centreline of the two jib bottom chords; wheels share the load equally",
+    )
     named = {
         "jib_tip": ((jf[-1][0], jf[-1][1]), (0.5, 0.5)),
         "jib_tip_top": ((jf[-1][2],), (1.0,)),
@@ -353,8 +436,21 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
         "counter_jib_end": ((cf[-1][0], cf[-1][1]), (0.5, 0.5)),
     }
     supports = [(nd, (1,) * 6) for nd in lvl[0]]
-    return StructureModel(X, els, B.sec, np.array(B.vxz), sections, p.material, supports, pm, named,
-                          tuple(B.grp), track, p.name, tuple(labels))
+    return StructureModel(
+        X,
+        els,
+        B.sec,
+        np.array(B.vxz),
+        sections,
+        p.material,
+        supports,
+        pm,
+        named,
+        tuple(B.grp),
+        track,
+        p.name,
+        tuple(labels),
+    )
 
 
 def t8063(**overrides) -> StructureModel:

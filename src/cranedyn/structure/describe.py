@@ -60,8 +60,14 @@ def _order(mean: np.ndarray) -> int:
 def _section_motion(m, r2d, u2d, inv, nst):
     """Per station: mass-weighted mean of u2d (k,2) and rotation about the station centre."""
     W = np.bincount(inv, m, nst)
-    mean = np.column_stack([np.bincount(inv, m * u2d[:, c], nst) for c in range(2)]) / np.maximum(W, 1e-300)[:, None]
-    cen = np.column_stack([np.bincount(inv, m * r2d[:, c], nst) for c in range(2)]) / np.maximum(W, 1e-300)[:, None]
+    mean = (
+        np.column_stack([np.bincount(inv, m * u2d[:, c], nst) for c in range(2)])
+        / np.maximum(W, 1e-300)[:, None]
+    )
+    cen = (
+        np.column_stack([np.bincount(inv, m * r2d[:, c], nst) for c in range(2)])
+        / np.maximum(W, 1e-300)[:, None]
+    )
     r = r2d - cen[inv]
     d = u2d - mean[inv]
     J = np.bincount(inv, m * (r**2).sum(1), nst)
@@ -90,7 +96,9 @@ class ModeClassifier:
                 self.head = self.top
             Ah = self._basis(X[self.head] - self.c).reshape(-1, 6)
             W = np.repeat(self.m[self.head], 3)
-            self.fit = np.linalg.solve(Ah.T @ (W[:, None] * Ah), (Ah * W[:, None]).T)  # (6, 3k_head)
+            self.fit = np.linalg.solve(
+                Ah.T @ (W[:, None] * Ah), (Ah * W[:, None]).T
+            )  # (6, 3k_head)
 
     @staticmethod
     def _basis(r):
@@ -101,7 +109,7 @@ class ModeClassifier:
         return A
 
     def describe(self, phi: np.ndarray) -> tuple[str, dict]:
-        model, m, X = self.model, self.m, self.model.nodes
+        _model, m, X = self.model, self.m, self.model.nodes
         u = phi.reshape(-1, NDOF_NODE)[:, :3].copy()
         E = {}
         mast = self.groups == "mast"
@@ -122,9 +130,15 @@ class ModeClassifier:
         if mast.any():
             z, inv = _stations(X[mast, 2])
             W, mean, J, th = _section_motion(m[mast], X[mast, :2], u[mast, :2], inv, len(z))
-            E["mast bending in x"] = E.get("mast bending in x", 0) + float(np.sum(W * mean[:, 0] ** 2))
-            E["mast bending in y"] = E.get("mast bending in y", 0) + float(np.sum(W * mean[:, 1] ** 2))
-            E["mast torsion (slewing)"] = E.get("mast torsion (slewing)", 0) + float(np.sum(J * th**2))
+            E["mast bending in x"] = E.get("mast bending in x", 0) + float(
+                np.sum(W * mean[:, 0] ** 2)
+            )
+            E["mast bending in y"] = E.get("mast bending in y", 0) + float(
+                np.sum(W * mean[:, 1] ** 2)
+            )
+            E["mast torsion (slewing)"] = E.get("mast torsion (slewing)", 0) + float(
+                np.sum(J * th**2)
+            )
             E["mast axial"] = E.get("mast axial", 0) + float(np.sum(m[mast] * u[mast, 2] ** 2))
             mast_order = {"x": _order(mean[:, 0]), "y": _order(mean[:, 1])}
         orders = {}
@@ -158,7 +172,9 @@ class ModeClassifier:
         return " + ".join(parts), shares
 
 
-def describe_modes(model: StructureModel, Phi: np.ndarray, M: sp.spmatrix) -> list[tuple[str, dict]]:
+def describe_modes(
+    model: StructureModel, Phi: np.ndarray, M: sp.spmatrix
+) -> list[tuple[str, dict]]:
     """(description, energy shares) for every column of Phi."""
     c = ModeClassifier(model, M)
     return [c.describe(Phi[:, k]) for k in range(Phi.shape[1])]

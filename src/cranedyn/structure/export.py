@@ -36,8 +36,10 @@ def to_json_dict(model: StructureModel) -> dict:
         "material": {"E": mat.E, "G": mat.G, "rho": mat.rho},
         "sections": {k: s.as_dict() for k, s in model.sections.items()},
         "nodes": model.nodes.tolist(),
-        "elements": [{"nodes": [int(i), int(j)], "section": s, "vecxz": list(map(float, v))}
-                     for (i, j), s, v in zip(model.elements, model.element_section, model.vecxz)],
+        "elements": [
+            {"nodes": [int(i), int(j)], "section": s, "vecxz": list(map(float, v))}
+            for (i, j), s, v in zip(model.elements, model.element_section, model.vecxz)
+        ],
         "supports": [{"node": n, "fixed": list(f)} for n, f in model.supports],
         "point_masses": [{"node": n, "mass": m} for n, m in model.point_masses],
     }
@@ -46,15 +48,29 @@ def to_json_dict(model: StructureModel) -> dict:
         "name": model.name,
         "units": "SI (m, kg, s, N, Pa)",
         "material": {"name": mat.name, "nu": mat.nu, "fy": mat.fy},
-        "section_shapes": {k: {"kind": s.kind, "dims": list(s.dims), "points": [list(p) for p in s.points],
-                               "torsion_modulus": s.torsion_modulus} for k, s in model.sections.items()},
+        "section_shapes": {
+            k: {
+                "kind": s.kind,
+                "dims": list(s.dims),
+                "points": [list(p) for p in s.points],
+                "torsion_modulus": s.torsion_modulus,
+            }
+            for k, s in model.sections.items()
+        },
         "element_group": list(model.element_group),
         "point_mass_labels": list(model.point_mass_labels),
-        "named_points": {k: {"nodes": list(n), "weights": list(w)} for k, (n, w) in model.named_points.items()},
-        "track": None if tr is None else {"x": tr.x.tolist(), "nodes": tr.nodes.tolist(),
-                                          "weights": tr.weights.tolist(),
-                                          "chord_elements": tr.chord_elements.tolist(),
-                                          "description": tr.description},
+        "named_points": {
+            k: {"nodes": list(n), "weights": list(w)} for k, (n, w) in model.named_points.items()
+        },
+        "track": None
+        if tr is None
+        else {
+            "x": tr.x.tolist(),
+            "nodes": tr.nodes.tolist(),
+            "weights": tr.weights.tolist(),
+            "chord_elements": tr.chord_elements.tolist(),
+            "description": tr.description,
+        },
     }
     return d
 
@@ -74,23 +90,49 @@ def from_json_dict(d: dict) -> StructureModel:
     m = d["material"]
     E, G = float(m["E"]), float(m["G"])
     emat = ex.get("material", {})
-    mat = Material(emat.get("name", "material"), E, E / (2 * G) - 1, float(m["rho"]), float(emat.get("fy", 345e6)))
+    mat = Material(
+        emat.get("name", "material"),
+        E,
+        E / (2 * G) - 1,
+        float(m["rho"]),
+        float(emat.get("fy", 345e6)),
+    )
     shapes = ex.get("section_shapes", {})
     secs = {}
     for k, s in d["sections"].items():
         sh = shapes.get(k, {})
-        secs[k] = Section(k, sh.get("kind", "generic"), tuple(sh.get("dims", ())), *(float(s[q]) for q in
-                          ("A", "Iy", "Iz", "J", "Avy", "Avz")), tuple(map(tuple, sh.get("points", ()))),
-                          float(sh.get("torsion_modulus", 0.0)))
+        secs[k] = Section(
+            k,
+            sh.get("kind", "generic"),
+            tuple(sh.get("dims", ())),
+            *(float(s[q]) for q in ("A", "Iy", "Iz", "J", "Avy", "Avz")),
+            tuple(map(tuple, sh.get("points", ()))),
+            float(sh.get("torsion_modulus", 0.0)),
+        )
     els = d["elements"]
     tr = ex.get("track")
-    track = None if not tr else Track(tr["x"], tr["nodes"], tr["weights"], tr["chord_elements"], tr.get("description", ""))
+    track = (
+        None
+        if not tr
+        else Track(
+            tr["x"], tr["nodes"], tr["weights"], tr["chord_elements"], tr.get("description", "")
+        )
+    )
     return StructureModel(
-        np.array(d["nodes"], float), np.array([e["nodes"] for e in els], int), [e["section"] for e in els],
-        np.array([e["vecxz"] for e in els], float), secs, mat,
-        [(s["node"], s["fixed"]) for s in d["supports"]], [(p["node"], p["mass"]) for p in d["point_masses"]],
+        np.array(d["nodes"], float),
+        np.array([e["nodes"] for e in els], int),
+        [e["section"] for e in els],
+        np.array([e["vecxz"] for e in els], float),
+        secs,
+        mat,
+        [(s["node"], s["fixed"]) for s in d["supports"]],
+        [(p["node"], p["mass"]) for p in d["point_masses"]],
         {k: (v["nodes"], v["weights"]) for k, v in ex.get("named_points", {}).items()},
-        tuple(ex.get("element_group", ())), track, ex.get("name", "structure"), tuple(ex.get("point_mass_labels", ())))
+        tuple(ex.get("element_group", ())),
+        track,
+        ex.get("name", "structure"),
+        tuple(ex.get("point_mass_labels", ())),
+    )
 
 
 def read_json(path) -> StructureModel:
@@ -106,13 +148,21 @@ def vtk_format(path) -> str:
     """The meshio format for ``path``'s extension; ValueError naming the allowed ones."""
     suffix = Path(path).suffix.lower()
     if suffix not in VTK_FORMATS:
-        raise ValueError(f"{str(path)!r}: a VTK file must end in .vtu (XML, what ParaView "
-                         f"prefers) or .vtk (legacy), not {suffix or 'no extension'!r}")
+        raise ValueError(
+            f"{str(path)!r}: a VTK file must end in .vtu (XML, what ParaView "
+            f"prefers) or .vtk (legacy), not {suffix or 'no extension'!r}"
+        )
     return VTK_FORMATS[suffix]
 
 
-def write_vtk(model: StructureModel, path, u: np.ndarray | None = None, von_mises: np.ndarray | None = None,
-              extra_point_data: dict | None = None, extra_cell_data: dict | None = None) -> Path:
+def write_vtk(
+    model: StructureModel,
+    path,
+    u: np.ndarray | None = None,
+    von_mises: np.ndarray | None = None,
+    extra_point_data: dict | None = None,
+    extra_cell_data: dict | None = None,
+) -> Path:
     """Write the model as VTK line cells (meshio); fields for ParaView.
 
     The format follows the extension: .vtu is XML UnstructuredGrid (binary, zlib),
@@ -143,6 +193,8 @@ def write_vtk(model: StructureModel, path, u: np.ndarray | None = None, von_mise
         pd[k] = np.asarray(v)
     for k, v in (extra_cell_data or {}).items():
         cd[k] = [np.asarray(v)]
-    mesh = meshio.Mesh(model.nodes, [("line", model.elements.astype(np.int64))], point_data=pd, cell_data=cd)
+    mesh = meshio.Mesh(
+        model.nodes, [("line", model.elements.astype(np.int64))], point_data=pd, cell_data=cd
+    )
     mesh.write(path, file_format=file_format)
     return path

@@ -30,6 +30,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
+from ..constants import G
 from .assembly import assemble, gravity_load
 from .model import NDOF_NODE, StructureModel
 from .solve import modes
@@ -58,7 +59,7 @@ class ReducedStructure:
     zeta: np.ndarray
     f_gravity: np.ndarray
     n_modes: int
-    g: float = 9.81
+    g: float = G
 
     @property
     def n(self) -> int:
@@ -122,8 +123,12 @@ class ReducedStructure:
         tr = self.model.track
         if tr is None:
             raise ValueError("this model has no trolley track")
-        X = np.array([np.asarray(w, float) @ self.model.nodes[np.asarray(n, int)]
-                      for n, w in zip(tr.nodes, tr.weights)])
+        X = np.array(
+            [
+                np.asarray(w, float) @ self.model.nodes[np.asarray(n, int)]
+                for n, w in zip(tr.nodes, tr.weights)
+            ]
+        )
         J = np.array([self._rows(n, w) for n, w in zip(tr.nodes, tr.weights)])
         return X, J
 
@@ -139,8 +144,11 @@ class ReducedStructure:
         """
         X, J = self._track_stations
         a, xi, l_ab = self.model.track.locate(x)
-        return ((1.0 - xi) * X[a] + xi * X[a + 1], (1.0 - xi) * J[a] + xi * J[a + 1],
-                (J[a + 1] - J[a]) / l_ab)
+        return (
+            (1.0 - xi) * X[a] + xi * X[a + 1],
+            (1.0 - xi) * J[a] + xi * J[a + 1],
+            (J[a + 1] - J[a]) / l_ab,
+        )
 
     def track_tangent(self, x: float) -> np.ndarray:
         """dX_P/dx (3,) of the undeformed track at x (unit x for a straight jib)."""
@@ -162,7 +170,9 @@ class ReducedStructure:
         return von_mises(self.model, u_full, self_weight)
 
 
-def static_correction_loads(model: StructureModel, directions=("z",), stride: int = 1) -> np.ndarray:
+def static_correction_loads(
+    model: StructureModel, directions=("z",), stride: int = 1
+) -> np.ndarray:
     """Unit loads (ndof, s) at the track stations (every ``stride``-th, ends kept), one per direction."""
     tr = model.track
     if tr is None:
@@ -214,10 +224,20 @@ def _m_orthonormal_complement(U: np.ndarray, M, Phi: np.ndarray, tol: float) -> 
     return Q[:, :k]
 
 
-def reduce(model: StructureModel, n_modes: int = 100, static_correction: bool = True,
-           damping_ratio: float = 0.01, directions=("z",), gravity_correction: bool = True,
-           stride: int = 1, g: float = 9.81, rank_tol: float = 1e-9,
-           K=None, M=None, eig: tuple | None = None) -> ReducedStructure:
+def reduce(
+    model: StructureModel,
+    n_modes: int = 100,
+    static_correction: bool = True,
+    damping_ratio: float = 0.01,
+    directions=("z",),
+    gravity_correction: bool = True,
+    stride: int = 1,
+    g: float = G,
+    rank_tol: float = 1e-9,
+    K=None,
+    M=None,
+    eig: tuple | None = None,
+) -> ReducedStructure:
     """Build the ReducedStructure (see the module docstring).
 
     n_modes            number of eigenmodes kept (paper: 100)

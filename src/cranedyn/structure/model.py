@@ -6,12 +6,12 @@ node carries 6 DOFs [ux, uy, uz, rx, ry, rz] (global axes), DOF index 6*node + k
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import numpy as np
 
-from .material import Material, Q345
+from .material import Q345, Material
 from .sections import Section
 
 NDOF_NODE = 6
@@ -70,7 +70,9 @@ class Track:
         """
         x = float(x)
         if not (self.x[0] - 1e-9 <= x <= self.x[-1] + 1e-9):
-            raise ValueError(f"trolley x = {x} m outside the track [{self.x[0]:.3f}, {self.x[-1]:.3f}] m")
+            raise ValueError(
+                f"trolley x = {x} m outside the track [{self.x[0]:.3f}, {self.x[-1]:.3f}] m"
+            )
         a = int(np.clip(np.searchsorted(self.x, x, side="right") - 1, 0, len(self.x) - 2))
         l_ab = float(self.x[a + 1] - self.x[a])
         return a, (x - self.x[a]) / l_ab, l_ab
@@ -121,20 +123,33 @@ class StructureModel:
         object.__setattr__(self, "vecxz", _frozen(self.vecxz, float))
         object.__setattr__(self, "element_section", tuple(self.element_section))
         object.__setattr__(self, "sections", dict(self.sections))  # a copy; treat as read-only
-        object.__setattr__(self, "named_points",
-                           {k: (tuple(int(i) for i in v[0]), tuple(float(w) for w in v[1]))
-                            for k, v in dict(self.named_points).items()})
-        object.__setattr__(self, "supports", tuple((int(n), tuple(int(b) for b in f)) for n, f in self.supports))
-        object.__setattr__(self, "point_masses", tuple((int(n), float(m)) for n, m in self.point_masses))
+        object.__setattr__(
+            self,
+            "named_points",
+            {
+                k: (tuple(int(i) for i in v[0]), tuple(float(w) for w in v[1]))
+                for k, v in dict(self.named_points).items()
+            },
+        )
+        object.__setattr__(
+            self, "supports", tuple((int(n), tuple(int(b) for b in f)) for n, f in self.supports)
+        )
+        object.__setattr__(
+            self, "point_masses", tuple((int(n), float(m)) for n, m in self.point_masses)
+        )
         grp = tuple(self.element_group) or ("structure",) * len(self.elements)
         object.__setattr__(self, "element_group", grp)
         n, e = len(self.nodes), len(self.elements)
         if self.nodes.ndim != 2 or self.nodes.shape[1] != 3:
             raise ValueError(f"nodes must be (n,3), got {self.nodes.shape}")
-        if self.elements.shape != (e, 2) or (e and (self.elements.min() < 0 or self.elements.max() >= n)):
+        if self.elements.shape != (e, 2) or (
+            e and (self.elements.min() < 0 or self.elements.max() >= n)
+        ):
             raise ValueError("elements must be (e,2) with node indices in [0, n)")
         if len(self.element_section) != e or self.vecxz.shape != (e, 3) or len(grp) != e:
-            raise ValueError("element_section, vecxz and element_group must have one entry per element")
+            raise ValueError(
+                "element_section, vecxz and element_group must have one entry per element"
+            )
         missing = set(self.element_section) - set(self.sections)
         if missing:
             raise ValueError(f"element_section names not in sections: {sorted(missing)}")
@@ -185,21 +200,27 @@ class StructureModel:
         try:
             return self.named_points[name_or_index]
         except KeyError:
-            raise ValueError(f"unknown point {name_or_index!r}; named points: {sorted(self.named_points)}") from None
+            raise ValueError(
+                f"unknown point {name_or_index!r}; named points: {sorted(self.named_points)}"
+            ) from None
 
     def point_position(self, name_or_index) -> np.ndarray:
         nd, w = self.point(name_or_index)
         return np.asarray(w) @ self.nodes[list(nd)]
 
     def element_lengths(self) -> np.ndarray:
-        return np.linalg.norm(self.nodes[self.elements[:, 1]] - self.nodes[self.elements[:, 0]], axis=1)
+        return np.linalg.norm(
+            self.nodes[self.elements[:, 1]] - self.nodes[self.elements[:, 0]], axis=1
+        )
 
     def total_mass(self) -> float:
         """Steel mass sum rho A L plus point masses [kg]."""
         return float(self.steel_mass() + sum(m for _, m in self.point_masses))
 
     def steel_mass(self) -> float:
-        return float(self.material.rho * np.sum(self.section_arrays()["A"] * self.element_lengths()))
+        return float(
+            self.material.rho * np.sum(self.section_arrays()["A"] * self.element_lengths())
+        )
 
     def group_mass(self) -> dict[str, float]:
         """Steel mass per element group [kg]."""

@@ -78,9 +78,22 @@ def circular_hollow(name: str, D: float, t: float, nu: float = 0.3) -> Section:
     A = np.pi / 4 * (D**2 - d**2)
     I = np.pi / 64 * (D**4 - d**4)
     m = d / D
-    kappa = 6 * (1 + nu) * (1 + m**2) ** 2 / ((7 + 6 * nu) * (1 + m**2) ** 2 + (20 + 12 * nu) * m**2)
-    return Section(name, "chs", (D, t), A, I, I, 2 * I, kappa * A, kappa * A,
-                   _ring_points(D / 2), torsion_modulus=4 * I / D)  # J / (D/2), J = 2I
+    kappa = (
+        6 * (1 + nu) * (1 + m**2) ** 2 / ((7 + 6 * nu) * (1 + m**2) ** 2 + (20 + 12 * nu) * m**2)
+    )
+    return Section(
+        name,
+        "chs",
+        (D, t),
+        A,
+        I,
+        I,
+        2 * I,
+        kappa * A,
+        kappa * A,
+        _ring_points(D / 2),
+        torsion_modulus=4 * I / D,
+    )  # J / (D/2), J = 2I
 
 
 def solid_round(name: str, D: float, nu: float = 0.3) -> Section:
@@ -93,8 +106,19 @@ def solid_round(name: str, D: float, nu: float = 0.3) -> Section:
     A = np.pi * D**2 / 4
     I = np.pi * D**4 / 64
     kappa = 6 * (1 + nu) / (7 + 6 * nu)
-    return Section(name, "solid_round", (D,), A, I, I, 2 * I, kappa * A, kappa * A,
-                   _ring_points(D / 2), torsion_modulus=np.pi * D**3 / 16)
+    return Section(
+        name,
+        "solid_round",
+        (D,),
+        A,
+        I,
+        I,
+        2 * I,
+        kappa * A,
+        kappa * A,
+        _ring_points(D / 2),
+        torsion_modulus=np.pi * D**3 / 16,
+    )
 
 
 def box(name: str, h: float, b: float, tw: float, tf: float | None = None) -> Section:
@@ -119,10 +143,29 @@ def box(name: str, h: float, b: float, tw: float, tf: float | None = None) -> Se
     Iz = (h * b**3 - hi * bi**3) / 12
     Am = (b - tw) * (h - tf)
     J = 4 * Am**2 / (2 * (b - tw) / tf + 2 * (h - tf) / tw)
-    pts = ((b / 2, h / 2), (-b / 2, h / 2), (-b / 2, -h / 2), (b / 2, -h / 2),
-           (0.0, h / 2), (0.0, -h / 2), (b / 2, 0.0), (-b / 2, 0.0))
-    return Section(name, "box", (h, b, tw, tf), A, Iy, Iz, J, A * b / (b + h), A * h / (b + h),
-                   pts, torsion_modulus=2 * Am * min(tw, tf))
+    pts = (
+        (b / 2, h / 2),
+        (-b / 2, h / 2),
+        (-b / 2, -h / 2),
+        (b / 2, -h / 2),
+        (0.0, h / 2),
+        (0.0, -h / 2),
+        (b / 2, 0.0),
+        (-b / 2, 0.0),
+    )
+    return Section(
+        name,
+        "box",
+        (h, b, tw, tf),
+        A,
+        Iy,
+        Iz,
+        J,
+        A * b / (b + h),
+        A * h / (b + h),
+        pts,
+        torsion_modulus=2 * Am * min(tw, tf),
+    )
 
 
 def angle_leg_axes(b: float, t: float) -> dict:
@@ -166,5 +209,16 @@ def angle(name: str, b: float, t: float) -> Section:
     s = 1 / np.sqrt(2)
     yz = np.column_stack([(corners[:, 0] - corners[:, 1]) * s, (corners[:, 0] + corners[:, 1]) * s])
     J = (2 * b - t) * t**3 / 3
-    return Section(name, "angle", (b, t), A, Il - abs(Iuv), Il + abs(Iuv), J, A / 2, A / 2,
-                   tuple(map(tuple, yz.tolist())), torsion_modulus=J / t)
+    return Section(
+        name,
+        "angle",
+        (b, t),
+        A,
+        Il - abs(Iuv),
+        Il + abs(Iuv),
+        J,
+        A / 2,
+        A / 2,
+        tuple(map(tuple, yz.tolist())),
+        torsion_modulus=J / t,
+    )

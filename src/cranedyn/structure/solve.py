@@ -21,7 +21,9 @@ class StaticResult:
     reactions: np.ndarray
 
 
-def static_solve(model: StructureModel, loads: np.ndarray, K: sp.spmatrix | None = None) -> StaticResult:
+def static_solve(
+    model: StructureModel, loads: np.ndarray, K: sp.spmatrix | None = None
+) -> StaticResult:
     """Solve K u = f with the supported DOFs fixed (u = 0 there).
 
     loads: (ndof,) global load vector [N, N m], or (ndof, m) for several load cases.
@@ -35,14 +37,23 @@ def static_solve(model: StructureModel, loads: np.ndarray, K: sp.spmatrix | None
     free, fixed = model.free_dofs(), model.fixed_dofs()
     u = np.zeros_like(f)
     Kff = K[free][:, free].tocsc()
-    u[free] = spla.splu(Kff).solve(f[free]) if f.ndim == 1 else spla.splu(Kff).solve(np.ascontiguousarray(f[free]))
+    u[free] = (
+        spla.splu(Kff).solve(f[free])
+        if f.ndim == 1
+        else spla.splu(Kff).solve(np.ascontiguousarray(f[free]))
+    )
     r = np.zeros_like(f)
     r[fixed] = (K @ u)[fixed] - f[fixed]
     return StaticResult(u, r)
 
 
-def modes(model: StructureModel, n: int = 10, K: sp.spmatrix | None = None, M: sp.spmatrix | None = None,
-          sigma: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def modes(
+    model: StructureModel,
+    n: int = 10,
+    K: sp.spmatrix | None = None,
+    M: sp.spmatrix | None = None,
+    sigma: float | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """The lowest n natural modes: omega (n,) [rad/s] ascending, Phi (ndof, n) with Phi^T M Phi = I.
 
     Shift-invert Lanczos (scipy eigsh) on the free DOFs around sigma [rad^2/s^2]

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import G
 from .assembly import element_dofs, element_geometry, local_matrices
 from .model import StructureModel
 
@@ -49,8 +50,9 @@ class StressResult:
         return float(self.sigma_vm[i]), i
 
 
-def element_end_forces(model: StructureModel, u: np.ndarray, self_weight: float = 0.0,
-                       g: float = 9.81) -> np.ndarray:
+def element_end_forces(
+    model: StructureModel, u: np.ndarray, self_weight: float = 0.0, g: float = G
+) -> np.ndarray:
     """Local end forces (e,12) [N, N m] from the global displacement u (ndof,).
 
     self_weight: the factor of the member weight included in u (1 if u is the response
@@ -59,7 +61,7 @@ def element_end_forces(model: StructureModel, u: np.ndarray, self_weight: float 
     u = np.asarray(u, float)
     if u.shape != (model.ndof,):
         raise ValueError(f"u must have shape ({model.ndof},), got {u.shape}")
-    _, R, T = element_geometry(model)
+    _, _R, T = element_geometry(model)
     kl, ml = local_matrices(model)
     ue = u[element_dofs(model)]
     f = np.einsum("eij,ejk,ek->ei", kl, T, ue)
@@ -90,7 +92,7 @@ def von_mises(model: StructureModel, u: np.ndarray, self_weight: float = 0.0) ->
             continue
         P = np.asarray(s.points, float)  # (k,2)
         N, Vy, Vz, Tq, My, Mz = (F[idx, :, c] for c in range(6))  # (m,2)
-        sig = (N[..., None] / s.A + My[..., None] * P[:, 1] / s.Iy - Mz[..., None] * P[:, 0] / s.Iz)
+        sig = N[..., None] / s.A + My[..., None] * P[:, 1] / s.Iy - Mz[..., None] * P[:, 0] / s.Iz
         tau = np.abs(Tq) / s.torsion_modulus + np.hypot(Vy / s.Avy, Vz / s.Avz)
         v = np.sqrt(sig**2 + 3 * tau[..., None] ** 2)  # (m,2,k)
         vm[idx] = v.max(axis=(1, 2))

@@ -5,5 +5,13 @@ from .rope import RemeshRule, RopeMesh
 from .simulation import CraneRun, run, static_start
 from .track import RigidTrack
 
-__all__ = ["CraneModel", "CraneParts", "CraneRun", "RemeshRule", "RigidTrack", "RopeMesh", "run",
-           "static_start"]
+__all__ = [
+    "CraneModel",
+    "CraneParts",
+    "CraneRun",
+    "RemeshRule",
+    "RigidTrack",
+    "RopeMesh",
+    "run",
+    "static_start",
+]

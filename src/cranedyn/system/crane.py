@@ -34,6 +34,7 @@ from ..cable import _generated as gen
 from ..cable.element import PointRule, Quadrature, _axial_partials, chain_forces_kernel
 from ..cable.model import CableModel
 from ..cable.section import CableSection
+from ..constants import GRAVITY_VECTOR
 from ..integrate.linear import (
     CHAIN_BANDWIDTH,
     BorderedBandedSolver,
@@ -46,7 +47,6 @@ from ..integrate.linear import (
 )
 from ..integrate.system import Constraints, Forces, Prescribed
 from .rope import RemeshRule, RopeMesh, rope_model
-
 
 _TOP_POINT = PointRule([0.0])  # xi = 0: the top node of the top element
 _NO_BLOCKS = np.zeros((0, 12, 12))  # no blocks (no damping matrix, or no tangent)
@@ -75,7 +75,7 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
     c = a0 * a0 + a1 * a1 + a2 * a2
     d = b0 * b0 + b1 * b1 + b2 * b2
     e = a0 * b0 + a1 * b1 + a2 * b2
-    w_strain = _axial_partials(c, EA, slack)[0] + 0.5 * EI * ((c * d - e ** 2) / c ** m)
+    w_strain = _axial_partials(c, EA, slack)[0] + 0.5 * EI * ((c * d - e**2) / c**m)
     vv = 0.0
     gr = 0.0
     fd = 0.0
@@ -104,7 +104,7 @@ class CraneParts:
     rope_length: object
     hook_mass: float
     trolley_mass: float = 0.0
-    gravity: tuple = (0.0, 0.0, -9.81)
+    gravity: tuple = GRAVITY_VECTOR
     sheave_offset: tuple = (0.0, 0.0, 0.0)
     rule: RemeshRule = RemeshRule()
     curvature: str = "paper"
@@ -127,9 +127,19 @@ class CraneModel:
         object.__setattr__(self, "_mass_band_cache", [None, None])
         object.__setattr__(self, "_rigid_G", [None])  # Phi_x without structure modes
         object.__setattr__(self, "_struct_terms", [None])
-        object.__setattr__(self, "rope", rope_model(self.mesh, p.section, self.rope_length_at,
-                                                    p.hook_mass, p.gravity, p.curvature,
-                                                    p.quadrature))
+        object.__setattr__(
+            self,
+            "rope",
+            rope_model(
+                self.mesh,
+                p.section,
+                self.rope_length_at,
+                p.hook_mass,
+                p.gravity,
+                p.curvature,
+                p.quadrature,
+            ),
+        )
 
     # ------------------------------------------------------------------ layout
     @property
@@ -142,9 +152,9 @@ class CraneModel:
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(eta, rope coordinates) views of a system vector."""
-        return x[: self.n_struct], x[self.n_struct:]
+        return x[: self.n_struct], x[self.n_struct :]
 
-    def with_mesh(self, mesh: RopeMesh) -> "CraneModel":
+    def with_mesh(self, mesh: RopeMesh) -> CraneModel:
         return CraneModel(self.parts, mesh)
 
     # ------------------------------------------------------------- kinematics
@@ -198,9 +208,12 @@ class CraneModel:
         float arrays (made once per model; read-only)."""
         if self._struct_terms[0] is None:
             st = self.parts.structure
-            terms = (np.asarray(st.omega, float) ** 2,
-                     2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float),
-                     np.array(st.f_gravity, float), np.array(self.parts.gravity, float))
+            terms = (
+                np.asarray(st.omega, float) ** 2,
+                2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float),
+                np.array(st.f_gravity, float),
+                np.array(self.parts.gravity, float),
+            )
             for x in terms:
                 x.flags.writeable = False
             self._struct_terms[0] = terms
@@ -214,13 +227,13 @@ class CraneModel:
             return self._rigid_G[0]
         G = np.zeros((3, self.ndof))
         G[:, :n] = -J
-        G[:, n:n + 3] = np.eye(3)
+        G[:, n : n + 3] = np.eye(3)
         if n == 0:
             G.flags.writeable = False
             self._rigid_G[0] = G
         return G
 
-    def step_operator(self, t: float) -> "CraneStepOperator":
+    def step_operator(self, t: float) -> CraneStepOperator:
         """The structured Newton operator of a step ending at t (``integrate.system.StepOperator``)."""
         return CraneStepOperator(self, t)
 
@@ -247,13 +260,16 @@ class CraneModel:
         Cs = sp.diags(c) if n else sp.csr_matrix((0, 0))
         mT = self.parts.trolley_mass
         if mT > 0 and n:
-            _, J, dJ, dX, (xT, xd, xdd) = self.trolley_point(t, eta)
+            _, J, dJ, dX, (_xT, xd, xdd) = self.trolley_point(t, eta)
             g = np.asarray(self.parts.gravity)
             Fs = Fs + mT * J.T @ (2 * dJ @ etad * xd + (dX + dJ @ eta) * xdd - load_factor * g)
             Ks = Ks + sp.csr_matrix(mT * xdd * J.T @ dJ)
             Cs = Cs + sp.csr_matrix(2 * mT * xd * J.T @ dJ)
-        return Forces(np.concatenate([Fs, fr.F]), sp.block_diag([Ks, fr.K], format="csr"),
-                      sp.block_diag([Cs, fr.C], format="csr"))
+        return Forces(
+            np.concatenate([Fs, fr.F]),
+            sp.block_diag([Ks, fr.K], format="csr"),
+            sp.block_diag([Cs, fr.C], format="csr"),
+        )
 
     def prescribed(self, t: float) -> Prescribed:
         return _NONE_PRESCRIBED
@@ -261,11 +277,11 @@ class CraneModel:
     def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
         eta, q = self.split(x)
         etad, _ = self.split(v)
-        rP, J, dJ, dX, (xT, xd, xdd) = self.trolley_point(t, eta)
+        rP, J, dJ, dX, (_xT, xd, xdd) = self.trolley_point(t, eta)
         n = self.n_struct
         jac = np.zeros((3, self.ndof))
         jac[:, :n] = -J
-        jac[:, n:n + 3] = np.eye(3)
+        jac[:, n : n + 3] = np.eye(3)
         gamma = (dX + dJ @ eta) * xdd + 2.0 * xd * dJ @ etad
         return Constraints(q[:3] - rP, sp.csr_matrix(jac), gamma)
 
@@ -276,7 +292,10 @@ class CraneModel:
         cache = self._top_shape_cache
         if cache[0] != l0:
             l0 = float(l0)
-            cache[1] = tuple(_TOP_POINT.shapes(f, l0).reshape(1, 1, 4) for f in (gen.shape_N_p_1, gen.shape_N_pp_1))
+            cache[1] = tuple(
+                _TOP_POINT.shapes(f, l0).reshape(1, 1, 4)
+                for f in (gen.shape_N_p_1, gen.shape_N_pp_1)
+            )
             cache[0] = l0
         return cache[1]
 
@@ -287,19 +306,24 @@ class CraneModel:
         etad, qd = self.split(v)
         st = self.parts.structure
         e = self.rope.energies(t, q, qd)
-        out = {"rope_kinetic": e["kinetic"], "rope_gravity": e["gravity"], "rope_strain": e["strain"]}
+        out = {
+            "rope_kinetic": e["kinetic"],
+            "rope_gravity": e["gravity"],
+            "rope_strain": e["strain"],
+        }
         out["structure_kinetic"] = 0.5 * float(etad @ etad)
         out["structure_potential"] = float(0.5 * eta @ (st.omega**2 * eta) - st.f_gravity @ eta)
         mT = self.parts.trolley_mass
-        rP, J, dJ, dX, (xT, xd, xdd) = self.trolley_point(t, eta)
+        rP, J, dJ, dX, (_xT, xd, _xdd) = self.trolley_point(t, eta)
         vP = J @ etad + (dX + dJ @ eta) * xd
         out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
         out["trolley_gravity"] = -mT * float(np.asarray(self.parts.gravity) @ rP)
         out["total"] = sum(out.values())
         return out
 
-    def drive_power(self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray,
-                    xdd: np.ndarray | None = None) -> dict:
+    def drive_power(
+        self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray, xdd: np.ndarray | None = None
+    ) -> dict:
         """Power [W] the drives put into the system, and the structure's damping loss.
 
         From the energy balance of the rope between the sheave and the hook (material
@@ -319,7 +343,7 @@ class CraneModel:
         eta, q = self.split(x)
         etad, qd = self.split(v)
         st = self.parts.structure
-        _, J, dJ, dX, (xT, xd, xdd_T) = self.trolley_point(t, eta)
+        _, J, dJ, dX, (_xT, xd, xdd_T) = self.trolley_point(t, eta)
         F = -np.asarray(lam, float)
         tangent = dX + dJ @ eta
         p_trolley = float(F @ tangent) * xd
@@ -331,9 +355,20 @@ class CraneModel:
         s, sd, _, _ = self.rope.material_state(t)
         sec = self.rope.section
         Na, Nb = self._top_shape(s[1] - s[0])
-        p_hoist = _hoist_power(q, qd, F, float(sd[0]), Na[0, 0], Nb[0, 0], sec.EA, sec.EI, sec.rhoA,
-                               self.structure_terms()[3],
-                               2.0 if self.parts.curvature == "paper" else 3.0, sec.slack)
+        p_hoist = _hoist_power(
+            q,
+            qd,
+            F,
+            float(sd[0]),
+            Na[0, 0],
+            Nb[0, 0],
+            sec.EA,
+            sec.EI,
+            sec.rhoA,
+            self.structure_terms()[3],
+            2.0 if self.parts.curvature == "paper" else 3.0,
+            sec.slack,
+        )
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
@@ -344,7 +379,9 @@ class CraneModel:
         ``step_energy_excess`` and the work meter."""
         e = self.energies(s.t, s.q, s.v)
         p = self.drive_power(s.t, s.q, s.v, s.lam, s.qdd)
-        moving = e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
+        moving = (
+            e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
+        )
         return e["total"], moving, p
 
     @staticmethod
@@ -363,6 +400,7 @@ class CraneModel:
         steps over the same 0.05 s give |excess| <= 1.5 J (docs/crane.md, "Random
         actions: root cause").
         """
+
         def net(p):
             return p["trolley"] + p["hoist"] - p["structure_damping"]
 
@@ -371,7 +409,9 @@ class CraneModel:
 
     def step_energy_check(self, s0, s1) -> tuple[float, float]:
         """(excess, bound) [J] of the step from state s0 to s1 (``step_energy_excess``)."""
-        return self.step_energy_excess(self.energy_account(s0), self.energy_account(s1), s1.t - s0.t)
+        return self.step_energy_excess(
+            self.energy_account(s0), self.energy_account(s1), s1.t - s0.t
+        )
 
 
 # relative tolerance of CraneModel.step_energy_check. Measured on the 8 flexible
@@ -463,7 +503,9 @@ class CraneStepOperator:
         Fs = self.k * eta + self.c * etad - self.fg
         if self.mT > 0:
             J, dJ, mT = self.J, self.dJ, self.mT
-            Fs = Fs + mT * J.T @ (2 * dJ @ etad * self.xd + (self.dX + dJ @ eta) * self.xdd - self.g)
+            Fs = Fs + mT * J.T @ (
+                2 * dJ @ etad * self.xd + (self.dX + dJ @ eta) * self.xdd - self.g
+            )
         return Fs
 
     def forces(self, x, v):
@@ -503,8 +545,24 @@ class CraneStepOperator:
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
         C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
         R = np.empty(x.shape[0] + 3)
-        fmax, qmax = _saddle_residual_fused(rf.data, self.Mm, self.pm, self.k, self.c, self.fg,
-                                            self.X0, self.J, qdd, x, v, lam, bp, R, K, C)
+        fmax, qmax = _saddle_residual_fused(
+            rf.data,
+            self.Mm,
+            self.pm,
+            self.k,
+            self.c,
+            self.fg,
+            self.X0,
+            self.J,
+            qdd,
+            x,
+            v,
+            lam,
+            bp,
+            R,
+            K,
+            C,
+        )
         if not tangent:
             return R, fmax, qmax, None
         abK = band_storage(self.nr)
@@ -533,17 +591,31 @@ class CraneStepOperator:
         return np.concatenate([self._structure_forces(eta, etad), Fr])
 
     def constraints(self, x, v):
-        rP = self.X0 + self.J @ x[:self.ns] if self.ns else self.X0  # rigid track: X0
-        return x[self.ns:self.ns + 3] - rP, self.G
+        rP = self.X0 + self.J @ x[: self.ns] if self.ns else self.X0  # rigid track: X0
+        return x[self.ns : self.ns + 3] - rP, self.G
 
     def jacobian(self, gp, bp):
         ab = np.empty(self.abM.shape, order="F")
-        band_newton_matrix(self.abM, self._K, bp, _NO_BLOCKS if self._C is None else self._C, gp,
-                           CHAIN_BANDWIDTH, ab)
+        band_newton_matrix(
+            self.abM,
+            self._K,
+            bp,
+            _NO_BLOCKS if self._C is None else self._C,
+            gp,
+            CHAIN_BANDWIDTH,
+            ab,
+        )
         d = 1.0 + gp * self.c + bp * self.k
         U = W = None
         if self.mT > 0:
             U = self.J.T
             W = self.mT * (self.J + (2.0 * gp * self.xd + bp * self.xdd) * self.dJ)
-        return BorderedBandedSolver(d, np.asfortranarray(ab), self.G[:, :self.ns],
-                                    self.G[:, self.ns:], U, W, leading_rows=True)
+        return BorderedBandedSolver(
+            d,
+            np.asfortranarray(ab),
+            self.G[:, : self.ns],
+            self.G[:, self.ns :],
+            U,
+            W,
+            leading_rows=True,
+        )

@@ -65,23 +65,36 @@ class PlausibilityLimits:
     breaking_strain: float | None = None  # rope axial strain [-]
     yield_stress: float | None = None  # member von Mises [Pa]
     ground_z: float | None = None  # hook z below this [m] -> "hook-on-ground"
-    min_rope_length: float | None = None  # hook closer to the sheave than this [m] -> "hook-at-sheave"
+    min_rope_length: float | None = (
+        None  # hook closer to the sheave than this [m] -> "hook-at-sheave"
+    )
 
     @classmethod
-    def from_scenario(cls, scenario, structure) -> "PlausibilityLimits":
+    def from_scenario(cls, scenario, structure) -> PlausibilityLimits:
         """The limits of a scenario's run: the rope's breaking strain, the structure
         material's yield stress (none for the rigid track), the ground at z = 0 and a
         1 m shortest hook-to-sheave distance."""
         model = getattr(structure, "model", None)
-        fy = getattr(getattr(model, "material", None), "fy", None) if getattr(structure, "n", 0) else None
-        return cls(breaking_strain=float(scenario.rope.breaking_strain),
-                   yield_stress=None if fy is None else float(fy),
-                   ground_z=GROUND_Z, min_rope_length=MIN_ROPE_LENGTH)
+        fy = (
+            getattr(getattr(model, "material", None), "fy", None)
+            if getattr(structure, "n", 0)
+            else None
+        )
+        return cls(
+            breaking_strain=float(scenario.rope.breaking_strain),
+            yield_stress=None if fy is None else float(fy),
+            ground_z=GROUND_Z,
+            min_rope_length=MIN_ROPE_LENGTH,
+        )
 
     def as_dict(self) -> dict:
         """The limits in force, for a summary (keys with units)."""
-        return {"breaking_strain": self.breaking_strain, "yield_stress_Pa": self.yield_stress,
-                "ground_z_m": self.ground_z, "min_rope_length_m": self.min_rope_length}
+        return {
+            "breaking_strain": self.breaking_strain,
+            "yield_stress_Pa": self.yield_stress,
+            "ground_z_m": self.ground_z,
+            "min_rope_length_m": self.min_rope_length,
+        }
 
 
 @dataclass(frozen=True)
@@ -95,8 +108,13 @@ class Reached:
     message: str
 
     def as_dict(self) -> dict:
-        return {"status": self.status, "t_s": self.t, "value": self.value, "limit": self.limit,
-                "message": self.message}
+        return {
+            "status": self.status,
+            "t_s": self.t,
+            "value": self.value,
+            "limit": self.limit,
+            "message": self.message,
+        }
 
 
 class LimitReached(Exception):
@@ -108,7 +126,12 @@ class LimitReached(Exception):
         first = reached[0]
         super().__init__(first.message)
         self.reached = list(reached)
-        self.status, self.t, self.value, self.limit = first.status, first.t, first.value, first.limit
+        self.status, self.t, self.value, self.limit = (
+            first.status,
+            first.t,
+            first.value,
+            first.limit,
+        )
         self.message = first.message
         self.run = None
 
@@ -142,8 +165,9 @@ class LimitChecker:
             s, ref = _EMPTY, None
         # the rope's top node is the trolley point (the constraint, to Newton's
         # tolerance): the hook's distance to the sheave needs no track look-up
-        eps_bound, dvm, hook_z, hook_d = _screen(q, l, eta if structural else _EMPTY,
-                                                 ref if ref is not None else _EMPTY, s)
+        eps_bound, dvm, hook_z, hook_d = _screen(
+            q, l, eta if structural else _EMPTY, ref if ref is not None else _EMPTY, s
+        )
         out = []
         if structural:
             fy = lim.yield_stress
@@ -152,26 +176,54 @@ class LimitChecker:
                 peak = self.peak_stress(np.asarray(eta, float))
                 peak = None if peak <= fy else peak
             if peak is not None:
-                out.append(Reached("structure-overloaded", t, peak, fy,
-                                   f"a structure member is over its yield stress: von Mises "
-                                   f"{peak / 1e6:.1f} MPa > {fy / 1e6:.0f} MPa at t = {t:.3f} s"))
+                out.append(
+                    Reached(
+                        "structure-overloaded",
+                        t,
+                        peak,
+                        fy,
+                        f"a structure member is over its yield stress: von Mises "
+                        f"{peak / 1e6:.1f} MPa > {fy / 1e6:.0f} MPa at t = {t:.3f} s",
+                    )
+                )
         if lim.breaking_strain is not None and not eps_bound < lim.breaking_strain:
             eps = self.max_rope_strain(model, state)
             if not eps <= lim.breaking_strain:
-                out.append(Reached("rope-overloaded", t, eps, lim.breaking_strain,
-                                   f"the rope is overloaded: axial strain {eps:.4g} > breaking strain "
-                                   f"{lim.breaking_strain:.4g} at t = {t:.3f} s"))
+                out.append(
+                    Reached(
+                        "rope-overloaded",
+                        t,
+                        eps,
+                        lim.breaking_strain,
+                        f"the rope is overloaded: axial strain {eps:.4g} > breaking strain "
+                        f"{lim.breaking_strain:.4g} at t = {t:.3f} s",
+                    )
+                )
         if lim.ground_z is not None and not hook_z >= lim.ground_z:
-            out.append(Reached("hook-on-ground", t, hook_z, lim.ground_z,
-                               f"the hook is on the ground: z = {hook_z:.3f} m < {lim.ground_z:.3f} m "
-                               f"at t = {t:.3f} s"))
+            out.append(
+                Reached(
+                    "hook-on-ground",
+                    t,
+                    hook_z,
+                    lim.ground_z,
+                    f"the hook is on the ground: z = {hook_z:.3f} m < {lim.ground_z:.3f} m "
+                    f"at t = {t:.3f} s",
+                )
+            )
         if lim.min_rope_length is not None and not hook_d >= lim.min_rope_length:
-            out.append(Reached("hook-at-sheave", t, hook_d, lim.min_rope_length,
-                               f"the hook is at the sheave: {hook_d:.3f} m from the trolley point "
-                               f"< {lim.min_rope_length:.3f} m at t = {t:.3f} s"))
+            out.append(
+                Reached(
+                    "hook-at-sheave",
+                    t,
+                    hook_d,
+                    lim.min_rope_length,
+                    f"the hook is at the sheave: {hook_d:.3f} m from the trolley point "
+                    f"< {lim.min_rope_length:.3f} m at t = {t:.3f} s",
+                )
+            )
         return out
 
-    def prepare(self) -> "LimitChecker":
+    def prepare(self) -> LimitChecker:
         """Do the one-time work now (the stress map and its mode seminorms, ~40 ms for
         the T8063 model, shared by every run on the same structure object)."""
         if self.limits.yield_stress is not None and getattr(self._structure, "n", 0):

@@ -69,7 +69,7 @@ class RopeMesh:
         return len(self.s_fixed)
 
     @classmethod
-    def initial(cls, length: float, rule: RemeshRule, n_elements: int | None = None) -> "RopeMesh":
+    def initial(cls, length: float, rule: RemeshRule, n_elements: int | None = None) -> RopeMesh:
         """Mesh of a rope of free length [m] with s_top = 0 at t = 0.
 
         With n_elements given, all elements are length/n (the paper's 60 m in 60
@@ -97,16 +97,25 @@ def hoist_material(mesh: RopeMesh, rope_length):
 
     def material(t):
         L, Ld, Ldd = rope_length(t)
-        return (np.concatenate([[mesh.s_end - L], s_fixed]),
-                np.concatenate([[-Ld], zeros]),
-                np.concatenate([[-Ldd], zeros]))
+        return (
+            np.concatenate([[mesh.s_end - L], s_fixed]),
+            np.concatenate([[-Ld], zeros]),
+            np.concatenate([[-Ldd], zeros]),
+        )
 
     return material
 
 
-def rope_model(mesh: RopeMesh, section: CableSection, rope_length, hook_mass: float,
-               gravity, curvature: str = "paper", quadrature: Quadrature = Quadrature(),
-               q0: np.ndarray | None = None) -> CableModel:
+def rope_model(
+    mesh: RopeMesh,
+    section: CableSection,
+    rope_length,
+    hook_mass: float,
+    gravity,
+    curvature: str = "paper",
+    quadrature: Quadrature = Quadrature(),
+    q0: np.ndarray | None = None,
+) -> CableModel:
     """The CableModel of the rope on this mesh (top node free: it is constrained by the crane)."""
     nn = mesh.n_elements + 1
     pm = np.zeros(nn)
@@ -140,7 +149,9 @@ def _interpolate_top(arrays, s_top, sd, sdd, s1, p):
     def node(x, rate, acc):
         # position-like, rate-like or acceleration-like field of the material point
         if acc is not None:
-            return np.concatenate([N @ acc + 2 * Nd @ rate + Ndd @ x, Np @ acc + 2 * Npd @ rate + Npdd @ x])
+            return np.concatenate(
+                [N @ acc + 2 * Nd @ rate + Ndd @ x, Np @ acc + 2 * Npd @ rate + Npdd @ x]
+            )
         if rate is not None:
             return np.concatenate([N @ rate + Nd @ x, Np @ rate + Npd @ x])
         return np.concatenate([N @ x, Np @ x])

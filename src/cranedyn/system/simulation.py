@@ -8,6 +8,7 @@ remesh. Energies are measured just before and just after each remesh.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -42,8 +43,9 @@ def straight_rope_guess(model: CraneModel, t: float, eta: np.ndarray) -> np.ndar
     return np.concatenate([eta, nodes.ravel()])
 
 
-def static_start(model: CraneModel, t: float = 0.0, load_steps: int = 2,
-                 options: NewtonOptions = NewtonOptions()) -> State:
+def static_start(
+    model: CraneModel, t: float = 0.0, load_steps: int = 2, options: NewtonOptions = NewtonOptions()
+) -> State:
     """Static equilibrium of the whole crane under gravity at t, as an integrator state.
 
     The drives' rates at t enter only through the consistent accelerations; start the
@@ -110,7 +112,13 @@ class EnergyAccounts:
 
     def account(self, model: CraneModel, state: State) -> tuple:
         m = self._last
-        if m is not None and m[0] is model and m[1] is state.q and m[2] is state.v and m[3] == state.t:
+        if (
+            m is not None
+            and m[0] is model
+            and m[1] is state.q
+            and m[2] is state.v
+            and m[3] == state.t
+        ):
             return m[4]
         a = model.energy_account(state)
         self._last = (model, state.q, state.v, state.t, a)
@@ -127,8 +135,9 @@ class WorkMeter:
     ``accounts`` (EnergyAccounts), the power of a state the step check has seen is
     read from there."""
 
-    work: dict = field(default_factory=lambda: {"trolley": 0.0, "hoist": 0.0,
-                                                "structure_damping": 0.0})
+    work: dict = field(
+        default_factory=lambda: {"trolley": 0.0, "hoist": 0.0, "structure_damping": 0.0}
+    )
     _last: tuple | None = None
     accounts: EnergyAccounts | None = None
 
@@ -167,11 +176,23 @@ class CraneRun:
     final_state: State
 
 
-def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: AlphaScheme,
-        output_every: int = 1, options: NewtonOptions = NewtonOptions(), max_halvings: int = 6,
-        state: State | None = None, on_output=None, stats: StepStats | None = None,
-        keep_states: bool | None = None, events: list | None = None,
-        limits: PlausibilityLimits | None = None, should_stop=None) -> CraneRun:
+def run(
+    parts: CraneParts,
+    mesh: RopeMesh,
+    t_end: float,
+    dt: float,
+    scheme: AlphaScheme,
+    output_every: int = 1,
+    options: NewtonOptions = NewtonOptions(),
+    max_halvings: int = 6,
+    state: State | None = None,
+    on_output=None,
+    stats: StepStats | None = None,
+    keep_states: bool | None = None,
+    events: list | None = None,
+    limits: PlausibilityLimits | None = None,
+    should_stop=None,
+) -> CraneRun:
     """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s].
 
     on_output(model, state, work) is called at every output with the cumulative work
@@ -244,16 +265,27 @@ def run(parts: CraneParts, mesh: RopeMesh, t_end: float, dt: float, scheme: Alph
             checks(m, s)
 
     try:
-        _, final, stats = simulate(model, state, t_end, dt, scheme, options, output_every,
-                                   max_halvings, on_output=on_start_or_output,
-                                   after_step=after_step, stats=stats, keep_outputs=keep,
-                                   step_check=accounts)
+        _, final, stats = simulate(
+            model,
+            state,
+            t_end,
+            dt,
+            scheme,
+            options,
+            output_every,
+            max_halvings,
+            on_output=on_start_or_output,
+            after_step=after_step,
+            stats=stats,
+            keep_outputs=keep,
+            step_check=accounts,
+        )
     except Exception as err:
         if recorded:
-            try:
-                err.run = CraneRun(recorded, remesher.events, stats, work, recorded[-1][0],
-                                   recorded[-1][1])
-            except AttributeError:  # an exception type that takes no attributes
-                pass
+            # an exception type that takes no attributes keeps its message only
+            with contextlib.suppress(AttributeError):
+                err.run = CraneRun(
+                    recorded, remesher.events, stats, work, recorded[-1][0], recorded[-1][1]
+                )
         raise
     return CraneRun(recorded, remesher.events, stats, work, recorded[-1][0], final)

@@ -7,13 +7,15 @@ more depth; these are the headline numbers a sceptical engineer asks for first.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
+from ..constants import GRAVITY_VECTOR, G
+
 ROPE_R, ROPE_E, ROPE_RHO = 0.01, 50e9, 7850.0  # the paper's Table 2
-M_HOOK = 30440.0 / 9.81  # [kg]
+M_HOOK = 30440.0 / G  # [kg]
 
 
 @dataclass(frozen=True)
@@ -52,8 +54,19 @@ def _tangent_fd():
     sec = _rope()
     l = rng.uniform(0.5, 2.0, 4)
     t = np.array([0.6, 0.0, -0.8])
-    qe = np.stack([np.stack([rng.normal(size=3), t + 0.2 * rng.normal(size=3),
-                             rng.normal(size=3) + li * t, t + 0.2 * rng.normal(size=3)]) for li in l])
+    qe = np.stack(
+        [
+            np.stack(
+                [
+                    rng.normal(size=3),
+                    t + 0.2 * rng.normal(size=3),
+                    rng.normal(size=3) + li * t,
+                    t + 0.2 * rng.normal(size=3),
+                ]
+            )
+            for li in l
+        ]
+    )
     _, K, _ = elastic_forces(qe, l, sec.EA, sec.EI)
     Kfd = np.zeros_like(K)
     h = 1e-6
@@ -61,8 +74,10 @@ def _tangent_fd():
         d = np.zeros((4, 12))
         d[:, i] = h
         d = d.reshape(4, 4, 3)
-        Kfd[:, :, i] = (elastic_forces(qe + d, l, sec.EA, sec.EI)[0]
-                        - elastic_forces(qe - d, l, sec.EA, sec.EI)[0]).reshape(4, 12) / (2 * h)
+        Kfd[:, :, i] = (
+            elastic_forces(qe + d, l, sec.EA, sec.EI)[0]
+            - elastic_forces(qe - d, l, sec.EA, sec.EI)[0]
+        ).reshape(4, 12) / (2 * h)
     return 0.0, float(np.abs(K - Kfd).max() / np.abs(K).max())
 
 
@@ -72,10 +87,12 @@ def _hanging_rope():
 
     sec = _rope()
     cab = Cable.straight((0, 0, 0), (0, 0, -60.0), 20, sec)
-    cab.fix(0).add_point_mass(-1, M_HOOK).set_gravity((0, 0, -9.81))
+    cab.fix(0).add_point_mass(-1, M_HOOK).set_gravity(GRAVITY_VECTOR)
     m = cab.build()
     q = m.static_equilibrium()
-    return hanging_rope_elongation(60.0, sec.rhoA, M_HOOK, sec.EA, 9.81), float(-m.positions(q)[-1, 2] - 60.0)
+    return hanging_rope_elongation(60.0, sec.rhoA, M_HOOK, sec.EA, G), float(
+        -m.positions(q)[-1, 2] - 60.0
+    )
 
 
 def _pendulum():
@@ -115,14 +132,20 @@ def _track_deflection():
 
 def _crane_static():
     from ..motion.profiles import Constant
-    from ..system import CraneModel, CraneParts, RemeshRule, RopeMesh, static_start
     from ..scenario.build import reduced_t8063
+    from ..system import CraneModel, CraneParts, RemeshRule, RopeMesh, static_start
 
     sec = _rope()
-    p = CraneParts(reduced_t8063(100, True, 0.01), sec, Constant(47.3), Constant(60.0), M_HOOK,
-                   rule=RemeshRule(1.0))
+    p = CraneParts(
+        reduced_t8063(100, True, 0.01),
+        sec,
+        Constant(47.3),
+        Constant(60.0),
+        M_HOOK,
+        rule=RemeshRule(1.0),
+    )
     st = static_start(CraneModel(p, RopeMesh.initial(60.0, p.rule, 20)))
-    return 9.81 * (M_HOOK + sec.rhoA * 60.0), float(np.linalg.norm(st.lam))
+    return G * (M_HOOK + sec.rhoA * 60.0), float(np.linalg.norm(st.lam))
 
 
 def _energy_balance():
@@ -130,8 +153,14 @@ def _energy_balance():
     from ..motion.profiles import ConstantSpeed
     from ..system import CraneParts, RemeshRule, RigidTrack, RopeMesh, run
 
-    p = CraneParts(RigidTrack(68.0), _rope(), ConstantSpeed(14.0, 1.0, ramp=2.0),
-                   ConstantSpeed(40.0, -0.5, ramp=1.0), M_HOOK, rule=RemeshRule(1.0))
+    p = CraneParts(
+        RigidTrack(68.0),
+        _rope(),
+        ConstantSpeed(14.0, 1.0, ramp=2.0),
+        ConstantSpeed(40.0, -0.5, ramp=1.0),
+        M_HOOK,
+        rule=RemeshRule(1.0),
+    )
     r = run(p, RopeMesh.initial(40.0, p.rule, 40), 10.0, 0.01, newmark(), output_every=1000)
     (m0, s0), (m1, s1) = r.states[0], r.states[-1]
     dE = m1.energies(s1.t, s1.q, s1.v)["total"] - m0.energies(s0.t, s0.q, s0.v)["total"]
@@ -151,8 +180,14 @@ def _timoshenko_tip():
     L, P, n = 2.0, 1e5, 4
     X = np.linspace(0.0, L, n + 1)[:, None] * np.array([1.0, 0.0, 0.0])
     el = np.column_stack([np.arange(n), np.arange(1, n + 1)])
-    m = StructureModel(X, el, [sec.name] * n, np.tile([0.0, 0.0, 1.0], (n, 1)), {sec.name: sec},
-                       supports=[(0, (1, 1, 1, 1, 1, 1))])
+    m = StructureModel(
+        X,
+        el,
+        [sec.name] * n,
+        np.tile([0.0, 0.0, 1.0], (n, 1)),
+        {sec.name: sec},
+        supports=[(0, (1, 1, 1, 1, 1, 1))],
+    )
     u = static_solve(m, nodal_load(m, n, force=(0.0, 0.0, -P))).u.reshape(-1, 6)[n]
     return P * L**3 / (3 * Q345.E * sec.Iy) + P * L / (Q345.G * sec.Avz), float(-u[2])
 
@@ -165,11 +200,16 @@ def _zv_rigid_pendulum():
     # the built-in move levelled (rope 60 m throughout) on the rigid reference pendulum;
     # ZV tuned to sqrt(g/L): the residual left is the control-period sampling and the
     # pendulum's nonlinearity, below 1e-3 of the open loop's (tests/control/test_shapers.py)
-    over = {"structure.model": "rigid", "rope.element_length": 6.0, "solver.dt": 0.05,
-            "motion.path.end": [34.0, -60.0], "scenario.t_end": 60.0}
+    over = {
+        "structure.model": "rigid",
+        "rope.element_length": 6.0,
+        "solver.dt": 0.05,
+        "motion.path.end": [34.0, -60.0],
+        "scenario.t_end": 60.0,
+    }
     loop = ClosedLoop.from_scenario("paper-straight", 0.1, "rigid", over)
     ol = loop.run(OpenLoop()).summary["residual_sway_deg"]
-    zv = loop.run(InputShaper("ZV", frequency=math.sqrt(9.81 / 60.0))).summary["residual_sway_deg"]
+    zv = loop.run(InputShaper("ZV", frequency=math.sqrt(G / 60.0))).summary["residual_sway_deg"]
     return 0.0, float(zv / ol)
 
 
@@ -190,25 +230,98 @@ def _paper_sway_vs_pendulum():
         run_scenario(sc, out, t_stop=20.0)
         with xr.open_dataset(f"{out}/results.nc") as ds:
             t, x, xi = ds["time"].values, ds["payload_x"].values, ds["ideal_x"].values
-    sol = variable_length_pendulum(t, lambda s: rl(s)[0], lambda s: rl(s)[1], lambda s: rl(s)[2],
-                                   lambda s: tl(s)[2], 0.0, 0.0, rtol=1e-10, atol=1e-12)
+    sol = variable_length_pendulum(
+        t,
+        lambda s: rl(s)[0],
+        lambda s: rl(s)[1],
+        lambda s: rl(s)[2],
+        lambda s: tl(s)[2],
+        0.0,
+        0.0,
+        rtol=1e-10,
+        atol=1e-12,
+    )
     x_rigid = np.array([tl(s)[0] for s in t]) + sol.x_rel
     rms = lambda e: float(np.sqrt(np.mean(e**2)))  # noqa: E731
     return rms(x_rigid - xi), rms(x - xi)
 
 
 CASES = [
-    Case("cable tangent stiffness", "central differences (rel. error)", "-", 1e-6, True, _tangent_fd),
-    Case("hanging 60 m rope + hook: elongation", "(m g L + rhoA g L^2/2)/EA", "m", 1e-4, True, _hanging_rope),
-    Case("cantilever P L^2/EI = 3, 16 el.: tip drop", "extensible elastica (shooting)", "m", 1e-5, True, _elastica),
-    Case("60 m rope pendulum period", "heavy extensible string (Bessel/shooting)", "s", 5e-3, True, _pendulum),
-    Case("T8063 track deflection, 36 kN at 80 m", "full FE static solution", "m", 1e-6, True, _track_deflection),
-    Case("T8063 crane statics: rope force at trolley", "hook + rope weight", "N", 1e-9, True, _crane_static),
-    Case("Timoshenko cantilever tip deflection", "P L^3/3EI + P L/kGA", "m", 1e-9, True, _timoshenko_tip),
-    Case("hoisting crane energy change (10 s)", "work of trolley + hoist drives", "J", 1e-4, False, _energy_balance),
-    Case("ZV shaper, rigid pendulum: residual/open loop", "0 (linear theory)", "-", 1e-3, False, _zv_rigid_pendulum),
-    Case("paper-straight sway (x RMS, 20 s)", "variable-length pendulum ODE", "m", 3e-2, False,
-         _paper_sway_vs_pendulum),
+    Case(
+        "cable tangent stiffness", "central differences (rel. error)", "-", 1e-6, True, _tangent_fd
+    ),
+    Case(
+        "hanging 60 m rope + hook: elongation",
+        "(m g L + rhoA g L^2/2)/EA",
+        "m",
+        1e-4,
+        True,
+        _hanging_rope,
+    ),
+    Case(
+        "cantilever P L^2/EI = 3, 16 el.: tip drop",
+        "extensible elastica (shooting)",
+        "m",
+        1e-5,
+        True,
+        _elastica,
+    ),
+    Case(
+        "60 m rope pendulum period",
+        "heavy extensible string (Bessel/shooting)",
+        "s",
+        5e-3,
+        True,
+        _pendulum,
+    ),
+    Case(
+        "T8063 track deflection, 36 kN at 80 m",
+        "full FE static solution",
+        "m",
+        1e-6,
+        True,
+        _track_deflection,
+    ),
+    Case(
+        "T8063 crane statics: rope force at trolley",
+        "hook + rope weight",
+        "N",
+        1e-9,
+        True,
+        _crane_static,
+    ),
+    Case(
+        "Timoshenko cantilever tip deflection",
+        "P L^3/3EI + P L/kGA",
+        "m",
+        1e-9,
+        True,
+        _timoshenko_tip,
+    ),
+    Case(
+        "hoisting crane energy change (10 s)",
+        "work of trolley + hoist drives",
+        "J",
+        1e-4,
+        False,
+        _energy_balance,
+    ),
+    Case(
+        "ZV shaper, rigid pendulum: residual/open loop",
+        "0 (linear theory)",
+        "-",
+        1e-3,
+        False,
+        _zv_rigid_pendulum,
+    ),
+    Case(
+        "paper-straight sway (x RMS, 20 s)",
+        "variable-length pendulum ODE",
+        "m",
+        3e-2,
+        False,
+        _paper_sway_vs_pendulum,
+    ),
 ]
 
 

@@ -29,41 +29,43 @@ Contents
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from scipy import special
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from ..constants import G
+
 __all__ = [
-    "hanging_rope_elongation",
-    "hanging_rope_tension",
-    "hanging_rope_position",
+    "AlphaParameters",
+    "Dissipation",
+    "PendulumSolution",
+    "algorithmic_dissipation",
+    "arnold_bruls_amplification",
+    "arnold_bruls_amplitude_ratio",
+    "arnold_bruls_spectral_radius",
     "elastica_cantilever_tip",
     "elastica_cantilever_tip_moment",
+    "generalized_alpha_amplification",
+    "generalized_alpha_parameters",
+    "generalized_alpha_spectral_radius",
+    "hanging_rope_elongation",
+    "hanging_rope_position",
+    "hanging_rope_tension",
     "hanging_string_frequencies",
     "hanging_string_frequency_determinant",
-    "pendulum_period_corrected",
-    "PendulumSolution",
-    "variable_length_pendulum",
     "linear_pendulum_constant_hoist_speed",
-    "AlphaParameters",
-    "generalized_alpha_parameters",
     "newmark_amplification",
     "newmark_spectral_radius",
-    "generalized_alpha_amplification",
-    "generalized_alpha_spectral_radius",
-    "arnold_bruls_amplification",
-    "arnold_bruls_spectral_radius",
-    "arnold_bruls_amplitude_ratio",
-    "Dissipation",
-    "algorithmic_dissipation",
+    "pendulum_period_corrected",
     "sdof_free_response",
+    "variable_length_pendulum",
 ]
 
-G_DEFAULT = 9.81
+G_DEFAULT = G
 
 
 # =============================================================================
@@ -88,7 +90,9 @@ def hanging_rope_tension(p, L: float, rhoA: float, m_tip: float, g: float = G_DE
     return g * (m_tip + rhoA * (L - p))
 
 
-def hanging_rope_elongation(L: float, rhoA: float, m_tip: float, EA: float, g: float = G_DEFAULT) -> float:
+def hanging_rope_elongation(
+    L: float, rhoA: float, m_tip: float, EA: float, g: float = G_DEFAULT
+) -> float:
     """Static elongation [m] of a vertical rope with a tip mass, N = EA * eps.
 
     Strain eps = |dr/dp| - 1 with p the unstretched arc length, constitutive law
@@ -146,7 +150,7 @@ def _elastica_elliptic(a2: float) -> tuple[float, float]:
     lo = math.log(1e-300)
     hi = math.log(0.5)
     logq = brentq(f, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=500)
-    m, phi1, K, F1 = parts(math.exp(logq))
+    m, phi1, _K, _F1 = parts(math.exp(logq))
     E = special.ellipe(m)
     E1 = special.ellipeinc(phi1, m)
     z = 1.0 - 2.0 * (E - E1) / a
@@ -169,8 +173,9 @@ def _elastica_shooting(a2: float, rtol: float = 1e-12) -> tuple[float, float]:
         return [k, -a2 * math.cos(th), math.cos(th), math.sin(th)]
 
     def integrate(k0):
-        sol = solve_ivp(rhs, (0.0, 1.0), [0.0, k0, 0.0, 0.0], method="DOP853",
-                        rtol=rtol, atol=rtol * 1e-3)
+        sol = solve_ivp(
+            rhs, (0.0, 1.0), [0.0, k0, 0.0, 0.0], method="DOP853", rtol=rtol, atol=rtol * 1e-3
+        )
         return sol.y[:, -1]
 
     def resid(k0):
@@ -185,17 +190,25 @@ def _elastica_shooting(a2: float, rtol: float = 1e-12) -> tuple[float, float]:
     for k in grid:
         r = resid(k) if k > 0 else -1.0
         if r < 0.0 <= r_hi:
-            root = brentq(resid, k, k_prev, xtol=1e-15 * max(1.0, a2), rtol=4 * np.finfo(float).eps,
-                          maxiter=500)
+            root = brentq(
+                resid,
+                k,
+                k_prev,
+                xtol=1e-15 * max(1.0, a2),
+                rtol=4 * np.finfo(float).eps,
+                maxiter=500,
+            )
             break
         r_hi, k_prev = r, k
     if root is None:  # pragma: no cover - only for pathological loads
         raise RuntimeError("elastica shooting: no bracket found")
-    th, k, x, z = integrate(root)
+    _th, k, x, z = integrate(root)
     return 1.0 - x, z
 
 
-def elastica_cantilever_tip(P: float, L: float, EI: float, method: str = "elliptic") -> tuple[float, float]:
+def elastica_cantilever_tip(
+    P: float, L: float, EI: float, method: str = "elliptic"
+) -> tuple[float, float]:
     """Tip displacement of a cantilever elastica under a vertical dead tip load.
 
     Inextensible, unshearable Euler-Bernoulli elastica of length ``L`` [m],
@@ -231,8 +244,18 @@ def elastica_cantilever_tip(P: float, L: float, EI: float, method: str = "ellipt
             # at small loads (~1e-9 relative at a2 = 1e-3); use the regular
             # perturbation series of the elastica (derived with sympy, see
             # the doc).  Truncation error < 1e-3 a2^9 < 1e-18 here.
-            zL = a2 / 3.0 - 4.0 * a2**3 / 105.0 + 47.0 * a2**5 / 5775.0 - 21584.0 * a2**7 / 10135125.0
-            dxL = a2**2 / 15.0 - 4.0 * a2**4 / 315.0 + 2126.0 * a2**6 / 675675.0 - 356164.0 * a2**8 / 402026625.0
+            zL = (
+                a2 / 3.0
+                - 4.0 * a2**3 / 105.0
+                + 47.0 * a2**5 / 5775.0
+                - 21584.0 * a2**7 / 10135125.0
+            )
+            dxL = (
+                a2**2 / 15.0
+                - 4.0 * a2**4 / 315.0
+                + 2126.0 * a2**6 / 675675.0
+                - 356164.0 * a2**8 / 402026625.0
+            )
         else:
             dxL, zL = _elastica_elliptic(a2)
     elif method == "shooting":
@@ -269,7 +292,9 @@ def elastica_cantilever_tip_moment(M: float, L: float, EI: float) -> tuple[float
 # =============================================================================
 
 
-def hanging_string_frequency_determinant(omega, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT):
+def hanging_string_frequency_determinant(
+    omega, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT
+):
     """Frequency determinant D(omega) of the inextensible hanging string.
 
     With xi = m_tip/rhoA + x (x up from the tip mass) and z = 2 omega sqrt(xi/g)
@@ -288,7 +313,9 @@ def hanging_string_frequency_determinant(omega, L: float, rhoA: float, m_tip: fl
     z0 = 2.0 * omega * math.sqrt(m_tip / (rhoA * g))
     z1 = 2.0 * omega * math.sqrt((m_tip / rhoA + L) / g)
     # normalised by the large-argument amplitude to keep D of order one
-    return (special.jv(2, z0) * special.y0(z1) - special.yv(2, z0) * special.j0(z1)) * np.sqrt(z0 * z1)
+    return (special.jv(2, z0) * special.y0(z1) - special.yv(2, z0) * special.j0(z1)) * np.sqrt(
+        z0 * z1
+    )
 
 
 def _bessel_frequencies(L, rhoA, m_tip, g, n):
@@ -306,7 +333,10 @@ def _bessel_frequencies(L, rhoA, m_tip, g, n):
     tau = 2.0 * (math.sqrt(xi1) - math.sqrt(xi0)) / math.sqrt(g)
     w_pend = math.sqrt(g / xi1)  # lower bound-ish scale of the fundamental
     step = min(w_pend, math.pi / tau) / 40.0
-    f = lambda w: float(hanging_string_frequency_determinant(w, L, rhoA, m_tip, g))
+
+    def f(w):
+        return float(hanging_string_frequency_determinant(w, L, rhoA, m_tip, g))
+
     roots = []
     w_lo = step * 1e-3
     f_lo = f(w_lo)
@@ -321,7 +351,9 @@ def _bessel_frequencies(L, rhoA, m_tip, g, n):
             if prev_f == 0.0:
                 roots.append(prev_w)
             elif prev_f * fw < 0.0:
-                roots.append(brentq(f, prev_w, w, xtol=1e-14 * w, rtol=4 * np.finfo(float).eps, maxiter=500))
+                roots.append(
+                    brentq(f, prev_w, w, xtol=1e-14 * w, rtol=4 * np.finfo(float).eps, maxiter=500)
+                )
             if len(roots) >= n:
                 break
             if len(roots) == 1 and step < math.pi / tau / 40.0:
@@ -365,15 +397,17 @@ def _shooting_residual(omega, L, rhoA, m_tip, g, EA, rtol=1e-11, return_solution
         vp0 = -c + c * c * p0 / 2.0
         T0 = g * rhoA * p0
         y0 = [v0, T0 / (1.0 + T0 * inv_EA) * vp0]
-    sol = solve_ivp(rhs, (p0, L), y0, method="DOP853", rtol=rtol, atol=1e-14,
-                    dense_output=return_solution)
+    sol = solve_ivp(
+        rhs, (p0, L), y0, method="DOP853", rtol=rtol, atol=1e-14, dense_output=return_solution
+    )
     if return_solution:
         return sol
     return sol.y[0, -1]
 
 
-def hanging_string_frequencies(L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT,
-                               EA: float | None = None, n: int = 3) -> np.ndarray:
+def hanging_string_frequencies(
+    L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT, EA: float | None = None, n: int = 3
+) -> np.ndarray:
     """First ``n`` transverse natural circular frequencies [rad/s] of a rope pendulum.
 
     A heavy string (material length ``L`` [m], ``rhoA`` [kg/m] per unstretched
@@ -403,7 +437,10 @@ def hanging_string_frequencies(L: float, rhoA: float, m_tip: float, g: float = G
     if EA is None or not np.isfinite(EA):
         return _bessel_frequencies(L, rhoA, m_tip, g, n)
     w_in = _bessel_frequencies(L, rhoA, m_tip, g, n + 1)  # n+1: gap above the last mode
-    f = lambda w: _shooting_residual(w, L, rhoA, m_tip, g, EA)
+
+    def f(w):
+        return _shooting_residual(w, L, rhoA, m_tip, g, EA)
+
     out = []
     for i, w0 in enumerate(w_in[:n]):
         # Bracket scan outwards from the inextensible root w0, alternately below
@@ -429,15 +466,21 @@ def hanging_string_frequencies(L: float, rhoA: float, m_tip: float, g: float = G
                 if w0 * (1.0 + lo * step) <= 0.0:
                     continue
                 if fc(lo) * fc(hi) < 0.0:
-                    cand = brentq(f, w0 * (1.0 + lo * step), w0 * (1.0 + hi * step), xtol=1e-14 * w0,
-                                  rtol=4 * np.finfo(float).eps, maxiter=500)
+                    cand = brentq(
+                        f,
+                        w0 * (1.0 + lo * step),
+                        w0 * (1.0 + hi * step),
+                        xtol=1e-14 * w0,
+                        rtol=4 * np.finfo(float).eps,
+                        maxiter=500,
+                    )
                     if _interior_zeros(cand, L, rhoA, m_tip, g, EA) == i:
                         root = cand
                         break
             if root is not None:
                 break
         if root is None:
-            raise RuntimeError("extensible string: no root found for mode %d" % (i + 1))
+            raise RuntimeError(f"extensible string: no root found for mode {i + 1}")
         out.append(root)
     return np.array(out)
 
@@ -450,8 +493,9 @@ def _interior_zeros(omega, L, rhoA, m_tip, g, EA):
     return int(np.sum(v[:-1] * v[1:] < 0.0))
 
 
-def pendulum_period_corrected(L: float, rhoA: float, m_tip: float, EA: float | None = None,
-                              g: float = G_DEFAULT) -> float:
+def pendulum_period_corrected(
+    L: float, rhoA: float, m_tip: float, EA: float | None = None, g: float = G_DEFAULT
+) -> float:
     """Rope-pendulum period [s], rigid pendulum corrected to first order.
 
     Rayleigh quotient of the transverse problem with the linear (rigid
@@ -497,9 +541,18 @@ class PendulumSolution:
     z_rel: np.ndarray
 
 
-def variable_length_pendulum(t_eval, L_of_t: Callable, Ld_of_t: Callable, Ldd_of_t: Callable,
-                             x_pivot_dd_of_t: Callable, theta0: float, thetad0: float,
-                             g: float = G_DEFAULT, rtol: float = 1e-12, atol: float = 1e-14) -> PendulumSolution:
+def variable_length_pendulum(
+    t_eval,
+    L_of_t: Callable,
+    Ld_of_t: Callable,
+    Ldd_of_t: Callable,
+    x_pivot_dd_of_t: Callable,
+    theta0: float,
+    thetad0: float,
+    g: float = G_DEFAULT,
+    rtol: float = 1e-12,
+    atol: float = 1e-14,
+) -> PendulumSolution:
     """Exact planar pendulum of prescribed length L(t) with a moving pivot.
 
     Point mass m on a massless inextensible rope of prescribed length L(t) [m]
@@ -526,8 +579,15 @@ def variable_length_pendulum(t_eval, L_of_t: Callable, Ld_of_t: Callable, Ldd_of
         thdd = -(2.0 * Ld_of_t(t) * om + g * math.sin(th) + x_pivot_dd_of_t(t) * math.cos(th)) / L
         return [om, thdd]
 
-    sol = solve_ivp(rhs, (t_eval[0], t_eval[-1]), [theta0, thetad0], method="DOP853",
-                    t_eval=t_eval, rtol=rtol, atol=atol)
+    sol = solve_ivp(
+        rhs,
+        (t_eval[0], t_eval[-1]),
+        [theta0, thetad0],
+        method="DOP853",
+        t_eval=t_eval,
+        rtol=rtol,
+        atol=atol,
+    )
     if not sol.success:  # pragma: no cover
         raise RuntimeError(sol.message)
     th, om = sol.y
@@ -535,12 +595,20 @@ def variable_length_pendulum(t_eval, L_of_t: Callable, Ld_of_t: Callable, Ldd_of
     Lddv = np.array([Ldd_of_t(t) for t in t_eval])
     apv = np.array([x_pivot_dd_of_t(t) for t in t_eval])
     T = g * np.cos(th) + Lv * om**2 - Lddv - apv * np.sin(th)
-    return PendulumSolution(t=t_eval, theta=th, theta_dot=om, tension_per_mass=T, L=Lv,
-                            x_rel=Lv * np.sin(th), z_rel=-Lv * np.cos(th))
+    return PendulumSolution(
+        t=t_eval,
+        theta=th,
+        theta_dot=om,
+        tension_per_mass=T,
+        L=Lv,
+        x_rel=Lv * np.sin(th),
+        z_rel=-Lv * np.cos(th),
+    )
 
 
-def linear_pendulum_constant_hoist_speed(t, L0: float, v: float, theta0: float, thetad0: float,
-                                         g: float = G_DEFAULT):
+def linear_pendulum_constant_hoist_speed(
+    t, L0: float, v: float, theta0: float, thetad0: float, g: float = G_DEFAULT
+):
     """Exact solution of the *linearised* pendulum with L = L0 + v t (v != 0).
 
         L theta'' + 2 v theta' + g theta = 0
@@ -616,17 +684,14 @@ def newmark_amplification(omega_h: float, beta: float, gamma: float) -> np.ndarr
     written as L X_{n+1} = R X_n, returned A = L^{-1} R (3x3).
     """
     W = omega_h**2
-    Lm = np.array([[1.0, 0.0, -beta],
-                   [0.0, 1.0, -gamma],
-                   [W, 0.0, 1.0]])
-    Rm = np.array([[1.0, 1.0, 0.5 - beta],
-                   [0.0, 1.0, 1.0 - gamma],
-                   [0.0, 0.0, 0.0]])
+    Lm = np.array([[1.0, 0.0, -beta], [0.0, 1.0, -gamma], [W, 0.0, 1.0]])
+    Rm = np.array([[1.0, 1.0, 0.5 - beta], [0.0, 1.0, 1.0 - gamma], [0.0, 0.0, 0.0]])
     return np.linalg.solve(Lm, Rm)
 
 
-def generalized_alpha_amplification(omega_h: float, rho_inf: float | None = None,
-                                    params: AlphaParameters | None = None) -> np.ndarray:
+def generalized_alpha_amplification(
+    omega_h: float, rho_inf: float | None = None, params: AlphaParameters | None = None
+) -> np.ndarray:
     """Amplification matrix of Chung-Hulbert generalized-alpha (3x3).
 
     Convention (Chung & Hulbert 1993): x_{n+1-alpha} = (1-alpha) x_{n+1} + alpha x_n,
@@ -642,17 +707,14 @@ def generalized_alpha_amplification(omega_h: float, rho_inf: float | None = None
     p = params if params is not None else generalized_alpha_parameters(rho_inf)
     W = omega_h**2
     am, af, b, gm = p.alpha_m, p.alpha_f, p.beta, p.gamma
-    Lm = np.array([[1.0, 0.0, -b],
-                   [0.0, 1.0, -gm],
-                   [W * (1.0 - af), 0.0, 1.0 - am]])
-    Rm = np.array([[1.0, 1.0, 0.5 - b],
-                   [0.0, 1.0, 1.0 - gm],
-                   [-W * af, 0.0, -am]])
+    Lm = np.array([[1.0, 0.0, -b], [0.0, 1.0, -gm], [W * (1.0 - af), 0.0, 1.0 - am]])
+    Rm = np.array([[1.0, 1.0, 0.5 - b], [0.0, 1.0, 1.0 - gm], [-W * af, 0.0, -am]])
     return np.linalg.solve(Lm, Rm)
 
 
-def arnold_bruls_amplification(omega_h: float, rho_inf: float | None = None,
-                               params: AlphaParameters | None = None) -> np.ndarray:
+def arnold_bruls_amplification(
+    omega_h: float, rho_inf: float | None = None, params: AlphaParameters | None = None
+) -> np.ndarray:
     """Amplification matrix of the Arnold-Bruls generalized-alpha method (4x4).
 
     Equations of motion satisfied exactly at t_{n+1}: qdd_{n+1} = -omega^2 q_{n+1};
@@ -679,14 +741,22 @@ def arnold_bruls_amplification(omega_h: float, rho_inf: float | None = None,
         am, af, b, gm = params.alpha_m, params.alpha_f, params.beta, params.gamma
     W = omega_h**2
     # unknowns (q1, V1, A1, Qdd1); rows: q-update, v-update, EOM, a-recurrence
-    Lm = np.array([[1.0, 0.0, -b, 0.0],
-                   [0.0, 1.0, -gm, 0.0],
-                   [W, 0.0, 0.0, 1.0],
-                   [0.0, 0.0, 1.0 - am, -(1.0 - af)]])
-    Rm = np.array([[1.0, 1.0, 0.5 - b, 0.0],
-                   [0.0, 1.0, 1.0 - gm, 0.0],
-                   [0.0, 0.0, 0.0, 0.0],
-                   [0.0, 0.0, -am, af]])
+    Lm = np.array(
+        [
+            [1.0, 0.0, -b, 0.0],
+            [0.0, 1.0, -gm, 0.0],
+            [W, 0.0, 0.0, 1.0],
+            [0.0, 0.0, 1.0 - am, -(1.0 - af)],
+        ]
+    )
+    Rm = np.array(
+        [
+            [1.0, 1.0, 0.5 - b, 0.0],
+            [0.0, 1.0, 1.0 - gm, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, -am, af],
+        ]
+    )
     return np.linalg.solve(Lm, Rm)
 
 
@@ -708,7 +778,9 @@ def newmark_spectral_radius(omega_h, beta: float, gamma: float):
 
 def generalized_alpha_spectral_radius(omega_h, rho_inf: float):
     """Spectral radius of Chung-Hulbert generalized-alpha; -> rho_inf as omega_h -> inf."""
-    return _vectorise(lambda x: _spectral_radius(generalized_alpha_amplification(x, rho_inf)), omega_h)
+    return _vectorise(
+        lambda x: _spectral_radius(generalized_alpha_amplification(x, rho_inf)), omega_h
+    )
 
 
 def arnold_bruls_spectral_radius(omega_h, rho_inf: float):
@@ -760,13 +832,25 @@ def arnold_bruls_amplitude_ratio(omega_h, rho_inf: float):
     After n steps of free vibration (once the spurious root has decayed) the
     amplitude is multiplied by ratio**n = exp(-n xi_bar Omega_bar).
     """
-    return _vectorise(lambda x: algorithmic_dissipation(arnold_bruls_amplification(x, rho_inf), x).amplitude_ratio,
-                      omega_h)
+    return _vectorise(
+        lambda x: (
+            algorithmic_dissipation(arnold_bruls_amplification(x, rho_inf), x).amplitude_ratio
+        ),
+        omega_h,
+    )
 
 
-def sdof_free_response(scheme: str, omega: float, h: float, n_steps: int, q0: float, v0: float,
-                       rho_inf: float | None = None, beta: float | None = None,
-                       gamma: float | None = None) -> dict:
+def sdof_free_response(
+    scheme: str,
+    omega: float,
+    h: float,
+    n_steps: int,
+    q0: float,
+    v0: float,
+    rho_inf: float | None = None,
+    beta: float | None = None,
+    gamma: float | None = None,
+) -> dict:
     """Exact discrete response of a scheme for q'' + omega^2 q = 0 (bit-for-bit reference).
 
     ``scheme`` in {"newmark", "chung_hulbert", "arnold_bruls"}.  Starts with
@@ -775,7 +859,7 @@ def sdof_free_response(scheme: str, omega: float, h: float, n_steps: int, q0: fl
     Arnold-Bruls pseudo-acceleration) and qdd (true acceleration).
     """
     Oh = omega * h
-    a0 = -omega**2 * q0
+    a0 = -(omega**2) * q0
     if scheme == "newmark":
         A = newmark_amplification(Oh, beta, gamma)
         X = np.array([q0, h * v0, h * h * a0])
@@ -793,5 +877,9 @@ def sdof_free_response(scheme: str, omega: float, h: float, n_steps: int, q0: fl
         X = A @ X
         out[k + 1] = X
     q, v, a = out[:, 0], out[:, 1] / h, out[:, 2] / h**2
-    qdd = out[:, 3] / h**2 if scheme == "arnold_bruls" else (-omega**2 * q if scheme == "newmark" else a)
+    qdd = (
+        out[:, 3] / h**2
+        if scheme == "arnold_bruls"
+        else (-(omega**2) * q if scheme == "newmark" else a)
+    )
     return {"t": h * np.arange(n_steps + 1), "q": q, "v": v, "a": a, "qdd": qdd}

@@ -22,8 +22,9 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 
-def extensible_elastica_tip(P: float, L: float, EI: float, EA: float = np.inf,
-                            rtol: float = 1e-12) -> tuple[float, float]:
+def extensible_elastica_tip(
+    P: float, L: float, EI: float, EA: float = np.inf, rtol: float = 1e-12
+) -> tuple[float, float]:
     """Tip (horizontal shortening, downward deflection) [m] of the extensible elastica.
 
     P: downward dead tip load [N]; L: unstretched length [m]; EI [N m^2]; EA [N].
@@ -34,16 +35,27 @@ def extensible_elastica_tip(P: float, L: float, EI: float, EA: float = np.inf,
     def rhs(p, y):
         theta, M = y[0], y[1]
         eps = -P * np.sin(theta) / EA
-        return [M / EI, (1 + eps) * P * np.cos(theta), (1 + eps) * np.cos(theta),
-                (1 + eps) * np.sin(theta)]
+        return [
+            M / EI,
+            (1 + eps) * P * np.cos(theta),
+            (1 + eps) * np.cos(theta),
+            (1 + eps) * np.sin(theta),
+        ]
 
     def shoot(M0):
-        sol = solve_ivp(rhs, (0.0, L), [0.0, M0, 0.0, 0.0], method="DOP853",
-                        rtol=rtol, atol=rtol * max(P * L, L))
+        sol = solve_ivp(
+            rhs,
+            (0.0, L),
+            [0.0, M0, 0.0, 0.0],
+            method="DOP853",
+            rtol=rtol,
+            atol=rtol * max(P * L, L),
+        )
         return sol.y[:, -1]
 
     # M(0) lies in [-P L, 0]: |M(0)| = P * (horizontal reach) <= P L
-    M0 = brentq(lambda m: shoot(m)[1], -P * L * (1 + 1e-9), 0.0, xtol=1e-15 * P * L, rtol=1e-15,
-                maxiter=200)
+    M0 = brentq(
+        lambda m: shoot(m)[1], -P * L * (1 + 1e-9), 0.0, xtol=1e-15 * P * L, rtol=1e-15, maxiter=200
+    )
     _, _, x, z = shoot(M0)
     return float(L - x), float(-z)

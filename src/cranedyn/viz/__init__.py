@@ -8,20 +8,37 @@ from __future__ import annotations
 
 import pathlib
 
-from .data import ResultsError, Results, load_results
+from .data import Results, ResultsError, load_results
 
-__all__ = ["plot_results", "load_results", "Results", "ResultsError", "FIGURES"]
+__all__ = ["FIGURES", "Results", "ResultsError", "load_results", "plot_results"]
 
 # file stems of the figures, in the order written (structure ones skipped for a rigid track)
-FIGURES = ["payload_path_xz", "payload_xz_time", "payload_height", "rope_length_elements",
-           "rope_tension", "cab_dx", "jib_tip_dz", "von_mises_history", "energies",
-           "snapshots", "von_mises_field"]
+FIGURES = [
+    "payload_path_xz",
+    "payload_xz_time",
+    "payload_height",
+    "rope_length_elements",
+    "rope_tension",
+    "cab_dx",
+    "jib_tip_dz",
+    "von_mises_history",
+    "energies",
+    "snapshots",
+    "von_mises_field",
+]
 STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_field"}
 
 
-def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120,
-                 scale: float | None = None, snapshots: int = 6, max_frames: int = 120,
-                 notes: list | None = None) -> list[pathlib.Path]:
+def plot_results(
+    folder,
+    animate: bool = False,
+    fmt: str = "png",
+    dpi: int = 120,
+    scale: float | None = None,
+    snapshots: int = 6,
+    max_frames: int = 120,
+    notes: list | None = None,
+) -> list[pathlib.Path]:
     """Write the figures of a results folder into folder/figures; returns the paths written.
 
     animate: also an animation (figures/animation.gif; PNG frames without pillow).
@@ -42,13 +59,17 @@ def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as err:  # e.g. a file named "figures": say so, before any work
-        raise ResultsError(f"cannot make the figures folder {str(out)!r} ({err.strerror or err}); "
-                           f"move what is there out of the way") from None
+        raise ResultsError(
+            f"cannot make the figures folder {str(out)!r} ({err.strerror or err}); "
+            f"move what is there out of the way"
+        ) from None
     if r.has_structure:
         r.structure  # noqa: B018 - rebuild now so that a bad scenario.toml fails early and clearly
     else:
-        notes.append("rigid-track run: no structure, so cab_dx, jib_tip_dz, von_mises_history "
-                     "and von_mises_field are skipped (snapshots show the track line)")
+        notes.append(
+            "rigid-track run: no structure, so cab_dx, jib_tip_dz, von_mises_history "
+            "and von_mises_field are skipped (snapshots show the track line)"
+        )
     written = []
 
     def save(stem, fig):
@@ -70,14 +91,18 @@ def plot_results(folder, animate: bool = False, fmt: str = "png", dpi: int = 120
     fig, _ = S.von_mises_field(r, scale if scale is not None else used if r.has_structure else None)
     save("von_mises_field", fig)
     if animate:
-        from .animate import animate as _animate, have_pillow
+        from .animate import animate as _animate
+        from .animate import have_pillow
 
         if not have_pillow():
-            notes.append("pillow is not installed: the animation is written as PNG frames "
-                         "in figures/frames/ instead of a GIF")
+            notes.append(
+                "pillow is not installed: the animation is written as PNG frames "
+                "in figures/frames/ instead of a GIF"
+            )
         try:
             written += _animate(r, out, max_frames=max_frames, scale=scale)
         except OSError as err:
-            raise ResultsError(f"cannot write the animation in {str(out)!r} "
-                               f"({err.strerror or err})") from None
+            raise ResultsError(
+                f"cannot write the animation in {str(out)!r} ({err.strerror or err})"
+            ) from None
     return written

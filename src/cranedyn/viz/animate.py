@@ -8,12 +8,12 @@ import pathlib
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import Normalize  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.colors import Normalize
 
-from .data import Results  # noqa: E402
-from .snapshots import _segments, auto_scale, draw_crane, draw_rope, set_rope  # noqa: E402
+from .data import Results
+from .snapshots import _segments, auto_scale, draw_crane, draw_rope, set_rope
 
 
 def have_pillow() -> bool:
@@ -33,8 +33,9 @@ def frame_indices(r: Results, max_frames: int) -> list[int]:
     return idx
 
 
-def animate(r: Results, out: pathlib.Path, max_frames: int = 120, scale: float | None = None,
-            dpi: int = 80) -> list[pathlib.Path]:
+def animate(
+    r: Results, out: pathlib.Path, max_frames: int = 120, scale: float | None = None, dpi: int = 80
+) -> list[pathlib.Path]:
     """Write out/animation.gif (or out/frames/frame_NNNN.png without pillow); returns the paths."""
     idx = frame_indices(r, max_frames)
     if r.structure is not None and scale is None:
@@ -47,12 +48,14 @@ def animate(r: Results, out: pathlib.Path, max_frames: int = 120, scale: float |
     fig, ax = plt.subplots(figsize=(8.0, 6.0), constrained_layout=True)
     lc = draw_crane(ax, r, idx[0], scale, norm, trace=False, rope=False)
     ax.plot(r.series("ideal_x"), r.series("ideal_z"), color="0.5", ls="--", lw=0.8)
-    trace, = ax.plot([], [], color="C3", lw=0.8)
+    (trace,) = ax.plot([], [], color="C3", lw=0.8)
     # hold the rope's own artists (not a slice of ax.lines, whose order depends on what
     # was drawn before) so that each frame moves the rope, the hook and the trolley
     rope_artists = draw_rope(ax, r.rope(idx[0]))
     if lc is not None:
-        fig.colorbar(lc, ax=ax, shrink=0.8).set_label(f"structure displacement |u| [m]\nfrom {r.reference_state}")
+        fig.colorbar(lc, ax=ax, shrink=0.8).set_label(
+            f"structure displacement |u| [m]\nfrom {r.reference_state}"
+        )
         what = f"structure displacements x {scale:g}, rope true scale"
     else:
         what = "rigid track, rope true scale"

@@ -97,7 +97,8 @@ class Results:
         if getattr(st, "n", 0) != nm:
             raise ResultsError(
                 f"{self.folder}: the rebuilt structure has {getattr(st, 'n', 0)} modal coordinates "
-                f"but results.nc has {nm} (was the scenario or cranedyn changed since the run?)")
+                f"but results.nc has {nm} (was the scenario or cranedyn changed since the run?)"
+            )
         return st
 
     def track_line(self) -> tuple[np.ndarray, np.ndarray]:
@@ -130,14 +131,19 @@ class Results:
     @property
     def reference_state(self) -> str:
         """Words for what the structure's displacements are measured from."""
-        return ("the as-built (self-weight) state" if np.any(self.eta_reference)
-                else "the stress-free geometry")
+        return (
+            "the as-built (self-weight) state"
+            if np.any(self.eta_reference)
+            else "the stress-free geometry"
+        )
 
     def node_displacements(self, i: int) -> np.ndarray:
         """Node translations (n_nodes, 3) [m] at output i, from ``eta_reference``; the
         nodes' coordinates (model.nodes) are the reference state's positions."""
         st = self.structure
-        return st.full_displacement(self.eta[i] - self.eta_reference).reshape(st.model.n_nodes, -1)[:, :3]
+        return st.full_displacement(self.eta[i] - self.eta_reference).reshape(st.model.n_nodes, -1)[
+            :, :3
+        ]
 
     @functools.cached_property
     def eta_dot(self) -> np.ndarray:
@@ -221,7 +227,9 @@ class Results:
         vel = nan.copy()
         both = hb & hf
         if both.any():
-            vel[both] = ((nxt[both] - cur[both]) * dtb / dtf + (cur[both] - prev[both]) * dtf / dtb) / (dtb + dtf)
+            vel[both] = (
+                (nxt[both] - cur[both]) * dtb / dtf + (cur[both] - prev[both]) * dtf / dtb
+            ) / (dtb + dtf)
         vel[hb & ~hf] = (cur[hb & ~hf] - prev[hb & ~hf]) / dtb
         vel[hf & ~hb] = (nxt[hf & ~hb] - cur[hf & ~hb]) / dtf
         return vel
@@ -237,10 +245,14 @@ def load_results(folder) -> Results:
     if not folder.exists():
         raise ResultsError(f"results folder {str(folder)!r} does not exist")
     if not folder.is_dir():
-        raise ResultsError(f"{str(folder)!r} is not a folder (give the --out folder of `cranedyn run`)")
+        raise ResultsError(
+            f"{str(folder)!r} is not a folder (give the --out folder of `cranedyn run`)"
+        )
     nc = folder / "results.nc"
     if not nc.is_file():
-        raise ResultsError(f"no results.nc in {str(folder)!r} (is it the --out folder of `cranedyn run`?)")
+        raise ResultsError(
+            f"no results.nc in {str(folder)!r} (is it the --out folder of `cranedyn run`?)"
+        )
     import xarray as xr
 
     try:
@@ -248,7 +260,9 @@ def load_results(folder) -> Results:
             ds = ds.load()
     except Exception as err:  # any reader failure: a corrupt or foreign file
         raise ResultsError(f"cannot read {nc}: {type(err).__name__}: {err}") from None
-    missing = [v for v in ("time", "payload_x", "payload_z", "rope_position") if v not in ds.variables]
+    missing = [
+        v for v in ("time", "payload_x", "payload_z", "rope_position") if v not in ds.variables
+    ]
     if missing:
         raise ResultsError(f"{nc} is not a cranedyn crane result (missing {', '.join(missing)})")
     if ds.sizes.get("time", 0) == 0:

@@ -9,17 +9,19 @@ from __future__ import annotations
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from .data import Results  # noqa: E402
+from .data import Results
 
 ACTUAL = dict(color="C0", lw=1.6, label="simulated")
 IDEAL = dict(color="k", lw=1.2, ls="--", label="ideal")
 
 
 def _fig(nrows=1, ncols=1, **kw):
-    fig, ax = plt.subplots(nrows, ncols, figsize=kw.pop("figsize", (7.0, 4.2)), constrained_layout=True, **kw)
+    fig, ax = plt.subplots(
+        nrows, ncols, figsize=kw.pop("figsize", (7.0, 4.2)), constrained_layout=True, **kw
+    )
     return fig, ax
 
 
@@ -32,7 +34,9 @@ def payload_path_xz(r: Results):
     fig, ax = _fig(figsize=(6.5, 5.0))
     ax.plot(r.series("ideal_x"), r.series("ideal_z"), **IDEAL)
     ax.plot(r.series("payload_x"), r.series("payload_z"), **ACTUAL)
-    ax.plot(r.series("payload_x")[0], r.series("payload_z")[0], "o", color="C0", ms=5, label="start")
+    ax.plot(
+        r.series("payload_x")[0], r.series("payload_z")[0], "o", color="C0", ms=5, label="start"
+    )
     ax.set_xlabel("x [m]")
     ax.set_ylabel("z [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -102,23 +106,37 @@ def _history(r: Results, name: str, factor: float, ylabel: str, color: str, titl
 
 
 def rope_tension(r: Results):
-    return _history(r, "rope_tension", 1e-3, "rope tension at the trolley [kN]", "C1", "rope tension")
+    return _history(
+        r, "rope_tension", 1e-3, "rope tension at the trolley [kN]", "C1", "rope tension"
+    )
 
 
 def cab_dx(r: Results):
     """Fig. 9: x displacement of the driver's cab."""
     if not r.has_structure:
         return None
-    return _history(r, "cab_dx", 1e3, "cab displacement x [mm]", "C4",
-                    "driver's cab x displacement (cf. paper Fig. 9)")
+    return _history(
+        r,
+        "cab_dx",
+        1e3,
+        "cab displacement x [mm]",
+        "C4",
+        "driver's cab x displacement (cf. paper Fig. 9)",
+    )
 
 
 def jib_tip_dz(r: Results):
     """Fig. 10: z displacement of the jib tip."""
     if not r.has_structure:
         return None
-    return _history(r, "jib_tip_dz", 1e3, "jib tip displacement z [mm]", "C5",
-                    "jib tip z displacement (cf. paper Fig. 10)")
+    return _history(
+        r,
+        "jib_tip_dz",
+        1e3,
+        "jib tip displacement z [mm]",
+        "C5",
+        "jib tip z displacement (cf. paper Fig. 10)",
+    )
 
 
 def von_mises_history(r: Results):
@@ -130,8 +148,13 @@ def von_mises_history(r: Results):
         return None
     fig, ax = _fig()
     ax.plot(r.time, vm / 1e6, color="C3", lw=1.4, label="peak over all members")
-    ax.axhline(r.allowable / 1e6, color="k", ls="--", lw=1.2,
-               label=f"allowable {r.allowable / 1e6:.0f} MPa (345/1.5)")
+    ax.axhline(
+        r.allowable / 1e6,
+        color="k",
+        ls="--",
+        lw=1.2,
+        label=f"allowable {r.allowable / 1e6:.0f} MPa (345/1.5)",
+    )
     ax.set_xlabel("time [s]")
     ax.set_ylabel("von Mises stress [MPa]")
     ax.set_ylim(bottom=0, top=max(np.nanmax(vm), r.allowable) / 1e6 * 1.1)
@@ -143,15 +166,22 @@ def von_mises_history(r: Results):
 
 def energies(r: Results):
     """Energy balance: total mechanical energy and the work of the drives and damping."""
-    names = [n for n in ("energy_total", "energy_kinetic", "work_trolley", "work_hoist", "work_damping")
-             if n in r.ds]
+    names = [
+        n
+        for n in ("energy_total", "energy_kinetic", "work_trolley", "work_hoist", "work_damping")
+        if n in r.ds
+    ]
     if not names:
         return None
     fig, ax = _fig()
     for n in names:
         v = r.series(n)
-        ax.plot(r.time, (v - (v[0] if n == "energy_total" else 0.0)) / 1e3, lw=1.3,
-                label=n.replace("_", " ") + (" - initial" if n == "energy_total" else ""))
+        ax.plot(
+            r.time,
+            (v - (v[0] if n == "energy_total" else 0.0)) / 1e3,
+            lw=1.3,
+            label=n.replace("_", " ") + (" - initial" if n == "energy_total" else ""),
+        )
     ax.set_xlabel("time [s]")
     ax.set_ylabel("energy [kJ]")
     ax.grid(alpha=0.3)

@@ -13,12 +13,12 @@ import math
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
-from matplotlib.colors import Normalize  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.collections import LineCollection
+from matplotlib.colors import Normalize
 
-from .data import Results  # noqa: E402
+from .data import Results
 
 DISP_CMAP = "viridis"
 STRESS_CMAP = "turbo"
@@ -50,7 +50,7 @@ def auto_scale(r: Results, indices) -> float:
 
 def snapshot_indices(r: Results, n: int = 6) -> list[int]:
     nt = len(r.time)
-    return sorted({int(round(k)) for k in np.linspace(0, nt - 1, min(n, nt))})
+    return sorted({round(k) for k in np.linspace(0, nt - 1, min(n, nt))})
 
 
 def peak_tip_index(r: Results) -> int:
@@ -86,9 +86,9 @@ def draw_rope(ax, rope: np.ndarray):
     """Draw the rope (n, 3) [m] in the x-z plane: the rope line, the hook marker at its
     end, the trolley marker at its top. Returns those three Line2D artists (line, hook,
     trolley) so an animation can move exactly them."""
-    line, = ax.plot(rope[:, 0], rope[:, 2], color="k", lw=1.2)
-    hook, = ax.plot(rope[-1, 0], rope[-1, 2], "s", color="k", ms=4)
-    trolley, = ax.plot(rope[0, 0], rope[0, 2], "v", color="C1", ms=5)
+    (line,) = ax.plot(rope[:, 0], rope[:, 2], color="k", lw=1.2)
+    (hook,) = ax.plot(rope[-1, 0], rope[-1, 2], "s", color="k", ms=4)
+    (trolley,) = ax.plot(rope[0, 0], rope[0, 2], "v", color="C1", ms=5)
     return line, hook, trolley
 
 
@@ -100,8 +100,18 @@ def set_rope(artists, rope: np.ndarray) -> None:
     trolley.set_data(rope[[0], 0], rope[[0], 2])
 
 
-def draw_crane(ax, r: Results, i: int, scale: float, norm=None, cmap=DISP_CMAP, values=None,
-               lw: float = 0.9, trace: bool = True, rope: bool = True):
+def draw_crane(
+    ax,
+    r: Results,
+    i: int,
+    scale: float,
+    norm=None,
+    cmap=DISP_CMAP,
+    values=None,
+    lw: float = 0.9,
+    trace: bool = True,
+    rope: bool = True,
+):
     """Draw output i in the x-z plane; returns the structure's LineCollection (or None).
 
     values: per-element colour values (default |u| mean of the element's end nodes [m]).
@@ -135,11 +145,13 @@ def draw_crane(ax, r: Results, i: int, scale: float, norm=None, cmap=DISP_CMAP, 
 def legend_handles():
     from matplotlib.lines import Line2D
 
-    return [Line2D([], [], color="k", lw=1.2, label="rope (true scale)"),
-            Line2D([], [], color="k", marker="s", ls="", ms=4, label="hook"),
-            Line2D([], [], color="C1", marker="v", ls="", ms=5, label="trolley"),
-            Line2D([], [], color="C3", lw=0.8, label="payload path so far"),
-            Line2D([], [], color="0.5", ls="--", lw=0.8, label="ideal path")]
+    return [
+        Line2D([], [], color="k", lw=1.2, label="rope (true scale)"),
+        Line2D([], [], color="k", marker="s", ls="", ms=4, label="hook"),
+        Line2D([], [], color="C1", marker="v", ls="", ms=5, label="trolley"),
+        Line2D([], [], color="C3", lw=0.8, label="payload path so far"),
+        Line2D([], [], color="0.5", ls="--", lw=0.8, label="ideal path"),
+    ]
 
 
 def snapshot_sheet(r: Results, n: int = 6, scale: float | None = None):
@@ -150,8 +162,9 @@ def snapshot_sheet(r: Results, n: int = 6, scale: float | None = None):
     scale = 1.0 if scale is None else scale
     ncol = min(3, len(idx))
     nrow = math.ceil(len(idx) / ncol)
-    fig, axs = plt.subplots(nrow, ncol, figsize=(4.8 * ncol, 3.9 * nrow), constrained_layout=True,
-                            squeeze=False)
+    fig, axs = plt.subplots(
+        nrow, ncol, figsize=(4.8 * ncol, 3.9 * nrow), constrained_layout=True, squeeze=False
+    )
     norm = None
     if r.structure is not None:
         umax = max(float(np.linalg.norm(r.node_displacements(i), axis=1).max()) for i in idx)
@@ -161,7 +174,7 @@ def snapshot_sheet(r: Results, n: int = 6, scale: float | None = None):
         lc = draw_crane(ax, r, i, scale, norm) or lc
         ax.set_title(f"t = {r.time[i]:.2f} s", fontsize=10)
         ax.grid(alpha=0.2)
-    for ax in list(axs.flat)[len(idx):]:
+    for ax in list(axs.flat)[len(idx) :]:
         ax.set_visible(False)
     axs.flat[0].legend(handles=legend_handles(), loc="lower right", fontsize=7, framealpha=0.8)
     if lc is not None:
@@ -193,10 +206,19 @@ def von_mises_field(r: Results, scale: float | None = None):
     ax.plot(*mid, "o", mfc="none", mec="r", ms=12, mew=1.5)
     groups = r.structure.model.element_group
     where = f"element {k}" + (f", {groups[k]}" if groups else "")
-    ax.annotate(f"peak {vm[k]:.1f} MPa\n({where})", mid, xytext=(10, 12), textcoords="offset points",
-                fontsize=9, color="r")
+    ax.annotate(
+        f"peak {vm[k]:.1f} MPa\n({where})",
+        mid,
+        xytext=(10, 12),
+        textcoords="offset points",
+        fontsize=9,
+        color="r",
+    )
     ax.grid(alpha=0.2)
-    ax.set_title(f"{r.name}: von Mises stress at t = {r.time[i]:.2f} s (jib tip peak dz = "
-                 f"{r.series('jib_tip_dz')[i] * 1e3:.0f} mm); allowable {r.allowable / 1e6:.0f} MPa; "
-                 f"displacements x {scale:g}", fontsize=10)
+    ax.set_title(
+        f"{r.name}: von Mises stress at t = {r.time[i]:.2f} s (jib tip peak dz = "
+        f"{r.series('jib_tip_dz')[i] * 1e3:.0f} mm); allowable {r.allowable / 1e6:.0f} MPa; "
+        f"displacements x {scale:g}",
+        fontsize=10,
+    )
     return fig, i

@@ -1,0 +1,53 @@
+"""The on-disk cache of expensive, deterministic results (the reduced T8063 structure).
+
+An entry is keyed on its parameters *and on the source code that computes it*: the
+digest of every ``.py`` file of the packages named by the caller. An edit to
+``structure/`` therefore invalidates the cached modes, where a key on parameters and
+``__version__`` alone would serve old modes after the edit.
+
+The folder is ``$CRANEDYN_CACHE`` (default ``~/.cache/cranedyn``); the test suite
+points it at a fresh temporary folder (tests/conftest.py).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import pathlib
+from collections.abc import Iterable
+from functools import cache
+
+_PACKAGE_ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def cache_dir() -> pathlib.Path:
+    """The cache folder: ``$CRANEDYN_CACHE``, else ``~/.cache/cranedyn``."""
+    return pathlib.Path(
+        os.environ.get("CRANEDYN_CACHE", pathlib.Path.home() / ".cache" / "cranedyn")
+    )
+
+
+@cache
+def code_digest(packages: tuple[str, ...]) -> str:
+    """SHA-256 of the source of the named subpackages of cranedyn (e.g. ``("structure",)``).
+
+    The files are hashed in sorted order with their relative names, so a rename counts
+    as a change too. Computed once per process (the code does not change under a
+    running interpreter).
+    """
+    h = hashlib.sha256()
+    for pkg in packages:
+        root = _PACKAGE_ROOT / pkg
+        files = sorted(root.rglob("*.py")) if root.is_dir() else [root.with_suffix(".py")]
+        for f in files:
+            h.update(str(f.relative_to(_PACKAGE_ROOT)).encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def entry_path(prefix: str, key: dict, code: Iterable[str], suffix: str = ".npz") -> pathlib.Path:
+    """The cache file for ``key`` (JSON-able parameters) computed by the packages ``code``."""
+    full = {"params": key, "code": code_digest(tuple(code))}
+    digest = hashlib.sha256(json.dumps(full, sort_keys=True, default=str).encode()).hexdigest()
+    return cache_dir() / f"{prefix}-{digest[:20]}{suffix}"

@@ -20,8 +20,8 @@ run: $(STAMP)
 
 ## lint, format check and the default test suite (slow cases excluded); what CI runs
 test: $(STAMP)
-	$(BIN)/ruff check .
-	$(BIN)/ruff format --check .
+	$(BIN)/ruff check src tests bench
+	$(BIN)/ruff format --check src tests bench
 	$(BIN)/python -m pytest -n 2 -m "not slow"
 
 ## everything, including the slow verification cases

@@ -10,6 +10,8 @@ import importlib
 import inspect
 import pkgutil
 
+import pytest
+
 import cranedyn
 
 
@@ -51,9 +53,6 @@ def _missing(fun):
     if sig.return_annotation is inspect.Signature.empty and fun.__name__ != "__init__":
         out.append("return")
     return out
-
-
-import pytest
 
 
 @pytest.mark.xfail(reason="issue 12 in progress: removed when the tree is annotated", strict=True)

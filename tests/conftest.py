@@ -3,8 +3,12 @@
 The first process of a test run (the xdist controller, or the only process) makes an
 empty ``$CRANEDYN_CACHE``; its workers inherit the environment and share it (an entry
 is written to a temporary name and renamed, so concurrent writers are safe). A cached
-entry can therefore only come from this run's code (io/cache.py also keys entries on
-the code), and the user's ~/.cache is left alone.
+structure can therefore only come from this run's code, and ~/.cache is left alone.
+
+Numba's compiled kernels are the exception, on purpose: they stay in the user's cache
+folder, which io/cache.py keys on the source of every Numba file, so a test run can
+only load machine code compiled from the code under test — and a second run does not
+pay the compilation again.
 """
 
 import os
@@ -13,6 +17,9 @@ import tempfile
 
 _OWNER = "CRANEDYN_TEST_CACHE" not in os.environ
 if _OWNER:
+    from cranedyn.io.cache import numba_cache_dir
+
+    os.environ.setdefault("NUMBA_CACHE_DIR", str(numba_cache_dir()))
     os.environ["CRANEDYN_TEST_CACHE"] = tempfile.mkdtemp(prefix="cranedyn-test-cache-")
 os.environ["CRANEDYN_CACHE"] = os.environ["CRANEDYN_TEST_CACHE"]
 

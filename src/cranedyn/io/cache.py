@@ -1,4 +1,4 @@
-"""The on-disk cache of expensive, deterministic results (the reduced T8063 structure).
+"""The on-disk caches: expensive deterministic results, and Numba's compiled kernels.
 
 An entry is keyed on its parameters *and on the source code that computes it*: the
 digest of every ``.py`` file of the packages named by the caller. An edit to
@@ -7,6 +7,11 @@ digest of every ``.py`` file of the packages named by the caller. An edit to
 
 The folder is ``$CRANEDYN_CACHE`` (default ``~/.cache/cranedyn``); the test suite
 points it at a fresh temporary folder (tests/conftest.py).
+
+Numba's own cache (``cache=True``) is keyed on the file of each kernel alone: a kernel
+that calls or inlines a kernel of another file keeps its stale machine code after that
+other file changes. ``numba_cache_dir`` therefore names a folder per digest of every
+source file that uses Numba, so any kernel edit starts from an empty cache.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import hashlib
 import json
 import os
 import pathlib
+import shutil
 from collections.abc import Iterable
 from functools import cache
 
@@ -44,6 +50,33 @@ def code_digest(packages: tuple[str, ...]) -> str:
             h.update(str(f.relative_to(_PACKAGE_ROOT)).encode())
             h.update(f.read_bytes())
     return h.hexdigest()
+
+
+_NUMBA_DIRS_KEPT = 3  # digests kept side by side (a developer switching branches)
+
+
+def numba_cache_dir() -> pathlib.Path:
+    """``<cache>/numba-<digest>``: Numba's cache folder for the current kernel sources.
+
+    Older ``numba-*`` folders beyond the newest few are removed (best effort).
+    """
+    h = hashlib.sha256()
+    for f in sorted(_PACKAGE_ROOT.rglob("*.py")):
+        src = f.read_bytes()
+        if b"numba" in src:
+            h.update(str(f.relative_to(_PACKAGE_ROOT)).encode())
+            h.update(src)
+    path = cache_dir() / f"numba-{h.hexdigest()[:16]}"
+    try:
+        old = sorted(
+            (p for p in cache_dir().glob("numba-*") if p != path and p.is_dir()),
+            key=lambda p: p.stat().st_mtime,
+        )
+        for p in old[: max(0, len(old) - (_NUMBA_DIRS_KEPT - 1))]:
+            shutil.rmtree(p, ignore_errors=True)
+    except OSError:
+        pass  # an unreadable cache folder only costs compile time
+    return path
 
 
 def entry_path(prefix: str, key: dict, code: Iterable[str], suffix: str = ".npz") -> pathlib.Path:

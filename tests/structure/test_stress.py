@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from cranedyn.structure.assembly import gravity_load, nodal_load
+from cranedyn.structure.assembly import gravity_load, nodal_load, point_load
 from cranedyn.structure.sections import angle, box, circular_hollow
 from cranedyn.structure.solve import static_solve
-from cranedyn.structure.stress import section_forces, von_mises
+from cranedyn.structure.stress import StressMap, section_forces, stress_map, von_mises
 
 from .helpers import line_model
 
@@ -77,3 +77,28 @@ def test_reduced_stresses_equal_full(crane, reduced):
     s_red = reduced.stresses(eta, self_weight=1.0)
     # the correction basis spans both loads exactly: only round-off (1e-6 of the peak) differs
     assert np.allclose(s_red.sigma_vm, s_full.sigma_vm, rtol=0, atol=1e-6 * s_full.sigma_vm.max())
+
+
+def test_stress_map_equals_full_recovery(crane, reduced):
+    """The precomputed map of modal states (the recorder's and the limits' stresses) gives
+    the full recovery's stresses of u = Phi eta, with and without self-weight."""
+    m, _, M = crane
+
+    f = gravity_load(m, M=M) + point_load(m, "jib_tip", (0, 0, -36e3))
+    eta = reduced.static_response(reduced.modal_force(f))
+    sm = stress_map(reduced)
+    assert stress_map(reduced) is sm  # built once per structure
+    full = reduced.stresses(eta, self_weight=1.0)
+    assert np.allclose(sm.von_mises(eta), full.sigma_vm, rtol=1e-10, atol=0)
+    assert np.allclose(
+        sm.end_forces(eta), np.concatenate([-full.forces[:, 0], full.forces[:, 1]], axis=1)
+    )
+    block = sm.von_mises_block(np.stack([eta, 0.5 * eta]), self_weight=False)
+    assert np.allclose(block[1], 0.5 * block[0], rtol=1e-12)
+    # Phi eta as a block product (BLAS-3) differs in round-off from the matrix-vector one
+    tol = 1e-9 * block[0].max()
+    assert np.allclose(block[0], reduced.stresses(eta, self_weight=0.0).sigma_vm, rtol=0, atol=tol)
+    s = StressMap(reduced).mode_seminorms()
+    i = 3
+    exact = reduced.stresses(np.eye(reduced.n)[i], 0.0).sigma_vm.max()
+    assert s[i] == pytest.approx(exact, rel=1e-9)

@@ -10,6 +10,7 @@ SI units throughout (m, kg, s, N, Pa). The public interface (see docs/structure.
     red = reduce(model, n_modes=100, static_correction=True, damping_ratio=0.01)
     X_P, J, dJdx = red.track_jacobian(x)  # trolley point on the jib, u_P = J eta
     red.node_displacement("cab", eta); red.stresses(eta); red.von_mises(u_full)
+    stress_map(red).von_mises_block(etas)  # (k, e) [Pa], the per-output stresses of a run
 """
 
 from .assembly import assemble, distributed_load, gravity_load, nodal_load, point_load
@@ -20,16 +21,28 @@ from .modal import ReducedStructure, reduce
 from .model import StructureModel, Track
 from .sections import Section, angle, box, circular_hollow, solid_round
 from .solve import StaticResult, modes, static_solve
-from .stress import StressResult, element_end_forces, section_forces, von_mises
+from .stress import (
+    ModalBasis,
+    StressMap,
+    StressRecovery,
+    StressResult,
+    element_end_forces,
+    section_forces,
+    stress_map,
+    von_mises,
+)
 
 __all__ = [
     "Q345",
     "T8063",
     "T8063_SIZES",
     "Material",
+    "ModalBasis",
     "ReducedStructure",
     "Section",
     "StaticResult",
+    "StressMap",
+    "StressRecovery",
     "StressResult",
     "StructureModel",
     "TowerCraneParams",
@@ -51,6 +64,7 @@ __all__ = [
     "section_forces",
     "solid_round",
     "static_solve",
+    "stress_map",
     "t8063",
     "von_mises",
 ]

@@ -22,17 +22,29 @@ lattice members the axial term dominates, so the bound is tight where it matters
 The stress is evaluated at the two element ends, where end-load moments peak; a
 member's own weight adds at most w L^2/24 at mid-span, negligible for 1-3 m lattice
 members.
+
+The formulas are written once, in the compiled member loop ``_member_von_mises``;
+``StressRecovery`` holds what it needs of a model (k_local T, the element dofs, the
+member-weight end loads, the section constants and recovery points per element),
+``von_mises`` applies it to one full displacement and ``StressMap`` to modal states
+u = Phi eta (the recorder's and the plausibility limits' per-output stresses).
 """
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
+from numba import njit
+from numpy.typing import ArrayLike, NDArray
 
 from ..constants import G
 from .assembly import element_dofs, element_geometry, local_matrices
 from .model import StructureModel
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -41,61 +53,262 @@ class StressResult:
     sigma_vm (e,) the peak von Mises stress of each element [Pa];
     sigma_axial (e,) N/A at the more loaded end [Pa] (sign kept)."""
 
-    forces: np.ndarray
-    sigma_vm: np.ndarray
-    sigma_axial: np.ndarray
+    forces: FloatArray
+    sigma_vm: FloatArray
+    sigma_axial: FloatArray
 
     def peak(self) -> tuple[float, int]:
+        """The largest von Mises stress [Pa] and the index of its element."""
         i = int(np.argmax(self.sigma_vm))
         return float(self.sigma_vm[i]), i
 
 
+@dataclass(frozen=True, eq=False)
+class StressRecovery:
+    """What the stress recovery needs of a model, per element (e elements, p points):
+
+    kT     (e,12,12) k_local T: local end forces per global element displacement
+    dofs   (e,12)    the element's global DOF indices (int64)
+    f_sw   (e,12)    consistent end load of the member's own weight, m_local (T r_z) (-g)
+                     [N, N m], for self_weight = 1 (f = kT u_e - self_weight f_sw)
+    props  (e,6)     A, Iy, Iz, W_t, Avy, Avz of the element's section [SI]
+    yI, zI (e,p)     y / Iz and z / Iy of the recovery points [1/m^3]; sections with
+                     fewer points repeat their first one (so one loop covers all)
+    """
+
+    kT: FloatArray
+    dofs: NDArray[np.int64]
+    f_sw: FloatArray
+    props: FloatArray
+    yI: FloatArray
+    zI: FloatArray
+
+    @classmethod
+    def of(cls, model: StructureModel, *, g: float = G) -> StressRecovery:
+        """The tables of ``model`` (gravity g [m/s^2] for the member-weight load)."""
+        _, _, T = element_geometry(model)
+        kl, ml = local_matrices(model)
+        e = model.n_elements
+        rz = np.zeros((e, 12))
+        rz[:, 2] = rz[:, 8] = 1.0
+        f_sw = (-g) * np.einsum("eij,ej->ei", np.matmul(ml, T), rz)
+        secnames = np.array(model.element_section)
+        kmax = max(len(sec.points) for sec in model.sections.values())
+        y = np.zeros((e, kmax))
+        z = np.zeros((e, kmax))
+        props = np.zeros((e, 6))
+        for name, sec in model.sections.items():
+            idx = np.flatnonzero(secnames == name)
+            if not len(idx):
+                continue
+            P = np.asarray(sec.points, float)
+            P = np.concatenate([P, np.repeat(P[:1], kmax - len(P), axis=0)])
+            y[idx], z[idx] = P[:, 0], P[:, 1]
+            props[idx] = [sec.A, sec.Iy, sec.Iz, sec.torsion_modulus, sec.Avy, sec.Avz]
+        return cls(
+            kT=np.ascontiguousarray(np.matmul(kl, T)),
+            dofs=np.ascontiguousarray(element_dofs(model), dtype=np.int64),
+            f_sw=f_sw,
+            props=np.ascontiguousarray(props),
+            yI=np.ascontiguousarray(y / props[:, 2:3]),
+            zI=np.ascontiguousarray(z / props[:, 1:2]),
+        )
+
+    @property
+    def n_elements(self) -> int:
+        return int(self.kT.shape[0])
+
+    def end_forces(self, u: FloatArray, self_weight: float = 0.0) -> FloatArray:
+        """Local end forces (e,12) [N, N m] of the global displacement u (ndof,)."""
+        f = np.matmul(self.kT, u[self.dofs][:, :, None])[:, :, 0]
+        return f - self_weight * self.f_sw if self_weight else f
+
+    def peak_von_mises(self, U: FloatArray, self_weight: float = 0.0) -> FloatArray:
+        """Peak von Mises stress (k, e) [Pa] of every member for the k displacement
+        columns of U (ndof, k) (self_weight: see ``element_end_forces``)."""
+        U = np.ascontiguousarray(U, dtype=float)
+        out = np.empty((U.shape[1], self.n_elements))
+        f_sw = np.ascontiguousarray(self_weight * self.f_sw)
+        _member_von_mises(U, self.dofs, self.kT, f_sw, self.props, self.yI, self.zI, out)
+        return out
+
+
+def _displacement(model: StructureModel, u: ArrayLike) -> FloatArray:
+    u = np.asarray(u, float)
+    if u.shape != (model.ndof,):
+        raise ValueError(f"u must have shape ({model.ndof},), got {u.shape}")
+    return u
+
+
 def element_end_forces(
-    model: StructureModel, u: np.ndarray, self_weight: float = 0.0, g: float = G
-) -> np.ndarray:
+    model: StructureModel, u: ArrayLike, self_weight: float = 0.0, *, g: float = G
+) -> FloatArray:
     """Local end forces (e,12) [N, N m] from the global displacement u (ndof,).
 
     self_weight: the factor of the member weight included in u (1 if u is the response
     to gravity or gravity + other loads, 0 for any other load case).
     """
-    u = np.asarray(u, float)
-    if u.shape != (model.ndof,):
-        raise ValueError(f"u must have shape ({model.ndof},), got {u.shape}")
-    _, _R, T = element_geometry(model)
-    kl, ml = local_matrices(model)
-    ue = u[element_dofs(model)]
-    f = np.einsum("eij,ejk,ek->ei", kl, T, ue)
-    if self_weight:
-        # consistent load of the member weight: m_local (T r_z) (-g), cf. assembly.gravity_load
-        rz = np.zeros((model.n_elements, 12))
-        rz[:, 2] = rz[:, 8] = 1.0
-        f -= self_weight * (-g) * np.einsum("eij,ejk,ek->ei", ml, T, rz)
-    return f
+    return StressRecovery.of(model, g=g).end_forces(_displacement(model, u), self_weight)
 
 
-def section_forces(model: StructureModel, u: np.ndarray, self_weight: float = 0.0) -> np.ndarray:
-    """Internal forces (e,2,6) [N, Vy, Vz, T, My, Mz] at element ends 1 and 2."""
-    f = element_end_forces(model, u, self_weight)
+def _section_forces(f: FloatArray) -> FloatArray:
     return np.stack([-f[:, :6], f[:, 6:]], axis=1)
 
 
-def von_mises(model: StructureModel, u: np.ndarray, self_weight: float = 0.0) -> StressResult:
+def section_forces(
+    model: StructureModel, u: ArrayLike, self_weight: float = 0.0, *, g: float = G
+) -> FloatArray:
+    """Internal forces (e,2,6) [N, Vy, Vz, T, My, Mz] at element ends 1 and 2."""
+    return _section_forces(element_end_forces(model, u, self_weight, g=g))
+
+
+def von_mises(
+    model: StructureModel, u: ArrayLike, self_weight: float = 0.0, *, g: float = G
+) -> StressResult:
     """Peak von Mises stress of every member (see the module docstring for the points)."""
-    F = section_forces(model, u, self_weight)
-    e = model.n_elements
-    vm = np.zeros(e)
-    sax = np.zeros(e)
-    secnames = np.array(model.element_section)
-    for name, s in model.sections.items():
-        idx = np.flatnonzero(secnames == name)
-        if not len(idx):
-            continue
-        P = np.asarray(s.points, float)  # (k,2)
-        N, Vy, Vz, Tq, My, Mz = (F[idx, :, c] for c in range(6))  # (m,2)
-        sig = N[..., None] / s.A + My[..., None] * P[:, 1] / s.Iy - Mz[..., None] * P[:, 0] / s.Iz
-        tau = np.abs(Tq) / s.torsion_modulus + np.hypot(Vy / s.Avy, Vz / s.Avz)
-        v = np.sqrt(sig**2 + 3 * tau[..., None] ** 2)  # (m,2,k)
-        vm[idx] = v.max(axis=(1, 2))
-        end = np.argmax(np.abs(N), axis=1)
-        sax[idx] = N[np.arange(len(idx)), end] / s.A
+    u = _displacement(model, u)
+    rec = StressRecovery.of(model, g=g)
+    F = _section_forces(rec.end_forces(u, self_weight))
+    vm = rec.peak_von_mises(u[:, None], self_weight)[0]
+    N = F[:, :, 0]
+    end = np.argmax(np.abs(N), axis=1)
+    sax = N[np.arange(len(N)), end] / rec.props[:, 0]
     return StressResult(F, vm, sax)
+
+
+class ModalBasis(Protocol):
+    """A reduced structure u = Phi eta (``modal.ReducedStructure`` is one)."""
+
+    @property
+    def model(self) -> StructureModel: ...
+
+    @property
+    def Phi(self) -> FloatArray: ...  # (ndof, n)
+
+
+class StressMap:
+    """Peak von Mises stresses of a reduced structure, set up once per structure.
+
+    ``von_mises`` computes, for a full displacement u, the local end forces
+    f = k_local T u_e - f_sw and then the stresses at the recovery points. Everything
+    but the last step is linear in eta and fixed for a run, so the map is precomputed:
+    f = (k_local T) (Phi eta)[dofs] - f_sw with the ``StressRecovery`` tables kept. The
+    result is the same as ``ReducedStructure.stresses(eta)`` (to round-off).
+    """
+
+    def __init__(self, structure: ModalBasis, *, self_weight: float = 1.0, g: float = G) -> None:
+        self.Phi = np.ascontiguousarray(structure.Phi)
+        self.recovery = StressRecovery.of(structure.model, g=g)
+        self.self_weight = float(self_weight)
+        self.n_elements = self.recovery.n_elements
+        self._mode_seminorms: FloatArray | None = None
+
+    def mode_seminorms(self) -> FloatArray:
+        """s_i (n,) [Pa per unit eta_i]: the peak von Mises stress over all members of
+        mode i alone, without self-weight (the slopes of ``system.limits``' stress
+        bound). ~30 ms for the T8063 model; computed once per map."""
+        if self._mode_seminorms is None:
+            s = np.max(self.von_mises_block(np.eye(self.Phi.shape[1]), self_weight=False), axis=1)
+            s.flags.writeable = False
+            self._mode_seminorms = s
+        return self._mode_seminorms
+
+    def end_forces(self, eta: ArrayLike) -> FloatArray:
+        """Local end forces (e, 12) [N, N m], as ``element_end_forces``."""
+        return self.recovery.end_forces(self.Phi @ np.asarray(eta, float), self.self_weight)
+
+    def von_mises(self, eta: ArrayLike) -> FloatArray:
+        """Peak von Mises stress (e,) [Pa] of every member (``von_mises_block`` of one eta)."""
+        return self.von_mises_block(np.asarray(eta, float)[None, :])[0]
+
+    def von_mises_block(self, etas: ArrayLike, *, self_weight: bool = True) -> FloatArray:
+        """Peak von Mises stresses (k, e) [Pa] of every member for k modal states (k, n)
+        (self_weight=False: without the members' own distributed weight, the stresses
+        of the modal displacements alone: ``system.limits`` bounds with them).
+
+        U = Phi [eta_1 ... eta_k] is one BLAS-3 product (Phi, 6.4 MB for the T8063
+        model, is read once per block instead of once per state); the rest (gathering
+        each member's dofs, its end forces and the stresses at its recovery points) is
+        one compiled loop over the members (``_member_von_mises``).
+        """
+        etas = np.asarray(etas, float)
+        U = self.Phi @ etas.T  # (ndof, k): the states' columns
+        return self.recovery.peak_von_mises(U, self.self_weight if self_weight else 0.0)
+
+
+# [(weakref to a structure, its StressMap)], the last few used
+_STRESS_MAPS: list[tuple[weakref.ref[ModalBasis], StressMap]] = []
+
+
+def stress_map(structure: ModalBasis) -> StressMap:
+    """The StressMap of ``structure``, built once and shared (the recorder and the
+    plausibility limits of a run use the same one)."""
+    for ref, sm in _STRESS_MAPS:
+        if ref() is structure:
+            return sm
+    sm = StressMap(structure)
+    try:
+        ref = weakref.ref(structure)
+    except TypeError:  # not weak-referenceable: not cached
+        return sm
+    _STRESS_MAPS[:] = [(r, m) for r, m in _STRESS_MAPS[-3:] if r() is not None] + [(ref, sm)]
+    return sm
+
+
+@njit(cache=True)
+def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
+    """Peak von Mises stress out[c, el] of every member el for the displacement columns
+    U[:, c] (c = 0 .. k-1).
+
+    props (e, 6): A, Iy, Iz, torsion modulus, Avy, Avz; yI = y / Iz, zI = z / Iy (e, p)
+    of the recovery points (y, z) (the bending stress M z / I as M (z / I): equal to
+    round-off, and no division in the loop over the points).
+    Member by member, for all columns at once (kT[el] and the member's rows of U are
+    read once per block; the loops over the columns vectorise):
+    end forces f = kT u_e - f_sw; end 1 carries -f[0:6], end 2 f[6:12] (section forces
+    N, Vy, Vz, T, My, Mz); at a recovery point sigma = N/A + My z/Iy - Mz y/Iz,
+    tau = |T|/W_t + hypot(Vy/Avy, Vz/Avz) and sigma_vm = sqrt(sigma^2 + 3 tau^2); a NaN
+    stress at any point makes the member's peak NaN.
+    """
+    k = U.shape[1]
+    e, npt = yI.shape
+    f = np.empty((12, k))
+    best = np.empty(k)  # peak of sigma^2 + 3 tau^2 (sqrt is monotonic: taken at the end)
+    nan = np.empty(k, np.bool_)
+    s_n = np.empty(k)
+    t3 = np.empty(k)
+    My = np.empty(k)
+    Mz = np.empty(k)
+    for el in range(e):
+        f[:] = 0.0
+        for i in range(12):
+            for j in range(12):
+                a = kT[el, i, j]
+                row = dofs[el, j]
+                for c in range(k):
+                    f[i, c] += a * U[row, c]
+            for c in range(k):
+                f[i, c] -= f_sw[el, i]
+        A, Wt, Avy, Avz = props[el, 0], props[el, 3], props[el, 4], props[el, 5]
+        best[:] = -np.inf
+        nan[:] = False
+        for end in range(2):
+            o = 6 * end
+            sg = -1.0 if end == 0 else 1.0
+            for c in range(k):
+                tau = abs(sg * f[o + 3, c]) / Wt + np.hypot(
+                    sg * f[o + 1, c] / Avy, sg * f[o + 2, c] / Avz
+                )
+                s_n[c] = sg * f[o, c] / A
+                t3[c] = 3 * tau**2
+                My[c] = sg * f[o + 4, c]
+                Mz[c] = sg * f[o + 5, c]
+            for p in range(npt):
+                zp, yp = zI[el, p], yI[el, p]
+                for c in range(k):
+                    sig = s_n[c] + My[c] * zp - Mz[c] * yp
+                    x = sig**2 + t3[c]
+                    nan[c] |= x != x
+                    best[c] = max(best[c], x)
+        for c in range(k):
+            out[c, el] = np.nan if nan[c] else np.sqrt(best[c])

@@ -46,9 +46,29 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numba import njit
+
+from ..cable.assembly import gather
+from ..cable.element import axial_strain, gauss_rule
+from ..structure.stress import ModalBasis, StressMap, stress_map
+from .track import RigidTrack
+
+if TYPE_CHECKING:  # annotations only: scenario.build and system.crane import this module
+    from ..integrate.dynamics import State
+    from ..scenario.schema import Scenario
+    from .crane import CraneModel
+
+
+class ModalStructure(ModalBasis, Protocol):
+    """A flexible structure the limits can check (``ReducedStructure``, or a wrapper of
+    one such as ``as_built.AsBuilt``): its full model, basis Phi and coordinate count."""
+
+    @property
+    def n(self) -> int: ...
+
 
 # statuses, in the order of precedence when several are reached at once
 STATUSES = ("structure-overloaded", "rope-overloaded", "hook-on-ground", "hook-at-sheave")
@@ -70,14 +90,15 @@ class PlausibilityLimits:
     )
 
     @classmethod
-    def from_scenario(cls, scenario, structure) -> PlausibilityLimits:
+    def from_scenario(
+        cls, scenario: Scenario, structure: ModalStructure | RigidTrack
+    ) -> PlausibilityLimits:
         """The limits of a scenario's run: the rope's breaking strain, the structure
         material's yield stress (none for the rigid track), the ground at z = 0 and a
         1 m shortest hook-to-sheave distance."""
-        model = getattr(structure, "model", None)
         fy = (
-            getattr(getattr(model, "material", None), "fy", None)
-            if getattr(structure, "n", 0)
+            structure.model.material.fy
+            if not isinstance(structure, RigidTrack) and structure.n
             else None
         )
         return cls(
@@ -87,7 +108,7 @@ class PlausibilityLimits:
             min_rope_length=MIN_ROPE_LENGTH,
         )
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, float | None]:
         """The limits in force, for a summary (keys with units)."""
         return {
             "breaking_strain": self.breaking_strain,
@@ -107,7 +128,8 @@ class Reached:
     limit: float
     message: str
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, str | float]:
+        """The limit reached, for a summary (keys with units)."""
         return {
             "status": self.status,
             "t_s": self.t,
@@ -122,7 +144,7 @@ class LimitReached(Exception):
     reached on that step (the first is this one); ``run`` (set by ``simulation.run``)
     holds what was recorded up to and including that state."""
 
-    def __init__(self, reached: list):
+    def __init__(self, reached: list[Reached]) -> None:
         first = reached[0]
         super().__init__(first.message)
         self.reached = list(reached)
@@ -139,17 +161,17 @@ class LimitReached(Exception):
 class LimitChecker:
     """The per-run state of the checks (the stress bound's reference); see the module doc."""
 
-    def __init__(self, limits: PlausibilityLimits, structure):
+    def __init__(self, limits: PlausibilityLimits, structure: ModalStructure | RigidTrack) -> None:
         self.limits = limits
         self.exact_stress_evaluations = 0  # how often the bound forced exact stresses
         self._structure = structure
-        self._stress = None  # (StressMap, s (n,)) built on first use
-        self._eta0 = None  # reference of the bound, and its exact peak [Pa]
+        self._stress: tuple[StressMap, np.ndarray] | None = None  # (map, s (n,)), on first use
+        self._eta0: np.ndarray | None = None  # reference of the bound, and its exact peak [Pa]
         self._peak0 = math.inf
-        self._xi = None
+        self._xi: np.ndarray | None = None
 
     # ---------------------------------------------------------------- checks
-    def check(self, model, state) -> list:
+    def check(self, model: CraneModel, state: State) -> list[Reached]:
         """Every limit reached by ``state`` of ``model`` (a list of Reached, ordered by
         ``STATUSES``; empty if none). One compiled screening pass (the two bounds, the
         hook's height and distance to the top node) decides; the exact member stresses
@@ -169,9 +191,9 @@ class LimitChecker:
             q, l, eta if structural else _EMPTY, ref if ref is not None else _EMPTY, s
         )
         out = []
-        if structural:
+        if lim.yield_stress is not None and structural:
             fy = lim.yield_stress
-            peak = None
+            peak: float | None = None
             if ref is None or not self._peak0 + dvm < fy * (1.0 - 1e-9):  # margin: round-off
                 peak = self.peak_stress(np.asarray(eta, float))
                 peak = None if peak <= fy else peak
@@ -226,16 +248,13 @@ class LimitChecker:
     def prepare(self) -> LimitChecker:
         """Do the one-time work now (the stress map and its mode seminorms, ~40 ms for
         the T8063 model, shared by every run on the same structure object)."""
-        if self.limits.yield_stress is not None and getattr(self._structure, "n", 0):
+        if self.limits.yield_stress is not None and self._structure.n:
             self._stress_data()
         return self
 
-    def max_rope_strain(self, model, state) -> float:
+    def max_rope_strain(self, model: CraneModel, state: State) -> float:
         """Largest axial strain [-] of the rope over its nodes and the Gauss points of
         every element's axial rule (NaN if the state is not finite)."""
-        from ..cable.assembly import gather
-        from ..cable.element import axial_strain, gauss_rule
-
         _, q = model.split(state.q)
         rope = model.rope
         node = float(np.max(np.linalg.norm(rope.gradients(q), axis=1))) - 1.0
@@ -246,10 +265,10 @@ class LimitChecker:
         return max(node, gp) if math.isfinite(node) and math.isfinite(gp) else math.nan
 
     # ------------------------------------------------------------ stress bound
-    def _stress_data(self):
+    def _stress_data(self) -> tuple[StressMap, np.ndarray]:
         if self._stress is None:
-            from ..io.crane_results import stress_map
-
+            if isinstance(self._structure, RigidTrack):
+                raise TypeError("member stresses need a flexible structure, not a rigid track")
             sm = stress_map(self._structure)
             # s_i: peak von Mises of mode i alone over all members, without self-weight
             self._stress = (sm, sm.mode_seminorms())

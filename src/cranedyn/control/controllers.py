@@ -14,11 +14,23 @@ another controller, are in :mod:`cranedyn.control.shapers`.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 from scipy.linalg import solve_continuous_are
+from scipy.signal import place_poles
 
 from ..constants import G
+
+if TYPE_CHECKING:  # loop.py imports the controllers (ClosedLoop runs them)
+    from .loop import LoopInfo
+    from .sensors import Measurements
+
+Command: TypeAlias = "Mapping[str, float | None] | Sequence[float] | None"
+"""A controller's command: a dict of ``loop.COMMAND_KEYS`` ([m/s] or [m/s^2]; None: not
+given), or (trolley_speed, hoist_speed) [m/s], or None (no change)."""
+ControlFunction: TypeAlias = "Callable[[float, Measurements], Command]"
 
 __all__ = [
     "Controller",
@@ -37,26 +49,30 @@ class Controller:
     returns the command for the period starting at t."""
 
     name = "controller"
+    info: LoopInfo
 
-    def reset(self, info) -> None:
+    def reset(self, info: LoopInfo) -> None:
+        """Called before a run with what the controller may know of the crane and task."""
         self.info = info
 
-    def __call__(self, t: float, m) -> dict:  # pragma: no cover
+    def __call__(self, t: float, m: Measurements) -> Command:  # pragma: no cover
         raise NotImplementedError
 
 
 class FunctionController(Controller):
     """Wrap a plain function ``fn(t, measurements) -> command``."""
 
-    def __init__(self, fn, name: str | None = None):
+    def __init__(self, fn: ControlFunction, name: str | None = None) -> None:
         self.fn = fn
-        self.name = name or getattr(fn, "__name__", "function")
+        # any callable is accepted (a functools.partial has no __name__)
+        self.name = name or str(getattr(fn, "__name__", "function"))
 
-    def __call__(self, t, m):
+    def __call__(self, t: float, m: Measurements) -> Command:
         return self.fn(t, m)
 
 
-def as_controller(c) -> Controller:
+def as_controller(c: Controller | ControlFunction) -> Controller:
+    """``c`` itself if it is a Controller, else a plain function wrapped in one."""
     return c if isinstance(c, Controller) else FunctionController(c)
 
 
@@ -65,7 +81,11 @@ class _Reference:
     [t, t+T] that brings the speed from v_ref(t) to v_ref(t+T) (exact speeds at the
     control instants; positions to O(jerk T^3) per period)."""
 
-    def ref(self, law, t):
+    info: LoopInfo
+
+    def ref(
+        self, law: Callable[[float], tuple[float, float, float]], t: float
+    ) -> tuple[float, float, float]:
         T = self.info.period
         x, v, _ = law(t)
         v1 = law(t + T)[1]
@@ -77,7 +97,7 @@ class OpenLoop(Controller, _Reference):
 
     name = "open-loop"
 
-    def __call__(self, t, m):
+    def __call__(self, t: float, m: Measurements) -> dict[str, float]:
         return {
             "trolley_accel": self.ref(self.info.trolley_ref, t)[2],
             "hoist_accel": self.ref(self.info.hoist_ref, t)[2],
@@ -85,7 +105,12 @@ class OpenLoop(Controller, _Reference):
 
 
 def lqr_gain(
-    L: float, g: float = G, q=(1.0, 1.0, 100.0, 10.0), r: float = 1.0, corr: float = 1.0
+    L: float,
+    g: float = G,
+    q: Sequence[float] = (1.0, 1.0, 100.0, 10.0),
+    r: float = 1.0,
+    *,
+    corr: float = 1.0,
 ) -> np.ndarray:
     """LQR gain K (4,) of the linearised pendulum crane, states [x, x', theta, theta'],
     input the trolley acceleration u:  x'' = u,  L theta'' = -g theta - u  (u = -K s).
@@ -101,12 +126,13 @@ def lqr_gain(
 
 class _SwayFeedback(Controller, _Reference):
     angle_key = "sway_angle"
+    _last: float | None = None
 
-    def reset(self, info):
+    def reset(self, info: LoopInfo) -> None:
         super().reset(info)
         self._last = None
 
-    def _angle(self, t, m):
+    def _angle(self, t: float, m: Measurements) -> tuple[float, float]:
         th = float(m[self.angle_key])
         if "sway_rate" in m and self.angle_key == "sway_angle":
             thd = float(m["sway_rate"])
@@ -127,17 +153,23 @@ class LQRSwayDamping(_SwayFeedback):
 
     name = "lqr"
 
-    def __init__(self, q=(1.0, 1.0, 1000.0, 1000.0), r: float = 4.0, angle_key: str = "sway_angle"):
+    def __init__(
+        self,
+        q: Sequence[float] = (1.0, 1.0, 1000.0, 1000.0),
+        r: float = 4.0,
+        angle_key: str = "sway_angle",
+    ) -> None:
         self.q, self.r, self.angle_key = tuple(q), float(r), angle_key
-        self._cache: dict = {}
+        self._cache: dict[float, np.ndarray] = {}  # gain by rope length rounded to 0.1 m
 
-    def gain(self, L):
+    def gain(self, L: float) -> np.ndarray:
+        """The LQR gain K (4,) at rope length L [m] (computed once per 0.1 m)."""
         key = round(L, 1)
         if key not in self._cache:
             self._cache[key] = lqr_gain(L, self.info.g, self.q, self.r)
         return self._cache[key]
 
-    def __call__(self, t, m):
+    def __call__(self, t: float, m: Measurements) -> dict[str, float]:
         xr, vr, ar = self.ref(self.info.trolley_ref, t)
         th, thd = self._angle(t, m)
         e = np.array([m["trolley_position"] - xr, m["trolley_speed"] - vr, th, thd])
@@ -157,13 +189,14 @@ class PDSwayDamping(LQRSwayDamping):
 
     name = "pd"
 
-    def __init__(self, zeta: float = 0.5, trolley_pole: float = 0.4, angle_key: str = "sway_angle"):
+    def __init__(
+        self, zeta: float = 0.5, trolley_pole: float = 0.4, angle_key: str = "sway_angle"
+    ) -> None:
         self.zeta, self.p, self.angle_key = float(zeta), float(trolley_pole), angle_key
-        self._cache = {}
+        self._cache: dict[float, np.ndarray] = {}
 
-    def gain(self, L):
-        from scipy.signal import place_poles
-
+    def gain(self, L: float) -> np.ndarray:
+        """The PD gains [kx, kv, kp, kd] (4,) at rope length L [m] (placed once per 0.1 m)."""
         key = round(L, 1)
         if key not in self._cache:
             g = self.info.g

@@ -28,9 +28,14 @@ from __future__ import annotations
 import bisect
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
+
+if TYPE_CHECKING:
+    from ..system.crane import CraneParts
 
 __all__ = [
     "HOIST_LIMITS",
@@ -119,7 +124,8 @@ class SpeedDrive:
         """The segment in force at t (the later one at a breakpoint)."""
         return self._segs[max(0, bisect.bisect_right(self._t0s, float(t)) - 1)]
 
-    def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(x, v, a) at the times t, as arrays (the ``MotionLaw`` interface)."""
         out = np.array([self(float(ti)) for ti in np.atleast_1d(t)])
         return out[:, 0], out[:, 1], out[:, 2]
 
@@ -296,7 +302,9 @@ def speed_variation(drive: SpeedDrive, t0: float, t1: float) -> float:
     return total
 
 
-def drives_at_rest(parts, trolley_limits: DriveLimits, hoist_limits: DriveLimits):
+def drives_at_rest(
+    parts: CraneParts, trolley_limits: DriveLimits, hoist_limits: DriveLimits
+) -> tuple[SpeedDrive, SpeedDrive]:
     """(trolley, hoist) SpeedDrives at rest at the scenario's t = 0 trolley position [m]
     and free rope length [m] (``parts``: the CraneParts of the scenario's set-up)."""
     x0 = float(parts.trolley_law(0.0)[0])

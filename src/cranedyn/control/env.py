@@ -48,15 +48,17 @@ simulation (flexible ALE-ANCF crane, or the rigid reference with ``model="rigid"
 from __future__ import annotations
 
 import math
-from typing import ClassVar
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from .drives import HOIST_LIMITS, TROLLEY_LIMITS
+from ..scenario.schema import Scenario
+from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
 from .loop import ClosedLoop, PlantFailure
-from .sensors import Sensor
+from .sensors import Measurements, Sensor
 
 __all__ = ["DEFAULT_OBSERVATIONS", "TowerCraneEnv"]
 
@@ -91,29 +93,32 @@ class TowerCraneEnv(gym.Env):
     ``overrides``: dotted scenario keys (e.g. a rigid, coarse variant); ``noise`` /
     ``delay``: per-measurement sensor noise std / delay [s]."""
 
-    metadata: ClassVar[dict] = {"render_modes": []}
+    metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 (gym.Env's attribute)
+    observation_space: spaces.Box
+    action_space: spaces.Box
 
     def __init__(
         self,
-        scenario="paper-straight",
+        scenario: Scenario | str = "paper-straight",
         model: str = "flexible",
-        overrides=None,
+        *,
+        overrides: Mapping[str, object] | None = None,
         period: float = 0.2,
-        observations=DEFAULT_OBSERVATIONS,
+        observations: Sequence[str] = DEFAULT_OBSERVATIONS,
         action: str = "speed",
         control_hoist: bool = True,
-        noise: dict | None = None,
-        delay: dict | None = None,
+        noise: Mapping[str, float] | None = None,
+        delay: Mapping[str, float] | None = None,
         w_track: float = 1.0,
         w_sway: float = 100.0,
         w_effort: float = 0.01,
         max_sway_deg: float = 20.0,
         t_end: float | None = None,
-        trolley_limits=TROLLEY_LIMITS,
-        hoist_limits=HOIST_LIMITS,
-        render_mode=None,
+        trolley_limits: DriveLimits = TROLLEY_LIMITS,
+        hoist_limits: DriveLimits = HOIST_LIMITS,
+        render_mode: str | None = None,
         terminal_penalty: float = 0.0,
-    ):
+    ) -> None:
         # check the settings before the (costly) set-up: a clear error naming the argument
         if action not in ("speed", "accel"):
             raise ValueError(f"action = {action!r}: 'speed' or 'accel'")
@@ -144,7 +149,14 @@ class TowerCraneEnv(gym.Env):
         noise, delay = dict(noise or {}), dict(delay or {})
         sensors = {k: Sensor(noise.get(k, 0.0), delay.get(k, 0.0)) for k in observations}
         self.loop = ClosedLoop.from_scenario(
-            scenario, period, model, overrides, sensors, trolley_limits, hoist_limits, t_end
+            scenario,
+            period,
+            model,
+            dict(overrides) if overrides is not None else None,
+            sensors=sensors,
+            trolley_limits=trolley_limits,
+            hoist_limits=hoist_limits,
+            t_end=t_end,
         )
         if not self.loop.t_end >= period:
             raise ValueError(
@@ -162,11 +174,12 @@ class TowerCraneEnv(gym.Env):
         self.max_sway = math.radians(max_sway_deg)
         self.render_mode = render_mode
         self._n_events = 0
-        self._ended = None  # None: never reset; False: running; else the end's info dict
-        self._last_obs = None
-        self._last_info = None
+        # None: never reset; False: running; else the end's info dict
+        self._ended: dict[str, Any] | bool | None = None
+        self._last_obs = np.zeros(len(self.obs_keys), np.float32)
+        self._last_info: dict[str, Any] = {}
 
-    def _obs(self, meas) -> np.ndarray:
+    def _obs(self, meas: Measurements) -> np.ndarray:
         info = self.loop.info
         t = self.loop.t
         tr = self.loop.truth
@@ -177,7 +190,10 @@ class TowerCraneEnv(gym.Env):
         hi = self.observation_space.high
         return np.clip(np.asarray(vals, np.float64), -hi, hi).astype(np.float32)
 
-    def reset(self, *, seed=None, options=None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode (the crane at rest at the scenario's start): (observation, info)."""
         super().reset(seed=seed)
         noise_seed = int(self.np_random.integers(2**31 - 1))
         meas = self.loop.reset(seed=noise_seed)
@@ -187,7 +203,7 @@ class TowerCraneEnv(gym.Env):
         self._last_info = {"t": self.loop.t}
         return self._last_obs.copy(), dict(self._last_info)
 
-    def _action(self, action) -> np.ndarray:
+    def _action(self, action: object) -> np.ndarray:
         """The action as float64 in [-1, 1]: see the module docstring."""
         shape = self.action_space.shape
         what = "(trolley, hoist)" if self.control_hoist else "(trolley,)"
@@ -210,15 +226,17 @@ class TowerCraneEnv(gym.Env):
             )
         return np.clip(a, -1.0, 1.0)
 
-    def _end(self, info: dict, reason: str, status: str, message: str) -> dict:
+    def _end(self, info: dict[str, Any], reason: str, status: str, message: str) -> dict[str, Any]:
         info.update(reason=reason, status=status, message=message)
         self._ended = dict(info)
         return info
 
-    def step(self, action):
+    def step(self, action: object) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Advance one control period with ``action`` in [-1, 1] (module docstring):
+        (observation, reward, terminated, truncated, info)."""
         if self._ended is None:
             raise RuntimeError("call reset() before step()")
-        if self._ended:
+        if isinstance(self._ended, dict):
             e = self._ended
             raise RuntimeError(
                 f"the episode ended at t = {e['t']:.6g} s ({e['reason']}: "
@@ -229,7 +247,7 @@ class TowerCraneEnv(gym.Env):
         info = lp.info
         T = info.period
         t0 = lp.t
-        cmd = {}
+        cmd: dict[str, float] = {}
         tl, hl = info.trolley_limits, info.hoist_limits
         if self.action_mode == "speed":
             cmd["trolley_speed"] = float(a[0]) * tl.v_max
@@ -307,7 +325,9 @@ class TowerCraneEnv(gym.Env):
         )
         return obs, float(reward), terminated, truncated, info_out
 
-    def _failed(self, failure: dict):
+    def _failed(
+        self, failure: Mapping[str, Any]
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """End the episode on a failure of the physics: the last good observation, a
         reward of -terminal_penalty, terminated (see the module docstring)."""
         info = dict(
@@ -321,7 +341,9 @@ class TowerCraneEnv(gym.Env):
         return self._last_obs.copy(), -float(self.terminal_penalty), True, False, info
 
 
-def _number(name: str, value, allowed: str, ok) -> float:
+def _number(
+    name: str, value: SupportsFloat | str, allowed: str, ok: Callable[[float], bool]
+) -> float:
     """value as a float, or a ValueError naming the argument and the allowed range."""
     try:
         v = float(value)

@@ -34,11 +34,13 @@ from __future__ import annotations
 import json
 import math
 import pathlib
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from ..io.crane_results import strict_json
+from ..motion.paths import Path
 from ..scenario.schema import Scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate
@@ -124,9 +126,9 @@ class LoopInfo:
     track_height: float  # [m]
     trolley_limits: DriveLimits
     hoist_limits: DriveLimits
-    trolley_ref: object  # MotionLaw x_T(t) of the scenario (the open-loop path)
-    hoist_ref: object  # MotionLaw L(t)
-    path: object  # ideal payload path (x, z)(t)
+    trolley_ref: Callable[[float], tuple[float, float, float]]  # MotionLaw x_T(t) (open loop)
+    hoist_ref: Callable[[float], tuple[float, float, float]]  # MotionLaw L(t)
+    path: Path  # ideal payload path (x, z)(t)
     motion_end: float  # [s] end of the scenario's motion
     x0: float  # [m] initial trolley position
     L0: float  # [m] initial rope length

@@ -33,10 +33,16 @@ All from the time series at the control instants (``LoopResult.series``):
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .drives import speed_variation
+
+if TYPE_CHECKING:  # loop.py imports this module
+    from .loop import LoopResult
+    from .plant import Plant
 
 __all__ = ["METRIC_KEYS", "compare_summaries", "residual_window_start", "summarize"]
 
@@ -61,7 +67,13 @@ METRIC_KEYS = (
 STOP_SPEED = 1e-3
 
 
-def residual_window_start(t, trolley_speed, rope_speed, motion_end, tol=STOP_SPEED) -> float:
+def residual_window_start(
+    t: np.ndarray,
+    trolley_speed: np.ndarray,
+    rope_speed: np.ndarray,
+    motion_end: float,
+    tol: float = STOP_SPEED,
+) -> float:
     """The later of the motion end and the last instant either drive moved (inf if the
     drives are still moving at the end)."""
     moving = (np.abs(trolley_speed) > tol) | (np.abs(rope_speed) > tol)
@@ -73,7 +85,10 @@ def residual_window_start(t, trolley_speed, rope_speed, motion_end, tol=STOP_SPE
     return max(me, t_last)
 
 
-def summarize(res, plant=None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG) -> dict:
+def summarize(
+    res: LoopResult, plant: Plant | None = None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG
+) -> dict[str, Any]:
+    """The summary metrics of a closed-loop run (module docstring; SI, angles in deg)."""
     s, info = res.series, res.info
     t = s["t"]
     th = np.degrees(s["sway_angle"])
@@ -125,8 +140,8 @@ def summarize(res, plant=None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG) -
         out.update(plant.peak_stress())
         out.update(plant.extras())
     out["limit_events"] = [{"t": float(a), "event": b, "value": float(c)} for a, b, c in res.events]
-    failure = getattr(res, "failure", None)
-    out["status"] = getattr(res, "status", "completed")
+    failure = res.failure
+    out["status"] = res.status
     out["message"] = failure["message"] if failure else ""
     out["t_failed"] = failure["t"] if failure else math.nan
     out["notes"] = nan_notes(out, info.motion_end, failure)
@@ -168,7 +183,9 @@ def nan_notes(summary: dict, motion_end: float, failure: dict | None = None) -> 
     return notes
 
 
-def compare_summaries(a: dict, b: dict, keys=METRIC_KEYS) -> dict:
+def compare_summaries(
+    a: Mapping[str, object], b: Mapping[str, object], keys: Iterable[str] = METRIC_KEYS
+) -> dict[str, float]:
     """b - a for every numeric metric in keys (e.g. flexible - rigid)."""
     out = {}
     for k in keys:

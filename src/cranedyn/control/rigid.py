@@ -16,12 +16,16 @@ Same drives, sensors, loop and metrics as the flexible crane.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..constants import G
-from .drives import HOIST_LIMITS, TROLLEY_LIMITS, drives_at_rest
+from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, Segment, drives_at_rest
+
+if TYPE_CHECKING:
+    from ..scenario.build import Setup
 
 __all__ = ["RigidPlant", "pendulum_frequency"]
 
@@ -39,18 +43,19 @@ def pendulum_frequency(
 
 
 class RigidPlant:
-    """The rigid-pendulum crane; same interface as ``loop.FlexiblePlant``."""
+    """The rigid-pendulum crane; a ``plant.Plant`` as ``loop.FlexiblePlant``."""
 
     kind = "rigid"
 
     def __init__(
         self,
-        setup,
-        trolley_limits=TROLLEY_LIMITS,
-        hoist_limits=HOIST_LIMITS,
+        setup: Setup,
+        trolley_limits: DriveLimits = TROLLEY_LIMITS,
+        hoist_limits: DriveLimits = HOIST_LIMITS,
+        *,
         rtol: float = 1e-9,
         atol: float = 1e-12,
-    ):
+    ) -> None:
         self.setup = setup
         self.trolley_limits = trolley_limits
         self.hoist_limits = hoist_limits
@@ -59,20 +64,22 @@ class RigidPlant:
         self.z = float(setup.track_height)
         self.rtol, self.atol = rtol, atol
 
-    def reset(self):
+    def reset(self) -> None:
+        """The pendulum at rest at the scenario's start (t = 0)."""
         su = self.setup
         self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.t = 0.0
         self.y = np.zeros(2)  # theta [rad], theta' [rad/s]
         self.nfev = 0
 
-    def _rhs(self, t, y, seg_x, seg_L):
+    def _rhs(self, t: float, y: np.ndarray, seg_x: Segment, seg_L: Segment) -> list[float]:
         th, om = y
         L, Ld, _ = seg_L.eval(t)
         a = seg_x.eval(t)[2]
         return [om, -(2.0 * Ld * om + self.g * math.sin(th) + a * math.cos(th)) / L]
 
-    def advance(self, t1: float):
+    def advance(self, t1: float) -> None:
+        """Integrate to t1 [s] (DOP853, restarted at every breakpoint of the drives' laws)."""
         t0 = self.t
         bps = sorted(
             {
@@ -97,7 +104,8 @@ class RigidPlant:
         self.y = np.array(y)
         self.t = float(t1)
 
-    def truth(self) -> dict:
+    def truth(self) -> dict[str, float]:
+        """True values of the measurements at ``t`` (no structure: tip deflection 0)."""
         t = self.t
         th, om = (float(v) for v in self.y)
         x, xd, xdd = self.trolley(t)
@@ -120,8 +128,10 @@ class RigidPlant:
             "n_elements": 0,
         }
 
-    def peak_stress(self) -> dict:
+    def peak_stress(self) -> dict[str, float]:
+        """No structure: NaN."""
         return {"peak_stress": math.nan, "final_stress": math.nan}
 
-    def extras(self) -> dict:
+    def extras(self) -> dict[str, float]:
+        """The number of right-hand-side evaluations so far."""
         return {"rhs_evaluations": self.nfev}

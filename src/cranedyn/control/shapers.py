@@ -24,16 +24,23 @@ re-tuned filter would otherwise leave (none when omega is constant).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .controllers import Controller, OpenLoop, as_controller
+from .controllers import ControlFunction, Controller, OpenLoop, as_controller
+from .loop import normalize_command
 from .rigid import pendulum_frequency
+
+if TYPE_CHECKING:
+    from .loop import LoopInfo
+    from .sensors import Measurements
 
 __all__ = ["InputShaper", "PiecewiseConstant", "Smoother", "shaper_impulses"]
 
 
-def shaper_impulses(kind: str, omega: float, zeta: float = 0.0):
+def shaper_impulses(kind: str, omega: float, zeta: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(amplitudes, times [s]) of a ZV or ZVD shaper for frequency omega [rad/s]."""
     wd = omega * math.sqrt(1.0 - zeta * zeta)
     K = math.exp(-zeta * math.pi / math.sqrt(1.0 - zeta * zeta))
@@ -48,21 +55,22 @@ def shaper_impulses(kind: str, omega: float, zeta: float = 0.0):
 class PiecewiseConstant:
     """u(t) = u_k on [k T, (k+1) T) (0 before 0); exact integrals I1 = int u, I2 = int I1."""
 
-    def __init__(self, period: float):
+    def __init__(self, period: float) -> None:
         self.T = period
         self.u: list[float] = []
         self.c1 = [0.0]
         self.c2 = [0.0]
         self.c3 = [0.0]
 
-    def append(self, value: float):
+    def append(self, value: float) -> None:
+        """Add the next period's value u_k."""
         T = self.T
         self.u.append(float(value))
         self.c3.append(self.c3[-1] + self.c2[-1] * T + self.c1[-1] * T * T / 2 + value * T**3 / 6)
         self.c2.append(self.c2[-1] + self.c1[-1] * T + 0.5 * value * T * T)
         self.c1.append(self.c1[-1] + value * T)
 
-    def _loc(self, t):
+    def _loc(self, t: float) -> tuple[int, float] | None:
         if t <= 0 or not self.u:
             return None
         j = min(math.floor(t / self.T + 1e-9), len(self.u) - 1)
@@ -91,32 +99,45 @@ class PiecewiseConstant:
 
 
 class _Filter(Controller):
+    """A filter of the base controller's command, per drive (see the module docstring);
+    subclasses give the filtered speed, position and period mean of the signal."""
+
     POSITION_TC = 2.0  # [s]
 
-    def __init__(self, base=None, drives=("trolley",)):
+    def __init__(
+        self, base: Controller | ControlFunction | None = None, drives: Sequence[str] = ("trolley",)
+    ) -> None:
         self.base = as_controller(base) if base is not None else OpenLoop()
         self.drives = tuple(drives)
 
-    def reset(self, info):
+    def reset(self, info: LoopInfo) -> None:
         super().reset(info)
         self.base.reset(info)
         self._sig = {d: PiecewiseConstant(info.period) for d in self.drives}
-        self._mode = {}
+        self._mode: dict[str, str] = {}
         self._emitted = {d: 0.0 for d in self.drives}
         self._pos = {d: 0.0 for d in self.drives}
         self._k = 0
 
-    def filtered_position(self, sig, t1, m):
+    def filtered_speed(self, sig: PiecewiseConstant, t1: float, m: Measurements) -> float:
+        """The filtered signal's integral (the speed of an acceleration command) at t1 [s]."""
+        raise NotImplementedError
+
+    def filtered_position(self, sig: PiecewiseConstant, t1: float, m: Measurements) -> float | None:
+        """Its double integral at t1 (None: no drift correction)."""
         return None
 
-    def omega(self, m) -> float:
+    def filtered_mean(self, sig: PiecewiseConstant, t0: float, t1: float, m: Measurements) -> float:
+        """The filtered signal's mean over [t0, t1] [s] (a speed command's period value)."""
+        raise NotImplementedError
+
+    def omega(self, m: Measurements) -> float:
+        """Pendulum frequency [rad/s] at the measured rope length (the law's, unmeasured)."""
         info = self.info
         L = float(m["rope_length"]) if "rope_length" in m else float(info.hoist_ref(self._t)[0])
         return pendulum_frequency(L, info.g, info.hook_mass, info.rope_mass_per_length * L)
 
-    def __call__(self, t, m):
-        from .loop import normalize_command
-
+    def __call__(self, t: float, m: Measurements) -> dict[str, float]:
         self._t = t
         cmd = dict(normalize_command(self.base(t, m)))
         T = self.info.period
@@ -168,12 +189,13 @@ class InputShaper(_Filter):
     def __init__(
         self,
         kind: str = "ZV",
-        base=None,
+        base: Controller | ControlFunction | None = None,
+        *,
         zeta: float = 0.0,
         frequency: float | None = None,
-        drives=("trolley",),
+        drives: Sequence[str] = ("trolley",),
         tuning: str = "phase",
-    ):
+    ) -> None:
         super().__init__(base, drives)
         if tuning not in ("phase", "instant"):
             raise ValueError(f"shaper tuning {tuning!r}: 'phase' or 'instant'")
@@ -186,17 +208,18 @@ class InputShaper(_Filter):
         shaper_impulses(self.kind, 1.0, self.zeta)  # validate
         self.name = self.kind.lower()
 
-    def reset(self, info):
+    def reset(self, info: LoopInfo) -> None:
         super().reset(info)
         self._hist_t: list[float] = []  # control instants t_k
         self._hist_w: list[float] = []  # omega over [t_k, t_k + T]
         self._hist_phi: list[float] = []  # accumulated phase at t_k
-        self._memo = None
+        self._memo: tuple[float, tuple[np.ndarray, np.ndarray]] | None = None
 
-    def _omega_now(self, m):
+    def _omega_now(self, m: Measurements) -> float:
         return self.frequency if self.frequency else self.omega(m)
 
-    def impulses(self, m):
+    def impulses(self, m: Measurements) -> tuple[np.ndarray, np.ndarray]:
+        """(amplitudes, delays [s]) of the shaper for the period starting now."""
         t = self._t
         if self._memo is not None and self._memo[0] == t:
             return self._memo[1]
@@ -231,15 +254,15 @@ class InputShaper(_Filter):
             return ts[0] + (phi - ph[0]) / ws[0]
         return ts[j] + (phi - ph[j]) / ws[j]
 
-    def filtered_speed(self, sig, t1, m):
+    def filtered_speed(self, sig: PiecewiseConstant, t1: float, m: Measurements) -> float:
         A, tau = self.impulses(m)
         return float(sum(a * sig.I1(t1 - ti) for a, ti in zip(A, tau)))
 
-    def filtered_position(self, sig, t1, m):
+    def filtered_position(self, sig: PiecewiseConstant, t1: float, m: Measurements) -> float:
         A, tau = self.impulses(m)
         return float(sum(a * sig.I2(t1 - ti) for a, ti in zip(A, tau)))
 
-    def filtered_mean(self, sig, t0, t1, m):
+    def filtered_mean(self, sig: PiecewiseConstant, t0: float, t1: float, m: Measurements) -> float:
         A, tau = self.impulses(m)
         return float(sum(a * (sig.I1(t1 - ti) - sig.I1(t0 - ti)) for a, ti in zip(A, tau))) / (
             t1 - t0
@@ -257,44 +280,45 @@ class Smoother(_Filter):
     def __init__(
         self,
         kind: str = "moving_average",
-        base=None,
+        base: Controller | ControlFunction | None = None,
+        *,
         window: float | None = None,
         tau: float | None = None,
-        drives=("trolley",),
-    ):
+        drives: Sequence[str] = ("trolley",),
+    ) -> None:
         super().__init__(base, drives)
         if kind not in ("moving_average", "lowpass"):
             raise ValueError(f"smoother kind {kind!r}: 'moving_average' or 'lowpass'")
         self.kind, self.window, self.tau = kind, window, tau
         self.name = "smoother" if kind == "moving_average" else "lowpass"
 
-    def reset(self, info):
+    def reset(self, info: LoopInfo) -> None:
         super().reset(info)
         self._y = {d: 0.0 for d in self.drives}
 
-    def _W(self, m):
+    def _W(self, m: Measurements) -> float:
         return self.window if self.window else 2 * math.pi / self.omega(m)
 
-    def _lp(self, sig, value, m):
+    def _lp(self, sig: PiecewiseConstant, value: float, m: Measurements) -> float:
         d = next(k for k, s in self._sig.items() if s is sig)
         tau = self.tau if self.tau else 1.0 / self.omega(m)
         e = math.exp(-self.info.period / tau)
         self._y[d] = e * self._y[d] + (1 - e) * value
         return self._y[d]
 
-    def filtered_speed(self, sig, t1, m):
+    def filtered_speed(self, sig: PiecewiseConstant, t1: float, m: Measurements) -> float:
         if self.kind == "lowpass":
             return self._lp(sig, sig.I1(t1), m)
         W = self._W(m)
         return (sig.I2(t1) - sig.I2(t1 - W)) / W
 
-    def filtered_position(self, sig, t1, m):
+    def filtered_position(self, sig: PiecewiseConstant, t1: float, m: Measurements) -> float | None:
         if self.kind == "lowpass":
             return None
         W = self._W(m)
         return (sig.I3(t1) - sig.I3(t1 - W)) / W
 
-    def filtered_mean(self, sig, t0, t1, m):
+    def filtered_mean(self, sig: PiecewiseConstant, t0: float, t1: float, m: Measurements) -> float:
         if self.kind == "lowpass":
             return self._lp(sig, sig.u[-1], m)
         W = self._W(m)

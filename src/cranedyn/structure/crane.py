@@ -29,7 +29,7 @@ points and makes the trolley track finer.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
@@ -178,7 +178,12 @@ T8063 = TowerCraneParams()
 
 def make_section(name: str, spec: tuple, nu: float = 0.3) -> Section:
     """A Section from a spec tuple ('chs', D, t) | ('solid_round', D) | ('box', h, b, tw[, tf]) | ('angle', b, t)."""
-    kinds = {"chs": circular_hollow, "solid_round": solid_round, "box": box, "angle": angle}
+    kinds: dict[str, Callable[..., Section]] = {
+        "chs": circular_hollow,
+        "solid_round": solid_round,
+        "box": box,
+        "angle": angle,
+    }
     if not spec or spec[0] not in kinds:
         raise ValueError(f"section {name!r}: kind must be one of {sorted(kinds)}, got {spec!r}")
     args = [float(v) for v in spec[1:]]

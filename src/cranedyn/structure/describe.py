@@ -159,7 +159,7 @@ class ModeClassifier:
             return "local", {}
         shares = {k: v / tot for k, v in E.items()}
         best = sorted(shares.items(), key=lambda kv: -kv[1])[:2]
-        parts = []
+        parts: list[str] = []
         for k, s in best:
             if s < 0.1 and parts:
                 continue

@@ -105,9 +105,14 @@ def from_json_dict(d: dict) -> StructureModel:
             k,
             sh.get("kind", "generic"),
             tuple(sh.get("dims", ())),
-            *(float(s[q]) for q in ("A", "Iy", "Iz", "J", "Avy", "Avz")),
-            tuple(map(tuple, sh.get("points", ()))),
-            float(sh.get("torsion_modulus", 0.0)),
+            A=float(s["A"]),
+            Iy=float(s["Iy"]),
+            Iz=float(s["Iz"]),
+            J=float(s["J"]),
+            Avy=float(s["Avy"]),
+            Avz=float(s["Avz"]),
+            points=tuple(map(tuple, sh.get("points", ()))),
+            torsion_modulus=float(sh.get("torsion_modulus", 0.0)),
         )
     els = d["elements"]
     tr = ex.get("track")

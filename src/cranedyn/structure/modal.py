@@ -23,16 +23,18 @@ Modal damping: C_red = diag(2 zeta omega), zeta = ``damping_ratio`` for every co
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..constants import G
 from .assembly import assemble, gravity_load
-from .model import NDOF_NODE, StructureModel
+from .model import NDOF_NODE, PointRef, StructureModel, Track
 from .solve import modes
 from .stress import StressResult, von_mises
 
@@ -101,28 +103,32 @@ class ReducedStructure:
         return self.Phi @ np.asarray(eta, float)
 
     # --- kinematics of points -------------------------------------------------------------------
-    def _rows(self, nodes, weights) -> np.ndarray:
+    def _rows(self, nodes: Sequence[int], weights: Sequence[float]) -> np.ndarray:
         """Weighted translational rows sum_k w_k Phi[node_k, 0:3] -> (3, nm)."""
         P = self.Phi.reshape(self.model.n_nodes, NDOF_NODE, -1)
         return np.einsum("k,kij->ij", np.asarray(weights, float), P[np.asarray(nodes, int), :3])
 
-    def point_jacobian(self, name_or_index) -> tuple[np.ndarray, np.ndarray]:
+    def point_jacobian(self, name_or_index: PointRef) -> tuple[np.ndarray, np.ndarray]:
         """Undeformed position X (3,) [m] and modal Jacobian J (3, nm): u_P = J eta."""
         nodes, w = self.model.point(name_or_index)
         return self.model.point_position(name_or_index), self._rows(nodes, w)
 
-    def node_displacement(self, name_or_index, eta: np.ndarray) -> np.ndarray:
+    def node_displacement(self, name_or_index: PointRef, eta: np.ndarray) -> np.ndarray:
         """Translation (3,) [m] of a node (index) or named point for the modal state eta."""
         return self.point_jacobian(name_or_index)[1] @ np.asarray(eta, float)
 
+    @property
+    def _track(self) -> Track:
+        if self.model.track is None:
+            raise ValueError("this model has no trolley track")
+        return self.model.track
+
     @cached_property
-    def _track_stations(self):
+    def _track_stations(self) -> tuple[np.ndarray, np.ndarray]:
         """Per track station k: its undeformed position X_k (n_st, 3) [m] and modal rows
         J_k (n_st, 3, nm) (the station's weighted nodes), computed once: the trolley
         point interpolates them linearly (``track_jacobian``)."""
-        tr = self.model.track
-        if tr is None:
-            raise ValueError("this model has no trolley track")
+        tr = self._track
         X = np.array(
             [
                 np.asarray(w, float) @ self.model.nodes[np.asarray(n, int)]
@@ -143,7 +149,7 @@ class ReducedStructure:
         J = (1 - xi) J_a + xi J_b (``_track_stations``).
         """
         X, J = self._track_stations
-        a, xi, l_ab = self.model.track.locate(x)
+        a, xi, l_ab = self._track.locate(x)
         return (
             (1.0 - xi) * X[a] + xi * X[a + 1],
             (1.0 - xi) * J[a] + xi * J[a + 1],
@@ -153,7 +159,7 @@ class ReducedStructure:
     def track_tangent(self, x: float) -> np.ndarray:
         """dX_P/dx (3,) of the undeformed track at x (unit x for a straight jib)."""
         X, _ = self._track_stations
-        a, _, l_ab = self.model.track.locate(x)
+        a, _, l_ab = self._track.locate(x)
         return (X[a + 1] - X[a]) / l_ab
 
     # --- stresses -------------------------------------------------------------------------------
@@ -171,7 +177,7 @@ class ReducedStructure:
 
 
 def static_correction_loads(
-    model: StructureModel, directions=("z",), stride: int = 1
+    model: StructureModel, directions: Sequence[str] = ("z",), stride: int = 1
 ) -> np.ndarray:
     """Unit loads (ndof, s) at the track stations (every ``stride``-th, ends kept), one per direction."""
     tr = model.track
@@ -192,7 +198,9 @@ def static_correction_loads(
     return np.array(cols).T
 
 
-def _m_orthonormal_complement(U: np.ndarray, M, Phi: np.ndarray, tol: float) -> np.ndarray:
+def _m_orthonormal_complement(
+    U: np.ndarray, M: sp.spmatrix, Phi: np.ndarray, tol: float
+) -> np.ndarray:
     """M-orthonormal basis of span(U) minus span(Phi), by Gram-Schmidt in the M inner product.
 
     Each vector is orthogonalised twice ("twice is enough", Parlett) against the modes
@@ -227,16 +235,17 @@ def _m_orthonormal_complement(U: np.ndarray, M, Phi: np.ndarray, tol: float) -> 
 def reduce(
     model: StructureModel,
     n_modes: int = 100,
+    *,
     static_correction: bool = True,
     damping_ratio: float = 0.01,
-    directions=("z",),
+    directions: Sequence[str] = ("z",),
     gravity_correction: bool = True,
     stride: int = 1,
     g: float = G,
     rank_tol: float = 1e-9,
-    K=None,
-    M=None,
-    eig: tuple | None = None,
+    K: sp.spmatrix | None = None,
+    M: sp.spmatrix | None = None,
+    eig: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> ReducedStructure:
     """Build the ReducedStructure (see the module docstring).
 

@@ -6,18 +6,25 @@ node carries 6 DOFs [ux, uy, uz, rx, ry, rz] (global axes), DOF index 6*node + k
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
 from .material import Q345, Material
 from .sections import Section
 
 NDOF_NODE = 6
 
+PointRef: TypeAlias = "str | int | np.integer"
+"""A point of the model: a name of ``named_points`` or a node index."""
+WeightedNodes: TypeAlias = "tuple[Sequence[int], Sequence[float]]"
+"""(nodes, weights) of a point: the weighted average sum_k w_k X_{n_k}."""
 
-def _frozen(a, dtype) -> np.ndarray:
+
+def _frozen(a: ArrayLike, dtype: DTypeLike) -> np.ndarray:
     a = np.array(a, dtype=dtype, copy=True)
     a.setflags(write=False)
     return a
@@ -47,7 +54,7 @@ class Track:
     chord_elements: np.ndarray
     description: str = ""
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "x", _frozen(self.x, float))
         object.__setattr__(self, "nodes", _frozen(self.nodes, int))
         object.__setattr__(self, "weights", _frozen(self.weights, float))
@@ -103,21 +110,22 @@ class StructureModel:
     track            the trolley track, or None
     """
 
+    # sequences are accepted and stored as tuples (and arrays as read-only copies)
     nodes: np.ndarray
     elements: np.ndarray
-    element_section: tuple
+    element_section: Sequence[str]
     vecxz: np.ndarray
     sections: Mapping[str, Section]
     material: Material = Q345
-    supports: tuple = ()
-    point_masses: tuple = ()
-    named_points: Mapping[str, tuple] = field(default_factory=dict)
-    element_group: tuple = ()
+    supports: Sequence[tuple[int, Sequence[int]]] = ()
+    point_masses: Sequence[tuple[int, float]] = ()
+    named_points: Mapping[str, WeightedNodes] = field(default_factory=dict)
+    element_group: Sequence[str] = ()
     track: Track | None = None
     name: str = "structure"
-    point_mass_labels: tuple = ()
+    point_mass_labels: Sequence[str] = ()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "nodes", _frozen(self.nodes, float))
         object.__setattr__(self, "elements", _frozen(self.elements, int))
         object.__setattr__(self, "vecxz", _frozen(self.vecxz, float))
@@ -189,9 +197,10 @@ class StructureModel:
         return np.unique(np.array(d, int))
 
     def free_dofs(self) -> np.ndarray:
+        """Sorted global indices of the DOFs not supported."""
         return np.setdiff1d(np.arange(self.ndof), self.fixed_dofs())
 
-    def point(self, name_or_index) -> tuple[tuple, tuple]:
+    def point(self, name_or_index: PointRef) -> WeightedNodes:
         """(nodes, weights) of a named point, or of a node index."""
         if isinstance(name_or_index, (int, np.integer)):
             if not 0 <= int(name_or_index) < self.n_nodes:
@@ -204,11 +213,13 @@ class StructureModel:
                 f"unknown point {name_or_index!r}; named points: {sorted(self.named_points)}"
             ) from None
 
-    def point_position(self, name_or_index) -> np.ndarray:
+    def point_position(self, name_or_index: PointRef) -> np.ndarray:
+        """Undeformed position (3,) [m] of a named point or node."""
         nd, w = self.point(name_or_index)
         return np.asarray(w) @ self.nodes[list(nd)]
 
     def element_lengths(self) -> np.ndarray:
+        """Element lengths (e,) [m]."""
         return np.linalg.norm(
             self.nodes[self.elements[:, 1]] - self.nodes[self.elements[:, 0]], axis=1
         )
@@ -218,6 +229,7 @@ class StructureModel:
         return float(self.steel_mass() + sum(m for _, m in self.point_masses))
 
     def steel_mass(self) -> float:
+        """Steel mass sum rho A L [kg] (without point masses)."""
         return float(
             self.material.rho * np.sum(self.section_arrays()["A"] * self.element_lengths())
         )

@@ -6,13 +6,33 @@ more depth; these are the headline numbers a sceptical engineer asks for first.
 
 from __future__ import annotations
 
+import math
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import xarray as xr
 
+from ..cable import Cable, CableSection
+from ..cable.demo import rope_pendulum
+from ..cable.element import elastic_forces
 from ..constants import GRAVITY_VECTOR, G
+from ..control import ClosedLoop, InputShaper, OpenLoop
+from ..integrate import newmark
+from ..motion.profiles import Constant, ConstantSpeed
+from ..runner import run_scenario
+from ..scenario import builtin_scenario
+from ..scenario.build import build, reduced_t8063
+from ..structure import assemble, static_solve
+from ..structure.assembly import nodal_load
+from ..structure.material import Q345
+from ..structure.model import StructureModel
+from ..structure.sections import box
+from ..system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run, static_start
+from .references import hanging_rope_elongation, variable_length_pendulum
+from .rods import extensible_elastica_tip
 
 ROPE_R, ROPE_E, ROPE_RHO = 0.01, 50e9, 7850.0  # the paper's Table 2
 M_HOOK = 30440.0 / G  # [kg]
@@ -42,14 +62,10 @@ class Outcome:
 
 
 def _rope():
-    from ..cable import CableSection
-
     return CableSection.circular(radius=ROPE_R, E=ROPE_E, rho=ROPE_RHO)
 
 
 def _tangent_fd():
-    from ..cable.element import elastic_forces
-
     rng = np.random.default_rng(0)
     sec = _rope()
     l = rng.uniform(0.5, 2.0, 4)
@@ -82,9 +98,6 @@ def _tangent_fd():
 
 
 def _hanging_rope():
-    from ..cable import Cable
-    from .references import hanging_rope_elongation
-
     sec = _rope()
     cab = Cable.straight((0, 0, 0), (0, 0, -60.0), 20, sec)
     cab.fix(0).add_point_mass(-1, M_HOOK).set_gravity(GRAVITY_VECTOR)
@@ -96,16 +109,11 @@ def _hanging_rope():
 
 
 def _pendulum():
-    from ..cable.demo import rope_pendulum
-
     d = rope_pendulum(n_elements=10, t_end=35.0, dt=0.02)
     return d.period_reference, d.period
 
 
 def _elastica():
-    from ..cable import Cable, CableSection
-    from .rods import extensible_elastica_tip
-
     sec = CableSection(EA=1e3, EI=1.0, rhoA=1.0)
     cab = Cable.straight((0, 0, 0), (1.0, 0, 0), 16, sec)
     cab.fix(0, position=True, gradient=True).add_point_load(-1, (0.0, 0.0, -3.0))
@@ -115,9 +123,6 @@ def _elastica():
 
 
 def _track_deflection():
-    from ..scenario.build import reduced_t8063
-    from ..structure import assemble, static_solve
-
     red = reduced_t8063(100, True, 0.01)
     sm = red.model
     f = np.zeros(sm.ndof)
@@ -131,10 +136,6 @@ def _track_deflection():
 
 
 def _crane_static():
-    from ..motion.profiles import Constant
-    from ..scenario.build import reduced_t8063
-    from ..system import CraneModel, CraneParts, RemeshRule, RopeMesh, static_start
-
     sec = _rope()
     p = CraneParts(
         reduced_t8063(100, True, 0.01),
@@ -149,10 +150,6 @@ def _crane_static():
 
 
 def _energy_balance():
-    from ..integrate import newmark
-    from ..motion.profiles import ConstantSpeed
-    from ..system import CraneParts, RemeshRule, RigidTrack, RopeMesh, run
-
     p = CraneParts(
         RigidTrack(68.0),
         _rope(),
@@ -170,12 +167,6 @@ def _energy_balance():
 
 
 def _timoshenko_tip():
-    from ..structure.assembly import nodal_load
-    from ..structure.material import Q345
-    from ..structure.model import StructureModel
-    from ..structure.sections import box
-    from ..structure.solve import static_solve
-
     sec = box("b", 0.5, 0.3, 0.01, 0.02)  # stubby: the shear term is ~11 % of the total
     L, P, n = 2.0, 1e5, 4
     X = np.linspace(0.0, L, n + 1)[:, None] * np.array([1.0, 0.0, 0.0])
@@ -193,10 +184,6 @@ def _timoshenko_tip():
 
 
 def _zv_rigid_pendulum():
-    import math
-
-    from ..control import ClosedLoop, InputShaper, OpenLoop
-
     # the built-in move levelled (rope 60 m throughout) on the rigid reference pendulum;
     # ZV tuned to sqrt(g/L): the residual left is the control-period sampling and the
     # pendulum's nonlinearity, below 1e-3 of the open loop's (tests/control/test_shapers.py)
@@ -214,15 +201,6 @@ def _zv_rigid_pendulum():
 
 
 def _paper_sway_vs_pendulum():
-    import tempfile
-
-    import xarray as xr
-
-    from ..runner import run_scenario
-    from ..scenario import builtin_scenario
-    from ..scenario.build import build
-    from .references import variable_length_pendulum
-
     sc = builtin_scenario("paper-straight")
     parts = build(sc).parts
     tl, rl = parts.trolley_law, parts.rope_length

@@ -31,8 +31,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeAlias, TypedDict
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy import special
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
@@ -73,7 +75,13 @@ G_DEFAULT = G
 # =============================================================================
 
 
-def hanging_rope_tension(p, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT):
+FloatOrArray: TypeAlias = "float | NDArray[np.float64]"
+"""A scalar for a scalar argument, an array of its shape for an array argument."""
+
+
+def hanging_rope_tension(
+    p: ArrayLike, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT
+) -> FloatOrArray:
     """Axial force N(p) [N] in a vertical rope hanging from a fixed top point.
 
     Material coordinate ``p`` [m] is the *unstretched* arc length measured from
@@ -107,7 +115,9 @@ def hanging_rope_elongation(
     return (m_tip * g * L + 0.5 * rhoA * g * L**2) / EA
 
 
-def hanging_rope_position(p, L: float, rhoA: float, m_tip: float, EA: float, g: float = G_DEFAULT):
+def hanging_rope_position(
+    p: ArrayLike, L: float, rhoA: float, m_tip: float, EA: float, g: float = G_DEFAULT
+) -> FloatOrArray:
     """Static downward distance [m] of material point p below the top support.
 
         z(p) = int_0^p (1 + N/EA) dp' = p + g/EA * ((m_tip + rhoA L) p - rhoA p^2 / 2)
@@ -293,8 +303,8 @@ def elastica_cantilever_tip_moment(M: float, L: float, EI: float) -> tuple[float
 
 
 def hanging_string_frequency_determinant(
-    omega, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT
-):
+    omega: ArrayLike, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT
+) -> FloatOrArray:
     """Frequency determinant D(omega) of the inextensible hanging string.
 
     With xi = m_tip/rhoA + x (x up from the tip mass) and z = 2 omega sqrt(xi/g)
@@ -318,7 +328,7 @@ def hanging_string_frequency_determinant(
     )
 
 
-def _bessel_frequencies(L, rhoA, m_tip, g, n):
+def _bessel_frequencies(L: float, rhoA: float, m_tip: float, g: float, n: int) -> np.ndarray:
     """First n roots of the Bessel frequency equation (bracket scan + brentq)."""
     if rhoA == 0.0:
         raise ValueError("rhoA = 0: massless string, use the rigid pendulum sqrt(g/L)")
@@ -337,7 +347,7 @@ def _bessel_frequencies(L, rhoA, m_tip, g, n):
     def f(w):
         return float(hanging_string_frequency_determinant(w, L, rhoA, m_tip, g))
 
-    roots = []
+    roots: list[float] = []
     w_lo = step * 1e-3
     f_lo = f(w_lo)
     chunk = 2000
@@ -345,7 +355,7 @@ def _bessel_frequencies(L, rhoA, m_tip, g, n):
         if roots:
             step = math.pi / tau / 40.0
         ws = w_lo + step * np.arange(1, chunk + 1)
-        fs = hanging_string_frequency_determinant(ws, L, rhoA, m_tip, g)
+        fs = np.asarray(hanging_string_frequency_determinant(ws, L, rhoA, m_tip, g))
         prev_w, prev_f = w_lo, f_lo
         for w, fw in zip(ws, fs):
             if prev_f == 0.0:
@@ -542,13 +552,14 @@ class PendulumSolution:
 
 
 def variable_length_pendulum(
-    t_eval,
-    L_of_t: Callable,
-    Ld_of_t: Callable,
-    Ldd_of_t: Callable,
-    x_pivot_dd_of_t: Callable,
+    t_eval: ArrayLike,
+    L_of_t: Callable[[float], float],
+    Ld_of_t: Callable[[float], float],
+    Ldd_of_t: Callable[[float], float],
+    x_pivot_dd_of_t: Callable[[float], float],
     theta0: float,
     thetad0: float,
+    *,
     g: float = G_DEFAULT,
     rtol: float = 1e-12,
     atol: float = 1e-14,
@@ -607,8 +618,8 @@ def variable_length_pendulum(
 
 
 def linear_pendulum_constant_hoist_speed(
-    t, L0: float, v: float, theta0: float, thetad0: float, g: float = G_DEFAULT
-):
+    t: ArrayLike, L0: float, v: float, theta0: float, thetad0: float, *, g: float = G_DEFAULT
+) -> tuple[FloatOrArray, FloatOrArray]:
     """Exact solution of the *linearised* pendulum with L = L0 + v t (v != 0).
 
         L theta'' + 2 v theta' + g theta = 0
@@ -704,7 +715,7 @@ def generalized_alpha_amplification(
 
     Give ``rho_inf`` (optimal parameters) or explicit ``params``.
     """
-    p = params if params is not None else generalized_alpha_parameters(rho_inf)
+    p = params if params is not None else generalized_alpha_parameters(_rho_inf(rho_inf))
     W = omega_h**2
     am, af, b, gm = p.alpha_m, p.alpha_f, p.beta, p.gamma
     Lm = np.array([[1.0, 0.0, -b], [0.0, 1.0, -gm], [W * (1.0 - af), 0.0, 1.0 - am]])
@@ -731,6 +742,7 @@ def arnold_bruls_amplification(
     alpha_f = rho/(rho+1), gamma = 1/2 + alpha_f - alpha_m, beta = (gamma+1/2)^2/4.
     """
     if params is None:
+        rho_inf = _rho_inf(rho_inf)
         if not 0.0 <= rho_inf <= 1.0:
             raise ValueError("rho_inf must be in [0, 1]")
         am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
@@ -760,30 +772,36 @@ def arnold_bruls_amplification(
     return np.linalg.solve(Lm, Rm)
 
 
+def _rho_inf(rho_inf: float | None) -> float:
+    if rho_inf is None:
+        raise ValueError("give rho_inf (the optimal parameters) or explicit params")
+    return rho_inf
+
+
 def _spectral_radius(A: np.ndarray) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(A))))
 
 
-def _vectorise(fun, omega_h):
+def _vectorise(fun: Callable[[float], float], omega_h: ArrayLike) -> FloatOrArray:
     oh = np.asarray(omega_h, dtype=float)
     if oh.ndim == 0:
         return fun(float(oh))
     return np.array([fun(float(x)) for x in oh.ravel()]).reshape(oh.shape)
 
 
-def newmark_spectral_radius(omega_h, beta: float, gamma: float):
+def newmark_spectral_radius(omega_h: ArrayLike, beta: float, gamma: float) -> FloatOrArray:
     """Spectral radius of Newmark's amplification matrix (scalar or array omega_h)."""
     return _vectorise(lambda x: _spectral_radius(newmark_amplification(x, beta, gamma)), omega_h)
 
 
-def generalized_alpha_spectral_radius(omega_h, rho_inf: float):
+def generalized_alpha_spectral_radius(omega_h: ArrayLike, rho_inf: float) -> FloatOrArray:
     """Spectral radius of Chung-Hulbert generalized-alpha; -> rho_inf as omega_h -> inf."""
     return _vectorise(
         lambda x: _spectral_radius(generalized_alpha_amplification(x, rho_inf)), omega_h
     )
 
 
-def arnold_bruls_spectral_radius(omega_h, rho_inf: float):
+def arnold_bruls_spectral_radius(omega_h: ArrayLike, rho_inf: float) -> FloatOrArray:
     """Spectral radius of the Arnold-Bruls generalized-alpha amplification matrix."""
     return _vectorise(lambda x: _spectral_radius(arnold_bruls_amplification(x, rho_inf)), omega_h)
 
@@ -826,7 +844,7 @@ def algorithmic_dissipation(A: np.ndarray, omega_h: float) -> Dissipation:
     return Dissipation(omega_h, rho, amp, xi, omega_h / Ob - 1.0)
 
 
-def arnold_bruls_amplitude_ratio(omega_h, rho_inf: float):
+def arnold_bruls_amplitude_ratio(omega_h: ArrayLike, rho_inf: float) -> FloatOrArray:
     """Per-step amplitude ratio |lambda_principal| of Arnold-Bruls generalized-alpha.
 
     After n steps of free vibration (once the spurious root has decayed) the
@@ -840,6 +858,16 @@ def arnold_bruls_amplitude_ratio(omega_h, rho_inf: float):
     )
 
 
+class DiscreteResponse(TypedDict):
+    """Arrays (n_steps + 1,) of :func:`sdof_free_response`: t [s], q, v, a, qdd."""
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    qdd: np.ndarray
+
+
 def sdof_free_response(
     scheme: str,
     omega: float,
@@ -847,10 +875,11 @@ def sdof_free_response(
     n_steps: int,
     q0: float,
     v0: float,
+    *,
     rho_inf: float | None = None,
     beta: float | None = None,
     gamma: float | None = None,
-) -> dict:
+) -> DiscreteResponse:
     """Exact discrete response of a scheme for q'' + omega^2 q = 0 (bit-for-bit reference).
 
     ``scheme`` in {"newmark", "chung_hulbert", "arnold_bruls"}.  Starts with
@@ -861,6 +890,8 @@ def sdof_free_response(
     Oh = omega * h
     a0 = -(omega**2) * q0
     if scheme == "newmark":
+        if beta is None or gamma is None:
+            raise ValueError("scheme 'newmark': give beta and gamma")
         A = newmark_amplification(Oh, beta, gamma)
         X = np.array([q0, h * v0, h * h * a0])
     elif scheme == "chung_hulbert":
@@ -882,4 +913,4 @@ def sdof_free_response(
         if scheme == "arnold_bruls"
         else (-(omega**2) * q if scheme == "newmark" else a)
     )
-    return {"t": h * np.arange(n_steps + 1), "q": q, "v": v, "a": a, "qdd": qdd}
+    return DiscreteResponse(t=h * np.arange(n_steps + 1), q=q, v=v, a=a, qdd=qdd)

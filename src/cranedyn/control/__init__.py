@@ -6,6 +6,8 @@ See docs/control.md. ``import cranedyn.control`` registers the Gymnasium id
 ``cranedyn/TowerCrane-v0``.
 """
 
+import gymnasium
+
 from .controllers import (
     Controller,
     FunctionController,
@@ -17,6 +19,7 @@ from .controllers import (
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, SpeedDrive
 from .loop import ClosedLoop, LoopInfo, LoopResult, scenario_variant
 from .metrics import compare_summaries, summarize
+from .plant import Plant
 from .rigid import RigidPlant, pendulum_frequency
 from .sensors import MEASUREMENTS, Measurements, Sensor, SensorSuite
 from .shapers import InputShaper, Smoother, shaper_impulses
@@ -37,6 +40,7 @@ __all__ = [
     "Measurements",
     "OpenLoop",
     "PDSwayDamping",
+    "Plant",
     "RigidPlant",
     "Sensor",
     "SensorSuite",
@@ -53,11 +57,8 @@ __all__ = [
 ENV_ID = "cranedyn/TowerCrane-v0"
 
 
-def _register():
-    try:
-        import gymnasium
-    except ImportError:  # pragma: no cover
-        return
+def _register() -> None:
+    # the entry point is a string: control.env (and the crane behind it) loads on gym.make
     if ENV_ID not in gymnasium.envs.registry:
         gymnasium.register(id=ENV_ID, entry_point="cranedyn.control.env:TowerCraneEnv")
 

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,15 +57,15 @@ class Sensor:
     noise: float = 0.0
     delay: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not (self.noise >= 0 and self.delay >= 0):
             raise ValueError(f"sensor: noise and delay must be >= 0, got {self}")
 
 
-class Measurements(dict):
+class Measurements(dict[str, float]):
     """The measured values by key; also readable as attributes (``m.sway_angle``)."""
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> float:
         try:
             return self[name]
         except KeyError:
@@ -78,16 +79,19 @@ class SensorSuite:
     all of :data:`MEASUREMENTS`, ideal.
     """
 
-    def __init__(self, sensors=None):
+    def __init__(self, sensors: Mapping[str, Sensor | None] | Iterable[str] | None = None) -> None:
+        chosen: Mapping[str, Sensor | None]
         if sensors is None:
-            sensors = {k: Sensor() for k in MEASUREMENTS}
-        elif not isinstance(sensors, dict):
-            sensors = {k: Sensor() for k in sensors}
-        bad = [k for k in sensors if k not in MEASUREMENTS]
+            chosen = {k: Sensor() for k in MEASUREMENTS}
+        elif isinstance(sensors, Mapping):
+            chosen = sensors
+        else:
+            chosen = {k: Sensor() for k in sensors}
+        bad = [k for k in chosen if k not in MEASUREMENTS]
         if bad:
             raise ValueError(f"unknown measurement(s) {bad}; available: {', '.join(MEASUREMENTS)}")
-        self.sensors = {k: (v if isinstance(v, Sensor) else Sensor()) for k, v in sensors.items()}
-        self._fifo: dict[str, deque] = {}
+        self.sensors = {k: (v if isinstance(v, Sensor) else Sensor()) for k, v in chosen.items()}
+        self._fifo: dict[str, deque[float]] = {}
         self._n: dict[str, int] = {}
         self.rng = np.random.default_rng(0)
 
@@ -95,12 +99,13 @@ class SensorSuite:
     def keys(self) -> tuple[str, ...]:
         return tuple(k for k in MEASUREMENTS if k in self.sensors)
 
-    def reset(self, period: float, seed=None) -> None:
+    def reset(self, period: float, seed: int | None = None) -> None:
+        """Empty the delay lines (delays in periods of ``period`` [s]); reseed the noise."""
         self.rng = np.random.default_rng(seed)
         self._n = {k: round(s.delay / period) for k, s in self.sensors.items()}
         self._fifo = {k: deque(maxlen=n + 1) for k, n in self._n.items()}
 
-    def measure(self, truth: dict) -> Measurements:
+    def measure(self, truth: Mapping[str, float]) -> Measurements:
         """Measurements from the true values of one control instant (call once per period)."""
         out = Measurements()
         for k in self.keys:

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
 from ..constants import G
 from . import beam
-from .model import NDOF_NODE, StructureModel
+from .model import NDOF_NODE, PointRef, StructureModel
 
 
 def element_dofs(model: StructureModel) -> np.ndarray:
@@ -65,7 +66,7 @@ def assemble(
     return K, M
 
 
-def rigid_translation(model: StructureModel, direction) -> np.ndarray:
+def rigid_translation(model: StructureModel, direction: ArrayLike) -> np.ndarray:
     """The global DOF vector of a unit rigid translation along ``direction`` (3,)."""
     r = np.zeros((model.n_nodes, NDOF_NODE))
     r[:, :3] = np.asarray(direction, float)
@@ -73,7 +74,11 @@ def rigid_translation(model: StructureModel, direction) -> np.ndarray:
 
 
 def gravity_load(
-    model: StructureModel, g: float = G, M: sp.spmatrix | None = None, point_masses: bool = True
+    model: StructureModel,
+    g: float = G,
+    *,
+    M: sp.spmatrix | None = None,
+    point_masses: bool = True,
 ) -> np.ndarray:
     """Consistent gravity load f = -g M r_z [N, N m] (self-weight and point masses).
 
@@ -89,21 +94,22 @@ def gravity_load(
 def nodal_load(
     model: StructureModel,
     node: int,
-    force=(0.0, 0.0, 0.0),
-    moment=(0.0, 0.0, 0.0),
+    *,
+    force: ArrayLike = (0.0, 0.0, 0.0),
+    moment: ArrayLike = (0.0, 0.0, 0.0),
     f: np.ndarray | None = None,
 ) -> np.ndarray:
     """Add a nodal force [N] and moment [N m] (global axes) to f (new zero vector if None)."""
     f = np.zeros(model.ndof) if f is None else f
     if not 0 <= node < model.n_nodes:
         raise ValueError(f"node {node} outside [0, {model.n_nodes})")
-    f[NDOF_NODE * node : NDOF_NODE * node + 3] += force
-    f[NDOF_NODE * node + 3 : NDOF_NODE * node + 6] += moment
+    f[NDOF_NODE * node : NDOF_NODE * node + 3] += np.asarray(force, float)
+    f[NDOF_NODE * node + 3 : NDOF_NODE * node + 6] += np.asarray(moment, float)
     return f
 
 
 def point_load(
-    model: StructureModel, name_or_index, force, f: np.ndarray | None = None
+    model: StructureModel, name_or_index: PointRef, force: ArrayLike, *, f: np.ndarray | None = None
 ) -> np.ndarray:
     """Add a force [N] at a (named, weighted) point: node k receives w_k * force."""
     f = np.zeros(model.ndof) if f is None else f
@@ -113,7 +119,9 @@ def point_load(
     return f
 
 
-def distributed_load(model: StructureModel, elements, w, f: np.ndarray | None = None) -> np.ndarray:
+def distributed_load(
+    model: StructureModel, elements: ArrayLike, w: ArrayLike, *, f: np.ndarray | None = None
+) -> np.ndarray:
     """Add the consistent nodal loads of a uniform load w (3,) [N/m, global axes] on elements.
 
     Work-equivalent for the Timoshenko interpolation (same as Euler-Bernoulli for a

@@ -40,6 +40,7 @@ matrices by Gauss quadrature of the interpolation functions.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 # dof indices inside the 12-vector
 _UX = (0, 6)
@@ -126,7 +127,17 @@ def _place(out, block, idx):
     out[:, ii[:, None], ii[None, :]] += block
 
 
-def local_stiffness(E, G, A, Iy, Iz, J, Avy, Avz, L) -> np.ndarray:
+def local_stiffness(
+    E: ArrayLike,
+    G: ArrayLike,
+    A: ArrayLike,
+    Iy: ArrayLike,
+    Iz: ArrayLike,
+    J: ArrayLike,
+    Avy: ArrayLike,
+    Avz: ArrayLike,
+    L: ArrayLike,
+) -> np.ndarray:
     """Local Timoshenko stiffness matrices (e,12,12) [N/m, N, N m]; all inputs (e,) arrays, SI."""
     E, G, A, Iy, Iz, J, Avy, Avz, L = np.broadcast_arrays(
         *map(np.atleast_1d, (E, G, A, Iy, Iz, J, Avy, Avz, L))
@@ -139,7 +150,17 @@ def local_stiffness(E, G, A, Iy, Iz, J, Avy, Avz, L) -> np.ndarray:
     return k
 
 
-def local_mass(rho, E, G, A, Iy, Iz, Avy, Avz, L) -> np.ndarray:
+def local_mass(
+    rho: ArrayLike,
+    E: ArrayLike,
+    G: ArrayLike,
+    A: ArrayLike,
+    Iy: ArrayLike,
+    Iz: ArrayLike,
+    Avy: ArrayLike,
+    Avz: ArrayLike,
+    L: ArrayLike,
+) -> np.ndarray:
     """Local consistent mass matrices (e,12,12) [kg, kg m, kg m^2] with rotary inertia."""
     rho, E, G, A, Iy, Iz, Avy, Avz, L = np.broadcast_arrays(
         *map(np.atleast_1d, (rho, E, G, A, Iy, Iz, Avy, Avz, L))

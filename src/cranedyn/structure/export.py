@@ -18,9 +18,14 @@ reader of the fixed schema can ignore; ``from_json`` reads them back when presen
 from __future__ import annotations
 
 import json
+import os
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
+import meshio
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .material import Material
 from .model import StructureModel, Track
@@ -29,7 +34,7 @@ from .sections import Section
 SCHEMA_KEYS = ("material", "sections", "nodes", "elements", "supports", "point_masses")
 
 
-def to_json_dict(model: StructureModel) -> dict:
+def to_json_dict(model: StructureModel) -> dict[str, Any]:
     """The model as a dict in the fixed schema (plus the 'cranedyn' extras)."""
     mat = model.material
     d = {
@@ -75,13 +80,14 @@ def to_json_dict(model: StructureModel) -> dict:
     return d
 
 
-def write_json(model: StructureModel, path) -> Path:
+def write_json(model: StructureModel, path: str | os.PathLike[str]) -> Path:
+    """Write ``to_json_dict(model)`` to path (JSON); returns the path."""
     path = Path(path)
     path.write_text(json.dumps(to_json_dict(model), indent=1))
     return path
 
 
-def from_json_dict(d: dict) -> StructureModel:
+def from_json_dict(d: Mapping[str, Any]) -> StructureModel:
     """Rebuild a StructureModel from the schema (extras used when present)."""
     missing = [k for k in SCHEMA_KEYS if k not in d]
     if missing:
@@ -140,7 +146,8 @@ def from_json_dict(d: dict) -> StructureModel:
     )
 
 
-def read_json(path) -> StructureModel:
+def read_json(path: str | os.PathLike[str]) -> StructureModel:
+    """The model written by ``write_json``."""
     return from_json_dict(json.loads(Path(path).read_text()))
 
 
@@ -149,7 +156,7 @@ def read_json(path) -> StructureModel:
 VTK_FORMATS = {".vtu": "vtu", ".vtk": "vtk"}  # XML UnstructuredGrid, legacy VTK
 
 
-def vtk_format(path) -> str:
+def vtk_format(path: str | os.PathLike[str]) -> str:
     """The meshio format for ``path``'s extension; ValueError naming the allowed ones."""
     suffix = Path(path).suffix.lower()
     if suffix not in VTK_FORMATS:
@@ -162,11 +169,12 @@ def vtk_format(path) -> str:
 
 def write_vtk(
     model: StructureModel,
-    path,
-    u: np.ndarray | None = None,
-    von_mises: np.ndarray | None = None,
-    extra_point_data: dict | None = None,
-    extra_cell_data: dict | None = None,
+    path: str | os.PathLike[str],
+    *,
+    u: ArrayLike | None = None,
+    von_mises: ArrayLike | None = None,
+    extra_point_data: Mapping[str, ArrayLike] | None = None,
+    extra_cell_data: Mapping[str, ArrayLike] | None = None,
 ) -> Path:
     """Write the model as VTK line cells (meshio); fields for ParaView.
 
@@ -177,8 +185,6 @@ def write_vtk(
     'displacement_magnitude' [m]; cell data: 'von_mises' [Pa], 'section' (index into
     the sorted section names), 'group' (index of the part label), 'length' [m].
     """
-    import meshio
-
     path = Path(path)
     file_format = vtk_format(path)
     pd, cd = {}, {}

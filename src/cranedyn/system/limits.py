@@ -56,7 +56,7 @@ from ..cable.element import axial_strain, gauss_rule
 from ..structure.stress import ModalBasis, StressMap, stress_map
 from .track import RigidTrack
 
-if TYPE_CHECKING:  # annotations only: scenario.build and system.crane import this module
+if TYPE_CHECKING:  # annotations only (no cycle): the checker needs none of them to run
     from ..integrate.dynamics import State
     from ..scenario.schema import Scenario
     from .crane import CraneModel

@@ -87,9 +87,9 @@ def _tangent_fd():
     Kfd = np.zeros_like(K)
     h = 1e-6
     for i in range(12):
-        d = np.zeros((4, 12))
-        d[:, i] = h
-        d = d.reshape(4, 4, 3)
+        d2 = np.zeros((4, 12))
+        d2[:, i] = h
+        d = d2.reshape(4, 4, 3)
         Kfd[:, :, i] = (
             elastic_forces(qe + d, l, sec.EA, sec.EI)[0]
             - elastic_forces(qe - d, l, sec.EA, sec.EI)[0]

@@ -104,8 +104,14 @@ class SpeedDrive:
     ``v0`` [m/s] initial speed, ``t0`` [s] start time."""
 
     def __init__(
-        self, limits: DriveLimits, x0: float, v0: float = 0.0, t0: float = 0.0, name: str = "drive"
-    ):
+        self,
+        limits: DriveLimits,
+        x0: float,
+        *,
+        v0: float = 0.0,
+        t0: float = 0.0,
+        name: str = "drive",
+    ) -> None:
         self.limits = limits
         self.name = name
         self._segs: list[Segment] = [Segment(float(t0), float(x0), float(v0))]
@@ -310,6 +316,6 @@ def drives_at_rest(
     x0 = float(parts.trolley_law(0.0)[0])
     L0 = float(parts.rope_length(0.0)[0])
     return (
-        SpeedDrive(trolley_limits, x0, 0.0, 0.0, "trolley"),
-        SpeedDrive(hoist_limits, L0, 0.0, 0.0, "hoist"),
+        SpeedDrive(trolley_limits, x0, name="trolley"),
+        SpeedDrive(hoist_limits, L0, name="hoist"),
     )

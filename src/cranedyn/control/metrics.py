@@ -72,6 +72,7 @@ def residual_window_start(
     trolley_speed: np.ndarray,
     rope_speed: np.ndarray,
     motion_end: float,
+    *,
     tol: float = STOP_SPEED,
 ) -> float:
     """The later of the motion end and the last instant either drive moved (inf if the

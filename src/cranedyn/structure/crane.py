@@ -80,7 +80,7 @@ T8063_SIZES: dict[str, tuple] = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class TowerCraneParams:
     """Parameters of the flat-top crane generator (SI units: m, kg, N).
 
@@ -447,14 +447,14 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
         B.sec,
         np.array(B.vxz),
         sections,
-        p.material,
-        supports,
-        pm,
-        named,
-        tuple(B.grp),
-        track,
-        p.name,
-        tuple(labels),
+        material=p.material,
+        supports=supports,
+        point_masses=pm,
+        named_points=named,
+        element_group=tuple(B.grp),
+        track=track,
+        name=p.name,
+        point_mass_labels=tuple(labels),
     )
 
 

@@ -135,14 +135,14 @@ def from_json_dict(d: Mapping[str, Any]) -> StructureModel:
         [e["section"] for e in els],
         np.array([e["vecxz"] for e in els], float),
         secs,
-        mat,
-        [(s["node"], s["fixed"]) for s in d["supports"]],
-        [(p["node"], p["mass"]) for p in d["point_masses"]],
-        {k: (v["nodes"], v["weights"]) for k, v in ex.get("named_points", {}).items()},
-        tuple(ex.get("element_group", ())),
-        track,
-        ex.get("name", "structure"),
-        tuple(ex.get("point_mass_labels", ())),
+        material=mat,
+        supports=[(s["node"], s["fixed"]) for s in d["supports"]],
+        point_masses=[(p["node"], p["mass"]) for p in d["point_masses"]],
+        named_points={k: (v["nodes"], v["weights"]) for k, v in ex.get("named_points", {}).items()},
+        element_group=tuple(ex.get("element_group", ())),
+        track=track,
+        name=ex.get("name", "structure"),
+        point_mass_labels=tuple(ex.get("point_mass_labels", ())),
     )
 
 

@@ -7,7 +7,7 @@ node carries 6 DOFs [ux, uy, uz, rx, ry, rz] (global axes), DOF index 6*node + k
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from typing import TypeAlias
 
 import numpy as np
@@ -116,6 +116,7 @@ class StructureModel:
     element_section: Sequence[str]
     vecxz: np.ndarray
     sections: Mapping[str, Section]
+    _: KW_ONLY  # the rest by keyword
     material: Material = Q345
     supports: Sequence[tuple[int, Sequence[int]]] = ()
     point_masses: Sequence[tuple[int, float]] = ()

@@ -52,6 +52,7 @@ def modes(
     n: int = 10,
     K: sp.spmatrix | None = None,
     M: sp.spmatrix | None = None,
+    *,
     sigma: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The lowest n natural modes: omega (n,) [rad/s] ascending, Phi (ndof, n) with Phi^T M Phi = I.

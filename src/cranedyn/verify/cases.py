@@ -103,7 +103,7 @@ def _hanging_rope():
     cab.fix(0).add_point_mass(-1, M_HOOK).set_gravity(GRAVITY_VECTOR)
     m = cab.build()
     q = m.static_equilibrium()
-    return hanging_rope_elongation(60.0, sec.rhoA, M_HOOK, sec.EA, G), float(
+    return hanging_rope_elongation(60.0, sec.rhoA, M_HOOK, sec.EA, g=G), float(
         -m.positions(q)[-1, 2] - 60.0
     )
 

@@ -80,7 +80,7 @@ FloatOrArray: TypeAlias = "float | NDArray[np.float64]"
 
 
 def hanging_rope_tension(
-    p: ArrayLike, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT
+    p: ArrayLike, L: float, rhoA: float, m_tip: float, *, g: float = G_DEFAULT
 ) -> FloatOrArray:
     """Axial force N(p) [N] in a vertical rope hanging from a fixed top point.
 
@@ -99,7 +99,7 @@ def hanging_rope_tension(
 
 
 def hanging_rope_elongation(
-    L: float, rhoA: float, m_tip: float, EA: float, g: float = G_DEFAULT
+    L: float, rhoA: float, m_tip: float, EA: float, *, g: float = G_DEFAULT
 ) -> float:
     """Static elongation [m] of a vertical rope with a tip mass, N = EA * eps.
 
@@ -116,7 +116,7 @@ def hanging_rope_elongation(
 
 
 def hanging_rope_position(
-    p: ArrayLike, L: float, rhoA: float, m_tip: float, EA: float, g: float = G_DEFAULT
+    p: ArrayLike, L: float, rhoA: float, m_tip: float, EA: float, *, g: float = G_DEFAULT
 ) -> FloatOrArray:
     """Static downward distance [m] of material point p below the top support.
 
@@ -303,7 +303,7 @@ def elastica_cantilever_tip_moment(M: float, L: float, EI: float) -> tuple[float
 
 
 def hanging_string_frequency_determinant(
-    omega: ArrayLike, L: float, rhoA: float, m_tip: float, g: float = G_DEFAULT
+    omega: ArrayLike, L: float, rhoA: float, m_tip: float, *, g: float = G_DEFAULT
 ) -> FloatOrArray:
     """Frequency determinant D(omega) of the inextensible hanging string.
 
@@ -345,7 +345,7 @@ def _bessel_frequencies(L: float, rhoA: float, m_tip: float, g: float, n: int) -
     step = min(w_pend, math.pi / tau) / 40.0
 
     def f(w):
-        return float(hanging_string_frequency_determinant(w, L, rhoA, m_tip, g))
+        return float(hanging_string_frequency_determinant(w, L, rhoA, m_tip, g=g))
 
     roots: list[float] = []
     w_lo = step * 1e-3
@@ -355,7 +355,7 @@ def _bessel_frequencies(L: float, rhoA: float, m_tip: float, g: float, n: int) -
         if roots:
             step = math.pi / tau / 40.0
         ws = w_lo + step * np.arange(1, chunk + 1)
-        fs = np.asarray(hanging_string_frequency_determinant(ws, L, rhoA, m_tip, g))
+        fs = np.asarray(hanging_string_frequency_determinant(ws, L, rhoA, m_tip, g=g))
         prev_w, prev_f = w_lo, f_lo
         for w, fw in zip(ws, fs):
             if prev_f == 0.0:
@@ -504,7 +504,7 @@ def _interior_zeros(omega, L, rhoA, m_tip, g, EA):
 
 
 def pendulum_period_corrected(
-    L: float, rhoA: float, m_tip: float, EA: float | None = None, g: float = G_DEFAULT
+    L: float, rhoA: float, m_tip: float, EA: float | None = None, *, g: float = G_DEFAULT
 ) -> float:
     """Rope-pendulum period [s], rigid pendulum corrected to first order.
 

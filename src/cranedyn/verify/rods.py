@@ -23,7 +23,7 @@ from scipy.optimize import brentq
 
 
 def extensible_elastica_tip(
-    P: float, L: float, EI: float, EA: float = np.inf, rtol: float = 1e-12
+    P: float, L: float, EI: float, EA: float = np.inf, *, rtol: float = 1e-12
 ) -> tuple[float, float]:
     """Tip (horizontal shortening, downward deflection) [m] of the extensible elastica.
 

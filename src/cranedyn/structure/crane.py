@@ -29,7 +29,7 @@ points and makes the trolley track finer.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
@@ -80,7 +80,7 @@ T8063_SIZES: dict[str, tuple] = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class TowerCraneParams:
     """Parameters of the flat-top crane generator (SI units: m, kg, N).
 
@@ -178,7 +178,12 @@ T8063 = TowerCraneParams()
 
 def make_section(name: str, spec: tuple, nu: float = 0.3) -> Section:
     """A Section from a spec tuple ('chs', D, t) | ('solid_round', D) | ('box', h, b, tw[, tf]) | ('angle', b, t)."""
-    kinds = {"chs": circular_hollow, "solid_round": solid_round, "box": box, "angle": angle}
+    kinds: dict[str, Callable[..., Section]] = {
+        "chs": circular_hollow,
+        "solid_round": solid_round,
+        "box": box,
+        "angle": angle,
+    }
     if not spec or spec[0] not in kinds:
         raise ValueError(f"section {name!r}: kind must be one of {sorted(kinds)}, got {spec!r}")
     args = [float(v) for v in spec[1:]]
@@ -442,14 +447,14 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
         B.sec,
         np.array(B.vxz),
         sections,
-        p.material,
-        supports,
-        pm,
-        named,
-        tuple(B.grp),
-        track,
-        p.name,
-        tuple(labels),
+        material=p.material,
+        supports=supports,
+        point_masses=pm,
+        named_points=named,
+        element_group=tuple(B.grp),
+        track=track,
+        name=p.name,
+        point_mass_labels=tuple(labels),
     )
 
 

@@ -307,6 +307,8 @@ def main():
     _, _, _, _, t, x = exudyn_run(T, DT)
     _, hook_e = on_grid(t, x, T)
     acc["ours_vs_own_reference_m"] = errors(hook_o, ref_o)
+    _, _, t, x = ours(T, DT / 2)  # the order: second, so the reference is converged
+    acc["ours_half_dt_vs_own_reference_m"] = errors(on_grid(t, x, T)[1], ref_o)
     acc["exudyn_vs_own_reference_m"] = errors(hook_e, ref_e)
     acc["ours_vs_exudyn_reference_m"] = errors(hook_o, ref_e)
     acc["exudyn_vs_ours_reference_m"] = errors(hook_e, ref_o)
@@ -360,10 +362,9 @@ def main():
         err_t = acc["ours_vs_own_reference_m"]
         _, _, t, x = ours(T, DT, TIGHT)
         _, tight = on_grid(t, x, T)
-        rows = []
-        for tq, tr in [
+        settings = [
             (1e-12, 1e-11),
-            (1e-10, 1e-8),
+            (1e-10, 1e-8),  # the default
             (1e-8, 1e-6),
             (1e-7, 1e-5),
             (1e-6, 1e-4),
@@ -371,17 +372,16 @@ def main():
             (1e-4, 1e-2),
             (1e-10, 1e-4),
             (1e-6, 1e-8),
-        ]:
-            walls = []
-            for _ in range(max(1, a.repeat // 2)):
-                wall, stats, t, x = ours(T, DT, NewtonOptions(tol_q=tq, tol_r=tr))
-                walls.append(wall)
+        ]
+        rows = []
+        for tq, tr in settings:  # the trajectories (a callback every SAMPLE s)
+            _, stats, t, x = ours(T, DT, NewtonOptions(tol_q=tq, tol_r=tr))
             _, h = on_grid(t, x, T)
             rows.append(
                 {
                     "tol_q_m": tq,
                     "tol_r": tr,
-                    "ms_per_step": 1e3 * min(walls) / stats.steps,
+                    "ms_per_step": math.inf,
                     "newton_iterations_per_step": stats.newton_iterations / stats.steps,
                     "jacobians_per_step": stats.jacobians / stats.steps,
                     "newton_error_max_m": errors(h, tight)[0],
@@ -389,6 +389,18 @@ def main():
                     "newton_over_time_error": errors(h, tight)[0] / err_t[0],
                 }
             )
+        # the timings: no recording, interleaved with each other and with Exudyn (sparse)
+        ex_best = math.inf
+        for _ in range(a.repeat):
+            for row in rows:
+                opts = NewtonOptions(tol_q=row["tol_q_m"], tol_r=row["tol_r"])
+                wall, stats, *_ = ours(T, DT, opts, record=False)
+                row["ms_per_step"] = min(row["ms_per_step"], 1e3 * wall / stats.steps)
+            wall, steps, *_ = exudyn_run(T, DT, sparse=True, record=False)
+            ex_best = min(ex_best, 1e3 * wall / steps)
+        for row in rows:
+            row["ratio_ours_over_exudyn"] = row["ms_per_step"] / ex_best
+        out["tolerance_sweep_exudyn_ms_per_step"] = ex_best
         out["tolerance_sweep"] = rows
         print(_common.table([{k: f"{v:.3g}" for k, v in r.items()} for r in rows], list(rows[0])))
     print("->", _common.write("vs_exudyn_quick" if a.quick else "vs_exudyn", out))

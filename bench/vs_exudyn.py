@@ -24,9 +24,11 @@ What it measures:
 2. accuracy: a converged reference per code (dt/16 with tight Newton tolerances), and
    each code's hook error at dt [m] (max and RMS over time), against its own reference
    and against the other code's;
-3. speed: per-step wall time of both, ``--repeat`` interleaved runs, fastest of each
-   (ours warmed up first, so no compilation is timed; Exudyn with its dense default
-   and its sparse solver, the faster counts);
+3. speed: per-step CPU time of both (``time.process_time``: on a shared machine the
+   time other jobs hold the core does not count; the wall time is saved too),
+   ``--repeat`` interleaved runs, fastest of each (ours warmed up first, so no
+   compilation is timed; Exudyn with its dense default and its sparse solver, the
+   faster counts; both on one thread);
 4. our Newton tolerance: per-step cost, iterations and the hook error at dt for a
    sweep of (tol_q, tol_r) against the tightest run (the Newton error) and against the
    reference (the total error).
@@ -69,8 +71,8 @@ TIGHT = NewtonOptions(tol_q=1e-12, tol_r=1e-11)  # the references' Newton tolera
 
 # ------------------------------------------------------------------------- cranedyn
 def ours(t_end: float, dt: float, options: NewtonOptions = NewtonOptions(), record=True):
-    """One run of ours from the static start; (wall [s], stats, times, hook (n, 3), top
-    force [N] at the start). record: the hook every SAMPLE s (a callback per output)."""
+    """One run of ours from the static start; ((wall, CPU) [s], stats, times, hook (n, 3)).
+    record: the hook every SAMPLE s (a callback per output)."""
     p, mesh, st = rope_pendulum.setup(N_ELEMENTS, LENGTH)
     every = max(1, round(SAMPLE / dt)) if record else 10**9
     ts, hook = [], []
@@ -79,7 +81,7 @@ def ours(t_end: float, dt: float, options: NewtonOptions = NewtonOptions(), reco
         ts.append(s.t)
         hook.append(m.rope.positions(s.q)[-1].copy())
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = run(
         p,
         mesh,
@@ -91,8 +93,8 @@ def ours(t_end: float, dt: float, options: NewtonOptions = NewtonOptions(), reco
         options=options,
         on_output=out if record else None,
     )
-    wall = time.perf_counter() - t0
-    return wall, res.stats, np.array(ts), np.array(hook)
+    spent = (time.perf_counter() - t0, time.process_time() - c0)
+    return spent, res.stats, np.array(ts), np.array(hook)
 
 
 def ours_static():
@@ -199,21 +201,21 @@ def exudyn_model(
 def exudyn_run(
     t_end: float, dt: float, *, sparse: bool = True, rel_tol=1e-8, abs_tol=1e-10, record=True
 ):
-    """One Exudyn run; (wall [s] of the time integration only, steps, Newton iterations,
-    Jacobians, times, hook (n, 3))."""
+    """One Exudyn run; ((wall, CPU) [s] of the time integration only, steps, Newton
+    iterations, Jacobians, times, hook (n, 3))."""
     mbs, ss, _node, sensor, _lam, _pre = exudyn_model(
         dt, t_end, sparse=sparse, rel_tol=rel_tol, abs_tol=abs_tol, record=record
     )
     solver = exu.MainSolverImplicitSecondOrder()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     solver.SolveSystem(mbs, ss)
-    wall = time.perf_counter() - t0
+    spent = (time.perf_counter() - t0, time.process_time() - c0)
     data = mbs.GetSensorStoredData(sensor) if record else np.zeros((0, 4))
     it = solver.it
     steps = round(t_end / dt)
     if abs(it.currentTime - t_end) > 1e-9 * t_end:  # Exudyn stops quietly when Newton fails
         raise RuntimeError(f"Exudyn stopped at t = {it.currentTime} s of {t_end} s")
-    return wall, steps, it.newtonStepsCount, it.newtonJacobiCount, data[:, 0], data[:, 1:4]
+    return spent, steps, it.newtonStepsCount, it.newtonJacobiCount, data[:, 0], data[:, 1:4]
 
 
 def exudyn_static():
@@ -329,11 +331,13 @@ def main():
                 wall, steps, its, jacs, *_ = exudyn_run(
                     T, DT, sparse=name == "exudyn_sparse", record=False
                 )
-            if name not in best or wall < best[name]["wall_s"]:
+            if name not in best or wall[1] < best[name]["cpu_s"]:
                 best[name] = {
-                    "wall_s": wall,
+                    "cpu_s": wall[1],
+                    "wall_s": wall[0],
                     "steps": int(steps),
-                    "ms_per_step": 1e3 * wall / steps,
+                    "ms_per_step": 1e3 * wall[1] / steps,
+                    "wall_ms_per_step": 1e3 * wall[0] / steps,
                     "newton_iterations_per_step": its / steps,
                     "jacobians_per_step": jacs / steps,
                 }
@@ -342,6 +346,8 @@ def main():
     out["speed"] = {
         "runs": best,
         "ratio_ours_over_exudyn": best["ours"]["ms_per_step"] / ex,
+        "ratio_ours_over_exudyn_wall": best["ours"]["wall_ms_per_step"]
+        / min(best["exudyn_sparse"]["wall_ms_per_step"], best["exudyn_dense"]["wall_ms_per_step"]),
         "repeat": a.repeat,
         "target_ratio": 0.8,
         "exudyn_python_prestep_us_per_step": pre_us,
@@ -349,7 +355,14 @@ def main():
     print(
         _common.table(
             [{"code": k, **{c: f"{v:.4g}" for c, v in r.items()}} for k, r in best.items()],
-            ["code", "ms_per_step", "newton_iterations_per_step", "jacobians_per_step", "steps"],
+            [
+                "code",
+                "ms_per_step",
+                "wall_ms_per_step",
+                "newton_iterations_per_step",
+                "jacobians_per_step",
+                "steps",
+            ],
         )
     )
     print(
@@ -395,9 +408,9 @@ def main():
             for row in rows:
                 opts = NewtonOptions(tol_q=row["tol_q_m"], tol_r=row["tol_r"])
                 wall, stats, *_ = ours(T, DT, opts, record=False)
-                row["ms_per_step"] = min(row["ms_per_step"], 1e3 * wall / stats.steps)
+                row["ms_per_step"] = min(row["ms_per_step"], 1e3 * wall[1] / stats.steps)
             wall, steps, *_ = exudyn_run(T, DT, sparse=True, record=False)
-            ex_best = min(ex_best, 1e3 * wall / steps)
+            ex_best = min(ex_best, 1e3 * wall[1] / steps)
         for row in rows:
             row["ratio_ours_over_exudyn"] = row["ms_per_step"] / ex_best
         out["tolerance_sweep_exudyn_ms_per_step"] = ex_best

@@ -43,11 +43,13 @@ import argparse
 import math
 import sys
 import time
+from typing import Any
 
 import numpy as np
 
 import _common
 import rope_pendulum
+from cranedyn.constants import G
 from cranedyn.integrate import generalized_alpha
 from cranedyn.integrate.newton import NewtonOptions
 from cranedyn.motion.profiles import ConstantSpeed
@@ -56,28 +58,32 @@ from cranedyn.system import CraneModel, run
 try:
     import exudyn as exu
     import exudyn.itemInterface as exi
+
+    HAVE_EXUDYN = True
 except ImportError:  # pragma: no cover - optional
-    exu = None
+    HAVE_EXUDYN = False
 
 DT = 5e-3
 RHO_INF = 0.8
 N_ELEMENTS = 60
 LENGTH = 60.0
-G = 9.81
 SAMPLE = 0.04  # [s] the common output grid of the trajectories (a multiple of every dt)
 TROLLEY = ConstantSpeed(14.0, 1.0, ramp=2.0)  # as rope_pendulum.setup
 TIGHT = NewtonOptions(tol_q=1e-12, tol_r=1e-11)  # the references' Newton tolerances
 
 
 # ------------------------------------------------------------------------- cranedyn
-def ours(t_end: float, dt: float, options: NewtonOptions = NewtonOptions(), record=True):
+def ours(
+    t_end: float, dt: float, options: NewtonOptions = NewtonOptions(), record: bool = True
+) -> tuple[tuple[float, float], Any, np.ndarray, np.ndarray]:
     """One run of ours from the static start; ((wall, CPU) [s], stats, times, hook (n, 3)).
     record: the hook every SAMPLE s (a callback per output)."""
     p, mesh, st = rope_pendulum.setup(N_ELEMENTS, LENGTH)
     every = max(1, round(SAMPLE / dt)) if record else 10**9
-    ts, hook = [], []
+    ts: list[float] = []
+    hook: list[np.ndarray] = []
 
-    def out(m, s, _work):
+    def out(m: CraneModel, s: Any, _work: dict) -> None:
         ts.append(s.t)
         hook.append(m.rope.positions(s.q)[-1].copy())
 
@@ -97,7 +103,7 @@ def ours(t_end: float, dt: float, options: NewtonOptions = NewtonOptions(), reco
     return spent, res.stats, np.array(ts), np.array(hook)
 
 
-def ours_static():
+def ours_static() -> tuple[np.ndarray, np.ndarray]:
     """Hook position [m] and top-node force [N] (|multipliers|) of our static start."""
     p, mesh, st = rope_pendulum.setup(N_ELEMENTS, LENGTH)
     return CraneModel(p, mesh).rope.positions(st.q)[-1], np.asarray(st.lam)
@@ -105,8 +111,14 @@ def ours_static():
 
 # -------------------------------------------------------------------------- Exudyn
 def exudyn_model(
-    dt: float, t_end: float, *, sparse: bool, rel_tol=1e-8, abs_tol=1e-10, record=True
-):
+    dt: float,
+    t_end: float,
+    *,
+    sparse: bool,
+    rel_tol: float = 1e-8,
+    abs_tol: float = 1e-10,
+    record: bool = True,
+) -> tuple[Any, Any, Any, Any, Any, Any]:
     """The pendulum in Exudyn, at static equilibrium; (mbs, settings, hook node, sensor,
     x-constraint). Units and axes as ours: x along the track, z up."""
     sec = rope_pendulum.ROPE
@@ -162,7 +174,7 @@ def exudyn_model(
     n_steps = round(t_end / dt)
     x_table = np.array([law(k * dt)[0] for k in range(n_steps + 1)]) - x0
 
-    def pre_step(mbs, t):
+    def pre_step(mbs: Any, t: float) -> bool:
         mbs.SetObjectParameter(cx, "offset", float(x_table[min(round(t / dt), n_steps)]))
         return True
 
@@ -199,8 +211,14 @@ def exudyn_model(
 
 
 def exudyn_run(
-    t_end: float, dt: float, *, sparse: bool = True, rel_tol=1e-8, abs_tol=1e-10, record=True
-):
+    t_end: float,
+    dt: float,
+    *,
+    sparse: bool = True,
+    rel_tol: float = 1e-8,
+    abs_tol: float = 1e-10,
+    record: bool = True,
+) -> tuple[tuple[float, float], int, int, int, np.ndarray, np.ndarray]:
     """One Exudyn run; ((wall, CPU) [s] of the time integration only, steps, Newton
     iterations, Jacobians, times, hook (n, 3))."""
     mbs, ss, _node, sensor, _lam, _pre = exudyn_model(
@@ -208,7 +226,7 @@ def exudyn_run(
     )
     solver = exu.MainSolverImplicitSecondOrder()
     t0, c0 = time.perf_counter(), time.process_time()
-    solver.SolveSystem(mbs, ss)
+    solver.SolveSystem(mbs, ss)  # type: ignore[call-arg, misc]  # the stub lacks self
     spent = (time.perf_counter() - t0, time.process_time() - c0)
     data = mbs.GetSensorStoredData(sensor) if record else np.zeros((0, 4))
     it = solver.it
@@ -218,7 +236,7 @@ def exudyn_run(
     return spent, steps, it.newtonStepsCount, it.newtonJacobiCount, data[:, 0], data[:, 1:4]
 
 
-def exudyn_static():
+def exudyn_static() -> tuple[np.ndarray, np.ndarray]:
     mbs, _ss, node, _s, lam, _pre = exudyn_model(DT, 1.0, sparse=True)
     return mbs.GetNodeOutput(node, exu.OutputVariableType.Position), np.asarray(lam)
 
@@ -235,7 +253,7 @@ def exudyn_prestep_cost(t_end: float) -> float:
 
 
 # ----------------------------------------------------------------------- analysis
-def on_grid(ts, xs, t_end):
+def on_grid(ts: np.ndarray, xs: np.ndarray, t_end: float) -> tuple[np.ndarray, np.ndarray]:
     """The samples at k SAMPLE, k = 0..t_end/SAMPLE (nearest recorded time)."""
     grid = np.arange(0.0, t_end + 1e-9, SAMPLE)
     idx = np.searchsorted(ts, grid - 1e-9)
@@ -245,13 +263,13 @@ def on_grid(ts, xs, t_end):
     return grid, xs[idx]
 
 
-def errors(a, b):
+def errors(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     """Max and RMS over time of |a - b| (the hook's distance) [m]."""
     d = np.linalg.norm(a - b, axis=1)
     return float(d.max()), float(np.sqrt(np.mean(d**2)))
 
 
-def half_period(grid, hook):
+def half_period(grid: np.ndarray, hook: np.ndarray) -> tuple[float, list[float]]:
     """Mean spacing [s] of the zero crossings of the swing (hook x - trolley x) after the
     ramp, relative to its mean (the trolley runs at constant speed: no offset)."""
     law = TROLLEY
@@ -263,7 +281,7 @@ def half_period(grid, hook):
     return float(np.mean(np.diff(tc))) if tc.size >= 2 else math.nan, tc.tolist()
 
 
-def main():
+def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--t-end", type=float, default=20.0)
     ap.add_argument("--repeat", type=int, default=5)
@@ -271,7 +289,7 @@ def main():
     ap.add_argument("--skip-sweep", action="store_true")
     ap.add_argument("--quick", action="store_true", help="write vs_exudyn_quick.json")
     a = ap.parse_args()
-    if exu is None:
+    if not HAVE_EXUDYN:
         sys.exit("exudyn is not installed (pip install cranedyn[bench])")
     T = a.t_end
     out: dict = {

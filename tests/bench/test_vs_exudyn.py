@@ -3,6 +3,8 @@ optional ``bench`` extra, exudyn)."""
 
 from __future__ import annotations
 
+import importlib
+import os
 import pathlib
 import sys
 
@@ -10,8 +12,15 @@ import numpy as np
 import pytest
 
 pytest.importorskip("exudyn")
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
-import vs_exudyn
+_BENCH = str(pathlib.Path(__file__).resolve().parents[2] / "bench")
+_environ = dict(os.environ)
+sys.path.insert(0, _BENCH)
+vs_exudyn = importlib.import_module("vs_exudyn")
+# bench/_common.py pins the thread pools through the environment, and bench/ holds
+# scripts, not a package: keep both out of the rest of the test session
+sys.path.remove(_BENCH)
+os.environ.clear()
+os.environ.update(_environ)
 
 
 def test_static_state_agrees() -> None:

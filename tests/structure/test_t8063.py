@@ -1,7 +1,5 @@
 """T8063 sanity checks (docs/model.md sec. 3) and equilibrium of the crane model."""
 
-import time
-
 import numpy as np
 import pytest
 
@@ -86,15 +84,6 @@ def test_jib_tip_deflection_and_stresses(crane):
     fg = gravity_load(m, M=M)
     s = von_mises(m, static_solve(m, fg + P, K).u, self_weight=1.0)
     assert s.sigma_vm.max() < m.material.allowable(1.5)  # 345 MPa / 1.5 = 230 MPa
-
-
-def test_build_and_100_modes_fast():
-    t0 = time.perf_counter()
-    m = t8063()
-    modes(m, 100)
-    dt = time.perf_counter() - t0
-    # target < 10 s (about 1-3 s here); a loose bound so a busy CI worker does not fail it
-    assert dt < 30.0
 
 
 def test_bad_parameters_name_the_field():

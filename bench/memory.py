@@ -24,7 +24,7 @@ for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_N
     os.environ.setdefault(v, "1")
 from cranedyn.runner import run_scenario
 from cranedyn.scenario import builtin_toml
-from cranedyn.scenario.schema import load_scenario_text
+from cranedyn.scenario import load_scenario_text
 T, every, dt = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
 text = builtin_toml("paper-straight")
 text = re.sub(r"(?m)^t_end = [0-9.e-]+", f"t_end = {max(T, 45.0)!r}", text)

@@ -25,8 +25,7 @@ import numpy as np
 
 import _common
 from cranedyn.runner import run_scenario
-from cranedyn.scenario import builtin_toml
-from cranedyn.scenario.schema import load_scenario_text
+from cranedyn.scenario import builtin_toml, load_scenario_text
 
 
 def scenario(dt: float, every: float, newton: str = "modified"):

@@ -18,8 +18,7 @@ import _common
 import rope_pendulum
 from cranedyn.integrate import generalized_alpha
 from cranedyn.runner import run_scenario
-from cranedyn.scenario import builtin_toml
-from cranedyn.scenario.schema import load_scenario_text
+from cranedyn.scenario import builtin_toml, load_scenario_text
 from cranedyn.system import run
 
 

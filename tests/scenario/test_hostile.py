@@ -22,6 +22,7 @@ import pytest
 from cranedyn.motion.tables import MAX_TABLE_BYTES, MAX_TABLE_ROWS
 from cranedyn.scenario import ScenarioError, builtin_toml, load_scenario, load_scenario_text
 from cranedyn.scenario import schema as S
+from cranedyn.scenario import toml_io as T
 
 STRAIGHT = builtin_toml("paper-straight")
 BASE = tomllib.loads(STRAIGHT)
@@ -51,7 +52,7 @@ def toml(data: dict) -> str:
     out = []
     for name, sec in data.items():
         out.append(f"[{name}]")
-        out += [f"{k} = {S._toml_value(v)}" for k, v in sec.items()]
+        out += [f"{k} = {T.toml_value(v)}" for k, v in sec.items()]
     return "\n".join(out) + "\n"
 
 
@@ -126,9 +127,9 @@ def test_bom_and_crlf_are_read(tmp_path):
 def test_huge_file_refused_before_reading(tmp_path):
     f = tmp_path / "huge.toml"
     with open(f, "wb") as fh:  # sparse: no 17 MiB written to the disk
-        fh.truncate(S.MAX_SCENARIO_BYTES + 1)
-    refused("scenario file", "larger than", f"at most {S.MAX_SCENARIO_BYTES} bytes", path=f)
-    refused("scenario file", "characters; allowed: at most", text="#" * (S.MAX_SCENARIO_BYTES + 1))
+        fh.truncate(T.MAX_SCENARIO_BYTES + 1)
+    refused("scenario file", "larger than", f"at most {T.MAX_SCENARIO_BYTES} bytes", path=f)
+    refused("scenario file", "characters; allowed: at most", text="#" * (T.MAX_SCENARIO_BYTES + 1))
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
@@ -148,7 +149,7 @@ def test_special_files_as_the_scenario(tmp_path):
     [
         ("a = " + "{b = " * 2000 + "1" + "}" * 2000, "line 1"),
         ("a = " + "[" * 3000 + "]" * 3000, "line 1"),
-        ("\n" * 4 + "a = " + "[" * (S.MAX_NESTING + 1) + "]" * (S.MAX_NESTING + 1), "a.0.0.0"),
+        ("\n" * 4 + "a = " + "[" * (T.MAX_NESTING + 1) + "]" * (T.MAX_NESTING + 1), "a.0.0.0"),
         ("a = " + "[" * 100 + "]" * 100, "a.0.0.0"),  # parsed, then refused by key
         ("x." * 3000 + "y = 1", "x.x.x"),
         ("[" + "x." * 3000 + "y]", "x.x.x"),
@@ -156,7 +157,7 @@ def test_special_files_as_the_scenario(tmp_path):
     ],
 )
 def test_deep_nesting_is_refused_by_line_or_key(text, key):
-    joined = refused(key, "nested more than", f"at most {S.MAX_NESTING}", text=text)
+    joined = refused(key, "nested more than", f"at most {T.MAX_NESTING}", text=text)
     assert len(joined) < 500  # the key path is cut short, not 3000 deep
 
 

@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 
 from cranedyn.scenario import ScenarioError, load_scenario_text, loadchart, scenario_to_toml
 from cranedyn.scenario import schema as S
+from cranedyn.scenario import toml_io as T
 
 # each example validates three times (~10-30 ms); 60 examples keep the test near 5 s
 SETTINGS = settings(
@@ -347,7 +348,7 @@ def test_scenario_to_toml_round_trips(data):
 @given(st.text(st.characters(codec="utf-8")))
 def test_any_string_is_written_as_a_toml_string_that_reads_back(v):
     # every code point a UTF-8 file can hold, control characters, DEL and NUL included
-    text = S._toml_string(v)
+    text = T.toml_string(v)
     assert tomllib.loads(f"a = {text}")["a"] == v
     assert text.isprintable()  # a terminal shows it as it is: no raw control character
 
@@ -355,7 +356,7 @@ def test_any_string_is_written_as_a_toml_string_that_reads_back(v):
 @SMALL
 @given(st.floats(allow_nan=True, allow_infinity=True))
 def test_any_float_is_written_exactly(x):
-    y = tomllib.loads(f"a = {S._toml_value(x)}")["a"]
+    y = tomllib.loads(f"a = {T.toml_value(x)}")["a"]
     assert (math.isnan(x) and math.isnan(y)) or (
         y == x and math.copysign(1, y) == math.copysign(1, x)
     )

@@ -18,6 +18,7 @@ from cranedyn.scenario import (
     loadchart,
     scenario_to_toml,
 )
+from cranedyn.scenario.build import motion_laws, payload_path
 
 STRAIGHT = builtin_toml("paper-straight")
 
@@ -89,7 +90,7 @@ def test_builtin_loads_and_round_trips(name, tmp_path):
 
 def test_paper_straight_motion():
     s = builtin_scenario("paper-straight")
-    trolley, rope = s.motion_laws()
+    trolley, rope = motion_laws(s)
     assert isinstance(trolley, MotionLaw)
     assert trolley(0.0) == pytest.approx((14.0, 0.0, 0.0))
     assert rope(0.0) == pytest.approx((60.0, 0.0, 0.0))
@@ -101,19 +102,19 @@ def test_paper_straight_motion():
     L = rope.sample(np.linspace(0, s.scenario.t_end, 1000))[0]
     assert np.all(np.diff(L) <= 1e-12)
     # another track height: the rope still starts at 60 m (heights relative to track)
-    _t2, r2 = s.motion_laws(z_track=67.8)
+    _t2, r2 = motion_laws(s, z_track=67.8)
     assert r2(0.0)[0] == pytest.approx(60.0)
-    p = s.payload_path(67.8)
+    p = payload_path(s, 67.8)
     assert p(0.0)[0] == pytest.approx([14.0, 7.8])
 
 
 def test_paper_curve_motion():
     s = builtin_scenario("paper-curve")
-    trolley, rope = s.motion_laws(lambda x: (66.5 - 1e-4 * x, -1e-4, 0.0))
+    trolley, rope = motion_laws(s, lambda x: (66.5 - 1e-4 * x, -1e-4, 0.0))
     assert rope(0.0)[0] == pytest.approx(60.0)
     L = rope.sample(np.linspace(0, s.scenario.t_end, 1000))[0]
     assert L[-1] == pytest.approx(65.0 + 1e-4 * (14.0 - 50.0))
-    trolley, rope = s.motion_laws()
+    trolley, rope = motion_laws(s)
     L = rope.sample(np.linspace(0, s.scenario.t_end, 1000))[0]
     assert np.all(np.diff(L) >= -1e-12) and L[-1] == pytest.approx(65.0)
     assert trolley(20.0)[1] == pytest.approx(1.0)
@@ -125,16 +126,16 @@ def test_law_style_with_csv(tmp_path):
     f = tmp_path / "s.toml"
     f.write_text(LAWS)
     s = load_scenario(f)
-    trolley, rope = s.motion_laws()
+    trolley, rope = motion_laws(s)
     assert isinstance(trolley, JerkLimited)
     assert rope(10.0)[0] == pytest.approx(55.0)
-    assert s.payload_path()(10.0)[0][1] == pytest.approx(68.0 - 55.0)
+    assert payload_path(s)(10.0)[0][1] == pytest.approx(68.0 - 55.0)
     # round trip, relative CSV and inline
     assert load_scenario_text(scenario_to_toml(s), tmp_path) == s
     inline = scenario_to_toml(s, inline_tables=True)
     assert "csv" not in inline
     s3 = load_scenario_text(inline, "/nonexistent")
-    assert s3.motion_laws()[1](10.0) == pytest.approx(rope(10.0))
+    assert motion_laws(s3)[1](10.0) == pytest.approx(rope(10.0))
 
 
 # --- bad inputs -------------------------------------------------------------------------
@@ -367,7 +368,7 @@ def test_load_chart():
 def test_docs_cover_every_key():
     import pathlib
 
-    from cranedyn.scenario.schema import keys_markdown
+    from cranedyn.scenario.reference import keys_markdown
 
     doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "scenarios.md").read_text()
     for line in keys_markdown().splitlines():
@@ -414,9 +415,9 @@ def test_table_path_scenario(tmp_path):
         'heights = "track"\n\n' + STRAIGHT[end:]
     ).replace("t_end = 45.0", "t_end = 40.0")
     s = load_scenario_text(text, tmp_path)
-    trolley, rope = s.motion_laws(70.0)
+    trolley, rope = motion_laws(s, 70.0)
     assert trolley(10.0)[0] == pytest.approx(20.0) and rope(10.0)[0] == pytest.approx(55.0)
     inline = scenario_to_toml(s, inline_tables=True)
     s2 = load_scenario_text(inline, tmp_path / "elsewhere")
-    assert s2.motion_laws(70.0)[1](15.0) == pytest.approx(rope(15.0))
+    assert motion_laws(s2, 70.0)[1](15.0) == pytest.approx(rope(15.0))
     assert load_scenario_text(scenario_to_toml(s), tmp_path) == s

@@ -40,6 +40,7 @@ import numpy as np
 
 from ..io.crane_results import strict_json
 from ..scenario.schema import Scenario
+from ..scenario.validate import validate_scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate
 
@@ -81,7 +82,7 @@ def scenario_variant(scenario, overrides: dict | None = None) -> Scenario:
         for p in parts[:-1]:
             node = node.setdefault(p, {})
         node[parts[-1]] = value
-    return Scenario.model_validate(d, context={"base_dir": str(s.base_dir)})
+    return validate_scenario(d, base_dir=s.base_dir)
 
 
 # ----------------------------------------------------------------------------- commands

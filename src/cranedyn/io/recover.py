@@ -35,12 +35,13 @@ def _scenario(folder: pathlib.Path):
         return None, math.inf, "no scenario.toml"
     try:
         from ..scenario import load_scenario
+        from ..scenario.build import motion_laws
 
         sc = load_scenario(path)
     except Exception as err:
         return None, math.inf, f"scenario.toml unreadable ({err})"
     try:
-        end = motion_end(sc.motion_laws(), sc.scenario.t_end)
+        end = motion_end(motion_laws(sc), sc.scenario.t_end)
     except Exception:
         end = math.inf
     return sc, end, ""

@@ -20,11 +20,15 @@ with derivatives by the chain rule.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .profiles import FunctionLaw, JerkLimited, MotionLaw, Trapezoidal
+from .law import LawSamples, PlannedLaw
+from .profiles import FunctionLaw, JerkLimited, Trapezoidal
 from .tables import Table, read_csv_columns
 
 __all__ = [
@@ -34,9 +38,17 @@ __all__ = [
     "Path",
     "StraightPath",
     "TablePath",
+    "TrackFunction",
+    "ZTrack",
     "drives_from_path",
     "track_function",
 ]
+
+#: the height of the rope's top point along the track: a number (a level track) or a
+#: callable ``x -> z`` or ``x -> (z, dz/dx, d2z/dx2)`` [m, -, 1/m]
+ZTrack = float | Callable[[float], "float | tuple[float, float, float]"]
+#: the vectorised track height ``x_array -> (z, dz/dx, d2z/dx2)`` (see :func:`track_function`)
+TrackFunction = Callable[[np.ndarray], LawSamples]
 
 
 class Path:
@@ -45,10 +57,10 @@ class Path:
     t_start: float = 0.0
     t_end: float = 0.0
 
-    def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
+    def sample(self, t: ArrayLike, /) -> LawSamples:  # pragma: no cover
         raise NotImplementedError
 
-    def __call__(self, t: float):
+    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         p, pd, pdd = self.sample(np.asarray([t], dtype=float))
         return p[0], pd[0], pdd[0]
 
@@ -70,28 +82,36 @@ class Path:
 
 
 def _profile(
-    length_from: float, length_to: float, v_max, a_max, j_max, t_start, profile, who: str
-) -> MotionLaw:
+    length_from: float,
+    length_to: float,
+    *,
+    v_max: float | None,
+    a_max: float | None,
+    j_max: float | None,
+    t_start: float,
+    profile: PlannedLaw | None,
+    who: str,
+) -> PlannedLaw:
     if profile is not None:
         return profile
     if v_max is None or a_max is None:
         raise ValueError(f"{who}: give v_max and a_max (and optionally j_max), or a profile")
     if j_max is None:
-        return Trapezoidal(length_from, length_to, v_max, a_max, t_start)
-    return JerkLimited(length_from, length_to, v_max, a_max, j_max, t_start)
+        return Trapezoidal(length_from, length_to, v_max, a_max, t_start=t_start)
+    return JerkLimited(length_from, length_to, v_max, a_max, j_max, t_start=t_start)
 
 
 class _ProfiledPath(Path):
     """Common part: a scalar profile ``sigma(t)`` and a geometry ``p(sigma)``."""
 
-    law: MotionLaw
+    law: PlannedLaw
 
     @property
-    def t_start(self):  # type: ignore[override]
+    def t_start(self) -> float:  # type: ignore[override]
         return self.law.t_start
 
     @property
-    def t_end(self):  # type: ignore[override]
+    def t_end(self) -> float:  # type: ignore[override]
         return self.law.t_end
 
     @property
@@ -114,12 +134,13 @@ class StraightPath(_ProfiledPath):
         self,
         p0: Sequence[float],
         p1: Sequence[float],
+        *,
         v_max: float | None = None,
         a_max: float | None = None,
         j_max: float | None = None,
         t_start: float = 0.0,
         along: str = "x",
-        profile: MotionLaw | None = None,
+        profile: PlannedLaw | None = None,
     ):
         self.p0 = np.asarray(p0, dtype=float).reshape(2)
         self.p1 = np.asarray(p1, dtype=float).reshape(2)
@@ -135,21 +156,27 @@ class StraightPath(_ProfiledPath):
                 )
             self._dir = d / d[0]  # dp/dx
             self._s0 = self.p0[0]
-            self.law = _profile(
-                self.p0[0], self.p1[0], v_max, a_max, j_max, t_start, profile, "StraightPath"
-            )
+            s_from, s_to = float(self.p0[0]), float(self.p1[0])
         elif along == "arc":
             if self.length == 0.0:
                 raise ValueError("StraightPath: p0 and p1 coincide")
             self._dir = d / self.length
             self._s0 = 0.0
-            self.law = _profile(
-                0.0, self.length, v_max, a_max, j_max, t_start, profile, "StraightPath"
-            )
+            s_from, s_to = 0.0, self.length
         else:
             raise ValueError(f"StraightPath: along must be 'x' or 'arc', got {along!r}")
+        self.law = _profile(
+            s_from,
+            s_to,
+            v_max=v_max,
+            a_max=a_max,
+            j_max=j_max,
+            t_start=t_start,
+            profile=profile,
+            who="StraightPath",
+        )
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         s, sd, sdd = self.law.sample(t)
         p = self.p0 + (s - self._s0)[:, None] * self._dir
         return p, sd[:, None] * self._dir, sdd[:, None] * self._dir
@@ -167,7 +194,7 @@ def _bernstein_curve(P: np.ndarray, u: np.ndarray) -> np.ndarray:
     return out
 
 
-def _gauss_legendre(n=8):
+def _gauss_legendre(n: int = 8) -> tuple[np.ndarray, np.ndarray]:
     xg, wg = np.polynomial.legendre.leggauss(n)
     return (xg + 1) / 2, wg / 2
 
@@ -186,12 +213,13 @@ class CurvePath(_ProfiledPath):
     def __init__(
         self,
         points: Sequence[Sequence[float]],
+        *,
         v_max: float | None = None,
         a_max: float | None = None,
         j_max: float | None = None,
         t_start: float = 0.0,
         along: str = "x",
-        profile: MotionLaw | None = None,
+        profile: PlannedLaw | None = None,
         n_table: int = 2001,
     ):
         P = np.asarray(points, dtype=float)
@@ -229,7 +257,16 @@ class CurvePath(_ProfiledPath):
             self._gg = np.concatenate([[0.0], np.cumsum((sp * wg).sum(axis=1) * h)])
             s_from, s_to = 0.0, float(self._gg[-1])
         self.length = float(self._arc_length())
-        self.law = _profile(s_from, s_to, v_max, a_max, j_max, t_start, profile, "CurvePath")
+        self.law = _profile(
+            s_from,
+            s_to,
+            v_max=v_max,
+            a_max=a_max,
+            j_max=j_max,
+            t_start=t_start,
+            profile=profile,
+            who="CurvePath",
+        )
 
     def _arc_length(self) -> float:
         xg, wg = _gauss_legendre(16)
@@ -239,7 +276,7 @@ class CurvePath(_ProfiledPath):
         sp = np.hypot(*_bernstein_curve(self._P1, nodes.ravel()).T).reshape(nodes.shape)
         return float(((sp * wg).sum(axis=1) * h).sum())
 
-    def _g(self, u: np.ndarray):
+    def _g(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """g(u), g'(u), g''(u) for the driven parameter (sign-adjusted for along='x')."""
         d1 = _bernstein_curve(self._P1, u)
         d2 = _bernstein_curve(self._P2, u)
@@ -271,7 +308,7 @@ class CurvePath(_ProfiledPath):
                 break
         return u
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         s, sd, sdd = self.law.sample(t)
         u = self._invert(s)
         _g, g1, g2 = self._g(u)
@@ -288,13 +325,21 @@ class TablePath(Path):
     """Tabulated payload path ``(t, x, z)``: two :class:`~cranedyn.motion.tables.Table`
     laws (same interpolation kinds and end behaviour)."""
 
-    def __init__(self, t, x, z, kind: str = "rest", name: str = "table path"):
+    def __init__(
+        self,
+        t: ArrayLike,
+        x: ArrayLike,
+        z: ArrayLike,
+        *,
+        kind: str = "rest",
+        name: str = "table path",
+    ):
         self.x_law = Table(t, x, kind=kind, name=name + " (x)")
         self.z_law = Table(t, z, kind=kind, name=name + " (z)")
         self.t_start, self.t_end = self.x_law.t_start, self.x_law.t_end
 
     @classmethod
-    def from_csv(cls, path, kind: str = "rest") -> TablePath:
+    def from_csv(cls, path: str | os.PathLike[str], *, kind: str = "rest") -> TablePath:
         cols = read_csv_columns(path, ["t", "x", "z"])
         return cls(cols["t"], cols["x"], cols["z"], kind=kind, name=f"CSV file {str(path)!r}")
 
@@ -306,10 +351,14 @@ class TablePath(Path):
     def breakpoints(self) -> list[float]:
         return self.x_law.breakpoints
 
-    def sample(self, t):
-        x = self.x_law.sample(t)
-        z = self.z_law.sample(t)
-        return tuple(np.stack([a, b], axis=-1) for a, b in zip(x, z))
+    def sample(self, t: ArrayLike, /) -> LawSamples:
+        x, xd, xdd = self.x_law.sample(t)
+        z, zd, zdd = self.z_law.sample(t)
+        return (
+            np.stack([x, z], axis=-1),
+            np.stack([xd, zd], axis=-1),
+            np.stack([xdd, zdd], axis=-1),
+        )
 
 
 class OffsetPath(Path):
@@ -319,21 +368,32 @@ class OffsetPath(Path):
         self.base = path
         self.offset = np.array([dx, dz], dtype=float)
 
-    t_start = property(lambda self: self.base.t_start)  # type: ignore[assignment]
-    t_end = property(lambda self: self.base.t_end)  # type: ignore[assignment]
-    accel_phases = property(lambda self: self.base.accel_phases)  # type: ignore[assignment]
-    breakpoints = property(lambda self: self.base.breakpoints)  # type: ignore[assignment]
+    @property
+    def t_start(self) -> float:  # type: ignore[override]
+        return self.base.t_start
 
     @property
-    def min_knot_spacing(self):
+    def t_end(self) -> float:  # type: ignore[override]
+        return self.base.t_end
+
+    @property
+    def accel_phases(self) -> list[float]:
+        return self.base.accel_phases
+
+    @property
+    def breakpoints(self) -> list[float]:
+        return self.base.breakpoints
+
+    @property
+    def min_knot_spacing(self) -> float:
         return getattr(self.base, "min_knot_spacing", math.inf)
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         p, pd, pdd = self.base.sample(t)
         return p + self.offset, pd, pdd
 
 
-def track_function(z_track) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+def track_function(z_track: ZTrack) -> TrackFunction:
     """Normalise ``z_track`` into a vectorised ``x -> (z, dz/dx, d2z/dx2)``.
 
     ``z_track`` may be a number (a level track at that height), or a callable of a float
@@ -345,7 +405,7 @@ def track_function(z_track) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarr
         if not math.isfinite(zc):
             raise ValueError(f"z_track must be finite, got {z_track!r}")
 
-        def const(x):
+        def const(x: ArrayLike) -> LawSamples:
             x = np.asarray(x, dtype=float)
             return np.full(x.shape, zc), np.zeros(x.shape), np.zeros(x.shape)
 
@@ -356,16 +416,16 @@ def track_function(z_track) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarr
 
     h = 1e-3
 
-    def one(xv: float):
+    def one(xv: float) -> tuple[float, ...]:
         r = z_track(float(xv))
         if isinstance(r, (tuple, list, np.ndarray)) and np.size(r) == 3:
             return tuple(float(v) for v in r)
-        z0 = float(r)
+        z0 = float(cast(float, r))  # not a triple: the height alone
         zp = float(np.asarray(z_track(xv + h)).ravel()[0])
         zm = float(np.asarray(z_track(xv - h)).ravel()[0])
         return z0, (zp - zm) / (2 * h), (zp - 2 * z0 + zm) / (h * h)
 
-    def fn(x):
+    def fn(x: ArrayLike) -> LawSamples:
         x = np.asarray(x, dtype=float)
         out = np.array([one(v) for v in x.ravel()], dtype=float).reshape(x.shape + (3,))
         return out[..., 0], out[..., 1], out[..., 2]
@@ -373,7 +433,7 @@ def track_function(z_track) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarr
     return fn
 
 
-def drives_from_path(path: Path, z_track) -> tuple[MotionLaw, MotionLaw]:
+def drives_from_path(path: Path, z_track: ZTrack) -> tuple[FunctionLaw, FunctionLaw]:
     """The drive laws that realise ``path``: ``(trolley_law, rope_length_law)``.
 
     ``x_T(t) = x_p(t)`` (trolley above the payload) and ``L(t) = z_track(x_T) - z_p`` with
@@ -381,37 +441,40 @@ def drives_from_path(path: Path, z_track) -> tuple[MotionLaw, MotionLaw]:
     ``z_track``: see :func:`track_function`.
     """
     zt = track_function(z_track)
-    memo = [None, None]
+    memo: dict[tuple[tuple[int, ...], float], LawSamples] = {}
 
-    def sample(t):
+    def sample(t: np.ndarray) -> LawSamples:
         """path.sample(t), memoised for the last single time (both laws ask at each t)."""
         t = np.asarray(t, dtype=float)
         if t.size != 1:
             return path.sample(t)
         key = (t.shape, float(t.reshape(-1)[0]))
-        if memo[0] != key:
-            memo[1] = path.sample(t)
-            memo[0] = key
-        return memo[1]
+        if key not in memo:
+            memo.clear()
+            memo[key] = path.sample(t)
+        return memo[key]
 
-    def trolley(t):
+    def trolley(t: np.ndarray) -> LawSamples:
         p, pd, pdd = sample(t)
         return p[:, 0], pd[:, 0], pdd[:, 0]
 
-    def rope(t):
+    def rope(t: np.ndarray) -> LawSamples:
         p, pd, pdd = sample(t)
         x, xd, xdd = p[:, 0], pd[:, 0], pdd[:, 0]
         z, z1, z2 = zt(x)
         return (z - p[:, 1], z1 * xd - pd[:, 1], z2 * xd**2 + z1 * xdd - pdd[:, 1])
 
-    kw = dict(
-        t_start=path.t_start,
-        t_end=path.t_end,
-        accel_phases=path.accel_phases,
-        breakpoints=path.breakpoints,
+    tl, rl = (
+        FunctionLaw(
+            fn,
+            t_start=path.t_start,
+            t_end=path.t_end,
+            accel_phases=path.accel_phases,
+            breakpoints=path.breakpoints,
+            name=name,
+        )
+        for fn, name in ((trolley, "PathTrolley"), (rope, "PathRopeLength"))
     )
-    tl = FunctionLaw(trolley, name="PathTrolley", **kw)
-    rl = FunctionLaw(rope, name="PathRopeLength", **kw)
     spacing = getattr(path, "min_knot_spacing", None)
     if spacing is not None:
         tl.min_knot_spacing = rl.min_knot_spacing = spacing  # type: ignore[attr-defined]
@@ -422,7 +485,7 @@ class DrivesPath(Path):
     """The ideal payload path implied by drive laws: ``x_p = x_T``,
     ``z_p = z_track(x_T) - L`` (the inverse of :func:`drives_from_path`)."""
 
-    def __init__(self, trolley: MotionLaw, rope_length: MotionLaw, z_track):
+    def __init__(self, trolley: PlannedLaw, rope_length: PlannedLaw, z_track: ZTrack):
         self.trolley, self.rope = trolley, rope_length
         self._zt = track_function(z_track)
         self.t_start = min(trolley.t_start, rope_length.t_start)
@@ -432,7 +495,7 @@ class DrivesPath(Path):
     def accel_phases(self) -> list[float]:
         return self.trolley.accel_phases + self.rope.accel_phases
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         x, xd, xdd = self.trolley.sample(t)
         L, Ld, Ldd = self.rope.sample(t)
         z, z1, z2 = self._zt(x)

@@ -1,14 +1,10 @@
 """Scalar motion laws ``law(t) -> (x, xd, xdd)`` (SI units: m, m/s, m/s^2, or any unit).
 
-Every law is a :class:`MotionLaw`:
-
-* ``law(t)`` with a float ``t`` returns three floats ``(x, xd, xdd)``;
-* ``law.sample(t_array)`` is the vectorised form and returns three arrays;
-* ``law.t_start`` / ``law.t_end``: the law is at rest (or at its initial state) before
-  ``t_start`` and stops changing after ``t_end`` (``inf`` for a law that never stops);
-* ``law.accel_phases``: the durations [s] of its acceleration phases (the maximal time
-  intervals with an acceleration of one sign); the scenario validator uses them to check
-  that the time step resolves the law.
+Every law here is a :class:`~cranedyn.motion.law.PlannedLaw` (the protocol, with what
+each member means, is in :mod:`cranedyn.motion.law`): ``law(t)`` with a float ``t``
+returns three floats ``(x, xd, xdd)``, ``law.sample(t_array)`` three arrays, and
+``t_start``, ``t_end``, ``accel_phases``, ``breakpoints`` describe it.  They derive from
+:class:`SampledLaw`, which gives ``law(t)`` from ``sample`` and the defaults of the rest.
 
 The point-to-point laws (:class:`Trapezoidal`, :class:`JerkLimited`,
 :class:`ConstantSpeed`) are exact closed forms: piecewise polynomials with constant
@@ -24,35 +20,31 @@ import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from .law import LawSamples
 
 __all__ = [
     "Constant",
     "ConstantSpeed",
     "FunctionLaw",
     "JerkLimited",
-    "MotionLaw",
     "PiecewiseJerk",
+    "SampledLaw",
     "Trapezoidal",
-    "motion_end",
 ]
 
 _TINY = 1e-12
 
 
-def motion_end(laws, default: float) -> float:
-    """When the motion ends [s]: the latest finite ``t_end`` of the laws (a law that
-    never stops has t_end = inf), or ``default`` if none stops."""
-    finite = [e for e in (getattr(law, "t_end", math.inf) for law in laws) if math.isfinite(e)]
-    return max(finite) if finite else float(default)
-
-
-class MotionLaw:
-    """Base class: subclasses implement :meth:`sample`."""
+class SampledLaw:
+    """Base class of the planned laws: subclasses implement :meth:`sample`; ``law(t)``
+    and the descriptive members follow from it (a :class:`~cranedyn.motion.law.PlannedLaw`)."""
 
     t_start: float = 0.0
     t_end: float = 0.0
 
-    def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
+    def sample(self, t: ArrayLike, /) -> LawSamples:  # pragma: no cover
         raise NotImplementedError
 
     def __call__(self, t: float) -> tuple[float, float, float]:
@@ -77,7 +69,7 @@ class MotionLaw:
         return self(self.t_end)[0] if math.isfinite(self.t_end) else math.nan
 
 
-class Constant(MotionLaw):
+class Constant(SampledLaw):
     """``x(t) = value`` for all t."""
 
     def __init__(self, value: float):
@@ -87,7 +79,7 @@ class Constant(MotionLaw):
         self.t_start = 0.0
         self.t_end = 0.0
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         t = np.asarray(t, dtype=float)
         return np.full(t.shape, self.value), np.zeros(t.shape), np.zeros(t.shape)
 
@@ -95,7 +87,7 @@ class Constant(MotionLaw):
         return f"Constant({self.value!r})"
 
 
-class PiecewiseJerk(MotionLaw):
+class PiecewiseJerk(SampledLaw):
     """Piecewise-cubic law: a sequence of phases ``(duration, a0, jerk)``.
 
     The state at the start of each phase follows by exact integration from
@@ -109,6 +101,7 @@ class PiecewiseJerk(MotionLaw):
         v0: float,
         t_start: float,
         phases: Sequence[tuple[float, float, float]],
+        *,
         x_final: float | None = None,
     ):
         self.t_start = float(t_start)
@@ -187,10 +180,11 @@ class PiecewiseJerk(MotionLaw):
     def __call__(self, t: float) -> tuple[float, float, float]:
         return self._at(float(t))
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         t = np.asarray(t, dtype=float)
         if t.size == 1:  # the common case of one time: scalar form
-            return tuple(np.full(t.shape, v) for v in self._at(float(t.reshape(-1)[0])))
+            x1, xd1, xdd1 = self._at(float(t.reshape(-1)[0]))
+            return np.full(t.shape, x1), np.full(t.shape, xd1), np.full(t.shape, xdd1)
         x = np.empty(t.shape)
         xd = np.empty(t.shape)
         xdd = np.zeros(t.shape)
@@ -236,7 +230,9 @@ class Trapezoidal(PiecewiseJerk):
     peak ``sqrt(D a_max)``.  The acceleration jumps between ``0`` and ``+-a_max``.
     """
 
-    def __init__(self, start: float, end: float, v_max: float, a_max: float, t_start: float = 0.0):
+    def __init__(
+        self, start: float, end: float, v_max: float, a_max: float, *, t_start: float = 0.0
+    ):
         c = "Trapezoidal"
         self.start = _check_finite("start", c, start)
         self.end = _check_finite("end", c, end)
@@ -318,6 +314,7 @@ class JerkLimited(PiecewiseJerk):
         v_max: float,
         a_max: float,
         j_max: float,
+        *,
         t_start: float = 0.0,
     ):
         c = "JerkLimited"
@@ -372,6 +369,7 @@ class ConstantSpeed(PiecewiseJerk):
         self,
         start: float,
         speed: float,
+        *,
         t_start: float = 0.0,
         ramp: float = 2.0,
         distance: float | None = None,
@@ -414,12 +412,13 @@ class ConstantSpeed(PiecewiseJerk):
         )
 
 
-class FunctionLaw(MotionLaw):
+class FunctionLaw(SampledLaw):
     """A law from a vectorised function ``fn(t_array) -> (x, xd, xdd)``."""
 
     def __init__(
         self,
-        fn: Callable,
+        fn: Callable[[np.ndarray], tuple[ArrayLike, ArrayLike, ArrayLike]],
+        *,
         t_start: float,
         t_end: float,
         accel_phases: Sequence[float] = (),
@@ -441,7 +440,7 @@ class FunctionLaw(MotionLaw):
     def breakpoints(self) -> list[float]:
         return self._bp if self._bp is not None else super().breakpoints
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         t = np.asarray(t, dtype=float)
         x, xd, xdd = self._fn(t)
         return (

@@ -39,12 +39,14 @@ import csv
 import os
 import pathlib
 import stat
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
-from scipy.interpolate import CubicSpline, make_interp_spline
+from numpy.typing import ArrayLike
+from scipy.interpolate import BSpline, CubicSpline, PPoly, make_interp_spline
 
-from .profiles import MotionLaw
+from .law import LawSamples
+from .profiles import SampledLaw
 
 __all__ = [
     "MAX_TABLE_BYTES",
@@ -110,10 +112,11 @@ def _check_time_values(t: np.ndarray, values: dict[str, np.ndarray], where: str)
 
 
 def read_text_file(
-    path,
+    path: str | os.PathLike[str],
     max_bytes: int,
     where: str,
-    error=TableError,
+    *,
+    error: Callable[[str], Exception] = TableError,
     unreadable: str = "{where}: cannot be read ({reason})",
 ) -> str:
     """The UTF-8 text of the regular file ``path`` (at most ``max_bytes`` bytes).
@@ -170,7 +173,7 @@ def _looks_like_header(line: str) -> bool:
     return len(line) <= _MAX_HEADER_SHOWN and line.isprintable() and "," in line
 
 
-def read_csv_columns(path, columns: Sequence[str]) -> dict[str, np.ndarray]:
+def read_csv_columns(path: str | os.PathLike[str], columns: Sequence[str]) -> dict[str, np.ndarray]:
     """Read the named columns of a CSV file with a header line (see module doc and its
     limits: a regular UTF-8 file of at most ``MAX_TABLE_BYTES`` bytes and
     ``MAX_TABLE_ROWS`` data rows)."""
@@ -233,7 +236,7 @@ def read_csv_columns(path, columns: Sequence[str]) -> dict[str, np.ndarray]:
     return {c: np.asarray(v, dtype=float) for c, v in data.items()}
 
 
-def _interpolant(t: np.ndarray, x: np.ndarray, kind: str):
+def _interpolant(t: np.ndarray, x: np.ndarray, kind: str) -> PPoly | BSpline:
     if kind == "rest":
         return make_interp_spline(t, x, k=5, bc_type=([(1, 0.0), (2, 0.0)], [(1, 0.0), (2, 0.0)]))
     if kind == "clamped":
@@ -243,10 +246,10 @@ def _interpolant(t: np.ndarray, x: np.ndarray, kind: str):
     raise TableError(f"unknown table kind {kind!r}; allowed: {', '.join(TABLE_KINDS)}")
 
 
-class Table(MotionLaw):
+class Table(SampledLaw):
     """Piecewise-polynomial interpolation of ``(t, x)`` samples (see module doc)."""
 
-    def __init__(self, t, x, kind: str = "rest", name: str = "table"):
+    def __init__(self, t: ArrayLike, x: ArrayLike, *, kind: str = "rest", name: str = "table"):
         t = np.asarray(t, dtype=float).ravel()
         x = np.asarray(x, dtype=float).ravel()
         if kind not in TABLE_KINDS:
@@ -261,7 +264,9 @@ class Table(MotionLaw):
         self.t_start, self.t_end = float(t[0]), float(t[-1])
 
     @classmethod
-    def from_csv(cls, path, column: str = "x", kind: str = "rest") -> Table:
+    def from_csv(
+        cls, path: str | os.PathLike[str], column: str = "x", *, kind: str = "rest"
+    ) -> Table:
         cols = read_csv_columns(path, ["t", column])
         return cls(cols["t"], cols[column], kind=kind, name=f"CSV file {str(path)!r}")
 
@@ -278,7 +283,7 @@ class Table(MotionLaw):
         # a table has no explicit phases; the validator uses min_knot_spacing instead
         return []
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike, /) -> LawSamples:
         t = np.asarray(t, dtype=float)
         tc = np.clip(t, self.t_start, self.t_end)
         inside = (t >= self.t_start) & (t <= self.t_end)

@@ -1,4 +1,12 @@
-"""From a validated Scenario to the coupled crane's parts, mesh and integrator.
+"""The one build step: a validated :class:`~.schema.Scenario` -> the physics objects.
+
+:func:`build` makes what a run needs (:class:`Setup`): the structure (the reduced T8063
+model or a rigid track), the motion laws -- trolley position x_T(t) [m] and free rope
+length L(t) [m] -- on the track height of that structure, the ideal payload path, the
+crane's parts (:class:`~cranedyn.system.crane.CraneParts`), the initial rope mesh, the
+time integration scheme, the Newton options and the plausibility limits.  The motion
+alone, for any track height, is :func:`motion_laws` and :func:`payload_path` (the
+scenario checks of :mod:`.validate` use them on the level track ``structure.track_height``).
 
 The reduced T8063 structure takes seconds to build (the eigen-solve and the static
 corrections); it is cached on disk (``io/cache.py``), keyed by its parameters and by
@@ -8,6 +16,7 @@ the source of the code that computes it (``structure/``), in ``$CRANEDYN_CACHE``
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,23 +26,163 @@ from ..constants import G
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme, generalized_alpha, newmark
 from ..io.cache import entry_path
+from ..motion import (
+    Constant,
+    ConstantSpeed,
+    CurvePath,
+    DrivesPath,
+    JerkLimited,
+    OffsetPath,
+    Path,
+    PlannedLaw,
+    StraightPath,
+    Table,
+    TableError,
+    TablePath,
+    Trapezoidal,
+    ZTrack,
+    drives_from_path,
+    track_function,
+)
+from ..structure.modal import ReducedStructure
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
 from ..system.limits import PlausibilityLimits
 from ..system.rope import RemeshRule, RopeMesh
 from ..system.track import RigidTrack
-from .schema import Scenario
+from .errors import ScenarioError
+from .schema import (
+    ConstantLaw,
+    ConstantSpeedLaw,
+    CurvePathSpec,
+    JerkLimitedLaw,
+    LawSpec,
+    PathSpec,
+    Scenario,
+    StraightPathSpec,
+    TableLaw,
+    TablePathSpec,
+    TrapezoidalLaw,
+)
+
+__all__ = ["GRAVITY", "Setup", "build", "motion_laws", "payload_path", "reduced_t8063"]
 
 GRAVITY = G  # [m/s^2], the paper's Tables 1 and 2
 
 
+# --- the motion ----------------------------------------------------------------------
+def _law(spec: LawSpec | None, scenario: Scenario, where: str) -> PlannedLaw:
+    try:
+        if isinstance(spec, ConstantLaw):
+            return Constant(spec.value)
+        if isinstance(spec, JerkLimitedLaw):
+            return JerkLimited(
+                spec.start, spec.end, spec.v_max, spec.a_max, spec.j_max, t_start=spec.t_start
+            )
+        if isinstance(spec, TrapezoidalLaw):
+            return Trapezoidal(spec.start, spec.end, spec.v_max, spec.a_max, t_start=spec.t_start)
+        if isinstance(spec, ConstantSpeedLaw):
+            return ConstantSpeed(
+                spec.start,
+                spec.speed,
+                t_start=spec.t_start,
+                ramp=spec.ramp,
+                distance=spec.distance,
+            )
+        if isinstance(spec, TableLaw):
+            if spec.csv is not None:
+                return Table.from_csv(scenario.file_path(spec.csv), spec.column, kind=spec.kind)
+            assert spec.t is not None and spec.x is not None  # the schema's _one_source
+            return Table(spec.t, spec.x, kind=spec.kind, name="inline table")
+    except (ValueError, TableError) as err:
+        raise ScenarioError(f"{where}: {err}") from None
+    raise TypeError(f"unknown law spec {spec!r}")  # pragma: no cover
+
+
+def _path(spec: PathSpec, scenario: Scenario, z_track: ZTrack) -> Path:
+    where = "motion.path"
+    try:
+        if isinstance(spec, StraightPathSpec):
+            path: Path = StraightPath(
+                spec.start,
+                spec.end,
+                v_max=spec.v_max,
+                a_max=spec.a_max,
+                j_max=spec.j_max,
+                t_start=spec.t_start,
+                along=spec.along,
+            )
+        elif isinstance(spec, CurvePathSpec):
+            path = CurvePath(
+                spec.points,
+                v_max=spec.v_max,
+                a_max=spec.a_max,
+                j_max=spec.j_max,
+                t_start=spec.t_start,
+                along=spec.along,
+            )
+        elif isinstance(spec, TablePathSpec):
+            if spec.csv is not None:
+                path = TablePath.from_csv(scenario.file_path(spec.csv), kind=spec.kind)
+            else:
+                assert spec.t is not None and spec.x is not None and spec.z is not None
+                path = TablePath(spec.t, spec.x, spec.z, kind=spec.kind, name="inline table path")
+        else:  # pragma: no cover
+            raise TypeError(f"unknown path spec {spec!r}")
+    except (ValueError, TableError) as err:
+        raise ScenarioError(f"{where}: {err}") from None
+    if spec.heights == "track":
+        x0 = float(path.start_point[0])
+        z0 = float(track_function(z_track)(np.array([x0]))[0][0])
+        path = OffsetPath(path, 0.0, z0)
+    return path
+
+
+def _track(scenario: Scenario, z_track: ZTrack | None) -> ZTrack:
+    return scenario.structure.track_height if z_track is None else z_track
+
+
+def payload_path(scenario: Scenario, z_track: ZTrack | None = None) -> Path:
+    """The ideal payload path (x_p, z_p)(t) [m]: for a path scenario the path itself,
+    for separate laws the path they imply.  ``z_track``: the track height (a number or a
+    callable, see :func:`cranedyn.motion.track_function`); default
+    ``structure.track_height``.  Raises :class:`ScenarioError` if a law cannot be built
+    (a CSV table gone bad since validation)."""
+    zt = _track(scenario, z_track)
+    m = scenario.motion
+    if m.path is None:
+        trolley, rope = motion_laws(scenario, zt)
+        return DrivesPath(trolley, rope, zt)
+    return _path(m.path, scenario, zt)
+
+
+def motion_laws(scenario: Scenario, z_track: ZTrack | None = None) -> tuple[PlannedLaw, PlannedLaw]:
+    """``(trolley_law, rope_length_law)``: x_T(t) [m] along the jib and the free rope
+    length L(t) [m] (for a path, ``L = z_track(x_T) - z_p``; ``z_track`` as in
+    :func:`payload_path`).  Raises :class:`ScenarioError` naming each law that cannot be
+    built."""
+    m = scenario.motion
+    if m.path is None:
+        laws, errors = [], []
+        for spec, where in ((m.trolley, "motion.trolley"), (m.hoist, "motion.hoist")):
+            try:
+                laws.append(_law(spec, scenario, where))
+            except ScenarioError as err:
+                errors.extend(err.errors)
+        if errors:
+            raise ScenarioError(errors)
+        return laws[0], laws[1]
+    zt = _track(scenario, z_track)
+    return drives_from_path(_path(m.path, scenario, zt), zt)
+
+
+# --- the crane -----------------------------------------------------------------------
 def reduced_t8063(
-    n_modes: int, static_correction: bool, damping_ratio: float, use_cache: bool = True
-):
+    n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
+) -> ReducedStructure:
     """The reduced T8063 structure, from the disk cache when it is there."""
     from ..structure import reduce, t8063
     from ..structure.crane import T8063, params_dict
-    from ..structure.modal import ReducedStructure
 
     model = t8063()
     key = {
@@ -77,7 +226,9 @@ def reduced_t8063(
     return red
 
 
-def self_weight_track(structure):
+def self_weight_track(
+    structure: ReducedStructure | RigidTrack | AsBuilt,
+) -> Callable[[float], tuple[float, float, float]]:
     """Height of the rope's top point along the track, x -> (z, dz/dx, d2z/dx2) [m, -, 1/m].
 
     The crane as erected stands deflected under its own weight (real jibs are built
@@ -88,7 +239,7 @@ def self_weight_track(structure):
     """
     eta_g = np.asarray(structure.eta_gravity, float)
 
-    def z_track(x):
+    def z_track(x: float) -> tuple[float, float, float]:
         X, J, dJ = structure.track_jacobian(float(x))
         dX = structure.track_tangent(float(x))
         return float(X[2] + J[2] @ eta_g), float(dX[2] + dJ[2] @ eta_g), 0.0
@@ -106,21 +257,25 @@ class Setup:
     scheme: AlphaScheme
     options: NewtonOptions
     track_height: float  # [m] height of the rope's top point at the start (self-weight state)
-    path: object  # the ideal payload path (x, z)(t)
+    path: Path  # the ideal payload path (x, z)(t) [m]
     # the run's plausibility limits (rope breaking strain, member yield, ground, sheave)
     limits: PlausibilityLimits = PlausibilityLimits()
 
 
-def build(scenario: Scenario, use_cache: bool = True) -> Setup:
+def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
+    """Everything a run of ``scenario`` needs (see the module docstring); ``use_cache``:
+    read and write the reduced structure in the disk cache."""
     st = scenario.structure
+    structure: ReducedStructure | RigidTrack | AsBuilt
     if st.model == "rigid":
         structure = RigidTrack(st.track_height)
     else:
-        structure = reduced_t8063(st.n_modes, st.static_correction, st.damping_ratio, use_cache)
-        if st.as_built:
-            structure = AsBuilt(structure)
+        reduced = reduced_t8063(
+            st.n_modes, st.static_correction, st.damping_ratio, use_cache=use_cache
+        )
+        structure = AsBuilt(reduced) if st.as_built else reduced
     z_track = self_weight_track(structure)
-    trolley, rope_length = scenario.motion_laws(z_track)
+    trolley, rope_length = motion_laws(scenario, z_track)
     r = scenario.rope
     section = CableSection.circular(
         radius=r.radius,
@@ -163,6 +318,6 @@ def build(scenario: Scenario, use_cache: bool = True) -> Setup:
         scheme,
         options,
         z0,
-        scenario.payload_path(z_track),
+        payload_path(scenario, z_track),
         limits=PlausibilityLimits.from_scenario(scenario, structure),
     )

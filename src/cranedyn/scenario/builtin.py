@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import pathlib
 
-from .schema import Scenario, load_scenario_text
+from .schema import Scenario
+from .toml_io import load_scenario_text
 
 __all__ = ["BUILTIN_DIR", "builtin_names", "builtin_scenario", "builtin_toml"]
 

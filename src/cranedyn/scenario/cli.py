@@ -97,11 +97,13 @@ def _show(args) -> int:
 def _check(args) -> int:
     import numpy as np
 
-    from .schema import ScenarioError, load_scenario
+    from .build import motion_laws
+    from .errors import ScenarioError
+    from .toml_io import load_scenario
 
     try:
         s = load_scenario(args.file)
-        trolley, rope = s.motion_laws()  # (reads the CSV tables again)
+        trolley, rope = motion_laws(s)  # (reads the CSV tables again)
     except ScenarioError as err:
         print(f"cranedyn scenarios check: {err}", file=sys.stderr)
         return 2

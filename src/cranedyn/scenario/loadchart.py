@@ -22,6 +22,7 @@ Radii are measured horizontally from the mast axis along the jib; the trolley po
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..constants import G
 
@@ -48,7 +49,7 @@ R0 = (MAX_LOAD * R_FULL_LOAD - TIP_LOAD * JIB_MAX_RADIUS) / (MAX_LOAD - TIP_LOAD
 A_CHART = TIP_LOAD * (JIB_MAX_RADIUS - R0)  # N m
 
 
-def capacity(r):
+def capacity(r: ArrayLike) -> float | np.ndarray:
     """Allowed payload weight [N] at radius ``r`` [m] (array or float); 0 off the jib."""
     r = np.asarray(r, dtype=float)
     with np.errstate(divide="ignore"):
@@ -57,6 +58,6 @@ def capacity(r):
     return float(q) if q.ndim == 0 else q
 
 
-def capacity_mass(r):
+def capacity_mass(r: ArrayLike) -> float | np.ndarray:
     """Allowed payload mass [kg] at radius ``r`` [m]."""
     return capacity(r) / G

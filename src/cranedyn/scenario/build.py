@@ -44,6 +44,8 @@ from ..motion import (
     drives_from_path,
     track_function,
 )
+from ..structure import reduce, t8063
+from ..structure.crane import T8063, params_dict
 from ..structure.modal import ReducedStructure
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
@@ -181,9 +183,6 @@ def reduced_t8063(
     n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
 ) -> ReducedStructure:
     """The reduced T8063 structure, from the disk cache when it is there."""
-    from ..structure import reduce, t8063
-    from ..structure.crane import T8063, params_dict
-
     model = t8063()
     key = {
         "params": params_dict(T8063),

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -40,7 +41,10 @@ DT_PERIOD_FRACTION = 40
 
 
 def validate_scenario(
-    data: Mapping[str, Any], *, base_dir: object = ".", source: str | None = None
+    data: Mapping[str, Any],
+    *,
+    base_dir: str | os.PathLike[str] = ".",
+    source: str | None = None,
 ) -> Scenario:
     """The valid scenario of ``data`` (the parsed TOML: nested dicts, lists and
     scalars); CSV paths are relative to ``base_dir``; ``source`` names the file in the

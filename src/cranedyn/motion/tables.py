@@ -63,7 +63,7 @@ TABLE_KINDS = ("rest", "clamped", "natural")
 MIN_ROWS = 3
 # 50 000 rows is a 500 s move sampled every 10 ms; 16 MiB holds them with room for
 # comments and extra columns.  Inlined into a scenario.toml (about 26 bytes a value),
-# the largest tables still fit the scenario file limit (scenario.schema).
+# the largest tables still fit the scenario file limit (scenario.toml_io).
 MAX_TABLE_ROWS = 50_000
 MAX_TABLE_BYTES = 16 * 2**20
 # the header line shown in an error only when it looks like one (see _looks_like_header)
@@ -280,7 +280,7 @@ class Table(SampledLaw):
 
     @property
     def accel_phases(self) -> list[float]:
-        # a table has no explicit phases; the validator uses min_knot_spacing instead
+        # a table has no explicit phases; scenario.validate uses min_knot_spacing instead
         return []
 
     def sample(self, t: ArrayLike, /) -> LawSamples:

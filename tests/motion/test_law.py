@@ -14,6 +14,7 @@ from cranedyn.motion import (
     PlannedLaw,
     StraightPath,
     Table,
+    TablePath,
     Trapezoidal,
     drives_from_path,
     motion_end,
@@ -42,6 +43,10 @@ def test_planned_laws_satisfy_the_protocol():
         assert law.t_start <= law.t_end
         assert all(p > 0 for p in law.accel_phases)
         assert law.breakpoints[0] == law.t_start
+        expected = 1.0 if isinstance(law, Table) else math.inf  # only the table has knots
+        assert law.min_knot_spacing == expected
+    table_path = TablePath([0.0, 0.5, 2.0], [14.0, 15.0, 16.0], [8.0, 8.0, 9.0])
+    assert all(law.min_knot_spacing == 0.5 for law in drives_from_path(table_path, 68.0))
 
 
 def test_a_feedback_drive_is_a_motion_law_not_a_planned_one():

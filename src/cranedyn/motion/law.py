@@ -17,7 +17,9 @@ laws of a payload path (``motion.paths.drives_from_path``).  It also gives
 * ``accel_phases``: the durations [s] of its acceleration phases (the maximal intervals
   with an acceleration of one sign), for the time-step rule ``dt <= phase / 20``;
 * ``breakpoints``: the times [s] where the law changes its form (phase boundaries, table
-  knots), which the scenario checks sample exactly.
+  knots), which the scenario checks sample exactly;
+* ``min_knot_spacing``: the shortest interval [s] between the knots of a table the law
+  interpolates (``inf`` for a closed-form law), for the rule ``dt <= knot spacing``.
 
 Both are :class:`typing.Protocol` classes: a law satisfies them by its shape, no base
 class needed (``SampledLaw`` in ``motion.profiles`` is a convenient one), and mypy checks
@@ -62,6 +64,9 @@ class PlannedLaw(MotionLaw, Protocol):
 
     @property
     def breakpoints(self) -> list[float]: ...
+
+    @property
+    def min_knot_spacing(self) -> float: ...
 
     def sample(self, t: ArrayLike, /) -> LawSamples: ...
 

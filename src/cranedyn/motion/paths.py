@@ -73,6 +73,11 @@ class Path:
         return [self.t_start, self.t_end]
 
     @property
+    def min_knot_spacing(self) -> float:
+        """The shortest knot interval [s] of a tabulated path (``inf`` for the others)."""
+        return math.inf
+
+    @property
     def start_point(self) -> np.ndarray:
         return self(self.t_start)[0]
 
@@ -386,7 +391,7 @@ class OffsetPath(Path):
 
     @property
     def min_knot_spacing(self) -> float:
-        return getattr(self.base, "min_knot_spacing", math.inf)
+        return self.base.min_knot_spacing
 
     def sample(self, t: ArrayLike, /) -> LawSamples:
         p, pd, pdd = self.base.sample(t)
@@ -471,13 +476,11 @@ def drives_from_path(path: Path, z_track: ZTrack) -> tuple[FunctionLaw, Function
             t_end=path.t_end,
             accel_phases=path.accel_phases,
             breakpoints=path.breakpoints,
+            min_knot_spacing=path.min_knot_spacing,
             name=name,
         )
         for fn, name in ((trolley, "PathTrolley"), (rope, "PathRopeLength"))
     )
-    spacing = getattr(path, "min_knot_spacing", None)
-    if spacing is not None:
-        tl.min_knot_spacing = rl.min_knot_spacing = spacing  # type: ignore[attr-defined]
     return tl, rl
 
 

@@ -61,6 +61,11 @@ class SampledLaw:
         return [self.t_start, self.t_end] if math.isfinite(self.t_end) else [self.t_start]
 
     @property
+    def min_knot_spacing(self) -> float:
+        """No table knots: ``inf`` (a :class:`~cranedyn.motion.tables.Table` has some)."""
+        return math.inf
+
+    @property
     def start_value(self) -> float:
         return self(self.t_start)[0]
 
@@ -423,6 +428,7 @@ class FunctionLaw(SampledLaw):
         t_end: float,
         accel_phases: Sequence[float] = (),
         breakpoints: Sequence[float] | None = None,
+        min_knot_spacing: float = math.inf,
         name: str = "FunctionLaw",
     ):
         self._fn = fn
@@ -430,6 +436,7 @@ class FunctionLaw(SampledLaw):
         self.t_end = float(t_end)
         self._accel = list(accel_phases)
         self._bp = None if breakpoints is None else list(breakpoints)
+        self._spacing = float(min_knot_spacing)
         self._name = name
 
     @property
@@ -439,6 +446,10 @@ class FunctionLaw(SampledLaw):
     @property
     def breakpoints(self) -> list[float]:
         return self._bp if self._bp is not None else super().breakpoints
+
+    @property
+    def min_knot_spacing(self) -> float:
+        return self._spacing
 
     def sample(self, t: ArrayLike, /) -> LawSamples:
         t = np.asarray(t, dtype=float)

@@ -178,7 +178,7 @@ def check_motion(s: Scenario, *, trolley: PlannedLaw, rope: PlannedLaw) -> list[
                 f"dt <= phase/{DT_PHASE_FRACTION} = "
                 f"{_fmt(pmin / DT_PHASE_FRACTION, 's')}"
             )
-    spacings = [getattr(law, "min_knot_spacing", math.inf) for law in (trolley, rope)]
+    spacings = [law.min_knot_spacing for law in (trolley, rope)]
     smin = min(spacings)
     if math.isfinite(smin) and dt > smin * (1 + 1e-9):
         errors.append(

@@ -67,7 +67,7 @@ def test_one_call_residual_equals_the_composed_equations(which, t8063):
     t, bp = 3.0, 2.5e-5
     op = model.step_operator(t)
     assert model.rope.moving_elements(t).size  # the ALE path is exercised
-    R, fmax, qmax, kmax = op.saddle_residual(qdd, x, v, lam, bp, True)
+    R, fmax, qmax, tangent = op.saddle_residual(qdd, x, v, lam, bp, True)
     Rc, fmax_c, qmax_c = composed(model.step_operator(t), model, t, qdd, x, v, lam, bp)
     Rs = sparse_api(model, t, qdd, x, v, lam, bp)
     scale = max(fmax, np.abs(R[-3:]).max())
@@ -77,7 +77,7 @@ def test_one_call_residual_equals_the_composed_equations(which, t8063):
     # forces-only evaluation: the same residual; the tangent kept for the Jacobian
     R0 = op.saddle_residual(qdd, x, v, lam, bp, False)[0]
     assert np.array_equal(R0, R)
-    assert kmax() == pytest.approx(np.abs(model.forces(t, x, v).K).max(), rel=ROUND_OFF)
+    assert tangent.absmax() == pytest.approx(np.abs(model.forces(t, x, v).K).max(), rel=ROUND_OFF)
 
 
 def test_a_trolley_mass_takes_the_general_path(t8063):

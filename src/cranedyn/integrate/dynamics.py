@@ -18,11 +18,12 @@ t_{n+1}; their algorithmic acceleration follows the scheme's recursion.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
-from numba import njit
 
 from .newton import (
     JacobianCache,
@@ -33,8 +34,12 @@ from .newton import (
     residual_scale,
     sparse_lu_solve,
 )
+from .residual import NO_ROWS, alpha_corrector, alpha_predictor, saddle_residual
 from .scheme import AlphaScheme, generalized_alpha
-from .system import ConvergenceError, MechanicalSystem, constraints_of
+from .system import ConvergenceError, MechanicalSystem, StructuredSystem, constraints_of
+
+# the one step residual (``residual.saddle_residual``), under the name the tests know
+_saddle_residual = saddle_residual
 
 
 @dataclass(frozen=True)
@@ -106,60 +111,59 @@ def consistent_state(
     return State(t, q, v, qdd, qdd.copy(), x[nf:].copy())
 
 
+LinearSolve = Callable[[Any, np.ndarray], np.ndarray]
+
+
 def step(
     system: MechanicalSystem,
     state: State,
     h: float,
     scheme: AlphaScheme,
     options: NewtonOptions = NewtonOptions(),
-    solve=sparse_lu_solve,
+    solve: LinearSolve | None = None,
     cache: JacobianCache | None = None,
 ) -> tuple[State, int]:
     """One step of size h [s]; returns the new state and the Newton iterations used.
-    cache: the ``JacobianCache`` that carries the Jacobian from step to step in modified
-    Newton (``options.reuse_jacobian``, systems with a ``step_operator``); without one
-    the step takes full Newton iterations."""
+
+    solve(A, b): the linear solver of the sparse path; None (default): the system's own
+    structured step where it declares one (``StructuredSystem``) and has no prescribed
+    coordinates, else ``sparse_lu_solve``. cache: the ``JacobianCache`` that carries
+    the Jacobian from step to step in modified Newton (``options.reuse_jacobian``,
+    structured steps); without one the step takes full Newton iterations."""
     new, iterations, _ = _step(system, state, h, scheme, options, solve, cache)
     return new, iterations
 
 
 def _step(
-    system,
+    system: MechanicalSystem,
     state: State,
     h: float,
     scheme: AlphaScheme,
     options: NewtonOptions,
-    solve,
+    solve: LinearSolve | None,
     cache: JacobianCache | None,
 ) -> tuple[State, int, int]:
     """``step``, also returning the number of Jacobians formed."""
-    am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
     t1 = state.t + h
     pres = system.prescribed(t1)
-    if (
-        pres.index.size == 0
-        and solve is sparse_lu_solve
-        and getattr(system, "step_operator", None) is not None
-    ):
+    if solve is None and pres.index.size == 0 and isinstance(system, StructuredSystem):
         return _structured_step(system, state, h, scheme, options, t1, cache)
+    solve = sparse_lu_solve if solve is None else solve
     free = _free_mask(system.ndof, pres.index)
     nf = int(free.sum())
+    n = system.ndof
     bp, gp = scheme.iteration_factors(h)
     M = sp.csr_matrix(system.mass(t1))
     M_ff = M[free][:, free]
-
-    q_base = state.q + h * state.v + h * h * (0.5 - beta) * state.a
-    v_base = state.v + h * (1.0 - gamma) * state.a
-    a_base = (af * state.qdd - am * state.a) / (1.0 - am)
-    r = (1.0 - af) / (1.0 - am)
+    base, r, cq, cv = _predict(scheme, state, h)
 
     def unpack(x):
-        qdd = np.empty(system.ndof)
+        qdd = np.empty(n)
         qdd[free] = x[:nf]
         qdd[pres.index] = pres.a
-        a = a_base + r * qdd
-        q = q_base + h * h * beta * a
-        v = v_base + h * gamma * a
+        qva = np.empty((3, n))
+        alpha_corrector(qdd, r, cq, cv, base, qva)
+        q, v, a = qva
         q[pres.index], v[pres.index] = pres.q, pres.v
         return qdd, a, q, v, x[nf:]
 
@@ -167,15 +171,17 @@ def _step(
         qdd, _, q, v, lam = unpack(x)
         f = system.forces(t1, q, v)
         K = sp.csr_matrix(f.K)
-        R = M @ qdd + f.F
         con = constraints_of(system, t1, q, v)
         A = M_ff + gp * sp.csr_matrix(f.C)[free][:, free] + bp * K[free][:, free]
-        scale = residual_scale(np.concatenate([f.F, M @ qdd]), K, q, options.tol_r)
+        Mq = M @ qdd
+        scale = residual_scale(np.concatenate([f.F, Mq]), K, q, options.tol_r)
+        G = NO_ROWS if con is None else sp.csr_matrix(con.jac).toarray()
+        R = np.empty(n + G.shape[0])
+        saddle_residual(Mq, f.F, G, lam, _EMPTY if con is None else con.phi, bp, q, R)
         if con is None:
             return R[free], A, scale
-        G = sp.csr_matrix(con.jac)
-        R = R + G.T @ lam
-        return np.concatenate([R[free], con.phi / bp]), saddle_matrix(A, G[:, free]), scale
+        Rc = np.concatenate([R[:n][free], R[n:]])
+        return Rc, saddle_matrix(A, sp.csr_matrix(con.jac)[:, free]), scale
 
     x0 = np.concatenate([state.qdd[free], state.lam])
     x, rep = newton(
@@ -190,53 +196,17 @@ def _step(
     return State(t1, q, v, qdd, a, lam.copy()), rep.iterations, rep.jacobians
 
 
-@njit(cache=True)
-def _alpha_predictor(h, am, af, beta, gamma, q, v, qdd, a, base):
-    """The parts of the new q, v, a that the state at t_n fixes (``scheme.py``), rows of
-    base (3, n): q_base = q + h v + h^2 (1/2 - beta) a, v_base = v + h (1 - gamma) a,
-    a_base = (alpha_f qdd - alpha_m a) / (1 - alpha_m)."""
-    cq = h * h * (0.5 - beta)
-    cv = h * (1.0 - gamma)
-    for i in range(q.shape[0]):
-        base[0, i] = q[i] + h * v[i] + cq * a[i]
-        base[1, i] = v[i] + cv * a[i]
-        base[2, i] = (af * qdd[i] - am * a[i]) / (1.0 - am)
+_EMPTY = np.zeros(0)
+_EMPTY.flags.writeable = False
 
 
-@njit(cache=True)
-def _alpha_corrector(qdd, r, cq, cv, base, qva):
-    """q, v, a (rows of qva (3, n)) of the true accelerations qdd (the first n entries
-    of the unknown): a = a_base + r qdd, q = q_base + h^2 beta a, v = v_base + h gamma a
-    (r = (1 - alpha_f)/(1 - alpha_m), cq = h^2 beta, cv = h gamma)."""
-    for i in range(qva.shape[1]):
-        a = base[2, i] + r * qdd[i]
-        qva[0, i] = base[0, i] + cq * a
-        qva[1, i] = base[1, i] + cv * a
-        qva[2, i] = a
-
-
-@njit(cache=True)
-def _saddle_residual(Mq, F, G, lam, phi, bp, q, R):
-    """R = [M qdd + F + Phi_q^T lambda; Phi / beta'] (G = Phi_q (m, n); m = 0: no
-    constraint rows); returns the force scale max(max |F|, max |M qdd|) and max |q|
-    (the inputs of ``newton.force_scale``)."""
-    n = Mq.shape[0]
-    m = G.shape[0]
-    fmax = 0.0
-    qmax = 0.0
-    for i in range(n):
-        fmax = max(fmax, abs(F[i]), abs(Mq[i]))
-        qmax = max(qmax, abs(q[i]))
-        acc = 0.0
-        for c in range(m):
-            acc += G[c, i] * lam[c]
-        R[i] = Mq[i] + F[i] + acc
-    for c in range(m):
-        R[n + c] = phi[c] / bp
-    return fmax, qmax
-
-
-_NO_ROWS = np.zeros((0, 0))
+def _predict(scheme: AlphaScheme, state: State, h: float) -> tuple[np.ndarray, float, float, float]:
+    """The predictor of a step of h from ``state`` (``residual.alpha_predictor``) and the
+    corrector's factors (r, h^2 beta, h gamma)."""
+    am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
+    base = np.empty((3, state.q.shape[0]))
+    alpha_predictor(h, am, af, beta, gamma, state.q, state.v, state.qdd, state.a, base)
+    return base, (1.0 - af) / (1.0 - am), h * h * beta, h * gamma
 
 
 def _self_solve(J, b):
@@ -245,7 +215,7 @@ def _self_solve(J, b):
 
 
 def _structured_step(
-    system,
+    system: StructuredSystem,
     state: State,
     h: float,
     scheme: AlphaScheme,
@@ -254,63 +224,47 @@ def _structured_step(
     cache: JacobianCache | None = None,
 ) -> tuple[State, int, int]:
     """``step`` through the system's ``StepOperator`` (no prescribed coordinates):
-    the same residual, Jacobian and convergence test, with a structured solver."""
-    am, af, beta, gamma = scheme.alpha_m, scheme.alpha_f, scheme.beta, scheme.gamma
+    the same residual (``residual.saddle_residual``), Jacobian and convergence test,
+    with the system's structured solver."""
     bp, gp = scheme.iteration_factors(h)
     op = system.step_operator(t1)
-    n = system.ndof
-    base = np.empty((3, n))
-    _alpha_predictor(h, am, af, beta, gamma, state.q, state.v, state.qdd, state.a, base)
-    r = (1.0 - af) / (1.0 - am)
-    cq, cv = h * h * beta, h * gamma
+    n = state.q.shape[0]
+    base, r, cq, cv = _predict(scheme, state, h)
     qva = np.empty((3, n))  # q, v, a of the current iterate
     q, v = qva[0], qva[1]
     tol_r = options.tol_r
 
-    fused = getattr(op, "saddle_residual", None)
-
     def equations(x, tangent):
         qdd = x[:n]
-        _alpha_corrector(qdd, r, cq, cv, base, qva)
-        out = fused(qdd, q, v, x[n:], bp, tangent) if fused is not None else None
-        if out is not None:  # the operator's one-call residual: the same equations
-            R, fmax, qmax, kmax = out
-            if not tangent:
-                return R, force_scale(fmax, 0.0, qmax, tol_r)
-            return R, lambda: force_scale(fmax, kmax(), qmax, tol_r)
-        Mq = op.mass_times(qdd)
-        if tangent:
-            F, kmax = op.forces(q, v)
-        else:  # residual only: no tangents, and no round-off floor (it needs max |K|)
-            F, kmax = op.residual_forces(q, v), 0.0
-        con = op.constraints(q, v)
-        if con is None:
-            R = np.empty(n)
-            fmax, qmax = _saddle_residual(Mq, F, _NO_ROWS, x[n:], x[n:], bp, q, R)
-        else:
-            phi, G = con
+        alpha_corrector(qdd, r, cq, cv, base, qva)
+        out = op.saddle_residual(qdd, q, v, x[n:], bp, tangent)
+        if out is None:  # no one-call path: the same residual from the operator's parts
+            Mq = op.mass_times(qdd)
+            if tangent:
+                F, tan = op.forces(q, v)
+            else:  # residual only: no tangents, and no round-off floor (it needs max |K|)
+                F, tan = op.residual_forces(q, v), None
+            con = op.constraints(q, v)
+            phi, G = (x[n:], NO_ROWS) if con is None else con
             R = np.empty(n + phi.shape[0])
-            fmax, qmax = _saddle_residual(Mq, F, G, x[n:], phi, bp, q, R)
-        if not tangent:
-            return R, force_scale(fmax, 0.0, qmax, tol_r)
-
-        def scale():  # only the convergence test needs it (see ``newton``)
-            return force_scale(fmax, kmax() if callable(kmax) else kmax, qmax, tol_r)
-
-        return R, scale
+            fmax, qmax = saddle_residual(Mq, F, G, x[n:], phi, bp, q, R)
+        else:
+            R, fmax, qmax, tan = out
+        if tan is None:
+            return R, force_scale(fmax, 0.0, qmax, tol_r), None
+        # the round-off floor needs max |K|: only the convergence test asks for it
+        return R, lambda: force_scale(fmax, tan.absmax(), qmax, tol_r), tan
 
     def evaluate(x):
-        R, scale = equations(x, True)
-        return R, op.jacobian(gp, bp), scale
+        R, scale, tan = equations(x, True)
+        return R, op.jacobian(tan, gp, bp), scale
 
-    residual = None
-    if getattr(op, "residual_forces", None) is not None:
-
-        def residual(x):
-            return equations(x, False)
+    def residual(x):
+        R, scale, _ = equations(x, False)
+        return R, scale
 
     x0 = np.concatenate([state.qdd, state.lam])
-    reuse = (cache, system, h) if cache is not None and residual is not None else None
+    reuse = (cache, system, h) if cache is not None else None
     x, rep = newton(
         evaluate,
         x0,
@@ -322,7 +276,7 @@ def _structured_step(
         reuse=reuse,
     )
     qdd = x[:n].copy()
-    _alpha_corrector(qdd, r, cq, cv, base, qva)
+    alpha_corrector(qdd, r, cq, cv, base, qva)
     return (
         State(t1, qva[0].copy(), qva[1].copy(), qdd, qva[2].copy(), x[n:].copy()),
         rep.iterations,
@@ -340,7 +294,7 @@ def simulate(
     output_every: int = 1,
     max_halvings: int = 6,
     on_output=None,
-    solve=sparse_lu_solve,
+    solve: LinearSolve | None = None,
     after_step=None,
     stats: StepStats | None = None,
     keep_outputs: bool = True,
@@ -356,6 +310,8 @@ def simulate(
     On a Newton failure the step is retried as two half steps, recursively, up to
     ``max_halvings`` times; then ConvergenceError is raised carrying ``last_state``.
     on_output(system, state) is called at the start and every ``output_every`` steps.
+    solve: the sparse path's linear solver (``step``; None: the system's own where it
+    declares a structured step).
     after_step(system, state) -> (system, state), if given, runs after every step and
     may replace both (remeshing: a new model with the state mapped onto it).
     ``stats``, if given, is updated in place as the steps go (progress reports, and the

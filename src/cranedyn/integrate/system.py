@@ -14,7 +14,7 @@ OpenSees' integrators see elements only through their residual, tangent and mass
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 import scipy.sparse as sp
@@ -72,39 +72,72 @@ class MechanicalSystem(Protocol):
     # optional: def constraints(self, t, q, v) -> Constraints
 
 
-class StepOperator(Protocol):
-    """Optional fast path: what a system offers for the Newton iterations of one step.
+class Tangent(Protocol):
+    """The tangents K = dF/dq, C = dF/dv of one force evaluation, in whatever form the
+    step operator keeps them (handed back to ``StepOperator.jacobian``)."""
 
-    A system with no prescribed coordinates may provide ``step_operator(t) ->
-    StepOperator``, the step's equations at the fixed time t in a structured form;
-    ``dynamics.step`` then uses it instead of the sparse ``mass`` / ``forces`` /
-    ``constraints`` (which still define the same equations: the operator must give
-    the same residual and Jacobian, only faster). Vectors are full system vectors.
+    def absmax(self) -> float: ...
+
+    # max |K| [N/m]: the round-off floor of the residual test (``newton.force_scale``)
+
+
+class LinearSolver(Protocol):
+    """A factorised (or factorisable) step Jacobian: solve(b) -> x with J x = b."""
+
+    def solve(self, b: np.ndarray) -> np.ndarray: ...
+
+
+class StepOperator(Protocol):
+    """What a system offers for the Newton iterations of one step ending at t.
+
+    The step's equations at the fixed time t in a structured form, with the system's
+    own linear solver: ``dynamics.step`` uses it instead of the sparse ``mass`` /
+    ``forces`` / ``constraints`` (which define the same equations: the operator gives
+    the same residual and Jacobian, only faster). Vectors are full system vectors. The
+    residual itself is formed by the integrator (``residual.saddle_residual``).
     """
 
     def mass_times(self, qdd: np.ndarray) -> np.ndarray: ...  # M(t) qdd
 
-    def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float]: ...
+    def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, Tangent]: ...
 
-    # F(t, q, v) and max |K| (the round-off floor of the residual test), a float or a
-    # function of no arguments returning it (evaluated only if the test needs it);
-    # keeps the tangents K, C at (q, v) for the next ``jacobian`` call
+    # F(t, q, v) and its tangents at (q, v)
+
+    def residual_forces(self, q: np.ndarray, v: np.ndarray) -> np.ndarray: ...
+
+    # F(t, q, v) without the tangents (a residual check)
 
     def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None: ...
 
     # (Phi (m,), Phi_q (m, n) dense) or None
 
-    def jacobian(self, gp: float, bp: float): ...
+    def jacobian(self, tangent: Tangent, gp: float, bp: float) -> LinearSolver: ...
 
-    # an object with solve(b) for [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]]
-    # (K, C of the last ``forces`` call)
+    # [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]] with the K, C of ``tangent``
 
-    # optional: residual_forces(q, v) -> F, the forces without the tangents (a
-    # residual check; the tangents of the last ``forces`` call are kept)
-    # optional: saddle_residual(qdd, q, v, lam, bp, tangent) -> (R, max(|F|, |M qdd|),
-    # max |q|, kmax function or None) or None: the whole step residual
-    # [M qdd + F + Phi_q^T lam; Phi / bp] in one call (``tangent``: keeping K, C as
-    # ``forces`` does); None where the operator has no such path
+    def saddle_residual(
+        self,
+        qdd: np.ndarray,
+        q: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
+    ) -> tuple[np.ndarray, float, float, Tangent | None] | None: ...
+
+    # the whole step residual [M qdd + F + Phi_q^T lam; Phi / bp] in one call, with
+    # max(|F|, |M qdd|), max |q| and (with ``tangent``) the tangents; None where the
+    # operator has no such path (``dynamics`` then composes mass_times / forces /
+    # constraints)
+
+
+@runtime_checkable
+class StructuredSystem(Protocol):
+    """A system that declares its own structured step (``StepOperator``) and linear
+    solver: ``dynamics.step`` takes that path when it has no prescribed coordinates
+    and no other solver is asked for."""
+
+    def step_operator(self, t: float) -> StepOperator: ...
 
 
 class ConvergenceError(RuntimeError):

@@ -45,6 +45,7 @@ from ..integrate.linear import (
     chain_absmax,
     chain_kron_matvec,
 )
+from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
 from .rope import RemeshRule, RopeMesh, rope_model
 
@@ -250,19 +251,16 @@ class CraneModel:
     def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
         eta, q = self.split(x)
         etad, qd = self.split(v)
-        st = self.parts.structure
         n = self.n_struct
         fr = self.rope.forces(t, q, qd, load_factor)
-        k = st.omega**2
-        c = 2.0 * st.zeta * st.omega
-        Fs = k * eta + c * etad - load_factor * st.f_gravity
+        track = self.track_at(t)
+        Fs = structure_forces(self, track, eta, etad, load_factor)
+        k, c, _, _ = self.structure_terms()
         Ks = sp.diags(k) if n else sp.csr_matrix((0, 0))
         Cs = sp.diags(c) if n else sp.csr_matrix((0, 0))
         mT = self.parts.trolley_mass
         if mT > 0 and n:
-            _, J, dJ, dX, (_xT, xd, xdd) = self.trolley_point(t, eta)
-            g = np.asarray(self.parts.gravity)
-            Fs = Fs + mT * J.T @ (2 * dJ @ etad * xd + (dX + dJ @ eta) * xdd - load_factor * g)
+            _, J, dJ, _, (_xT, xd, xdd) = track
             Ks = Ks + sp.csr_matrix(mT * xdd * J.T @ dJ)
             Cs = Cs + sp.csr_matrix(2 * mT * xd * J.T @ dJ)
         return Forces(
@@ -424,54 +422,87 @@ ENERGY_CHECK_TOL = 1e-2
 
 
 @njit(cache=True)
-def _saddle_residual_fused(rope, Mm, pm, k, c, fg, X0, J, qdd, q, v, lam, bp, R, K, C):
+def _modal_forces(k, c, fg, load_factor, eta, etad, out):
+    """out = omega^2 eta + 2 zeta omega eta' - load_factor f_g: the modal forces of the
+    structure (k = omega^2, c = 2 zeta omega)."""
+    for i in range(k.shape[0]):
+        out[i] = k[i] * eta[i] + c[i] * etad[i] - load_factor * fg[i]
+
+
+@njit(cache=True)
+def _crane_residual(rope, Mm, pm, k, c, fg, X0, J, G, qdd, q, v, lam, bp, R, K, C):
     """``CraneStepOperator.saddle_residual`` without a trolley mass, in one compiled call:
-
-        R = [M qdd + F + Phi_q^T lambda; Phi / beta'],   Phi_q = [-J, I_Q],
-        F = [omega^2 eta + 2 zeta omega eta' - f_g;  F_rope(q, q')],
-        Phi = r_Q - (X_P + J eta)
-
-    (the rope's forces by ``chain_forces_kernel`` into K, C when they are not empty; its
-    M qdd from the scalar mass blocks Mm ⊗ I3 plus the point masses pm). Returns
-    max(max |F|, max |M qdd|) and max |x| (the inputs of ``newton.force_scale``), as
-    ``dynamics._saddle_residual`` does."""
+    the forces F = [omega^2 eta + 2 zeta omega eta' - f_g (``_modal_forces``);
+    F_rope(q, q') (``chain_forces_kernel``, its tangents into K, C when they are not
+    empty)], M qdd = [eta''; (Mm ⊗ I3 + diag pm) q''] and Phi = r_Q - (X_P + J eta),
+    handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]).
+    Returns its max(max |F|, max |M qdd|) and max |x|."""
     ns = k.shape[0]
     nr = pm.shape[0]
-    n = ns + nr
+    F = np.empty(ns + nr)
+    _modal_forces(k, c, fg, 1.0, q, v, F)
     Fr = np.empty(nr)
     chain_forces_kernel(q[ns:], v[ns:], rope, Fr, K, C)
     Mr = chain_kron_matvec(Mm, pm, qdd[ns:])
-    fmax = 0.0
-    qmax = 0.0
+    Mq = np.empty(ns + nr)
     for i in range(ns):
-        F = k[i] * q[i] + c[i] * v[i] - fg[i]
-        acc = 0.0
-        for r in range(3):
-            acc += -J[r, i] * lam[r]
-        R[i] = qdd[i] + F + acc
-        fmax = max(fmax, abs(F), abs(qdd[i]))
-        qmax = max(qmax, abs(q[i]))
+        Mq[i] = qdd[i]
     for i in range(nr):
-        acc = lam[i] if i < 3 else 0.0
-        R[ns + i] = Mr[i] + Fr[i] + acc
-        fmax = max(fmax, abs(Fr[i]), abs(Mr[i]))
-        qmax = max(qmax, abs(q[ns + i]))
+        F[ns + i] = Fr[i]
+        Mq[ns + i] = Mr[i]
+    phi = np.empty(3)
     for r in range(3):
         rP = X0[r]
         for i in range(ns):
             rP += J[r, i] * q[i]
-        R[n + r] = (q[ns + r] - rP) / bp
-    return fmax, qmax
+        phi[r] = q[ns + r] - rP
+    return saddle_residual(Mq, F, G, lam, phi, bp, q, R)
+
+
+def structure_forces(
+    model: CraneModel,
+    track: tuple,
+    eta: np.ndarray,
+    etad: np.ndarray,
+    load_factor: float = 1.0,
+) -> np.ndarray:
+    """The structure's forces [N] (modal): omega^2 eta + 2 zeta omega eta' - lf f_g
+    (``_modal_forces``), plus, with a trolley mass m_T riding at r_P,
+    m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T'' - lf g); track: ``model.track_at(t)``,
+    lf: the load factor (statics)."""
+    k, c, fg, g = model.structure_terms()
+    Fs = np.empty(k.shape[0])
+    _modal_forces(k, c, fg, load_factor, eta, etad, Fs)
+    mT = model.parts.trolley_mass
+    if mT > 0 and Fs.size:
+        _, J, dJ, dX, (_xT, xd, xdd) = track
+        Fs += mT * J.T @ (2 * dJ @ etad * xd + (dX + dJ @ eta) * xdd - load_factor * g)
+    return Fs
+
+
+class CraneTangent:
+    """The tangents of one evaluation of the crane's forces, as ``CraneStepOperator.jacobian``
+    takes them (``integrate.system.Tangent``): the rope's K in band storage, its C as
+    element blocks (None: no moving element, C = 0), and the structure's max |K_s|."""
+
+    __slots__ = ("C", "_op", "abK")
+
+    def __init__(self, abK: np.ndarray, C: np.ndarray | None, op: CraneStepOperator):
+        self.abK, self.C, self._op = abK, C, op
+
+    def absmax(self) -> float:
+        """max |K| [N/m] (the round-off floor of the residual test)."""
+        return max(self._op.structure_absmax(), float(chain_absmax(self.abK, CHAIN_BANDWIDTH)))
 
 
 class CraneStepOperator:
     """The crane's equations at the end time t of a step, for Newton (``StepOperator``).
 
-    Same residual and Jacobian as ``CraneModel.mass`` / ``forces`` / ``constraints``,
-    kept in structured form: the rope's tangents as element blocks (banded), the
-    structure's as diagonals (plus the trolley mass's rank-3 terms), the constraint as
-    3 dense rows; ``jacobian`` hands them to ``integrate.linear.BorderedBandedSolver``.
-    What depends on t only (rope mass, trolley point and its Jacobian) is computed once.
+    The residual and Jacobian of ``CraneModel.mass`` / ``forces`` / ``constraints``, kept
+    in structured form: the rope's tangents as element blocks (banded), the structure's
+    as diagonals (plus the trolley mass's rank-3 terms), the constraint as 3 dense rows;
+    ``jacobian`` hands them to ``integrate.linear.BorderedBandedSolver``. What depends
+    on t only (rope mass, trolley point and its Jacobian) is computed once.
     """
 
     def __init__(self, model: CraneModel, t: float):
@@ -480,14 +511,27 @@ class CraneStepOperator:
         self.ns, self.nr = model.n_struct, rope.ndof
         _, self.pm, self.abM = model.rope_mass_band(t)
         self.Mm = rope.mass_scalar_blocks(t)
-        self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = model.track_at(t)
+        self.track = track = model.track_at(t)
+        self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = track
         self.k, self.c, self.fg, self.g = model.structure_terms()
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
         self.G = model.constraint_jacobian(self.J)
         self._rope_forces = rope.forces_at(t)
-        self._K = self._C = None
+        self._ks_max: float | None = None
 
-    def mass_times(self, qdd):
+    def structure_absmax(self) -> float:
+        """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
+        m_T x_T'' J^T J' when there is one); formed once, when a convergence test asks."""
+        if self._ks_max is None:
+            if self.mT > 0:
+                J, dJ, mT = self.J, self.dJ, self.mT
+                self._ks_max = float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
+            else:
+                self._ks_max = float(np.max(np.abs(self.k))) if self.ns else 0.0
+        return self._ks_max
+
+    def mass_times(self, qdd: np.ndarray) -> np.ndarray:
+        """M(t) qdd."""
         ns = self.ns
         if ns == 0:  # the rope alone: pm qdd + chained blocks
             return chain_kron_matvec(self.Mm, self.pm, qdd)
@@ -499,44 +543,27 @@ class CraneStepOperator:
         out[ns:] = chain_kron_matvec(self.Mm, self.pm, qdd[ns:])
         return out
 
-    def _structure_forces(self, eta, etad):
-        Fs = self.k * eta + self.c * etad - self.fg
-        if self.mT > 0:
-            J, dJ, mT = self.J, self.dJ, self.mT
-            Fs = Fs + mT * J.T @ (
-                2 * dJ @ etad * self.xd + (self.dX + dJ @ eta) * self.xdd - self.g
-            )
-        return Fs
-
-    def forces(self, x, v):
+    def forces(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, CraneTangent]:
+        """F(t, x, v) and its tangents."""
         ns = self.ns
-        eta, q = x[:ns], x[ns:]
-        etad, qd = v[:ns], v[ns:]
-        Fr, Kb, Cb = self._rope_forces(q, qd)
+        Fr, Kb, Cb = self._rope_forces(x[ns:], v[ns:])
         abK = band_storage(self.nr)
         add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
-        self._K, self._C = abK, Cb
+        return self._with_structure(x, v, Fr), CraneTangent(abK, Cb, self)
 
-        def kmax():  # max |K|, for the round-off floor: only the convergence test needs it
-            return max(self._structure_absmax(), float(chain_absmax(abK, CHAIN_BANDWIDTH)))
-
-        return self._with_structure(eta, etad, Fr), kmax
-
-    def _structure_absmax(self) -> float:
-        """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
-        m_T x_T'' J^T J' when there is one)."""
-        if self.mT > 0:
-            J, dJ, mT = self.J, self.dJ, self.mT
-            return float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
-        return float(np.max(np.abs(self.k))) if self.ns else 0.0
-
-    def saddle_residual(self, qdd, x, v, lam, bp, tangent):
+    def saddle_residual(
+        self,
+        qdd: np.ndarray,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
+    ) -> tuple[np.ndarray, float, float, CraneTangent | None] | None:
         """The step residual R = [M qdd + F + Phi_q^T lambda; Phi / beta'] at the iterate
-        (qdd, x, v, lam) in one compiled call, with (as ``dynamics._saddle_residual``)
-        max(max |F|, max |M qdd|), max |x| and, with the tangent, the function giving
-        max |K| (``forces``); None where only the general path applies (a trolley mass,
-        rope damping), and ``dynamics`` then composes ``mass_times`` / ``forces`` /
-        ``constraints``."""
+        (qdd, x, v, lam) in one compiled call (``_crane_residual``), with
+        max(max |F|, max |M qdd|), max |x| and, with ``tangent``, the tangents; None
+        where only the composed path applies (a trolley mass, rope damping)."""
         rf = self._rope_forces
         if self.mT > 0 or not rf.valid:
             return None
@@ -545,62 +572,45 @@ class CraneStepOperator:
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
         C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
         R = np.empty(x.shape[0] + 3)
-        fmax, qmax = _saddle_residual_fused(
-            rf.data,
-            self.Mm,
-            self.pm,
-            self.k,
-            self.c,
-            self.fg,
-            self.X0,
-            self.J,
-            qdd,
-            x,
-            v,
-            lam,
-            bp,
-            R,
-            K,
-            C,
-        )
+        fmax, qmax = _crane_residual(
+            rf.data, self.Mm, self.pm, self.k, self.c, self.fg, self.X0, self.J, self.G,
+            qdd, x, v, lam, bp, R, K, C,
+        )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
         abK = band_storage(self.nr)
         add_chain_blocks(abK, K, 1.0, CHAIN_BANDWIDTH)
-        self._K, self._C = abK, (C if moving else None)
+        return R, fmax, qmax, CraneTangent(abK, C if moving else None, self)
 
-        def kmax():  # max |K|, for the round-off floor: only the convergence test needs it
-            return max(self._structure_absmax(), float(chain_absmax(abK, CHAIN_BANDWIDTH)))
-
-        return R, fmax, qmax, kmax
-
-    def residual_forces(self, x, v):
-        """F of ``forces`` without the tangents (a residual check; the tangents of the
-        last ``forces`` call are kept)."""
+    def residual_forces(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """F of ``forces`` without the tangents (a residual check)."""
         ns = self.ns
-        eta, q = x[:ns], x[ns:]
-        etad, qd = v[:ns], v[ns:]
-        Fr, _, _ = self._rope_forces(q, qd, False)
-        return self._with_structure(eta, etad, Fr)
+        Fr, _, _ = self._rope_forces(x[ns:], v[ns:], False)
+        return self._with_structure(x, v, Fr)
 
-    def _with_structure(self, eta, etad, Fr):
-        """[F_s; F_r]: the rope's forces Fr behind the structure's (Fr itself when there
-        are no structure modes)."""
-        if self.ns == 0:
+    def _with_structure(self, x: np.ndarray, v: np.ndarray, Fr: np.ndarray) -> np.ndarray:
+        """[F_s; F_r]: the rope's forces Fr behind the structure's (``structure_forces``;
+        Fr itself when there are no structure modes)."""
+        ns = self.ns
+        if ns == 0:
             return Fr
-        return np.concatenate([self._structure_forces(eta, etad), Fr])
+        Fs = structure_forces(self.model, self.track, x[:ns], v[:ns])
+        return np.concatenate([Fs, Fr])
 
-    def constraints(self, x, v):
+    def constraints(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(Phi, Phi_q): the trolley constraint r_Q - r_P and its (dense) Jacobian."""
         rP = self.X0 + self.J @ x[: self.ns] if self.ns else self.X0  # rigid track: X0
         return x[self.ns : self.ns + 3] - rP, self.G
 
-    def jacobian(self, gp, bp):
+    def jacobian(self, tangent: CraneTangent, gp: float, bp: float) -> BorderedBandedSolver:
+        """The step Jacobian [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]] of the tangents of
+        one force evaluation, as a structured solver."""
         ab = np.empty(self.abM.shape, order="F")
         band_newton_matrix(
             self.abM,
-            self._K,
+            tangent.abK,
             bp,
-            _NO_BLOCKS if self._C is None else self._C,
+            _NO_BLOCKS if tangent.C is None else tangent.C,
             gp,
             CHAIN_BANDWIDTH,
             ab,

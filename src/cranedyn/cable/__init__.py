@@ -1,7 +1,7 @@
 """The ALE-ANCF cable element and standalone cable problems (docs/model.md §1)."""
 
 from .element import Quadrature, elastic_forces
-from .model import Cable, CableModel, CableResult, constant_motion
+from .model import Cable, CableModel, CableResult, CableWorkspace, constant_motion
 from .section import CableSection
 
 __all__ = [
@@ -9,6 +9,7 @@ __all__ = [
     "CableModel",
     "CableResult",
     "CableSection",
+    "CableWorkspace",
     "Quadrature",
     "constant_motion",
     "elastic_forces",

@@ -47,13 +47,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from math import sqrt
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numba import njit
 
 from . import _generated as gen
 from .assembly import _gather, _scatter
+
+if TYPE_CHECKING:
+    from .section import CableSection
 
 
 @lru_cache(maxsize=64)
@@ -593,6 +596,14 @@ def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, slack, U):
             U[el] += wl[el, g] * W
 
 
+def _curvature_exponent(curvature: str) -> float:
+    """m of the bending energy's c^(-m): 2 for the paper's curvature, 3 for the exact one."""
+    m = {"paper": 2.0, "exact": 3.0}.get(curvature)
+    if m is None:
+        raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+    return m
+
+
 def _slack(slack) -> float:
     """The axial law's delta as a float, checked (0: linear; > 0: tension-only)."""
     slack = float(slack)
@@ -832,13 +843,19 @@ class LengthTables:
         return Q
 
     def chain_data(
-        self, EA, EI, curvature, act, rhoA, sd, sdd, fext, load_factor, slack=0.0
+        self,
+        section: CableSection,
+        curvature: str,
+        *,
+        act: np.ndarray,
+        sd: np.ndarray,
+        sdd: np.ndarray,
+        fext: np.ndarray,
+        load_factor: float,
     ) -> ChainForceData:
-        """The ``ChainForceData`` of the current tables (act: int64 indices; sd, sdd, fext:
-        float arrays)."""
-        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
-        if m is None:
-            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+        """The ``ChainForceData`` of the current tables, the section and curvature:
+        act, the moving elements (int64 indices), sd, sdd the nodes' material rates
+        [m/s, m/s^2], fext the external load [N] (float arrays) with its factor."""
         return ChainForceData(
             self.Na_a,
             self.Nb_a,
@@ -846,12 +863,12 @@ class LengthTables:
             self.Na_b,
             self.Nb_b,
             self.wl_b,
-            float(EA),
-            float(EI),
-            m,
-            _slack(slack),
+            float(section.EA),
+            float(section.EI),
+            _curvature_exponent(curvature),
+            _slack(section.slack),
             act,
-            float(rhoA),
+            float(section.rhoA),
             sd,
             sdd,
             self.G1,

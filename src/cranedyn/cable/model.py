@@ -26,6 +26,7 @@ from ..integrate.static import solve_static
 from ..integrate.system import Forces, Prescribed
 from .assembly import ChainPattern, gather, scatter
 from .element import (
+    ChainForceData,
     LengthTables,
     Quadrature,
     axial_forces,
@@ -108,35 +109,35 @@ def _energy_sums(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm):
 
 
 class ForcesAt:
-    """``CableModel.element_forces`` at a fixed t: call it as (q, v, tangent) -> (F, K, C).
+    """``CableWorkspace.element_forces`` at a fixed t: call it as (q, v, tangent) ->
+    (F, K, C).
 
     The length tables, material rates, moving elements and loads of t are looked up
     once, into ``data`` (``ChainForceData``; None with Kelvin-Voigt damping, which takes
-    the general path). The same numbers as ``element_forces``; if the model's tables
-    have moved on to another t meanwhile (``valid`` false), it falls back to
-    ``element_forces``.
+    the general path). If the workspace's tables have moved on to another t meanwhile
+    (``valid`` false), a call goes through ``CableWorkspace.element_forces``.
     """
 
-    def __init__(self, model: CableModel, t: float, load_factor: float = 1.0):
-        self.model, self.t, self.load_factor = model, t, load_factor
-        _, sd, sdd, _ = model.material_state(t)
-        self._tables = tab = model.length_tables(t)
+    __slots__ = ("_tables", "_version", "data", "load_factor", "t", "workspace")
+
+    def __init__(self, workspace: CableWorkspace, t: float, load_factor: float = 1.0):
+        self.workspace, self.t, self.load_factor = workspace, t, load_factor
+        model = workspace.model
+        _, sd, sdd, _ = workspace.material_state(t)
+        self._tables = tab = workspace.length_tables(t)
         self._version = tab.version
-        self.data = None
+        self.data: ChainForceData | None = None
         if model.section.damping == 0:
             sec = model.section
-            fext = model.external_forces(t) if load_factor != 0.0 else _NO_LOAD
+            fext = workspace.external_forces(t) if load_factor != 0.0 else _NO_LOAD
             self.data = tab.chain_data(
-                sec.EA,
-                sec.EI,
+                sec,
                 model.curvature,
-                model.moving_elements(t),
-                sec.rhoA,
-                np.ascontiguousarray(sd),
-                np.ascontiguousarray(sdd),
-                fext,
-                load_factor,
-                sec.slack,
+                act=workspace.moving_elements(t),
+                sd=np.ascontiguousarray(sd),
+                sdd=np.ascontiguousarray(sdd),
+                fext=fext,
+                load_factor=load_factor,
             )
 
     @property
@@ -144,10 +145,16 @@ class ForcesAt:
         """True while ``data`` holds the tables of t."""
         return self.data is not None and self._tables.version == self._version
 
-    def __call__(self, q, v, tangent=True):
-        if self.valid and _compiled_path_vectors(q, v, self.model.ndof):
+    def __call__(
+        self, q: np.ndarray, v: np.ndarray, tangent: bool = True
+    ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+        if (
+            self.data is not None
+            and self.valid
+            and _compiled_path_vectors(q, v, self.workspace.model.ndof)
+        ):
             return LengthTables.chain_forces(q, v, self.data, tangent)
-        return self.model.element_forces(self.t, q, v, self.load_factor, tangent)
+        return self.workspace.element_forces(self.t, q, v, self.load_factor, tangent)
 
 
 def _compiled_path_vectors(q, v, ndof: int) -> bool:
@@ -341,7 +348,15 @@ class Cable:
 
 @dataclass(frozen=True)
 class CableModel:
-    """Immutable description of a cable problem; implements ``MechanicalSystem``."""
+    """Immutable description of a cable problem; implements ``MechanicalSystem``.
+
+    The model holds only what never changes. What changes from step to step (the
+    element tables of the current lengths, the material state and loads of the current
+    t) lives in a ``CableWorkspace`` (``workspace()``), owned by whoever loops over
+    time: ``simulate``, ``static_equilibrium`` and ``state`` make one and hand it to the
+    integrator. The model's own ``mass`` / ``forces`` / ``energies`` ... are the same
+    functions of their arguments, evaluated in a fresh workspace (nothing is kept).
+    """
 
     q0: np.ndarray  # (6 n_nodes,) reference coordinates [m, -]
     material: Motion  # t -> (s, sd, sdd) (n_nodes,) [m, m/s, m/s^2]
@@ -353,21 +368,22 @@ class CableModel:
     gravity: np.ndarray  # (3,) [m/s^2]
     prescriptions: tuple
     pattern: ChainPattern = field(init=False, repr=False)
+    prescribed_index: np.ndarray = field(init=False, repr=False)  # (n_prescribed,) int
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
+        # derived once from the fields, never changed (frozen: set through object)
         object.__setattr__(self, "pattern", ChainPattern(self.n_elements))
-        # per-instance caches (not fields): element tables by length, last material state
-        object.__setattr__(self, "_tables", LengthTables(self.quadrature))
-        object.__setattr__(self, "_material_cache", [None, None])
-        object.__setattr__(self, "_moving_cache", [None, None])
-        object.__setattr__(self, "_external_cache", [None, None])
-        object.__setattr__(self, "_tables_cache", [None, None])
-        object.__setattr__(self, "_mass_cache", [None, None, None])
         idx = []
         for p in self.prescriptions:
             off = 0 if p.part == "position" else 3
             idx.extend(6 * p.node + off + np.arange(3))
-        object.__setattr__(self, "_prescribed_index", np.array(idx, dtype=int))
+        index = np.array(idx, dtype=int)
+        index.flags.writeable = False
+        object.__setattr__(self, "prescribed_index", index)
+
+    def workspace(self) -> CableWorkspace:
+        """A fresh ``CableWorkspace`` of this model (the per-step state of a time loop)."""
+        return CableWorkspace(self)
 
     # ------------------------------------------------------------------ sizes
     @property
@@ -383,15 +399,8 @@ class CableModel:
         return self.q0.size
 
     # --------------------------------------------------------------- material
-    def material_state(self, t: float):
-        """(s, sd, sdd) of every node and the element lengths l = s2 - s1 [m].
-
-        The last evaluation is memoised (the material law is a pure function of t and
-        a Newton step evaluates it at one t several times); do not modify the arrays.
-        """
-        cache = self._material_cache
-        if cache[0] == t:
-            return cache[1]
+    def material_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(s, sd, sdd) of every node and the element lengths l = s2 - s1 [m]."""
         s, sd, sdd = (np.asarray(x, dtype=float) for x in self.material(t))
         l, bad = _element_lengths(np.ascontiguousarray(s))
         if bad >= 0:
@@ -399,130 +408,50 @@ class CableModel:
             raise ValueError(
                 f"element {bad} has non-positive length {l[bad]:.3g} m at t = {t:.6g} s"
             )
-        out = (s, sd, sdd, l)
-        cache[0], cache[1] = t, out
-        return out
+        return s, sd, sdd, l
 
     def length_tables(self, t: float) -> LengthTables:
-        """The element tables of the lengths at t (``LengthTables.update``; memoised for
-        the last t, as ``material_state`` is: the lengths are a function of t)."""
-        cache = self._tables_cache
-        if cache[0] != t:
-            cache[1] = self._tables.update(self.material_state(t)[3])
-            cache[0] = t
-        return cache[1]
+        """The element tables of the lengths at t (new ones; a workspace keeps its own)."""
+        return LengthTables(self.quadrature).update(self.material_state(t)[3])
 
     def moving_elements(self, t: float) -> np.ndarray:
         """Indices of the elements with a moving end (s' or s'' nonzero at either node):
-        the ALE terms vanish for the others (memoised for the last t; do not modify)."""
-        cache = self._moving_cache
-        if cache[0] != t:
-            _, sd, sdd, _ = self.material_state(t)
-            cache[1] = _moving_elements(np.ascontiguousarray(sd), np.ascontiguousarray(sdd))
-            cache[0] = t
-        return cache[1]
-
-    def mass_blocks(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """Element mass blocks (ne, 12, 12) [kg, kg m, kg m^2] and the nodal point-mass
-        diagonal (6 n_nodes,): M = sum of chained blocks + diag (read-only arrays)."""
-        tab = self.length_tables(t)
-        cache = self._mass_cache  # the same arrays while the tables do not change
-        if cache[0] != tab.version:
-            diag = np.zeros(self.ndof)
-            diag.reshape(-1, 6)[:, :3] = self.point_masses[:, None]
-            blocks = self.section.rhoA * tab.mass12
-            scalar = self.section.rhoA * tab.mass4
-            for x in (blocks, scalar, diag):
-                x.flags.writeable = False
-            cache[0], cache[1], cache[2] = tab.version, (blocks, diag), scalar
-        return cache[1]
-
-    def mass_scalar_blocks(self, t: float) -> np.ndarray:
-        """The element mass blocks of ``mass_blocks`` as their scalar factors m (ne, 4, 4)
-        [kg, kg m, kg m^2]: a block is m ⊗ I3 (read-only; 3x fewer products in M x)."""
-        self.mass_blocks(t)
-        return self._mass_cache[2]
-
-    def forces_at(self, t: float, load_factor: float = 1.0) -> ForcesAt:
-        """``element_forces`` at a fixed t (``ForcesAt``), with what depends on t alone
-        looked up once: a time step evaluates it at every Newton iterate."""
-        return ForcesAt(self, t, load_factor)
-
-    def element_forces(
-        self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0, tangent: bool = True
-    ):
-        """F (global vector) [N] with the element tangent blocks K, C (ne, 12, 12); C is
-        None when it is zero. ``forces`` assembles the blocks into sparse matrices.
-        tangent=False: F alone (K = C = None), the same numbers, for a residual check."""
-        _s, sd, sdd, l = self.material_state(t)
-        ne = self.n_elements
-        sec = self.section
-        tab = self.length_tables(t)
-        if sec.damping == 0 and _compiled_path_vectors(q, v, self.ndof):
-            return ForcesAt(self, t, load_factor)(q, v, tangent)  # one compiled call
-        qe, ve = gather(q, ne), gather(v, ne)
-        if tangent:
-            Q, K = tab.elastic(qe, sec.EA, sec.EI, self.curvature, sec.slack)
-        else:
-            Q, K = tab.elastic_forces_only(qe, sec.EA, sec.EI, self.curvature, sec.slack), None
-        C = None
-        act = self.moving_elements(t)  # ALE terms vanish for elements with fixed ends
-        if act.size:
-            C = np.zeros_like(K) if tangent else None
-            tab.add_ale(act, sec.rhoA, sd, sdd, qe, ve, Q, K, C)
-        if sec.damping > 0:
-            Qd, Kd, Cd = damping_forces(
-                qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:], slack=sec.slack
-            )
-            Q = Q + Qd
-            if tangent:
-                K = K + Kd
-                C = Cd if C is None else C + Cd
-        F = scatter(Q, self.n_nodes)
-        if load_factor != 0.0:
-            F -= load_factor * self.external_forces(t)
-        return F, K, C
+        the ALE terms vanish for the others."""
+        _, sd, sdd, _ = self.material_state(t)
+        return _moving_elements(np.ascontiguousarray(sd), np.ascontiguousarray(sdd))
 
     # ----------------------------------------------------- MechanicalSystem API
+    # (one-off evaluations; a time loop uses a CableWorkspace, which keeps the tables)
     def mass(self, t: float) -> sp.csr_matrix:
         """Consistent mass matrix [kg, kg m, kg m^2] including point masses."""
-        blocks, diag = self.mass_blocks(t)
-        return self.pattern.matrix(blocks) + sp.diags(diag)
+        return self.workspace().mass(t)
 
     def external_forces(self, t: float) -> np.ndarray:
-        """Gravity on cable and point masses plus point loads [N], global vector
-        (memoised: for the last t, or without point loads for the current lengths;
-        read-only)."""
-        cache = self._external_cache
-        tab = self.length_tables(t)
-        # without point loads (functions of t) the forces depend on the lengths only
-        key = ("lengths", tab.version) if not self.point_loads else t
-        if cache[0] == key:
-            return cache[1]
-        load = tab.load
-        fe = self.section.rhoA * load[:, :, None] * self.gravity[None, None, :]
-        F = scatter(fe, self.n_nodes)
-        nodes = F.reshape(-1, 6)
-        nodes[:, :3] += self.point_masses[:, None] * self.gravity[None, :]
-        for node, f in self.point_loads:
-            nodes[node, :3] += f(t)
-        F.flags.writeable = False
-        cache[0], cache[1] = key, F
-        return F
+        """Gravity on cable and point masses plus point loads [N], global vector."""
+        return self.workspace().external_forces(t)
+
+    def element_forces(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        load_factor: float = 1.0,
+        tangent: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+        """``CableWorkspace.element_forces``."""
+        return self.workspace().element_forces(t, q, v, load_factor, tangent)
 
     def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
         """F = Q_el + Q_AG + Q_damp - lambda Q_ext [N] and tangents K = dF/dq, C = dF/dv."""
-        F, K, C = self.element_forces(t, q, v, load_factor)
-        Cm = self.pattern.matrix(np.zeros_like(K) if C is None else C)
-        return Forces(F, self.pattern.matrix(K), Cm)
+        return self.workspace().forces(t, q, v, load_factor)
 
     def prescribed(self, t: float) -> Prescribed:
         vals = [p.motion(t) for p in self.prescriptions]
         if not vals:
             e = np.zeros(0)
-            return Prescribed(self._prescribed_index, e, e, e)
+            return Prescribed(self.prescribed_index, e, e, e)
         return Prescribed(
-            self._prescribed_index,
+            self.prescribed_index,
             np.concatenate([np.asarray(x[0], float) for x in vals]),
             np.concatenate([np.asarray(x[1], float) for x in vals]),
             np.concatenate([np.asarray(x[2], float) for x in vals]),
@@ -537,7 +466,7 @@ class CableModel:
         """Node gradients r' (..., n_nodes, 3) [-]."""
         return np.asarray(q).reshape(q.shape[:-1] + (self.n_nodes, 6))[..., 3:]
 
-    def tension(self, t: float, q: np.ndarray, xi=(0.5,)) -> np.ndarray:
+    def tension(self, t: float, q: np.ndarray, xi: Sequence[float] = (0.5,)) -> np.ndarray:
         """Axial force N(eps) (n_elements, len(xi)) [N] at local points xi of each element:
         the section's axial law (``axial_forces``; EA eps for the linear one, zero where
         a tension-only rope is slack)."""
@@ -545,44 +474,9 @@ class CableModel:
         sec = self.section
         return axial_forces(axial_strain(gather(q, self.n_elements), l, xi), sec.EA, sec.slack)
 
-    def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict:
-        """Kinetic, gravitational potential and strain energy [J] of the cable and point masses.
-
-        The kinetic energy includes the convective velocity of sliding material
-        (docs/model.md §1); the potential energy of gravity is -f_g . q, exact because the
-        consistent gravity load is linear in q; point loads are not included (their
-        work is the user's to account for).
-        """
-        _s, sd, _sdd, _l = self.material_state(t)
-        ne = self.n_elements
-        q = np.ascontiguousarray(q, dtype=float)
-        v = np.ascontiguousarray(v, dtype=float)
-        sec = self.section
-        tab = self.length_tables(t)  # the generated matrices of these lengths, cached
-        # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
-        act = self.moving_elements(t)
-        P11, P12, P22 = tab.kinetic_matrices() if act.size else (_NO_TABLE,) * 3
-        T, Vg = _energy_sums(
-            q,
-            v,
-            tab.mass4,
-            tab.load,
-            self.gravity,
-            act,
-            np.ascontiguousarray(sd),
-            tab.G1,
-            tab.G2,
-            P11,
-            P12,
-            P22,
-            self.point_masses,
-        )
-        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, self.curvature, sec.slack)
-        return {
-            "kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1],
-            "gravity": -sec.rhoA * Vg[0] - Vg[1],
-            "strain": float(U.sum()),
-        }
+    def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict[str, float]:
+        """``CableWorkspace.energies``."""
+        return self.workspace().energies(t, q, v)
 
     def total_mass(self, t: float = 0.0) -> float:
         """Cable mass between the first and last material coordinates plus point masses [kg]."""
@@ -596,13 +490,17 @@ class CableModel:
         """A consistent integrator state (accelerations from the equations of motion)."""
         q = self.q0 if q is None else q
         v = np.zeros(self.ndof) if v is None else v
-        return consistent_state(self, t, q, v)
+        return consistent_state(self.workspace(), t, q, v)
 
     def static_equilibrium(
-        self, t: float = 0.0, load_steps: int = 1, q0=None, options: NewtonOptions = NewtonOptions()
+        self,
+        t: float = 0.0,
+        load_steps: int = 1,
+        q0: np.ndarray | None = None,
+        options: NewtonOptions = NewtonOptions(),
     ) -> np.ndarray:
         """Equilibrium coordinates under the loads at t (Newton with load stepping)."""
-        return solve_static(self, self.q0 if q0 is None else q0, t, load_steps, options)
+        return solve_static(self.workspace(), self.q0 if q0 is None else q0, t, load_steps, options)
 
     def simulate(
         self,
@@ -614,8 +512,226 @@ class CableModel:
         options: NewtonOptions = NewtonOptions(),
     ) -> CableResult:
         """Integrate to t_end [s] with fixed step dt [s]; returns the stored outputs."""
-        outs, _, stats = simulate(self, state, t_end, dt, scheme, options, output_every)
+        outs, _, stats = simulate(self.workspace(), state, t_end, dt, scheme, options, output_every)
         return CableResult.from_states(self, outs, stats)
+
+
+class CableWorkspace:
+    """The per-step state of a ``CableModel`` (MuJoCo's mjData to its mjModel).
+
+    Holds the element tables of the current lengths (``LengthTables``, updated element
+    by element as the lengths change) and the material state, moving elements,
+    external forces and mass blocks of the last t asked for: a Newton step evaluates
+    them at one t many times, and the next step changes only the hoisted element.
+    Implements ``MechanicalSystem`` (the integrators step a workspace); every value is
+    a function of (model, t, q, v) alone, so a workspace gives the same numbers as
+    the model's one-off methods. Arrays handed out are read-only or must not be
+    modified. One workspace per time loop (not shared between threads).
+    """
+
+    __slots__ = (
+        "_external",
+        "_external_key",
+        "_mass",
+        "_mass_scalar",
+        "_mass_version",
+        "_material",
+        "_material_t",
+        "_moving",
+        "_moving_t",
+        "_tables_t",
+        "model",
+        "ndof",
+        "tables",
+    )
+
+    def __init__(self, model: CableModel):
+        self.model = model
+        self.ndof = model.ndof  # (6 n_nodes,) coordinates, as the model's
+        self.tables = LengthTables(model.quadrature)
+        self._material_t: float | None = None
+        self._material: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._tables_t: float | None = None
+        self._moving_t: float | None = None
+        self._moving = np.zeros(0, dtype=np.int64)
+        self._external_key: object = None
+        self._external = _NO_LOAD
+        self._mass_version = -1
+        self._mass: tuple[np.ndarray, np.ndarray] = (np.zeros((0, 12, 12)), _NO_LOAD)
+        self._mass_scalar = np.zeros((0, 4, 4))
+
+    # --------------------------------------------------------------- material
+    def material_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``CableModel.material_state`` (memoised for the last t: the material law is
+        a pure function of t, evaluated several times per Newton step)."""
+        if self._material is None or self._material_t != t:
+            self._material = self.model.material_state(t)
+            self._material_t = t
+        return self._material
+
+    def length_tables(self, t: float) -> LengthTables:
+        """The element tables of the lengths at t (``LengthTables.update`` of the
+        workspace's tables: only the elements whose length changed are recomputed)."""
+        if self._tables_t != t:
+            self.tables.update(self.material_state(t)[3])
+            self._tables_t = t
+        return self.tables
+
+    def moving_elements(self, t: float) -> np.ndarray:
+        """``CableModel.moving_elements`` (memoised for the last t; do not modify)."""
+        if self._moving_t != t:
+            _, sd, sdd, _ = self.material_state(t)
+            self._moving = _moving_elements(np.ascontiguousarray(sd), np.ascontiguousarray(sdd))
+            self._moving_t = t
+        return self._moving
+
+    def mass_blocks(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Element mass blocks (ne, 12, 12) [kg, kg m, kg m^2] and the nodal point-mass
+        diagonal (6 n_nodes,): M = sum of chained blocks + diag (read-only arrays, the
+        same objects while the element lengths do not change)."""
+        tab = self.length_tables(t)
+        if self._mass_version != tab.version:
+            model = self.model
+            diag = np.zeros(model.ndof)
+            diag.reshape(-1, 6)[:, :3] = model.point_masses[:, None]
+            blocks = model.section.rhoA * tab.mass12
+            scalar = model.section.rhoA * tab.mass4
+            for x in (blocks, scalar, diag):
+                x.flags.writeable = False
+            self._mass_version, self._mass, self._mass_scalar = tab.version, (blocks, diag), scalar
+        return self._mass
+
+    def mass_scalar_blocks(self, t: float) -> np.ndarray:
+        """The element mass blocks of ``mass_blocks`` as their scalar factors m (ne, 4, 4)
+        [kg, kg m, kg m^2]: a block is m ⊗ I3 (read-only; 3x fewer products in M x)."""
+        self.mass_blocks(t)
+        return self._mass_scalar
+
+    def external_forces(self, t: float) -> np.ndarray:
+        """Gravity on cable and point masses plus point loads [N], global vector
+        (memoised: for the last t, or without point loads for the current lengths;
+        read-only)."""
+        model = self.model
+        tab = self.length_tables(t)
+        # without point loads (functions of t) the forces depend on the lengths only
+        key = ("lengths", tab.version) if not model.point_loads else t
+        if self._external_key == key:
+            return self._external
+        fe = model.section.rhoA * tab.load[:, :, None] * model.gravity[None, None, :]
+        F = scatter(fe, model.n_nodes)
+        nodes = F.reshape(-1, 6)
+        nodes[:, :3] += model.point_masses[:, None] * model.gravity[None, :]
+        for node, f in model.point_loads:
+            nodes[node, :3] += f(t)
+        F.flags.writeable = False
+        self._external_key, self._external = key, F
+        return F
+
+    # ----------------------------------------------------------------- forces
+    def forces_at(self, t: float, load_factor: float = 1.0) -> ForcesAt:
+        """``element_forces`` at a fixed t (``ForcesAt``), with what depends on t alone
+        looked up once: a time step evaluates it at every Newton iterate."""
+        return ForcesAt(self, t, load_factor)
+
+    def element_forces(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        load_factor: float = 1.0,
+        tangent: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+        """F (global vector) [N] with the element tangent blocks K, C (ne, 12, 12); C is
+        None when it is zero. ``forces`` assembles the blocks into sparse matrices.
+        tangent=False: F alone (K = C = None), for a residual check."""
+        model = self.model
+        sec = model.section
+        if sec.damping == 0 and _compiled_path_vectors(q, v, model.ndof):
+            return ForcesAt(self, t, load_factor)(q, v, tangent)  # one compiled call
+        _s, sd, sdd, l = self.material_state(t)
+        ne = model.n_elements
+        tab = self.length_tables(t)
+        qe, ve = gather(q, ne), gather(v, ne)
+        K: np.ndarray | None
+        if tangent:
+            Q, K = tab.elastic(qe, sec.EA, sec.EI, model.curvature, sec.slack)
+        else:
+            Q, K = tab.elastic_forces_only(qe, sec.EA, sec.EI, model.curvature, sec.slack), None
+        C = None
+        act = self.moving_elements(t)  # ALE terms vanish for elements with fixed ends
+        if act.size:
+            C = np.zeros_like(K) if K is not None else None
+            tab.add_ale(act, sec.rhoA, sd, sdd, qe, ve, Q, K, C)
+        if sec.damping > 0:
+            Qd, Kd, Cd = damping_forces(
+                qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:], slack=sec.slack
+            )
+            Q = Q + Qd
+            if K is not None:
+                K = K + Kd
+                C = Cd if C is None else C + Cd
+        F = scatter(Q, model.n_nodes)
+        if load_factor != 0.0:
+            F -= load_factor * self.external_forces(t)
+        return F, K, C
+
+    # ----------------------------------------------------- MechanicalSystem API
+    def mass(self, t: float) -> sp.csr_matrix:
+        """Consistent mass matrix [kg, kg m, kg m^2] including point masses."""
+        blocks, diag = self.mass_blocks(t)
+        return self.model.pattern.matrix(blocks) + sp.diags(diag)
+
+    def forces(self, t: float, q: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
+        """F = Q_el + Q_AG + Q_damp - lambda Q_ext [N] and tangents K = dF/dq, C = dF/dv."""
+        F, K, C = self.element_forces(t, q, v, load_factor)
+        assert K is not None
+        pattern = self.model.pattern
+        Cm = pattern.matrix(np.zeros_like(K) if C is None else C)
+        return Forces(F, pattern.matrix(K), Cm)
+
+    def prescribed(self, t: float) -> Prescribed:
+        return self.model.prescribed(t)
+
+    # ------------------------------------------------------------- quantities
+    def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict[str, float]:
+        """Kinetic, gravitational potential and strain energy [J] of the cable and point masses.
+
+        The kinetic energy includes the convective velocity of sliding material
+        (docs/model.md §1); the potential energy of gravity is -f_g . q, exact because the
+        consistent gravity load is linear in q; point loads are not included (their
+        work is the user's to account for).
+        """
+        model = self.model
+        _s, sd, _sdd, _l = self.material_state(t)
+        ne = model.n_elements
+        q = np.ascontiguousarray(q, dtype=float)
+        v = np.ascontiguousarray(v, dtype=float)
+        sec = model.section
+        tab = self.length_tables(t)  # the generated matrices of these lengths, cached
+        # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
+        act = self.moving_elements(t)
+        P11, P12, P22 = tab.kinetic_matrices() if act.size else (_NO_TABLE,) * 3
+        T, Vg = _energy_sums(
+            q,
+            v,
+            tab.mass4,
+            tab.load,
+            model.gravity,
+            act,
+            np.ascontiguousarray(sd),
+            tab.G1,
+            tab.G2,
+            P11,
+            P12,
+            P22,
+            model.point_masses,
+        )
+        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, model.curvature, sec.slack)
+        return {
+            "kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1],
+            "gravity": -sec.rhoA * Vg[0] - Vg[1],
+            "strain": float(U.sum()),
+        }
 
 
 @dataclass(frozen=True)
@@ -654,7 +770,8 @@ class CableResult:
     def velocities(self) -> np.ndarray:
         return self.model.positions(self.v)
 
-    def energies(self) -> dict:
+    def energies(self) -> dict[str, np.ndarray]:
         """Energies [J] at every output time, arrays (nt,)."""
-        rows = [self.model.energies(t, q, v) for t, q, v in zip(self.t, self.q, self.v)]
+        ws = self.model.workspace()
+        rows = [ws.energies(t, q, v) for t, q, v in zip(self.t, self.q, self.v)]
         return {k: np.array([r[k] for r in rows]) for k in rows[0]}

@@ -140,6 +140,8 @@ class CraneModel:
                 p.quadrature,
             ),
         )
+        # the rope's per-step state (element tables, mass blocks of the current lengths)
+        object.__setattr__(self, "_rope_ws", self.rope.workspace())
 
     # ------------------------------------------------------------------ layout
     @property
@@ -193,7 +195,7 @@ class CraneModel:
         """(mass blocks, point-mass diagonal, their sum in band storage) of the rope at t;
         the band matrix is re-summed only when ``mass_blocks`` hands out new arrays
         (the element lengths changed). Read-only."""
-        Mb, pm = self.rope.mass_blocks(t)
+        Mb, pm = self._rope_ws.mass_blocks(t)
         cache = self._mass_band_cache
         if cache[0] is not Mb:
             abM = band_storage(self.rope.ndof)
@@ -245,14 +247,14 @@ class CraneModel:
         if mT > 0 and n:
             J = self.track_at(t)[1]
             Ms = sp.csr_matrix(np.eye(n) + mT * J.T @ J)
-        return sp.csr_matrix(sp.block_diag([Ms, self.rope.mass(t)]))
+        return sp.csr_matrix(sp.block_diag([Ms, self._rope_ws.mass(t)]))
 
     def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
         eta, q = self.split(x)
         etad, qd = self.split(v)
         st = self.parts.structure
         n = self.n_struct
-        fr = self.rope.forces(t, q, qd, load_factor)
+        fr = self._rope_ws.forces(t, q, qd, load_factor)
         k = st.omega**2
         c = 2.0 * st.zeta * st.omega
         Fs = k * eta + c * etad - load_factor * st.f_gravity
@@ -305,7 +307,7 @@ class CraneModel:
         eta, q = self.split(x)
         etad, qd = self.split(v)
         st = self.parts.structure
-        e = self.rope.energies(t, q, qd)
+        e = self._rope_ws.energies(t, q, qd)
         out = {
             "rope_kinetic": e["kinetic"],
             "rope_gravity": e["gravity"],
@@ -352,7 +354,7 @@ class CraneModel:
             etadd = np.zeros_like(eta) if xdd is None else self.split(xdd)[0]
             aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
-        s, sd, _, _ = self.rope.material_state(t)
+        s, sd, _, _ = self._rope_ws.material_state(t)
         sec = self.rope.section
         Na, Nb = self._top_shape(s[1] - s[0])
         p_hoist = _hoist_power(
@@ -479,12 +481,12 @@ class CraneStepOperator:
         rope = model.rope
         self.ns, self.nr = model.n_struct, rope.ndof
         _, self.pm, self.abM = model.rope_mass_band(t)
-        self.Mm = rope.mass_scalar_blocks(t)
+        self.Mm = model._rope_ws.mass_scalar_blocks(t)
         self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = model.track_at(t)
         self.k, self.c, self.fg, self.g = model.structure_terms()
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
         self.G = model.constraint_jacobian(self.J)
-        self._rope_forces = rope.forces_at(t)
+        self._rope_forces = model._rope_ws.forces_at(t)
         self._K = self._C = None
 
     def mass_times(self, qdd):

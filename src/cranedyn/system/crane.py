@@ -25,6 +25,7 @@ trolley's full inertia.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -48,6 +49,9 @@ from ..integrate.linear import (
 from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
 from .rope import RemeshRule, RopeMesh, rope_model
+
+if TYPE_CHECKING:
+    from ..integrate.dynamics import State
 
 _TOP_POINT = PointRule([0.0])  # xi = 0: the top node of the top element
 _NO_BLOCKS = np.zeros((0, 12, 12))  # no blocks (no damping matrix, or no tangent)
@@ -114,35 +118,53 @@ class CraneParts:
 
 @dataclass(frozen=True)
 class CraneModel:
-    """The coupled crane on one rope mesh; a constrained ``MechanicalSystem``."""
+    """The coupled crane on one rope mesh: immutable (MuJoCo's model). Everything that
+    changes with t or from step to step lives in a ``CraneWorkspace`` (``workspace()``),
+    which the run loop owns and steps; it is the constrained ``MechanicalSystem`` and
+    ``StructuredSystem`` the integrator sees. The model's own ``mass`` / ``forces`` /
+    ``energies`` ... are one-off conveniences through a fresh workspace (each call
+    rebuilds the rope's tables: use a workspace in a loop).
+
+    terms: (omega^2, 2 zeta omega, f_gravity, g) of the structure as read-only float arrays;
+    rigid_G: Phi_x = [-J, I_Q] without structure modes (the same at every t), else None.
+    """
 
     parts: CraneParts
     mesh: RopeMesh
     rope: CableModel = field(init=False, repr=False)
+    terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(
+        init=False, repr=False, compare=False
+    )
+    rigid_G: np.ndarray | None = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         p = self.parts
-        object.__setattr__(self, "_track_cache", [None, None])
-        object.__setattr__(self, "_length_cache", [None, None])
-        object.__setattr__(self, "_top_shape_cache", [None, None])
-        object.__setattr__(self, "_mass_band_cache", [None, None])
-        object.__setattr__(self, "_rigid_G", [None])  # Phi_x without structure modes
-        object.__setattr__(self, "_struct_terms", [None])
-        object.__setattr__(
-            self,
-            "rope",
-            rope_model(
-                self.mesh,
-                p.section,
-                self.rope_length_at,
-                p.hook_mass,
-                p.gravity,
-                p.curvature,
-                p.quadrature,
-            ),
+        st = p.structure
+        rope = rope_model(
+            self.mesh,
+            p.section,
+            p.rope_length,
+            p.hook_mass,
+            p.gravity,
+            p.curvature,
+            p.quadrature,
         )
-        # the rope's per-step state (element tables, mass blocks of the current lengths)
-        object.__setattr__(self, "_rope_ws", self.rope.workspace())
+        object.__setattr__(self, "rope", rope)
+        terms = (
+            np.asarray(st.omega, float) ** 2,
+            2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float),
+            np.array(st.f_gravity, float),
+            np.array(p.gravity, float),
+        )
+        for x in terms:
+            x.flags.writeable = False
+        object.__setattr__(self, "terms", terms)
+        G = None
+        if int(st.n) == 0:
+            G = np.zeros((3, rope.ndof))
+            G[:, :3] = np.eye(3)
+            G.flags.writeable = False
+        object.__setattr__(self, "rigid_G", G)
 
     # ------------------------------------------------------------------ layout
     @property
@@ -160,13 +182,116 @@ class CraneModel:
     def with_mesh(self, mesh: RopeMesh) -> CraneModel:
         return CraneModel(self.parts, mesh)
 
+    def workspace(self) -> CraneWorkspace:
+        """A fresh workspace of this model (what a time loop owns)."""
+        return CraneWorkspace(self)
+
+    def structure_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(omega^2, 2 zeta omega, f_gravity) of the modes and the gravity vector g (read-only)."""
+        return self.terms
+
+    # ------------------------------------- one-off conveniences (fresh workspace)
+    def track_at(self, t: float) -> tuple:
+        return self.workspace().track_at(t)
+
+    def rope_length_at(self, t: float) -> tuple[float, float, float]:
+        return self.parts.rope_length(t)
+
+    def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
+        return self.workspace().trolley_point(t, eta)
+
+    def step_operator(self, t: float) -> CraneStepOperator:
+        return self.workspace().step_operator(t)
+
+    def mass(self, t: float) -> sp.csr_matrix:
+        return self.workspace().mass(t)
+
+    def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
+        return self.workspace().forces(t, x, v, load_factor)
+
+    def prescribed(self, t: float) -> Prescribed:
+        return _NONE_PRESCRIBED
+
+    def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
+        return self.workspace().constraints(t, x, v)
+
+    def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
+        return self.workspace().energies(t, x, v)
+
+    def drive_power(
+        self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray, xdd: np.ndarray | None = None
+    ) -> dict:
+        return self.workspace().drive_power(t, x, v, lam, xdd)
+
+    def energy_account(self, s: State) -> tuple[float, float, dict]:
+        return self.workspace().energy_account(s)
+
+    def step_energy_check(self, s0: State, s1: State) -> tuple[float, float]:
+        return self.workspace().step_energy_check(s0, s1)
+
+    @staticmethod
+    def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
+        """``crane.step_energy_excess``."""
+        return step_energy_excess(a0, a1, h)
+
+
+class CraneWorkspace:
+    """The crane's per-step data (MuJoCo's data to ``CraneModel``'s model): the rope's
+    ``CableWorkspace`` and the memos of what depends on t only (the trolley point and
+    track Jacobian, the mass band of the current element lengths, the top element's
+    shape functions). The run loop owns it; a remesh makes a new one
+    (``with_mesh``). It is the ``MechanicalSystem`` / ``StructuredSystem`` the integrator
+    sees, and reads the model's layout through explicit members."""
+
+    def __init__(self, model: CraneModel):
+        self.model = model
+        self.rope_ws = model.rope.workspace()
+        self._track: tuple = (None, None)  # (t, track_at(t))
+        self._mass_band: tuple = (None, None)  # (mass blocks, their band matrix)
+        self._top_shape_memo: tuple = (None, None)  # (l0, (N_p, N_pp))
+
+    # ------------------------------------------------- the model's layout (read-only)
+    @property
+    def parts(self) -> CraneParts:
+        return self.model.parts
+
+    @property
+    def mesh(self) -> RopeMesh:
+        return self.model.mesh
+
+    @property
+    def rope(self) -> CableModel:
+        return self.model.rope
+
+    @property
+    def n_struct(self) -> int:
+        return self.model.n_struct
+
+    @property
+    def ndof(self) -> int:
+        return self.model.ndof
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(eta, rope coordinates) views of a system vector."""
+        return self.model.split(x)
+
+    def structure_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        return self.model.terms
+
+    def with_mesh(self, mesh: RopeMesh) -> CraneWorkspace:
+        """The workspace of the model on a new rope mesh (a remesh)."""
+        return CraneWorkspace(self.model.with_mesh(mesh))
+
+    def rope_length_at(self, t: float) -> tuple[float, float, float]:
+        """The free-length law (L, Ld, Ldd) at t [m, m/s, m/s^2]."""
+        return self.parts.rope_length(t)
+
     # ------------------------------------------------------------- kinematics
     def track_at(self, t: float):
         """(X_P + sheave offset, J, dJ/dx, X_P', (x, xd, xdd)) at t: everything of the
         trolley point that depends on t only (memoised for the last t; read-only)."""
-        cache = self._track_cache
-        if cache[0] == t:
-            return cache[1]
+        if self._track[0] == t:
+            return self._track[1]
         x, xd, xdd = self.parts.trolley_law(t)
         st = self.parts.structure
         if hasattr(st, "track_frame"):  # all four in one go (fewer track look-ups)
@@ -175,17 +300,8 @@ class CraneModel:
             X, J, dJ = st.track_jacobian(float(x))
             dX = st.track_tangent(float(x))
         out = (X + np.asarray(self.parts.sheave_offset), J, dJ, dX, (x, xd, xdd))
-        cache[0], cache[1] = t, out
+        self._track = (t, out)
         return out
-
-    def rope_length_at(self, t: float):
-        """The free-length law (L, Ld, Ldd) at t (memoised for the last t: a step, its
-        remeshing check, work meter and recorder all evaluate it at the same t)."""
-        cache = self._length_cache
-        if cache[0] != t:
-            cache[1] = self.parts.rope_length(t)
-            cache[0] = t
-        return cache[1]
 
     def trolley_point(self, t: float, eta: np.ndarray):
         """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
@@ -196,44 +312,24 @@ class CraneModel:
         """(mass blocks, point-mass diagonal, their sum in band storage) of the rope at t;
         the band matrix is re-summed only when ``mass_blocks`` hands out new arrays
         (the element lengths changed). Read-only."""
-        Mb, pm = self._rope_ws.mass_blocks(t)
-        cache = self._mass_band_cache
-        if cache[0] is not Mb:
+        Mb, pm = self.rope_ws.mass_blocks(t)
+        if self._mass_band[0] is not Mb:
             abM = band_storage(self.rope.ndof)
             add_chain_blocks(abM, Mb, 1.0, CHAIN_BANDWIDTH)
             add_band_diagonal(abM, pm, 1.0, CHAIN_BANDWIDTH)
             abM.flags.writeable = False
-            cache[0], cache[1] = Mb, abM
-        return Mb, pm, cache[1]
-
-    def structure_terms(self):
-        """(omega^2, 2 zeta omega, f_gravity) of the modes and the gravity vector g, as
-        float arrays (made once per model; read-only)."""
-        if self._struct_terms[0] is None:
-            st = self.parts.structure
-            terms = (
-                np.asarray(st.omega, float) ** 2,
-                2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float),
-                np.array(st.f_gravity, float),
-                np.array(self.parts.gravity, float),
-            )
-            for x in terms:
-                x.flags.writeable = False
-            self._struct_terms[0] = terms
-        return self._struct_terms[0]
+            self._mass_band = (Mb, abM)
+        return Mb, pm, self._mass_band[1]
 
     def constraint_jacobian(self, J: np.ndarray) -> np.ndarray:
         """Phi_x = [-J, I_Q] (3, ndof) dense, of the track Jacobian J (3, n_s); without
         structure modes (J empty) the same array every time (read-only)."""
         n = self.n_struct
-        if n == 0 and self._rigid_G[0] is not None:
-            return self._rigid_G[0]
+        if n == 0:
+            return self.model.rigid_G
         G = np.zeros((3, self.ndof))
         G[:, :n] = -J
         G[:, n : n + 3] = np.eye(3)
-        if n == 0:
-            G.flags.writeable = False
-            self._rigid_G[0] = G
         return G
 
     def step_operator(self, t: float) -> CraneStepOperator:
@@ -248,13 +344,13 @@ class CraneModel:
         if mT > 0 and n:
             J = self.track_at(t)[1]
             Ms = sp.csr_matrix(np.eye(n) + mT * J.T @ J)
-        return sp.csr_matrix(sp.block_diag([Ms, self._rope_ws.mass(t)]))
+        return sp.csr_matrix(sp.block_diag([Ms, self.rope_ws.mass(t)]))
 
     def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
         eta, q = self.split(x)
         etad, qd = self.split(v)
         n = self.n_struct
-        fr = self._rope_ws.forces(t, q, qd, load_factor)
+        fr = self.rope_ws.forces(t, q, qd, load_factor)
         track = self.track_at(t)
         Fs = structure_forces(self, track, eta, etad, load_factor)
         k, c, _, _ = self.structure_terms()
@@ -289,15 +385,14 @@ class CraneModel:
     def _top_shape(self, l0: float):
         """N_p, N_pp (1, 1, 4) at xi = 0 of a top element of length l0 (memoised for
         the last l0: the work meter asks at every step)."""
-        cache = self._top_shape_cache
-        if cache[0] != l0:
+        if self._top_shape_memo[0] != l0:
             l0 = float(l0)
-            cache[1] = tuple(
+            shapes = tuple(
                 _TOP_POINT.shapes(f, l0).reshape(1, 1, 4)
                 for f in (gen.shape_N_p_1, gen.shape_N_pp_1)
             )
-            cache[0] = l0
-        return cache[1]
+            self._top_shape_memo = (l0, shapes)
+        return self._top_shape_memo[1]
 
     def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
         """Energies [J]: rope (kinetic, gravity, strain incl. hook), structure (kinetic,
@@ -305,7 +400,7 @@ class CraneModel:
         eta, q = self.split(x)
         etad, qd = self.split(v)
         st = self.parts.structure
-        e = self._rope_ws.energies(t, q, qd)
+        e = self.rope_ws.energies(t, q, qd)
         out = {
             "rope_kinetic": e["kinetic"],
             "rope_gravity": e["gravity"],
@@ -352,7 +447,7 @@ class CraneModel:
             etadd = np.zeros_like(eta) if xdd is None else self.split(xdd)[0]
             aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
-        s, sd, _, _ = self._rope_ws.material_state(t)
+        s, sd, _, _ = self.rope_ws.material_state(t)
         sec = self.rope.section
         Na, Nb = self._top_shape(s[1] - s[0])
         p_hoist = _hoist_power(
@@ -385,33 +480,36 @@ class CraneModel:
         return e["total"], moving, p
 
     @staticmethod
-    def step_energy_excess(a0, a1, h: float) -> tuple[float, float]:
-        """(excess, bound) [J] of a time step of h [s] between states with the energy
-        accounts a0 and a1 (``energy_account``), for ``dynamics.simulate``'s step check.
-
-        excess = E1 - E0 - W, with W the drives' net work over the step (trolley + hoist
-        - structural damping) by the trapezoidal rule (as ``simulation.WorkMeter``). A
-        physical step of generalized-alpha dissipates (excess <= 0) up to the metering
-        error of W; bound = ENERGY_CHECK_TOL times the energy in motion and rope strain
-        of both states plus |W|, plus 1 J. A converged step beyond it is a spurious root
-        of the step equations: measured on the flexible random-action episode, seed 1,
-        t = 19.15 -> 19.20 s, slack rope: two steps of 0.025 s converge to a folded rope
-        (strain -0.85) with +1.1e5 J against 28 J of drive work, while 1, 4, 8, 16 or 64
-        steps over the same 0.05 s give |excess| <= 1.5 J (docs/crane.md, "Random
-        actions: root cause").
-        """
-
-        def net(p):
-            return p["trolley"] + p["hoist"] - p["structure_damping"]
-
-        W = 0.5 * h * (net(a0[2]) + net(a1[2]))
-        return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0
+    def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
+        """``crane.step_energy_excess``."""
+        return step_energy_excess(a0, a1, h)
 
     def step_energy_check(self, s0, s1) -> tuple[float, float]:
         """(excess, bound) [J] of the step from state s0 to s1 (``step_energy_excess``)."""
-        return self.step_energy_excess(
-            self.energy_account(s0), self.energy_account(s1), s1.t - s0.t
-        )
+        return step_energy_excess(self.energy_account(s0), self.energy_account(s1), s1.t - s0.t)
+
+
+def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
+    """(excess, bound) [J] of a time step of h [s] between states with the energy
+    accounts a0 and a1 (``energy_account``), for ``dynamics.simulate``'s step check.
+
+    excess = E1 - E0 - W, with W the drives' net work over the step (trolley + hoist
+    - structural damping) by the trapezoidal rule (as ``simulation.WorkMeter``). A
+    physical step of generalized-alpha dissipates (excess <= 0) up to the metering
+    error of W; bound = ENERGY_CHECK_TOL times the energy in motion and rope strain
+    of both states plus |W|, plus 1 J. A converged step beyond it is a spurious root
+    of the step equations: measured on the flexible random-action episode, seed 1,
+    t = 19.15 -> 19.20 s, slack rope: two steps of 0.025 s converge to a folded rope
+    (strain -0.85) with +1.1e5 J against 28 J of drive work, while 1, 4, 8, 16 or 64
+    steps over the same 0.05 s give |excess| <= 1.5 J (docs/crane.md, "Random
+    actions: root cause").
+    """
+
+    def net(p):
+        return p["trolley"] + p["hoist"] - p["structure_damping"]
+
+    W = 0.5 * h * (net(a0[2]) + net(a1[2]))
+    return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0
 
 
 # relative tolerance of CraneModel.step_energy_check. Measured on the 8 flexible
@@ -507,18 +605,18 @@ class CraneStepOperator:
     on t only (rope mass, trolley point and its Jacobian) is computed once.
     """
 
-    def __init__(self, model: CraneModel, t: float):
+    def __init__(self, model: CraneWorkspace, t: float):
         self.model, self.t = model, t
         rope = model.rope
         self.ns, self.nr = model.n_struct, rope.ndof
         _, self.pm, self.abM = model.rope_mass_band(t)
-        self.Mm = model._rope_ws.mass_scalar_blocks(t)
+        self.Mm = model.rope_ws.mass_scalar_blocks(t)
         self.track = track = model.track_at(t)
         self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = track
         self.k, self.c, self.fg, self.g = model.structure_terms()
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
         self.G = model.constraint_jacobian(self.J)
-        self._rope_forces = model._rope_ws.forces_at(t)
+        self._rope_forces = model.rope_ws.forces_at(t)
         self._ks_max: float | None = None
 
     def structure_absmax(self) -> float:

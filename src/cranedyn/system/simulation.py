@@ -17,7 +17,7 @@ from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
-from .crane import CraneModel, CraneParts
+from .crane import CraneModel, CraneParts, CraneWorkspace
 from .limits import LimitChecker, LimitReached, PlausibilityLimits
 from .rope import RopeMesh, merge_top, split_top
 
@@ -33,7 +33,9 @@ class RunStopped(Exception):
         self.run = None
 
 
-def straight_rope_guess(model: CraneModel, t: float, eta: np.ndarray) -> np.ndarray:
+def straight_rope_guess(
+    model: CraneModel | CraneWorkspace, t: float, eta: np.ndarray
+) -> np.ndarray:
     """System vector with the rope hanging straight down from the trolley point."""
     rP = model.trolley_point(t, eta)[0]
     s = model.rope.material(t)[0]
@@ -44,16 +46,20 @@ def straight_rope_guess(model: CraneModel, t: float, eta: np.ndarray) -> np.ndar
 
 
 def static_start(
-    model: CraneModel, t: float = 0.0, load_steps: int = 2, options: NewtonOptions = NewtonOptions()
+    model: CraneModel | CraneWorkspace,
+    t: float = 0.0,
+    load_steps: int = 2,
+    options: NewtonOptions = NewtonOptions(),
 ) -> State:
     """Static equilibrium of the whole crane under gravity at t, as an integrator state.
 
     The drives' rates at t enter only through the consistent accelerations; start the
     laws at rest for a true equilibrium start.
     """
-    x0 = straight_rope_guess(model, t, np.array(model.parts.structure.eta_gravity))
-    x = solve_static(model, x0, t, load_steps, options)
-    return consistent_state(model, t, x, np.zeros(model.ndof))
+    ws = model.workspace() if isinstance(model, CraneModel) else model
+    x0 = straight_rope_guess(ws, t, np.array(model.parts.structure.eta_gravity))
+    x = solve_static(ws, x0, t, load_steps, options)
+    return consistent_state(ws, t, x, np.zeros(model.ndof))
 
 
 @dataclass
@@ -75,7 +81,7 @@ class Remesher:
 
     events: list = field(default_factory=list)
 
-    def __call__(self, model: CraneModel, state: State):
+    def __call__(self, model: CraneWorkspace, state: State):
         rule = model.parts.rule
         while True:
             s, sd, sdd, _ = model.rope.material_state(state.t)
@@ -110,7 +116,7 @@ class EnergyAccounts:
     def __init__(self):
         self._last = None  # (model, q, v, t, account): the objects held, so ids stay theirs
 
-    def account(self, model: CraneModel, state: State) -> tuple:
+    def account(self, model: CraneWorkspace, state: State) -> tuple:
         m = self._last
         if (
             m is not None
@@ -124,7 +130,7 @@ class EnergyAccounts:
         self._last = (model, state.q, state.v, state.t, a)
         return a
 
-    def __call__(self, model: CraneModel, s0: State, s1: State) -> tuple[float, float]:
+    def __call__(self, model: CraneWorkspace, s0: State, s1: State) -> tuple[float, float]:
         a0 = self.account(model, s0)
         return model.step_energy_excess(a0, self.account(model, s1), s1.t - s0.t)
 
@@ -141,15 +147,15 @@ class WorkMeter:
     _last: tuple | None = None
     accounts: EnergyAccounts | None = None
 
-    def power(self, model: CraneModel, state: State) -> dict:
+    def power(self, model: CraneWorkspace, state: State) -> dict:
         if self.accounts is not None:
             return self.accounts.account(model, state)[2]
         return model.drive_power(state.t, state.q, state.v, state.lam, state.qdd)
 
-    def start(self, model: CraneModel, state: State) -> None:
+    def start(self, model: CraneWorkspace, state: State) -> None:
         self._last = (state.t, self.power(model, state))
 
-    def __call__(self, model: CraneModel, state: State):
+    def __call__(self, model: CraneWorkspace, state: State):
         p = self.power(model, state)
         if self._last is not None:
             t0, p0 = self._last
@@ -168,11 +174,11 @@ class WorkMeter:
 class CraneRun:
     """What a run produced: the output states with their models, remesh events, stats."""
 
-    states: list  # [(CraneModel, State)] at the output times
+    states: list  # [(CraneWorkspace, State)] at the output times
     events: list
     stats: StepStats
     work: list  # cumulative work dicts [J] at the output times
-    final_model: CraneModel
+    final_model: CraneWorkspace  # the workspace of the final mesh (its ``model``: the CraneModel)
     final_state: State
 
 
@@ -195,7 +201,9 @@ def run(
 ) -> CraneRun:
     """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s].
 
-    on_output(model, state, work) is called at every output with the cumulative work
+    on_output(model, state, work) is called at every output with the workspace of the
+    current mesh (``CraneWorkspace``: the model's layout and its per-t quantities), the
+    state and the cumulative work
     of the drives [J]. A ConvergenceError keeps what was recorded in ``err.run``.
     ``stats`` (a StepStats), if given, is updated live: steps and Newton iterations so far;
     ``events`` (a list), if given, receives the RemeshEvents as they happen.
@@ -213,7 +221,8 @@ def run(
     """
     keep = on_output is None if keep_states is None else bool(keep_states)
     stats = StepStats() if stats is None else stats
-    model = CraneModel(parts, mesh)
+    # the run loop owns the workspace (the per-step data); a remesh makes a new one
+    model = CraneModel(parts, mesh).workspace()
     if state is None:
         state = static_start(model, 0.0, options=options)
     recorded, work = [], []

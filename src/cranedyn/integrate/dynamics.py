@@ -38,6 +38,9 @@ from .residual import NO_ROWS, alpha_corrector, alpha_predictor, saddle_residual
 from .scheme import AlphaScheme, generalized_alpha
 from .system import ConvergenceError, MechanicalSystem, StructuredSystem, constraints_of
 
+# solve(A, b) -> x: a linear solver of the sparse path (``newton.sparse_lu_solve``)
+LinearSolve = Callable[[Any, np.ndarray], np.ndarray]
+
 # the one step residual (``residual.saddle_residual``), under the name the tests know
 _saddle_residual = saddle_residual
 
@@ -83,7 +86,11 @@ def saddle_matrix(A_ff: sp.spmatrix, G_f: sp.spmatrix | None) -> sp.csr_matrix:
 
 
 def consistent_state(
-    system: MechanicalSystem, t: float, q: np.ndarray, v: np.ndarray, solve=sparse_lu_solve
+    system: MechanicalSystem,
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    solve: LinearSolve = sparse_lu_solve,
 ) -> State:
     """State at t with accelerations (and multipliers) from the equations of motion.
 
@@ -109,9 +116,6 @@ def consistent_state(
     nf = int(free.sum())
     qdd[free] = x[:nf]
     return State(t, q, v, qdd, qdd.copy(), x[nf:].copy())
-
-
-LinearSolve = Callable[[Any, np.ndarray], np.ndarray]
 
 
 def step(
@@ -293,13 +297,13 @@ def simulate(
     options: NewtonOptions = NewtonOptions(),
     output_every: int = 1,
     max_halvings: int = 6,
-    on_output=None,
+    on_output: Callable[[Any, State], object] | None = None,
     solve: LinearSolve | None = None,
-    after_step=None,
+    after_step: Callable[[Any, State], tuple[Any, State]] | None = None,
     stats: StepStats | None = None,
     keep_outputs: bool = True,
-    step_check=None,
-):
+    step_check: Callable[[Any, State, State], tuple[float, float]] | None = None,
+) -> tuple[list[State], State, StepStats]:
     """Integrate from state.t to t_end [s] with fixed step h [s] (the last step is
     shortened if t_end is not a whole number of steps away).
 
@@ -341,9 +345,13 @@ def simulate(
     n_steps = n_whole + short
     times = itertools.chain((t0 + k * h for k in range(1, n_whole + 1)), (t_end,) if short else ())
 
-    def advance(s, dt, depth):
+    def advance(s, dt, depth, t_end=None):
         try:
             s1, its, jacobians = _step(system, s, dt, scheme, options, solve, cache)
+            if t_end is not None and s1.t != t_end:
+                # no drift of t from summed (half) steps; labelled before the check, so
+                # that the check's energy account is the one of the state handed on
+                s1 = replace(s1, t=t_end)
             # a converged step can still be a spurious root of the step equations (a
             # slack rope: docs/crane.md, "Random actions: root cause"); a system that
             # can check its energy balance rejects it, and the step is halved
@@ -366,12 +374,10 @@ def simulate(
                 raise
             stats.step_halvings += 1
             mid = advance(s, dt / 2, depth + 1)
-            return advance(mid, dt / 2, depth + 1)
+            return advance(mid, dt / 2, depth + 1, t_end)
 
     for k, t_next in enumerate(times, start=1):
-        state = advance(state, t_next - state.t, 0)
-        if state.t != t_next:
-            state = replace(state, t=t_next)  # no drift of t from summed half steps
+        state = advance(state, t_next - state.t, 0, t_next)
         stats.steps += 1
         if after_step is not None:
             system, state = after_step(system, state)

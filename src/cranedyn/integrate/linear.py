@@ -253,7 +253,8 @@ def _solve_small(S, g):
             if abs(A[r, j]) > abs(A[p, j]):
                 p = r
         if A[p, j] == 0.0:
-            x[:] = np.nan
+            for i in range(m):
+                x[i] = np.nan
             return x
         if p != j:
             for c in range(m):
@@ -303,10 +304,12 @@ def _leading_columns(ul, bw, m):
     Y = np.zeros((nr, m))
     y = np.empty(nr)
     for c in range(m):
-        y[:] = 0.0
+        for i in range(nr):
+            y[i] = 0.0
         y[c] = 1.0
         ul_solve(ul, bw, y)
-        Y[:, c] = y
+        for i in range(nr):
+            Y[i, c] = y[i]
     return Y
 
 
@@ -322,7 +325,9 @@ def _solve_leading(d, ul, bw, G_s, S, Y, b, out):
     ns = d.shape[0]
     nr = ul.shape[1]
     m = G_s.shape[0]
-    y = b[ns : ns + nr].copy()
+    y = np.empty(nr)
+    for i in range(nr):
+        y[i] = b[ns + i]
     ul_solve(ul, bw, y)
     g = np.empty(m)
     for r in range(m):
@@ -332,7 +337,8 @@ def _solve_leading(d, ul, bw, G_s, S, Y, b, out):
         g[r] = acc
     lam = _solve_small(S, g)
     if Y.shape[0] == 0:
-        y[:] = b[ns : ns + nr]
+        for i in range(nr):
+            y[i] = b[ns + i]
         for r in range(m):
             y[r] -= lam[r]
         ul_solve(ul, bw, y)
@@ -434,8 +440,16 @@ class BorderedBandedSolver:
     """
 
     def __init__(
-        self, d, ab, G_s, G_r, U=None, W=None, bw: int = CHAIN_BANDWIDTH, leading_rows: bool = False
-    ):
+        self,
+        d: np.ndarray,
+        ab: np.ndarray,
+        G_s: np.ndarray,
+        G_r: np.ndarray,
+        U: np.ndarray | None = None,
+        W: np.ndarray | None = None,
+        bw: int = CHAIN_BANDWIDTH,
+        leading_rows: bool = False,
+    ) -> None:
         self.d = np.asarray(d, float)
         self.ab = ab
         self.G_s = G_s
@@ -446,12 +460,12 @@ class BorderedBandedSolver:
         self.n_s = self.d.size
         self.n_r = ab.shape[1]
         self.m = G_s.shape[0]
-        self._kind = None  # "ul", "lu" or "singular" once factorised
+        self._kind: str | None = None  # "ul", "lu" or "singular" once factorised
 
     def _solve_s(self, B):
         """A_s^{-1} B for B (n_s, k) (diagonal plus Woodbury for the low-rank part)."""
         Y = B / self.d[:, None]
-        if self.U is not None:
+        if self.U is not None and self.W is not None:
             DU = self.U / self.d[:, None]
             cap = np.eye(self.W.shape[0]) + self.W @ DU
             Y = Y - DU @ np.linalg.solve(cap, self.W @ Y)

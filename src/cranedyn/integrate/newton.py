@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from math import isfinite
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -51,7 +52,7 @@ class NewtonOptions:
             raise ValueError(f"newton.max_iter = {self.max_iter!r}: must be an integer >= 1")
 
 
-def sparse_lu_solve(A, b: np.ndarray) -> np.ndarray:
+def sparse_lu_solve(A: Any, b: np.ndarray) -> np.ndarray:
     """Direct sparse solve (SuperLU); a structured Jacobian (any non-sparse object with
     a ``solve`` method, e.g. ``linear.BorderedBandedSolver``) solves itself."""
     if not sp.issparse(A) and hasattr(A, "solve"):
@@ -81,7 +82,9 @@ def force_scale(fmax: float, kmax: float, qmax: float, tol_r: float) -> float:
     return max(fmax, 1.0) + 100.0 * _EPS * kmax * max(qmax, 1.0) / tol_r
 
 
-def residual_scale(forces, K: sp.spmatrix, q: np.ndarray, tol_r: float) -> float:
+def residual_scale(
+    forces: np.ndarray | tuple[np.ndarray, ...], K: Any, q: np.ndarray, tol_r: float
+) -> float:
     """Force scale [N] for the residual test: max |force term| plus the round-off floor.
 
     forces: an array of the force terms, or a tuple of such arrays (the same scale as
@@ -123,7 +126,7 @@ class JacobianCache:
         self.fresh_starts = 0
         self.backoff = 0
 
-    def carried_over(self, renewed: bool):
+    def carried_over(self, renewed: bool) -> None:
         """Record how a step that started on a carried-over Jacobian went: renewed (the
         Jacobian had to be formed anew within the step) or not."""
         if renewed:
@@ -132,13 +135,13 @@ class JacobianCache:
         else:
             self.backoff = 0
 
-    def get(self, system, h):
+    def get(self, system: object, h: float) -> Any:
         key = self.key  # steps t_(n+1) - t_n differ from h in the last bits: same step size
         if key is not None and key[0] is system and abs(key[1] - h) <= 1e-9 * h:
             return self.J
         return None
 
-    def put(self, system, h, J):
+    def put(self, system: object, h: float, J: Any) -> None:
         self.J, self.key = J, (system, h)
         self.evaluations += 1
 
@@ -153,12 +156,12 @@ class NewtonReport:
 def newton(
     evaluate: Callable[[np.ndarray], tuple[np.ndarray, sp.spmatrix, float]],
     x0: np.ndarray,
-    position_change,
+    position_change: Callable[[np.ndarray], float],
     options: NewtonOptions,
-    solve=sparse_lu_solve,
+    solve: Callable[[Any, np.ndarray], np.ndarray] = sparse_lu_solve,
     t: float | None = None,
-    residual=None,
-    reuse=None,
+    residual: Callable[[np.ndarray], tuple[np.ndarray, float]] | None = None,
+    reuse: tuple[JacobianCache, object, float] | None = None,
 ) -> tuple[np.ndarray, NewtonReport]:
     """Solve R(x) = 0 from x0.
 

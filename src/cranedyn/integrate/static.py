@@ -3,6 +3,9 @@ adaptive load stepping (mu: constraint multipliers, present for constrained syst
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -18,9 +21,9 @@ def solve_static(
     load_steps: int = 1,
     options: NewtonOptions = NewtonOptions(),
     min_increment: float = 1e-4,
-    solve=sparse_lu_solve,
+    solve: Callable[[Any, np.ndarray], np.ndarray] = sparse_lu_solve,
     return_multipliers: bool = False,
-):
+) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Equilibrium positions under the loads at time t [s], starting from q0.
 
     The load factor goes from 0 to 1 in ``load_steps`` equal increments; an increment

@@ -52,14 +52,15 @@ class Constraints:
     gamma: np.ndarray
 
 
-def constraints_of(system, t: float, q: np.ndarray, v: np.ndarray) -> Constraints | None:
+def constraints_of(system: object, t: float, q: np.ndarray, v: np.ndarray) -> Constraints | None:
     """The system's constraints at (t, q, v), or None for an unconstrained system."""
     fun = getattr(system, "constraints", None)
     return None if fun is None else fun(t, q, v)
 
 
 class MechanicalSystem(Protocol):
-    ndof: int
+    @property
+    def ndof(self) -> int: ...
 
     def mass(self, t: float) -> sp.spmatrix: ...
 
@@ -147,3 +148,4 @@ class ConvergenceError(RuntimeError):
         super().__init__(message)
         self.t = t
         self.residual = residual
+        self.last_state: object | None = None  # the state before the failing step (``simulate``)

@@ -48,6 +48,7 @@ from ..integrate.linear import (
 )
 from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
+from .protocols import DriveLaw, TrackStructure, track_frame
 from .rope import RemeshRule, RopeMesh, rope_model
 
 if TYPE_CHECKING:
@@ -103,14 +104,14 @@ class CraneParts:
     point to the rope's top point.
     """
 
-    structure: object
+    structure: TrackStructure
     section: CableSection
-    trolley_law: object
-    rope_length: object
+    trolley_law: DriveLaw
+    rope_length: DriveLaw
     hook_mass: float
     trolley_mass: float = 0.0
-    gravity: tuple = GRAVITY_VECTOR
-    sheave_offset: tuple = (0.0, 0.0, 0.0)
+    gravity: tuple[float, float, float] = GRAVITY_VECTOR
+    sheave_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     rule: RemeshRule = RemeshRule()
     curvature: str = "paper"
     quadrature: Quadrature = Quadrature()
@@ -249,6 +250,7 @@ class CraneWorkspace:
         self._track: tuple = (None, None)  # (t, track_at(t))
         self._mass_band: tuple = (None, None)  # (mass blocks, their band matrix)
         self._top_shape_memo: tuple = (None, None)  # (l0, (N_p, N_pp))
+        self._energies_memo: tuple | None = None  # (t, x, v, energies) of the last state
 
     # ------------------------------------------------- the model's layout (read-only)
     @property
@@ -287,28 +289,23 @@ class CraneWorkspace:
         return self.parts.rope_length(t)
 
     # ------------------------------------------------------------- kinematics
-    def track_at(self, t: float):
+    def track_at(self, t: float) -> tuple:
         """(X_P + sheave offset, J, dJ/dx, X_P', (x, xd, xdd)) at t: everything of the
         trolley point that depends on t only (memoised for the last t; read-only)."""
         if self._track[0] == t:
             return self._track[1]
         x, xd, xdd = self.parts.trolley_law(t)
-        st = self.parts.structure
-        if hasattr(st, "track_frame"):  # all four in one go (fewer track look-ups)
-            X, J, dJ, dX = st.track_frame(float(x))
-        else:
-            X, J, dJ = st.track_jacobian(float(x))
-            dX = st.track_tangent(float(x))
+        X, J, dJ, dX = track_frame(self.parts.structure, float(x))
         out = (X + np.asarray(self.parts.sheave_offset), J, dJ, dX, (x, xd, xdd))
         self._track = (t, out)
         return out
 
-    def trolley_point(self, t: float, eta: np.ndarray):
+    def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
         """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
         X0, J, dJ, dX, law = self.track_at(t)
         return X0 + J @ eta, J, dJ, dX, law
 
-    def rope_mass_band(self, t: float):
+    def rope_mass_band(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(mass blocks, point-mass diagonal, their sum in band storage) of the rope at t;
         the band matrix is re-summed only when ``mass_blocks`` hands out new arrays
         (the element lengths changed). Read-only."""
@@ -326,6 +323,7 @@ class CraneWorkspace:
         structure modes (J empty) the same array every time (read-only)."""
         n = self.n_struct
         if n == 0:
+            assert self.model.rigid_G is not None  # made with the model when n_struct == 0
             return self.model.rigid_G
         G = np.zeros((3, self.ndof))
         G[:, :n] = -J
@@ -396,7 +394,18 @@ class CraneWorkspace:
 
     def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
         """Energies [J]: rope (kinetic, gravity, strain incl. hook), structure (kinetic,
-        strain + gravity potential in modal form), trolley kinetic and gravity."""
+        strain + gravity potential in modal form), trolley kinetic and gravity.
+
+        Kept for the last (t, x, v) (compared by value): a step's energy check, the work
+        meter and the recorder ask for the same state's energies, and pay once."""
+        m = self._energies_memo
+        if m is not None and m[0] == t and np.array_equal(m[1], x) and np.array_equal(m[2], v):
+            return dict(m[3])
+        out = self._energies(t, x, v)
+        self._energies_memo = (t, np.array(x), np.array(v), out)
+        return dict(out)
+
+    def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
         eta, q = self.split(x)
         etad, qd = self.split(v)
         st = self.parts.structure
@@ -467,7 +476,7 @@ class CraneWorkspace:
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
-    def energy_account(self, s) -> tuple[float, float, dict]:
+    def energy_account(self, s: State) -> tuple[float, float, dict]:
         """(E, E_moving, P) of state s: the total mechanical energy [J], the energy in
         motion and rope strain [J] (kinetic + rope strain, gravity excluded: its level is
         arbitrary) and the drives' powers [W] (``drive_power``), for
@@ -484,7 +493,7 @@ class CraneWorkspace:
         """``crane.step_energy_excess``."""
         return step_energy_excess(a0, a1, h)
 
-    def step_energy_check(self, s0, s1) -> tuple[float, float]:
+    def step_energy_check(self, s0: State, s1: State) -> tuple[float, float]:
         """(excess, bound) [J] of the step from state s0 to s1 (``step_energy_excess``)."""
         return step_energy_excess(self.energy_account(s0), self.energy_account(s1), s1.t - s0.t)
 
@@ -560,7 +569,7 @@ def _crane_residual(rope, Mm, pm, k, c, fg, X0, J, G, qdd, q, v, lam, bp, R, K, 
 
 
 def structure_forces(
-    model: CraneModel,
+    model: CraneModel | CraneWorkspace,
     track: tuple,
     eta: np.ndarray,
     etad: np.ndarray,
@@ -665,7 +674,7 @@ class CraneStepOperator:
         max(max |F|, max |M qdd|), max |x| and, with ``tangent``, the tangents; None
         where only the composed path applies (a trolley mass, rope damping)."""
         rf = self._rope_forces
-        if self.mT > 0 or not rf.valid:
+        if self.mT > 0 or not rf.valid or rf.data is None:
             return None
         ne = self.Mm.shape[0]
         moving = rf.data.act.size > 0

@@ -21,6 +21,7 @@ rhoA (s_end - s_top), is the same before and after either operation.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +30,7 @@ from ..cable import _generated as gen
 from ..cable.element import Quadrature
 from ..cable.model import CableModel
 from ..cable.section import CableSection
+from .protocols import DriveLaw
 
 
 @dataclass(frozen=True)
@@ -90,7 +92,9 @@ class RopeMesh:
         return cls(tuple(float(x) for x in s))
 
 
-def hoist_material(mesh: RopeMesh, rope_length):
+def hoist_material(
+    mesh: RopeMesh, rope_length: DriveLaw
+) -> Callable[[float], tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Material motion t -> (s, sd, sdd) of all nodes from the free-length law L(t)."""
     s_fixed = np.array(mesh.s_fixed)
     zeros = np.zeros_like(s_fixed)
@@ -109,9 +113,9 @@ def hoist_material(mesh: RopeMesh, rope_length):
 def rope_model(
     mesh: RopeMesh,
     section: CableSection,
-    rope_length,
+    rope_length: DriveLaw,
     hook_mass: float,
-    gravity,
+    gravity: tuple[float, float, float] | np.ndarray,
     curvature: str = "paper",
     quadrature: Quadrature = Quadrature(),
     q0: np.ndarray | None = None,
@@ -159,7 +163,14 @@ def _interpolate_top(arrays, s_top, sd, sdd, s1, p):
     return node(q, None, None), node(q, v, None), node(q, v, qdd), node(q, v, a)
 
 
-def split_top(mesh: RopeMesh, rule: RemeshRule, arrays, s_top, sd, sdd):
+def split_top(
+    mesh: RopeMesh,
+    rule: RemeshRule,
+    arrays: tuple[np.ndarray, ...],
+    s_top: float,
+    sd: float,
+    sdd: float,
+) -> tuple[RopeMesh, tuple[np.ndarray, ...]]:
     """Split the top element; arrays (q, v, qdd, a) of the rope -> new mesh and arrays."""
     s1 = mesh.s_fixed[0]
     p = s1 - rule.Ls
@@ -168,7 +179,9 @@ def split_top(mesh: RopeMesh, rule: RemeshRule, arrays, s_top, sd, sdd):
     return RopeMesh((p,) + tuple(mesh.s_fixed)), out
 
 
-def merge_top(mesh: RopeMesh, arrays):
+def merge_top(
+    mesh: RopeMesh, arrays: tuple[np.ndarray, ...]
+) -> tuple[RopeMesh, tuple[np.ndarray, ...]]:
     """Remove node 1 (the top element absorbs the fixed element below it)."""
     if mesh.n_elements < 2:
         raise ValueError("cannot merge: the rope has a single element")

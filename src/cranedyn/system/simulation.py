@@ -9,6 +9,7 @@ remesh. Energies are measured just before and just after each remesh.
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -59,6 +60,7 @@ def static_start(
     ws = model.workspace() if isinstance(model, CraneModel) else model
     x0 = straight_rope_guess(ws, t, np.array(model.parts.structure.eta_gravity))
     x = solve_static(ws, x0, t, load_steps, options)
+    assert isinstance(x, np.ndarray)  # the positions only (no return_multipliers)
     return consistent_state(ws, t, x, np.zeros(model.ndof))
 
 
@@ -84,7 +86,7 @@ class Remesher:
     def __call__(self, model: CraneWorkspace, state: State):
         rule = model.parts.rule
         while True:
-            s, sd, sdd, _ = model.rope.material_state(state.t)
+            s, sd, sdd, _ = model.rope_ws.material_state(state.t)
             l0 = s[1] - s[0]
             if l0 > rule.split * rule.Ls:
                 kind = "split"
@@ -192,12 +194,12 @@ def run(
     options: NewtonOptions = NewtonOptions(),
     max_halvings: int = 6,
     state: State | None = None,
-    on_output=None,
+    on_output: Callable[[CraneWorkspace, State, dict], object] | None = None,
     stats: StepStats | None = None,
     keep_states: bool | None = None,
     events: list | None = None,
     limits: PlausibilityLimits | None = None,
-    should_stop=None,
+    should_stop: Callable[[], str | None] | None = None,
 ) -> CraneRun:
     """Simulate the coupled crane from static equilibrium at t = 0 (or ``state``) to t_end [s].
 
@@ -225,7 +227,8 @@ def run(
     model = CraneModel(parts, mesh).workspace()
     if state is None:
         state = static_start(model, 0.0, options=options)
-    recorded, work = [], []
+    recorded: list[tuple[CraneWorkspace, State]] = []
+    work: list[dict] = []
     accounts = EnergyAccounts()
     remesher, meter = Remesher([] if events is None else events), WorkMeter(accounts=accounts)
     meter.start(model, state)
@@ -293,7 +296,7 @@ def run(
         if recorded:
             # an exception type that takes no attributes keeps its message only
             with contextlib.suppress(AttributeError):
-                err.run = CraneRun(
+                err.run = CraneRun(  # type: ignore[attr-defined]
                     recorded, remesher.events, stats, work, recorded[-1][0], recorded[-1][1]
                 )
         raise

@@ -42,7 +42,7 @@ class RigidTrack:
     def eta_gravity(self) -> np.ndarray:
         return np.zeros(0)
 
-    def track_jacobian(self, x: float):
+    def track_jacobian(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if not (self.x_min - 1e-9 <= x <= self.x_max + 1e-9):
             raise ValueError(f"trolley x = {x} m outside the track [{self.x_min}, {self.x_max}] m")
         return np.array([float(x), 0.0, self.height]), np.zeros((3, 0)), np.zeros((3, 0))

@@ -11,7 +11,13 @@ Output every max(--every, dt) s (the scenario's 0.05 s, so every step at dt = 0.
 Both Newton variants (``solver.newton`` = "modified", the default, and "full") are run
 at every dt, with the payload-path difference between them (docs/performance.md).
 
+``--builtin``: the built-in scenario unchanged (dt = 0.05 s, output every 0.05 s, modified
+Newton), run through ``runner.run_scenario`` exactly as ``cranedyn run paper-straight``
+runs it (recording, stresses, energies, results.nc/CSV/summary written; figures are not
+drawn): the real-time factor end to end with recording, set-up excluded and included.
+
 Run: .venv/bin/python bench/paper_rtf.py [--dt 0.1 0.05 0.025] [--t-end 45] [--newton full modified]
+     .venv/bin/python bench/paper_rtf.py --builtin [--repeat 3]
 """
 
 from __future__ import annotations
@@ -66,6 +72,35 @@ def one(dt: float, every: float, t_end: float | None, newton: str = "modified"):
     }
 
 
+def builtin(repeat: int) -> dict:
+    """The fastest of ``repeat`` runs of the built-in ``paper-straight``, end to end."""
+    from cranedyn.scenario import builtin_scenario
+
+    best: dict = {}
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            res = run_scenario(builtin_scenario("paper-straight"), out)
+            total = time.perf_counter() - t0
+        s = res.summary
+        r = {
+            "scenario": "paper-straight (built-in)",
+            "steps": s["cranedyn_steps"],
+            "newton_per_step": s["newton_iterations"] / s["cranedyn_steps"],
+            "jacobians_per_step": s["jacobians"] / s["cranedyn_steps"],
+            "remeshes": s["remeshes"],
+            "rmse_m": s["rmse_m"],
+            "setup_s": s["setup_time_s"],
+            "wall_s": total - s["setup_time_s"],
+            "ms_per_step": 1e3 * (total - s["setup_time_s"]) / s["cranedyn_steps"],
+            "real_time_factor": s["t_end_reached_s"] / (total - s["setup_time_s"]),
+            "real_time_factor_with_setup": s["t_end_reached_s"] / total,
+        }
+        if not best or r["wall_s"] < best["wall_s"]:
+            best = r
+    return best
+
+
 def best_of(configs, t_end, repeat):
     """The fastest of ``repeat`` runs of every (dt, every, newton) config, the configs
     interleaved (a shared machine's load drifts: each config sees the same)."""
@@ -101,7 +136,19 @@ def main():
         default=["full", "modified"],
         help="Newton variants (solver.newton) to run at every dt",
     )
+    ap.add_argument(
+        "--builtin", action="store_true", help="the built-in scenario unchanged (see above)"
+    )
     a = ap.parse_args()
+    if a.builtin:
+        r = builtin(a.repeat)
+        print(
+            _common.table(
+                [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()}], list(r)
+            )
+        )
+        print("->", _common.write("paper_rtf_builtin", {"target_real_time_factor": 100, **r}))
+        return
     runs = best_of(
         [(dt, max(a.every, dt), nw) for nw in a.newton for dt in sorted(a.dt, reverse=True)],
         a.t_end,

@@ -26,7 +26,7 @@ from cranedyn.runner import run_scenario
 # (owner, attribute, label), outermost first
 TIMED = [
     (dyn, "_structured_step", "step (Newton step incl. operator set-up)"),
-    (crane.CraneModel, "step_operator", "> step operator set-up (laws, mass, track)"),
+    (crane.CraneWorkspace, "step_operator", "> step operator set-up (laws, mass, track)"),
     (dyn, "newton", "> newton"),
     (
         crane.CraneStepOperator,
@@ -42,7 +42,7 @@ TIMED = [
     (results.Recorder, "__call__", "recorder (one output)"),
     (results.StressMap, "von_mises", "> stresses"),
     (results.StressMap, "von_mises_block", "> stresses (per output, computed per block of rows)"),
-    (crane.CraneModel, "energies", "> energies"),
+    (crane.CraneWorkspace, "_energies", "> energies (computed; the repeats are kept)"),
 ]
 
 

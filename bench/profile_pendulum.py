@@ -37,7 +37,7 @@ EXTRA = {
 }
 TIMED = []
 for owner, name, label in profile_breakdown.TIMED:
-    if owner not in (results.Recorder, results.StressMap) and name != "energies":
+    if owner not in (results.Recorder, results.StressMap) and name != "_energies":
         TIMED += [(owner, name, label)] + EXTRA.get(label, [])
 
 

@@ -1,12 +1,13 @@
 """Rope-only pendulum per-step cost: rigid track, 60-element rope (60 m, hook 3103 kg),
-trolley running out at 1 m/s, 20 s at dt = 0.01 s, generalized-alpha (rho_inf 0.8).
+trolley running out at 1 m/s, 20 s at dt = 5e-3 s (the problem of bench/vs_exudyn.py;
+``--dt`` changes it), generalized-alpha (rho_inf 0.8).
 
 Target (issue): <= 0.2 ms per step. Both Newton variants are measured, back to back:
 full Newton (a tangent and a factorisation per iteration) and modified Newton (the
 default, ``NewtonOptions(reuse_jacobian=True)``: the factorised Jacobian kept across
 iterations and steps), with the difference of their final hook positions.
 
-Run: .venv/bin/python bench/rope_pendulum.py [--t-end 20] [--repeat 5]
+Run: .venv/bin/python bench/rope_pendulum.py [--t-end 20] [--dt 5e-3] [--repeat 5]
 """
 
 from __future__ import annotations
@@ -95,9 +96,10 @@ def per_step(n_elements=60, t_end=20.0, dt=0.01, repeat=5):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--t-end", type=float, default=20.0)
+    ap.add_argument("--dt", type=float, default=5e-3)
     ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args()
-    rows = per_step(60, a.t_end, 0.01, a.repeat)
+    rows = per_step(60, a.t_end, a.dt, a.repeat)
     for r in rows:
         r.update(target_ms_per_step=0.2)
     hook = np.array([r["hook_final_m"] for r in rows])

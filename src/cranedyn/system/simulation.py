@@ -193,6 +193,7 @@ def run(
     output_every: int = 1,
     options: NewtonOptions = NewtonOptions(),
     max_halvings: int = 6,
+    *,
     state: State | None = None,
     on_output: Callable[[CraneWorkspace, State, dict], object] | None = None,
     stats: StepStats | None = None,

@@ -151,8 +151,8 @@ def _step(
     """``step``, also returning the number of Jacobians formed."""
     t1 = state.t + h
     pres = system.prescribed(t1)
-    if solve is None and pres.index.size == 0 and isinstance(system, StructuredSystem):
-        return _structured_step(system, state, h, scheme, options, t1, cache)
+    if solve is None and pres.index.size == 0 and _declares_structured_step(system):
+        return _structured_step(system, state, h, scheme, options, t1, cache)  # type: ignore[arg-type]
     solve = sparse_lu_solve if solve is None else solve
     free = _free_mask(system.ndof, pres.index)
     nf = int(free.sum())
@@ -203,6 +203,20 @@ def _step(
 
 _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
+
+
+_STRUCTURED: dict[type, bool] = {}  # class -> declares StructuredSystem
+
+
+def _declares_structured_step(system: object) -> bool:
+    """isinstance(system, StructuredSystem), answered once per class (a runtime protocol
+    check costs tens of microseconds, a sizeable part of a fast step): the capability is
+    declared by the class."""
+    cls = type(system)
+    ok = _STRUCTURED.get(cls)
+    if ok is None:
+        ok = _STRUCTURED[cls] = isinstance(system, StructuredSystem)
+    return ok
 
 
 def _predict(scheme: AlphaScheme, state: State, h: float) -> tuple[np.ndarray, float, float, float]:

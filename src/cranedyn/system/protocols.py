@@ -52,11 +52,18 @@ class FramedTrack(Protocol):
     def track_frame(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
 
 
+_FRAMED: dict[type, bool] = {}  # class -> provides track_frame
+
+
 def track_frame(
     structure: TrackStructure, x: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(X_P, J, dJ/dx, dX_P/dx) of the structure's track at x [m]."""
-    if isinstance(structure, FramedTrack):  # all four in one go (fewer track look-ups)
-        return structure.track_frame(x)
+    cls = type(structure)
+    framed = _FRAMED.get(cls)
+    if framed is None:  # a runtime protocol check is slow: once per class
+        framed = _FRAMED[cls] = isinstance(structure, FramedTrack)
+    if framed:  # all four in one go (fewer track look-ups)
+        return structure.track_frame(x)  # type: ignore[attr-defined]
     X, J, dJ = structure.track_jacobian(x)
     return X, J, dJ, structure.track_tangent(x)

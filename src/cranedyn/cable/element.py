@@ -44,6 +44,7 @@ with tangents (P = (I - u u^T)/|a|, C_j = convective coefficient of q_j):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from math import sqrt
@@ -51,6 +52,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numba import njit
+from numpy.typing import ArrayLike
 
 from . import _generated as gen
 from .assembly import _gather, _scatter
@@ -101,151 +103,6 @@ def _point_vectors(qe, Na, Nb, el, g, a, b):
     d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
     e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
     return c, d, e
-
-
-@njit(cache=True, inline="always")
-def _point_derivatives(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb):
-    """Gradient (ga, gb) and Hessian blocks of W(c, d, e) with respect to a = r_p and
-    b = r_pp at one point, c = a.a, d = b.b, e = a.b (chain rule; written into the
-    arrays passed):  dW/da = 2 W_c a + W_e b,  dW/db = 2 W_d b + W_e a, and
-    H_aa = 4 W_cc a a^T + 2 W_ce (a b^T + b a^T) + W_ee b b^T + 2 W_c I, etc."""
-    for i in range(3):
-        ga[i] = 2.0 * Wc * a[i] + We * b[i]
-        gb[i] = 2.0 * Wd * b[i] + We * a[i]
-        for j in range(3):
-            Haa[i, j] = (
-                4.0 * Wcc * a[i] * a[j]
-                + 2.0 * Wce * (a[i] * b[j] + b[i] * a[j])
-                + Wee * b[i] * b[j]
-            )
-            Hab[i, j] = (
-                4.0 * Wcd * a[i] * b[j]
-                + 2.0 * Wce * a[i] * a[j]
-                + 2.0 * Wde * b[i] * b[j]
-                + Wee * b[i] * a[j]
-            )
-            Hbb[i, j] = (
-                4.0 * Wdd * b[i] * b[j]
-                + 2.0 * Wde * (a[i] * b[j] + b[i] * a[j])
-                + Wee * a[i] * a[j]
-            )
-        Haa[i, i] += 2.0 * Wc
-        Hab[i, i] += We
-        Hbb[i, i] += 2.0 * Wd
-
-
-@njit(cache=True, inline="always")
-def _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, upper_only):
-    """Add one Gauss point's share (weight w) to Q and K of element el:
-    Q_k += w (N_a,k ga + N_b,k gb),  K_kj += w (N_a,k N_a,j H_aa + N_a,k N_b,j H_ab
-    + N_b,k N_a,j H_ab^T + N_b,k N_b,j H_bb) for node pairs j >= k only if upper_only."""
-    for k in range(4):
-        nak = Na[el, g, k]
-        nbk = Nb[el, g, k]
-        for i in range(3):
-            Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
-        for j in range(k if upper_only else 0, 4):
-            naj = Na[el, g, j]
-            nbj = Nb[el, g, j]
-            caa = w * nak * naj
-            cab = w * nak * nbj
-            cba = w * nbk * naj
-            cbb = w * nbk * nbj
-            for i in range(3):
-                for jj in range(3):
-                    K[el, 3 * k + i, 3 * j + jj] += (
-                        caa * Haa[i, jj] + cab * Hab[i, jj] + cba * Hab[jj, i] + cbb * Hbb[i, jj]
-                    )
-
-
-@njit(cache=True)
-def _elastic_kernel(qe, Na, Nb, wl, EA, EI, m, slack, Q, K, U):
-    """Accumulate Q (ne,4,3), K (ne,12,12), U (ne,) over one Gauss rule.
-
-    qe (ne,4,3) nodal vectors; Na, Nb (ne,ng,4) N_p and N_pp at the points; wl (ne,ng)
-    weights times element length [m]; EA, EI (ne,) [N], [N m^2]; slack: the axial
-    law's delta (0: linear, ``axial_force``).
-    """
-    ne, ng = wl.shape
-    a = np.empty(3)
-    b = np.empty(3)
-    ga = np.empty(3)
-    gb = np.empty(3)
-    Haa = np.empty((3, 3))
-    Hab = np.empty((3, 3))
-    Hbb = np.empty((3, 3))
-    for el in range(ne):
-        for g in range(ng):
-            c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = energy_partials(
-                c, d, e, EA[el], EI[el], m, slack
-            )
-            _point_derivatives(
-                a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee, ga, gb, Haa, Hab, Hbb
-            )
-            w = wl[el, g]
-            U[el] += w * W
-            _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, False)
-
-
-@njit(cache=True)
-def _damping_kernel(qe, qde, Na, Cv, wl, D, slack, Q, K, C):
-    """Accumulate the axial Kelvin-Voigt force and its tangents (see module docstring),
-    gated by the axial law's g(eps) = N'(eps)/EA (``axial_force``; 1 for the linear law):
-    a slack rope has no internal friction to push with."""
-    ne, ng = wl.shape
-    a = np.empty(3)
-    ad = np.empty(3)
-    u = np.empty(3)
-    Pad = np.empty(3)
-    P = np.empty((3, 3))
-    for el in range(ne):
-        if D[el] == 0.0:
-            continue
-        for g in range(ng):
-            for i in range(3):
-                a[i] = 0.0
-                ad[i] = 0.0
-                for k in range(4):
-                    a[i] += Na[el, g, k] * qe[el, k, i]
-                    ad[i] += Na[el, g, k] * qde[el, k, i] + Cv[el, g, k] * qe[el, k, i]
-            na = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
-            for i in range(3):
-                u[i] = a[i] / na
-            epsd = u[0] * ad[0] + u[1] * ad[1] + u[2] * ad[2]
-            gate, dgate = 1.0, 0.0
-            if slack != 0.0:
-                gate = axial_force(na - 1.0, 1.0, slack)[1]
-                if gate == 0.0:
-                    continue  # slack: no force, no tangent
-                dgate = 1.0 / (2.0 * slack) if gate < 1.0 else 0.0
-            for i in range(3):
-                for j in range(3):
-                    P[i, j] = -u[i] * u[j] / na
-                P[i, i] += 1.0 / na
-            for i in range(3):
-                Pad[i] = P[i, 0] * ad[0] + P[i, 1] * ad[1] + P[i, 2] * ad[2]
-            w = wl[el, g] * D[el] * gate
-            wg = wl[el, g] * D[el] * dgate * epsd  # d(gate)/d(eps) eps_dot, deps/da = u
-            for k in range(4):
-                nak = Na[el, g, k]
-                for i in range(3):
-                    Q[el, k, i] += w * epsd * nak * u[i]
-                for j in range(4):
-                    naj = Na[el, g, j]
-                    cvj = Cv[el, g, j]
-                    for i in range(3):
-                        for jj in range(3):
-                            C[el, 3 * k + i, 3 * j + jj] += w * nak * naj * u[i] * u[jj]
-                            K[el, 3 * k + i, 3 * j + jj] += (
-                                w
-                                * (
-                                    nak * naj * u[i] * Pad[jj]
-                                    + nak * cvj * u[i] * u[jj]
-                                    + epsd * nak * naj * P[i, jj]
-                                )
-                                + wg * nak * naj * u[i] * u[jj]
-                            )
 
 
 @njit(cache=True, inline="always")
@@ -318,120 +175,251 @@ def _bending_partials(c, d, e, EI, m):
     return gen.bending_partials_exact(c, d, e, EI)
 
 
-@njit(cache=True)
-def _accumulate_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q, K):
-    """One Gauss rule of ``_elastic_kernel`` without the energy, assembling only the
-    upper block triangle of K (K is symmetric: the Hessian of U; mirrored by the caller).
+@njit(cache=True, inline="always")
+def _point_partials(c, d, e, EA, EI, m, slack):
+    """(W, W_c, W_d, W_e, W_cc, W_cd, W_ce, W_ee) of the energy density at a point: the
+    axial law (``_axial_partials``, when EA != 0) plus the generated bending partials
+    (``_bending_partials``, when EI != 0); W_dd = W_de = 0. What every elastic path
+    integrates (``_assemble_rule``)."""
+    W = Wc = Wd = We = Wcc = Wcd = Wce = Wee = 0.0
+    if EI != 0.0:
+        W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _bending_partials(c, d, e, EI, m)
+    if EA != 0.0:
+        Wa, Wac, Wacc = _axial_partials(c, EA, slack)
+        W += Wa
+        Wc += Wac
+        Wcc += Wacc
+    return W, Wc, Wd, We, Wcc, Wcd, Wce, Wee
 
-    With EI = 0 (the axial rule) W depends on c alone, so W_d, W_e and every second
-    partial but W_cc vanish: dW/db = 0, H_ab = H_bb = 0, and only the a-a coupling is
-    accumulated (the terms skipped are exact zeros)."""
+
+@njit(cache=True)
+def energy_density(c, d, e, EA, EI, m, slack):
+    """W(c, d, e) [J/m] of the element's energy density (``_point_partials``): the axial
+    law of strain sqrt(c) - 1 plus EI/2 (c d - e^2) c^(-m); c = r'.r', d = r''.r'',
+    e = r'.r''; m = 2 (paper) or 3 (exact curvature)."""
+    return _point_partials(c, d, e, EA, EI, m, slack)[0]
+
+
+# what _assemble_rule accumulates into K
+TANGENT_NONE = 0  # no tangent (K may be empty)
+TANGENT_UPPER = 1  # the node-pair blocks j >= k only (K is symmetric: mirrored by the caller)
+TANGENT_FULL = 2  # all 16 node-pair blocks
+
+
+@njit(cache=True)
+def _assemble_rule(qe, Na, Nb, wl, EA, EI, m, slack, tangent, Q, K, U):
+    """The Gauss-point loop of the elastic element, one rule: every elastic path calls it.
+
+    qe (ne,4,3) nodal vectors; Na, Nb (ne,ng,4) N_p and N_pp at the points; wl (ne,ng)
+    weights times element length [m]; EA [N], EI [N m^2], m, slack: the energy density
+    (``_point_partials``). At every point, with w = wl[el, g], a = r_p, b = r_pp:
+
+        U_el += w W                                                (U not empty)
+        Q_el,k += w (N_p,k dW/da + N_pp,k dW/db)                    (Q not empty)
+        K_el,kj += w (N_p,k N_p,j H_aa + N_p,k N_pp,j H_ab
+                      + N_pp,k N_p,j H_ab^T + N_pp,k N_pp,j H_bb)   (``tangent``)
+
+    tangent: TANGENT_NONE, TANGENT_UPPER (blocks j >= k) or TANGENT_FULL. With EI = 0
+    (the axial rule) W depends on c alone: dW/db = 0, H_ab = H_bb = 0 and only the a-a
+    coupling is accumulated (the terms skipped are exact zeros)."""
     ne, ng = wl.shape
-    axial_only = EI == 0.0
+    forces = Q.shape[0] > 0
+    energy = U.shape[0] > 0
+    bending = EI != 0.0
     a = np.empty(3)
     b = np.empty(3)
     ga = np.empty(3)
-    gb = np.empty(3)
+    gb = np.zeros(3)
     Haa = np.empty((3, 3))
     Hab = np.empty((3, 3))
     Hbb = np.empty((3, 3))
     for el in range(ne):
         for g in range(ng):
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _point_partials(c, d, e, EA, EI, m, slack)
             w = wl[el, g]
-            if axial_only:
-                _W, Wc, Wcc = _axial_partials(c, EA, slack)
+            if energy:
+                U[el] += w * W
+            if forces:
+                if bending:
+                    for i in range(3):
+                        ga[i] = 2.0 * Wc * a[i] + We * b[i]
+                        gb[i] = 2.0 * Wd * b[i] + We * a[i]
+                    for k in range(4):
+                        nak = Na[el, g, k]
+                        nbk = Nb[el, g, k]
+                        for i in range(3):
+                            Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
+                else:
+                    for i in range(3):
+                        ga[i] = 2.0 * Wc * a[i]
+                    for k in range(4):
+                        nak = Na[el, g, k]
+                        for i in range(3):
+                            Q[el, k, i] += w * (nak * ga[i])
+            if tangent == TANGENT_NONE:
+                continue
+            if not bending:
                 for i in range(3):
-                    ga[i] = 2.0 * Wc * a[i]
                     for j in range(3):
                         Haa[i, j] = 4.0 * Wcc * a[i] * a[j]
                     Haa[i, i] += 2.0 * Wc
                 for k in range(4):
                     nak = Na[el, g, k]
-                    for i in range(3):
-                        Q[el, k, i] += w * (nak * ga[i])
-                    for j in range(k, 4):
+                    for j in range(k if tangent == TANGENT_UPPER else 0, 4):
                         caa = w * nak * Na[el, g, j]
                         for i in range(3):
                             for jj in range(3):
                                 K[el, 3 * k + i, 3 * j + jj] += caa * Haa[i, jj]
                 continue
-            _W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _bending_partials(c, d, e, EI, m)
-            _point_derivatives(
-                a, b, Wc, Wd, We, Wcc, Wcd, Wce, 0.0, 0.0, Wee, ga, gb, Haa, Hab, Hbb
-            )
-            _add_point(Q, K, el, g, Na, Nb, w, ga, gb, Haa, Hab, Hbb, True)
-
-
-@njit(cache=True)
-def _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, slack, Q, K):
-    """Q (ne,4,3) and K (ne,12,12) of the axial rule (EA only) plus the bending rule
-    (EI only), as two ``_elastic_kernel`` calls would give them (without U)."""
-    _accumulate_rule(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, slack, Q, K)
-    _accumulate_rule(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, slack, Q, K)
-    ne = qe.shape[0]
-    for el in range(ne):
-        for r in range(12):
-            for c in range(r // 3 * 3):
-                K[el, r, c] = K[el, c, r]
-
-
-@njit(cache=True)
-def _accumulate_rule_forces(qe, Na, Nb, wl, EA, EI, m, slack, Q):
-    """Q of one Gauss rule as ``_accumulate_rule`` accumulates it (same expressions,
-    same order, so the same numbers), without the tangent: a Newton residual check."""
-    ne, ng = wl.shape
-    axial_only = EI == 0.0
-    a = np.empty(3)
-    b = np.empty(3)
-    ga = np.empty(3)
-    gb = np.empty(3)
-    for el in range(ne):
-        for g in range(ng):
-            c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
-            w = wl[el, g]
-            if axial_only:
-                _W, Wc, _Wcc = _axial_partials(c, EA, slack)
-                for i in range(3):
-                    ga[i] = 2.0 * Wc * a[i]
-                for k in range(4):
-                    nak = Na[el, g, k]
-                    for i in range(3):
-                        Q[el, k, i] += w * (nak * ga[i])
-                continue
-            _W, Wc, Wd, We, _Wcc, _Wcd, _Wce, _Wee = _bending_partials(c, d, e, EI, m)
-            for i in range(3):
-                ga[i] = 2.0 * Wc * a[i] + We * b[i]
-                gb[i] = 2.0 * Wd * b[i] + We * a[i]
+            _point_hessian(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wee, Haa, Hab, Hbb)
             for k in range(4):
                 nak = Na[el, g, k]
                 nbk = Nb[el, g, k]
-                for i in range(3):
-                    Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
+                for j in range(k if tangent == TANGENT_UPPER else 0, 4):
+                    naj = Na[el, g, j]
+                    nbj = Nb[el, g, j]
+                    caa = w * nak * naj
+                    cab = w * nak * nbj
+                    cba = w * nbk * naj
+                    cbb = w * nbk * nbj
+                    for i in range(3):
+                        for jj in range(3):
+                            K[el, 3 * k + i, 3 * j + jj] += (
+                                caa * Haa[i, jj]
+                                + cab * Hab[i, jj]
+                                + cba * Hab[jj, i]
+                                + cbb * Hbb[i, jj]
+                            )
+
+
+@njit(cache=True, inline="always")
+def _point_hessian(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wee, Haa, Hab, Hbb):
+    """Hessian blocks of W(c, d, e) with respect to a = r_p and b = r_pp at one point,
+    c = a.a, d = b.b, e = a.b, W_dd = W_de = 0 (chain rule; written into the arrays):
+    H_aa = 4 W_cc a a^T + 2 W_ce (a b^T + b a^T) + W_ee b b^T + 2 W_c I,
+    H_ab = 4 W_cd a b^T + 2 W_ce a a^T + W_ee b a^T + W_e I,
+    H_bb = W_ee a a^T + 2 W_d I."""
+    for i in range(3):
+        for j in range(3):
+            Haa[i, j] = (
+                4.0 * Wcc * a[i] * a[j]
+                + 2.0 * Wce * (a[i] * b[j] + b[i] * a[j])
+                + Wee * b[i] * b[j]
+            )
+            Hab[i, j] = 4.0 * Wcd * a[i] * b[j] + 2.0 * Wce * a[i] * a[j] + Wee * b[i] * a[j]
+            Hbb[i, j] = Wee * a[i] * a[j]
+        Haa[i, i] += 2.0 * Wc
+        Hab[i, i] += We
+        Hbb[i, i] += 2.0 * Wd
+
+
+class ElasticLaw(NamedTuple):
+    """The elastic constants as the kernels take them: EA [N], EI [N m^2], the curvature
+    exponent m (2 paper, 3 exact) and the axial law's slack strain delta (0: linear;
+    ``axial_force``)."""
+
+    EA: float
+    EI: float
+    m: float
+    slack: float
+
+
+class ElementRules(NamedTuple):
+    """The two Gauss rules of every element: N_p, N_pp (ne, ng, 4) at the points and the
+    weights times length wl (ne, ng) [m], axial (``_a``) and bending (``_b``)."""
+
+    Na_a: np.ndarray
+    Nb_a: np.ndarray
+    wl_a: np.ndarray
+    Na_b: np.ndarray
+    Nb_b: np.ndarray
+    wl_b: np.ndarray
+
+
+class AleData(NamedTuple):
+    """The ALE inertia of the elements ``act`` (int64, those with a moving end): rhoA
+    [kg/m], the nodes' material rates sd, sdd [m/s, m/s^2] and the length tables G1, G2,
+    H11, H12, H22 (ne, 4, 4) per unit rhoA."""
+
+    act: np.ndarray
+    rhoA: float
+    sd: np.ndarray
+    sdd: np.ndarray
+    G1: np.ndarray
+    G2: np.ndarray
+    H11: np.ndarray
+    H12: np.ndarray
+    H22: np.ndarray
 
 
 @njit(cache=True)
-def _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C):
-    """ALE inertia of the elements ``act`` (docs/model.md §1; ``LengthTables.ale``):
-    Q += Gd ve + Gq qe, K += Gq ⊗ I3, C = Gd ⊗ I3 (C zero on entry) with
-    Gd = 2 rhoA (G1 s1d + G2 s2d), Gq = rhoA (H11 s1d^2 + 2 H12 s1d s2d + H22 s2d^2
-    + G1 s1dd + G2 s2dd) from the length tables; K, C may be empty (forces only)."""
+def _elastic(qe, rules, law, tangent, Q, K, U):
+    """Q (ne,4,3), K (ne,12,12), U (ne,) (each skipped when empty) of the axial rule (EA
+    only) plus the bending rule (EI only): ``_assemble_rule`` twice; with TANGENT_UPPER
+    the lower block triangle of K is mirrored from the upper one."""
+    r = rules
+    _assemble_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, tangent, Q, K, U)
+    _assemble_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, tangent, Q, K, U)
+    if tangent == TANGENT_UPPER:
+        for el in range(qe.shape[0]):
+            for i in range(12):
+                for j in range(i // 3 * 3):
+                    K[el, i, j] = K[el, j, i]
+
+
+@njit(cache=True, inline="always")
+def _ale_element(e, rhoA, s1d, s2d, s1dd, s2dd, G1, G2, H11, H12, H22, gd, gq):
+    """The scalar ALE inertia matrices (4,4) of element e (docs/model.md §1), into gd, gq:
+
+    Gd = 2 rhoA (G1 s1d + G2 s2d) [kg/s],
+    Gq = rhoA (H11 s1d^2 + 2 H12 s1d s2d + H22 s2d^2 + G1 s1dd + G2 s2dd) [kg/s^2]."""
+    for k in range(4):
+        for j in range(4):
+            g1, g2 = G1[e, k, j], G2[e, k, j]
+            gd[k, j] = 2.0 * rhoA * (g1 * s1d + g2 * s2d)
+            gq[k, j] = rhoA * (
+                H11[e, k, j] * s1d**2
+                + 2.0 * H12[e, k, j] * s1d * s2d
+                + H22[e, k, j] * s2d**2
+                + g1 * s1dd
+                + g2 * s2dd
+            )
+
+
+@njit(cache=True)
+def _ale_blocks(rhoA, s1d, s2d, s1dd, s2dd, G1, G2, H11, H12, H22, Gd, Gq):
+    """``_ale_element`` of every element (rates per element (ne,)) into Gd, Gq (ne,4,4)."""
+    for e in range(G1.shape[0]):
+        _ale_element(
+            e, rhoA[e], s1d[e], s2d[e], s1dd[e], s2dd[e], G1, G2, H11, H12, H22, Gd[e], Gq[e]
+        )
+
+
+@njit(cache=True)
+def _add_ale(ale, qe, ve, Q, K, C):
+    """ALE inertia of the elements ``ale.act`` (``_ale_element``): Q += Gd ve + Gq qe,
+    K += Gq ⊗ I3, C = Gd ⊗ I3 (C zero on entry); K, C may be empty (forces only)."""
     gd = np.empty((4, 4))
     gq = np.empty((4, 4))
     tangent = K.shape[0] > 0
-    for e in act:
-        s1d, s2d, s1dd, s2dd = sd[e], sd[e + 1], sdd[e], sdd[e + 1]
-        for k in range(4):
-            for j in range(4):
-                g1, g2 = G1[e, k, j], G2[e, k, j]
-                gd[k, j] = 2.0 * rhoA * (g1 * s1d + g2 * s2d)
-                gq[k, j] = rhoA * (
-                    H11[e, k, j] * s1d**2
-                    + 2.0 * H12[e, k, j] * s1d * s2d
-                    + H22[e, k, j] * s2d**2
-                    + g1 * s1dd
-                    + g2 * s2dd
-                )
+    sd, sdd = ale.sd, ale.sdd
+    for e in ale.act:
+        _ale_element(
+            e,
+            ale.rhoA,
+            sd[e],
+            sd[e + 1],
+            sdd[e],
+            sdd[e + 1],
+            ale.G1,
+            ale.G2,
+            ale.H11,
+            ale.H12,
+            ale.H22,
+            gd,
+            gq,
+        )
         for k in range(4):
             for i in range(3):
                 acc_d = 0.0
@@ -449,151 +437,109 @@ def _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C):
 
 
 _NO_BLOCKS = np.zeros((0, 12, 12))
+_NO_VALUES = np.zeros(0)
+_NO_VECTORS = np.zeros((0, 4, 3))
+
+
+class ChainForceData(NamedTuple):
+    """What ``chain_forces_kernel`` needs besides q, v: the element rules of the length
+    tables, the elastic law, the ALE inertia of the moving elements, and the external
+    load fext [N] with its factor. A time step builds it once per t (numba takes it as
+    one argument)."""
+
+    rules: ElementRules
+    law: ElasticLaw
+    ale: AleData
+    fext: np.ndarray
+    load_factor: float
+
+    @property
+    def act(self) -> np.ndarray:
+        """The moving elements (``AleData.act``)."""
+        return self.ale.act
 
 
 @njit(cache=True)
-def _chain_forces(
-    q,
-    v,
-    Na_a,
-    Nb_a,
-    wl_a,
-    Na_b,
-    Nb_b,
-    wl_b,
-    EA,
-    EI,
-    m,
-    slack,
-    act,
-    rhoA,
-    sd,
-    sdd,
-    G1,
-    G2,
-    H11,
-    H12,
-    H22,
-    fext,
-    load_factor,
-    F,
-    K,
-    C,
-):
-    """``LengthTables.chain_forces`` in one compiled call: gather the element vectors
-    of q, v (6 per node), the elastic forces of both Gauss rules (with the tangent K
-    when K is not empty), the ALE inertia of the elements ``act`` (with C when not
-    empty), scattered into F, minus load_factor * fext. The same kernels in the same
-    order as the separate calls (``gather``, ``elastic``/``elastic_forces_only``,
-    ``add_ale``, ``scatter``), so the same numbers."""
-    ne = wl_a.shape[0]
+def chain_forces_kernel(q, v, d, F, K, C):
+    """``LengthTables.chain_forces`` in one compiled call: gather the element vectors of
+    q, v (6 per node), the elastic forces of both Gauss rules (``_elastic``; the upper
+    triangle of the tangent K, mirrored, when K is not empty), the ALE inertia of the
+    moving elements (``_add_ale``; with C when not empty), scattered into F, minus
+    load_factor * fext. d: ``ChainForceData``."""
+    ne = d.rules.wl_a.shape[0]
     qe = np.empty((ne, 4, 3))
     ve = np.empty((ne, 4, 3))
     _gather(q, qe)
     _gather(v, ve)
     Q = np.zeros((ne, 4, 3))
-    if K.shape[0] > 0:
-        _elastic_kernel_2rules(qe, Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b, EA, EI, m, slack, Q, K)
-    else:
-        _accumulate_rule_forces(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, slack, Q)
-        _accumulate_rule_forces(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, slack, Q)
-    if act.shape[0] > 0:
-        _add_ale(act, rhoA, sd, sdd, G1, G2, H11, H12, H22, qe, ve, Q, K, C)
+    tangent = TANGENT_UPPER if K.shape[0] > 0 else TANGENT_NONE
+    _elastic(qe, d.rules, d.law, tangent, Q, K, np.zeros(0))
+    if d.ale.act.shape[0] > 0:
+        _add_ale(d.ale, qe, ve, Q, K, C)
     _scatter(Q.reshape(ne, 12), F)
-    if load_factor != 0.0:
+    if d.load_factor != 0.0:
         for i in range(F.shape[0]):
-            F[i] -= load_factor * fext[i]
-
-
-class ChainForceData(NamedTuple):
-    """What ``chain_forces_kernel`` needs besides q, v: the length tables (``LengthTables``),
-    the section, the curvature exponent m, the axial law's slack strain delta (0:
-    linear; ``axial_force``), the moving elements ``act`` with the material
-    rates sd, sdd [m/s, m/s^2] of the nodes, and the external load fext [N] with its
-    factor. A time step builds it once per t (numba takes it as one argument)."""
-
-    Na_a: np.ndarray
-    Nb_a: np.ndarray
-    wl_a: np.ndarray
-    Na_b: np.ndarray
-    Nb_b: np.ndarray
-    wl_b: np.ndarray
-    EA: float
-    EI: float
-    m: float
-    slack: float
-    act: np.ndarray
-    rhoA: float
-    sd: np.ndarray
-    sdd: np.ndarray
-    G1: np.ndarray
-    G2: np.ndarray
-    H11: np.ndarray
-    H12: np.ndarray
-    H22: np.ndarray
-    fext: np.ndarray
-    load_factor: float
+            F[i] -= d.load_factor * d.fext[i]
 
 
 @njit(cache=True)
-def chain_forces_kernel(q, v, d, F, K, C):
-    """``_chain_forces`` with its data in a ``ChainForceData`` d."""
-    _chain_forces(
-        q,
-        v,
-        d.Na_a,
-        d.Nb_a,
-        d.wl_a,
-        d.Na_b,
-        d.Nb_b,
-        d.wl_b,
-        d.EA,
-        d.EI,
-        d.m,
-        d.slack,
-        d.act,
-        d.rhoA,
-        d.sd,
-        d.sdd,
-        d.G1,
-        d.G2,
-        d.H11,
-        d.H12,
-        d.H22,
-        d.fext,
-        d.load_factor,
-        F,
-        K,
-        C,
-    )
-
-
-@njit(cache=True)
-def _strain_energy_kernel(qe, Na, Nb, wl, EA, EI, m, slack, U):
-    """Accumulate the strain energy U (ne,) over one Gauss rule at the points of
-    ``_accumulate_rule``, with its partials (axial: EI = 0; bending: EA = 0; both: the
-    general ``energy_partials``), without the forces and tangent."""
+def _damping_kernel(qe, qde, Na, Cv, wl, D, slack, Q, K, C):
+    """Accumulate the axial Kelvin-Voigt force and its tangents (see module docstring),
+    gated by the axial law's g(eps) = N'(eps)/EA (``axial_force``; 1 for the linear law):
+    a slack rope has no internal friction to push with."""
     ne, ng = wl.shape
+    a = np.empty(3)
+    ad = np.empty(3)
+    u = np.empty(3)
+    Pad = np.empty(3)
+    P = np.empty((3, 3))
     for el in range(ne):
+        if D[el] == 0.0:
+            continue
         for g in range(ng):
-            a0 = a1 = a2 = b0 = b1 = b2 = 0.0
+            for i in range(3):
+                a[i] = 0.0
+                ad[i] = 0.0
+                for k in range(4):
+                    a[i] += Na[el, g, k] * qe[el, k, i]
+                    ad[i] += Na[el, g, k] * qde[el, k, i] + Cv[el, g, k] * qe[el, k, i]
+            na = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+            for i in range(3):
+                u[i] = a[i] / na
+            epsd = u[0] * ad[0] + u[1] * ad[1] + u[2] * ad[2]
+            gate, dgate = 1.0, 0.0
+            if slack != 0.0:
+                gate = axial_force(na - 1.0, 1.0, slack)[1]
+                if gate == 0.0:
+                    continue  # slack: no force, no tangent
+                dgate = 1.0 / (2.0 * slack) if gate < 1.0 else 0.0
+            for i in range(3):
+                for j in range(3):
+                    P[i, j] = -u[i] * u[j] / na
+                P[i, i] += 1.0 / na
+            for i in range(3):
+                Pad[i] = P[i, 0] * ad[0] + P[i, 1] * ad[1] + P[i, 2] * ad[2]
+            w = wl[el, g] * D[el] * gate
+            wg = wl[el, g] * D[el] * dgate * epsd  # d(gate)/d(eps) eps_dot, deps/da = u
             for k in range(4):
-                a0 += Na[el, g, k] * qe[el, k, 0]
-                a1 += Na[el, g, k] * qe[el, k, 1]
-                a2 += Na[el, g, k] * qe[el, k, 2]
-                b0 += Nb[el, g, k] * qe[el, k, 0]
-                b1 += Nb[el, g, k] * qe[el, k, 1]
-                b2 += Nb[el, g, k] * qe[el, k, 2]
-            c = a0 * a0 + a1 * a1 + a2 * a2
-            d = b0 * b0 + b1 * b1 + b2 * b2
-            e = a0 * b0 + a1 * b1 + a2 * b2
-            if EI == 0.0:
-                W = _axial_partials(c, EA, slack)[0]
-            elif EA == 0.0:
-                W = _bending_partials(c, d, e, EI, m)[0]
-            else:
-                W = energy_partials(c, d, e, EA, EI, m, slack)[0]
-            U[el] += wl[el, g] * W
+                nak = Na[el, g, k]
+                for i in range(3):
+                    Q[el, k, i] += w * epsd * nak * u[i]
+                for j in range(4):
+                    naj = Na[el, g, j]
+                    cvj = Cv[el, g, j]
+                    for i in range(3):
+                        for jj in range(3):
+                            C[el, 3 * k + i, 3 * j + jj] += w * nak * naj * u[i] * u[jj]
+                            K[el, 3 * k + i, 3 * j + jj] += (
+                                w
+                                * (
+                                    nak * naj * u[i] * Pad[jj]
+                                    + nak * cvj * u[i] * u[jj]
+                                    + epsd * nak * naj * P[i, jj]
+                                )
+                                + wg * nak * naj * u[i] * u[jj]
+                            )
 
 
 def _curvature_exponent(curvature: str) -> float:
@@ -617,47 +563,19 @@ def _at_points(fun, xi, l):
     return fun(xi[None, :], l[:, None])
 
 
-def elastic_forces(qe, l, EA, EI, curvature="paper", quadrature=Quadrature(), slack=0.0):
-    """Elastic forces of all elements at once.
-
-    qe (ne,4,3) nodal vectors [m, -]; l (ne,) unstretched lengths [m]; EA [N], EI [N m^2]
-    scalars or (ne,). curvature: "paper" (K = |r' x r''| / |r'|^2) or "exact" (/|r'|^3).
-    slack: the axial law's half-width delta [-] (``axial_force``; 0: the linear law,
-    > 0: tension-only; ``CableSection.slack``).
-    Returns Q (ne,4,3) [N], K (ne,12,12) [N/m], U (ne,) strain energy [J].
-    """
-    qe = np.ascontiguousarray(qe, dtype=float)
-    ne = qe.shape[0]
-    l = np.asarray(l, dtype=float).reshape(ne)
-    EA = np.broadcast_to(np.asarray(EA, dtype=float), (ne,)).copy()
-    EI = np.broadcast_to(np.asarray(EI, dtype=float), (ne,)).copy()
-    m = {"paper": 2.0, "exact": 3.0}.get(curvature)
-    if m is None:
-        raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
-    Q = np.zeros((ne, 4, 3))
-    K = np.zeros((ne, 12, 12))
-    U = np.zeros(ne)
-    zero = np.zeros(ne)
-    for n, EAp, EIp in ((quadrature.axial, EA, zero), (quadrature.bending, zero, EI)):
-        xi, w = gauss_rule(n)
-        Na = _at_points(gen.shape_N_p, xi, l)
-        Nb = _at_points(gen.shape_N_pp, xi, l)
-        wl = w[None, :] * l[:, None]
-        _elastic_kernel(qe, Na, Nb, wl, EAp, EIp, m, _slack(slack), Q, K, U)
-    return Q, K, U
-
-
 class PointRule:
     """Points xi (ng,) and their powers xi^2, xi^3 as numpy computes them (the inputs of
     the generated compiled twins ``gen.*_1``), with weights w (ng,)."""
 
-    def __init__(self, xi, w=None):
+    def __init__(self, xi: ArrayLike, w: ArrayLike | None = None):
         self.xi = np.ascontiguousarray(xi, dtype=float)
         self.xi2 = self.xi**2
         self.xi3 = self.xi**3
         self.w = None if w is None else np.ascontiguousarray(w, dtype=float)
 
-    def shapes(self, fun_1, l: float, out=None):
+    def shapes(
+        self, fun_1: Callable[..., None], l: float, out: np.ndarray | None = None
+    ) -> np.ndarray:
         """fun_1 (a compiled twin ``gen.shape_*_1``) at these points for one length l:
         (ng, 4), the same numbers as ``_at_points(gen.shape_*, xi, [l])[0]``."""
         out = np.empty((self.xi.size, 4)) if out is None else out
@@ -710,48 +628,131 @@ def _changed(l, old):
     return out
 
 
+def _element_rules(l: np.ndarray, quadrature: Quadrature) -> ElementRules:
+    """The ``ElementRules`` of elements of lengths l (ne,) [m] (the generated shape
+    functions, C-contiguous: the one array layout the kernels are compiled for)."""
+    out = []
+    for n in (quadrature.axial, quadrature.bending):
+        xi, w = gauss_rule(n)
+        out.append(np.ascontiguousarray(_at_points(gen.shape_N_p, xi, l)))
+        out.append(np.ascontiguousarray(_at_points(gen.shape_N_pp, xi, l)))
+        out.append(np.ascontiguousarray(w[None, :] * l[:, None]))
+    return ElementRules(*out)
+
+
+def elastic_forces(
+    qe: np.ndarray,
+    l: np.ndarray,
+    EA: float | np.ndarray,
+    EI: float | np.ndarray,
+    curvature: str = "paper",
+    quadrature: Quadrature = Quadrature(),
+    slack: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Elastic forces of all elements at once (the stand-alone API: builds the tables).
+
+    qe (ne,4,3) nodal vectors [m, -]; l (ne,) unstretched lengths [m]; EA [N], EI [N m^2]
+    scalars or (ne,). curvature: "paper" (K = |r' x r''| / |r'|^2) or "exact" (/|r'|^3).
+    slack: the axial law's half-width delta [-] (``axial_force``; 0: the linear law,
+    > 0: tension-only; ``CableSection.slack``).
+    Returns Q (ne,4,3) [N], K (ne,12,12) [N/m] (all blocks assembled), U (ne,) strain
+    energy [J].
+    """
+    qe = np.ascontiguousarray(qe, dtype=float)
+    ne = qe.shape[0]
+    l = np.asarray(l, dtype=float).reshape(ne)
+    EA = np.broadcast_to(np.asarray(EA, dtype=float), (ne,))
+    EI = np.broadcast_to(np.asarray(EI, dtype=float), (ne,))
+    m, slack = _curvature_exponent(curvature), _slack(slack)
+    rules = _element_rules(l, quadrature)
+    Q = np.zeros((ne, 4, 3))
+    K = np.zeros((ne, 12, 12))
+    U = np.zeros(ne)
+    uniform = ne == 0 or (np.ptp(EA) == 0.0 and np.ptp(EI) == 0.0)
+    # the kernels take the section's constants as scalars: elements of other sections
+    # one at a time
+    parts = [slice(0, ne)] if uniform else [slice(e, e + 1) for e in range(ne)]
+    for p in parts:
+        if p.stop == p.start:
+            continue
+        law = ElasticLaw(float(EA[p.start]), float(EI[p.start]), m, slack)
+        sub = ElementRules(*(x[p] for x in rules))
+        _elastic(qe[p], sub, law, TANGENT_FULL, Q[p], K[p], U[p])
+    return Q, K, U
+
+
 class LengthTables:
     """Per-element tables that depend on the element lengths only, kept up to date.
 
-    Shape-function derivatives at the Gauss points of both elastic rules, the
-    quadrature weights times length, the scalar consistent mass (⊗ I3, per unit rhoA)
-    and the consistent load vector. ``update(l)`` recomputes only the elements whose
-    length changed since the last call (in the hoisting rope: the top element), so a
-    time step does not re-evaluate the generated polynomials for the whole rope; one
-    changed element goes through the compiled twins of the generated functions
-    (``_element_tables``: the same numbers without numpy's per-call overhead).
+    Shape-function derivatives at the Gauss points of both elastic rules (``rules``),
+    the quadrature weights times length, the scalar consistent mass (⊗ I3, per unit
+    rhoA), the consistent load vector and the ALE matrices. ``update(l)`` recomputes
+    only the elements whose length changed since the last call (in the hoisting rope:
+    the top element), so a time step does not re-evaluate the generated polynomials for
+    the whole rope; one changed element goes through the compiled twins of the
+    generated functions (``_element_tables``).
     """
+
+    __slots__ = (
+        "G1",
+        "G2",
+        "H11",
+        "H12",
+        "H22",
+        "Na_a",
+        "Na_b",
+        "Nb_a",
+        "Nb_b",
+        "_P",
+        "_lP",
+        "_rules",
+        "l",
+        "load",
+        "mass4",
+        "mass12",
+        "quadrature",
+        "rules",
+        "version",
+        "wl_a",
+        "wl_b",
+    )
 
     def __init__(self, quadrature: Quadrature):
         self.quadrature = quadrature
-        self.l = None
         self.version = 0  # incremented whenever ``update`` changes a table
         self._rules = tuple(
             PointRule(*gauss_rule(n)) for n in (quadrature.axial, quadrature.bending)
         )
+        # the tables of no elements until the first ``update``
+        self._set(self._compute(np.zeros(0)))
+        self.l = np.zeros(0)
+        self._lP = np.zeros(0)  # the lengths of the kinetic matrices _P
+        self._P: tuple[np.ndarray, np.ndarray, np.ndarray] = (np.zeros((0, 4, 4)),) * 3
 
-    def _compute(self, l):
-        out = {}
-        for key, n in (("a", self.quadrature.axial), ("b", self.quadrature.bending)):
-            xi, w = gauss_rule(n)
-            out["Na_" + key] = _at_points(gen.shape_N_p, xi, l)
-            out["Nb_" + key] = _at_points(gen.shape_N_pp, xi, l)
-            out["wl_" + key] = w[None, :] * l[:, None]
+    def _compute(self, l: np.ndarray) -> dict[str, np.ndarray]:
+        out = dict(_element_rules(l, self.quadrature)._asdict())
         m = gen.matrix_mass(l)
         out["mass4"] = m
         out["mass12"] = np.einsum("...kj,ab->...kajb", m, np.eye(3)).reshape(l.shape + (12, 12))
         out["load"] = gen.vector_load(l)
         for name in ("G1", "G2", "H11", "H12", "H22"):
             out[name] = getattr(gen, "matrix_" + name)(l)
-        return out
+        return {k: np.ascontiguousarray(v, dtype=float) for k, v in out.items()}
+
+    def _set(self, t: dict[str, np.ndarray]) -> None:
+        self.Na_a, self.Nb_a, self.wl_a = t["Na_a"], t["Nb_a"], t["wl_a"]
+        self.Na_b, self.Nb_b, self.wl_b = t["Na_b"], t["Nb_b"], t["wl_b"]
+        self.mass4, self.mass12, self.load = t["mass4"], t["mass12"], t["load"]
+        self.G1, self.G2 = t["G1"], t["G2"]
+        self.H11, self.H12, self.H22 = t["H11"], t["H12"], t["H22"]
+        self.rules = ElementRules(self.Na_a, self.Nb_a, self.wl_a, self.Na_b, self.Nb_b, self.wl_b)
 
     def update(self, l: np.ndarray) -> LengthTables:
+        """Bring the tables to the element lengths l (ne,) [m]; returns self."""
         l = np.asarray(l, dtype=float)
-        if self.l is None or self.l.shape != l.shape:
-            for k, v in self._compute(l).items():
-                setattr(self, k, v)
+        if self.version == 0 or self.l.shape != l.shape:
+            self._set(self._compute(l))
             self.l = l.copy()
-            self.zero = np.zeros(l.shape)
             self.version += 1
             return self
         changed = _changed(l, self.l)
@@ -788,59 +789,72 @@ class LengthTables:
             self.version += 1
         return self
 
-    def ale(self, act, rhoA, s1d, s2d, s1dd, s2dd):
-        """``ale_coefficients`` of the elements ``act`` from the tables."""
-        rhoA = float(rhoA)
-        s1d, s2d = s1d[:, None, None], s2d[:, None, None]
-        s1dd, s2dd = s1dd[:, None, None], s2dd[:, None, None]
-        G1, G2 = self.G1[act], self.G2[act]
-        Gd = 2.0 * rhoA * (G1 * s1d + G2 * s2d)
-        Gq = rhoA * (
-            self.H11[act] * s1d**2
-            + 2.0 * self.H12[act] * s1d * s2d
-            + self.H22[act] * s2d**2
-            + G1 * s1dd
-            + G2 * s2dd
-        )
-        return Gd, Gq
+    def law(self, EA: float, EI: float, curvature: str = "paper", slack: float = 0.0) -> ElasticLaw:
+        """The ``ElasticLaw`` of EA [N], EI [N m^2], the curvature form and slack, checked."""
+        return ElasticLaw(float(EA), float(EI), _curvature_exponent(curvature), _slack(slack))
 
-    def elastic(self, qe, EA, EI, curvature="paper", slack=0.0):
-        """Q (ne,4,3), K (ne,12,12) as ``elastic_forces`` for the current lengths."""
-        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
-        if m is None:
-            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
+    def elastic(
+        self,
+        qe: np.ndarray,
+        EA: float,
+        EI: float,
+        curvature: str = "paper",
+        slack: float = 0.0,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Q (ne,4,3), K (ne,12,12) of ``elastic_forces`` for the current lengths (the upper
+        block triangle of K assembled, the lower one mirrored)."""
         qe = np.ascontiguousarray(qe, dtype=float)
         ne = qe.shape[0]
         Q = np.zeros((ne, 4, 3))
         K = np.zeros((ne, 12, 12))
-        _elastic_kernel_2rules(
-            qe,
-            self.Na_a,
-            self.Nb_a,
-            self.wl_a,
-            self.Na_b,
-            self.Nb_b,
-            self.wl_b,
-            float(EA),
-            float(EI),
-            m,
-            _slack(slack),
-            Q,
-            K,
-        )
+        law = self.law(EA, EI, curvature, slack)
+        _elastic(qe, self.rules, law, TANGENT_UPPER, Q, K, _NO_VALUES)
         return Q, K
 
-    def elastic_forces_only(self, qe, EA, EI, curvature="paper", slack=0.0):
+    def elastic_forces_only(
+        self,
+        qe: np.ndarray,
+        EA: float,
+        EI: float,
+        curvature: str = "paper",
+        slack: float = 0.0,
+    ) -> np.ndarray:
         """Q (ne,4,3) of ``elastic`` without the tangent (a residual evaluation)."""
-        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
-        if m is None:
-            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
         qe = np.ascontiguousarray(qe, dtype=float)
         Q = np.zeros((qe.shape[0], 4, 3))
-        slack = _slack(slack)
-        _accumulate_rule_forces(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, slack, Q)
-        _accumulate_rule_forces(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, slack, Q)
+        law = self.law(EA, EI, curvature, slack)
+        _elastic(qe, self.rules, law, TANGENT_NONE, Q, _NO_BLOCKS, _NO_VALUES)
         return Q
+
+    def strain_energy(
+        self,
+        qe: np.ndarray,
+        EA: float,
+        EI: float,
+        curvature: str = "paper",
+        slack: float = 0.0,
+    ) -> np.ndarray:
+        """Strain energy U (ne,) [J] of ``elastic_forces`` for the current lengths."""
+        qe = np.ascontiguousarray(qe, dtype=float)
+        U = np.zeros(qe.shape[0])
+        law = self.law(EA, EI, curvature, slack)
+        _elastic(qe, self.rules, law, TANGENT_NONE, _NO_VECTORS, _NO_BLOCKS, U)
+        return U
+
+    def ale_data(self, act: np.ndarray, rhoA: float, sd: np.ndarray, sdd: np.ndarray) -> AleData:
+        """The ``AleData`` of the elements act (int64) with the nodes' material rates sd,
+        sdd (n_nodes,) [m/s, m/s^2] and these tables."""
+        return AleData(
+            np.ascontiguousarray(act, dtype=np.int64),
+            float(rhoA),
+            np.ascontiguousarray(sd, dtype=float),
+            np.ascontiguousarray(sdd, dtype=float),
+            self.G1,
+            self.G2,
+            self.H11,
+            self.H12,
+            self.H22,
+        )
 
     def chain_data(
         self,
@@ -855,40 +869,26 @@ class LengthTables:
     ) -> ChainForceData:
         """The ``ChainForceData`` of the current tables, the section and curvature:
         act, the moving elements (int64 indices), sd, sdd the nodes' material rates
-        [m/s, m/s^2], fext the external load [N] (float arrays) with its factor."""
+        [m/s, m/s^2], fext the external load [N] with its factor."""
         return ChainForceData(
-            self.Na_a,
-            self.Nb_a,
-            self.wl_a,
-            self.Na_b,
-            self.Nb_b,
-            self.wl_b,
-            float(section.EA),
-            float(section.EI),
-            _curvature_exponent(curvature),
-            _slack(section.slack),
-            act,
-            float(section.rhoA),
-            sd,
-            sdd,
-            self.G1,
-            self.G2,
-            self.H11,
-            self.H12,
-            self.H22,
-            fext,
+            self.rules,
+            self.law(section.EA, section.EI, curvature, section.slack),
+            self.ale_data(act, section.rhoA, sd, sdd),
+            np.ascontiguousarray(fext, dtype=float),
             float(load_factor),
         )
 
     @staticmethod
-    def chain_forces(q, v, data: ChainForceData, tangent=True):
+    def chain_forces(
+        q: np.ndarray, v: np.ndarray, data: ChainForceData, tangent: bool = True
+    ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
         """Global elastic + ALE forces F (6 n_nodes,) [N] of the chained elements at q, v
         (6 per node), minus load_factor * fext, with the element tangent blocks
         K = dF/dq and C = dF/dv (ne, 12, 12; C None when no element moves), or K = C =
         None with tangent=False; one compiled call (``chain_forces_kernel``)."""
-        ne = data.wl_a.shape[0]
+        ne = data.rules.wl_a.shape[0]
         F = np.empty(6 * (ne + 1))
-        moving = data.act.size > 0
+        moving = data.ale.act.size > 0
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
         C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
         chain_forces_kernel(q, v, data, F, K, C)
@@ -896,38 +896,42 @@ class LengthTables:
             return F, None, None
         return F, K, (C if moving else None)
 
-    def add_ale(self, act, rhoA, sd, sdd, qe, ve, Q, K=None, C=None):
-        """Add the ALE inertia of the elements ``act`` to Q (and to K, C when given;
-        C must be zero there): the values of ``ale`` applied as ``CableModel`` does."""
-        empty = np.zeros((0, 12, 12))
+    def add_ale(
+        self,
+        qe: np.ndarray,
+        ve: np.ndarray,
+        Q: np.ndarray,
+        K: np.ndarray | None = None,
+        C: np.ndarray | None = None,
+        *,
+        act: np.ndarray,
+        rhoA: float,
+        sd: np.ndarray,
+        sdd: np.ndarray,
+    ) -> None:
+        """Add the ALE inertia of the elements ``act`` (``_add_ale``) to Q (and to K, C
+        when given; C must be zero there)."""
         _add_ale(
-            np.asarray(act, np.int64),
-            float(rhoA),
-            np.asarray(sd, float),
-            np.asarray(sdd, float),
-            self.G1,
-            self.G2,
-            self.H11,
-            self.H12,
-            self.H22,
+            self.ale_data(act, rhoA, sd, sdd),
             qe,
             ve,
             Q,
-            empty if K is None else K,
-            empty if C is None else C,
+            _NO_BLOCKS if K is None else K,
+            _NO_BLOCKS if C is None else C,
         )
 
-    def kinetic_matrices(self):
+    def kinetic_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(P11, P12, P22) (ne,4,4) of the current lengths: only the kinetic energy
         needs them, so they are kept apart and brought up to date on demand."""
         names = ("P11", "P12", "P22")
         l = self.l
-        if getattr(self, "_lP", None) is None or self._lP.shape != l.shape:
-            self._P = tuple(getattr(gen, "matrix_" + n)(l) for n in names)
+        if self._lP.shape != l.shape:
+            P11, P12, P22 = (getattr(gen, "matrix_" + n)(l) for n in names)
+            self._P = (P11, P12, P22)
             self._lP = l.copy()
         else:
             changed = np.flatnonzero(l != self._lP)
-            if changed.size == 1:  # the compiled twins: the same numbers, no numpy overhead
+            if changed.size == 1:  # the compiled twins, without numpy's per-call overhead
                 i = int(changed[0])
                 li = float(l[i])
                 l3 = float(np.power(li, 3))
@@ -940,20 +944,17 @@ class LengthTables:
                 self._lP[changed] = l[changed]
         return self._P
 
-    def strain_energy(self, qe, EA, EI, curvature="paper", slack=0.0):
-        """Strain energy U (ne,) [J] as ``elastic_forces`` gives it, for the current lengths."""
-        m = {"paper": 2.0, "exact": 3.0}.get(curvature)
-        if m is None:
-            raise ValueError(f"curvature = {curvature!r}: must be 'paper' or 'exact'")
-        qe = np.ascontiguousarray(qe, dtype=float)
-        U = np.zeros(qe.shape[0])
-        slack = _slack(slack)
-        _strain_energy_kernel(qe, self.Na_a, self.Nb_a, self.wl_a, float(EA), 0.0, m, slack, U)
-        _strain_energy_kernel(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, float(EI), m, slack, U)
-        return U
 
-
-def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5, slack=0.0):
+def damping_forces(
+    qe: np.ndarray,
+    qde: np.ndarray,
+    l: ArrayLike,
+    D: ArrayLike,
+    s1d: ArrayLike,
+    s2d: ArrayLike,
+    n_gauss: int = 5,
+    slack: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Axial Kelvin-Voigt damping of all elements.
 
     qe, qde (ne,4,3) nodal vectors and their rates; l (ne,) [m]; D (ne,) damping
@@ -982,7 +983,7 @@ def damping_forces(qe, qde, l, D, s1d, s2d, n_gauss=5, slack=0.0):
     return Q, K, C
 
 
-def axial_strain(qe, l, xi):
+def axial_strain(qe: np.ndarray, l: ArrayLike, xi: ArrayLike) -> np.ndarray:
     """Axial strain eps = |r'| - 1 at local points xi (ng,) of every element: (ne, ng)."""
     Na = _at_points(gen.shape_N_p, np.atleast_1d(np.asarray(xi, float)), np.asarray(l, float))
     a = np.einsum("egk,eki->egi", Na, qe)
@@ -995,7 +996,7 @@ def _axial_forces(eps, EA, slack, out):
         out[i] = axial_force(eps[i], EA, slack)[0]
 
 
-def axial_forces(eps, EA, slack=0.0):
+def axial_forces(eps: ArrayLike, EA: float, slack: float = 0.0) -> np.ndarray:
     """The axial force N(eps) [N] of the axial law (``axial_force``) at strains eps [-]
     (any shape): EA eps (slack = 0) or the tension-only law with delta = slack."""
     eps = np.asarray(eps, dtype=float)
@@ -1007,33 +1008,52 @@ def axial_forces(eps, EA, slack=0.0):
 # ---------------------------------------------------------------------------- inertia
 
 
-def mass_coefficients(l, rhoA):
+def mass_coefficients(l: ArrayLike, rhoA: ArrayLike) -> np.ndarray:
     """Scalar consistent mass rhoA l ∫ N_k N_j dxi (ne,4,4) [kg, kg m, kg m^2]."""
     return np.asarray(rhoA, float)[..., None, None] * gen.matrix_mass(l)
 
 
-def ale_coefficients(l, rhoA, s1d, s2d, s1dd, s2dd):
-    """Scalar ALE inertia matrices (ne,4,4): Q_AG = Gd qd + Gq q per element (⊗ I3).
+def ale_coefficients(
+    l: ArrayLike,
+    rhoA: ArrayLike,
+    s1d: ArrayLike,
+    s2d: ArrayLike,
+    s1dd: ArrayLike,
+    s2dd: ArrayLike,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Scalar ALE inertia matrices (..., 4, 4) (``_ale_element``): Q_AG = Gd qd + Gq q per
+    element (⊗ I3), l [m], rhoA [kg/m] and the material rates broadcast together.
 
     Gd = 2 rhoA (G1 s1d + G2 s2d) [kg/s], Gq = rhoA (H11 s1d^2 + 2 H12 s1d s2d +
     H22 s2d^2 + G1 s1dd + G2 s2dd) [kg/s^2]; both vanish for fixed material coordinates.
     """
-    rhoA = np.asarray(rhoA, float)[..., None, None]
-    s1d, s2d = np.asarray(s1d, float)[..., None, None], np.asarray(s2d, float)[..., None, None]
-    s1dd, s2dd = np.asarray(s1dd, float)[..., None, None], np.asarray(s2dd, float)[..., None, None]
-    G1, G2 = gen.matrix_G1(l), gen.matrix_G2(l)
-    Gd = 2.0 * rhoA * (G1 * s1d + G2 * s2d)
-    Gq = rhoA * (
-        gen.matrix_H11(l) * s1d**2
-        + 2.0 * gen.matrix_H12(l) * s1d * s2d
-        + gen.matrix_H22(l) * s2d**2
-        + G1 * s1dd
-        + G2 * s2dd
-    )
-    return Gd, Gq
+    args = [np.asarray(x, dtype=float) for x in (l, rhoA, s1d, s2d, s1dd, s2dd)]
+    shape = np.broadcast_shapes(*(x.shape for x in args))
+    flat = [np.ascontiguousarray(np.broadcast_to(x, shape)).reshape(-1) for x in args]
+    l = flat[0]
+    tabs = [
+        np.ascontiguousarray(getattr(gen, "matrix_" + n)(l), dtype=float)
+        for n in ("G1", "G2", "H11", "H12", "H22")
+    ]
+    Gd = np.empty((l.size, 4, 4))
+    Gq = np.empty((l.size, 4, 4))
+    rhoA, s1d, s2d, s1dd, s2dd = flat[1:]
+    G1, G2, H11, H12, H22 = tabs
+    _ale_blocks(rhoA, s1d, s2d, s1dd, s2dd, G1, G2, H11, H12, H22, Gd, Gq)
+    return Gd.reshape(shape + (4, 4)), Gq.reshape(shape + (4, 4))
 
 
-def material_point_kinematics(qe, qde, qdde, l, xi, s1d, s2d, s1dd, s2dd):
+def material_point_kinematics(
+    qe: np.ndarray,
+    qde: np.ndarray,
+    qdde: np.ndarray,
+    l: float,
+    xi: ArrayLike,
+    s1d: float,
+    s2d: float,
+    s1dd: float,
+    s2dd: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Position, velocity and acceleration of material points (docs/model.md §1).
 
     For one element: qe, qde, qdde (4,3); xi (n,) local points; returns r, v, a (n,3)

@@ -78,7 +78,7 @@ def _back(expr):
     return sp.simplify(expr.subs({s1: 0, s2: l}).subs(p, xi * l))
 
 
-def shape_derivatives():
+def shape_derivatives() -> dict[str, list[sp.Expr]]:
     """Pointwise scalar functions of (xi, l); each a list of 4 expressions."""
     Np = [sp.diff(n, xi) / l for n in N]
     Npp = [sp.diff(n, xi, 2) / l**2 for n in N]
@@ -115,7 +115,9 @@ def _integrate(expr):
     return sp.factor(sp.integrate(sp.expand(expr), (xi, 0, 1)))
 
 
-def element_matrices(pw):
+def element_matrices(
+    pw: dict[str, list[sp.Expr]],
+) -> tuple[dict[str, list[list[sp.Expr]]], dict[str, list[sp.Expr]]]:
     mats = {}
     mats["mass"] = [[_integrate(l * N[k] * N[j]) for j in range(4)] for k in range(4)]
     mats["G1"] = [[_integrate(l * N[k] * pw["dN_ds1"][j]) for j in range(4)] for k in range(4)]
@@ -136,7 +138,7 @@ def element_matrices(pw):
     return mats, vecs
 
 
-def energy_partials():
+def energy_partials() -> dict[str, sp.Expr]:
     """First and second partials of W = W_axial(c) + W_bending(c, d, e)."""
     Wa = EA / 2 * (sp.sqrt(c) - 1) ** 2
     Wb = EI / 2 * (c * d - e**2) * c ** (-m)
@@ -156,7 +158,7 @@ BENDING_KEYS = ["W", "W_c", "W_d", "W_e", "W_cc", "W_cd", "W_ce", "W_ee"]
 CURVATURE_EXPONENT = {"paper": 2, "exact": 3}
 
 
-def bending_partials(m_value: int):
+def bending_partials(m_value: int) -> dict[str, sp.Expr]:
     """The partials of W_bending = EI/2 (c d - e^2) c^(-m) at a fixed integer m, written
     in ic = 1/c (polynomials in ic, d, e); W_dd = W_de = 0 identically."""
     ic = sp.Symbol("ic", positive=True)

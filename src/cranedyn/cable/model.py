@@ -13,10 +13,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 from numba import njit
+from numpy.typing import ArrayLike
 
 from ..constants import GRAVITY_VECTOR
 from ..integrate.dynamics import State, StepStats, consistent_state, simulate
@@ -43,7 +45,7 @@ Motion = Callable[[float], tuple]
 GRAVITY = GRAVITY_VECTOR
 
 
-def constant_motion(value) -> Motion:
+def constant_motion(value: ArrayLike) -> Motion:
     """A motion law holding ``value`` fixed."""
     x = np.array(value, dtype=float)
     z = np.zeros_like(x)
@@ -216,9 +218,9 @@ class Cable:
 
     def __init__(
         self,
-        positions,
-        gradients,
-        material,
+        positions: ArrayLike,
+        gradients: ArrayLike,
+        material: ArrayLike | Motion,
         section: CableSection,
         curvature: str = "paper",
         quadrature: Quadrature = Quadrature(),
@@ -255,7 +257,9 @@ class Cable:
         return self.positions.shape[0]
 
     @classmethod
-    def straight(cls, start, end, n_elements: int, section: CableSection, **kw) -> Cable:
+    def straight(
+        cls, start: ArrayLike, end: ArrayLike, n_elements: int, section: CableSection, **kw: Any
+    ) -> Cable:
         """A stress-free straight cable from ``start`` to ``end`` [m] with n equal elements."""
         if not (isinstance(n_elements, int) and n_elements >= 1):
             raise ValueError(f"n_elements = {n_elements!r}: must be an integer >= 1")
@@ -303,7 +307,7 @@ class Cable:
         self.point_masses[self._node(node)] += mass
         return self
 
-    def add_point_load(self, node: int, force) -> Cable:
+    def add_point_load(self, node: int, force: ArrayLike | Callable[[float], np.ndarray]) -> Cable:
         """A dead load on the node: a (3,) force [N] or a function t -> (3,) force."""
         if callable(force):
             f = force
@@ -661,7 +665,7 @@ class CableWorkspace:
         act = self.moving_elements(t)  # ALE terms vanish for elements with fixed ends
         if act.size:
             C = np.zeros_like(K) if K is not None else None
-            tab.add_ale(act, sec.rhoA, sd, sdd, qe, ve, Q, K, C)
+            tab.add_ale(qe, ve, Q, K, C, act=act, rhoA=sec.rhoA, sd=sd, sdd=sdd)
         if sec.damping > 0:
             Qd, Kd, Cd = damping_forces(
                 qe, ve, l, np.full(ne, sec.damping), sd[:-1], sd[1:], slack=sec.slack
@@ -751,7 +755,9 @@ class CableResult:
     stats: StepStats
 
     @classmethod
-    def from_states(cls, model: CableModel, states, stats) -> CableResult:
+    def from_states(
+        cls, model: CableModel, states: Sequence[State], stats: StepStats
+    ) -> CableResult:
         t = np.array([st.t for st in states])
         return cls(
             model,

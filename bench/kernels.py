@@ -202,12 +202,9 @@ def measure(trees: dict[str, pathlib.Path], rounds: int) -> tuple[dict, dict]:
         for name, src in trees.items():
             with tempfile.TemporaryDirectory() as cache:
                 c = _subprocess(src, "compile", cache)
+                r = _subprocess(src, "run", cache)  # warm: loads what "compile" cached
             for k, x in c.items():
                 comp[name][k] = min(x, comp[name].get(k, np.inf))
-            # warm run: compile into a private cache first, then time
-            with tempfile.TemporaryDirectory() as cache:
-                _subprocess(src, "compile", cache)
-                r = _subprocess(src, "run", cache)
             for k, x in r.items():
                 run[name][k] = min(x, run[name].get(k, np.inf))
     return run, comp
@@ -216,6 +213,9 @@ def measure(trees: dict[str, pathlib.Path], rounds: int) -> tuple[dict, dict]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--against", help="git ref to compare with (its src/ tree)")
+    ap.add_argument(
+        "--tree", action="append", default=[], help="NAME=PATH: also measure the src/ folder PATH"
+    )
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--worker", choices=("run", "compile"), help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -227,13 +227,16 @@ def main() -> None:
         trees = {"this": ROOT / "src"}
         if args.against:
             trees = {args.against: _export(args.against, pathlib.Path(tmp)), **trees}
+        for spec in args.tree:
+            name, _, path = spec.partition("=")
+            trees[name] = pathlib.Path(path).resolve()
         run, comp = measure(trees, args.rounds)
     names = list(trees)
     rows = []
     for k in run[names[-1]]:
         row = {"kernel": k, **{f"{n}_us": round(run[n].get(k, np.nan), 2) for n in names}}
-        if len(names) == 2:
-            row["ratio"] = round(run[names[1]][k] / run[names[0]].get(k, np.nan), 3)
+        for n in names[1:]:
+            row[f"{n}/{names[0]}"] = round(run[n].get(k, np.nan) / run[names[0]].get(k, np.nan), 3)
         rows.append(row)
     print(_common.table(rows, list(rows[0])))
     crow = []

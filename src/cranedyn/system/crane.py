@@ -31,7 +31,7 @@ import scipy.sparse as sp
 from numba import njit
 
 from ..cable import _generated as gen
-from ..cable.element import PointRule, Quadrature, _axial_partials, chain_forces_kernel
+from ..cable.element import PointRule, Quadrature, chain_forces_kernel, energy_density
 from ..cable.model import CableModel
 from ..cable.section import CableSection
 from ..constants import GRAVITY_VECTOR
@@ -62,7 +62,7 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
     e_top = rhoA |v_mat|^2 / 2 - rhoA g . r_Q + W at xi = 0 of the top element,
     v_mat = r_Q' - (dr/ds)_Q s_top', W = W_axial(c) + EI/2 (c d - e^2) / c^m
     (a = r_p = sum N_p,k q_k, b = r_pp; c = a.a, d = b.b, e = a.b; m = 2 paper, 3 exact;
-    W_axial: the section's axial law, ``cable.element._axial_partials``).
+    W: the element's energy density, ``cable.element.energy_density``).
     q, qd: the rope's coordinates and rates; Na, Nb (4,): N_p, N_pp at xi = 0."""
     a0 = a1 = a2 = b0 = b1 = b2 = 0.0
     for k in range(4):
@@ -75,7 +75,7 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
     c = a0 * a0 + a1 * a1 + a2 * a2
     d = b0 * b0 + b1 * b1 + b2 * b2
     e = a0 * b0 + a1 * b1 + a2 * b2
-    w_strain = _axial_partials(c, EA, slack)[0] + 0.5 * EI * ((c * d - e**2) / c**m)
+    w_strain = energy_density(c, d, e, EA, EI, m, slack)
     vv = 0.0
     gr = 0.0
     fd = 0.0

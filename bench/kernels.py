@@ -1,25 +1,29 @@
 """Rope element kernels: run time per call and cold-compile time, optionally against a git ref.
 
-Run time (best of 7 repeats, per call) of, for n = 60, 240, 960 elements in a hanging-rope-like
-state (axial rule 5 points + bending rule 4 points):
+Run time (per call, fastest of the alternating blocks) of, for n = 60, 240, 960 elements in
+a hanging-rope-like state (axial rule 5 points + bending rule 4 points):
 
 - ``step_path``: ``LengthTables.elastic`` (cached shape tables, forces + upper-triangle tangent),
 - ``forces_only``: ``LengthTables.elastic_forces_only`` (Newton's residual check),
 - ``strain_energy``: ``LengthTables.strain_energy``,
 - ``elastic_forces``: the stand-alone API (rebuilds the tables; forces, full tangent, energy),
-- ``chain``: the per-step rope kernel ``chain_forces_kernel`` of a hoisting rope (top element
-  moving: ALE terms on), with and without the tangent (what the crane's Newton calls),
-- ``energies``: ``CableModel``/``CableWorkspace.energies`` (kinetic with ALE, gravity, strain).
+- ``chain`` / ``chain_forces_only``: the per-step rope kernel ``chain_forces_kernel`` with the
+  top element moving (ALE terms on), with and without the tangent (the crane's Newton),
+- ``damping``: ``damping_forces`` (axial Kelvin-Voigt; rebuilds its tables).
+
+The trees compared run side by side in one process (each tree's cable/ kernels are loaded
+as a package of their own) and their calls alternate, so that the load of a shared
+machine falls on all of them alike.
 
 Cold compile: the wall time of the first call of each kernel in a fresh subprocess with an
 empty numba cache (``NUMBA_CACHE_DIR`` a new temporary folder), in a fixed order (a kernel
-compiled by an earlier one's call costs nothing later), and their total.
+compiled by an earlier one's call costs nothing later), and their total; the fastest of
+``--rounds`` alternating subprocesses per tree.
 
 ``--against REF`` also measures the source tree of git ref REF (``git archive`` into a
-temporary folder): both trees run in alternating subprocesses, ``--rounds`` times each, and the
-fastest of each is kept (the machine is shared and noisy: compare only within one run).
+temporary folder); ``--tree NAME=PATH`` any src/ folder.
 
-    PYTHONPATH=src .venv/bin/python bench/kernels.py [--against REF] [--rounds 3]
+    PYTHONPATH=src .venv/bin/python bench/kernels.py [--against REF] [--rounds 2] [--repeats 5]
 """
 
 from __future__ import annotations
@@ -79,66 +83,87 @@ def _workspace(model):
     return model.workspace() if hasattr(model, "workspace") else model
 
 
-def _chain_call(model, t: float):
-    """(call(q, v, tangent), data) of the chain kernel at t: preallocated outputs, one
-    compiled call per evaluation (the crane's per-iterate path)."""
-    from cranedyn.cable.element import chain_forces_kernel
-
-    ws = _workspace(model)
-    data = ws.forces_at(t).data
-    ne = model.n_elements
-    F = np.empty(model.ndof)
-    K = np.zeros((ne, 12, 12))
-    C = np.zeros((ne, 12, 12))
-    none = np.zeros((0, 12, 12))
-
-    def call(q, v, tangent=True):
-        if tangent:
-            K[:] = 0.0
-            C[:] = 0.0
-            chain_forces_kernel(q, v, data, F, K, C)
-        else:
-            chain_forces_kernel(q, v, data, F, none, none)
-        return F
-
-    return call
-
-
-def _kernels(ne: int):
-    """name -> zero-argument call of each measured kernel at ne elements."""
-    from cranedyn.cable.element import LengthTables, Quadrature, damping_forces, elastic_forces
+def _element_calls(el, ne: int) -> dict:
+    """name -> zero-argument call of each kernel of the element module ``el`` (of any
+    tree) at ne elements; the chain kernel of a rope whose top element moves (ALE on)."""
     from cranedyn.cable.section import CableSection
 
     sec = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
     qe, l, q = _state(ne)
-    tab = LengthTables(Quadrature()).update(l)
-    model = _hoisting_rope(ne)
+    tab = el.LengthTables(el.Quadrature()).update(l)
     rng = np.random.default_rng(1)
     v = 1e-2 * rng.standard_normal(q.shape)
-    chain = _chain_call(model, 0.1)
-    ws = _workspace(model)
+    act = np.array([0], dtype=np.int64)
+    sd = np.zeros(ne + 1)
+    sd[0] = -0.5
+    sdd = np.zeros(ne + 1)
+    fext = np.ones(q.size)
+    fext.flags.writeable = False  # as CableWorkspace.external_forces hands it out
+    try:
+        data = tab.chain_data(sec, "paper", act=act, sd=sd, sdd=sdd, fext=fext, load_factor=1.0)
+    except TypeError:  # the trees before the grouped ChainForceData
+        data = tab.chain_data(sec.EA, sec.EI, "paper", act, sec.rhoA, sd, sdd, fext, 1.0, 0.0)
+    F = np.empty(q.size)
+    K = np.zeros((ne, 12, 12))
+    C = np.zeros((ne, 12, 12))
+    none = np.zeros((0, 12, 12))
     ve = 1e-2 * rng.standard_normal(qe.shape)
-    sd = np.zeros(ne)
+    sde = np.zeros(ne)
+
+    def chain():
+        K[:] = 0.0
+        C[:] = 0.0
+        el.chain_forces_kernel(q, v, data, F, K, C)
+
     return {
         "step_path": lambda: tab.elastic(qe, sec.EA, sec.EI),
         "forces_only": lambda: tab.elastic_forces_only(qe, sec.EA, sec.EI),
         "strain_energy": lambda: tab.strain_energy(qe, sec.EA, sec.EI),
-        "elastic_forces": lambda: elastic_forces(qe, l, sec.EA, sec.EI),
-        "chain": lambda: chain(q, v, True),
-        "chain_forces_only": lambda: chain(q, v, False),
-        "energies": lambda: ws.energies(0.1, q, v),
-        "damping": lambda: damping_forces(qe, ve, l, 1e5, sd, sd),
+        "elastic_forces": lambda: el.elastic_forces(qe, l, sec.EA, sec.EI),
+        "chain": chain,
+        "chain_forces_only": lambda: el.chain_forces_kernel(q, v, data, F, none, none),
+        "damping": lambda: el.damping_forces(qe, ve, l, 1e5, sde, sde),
     }
 
 
-def worker_run() -> dict:
-    """Run time [us per call] of every kernel and size, in this process (warm caches)."""
-    out: dict = {}
-    for ne in SIZES:
-        n = max(1, 12000 // ne)
-        for name, fn in _kernels(ne).items():
-            fn()
-            out[f"{name}_{ne}"] = 1e6 * _common.best_of(fn, repeat=7, number=n)
+def _load_element(src: pathlib.Path, name: str, into: pathlib.Path):
+    """The element module of the tree ``src`` as package ``name`` under ``into`` (its
+    cable/ kernels only: element, assembly, _generated, section), so that two trees'
+    kernels run side by side in one process."""
+    import importlib
+    import shutil
+
+    pkg = into / name
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    for f in ("element.py", "assembly.py", "_generated.py", "section.py"):
+        shutil.copy(src / "cranedyn" / "cable" / f, pkg / f)
+    if str(into) not in sys.path:
+        sys.path.insert(0, str(into))
+    return importlib.import_module(name + ".element")
+
+
+def run_side_by_side(trees: dict[str, pathlib.Path], repeats: int) -> dict[str, dict]:
+    """Run time [us per call] of every kernel and size for each tree, in this process:
+    the trees' calls alternate, ``repeats`` times 7 blocks of calls each, fastest kept."""
+    out: dict[str, dict] = {k: {} for k in trees}
+    with tempfile.TemporaryDirectory() as tmp:
+        mods = {
+            k: _load_element(src, f"_cable_{i}", pathlib.Path(tmp))
+            for i, (k, src) in enumerate(trees.items())
+        }
+        calls = {(k, ne): _element_calls(m, ne) for k, m in mods.items() for ne in SIZES}
+        for fns in calls.values():
+            for fn in fns.values():
+                fn()  # compile (a fresh cache: the copies are new files)
+        for _ in range(repeats):
+            for ne in SIZES:
+                n = max(1, 6000 // ne)
+                for kernel in calls[(next(iter(trees)), ne)]:
+                    for k in trees:
+                        t = 1e6 * _common.best_of(calls[(k, ne)][kernel], repeat=7, number=n)
+                        key = f"{kernel}_{ne}"
+                        out[k][key] = min(t, out[k].get(key, np.inf))
     return out
 
 
@@ -146,23 +171,30 @@ def worker_compile() -> dict:
     """Wall time [s] of the first call of each kernel (run with an empty numba cache)."""
     t0 = time.perf_counter()
     import cranedyn.cable.element
-    import cranedyn.cable.model  # noqa: F401
+    import cranedyn.cable.model
 
     out = {"import": time.perf_counter() - t0}
     t1 = time.perf_counter()
-    calls = _kernels(60)
+    calls = _element_calls(cranedyn.cable.element, 60)
     out["setup (tables, chain data)"] = time.perf_counter() - t1
     for name, fn in calls.items():
         t1 = time.perf_counter()
         fn()
         out[name] = time.perf_counter() - t1
-    # a step of the hoisting rope: one changed element (the compiled table update)
+    # the model's per-step paths of a hoisting rope: the forces at t (the chain kernel with
+    # the workspace's data), one changed element (the compiled table update), energies
     model = _hoisting_rope(60)
     ws = _workspace(model)
-    ws.length_tables(0.0)
-    t1 = time.perf_counter()
-    ws.length_tables(0.01)
-    out["tables update (1 element)"] = time.perf_counter() - t1
+    q = model.q0.copy()
+    v = np.zeros_like(q)
+    for name, fn in (
+        ("forces_at", lambda: ws.forces_at(0.0)(q, v)),
+        ("tables update (1 element)", lambda: ws.length_tables(0.01)),
+        ("energies", lambda: ws.energies(0.01, q, v)),
+    ):
+        t1 = time.perf_counter()
+        fn()
+        out[name] = time.perf_counter() - t1
     out["total"] = time.perf_counter() - t0
     return out
 
@@ -194,20 +226,17 @@ def _export(ref: str, into: pathlib.Path) -> pathlib.Path:
     return into / "src"
 
 
-def measure(trees: dict[str, pathlib.Path], rounds: int) -> tuple[dict, dict]:
-    """(run, compile): per tree, the fastest of ``rounds`` alternating subprocess runs."""
-    run: dict[str, dict] = {k: {} for k in trees}
+def cold_compile(trees: dict[str, pathlib.Path], rounds: int) -> dict[str, dict]:
+    """First-call times [s] per tree: the fastest of ``rounds`` alternating fresh
+    subprocesses, each with an empty numba cache."""
     comp: dict[str, dict] = {k: {} for k in trees}
     for _ in range(rounds):
         for name, src in trees.items():
             with tempfile.TemporaryDirectory() as cache:
                 c = _subprocess(src, "compile", cache)
-                r = _subprocess(src, "run", cache)  # warm: loads what "compile" cached
             for k, x in c.items():
                 comp[name][k] = min(x, comp[name].get(k, np.inf))
-            for k, x in r.items():
-                run[name][k] = min(x, run[name].get(k, np.inf))
-    return run, comp
+    return comp
 
 
 def main() -> None:
@@ -216,12 +245,12 @@ def main() -> None:
     ap.add_argument(
         "--tree", action="append", default=[], help="NAME=PATH: also measure the src/ folder PATH"
     )
-    ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--worker", choices=("run", "compile"), help=argparse.SUPPRESS)
+    ap.add_argument("--rounds", type=int, default=3, help="cold-compile subprocesses per tree")
+    ap.add_argument("--repeats", type=int, default=5, help="alternations of the run-time blocks")
+    ap.add_argument("--worker", choices=("compile",), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
-        res = worker_run() if args.worker == "run" else worker_compile()
-        print(json.dumps(res))
+        print(json.dumps(worker_compile()))
         return
     with tempfile.TemporaryDirectory() as tmp:
         trees = {"this": ROOT / "src"}
@@ -230,7 +259,8 @@ def main() -> None:
         for spec in args.tree:
             name, _, path = spec.partition("=")
             trees[name] = pathlib.Path(path).resolve()
-        run, comp = measure(trees, args.rounds)
+        comp = cold_compile(trees, args.rounds)
+        run = run_side_by_side(trees, args.repeats)
     names = list(trees)
     rows = []
     for k in run[names[-1]]:
@@ -249,7 +279,13 @@ def main() -> None:
         "->",
         _common.write(
             "kernels",
-            {"trees": names, "rounds": args.rounds, "run_us": run, "cold_compile_s": comp},
+            {
+                "trees": names,
+                "rounds": args.rounds,
+                "repeats": args.repeats,
+                "run_us": run,
+                "cold_compile_s": comp,
+            },
         ),
     )
 

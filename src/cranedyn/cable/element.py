@@ -576,8 +576,8 @@ class PointRule:
     def shapes(
         self, fun_1: Callable[..., None], l: float, out: np.ndarray | None = None
     ) -> np.ndarray:
-        """fun_1 (a compiled twin ``gen.shape_*_1``) at these points for one length l:
-        (ng, 4), the same numbers as ``_at_points(gen.shape_*, xi, [l])[0]``."""
+        """fun_1 (a compiled twin ``gen.shape_*_1``, printed by ``generate.py`` from the
+        expression of ``gen.shape_*``) at these points for one length l: (ng, 4)."""
         out = np.empty((self.xi.size, 4)) if out is None else out
         fun_1(self.xi, self.xi2, self.xi3, l, l * l, float(np.power(l, 3)), out)
         return out
@@ -589,7 +589,7 @@ def _element_tables(
 ):
     """``LengthTables._compute`` of one element of length l (l3 = l**3 from numpy) into
     its rows of the tables; ra, rb: (xi, xi^2, xi^3, w) of the axial and bending rules.
-    The generated twins evaluate the same expressions, so the numbers are the same;
+    The compiled twins ``gen.*_1`` are printed from the expressions of ``gen.*``;
     mass12 = mass4 ⊗ I3 (+0.0 off the diagonal, as ``np.einsum`` gives it)."""
     l2 = l * l
     for r, Na, Nb, wl in ((ra, Na_a, Nb_a, wl_a), (rb, Na_b, Nb_b, wl_b)):
@@ -646,6 +646,7 @@ def elastic_forces(
     EA: float | np.ndarray,
     EI: float | np.ndarray,
     curvature: str = "paper",
+    *,
     quadrature: Quadrature = Quadrature(),
     slack: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -799,6 +800,7 @@ class LengthTables:
         EA: float,
         EI: float,
         curvature: str = "paper",
+        *,
         slack: float = 0.0,
     ) -> tuple[np.ndarray, np.ndarray]:
         """Q (ne,4,3), K (ne,12,12) of ``elastic_forces`` for the current lengths (the upper
@@ -817,6 +819,7 @@ class LengthTables:
         EA: float,
         EI: float,
         curvature: str = "paper",
+        *,
         slack: float = 0.0,
     ) -> np.ndarray:
         """Q (ne,4,3) of ``elastic`` without the tangent (a residual evaluation)."""
@@ -832,6 +835,7 @@ class LengthTables:
         EA: float,
         EI: float,
         curvature: str = "paper",
+        *,
         slack: float = 0.0,
     ) -> np.ndarray:
         """Strain energy U (ne,) [J] of ``elastic_forces`` for the current lengths."""
@@ -952,6 +956,7 @@ def damping_forces(
     D: ArrayLike,
     s1d: ArrayLike,
     s2d: ArrayLike,
+    *,
     n_gauss: int = 5,
     slack: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -38,6 +38,7 @@ from .element import (
 from .section import CableSection
 
 _NO_LOAD = np.zeros(0)
+_NO_LOAD.flags.writeable = False  # as the external forces (one array type for the kernels)
 
 # A motion law: t [s] -> (value, rate, second rate), each array-like of the right shape.
 Motion = Callable[[float], tuple]
@@ -528,8 +529,8 @@ class CableWorkspace:
     external forces and mass blocks of the last t asked for: a Newton step evaluates
     them at one t many times, and the next step changes only the hoisted element.
     Implements ``MechanicalSystem`` (the integrators step a workspace); every value is
-    a function of (model, t, q, v) alone, so a workspace gives the same numbers as
-    the model's one-off methods. Arrays handed out are read-only or must not be
+    a function of (model, t, q, v) alone (the model's one-off methods evaluate it in a
+    fresh workspace). Arrays handed out are read-only or must not be
     modified. One workspace per time loop (not shared between threads).
     """
 
@@ -658,9 +659,12 @@ class CableWorkspace:
         qe, ve = gather(q, ne), gather(v, ne)
         K: np.ndarray | None
         if tangent:
-            Q, K = tab.elastic(qe, sec.EA, sec.EI, model.curvature, sec.slack)
+            Q, K = tab.elastic(qe, sec.EA, sec.EI, model.curvature, slack=sec.slack)
         else:
-            Q, K = tab.elastic_forces_only(qe, sec.EA, sec.EI, model.curvature, sec.slack), None
+            Q, K = (
+                tab.elastic_forces_only(qe, sec.EA, sec.EI, model.curvature, slack=sec.slack),
+                None,
+            )
         C = None
         act = self.moving_elements(t)  # ALE terms vanish for elements with fixed ends
         if act.size:
@@ -730,7 +734,7 @@ class CableWorkspace:
             P22,
             model.point_masses,
         )
-        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, model.curvature, sec.slack)
+        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, model.curvature, slack=sec.slack)
         return {
             "kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1],
             "gravity": -sec.rhoA * Vg[0] - Vg[1],

@@ -53,7 +53,7 @@ def per_step(n_elements=60, t_end=20.0, dt=0.01, repeat=5):
     """Both Newton variants, ``repeat`` runs each, interleaved (a shared machine's load
     drifts: each variant sees the same); the fastest run of each counts."""
     p, mesh, st = setup(n_elements)
-    best = {}
+    best: dict = {}
     for _ in range(repeat):
         for reuse in (False, True):
             t0 = time.perf_counter()

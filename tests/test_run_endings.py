@@ -238,16 +238,16 @@ def test_injected_exception_inside_a_step(tmp_path, monkeypatch):
     """Any exception type from inside a step (here a FloatingPointError from the crane's
     step operator at t > 0.5 s) ends the run "solver-failure" with the outputs so far."""
     from cranedyn.runner import run_scenario
-    from cranedyn.system.crane import CraneModel
+    from cranedyn.system.crane import CraneWorkspace
 
-    real = CraneModel.step_operator
+    real = CraneWorkspace.step_operator
 
     def failing(self, t):
         if t > 0.5 + 1e-9:
             raise FloatingPointError("injected overflow")
         return real(self, t)
 
-    monkeypatch.setattr(CraneModel, "step_operator", failing)
+    monkeypatch.setattr(CraneWorkspace, "step_operator", failing)
     res = run_scenario(load_scenario_text(SLOW), tmp_path, t_stop=2.0)
     assert res.status == "solver-failure" and res.exit_code == 1
     s = readable(tmp_path)

@@ -20,6 +20,12 @@ m_T J^T J to the modal mass and the forces m_T J^T (2 J' x_T' eta' + (X_P' + J' 
 - g); the drive force that accelerates it along the track acts on the jib at P (the
 drive is taken as mounted on the trolley's track), so the structure feels the
 trolley's full inertia.
+
+Code layout: ``CraneModel`` is the immutable model (parts, rope mesh, the rope's
+``CableModel``); ``CraneWorkspace`` holds what changes per step and is the system the
+integrator steps; ``CraneStepOperator`` gives the integrator forces, tangents (``CraneTangent``),
+mass and constraint of one step in structured form, and the integrator forms the step
+residual (``integrate.residual.saddle_residual``) and Jacobian from them.
 """
 
 from __future__ import annotations

@@ -104,10 +104,10 @@ def builtin(repeat: int) -> dict:
 def best_of(configs, t_end, repeat):
     """The fastest of ``repeat`` runs of every (dt, every, newton) config, the configs
     interleaved (a shared machine's load drifts: each config sees the same)."""
-    best = {}
+    best: dict = {}
     for _ in range(repeat):
         for c in configs:
-            r = one(*c[:2], t_end, c[2])
+            r = one(c[0], c[1], t_end, c[2])
             if c not in best or r["wall_s"] < best[c]["wall_s"]:
                 best[c] = r
     return [best[c] for c in configs]

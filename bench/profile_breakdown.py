@@ -73,7 +73,7 @@ def main():
     sc = paper_rtf.scenario(a.dt, max(a.dt, 0.05), a.newton)
     with tempfile.TemporaryDirectory() as out:
         run_scenario(sc, out, t_stop=1.0)  # compile / load kernels
-    acc = {}
+    acc: dict[str, float] = {}
     instrument(acc)
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()

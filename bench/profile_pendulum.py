@@ -55,7 +55,7 @@ def main():
     p, mesh, st = rope_pendulum.setup(60)
     scheme = generalized_alpha(0.8)
     run(p, mesh, 1.0, 0.01, scheme, output_every=10**9, state=st, options=options)  # compile / load
-    acc = {}
+    acc: dict[str, float] = {}
     profile_breakdown.TIMED[:] = TIMED
     profile_breakdown.instrument(acc)
     t0 = time.perf_counter()

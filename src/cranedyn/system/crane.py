@@ -20,18 +20,25 @@ m_T J^T J to the modal mass and the forces m_T J^T (2 J' x_T' eta' + (X_P' + J' 
 - g); the drive force that accelerates it along the track acts on the jib at P (the
 drive is taken as mounted on the trolley's track), so the structure feels the
 trolley's full inertia.
+
+Code layout: ``CraneModel`` is the immutable model (parts, rope mesh, the rope's
+``CableModel``); ``CraneWorkspace`` holds what changes per step and is the system the
+integrator steps; ``CraneStepOperator`` gives the integrator forces, tangents (``CraneTangent``),
+mass and constraint of one step in structured form, and the integrator forms the step
+residual (``integrate.residual.saddle_residual``) and Jacobian from them.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 from numba import njit
 
 from ..cable import _generated as gen
-from ..cable.element import PointRule, Quadrature, _axial_partials, chain_forces_kernel
+from ..cable.element import PointRule, Quadrature, chain_forces_kernel, energy_density
 from ..cable.model import CableModel
 from ..cable.section import CableSection
 from ..constants import GRAVITY_VECTOR
@@ -45,8 +52,13 @@ from ..integrate.linear import (
     chain_absmax,
     chain_kron_matvec,
 )
+from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
+from .protocols import DriveLaw, TrackStructure, track_frame
 from .rope import RemeshRule, RopeMesh, rope_model
+
+if TYPE_CHECKING:
+    from ..integrate.dynamics import State
 
 _TOP_POINT = PointRule([0.0])  # xi = 0: the top node of the top element
 _NO_BLOCKS = np.zeros((0, 12, 12))  # no blocks (no damping matrix, or no tangent)
@@ -62,7 +74,7 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
     e_top = rhoA |v_mat|^2 / 2 - rhoA g . r_Q + W at xi = 0 of the top element,
     v_mat = r_Q' - (dr/ds)_Q s_top', W = W_axial(c) + EI/2 (c d - e^2) / c^m
     (a = r_p = sum N_p,k q_k, b = r_pp; c = a.a, d = b.b, e = a.b; m = 2 paper, 3 exact;
-    W_axial: the section's axial law, ``cable.element._axial_partials``).
+    W: the element's energy density, ``cable.element.energy_density``).
     q, qd: the rope's coordinates and rates; Na, Nb (4,): N_p, N_pp at xi = 0."""
     a0 = a1 = a2 = b0 = b1 = b2 = 0.0
     for k in range(4):
@@ -75,7 +87,7 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
     c = a0 * a0 + a1 * a1 + a2 * a2
     d = b0 * b0 + b1 * b1 + b2 * b2
     e = a0 * b0 + a1 * b1 + a2 * b2
-    w_strain = _axial_partials(c, EA, slack)[0] + 0.5 * EI * ((c * d - e**2) / c**m)
+    w_strain = energy_density(c, d, e, EA, EI, m, slack)
     vv = 0.0
     gr = 0.0
     fd = 0.0
@@ -98,14 +110,14 @@ class CraneParts:
     point to the rope's top point.
     """
 
-    structure: object
+    structure: TrackStructure
     section: CableSection
-    trolley_law: object
-    rope_length: object
+    trolley_law: DriveLaw
+    rope_length: DriveLaw
     hook_mass: float
     trolley_mass: float = 0.0
-    gravity: tuple = GRAVITY_VECTOR
-    sheave_offset: tuple = (0.0, 0.0, 0.0)
+    gravity: tuple[float, float, float] = GRAVITY_VECTOR
+    sheave_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     rule: RemeshRule = RemeshRule()
     curvature: str = "paper"
     quadrature: Quadrature = Quadrature()
@@ -113,33 +125,53 @@ class CraneParts:
 
 @dataclass(frozen=True)
 class CraneModel:
-    """The coupled crane on one rope mesh; a constrained ``MechanicalSystem``."""
+    """The coupled crane on one rope mesh: immutable (MuJoCo's model). Everything that
+    changes with t or from step to step lives in a ``CraneWorkspace`` (``workspace()``),
+    which the run loop owns and steps; it is the constrained ``MechanicalSystem`` and
+    ``StructuredSystem`` the integrator sees. The model's own ``mass`` / ``forces`` /
+    ``energies`` ... are one-off conveniences through a fresh workspace (each call
+    rebuilds the rope's tables: use a workspace in a loop).
+
+    terms: (omega^2, 2 zeta omega, f_gravity, g) of the structure as read-only float arrays;
+    rigid_G: Phi_x = [-J, I_Q] without structure modes (the same at every t), else None.
+    """
 
     parts: CraneParts
     mesh: RopeMesh
     rope: CableModel = field(init=False, repr=False)
+    terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(
+        init=False, repr=False, compare=False
+    )
+    rigid_G: np.ndarray | None = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         p = self.parts
-        object.__setattr__(self, "_track_cache", [None, None])
-        object.__setattr__(self, "_length_cache", [None, None])
-        object.__setattr__(self, "_top_shape_cache", [None, None])
-        object.__setattr__(self, "_mass_band_cache", [None, None])
-        object.__setattr__(self, "_rigid_G", [None])  # Phi_x without structure modes
-        object.__setattr__(self, "_struct_terms", [None])
-        object.__setattr__(
-            self,
-            "rope",
-            rope_model(
-                self.mesh,
-                p.section,
-                self.rope_length_at,
-                p.hook_mass,
-                p.gravity,
-                p.curvature,
-                p.quadrature,
-            ),
+        st = p.structure
+        rope = rope_model(
+            self.mesh,
+            p.section,
+            p.rope_length,
+            p.hook_mass,
+            p.gravity,
+            p.curvature,
+            p.quadrature,
         )
+        object.__setattr__(self, "rope", rope)
+        terms = (
+            np.asarray(st.omega, float) ** 2,
+            2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float),
+            np.array(st.f_gravity, float),
+            np.array(p.gravity, float),
+        )
+        for x in terms:
+            x.flags.writeable = False
+        object.__setattr__(self, "terms", terms)
+        G = None
+        if int(st.n) == 0:
+            G = np.zeros((3, rope.ndof))
+            G[:, :3] = np.eye(3)
+            G.flags.writeable = False
+        object.__setattr__(self, "rigid_G", G)
 
     # ------------------------------------------------------------------ layout
     @property
@@ -157,80 +189,151 @@ class CraneModel:
     def with_mesh(self, mesh: RopeMesh) -> CraneModel:
         return CraneModel(self.parts, mesh)
 
+    def workspace(self) -> CraneWorkspace:
+        """A fresh workspace of this model (what a time loop owns)."""
+        return CraneWorkspace(self)
+
+    def structure_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(omega^2, 2 zeta omega, f_gravity) of the modes and the gravity vector g (read-only)."""
+        return self.terms
+
+    # ------------------------------------- one-off conveniences (fresh workspace)
+    def track_at(self, t: float) -> tuple:
+        return self.workspace().track_at(t)
+
+    def rope_length_at(self, t: float) -> tuple[float, float, float]:
+        return self.parts.rope_length(t)
+
+    def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
+        return self.workspace().trolley_point(t, eta)
+
+    def step_operator(self, t: float) -> CraneStepOperator:
+        return self.workspace().step_operator(t)
+
+    def mass(self, t: float) -> sp.csr_matrix:
+        return self.workspace().mass(t)
+
+    def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
+        return self.workspace().forces(t, x, v, load_factor)
+
+    def prescribed(self, t: float) -> Prescribed:
+        return _NONE_PRESCRIBED
+
+    def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
+        return self.workspace().constraints(t, x, v)
+
+    def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
+        return self.workspace().energies(t, x, v)
+
+    def drive_power(
+        self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray, xdd: np.ndarray | None = None
+    ) -> dict:
+        return self.workspace().drive_power(t, x, v, lam, xdd)
+
+    def energy_account(self, s: State) -> tuple[float, float, dict]:
+        return self.workspace().energy_account(s)
+
+    def step_energy_check(self, s0: State, s1: State) -> tuple[float, float]:
+        return self.workspace().step_energy_check(s0, s1)
+
+    @staticmethod
+    def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
+        """``crane.step_energy_excess``."""
+        return step_energy_excess(a0, a1, h)
+
+
+class CraneWorkspace:
+    """The crane's per-step data (MuJoCo's data to ``CraneModel``'s model): the rope's
+    ``CableWorkspace`` and the memos of what depends on t only (the trolley point and
+    track Jacobian, the mass band of the current element lengths, the top element's
+    shape functions). The run loop owns it; a remesh makes a new one
+    (``with_mesh``). It is the ``MechanicalSystem`` / ``StructuredSystem`` the integrator
+    sees, and reads the model's layout through explicit members."""
+
+    def __init__(self, model: CraneModel):
+        self.model = model
+        self.rope_ws = model.rope.workspace()
+        self._track: tuple = (None, None)  # (t, track_at(t))
+        self._mass_band: tuple = (None, None)  # (mass blocks, their band matrix)
+        self._top_shape_memo: tuple = (None, None)  # (l0, (N_p, N_pp))
+        self._energies_memo: tuple | None = None  # (t, x, v, energies) of the last state
+
+    # ------------------------------------------------- the model's layout (read-only)
+    @property
+    def parts(self) -> CraneParts:
+        return self.model.parts
+
+    @property
+    def mesh(self) -> RopeMesh:
+        return self.model.mesh
+
+    @property
+    def rope(self) -> CableModel:
+        return self.model.rope
+
+    @property
+    def n_struct(self) -> int:
+        return self.model.n_struct
+
+    @property
+    def ndof(self) -> int:
+        return self.model.ndof
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(eta, rope coordinates) views of a system vector."""
+        return self.model.split(x)
+
+    def structure_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        return self.model.terms
+
+    def with_mesh(self, mesh: RopeMesh) -> CraneWorkspace:
+        """The workspace of the model on a new rope mesh (a remesh)."""
+        return CraneWorkspace(self.model.with_mesh(mesh))
+
+    def rope_length_at(self, t: float) -> tuple[float, float, float]:
+        """The free-length law (L, Ld, Ldd) at t [m, m/s, m/s^2]."""
+        return self.parts.rope_length(t)
+
     # ------------------------------------------------------------- kinematics
-    def track_at(self, t: float):
+    def track_at(self, t: float) -> tuple:
         """(X_P + sheave offset, J, dJ/dx, X_P', (x, xd, xdd)) at t: everything of the
         trolley point that depends on t only (memoised for the last t; read-only)."""
-        cache = self._track_cache
-        if cache[0] == t:
-            return cache[1]
+        if self._track[0] == t:
+            return self._track[1]
         x, xd, xdd = self.parts.trolley_law(t)
-        st = self.parts.structure
-        if hasattr(st, "track_frame"):  # all four in one go (fewer track look-ups)
-            X, J, dJ, dX = st.track_frame(float(x))
-        else:
-            X, J, dJ = st.track_jacobian(float(x))
-            dX = st.track_tangent(float(x))
+        X, J, dJ, dX = track_frame(self.parts.structure, float(x))
         out = (X + np.asarray(self.parts.sheave_offset), J, dJ, dX, (x, xd, xdd))
-        cache[0], cache[1] = t, out
+        self._track = (t, out)
         return out
 
-    def rope_length_at(self, t: float):
-        """The free-length law (L, Ld, Ldd) at t (memoised for the last t: a step, its
-        remeshing check, work meter and recorder all evaluate it at the same t)."""
-        cache = self._length_cache
-        if cache[0] != t:
-            cache[1] = self.parts.rope_length(t)
-            cache[0] = t
-        return cache[1]
-
-    def trolley_point(self, t: float, eta: np.ndarray):
+    def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
         """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
         X0, J, dJ, dX, law = self.track_at(t)
         return X0 + J @ eta, J, dJ, dX, law
 
-    def rope_mass_band(self, t: float):
+    def rope_mass_band(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(mass blocks, point-mass diagonal, their sum in band storage) of the rope at t;
         the band matrix is re-summed only when ``mass_blocks`` hands out new arrays
         (the element lengths changed). Read-only."""
-        Mb, pm = self.rope.mass_blocks(t)
-        cache = self._mass_band_cache
-        if cache[0] is not Mb:
+        Mb, pm = self.rope_ws.mass_blocks(t)
+        if self._mass_band[0] is not Mb:
             abM = band_storage(self.rope.ndof)
             add_chain_blocks(abM, Mb, 1.0, CHAIN_BANDWIDTH)
             add_band_diagonal(abM, pm, 1.0, CHAIN_BANDWIDTH)
             abM.flags.writeable = False
-            cache[0], cache[1] = Mb, abM
-        return Mb, pm, cache[1]
-
-    def structure_terms(self):
-        """(omega^2, 2 zeta omega, f_gravity) of the modes and the gravity vector g, as
-        float arrays (made once per model; read-only)."""
-        if self._struct_terms[0] is None:
-            st = self.parts.structure
-            terms = (
-                np.asarray(st.omega, float) ** 2,
-                2.0 * np.asarray(st.zeta, float) * np.asarray(st.omega, float),
-                np.array(st.f_gravity, float),
-                np.array(self.parts.gravity, float),
-            )
-            for x in terms:
-                x.flags.writeable = False
-            self._struct_terms[0] = terms
-        return self._struct_terms[0]
+            self._mass_band = (Mb, abM)
+        return Mb, pm, self._mass_band[1]
 
     def constraint_jacobian(self, J: np.ndarray) -> np.ndarray:
         """Phi_x = [-J, I_Q] (3, ndof) dense, of the track Jacobian J (3, n_s); without
         structure modes (J empty) the same array every time (read-only)."""
         n = self.n_struct
-        if n == 0 and self._rigid_G[0] is not None:
-            return self._rigid_G[0]
+        if n == 0:
+            assert self.model.rigid_G is not None  # made with the model when n_struct == 0
+            return self.model.rigid_G
         G = np.zeros((3, self.ndof))
         G[:, :n] = -J
         G[:, n : n + 3] = np.eye(3)
-        if n == 0:
-            G.flags.writeable = False
-            self._rigid_G[0] = G
         return G
 
     def step_operator(self, t: float) -> CraneStepOperator:
@@ -245,24 +348,21 @@ class CraneModel:
         if mT > 0 and n:
             J = self.track_at(t)[1]
             Ms = sp.csr_matrix(np.eye(n) + mT * J.T @ J)
-        return sp.csr_matrix(sp.block_diag([Ms, self.rope.mass(t)]))
+        return sp.csr_matrix(sp.block_diag([Ms, self.rope_ws.mass(t)]))
 
     def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
         eta, q = self.split(x)
         etad, qd = self.split(v)
-        st = self.parts.structure
         n = self.n_struct
-        fr = self.rope.forces(t, q, qd, load_factor)
-        k = st.omega**2
-        c = 2.0 * st.zeta * st.omega
-        Fs = k * eta + c * etad - load_factor * st.f_gravity
+        fr = self.rope_ws.forces(t, q, qd, load_factor)
+        track = self.track_at(t)
+        Fs = structure_forces(self, track, eta, etad, load_factor)
+        k, c, _, _ = self.structure_terms()
         Ks = sp.diags(k) if n else sp.csr_matrix((0, 0))
         Cs = sp.diags(c) if n else sp.csr_matrix((0, 0))
         mT = self.parts.trolley_mass
         if mT > 0 and n:
-            _, J, dJ, dX, (_xT, xd, xdd) = self.trolley_point(t, eta)
-            g = np.asarray(self.parts.gravity)
-            Fs = Fs + mT * J.T @ (2 * dJ @ etad * xd + (dX + dJ @ eta) * xdd - load_factor * g)
+            _, J, dJ, _, (_xT, xd, xdd) = track
             Ks = Ks + sp.csr_matrix(mT * xdd * J.T @ dJ)
             Cs = Cs + sp.csr_matrix(2 * mT * xd * J.T @ dJ)
         return Forces(
@@ -289,23 +389,33 @@ class CraneModel:
     def _top_shape(self, l0: float):
         """N_p, N_pp (1, 1, 4) at xi = 0 of a top element of length l0 (memoised for
         the last l0: the work meter asks at every step)."""
-        cache = self._top_shape_cache
-        if cache[0] != l0:
+        if self._top_shape_memo[0] != l0:
             l0 = float(l0)
-            cache[1] = tuple(
+            shapes = tuple(
                 _TOP_POINT.shapes(f, l0).reshape(1, 1, 4)
                 for f in (gen.shape_N_p_1, gen.shape_N_pp_1)
             )
-            cache[0] = l0
-        return cache[1]
+            self._top_shape_memo = (l0, shapes)
+        return self._top_shape_memo[1]
 
     def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
         """Energies [J]: rope (kinetic, gravity, strain incl. hook), structure (kinetic,
-        strain + gravity potential in modal form), trolley kinetic and gravity."""
+        strain + gravity potential in modal form), trolley kinetic and gravity.
+
+        Kept for the last (t, x, v) (compared by value): a step's energy check, the work
+        meter and the recorder ask for the same state's energies, and pay once."""
+        m = self._energies_memo
+        if m is not None and m[0] == t and np.array_equal(m[1], x) and np.array_equal(m[2], v):
+            return dict(m[3])
+        out = self._energies(t, x, v)
+        self._energies_memo = (t, np.array(x), np.array(v), out)
+        return dict(out)
+
+    def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
         eta, q = self.split(x)
         etad, qd = self.split(v)
         st = self.parts.structure
-        e = self.rope.energies(t, q, qd)
+        e = self.rope_ws.energies(t, q, qd)
         out = {
             "rope_kinetic": e["kinetic"],
             "rope_gravity": e["gravity"],
@@ -352,7 +462,7 @@ class CraneModel:
             etadd = np.zeros_like(eta) if xdd is None else self.split(xdd)[0]
             aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
-        s, sd, _, _ = self.rope.material_state(t)
+        s, sd, _, _ = self.rope_ws.material_state(t)
         sec = self.rope.section
         Na, Nb = self._top_shape(s[1] - s[0])
         p_hoist = _hoist_power(
@@ -372,7 +482,7 @@ class CraneModel:
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
-    def energy_account(self, s) -> tuple[float, float, dict]:
+    def energy_account(self, s: State) -> tuple[float, float, dict]:
         """(E, E_moving, P) of state s: the total mechanical energy [J], the energy in
         motion and rope strain [J] (kinetic + rope strain, gravity excluded: its level is
         arbitrary) and the drives' powers [W] (``drive_power``), for
@@ -385,33 +495,36 @@ class CraneModel:
         return e["total"], moving, p
 
     @staticmethod
-    def step_energy_excess(a0, a1, h: float) -> tuple[float, float]:
-        """(excess, bound) [J] of a time step of h [s] between states with the energy
-        accounts a0 and a1 (``energy_account``), for ``dynamics.simulate``'s step check.
+    def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
+        """``crane.step_energy_excess``."""
+        return step_energy_excess(a0, a1, h)
 
-        excess = E1 - E0 - W, with W the drives' net work over the step (trolley + hoist
-        - structural damping) by the trapezoidal rule (as ``simulation.WorkMeter``). A
-        physical step of generalized-alpha dissipates (excess <= 0) up to the metering
-        error of W; bound = ENERGY_CHECK_TOL times the energy in motion and rope strain
-        of both states plus |W|, plus 1 J. A converged step beyond it is a spurious root
-        of the step equations: measured on the flexible random-action episode, seed 1,
-        t = 19.15 -> 19.20 s, slack rope: two steps of 0.025 s converge to a folded rope
-        (strain -0.85) with +1.1e5 J against 28 J of drive work, while 1, 4, 8, 16 or 64
-        steps over the same 0.05 s give |excess| <= 1.5 J (docs/crane.md, "Random
-        actions: root cause").
-        """
-
-        def net(p):
-            return p["trolley"] + p["hoist"] - p["structure_damping"]
-
-        W = 0.5 * h * (net(a0[2]) + net(a1[2]))
-        return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0
-
-    def step_energy_check(self, s0, s1) -> tuple[float, float]:
+    def step_energy_check(self, s0: State, s1: State) -> tuple[float, float]:
         """(excess, bound) [J] of the step from state s0 to s1 (``step_energy_excess``)."""
-        return self.step_energy_excess(
-            self.energy_account(s0), self.energy_account(s1), s1.t - s0.t
-        )
+        return step_energy_excess(self.energy_account(s0), self.energy_account(s1), s1.t - s0.t)
+
+
+def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
+    """(excess, bound) [J] of a time step of h [s] between states with the energy
+    accounts a0 and a1 (``energy_account``), for ``dynamics.simulate``'s step check.
+
+    excess = E1 - E0 - W, with W the drives' net work over the step (trolley + hoist
+    - structural damping) by the trapezoidal rule (as ``simulation.WorkMeter``). A
+    physical step of generalized-alpha dissipates (excess <= 0) up to the metering
+    error of W; bound = ENERGY_CHECK_TOL times the energy in motion and rope strain
+    of both states plus |W|, plus 1 J. A converged step beyond it is a spurious root
+    of the step equations: measured on the flexible random-action episode, seed 1,
+    t = 19.15 -> 19.20 s, slack rope: two steps of 0.025 s converge to a folded rope
+    (strain -0.85) with +1.1e5 J against 28 J of drive work, while 1, 4, 8, 16 or 64
+    steps over the same 0.05 s give |excess| <= 1.5 J (docs/crane.md, "Random
+    actions: root cause").
+    """
+
+    def net(p):
+        return p["trolley"] + p["hoist"] - p["structure_damping"]
+
+    W = 0.5 * h * (net(a0[2]) + net(a1[2]))
+    return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0
 
 
 # relative tolerance of CraneModel.step_energy_check. Measured on the 8 flexible
@@ -424,70 +537,116 @@ ENERGY_CHECK_TOL = 1e-2
 
 
 @njit(cache=True)
-def _saddle_residual_fused(rope, Mm, pm, k, c, fg, X0, J, qdd, q, v, lam, bp, R, K, C):
+def _modal_forces(k, c, fg, load_factor, eta, etad, out):
+    """out = omega^2 eta + 2 zeta omega eta' - load_factor f_g: the modal forces of the
+    structure (k = omega^2, c = 2 zeta omega)."""
+    for i in range(k.shape[0]):
+        out[i] = k[i] * eta[i] + c[i] * etad[i] - load_factor * fg[i]
+
+
+@njit(cache=True)
+def _crane_residual(rope, Mm, pm, k, c, fg, X0, J, G, qdd, q, v, lam, bp, R, K, C):
     """``CraneStepOperator.saddle_residual`` without a trolley mass, in one compiled call:
-
-        R = [M qdd + F + Phi_q^T lambda; Phi / beta'],   Phi_q = [-J, I_Q],
-        F = [omega^2 eta + 2 zeta omega eta' - f_g;  F_rope(q, q')],
-        Phi = r_Q - (X_P + J eta)
-
-    (the rope's forces by ``chain_forces_kernel`` into K, C when they are not empty; its
-    M qdd from the scalar mass blocks Mm ⊗ I3 plus the point masses pm). Returns
-    max(max |F|, max |M qdd|) and max |x| (the inputs of ``newton.force_scale``), as
-    ``dynamics._saddle_residual`` does."""
+    the forces F = [omega^2 eta + 2 zeta omega eta' - f_g (``_modal_forces``);
+    F_rope(q, q') (``chain_forces_kernel``, its tangents into K, C when they are not
+    empty)], M qdd = [eta''; (Mm ⊗ I3 + diag pm) q''] and Phi = r_Q - (X_P + J eta),
+    handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]).
+    Returns its max(max |F|, max |M qdd|) and max |x|."""
     ns = k.shape[0]
     nr = pm.shape[0]
-    n = ns + nr
+    F = np.empty(ns + nr)
+    _modal_forces(k, c, fg, 1.0, q, v, F)
     Fr = np.empty(nr)
     chain_forces_kernel(q[ns:], v[ns:], rope, Fr, K, C)
     Mr = chain_kron_matvec(Mm, pm, qdd[ns:])
-    fmax = 0.0
-    qmax = 0.0
+    Mq = np.empty(ns + nr)
     for i in range(ns):
-        F = k[i] * q[i] + c[i] * v[i] - fg[i]
-        acc = 0.0
-        for r in range(3):
-            acc += -J[r, i] * lam[r]
-        R[i] = qdd[i] + F + acc
-        fmax = max(fmax, abs(F), abs(qdd[i]))
-        qmax = max(qmax, abs(q[i]))
+        Mq[i] = qdd[i]
     for i in range(nr):
-        acc = lam[i] if i < 3 else 0.0
-        R[ns + i] = Mr[i] + Fr[i] + acc
-        fmax = max(fmax, abs(Fr[i]), abs(Mr[i]))
-        qmax = max(qmax, abs(q[ns + i]))
+        F[ns + i] = Fr[i]
+        Mq[ns + i] = Mr[i]
+    phi = np.empty(3)
     for r in range(3):
         rP = X0[r]
         for i in range(ns):
             rP += J[r, i] * q[i]
-        R[n + r] = (q[ns + r] - rP) / bp
-    return fmax, qmax
+        phi[r] = q[ns + r] - rP
+    return saddle_residual(Mq, F, G, lam, phi, bp, q, R)
+
+
+def structure_forces(
+    model: CraneModel | CraneWorkspace,
+    track: tuple,
+    eta: np.ndarray,
+    etad: np.ndarray,
+    load_factor: float = 1.0,
+) -> np.ndarray:
+    """The structure's forces [N] (modal): omega^2 eta + 2 zeta omega eta' - lf f_g
+    (``_modal_forces``), plus, with a trolley mass m_T riding at r_P,
+    m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T'' - lf g); track: ``model.track_at(t)``,
+    lf: the load factor (statics)."""
+    k, c, fg, g = model.structure_terms()
+    Fs = np.empty(k.shape[0])
+    _modal_forces(k, c, fg, load_factor, eta, etad, Fs)
+    mT = model.parts.trolley_mass
+    if mT > 0 and Fs.size:
+        _, J, dJ, dX, (_xT, xd, xdd) = track
+        Fs += mT * J.T @ (2 * dJ @ etad * xd + (dX + dJ @ eta) * xdd - load_factor * g)
+    return Fs
+
+
+class CraneTangent:
+    """The tangents of one evaluation of the crane's forces, as ``CraneStepOperator.jacobian``
+    takes them (``integrate.system.Tangent``): the rope's K in band storage, its C as
+    element blocks (None: no moving element, C = 0), and the structure's max |K_s|."""
+
+    __slots__ = ("C", "_op", "abK")
+
+    def __init__(self, abK: np.ndarray, C: np.ndarray | None, op: CraneStepOperator):
+        self.abK, self.C, self._op = abK, C, op
+
+    def absmax(self) -> float:
+        """max |K| [N/m] (the round-off floor of the residual test)."""
+        return max(self._op.structure_absmax(), float(chain_absmax(self.abK, CHAIN_BANDWIDTH)))
 
 
 class CraneStepOperator:
     """The crane's equations at the end time t of a step, for Newton (``StepOperator``).
 
-    Same residual and Jacobian as ``CraneModel.mass`` / ``forces`` / ``constraints``,
-    kept in structured form: the rope's tangents as element blocks (banded), the
-    structure's as diagonals (plus the trolley mass's rank-3 terms), the constraint as
-    3 dense rows; ``jacobian`` hands them to ``integrate.linear.BorderedBandedSolver``.
-    What depends on t only (rope mass, trolley point and its Jacobian) is computed once.
+    The residual and Jacobian of ``CraneModel.mass`` / ``forces`` / ``constraints``, kept
+    in structured form: the rope's tangents as element blocks (banded), the structure's
+    as diagonals (plus the trolley mass's rank-3 terms), the constraint as 3 dense rows;
+    ``jacobian`` hands them to ``integrate.linear.BorderedBandedSolver``. What depends
+    on t only (rope mass, trolley point and its Jacobian) is computed once.
     """
 
-    def __init__(self, model: CraneModel, t: float):
+    def __init__(self, model: CraneWorkspace, t: float):
         self.model, self.t = model, t
         rope = model.rope
         self.ns, self.nr = model.n_struct, rope.ndof
         _, self.pm, self.abM = model.rope_mass_band(t)
-        self.Mm = rope.mass_scalar_blocks(t)
-        self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = model.track_at(t)
+        self.Mm = model.rope_ws.mass_scalar_blocks(t)
+        self.track = track = model.track_at(t)
+        self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = track
         self.k, self.c, self.fg, self.g = model.structure_terms()
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
         self.G = model.constraint_jacobian(self.J)
-        self._rope_forces = rope.forces_at(t)
-        self._K = self._C = None
+        self._rope_forces = model.rope_ws.forces_at(t)
+        self._ks_max: float | None = None
 
-    def mass_times(self, qdd):
+    def structure_absmax(self) -> float:
+        """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
+        m_T x_T'' J^T J' when there is one); formed once, when a convergence test asks."""
+        if self._ks_max is None:
+            if self.mT > 0:
+                J, dJ, mT = self.J, self.dJ, self.mT
+                self._ks_max = float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
+            else:
+                self._ks_max = float(np.max(np.abs(self.k))) if self.ns else 0.0
+        return self._ks_max
+
+    def mass_times(self, qdd: np.ndarray) -> np.ndarray:
+        """M(t) qdd."""
         ns = self.ns
         if ns == 0:  # the rope alone: pm qdd + chained blocks
             return chain_kron_matvec(self.Mm, self.pm, qdd)
@@ -499,108 +658,74 @@ class CraneStepOperator:
         out[ns:] = chain_kron_matvec(self.Mm, self.pm, qdd[ns:])
         return out
 
-    def _structure_forces(self, eta, etad):
-        Fs = self.k * eta + self.c * etad - self.fg
-        if self.mT > 0:
-            J, dJ, mT = self.J, self.dJ, self.mT
-            Fs = Fs + mT * J.T @ (
-                2 * dJ @ etad * self.xd + (self.dX + dJ @ eta) * self.xdd - self.g
-            )
-        return Fs
-
-    def forces(self, x, v):
+    def forces(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, CraneTangent]:
+        """F(t, x, v) and its tangents."""
         ns = self.ns
-        eta, q = x[:ns], x[ns:]
-        etad, qd = v[:ns], v[ns:]
-        Fr, Kb, Cb = self._rope_forces(q, qd)
+        Fr, Kb, Cb = self._rope_forces(x[ns:], v[ns:])
         abK = band_storage(self.nr)
         add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
-        self._K, self._C = abK, Cb
+        return self._with_structure(x, v, Fr), CraneTangent(abK, Cb, self)
 
-        def kmax():  # max |K|, for the round-off floor: only the convergence test needs it
-            return max(self._structure_absmax(), float(chain_absmax(abK, CHAIN_BANDWIDTH)))
-
-        return self._with_structure(eta, etad, Fr), kmax
-
-    def _structure_absmax(self) -> float:
-        """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
-        m_T x_T'' J^T J' when there is one)."""
-        if self.mT > 0:
-            J, dJ, mT = self.J, self.dJ, self.mT
-            return float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
-        return float(np.max(np.abs(self.k))) if self.ns else 0.0
-
-    def saddle_residual(self, qdd, x, v, lam, bp, tangent):
+    def saddle_residual(
+        self,
+        qdd: np.ndarray,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
+    ) -> tuple[np.ndarray, float, float, CraneTangent | None] | None:
         """The step residual R = [M qdd + F + Phi_q^T lambda; Phi / beta'] at the iterate
-        (qdd, x, v, lam) in one compiled call, with (as ``dynamics._saddle_residual``)
-        max(max |F|, max |M qdd|), max |x| and, with the tangent, the function giving
-        max |K| (``forces``); None where only the general path applies (a trolley mass,
-        rope damping), and ``dynamics`` then composes ``mass_times`` / ``forces`` /
-        ``constraints``."""
+        (qdd, x, v, lam) in one compiled call (``_crane_residual``), with
+        max(max |F|, max |M qdd|), max |x| and, with ``tangent``, the tangents; None
+        where only the composed path applies (a trolley mass, rope damping)."""
         rf = self._rope_forces
-        if self.mT > 0 or not rf.valid:
+        if self.mT > 0 or not rf.valid or rf.data is None:
             return None
         ne = self.Mm.shape[0]
         moving = rf.data.act.size > 0
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
         C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
         R = np.empty(x.shape[0] + 3)
-        fmax, qmax = _saddle_residual_fused(
-            rf.data,
-            self.Mm,
-            self.pm,
-            self.k,
-            self.c,
-            self.fg,
-            self.X0,
-            self.J,
-            qdd,
-            x,
-            v,
-            lam,
-            bp,
-            R,
-            K,
-            C,
-        )
+        fmax, qmax = _crane_residual(
+            rf.data, self.Mm, self.pm, self.k, self.c, self.fg, self.X0, self.J, self.G,
+            qdd, x, v, lam, bp, R, K, C,
+        )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
         abK = band_storage(self.nr)
         add_chain_blocks(abK, K, 1.0, CHAIN_BANDWIDTH)
-        self._K, self._C = abK, (C if moving else None)
+        return R, fmax, qmax, CraneTangent(abK, C if moving else None, self)
 
-        def kmax():  # max |K|, for the round-off floor: only the convergence test needs it
-            return max(self._structure_absmax(), float(chain_absmax(abK, CHAIN_BANDWIDTH)))
-
-        return R, fmax, qmax, kmax
-
-    def residual_forces(self, x, v):
-        """F of ``forces`` without the tangents (a residual check; the tangents of the
-        last ``forces`` call are kept)."""
+    def residual_forces(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """F of ``forces`` without the tangents (a residual check)."""
         ns = self.ns
-        eta, q = x[:ns], x[ns:]
-        etad, qd = v[:ns], v[ns:]
-        Fr, _, _ = self._rope_forces(q, qd, False)
-        return self._with_structure(eta, etad, Fr)
+        Fr, _, _ = self._rope_forces(x[ns:], v[ns:], False)
+        return self._with_structure(x, v, Fr)
 
-    def _with_structure(self, eta, etad, Fr):
-        """[F_s; F_r]: the rope's forces Fr behind the structure's (Fr itself when there
-        are no structure modes)."""
-        if self.ns == 0:
+    def _with_structure(self, x: np.ndarray, v: np.ndarray, Fr: np.ndarray) -> np.ndarray:
+        """[F_s; F_r]: the rope's forces Fr behind the structure's (``structure_forces``;
+        Fr itself when there are no structure modes)."""
+        ns = self.ns
+        if ns == 0:
             return Fr
-        return np.concatenate([self._structure_forces(eta, etad), Fr])
+        Fs = structure_forces(self.model, self.track, x[:ns], v[:ns])
+        return np.concatenate([Fs, Fr])
 
-    def constraints(self, x, v):
+    def constraints(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(Phi, Phi_q): the trolley constraint r_Q - r_P and its (dense) Jacobian."""
         rP = self.X0 + self.J @ x[: self.ns] if self.ns else self.X0  # rigid track: X0
         return x[self.ns : self.ns + 3] - rP, self.G
 
-    def jacobian(self, gp, bp):
+    def jacobian(self, tangent: CraneTangent, gp: float, bp: float) -> BorderedBandedSolver:
+        """The step Jacobian [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]] of the tangents of
+        one force evaluation, as a structured solver."""
         ab = np.empty(self.abM.shape, order="F")
         band_newton_matrix(
             self.abM,
-            self._K,
+            tangent.abK,
             bp,
-            _NO_BLOCKS if self._C is None else self._C,
+            _NO_BLOCKS if tangent.C is None else tangent.C,
             gp,
             CHAIN_BANDWIDTH,
             ab,

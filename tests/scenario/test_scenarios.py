@@ -378,7 +378,7 @@ def test_docs_cover_every_key():
 def test_cli(capsys, tmp_path):
     import argparse
 
-    from cranedyn.scenario import cli
+    from cranedyn.cli import scenario as cli
 
     p = argparse.ArgumentParser()
     cli.add_parser(p.add_subparsers())

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from cranedyn import viz_cli
+from cranedyn.cli import build_parser
 from cranedyn.viz import FIGURES, STRUCTURE_FIGURES, load_results, plot_results
 from cranedyn.viz.snapshots import _nice_floor, peak_tip_index
 
@@ -22,9 +22,7 @@ def _check_image(path, fmt="PNG"):
 
 
 def _cli(argv):
-    p = argparse.ArgumentParser(prog="cranedyn")
-    viz_cli.add_parser(p.add_subparsers())
-    args = p.parse_args(argv)
+    args = build_parser().parse_args(argv)
     return args.func(args)
 
 

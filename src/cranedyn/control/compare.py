@@ -1,8 +1,8 @@
 """Run several controllers on one scenario, on the flexible crane and the rigid
 reference, and write a table and overlay plots.
 
-Command line: ``cranedyn compare`` (:mod:`cranedyn.control.cli`; also
-``python -m cranedyn.control.compare``)::
+Command line: ``cranedyn compare`` (:mod:`cranedyn.cli.control`, which parses the
+arguments and calls :func:`compare`; also ``python -m cranedyn.cli compare``)::
 
     cranedyn compare paper-straight --out compare-out \\
         [--controllers open-loop,zv,zvd,smoother,pd,lqr] [--models flexible,rigid] \\
@@ -242,22 +242,3 @@ def _plots(out, results):
     fig.tight_layout()
     fig.savefig(out / "residual_sway.png", dpi=110)
     plt.close(fig)
-
-
-def main(argv=None) -> int:
-    """``python -m cranedyn.control.compare ...``: the same as ``cranedyn compare ...``."""
-    import argparse as _ap
-
-    from .cli import add_parser
-
-    parser = _ap.ArgumentParser(prog="python -m cranedyn.control")
-    sub = parser.add_subparsers(dest="command")
-    add_parser(sub)
-    args = parser.parse_args(
-        ["compare", *(argv if argv is not None else __import__("sys").argv[1:])]
-    )
-    return int(args.func(args) or 0)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..io.crane_results import strict_json
-from ..scenario.schema import Scenario
+from ..scenario import Scenario, load_any_scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate
 
@@ -57,31 +57,11 @@ __all__ = [
 
 
 # ----------------------------------------------------------------------------- scenarios
-def load_any_scenario(scenario) -> Scenario:
-    """A Scenario from a Scenario, a built-in name or a TOML file path."""
-    if isinstance(scenario, Scenario):
-        return scenario
-    from ..scenario import builtin_names, builtin_scenario, load_scenario
-
-    if str(scenario) in builtin_names():
-        return builtin_scenario(str(scenario))
-    return load_scenario(scenario)
-
-
 def scenario_variant(scenario, overrides: dict | None = None) -> Scenario:
-    """A validated copy of ``scenario`` with dotted-key overrides, e.g.
-    ``{"structure.model": "rigid", "rope.element_length": 3.0, "solver.dt": 0.05}``."""
-    s = load_any_scenario(scenario)
-    if not overrides:
-        return s
-    d = s.model_dump(mode="python", exclude_none=True)
-    for key, value in overrides.items():
-        parts = key.split(".")
-        node = d
-        for p in parts[:-1]:
-            node = node.setdefault(p, {})
-        node[parts[-1]] = value
-    return Scenario.model_validate(d, context={"base_dir": str(s.base_dir)})
+    """A validated copy of ``scenario`` (a Scenario, built-in name or TOML file) with
+    dotted-key overrides, e.g. ``{"structure.model": "rigid", "rope.element_length":
+    3.0, "solver.dt": 0.05}`` (:func:`cranedyn.scenario.load_any_scenario`)."""
+    return load_any_scenario(scenario, overrides)
 
 
 # ----------------------------------------------------------------------------- commands

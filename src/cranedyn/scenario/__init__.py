@@ -8,6 +8,7 @@ See docs/scenarios.md.
 
 from . import loadchart
 from .builtin import builtin_names, builtin_scenario, builtin_toml
+from .load import load_any_scenario
 from .schema import (
     Scenario,
     ScenarioError,
@@ -24,6 +25,7 @@ __all__ = [
     "builtin_scenario",
     "builtin_toml",
     "check_scenario",
+    "load_any_scenario",
     "load_scenario",
     "load_scenario_text",
     "loadchart",

@@ -77,12 +77,11 @@ class Results:
         path = self.folder / "scenario.toml"
         if not path.is_file():
             raise ResultsError(f"{path}: missing (needed to rebuild the crane structure)")
-        from ..run_cli import load
-        from ..scenario import ScenarioError
+        from ..scenario import ScenarioError, load_any_scenario
         from ..scenario.build import build
 
         try:
-            scenario = load(str(path))
+            scenario = load_any_scenario(path, builtins=False)
         except (ScenarioError, OSError, ValueError) as err:
             raise ResultsError(f"{path}: cannot load the scenario: {err}") from None
         return build(scenario)

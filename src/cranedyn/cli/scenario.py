@@ -71,7 +71,7 @@ def add_parser(sub) -> None:
 
 
 def _list(args) -> int:
-    from .builtin import builtin_names, builtin_scenario
+    from ..scenario.builtin import builtin_names, builtin_scenario
 
     for name in builtin_names():
         s = builtin_scenario(name)
@@ -80,7 +80,7 @@ def _list(args) -> int:
 
 
 def _show(args) -> int:
-    from .builtin import builtin_names, builtin_toml
+    from ..scenario.builtin import builtin_names, builtin_toml
 
     try:
         sys.stdout.write(builtin_toml(args.name))
@@ -97,10 +97,10 @@ def _show(args) -> int:
 def _check(args) -> int:
     import numpy as np
 
-    from .schema import ScenarioError, load_scenario
+    from ..scenario import ScenarioError, load_any_scenario
 
     try:
-        s = load_scenario(args.file)
+        s = load_any_scenario(args.file, builtins=False)
         trolley, rope = s.motion_laws()  # (reads the CSV tables again)
     except ScenarioError as err:
         print(f"cranedyn scenarios check: {err}", file=sys.stderr)

@@ -86,9 +86,9 @@ def _fail(msg: str) -> int:
 
 
 def _compare(args) -> int:
+    from ..control.compare import BASELINES, compare
     from ..io.folders import make_output_folder
     from ..scenario import ScenarioError
-    from .compare import BASELINES, compare
 
     names = [n.strip() for n in args.controllers.split(",") if n.strip()]
     bad = [n for n in names if n not in BASELINES]

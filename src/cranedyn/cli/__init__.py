@@ -1,7 +1,12 @@
 """The ``cranedyn`` command line: thin, it parses arguments and calls the package's rooms.
 
-Each room that offers commands has a ``cli`` module with ``add_parser(subparsers)``
-that registers its sub-command and sets ``func`` on it; ``main`` only dispatches.
+One module per command in this package, each with ``add_parser(subparsers)`` that
+registers its sub-command and sets ``func`` on it; ``main`` only dispatches. The rooms
+below (scenario, structure, cable, control, io, viz, ...) never import ``cranedyn.cli``.
+
+The command modules import only the standard library at module level; the physics
+(numpy, numba, xarray, matplotlib, through the rooms) is imported inside each
+command's ``func``, so ``cranedyn --help`` and a bad argument answer at once.
 """
 
 from __future__ import annotations
@@ -16,7 +21,21 @@ import sys
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-from . import __version__  # noqa: E402 (after the thread settings, which must come first)
+from .. import __version__  # noqa: E402 (after the thread settings, which must come first)
+from . import (  # noqa: E402
+    cable,
+    control,
+    export,
+    plot,
+    recover,
+    run,
+    scenario,
+    structure,
+    verify,
+)
+
+# in the order `cranedyn --help` lists them
+COMMANDS = (run, recover, cable, scenario, structure, verify, plot, export, control)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -26,20 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"cranedyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    from . import run_cli, verify_cli, viz_cli
-    from .cable import cli as cable_cli
-    from .control import cli as control_cli
-    from .scenario import cli as scenario_cli
-    from .structure import cli as structure_cli
-
-    run_cli.add_parser(sub)
-    run_cli.add_recover_parser(sub)
-    cable_cli.add_parser(sub)
-    scenario_cli.add_parser(sub)
-    structure_cli.add_parser(sub)
-    verify_cli.add_parser(sub)
-    viz_cli.add_parser(sub)
-    control_cli.add_parser(sub)
+    for command in COMMANDS:
+        command.add_parser(sub)
     return parser
 
 

@@ -12,7 +12,7 @@ def _counts() -> tuple[int, int]:
     """(fast cases, all cases), read from the case list so the help never goes stale.
     cranedyn.verify.cases imports only numpy at module level (the solvers are imported
     inside each case), so this costs nothing noticeable at parser build time."""
-    from .verify.cases import CASES
+    from ..verify.cases import CASES
 
     return sum(c.quick for c in CASES), len(CASES)
 
@@ -63,7 +63,7 @@ def _json_target_problem(name: str) -> str | None:
 
 
 def _verify(args) -> int:
-    from .verify.cases import run_cases
+    from ..verify.cases import run_cases
 
     if args.json:
         why = _json_target_problem(args.json)

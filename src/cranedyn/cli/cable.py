@@ -72,9 +72,9 @@ def add_parser(sub) -> None:
 
 
 def _run(args) -> int:
+    from ..cable.demo import rope_pendulum
     from ..io.cable_results import write_cable_netcdf
     from ..io.folders import make_output_folder
-    from .demo import rope_pendulum
 
     # the folder is checked before the work, so a refused --out costs nothing; it is
     # made only after the arguments passed rope_pendulum's checks (no empty folder left

@@ -40,16 +40,16 @@ def _error(msg: str) -> int:
 
 
 def _model(preset: str):
-    from .crane import PRESETS as P
-    from .crane import build_tower_crane
+    from ..structure.crane import PRESETS as P
+    from ..structure.crane import build_tower_crane
 
     return build_tower_crane(P[preset])
 
 
 def _static_case(model, load: str, tip_load: float):
     """u (ndof,) and the self-weight factor for the chosen load case."""
-    from .assembly import gravity_load, point_load
-    from .solve import static_solve
+    from ..structure.assembly import gravity_load, point_load
+    from ..structure.solve import static_solve
 
     f = np.zeros(model.ndof)
     sw = 0.0
@@ -62,10 +62,10 @@ def _static_case(model, load: str, tip_load: float):
 
 
 def info(args) -> int:
-    from .assembly import assemble, gravity_load, point_load
-    from .describe import describe_modes
-    from .solve import modes, static_solve
-    from .stress import von_mises
+    from ..structure.assembly import assemble, gravity_load, point_load
+    from ..structure.describe import describe_modes
+    from ..structure.solve import modes, static_solve
+    from ..structure.stress import von_mises
 
     t0 = time.perf_counter()
     m = _model(args.preset)
@@ -142,7 +142,7 @@ def _file_problem(name: str, fmt: str) -> str | None:
     disk) are caught when writing."""
     from pathlib import Path
 
-    from .export import VTK_FORMATS, vtk_format
+    from ..structure.export import VTK_FORMATS, vtk_format
 
     path = Path(name)
     if path.is_dir():
@@ -163,8 +163,8 @@ def _file_problem(name: str, fmt: str) -> str | None:
 
 
 def export(args) -> int:
-    from .export import write_json, write_vtk
-    from .stress import von_mises
+    from ..structure.export import write_json, write_vtk
+    from ..structure.stress import von_mises
 
     why = _file_problem(args.file, args.format)
     if why:

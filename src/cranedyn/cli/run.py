@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import pathlib
 import sys
 
 
@@ -47,27 +46,12 @@ def add_parser(sub) -> None:
     p.set_defaults(func=_run)
 
 
-def load(name_or_path: str):
-    """A validated Scenario from a built-in name or a TOML file (ScenarioError if bad)."""
-    from .scenario import builtin_names, builtin_scenario, load_scenario
-
-    if name_or_path in builtin_names():
-        return builtin_scenario(name_or_path)
-    path = pathlib.Path(name_or_path)
-    if not path.exists():
-        raise FileNotFoundError(
-            f"scenario {name_or_path!r}: no such file and not a built-in "
-            f"(built-ins: {', '.join(builtin_names())})"
-        )
-    return load_scenario(path)
-
-
 def _run(args) -> int:
-    from .runner import RunRefused, StartError, describe, run_scenario
-    from .scenario import ScenarioError
+    from ..runner import RunRefused, StartError, describe, run_scenario
+    from ..scenario import ScenarioError, load_any_scenario
 
     try:
-        scenario = load(args.scenario)
+        scenario = load_any_scenario(args.scenario)
     except (ScenarioError, FileNotFoundError) as err:
         print(f"cranedyn run: error: {err}", file=sys.stderr)
         return 2
@@ -152,7 +136,7 @@ def _run(args) -> int:
 
 def _plots(args) -> None:
     """The figures of the run; a plotting problem is reported but never loses the results."""
-    from .viz import ResultsError, plot_results
+    from ..viz import ResultsError, plot_results
 
     try:
         paths = plot_results(args.out, animate=args.animate)
@@ -164,38 +148,3 @@ def _plots(args) -> None:
         return
     if paths:
         print(f"  figures in            {paths[0].parent.resolve()} ({len(paths)} files)")
-
-
-def add_recover_parser(sub) -> None:
-    """``cranedyn recover DIR``: the results folder of a run that was killed."""
-    p = sub.add_parser(
-        "recover",
-        help="turn a killed run's results.nc.part into a results folder (status 'killed')",
-        description="A run killed outright (SIGKILL, out of memory, a crash) leaves "
-        "DIR/results.nc.part (its outputs up to the last flush), scenario.toml and a "
-        "summary.json that still says 'running'. `recover` writes results.nc, "
-        "timeseries.csv and a summary.json whose status is 'killed' from it (a folder "
-        "that a live run still holds is refused).\n\n"
-        "exit status: 0 recovered, 1 results.nc.part unreadable, 2 nothing to recover "
-        "(no such folder, no results.nc.part, the run finished, or it is still running).\n\n"
-        "examples:\n  cranedyn recover results\n"
-        "  cranedyn recover my_case && cranedyn plot my_case",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("folder", help="the output folder of the killed run")
-    p.set_defaults(func=_recover)
-
-
-def _recover(args) -> int:
-    from .io.recover import RecoverError, recover
-
-    try:
-        s = recover(args.folder)
-    except RecoverError as err:
-        print(f"cranedyn recover: error: {err}", file=sys.stderr)
-        return err.exit
-    print(
-        f"cranedyn recover {args.folder}: killed run recovered up to t = {s['t_end_reached_s']:.3f} s "
-        f"({s['comparison_points']} outputs): results.nc, timeseries.csv, summary.json"
-    )
-    return 0

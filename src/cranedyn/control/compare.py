@@ -28,7 +28,7 @@ from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries
 from .shapers import InputShaper, Smoother
 
-__all__ = ["BASELINES", "compare", "main"]
+__all__ = ["BASELINES", "compare"]
 
 BASELINES = {
     "open-loop": OpenLoop,

@@ -17,7 +17,7 @@ import time
 import _common
 import cranedyn.integrate.dynamics as dyn
 import cranedyn.integrate.linear as linear
-import cranedyn.io.crane_results as results
+import cranedyn.io.results as results
 import cranedyn.system.crane as crane
 import cranedyn.system.simulation as sim
 import paper_rtf

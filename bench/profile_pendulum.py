@@ -13,7 +13,7 @@ import time
 
 import _common
 import cranedyn.cable.element as element
-import cranedyn.io.crane_results as results
+import cranedyn.io.results as results
 import cranedyn.system.crane as crane
 import profile_breakdown
 import rope_pendulum

@@ -257,7 +257,7 @@ def test_injected_exception_inside_a_step(tmp_path, monkeypatch):
 def test_out_of_disk_mid_run_keeps_what_was_written(tmp_path, monkeypatch):
     """The second append to results.nc.part fails with ENOSPC: the file is closed at the
     first (the t = 0 row, written at once), the summary says "out-of-disk", exit 4."""
-    from cranedyn.io import crane_results
+    from cranedyn.io import results as crane_results
     from cranedyn.runner import run_scenario
 
     real = crane_results._Store.append

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
-from .io.crane_results import (
+from .io.results import (
     SUMMARY_RESERVE,
     Ballast,
     Recorder,

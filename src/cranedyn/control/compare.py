@@ -22,7 +22,7 @@ import pathlib
 
 import numpy as np
 
-from ..io.crane_results import strict_json
+from ..io.results import strict_json
 from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
 from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..io.crane_results import strict_json
+from ..io.results import strict_json
 from ..scenario import Scenario, load_any_scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .sensors import Measurements, SensorSuite, angle_and_rate

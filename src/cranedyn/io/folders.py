@@ -8,7 +8,7 @@ import os
 import pathlib
 import shutil
 
-# the files a run writes (``io.crane_results.write_results``) and the partial file of a
+# the files a run writes (``io.results.write_results``) and the partial file of a
 # run in progress; figures/ and paraview/ hold the plots and the ParaView series
 RUN_FILES = (
     "results.nc",

@@ -16,8 +16,9 @@ import math
 import pathlib
 
 from ..motion import motion_end
-from .crane_results import Recorder, write_results
+from ..scenario import load_any_scenario
 from .lock import FolderLocked, RunLock
+from .results import Recorder, write_results
 
 
 class RecoverError(RuntimeError):
@@ -34,9 +35,7 @@ def _scenario(folder: pathlib.Path):
     if not path.exists():
         return None, math.inf, "no scenario.toml"
     try:
-        from ..scenario import load_scenario
-
-        sc = load_scenario(path)
+        sc = load_any_scenario(path, builtins=False)
     except Exception as err:
         return None, math.inf, f"scenario.toml unreadable ({err})"
     try:

@@ -55,10 +55,10 @@ def export_vtk(folder, every: int = 1, out_dir=None, results=None) -> pathlib.Pa
 
     every: export every N-th output time (the last one always included).
     out_dir: target folder (default folder/paraview); old .vtu/.pvd files there are removed.
-    ResultsError (cranedyn.viz.data) if the folder is missing or unreadable."""
+    ResultsError (cranedyn.io.results) if the folder is missing or unreadable."""
     import meshio
 
-    from ..viz.data import load_results
+    from .results import load_results
 
     if int(every) < 1:
         raise ValueError(f"every = {every}: must be a positive integer")

@@ -248,7 +248,7 @@ class LimitChecker:
     # ------------------------------------------------------------ stress bound
     def _stress_data(self):
         if self._stress is None:
-            from ..io.crane_results import stress_map
+            from ..structure.stress import stress_map
 
             sm = stress_map(self._structure)
             # s_i: peak von Mises of mode i alone over all members, without self-weight

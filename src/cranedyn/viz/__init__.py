@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pathlib
 
-from .data import Results, ResultsError, load_results
+from ..io.results import Results, ResultsError, load_results
 
 __all__ = ["FIGURES", "Results", "ResultsError", "load_results", "plot_results"]
 

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import Normalize
 
-from .data import Results
+from ..io.results import Results
 from .snapshots import _segments, auto_scale, draw_crane, draw_rope, set_rope
 
 

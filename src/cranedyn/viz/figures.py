@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .data import Results
+from ..io.results import Results
 
 ACTUAL = dict(color="C0", lw=1.6, label="simulated")
 IDEAL = dict(color="k", lw=1.2, ls="--", label="ideal")

@@ -18,7 +18,7 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.colors import Normalize
 
-from .data import Results
+from ..io.results import Results
 
 DISP_CMAP = "viridis"
 STRESS_CMAP = "turbo"

@@ -1,4 +1,7 @@
-"""Recording a crane run and writing it: NetCDF (xarray, units on every variable),
+"""The results file of a crane run, written and read here (``cranedyn run`` writes,
+``cranedyn plot`` / ``export`` and ``Results`` read).
+
+Recording a crane run and writing it: NetCDF (xarray, units on every variable),
 a CSV of the main time series, summary.json and the exact scenario used.
 
 The recorder is called at every output time with the current model and state. Its
@@ -21,6 +24,7 @@ readable. summary.json is strict JSON: NaN and infinities are written as null.
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import math
 import os
@@ -30,13 +34,21 @@ import tempfile
 import time
 import weakref
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 
+import h5netcdf
+import h5py
 import numpy as np
 import xarray as xr
-from numba import njit
 
 from .. import __version__
-from ..constants import G
+from ..scenario import ScenarioError, load_any_scenario
+from ..scenario.build import Setup, build
+from ..structure.material import Q345
+from ..structure.modal import ReducedStructure
+from ..structure.stress import StressMap, stress_map
+from ..system.as_built import AsBuilt
+from ..system.track import RigidTrack
 
 # (name, unit, long name) of the scalar series, in CSV column order
 SERIES = [
@@ -74,186 +86,6 @@ MODAL_FIELDS = {
 }
 
 
-class StressMap:
-    """Peak von Mises stresses of the reduced structure, set up once per structure.
-
-    ``structure.stress.von_mises`` computes, for a full displacement u, the local end
-    forces f = k_local T u_e - f_sw and then the stresses at the recovery points.
-    Everything but the last step is linear in eta and fixed for a run, so the map is
-    precomputed: f = (k_local T) (Phi eta)[dofs] - f_sw with k_local T, the dof index
-    and f_sw stored, and the section groups' point tables kept. The result is the
-    same as ``ReducedStructure.stresses(eta)`` (to round-off).
-    """
-
-    def __init__(self, structure, self_weight: float = 1.0, g: float = G):
-        from ..structure.assembly import element_dofs, element_geometry, local_matrices
-
-        model = structure.model
-        self.Phi = np.ascontiguousarray(structure.Phi)
-        _, _, T = element_geometry(model)
-        kl, ml = local_matrices(model)
-        self.kT = np.ascontiguousarray(np.matmul(kl, T))
-        self.dofs = element_dofs(model)
-        rz = np.zeros((model.n_elements, 12))
-        rz[:, 2] = rz[:, 8] = 1.0
-        self.f_sw = (
-            self_weight * (-g) * np.einsum("eij,ej->ei", np.matmul(ml, T), rz)
-            if self_weight
-            else np.zeros((model.n_elements, 12))
-        )
-        # per-element section data, recovery points padded (by repeating the first
-        # point) to a common count, so one vectorised expression covers all members
-        secnames = np.array(model.element_section)
-        e = model.n_elements
-        kmax = max(len(sec.points) for sec in model.sections.values())
-        self.y = np.zeros((e, kmax))
-        self.z = np.zeros((e, kmax))
-        cols = {k: np.zeros(e) for k in ("A", "Iy", "Iz", "Wt", "Avy", "Avz")}
-        for name, sec in model.sections.items():
-            idx = np.flatnonzero(secnames == name)
-            if not len(idx):
-                continue
-            P = np.asarray(sec.points, float)
-            P = np.concatenate([P, np.repeat(P[:1], kmax - len(P), axis=0)])
-            self.y[idx], self.z[idx] = P[:, 0], P[:, 1]
-            for k, v in (
-                ("A", sec.A),
-                ("Iy", sec.Iy),
-                ("Iz", sec.Iz),
-                ("Wt", sec.torsion_modulus),
-                ("Avy", sec.Avy),
-                ("Avz", sec.Avz),
-            ):
-                cols[k][idx] = v
-        self.n_elements = e
-        self._props = np.ascontiguousarray(
-            np.column_stack([cols[k] for k in ("A", "Iy", "Iz", "Wt", "Avy", "Avz")])
-        )
-        self.dofs = np.ascontiguousarray(self.dofs, dtype=np.int64)
-        self._yI = np.ascontiguousarray(self.y / cols["Iz"][:, None])
-        self._zI = np.ascontiguousarray(self.z / cols["Iy"][:, None])
-
-    def mode_seminorms(self) -> np.ndarray:
-        """s_i (n,) [Pa per unit eta_i]: the peak von Mises stress over all members of
-        mode i alone, without self-weight (the slopes of ``system.limits``' stress
-        bound). ~30 ms for the T8063 model; computed once per map."""
-        s = getattr(self, "_mode_seminorms", None)
-        if s is None:
-            s = np.max(self.von_mises_block(np.eye(self.Phi.shape[1]), self_weight=False), axis=1)
-            s.flags.writeable = False
-            self._mode_seminorms = s
-        return s
-
-    def end_forces(self, eta: np.ndarray) -> np.ndarray:
-        """Local end forces (e, 12) [N, N m], as ``stress.element_end_forces``."""
-        ue = (self.Phi @ np.asarray(eta, float))[self.dofs]
-        return np.matmul(self.kT, ue[:, :, None])[:, :, 0] - self.f_sw
-
-    def von_mises(self, eta: np.ndarray) -> np.ndarray:
-        """Peak von Mises stress (e,) [Pa] of every member (``von_mises_block`` of one eta)."""
-        return self.von_mises_block(np.asarray(eta, float)[None, :])[0]
-
-    def von_mises_block(self, etas: np.ndarray, self_weight: bool = True) -> np.ndarray:
-        """Peak von Mises stresses (k, e) [Pa] of every member for k modal states (k, n)
-        (self_weight=False: without the members' own distributed weight, the stresses
-        of the modal displacements alone: ``system.limits`` bounds with them).
-
-        U = Phi [eta_1 ... eta_k] is one BLAS-3 product (Phi, 6.4 MB for the T8063
-        model, is read once per block instead of once per state); the rest (gathering
-        each member's dofs, its end forces and the stresses at its recovery points) is
-        one compiled loop over the members (``_member_von_mises``), with the expressions
-        of ``stress.von_mises`` (equal to round-off).
-        """
-        etas = np.asarray(etas, float)
-        U = np.ascontiguousarray(self.Phi @ etas.T)  # (ndof, k): the states' columns
-        out = np.empty((etas.shape[0], self.n_elements))
-        f_sw = self.f_sw if self_weight else np.zeros_like(self.f_sw)
-        _member_von_mises(U, self.dofs, self.kT, f_sw, self._props, self._yI, self._zI, out)
-        return out
-
-
-_STRESS_MAPS: list = []  # [(weakref to a structure, its StressMap)], the last few used
-
-
-def stress_map(structure) -> StressMap:
-    """The StressMap of ``structure``, built once and shared (the recorder and the
-    plausibility limits of a run use the same one)."""
-    for ref, sm in _STRESS_MAPS:
-        if ref() is structure:
-            return sm
-    sm = StressMap(structure)
-    try:
-        ref = weakref.ref(structure)
-    except TypeError:  # not weak-referenceable: not cached
-        return sm
-    _STRESS_MAPS[:] = [(r, m) for r, m in _STRESS_MAPS[-3:] if r() is not None] + [(ref, sm)]
-    return sm
-
-
-@njit(cache=True)
-def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
-    """Peak von Mises stress out[c, el] of every member el for the displacement columns
-    U[:, c] (c = 0 .. k-1).
-
-    props (e, 6): A, Iy, Iz, torsion modulus, Avy, Avz; yI = y / Iz, zI = z / Iy (e, p)
-    of the recovery points (y, z) (the bending stress M z / I as M (z / I): equal to
-    round-off, and no division in the loop over the points).
-    Member by member, for all columns at once (kT[el] and the member's rows of U are
-    read once per block; the loops over the columns vectorise):
-    end forces f = kT u_e - f_sw; end 1 carries -f[0:6], end 2 f[6:12] (section forces
-    N, Vy, Vz, T, My, Mz); at a recovery point sigma = N/A + My z/Iy - Mz y/Iz,
-    tau = |T|/W_t + hypot(Vy/Avy, Vz/Avz) and sigma_vm = sqrt(sigma^2 + 3 tau^2); a NaN
-    stress at any point makes the member's peak NaN.
-    """
-    k = U.shape[1]
-    e, npt = yI.shape
-    f = np.empty((12, k))
-    best = np.empty(k)  # peak of sigma^2 + 3 tau^2 (sqrt is monotonic: taken at the end)
-    nan = np.empty(k, np.bool_)
-    s_n = np.empty(k)
-    t3 = np.empty(k)
-    My = np.empty(k)
-    Mz = np.empty(k)
-    for el in range(e):
-        f[:] = 0.0
-        for i in range(12):
-            for j in range(12):
-                a = kT[el, i, j]
-                row = dofs[el, j]
-                for c in range(k):
-                    f[i, c] += a * U[row, c]
-            for c in range(k):
-                f[i, c] -= f_sw[el, i]
-        A, Wt, Avy, Avz = props[el, 0], props[el, 3], props[el, 4], props[el, 5]
-        best[:] = -np.inf
-        nan[:] = False
-        for end in range(2):
-            o = 6 * end
-            sg = -1.0 if end == 0 else 1.0
-            for c in range(k):
-                tau = abs(sg * f[o + 3, c]) / Wt + np.hypot(
-                    sg * f[o + 1, c] / Avy, sg * f[o + 2, c] / Avz
-                )
-                s_n[c] = sg * f[o, c] / A
-                t3[c] = 3 * tau**2
-                My[c] = sg * f[o + 4, c]
-                Mz[c] = sg * f[o + 5, c]
-            for p in range(npt):
-                zp, yp = zI[el, p], yI[el, p]
-                for c in range(k):
-                    sig = s_n[c] + My[c] * zp - Mz[c] * yp
-                    x = sig**2 + t3[c]
-                    nan[c] |= x != x
-                    best[c] = max(best[c], x)
-        for c in range(k):
-            out[c, el] = np.nan if nan[c] else np.sqrt(best[c])
-
-
-def _h5(var):
-    """The h5py dataset of an h5netcdf variable (the variable itself if it has none)."""
-    return getattr(var, "_h5ds", var)
-
-
 class _Store:
     """Output rows appended to a NetCDF-4 file (h5netcdf) along an unlimited time dimension."""
 
@@ -264,7 +96,11 @@ class _Store:
 
     def __init__(self, path: pathlib.Path):
         self.path = pathlib.Path(path)
-        self.f = None
+        # the file through two public APIs: h5netcdf (netCDF dimensions, variables and
+        # attributes) over an h5py.File opened here (the datasets' rows: reads and
+        # writes without h5netcdf's per-access dimension checks, and the flush to disk)
+        self.h5: h5py.File | None = None
+        self.f: h5netcdf.File | None = None
         self.n = 0  # rows on disk
         self.n_nodes = 0  # size of the rope_node dimension
         self.n_modes = None
@@ -272,11 +108,10 @@ class _Store:
         self.on_error = None  # called when an append fails, before the error propagates
 
     def _create(self, n_modes: int) -> None:
-        import h5netcdf
-        import h5py
-
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        f = h5netcdf.File(self.path, "w", rdcc_nbytes=self.CACHE_BYTES)
+        # track_order: what h5netcdf sets on the files it opens itself (netCDF4-C needs it)
+        self.h5 = h5py.File(self.path, "w", rdcc_nbytes=self.CACHE_BYTES, track_order=True)
+        f = h5netcdf.File(self.h5, "w")
         f.dimensions = {"time": None, "rope_node": None, "xyz": 3}
         v = f.create_variable("time", ("time",), float, chunks=(self.CHUNK,))
         v.attrs["units"] = "s"
@@ -325,7 +160,7 @@ class _Store:
         if nmax > self.n_nodes:
             f.resize_dimension("rope_node", nmax)
             self.n_nodes = nmax
-        v = {name: _h5(var) for name, var in f.variables.items()}
+        v = self.h5
         v["time"][i0:i1] = np.array([r["time"] for r in rows], float)
         for name, _, _ in SERIES:
             v[name][i0:i1] = np.array([r[name] for r in rows], float)
@@ -339,7 +174,7 @@ class _Store:
             v["eta_dot"][i0:i1] = np.array(eta_dot)
         v["peak_stress_element"][i0:i1] = np.array(peak, np.int64)
         f.flush()  # h5netcdf's own metadata
-        f._h5file.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
+        v.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
         self.n = i1
 
     def abort(self) -> None:
@@ -357,9 +192,10 @@ class _Store:
                 pass
             try:
                 self.f.close()
+                self.h5.close()
             except Exception:
-                _UNCLOSABLE.append(self.f)
-            self.f = None
+                _UNCLOSABLE.append((self.f, self.h5))
+            self.f = self.h5 = None
         self.closed = True
 
     def readable(self) -> bool:
@@ -367,27 +203,32 @@ class _Store:
         if not self.path.exists():
             return self.n == 0
         try:
-            import h5netcdf
-
-            with h5netcdf.File(self.path, "r") as f:
-                np.asarray(_h5(f.variables["time"])[: self.n])
+            with h5py.File(self.path, "r") as f:
+                np.asarray(f["time"][: self.n])
             return True
         except Exception:
             return False
 
     def read(self, names, i0: int, i1: int) -> dict:
         """Columns ``names`` of rows i0:i1 (flushed rows only)."""
-        f = self._reader()
+        h5 = self._reader()
         # the h5py datasets directly: h5netcdf's indexing checks every unlimited
         # dimension's size on each access, which costs more than the read itself
-        return {n: np.asarray(_h5(f.variables[n])[i0:i1]) for n in names}
+        return {n: np.asarray(h5[n][i0:i1]) for n in names}
 
-    def _reader(self):
-        if self.f is None and self.closed and self.path.exists():
-            import h5netcdf
+    def _reader(self) -> h5py.File:
+        if self.h5 is None and self.closed and self.path.exists():
+            self.h5 = h5py.File(self.path, "r", rdcc_nbytes=self.CACHE_BYTES)
+        assert self.h5 is not None, "no rows on disk to read"
+        return self.h5
 
-            self.f = h5netcdf.File(self.path, "r", rdcc_nbytes=self.CACHE_BYTES)
-        return self.f
+    def _close(self) -> None:
+        """Close the file (both handles; the h5netcdf one first, it writes metadata)."""
+        if self.f is not None:
+            self.f.close()
+        if self.h5 is not None:
+            self.h5.close()
+        self.f = self.h5 = None
 
     def finish(self, target: pathlib.Path, attrs: dict, update_closed: bool = True) -> None:
         """Set the global attributes, close and move the file to ``target``.
@@ -397,18 +238,15 @@ class _Store:
         if self.f is None and not self.closed:
             self._create(0)
         if self.closed:  # finished before: only move the file
-            if self.f is not None:
-                self.f.close()
-                self.f = None
+            self._close()
             if update_closed and attrs and self.path.exists():
-                import h5netcdf
-
                 with h5netcdf.File(self.path, "a") as f:
                     f.attrs.update(attrs)
         else:
+            assert self.f is not None
             self.f.attrs.update(attrs)
-            self.f.close()
-        self.f, self.closed = None, True
+            self._close()
+        self.closed = True
         target = pathlib.Path(target)
         if target != self.path:
             target.parent.mkdir(parents=True, exist_ok=True)
@@ -416,7 +254,7 @@ class _Store:
             self.path = target
 
 
-_UNCLOSABLE: list = []  # h5netcdf files whose close failed (see ``_Store.abort``)
+_UNCLOSABLE: list = []  # (h5netcdf, h5py) files whose close failed (see ``_Store.abort``)
 
 
 class Ballast:
@@ -450,10 +288,8 @@ class Ballast:
 
 
 def _discard(store: _Store, tmp) -> None:
-    if store.f is not None:
-        with contextlib.suppress(Exception):
-            store.f.close()
-        store.f = None
+    with contextlib.suppress(Exception):
+        store._close()
     if tmp is not None:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -659,17 +495,11 @@ class Recorder:
         """A finished recorder over an existing results file (``results.nc.part`` of a
         killed run): its rows are the first ``n`` whose time is finite and increasing
         (rows beyond an interrupted append are cut off, in the file too)."""
-        import h5netcdf
-
         rec = cls(path, out_dir=pathlib.Path(file).parent)
         st = rec._store
         st.path = pathlib.Path(file)
         with h5netcdf.File(st.path, "a") as f:
-            t = (
-                np.asarray(_h5(f.variables["time"])[:], float)
-                if "time" in f.variables
-                else np.zeros(0)
-            )
+            t = np.asarray(f.variables["time"][:], float) if "time" in f.variables else np.zeros(0)
             ok = np.isfinite(t) & (np.abs(t) < 1e30)  # netCDF fill values are 9.97e36
             n = int(np.argmin(ok)) if not ok.all() else t.size
             if n > 1:
@@ -905,3 +735,273 @@ def estimate_bytes(n_rows: int, n_nodes: int, n_modes: int) -> float:
     nc = 8 * rows64 * (len(SERIES) + 2 + 2 * nodes64 * 3 + 2 * n_modes)
     csv = 13 * n_rows * (len(SERIES) + 1)
     return float(nc + csv + 2**16)  # + metadata
+
+
+# ================================================================ reading a results folder
+# (``cranedyn plot``, ``cranedyn export``, the tests): results.nc, summary.json and
+# scenario.toml, with clear errors for a bad folder. The structure is rebuilt from the
+# folder's scenario.toml only when asked for (``Results.structure``); its build is
+# cached on disk, so this is fast after the first time.
+
+ALLOWABLE_STRESS_PA = Q345.allowable()  # Q345 yield / safety factor 1.5, when summary.json lacks it
+
+
+class ResultsError(Exception):
+    """A results folder that is missing, incomplete or unreadable."""
+
+
+@dataclass
+class Results:
+    """The contents of a results folder, loaded into memory.
+
+    ds        the results.nc dataset (xarray, loaded; the file is closed)
+    summary   summary.json as a dict ({} if absent)
+    folder    the folder
+    notes     messages about what could not be done (shown by the CLI)
+    """
+
+    folder: pathlib.Path
+    ds: xr.Dataset
+    summary: dict
+    notes: list[str] = field(default_factory=list)
+
+    # ---------------------------------------------------------------- basics
+    @property
+    def time(self) -> np.ndarray:
+        return np.asarray(self.ds["time"].values, float)
+
+    def series(self, name: str) -> np.ndarray:
+        return np.asarray(self.ds[name].values, float)
+
+    def units(self, name: str) -> str:
+        return str(self.ds[name].attrs.get("units", ""))
+
+    @property
+    def has_structure(self) -> bool:
+        """True for a flexible-structure run (modal coordinates recorded)."""
+        return "eta" in self.ds.data_vars and self.ds["eta"].shape[-1] > 0
+
+    @property
+    def eta(self) -> np.ndarray:
+        return np.asarray(self.ds["eta"].values, float)
+
+    def rope(self, i: int) -> np.ndarray:
+        """Rope node positions (n_i, 3) [m] at output i (top first, padding dropped)."""
+        p = np.asarray(self.ds["rope_position"].values[i], float)
+        return p[np.isfinite(p).all(axis=1)]
+
+    @property
+    def name(self) -> str:
+        return str(self.ds.attrs.get("scenario", self.summary.get("scenario", self.folder.name)))
+
+    @property
+    def allowable(self) -> float:
+        return float(self.summary.get("allowable_stress_Pa", ALLOWABLE_STRESS_PA))
+
+    # ---------------------------------------------------------------- the crane
+    @functools.cached_property
+    def setup(self) -> Setup:
+        """The run's Setup rebuilt from scenario.toml (ResultsError if impossible)."""
+        path = self.folder / "scenario.toml"
+        if not path.is_file():
+            raise ResultsError(f"{path}: missing (needed to rebuild the crane structure)")
+        try:
+            scenario = load_any_scenario(path, builtins=False)
+        except (ScenarioError, OSError, ValueError) as err:
+            raise ResultsError(f"{path}: cannot load the scenario: {err}") from None
+        return build(scenario)
+
+    @functools.cached_property
+    def structure(self) -> ReducedStructure | AsBuilt | None:
+        """The reduced structure of a flexible run (as built or not), or None (rigid track)."""
+        if not self.has_structure:
+            return None
+        st = self.setup.parts.structure
+        nm = self.ds["eta"].shape[-1]
+        n = 0 if isinstance(st, RigidTrack) else int(st.n)
+        if isinstance(st, RigidTrack) or n != nm:
+            raise ResultsError(
+                f"{self.folder}: the rebuilt structure has {n} modal coordinates "
+                f"but results.nc has {nm} (was the scenario or cranedyn changed since the run?)"
+            )
+        return st
+
+    def track_line(self) -> tuple[np.ndarray, np.ndarray]:
+        """(x, z) [m] end points of the rigid trolley track."""
+        try:
+            st = self.setup.parts.structure
+            if isinstance(st, RigidTrack):
+                x0, x1, h = st.x_min, st.x_max, st.height
+            else:  # a flexible run's track: its extent is not drawn from here
+                x0, x1 = 0.0, 80.0
+                h = float(self.summary.get("track_height_m", 0.0))
+        except ResultsError:
+            tx = self.series("trolley_x")
+            x0, x1 = float(np.nanmin(tx)), float(np.nanmax(tx))
+            h = float(self.summary.get("track_height_m", np.nanmax(self.rope(0)[:, 2])))
+        return np.array([x0, x1]), np.array([h, h])
+
+    # ------------------------------------------------------- structure fields
+    @functools.cached_property
+    def eta_reference(self) -> np.ndarray:
+        """The modal state displacements are measured from: eta_g (the self-weight state)
+        for an as-built crane (``[structure] as_built = true``), else 0 (the stress-free
+        geometry), as the recorded jib_tip_dz / cab_dx are."""
+        st = self._flexible
+        if isinstance(st, AsBuilt):
+            return np.asarray(st.base.eta_gravity, float)
+        return np.zeros(st.n)
+
+    @property
+    def _flexible(self) -> ReducedStructure | AsBuilt:
+        """The structure, for the fields that exist only for a flexible run."""
+        st = self.structure
+        if st is None:
+            raise ResultsError(f"{self.folder}: a rigid-track run has no structure fields")
+        return st
+
+    @property
+    def reference_state(self) -> str:
+        """Words for what the structure's displacements are measured from."""
+        return (
+            "the as-built (self-weight) state"
+            if np.any(self.eta_reference)
+            else "the stress-free geometry"
+        )
+
+    def node_displacements(self, i: int) -> np.ndarray:
+        """Node translations (n_nodes, 3) [m] at output i, from ``eta_reference``; the
+        nodes' coordinates (model.nodes) are the reference state's positions."""
+        st = self._flexible
+        return st.full_displacement(self.eta[i] - self.eta_reference).reshape(st.model.n_nodes, -1)[
+            :, :3
+        ]
+
+    @functools.cached_property
+    def eta_dot(self) -> np.ndarray:
+        """d eta/dt [m kg^0.5/s]: the integrator's, as recorded (``eta_dot``); for results
+        written before it was recorded, finite differences in time (2nd-order central
+        inside, one-sided at the ends)."""
+        if "eta_dot" in self.ds.data_vars:
+            return np.asarray(self.ds["eta_dot"].values, float)
+        eta, t = self.eta, self.time
+        if len(t) < 2:
+            return np.zeros_like(eta)
+        return np.gradient(eta, t, axis=0)
+
+    def node_velocities(self, i: int) -> np.ndarray:
+        """Node velocities (n_nodes, 3) [m/s] at output i (Phi eta_dot)."""
+        st = self._flexible
+        return st.full_displacement(self.eta_dot[i]).reshape(st.model.n_nodes, -1)[:, :3]
+
+    def von_mises(self, i: int) -> np.ndarray:
+        """Peak von Mises stress of each element (n_elements,) [Pa] at output i."""
+        return np.asarray(self._flexible.stresses(self.eta[i]).sigma_vm, float)
+
+    # ------------------------------------------------------------- rope fields
+    def rope_from_hook(self) -> np.ndarray:
+        """Rope positions (time, rope_node, 3) re-indexed from the hook (row 0 = hook), NaN-padded.
+
+        Remeshing adds and removes nodes at the top (trolley) end, so a node counted from
+        the hook keeps its identity between remeshes."""
+        p = np.asarray(self.ds["rope_position"].values, float)
+        out = np.full_like(p, np.nan)
+        for i in range(p.shape[0]):
+            r = p[i][np.isfinite(p[i]).all(axis=1)]
+            out[i, : len(r)] = r[::-1]
+        return out
+
+    @functools.cached_property
+    def _rope_below_top(self) -> np.ndarray:
+        """As rope_from_hook without the top node (which is matched with the top node)."""
+        p = self._rope_hook.copy()
+        for i in range(p.shape[0]):
+            n = int(np.isfinite(p[i]).all(axis=1).sum())
+            p[i, n - 1] = np.nan
+        return p
+
+    @functools.cached_property
+    def _rope_top(self) -> np.ndarray:
+        """The rope's top node (at the trolley) (time, 3) [m]."""
+        return np.asarray(self.ds["rope_position"].values[:, 0], float)
+
+    def rope_fields(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(positions, displacement, velocity) of the rope nodes at output i, top first [m, m, m/s].
+
+        displacement: from the node's position at the first output (nodes matched from the
+        hook end, the top node with the top node); NaN for a node that did not exist then.
+        velocity: the integrator's node velocities as recorded (``rope_velocity``); for
+        results written before it was recorded, finite differences in time of the
+        positions of the same node (central, second order, where both neighbours in time
+        have it, else one-sided; NaN if neither)."""
+        hp = self._rope_below_top
+        n = int(np.isfinite(hp[i]).all(axis=1).sum())  # nodes below the top
+        j = np.arange(n)
+        top = self._rope_top[:, None, :]  # the top node is always the trolley point
+        pos = np.vstack([top[i], hp[i, :n][::-1]])
+        disp = np.vstack([top[i] - top[0], (hp[i, :n] - hp[0, :n])[::-1]])
+        if "rope_velocity" in self.ds.data_vars:
+            vel = np.asarray(self.ds["rope_velocity"].values[i, : n + 1], float)
+        else:
+            vel = np.vstack([self._fd(top, i, np.array([0])), self._fd(hp, i, j)[::-1]])
+        return pos, disp, vel
+
+    def _fd(self, p: np.ndarray, i: int, j: np.ndarray) -> np.ndarray:
+        """d/dt of p[:, j] (time, node, 3) at output i (NaN where undefined)."""
+        t = self.time
+        nan = np.full((len(j), 3), np.nan)
+        cur = p[i, j]
+        prev = p[i - 1, j] if i > 0 else nan
+        nxt = p[i + 1, j] if i + 1 < len(t) else nan
+        dtb = t[i] - t[i - 1] if i > 0 else np.nan
+        dtf = t[i + 1] - t[i] if i + 1 < len(t) else np.nan
+        hb, hf = np.isfinite(prev).all(axis=1), np.isfinite(nxt).all(axis=1)
+        vel = nan.copy()
+        both = hb & hf
+        if both.any():
+            vel[both] = (
+                (nxt[both] - cur[both]) * dtb / dtf + (cur[both] - prev[both]) * dtf / dtb
+            ) / (dtb + dtf)
+        vel[hb & ~hf] = (cur[hb & ~hf] - prev[hb & ~hf]) / dtb
+        vel[hf & ~hb] = (nxt[hf & ~hb] - cur[hf & ~hb]) / dtf
+        return vel
+
+    @functools.cached_property
+    def _rope_hook(self) -> np.ndarray:
+        return self.rope_from_hook()
+
+
+def load_results(folder: str | os.PathLike[str]) -> Results:
+    """Read a results folder (ResultsError with a clear message if it is missing or bad)."""
+    folder = pathlib.Path(folder)
+    if not folder.exists():
+        raise ResultsError(f"results folder {str(folder)!r} does not exist")
+    if not folder.is_dir():
+        raise ResultsError(
+            f"{str(folder)!r} is not a folder (give the --out folder of `cranedyn run`)"
+        )
+    nc = folder / "results.nc"
+    if not nc.is_file():
+        raise ResultsError(
+            f"no results.nc in {str(folder)!r} (is it the --out folder of `cranedyn run`?)"
+        )
+    try:
+        with xr.open_dataset(nc, engine="h5netcdf") as ds:
+            ds = ds.load()
+    except Exception as err:  # any reader failure: a corrupt or foreign file
+        raise ResultsError(f"cannot read {nc}: {type(err).__name__}: {err}") from None
+    missing = [
+        v for v in ("time", "payload_x", "payload_z", "rope_position") if v not in ds.variables
+    ]
+    if missing:
+        raise ResultsError(f"{nc} is not a cranedyn crane result (missing {', '.join(missing)})")
+    if ds.sizes.get("time", 0) == 0:
+        raise ResultsError(f"{nc} holds no output times")
+    summary: dict = {}
+    sj = folder / "summary.json"
+    if sj.is_file():
+        try:
+            summary = json.loads(sj.read_text())
+        except (OSError, ValueError):
+            summary = {}
+    return Results(folder, ds, summary)

@@ -28,10 +28,13 @@ import socket
 import sys
 import threading
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
+from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
+from .io.lock import FolderLocked, RunLock
 from .io.results import (
     SUMMARY_RESERVE,
     Ballast,
@@ -42,14 +45,13 @@ from .io.results import (
     write_csv,
     write_summary,
 )
-from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
-from .io.lock import FolderLocked, RunLock
 from .motion import motion_end
 from .scenario import Scenario, scenario_to_toml
-from .scenario.build import build
+from .scenario.build import Setup, build
 from .system.crane import CraneModel
 from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitReached
+from .system.observables import Observable, observables
 from .system.simulation import RunStopped, run, static_start
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
@@ -218,13 +220,14 @@ def _stderr_warning(msg: str) -> None:
 
 def run_scenario(
     scenario: Scenario,
-    out_dir,
-    progress=None,
+    out_dir: str | os.PathLike[str],
+    progress: Callable[[Progress], object] | None = None,
+    *,
     use_cache: bool = True,
     t_stop: float | None = None,
-    should_stop=None,
+    should_stop: Callable[[], object] | None = None,
     handle_signals: bool = True,
-    warn=None,
+    warn: Callable[[str], object] | None = None,
     option: str = "--out",
 ) -> RunOutcome:
     """Run a scenario to its end time (or t_stop [s], earlier) into out_dir.
@@ -269,16 +272,40 @@ def run_scenario(
                 return signals() or (should_stop() if should_stop is not None else None)
 
             return _run_locked(
-                scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes, option
+                scenario,
+                out,
+                progress=progress,
+                use_cache=use_cache,
+                t_stop=t_stop,
+                stop=stop,
+                signals=signals,
+                warn=warn,
+                notes=notes,
+                option=option,
             )
     finally:
         lock.release()
 
 
-def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes, option):
+def _run_locked(
+    scenario: Scenario,
+    out: pathlib.Path,
+    *,
+    progress: Callable[[Progress], object] | None,
+    use_cache: bool,
+    t_stop: float | None,
+    stop: Callable[[], object],
+    signals: StopSignals,
+    warn: Callable[[str], object],
+    notes: list[str],
+    option: str,
+) -> RunOutcome:
     t_setup = time.perf_counter()
     try:
         setup = build(scenario, use_cache=use_cache)
+        # the scenario's extra observables, resolved on the structure (node names, the
+        # node nearest to given coordinates) before anything is written
+        outputs = observables(scenario.output.points, setup.parts.structure)
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -320,42 +347,45 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
         return _run_started(
             scenario,
             out,
-            progress,
-            setup,
-            t_setup,
-            t_end,
-            every,
-            stop,
-            signals,
-            warn,
-            notes,
-            started,
-            ballast,
+            progress=progress,
+            setup=setup,
+            outputs=outputs,
+            t_setup=t_setup,
+            t_end=t_end,
+            every=every,
+            stop=stop,
+            signals=signals,
+            warn=warn,
+            notes=notes,
+            started=started,
+            ballast=ballast,
         )
     finally:
         ballast.release()
 
 
 def _run_started(
-    scenario,
-    out,
-    progress,
-    setup,
-    t_setup,
-    t_end,
-    every,
-    stop,
-    signals,
-    warn,
-    notes,
-    started,
-    ballast,
-):
+    scenario: Scenario,
+    out: pathlib.Path,
+    *,
+    progress: Callable[[Progress], object] | None,
+    setup: Setup,
+    outputs: Sequence[Observable],
+    t_setup: float,
+    t_end: float,
+    every: int,
+    stop: Callable[[], object],
+    signals: StopSignals,
+    warn: Callable[[str], object],
+    notes: list[str],
+    started: str,
+    ballast: Ballast,
+) -> RunOutcome:
     sv = scenario.solver
 
     model = CraneModel(setup.parts, setup.mesh)
     # streamed to out/results.nc.part as it goes: a hard-killed run leaves that file
-    recorder = Recorder(setup.path, out_dir=out)
+    recorder = Recorder(setup.path, out_dir=out, observables=outputs)
     recorder._store.on_error = ballast.release  # a failed append gets the reserve's room
     stats, events = StepStats(), []  # filled as the run goes: valid however it ends
     status, message, reached, error = "completed", "", [], None

@@ -42,12 +42,14 @@ import numpy as np
 import xarray as xr
 
 from .. import __version__
+from ..motion.paths import Path as PayloadPath
 from ..scenario import ScenarioError, load_any_scenario
 from ..scenario.build import Setup, build
 from ..structure.material import Q345
 from ..structure.modal import ReducedStructure
 from ..structure.stress import StressMap, stress_map
 from ..system.as_built import AsBuilt
+from ..system.observables import Observable, default_observables
 from ..system.track import RigidTrack
 
 # (name, unit, long name) of the scalar series, in CSV column order
@@ -94,8 +96,9 @@ class _Store:
     # (the default 1 MiB per dataset would hold ~20 MiB of recent chunks for nothing)
     CACHE_BYTES = 2**17
 
-    def __init__(self, path: pathlib.Path):
+    def __init__(self, path: pathlib.Path, series: Sequence[tuple[str, str, str]] = SERIES):
         self.path = pathlib.Path(path)
+        self.series = list(series)  # (name, unit, long name) of the scalar series
         # the file through two public APIs: h5netcdf (netCDF dimensions, variables and
         # attributes) over an h5py.File opened here (the datasets' rows: reads and
         # writes without h5netcdf's per-access dimension checks, and the flush to disk)
@@ -118,7 +121,7 @@ class _Store:
         f.create_variable(
             "xyz", ("xyz",), data=np.array(["x", "y", "z"], dtype=object), dtype=h5py.string_dtype()
         )
-        for name, u, ln in SERIES:
+        for name, u, ln in self.series:
             v = f.create_variable(name, ("time",), float, chunks=(self.CHUNK,))
             v.attrs.update(units=u, long_name=ln)
         for name, (u, ln) in ROPE_FIELDS.items():
@@ -162,7 +165,7 @@ class _Store:
             self.n_nodes = nmax
         v = self.h5
         v["time"][i0:i1] = np.array([r["time"] for r in rows], float)
-        for name, _, _ in SERIES:
+        for name, _, _ in self.series:
             v[name][i0:i1] = np.array([r[name] for r in rows], float)
         for name, per_row in (("rope_position", nodes), ("rope_velocity", node_v)):
             block = np.full((k, nmax, 3), np.nan)
@@ -319,11 +322,11 @@ class RowView(Sequence):
             return self._rec._first
         if i == n - 1:
             return self._rec._last
-        cols = st.read(["time"] + [s[0] for s in SERIES], i, i + 1)
+        cols = st.read(["time"] + [s[0] for s in st.series], i, i + 1)
         return {k: float(v[0]) for k, v in cols.items()}
 
     def __iter__(self):
-        names = ["time"] + [s[0] for s in SERIES]
+        names = ["time"] + [s[0] for s in self._rec._store.series]
         for cols in self._rec.columns(names):
             for j in range(cols["time"].size):
                 yield {k: float(v[j]) for k, v in cols.items()}
@@ -341,8 +344,27 @@ class Recorder:
     one matrix-vector product per row; the same values).
     """
 
-    def __init__(self, path, out_dir=None, flush_every: int = 256, flush_seconds: float = 10.0):
+    def __init__(
+        self,
+        path: PayloadPath | None,
+        out_dir: str | os.PathLike[str] | None = None,
+        flush_every: int = 256,
+        flush_seconds: float = 10.0,
+        *,
+        observables: Sequence[Observable] | None = None,
+    ):
         self.path = path
+        # what is recorded of the crane besides the rope, trolley, energies and stresses:
+        # the paper's points (payload_*, jib_tip_d*, cab_d*: columns of SERIES) and the
+        # ``observables`` given (their columns follow SERIES)
+        self.observables = (*default_observables(), *(observables or ()))
+        self._columns = [(obs, c) for obs in self.observables for c in obs.columns]
+        core = {name for name, _, _ in SERIES}
+        extra = [(c.name, c.unit, c.long_name) for _, c in self._columns if c.name not in core]
+        names = [name for name, _, _ in extra]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"observables: column(s) {dup} given twice")
         self.started = time.perf_counter()
         self.flush_every = int(flush_every)
         # a slow run also flushes every flush_seconds [s] of wall time, so a run that is
@@ -355,7 +377,7 @@ class Recorder:
             file = pathlib.Path(tmp) / "results.nc.part"
         else:
             file = pathlib.Path(out_dir) / "results.nc.part"
-        self._store = _Store(file)
+        self._store = _Store(file, SERIES + extra)
         # a recorder dropped unfinished closes its file (and removes a private folder)
         weakref.finalize(self, _discard, self._store, tmp)
         self._buf = []  # [row, peak element, eta, rope nodes] not yet on disk
@@ -364,6 +386,11 @@ class Recorder:
         self._first = self._last = None  # rows 0 and -1 (kept: the runner looks at them)
         self.rows = RowView(self)
         self._stress_map = (None, None)
+
+    @property
+    def series(self) -> list[tuple[str, str, str]]:
+        """(name, unit, long name) of the scalar series recorded, in CSV column order."""
+        return self._store.series
 
     def stress_map(self, structure) -> StressMap:
         """The precomputed stress map of this structure (built on first use)."""
@@ -381,9 +408,6 @@ class Recorder:
         L = model.rope_length_at(state.t)[0]
         row = {
             "time": state.t,
-            "payload_x": hook[0],
-            "payload_y": hook[1],
-            "payload_z": hook[2],
             "ideal_x": float(xi),
             "ideal_z": float(zi),
             "path_error": float(np.linalg.norm(hook - np.array([xi, 0.0, zi]))),
@@ -392,20 +416,14 @@ class Recorder:
             "rope_elements": model.mesh.n_elements,
             "rope_tension": float(np.linalg.norm(state.lam)),
         }
-        if st.n:
-            tip = st.node_displacement("jib_tip", eta)
-            cab = st.node_displacement("cab", eta)
-            row.update(
-                jib_tip_dx=tip[0],
-                jib_tip_dz=tip[2],
-                cab_dx=cab[0],
-                cab_dz=cab[2],
-                max_von_mises=np.nan,
-            )  # with the block (``_resolve_stresses``)
-            k = -1
-        else:
-            row.update(jib_tip_dx=0.0, jib_tip_dz=0.0, cab_dx=0.0, cab_dz=0.0, max_von_mises=np.nan)
-            k = -1
+        values = {}
+        for obs, c in self._columns:
+            v = values.get(id(obs))
+            if v is None:
+                v = values[id(obs)] = obs(model, state)
+            row[c.name] = float(v[c.component])
+        row["max_von_mises"] = np.nan  # with the block (``_resolve_stresses``)
+        k = -1
         e = model.energies(state.t, state.q, state.v)
         row["energy_total"] = e["total"]
         row["energy_kinetic"] = e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"]
@@ -476,7 +494,7 @@ class Recorder:
         n = self._store.n
         self._last = None
         if n and self._store.readable():
-            cols = self._store.read(["time"] + [s[0] for s in SERIES], n - 1, n)
+            cols = self._store.read(["time"] + [s[0] for s in self.series], n - 1, n)
             self._last = {k: float(v[0]) for k, v in cols.items()}
         else:
             self._first = None
@@ -508,11 +526,17 @@ class Recorder:
             if n != t.size:
                 f.resize_dimension("time", n)
             st.n = n
+            known = {"time", "peak_stress_element", *(name for name, _, _ in SERIES)}
+            st.series = list(SERIES) + [  # the observables beyond the paper's, in file order
+                (name, str(v.attrs.get("units", "")), str(v.attrs.get("long_name", "")))
+                for name, v in f.variables.items()
+                if v.dimensions == ("time",) and name not in known
+            ]
             st.n_modes = f.dimensions["mode"].size if "mode" in f.dimensions else 0
             st.n_nodes = f.dimensions["rope_node"].size if "rope_node" in f.dimensions else 0
         st.closed = True
         if n:
-            names = ["time"] + [s[0] for s in SERIES]
+            names = ["time"] + [s[0] for s in st.series]
             rec._first = {k: float(v[0]) for k, v in st.read(names, 0, 1).items()}
             rec._last = {k: float(v[0]) for k, v in st.read(names, n - 1, n).items()}
         return rec
@@ -528,7 +552,7 @@ class Recorder:
     # ------------------------------------------------------------------ output
     def dataset(self, attrs: dict | None = None) -> xr.Dataset:
         """All rows as an xarray Dataset (loads everything: for short runs and tests)."""
-        names = ["time"] + [n for n, _, _ in SERIES] + ["peak_stress_element", *ROPE_FIELDS]
+        names = ["time"] + [n for n, _, _ in self.series] + ["peak_stress_element", *ROPE_FIELDS]
         self.flush()
         has_eta = bool(self._store.n_modes) if self._store.n else False
         if has_eta:
@@ -537,7 +561,7 @@ class Recorder:
         t = cols.get("time", np.zeros(0))
         data = {
             name: ("time", cols.get(name, np.zeros(0)), {"units": u, "long_name": ln})
-            for name, u, ln in SERIES
+            for name, u, ln in self.series
         }
         for name, (u, ln) in ROPE_FIELDS.items():
             data[name] = (
@@ -680,8 +704,8 @@ def scenario_file_text(scenario_toml: str) -> str:
 def write_csv(out, recorder: Recorder) -> pathlib.Path:
     """out/timeseries.csv from the recorder's file, in chunks (removed again if the
     write fails part-way: no truncated CSV is left)."""
-    cols = ["time"] + [n for n, _, _ in SERIES]
-    units = ["s"] + [u for _, u, _ in SERIES]
+    cols = ["time"] + [n for n, _, _ in recorder.series]
+    units = ["s"] + [u for _, u, _ in recorder.series]
     csv = pathlib.Path(out) / "timeseries.csv"
     try:
         with csv.open("w") as f:

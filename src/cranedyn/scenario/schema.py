@@ -48,6 +48,7 @@ from ..motion import (
 )
 from ..motion.tables import TableError, read_text_file
 from . import loadchart as lc
+from .outputs import OutputPoints, points_field
 
 __all__ = [
     "DT_MIN",
@@ -577,6 +578,7 @@ class OutputSection(_Section):
         ">= output.every",
         gt=0,
     )
+    points: OutputPoints = points_field()  # observables (scenario/outputs.py, rooms)
 
 
 # --------------------------------------------------------------------------------------

@@ -1,0 +1,217 @@
+"""Observables: what a run records of the crane, declared as outputs (as Exudyn's sensors).
+
+An :class:`Observable` has a name and columns (each with its unit) and gives, for the
+crane model and a state, its 3-vector (x, y, z); the recorder writes the chosen
+components as time series of results.nc and timeseries.csv. Implementations:
+
+* :class:`StructurePoint`: a node of the structure (a named point such as "jib_tip",
+  or a node index): its displacement u = J (eta - eta_ref) [m] (J: the node's rows of
+  Phi, eta_ref = eta_g for an as-built crane, else 0: ``ReducedStructure`` /
+  ``AsBuilt.node_displacement``) or its velocity J eta_dot [m/s]. A rigid track does
+  not move: 0.
+* :class:`RopeHook`: the rope's bottom node (the hook): position [m] or velocity [m/s].
+* :class:`RopePoint`: the rope's material point at material coordinate s [m]
+  (docs/model.md §2: s = s_top(t) at the sheave, growing towards the hook): the
+  element's cubic r(xi) = N(xi) q_e at xi = (s - s_1) / l, and its velocity
+  v = N qd_e + (dN/ds_1 s_1' + dN/ds_2 s_2') q_e (``material_point_kinematics``); NaN
+  while s is not in the free rope (above the sheave).
+
+``observables(points, structure)`` builds them from the scenario's specs
+(``cranedyn.scenario.outputs``); ``DEFAULT_POINTS`` there are the paper's outputs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal, NamedTuple, Protocol
+
+import numpy as np
+
+from ..cable.element import material_point_kinematics
+from ..scenario.outputs import DEFAULT_POINTS, RopePointSpec, StructurePointSpec
+from ..structure.modal import ReducedStructure
+from .as_built import AsBuilt
+from .track import RigidTrack
+
+if TYPE_CHECKING:  # annotations only: system.crane does not import this module
+    from ..integrate.dynamics import State
+    from .crane import CraneModel
+
+__all__ = [
+    "Column",
+    "Observable",
+    "RopeHook",
+    "RopePoint",
+    "StructurePoint",
+    "default_observables",
+    "nearest_node",
+    "observables",
+]
+
+_AXES = "xyz"
+_UNITS = {"displacement": "m", "position": "m", "velocity": "m/s"}
+_PREFIX = {"displacement": "d", "position": "", "velocity": "v"}
+
+
+class Column(NamedTuple):
+    """One recorded series: its name, unit, long name and component (0 x, 1 y, 2 z)."""
+
+    name: str
+    unit: str
+    long_name: str
+    component: int
+
+
+class Observable(Protocol):
+    """What the recorder asks of an output."""
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def columns(self) -> tuple[Column, ...]: ...
+
+    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
+        """The observable's 3-vector (x, y, z) in its unit for ``state``."""
+        ...
+
+
+def _columns(name: str, quantity: str, components: str, what: str) -> tuple[Column, ...]:
+    return tuple(
+        Column(
+            f"{name}_{_PREFIX[quantity]}{c}",
+            _UNITS[quantity],
+            f"{what} {quantity} {c}",
+            _AXES.index(c),
+        )
+        for c in components
+    )
+
+
+@dataclass(frozen=True)
+class StructurePoint:
+    """A node of the structure (named point or index): displacement [m] from the
+    reference state, or velocity [m/s]; see the module docstring."""
+
+    name: str
+    point: str | int
+    quantity: Literal["displacement", "velocity"] = "displacement"
+    components: str = "xyz"
+    long_name: str = ""
+    # the point's modal rows J (3, n) per structure, for the velocity (the last used)
+    _rows: list = field(default_factory=list, init=False, repr=False, compare=False)
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return _columns(self.name, self.quantity, self.components, self.long_name or self.name)
+
+    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
+        st = model.parts.structure
+        if isinstance(st, RigidTrack):
+            return np.zeros(3)
+        if self.quantity == "displacement":
+            eta = model.split(state.q)[0]
+            return np.asarray(st.node_displacement(self.point, eta), float)
+        if not (self._rows and self._rows[0] is st):
+            self._rows[:] = [st, st.point_jacobian(self.point)[1]]
+        return self._rows[1] @ model.split(state.v)[0]
+
+
+@dataclass(frozen=True)
+class RopeHook:
+    """The rope's bottom node (the hook): position [m] or velocity [m/s]."""
+
+    name: str
+    quantity: Literal["position", "velocity"] = "position"
+    components: str = "xyz"
+    long_name: str = ""
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return _columns(self.name, self.quantity, self.components, self.long_name or self.name)
+
+    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
+        x = state.q if self.quantity == "position" else state.v
+        return np.array(model.rope.positions(model.split(x)[1])[-1], float)
+
+
+@dataclass(frozen=True)
+class RopePoint:
+    """The rope's material point at material coordinate s [m]: position [m] or
+    velocity [m/s] (NaN while it is not in the free rope); see the module docstring."""
+
+    name: str
+    s: float
+    quantity: Literal["position", "velocity"] = "position"
+    components: str = "xyz"
+    long_name: str = ""
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return _columns(
+            self.name, self.quantity, self.components, self.long_name or f"rope at s = {self.s} m"
+        )
+
+    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
+        rope = model.rope
+        s, sd, sdd, lengths = rope.material_state(state.t)
+        if not (s[0] <= self.s <= s[-1]):
+            return np.full(3, np.nan)
+        e = int(np.clip(np.searchsorted(s, self.s, side="right") - 1, 0, len(lengths) - 1))
+        xi = (self.s - s[e]) / lengths[e]
+        n = rope.n_nodes
+        q = model.split(state.q)[1].reshape(n, 6)[e : e + 2].reshape(4, 3)
+        v = model.split(state.v)[1].reshape(n, 6)[e : e + 2].reshape(4, 3)
+        r, rd, _ = material_point_kinematics(
+            q, v, np.zeros((4, 3)), lengths[e], xi, sd[e], sd[e + 1], sdd[e], sdd[e + 1]
+        )
+        return np.asarray(r[0] if self.quantity == "position" else rd[0], float)
+
+
+def nearest_node(structure: ReducedStructure | AsBuilt, xyz: Sequence[float]) -> int:
+    """The index of the structure node nearest to xyz [m] (reference coordinates)."""
+    nodes = np.asarray(structure.model.nodes, float)
+    return int(np.argmin(np.linalg.norm(nodes - np.asarray(xyz, float), axis=1)))
+
+
+def observables(
+    points: Iterable[StructurePointSpec | RopePointSpec],
+    structure: ReducedStructure | AsBuilt | RigidTrack | None = None,
+) -> tuple[Observable, ...]:
+    """The observables of the scenario's point specs (``[output] points``).
+
+    structure: the run's, to resolve ``near`` to a node and to check node names and
+    indices now (ValueError naming the point); None or a rigid track: no check (a
+    rigid track's points do not move)."""
+    flexible = structure if isinstance(structure, (ReducedStructure, AsBuilt)) else None
+    out: list[Observable] = []
+    for p in points:
+        if isinstance(p, StructurePointSpec):
+            point: str | int
+            if p.near is not None:
+                if flexible is None:
+                    point = 0  # the rigid track: every point stays at rest
+                else:
+                    point = nearest_node(flexible, p.near)
+            else:
+                assert p.node is not None
+                point = p.node
+                if flexible is not None:
+                    try:
+                        flexible.model.point(point)
+                    except ValueError as err:
+                        raise ValueError(f"[output] points: {p.name!r}: {err}") from None
+            out.append(StructurePoint(p.name, point, p.quantity, p.components))
+        elif p.hook:
+            out.append(RopeHook(p.name, p.quantity, p.components))
+        else:
+            assert p.s is not None
+            out.append(RopePoint(p.name, p.s, p.quantity, p.components))
+    return tuple(out)
+
+
+def default_observables() -> tuple[Observable, ...]:
+    """The paper's outputs: hook position (payload_x, _y, _z), jib tip and cab
+    displacements (jib_tip_dx, _dz, cab_dx, _dz)."""
+    return tuple(observables(DEFAULT_POINTS))

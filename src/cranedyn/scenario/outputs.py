@@ -146,7 +146,7 @@ def points_field() -> Any:
     return Field(
         (),
         description="Extra points to record (docs/outputs.md, Observables): "
-        '{ type = "structure", name, node | near, quantity, components } or '
-        '{ type = "rope", name, s | hook, quantity, components }. Unit: m (m/s).',
+        '{ type = "structure", name, node or near, quantity, components } or '
+        '{ type = "rope", name, s or hook, quantity, components }. Unit: m (m/s).',
         json_schema_extra={"unit": "m", "allowed": "a list of point tables"},
     )

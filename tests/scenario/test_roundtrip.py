@@ -82,7 +82,9 @@ def _field_strategy(model, name):
 def _section(model, **override):
     """A dict for a plain section: every key drawn, ``override`` replacing some (or
     removing them when None is given)."""
-    fields = {n: _field_strategy(model, n) for n in model.model_fields}
+    fields = {
+        n: override[n] if n in override else _field_strategy(model, n) for n in model.model_fields
+    }
     fields.update(override)
     return st.fixed_dictionaries({k: v for k, v in fields.items() if v is not None})
 
@@ -259,6 +261,10 @@ def scenario_texts(draw, csv_dir):
                 S.OutputSection,
                 every=st.just(every),
                 paraview_every=st.one_of(st.none(), st.floats(every, 10 * every)),
+                # [output] points (scenario/outputs.py): a list of point tables
+                points=st.lists(
+                    st.sampled_from(POINT_TABLES), max_size=3, unique_by=lambda d: d["name"]
+                ),
             )
         ),
     }
@@ -266,6 +272,15 @@ def scenario_texts(draw, csv_dir):
         for k in [k for k, v in sec.items() if v is None]:
             del sec[k]
     return _write_plain_toml(data)
+
+
+POINT_TABLES = [
+    {"type": "structure", "name": "p1", "node": 5},
+    {"type": "structure", "name": "p2", "node": "jib_tip", "quantity": "velocity"},
+    {"type": "structure", "name": "p3", "near": [1.5, 0.0, 30.25], "components": "xz"},
+    {"type": "rope", "name": "p4", "s": 12.5, "components": "z"},
+    {"type": "rope", "name": "p5", "hook": True, "quantity": "velocity"},
+]
 
 
 def _write_plain_toml(data: dict) -> str:

@@ -47,7 +47,7 @@ def test_grimp_sees_function_local_imports():
 
 def test_the_cycle_finder_finds_a_cycle():
     class Fake:
-        modules = {"a", "b", "c"}
+        modules = frozenset({"a", "b", "c"})
 
         @staticmethod
         def find_modules_directly_imported_by(m):

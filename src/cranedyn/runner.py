@@ -30,6 +30,9 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import cast
+
+import numpy as np
 
 from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
@@ -45,14 +48,15 @@ from .io.results import (
     write_csv,
     write_summary,
 )
+from .io.vtk import export_vtk
 from .motion import motion_end
-from .scenario import Scenario, scenario_to_toml
+from .scenario import Scenario, builtin_names, builtin_scenario, scenario_to_toml
 from .scenario.build import Setup, build
 from .system.crane import CraneModel
 from .system.limits import STATUSES as LIMIT_STATUSES
-from .system.limits import LimitReached
+from .system.limits import LimitChecker, LimitReached
 from .system.observables import Observable, observables
-from .system.simulation import RunStopped, run, static_start
+from .system.simulation import RemeshEvent, RunStopped, run, static_start
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
 EXIT_CODES = {
@@ -94,7 +98,7 @@ class StartError(RuntimeError):
     """The run could not start: no static equilibrium at t = 0. The folder holds the
     (empty) results and a summary saying so; ``outcome`` is the RunOutcome."""
 
-    outcome = None
+    outcome: RunOutcome | None = None
 
 
 @dataclass
@@ -163,7 +167,7 @@ def _write_message(err: BaseException) -> str:
 
 def _write_status(err: BaseException) -> str:
     """ "out-of-disk" for a full disk or quota, else "write-failure"."""
-    e = err
+    e: BaseException | None = err
     while e is not None:
         if (
             getattr(e, "errno", None) in (errno.ENOSPC, errno.EDQUOT)
@@ -186,8 +190,6 @@ def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, in
     and the size of its reserve file [B] (the CSV's share + 1 MiB for HDF5's metadata,
     at most 64 MiB; part of the total)."""
     n_rows = math.floor(t_end / (every * dt) + 1e-9) + 2
-    import numpy as np
-
     ts = np.linspace(0.0, t_end, 201)
     L_max = max(float(setup.parts.rope_length(float(t))[0]) for t in ts)
     rule = setup.parts.rule
@@ -203,8 +205,6 @@ def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, in
 
 def _is_paper_builtin(scenario) -> str | None:
     """The built-in's name if ``scenario`` is one of the paper's built-ins unchanged."""
-    from .scenario import builtin_names, builtin_scenario
-
     name = scenario.scenario.name
     if name in builtin_names():
         try:
@@ -387,7 +387,8 @@ def _run_started(
     # streamed to out/results.nc.part as it goes: a hard-killed run leaves that file
     recorder = Recorder(setup.path, out_dir=out, observables=outputs)
     recorder._store.on_error = ballast.release  # a failed append gets the reserve's room
-    stats, events = StepStats(), []  # filled as the run goes: valid however it ends
+    # filled as the run goes: valid however it ends
+    stats, events = StepStats(), cast("list[RemeshEvent]", [])
     status, message, reached, error = "completed", "", [], None
     state0 = None
     try:
@@ -403,8 +404,6 @@ def _run_started(
         message = f"no static equilibrium to start from: {err}{hint}"
         error = {"type": type(err).__name__, "message": str(err), "phase": "static start"}
     if state0 is not None:  # the limits' one-time set-up (stress map): set-up, not run
-        from .system.limits import LimitChecker
-
         LimitChecker(setup.limits, setup.parts.structure).prepare()
     setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
@@ -574,8 +573,6 @@ def _run_started(
         and "netcdf" in files
         and summary.get("comparison_points")
     ):
-        from .io.vtk import export_vtk
-
         o = scenario.output
         pv_every = 1 if o.paraview_every is None else max(1, round(o.paraview_every / o.every))
         try:

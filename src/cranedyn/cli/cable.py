@@ -92,7 +92,7 @@ def _run(args) -> int:
     # the period needs two upward zero crossings of the hook, the second at ~1.25
     # periods (~19 s): a shorter run measures none, reported as null, not NaN
     measured = math.isfinite(demo.period)
-    err = demo.period / demo.period_reference - 1.0 if measured else None
+    rel_err = demo.period / demo.period_reference - 1.0 if measured else None
     summary = {
         "case": DEMO_CASE,
         "cranedyn_version": __version__,
@@ -101,7 +101,7 @@ def _run(args) -> int:
         "t_end_s": args.t_end,
         "period_s": demo.period if measured else None,
         "period_reference_s": demo.period_reference,
-        "period_relative_error": err,
+        "period_relative_error": rel_err,
         "steps": demo.result.stats.steps,
         "newton_iterations": demo.result.stats.newton_iterations,
         "wall_time_s": demo.wall_time,
@@ -132,7 +132,7 @@ def _run(args) -> int:
         )
     print(f"  reference     {demo.period_reference:.5f} s  (heavy extensible string)")
     if measured:
-        print(f"  error         {100 * err:+.4f} %")
+        print(f"  error         {100 * (rel_err or 0.0):+.4f} %")
     print(
         f"  steps         {demo.result.stats.steps}  "
         f"(Newton iterations {demo.result.stats.newton_iterations}), wall {demo.wall_time:.2f} s"

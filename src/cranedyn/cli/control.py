@@ -100,17 +100,18 @@ def _compare(args) -> int:
         return _fail(f"unknown model(s) {badm or list(models)}; available: flexible, rigid")
     if not (args.period > 0 and math.isfinite(args.period)):
         return _fail(f"--period = {args.period}: must be > 0 [s]")
+    t_end: float | str | None
     if args.t_end == "auto":
         t_end = "auto"
     elif args.t_end == "scenario":
         t_end = None
     else:
         try:
-            t_end = float(args.t_end)
+            t_end = t = float(args.t_end)
         except ValueError:
             return _fail(f"--t-end = {args.t_end!r}: a time in s, 'auto' or 'scenario'")
-        if not t_end > 0:
-            return _fail(f"--t-end = {t_end}: must be > 0 [s]")
+        if not t > 0:
+            return _fail(f"--t-end = {t}: must be > 0 [s]")
     ov = {}
     if args.rigid_structure:
         ov["structure.model"] = "rigid"

@@ -35,12 +35,24 @@ import json
 import math
 import pathlib
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
+from ..integrate.system import ConvergenceError
 from ..io.results import strict_json
+from ..motion.paths import Path as PayloadPath
+from ..motion.profiles import MotionLaw
 from ..scenario import Scenario, load_any_scenario
+from ..scenario.build import build
+from ..structure.modal import ReducedStructure
+from ..system.as_built import AsBuilt
+from ..system.crane import CraneModel
+from ..system.limits import LimitReached
+from ..system.simulation import run, static_start
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
+from .metrics import summarize
+from .rigid import RigidPlant
 from .sensors import Measurements, SensorSuite, angle_and_rate
 
 __all__ = [
@@ -104,9 +116,9 @@ class LoopInfo:
     track_height: float  # [m]
     trolley_limits: DriveLimits
     hoist_limits: DriveLimits
-    trolley_ref: object  # MotionLaw x_T(t) of the scenario (the open-loop path)
-    hoist_ref: object  # MotionLaw L(t)
-    path: object  # ideal payload path (x, z)(t)
+    trolley_ref: MotionLaw  # x_T(t) of the scenario (the open-loop path)
+    hoist_ref: MotionLaw  # L(t)
+    path: PayloadPath  # ideal payload path (x, z)(t)
     motion_end: float  # [s] end of the scenario's motion
     x0: float  # [m] initial trolley position
     L0: float  # [m] initial rope length
@@ -155,9 +167,6 @@ class FlexiblePlant:
         return self.setup.parts.structure
 
     def reset(self):
-        from ..system.crane import CraneModel
-        from ..system.simulation import static_start
-
         su = self.setup
         self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
@@ -167,11 +176,9 @@ class FlexiblePlant:
         self.remesh_events = []
         self.work = {"trolley": 0.0, "hoist": 0.0, "structure_damping": 0.0}
         self.steps = 0
-        self._peak_tip = (0.0, None)  # (|deflection|, eta)
+        self._peak_tip: tuple[float, np.ndarray | None] = (0.0, None)  # (|deflection|, eta)
 
     def advance(self, t1: float):
-        from ..system.simulation import run
-
         su = self.setup
         r = run(
             self.parts,
@@ -205,7 +212,7 @@ class FlexiblePlant:
         L, Ld, _ = self.hoist(t)
         tip = 0.0
         st = self.structure
-        if getattr(st, "n", 0) and hasattr(st, "node_displacement"):
+        if isinstance(st, (ReducedStructure, AsBuilt)) and st.n:
             tip = float(st.node_displacement("jib_tip", eta)[2])
             if abs(tip) >= self._peak_tip[0]:
                 self._peak_tip = (abs(tip), eta.copy())
@@ -229,7 +236,7 @@ class FlexiblePlant:
         """Peak von Mises stress [Pa] at the state of peak jib-tip deflection and at the end
         (NaN on a rigid track)."""
         st = self.structure
-        if not (self.stress_enabled and getattr(st, "n", 0) and hasattr(st, "stresses")):
+        if not (self.stress_enabled and isinstance(st, (ReducedStructure, AsBuilt)) and st.n):
             return {"peak_stress": math.nan, "final_stress": math.nan}
         eta_end = self.model.split(self.state.q)[0]
         eta_pk = self._peak_tip[1] if self._peak_tip[1] is not None else eta_end
@@ -250,16 +257,6 @@ class FlexiblePlant:
 
 
 # ----------------------------------------------------------------------------- failures
-def _limit_reached_class():
-    """``cranedyn.system.limits.LimitReached`` where that module exists (it is added by
-    the plausibility-limits work), else None: this module works before and after."""
-    try:
-        from ..system.limits import LimitReached
-    except ImportError:
-        return None
-    return LimitReached
-
-
 def _one_line(text: str, limit: int = 500) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
@@ -280,11 +277,8 @@ def describe_failure(err: BaseException, t: float) -> dict:
       exception's type name; ``t`` [s]: the last good instant; ``t_failed`` [s]: the
       time the physics reports (the limit's or Newton's time), else NaN.
     """
-    from ..integrate.system import ConvergenceError
-
-    LimitReached = _limit_reached_class()
     status = getattr(err, "status", None)
-    if (LimitReached is not None and isinstance(err, LimitReached)) or isinstance(status, str):
+    if isinstance(err, LimitReached) or isinstance(status, str):
         reason, status = "plausibility-limit", str(status)
     elif isinstance(err, ConvergenceError):
         reason, status = "physics-failure", "solver-failure"
@@ -293,9 +287,9 @@ def describe_failure(err: BaseException, t: float) -> dict:
     else:
         reason, status = "physics-failure", "physics-error"
     msg = getattr(err, "message", None) if isinstance(getattr(err, "message", None), str) else None
-    t_failed = getattr(err, "t", None)
+    t_raw: Any = getattr(err, "t", None)
     try:
-        t_failed = float(t_failed)
+        t_failed = float(t_raw)
     except (TypeError, ValueError):
         t_failed = math.nan
     return {
@@ -398,7 +392,7 @@ class ClosedLoop:
             float(tl(0.0)[0]),
             float(rl(0.0)[0]),
         )
-        self._k = None
+        self._k: int | None = None
         self.failure: dict | None = None  # describe_failure(...) once the plant failed
 
     @classmethod
@@ -423,15 +417,12 @@ class ClosedLoop:
         reference pendulum, same geometry); overrides: dotted keys for
         :func:`scenario_variant`; dt: integrator step (default: the scenario's).
         """
-        from ..scenario.build import build
-
         sc = scenario_variant(scenario, overrides)
         setup = build(sc, use_cache=use_cache)
+        plant: FlexiblePlant | RigidPlant
         if model == "flexible":
             plant = FlexiblePlant(setup, trolley_limits, hoist_limits, dt, stress)
         elif model == "rigid":
-            from .rigid import RigidPlant
-
             plant = RigidPlant(setup, trolley_limits, hoist_limits)
         else:
             raise ValueError(f"model = {model!r}: 'flexible' or 'rigid'")
@@ -453,7 +444,8 @@ class ClosedLoop:
         return self.failure is not None or self.t >= self.t_end - 1e-9 * self.period
 
     @property
-    def k(self) -> int:
+    def k(self) -> int | None:
+        """The number of control periods done (None before ``reset``)."""
         return self._k
 
     def set_t_end(self, t_end: float) -> None:
@@ -482,7 +474,7 @@ class ClosedLoop:
         self._cmd = {"trolley": ("speed", 0.0), "hoist": ("speed", 0.0)}
         self._truth = []
         self._meas = []
-        self._commands = []
+        self._commands: list[dict] = []
         truth = self.plant.truth()
         meas = self.sensors.measure(truth)
         self._truth.append(truth)
@@ -580,8 +572,6 @@ class ClosedLoop:
         return self.result(name=str(name))
 
     def result(self, name: str = "") -> LoopResult:
-        from .metrics import summarize
-
         keys = list(self._truth[0])
         series = {k: np.array([tr[k] for tr in self._truth]) for k in keys}
         for k in self._meas[0]:

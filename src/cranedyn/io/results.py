@@ -33,7 +33,7 @@ import shutil
 import tempfile
 import time
 import weakref
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import h5netcdf
@@ -103,12 +103,16 @@ class _Store:
         # attributes) over an h5py.File opened here (the datasets' rows: reads and
         # writes without h5netcdf's per-access dimension checks, and the flush to disk)
         self.h5: h5py.File | None = None
+        # the datasets, opened once and kept while the file is open: an h5py object
+        # freed on a full disk makes HDF5 retry its failing writes (and can crash)
+        self._ds: dict[str, h5py.Dataset] = {}
         self.f: h5netcdf.File | None = None
         self.n = 0  # rows on disk
         self.n_nodes = 0  # size of the rope_node dimension
-        self.n_modes = None
+        self.n_modes: int | None = None
         self.closed = False
-        self.on_error = None  # called when an append fails, before the error propagates
+        # called when an append fails, before the error propagates
+        self.on_error: Callable[[], object] | None = None
 
     def _create(self, n_modes: int) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -156,28 +160,29 @@ class _Store:
             raise RuntimeError(f"{self.path} is complete: a finished recorder takes no more rows")
         if self.f is None:
             self._create(eta[0].size if eta else 0)
-        f, i0, k = self.f, self.n, len(rows)
+        f, h5, i0, k = self.f, self.h5, self.n, len(rows)
+        assert f is not None and h5 is not None
         i1 = i0 + k
         f.resize_dimension("time", i1)
         nmax = max(len(x) for x in nodes)
         if nmax > self.n_nodes:
             f.resize_dimension("rope_node", nmax)
             self.n_nodes = nmax
-        v = self.h5
-        v["time"][i0:i1] = np.array([r["time"] for r in rows], float)
+        v = self._dataset
+        v("time")[i0:i1] = np.array([r["time"] for r in rows], float)
         for name, _, _ in self.series:
-            v[name][i0:i1] = np.array([r[name] for r in rows], float)
+            v(name)[i0:i1] = np.array([r[name] for r in rows], float)
         for name, per_row in (("rope_position", nodes), ("rope_velocity", node_v)):
             block = np.full((k, nmax, 3), np.nan)
             for j, x in enumerate(per_row):
                 block[j, : len(x)] = x
-            v[name][i0:i1, :nmax] = block
+            v(name)[i0:i1, :nmax] = block
         if self.n_modes:
-            v["eta"][i0:i1] = np.array(eta)
-            v["eta_dot"][i0:i1] = np.array(eta_dot)
-        v["peak_stress_element"][i0:i1] = np.array(peak, np.int64)
+            v("eta")[i0:i1] = np.array(eta)
+            v("eta_dot")[i0:i1] = np.array(eta_dot)
+        v("peak_stress_element")[i0:i1] = np.array(peak, np.int64)
         f.flush()  # h5netcdf's own metadata
-        v.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
+        h5.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
         self.n = i1
 
     def abort(self) -> None:
@@ -195,10 +200,12 @@ class _Store:
                 pass
             try:
                 self.f.close()
-                self.h5.close()
+                if self.h5 is not None:
+                    self.h5.close()
             except Exception:
-                _UNCLOSABLE.append((self.f, self.h5))
+                _UNCLOSABLE.append((self.f, self.h5, self._ds))
             self.f = self.h5 = None
+            self._ds = {}
         self.closed = True
 
     def readable(self) -> bool:
@@ -214,10 +221,15 @@ class _Store:
 
     def read(self, names, i0: int, i1: int) -> dict:
         """Columns ``names`` of rows i0:i1 (flushed rows only)."""
-        h5 = self._reader()
         # the h5py datasets directly: h5netcdf's indexing checks every unlimited
         # dimension's size on each access, which costs more than the read itself
-        return {n: np.asarray(h5[n][i0:i1]) for n in names}
+        return {n: np.asarray(self._dataset(n)[i0:i1]) for n in names}
+
+    def _dataset(self, name: str) -> h5py.Dataset:
+        ds = self._ds.get(name)
+        if ds is None:
+            ds = self._ds[name] = self._reader()[name]
+        return ds
 
     def _reader(self) -> h5py.File:
         if self.h5 is None and self.closed and self.path.exists():
@@ -232,6 +244,7 @@ class _Store:
         if self.h5 is not None:
             self.h5.close()
         self.f = self.h5 = None
+        self._ds = {}  # after the close (which closed them): no write when they are freed
 
     def finish(self, target: pathlib.Path, attrs: dict, update_closed: bool = True) -> None:
         """Set the global attributes, close and move the file to ``target``.
@@ -380,12 +393,15 @@ class Recorder:
         self._store = _Store(file, SERIES + extra)
         # a recorder dropped unfinished closes its file (and removes a private folder)
         weakref.finalize(self, _discard, self._store, tmp)
-        self._buf = []  # [row, peak element, eta, rope nodes] not yet on disk
-        self._pending = []  # buffered entries whose stresses are still to be computed
-        self._pending_structure = None  # their structure
-        self._first = self._last = None  # rows 0 and -1 (kept: the runner looks at them)
+        # [row, peak element, eta, rope nodes, eta_dot, rope node velocities] not yet on disk
+        self._buf: list[list] = []
+        self._pending: list[list] = []  # buffered entries whose stresses are still to be computed
+        self._pending_structure: object = None  # their structure
+        # rows 0 and -1 (kept: the runner looks at them)
+        self._first: dict[str, float] | None = None
+        self._last: dict[str, float] | None = None
         self.rows = RowView(self)
-        self._stress_map = (None, None)
+        self._stress_map: tuple[object, StressMap | None] = (None, None)
 
     @property
     def series(self) -> list[tuple[str, str, str]]:
@@ -394,9 +410,11 @@ class Recorder:
 
     def stress_map(self, structure) -> StressMap:
         """The precomputed stress map of this structure (built on first use)."""
-        if self._stress_map[0] is not structure:
-            self._stress_map = (structure, stress_map(structure))
-        return self._stress_map[1]
+        sm = self._stress_map[1]
+        if self._stress_map[0] is not structure or sm is None:
+            sm = stress_map(structure)
+            self._stress_map = (structure, sm)
+        return sm
 
     def __call__(self, model, state, work: dict) -> None:
         st = model.parts.structure
@@ -404,6 +422,7 @@ class Recorder:
         eta_dot, qd = model.split(state.v)
         nodes = model.rope.positions(q)
         hook = nodes[-1]
+        assert self.path is not None, "a recorder over a file records no more rows"
         (xi, zi), _, _ = self.path(state.t)
         L = model.rope_length_at(state.t)[0]
         row = {
@@ -416,7 +435,7 @@ class Recorder:
             "rope_elements": model.mesh.n_elements,
             "rope_tension": float(np.linalg.norm(state.lam)),
         }
-        values = {}
+        values: dict[int, np.ndarray] = {}
         for obs, c in self._columns:
             v = values.get(id(obs))
             if v is None:
@@ -559,7 +578,7 @@ class Recorder:
             names += list(MODAL_FIELDS)
         cols = self._store.read(names, 0, self._store.n) if self._store.n else {}
         t = cols.get("time", np.zeros(0))
-        data = {
+        data: dict[str, tuple[str | tuple[str, ...], np.ndarray, dict[str, str]]] = {
             name: ("time", cols.get(name, np.zeros(0)), {"units": u, "long_name": ln})
             for name, u, ln in self.series
         }
@@ -842,8 +861,8 @@ class Results:
             return None
         st = self.setup.parts.structure
         nm = self.ds["eta"].shape[-1]
-        n = 0 if isinstance(st, RigidTrack) else int(st.n)
-        if isinstance(st, RigidTrack) or n != nm:
+        n = int(st.n) if isinstance(st, (ReducedStructure, AsBuilt)) else 0
+        if not isinstance(st, (ReducedStructure, AsBuilt)) or n != nm:
             raise ResultsError(
                 f"{self.folder}: the rebuilt structure has {n} modal coordinates "
                 f"but results.nc has {nm} (was the scenario or cranedyn changed since the run?)"
@@ -871,13 +890,13 @@ class Results:
         """The modal state displacements are measured from: eta_g (the self-weight state)
         for an as-built crane (``[structure] as_built = true``), else 0 (the stress-free
         geometry), as the recorded jib_tip_dz / cab_dx are."""
-        st = self._flexible
+        st = self.flexible
         if isinstance(st, AsBuilt):
             return np.asarray(st.base.eta_gravity, float)
         return np.zeros(st.n)
 
     @property
-    def _flexible(self) -> ReducedStructure | AsBuilt:
+    def flexible(self) -> ReducedStructure | AsBuilt:
         """The structure, for the fields that exist only for a flexible run."""
         st = self.structure
         if st is None:
@@ -896,7 +915,7 @@ class Results:
     def node_displacements(self, i: int) -> np.ndarray:
         """Node translations (n_nodes, 3) [m] at output i, from ``eta_reference``; the
         nodes' coordinates (model.nodes) are the reference state's positions."""
-        st = self._flexible
+        st = self.flexible
         return st.full_displacement(self.eta[i] - self.eta_reference).reshape(st.model.n_nodes, -1)[
             :, :3
         ]
@@ -915,12 +934,12 @@ class Results:
 
     def node_velocities(self, i: int) -> np.ndarray:
         """Node velocities (n_nodes, 3) [m/s] at output i (Phi eta_dot)."""
-        st = self._flexible
+        st = self.flexible
         return st.full_displacement(self.eta_dot[i]).reshape(st.model.n_nodes, -1)[:, :3]
 
     def von_mises(self, i: int) -> np.ndarray:
         """Peak von Mises stress of each element (n_elements,) [Pa] at output i."""
-        return np.asarray(self._flexible.stresses(self.eta[i]).sigma_vm, float)
+        return np.asarray(self.flexible.stresses(self.eta[i]).sigma_vm, float)
 
     # ------------------------------------------------------------- rope fields
     def rope_from_hook(self) -> np.ndarray:

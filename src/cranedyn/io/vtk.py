@@ -27,10 +27,13 @@ and ``part`` (0 structure, 1 rope), so ParaView shows both as one animated multi
 
 from __future__ import annotations
 
+import os
 import pathlib
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
+
+from .results import Results, load_results
 
 PVD_NAME = "crane.pvd"
 
@@ -50,15 +53,18 @@ def _pvd(entries) -> str:
     return "\n".join(lines)
 
 
-def export_vtk(folder, every: int = 1, out_dir=None, results=None) -> pathlib.Path:
+def export_vtk(
+    folder: str | os.PathLike[str],
+    every: int = 1,
+    out_dir: str | os.PathLike[str] | None = None,
+    results: Results | None = None,
+) -> pathlib.Path:
     """Write the ParaView time series of a results folder; returns the .pvd path.
 
     every: export every N-th output time (the last one always included).
     out_dir: target folder (default folder/paraview); old .vtu/.pvd files there are removed.
     ResultsError (cranedyn.io.results) if the folder is missing or unreadable."""
-    import meshio
-
-    from .results import load_results
+    import meshio  # heavy and only for this export: imported when it is asked for
 
     if int(every) < 1:
         raise ValueError(f"every = {every}: must be a positive integer")
@@ -111,6 +117,6 @@ def read_pvd(path) -> list[tuple[float, int, str]]:
 
     root = ET.parse(path).getroot()
     return [
-        (float(d.get("timestep")), int(d.get("part", 0)), d.get("file"))
+        (float(d.get("timestep", "nan")), int(d.get("part", 0)), d.get("file", ""))
         for d in root.iter("DataSet")
     ]

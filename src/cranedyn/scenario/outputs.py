@@ -44,7 +44,7 @@ class _Spec(BaseModel):
         "digits or _; at most 40)"
     )
     components: str = Field(
-        "xyz", description='Which components to record: any of "x", "y", "z", in that order'
+        default="xyz", description='Which components to record: any of "x", "y", "z", in that order'
     )
 
     @field_validator("name")
@@ -74,10 +74,10 @@ class StructurePointSpec(_Spec):
 
     type: Literal["structure"]
     node: str | int | None = Field(
-        None, description='A named point ("jib_tip", "cab") or a node index (0-based)'
+        default=None, description='A named point ("jib_tip", "cab") or a node index (0-based)'
     )
     near: tuple[float, float, float] | None = Field(
-        None, description="Coordinates (x, y, z) [m]: the nearest node is recorded"
+        default=None, description="Coordinates (x, y, z) [m]: the nearest node is recorded"
     )
     quantity: Literal["displacement", "velocity"] = "displacement"
 
@@ -97,8 +97,8 @@ class RopePointSpec(_Spec):
     (hoisted in past it) has no position in the free rope: NaN."""
 
     type: Literal["rope"]
-    s: float | None = Field(None, ge=0.0, description="Material coordinate [m]")
-    hook: bool = Field(False, description="The hook (the rope's bottom node)")
+    s: float | None = Field(default=None, ge=0.0, description="Material coordinate [m]")
+    hook: bool = Field(default=False, description="The hook (the rope's bottom node)")
     quantity: Literal["position", "velocity"] = "position"
 
     @model_validator(mode="after")

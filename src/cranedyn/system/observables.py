@@ -32,7 +32,6 @@ from ..cable.element import material_point_kinematics
 from ..scenario.outputs import DEFAULT_POINTS, RopePointSpec, StructurePointSpec
 from ..structure.modal import ReducedStructure
 from .as_built import AsBuilt
-from .track import RigidTrack
 
 if TYPE_CHECKING:  # annotations only: system.crane does not import this module
     from ..integrate.dynamics import State
@@ -108,7 +107,7 @@ class StructurePoint:
 
     def __call__(self, model: CraneModel, state: State) -> np.ndarray:
         st = model.parts.structure
-        if isinstance(st, RigidTrack):
+        if not isinstance(st, (ReducedStructure, AsBuilt)):  # the rigid track: at rest
             return np.zeros(3)
         if self.quantity == "displacement":
             eta = model.split(state.q)[0]
@@ -177,13 +176,13 @@ def nearest_node(structure: ReducedStructure | AsBuilt, xyz: Sequence[float]) ->
 
 def observables(
     points: Iterable[StructurePointSpec | RopePointSpec],
-    structure: ReducedStructure | AsBuilt | RigidTrack | None = None,
+    structure: object = None,
 ) -> tuple[Observable, ...]:
     """The observables of the scenario's point specs (``[output] points``).
 
-    structure: the run's, to resolve ``near`` to a node and to check node names and
-    indices now (ValueError naming the point); None or a rigid track: no check (a
-    rigid track's points do not move)."""
+    structure: the run's (ReducedStructure, AsBuilt or RigidTrack), to resolve ``near``
+    to a node and to check node names and indices now (ValueError naming the point);
+    None or a rigid track: no check (a rigid track's points do not move)."""
     flexible = structure if isinstance(structure, (ReducedStructure, AsBuilt)) else None
     out: list[Observable] = []
     for p in points:

@@ -66,7 +66,7 @@ def animate(
     def update(i):
         if lc is not None:
             un = np.linalg.norm(r.node_displacements(i), axis=1)
-            e = r.structure.model.elements
+            e = r.flexible.model.elements
             v = 0.5 * (un[e[:, 0]] + un[e[:, 1]])
             order = np.argsort(v)
             lc.set_segments(_segments(r, i, scale)[order])
@@ -83,7 +83,7 @@ def animate(
         from matplotlib.animation import PillowWriter
 
         gif = out / "animation.gif"
-        writer = PillowWriter(fps=fps)
+        writer = PillowWriter(fps=round(fps))
         with writer.saving(fig, str(gif), dpi):
             for i in idx:
                 update(i)

@@ -59,7 +59,7 @@ def peak_tip_index(r: Results) -> int:
 
 
 def _segments(r: Results, i: int, scale: float) -> np.ndarray:
-    st = r.structure
+    st = r.flexible
     P = st.model.nodes + scale * r.node_displacements(i)
     e = st.model.elements
     return np.stack([P[e[:, 0]][:, [0, 2]], P[e[:, 1]][:, [0, 2]]], axis=1)
@@ -122,10 +122,10 @@ def draw_crane(
         seg = _segments(r, i, scale)
         if values is None:
             un = np.linalg.norm(r.node_displacements(i), axis=1)
-            e = r.structure.model.elements
+            e = r.flexible.model.elements
             values = 0.5 * (un[e[:, 0]] + un[e[:, 1]])
         order = np.argsort(values)  # largest drawn on top
-        lc = LineCollection(seg[order], cmap=cmap, norm=norm, linewidths=lw)
+        lc = LineCollection(list(seg[order]), cmap=cmap, norm=norm, linewidths=lw)
         lc.set_array(np.asarray(values)[order])
         ax.add_collection(lc)
     else:

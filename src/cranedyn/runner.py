@@ -28,9 +28,9 @@ import socket
 import sys
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 
@@ -118,10 +118,10 @@ class StopSignals:
     time loop's ``should_stop``: the signal's name once one has arrived, else None.
     Outside the main thread (where Python cannot install handlers) it does nothing."""
 
-    def __init__(self, signals=STOP_SIGNALS):
+    def __init__(self, signals: Iterable[int] = STOP_SIGNALS):
         self.signals = tuple(signals)
         self.received = None  # the first signal number received
-        self._previous = {}
+        self._previous: dict[int, Any] = {}
 
     def _handler(self, signum, frame):  # only sets the flag: never raises
         if self.received is None:
@@ -260,7 +260,7 @@ def run_scenario(
         raise RunRefused(
             f"{option} = {str(out)!r}: cannot make the run lock ({err.strerror or err})"
         ) from None
-    notes = []
+    notes: list[str] = []
     if lock.stale:
         notes.append(lock.stale_message())
         warn(notes[-1])
@@ -588,7 +588,7 @@ def _run_started(
     return outcome
 
 
-def describe(outcome: RunOutcome, scenario, out_dir) -> list:
+def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike[str]) -> list:
     """The summary printout of a run (lines), as `cranedyn run` prints it."""
     s = outcome.summary
 

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
+import os
 import pathlib
 import sys
 
@@ -14,7 +16,7 @@ DEFAULT_OUT = "demo-results"
 DEMO_CASE = "rope-pendulum"  # the "case" key of the demo's own summary.json
 
 
-def check_out(folder) -> str | None:
+def check_out(folder: str | os.PathLike[str]) -> str | None:
     """Why the demo may not write into ``folder`` (None if it may).
 
     The demo writes results.nc and summary.json. A folder that holds either, and is
@@ -44,7 +46,7 @@ def check_out(folder) -> str | None:
     return None
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "demo",
         help="the standalone cable demo: the 60 m rope pendulum",
@@ -71,7 +73,7 @@ def add_parser(sub) -> None:
     p.set_defaults(func=_run)
 
 
-def _run(args) -> int:
+def _run(args: argparse.Namespace) -> int:
     from ..cable.demo import rope_pendulum
     from ..io.cable_results import write_cable_netcdf
     from ..io.folders import make_output_folder

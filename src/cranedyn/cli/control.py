@@ -20,7 +20,7 @@ __all__ = ["add_parser"]
 _BASELINE_NAMES = ("open-loop", "zv", "zvd", "smoother", "lowpass", "pd", "lqr")
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "compare",
         help="run several controllers on one scenario; table + overlay plots",
@@ -85,7 +85,7 @@ def _fail(msg: str) -> int:
     return 2
 
 
-def _compare(args) -> int:
+def _compare(args: argparse.Namespace) -> int:
     from ..control.compare import BASELINES, compare
     from ..io.folders import make_output_folder
     from ..scenario import ScenarioError

@@ -9,7 +9,7 @@ import argparse
 import sys
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     e = sub.add_parser(
         "export",
         help="export a results folder for ParaView (--vtk)",
@@ -36,7 +36,7 @@ def _fail(cmd: str, msg: str) -> int:
     return 2
 
 
-def _export(args) -> int:
+def _export(args: argparse.Namespace) -> int:
     from ..io.vtk import export_vtk
     from ..viz import ResultsError
 

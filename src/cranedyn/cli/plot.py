@@ -9,7 +9,7 @@ import argparse
 import sys
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "plot",
         help="figures (PNG) of a `cranedyn run` results folder",
@@ -57,7 +57,7 @@ def _fail(cmd: str, msg: str) -> int:
     return 2
 
 
-def _plot(args) -> int:
+def _plot(args: argparse.Namespace) -> int:
     from ..viz import ResultsError, plot_results
 
     for name, v in (

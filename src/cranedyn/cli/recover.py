@@ -6,7 +6,7 @@ import argparse
 import sys
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """``cranedyn recover DIR``: the results folder of a run that was killed."""
     p = sub.add_parser(
         "recover",
@@ -26,7 +26,7 @@ def add_parser(sub) -> None:
     p.set_defaults(func=_recover)
 
 
-def _recover(args) -> int:
+def _recover(args: argparse.Namespace) -> int:
     from ..io.recover import RecoverError, recover
 
     try:

@@ -6,7 +6,7 @@ import argparse
 import sys
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "run",
         help="run a crane scenario (default: the built-in paper-straight T8063 case)",
@@ -46,7 +46,7 @@ def add_parser(sub) -> None:
     p.set_defaults(func=_run)
 
 
-def _run(args) -> int:
+def _run(args: argparse.Namespace) -> int:
     from ..runner import RunRefused, StartError, describe, run_scenario
     from ..scenario import ScenarioError, load_any_scenario
 
@@ -134,7 +134,7 @@ def _run(args) -> int:
     return outcome.exit_code
 
 
-def _plots(args) -> None:
+def _plots(args: argparse.Namespace) -> None:
     """The figures of the run; a plotting problem is reported but never loses the results."""
     from ..viz import ResultsError, plot_results
 

@@ -14,6 +14,7 @@ examples:
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 _DESCRIPTION = """\
@@ -44,9 +45,7 @@ example:
 """
 
 
-def add_parser(sub) -> None:
-    import argparse
-
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "scenarios",
         help="list, show and check scenarios",
@@ -70,7 +69,7 @@ def add_parser(sub) -> None:
     pc.set_defaults(func=_check)
 
 
-def _list(args) -> int:
+def _list(args: argparse.Namespace) -> int:
     from ..scenario.builtin import builtin_names, builtin_scenario
 
     for name in builtin_names():
@@ -79,7 +78,7 @@ def _list(args) -> int:
     return 0
 
 
-def _show(args) -> int:
+def _show(args: argparse.Namespace) -> int:
     from ..scenario.builtin import builtin_names, builtin_toml
 
     try:
@@ -94,7 +93,7 @@ def _show(args) -> int:
     return 0
 
 
-def _check(args) -> int:
+def _check(args: argparse.Namespace) -> int:
     import numpy as np
 
     from ..scenario import ScenarioError, load_any_scenario

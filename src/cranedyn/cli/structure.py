@@ -61,7 +61,7 @@ def _static_case(model, load: str, tip_load: float):
     return static_solve(model, f).u, sw
 
 
-def info(args) -> int:
+def info(args: argparse.Namespace) -> int:
     from ..structure.assembly import assemble, gravity_load, point_load
     from ..structure.describe import describe_modes
     from ..structure.solve import modes, static_solve
@@ -162,7 +162,7 @@ def _file_problem(name: str, fmt: str) -> str | None:
     return None
 
 
-def export(args) -> int:
+def export(args: argparse.Namespace) -> int:
     from ..structure.export import write_json, write_vtk
     from ..structure.stress import von_mises
 
@@ -188,7 +188,7 @@ def export(args) -> int:
     return 0
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     fmt = argparse.RawDescriptionHelpFormatter
     p = sub.add_parser(
         "structure",
@@ -199,7 +199,7 @@ def add_parser(sub) -> None:
     )
     ss = p.add_subparsers(dest="structure_command", metavar="SUBCOMMAND")
 
-    def bad(args) -> int:
+    def bad(args: argparse.Namespace) -> int:
         p.print_help(sys.stderr)
         return _error("choose a SUBCOMMAND: info or export")
 

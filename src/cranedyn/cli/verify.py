@@ -17,7 +17,7 @@ def _counts() -> tuple[int, int]:
     return sum(c.quick for c in CASES), len(CASES)
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     n_quick, n_all = _counts()
     # Measured (2-core machine, shared): warm, --quick 5.7 s and all cases 8.6 s wall;
     # the first run after installing also compiles the Numba kernels: --quick 13 s
@@ -62,7 +62,7 @@ def _json_target_problem(name: str) -> str | None:
     return None
 
 
-def _verify(args) -> int:
+def _verify(args: argparse.Namespace) -> int:
     from ..verify.cases import run_cases
 
     if args.json:

@@ -18,11 +18,15 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
 from ..io.results import strict_json
+from ..scenario import Scenario
 from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
 from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries
@@ -65,15 +69,15 @@ TABLE_TITLES = {
 
 
 def compare(
-    scenario,
-    controllers=None,
-    out_dir="compare-out",
-    models=("flexible", "rigid"),
+    scenario: Scenario | str | os.PathLike[str],
+    controllers: Mapping[str, Callable[[], Callable[..., Any]]] | None = None,
+    out_dir: str | os.PathLike[str] = "compare-out",
+    models: Sequence[str] = ("flexible", "rigid"),
     period: float = 0.1,
-    overrides=None,
+    overrides: Mapping[str, object] | None = None,
     plots: bool = True,
-    t_end="auto",
-    **loop_kw,
+    t_end: float | str | None = "auto",
+    **loop_kw: Any,
 ) -> dict:
     """Run each controller (name -> factory returning a fresh controller; default
     :data:`BASELINES`) on each model; returns {model: {name: LoopResult}} and writes the

@@ -33,7 +33,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -44,12 +46,12 @@ from ..io.results import strict_json
 from ..motion.paths import Path as PayloadPath
 from ..motion.profiles import MotionLaw
 from ..scenario import Scenario, load_any_scenario
-from ..scenario.build import build
+from ..scenario.build import Setup, build
 from ..structure.modal import ReducedStructure
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneModel
 from ..system.limits import LimitReached
-from ..system.simulation import run, static_start
+from ..system.simulation import RemeshEvent, run, static_start
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
 from .metrics import summarize
 from .rigid import RigidPlant
@@ -69,7 +71,9 @@ __all__ = [
 
 
 # ----------------------------------------------------------------------------- scenarios
-def scenario_variant(scenario, overrides: dict | None = None) -> Scenario:
+def scenario_variant(
+    scenario: Scenario | str | os.PathLike[str], overrides: Mapping[str, object] | None = None
+) -> Scenario:
     """A validated copy of ``scenario`` (a Scenario, built-in name or TOML file) with
     dotted-key overrides, e.g. ``{"structure.model": "rigid", "rope.element_length":
     3.0, "solver.dt": 0.05}`` (:func:`cranedyn.scenario.load_any_scenario`)."""
@@ -80,7 +84,7 @@ def scenario_variant(scenario, overrides: dict | None = None) -> Scenario:
 COMMAND_KEYS = ("trolley_speed", "trolley_accel", "hoist_speed", "hoist_accel")
 
 
-def normalize_command(cmd) -> dict:
+def normalize_command(cmd: dict[str, float | None] | Sequence[float] | None) -> dict:
     """A command as a dict of :data:`COMMAND_KEYS` (None -> {})."""
     if cmd is None:
         return {}
@@ -138,7 +142,7 @@ class FlexiblePlant:
 
     def __init__(
         self,
-        setup,
+        setup: Setup,
         trolley_limits: DriveLimits = TROLLEY_LIMITS,
         hoist_limits: DriveLimits = HOIST_LIMITS,
         dt: float | None = None,
@@ -163,22 +167,22 @@ class FlexiblePlant:
             )
 
     @property
-    def structure(self):
+    def structure(self) -> object:
         return self.setup.parts.structure
 
-    def reset(self):
+    def reset(self) -> None:
         su = self.setup
         self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
         self.model = CraneModel(self.parts, su.mesh)
         self.state = static_start(self.model, 0.0, options=su.options)
         self.t = 0.0
-        self.remesh_events = []
+        self.remesh_events: list[RemeshEvent] = []
         self.work = {"trolley": 0.0, "hoist": 0.0, "structure_damping": 0.0}
         self.steps = 0
         self._peak_tip: tuple[float, np.ndarray | None] = (0.0, None)  # (|deflection|, eta)
 
-    def advance(self, t1: float):
+    def advance(self, t1: float) -> None:
         su = self.setup
         r = run(
             self.parts,
@@ -339,7 +343,7 @@ class LoopResult:
     def __getitem__(self, key):
         return self.series[key]
 
-    def write(self, out_dir) -> pathlib.Path:
+    def write(self, out_dir: str | os.PathLike[str]) -> pathlib.Path:
         """Write ``summary.json`` and ``timeseries.csv`` into out_dir."""
         out = pathlib.Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
@@ -363,7 +367,12 @@ class ClosedLoop:
     """Advance a plant by control periods while a controller sets the drives' commands."""
 
     def __init__(
-        self, plant, period: float = 0.1, sensors=None, t_end: float | None = None, seed=None
+        self,
+        plant: FlexiblePlant | RigidPlant,
+        period: float = 0.1,
+        sensors: SensorSuite | Iterable[Any] | None = None,
+        t_end: float | None = None,
+        seed: int | None = None,
     ):
         if not (period > 0 and math.isfinite(period)):
             raise ValueError(f"control period = {period!r}: must be > 0 [s]")
@@ -398,16 +407,16 @@ class ClosedLoop:
     @classmethod
     def from_scenario(
         cls,
-        scenario="paper-straight",
+        scenario: Scenario | str | os.PathLike[str] = "paper-straight",
         period: float = 0.1,
         model: str = "flexible",
-        overrides: dict | None = None,
-        sensors=None,
-        trolley_limits=TROLLEY_LIMITS,
-        hoist_limits=HOIST_LIMITS,
-        t_end=None,
-        seed=None,
-        dt=None,
+        overrides: Mapping[str, object] | None = None,
+        sensors: SensorSuite | Iterable[Any] | None = None,
+        trolley_limits: DriveLimits = TROLLEY_LIMITS,
+        hoist_limits: DriveLimits = HOIST_LIMITS,
+        t_end: float | None = None,
+        seed: int | None = None,
+        dt: float | None = None,
         use_cache: bool = True,
         stress: bool = True,
     ) -> ClosedLoop:
@@ -465,7 +474,7 @@ class ClosedLoop:
         L_max = max(float(info.hoist_ref(float(x))[0]) for x in ts)
         return max(self.t_end, me + periods * 2 * math.pi * math.sqrt(L_max / info.g))
 
-    def reset(self, seed=None) -> Measurements:
+    def reset(self, seed: int | None = None) -> Measurements:
         """Static start at t = 0; returns the first measurements."""
         self.plant.reset()
         self.sensors.reset(self.period, self.seed if seed is None else seed)
@@ -481,7 +490,7 @@ class ClosedLoop:
         self._meas.append(meas)
         return meas
 
-    def step(self, command) -> Measurements:
+    def step(self, command: dict[str, float | None] | Sequence[float] | None) -> Measurements:
         """Hold ``command`` over one control period; returns the measurements at its end.
 
         Raises :class:`PlantFailure` when the physics fails over the period (the run
@@ -549,7 +558,12 @@ class ClosedLoop:
             for (t, kind, x) in d.events
         ]
 
-    def run(self, controller, seed=None, on_period=None) -> LoopResult:
+    def run(
+        self,
+        controller: Callable[..., Any],
+        seed: int | None = None,
+        on_period: Callable[..., object] | None = None,
+    ) -> LoopResult:
         """Reset, then run ``controller(t, measurements) -> command`` to t_end, or until
         the physics fails: then the result holds the series up to the last good instant
         and ``status`` / ``failure`` say what happened (never raises for the physics)."""

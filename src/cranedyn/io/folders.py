@@ -21,7 +21,7 @@ RUN_FILES = (
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".gif", ".jpg")
 
 
-def make_output_folder(path, option: str = "--out") -> pathlib.Path:
+def make_output_folder(path: str | os.PathLike[str], option: str = "--out") -> pathlib.Path:
     """Create ``path`` (and its parents) if needed; ValueError naming ``option`` if it cannot be."""
     out = pathlib.Path(path)
     try:
@@ -34,7 +34,7 @@ def make_output_folder(path, option: str = "--out") -> pathlib.Path:
     return out
 
 
-def check_writable(path, option: str = "--out") -> None:
+def check_writable(path: str | os.PathLike[str], option: str = "--out") -> None:
     """ValueError naming ``option`` unless a file can be created, written and removed in
     ``path`` (tried, not inferred from permission bits: root ignores those, read-only
     mounts and full quotas do not)."""
@@ -55,7 +55,9 @@ def check_writable(path, option: str = "--out") -> None:
         ) from None
 
 
-def check_free_space(path, need_bytes: float, option: str = "--out") -> None:
+def check_free_space(
+    path: str | os.PathLike[str], need_bytes: float, option: str = "--out"
+) -> None:
     """ValueError naming ``option`` if the file system of ``path`` has less than
     ``need_bytes`` [B] free (the caller's estimate of what the run will write)."""
     try:
@@ -70,7 +72,7 @@ def check_free_space(path, need_bytes: float, option: str = "--out") -> None:
         )
 
 
-def clear_run_outputs(path) -> list:
+def clear_run_outputs(path: str | os.PathLike[str]) -> list:
     """Remove an earlier run's outputs from ``path`` (only the files cranedyn writes:
     RUN_FILES, figures/*.png|pdf|svg|gif|jpg and figures/frames/, paraview/*.pvd|vtu);
     returns the paths removed. Other files are left alone."""

@@ -32,7 +32,7 @@ LOCK_NAME = "cranedyn.lock"
 class FolderLocked(RuntimeError):
     """Another run is writing the folder; ``owner`` is its lock record (pid, host, started)."""
 
-    def __init__(self, folder, owner: dict):
+    def __init__(self, folder: str | os.PathLike[str], owner: dict):
         self.folder, self.owner = pathlib.Path(folder), owner
         self.reason = (
             f"another cranedyn run is writing this folder (pid {owner.get('pid', '?')} "
@@ -50,8 +50,10 @@ def _read(path: pathlib.Path) -> dict:
         return {}
 
 
-def pid_alive(pid) -> bool:
+def pid_alive(pid: int | str | None) -> bool:
     """Whether a process with this pid exists on this host."""
+    if pid is None:
+        return False
     try:
         pid = int(pid)
     except (TypeError, ValueError):
@@ -70,11 +72,12 @@ def pid_alive(pid) -> bool:
 class RunLock:
     """The lock of ``folder`` (which must exist); ``acquire`` or use as a context manager."""
 
-    def __init__(self, folder):
+    def __init__(self, folder: str | os.PathLike[str]):
         self.folder = pathlib.Path(folder)
         self.path = self.folder / LOCK_NAME
-        self.fd = None
-        self.stale = None  # the record of a stale lock taken over (a dict), if any
+        self.fd: int | None = None
+        self.record: dict | None = None
+        self.stale: dict | None = None  # the record of a stale lock taken over, if any
 
     # ---------------------------------------------------------------- acquire
     def acquire(self) -> RunLock:
@@ -137,7 +140,7 @@ class RunLock:
             raise
 
     def stale_message(self) -> str:
-        s = self.stale or {}
+        s: dict = self.stale or {}
         return (
             f"{self.path}: a stale lock of pid {s.get('pid', '?')} on {s.get('host', '?')} "
             f"(started {s.get('started', '?')}), a run that ended without releasing it "

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
 
 from ..motion import motion_end
@@ -45,7 +46,7 @@ def _scenario(folder: pathlib.Path):
     return sc, end, ""
 
 
-def recover(folder) -> dict:
+def recover(folder: str | os.PathLike[str]) -> dict:
     """Recover ``folder`` (see the module docstring); returns the summary written.
     RecoverError (exit 2) if there is nothing to recover or a run is still writing it."""
     out = pathlib.Path(folder)

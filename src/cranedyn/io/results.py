@@ -33,8 +33,9 @@ import shutil
 import tempfile
 import time
 import weakref
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import h5netcdf
 import h5py
@@ -281,7 +282,7 @@ class Ballast:
 
     NAME = ".cranedyn-reserve"
 
-    def __init__(self, folder, size: int):
+    def __init__(self, folder: str | os.PathLike[str], size: int):
         self.path = pathlib.Path(folder) / self.NAME
         self.size = int(size)
         try:
@@ -396,7 +397,7 @@ class Recorder:
         # [row, peak element, eta, rope nodes, eta_dot, rope node velocities] not yet on disk
         self._buf: list[list] = []
         self._pending: list[list] = []  # buffered entries whose stresses are still to be computed
-        self._pending_structure: object = None  # their structure
+        self._pending_structure: Any = None  # their structure (ReducedStructure or AsBuilt)
         # rows 0 and -1 (kept: the runner looks at them)
         self._first: dict[str, float] | None = None
         self._last: dict[str, float] | None = None
@@ -408,7 +409,7 @@ class Recorder:
         """(name, unit, long name) of the scalar series recorded, in CSV column order."""
         return self._store.series
 
-    def stress_map(self, structure) -> StressMap:
+    def stress_map(self, structure: ReducedStructure | AsBuilt) -> StressMap:
         """The precomputed stress map of this structure (built on first use)."""
         sm = self._stress_map[1]
         if self._stress_map[0] is not structure or sm is None:
@@ -528,7 +529,7 @@ class Recorder:
         return self._store.readable()
 
     @classmethod
-    def from_file(cls, file, path=None) -> Recorder:
+    def from_file(cls, file: str | os.PathLike[str], path: PayloadPath | None = None) -> Recorder:
         """A finished recorder over an existing results file (``results.nc.part`` of a
         killed run): its rows are the first ``n`` whose time is finite and increasing
         (rows beyond an interrupted append are cut off, in the file too)."""
@@ -560,7 +561,7 @@ class Recorder:
             rec._last = {k: float(v[0]) for k, v in st.read(names, n - 1, n).items()}
         return rec
 
-    def columns(self, names, chunk: int = 8192):
+    def columns(self, names: Sequence[str], chunk: int = 8192) -> Iterator[dict[str, np.ndarray]]:
         """Yield dicts of column arrays (names from time, SERIES, peak_stress_element),
         ``chunk`` rows at a time, over all rows recorded so far."""
         self.flush()
@@ -659,7 +660,7 @@ class Recorder:
         return out
 
 
-def strict_json(obj):
+def strict_json(obj: Any) -> Any:
     """``obj`` with every NaN / infinity replaced by None (JSON null) and numpy scalars
     and arrays made plain Python, so that ``json.dumps(..., allow_nan=False)`` holds."""
     if isinstance(obj, dict):
@@ -685,7 +686,7 @@ def dump_summary(summary: dict) -> str:
 SUMMARY_RESERVE = 64 * 1024  # [B] summary.json's room, claimed when a run starts
 
 
-def write_summary(out, summary: dict) -> pathlib.Path:
+def write_summary(out: str | os.PathLike[str], summary: dict) -> pathlib.Path:
     """Write out/summary.json (strict JSON). The file written at the start of a run
     (``reserve_summary``) is overwritten in place, so the final summary needs no new
     disk space when it fits the reserve (a run that fills the disk still says how it
@@ -707,7 +708,7 @@ def write_summary(out, summary: dict) -> pathlib.Path:
     return path
 
 
-def reserve_summary(out, summary: dict) -> pathlib.Path:
+def reserve_summary(out: str | os.PathLike[str], summary: dict) -> pathlib.Path:
     """summary.json at the start of a run (``summary``: its status "running"), padded
     with white space (still valid JSON) to SUMMARY_RESERVE bytes: see ``write_summary``."""
     path = pathlib.Path(out) / "summary.json"
@@ -720,7 +721,7 @@ def scenario_file_text(scenario_toml: str) -> str:
     return f"# cranedyn {__version__}: the exact scenario of this run\n" + scenario_toml
 
 
-def write_csv(out, recorder: Recorder) -> pathlib.Path:
+def write_csv(out: str | os.PathLike[str], recorder: Recorder) -> pathlib.Path:
     """out/timeseries.csv from the recorder's file, in chunks (removed again if the
     write fails part-way: no truncated CSV is left)."""
     cols = ["time"] + [n for n, _, _ in recorder.series]

@@ -111,7 +111,7 @@ def export_vtk(
     return pvd
 
 
-def read_pvd(path) -> list[tuple[float, int, str]]:
+def read_pvd(path: str | os.PathLike[str]) -> list[tuple[float, int, str]]:
     """(timestep, part, file) of each DataSet of a .pvd file."""
     import xml.etree.ElementTree as ET
 

@@ -6,6 +6,7 @@ into ``folder/figures``; see docs/outputs.md for the list.
 
 from __future__ import annotations
 
+import os
 import pathlib
 
 from ..io.results import Results, ResultsError, load_results
@@ -30,7 +31,7 @@ STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_fie
 
 
 def plot_results(
-    folder,
+    folder: str | os.PathLike[str],
     animate: bool = False,
     fmt: str = "png",
     dpi: int = 120,
@@ -88,8 +89,10 @@ def plot_results(
         save(stem, fn(r))
     fig, used = S.snapshot_sheet(r, snapshots, scale)
     save("snapshots", fig)
-    fig, _ = S.von_mises_field(r, scale if scale is not None else used if r.has_structure else None)
-    save("von_mises_field", fig)
+    field_fig, _ = S.von_mises_field(
+        r, scale if scale is not None else used if r.has_structure else None
+    )
+    save("von_mises_field", field_fig)
     if animate:
         from .animate import animate as _animate
         from .animate import have_pillow

@@ -69,7 +69,7 @@ def animate(
             e = r.flexible.model.elements
             v = 0.5 * (un[e[:, 0]] + un[e[:, 1]])
             order = np.argsort(v)
-            lc.set_segments(_segments(r, i, scale)[order])
+            lc.set_segments(list(_segments(r, i, scale)[order]))
             lc.set_array(v[order])
         set_rope(rope_artists, r.rope(i))
         trace.set_data(px[: i + 1], pz[: i + 1])

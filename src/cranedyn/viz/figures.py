@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..io.results import Results
 
@@ -29,7 +30,7 @@ def _title(fig, r: Results, what: str):
     fig.suptitle(f"{r.name}: {what}", fontsize=11)
 
 
-def payload_path_xz(r: Results):
+def payload_path_xz(r: Results) -> Figure | None:
     """Payload path in the x-z plane, simulated vs ideal."""
     fig, ax = _fig(figsize=(6.5, 5.0))
     ax.plot(r.series("ideal_x"), r.series("ideal_z"), **IDEAL)
@@ -46,7 +47,7 @@ def payload_path_xz(r: Results):
     return fig
 
 
-def payload_time(r: Results):
+def payload_time(r: Results) -> Figure | None:
     """Payload x(t), z(t) vs ideal, and the path error."""
     t = r.time
     fig, ax = _fig(3, 1, figsize=(7.0, 7.5), sharex=True)
@@ -64,7 +65,7 @@ def payload_time(r: Results):
     return fig
 
 
-def payload_height(r: Results):
+def payload_height(r: Results) -> Figure | None:
     """Fig. 7: payload height vs the ideal height."""
     t = r.time
     fig, ax = _fig()
@@ -78,7 +79,7 @@ def payload_height(r: Results):
     return fig
 
 
-def rope_length_elements(r: Results):
+def rope_length_elements(r: Results) -> Figure | None:
     """Fig. 8: free rope length and number of rope elements."""
     t = r.time
     fig, ax = _fig(2, 1, figsize=(7.0, 5.5), sharex=True)
@@ -105,13 +106,13 @@ def _history(r: Results, name: str, factor: float, ylabel: str, color: str, titl
     return fig
 
 
-def rope_tension(r: Results):
+def rope_tension(r: Results) -> Figure | None:
     return _history(
         r, "rope_tension", 1e-3, "rope tension at the trolley [kN]", "C1", "rope tension"
     )
 
 
-def cab_dx(r: Results):
+def cab_dx(r: Results) -> Figure | None:
     """Fig. 9: x displacement of the driver's cab."""
     if not r.has_structure:
         return None
@@ -125,7 +126,7 @@ def cab_dx(r: Results):
     )
 
 
-def jib_tip_dz(r: Results):
+def jib_tip_dz(r: Results) -> Figure | None:
     """Fig. 10: z displacement of the jib tip."""
     if not r.has_structure:
         return None
@@ -139,7 +140,7 @@ def jib_tip_dz(r: Results):
     )
 
 
-def von_mises_history(r: Results):
+def von_mises_history(r: Results) -> Figure | None:
     """Peak von Mises stress over all members vs time, with the allowable stress."""
     if not r.has_structure:
         return None
@@ -164,7 +165,7 @@ def von_mises_history(r: Results):
     return fig
 
 
-def energies(r: Results):
+def energies(r: Results) -> Figure | None:
     """Energy balance: total mechanical energy and the work of the drives and damping."""
     names = [
         n

@@ -9,14 +9,18 @@ run only the track line and the rope are drawn.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.colors import Normalize
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from ..io.results import Results
 
@@ -35,7 +39,7 @@ def _nice_floor(x: float) -> float:
     return float(10**k)
 
 
-def auto_scale(r: Results, indices) -> float:
+def auto_scale(r: Results, indices: Sequence[int]) -> float:
     """Displacement scale so the largest displacement shows as about 10 % of the
     structure's size (1, 2, 5 x 10^k; at least 1)."""
     if r.structure is None:
@@ -82,7 +86,7 @@ def _limits(r: Results, ax):
     ax.set_aspect("equal")
 
 
-def draw_rope(ax, rope: np.ndarray):
+def draw_rope(ax: Axes, rope: np.ndarray) -> tuple[Line2D, Line2D, Line2D]:
     """Draw the rope (n, 3) [m] in the x-z plane: the rope line, the hook marker at its
     end, the trolley marker at its top. Returns those three Line2D artists (line, hook,
     trolley) so an animation can move exactly them."""
@@ -92,7 +96,7 @@ def draw_rope(ax, rope: np.ndarray):
     return line, hook, trolley
 
 
-def set_rope(artists, rope: np.ndarray) -> None:
+def set_rope(artists: tuple[Line2D, Line2D, Line2D], rope: np.ndarray) -> None:
     """Move the artists of ``draw_rope`` to the rope (n, 3) [m]."""
     line, hook, trolley = artists
     line.set_data(rope[:, 0], rope[:, 2])
@@ -101,17 +105,17 @@ def set_rope(artists, rope: np.ndarray) -> None:
 
 
 def draw_crane(
-    ax,
+    ax: Axes,
     r: Results,
     i: int,
     scale: float,
-    norm=None,
-    cmap=DISP_CMAP,
-    values=None,
+    norm: Normalize | None = None,
+    cmap: str = DISP_CMAP,
+    values: np.ndarray | None = None,
     lw: float = 0.9,
     trace: bool = True,
     rope: bool = True,
-):
+) -> LineCollection | None:
     """Draw output i in the x-z plane; returns the structure's LineCollection (or None).
 
     values: per-element colour values (default |u| mean of the element's end nodes [m]).
@@ -142,9 +146,7 @@ def draw_crane(
     return lc
 
 
-def legend_handles():
-    from matplotlib.lines import Line2D
-
+def legend_handles() -> list[Line2D]:
     return [
         Line2D([], [], color="k", lw=1.2, label="rope (true scale)"),
         Line2D([], [], color="k", marker="s", ls="", ms=4, label="hook"),
@@ -154,7 +156,9 @@ def legend_handles():
     ]
 
 
-def snapshot_sheet(r: Results, n: int = 6, scale: float | None = None):
+def snapshot_sheet(
+    r: Results, n: int = 6, scale: float | None = None
+) -> tuple[Figure, float | None]:
     """Figs. 11-12: the deformed crane and rope at n times, coloured by |displacement|."""
     idx = snapshot_indices(r, n)
     if r.structure is not None and scale is None:
@@ -187,7 +191,7 @@ def snapshot_sheet(r: Results, n: int = 6, scale: float | None = None):
     return fig, scale
 
 
-def von_mises_field(r: Results, scale: float | None = None):
+def von_mises_field(r: Results, scale: float | None = None) -> tuple[Figure | None, float | None]:
     """Fig. 13: von Mises stress of every member at the jib tip's peak |dz| (None if rigid)."""
     if r.structure is None:
         return None, None
@@ -198,6 +202,7 @@ def von_mises_field(r: Results, scale: float | None = None):
     fig, ax = plt.subplots(figsize=(10.0, 6.5), constrained_layout=True)
     norm = Normalize(0.0, max(float(np.nanmax(vm)), 1e-9))
     lc = draw_crane(ax, r, i, scale, norm, cmap=STRESS_CMAP, values=vm, lw=1.3, trace=False)
+    assert lc is not None  # a flexible run (checked above)
     cb = fig.colorbar(lc, ax=ax, shrink=0.85)
     cb.set_label("von Mises stress [MPa]")
     k = int(np.nanargmax(vm))

@@ -1,8 +1,10 @@
 """The package's import graph has no cycle, module-level or function-local.
 
-grimp reads every ``import`` statement of every module, those inside functions (and
-under ``if TYPE_CHECKING:``) included, so a cycle hidden by a function-local import
-counts as one. A strongly connected component of more than one module is a cycle.
+grimp reads every ``import`` statement of every module, those inside functions
+included, so a cycle hidden by a function-local import counts as one. Imports under
+``if TYPE_CHECKING:`` are left out: they never run, and they are how two modules name
+each other's types in annotations. A strongly connected component of more than one
+module is a cycle.
 """
 
 from __future__ import annotations
@@ -14,7 +16,8 @@ from scipy.sparse.csgraph import connected_components
 
 
 def _graph() -> grimp.ImportGraph:
-    return grimp.build_graph("cranedyn")
+    # cache_dir=None: no .grimp_cache folder written into the working directory
+    return grimp.build_graph("cranedyn", exclude_type_checking_imports=True, cache_dir=None)
 
 
 def _cycles(graph: grimp.ImportGraph) -> list[list[str]]:

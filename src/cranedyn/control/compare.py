@@ -193,7 +193,7 @@ def _write_tables(out, rows, diffs):
 
 
 def _plots(out, results):
-    import matplotlib
+    import matplotlib  # heavy: only when the plots are asked for (not with --no-plots)
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import xml.etree.ElementTree as ET
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -113,8 +114,6 @@ def export_vtk(
 
 def read_pvd(path: str | os.PathLike[str]) -> list[tuple[float, int, str]]:
     """(timestep, part, file) of each DataSet of a .pvd file."""
-    import xml.etree.ElementTree as ET
-
     root = ET.parse(path).getroot()
     return [
         (float(d.get("timestep", "nan")), int(d.get("part", 0)), d.get("file", ""))

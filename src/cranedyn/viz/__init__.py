@@ -46,6 +46,8 @@ def plot_results(
     scale: structure displacement scale of the crane pictures (default: automatic).
     notes: a list to which messages about skipped figures are appended.
     ResultsError if the folder is missing or unreadable, or a figure cannot be written."""
+    # matplotlib (heavy, ~0.5 s) only when figures are drawn; the Agg backend is chosen
+    # before pyplot is imported, here and by the figure modules, which import pyplot
     import matplotlib
 
     matplotlib.use("Agg")

@@ -50,7 +50,7 @@ from ..structure.material import Q345
 from ..structure.modal import ReducedStructure
 from ..structure.stress import StressMap, stress_map
 from ..system.as_built import AsBuilt
-from ..system.observables import Observable, default_observables
+from ..system.observables import Frame, Observable, default_observables
 from ..system.track import RigidTrack
 
 # (name, unit, long name) of the scalar series, in CSV column order
@@ -372,9 +372,17 @@ class Recorder:
         # the paper's points (payload_*, jib_tip_d*, cab_d*: columns of SERIES) and the
         # ``observables`` given (their columns follow SERIES)
         self.observables = (*default_observables(), *(observables or ()))
-        self._columns = [(obs, c) for obs in self.observables for c in obs.columns]
+        # per observable: its (column name, component) pairs, for the per-output loop
+        self._columns = [
+            (obs, tuple((c.name, c.component) for c in obs.columns)) for obs in self.observables
+        ]
         core = {name for name, _, _ in SERIES}
-        extra = [(c.name, c.unit, c.long_name) for _, c in self._columns if c.name not in core]
+        extra = [
+            (c.name, c.unit, c.long_name)
+            for obs in self.observables
+            for c in obs.columns
+            if c.name not in core
+        ]
         names = [name for name, _, _ in extra]
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
@@ -436,12 +444,11 @@ class Recorder:
             "rope_elements": model.mesh.n_elements,
             "rope_tension": float(np.linalg.norm(state.lam)),
         }
-        values: dict[int, np.ndarray] = {}
-        for obs, c in self._columns:
-            v = values.get(id(obs))
-            if v is None:
-                v = values[id(obs)] = obs(model, state)
-            row[c.name] = float(v[c.component])
+        frame = Frame(model, state, eta, q, eta_dot, qd)
+        for obs, cols in self._columns:
+            v = obs(frame)
+            for name, k in cols:
+                row[name] = v[k]
         row["max_von_mises"] = np.nan  # with the block (``_resolve_stresses``)
         k = -1
         e = model.energies(state.t, state.q, state.v)

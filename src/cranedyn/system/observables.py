@@ -1,8 +1,9 @@
 """Observables: what a run records of the crane, declared as outputs (as Exudyn's sensors).
 
-An :class:`Observable` has a name and columns (each with its unit) and gives, for the
-crane model and a state, its 3-vector (x, y, z); the recorder writes the chosen
-components as time series of results.nc and timeseries.csv. Implementations:
+An :class:`Observable` has a name and columns (each with its unit) and gives, for one
+output instant (a :class:`Frame`: the crane model, the state and its coordinates split
+once into structure and rope parts), its 3-vector (x, y, z); the recorder writes the
+chosen components as time series of results.nc and timeseries.csv. Implementations:
 
 * :class:`StructurePoint`: a node of the structure (a named point such as "jib_tip",
   or a node index): its displacement u = J (eta - eta_ref) [m] (J: the node's rows of
@@ -39,6 +40,7 @@ if TYPE_CHECKING:  # annotations only: system.crane does not import this module
 
 __all__ = [
     "Column",
+    "Frame",
     "Observable",
     "RopeHook",
     "RopePoint",
@@ -62,6 +64,25 @@ class Column(NamedTuple):
     component: int
 
 
+class Frame(NamedTuple):
+    """One output instant: the model, the state, and the state's coordinates split once
+    (``model.split``) for all observables: eta, eta_dot (structure) and q, qd (rope).
+    (A NamedTuple: made at every output, it must cost next to nothing.)"""
+
+    model: CraneModel
+    state: State
+    eta: np.ndarray
+    q: np.ndarray
+    eta_dot: np.ndarray
+    qd: np.ndarray
+
+    @classmethod
+    def of(cls, model: CraneModel, state: State) -> Frame:
+        eta, q = model.split(state.q)
+        eta_dot, qd = model.split(state.v)
+        return cls(model, state, eta, q, eta_dot, qd)
+
+
 class Observable(Protocol):
     """What the recorder asks of an output."""
 
@@ -71,8 +92,8 @@ class Observable(Protocol):
     @property
     def columns(self) -> tuple[Column, ...]: ...
 
-    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
-        """The observable's 3-vector (x, y, z) in its unit for ``state``."""
+    def __call__(self, frame: Frame) -> np.ndarray:
+        """The observable's 3-vector (x, y, z) in its unit at this output."""
         ...
 
 
@@ -105,16 +126,15 @@ class StructurePoint:
     def columns(self) -> tuple[Column, ...]:
         return _columns(self.name, self.quantity, self.components, self.long_name or self.name)
 
-    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
-        st = model.parts.structure
+    def __call__(self, frame: Frame) -> np.ndarray:
+        st = frame.model.parts.structure
         if not isinstance(st, (ReducedStructure, AsBuilt)):  # the rigid track: at rest
             return np.zeros(3)
         if self.quantity == "displacement":
-            eta = model.split(state.q)[0]
-            return np.asarray(st.node_displacement(self.point, eta), float)
+            return np.asarray(st.node_displacement(self.point, frame.eta), float)
         if not (self._rows and self._rows[0] is st):
             self._rows[:] = [st, st.point_jacobian(self.point)[1]]
-        return self._rows[1] @ model.split(state.v)[0]
+        return self._rows[1] @ frame.eta_dot
 
 
 @dataclass(frozen=True)
@@ -130,9 +150,9 @@ class RopeHook:
     def columns(self) -> tuple[Column, ...]:
         return _columns(self.name, self.quantity, self.components, self.long_name or self.name)
 
-    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
-        x = state.q if self.quantity == "position" else state.v
-        return np.array(model.rope.positions(model.split(x)[1])[-1], float)
+    def __call__(self, frame: Frame) -> np.ndarray:
+        x = frame.q if self.quantity == "position" else frame.qd
+        return frame.model.rope.positions(x)[-1]  # a view: the recorder copies the values
 
 
 @dataclass(frozen=True)
@@ -152,16 +172,16 @@ class RopePoint:
             self.name, self.quantity, self.components, self.long_name or f"rope at s = {self.s} m"
         )
 
-    def __call__(self, model: CraneModel, state: State) -> np.ndarray:
-        rope = model.rope
-        s, sd, sdd, lengths = rope.material_state(state.t)
+    def __call__(self, frame: Frame) -> np.ndarray:
+        rope = frame.model.rope
+        s, sd, sdd, lengths = rope.material_state(frame.state.t)
         if not (s[0] <= self.s <= s[-1]):
             return np.full(3, np.nan)
         e = int(np.clip(np.searchsorted(s, self.s, side="right") - 1, 0, len(lengths) - 1))
         xi = (self.s - s[e]) / lengths[e]
         n = rope.n_nodes
-        q = model.split(state.q)[1].reshape(n, 6)[e : e + 2].reshape(4, 3)
-        v = model.split(state.v)[1].reshape(n, 6)[e : e + 2].reshape(4, 3)
+        q = frame.q.reshape(n, 6)[e : e + 2].reshape(4, 3)
+        v = frame.qd.reshape(n, 6)[e : e + 2].reshape(4, 3)
         r, rd, _ = material_point_kinematics(
             q, v, np.zeros((4, 3)), lengths[e], xi, sd[e], sd[e + 1], sdd[e], sdd[e + 1]
         )

@@ -44,7 +44,7 @@ import numpy as np
 from ..integrate.system import ConvergenceError
 from ..io.results import strict_json
 from ..motion.paths import Path as PayloadPath
-from ..motion.profiles import MotionLaw
+from ..motion import MotionLaw
 from ..scenario import Scenario, load_any_scenario
 from ..scenario.build import Setup, build
 from ..structure.modal import ReducedStructure

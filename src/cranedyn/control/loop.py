@@ -43,8 +43,8 @@ import numpy as np
 
 from ..integrate.system import ConvergenceError
 from ..io.results import strict_json
-from ..motion.paths import Path as PayloadPath
 from ..motion import MotionLaw
+from ..motion.paths import Path as PayloadPath
 from ..scenario import Scenario, load_any_scenario
 from ..scenario.build import Setup, build
 from ..structure.modal import ReducedStructure

@@ -28,11 +28,17 @@ import socket
 import sys
 import threading
 import time
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any, cast
+
+import numpy as np
 
 from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
-from .io.crane_results import (
+from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
+from .io.lock import FolderLocked, RunLock
+from .io.results import (
     SUMMARY_RESERVE,
     Ballast,
     Recorder,
@@ -42,15 +48,15 @@ from .io.crane_results import (
     write_csv,
     write_summary,
 )
-from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
-from .io.lock import FolderLocked, RunLock
+from .io.vtk import export_vtk
 from .motion import motion_end
-from .scenario import Scenario, scenario_to_toml
-from .scenario.build import build
+from .scenario import Scenario, builtin_names, builtin_scenario, scenario_to_toml
+from .scenario.build import Setup, build
 from .system.crane import CraneModel
 from .system.limits import STATUSES as LIMIT_STATUSES
-from .system.limits import LimitReached
-from .system.simulation import RunStopped, run, static_start
+from .system.limits import LimitChecker, LimitReached
+from .system.observables import Observable, observables
+from .system.simulation import RemeshEvent, RunStopped, run, static_start
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
 EXIT_CODES = {
@@ -92,7 +98,7 @@ class StartError(RuntimeError):
     """The run could not start: no static equilibrium at t = 0. The folder holds the
     (empty) results and a summary saying so; ``outcome`` is the RunOutcome."""
 
-    outcome = None
+    outcome: RunOutcome | None = None
 
 
 @dataclass
@@ -112,10 +118,10 @@ class StopSignals:
     time loop's ``should_stop``: the signal's name once one has arrived, else None.
     Outside the main thread (where Python cannot install handlers) it does nothing."""
 
-    def __init__(self, signals=STOP_SIGNALS):
+    def __init__(self, signals: Iterable[int] = STOP_SIGNALS):
         self.signals = tuple(signals)
         self.received = None  # the first signal number received
-        self._previous = {}
+        self._previous: dict[int, Any] = {}
 
     def _handler(self, signum, frame):  # only sets the flag: never raises
         if self.received is None:
@@ -161,7 +167,7 @@ def _write_message(err: BaseException) -> str:
 
 def _write_status(err: BaseException) -> str:
     """ "out-of-disk" for a full disk or quota, else "write-failure"."""
-    e = err
+    e: BaseException | None = err
     while e is not None:
         if (
             getattr(e, "errno", None) in (errno.ENOSPC, errno.EDQUOT)
@@ -184,8 +190,6 @@ def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, in
     and the size of its reserve file [B] (the CSV's share + 1 MiB for HDF5's metadata,
     at most 64 MiB; part of the total)."""
     n_rows = math.floor(t_end / (every * dt) + 1e-9) + 2
-    import numpy as np
-
     ts = np.linspace(0.0, t_end, 201)
     L_max = max(float(setup.parts.rope_length(float(t))[0]) for t in ts)
     rule = setup.parts.rule
@@ -201,8 +205,6 @@ def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, in
 
 def _is_paper_builtin(scenario) -> str | None:
     """The built-in's name if ``scenario`` is one of the paper's built-ins unchanged."""
-    from .scenario import builtin_names, builtin_scenario
-
     name = scenario.scenario.name
     if name in builtin_names():
         try:
@@ -218,13 +220,14 @@ def _stderr_warning(msg: str) -> None:
 
 def run_scenario(
     scenario: Scenario,
-    out_dir,
-    progress=None,
+    out_dir: str | os.PathLike[str],
+    progress: Callable[[Progress], object] | None = None,
+    *,
     use_cache: bool = True,
     t_stop: float | None = None,
-    should_stop=None,
+    should_stop: Callable[[], object] | None = None,
     handle_signals: bool = True,
-    warn=None,
+    warn: Callable[[str], object] | None = None,
     option: str = "--out",
 ) -> RunOutcome:
     """Run a scenario to its end time (or t_stop [s], earlier) into out_dir.
@@ -257,7 +260,7 @@ def run_scenario(
         raise RunRefused(
             f"{option} = {str(out)!r}: cannot make the run lock ({err.strerror or err})"
         ) from None
-    notes = []
+    notes: list[str] = []
     if lock.stale:
         notes.append(lock.stale_message())
         warn(notes[-1])
@@ -269,16 +272,40 @@ def run_scenario(
                 return signals() or (should_stop() if should_stop is not None else None)
 
             return _run_locked(
-                scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes, option
+                scenario,
+                out,
+                progress=progress,
+                use_cache=use_cache,
+                t_stop=t_stop,
+                stop=stop,
+                signals=signals,
+                warn=warn,
+                notes=notes,
+                option=option,
             )
     finally:
         lock.release()
 
 
-def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn, notes, option):
+def _run_locked(
+    scenario: Scenario,
+    out: pathlib.Path,
+    *,
+    progress: Callable[[Progress], object] | None,
+    use_cache: bool,
+    t_stop: float | None,
+    stop: Callable[[], object],
+    signals: StopSignals,
+    warn: Callable[[str], object],
+    notes: list[str],
+    option: str,
+) -> RunOutcome:
     t_setup = time.perf_counter()
     try:
         setup = build(scenario, use_cache=use_cache)
+        # the scenario's extra observables, resolved on the structure (node names, the
+        # node nearest to given coordinates) before anything is written
+        outputs = observables(scenario.output.points, setup.parts.structure)
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -320,44 +347,48 @@ def _run_locked(scenario, out, progress, use_cache, t_stop, stop, signals, warn,
         return _run_started(
             scenario,
             out,
-            progress,
-            setup,
-            t_setup,
-            t_end,
-            every,
-            stop,
-            signals,
-            warn,
-            notes,
-            started,
-            ballast,
+            progress=progress,
+            setup=setup,
+            outputs=outputs,
+            t_setup=t_setup,
+            t_end=t_end,
+            every=every,
+            stop=stop,
+            signals=signals,
+            warn=warn,
+            notes=notes,
+            started=started,
+            ballast=ballast,
         )
     finally:
         ballast.release()
 
 
 def _run_started(
-    scenario,
-    out,
-    progress,
-    setup,
-    t_setup,
-    t_end,
-    every,
-    stop,
-    signals,
-    warn,
-    notes,
-    started,
-    ballast,
-):
+    scenario: Scenario,
+    out: pathlib.Path,
+    *,
+    progress: Callable[[Progress], object] | None,
+    setup: Setup,
+    outputs: Sequence[Observable],
+    t_setup: float,
+    t_end: float,
+    every: int,
+    stop: Callable[[], object],
+    signals: StopSignals,
+    warn: Callable[[str], object],
+    notes: list[str],
+    started: str,
+    ballast: Ballast,
+) -> RunOutcome:
     sv = scenario.solver
 
     model = CraneModel(setup.parts, setup.mesh)
     # streamed to out/results.nc.part as it goes: a hard-killed run leaves that file
-    recorder = Recorder(setup.path, out_dir=out)
+    recorder = Recorder(setup.path, out_dir=out, observables=outputs)
     recorder._store.on_error = ballast.release  # a failed append gets the reserve's room
-    stats, events = StepStats(), []  # filled as the run goes: valid however it ends
+    # filled as the run goes: valid however it ends
+    stats, events = StepStats(), cast("list[RemeshEvent]", [])
     status, message, reached, error = "completed", "", [], None
     state0 = None
     try:
@@ -373,8 +404,6 @@ def _run_started(
         message = f"no static equilibrium to start from: {err}{hint}"
         error = {"type": type(err).__name__, "message": str(err), "phase": "static start"}
     if state0 is not None:  # the limits' one-time set-up (stress map): set-up, not run
-        from .system.limits import LimitChecker
-
         LimitChecker(setup.limits, setup.parts.structure).prepare()
     setup_time = time.perf_counter() - t_setup
     t_run = time.perf_counter()
@@ -544,8 +573,6 @@ def _run_started(
         and "netcdf" in files
         and summary.get("comparison_points")
     ):
-        from .io.vtk import export_vtk
-
         o = scenario.output
         pv_every = 1 if o.paraview_every is None else max(1, round(o.paraview_every / o.every))
         try:
@@ -561,7 +588,7 @@ def _run_started(
     return outcome
 
 
-def describe(outcome: RunOutcome, scenario, out_dir) -> list:
+def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike[str]) -> list:
     """The summary printout of a run (lines), as `cranedyn run` prints it."""
     s = outcome.summary
 

@@ -1,8 +1,8 @@
 """Run several controllers on one scenario, on the flexible crane and the rigid
 reference, and write a table and overlay plots.
 
-Command line: ``cranedyn compare`` (:mod:`cranedyn.control.cli`; also
-``python -m cranedyn.control.compare``)::
+Command line: ``cranedyn compare`` (:mod:`cranedyn.cli.control`, which parses the
+arguments and calls :func:`compare`; also ``python -m cranedyn.cli compare``)::
 
     cranedyn compare paper-straight --out compare-out \\
         [--controllers open-loop,zv,zvd,smoother,pd,lqr] [--models flexible,rigid] \\
@@ -18,17 +18,21 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
-from ..io.crane_results import strict_json
+from ..io.results import strict_json
+from ..scenario import Scenario
 from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
 from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries
 from .shapers import InputShaper, Smoother
 
-__all__ = ["BASELINES", "compare", "main"]
+__all__ = ["BASELINES", "compare"]
 
 BASELINES = {
     "open-loop": OpenLoop,
@@ -65,15 +69,15 @@ TABLE_TITLES = {
 
 
 def compare(
-    scenario,
-    controllers=None,
-    out_dir="compare-out",
-    models=("flexible", "rigid"),
+    scenario: Scenario | str | os.PathLike[str],
+    controllers: Mapping[str, Callable[[], Callable[..., Any]]] | None = None,
+    out_dir: str | os.PathLike[str] = "compare-out",
+    models: Sequence[str] = ("flexible", "rigid"),
     period: float = 0.1,
-    overrides=None,
+    overrides: Mapping[str, object] | None = None,
     plots: bool = True,
-    t_end="auto",
-    **loop_kw,
+    t_end: float | str | None = "auto",
+    **loop_kw: Any,
 ) -> dict:
     """Run each controller (name -> factory returning a fresh controller; default
     :data:`BASELINES`) on each model; returns {model: {name: LoopResult}} and writes the
@@ -189,7 +193,7 @@ def _write_tables(out, rows, diffs):
 
 
 def _plots(out, results):
-    import matplotlib
+    import matplotlib  # heavy: only when the plots are asked for (not with --no-plots)
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -242,22 +246,3 @@ def _plots(out, results):
     fig.tight_layout()
     fig.savefig(out / "residual_sway.png", dpi=110)
     plt.close(fig)
-
-
-def main(argv=None) -> int:
-    """``python -m cranedyn.control.compare ...``: the same as ``cranedyn compare ...``."""
-    import argparse as _ap
-
-    from .cli import add_parser
-
-    parser = _ap.ArgumentParser(prog="python -m cranedyn.control")
-    sub = parser.add_subparsers(dest="command")
-    add_parser(sub)
-    args = parser.parse_args(
-        ["compare", *(argv if argv is not None else __import__("sys").argv[1:])]
-    )
-    return int(args.func(args) or 0)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())

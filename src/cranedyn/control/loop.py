@@ -33,17 +33,28 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
-from ..io.crane_results import strict_json
-from ..motion.paths import Path
-from ..scenario.schema import Scenario
-from ..scenario.validate import validate_scenario
+from ..integrate.system import ConvergenceError
+from ..io.results import strict_json
+from ..motion import MotionLaw
+from ..motion.paths import Path as PayloadPath
+from ..scenario import Scenario, load_any_scenario
+from ..scenario.build import Setup, build
+from ..structure.modal import ReducedStructure
+from ..system.as_built import AsBuilt
+from ..system.crane import CraneModel
+from ..system.limits import LimitReached
+from ..system.simulation import RemeshEvent, run, static_start
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
+from .metrics import summarize
+from .rigid import RigidPlant
 from .sensors import Measurements, SensorSuite, angle_and_rate
 
 __all__ = [
@@ -60,38 +71,20 @@ __all__ = [
 
 
 # ----------------------------------------------------------------------------- scenarios
-def load_any_scenario(scenario) -> Scenario:
-    """A Scenario from a Scenario, a built-in name or a TOML file path."""
-    if isinstance(scenario, Scenario):
-        return scenario
-    from ..scenario import builtin_names, builtin_scenario, load_scenario
-
-    if str(scenario) in builtin_names():
-        return builtin_scenario(str(scenario))
-    return load_scenario(scenario)
-
-
-def scenario_variant(scenario, overrides: dict | None = None) -> Scenario:
-    """A validated copy of ``scenario`` with dotted-key overrides, e.g.
-    ``{"structure.model": "rigid", "rope.element_length": 3.0, "solver.dt": 0.05}``."""
-    s = load_any_scenario(scenario)
-    if not overrides:
-        return s
-    d = s.model_dump(mode="python", exclude_none=True)
-    for key, value in overrides.items():
-        parts = key.split(".")
-        node = d
-        for p in parts[:-1]:
-            node = node.setdefault(p, {})
-        node[parts[-1]] = value
-    return validate_scenario(d, base_dir=s.base_dir)
+def scenario_variant(
+    scenario: Scenario | str | os.PathLike[str], overrides: Mapping[str, object] | None = None
+) -> Scenario:
+    """A validated copy of ``scenario`` (a Scenario, built-in name or TOML file) with
+    dotted-key overrides, e.g. ``{"structure.model": "rigid", "rope.element_length":
+    3.0, "solver.dt": 0.05}`` (:func:`cranedyn.scenario.load_any_scenario`)."""
+    return load_any_scenario(scenario, overrides)
 
 
 # ----------------------------------------------------------------------------- commands
 COMMAND_KEYS = ("trolley_speed", "trolley_accel", "hoist_speed", "hoist_accel")
 
 
-def normalize_command(cmd) -> dict:
+def normalize_command(cmd: dict[str, float | None] | Sequence[float] | None) -> dict:
     """A command as a dict of :data:`COMMAND_KEYS` (None -> {})."""
     if cmd is None:
         return {}
@@ -127,9 +120,9 @@ class LoopInfo:
     track_height: float  # [m]
     trolley_limits: DriveLimits
     hoist_limits: DriveLimits
-    trolley_ref: Callable[[float], tuple[float, float, float]]  # MotionLaw x_T(t) (open loop)
-    hoist_ref: Callable[[float], tuple[float, float, float]]  # MotionLaw L(t)
-    path: Path  # ideal payload path (x, z)(t)
+    trolley_ref: MotionLaw  # x_T(t) of the scenario (the open-loop path)
+    hoist_ref: MotionLaw  # L(t)
+    path: PayloadPath  # ideal payload path (x, z)(t)
     motion_end: float  # [s] end of the scenario's motion
     x0: float  # [m] initial trolley position
     L0: float  # [m] initial rope length
@@ -149,7 +142,7 @@ class FlexiblePlant:
 
     def __init__(
         self,
-        setup,
+        setup: Setup,
         trolley_limits: DriveLimits = TROLLEY_LIMITS,
         hoist_limits: DriveLimits = HOIST_LIMITS,
         dt: float | None = None,
@@ -174,27 +167,22 @@ class FlexiblePlant:
             )
 
     @property
-    def structure(self):
+    def structure(self) -> object:
         return self.setup.parts.structure
 
-    def reset(self):
-        from ..system.crane import CraneModel
-        from ..system.simulation import static_start
-
+    def reset(self) -> None:
         su = self.setup
         self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
         self.model = CraneModel(self.parts, su.mesh)
         self.state = static_start(self.model, 0.0, options=su.options)
         self.t = 0.0
-        self.remesh_events = []
+        self.remesh_events: list[RemeshEvent] = []
         self.work = {"trolley": 0.0, "hoist": 0.0, "structure_damping": 0.0}
         self.steps = 0
-        self._peak_tip = (0.0, None)  # (|deflection|, eta)
+        self._peak_tip: tuple[float, np.ndarray | None] = (0.0, None)  # (|deflection|, eta)
 
-    def advance(self, t1: float):
-        from ..system.simulation import run
-
+    def advance(self, t1: float) -> None:
         su = self.setup
         r = run(
             self.parts,
@@ -228,7 +216,7 @@ class FlexiblePlant:
         L, Ld, _ = self.hoist(t)
         tip = 0.0
         st = self.structure
-        if getattr(st, "n", 0) and hasattr(st, "node_displacement"):
+        if isinstance(st, (ReducedStructure, AsBuilt)) and st.n:
             tip = float(st.node_displacement("jib_tip", eta)[2])
             if abs(tip) >= self._peak_tip[0]:
                 self._peak_tip = (abs(tip), eta.copy())
@@ -252,7 +240,7 @@ class FlexiblePlant:
         """Peak von Mises stress [Pa] at the state of peak jib-tip deflection and at the end
         (NaN on a rigid track)."""
         st = self.structure
-        if not (self.stress_enabled and getattr(st, "n", 0) and hasattr(st, "stresses")):
+        if not (self.stress_enabled and isinstance(st, (ReducedStructure, AsBuilt)) and st.n):
             return {"peak_stress": math.nan, "final_stress": math.nan}
         eta_end = self.model.split(self.state.q)[0]
         eta_pk = self._peak_tip[1] if self._peak_tip[1] is not None else eta_end
@@ -273,16 +261,6 @@ class FlexiblePlant:
 
 
 # ----------------------------------------------------------------------------- failures
-def _limit_reached_class():
-    """``cranedyn.system.limits.LimitReached`` where that module exists (it is added by
-    the plausibility-limits work), else None: this module works before and after."""
-    try:
-        from ..system.limits import LimitReached
-    except ImportError:
-        return None
-    return LimitReached
-
-
 def _one_line(text: str, limit: int = 500) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
@@ -303,11 +281,8 @@ def describe_failure(err: BaseException, t: float) -> dict:
       exception's type name; ``t`` [s]: the last good instant; ``t_failed`` [s]: the
       time the physics reports (the limit's or Newton's time), else NaN.
     """
-    from ..integrate.system import ConvergenceError
-
-    LimitReached = _limit_reached_class()
     status = getattr(err, "status", None)
-    if (LimitReached is not None and isinstance(err, LimitReached)) or isinstance(status, str):
+    if isinstance(err, LimitReached) or isinstance(status, str):
         reason, status = "plausibility-limit", str(status)
     elif isinstance(err, ConvergenceError):
         reason, status = "physics-failure", "solver-failure"
@@ -316,9 +291,9 @@ def describe_failure(err: BaseException, t: float) -> dict:
     else:
         reason, status = "physics-failure", "physics-error"
     msg = getattr(err, "message", None) if isinstance(getattr(err, "message", None), str) else None
-    t_failed = getattr(err, "t", None)
+    t_raw: Any = getattr(err, "t", None)
     try:
-        t_failed = float(t_failed)
+        t_failed = float(t_raw)
     except (TypeError, ValueError):
         t_failed = math.nan
     return {
@@ -368,7 +343,7 @@ class LoopResult:
     def __getitem__(self, key):
         return self.series[key]
 
-    def write(self, out_dir) -> pathlib.Path:
+    def write(self, out_dir: str | os.PathLike[str]) -> pathlib.Path:
         """Write ``summary.json`` and ``timeseries.csv`` into out_dir."""
         out = pathlib.Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
@@ -392,7 +367,12 @@ class ClosedLoop:
     """Advance a plant by control periods while a controller sets the drives' commands."""
 
     def __init__(
-        self, plant, period: float = 0.1, sensors=None, t_end: float | None = None, seed=None
+        self,
+        plant: FlexiblePlant | RigidPlant,
+        period: float = 0.1,
+        sensors: SensorSuite | Iterable[Any] | None = None,
+        t_end: float | None = None,
+        seed: int | None = None,
     ):
         if not (period > 0 and math.isfinite(period)):
             raise ValueError(f"control period = {period!r}: must be > 0 [s]")
@@ -421,22 +401,22 @@ class ClosedLoop:
             float(tl(0.0)[0]),
             float(rl(0.0)[0]),
         )
-        self._k = None
+        self._k: int | None = None
         self.failure: dict | None = None  # describe_failure(...) once the plant failed
 
     @classmethod
     def from_scenario(
         cls,
-        scenario="paper-straight",
+        scenario: Scenario | str | os.PathLike[str] = "paper-straight",
         period: float = 0.1,
         model: str = "flexible",
-        overrides: dict | None = None,
-        sensors=None,
-        trolley_limits=TROLLEY_LIMITS,
-        hoist_limits=HOIST_LIMITS,
-        t_end=None,
-        seed=None,
-        dt=None,
+        overrides: Mapping[str, object] | None = None,
+        sensors: SensorSuite | Iterable[Any] | None = None,
+        trolley_limits: DriveLimits = TROLLEY_LIMITS,
+        hoist_limits: DriveLimits = HOIST_LIMITS,
+        t_end: float | None = None,
+        seed: int | None = None,
+        dt: float | None = None,
         use_cache: bool = True,
         stress: bool = True,
     ) -> ClosedLoop:
@@ -446,15 +426,12 @@ class ClosedLoop:
         reference pendulum, same geometry); overrides: dotted keys for
         :func:`scenario_variant`; dt: integrator step (default: the scenario's).
         """
-        from ..scenario.build import build
-
         sc = scenario_variant(scenario, overrides)
         setup = build(sc, use_cache=use_cache)
+        plant: FlexiblePlant | RigidPlant
         if model == "flexible":
             plant = FlexiblePlant(setup, trolley_limits, hoist_limits, dt, stress)
         elif model == "rigid":
-            from .rigid import RigidPlant
-
             plant = RigidPlant(setup, trolley_limits, hoist_limits)
         else:
             raise ValueError(f"model = {model!r}: 'flexible' or 'rigid'")
@@ -476,7 +453,8 @@ class ClosedLoop:
         return self.failure is not None or self.t >= self.t_end - 1e-9 * self.period
 
     @property
-    def k(self) -> int:
+    def k(self) -> int | None:
+        """The number of control periods done (None before ``reset``)."""
         return self._k
 
     def set_t_end(self, t_end: float) -> None:
@@ -496,7 +474,7 @@ class ClosedLoop:
         L_max = max(float(info.hoist_ref(float(x))[0]) for x in ts)
         return max(self.t_end, me + periods * 2 * math.pi * math.sqrt(L_max / info.g))
 
-    def reset(self, seed=None) -> Measurements:
+    def reset(self, seed: int | None = None) -> Measurements:
         """Static start at t = 0; returns the first measurements."""
         self.plant.reset()
         self.sensors.reset(self.period, self.seed if seed is None else seed)
@@ -505,14 +483,14 @@ class ClosedLoop:
         self._cmd = {"trolley": ("speed", 0.0), "hoist": ("speed", 0.0)}
         self._truth = []
         self._meas = []
-        self._commands = []
+        self._commands: list[dict] = []
         truth = self.plant.truth()
         meas = self.sensors.measure(truth)
         self._truth.append(truth)
         self._meas.append(meas)
         return meas
 
-    def step(self, command) -> Measurements:
+    def step(self, command: dict[str, float | None] | Sequence[float] | None) -> Measurements:
         """Hold ``command`` over one control period; returns the measurements at its end.
 
         Raises :class:`PlantFailure` when the physics fails over the period (the run
@@ -580,7 +558,12 @@ class ClosedLoop:
             for (t, kind, x) in d.events
         ]
 
-    def run(self, controller, seed=None, on_period=None) -> LoopResult:
+    def run(
+        self,
+        controller: Callable[..., Any],
+        seed: int | None = None,
+        on_period: Callable[..., object] | None = None,
+    ) -> LoopResult:
         """Reset, then run ``controller(t, measurements) -> command`` to t_end, or until
         the physics fails: then the result holds the series up to the last good instant
         and ``status`` / ``failure`` say what happened (never raises for the physics)."""
@@ -603,8 +586,6 @@ class ClosedLoop:
         return self.result(name=str(name))
 
     def result(self, name: str = "") -> LoopResult:
-        from .metrics import summarize
-
         keys = list(self._truth[0])
         series = {k: np.array([tr[k] for tr in self._truth]) for k in keys}
         for k in self._meas[0]:

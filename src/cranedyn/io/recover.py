@@ -13,11 +13,14 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
 
 from ..motion import motion_end
-from .crane_results import Recorder, write_results
+from ..scenario import load_any_scenario
+from ..scenario.build import motion_laws
 from .lock import FolderLocked, RunLock
+from .results import Recorder, write_results
 
 
 class RecoverError(RuntimeError):
@@ -34,10 +37,7 @@ def _scenario(folder: pathlib.Path):
     if not path.exists():
         return None, math.inf, "no scenario.toml"
     try:
-        from ..scenario import load_scenario
-        from ..scenario.build import motion_laws
-
-        sc = load_scenario(path)
+        sc = load_any_scenario(path, builtins=False)
     except Exception as err:
         return None, math.inf, f"scenario.toml unreadable ({err})"
     try:
@@ -47,7 +47,7 @@ def _scenario(folder: pathlib.Path):
     return sc, end, ""
 
 
-def recover(folder) -> dict:
+def recover(folder: str | os.PathLike[str]) -> dict:
     """Recover ``folder`` (see the module docstring); returns the summary written.
     RecoverError (exit 2) if there is nothing to recover or a run is still writing it."""
     out = pathlib.Path(folder)

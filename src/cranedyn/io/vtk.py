@@ -27,10 +27,14 @@ and ``part`` (0 structure, 1 rope), so ParaView shows both as one animated multi
 
 from __future__ import annotations
 
+import os
 import pathlib
+import xml.etree.ElementTree as ET
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
+
+from .results import Results, load_results
 
 PVD_NAME = "crane.pvd"
 
@@ -50,15 +54,18 @@ def _pvd(entries) -> str:
     return "\n".join(lines)
 
 
-def export_vtk(folder, every: int = 1, out_dir=None, results=None) -> pathlib.Path:
+def export_vtk(
+    folder: str | os.PathLike[str],
+    every: int = 1,
+    out_dir: str | os.PathLike[str] | None = None,
+    results: Results | None = None,
+) -> pathlib.Path:
     """Write the ParaView time series of a results folder; returns the .pvd path.
 
     every: export every N-th output time (the last one always included).
     out_dir: target folder (default folder/paraview); old .vtu/.pvd files there are removed.
-    ResultsError (cranedyn.viz.data) if the folder is missing or unreadable."""
-    import meshio
-
-    from ..viz.data import load_results
+    ResultsError (cranedyn.io.results) if the folder is missing or unreadable."""
+    import meshio  # heavy and only for this export: imported when it is asked for
 
     if int(every) < 1:
         raise ValueError(f"every = {every}: must be a positive integer")
@@ -105,12 +112,10 @@ def export_vtk(folder, every: int = 1, out_dir=None, results=None) -> pathlib.Pa
     return pvd
 
 
-def read_pvd(path) -> list[tuple[float, int, str]]:
+def read_pvd(path: str | os.PathLike[str]) -> list[tuple[float, int, str]]:
     """(timestep, part, file) of each DataSet of a .pvd file."""
-    import xml.etree.ElementTree as ET
-
     root = ET.parse(path).getroot()
     return [
-        (float(d.get("timestep")), int(d.get("part", 0)), d.get("file"))
+        (float(d.get("timestep", "nan")), int(d.get("part", 0)), d.get("file", ""))
         for d in root.iter("DataSet")
     ]

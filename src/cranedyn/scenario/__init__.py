@@ -19,6 +19,7 @@ chart, :mod:`.reference` the key reference of docs/scenarios.md.
 from . import loadchart
 from .builtin import builtin_names, builtin_scenario, builtin_toml
 from .errors import ScenarioError
+from .load import load_any_scenario
 from .schema import Scenario
 from .toml_io import load_scenario, load_scenario_text, scenario_to_toml
 from .validate import check_scenario, validate_scenario
@@ -30,6 +31,7 @@ __all__ = [
     "builtin_scenario",
     "builtin_toml",
     "check_scenario",
+    "load_any_scenario",
     "load_scenario",
     "load_scenario_text",
     "loadchart",

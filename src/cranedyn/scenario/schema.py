@@ -27,6 +27,7 @@ from pydantic import (
 
 from . import loadchart as lc
 from .errors import ScenarioError
+from .outputs import OutputPoints, points_field
 
 __all__ = [
     "DT_MIN",
@@ -539,6 +540,7 @@ class OutputSection(_Section):
         ">= output.every",
         gt=0,
     )
+    points: OutputPoints = points_field()  # observables (scenario/outputs.py, rooms)
 
 
 # --------------------------------------------------------------------------------------

@@ -6,9 +6,10 @@ into ``folder/figures``; see docs/outputs.md for the list.
 
 from __future__ import annotations
 
+import os
 import pathlib
 
-from .data import Results, ResultsError, load_results
+from ..io.results import Results, ResultsError, load_results
 
 __all__ = ["FIGURES", "Results", "ResultsError", "load_results", "plot_results"]
 
@@ -30,7 +31,7 @@ STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_fie
 
 
 def plot_results(
-    folder,
+    folder: str | os.PathLike[str],
     animate: bool = False,
     fmt: str = "png",
     dpi: int = 120,
@@ -45,6 +46,8 @@ def plot_results(
     scale: structure displacement scale of the crane pictures (default: automatic).
     notes: a list to which messages about skipped figures are appended.
     ResultsError if the folder is missing or unreadable, or a figure cannot be written."""
+    # matplotlib (heavy, ~0.5 s) only when figures are drawn; the Agg backend is chosen
+    # before pyplot is imported, here and by the figure modules, which import pyplot
     import matplotlib
 
     matplotlib.use("Agg")
@@ -88,8 +91,10 @@ def plot_results(
         save(stem, fn(r))
     fig, used = S.snapshot_sheet(r, snapshots, scale)
     save("snapshots", fig)
-    fig, _ = S.von_mises_field(r, scale if scale is not None else used if r.has_structure else None)
-    save("von_mises_field", fig)
+    field_fig, _ = S.von_mises_field(
+        r, scale if scale is not None else used if r.has_structure else None
+    )
+    save("von_mises_field", field_fig)
     if animate:
         from .animate import animate as _animate
         from .animate import have_pillow

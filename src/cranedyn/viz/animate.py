@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import Normalize
 
-from .data import Results
+from ..io.results import Results
 from .snapshots import _segments, auto_scale, draw_crane, draw_rope, set_rope
 
 
@@ -66,10 +66,10 @@ def animate(
     def update(i):
         if lc is not None:
             un = np.linalg.norm(r.node_displacements(i), axis=1)
-            e = r.structure.model.elements
+            e = r.flexible.model.elements
             v = 0.5 * (un[e[:, 0]] + un[e[:, 1]])
             order = np.argsort(v)
-            lc.set_segments(_segments(r, i, scale)[order])
+            lc.set_segments(list(_segments(r, i, scale)[order]))
             lc.set_array(v[order])
         set_rope(rope_artists, r.rope(i))
         trace.set_data(px[: i + 1], pz[: i + 1])
@@ -83,7 +83,7 @@ def animate(
         from matplotlib.animation import PillowWriter
 
         gif = out / "animation.gif"
-        writer = PillowWriter(fps=fps)
+        writer = PillowWriter(fps=round(fps))
         with writer.saving(fig, str(gif), dpi):
             for i in idx:
                 update(i)

@@ -12,12 +12,12 @@ def _counts() -> tuple[int, int]:
     """(fast cases, all cases), read from the case list so the help never goes stale.
     cranedyn.verify.cases imports only numpy at module level (the solvers are imported
     inside each case), so this costs nothing noticeable at parser build time."""
-    from .verify.cases import CASES
+    from ..verify.cases import CASES
 
     return sum(c.quick for c in CASES), len(CASES)
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     n_quick, n_all = _counts()
     # Measured (2-core machine, shared): warm, --quick 5.7 s and all cases 8.6 s wall;
     # the first run after installing also compiles the Numba kernels: --quick 13 s
@@ -62,8 +62,8 @@ def _json_target_problem(name: str) -> str | None:
     return None
 
 
-def _verify(args) -> int:
-    from .verify.cases import run_cases
+def _verify(args: argparse.Namespace) -> int:
+    from ..verify.cases import run_cases
 
     if args.json:
         why = _json_target_problem(args.json)

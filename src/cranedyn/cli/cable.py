@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
+import os
 import pathlib
 import sys
 
@@ -14,7 +16,7 @@ DEFAULT_OUT = "demo-results"
 DEMO_CASE = "rope-pendulum"  # the "case" key of the demo's own summary.json
 
 
-def check_out(folder) -> str | None:
+def check_out(folder: str | os.PathLike[str]) -> str | None:
     """Why the demo may not write into ``folder`` (None if it may).
 
     The demo writes results.nc and summary.json. A folder that holds either, and is
@@ -44,7 +46,7 @@ def check_out(folder) -> str | None:
     return None
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "demo",
         help="the standalone cable demo: the 60 m rope pendulum",
@@ -71,10 +73,10 @@ def add_parser(sub) -> None:
     p.set_defaults(func=_run)
 
 
-def _run(args) -> int:
+def _run(args: argparse.Namespace) -> int:
+    from ..cable.demo import rope_pendulum
     from ..io.cable_results import write_cable_netcdf
     from ..io.folders import make_output_folder
-    from .demo import rope_pendulum
 
     # the folder is checked before the work, so a refused --out costs nothing; it is
     # made only after the arguments passed rope_pendulum's checks (no empty folder left
@@ -92,7 +94,7 @@ def _run(args) -> int:
     # the period needs two upward zero crossings of the hook, the second at ~1.25
     # periods (~19 s): a shorter run measures none, reported as null, not NaN
     measured = math.isfinite(demo.period)
-    err = demo.period / demo.period_reference - 1.0 if measured else None
+    rel_err = demo.period / demo.period_reference - 1.0 if measured else None
     summary = {
         "case": DEMO_CASE,
         "cranedyn_version": __version__,
@@ -101,7 +103,7 @@ def _run(args) -> int:
         "t_end_s": args.t_end,
         "period_s": demo.period if measured else None,
         "period_reference_s": demo.period_reference,
-        "period_relative_error": err,
+        "period_relative_error": rel_err,
         "steps": demo.result.stats.steps,
         "newton_iterations": demo.result.stats.newton_iterations,
         "wall_time_s": demo.wall_time,
@@ -132,7 +134,7 @@ def _run(args) -> int:
         )
     print(f"  reference     {demo.period_reference:.5f} s  (heavy extensible string)")
     if measured:
-        print(f"  error         {100 * err:+.4f} %")
+        print(f"  error         {100 * (rel_err or 0.0):+.4f} %")
     print(
         f"  steps         {demo.result.stats.steps}  "
         f"(Newton iterations {demo.result.stats.newton_iterations}), wall {demo.wall_time:.2f} s"

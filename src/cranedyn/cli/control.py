@@ -20,7 +20,7 @@ __all__ = ["add_parser"]
 _BASELINE_NAMES = ("open-loop", "zv", "zvd", "smoother", "lowpass", "pd", "lqr")
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "compare",
         help="run several controllers on one scenario; table + overlay plots",
@@ -85,10 +85,10 @@ def _fail(msg: str) -> int:
     return 2
 
 
-def _compare(args) -> int:
+def _compare(args: argparse.Namespace) -> int:
+    from ..control.compare import BASELINES, compare
     from ..io.folders import make_output_folder
     from ..scenario import ScenarioError
-    from .compare import BASELINES, compare
 
     names = [n.strip() for n in args.controllers.split(",") if n.strip()]
     bad = [n for n in names if n not in BASELINES]
@@ -100,17 +100,18 @@ def _compare(args) -> int:
         return _fail(f"unknown model(s) {badm or list(models)}; available: flexible, rigid")
     if not (args.period > 0 and math.isfinite(args.period)):
         return _fail(f"--period = {args.period}: must be > 0 [s]")
+    t_end: float | str | None
     if args.t_end == "auto":
         t_end = "auto"
     elif args.t_end == "scenario":
         t_end = None
     else:
         try:
-            t_end = float(args.t_end)
+            t_end = t = float(args.t_end)
         except ValueError:
             return _fail(f"--t-end = {args.t_end!r}: a time in s, 'auto' or 'scenario'")
-        if not t_end > 0:
-            return _fail(f"--t-end = {t_end}: must be > 0 [s]")
+        if not t > 0:
+            return _fail(f"--t-end = {t}: must be > 0 [s]")
     ov = {}
     if args.rigid_structure:
         ov["structure.model"] = "rigid"

@@ -14,6 +14,7 @@ examples:
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 _DESCRIPTION = """\
@@ -44,9 +45,7 @@ example:
 """
 
 
-def add_parser(sub) -> None:
-    import argparse
-
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "scenarios",
         help="list, show and check scenarios",
@@ -70,8 +69,8 @@ def add_parser(sub) -> None:
     pc.set_defaults(func=_check)
 
 
-def _list(args) -> int:
-    from .builtin import builtin_names, builtin_scenario
+def _list(args: argparse.Namespace) -> int:
+    from ..scenario.builtin import builtin_names, builtin_scenario
 
     for name in builtin_names():
         s = builtin_scenario(name)
@@ -79,8 +78,8 @@ def _list(args) -> int:
     return 0
 
 
-def _show(args) -> int:
-    from .builtin import builtin_names, builtin_toml
+def _show(args: argparse.Namespace) -> int:
+    from ..scenario.builtin import builtin_names, builtin_toml
 
     try:
         sys.stdout.write(builtin_toml(args.name))
@@ -94,15 +93,14 @@ def _show(args) -> int:
     return 0
 
 
-def _check(args) -> int:
+def _check(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from .build import motion_laws
-    from .errors import ScenarioError
-    from .toml_io import load_scenario
+    from ..scenario import ScenarioError, load_any_scenario
+    from ..scenario.build import motion_laws
 
     try:
-        s = load_scenario(args.file)
+        s = load_any_scenario(args.file, builtins=False)
         trolley, rope = motion_laws(s)  # (reads the CSV tables again)
     except ScenarioError as err:
         print(f"cranedyn scenarios check: {err}", file=sys.stderr)

@@ -40,16 +40,16 @@ def _error(msg: str) -> int:
 
 
 def _model(preset: str):
-    from .crane import PRESETS as P
-    from .crane import build_tower_crane
+    from ..structure.crane import PRESETS as P
+    from ..structure.crane import build_tower_crane
 
     return build_tower_crane(P[preset])
 
 
 def _static_case(model, load: str, tip_load: float):
     """u (ndof,) and the self-weight factor for the chosen load case."""
-    from .assembly import gravity_load, point_load
-    from .solve import static_solve
+    from ..structure.assembly import gravity_load, point_load
+    from ..structure.solve import static_solve
 
     f = np.zeros(model.ndof)
     sw = 0.0
@@ -61,11 +61,11 @@ def _static_case(model, load: str, tip_load: float):
     return static_solve(model, f).u, sw
 
 
-def info(args) -> int:
-    from .assembly import assemble, gravity_load, point_load
-    from .describe import describe_modes
-    from .solve import modes, static_solve
-    from .stress import von_mises
+def info(args: argparse.Namespace) -> int:
+    from ..structure.assembly import assemble, gravity_load, point_load
+    from ..structure.describe import describe_modes
+    from ..structure.solve import modes, static_solve
+    from ..structure.stress import von_mises
 
     t0 = time.perf_counter()
     m = _model(args.preset)
@@ -142,7 +142,7 @@ def _file_problem(name: str, fmt: str) -> str | None:
     disk) are caught when writing."""
     from pathlib import Path
 
-    from .export import VTK_FORMATS, vtk_format
+    from ..structure.export import VTK_FORMATS, vtk_format
 
     path = Path(name)
     if path.is_dir():
@@ -162,9 +162,9 @@ def _file_problem(name: str, fmt: str) -> str | None:
     return None
 
 
-def export(args) -> int:
-    from .export import write_json, write_vtk
-    from .stress import von_mises
+def export(args: argparse.Namespace) -> int:
+    from ..structure.export import write_json, write_vtk
+    from ..structure.stress import von_mises
 
     why = _file_problem(args.file, args.format)
     if why:
@@ -188,7 +188,7 @@ def export(args) -> int:
     return 0
 
 
-def add_parser(sub) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     fmt = argparse.RawDescriptionHelpFormatter
     p = sub.add_parser(
         "structure",
@@ -199,7 +199,7 @@ def add_parser(sub) -> None:
     )
     ss = p.add_subparsers(dest="structure_command", metavar="SUBCOMMAND")
 
-    def bad(args) -> int:
+    def bad(args: argparse.Namespace) -> int:
         p.print_help(sys.stderr)
         return _error("choose a SUBCOMMAND: info or export")
 

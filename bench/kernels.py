@@ -145,7 +145,7 @@ def _load_element(src: pathlib.Path, name: str, into: pathlib.Path):
 
 def run_side_by_side(trees: dict[str, pathlib.Path], repeats: int) -> dict[str, dict]:
     """Run time [us per call] of every kernel and size for each tree, in this process:
-    the trees' calls alternate, ``repeats`` times 7 blocks of calls each, fastest kept."""
+    the trees' blocks of single calls alternate ``repeats`` times; the fastest call kept."""
     out: dict[str, dict] = {k: {} for k in trees}
     with tempfile.TemporaryDirectory() as tmp:
         mods = {
@@ -158,10 +158,12 @@ def run_side_by_side(trees: dict[str, pathlib.Path], repeats: int) -> dict[str, 
                 fn()  # compile (a fresh cache: the copies are new files)
         for _ in range(repeats):
             for ne in SIZES:
-                n = max(1, 6000 // ne)
+                n = max(10, 3000 // ne)
                 for kernel in calls[(next(iter(trees)), ne)]:
                     for k in trees:
-                        t = 1e6 * _common.best_of(calls[(k, ne)][kernel], repeat=7, number=n)
+                        # single calls, the fastest: a call preempted by the machine's
+                        # other load does not count
+                        t = 1e6 * _common.best_of(calls[(k, ne)][kernel], repeat=n, number=1)
                         key = f"{kernel}_{ne}"
                         out[k][key] = min(t, out[k].get(key, np.inf))
     return out

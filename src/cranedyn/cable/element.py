@@ -90,18 +90,34 @@ class Quadrature:
 
 
 @njit(cache=True, inline="always")
+def _point_invariants(qe, Na, Nb, el, g):
+    """a = r_p = sum N_p,k q_k and b = r_pp of element el at Gauss point g, with the
+    invariants c = a.a, d = b.b, e = a.b: (a0, a1, a2, b0, b1, b2, c, d, e). The sums run
+    in scalars (registers), not through arrays: a chain of dependent loads and stores
+    costs more than the arithmetic."""
+    a0 = a1 = a2 = b0 = b1 = b2 = 0.0
+    for k in range(4):
+        na = Na[el, g, k]
+        nb = Nb[el, g, k]
+        x0 = qe[el, k, 0]
+        x1 = qe[el, k, 1]
+        x2 = qe[el, k, 2]
+        a0 += na * x0
+        a1 += na * x1
+        a2 += na * x2
+        b0 += nb * x0
+        b1 += nb * x1
+        b2 += nb * x2
+    c = a0 * a0 + a1 * a1 + a2 * a2
+    d = b0 * b0 + b1 * b1 + b2 * b2
+    e = a0 * b0 + a1 * b1 + a2 * b2
+    return a0, a1, a2, b0, b1, b2, c, d, e
+
+
+@njit(cache=True, inline="always")
 def _point_vectors(qe, Na, Nb, el, g, a, b):
-    """a = r_p, b = r_pp of element el at Gauss point g (written into a, b) and the
-    invariants c = a.a, d = b.b, e = a.b."""
-    for i in range(3):
-        a[i] = 0.0
-        b[i] = 0.0
-        for k in range(4):
-            a[i] += Na[el, g, k] * qe[el, k, i]
-            b[i] += Nb[el, g, k] * qe[el, k, i]
-    c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
-    d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
-    e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    """``_point_invariants`` with a, b written into the arrays a, b; returns (c, d, e)."""
+    a[0], a[1], a[2], b[0], b[1], b[2], c, d, e = _point_invariants(qe, Na, Nb, el, g)
     return c, d, e
 
 
@@ -192,18 +208,52 @@ def _point_partials(c, d, e, EA, EI, m, slack):
     return W, Wc, Wd, We, Wcc, Wcd, Wce, Wee
 
 
+@njit(cache=True, inline="always")
+def _point_energy(c, d, e, EA, EI, m, slack):
+    """W of ``_point_partials`` alone (the same partial functions, their first value),
+    for the energy-only paths: the compiler then drops the derivatives."""
+    W = 0.0
+    if EI != 0.0:
+        W = _bending_partials(c, d, e, EI, m)[0]
+    if EA != 0.0:
+        W += _axial_partials(c, EA, slack)[0]
+    return W
+
+
 @njit(cache=True)
 def energy_density(c, d, e, EA, EI, m, slack):
     """W(c, d, e) [J/m] of the element's energy density (``_point_partials``): the axial
     law of strain sqrt(c) - 1 plus EI/2 (c d - e^2) c^(-m); c = r'.r', d = r''.r'',
     e = r'.r''; m = 2 (paper) or 3 (exact curvature)."""
-    return _point_partials(c, d, e, EA, EI, m, slack)[0]
+    return _point_energy(c, d, e, EA, EI, m, slack)
 
 
 # what _assemble_rule accumulates into K
 TANGENT_NONE = 0  # no tangent (K may be empty)
 TANGENT_UPPER = 1  # the node-pair blocks j >= k only (K is symmetric: mirrored by the caller)
 TANGENT_FULL = 2  # all 16 node-pair blocks
+
+
+@njit(cache=True, inline="always")
+def _add_gradient(Q, el, g, Na, Nb, w, a, b, Wc, Wd, We, bending, ga, gb):
+    """Q_el,k += w (N_p,k dW/da + N_pp,k dW/db) with dW/da = 2 W_c a + W_e b and
+    dW/db = 2 W_d b + W_e a (dW/db = 0 and only W_c taken without bending)."""
+    if bending:
+        for i in range(3):
+            ga[i] = 2.0 * Wc * a[i] + We * b[i]
+            gb[i] = 2.0 * Wd * b[i] + We * a[i]
+        for k in range(4):
+            nak = Na[el, g, k]
+            nbk = Nb[el, g, k]
+            for i in range(3):
+                Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
+    else:
+        for i in range(3):
+            ga[i] = 2.0 * Wc * a[i]
+        for k in range(4):
+            nak = Na[el, g, k]
+            for i in range(3):
+                Q[el, k, i] += w * (nak * ga[i])
 
 
 @njit(cache=True)
@@ -233,32 +283,34 @@ def _assemble_rule(qe, Na, Nb, wl, EA, EI, m, slack, tangent, Q, K, U):
     Haa = np.empty((3, 3))
     Hab = np.empty((3, 3))
     Hbb = np.empty((3, 3))
+    if energy and not forces and tangent == TANGENT_NONE:
+        # the energy alone: a loop of its own with nothing stored per point (as fast as
+        # a kernel of its own; inside the general loop it costs 1.5x)
+        for el in range(ne):
+            u = 0.0
+            for g in range(ng):
+                c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
+                u += wl[el, g] * _point_energy(c, d, e, EA, EI, m, slack)
+            U[el] += u
+        return
+    # two sites, each computing only what it needs: no tangent (the compiler drops the
+    # second partials) and tangent
     for el in range(ne):
         for g in range(ng):
-            c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _point_partials(c, d, e, EA, EI, m, slack)
             w = wl[el, g]
+            c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
+            if tangent == TANGENT_NONE:
+                W, Wc, Wd, We, _, _, _, _ = _point_partials(c, d, e, EA, EI, m, slack)
+                if energy:
+                    U[el] += w * W
+                if forces:
+                    _add_gradient(Q, el, g, Na, Nb, w, a, b, Wc, Wd, We, bending, ga, gb)
+                continue
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _point_partials(c, d, e, EA, EI, m, slack)
             if energy:
                 U[el] += w * W
             if forces:
-                if bending:
-                    for i in range(3):
-                        ga[i] = 2.0 * Wc * a[i] + We * b[i]
-                        gb[i] = 2.0 * Wd * b[i] + We * a[i]
-                    for k in range(4):
-                        nak = Na[el, g, k]
-                        nbk = Nb[el, g, k]
-                        for i in range(3):
-                            Q[el, k, i] += w * (nak * ga[i] + nbk * gb[i])
-                else:
-                    for i in range(3):
-                        ga[i] = 2.0 * Wc * a[i]
-                    for k in range(4):
-                        nak = Na[el, g, k]
-                        for i in range(3):
-                            Q[el, k, i] += w * (nak * ga[i])
-            if tangent == TANGENT_NONE:
-                continue
+                _add_gradient(Q, el, g, Na, Nb, w, a, b, Wc, Wd, We, bending, ga, gb)
             if not bending:
                 for i in range(3):
                     for j in range(3):
@@ -558,6 +610,12 @@ def _slack(slack) -> float:
     return slack
 
 
+@lru_cache(maxsize=32)
+def _elastic_law(EA: float, EI: float, curvature: str, slack: float) -> ElasticLaw:
+    """``ElasticLaw`` of the arguments, checked (memoised: a step asks for it per call)."""
+    return ElasticLaw(float(EA), float(EI), _curvature_exponent(curvature), _slack(slack))
+
+
 def _at_points(fun, xi, l):
     """fun(xi, l) evaluated for every element and point: (ne, ng, 4)."""
     return fun(xi[None, :], l[:, None])
@@ -792,7 +850,7 @@ class LengthTables:
 
     def law(self, EA: float, EI: float, curvature: str = "paper", slack: float = 0.0) -> ElasticLaw:
         """The ``ElasticLaw`` of EA [N], EI [N m^2], the curvature form and slack, checked."""
-        return ElasticLaw(float(EA), float(EI), _curvature_exponent(curvature), _slack(slack))
+        return _elastic_law(float(EA), float(EI), curvature, float(slack))
 
     def elastic(
         self,

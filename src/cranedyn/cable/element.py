@@ -283,21 +283,16 @@ def _assemble_rule(qe, Na, Nb, wl, EA, EI, m, slack, tangent, Q, K, U):
     Haa = np.empty((3, 3))
     Hab = np.empty((3, 3))
     Hbb = np.empty((3, 3))
-    if energy and not forces and tangent == TANGENT_NONE:
-        # the energy alone: a loop of its own with nothing stored per point (as fast as
-        # a kernel of its own; inside the general loop it costs 1.5x)
-        for el in range(ne):
-            u = 0.0
-            for g in range(ng):
-                c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
-                u += wl[el, g] * _point_energy(c, d, e, EA, EI, m, slack)
-            U[el] += u
-        return
-    # two sites, each computing only what it needs: no tangent (the compiler drops the
-    # second partials) and tangent
+    # three sites, each computing only what it needs: energy alone (_point_energy), no
+    # tangent (the compiler drops the second partials), tangent
+    energy_only = energy and not forces and tangent == TANGENT_NONE
     for el in range(ne):
         for g in range(ng):
             w = wl[el, g]
+            if energy_only:
+                c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
+                U[el] += w * _point_energy(c, d, e, EA, EI, m, slack)
+                continue
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
             if tangent == TANGENT_NONE:
                 W, Wc, Wd, We, _, _, _, _ = _point_partials(c, d, e, EA, EI, m, slack)
@@ -406,11 +401,29 @@ class AleData(NamedTuple):
 
 
 @njit(cache=True)
+def _energy_rule(qe, Na, Nb, wl, EA, EI, m, slack, U):
+    """``_assemble_rule`` of the energy alone (U_el += w W at every point), as a loop of
+    its own: measured 1.5x faster than the general loop's energy-only branch (which,
+    made a loop of its own inside it, slows the forces-only path by ~1.5x instead)."""
+    ne, ng = wl.shape
+    for el in range(ne):
+        u = 0.0
+        for g in range(ng):
+            c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
+            u += wl[el, g] * _point_energy(c, d, e, EA, EI, m, slack)
+        U[el] += u
+
+
+@njit(cache=True)
 def _elastic(qe, rules, law, tangent, Q, K, U):
     """Q (ne,4,3), K (ne,12,12), U (ne,) (each skipped when empty) of the axial rule (EA
     only) plus the bending rule (EI only): ``_assemble_rule`` twice; with TANGENT_UPPER
     the lower block triangle of K is mirrored from the upper one."""
     r = rules
+    if Q.shape[0] == 0 and tangent == TANGENT_NONE:
+        _energy_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, U)
+        _energy_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, U)
+        return
     _assemble_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, tangent, Q, K, U)
     _assemble_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, tangent, Q, K, U)
     if tangent == TANGENT_UPPER:

@@ -18,10 +18,11 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(BIN)/cranedyn run --out results
 
-## lint, format check and the default test suite (slow cases excluded); what CI runs
+## lint, format check, type check and the default test suite (slow cases excluded); what CI runs
 test: $(STAMP)
 	$(BIN)/ruff check src tests bench
 	$(BIN)/ruff format --check src tests bench
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -n 2 -m "not slow"
 
 ## everything, including the slow verification cases

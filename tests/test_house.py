@@ -10,8 +10,6 @@ import importlib
 import inspect
 import pkgutil
 
-import pytest
-
 import cranedyn
 
 
@@ -55,7 +53,6 @@ def _missing(fun):
     return out
 
 
-@pytest.mark.xfail(reason="issue 12 in progress: removed when the tree is annotated", strict=True)
 def test_public_api_is_annotated():
     gaps = {name: m for name, f in _public_functions() if (m := _missing(f))}
     listing = "\n".join(f"{k}: {', '.join(v)}" for k, v in sorted(gaps.items()))

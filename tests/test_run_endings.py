@@ -10,6 +10,7 @@ import errno
 import json
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -99,9 +100,11 @@ def start(scenario_file, out, *extra):
 
 
 def wait_for_steps(p, timeout=120):
-    """Wait until the progress bar shows the integration under way."""
+    """Wait until the progress bar shows at least one time step taken (the bar's first
+    report, at t = 0, says "steps 0": a signal sent then, on a loaded machine, could
+    arrive before the first step, which these tests do not mean to check)."""
     seen, t0 = b"", time.monotonic()
-    while b"steps " not in seen:
+    while re.search(rb"steps [1-9]", seen) is None:
         assert p.poll() is None and time.monotonic() - t0 < timeout, seen.decode(errors="replace")
         seen += p.stderr.read() or b""
         time.sleep(0.05)

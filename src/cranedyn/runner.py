@@ -268,8 +268,9 @@ def run_scenario(
     try:
         with signals:
 
-            def stop():
-                return signals() or (should_stop() if should_stop is not None else None)
+            def stop() -> str | None:
+                reason = signals() or (should_stop() if should_stop is not None else None)
+                return str(reason) if reason else None
 
             return _run_locked(
                 scenario,
@@ -294,7 +295,7 @@ def _run_locked(
     progress: Callable[[Progress], object] | None,
     use_cache: bool,
     t_stop: float | None,
-    stop: Callable[[], object],
+    stop: Callable[[], str | None],
     signals: StopSignals,
     warn: Callable[[str], object],
     notes: list[str],
@@ -374,7 +375,7 @@ def _run_started(
     t_setup: float,
     t_end: float,
     every: int,
-    stop: Callable[[], object],
+    stop: Callable[[], str | None],
     signals: StopSignals,
     warn: Callable[[str], object],
     notes: list[str],

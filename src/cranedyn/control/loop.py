@@ -49,7 +49,7 @@ from ..scenario import Scenario, load_any_scenario
 from ..scenario.build import Setup, build
 from ..structure.modal import ReducedStructure
 from ..system.as_built import AsBuilt
-from ..system.crane import CraneModel
+from ..system.crane import CraneModel, CraneWorkspace
 from ..system.limits import LimitReached
 from ..system.simulation import RemeshEvent, run, static_start
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
@@ -84,11 +84,11 @@ def scenario_variant(
 COMMAND_KEYS = ("trolley_speed", "trolley_accel", "hoist_speed", "hoist_accel")
 
 
-def normalize_command(cmd: dict[str, float | None] | Sequence[float] | None) -> dict:
+def normalize_command(cmd: Mapping[str, float | None] | Sequence[float] | None) -> dict:
     """A command as a dict of :data:`COMMAND_KEYS` (None -> {})."""
     if cmd is None:
         return {}
-    if isinstance(cmd, dict):
+    if isinstance(cmd, Mapping):
         bad = [k for k in cmd if k not in COMMAND_KEYS]
         if bad:
             raise ValueError(f"unknown command key(s) {bad}; allowed: {', '.join(COMMAND_KEYS)}")
@@ -174,7 +174,7 @@ class FlexiblePlant:
         su = self.setup
         self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
-        self.model = CraneModel(self.parts, su.mesh)
+        self.model: CraneModel | CraneWorkspace = CraneModel(self.parts, su.mesh)
         self.state = static_start(self.model, 0.0, options=su.options)
         self.t = 0.0
         self.remesh_events: list[RemeshEvent] = []
@@ -490,7 +490,7 @@ class ClosedLoop:
         self._meas.append(meas)
         return meas
 
-    def step(self, command: dict[str, float | None] | Sequence[float] | None) -> Measurements:
+    def step(self, command: Mapping[str, float | None] | Sequence[float] | None) -> Measurements:
         """Hold ``command`` over one control period; returns the measurements at its end.
 
         Raises :class:`PlantFailure` when the physics fails over the period (the run

@@ -4,7 +4,7 @@ adaptive load stepping (mu: constraint multipliers, present for constrained syst
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 import scipy.sparse as sp
@@ -12,6 +12,33 @@ import scipy.sparse as sp
 from .dynamics import saddle_matrix
 from .newton import NewtonOptions, newton, residual_scale, sparse_lu_solve
 from .system import ConvergenceError, MechanicalSystem, constraints_of
+
+
+@overload
+def solve_static(
+    system: MechanicalSystem,
+    q0: np.ndarray,
+    t: float = ...,
+    load_steps: int = ...,
+    options: NewtonOptions = ...,
+    min_increment: float = ...,
+    solve: Callable[[Any, np.ndarray], np.ndarray] = ...,
+    return_multipliers: Literal[False] = ...,
+) -> np.ndarray: ...
+
+
+@overload
+def solve_static(
+    system: MechanicalSystem,
+    q0: np.ndarray,
+    t: float = ...,
+    load_steps: int = ...,
+    options: NewtonOptions = ...,
+    min_increment: float = ...,
+    solve: Callable[[Any, np.ndarray], np.ndarray] = ...,
+    *,
+    return_multipliers: Literal[True],
+) -> tuple[np.ndarray, np.ndarray]: ...
 
 
 def solve_static(

@@ -46,7 +46,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 from numba import njit
@@ -54,7 +54,7 @@ from numba import njit
 from ..cable.assembly import gather
 from ..cable.element import axial_strain, gauss_rule
 from ..structure.stress import ModalBasis, StressMap, stress_map
-from .track import RigidTrack
+from .protocols import TrackStructure
 
 if TYPE_CHECKING:  # annotations only (no cycle): the checker needs none of them to run
     from ..integrate.dynamics import State
@@ -62,6 +62,7 @@ if TYPE_CHECKING:  # annotations only (no cycle): the checker needs none of them
     from .crane import CraneModel
 
 
+@runtime_checkable
 class ModalStructure(ModalBasis, Protocol):
     """A flexible structure the limits can check (``ReducedStructure``, or a wrapper of
     one such as ``as_built.AsBuilt``): its full model, basis Phi and coordinate count."""
@@ -90,15 +91,13 @@ class PlausibilityLimits:
     )
 
     @classmethod
-    def from_scenario(
-        cls, scenario: Scenario, structure: ModalStructure | RigidTrack
-    ) -> PlausibilityLimits:
+    def from_scenario(cls, scenario: Scenario, structure: TrackStructure) -> PlausibilityLimits:
         """The limits of a scenario's run: the rope's breaking strain, the structure
         material's yield stress (none for the rigid track), the ground at z = 0 and a
         1 m shortest hook-to-sheave distance."""
         fy = (
             structure.model.material.fy
-            if not isinstance(structure, RigidTrack) and structure.n
+            if isinstance(structure, ModalStructure) and structure.n
             else None
         )
         return cls(
@@ -161,7 +160,7 @@ class LimitReached(Exception):
 class LimitChecker:
     """The per-run state of the checks (the stress bound's reference); see the module doc."""
 
-    def __init__(self, limits: PlausibilityLimits, structure: ModalStructure | RigidTrack) -> None:
+    def __init__(self, limits: PlausibilityLimits, structure: TrackStructure) -> None:
         self.limits = limits
         self.exact_stress_evaluations = 0  # how often the bound forced exact stresses
         self._structure = structure
@@ -267,7 +266,7 @@ class LimitChecker:
     # ------------------------------------------------------------ stress bound
     def _stress_data(self) -> tuple[StressMap, np.ndarray]:
         if self._stress is None:
-            if isinstance(self._structure, RigidTrack):
+            if not isinstance(self._structure, ModalStructure):
                 raise TypeError("member stresses need a flexible structure, not a rigid track")
             sm = stress_map(self._structure)
             # s_i: peak von Mises of mode i alone over all members, without self-weight

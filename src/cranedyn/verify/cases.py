@@ -125,6 +125,7 @@ def _elastica():
 def _track_deflection():
     red = reduced_t8063(100, True, 0.01)
     sm = red.model
+    assert sm.track is not None  # the T8063 model has its trolley track
     f = np.zeros(sm.ndof)
     nodes, w, _ = sm.track.point_weights(80.0)
     for n, wk in zip(nodes, w):

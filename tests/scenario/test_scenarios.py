@@ -1,6 +1,7 @@
 """Scenario files: built-ins, round trips, and every class of bad input."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -421,3 +422,13 @@ def test_table_path_scenario(tmp_path):
     s2 = load_scenario_text(inline, tmp_path / "elsewhere")
     assert motion_laws(s2, 70.0)[1](15.0) == pytest.approx(rope(15.0))
     assert load_scenario_text(scenario_to_toml(s), tmp_path) == s
+
+
+def test_a_key_inside_a_path_table_gets_its_own_allowed_range():
+    """A key of a tagged path table (an ``A | B`` union of models) is told its own range,
+    not the parent table's ("a path table; or trolley + hoist")."""
+    text = re.sub(r"v_max = [0-9.]+", "v_max = -1.0", STRAIGHT, count=1)
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text(text)
+    msg = str(info.value)
+    assert "motion.path.v_max" in msg and "allowed: > 0 [m/s]" in msg, msg

@@ -9,6 +9,7 @@ each naming the key (dotted: ``rope.split_factor``), the value found and what is
 from __future__ import annotations
 
 import functools
+import types
 import typing
 from collections.abc import Sequence
 from typing import Annotated, Any, Union
@@ -84,14 +85,12 @@ def _unwrap(ann: Any) -> list[Any]:
     origin = typing.get_origin(ann)
     if origin is Annotated:
         return _unwrap(typing.get_args(ann)[0])
-    if origin is Union:
+    if origin is Union or origin is types.UnionType:
         out = []
         for a in typing.get_args(ann):
             if a is not type(None):
                 out.extend(_unwrap(a))
         return out
-    # (an ``A | B`` union of models inside Annotated stays one candidate that is no
-    # model: the location's field is then the union's key, whose allowed text is shown)
     return [ann]
 
 

@@ -20,8 +20,10 @@ from cranedyn.system import (
     static_start,
 )
 
-FULL = NewtonOptions(reuse_jacobian=False)
-MODIFIED = NewtonOptions(reuse_jacobian=True)
+# the bound below is in units of tol_q: this test checks the Newton error itself, so it
+# sets the tolerance it was written for (not the time stepper's default)
+FULL = NewtonOptions(tol_q=1e-10, reuse_jacobian=False)
+MODIFIED = NewtonOptions(tol_q=1e-10, reuse_jacobian=True)
 
 
 def hoisting_crane():

@@ -34,9 +34,19 @@ class NewtonOptions:
     (``_modified_newton``), so the converged states are as accurate. Each iteration
     costs a residual and one banded substitution instead of a tangent and a
     factorisation, at the price of a few more iterations. False: full Newton.
+
+    Why tol_q = 1e-6 m is enough (docs/performance.md, "Newton tolerance"): the Newton
+    error it leaves must be far below the time-discretisation error of the step, which is
+    what decides a run's accuracy. Measured: rope pendulum (60 elements, dt 5e-3 s) Newton
+    error / time error 5e-5 at (1e-6, 1e-8) against 7e-5 at the old 1e-10 m (the residual
+    test, tol_r, binds first); paper-straight (dt 0.05 s) payload path 1.2e-8 m from a
+    (1e-12, 1e-11) run, against ~5e-4 m moved by halving dt. The first modified-Newton
+    update is usually below 1e-6 m already, so 1e-10 m forced a second iteration in
+    nearly every step for nothing. Tests that check the Newton error itself set their own
+    tolerance.
     """
 
-    tol_q: float = 1e-10
+    tol_q: float = 1e-6
     tol_r: float = 1e-8
     max_iter: int = 25
     reuse_jacobian: bool = True

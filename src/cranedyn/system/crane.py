@@ -60,7 +60,12 @@ from .rope import RemeshRule, RopeMesh, rope_model
 if TYPE_CHECKING:
     from ..integrate.dynamics import State
 
-_TOP_POINT = PointRule([0.0])  # xi = 0: the top node of the top element
+# xi = 0: the top node of the top element; read-only as the Gauss rules' points are, so
+# the compiled shape functions (``gen.shape_N_p_1`` ...) serve both with one signature
+# (a writable xi compiled each of them a second time on a cold start, ~0.7 s)
+_TOP_XI = np.zeros(1)
+_TOP_XI.flags.writeable = False
+_TOP_POINT = PointRule(_TOP_XI)
 _NO_BLOCKS = np.zeros((0, 12, 12))  # no blocks (no damping matrix, or no tangent)
 _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
@@ -204,6 +209,10 @@ class CraneModel:
     def rope_length_at(self, t: float) -> tuple[float, float, float]:
         return self.parts.rope_length(t)
 
+    def material_state(self, t: float) -> tuple:
+        """The rope's material state (s, sd, sdd, l) at t (``CableModel.material_state``)."""
+        return self.rope.material_state(t)
+
     def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
         return self.workspace().trolley_point(t, eta)
 
@@ -257,6 +266,7 @@ class CraneWorkspace:
         self._mass_band: tuple = (None, None)  # (mass blocks, their band matrix)
         self._top_shape_memo: tuple = (None, None)  # (l0, (N_p, N_pp))
         self._energies_memo: tuple | None = None  # (t, x, v, energies) of the last state
+        self._length: tuple = (None, None)  # (t, rope_length(t))
 
     # ------------------------------------------------- the model's layout (read-only)
     @property
@@ -291,8 +301,18 @@ class CraneWorkspace:
         return CraneWorkspace(self.model.with_mesh(mesh))
 
     def rope_length_at(self, t: float) -> tuple[float, float, float]:
-        """The free-length law (L, Ld, Ldd) at t [m, m/s, m/s^2]."""
-        return self.parts.rope_length(t)
+        """The free-length law (L, Ld, Ldd) at t [m, m/s, m/s^2] (memoised for the last t:
+        a law is a pure function of t, and the recorder asks at the step's end time)."""
+        if self._length[0] == t:
+            return self._length[1]
+        out = self.parts.rope_length(t)
+        self._length = (t, out)
+        return out
+
+    def material_state(self, t: float) -> tuple:
+        """The rope's material state (s, sd, sdd, l) at t: the rope workspace's, memoised
+        for the last t (the step operator of the step ending at t already asked)."""
+        return self.rope_ws.material_state(t)
 
     # ------------------------------------------------------------- kinematics
     def track_at(self, t: float) -> tuple:
@@ -412,22 +432,33 @@ class CraneWorkspace:
         return dict(out)
 
     def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
-        eta, q = self.split(x)
-        etad, qd = self.split(v)
-        st = self.parts.structure
+        # once per step (the energy check): the model's read-only terms (omega^2, g) are
+        # used instead of recomputing them, and the structure's products are skipped
+        # without modes (they are 0.0 there): the same numbers, fewer small array ops
+        n = self.n_struct
+        eta, q = x[:n], x[n:]
+        etad, qd = v[:n], v[n:]
         e = self.rope_ws.energies(t, q, qd)
         out = {
             "rope_kinetic": e["kinetic"],
             "rope_gravity": e["gravity"],
             "rope_strain": e["strain"],
         }
-        out["structure_kinetic"] = 0.5 * float(etad @ etad)
-        out["structure_potential"] = float(0.5 * eta @ (st.omega**2 * eta) - st.f_gravity @ eta)
+        omega2, _, f_gravity, g = self.model.terms
+        if n:
+            out["structure_kinetic"] = 0.5 * float(etad @ etad)
+            out["structure_potential"] = float(0.5 * eta @ (omega2 * eta) - f_gravity @ eta)
+        else:
+            out["structure_kinetic"] = out["structure_potential"] = 0.0
         mT = self.parts.trolley_mass
-        rP, J, dJ, dX, (_xT, xd, _xdd) = self.trolley_point(t, eta)
-        vP = J @ etad + (dX + dJ @ eta) * xd
+        X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
+        if n:
+            rP = X0 + J @ eta
+            vP = J @ etad + (dX + dJ @ eta) * xd
+        else:
+            rP, vP = X0, dX * xd
         out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
-        out["trolley_gravity"] = -mT * float(np.asarray(self.parts.gravity) @ rP)
+        out["trolley_gravity"] = -mT * float(g @ rP)
         out["total"] = sum(out.values())
         return out
 

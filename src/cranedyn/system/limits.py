@@ -59,7 +59,7 @@ from .track import RigidTrack
 if TYPE_CHECKING:  # annotations only (no cycle): the checker needs none of them to run
     from ..integrate.dynamics import State
     from ..scenario.schema import Scenario
-    from .crane import CraneModel
+    from .crane import CraneModel, CraneWorkspace
 
 
 class ModalStructure(ModalBasis, Protocol):
@@ -171,14 +171,14 @@ class LimitChecker:
         self._xi: np.ndarray | None = None
 
     # ---------------------------------------------------------------- checks
-    def check(self, model: CraneModel, state: State) -> list[Reached]:
+    def check(self, model: CraneModel | CraneWorkspace, state: State) -> list[Reached]:
         """Every limit reached by ``state`` of ``model`` (a list of Reached, ordered by
         ``STATUSES``; empty if none). One compiled screening pass (the two bounds, the
         hook's height and distance to the top node) decides; the exact member stresses
         and Gauss-point strains are computed only when a bound reaches its limit."""
         lim, t = self.limits, float(state.t)
         eta, q = model.split(state.q)
-        l = model.rope.material_state(state.t)[3]
+        l = model.material_state(state.t)[3]
         structural = lim.yield_stress is not None and model.n_struct > 0
         if structural:
             _, s = self._stress_data()
@@ -252,7 +252,7 @@ class LimitChecker:
             self._stress_data()
         return self
 
-    def max_rope_strain(self, model: CraneModel, state: State) -> float:
+    def max_rope_strain(self, model: CraneModel | CraneWorkspace, state: State) -> float:
         """Largest axial strain [-] of the rope over its nodes and the Gauss points of
         every element's axial rule (NaN if the state is not finite)."""
         _, q = model.split(state.q)
@@ -260,7 +260,7 @@ class LimitChecker:
         node = float(np.max(np.linalg.norm(rope.gradients(q), axis=1))) - 1.0
         if self._xi is None:
             self._xi = gauss_rule(rope.quadrature.axial)[0]
-        l = rope.material_state(state.t)[3]
+        l = model.material_state(state.t)[3]
         gp = float(np.max(axial_strain(gather(q, rope.n_elements), l, self._xi)))
         return max(node, gp) if math.isfinite(node) and math.isfinite(gp) else math.nan
 

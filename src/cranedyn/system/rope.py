@@ -96,16 +96,17 @@ def hoist_material(
     mesh: RopeMesh, rope_length: DriveLaw
 ) -> Callable[[float], tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Material motion t -> (s, sd, sdd) of all nodes from the free-length law L(t)."""
-    s_fixed = np.array(mesh.s_fixed)
-    zeros = np.zeros_like(s_fixed)
+    # [top node, fixed nodes]: templates copied and their first entry set (asked at every
+    # step: cheaper than concatenating lists, the same arrays)
+    s0 = np.concatenate([[0.0], np.array(mesh.s_fixed, float)])
+    z0 = np.zeros_like(s0)
+    s_end = mesh.s_end
 
     def material(t):
         L, Ld, Ldd = rope_length(t)
-        return (
-            np.concatenate([[mesh.s_end - L], s_fixed]),
-            np.concatenate([[-Ld], zeros]),
-            np.concatenate([[-Ldd], zeros]),
-        )
+        s, sd, sdd = s0.copy(), z0.copy(), z0.copy()
+        s[0], sd[0], sdd[0] = s_end - L, -Ld, -Ldd
+        return s, sd, sdd
 
     return material
 

@@ -47,10 +47,33 @@ def child(out: str, profile: bool) -> None:
 
     lis = L()
     event.register("numba:compile", lis)
+    phases: dict[str, float] = defaultdict(float)
+
+    def timed(mod: object, name: str, label: str) -> None:
+        f = getattr(mod, name, None)
+        if f is None:
+            return
+
+        def wrapper(*a: object, **k: object) -> object:
+            t0 = time.perf_counter()
+            try:
+                return f(*a, **k)
+            finally:
+                phases[label] += time.perf_counter() - t0
+
+        setattr(mod, name, wrapper)
+
     t0 = time.perf_counter()
     import cranedyn.cli as cli
+    import cranedyn.run_cli as run_cli
+    import cranedyn.runner as runner
 
     t_import = time.perf_counter() - t0
+    timed(runner, "build", "build (T8063, modes: disk cache empty)")
+    timed(runner, "static_start", "static start")
+    timed(runner, "run", "time loop (system.simulation.run)")
+    timed(runner, "run_scenario", "run_scenario (build + start + loop + files)")
+    timed(run_cli, "_plots", "figures (matplotlib imports included)")
     t0 = time.perf_counter()
     argv = ["run", "paper-straight", "--out", out]
     if profile:
@@ -70,6 +93,8 @@ def child(out: str, profile: bool) -> None:
     for k, v in excl.items():
         by_mod[k.rsplit(".", 1)[0].split(".<locals>")[0]] += v
     print(f"rc {rc}; imports {t_import:.2f} s; run {t_run:.2f} s; numba compile {total_c:.2f} s")
+    for k, v in phases.items():
+        print(f"  {v:7.2f} s  {k}")
     print("\ncompile by module [s]:")
     for k, v in sorted(by_mod.items(), key=lambda kv: -kv[1]):
         print(f"  {v:7.2f}  {k}")

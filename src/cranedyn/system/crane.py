@@ -481,12 +481,15 @@ class CraneWorkspace:
         brings its energy in, rope reeled in takes it out. Rope Kelvin-Voigt damping is
         not included in D.
         """
-        eta, q = self.split(x)
-        etad, qd = self.split(v)
+        # once per step (the energy check): as ``_energies``, the track look-up and no
+        # structure products without modes (dJ eta = 0 there): the same numbers
+        n = self.n_struct
+        eta, q = x[:n], x[n:]
+        etad, qd = v[:n], v[n:]
         st = self.parts.structure
-        _, J, dJ, dX, (_xT, xd, xdd_T) = self.trolley_point(t, eta)
+        _, J, dJ, dX, (_xT, xd, xdd_T) = self.track_at(t)
         F = -np.asarray(lam, float)
-        tangent = dX + dJ @ eta
+        tangent = dX + dJ @ eta if n else dX
         p_trolley = float(F @ tangent) * xd
         mT = self.parts.trolley_mass
         if mT > 0:
@@ -506,11 +509,11 @@ class CraneWorkspace:
             sec.EA,
             sec.EI,
             sec.rhoA,
-            self.structure_terms()[3],
+            self.model.terms[3],
             2.0 if self.parts.curvature == "paper" else 3.0,
             sec.slack,
         )
-        damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if self.n_struct else 0.0
+        damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if n else 0.0
         return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
 
     def energy_account(self, s: State) -> tuple[float, float, dict]:

@@ -42,11 +42,20 @@ _MEMO = (getattr(CraneWorkspace, "material_state", None), CraneWorkspace.rope_le
 
 
 def _no_memo(on: bool) -> None:
-    if on:
-        CraneWorkspace.material_state = lambda self, t: self.rope.material_state(t)
-        CraneWorkspace.rope_length_at = lambda self, t: self.parts.rope_length(t)
-    else:
-        CraneWorkspace.material_state, CraneWorkspace.rope_length_at = _MEMO
+    # setattr: a benchmark's monkeypatch of a method (the type checker rightly objects to
+    # assigning methods in library code)
+    plain = {
+        "material_state": lambda self, t: self.rope.material_state(t),
+        "rope_length_at": lambda self, t: self.parts.rope_length(t),
+    }
+    memo = dict(zip(plain, _MEMO))
+    for name, f in (plain if on else memo).items():
+        setattr(CraneWorkspace, name, f)
+
+
+def _set_options(make: Any, name: str = "NewtonOptions") -> None:
+    """The NewtonOptions maker scenario.build calls (a benchmark's monkeypatch)."""
+    setattr(build_mod, name, make)
 
 
 def paper(tol: NewtonOptions, memo: bool) -> tuple[float, dict]:
@@ -55,7 +64,7 @@ def paper(tol: NewtonOptions, memo: bool) -> tuple[float, dict]:
     def options(*a: Any, **k: Any) -> NewtonOptions:
         return replace(real(*a, **k), tol_q=tol.tol_q)
 
-    build_mod.NewtonOptions = options
+    _set_options(options)
     _no_memo(not memo)
     out = tempfile.mkdtemp()
     try:
@@ -63,7 +72,7 @@ def paper(tol: NewtonOptions, memo: bool) -> tuple[float, dict]:
         res = run_scenario(builtin_scenario("paper-straight"), out)
         total = time.perf_counter() - t0
     finally:
-        build_mod.NewtonOptions = real
+        _set_options(real)
         _no_memo(False)
         shutil.rmtree(out, ignore_errors=True)
     s = res.summary

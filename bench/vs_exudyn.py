@@ -53,7 +53,7 @@ from cranedyn.constants import G
 from cranedyn.integrate import generalized_alpha
 from cranedyn.integrate.newton import NewtonOptions
 from cranedyn.motion.profiles import ConstantSpeed
-from cranedyn.system import CraneModel, run
+from cranedyn.system import CraneModel, CraneWorkspace, run
 
 try:
     import exudyn as exu
@@ -83,7 +83,7 @@ def ours(
     ts: list[float] = []
     hook: list[np.ndarray] = []
 
-    def out(m: CraneModel, s: Any, _work: dict) -> None:
+    def out(m: CraneWorkspace, s: Any, _work: dict) -> None:
         ts.append(s.t)
         hook.append(m.rope.positions(s.q)[-1].copy())
 

@@ -46,7 +46,8 @@ def test_generalized_alpha_spectral_radius(omega_h, rho_inf):
     A = numerical_amplification(generalized_alpha(rho_inf), omega=2.0, h=omega_h / 2.0)
     rho = np.abs(np.linalg.eigvals(A)).max()
     # a linear step: the implementation's amplification equals the scheme's exactly
-    # (Newton's tolerance 1e-10 m on unit states bounds the difference)
+    # (linear: Newton's first update is exact, the next one only confirms it, so the
+    # difference is round-off whatever tol_q)
     assert rho == pytest.approx(float(arnold_bruls_spectral_radius(omega_h, rho_inf)), abs=1e-8)
 
 

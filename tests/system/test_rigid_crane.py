@@ -76,7 +76,8 @@ def test_rigid_crane_equals_standalone_cable_with_prescribed_top():
         standalone.state(r.states[0][1].q), 4.0, 0.01, generalized_alpha(0.8), output_every=10
     )
     hook_crane = np.array([m.rope.positions(s.q)[-1] for m, s in r.states])
-    # identical discrete equations, solved to Newton's 1e-10 m tolerance
+    # identical discrete equations, solved with the same Newton options (within 1e-8 m
+    # with the default tol_q = 1e-6 m as with the former 1e-10 m)
     np.testing.assert_allclose(hook_crane, res.positions[:, -1], atol=1e-8)
     assert np.abs(hook_crane[-1, 0] - hook_crane[0, 0]) > 1.0  # it did move
 

@@ -65,7 +65,7 @@ def child(out: str, profile: bool) -> None:
 
     t0 = time.perf_counter()
     import cranedyn.cli as cli
-    import cranedyn.run_cli as run_cli
+    import cranedyn.cli.run as run_cli
     import cranedyn.runner as runner
 
     t_import = time.perf_counter() - t0

@@ -61,6 +61,9 @@ def test_bad_input_is_a_clear_error(tmp_path, args, field):
     assert field in r.stderr and "Traceback" not in r.stderr
 
 
+# slow (~30 s): every case of the table is also a test of its own in tests/verify;
+# the default suite must stay under 5 min on 2 cores; `make test-all` runs it
+@pytest.mark.slow
 def test_verify_prints_the_table_and_passes(tmp_path):
     r = cranedyn("verify", "--quick", "--json", str(tmp_path / "v.json"))
     assert r.returncode == 0, r.stdout + r.stderr

@@ -67,6 +67,8 @@ def test_each_builtin_runs(name, tmp_path):
     assert not (tmp_path / "figures").exists()
 
 
+# slow (20-45 s): the default suite must stay under 5 min on 2 cores; `make test-all` runs it
+@pytest.mark.slow
 def test_show_output_is_a_scenario_that_runs(tmp_path):
     show = cranedyn("scenarios", "show", "paper-curve")
     assert show.returncode == 0

@@ -33,11 +33,20 @@ def _check(s):
         assert r < limit * ol, (name, r, ol)
 
 
-@pytest.mark.parametrize("scenario", ["paper-straight", "paper-curve"])
+@pytest.mark.parametrize(
+    "scenario",
+    [
+        "paper-straight",
+        # the curve adds the second path shape at 30 s: `make test-all`
+        pytest.param("paper-curve", marks=pytest.mark.slow),
+    ],
+)
 def test_baselines_reduce_residual_sway_rigid_pendulum(scenario):
     _check(_residuals(scenario, "rigid", RIGID_TRACK))
 
 
+# slow (20-45 s): the default suite must stay under 5 min on 2 cores; `make test-all` runs it
+@pytest.mark.slow
 def test_baselines_reduce_residual_sway_flexible_rope():
     """The same on the flexible rope (rigid track, Ls = 6 m): ~15 s."""
     _check(_residuals("paper-straight", "flexible", RIGID_TRACK))

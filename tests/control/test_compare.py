@@ -65,6 +65,8 @@ def test_compare_cli_errors(tmp_path, capsys, args):
     assert "cranedyn compare: error:" in capsys.readouterr().err
 
 
+# slow (20-45 s): the default suite must stay under 5 min on 2 cores; `make test-all` runs it
+@pytest.mark.slow
 def test_t8063_flexible_versus_rigid(tmp_path):
     """The one run on the flexible T8063 crane (coarse rope Ls = 6 m, dt = 0.05 s): open
     loop and ZV on the flexible crane and on the rigid reference, flexible - rigid

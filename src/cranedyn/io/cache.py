@@ -21,6 +21,7 @@ import json
 import os
 import pathlib
 import shutil
+import time
 from collections.abc import Iterable
 from functools import cache
 
@@ -52,13 +53,15 @@ def code_digest(packages: tuple[str, ...]) -> str:
     return h.hexdigest()
 
 
-_NUMBA_DIRS_KEPT = 3  # digests kept side by side (a developer switching branches)
+_NUMBA_DIR_MAX_AGE = 14 * 86400.0  # [s] an unused kernel cache older than this is removed
 
 
 def numba_cache_dir() -> pathlib.Path:
     """``<cache>/numba-<digest>``: Numba's cache folder for the current kernel sources.
 
-    Older ``numba-*`` folders beyond the newest few are removed (best effort).
+    Other ``numba-*`` folders untouched for two weeks are removed (best effort); by age,
+    not by count, so that checkouts of different code used side by side (branches,
+    worktrees) never delete a cache another process is using.
     """
     h = hashlib.sha256()
     for f in sorted(_PACKAGE_ROOT.rglob("*.py")):
@@ -68,12 +71,12 @@ def numba_cache_dir() -> pathlib.Path:
             h.update(src)
     path = cache_dir() / f"numba-{h.hexdigest()[:16]}"
     try:
-        old = sorted(
-            (p for p in cache_dir().glob("numba-*") if p != path and p.is_dir()),
-            key=lambda p: p.stat().st_mtime,
-        )
-        for p in old[: max(0, len(old) - (_NUMBA_DIRS_KEPT - 1))]:
-            shutil.rmtree(p, ignore_errors=True)
+        now = time.time()
+        if path.is_dir():
+            os.utime(path)  # in use: its age counts from now
+        for p in cache_dir().glob("numba-*"):
+            if p != path and p.is_dir() and now - p.stat().st_mtime > _NUMBA_DIR_MAX_AGE:
+                shutil.rmtree(p, ignore_errors=True)
     except OSError:
         pass  # an unreadable cache folder only costs compile time
     return path

@@ -490,8 +490,16 @@ class ClosedLoop:
         self._meas.append(meas)
         return meas
 
-    def step(self, command: Mapping[str, float | None] | Sequence[float] | None) -> Measurements:
+    def step(
+        self,
+        command: Mapping[str, float | None] | Sequence[float] | None,
+        until: float | None = None,
+    ) -> Measurements:
         """Hold ``command`` over one control period; returns the measurements at its end.
+
+        until: the end of this period [s] (default: the next multiple of ``period``);
+        a co-simulation master (``cranedyn.fmu``) steps by its own communication steps.
+        Sensor delays still count in whole steps then.
 
         Raises :class:`PlantFailure` when the physics fails over the period (the run
         up to the last good instant is kept; see the module docstring)."""
@@ -515,7 +523,9 @@ class ClosedLoop:
             elif f"{drive}_speed" in cmd:
                 self._cmd[drive] = ("speed", cmd[f"{drive}_speed"])
         t0 = self.plant.t
-        t1 = (self._k + 1) * self.period
+        t1 = (self._k + 1) * self.period if until is None else float(until)
+        if not (t1 > t0 and math.isfinite(t1)):  # the caller's error: the run goes on
+            raise ValueError(f"until = {until!r}: must be finite and > t = {t0!r} [s]")
         command_rec = {"t": t0, **{f"{k}_{m}": v for k, (m, v) in self._cmd.items()}}
         try:
             # the drives' planning is part of the plant's law over the period: a failure

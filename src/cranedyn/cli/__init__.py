@@ -26,6 +26,7 @@ from . import (  # noqa: E402
     cable,
     control,
     export,
+    fmu,
     plot,
     recover,
     run,
@@ -35,7 +36,7 @@ from . import (  # noqa: E402
 )
 
 # in the order `cranedyn --help` lists them
-COMMANDS = (run, recover, cable, scenario, structure, verify, plot, export, control)
+COMMANDS = (run, recover, cable, scenario, structure, verify, plot, export, control, fmu)
 
 
 def build_parser() -> argparse.ArgumentParser:

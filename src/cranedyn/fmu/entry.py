@@ -39,7 +39,7 @@ def _find_cranedyn() -> None:
         if p not in sys.path:
             sys.path.insert(0, p)
     try:
-        import cranedyn  # noqa: F401
+        import cranedyn
 
         return
     except ImportError:
@@ -72,7 +72,7 @@ from pythonfmu.default_experiment import DefaultExperiment  # noqa: E402
 from cranedyn.fmu.slave import CraneCore  # noqa: E402
 
 
-class TowerCrane(Fmi2Slave):  # type: ignore[misc]  # pythonfmu is untyped
+class TowerCrane(Fmi2Slave):
     """The cranedyn tower crane (see cranedyn.fmu.slave)."""
 
     author = "cranedyn"

@@ -48,7 +48,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..control.drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
-from ..control.loop import ClosedLoop, PlantFailure
+from ..control.loop import ClosedLoop, FlexiblePlant, PlantFailure
 from .variables import INPUTS, OUTPUTS, PARAMETERS, Parameter
 
 __all__ = ["CONFIG_FILE", "SCENARIO_FILE", "CraneCore", "FMUInputError", "rigid_drive_power"]
@@ -377,7 +377,7 @@ class CraneCore:
             return self._out_cache[1]
         truth = dict(loop.truth)
         plant = loop.plant
-        if plant.kind == "rigid":
+        if not isinstance(plant, FlexiblePlant):
             pt, ph = rigid_drive_power(truth)
         else:
             m, s = plant.model, plant.state
@@ -398,7 +398,11 @@ class CraneCore:
         if "von_mises_peak" not in out:
             plant = loop.plant
             st = getattr(plant, "structure", None)
-            if plant.kind == "rigid" or not (isinstance(st, (ReducedStructure, AsBuilt)) and st.n):
+            if not (
+                isinstance(plant, FlexiblePlant)
+                and isinstance(st, (ReducedStructure, AsBuilt))
+                and st.n
+            ):
                 out["von_mises_peak"] = 0.0
             else:
                 eta = plant.model.split(plant.state.q)[0]

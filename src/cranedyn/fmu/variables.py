@@ -225,15 +225,9 @@ PARAMETERS: tuple[Parameter, ...] = (
         0.0,
         low_open=True,
     ),
-    Parameter(
-        "trolley_tau", "limit:trolley.tau", "s", "Trolley speed-loop lag (0: none)", low=0.0
-    ),
-    Parameter(
-        "trolley_x_min", "limit:trolley.x_min", "m", "Inner trolley limit switch position"
-    ),
-    Parameter(
-        "trolley_x_max", "limit:trolley.x_max", "m", "Outer trolley limit switch position"
-    ),
+    Parameter("trolley_tau", "limit:trolley.tau", "s", "Trolley speed-loop lag (0: none)", low=0.0),
+    Parameter("trolley_x_min", "limit:trolley.x_min", "m", "Inner trolley limit switch position"),
+    Parameter("trolley_x_max", "limit:trolley.x_max", "m", "Outer trolley limit switch position"),
     Parameter("hoist_v_max", "limit:hoist.v_max", "m/s", "Hoist top speed", 0.0, low_open=True),
     Parameter(
         "hoist_a_max", "limit:hoist.a_max", "m/s2", "Hoist acceleration limit", 0.0, low_open=True

@@ -21,7 +21,7 @@ from .variables import UNITS
 __all__ = ["UnitReal", "complete_model_description"]
 
 
-class UnitReal(Real):  # type: ignore[misc]  # pythonfmu is untyped
+class UnitReal(Real):
     """A Real variable with an SI unit (a key of ``variables.UNITS``)."""
 
     def __init__(self, name: str, unit: str, **kwargs: Any) -> None:

@@ -1,0 +1,95 @@
+"""``cranedyn fmu export`` and how the exported FMU finds cranedyn at run time."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import zipfile
+
+import pytest
+
+from cranedyn.cli import main
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["fmu"], "choose a SUBCOMMAND"),
+        (["fmu", "export", "--out", "x.zip"], "--out 'x.zip'"),
+        (["fmu", "export", "nosuch", "--out", "a.fmu"], "scenario 'nosuch'"),
+        (["fmu", "export", "--dt", "-1", "--out", "a.fmu"], "--dt = -1.0"),
+        (["fmu", "export", "--step-size", "0", "--out", "a.fmu"], "--step-size = 0.0"),
+    ],
+)
+def test_bad_input_exits_2_naming_the_field(argv, needle, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    assert needle in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_bad_model_exits_2(capsys):
+    with pytest.raises(SystemExit) as err:
+        main(["fmu", "export", "--model", "elastic"])
+    assert err.value.code == 2
+    assert "--model" in capsys.readouterr().err
+
+
+def test_export_writes_the_scenario_and_the_runtime_record(tmp_path, capsys):
+    out = tmp_path / "sub" / "crane.fmu"
+    rc = main(
+        ["fmu", "export", "paper-curve", "--model", "rigid", "--rigid-structure", "--out", str(out)]
+    )
+    assert rc == 0 and out.is_file()
+    assert "wrote" in capsys.readouterr().out
+    with zipfile.ZipFile(out) as z:
+        names = set(z.namelist())
+        cfg = json.loads(z.read("resources/cranedyn_fmu.json"))
+        toml = z.read("resources/scenario.toml").decode()
+    assert {
+        "modelDescription.xml",
+        "binaries/linux64/TowerCrane.so",
+        "resources/cranedyn_towercrane.py",
+    } <= names
+    assert cfg["model"] == "rigid" and cfg["scenario"] == "paper-curve"
+    assert cfg["runtime"]["python"] == f"{sys.version_info.major}.{sys.version_info.minor}"
+    assert 'model = "rigid"' in toml
+
+
+def test_the_fmu_script_finds_cranedyn_from_the_export_record(tmp_path):
+    """A Python started without site-packages or PYTHONPATH (``-S``, as an embedded
+    interpreter in a C host may be) imports the FMU's script from its resources and
+    finds cranedyn and numpy through the folders recorded at export."""
+    out = tmp_path / "crane.fmu"
+    assert main(["fmu", "export", "--model", "rigid", "--rigid-structure", "--out", str(out)]) == 0
+    res = tmp_path / "x" / "resources"
+    with zipfile.ZipFile(out) as z:
+        z.extractall(tmp_path / "x")
+    code = (
+        "import sys; sys.path.insert(0, sys.argv[1]); import cranedyn_towercrane as m; "
+        "import cranedyn, numpy; print(cranedyn.__file__); print(m.TowerCrane.__name__)"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    r = subprocess.run(
+        [sys.executable, "-S", "-c", code, str(res)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    import cranedyn
+
+    assert r.stdout.split()[0] == cranedyn.__file__
+    # without the record, the same interpreter cannot find it, and says so
+    (res / "cranedyn_fmu.json").write_text(json.dumps({"runtime": {"paths": []}}))
+    r = subprocess.run(
+        [sys.executable, "-S", "-c", code, str(res)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode != 0 and "cannot import cranedyn" in r.stderr

@@ -164,3 +164,12 @@ def test_a_c_host_runs_the_fmu_with_libpython_preloaded(tmp_path):
     assert abs(float(lines["payload_x"]) - x_fmpy) <= 1e-9
     assert lines["out-of-range doStep status"] == "2"
     assert "trolley_speed_cmd = 99.0" in r.stderr
+
+
+def test_docs_list_every_variable():
+    """docs/fmu.md's tables name every input, output and parameter of variables.py."""
+    from cranedyn.fmu import INPUTS, OUTPUTS, PARAMETERS
+
+    doc = (pathlib.Path(__file__).parents[2] / "docs" / "fmu.md").read_text()
+    missing = [v.name for v in (*INPUTS, *OUTPUTS, *PARAMETERS) if f"| `{v.name}` |" not in doc]
+    assert not missing

@@ -98,7 +98,7 @@ INPUTS: tuple[Input, ...] = (
         "speed",
         "m/s",
         "Trolley speed command along the jib (positive: outwards); the drive ramps to it "
-        "at trolley_a_max; |value| <= trolley_v_max",
+        "at trolley_a_max; magnitude at most trolley_v_max",
     ),
     Input(
         "trolley_accel_cmd",
@@ -106,7 +106,7 @@ INPUTS: tuple[Input, ...] = (
         "trolley",
         "accel",
         "m/s2",
-        "Trolley acceleration command (used when trolley_accel_mode); |value| <= "
+        "Trolley acceleration command (used when trolley_accel_mode); magnitude at most "
         "trolley_a_max; the speed saturates at trolley_v_max",
     ),
     Input(
@@ -116,7 +116,7 @@ INPUTS: tuple[Input, ...] = (
         "speed",
         "m/s",
         "Hoist speed command: rate of the free rope length (positive pays rope out, "
-        "lowering the hook); |value| <= hoist_v_max",
+        "lowering the hook); magnitude at most hoist_v_max",
     ),
     Input(
         "hoist_accel_cmd",
@@ -124,7 +124,7 @@ INPUTS: tuple[Input, ...] = (
         "hoist",
         "accel",
         "m/s2",
-        "Hoist acceleration command (used when hoist_accel_mode); |value| <= hoist_a_max",
+        "Hoist acceleration command (used when hoist_accel_mode); magnitude at most hoist_a_max",
     ),
 )
 

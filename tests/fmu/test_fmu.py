@@ -295,3 +295,39 @@ def test_start_time_offset(rigid_fmu):
         assert f.get("trolley_position")[0] == pytest.approx(d(1.0)[0], abs=1e-12)
     finally:
         f.close()
+
+
+def test_rigid_drive_powers_balance_the_pendulum_energy(rigid_fmu):
+    """The drives' powers are all that changes the rigid pendulum's energy
+    E = m |v_payload|^2 / 2 + m g z (massless rope, point mass m): the trapezoidal
+    integral of trolley_power + hoist_power over the outputs equals E(t) - E(0).
+
+    The quadrature is the error: the power jumps with the drives' accelerations
+    (tension T = m (g cos th + L th'^2 - L'' - x'' sin th)), and a jump |dP| inside or at
+    the end of a step costs at most |dP| h / 2, |dP| <= m |da| (|L'| + |x'| |sin th|) for
+    each of the eight acceleration jumps of |da| = a_max = 0.6 m/s^2 below; smooth
+    parts add O(h^2) (a factor 2 of margin). At rest the tension is m g exactly."""
+    from cranedyn.constants import G
+    from cranedyn.scenario.loadchart import HOOK_MASS as m
+
+    h = 0.01
+    sig = np.array(
+        [(0.0, 0.0, 0.0), (0.5, 0.0, 0.0), (0.5, 1.0, -0.5), (3.0, 1.0, -0.5), (3.0, 0.0, 0.5),
+         (5.0, 0.0, 0.5)],
+        dtype=[("time", float), ("trolley_speed_cmd", float), ("hoist_speed_cmd", float)],
+    )  # fmt: skip
+    names = ["payload_z", "trolley_speed", "rope_speed", "rope_length", "sway_angle",
+             "sway_rate", "trolley_power", "hoist_power", "rope_tension"]  # fmt: skip
+    r = simulate_fmu(str(rigid_fmu), stop_time=5.0, output_interval=h, input=sig, output=names)
+    L, th, om = r["rope_length"], r["sway_angle"], r["sway_rate"]
+    xd, Ld = r["trolley_speed"], r["rope_speed"]
+    vx = xd + Ld * np.sin(th) + L * np.cos(th) * om
+    vz = -Ld * np.cos(th) + L * np.sin(th) * om
+    E = 0.5 * m * (vx**2 + vz**2) + m * G * r["payload_z"]
+    P = r["trolley_power"] + r["hoist_power"]
+    W = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(r["time"]) * (P[1:] + P[:-1]))])
+    s = float(np.max(np.abs(np.sin(th))))
+    bound = 2 * 8 * m * 0.6 * (0.5 + 1.0 * s) * h / 2
+    assert np.max(np.abs((E - E[0]) - W)) <= bound
+    assert np.max(np.abs(W)) > 100 * bound  # the drives did work
+    assert r["rope_tension"][0] == pytest.approx(m * G, rel=1e-12)

@@ -331,3 +331,35 @@ def test_rigid_drive_powers_balance_the_pendulum_energy(rigid_fmu):
     assert np.max(np.abs((E - E[0]) - W)) <= bound
     assert np.max(np.abs(W)) > 100 * bound  # the drives did work
     assert r["rope_tension"][0] == pytest.approx(m * G, rel=1e-12)
+
+
+@pytest.mark.slow  # builds the T8063's modes in the suite's fresh cache (~30 s on 2 cores)
+def test_t8063_fmu_reproduces_closed_loop_structure_outputs(tmp_path):
+    """The flexible rope on the T8063: payload, jib-tip deflection and the von Mises peak
+    of the FMU against the native ClosedLoop (its plant's own stress recovery) at every
+    communication point of a 0.07 s step over the 0.05 s integrator."""
+    path = export_fmu("paper-straight", tmp_path / "t8063.fmu", "flexible")
+    h, t_end = 0.07, 2.1
+    f = HostedFMU(path)
+    loop = ClosedLoop.from_scenario("paper-straight")
+    loop.reset()
+    try:
+        f.init()
+        t = 0.0
+        for k in range(round(t_end / h)):
+            cmd = {"trolley_speed": _trolley(t), "hoist_speed": _hoist(t)}
+            f.set(trolley_speed_cmd=cmd["trolley_speed"], hoist_speed_cmd=cmd["hoist_speed"])
+            f.step(t, h)
+            t = (k + 1) * h
+            loop.step(cmd, until=t)
+            px, pz, tip, vm = f.get("payload_x", "payload_z", "jib_tip_deflection",
+                                    "von_mises_peak")  # fmt: skip
+            plant = loop.plant
+            eta = plant.model.split(plant.state.q)[0]
+            assert abs(px - loop.truth["payload_x"]) <= 1e-9
+            assert abs(pz - loop.truth["payload_z"]) <= 1e-9
+            assert abs(tip - loop.truth["tip_deflection"]) <= 1e-9
+            assert vm == pytest.approx(plant.structure.stresses(eta).peak()[0], rel=1e-9)
+        assert tip < -0.05 and 5e7 < vm < 2.3e8  # loaded jib, below the allowable stress
+    finally:
+        f.close()

@@ -363,3 +363,41 @@ def test_t8063_fmu_reproduces_closed_loop_structure_outputs(tmp_path):
         assert tip < -0.05 and 5e7 < vm < 2.3e8  # loaded jib, below the allowable stress
     finally:
         f.close()
+
+
+def test_parameter_after_initialization_is_refused(rigid_fmu):
+    f = HostedFMU(rigid_fmu)
+    try:
+        f.init()
+        with pytest.raises(FMICallException) as err:
+            f.fmu.setReal([f.vr["payload_mass"]], [100.0])
+        assert err.value.status == FMI2_FATAL
+        assert any("parameter payload_mass: fixed" in m for _, m in f.log), f.log
+    finally:
+        f.close()
+
+
+def test_other_cranedyn_code_than_exported_runs_with_a_warning(rigid_fmu, tmp_path):
+    import json
+    import zipfile
+
+    unzip = tmp_path / "x"
+    with zipfile.ZipFile(rigid_fmu) as z:
+        z.extractall(unzip)
+    cfg_path = unzip / "resources" / "cranedyn_fmu.json"
+    cfg = json.loads(cfg_path.read_text())
+    cfg["runtime"]["code_digest"] = "0" * 64
+    cfg_path.write_text(json.dumps(cfg))
+    f = HostedFMU(rigid_fmu, unzipdir=str(unzip))
+    try:
+        f.init()
+        f.step(0.0, 0.1)
+        assert any(s == 1 and "not the code this FMU was exported with" in m for s, m in f.log)
+    finally:
+        f.close()
+    g = HostedFMU(rigid_fmu)  # the FMU as exported: no warning
+    try:
+        g.init()
+        assert not any(s == 1 for s, _ in g.log), g.log
+    finally:
+        g.close()

@@ -69,8 +69,6 @@ _find_cranedyn()
 from pythonfmu import Fmi2Slave  # noqa: E402
 from pythonfmu.default_experiment import DefaultExperiment  # noqa: E402
 
-from cranedyn.fmu.slave import CraneCore  # noqa: E402
-
 
 class TowerCrane(Fmi2Slave):
     """The cranedyn tower crane (see cranedyn.fmu.slave)."""
@@ -79,6 +77,10 @@ class TowerCrane(Fmi2Slave):
     license = "see the cranedyn project"
 
     def __init__(self, **kwargs: Any) -> None:
+        # the physics (numba kernels, the scenario room) loads with the first instance,
+        # not with the module: finding cranedyn stays cheap to check
+        from cranedyn.fmu.slave import CraneCore
+
         super().__init__(**kwargs)
         res = pathlib.Path(kwargs.get("resources") or _HERE)
         cfg = json.loads((res / "cranedyn_fmu.json").read_text())

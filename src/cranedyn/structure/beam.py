@@ -177,3 +177,79 @@ def local_mass(
 def to_global(k_local: np.ndarray, T: np.ndarray) -> np.ndarray:
     """T^T k T for each element (e,12,12)."""
     return np.einsum("eji,ejk,ekl->eil", T, k_local, T, optimize=True)
+
+
+def _bending_geometric(L, P):
+    """4x4 geometric stiffness per unit axial force, [v1, th1, v2, th2] order, x-y sign.
+
+    G = int_0^L N'(x)^T N'(x) dx over the Timoshenko interpolation N of the transverse
+    displacement v (the exact static shape functions used for the mass, shear parameter
+    P = Phi); derived with SymPy in docs/structure.md ("Geometric stiffness"):
+
+        g11 = (6/5 + 2P + P^2) / (L (1+P)^2)          g12 = 1 / (10 (1+P)^2)
+        g22 = (2/15 + P/6 + P^2/12) L / (1+P)^2       g24 = -(1/30 + P/6 + P^2/12) L / (1+P)^2
+
+    (Przemieniecki 1968, sec. 15.3; P = 0 gives the Euler-Bernoulli 1/(30L) [36 3L ...]).
+    """
+    d = (1 + P) ** 2
+    g11 = (6 / 5 + 2 * P + P**2) / (L * d)
+    g12 = 1 / (10 * d) + 0 * L
+    g22 = (2 / 15 + P / 6 + P**2 / 12) * L / d
+    g24 = -(1 / 30 + P / 6 + P**2 / 12) * L / d
+    g = np.empty(L.shape + (4, 4))
+    g[:, 0] = np.stack([g11, g12, -g11, g12], -1)
+    g[:, 1] = np.stack([g12, g22, -g12, g24], -1)
+    g[:, 2] = np.stack([-g11, -g12, g11, -g12], -1)
+    g[:, 3] = np.stack([g12, g24, -g12, g22], -1)
+    return g
+
+
+def local_geometric_stiffness(
+    N: ArrayLike,
+    E: ArrayLike,
+    G: ArrayLike,
+    A: ArrayLike,
+    Iy: ArrayLike,
+    Iz: ArrayLike,
+    Avy: ArrayLike,
+    Avz: ArrayLike,
+    L: ArrayLike,
+    *,
+    kind: str = "consistent",
+) -> np.ndarray:
+    """Local geometric stiffness matrices (e,12,12) [N/m, N, N m] for axial forces N (e,) [N].
+
+    N > 0 in tension (stiffening), N < 0 in compression (softening). The element's
+    second-order stiffness is k + k_G (docs/structure.md, "Geometric stiffness"):
+
+    * ``kind="consistent"``: for each bending plane N * G with G of ``_bending_geometric``
+      (the x-z plane with the L-terms of opposite sign, as in ``local_stiffness``), and
+      the Wagner torsion term N Ip / (A L) [[1, -1], [-1, 1]] on rx (Ip = Iy + Iz);
+    * ``kind="pdelta"``: the chord-rotation ("string") term N / L [[1, -1], [-1, 1]] on
+      the transverse translations only -- the P-Delta transformation of OpenSees, which
+      leaves out the curvature of the member between its ends (P-delta).
+
+    The axial DOFs get nothing: a second-order term in the axial strain is of higher order.
+    """
+    N, E, G, A, Iy, Iz, Avy, Avz, L = np.broadcast_arrays(
+        *map(np.atleast_1d, (N, E, G, A, Iy, Iz, Avy, Avz, L))
+    )
+    kg = np.zeros(L.shape + (12, 12))
+    two = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    if kind == "pdelta":
+        s = (N / L)[:, None, None] * two
+        _place(kg, s, (1, 7))
+        _place(kg, s, (2, 8))
+        return kg
+    if kind != "consistent":
+        raise ValueError(f"kind must be 'consistent' or 'pdelta', got {kind!r}")
+    Py = 12 * E * Iz / (G * Avy * L**2)
+    Pz = 12 * E * Iy / (G * Avz * L**2)
+    gy = _bending_geometric(L, Py)
+    gz = _bending_geometric(L, Pz)
+    flip = np.array([1.0, -1.0, 1.0, -1.0])  # ry = -dw/dx: the L-terms change sign
+    gz = gz * flip[:, None] * flip[None, :]
+    _place(kg, N[:, None, None] * gy, _XY)
+    _place(kg, N[:, None, None] * gz, _XZ)
+    _place(kg, (N * (Iy + Iz) / (A * L))[:, None, None] * two, _RX)
+    return kg

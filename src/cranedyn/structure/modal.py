@@ -35,6 +35,7 @@ import scipy.sparse.linalg as spla
 from ..constants import G
 from .assembly import assemble, gravity_load
 from .model import NDOF_NODE, PointRef, StructureModel, Track
+from .second_order import second_order_static
 from .solve import modes
 from .stress import StressResult, von_mises
 
@@ -246,6 +247,8 @@ def reduce(
     K: sp.spmatrix | None = None,
     M: sp.spmatrix | None = None,
     eig: tuple[np.ndarray, np.ndarray] | None = None,
+    geometric_load: np.ndarray | None = None,
+    geometric_kind: str = "consistent",
 ) -> ReducedStructure:
     """Build the ReducedStructure (see the module docstring).
 
@@ -257,12 +260,27 @@ def reduce(
     stride             use every stride-th track station (1 = all)
     damping_ratio      modal damping ratio for every column
     K, M, eig          optional precomputed assemble(model) and modes(model, n_modes)
-                       (omega, Phi), to share work between several reductions
+                       (omega, Phi), to share work between several reductions; with
+                       ``geometric_load``, K is the first-order stiffness and eig, if
+                       given, must be the modes of K + K_G
+    geometric_load     second order (P-Delta): a load vector (ndof,) [N, N m] *without*
+                       self-weight (e.g. the hung load at a reference trolley radius);
+                       the axial forces N of gravity + this load, from the second-order
+                       static solution (``second_order.second_order_static``), give K_G,
+                       and the modes and static corrections are those of K + K_G. Pass a
+                       zero vector for self-weight alone; None: first order.
+    geometric_kind     'consistent' or 'pdelta' (``beam.local_geometric_stiffness``)
     """
     if not 0 <= damping_ratio < 1:
         raise ValueError(f"damping_ratio must be in [0, 1), got {damping_ratio}")
     if K is None or M is None:
         K, M = assemble(model)
+    if geometric_load is not None:
+        f_ref = gravity_load(model, g, M=M) + np.asarray(geometric_load, float)
+        K = (
+            K
+            + second_order_static(model, f_ref, self_weight=1.0, K=K, kind=geometric_kind, g=g).K_G
+        ).tocsr()
     if eig is None:
         omega, Phi = modes(model, n_modes, K, M)
     else:

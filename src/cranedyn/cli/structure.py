@@ -1,4 +1,5 @@
-"""``cranedyn structure`` sub-commands: ``info`` and ``export`` (thin: parse, call, print)."""
+"""``cranedyn structure`` sub-commands: ``info``, ``export``, ``check`` and ``balance``
+(thin: parse, call, print)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import time
 
 import numpy as np
 
-PRESETS = ("T8063",)
+PRESETS = ("T8063", "T8063-paper")
 FORMATS = ("json", "vtk")
 LOADS = ("none", "gravity", "tip", "gravity+tip")
 
@@ -44,6 +45,129 @@ def _model(preset: str):
     from ..structure.crane import build_tower_crane
 
     return build_tower_crane(P[preset])
+
+
+def _factor(lo: float, hi: float, what: str):
+    def conv(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"must be a number in {lo} .. {hi}, got {text!r}"
+            ) from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{what} must be in {lo} .. {hi}, got {v}")
+        return v
+
+    return conv
+
+
+def check(args: argparse.Namespace) -> int:
+    from ..structure.check import CheckFactors, strength_check
+    from ..structure.crane import PRESETS as P
+
+    params = P[args.preset]
+    p_delta = params.p_delta if args.p_delta is None else args.p_delta == "on"
+    if args.static:
+        factors = CheckFactors(
+            phi1_a=0.0, phi2=1.0, safety_factor=args.safety_factor, p_delta=p_delta
+        )
+    else:
+        factors = CheckFactors(
+            phi1_a=args.phi1_a, phi2=args.phi2, safety_factor=args.safety_factor, p_delta=p_delta
+        )
+    t0 = time.perf_counter()
+    m = _model(args.preset)
+    res = strength_check(m, params.load_chart, factors, step=args.step)
+    wall = time.perf_counter() - t0
+    worst, el, kc = res.worst()
+    case = res.cases[kc]
+    groups = res.by_section()
+    out = {
+        "preset": args.preset,
+        "passes": res.passes,
+        "factors": {
+            "phi1": [1 + factors.phi1_a, 1 - factors.phi1_a],
+            "phi2": factors.phi2,
+            "safety_factor": factors.safety_factor,
+            "p_delta": factors.p_delta,
+        },
+        "allowable_Pa": res.allowable,
+        "worst": {
+            "utilisation": worst,
+            "stress_Pa": float(res.sigma[kc, el]),
+            "element": el,
+            "section": m.element_section[el],
+            "part": m.element_group[el],
+            "case": case.label,
+            "radius_m": case.radius,
+            "payload_N": case.payload,
+            "hook_N": case.hook,
+        },
+        "member_groups": groups,
+        "cases": [
+            {
+                "radius_m": c.radius,
+                "payload_N": c.payload,
+                "hook_N": c.hook,
+                "phi1": c.phi1,
+                "phi2": c.phi2,
+                "peak_utilisation": float(res.utilisation[k].max()),
+                "peak_section": m.element_section[int(res.utilisation[k].argmax())],
+            }
+            for k, c in enumerate(res.cases)
+        ],
+        "wall_s": wall,
+    }
+    if args.json:
+        print(json.dumps(out, indent=1))
+        return 0 if res.passes else 1
+    f = out["factors"]
+    print(
+        f"{args.preset}: strength check over the load chart, {len(res.cases)} load cases, "
+        f"phi1 = 1 +- {factors.phi1_a:g}, phi2 = {factors.phi2:g}, "
+        f"{'second order (P-Delta)' if f['p_delta'] else 'first order'}; allowable "
+        f"fy/{factors.safety_factor:g} = {res.allowable / 1e6:.1f} MPa ({wall:.1f} s)"
+    )
+    print(f"  {'member group':<22}{'part':<13}{'util.':>7}{'MPa':>8}  worst case")
+    for name, g in sorted(groups.items(), key=lambda kv: -kv[1]["utilisation"]):
+        print(
+            f"  {name:<22}{g['part']:<13}{g['utilisation']:7.3f}{g['stress_Pa'] / 1e6:8.1f}  {g['case']}"
+        )
+    verdict = "PASSES" if res.passes else "FAILS"
+    print(
+        f"{verdict}: worst member element {el} ({m.element_section[el]}, {m.element_group[el]}), "
+        f"utilisation {worst:.3f} ({res.sigma[kc, el] / 1e6:.1f} MPa), {case.label}, payload "
+        f"{case.payload / 1e3:.1f} kN + hook {case.hook / 1e3:.2f} kN"
+    )
+    return 0 if res.passes else 1
+
+
+def balance_cmd(args: argparse.Namespace) -> int:
+    from ..constants import G
+    from ..structure.balance import balance
+    from ..structure.crane import PRESETS as P
+
+    rows = {name: balance(P[name]) for name in ([args.preset] if args.preset else PRESETS)}
+    if args.json:
+        print(json.dumps({k: b.as_dict() for k, b in rows.items()}, indent=1))
+        return 0
+    print(
+        "moments on the mast [MN m], positive towards the jib (hung load: chart's largest "
+        "moment, payload + hook block)"
+    )
+    print(
+        f"  {'preset':<13}{'ballast t':>10}{'x_c m':>8}{'no ballast':>11}{'unloaded':>10}"
+        f"{'hung load':>10}{'loaded':>8}{'balanced ballast t':>20}"
+    )
+    for name, b in rows.items():
+        print(
+            f"  {name:<13}{b.counterweight / G / 1e3:10.2f}{b.counterweight_x:8.2f}"
+            f"{b.without_ballast / 1e6:11.3f}{b.unloaded / 1e6:10.3f}"
+            f"{b.max_load_moment / 1e6:10.3f}{b.loaded / 1e6:8.3f}"
+            f"{b.balanced_counterweight / G / 1e3:20.2f}"
+        )
+    return 0
 
 
 def _static_case(model, load: str, tip_load: float):
@@ -201,7 +325,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 
     def bad(args: argparse.Namespace) -> int:
         p.print_help(sys.stderr)
-        return _error("choose a SUBCOMMAND: info or export")
+        return _error("choose a SUBCOMMAND: info, export, check or balance")
 
     p.set_defaults(func=bad)
 
@@ -266,3 +390,73 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         help="vertical load at the jib tip [N] (default 36000)",
     )
     pe.set_defaults(func=export)
+
+    pc = ss.add_parser(
+        "check",
+        help="strength check over the load chart (EN 13001-2 style dynamic factors)",
+        description="Run every load-chart point (radius, rated payload + hook block) and the\n"
+        "hook-only cases on the full FE model with the dead-load factor phi1 = 1 +- a\n"
+        "and the hoist-load factor phi2, first or second order, and report the\n"
+        "utilisation (von Mises stress / allowable) of every member group and the\n"
+        "worst member (docs/structure.md, Strength check). Exit 0 if the crane\n"
+        "passes, 1 if a member is over its allowable, 2 for bad arguments.",
+        epilog="example: cranedyn structure check --preset T8063\n"
+        "example: cranedyn structure check --preset T8063-paper --static --json",
+        formatter_class=fmt,
+    )
+    pc.add_argument(
+        "--preset", choices=PRESETS, default="T8063", help="crane preset (default T8063)"
+    )
+    pc.add_argument(
+        "--phi1-a",
+        type=_factor(0.0, 0.1, "--phi1-a"),
+        default=0.1,
+        metavar="A",
+        help="dead-load factor phi1 = 1 +- A, 0 .. 0.1 (default 0.1, EN 13001-2 4.2.2.1)",
+    )
+    pc.add_argument(
+        "--phi2",
+        type=_factor(1.0, 3.0, "--phi2"),
+        default=1.27,
+        metavar="PHI2",
+        help="hoist-load factor, 1 .. 3 (default 1.27: HC2, v_h = 0.5 m/s)",
+    )
+    pc.add_argument(
+        "--safety-factor",
+        type=_factor(1.0, 3.0, "--safety-factor"),
+        default=1.5,
+        metavar="S",
+        help="allowable stress fy / S, 1 .. 3 (default 1.5)",
+    )
+    pc.add_argument(
+        "--static", action="store_true", help="all dynamic factors 1 (the plain static loads)"
+    )
+    pc.add_argument(
+        "--p-delta",
+        choices=("on", "off"),
+        default=None,
+        help="second-order statics (default: the preset's: on for T8063, off for T8063-paper)",
+    )
+    pc.add_argument(
+        "--step",
+        type=_factor(0.5, 40.0, "--step"),
+        default=5.0,
+        metavar="M",
+        help="spacing of the chart radii checked [m], 0.5 .. 40 (default 5; r_min, the "
+        "full-load radius and the tip always)",
+    )
+    pc.add_argument("--json", action="store_true", help="print JSON instead of text")
+    pc.set_defaults(func=check)
+
+    pb = ss.add_parser(
+        "balance",
+        help="moments on the mast with and without the rated load; the balanced ballast",
+        description="The overturning moment on the mast of everything but the ballast, of\n"
+        "the ballast, unloaded and with the load chart's largest hung-load moment, and\n"
+        "the ballast that makes the loaded and unloaded moments equal and opposite.",
+        epilog="example: cranedyn structure balance --json",
+        formatter_class=fmt,
+    )
+    pb.add_argument("--preset", choices=PRESETS, default=None, help="one preset (default: all)")
+    pb.add_argument("--json", action="store_true", help="print JSON instead of text")
+    pb.set_defaults(func=balance_cmd)

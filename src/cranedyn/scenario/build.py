@@ -44,8 +44,9 @@ from ..motion import (
     drives_from_path,
     track_function,
 )
-from ..structure import reduce, t8063
-from ..structure.crane import T8063, params_dict
+from ..structure import reduce
+from ..structure.check import trolley_load
+from ..structure.crane import T8063, TowerCraneParams, build_tower_crane, params_dict, preset
 from ..structure.modal import ReducedStructure
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
@@ -67,7 +68,15 @@ from .schema import (
     TrapezoidalLaw,
 )
 
-__all__ = ["GRAVITY", "Setup", "build", "motion_laws", "payload_path", "reduced_t8063"]
+__all__ = [
+    "GRAVITY",
+    "Setup",
+    "build",
+    "crane_params",
+    "motion_laws",
+    "payload_path",
+    "reduced_t8063",
+]
 
 GRAVITY = G  # [m/s^2], the paper's Tables 1 and 2
 
@@ -180,17 +189,31 @@ def motion_laws(scenario: Scenario, z_track: ZTrack | None = None) -> tuple[Plan
 
 # --- the crane -----------------------------------------------------------------------
 def reduced_t8063(
-    n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
+    n_modes: int,
+    static_correction: bool,
+    damping_ratio: float,
+    *,
+    use_cache: bool = True,
+    params: TowerCraneParams = T8063,
+    hung_load: tuple[float, float] = (0.0, 0.0),
 ) -> ReducedStructure:
-    """The reduced T8063 structure, from the disk cache when it is there."""
-    model = t8063()
-    key = {
-        "params": params_dict(T8063),
+    """The reduced T8063 structure, from the disk cache when it is there.
+
+    params: the crane (default the paper's, first order); with ``params.p_delta`` the
+    modes and static corrections are those of K + K_G, K_G of the axial forces under
+    self-weight and the hung weight ``hung_load`` = (x [m], W [N]) at the trolley
+    radius x (docs/structure.md, "Geometric stiffness"); hung_load is ignored otherwise.
+    """
+    model = build_tower_crane(params)
+    key: dict = {
+        "params": params_dict(params),
         "n_modes": n_modes,
         "static_correction": static_correction,
         "damping_ratio": damping_ratio,
         "g": GRAVITY,
     }
+    if params.p_delta:
+        key["hung_load"] = [float(hung_load[0]), float(hung_load[1])]
     path = entry_path("t8063", key, code=("structure",))
     if use_cache and path.exists():
         try:
@@ -200,12 +223,18 @@ def reduced_t8063(
             )
         except (OSError, KeyError, ValueError):
             pass  # unreadable cache entry: rebuild it
+    geometric = (
+        trolley_load(model, hung_load[0], hung_load[1])
+        if params.p_delta and hung_load[1] > 0
+        else (np.zeros(model.ndof) if params.p_delta else None)
+    )
     red = reduce(
         model,
         n_modes=n_modes,
         static_correction=static_correction,
         damping_ratio=damping_ratio,
         g=GRAVITY,
+        geometric_load=geometric,
     )
     if use_cache:
         try:
@@ -223,6 +252,30 @@ def reduced_t8063(
         except OSError:
             pass  # a read-only home is no reason to fail a run
     return red
+
+
+def crane_params(scenario: Scenario) -> TowerCraneParams:
+    """The crane data of ``scenario``: its ``structure.preset`` with the scenario's
+    overrides (``p_delta``, ``counterweight_mass``, ``counterweight_blocks``,
+    ``counterweight_frames``; docs/structure.md, "Presets")."""
+    st = scenario.structure
+    over: dict = {}
+    if st.p_delta is not None:
+        over["p_delta"] = st.p_delta
+    if st.counterweight_mass is not None:
+        over["counterweight"] = st.counterweight_mass * GRAVITY
+    if st.counterweight_blocks is not None:
+        over["counterweight_blocks"] = st.counterweight_blocks
+    if st.counterweight_frames is not None:
+        over["counterweight_frames"] = st.counterweight_frames
+    return preset(st.preset, **over)
+
+
+def _initial_trolley_x(scenario: Scenario) -> float:
+    """The trolley's radius at t = 0 [m] (on the level track: the reference radius of
+    the hung load in the reduced model's geometric stiffness)."""
+    trolley, _ = motion_laws(scenario)
+    return float(trolley(0.0)[0])
 
 
 def self_weight_track(
@@ -269,8 +322,14 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
     if st.model == "rigid":
         structure = RigidTrack(st.track_height)
     else:
+        x0 = _initial_trolley_x(scenario)
         reduced = reduced_t8063(
-            st.n_modes, st.static_correction, st.damping_ratio, use_cache=use_cache
+            st.n_modes,
+            st.static_correction,
+            st.damping_ratio,
+            use_cache=use_cache,
+            params=crane_params(scenario),
+            hung_load=(x0, (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY),
         )
         structure = AsBuilt(reduced) if st.as_built else reduced
     z_track = self_weight_track(structure)

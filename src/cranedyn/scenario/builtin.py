@@ -29,6 +29,7 @@ BUILTIN_DIR = pathlib.Path(__file__).resolve().parent
 _COMMON_HEAD = """\
 [structure]
 model = "T8063"            # reduced T8063 lattice model ("rigid": straight rigid track)
+preset = "T8063-paper"     # the paper's crane data, first order ("T8063": balanced, P-Delta)
 n_modes = 100              # retained modes (paper: 100)
 static_correction = true   # add static-correction (Ritz) vectors
 damping_ratio = 0.01       # modal damping ratio

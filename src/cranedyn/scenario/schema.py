@@ -147,6 +147,44 @@ class StructureSection(_Section):
         "Crane structure: the reduced T8063 lattice model or a rigid straight track along x",
         allowed="'T8063' or 'rigid'",
     )
+    preset: Literal["T8063", "T8063-paper"] = F(
+        "T8063",
+        "Crane data of the T8063 model: 'T8063' the realistic crane (balanced ballast, "
+        "members sized to pass the strength check, P-Delta on), 'T8063-paper' the "
+        "paper's stated values, first order (docs/structure.md, Presets)",
+        allowed="'T8063' or 'T8063-paper'",
+    )
+    p_delta: bool | None = F(
+        None,
+        "Second order: the geometric stiffness of the static axial forces (self-weight "
+        "and the hung load at the trolley's start) in the reduced model; unset: the "
+        "preset's (on for T8063, off for T8063-paper)",
+        allowed="true/false",
+    )
+    counterweight_mass: float | None = F(
+        None,
+        "Ballast mass on the counter-jib; unset: the preset's (T8063 52000, T8063-paper 10194)",
+        "kg",
+        "0 .. 200000",
+        ge=0,
+        le=200000,
+    )
+    counterweight_blocks: int | None = F(
+        None,
+        "Number of ballast blocks (crane data; the block mass is mass / blocks); unset: "
+        "the preset's (T8063 8, T8063-paper 4)",
+        allowed="1 .. 100",
+        ge=1,
+        le=100,
+    )
+    counterweight_frames: int | None = F(
+        None,
+        "The ballast sits on the last n counter-jib frames (its position: n = 2 puts "
+        "its centroid at x = -21.1 m); unset: 2",
+        allowed="1 .. 12",
+        ge=1,
+        le=12,
+    )
     n_modes: int = F(100, "Number of retained structural modes", allowed="1 .. 400", ge=1, le=400)
     static_correction: bool = F(
         True, "Add static-correction (Ritz) vectors to the modes", allowed="true/false"

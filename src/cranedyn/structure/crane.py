@@ -35,6 +35,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 import numpy as np
 
 from ..constants import G
+from .chart import T8063_CHART, LoadChart
 from .material import Q345, Material
 from .model import StructureModel, Track
 from .sections import Section, angle, box, circular_hollow, solid_round
@@ -107,7 +108,9 @@ class TowerCraneParams:
     cj_height: float = 1.8
     cj_panel: float = 1.75
     chord_subdivisions: int = 2  # elements per chord per panel
-    counterweight: float = 100e3  # [N], on the last two counter-jib frames
+    counterweight: float = 100e3  # [N], on the last ``counterweight_frames`` counter-jib frames
+    counterweight_blocks: int = 4  # number of ballast blocks (data: block mass = total / blocks)
+    counterweight_frames: int = 2  # the blocks sit on the last n frames' bottom chord nodes
     winch_mass: float = 3000.0  # hoist winch [kg] at x = winch_x on the counter-jib
     winch_x: float = -5.0
     slewing_mass: float = 2500.0  # slewing mechanism, ring, cabinet [kg] on the head top
@@ -119,6 +122,8 @@ class TowerCraneParams:
     )  # cab node relative to the head's front-left corner at the mast top [m]
     material: Material = Q345
     sizes: Mapping[str, tuple] = field(default_factory=lambda: dict(T8063_SIZES))
+    load_chart: LoadChart = T8063_CHART  # rated payload against radius (crane data)
+    p_delta: bool = False  # second order: K_G of the static axial forces in the reduced model
 
     def validate(self) -> None:
         """Raise ValueError naming the bad field and its allowed range."""
@@ -147,6 +152,16 @@ class TowerCraneParams:
         if not 0 <= self.mast_lower_fraction <= 1:
             raise ValueError(
                 f"mast_lower_fraction must be in [0, 1], got {self.mast_lower_fraction}"
+            )
+        if not 1 <= int(self.counterweight_blocks) <= 100:
+            raise ValueError(
+                f"counterweight_blocks must be an integer in 1..100, got {self.counterweight_blocks}"
+            )
+        n_cj = max(1, round((self.counter_jib_length - self.mast_width / 2) / self.cj_panel))
+        if not 1 <= int(self.counterweight_frames) <= n_cj:
+            raise ValueError(
+                f"counterweight_frames must be an integer in 1..{n_cj} (the counter-jib's "
+                f"frames beyond its root), got {self.counterweight_frames}"
             )
         for f in ("counterweight", "winch_mass", "slewing_mass", "cab_mass"):
             if getattr(self, f) < 0:
@@ -403,9 +418,9 @@ def build_tower_crane(params: TowerCraneParams = T8063) -> StructureModel:
     pm: list = []
     labels: list = []
     cw = p.counterweight / G_ACC
-    cw_nodes = [cf[-1][0], cf[-1][1], cf[-2][0], cf[-2][1]]
-    pm += [(nd, cw / 4) for nd in cw_nodes]
-    labels += ["counterweight"] * 4
+    cw_nodes = [nd for k in range(1, int(p.counterweight_frames) + 1) for nd in cf[-k][:2]]
+    pm += [(nd, cw / len(cw_nodes)) for nd in cw_nodes]
+    labels += ["counterweight"] * len(cw_nodes)
     iw = int(np.argmin(np.abs(-cxs - p.winch_x)))
     pm += [(cf[iw][0], p.winch_mass / 2), (cf[iw][1], p.winch_mass / 2)]
     labels += ["winch"] * 2
@@ -473,11 +488,54 @@ def t8063(**overrides) -> StructureModel:
     return build_tower_crane(replace(T8063, **overrides))
 
 
-PRESETS = {"T8063": T8063}
+#: The paper's stated values, first order (the paper's model is linear): the preset of
+#: the paper's scenarios. Its ballast leaves 7 MN m on the mast and it fails its own
+#: strength check inside the load chart (docs/structure.md, "Presets").
+T8063_PAPER = T8063
+
+#: Member sizes of the balanced T8063 (docs/structure.md, "Presets": the members over
+#: their allowable in ``cranedyn structure check`` sized up; the mast kept, see there).
+T8063_BALANCED_SIZES: dict[str, tuple] = {
+    **T8063_SIZES,
+    "head_beam": ("box", 0.50, 0.40, 0.025, 0.030),
+    "jib_top_1": ("chs", 0.377, 0.040),
+    "jib_bottom_1": ("chs", 0.325, 0.032),
+    "jib_diagonal": ("chs", 0.102, 0.008),
+    "cj_top": ("chs", 0.508, 0.050),
+    "cj_bottom": ("chs", 0.356, 0.032),
+    "cj_diagonal": ("chs", 0.140, 0.010),
+    "cj_post": ("chs", 0.089, 0.006),
+    "top_tie": ("chs", 0.508, 0.050),
+}
+
+#: The realistic T8063: ballast balanced (loaded and unloaded mast moments equal and
+#: opposite: 8 blocks of 6.5 t = 52 t at x = -21.1 m), members sized to pass the strength
+#: check over the load chart, second order (P-Delta) on.
+T8063_BALANCED = replace(
+    T8063,
+    counterweight=8 * 6500.0 * G_ACC,
+    counterweight_blocks=8,
+    sizes=T8063_BALANCED_SIZES,
+    p_delta=True,
+)
+
+PRESETS = {"T8063": T8063_BALANCED, "T8063-paper": T8063_PAPER}
 
 
 def params_dict(p: TowerCraneParams) -> dict:
     """A JSON-friendly view of the parameters."""
     d = asdict(p)
     d["material"] = asdict(p.material)
+    d["load_chart"] = asdict(p.load_chart)
     return d
+
+
+def preset(name: str, **overrides) -> TowerCraneParams:
+    """The named preset (``PRESETS``) with fields overridden; ValueError naming a bad name."""
+    if name not in PRESETS:
+        raise ValueError(f"unknown crane preset {name!r}; allowed: {sorted(PRESETS)}")
+    names = {f.name for f in fields(TowerCraneParams)}
+    bad = set(overrides) - names
+    if bad:
+        raise ValueError(f"unknown T8063 parameter(s) {sorted(bad)}; allowed: {sorted(names)}")
+    return replace(PRESETS[name], **overrides)

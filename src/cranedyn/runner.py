@@ -538,6 +538,8 @@ def _run_started(
             }
         )
     summary["warnings"] += [{"kind": "stale-lock", "message": n} for n in notes]
+    # the crane data's warnings (issue 15: the static load over the members' allowable)
+    summary["warnings"] += [{"kind": "crane-strength", "message": w} for w in setup.warnings]
 
     files, not_written = {}, {}
     try:

@@ -494,10 +494,50 @@ class Recorder:
         )
         peak = np.nanmax(vm, axis=1)
         where = np.nanargmax(vm, axis=1)
+        self._track_member_peaks(vm)
         for entry, p, k in zip(self._pending, peak.tolist(), where.tolist()):
             entry[0]["max_von_mises"] = p
             entry[1] = k
         self._pending.clear()
+
+    # --- each member's peak stress over the run (issue 15; steel) ---------------------
+    member_peak_von_mises: np.ndarray | None = None  # (e,) [Pa], NaN-skipping running max
+    _member_model: Any = None
+
+    def _track_member_peaks(self, vm: np.ndarray) -> None:
+        """Fold the block's stresses (k, e) [Pa] into each member's peak over time."""
+        blk = np.nanmax(np.where(np.isnan(vm), -np.inf, vm), axis=0)
+        prev = self.member_peak_von_mises
+        self.member_peak_von_mises = (
+            blk if prev is None or prev.shape != blk.shape else np.fmax(prev, blk)
+        )
+        self._member_model = getattr(self._pending_structure, "model", None)
+
+    def member_utilisation_summary(self, allowable_stress: float) -> dict:
+        """Summary fields of each member's peak utilisation over the run (peak von Mises
+        / allowable [-]): per member (element order), per member group (section role)
+        and the worst member; empty if no stresses were recorded."""
+        peaks = self.member_peak_von_mises
+        model = self._member_model
+        if peaks is None or model is None or not allowable_stress > 0:
+            return {}
+        u = peaks / allowable_stress
+        sec = np.array(model.element_section)
+        groups = {
+            str(name): float(np.max(u[sec == name]))
+            for name in dict.fromkeys(model.element_section)
+        }
+        i = int(np.argmax(u))
+        return {
+            "peak_utilisation": float(u[i]),
+            "peak_utilisation_member": {
+                "element": i,
+                "section": model.element_section[i],
+                "part": model.element_group[i],
+            },
+            "peak_utilisation_by_member_group": groups,
+            "member_peak_utilisation": [round(float(v), 5) for v in u],
+        }
 
     def flush(self) -> None:
         """Append the buffered rows to the file (and flush it to disk)."""
@@ -663,6 +703,7 @@ class Recorder:
         }
         if allowable_stress is not None:
             out["first_above_allowable_s"] = first_over
+            out.update(self.member_utilisation_summary(allowable_stress))
         out.update(extra or {})
         return out
 

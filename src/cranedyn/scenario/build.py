@@ -48,6 +48,7 @@ from ..structure import reduce
 from ..structure.check import trolley_load
 from ..structure.crane import T8063, TowerCraneParams, build_tower_crane, params_dict, preset
 from ..structure.modal import ReducedStructure
+from ..structure.stress import stress_map
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
 from ..system.limits import PlausibilityLimits
@@ -278,6 +279,46 @@ def _initial_trolley_x(scenario: Scenario) -> float:
     return float(trolley(0.0)[0])
 
 
+def strength_warnings(
+    scenario: Scenario, reduced: ReducedStructure, trolley: PlannedLaw, t_end: float
+) -> list[str]:
+    """The scenario's static load against the members' allowable stress (fy / 1.5):
+    self-weight + hook + payload at 25 radii over the range the trolley visits, on the
+    reduced model (exact for vertical loads on the track: its static corrections; with
+    K_G if the preset has P-Delta). A message naming the keys to change if a member is
+    over; none otherwise (the dynamic factors are the strength check's business:
+    ``cranedyn structure check``)."""
+    model = reduced.model
+    t = np.linspace(0.0, t_end, 401)
+    xs, _, _ = trolley.sample(t)
+    lo, hi = model.track.x_min, model.track.x_max  # type: ignore[union-attr]
+    radii = np.linspace(max(lo, float(np.min(xs))), min(hi, float(np.max(xs))), 25)
+    W = (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY
+    eta = np.array(
+        [
+            reduced.eta_gravity
+            + reduced.static_response(reduced.modal_force(trolley_load(model, x, W)))
+            for x in radii
+        ]
+    )
+    vm = stress_map(reduced).von_mises_block(eta)
+    allowable = model.material.allowable(1.5)
+    kk, ee = np.unravel_index(int(np.nanargmax(vm)), vm.shape)
+    k, e = int(kk), int(ee)
+    peak = float(vm[k, e])
+    if not peak > allowable:
+        return []
+    st = scenario.structure
+    return [
+        f"hook.payload_mass: {scenario.hook.payload_mass:g} kg with the hook block "
+        f"({W / 1e3:.2f} kN) at radius {radii[k]:.1f} m puts member {e} "
+        f"({model.element_section[e]}, {model.element_group[e]}) at {peak / 1e6:.1f} MPa "
+        f"under its static load, over the allowable {allowable / 1e6:.0f} MPa (fy / 1.5) "
+        f"of structure.preset = {st.preset!r}; lighten the payload, keep the trolley "
+        f"further in, or use preset 'T8063' (`cranedyn structure check` runs the chart)"
+    ]
+
+
 def self_weight_track(
     structure: ReducedStructure | RigidTrack | AsBuilt,
 ) -> Callable[[float], tuple[float, float, float]]:
@@ -312,6 +353,8 @@ class Setup:
     path: Path  # the ideal payload path (x, z)(t) [m]
     # the run's plausibility limits (rope breaking strain, member yield, ground, sheave)
     limits: PlausibilityLimits = PlausibilityLimits()
+    # warnings about the crane data for a human (the strength check of the hung load)
+    warnings: tuple[str, ...] = ()
 
 
 def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
@@ -334,6 +377,9 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         structure = AsBuilt(reduced) if st.as_built else reduced
     z_track = self_weight_track(structure)
     trolley, rope_length = motion_laws(scenario, z_track)
+    warnings: list[str] = []
+    if st.model != "rigid":
+        warnings += strength_warnings(scenario, reduced, trolley, scenario.scenario.t_end)
     r = scenario.rope
     section = CableSection.circular(
         radius=r.radius,
@@ -378,4 +424,5 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         z0,
         payload_path(scenario, z_track),
         limits=PlausibilityLimits.from_scenario(scenario, structure),
+        warnings=tuple(warnings),
     )

@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..constants import G
@@ -158,7 +159,7 @@ def solve_case(
     model: StructureModel,
     case: LoadCase,
     *,
-    K,
+    K: sp.spmatrix,
     fg: np.ndarray,
     rec: StressRecovery,
     geometric: GeometricStiffness | None,

@@ -186,3 +186,20 @@ def test_reduced_model_with_geometric_stiffness_against_the_full_solution(crane)
             a, b = (np.asarray(w) @ v.reshape(-1, 6)[list(nd), :3] for v in (u, full.u))
             tol = 1e-8 if x == 44.0 else 1.5e-3
             assert np.linalg.norm(a - b) <= tol * np.linalg.norm(b), (x, name)
+
+
+def test_docs_sympy_derivation_is_the_coded_matrix():
+    """The SymPy block of docs/structure.md sec. 10, run as printed, gives the matrix
+    coded in beam._bending_geometric (at L = 0.8 m, Phi = 0.3, N = 1 N; to 1e-12)."""
+    import pathlib
+    import re
+
+    doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "structure.md").read_text()
+    block = next(b for b in re.findall(r"```python\n(.*?)```", doc, re.S) if "kG = sp.Matrix" in b)
+    ns: dict = {}
+    exec(compile(block, "docs/structure.md k_G derivation", "exec"), ns)
+    sp = ns["sp"]
+    vals = {ns["L"]: sp.Rational(4, 5), ns["Ph"]: sp.Rational(3, 10), ns["P"]: 1}
+    ref = np.array(ns["kG"].subs(vals).evalf(), dtype=float)
+    got = beam._bending_geometric(np.array([0.8]), np.array([0.3]))[0]
+    assert np.allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())

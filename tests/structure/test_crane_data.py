@@ -90,3 +90,24 @@ def test_hung_load_over_the_allowable_is_warned():
     assert f"{full / 1e6:.1f} MPa" in w
     assert build(_scenario(_far_out(0.0))).warnings == ()
     assert np.isfinite(full)
+
+
+def test_chart_keys_make_the_scenario_chart_and_validate_the_payload():
+    """A scenario's own chart (chart_* keys) is the crane data of its build and the
+    payload check's chart; an inconsistent chart or a payload over it is refused
+    naming the keys."""
+    text = STRAIGHT.replace(
+        'preset = "T8063-paper"',
+        'preset = "T8063-paper"\nchart_max_load = 100e3\nchart_rated_moment = 3000e3\n'
+        "chart_tip_load = 20e3",
+    )
+    s = _scenario(text)
+    ch = crane_params(s).load_chart
+    assert ch.full_load_radius == pytest.approx(30.0) and ch.capacity(80.0) == pytest.approx(20e3)
+    with pytest.raises(ScenarioError) as e:  # 49 kN > this chart's 47.2 kN at 44 m
+        _scenario(text.replace("payload_mass = 0.0", "payload_mass = 5000.0"))
+    assert "hook.payload_mass" in str(e.value) and "structure.chart_*" in str(e.value)
+    bad = text.replace("chart_tip_load = 20e3", "chart_tip_load = 200e3")
+    with pytest.raises(ScenarioError) as e:
+        _scenario(bad)
+    assert "structure.chart_tip_load" in str(e.value)

@@ -258,7 +258,7 @@ def reduced_t8063(
 def crane_params(scenario: Scenario) -> TowerCraneParams:
     """The crane data of ``scenario``: its ``structure.preset`` with the scenario's
     overrides (``p_delta``, ``counterweight_mass``, ``counterweight_blocks``,
-    ``counterweight_frames``; docs/structure.md, "Presets")."""
+    ``counterweight_frames``, the ``chart_*`` keys; docs/structure.md, "Presets")."""
     st = scenario.structure
     over: dict = {}
     if st.p_delta is not None:
@@ -269,6 +269,7 @@ def crane_params(scenario: Scenario) -> TowerCraneParams:
         over["counterweight_blocks"] = st.counterweight_blocks
     if st.counterweight_frames is not None:
         over["counterweight_frames"] = st.counterweight_frames
+    over["load_chart"] = st.load_chart()
     return preset(st.preset, **over)
 
 

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..constants import G
+from ..structure.chart import LoadChart
 
 # --- jib geometry (T8063) -------------------------------------------------------------
 JIB_LENGTH = 80.0  # m, jib length = maximum working radius
@@ -47,6 +48,19 @@ HOOK_MASS = HOOK_SELF_WEIGHT / G  # kg, 3102.96 kg
 R_FULL_LOAD = RATED_MOMENT / MAX_LOAD  # 32.8 m
 R0 = (MAX_LOAD * R_FULL_LOAD - TIP_LOAD * JIB_MAX_RADIUS) / (MAX_LOAD - TIP_LOAD)  # m
 A_CHART = TIP_LOAD * (JIB_MAX_RADIUS - R0)  # N m
+
+
+def chart(max_load: float, rated_moment: float, tip_load: float) -> LoadChart:
+    """The T8063 jib's load chart with the given points [N, N m, N] (the hook block as
+    ``HOOK_SELF_WEIGHT``); the defaults are ``T8063_CHART``."""
+    return LoadChart(
+        max_load=max_load,
+        rated_moment=rated_moment,
+        tip_load=tip_load,
+        min_radius=JIB_MIN_RADIUS,
+        max_radius=JIB_MAX_RADIUS,
+        hook_weight=HOOK_SELF_WEIGHT,
+    )
 
 
 def capacity(r: ArrayLike) -> float | np.ndarray:

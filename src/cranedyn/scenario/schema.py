@@ -185,6 +185,32 @@ class StructureSection(_Section):
         ge=1,
         le=12,
     )
+    chart_max_load: float = F(
+        lc.MAX_LOAD,
+        "Load chart: the maximum payload weight (up to chart_rated_moment / "
+        "chart_max_load); the hook block hangs in addition",
+        "N",
+        "0 < Q <= 1e6 and chart_tip_load <= Q",
+        gt=0,
+        le=1e6,
+    )
+    chart_rated_moment: float = F(
+        lc.RATED_MOMENT,
+        "Load chart: the rated load moment (the full load's outermost radius is "
+        "chart_rated_moment / chart_max_load)",
+        "N m",
+        "0 < M <= 1e8, with M / chart_max_load in (2.5 m, 80 m]",
+        gt=0,
+        le=1e8,
+    )
+    chart_tip_load: float = F(
+        lc.TIP_LOAD,
+        "Load chart: the payload weight allowed at the jib tip (80 m)",
+        "N",
+        "0 < Q <= chart_max_load",
+        gt=0,
+        le=1e6,
+    )
     n_modes: int = F(100, "Number of retained structural modes", allowed="1 .. 400", ge=1, le=400)
     static_correction: bool = F(
         True, "Add static-correction (Ritz) vectors to the modes", allowed="true/false"
@@ -208,6 +234,27 @@ class StructureSection(_Section):
         gt=0,
         le=200,
     )
+
+    @model_validator(mode="after")
+    def _chart(self) -> Any:
+        """The chart keys make a load chart (structure.chart.LoadChart's rules)."""
+        r1 = self.chart_rated_moment / self.chart_max_load
+        if not lc.JIB_MIN_RADIUS < r1 <= lc.JIB_MAX_RADIUS:
+            raise ValueError(
+                f"structure.chart_rated_moment / structure.chart_max_load = {r1:.3f} m must "
+                f"lie in ({lc.JIB_MIN_RADIUS}, {lc.JIB_MAX_RADIUS}] m (the full load's "
+                f"outermost radius)"
+            )
+        if not self.chart_tip_load <= self.chart_max_load:
+            raise ValueError(
+                f"structure.chart_tip_load ({self.chart_tip_load:g} N) must be <= "
+                f"structure.chart_max_load ({self.chart_max_load:g} N)"
+            )
+        return self
+
+    def load_chart(self) -> Any:
+        """The scenario's load chart (a ``structure.chart.LoadChart``)."""
+        return lc.chart(self.chart_max_load, self.chart_rated_moment, self.chart_tip_load)
 
 
 class RopeSection(_Section):

@@ -155,16 +155,18 @@ def check_motion(s: Scenario, *, trolley: PlannedLaw, rope: PlannedLaw) -> list[
     W = s.payload_weight
     if W > 0:
         on_jib = (x >= lo - 1e-9) & (x <= hi + 1e-9)
-        q = np.asarray(lc.capacity(np.clip(x, lo, hi)))
+        ch = s.structure.load_chart()
+        q = np.asarray(ch.capacity(np.clip(x, lo, hi)))
         bad = on_jib & (q * (1 + 1e-12) < W)
         if bad.any():
             i = int(np.argmin(np.where(on_jib, q, np.inf)))
             errors.append(
                 f"hook.payload_mass: {_fmt(s.hook.payload_mass, 'kg')} "
-                f"({_fmt(W / 1e3, 'kN')}) exceeds the T8063 load chart at radius "
+                f"({_fmt(W / 1e3, 'kN')}) exceeds the load chart at radius "
                 f"{_fmt(x[i], 'm')} (t = {_fmt(t[i], 's')}); allowed there: <= "
                 f"{_fmt(q[i] / 1e3, 'kN')} ({_fmt(q[i] / lc.G, 'kg')}); the chart allows "
-                f"125 kN up to {lc.R_FULL_LOAD:.1f} m and 36 kN at 80 m"
+                f"{ch.max_load / 1e3:g} kN up to {ch.full_load_radius:.1f} m and "
+                f"{ch.tip_load / 1e3:g} kN at {ch.max_radius:g} m (structure.chart_*)"
             )
 
     # time-step rules

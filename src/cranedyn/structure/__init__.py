@@ -11,6 +11,14 @@ SI units throughout (m, kg, s, N, Pa). The public interface (see docs/structure.
     X_P, J, dJdx = red.track_jacobian(x)  # trolley point on the jib, u_P = J eta
     red.node_displacement("cab", eta); red.stresses(eta); red.von_mises(u_full)
     stress_map(red).von_mises_block(etas)  # (k, e) [Pa], the per-output stresses of a run
+
+Second order, crane data and checks (docs/structure.md secs. 10-13):
+
+    second_order.second_order_static(model, f, self_weight=1.0)   # (K + K_G(N(u))) u = f
+    second_order.buckling(model, N_ref, n)                         # K phi = -lambda K_G phi
+    reduce(model, ..., geometric_load=f_hung)                      # modes of K + K_G
+    crane.PRESETS["T8063" | "T8063-paper"], balance.balance(params)
+    check.strength_check(model, params.load_chart, check.CheckFactors())
 """
 
 from .assembly import assemble, distributed_load, gravity_load, nodal_load, point_load

@@ -19,6 +19,11 @@ it is a linear combination of station loads) is then reproduced exactly by
 eta = diag(omega^-2) Phi^T f.
 
 Modal damping: C_red = diag(2 zeta omega), zeta = ``damping_ratio`` for every column.
+
+Second order (``geometric_load``): K is replaced by K + K_G, K_G of the second-order
+axial forces under self-weight + that load (second_order.py), before the eigen-solve
+and the static corrections, so the modes, the pseudo-modes and the static responses
+(gravity's included) are those of the P-Delta stiffness (docs/structure.md sec. 10).
 """
 
 from __future__ import annotations

@@ -538,8 +538,13 @@ def _run_started(
             }
         )
     summary["warnings"] += [{"kind": "stale-lock", "message": n} for n in notes]
-    # the crane data's warnings (issue 15: the static load over the members' allowable)
-    summary["warnings"] += [{"kind": "crane-strength", "message": w} for w in setup.warnings]
+    # the crane data's warnings (issue 15: the static load over the members' allowable);
+    # when the run itself saw a stress over the allowable, its warning carries the cause
+    over = [w for w in summary["warnings"] if w.get("kind") == "stress-above-allowable"]
+    if over and setup.warnings:
+        over[0]["message"] += "; before the run: " + " ".join(setup.warnings)
+    else:
+        summary["warnings"] += [{"kind": "crane-strength", "message": w} for w in setup.warnings]
 
     files, not_written = {}, {}
     try:

@@ -44,9 +44,11 @@ from ..motion import (
     drives_from_path,
     track_function,
 )
-from ..structure import reduce, t8063
-from ..structure.crane import T8063, params_dict
+from ..structure import reduce
+from ..structure.check import trolley_load
+from ..structure.crane import T8063, TowerCraneParams, build_tower_crane, params_dict, preset
 from ..structure.modal import ReducedStructure
+from ..structure.stress import stress_map
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
 from ..system.limits import PlausibilityLimits
@@ -67,7 +69,15 @@ from .schema import (
     TrapezoidalLaw,
 )
 
-__all__ = ["GRAVITY", "Setup", "build", "motion_laws", "payload_path", "reduced_t8063"]
+__all__ = [
+    "GRAVITY",
+    "Setup",
+    "build",
+    "crane_params",
+    "motion_laws",
+    "payload_path",
+    "reduced_t8063",
+]
 
 GRAVITY = G  # [m/s^2], the paper's Tables 1 and 2
 
@@ -180,17 +190,31 @@ def motion_laws(scenario: Scenario, z_track: ZTrack | None = None) -> tuple[Plan
 
 # --- the crane -----------------------------------------------------------------------
 def reduced_t8063(
-    n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
+    n_modes: int,
+    static_correction: bool,
+    damping_ratio: float,
+    *,
+    use_cache: bool = True,
+    params: TowerCraneParams = T8063,
+    hung_load: tuple[float, float] = (0.0, 0.0),
 ) -> ReducedStructure:
-    """The reduced T8063 structure, from the disk cache when it is there."""
-    model = t8063()
-    key = {
-        "params": params_dict(T8063),
+    """The reduced T8063 structure, from the disk cache when it is there.
+
+    params: the crane (default the paper's, first order); with ``params.p_delta`` the
+    modes and static corrections are those of K + K_G, K_G of the axial forces under
+    self-weight and the hung weight ``hung_load`` = (x [m], W [N]) at the trolley
+    radius x (docs/structure.md, "Geometric stiffness"); hung_load is ignored otherwise.
+    """
+    model = build_tower_crane(params)
+    key: dict = {
+        "params": params_dict(params),
         "n_modes": n_modes,
         "static_correction": static_correction,
         "damping_ratio": damping_ratio,
         "g": GRAVITY,
     }
+    if params.p_delta:
+        key["hung_load"] = [float(hung_load[0]), float(hung_load[1])]
     path = entry_path("t8063", key, code=("structure",))
     if use_cache and path.exists():
         try:
@@ -200,12 +224,18 @@ def reduced_t8063(
             )
         except (OSError, KeyError, ValueError):
             pass  # unreadable cache entry: rebuild it
+    geometric = (
+        trolley_load(model, hung_load[0], hung_load[1])
+        if params.p_delta and hung_load[1] > 0
+        else (np.zeros(model.ndof) if params.p_delta else None)
+    )
     red = reduce(
         model,
         n_modes=n_modes,
         static_correction=static_correction,
         damping_ratio=damping_ratio,
         g=GRAVITY,
+        geometric_load=geometric,
     )
     if use_cache:
         try:
@@ -223,6 +253,71 @@ def reduced_t8063(
         except OSError:
             pass  # a read-only home is no reason to fail a run
     return red
+
+
+def crane_params(scenario: Scenario) -> TowerCraneParams:
+    """The crane data of ``scenario``: its ``structure.preset`` with the scenario's
+    overrides (``p_delta``, ``counterweight_mass``, ``counterweight_blocks``,
+    ``counterweight_frames``, the ``chart_*`` keys; docs/structure.md, "Presets")."""
+    st = scenario.structure
+    over: dict = {}
+    if st.p_delta is not None:
+        over["p_delta"] = st.p_delta
+    if st.counterweight_mass is not None:
+        over["counterweight"] = st.counterweight_mass * GRAVITY
+    if st.counterweight_blocks is not None:
+        over["counterweight_blocks"] = st.counterweight_blocks
+    if st.counterweight_frames is not None:
+        over["counterweight_frames"] = st.counterweight_frames
+    over["load_chart"] = st.load_chart()
+    return preset(st.preset, **over)
+
+
+def _initial_trolley_x(scenario: Scenario) -> float:
+    """The trolley's radius at t = 0 [m] (on the level track: the reference radius of
+    the hung load in the reduced model's geometric stiffness)."""
+    trolley, _ = motion_laws(scenario)
+    return float(trolley(0.0)[0])
+
+
+def strength_warnings(
+    scenario: Scenario, reduced: ReducedStructure, trolley: PlannedLaw, t_end: float
+) -> list[str]:
+    """The scenario's static load against the members' allowable stress (fy / 1.5):
+    self-weight + hook + payload at 25 radii over the range the trolley visits, on the
+    reduced model (exact for vertical loads on the track: its static corrections; with
+    K_G if the preset has P-Delta). A message naming the keys to change if a member is
+    over; none otherwise (the dynamic factors are the strength check's business:
+    ``cranedyn structure check``)."""
+    model = reduced.model
+    t = np.linspace(0.0, t_end, 401)
+    xs, _, _ = trolley.sample(t)
+    lo, hi = model.track.x_min, model.track.x_max  # type: ignore[union-attr]
+    radii = np.linspace(max(lo, float(np.min(xs))), min(hi, float(np.max(xs))), 25)
+    W = (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY
+    eta = np.array(
+        [
+            reduced.eta_gravity
+            + reduced.static_response(reduced.modal_force(trolley_load(model, x, W)))
+            for x in radii
+        ]
+    )
+    vm = stress_map(reduced).von_mises_block(eta)
+    allowable = model.material.allowable(1.5)
+    kk, ee = np.unravel_index(int(np.nanargmax(vm)), vm.shape)
+    k, e = int(kk), int(ee)
+    peak = float(vm[k, e])
+    if not peak > allowable:
+        return []
+    st = scenario.structure
+    return [
+        f"hook.payload_mass: {scenario.hook.payload_mass:g} kg with the hook block "
+        f"({W / 1e3:.2f} kN) at radius {radii[k]:.1f} m puts member {e} "
+        f"({model.element_section[e]}, {model.element_group[e]}) at {peak / 1e6:.1f} MPa "
+        f"under its static load, over the allowable {allowable / 1e6:.0f} MPa (fy / 1.5) "
+        f"of structure.preset = {st.preset!r}; lighten the payload, keep the trolley "
+        f"further in, or use preset 'T8063' (`cranedyn structure check` runs the chart)"
+    ]
 
 
 def self_weight_track(
@@ -259,6 +354,8 @@ class Setup:
     path: Path  # the ideal payload path (x, z)(t) [m]
     # the run's plausibility limits (rope breaking strain, member yield, ground, sheave)
     limits: PlausibilityLimits = PlausibilityLimits()
+    # warnings about the crane data for a human (the strength check of the hung load)
+    warnings: tuple[str, ...] = ()
 
 
 def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
@@ -269,12 +366,21 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
     if st.model == "rigid":
         structure = RigidTrack(st.track_height)
     else:
+        x0 = _initial_trolley_x(scenario)
         reduced = reduced_t8063(
-            st.n_modes, st.static_correction, st.damping_ratio, use_cache=use_cache
+            st.n_modes,
+            st.static_correction,
+            st.damping_ratio,
+            use_cache=use_cache,
+            params=crane_params(scenario),
+            hung_load=(x0, (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY),
         )
         structure = AsBuilt(reduced) if st.as_built else reduced
     z_track = self_weight_track(structure)
     trolley, rope_length = motion_laws(scenario, z_track)
+    warnings: list[str] = []
+    if st.model != "rigid":
+        warnings += strength_warnings(scenario, reduced, trolley, scenario.scenario.t_end)
     r = scenario.rope
     section = CableSection.circular(
         radius=r.radius,
@@ -319,4 +425,5 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         z0,
         payload_path(scenario, z_track),
         limits=PlausibilityLimits.from_scenario(scenario, structure),
+        warnings=tuple(warnings),
     )

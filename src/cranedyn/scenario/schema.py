@@ -147,6 +147,70 @@ class StructureSection(_Section):
         "Crane structure: the reduced T8063 lattice model or a rigid straight track along x",
         allowed="'T8063' or 'rigid'",
     )
+    preset: Literal["T8063", "T8063-paper"] = F(
+        "T8063",
+        "Crane data of the T8063 model: 'T8063' the realistic crane (balanced ballast, "
+        "members sized to pass the strength check, P-Delta on), 'T8063-paper' the "
+        "paper's stated values, first order (docs/structure.md, Presets)",
+        allowed="'T8063' or 'T8063-paper'",
+    )
+    p_delta: bool | None = F(
+        None,
+        "Second order: the geometric stiffness of the static axial forces (self-weight "
+        "and the hung load at the trolley's start) in the reduced model; unset: the "
+        "preset's (on for T8063, off for T8063-paper)",
+        allowed="true/false",
+    )
+    counterweight_mass: float | None = F(
+        None,
+        "Ballast mass on the counter-jib; unset: the preset's (T8063 52000, T8063-paper 10194)",
+        "kg",
+        "0 .. 200000",
+        ge=0,
+        le=200000,
+    )
+    counterweight_blocks: int | None = F(
+        None,
+        "Number of ballast blocks (crane data; the block mass is mass / blocks); unset: "
+        "the preset's (T8063 8, T8063-paper 4)",
+        allowed="1 .. 100",
+        ge=1,
+        le=100,
+    )
+    counterweight_frames: int | None = F(
+        None,
+        "The ballast sits on the last n counter-jib frames (its position: n = 2 puts "
+        "its centroid at x = -21.1 m); unset: 2",
+        allowed="1 .. 12",
+        ge=1,
+        le=12,
+    )
+    chart_max_load: float = F(
+        lc.MAX_LOAD,
+        "Load chart: the maximum payload weight (up to chart_rated_moment / "
+        "chart_max_load); the hook block hangs in addition",
+        "N",
+        "0 < Q <= 1e6 and chart_tip_load <= Q",
+        gt=0,
+        le=1e6,
+    )
+    chart_rated_moment: float = F(
+        lc.RATED_MOMENT,
+        "Load chart: the rated load moment (the full load's outermost radius is "
+        "chart_rated_moment / chart_max_load)",
+        "N m",
+        "0 < M <= 1e8, with M / chart_max_load in (2.5 m, 80 m]",
+        gt=0,
+        le=1e8,
+    )
+    chart_tip_load: float = F(
+        lc.TIP_LOAD,
+        "Load chart: the payload weight allowed at the jib tip (80 m)",
+        "N",
+        "0 < Q <= chart_max_load",
+        gt=0,
+        le=1e6,
+    )
     n_modes: int = F(100, "Number of retained structural modes", allowed="1 .. 400", ge=1, le=400)
     static_correction: bool = F(
         True, "Add static-correction (Ritz) vectors to the modes", allowed="true/false"
@@ -170,6 +234,27 @@ class StructureSection(_Section):
         gt=0,
         le=200,
     )
+
+    @model_validator(mode="after")
+    def _chart(self) -> Any:
+        """The chart keys make a load chart (structure.chart.LoadChart's rules)."""
+        r1 = self.chart_rated_moment / self.chart_max_load
+        if not lc.JIB_MIN_RADIUS < r1 <= lc.JIB_MAX_RADIUS:
+            raise ValueError(
+                f"structure.chart_rated_moment / structure.chart_max_load = {r1:.3f} m must "
+                f"lie in ({lc.JIB_MIN_RADIUS}, {lc.JIB_MAX_RADIUS}] m (the full load's "
+                f"outermost radius)"
+            )
+        if not self.chart_tip_load <= self.chart_max_load:
+            raise ValueError(
+                f"structure.chart_tip_load ({self.chart_tip_load:g} N) must be <= "
+                f"structure.chart_max_load ({self.chart_max_load:g} N)"
+            )
+        return self
+
+    def load_chart(self) -> Any:
+        """The scenario's load chart (a ``structure.chart.LoadChart``)."""
+        return lc.chart(self.chart_max_load, self.chart_rated_moment, self.chart_tip_load)
 
 
 class RopeSection(_Section):

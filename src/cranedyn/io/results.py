@@ -44,6 +44,7 @@ import xarray as xr
 
 from .. import __version__
 from ..motion.paths import Path as PayloadPath
+from ..path_error import PathErrorStats, Polyline, path_polyline
 from ..scenario import ScenarioError, load_any_scenario
 from ..scenario.build import Setup, build
 from ..structure.material import Q345
@@ -617,14 +618,16 @@ class Recorder:
         with ``allowable_stress`` [Pa] also the first output time at which the peak
         member stress exceeds it (``first_above_allowable_s``, None if never)."""
         peaks = ("jib_tip_dz", "cab_dx", "max_von_mises", "rope_tension")
+        stats = self._path_error_stats(motion_end)
         first_over = None
         sq = [0.0, 0.0]  # sum of squared path errors: all, during the motion
         cnt = [0, 0]
         emax = math.nan
         best = {k: math.nan for k in peaks}
         t_last = 0.0
-        for c in self.columns(["time", "path_error", *peaks]):
+        for c in self.columns(["time", "path_error", *peaks, *_PAYLOAD, *_IDEAL]):
             t, err = c["time"], c["path_error"]
+            stats.add(t, _xyz(c, _PAYLOAD), _xyz(c, _IDEAL))
             during = t <= motion_end + 1e-9
             sq[0] += float(np.sum(err**2))
             cnt[0] += err.size
@@ -661,10 +664,43 @@ class Recorder:
             "t_end_reached_s": t_last if n else 0.0,
             "comparison_points": n,
         }
+        out.update(stats.result())
         if allowable_stress is not None:
             out["first_above_allowable_s"] = first_over
         out.update(extra or {})
         return out
+
+    def _path_error_stats(self, motion_end: float) -> PathErrorStats:
+        """The path-error measures' accumulator (``cranedyn.path_error``): the ideal
+        path's curve from the scenario's path, or, over a file without one (``cranedyn
+        recover``), from the ideal positions recorded; the moving window from the
+        path's start (the first output without one) to ``motion_end`` [s]."""
+        n = len(self.rows)
+        if not n:
+            return PathErrorStats(None)
+        t_first, t_last = float(self.rows[0]["time"]), float(self.rows[-1]["time"])
+        if self.path is not None:
+            line = path_polyline(self.path, t_last)
+            t_start = float(self.path.t_start)
+        else:
+            ideal = [_xyz(c, _IDEAL) for c in self.columns(list(_IDEAL))]
+            line = Polyline(np.concatenate(ideal))
+            t_start = t_first
+        end = motion_end if math.isfinite(motion_end) else t_last
+        return PathErrorStats(line, (t_start, end))
+
+
+# the columns of the payload and of the ideal path (planar: the ideal y is 0)
+_PAYLOAD = ("payload_x", "payload_y", "payload_z")
+_IDEAL = ("ideal_x", "ideal_z")
+
+
+def _xyz(cols: dict[str, np.ndarray], names: Sequence[str]) -> np.ndarray:
+    """Rows (x, y, z) [m] of the columns ``names`` ((x, z): y = 0)."""
+    if len(names) == 2:
+        x, z = (np.asarray(cols[k], float) for k in names)
+        return np.column_stack([x, np.zeros_like(x), z])
+    return np.column_stack([np.asarray(cols[k], float) for k in names])
 
 
 def strict_json(obj: Any) -> Any:

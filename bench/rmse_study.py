@@ -233,6 +233,28 @@ def flexible_case(name: str, v_max: float, a_max: float, j_max: float | None) ->
     return {"wall_s": wall, **{k: oc.summary[k] for k in keep}}
 
 
+# the flexible crane around the ramps where the rigid pendulum meets the paper's
+# figures: the structure and rope add a height error (rope stretch, jib deflection,
+# ~0.2 m whatever the ramp) and a few per cent of horizontal error, so the crane needs
+# a somewhat gentler ramp than the rigid pendulum for the same figure
+FLEX_SWEEP = {"trapezoidal": (12.5, 14.0, 15.5, 17.0), "s-curve": (17.0, 19.0, 21.0, 23.0)}
+
+
+def flexible_sweep() -> dict:
+    """{family: {case: [summary measures at each T_r of FLEX_SWEEP]}} of the flexible crane."""
+    out: dict = {}
+    for fam, trs in FLEX_SWEEP.items():
+        out[fam] = {"T_r_s": list(trs)}
+        for name in CASES:
+            out[fam][name] = [flexible_case(name, **ramp(fam, tr)) for tr in trs]  # type: ignore[arg-type]
+            print(
+                f"flexible {fam} {name}: "
+                + ", ".join(f"{r['rmse_m']:.4f}" for r in out[fam][name]),
+                flush=True,
+            )
+    return out
+
+
 def crossings(x: np.ndarray, y: np.ndarray, level: float) -> list[float]:
     """The x where the piecewise-linear y(x) crosses level."""
     out = []
@@ -250,8 +272,23 @@ def main() -> None:
     ap.add_argument(
         "--replot", action="store_true", help="redraw the table and figure from the saved JSON"
     )
+    ap.add_argument(
+        "--flexible-sweep-only",
+        action="store_true",
+        help="(re)compute only the flexible sweep, into the saved JSON",
+    )
     args = ap.parse_args()
     families = ("trapezoidal", "s-curve", "jerk-only")
+    if args.flexible_sweep_only:
+        data = json.loads((_common.RESULTS / "rmse_study.json").read_text())
+        data["flexible_sweep"] = flexible_sweep()
+        analyse(data, families)
+        report(data, families)
+        print(
+            f"\nwrote {_common.write('rmse_study', {k: v for k, v in data.items() if k not in ('benchmark', 'machine')})}"
+        )
+        figure(data, families)
+        return
     if args.replot:
         data = json.loads((_common.RESULTS / "rmse_study.json").read_text())
         analyse(data, families)
@@ -261,7 +298,7 @@ def main() -> None:
         return
     t_wall = time.perf_counter()
     T_r = np.geomspace(1.0, 30.0, 12 if args.quick else 60)
-    v_grid = np.linspace(0.1, 2.0, 5 if args.quick else 39)
+    v_grid = np.linspace(0.2, 2.0, 5 if args.quick else 37)
     data: dict = {"T_r_s": T_r.tolist(), "v_max_mps": v_grid.tolist(), "paper_m": PAPER}
     for name in CASES:
         d: dict = {}
@@ -297,6 +334,7 @@ def main() -> None:
                     "rigid": rigid_case(name, **r),  # type: ignore[arg-type]
                 }
         data["flexible_checks"] = flex
+        data["flexible_sweep"] = flexible_sweep()
     data["wall_s"] = time.perf_counter() - t_wall
     report(data, families)
     path = _common.write("rmse_study", data)
@@ -329,6 +367,18 @@ def analyse(data: dict, families: tuple[str, ...]) -> None:
             for v in crossings(v_grid, ys, PAPER["paper-straight"])
         ]
     data["matches_straight_v_max"] = vm
+    fs = data.get("flexible_sweep")
+    if fs:
+        fm: dict = {}
+        for m in MEASURES:
+            for fam, d in fs.items():
+                x = np.array(d["T_r_s"])
+                ys = np.array([r[m] for r in d["paper-straight"]])
+                yc = np.array([r[m] for r in d["paper-curve"]])
+                for tr in crossings(x, ys, PAPER["paper-straight"]):
+                    c = float(np.interp(tr, x, yc))
+                    fm.setdefault(m, []).append({"family": fam, "T_r_s": tr, "curve_m": c})
+        data["matches_straight_flexible"] = fm
 
 
 def report(data: dict, families: tuple[str, ...]) -> None:
@@ -354,6 +404,21 @@ def report(data: dict, families: tuple[str, ...]) -> None:
         for x in lst
     ]
     print(_common.table(rows, ["measure", "family", "T_r [s]", "curve [m]"]) if rows else "none")
+    if data.get("matches_straight_flexible") is not None:
+        print("\nthe same on the flexible crane (ramps of FLEX_SWEEP; linear between them):")
+        rows = [
+            {
+                "measure": m,
+                "family": x["family"],
+                "T_r [s]": f"{x['T_r_s']:.2f}",
+                "curve [m]": f"{x['curve_m']:.4f}",
+            }
+            for m, lst in data["matches_straight_flexible"].items()
+            for x in lst
+        ]
+        print(
+            _common.table(rows, ["measure", "family", "T_r [s]", "curve [m]"]) if rows else "none"
+        )
     print("\nthe built-in ramp (a_max = j_max = 0.5) at the top speed v_max that gives 0.4255 m")
     print("for paper-straight, and paper-curve at that speed:")
     rows = [
@@ -443,10 +508,27 @@ def figure(data: dict, families: tuple[str, ...]) -> None:
                 color=colors[name],
                 label=f"{name}, {fam}",
             )
+    flex = data.get("flexible_checks", {})
+    for name in CASES:
+        fl = flex.get(f"{name} s-curve T_r=3s")
+        if fl:
+            ax.plot([3.0], [fl["flexible"]["rmse_m"]], "s", color=colors[name], mfc="none")
+        for fam, d in data.get("flexible_sweep", {}).items():
+            ax.plot(
+                d["T_r_s"],
+                [r["rmse_m"] for r in d[name]],
+                "o" if fam == "trapezoidal" else "s",
+                color=colors[name],
+                mfc="none",
+                label=f"{name}, {fam}, flexible crane",
+            )
     marks(ax)
     ax.set_xlabel("ramp time T_r to v_max = 1 m/s [s]")
     ax.set_ylabel("synchronous RMSE [m]")
-    ax.set_title("(a) RMSE vs the trolley's ramp (rigid pendulum; lines: paper)", fontsize=10)
+    ax.set_title(
+        "(a) RMSE vs the trolley's ramp (curves: rigid pendulum, markers: flexible crane;\nhorizontal lines: paper)",
+        fontsize=10,
+    )
     ax.legend(fontsize=7, loc="lower left")
     ax = axs[0, 1]
     for name in CASES:
@@ -494,6 +576,14 @@ def figure(data: dict, families: tuple[str, ...]) -> None:
             color="C0",
             mfc="none",
             label=f"synchronous, built-in ramp {kind}-shaped",
+        )
+    for fam, d in data.get("flexible_sweep", {}).items():
+        ax.plot(
+            [r["rmse_m"] for r in d["paper-straight"]],
+            [r["rmse_m"] for r in d["paper-curve"]],
+            "x",
+            color="C0",
+            label="synchronous, flexible crane" if fam == "trapezoidal" else None,
         )
     ax.plot([PAPER["paper-straight"]], [PAPER["paper-curve"]], "k*", ms=14, label="paper")
     ax.set_xlabel("paper-straight [m]")

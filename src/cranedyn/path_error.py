@@ -18,7 +18,7 @@ summary keys; docs/scenarios.md ("The paper's numbers") shows how they differ.
 * while moving: the same over the comparison points with t_s <= t_j <= t_e only.
 
 Gamma is replaced by a polyline through points of the path (:func:`path_polyline`,
-about 2 cm apart); the distance to a polyline is computed exactly
+at most 2 cm apart); the distance to a polyline is computed exactly
 (:class:`Polyline`), so the only approximation is the polyline's chord error, at most
 kappa h^2 / 8 for a path of curvature kappa [1/m] and vertex spacing h [m]
 (5e-5 m for kappa = 1 /m, h = 2 cm; 1e-6 m for paper-curve, kappa <= 0.023 /m).
@@ -48,7 +48,7 @@ __all__ = [
 #: [m] vertex spacing of the ideal path's polyline (chord error kappa h^2 / 8, above)
 POLYLINE_SPACING = 0.02
 #: the most vertices a polyline gets (a longer path gets a wider spacing)
-MAX_VERTICES = 100_000
+MAX_VERTICES = 200_000
 
 
 class SampledPath(Protocol):
@@ -126,21 +126,18 @@ class Polyline:
         )
         counts = np.fromiter((len(n) for n in near), int, len(p))
         vert = np.fromiter(itertools.chain.from_iterable(near), int, int(counts.sum()))
-        owner = np.repeat(np.arange(len(p)), counts)
-        # each vertex i touches the segments i - 1 and i
-        nseg = len(self._dd)
-        seg = np.concatenate([vert - 1, vert])
-        owner = np.concatenate([owner, owner])
-        ok = (seg >= 0) & (seg < nseg)
-        seg, owner = seg[ok], owner[ok]
+        # each vertex i touches the segments i - 1 and i (clipped at the ends: a
+        # segment twice does no harm); the candidates stay grouped by point
+        seg = np.clip(np.column_stack([vert - 1, vert]).ravel(), 0, len(self._dd) - 1)
+        owner = np.repeat(np.arange(len(p)), 2 * counts)
         a = self.vertices[seg]
         w = p[owner] - a
-        u = np.clip(np.einsum("ij,ij->i", w, self._d[seg]) / self._dd[seg], 0.0, 1.0)
-        r = w - u[:, None] * self._d[seg]
-        dist = np.sqrt(np.einsum("ij,ij->i", r, r))
-        out = np.asarray(d_v, float).copy()
-        np.minimum.at(out, owner, dist)
-        return out
+        ab = self._d[seg]
+        u = np.clip(np.einsum("ij,ij->i", w, ab) / self._dd[seg], 0.0, 1.0)
+        r = w - u[:, None] * ab
+        dist = np.einsum("ij,ij->i", r, r)
+        starts = np.concatenate([[0], np.cumsum(2 * counts)[:-1]])
+        return np.asarray(np.sqrt(np.minimum.reduceat(dist, starts)))
 
 
 def path_polyline(
@@ -150,9 +147,9 @@ def path_polyline(
     spacing: float = POLYLINE_SPACING,
     max_vertices: int = MAX_VERTICES,
 ) -> Polyline:
-    """The ideal path's curve Gamma = {r*(t) : t_start <= t <= t_end} as a polyline with
-    vertices about ``spacing`` [m] apart along it (wider if it would need more than
-    ``max_vertices``). A path that never stops (t_end = inf) is taken up to ``t_last``
+    """The ideal path's curve Gamma = {r*(t) : t_start <= t <= t_end} as a polyline
+    through points uniform in time, no two more than ``spacing`` [m] apart (wider if
+    that would need more than ``max_vertices``). A path that never stops (t_end = inf) is taken up to ``t_last``
     [s] (the last comparison point)."""
     t0 = float(path.t_start)
     t1 = float(path.t_end)
@@ -162,19 +159,18 @@ def path_polyline(
         t1 = max(t0, float(t_last))
     if not t1 > t0:
         return Polyline(path.sample(np.array([t0]))[0])
-    # a first look for the length, then a sampling fine enough (4 points per spacing) that
-    # picking vertices from it by arc length keeps them ``spacing`` apart
-    coarse = _as_xyz(path.sample(np.linspace(t0, t1, 2001))[0])
-    length = float(np.linalg.norm(np.diff(coarse, axis=0), axis=1).sum())
-    h = max(spacing, length / max_vertices)
-    n = int(min(max(2001, 4 * length / h + 1), 4 * max_vertices + 1))
-    fine = _as_xyz(path.sample(np.linspace(t0, t1, n))[0])
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(fine, axis=0), axis=1))])
-    if s[-1] == 0.0:
-        return Polyline(fine[:1])
-    pick = np.unique(np.searchsorted(s, np.arange(0.0, s[-1], h)))
-    pick = np.union1d(pick, [0, n - 1])
-    return Polyline(fine[pick])
+    # uniform in time, the chords longest where the path is fastest: a first sampling,
+    # refined until no chord is longer than the spacing (a path at rest between two
+    # moves leaves repeated vertices, which the polyline drops)
+    n = 2001
+    pts = _as_xyz(path.sample(np.linspace(t0, t1, n))[0])
+    chords = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    h = max(spacing, float(chords.sum()) / max_vertices)
+    while chords.max() > h and n < max_vertices:
+        n = int(min(math.ceil((n - 1) * 1.02 * chords.max() / h) + 1, max_vertices))
+        pts = _as_xyz(path.sample(np.linspace(t0, t1, n))[0])
+        chords = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    return Polyline(pts)
 
 
 class PathErrorStats:

@@ -116,8 +116,14 @@ class Polyline:
         return float(np.sqrt(self._dd).sum())
 
     def distance(self, points: ArrayLike) -> np.ndarray:
-        """Distance [m] of each point (rows (x, z) or (x, y, z) [m]) to the polyline."""
+        """Distance [m] of each point (rows (x, z) or (x, y, z) [m]) to the polyline
+        (NaN for a point that is not finite)."""
         p = _as_xyz(points)
+        ok = np.isfinite(p).all(axis=1)
+        if not ok.all():
+            out = np.full(len(p), np.nan)
+            out[ok] = self.distance(p[ok])
+            return out
         d_v, _ = self._tree.query(p)
         if len(self._dd) == 0 or len(p) == 0:
             return np.asarray(d_v, float)

@@ -137,6 +137,14 @@ def test_polyline_distance_is_exact_against_brute_force():
     np.testing.assert_allclose(line.distance(p), brute, rtol=0, atol=1e-12)
 
 
+def test_points_that_are_not_finite_have_no_distance():
+    """A NaN row gets a NaN distance; the others are unaffected."""
+    line = Polyline([[0.0, 0.0], [10.0, 0.0]])
+    d = line.distance([[5.0, 2.0], [np.nan, 1.0], [12.0, 0.0]])
+    assert d[0] == pytest.approx(2.0, abs=1e-12) and math.isnan(d[1])
+    assert d[2] == pytest.approx(2.0, abs=1e-12)
+
+
 def test_chunks_give_the_same_measures():
     """The accumulator over chunks of the outputs equals one pass over all of them."""
     path = LinePath([14.0, 8.0], [3.0, 2.0], 1.0, 1.0, 34.0)

@@ -335,6 +335,7 @@ def main() -> None:
                 }
         data["flexible_checks"] = flex
         data["flexible_sweep"] = flexible_sweep()
+        analyse(data, families)  # now with the flexible sweep's crossings
     data["wall_s"] = time.perf_counter() - t_wall
     report(data, families)
     path = _common.write("rmse_study", data)

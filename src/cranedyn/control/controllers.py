@@ -93,15 +93,19 @@ class _Reference:
 
 
 class OpenLoop(Controller, _Reference):
-    """The scenario's open-loop motion (trolley law and rope-length law) as accelerations."""
+    """The scenario's open-loop motion (trolley law and rope-length law, and the slewing
+    law where the scenario has one) as accelerations."""
 
     name = "open-loop"
 
     def __call__(self, t: float, m: Measurements) -> dict[str, float]:
-        return {
+        cmd = {
             "trolley_accel": self.ref(self.info.trolley_ref, t)[2],
             "hoist_accel": self.ref(self.info.hoist_ref, t)[2],
         }
+        if self.info.slew_ref is not None:  # a scenario with a slewing law
+            cmd["slew_accel"] = self.ref(self.info.slew_ref, t)[2]
+        return cmd
 
 
 def lqr_gain(

@@ -1,5 +1,7 @@
 """Speed-controlled drives with acceleration limits, an optional first-order lag and
-position limits, as exact piecewise laws (trolley: x_T [m]; hoist: free rope length L [m]).
+position limits, as exact piecewise laws (trolley: x_T [m]; hoist: free rope length L [m];
+slew: the slew angle theta [rad] about the mast's vertical axis, counter-clockwise seen
+from above -- for the slew drive read every [m] below as [rad]).
 
 A :class:`SpeedDrive` holds (position, speed) at the start of a control period. Given a
 command held over the period ``[t_k, t_k + T]`` it appends *segments* to its history:
@@ -39,11 +41,13 @@ if TYPE_CHECKING:
 
 __all__ = [
     "HOIST_LIMITS",
+    "SLEW_LIMITS",
     "TROLLEY_LIMITS",
     "DriveLimits",
     "Segment",
     "SpeedDrive",
     "drives_at_rest",
+    "slew_drive_at_rest",
 ]
 
 
@@ -52,7 +56,8 @@ class DriveLimits:
     """Limits of one drive (SI units).
 
     v_max [m/s], a_max [m/s^2], tau [s] first-order speed lag (0: none),
-    x_min / x_max [m] position limits (trolley travel or free rope length).
+    x_min / x_max [m] position limits (trolley travel or free rope length); for the
+    slew drive the same in [rad/s], [rad/s^2], [rad] (no angle limits: +-inf).
     """
 
     v_max: float = 1.0
@@ -71,6 +76,10 @@ class DriveLimits:
 # T8063-like drives: trolley up to 1 m/s (the paper's trolley speed), hoist 1 m/s
 TROLLEY_LIMITS = DriveLimits(v_max=1.2, a_max=0.6, x_min=2.5, x_max=80.0)
 HOIST_LIMITS = DriveLimits(v_max=1.2, a_max=0.6, x_min=2.0, x_max=70.0)
+# T8063-like slewing: 0.8 rpm top speed (the crane's data), reached in 8.4 s (0.01 rad/s^2:
+# 0.4 m/s^2 tangential at 40 m, like the trolley's 0.6 m/s^2); a collector ring lets the
+# upper structure turn without end, so no angle limits
+SLEW_LIMITS = DriveLimits(v_max=0.8 * 2 * math.pi / 60, a_max=0.01)
 
 
 @dataclass(frozen=True)
@@ -319,3 +328,11 @@ def drives_at_rest(
         SpeedDrive(trolley_limits, x0, name="trolley"),
         SpeedDrive(hoist_limits, L0, name="hoist"),
     )
+
+
+def slew_drive_at_rest(parts: CraneParts, limits: DriveLimits) -> SpeedDrive:
+    """The slew SpeedDrive at rest at the scenario's t = 0 slew angle [rad] (0 when the
+    scenario has no slewing law: ``CraneParts.slew_law`` None or absent)."""
+    law = getattr(parts, "slew_law", None)
+    theta0 = float(law(0.0)[0]) if law is not None else 0.0
+    return SpeedDrive(limits, theta0, name="slew")

@@ -15,8 +15,11 @@ crane with ``system.simulation.run`` at the scenario's time step ``dt``, indepen
 ``T``; the rope mesh and the integrator state carry over, remeshing included); then the
 sensors measure. Commands are dicts with any of ``trolley_speed`` [m/s],
 ``trolley_accel`` [m/s^2], ``hoist_speed`` [m/s] (rate of the free rope length: positive
-pays rope out, lowering the hook), ``hoist_accel`` [m/s^2]; a 2-tuple is
-``(trolley_speed, hoist_speed)``; a missing drive keeps its previous command.
+pays rope out, lowering the hook), ``hoist_accel`` [m/s^2], and on a slewing plant (``plant.slewing``: a scenario with a
+slewing law, or ``slewing=True``) ``slew_speed`` [rad/s] / ``slew_accel`` [rad/s^2] (the
+slew drive, counter-clockwise seen from above); a 2-tuple is
+``(trolley_speed, hoist_speed)``, a 3-tuple ``(trolley_speed, hoist_speed,
+slew_speed)``; a missing drive keeps its previous command.
 
 A physics failure ends the run without losing it: when ``plant.advance`` raises (a
 :class:`~cranedyn.integrate.system.ConvergenceError`, a plausibility limit
@@ -36,7 +39,7 @@ import math
 import os
 import pathlib
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -52,10 +55,19 @@ from ..system.as_built import AsBuilt
 from ..system.crane import CraneModel, CraneWorkspace
 from ..system.limits import LimitReached
 from ..system.simulation import RemeshEvent, run, static_start
-from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits, drives_at_rest
+from .drives import (
+    HOIST_LIMITS,
+    SLEW_LIMITS,
+    TROLLEY_LIMITS,
+    DriveLimits,
+    SpeedDrive,
+    drives_at_rest,
+    slew_drive_at_rest,
+)
 from .metrics import summarize
-from .rigid import RigidPlant
-from .sensors import Measurements, SensorSuite, angle_and_rate
+from .rigid import RigidPlant, slewing_scenario
+from .sensors import Measurements, SensorSuite, angle_and_rate, sway_components
+from .slew_summary import slew_summary
 
 __all__ = [
     "ClosedLoop",
@@ -81,7 +93,15 @@ def scenario_variant(
 
 
 # ----------------------------------------------------------------------------- commands
-COMMAND_KEYS = ("trolley_speed", "trolley_accel", "hoist_speed", "hoist_accel")
+COMMAND_KEYS = (
+    "trolley_speed",
+    "trolley_accel",
+    "hoist_speed",
+    "hoist_accel",
+    "slew_speed",
+    "slew_accel",
+)
+DRIVES = ("trolley", "hoist", "slew")
 
 
 def normalize_command(cmd: Mapping[str, float | None] | Sequence[float] | None) -> dict:
@@ -92,7 +112,7 @@ def normalize_command(cmd: Mapping[str, float | None] | Sequence[float] | None) 
         bad = [k for k in cmd if k not in COMMAND_KEYS]
         if bad:
             raise ValueError(f"unknown command key(s) {bad}; allowed: {', '.join(COMMAND_KEYS)}")
-        for drive in ("trolley", "hoist"):
+        for drive in DRIVES:
             if (
                 f"{drive}_speed" in cmd
                 and f"{drive}_accel" in cmd
@@ -103,8 +123,15 @@ def normalize_command(cmd: Mapping[str, float | None] | Sequence[float] | None) 
         return {k: float(v) for k, v in cmd.items() if v is not None}
     if hasattr(cmd, "__len__") and len(cmd) == 2:
         return {"trolley_speed": float(cmd[0]), "hoist_speed": float(cmd[1])}
+    if hasattr(cmd, "__len__") and len(cmd) == 3:
+        return {
+            "trolley_speed": float(cmd[0]),
+            "hoist_speed": float(cmd[1]),
+            "slew_speed": float(cmd[2]),
+        }
     raise TypeError(
         f"command {cmd!r}: give a dict with keys {COMMAND_KEYS} or (trolley_speed, hoist_speed)"
+        " or (trolley_speed, hoist_speed, slew_speed)"
     )
 
 
@@ -126,6 +153,15 @@ class LoopInfo:
     motion_end: float  # [s] end of the scenario's motion
     x0: float  # [m] initial trolley position
     L0: float  # [m] initial rope length
+    # slewing (a plant with ``slewing``; else None / the defaults)
+    slew_limits: DriveLimits | None = None  # [rad/s, rad/s^2, rad]
+    slew_ref: MotionLaw | None = None  # theta(t) [rad] of the scenario (None: no slewing law)
+    theta0: float = 0.0  # [rad] initial slew angle
+
+    @property
+    def slewing(self) -> bool:
+        """True for a plant with the slew drive."""
+        return self.slew_limits is not None
 
     def target(self) -> tuple[float, float]:
         """Payload target (x, z) [m]: the end of the ideal path."""
@@ -147,10 +183,21 @@ class FlexiblePlant:
         hoist_limits: DriveLimits = HOIST_LIMITS,
         dt: float | None = None,
         stress: bool = True,
+        *,
+        slew_limits: DriveLimits = SLEW_LIMITS,
+        slewing: bool | None = None,
     ):
         self.setup = setup
         self.trolley_limits = trolley_limits
         self.hoist_limits = hoist_limits
+        self.slew_limits = slew_limits
+        self.slewing = slewing_scenario(setup) if slewing is None else bool(slewing)
+        if self.slewing and "slew_law" not in {f.name for f in fields(setup.parts)}:
+            raise NotImplementedError(
+                "slewing on the flexible crane needs CraneParts.slew_law (issue 13's "
+                "slewing physics), which this build does not have; use model='rigid' "
+                "for a slewing closed loop"
+            )
         self.dt = float(dt or setup.scenario.solver.dt)
         self.stress_enabled = stress
         self.g = -float(setup.parts.gravity[2])
@@ -173,12 +220,18 @@ class FlexiblePlant:
     def reset(self) -> None:
         su = self.setup
         self.trolley, self.hoist = drives_at_rest(su.parts, self.trolley_limits, self.hoist_limits)
+        self.slew: SpeedDrive | None = None
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
+        if self.slewing:
+            self.slew = slew_drive_at_rest(su.parts, self.slew_limits)
+            self.parts = replace(self.parts, slew_law=self.slew)  # type: ignore[call-arg]
         self.model: CraneModel | CraneWorkspace = CraneModel(self.parts, su.mesh)
         self.state = static_start(self.model, 0.0, options=su.options)
         self.t = 0.0
         self.remesh_events: list[RemeshEvent] = []
         self.work = {"trolley": 0.0, "hoist": 0.0, "structure_damping": 0.0}
+        if self.slewing:
+            self.work["slew"] = 0.0
         self.steps = 0
         self._peak_tip: tuple[float, np.ndarray | None] = (0.0, None)  # (|deflection|, eta)
 
@@ -201,7 +254,8 @@ class FlexiblePlant:
         self.remesh_events.extend(r.events)
         self.steps += r.stats.steps
         for k in self.work:
-            self.work[k] += r.work[-1][k]
+            # the slew drive's work is metered once the physics provides it
+            self.work[k] += r.work[-1].get(k, math.nan) if k == "slew" else r.work[-1][k]
 
     def truth(self) -> dict:
         m, s, t = self.model, self.state, self.t
@@ -212,6 +266,20 @@ class FlexiblePlant:
         nodes, vel = q.reshape(-1, 6), qd.reshape(-1, 6)
         p, pv = nodes[-1, :3], vel[-1, :3]
         th, thd = angle_and_rate(p[0] - rP[0], rP[2] - p[2], pv[0] - vP[0], vP[2] - pv[2])
+        slew: dict[str, float] = {}
+        if self.slew is not None:
+            # the contract: rP, vP and the rope in the inertial frame
+            theta, theta_d, _ = self.slew(t)
+            d = (float(p[0] - rP[0]), float(p[1] - rP[1]), float(p[2] - rP[2]))
+            dv = (float(pv[0] - vP[0]), float(pv[1] - vP[1]), float(pv[2] - vP[2]))
+            th, thd, tan, tan_d = sway_components(d, dv, theta, theta_d)
+            slew = {
+                "slew_angle": theta,
+                "slew_rate": theta_d,
+                "sway_tangential": tan,
+                "sway_tangential_rate": tan_d,
+                "payload_y": float(p[1]),
+            }
         grad = nodes[0, 3:6]
         L, Ld, _ = self.hoist(t)
         tip = 0.0
@@ -234,6 +302,7 @@ class FlexiblePlant:
             "tension": float(np.linalg.norm(s.lam)),
             "tip_deflection": tip,
             "n_elements": m.mesh.n_elements,
+            **slew,
         }
 
     def peak_stress(self) -> dict:
@@ -250,7 +319,9 @@ class FlexiblePlant:
 
     def extras(self) -> dict:
         ev = self.remesh_events
+        slew = {"work_slew": self.work["slew"]} if "slew" in self.work else {}
         return {
+            **slew,
             "work_trolley": self.work["trolley"],
             "work_hoist": self.work["hoist"],
             "structure_damping_loss": self.work["structure_damping"],
@@ -401,6 +472,18 @@ class ClosedLoop:
             float(tl(0.0)[0]),
             float(rl(0.0)[0]),
         )
+        if getattr(plant, "slewing", False):
+            sl = getattr(su.parts, "slew_law", None)
+            self.info = replace(
+                self.info,
+                slew_limits=plant.slew_limits,
+                slew_ref=sl,
+                theta0=float(sl(0.0)[0]) if sl is not None else 0.0,
+                motion_end=max(motion_end, getattr(sl, "t_end", math.inf))
+                if sl is not None
+                else motion_end,
+            )
+        self.drives = ("trolley", "hoist") + (("slew",) if self.info.slewing else ())
         self._k: int | None = None
         self.failure: dict | None = None  # describe_failure(...) once the plant failed
 
@@ -419,20 +502,34 @@ class ClosedLoop:
         dt: float | None = None,
         use_cache: bool = True,
         stress: bool = True,
+        slew_limits: DriveLimits = SLEW_LIMITS,
+        slewing: bool | None = None,
     ) -> ClosedLoop:
         """Build the loop on a scenario (object, built-in name or TOML path).
 
         model: 'flexible' (the ALE-ANCF crane of the scenario) or 'rigid' (the rigid
         reference pendulum, same geometry); overrides: dotted keys for
-        :func:`scenario_variant`; dt: integrator step (default: the scenario's).
+        :func:`scenario_variant`; dt: integrator step (default: the scenario's);
+        slewing: give the plant the slew drive (None: when the scenario has a slewing
+        law), with ``slew_limits``.
         """
         sc = scenario_variant(scenario, overrides)
         setup = build(sc, use_cache=use_cache)
         plant: FlexiblePlant | RigidPlant
         if model == "flexible":
-            plant = FlexiblePlant(setup, trolley_limits, hoist_limits, dt, stress)
+            plant = FlexiblePlant(
+                setup,
+                trolley_limits,
+                hoist_limits,
+                dt,
+                stress,
+                slew_limits=slew_limits,
+                slewing=slewing,
+            )
         elif model == "rigid":
-            plant = RigidPlant(setup, trolley_limits, hoist_limits)
+            plant = RigidPlant(
+                setup, trolley_limits, hoist_limits, slew_limits=slew_limits, slewing=slewing
+            )
         else:
             raise ValueError(f"model = {model!r}: 'flexible' or 'rigid'")
         return cls(plant, period, sensors, t_end, seed)
@@ -480,11 +577,12 @@ class ClosedLoop:
         self.sensors.reset(self.period, self.seed if seed is None else seed)
         self._k = 0
         self.failure = None
-        self._cmd = {"trolley": ("speed", 0.0), "hoist": ("speed", 0.0)}
+        self._cmd = {d: ("speed", 0.0) for d in self.drives}
         self._truth = []
         self._meas = []
         self._commands: list[dict] = []
         truth = self.plant.truth()
+        self.sensors.check(truth)
         meas = self.sensors.measure(truth)
         self._truth.append(truth)
         self._meas.append(meas)
@@ -507,9 +605,14 @@ class ClosedLoop:
         if bad:  # the caller's error, not the physics': a clear error, the run goes on
             raise ValueError(
                 f"command {', '.join(f'{k} = {cmd[k]!r}' for k in bad)}: "
-                "must be finite [m/s or m/s^2]"
+                "must be finite [m/s or m/s^2; slew: rad/s or rad/s^2]"
             )
-        for drive in ("trolley", "hoist"):
+        if "slew" not in self.drives and ("slew_speed" in cmd or "slew_accel" in cmd):
+            raise ValueError(
+                "command slew_speed / slew_accel: this plant does not slew (a scenario "
+                "with a slewing law, or ClosedLoop.from_scenario(..., slewing=True))"
+            )
+        for drive in self.drives:
             if f"{drive}_accel" in cmd:
                 self._cmd[drive] = ("accel", cmd[f"{drive}_accel"])
             elif f"{drive}_speed" in cmd:
@@ -520,7 +623,7 @@ class ClosedLoop:
         try:
             # the drives' planning is part of the plant's law over the period: a failure
             # there (a root search at a position limit) ends the run like the physics'
-            for drive in ("trolley", "hoist"):
+            for drive in self.drives:
                 mode, value = self._cmd[drive]
                 d = getattr(self.plant, drive)
                 d.command(t0, t1, **({"accel": value} if mode == "accel" else {"speed": value}))
@@ -554,7 +657,7 @@ class ClosedLoop:
     def limit_events(self) -> list:
         return [
             (t, f"{d.name}:{kind}", x)
-            for d in (self.plant.trolley, self.plant.hoist)
+            for d in (getattr(self.plant, name) for name in self.drives)
             for (t, kind, x) in d.events
         ]
 
@@ -601,4 +704,6 @@ class ClosedLoop:
             failure=None if self.failure is None else dict(self.failure),
         )
         res.summary = summarize(res, self.plant)
+        if self.info.slewing:
+            res.summary.update(slew_summary(res, self.plant))
         return res

@@ -1,8 +1,9 @@
 """What the closed loop drives: a plant (``loop.FlexiblePlant``, ``rigid.RigidPlant``).
 
 A plant holds the crane's state between control instants: ``reset`` puts it at rest at
-the scenario's start, ``advance(t1)`` integrates it to t1 [s] under its two speed
-drives' planned laws (``trolley``, ``hoist``: the loop plans them from the commands),
+the scenario's start, ``advance(t1)`` integrates it to t1 [s] under its speed drives'
+planned laws (``trolley``, ``hoist`` and, on a slewing plant, ``slew``: the loop plans
+them from the commands),
 ``truth`` gives the true values of the measurements at ``t``.
 """
 
@@ -26,6 +27,9 @@ class Plant(Protocol):
     hoist: SpeedDrive  # L(t) [m], free rope length
     trolley_limits: DriveLimits
     hoist_limits: DriveLimits
+    slewing: bool  # the plant has the slew drive and the slewing measurements
+    slew: SpeedDrive | None  # theta(t) [rad] (None: not slewing)
+    slew_limits: DriveLimits  # [rad/s, rad/s^2, rad]
 
     def reset(self) -> None:
         """The crane at rest at the scenario's start (t = 0)."""

@@ -17,7 +17,19 @@ payload_x          payload (hook) position x [m]
 payload_z          payload height z [m]
 tension            rope force at the trolley |lambda| [N] (load cell)
 tip_deflection     vertical jib-tip displacement [m] (negative: down; 0 on a rigid track)
+slew_angle         slew angle theta [rad] (slewing encoder; counter-clockwise from above)
+slew_rate          theta' [rad/s]
+sway_tangential    angle of the line trolley point -> payload from the vertical in the
+                   vertical plane normal to the jib [rad], positive towards the
+                   direction of positive slewing (``sway_angle`` is then the radial one,
+                   in the vertical plane through the jib, positive outwards)
+sway_tangential_rate  its time derivative [rad/s]
+payload_y          payload (hook) position y [m] (inertial; 0 for a planar crane)
 ================== ===================================================================
+
+The last five exist only on a slewing plant (``plant.slewing``): a suite built with
+``sensors=None`` ("all") measures those the plant provides; naming one for a planar
+plant is a ValueError.
 
 Noise: ``value + std * N(0, 1)`` drawn from a seeded ``numpy.random.Generator``;
 delay: a FIFO of the past true values, the delay rounded to whole control periods
@@ -33,7 +45,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MEASUREMENTS", "Measurements", "Sensor", "SensorSuite"]
+__all__ = [
+    "ALL_MEASUREMENTS",
+    "MEASUREMENTS",
+    "SLEW_MEASUREMENTS",
+    "Measurements",
+    "Sensor",
+    "SensorSuite",
+    "sway_components",
+]
 
 MEASUREMENTS = (
     "trolley_position",
@@ -48,6 +68,15 @@ MEASUREMENTS = (
     "tension",
     "tip_deflection",
 )
+# on a slewing plant only (module docstring)
+SLEW_MEASUREMENTS = (
+    "slew_angle",
+    "slew_rate",
+    "sway_tangential",
+    "sway_tangential_rate",
+    "payload_y",
+)
+ALL_MEASUREMENTS = MEASUREMENTS + SLEW_MEASUREMENTS
 
 
 @dataclass(frozen=True)
@@ -76,20 +105,23 @@ class SensorSuite:
     """The measurements fitted on the crane.
 
     ``sensors``: mapping key -> Sensor (or None: ideal); a sequence of keys; or None for
-    all of :data:`MEASUREMENTS`, ideal.
+    all of :data:`ALL_MEASUREMENTS` that the plant provides, ideal.
     """
 
     def __init__(self, sensors: Mapping[str, Sensor | None] | Iterable[str] | None = None) -> None:
         chosen: Mapping[str, Sensor | None]
+        self.all = sensors is None
         if sensors is None:
-            chosen = {k: Sensor() for k in MEASUREMENTS}
+            chosen = {k: Sensor() for k in ALL_MEASUREMENTS}
         elif isinstance(sensors, Mapping):
             chosen = sensors
         else:
             chosen = {k: Sensor() for k in sensors}
-        bad = [k for k in chosen if k not in MEASUREMENTS]
+        bad = [k for k in chosen if k not in ALL_MEASUREMENTS]
         if bad:
-            raise ValueError(f"unknown measurement(s) {bad}; available: {', '.join(MEASUREMENTS)}")
+            raise ValueError(
+                f"unknown measurement(s) {bad}; available: {', '.join(ALL_MEASUREMENTS)}"
+            )
         self.sensors = {k: (v if isinstance(v, Sensor) else Sensor()) for k, v in chosen.items()}
         self._fifo: dict[str, deque[float]] = {}
         self._n: dict[str, int] = {}
@@ -97,7 +129,22 @@ class SensorSuite:
 
     @property
     def keys(self) -> tuple[str, ...]:
-        return tuple(k for k in MEASUREMENTS if k in self.sensors)
+        return tuple(k for k in ALL_MEASUREMENTS if k in self.sensors)
+
+    def check(self, provided: Iterable[str]) -> None:
+        """A ValueError naming the chosen measurements the plant does not provide (the
+        slewing ones on a planar plant); with ``sensors=None`` those are dropped."""
+        have = set(provided)
+        missing = [k for k in self.keys if k not in have]
+        if not missing:
+            return
+        if self.all:
+            self.sensors = {k: v for k, v in self.sensors.items() if k in have}
+            return
+        raise ValueError(
+            f"measurement(s) {missing}: this plant does not slew (no slewing law and "
+            "slewing=False); available: " + ", ".join(k for k in ALL_MEASUREMENTS if k in have)
+        )
 
     def reset(self, period: float, seed: int | None = None) -> None:
         """Empty the delay lines (delays in periods of ``period`` [s]); reseed the noise."""
@@ -124,3 +171,29 @@ def angle_and_rate(dx: float, dz: float, dxd: float, dzd: float) -> tuple[float,
     th = math.atan2(dx, dz)
     r2 = dx * dx + dz * dz
     return th, (dz * dxd - dx * dzd) / r2
+
+
+def sway_components(
+    d: tuple[float, float, float],
+    dv: tuple[float, float, float],
+    theta: float,
+    theta_dot: float,
+) -> tuple[float, float, float, float]:
+    """(radial, radial rate, tangential, tangential rate) [rad, rad/s] of the rope chord
+    d = payload - trolley point (inertial x, y, z [m]; dv its rate [m/s]) on a jib at
+    slew angle theta [rad] turning at theta_dot [rad/s]: the angles from the downward
+    vertical in the vertical planes through (radial, positive outwards) and normal to
+    (tangential, positive towards +theta) the jib.
+
+    In the slewing frame d_r = c dx + s dy, d_t = -s dx + c dy (c, s of theta), whose
+    rates gain theta_dot (d_t, -d_r) from the turning frame; then
+    ``angle_and_rate`` of (d_r, -dz) and (d_t, -dz). theta = 0 gives the planar
+    ``angle_and_rate(dx, -dz, ...)`` exactly."""
+    c, s = math.cos(theta), math.sin(theta)
+    dr = c * d[0] + s * d[1]
+    dt = -s * d[0] + c * d[1]
+    drd = c * dv[0] + s * dv[1] + theta_dot * dt
+    dtd = -s * dv[0] + c * dv[1] - theta_dot * dr
+    ar, ard = angle_and_rate(dr, -d[2], drd, -dv[2])
+    at, atd = angle_and_rate(dt, -d[2], dtd, -dv[2])
+    return ar, ard, at, atd

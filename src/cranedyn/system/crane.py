@@ -56,6 +56,7 @@ from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
 from .protocols import DriveLaw, TrackStructure, track_frame
 from .rope import RemeshRule, RopeMesh, rope_model
+from .slewing import E_Z_SKEW, SlewTerms, rotation_z, slew_terms
 
 if TYPE_CHECKING:
     from ..integrate.dynamics import State
@@ -67,6 +68,9 @@ _TOP_XI = np.zeros(1)
 _TOP_XI.flags.writeable = False
 _TOP_POINT = PointRule(_TOP_XI)
 _NO_BLOCKS = np.zeros((0, 12, 12))  # no blocks (no damping matrix, or no tangent)
+# no slewing terms: writable as the slewing terms' own arrays, so that one compiled
+# specialisation of ``_crane_residual`` serves both
+_NO_SLEW = (np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0))
 _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
 _NONE_PRESCRIBED = Prescribed(np.zeros(0, dtype=int), _EMPTY, _EMPTY, _EMPTY)  # nothing is
@@ -112,7 +116,9 @@ class CraneParts:
     structure: ReducedStructure or RigidTrack; trolley_law(t) -> (x, xd, xdd) [m];
     rope_length(t) -> (L, Ld, Ldd) free rope length [m]; hook_mass: hook + payload [kg]
     at the rope's bottom node; trolley_mass [kg]; sheave_offset (3,) [m] from the track
-    point to the rope's top point.
+    point to the rope's top point; slew_law(t) -> (theta, theta', theta'') [rad, rad/s,
+    rad/s^2] the slew angle about z (None: no slewing, today's planar crane;
+    docs/crane.md §7).
     """
 
     structure: TrackStructure
@@ -126,6 +132,7 @@ class CraneParts:
     rule: RemeshRule = RemeshRule()
     curvature: str = "paper"
     quadrature: Quadrature = Quadrature()
+    slew_law: DriveLaw | None = None
 
 
 @dataclass(frozen=True)
@@ -148,10 +155,20 @@ class CraneModel:
         init=False, repr=False, compare=False
     )
     rigid_G: np.ndarray | None = field(init=False, repr=False, compare=False)
+    slew: SlewTerms | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         p = self.parts
         st = p.structure
+        slew = None
+        if p.slew_law is not None and int(st.n):
+            if p.trolley_mass > 0:
+                raise ValueError(
+                    "trolley mass > 0 with slewing on a flexible structure is not "
+                    "implemented (docs/crane.md §7); put the trolley's mass into the hook"
+                )
+            slew = slew_terms(st)
+        object.__setattr__(self, "slew", slew)
         rope = rope_model(
             self.mesh,
             p.section,
@@ -267,6 +284,7 @@ class CraneWorkspace:
         self._top_shape_memo: tuple = (None, None)  # (l0, (N_p, N_pp))
         self._energies_memo: tuple | None = None  # (t, x, v, energies) of the last state
         self._length: tuple = (None, None)  # (t, rope_length(t))
+        self._slew: tuple = (None, None)  # (t, slew_at(t))
 
     # ------------------------------------------------- the model's layout (read-only)
     @property
@@ -322,9 +340,40 @@ class CraneWorkspace:
             return self._track[1]
         x, xd, xdd = self.parts.trolley_law(t)
         X, J, dJ, dX = track_frame(self.parts.structure, float(x))
-        out = (X + np.asarray(self.parts.sheave_offset), J, dJ, dX, (x, xd, xdd))
+        X = X + np.asarray(self.parts.sheave_offset)
+        sl = self.slew_at(t)
+        if sl is not None:  # the slewing-frame point and Jacobians turned to the inertial frame
+            R = sl[3]
+            X, J, dJ, dX = R @ X, R @ J, R @ dJ, R @ dX
+        out = (X, J, dJ, dX, (x, xd, xdd))
         self._track = (t, out)
         return out
+
+    def slew_at(self, t: float) -> tuple | None:
+        """(theta, theta', theta'', R_z(theta)) at t [rad, rad/s, rad/s^2, -], None
+        without a slewing law (memoised for the last t)."""
+        law = self.parts.slew_law
+        if law is None:
+            return None
+        if self._slew[0] == t:
+            return self._slew[1]
+        th, thd, thdd = law(t)
+        out = (float(th), float(thd), float(thdd), rotation_z(float(th)))
+        self._slew = (t, out)
+        return out
+
+    def slew_structure(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """(K_x, C_x, f_x) of the slewing-frame inertia terms at t (``SlewTerms.matrices``);
+        None without slewing, without structure modes, or when the slew is at rest at t
+        (theta' = theta'' = 0: the terms are zero, and the planar step is used as it is)."""
+        terms = self.model.slew
+        if terms is None:
+            return None
+        sl = self.slew_at(t)
+        assert sl is not None  # terms exist only with a slew law
+        if sl[1] == 0.0 and sl[2] == 0.0:  # at rest: the terms vanish, the planar path applies
+            return None
+        return terms.matrices(sl[1], sl[2])
 
     def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
         """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
@@ -376,10 +425,14 @@ class CraneWorkspace:
         n = self.n_struct
         fr = self.rope_ws.forces(t, q, qd, load_factor)
         track = self.track_at(t)
-        Fs = structure_forces(self, track, eta, etad, load_factor)
+        Fs = structure_forces(self, track, eta, etad, load_factor, self.slew_structure(t))
         k, c, _, _ = self.structure_terms()
         Ks = sp.diags(k) if n else sp.csr_matrix((0, 0))
         Cs = sp.diags(c) if n else sp.csr_matrix((0, 0))
+        sx = self.slew_structure(t)
+        if sx is not None:
+            Ks = Ks + sp.csr_matrix(sx[0])
+            Cs = Cs + sp.csr_matrix(sx[1])
         mT = self.parts.trolley_mass
         if mT > 0 and n:
             _, J, dJ, _, (_xT, xd, xdd) = track
@@ -403,6 +456,11 @@ class CraneWorkspace:
         jac[:, :n] = -J
         jac[:, n : n + 3] = np.eye(3)
         gamma = (dX + dJ @ eta) * xdd + 2.0 * xd * dJ @ etad
+        sl = self.slew_at(t)
+        if sl is not None:  # r_P = R w: r_P'' = R w'' + 2 w' S R w' + w'' S r_P + w'^2 S S r_P
+            _, wd, wdd, _ = sl
+            vrel = J @ etad + (dX + dJ @ eta) * xd
+            gamma = gamma + E_Z_SKEW @ (2.0 * wd * vrel + wdd * rP + wd * wd * (E_Z_SKEW @ rP))
         return Constraints(q[:3] - rP, sp.csr_matrix(jac), gamma)
 
     # ------------------------------------------------------------- quantities
@@ -450,6 +508,9 @@ class CraneWorkspace:
             out["structure_potential"] = float(0.5 * eta @ (omega2 * eta) - f_gravity @ eta)
         else:
             out["structure_kinetic"] = out["structure_potential"] = 0.0
+        sl = self.slew_at(t)
+        if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
+            out["structure_kinetic"] += self.model.slew.kinetic_extra(sl[1], eta, etad)
         mT = self.parts.trolley_mass
         X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
         if n:
@@ -457,6 +518,8 @@ class CraneWorkspace:
             vP = J @ etad + (dX + dJ @ eta) * xd
         else:
             rP, vP = X0, dX * xd
+        if sl is not None:
+            vP = vP + sl[1] * (E_Z_SKEW @ rP)
         out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
         out["trolley_gravity"] = -mT * float(g @ rP)
         out["total"] = sum(out.values())
@@ -514,7 +577,33 @@ class CraneWorkspace:
             sec.slack,
         )
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if n else 0.0
-        return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
+        out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
+        sl = self.slew_at(t)
+        if sl is not None:
+            out["slew"] = sl[1] * self.slew_torque(t, x, v, lam, xdd)
+        return out
+
+    def slew_torque(
+        self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray, xdd: np.ndarray | None = None
+    ) -> float:
+        """The slewing drive's torque about z [N m] (docs/crane.md §7): what turns the
+        rope's pull on the trolley point, (r_P x F)_z with F = -lambda the force on the
+        rope, plus the rate of the structure's angular momentum dH_s/dt (``SlewTerms``;
+        needs the accelerations xdd, taken as 0 when None). 0 without a slewing law."""
+        sl = self.slew_at(t)
+        if sl is None:
+            return 0.0
+        n = self.n_struct
+        eta, etad = x[:n], v[:n]
+        X0, J, _, _, _ = self.track_at(t)
+        rP = X0 + J @ eta if n else X0
+        F = -np.asarray(lam, float)
+        tau = float(rP[0] * F[1] - rP[1] * F[0])
+        terms = self.model.slew
+        if terms is not None:
+            etadd = np.zeros(n) if xdd is None else xdd[:n]
+            tau += terms.angular_momentum_rate(sl[1], sl[2], eta, etad, etadd)
+        return tau
 
     def energy_account(self, s: State) -> tuple[float, float, dict]:
         """(E, E_moving, P) of state s: the total mechanical energy [J], the energy in
@@ -555,7 +644,7 @@ def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
     """
 
     def net(p):
-        return p["trolley"] + p["hoist"] - p["structure_damping"]
+        return p["trolley"] + p["hoist"] + p.get("slew", 0.0) - p["structure_damping"]
 
     W = 0.5 * h * (net(a0[2]) + net(a1[2]))
     return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0
@@ -579,9 +668,22 @@ def _modal_forces(k, c, fg, load_factor, eta, etad, out):
 
 
 @njit(cache=True)
-def _crane_residual(rope, Mm, pm, k, c, fg, X0, J, G, qdd, q, v, lam, bp, R, K, C):
+def _slew_forces(Kx, Cx, fx, eta, etad, out):
+    """out += K_x eta + C_x eta' + f_x: the slewing frame's inertia terms on the modal
+    coordinates (``SlewTerms.matrices``); nothing when fx is empty (no slewing)."""
+    n = fx.shape[0]
+    for i in range(n):
+        acc = fx[i]
+        for j in range(n):
+            acc += Kx[i, j] * eta[j] + Cx[i, j] * etad[j]
+        out[i] += acc
+
+
+@njit(cache=True)
+def _crane_residual(rope, Mm, pm, k, c, fg, Kx, Cx, fx, X0, J, G, qdd, q, v, lam, bp, R, K, C):
     """``CraneStepOperator.saddle_residual`` without a trolley mass, in one compiled call:
-    the forces F = [omega^2 eta + 2 zeta omega eta' - f_g (``_modal_forces``);
+    the forces F = [omega^2 eta + 2 zeta omega eta' - f_g (``_modal_forces``) + the
+    slewing terms K_x eta + C_x eta' + f_x (``_slew_forces``; empty arrays: none);
     F_rope(q, q') (``chain_forces_kernel``, its tangents into K, C when they are not
     empty)], M qdd = [eta''; (Mm ⊗ I3 + diag pm) q''] and Phi = r_Q - (X_P + J eta),
     handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]).
@@ -590,6 +692,7 @@ def _crane_residual(rope, Mm, pm, k, c, fg, X0, J, G, qdd, q, v, lam, bp, R, K, 
     nr = pm.shape[0]
     F = np.empty(ns + nr)
     _modal_forces(k, c, fg, 1.0, q, v, F)
+    _slew_forces(Kx, Cx, fx, q, v, F)
     Fr = np.empty(nr)
     chain_forces_kernel(q[ns:], v[ns:], rope, Fr, K, C)
     Mr = chain_kron_matvec(Mm, pm, qdd[ns:])
@@ -614,14 +717,18 @@ def structure_forces(
     eta: np.ndarray,
     etad: np.ndarray,
     load_factor: float = 1.0,
+    slew: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """The structure's forces [N] (modal): omega^2 eta + 2 zeta omega eta' - lf f_g
-    (``_modal_forces``), plus, with a trolley mass m_T riding at r_P,
+    (``_modal_forces``), the slewing frame's terms K_x eta + C_x eta' + f_x (``slew``:
+    ``CraneWorkspace.slew_structure``, None: none), plus, with a trolley mass m_T riding at r_P,
     m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T'' - lf g); track: ``model.track_at(t)``,
     lf: the load factor (statics)."""
     k, c, fg, g = model.structure_terms()
     Fs = np.empty(k.shape[0])
     _modal_forces(k, c, fg, load_factor, eta, etad, Fs)
+    if slew is not None:
+        _slew_forces(slew[0], slew[1], slew[2], eta, etad, Fs)
     mT = model.parts.trolley_mass
     if mT > 0 and Fs.size:
         _, J, dJ, dX, (_xT, xd, xdd) = track
@@ -667,6 +774,10 @@ class CraneStepOperator:
         self.G = model.constraint_jacobian(self.J)
         self._rope_forces = model.rope_ws.forces_at(t)
         self._ks_max: float | None = None
+        self.slew = model.slew_structure(t)  # (K_x, C_x, f_x) or None
+        self._slew_args: tuple[np.ndarray, ...] = _NO_SLEW
+        if self.slew is not None:
+            self._slew_args = tuple(np.ascontiguousarray(a) for a in self.slew)
 
     def structure_absmax(self) -> float:
         """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
@@ -675,6 +786,8 @@ class CraneStepOperator:
             if self.mT > 0:
                 J, dJ, mT = self.J, self.dJ, self.mT
                 self._ks_max = float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
+            elif self.slew is not None:
+                self._ks_max = float(np.max(np.abs(np.diag(self.k) + self.slew[0])))
             else:
                 self._ks_max = float(np.max(np.abs(self.k))) if self.ns else 0.0
         return self._ks_max
@@ -722,8 +835,8 @@ class CraneStepOperator:
         C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
         R = np.empty(x.shape[0] + 3)
         fmax, qmax = _crane_residual(
-            rf.data, self.Mm, self.pm, self.k, self.c, self.fg, self.X0, self.J, self.G,
-            qdd, x, v, lam, bp, R, K, C,
+            rf.data, self.Mm, self.pm, self.k, self.c, self.fg, *self._slew_args,
+            self.X0, self.J, self.G, qdd, x, v, lam, bp, R, K, C,
         )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
@@ -743,7 +856,7 @@ class CraneStepOperator:
         ns = self.ns
         if ns == 0:
             return Fr
-        Fs = structure_forces(self.model, self.track, x[:ns], v[:ns])
+        Fs = structure_forces(self.model, self.track, x[:ns], v[:ns], slew=self.slew)
         return np.concatenate([Fs, Fr])
 
     def constraints(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -769,6 +882,9 @@ class CraneStepOperator:
         if self.mT > 0:
             U = self.J.T
             W = self.mT * (self.J + (2.0 * gp * self.xd + bp * self.xdd) * self.dJ)
+        elif self.slew is not None:  # the dense slewing terms: A_s = diag(d) + I W
+            U = np.eye(self.ns)
+            W = gp * self.slew[1] + bp * self.slew[0]
         return BorderedBandedSolver(
             d,
             np.asfortranarray(ab),

@@ -161,15 +161,16 @@ class WorkMeter:
         p = self.power(model, state)
         if self._last is not None:
             t0, p0 = self._last
-            for k in self.work:
-                self.work[k] += 0.5 * (state.t - t0) * (p0[k] + p[k])
+            for k in p:  # "slew" appears with a slewing law (CraneWorkspace.drive_power)
+                self.work[k] = self.work.get(k, 0.0) + 0.5 * (state.t - t0) * (p0[k] + p[k])
         self._last = (state.t, p)
         return model, state
 
     @property
     def net(self) -> float:
         """Work of the drives minus the structure's damping loss [J]."""
-        return self.work["trolley"] + self.work["hoist"] - self.work["structure_damping"]
+        w = self.work
+        return w["trolley"] + w["hoist"] + w.get("slew", 0.0) - w["structure_damping"]
 
 
 @dataclass

@@ -834,8 +834,9 @@ class CraneStepOperator:
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
         C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
         R = np.empty(x.shape[0] + 3)
+        Kx, Cx, fx = self._slew_args
         fmax, qmax = _crane_residual(
-            rf.data, self.Mm, self.pm, self.k, self.c, self.fg, *self._slew_args,
+            rf.data, self.Mm, self.pm, self.k, self.c, self.fg, Kx, Cx, fx,
             self.X0, self.J, self.G, qdd, x, v, lam, bp, R, K, C,
         )  # fmt: skip
         if not tangent:

@@ -31,6 +31,7 @@ dgbtf2's algorithm).
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 from numba import njit
 
 # half bandwidth of chained 12x12 blocks overlapping by 6 coordinates
@@ -461,14 +462,18 @@ class BorderedBandedSolver:
         self.n_r = ab.shape[1]
         self.m = G_s.shape[0]
         self._kind: str | None = None  # "ul", "lu" or "singular" once factorised
+        self._cap: tuple | None = None  # (D^-1 U, LU of I + W D^-1 U) of the Woodbury solve
 
     def _solve_s(self, B):
         """A_s^{-1} B for B (n_s, k) (diagonal plus Woodbury for the low-rank part)."""
         Y = B / self.d[:, None]
         if self.U is not None and self.W is not None:
-            DU = self.U / self.d[:, None]
-            cap = np.eye(self.W.shape[0]) + self.W @ DU
-            Y = Y - DU @ np.linalg.solve(cap, self.W @ Y)
+            if self._cap is None:  # factorised once per Jacobian: every solve reuses it
+                DU = self.U / self.d[:, None]
+                cap = np.eye(self.W.shape[0]) + self.W @ DU
+                self._cap = (DU, sla.lu_factor(cap, check_finite=False))
+            DU, lu = self._cap
+            Y = Y - DU @ sla.lu_solve(lu, self.W @ Y, check_finite=False)
         return Y
 
     def _factorise(self):

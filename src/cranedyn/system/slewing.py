@@ -101,16 +101,19 @@ class SlewTerms:
 
 
 def dof_fields(
-    model: StructureModel, mask: np.ndarray | None = None
+    model: StructureModel, mask: np.ndarray | None = None, rotations: bool = False
 ) -> tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray]:
     """(M, S, a) of a StructureModel: its consistent mass matrix (sparse), the skew of
     e_z on the translational DoFs (sparse) and the rigid rotation field a (ndof,); with a
     node mask, M is restricted to the elements and point masses of those nodes (for the
-    measurement of one part's share, docs/crane.md)."""
+    measurement of one part's share, docs/crane.md); ``rotations``: S also on the
+    nodal rotations (the second-order Omega x psi terms the formulation neglects)."""
     _, M = assemble(model)
     nn = model.n_nodes
     blocks = np.zeros((nn, NDOF_NODE, NDOF_NODE))
     blocks[:, :3, :3] = E_Z_SKEW
+    if rotations:
+        blocks[:, 3:, 3:] = E_Z_SKEW
     S = sp.block_diag(list(blocks), format="csr")
     field = np.zeros((nn, NDOF_NODE))
     X = np.asarray(model.nodes, float)
@@ -125,10 +128,13 @@ def dof_fields(
 
 
 def compute_slew_terms(
-    Phi: np.ndarray, model: StructureModel, mask: np.ndarray | None = None
+    Phi: np.ndarray,
+    model: StructureModel,
+    mask: np.ndarray | None = None,
+    rotations: bool = False,
 ) -> SlewTerms:
-    """The ``SlewTerms`` of the basis Phi (ndof, n) on a StructureModel."""
-    M, S, a = dof_fields(model, mask)
+    """The ``SlewTerms`` of the basis Phi (ndof, n) on a StructureModel (``dof_fields``)."""
+    M, S, a = dof_fields(model, mask, rotations)
     MPhi = M @ Phi
     SPhi = S @ Phi
     Gy = MPhi.T @ SPhi
@@ -162,3 +168,81 @@ def slew_terms(structure: Any) -> SlewTerms | None:
     with contextlib.suppress(TypeError):  # an object that takes no weak reference
         _CACHE[structure] = terms
     return terms
+
+
+def mast_nodes(model: StructureModel) -> np.ndarray:
+    """Mask (n_nodes,) of the nodes that belong to the mast's elements only (element
+    group "mast"): the part that, in the slewing frame, is wrongly turned with the jib."""
+    grp = np.asarray(model.element_group)
+    el = np.asarray(model.elements, int)
+    in_mast = np.zeros(model.n_nodes, bool)
+    in_other = np.zeros(model.n_nodes, bool)
+    in_mast[el[grp == "mast"].ravel()] = True
+    in_other[el[grp != "mast"].ravel()] = True
+    return in_mast & ~in_other
+
+
+def neglected_terms(structure: Any, wd: float, wdd: float) -> dict[str, float]:
+    """The sizes of what the slewing-frame formulation neglects or gets wrong, at the
+    slew rate wd [rad/s] and acceleration wdd [rad/s^2] (docs/crane.md §7.4):
+
+    * ``mast_Iz_share``: the mast's share of I_z [-] (the mast stands still, the frame
+      spins it: its inertia enters the slew torque wrongly);
+    * ``mast_load_share``: |f_x(mast)| / |f_x(all)| [-], the mast's share of the
+      rigid-body (Euler + centrifugal) modal loads;
+    * ``freq_shift``: the largest relative change of the six lowest structural
+      frequencies that the kept inertia terms (wd G, -wd^2 Pm) cause, from the
+      quadratic eigenproblem (-w^2 + i w wd G + diag(omega^2) - wd^2 Pm) eta = 0 [-];
+    * ``mast_freq_shift``: the same change caused by the mast's share of those terms
+      alone (what the wrongly turned mast adds) [-];
+    * ``rotary_freq_shift``: the change of those frequencies when the Omega x psi terms
+      of the nodal rotations psi are added (neglected) [-];
+    * ``mast_anisotropy``: (max - min) / mean of the mast top's horizontal static
+      compliance over load directions 0, 22.5, 45, 67.5, 90 degrees [-] (full FE
+      model): the lattice's departure from isotropy that the rotating frame ignores.
+    """
+    from ..structure.assembly import point_load
+    from ..structure.solve import static_solve
+
+    model = structure.model
+    Phi = np.asarray(structure.Phi, float)
+    full = slew_terms(structure)
+    assert full is not None
+    mast = compute_slew_terms(Phi, model, mast_nodes(model))
+    fx_all = full.matrices(wd, wdd)[2]
+    fx_mast = mast.matrices(wd, wdd)[2]
+    om = np.asarray(structure.omega, float)
+    zeta = np.asarray(structure.zeta, float)
+    comp = []
+    for ang in np.radians([0.0, 22.5, 45.0, 67.5, 90.0]):
+        e = np.array([np.cos(ang), np.sin(ang), 0.0])
+        f = point_load(model, "mast_top", 1e4 * e)
+        u = static_solve(model, f).u
+        nodes, w = model.point("mast_top")
+        disp = sum(wk * u[NDOF_NODE * n : NDOF_NODE * n + 3] for n, wk in zip(nodes, w))
+        comp.append(float(disp @ e) / 1e4)
+    comp_a = np.array(comp)
+
+    def lowest(G: np.ndarray | None, Pm: np.ndarray | None) -> np.ndarray:
+        n = om.size
+        K = np.diag(om**2) - (0.0 if Pm is None else wd * wd * Pm)
+        C = np.zeros((n, n)) if G is None else wd * G
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
+        w = np.abs(np.linalg.eigvals(A).imag)
+        return np.unique(np.round(w, 12))[:6]
+
+    w0 = lowest(None, None)
+    w_all = lowest(full.G, full.Pm)
+    w_mast = lowest(mast.G, mast.Pm)
+    rot = compute_slew_terms(Phi, model, rotations=True)
+    w_rot = lowest(rot.G, rot.Pm)
+    del zeta
+    return {
+        "mast_Iz_share": mast.I_z / full.I_z,
+        "mast_load_share": float(np.linalg.norm(fx_mast) / np.linalg.norm(fx_all)),
+        "freq_shift": float(np.max(np.abs(w_all / w0 - 1))),
+        "mast_freq_shift": float(np.max(np.abs(w_mast / w0 - 1))),
+        "rotary_freq_shift": float(np.max(np.abs(w_rot / w_all - 1))),
+        "mast_anisotropy": float((comp_a.max() - comp_a.min()) / comp_a.mean()),
+        "I_z": full.I_z,
+    }

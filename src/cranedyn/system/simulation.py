@@ -155,7 +155,10 @@ class WorkMeter:
         return model.drive_power(state.t, state.q, state.v, state.lam, state.qdd)
 
     def start(self, model: CraneWorkspace, state: State) -> None:
-        self._last = (state.t, self.power(model, state))
+        p = self.power(model, state)
+        for k in p:  # "slew" with a slewing law: metered from 0 J as the others
+            self.work.setdefault(k, 0.0)
+        self._last = (state.t, p)
 
     def __call__(self, model: CraneWorkspace, state: State):
         p = self.power(model, state)

@@ -44,6 +44,7 @@ from ..motion import (
     drives_from_path,
     track_function,
 )
+from ..motion.paths3d import AxisLimits, SlewedPath, WaypointPath3D, drives_from_path3d
 from ..structure import reduce, t8063
 from ..structure.crane import T8063, params_dict
 from ..structure.modal import ReducedStructure
@@ -59,6 +60,7 @@ from .schema import (
     CurvePathSpec,
     JerkLimitedLaw,
     LawSpec,
+    Path3DSpec,
     PathSpec,
     Scenario,
     StraightPathSpec,
@@ -67,7 +69,16 @@ from .schema import (
     TrapezoidalLaw,
 )
 
-__all__ = ["GRAVITY", "Setup", "build", "motion_laws", "payload_path", "reduced_t8063"]
+__all__ = [
+    "GRAVITY",
+    "Setup",
+    "build",
+    "motion_laws",
+    "path3d",
+    "payload_path",
+    "reduced_t8063",
+    "slew_law",
+]
 
 GRAVITY = G  # [m/s^2], the paper's Tables 1 and 2
 
@@ -144,18 +155,55 @@ def _track(scenario: Scenario, z_track: ZTrack | None) -> ZTrack:
     return scenario.structure.track_height if z_track is None else z_track
 
 
+def path3d(scenario: Scenario, z_track: ZTrack | None = None) -> WaypointPath3D:
+    """The 3D payload path of a ``[motion.path3d]`` scenario (``z_track`` as in
+    :func:`payload_path`; heights = "track": z relative to the track at the first
+    waypoint's radius)."""
+    spec = scenario.motion.path3d
+    assert isinstance(spec, Path3DSpec)
+    zt = _track(scenario, z_track)
+    pts = np.array(spec.points, float)
+    if spec.heights == "track":
+        pts[:, 2] += float(track_function(zt)(np.array([pts[0, 0]]))[0][0])
+    limits = tuple(
+        AxisLimits(a.v_max, a.a_max, a.j_max) for a in (spec.trolley, spec.slew, spec.hoist)
+    )
+    try:
+        return WaypointPath3D(pts, limits, t_start=spec.t_start, blend=spec.blend)  # type: ignore[arg-type]
+    except ValueError as err:
+        raise ScenarioError(f"motion.path3d: {err}") from None
+
+
+def slew_law(scenario: Scenario, z_track: ZTrack | None = None) -> PlannedLaw | None:
+    """The slew angle law theta(t) [rad] of the scenario (``[motion.slew]`` or the 3D
+    path's), None when the crane does not slew."""
+    m = scenario.motion
+    if m.path3d is not None:
+        return drives_from_path3d(path3d(scenario, z_track), _track(scenario, z_track))[2]
+    if m.slew is None:
+        return None
+    return _law(m.slew, scenario, "motion.slew")
+
+
 def payload_path(scenario: Scenario, z_track: ZTrack | None = None) -> Path:
     """The ideal payload path (x_p, z_p)(t) [m]: for a path scenario the path itself,
     for separate laws the path they imply.  ``z_track``: the track height (a number or a
     callable, see :func:`cranedyn.motion.track_function`); default
     ``structure.track_height``.  Raises :class:`ScenarioError` if a law cannot be built
-    (a CSV table gone bad since validation)."""
+    (a CSV table gone bad since validation). With slewing, a 3D path
+    (``motion.paths3d``: ``position3d(t)``; its planar view holds the inertial x, z)."""
     zt = _track(scenario, z_track)
     m = scenario.motion
+    if m.path3d is not None:
+        return path3d(scenario, zt)
+    planar: Path
     if m.path is None:
         trolley, rope = motion_laws(scenario, zt)
-        return DrivesPath(trolley, rope, zt)
-    return _path(m.path, scenario, zt)
+        planar = DrivesPath(trolley, rope, zt)
+    else:
+        planar = _path(m.path, scenario, zt)
+    slew = slew_law(scenario, zt)
+    return planar if slew is None else SlewedPath(planar, slew)
 
 
 def motion_laws(scenario: Scenario, z_track: ZTrack | None = None) -> tuple[PlannedLaw, PlannedLaw]:
@@ -164,6 +212,10 @@ def motion_laws(scenario: Scenario, z_track: ZTrack | None = None) -> tuple[Plan
     :func:`payload_path`).  Raises :class:`ScenarioError` naming each law that cannot be
     built."""
     m = scenario.motion
+    if m.path3d is not None:
+        zt3 = _track(scenario, z_track)
+        tl, rl, _ = drives_from_path3d(path3d(scenario, zt3), zt3)
+        return tl, rl
     if m.path is None:
         laws, errors = [], []
         for spec, where in ((m.trolley, "motion.trolley"), (m.hoist, "motion.hoist")):
@@ -296,6 +348,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         gravity=(0.0, 0.0, -GRAVITY),
         rule=rule,
         curvature=r.curvature,
+        slew_law=slew_law(scenario, z_track),
     )
     L0 = rope_length(0.0)[0]
     n0 = max(1, round(L0 / rule.Ls))

@@ -123,6 +123,91 @@ t_start = 1.0              # s
 }
 
 
+# --- slewing built-ins (issue 13) -----------------------------------------------------
+_SLEW_HEAD = _COMMON_HEAD.split("[hook]")[0]  # [structure] and [rope] as the paper's
+
+_TOML["slew-90"] = f"""\
+# Built-in scenario "slew-90": a 90 degree slew at the T8063's top speed (0.8 rpm,
+# jerk-limited) with the trolley at 40 m and a 5 t payload on a 40 m rope; the payload
+# swings radially (centrifugal) and tangentially (the slew's acceleration and stop).
+
+[scenario]
+name = "slew-90"
+description = "90 degree slew at 0.8 rpm, trolley at 40 m, 5 t payload on a 40 m rope"
+t_end = 45.0               # s: the slew runs from 1 s to ~25 s, then 20 s of residual sway
+
+{_SLEW_HEAD}
+[hook]
+hook_mass = 3102.9561671763504   # kg, T8063 trolley+hook self-weight 30.44 kN / 9.81
+payload_mass = 5000.0            # kg (load chart at 40 m: 9.2 t)
+
+[trolley]
+mass = 0.0                 # kg, the trolley weight is in the hook (as the paper)
+
+[motion.trolley]
+type = "constant"
+value = 40.0               # m
+
+[motion.hoist]
+type = "constant"
+value = 40.0               # m, free rope length
+
+[motion.slew]
+type = "jerk_limited"
+start = 0.0                # rad
+end = 1.5707963267948966   # rad: 90 degrees counter-clockwise
+v_max = 0.08377580409572781  # rad/s: 0.8 rpm, the T8063's top slewing speed
+a_max = 0.02               # rad/s^2 (the crane data's limit)
+j_max = 0.02               # rad/s^3
+t_start = 1.0              # s
+
+{_COMMON_TAIL}"""
+
+_TOML["pick-and-place"] = f"""\
+# Built-in scenario "pick-and-place": a 3 t load picked 2 m above the ground at 20 m
+# radius, lifted over a 20 m obstacle, slewed by 115 degrees while the trolley runs
+# out to 45 m, and lowered to 5 m: slew, trolley and hoist together along a 3D path
+# whose corners are blended (3 s overlaps), so the drives never all stop.
+
+[scenario]
+name = "pick-and-place"
+description = "3 t load: lift 2 m -> 22 m at 20 m radius, slew 115 deg while running out to 45 m, lower to 5 m"
+t_end = 80.0               # s: the move runs from 1 s to 68 s, then 12 s of residual sway
+
+{_SLEW_HEAD}
+[hook]
+hook_mass = 3102.9561671763504   # kg, T8063 trolley+hook self-weight 30.44 kN / 9.81
+payload_mass = 3000.0            # kg (load chart at 45 m: 7.8 t)
+
+[trolley]
+mass = 0.0                 # kg, the trolley weight is in the hook (as the paper)
+
+[motion.path3d]
+type = "waypoints"
+heights = "ground"         # z: payload height above the ground
+# [r (m), theta (rad), z (m)]: pick, lift clear of the obstacle, slew + run out, place
+points = [[20.0, 0.0, 2.0], [20.0, 0.0, 22.0], [45.0, 2.0, 22.0], [45.0, 2.0, 5.0]]
+blend = 3.0                # s: consecutive segments overlap (rounded corners)
+t_start = 1.0              # s
+
+[motion.path3d.trolley]    # radius axis
+v_max = 1.0                # m/s
+a_max = 0.5                # m/s^2
+j_max = 0.5                # m/s^3
+
+[motion.path3d.slew]       # slew axis
+v_max = 0.08377580409572781  # rad/s: 0.8 rpm
+a_max = 0.02               # rad/s^2
+j_max = 0.02               # rad/s^3
+
+[motion.path3d.hoist]      # height axis
+v_max = 1.0                # m/s
+a_max = 0.5                # m/s^2
+j_max = 0.5                # m/s^3
+
+{_COMMON_TAIL}"""
+
+
 def builtin_names() -> list[str]:
     """Names of the built-in scenarios."""
     return list(_TOML)

@@ -37,6 +37,15 @@ TRACK_HEIGHT = 68.0  # m, height of the rope's top point: the T8063 model's trac
 MIN_ROPE_LENGTH = 2.0  # m, shortest free rope (hook block just below the trolley)
 MAX_ROPE_LENGTH = 70.0  # m, hook height 66 m down to the ground plus a 4 m margin
 
+# --- slewing limits (issue 13) -----------------------------------------------------------
+# T8063: top slewing speed 0.8 rpm (the paper's crane data). The slewing acceleration is
+# not published; 0.02 rad/s^2 (top speed in 4.2 s, 1.6 m/s^2 at the 80 m jib tip) is a
+# model value in the range of tower-crane slewing drives (5-10 s to top speed), and the
+# jerk limit 0.02 rad/s^3 likewise.
+SLEW_MAX_SPEED = 0.8 * 2.0 * 3.141592653589793 / 60.0  # rad/s (0.8 rpm)
+SLEW_MAX_ACCEL = 0.02  # rad/s^2
+SLEW_MAX_JERK = 0.02  # rad/s^3
+
 # --- load chart -------------------------------------------------------------------------
 MAX_LOAD = 125e3  # N, maximum lifting capacity
 RATED_MOMENT = 4100e3  # N m, rated load moment

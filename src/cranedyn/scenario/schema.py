@@ -449,6 +449,37 @@ class TablePathSpec(_Section):
 PathSpec = Annotated[StraightPathSpec | CurvePathSpec | TablePathSpec, Field(discriminator="type")]
 
 
+# --- slewing (issue 13): the 3D path and its axes' limits -----------------------------
+class AxisLimitsSpec(_Section):
+    v_max: float = F(..., "Maximum speed of the axis", "m/s or rad/s", "> 0", gt=0)
+    a_max: float = F(..., "Maximum acceleration of the axis", "m/s^2 or rad/s^2", "> 0", gt=0)
+    j_max: float = F(..., "Maximum jerk of the axis", "m/s^3 or rad/s^3", "> 0", gt=0)
+
+
+class Path3DSpec(_Section):
+    type: Literal["waypoints"]
+    points: tuple[tuple[float, float, float], ...] = F(
+        ...,
+        "Waypoints [[r, theta, z], ...]: radius along the jib [m], slew angle [rad] "
+        "(counter-clockwise from above, 0 = +x), payload height [m]",
+        "m, rad, m",
+        ">= 2 points",
+        min_length=2,
+    )
+    trolley: AxisLimitsSpec = F(..., "Limits of the radius (trolley) axis", allowed="a table")
+    slew: AxisLimitsSpec = F(..., "Limits of the slew axis", allowed="a table")
+    hoist: AxisLimitsSpec = F(..., "Limits of the height (hoist) axis", allowed="a table")
+    blend: float = F(
+        0.0,
+        "Overlap of consecutive segments (rounds the corners; 0: stop at every waypoint)",
+        "s",
+        ">= 0, <= half the shorter segment",
+        ge=0,
+    )
+    t_start: float = F(0.0, "Start time of the move", "s", ">= 0", ge=0)
+    heights: Heights = F("ground", _HEIGHTS, allowed="'ground' or 'track'")
+
+
 class MotionSection(_Section):
     path: PathSpec | None = F(
         None,
@@ -461,9 +492,31 @@ class MotionSection(_Section):
     hoist: LawSpec | None = F(
         None, "Free rope length law L(t) (not the height!)", "m", "with trolley; not with path"
     )
+    slew: LawSpec | None = F(
+        None,
+        "Slew angle law theta(t) about the mast (values in rad, rates in rad/s; "
+        "counter-clockwise from above, 0 = jib along +x)",
+        "rad",
+        "with path or trolley + hoist; not with path3d",
+    )
+    path3d: Path3DSpec | None = F(
+        None,
+        "Ideal payload path in 3D (the trolley, slew and hoist laws follow from it)",
+        allowed="a path3d table; not with path, trolley, hoist or slew",
+    )
 
     @model_validator(mode="after")
     def _one_style(self) -> Any:
+        if self.path3d is not None:
+            given = [
+                n for n in ("path", "trolley", "hoist", "slew") if getattr(self, n) is not None
+            ]
+            if given:
+                raise ScenarioError(
+                    f"motion: give either path3d = {{...}} or the other motion keys, not "
+                    f"both (also given: {', '.join(given)})"
+                )
+            return self
         laws = (self.trolley is not None, self.hoist is not None)
         if self.path is not None and any(laws):
             raise ScenarioError(

@@ -22,7 +22,7 @@ from pydantic import BaseModel, ValidationError
 
 from ..motion import PlannedLaw
 from . import loadchart as lc
-from .build import motion_laws
+from .build import motion_laws, slew_law
 from .errors import ScenarioError, validation_messages
 from .schema import Scenario
 
@@ -31,6 +31,7 @@ __all__ = [
     "DT_PHASE_FRACTION",
     "check_motion",
     "check_scenario",
+    "check_slew",
     "validate_scenario",
 ]
 
@@ -71,9 +72,53 @@ def check_scenario(s: Scenario) -> list[str]:
     track at ``structure.track_height``); an empty list if there are none."""
     try:
         trolley, rope = motion_laws(s)
+        slew = slew_law(s)
     except ScenarioError as err:
         return err.errors
-    return check_motion(s, trolley=trolley, rope=rope)
+    errors = check_motion(s, trolley=trolley, rope=rope)
+    if slew is not None:
+        errors += check_slew(s, slew)
+    return errors
+
+
+def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
+    """The problems of the slew law theta(t) [rad] of ``s``: its speed and acceleration
+    within the crane's limits (``loadchart.SLEW_MAX_SPEED`` / ``SLEW_MAX_ACCEL``), the
+    time step resolving its acceleration phases, t_end not before it ends."""
+    errors: list[str] = []
+    where = "motion.path3d" if s.motion.path3d is not None else "motion.slew"
+    dt, t_end = s.solver.dt, s.scenario.t_end
+    t_motion = slew.t_end
+    if math.isfinite(t_motion) and t_end < t_motion - 1e-9:
+        errors.append(
+            f"scenario.t_end: {_fmt(t_end, 's')} is shorter than the slew, which ends at "
+            f"t = {_fmt(t_motion, 's')}; allowed: t_end >= {_fmt(t_motion, 's')}"
+        )
+    t_hi = max(t_end, t_motion) if math.isfinite(t_motion) else t_end
+    n = int(min(max(math.ceil(t_hi / dt) + 1, 2001), 20001))
+    extra = [b for b in slew.breakpoints if math.isfinite(b) and 0 <= b <= t_hi]
+    t = np.unique(np.concatenate([np.linspace(0.0, t_hi, n), np.asarray(extra, float)]))
+    _, w, wd = slew.sample(t)
+    for vals, lim, what, unit in (
+        (w, lc.SLEW_MAX_SPEED, "slew speed", "rad/s"),
+        (wd, lc.SLEW_MAX_ACCEL, "slew acceleration", "rad/s^2"),
+    ):
+        i = int(np.argmax(np.abs(vals)))
+        if abs(vals[i]) > lim * (1 + 1e-6):
+            errors.append(
+                f"{where}: the {what} |{_fmt(vals[i], unit)}| at t = {_fmt(t[i], 's')} "
+                f"exceeds the T8063's limit; allowed: <= {_fmt(lim, unit)}"
+                + (" (0.8 rpm)" if what == "slew speed" else "")
+            )
+    phases = [p for p in slew.accel_phases if p > 1e-9]
+    if phases and dt > min(phases) / DT_PHASE_FRACTION * (1 + 1e-9):
+        pmin = min(phases)
+        errors.append(
+            f"solver.dt: {_fmt(dt, 's')} cannot resolve the shortest acceleration phase "
+            f"of the slew ({_fmt(pmin, 's')}); allowed: dt <= phase/{DT_PHASE_FRACTION} = "
+            f"{_fmt(pmin / DT_PHASE_FRACTION, 's')}"
+        )
+    return errors
 
 
 def _fmt(v: float, unit: str = "") -> str:
@@ -93,6 +138,8 @@ def check_motion(s: Scenario, *, trolley: PlannedLaw, rope: PlannedLaw) -> list[
     errors: list[str] = []
     m = s.motion
     style = "motion.path" if m.path is not None else None
+    if m.path3d is not None:
+        style = "motion.path3d"
     tw, hw = (style, style) if style else ("motion.trolley", "motion.hoist")
     dt, t_end = s.solver.dt, s.scenario.t_end
     # a value the user never wrote is named as the default, with the key to set

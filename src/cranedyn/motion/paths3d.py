@@ -1,0 +1,219 @@
+"""Ideal payload paths in 3D (slewing) and the three drive laws they imply (SI units).
+
+The crane reaches a point by its radius r (the trolley position along the jib), its slew
+angle theta about the mast's z axis (counter-clockwise from above, theta = 0 along +x)
+and the payload height z; so a 3D path is given in these cylindrical coordinates:
+
+* :class:`WaypointPath3D`: waypoints (r, theta, z); segment k moves all three together,
+  c(t) = c_k + (c_{k+1} - c_k) s_k(t), with one normalised jerk-limited S-curve s_k
+  (0 -> 1, ``profiles.JerkLimited``) whose speed, acceleration and jerk are the largest
+  that keep every axis within its limits (``AxisLimits``). Segment k+1 starts ``blend``
+  seconds before segment k ends: the two overlap and the corner between them is rounded
+  (lift - slew - lower around an obstacle without stopping at the corners). Summed S-curves
+  are exact closed forms, so the laws' rates and accelerations are exact.
+* :class:`SlewedPath`: a planar path (x, z) in the jib's plane carried round by a slew law:
+  p = R_z(theta) (x, 0, z).
+
+Both give ``position3d(t)`` and ``sample3d(t_array)`` (positions, velocities,
+accelerations, (n, 3)), and, as planar :class:`~.paths.Path` objects, the inertial
+(x, z) components (what the planar recorder's ideal_x / ideal_z columns hold).
+:func:`drives_from_path3d` gives the trolley, rope-length and slew laws of a
+:class:`WaypointPath3D`: x_T = r, theta, L = z_track(r) - z (chain rule as
+``paths.drives_from_path``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .law import LawSamples, PlannedLaw
+from .paths import Path, ZTrack, track_function
+from .profiles import FunctionLaw, JerkLimited
+
+__all__ = ["AxisLimits", "SlewedPath", "WaypointPath3D", "drives_from_path3d"]
+
+
+@dataclass(frozen=True)
+class AxisLimits:
+    """Speed, acceleration and jerk limits of one axis (SI: m or rad, per s, s^2, s^3)."""
+
+    v_max: float
+    a_max: float
+    j_max: float
+
+    def __post_init__(self) -> None:
+        for k in ("v_max", "a_max", "j_max"):
+            v = getattr(self, k)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{k} = {v!r}; allowed: > 0")
+
+
+class _Path3D(Path):
+    """Common part: sample3d -> (p, pd, pdd) (n, 3); the planar view is (x, z)."""
+
+    def sample3d(self, t: ArrayLike, /) -> LawSamples:  # pragma: no cover
+        raise NotImplementedError
+
+    def position3d(self, t: float) -> np.ndarray:
+        """The ideal payload position (3,) [m] at t [s]."""
+        return self.sample3d(np.asarray([t], float))[0][0]
+
+    def sample(self, t: ArrayLike, /) -> LawSamples:
+        p, pd, pdd = self.sample3d(t)
+        return p[:, [0, 2]], pd[:, [0, 2]], pdd[:, [0, 2]]
+
+
+def _polar_to_xyz(r: LawSamples, th: LawSamples, z: LawSamples) -> LawSamples:
+    """(p, p', p'') (n, 3) of x = r cos theta, y = r sin theta and z, by the chain rule."""
+    (r0, r1, r2), (a0, a1, a2), (z0, z1, z2) = r, th, z
+    c, s = np.cos(a0), np.sin(a0)
+    # e_r' = a' e_t, e_t' = -a' e_r: p' = r' e_r + r a' e_t,
+    # p'' = (r'' - r a'^2) e_r + (2 r' a' + r a'') e_t
+    vr, vt = r1, r0 * a1
+    ar, at = r2 - r0 * a1 * a1, 2 * r1 * a1 + r0 * a2
+    p = np.stack([r0 * c, r0 * s, z0], -1)
+    pd = np.stack([vr * c - vt * s, vr * s + vt * c, z1], -1)
+    pdd = np.stack([ar * c - at * s, ar * s + at * c, z2], -1)
+    return p, pd, pdd
+
+
+class WaypointPath3D(_Path3D):
+    """A 3D payload path through waypoints (r [m], theta [rad], z [m]) (module docstring).
+
+    limits: the (r, theta, z) axes' ``AxisLimits``; t_start [s]; blend [s]: the overlap
+    of consecutive segments (0: stop at each waypoint), at most half the shorter one.
+    """
+
+    def __init__(
+        self,
+        points: Sequence[Sequence[float]],
+        limits: tuple[AxisLimits, AxisLimits, AxisLimits],
+        *,
+        t_start: float = 0.0,
+        blend: float = 0.0,
+    ):
+        pts = np.asarray(points, float)
+        if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 2:
+            raise ValueError("points: give >= 2 waypoints [r, theta, z]")
+        if not np.all(np.isfinite(pts)):
+            raise ValueError("points: every value must be finite")
+        if blend < 0:
+            raise ValueError(f"blend = {blend} s; allowed: >= 0")
+        self.points = pts
+        self.limits = limits
+        self.t_start = float(t_start)
+        self.profiles: list[JerkLimited] = []
+        self.deltas: list[np.ndarray] = []
+        t = self.t_start
+        for k in range(pts.shape[0] - 1):
+            d = pts[k + 1] - pts[k]
+            if np.all(np.abs(d) < 1e-12):
+                raise ValueError(f"points: waypoints {k} and {k + 1} coincide")
+            scale = [
+                (lim.v_max / abs(dc), lim.a_max / abs(dc), lim.j_max / abs(dc))
+                for lim, dc in zip(limits, d)
+                if abs(dc) > 1e-12
+            ]
+            v, a, j = (min(s[i] for s in scale) for i in range(3))
+            prof = JerkLimited(0.0, 1.0, v, a, j, t_start=t)
+            if self.profiles:
+                prev = self.profiles[-1]
+                shortest = min(prev.t_end - prev.t_start, prof.t_end - prof.t_start)
+                if blend > 0.5 * shortest * (1 + 1e-9):
+                    raise ValueError(
+                        f"blend = {blend} s is more than half the segment "
+                        f"({shortest:.6g} s) at waypoint {k}; allowed: <= {0.5 * shortest:.6g} s"
+                    )
+            self.profiles.append(prof)
+            self.deltas.append(d)
+            t = prof.t_end - blend
+        self.t_end = self.profiles[-1].t_end
+        self.blend = float(blend)
+
+    @property
+    def accel_phases(self) -> list[float]:
+        return [p for prof in self.profiles for p in prof.accel_phases]
+
+    @property
+    def breakpoints(self) -> list[float]:
+        return sorted({b for prof in self.profiles for b in prof.breakpoints})
+
+    def cylindrical(self, t: ArrayLike) -> tuple[LawSamples, LawSamples, LawSamples]:
+        """(r, theta, z) samples, each (value, rate, acceleration) at the times t."""
+        t = np.asarray(t, float)
+        out = np.zeros((3, 3) + t.shape)  # [axis, derivative, ...]
+        out[:, 0] = self.points[0].reshape(3, *([1] * t.ndim))
+        for prof, d in zip(self.profiles, self.deltas):
+            s = np.array(prof.sample(t))  # (3, ...)
+            out += d.reshape(3, 1, *([1] * t.ndim)) * s[None]
+        return (
+            (out[0, 0], out[0, 1], out[0, 2]),
+            (out[1, 0], out[1, 1], out[1, 2]),
+            (out[2, 0], out[2, 1], out[2, 2]),
+        )
+
+    def sample3d(self, t: ArrayLike, /) -> LawSamples:
+        r, th, z = self.cylindrical(np.atleast_1d(np.asarray(t, float)))
+        return _polar_to_xyz(r, th, z)
+
+
+class SlewedPath(_Path3D):
+    """A planar path (x, z) in the jib's plane turned by a slew law: R_z(theta) (x, 0, z)."""
+
+    def __init__(self, path: Path, slew: PlannedLaw):
+        self.base, self.slew = path, slew
+        self.t_start = min(path.t_start, slew.t_start)
+        self.t_end = max(path.t_end, slew.t_end)
+
+    @property
+    def accel_phases(self) -> list[float]:
+        return self.base.accel_phases + self.slew.accel_phases
+
+    def sample3d(self, t: ArrayLike, /) -> LawSamples:
+        t = np.atleast_1d(np.asarray(t, float))
+        p, pd, pdd = self.base.sample(t)
+        r = (p[:, 0], pd[:, 0], pdd[:, 0])
+        z = (p[:, 1], pd[:, 1], pdd[:, 1])
+        return _polar_to_xyz(r, self.slew.sample(t), z)
+
+
+def drives_from_path3d(
+    path: WaypointPath3D, z_track: ZTrack
+) -> tuple[FunctionLaw, FunctionLaw, FunctionLaw]:
+    """``(trolley_law, rope_length_law, slew_law)`` of a 3D path: x_T = r, L = z_track(r)
+    - z with L' = z_t' r' - z', L'' = z_t'' r'^2 + z_t' r'' - z'' (z_t' = dz_track/dr),
+    and theta (``z_track``: see ``paths.track_function``)."""
+    zt = track_function(z_track)
+
+    def trolley(t: np.ndarray) -> LawSamples:
+        return path.cylindrical(t)[0]
+
+    def rope(t: np.ndarray) -> LawSamples:
+        (r, r1, r2), _, (z, z1, z2) = path.cylindrical(t)
+        h, h1, h2 = zt(r)
+        return h - z, h1 * r1 - z1, h2 * r1**2 + h1 * r2 - z2
+
+    def slew(t: np.ndarray) -> LawSamples:
+        return path.cylindrical(t)[1]
+
+    laws = tuple(
+        FunctionLaw(
+            fn,
+            t_start=path.t_start,
+            t_end=path.t_end,
+            accel_phases=path.accel_phases,
+            breakpoints=path.breakpoints,
+            name=name,
+        )
+        for fn, name in (
+            (trolley, "Path3DTrolley"),
+            (rope, "Path3DRopeLength"),
+            (slew, "Path3DSlew"),
+        )
+    )
+    return laws[0], laws[1], laws[2]

@@ -45,6 +45,7 @@ from .io.results import (
     estimate_bytes,
     reserve_summary,
     scenario_file_text,
+    slew_summary,
     write_csv,
     write_summary,
 )
@@ -55,7 +56,7 @@ from .scenario.build import Setup, build
 from .system.crane import CraneModel
 from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
-from .system.observables import Observable, observables
+from .system.observables import Observable, observables, slewing_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
@@ -180,9 +181,10 @@ def _write_status(err: BaseException) -> str:
 
 
 def _motion_end(setup) -> float:
-    return motion_end(
-        (setup.parts.trolley_law, setup.parts.rope_length), setup.scenario.scenario.t_end
-    )
+    laws: tuple = (setup.parts.trolley_law, setup.parts.rope_length)
+    if setup.parts.slew_law is not None:  # the slew is a motion as well
+        laws = (*laws, setup.parts.slew_law)
+    return motion_end(laws, setup.scenario.scenario.t_end)
 
 
 def _needed_bytes(setup, t_end: float, every: int, dt: float) -> tuple[float, int]:
@@ -307,6 +309,8 @@ def _run_locked(
         # the scenario's extra observables, resolved on the structure (node names, the
         # node nearest to given coordinates) before anything is written
         outputs = observables(scenario.output.points, setup.parts.structure)
+        if setup.parts.slew_law is not None:  # the slewing outputs (docs/outputs.md)
+            outputs = (*outputs, *slewing_observables(setup.path))
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -517,6 +521,8 @@ def _run_started(
         summary = recorder.summary(
             _motion_end(setup), extra, allowable_stress=allowable if structure.n else None
         )
+        if setup.parts.slew_law is not None:
+            summary.update(slew_summary(recorder, _motion_end(setup)))
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,

@@ -434,11 +434,14 @@ class Recorder:
         assert self.path is not None, "a recorder over a file records no more rows"
         (xi, zi), _, _ = self.path(state.t)
         L = model.rope_length_at(state.t)[0]
+        # a slewing run's path is 3D (motion.paths3d): the error is to its 3D point
+        pos3 = getattr(self.path, "position3d", None)
+        ideal = np.array([xi, 0.0, zi]) if pos3 is None else pos3(state.t)
         row = {
             "time": state.t,
             "ideal_x": float(xi),
             "ideal_z": float(zi),
-            "path_error": float(np.linalg.norm(hook - np.array([xi, 0.0, zi]))),
+            "path_error": float(np.linalg.norm(hook - ideal)),
             "trolley_x": model.track_at(state.t)[4][0],
             "rope_length": L,
             "rope_elements": model.mesh.n_elements,
@@ -665,6 +668,34 @@ class Recorder:
             out["first_above_allowable_s"] = first_over
         out.update(extra or {})
         return out
+
+
+def slew_summary(recorder: Recorder, motion_end: float) -> dict:
+    """The slewing run's summary keys (issue 13): ``rmse_3d_m`` [m] (the RMS of the 3D
+    path error, over the whole run), ``peak_sway_radial_deg`` / ``_tangential_deg``
+    (largest |sway| over the run) and ``residual_sway_radial_deg`` / ``_tangential_deg``
+    (largest |sway| after the motion ends at ``motion_end`` [s]; NaN if the run stops
+    before) [degrees], from the recorded columns (``observables.Sway``)."""
+    sq, cnt = 0.0, 0
+    peak = {"radial": 0.0, "tangential": 0.0}
+    resid = {"radial": math.nan, "tangential": math.nan}
+    for c in recorder.columns(["time", "path_error", "sway_radial", "sway_tangential"]):
+        err = np.asarray(c["path_error"], float)
+        sq += float(np.nansum(err**2))
+        cnt += int(np.isfinite(err).sum())
+        after = c["time"] > motion_end + 1e-9
+        for k in peak:
+            v = np.abs(np.asarray(c[f"sway_{k}"], float))
+            if v.size and np.isfinite(v).any():
+                peak[k] = max(peak[k], float(np.nanmax(v)))
+            if after.any():
+                r = float(np.nanmax(v[after]))
+                resid[k] = r if not (resid[k] >= r) else resid[k]
+    out = {"rmse_3d_m": math.sqrt(sq / cnt) if cnt else math.nan}
+    for k in ("radial", "tangential"):
+        out[f"peak_sway_{k}_deg"] = math.degrees(peak[k])
+        out[f"residual_sway_{k}_deg"] = math.degrees(resid[k])
+    return out
 
 
 def strict_json(obj: Any) -> Any:

@@ -134,7 +134,7 @@ _TOML["slew-90"] = f"""\
 [scenario]
 name = "slew-90"
 description = "90 degree slew at 0.8 rpm, trolley at 40 m, 5 t payload on a 40 m rope"
-t_end = 45.0               # s: the slew runs from 1 s to ~25 s, then 20 s of residual sway
+t_end = 50.0               # s: the slew runs from 1 s to 32.2 s, then ~18 s of residual sway
 
 {_SLEW_HEAD}
 [hook]
@@ -157,8 +157,8 @@ type = "jerk_limited"
 start = 0.0                # rad
 end = 1.5707963267948966   # rad: 90 degrees counter-clockwise
 v_max = 0.08377580409572781  # rad/s: 0.8 rpm, the T8063's top slewing speed
-a_max = 0.02               # rad/s^2 (the crane data's limit)
-j_max = 0.02               # rad/s^3
+a_max = 0.008              # rad/s^2 (the crane data's limit: 0.01)
+j_max = 0.004              # rad/s^3 (2 s jerk phases)
 t_start = 1.0              # s
 
 {_COMMON_TAIL}"""
@@ -172,7 +172,7 @@ _TOML["pick-and-place"] = f"""\
 [scenario]
 name = "pick-and-place"
 description = "3 t load: lift 2 m -> 22 m at 20 m radius, slew 115 deg while running out to 45 m, lower to 5 m"
-t_end = 80.0               # s: the move runs from 1 s to 68 s, then 12 s of residual sway
+t_end = 90.0               # s: the move runs from 1 s to 75 s, then 15 s of residual sway
 
 {_SLEW_HEAD}
 [hook]
@@ -197,8 +197,8 @@ j_max = 0.5                # m/s^3
 
 [motion.path3d.slew]       # slew axis
 v_max = 0.08377580409572781  # rad/s: 0.8 rpm
-a_max = 0.02               # rad/s^2
-j_max = 0.02               # rad/s^3
+a_max = 0.008              # rad/s^2 (the crane data's limit: 0.01)
+j_max = 0.004              # rad/s^3
 
 [motion.path3d.hoist]      # height axis
 v_max = 1.0                # m/s

@@ -38,13 +38,14 @@ MIN_ROPE_LENGTH = 2.0  # m, shortest free rope (hook block just below the trolle
 MAX_ROPE_LENGTH = 70.0  # m, hook height 66 m down to the ground plus a 4 m margin
 
 # --- slewing limits (issue 13) -----------------------------------------------------------
-# T8063: top slewing speed 0.8 rpm (the paper's crane data). The slewing acceleration is
-# not published; 0.02 rad/s^2 (top speed in 4.2 s, 1.6 m/s^2 at the 80 m jib tip) is a
-# model value in the range of tower-crane slewing drives (5-10 s to top speed), and the
-# jerk limit 0.02 rad/s^3 likewise.
+# T8063: top slewing speed 0.8 rpm (the crane's data sheet). The slewing acceleration is
+# not published; 0.01 rad/s^2 (top speed in 8.4 s, 0.8 m/s^2 at the 80 m jib tip) is a
+# model value in the range of tower-crane slewing drives (5-15 s to top speed). The
+# model's mast is soft in torsion (its lowest mode, 0.109 Hz, is the upper structure
+# turning on the twisting mast): 0.01 rad/s^2 on I_z = 5.2e7 kg m^2 is 5e5 N m, which
+# twists it by ~0.02 rad (1.7 m at the jib tip), so faster starts are not realistic.
 SLEW_MAX_SPEED = 0.8 * 2.0 * 3.141592653589793 / 60.0  # rad/s (0.8 rpm)
-SLEW_MAX_ACCEL = 0.02  # rad/s^2
-SLEW_MAX_JERK = 0.02  # rad/s^3
+SLEW_MAX_ACCEL = 0.01  # rad/s^2
 
 # --- load chart -------------------------------------------------------------------------
 MAX_LOAD = 125e3  # N, maximum lifting capacity

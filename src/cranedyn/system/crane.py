@@ -233,6 +233,14 @@ class CraneModel:
     def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
         return self.workspace().trolley_point(t, eta)
 
+    def slew_at(self, t: float) -> tuple | None:
+        return self.workspace().slew_at(t)
+
+    def slew_torque(
+        self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray, xdd: np.ndarray | None = None
+    ) -> float:
+        return self.workspace().slew_torque(t, x, v, lam, xdd)
+
     def step_operator(self, t: float) -> CraneStepOperator:
         return self.workspace().step_operator(t)
 

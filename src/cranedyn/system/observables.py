@@ -41,13 +41,18 @@ if TYPE_CHECKING:  # annotations only: system.crane does not import this module
 __all__ = [
     "Column",
     "Frame",
+    "IdealPayload3D",
     "Observable",
     "RopeHook",
     "RopePoint",
+    "SlewDrive",
+    "SlewState",
     "StructurePoint",
+    "Sway",
     "default_observables",
     "nearest_node",
     "observables",
+    "slewing_observables",
 ]
 
 _AXES = "xyz"
@@ -234,3 +239,99 @@ def default_observables() -> tuple[Observable, ...]:
     """The paper's outputs: hook position (payload_x, _y, _z), jib tip and cab
     displacements (jib_tip_dx, _dz, cab_dx, _dz)."""
     return tuple(observables(DEFAULT_POINTS))
+
+
+# --- slewing (issue 13; docs/crane.md §7) ------------------------------------------------
+@dataclass(frozen=True)
+class SlewState:
+    """The slew angle theta [rad], rate [rad/s] and acceleration [rad/s^2] of the law."""
+
+    name: str = "slew"
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return (
+            Column("slew_angle", "rad", "slew angle about z (counter-clockwise from above)", 0),
+            Column("slew_rate", "rad/s", "slew rate", 1),
+            Column("slew_accel", "rad/s^2", "slew acceleration", 2),
+        )
+
+    def __call__(self, frame: Frame) -> np.ndarray:
+        sl = frame.model.slew_at(frame.state.t)
+        return np.zeros(3) if sl is None else np.array(sl[:3])
+
+
+@dataclass(frozen=True)
+class SlewDrive:
+    """The slewing drive's torque about z [N m] and power [W] (``CraneWorkspace.slew_torque``)."""
+
+    name: str = "slew_drive"
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return (
+            Column("slew_torque", "N m", "slewing drive torque about z", 0),
+            Column("slew_power", "W", "slewing drive power (torque x slew rate)", 1),
+        )
+
+    def __call__(self, frame: Frame) -> np.ndarray:
+        m, s = frame.model, frame.state
+        sl = m.slew_at(s.t)
+        if sl is None:
+            return np.zeros(3)
+        tau = m.slew_torque(s.t, s.q, s.v, s.lam, s.qdd)
+        return np.array([tau, tau * sl[1], 0.0])
+
+
+@dataclass(frozen=True)
+class Sway:
+    """The rope chord's (top node to hook) angle from the vertical [rad] in the vertical
+    plane through the jib (radial, positive outwards) and normal to it (tangential,
+    positive in the slewing direction): d = R_z(-theta) (r_hook - r_top),
+    radial = atan2(d_x, -d_z), tangential = atan2(d_y, -d_z)."""
+
+    name: str = "sway"
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return (
+            Column("sway_radial", "rad", "rope sway angle in the jib's vertical plane", 0),
+            Column("sway_tangential", "rad", "rope sway angle normal to the jib's plane", 1),
+        )
+
+    def __call__(self, frame: Frame) -> np.ndarray:
+        pos = frame.model.rope.positions(frame.q)
+        d = pos[-1] - pos[0]
+        sl = frame.model.slew_at(frame.state.t)
+        if sl is not None:
+            d = sl[3].T @ d
+        return np.array([np.arctan2(d[0], -d[2]), np.arctan2(d[1], -d[2]), 0.0])
+
+
+@dataclass(frozen=True)
+class IdealPayload3D:
+    """The ideal payload position [m] of a 3D path (``motion.paths3d``: ``position3d``)."""
+
+    path: object
+    name: str = "payload_ideal"
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return _columns(self.name, "position", "xyz", "ideal payload")
+
+    def __call__(self, frame: Frame) -> np.ndarray:
+        return np.asarray(self.path.position3d(frame.state.t), float)  # type: ignore[attr-defined]
+
+
+def slewing_observables(path: object) -> tuple[Observable, ...]:
+    """What a slewing run records besides the planar outputs: slew angle, rate,
+    acceleration, torque and power, radial and tangential sway, the ideal payload in 3D
+    (of ``path``, a 3D path) and the jib tip's tangential displacement in the slewing
+    frame (``jib_tip_dy``; jib_tip_dx, _dz are in the slewing frame too)."""
+    return (
+        SlewState(),
+        SlewDrive(),
+        Sway(),
+        IdealPayload3D(path),
+        StructurePoint("jib_tip", "jib_tip", "displacement", "y", "jib tip (slewing frame)"),
+    )

@@ -102,3 +102,40 @@ def test_neglected_terms_at_top_slewing_speed(setup):
     assert m["mast_freq_shift"] < 2e-3  # measured 6.1e-4: the mast's wrong share of it
     assert m["rotary_freq_shift"] < 1e-6  # measured 2.4e-7: Omega x psi terms
     assert m["mast_anisotropy"] < 1e-4  # measured 8.3e-6: the square lattice mast
+
+
+def test_slew_terms_are_the_kinetic_energy_of_the_turning_structure(setup):
+    # T = 1/2 V^T M V with V = Phi eta' + W (S Phi eta + a) over the full FE model's
+    # DoFs (consistent mass M, S = e_z x on the translations, a the rigid rotation field;
+    # system.slewing), against the modal form 1/2 eta'^2 + SlewTerms.kinetic_extra, and
+    # H = dT/dW and dH/dt against central differences
+    from cranedyn.system.slewing import dof_fields, slew_terms
+
+    st = setup.parts.structure
+    terms = slew_terms(st)
+    M, S, a = dof_fields(st.model)
+    Phi = np.asarray(st.Phi)
+    rng = np.random.default_rng(7)
+    n = Phi.shape[1]
+    eta = 1e-2 * rng.standard_normal(n) * np.sqrt(np.abs(st.eta_gravity) + 1.0)
+    etad, etadd = rng.standard_normal(n), rng.standard_normal(n)
+
+    def T_full(w, e, ed):
+        V = Phi @ ed + w * (S @ (Phi @ e) + a)
+        return 0.5 * V @ (M @ V)
+
+    for w in (0.0, OMEGA_TOP, -0.3):
+        modal = 0.5 * etad @ etad + terms.kinetic_extra(w, eta, etad)
+        assert modal == pytest.approx(T_full(w, eta, etad), rel=1e-10)
+        h = 1e-4  # T is quadratic in W: the central difference is exact up to round-off
+        H_fd = (T_full(w + h, eta, etad) - T_full(w - h, eta, etad)) / (2 * h)
+        assert terms.angular_momentum(w, eta, etad) == pytest.approx(H_fd, rel=1e-7)
+    # dH/dt along eta(t) = eta + t etad + t^2/2 etadd, W(t) = W0 + t Wd
+    w0, wd, h = OMEGA_TOP, 0.01, 1e-4
+
+    def H_at(t):
+        e, ed = eta + t * etad + 0.5 * t * t * etadd, etad + t * etadd
+        return terms.angular_momentum(w0 + t * wd, e, ed)
+
+    rate = terms.angular_momentum_rate(w0, wd, eta, etad, etadd)
+    assert rate == pytest.approx((H_at(h) - H_at(-h)) / (2 * h), rel=1e-6)

@@ -94,3 +94,36 @@ def test_t8063_flexible_versus_rigid(tmp_path):
     diff = json.loads((tmp_path / "t8063" / "comparison.json").read_text())["flexible_minus_rigid"]
     assert set(diff) == {"open-loop", "zv"}
     assert "residual_sway_deg" in diff["zv"]
+
+
+def test_compare_slew_90_cli(tmp_path, capsys):
+    """`cranedyn compare slew-90` on both plants (rigid track, coarse rope): the
+    slewing columns and the tangential-sway plot appear; the shaped slew leaves less
+    tangential sway than the open loop on each plant; flexible and rigid agree on the
+    open loop's residual tangential sway to 0.05 deg (rope mass and discretisation;
+    measured 0.007 deg)."""
+    out = tmp_path / "cmp"
+    rc = main(
+        [
+            "compare",
+            "slew-90",
+            "--controllers",
+            "open-loop,zvd",
+            "--rigid-structure",
+            "--element-length",
+            "8",
+            "--period",
+            "0.2",
+            "--out",
+            str(out),
+        ]
+    )
+    assert rc == 0
+    table = capsys.readouterr().out
+    assert "residual tangential sway [deg]" in table
+    assert (out / "sway_tangential.png").stat().st_size > 1000
+    runs = json.loads((out / "comparison.json").read_text())["runs"]
+    res = {(r["plant"], r["controller"]): r["residual_sway_tangential_deg"] for r in runs}
+    for plant in ("flexible", "rigid"):
+        assert res[(plant, "zvd")] < 0.2 * res[(plant, "open-loop")]
+    assert abs(res[("flexible", "open-loop")] - res[("rigid", "open-loop")]) < 0.05

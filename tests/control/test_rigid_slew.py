@@ -84,11 +84,14 @@ def test_rhs_equals_the_inertial_lagrangian():
 def test_tension_is_newtons_law_along_the_rope():
     """T/m = -(p'' - g) . n with p'' from finite differences of the exact inertial
     position along a trajectory (central differences, h = 1e-4 s: error O(h^2) ~ 1e-7)."""
+
     # integrate the pendulum under analytic drive laws, then difference p(t)
     def xf(t):
         return (30 + 2 * np.sin(0.3 * t), 0.6 * np.cos(0.3 * t), -0.18 * np.sin(0.3 * t))
+
     def Lf(t):
         return (25 + np.sin(0.2 * t), 0.2 * np.cos(0.2 * t), -0.04 * np.sin(0.2 * t))
+
     def tf(t):
         return (0.05 * t * t, 0.1 * t, 0.1)
 

@@ -3,7 +3,7 @@ controllers (open loop, ZV/ZVD shapers, smoothers, PD/LQR sway damping), the rig
 reference pendulum, metrics, the Gymnasium environment and controller comparison.
 
 See docs/control.md. ``import cranedyn.control`` registers the Gymnasium id
-``cranedyn/TowerCrane-v0``.
+``cranedyn/TowerCrane-v0`` and its slewing twin ``cranedyn/TowerCraneSlew-v0``.
 """
 
 import gymnasium
@@ -28,6 +28,7 @@ __all__ = [
     "ENV_ID",
     "HOIST_LIMITS",
     "MEASUREMENTS",
+    "SLEW_ENV_ID",
     "TROLLEY_LIMITS",
     "ClosedLoop",
     "Controller",
@@ -55,12 +56,15 @@ __all__ = [
 ]
 
 ENV_ID = "cranedyn/TowerCrane-v0"
+SLEW_ENV_ID = "cranedyn/TowerCraneSlew-v0"
 
 
 def _register() -> None:
     # the entry point is a string: control.env (and the crane behind it) loads on gym.make
     if ENV_ID not in gymnasium.envs.registry:
         gymnasium.register(id=ENV_ID, entry_point="cranedyn.control.env:TowerCraneEnv")
+    if SLEW_ENV_ID not in gymnasium.envs.registry:
+        gymnasium.register(id=SLEW_ENV_ID, entry_point="cranedyn.control.env:TowerCraneSlewEnv")
 
 
 _register()

@@ -11,7 +11,9 @@ arguments and calls :func:`compare`; also ``python -m cranedyn.cli compare``)::
 Writes ``<out>/<model>/<controller>/{summary.json,timeseries.csv}``,
 ``<out>/comparison.{json,csv,md}`` (every metric of every run, plus flexible - rigid
 differences) and the plots ``sway.png``, ``payload.png``, ``trolley_speed.png``,
-``residual_sway.png``.
+``residual_sway.png``; on a slewing scenario (``slew-90``, ``pick-and-place``) the
+tables add the slewing summary keys (:data:`SLEW_TABLE_KEYS`) and the plots
+``sway_tangential.png``.
 """
 
 from __future__ import annotations
@@ -65,7 +67,18 @@ TABLE_TITLES = {
     "effort": "effort [m/s]",
     "peak_tip_deflection": "peak tip deflection [m]",
     "peak_stress": "peak stress [Pa]",
+    "rmse_3d_m": "3D RMSE [m]",
+    "peak_sway_tangential_deg": "peak tangential sway [deg]",
+    "residual_sway_radial_deg": "residual radial sway [deg]",
+    "residual_sway_tangential_deg": "residual tangential sway [deg]",
 }
+# the slewing summary's keys (control/slew_summary.py), in the tables of a slewing run
+SLEW_TABLE_KEYS = (
+    "rmse_3d_m",
+    "peak_sway_tangential_deg",
+    "residual_sway_radial_deg",
+    "residual_sway_tangential_deg",
+)
 
 
 def compare(
@@ -133,7 +146,10 @@ def _write_tables(out, rows, diffs):
     """comparison.csv (the summary keys as columns, machine-readable: NaN stays 'nan')
     and comparison.md (titles with units; every n/a cell and every failed run points
     to a numbered note under the table saying why)."""
-    head = ["controller", "plant"] + list(TABLE_KEYS) + ["status"]
+    table_keys = list(TABLE_KEYS)
+    if any("residual_sway_tangential_deg" in r for r in rows):
+        table_keys += list(SLEW_TABLE_KEYS)
+    head = ["controller", "plant"] + table_keys + ["status"]
     lines = [",".join(head)] + [",".join(_fmt(r.get(k, math.nan)) for k in head) for r in rows]
     (out / "comparison.csv").write_text("\n".join(lines) + "\n")
     notes: list[str] = []
@@ -162,13 +178,13 @@ def _write_tables(out, rows, diffs):
             "the metrics cover the run up to that instant"
         )
 
-    titles = ["controller", "plant"] + [TABLE_TITLES.get(k, k) for k in TABLE_KEYS] + ["status"]
+    titles = ["controller", "plant"] + [TABLE_TITLES.get(k, k) for k in table_keys] + ["status"]
     md = ["| " + " | ".join(titles) + " |", "|" + "---|" * len(titles)]
     md += [
         "| "
         + " | ".join(
             [str(r.get("controller", "")), str(r.get("plant", ""))]
-            + [cell(r, k) for k in TABLE_KEYS]
+            + [cell(r, k) for k in table_keys]
             + [status(r)]
         )
         + " |"
@@ -223,6 +239,12 @@ def _plots(out, results):
         plt.close(fig)
 
     overlay("sway.png", lambda r: np.degrees(r["sway_angle"]), "sway angle [deg]")
+    if all("sway_tangential" in r.series for runs in results.values() for r in runs.values()):
+        overlay(
+            "sway_tangential.png",
+            lambda r: np.degrees(r["sway_tangential"]),
+            "tangential sway [deg]",
+        )
     overlay("trolley_speed.png", lambda r: r["trolley_speed"], "trolley speed [m/s]")
 
     def track_err(r):

@@ -132,9 +132,36 @@ class _SwayFeedback(Controller, _Reference):
     angle_key = "sway_angle"
     _last: float | None = None
 
+    _last_t: float | None = None
+
     def reset(self, info: LoopInfo) -> None:
         super().reset(info)
         self._last = None
+        self._last_t = None
+
+    def _slew_accel(self, t: float, m: Measurements) -> float:
+        """The slew drive's acceleration [rad/s^2] from the same gains (``gain(L)``) on
+        the tangential sway: the tangential pendulum L b'' = -g b - x_T theta'' is the
+        trolley's pendulum with the arc x_T theta in place of x (Coriolis and centrifugal
+        coupling neglected: second order in theta' / sqrt(g/L)); so theta'' = (x_T
+        a_ref - K [x_T e_theta, x_T e_theta', b, b']) / x_T."""
+        info = self.info
+        if info.slew_ref is not None:
+            thr, wr, ar = self.ref(info.slew_ref, t)
+        else:
+            thr, wr, ar = info.theta0, 0.0, 0.0
+        b = float(m["sway_tangential"])
+        if "sway_tangential_rate" in m:
+            bd = float(m["sway_tangential_rate"])
+        else:  # backward difference of the measured angle
+            bd = 0.0 if self._last_t is None else (b - self._last_t) / info.period
+        self._last_t = b
+        xT = max(abs(float(m["trolley_position"])), 1.0)  # [m] the arm of the tangential motion
+        e = np.array([xT * (m["slew_angle"] - thr), xT * (m["slew_rate"] - wr), b, bd], dtype=float)
+        return ar - float(self.gain(float(m["rope_length"])) @ e) / xT
+
+    def gain(self, L: float) -> np.ndarray:  # pragma: no cover (the subclasses')
+        raise NotImplementedError
 
     def _angle(self, t: float, m: Measurements) -> tuple[float, float]:
         th = float(m[self.angle_key])
@@ -153,6 +180,9 @@ class LQRSwayDamping(_SwayFeedback):
     re-computed as the measured rope length L changes (gain scheduling); the hoist
     follows its law open loop. Uses measurements trolley_position, trolley_speed,
     rope_length and ``angle_key`` (sway_angle, or rope_angle) with sway_rate if present.
+    On a slewing plant the slew drive tracks the slewing law (or holds the initial
+    angle) with the same gains on the tangential sway (``_slew_accel``; measurements
+    slew_angle, slew_rate, sway_tangential, sway_tangential_rate if present).
     """
 
     name = "lqr"
@@ -178,7 +208,10 @@ class LQRSwayDamping(_SwayFeedback):
         th, thd = self._angle(t, m)
         e = np.array([m["trolley_position"] - xr, m["trolley_speed"] - vr, th, thd])
         u = ar - float(self.gain(float(m["rope_length"])) @ e)
-        return {"trolley_accel": u, "hoist_accel": self.ref(self.info.hoist_ref, t)[2]}
+        cmd = {"trolley_accel": u, "hoist_accel": self.ref(self.info.hoist_ref, t)[2]}
+        if self.info.slewing:  # the slew drive damps the tangential sway likewise
+            cmd["slew_accel"] = self._slew_accel(t, m)
+        return cmd
 
 
 class PDSwayDamping(LQRSwayDamping):

@@ -43,6 +43,17 @@ simulation (flexible ALE-ANCF crane, or the rigid reference with ``model="rigid"
   the same seed.
 * Seeding: ``reset(seed=...)`` seeds the sensor noise; the physics is deterministic, so
   seeded runs are bit-identical.
+
+Slewing: ``cranedyn/TowerCraneSlew-v0`` (:class:`TowerCraneSlewEnv`, default scenario
+``slew-90``), or ``slewing=True``: the action gains a last entry, the slew command
+normalised by the slew drive's v_max [rad/s] / a_max [rad/s^2]; the default
+observations add ``slew_angle``, ``slew_rate``, ``sway_tangential``,
+``sway_tangential_rate`` and the reference errors end with ``ref_slew_error`` =
+theta_ref(t) - theta [rad] (the scenario's slewing law, or the initial angle); the
+reward's tracking error is the 3D distance from the ideal path, its sway term
+``w_sway (theta_r^2 + theta_t^2)`` (radial and tangential) and its effort term adds
+``(a_S/a_S,max)^2``; ``max-sway`` watches both components. The planar environment is
+unchanged (a slewing observation there is a ValueError naming it).
 """
 
 from __future__ import annotations
@@ -56,11 +67,12 @@ import numpy as np
 from gymnasium import spaces
 
 from ..scenario.schema import Scenario
-from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
+from .drives import HOIST_LIMITS, SLEW_LIMITS, TROLLEY_LIMITS, DriveLimits
 from .loop import ClosedLoop, PlantFailure
-from .sensors import Measurements, Sensor
+from .sensors import SLEW_MEASUREMENTS, Measurements, Sensor
+from .slew_summary import ideal_payload_3d
 
-__all__ = ["DEFAULT_OBSERVATIONS", "TowerCraneEnv"]
+__all__ = ["DEFAULT_OBSERVATIONS", "SLEW_OBSERVATIONS", "TowerCraneEnv", "TowerCraneSlewEnv"]
 
 DEFAULT_OBSERVATIONS = (
     "trolley_position",
@@ -69,6 +81,12 @@ DEFAULT_OBSERVATIONS = (
     "rope_speed",
     "sway_angle",
     "sway_rate",
+)
+SLEW_OBSERVATIONS = DEFAULT_OBSERVATIONS + (
+    "slew_angle",
+    "slew_rate",
+    "sway_tangential",
+    "sway_tangential_rate",
 )
 
 _BOUNDS = {
@@ -83,8 +101,14 @@ _BOUNDS = {
     "payload_z": 500.0,
     "tension": 1e7,
     "tip_deflection": 10.0,
+    "slew_angle": 100.0,  # [rad] the crane may turn on and on (about 16 turns)
+    "slew_rate": 1.0,
+    "sway_tangential": math.pi,
+    "sway_tangential_rate": 20.0,
+    "payload_y": 500.0,
     "ref_trolley_error": 200.0,
     "ref_rope_error": 200.0,
+    "ref_slew_error": 100.0,
 }
 
 
@@ -104,7 +128,7 @@ class TowerCraneEnv(gym.Env):
         *,
         overrides: Mapping[str, object] | None = None,
         period: float = 0.2,
-        observations: Sequence[str] = DEFAULT_OBSERVATIONS,
+        observations: Sequence[str] | None = None,
         action: str = "speed",
         control_hoist: bool = True,
         noise: Mapping[str, float] | None = None,
@@ -118,7 +142,12 @@ class TowerCraneEnv(gym.Env):
         hoist_limits: DriveLimits = HOIST_LIMITS,
         render_mode: str | None = None,
         terminal_penalty: float = 0.0,
+        slewing: bool = False,
+        slew_limits: DriveLimits = SLEW_LIMITS,
     ) -> None:
+        slewing = bool(slewing)
+        if observations is None:
+            observations = SLEW_OBSERVATIONS if slewing else DEFAULT_OBSERVATIONS
         # check the settings before the (costly) set-up: a clear error naming the argument
         if action not in ("speed", "accel"):
             raise ValueError(f"action = {action!r}: 'speed' or 'accel'")
@@ -146,6 +175,12 @@ class TowerCraneEnv(gym.Env):
         if bad or not len(observations):
             allowed = ", ".join(k for k in _BOUNDS if not k.startswith("ref_"))
             raise ValueError(f"observations {bad or list(observations)}: choose from {allowed}")
+        planar_only = [k for k in observations if k in SLEW_MEASUREMENTS and not slewing]
+        if planar_only:
+            raise ValueError(
+                f"observations {planar_only}: slewing measurements need slewing=True "
+                "(or the id cranedyn/TowerCraneSlew-v0)"
+            )
         noise, delay = dict(noise or {}), dict(delay or {})
         sensors = {k: Sensor(noise.get(k, 0.0), delay.get(k, 0.0)) for k in observations}
         self.loop = ClosedLoop.from_scenario(
@@ -157,16 +192,24 @@ class TowerCraneEnv(gym.Env):
             trolley_limits=trolley_limits,
             hoist_limits=hoist_limits,
             t_end=t_end,
+            slewing=slewing,
+            slew_limits=slew_limits,
         )
+        self.slewing = slewing
         if not self.loop.t_end >= period:
             raise ValueError(
                 f"period = {period:g} s: must not exceed the scenario's t_end "
                 f"= {self.loop.t_end:g} s"
             )
-        self.obs_keys = tuple(observations) + ("ref_trolley_error", "ref_rope_error")
+        self.obs_keys = (
+            tuple(observations)
+            + ("ref_trolley_error", "ref_rope_error")
+            + (("ref_slew_error",) if slewing else ())
+        )
+        self._n_ref = 3 if slewing else 2
         hi = np.array([_BOUNDS[k] for k in self.obs_keys], np.float32)
         self.observation_space = spaces.Box(-hi, hi, dtype=np.float32)
-        n = 2 if control_hoist else 1
+        n = (2 if control_hoist else 1) + (1 if slewing else 0)
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
         self.action_mode, self.control_hoist = action, bool(control_hoist)
         self.w = tuple(weights[:3])
@@ -185,8 +228,12 @@ class TowerCraneEnv(gym.Env):
         tr = self.loop.truth
         x = meas.get("trolley_position", tr["trolley_position"])
         L = meas.get("rope_length", tr["rope_length"])
-        vals = [meas[k] for k in self.obs_keys[:-2]]
+        vals = [meas[k] for k in self.obs_keys[: -self._n_ref]]
         vals += [info.trolley_ref(t)[0] - x, info.hoist_ref(t)[0] - L]
+        if self.slewing:
+            th = meas.get("slew_angle", tr["slew_angle"])
+            th_ref = float(info.slew_ref(t)[0]) if info.slew_ref is not None else info.theta0
+            vals.append(th_ref - th)
         hi = self.observation_space.high
         return np.clip(np.asarray(vals, np.float64), -hi, hi).astype(np.float32)
 
@@ -206,7 +253,8 @@ class TowerCraneEnv(gym.Env):
     def _action(self, action: object) -> np.ndarray:
         """The action as float64 in [-1, 1]: see the module docstring."""
         shape = self.action_space.shape
-        what = "(trolley, hoist)" if self.control_hoist else "(trolley,)"
+        what = "(trolley, hoist" if self.control_hoist else "(trolley"
+        what += ", slew)" if self.slewing else ("," if not self.control_hoist else "") + ")"
         try:
             a = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError) as err:
@@ -260,7 +308,19 @@ class TowerCraneEnv(gym.Env):
         if not self.control_hoist:
             L0, L1 = info.hoist_ref(t0)[1], info.hoist_ref(t0 + T)[1]
             cmd["hoist_accel"] = (L1 - L0) / T
+        sl = info.slew_limits
+        if self.slewing and sl is not None:
+            key, scale = (
+                ("slew_speed", sl.v_max)
+                if self.action_mode == "speed"
+                else (
+                    "slew_accel",
+                    sl.a_max,
+                )
+            )
+            cmd[key] = float(a[-1]) * scale
         v0 = (lp.plant.trolley(t0)[1], lp.plant.hoist(t0)[1])
+        w0 = lp.plant.slew(t0)[1] if lp.plant.slew is not None else 0.0
         try:
             meas = lp.step(cmd)
         except PlantFailure as err:
@@ -268,11 +328,24 @@ class TowerCraneEnv(gym.Env):
         tr = lp.truth
         aT = (tr["trolley_speed"] - v0[0]) / T
         aH = (tr["rope_speed"] - v0[1]) / T
-        ideal = info.path(min(lp.t, info.path.t_end) if math.isfinite(info.path.t_end) else lp.t)[0]
-        e2 = (tr["payload_x"] - ideal[0]) ** 2 + (tr["payload_z"] - ideal[1]) ** 2
         wt, ws, we = self.w
         effort = (aT / tl.a_max) ** 2 + (aH / hl.a_max) ** 2
-        reward = -(wt * e2 + ws * tr["sway_angle"] ** 2 + we * effort) * T
+        sway2 = tr["sway_angle"] ** 2
+        if self.slewing and sl is not None:
+            p3 = ideal_payload_3d(info, np.array([lp.t]))[0]
+            e2 = (
+                (tr["payload_x"] - p3[0]) ** 2
+                + (tr["payload_y"] - p3[1]) ** 2
+                + (tr["payload_z"] - p3[2]) ** 2
+            )
+            effort += ((tr["slew_rate"] - w0) / T / sl.a_max) ** 2
+            sway2 += tr["sway_tangential"] ** 2
+        else:
+            ideal = info.path(
+                min(lp.t, info.path.t_end) if math.isfinite(info.path.t_end) else lp.t
+            )[0]
+            e2 = (tr["payload_x"] - ideal[0]) ** 2 + (tr["payload_z"] - ideal[1]) ** 2
+        reward = -(wt * e2 + ws * sway2 + we * effort) * T
         obs = self._obs(meas)
         if not (math.isfinite(reward) and np.all(np.isfinite(obs))):  # pragma: no cover
             # the loop checks the state is finite; a finite state this far out (a reward
@@ -305,13 +378,14 @@ class TowerCraneEnv(gym.Env):
                 new[0][1],
                 "; ".join(f"{name} at t = {t:.6g} s (position {x:.6g} m)" for t, name, x in new),
             )
-        elif abs(tr["sway_angle"]) > self.max_sway:
+        elif max(abs(tr["sway_angle"]), abs(tr.get("sway_tangential", 0.0))) > self.max_sway:
             terminated = True
+            sway = max(abs(tr["sway_angle"]), abs(tr.get("sway_tangential", 0.0)))
             self._end(
                 info_out,
                 "max-sway",
                 "max-sway",
-                f"|sway| = {math.degrees(abs(tr['sway_angle'])):.4g} deg exceeds "
+                f"|sway| = {math.degrees(sway):.4g} deg exceeds "
                 f"max_sway_deg = {math.degrees(self.max_sway):.4g} deg",
             )
         elif lp.done:
@@ -352,3 +426,12 @@ def _number(
     if not (math.isfinite(v) and ok(v)):
         raise ValueError(f"{name} = {value!r}: must be finite and {allowed}")
     return v
+
+
+class TowerCraneSlewEnv(TowerCraneEnv):
+    """``cranedyn/TowerCraneSlew-v0``: :class:`TowerCraneEnv` with ``slewing=True`` on
+    the built-in ``slew-90`` by default (module docstring, "Slewing")."""
+
+    def __init__(self, scenario: Scenario | str = "slew-90", model: str = "flexible", **kw: Any):
+        kw["slewing"] = True
+        super().__init__(scenario, model, **kw)

@@ -224,7 +224,10 @@ class FlexiblePlant:
         self.parts = replace(su.parts, trolley_law=self.trolley, rope_length=self.hoist)
         if self.slewing:
             self.slew = slew_drive_at_rest(su.parts, self.slew_limits)
-            self.parts = replace(self.parts, slew_law=self.slew)  # type: ignore[call-arg]
+            self.parts = replace(self.parts, slew_law=self.slew)
+        elif getattr(su.parts, "slew_law", None) is not None:
+            # slewing=False on a slewing scenario: the crane does not turn (as the rigid plant)
+            self.parts = replace(self.parts, slew_law=None)
         self.model: CraneModel | CraneWorkspace = CraneModel(self.parts, su.mesh)
         self.state = static_start(self.model, 0.0, options=su.options)
         self.t = 0.0
@@ -254,8 +257,7 @@ class FlexiblePlant:
         self.remesh_events.extend(r.events)
         self.steps += r.stats.steps
         for k in self.work:
-            # the slew drive's work is metered once the physics provides it
-            self.work[k] += r.work[-1].get(k, math.nan) if k == "slew" else r.work[-1][k]
+            self.work[k] += r.work[-1][k]
 
     def truth(self) -> dict:
         m, s, t = self.model, self.state, self.t
@@ -270,6 +272,7 @@ class FlexiblePlant:
         if self.slew is not None:
             # the contract: rP, vP and the rope in the inertial frame
             theta, theta_d, _ = self.slew(t)
+            vP = vP + theta_d * np.array([-rP[1], rP[0], 0.0])  # the turning: w e_z x r_P
             d = (float(p[0] - rP[0]), float(p[1] - rP[1]), float(p[2] - rP[2]))
             dv = (float(pv[0] - vP[0]), float(pv[1] - vP[1]), float(pv[2] - vP[2]))
             th, thd, tan, tan_d = sway_components(d, dv, theta, theta_d)

@@ -105,14 +105,18 @@ class _Filter(Controller):
     POSITION_TC = 2.0  # [s]
 
     def __init__(
-        self, base: Controller | ControlFunction | None = None, drives: Sequence[str] = ("trolley",)
+        self, base: Controller | ControlFunction | None = None, drives: Sequence[str] | None = None
     ) -> None:
         self.base = as_controller(base) if base is not None else OpenLoop()
-        self.drives = tuple(drives)
+        self._drives_arg = None if drives is None else tuple(drives)
+        self.drives = self._drives_arg or ("trolley",)
 
     def reset(self, info: LoopInfo) -> None:
         super().reset(info)
         self.base.reset(info)
+        # default: the trolley, and the slew drive on a slewing plant (the tangential
+        # sway has the same frequency sqrt(g/L): the same impulses, re-tuned alike)
+        self.drives = self._drives_arg or (("trolley", "slew") if info.slewing else ("trolley",))
         self._sig = {d: PiecewiseConstant(info.period) for d in self.drives}
         self._mode: dict[str, str] = {}
         self._emitted = {d: 0.0 for d in self.drives}
@@ -178,7 +182,9 @@ class _Filter(Controller):
 
 class InputShaper(_Filter):
     """ZV / ZVD input shaper on the base controller's trolley command (default: the
-    open-loop scenario motion), re-tuned each period from the measured rope length.
+    open-loop scenario motion) and, on a slewing plant, its slew command (``drives``:
+    the drives to shape; default ("trolley",), ("trolley", "slew") when slewing),
+    re-tuned each period from the measured rope length.
     ``frequency`` [rad/s] fixes omega instead.
 
     ``tuning``: 'phase' (default) places the i-th impulse where the pendulum's phase,
@@ -193,7 +199,7 @@ class InputShaper(_Filter):
         *,
         zeta: float = 0.0,
         frequency: float | None = None,
-        drives: Sequence[str] = ("trolley",),
+        drives: Sequence[str] | None = None,
         tuning: str = "phase",
     ) -> None:
         super().__init__(base, drives)
@@ -284,7 +290,7 @@ class Smoother(_Filter):
         *,
         window: float | None = None,
         tau: float | None = None,
-        drives: Sequence[str] = ("trolley",),
+        drives: Sequence[str] | None = None,
     ) -> None:
         super().__init__(base, drives)
         if kind not in ("moving_average", "lowpass"):

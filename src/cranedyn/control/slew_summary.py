@@ -7,9 +7,9 @@
   stopped (``metrics.residual_window_start`` with the slew drive counted by the
   trolley's tangential speed x_T |theta'| [m/s] against the same 1 mm/s); when a drive
   still moves at the end, the last sway period of the run (as ``metrics.summarize``);
-* ``rmse_3d_m``: RMSE [m] of the payload's 3D distance from the ideal path, the
-  scenario's (x, z) path turned about z by the reference slew angle (the scenario's
-  slewing law, or the initial angle when it has none);
+* ``rmse_3d_m``: RMSE [m] of the payload's 3D distance from the ideal path: the
+  scenario's 3D path where it has one (``motion.paths3d``), else its (x, z) path turned
+  about z by the reference slew angle (the initial angle without a slewing law);
 * ``effort_slew`` [rad/s]: integral of |slew acceleration|; ``slew_angle_final_deg``.
 """
 
@@ -24,17 +24,20 @@ from .drives import speed_variation
 from .metrics import residual_window_start
 
 if TYPE_CHECKING:  # loop.py imports this module
-    from .loop import LoopResult
+    from .loop import LoopInfo, LoopResult
     from .plant import Plant
 
 __all__ = ["ideal_payload_3d", "slew_summary"]
 
 
-def ideal_payload_3d(res: LoopResult, t: np.ndarray) -> np.ndarray:
+def ideal_payload_3d(info: LoopInfo, t: np.ndarray) -> np.ndarray:
     """(n, 3) ideal payload positions [m] at the times t [s] (module docstring)."""
-    info = res.info
+    t = np.atleast_1d(np.asarray(t, float))
     p = info.path
     tt = np.minimum(t, p.t_end) if math.isfinite(p.t_end) else t
+    sample3d = getattr(p, "sample3d", None)
+    if sample3d is not None:  # a scenario's 3D path (motion.paths3d)
+        return np.asarray(sample3d(tt)[0], float)
     xz = p.sample(tt)[0]
     if info.slew_ref is not None:
         th = np.array([float(info.slew_ref(float(ti))[0]) for ti in t])
@@ -62,7 +65,7 @@ def slew_summary(res: LoopResult, plant: Plant | None = None) -> dict[str, Any]:
         )
     after = t >= t_res - 1e-9
     p = np.column_stack([s["payload_x"], s["payload_y"], s["payload_z"]])
-    err = np.linalg.norm(p - ideal_payload_3d(res, t), axis=1)
+    err = np.linalg.norm(p - ideal_payload_3d(info, t), axis=1)
     out: dict[str, Any] = {
         "t_residual_slew": float(t_res),
         "drives_stopped_slew": bool(math.isfinite(t_stop)),

@@ -21,6 +21,15 @@ rope_NNNNN.vtu       the rope nodes at their actual positions [m] (top first) jo
                      node velocities; finite differences of the same node's positions for
                      results recorded without them).
 
+A slewing run (results with ``slew_angle``) shows the turning crane: at each time the
+structure's nodes outside the mast (``system.slewing.mast_nodes``: the upper
+structure and the slewing ring) are turned about z by the slew angle theta,
+X -> R_z(theta) X, the mast's own nodes stay where they stand; the recorded
+displacements and velocities, which live in the slewing frame (docs/crane.md §7), are
+turned to the inertial frame, R_z(theta) u, and the turning nodes' velocity gains the
+frame's theta' e_z x R_z(theta) (X + u). The rope is recorded in the inertial frame
+already.
+
 crane.pvd lists them as a collection: one DataSet per file with its ``timestep`` [s]
 and ``part`` (0 structure, 1 rope), so ParaView shows both as one animated multiblock.
 """
@@ -54,6 +63,23 @@ def _pvd(entries) -> str:
     return "\n".join(lines)
 
 
+def turned_structure(
+    X: np.ndarray, u: np.ndarray, v: np.ndarray, upper: np.ndarray, theta: float, theta_d: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(positions, displacements, velocities) (n, 3) of the structure's nodes in the
+    inertial frame at slew angle theta [rad], rate theta_d [rad/s], from the reference
+    positions X [m] and the slewing-frame displacements u [m] and velocities v [m/s]
+    (module docstring); ``upper``: mask of the nodes that turn."""
+    c, s = np.cos(theta), np.sin(theta)
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    Xo = np.where(upper[:, None], X @ R.T, X)
+    uo, vo = u @ R.T, v @ R.T
+    p = (X + u) @ R.T  # the turning nodes' actual positions
+    spin = theta_d * np.column_stack([-p[:, 1], p[:, 0], np.zeros(len(p))])
+    vo = np.where(upper[:, None], vo + spin, vo)
+    return Xo, uo, vo
+
+
 def export_vtk(
     folder: str | os.PathLike[str],
     every: int = 1,
@@ -81,19 +107,26 @@ def export_vtk(
         idx.append(len(t) - 1)
     st = r.structure
     entries = []
+    turning = "slew_angle" in r.ds
     if st is not None:
         X = np.asarray(st.model.nodes, float)
         cells = [("line", np.asarray(st.model.elements, int))]
+        if turning:
+            from ..system.slewing import mast_nodes  # only for a slewing run
+
+            upper = ~mast_nodes(st.model)
+            theta, theta_d = r.series("slew_angle"), r.series("slew_rate")
     for i in idx:
         if st is not None:
             name = f"structure_{i:05d}.vtu"
+            u, v = r.node_displacements(i), r.node_velocities(i)
+            Xi = X
+            if turning:
+                Xi, u, v = turned_structure(X, u, v, upper, float(theta[i]), float(theta_d[i]))
             meshio.Mesh(
-                X,
+                Xi,
                 cells,
-                point_data={
-                    "displacement": r.node_displacements(i),
-                    "velocity": r.node_velocities(i),
-                },
+                point_data={"displacement": u, "velocity": v},
                 cell_data={"von_mises": [r.von_mises(i)]},
             ).write(out / name)
             entries.append((t[i], 0, name))

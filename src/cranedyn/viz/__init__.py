@@ -11,7 +11,14 @@ import pathlib
 
 from ..io.results import Results, ResultsError, load_results
 
-__all__ = ["FIGURES", "Results", "ResultsError", "load_results", "plot_results"]
+__all__ = [
+    "FIGURES",
+    "SLEW_FIGURE_STEMS",
+    "Results",
+    "ResultsError",
+    "load_results",
+    "plot_results",
+]
 
 # file stems of the figures, in the order written (structure ones skipped for a rigid track)
 FIGURES = [
@@ -28,6 +35,8 @@ FIGURES = [
     "von_mises_field",
 ]
 STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_field"}
+# written as well for a slewing run (results with slew_angle; viz/slewing.py)
+SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
 
 
 def plot_results(
@@ -54,6 +63,7 @@ def plot_results(
     import matplotlib.pyplot as plt
 
     from . import figures as F
+    from . import slewing as SL
     from . import snapshots as S
 
     r = load_results(folder)
@@ -95,6 +105,8 @@ def plot_results(
         r, scale if scale is not None else used if r.has_structure else None
     )
     save("von_mises_field", field_fig)
+    for stem, fn in SL.SLEW_FIGURES.items():  # each None for a planar run
+        save(stem, fn(r))
     if animate:
         from .animate import animate as _animate
         from .animate import have_pillow

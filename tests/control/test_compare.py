@@ -96,17 +96,14 @@ def test_t8063_flexible_versus_rigid(tmp_path):
     assert "residual_sway_deg" in diff["zv"]
 
 
-def test_compare_slew_90_cli(tmp_path, capsys):
-    """`cranedyn compare slew-90` on both plants (rigid track, coarse rope): the
-    slewing columns and the tangential-sway plot appear; the shaped slew leaves less
-    tangential sway than the open loop on each plant; flexible and rigid agree on the
-    open loop's residual tangential sway to 0.05 deg (rope mass and discretisation;
-    measured 0.007 deg)."""
+def _compare_slew_90(tmp_path, capsys, models):
     out = tmp_path / "cmp"
     rc = main(
         [
             "compare",
             "slew-90",
+            "--models",
+            models,
             "--controllers",
             "open-loop,zvd",
             "--rigid-structure",
@@ -123,7 +120,23 @@ def test_compare_slew_90_cli(tmp_path, capsys):
     assert "residual tangential sway [deg]" in table
     assert (out / "sway_tangential.png").stat().st_size > 1000
     runs = json.loads((out / "comparison.json").read_text())["runs"]
-    res = {(r["plant"], r["controller"]): r["residual_sway_tangential_deg"] for r in runs}
+    return {(r["plant"], r["controller"]): r["residual_sway_tangential_deg"] for r in runs}
+
+
+def test_compare_slew_90_cli(tmp_path, capsys):
+    """`cranedyn compare slew-90` on the rigid plant: the slewing columns and the
+    tangential-sway plot appear; the shaped slew leaves a fifth of the open loop's
+    residual tangential sway at most (test_slew_baselines: the ZVD's 0.17)."""
+    res = _compare_slew_90(tmp_path, capsys, "rigid")
+    assert res[("rigid", "zvd")] < 0.2 * res[("rigid", "open-loop")]
+
+
+@pytest.mark.slow  # the flexible rope on 52 s of slewing twice: ~15 s on an idle core
+def test_compare_slew_90_cli_both_plants(tmp_path, capsys):
+    """Both plants: the shaped slew wins on each; flexible and rigid agree on the open
+    loop's residual tangential sway to 0.05 deg (rope mass and discretisation;
+    measured 0.007 deg)."""
+    res = _compare_slew_90(tmp_path, capsys, "flexible,rigid")
     for plant in ("flexible", "rigid"):
         assert res[(plant, "zvd")] < 0.2 * res[(plant, "open-loop")]
     assert abs(res[("flexible", "open-loop")] - res[("rigid", "open-loop")]) < 0.05

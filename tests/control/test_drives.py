@@ -1,5 +1,6 @@
 """Speed drives: acceleration limit, lag, speed clip and position limits (exact laws)."""
 
+import itertools
 import math
 
 import numpy as np
@@ -88,3 +89,44 @@ def test_commands_must_follow_on():
         d.command(0.1, 0.2, speed=math.nan)
     with pytest.raises(ValueError):
         DriveLimits(v_max=-1.0)
+
+
+def test_jerk_limited_speed_drive():
+    """A jerk limit (the slew drive's 0.004 rad/s^3): from rest to v_max in the
+    closed-form time a_max/j_max + v_max/a_max, the acceleration continuous at every
+    breakpoint (1e-12) and |jerk| <= j_max; a reversal mid-ramp stays jerk-limited and
+    ends exactly at the new speed; the position is the speed's integral (Simpson on a
+    fine grid, 1e-9)."""
+    import math
+
+    import numpy as np
+
+    from cranedyn.control.drives import DriveLimits, SpeedDrive
+
+    lim = DriveLimits(v_max=0.08, a_max=0.01, j_max=0.004)
+    d = SpeedDrive(lim, 0.0, name="slew")
+    T = 0.1
+    for k in range(150):  # 15 s of full speed
+        d.command(k * T, (k + 1) * T, speed=1.0)
+    t_reach = lim.a_max / lim.j_max + lim.v_max / lim.a_max
+    assert d(t_reach + 1e-9)[1] == pytest.approx(0.08, abs=1e-12)
+    assert d(t_reach - 0.1)[1] == pytest.approx(0.08 - 0.5 * lim.j_max * 0.1**2, abs=1e-12)
+    for k in range(150, 300):  # then back to -0.02 rad/s: 12.5 s more
+        d.command(k * T, (k + 1) * T, speed=-0.02)
+    assert d(15.0 + 12.5 + 1e-9)[1] == pytest.approx(-0.02, abs=1e-12)
+    assert d(15.0 + 12.4)[1] > -0.02 + 1e-6
+    segs = d.segments
+    for s0, s1 in itertools.pairwise(segs):
+        assert abs(s0.eval(s1.t0)[2] - s1.eval(s1.t0)[2]) < 1e-12
+        assert abs(s0.eval(s1.t0)[1] - s1.eval(s1.t0)[1]) < 1e-12
+        assert abs(s0.eval(s1.t0)[0] - s1.eval(s1.t0)[0]) < 1e-12
+    assert all(abs(s.j) <= lim.j_max * (1 + 1e-12) for s in segs)
+    assert max(abs(d(t)[2]) for t in np.linspace(0, 30, 3001)) <= lim.a_max + 1e-12
+    from scipy.integrate import simpson
+
+    ts = np.linspace(0.0, 30.0, 300001)
+    v = d.sample(ts)[1]
+    assert d(30.0)[0] == pytest.approx(simpson(v, x=ts), abs=1e-9)
+    with pytest.raises(ValueError, match="jerk limit"):
+        DriveLimits(tau=0.5, j_max=1.0)
+    assert math.isinf(DriveLimits().j_max)

@@ -50,10 +50,11 @@ def test_slew_env_follows_the_slew_command_and_is_seeded():
     a, b, c = roll(1), roll(1), roll(2)
     assert np.array_equal(a, b) and not np.array_equal(a, c)
     k = env.unwrapped.obs_keys.index("slew_rate")
-    # full slew speed command from rest at a_max = 0.01 rad/s^2: 0.04 rad/s after 4 s
+    # full slew speed command from rest, jerk 0.004 rad/s^3 to a_max = 0.01 rad/s^2
+    # (2.5 s), then a_max: 0.5 j 2.5^2 + 0.01 * 1.5 = 0.0275 rad/s after 4 s
     tr = env.unwrapped.loop.truth
-    assert tr["slew_rate"] == pytest.approx(0.04, abs=1e-12)
-    assert a[-1][k] == pytest.approx(0.04, abs=1e-6)  # float32 observation
+    assert tr["slew_rate"] == pytest.approx(0.0275, abs=1e-12)
+    assert a[-1][k] == pytest.approx(0.0275, abs=1e-6)  # float32 observation
     assert tr["sway_tangential"] < 0  # the payload lags behind the turning jib
 
 
@@ -66,7 +67,8 @@ def test_slew_env_hostile_actions():
         env.step(np.array([0.0, 0.0, math.nan]))
     obs, *_ = env.step(np.array([0.0, 0.0, 50.0]))  # clipped to 1: the drive saturates
     assert env.observation_space.contains(obs)
-    assert env.unwrapped.loop.truth["slew_rate"] == pytest.approx(0.002, abs=1e-12)
+    # one 0.2 s period at the jerk limit: 0.5 * 0.004 * 0.2^2
+    assert env.unwrapped.loop.truth["slew_rate"] == pytest.approx(8e-5, abs=1e-15)
 
 
 def test_planar_env_is_unchanged_and_refuses_slewing_observations():

@@ -91,3 +91,21 @@ def test_feedback_damps_both_sway_components(slew_runs, name):
     assert s["slew_angle_final_deg"] == pytest.approx(90.0, abs=0.5)
     assert s["residual_sway_tangential_deg"] < base["residual_sway_tangential_deg"] / 3
     assert s["residual_sway_radial_deg"] < base["residual_sway_radial_deg"] / 3
+
+
+def test_flexible_plant_slews_like_the_rigid_pendulum():
+    """The flexible rope on a rigid track (CraneParts.slew_law = the loop's slew drive)
+    against the rigid slewing pendulum, the same open-loop slew-90 to 14 s: the same
+    slew angle (the same drive law, exactly), the tangential and radial sway within
+    0.05 deg (rope mass: the rigid plant's rope is massless; 5 elements on 40 m;
+    measured 0.025 deg over the whole slew)."""
+    runs = {}
+    for model in ("rigid", "flexible"):
+        loop = ClosedLoop.from_scenario("slew-90", 0.2, model, RIGID, t_end=14.0)
+        runs[model] = loop.run(OpenLoop())
+    a, b = runs["rigid"], runs["flexible"]
+    assert np.array_equal(a["slew_angle"], b["slew_angle"])
+    assert a["slew_angle"][-1] > math.radians(15)
+    for k in ("sway_tangential", "sway_angle"):
+        assert np.degrees(np.abs(a[k] - b[k]).max()) < 0.05, k
+    assert np.degrees(np.abs(b["sway_tangential"]).max()) > 1.0

@@ -12,7 +12,15 @@ command held over the period ``[t_k, t_k + T]`` it appends *segments* to its his
   i.e. a saturated ramp while ``|v_c - v| > a_max tau`` and then the exact exponential
   ``v = v_c + (v_1 - v_c) exp(-(t - t_1)/tau)``;
 * acceleration command: constant acceleration ``clip(a_c, +-a_max)`` until the speed
-  reaches ``+-v_max``, then constant speed.
+  reaches ``+-v_max``, then constant speed;
+* speed command with a jerk limit ``j_max`` (finite; no lag): the time-optimal
+  jerk-limited approach from the present (speed v, acceleration a): jerk s j_max until
+  the acceleration peaks at s P, P = min(a_max, sqrt(j_max D + a'^2/2)), a hold at s P
+  while P = a_max, then jerk -s j_max to zero acceleration exactly at the commanded
+  speed; s = sign(v_c - v - a|a|/(2 j_max)) (the speed reached by bringing a to 0
+  now), a' = s a, D = s (v_c - v). The acceleration is continuous. (Acceleration
+  commands are the controller's own profile and the limit switches' braking is at
+  a_max: neither is jerk-limited.)
 
 Commanded speeds are clipped to ``+-v_max``. Position limits ``[x_min, x_max]`` are
 enforced like a crane's limit switches with a deceleration zone: when the drive would
@@ -55,7 +63,8 @@ __all__ = [
 class DriveLimits:
     """Limits of one drive (SI units).
 
-    v_max [m/s], a_max [m/s^2], tau [s] first-order speed lag (0: none),
+    v_max [m/s], a_max [m/s^2], tau [s] first-order speed lag (0: none), j_max [m/s^3]
+    jerk limit of speed commands (inf: none; not with a lag),
     x_min / x_max [m] position limits (trolley travel or free rope length); for the
     slew drive the same in [rad/s], [rad/s^2], [rad] (no angle limits: +-inf).
     """
@@ -65,8 +74,16 @@ class DriveLimits:
     tau: float = 0.0
     x_min: float = -math.inf
     x_max: float = math.inf
+    j_max: float = math.inf
 
     def __post_init__(self):
+        if not self.j_max > 0:
+            raise ValueError(f"drive limits: need j_max > 0 (inf: no jerk limit), got {self}")
+        if math.isfinite(self.j_max) and self.tau > 0:
+            raise ValueError(
+                f"drive limits: a jerk limit j_max = {self.j_max} with a lag tau = {self.tau}: "
+                "give one of them (the lag already smooths the speed)"
+            )
         if not (self.v_max > 0 and self.a_max > 0 and self.tau >= 0):
             raise ValueError(f"drive limits: need v_max > 0, a_max > 0, tau >= 0, got {self}")
         if not (self.x_max > self.x_min):
@@ -76,16 +93,18 @@ class DriveLimits:
 # T8063-like drives: trolley up to 1 m/s (the paper's trolley speed), hoist 1 m/s
 TROLLEY_LIMITS = DriveLimits(v_max=1.2, a_max=0.6, x_min=2.5, x_max=80.0)
 HOIST_LIMITS = DriveLimits(v_max=1.2, a_max=0.6, x_min=2.0, x_max=70.0)
-# T8063-like slewing: 0.8 rpm top speed (the crane's data), reached in 8.4 s (0.01 rad/s^2:
-# 0.4 m/s^2 tangential at 40 m, like the trolley's 0.6 m/s^2); a collector ring lets the
-# upper structure turn without end, so no angle limits
-SLEW_LIMITS = DriveLimits(v_max=0.8 * 2 * math.pi / 60, a_max=0.01)
+# T8063-like slewing: 0.8 rpm top speed (the crane's data), 0.01 rad/s^2 (the load chart's
+# limit: 0.4 m/s^2 tangential at 40 m, like the trolley's 0.6 m/s^2), jerk 0.004 rad/s^3
+# (2.5 s to full acceleration, as the built-in slew-90); a collector ring lets the upper
+# structure turn without end, so no angle limits
+SLEW_LIMITS = DriveLimits(v_max=0.8 * 2 * math.pi / 60, a_max=0.01, j_max=0.004)
 
 
 @dataclass(frozen=True)
 class Segment:
-    """One piece of the law from t0: constant acceleration ``a`` (kind 'acc') or an
-    exponential approach to ``vc`` with time constant ``tau`` (kind 'exp')."""
+    """One piece of the law from t0: constant acceleration ``a`` (kind 'acc'), an
+    acceleration a + j (t - t0) (kind 'jerk') or an exponential approach to ``vc`` with
+    time constant ``tau`` (kind 'exp')."""
 
     t0: float
     x0: float
@@ -94,11 +113,19 @@ class Segment:
     a: float = 0.0
     vc: float = 0.0
     tau: float = 0.0
+    j: float = 0.0
 
     def eval(self, t: float) -> tuple[float, float, float]:
         d = t - self.t0
         if self.kind == "acc":
             return (self.x0 + self.v0 * d + 0.5 * self.a * d * d, self.v0 + self.a * d, self.a)
+        if self.kind == "jerk":
+            j = self.j
+            return (
+                self.x0 + self.v0 * d + 0.5 * self.a * d * d + j * d**3 / 6.0,
+                self.v0 + self.a * d + 0.5 * j * d * d,
+                self.a + j * d,
+            )
         e = math.exp(-d / self.tau)
         dv = self.v0 - self.vc
         return (
@@ -183,6 +210,8 @@ class SpeedDrive:
                 segs.append(Segment(t + tr, xe, vt, "acc", 0.0))
             return segs
         vc = float(np.clip(value, -lim.v_max, lim.v_max))
+        if math.isfinite(lim.j_max):
+            return self._plan_jerk(t0, t1, x, v, self(t0)[2] if self._segs else 0.0, vc)
         if lim.tau <= 0:
             dv = vc - v
             if abs(dv) < 1e-14:
@@ -205,6 +234,42 @@ class SpeedDrive:
             t = t + tr
             x, v, _ = segs[-1].eval(t)
         segs.append(Segment(t, x, v, "exp", vc=vc, tau=lim.tau))
+        return segs
+
+    def _plan_jerk(
+        self, t0: float, t1: float, x: float, v: float, a: float, vc: float
+    ) -> list[Segment]:
+        """The jerk-limited approach to vc (module docstring), cut at t1."""
+        lim = self.limits
+        A, J = lim.a_max, lim.j_max
+        dv = vc - (v + a * abs(a) / (2 * J))
+        if abs(dv) < 1e-14 and abs(a) < 1e-14:
+            return [Segment(t0, x, vc, "acc", 0.0)]
+        sg = 1.0 if dv >= 0 else -1.0
+        a1 = sg * a
+        D = sg * (vc - v)
+        P = math.sqrt(max(J * D + 0.5 * a1 * a1, 0.0))
+        T2 = 0.0
+        if P > A:
+            P = A
+            T2 = (D - (A * A - a1 * a1) / (2 * J) - A * A / (2 * J)) / A
+        phases = [
+            ((P - a1) / J, "jerk", sg * J),
+            (max(T2, 0.0), "acc", 0.0),
+            (P / J, "jerk", -sg * J),
+        ]
+        segs: list[Segment] = []
+        t, xs, vs, as_ = t0, x, v, a
+        for dur, kind, j in phases:
+            if dur <= 1e-15:
+                continue
+            seg = Segment(t, xs, vs, kind, as_, j=j)
+            segs.append(seg)
+            t += dur
+            if t >= t1:
+                return segs
+            xs, vs, as_ = seg.eval(t)
+        segs.append(Segment(t, xs, vc, "acc", 0.0))  # the commanded speed, exactly
         return segs
 
     def _brake_check(self, segs: list[Segment], t1: float) -> list[Segment]:

@@ -268,6 +268,7 @@ class FlexiblePlant:
         nodes, vel = q.reshape(-1, 6), qd.reshape(-1, 6)
         p, pv = nodes[-1, :3], vel[-1, :3]
         th, thd = angle_and_rate(p[0] - rP[0], rP[2] - p[2], pv[0] - vP[0], vP[2] - pv[2])
+        grad = nodes[0, 3:6]
         slew: dict[str, float] = {}
         if self.slew is not None:
             # the contract: rP, vP and the rope in the inertial frame
@@ -276,14 +277,16 @@ class FlexiblePlant:
             d = (float(p[0] - rP[0]), float(p[1] - rP[1]), float(p[2] - rP[2]))
             dv = (float(pv[0] - vP[0]), float(pv[1] - vP[1]), float(pv[2] - vP[2]))
             th, thd, tan, tan_d = sway_components(d, dv, theta, theta_d)
+            # the rope angle below the sheave in the jib's vertical plane (radial)
+            gr = math.cos(theta) * grad[0] + math.sin(theta) * grad[1]
             slew = {
+                "rope_angle": math.atan2(gr, -grad[2]),
                 "slew_angle": theta,
                 "slew_rate": theta_d,
                 "sway_tangential": tan,
                 "sway_tangential_rate": tan_d,
                 "payload_y": float(p[1]),
             }
-        grad = nodes[0, 3:6]
         L, Ld, _ = self.hoist(t)
         tip = 0.0
         st = self.structure

@@ -22,7 +22,7 @@ from scipy.optimize import brentq
 
 from cranedyn.control import ClosedLoop
 from cranedyn.control.drives import SLEW_LIMITS, DriveLimits, SpeedDrive
-from cranedyn.control.rigid import slewing_pendulum_rhs
+from cranedyn.control.rigid import slew_torque, slewing_pendulum_rhs
 
 from ._cases import RIGID_TRACK
 
@@ -81,8 +81,9 @@ def test_rhs_equals_the_inertial_lagrangian():
         assert ours[0] == ad and ours[2] == bd
 
 
-def test_tension_is_newtons_law_along_the_rope():
-    """T/m = -(p'' - g) . n with p'' from finite differences of the exact inertial
+def test_tension_and_slew_torque_are_newtons_laws():
+    """T/m = -(p'' - g) . n, and the slew torque / m = (p x p'')_z (the payload's angular
+    momentum rate about z), with p'' from finite differences of the exact inertial
     position along a trajectory (central differences, h = 1e-4 s: error O(h^2) ~ 1e-7)."""
 
     # integrate the pendulum under analytic drive laws, then difference p(t)
@@ -123,6 +124,12 @@ def test_tension_is_newtons_law_along_the_rope():
         T_ref = -float((acc - np.array([0, 0, -G])) @ n)
         T = slewing_pendulum_rhs(sol.sol(t), G, xf(t), Lf(t), tf(t))[1]
         assert abs(T - T_ref) < 1e-5 * G
+        # the slew torque (per payload mass) = the rate of the angular momentum about z,
+        # (p x p'')_z; n_t the rope direction's tangential part in the turning frame
+        th = tf(t)[0]
+        n_t = -math.sin(th) * n[0] + math.cos(th) * n[1]
+        H_dot = pos(t)[0] * acc[1] - pos(t)[1] * acc[0]
+        assert abs(slew_torque(xf(t)[0], T, n_t) - H_dot) < 1e-5 * xf(t)[0] * G
 
 
 def test_planar_case_is_the_planar_equation():

@@ -106,6 +106,8 @@ _BOUNDS = {
     "sway_tangential": math.pi,
     "sway_tangential_rate": 20.0,
     "payload_y": 500.0,
+    "slew_torque": 1e8,
+    "slew_power": 1e8,
     "ref_trolley_error": 200.0,
     "ref_rope_error": 200.0,
     "ref_slew_error": 100.0,

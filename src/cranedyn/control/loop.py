@@ -287,6 +287,9 @@ class FlexiblePlant:
                 "sway_tangential_rate": tan_d,
                 "payload_y": float(p[1]),
             }
+            # the drive's torque and power from the physics (CraneWorkspace.slew_torque)
+            tau = float(m.slew_torque(t, s.q, s.v, s.lam, s.qdd))
+            slew.update(slew_torque=tau, slew_power=tau * theta_d)
         L, Ld, _ = self.hoist(t)
         tip = 0.0
         st = self.structure

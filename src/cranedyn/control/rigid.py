@@ -57,12 +57,27 @@ from .sensors import sway_components
 if TYPE_CHECKING:
     from ..scenario.build import Setup
 
-__all__ = ["RigidPlant", "pendulum_frequency", "slewing_pendulum_rhs", "slewing_scenario"]
+__all__ = [
+    "RigidPlant",
+    "pendulum_frequency",
+    "slew_torque",
+    "slewing_pendulum_rhs",
+    "slewing_scenario",
+]
 
 
 def slewing_scenario(setup: Setup) -> bool:
     """True when the scenario's set-up has a slewing law (``CraneParts.slew_law``)."""
     return getattr(setup.parts, "slew_law", None) is not None
+
+
+def slew_torque(x_T: float, T: float, n_t: float) -> float:
+    """Torque about z [N m] the slew drive exerts to carry the rigid pendulum: the
+    trolley point at radius x_T [m] holds the rope's top with the force -T n (T [N] the
+    rope force, n the rope direction down to the payload, n_t its tangential component),
+    so tau = (r_P x (-T n))_z = -x_T T n_t (the jib itself is massless here). It equals
+    the rate of the payload's angular momentum about z (gravity has no moment about z)."""
+    return -x_T * T * n_t
 
 
 def slewing_pendulum_rhs(
@@ -233,7 +248,16 @@ class RigidPlant:
         if th[0] == 0.0 and th[1] == 0.0 and b == 0.0 and bd == 0.0:
             # not turned, in the jib's plane: the planar numbers themselves
             zero = {"slew_angle": 0.0, "slew_rate": 0.0, "sway_tangential": 0.0}
-            return self._truth_planar(t) | zero | {"sway_tangential_rate": 0.0, "payload_y": 0.0}
+            return (
+                self._truth_planar(t)
+                | zero
+                | {
+                    "sway_tangential_rate": 0.0,
+                    "payload_y": 0.0,
+                    "slew_torque": 0.0,
+                    "slew_power": 0.0,
+                }
+            )
         (_, _, _, _), T_m = slewing_pendulum_rhs(self.y, self.g, x, L, th)
         sa, ca, sb, cb = math.sin(a), math.cos(a), math.sin(b), math.cos(b)
         n = (sa * cb, sb, -ca * cb)
@@ -248,6 +272,7 @@ class RigidPlant:
         dv = (c * vr - s * vt - w * d[1], s * vr + c * vt + w * d[0], vz)
         rad, rad_rate, tan, tan_rate = sway_components(d, dv, th[0], w)
         px, py = c * x[0] + d[0], s * x[0] + d[1]
+        torque = slew_torque(x[0], self.m * T_m, n[1])
         return {
             "t": t,
             "trolley_position": x[0],
@@ -267,6 +292,8 @@ class RigidPlant:
             "sway_tangential": tan,
             "sway_tangential_rate": tan_rate,
             "payload_y": py,
+            "slew_torque": torque,
+            "slew_power": torque * w,
         }
 
     def _truth_planar(self, t: float) -> dict[str, float]:

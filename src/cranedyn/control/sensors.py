@@ -25,9 +25,11 @@ sway_tangential    angle of the line trolley point -> payload from the vertical 
                    in the vertical plane through the jib, positive outwards)
 sway_tangential_rate  its time derivative [rad/s]
 payload_y          payload (hook) position y [m] (inertial; 0 for a planar crane)
+slew_torque        the slew drive's torque about z [N m] (drive current)
+slew_power         its power [W] (torque x slew rate)
 ================== ===================================================================
 
-The last five exist only on a slewing plant (``plant.slewing``): a suite built with
+The last seven exist only on a slewing plant (``plant.slewing``): a suite built with
 ``sensors=None`` ("all") measures those the plant provides; naming one for a planar
 plant is a ValueError.
 
@@ -75,6 +77,8 @@ SLEW_MEASUREMENTS = (
     "sway_tangential",
     "sway_tangential_rate",
     "payload_y",
+    "slew_torque",
+    "slew_power",
 )
 ALL_MEASUREMENTS = MEASUREMENTS + SLEW_MEASUREMENTS
 

@@ -21,7 +21,7 @@ def test_derivatives_are_those_of_the_positions(blend):
     # one errs by h * jump / 4)
     bp = np.array(path.breakpoints)
     t = t[np.min(np.abs(t[:, None] - bp[None, :]), axis=1) > 2 * h]
-    p, pd, pdd = path.sample3d(t)
+    _, pd, pdd = path.sample3d(t)
     pp, pm = path.sample3d(t + h)[0], path.sample3d(t - h)[0]
     vp, vm = path.sample3d(t + h)[1], path.sample3d(t - h)[1]
     # central differences: O(h^2) truncation (|p'''| <= ~2 m/s^3) and round-off
@@ -60,6 +60,10 @@ def test_drive_laws_realise_the_path():
     zt = 68.0 - 1e-4 * x * x
     hook = np.stack([x * np.cos(th), x * np.sin(th), zt - L], -1)
     np.testing.assert_allclose(hook, path.sample3d(t)[0], atol=1e-12)
+    # the trolley and slew laws are the path's radius and angle with their rates
+    (r, r1, r2), (a, a1, a2), _ = path.cylindrical(t)
+    np.testing.assert_array_equal(np.array([x, xd, xdd]), np.array([r, r1, r2]))
+    np.testing.assert_array_equal(np.array([th, thd, thdd]), np.array([a, a1, a2]))
     # the rope law's rates by the chain rule: compare with central differences
     h = 1e-5
     bp = np.array(path.breakpoints)

@@ -91,6 +91,7 @@ def test_zero_slew_reproduces_paper_straight_exactly(setup, law):
         assert np.array_equal(sa.lam, sb.lam)
 
 
+@pytest.mark.slow  # ~10 s (30 s on a loaded machine): 4 dense 380x380 eigenproblems, 5 FE solves
 def test_neglected_terms_at_top_slewing_speed(setup):
     # measured on the T8063 (n_modes = 100 + static corrections) at 0.8 rpm and 0.02
     # rad/s^2 (docs/crane.md §7.4); the bounds are 2-3x the measured values, so a change

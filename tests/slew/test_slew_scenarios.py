@@ -48,7 +48,7 @@ def test_path3d_excludes_the_other_motion_keys():
     text = builtin_toml("pick-and-place").replace(
         "[motion.path3d]\n", '[motion.slew]\ntype = "constant"\nvalue = 0.0\n\n[motion.path3d]\n'
     )
-    with pytest.raises(ScenarioError, match="path3d .* not both .also given: slew"):
+    with pytest.raises(ScenarioError, match=r"path3d .* not both \(also given: slew\)"):
         load_scenario_text(text)
 
 

@@ -43,7 +43,7 @@ MAX_ROPE_LENGTH = 70.0  # m, hook height 66 m down to the ground plus a 4 m marg
 # model value in the range of tower-crane slewing drives (5-15 s to top speed). The
 # model's mast is soft in torsion (its lowest mode, 0.109 Hz, is the upper structure
 # turning on the twisting mast): 0.01 rad/s^2 on I_z = 5.2e7 kg m^2 is 5e5 N m, which
-# twists it by ~0.02 rad (1.7 m at the jib tip), so faster starts are not realistic.
+# twists it by ~0.02 rad (1.7 m at the jib tip; docs/crane.md §7.4).
 SLEW_MAX_SPEED = 0.8 * 2.0 * 3.141592653589793 / 60.0  # rad/s (0.8 rpm)
 SLEW_MAX_ACCEL = 0.01  # rad/s^2
 

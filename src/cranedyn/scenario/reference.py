@@ -5,6 +5,7 @@ from __future__ import annotations
 from pydantic import BaseModel
 
 from .schema import (
+    AxisLimitsSpec,
     ConstantLaw,
     ConstantSpeedLaw,
     CurvePathSpec,
@@ -12,6 +13,7 @@ from .schema import (
     JerkLimitedLaw,
     MotionSection,
     OutputSection,
+    Path3DSpec,
     RopeSection,
     ScenarioSection,
     SolverSection,
@@ -44,6 +46,8 @@ def keys_markdown() -> str:
         ('path type = "straight"', StraightPathSpec),
         ('path type = "curve"', CurvePathSpec),
         ('path type = "table"', TablePathSpec),
+        ('path3d type = "waypoints"', Path3DSpec),
+        ("[motion.path3d.trolley], [motion.path3d.slew], [motion.path3d.hoist]", AxisLimitsSpec),
         ("[solver]", SolverSection),
         ("[output]", OutputSection),
     ]

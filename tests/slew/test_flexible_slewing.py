@@ -65,13 +65,17 @@ def test_statics_at_a_fixed_slew_angle_equal_the_full_model_turned(setup, theta)
     for node, wk in zip(nodes, w):
         nodal_load(model, int(node), force=wk * pull, f=f)
     u = static_solve(model, f).u
-    tnodes, tw = model.point("jib_tip")
-    u_tip = sum(wk * u[NDOF_NODE * k : NDOF_NODE * k + 3] for k, wk in zip(tnodes, tw))
-    _, J_tip = base.point_jacobian("jib_tip")
-    crane_tip = R @ (J_tip @ eta)  # the crane's jib tip displacement, inertial frame
-    # measured: |difference| / |u_tip| = 1e-10 (the static responses to track loads and
-    # gravity are in the basis' span: exact up to round-off); 1e-6 of the 2.3 m deflection
-    np.testing.assert_allclose(crane_tip, R @ u_tip, atol=1e-6 * np.linalg.norm(u_tip))
+    # the jib tip and the mast's top (the mast's response to the same jib load)
+    for point in ("jib_tip", "mast_top"):
+        nodes_p, w_p = model.point(point)
+        u_p = sum(wk * u[NDOF_NODE * k : NDOF_NODE * k + 3] for k, wk in zip(nodes_p, w_p))
+        _, J_p = base.point_jacobian(point)
+        crane_p = R @ (J_p @ eta)  # the crane's displacement there, inertial frame
+        # measured: |difference| / |u| = 1e-10 at the jib tip, 8e-11 at the mast top
+        # (0.49 m sway under the counterweight moment; the static responses to
+        # track loads and gravity are in the basis' span: exact up to round-off); 1e-6
+        # of the deflection (2.3 m at the tip)
+        np.testing.assert_allclose(crane_p, R @ u_p, atol=1e-6 * np.linalg.norm(u_p))
 
 
 @pytest.mark.parametrize("law", [Constant(0.0)])

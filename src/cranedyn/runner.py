@@ -628,6 +628,11 @@ def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike
         lines.append(f"  limit reached         {r['message']}")
     for w in outcome.warnings:
         lines.append(f"  warning               {w}")
+    if "peak_sway_tangential_deg" in s:  # a slewing run (docs/outputs.md)
+        lines.append(
+            f"  peak sway             radial {num('peak_sway_radial_deg', fmt='.2f', unit='deg')}"
+            f", tangential {num('peak_sway_tangential_deg', fmt='.2f', unit='deg')}"
+        )
     lines.append(
         f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "
         f"{num('real_time_factor', fmt='.2f')}, remeshes {s['remeshes']}"

@@ -117,3 +117,20 @@ def test_slew_90_on_the_rigid_structure_records_the_slewing_outputs(tmp_path):
     assert summary["peak_sway_tangential_deg"] == pytest.approx(
         np.degrees(np.abs(d["sway_tangential"]).max()), rel=1e-8
     )
+
+
+def test_slew_from_a_table_and_its_csv(tmp_path):
+    # a slew law as a CSV table (column x = theta [rad]), as the trolley's and hoist's
+    t = np.linspace(0.0, 40.0, 41)
+    th = 1.2 * (1 - np.cos(np.pi * t / 40.0)) / 2  # 0 -> 1.2 rad, rest to rest
+    (tmp_path / "slew.csv").write_text(
+        "t,x\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(t, th))
+    )
+    text = builtin_toml("paper-straight").replace(
+        "[motion.path]", '[motion.slew]\ntype = "table"\ncsv = "slew.csv"\n\n[motion.path]'
+    )
+    s = load_scenario_text(text, base_dir=tmp_path)
+    law = slew_law(s)
+    assert law is not None
+    np.testing.assert_allclose(law.sample(t)[0], th, atol=1e-12)  # through the knots
+    assert law(40.0)[1] == pytest.approx(0.0, abs=1e-12)  # "rest": at rest at the end

@@ -6,8 +6,9 @@ slewing terms: the same scenario with every waypoint's slew angle set to 0 (the 
 trolley and hoist motion, the slew law at rest: the planar step), run the same length.
 
 Targets (issue 13): real-time factor >= 40 on one core; slewing <= 30 % over planar.
-The two runs are interleaved ``--repeat`` times and the fastest of each counts (a shared
-machine's load drifts); the figures are those of this machine (bench/results).
+The two runs are interleaved ``--repeat`` times and the one with the least CPU time of
+each counts (a shared machine's load drifts); the figures are the process's CPU time
+(set-up included: the per-core cost, robust to other processes' load) and wall time.
 
 Run: .venv/bin/python bench/slew_rtf.py [--repeat 3] [--t-end T]
 """
@@ -34,9 +35,9 @@ def scenario(planar: bool):
 
 def one(planar: bool, t_end: float | None) -> dict:
     with tempfile.TemporaryDirectory() as out:
-        t0 = time.perf_counter()
-        res = run_scenario(scenario(planar), out, t_stop=t_end)
-        total = time.perf_counter() - t0
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = run_scenario(scenario(planar), out, t_stop=t_end, handle_signals=False)
+        total, cpu = time.perf_counter() - t0, time.process_time() - c0
     s = res.summary
     wall = total - s["setup_time_s"]
     r = {
@@ -51,6 +52,9 @@ def one(planar: bool, t_end: float | None) -> dict:
         "wall_s": wall,
         "ms_per_step": 1e3 * wall / s["cranedyn_steps"],
         "real_time_factor": s["t_end_reached_s"] / wall,
+        # the process's CPU time, set-up included: the per-core figure on a loaded machine
+        "cpu_s": cpu,
+        "real_time_factor_cpu": s["t_end_reached_s"] / cpu,
         "rmse_3d_m": s.get("rmse_3d_m", s["rmse_m"]),
     }
     for k in ("peak_sway_radial_deg", "peak_sway_tangential_deg", "residual_sway_tangential_deg"):
@@ -68,10 +72,11 @@ def main() -> None:
     for _ in range(a.repeat):
         for planar in (False, True):
             r = one(planar, a.t_end)
-            if planar not in best or r["wall_s"] < best[planar]["wall_s"]:
+            if planar not in best or r["cpu_s"] < best[planar]["cpu_s"]:
                 best[planar] = r
     rows = [best[False], best[True]]
-    overhead = best[False]["wall_s"] / best[True]["wall_s"] - 1.0
+    overhead = best[False]["cpu_s"] / best[True]["cpu_s"] - 1.0
+    overhead_wall = best[False]["wall_s"] / best[True]["wall_s"] - 1.0
     print(
         _common.table(
             [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()} for r in rows],
@@ -90,6 +95,7 @@ def main() -> None:
                 "target_real_time_factor": 40,
                 "target_slew_overhead": 0.30,
                 "slew_overhead": overhead,
+                "slew_overhead_wall": overhead_wall,
                 "runs": rows,
             },
         ),

@@ -29,6 +29,7 @@ from __future__ import annotations
 import contextlib
 import weakref
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -64,15 +65,26 @@ class SlewTerms:
     c: np.ndarray
     I_z: float
 
-    def matrices(self, wd: float, wdd: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    @cached_property
+    def gy_max(self) -> float:
+        """max |G_y| [-]."""
+        return float(np.max(np.abs(self.Gy))) if self.Gy.size else 0.0
+
+    @cached_property
+    def pm_max(self) -> float:
+        """max |P| [-]."""
+        return float(np.max(np.abs(self.Pm))) if self.Pm.size else 0.0
+
+    def matrices(
+        self, wd: float, wdd: float, loads_only: bool = False
+    ) -> tuple[np.ndarray | None, np.ndarray | None, np.ndarray]:
         """(K_x, C_x, f_x): what slewing at the rate wd [rad/s] and acceleration wdd
         [rad/s^2] adds to the structure's stiffness, damping and forces:
-        F_s += K_x eta + C_x eta' + f_x."""
-        return (
-            wdd * self.Gy - wd * wd * self.Pm,
-            wd * self.G,
-            wdd * self.b - wd * wd * self.c,
-        )
+        F_s += K_x eta + C_x eta' + f_x (``loads_only``: f_x alone, K_x = C_x = None)."""
+        fx = wdd * self.b - wd * wd * self.c
+        if loads_only:
+            return None, None, fx
+        return wdd * self.Gy - wd * wd * self.Pm, wd * self.G, fx
 
     def angular_momentum(self, wd: float, eta: np.ndarray, etad: np.ndarray) -> float:
         """H_s = dT/dOmega [kg m^2/s] of the structure about z."""

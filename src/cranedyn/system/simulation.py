@@ -155,21 +155,25 @@ class WorkMeter:
         return model.drive_power(state.t, state.q, state.v, state.lam, state.qdd)
 
     def start(self, model: CraneWorkspace, state: State) -> None:
-        self._last = (state.t, self.power(model, state))
+        p = self.power(model, state)
+        for k in p:  # "slew" with a slewing law: metered from 0 J as the others
+            self.work.setdefault(k, 0.0)
+        self._last = (state.t, p)
 
     def __call__(self, model: CraneWorkspace, state: State):
         p = self.power(model, state)
         if self._last is not None:
             t0, p0 = self._last
-            for k in self.work:
-                self.work[k] += 0.5 * (state.t - t0) * (p0[k] + p[k])
+            for k in p:  # "slew" appears with a slewing law (CraneWorkspace.drive_power)
+                self.work[k] = self.work.get(k, 0.0) + 0.5 * (state.t - t0) * (p0[k] + p[k])
         self._last = (state.t, p)
         return model, state
 
     @property
     def net(self) -> float:
         """Work of the drives minus the structure's damping loss [J]."""
-        return self.work["trolley"] + self.work["hoist"] - self.work["structure_damping"]
+        w = self.work
+        return w["trolley"] + w["hoist"] + w.get("slew", 0.0) - w["structure_damping"]
 
 
 @dataclass

@@ -1,0 +1,260 @@
+"""Slewing: the upper structure turns about the mast's z axis by theta(t) (docs/crane.md §7).
+
+The reduced structure is described in the slewing frame (its modes computed once at
+theta = 0). A point with slewing-frame DoF vector w = a_X + u (u = Phi eta; a_X the
+undeformed positions on the translational DoFs) has the inertial velocity
+R_z(theta) (u' + Omega (S u + a)), with S the skew matrix of e_z on the translational
+DoFs of every node and a = S X + e_rot the rigid rotation field per unit Omega (S X on
+the translations, e_z on the nodal rotations: a rotation theta e_z of the frame turns
+each node's triad by theta e_z). The kinetic energy is then, exactly for a structure
+whose mass matrix is invariant under the rotation (every node turning with the frame),
+
+    T = 1/2 (u' + Omega (S u + a))^T M (u' + Omega (S u + a))
+      = 1/2 eta'^2 + Omega eta'^T (Gy eta + b) + 1/2 Omega^2 (eta^T Pm eta + 2 c^T eta + I_z)
+
+with Gy = Phi^T M S Phi, b = Phi^T M a, Pm = Phi^T S^T M S Phi, c = Phi^T S^T M a and
+I_z = a^T M a (the structure's moment of inertia about z [kg m^2]). Lagrange's equations
+for eta add to the structure's forces
+
+    (Gy - Gy^T) Omega eta'           gyroscopic (Coriolis), skew
+    + (Omega' Gy - Omega^2 Pm) eta   Euler and centrifugal softening
+    + Omega' b - Omega^2 c           the rigid-body (Euler, centrifugal) loads
+
+and the torque the slewing drive puts on the structure is tau_s = dH_s/dt with
+H_s = dT/dOmega = eta'^T (Gy eta + b) + Omega (eta^T Pm eta + 2 c^T eta + I_z).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import weakref
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..structure.assembly import assemble
+from ..structure.model import NDOF_NODE, StructureModel
+
+
+def rotation_z(theta: float) -> np.ndarray:
+    """R_z(theta) (3, 3): the rotation by theta [rad] about z, counter-clockwise from above."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+# S e = e_z x e (3, 3)
+E_Z_SKEW = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+E_Z_SKEW.flags.writeable = False
+
+
+@dataclass(frozen=True, eq=False)
+class SlewTerms:
+    """The slewing-frame inertia terms of a reduced structure (module docstring; SI).
+
+    Gy (n, n) Phi^T M S Phi [-]; G = Gy - Gy^T (skew); Pm (n, n) Phi^T S^T M S Phi [-];
+    b, c (n,) Phi^T M a, Phi^T S^T M a [sqrt(kg) m]; I_z [kg m^2] = a^T M a.
+    """
+
+    Gy: np.ndarray
+    G: np.ndarray
+    Pm: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    I_z: float
+
+    @cached_property
+    def gy_max(self) -> float:
+        """max |G_y| [-]."""
+        return float(np.max(np.abs(self.Gy))) if self.Gy.size else 0.0
+
+    @cached_property
+    def pm_max(self) -> float:
+        """max |P| [-]."""
+        return float(np.max(np.abs(self.Pm))) if self.Pm.size else 0.0
+
+    def matrices(
+        self, wd: float, wdd: float, loads_only: bool = False
+    ) -> tuple[np.ndarray | None, np.ndarray | None, np.ndarray]:
+        """(K_x, C_x, f_x): what slewing at the rate wd [rad/s] and acceleration wdd
+        [rad/s^2] adds to the structure's stiffness, damping and forces:
+        F_s += K_x eta + C_x eta' + f_x (``loads_only``: f_x alone, K_x = C_x = None)."""
+        fx = wdd * self.b - wd * wd * self.c
+        if loads_only:
+            return None, None, fx
+        return wdd * self.Gy - wd * wd * self.Pm, wd * self.G, fx
+
+    def angular_momentum(self, wd: float, eta: np.ndarray, etad: np.ndarray) -> float:
+        """H_s = dT/dOmega [kg m^2/s] of the structure about z."""
+        return float(
+            etad @ (self.Gy @ eta + self.b)
+            + wd * (eta @ (self.Pm @ eta) + 2.0 * self.c @ eta + self.I_z)
+        )
+
+    def angular_momentum_rate(
+        self, wd: float, wdd: float, eta: np.ndarray, etad: np.ndarray, etadd: np.ndarray
+    ) -> float:
+        """dH_s/dt [N m]: the torque the slewing drive puts into the structure."""
+        return float(
+            etadd @ (self.Gy @ eta + self.b)
+            + etad @ (self.Gy @ etad)
+            + wdd * (eta @ (self.Pm @ eta) + 2.0 * self.c @ eta + self.I_z)
+            + wd * 2.0 * etad @ (self.Pm @ eta + self.c)
+        )
+
+    def kinetic_extra(self, wd: float, eta: np.ndarray, etad: np.ndarray) -> float:
+        """T - eta'^2 / 2 [J]: the kinetic energy that slewing adds."""
+        return float(
+            wd * etad @ (self.Gy @ eta + self.b)
+            + 0.5 * wd * wd * (eta @ (self.Pm @ eta) + 2.0 * self.c @ eta + self.I_z)
+        )
+
+
+def dof_fields(
+    model: StructureModel, mask: np.ndarray | None = None, rotations: bool = False
+) -> tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray]:
+    """(M, S, a) of a StructureModel: its consistent mass matrix (sparse), the skew of
+    e_z on the translational DoFs (sparse) and the rigid rotation field a (ndof,); with a
+    node mask, M is restricted to the elements and point masses of those nodes (for the
+    measurement of one part's share, docs/crane.md); ``rotations``: S also on the
+    nodal rotations (the second-order Omega x psi terms the formulation neglects)."""
+    _, M = assemble(model)
+    nn = model.n_nodes
+    blocks = np.zeros((nn, NDOF_NODE, NDOF_NODE))
+    blocks[:, :3, :3] = E_Z_SKEW
+    if rotations:
+        blocks[:, 3:, 3:] = E_Z_SKEW
+    S = sp.block_diag(list(blocks), format="csr")
+    field = np.zeros((nn, NDOF_NODE))
+    X = np.asarray(model.nodes, float)
+    field[:, :3] = X @ E_Z_SKEW.T
+    field[:, 5] = 1.0
+    a = field.ravel()
+    if mask is not None:
+        keep = np.repeat(np.asarray(mask, bool), NDOF_NODE).astype(float)
+        D = sp.diags(keep)
+        M = (D @ M @ D).tocsr()
+    return M, S, a
+
+
+def compute_slew_terms(
+    Phi: np.ndarray,
+    model: StructureModel,
+    mask: np.ndarray | None = None,
+    rotations: bool = False,
+) -> SlewTerms:
+    """The ``SlewTerms`` of the basis Phi (ndof, n) on a StructureModel (``dof_fields``)."""
+    M, S, a = dof_fields(model, mask, rotations)
+    MPhi = M @ Phi
+    SPhi = S @ Phi
+    Gy = MPhi.T @ SPhi
+    Ma = M @ a
+    terms = SlewTerms(
+        Gy=Gy,
+        G=Gy - Gy.T,
+        Pm=SPhi.T @ (M @ SPhi),
+        b=Phi.T @ Ma,
+        c=SPhi.T @ Ma,
+        I_z=float(a @ Ma),
+    )
+    for x in (terms.Gy, terms.G, terms.Pm, terms.b, terms.c):
+        x.flags.writeable = False
+    return terms
+
+
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def slew_terms(structure: Any) -> SlewTerms | None:
+    """The structure's ``SlewTerms`` (None without modes), computed once per structure
+    object (a remesh makes a new CraneModel on the same structure)."""
+    if int(structure.n) == 0:
+        return None
+    try:
+        return _CACHE[structure]
+    except (KeyError, TypeError):
+        pass
+    terms = compute_slew_terms(np.asarray(structure.Phi, float), structure.model)
+    with contextlib.suppress(TypeError):  # an object that takes no weak reference
+        _CACHE[structure] = terms
+    return terms
+
+
+def mast_nodes(model: StructureModel) -> np.ndarray:
+    """Mask (n_nodes,) of the nodes that belong to the mast's elements only (element
+    group "mast"): the part that, in the slewing frame, is wrongly turned with the jib."""
+    grp = np.asarray(model.element_group)
+    el = np.asarray(model.elements, int)
+    in_mast = np.zeros(model.n_nodes, bool)
+    in_other = np.zeros(model.n_nodes, bool)
+    in_mast[el[grp == "mast"].ravel()] = True
+    in_other[el[grp != "mast"].ravel()] = True
+    return in_mast & ~in_other
+
+
+def neglected_terms(structure: Any, wd: float, wdd: float) -> dict[str, float]:
+    """The sizes of what the slewing-frame formulation neglects or gets wrong, at the
+    slew rate wd [rad/s] and acceleration wdd [rad/s^2] (docs/crane.md §7.4):
+
+    * ``mast_Iz_share``: the mast's share of I_z [-] (the mast stands still, the frame
+      spins it: its inertia enters the slew torque wrongly);
+    * ``mast_load_share``: |f_x(mast)| / |f_x(all)| [-], the mast's share of the
+      rigid-body (Euler + centrifugal) modal loads;
+    * ``freq_shift``: the largest relative change of the six lowest structural
+      frequencies that the kept inertia terms (wd G, -wd^2 Pm) cause, from the
+      quadratic eigenproblem (-w^2 + i w wd G + diag(omega^2) - wd^2 Pm) eta = 0 [-];
+    * ``mast_freq_shift``: the same change caused by the mast's share of those terms
+      alone (what the wrongly turned mast adds) [-];
+    * ``rotary_freq_shift``: the change of those frequencies when the Omega x psi terms
+      of the nodal rotations psi are added (neglected) [-];
+    * ``mast_anisotropy``: (max - min) / mean of the mast top's horizontal static
+      compliance over load directions 0, 22.5, 45, 67.5, 90 degrees [-] (full FE
+      model): the lattice's departure from isotropy that the rotating frame ignores.
+    """
+    from ..structure.assembly import point_load
+    from ..structure.solve import static_solve
+
+    model = structure.model
+    Phi = np.asarray(structure.Phi, float)
+    full = slew_terms(structure)
+    assert full is not None
+    mast = compute_slew_terms(Phi, model, mast_nodes(model))
+    fx_all = full.matrices(wd, wdd)[2]
+    fx_mast = mast.matrices(wd, wdd)[2]
+    om = np.asarray(structure.omega, float)
+    zeta = np.asarray(structure.zeta, float)
+    comp = []
+    for ang in np.radians([0.0, 22.5, 45.0, 67.5, 90.0]):
+        e = np.array([np.cos(ang), np.sin(ang), 0.0])
+        f = point_load(model, "mast_top", 1e4 * e)
+        u = static_solve(model, f).u
+        nodes, w = model.point("mast_top")
+        disp = sum(wk * u[NDOF_NODE * n : NDOF_NODE * n + 3] for n, wk in zip(nodes, w))
+        comp.append(float(disp @ e) / 1e4)
+    comp_a = np.array(comp)
+
+    def lowest(G: np.ndarray | None, Pm: np.ndarray | None) -> np.ndarray:
+        n = om.size
+        K = np.diag(om**2) - (0.0 if Pm is None else wd * wd * Pm)
+        C = np.zeros((n, n)) if G is None else wd * G
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
+        w = np.abs(np.linalg.eigvals(A).imag)
+        return np.unique(np.round(w, 12))[:6]
+
+    w0 = lowest(None, None)
+    w_all = lowest(full.G, full.Pm)
+    w_mast = lowest(mast.G, mast.Pm)
+    rot = compute_slew_terms(Phi, model, rotations=True)
+    w_rot = lowest(rot.G, rot.Pm)
+    del zeta
+    return {
+        "mast_Iz_share": mast.I_z / full.I_z,
+        "mast_load_share": float(np.linalg.norm(fx_mast) / np.linalg.norm(fx_all)),
+        "freq_shift": float(np.max(np.abs(w_all / w0 - 1))),
+        "mast_freq_shift": float(np.max(np.abs(w_mast / w0 - 1))),
+        "rotary_freq_shift": float(np.max(np.abs(w_rot / w_all - 1))),
+        "mast_anisotropy": float((comp_a.max() - comp_a.min()) / comp_a.mean()),
+        "I_z": full.I_z,
+    }

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -67,7 +68,15 @@ from .schema import (
     TrapezoidalLaw,
 )
 
-__all__ = ["GRAVITY", "Setup", "build", "motion_laws", "payload_path", "reduced_t8063"]
+__all__ = [
+    "GRAVITY",
+    "Setup",
+    "build",
+    "memoize_structures",
+    "motion_laws",
+    "payload_path",
+    "reduced_t8063",
+]
 
 GRAVITY = G  # [m/s^2], the paper's Tables 1 and 2
 
@@ -179,7 +188,47 @@ def motion_laws(scenario: Scenario, z_track: ZTrack | None = None) -> tuple[Plan
 
 
 # --- the crane -----------------------------------------------------------------------
+# An in-process memo of the structures (off by default: every build reads the disk
+# cache). A campaign worker runs many cases on the same crane; with the memo on, the
+# reduced T8063 and its as-built wrapper -- with what those objects cache, the stress map
+# (structure/stress.py) and the track look-ups -- are made once per process, not read
+# and rebuilt for every case. The structures are immutable descriptions (their caches
+# are pure functions of them), so a case's numbers do not depend on what ran before.
+_STRUCTURE_MEMO: dict[tuple, ReducedStructure | AsBuilt] | None = None
+
+
+def memoize_structures(on: bool = True) -> None:
+    """Keep every structure built in this process in memory (``on``) or not (the
+    default; turning it off also drops what was kept)."""
+    global _STRUCTURE_MEMO
+    _STRUCTURE_MEMO = {} if on else None
+
+
 def reduced_t8063(
+    n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
+) -> ReducedStructure:
+    """The reduced T8063 structure: from the in-process memo when it is on
+    (:func:`memoize_structures`), else from the disk cache when it is there."""
+    memo, key = _STRUCTURE_MEMO, ("reduced", n_modes, static_correction, damping_ratio, use_cache)
+    if memo is not None and key in memo:
+        return cast("ReducedStructure", memo[key])
+    red = _load_or_reduce(n_modes, static_correction, damping_ratio, use_cache=use_cache)
+    if memo is not None:
+        memo[key] = red
+    return red
+
+
+def _as_built(reduced: ReducedStructure) -> AsBuilt:
+    memo, key = _STRUCTURE_MEMO, ("as-built", id(reduced))
+    if memo is not None and key in memo:
+        return cast("AsBuilt", memo[key])
+    structure = AsBuilt(reduced)
+    if memo is not None:  # (the memo also holds ``reduced``: its id stays unique)
+        memo[key] = structure
+    return structure
+
+
+def _load_or_reduce(
     n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
 ) -> ReducedStructure:
     """The reduced T8063 structure, from the disk cache when it is there."""
@@ -272,7 +321,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         reduced = reduced_t8063(
             st.n_modes, st.static_correction, st.damping_ratio, use_cache=use_cache
         )
-        structure = AsBuilt(reduced) if st.as_built else reduced
+        structure = _as_built(reduced) if st.as_built else reduced
     z_track = self_weight_track(structure)
     trolley, rope_length = motion_laws(scenario, z_track)
     r = scenario.rope

@@ -24,6 +24,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 from .. import __version__  # noqa: E402 (after the thread settings, which must come first)
 from . import (  # noqa: E402
     cable,
+    campaign,
     control,
     export,
     plot,
@@ -35,7 +36,7 @@ from . import (  # noqa: E402
 )
 
 # in the order `cranedyn --help` lists them
-COMMANDS = (run, recover, cable, scenario, structure, verify, plot, export, control)
+COMMANDS = (run, recover, cable, scenario, structure, verify, plot, export, control, campaign)
 
 
 def build_parser() -> argparse.ArgumentParser:

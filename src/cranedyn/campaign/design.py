@@ -278,6 +278,12 @@ def check_factors(c: CampaignFile, base: Scenario) -> list[str]:
     errors: list[str] = []
     labels = {s.label: s for s in c.controller_specs}
     base_data = base.model_dump(mode="json", exclude_none=True)
+    if c.run.kind == "closed-loop":
+        for i, spec in enumerate(c.controller_specs):
+            try:
+                make_controller(spec.type, spec.params)
+            except (TypeError, ValueError) as err:
+                errors.append(f"run.controllers[{i}] ({spec.label}).params: {err}")
     for i, f in enumerate(c.factors):
         where = f"factors[{i}] ({f.key})"
         ends = list(f.values) if f.values is not None else list(f.range or ())

@@ -103,7 +103,7 @@ def sensitivity(df: Any, metric: str, factors: Sequence[str]) -> Any:
         for f in factors:
             x = pd.to_numeric(g[f], errors="coerce").to_numpy(float)
             good = np.isfinite(x) & np.isfinite(y)
-            if good.sum() < 3 or np.ptp(x[good]) == 0:
+            if good.sum() < 2 or np.ptp(x[good]) == 0:
                 continue
             xs, ys = x[good], y[good]
             q1, q2 = np.quantile(xs, [1 / 3, 2 / 3])

@@ -22,18 +22,36 @@ BAD = [
     (("samples = 2", 'samples = "2"'), ["design.samples"]),
     (("samples = 2\n", ""), ["design.samples", "missing"]),
     (("range = [0.0, 4000.0]", "range = [4000.0, 0.0]"), ["hook.payload_mass", "low < high"]),
-    (('key = "hook.payload_mass"', 'key = "hook.payload_mas"'), ["factors[0]", "hook.payload_mas", "unknown key"]),
-    (("range = [0.0, 4000.0]", "range = [-10.0, 4000.0]"), ["factors[0]", "hook.payload_mass", "-10"]),
+    (
+        ('key = "hook.payload_mass"', 'key = "hook.payload_mas"'),
+        ["factors[0]", "hook.payload_mas", "unknown key"],
+    ),
+    (
+        ("range = [0.0, 4000.0]", "range = [-10.0, 4000.0]"),
+        ["factors[0]", "hook.payload_mass", "-10"],
+    ),
     (("range = [0.0, 4000.0]", "range = [0.0, 90000.0]"), ["factors[0]", "load chart"]),
-    (('key = "sensors.sway_angle.noise"', 'key = "sensors.sway.noise"'), ["factors[1]", "sway_angle"]),
+    (
+        ('key = "sensors.sway_angle.noise"', 'key = "sensors.sway.noise"'),
+        ["factors[1]", "sway_angle"],
+    ),
     (("range = [0.0, 0.002]", "range = [-1.0, 0.002]"), ["factors[1]", ">= 0"]),
-    (('"open-loop", {', '"open-loop", "h-inf", {'), ["run.controllers", "unknown controller", "lqr"]),
+    (
+        ('"open-loop", {', '"open-loop", "h-inf", {'),
+        ["run.controllers", "unknown controller", "lqr"],
+    ),
     (("zeta = 0.3", "zeta_ = 0.3"), []),  # checked at plan time: the parameter is named
-    (("plants = [", "plants = [\"stiff\", "), ["run.plants", "'flexible'"]),
+    (("plants = [", 'plants = ["stiff", '), ["run.plants", "'flexible'"]),
     (("t_end = 3.0", "t_end = -1.0"), ["run.t_end", "0 < t_end"]),
     (("[sensors]\n", "[sensors]\nstrain = {}\n"), ["sensors", "strain", "tip_deflection"]),
-    (('set = { "structure.model" = "rigid"', 'set = { "structure.modell" = "rigid"'), ["base.set", "structure.modell"]),
-    (('scenario = "paper-straight"', 'scenario = "paper-straigth"'), ["base.scenario", "not a built-in"]),
+    (
+        ('set = { "structure.model" = "rigid"', 'set = { "structure.modell" = "rigid"'),
+        ["base.set", "structure.modell"],
+    ),
+    (
+        ('scenario = "paper-straight"', 'scenario = "paper-straigth"'),
+        ["base.scenario", "not a built-in"],
+    ),
     (("seed = 5", "seed = -5"), ["campaign.seed", "0 .."]),
 ]
 
@@ -65,7 +83,9 @@ def test_a_controller_parameter_factor_is_checked_against_the_constructor():
     ok = QUICK + '\n[[factors]]\nkey = "controller.pd-soft.zeta"\nrange = [0.1, 0.9]\n'
     c = Campaign.from_text(ok)
     pd_cases = [k for k in c.cases if k.controller == "pd-soft"]
-    assert all(k.controller_params["zeta"] == k.factors["controller.pd-soft.zeta"] for k in pd_cases)
+    assert all(
+        k.controller_params["zeta"] == k.factors["controller.pd-soft.zeta"] for k in pd_cases
+    )
 
 
 def test_latin_hypercube_is_stratified_and_seeded():

@@ -35,8 +35,17 @@ def test_serial_run_writes_every_case_and_the_tables(serial):
         assert (d / "timeseries.csv").exists()
     df = pd.read_parquet(out / "cases.parquet")
     assert list(df["case"]) == [f"{k:05d}" for k in range(8)]
-    for col in ("controller", "plant", "hook.payload_mass", "sway_noise", "seed_noise", "status",
-                "tracking_rmse", "peak_sway_deg", "wall_s"):
+    for col in (
+        "controller",
+        "plant",
+        "hook.payload_mass",
+        "sway_noise",
+        "seed_noise",
+        "status",
+        "tracking_rmse",
+        "peak_sway_deg",
+        "wall_s",
+    ):
         assert col in df.columns, col
     # the row is the case's own summary (metrics as summary.json gives them)
     s = json.loads((out / "cases" / "00003" / "summary.json").read_text())
@@ -84,9 +93,12 @@ def test_dask_in_process_workers_give_the_serial_cases(serial, tmp_path):
     from distributed import Client, LocalCluster
 
     _, r1 = serial
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
-    ) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         r2 = Campaign.from_text(QUICK).run(tmp_path / "dask", client=client, progress=False)
         assert r2.status == "completed" and len(r2.info["workers"]) == 2
     _same_cases(r1, r2)
@@ -152,17 +164,17 @@ def test_failing_cases_are_recorded_and_the_others_complete(tmp_path, monkeypatc
         return real(type_, params)
 
     monkeypatch.setattr(ctrl_mod, "make_controller", flaky)
-    r = Campaign.from_text(QUICK.replace('plants = ["flexible", "rigid"]', 'plants = ["rigid"]')).run(
-        tmp_path / "flaky", serial=True, progress=False
-    )
+    r = Campaign.from_text(
+        QUICK.replace('plants = ["flexible", "rigid"]', 'plants = ["rigid"]')
+    ).run(tmp_path / "flaky", serial=True, progress=False)
     st = r.table.set_index("controller")["status"]
     assert (st["pd-soft"] == "error").all() and (st["open-loop"] == "completed").all()
     assert "controller exploded" in r.table[r.table.status == "error"]["message"].iloc[0]
     # errors are not results: resuming runs them again (and they now complete)
     monkeypatch.setattr(ctrl_mod, "make_controller", real)
-    r2 = Campaign.from_text(r.info and QUICK.replace('plants = ["flexible", "rigid"]', 'plants = ["rigid"]')).run(
-        tmp_path / "flaky", serial=True, progress=False
-    )
+    r2 = Campaign.from_text(
+        r.info and QUICK.replace('plants = ["flexible", "rigid"]', 'plants = ["rigid"]')
+    ).run(tmp_path / "flaky", serial=True, progress=False)
     assert r2.counts["skipped"] == 2 and r2.counts["completed"] == 4
 
 
@@ -210,7 +222,9 @@ def test_paired_confidence_interval_is_students_t():
     for i, d in enumerate([1.0, 2.0, 3.0, 4.0]):
         rows += [
             dict(sample=i, replicate=0, plant="rigid", controller="a", status="completed", m=10.0),
-            dict(sample=i, replicate=0, plant="rigid", controller="b", status="completed", m=10.0 + d),
+            dict(
+                sample=i, replicate=0, plant="rigid", controller="b", status="completed", m=10.0 + d
+            ),
         ]
     p = paired_differences(pd.DataFrame(rows), "m", "a")
     (row,) = p.itertuples()

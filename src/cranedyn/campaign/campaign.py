@@ -58,9 +58,7 @@ class Campaign:
     """A campaign (see the module docstring); build it with :meth:`from_file`,
     :meth:`from_text` or :meth:`builtin`."""
 
-    def __init__(
-        self, spec: CampaignFile, base_dir: str | os.PathLike[str] = ".", text: str = ""
-    ):
+    def __init__(self, spec: CampaignFile, base_dir: str | os.PathLike[str] = ".", text: str = ""):
         self.spec = spec
         self.base_dir = pathlib.Path(base_dir).resolve()
         self.text = text
@@ -170,13 +168,17 @@ class Campaign:
         records: dict[int, dict] = {}
         for c in cases:
             rec = read_record(out / "cases" / c.case_id)
-            if rec is not None and rec.get("key") == c.key:
-                if resume and rec.get("status") not in RERUN_STATUSES:
-                    records[c.index] = rec
+            if (
+                resume
+                and rec is not None
+                and rec.get("key") == c.key
+                and rec.get("status") not in RERUN_STATUSES
+            ):
+                records[c.index] = rec
         skipped = len(records)
         todo = [c.as_dict() for c in cases if c.index not in records]
-        for c in todo:  # a case that runs again starts from an empty record
-            (out / "cases" / c["case"] / CASE_FILE).unlink(missing_ok=True)
+        for t in todo:  # a case that runs again starts from an empty record
+            (out / "cases" / t["case"] / CASE_FILE).unlink(missing_ok=True)
         failed0 = sum(1 for r in records.values() if r["status"] != "completed")
         bar = Progress(len(cases), skipped, failed0, self.name, enabled=progress)
 
@@ -256,7 +258,9 @@ class Campaign:
             "name": s.campaign.name,
             "description": s.campaign.description,
             "status": status,
-            "started": datetime.datetime.fromtimestamp(t0).astimezone().isoformat(timespec="seconds"),
+            "started": datetime.datetime.fromtimestamp(t0)
+            .astimezone()
+            .isoformat(timespec="seconds"),
             "finished": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
             "wall_s": time.time() - t0,
             "seed": s.campaign.seed,
@@ -276,23 +280,38 @@ class Campaign:
                 "samples": s.n_samples,
                 "replicates": s.design.replicates,
                 "paired": s.design.paired,
-                "controllers": [c.label for c in s.controller_specs] if s.run.kind != "scenario" else [],
+                "controllers": [c.label for c in s.controller_specs]
+                if s.run.kind != "scenario"
+                else [],
                 "plants": list(s.run.plants) if s.run.kind != "scenario" else [],
                 "factors": [
-                    {"name": f.label, "key": f.key, "range": f.range, "values": f.values,
-                     "levels": f.levels, "distribution": f.distribution}
+                    {
+                        "name": f.label,
+                        "key": f.key,
+                        "range": f.range,
+                        "values": f.values,
+                        "levels": f.levels,
+                        "distribution": f.distribution,
+                    }
                     for f in s.factors
                 ],
             },
             "counts": dict(counts),
             "failures": [
-                {"case": r["case"], "controller": r["spec"]["controller"],
-                 "plant": r["spec"]["plant"], "factors": r["spec"]["factors"],
-                 "status": r["status"], "message": r.get("message", "")}
+                {
+                    "case": r["case"],
+                    "controller": r["spec"]["controller"],
+                    "plant": r["spec"]["plant"],
+                    "factors": r["spec"]["factors"],
+                    "status": r["status"],
+                    "message": r.get("message", ""),
+                }
                 for r in records
                 if r["status"] != "completed"
             ],
-            "seeds": {r["case"]: {k: str(v) for k, v in r["spec"]["seeds"].items()} for r in records},
+            "seeds": {
+                r["case"]: {k: str(v) for k, v in r["spec"]["seeds"].items()} for r in records
+            },
             "scheduler": where.get("scheduler", ""),
             "workers": list(where.get("workers", [])),
         }

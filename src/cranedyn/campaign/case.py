@@ -97,9 +97,7 @@ def _metrics(summary: Mapping[str, Any]) -> dict:
     """The numeric scalars of a summary (the tidy table's metric columns)."""
     out = {}
     for k, v in summary.items():
-        if isinstance(v, bool):
-            out[k] = float(v)
-        elif isinstance(v, (int, float, np.integer, np.floating)):
+        if isinstance(v, (bool, int, float, np.integer, np.floating)):
             out[k] = float(v)
     return out
 
@@ -125,7 +123,9 @@ def _run_closed_loop(case: Mapping[str, Any], scenario: Any, case_dir: pathlib.P
 
     sensors = None
     if case["sensors"] is not None:
-        sensors = {k: Sensor(float(v["noise"]), float(v["delay"])) for k, v in case["sensors"].items()}
+        sensors = {
+            k: Sensor(float(v["noise"]), float(v["delay"])) for k, v in case["sensors"].items()
+        }
     t_end = case["t_end"]
     loop = ClosedLoop.from_scenario(
         scenario,
@@ -165,7 +165,7 @@ def _run_scenario_case(scenario: Any, case_dir: pathlib.Path) -> dict:
         import xarray as xr
 
         with xr.open_dataset(nc, engine="h5netcdf") as ds:
-            digest = _digest_series({k: ds[k].values for k in ds.data_vars})
+            digest = _digest_series({str(k): ds[k].values for k in ds.data_vars})
     return {
         "status": outcome.status,
         "message": outcome.message,

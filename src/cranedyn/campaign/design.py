@@ -263,7 +263,9 @@ def sample_table(c: CampaignFile, group: int = 0) -> list[dict]:
         combos = itertools.product(*(_levels(f) for f in c.factors))
         return [dict(zip((f.label for f in c.factors), combo, strict=True)) for combo in combos]
     U = _unit_samples(c, group)
-    return [{f.label: _value(f, float(u)) for f, u in zip(c.factors, row, strict=True)} for row in U]
+    return [
+        {f.label: _value(f, float(u)) for f, u in zip(c.factors, row, strict=True)} for row in U
+    ]
 
 
 def _kind_of(key: str) -> str:
@@ -290,7 +292,11 @@ def check_factors(c: CampaignFile, base: Scenario) -> list[str]:
         kind = _kind_of(f.key)
         if kind == "sensors":
             parts = f.key.split(".")
-            if len(parts) != 3 or parts[1] not in MEASUREMENTS or parts[2] not in ("noise", "delay"):
+            if (
+                len(parts) != 3
+                or parts[1] not in MEASUREMENTS
+                or parts[2] not in ("noise", "delay")
+            ):
                 errors.append(
                     f"{where}: unknown sensor key; allowed: sensors.<measurement>.noise or "
                     f".delay, measurement one of {', '.join(MEASUREMENTS)}"

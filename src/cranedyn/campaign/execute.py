@@ -20,6 +20,8 @@ remote cluster): each writes its cases' folders there.
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import math
 import os
 import pathlib
@@ -104,6 +106,11 @@ def run_dask(
     from .plugin import CampaignPlugin
 
     owned: list[Any] = []
+    # the progress bar is the display: distributed's INFO lines (workers starting, the
+    # nanny killing its worker at close) are not for the campaign's user
+    log = logging.getLogger("distributed")
+    level = log.level
+    log.setLevel(max(level, logging.WARNING))
     try:
         if client is None:
             if scheduler is not None:
@@ -155,10 +162,9 @@ def run_dask(
         return {"workers": workers_info, "scheduler": str(client.scheduler.address)}
     finally:
         for o in owned:
-            try:
+            with contextlib.suppress(Exception):  # closing after Ctrl-C: best effort
                 o.close()
-            except Exception:  # closing after Ctrl-C: best effort
-                pass
+        log.setLevel(level)
 
 
 def _completed(ac: Any) -> Iterator[Any]:

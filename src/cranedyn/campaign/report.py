@@ -143,13 +143,17 @@ def report(
     bad = [m for m in metrics if m not in df.columns or df[m].dtype.kind not in "fiu"]
     if bad or not metrics:
         numeric = [c for c in df.columns if df[c].dtype.kind == "f"]
-        raise ReportError(f"metric(s) {bad or metrics} not in the table; allowed: {', '.join(numeric)}")
+        raise ReportError(
+            f"metric(s) {bad or metrics} not in the table; allowed: {', '.join(numeric)}"
+        )
     controllers = list(dict.fromkeys(df["controller"]))
     plants = list(dict.fromkeys(df["plant"]))
     baseline = baseline or controllers[0]
     if baseline not in controllers:
         raise ReportError(f"--baseline {baseline!r}: allowed: {', '.join(map(str, controllers))}")
-    factors = [f["name"] for f in info.get("design", {}).get("factors", []) if f["name"] in df.columns]
+    factors = [
+        f["name"] for f in info.get("design", {}).get("factors", []) if f["name"] in df.columns
+    ]
     out = folder / "report"
     out.mkdir(exist_ok=True)
     files: dict[str, Any] = {"folder": out}
@@ -215,7 +219,9 @@ def report(
             ax.axvline(0.0, color="k", lw=0.8)
             ax.set_yticks(ys)
             ax.set_yticklabels([f"{r.controller} ({r.plant}), n={r.n}" for r in pdiff.itertuples()])
-            ax.set_xlabel(f"{m} minus {baseline}'s on the same conditions [{unit}], mean and 95 % CI")
+            ax.set_xlabel(
+                f"{m} minus {baseline}'s on the same conditions [{unit}], mean and 95 % CI"
+            )
             ax.grid(alpha=0.3, axis="x")
             fig.tight_layout()
             files[f"paired_{m}"] = out / f"paired_{m}.png"
@@ -239,7 +245,10 @@ def report(
         if len(sens):
             groups = list(dict.fromkeys(zip(sens["plant"], sens["controller"], strict=True)))
             fig, axes = plt.subplots(
-                len(groups), 1, figsize=(7, 0.6 + (0.5 + 0.4 * len(factors)) * len(groups)), squeeze=False
+                len(groups),
+                1,
+                figsize=(7, 0.6 + (0.5 + 0.4 * len(factors)) * len(groups)),
+                squeeze=False,
             )
             for ax, (plant, ctrl) in zip(axes[:, 0], groups, strict=True):
                 s = sens[(sens["plant"] == plant) & (sens["controller"] == ctrl)]
@@ -281,8 +290,12 @@ def report(
     (pd.concat(sens_all) if sens_all else pd.DataFrame()).to_csv(files["sensitivity"], index=False)
     failed = df[df["status"] != "completed"]
     if len(failed):
-        md += ["## Cases that did not complete", "", "| case | controller | plant | status | message |",
-               "|---|---|---|---|---|"]
+        md += [
+            "## Cases that did not complete",
+            "",
+            "| case | controller | plant | status | message |",
+            "|---|---|---|---|---|",
+        ]
         md += [
             f"| {r.case} | {r.controller} | {r.plant} | {r.status} | {str(r.message)[:160]} |"
             for r in failed.itertuples()

@@ -96,9 +96,7 @@ class ControllerSpec(_Section):
     @field_validator("name")
     @classmethod
     def _label(cls, v: str | None) -> str | None:
-        if v is not None and not (
-            0 < len(v) <= 60 and all(c.isalnum() or c in "_.-" for c in v)
-        ):
+        if v is not None and not (0 < len(v) <= 60 and all(c.isalnum() or c in "_.-" for c in v)):
             raise ValueError("allowed: 1 .. 60 characters of letters, digits, '_', '.', '-'")
         return v
 
@@ -173,7 +171,9 @@ class RunSection(_Section):
 
 
 class SensorSpec(_Section):
-    noise: float = F(0.0, "Gaussian noise standard deviation", "unit of the measurement", ">= 0", ge=0)
+    noise: float = F(
+        0.0, "Gaussian noise standard deviation", "unit of the measurement", ">= 0", ge=0
+    )
     delay: float = F(0.0, "Delay (rounded to whole control periods)", "s", "0 .. 60", ge=0, le=60)
 
 
@@ -195,12 +195,17 @@ class FactorSpec(_Section):
         "low < high",
     )
     values: tuple[Scalar, ...] | None = F(
-        None, "Discrete values (the grid's levels; lhs/monte-carlo pick one)", allowed=">= 1 values",
+        None,
+        "Discrete values (the grid's levels; lhs/monte-carlo pick one)",
+        allowed=">= 1 values",
         min_length=1,
     )
     levels: int | None = F(
-        None, "Grid levels over the range (evenly spaced, ends included)", allowed="2 .. 1000",
-        ge=2, le=1000,
+        None,
+        "Grid levels over the range (evenly spaced, ends included)",
+        allowed="2 .. 1000",
+        ge=2,
+        le=1000,
     )
     distribution: Literal["uniform", "log-uniform"] = F(
         "uniform",

@@ -160,7 +160,9 @@ def write_tables(
             _atomic(path, lambda p: df.to_csv(p, index=False))
         files["table"] = path
         files["netcdf"] = out / "campaign.nc"
-        _atomic(files["netcdf"], lambda p: _dataset(df, factors, info).to_netcdf(p, engine="h5netcdf"))
+        _atomic(
+            files["netcdf"], lambda p: _dataset(df, factors, info).to_netcdf(p, engine="h5netcdf")
+        )
     files["json"] = out / "campaign.json"
     text = json.dumps(strict_json(dict(info)), indent=2, allow_nan=False) + "\n"
     _atomic(files["json"], lambda p: pathlib.Path(p).write_text(text))
@@ -189,7 +191,7 @@ def _dataset(df: Any, factors: Mapping[str, str], info: Mapping[str, Any]) -> An
             else col.astype(str).to_numpy()
         )
         coords[label] = ("case", arr, {"units": factor_unit(key), "key": key, "factor": 1})
-    data = {}
+    data: dict[str, tuple] = {}
     skip = set(coords) | {"index", "message", "worker_host", "series_digest", "summary_digest"}
     for c in df.columns:
         if c in skip or c.startswith("seed_"):

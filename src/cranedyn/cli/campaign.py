@@ -48,12 +48,17 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         description=_DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("file", metavar="FILE|BUILTIN|report|show|check", help="campaign file or built-in")
+    p.add_argument(
+        "file", metavar="FILE|BUILTIN|report|show|check", help="campaign file or built-in"
+    )
     p.add_argument("target", nargs="?", metavar="DIR|NAME", help="for report, show, check")
     p.add_argument("--out", metavar="DIR", help="output folder (run)")
     where = p.add_mutually_exclusive_group()
     where.add_argument(
-        "--workers", type=int, metavar="N", help="LocalCluster worker processes (default: CPU count)"
+        "--workers",
+        type=int,
+        metavar="N",
+        help="LocalCluster worker processes (default: CPU count)",
     )
     where.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler's address")
     where.add_argument("--serial", action="store_true", help="run the cases in this process")
@@ -65,11 +70,13 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         metavar="NAME",
         help="report: metric(s) to plot (default: residual_sway_deg, tracking_rmse, peak_sway_deg)",
     )
-    p.add_argument("--baseline", metavar="CONTROLLER", help="report: the paired differences' reference")
+    p.add_argument(
+        "--baseline", metavar="CONTROLLER", help="report: the paired differences' reference"
+    )
     p.set_defaults(func=_main)
 
 
-def _fail(msg: str) -> int:
+def _fail(msg: object) -> int:
     print(f"cranedyn campaign: error: {' '.join(str(msg).split())}", file=sys.stderr)
     return 2
 
@@ -121,7 +128,9 @@ def _check(args: argparse.Namespace) -> int:
         f"x {s.design.replicates} replicates x {s.n_arms} controller/plant arms, {s.design.type})"
     )
     if refused:
-        print(f"  {len(refused)} sampled case(s) the scenario refuses (recorded as failed when run):")
+        print(
+            f"  {len(refused)} sampled case(s) the scenario refuses (recorded as failed when run):"
+        )
         for k in refused[:10]:
             print(f"  case {k.case_id} {k.factors}: {k.error}")
     return 0
@@ -170,7 +179,9 @@ def _run(args: argparse.Namespace) -> int:
         f"{n['cases'] - n.get('completed', 0) - n['pending']} failed, {n['pending']} not run"
     )
     for f in result.info.get("failures", [])[:10]:
-        print(f"  case {f['case']} ({f['controller']}, {f['plant']}): {f['status']}: {f['message'][:200]}")
+        print(
+            f"  case {f['case']} ({f['controller']}, {f['plant']}): {f['status']}: {f['message'][:200]}"
+        )
     print(f"  results in {args.out} (cases.parquet, campaign.nc, campaign.json)")
     if result.status == "interrupted":
         print("  interrupted: run the same command again to resume", file=sys.stderr)

@@ -18,7 +18,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import cast
+from functools import wraps
+from typing import Any, TypeVar, cast
 
 import numpy as np
 
@@ -188,47 +189,7 @@ def motion_laws(scenario: Scenario, z_track: ZTrack | None = None) -> tuple[Plan
 
 
 # --- the crane -----------------------------------------------------------------------
-# An in-process memo of the structures (off by default: every build reads the disk
-# cache). A campaign worker runs many cases on the same crane; with the memo on, the
-# reduced T8063 and its as-built wrapper -- with what those objects cache, the stress map
-# (structure/stress.py) and the track look-ups -- are made once per process, not read
-# and rebuilt for every case. The structures are immutable descriptions (their caches
-# are pure functions of them), so a case's numbers do not depend on what ran before.
-_STRUCTURE_MEMO: dict[tuple, ReducedStructure | AsBuilt] | None = None
-
-
-def memoize_structures(on: bool = True) -> None:
-    """Keep every structure built in this process in memory (``on``) or not (the
-    default; turning it off also drops what was kept)."""
-    global _STRUCTURE_MEMO
-    _STRUCTURE_MEMO = {} if on else None
-
-
 def reduced_t8063(
-    n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
-) -> ReducedStructure:
-    """The reduced T8063 structure: from the in-process memo when it is on
-    (:func:`memoize_structures`), else from the disk cache when it is there."""
-    memo, key = _STRUCTURE_MEMO, ("reduced", n_modes, static_correction, damping_ratio, use_cache)
-    if memo is not None and key in memo:
-        return cast("ReducedStructure", memo[key])
-    red = _load_or_reduce(n_modes, static_correction, damping_ratio, use_cache=use_cache)
-    if memo is not None:
-        memo[key] = red
-    return red
-
-
-def _as_built(reduced: ReducedStructure) -> AsBuilt:
-    memo, key = _STRUCTURE_MEMO, ("as-built", id(reduced))
-    if memo is not None and key in memo:
-        return cast("AsBuilt", memo[key])
-    structure = AsBuilt(reduced)
-    if memo is not None:  # (the memo also holds ``reduced``: its id stays unique)
-        memo[key] = structure
-    return structure
-
-
-def _load_or_reduce(
     n_modes: int, static_correction: bool, damping_ratio: float, *, use_cache: bool = True
 ) -> ReducedStructure:
     """The reduced T8063 structure, from the disk cache when it is there."""
@@ -369,3 +330,52 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         payload_path(scenario, z_track),
         limits=PlausibilityLimits.from_scenario(scenario, structure),
     )
+
+
+# --- an in-process memo of the structures (opt-in: campaign workers) -------------------
+# Off by default: every build reads the disk cache. A campaign worker runs many cases on
+# the same crane; with the memo on, the reduced T8063 and its as-built wrapper -- with
+# what those objects cache, the stress map (structure/stress.py) and the track look-ups
+# -- are made once per process, not read and rebuilt for every case. The structures are
+# immutable descriptions (their caches are pure functions of them), so a case's numbers
+# do not depend on what ran before it in the process (tests/campaign checks it).
+_STRUCTURE_MEMO: dict[str, Any] | None = None
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def memoize_structures(on: bool = True) -> None:
+    """Keep every structure built in this process in memory (``on``) or not (the
+    default; turning it off also drops what was kept)."""
+    global _STRUCTURE_MEMO
+    _STRUCTURE_MEMO = {} if on else None
+
+
+def _memoized(fn: _F) -> _F:
+    """``fn`` answered from the memo (keyed on the repr of its arguments) when it is on."""
+
+    @wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        memo = _STRUCTURE_MEMO
+        if memo is None:
+            return fn(*args, **kwargs)
+        key = f"{fn.__name__}{(args, sorted(kwargs.items()))!r}"
+        if key not in memo:
+            memo[key] = fn(*args, **kwargs)
+        return memo[key]
+
+    return cast("_F", wrapper)
+
+
+reduced_t8063 = _memoized(reduced_t8063)
+
+
+def _as_built(reduced: ReducedStructure) -> AsBuilt:
+    """``AsBuilt(reduced)``; one per reduced structure while the memo is on (the memo
+    also holds ``reduced``, so its id stays unique)."""
+    memo = _STRUCTURE_MEMO
+    if memo is None:
+        return AsBuilt(reduced)
+    key = f"as-built {id(reduced)}"
+    if key not in memo:
+        memo[key] = AsBuilt(reduced)
+    return cast("AsBuilt", memo[key])

@@ -151,3 +151,18 @@ def test_grid_size_and_levels():
     masses = sorted({k.factors["hook.payload_mass"] for k in c.cases})
     assert masses == [0.0, 2000.0, 4000.0]
     assert math.isclose(c.cases[-1].factors["sway_noise"], 0.001)
+
+
+def test_cli_show_and_check(tmp_path, capsys):
+    assert main(["campaign", "show", "baselines"]) == 0
+    text = capsys.readouterr().out
+    assert 'name = "baselines"' in text
+    f = tmp_path / "b.toml"
+    f.write_text(text)
+    assert main(["campaign", "check", str(f)]) == 0
+    out = capsys.readouterr().out
+    # the example: 4 controllers x 25 paired samples x rigid and flexible
+    assert "200 cases (25 samples x 1 replicates x 8 controller/plant arms, lhs)" in out
+    assert main(["campaign", "show", "nope"]) == 2
+    assert main(["campaign", "baselines-quick"]) == 2  # --out missing
+    assert "--out DIR: missing" in capsys.readouterr().err

@@ -23,6 +23,7 @@ the same scenario over payload mass. Writes bench/results/campaign_bench.json.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import pathlib
 import shutil
@@ -93,6 +94,9 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=16, help="cases per campaign (multiple of 4)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="8 cases, 2 repeats")
+    ap.add_argument(
+        "--part", choices=("all", "overhead", "throughput"), default="all", help="what to measure"
+    )
     args = ap.parse_args()
     if args.quick:
         args.cases, args.repeat = 8, 2
@@ -116,76 +120,79 @@ def main() -> None:
 
     worker_setup(camp._warm_cases())  # this process set up as a worker would be
     over = {}
-    for kind, t, bare in (
-        ("closed-loop", text, bare_closed_loop),
-        ("scenario", SCENARIO.format(samples=max(1, args.cases // 4)), bare_run_scenario),
-    ):
-        t0 = time.perf_counter()
-        c = Campaign.from_text(t)
-        plan_s = time.perf_counter() - t0
-        best: dict[tuple[int, str], list[float]] = {}
-        for r in range(args.repeat):
-            for k in c.cases:
-                order = ("bare", "campaign") if (r + k.index) % 2 == 0 else ("campaign", "bare")
-                for what in order:
-                    c0, w0 = time.process_time(), time.perf_counter()
-                    if what == "bare":
-                        bare([k], tmp / f"over-{kind}-bare-{r}")
-                    else:
-                        run_case(k.as_dict(), str(tmp / f"over-{kind}-camp-{r}"))
-                    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
-                    b_ = best.setdefault((k.index, what), [float("inf"), float("inf")])
-                    b_[0], b_[1] = min(b_[0], cpu), min(b_[1], wall)
-        t0 = time.perf_counter()
-        res = Campaign.from_text(t).run(tmp / f"over-{kind}-full", serial=True, progress=False)
-        tables_s = time.perf_counter() - t0 - sum(r_["wall_s"] for r_ in res.records)
-        m = len(c.cases)
-        cpu_b = sum(best[(i, "bare")][0] for i in range(m))
-        cpu_c = sum(best[(i, "campaign")][0] for i in range(m))
-        wall_b = sum(best[(i, "bare")][1] for i in range(m))
-        wall_c = sum(best[(i, "campaign")][1] for i in range(m))
-        over[kind] = {
-            "cases": m,
-            "bare_cpu_s": cpu_b,
-            "campaign_cpu_s": cpu_c,
-            "overhead_fraction_cpu": (cpu_c - cpu_b) / cpu_b,
-            "bare_wall_s": wall_b,
-            "campaign_wall_s": wall_c,
-            "overhead_fraction_wall": (wall_c - wall_b) / wall_b,
-            "per_case_fixed_s": (plan_s + tables_s) / m,
-            "plan_s": plan_s,
-            "tables_and_rest_s": tables_s,
-        }
+    if args.part != "throughput":
+        for kind, t, bare in (
+            ("closed-loop", text, bare_closed_loop),
+            ("scenario", SCENARIO.format(samples=max(1, args.cases // 4)), bare_run_scenario),
+        ):
+            t0 = time.perf_counter()
+            c = Campaign.from_text(t)
+            plan_s = time.perf_counter() - t0
+            best: dict[tuple[int, str], list[float]] = {}
+            for r in range(args.repeat):
+                for k in c.cases:
+                    order = ("bare", "campaign") if (r + k.index) % 2 == 0 else ("campaign", "bare")
+                    for what in order:
+                        c0, w0 = time.process_time(), time.perf_counter()
+                        if what == "bare":
+                            bare([k], tmp / f"over-{kind}-bare-{r}")
+                        else:
+                            run_case(k.as_dict(), str(tmp / f"over-{kind}-camp-{r}"))
+                        cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+                        b_ = best.setdefault((k.index, what), [float("inf"), float("inf")])
+                        b_[0], b_[1] = min(b_[0], cpu), min(b_[1], wall)
+            t0 = time.perf_counter()
+            res = Campaign.from_text(t).run(tmp / f"over-{kind}-full", serial=True, progress=False)
+            tables_s = time.perf_counter() - t0 - sum(r_["wall_s"] for r_ in res.records)
+            m = len(c.cases)
+            cpu_b = sum(best[(i, "bare")][0] for i in range(m))
+            cpu_c = sum(best[(i, "campaign")][0] for i in range(m))
+            wall_b = sum(best[(i, "bare")][1] for i in range(m))
+            wall_c = sum(best[(i, "campaign")][1] for i in range(m))
+            over[kind] = {
+                "cases": m,
+                "bare_cpu_s": cpu_b,
+                "campaign_cpu_s": cpu_c,
+                "overhead_fraction_cpu": (cpu_c - cpu_b) / cpu_b,
+                "bare_wall_s": wall_b,
+                "campaign_wall_s": wall_c,
+                "overhead_fraction_wall": (wall_c - wall_b) / wall_b,
+                "per_case_fixed_s": (plan_s + tables_s) / m,
+                "plan_s": plan_s,
+                "tables_and_rest_s": tables_s,
+            }
 
     # ---------------------------------------------------------------- throughput
     thr: dict[int, dict] = {}
     clusters = {}
-    for w in (1, 2):
-        t0 = time.perf_counter()
-        cl = LocalCluster(
-            n_workers=w,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=40,
-        )
-        cli = Client(cl)
-        Campaign.from_text(text).run(tmp / f"warm-{w}", client=cli, progress=False)
-        clusters[w] = (cl, cli)
-        thr[w] = {"workers": w, "cold_s": time.perf_counter() - t0, "best_s": float("inf")}
-    for r in range(args.repeat):
+    speedup = math.nan
+    if args.part != "overhead":
         for w in (1, 2):
-            _, cli = clusters[w]
             t0 = time.perf_counter()
-            Campaign.from_text(text).run(
-                tmp / f"run-{w}-{r}", client=cli, progress=False, resume=False
+            cl = LocalCluster(
+                n_workers=w,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=40,
             )
-            thr[w]["best_s"] = min(thr[w]["best_s"], time.perf_counter() - t0)
-    for w, (cl, cli) in clusters.items():
-        cli.close()
-        cl.close()
-        thr[w]["cases_per_hour"] = n / thr[w]["best_s"] * 3600
-    speedup = thr[2]["cases_per_hour"] / thr[1]["cases_per_hour"]
+            cli = Client(cl)
+            Campaign.from_text(text).run(tmp / f"warm-{w}", client=cli, progress=False)
+            clusters[w] = (cl, cli)
+            thr[w] = {"workers": w, "cold_s": time.perf_counter() - t0, "best_s": float("inf")}
+        for r in range(args.repeat):
+            for w in (1, 2):
+                _, cli = clusters[w]
+                t0 = time.perf_counter()
+                Campaign.from_text(text).run(
+                    tmp / f"run-{w}-{r}", client=cli, progress=False, resume=False
+                )
+                thr[w]["best_s"] = min(thr[w]["best_s"], time.perf_counter() - t0)
+        for w, (cl, cli) in clusters.items():
+            cli.close()
+            cl.close()
+            thr[w]["cases_per_hour"] = n / thr[w]["best_s"] * 3600
+        speedup = thr[2]["cases_per_hour"] / thr[1]["cases_per_hour"]
     load1 = os.getloadavg()
     shutil.rmtree(tmp, ignore_errors=True)
 
@@ -199,8 +206,9 @@ def main() -> None:
         }
         for w, d in thr.items()
     ]
-    print(table(rows, list(rows[0])))
-    print(f"speed-up with 2 workers: {speedup:.2f}x (target >= 1.7x)")
+    if rows:
+        print(table(rows, list(rows[0])))
+        print(f"speed-up with 2 workers: {speedup:.2f}x (target >= 1.7x)")
     for kind, o in over.items():
         print(
             f"overhead per case, {kind} ({o['cases']} cases, interleaved, best of {args.repeat}): "
@@ -212,7 +220,7 @@ def main() -> None:
         f"load average (1 min) at start / end: {load0[0]:.1f} / {load1[0]:.1f} on {os.cpu_count()} cores"
     )
     path = write(
-        "campaign_bench",
+        "campaign_bench" if args.part == "all" else f"campaign_bench_{args.part}",
         {
             "throughput": list(thr.values()),
             "speedup_2_workers": speedup,

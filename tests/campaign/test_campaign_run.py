@@ -232,3 +232,36 @@ def test_paired_confidence_interval_is_students_t():
     assert row.n == 4 and row.mean == pytest.approx(2.5, rel=1e-12)
     assert row.ci_low == pytest.approx(2.5 - half, rel=1e-9)
     assert row.ci_high == pytest.approx(2.5 + half, rel=1e-9)
+
+
+def test_scenario_campaign_writes_run_folders(tmp_path):
+    """run.kind = 'scenario': each case is `cranedyn run`'s folder (results.nc, ...);
+    the digest covers every array of results.nc."""
+    text = """\
+[campaign]
+name = "runs"
+[base]
+scenario = "paper-straight"
+set = { "structure.model" = "rigid", "rope.element_length" = 6.0, "output.every" = 0.5 }
+[run]
+kind = "scenario"
+[design]
+type = "monte-carlo"
+samples = 2
+[[factors]]
+key = "hook.payload_mass"
+range = [0.0, 3000.0]
+"""
+    r = Campaign.from_text(text).run(tmp_path / "s", serial=True, progress=False)
+    assert r.counts["completed"] == 2
+    for k in ("00000", "00001"):
+        d = tmp_path / "s" / "cases" / k
+        assert {"results.nc", "summary.json", "scenario.toml", "case.json"} <= {
+            p.name for p in d.iterdir()
+        }
+    df = r.table
+    assert (df["series_digest"].str.len() == 64).all()
+    assert df["series_digest"].nunique() == 2  # different payloads, different runs
+    assert np.isfinite(df["rmse_m"]).all()
+    s = json.loads((tmp_path / "s" / "cases" / "00001" / "summary.json").read_text())
+    assert df.loc[1, "rmse_m"] == s["rmse_m"]

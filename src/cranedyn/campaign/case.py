@@ -162,10 +162,17 @@ def _run_scenario_case(scenario: Any, case_dir: pathlib.Path) -> dict:
     digest = ""
     nc = case_dir / "results.nc"
     if nc.exists():
-        import xarray as xr
+        # every dataset of the file, read with h5py (xarray's decoding costs ~10x more)
+        import h5py
 
-        with xr.open_dataset(nc, engine="h5netcdf") as ds:
-            digest = _digest_series({str(k): ds[k].values for k in ds.data_vars})
+        arrays: dict[str, Any] = {}
+        with h5py.File(nc, "r") as f:
+            f.visititems(
+                lambda name, obj: arrays.__setitem__(name, obj[()])
+                if isinstance(obj, h5py.Dataset) and obj.dtype.kind in "fiu"
+                else None
+            )
+        digest = _digest_series(arrays)
     return {
         "status": outcome.status,
         "message": outcome.message,

@@ -49,3 +49,31 @@ def test_sigint_stops_the_campaign_and_keeps_what_finished(tmp_path):
     assert r.returncode == 0, r.stderr
     info = json.loads((out / "campaign.json").read_text())
     assert info["counts"]["skipped"] == done and info["counts"]["completed"] == 16
+
+
+@pytest.mark.slow  # starts a 2-process LocalCluster in a subprocess: 30-60 s here
+def test_sigint_stops_a_local_cluster_campaign(tmp_path):
+    f = tmp_path / "q.toml"
+    f.write_text(QUICK.replace("samples = 2", "samples = 10").replace("t_end = 3.0", "t_end = 6.0"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "cranedyn.cli", "campaign", str(f), "--out", str(out)]
+    p = subprocess.Popen(
+        [*cmd, "--workers", "2", "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.time() + 240
+    while time.time() < deadline and len(list(out.glob("cases/*/case.json"))) < 3:
+        time.sleep(0.2)
+    assert p.poll() is None, p.communicate()
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    assert "Traceback" not in err, err
+    info = json.loads((out / "campaign.json").read_text())
+    assert info["status"] == "interrupted" and info["counts"]["completed"] >= 3, (info, err)
+    assert info["counts"]["pending"] > 0
+    # every record left is complete (written last, atomically): it reads back
+    for rec in out.glob("cases/*/case.json"):
+        assert json.loads(rec.read_text())["status"] == "completed"

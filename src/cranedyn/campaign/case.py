@@ -168,9 +168,11 @@ def _run_scenario_case(scenario: Any, case_dir: pathlib.Path) -> dict:
         arrays: dict[str, Any] = {}
         with h5py.File(nc, "r") as f:
             f.visititems(
-                lambda name, obj: arrays.__setitem__(name, obj[()])
-                if isinstance(obj, h5py.Dataset) and obj.dtype.kind in "fiu"
-                else None
+                lambda name, obj: (
+                    arrays.__setitem__(name, obj[()])
+                    if isinstance(obj, h5py.Dataset) and obj.dtype.kind in "fiu"
+                    else None
+                )
             )
         digest = _digest_series(arrays)
     return {

@@ -123,7 +123,9 @@ def run_dask(
                     threads_per_worker=1,
                     processes=True,
                     dashboard_address=None,
-                    silence_logs=40,  # errors only: the progress bar is the display
+                    # the progress bar is the display, and a case's failure is in its record;
+                    # a worker losing the scheduler at close (after Ctrl-C) is no news
+                    silence_logs=logging.CRITICAL,
                 )
                 owned.append(cluster)
                 client = Client(cluster)

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import wraps
+from typing import Any, TypeVar, cast
 
 import numpy as np
 
@@ -76,6 +78,7 @@ __all__ = [
     "Setup",
     "build",
     "crane_params",
+    "memoize_structures",
     "motion_laws",
     "path3d",
     "payload_path",
@@ -420,7 +423,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
             params=crane_params(scenario),
             hung_load=(x0, (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY),
         )
-        structure = AsBuilt(reduced) if st.as_built else reduced
+        structure = _as_built(reduced) if st.as_built else reduced
     z_track = self_weight_track(structure)
     trolley, rope_length = motion_laws(scenario, z_track)
     warnings: list[str] = []
@@ -473,3 +476,52 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         limits=PlausibilityLimits.from_scenario(scenario, structure),
         warnings=tuple(warnings),
     )
+
+
+# --- an in-process memo of the structures (opt-in: campaign workers) -------------------
+# Off by default: every build reads the disk cache. A campaign worker runs many cases on
+# the same crane; with the memo on, the reduced T8063 and its as-built wrapper -- with
+# what those objects cache, the stress map (structure/stress.py) and the track look-ups
+# -- are made once per process, not read and rebuilt for every case. The structures are
+# immutable descriptions (their caches are pure functions of them), so a case's numbers
+# do not depend on what ran before it in the process (tests/campaign checks it).
+_STRUCTURE_MEMO: dict[str, Any] | None = None
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def memoize_structures(on: bool = True) -> None:
+    """Keep every structure built in this process in memory (``on``) or not (the
+    default; turning it off also drops what was kept)."""
+    global _STRUCTURE_MEMO
+    _STRUCTURE_MEMO = {} if on else None
+
+
+def _memoized(fn: _F) -> _F:
+    """``fn`` answered from the memo (keyed on the repr of its arguments) when it is on."""
+
+    @wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        memo = _STRUCTURE_MEMO
+        if memo is None:
+            return fn(*args, **kwargs)
+        key = f"{fn.__name__}{(args, sorted(kwargs.items()))!r}"
+        if key not in memo:
+            memo[key] = fn(*args, **kwargs)
+        return memo[key]
+
+    return cast("_F", wrapper)
+
+
+reduced_t8063 = _memoized(reduced_t8063)
+
+
+def _as_built(reduced: ReducedStructure) -> AsBuilt:
+    """``AsBuilt(reduced)``; one per reduced structure while the memo is on (the memo
+    also holds ``reduced``, so its id stays unique)."""
+    memo = _STRUCTURE_MEMO
+    if memo is None:
+        return AsBuilt(reduced)
+    key = f"as-built {id(reduced)}"
+    if key not in memo:
+        memo[key] = AsBuilt(reduced)
+    return cast("AsBuilt", memo[key])

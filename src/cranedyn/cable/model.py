@@ -27,6 +27,7 @@ from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Forces, Prescribed
 from .assembly import ChainPattern, gather, scatter
+from .drag import DragShapes, RopeAero, hook_drag, rope_drag
 from .element import (
     ChainForceData,
     LengthTables,
@@ -116,8 +117,8 @@ class ForcesAt:
     (F, K, C).
 
     The length tables, material rates, moving elements and loads of t are looked up
-    once, into ``data`` (``ChainForceData``; None with Kelvin-Voigt damping, which takes
-    the general path). If the workspace's tables have moved on to another t meanwhile
+    once, into ``data`` (``ChainForceData``; None with Kelvin-Voigt damping or drag, which
+    take the general path). If the workspace's tables have moved on to another t meanwhile
     (``valid`` false), a call goes through ``CableWorkspace.element_forces``.
     """
 
@@ -130,7 +131,7 @@ class ForcesAt:
         self._tables = tab = workspace.length_tables(t)
         self._version = tab.version
         self.data: ChainForceData | None = None
-        if model.section.damping == 0:
+        if model.section.damping == 0 and model.aero is None:
             sec = model.section
             fext = workspace.external_forces(t) if load_factor != 0.0 else _NO_LOAD
             self.data = tab.chain_data(
@@ -252,10 +253,16 @@ class Cable:
         self.point_loads: list[tuple[int, Callable[[float], np.ndarray]]] = []
         self.gravity = np.zeros(3)
         self.prescriptions: list[_Prescription] = []
+        self.aero: RopeAero | None = None
 
     @property
     def n_nodes(self) -> int:
         return self.positions.shape[0]
+
+    def set_aero(self, aero: RopeAero | None) -> Cable:
+        """Aerodynamic drag on the rope and the hook in a wind (``cable.drag``)."""
+        self.aero = aero
+        return self
 
     @classmethod
     def straight(
@@ -348,6 +355,7 @@ class Cable:
             point_loads=tuple(self.point_loads),
             gravity=self.gravity.copy(),
             prescriptions=tuple(self.prescriptions),
+            aero=self.aero,
         )
 
 
@@ -372,6 +380,7 @@ class CableModel:
     point_loads: tuple
     gravity: np.ndarray  # (3,) [m/s^2]
     prescriptions: tuple
+    aero: RopeAero | None = None  # drag on rope and hook (None: no air)
     pattern: ChainPattern = field(init=False, repr=False)
     prescribed_index: np.ndarray = field(init=False, repr=False)  # (n_prescribed,) int
 
@@ -535,6 +544,8 @@ class CableWorkspace:
     """
 
     __slots__ = (
+        "_drag",
+        "_drag_t",
         "_external",
         "_external_key",
         "_mass",
@@ -564,6 +575,8 @@ class CableWorkspace:
         self._mass_version = -1
         self._mass: tuple[np.ndarray, np.ndarray] = (np.zeros((0, 12, 12)), _NO_LOAD)
         self._mass_scalar = np.zeros((0, 4, 4))
+        self._drag_t: float | None = None
+        self._drag: DragShapes | None = None
 
     # --------------------------------------------------------------- material
     def material_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -651,7 +664,7 @@ class CableWorkspace:
         tangent=False: F alone (K = C = None), for a residual check."""
         model = self.model
         sec = model.section
-        if sec.damping == 0 and _compiled_path_vectors(q, v, model.ndof):
+        if sec.damping == 0 and model.aero is None and _compiled_path_vectors(q, v, model.ndof):
             return ForcesAt(self, t, load_factor)(q, v, tangent)  # one compiled call
         _s, sd, sdd, l = self.material_state(t)
         ne = model.n_elements
@@ -678,10 +691,67 @@ class CableWorkspace:
             if K is not None:
                 K = K + Kd
                 C = Cd if C is None else C + Cd
+        if model.aero is not None and load_factor != 0.0:
+            if K is not None and C is None:
+                C = np.zeros_like(K)
+            Q = np.array(Q, dtype=float)  # own copy: the drag adds into it
+            self.add_drag(t, qe, ve, load_factor, Q, K, C)
         F = scatter(Q, model.n_nodes)
         if load_factor != 0.0:
             F -= load_factor * self.external_forces(t)
         return F, K, C
+
+    # ------------------------------------------------------------------ drag
+    def drag_shapes(self, t: float) -> DragShapes:
+        """The drag's Gauss-point shapes of the lengths and material rates at t (memoised)."""
+        if self._drag is None or self._drag_t != t:
+            aero = self.model.aero
+            assert aero is not None
+            _s, sd, _sdd, l = self.material_state(t)
+            self._drag = DragShapes.of(l, sd[:-1], sd[1:], aero.n_gauss)
+            self._drag_t = t
+        return self._drag
+
+    def add_drag(
+        self,
+        t: float,
+        qe: np.ndarray,
+        ve: np.ndarray,
+        load_factor: float,
+        Q: np.ndarray,
+        K: np.ndarray | None,
+        C: np.ndarray | None,
+    ) -> tuple[float, float, np.ndarray]:
+        """Add -load_factor x the drag on rope and hook (``cable.drag``) to the element
+        forces Q (ne, 4, 3) [N] and, when given, the tangents K, C (ne, 12, 12). Returns
+        the drag's power on the rope and on the hook [W] and the hook's drag force (3,)
+        [N] (at load factor 1)."""
+        aero = self.model.aero
+        assert aero is not None
+        P_rope = rope_drag(aero, t, qe, ve, self.drag_shapes(t), load_factor, Q, K, C)
+        P_hook, f_hook = 0.0, np.zeros(3)
+        if aero.hook_node is not None and aero.cA > 0:
+            node = aero.hook_node % self.model.n_nodes
+            el, off = (0, 0) if node == 0 else (node - 1, 2)
+            Fh, Kh, Ch, P_hook = hook_drag(aero, t, qe[el, off], ve[el, off], load_factor)
+            Q[el, off] += Fh
+            f_hook = -Fh / load_factor
+            if K is not None and C is not None:
+                K[el, 3 * off : 3 * off + 3, 3 * off : 3 * off + 3] += Kh
+                C[el, 3 * off : 3 * off + 3, 3 * off : 3 * off + 3] += Ch
+        return P_rope, P_hook, f_hook
+
+    def drag(self, t: float, q: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray | float]:
+        """The drag at (t, q, v): ``rope_force`` (3,) [N] (the resultant on the rope),
+        ``hook_force`` (3,) [N], ``rope_power``, ``hook_power`` [W] (the drag's power on
+        the material: the wind's work rate on the cable, negative when it damps)."""
+        ne = self.model.n_elements
+        qe, ve = gather(q, ne), gather(v, ne)
+        Q = np.zeros((ne, 4, 3))
+        Pr, Ph, fh = self.add_drag(t, qe, ve, 1.0, Q, None, None)
+        # node-position entries of -Q carry the force (gradient entries are moments)
+        F = -scatter(Q, self.model.n_nodes).reshape(-1, 6)[:, :3].sum(axis=0) - fh
+        return {"rope_force": F, "hook_force": fh, "rope_power": Pr, "hook_power": Ph}
 
     # ----------------------------------------------------- MechanicalSystem API
     def mass(self, t: float) -> sp.csr_matrix:

@@ -64,7 +64,7 @@ def _one(text, *needles, base_dir="."):
 
 # --- built-ins ----------------------------------------------------------------------
 def test_builtin_names():
-    assert builtin_names() == ["paper-straight", "paper-curve"]
+    assert builtin_names() == ["paper-straight", "paper-curve", "paper-straight-wind"]
     with pytest.raises(KeyError, match="available"):
         builtin_toml("nope")
 

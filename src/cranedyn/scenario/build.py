@@ -66,6 +66,7 @@ from .schema import (
     TablePathSpec,
     TrapezoidalLaw,
 )
+from .wind import rope_aero, wind_field
 
 __all__ = ["GRAVITY", "Setup", "build", "motion_laws", "payload_path", "reduced_t8063"]
 
@@ -296,6 +297,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         gravity=(0.0, 0.0, -GRAVITY),
         rule=rule,
         curvature=r.curvature,
+        aero=rope_aero(scenario, wind_field(scenario)),  # [wind] (scenario/wind.py)
     )
     L0 = rope_length(0.0)[0]
     n0 = max(1, round(L0 / rule.Ls))

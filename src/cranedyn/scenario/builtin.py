@@ -123,6 +123,38 @@ t_start = 1.0              # s
 }
 
 
+# --- wind (issue 16, docs/wind.md): paper-straight in a turbulent wind -------------------
+_WIND_TABLE = """\
+[wind]                     # docs/wind.md
+speed = 15.0               # m/s, mean speed at the reference height
+reference_height = 68.0    # m: the jib (track) height
+direction = 90.0           # deg: blowing towards +y, across the jib's plane
+profile = "power"
+alpha = 0.2                # IEC 61400-1 power-law exponent
+turbulence = 0.15          # sigma_u / U_ref
+spectrum = "kaimal"        # IEC 61400-1 Kaimal; Lambda_1 = 42 m (IEC, z_ref >= 60 m)
+seed = 3                   # reproducible; its 3-s gust at jib height: 18.3 m/s at 28.8 s (limit 20)
+sample_dt = 0.2            # s
+grid_dz = 2.5              # m
+CdA = 2.0                  # m^2, hook block
+rope_Cdn = 1.2
+rope_Cdt = 0.01
+in_service_limit = 20.0    # m/s, 3-s gust at jib height (T8063 in-service limit)
+exceedance = false
+"""
+_TOML["paper-straight-wind"] = (
+    _TOML["paper-straight"]
+    .replace('Built-in scenario "paper-straight"', 'Built-in scenario "paper-straight-wind"')
+    .replace('name = "paper-straight"', 'name = "paper-straight-wind"')
+    .replace(
+        'description = "Payload rises',
+        'description = "In a 15 m/s wind with 15 % turbulence across the jib: payload rises',
+    )
+    + "\n"
+    + _WIND_TABLE
+)
+
+
 def builtin_names() -> list[str]:
     """Names of the built-in scenarios."""
     return list(_TOML)

@@ -52,6 +52,7 @@ __all__ = [
     "TablePathSpec",
     "TrapezoidalLaw",
     "TrolleySection",
+    "WindSection",
 ]
 
 # Smallest time step [s].  The state holds absolute positions (up to ~100 m), whose
@@ -543,6 +544,97 @@ class OutputSection(_Section):
     points: OutputPoints = points_field()  # observables (scenario/outputs.py, rooms)
 
 
+# --- wind (issue 16; docs/wind.md): built into a WindField and RopeAero by scenario/wind.py
+IN_SERVICE_WIND = 20.0  # m/s: the T8063's in-service limit, the 3-s gust at jib height
+
+
+class WindSection(_Section):
+    speed: float = F(
+        0.0, "Mean wind speed at the reference height", "m/s", "0 <= v <= 60", ge=0, le=60
+    )
+    direction: float = F(
+        0.0,
+        "Direction the wind blows towards, from +x counter-clockwise seen from above "
+        "(0: along the jib at zero slew)",
+        "deg",
+        "-360 .. 360",
+        ge=-360,
+        le=360,
+    )
+    reference_height: float = F(
+        10.0, "Height of the reference speed above the ground", "m", "0 < z <= 300", gt=0, le=300
+    )
+    profile: Literal["power", "log"] = F(
+        "power", "Mean speed over height: power law or logarithmic", allowed="'power' or 'log'"
+    )
+    alpha: float = F(0.2, "Power-law exponent (IEC 61400-1: 0.2)", "-", "0 .. 1", ge=0, le=1)
+    roughness: float = F(
+        0.05, "Roughness length z0 of the log profile", "m", "1e-5 <= z0 <= 0.5", ge=1e-5, le=0.5
+    )
+    turbulence: float = F(
+        0.0, "Turbulence intensity sigma_u / U_ref", "-", "0 .. 0.5", ge=0, le=0.5
+    )
+    spectrum: Literal["kaimal", "von_karman"] = F(
+        "kaimal",
+        "Turbulence spectrum (IEC 61400-1 Kaimal, or isotropic von Karman)",
+        allowed="'kaimal' or 'von_karman'",
+    )
+    length_scale: float | None = F(
+        None,
+        "Turbulence scale parameter Lambda_1 (none: IEC 0.7 z_ref below 60 m, else 42 m)",
+        "m",
+        "0 < L <= 500",
+        gt=0,
+        le=500,
+    )
+    seed: int = F(
+        0, "Seed of the turbulence (reproducible)", "-", "0 .. 2^32 - 1", ge=0, le=2**32 - 1
+    )
+    sample_dt: float = F(
+        0.2, "Time step of the turbulence samples", "s", "0.01 .. 1", ge=0.01, le=1
+    )
+    grid_dz: float = F(
+        2.5, "Height spacing of the turbulence grid", "m", "0.5 .. 20", ge=0.5, le=20
+    )
+    gust_amplitude: float = F(
+        0.0, "IEC extreme operating gust V_gust (0: none)", "m/s", "0 .. 30", ge=0, le=30
+    )
+    gust_start: float = F(0.0, "Start of the gust", "s", ">= 0", ge=0)
+    gust_period: float = F(10.5, "Duration of the gust (IEC: 10.5 s)", "s", "1 .. 60", ge=1, le=60)
+    table: PathStr | None = F(
+        None,
+        "CSV file with columns t [s] and U [m/s]: the reference speed over time (replaces speed)",
+        allowed="a readable CSV file",
+    )
+    rho_air: float = F(1.25, "Air density", "kg/m^3", "1.0 .. 1.5", ge=1.0, le=1.5)
+    CdA: float = F(1.0, "Drag area Cd A of the hook and payload", "m^2", "0 .. 200", ge=0, le=200)
+    rope_Cdn: float = F(1.2, "Rope drag coefficient across the rope", "-", "0 .. 3", ge=0, le=3)
+    rope_Cdt: float = F(
+        0.01,
+        "Rope skin-friction coefficient along the rope (on pi d)",
+        "-",
+        "0 .. 0.5",
+        ge=0,
+        le=0.5,
+    )
+    rope_diameter: float | None = F(
+        None, "Rope diameter for the drag (none: 2 rope.radius)", "m", "0 < d <= 0.2", gt=0, le=0.2
+    )
+    in_service_limit: float = F(
+        IN_SERVICE_WIND,
+        "In-service wind limit of the crane: the 3-s gust at jib height (crane data)",
+        "m/s",
+        "5 .. 60",
+        ge=5,
+        le=60,
+    )
+    exceedance: bool = F(
+        False,
+        "The scenario studies a wind above the in-service limit (else that is an error)",
+        allowed="true/false",
+    )
+
+
 # --------------------------------------------------------------------------------------
 class Scenario(_Section):
     """A complete, validated scenario (frozen): data only (see the module docstring)."""
@@ -555,6 +647,7 @@ class Scenario(_Section):
     motion: MotionSection
     solver: SolverSection = SolverSection()
     output: OutputSection = OutputSection()
+    wind: WindSection | None = None  # no [wind] table: no air (docs/wind.md)
 
     _base_dir: str = PrivateAttr(default="")
 

@@ -272,6 +272,7 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         "motion",
         "solver",
         "output",
+        *(("wind",) if "wind" in d else ()),  # only with a [wind] table (docs/wind.md)
     ):
         body = d.get(section, {})
         lines.append("")

@@ -25,6 +25,7 @@ from . import loadchart as lc
 from .build import motion_laws
 from .errors import ScenarioError, validation_messages
 from .schema import Scenario
+from .wind import check_wind
 
 __all__ = [
     "DT_PERIOD_FRACTION",
@@ -73,7 +74,7 @@ def check_scenario(s: Scenario) -> list[str]:
         trolley, rope = motion_laws(s)
     except ScenarioError as err:
         return err.errors
-    return check_motion(s, trolley=trolley, rope=rope)
+    return check_motion(s, trolley=trolley, rope=rope) + check_wind(s)
 
 
 def _fmt(v: float, unit: str = "") -> str:

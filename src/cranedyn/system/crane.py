@@ -38,6 +38,7 @@ import scipy.sparse as sp
 from numba import njit
 
 from ..cable import _generated as gen
+from ..cable.drag import RopeAero
 from ..cable.element import PointRule, Quadrature, chain_forces_kernel, energy_density
 from ..cable.model import CableModel
 from ..cable.section import CableSection
@@ -126,6 +127,7 @@ class CraneParts:
     rule: RemeshRule = RemeshRule()
     curvature: str = "paper"
     quadrature: Quadrature = Quadrature()
+    aero: RopeAero | None = None  # wind drag on rope and hook (cable.drag; None: no air)
 
 
 @dataclass(frozen=True)
@@ -160,6 +162,7 @@ class CraneModel:
             p.gravity,
             p.curvature,
             p.quadrature,
+            aero=p.aero,
         )
         object.__setattr__(self, "rope", rope)
         terms = (
@@ -514,7 +517,11 @@ class CraneWorkspace:
             sec.slack,
         )
         damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if n else 0.0
-        return {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
+        out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
+        if self.rope.aero is not None:  # the wind's power on rope and hook (cable.drag)
+            d = self.rope_ws.drag(t, q, qd)
+            out["wind"] = float(d["rope_power"]) + float(d["hook_power"])
+        return out
 
     def energy_account(self, s: State) -> tuple[float, float, dict]:
         """(E, E_moving, P) of state s: the total mechanical energy [J], the energy in
@@ -554,8 +561,8 @@ def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
     actions: root cause").
     """
 
-    def net(p):
-        return p["trolley"] + p["hoist"] - p["structure_damping"]
+    def net(p):  # with wind (drive_power's "wind"), its work counts as an input
+        return p["trolley"] + p["hoist"] - p["structure_damping"] + p.get("wind", 0.0)
 
     W = 0.5 * h * (net(a0[2]) + net(a1[2]))
     return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..cable import _generated as gen
+from ..cable.drag import RopeAero
 from ..cable.element import Quadrature
 from ..cable.model import CableModel
 from ..cable.section import CableSection
@@ -120,8 +121,10 @@ def rope_model(
     curvature: str = "paper",
     quadrature: Quadrature = Quadrature(),
     q0: np.ndarray | None = None,
+    aero: RopeAero | None = None,
 ) -> CableModel:
-    """The CableModel of the rope on this mesh (top node free: it is constrained by the crane)."""
+    """The CableModel of the rope on this mesh (top node free: it is constrained by the
+    crane); aero: drag on the rope and the hook (``cable.drag``; None: no air)."""
     nn = mesh.n_elements + 1
     pm = np.zeros(nn)
     pm[-1] = hook_mass
@@ -135,6 +138,7 @@ def rope_model(
         point_loads=(),
         gravity=np.asarray(gravity, float),
         prescriptions=(),
+        aero=aero,
     )
 
 

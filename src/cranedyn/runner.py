@@ -57,6 +57,7 @@ from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
 from .system.observables import Observable, observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
+from .wind.observables import wind_observables
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
 EXIT_CODES = {
@@ -307,6 +308,8 @@ def _run_locked(
         # the scenario's extra observables, resolved on the structure (node names, the
         # node nearest to given coordinates) before anything is written
         outputs = observables(scenario.output.points, setup.parts.structure)
+        if setup.parts.aero is not None:  # [wind]: wind and drag series (docs/wind.md)
+            outputs = (*outputs, *wind_observables())
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"

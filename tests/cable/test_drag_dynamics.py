@@ -99,6 +99,8 @@ def _energy_balance(model, res, bound):
     return err / scale
 
 
+# slow (~8 s: 140 steps of a rope with drag on the general force path): make test-all runs it
+@pytest.mark.slow
 def test_energy_balance_in_a_gusty_wind():
     # mean wind with a height profile (dV/dz in the tangents) and an IEC gust, drag on the
     # rope (sliding-free) and on the hook; start at the still-air equilibrium. The rope has

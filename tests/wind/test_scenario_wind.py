@@ -75,6 +75,8 @@ def test_no_wind_table_builds_no_air():
     assert build(s, use_cache=False).parts.aero is None
 
 
+# slow (~15 s: synthesises the built-in's 600 s box at 30 heights): make test-all runs it
+@pytest.mark.slow
 def test_builtin_paper_straight_wind_is_seeded():
     from cranedyn.scenario import builtin_scenario
 

@@ -36,6 +36,8 @@ def test_tables():
     assert shielding_factor(99.0, 0.3) == 1.0
 
 
+# slow (shares the T8063 fixture of the reduced-model test): make test-all runs it
+@pytest.mark.slow
 def test_member_load_resultant_without_shielding(crane):
     # the resultant is sum q c D L sin^2 theta along the wind, member by member
     model = crane[0]
@@ -64,6 +66,8 @@ def test_member_load_resultant_without_shielding(crane):
     assert 0.5 * tot < fs[:, :3].sum(axis=0) @ d < tot  # the leeward frames are shielded
 
 
+# slow (~20 s: T8063 assembly, 20 eigenmodes, 11 full solves): make test-all runs it
+@pytest.mark.slow
 def test_reduced_static_response_equals_the_full_model(crane):
     model, K, M, red = crane
     free = model.free_dofs()

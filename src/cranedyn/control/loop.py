@@ -419,13 +419,24 @@ class ClosedLoop:
         dt: float | None = None,
         use_cache: bool = True,
         stress: bool = True,
+        wind: Mapping[str, object] | None = None,
+        wind_seed: int | None = None,
     ) -> ClosedLoop:
         """Build the loop on a scenario (object, built-in name or TOML path).
 
         model: 'flexible' (the ALE-ANCF crane of the scenario) or 'rigid' (the rigid
         reference pendulum, same geometry); overrides: dotted keys for
         :func:`scenario_variant`; dt: integrator step (default: the scenario's).
+        wind: keys of the scenario's [wind] table (docs/wind.md), e.g. {"speed": 12.0,
+        "turbulence": 0.1}; wind_seed: its turbulence seed (an RL user's randomisation).
+        Drag acts on the flexible plant only (the rigid pendulum has no air).
         """
+        # [wind] settings and seed as dotted overrides (issue 16, logged in CONTRACT.md)
+        extra = {f"wind.{k}": v for k, v in (wind or {}).items()}
+        if wind_seed is not None:
+            extra["wind.seed"] = int(wind_seed)
+        if extra:
+            overrides = {**(overrides or {}), **extra}
         sc = scenario_variant(scenario, overrides)
         setup = build(sc, use_cache=use_cache)
         plant: FlexiblePlant | RigidPlant

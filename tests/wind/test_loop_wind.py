@@ -1,0 +1,50 @@
+"""ClosedLoop with wind settings and a wind seed (issue 16)."""
+
+import pytest
+
+from cranedyn.control import ClosedLoop
+
+RIGID = {
+    "structure.model": "rigid",
+    "rope.element_length": 5.0,
+    "solver.dt": 0.1,
+    "output.every": 0.1,
+}
+
+
+def _hold(t, meas):
+    return {"trolley_speed": 0.0}
+
+
+# slow (~30 s: builds, validates and runs a windy crane): make test-all runs it
+@pytest.mark.slow
+def test_closed_loop_takes_wind_and_seed():
+    loop = ClosedLoop.from_scenario(
+        "paper-straight",
+        0.5,
+        "flexible",
+        RIGID,
+        t_end=3.0,
+        wind={
+            "speed": 12.0,
+            "direction": 90.0,
+            "reference_height": 68.0,
+            "CdA": 4.0,
+            "turbulence": 0.1,
+            "sample_dt": 0.5,
+            "grid_dz": 10.0,
+        },
+        wind_seed=4,
+    )
+    sc = loop.plant.setup.scenario
+    assert sc.wind is not None and sc.wind.seed == 4 and sc.wind.speed == 12.0
+    res = loop.run(_hold)
+    assert res.status == "completed", res.failure
+    # the static start is the equilibrium in the wind at t = 0: the hook hangs downwind
+    # (+y), by about the drag over the weight times the rope length (60 m, 30 kN hook,
+    # ~0.5 kN of drag: ~1 m)
+    plant = loop.plant
+    y = plant.model.split(plant.state.q)[1].reshape(-1, 6)[-1, 1]  # the hook's y [m]
+    assert 0.3 < y < 3.0
+    with pytest.raises(Exception, match=r"wind\.speed"):
+        ClosedLoop.from_scenario("paper-straight", 0.5, "flexible", RIGID, wind={"speed": -1.0})

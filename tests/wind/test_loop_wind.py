@@ -48,3 +48,25 @@ def test_closed_loop_takes_wind_and_seed():
     assert 0.3 < y < 3.0
     with pytest.raises(Exception, match=r"wind\.speed"):
         ClosedLoop.from_scenario("paper-straight", 0.5, "flexible", RIGID, wind={"speed": -1.0})
+
+
+# slow (~40 s: two flexible runs, one in a turbulent wind): make test-all runs it
+@pytest.mark.slow
+def test_compare_has_a_windy_plant(tmp_path):
+    from cranedyn.control.compare import BASELINES, compare
+
+    wind = {"speed": 12.0, "reference_height": 68.0, "direction": 90.0, "CdA": 4.0}
+    res = compare(
+        "paper-straight",
+        {"open-loop": BASELINES["open-loop"]},
+        tmp_path,
+        models=("flexible", "windy"),
+        overrides=RIGID,
+        plots=False,
+        t_end=3.0,
+        wind=wind,
+    )
+    assert res["windy"]["open-loop"].status == "completed"
+    assert res["windy"]["open-loop"].summary["plant"] == "windy"
+    table = (tmp_path / "comparison.md").read_text()
+    assert "windy" in table and "flexible" in table

@@ -68,6 +68,19 @@ TABLE_TITLES = {
 }
 
 
+# the "windy" plant of compare (issue 16, docs/wind.md): the flexible crane in the wind of
+# the built-in paper-straight-wind (15 m/s at the 68 m jib height across the jib, 15 %
+# Kaimal turbulence, seed 3, hook CdA 2 m^2), or the ``wind`` given to compare
+WINDY = {
+    "speed": 15.0,
+    "reference_height": 68.0,
+    "direction": 90.0,
+    "turbulence": 0.15,
+    "seed": 3,
+    "CdA": 2.0,
+}
+
+
 def compare(
     scenario: Scenario | str | os.PathLike[str],
     controllers: Mapping[str, Callable[[], Callable[..., Any]]] | None = None,
@@ -77,6 +90,7 @@ def compare(
     overrides: Mapping[str, object] | None = None,
     plots: bool = True,
     t_end: float | str | None = "auto",
+    wind: Mapping[str, object] | None = None,
     **loop_kw: Any,
 ) -> dict:
     """Run each controller (name -> factory returning a fresh controller; default
@@ -89,7 +103,12 @@ def compare(
     out.mkdir(parents=True, exist_ok=True)
     results: dict = {}
     for model in models:
-        loop = ClosedLoop.from_scenario(scenario, period, model, overrides, **loop_kw)
+        if model == "windy":  # the flexible plant in a wind (WINDY or ``wind``)
+            loop = ClosedLoop.from_scenario(
+                scenario, period, "flexible", overrides, wind=wind or WINDY, **loop_kw
+            )
+        else:
+            loop = ClosedLoop.from_scenario(scenario, period, model, overrides, **loop_kw)
         if t_end == "auto":
             loop.set_t_end(loop.settle_t_end())
         elif t_end is not None:
@@ -100,6 +119,8 @@ def compare(
             res = loop.run(ctrl)
             res.name = name
             res.summary["controller"] = name
+            if model == "windy":
+                res.summary["plant"] = "windy"
             res.write(out / model / name)
             results[model][name] = res
     rows = [res.summary for m in results.values() for res in m.values()]

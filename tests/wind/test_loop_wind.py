@@ -70,3 +70,23 @@ def test_compare_has_a_windy_plant(tmp_path):
     assert res["windy"]["open-loop"].summary["plant"] == "windy"
     table = (tmp_path / "comparison.md").read_text()
     assert "windy" in table and "flexible" in table
+
+
+# slow (~60 s: two builds of a windy crane, one episode step each): make test-all runs it
+@pytest.mark.slow
+def test_env_takes_wind_and_randomises_its_seed():
+    from cranedyn.control.env import TowerCraneEnv
+
+    wind = {
+        "speed": 10.0,
+        "reference_height": 68.0,
+        "turbulence": 0.1,
+        "sample_dt": 0.5,
+        "grid_dz": 10.0,
+    }
+    env = TowerCraneEnv("paper-straight", overrides=RIGID, t_end=2.0, wind=wind, wind_seed=1)
+    assert env.loop.plant.setup.scenario.wind.seed == 1
+    obs, _ = env.reset(seed=0, options={"wind_seed": 9})
+    assert env.loop.plant.setup.scenario.wind.seed == 9
+    obs, _, terminated, _, _ = env.step(env.action_space.sample() * 0)
+    assert obs.shape == env.observation_space.shape and not terminated

@@ -118,6 +118,8 @@ class TowerCraneEnv(gym.Env):
         hoist_limits: DriveLimits = HOIST_LIMITS,
         render_mode: str | None = None,
         terminal_penalty: float = 0.0,
+        wind: Mapping[str, object] | None = None,
+        wind_seed: int | None = None,
     ) -> None:
         # check the settings before the (costly) set-up: a clear error naming the argument
         if action not in ("speed", "accel"):
@@ -148,16 +150,20 @@ class TowerCraneEnv(gym.Env):
             raise ValueError(f"observations {bad or list(observations)}: choose from {allowed}")
         noise, delay = dict(noise or {}), dict(delay or {})
         sensors = {k: Sensor(noise.get(k, 0.0), delay.get(k, 0.0)) for k in observations}
-        self.loop = ClosedLoop.from_scenario(
-            scenario,
-            period,
-            model,
-            dict(overrides) if overrides is not None else None,
+        # wind (issue 16, docs/wind.md): [wind] keys and a seed; reset(options={"wind_seed":
+        # k}) rebuilds the loop with another turbulence seed (an RL user's randomisation)
+        self._loop_args: dict[str, Any] = dict(
+            scenario=scenario,
+            period=period,
+            model=model,
+            overrides=dict(overrides) if overrides is not None else None,
             sensors=sensors,
             trolley_limits=trolley_limits,
             hoist_limits=hoist_limits,
             t_end=t_end,
+            wind=dict(wind) if wind is not None else None,
         )
+        self.loop = ClosedLoop.from_scenario(**self._loop_args, wind_seed=wind_seed)
         if not self.loop.t_end >= period:
             raise ValueError(
                 f"period = {period:g} s: must not exceed the scenario's t_end "
@@ -195,6 +201,10 @@ class TowerCraneEnv(gym.Env):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start an episode (the crane at rest at the scenario's start): (observation, info)."""
         super().reset(seed=seed)
+        if options and options.get("wind_seed") is not None:  # a new wind (docs/wind.md)
+            self.loop = ClosedLoop.from_scenario(
+                **self._loop_args, wind_seed=int(options["wind_seed"])
+            )
         noise_seed = int(self.np_random.integers(2**31 - 1))
         meas = self.loop.reset(seed=noise_seed)
         self._n_events = 0

@@ -58,6 +58,7 @@ from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
 from .system.observables import Observable, observables, slewing_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
+from .wind.observables import wind_observables
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
 EXIT_CODES = {
@@ -311,6 +312,8 @@ def _run_locked(
         outputs = observables(scenario.output.points, setup.parts.structure)
         if setup.parts.slew_law is not None:  # the slewing outputs (docs/outputs.md)
             outputs = (*outputs, *slewing_observables(setup.path))
+        if setup.parts.aero is not None:  # [wind]: wind and drag series (docs/wind.md)
+            outputs = (*outputs, *wind_observables())
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"

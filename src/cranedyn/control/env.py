@@ -146,6 +146,8 @@ class TowerCraneEnv(gym.Env):
         terminal_penalty: float = 0.0,
         slewing: bool = False,
         slew_limits: DriveLimits = SLEW_LIMITS,
+        wind: Mapping[str, object] | None = None,
+        wind_seed: int | None = None,
     ) -> None:
         slewing = bool(slewing)
         if observations is None:
@@ -185,19 +187,23 @@ class TowerCraneEnv(gym.Env):
             )
         noise, delay = dict(noise or {}), dict(delay or {})
         sensors = {k: Sensor(noise.get(k, 0.0), delay.get(k, 0.0)) for k in observations}
-        self.loop = ClosedLoop.from_scenario(
-            scenario,
-            period,
-            model,
-            dict(overrides) if overrides is not None else None,
+        # wind (issue 16, docs/wind.md): [wind] keys and a seed; reset(options={"wind_seed":
+        # k}) rebuilds the loop with another turbulence seed (an RL user's randomisation)
+        self._loop_args: dict[str, Any] = dict(
+            scenario=scenario,
+            period=period,
+            model=model,
+            overrides=dict(overrides) if overrides is not None else None,
             sensors=sensors,
             trolley_limits=trolley_limits,
             hoist_limits=hoist_limits,
             t_end=t_end,
             slewing=slewing,
             slew_limits=slew_limits,
+            wind=dict(wind) if wind is not None else None,
         )
         self.slewing = slewing
+        self.loop = ClosedLoop.from_scenario(**self._loop_args, wind_seed=wind_seed)
         if not self.loop.t_end >= period:
             raise ValueError(
                 f"period = {period:g} s: must not exceed the scenario's t_end "
@@ -244,6 +250,10 @@ class TowerCraneEnv(gym.Env):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start an episode (the crane at rest at the scenario's start): (observation, info)."""
         super().reset(seed=seed)
+        if options and options.get("wind_seed") is not None:  # a new wind (docs/wind.md)
+            self.loop = ClosedLoop.from_scenario(
+                **self._loop_args, wind_seed=int(options["wind_seed"])
+            )
         noise_seed = int(self.np_random.integers(2**31 - 1))
         meas = self.loop.reset(seed=noise_seed)
         self._n_events = 0

@@ -72,6 +72,7 @@ from .schema import (
     TablePathSpec,
     TrapezoidalLaw,
 )
+from .wind import rope_aero, wind_field
 
 __all__ = [
     "GRAVITY",
@@ -451,6 +452,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         rule=rule,
         curvature=r.curvature,
         slew_law=slew_law(scenario, z_track),
+        aero=rope_aero(scenario, wind_field(scenario)),  # [wind] (scenario/wind.py)
     )
     L0 = rope_length(0.0)[0]
     n0 = max(1, round(L0 / rule.Ls))

@@ -38,6 +38,7 @@ import scipy.sparse as sp
 from numba import njit
 
 from ..cable import _generated as gen
+from ..cable.drag import RopeAero
 from ..cable.element import PointRule, Quadrature, chain_forces_kernel, energy_density
 from ..cable.model import CableModel
 from ..cable.section import CableSection
@@ -133,6 +134,7 @@ class CraneParts:
     curvature: str = "paper"
     quadrature: Quadrature = Quadrature()
     slew_law: DriveLaw | None = None
+    aero: RopeAero | None = None  # wind drag on rope and hook (cable.drag; None: no air)
 
 
 @dataclass(frozen=True)
@@ -177,6 +179,7 @@ class CraneModel:
             p.gravity,
             p.curvature,
             p.quadrature,
+            aero=p.aero,
         )
         object.__setattr__(self, "rope", rope)
         terms = (
@@ -595,6 +598,9 @@ class CraneWorkspace:
         sl = self.slew_at(t)
         if sl is not None:
             out["slew"] = sl[1] * self.slew_torque(t, x, v, lam, xdd)
+        if self.rope.aero is not None:  # the wind's power on rope and hook (cable.drag)
+            d = self.rope_ws.drag(t, q, qd)
+            out["wind"] = float(d["rope_power"]) + float(d["hook_power"])
         return out
 
     def slew_torque(
@@ -657,8 +663,14 @@ def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
     actions: root cause").
     """
 
-    def net(p):
-        return p["trolley"] + p["hoist"] + p.get("slew", 0.0) - p["structure_damping"]
+    def net(p):  # with wind (drive_power's "wind"), its work counts as an input
+        return (
+            p["trolley"]
+            + p["hoist"]
+            + p.get("slew", 0.0)
+            - p["structure_damping"]
+            + p.get("wind", 0.0)
+        )
 
     W = 0.5 * h * (net(a0[2]) + net(a1[2]))
     return a1[0] - a0[0] - W, ENERGY_CHECK_TOL * (a0[1] + a1[1] + abs(W)) + 1.0

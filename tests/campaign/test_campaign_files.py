@@ -124,10 +124,21 @@ def test_seeds_depend_only_on_the_place_in_the_design():
 
 
 def test_a_wind_seed_slots_into_a_scenario_key():
-    # no [wind] table in the scenario schema yet: the key is refused, named
+    # [seeds] wind names the scenario key that receives each case's wind seed (stream 2):
+    # every case's scenario carries its own seed, paired cases (same sample, other
+    # controller or plant) the same one, and a key the scenario schema refuses is named
     text = QUICK + '\n[seeds]\nwind = "wind.seed"\n'
-    with pytest.raises(CampaignError, match=r"seeds.wind \(wind.seed\).*wind"):
-        Campaign.from_text(text)
+    cases = Campaign.from_text(text).cases
+    assert cases and all(c.scenario is not None for c in cases)
+    by_sample: dict = {}
+    for c in cases:
+        assert c.scenario["wind"]["seed"] == c.seeds["wind"]
+        by_sample.setdefault(tuple(sorted(c.factors.items())), set()).add(c.seeds["wind"])
+    assert all(len(v) == 1 for v in by_sample.values())  # paired: one seed per sample
+    assert len({next(iter(v)) for v in by_sample.values()}) == len(by_sample)
+    bad = QUICK + '\n[seeds]\nwind = "wind.no_such_key"\n'
+    with pytest.raises(CampaignError, match=r"seeds.wind \(wind.no_such_key\)"):
+        Campaign.from_text(bad)
 
 
 def test_apply_key_sets_list_elements_and_names_a_missing_one():

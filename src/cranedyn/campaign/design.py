@@ -71,10 +71,11 @@ def code_version() -> str:
     return f"{__version__}+{code_digest(_RESULT_PACKAGES)[:16]}"
 
 
-def derive_seed(seed: int, *spawn_key: int) -> int:
-    """A seed in [0, 2**63) from the campaign seed and a place in the design."""
+def derive_seed(seed: int, *spawn_key: int, bits: int = 63) -> int:
+    """A seed in [0, 2**bits) (bits <= 64) from the campaign seed and a place in the
+    design; the wind's seed takes 32 bits, the range of the scenario's ``wind.seed``."""
     ss = np.random.SeedSequence(seed, spawn_key=tuple(int(k) for k in spawn_key))
-    return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(1))
+    return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(64 - bits))
 
 
 # ----------------------------------------------------------------------------- loading
@@ -411,7 +412,7 @@ def plan_cases(
                 sample = tables[g][i]
                 seeds = {"noise": derive_seed(c.campaign.seed, STREAM_NOISE, g, i, r)}
                 if c.seeds.wind is not None:
-                    seeds["wind"] = derive_seed(c.campaign.seed, STREAM_WIND, g, i, r)
+                    seeds["wind"] = derive_seed(c.campaign.seed, STREAM_WIND, g, i, r, bits=32)
                 skey = (g, i, r)
                 if skey not in scen_cache:
                     data = json.loads(json.dumps(base_data))

@@ -41,7 +41,7 @@ import numpy as np
 from .drives import speed_variation
 
 if TYPE_CHECKING:  # loop.py imports this module
-    from .loop import LoopResult
+    from .loop import LoopInfo, LoopResult
     from .plant import Plant
 
 __all__ = ["METRIC_KEYS", "compare_summaries", "residual_window_start", "summarize"]
@@ -86,6 +86,27 @@ def residual_window_start(
     return max(me, t_last)
 
 
+def residual_start(
+    t: np.ndarray,
+    trolley_speed: np.ndarray,
+    other_speed: np.ndarray,
+    rope_length: np.ndarray,
+    info: LoopInfo,
+) -> tuple[float, float]:
+    """(t_stop, t_res) [s]: when the drives (trolley and ``other_speed``, e.g. the
+    hoist's, or the tangential speed of a slew) last stopped (inf: never), and where the
+    residual-sway window starts: t_stop, or if the drives never stop, the last pendulum
+    period 2 pi sqrt(L_end / g) of the run (but not before the motion's end)."""
+    t_stop = residual_window_start(t, trolley_speed, other_speed, info.motion_end)
+    if math.isfinite(t_stop):
+        return t_stop, t_stop
+    w_end = math.sqrt(info.g / float(rope_length[-1]))
+    return t_stop, max(
+        float(t[-1]) - 2 * math.pi / w_end,
+        info.motion_end if math.isfinite(info.motion_end) else float(t[0]),
+    )
+
+
 def summarize(
     res: LoopResult, plant: Plant | None = None, sway_threshold_deg: float = SWAY_THRESHOLD_DEG
 ) -> dict[str, Any]:
@@ -98,15 +119,7 @@ def summarize(
         np.minimum(t, info.path.t_end if math.isfinite(info.path.t_end) else t)
     )[0]
     err = np.linalg.norm(p - ideal, axis=1)
-    t_stop = residual_window_start(t, s["trolley_speed"], s["rope_speed"], info.motion_end)
-    if math.isfinite(t_stop):
-        t_res = t_stop
-    else:
-        w_end = math.sqrt(info.g / float(s["rope_length"][-1]))
-        t_res = max(
-            float(t[-1]) - 2 * math.pi / w_end,
-            info.motion_end if math.isfinite(info.motion_end) else float(t[0]),
-        )
+    t_stop, t_res = residual_start(t, s["trolley_speed"], s["rope_speed"], s["rope_length"], info)
     after = t >= t_res - 1e-9
     over = np.nonzero(np.abs(th) > sway_threshold_deg)[0]
     settle = float(t[over[-1]]) if over.size else 0.0

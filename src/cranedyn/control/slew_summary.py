@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .drives import speed_variation
-from .metrics import residual_window_start
+from .metrics import residual_start
 
 if TYPE_CHECKING:  # loop.py imports this module
     from .loop import LoopInfo, LoopResult
@@ -54,15 +54,7 @@ def slew_summary(res: LoopResult, plant: Plant | None = None) -> dict[str, Any]:
     tan = np.degrees(s["sway_tangential"])
     tangential_speed = np.abs(s["slew_rate"]) * np.abs(s["trolley_position"])
     other = np.maximum(np.abs(s["rope_speed"]), tangential_speed)
-    t_stop = residual_window_start(t, s["trolley_speed"], other, info.motion_end)
-    if math.isfinite(t_stop):
-        t_res = t_stop
-    else:
-        w_end = math.sqrt(info.g / float(s["rope_length"][-1]))
-        t_res = max(
-            float(t[-1]) - 2 * math.pi / w_end,
-            info.motion_end if math.isfinite(info.motion_end) else float(t[0]),
-        )
+    t_stop, t_res = residual_start(t, s["trolley_speed"], other, s["rope_length"], info)
     after = t >= t_res - 1e-9
     p = np.column_stack([s["payload_x"], s["payload_y"], s["payload_z"]])
     err = np.linalg.norm(p - ideal_payload_3d(info, t), axis=1)

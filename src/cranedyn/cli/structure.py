@@ -78,7 +78,8 @@ def check(args: argparse.Namespace) -> int:
         )
     t0 = time.perf_counter()
     m = _model(args.preset)
-    res = strength_check(m, params.load_chart, factors, step=args.step)
+    wind = _in_service_wind(m, args) if args.wind else None
+    res = strength_check(m, params.load_chart, factors, step=args.step, wind=wind)
     wall = time.perf_counter() - t0
     worst, el, kc = res.worst()
     case = res.cases[kc]
@@ -93,9 +94,14 @@ def check(args: argparse.Namespace) -> int:
             "p_delta": factors.p_delta,
         },
         "allowable_Pa": res.allowable,
+        "wind": _wind_json(m, wind, res),
         "worst": {
             "utilisation": worst,
-            "stress_Pa": float(res.sigma[kc, el]),
+            "stress_Pa": res.stress(kc, el),
+            "combination": res.governing(kc, el),
+            "wind_direction_deg": res.direction_deg(kc, el)
+            if res.governing(kc, el) == "B"
+            else None,
             "element": el,
             "section": m.element_section[el],
             "part": m.element_group[el],
@@ -114,6 +120,18 @@ def check(args: argparse.Namespace) -> int:
                 "phi2": c.phi2,
                 "peak_utilisation": float(res.utilisation[k].max()),
                 "peak_section": m.element_section[int(res.utilisation[k].argmax())],
+                "peak_utilisation_A": float(res.utilisation_a[k].max()),
+                **(
+                    {}
+                    if res.utilisation_b is None
+                    else {
+                        "peak_utilisation_B": float(res.utilisation_b[k].max()),
+                        "wind_direction_deg": res.direction_deg(k),
+                        "governing": "B"
+                        if res.utilisation_b[k].max() > res.utilisation_a[k].max()
+                        else "A",
+                    }
+                ),
             }
             for k, c in enumerate(res.cases)
         ],
@@ -129,18 +147,84 @@ def check(args: argparse.Namespace) -> int:
         f"{'second order (P-Delta)' if f['p_delta'] else 'first order'}; allowable "
         f"fy/{factors.safety_factor:g} = {res.allowable / 1e6:.1f} MPa ({wall:.1f} s)"
     )
+    if wind is not None and res.wind_allowable is not None:
+        w = out["wind"]
+        print(
+            f"  + combination B: in-service wind {w['speed_at_jib_m_s']:g} m/s at jib height "
+            f"(power profile alpha {w['alpha']:g}), hook + rope drag {w['hoist_drag_N']:.0f} N, "
+            f"worst of every {w['direction_step_deg']:g} deg refined; allowable "
+            f"fy/{wind.safety_factor:.3f} = {res.wind_allowable / 1e6:.1f} MPa"
+        )
     print(f"  {'member group':<22}{'part':<13}{'util.':>7}{'MPa':>8}  worst case")
     for name, g in sorted(groups.items(), key=lambda kv: -kv[1]["utilisation"]):
+        comb = (
+            ""
+            if "combination" not in g
+            else f" comb. {g['combination']}"
+            + (f" wind {g['wind_direction_deg']:.1f} deg" if g["combination"] == "B" else "")
+        )
         print(
-            f"  {name:<22}{g['part']:<13}{g['utilisation']:7.3f}{g['stress_Pa'] / 1e6:8.1f}  {g['case']}"
+            f"  {name:<22}{g['part']:<13}{g['utilisation']:7.3f}{g['stress_Pa'] / 1e6:8.1f}  "
+            f"{g['case']}{comb}"
         )
     verdict = "PASSES" if res.passes else "FAILS"
     print(
         f"{verdict}: worst member element {el} ({m.element_section[el]}, {m.element_group[el]}), "
-        f"utilisation {worst:.3f} ({res.sigma[kc, el] / 1e6:.1f} MPa), {case.label}, payload "
+        f"utilisation {worst:.3f} ({res.stress(kc, el) / 1e6:.1f} MPa), {case.label}, payload "
         f"{case.payload / 1e3:.1f} kN + hook {case.hook / 1e3:.2f} kN"
+        + (
+            f", combination B, wind towards {res.direction_deg(kc, el):.1f} deg"
+            if res.governing(kc, el) == "B"
+            else (", combination A" if wind is not None else "")
+        )
     )
     return 0 if res.passes else 1
+
+
+def _jib_height(model) -> float:
+    """Height [m] of the trolley track (the in-service limit's reference height)."""
+    return float(np.mean(model.nodes[np.unique(model.track.nodes), 2]))
+
+
+def _in_service_wind(model, args: argparse.Namespace):
+    """Combination B's wind: the in-service limit (3-s gust) at jib height with the
+    [wind] table's default power profile, hook CdA, rope drag and rope diameter."""
+    from ..scenario.schema import IN_SERVICE_WIND, RopeSection, WindSection
+    from ..structure.check import InServiceWind
+    from ..wind import MeanProfile
+
+    w = WindSection()
+    prof = MeanProfile(speed=IN_SERVICE_WIND, z_ref=_jib_height(model), alpha=w.alpha)
+    return InServiceWind(
+        prof.speed_at,
+        hook_CdA=args.hook_cda,
+        rope_diameter=2 * RopeSection().radius,
+        rope_Cdn=w.rope_Cdn,
+        rho=w.rho_air,
+        safety_factor=args.safety_factor_b,
+    )
+
+
+def _wind_json(model, wind, res) -> dict | None:
+    from ..scenario.schema import IN_SERVICE_WIND, WindSection
+
+    if wind is None:
+        return None
+    return {
+        "speed_at_jib_m_s": IN_SERVICE_WIND,
+        "jib_height_m": _jib_height(model),
+        "profile": "power",
+        "alpha": WindSection().alpha,
+        "hook_CdA_m2": wind.hook_CdA,
+        "rope_diameter_m": wind.rope_diameter,
+        "rope_Cdn": wind.rope_Cdn,
+        "rho_air_kg_m3": wind.rho,
+        "hoist_drag_N": wind.hoist_drag(_jib_height(model)),
+        "direction_step_deg": wind.step_deg,
+        "safety_factor_B": wind.safety_factor,
+        "allowable_B_Pa": res.wind_allowable,
+        "gamma_w": wind.gamma_w,
+    }
 
 
 def balance_cmd(args: argparse.Namespace) -> int:
@@ -444,6 +528,27 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         metavar="M",
         help="spacing of the chart radii checked [m], 0.5 .. 40 (default 5; r_min, the "
         "full-load radius and the tip always)",
+    )
+    pc.add_argument(
+        "--wind",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="also check combination B: the in-service wind (20 m/s 3-s gust at jib "
+        "height, power profile) in the worst direction (default on)",
+    )
+    pc.add_argument(
+        "--hook-cda",
+        type=_factor(0.0, 200.0, "--hook-cda"),
+        default=1.0,
+        metavar="A",
+        help="drag area Cd A of hook + payload [m^2], 0 .. 200 (default 1: the [wind] table's CdA)",
+    )
+    pc.add_argument(
+        "--safety-factor-b",
+        type=_factor(1.0, 3.0, "--safety-factor-b"),
+        default=1.5 * 1.22 / 1.34,
+        metavar="S",
+        help="combination B's allowable fy / S, 1 .. 3 (default 1.5 x 1.22/1.34 = 1.366)",
     )
     pc.add_argument("--json", action="store_true", help="print JSON instead of text")
     pc.set_defaults(func=check)

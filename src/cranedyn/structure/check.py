@@ -106,6 +106,7 @@ class CheckResult:
     wind_sigma: np.ndarray | None = None
     wind_allowable: float | None = None
     wind_direction: np.ndarray | None = None
+    wind_element_direction: np.ndarray | None = None
 
     @property
     def utilisation_a(self) -> np.ndarray:
@@ -137,10 +138,13 @@ class CheckResult:
             return float(self.wind_sigma[k, e])
         return float(self.sigma[k, e])
 
-    def direction_deg(self, k: int) -> float | None:
-        """Case k's governing wind direction [deg] in the structure's frame (None: no wind)."""
+    def direction_deg(self, k: int, e: int | None = None) -> float | None:
+        """Wind direction [deg] in the structure's frame (towards which it blows) of
+        case k's peak stress, or of element e's combination-B stress (None: no wind)."""
         if self.wind_direction is None:
             return None
+        if e is not None and self.wind_element_direction is not None:
+            return float(np.rad2deg(self.wind_element_direction[k, e]) % 360.0)
         return float(np.rad2deg(self.wind_direction[k]) % 360.0)
 
     def worst(self) -> tuple[float, int, int]:
@@ -173,7 +177,7 @@ class CheckResult:
             }
             if self.wind_sigma is not None:
                 out[name]["combination"] = self.governing(k, i)
-                out[name]["wind_direction_deg"] = self.direction_deg(k)
+                out[name]["wind_direction_deg"] = self.direction_deg(k, i)
         return out
 
 
@@ -338,12 +342,14 @@ def wind_case(
     rec: StressRecovery,
     geometric: GeometricStiffness | None,
     lu: spla.SuperLU,
-    allowable: float,
     cache: dict[float, np.ndarray] | None = None,
 ) -> tuple[float, np.ndarray, np.ndarray]:
-    """Combination B of one case: (worst direction b [rad], u (ndof,) [m, rad], sigma (e,)
-    [Pa]) at b, by ``worst_direction`` of the case's peak sigma / ``allowable`` (module
-    docstring); the stresses at b from the exact (first- or second-order) solve."""
+    """Combination B of one case: (b [rad], sigma (e,) [Pa], b_e (e,) [rad]): b the
+    direction of the case's peak stress, found by ``worst_direction`` (module
+    docstring), likewise the worst direction of every part (element_group); each
+    element's sigma is the largest of the exact (first- or second-order) solves at
+    those directions, b_e the direction that gives it. ``cache``: member wind loads by
+    direction, shared between cases."""
     cache = {} if cache is None else cache
     assert model.track is not None
     z_track = float(np.mean(model.nodes[np.unique(model.track.nodes), 2]))
@@ -367,14 +373,39 @@ def wind_case(
         kg_T = N[:, None, None] * geometric.unit_local_T
         rec_t = replace(rec, kT=np.ascontiguousarray(rec.kT + kg_T))
 
-    def peak(bs: np.ndarray) -> np.ndarray:
-        F = np.column_stack([load(float(b)) for b in bs])
-        U = u_a[:, None] + _solve_many(model, lu_t, F)
-        return rec_t.peak_von_mises(U, case.phi1).max(axis=1) / allowable
+    seen: dict[float, np.ndarray] = {}
 
-    b, _ = worst_direction(peak, np.deg2rad(wind.step_deg))
-    u, sig = solve_case(model, case, K=K, fg=fg, rec=rec, geometric=geometric, lu=lu, extra=load(b))
-    return b, u, sig
+    def stresses(bs: np.ndarray) -> np.ndarray:
+        """(m, e) [Pa] of the directions bs (tangent superposition, memoised)."""
+        new = [float(b) % (2 * np.pi) for b in bs if round(float(b) % (2 * np.pi), 12) not in seen]
+        if new:
+            F = np.column_stack([load(b) for b in new])
+            U = u_a[:, None] + _solve_many(model, lu_t, F)
+            for b, row in zip(new, rec_t.peak_von_mises(U, case.phi1)):
+                seen[round(b, 12)] = row
+        return np.array([seen[round(float(b) % (2 * np.pi), 12)] for b in bs])
+
+    # each part of the structure (mast, jib, ...) has its own worst direction (the jib's
+    # is across the jib, the mast's along the load's moment): a search per part, the
+    # exact solve at each, the element's stress the largest of those solves
+    groups = np.asarray(model.element_group)
+    step = np.deg2rad(wind.step_deg)
+    b_global, _ = worst_direction(lambda bs: stresses(bs).max(axis=1), step)
+    dirs = [b_global]
+    for part in dict.fromkeys(model.element_group):
+        sel = groups == part
+        b, _ = worst_direction(lambda bs, sel=sel: stresses(bs)[:, sel].max(axis=1), step)
+        if all(abs(b - d) > 1e-12 for d in dirs):
+            dirs.append(b)
+    sig = np.full(model.n_elements, -np.inf)
+    b_e = np.zeros(model.n_elements)
+    for b in dirs:
+        _, s_b = solve_case(
+            model, case, K=K, fg=fg, rec=rec, geometric=geometric, lu=lu, extra=load(b)
+        )
+        more = s_b > sig
+        sig[more], b_e[more] = s_b[more], b
+    return b_global, sig, b_e
 
 
 def strength_check(
@@ -410,22 +441,14 @@ def strength_check(
         )
     allow_b = model.material.allowable(wind.safety_factor)
     cache: dict[float, np.ndarray] = {}
-    b_k, sig_b = [], []
+    b_k, sig_b, b_ke = [], [], []
     for c in cases:
-        b, _, s_b = wind_case(
-            model,
-            c,
-            wind,
-            K=K,
-            fg=fg,
-            rec=rec,
-            geometric=gs,
-            lu=lu,
-            allowable=allow_b,
-            cache=cache,
+        b, s_b, b_e = wind_case(
+            model, c, wind, K=K, fg=fg, rec=rec, geometric=gs, lu=lu, cache=cache
         )
         b_k.append(b)
         sig_b.append(s_b)
+        b_ke.append(b_e)
     return CheckResult(
         cases,
         sig,
@@ -436,6 +459,7 @@ def strength_check(
         np.array(sig_b),
         allow_b,
         np.array(b_k),
+        np.array(b_ke),
     )
 
 

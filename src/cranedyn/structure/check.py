@@ -386,15 +386,19 @@ def wind_case(
         return np.array([seen[round(float(b) % (2 * np.pi), 12)] for b in bs])
 
     # each part of the structure (mast, jib, ...) has its own worst direction (the jib's
-    # is across the jib, the mast's along the load's moment): a search per part, the
-    # exact solve at each, the element's stress the largest of those solves
+    # is across the jib, the mast chords' depends on the corner, the load's moment and
+    # the shielding): a search per part, the exact solve at each, the element's stress
+    # the largest of those solves
     groups = np.asarray(model.element_group)
     step = np.deg2rad(wind.step_deg)
-    b_global, _ = worst_direction(lambda bs: stresses(bs).max(axis=1), step)
+
+    def part_peak(sel: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        return lambda bs: stresses(bs)[:, sel].max(axis=1)
+
+    b_global, _ = worst_direction(part_peak(np.ones(model.n_elements, bool)), step)
     dirs = [b_global]
     for part in dict.fromkeys(model.element_group):
-        sel = groups == part
-        b, _ = worst_direction(lambda bs, sel=sel: stresses(bs)[:, sel].max(axis=1), step)
+        b, _ = worst_direction(part_peak(groups == part), step)
         if all(abs(b - d) > 1e-12 for d in dirs):
             dirs.append(b)
     sig = np.full(model.n_elements, -np.inf)

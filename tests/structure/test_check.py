@@ -121,7 +121,18 @@ def test_cli_check_and_balance(capsys):
     """Exit 1 for a failing crane (JSON says why), 2 for a bad factor, 0 for balance."""
     assert (
         main(
-            ["structure", "check", "--preset", "T8063-paper", "--static", "--step", "40", "--json"]
+            # the windless check (combination A): the wind's CLI is test_check_wind.py's
+            [
+                "structure",
+                "check",
+                "--preset",
+                "T8063-paper",
+                "--static",
+                "--step",
+                "40",
+                "--no-wind",
+                "--json",
+            ]
         )
         == 1
     )

@@ -137,7 +137,6 @@ def test_no_wind_reproduces_the_windless_check(crane):
     assert b.wind_allowable == pytest.approx(m.material.allowable(1.5 * 1.22 / 1.34))
 
 
-@pytest.mark.slow  # two CLI runs of the check over the paper crane's chart: ~13 s on one core
 def test_cli_check_wind_flag(capsys):
     """--no-wind: JSON "wind" null and no combination-B fields; default (--wind): the wind
     settings listed, every case with its combination-B peak and direction, and the same

@@ -26,9 +26,11 @@ gamma_w (the member wind loads of ``structure.wind.member_wind_load`` + the drag
 hook and the rope, horizontal at the trolley point) in the worst horizontal direction
 b, against the allowable f_y / s_B (s_B = s_A gamma_p,B / gamma_p,A: the smaller
 partial load factor of combination B). The direction search (``worst_direction``):
-a grid (every 15 deg) and a local refinement of its best points; first order it is
-exact superposition, second order it searches with the tangent K + K_G(N_A) of the
-case's windless state and solves the governing direction exactly.
+a grid (every 15 deg) and a local refinement of its three best points, for the whole
+structure's peak stress and for each part's (``wind_case``); it evaluates directions by
+superposition (exact in first order; in second order on the tangent K + K_G(N_A) of the
+case's windless state), and each found direction is then solved exactly (first or
+second order); a member's combination-B stress is the largest of those solves.
 """
 
 from __future__ import annotations

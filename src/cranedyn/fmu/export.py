@@ -25,7 +25,7 @@ import tempfile
 from collections.abc import Mapping
 
 from ..scenario import Scenario, load_any_scenario, scenario_to_toml
-from .slave import CONFIG_FILE, SCENARIO_FILE, export_defaults
+from .slave import CONFIG_FILE, SCENARIO_FILE, export_defaults, fmu_features
 
 __all__ = ["SCRIPT_NAME", "cranedyn_digest", "export_fmu", "runtime_paths"]
 
@@ -82,14 +82,17 @@ def export_fmu(
         raise ValueError(f"step_size = {step_size!r}: must be > 0 [s]")
     sc = load_any_scenario(scenario, overrides)
     defaults = export_defaults(sc)
+    features = fmu_features(sc)
+    drives = "trolley, hoist and slew drives" if "slew" in features else "trolley and hoist drives"
     cfg = {
         "model": model,
         "scenario": sc.scenario.name,
         "description": (
             f"cranedyn tower crane ({model} model) of scenario {sc.scenario.name!r}: "
-            "trolley and hoist drives in, payload, sway, rope, structure and drive "
-            "powers out (SI units)"
+            f"{drives} in{', wind parameters' if 'wind' in features else ''}, payload, "
+            "sway, rope, structure and drive powers out (SI units)"
         ),
+        "features": list(features),
         "defaults": defaults,
         "default_experiment": {"stop_time": float(sc.scenario.t_end), "step_size": step_size},
         "runtime": {

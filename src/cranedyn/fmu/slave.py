@@ -45,13 +45,23 @@ import json
 import math
 import pathlib
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
-from ..control.drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
+from ..control.drives import HOIST_LIMITS, SLEW_LIMITS, TROLLEY_LIMITS, DriveLimits
 from ..control.loop import ClosedLoop, FlexiblePlant, PlantFailure
-from .variables import INPUTS, OUTPUTS, PARAMETERS, Parameter
+from .variables import INPUTS, OUTPUTS, PARAMETERS, Parameter, select
 
-__all__ = ["CONFIG_FILE", "SCENARIO_FILE", "CraneCore", "FMUInputError", "rigid_drive_power"]
+__all__ = [
+    "CONFIG_FILE",
+    "SCENARIO_FILE",
+    "CraneCore",
+    "FMUInputError",
+    "fmu_features",
+    "rigid_drive_power",
+]
+
+_LIMITS = {"trolley": TROLLEY_LIMITS, "hoist": HOIST_LIMITS, "slew": SLEW_LIMITS}
 
 CONFIG_FILE = "cranedyn_fmu.json"
 SCENARIO_FILE = "scenario.toml"
@@ -69,31 +79,58 @@ def rigid_drive_power(truth: dict[str, float]) -> tuple[float, float]:
     P_trolley = -T sin(th) x_T' into the pendulum. Paying rope out at L' under the
     tension T, the load does work on the hoist: P_hoist = -T L'. (The flexible model's
     powers come from ``CraneWorkspace.drive_power``, the same energy balance with the
-    rope's elasticity and mass.)"""
-    T, th = truth["tension"], truth["sway_angle"]
-    return -T * math.sin(th) * truth["trolley_speed"], -T * truth["rope_speed"]
+    rope's elasticity and mass.)
+
+    Slewing, the pull along the jib is T n_r, n_r = d_r / L the radial part of the unit
+    chord (d_r = cos(theta) x_P + sin(theta) y_P - x_T, the chord's length is L): the
+    same formula with n_r for sin(th), which equals it only without tangential sway.
+    (The slew drive's power is the plant's ``slew_power``.)"""
+    T = truth["tension"]
+    if "slew_angle" in truth:
+        c, s = math.cos(truth["slew_angle"]), math.sin(truth["slew_angle"])
+        d_r = c * truth["payload_x"] + s * truth["payload_y"] - truth["trolley_position"]
+        n_r = d_r / truth["rope_length"]
+    else:
+        n_r = math.sin(truth["sway_angle"])
+    return -T * n_r * truth["trolley_speed"], -T * truth["rope_speed"]
 
 
-def export_defaults(scenario: Any) -> dict[str, float | bool]:
+def fmu_features(scenario: Any) -> tuple[str, ...]:
+    """The optional parts of the interface (``variables.SCOPES``) of a validated
+    Scenario's FMU: "slew" when it has a slewing law, "wind" when it has [wind]."""
+    from ..scenario.build import slew_law
+
+    out: list[str] = []
+    if slew_law(scenario) is not None:
+        out.append("slew")
+    if getattr(scenario, "wind", None) is not None:
+        out.append("wind")
+    return tuple(out)
+
+
+def export_defaults(scenario: Any) -> dict[str, float | bool | int]:
     """Every parameter's default for a validated Scenario: its payload, damping, step,
-    the position and rope length at t = 0 of its motion, and the loop's drive limits."""
-    from ..scenario.build import motion_laws
+    the position and rope length (and slew angle) at t = 0 of its motion, its wind,
+    and the loop's drive limits."""
+    from ..scenario.build import motion_laws, slew_law
 
     trolley, hoist = motion_laws(scenario)
-    limits = {"trolley": TROLLEY_LIMITS, "hoist": HOIST_LIMITS}
-    out: dict[str, float | bool] = {}
-    for p in PARAMETERS:
+    slew = slew_law(scenario)
+    starts = {"trolley": trolley, "hoist": hoist, "slew": slew}
+    out: dict[str, float | bool | int] = {}
+    for p in select(PARAMETERS, fmu_features(scenario)):
         kind, _, where = p.target.partition(":")
         if kind == "scenario":
             node: Any = scenario
             for part in where.split("."):
                 node = getattr(node, part)
-            out[p.name] = float(node)
+            out[p.name] = int(node) if p.kind == "Integer" else float(node)
         elif kind == "limit":
             drive, field = where.split(".")
-            out[p.name] = float(getattr(limits[drive], field))
+            out[p.name] = float(getattr(_LIMITS[drive], field))
         elif kind == "start":
-            out[p.name] = float((trolley if where == "trolley" else hoist)(0.0)[0])
+            law = starts[where]
+            out[p.name] = float(law(0.0)[0]) if law is not None else 0.0
         elif kind == "loop":
             out[p.name] = float(scenario.solver.dt)
         elif kind == "mode":
@@ -129,8 +166,14 @@ class CraneCore:
         self.resources = pathlib.Path(resources)
         cfg = json.loads((self.resources / CONFIG_FILE).read_text())
         self.model: str = cfg["model"]
+        # the interface of this FMU (an FMU exported before slewing/wind: no features)
+        self.features: tuple[str, ...] = tuple(cfg.get("features", ()))
+        self.input_rows = select(INPUTS, self.features)
+        self.output_rows = select(OUTPUTS, self.features)
+        self.param_rows = select(PARAMETERS, self.features)
+        self.drives = ("trolley", "hoist") + (("slew",) if "slew" in self.features else ())
         self.params: dict[str, Any] = dict(cfg["defaults"])
-        self.inputs: dict[str, float] = {i.name: 0.0 for i in INPUTS}
+        self.inputs: dict[str, float] = {i.name: 0.0 for i in self.input_rows}
         self.start_time = 0.0
         self.loop: ClosedLoop | None = None
         self.initialized = False
@@ -146,9 +189,9 @@ class CraneCore:
         from .xml import UnitReal
 
         s = self.slave
-        for p in PARAMETERS:
-            cls = Boolean if p.kind == "Boolean" else UnitReal
-            extra = {} if p.kind == "Boolean" else {"unit": p.unit}
+        for p in self.param_rows:
+            cls = {"Boolean": Boolean, "Integer": Integer}.get(p.kind, UnitReal)
+            extra = {"unit": p.unit} if p.kind == "Real" else {}
             s.register_variable(
                 cls(
                     p.name,
@@ -161,7 +204,7 @@ class CraneCore:
                     **extra,
                 )
             )
-        for i in INPUTS:
+        for i in self.input_rows:
             s.register_variable(
                 UnitReal(
                     i.name,
@@ -173,7 +216,7 @@ class CraneCore:
                     setter=self._input_setter(i.name),
                 )
             )
-        for o in OUTPUTS:
+        for o in self.output_rows:
             cls = Integer if o.kind == "Integer" else UnitReal
             extra = {} if o.kind == "Integer" else {"unit": o.unit}
             s.register_variable(
@@ -225,15 +268,18 @@ class CraneCore:
     def overrides(self) -> dict[str, object]:
         """The scenario overrides of the parameters in force (ValueError naming the
         parameter for a value out of its range)."""
-        problems = [m for p in PARAMETERS if (m := _check_parameter(p, self.params[p.name]))]
+        problems = [
+            m for p in self.param_rows if (m := _check_parameter(p, self.params[p.name]))
+        ]
         if problems:
             raise ValueError("; ".join(problems))
         ov: dict[str, object] = {}
         start = {}
-        for p in PARAMETERS:
+        for p in self.param_rows:
             kind, _, where = p.target.partition(":")
             if kind == "scenario":
-                ov[where] = float(self.params[p.name])
+                value = self.params[p.name]
+                ov[where] = int(value) if p.kind == "Integer" else float(value)
             elif kind == "start":
                 start[where] = float(self.params[p.name])
         # the crane at rest at the chosen start: constant laws replace the scenario's
@@ -242,22 +288,25 @@ class CraneCore:
             "trolley": {"type": "constant", "value": start["trolley"]},
             "hoist": {"type": "constant", "value": start["hoist"]},
         }
+        if "slew" in start:  # a slewing scenario (its 3D path too): turned, at rest
+            ov["motion"]["slew"] = {"type": "constant", "value": start["slew"]}
         ov["trolley.initial_position"] = start["trolley"]
         return ov
 
     def limits(self, drive: str) -> DriveLimits:
-        """The DriveLimits of 'trolley' or 'hoist' from the parameters in force."""
+        """The DriveLimits of 'trolley', 'hoist' or 'slew' from the parameters in force
+        (the fields without a parameter: the loop's default limits of that drive)."""
         kw = {
             p.target.split(".")[1]: float(self.params[p.name])
-            for p in PARAMETERS
+            for p in self.param_rows
             if p.target.startswith(f"limit:{drive}.")
         }
         try:
-            return DriveLimits(**kw)
+            return replace(_LIMITS[drive], **kw)
         except ValueError as err:
             names = ", ".join(
                 f"{p.name} = {self.params[p.name]:g}"
-                for p in PARAMETERS
+                for p in self.param_rows
                 if p.target.startswith(f"limit:{drive}.")
             )
             raise ValueError(f"{drive} drive limits ({names}): {err}") from None
@@ -277,12 +326,14 @@ class CraneCore:
                 trolley_limits=self.limits("trolley"),
                 hoist_limits=self.limits("hoist"),
                 dt=float(self.params["internal_step"]),
+                **({"slew_limits": self.limits("slew")} if "slew" in self.drives else {}),
             )
         except ScenarioError as err:
             raise ValueError(
                 "the parameters make an invalid scenario (payload_mass is hook.payload_mass, "
                 "trolley_initial_position motion.trolley.value, rope_initial_length "
-                "motion.hoist.value, structure_damping_ratio structure.damping_ratio): "
+                "motion.hoist.value, structure_damping_ratio structure.damping_ratio, "
+                "slew_initial_angle motion.slew.value, wind_* wind.*): "
                 + " ".join(str(err).split())
             ) from None
         loop.reset()
@@ -314,10 +365,10 @@ class CraneCore:
 
     def command(self) -> dict[str, float]:
         """The ClosedLoop command of the inputs in force (FMUInputError if out of range)."""
-        lim = {"trolley": self.limits("trolley"), "hoist": self.limits("hoist")}
+        lim = {d: self.limits(d) for d in self.drives}
         cmd: dict[str, float] = {}
         problems = []
-        for i in INPUTS:
+        for i in self.input_rows:
             accel_mode = bool(self.params[f"{i.drive}_accel_mode"])
             if (i.mode == "accel") != accel_mode:
                 continue

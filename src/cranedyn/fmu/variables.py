@@ -7,6 +7,12 @@ feeds, a :class:`Parameter` the scenario key (dotted, for
 :func:`cranedyn.scenario.load_any_scenario`) or drive limit it sets.
 
 Units are the FMI 2.0 ``UnitDefinitions`` of :data:`UNITS` (SI base-unit exponents).
+
+Each row has a ``scope``: ``""`` (every FMU), ``"slew"`` (only the FMU of a slewing
+scenario: one with ``[motion.slew]`` or a 3D path, e.g. ``slew-90``,
+``pick-and-place``) or ``"wind"`` (only the FMU of a scenario with a ``[wind]`` table,
+e.g. ``paper-straight-wind``); :func:`select` picks the rows of an FMU's features, so
+a planar scenario's FMU keeps exactly the variables it had before slewing and wind.
 """
 
 from __future__ import annotations
@@ -17,11 +23,16 @@ __all__ = [
     "INPUTS",
     "OUTPUTS",
     "PARAMETERS",
+    "SCOPES",
     "UNITS",
     "Input",
     "Output",
     "Parameter",
+    "select",
 ]
+
+# the optional parts of the interface (a row's ``scope``; "" is every FMU's)
+SCOPES = ("slew", "wind")
 
 # name -> exponents of the SI base units (kg, m, s, rad) for <UnitDefinitions>
 UNITS: dict[str, dict[str, int]] = {
@@ -33,6 +44,9 @@ UNITS: dict[str, dict[str, int]] = {
     "m/s2": {"m": 1, "s": -2},
     "rad": {"rad": 1},
     "rad/s": {"rad": 1, "s": -1},
+    "rad/s2": {"rad": 1, "s": -2},
+    "rad/s3": {"rad": 1, "s": -3},
+    "N.m": {"kg": 1, "m": 2, "s": -2},
     "N": {"kg": 1, "m": 1, "s": -2},
     "Pa": {"kg": 1, "m": -1, "s": -2},
     "W": {"kg": 1, "m": 2, "s": -3},
@@ -54,6 +68,7 @@ class Input:
     mode: str
     unit: str
     description: str
+    scope: str = ""
 
 
 @dataclass(frozen=True)
@@ -66,6 +81,7 @@ class Output:
     unit: str
     description: str
     kind: str = "Real"
+    scope: str = ""
 
 
 @dataclass(frozen=True)
@@ -76,7 +92,8 @@ class Parameter:
     ``limit:<drive>.<field>`` (a DriveLimits field), ``start:<drive>`` (the drive's
     position at t = 0: trolley x_T [m], hoist free rope length L [m]),
     ``loop:dt`` (the integrator step), ``mode:<drive>`` (a Boolean: the drive takes
-    acceleration commands). ``low`` / ``high``: the allowed range (inclusive; None:
+    acceleration commands); slew: the slew angle theta [rad] at t = 0. ``kind``:
+    'Real', 'Boolean' or 'Integer' (the wind's seed). ``low`` / ``high``: the allowed range (inclusive; None:
     open), checked at fmi2ExitInitializationMode; the scenario's own checks (load
     chart, rope-flow rule, ...) apply too."""
 
@@ -88,6 +105,16 @@ class Parameter:
     high: float | None = None
     kind: str = "Real"
     low_open: bool = False  # True: low itself is not allowed (> low)
+    scope: str = ""
+
+
+def select(rows: tuple, features: tuple[str, ...] | list[str]) -> tuple:
+    """The rows of ``rows`` (INPUTS, OUTPUTS or PARAMETERS) an FMU with ``features``
+    (a subset of :data:`SCOPES`) has: every row of scope "" and those of its features."""
+    bad = [f for f in features if f not in SCOPES]
+    if bad:
+        raise ValueError(f"FMU features {bad}: allowed {', '.join(SCOPES)}")
+    return tuple(r for r in rows if r.scope == "" or r.scope in features)
 
 
 INPUTS: tuple[Input, ...] = (
@@ -125,6 +152,26 @@ INPUTS: tuple[Input, ...] = (
         "accel",
         "m/s2",
         "Hoist acceleration command (used when hoist_accel_mode); magnitude at most hoist_a_max",
+    ),
+    Input(
+        "slew_speed_cmd",
+        "slew_speed",
+        "slew",
+        "speed",
+        "rad/s",
+        "Slew speed command (positive: counter-clockwise seen from above); the drive "
+        "approaches it jerk-limited at slew_j_max and slew_a_max; magnitude at most slew_v_max",
+        scope="slew",
+    ),
+    Input(
+        "slew_accel_cmd",
+        "slew_accel",
+        "slew",
+        "accel",
+        "rad/s2",
+        "Slew acceleration command (used when slew_accel_mode); magnitude at most "
+        "slew_a_max; the speed saturates at slew_v_max",
+        scope="slew",
     ),
 )
 
@@ -183,6 +230,52 @@ OUTPUTS: tuple[Output, ...] = (
         "1",
         "Number of rope elements after remeshing (0 for the rigid model)",
         "Integer",
+    ),
+    Output(
+        "slew_angle",
+        "slew_angle",
+        "rad",
+        "Slew angle theta of the jib about the mast's vertical axis (counter-clockwise "
+        "seen from above; 0: the jib along +x)",
+        scope="slew",
+    ),
+    Output("slew_rate", "slew_rate", "rad/s", "Slew rate dtheta/dt", scope="slew"),
+    Output(
+        "payload_y",
+        "payload_y",
+        "m",
+        "Payload (hook) position y, inertial frame",
+        scope="slew",
+    ),
+    Output(
+        "sway_tangential",
+        "sway_tangential",
+        "rad",
+        "Sway angle of the line trolley point -> payload in the vertical plane normal to "
+        "the jib (positive: payload ahead, counter-clockwise); sway_angle is then the "
+        "radial one, in the jib's vertical plane",
+        scope="slew",
+    ),
+    Output(
+        "sway_tangential_rate",
+        "sway_tangential_rate",
+        "rad/s",
+        "Time derivative of sway_tangential",
+        scope="slew",
+    ),
+    Output(
+        "slew_torque",
+        "slew_torque",
+        "N.m",
+        "Torque about the mast's axis the slew drive exerts to hold the jib on its law",
+        scope="slew",
+    ),
+    Output(
+        "slew_power",
+        "slew_power",
+        "W",
+        "Power the slew drive puts into the crane, slew_torque * slew_rate",
+        scope="slew",
     ),
 )
 
@@ -263,5 +356,90 @@ PARAMETERS: tuple[Parameter, ...] = (
         "1",
         "false: the hoist follows hoist_speed_cmd; true: hoist_accel_cmd",
         kind="Boolean",
+    ),
+    # the slew drive (slewing scenarios): control/drives.py SLEW_LIMITS by default; no
+    # angle limits (a collector ring lets the jib turn without end)
+    Parameter(
+        "slew_initial_angle",
+        "start:slew",
+        "rad",
+        "Slew angle at t = 0 (the crane starts at rest)",
+        scope="slew",
+    ),
+    Parameter(
+        "slew_v_max",
+        "limit:slew.v_max",
+        "rad/s",
+        "Slew top speed",
+        0.0,
+        low_open=True,
+        scope="slew",
+    ),
+    Parameter(
+        "slew_a_max",
+        "limit:slew.a_max",
+        "rad/s2",
+        "Slew acceleration limit",
+        0.0,
+        low_open=True,
+        scope="slew",
+    ),
+    Parameter(
+        "slew_j_max",
+        "limit:slew.j_max",
+        "rad/s3",
+        "Slew jerk limit of speed commands",
+        0.0,
+        low_open=True,
+        scope="slew",
+    ),
+    Parameter(
+        "slew_accel_mode",
+        "mode:slew",
+        "1",
+        "false: the slew drive follows slew_speed_cmd; true: slew_accel_cmd",
+        kind="Boolean",
+        scope="slew",
+    ),
+    # the wind of a scenario with a [wind] table (docs/wind.md): its other keys
+    # (profile, spectrum, gust, ...) stay the scenario's; drag acts on the flexible
+    # model only
+    Parameter(
+        "wind_speed",
+        "scenario:wind.speed",
+        "m/s",
+        "Mean wind speed at the scenario's wind reference height",
+        0.0,
+        60.0,
+        scope="wind",
+    ),
+    Parameter(
+        "wind_direction",
+        "scenario:wind.direction",
+        "1",
+        "Direction the wind blows towards [deg], from +x counter-clockwise seen from above "
+        "(0: along the jib at zero slew)",
+        -360.0,
+        360.0,
+        scope="wind",
+    ),
+    Parameter(
+        "wind_turbulence",
+        "scenario:wind.turbulence",
+        "1",
+        "Turbulence intensity sigma_u / U_ref",
+        0.0,
+        0.5,
+        scope="wind",
+    ),
+    Parameter(
+        "wind_seed",
+        "scenario:wind.seed",
+        "1",
+        "Seed of the turbulence box (the same seed: the same wind)",
+        0.0,
+        2.0**31 - 1,
+        kind="Integer",
+        scope="wind",
     ),
 )

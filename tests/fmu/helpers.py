@@ -23,6 +23,7 @@ class HostedFMU:
     def __init__(self, fmu: str | pathlib.Path, unzipdir: str | None = None) -> None:
         self.md = read_model_description(str(fmu))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.types = {v.name: v.type for v in self.md.modelVariables}
         self.unzipdir = unzipdir or extract(str(fmu))
         self.log: list[tuple[int, str]] = []
 
@@ -54,6 +55,8 @@ class HostedFMU:
         for k, v in params.items():
             if isinstance(v, bool):
                 self.fmu.setBoolean([self.vr[k]], [v])
+            elif self.types[k] == "Integer":
+                self.fmu.setInteger([self.vr[k]], [int(v)])
             else:
                 self.fmu.setReal([self.vr[k]], [float(v)])
         self.fmu.exitInitializationMode()

@@ -25,7 +25,7 @@ from fmpy.validation import validate_fmu
 from cranedyn.control.drives import HOIST_LIMITS, TROLLEY_LIMITS, SpeedDrive
 from cranedyn.control.loop import ClosedLoop
 from cranedyn.fmu import INPUTS, OUTPUTS, PARAMETERS, export_fmu
-from cranedyn.fmu.variables import UNITS
+from cranedyn.fmu.variables import UNITS, select
 
 from .helpers import HostedFMU
 
@@ -105,13 +105,16 @@ def test_model_description_is_valid_and_complete(rigid_fmu):
     md = read_model_description(str(rigid_fmu))
     assert md.fmiVersion == "2.0" and md.coSimulation.canHandleVariableCommunicationStepSize
     by_name = {v.name: v for v in md.modelVariables}
-    for row in (*INPUTS, *OUTPUTS, *PARAMETERS):
+    planar = [select(rows, ()) for rows in (INPUTS, OUTPUTS, PARAMETERS)]
+    for row in (*planar[0], *planar[1], *planar[2]):
         v = by_name[row.name]
         assert v.description == row.description
         if v.type == "Real" and row.unit != "1":
             assert v.unit == row.unit, row.name
     assert {u.name for u in md.unitDefinitions} <= set(UNITS)
-    assert {v.name for v in md.modelVariables if v.causality == "input"} == {i.name for i in INPUTS}
+    assert {v.name for v in md.modelVariables if v.causality == "input"} == {
+        i.name for i in planar[0]
+    }
     assert by_name["trolley_initial_position"].start == "14"  # paper-straight's start
     assert by_name["rope_initial_length"].start == "60"
 

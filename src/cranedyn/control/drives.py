@@ -156,15 +156,34 @@ class SpeedDrive:
         self.events: list[tuple[float, str, float]] = []
         self.command_history: list[tuple[float, str, float]] = []  # (t_k, mode, value)
         self._held = 0  # +1 / -1: stopped at x_max / x_min
+        self._t_kept = -math.inf  # the law is known from here on (see forget_before)
 
     # ------------------------------------------------------------------ evaluation
     def __call__(self, t: float) -> tuple[float, float, float]:
-        i = max(0, bisect.bisect_right(self._t0s, float(t)) - 1)
-        return self._segs[i].eval(float(t))
+        return self.segment_at(t).eval(float(t))
 
     def segment_at(self, t: float) -> Segment:
         """The segment in force at t (the later one at a breakpoint)."""
+        if t < self._t_kept:
+            raise ValueError(
+                f"{self.name}: the law before t = {self._t_kept!r} s was forgotten "
+                f"(forget_before); asked at t = {t!r} s"
+            )
         return self._segs[max(0, bisect.bisect_right(self._t0s, float(t)) - 1)]
+
+    def forget_before(self, t: float) -> None:
+        """Drop the segments that end at or before t [s] and the command history before
+        t, so that a drive stepped without end keeps a bounded history
+        (``ClosedLoop(keep_history=False)``). The law from t on is unchanged; asking
+        for it before t is then a ValueError. ``events`` (one per limit-switch
+        intervention) are kept."""
+        t = float(t)
+        i = max(0, bisect.bisect_right(self._t0s, t) - 1)
+        if i:
+            del self._segs[:i]
+            del self._t0s[:i]
+        self.command_history = [c for c in self.command_history if c[0] >= t]
+        self._t_kept = max(self._t_kept, t)
 
     def sample(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(x, v, a) at the times t, as arrays (the ``MotionLaw`` interface)."""

@@ -453,6 +453,7 @@ class ClosedLoop:
         sensors: SensorSuite | Iterable[Any] | None = None,
         t_end: float | None = None,
         seed: int | None = None,
+        keep_history: bool = True,
     ):
         if not (period > 0 and math.isfinite(period)):
             raise ValueError(f"control period = {period!r}: must be > 0 [s]")
@@ -462,6 +463,11 @@ class ClosedLoop:
         sc = plant.setup.scenario
         self.t_end = float(t_end if t_end is not None else sc.scenario.t_end)
         self.seed = seed
+        # False: keep only the current instant (truth, measurements, command) and the
+        # drives' laws from the last period on, so a loop stepped without end (an FMU,
+        # an RL environment) has bounded memory; ``result``/``run`` then need the series
+        # and refuse. The numbers of each step are the same either way.
+        self.keep_history = bool(keep_history)
         su = plant.setup
         tl, rl = su.parts.trolley_law, su.parts.rope_length
         motion_end = max(getattr(tl, "t_end", math.inf), getattr(rl, "t_end", math.inf))
@@ -515,6 +521,7 @@ class ClosedLoop:
         slewing: bool | None = None,
         wind: Mapping[str, object] | None = None,
         wind_seed: int | None = None,
+        keep_history: bool = True,
     ) -> ClosedLoop:
         """Build the loop on a scenario (object, built-in name or TOML path).
 
@@ -526,6 +533,8 @@ class ClosedLoop:
         wind: keys of the scenario's [wind] table (docs/wind.md), e.g. {"speed": 12.0,
         "turbulence": 0.1}; wind_seed: its turbulence seed (an RL user's randomisation).
         Drag acts on the flexible plant only (the rigid pendulum has no air).
+        keep_history: False keeps only the current instant (bounded memory; see
+        ``ClosedLoop.__init__``): ``step``, ``truth`` and ``t`` work, ``result`` does not.
         """
         # [wind] settings and seed as dotted overrides (issue 16, logged in CONTRACT.md)
         extra = {f"wind.{k}": v for k, v in (wind or {}).items()}
@@ -552,7 +561,7 @@ class ClosedLoop:
             )
         else:
             raise ValueError(f"model = {model!r}: 'flexible' or 'rigid'")
-        return cls(plant, period, sensors, t_end, seed)
+        return cls(plant, period, sensors, t_end, seed, keep_history=keep_history)
 
     # ------------------------------------------------------------------ stepping
     @property
@@ -676,7 +685,19 @@ class ClosedLoop:
         meas = self.sensors.measure(truth)
         self._truth.append(truth)
         self._meas.append(meas)
+        if not self.keep_history:
+            self._forget(t0)
         return meas
+
+    def _forget(self, t0: float) -> None:
+        """Keep the current instant only; the drives keep their laws from t0 (the start
+        of the period just done) on, the flexible plant its last remesh event."""
+        del self._truth[:-1], self._meas[:-1], self._commands[:-1]
+        for drive in self.drives:
+            getattr(self.plant, drive).forget_before(t0)
+        events = getattr(self.plant, "remesh_events", None)
+        if events:
+            del events[:-1]
 
     @property
     def truth(self) -> dict:
@@ -700,6 +721,7 @@ class ClosedLoop:
         """Reset, then run ``controller(t, measurements) -> command`` to t_end, or until
         the physics fails: then the result holds the series up to the last good instant
         and ``status`` / ``failure`` say what happened (never raises for the physics)."""
+        self._need_history("run")
         if hasattr(controller, "reset"):
             controller.reset(self.info)
         meas = self.reset(seed)
@@ -718,7 +740,15 @@ class ClosedLoop:
         )
         return self.result(name=str(name))
 
+    def _need_history(self, what: str) -> None:
+        if not self.keep_history:
+            raise RuntimeError(
+                f"ClosedLoop.{what}: this loop keeps no series (keep_history=False); "
+                "build it with keep_history=True for a result"
+            )
+
     def result(self, name: str = "") -> LoopResult:
+        self._need_history("result")
         keys = list(self._truth[0])
         series = {k: np.array([tr[k] for tr in self._truth]) for k in keys}
         for k in self._meas[0]:

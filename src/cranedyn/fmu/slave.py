@@ -268,9 +268,7 @@ class CraneCore:
     def overrides(self) -> dict[str, object]:
         """The scenario overrides of the parameters in force (ValueError naming the
         parameter for a value out of its range)."""
-        problems = [
-            m for p in self.param_rows if (m := _check_parameter(p, self.params[p.name]))
-        ]
+        problems = [m for p in self.param_rows if (m := _check_parameter(p, self.params[p.name]))]
         if problems:
             raise ValueError("; ".join(problems))
         ov: dict[str, object] = {}
@@ -326,6 +324,7 @@ class CraneCore:
                 trolley_limits=self.limits("trolley"),
                 hoist_limits=self.limits("hoist"),
                 dt=float(self.params["internal_step"]),
+                keep_history=False,  # bounded memory over any number of steps
                 **({"slew_limits": self.limits("slew")} if "slew" in self.drives else {}),
             )
         except ScenarioError as err:

@@ -10,7 +10,6 @@ slew drive's law missed would move the payload by millimetres).
 from __future__ import annotations
 
 import itertools
-import math
 
 import numpy as np
 import pytest

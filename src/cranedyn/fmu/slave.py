@@ -282,12 +282,10 @@ class CraneCore:
                 start[where] = float(self.params[p.name])
         # the crane at rest at the chosen start: constant laws replace the scenario's
         # motion (the drives start from the laws' t = 0 values)
+        # (a slewing scenario, its 3D path too: turned to slew_initial_angle, at rest)
         ov["motion"] = {
-            "trolley": {"type": "constant", "value": start["trolley"]},
-            "hoist": {"type": "constant", "value": start["hoist"]},
+            drive: {"type": "constant", "value": value} for drive, value in start.items()
         }
-        if "slew" in start:  # a slewing scenario (its 3D path too): turned, at rest
-            ov["motion"]["slew"] = {"type": "constant", "value": start["slew"]}
         ov["trolley.initial_position"] = start["trolley"]
         return ov
 
@@ -325,7 +323,7 @@ class CraneCore:
                 hoist_limits=self.limits("hoist"),
                 dt=float(self.params["internal_step"]),
                 keep_history=False,  # bounded memory over any number of steps
-                **({"slew_limits": self.limits("slew")} if "slew" in self.drives else {}),
+                slew_limits=self.limits("slew"),  # SLEW_LIMITS when not slewing
             )
         except ScenarioError as err:
             raise ValueError(

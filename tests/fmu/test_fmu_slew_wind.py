@@ -242,3 +242,32 @@ def test_wind_parameter_out_of_range_fails_initialization(wind_fmu):
         assert any("wind_turbulence" in m and "<= 0.5" in m for _, m in f.log)
     finally:
         f.close()
+
+
+def test_flexible_slewing_fmu_reproduces_closed_loop(tmp_path):
+    """The ALE-ANCF rope (rigid track, coarse elements) turned by the slew drive, with
+    communication steps of 0.3 s over the 0.05 s internal step: payload x, y, z within
+    1e-9 m of the native ClosedLoop; the slew torque and power are the plant's."""
+    ov = {"structure.model": "rigid", "rope.element_length": 10.0}
+    fmu = export_fmu("slew-90", tmp_path / "slew_flex.fmu", "flexible", overrides=ov)
+    loop = ClosedLoop.from_scenario("slew-90", model="flexible", overrides=ov)
+    loop.reset()
+    f = HostedFMU(fmu)
+    keys = ["payload_x", "payload_y", "payload_z", "slew_angle", "slew_torque", "slew_power"]
+    try:
+        f.init()
+        for k in range(8):
+            cmd = {"slew_speed": 0.08 if k < 5 else 0.0, "trolley_speed": 0.3}
+            f.set(slew_speed_cmd=cmd["slew_speed"], trolley_speed_cmd=cmd["trolley_speed"])
+            f.step(0.3 * k, 0.3)
+            loop.step(cmd, until=0.3 * (k + 1))
+            got = dict(zip(keys, f.get(*keys), strict=True))
+            for key in ("payload_x", "payload_y", "payload_z"):
+                assert abs(got[key] - loop.truth[key]) <= 1e-9, (k, key)
+            for key in ("slew_angle", "slew_torque", "slew_power"):
+                assert got[key] == pytest.approx(loop.truth[key], rel=1e-12, abs=1e-12), key
+        assert (
+            got["slew_angle"] > 5e-3 and abs(got["payload_y"]) > 0.01
+        )  # the jib turned (y = 0 when planar)
+    finally:
+        f.close()

@@ -271,3 +271,37 @@ def test_flexible_slewing_fmu_reproduces_closed_loop(tmp_path):
         )  # the jib turned (y = 0 when planar)
     finally:
         f.close()
+
+
+def test_rigid_slewing_drive_powers_balance_the_pendulum_energy(slew_fmu):
+    """trolley_power + hoist_power + slew_power is all that changes the rigid slewing
+    pendulum's energy E = m |v|^2 / 2 + m g z (v: central differences of the payload
+    position outputs). The balance is checked by convergence: the mismatch of
+    E(t) - E(t1) against the trapezoidal integral of the powers is the quadrature's
+    O(h^2) error (the slew is jerk-limited, its power smooth; the trolley's acceleration
+    jumps change P_trolley by m a_max n_r^2 x', n_r ~ 1e-3, negligible) and the
+    differences' O(h^2); halving h must divide it by ~4 (> 3 asserted) and leave it
+    under 1e-4 of the work done. A wrong power (e.g. sin of the radial sway for n_r,
+    or a missing slew power) leaves a mismatch that does not shrink."""
+    from cranedyn.constants import G
+
+    m = 3102.9561671763504 + 5000.0  # slew-90's hook + payload [kg]
+    sig = np.array(
+        [(0.0, 0.06, 0.5), (6.0, 0.06, 0.5)],
+        dtype=[("time", float), ("slew_speed_cmd", float), ("trolley_speed_cmd", float)],
+    )
+    names = ["payload_x", "payload_y", "payload_z", "trolley_power", "hoist_power", "slew_power"]
+
+    def mismatch(h):
+        r = simulate_fmu(str(slew_fmu), stop_time=6.0, output_interval=h, input=sig, output=names)
+        p = np.stack([r["payload_x"], r["payload_y"], r["payload_z"]], axis=1)
+        v = (p[2:] - p[:-2]) / (2 * h)
+        E = 0.5 * m * np.sum(v**2, axis=1) + m * G * p[1:-1, 2]
+        P = (r["trolley_power"] + r["hoist_power"] + r["slew_power"])[1:-1]
+        W = np.concatenate([[0.0], np.cumsum(0.5 * h * (P[1:] + P[:-1]))])
+        return float(np.max(np.abs((E - E[0]) - W))), float(np.max(np.abs(W)))
+
+    e1, _ = mismatch(0.02)
+    e2, w2 = mismatch(0.01)
+    assert w2 > 1e3  # the drives did work [J]
+    assert e2 < e1 / 3 and e2 < 1e-4 * w2, (e1, e2, w2)

@@ -35,7 +35,7 @@ __all__ = [
 SCOPES = ("slew", "wind")
 
 # name -> exponents of the SI base units (kg, m, s, rad) for <UnitDefinitions>
-UNITS: dict[str, dict[str, int]] = {
+UNITS: dict[str, dict[str, float]] = {  # unit -> its <BaseUnit> attributes
     "1": {},
     "kg": {"kg": 1},
     "m": {"m": 1},
@@ -43,6 +43,7 @@ UNITS: dict[str, dict[str, int]] = {
     "m/s": {"m": 1, "s": -1},
     "m/s2": {"m": 1, "s": -2},
     "rad": {"rad": 1},
+    "deg": {"rad": 1, "factor": 0.017453292519943295},  # deg = (pi / 180) rad
     "rad/s": {"rad": 1, "s": -1},
     "rad/s2": {"rad": 1, "s": -2},
     "rad/s3": {"rad": 1, "s": -3},
@@ -416,8 +417,8 @@ PARAMETERS: tuple[Parameter, ...] = (
     Parameter(
         "wind_direction",
         "scenario:wind.direction",
-        "1",
-        "Direction the wind blows towards [deg], from +x counter-clockwise seen from above "
+        "deg",
+        "Direction the wind blows towards, from +x counter-clockwise seen from above "
         "(0: along the jib at zero slew)",
         -360.0,
         360.0,

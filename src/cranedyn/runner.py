@@ -313,7 +313,10 @@ def _run_locked(
         if setup.parts.slew_law is not None:  # the slewing outputs (docs/outputs.md)
             outputs = (*outputs, *slewing_observables(setup.path))
         if setup.parts.aero is not None:  # [wind]: wind and drag series (docs/wind.md)
-            outputs = (*outputs, *wind_observables())
+            outputs = (
+                *outputs,
+                *wind_observables(structure=setup.parts.structure_wind is not None),
+            )
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"

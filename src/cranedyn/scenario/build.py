@@ -72,7 +72,7 @@ from .schema import (
     TablePathSpec,
     TrapezoidalLaw,
 )
-from .wind import rope_aero, wind_field
+from .wind import rope_aero, structure_wind, wind_field
 
 __all__ = [
     "GRAVITY",
@@ -412,6 +412,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
     read and write the reduced structure in the disk cache."""
     st = scenario.structure
     structure: ReducedStructure | RigidTrack | AsBuilt
+    wind_load = None
     if st.model == "rigid":
         structure = RigidTrack(st.track_height)
     else:
@@ -423,6 +424,10 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
             use_cache=use_cache,
             params=crane_params(scenario),
             hung_load=(x0, (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY),
+        )
+        # [wind]: the static correction of the member wind load and the load (scenario/wind.py)
+        reduced, wind_load = structure_wind(
+            scenario, reduced, wind_field(scenario), slew_law(scenario) is not None
         )
         structure = _as_built(reduced) if st.as_built else reduced
     z_track = self_weight_track(structure)
@@ -453,6 +458,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         curvature=r.curvature,
         slew_law=slew_law(scenario, z_track),
         aero=rope_aero(scenario, wind_field(scenario)),  # [wind] (scenario/wind.py)
+        structure_wind=wind_load,
     )
     L0 = rope_length(0.0)[0]
     n0 = max(1, round(L0 / rule.Ls))

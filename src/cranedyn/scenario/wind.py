@@ -14,6 +14,9 @@ from functools import lru_cache
 import numpy as np
 
 from ..cable.drag import RopeAero
+from ..structure.assembly import assemble
+from ..structure.modal import ReducedStructure
+from ..structure.wind import StructureWind, wind_loads, with_wind_correction
 from ..wind import (
     MeanProfile,
     OperatingGust,
@@ -126,3 +129,38 @@ def check_wind(s: Scenario) -> list[str]:
             f"wind.exceedance = true to study the exceedance"
         ]
     return []
+
+
+# --- the structure's wind load --------------------------------------------------------
+CORRECTION_DIRECTIONS = 8  # with slewing: the loads of 8 directions (every 45 deg)
+
+
+def structure_wind(
+    s: Scenario, reduced: ReducedStructure, field: WindField | None, slewing: bool
+) -> tuple[ReducedStructure, StructureWind | None]:
+    """The reduced structure with the static correction of the scenario's mean member
+    wind load and the load itself (``structure.wind``); (reduced, None) without wind.
+
+    The correction vectors are K^-1 f of the mean load (the profile's speeds) at the
+    wind's direction (no slewing: the structure's frame is the inertial one), with
+    slewing at 8 directions every 45 deg from it (exact there, close between:
+    docs/wind.md). K is the first-order stiffness (with ``structure.p_delta`` the
+    correction is not the second-order model's K^-1 f)."""
+    w = s.wind
+    if w is None or field is None:
+        return reduced, None
+    # the load's shape: the profile at the mean speed (a table alone: at its largest)
+    U_c = w.speed if w.speed > 0 else (max(field.table.speed) if field.table is not None else 0.0)
+    if U_c <= 0:
+        return reduced, None
+
+    def speed(z: np.ndarray) -> np.ndarray:
+        return U_c * field.profile.shape(z)[0]
+
+    model = reduced.model
+    K, M = assemble(model)
+    n = CORRECTION_DIRECTIONS if slewing else 1
+    dirs = [field.direction + 2 * np.pi * k / n for k in range(n)]
+    loads = wind_loads(model, speed, dirs, w.rho_air)
+    corrected = with_wind_correction(reduced, loads, K, M)
+    return corrected, StructureWind(model, corrected.Phi, field, w.rho_air, speed=speed)

@@ -24,6 +24,7 @@ span: for the wind loads of a set of directions b_j, exactly at those directions
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg as sla
@@ -33,6 +34,9 @@ import scipy.sparse.linalg as spla
 from .assembly import gravity_load
 from .modal import ReducedStructure, _m_orthonormal_complement
 from .model import NDOF_NODE, StructureModel
+
+if TYPE_CHECKING:  # (typing only: cranedyn.wind imports system, which imports structure)
+    from ..wind import WindField
 
 RHO_AIR = 1.25  # kg/m^3 (EN 13001-2)
 
@@ -82,16 +86,17 @@ def shielding_factor(spacing: float, solidity: float) -> float:
     return float(np.interp(a, SPACING, col))
 
 
-def member_wind_load(
+def member_coefficients(
     model: StructureModel,
-    speed: Callable[[np.ndarray], np.ndarray],
+    U: np.ndarray,
     direction: float,
     rho: float = RHO_AIR,
     shielding: bool = True,
 ) -> np.ndarray:
-    """The wind load vector (ndof,) [N] of the module docstring for the mean speed
-    profile speed(z) [m/s] (z [m] from the ground) and direction [rad] in the
-    structure's frame."""
+    """k (e,) [N s^2/m^2]: each member's force along the wind per squared speed,
+    rho c_f D L sin^2(theta) eta / 2 (module docstring), with c_f of D U at the members'
+    speeds U (e,) [m/s] (the round members' Reynolds switch) and the direction [rad] in
+    the structure's frame."""
     X = model.nodes
     el = model.elements
     d = np.array([np.cos(direction), np.sin(direction), 0.0])
@@ -100,7 +105,6 @@ def member_wind_load(
     L = np.linalg.norm(Lv, axis=1)
     e = Lv / L[:, None]
     mid = 0.5 * (xi + xj)
-    U = np.asarray(speed(mid[:, 2]), float)
     sin2 = 1.0 - (e @ d) ** 2
     D = np.array(
         [
@@ -136,12 +140,100 @@ def member_wind_load(
             eta_rear = shielding_factor(depth / max(width, 1e-12), phi)
             idx = np.flatnonzero(sel)[rear]
             eta[idx] = eta_rear
-    F = 0.5 * rho * U**2 * cf * D * L * sin2 * eta  # (e,) [N]
+    return 0.5 * rho * cf * D * L * sin2 * eta
+
+
+def member_heights(model: StructureModel) -> np.ndarray:
+    """The members' mid-heights z (e,) [m]."""
+    X, el = model.nodes, model.elements
+    return 0.5 * (X[el[:, 0], 2] + X[el[:, 1], 2])
+
+
+def member_wind_load(
+    model: StructureModel,
+    speed: Callable[[np.ndarray], np.ndarray],
+    direction: float,
+    rho: float = RHO_AIR,
+    shielding: bool = True,
+) -> np.ndarray:
+    """The wind load vector (ndof,) [N] of the module docstring for the mean speed
+    profile speed(z) [m/s] (z [m] from the ground) and direction [rad] in the
+    structure's frame."""
+    el = model.elements
+    d = np.array([np.cos(direction), np.sin(direction), 0.0])
+    U = np.asarray(speed(member_heights(model)), float)
+    F = member_coefficients(model, U, direction, rho, shielding) * U**2  # (e,) [N]
     f = np.zeros(model.ndof)
     for k in (0, 1):
         for i in range(3):
             np.add.at(f, NDOF_NODE * el[:, k] + i, 0.5 * F * d[i])
     return f
+
+
+class StructureWind:
+    """The structure's wind load in a run, in modal coordinates (docs/wind.md, "Wind on
+    the structure in the time loop").
+
+    With the along-wind speed u_m(t) of the field at each member's mid-height z_m (mean
+    profile x U_ref(t) + gust + the turbulence's u' at z_m, ``WindField.components``) and
+    the members' coefficients k_m(b) (``member_coefficients``: c_f of the mean speed at
+    z_m, frozen), the load of ``member_wind_load`` is f(t) = sum_m k_m u_m |u_m| d(b) lumped
+    half to each end node, and its modal force
+
+        Phi^T f = (cos b Px + sin b Py)^T (k(b) * u |u|),   Px = (Phi_x(i) + Phi_x(j)) / 2,
+
+    Px, Py (e, n) the end nodes' mean translations of the basis. b = beta - theta (the
+    wind's direction in the structure's frame at slew angle theta). The lateral and
+    vertical turbulence (v', w') are not in the member load (the direction is the mean
+    wind's).
+
+    model: StructureModel; Phi (ndof, n) the crane's basis; field: cranedyn.wind.WindField;
+    rho [kg/m^3]; speed(z) [m/s]: the members' speeds for c_f (default the mean profile).
+    """
+
+    def __init__(
+        self,
+        model: StructureModel,
+        Phi: np.ndarray,
+        field: WindField,
+        rho: float = RHO_AIR,
+        shielding: bool = True,
+        speed: Callable[[np.ndarray], np.ndarray] | None = None,
+    ):
+        el = model.elements
+        Phi = np.asarray(Phi, float)
+        self.model, self.field, self.rho, self.shielding = model, field, rho, shielding
+        self.z = member_heights(model)
+        self.Px = 0.5 * (Phi[NDOF_NODE * el[:, 0]] + Phi[NDOF_NODE * el[:, 1]])
+        self.Py = 0.5 * (Phi[NDOF_NODE * el[:, 0] + 1] + Phi[NDOF_NODE * el[:, 1] + 1])
+        # the speeds of c_f's Reynolds switch: speed(z) [m/s], default the mean profile
+        self.U_mean = np.asarray((speed or field.profile.speed_at)(self.z), float)
+        self._k: tuple = (None, None)  # (b, k(b)): the last direction's coefficients
+
+    def coefficients(self, b: float) -> np.ndarray:
+        """k(b) (e,) [N s^2/m^2] (memoised for the last b)."""
+        if self._k[0] != b:
+            self._k = (b, member_coefficients(self.model, self.U_mean, b, self.rho, self.shielding))
+        return self._k[1]
+
+    def member_forces(self, t: float, theta: float = 0.0) -> np.ndarray:
+        """Each member's force along the wind (e,) [N] at t [s], slew angle theta [rad]."""
+        b = float(self.field.direction) - theta
+        u = self.field.components(t, self.z)[0][:, 0]
+        return self.coefficients(b) * u * np.abs(u)
+
+    def modal_force(self, t: float, theta: float = 0.0) -> np.ndarray:
+        """Phi^T f(t) (n,) [N m/(m sqrt(kg))]: the load's modal force."""
+        b = float(self.field.direction) - theta
+        w = self.member_forces(t, theta)
+        return np.cos(b) * (self.Px.T @ w) + np.sin(b) * (self.Py.T @ w)
+
+    def resultant(self, t: float, theta: float = 0.0) -> np.ndarray:
+        """The load's resultant (3,) [N] in the inertial frame: along the mean wind e."""
+        beta = float(self.field.direction)
+        return float(np.sum(self.member_forces(t, theta))) * np.array(
+            [np.cos(beta), np.sin(beta), 0.0]
+        )
 
 
 def with_wind_correction(

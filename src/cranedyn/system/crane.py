@@ -31,7 +31,7 @@ residual (``integrate.residual.saddle_residual``) and Jacobian from them.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -58,6 +58,16 @@ from ..integrate.system import Constraints, Forces, Prescribed
 from .protocols import DriveLaw, TrackStructure, track_frame
 from .rope import RemeshRule, RopeMesh, rope_model
 from .slewing import E_Z_SKEW, SlewTerms, rotation_z, slew_terms
+
+
+class StructureWindLoad(Protocol):
+    """The structure's wind load (``structure.wind.StructureWind``): the modal force
+    (n,) and the resultant (3,) [N] (inertial frame) at t [s], slew angle theta [rad]."""
+
+    def modal_force(self, t: float, theta: float = 0.0) -> np.ndarray: ...
+
+    def resultant(self, t: float, theta: float = 0.0) -> np.ndarray: ...
+
 
 if TYPE_CHECKING:
     from ..integrate.dynamics import State
@@ -135,6 +145,9 @@ class CraneParts:
     quadrature: Quadrature = Quadrature()
     slew_law: DriveLaw | None = None
     aero: RopeAero | None = None  # wind drag on rope and hook (cable.drag; None: no air)
+    # the structure's member wind load (structure.wind.StructureWind: modal_force(t, theta),
+    # resultant(t, theta)); None: no wind on the structure
+    structure_wind: StructureWindLoad | None = None
 
 
 @dataclass(frozen=True)
@@ -296,6 +309,7 @@ class CraneWorkspace:
         self._energies_memo: tuple | None = None  # (t, x, v, energies) of the last state
         self._length: tuple = (None, None)  # (t, rope_length(t))
         self._slew: tuple = (None, None)  # (t, slew_at(t))
+        self._wind: tuple = (None, None, None)  # (t, f_wind(t), f_gravity + f_wind(t))
 
     # ------------------------------------------------- the model's layout (read-only)
     @property
@@ -389,6 +403,31 @@ class CraneWorkspace:
         fx = terms.matrices(sl[1], sl[2], loads_only=True)[2]
         return terms.Gy, terms.G, terms.Pm, fx, np.array([sl[1], sl[2]])
 
+    def structure_wind(self, t: float) -> np.ndarray | None:
+        """f_wind(t) (n_s,): the modal force of the structure's wind load at t (in the
+        structure's frame at the slew angle theta(t)); None without one (memoised for
+        the last t; read-only)."""
+        return self._structure_wind(t)[0]
+
+    def structure_load(self, t: float) -> np.ndarray:
+        """The structure's external modal load f_g + f_wind(t) (the load factor scales
+        both, as the rope's gravity and drag); without wind the model's f_g itself (the
+        same array: every number as before). Read-only."""
+        return self._structure_wind(t)[1]
+
+    def _structure_wind(self, t: float) -> tuple:
+        sw = self.parts.structure_wind
+        fg = self.model.terms[2]
+        if sw is None or not self.n_struct:
+            return None, fg
+        if self._wind[0] != t:
+            sl = self.slew_at(t)
+            fw = np.asarray(sw.modal_force(t, 0.0 if sl is None else sl[0]), float)
+            fe = fg + fw
+            fw.flags.writeable = fe.flags.writeable = False
+            self._wind = (t, fw, fe)
+        return self._wind[1], self._wind[2]
+
     def trolley_point(self, t: float, eta: np.ndarray) -> tuple:
         """r_P [m], J (3, n_s), dJ/dx, X_P' and the trolley law (x, xd, xdd) at t."""
         X0, J, dJ, dX, law = self.track_at(t)
@@ -439,7 +478,9 @@ class CraneWorkspace:
         n = self.n_struct
         fr = self.rope_ws.forces(t, q, qd, load_factor)
         track = self.track_at(t)
-        Fs = structure_forces(self, track, eta, etad, load_factor, self.slew_structure(t))
+        Fs = structure_forces(
+            self, track, eta, etad, load_factor, self.slew_structure(t), self.structure_load(t)
+        )
         k, c, _, _ = self.structure_terms()
         Ks = sp.diags(k) if n else sp.csr_matrix((0, 0))
         Cs = sp.diags(c) if n else sp.csr_matrix((0, 0))
@@ -601,6 +642,9 @@ class CraneWorkspace:
         if self.rope.aero is not None:  # the wind's power on rope and hook (cable.drag)
             d = self.rope_ws.drag(t, q, qd)
             out["wind"] = float(d["rope_power"]) + float(d["hook_power"])
+        fw = self.structure_wind(t)
+        if fw is not None:  # on the structure: f_wind . eta' (docs/wind.md)
+            out["wind"] = out.get("wind", 0.0) + float(fw @ etad)
         return out
 
     def slew_torque(
@@ -755,13 +799,17 @@ def structure_forces(
     etad: np.ndarray,
     load_factor: float = 1.0,
     slew: tuple[np.ndarray, ...] | None = None,
+    load: np.ndarray | None = None,
 ) -> np.ndarray:
     """The structure's forces [N] (modal): omega^2 eta + 2 zeta omega eta' - lf f_g
     (``_modal_forces``), the slewing frame's terms K_x eta + C_x eta' + f_x (``slew``:
     ``CraneWorkspace.slew_structure``, None: none), plus, with a trolley mass m_T riding at r_P,
     m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T'' - lf g); track: ``model.track_at(t)``,
-    lf: the load factor (statics)."""
+    lf: the load factor (statics); load: the external modal load in place of f_g
+    (``CraneWorkspace.structure_load``: f_g + f_wind(t); None: f_g)."""
     k, c, fg, g = model.structure_terms()
+    if load is not None:
+        fg = load
     Fs = np.empty(k.shape[0])
     _modal_forces(k, c, fg, load_factor, eta, etad, Fs)
     if slew is not None:
@@ -806,7 +854,8 @@ class CraneStepOperator:
         self.Mm = model.rope_ws.mass_scalar_blocks(t)
         self.track = track = model.track_at(t)
         self.X0, self.J, self.dJ, self.dX, (self.xT, self.xd, self.xdd) = track
-        self.k, self.c, self.fg, self.g = model.structure_terms()
+        self.k, self.c, _, self.g = model.structure_terms()
+        self.fg = model.structure_load(t)  # f_g (+ f_wind(t) with wind on the structure)
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
         self.G = model.constraint_jacobian(self.J)
         self._rope_forces = model.rope_ws.forces_at(t)
@@ -897,7 +946,7 @@ class CraneStepOperator:
         ns = self.ns
         if ns == 0:
             return Fr
-        Fs = structure_forces(self.model, self.track, x[:ns], v[:ns], slew=self.slew)
+        Fs = structure_forces(self.model, self.track, x[:ns], v[:ns], slew=self.slew, load=self.fg)
         return np.concatenate([Fs, Fr])
 
     def constraints(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -4,7 +4,9 @@
   the rope's top point on the jib (the trolley);
 * ``drag_hook_{x,y,z}``, ``drag_rope_{x,y,z}`` [N]: the aerodynamic force on the hook and
   the resultant of the rope's distributed drag (``CableWorkspace.drag``; relative
-  velocities, so both include the aerodynamic damping).
+  velocities, so both include the aerodynamic damping);
+* ``drag_structure_{x,y,z}`` [N] (with the structure's wind load): the resultant of the
+  member wind loads (``structure.wind.StructureWind.resultant``), inertial frame.
 """
 
 from __future__ import annotations
@@ -64,11 +66,35 @@ class Drag:
         return np.asarray(d[f"{self.part}_force"], float)
 
 
-def wind_observables() -> tuple[WindAt | Drag, ...]:
-    """The wind outputs of the module docstring."""
-    return (
+@dataclass(frozen=True)
+class StructureDrag:
+    """The resultant [N] of the structure's member wind loads (inertial frame)."""
+
+    name: str = "drag_structure"
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return tuple(
+            Column(f"{self.name}_{c}", "N", f"wind load on the structure (resultant) {c}", i)
+            for i, c in enumerate("xyz")
+        )
+
+    def __call__(self, frame: Frame) -> np.ndarray:
+        parts = frame.model.parts
+        sw = parts.structure_wind
+        if sw is None:
+            return np.zeros(3)
+        t = frame.state.t
+        theta = 0.0 if parts.slew_law is None else float(parts.slew_law(t)[0])
+        return np.asarray(sw.resultant(t, theta), float)
+
+
+def wind_observables(structure: bool = False) -> tuple[WindAt | Drag | StructureDrag, ...]:
+    """The wind outputs of the module docstring (``structure``: with the structure's)."""
+    out: tuple[WindAt | Drag | StructureDrag, ...] = (
         WindAt("wind_hook", -1),
         WindAt("wind_jib", 0),
         Drag("drag_hook", "hook"),
         Drag("drag_rope", "rope"),
     )
+    return (*out, StructureDrag()) if structure else out

@@ -643,8 +643,9 @@ class CraneWorkspace:
             d = self.rope_ws.drag(t, q, qd)
             out["wind"] = float(d["rope_power"]) + float(d["hook_power"])
         fw = self.structure_wind(t)
-        if fw is not None:  # on the structure: f_wind . eta' (docs/wind.md)
-            out["wind"] = out.get("wind", 0.0) + float(fw @ etad)
+        if fw is not None:  # on the structure: f_wind . eta' (docs/wind.md; in "wind" too)
+            out["wind_structure"] = float(fw @ etad)
+            out["wind"] = out.get("wind", 0.0) + out["wind_structure"]
         return out
 
     def slew_torque(

@@ -141,7 +141,9 @@ class EnergyAccounts:
 class WorkMeter:
     """Integrates the drives' power over every step (trapezoidal rule) [J]; with
     ``accounts`` (EnergyAccounts), the power of a state the step check has seen is
-    read from there."""
+    read from there. Every key of ``drive_power`` is metered: with wind also "wind"
+    (rope + hook + structure) and "wind_structure" (its structural share), inputs
+    that ``net`` leaves out (the drives' work only)."""
 
     work: dict = field(
         default_factory=lambda: {"trolley": 0.0, "hoist": 0.0, "structure_damping": 0.0}

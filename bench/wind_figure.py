@@ -30,12 +30,17 @@ def main(still: str, windy: str, out: str) -> None:
     ax[1].plot(t, w["drag_rope_y"], label="rope (resultant)")
     ax[1].set_ylabel("drag across the jib, y [N]")
     ax[1].legend()
-    L = w["rope_length"].values
-    ax[2].plot(
-        a["time"], np.rad2deg(np.arcsin(a["payload_y"] / a["rope_length"])), label="still air"
-    )
-    ax[2].plot(t, np.rad2deg(np.arcsin(w["payload_y"] / L)), label="15 m/s, 15 % turbulence")
-    ax[2].set_ylabel("sway across the jib [deg]")
+
+    def sway(d: xr.Dataset) -> np.ndarray:
+        # the rope's angle across the jib, from its top point (the trolley, which moves
+        # with the jib's lateral deflection under the structure's wind load) to the hook
+        top = d["rope_position"].values[:, 0, 1]
+        return np.rad2deg(np.arcsin((d["payload_y"].values - top) / d["rope_length"].values))
+
+    ax[2].plot(a["time"], sway(a), label="still air")
+    ax[2].plot(t, sway(w), label="15 m/s, 15 % turbulence")
+    ax[2].plot(t, w["payload_y"], label="payload y [m] (jib deflection + sway)")
+    ax[2].set_ylabel("sway across the jib [deg]; y [m]")
     ax[2].set_xlabel("t [s]")
     ax[2].legend()
     fig.suptitle("paper-straight in a turbulent cross wind (paper-straight-wind, seed 3)")

@@ -57,7 +57,7 @@ def test_gust_scales_the_modal_force_with_the_squared_speed():
     np.testing.assert_allclose(sw.modal_force(t), f0 * (U / 15.0) ** 2, rtol=1e-13)
 
 
-# slow (~30 s: the T8063 with 100 modes, the stiffness assembled and factored for the
+# slow (11 s on a quiet machine: the T8063 with 100 modes, the stiffness assembled and factored for the
 # wind's static correction, two static starts): make test-all runs it
 @pytest.mark.slow
 def test_static_response_in_a_steady_wind_equals_the_full_fe_model():
@@ -94,7 +94,7 @@ def test_static_response_in_a_steady_wind_equals_the_full_fe_model():
     assert abs(full[1]) > 0.1  # a real deflection is compared (0.12 m at the mast top)
 
 
-# slow (~35 s: the T8063 with 100 modes and the wind's correction, a turbulence box,
+# slow (14 s on a quiet machine: the T8063, the wind's correction, a turbulence box,
 # 100 steps of the 190-coordinate crane): make test-all runs it
 @pytest.mark.slow
 def test_windy_run_energy_equals_work_of_drives_and_wind():

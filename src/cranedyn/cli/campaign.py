@@ -16,6 +16,8 @@ import argparse
 import signal
 import sys
 
+from .common import usage_error
+
 __all__ = ["add_parser"]
 
 _DESCRIPTION = """\
@@ -77,8 +79,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 
 
 def _fail(msg: object) -> int:
-    print(f"cranedyn campaign: error: {' '.join(str(msg).split())}", file=sys.stderr)
-    return 2
+    return usage_error("campaign", " ".join(str(msg).split()))  # one line
 
 
 def _main(args: argparse.Namespace) -> int:

@@ -11,9 +11,12 @@ completed.
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import pathlib
 import sys
+
+from .common import add_variant_options, usage_error, variant_overrides
 
 __all__ = ["add_parser"]
 
@@ -65,25 +68,16 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         help="simulated time [s]; 'auto' (default): motion end + 3 sway periods, "
         "at least the scenario's t_end; 'scenario': the scenario's t_end",
     )
-    p.add_argument(
-        "--rigid-structure",
-        action="store_true",
-        help="rigid straight track instead of the T8063 structure (faster)",
+    add_variant_options(
+        p,
+        element_help="rope element length Ls [m] (coarser = faster)",
+        dt_help="integrator time step [s] (default: the scenario's)",
     )
-    p.add_argument(
-        "--element-length",
-        type=float,
-        metavar="LS",
-        help="rope element length Ls [m] (coarser = faster)",
-    )
-    p.add_argument("--dt", type=float, help="integrator time step [s] (default: the scenario's)")
     p.add_argument("--no-plots", action="store_true", help="tables only")
     p.set_defaults(func=_compare)
 
 
-def _fail(msg: str) -> int:
-    print(f"cranedyn compare: error: {msg}", file=sys.stderr)
-    return 2
+_fail = functools.partial(usage_error, "compare")
 
 
 def _compare(args: argparse.Namespace) -> int:
@@ -113,13 +107,7 @@ def _compare(args: argparse.Namespace) -> int:
             return _fail(f"--t-end = {args.t_end!r}: a time in s, 'auto' or 'scenario'")
         if not t > 0:
             return _fail(f"--t-end = {t}: must be > 0 [s]")
-    ov = {}
-    if args.rigid_structure:
-        ov["structure.model"] = "rigid"
-    if args.element_length:
-        ov["rope.element_length"] = args.element_length
-    if args.dt:
-        ov["solver.dt"] = args.dt
+    ov = variant_overrides(args)
     try:
         make_output_folder(args.out)
         results = compare(

@@ -6,7 +6,8 @@ A missing or unreadable results folder is a clear one-line error and exit status
 from __future__ import annotations
 
 import argparse
-import sys
+
+from .common import usage_error
 
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -31,9 +32,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     e.set_defaults(func=_export)
 
 
-def _fail(cmd: str, msg: str) -> int:
-    print(f"cranedyn {cmd}: error: {msg}", file=sys.stderr)
-    return 2
+_fail = usage_error
 
 
 def _export(args: argparse.Namespace) -> int:

@@ -7,8 +7,11 @@ A bad scenario, model, option or output file is a one-line error naming it, exit
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import sys
+
+from .common import add_variant_options, usage_error, variant_overrides
 
 __all__ = ["add_parser"]
 
@@ -62,14 +65,10 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         help="flexible: the scenario's ALE-ANCF rope on its structure; rigid: the rigid "
         "reference pendulum (default: flexible)",
     )
-    pe.add_argument(
-        "--rigid-structure",
-        action="store_true",
-        help="a rigid straight track instead of the T8063 structure (faster)",
-    )
-    pe.add_argument("--element-length", type=float, metavar="LS", help="rope element length Ls [m]")
-    pe.add_argument(
-        "--dt", type=float, help="default internal integrator step [s] (the scenario's)"
+    add_variant_options(
+        pe,
+        element_help="rope element length Ls [m]",
+        dt_help="default internal integrator step [s] (the scenario's)",
     )
     pe.add_argument(
         "--step-size",
@@ -80,9 +79,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     pe.set_defaults(func=_export)
 
 
-def _fail(msg: str) -> int:
-    print(f"cranedyn fmu: error: {msg}", file=sys.stderr)
-    return 2
+_fail = functools.partial(usage_error, "fmu")
 
 
 def _export(args: argparse.Namespace) -> int:
@@ -102,13 +99,7 @@ def _export(args: argparse.Namespace) -> int:
         return _fail(f"--out {args.out!r} is a folder; give a file name ending in .fmu")
     if parent.exists() and not parent.is_dir():
         return _fail(f"--out {args.out!r}: {parent} is not a folder")
-    ov: dict[str, object] = {}
-    if args.rigid_structure:
-        ov["structure.model"] = "rigid"
-    if args.element_length:
-        ov["rope.element_length"] = args.element_length
-    if args.dt:
-        ov["solver.dt"] = args.dt
+    ov = variant_overrides(args)
     from ..fmu import export_fmu
 
     try:

@@ -8,6 +8,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .common import usage_error
+
 
 def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
@@ -52,9 +54,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     p.set_defaults(func=_plot)
 
 
-def _fail(cmd: str, msg: str) -> int:
-    print(f"cranedyn {cmd}: error: {msg}", file=sys.stderr)
-    return 2
+_fail = usage_error
 
 
 def _plot(args: argparse.Namespace) -> int:

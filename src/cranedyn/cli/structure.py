@@ -4,11 +4,14 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import sys
 import time
 
 import numpy as np
+
+from .common import usage_error
 
 PRESETS = ("T8063", "T8063-paper")
 FORMATS = ("json", "vtk")
@@ -35,9 +38,7 @@ def _float(name):
     return conv
 
 
-def _error(msg: str) -> int:
-    print(f"cranedyn structure: error: {msg}", file=sys.stderr)
-    return 2
+_error = functools.partial(usage_error, "structure")
 
 
 def _model(preset: str):

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import pathlib
-import sys
+
+from .common import usage_error
 
 
 def _counts() -> tuple[int, int]:
@@ -43,9 +45,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     p.set_defaults(func=_verify)
 
 
-def _fail(msg: str) -> int:
-    print(f"cranedyn verify: error: {msg}", file=sys.stderr)
-    return 2
+_fail = functools.partial(usage_error, "verify")
 
 
 def _json_target_problem(name: str) -> str | None:

@@ -436,16 +436,16 @@ def strength_check(
     sig = np.array(
         [solve_case(model, c, K=K, fg=fg, rec=rec, geometric=gs, lu=lu)[1] for c in cases]
     )
+    a = CheckResult(
+        cases,
+        sig,
+        model.material.allowable(factors.safety_factor),
+        tuple(model.element_section),
+        tuple(model.element_group),
+        factors,
+    )
     if wind is None:
-        return CheckResult(
-            cases,
-            sig,
-            model.material.allowable(factors.safety_factor),
-            tuple(model.element_section),
-            tuple(model.element_group),
-            factors,
-        )
-    allow_b = model.material.allowable(wind.safety_factor)
+        return a
     cache: dict[float, np.ndarray] = {}
     b_k, sig_b, b_ke = [], [], []
     for c in cases:
@@ -455,17 +455,12 @@ def strength_check(
         b_k.append(b)
         sig_b.append(s_b)
         b_ke.append(b_e)
-    return CheckResult(
-        cases,
-        sig,
-        model.material.allowable(factors.safety_factor),
-        tuple(model.element_section),
-        tuple(model.element_group),
-        factors,
-        np.array(sig_b),
-        allow_b,
-        np.array(b_k),
-        np.array(b_ke),
+    return replace(
+        a,
+        wind_sigma=np.array(sig_b),
+        wind_allowable=model.material.allowable(wind.safety_factor),
+        wind_direction=np.array(b_k),
+        wind_element_direction=np.array(b_ke),
     )
 
 

@@ -238,6 +238,34 @@ def _m_orthonormal_complement(
     return Q[:, :k]
 
 
+def with_static_responses(
+    model: StructureModel,
+    Phi: np.ndarray,
+    loads: np.ndarray,
+    K: sp.spmatrix,
+    M: sp.spmatrix,
+    rank_tol: float = 1e-9,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(Phi', omega') [-, rad/s]: the basis Phi (ndof, n) enriched with the static
+    responses K^-1 F of ``loads`` F (ndof, s) [N] (their M-orthonormal part not yet in
+    Phi), then re-diagonalised on it, so that the reduced model's static response to any
+    combination of those loads equals the full model's."""
+    free = model.free_dofs()
+    lu = spla.splu(K[free][:, free].tocsc())
+    U = np.zeros_like(loads)
+    U[free] = lu.solve(np.ascontiguousarray(loads[free]))
+    Psi = _m_orthonormal_complement(U, M, Phi, rank_tol)
+    B = np.hstack([Phi, Psi])
+    Kr = B.T @ (K @ B)
+    Mr = B.T @ (M @ B)
+    w2, Q = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
+    Phi_r = B @ Q
+    # keep the sign convention of the true modes (largest component positive)
+    big = np.argmax(np.abs(Phi_r), axis=0)
+    Phi_r *= np.where(Phi_r[big, np.arange(Phi_r.shape[1])] < 0, -1.0, 1.0)
+    return Phi_r, np.sqrt(np.maximum(w2, 0.0))
+
+
 def reduce(
     model: StructureModel,
     n_modes: int = 100,
@@ -300,22 +328,7 @@ def reduce(
             loads.append(static_correction_loads(model, directions, stride))
         if gravity_correction:
             loads.append(fg[:, None])
-        F = np.hstack(loads)
-        free = model.free_dofs()
-        lu = spla.splu(K[free][:, free].tocsc())
-        U = np.zeros_like(F)
-        U[free] = lu.solve(np.ascontiguousarray(F[free]))
-        Psi = _m_orthonormal_complement(U, M, Phi, rank_tol)
-        B = np.hstack([Phi, Psi])
-        Kr = B.T @ (K @ B)
-        Mr = B.T @ (M @ B)
-        w2, Q = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
-        Phi_r = B @ Q
-        # keep the sign convention of the true modes (largest component positive)
-        big = np.argmax(np.abs(Phi_r), axis=0)
-        Phi_r *= np.where(Phi_r[big, np.arange(Phi_r.shape[1])] < 0, -1.0, 1.0)
-        omega = np.sqrt(np.maximum(w2, 0.0))
-        Phi = Phi_r
+        Phi, omega = with_static_responses(model, Phi, np.hstack(loads), K, M, rank_tol)
     zeta = np.full(len(omega), float(damping_ratio))
     Phi.setflags(write=False)
     return ReducedStructure(model, Phi, omega, zeta, Phi.T @ fg, n_modes, g)

@@ -27,12 +27,10 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from .assembly import gravity_load
-from .modal import ReducedStructure, _m_orthonormal_complement
+from .modal import ReducedStructure, with_static_responses
 from .model import NDOF_NODE, StructureModel
 
 if TYPE_CHECKING:  # (typing only: cranedyn.wind imports system, which imports structure)
@@ -246,20 +244,8 @@ def with_wind_correction(
     """``reduced`` with the static responses of ``loads`` (ndof, s) [N] added to its
     basis (module docstring); modes, damping ratio and gravity load as before."""
     model = reduced.model
-    free = model.free_dofs()
-    lu = spla.splu(K[free][:, free].tocsc())
-    U = np.zeros_like(loads)
-    U[free] = lu.solve(np.ascontiguousarray(loads[free]))
-    Psi = _m_orthonormal_complement(U, M, np.asarray(reduced.Phi), rank_tol)
-    B = np.hstack([reduced.Phi, Psi])
-    Kr = B.T @ (K @ B)
-    Mr = B.T @ (M @ B)
-    w2, Q = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
-    Phi = B @ Q
-    big = np.argmax(np.abs(Phi), axis=0)
-    Phi *= np.where(Phi[big, np.arange(Phi.shape[1])] < 0, -1.0, 1.0)
+    Phi, omega = with_static_responses(model, np.asarray(reduced.Phi), loads, K, M, rank_tol)
     Phi.setflags(write=False)
-    omega = np.sqrt(np.maximum(w2, 0.0))
     zeta = np.full(len(omega), float(reduced.zeta[0]))
     fgrav = gravity_load(model, reduced.g, M=M)
     return ReducedStructure(model, Phi, omega, zeta, Phi.T @ fgrav, reduced.n_modes, reduced.g)

@@ -67,11 +67,13 @@ from .schema import (
     Path3DSpec,
     PathSpec,
     Scenario,
+    SlewDriveLaw,
     StraightPathSpec,
     TableLaw,
     TablePathSpec,
     TrapezoidalLaw,
 )
+from .slewing import slew_drive_law
 from .wind import rope_aero, structure_wind, wind_field
 
 __all__ = [
@@ -189,6 +191,8 @@ def slew_law(scenario: Scenario, z_track: ZTrack | None = None) -> PlannedLaw | 
         return drives_from_path3d(path3d(scenario, z_track), _track(scenario, z_track))[2]
     if m.slew is None:
         return None
+    if isinstance(m.slew, SlewDriveLaw):  # the slewing drive (scenario/slewing.py)
+        return slew_drive_law(m.slew, scenario)
     return _law(m.slew, scenario, "motion.slew")
 
 

@@ -16,6 +16,7 @@ from .schema import (
     Path3DSpec,
     RopeSection,
     ScenarioSection,
+    SlewDriveLaw,
     SolverSection,
     StraightPathSpec,
     StructureSection,
@@ -48,6 +49,7 @@ def keys_markdown() -> str:
         ('path type = "table"', TablePathSpec),
         ('path3d type = "waypoints"', Path3DSpec),
         ("[motion.path3d.trolley], [motion.path3d.slew], [motion.path3d.hoist]", AxisLimitsSpec),
+        ('slew law type = "drive" ([motion.slew] only)', SlewDriveLaw),
         ("[solver]", SolverSection),
         ("[output]", OutputSection),
     ]

@@ -13,6 +13,7 @@ errors into messages naming the key and what is allowed is :mod:`.errors`.
 from __future__ import annotations
 
 import pathlib
+from collections.abc import Sequence
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -31,6 +32,7 @@ from .outputs import OutputPoints, points_field
 
 __all__ = [
     "DT_MIN",
+    "MAX_DRIVE_COMMANDS",
     "MAX_NAME_CHARS",
     "MAX_TEXT_CHARS",
     "ConstantLaw",
@@ -45,6 +47,8 @@ __all__ = [
     "RopeSection",
     "Scenario",
     "ScenarioSection",
+    "SlewDriveLaw",
+    "SlewLawSpec",
     "SolverSection",
     "StraightPathSpec",
     "StructureSection",
@@ -53,6 +57,7 @@ __all__ = [
     "TrapezoidalLaw",
     "TrolleySection",
     "WindSection",
+    "drive_command_problems",
 ]
 
 # Smallest time step [s].  The state holds absolute positions (up to ~100 m), whose
@@ -566,6 +571,114 @@ class Path3DSpec(_Section):
     heights: Heights = F("ground", _HEIGHTS, allowed="'ground' or 'track'")
 
 
+# --- the slewing drive (issue 13): a speed command through the drive's limits ---------
+MAX_DRIVE_COMMANDS = 50_000  # as many as a motion table's rows (motion.tables)
+
+
+class SlewDriveLaw(_Section):
+    """``[motion.slew] type = "drive"``: the slewing drive commanded by speed
+    (motion.speed_drive.CommandedDrive; the crane's limits in validate.check_slew)."""
+
+    type: Literal["drive"]
+    start: float = F(0.0, "Slew angle at rest before the first command", "rad")
+    v_max: float = F(
+        ...,
+        "Drive's top speed",
+        "rad/s",
+        "> 0 and <= the crane's slew speed (0.0838 rad/s = 0.8 rpm)",
+        gt=0,
+    )
+    a_max: float = F(
+        ...,
+        "Drive's acceleration limit",
+        "rad/s^2",
+        "> 0 and <= the crane's slew acceleration (0.01 rad/s^2)",
+        gt=0,
+    )
+    j_max: float | None = F(
+        None,
+        "Jerk limit of the speed changes (none: no jerk limit)",
+        "rad/s^3",
+        "> 0; not with tau",
+        gt=0,
+    )
+    tau: float = F(
+        0.0,
+        "Time constant of the drive's first-order speed lag (0: no lag)",
+        "s",
+        "0 <= tau <= 60; not with j_max",
+        ge=0,
+        le=60,
+    )
+    t: tuple[float, ...] | None = F(
+        None,
+        "Command times (the command steps to speed[k] at t[k] and holds it)",
+        "s",
+        f">= 0, strictly increasing, 1 .. {MAX_DRIVE_COMMANDS} values; or give csv",
+    )
+    speed: tuple[float, ...] | None = F(
+        None,
+        "Speed commands (signed; counter-clockwise from above > 0)",
+        "rad/s",
+        "as many as t, abs(speed) <= v_max",
+    )
+    csv: PathStr | None = F(
+        None,
+        "CSV file of the commands, header 't,speed' (s, rad/s), relative to the scenario file",
+        allowed="a readable CSV file (regular file, <= 16 MiB, <= 50000 rows); or give t and speed",
+    )
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Any:
+        inline = (self.t is not None, self.speed is not None)
+        if (self.csv is None) != all(inline) or (self.csv is not None and any(inline)):
+            raise ScenarioError(
+                "give either csv = 'file.csv' (columns t, speed) or both inline "
+                "arrays t = [...] [s] and speed = [...] [rad/s]"
+            )
+        if self.j_max is not None and self.tau > 0:
+            raise ScenarioError(
+                f"j_max = {self.j_max} rad/s^3 and tau = {self.tau} s; allowed: "
+                "one of them (the lag already smooths the speed)"
+            )
+        if self.t is not None and self.speed is not None:
+            for msg in drive_command_problems(self.t, self.speed, self.v_max, "motion.slew"):
+                raise ScenarioError(msg)
+        return self
+
+
+def drive_command_problems(
+    t: Sequence[float], speed: Sequence[float], v_max: float, where: str
+) -> list[str]:
+    """The problems of a drive's speed commands (times t [s], speeds [rad/s]): each
+    names the key, the row and the allowed range."""
+    if not 1 <= len(t) <= MAX_DRIVE_COMMANDS:
+        return [f"{where}.t: {len(t)} values; allowed: 1 .. {MAX_DRIVE_COMMANDS}"]
+    if len(speed) != len(t):
+        return [f"{where}.speed: {len(speed)} values but t has {len(t)}; allowed: as many as t"]
+    if t[0] < 0:
+        return [f"{where}.t[0]: {t[0]!r} s; allowed: >= 0"]
+    for k in range(1, len(t)):
+        if not t[k] > t[k - 1]:
+            return [
+                f"{where}.t[{k}]: {t[k]!r} s after t[{k - 1}] = {t[k - 1]!r} s; allowed: "
+                "strictly increasing times"
+            ]
+    for k, v in enumerate(speed):
+        if abs(v) > v_max:
+            return [
+                f"{where}.speed[{k}]: {v!r} rad/s at t = {t[k]!r} s; allowed: |speed| <= "
+                f"v_max = {v_max!r} rad/s"
+            ]
+    return []
+
+
+SlewLawSpec = Annotated[
+    ConstantLaw | TrapezoidalLaw | JerkLimitedLaw | ConstantSpeedLaw | TableLaw | SlewDriveLaw,
+    Field(discriminator="type"),
+]
+
+
 class MotionSection(_Section):
     path: PathSpec | None = F(
         None,
@@ -578,10 +691,11 @@ class MotionSection(_Section):
     hoist: LawSpec | None = F(
         None, "Free rope length law L(t) (not the height!)", "m", "with trolley; not with path"
     )
-    slew: LawSpec | None = F(
+    slew: SlewLawSpec | None = F(
         None,
         "Slew angle law theta(t) about the mast (values in rad, rates in rad/s; "
-        "counter-clockwise from above, 0 = jib along +x)",
+        "counter-clockwise from above, 0 = jib along +x), or the slewing drive "
+        "(type = 'drive')",
         "rad",
         "with path or trolley + hoist; not with path3d",
     )

@@ -259,6 +259,12 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
                 mo[key] = _inline_table_data(dict(mo[key]), scenario, ["t", "x"])
         if "path" in mo and mo["path"].get("type") == "table" and "csv" in mo["path"]:
             mo["path"] = _inline_table_data(dict(mo["path"]), scenario, ["t", "x", "z"])
+        # slewing (issue 13): a slew table (t, x = theta), the slew drive's commands
+        # (t, speed) and a 3D path table (its columns: scenario.paths3d_columns)
+        sl = mo.get("slew")
+        if sl is not None and "csv" in sl:
+            cols = ["t", "speed"] if sl.get("type") == "drive" else ["t", "x"]
+            mo["slew"] = _inline_table_data(dict(sl), scenario, cols)
     lines = [
         f"# cranedyn scenario {toml_string(scenario.scenario.name)} (all keys written "
         f"out, SI units)"

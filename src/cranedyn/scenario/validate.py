@@ -24,7 +24,7 @@ from ..motion import PlannedLaw
 from . import loadchart as lc
 from .build import motion_laws, slew_law
 from .errors import ScenarioError, validation_messages
-from .schema import Scenario
+from .schema import Scenario, SlewDriveLaw
 from .wind import check_wind
 
 __all__ = [
@@ -88,6 +88,8 @@ def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
     time step resolving its acceleration phases, t_end not before it ends."""
     errors: list[str] = []
     where = "motion.path3d" if s.motion.path3d is not None else "motion.slew"
+    if isinstance(s.motion.slew, SlewDriveLaw):  # the drive's own limits, by key
+        errors += _drive_limit_problems(s.motion.slew)
     dt, t_end = s.solver.dt, s.scenario.t_end
     t_motion = slew.t_end
     if math.isfinite(t_motion) and t_end < t_motion - 1e-9:
@@ -120,6 +122,21 @@ def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
             f"{_fmt(pmin / DT_PHASE_FRACTION, 's')}"
         )
     return errors
+
+
+def _drive_limit_problems(spec: SlewDriveLaw) -> list[str]:
+    """The slewing drive's v_max and a_max against the crane's (loadchart)."""
+    out = []
+    for key, v, lim, unit, note in (
+        ("v_max", spec.v_max, lc.SLEW_MAX_SPEED, "rad/s", " (0.8 rpm)"),
+        ("a_max", spec.a_max, lc.SLEW_MAX_ACCEL, "rad/s^2", ""),
+    ):
+        if v > lim * (1 + 1e-6):
+            out.append(
+                f"motion.slew.{key}: {_fmt(v, unit)} exceeds the T8063's slewing limit; "
+                f"allowed: 0 < {key} <= {_fmt(lim, unit)}{note}"
+            )
+    return out
 
 
 def _fmt(v: float, unit: str = "") -> str:

@@ -11,6 +11,12 @@ and the payload height z; so a 3D path is given in these cylindrical coordinates
   seconds before segment k ends: the two overlap and the corner between them is rounded
   (lift - slew - lower around an obstacle without stopping at the corners). Summed S-curves
   are exact closed forms, so the laws' rates and accelerations are exact.
+* :class:`TablePath3D`: samples (t, x, y, z) in the ground frame, or (t, r, theta, z),
+  interpolated per coordinate as a motion table (``tables.Table``: kinds 'rest',
+  'clamped', 'natural'); CSV input (``TablePath3D.from_csv``). From Cartesian samples
+  the crane's coordinates follow exactly: r = |(x, y)|, r' = (x x' + y y')/r,
+  r'' = (x'^2 + y'^2 + x x'' + y y'' - r'^2)/r, theta = atan2(y, x) continued across
+  the rows, theta' = (x y' - y x')/r^2, theta'' = (x y'' - y x'')/r^2 - 2 r' theta'/r.
 * :class:`SlewedPath`: a planar path (x, z) in the jib's plane carried round by a slew law:
   p = R_z(theta) (x, 0, z).
 
@@ -25,6 +31,7 @@ accelerations, (n, 3)), and, as planar :class:`~.paths.Path` objects, the inerti
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -34,8 +41,16 @@ from numpy.typing import ArrayLike
 from .law import LawSamples, PlannedLaw
 from .paths import Path, ZTrack, track_function
 from .profiles import FunctionLaw, JerkLimited
+from .tables import Table, TableError, read_csv_columns
 
-__all__ = ["AxisLimits", "SlewedPath", "WaypointPath3D", "drives_from_path3d"]
+__all__ = [
+    "COORDINATES",
+    "AxisLimits",
+    "SlewedPath",
+    "TablePath3D",
+    "WaypointPath3D",
+    "drives_from_path3d",
+]
 
 
 @dataclass(frozen=True)
@@ -162,6 +177,119 @@ class WaypointPath3D(_Path3D):
         return _polar_to_xyz(r, th, z)
 
 
+#: the column sets of a 3D path table (SI: t [s], x, y, z, r [m], theta [rad])
+COORDINATES = {"cartesian": ("t", "x", "y", "z"), "cylindrical": ("t", "r", "theta", "z")}
+# a row's interpolated angle is continued from the row before: the path must not turn
+# by half a turn (or come near the mast axis) between two rows
+_MAX_ROW_TURN = 0.5 * math.pi
+
+
+class TablePath3D(_Path3D):
+    """A 3D payload path through samples (module docstring): ``a, b, z`` are x, y, z [m]
+    (``coordinates = "cartesian"``, the ground frame) or r [m], theta [rad], z [m]
+    (``"cylindrical"``) at the times t [s]; ``kind`` the tables' interpolation."""
+
+    def __init__(
+        self,
+        t: ArrayLike,
+        a: ArrayLike,
+        b: ArrayLike,
+        z: ArrayLike,
+        *,
+        coordinates: str = "cartesian",
+        kind: str = "rest",
+        name: str = "3D path table",
+    ):
+        if coordinates not in COORDINATES:
+            raise TableError(
+                f"{name}: unknown coordinates {coordinates!r}; allowed: {', '.join(COORDINATES)}"
+            )
+        cols = COORDINATES[coordinates]
+        self.coordinates = coordinates
+        self.laws = tuple(
+            Table(t, v, kind=kind, name=f"{name} ({c})") for c, v in zip(cols[1:], (a, b, z))
+        )
+        self.t_start, self.t_end = self.laws[0].t_start, self.laws[0].t_end
+        knots = self.laws[0].t_knots
+        if coordinates == "cartesian":
+            x, y = self.laws[0].x_knots, self.laws[1].x_knots
+            r = np.hypot(x, y)
+            if (r < 1e-6).any():
+                i = int(np.argmax(r < 1e-6))
+                raise TableError(
+                    f"{name}: row {i + 1} (t = {knots[i]!r} s) is on the mast axis (x = y = "
+                    "0); allowed: points off the axis (the slew angle is undefined there)"
+                )
+            self._theta_knots = np.unwrap(np.arctan2(y, x))
+        else:
+            self._theta_knots = self.laws[1].x_knots
+        # the interpolated path between rows: no half turn about the mast (the angle of
+        # the Cartesian form is continued from the row before)
+        tt = np.linspace(knots[:-1], knots[1:], 9, axis=-1).ravel()
+        th = self.cylindrical(tt)[1][0].reshape(-1, 9)
+        turn = np.abs(th - self._theta_knots[:-1, None]).max(axis=1)
+        if coordinates == "cartesian" and (turn > _MAX_ROW_TURN).any():
+            i = int(np.argmax(turn > _MAX_ROW_TURN))
+            raise TableError(
+                f"{name}: the path turns by {math.degrees(turn[i]):.4g} degrees about the "
+                f"mast between rows {i + 1} and {i + 2} (t = {knots[i]!r} .. "
+                f"{knots[i + 1]!r} s); allowed: at most {math.degrees(_MAX_ROW_TURN):g} "
+                "degrees (add rows)"
+            )
+
+    @classmethod
+    def from_csv(
+        cls, path: str | os.PathLike[str], *, coordinates: str = "cartesian", kind: str = "rest"
+    ) -> TablePath3D:
+        """From a CSV file with the columns of ``COORDINATES[coordinates]`` (SI units)."""
+        where = f"CSV file {str(path)!r}"
+        if coordinates not in COORDINATES:
+            raise TableError(
+                f"{where}: unknown coordinates {coordinates!r}; allowed: {', '.join(COORDINATES)}"
+            )
+        names = COORDINATES[coordinates]
+        cols = read_csv_columns(path, names)
+        return cls(*(cols[c] for c in names), coordinates=coordinates, kind=kind, name=where)
+
+    @property
+    def min_knot_spacing(self) -> float:
+        return self.laws[0].min_knot_spacing
+
+    @property
+    def breakpoints(self) -> list[float]:
+        return self.laws[0].breakpoints
+
+    def cylindrical(self, t: ArrayLike) -> tuple[LawSamples, LawSamples, LawSamples]:
+        """(r, theta, z) samples, each (value, rate, acceleration) at the times t."""
+        t = np.asarray(t, float)
+        a, b, z = (law.sample(t) for law in self.laws)
+        if self.coordinates == "cylindrical":
+            return a, b, z
+        (x, x1, x2), (y, y1, y2) = a, b
+        r = np.hypot(x, y)
+        r1 = (x * x1 + y * y1) / r
+        r2 = (x1 * x1 + y1 * y1 + x * x2 + y * y2 - r1 * r1) / r
+        # the angle continued from the row at or before t (rows < 90 degrees apart)
+        k = np.clip(np.searchsorted(self.laws[0].t_knots, t, side="right") - 1, 0, None)
+        k = np.minimum(k, self._theta_knots.size - 1)
+        ref = self._theta_knots[k]
+        th = ref + np.angle(np.exp(1j * (np.arctan2(y, x) - ref)))
+        th1 = (x * y1 - y * x1) / (r * r)
+        th2 = (x * y2 - y * x2) / (r * r) - 2.0 * r1 * th1 / r
+        return (r, r1, r2), (th, th1, th2), z
+
+    def sample3d(self, t: ArrayLike, /) -> LawSamples:
+        t = np.atleast_1d(np.asarray(t, float))
+        if self.coordinates == "cartesian":
+            (x, x1, x2), (y, y1, y2), (z, z1, z2) = (law.sample(t) for law in self.laws)
+            return (
+                np.stack([x, y, z], -1),
+                np.stack([x1, y1, z1], -1),
+                np.stack([x2, y2, z2], -1),
+            )
+        return _polar_to_xyz(*self.cylindrical(t))
+
+
 class SlewedPath(_Path3D):
     """A planar path (x, z) in the jib's plane turned by a slew law: R_z(theta) (x, 0, z)."""
 
@@ -183,7 +311,7 @@ class SlewedPath(_Path3D):
 
 
 def drives_from_path3d(
-    path: WaypointPath3D, z_track: ZTrack
+    path: WaypointPath3D | TablePath3D, z_track: ZTrack
 ) -> tuple[FunctionLaw, FunctionLaw, FunctionLaw]:
     """``(trolley_law, rope_length_law, slew_law)`` of a 3D path: x_T = r, L = z_track(r)
     - z with L' = z_t' r' - z', L'' = z_t'' r'^2 + z_t' r'' - z'' (z_t' = dz_track/dr),
@@ -208,6 +336,7 @@ def drives_from_path3d(
             t_end=path.t_end,
             accel_phases=path.accel_phases,
             breakpoints=path.breakpoints,
+            min_knot_spacing=path.min_knot_spacing,
             name=name,
         )
         for fn, name in (

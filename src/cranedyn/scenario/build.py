@@ -46,7 +46,13 @@ from ..motion import (
     drives_from_path,
     track_function,
 )
-from ..motion.paths3d import AxisLimits, SlewedPath, WaypointPath3D, drives_from_path3d
+from ..motion.paths3d import (
+    AxisLimits,
+    SlewedPath,
+    TablePath3D,
+    WaypointPath3D,
+    drives_from_path3d,
+)
 from ..structure import reduce
 from ..structure.check import trolley_load
 from ..structure.crane import T8063, TowerCraneParams, build_tower_crane, params_dict, preset
@@ -65,6 +71,7 @@ from .schema import (
     JerkLimitedLaw,
     LawSpec,
     Path3DSpec,
+    Path3DTableSpec,
     PathSpec,
     Scenario,
     SlewDriveLaw,
@@ -73,7 +80,7 @@ from .schema import (
     TablePathSpec,
     TrapezoidalLaw,
 )
-from .slewing import slew_drive_law
+from .slewing import path3d_table, slew_drive_law
 from .wind import rope_aero, structure_wind, wind_field
 
 __all__ = [
@@ -164,10 +171,12 @@ def _track(scenario: Scenario, z_track: ZTrack | None) -> ZTrack:
     return scenario.structure.track_height if z_track is None else z_track
 
 
-def path3d(scenario: Scenario, z_track: ZTrack | None = None) -> WaypointPath3D:
+def path3d(scenario: Scenario, z_track: ZTrack | None = None) -> WaypointPath3D | TablePath3D:
     """The 3D payload path of a ``[motion.path3d]`` scenario (``z_track`` as in
     :func:`payload_path`; heights = "track": z relative to the track at the first
-    waypoint's radius)."""
+    waypoint's (or row's) radius)."""
+    if isinstance(scenario.motion.path3d, Path3DTableSpec):
+        return path3d_table(scenario.motion.path3d, scenario, _track(scenario, z_track))
     spec = scenario.motion.path3d
     assert isinstance(spec, Path3DSpec)
     zt = _track(scenario, z_track)

@@ -43,6 +43,7 @@ __all__ = [
     "LawSpec",
     "MotionSection",
     "OutputSection",
+    "Path3DTableSpec",
     "PathSpec",
     "RopeSection",
     "Scenario",
@@ -571,6 +572,61 @@ class Path3DSpec(_Section):
     heights: Heights = F("ground", _HEIGHTS, allowed="'ground' or 'track'")
 
 
+class Path3DTableSpec(_Section):
+    """``[motion.path3d] type = "table"``: a 3D payload path through samples
+    (motion.paths3d.TablePath3D)."""
+
+    type: Literal["table"]
+    coordinates: Literal["cartesian", "cylindrical"] = F(
+        "cartesian",
+        "Columns of the table: 'cartesian' t, x, y, z (ground frame) or 'cylindrical' "
+        "t, r, theta, z (radius along the jib, slew angle counter-clockwise from +x)",
+        allowed="'cartesian' or 'cylindrical'",
+    )
+    csv: PathStr | None = F(
+        None,
+        "CSV file with header 't,x,y,z' (or 't,r,theta,z'; SI units: s, m, rad) relative "
+        "to the scenario file",
+        allowed="a readable CSV file (regular file, <= 16 MiB, <= 50000 rows); or give the "
+        "inline arrays",
+    )
+    t: tuple[float, ...] | None = F(None, "Inline times", "s", "strictly increasing, >= 3")
+    x: tuple[float, ...] | None = F(None, "Inline x values (cartesian)", "m", "as many as t")
+    y: tuple[float, ...] | None = F(None, "Inline y values (cartesian)", "m", "as many as t")
+    r: tuple[float, ...] | None = F(None, "Inline radii (cylindrical)", "m", "as many as t")
+    theta: tuple[float, ...] | None = F(
+        None, "Inline slew angles (cylindrical)", "rad", "as many as t"
+    )
+    z: tuple[float, ...] | None = F(None, "Inline payload heights", "m", "as many as t")
+    kind: TableKind = F(
+        "rest",
+        "Interpolation of each column (see the trolley/hoist table)",
+        allowed="'rest', 'clamped', 'natural'",
+    )
+    heights: Heights = F("ground", _HEIGHTS, allowed="'ground' or 'track'")
+
+    @model_validator(mode="after")
+    def _one_source(self) -> Any:
+        cols = ("t", "x", "y", "z") if self.coordinates == "cartesian" else ("t", "r", "theta", "z")
+        others = [c for c in ("x", "y", "r", "theta") if c not in cols]
+        given = [c for c in cols if getattr(self, c) is not None]
+        wrong = [c for c in others if getattr(self, c) is not None]
+        if wrong:
+            raise ScenarioError(
+                f"{', '.join(wrong)}: not columns of coordinates = {self.coordinates!r}; "
+                f"allowed: {', '.join(cols)}"
+            )
+        if (self.csv is None) != (len(given) == len(cols)) or (self.csv is not None and given):
+            raise ScenarioError(
+                f"give either csv = 'file.csv' (header {','.join(cols)!r}) or all of the "
+                f"inline arrays {', '.join(cols)}"
+            )
+        return self
+
+
+Path3DSpecs = Annotated[Path3DSpec | Path3DTableSpec, Field(discriminator="type")]
+
+
 # --- the slewing drive (issue 13): a speed command through the drive's limits ---------
 MAX_DRIVE_COMMANDS = 50_000  # as many as a motion table's rows (motion.tables)
 
@@ -699,9 +755,10 @@ class MotionSection(_Section):
         "rad",
         "with path or trolley + hoist; not with path3d",
     )
-    path3d: Path3DSpec | None = F(
+    path3d: Path3DSpecs | None = F(
         None,
-        "Ideal payload path in 3D (the trolley, slew and hoist laws follow from it)",
+        "Ideal payload path in 3D (the trolley, slew and hoist laws follow from it): "
+        "waypoints or a table (CSV)",
         allowed="a path3d table; not with path, trolley, hoist or slew",
     )
 

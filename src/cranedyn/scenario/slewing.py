@@ -1,4 +1,6 @@
-"""The slewing drive of a scenario (``[motion.slew] type = "drive"``) as a motion law.
+"""Slewing parts of the build step: the slewing drive of a scenario (``[motion.slew]
+type = "drive"``) as a motion law, and a 3D path table (``[motion.path3d] type =
+"table"``) as a path.
 
 The speed commands (inline ``t`` / ``speed`` or a CSV file with columns ``t`` [s] and
 ``speed`` [rad/s]) go through the drive's limits, ``motion.speed_drive.CommandedDrive``:
@@ -9,12 +11,15 @@ from __future__ import annotations
 
 import math
 
-from ..motion import TableError, read_csv_columns
+import numpy as np
+
+from ..motion import TableError, ZTrack, read_csv_columns, track_function
+from ..motion.paths3d import COORDINATES, TablePath3D
 from ..motion.speed_drive import CommandedDrive, DriveLimits
 from .errors import ScenarioError
-from .schema import Scenario, SlewDriveLaw, drive_command_problems
+from .schema import Path3DTableSpec, Scenario, SlewDriveLaw, drive_command_problems
 
-__all__ = ["drive_limits", "slew_drive_law"]
+__all__ = ["drive_limits", "path3d_table", "slew_drive_law"]
 
 
 def drive_limits(spec: SlewDriveLaw) -> DriveLimits:
@@ -47,4 +52,25 @@ def slew_drive_law(spec: SlewDriveLaw, scenario: Scenario) -> CommandedDrive:
     try:
         return CommandedDrive(drive_limits(spec), spec.start, t, v, name="slew drive")
     except ValueError as err:  # pragma: no cover - the schema's checks come first
+        raise ScenarioError(f"{where}: {err}") from None
+
+
+def path3d_table(spec: Path3DTableSpec, scenario: Scenario, z_track: ZTrack) -> TablePath3D:
+    """The 3D path of a ``[motion.path3d] type = "table"`` spec (CSV or inline columns;
+    heights = "track": z relative to the track at the first row's radius)."""
+    where = "motion.path3d"
+    names = COORDINATES[spec.coordinates]
+    try:
+        if spec.csv is not None:
+            cols = read_csv_columns(scenario.file_path(spec.csv), names)
+            name = f"CSV file {spec.csv!r}"
+        else:
+            cols = {c: np.asarray(getattr(spec, c), float) for c in names}
+            name = "inline 3D path table"
+        t, a, b, z = (np.asarray(cols[c], float) for c in names)
+        if spec.heights == "track" and a.size:
+            r0 = float(np.hypot(a[0], b[0])) if spec.coordinates == "cartesian" else float(a[0])
+            z = z + float(track_function(z_track)(np.array([r0]))[0][0])
+        return TablePath3D(t, a, b, z, coordinates=spec.coordinates, kind=spec.kind, name=name)
+    except (ValueError, TableError) as err:
         raise ScenarioError(f"{where}: {err}") from None

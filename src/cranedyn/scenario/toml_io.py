@@ -21,6 +21,7 @@ import re
 import tomllib
 from typing import Any
 
+from ..motion.paths3d import COORDINATES
 from ..motion.tables import MAX_TABLE_ROWS, read_csv_columns, read_text_file
 from .errors import ScenarioError
 from .schema import Scenario
@@ -260,11 +261,15 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         if "path" in mo and mo["path"].get("type") == "table" and "csv" in mo["path"]:
             mo["path"] = _inline_table_data(dict(mo["path"]), scenario, ["t", "x", "z"])
         # slewing (issue 13): a slew table (t, x = theta), the slew drive's commands
-        # (t, speed) and a 3D path table (its columns: scenario.paths3d_columns)
+        # (t, speed) and a 3D path table (its columns: motion.paths3d.COORDINATES)
         sl = mo.get("slew")
         if sl is not None and "csv" in sl:
             cols = ["t", "speed"] if sl.get("type") == "drive" else ["t", "x"]
             mo["slew"] = _inline_table_data(dict(sl), scenario, cols)
+        p3 = mo.get("path3d")
+        if p3 is not None and p3.get("type") == "table" and "csv" in p3:
+            cols = list(COORDINATES[p3.get("coordinates", "cartesian")])
+            mo["path3d"] = _inline_table_data(dict(p3), scenario, cols)
     lines = [
         f"# cranedyn scenario {toml_string(scenario.scenario.name)} (all keys written "
         f"out, SI units)"

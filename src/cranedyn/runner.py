@@ -38,6 +38,7 @@ from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
 from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
 from .io.lock import FolderLocked, RunLock
+from .io.obstacle_summary import obstacle_summary
 from .io.results import (
     SUMMARY_RESERVE,
     Ballast,
@@ -53,6 +54,7 @@ from .io.vtk import export_vtk
 from .motion import motion_end
 from .scenario import Scenario, builtin_names, builtin_scenario, scenario_to_toml
 from .scenario.build import Setup, build
+from .scenario.site import site_obstacles
 from .system.crane import CraneModel
 from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
@@ -529,6 +531,28 @@ def _run_started(
         )
         if setup.parts.slew_law is not None:
             summary.update(slew_summary(recorder, _motion_end(setup)))
+        if scenario.site is not None and scenario.site.obstacles:  # [site] (issue 13)
+            summary.update(
+                obstacle_summary(
+                    recorder,
+                    site_obstacles(scenario.site),
+                    scenario.site.payload_radius,
+                    setup.path,
+                )
+            )
+            d_min = summary["obstacle_clearance_min_m"]
+            if d_min < scenario.site.clearance:  # NaN (no rows): no warning
+                summary["warnings"].append(
+                    {
+                        "kind": "obstacle-clearance",
+                        "t_s": summary["obstacle_clearance_min_t_s"],
+                        "message": f"the payload's envelope came within {d_min:.3f} m of "
+                        f"obstacle {summary['obstacle_clearance_min_obstacle']!r} at t = "
+                        f"{summary['obstacle_clearance_min_t_s']:.2f} s, less than "
+                        f"site.clearance = {scenario.site.clearance:g} m (planned: "
+                        f"{summary['obstacle_clearance_planned_min_m']:.3f} m)",
+                    }
+                )
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,

@@ -206,7 +206,15 @@ v_max = 1.0                # m/s
 a_max = 0.5                # m/s^2
 j_max = 0.5                # m/s^3
 
-{_COMMON_TAIL}"""
+{_COMMON_TAIL}
+[site]                     # the obstacle the path lifts the load over (docs/scenarios.md)
+clearance = 1.0            # m, kept by the load's envelope (and the rope) from obstacles
+payload_radius = 0.5       # m, sphere about the hook point holding hook block and load
+obstacles = [
+  # a 14 m x 14 m building 20 m high under the slew, 40-80 degrees round from the pick
+  {{ type = "box", name = "building", min = [8.0, 18.0, 0.0], max = [22.0, 32.0, 20.0] }},
+]
+"""
 
 
 # --- wind (issue 16, docs/wind.md): paper-straight in a turbulent wind -------------------

@@ -6,9 +6,11 @@ from pydantic import BaseModel
 
 from .schema import (
     AxisLimitsSpec,
+    BoxObstacle,
     ConstantLaw,
     ConstantSpeedLaw,
     CurvePathSpec,
+    CylinderObstacle,
     HookSection,
     JerkLimitedLaw,
     MotionSection,
@@ -17,6 +19,7 @@ from .schema import (
     Path3DTableSpec,
     RopeSection,
     ScenarioSection,
+    SiteSection,
     SlewDriveLaw,
     SolverSection,
     StraightPathSpec,
@@ -54,6 +57,9 @@ def keys_markdown() -> str:
         ('slew law type = "drive" ([motion.slew] only)', SlewDriveLaw),
         ("[solver]", SolverSection),
         ("[output]", OutputSection),
+        ("[site]", SiteSection),
+        ('site obstacle type = "box"', BoxObstacle),
+        ('site obstacle type = "cylinder"', CylinderObstacle),
     ]
     out = []
     for title, model in groups:

@@ -48,6 +48,7 @@ __all__ = [
     "RopeSection",
     "Scenario",
     "ScenarioSection",
+    "SiteSection",
     "SlewDriveLaw",
     "SlewLawSpec",
     "SolverSection",
@@ -945,6 +946,92 @@ class WindSection(_Section):
 
 
 # --------------------------------------------------------------------------------------
+# --- the site's obstacles (issue 13): the payload path checked against them ----------
+MAX_OBSTACLES = 100
+Point3 = tuple[float, float, float]
+
+
+class BoxObstacle(_Section):
+    type: Literal["box"]
+    name: NameStr = F(
+        ..., "Obstacle name (in messages and the summary)", allowed=_NAME_CHARS, min_length=1
+    )
+    min: Point3 = F(..., "Lower corner [x, y, z] (ground frame)", "m", "< max on every axis")
+    max: Point3 = F(..., "Upper corner [x, y, z] (ground frame)", "m", "> min on every axis")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Any:
+        for ax, a, b in zip("xyz", self.min, self.max):
+            if not b > a:
+                raise ScenarioError(
+                    f"max: {ax} = {b!r} m is not above min's {a!r} m; allowed: max > min on "
+                    "every axis"
+                )
+        return self
+
+
+class CylinderObstacle(_Section):
+    type: Literal["cylinder"]
+    name: NameStr = F(
+        ..., "Obstacle name (in messages and the summary)", allowed=_NAME_CHARS, min_length=1
+    )
+    center: Point = F(..., "Axis position [x, y] (ground frame; vertical axis)", "m")
+    radius: float = F(..., "Radius", "m", "0 < r <= 1000", gt=0, le=1000)
+    z_min: float = F(0.0, "Bottom height", "m", "< z_max")
+    z_max: float = F(..., "Top height", "m", "> z_min")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Any:
+        if not self.z_max > self.z_min:
+            raise ScenarioError(
+                f"z_max: {self.z_max!r} m is not above z_min = {self.z_min!r} m; allowed: "
+                "z_max > z_min"
+            )
+        return self
+
+
+ObstacleSpec = Annotated[BoxObstacle | CylinderObstacle, Field(discriminator="type")]
+
+
+class SiteSection(_Section):
+    """``[site]``: obstacles the payload must keep clear of (scenario/site.py checks)."""
+
+    clearance: float = F(
+        1.0,
+        "Clearance the payload's envelope and the rope must keep from every obstacle",
+        "m",
+        "0 <= c <= 100",
+        ge=0,
+        le=100,
+    )
+    payload_radius: float = F(
+        1.0,
+        "Radius of the sphere about the payload point that holds the hook block and the "
+        "payload (their size)",
+        "m",
+        "0 <= r <= 50",
+        ge=0,
+        le=50,
+    )
+    obstacles: tuple[ObstacleSpec, ...] = F(
+        (),
+        "Obstacles: { type = 'box', name, min = [x, y, z], max = [x, y, z] } or "
+        "{ type = 'cylinder', name, center = [x, y], radius, z_min, z_max }",
+        allowed=f"at most {MAX_OBSTACLES}, names unique",
+        max_length=MAX_OBSTACLES,
+    )
+
+    @model_validator(mode="after")
+    def _unique(self) -> Any:
+        names = [o.name for o in self.obstacles]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ScenarioError(
+                f"the obstacle name(s) {dup} are given twice; allowed: unique names"
+            )
+        return self
+
+
 class Scenario(_Section):
     """A complete, validated scenario (frozen): data only (see the module docstring)."""
 
@@ -957,6 +1044,7 @@ class Scenario(_Section):
     solver: SolverSection = SolverSection()
     output: OutputSection = OutputSection()
     wind: WindSection | None = None  # no [wind] table: no air (docs/wind.md)
+    site: SiteSection | None = None  # no [site] table: no obstacles (docs/scenarios.md)
 
     _base_dir: str = PrivateAttr(default="")
 

@@ -284,6 +284,7 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         "solver",
         "output",
         *(("wind",) if "wind" in d else ()),  # only with a [wind] table (docs/wind.md)
+        *(("site",) if "site" in d else ()),  # only with a [site] table (obstacles)
     ):
         body = d.get(section, {})
         lines.append("")

@@ -22,9 +22,10 @@ from pydantic import BaseModel, ValidationError
 
 from ..motion import PlannedLaw
 from . import loadchart as lc
-from .build import motion_laws, slew_law
+from .build import motion_laws, payload_path, slew_law
 from .errors import ScenarioError, validation_messages
 from .schema import Scenario, SlewDriveLaw
+from .site import check_site
 from .wind import check_wind
 
 __all__ = [
@@ -79,6 +80,12 @@ def check_scenario(s: Scenario) -> list[str]:
     errors = check_motion(s, trolley=trolley, rope=rope)
     if slew is not None:
         errors += check_slew(s, slew)
+    if s.site is not None and s.site.obstacles:  # the planned path clear of obstacles
+        bps = [*trolley.breakpoints, *rope.breakpoints, *(slew.breakpoints if slew else [])]
+        try:
+            errors += check_site(s, payload_path(s), bps)
+        except ScenarioError as err:  # pragma: no cover - the laws were built above
+            errors += err.errors
     return errors + check_wind(s)
 
 

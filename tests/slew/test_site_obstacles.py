@@ -1,0 +1,123 @@
+"""[site] obstacles: the planned payload path checked at validation (the obstacle, the
+time and the point named), the built-in pick-and-place lifted over its building, and the
+run summary's clearance of the simulated hook path."""
+
+import math
+
+import numpy as np
+import pytest
+
+from cranedyn.io.obstacle_summary import obstacle_summary
+from cranedyn.motion.obstacles import Box
+from cranedyn.scenario import ScenarioError, builtin_scenario, builtin_toml, load_scenario_text
+from cranedyn.scenario.build import payload_path
+
+BUILDING = "min = [8.0, 18.0, 0.0], max = [22.0, 32.0, 20.0]"
+
+
+def _pp(geometry: str = BUILDING, extra: str = "") -> str:
+    txt = builtin_toml("pick-and-place").replace(BUILDING, geometry)
+    return txt.replace("obstacles = [", extra + "obstacles = [") if extra else txt
+
+
+def test_builtin_pick_and_place_clears_its_building():
+    s = builtin_scenario("pick-and-place")
+    assert [o.name for o in s.site.obstacles] == ["building"]
+    # the load passes 2 m over the roof at its 22 m travel height; its 0.5 m envelope
+    # keeps 1.5 m, more than the 1 m asked
+    p = payload_path(s).sample3d(np.linspace(0, 90, 9001))[0]
+    over = (p[:, 0] > 8) & (p[:, 0] < 22) & (p[:, 1] > 18) & (p[:, 1] < 32)
+    assert over.any() and p[over, 2].min() == pytest.approx(22.0, abs=1e-9)
+
+
+def test_a_path_through_an_obstacle_is_refused_naming_it_the_time_and_the_point():
+    with pytest.raises(ScenarioError) as err:
+        load_scenario_text(_pp("min = [8.0, 18.0, 0.0], max = [22.0, 32.0, 25.0]"))
+    msg = [m for m in err.value.errors if "planned payload" in m and "rope" not in m]
+    assert msg and msg[0].startswith("site.obstacles[0] ('building'): the planned payload")
+    m = msg[0]
+    assert "at t = " in m and "payload at (x, y, z) = (" in m and "inside it" in m
+    assert "allowed: a distance >= 1.5 m (site.payload_radius 0.5 m + site.clearance 1 m)" in m
+    # the time and point given are where the path first comes too close
+    t = float(m.split("at t = ")[1].split(" s")[0])
+    p = payload_path(builtin_scenario("pick-and-place")).sample3d(np.array([t]))[0][0]
+    d = Box("b", (8.0, 18.0, 0.0), (22.0, 32.0, 25.0)).distance(p[None])[0]
+    assert 1.5 - 0.01 <= d < 1.5  # the samples are at most site.RESOLUTION = 1 cm apart
+
+
+def test_the_rope_over_the_payload_is_checked_too():
+    # another crane's jib 30-60 m up over the path: the load passes under it, its rope not
+    with pytest.raises(ScenarioError) as err:
+        load_scenario_text(_pp("min = [8.0, 18.0, 30.0], max = [22.0, 32.0, 60.0]"))
+    assert len(err.value.errors) == 1
+    assert "the rope above the planned payload comes within" in err.value.errors[0]
+    assert "(closest: inside it at t = " in err.value.errors[0]
+    assert "allowed: a distance >= 1 m (site.clearance)" in err.value.errors[0]
+
+
+@pytest.mark.parametrize(
+    "old, new, key",
+    [
+        (BUILDING, "min = [8.0, 18.0, 0.0], max = [22.0, 12.0, 20.0]", "site.obstacles.0"),
+        ("clearance = 1.0 ", "clearance = -1.0 ", "site.clearance"),
+        ('name = "building"', 'name = ""', "site.obstacles.0"),
+        (
+            f'{{ type = "box", name = "building", {BUILDING} }},',
+            '{ type = "cylinder", name = "c", center = [0.0, 50.0], radius = 2.0, '
+            "z_min = 5.0, z_max = 1.0 },",
+            "site.obstacles.0",
+        ),
+        (
+            f'{{ type = "box", name = "building", {BUILDING} }},',
+            f'{{ type = "box", name = "b", {BUILDING} }}, {{ type = "box", name = "b", {BUILDING} }},',
+            "site: the obstacle name(s) ['b'] are given twice",
+        ),
+    ],
+)
+def test_bad_site_keys_are_named(old, new, key):
+    txt = builtin_toml("pick-and-place")
+    assert old in txt
+    with pytest.raises(ScenarioError) as err:
+        load_scenario_text(txt.replace(old, new))
+    assert any(m.startswith(key) for m in err.value.errors), err.value.errors
+
+
+def test_cli_check_exits_2_on_a_path_into_an_obstacle(tmp_path, capsys):
+    from cranedyn.cli import main
+
+    f = tmp_path / "pp.toml"
+    f.write_text(_pp("min = [8.0, 18.0, 0.0], max = [22.0, 32.0, 21.0]"))
+    assert main(["scenarios", "check", str(f)]) == 2
+    assert "site.obstacles[0] ('building')" in capsys.readouterr().err
+
+
+class _Rows:
+    """A recorder's ``columns`` over given rows (what obstacle_summary reads)."""
+
+    def __init__(self, t, p):
+        self.t, self.p = t, p
+
+    def columns(self, names):
+        for i in range(0, len(self.t), 7):  # in chunks, as the Recorder
+            sl = slice(i, i + 7)
+            yield {"time": self.t[sl], "payload_x": self.p[sl, 0],
+                   "payload_y": self.p[sl, 1], "payload_z": self.p[sl, 2]}  # fmt: skip
+
+
+def test_summary_clearance_of_the_simulated_hook():
+    s = builtin_scenario("pick-and-place")
+    path = payload_path(s)
+    t = np.arange(0.0, 90.0, 0.05)
+    p = path.sample3d(t)[0]
+    box = Box("building", (8.0, 18.0, 0.0), (22.0, 32.0, 20.0))
+    # the hook 0.3 m below its ideal from t = 40 s: 0.3 m less clearance, found there
+    low = p.copy()
+    low[t >= 40.0, 2] -= 0.3
+    out = obstacle_summary(_Rows(t, low), [box], 0.5, path)
+    assert out["obstacle_clearance_planned_min_m"] == pytest.approx(1.5, abs=1e-9)
+    assert out["obstacle_clearance_min_m"] == pytest.approx(1.2, abs=1e-9)
+    assert out["obstacle_clearance_min_obstacle"] == "building"
+    assert 40.0 <= out["obstacle_clearance_min_t_s"] < 50.0
+    assert math.isnan(
+        obstacle_summary(_Rows(t[:0], p[:0]), [box], 0.5, path)["obstacle_clearance_min_m"]
+    )

@@ -112,6 +112,11 @@ def test_drive_commands_from_csv(tmp_path):
     b = slew_law(load_scenario_text(_slew90()))
     tt = np.linspace(0, 40, 801)
     assert np.array_equal(np.array(a.sample(tt)), np.array(b.sample(tt)))
+    # written with the commands inlined, the same drive
+    from cranedyn.scenario import scenario_to_toml
+
+    c = slew_law(load_scenario_text(scenario_to_toml(load_scenario(f), inline_tables=True)))
+    assert np.array_equal(np.array(c.sample(tt)), np.array(a.sample(tt)))
     (tmp_path / "cmd.csv").write_text("t,speed\n0.5,0.08\n0.4,0.0\n")
     with pytest.raises(ScenarioError, match=r"motion\.slew\.csv\.t\[1\]"):
         load_scenario(f)

@@ -57,7 +57,14 @@ from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
 from .protocols import DriveLaw, TrackStructure, track_frame
 from .rope import RemeshRule, RopeMesh, rope_model
-from .slewing import E_Z_SKEW, SlewTerms, rotation_z, slew_terms
+from .slewing import (
+    E_Z_SKEW,
+    SlewTerms,
+    rotation_z,
+    slew_terms,
+    trolley_frame_acceleration,
+    trolley_frame_tangents,
+)
 
 
 class StructureWindLoad(Protocol):
@@ -177,11 +184,6 @@ class CraneModel:
         st = p.structure
         slew = None
         if p.slew_law is not None and int(st.n):
-            if p.trolley_mass > 0:
-                raise ValueError(
-                    "trolley mass > 0 with slewing on a flexible structure is not "
-                    "implemented (docs/crane.md §7); put the trolley's mass into the hook"
-                )
             slew = slew_terms(st)
         object.__setattr__(self, "slew", slew)
         rope = rope_model(
@@ -496,6 +498,11 @@ class CraneWorkspace:
             _, J, dJ, _, (_xT, xd, xdd) = track
             Ks = Ks + sp.csr_matrix(mT * xdd * J.T @ dJ)
             Cs = Cs + sp.csr_matrix(2 * mT * xd * J.T @ dJ)
+            if sx is not None:  # the trolley's Coriolis, Euler, centrifugal terms (§7.7)
+                wd, wdd = float(sx[4][0]), float(sx[4][1])
+                A_eta, A_etad = trolley_frame_tangents(wd, wdd, J, dJ, xd)
+                Ks = Ks + sp.csr_matrix(mT * J.T @ A_eta)
+                Cs = Cs + sp.csr_matrix(mT * J.T @ A_etad)
         return Forces(
             np.concatenate([Fs, fr.F]),
             sp.block_diag([Ks, fr.K], format="csr"),
@@ -518,7 +525,7 @@ class CraneWorkspace:
         if sl is not None:  # r_P = R w: r_P'' = R w'' + 2 w' S R w' + w'' S r_P + w'^2 S S r_P
             _, wd, wdd, _ = sl
             vrel = J @ etad + (dX + dJ @ eta) * xd
-            gamma = gamma + E_Z_SKEW @ (2.0 * wd * vrel + wdd * rP + wd * wd * (E_Z_SKEW @ rP))
+            gamma = gamma + trolley_frame_acceleration(wd, wdd, rP, vrel)
         return Constraints(q[:3] - rP, sp.csr_matrix(jac), gamma)
 
     # ------------------------------------------------------------- quantities
@@ -608,14 +615,13 @@ class CraneWorkspace:
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         st = self.parts.structure
-        _, J, dJ, dX, (_xT, xd, xdd_T) = self.track_at(t)
+        _, _, dJ, dX, (_, xd, _) = self.track_at(t)
         F = -np.asarray(lam, float)
         tangent = dX + dJ @ eta if n else dX
         p_trolley = float(F @ tangent) * xd
         mT = self.parts.trolley_mass
         if mT > 0:
-            etadd = np.zeros_like(eta) if xdd is None else self.split(xdd)[0]
-            aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
+            aP = self.trolley_acceleration(t, x, v, xdd)[1]
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
         s, sd, _, _ = self.rope_ws.material_state(t)
         sec = self.rope.section
@@ -668,7 +674,31 @@ class CraneWorkspace:
         if terms is not None:
             etadd = np.zeros(n) if xdd is None else xdd[:n]
             tau += terms.angular_momentum_rate(sl[1], sl[2], eta, etad, etadd)
+        mT = self.parts.trolley_mass
+        if mT > 0:  # the trolley's dH_T/dt = m_T (r_P x r_P'')_z (gravity has no z moment)
+            aP = self.trolley_acceleration(t, x, v, xdd)[1]
+            tau += mT * float(rP[0] * aP[1] - rP[1] * aP[0])
         return tau
+
+    def trolley_acceleration(
+        self, t: float, x: np.ndarray, v: np.ndarray, xdd: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(r_P [m], r_P'' [m/s^2]): the trolley point and its inertial acceleration
+        J eta'' + (X_P' + J' eta) x_T'' + 2 x_T' J' eta' (+ the slewing frame's
+        Coriolis, Euler and centrifugal terms, ``trolley_frame_acceleration``); eta'' = 0
+        when xdd is None."""
+        n = self.n_struct
+        eta, etad = x[:n], v[:n]
+        X0, J, dJ, dX, (_xT, xd, xdd_T) = self.track_at(t)
+        etadd = np.zeros_like(eta) if xdd is None else xdd[:n]
+        tangent = dX + dJ @ eta if n else dX
+        aP = J @ etadd + 2 * xd * dJ @ etad + tangent * xdd_T
+        rP = X0 + J @ eta if n else X0
+        sl = self.slew_at(t)
+        if sl is not None:
+            vrel = J @ etad + tangent * xd if n else tangent * xd
+            aP = aP + trolley_frame_acceleration(sl[1], sl[2], rP, vrel)
+        return rP, aP
 
     def energy_account(self, s: State) -> tuple[float, float, dict]:
         """(E, E_moving, P) of state s: the total mechanical energy [J], the energy in
@@ -805,7 +835,8 @@ def structure_forces(
     """The structure's forces [N] (modal): omega^2 eta + 2 zeta omega eta' - lf f_g
     (``_modal_forces``), the slewing frame's terms K_x eta + C_x eta' + f_x (``slew``:
     ``CraneWorkspace.slew_structure``, None: none), plus, with a trolley mass m_T riding at r_P,
-    m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T'' - lf g); track: ``model.track_at(t)``,
+    m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T'' - lf g) and, slewing, the frame's
+    m_T J^T S (2 W v_rel + W' r_P + W^2 S r_P) (docs/crane.md §7.7); track: ``model.track_at(t)``,
     lf: the load factor (statics); load: the external modal load in place of f_g
     (``CraneWorkspace.structure_load``: f_g + f_wind(t); None: f_g)."""
     k, c, fg, g = model.structure_terms()
@@ -817,8 +848,12 @@ def structure_forces(
         _slew_forces(slew[0], slew[1], slew[2], slew[3], slew[4], eta, etad, Fs)
     mT = model.parts.trolley_mass
     if mT > 0 and Fs.size:
-        _, J, dJ, dX, (_xT, xd, xdd) = track
+        X0, J, dJ, dX, (_xT, xd, xdd) = track
         Fs += mT * J.T @ (2 * dJ @ etad * xd + (dX + dJ @ eta) * xdd - load_factor * g)
+        if slew is not None:  # m_T J^T S (2 W v_rel + W' r_P + W^2 S r_P) (§7.7)
+            vrel = J @ etad + (dX + dJ @ eta) * xd
+            wd, wdd = float(slew[4][0]), float(slew[4][1])
+            Fs += mT * J.T @ trolley_frame_acceleration(wd, wdd, X0 + J @ eta, vrel)
     return Fs
 
 
@@ -863,6 +898,12 @@ class CraneStepOperator:
         self._ks_max: float | None = None
         self.slew = model.slew_structure(t)  # (G_y, G, P, f_x, [W, W']) or None
         self._slew_args: tuple[np.ndarray, ...] = _NO_SLEW if self.slew is None else self.slew
+        # the trolley mass's slewing-frame tangents m_T J^T A_eta, m_T J^T A_etad: they
+        # depend on t only (``trolley_frame_tangents``)
+        self._trolley_slew = None
+        if self.mT > 0 and self.slew is not None:
+            wd, wdd = self.slew[4]
+            self._trolley_slew = trolley_frame_tangents(wd, wdd, self.J, self.dJ, self.xd)
 
     def structure_absmax(self) -> float:
         """max |K_s| of the structure's tangent (diag omega^2, plus the trolley mass's
@@ -870,7 +911,15 @@ class CraneStepOperator:
         if self._ks_max is None:
             if self.mT > 0:
                 J, dJ, mT = self.J, self.dJ, self.mT
-                self._ks_max = float(np.max(np.abs(np.diag(self.k) + mT * self.xdd * J.T @ dJ)))
+                Ks = np.diag(self.k) + mT * self.xdd * J.T @ dJ
+                extra = 0.0
+                if self._trolley_slew is not None:  # + the frame's terms (a bound, below)
+                    terms = self.model.model.slew
+                    assert terms is not None and self.slew is not None
+                    wd, wdd = self.slew[4]
+                    Ks = Ks + mT * J.T @ self._trolley_slew[0]
+                    extra = abs(wdd) * terms.gy_max + wd * wd * terms.pm_max
+                self._ks_max = float(np.max(np.abs(Ks))) + extra
             elif self.slew is not None:  # a bound: the scale of the round-off floor
                 terms = self.model.model.slew
                 assert terms is not None
@@ -973,6 +1022,9 @@ class CraneStepOperator:
         if self.mT > 0:
             U = self.J.T
             W = self.mT * (self.J + (2.0 * gp * self.xd + bp * self.xdd) * self.dJ)
+            if self._trolley_slew is not None:  # exact: still rank 3 (U = J^T)
+                A_eta, A_etad = self._trolley_slew
+                W = W + self.mT * (gp * A_etad + bp * A_eta)
         # the slewing terms (K_x, C_x: dense) are left out of the iteration matrix: their
         # share of it, gp |C_x| + bp |K_x| = gamma h W |G| + beta h^2 (|W'| |G_y| + W^2 |P|),
         # is ~3e-3 of the unit modal mass at 0.8 rpm and h = 0.05 s, so Newton's contraction

@@ -50,6 +50,28 @@ E_Z_SKEW = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
 E_Z_SKEW.flags.writeable = False
 
 
+def trolley_frame_acceleration(
+    wd: float, wdd: float, rP: np.ndarray, vrel: np.ndarray
+) -> np.ndarray:
+    """The slewing frame's share of the trolley point's inertial acceleration [m/s^2]:
+    with r_P = R_z(theta) w, r_P'' = R w'' + S (2 W v_rel + W' r_P + W^2 S r_P)
+    (docs/crane.md §7.1, §7.7), W = wd [rad/s], W' = wdd [rad/s^2], r_P [m] and
+    v_rel = R w' [m/s] in the inertial frame: Coriolis, Euler, centrifugal."""
+    return E_Z_SKEW @ (2.0 * wd * vrel + wdd * rP + wd * wd * (E_Z_SKEW @ rP))
+
+
+def trolley_frame_tangents(
+    wd: float, wdd: float, J: np.ndarray, dJ: np.ndarray, xd: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """(A_eta, A_etad) (3, n): the derivatives of ``trolley_frame_acceleration`` with
+    respect to eta and eta' for r_P = X_P + J eta, v_rel = J eta' + (X_P' + J' eta) x_T'
+    (J, dJ = J' turned to the inertial frame, xd = x_T' [m/s]); they do not depend on
+    eta: A_eta = S (2 W x_T' J' + W' J + W^2 S J), A_etad = 2 W S J."""
+    SJ = E_Z_SKEW @ J
+    A_eta = (2.0 * wd * xd) * (E_Z_SKEW @ dJ) + wdd * SJ + (wd * wd) * (E_Z_SKEW @ SJ)
+    return A_eta, 2.0 * wd * SJ
+
+
 @dataclass(frozen=True, eq=False)
 class SlewTerms:
     """The slewing-frame inertia terms of a reduced structure (module docstring; SI).

@@ -150,6 +150,27 @@ def test_slew_at_rest_reproduces_the_planar_trolley_mass_exactly(t8063):
         assert np.array_equal(sa.lam, sb.lam)
 
 
+def test_slew_at_rest_at_an_angle_is_the_planar_trolley_mass_turned(t8063):
+    # theta = 0.7 rad at rest: the same equations turned by R_z(0.7), so the modal state
+    # is the planar one and the rope the planar one turned, up to the round-off of the
+    # turned arrays (measured 6e-16 on eta and the rope, 6e-13 on lambda; 1e-9 leaves
+    # room and catches any frame term acting at rest)
+    from cranedyn.system.slewing import rotation_z
+
+    out = []
+    for slew in (None, Constant(0.7)):
+        model = crane(t8063, M_T, slew)
+        out.append(run(model.parts, model.mesh, 1.5, 0.05, generalized_alpha(0.9)))
+    R = rotation_z(0.7)
+    ns = t8063.n
+    (_, sa), (_, sb) = out[0].states[-1], out[1].states[-1]
+    eta_a, eta_b = sa.q[:ns], sb.q[:ns]
+    assert np.max(np.abs(eta_b - eta_a)) <= 1e-9 * np.max(np.abs(eta_a))
+    qa, qb = sa.q[ns:].reshape(-1, 3), sb.q[ns:].reshape(-1, 3)
+    np.testing.assert_allclose(qb, qa @ R.T, rtol=0, atol=1e-9 * np.abs(qa).max())
+    np.testing.assert_allclose(sb.lam, R @ sa.lam, rtol=0, atol=1e-9 * np.abs(sa.lam).max())
+
+
 def test_rigid_arm_slew_torque_of_the_trolley_is_d_dt_m_r2_omega():
     # a point mass m at radius r(t) on a rigid arm turning at W(t) needs the torque
     # d/dt(m r^2 W) = m (r^2 W' + 2 r r' W) about z (polar form), against the code's

@@ -19,7 +19,9 @@ An optional trolley mass m_T rides at r_P: its kinetic energy m_T |r_P'|^2 / 2 a
 m_T J^T J to the modal mass and the forces m_T J^T (2 J' x_T' eta' + (X_P' + J' eta) x_T''
 - g); the drive force that accelerates it along the track acts on the jib at P (the
 drive is taken as mounted on the trolley's track), so the structure feels the
-trolley's full inertia.
+trolley's full inertia. Slewing adds the frame's Coriolis, Euler and centrifugal terms
+m_T J^T S (2 W v_rel + W' r_P + W^2 S r_P) and the trolley's dH_T/dt to the slew torque
+(docs/crane.md §7.7).
 
 Code layout: ``CraneModel`` is the immutable model (parts, rope mesh, the rope's
 ``CableModel``); ``CraneWorkspace`` holds what changes per step and is the system the

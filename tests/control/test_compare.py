@@ -140,3 +140,34 @@ def test_compare_slew_90_cli_both_plants(tmp_path, capsys):
     for plant in ("flexible", "rigid"):
         assert res[(plant, "zvd")] < 0.2 * res[(plant, "open-loop")]
     assert abs(res[("flexible", "open-loop")] - res[("rigid", "open-loop")]) < 0.05
+
+
+def test_compare_slew_90_on_the_flexible_t8063_quick(tmp_path, capsys):
+    """`cranedyn compare slew-90` on the flexible T8063 (not the rigid track), quick: a
+    coarse rope (Ls = 8 m), the first 12 s of the slew (it ends at 32.2 s), so the
+    residual columns are n/a with their note and the residual plot must still be drawn
+    (it raised on an all-n/a log axis), and the payload plot is the 3D distance. The
+    structure answers the slew: its 0.109 Hz twist mode moves the jib tip (the full run:
+    0.83 m; here the 10 s acceleration phase, > 0.1 m) and the members' stress is finite."""
+    out = tmp_path / "cmp"
+    rc = main(
+        ["compare", "slew-90", "--models", "flexible,rigid", "--controllers", "open-loop,zv",
+         "--element-length", "8", "--period", "0.2", "--t-end", "12", "--out", str(out)]
+    )  # fmt: skip
+    assert rc == 0
+    table = capsys.readouterr().out
+    assert "| zv | flexible |" in table and "residual tangential sway [deg]" in table
+    for f in ("sway_tangential.png", "residual_sway.png", "payload.png", "sway.png"):
+        assert (out / f).stat().st_size > 1000, f
+    md = (out / "comparison.md").read_text()
+    assert "before the motion ends (32.22 s): no residual window" in md
+    runs = {(r["plant"], r["controller"]): r for r in json.loads(
+        (out / "comparison.json").read_text())["runs"]}  # fmt: skip
+    for name in ("open-loop", "zv"):
+        f, r = runs[("flexible", name)], runs[("rigid", name)]
+        assert f["status"] == "completed" and f["t_end"] == pytest.approx(12.0)
+        assert f["residual_sway_tangential_deg"] is None  # n/a (JSON null)
+        assert 0.1 < f["peak_tip_deflection"] < 3.5 and 0 < f["peak_stress"] < 345e6
+        assert r["peak_tip_deflection"] == 0.0
+        # the slew turned the same on both plants (the same law through the same drive)
+        assert f["slew_angle_final_deg"] == pytest.approx(r["slew_angle_final_deg"], abs=1e-9)

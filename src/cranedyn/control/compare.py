@@ -33,6 +33,7 @@ from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
 from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries
 from .shapers import InputShaper, Smoother
+from .slew_summary import ideal_payload_3d
 
 __all__ = ["BASELINES", "compare"]
 
@@ -269,21 +270,43 @@ def _plots(out, results):
     overlay("trolley_speed.png", lambda r: r["trolley_speed"], "trolley speed [m/s]")
 
     def track_err(r):
+        if "payload_y" in r.series:  # a slewing plant: the 3D distance (slew_summary)
+            p = np.column_stack([r["payload_x"], r["payload_y"], r["payload_z"]])
+            return np.linalg.norm(p - ideal_payload_3d(r.info, r["t"]), axis=1)
         p = r.info.path
         t = np.minimum(r["t"], p.t_end) if math.isfinite(p.t_end) else r["t"]
         ideal = p.sample(t)[0]
         return np.hypot(r["payload_x"] - ideal[:, 0], r["payload_z"] - ideal[:, 1])
 
     overlay("payload.png", track_err, "payload distance from the ideal path [m]")
+    # the residual sway per controller; on a slewing plant its radial and tangential
+    # components (the planar residual_sway_deg window ignores the slew drive)
+    slewing = all(
+        "residual_sway_tangential_deg" in r.summary
+        for runs in results.values()
+        for r in runs.values()
+    )
+    keys = (
+        [("residual_sway_radial_deg", "radial"), ("residual_sway_tangential_deg", "tangential")]
+        if slewing
+        else [("residual_sway_deg", "")]
+    )
     fig, ax = plt.subplots(figsize=(8, 4))
-    w = 0.8 / max(1, len(results))
-    for i, (model, runs) in enumerate(results.items()):
-        vals = [runs[n].summary.get("residual_sway_deg", math.nan) for n in names]
-        ax.bar(np.arange(len(names)) + i * w, vals, w, label=model)
-    ax.set_xticks(np.arange(len(names)) + 0.5 * w * (len(results) - 1))
+    bars = [(model, key, label) for model in results for key, label in keys]
+    w = 0.8 / max(1, len(bars))
+    positive = False
+    for i, (model, key, label) in enumerate(bars):
+        vals = np.array([results[model][n].summary.get(key, math.nan) for n in names], float)
+        positive |= bool(np.any(np.isfinite(vals) & (vals > 0)))
+        x = np.arange(len(names)) + i * w
+        ax.bar(x, np.where(np.isfinite(vals), vals, 0.0), w, label=f"{model} {label}".strip())
+        for xi in x[~np.isfinite(vals)]:  # no residual window (e.g. t_end before the motion end)
+            ax.text(xi, 0.02, "n/a", transform=ax.get_xaxis_transform(), ha="center", fontsize=7)
+    ax.set_xticks(np.arange(len(names)) + 0.5 * w * (len(bars) - 1))
     ax.set_xticklabels(names)
     ax.set_ylabel("residual sway [deg]")
-    ax.set_yscale("log")
+    if positive:  # a log axis needs a positive value; else (all n/a or 0) linear
+        ax.set_yscale("log")
     ax.legend()
     ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()

@@ -67,7 +67,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ..scenario.schema import Scenario
-from .drives import HOIST_LIMITS, SLEW_LIMITS, TROLLEY_LIMITS, DriveLimits
+from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
 from .loop import ClosedLoop, PlantFailure
 from .sensors import SLEW_MEASUREMENTS, Measurements, Sensor
 from .slew_summary import ideal_payload_3d
@@ -145,7 +145,7 @@ class TowerCraneEnv(gym.Env):
         render_mode: str | None = None,
         terminal_penalty: float = 0.0,
         slewing: bool = False,
-        slew_limits: DriveLimits = SLEW_LIMITS,
+        slew_limits: DriveLimits | None = None,
         wind: Mapping[str, object] | None = None,
         wind_seed: int | None = None,
     ) -> None:

@@ -55,9 +55,9 @@ from ..system.as_built import AsBuilt
 from ..system.crane import CraneModel, CraneWorkspace
 from ..system.limits import LimitReached
 from ..system.simulation import RemeshEvent, run, static_start
+from .crane_limits import scenario_slew_limits
 from .drives import (
     HOIST_LIMITS,
-    SLEW_LIMITS,
     TROLLEY_LIMITS,
     DriveLimits,
     SpeedDrive,
@@ -184,13 +184,16 @@ class FlexiblePlant:
         dt: float | None = None,
         stress: bool = True,
         *,
-        slew_limits: DriveLimits = SLEW_LIMITS,
+        slew_limits: DriveLimits | None = None,
         slewing: bool | None = None,
     ):
         self.setup = setup
         self.trolley_limits = trolley_limits
         self.hoist_limits = hoist_limits
-        self.slew_limits = slew_limits
+        # None: the scenario's crane data ([structure] slew_max_*; control/crane_limits.py)
+        self.slew_limits = (
+            scenario_slew_limits(setup.scenario) if slew_limits is None else slew_limits
+        )
         self.slewing = slewing_scenario(setup) if slewing is None else bool(slewing)
         if self.slewing and "slew_law" not in {f.name for f in fields(setup.parts)}:
             raise NotImplementedError(
@@ -517,7 +520,7 @@ class ClosedLoop:
         dt: float | None = None,
         use_cache: bool = True,
         stress: bool = True,
-        slew_limits: DriveLimits = SLEW_LIMITS,
+        slew_limits: DriveLimits | None = None,
         slewing: bool | None = None,
         wind: Mapping[str, object] | None = None,
         wind_seed: int | None = None,
@@ -529,7 +532,8 @@ class ClosedLoop:
         reference pendulum, same geometry); overrides: dotted keys for
         :func:`scenario_variant`; dt: integrator step (default: the scenario's);
         slewing: give the plant the slew drive (None: when the scenario has a slewing
-        law), with ``slew_limits``.
+        law), with ``slew_limits`` (None: the scenario's crane data, [structure]
+        slew_max_speed / slew_max_accel / slew_max_jerk: ``crane_limits``).
         wind: keys of the scenario's [wind] table (docs/wind.md), e.g. {"speed": 12.0,
         "turbulence": 0.1}; wind_seed: its turbulence seed (an RL user's randomisation).
         Drag acts on the flexible plant only (the rigid pendulum has no air).

@@ -42,9 +42,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..constants import G
+from .crane_limits import scenario_slew_limits
 from .drives import (
     HOIST_LIMITS,
-    SLEW_LIMITS,
     TROLLEY_LIMITS,
     DriveLimits,
     Segment,
@@ -149,7 +149,7 @@ class RigidPlant:
         trolley_limits: DriveLimits = TROLLEY_LIMITS,
         hoist_limits: DriveLimits = HOIST_LIMITS,
         *,
-        slew_limits: DriveLimits = SLEW_LIMITS,
+        slew_limits: DriveLimits | None = None,
         slewing: bool | None = None,
         rtol: float = 1e-9,
         atol: float = 1e-12,
@@ -157,7 +157,10 @@ class RigidPlant:
         self.setup = setup
         self.trolley_limits = trolley_limits
         self.hoist_limits = hoist_limits
-        self.slew_limits = slew_limits
+        # None: the scenario's crane data ([structure] slew_max_*; control/crane_limits.py)
+        self.slew_limits = (
+            scenario_slew_limits(setup.scenario) if slew_limits is None else slew_limits
+        )
         self.slewing = slewing_scenario(setup) if slewing is None else bool(slewing)
         self.g = -float(setup.parts.gravity[2])
         self.m = float(setup.parts.hook_mass)

@@ -47,6 +47,11 @@ MAX_ROPE_LENGTH = 70.0  # m, hook height 66 m down to the ground plus a 4 m marg
 # twists it by ~0.02 rad (1.7 m at the jib tip; docs/crane.md §7.4).
 SLEW_MAX_SPEED = 0.8 * 2.0 * 3.141592653589793 / 60.0  # rad/s (0.8 rpm)
 SLEW_MAX_ACCEL = 0.01  # rad/s^2
+# the slew drive's jerk limit: 0.004 rad/s^3 reaches 0.008 rad/s^2 in 2 s (the built-ins'
+# jerk phases), softening the start of the mast's 0.109 Hz twist mode (docs/crane.md §7.4);
+# a model value as SLEW_MAX_ACCEL. Scenario laws are not checked against it (a trapezoidal
+# law has no jerk limit); the closed loop's slew drive keeps it (docs/control.md)
+SLEW_MAX_JERK = 0.004  # rad/s^3
 
 # --- load chart -------------------------------------------------------------------------
 MAX_LOAD = 125e3  # N, maximum lifting capacity

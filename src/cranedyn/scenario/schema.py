@@ -212,6 +212,34 @@ class StructureSection(_Section):
         gt=0,
         le=1e6,
     )
+    # the crane's slewing limits (issue 13): the scenario's slew law is validated against
+    # speed and acceleration, the closed loop's slew drive commands within all three
+    # (control/crane_limits.py)
+    slew_max_speed: float = F(
+        lc.SLEW_MAX_SPEED,
+        "Crane data: the top slewing speed (0.8 rpm for the T8063)",
+        "rad/s",
+        "0 < w <= 0.5",
+        gt=0,
+        le=0.5,
+    )
+    slew_max_accel: float = F(
+        lc.SLEW_MAX_ACCEL,
+        "Crane data: the slewing acceleration limit (a model value: docs/crane.md §7.4)",
+        "rad/s^2",
+        "0 < a <= 0.1",
+        gt=0,
+        le=0.1,
+    )
+    slew_max_jerk: float = F(
+        lc.SLEW_MAX_JERK,
+        "Crane data: the slewing drive's jerk limit (the closed loop's slew drive; "
+        "scenario laws are not checked against it)",
+        "rad/s^3",
+        "0 < j <= 1",
+        gt=0,
+        le=1,
+    )
     n_modes: int = F(100, "Number of retained structural modes", allowed="1 .. 400", ge=1, le=400)
     static_correction: bool = F(
         True, "Add static-correction (Ritz) vectors to the modes", allowed="true/false"

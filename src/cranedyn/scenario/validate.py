@@ -84,7 +84,7 @@ def check_scenario(s: Scenario) -> list[str]:
 
 def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
     """The problems of the slew law theta(t) [rad] of ``s``: its speed and acceleration
-    within the crane's limits (``loadchart.SLEW_MAX_SPEED`` / ``SLEW_MAX_ACCEL``), the
+    within the crane's limits (``structure.slew_max_speed`` / ``slew_max_accel``), the
     time step resolving its acceleration phases, t_end not before it ends."""
     errors: list[str] = []
     where = "motion.path3d" if s.motion.path3d is not None else "motion.slew"
@@ -101,15 +101,16 @@ def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
     t = np.unique(np.concatenate([np.linspace(0.0, t_hi, n), np.asarray(extra, float)]))
     _, w, wd = slew.sample(t)
     for vals, lim, what, unit in (
-        (w, lc.SLEW_MAX_SPEED, "slew speed", "rad/s"),
-        (wd, lc.SLEW_MAX_ACCEL, "slew acceleration", "rad/s^2"),
+        (w, s.structure.slew_max_speed, "slew speed", "rad/s"),
+        (wd, s.structure.slew_max_accel, "slew acceleration", "rad/s^2"),
     ):
         i = int(np.argmax(np.abs(vals)))
         if abs(vals[i]) > lim * (1 + 1e-6):
+            key = "slew_max_speed" if what == "slew speed" else "slew_max_accel"
             errors.append(
                 f"{where}: the {what} |{_fmt(vals[i], unit)}| at t = {_fmt(t[i], 's')} "
-                f"exceeds the T8063's limit; allowed: <= {_fmt(lim, unit)}"
-                + (" (0.8 rpm)" if what == "slew speed" else "")
+                f"exceeds the crane's limit structure.{key}; allowed: <= {_fmt(lim, unit)}"
+                + (f" ({lim * 60 / (2 * math.pi):.3g} rpm)" if what == "slew speed" else "")
             )
     phases = [p for p in slew.accel_phases if p > 1e-9]
     if phases and dt > min(phases) / DT_PHASE_FRACTION * (1 + 1e-9):

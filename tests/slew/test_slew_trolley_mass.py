@@ -65,8 +65,9 @@ def test_trolley_mass_slewing_tangents_equal_finite_differences(t8063):
     K, C = f.K.toarray(), f.C.toarray()
     # the structure's forces are affine in (eta, eta') (the trolley's acceleration is
     # linear in them, J depends on t only): central differences are exact up to
-    # round-off, |F| eps / h ~ 1e-16 |F| / 1e-2; 1e-9 of max |K| catches any term
-    # missing from the tangent (the frame's terms are 1e-3..1e-1 of it)
+    # round-off, |F| eps / h ~ 1e-16 |F| / 1e-2 (measured 1.4e-16 of max |K|, 5e-12 of
+    # max |C|); 1e-9 catches any term missing from the tangent (the frame's terms are
+    # > 1e-3 of C, asserted below)
     h = 1e-2
     track, sx = ws.track_at(t), ws.slew_structure(t)
 
@@ -93,6 +94,7 @@ def test_newton_matrix_keeps_the_trolley_slewing_tangent_exactly(t8063):
     # trolley's terms exactly; only the structure's own K_x, C_x are left out by design
     # (docs/crane.md §7.1). Solve against the dense matrix: agreement to the solve's
     # round-off, cond ~ 1e8 here (rope stiffness against unit modal mass): 1e-6 relative
+    # (measured 1.2e-15; leaving out m_T J^T (gp A_etad + bp A_eta) changes it by 2.2e-5)
     model = crane(t8063)
     ws = model.workspace()
     t, gp, bp = 1.0, 0.05, 6.25e-4

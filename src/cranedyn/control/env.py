@@ -46,7 +46,8 @@ simulation (flexible ALE-ANCF crane, or the rigid reference with ``model="rigid"
 
 Slewing: ``cranedyn/TowerCraneSlew-v0`` (:class:`TowerCraneSlewEnv`, default scenario
 ``slew-90``), or ``slewing=True``: the action gains a last entry, the slew command
-normalised by the slew drive's v_max [rad/s] / a_max [rad/s^2]; the default
+normalised by the slew drive's v_max [rad/s] / a_max [rad/s^2] (the scenario's crane
+data ``[structure] slew_max_speed`` / ``slew_max_accel``, or ``slew_limits=``); the default
 observations add ``slew_angle``, ``slew_rate``, ``sway_tangential``,
 ``sway_tangential_rate`` and the reference errors end with ``ref_slew_error`` =
 theta_ref(t) - theta [rad] (the scenario's slewing law, or the initial angle); the

@@ -46,7 +46,8 @@ simulation (flexible ALE-ANCF crane, or the rigid reference with ``model="rigid"
 
 Slewing: ``cranedyn/TowerCraneSlew-v0`` (:class:`TowerCraneSlewEnv`, default scenario
 ``slew-90``), or ``slewing=True``: the action gains a last entry, the slew command
-normalised by the slew drive's v_max [rad/s] / a_max [rad/s^2]; the default
+normalised by the slew drive's v_max [rad/s] / a_max [rad/s^2] (the scenario's crane
+data ``[structure] slew_max_speed`` / ``slew_max_accel``, or ``slew_limits=``); the default
 observations add ``slew_angle``, ``slew_rate``, ``sway_tangential``,
 ``sway_tangential_rate`` and the reference errors end with ``ref_slew_error`` =
 theta_ref(t) - theta [rad] (the scenario's slewing law, or the initial angle); the
@@ -67,7 +68,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ..scenario.schema import Scenario
-from .drives import HOIST_LIMITS, SLEW_LIMITS, TROLLEY_LIMITS, DriveLimits
+from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
 from .loop import ClosedLoop, PlantFailure
 from .sensors import SLEW_MEASUREMENTS, Measurements, Sensor
 from .slew_summary import ideal_payload_3d
@@ -145,7 +146,7 @@ class TowerCraneEnv(gym.Env):
         render_mode: str | None = None,
         terminal_penalty: float = 0.0,
         slewing: bool = False,
-        slew_limits: DriveLimits = SLEW_LIMITS,
+        slew_limits: DriveLimits | None = None,
         wind: Mapping[str, object] | None = None,
         wind_seed: int | None = None,
     ) -> None:

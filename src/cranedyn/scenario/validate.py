@@ -96,7 +96,7 @@ def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
     errors: list[str] = []
     where = "motion.path3d" if s.motion.path3d is not None else "motion.slew"
     if isinstance(s.motion.slew, SlewDriveLaw):  # the drive's own limits, by key
-        errors += _drive_limit_problems(s.motion.slew)
+        errors += _drive_limit_problems(s.motion.slew, s)
     dt, t_end = s.solver.dt, s.scenario.t_end
     t_motion = slew.t_end
     if math.isfinite(t_motion) and t_end < t_motion - 1e-9:
@@ -132,17 +132,20 @@ def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
     return errors
 
 
-def _drive_limit_problems(spec: SlewDriveLaw) -> list[str]:
-    """The slewing drive's v_max and a_max against the crane's (loadchart)."""
+def _drive_limit_problems(spec: SlewDriveLaw, s: Scenario) -> list[str]:
+    """The slewing drive's v_max and a_max against the crane's slewing limits
+    (``structure.slew_max_speed`` / ``slew_max_accel``)."""
     out = []
-    for key, v, lim, unit, note in (
-        ("v_max", spec.v_max, lc.SLEW_MAX_SPEED, "rad/s", " (0.8 rpm)"),
-        ("a_max", spec.a_max, lc.SLEW_MAX_ACCEL, "rad/s^2", ""),
+    for key, v, crane_key, unit in (
+        ("v_max", spec.v_max, "slew_max_speed", "rad/s"),
+        ("a_max", spec.a_max, "slew_max_accel", "rad/s^2"),
     ):
+        lim = float(getattr(s.structure, crane_key))
         if v > lim * (1 + 1e-6):
+            rpm = f" ({lim * 60 / (2 * math.pi):.3g} rpm)" if key == "v_max" else ""
             out.append(
-                f"motion.slew.{key}: {_fmt(v, unit)} exceeds the T8063's slewing limit; "
-                f"allowed: 0 < {key} <= {_fmt(lim, unit)}{note}"
+                f"motion.slew.{key}: {_fmt(v, unit)} exceeds the crane's limit "
+                f"structure.{crane_key}; allowed: 0 < {key} <= {_fmt(lim, unit)}{rpm}"
             )
     return out
 

@@ -20,7 +20,9 @@ from fmpy.validation import validate_fmu
 from cranedyn.control.drives import SLEW_LIMITS
 from cranedyn.control.loop import ClosedLoop
 from cranedyn.fmu import INPUTS, OUTPUTS, PARAMETERS, export_fmu
+from cranedyn.fmu.slave import export_defaults
 from cranedyn.fmu.variables import select
+from cranedyn.scenario import builtin_scenario
 
 from .helpers import HostedFMU
 
@@ -305,3 +307,15 @@ def test_rigid_slewing_drive_powers_balance_the_pendulum_energy(slew_fmu):
     e2, w2 = mismatch(0.01)
     assert w2 > 1e3  # the drives did work [J]
     assert e2 < e1 / 3 and e2 < 1e-4 * w2, (e1, e2, w2)
+
+
+def test_slew_limit_defaults_come_from_the_scenarios_crane_data() -> None:
+    """A crane with other slewing data (structure.slew_max_*) exports those as the slew
+    drive's parameter defaults, not the T8063's SLEW_LIMITS (exact: copied values)."""
+    sc = builtin_scenario("slew-90")
+    st = sc.structure.model_copy(
+        update={"slew_max_speed": 0.05, "slew_max_accel": 0.006, "slew_max_jerk": 0.002}
+    )
+    d = export_defaults(sc.model_copy(update={"structure": st}))
+    assert (d["slew_v_max"], d["slew_a_max"], d["slew_j_max"]) == (0.05, 0.006, 0.002)
+    assert export_defaults(sc)["slew_v_max"] == SLEW_LIMITS.v_max

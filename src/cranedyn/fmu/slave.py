@@ -48,6 +48,7 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
+from ..control.crane_limits import scenario_slew_limits
 from ..control.drives import HOIST_LIMITS, SLEW_LIMITS, TROLLEY_LIMITS, DriveLimits
 from ..control.loop import ClosedLoop, FlexiblePlant, PlantFailure
 from .variables import INPUTS, OUTPUTS, PARAMETERS, Parameter, select
@@ -111,9 +112,11 @@ def fmu_features(scenario: Any) -> tuple[str, ...]:
 def export_defaults(scenario: Any) -> dict[str, float | bool | int]:
     """Every parameter's default for a validated Scenario: its payload, damping, step,
     the position and rope length (and slew angle) at t = 0 of its motion, its wind,
-    and the loop's drive limits."""
+    and the loop's drive limits (the slew drive's from the scenario's crane data,
+    ``structure.slew_max_*``)."""
     from ..scenario.build import motion_laws, slew_law
 
+    limits = {**_LIMITS, "slew": scenario_slew_limits(scenario)}  # the crane's slew data
     trolley, hoist = motion_laws(scenario)
     slew = slew_law(scenario)
     starts = {"trolley": trolley, "hoist": hoist, "slew": slew}
@@ -127,7 +130,7 @@ def export_defaults(scenario: Any) -> dict[str, float | bool | int]:
             out[p.name] = int(node) if p.kind == "Integer" else float(node)
         elif kind == "limit":
             drive, field = where.split(".")
-            out[p.name] = float(getattr(_LIMITS[drive], field))
+            out[p.name] = float(getattr(limits[drive], field))
         elif kind == "start":
             law = starts[where]
             out[p.name] = float(law(0.0)[0]) if law is not None else 0.0

@@ -358,7 +358,7 @@ PARAMETERS: tuple[Parameter, ...] = (
         "false: the hoist follows hoist_speed_cmd; true: hoist_accel_cmd",
         kind="Boolean",
     ),
-    # the slew drive (slewing scenarios): control/drives.py SLEW_LIMITS by default; no
+    # the slew drive (slewing scenarios): the scenario's structure.slew_max_* by default; no
     # angle limits (a collector ring lets the jib turn without end)
     Parameter(
         "slew_initial_angle",

@@ -53,6 +53,7 @@ from ..structure.stress import StressMap, stress_map
 from ..system.as_built import AsBuilt
 from ..system.observables import Frame, Observable, default_observables
 from ..system.track import RigidTrack
+from .cache import entry_path
 
 # (name, unit, long name) of the scalar series, in CSV column order
 SERIES = [
@@ -117,10 +118,31 @@ class _Store:
         self.on_error: Callable[[], object] | None = None
 
     def _create(self, n_modes: int) -> None:
+        """The empty file (its dimensions, variables and attributes, no rows), opened for
+        the appends: a copy of the cached empty file of this layout (``_layout_template``)
+        when there is one, else written here (and cached for the next run)."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        template = _layout_template(self.series, n_modes)
+        if template is not None:
+            try:
+                shutil.copyfile(template, self.path)
+                self.h5 = h5py.File(self.path, "r+", rdcc_nbytes=self.CACHE_BYTES)
+                self.f, self.n_modes = h5netcdf.File(self.h5, "a"), n_modes
+                return
+            except Exception:  # unreadable or removed meanwhile: write the layout here
+                if self.h5 is not None:
+                    self.h5.close()
+                self.h5 = self.f = None
+        self._write_layout(self.path, n_modes)
+        _cache_layout(self.path, self.series, n_modes)
+        self.h5 = h5py.File(self.path, "r+", rdcc_nbytes=self.CACHE_BYTES)
+        self.f, self.n_modes = h5netcdf.File(self.h5, "a"), n_modes
+
+    def _write_layout(self, path: pathlib.Path, n_modes: int) -> None:
+        """Write the empty file of this store's layout at ``path`` (closed after)."""
         # track_order: what h5netcdf sets on the files it opens itself (netCDF4-C needs it)
-        self.h5 = h5py.File(self.path, "w", rdcc_nbytes=self.CACHE_BYTES, track_order=True)
-        f = h5netcdf.File(self.h5, "w")
+        h5 = h5py.File(path, "w", rdcc_nbytes=self.CACHE_BYTES, track_order=True)
+        f = h5netcdf.File(h5, "w")
         f.dimensions = {"time": None, "rope_node": None, "xyz": 3}
         v = f.create_variable("time", ("time",), float, chunks=(self.CHUNK,))
         v.attrs["units"] = "s"
@@ -143,7 +165,8 @@ class _Store:
         v = f.create_variable("peak_stress_element", ("time",), np.int64, chunks=(self.CHUNK,))
         v.attrs.update(units="1", long_name="element with the peak von Mises stress")
         f.attrs.update(software="cranedyn", cranedyn_version=__version__)
-        self.f, self.n_modes = f, n_modes
+        f.close()
+        h5.close()
 
     def append(
         self, rows: list, peak: list, eta: list, nodes: list, eta_dot: list, node_v: list
@@ -273,6 +296,55 @@ class _Store:
 
 
 _UNCLOSABLE: list = []  # (h5netcdf, h5py) files whose close failed (see ``_Store.abort``)
+
+
+# --- the empty results file of a layout, cached ---------------------------------------
+# Writing the layout takes h5netcdf ~0.1 s (0.5 s on a loaded machine): each new variable
+# on the unlimited time dimension looks up every variable already attached to it, so the
+# cost grows with the square of the ~30 variables, about a tenth of a paper-straight run.
+# The empty file depends only on the layout (the series, the number of modes) and on the
+# code and libraries that write it, so it is written once into the cache folder
+# (``io.cache``) and copied at the start of each run (~1 ms).
+
+
+def _layout_key(series: Sequence[tuple[str, str, str]], n_modes: int) -> dict:
+    return {
+        "series": [list(x) for x in series],
+        "n_modes": int(n_modes),
+        "chunk": _Store.CHUNK,
+        "versions": [
+            __version__,
+            h5py.__version__,
+            h5py.version.hdf5_version,
+            h5netcdf.__version__,
+        ],
+    }
+
+
+def _layout_path(series: Sequence[tuple[str, str, str]], n_modes: int) -> pathlib.Path:
+    return entry_path("results-layout", _layout_key(series, n_modes), ("io",), suffix=".nc")
+
+
+def _layout_template(series: Sequence[tuple[str, str, str]], n_modes: int) -> pathlib.Path | None:
+    """The cached empty file of this layout, None if there is none yet."""
+    try:
+        p = _layout_path(series, n_modes)
+        return p if p.is_file() else None
+    except OSError:
+        return None
+
+
+def _cache_layout(file: pathlib.Path, series: Sequence[tuple[str, str, str]], n_modes: int) -> None:
+    """Keep a copy of the just-written empty ``file`` as the layout's template (best
+    effort: an unwritable cache folder only costs the next run the layout again)."""
+    try:
+        target = _layout_path(series, n_modes)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = target.with_name(f"{target.name}.{os.getpid()}.tmp")
+        shutil.copyfile(file, tmp)
+        os.replace(tmp, target)  # atomic: a concurrent run sees the old file or the new
+    except OSError:
+        pass
 
 
 class Ballast:

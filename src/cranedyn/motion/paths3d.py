@@ -59,9 +59,17 @@ class _Path3D(Path):
     def sample3d(self, t: ArrayLike, /) -> LawSamples:  # pragma: no cover
         raise NotImplementedError
 
+    # the last position3d (t, p): the recorder and the ideal-point observable ask at each
+    # output time
+    _pos: tuple[float, np.ndarray] | None = None
+
     def position3d(self, t: float) -> np.ndarray:
-        """The ideal payload position (3,) [m] at t [s]."""
-        return self.sample3d(np.asarray([t], float))[0][0]
+        """The ideal payload position (3,) [m] at t [s] (a new array)."""
+        memo = self._pos
+        if memo is None or memo[0] != t:
+            memo = (float(t), self.sample3d(np.asarray([t], float))[0][0])
+            self._pos = memo
+        return memo[1].copy()
 
     def sample(self, t: ArrayLike, /) -> LawSamples:
         p, pd, pdd = self.sample3d(t)
@@ -146,6 +154,8 @@ class WaypointPath3D(_Path3D):
     def cylindrical(self, t: ArrayLike) -> tuple[LawSamples, LawSamples, LawSamples]:
         """(r, theta, z) samples, each (value, rate, acceleration) at the times t."""
         t = np.asarray(t, float)
+        if t.size == 1:  # one time (each drive law, each step): see ``_cylindrical_one``
+            return self._cylindrical_one(float(t.reshape(-1)[0]), t.shape)
         out = np.zeros((3, 3) + t.shape)  # [axis, derivative, ...]
         out[:, 0] = self.points[0].reshape(3, *([1] * t.ndim))
         for prof, d in zip(self.profiles, self.deltas):
@@ -160,6 +170,38 @@ class WaypointPath3D(_Path3D):
     def sample3d(self, t: ArrayLike, /) -> LawSamples:
         r, th, z = self.cylindrical(np.atleast_1d(np.asarray(t, float)))
         return _polar_to_xyz(r, th, z)
+
+    # the last single time's samples: the trolley, rope-length and slew laws and the
+    # recorder's ideal point all ask at a step's end time (a path is a pure function of t)
+    _one: tuple[float, tuple[int, ...], tuple] | None = None
+
+    def _cylindrical_one(
+        self, tv: float, shape: tuple[int, ...]
+    ) -> tuple[LawSamples, LawSamples, LawSamples]:
+        """``cylindrical`` at one time tv [s], as arrays of ``shape`` (read-only, shared
+        by the calls at the same tv): the array form's sum in the same order, in Python
+        floats (elementwise float64 arithmetic: the same numbers), over the profiles'
+        scalar ``_at`` (which equals their ``sample``)."""
+        memo = self._one
+        if memo is not None and memo[0] == tv and memo[1] == shape:
+            return memo[2]
+        acc = [[float(self.points[0][a]), 0.0, 0.0] for a in range(3)]
+        for prof, d in zip(self.profiles, self.deltas):
+            s = prof._at(tv)
+            for a in range(3):
+                da = float(d[a])
+                row = acc[a]
+                for k in range(3):
+                    row[k] += da * s[k]
+        arr = np.array(acc).reshape((3, 3, *shape))  # [axis, derivative, ...] as the array form
+        arr.flags.writeable = False
+        out = (
+            (arr[0, 0], arr[0, 1], arr[0, 2]),
+            (arr[1, 0], arr[1, 1], arr[1, 2]),
+            (arr[2, 0], arr[2, 1], arr[2, 2]),
+        )
+        self._one = (tv, shape, out)
+        return out
 
 
 class SlewedPath(_Path3D):

@@ -460,10 +460,19 @@ class FunctionLaw(SampledLaw):
             np.broadcast_to(np.asarray(xdd, float), t.shape).copy(),
         )
 
+    # the last time asked and its values: a law is a pure function of t, and a time step
+    # asks at its end time several times (the step operator, the recorder, the limits)
+    _last: tuple[float, tuple[float, float, float]] | None = None
+
     def __call__(self, t: float) -> tuple[float, float, float]:
+        last = self._last
+        if last is not None and last[0] == t:
+            return last[1]
         # one time: the function's first values, without ``sample``'s broadcast copies
         x, xd, xdd = self._fn(np.asarray([t], dtype=float))
-        return (float(np.ravel(x)[0]), float(np.ravel(xd)[0]), float(np.ravel(xdd)[0]))
+        out = (float(np.ravel(x)[0]), float(np.ravel(xd)[0]), float(np.ravel(xdd)[0]))
+        self._last = (float(t), out)
+        return out
 
     def __repr__(self) -> str:
         return f"{self._name}(t_start={self.t_start}, t_end={self.t_end})"

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -123,13 +124,32 @@ class StressRecovery:
         f = np.matmul(self.kT, u[self.dofs][:, :, None])[:, :, 0]
         return f - self_weight * self.f_sw if self_weight else f
 
+    @cached_property
+    def kT_rows(self) -> tuple[NDArray[np.int64], NDArray[np.int64], FloatArray]:
+        """kT's nonzero entries, row by row (CSR over the e * 12 rows, j ascending in
+        each): (ptr (12 e + 1,), the global DOF of each entry's column, its value).
+
+        Most members lie along the lattice's axes, so their kT = k_local T has 40 of
+        its 144 entries nonzero (T a signed permutation): the member loop of
+        ``peak_von_mises`` skips the zeros. Derived from kT itself, so a
+        ``dataclasses.replace(rec, kT=...)`` (the second-order check) gets its own."""
+        nz = self.kT != 0
+        el, _, j = np.nonzero(nz)  # C order: member, row i, column j ascending
+        ptr = np.zeros(nz.shape[0] * 12 + 1, np.int64)
+        np.cumsum(nz.sum(axis=2).reshape(-1), out=ptr[1:])
+        out = (ptr, np.ascontiguousarray(self.dofs[el, j]), np.ascontiguousarray(self.kT[nz]))
+        for a in out:
+            a.flags.writeable = False
+        return out
+
     def peak_von_mises(self, U: FloatArray, self_weight: float = 0.0) -> FloatArray:
         """Peak von Mises stress (k, e) [Pa] of every member for the k displacement
         columns of U (ndof, k) (self_weight: see ``element_end_forces``)."""
         U = np.ascontiguousarray(U, dtype=float)
         out = np.empty((U.shape[1], self.n_elements))
         f_sw = np.ascontiguousarray(self_weight * self.f_sw)
-        _member_von_mises(U, self.dofs, self.kT, f_sw, self.props, self.yI, self.zI, out)
+        ptr, cols, vals = self.kT_rows
+        _member_von_mises(U, ptr, cols, vals, f_sw, self.props, self.yI, self.zI, out)
         return out
 
 
@@ -256,9 +276,15 @@ def stress_map(structure: ModalBasis) -> StressMap:
 
 
 @njit(cache=True)
-def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
+def _member_von_mises(U, ptr, cols, vals, f_sw, props, yI, zI, out):
     """Peak von Mises stress out[c, el] of every member el for the displacement columns
     U[:, c] (c = 0 .. k-1).
+
+    ptr, cols, vals: the nonzero entries of the members' kT (``StressRecovery.kT_rows``):
+    row i of member el is entries ptr[12 el + i] .. ptr[12 el + i + 1] - 1, with the
+    global DOF cols[p] and the value vals[p]. The sum over them, in the order of the
+    columns, is the dense row's sum without its exact-zero terms: the same number
+    (x + 0 u = x for a finite displacement u).
 
     props (e, 6): A, Iy, Iz, torsion modulus, Avy, Avz; yI = y / Iz, zI = z / Iy (e, p)
     of the recovery points (y, z) (the bending stress M z / I as M (z / I): equal to
@@ -267,8 +293,11 @@ def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
     read once per block; the loops over the columns vectorise):
     end forces f = kT u_e - f_sw; end 1 carries -f[0:6], end 2 f[6:12] (section forces
     N, Vy, Vz, T, My, Mz); at a recovery point sigma = N/A + My z/Iy - Mz y/Iz,
-    tau = |T|/W_t + hypot(Vy/Avy, Vz/Avz) and sigma_vm = sqrt(sigma^2 + 3 tau^2); a NaN
-    stress at any point makes the member's peak NaN.
+    tau = |T|/W_t + sqrt((Vy/Avy)^2 + (Vz/Avz)^2) and sigma_vm = sqrt(sigma^2 + 3 tau^2);
+    a NaN stress at any point makes the member's peak NaN. (The shear's sqrt of a sum of
+    squares instead of ``np.hypot``: hypot is a library call per column that the loop
+    cannot vectorise, and it took half of the member loop's time; the two differ by an ulp,
+    and the squares overflow only beyond 1e154 Pa.)
     """
     k = U.shape[1]
     e, npt = yI.shape
@@ -282,9 +311,10 @@ def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
     for el in range(e):
         f[:] = 0.0
         for i in range(12):
-            for j in range(12):
-                a = kT[el, i, j]
-                row = dofs[el, j]
+            r = 12 * el + i
+            for p in range(ptr[r], ptr[r + 1]):
+                a = vals[p]
+                row = cols[p]
                 for c in range(k):
                     f[i, c] += a * U[row, c]
             for c in range(k):
@@ -296,9 +326,9 @@ def _member_von_mises(U, dofs, kT, f_sw, props, yI, zI, out):
             o = 6 * end
             sg = -1.0 if end == 0 else 1.0
             for c in range(k):
-                tau = abs(sg * f[o + 3, c]) / Wt + np.hypot(
-                    sg * f[o + 1, c] / Avy, sg * f[o + 2, c] / Avz
-                )
+                vy = f[o + 1, c] / Avy
+                vz = f[o + 2, c] / Avz
+                tau = abs(f[o + 3, c]) / Wt + np.sqrt(vy * vy + vz * vz)
                 s_n[c] = sg * f[o, c] / A
                 t3[c] = 3 * tau**2
                 My[c] = sg * f[o + 4, c]

@@ -167,10 +167,6 @@ class WaypointPath3D(_Path3D):
             (out[2, 0], out[2, 1], out[2, 2]),
         )
 
-    def sample3d(self, t: ArrayLike, /) -> LawSamples:
-        r, th, z = self.cylindrical(np.atleast_1d(np.asarray(t, float)))
-        return _polar_to_xyz(r, th, z)
-
     # the last single time's samples: the trolley, rope-length and slew laws and the
     # recorder's ideal point all ask at a step's end time (a path is a pure function of t)
     _one: tuple[float, tuple[int, ...], tuple] | None = None
@@ -202,6 +198,10 @@ class WaypointPath3D(_Path3D):
         )
         self._one = (tv, shape, out)
         return out
+
+    def sample3d(self, t: ArrayLike, /) -> LawSamples:
+        r, th, z = self.cylindrical(np.atleast_1d(np.asarray(t, float)))
+        return _polar_to_xyz(r, th, z)
 
 
 class SlewedPath(_Path3D):

@@ -4,8 +4,10 @@ trees side by side: each run a fresh process with ``PYTHONPATH=<tree>/src``, the
 interleaved ``--repeat`` times (a shared machine's load drifts: each tree sees the same),
 the run with the least CPU time of each (tree, scenario) kept.
 
-Figures per run, set-up (model build, static start) excluded: wall and CPU time [s] of the
-time loop with recording and the results written, real-time factors (simulated time /
+Figures per run, set-up (model build, static start) excluded: wall and CPU time [s] from
+the start of the time loop (``simulate``) to the end of ``run_scenario`` (recording, the
+results written, the summary; CPU time of this process, the steadier figure on a shared
+machine), real-time factors (simulated time /
 that time), steps, Newton iterations and Jacobians per step, remeshes, and the summary's
 headline numbers (payload RMSE, peak jib-tip dz, peak von Mises), so a speed change that
 moves results shows.
@@ -35,19 +37,25 @@ from cranedyn.scenario import builtin_scenario
 name = {name!r}
 with tempfile.TemporaryDirectory() as out:  # warm the caches (compiled kernels, modes)
     run_scenario(builtin_scenario(name), out, t_stop=0.2, handle_signals=False)
+# the time loop's start: the set-up (build, static start) ends where simulate begins
+import cranedyn.system.simulation as simulation
+loop = simulation.simulate
+start = []
+def timed(*args, **kw):
+    start.append((time.perf_counter(), time.process_time()))
+    return loop(*args, **kw)
+simulation.simulate = timed
 with tempfile.TemporaryDirectory() as out:
-    t0, c0 = time.perf_counter(), time.process_time()
     res = run_scenario(builtin_scenario(name), out, handle_signals=False)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    wall, cpu = time.perf_counter() - start[0][0], time.process_time() - start[0][1]
 s = res.summary
-setup = s["setup_time_s"]
 n = s["cranedyn_steps"]
 r = dict(
     status=res.status, t_end_s=s["t_end_reached_s"], steps=n,
     newton_per_step=s["newton_iterations"] / n, jacobians_per_step=s["jacobians"] / n,
-    remeshes=s["remeshes"], setup_s=setup, wall_s=wall - setup, cpu_s=cpu - setup,
-    ms_per_step_cpu=1e3 * (cpu - setup) / n,
-    rtf_wall=s["t_end_reached_s"] / (wall - setup), rtf_cpu=s["t_end_reached_s"] / (cpu - setup),
+    remeshes=s["remeshes"], setup_s=s["setup_time_s"], wall_s=wall, cpu_s=cpu,
+    ms_per_step_cpu=1e3 * cpu / n,
+    rtf_wall=s["t_end_reached_s"] / wall, rtf_cpu=s["t_end_reached_s"] / cpu,
 )
 r.update({{k: v for k, v in s.items() if k.startswith(("rmse", "peak_", "max_path", "residual_"))
           and isinstance(v, float)}})

@@ -102,3 +102,30 @@ def test_stress_map_equals_full_recovery(crane, reduced):
     i = 3
     exact = reduced.stresses(np.eye(reduced.n)[i], 0.0).sigma_vm.max()
     assert s[i] == pytest.approx(exact, rel=1e-9)
+
+
+def test_member_loop_equals_dense_recovery(crane):
+    """The compiled member loop (kT's nonzero entries only, the shear as a root of a sum of
+    squares) against the recovery written out densely in numpy (f = kT u_e - f_sw, the
+    section forces at both ends, np.hypot for the shear) on the T8063's 1434 members, for
+    random displacements that load every dof: equal to round-off (the dense matmul sums
+    in another order; 1e-12 of each member's stress is ~1e4 ulp of headroom)."""
+    from cranedyn.structure.stress import StressRecovery
+
+    m, _, _ = crane
+    rec = StressRecovery.of(m)
+    ptr, _, _ = rec.kT_rows
+    assert ptr[-1] == np.count_nonzero(rec.kT) < rec.kT.size  # the zeros are skipped
+    rng = np.random.default_rng(7)
+    U = rng.normal(scale=1e-3, size=(m.n_nodes * 6, 3))
+    got = rec.peak_von_mises(U, self_weight=1.0)
+    for c in range(U.shape[1]):
+        f = np.einsum("eij,ej->ei", rec.kT, U[rec.dofs, c]) - rec.f_sw
+        best = np.zeros(rec.n_elements)
+        for end, sg in ((0, -1.0), (1, 1.0)):
+            N, Vy, Vz, T, My, Mz = (sg * f[:, 6 * end + k] for k in range(6))
+            A, Wt, Avy, Avz = rec.props[:, 0], rec.props[:, 3], rec.props[:, 4], rec.props[:, 5]
+            tau = np.abs(T) / Wt + np.hypot(Vy / Avy, Vz / Avz)
+            sig = N[:, None] / A[:, None] + My[:, None] * rec.zI - Mz[:, None] * rec.yI
+            best = np.maximum(best, np.max(np.sqrt(sig**2 + 3 * tau[:, None] ** 2), axis=1))
+        np.testing.assert_allclose(got[c], best, rtol=1e-12, atol=0)

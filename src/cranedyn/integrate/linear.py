@@ -450,8 +450,12 @@ class BorderedBandedSolver:
         W: np.ndarray | None = None,
         bw: int = CHAIN_BANDWIDTH,
         leading_rows: bool = False,
+        compliance: float | None = None,
     ) -> None:
         self.d = np.asarray(d, float)
+        # a compliant constraint (reeved crane, docs/hoisting.md): the block [[A, G^T],
+        # [G, -c I]] has the Schur complement S + c I (c = compliance / beta' [m/N])
+        self.compliance = compliance
         self.ab = ab
         self.G_s = G_s
         self.G_r = G_r
@@ -481,7 +485,7 @@ class BorderedBandedSolver:
             ul = self.ab.copy(order="F")  # the LU fallback needs the matrix intact
             ok, S = _factor_leading(self.d, ul, self.bw, self.G_s, PIVOT_THRESHOLD)
             if ok:
-                self._kind, self._ul, self._S, self._Y = "ul", ul, S, _NO_COLUMNS
+                self._kind, self._ul, self._S, self._Y = "ul", ul, self._soft(S), _NO_COLUMNS
                 return
         self._ipiv = np.empty(self.n_r, dtype=np.int64)
         G_r = np.ascontiguousarray(self.G_r)
@@ -495,8 +499,14 @@ class BorderedBandedSolver:
         elif self.n_s:
             self._Ys = self._solve_s(self.G_s.T)  # A_s^-1 G_s^T (Woodbury)
             S = S + self.G_s @ self._Ys
-        self._S = S
+        self._S = self._soft(S)
         self._kind = "lu"
+
+    def _soft(self, S: np.ndarray) -> np.ndarray:
+        """S + c I with a compliance c (the constraint's own block -c I), else S itself."""
+        if self.compliance is None:
+            return S
+        return S + self.compliance * np.eye(S.shape[0])
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         if self._kind is None:

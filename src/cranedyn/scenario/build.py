@@ -16,6 +16,7 @@ the source of the code that computes it (``structure/``), in ``$CRANEDYN_CACHE``
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import wraps
@@ -23,6 +24,7 @@ from typing import Any, TypeVar, cast
 
 import numpy as np
 
+from ..cable.drag import RopeAero
 from ..cable.section import CableSection
 from ..constants import G
 from ..integrate.newton import NewtonOptions
@@ -55,6 +57,7 @@ from ..structure.stress import stress_map
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
 from ..system.limits import PlausibilityLimits
+from ..system.reeving import Reeving, RopePath, reeving_of
 from ..system.rope import RemeshRule, RopeMesh
 from ..system.track import RigidTrack
 from .errors import ScenarioError
@@ -446,6 +449,9 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         slack_strain=r.slack_strain,
     )
     rule = RemeshRule(r.element_length, r.split_factor, r.merge_factor)
+    reeving, section, aero = _reeved(
+        scenario, section, rope_aero(scenario, wind_field(scenario))
+    )  # [hoist]: the falls as one bundle (docs/hoisting.md)
     parts = CraneParts(
         structure=structure,
         section=section,
@@ -457,8 +463,9 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         rule=rule,
         curvature=r.curvature,
         slew_law=slew_law(scenario, z_track),
-        aero=rope_aero(scenario, wind_field(scenario)),  # [wind] (scenario/wind.py)
+        aero=aero,  # [wind] (scenario/wind.py; n times the drag when reeved)
         structure_wind=wind_load,
+        reeving=reeving,
     )
     L0 = rope_length(0.0)[0]
     n0 = max(1, round(L0 / rule.Ls))
@@ -484,6 +491,30 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         limits=PlausibilityLimits.from_scenario(scenario, structure),
         warnings=tuple(warnings),
     )
+
+
+# --- [hoist]: reeving (system/reeving.py, docs/hoisting.md) -----------------------------
+def reeving_of_scenario(scenario: Scenario, rope: CableSection) -> Reeving | None:
+    """The scenario's reeving of the single rope ``rope`` (None: the single fall)."""
+    h = scenario.hoist
+    if h is None:
+        return None
+    path = RopePath(h.root_sheave_x, h.jib_head_x, h.winch_line)
+    return reeving_of(h.reeving, rope, h.sheave_efficiency, path)
+
+
+def _reeved(
+    scenario: Scenario, rope: CableSection, aero: RopeAero | None
+) -> tuple[Reeving | None, CableSection, RopeAero | None]:
+    """(reeving, the rope model's section, its drag): for n falls the bundle's section
+    (n EA, n EI, n rhoA) and n times the single rope's drag (n ropes side by side, no
+    shielding: an upper bound); the single fall's own section and drag otherwise."""
+    rv = reeving_of_scenario(scenario, rope)
+    if rv is None:
+        return None, rope, aero
+    if aero is not None:
+        aero = dataclasses.replace(aero, d=rv.falls * aero.d)
+    return rv, rv.bundle_section(), aero
 
 
 # --- an in-process memo of the structures (opt-in: campaign workers) -------------------

@@ -372,6 +372,64 @@ class TrolleySection(_Section):
     )
 
 
+# --- [hoist]: the reeving of the hoist rope (system/reeving.py, docs/hoisting.md) ---------
+class HoistSection(_Section):
+    reeving: Literal["single", "2-fall", "4-fall"] = F(
+        "single",
+        "Reeving of the hoist rope: 'single' = one fall hanging from a fixed point on the "
+        "trolley (the paper's model); '2-fall', '4-fall' = the rope from the winch over the "
+        "root sheave along the jib to the trolley, n falls to the hook block, back to the "
+        "trolley and along the jib to the dead end at the jib head (the motion's hoist law "
+        "is then the fall length; the winch pays out n times its rate)",
+        allowed="'single', '2-fall' or '4-fall'",
+    )
+    sheave_efficiency: float = F(
+        1.0,
+        "Efficiency of one turning sheave (fall and run tensions of the outputs: the "
+        "quasi-static geometric series; 1 = frictionless)",
+        "-",
+        "0.5 <= eta <= 1; only with reeving '2-fall' or '4-fall'",
+        ge=0.5,
+        le=1.0,
+    )
+    root_sheave_x: float = F(
+        1.0,
+        "Position of the sheave at the jib root that turns the winch line onto the jib "
+        "(model value for the T8063)",
+        "m",
+        "-5 <= x <= 10 and < the trolley's positions",
+        ge=-5.0,
+        le=10.0,
+    )
+    jib_head_x: float = F(
+        80.0,
+        "Position of the rope's dead end at the jib head (model value for the T8063)",
+        "m",
+        "40 <= x <= 90 and > the trolley's positions",
+        ge=40.0,
+        le=90.0,
+    )
+    winch_line: float = F(
+        6.0,
+        "Length of the rope from the winch drum on the counter-jib to the root sheave "
+        "(model value for the T8063)",
+        "m",
+        "0 <= L <= 40",
+        ge=0.0,
+        le=40.0,
+    )
+
+    @model_validator(mode="after")
+    def _efficiency_needs_falls(self) -> Any:
+        if self.reeving == "single" and self.sheave_efficiency != 1.0:
+            raise ScenarioError(
+                f"hoist.sheave_efficiency = {self.sheave_efficiency}: the single fall has no "
+                f"sheaves in the model; allowed: 1.0 with reeving 'single', or reeving "
+                f"'2-fall' / '4-fall'"
+            )
+        return self
+
+
 # --- motion laws ---------------------------------------------------------------------
 class ConstantLaw(_Section):
     type: Literal["constant"]
@@ -782,6 +840,7 @@ class Scenario(_Section):
     rope: RopeSection = RopeSection()
     hook: HookSection = HookSection()
     trolley: TrolleySection = TrolleySection()
+    hoist: HoistSection | None = None  # [hoist]: reeving (docs/hoisting.md); None: single
     motion: MotionSection
     solver: SolverSection = SolverSection()
     output: OutputSection = OutputSection()

@@ -79,7 +79,27 @@ def check_scenario(s: Scenario) -> list[str]:
     errors = check_motion(s, trolley=trolley, rope=rope)
     if slew is not None:
         errors += check_slew(s, slew)
+    errors += check_reeving(s, trolley)
     return errors + check_wind(s)
+
+
+def check_reeving(s: Scenario, trolley: PlannedLaw) -> list[str]:
+    """The problems of the [hoist] reeving of ``s``: the trolley must stay between the
+    root sheave and the dead end at the jib head, where the in-run and out-run have
+    positive length (docs/hoisting.md)."""
+    h = s.hoist
+    if h is None or h.reeving == "single":
+        return []
+    t = np.linspace(0.0, s.scenario.t_end, 2001)
+    x = trolley.sample(t)[0]
+    errors = []
+    if x.min() <= h.root_sheave_x or x.max() >= h.jib_head_x:
+        errors.append(
+            f"hoist: the trolley runs over {_fmt(x.min())} .. {_fmt(x.max(), 'm')}, outside "
+            f"the rope's runs; allowed: hoist.root_sheave_x = {_fmt(h.root_sheave_x, 'm')} "
+            f"< x_T < hoist.jib_head_x = {_fmt(h.jib_head_x, 'm')}"
+        )
+    return errors
 
 
 def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:

@@ -56,6 +56,7 @@ from ..integrate.linear import (
 from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
 from .protocols import DriveLaw, TrackStructure, track_frame
+from .reeving import Reeving
 from .rope import RemeshRule, RopeMesh, rope_model
 from .slewing import E_Z_SKEW, SlewTerms, rotation_z, slew_terms
 
@@ -148,6 +149,10 @@ class CraneParts:
     # the structure's member wind load (structure.wind.StructureWind: modal_force(t, theta),
     # resultant(t, theta)); None: no wind on the structure
     structure_wind: StructureWindLoad | None = None
+    # n falls (system/reeving.py, docs/hoisting.md): section is then the falls' bundle
+    # (reeving.bundle_section()), rope_length the fall length, and the runs' stretch is the
+    # compliance c of the trolley constraint r_Q - r_P - c lambda = 0; None: one fall
+    reeving: Reeving | None = None
 
 
 @dataclass(frozen=True)
@@ -446,6 +451,15 @@ class CraneWorkspace:
             self._mass_band = (Mb, abM)
         return Mb, pm, self._mass_band[1]
 
+    def constraint_compliance(self, t: float) -> float:
+        """c [m/N] of the trolley constraint r_Q - r_P - c lambda = 0: the runs' stretch
+        per newton of bundle tension (``Reeving.compliance``; docs/hoisting.md §2); 0.0
+        without reeving (the rigid attachment, the same numbers as before)."""
+        rv = self.parts.reeving
+        if rv is None:
+            return 0.0
+        return rv.compliance(float(self.track_at(t)[4][0]))
+
     def constraint_jacobian(self, J: np.ndarray) -> np.ndarray:
         """Phi_x = [-J, I_Q] (3, ndof) dense, of the track Jacobian J (3, n_s); without
         structure modes (J empty) the same array every time (read-only)."""
@@ -580,6 +594,10 @@ class CraneWorkspace:
             vP = vP + sl[1] * (E_Z_SKEW @ rP)
         out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
         out["trolley_gravity"] = -mT * float(g @ rP)
+        comp = self.constraint_compliance(t)
+        if comp > 0.0:  # the runs' strain energy: |r_Q - r_P|^2 / (2 c) = c |lambda|^2 / 2
+            dQ = q[:3] - rP
+            out["runs_strain"] = float(dQ @ dQ) / (2.0 * comp)
         out["total"] = sum(out.values())
         return out
 
@@ -680,6 +698,8 @@ class CraneWorkspace:
         moving = (
             e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
         )
+        if "runs_strain" in e:  # reeved: the runs' stretch is rope strain too
+            moving += e["runs_strain"]
         return e["total"], moving, p
 
     @staticmethod
@@ -761,14 +781,15 @@ def _slew_forces(Gy, G, P, fx, w, eta, etad, out):
 
 @njit(cache=True)
 def _crane_residual(
-    rope, Mm, pm, k, c, fg, Gy, Gs, P, fx, w, X0, J, G, qdd, q, v, lam, bp, R, K, C
+    rope, Mm, pm, k, c, fg, Gy, Gs, P, fx, w, X0, J, G, comp, qdd, q, v, lam, bp, R, K, C
 ):
     """``CraneStepOperator.saddle_residual`` without a trolley mass, in one compiled call:
     the forces F = [omega^2 eta + 2 zeta omega eta' - f_g (``_modal_forces``) + the
     slewing terms K_x eta + C_x eta' + f_x (``_slew_forces``; empty arrays: none);
     F_rope(q, q') (``chain_forces_kernel``, its tangents into K, C when they are not
     empty)], M qdd = [eta''; (Mm ⊗ I3 + diag pm) q''] and Phi = r_Q - (X_P + J eta),
-    handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]).
+    handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]);
+    comp > 0 (reeved): Phi = r_Q - r_P - comp lambda, the runs' series compliance.
     Returns its max(max |F|, max |M qdd|) and max |x|."""
     ns = k.shape[0]
     nr = pm.shape[0]
@@ -790,6 +811,8 @@ def _crane_residual(
         for i in range(ns):
             rP += J[r, i] * q[i]
         phi[r] = q[ns + r] - rP
+        if comp != 0.0:
+            phi[r] -= comp * lam[r]
     return saddle_residual(Mq, F, G, lam, phi, bp, q, R)
 
 
@@ -859,6 +882,7 @@ class CraneStepOperator:
         self.fg = model.structure_load(t)  # f_g (+ f_wind(t) with wind on the structure)
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
         self.G = model.constraint_jacobian(self.J)
+        self.comp = model.constraint_compliance(t)  # [m/N]; 0.0: rigid attachment
         self._rope_forces = model.rope_ws.forces_at(t)
         self._ks_max: float | None = None
         self.slew = model.slew_structure(t)  # (G_y, G, P, f_x, [W, W']) or None
@@ -918,7 +942,9 @@ class CraneStepOperator:
         where only the composed path applies (a trolley mass, rope damping)."""
         rf = self._rope_forces
         if self.mT > 0 or not rf.valid or rf.data is None:
-            return None
+            if self.comp == 0.0:
+                return None
+            return self._compliant_composed(qdd, x, v, lam, bp, tangent)
         ne = self.Mm.shape[0]
         moving = rf.data.act.size > 0
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
@@ -927,13 +953,30 @@ class CraneStepOperator:
         Gy, Gs, P, fx, w = self._slew_args
         fmax, qmax = _crane_residual(
             rf.data, self.Mm, self.pm, self.k, self.c, self.fg, Gy, Gs, P, fx, w,
-            self.X0, self.J, self.G, qdd, x, v, lam, bp, R, K, C,
+            self.X0, self.J, self.G, self.comp, qdd, x, v, lam, bp, R, K, C,
         )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
         abK = band_storage(self.nr)
         add_chain_blocks(abK, K, 1.0, CHAIN_BANDWIDTH)
         return R, fmax, qmax, CraneTangent(abK, C if moving else None, self)
+
+    def _compliant_composed(
+        self, qdd: np.ndarray, x: np.ndarray, v: np.ndarray, lam: np.ndarray, bp: float, tangent: bool
+    ) -> tuple[np.ndarray, float, float, CraneTangent | None]:
+        """The composed path's residual (``dynamics``: mass_times, forces, constraints) with
+        the compliant constraint Phi = r_Q - r_P - c lambda (reeved, with a trolley mass or
+        rope damping/drag)."""
+        Mq = self.mass_times(qdd)
+        if tangent:
+            F, tan = self.forces(x, v)
+        else:
+            F, tan = self.residual_forces(x, v), None
+        phi, G = self.constraints(x, v)
+        phi = phi - self.comp * lam
+        R = np.empty(x.shape[0] + 3)
+        fmax, qmax = saddle_residual(Mq, F, G, lam, phi, bp, x, R)
+        return R, fmax, qmax, tan
 
     def residual_forces(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
         """F of ``forces`` without the tangents (a residual check)."""
@@ -956,8 +999,8 @@ class CraneStepOperator:
         return x[self.ns : self.ns + 3] - rP, self.G
 
     def jacobian(self, tangent: CraneTangent, gp: float, bp: float) -> BorderedBandedSolver:
-        """The step Jacobian [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]] of the tangents of
-        one force evaluation, as a structured solver."""
+        """The step Jacobian [[M + gp C + bp K, Phi_q^T], [Phi_q, -c/bp I]] of the tangents
+        of one force evaluation, as a structured solver (c: the compliance, 0 unreeved)."""
         ab = np.empty(self.abM.shape, order="F")
         band_newton_matrix(
             self.abM,
@@ -987,4 +1030,5 @@ class CraneStepOperator:
             U,
             W,
             leading_rows=True,
+            compliance=self.comp / bp if self.comp else None,
         )

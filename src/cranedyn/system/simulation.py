@@ -59,9 +59,48 @@ def static_start(
     """
     ws = model.workspace() if isinstance(model, CraneModel) else model
     x0 = straight_rope_guess(ws, t, np.array(model.parts.structure.eta_gravity))
-    x = solve_static(ws, x0, t, load_steps, options)
+    if ws.constraint_compliance(t) > 0.0:
+        x = _compliant_static(ws, x0, t, load_steps, options)
+    else:
+        x = solve_static(ws, x0, t, load_steps, options)
     assert isinstance(x, np.ndarray)  # the positions only (no return_multipliers)
     return consistent_state(ws, t, x, np.zeros(model.ndof))
+
+
+# the fixed point of _compliant_static stops when the runs' stretch c lambda changes by
+# less than this [m] (its contraction factor is ~ c times the rope's lateral/axial
+# geometric stiffness at the top, ~1e-6: measured 2-3 iterations on the reeved T8063)
+_COMPLIANT_STATIC_TOL = 1e-12
+_COMPLIANT_STATIC_MAX_ITER = 20
+
+
+def _compliant_static(
+    ws: CraneWorkspace, x0: np.ndarray, t: float, load_steps: int, options: NewtonOptions
+) -> np.ndarray:
+    """Statics of the reeved crane (constraint r_Q - r_P - c lambda = 0, docs/hoisting.md):
+    the generic static solver knows rigid constraints only, so the runs' stretch c lambda
+    is iterated as a sheave offset d until d = c lambda (d in the structure's frame: the
+    offset is added before the slew rotation, ``CraneWorkspace.track_at``)."""
+    c = ws.constraint_compliance(t)
+    sl = ws.slew_at(t)
+    R = np.eye(3) if sl is None else sl[3]
+    base = np.asarray(ws.parts.sheave_offset, float)
+    d = np.zeros(3)
+    x = x0
+    for it in range(_COMPLIANT_STATIC_MAX_ITER):
+        parts = replace(ws.parts, sheave_offset=tuple(base + d), reeving=None)
+        w = CraneModel(parts, ws.mesh).workspace()
+        steps = load_steps if it == 0 else 1
+        x, mu = solve_static(w, x, t, steps, options, return_multipliers=True)
+        d_new = R.T @ (c * mu)
+        change = float(np.max(np.abs(d_new - d)))
+        d = d_new
+        if change <= _COMPLIANT_STATIC_TOL:
+            return x
+    raise RuntimeError(
+        f"reeved statics: the runs' stretch c lambda did not settle in "
+        f"{_COMPLIANT_STATIC_MAX_ITER} iterations (last change {change:.3g} m)"
+    )
 
 
 @dataclass

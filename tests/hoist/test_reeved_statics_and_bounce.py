@@ -7,8 +7,15 @@ import pytest
 from cranedyn.cable import CableSection
 from cranedyn.integrate import consistent_state, newmark
 from cranedyn.motion.profiles import Constant
-from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, run
-from cranedyn.system import static_start
+from cranedyn.system import (
+    CraneModel,
+    CraneParts,
+    RemeshRule,
+    RigidTrack,
+    RopeMesh,
+    run,
+    static_start,
+)
 from cranedyn.system.reeving import Reeving, RopePath
 
 ROPE = CableSection.circular(radius=0.01, E=50e9, rho=7850.0, tension_only=True)
@@ -18,8 +25,9 @@ X_T = 40.0  # trolley position [m]
 M_HUNG = 12500.0 + 3103.0  # payload + hook block [kg]
 
 
-def reeved(n, L, mass=M_HUNG, rope=ROPE, Ls=1.0, trolley=None, hoist=None, path=RopePath()):
-    rv = Reeving(n, rope, path)
+def reeved(n, L, mass=M_HUNG, rope=ROPE, Ls=1.0, trolley=None, hoist=None, path=None):
+    """(reeving, parts, model) of n falls of unstretched length L [m] on the rigid track."""
+    rv = Reeving(n, rope, RopePath() if path is None else path)
     p = CraneParts(
         RigidTrack(H),
         rv.bundle_section(),
@@ -35,7 +43,7 @@ def reeved(n, L, mass=M_HUNG, rope=ROPE, Ls=1.0, trolley=None, hoist=None, path=
 @pytest.mark.parametrize("n", [2, 4])
 def test_statics_tension_per_fall_and_hook_stretch(n):
     L = 30.0
-    rv, p, model = reeved(n, L)
+    rv, _p, model = reeved(n, L)
     st = static_start(model)
     m_falls = n * ROPE.rhoA * L  # the n falls' rope [kg]
     # the multiplier is the bundle's pull on the trolley: hung mass + the falls' weight
@@ -49,9 +57,7 @@ def test_statics_tension_per_fall_and_hook_stretch(n):
     # stretches (M g L / n + rhoA g L^2 / 2) / EA; the runs (tension T = W / n over
     # L_runs) stretch T L_runs / EA, shared by the n falls
     runs = rv.path.runs_length(X_T)
-    drop = (M_HUNG * G * L / n + ROPE.rhoA * G * L**2 / 2) / ROPE.EA + W * runs / (
-        n * n * ROPE.EA
-    )
+    drop = (M_HUNG * G * L / n + ROPE.rhoA * G * L**2 / 2) / ROPE.EA + W * runs / (n * n * ROPE.EA)
     hook = model.rope.positions(st.q)[-1]
     # the linear law holds above the slack strain (strain 1e-3 >> 1e-4): exact up to the
     # Newton tolerance tol_q 1e-10 m of the runs' fixed point and the solve
@@ -109,7 +115,7 @@ def test_hook_bounce_frequency_against_closed_form(n):
     # Rayleigh's falls-mass estimate errs by ~(m_f / M)^2 / 90 < 1e-5, the rope's own
     # axial modes (> 100 rad/s) add ripple that the 8-period mean averages out.
     L = 30.0
-    w, w_ref, rv, k = _bounce_frequency(n, L, ROPE, dt=0.005, periods=8)
+    w, w_ref, _rv, _k = _bounce_frequency(n, L, ROPE, dt=0.005, periods=8)
     assert w == pytest.approx(w_ref, rel=1e-3)
     # the runs matter: the falls alone (k = n EA / L) would be 30-40 % stiffer
     w_falls_only = np.sqrt(n * ROPE.EA / L / M_HUNG)

@@ -82,9 +82,11 @@ class RopePath:
         """(winch line, in-run, out-run) [m] with the trolley at x_T [m]: the in-run from
         the root sheave to the trolley, the out-run from the trolley to the dead end."""
         if self.both_runs_to_head:  # winch line over a jib-head sheave back to the trolley
-            return self.winch_line + (self.jib_head_x - self.root_sheave_x), (
-                self.jib_head_x - x_T
-            ), self.jib_head_x - x_T
+            return (
+                self.winch_line + (self.jib_head_x - self.root_sheave_x),
+                (self.jib_head_x - x_T),
+                self.jib_head_x - x_T,
+            )
         return self.winch_line, x_T - self.root_sheave_x, self.jib_head_x - x_T
 
     def runs_length(self, x_T: float) -> float:

@@ -43,6 +43,7 @@ from .io.results import (
     Ballast,
     Recorder,
     estimate_bytes,
+    reeving_summary,
     reserve_summary,
     scenario_file_text,
     slew_summary,
@@ -54,6 +55,7 @@ from .motion import motion_end
 from .scenario import Scenario, builtin_names, builtin_scenario, scenario_to_toml
 from .scenario.build import Setup, build
 from .system.crane import CraneModel
+from .system.hoist_observables import ReevingTensions
 from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
 from .system.observables import Observable, observables, slewing_observables
@@ -317,6 +319,8 @@ def _run_locked(
                 *outputs,
                 *wind_observables(structure=setup.parts.structure_wind is not None),
             )
+        if setup.parts.reeving is not None:  # [hoist]: fall and run tensions (docs/hoisting.md)
+            outputs = (*outputs, ReevingTensions(setup.parts.reeving))
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -529,6 +533,8 @@ def _run_started(
         )
         if setup.parts.slew_law is not None:
             summary.update(slew_summary(recorder, _motion_end(setup)))
+        if setup.parts.reeving is not None:
+            summary.update(reeving_summary(recorder, setup.parts.reeving.falls))
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,

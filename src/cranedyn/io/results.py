@@ -775,6 +775,31 @@ def slew_summary(recorder: Recorder, motion_end: float) -> dict:
     return out
 
 
+def reeving_summary(recorder: Recorder, falls: int) -> dict:
+    """A reeved run's summary keys (issue 14, docs/hoisting.md): ``falls``, the largest
+    tension in any fall ``peak_fall_tension_N``, of the winch line (the winch's rope
+    pull) ``peak_winch_line_tension_N`` and the runs' jib compression
+    ``peak_jib_compression_N`` [N] over the run (``system.hoist_observables``)."""
+    names = [f"fall_tension_{k + 1}" for k in range(falls)]
+    peak = {"fall": 0.0, "winch": 0.0, "jib": 0.0}
+    for c in recorder.columns([*names, "winch_line_tension", "jib_compression"]):
+        for key, cols in (
+            ("fall", names),
+            ("winch", ["winch_line_tension"]),
+            ("jib", ["jib_compression"]),
+        ):
+            for col in cols:
+                v = np.asarray(c[col], float)
+                if v.size and np.isfinite(v).any():
+                    peak[key] = max(peak[key], float(np.nanmax(v)))
+    return {
+        "falls": falls,
+        "peak_fall_tension_N": peak["fall"],
+        "peak_winch_line_tension_N": peak["winch"],
+        "peak_jib_compression_N": peak["jib"],
+    }
+
+
 def strict_json(obj: Any) -> Any:
     """``obj`` with every NaN / infinity replaced by None (JSON null) and numpy scalars
     and arrays made plain Python, so that ``json.dumps(..., allow_nan=False)`` holds."""

@@ -962,7 +962,13 @@ class CraneStepOperator:
         return R, fmax, qmax, CraneTangent(abK, C if moving else None, self)
 
     def _compliant_composed(
-        self, qdd: np.ndarray, x: np.ndarray, v: np.ndarray, lam: np.ndarray, bp: float, tangent: bool
+        self,
+        qdd: np.ndarray,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
     ) -> tuple[np.ndarray, float, float, CraneTangent | None]:
         """The composed path's residual (``dynamics``: mass_times, forces, constraints) with
         the compliant constraint Phi = r_Q - r_P - c lambda (reeved, with a trolley mass or

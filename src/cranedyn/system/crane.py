@@ -87,6 +87,23 @@ _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
 _NONE_PRESCRIBED = Prescribed(np.zeros(0, dtype=int), _EMPTY, _EMPTY, _EMPTY)  # nothing is
 _NONE_PRESCRIBED.index.flags.writeable = False  # prescribed in the crane (at any t)
+_E_Z = np.array([0.0, 0.0, 1.0])
+_E_Z.flags.writeable = False
+
+
+def _runs_row(reeving: Reeving | None, structure: TrackStructure) -> np.ndarray | None:
+    """a (n_s,) = e . (J_head - J_root) / n: the runs' length along the deformed jib
+    changes by n a eta (e: the unit vector from root sheave to jib head on the undeformed
+    track), and each fall by -a eta (docs/hoisting.md §3). None without reeving, without
+    structure modes, or for the demonstration path with both runs to the jib head."""
+    if reeving is None or not int(structure.n) or reeving.path.both_runs_to_head:
+        return None
+    Xr, Jr = structure.track_jacobian(reeving.path.root_sheave_x)[:2]
+    Xh, Jh = structure.track_jacobian(reeving.path.jib_head_x)[:2]
+    e = (Xh - Xr) / np.linalg.norm(Xh - Xr)
+    a = e @ (Jh - Jr) / reeving.falls
+    a.flags.writeable = False
+    return a
 
 
 @njit(cache=True)
@@ -176,6 +193,9 @@ class CraneModel:
     )
     rigid_G: np.ndarray | None = field(init=False, repr=False, compare=False)
     slew: SlewTerms | None = field(init=False, repr=False, compare=False)
+    # reeved on a flexible structure: the row a (n_s,) with a eta = the change of the runs'
+    # length along the deformed jib / n (docs/hoisting.md §3); None: no such term
+    runs_row: np.ndarray | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         p = self.parts
@@ -215,6 +235,7 @@ class CraneModel:
             G[:, :3] = np.eye(3)
             G.flags.writeable = False
         object.__setattr__(self, "rigid_G", G)
+        object.__setattr__(self, "runs_row", _runs_row(p.reeving, st))
 
     # ------------------------------------------------------------------ layout
     @property
@@ -315,6 +336,7 @@ class CraneWorkspace:
         self._length: tuple = (None, None)  # (t, rope_length(t))
         self._slew: tuple = (None, None)  # (t, slew_at(t))
         self._wind: tuple = (None, None, None)  # (t, f_wind(t), f_gravity + f_wind(t))
+        self._ctrack: tuple = (None, None)  # (J of track_at, J_C of constraint_track)
 
     # ------------------------------------------------- the model's layout (read-only)
     @property
@@ -460,6 +482,24 @@ class CraneWorkspace:
             return 0.0
         return rv.compliance(float(self.track_at(t)[4][0]))
 
+    def constraint_track(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(X_C, J_C): the constraint point r_C = X_C + J_C eta the rope's top node is tied
+        to (r_Q - r_C - c lambda = 0). Without reeving (or on the rigid track) the trolley
+        point's own (X_P + d, J) of ``track_at``; reeved, J_C = J + e_z a: the runs' length
+        along the deformed jib, a eta = e . (u_head - u_root) / n, changes the rope in the
+        falls, and through the multiplier the runs' tension loads root sheave and jib
+        head (docs/hoisting.md §3; e_z a is the same in the slewing frame and the
+        inertial one)."""
+        X0, J = self.track_at(t)[:2]
+        a = self.model.runs_row
+        if a is None:
+            return X0, J
+        if self._ctrack[0] is not J:
+            Jc = J + np.outer(_E_Z, a)
+            Jc.flags.writeable = False
+            self._ctrack = (J, Jc)
+        return X0, self._ctrack[1]
+
     def constraint_jacobian(self, J: np.ndarray) -> np.ndarray:
         """Phi_x = [-J, I_Q] (3, ndof) dense, of the track Jacobian J (3, n_s); without
         structure modes (J empty) the same array every time (read-only)."""
@@ -525,15 +565,17 @@ class CraneWorkspace:
         rP, J, dJ, dX, (_xT, xd, xdd) = self.trolley_point(t, eta)
         n = self.n_struct
         jac = np.zeros((3, self.ndof))
-        jac[:, :n] = -J
+        X0, Jc = self.constraint_track(t)
+        jac[:, :n] = -Jc
         jac[:, n : n + 3] = np.eye(3)
+        rC = rP if Jc is J else X0 + Jc @ eta  # reeved: the runs' term (gamma: none)
         gamma = (dX + dJ @ eta) * xdd + 2.0 * xd * dJ @ etad
         sl = self.slew_at(t)
         if sl is not None:  # r_P = R w: r_P'' = R w'' + 2 w' S R w' + w'' S r_P + w'^2 S S r_P
             _, wd, wdd, _ = sl
             vrel = J @ etad + (dX + dJ @ eta) * xd
             gamma = gamma + E_Z_SKEW @ (2.0 * wd * vrel + wdd * rP + wd * wd * (E_Z_SKEW @ rP))
-        return Constraints(q[:3] - rP, sp.csr_matrix(jac), gamma)
+        return Constraints(q[:3] - rC, sp.csr_matrix(jac), gamma)
 
     # ------------------------------------------------------------- quantities
     def _top_shape(self, l0: float):
@@ -595,8 +637,9 @@ class CraneWorkspace:
         out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
         out["trolley_gravity"] = -mT * float(g @ rP)
         comp = self.constraint_compliance(t)
-        if comp > 0.0:  # the runs' strain energy: |r_Q - r_P|^2 / (2 c) = c |lambda|^2 / 2
-            dQ = q[:3] - rP
+        if comp > 0.0:  # the runs' strain energy: |r_Q - r_C|^2 / (2 c) = c |lambda|^2 / 2
+            X0c, Jc = self.constraint_track(t)
+            dQ = q[:3] - (X0c + Jc @ eta if n else rP)
             out["runs_strain"] = float(dQ @ dQ) / (2.0 * comp)
         out["total"] = sum(out.values())
         return out
@@ -881,7 +924,9 @@ class CraneStepOperator:
         self.k, self.c, _, self.g = model.structure_terms()
         self.fg = model.structure_load(t)  # f_g (+ f_wind(t) with wind on the structure)
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
-        self.G = model.constraint_jacobian(self.J)
+        # the constraint point's Jacobian: the trolley's J, reeved plus the runs' term
+        self.Jc = model.constraint_track(t)[1] if self.ns else self.J
+        self.G = model.constraint_jacobian(self.Jc)
         self.comp = model.constraint_compliance(t)  # [m/N]; 0.0: rigid attachment
         self._rope_forces = model.rope_ws.forces_at(t)
         self._ks_max: float | None = None
@@ -953,7 +998,7 @@ class CraneStepOperator:
         Gy, Gs, P, fx, w = self._slew_args
         fmax, qmax = _crane_residual(
             rf.data, self.Mm, self.pm, self.k, self.c, self.fg, Gy, Gs, P, fx, w,
-            self.X0, self.J, self.G, self.comp, qdd, x, v, lam, bp, R, K, C,
+            self.X0, self.Jc, self.G, self.comp, qdd, x, v, lam, bp, R, K, C,
         )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
@@ -1000,8 +1045,9 @@ class CraneStepOperator:
         return np.concatenate([Fs, Fr])
 
     def constraints(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(Phi, Phi_q): the trolley constraint r_Q - r_P and its (dense) Jacobian."""
-        rP = self.X0 + self.J @ x[: self.ns] if self.ns else self.X0  # rigid track: X0
+        """(Phi, Phi_q): the trolley constraint r_Q - r_C and its (dense) Jacobian (r_C the
+        trolley point r_P, reeved plus the runs' term: ``constraint_track``)."""
+        rP = self.X0 + self.Jc @ x[: self.ns] if self.ns else self.X0  # rigid track: X0
         return x[self.ns : self.ns + 3] - rP, self.G
 
     def jacobian(self, tangent: CraneTangent, gp: float, bp: float) -> BorderedBandedSolver:

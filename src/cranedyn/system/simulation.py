@@ -88,7 +88,9 @@ def _compliant_static(
     d = np.zeros(3)
     x = x0
     for it in range(_COMPLIANT_STATIC_MAX_ITER):
-        parts = replace(ws.parts, sheave_offset=tuple(base + d), reeving=None)
+        # the generic path's constraint has no compliance term (it has no multipliers):
+        # with the offset d it is r_Q - r_C - d = 0 (the runs' jib term stays in r_C)
+        parts = replace(ws.parts, sheave_offset=tuple(base + d))
         w = CraneModel(parts, ws.mesh).workspace()
         steps = load_steps if it == 0 else 1
         x, mu = solve_static(w, x, t, steps, options, return_multipliers=True)

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from cranedyn.cable import CableSection
-from cranedyn.motion.profiles import Constant
+from cranedyn.integrate import newmark
+from cranedyn.motion.profiles import Constant, ConstantSpeed
 from cranedyn.scenario.build import reduced_t8063
 from cranedyn.structure import assemble, gravity_load, static_solve
-from cranedyn.system import CraneModel, CraneParts, RemeshRule, RopeMesh, static_start
+from cranedyn.system import CraneModel, CraneParts, RemeshRule, RopeMesh, run, static_start
 from cranedyn.system.reeving import Reeving
 
 ROPE = CableSection.circular(radius=0.01, E=50e9, rho=7850.0, tension_only=True)
@@ -73,3 +74,30 @@ def test_reeved_statics_equal_full_fe_with_the_runs_pull(structure, x_trolley):
     # the runs' pull is a real part of the deflection: ~1 cm at the jib tip for 38 kN
     dz = with_runs["jib_tip"][2] - without["jib_tip"][2]
     assert abs(dz) > 5e-3 and abs(reduced["jib_tip"][2] - without["jib_tip"][2]) > 5e-3
+
+
+# slow: 2 x 500 steps of the flexible T8063 (~7 s with the structure built); the rigid
+# track's balance (test_reeved_energy_and_presets.py) runs in the default suite
+@pytest.mark.slow
+@pytest.mark.parametrize("speed", [0.5, -0.5])
+def test_flexible_reeved_energy_balance_equals_work_of_drives(structure, speed):
+    # the runs' jib term goes through the constraint, so the structure's work on the runs
+    # and the runs' strain energy close the balance (1 % modal damping metered as D)
+    rv = Reeving(4, ROPE)
+    p = CraneParts(
+        structure,
+        rv.bundle_section(),
+        ConstantSpeed(20.0, 1.0, ramp=2.0),
+        ConstantSpeed(30.0, speed, ramp=1.0),
+        M_HUNG,
+        rule=RemeshRule(1.0),
+        reeving=rv,
+    )
+    r = run(p, RopeMesh.initial(30.0, p.rule), 5.0, 0.01, newmark(), output_every=50)
+    E = np.array([m.energies(s.t, s.q, s.v)["total"] for m, s in r.states])
+    W = np.array([w["trolley"] + w["hoist"] - w["structure_damping"] for w in r.work])
+    t = np.array([s.t for _, s in r.states])
+    jumps = np.array([sum(ev.energy_jump for ev in r.events if ev.t <= tt) for tt in t])
+    # measured 2.8e-6 (paying out), 4.5e-6 (reeling in) of the 3.3e5 J of work; bound 1e-4
+    # as the unreeved crane's
+    assert np.abs((E - E[0]) - W - jumps).max() < 1e-4 * np.abs(W).max()

@@ -22,6 +22,7 @@ from .schema import (
     TableLaw,
     TablePathSpec,
     TrapezoidalLaw,
+    HoistSection,
     TrolleySection,
 )
 from .toml_io import toml_value
@@ -37,6 +38,7 @@ def keys_markdown() -> str:
         ("[rope]", RopeSection),
         ("[hook]", HookSection),
         ("[trolley]", TrolleySection),
+        ("[hoist]", HoistSection),
         ("[motion]", MotionSection),
         ('law type = "constant"', ConstantLaw),
         ('law type = "trapezoidal"', TrapezoidalLaw),

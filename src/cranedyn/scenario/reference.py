@@ -9,6 +9,7 @@ from .schema import (
     ConstantLaw,
     ConstantSpeedLaw,
     CurvePathSpec,
+    HoistSection,
     HookSection,
     JerkLimitedLaw,
     MotionSection,
@@ -22,7 +23,6 @@ from .schema import (
     TableLaw,
     TablePathSpec,
     TrapezoidalLaw,
-    HoistSection,
     TrolleySection,
 )
 from .toml_io import toml_value

@@ -77,3 +77,25 @@ def test_bad_hoist_keys_are_named(table, needle):
     with pytest.raises(ScenarioError) as err:
         load_scenario_text(text)
     assert needle in str(err.value)
+
+
+def test_composed_step_path_solves_the_same_compliant_constraint():
+    # a rope with (zero) drag takes the composed residual (CraneStepOperator's
+    # _compliant_composed) instead of the fused kernel: the same equations, so the same
+    # trajectory to Newton's tolerance (tol_q 1e-10 m per step, 300 steps)
+    import dataclasses
+
+    from cranedyn.cable.drag import RopeAero
+    from cranedyn.system import CraneModel
+
+    trolley = ConstantSpeed(20.0, 1.0, ramp=2.0)
+    hoist = ConstantSpeed(30.0, -0.5, ramp=1.0)
+    _, p, model = reeved(4, 30.0, trolley=trolley, hoist=hoist)
+    still = dataclasses.replace(p, aero=RopeAero(d=0.0, Cdn=0.0, Cdt=0.0, hook_CdA=0.0))
+    # the fused kernel does not take drag: the composed path runs
+    assert CraneModel(still, model.mesh).workspace().step_operator(0.1)._rope_forces.data is None
+    a = run(p, model.mesh, 3.0, 0.01, newmark(), output_every=100)
+    b = run(still, model.mesh, 3.0, 0.01, newmark(), output_every=100)
+    for (ma, sa), (mb, sb) in zip(a.states, b.states):
+        np.testing.assert_allclose(mb.rope.positions(sb.q), ma.rope.positions(sa.q), atol=1e-8)
+        np.testing.assert_allclose(sb.lam, sa.lam, rtol=1e-8)

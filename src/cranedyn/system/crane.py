@@ -168,7 +168,7 @@ class CraneParts:
     structure_wind: StructureWindLoad | None = None
     # n falls (system/reeving.py, docs/hoisting.md): section is then the falls' bundle
     # (reeving.bundle_section()), rope_length the fall length, and the runs' stretch is the
-    # compliance c of the trolley constraint r_Q - r_P - c lambda = 0; None: one fall
+    # compliance c of the trolley constraint r_Q - r_C - c lambda = 0; None: one fall
     reeving: Reeving | None = None
 
 
@@ -832,7 +832,8 @@ def _crane_residual(
     F_rope(q, q') (``chain_forces_kernel``, its tangents into K, C when they are not
     empty)], M qdd = [eta''; (Mm ⊗ I3 + diag pm) q''] and Phi = r_Q - (X_P + J eta),
     handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]);
-    comp > 0 (reeved): Phi = r_Q - r_P - comp lambda, the runs' series compliance.
+    reeved, J is the constraint point's J_C (``CraneWorkspace.constraint_track``) and
+    comp > 0: Phi = r_Q - r_C - comp lambda, the runs' series compliance.
     Returns its max(max |F|, max |M qdd|) and max |x|."""
     ns = k.shape[0]
     nr = pm.shape[0]
@@ -1016,8 +1017,8 @@ class CraneStepOperator:
         tangent: bool,
     ) -> tuple[np.ndarray, float, float, CraneTangent | None]:
         """The composed path's residual (``dynamics``: mass_times, forces, constraints) with
-        the compliant constraint Phi = r_Q - r_P - c lambda (reeved, with a trolley mass or
-        rope damping/drag)."""
+        the compliant constraint Phi = r_Q - r_C - c lambda (reeved, with a trolley mass or
+        rope damping/drag; docs/hoisting.md §2)."""
         Mq = self.mass_times(qdd)
         if tangent:
             F, tan = self.forces(x, v)

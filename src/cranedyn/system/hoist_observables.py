@@ -15,7 +15,7 @@ _RUNS = (
     ("winch_line_tension", "rope tension from the winch drum to the root sheave (winch pull)"),
     ("in_run_tension", "rope tension from the root sheave to the trolley"),
     ("out_run_tension", "rope tension from the trolley to the dead end at the jib head"),
-    ("jib_compression", "jib compression between root sheave and jib head from the runs"),
+    ("jib_compression", "largest jib compression from the runs (in-run / out-run tension)"),
     ("trolley_run_force_x", "net pull of the runs on the trolley along the jib (+ outwards)"),
 )
 

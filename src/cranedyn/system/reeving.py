@@ -202,14 +202,15 @@ class Reeving:
         """What the runs do to the jib [N], along the jib (+x towards the tip): the pull of
         the in-run on the root sheave (+x, towards the trolley), of the out-run on the jib
         head (-x), the runs' net force on the trolley along the jib (+x: outwards, held by
-        the trolley drive), and the jib's compression between root sheave and jib head
-        (the smaller of the two run tensions; the difference goes through the trolley)."""
+        the trolley drive), and the jib's largest compression from the runs: T_in between
+        root sheave and trolley, T_out between trolley and jib head (equal without
+        friction; the difference goes through the trolley)."""
         r = self.run_tensions(bundle_tension, fall_rate)
         return {
             "root_sheave_x": r["in_run"],
             "jib_head_x": -r["out_run"],
             "trolley_x": r["out_run"] - r["in_run"],
-            "jib_compression": min(r["in_run"], r["out_run"]),
+            "jib_compression": max(r["in_run"], r["out_run"]),
         }
 
     # ------------------------------------------------------------------ closed forms

@@ -99,3 +99,35 @@ def test_composed_step_path_solves_the_same_compliant_constraint():
     for (ma, sa), (mb, sb) in zip(a.states, b.states):
         np.testing.assert_allclose(mb.rope.positions(sb.q), ma.rope.positions(sa.q), atol=1e-8)
         np.testing.assert_allclose(sb.lam, sa.lam, rtol=1e-8)
+
+
+def test_reeved_run_records_fall_and_run_tensions(tmp_path):
+    # cranedyn run's path (runner, recorder, summary) with 4 falls on the rigid track;
+    # sheave efficiency 0.98 while the rope is reeled in (the path rises from t = 1 s)
+    import csv
+    import json
+
+    from cranedyn.runner import run_scenario
+
+    sc = _rigid('\n[hoist]\nreeving = "4-fall"\nsheave_efficiency = 0.98\n')
+    out = run_scenario(sc, tmp_path, t_stop=4.0)
+    assert out.status == "completed"
+    s = json.loads((tmp_path / "summary.json").read_text())
+    with open(tmp_path / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    falls = [f"fall_tension_{k} [N]" for k in range(1, 5)]
+    first, last = rows[0], rows[-1]
+    N0 = float(first["rope_tension [N]"])
+    # at rest: equal falls, each a quarter of the bundle's pull (the CSV's 9 significant
+    # digits: 1e-8 relative)
+    for c in falls:
+        assert float(first[c]) == pytest.approx(N0 / 4, rel=1e-8)
+    # hoisting: the geometric series towards the winch, summing to the bundle's pull
+    T = [float(last[c]) for c in falls]
+    assert sum(T) == pytest.approx(float(last["rope_tension [N]"]), rel=1e-8)
+    np.testing.assert_allclose(np.array(T[1:]) / T[:-1], 1 / 0.98, rtol=1e-8)
+    assert s["falls"] == 4
+    assert s["peak_fall_tension_N"] == pytest.approx(
+        max(max(float(r[c]) for c in falls) for r in rows), rel=1e-6
+    )
+    assert s["peak_winch_line_tension_N"] > s["peak_fall_tension_N"]

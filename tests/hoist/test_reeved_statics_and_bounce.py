@@ -81,6 +81,10 @@ def test_fall_tensions_with_sheave_efficiency_form_the_geometric_series():
     assert runs["in_run"] == pytest.approx(hoisting[-1] / eta, rel=1e-14)
     assert runs["winch_line"] == pytest.approx(hoisting[-1] / eta**2, rel=1e-14)
     np.testing.assert_allclose(rv.fall_tensions(N, 0.0), N / 4, rtol=1e-15)  # at rest
+    jib = rv.jib_loads(N, -0.5)  # the runs' pull on root sheave / jib head / trolley
+    assert jib["root_sheave_x"] == runs["in_run"] and jib["jib_head_x"] == -runs["out_run"]
+    assert jib["trolley_x"] == pytest.approx(runs["out_run"] - runs["in_run"], rel=1e-14)
+    assert jib["jib_compression"] == runs["in_run"] > runs["out_run"]  # hoisting
 
 
 def _bounce_frequency(n, L, rope, dt, periods):

@@ -131,3 +131,7 @@ def test_reeved_run_records_fall_and_run_tensions(tmp_path):
         max(max(float(r[c]) for c in falls) for r in rows), rel=1e-6
     )
     assert s["peak_winch_line_tension_N"] > s["peak_fall_tension_N"]
+    from cranedyn.viz import plot_results
+
+    written = plot_results(tmp_path, snapshots=1)
+    assert tmp_path / "figures" / "fall_tensions.png" in written

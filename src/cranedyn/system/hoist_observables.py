@@ -39,7 +39,7 @@ class ReevingTensions:
         )
         runs = tuple(Column(c, "N", d, n + i) for i, (c, d) in enumerate(_RUNS))
         stretch = Column(
-            "runs_stretch", "m", "stretch of the runs (winch line, in-, out-run)", n + 5
+            "runs_stretch", "m", "hook drop from the runs' stretch (their stretch / n)", n + 5
         )
         return (*falls, *runs, stretch)
 

@@ -37,6 +37,8 @@ FIGURES = [
 STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_field"}
 # written as well for a slewing run (results with slew_angle; viz/slewing.py)
 SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
+# written as well for a reeved run (results with fall_tension_1; viz/hoisting.py)
+HOIST_FIGURE_STEMS = ["fall_tensions"]
 
 
 def plot_results(
@@ -63,6 +65,7 @@ def plot_results(
     import matplotlib.pyplot as plt
 
     from . import figures as F
+    from . import hoisting as H
     from . import slewing as SL
     from . import snapshots as S
 
@@ -106,6 +109,8 @@ def plot_results(
     )
     save("von_mises_field", field_fig)
     for stem, fn in SL.SLEW_FIGURES.items():  # each None for a planar run
+        save(stem, fn(r))
+    for stem, fn in H.HOIST_FIGURES.items():  # each None for a single-fall run
         save(stem, fn(r))
     if animate:
         from .animate import animate as _animate

@@ -58,6 +58,7 @@ from ..integrate.linear import (
 from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
 from .protocols import DriveLaw, TrackStructure, track_frame
+from .reeving import Reeving
 from .rope import RemeshRule, RopeMesh, rope_model
 from .slewing import (
     E_Z_SKEW,
@@ -95,6 +96,23 @@ _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
 _NONE_PRESCRIBED = Prescribed(np.zeros(0, dtype=int), _EMPTY, _EMPTY, _EMPTY)  # nothing is
 _NONE_PRESCRIBED.index.flags.writeable = False  # prescribed in the crane (at any t)
+_E_Z = np.array([0.0, 0.0, 1.0])
+_E_Z.flags.writeable = False
+
+
+def _runs_row(reeving: Reeving | None, structure: TrackStructure) -> np.ndarray | None:
+    """a (n_s,) = e . (J_head - J_root) / n: the runs' length along the deformed jib
+    changes by n a eta (e: the unit vector from root sheave to jib head on the undeformed
+    track), and each fall by -a eta (docs/hoisting.md §3). None without reeving, without
+    structure modes, or for the demonstration path with both runs to the jib head."""
+    if reeving is None or not int(structure.n) or reeving.path.both_runs_to_head:
+        return None
+    Xr, Jr = structure.track_jacobian(reeving.path.root_sheave_x)[:2]
+    Xh, Jh = structure.track_jacobian(reeving.path.jib_head_x)[:2]
+    e = (Xh - Xr) / np.linalg.norm(Xh - Xr)
+    a = e @ (Jh - Jr) / reeving.falls
+    a.flags.writeable = False
+    return a
 
 
 @njit(cache=True)
@@ -157,6 +175,10 @@ class CraneParts:
     # the structure's member wind load (structure.wind.StructureWind: modal_force(t, theta),
     # resultant(t, theta)); None: no wind on the structure
     structure_wind: StructureWindLoad | None = None
+    # n falls (system/reeving.py, docs/hoisting.md): section is then the falls' bundle
+    # (reeving.bundle_section()), rope_length the fall length, and the runs' stretch is the
+    # compliance c of the trolley constraint r_Q - r_C - c lambda = 0; None: one fall
+    reeving: Reeving | None = None
 
 
 @dataclass(frozen=True)
@@ -180,6 +202,9 @@ class CraneModel:
     )
     rigid_G: np.ndarray | None = field(init=False, repr=False, compare=False)
     slew: SlewTerms | None = field(init=False, repr=False, compare=False)
+    # reeved on a flexible structure: the row a (n_s,) with a eta = the change of the runs'
+    # length along the deformed jib / n (docs/hoisting.md §3); None: no such term
+    runs_row: np.ndarray | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         p = self.parts
@@ -214,6 +239,7 @@ class CraneModel:
             G[:, :3] = np.eye(3)
             G.flags.writeable = False
         object.__setattr__(self, "rigid_G", G)
+        object.__setattr__(self, "runs_row", _runs_row(p.reeving, st))
 
     # ------------------------------------------------------------------ layout
     @property
@@ -314,6 +340,7 @@ class CraneWorkspace:
         self._length: tuple = (None, None)  # (t, rope_length(t))
         self._slew: tuple = (None, None)  # (t, slew_at(t))
         self._wind: tuple = (None, None, None)  # (t, f_wind(t), f_gravity + f_wind(t))
+        self._ctrack: tuple = (None, None)  # (J of track_at, J_C of constraint_track)
 
     # ------------------------------------------------- the model's layout (read-only)
     @property
@@ -450,6 +477,33 @@ class CraneWorkspace:
             self._mass_band = (Mb, abM)
         return Mb, pm, self._mass_band[1]
 
+    def constraint_compliance(self, t: float) -> float:
+        """c [m/N] of the trolley constraint r_Q - r_P - c lambda = 0: the runs' stretch
+        per newton of bundle tension (``Reeving.compliance``; docs/hoisting.md §2); 0.0
+        without reeving (the rigid attachment, the same numbers as before)."""
+        rv = self.parts.reeving
+        if rv is None:
+            return 0.0
+        return rv.compliance(float(self.track_at(t)[4][0]))
+
+    def constraint_track(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(X_C, J_C): the constraint point r_C = X_C + J_C eta the rope's top node is tied
+        to (r_Q - r_C - c lambda = 0). Without reeving (or on the rigid track) the trolley
+        point's own (X_P + d, J) of ``track_at``; reeved, J_C = J + e_z a: the runs' length
+        along the deformed jib, a eta = e . (u_head - u_root) / n, changes the rope in the
+        falls, and through the multiplier the runs' tension loads root sheave and jib
+        head (docs/hoisting.md §3; e_z a is the same in the slewing frame and the
+        inertial one)."""
+        X0, J = self.track_at(t)[:2]
+        a = self.model.runs_row
+        if a is None:
+            return X0, J
+        if self._ctrack[0] is not J:
+            Jc = J + np.outer(_E_Z, a)
+            Jc.flags.writeable = False
+            self._ctrack = (J, Jc)
+        return X0, self._ctrack[1]
+
     def constraint_jacobian(self, J: np.ndarray) -> np.ndarray:
         """Phi_x = [-J, I_Q] (3, ndof) dense, of the track Jacobian J (3, n_s); without
         structure modes (J empty) the same array every time (read-only)."""
@@ -520,15 +574,17 @@ class CraneWorkspace:
         rP, J, dJ, dX, (_xT, xd, xdd) = self.trolley_point(t, eta)
         n = self.n_struct
         jac = np.zeros((3, self.ndof))
-        jac[:, :n] = -J
+        X0, Jc = self.constraint_track(t)
+        jac[:, :n] = -Jc
         jac[:, n : n + 3] = np.eye(3)
+        rC = rP if Jc is J else X0 + Jc @ eta  # reeved: the runs' term (gamma: none)
         gamma = (dX + dJ @ eta) * xdd + 2.0 * xd * dJ @ etad
         sl = self.slew_at(t)
         if sl is not None:  # r_P = R w: r_P'' = R w'' + 2 w' S R w' + w'' S r_P + w'^2 S S r_P
             _, wd, wdd, _ = sl
             vrel = J @ etad + (dX + dJ @ eta) * xd
             gamma = gamma + trolley_frame_acceleration(wd, wdd, rP, vrel)
-        return Constraints(q[:3] - rP, sp.csr_matrix(jac), gamma)
+        return Constraints(q[:3] - rC, sp.csr_matrix(jac), gamma)
 
     # ------------------------------------------------------------- quantities
     def _top_shape(self, l0: float):
@@ -589,6 +645,11 @@ class CraneWorkspace:
             vP = vP + sl[1] * (E_Z_SKEW @ rP)
         out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
         out["trolley_gravity"] = -mT * float(g @ rP)
+        comp = self.constraint_compliance(t)
+        if comp > 0.0:  # the runs' strain energy: |r_Q - r_C|^2 / (2 c) = c |lambda|^2 / 2
+            X0c, Jc = self.constraint_track(t)
+            dQ = q[:3] - (X0c + Jc @ eta if n else rP)
+            out["runs_strain"] = float(dQ @ dQ) / (2.0 * comp)
         out["total"] = sum(out.values())
         return out
 
@@ -712,6 +773,8 @@ class CraneWorkspace:
         moving = (
             e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
         )
+        if "runs_strain" in e:  # reeved: the runs' stretch is rope strain too
+            moving += e["runs_strain"]
         return e["total"], moving, p
 
     @staticmethod
@@ -793,14 +856,16 @@ def _slew_forces(Gy, G, P, fx, w, eta, etad, out):
 
 @njit(cache=True)
 def _crane_residual(
-    rope, Mm, pm, k, c, fg, Gy, Gs, P, fx, w, X0, J, G, qdd, q, v, lam, bp, R, K, C
+    rope, Mm, pm, k, c, fg, Gy, Gs, P, fx, w, X0, J, G, comp, qdd, q, v, lam, bp, R, K, C
 ):
     """``CraneStepOperator.saddle_residual`` without a trolley mass, in one compiled call:
     the forces F = [omega^2 eta + 2 zeta omega eta' - f_g (``_modal_forces``) + the
     slewing terms K_x eta + C_x eta' + f_x (``_slew_forces``; empty arrays: none);
     F_rope(q, q') (``chain_forces_kernel``, its tangents into K, C when they are not
     empty)], M qdd = [eta''; (Mm ⊗ I3 + diag pm) q''] and Phi = r_Q - (X_P + J eta),
-    handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]).
+    handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]);
+    reeved, J is the constraint point's J_C (``CraneWorkspace.constraint_track``) and
+    comp > 0: Phi = r_Q - r_C - comp lambda, the runs' series compliance.
     Returns its max(max |F|, max |M qdd|) and max |x|."""
     ns = k.shape[0]
     nr = pm.shape[0]
@@ -822,6 +887,8 @@ def _crane_residual(
         for i in range(ns):
             rP += J[r, i] * q[i]
         phi[r] = q[ns + r] - rP
+        if comp != 0.0:
+            phi[r] -= comp * lam[r]
     return saddle_residual(Mq, F, G, lam, phi, bp, q, R)
 
 
@@ -895,7 +962,10 @@ class CraneStepOperator:
         self.k, self.c, _, self.g = model.structure_terms()
         self.fg = model.structure_load(t)  # f_g (+ f_wind(t) with wind on the structure)
         self.mT = float(model.parts.trolley_mass) if self.ns else 0.0
-        self.G = model.constraint_jacobian(self.J)
+        # the constraint point's Jacobian: the trolley's J, reeved plus the runs' term
+        self.Jc = model.constraint_track(t)[1] if self.ns else self.J
+        self.G = model.constraint_jacobian(self.Jc)
+        self.comp = model.constraint_compliance(t)  # [m/N]; 0.0: rigid attachment
         self._rope_forces = model.rope_ws.forces_at(t)
         self._ks_max: float | None = None
         self.slew = model.slew_structure(t)  # (G_y, G, P, f_x, [W, W']) or None
@@ -969,7 +1039,9 @@ class CraneStepOperator:
         where only the composed path applies (a trolley mass, rope damping)."""
         rf = self._rope_forces
         if self.mT > 0 or not rf.valid or rf.data is None:
-            return None
+            if self.comp == 0.0:
+                return None
+            return self._compliant_composed(qdd, x, v, lam, bp, tangent)
         ne = self.Mm.shape[0]
         moving = rf.data.act.size > 0
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
@@ -978,13 +1050,36 @@ class CraneStepOperator:
         Gy, Gs, P, fx, w = self._slew_args
         fmax, qmax = _crane_residual(
             rf.data, self.Mm, self.pm, self.k, self.c, self.fg, Gy, Gs, P, fx, w,
-            self.X0, self.J, self.G, qdd, x, v, lam, bp, R, K, C,
+            self.X0, self.Jc, self.G, self.comp, qdd, x, v, lam, bp, R, K, C,
         )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
         abK = band_storage(self.nr)
         add_chain_blocks(abK, K, 1.0, CHAIN_BANDWIDTH)
         return R, fmax, qmax, CraneTangent(abK, C if moving else None, self)
+
+    def _compliant_composed(
+        self,
+        qdd: np.ndarray,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
+    ) -> tuple[np.ndarray, float, float, CraneTangent | None]:
+        """The composed path's residual (``dynamics``: mass_times, forces, constraints) with
+        the compliant constraint Phi = r_Q - r_C - c lambda (reeved, with a trolley mass or
+        rope damping/drag; docs/hoisting.md §2)."""
+        Mq = self.mass_times(qdd)
+        if tangent:
+            F, tan = self.forces(x, v)
+        else:
+            F, tan = self.residual_forces(x, v), None
+        phi, G = self.constraints(x, v)
+        phi = phi - self.comp * lam
+        R = np.empty(x.shape[0] + 3)
+        fmax, qmax = saddle_residual(Mq, F, G, lam, phi, bp, x, R)
+        return R, fmax, qmax, tan
 
     def residual_forces(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
         """F of ``forces`` without the tangents (a residual check)."""
@@ -1002,13 +1097,14 @@ class CraneStepOperator:
         return np.concatenate([Fs, Fr])
 
     def constraints(self, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(Phi, Phi_q): the trolley constraint r_Q - r_P and its (dense) Jacobian."""
-        rP = self.X0 + self.J @ x[: self.ns] if self.ns else self.X0  # rigid track: X0
+        """(Phi, Phi_q): the trolley constraint r_Q - r_C and its (dense) Jacobian (r_C the
+        trolley point r_P, reeved plus the runs' term: ``constraint_track``)."""
+        rP = self.X0 + self.Jc @ x[: self.ns] if self.ns else self.X0  # rigid track: X0
         return x[self.ns : self.ns + 3] - rP, self.G
 
     def jacobian(self, tangent: CraneTangent, gp: float, bp: float) -> BorderedBandedSolver:
-        """The step Jacobian [[M + gp C + bp K, Phi_q^T], [Phi_q, 0]] of the tangents of
-        one force evaluation, as a structured solver."""
+        """The step Jacobian [[M + gp C + bp K, Phi_q^T], [Phi_q, -c/bp I]] of the tangents
+        of one force evaluation, as a structured solver (c: the compliance, 0 unreeved)."""
         ab = np.empty(self.abM.shape, order="F")
         band_newton_matrix(
             self.abM,
@@ -1041,4 +1137,5 @@ class CraneStepOperator:
             U,
             W,
             leading_rows=True,
+            compliance=self.comp / bp if self.comp else None,
         )

@@ -11,16 +11,35 @@ from .common import usage_error
 
 
 def _counts() -> tuple[int, int]:
-    """(fast cases, all cases), read from the case list so the help never goes stale.
-    cranedyn.verify.cases imports only numpy at module level (the solvers are imported
-    inside each case), so this costs nothing noticeable at parser build time."""
-    from ..verify.cases import CASES
+    """(fast cases, all cases), read from the case list so the help never goes stale."""
+    from ..verify.cases import CASES  # every room, ~4 s of CPU: only when help is printed
 
     return sum(c.quick for c in CASES), len(CASES)
 
 
-def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+class _CountsHelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Fills ``{n_quick}`` / ``{n_all}`` into the description and the option help when
+    the help is printed, not when the parser is built: every ``cranedyn`` command builds
+    this parser, and reading the case list imports ``verify.cases`` and through it every
+    room (numba, scipy.signal, xarray, the controllers: ~4 s of CPU, 3x what a bad
+    scenario file needs to be refused)."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        return super()._fill_text(_with_counts(text), width, indent)
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = super()._get_help_string(action)
+        return None if text is None else _with_counts(text)
+
+
+def _with_counts(text: str) -> str:
+    if "{n_" not in text:
+        return text
     n_quick, n_all = _counts()
+    return text.replace("{n_quick}", str(n_quick)).replace("{n_all}", str(n_all))
+
+
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     # Measured (2-core machine, shared): warm, --quick 5.7 s and all cases 8.6 s wall;
     # the first run after installing also compiles the Numba kernels: --quick 13 s
     # wall, then all cases 20 s of CPU, 67 s wall on the loaded machine. No fixed time is printed: it depends on the machine and
@@ -30,15 +49,15 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         help="run the verification cases and print case, reference, cranedyn, error, pass/fail",
         description="Compare cranedyn with independent references (closed forms, ODEs solved\n"
         "to tight tolerance, the full FE model, finite differences, energy balance).\n"
-        f"All {n_all} cases take seconds once the Numba kernels are compiled and cached; the\n"
+        "All {n_all} cases take seconds once the Numba kernels are compiled and cached; the\n"
         "first run after installing compiles them too (up to about a minute on 2 cores).\n\n"
         "examples:\n  cranedyn verify --quick\n  cranedyn verify --json verify.json",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        formatter_class=_CountsHelpFormatter,
     )
     p.add_argument(
         "--quick",
         action="store_true",
-        help=f"only the {n_quick} fast cases of the {n_all} (skips the crane and "
+        help="only the {n_quick} fast cases of the {n_all} (skips the crane and "
         "shaper time histories)",
     )
     p.add_argument("--json", metavar="FILE", help="also write the table as JSON")

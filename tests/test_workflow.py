@@ -25,6 +25,15 @@ def cranedyn(*args, cwd=None, timeout=600):
     return subprocess.run([*CMD, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
+@pytest.fixture(scope="module")
+def paper_straight_toml():
+    """`cranedyn scenarios show paper-straight`, run once per test process: the text the
+    tests below edit (2.5 s of CPU per call, and the output is the same every time)."""
+    r = cranedyn("scenarios", "show", "paper-straight")
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
 def _readable(folder, t_reached):
     """results.nc, timeseries.csv and summary.json agree on how far the run got."""
     summary = json.loads((folder / "summary.json").read_text())
@@ -110,8 +119,8 @@ BAD = [  # (edit of the built-in paper-straight TOML, field named, words of the 
 
 
 @pytest.mark.parametrize("edit,field,words", BAD, ids=[b[1] for b in BAD])
-def test_bad_scenario_is_a_clear_error(edit, field, words, tmp_path):
-    text = cranedyn("scenarios", "show", "paper-straight").stdout
+def test_bad_scenario_is_a_clear_error(edit, field, words, tmp_path, paper_straight_toml):
+    text = paper_straight_toml
     assert edit[0] in text
     f = tmp_path / "bad.toml"
     f.write_text(text.replace(edit[0], edit[1], 1))
@@ -122,14 +131,12 @@ def test_bad_scenario_is_a_clear_error(edit, field, words, tmp_path):
     assert not (tmp_path / "out").exists()  # nothing ran
 
 
-def test_interrupted_run_leaves_readable_partial_results(tmp_path):
+def test_interrupted_run_leaves_readable_partial_results(tmp_path, paper_straight_toml):
     """Ctrl-C (SIGINT) mid-run: exit status 130, results up to the last output, readable."""
     out = tmp_path / "res"
     # dt = 0.01 s: slow enough (~10 s of wall time) that the signal lands mid-run
     slow = tmp_path / "slow.toml"
-    slow.write_text(
-        cranedyn("scenarios", "show", "paper-straight").stdout.replace("dt = 0.05 ", "dt = 0.01 ")
-    )
+    slow.write_text(paper_straight_toml.replace("dt = 0.05 ", "dt = 0.01 "))
     p = subprocess.Popen(
         [*CMD, "run", str(slow), "--t-end", "40", "--out", str(out), "--no-plots"],
         stderr=subprocess.PIPE,
@@ -173,9 +180,9 @@ def test_plot_and_export_reread(tmp_path):
     assert cranedyn("plot", str(tmp_path / "missing")).returncode == 2
 
 
-def test_no_static_equilibrium_is_a_clear_error(tmp_path):
+def test_no_static_equilibrium_is_a_clear_error(tmp_path, paper_straight_toml):
     """max_iter = 1 cannot reach the static start: exit 1 with the fields to change."""
-    text = cranedyn("scenarios", "show", "paper-straight").stdout
+    text = paper_straight_toml
     f = tmp_path / "tight.toml"
     f.write_text(
         text.replace("max_iter = 25", "max_iter = 1").replace(

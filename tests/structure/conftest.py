@@ -2,6 +2,8 @@ import pytest
 
 from cranedyn.structure import assemble, modes, reduce, t8063
 
+from .._shared import shared_value
+
 
 @pytest.fixture(scope="session")
 def crane():
@@ -13,9 +15,10 @@ def crane():
 
 @pytest.fixture(scope="session")
 def full_modes(crane):
-    """The lowest 100 modes of the full model (omega, Phi)."""
+    """The lowest 100 modes of the full model (omega, Phi): 7 s of CPU, solved once per
+    test run and read back (bit for bit: pickled float64) by the other xdist worker."""
     m, K, M = crane
-    return modes(m, 100, K, M)
+    return shared_value("t8063-full-modes-100", lambda: modes(m, 100, K, M))
 
 
 @pytest.fixture(scope="session")

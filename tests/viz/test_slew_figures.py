@@ -11,29 +11,37 @@ from cranedyn.scenario import builtin_scenario, load_scenario, scenario_to_toml
 from cranedyn.viz import SLEW_FIGURE_STEMS, load_results, plot_results
 from cranedyn.viz import slewing as SL
 
+from .._shared import shared_folder
 
-def _slew_run(tmp_path_factory, rigid: bool, t_stop: float):
-    base = tmp_path_factory.mktemp("slew_src")
+
+def _slew_run(out, rigid: bool, t_stop: float):
     text = scenario_to_toml(builtin_scenario("slew-90"), inline_tables=True)
     if rigid:
         text = text.replace('model = "T8063"', 'model = "rigid"', 1)
-    path = base / "slew.toml"
+    path = out.parent / f"{out.name}-slew.toml"
     path.write_text(text)
-    out = tmp_path_factory.mktemp("slew")
     assert run_scenario(load_scenario(path), out, t_stop=t_stop).status == "completed"
-    return out
 
 
 @pytest.fixture(scope="module")
 def slew_rigid_dir(tmp_path_factory):
-    """slew-90 on the rigid track to 12 s (the jib has turned by ~16 deg)."""
-    return _slew_run(tmp_path_factory, True, 12.0)
+    """slew-90 on the rigid track to 12 s (the jib has turned by ~16 deg); run once per
+    test run (tests/_shared.py), a copy per process."""
+    return shared_folder(
+        "viz-slew-rigid-dir",
+        lambda out: _slew_run(out, True, 12.0),
+        tmp_path_factory.mktemp("slew") / "run",
+    )
 
 
 @pytest.fixture(scope="module")
 def slew_flex_dir(tmp_path_factory):
     """slew-90 on the T8063 to 2.5 s (the slew has started at 1 s)."""
-    return _slew_run(tmp_path_factory, False, 2.5)
+    return shared_folder(
+        "viz-slew-flex-dir",
+        lambda out: _slew_run(out, False, 2.5),
+        tmp_path_factory.mktemp("slew") / "run",
+    )
 
 
 def test_slewing_figures_are_written(slew_rigid_dir):

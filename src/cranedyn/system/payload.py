@@ -1,0 +1,474 @@
+"""The hook block and the payload as rigid bodies on slings (docs/hoisting.md, "Hook block
+and payload").
+
+**Rigid bodies without rotation parameters.** A rigid body of mass m and central inertia
+tensor J (body axes) is carried by four point masses m/4 at body-fixed offsets a_i from
+its centre of mass, chosen so that the point set has the body's mass, centre and second
+moment E = integral rho x x^T dV = tr(J)/2 I - J:
+
+    a_i = V diag(sqrt(e_k / m)) t_i,   E = V diag(e) V^T,   t_i = tetrahedron (+-1, +-1, +-1)
+    sum_i t_i = 0,  sum_i t_i t_i^T = 4 I  =>  sum m/4 a_i = 0,  sum m/4 a_i a_i^T = E
+
+(an equimomental system: the kinetic energy of any rigid motion, and the potential of
+gravity, are those of the body, exactly). Six axial bars along the tetrahedron's edges,
+of stiffness k = (m/4) (2 pi f_r)^2 with f_r the rigidity frequency, keep the four
+points rigid; bodies on them have no rotation parameters at all, so turns of any size
+(a payload yawing through several revolutions) need no chart switching, the mass matrix
+is constant and diagonal, and every force is an axial element with an exact tangent.
+This is the penalty form of natural coordinates (Garcia de Jalon): the distance
+constraints of a rigid tetrahedron replaced by stiff bars, because the integrator's
+constraints must be linear in q (``integrate.system.Constraints``). The price is a
+deformation of order (f/f_r)^2 of the motion at frequency f, and bar modes at f_r that
+generalized-alpha damps (rho_inf < 1). Orientation is recovered from the points by the
+least-squares (Kabsch) fit of the rigid offsets (``scipy.spatial.transform.Rotation``).
+A body point p (offset from the centre) is the affine combination sum w_i x_i with the
+barycentric weights of p in the tetrahedron (sum w_i = 1), exact under any rigid motion.
+
+**Slings** are tension-only axial elements of axial stiffness EA [N] and unstretched
+length L0 [m] from a hook point to an attachment point on the payload: the rope's own
+axial law (``cable.element.axial_force``, the smoothed max(EA eps, 0) with the slack
+strain delta), with strain eps = |d| / L0 - 1 and energy L0 W(c), c = |d|^2 / L0^2:
+
+    f = dU/dd = 2 W_c d / L0,   K_dd = 2 W_c / L0 I + 4 W_cc / L0^3 d d^T.
+
+Real slings are wire rope or chain: they go slack when the load swings up, which a stiff
+link would not (a stiff link would push), and their EA is a catalogue value.
+
+**Hook.** ``hook = None``: today's point-mass hook, the rope's bottom node (with the
+crane's ``hook_mass`` on it) is the hook point. A ``HookBlock``: a rigid body pinned to
+the rope's bottom node at its ``rope_point`` by a stiff zero-length spring (k = m_h (2 pi
+f_r)^2, no moment: a swivel), with the slings hanging from its ``hook_points``; then the
+crane's hook_mass must be 0 (the block carries its own mass).
+
+The coupled system is ``PayloadSystem``: the crane's coordinates followed by 12 per body,
+a plain ``MechanicalSystem`` (sparse mass, forces, constraints): payload runs take the
+integrator's generic sparse path, not the crane's structured step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.spatial.transform import Rotation
+
+from ..cable.element import _axial_partials, axial_force
+from ..integrate.dynamics import State, consistent_state
+from ..integrate.newton import NewtonOptions
+from ..integrate.static import solve_static
+from ..integrate.system import Constraints, Forces, Prescribed
+from .crane import CraneModel, CraneWorkspace
+from .simulation import straight_rope_guess
+
+# the four tetrahedron vertices of the equimomental point set (sum 0, sum t t^T = 4 I)
+TETRAHEDRON = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]])
+_EDGES = ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))
+
+
+def _vec3(x: object, name: str) -> np.ndarray:
+    a = np.asarray(x, dtype=float)
+    if a.shape != (3,) or not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} = {x!r}: must be 3 finite numbers [m]")
+    return a
+
+
+@dataclass(frozen=True)
+class RigidBody:
+    """A rigid body: mass [kg] and central inertia tensor [kg m^2] in body axes.
+
+    The inertia must be that of a body with volume: positive definite with its principal
+    values in strict triangle inequality (J_1 < J_2 + J_3 ...; a flat plate or a line is
+    the limit), since the equimomental tetrahedron is then non-degenerate.
+    """
+
+    mass: float
+    inertia: tuple[tuple[float, ...], ...]
+    offsets: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.mass) and self.mass > 0):
+            raise ValueError(f"mass = {self.mass!r}: must be a finite number > 0 [kg]")
+        J = np.asarray(self.inertia, dtype=float)
+        if J.shape != (3, 3) or not np.all(np.isfinite(J)) or not np.allclose(J, J.T):
+            raise ValueError(f"inertia = {self.inertia!r}: must be a symmetric 3 x 3 [kg m^2]")
+        E = 0.5 * np.trace(J) * np.eye(3) - J  # second moment of the mass distribution
+        e, V = np.linalg.eigh(E)
+        if not e.min() > 1e-9 * max(e.max(), 0.0):
+            raise ValueError(
+                f"inertia principal values {np.linalg.eigvalsh(J)!r} kg m^2: each must be "
+                "smaller than the sum of the other two (a body with volume)"
+            )
+        a = (V @ np.diag(np.sqrt(e / self.mass)) @ TETRAHEDRON.T).T
+        a.flags.writeable = False
+        object.__setattr__(self, "offsets", a)
+
+    @classmethod
+    def box(cls, mass: float, dims: tuple[float, float, float]) -> RigidBody:
+        """A homogeneous box of edges dims = (a, b, c) [m] along the body axes x, y, z:
+        J = m/12 diag(b^2 + c^2, a^2 + c^2, a^2 + b^2)."""
+        a, b, c = (float(d) for d in dims)
+        if not all(math.isfinite(d) and d > 0 for d in (a, b, c)):
+            raise ValueError(f"box dims = {dims!r}: must be 3 finite lengths > 0 [m]")
+        J = mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+        return cls(mass, tuple(tuple(float(x) for x in row) for row in J))
+
+    @property
+    def inertia_matrix(self) -> np.ndarray:
+        return np.asarray(self.inertia, dtype=float)
+
+    def weights(self, p: np.ndarray) -> np.ndarray:
+        """Barycentric weights w (4,) of the body point p (3,) [m] (offset from the centre
+        of mass, body axes): p = sum w_i a_i, sum w_i = 1."""
+        A = np.vstack([self.offsets.T, np.ones(4)])
+        return np.linalg.solve(A, np.append(np.asarray(p, float), 1.0))
+
+
+@dataclass(frozen=True)
+class HookBlock:
+    """The hook block as a rigid body, pinned (no moment) to the rope's bottom node at
+    ``rope_point`` and carrying the slings at ``hook_points`` (body axes, offsets from
+    its centre of mass [m]; one point: a hook, two or more: a lifting beam)."""
+
+    body: RigidBody
+    rope_point: tuple[float, float, float] = (0.0, 0.0, 0.5)
+    hook_points: tuple[tuple[float, float, float], ...] = ((0.0, 0.0, -0.5),)
+
+
+@dataclass(frozen=True)
+class Sling:
+    """A tension-only sling of unstretched length [m] and axial stiffness EA [N] from a
+    hook point (index into ``HookBlock.hook_points``; 0 with the point-mass hook) to the
+    payload point ``attach`` (body axes, offset from its centre of mass [m])."""
+
+    attach: tuple[float, float, float]
+    length: float
+    EA: float
+    hook_point: int = 0
+
+    def __post_init__(self) -> None:
+        _vec3(self.attach, "sling attach")
+        if not (math.isfinite(self.length) and self.length > 0):
+            raise ValueError(f"sling length = {self.length!r}: must be > 0 [m]")
+        if not (math.isfinite(self.EA) and self.EA > 0):
+            raise ValueError(f"sling EA = {self.EA!r}: must be > 0 [N]")
+
+
+@dataclass(frozen=True)
+class PayloadSpec:
+    """The payload on its slings below the hook (hook None: the rope's bottom node with
+    its point mass). yaw [rad]: the payload's initial turn about z; rigidity_frequency
+    [Hz]: the bars' frequency f_r that keeps the bodies rigid; slack_strain [-]: the
+    slings' tension-only blend delta (as the rope's)."""
+
+    body: RigidBody
+    slings: tuple[Sling, ...]
+    hook: HookBlock | None = None
+    yaw: float = 0.0
+    rigidity_frequency: float = 100.0
+    slack_strain: float = 1e-4
+
+    def __post_init__(self) -> None:
+        if not self.slings:
+            raise ValueError("payload: at least one sling is needed")
+        n_hp = 1 if self.hook is None else len(self.hook.hook_points)
+        for k, s in enumerate(self.slings):
+            if not (isinstance(s.hook_point, int) and 0 <= s.hook_point < n_hp):
+                raise ValueError(
+                    f"sling {k}: hook_point = {s.hook_point!r}: must be an index in [0, {n_hp - 1}]"
+                )
+        if not (math.isfinite(self.rigidity_frequency) and self.rigidity_frequency > 0):
+            raise ValueError(f"rigidity_frequency = {self.rigidity_frequency!r}: must be > 0 [Hz]")
+        if not (0 < self.slack_strain <= 1e-2):
+            raise ValueError(f"slack_strain = {self.slack_strain!r}: must be in (0, 1e-2] [-]")
+
+
+# element kinds
+_BAR, _SLING, _PIN = 0, 1, 2
+
+
+def _element_laws(
+    kind: np.ndarray, L0: np.ndarray, k: np.ndarray, slack: np.ndarray, d: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(f = dU/dd (ne, 3) [N], K_dd (ne, 3, 3) [N/m], U (ne,) [J], tension (ne,) [N]) of
+    the elements at their end-to-end vectors d (ne, 3): bars and slings by the axial law
+    (``cable.element``; slack 0: linear), pins as zero-length springs of stiffness k."""
+    ne = d.shape[0]
+    a = np.empty(ne)  # K_dd = a I + b d d^T, f = a d
+    b = np.zeros(ne)
+    U = np.empty(ne)
+    N = np.empty(ne)
+    dd = np.einsum("ij,ij->i", d, d)
+    for e in range(ne):
+        if kind[e] == _PIN:
+            a[e], U[e], N[e] = k[e], 0.5 * k[e] * dd[e], k[e] * math.sqrt(dd[e])
+            continue
+        c = dd[e] / (L0[e] * L0[e])
+        W, Wc, Wcc = _axial_partials(c, k[e], slack[e])
+        a[e] = 2.0 * Wc / L0[e]
+        b[e] = 4.0 * Wcc / L0[e] ** 3
+        U[e] = L0[e] * W
+        N[e] = axial_force(math.sqrt(c) - 1.0, k[e], slack[e])[0]
+    K = a[:, None, None] * np.eye(3) + b[:, None, None] * np.einsum("ei,ej->eij", d, d)
+    return a[:, None] * d, K, U, N
+
+
+class PayloadSystem:
+    """The crane with the hook block and payload bodies: coordinates [crane (n_c),
+    bodies (12 each: the four points' positions)] (a ``MechanicalSystem`` with the
+    crane's trolley constraint; the generic sparse path of ``integrate.dynamics``)."""
+
+    def __init__(self, crane: CraneWorkspace | CraneModel, spec: PayloadSpec):
+        ws = crane.workspace() if isinstance(crane, CraneModel) else crane
+        if spec.hook is not None and ws.parts.hook_mass != 0.0:
+            raise ValueError(
+                f"hook_mass = {ws.parts.hook_mass:g} kg on the rope's bottom node with a "
+                "rigid hook block: must be 0 (the block carries its own mass)"
+            )
+        self.crane, self.spec = ws, spec
+        self.n_c = ws.ndof
+        self.i_node = self.n_c - 6  # the rope's bottom node position (top node first)
+        bodies = ([] if spec.hook is None else [spec.hook.body]) + [spec.body]
+        self.bodies = tuple(bodies)
+        self.start = tuple(self.n_c + 12 * b for b in range(len(bodies)))
+        pm = np.concatenate([np.full(12, b.mass / 4.0) for b in bodies])
+        self.point_mass = pm  # per coordinate [kg]
+        wr = 2.0 * math.pi * spec.rigidity_frequency
+        # local points: 0 the rope's bottom node, then 4 per body; an element's end-to-end
+        # vector is d_e = sum_p W[e, p] X_p (rows of W: -weights at end a, +weights at b)
+        npts = 1 + 4 * len(bodies)
+        self.point_index = np.concatenate([[self.i_node], self.n_c + 3 * np.arange(npts - 1)])
+        rows: list[np.ndarray] = []
+        kind: list[int] = []
+        L0: list[float] = []
+        kk: list[float] = []
+        slack: list[float] = []
+
+        def element(pa, wa, pb, wb, kd, l0, stiff, sl):
+            w = np.zeros(npts)
+            np.add.at(w, pa, -np.asarray(wa, float))
+            np.add.at(w, pb, np.asarray(wb, float))
+            rows.append(w)
+            kind.append(kd)
+            L0.append(l0)
+            kk.append(stiff)
+            slack.append(sl)
+
+        for ib, bd in enumerate(bodies):
+            pts = 1 + 4 * ib + np.arange(4)
+            k_bar = 0.25 * bd.mass * wr * wr
+            for i, j in _EDGES:
+                l0 = float(np.linalg.norm(bd.offsets[i] - bd.offsets[j]))
+                element([pts[i]], [1.0], [pts[j]], [1.0], _BAR, l0, k_bar * l0, 0.0)
+        pay = 1 + 4 * (len(bodies) - 1) + np.arange(4)
+        if spec.hook is None:
+            hook_ends = [(np.array([0]), np.ones(1))]
+        else:
+            hb, ph = spec.hook.body, 1 + np.arange(4)
+            w_rope = hb.weights(_vec3(spec.hook.rope_point, "hook rope_point"))
+            element([0], [1.0], ph, w_rope, _PIN, 0.0, hb.mass * wr * wr, 0.0)
+            hook_ends = [(ph, hb.weights(_vec3(p, "hook point"))) for p in spec.hook.hook_points]
+        self.n_bars_pins = len(rows)
+        for sg in spec.slings:
+            pa, wa = hook_ends[sg.hook_point]
+            wb = spec.body.weights(np.asarray(sg.attach, float))
+            element(pa, wa, pay, wb, _SLING, sg.length, sg.EA, spec.slack_strain)
+        self.W = np.array(rows)
+        self.kind, self.L0 = np.array(kind), np.array(L0)
+        self.k, self.slack = np.array(kk), np.array(slack)
+        self.gravity = np.asarray(ws.parts.gravity, float)
+        # the global coordinates of the local points, and the COO pattern of their block
+        idx = (self.point_index[:, None] + np.arange(3)).ravel()
+        self._local = idx
+        self._rows = np.repeat(idx, idx.size)
+        self._cols = np.tile(idx, idx.size)
+
+    # ------------------------------------------------------------------ layout
+    @property
+    def ndof(self) -> int:
+        return self.n_c + 12 * len(self.bodies)
+
+    @property
+    def n_slings(self) -> int:
+        return len(self.spec.slings)
+
+    def points(self, x: np.ndarray, body: int) -> np.ndarray:
+        """The four points (4, 3) [m] of body ``body`` (0: the payload with the point
+        hook; with a hook block 0: the block, 1: the payload)."""
+        i0 = self.start[body]
+        return np.asarray(x[i0 : i0 + 12]).reshape(4, 3)
+
+    def _laws(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``_element_laws`` of every element at x."""
+        X = x[self._local].reshape(-1, 3)
+        return _element_laws(self.kind, self.L0, self.k, self.slack, self.W @ X)
+
+    # ----------------------------------------------------- MechanicalSystem API
+    def mass(self, t: float) -> sp.csr_matrix:
+        return sp.csr_matrix(sp.block_diag([self.crane.mass(t), sp.diags(self.point_mass)]))
+
+    def payload_forces(
+        self, x: np.ndarray, load_factor: float = 1.0
+    ) -> tuple[np.ndarray, sp.coo_matrix]:
+        """The bodies' and slings' forces F (ndof,) [N] (elements' dU/dx minus the
+        bodies' weight times load_factor) and their tangent dF/dx (sparse)."""
+        n = self.ndof
+        F = np.zeros(n)
+        F[self.n_c :] = -load_factor * self.point_mass * np.tile(self.gravity, len(self.bodies) * 4)
+        f, Kd, _, _ = self._laws(x)
+        W = self.W
+        F[self._local] += (W.T @ f).ravel()
+        # K = sum_e (W_e W_e^T) (x) K_dd,e over the local points
+        Kl = np.einsum("ep,eq,eij->piqj", W, W, Kd).reshape(self._local.size, -1)
+        return F, sp.coo_matrix((Kl.ravel(), (self._rows, self._cols)), shape=(n, n))
+
+    def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
+        nc, n = self.n_c, self.ndof
+        fc = self.crane.forces(t, x[:nc], v[:nc], load_factor)
+        Fp, Kp = self.payload_forces(x, load_factor)
+        F = Fp
+        F[:nc] += fc.F
+        zero = sp.csr_matrix((n - nc, n - nc))
+        K = sp.block_diag([fc.K, zero], format="csr") + Kp.tocsr()
+        C = sp.block_diag([fc.C, zero], format="csr")
+        return Forces(F, K, C)
+
+    def prescribed(self, t: float) -> Prescribed:
+        return self.crane.prescribed(t)
+
+    def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
+        nc = self.n_c
+        con = self.crane.constraints(t, x[:nc], v[:nc])
+        jac = sp.hstack([con.jac, sp.csr_matrix((con.jac.shape[0], self.ndof - nc))], "csr")
+        return Constraints(con.phi, jac, con.gamma)
+
+    # ------------------------------------------------------------- quantities
+    def energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict[str, float]:
+        """The crane's energies (``CraneWorkspace.energies``) plus the bodies' kinetic
+        energy and gravity potential and the strain energy of slings, bars and pin [J];
+        ``total`` is the sum of all."""
+        nc = self.n_c
+        out = self.crane.energies(t, x[:nc], v[:nc])
+        out.pop("total")
+        xp, vp = x[nc:], v[nc:]
+        g = np.tile(self.gravity, len(self.bodies) * 4)
+        out["payload_kinetic"] = 0.5 * float(np.sum(self.point_mass * vp * vp))
+        out["payload_gravity"] = -float(np.sum(self.point_mass * g * xp))
+        U = self._laws(x)[2]
+        out["sling_strain"] = float(U[self.n_bars_pins :].sum())
+        out["rigidity_strain"] = float(U[: self.n_bars_pins].sum())
+        out["total"] = float(sum(out.values()))
+        return out
+
+    def sling_tensions(self, x: np.ndarray) -> np.ndarray:
+        """The axial force of every sling (n_slings,) [N] (0 when slack)."""
+        return self._laws(x)[3][self.n_bars_pins :].copy()
+
+    def hook_position(self, x: np.ndarray) -> np.ndarray:
+        """The hook's position [m]: the rope's bottom node (point hook) or the hook
+        block's centre of mass."""
+        if self.spec.hook is None:
+            return np.array(x[self.i_node : self.i_node + 3])
+        return self.points(x, 0).mean(axis=0)
+
+    def pose(self, x: np.ndarray, body: int) -> tuple[np.ndarray, Rotation]:
+        """(centre of mass [m], orientation) of a body from its four points: the centroid
+        (equal point masses) and the least-squares rotation of the rigid offsets onto
+        the points (Kabsch), body axes to the inertial frame."""
+        P = self.points(x, body)
+        c = P.mean(axis=0)
+        R, _ = Rotation.align_vectors(P - c, self.bodies[body].offsets)
+        return c, R
+
+    def payload_pose(self, x: np.ndarray) -> tuple[np.ndarray, Rotation]:
+        return self.pose(x, len(self.bodies) - 1)
+
+    def payload_angles(self, x: np.ndarray) -> np.ndarray:
+        """(yaw about z, pitch about y, roll about x) [rad] of the payload: intrinsic
+        z-y'-x'' (Tait-Bryan) angles of its orientation."""
+        return self.payload_pose(x)[1].as_euler("ZYX")
+
+    # ------------------------------------------------------------- start
+    def initial_guess(self, x_crane: np.ndarray) -> np.ndarray:
+        """A system vector with the crane at x_crane, the hook block (if any) hanging
+        upright from the rope's bottom node and the payload turned by the spec's yaw
+        below the hook, centred under its hook points, at the height where the tightest
+        sling is just at its length (unstretched; the others not longer)."""
+        spec = self.spec
+        x = np.concatenate([np.asarray(x_crane, float), np.zeros(self.ndof - self.n_c)])
+        node = x[self.i_node : self.i_node + 3]
+        if spec.hook is None:
+            hook_pts = node[None, :]
+        else:
+            c_h = node - np.asarray(spec.hook.rope_point, float)
+            x[self.start[0] : self.start[0] + 12] = (c_h + spec.hook.body.offsets).ravel()
+            hook_pts = c_h + np.asarray(spec.hook.hook_points, float)
+        R0 = Rotation.from_euler("z", spec.yaw).as_matrix()
+        att = np.array([R0 @ np.asarray(s.attach, float) for s in spec.slings])
+        top = np.array([hook_pts[s.hook_point] for s in spec.slings])
+        c_xy = (top[:, :2] - att[:, :2]).mean(axis=0)
+        dxy = top[:, :2] - (c_xy + att[:, :2])
+        L = np.array([s.length for s in spec.slings])
+        if np.any(np.hypot(dxy[:, 0], dxy[:, 1]) >= L):
+            raise ValueError("payload: a sling is shorter than the horizontal distance it spans")
+        c_z = np.max(top[:, 2] - np.sqrt(L**2 - np.sum(dxy**2, axis=1)) - att[:, 2])
+        c = np.array([c_xy[0], c_xy[1], c_z])
+        x[self.start[-1] :] = (c + spec.body.offsets @ R0.T).ravel()
+        return x
+
+    def static_start(
+        self, t: float = 0.0, load_steps: int = 4, options: NewtonOptions = NewtonOptions()
+    ) -> State:
+        """Static equilibrium of crane, hook and payload under gravity at t, as an
+        integrator state (``system.simulation.static_start`` with the bodies).
+
+        A payload hanging from one hook point can turn freely about the vertical through
+        it (the rope has no torsion stiffness), so the static tangent is singular in
+        that turn. The equilibrium is found with weak springs (stiffness 1e-6 of the
+        softest sling's EA/L0) from the bodies' points to anchors, the anchors moved to
+        the solution and the solve repeated until the points move by < 1e-10 m: the
+        springs then carry < 1e-16 EA/L0 m of force, and the free turn stays where the
+        initial guess put it (the spec's yaw)."""
+        ws = self.crane
+        x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
+        x = self.initial_guess(x0)
+        k_a = 1e-6 * min(sg.EA / sg.length for sg in self.spec.slings)
+        for _ in range(50):
+            anchored = _Anchored(self, x[self.n_c :].copy(), k_a)
+            x_new = solve_static(anchored, x, t, load_steps, options)
+            assert isinstance(x_new, np.ndarray)
+            moved = float(np.max(np.abs(x_new[self.n_c :] - x[self.n_c :])))
+            x = x_new
+            if moved < 1e-10:
+                break
+        else:
+            raise ValueError(f"payload statics: the anchored solve did not settle ({moved:.3g} m)")
+        return consistent_state(self, t, x, np.zeros(self.ndof))
+
+
+class _Anchored:
+    """A ``PayloadSystem`` with springs of stiffness k [N/m] from the bodies' coordinates
+    to ``anchor`` (``PayloadSystem.static_start``)."""
+
+    def __init__(self, system: PayloadSystem, anchor: np.ndarray, k: float):
+        self.system, self.anchor, self.k = system, anchor, k
+        self.ndof = system.ndof
+        n_b = system.ndof - system.n_c
+        self._K = sp.block_diag([sp.csr_matrix((system.n_c, system.n_c)), k * sp.eye(n_b)], "csr")
+
+    def mass(self, t: float) -> sp.csr_matrix:
+        return self.system.mass(t)
+
+    def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
+        f = self.system.forces(t, x, v, load_factor)
+        F = f.F.copy()
+        nc = self.system.n_c
+        F[nc:] += self.k * (x[nc:] - self.anchor)
+        return Forces(F, f.K + self._K, f.C)
+
+    def prescribed(self, t: float) -> Prescribed:
+        return self.system.prescribed(t)
+
+    def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
+        return self.system.constraints(t, x, v)

@@ -114,6 +114,22 @@ class RigidBody:
         J = mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
         return cls(mass, tuple(tuple(float(x) for x in row) for row in J))
 
+    def bar_stiffness(self, frequency: float) -> float:
+        """The edges' common stiffness k [N/m] that puts the lowest deformation mode of the
+        four points m/4 on the six bars at ``frequency`` [Hz] (a slender body's
+        tetrahedron bends at a far lower frequency than m/4 k would say: its bars are
+        nearly parallel). The unit-stiffness bars' K = sum u u^T (unit edge directions u)
+        has six rigid modes (eigenvalue 0) and six deformation modes; k = (2 pi f)^2 / the
+        least nonzero eigenvalue of K against the mass m/4."""
+        K = np.zeros((12, 12))
+        for i, j in _EDGES:
+            u = self.offsets[j] - self.offsets[i]
+            uu = np.outer(u, u) / float(u @ u)
+            for a, b, sg in ((i, i, 1.0), (j, j, 1.0), (i, j, -1.0), (j, i, -1.0)):
+                K[3 * a : 3 * a + 3, 3 * b : 3 * b + 3] += sg * uu
+        lam = np.sort(np.linalg.eigvalsh(K))[6] / (0.25 * self.mass)
+        return float((2.0 * math.pi * frequency) ** 2 / lam)
+
     @property
     def inertia_matrix(self) -> np.ndarray:
         return np.asarray(self.inertia, dtype=float)
@@ -257,7 +273,7 @@ class PayloadSystem:
 
         for ib, bd in enumerate(bodies):
             pts = 1 + 4 * ib + np.arange(4)
-            k_bar = 0.25 * bd.mass * wr * wr
+            k_bar = bd.bar_stiffness(spec.rigidity_frequency)
             for i, j in _EDGES:
                 l0 = float(np.linalg.norm(bd.offsets[i] - bd.offsets[j]))
                 element([pts[i]], [1.0], [pts[j]], [1.0], _BAR, l0, k_bar * l0, 0.0)
@@ -365,6 +381,11 @@ class PayloadSystem:
         """The axial force of every sling (n_slings,) [N] (0 when slack)."""
         return self._laws(x)[3][self.n_bars_pins :].copy()
 
+    def sling_vectors(self, x: np.ndarray) -> np.ndarray:
+        """Each sling's vector (n_slings, 3) [m] from its hook point to its attachment."""
+        X = x[self._local].reshape(-1, 3)
+        return self.W[self.n_bars_pins :] @ X
+
     def hook_position(self, x: np.ndarray) -> np.ndarray:
         """The hook's position [m]: the rope's bottom node (point hook) or the hook
         block's centre of mass."""
@@ -425,22 +446,25 @@ class PayloadSystem:
 
         A payload hanging from one hook point can turn freely about the vertical through
         it (the rope has no torsion stiffness), so the static tangent is singular in
-        that turn. The equilibrium is found with weak springs (stiffness 1e-6 of the
-        softest sling's EA/L0) from the bodies' points to anchors, the anchors moved to
-        the solution and the solve repeated until the points move by < 1e-10 m: the
-        springs then carry < 1e-16 EA/L0 m of force, and the free turn stays where the
-        initial guess put it (the spec's yaw)."""
+        that turn. The equilibrium is found with springs from the bodies' points to
+        anchors, the anchors moved to each solution and the solve repeated with springs
+        ten times weaker (from 1e-2 down to 1e-6 of the softest sling's EA/L0, then at
+        that) until the points move by < 1e-10 m: the springs then carry < 1e-16 EA/L0 m
+        of force, and the free turn stays where the initial guess put it (the spec's
+        yaw). The stiff first springs carry a body whose slings start slack in the guess
+        to its tilt in a few well-conditioned steps."""
         ws = self.crane
         x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
         x = self.initial_guess(x0)
-        k_a = 1e-6 * min(sg.EA / sg.length for sg in self.spec.slings)
-        for _ in range(50):
-            anchored = _Anchored(self, x[self.n_c :].copy(), k_a)
-            x_new = solve_static(anchored, x, t, load_steps, options)
+        k_sling = min(sg.EA / sg.length for sg in self.spec.slings)
+        moved = math.inf
+        for k in range(60):
+            anchored = _Anchored(self, x[self.n_c :].copy(), k_sling * 10.0 ** -min(2 + k, 6))
+            x_new = solve_static(anchored, x, t, load_steps if k == 0 else 1, options)
             assert isinstance(x_new, np.ndarray)
             moved = float(np.max(np.abs(x_new[self.n_c :] - x[self.n_c :])))
             x = x_new
-            if moved < 1e-10:
+            if moved < 1e-10 and k >= 4:
                 break
         else:
             raise ValueError(f"payload statics: the anchored solve did not settle ({moved:.3g} m)")

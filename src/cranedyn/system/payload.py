@@ -55,12 +55,13 @@ import scipy.sparse as sp
 from scipy.spatial.transform import Rotation
 
 from ..cable.element import _axial_partials, axial_force
-from ..integrate.dynamics import State, consistent_state
+from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
+from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Constraints, Forces, Prescribed
 from .crane import CraneModel, CraneWorkspace
-from .simulation import straight_rope_guess
+from .simulation import Remesher, straight_rope_guess
 
 # the four tetrahedron vertices of the equimomental point set (sum 0, sum t t^T = 4 I)
 TETRAHEDRON = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]])
@@ -305,6 +306,10 @@ class PayloadSystem:
     def ndof(self) -> int:
         return self.n_c + 12 * len(self.bodies)
 
+    def with_crane(self, crane: CraneWorkspace) -> PayloadSystem:
+        """The same bodies on another crane workspace (a remeshed rope)."""
+        return PayloadSystem(crane, self.spec)
+
     @property
     def n_slings(self) -> int:
         return len(self.spec.slings)
@@ -496,3 +501,112 @@ class _Anchored:
 
     def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
         return self.system.constraints(t, x, v)
+
+
+class PayloadRemesher:
+    """The after_step hook of a payload run: the crane's rope remesh
+    (``system.simulation.Remesher``) on the crane's share of the state, the bodies'
+    coordinates carried over unchanged behind the new crane vector."""
+
+    def __init__(self) -> None:
+        self.crane = Remesher()
+
+    @property
+    def events(self) -> list:
+        return self.crane.events
+
+    def __call__(self, system: PayloadSystem, state: State) -> tuple[PayloadSystem, State]:
+        nc = system.n_c
+        sub = State(state.t, state.q[:nc], state.v[:nc], state.qdd[:nc], state.a[:nc], state.lam)
+        ws, new = self.crane(system.crane, sub)
+        if ws is system.crane:
+            return system, state
+        q, v, qdd, a = (
+            np.concatenate([n, x[nc:]])
+            for n, x in zip((new.q, new.v, new.qdd, new.a), (state.q, state.v, state.qdd, state.a))
+        )
+        return system.with_crane(ws), State(state.t, q, v, qdd, a, state.lam)
+
+
+@dataclass
+class PayloadRun:
+    """The outputs of ``run_payload`` at the output times t (n,) [s]: hook position
+    (n, 3) [m], payload centre of mass (n, 3) [m], payload (yaw, pitch, roll) (n, 3)
+    [rad] (z-y'-x'' angles, yaw unwrapped through turns), hook block (yaw, pitch, roll)
+    (n, 3) [rad] (zeros with the point hook), sling tensions (n, k) [N], the trolley's
+    force on the rope |lambda| (n,) [N], total energy (n,) [J]; remesh events; stats."""
+
+    t: np.ndarray
+    hook: np.ndarray
+    payload: np.ndarray
+    payload_angles: np.ndarray
+    hook_angles: np.ndarray
+    sling_tension: np.ndarray
+    rope_tension: np.ndarray
+    energy: np.ndarray
+    events: list
+    stats: StepStats
+    final_system: PayloadSystem
+    final_state: State
+
+
+def run_payload(
+    crane: CraneModel,
+    spec: PayloadSpec,
+    t_end: float,
+    dt: float,
+    scheme: AlphaScheme,
+    output_every: int = 1,
+    options: NewtonOptions = NewtonOptions(),
+    state: State | None = None,
+) -> PayloadRun:
+    """Simulate the crane with the hook block and payload from static equilibrium at
+    t = 0 (or ``state``) to t_end [s] at step dt [s], remeshing the rope as the crane
+    run does; the generic sparse path of ``integrate.dynamics`` (the bodies are not in
+    the crane's structured step)."""
+    system = PayloadSystem(crane, spec)
+    state = system.static_start(options=options) if state is None else state
+    rec: dict[str, list] = {k: [] for k in ("t", "h", "p", "pa", "ha", "T", "lam", "E")}
+
+    last = [system]  # the system of the last output (the final one: a remesh makes new ones)
+
+    def on_output(sys: PayloadSystem, s: State) -> None:
+        last[0] = sys
+        rec["t"].append(s.t)
+        rec["h"].append(sys.hook_position(s.q))
+        rec["p"].append(sys.payload_pose(s.q)[0])
+        rec["pa"].append(sys.payload_angles(s.q))
+        rec["ha"].append(sys.pose(s.q, 0)[1].as_euler("ZYX") if spec.hook else np.zeros(3))
+        rec["T"].append(sys.sling_tensions(s.q))
+        rec["lam"].append(float(np.linalg.norm(s.lam)))
+        rec["E"].append(sys.energies(s.t, s.q, s.v)["total"])
+
+    remesh = PayloadRemesher()
+    _, final, stats = simulate(
+        system,
+        state,
+        t_end,
+        dt,
+        scheme,
+        options,
+        output_every,
+        on_output=on_output,
+        after_step=remesh,
+        keep_outputs=False,
+    )
+    pa, ha = np.array(rec["pa"]), np.array(rec["ha"])
+    pa[:, 0], ha[:, 0] = np.unwrap(pa[:, 0]), np.unwrap(ha[:, 0])
+    return PayloadRun(
+        np.array(rec["t"]),
+        np.array(rec["h"]),
+        np.array(rec["p"]),
+        pa,
+        ha,
+        np.array(rec["T"]),
+        np.array(rec["lam"]),
+        np.array(rec["E"]),
+        list(remesh.events),
+        stats,
+        last[0],
+        final,
+    )

@@ -248,6 +248,12 @@ def run_scenario(
     other ending returns a RunOutcome with the results written.
     """
     warn = warn or _stderr_warning
+    if scenario.payload is not None:  # [payload]: not in the recorder yet (docs/payload.md)
+        raise RunRefused(
+            "[payload]: the rigid hook block / payload are not recorded by `cranedyn run` "
+            "yet; run the scenario with cranedyn.system.payload.run_payload "
+            "(docs/payload.md, 'Running'), or remove the [payload] table"
+        )
     out = pathlib.Path(out_dir)
     try:
         make_output_folder(out, option)

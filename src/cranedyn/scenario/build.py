@@ -55,9 +55,11 @@ from ..structure.stress import stress_map
 from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
 from ..system.limits import PlausibilityLimits
+from ..system.payload import PayloadSpec
 from ..system.rope import RemeshRule, RopeMesh
 from ..system.track import RigidTrack
 from .errors import ScenarioError
+from .payload import hung_mass, payload_spec, rope_end_mass
 from .schema import (
     ConstantLaw,
     ConstantSpeedLaw,
@@ -343,7 +345,7 @@ def strength_warnings(
     xs, _, _ = trolley.sample(t)
     lo, hi = model.track.x_min, model.track.x_max  # type: ignore[union-attr]
     radii = np.linspace(max(lo, float(np.min(xs))), min(hi, float(np.max(xs))), 25)
-    W = (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY
+    W = hung_mass(scenario) * GRAVITY
     eta = np.array(
         [
             reduced.eta_gravity
@@ -405,6 +407,8 @@ class Setup:
     limits: PlausibilityLimits = PlausibilityLimits()
     # warnings about the crane data for a human (the strength check of the hung load)
     warnings: tuple[str, ...] = ()
+    # [payload]: the hook block and payload bodies (system.payload; None: point-mass hook)
+    payload: PayloadSpec | None = None
 
 
 def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
@@ -423,7 +427,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
             st.damping_ratio,
             use_cache=use_cache,
             params=crane_params(scenario),
-            hung_load=(x0, (scenario.hook.hook_mass + scenario.hook.payload_mass) * GRAVITY),
+            hung_load=(x0, hung_mass(scenario) * GRAVITY),
         )
         # [wind]: the static correction of the member wind load and the load (scenario/wind.py)
         reduced, wind_load = structure_wind(
@@ -451,7 +455,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         section=section,
         trolley_law=trolley,
         rope_length=rope_length,
-        hook_mass=scenario.hook.hook_mass + scenario.hook.payload_mass,
+        hook_mass=rope_end_mass(scenario),  # 0 with a rigid hook block (scenario/payload.py)
         trolley_mass=scenario.trolley.mass,
         gravity=(0.0, 0.0, -GRAVITY),
         rule=rule,
@@ -483,6 +487,7 @@ def build(scenario: Scenario, *, use_cache: bool = True) -> Setup:
         payload_path(scenario, z_track),
         limits=PlausibilityLimits.from_scenario(scenario, structure),
         warnings=tuple(warnings),
+        payload=payload_spec(scenario),  # [payload] (scenario/payload.py)
     )
 
 

@@ -91,6 +91,11 @@ def _unwrap(ann: Any) -> list[Any]:
             if a is not type(None):
                 out.extend(_unwrap(a))
         return out
+    args = typing.get_args(ann)
+    if origin is tuple and len(args) == 2 and args[1] is Ellipsis:  # a list of tables
+        item = _unwrap(args[0])
+        if any(isinstance(c, type) and issubclass(c, BaseModel) for c in item):
+            return item
     return [ann]
 
 
@@ -102,6 +107,9 @@ def _resolve(loc: Sequence[Any], root: type[BaseModel]) -> tuple[Any, Any]:
     loc = list(loc)
     while i < len(loc):
         part = loc[i]
+        if isinstance(part, int) and field is not None and i > 0:  # an item of a list of tables
+            i += 1
+            continue
         if not (isinstance(model, type) and issubclass(model, BaseModel)):
             return None, None
         if part not in model.model_fields:

@@ -773,6 +773,123 @@ class WindSection(_Section):
     )
 
 
+# --- [payload]: hook block and payload as rigid bodies on slings (docs/payload.md) -----
+Vec3 = tuple[float, float, float]
+
+
+def _one_shape(where: str, box: Vec3 | None, inertia: Vec3 | None) -> None:
+    """Exactly one of box / inertia, and an inertia of a body with volume."""
+    if (box is None) == (inertia is None):
+        raise ScenarioError(
+            f"{where}: give exactly one of box (edges [a, b, c] in m) and inertia "
+            f"(principal moments [Jx, Jy, Jz] in kg m^2)"
+        )
+    if box is not None and not all(d > 0 for d in box):
+        raise ScenarioError(f"{where}.box: {list(box)}; allowed: three edges > 0 m")
+    if inertia is not None:
+        J = sorted(inertia)
+        if not (J[0] > 0 and J[2] < J[0] + J[1]):
+            raise ScenarioError(
+                f"{where}.inertia: {list(inertia)} kg m^2; allowed: each > 0 and smaller "
+                f"than the sum of the other two (a body with volume)"
+            )
+
+
+class SlingSpec(_Section):
+    attach: Vec3 = F(
+        ..., "Attachment point on the payload, body axes, from its centre of mass", "m"
+    )
+    length: float = F(..., "Unstretched sling length", "m", "0 < L <= 100", gt=0, le=100)
+    EA: float | None = F(
+        None, "Axial stiffness (none: payload.sling_EA)", "N", "1e3 .. 1e11", ge=1e3, le=1e11
+    )
+    hook_point: int = F(
+        0,
+        "Index of the hook point it hangs from (payload.hook_block.hook_points; "
+        "0 with the point hook)",
+        allowed=">= 0 and < the number of hook points",
+        ge=0,
+    )
+
+
+class HookBlockSection(_Section):
+    box: Vec3 | None = F(None, "Edges of the block as a box (or inertia)", "m", "> 0")
+    inertia: Vec3 | None = F(
+        None, "Principal moments of inertia along the block's axes (or box)", "kg m^2", "> 0"
+    )
+    rope_point: Vec3 = F(
+        (0.0, 0.0, 0.5),
+        "Where the rope's bottom node pins the block (body axes, from its centre of mass)",
+        "m",
+    )
+    hook_points: tuple[Vec3, ...] = F(
+        ((0.0, 0.0, -0.5),),
+        "The points the slings hang from (body axes; two or more: a lifting beam)",
+        "m",
+        "1 .. 8 points",
+        min_length=1,
+        max_length=8,
+    )
+
+    @model_validator(mode="after")
+    def _shape(self) -> Any:
+        _one_shape("payload.hook_block", self.box, self.inertia)
+        return self
+
+
+class PayloadSection(_Section):
+    mass: float = F(
+        ...,
+        "Payload mass as a rigid body (use instead of hook.payload_mass; checked against "
+        "the load chart)",
+        "kg",
+        "0 < m <= 20000",
+        gt=0,
+        le=20000,
+    )
+    box: Vec3 | None = F(None, "Edges of the payload as a homogeneous box (or inertia)", "m", "> 0")
+    inertia: Vec3 | None = F(
+        None, "Principal central moments of inertia along the body axes (or box)", "kg m^2", "> 0"
+    )
+    yaw: float = F(
+        0.0, "Initial turn of the payload (and hook block) about z", "rad", "-7 .. 7", ge=-7, le=7
+    )
+    sling_EA: float = F(
+        5e7, "Default axial stiffness of the slings", "N", "1e3 .. 1e11", ge=1e3, le=1e11
+    )
+    rigidity_frequency: float = F(
+        100.0,
+        "Lowest deformation frequency of the bars that keep the bodies rigid",
+        "Hz",
+        "10 .. 1000",
+        ge=10,
+        le=1000,
+    )
+    slack_strain: float = F(
+        1e-4, "Tension-only blend strain of the slings", "-", "0 < eps <= 1e-2", gt=0, le=1e-2
+    )
+    slings: tuple[SlingSpec, ...] = F(
+        ..., "The slings ([[payload.slings]] tables)", allowed="1 .. 8", min_length=1, max_length=8
+    )
+    hook_block: HookBlockSection | None = F(
+        None,
+        "The hook block as a rigid body of mass hook.hook_mass (none: today's point-mass hook)",
+    )
+
+    @model_validator(mode="after")
+    def _checks(self) -> Any:
+        _one_shape("payload", self.box, self.inertia)
+        n_hp = 1 if self.hook_block is None else len(self.hook_block.hook_points)
+        for k, sg in enumerate(self.slings):
+            if sg.hook_point >= n_hp:
+                raise ScenarioError(
+                    f"payload.slings[{k}].hook_point: {sg.hook_point}; allowed: 0 .. {n_hp - 1} "
+                    f"(the number of hook points"
+                    + (")" if self.hook_block else "; the point hook has one)")
+                )
+        return self
+
+
 # --------------------------------------------------------------------------------------
 class Scenario(_Section):
     """A complete, validated scenario (frozen): data only (see the module docstring)."""
@@ -786,6 +903,7 @@ class Scenario(_Section):
     solver: SolverSection = SolverSection()
     output: OutputSection = OutputSection()
     wind: WindSection | None = None  # no [wind] table: no air (docs/wind.md)
+    payload: PayloadSection | None = None  # no [payload]: the point-mass hook (docs/payload.md)
 
     _base_dir: str = PrivateAttr(default="")
 
@@ -803,7 +921,8 @@ class Scenario(_Section):
     @property
     def payload_weight(self) -> float:
         """The payload's weight [N] (checked against the load chart)."""
-        return self.hook.payload_mass * lc.G
+        rigid = 0.0 if self.payload is None else self.payload.mass  # [payload] (docs/payload.md)
+        return (self.hook.payload_mass + rigid) * lc.G
 
     @model_validator(mode="after")
     def _remember_base_dir(self, info: ValidationInfo) -> Scenario:

@@ -24,6 +24,7 @@ from ..motion import PlannedLaw
 from . import loadchart as lc
 from .build import motion_laws, slew_law
 from .errors import ScenarioError, validation_messages
+from .payload import check_payload
 from .schema import Scenario
 from .wind import check_wind
 
@@ -79,7 +80,7 @@ def check_scenario(s: Scenario) -> list[str]:
     errors = check_motion(s, trolley=trolley, rope=rope)
     if slew is not None:
         errors += check_slew(s, slew)
-    return errors + check_wind(s)
+    return errors + check_wind(s) + check_payload(s)
 
 
 def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:

@@ -418,19 +418,19 @@ class PayloadSystem:
     # ------------------------------------------------------------- start
     def initial_guess(self, x_crane: np.ndarray) -> np.ndarray:
         """A system vector with the crane at x_crane, the hook block (if any) hanging
-        upright from the rope's bottom node and the payload turned by the spec's yaw
-        below the hook, centred under its hook points, at the height where the tightest
+        upright from the rope's bottom node and it and the payload turned by the spec's
+        yaw below the hook, centred under its hook points, at the height where the tightest
         sling is just at its length (unstretched; the others not longer)."""
         spec = self.spec
         x = np.concatenate([np.asarray(x_crane, float), np.zeros(self.ndof - self.n_c)])
         node = x[self.i_node : self.i_node + 3]
+        R0 = Rotation.from_euler("z", spec.yaw).as_matrix()
         if spec.hook is None:
             hook_pts = node[None, :]
-        else:
-            c_h = node - np.asarray(spec.hook.rope_point, float)
-            x[self.start[0] : self.start[0] + 12] = (c_h + spec.hook.body.offsets).ravel()
-            hook_pts = c_h + np.asarray(spec.hook.hook_points, float)
-        R0 = Rotation.from_euler("z", spec.yaw).as_matrix()
+        else:  # the block upright, turned with the payload (a lifting beam over it)
+            c_h = node - R0 @ np.asarray(spec.hook.rope_point, float)
+            x[self.start[0] : self.start[0] + 12] = (c_h + spec.hook.body.offsets @ R0.T).ravel()
+            hook_pts = c_h + np.asarray(spec.hook.hook_points, float) @ R0.T
         att = np.array([R0 @ np.asarray(s.attach, float) for s in spec.slings])
         top = np.array([hook_pts[s.hook_point] for s in spec.slings])
         c_xy = (top[:, :2] - att[:, :2]).mean(axis=0)

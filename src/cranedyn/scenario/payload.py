@@ -1,0 +1,93 @@
+"""The scenario's [payload] table as a ``system.payload.PayloadSpec`` (docs/payload.md):
+the payload (and optionally the hook block) as rigid bodies on slings."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..system.crane import CraneModel
+from ..system.payload import HookBlock, PayloadRun, PayloadSpec, RigidBody, Sling, run_payload
+from .schema import HookBlockSection, PayloadSection, Scenario
+
+if TYPE_CHECKING:
+    from .build import Setup
+
+
+def _body(mass: float, sec: PayloadSection | HookBlockSection) -> RigidBody:
+    if sec.box is not None:
+        return RigidBody.box(mass, sec.box)
+    assert sec.inertia is not None  # the schema asks for exactly one of box and inertia
+    J = np.diag(np.asarray(sec.inertia, float))
+    return RigidBody(mass, tuple(tuple(float(v) for v in row) for row in J))
+
+
+def check_payload(s: Scenario) -> list[str]:
+    """The problems of the [payload] table that need other tables (messages naming the
+    keys); an empty list if there are none or there is no [payload]."""
+    p = s.payload
+    if p is None:
+        return []
+    errors: list[str] = []
+    if s.hook.payload_mass != 0.0:
+        errors.append(
+            f"hook.payload_mass: {s.hook.payload_mass:g} kg with a [payload] table; allowed: 0 "
+            f"(the rigid payload's mass is payload.mass = {p.mass:g} kg)"
+        )
+    if p.hook_block is not None and not s.hook.hook_mass > 0:
+        errors.append(
+            "hook.hook_mass: 0 kg with payload.hook_block; allowed: > 0 kg (the rigid hook "
+            "block's mass)"
+        )
+    return errors
+
+
+def payload_spec(s: Scenario) -> PayloadSpec | None:
+    """The ``PayloadSpec`` of the scenario's [payload] table; None without one (today's
+    point-mass hook). The hook block, when given, has the mass hook.hook_mass."""
+    p = s.payload
+    if p is None:
+        return None
+    hook = None
+    if p.hook_block is not None:
+        hb = p.hook_block
+        hook = HookBlock(_body(s.hook.hook_mass, hb), hb.rope_point, hb.hook_points)
+    slings = tuple(
+        Sling(sg.attach, sg.length, p.sling_EA if sg.EA is None else sg.EA, sg.hook_point)
+        for sg in p.slings
+    )
+    return PayloadSpec(_body(p.mass, p), slings, hook, p.yaw, p.rigidity_frequency, p.slack_strain)
+
+
+def rope_end_mass(s: Scenario) -> float:
+    """The point mass on the rope's bottom node [kg]: hook (+ point payload) as today;
+    0 with a rigid hook block (the block carries its own mass)."""
+    if s.payload is not None and s.payload.hook_block is not None:
+        return 0.0
+    return s.hook.hook_mass + s.hook.payload_mass
+
+
+def hung_mass(s: Scenario) -> float:
+    """Everything that hangs from the rope [kg]: hook, point payload and rigid payload."""
+    return s.hook.hook_mass + s.hook.payload_mass + (0.0 if s.payload is None else s.payload.mass)
+
+
+def run_payload_setup(setup: Setup, t_end: float | None = None) -> PayloadRun:
+    """Run a built [payload] scenario (``build.build``'s Setup with ``payload``) to t_end
+    [s] (default: scenario.t_end) with its solver and output interval, through
+    ``system.payload.run_payload`` (the generic sparse path)."""
+    if setup.payload is None:
+        raise ValueError("run_payload_setup: the scenario has no [payload] table")
+    s = setup.scenario
+    dt = s.solver.dt
+    every = max(1, round(s.output.every / dt))
+    return run_payload(
+        CraneModel(setup.parts, setup.mesh),
+        setup.payload,
+        s.scenario.t_end if t_end is None else t_end,
+        dt,
+        setup.scheme,
+        every,
+        setup.options,
+    )

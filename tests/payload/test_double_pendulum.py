@@ -28,13 +28,15 @@ a relative shift of up to 7e-4 here, at h = 0.05 s), so the test sees the model,
 the time step.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.linalg import eigh
 
 from cranedyn.integrate import generalized_alpha
 from cranedyn.integrate.dynamics import simulate
-from cranedyn.system.payload import PayloadSpec, RigidBody, Sling
+from cranedyn.system.payload import HookBlock, PayloadSpec, RigidBody, Sling
 
 from . import rig
 
@@ -79,11 +81,17 @@ def _payload(dims):
     return body, PayloadSpec(body, slings)
 
 
-@pytest.mark.parametrize("mode", [0, 1])
-def test_double_pendulum_frequencies_match_closed_form(mode):
+@pytest.mark.parametrize("mode, hook_kind", [(0, "point"), (1, "point"), (1, "block")])
+def test_double_pendulum_frequencies_match_closed_form(mode, hook_kind):
+    # hook_kind "block": the hook as a rigid block of the same mass with the rope's pin and
+    # the slings' hook point both at its centre of mass: no moment reaches it, its turn
+    # is free and decoupled, and the closed form is the point hook's
     dims = (0.4, 0.4, 0.4)  # a compact payload: J = 53 kg m^2 against m2 l2^2 ~ 2.4e4
     body, spec = _payload(dims)
-    sys = rig.system(ROPE_L, M1, spec)
+    if hook_kind == "block":
+        block = HookBlock(RigidBody.box(M1, (0.5, 0.5, 0.5)), (0.0, 0.0, 0.0), ((0.0, 0.0, 0.0),))
+        spec = replace(spec, hook=block)
+    sys = rig.system(ROPE_L, M1 if hook_kind == "point" else 0.0, spec)
     st = sys.static_start()
     x = st.q
     top = np.array([rig.X_T, 0.0, rig.H])
@@ -94,7 +102,10 @@ def test_double_pendulum_frequencies_match_closed_form(mode):
     J = float(body.inertia_matrix[1, 1])
     w, phi = closed_form(L1, l2, M1, M2, J)
     th = phi[:, mode] / np.max(np.abs(phi[:, mode])) * 5e-3 * w[mode]  # angle rates [rad/s]
-    s0 = rig.swing_state(sys, st, np.array([0.0, -th[0], 0.0]), [np.array([0.0, -th[1], 0.0])])
+    w_bodies = [np.array([0.0, -th[1], 0.0])]
+    if hook_kind == "block":  # the block translates with the rope's end, its turn at rest
+        w_bodies = [np.zeros(3), *w_bodies]
+    s0 = rig.swing_state(sys, st, np.array([0.0, -th[0], 0.0]), w_bodies)
     scheme = generalized_alpha(0.8)
     T = 2 * np.pi / w[mode]
     outs, _, _ = simulate(sys, s0, 0.75 * T, H_STEP, scheme)  # 3/4 period: 4 parameters fitted

@@ -100,3 +100,32 @@ def test_hook_block_needs_the_rope_node_massless():
     spec = PayloadSpec(RigidBody.box(100.0, (1.0, 1.0, 1.0)), (Sling((0, 0, 0.5), 1.0, 1e7),), hook)
     with pytest.raises(ValueError, match="hook_mass"):
         rig.system(5.0, 1000.0, spec)
+
+
+@pytest.mark.parametrize("with_block", [False, True])
+def test_structured_step_equals_the_sparse_path(with_block):
+    # the crane's banded step with the bodies coupled by the rank-3 update solves the
+    # same equations as the sparse LU path: with full Newton the same iterates up to
+    # round-off of the two factorisations (measured 1e-14 m after 10 steps; bound 1e-10 m)
+    from cranedyn.integrate import generalized_alpha
+    from cranedyn.integrate.dynamics import simulate
+    from cranedyn.integrate.newton import NewtonOptions
+    from cranedyn.system.payload import PayloadSystem, StructuredPayloadSystem
+
+    body = RigidBody.box(2000.0, (4.0, 1.0, 1.0))
+    slings = tuple(Sling((sx * 2.0, sy * 0.5, 0.5), 3.0, 5e7) for sx in (-1, 1) for sy in (-1, 1))
+    hook = HookBlock(RigidBody.box(800.0, (1.0, 1.0, 1.0))) if with_block else None
+    spec = PayloadSpec(body, slings, hook=hook)
+    finals = []
+    for cls in (PayloadSystem, StructuredPayloadSystem):
+        sys = cls(rig.crane(5.0, 0.0 if with_block else 1000.0), spec)
+        st = sys.static_start(load_steps=2)
+        w = [np.array([0.03, 0.04, 0.2])]
+        s0 = rig.swing_state(
+            sys, st, np.array([0.0, -0.02, 0.01]), [np.zeros(3), *w] if hook else w
+        )
+        opts = NewtonOptions(reuse_jacobian=False)
+        _, last, _ = simulate(sys, s0, 0.5, 0.05, generalized_alpha(0.8), opts)
+        finals.append(last)
+    np.testing.assert_allclose(finals[1].q, finals[0].q, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(finals[1].lam, finals[0].lam, rtol=1e-10)

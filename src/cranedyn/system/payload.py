@@ -49,8 +49,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 from scipy.spatial.transform import Rotation
 
@@ -308,7 +310,7 @@ class PayloadSystem:
 
     def with_crane(self, crane: CraneWorkspace) -> PayloadSystem:
         """The same bodies on another crane workspace (a remeshed rope)."""
-        return PayloadSystem(crane, self.spec)
+        return type(self)(crane, self.spec)
 
     @property
     def n_slings(self) -> int:
@@ -325,6 +327,20 @@ class PayloadSystem:
         X = x[self._local].reshape(-1, 3)
         return _element_laws(self.kind, self.L0, self.k, self.slack, self.W @ X)
 
+    def local_forces(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The elements' dU/dx at the local points' coordinates (the rope's bottom node,
+        then the bodies; ``_local``) (n_loc,) [N] and their tangent (n_loc, n_loc) [N/m]
+        (dense: the bodies' block), without gravity."""
+        f, Kd, _, _ = self._laws(x)
+        W = self.W
+        # K = sum_e (W_e W_e^T) (x) K_dd,e over the local points
+        Kl = np.einsum("ep,eq,eij->piqj", W, W, Kd).reshape(self._local.size, -1)
+        return (W.T @ f).ravel(), Kl
+
+    def body_weights(self, load_factor: float = 1.0) -> np.ndarray:
+        """The bodies' gravity forces on their coordinates (12 per body) [N]."""
+        return load_factor * self.point_mass * np.tile(self.gravity, len(self.bodies) * 4)
+
     # ----------------------------------------------------- MechanicalSystem API
     def mass(self, t: float) -> sp.csr_matrix:
         return sp.csr_matrix(sp.block_diag([self.crane.mass(t), sp.diags(self.point_mass)]))
@@ -336,12 +352,9 @@ class PayloadSystem:
         bodies' weight times load_factor) and their tangent dF/dx (sparse)."""
         n = self.ndof
         F = np.zeros(n)
-        F[self.n_c :] = -load_factor * self.point_mass * np.tile(self.gravity, len(self.bodies) * 4)
-        f, Kd, _, _ = self._laws(x)
-        W = self.W
-        F[self._local] += (W.T @ f).ravel()
-        # K = sum_e (W_e W_e^T) (x) K_dd,e over the local points
-        Kl = np.einsum("ep,eq,eij->piqj", W, W, Kd).reshape(self._local.size, -1)
+        F[self.n_c :] = -self.body_weights(load_factor)
+        fl, Kl = self.local_forces(x)
+        F[self._local] += fl
         return F, sp.coo_matrix((Kl.ravel(), (self._rows, self._cols)), shape=(n, n))
 
     def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
@@ -476,6 +489,150 @@ class PayloadSystem:
         return consistent_state(self, t, x, np.zeros(self.ndof))
 
 
+class StructuredPayloadSystem(PayloadSystem):
+    """``PayloadSystem`` that declares a structured step (``integrate.system.StructuredSystem``):
+    the crane's own step operator and banded solver for the crane, the bodies' dense
+    block, and their coupling through the rope's bottom node by a rank-3 update
+    (``PayloadStepOperator``). The same equations as the sparse path."""
+
+    def step_operator(self, t: float) -> PayloadStepOperator:
+        return PayloadStepOperator(self, t)
+
+
+class PayloadTangent:
+    """The tangents of one force evaluation: the crane's (``CraneTangent``) and the
+    elements' local block K_loc (dense)."""
+
+    __slots__ = ("K_loc", "crane")
+
+    def __init__(self, crane: Any, K_loc: np.ndarray):
+        self.crane, self.K_loc = crane, K_loc
+
+    def absmax(self) -> float:
+        return max(self.crane.absmax(), float(np.max(np.abs(self.K_loc))))
+
+
+class PayloadStepOperator:
+    """The step equations of ``StructuredPayloadSystem`` at the end time t of a step
+    (``integrate.system.StepOperator``): unknowns [qdd_crane (n_c), qdd_bodies (n_b),
+    lambda (3)], residual [crane rows + elements' forces at the rope's bottom node;
+    M_b qdd_b + F_b; Phi / beta'].
+
+    Jacobian. With J_c the crane's step Jacobian (its own solver, on [qdd_c, lambda]),
+    E the 3 columns of the rope's bottom node in it, and the elements' local block
+    A = bp K_loc + [0, M_b] split at that node into A_hh (3 x 3), A_hb, A_bh, A_bb:
+
+        [[J_c + E A_hh E^T, E A_hb], [A_bh E^T, A_bb]] [x_c; x_b] = [b_c; b_b]
+
+    x_b = A_bb^-1 (b_b - A_bh E^T x_c) leaves (J_c + E S E^T) x_c = b_c - E A_hb A_bb^-1 b_b
+    with S = A_hh - A_hb A_bb^-1 A_bh (3 x 3), solved by the rank-3 update: Z = J_c^-1 E
+    (three solves per Jacobian), y = J_c^-1 b', x_c = y - Z (I + S E^T Z)^-1 S E^T y.
+    """
+
+    def __init__(self, system: StructuredPayloadSystem, t: float):
+        self.system, self.t = system, t
+        self.crane = system.crane.step_operator(t)
+        self.nc = system.n_c
+        self.nb = system.ndof - system.n_c
+        self.mb = system.point_mass
+        self.weights = system.body_weights()
+
+    def _body_terms(self, qdd: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(R added to the full force rows (n,), K_loc) of the bodies and elements."""
+        nc = self.nc
+        fl, Kl = self.system.local_forces(q)
+        R = np.zeros(q.shape[0])
+        R[self.system._local] += fl
+        R[nc:] += self.mb * qdd[nc:] - self.weights
+        return R, Kl
+
+    def saddle_residual(
+        self,
+        qdd: np.ndarray,
+        q: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
+    ) -> tuple[np.ndarray, float, float, PayloadTangent | None]:
+        nc = self.nc
+        op = self.crane
+        out = op.saddle_residual(qdd[:nc], q[:nc], v[:nc], lam, bp, tangent)
+        if out is None:  # the crane's composed path (a trolley mass, rope damping)
+            from ..integrate.residual import saddle_residual as _saddle
+
+            Mq = op.mass_times(qdd[:nc])
+            if tangent:
+                F, tan_c = op.forces(q[:nc], v[:nc])
+            else:
+                F, tan_c = op.residual_forces(q[:nc], v[:nc]), None
+            phi, G = op.constraints(q[:nc], v[:nc])
+            Rc = np.empty(nc + phi.shape[0])
+            fmax, qmax = _saddle(Mq, F, G, lam, phi, bp, q[:nc], Rc)
+        else:
+            Rc, fmax, qmax, tan_c = out
+        Rb, Kl = self._body_terms(qdd, q)
+        R = np.concatenate([Rc[:nc] + Rb[:nc], Rb[nc:], Rc[nc:]])
+        fb = float(np.max(np.abs(Rb[nc:] + self.weights))) if self.nb else 0.0
+        fmax = max(fmax, fb, float(np.max(np.abs(Rb[:nc]))) if nc else 0.0)
+        qmax = max(qmax, float(np.max(np.abs(q[nc:]))))
+        return R, fmax, qmax, (PayloadTangent(tan_c, Kl) if tangent else None)
+
+    def jacobian(self, tangent: PayloadTangent, gp: float, bp: float) -> _PayloadSolver:
+        return _PayloadSolver(self, self.crane.jacobian(tangent.crane, gp, bp), tangent.K_loc, bp)
+
+    # the parts of the step, for a caller that composes them (``dynamics``' fallback)
+    def mass_times(self, qdd: np.ndarray) -> np.ndarray:
+        return np.concatenate([self.crane.mass_times(qdd[: self.nc]), self.mb * qdd[self.nc :]])
+
+    def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, PayloadTangent]:
+        Fc, tan_c = self.crane.forces(q[: self.nc], v[: self.nc])
+        Rb, Kl = self._body_terms(np.zeros_like(q), q)
+        return np.concatenate([Fc, np.zeros(self.nb)]) + Rb, PayloadTangent(tan_c, Kl)
+
+    def residual_forces(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        Fc = self.crane.residual_forces(q[: self.nc], v[: self.nc])
+        return np.concatenate([Fc, np.zeros(self.nb)]) + self._body_terms(np.zeros_like(q), q)[0]
+
+    def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        phi, G = self.crane.constraints(q[: self.nc], v[: self.nc])
+        return phi, np.hstack([G, np.zeros((G.shape[0], self.nb))])
+
+
+class _PayloadSolver:
+    """The solver of ``PayloadStepOperator.jacobian`` (see there)."""
+
+    def __init__(self, op: PayloadStepOperator, crane_solver: Any, K_loc: np.ndarray, bp: float):
+        nc, nb = op.nc, op.nb
+        self.nc, self.nb, self.crane = nc, nb, crane_solver
+        A = bp * K_loc
+        A[3:, 3:] += np.diag(op.mb)  # local order: the rope's node (3), then the bodies
+        self.A_hh, self.A_hb, self.A_bh = A[:3, :3], A[:3, 3:], A[3:, :3]
+        self.lu_bb = scipy.linalg.lu_factor(A[3:, 3:])
+        self.S = self.A_hh - self.A_hb @ scipy.linalg.lu_solve(self.lu_bb, self.A_bh)
+        self.ih = op.system.i_node  # the node's rows in the crane's [qdd_c, lambda]
+        n_cs = nc + 3  # [qdd_c, lambda]: the trolley constraint's three rows
+        Z = np.empty((n_cs, 3))
+        for k in range(3):
+            e = np.zeros(n_cs)
+            e[self.ih + k] = 1.0
+            Z[:, k] = crane_solver.solve(e)
+        self.Z = Z
+        self.cap = scipy.linalg.lu_factor(np.eye(3) + self.S @ Z[self.ih : self.ih + 3])
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        nc, nb, ih = self.nc, self.nb, self.ih
+        b_c = np.concatenate([b[:nc], b[nc + nb :]])
+        b_b = b[nc : nc + nb]
+        u = scipy.linalg.lu_solve(self.lu_bb, b_b)
+        b_c[ih : ih + 3] -= self.A_hb @ u
+        y = self.crane.solve(b_c)
+        w = scipy.linalg.lu_solve(self.cap, self.S @ y[ih : ih + 3])
+        x_c = y - self.Z @ w
+        x_b = scipy.linalg.lu_solve(self.lu_bb, b_b - self.A_bh @ x_c[ih : ih + 3])
+        return np.concatenate([x_c[:nc], x_b, x_c[nc:]])
+
+
 class _Anchored:
     """A ``PayloadSystem`` with springs of stiffness k [N/m] from the bodies' coordinates
     to ``anchor`` (``PayloadSystem.static_start``)."""
@@ -559,12 +716,14 @@ def run_payload(
     output_every: int = 1,
     options: NewtonOptions = NewtonOptions(),
     state: State | None = None,
+    structured: bool = True,
 ) -> PayloadRun:
     """Simulate the crane with the hook block and payload from static equilibrium at
     t = 0 (or ``state``) to t_end [s] at step dt [s], remeshing the rope as the crane
-    run does; the generic sparse path of ``integrate.dynamics`` (the bodies are not in
-    the crane's structured step)."""
-    system = PayloadSystem(crane, spec)
+    run does; structured: the crane's own step with the bodies coupled by a rank-3
+    update (``StructuredPayloadSystem``), else the generic sparse path (the same
+    equations)."""
+    system = (StructuredPayloadSystem if structured else PayloadSystem)(crane, spec)
     state = system.static_start(options=options) if state is None else state
     rec: dict[str, list] = {k: [] for k in ("t", "h", "p", "pa", "ha", "T", "lam", "E")}
 

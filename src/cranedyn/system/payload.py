@@ -41,8 +41,9 @@ f_r)^2, no moment: a swivel), with the slings hanging from its ``hook_points``; 
 crane's hook_mass must be 0 (the block carries its own mass).
 
 The coupled system is ``PayloadSystem``: the crane's coordinates followed by 12 per body,
-a plain ``MechanicalSystem`` (sparse mass, forces, constraints): payload runs take the
-integrator's generic sparse path, not the crane's structured step.
+a plain ``MechanicalSystem`` (sparse mass, forces, constraints) for the integrator's
+generic sparse path; ``StructuredPayloadSystem`` solves the same equations with the
+crane's own structured step and a rank-3 coupling update (``PayloadStepOperator``).
 """
 
 from __future__ import annotations

@@ -473,8 +473,12 @@ class PayloadSystem:
         yaw). The stiff first springs carry a body whose slings start slack in the guess
         to its tilt in a few well-conditioned steps."""
         ws = self.crane
+        # from the crane's own equilibrium (rope and its end mass alone): on the flexible
+        # crane, Newton from the straight-rope guess with the bodies diverged
         x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
-        x = self.initial_guess(x0)
+        x_c = solve_static(ws, x0, t, 2, options)
+        assert isinstance(x_c, np.ndarray)
+        x = self.initial_guess(x_c)
         k_sling = min(sg.EA / sg.length for sg in self.spec.slings)
         moved = math.inf
         for k in range(60):

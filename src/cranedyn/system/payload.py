@@ -62,7 +62,7 @@ from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
-from ..integrate.system import Constraints, Forces, Prescribed
+from ..integrate.system import Constraints, ConvergenceError, Forces, Prescribed
 from .crane import CraneModel, CraneWorkspace
 from .simulation import Remesher, straight_rope_guess
 
@@ -483,7 +483,13 @@ class PayloadSystem:
         moved = math.inf
         for k in range(60):
             anchored = _Anchored(self, x[self.n_c :].copy(), k_sling * 10.0 ** -min(2 + k, 6))
-            x_new = solve_static(anchored, x, t, load_steps if k == 0 else 1, options)
+            try:  # at full load: the crane is at its equilibrium already; a ramp from
+                # zero load would pass through a nearly slack (tension-only) rope
+                x_new = solve_static(anchored, x, t, 1, options)
+            except ConvergenceError:
+                if k:
+                    raise
+                x_new = solve_static(anchored, x, t, load_steps, options)
             assert isinstance(x_new, np.ndarray)
             moved = float(np.max(np.abs(x_new[self.n_c :] - x[self.n_c :])))
             x = x_new

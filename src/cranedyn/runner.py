@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import datetime
 import errno
+import functools
 import math
 import os
 import pathlib
@@ -38,6 +39,7 @@ from .integrate.dynamics import StepStats
 from .integrate.system import ConvergenceError
 from .io.folders import check_free_space, check_writable, clear_run_outputs, make_output_folder
 from .io.lock import FolderLocked, RunLock
+from .io.payload_summary import payload_summary
 from .io.results import (
     SUMMARY_RESERVE,
     Ballast,
@@ -57,6 +59,8 @@ from .system.crane import CraneModel
 from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
 from .system.observables import Observable, observables, slewing_observables
+from .system.payload_loop import payload_static_start, run_with_payload
+from .system.payload_observables import payload_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
 from .wind.observables import wind_observables
 
@@ -221,6 +225,41 @@ def _stderr_warning(msg: str) -> None:
     print(f"cranedyn: warning: {msg}", file=sys.stderr)
 
 
+# ------------------------------------------------- [payload] runs (docs/payload.md)
+def _start_state(setup: Setup, model: CraneModel) -> Any:
+    """The static start: the crane's, or with [payload] the crane with its bodies (the
+    full state of ``system.payload_loop``)."""
+    if setup.payload is None:
+        return static_start(model, 0.0, options=setup.options)
+    return payload_static_start(model, setup.payload, options=setup.options)
+
+
+def _time_loop(setup: Setup) -> Callable[..., object]:
+    """The run loop: ``system.simulation.run``, or with [payload] its payload twin
+    (``run_with_payload``: the same arguments, the bodies stepped along)."""
+    if setup.payload is None:
+        return run
+    return functools.partial(run_with_payload, spec=setup.payload)
+
+
+def _payload_summary(recorder: Recorder, setup: Setup) -> dict:
+    spec = setup.payload
+    assert spec is not None
+    return payload_summary(recorder, _motion_end(setup), len(spec.slings), spec.hook is not None)
+
+
+def _payload_lines(s: dict, num: Callable[..., str]) -> list[str]:
+    """The printout lines of a [payload] run."""
+    return [
+        f"  peak sling tension    {num('peak_sling_tension_N', 1e3, '.2f', 'kN')} (min "
+        f"{num('min_sling_tension_N', 1e3, '.2f', 'kN')})",
+        f"  peak payload angles   pitch {num('peak_payload_pitch_deg', fmt='.2f', unit='deg')}"
+        f", roll {num('peak_payload_roll_deg', fmt='.2f', unit='deg')}, yaw change "
+        f"{num('payload_yaw_change_deg', fmt='.2f', unit='deg')}",
+        f"  residual payload sway {num('residual_payload_sway_m', fmt='.3f', unit='m')}",
+    ]
+
+
 def run_scenario(
     scenario: Scenario,
     out_dir: str | os.PathLike[str],
@@ -248,12 +287,6 @@ def run_scenario(
     other ending returns a RunOutcome with the results written.
     """
     warn = warn or _stderr_warning
-    if scenario.payload is not None:  # [payload]: not in the recorder yet (docs/payload.md)
-        raise RunRefused(
-            "[payload]: the rigid hook block / payload are not recorded by `cranedyn run` "
-            "yet; run the scenario with cranedyn.system.payload.run_payload "
-            "(docs/payload.md, 'Running'), or remove the [payload] table"
-        )
     out = pathlib.Path(out_dir)
     try:
         make_output_folder(out, option)
@@ -323,6 +356,8 @@ def _run_locked(
                 *outputs,
                 *wind_observables(structure=setup.parts.structure_wind is not None),
             )
+        if setup.payload is not None:  # [payload]: the bodies' outputs (docs/payload.md)
+            outputs = (*outputs, *payload_observables(setup.payload))
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -409,7 +444,7 @@ def _run_started(
     status, message, reached, error = "completed", "", [], None
     state0 = None
     try:
-        state0 = static_start(model, 0.0, options=setup.options)
+        state0 = _start_state(setup, model)
     except Exception as err:
         status = "solver-failure"
         hint = ""
@@ -449,7 +484,7 @@ def _run_started(
     sig = None
     if state0 is not None:
         try:
-            run(
+            _time_loop(setup)(
                 setup.parts,
                 setup.mesh,
                 t_end,
@@ -535,6 +570,8 @@ def _run_started(
         )
         if setup.parts.slew_law is not None:
             summary.update(slew_summary(recorder, _motion_end(setup)))
+        if setup.payload is not None:
+            summary.update(_payload_summary(recorder, setup))
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,
@@ -647,6 +684,8 @@ def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike
         lines.append(f"  limit reached         {r['message']}")
     for w in outcome.warnings:
         lines.append(f"  warning               {w}")
+    if "peak_sling_tension_N" in s:  # a [payload] run (docs/payload.md)
+        lines += _payload_lines(s, num)
     if "peak_sway_tangential_deg" in s:  # a slewing run (docs/outputs.md)
         lines.append(
             f"  peak sway             radial {num('peak_sway_radial_deg', fmt='.2f', unit='deg')}"

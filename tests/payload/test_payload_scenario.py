@@ -1,6 +1,6 @@
 """The [payload] scenario keys: validated with errors naming the key and the allowed
-range, built into the PayloadSpec, refused by `cranedyn run` (exit 2) until the recorder
-takes the bodies, and without [payload] nothing changes."""
+range, built into the PayloadSpec, and without [payload] nothing changes (`cranedyn run` of a
+[payload] scenario: test_payload_cli_run.py)."""
 
 import pathlib
 
@@ -50,15 +50,6 @@ def test_bad_payload_keys_name_the_field(old, new, message):
     with pytest.raises(ScenarioError) as err:
         load_scenario_text(text.replace(old, new, 1))
     assert message in str(err.value)
-
-
-def test_cranedyn_run_refuses_a_payload_scenario_with_exit_2(tmp_path, capsys):
-    from cranedyn.cli import main
-
-    rc = main(["run", str(EXAMPLE), "--out", str(tmp_path / "out")])
-    assert rc == 2
-    assert "[payload]" in capsys.readouterr().err
-    assert not (tmp_path / "out" / "results.nc").exists()
 
 
 def test_without_payload_the_builtin_crane_is_unchanged():

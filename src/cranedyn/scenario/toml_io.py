@@ -273,6 +273,7 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         "solver",
         "output",
         *(("wind",) if "wind" in d else ()),  # only with a [wind] table (docs/wind.md)
+        *(("payload",) if "payload" in d else ()),  # only with [payload] (docs/payload.md)
     ):
         body = d.get(section, {})
         lines.append("")

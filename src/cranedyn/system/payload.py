@@ -676,8 +676,9 @@ class PayloadRemesher:
     (``system.simulation.Remesher``) on the crane's share of the state, the bodies'
     coordinates carried over unchanged behind the new crane vector."""
 
-    def __init__(self) -> None:
-        self.crane = Remesher()
+    def __init__(self, events: list | None = None) -> None:
+        # events: the list the RemeshEvents go to (a new one by default)
+        self.crane = Remesher([] if events is None else events)
 
     @property
     def events(self) -> list:

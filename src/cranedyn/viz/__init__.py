@@ -13,6 +13,7 @@ from ..io.results import Results, ResultsError, load_results
 
 __all__ = [
     "FIGURES",
+    "PAYLOAD_FIGURE_STEMS",
     "SLEW_FIGURE_STEMS",
     "Results",
     "ResultsError",
@@ -37,6 +38,8 @@ FIGURES = [
 STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_field"}
 # written as well for a slewing run (results with slew_angle; viz/slewing.py)
 SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
+# written as well for a [payload] run (results with sling tensions; viz/payload.py)
+PAYLOAD_FIGURE_STEMS = ["payload_bodies"]
 
 
 def plot_results(
@@ -63,6 +66,7 @@ def plot_results(
     import matplotlib.pyplot as plt
 
     from . import figures as F
+    from . import payload as PL
     from . import slewing as SL
     from . import snapshots as S
 
@@ -106,6 +110,8 @@ def plot_results(
     )
     save("von_mises_field", field_fig)
     for stem, fn in SL.SLEW_FIGURES.items():  # each None for a planar run
+        save(stem, fn(r))
+    for stem, fn in PL.PAYLOAD_FIGURES.items():  # each None without [payload]
         save(stem, fn(r))
     if animate:
         from .animate import animate as _animate

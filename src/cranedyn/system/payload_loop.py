@@ -1,0 +1,179 @@
+"""The standard run loop with the hook block and payload bodies (``cranedyn run`` of a
+scenario with ``[payload]``; docs/payload.md, "Running").
+
+``run_with_payload`` is ``system.simulation.run`` for a ``StructuredPayloadSystem``: the
+same time loop (``integrate.simulate``), the rope's remeshing (``PayloadRemesher``), the
+drives' work meter, the plausibility limits and ``should_stop`` between steps, and the
+same callback ``on_output(model, state, work)`` with the crane's workspace and the
+crane's share of the state (``CraneShare``: the first n_c coordinates and the trolley
+constraint's multipliers), so the recorder, the limits and the work meter see a crane
+state as in every run. The bodies ride along in ``CraneShare.system`` / ``.full`` for
+the payload observables (``system.payload_observables``).
+
+Not carried over from ``simulation.run``: the per-step energy check
+(``EnergyAccounts``), which balances the crane's energy alone: with the bodies the
+crane exchanges work with them through the rope's bottom node, so the crane's account
+does not balance by itself (``PayloadSystem.energies`` has the whole system's).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..integrate.dynamics import State, StepStats, simulate
+from ..integrate.newton import NewtonOptions
+from ..integrate.scheme import AlphaScheme
+from .crane import CraneModel, CraneParts, CraneWorkspace
+from .limits import LimitChecker, LimitReached, PlausibilityLimits
+from .payload import PayloadRemesher, PayloadSpec, PayloadSystem, StructuredPayloadSystem
+from .rope import RopeMesh
+from .simulation import RunStopped, WorkMeter
+
+__all__ = [
+    "CraneShare",
+    "PayloadLoopRun",
+    "crane_share",
+    "payload_static_start",
+    "run_with_payload",
+]
+
+
+@dataclass(frozen=True)
+class CraneShare(State):
+    """The crane's share of a payload run's state (coordinates, rates, accelerations of
+    the crane's n_c coordinates; the trolley constraint's multipliers [N]), with the
+    payload system and the full state it was taken from (``system.payload_observables``)."""
+
+    system: PayloadSystem | None = None
+    full: State | None = None
+
+
+def crane_share(system: PayloadSystem, state: State) -> CraneShare:
+    """The crane's share of ``state`` of ``system`` (views, no copies)."""
+    nc = system.n_c
+    return CraneShare(
+        state.t,
+        state.q[:nc],
+        state.v[:nc],
+        state.qdd[:nc],
+        state.a[:nc],
+        state.lam,
+        system,
+        state,
+    )
+
+
+def payload_static_start(
+    crane: CraneModel | CraneWorkspace, spec: PayloadSpec, options: NewtonOptions = NewtonOptions()
+) -> State:
+    """The static equilibrium at t = 0 of the crane with the bodies (the full state;
+    ``PayloadSystem.static_start``)."""
+    return StructuredPayloadSystem(crane, spec).static_start(options=options)
+
+
+@dataclass
+class PayloadLoopRun:
+    """What ``run_with_payload`` ends with: the last system (its rope's mesh), the final
+    full state, the step statistics and the remesh events."""
+
+    final_system: PayloadSystem
+    final_state: State
+    stats: StepStats
+    events: list
+
+
+def run_with_payload(
+    parts: CraneParts,
+    mesh: RopeMesh,
+    t_end: float,
+    dt: float,
+    scheme: AlphaScheme,
+    output_every: int = 1,
+    options: NewtonOptions = NewtonOptions(),
+    max_halvings: int = 6,
+    *,
+    spec: PayloadSpec,
+    state: State | None = None,
+    on_output: Callable[[CraneWorkspace, CraneShare, dict], object] | None = None,
+    stats: StepStats | None = None,
+    events: list | None = None,
+    limits: PlausibilityLimits | None = None,
+    should_stop: Callable[[], str | None] | None = None,
+) -> PayloadLoopRun:
+    """Simulate the crane with the hook block and payload of ``spec`` (keyword: the
+    positional arguments are ``simulation.run``'s) from static
+    equilibrium at t = 0 (or ``state``, a full state) to t_end [s] at step dt [s].
+
+    The arguments are those of ``system.simulation.run`` (on_output, stats, events,
+    limits, should_stop: the same meaning; on_output and the limits get the crane's
+    workspace and a ``CraneShare``). LimitReached / RunStopped are raised after the
+    state that caused them was recorded, as there.
+    """
+    stats = StepStats() if stats is None else stats
+    system: PayloadSystem = StructuredPayloadSystem(CraneModel(parts, mesh), spec)
+    if state is None:
+        state = system.static_start(options=options)
+    remesher = PayloadRemesher(events)
+    meter = WorkMeter()
+    meter.start(system.crane, crane_share(system, state))
+    checker = LimitChecker(limits, parts.structure) if limits is not None else None
+    last: list[tuple[PayloadSystem, State]] = []
+
+    def record(m: PayloadSystem, s: State) -> None:
+        last[:] = [(m, s)]
+        if on_output:
+            on_output(m.crane, crane_share(m, s), dict(meter.work))
+
+    def end_here(m: PayloadSystem, s: State, err: Exception) -> None:
+        if not (last and last[-1][1].t == s.t):
+            record(m, s)
+        raise err
+
+    def checks(m: PayloadSystem, s: State) -> None:
+        if checker is not None:
+            reached = checker.check(m.crane, crane_share(m, s))
+            if reached:
+                end_here(m, s, LimitReached(reached))
+        if should_stop is not None:
+            reason = should_stop()
+            if reason:
+                end_here(m, s, RunStopped(reason))
+
+    def after_step(m: PayloadSystem, s: State) -> tuple[PayloadSystem, State]:
+        meter(m.crane, crane_share(m, s))  # on the state before remeshing (simulation.run)
+        m, s = remesher(m, s)
+        checks(m, s)
+        return m, s
+
+    started = False
+
+    def on_start_or_output(m: PayloadSystem, s: State) -> None:
+        nonlocal started
+        record(m, s)
+        if not started:
+            started = True
+            checks(m, s)
+
+    try:
+        _, final, stats = simulate(
+            system,
+            state,
+            t_end,
+            dt,
+            scheme,
+            options,
+            output_every,
+            max_halvings,
+            on_output=on_start_or_output,
+            after_step=after_step,
+            stats=stats,
+            keep_outputs=False,
+        )
+    except Exception as err:
+        if last:
+            with contextlib.suppress(AttributeError):
+                err.run = PayloadLoopRun(last[-1][0], last[-1][1], stats, remesher.events)  # type: ignore[attr-defined]
+        raise
+    return PayloadLoopRun(last[-1][0] if last else system, final, stats, remesher.events)

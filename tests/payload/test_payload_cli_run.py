@@ -1,0 +1,143 @@
+"""`cranedyn run` of a [payload] scenario through the standard runner (docs/payload.md,
+"Running"): the bodies stepped by the run loop and recorded in results.nc (with units),
+timeseries.csv and summary.json, the payload figure among `cranedyn plot`'s; bad
+[payload] input refused with exit 2 naming the field."""
+
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from cranedyn.cli import main
+from cranedyn.scenario.build import build
+from cranedyn.scenario.load import load_any_scenario
+from cranedyn.scenario.payload import run_payload_setup
+
+EXAMPLE = pathlib.Path(__file__).resolve().parents[2] / "examples" / "payload" / "beam-lift.toml"
+T_STOP = 0.5  # s: 10 steps of the example's dt = 0.05 s, outputs every 0.1 s
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("beam") / "out"
+    rc = main(
+        ["run", str(EXAMPLE), "--out", str(out), "--t-end", str(T_STOP), "--quiet", "--no-plots"]
+    )
+    return rc, out
+
+
+def test_cranedyn_run_of_a_payload_scenario_writes_the_standard_files(cli_run):
+    rc, out = cli_run
+    assert rc == 0
+    for name in ("results.nc", "timeseries.csv", "summary.json", "scenario.toml"):
+        assert (out / name).is_file(), name
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        units = {k: ds[k].attrs.get("units") for k in ds.data_vars}
+        t = ds["time"].values
+    expect = {
+        "hook_x": "m",
+        "hook_z": "m",
+        "payload_centre_z": "m",
+        "payload_yaw": "rad",
+        "payload_pitch": "rad",
+        "payload_roll": "rad",
+        "hook_pitch": "rad",
+        "sling_1_tension": "N",
+        "sling_2_tension": "N",
+        "energy_payload": "J",
+        "energy_system_total": "J",
+    }
+    assert {k: units.get(k) for k in expect} == expect
+    np.testing.assert_allclose(t, np.arange(6) * 0.1, atol=1e-12)
+    header = (out / "timeseries.csv").read_text().splitlines()[0]
+    assert "sling_2_tension [N]" in header and "payload_pitch [rad]" in header
+    # the scenario written with the results keeps the [payload] table (recover, plot)
+    assert (
+        load_any_scenario(str(out / "scenario.toml")).payload
+        == load_any_scenario(str(EXAMPLE)).payload
+    )
+
+
+def test_recorded_bodies_equal_the_payload_systems_own_run(cli_run):
+    """The runner's recorded series equal ``run_payload`` of the same setup (the same
+    equations, start and steps: the structured payload step): the last row's sling
+    tensions are ``sling_tensions`` of that run's final state, the hook and payload
+    series those of ``PayloadRun``. Tolerance 1e-9 relative: the two runs do the same
+    floating-point operations (measured: equal bitwise); the margin only allows a
+    different summation order in the recorder's copies."""
+    _, out = cli_run
+    setup = build(load_any_scenario(str(EXAMPLE)))
+    ref = run_payload_setup(setup, T_STOP)
+    final_T = ref.final_system.sling_tensions(ref.final_state.q)
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        T = np.column_stack([ds["sling_1_tension"].values, ds["sling_2_tension"].values])
+        hook = np.column_stack([ds[f"hook_{c}"].values for c in "xyz"])
+        centre = np.column_stack([ds[f"payload_centre_{c}"].values for c in "xyz"])
+        ang = np.column_stack([ds[f"payload_{a}"].values for a in ("yaw", "pitch", "roll")])
+    assert ref.final_state.t == pytest.approx(T_STOP, abs=1e-12)
+    np.testing.assert_allclose(T[-1], final_T, rtol=1e-9)
+    np.testing.assert_allclose(T, ref.sling_tension, rtol=1e-9)
+    np.testing.assert_allclose(hook, ref.hook, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(centre, ref.payload, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(ang, ref.payload_angles, rtol=0, atol=1e-9)
+    # statics: the beam hangs level on its two vertical slings, W / 2 each (force and
+    # moment balance of the symmetric lift, exact); 1e-9 relative: the static solve's
+    # residual (measured 1e-11)
+    W = 4000.0 * 9.81
+    np.testing.assert_allclose(T[0], [W / 2, W / 2], rtol=1e-9)
+
+
+def test_payload_summary_keys_match_the_recorded_columns(cli_run):
+    _, out = cli_run
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "completed"
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        T = np.column_stack([ds["sling_1_tension"].values, ds["sling_2_tension"].values])
+        pitch, roll = ds["payload_pitch"].values, ds["payload_roll"].values
+    assert s["peak_sling_tension_N"] == float(T.max())
+    assert s["peak_sling_tensions_N"] == [float(v) for v in T.max(axis=0)]
+    assert s["min_sling_tension_N"] == float(T.min())
+    assert s["final_sling_tensions_N"] == [float(v) for v in T[-1]]
+    assert s["peak_payload_pitch_deg"] == pytest.approx(
+        math.degrees(np.abs(pitch).max()), rel=1e-12
+    )
+    assert s["peak_payload_roll_deg"] == pytest.approx(math.degrees(np.abs(roll).max()), rel=1e-12)
+    assert "peak_hook_pitch_deg" in s and "payload_yaw_change_deg" in s
+    # the run stops (0.5 s) before the trolley's motion ends: no residual sway yet
+    assert s["residual_payload_sway_m"] is None
+
+
+def test_payload_figure_is_among_the_plots(cli_run):
+    from cranedyn.io.results import load_results
+    from cranedyn.viz.payload import payload_bodies
+
+    _, out = cli_run
+    fig = payload_bodies(load_results(out))
+    assert fig is not None
+    assert len(fig.axes) == 3 and len(fig.axes[2].lines) == 2  # one line per sling
+
+
+@pytest.mark.parametrize(
+    "old, new, field",
+    [
+        (
+            "length = 2.0\nhook_point = 0",
+            "length = -2.0\nhook_point = 0",
+            "payload.slings.0.length: Input should be greater than 0 (got -2.0); allowed: 0 < L",
+        ),
+        ("sling_EA = 5e7", "sling_EA = 0.0", "payload.sling_EA"),
+    ],
+)
+def test_bad_payload_input_exits_2_naming_the_field(tmp_path, capsys, old, new, field):
+    text = EXAMPLE.read_text()
+    assert old in text
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace(old, new, 1))
+    rc = main(["run", str(bad), "--out", str(tmp_path / "out"), "--quiet", "--no-plots"])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert field in err and "Traceback" not in err
+    assert not (tmp_path / "out" / "results.nc").exists()

@@ -1,7 +1,11 @@
 """Run a [payload] scenario (rigid hook block / payload on slings) and write its time
-series (payload.csv) and a figure (payload.png) next to --out (docs/payload.md).
+series (payload.csv) and a figure (payload.png) into --out (docs/payload.md).
 
     PYTHONPATH=src python examples/payload/run_payload.py examples/payload/beam-lift.toml --out /tmp/beam
+
+The standard way is `cranedyn run examples/payload/beam-lift.toml --out DIR` (results.nc,
+summary.json, figures, as every run); this script is the same equations and steps
+through ``system.payload.run_payload`` in a few lines, for a quick look.
 """
 
 from __future__ import annotations

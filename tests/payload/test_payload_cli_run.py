@@ -141,3 +141,36 @@ def test_bad_payload_input_exits_2_naming_the_field(tmp_path, capsys, old, new, 
     err = capsys.readouterr().err
     assert field in err and "Traceback" not in err
     assert not (tmp_path / "out" / "results.nc").exists()
+
+
+def test_interrupted_payload_run_keeps_its_results_and_recover_adds_the_payload_keys(tmp_path):
+    """should_stop (the Ctrl-C path: signals only set a flag the loop reads between
+    steps) ends a payload run "interrupted" after the state it was asked at, with its
+    rows written; `cranedyn recover` of the same rows gives the same payload keys."""
+    from cranedyn.io.recover import recover
+    from cranedyn.runner import run_scenario
+
+    calls: list[int] = []
+
+    def stop():  # asked at the start and after every step: stop after step 4 (t = 0.2 s)
+        calls.append(1)
+        return "SIGINT" if len(calls) > 4 else None
+
+    out = tmp_path / "out"
+    res = run_scenario(
+        load_any_scenario(str(EXAMPLE)), out, t_stop=T_STOP, should_stop=stop, handle_signals=False
+    )
+    assert res.status == "interrupted" and res.exit_code == 130
+    s = json.loads((out / "summary.json").read_text())
+    assert s["t_end_reached_s"] == pytest.approx(0.2, abs=1e-12)
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        t = ds["time"].values
+        T = np.column_stack([ds["sling_1_tension"].values, ds["sling_2_tension"].values])
+    assert t[-1] == pytest.approx(0.2, abs=1e-12)  # the stopping state is recorded
+    assert s["peak_sling_tension_N"] == float(T.max())
+    # a killed run leaves results.nc.part: recover reads the rows back from it
+    (out / "results.nc").rename(out / "results.nc.part")
+    r = recover(out)
+    assert r["status"] == "killed"
+    for k in ("peak_sling_tension_N", "final_sling_tensions_N", "peak_payload_pitch_deg"):
+        assert r[k] == s[k], k

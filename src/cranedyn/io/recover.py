@@ -19,7 +19,9 @@ import pathlib
 from ..motion import motion_end
 from ..scenario import load_any_scenario
 from ..scenario.build import motion_laws
+from ..scenario.schema import PayloadSection
 from .lock import FolderLocked, RunLock
+from .payload_summary import payload_summary
 from .results import Recorder, write_results
 
 
@@ -45,6 +47,12 @@ def _scenario(folder: pathlib.Path):
     except Exception:
         end = math.inf
     return sc, end, ""
+
+
+def _payload_keys(rec: Recorder, motion_end: float, payload: PayloadSection) -> dict:
+    """The [payload] summary keys of the recovered rows (``io.payload_summary``)."""
+    n = len(payload.slings)
+    return payload_summary(rec, motion_end, n, payload.hook_block is not None)
 
 
 def recover(folder: str | os.PathLike[str]) -> dict:
@@ -121,6 +129,8 @@ def recover(folder: str | os.PathLike[str]) -> dict:
                 {"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"}
             )
         summary = rec.summary(motion_end, extra)
+        if sc is not None and sc.payload is not None:  # [payload]: its keys (docs/payload.md)
+            summary.update(_payload_keys(rec, motion_end, sc.payload))
         write_results(
             out,
             rec,

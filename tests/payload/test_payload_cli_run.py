@@ -174,3 +174,42 @@ def test_interrupted_payload_run_keeps_its_results_and_recover_adds_the_payload_
     assert r["status"] == "killed"
     for k in ("peak_sling_tension_N", "final_sling_tensions_N", "peak_payload_pitch_deg"):
         assert r[k] == s[k], k
+
+
+def _point_hook_at_rest() -> str:
+    """beam-lift with the point hook (no hook block: the 1500 kg hook on the rope's
+    node, both slings from it) and the trolley at rest."""
+    text = EXAMPLE.read_text()
+    text = text[: text.index("[payload.hook_block]")] + text[text.index("[[payload.slings]]") :]
+    text = text.replace("hook_point = 1", "hook_point = 0")
+    trolley = text[text.index("[motion.trolley]") : text.index("[motion.hoist]")]
+    return text.replace(trolley, '[motion.trolley]\ntype = "constant"\nvalue = 20.0\n\n')
+
+
+def test_point_hook_payload_at_rest_stays_in_its_static_equilibrium(tmp_path, capsys):
+    """Point hook, nothing moving: the motion ends at t = 0, so every later output counts
+    for the residual keys, and the run must hold the static start. References: the
+    payload centre does not move (residual sway < 1e-6 m: Newton's tolerance on a state
+    at rest); each sling carries T = W / (2 cos a) with sin a = 1.5 m / L, L = 2 m (1 +
+    T / EA) the stretched sling (solved here by fixed point); 5e-5 relative: the
+    payload's rigidity bars give under the sling forces (at most F / k_bar = 8e-5 m at
+    an attachment, the (f/f_r)^2 price of docs/payload.md §1), turning a sling by up to
+    4e-5 rad, tan(a) 4e-5 in T (measured 4.5e-8). The hook is the rope's node: hook_x ==
+    payload_x (the same coordinate); no hook-block angles are recorded."""
+    sc = tmp_path / "point.toml"
+    sc.write_text(_point_hook_at_rest())
+    out = tmp_path / "out"
+    assert main(["run", str(sc), "--out", str(out), "--t-end", "0.3", "--quiet", "--no-plots"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        assert "hook_pitch" not in ds and "peak_hook_pitch_deg" not in s
+        np.testing.assert_array_equal(ds["hook_x"].values, ds["payload_x"].values)
+        T = np.column_stack([ds["sling_1_tension"].values, ds["sling_2_tension"].values])
+    W, EA = 4000.0 * 9.81, 5e7
+    T_ref = W / 2
+    for _ in range(50):
+        T_ref = W / (2 * math.sqrt(1 - (1.5 / (2.0 * (1 + T_ref / EA))) ** 2))
+    np.testing.assert_allclose(T, T_ref, rtol=5e-5)
+    assert s["residual_payload_sway_m"] < 1e-6
+    assert s["residual_payload_pitch_deg"] < 1e-3  # level (symmetric), to the same order
+    assert "residual payload sway" in capsys.readouterr().out

@@ -285,6 +285,7 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         "output",
         *(("wind",) if "wind" in d else ()),  # only with a [wind] table (docs/wind.md)
         *(("site",) if "site" in d else ()),  # only with a [site] table (obstacles)
+        *(("payload",) if "payload" in d else ()),  # only with [payload] (docs/payload.md)
     ):
         body = d.get(section, {})
         lines.append("")

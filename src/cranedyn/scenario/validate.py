@@ -24,6 +24,7 @@ from ..motion import PlannedLaw
 from . import loadchart as lc
 from .build import motion_laws, payload_path, slew_law
 from .errors import ScenarioError, validation_messages
+from .payload import check_payload
 from .schema import Scenario, SlewDriveLaw
 from .site import check_site
 from .wind import check_wind
@@ -87,7 +88,7 @@ def check_scenario(s: Scenario) -> list[str]:
         except ScenarioError as err:  # pragma: no cover - the laws were built above
             errors += err.errors
     errors += check_reeving(s, trolley)
-    return errors + check_wind(s)
+    return errors + check_wind(s) + check_payload(s)
 
 
 def check_reeving(s: Scenario, trolley: PlannedLaw) -> list[str]:

@@ -13,6 +13,7 @@ from ..io.results import Results, ResultsError, load_results
 
 __all__ = [
     "FIGURES",
+    "PAYLOAD_FIGURE_STEMS",
     "SLEW_FIGURE_STEMS",
     "Results",
     "ResultsError",
@@ -39,6 +40,8 @@ STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_fie
 SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
 # written as well for a reeved run (results with fall_tension_1; viz/hoisting.py)
 HOIST_FIGURE_STEMS = ["fall_tensions"]
+# written as well for a [payload] run (results with sling tensions; viz/payload.py)
+PAYLOAD_FIGURE_STEMS = ["payload_bodies"]
 
 
 def plot_results(
@@ -66,6 +69,7 @@ def plot_results(
 
     from . import figures as F
     from . import hoisting as H
+    from . import payload as PL
     from . import slewing as SL
     from . import snapshots as S
 
@@ -111,6 +115,8 @@ def plot_results(
     for stem, fn in SL.SLEW_FIGURES.items():  # each None for a planar run
         save(stem, fn(r))
     for stem, fn in H.HOIST_FIGURES.items():  # each None for a single-fall run
+        save(stem, fn(r))
+    for stem, fn in PL.PAYLOAD_FIGURES.items():  # each None without [payload]
         save(stem, fn(r))
     if animate:
         from .animate import animate as _animate

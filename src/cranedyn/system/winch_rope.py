@@ -1,0 +1,573 @@
+"""A rope hoisted by the winch drum: the drum angle as a coordinate of the rope's DAE.
+
+The rope hangs from a fixed sheave point X_S (its top node Q tied to it by three
+Lagrange multipliers, as the crane ties it to the trolley), the hook mass on its bottom
+node. With the prescribed hoist of today (``system/rope.py``) the top node's material
+coordinate is a known s_top(t). Here it is the drum's:
+
+    s_top = s_top,0 + (r / n) phi,   s_top' = (r / n) phi',   s_top'' = (r / n) phi''  (C1)
+
+(n falls: the drum reels in r phi of rope, each fall shortens by r phi / n; the modelled
+fall's tension T is the line tension at the drum). The coordinates are x = [q (6 per
+node), phi]; the equations are the rope's (``cable.element.chain_forces_kernel``:
+elastic + ALE + gravity, with the material state (C1)) and the drum's (W1) of
+``system/winch.py``,
+
+    J phi'' - tau(t, phi, phi') + tau_brake(t, phi') + r T(q, s_top) = 0,
+
+T = N(eps) the axial force at the top of the rope (xi = 0 of the top element, the
+rope's one axial law ``cable.element.axial_force``). Both are solved together in each
+Newton iteration of generalized-alpha (``integrate.dynamics``), with the exact
+Jacobian in (q'', phi'', lambda) [docs/hoisting.md, "The winch"].
+
+Tangent of the rope's forces in the material state. Only the top element [s_top, s_1]
+depends on s_top (node 1 and below are Lagrangian). Its residual is
+
+    R_0 = rhoA (M(l) ⊗ I) q0'' + rhoA [2 G1(l) s' q0' + (H11(l) s'^2 + G1(l) s'') q0]
+          + Q_el(q0; l) - rhoA f(l) ⊗ g,          l = s_1 - s_top,
+
+so dR_0/ds'' = rhoA G1 q0, dR_0/ds' = rhoA (2 G1 q0' + 2 H11 s' q0), dR_0/ds_top =
+-dR_0/dl. Every table is homogeneous in l: N_k (k = 1, 3) is dimensionless, N_k
+(k = 2, 4, the gradient slots) is a length, each d/ds divides by a length and dp = l dxi
+multiplies by one, so an entry of M, G1, H11, f has the degree 1 + e_k + e_j - n_s
+(e = [0, 1, 0, 1], n_s the number of s-derivatives; the generated polynomials are
+monomials, ``cable/_generated.py``) and dX/dl = deg X / l exactly. For the elastic forces,
+N_p,k = (e_k - 1) N_p,k / l and N_pp,k = (e_k - 2) N_pp,k / l under d/dl at fixed xi,
+so (``_top_length_derivative``)
+
+    dQ_el,k/dl = sum_g w [N_p,k g_a + N_pp,k g_b]
+               + sum_g w l [dN_p,k g_a + dN_pp,k g_b + N_p,k (H_aa da + H_ab db)
+                            + N_pp,k (H_ab^T da + H_bb db)],
+
+g_a = dW/da, g_b = dW/db, H the Hessian blocks of W (``element._point_hessian``),
+da = sum dN_p,j q_j, db = sum dN_pp,j q_j. The same for T: dT/dl = N'(eps) a/|a| . da
+at xi = 0. Finite differences check every block (tests/winch/test_tangent.py).
+
+This is a path of its own, not the crane's: the step operator (``integrate.system.
+StepOperator``) assembles the Jacobian densely and factorises it with LAPACK (the crane's
+banded, bordered solver of ``system/crane.py`` does not take the drum's row and column
+yet), the sheave is fixed, and the rope is not remeshed: the top element must stay
+longer than zero (an error says so). docs/hoisting.md states what is left.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from numba import njit
+
+from ..cable import _generated as gen
+from ..cable.assembly import kron_i3, scatter
+from ..cable.element import (
+    LengthTables,
+    PointRule,
+    Quadrature,
+    _point_hessian,
+    _point_partials,
+    axial_force,
+)
+from ..cable.model import Cable, _energy_sums
+from ..cable.section import CableSection
+from ..constants import GRAVITY_VECTOR
+from ..integrate.dynamics import State, StepStats, simulate
+from ..integrate.linear import chain_kron_matvec
+from ..integrate.newton import NewtonOptions
+from ..integrate.residual import saddle_residual
+from ..integrate.scheme import AlphaScheme, generalized_alpha
+from ..integrate.system import ConvergenceError, Prescribed
+from .crane import _hoist_power
+from .rope import RopeMesh
+from .winch import DrumTorques, WinchDrive
+
+_E = np.array([0.0, 1.0, 0.0, 1.0])  # 1 for the gradient slots of an element's 4 nodal vectors
+# degrees in l of the tables (module docstring): M: 1 + e_k + e_j, G1: e_k + e_j,
+# H11: e_k + e_j - 1, f: 1 + e_k
+_DEG_M = 1.0 + _E[:, None] + _E[None, :]
+_DEG_G = _E[:, None] + _E[None, :]
+_DEG_H = _DEG_G - 1.0
+_DEG_F = 1.0 + _E
+_TOP = PointRule(np.zeros(1))
+_NONE = Prescribed(np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), np.zeros(0))
+
+
+@njit(cache=True)
+def _top_length_derivative(q0, Na, Nb, wl, EA, EI, m, slack, out):
+    """out (4, 3) += l dQ_el/dl [N] of one element at fixed nodal vectors q0 (4, 3) for
+    one Gauss rule (Na, Nb (ng, 4) = N_p, N_pp at the points, wl (ng,) = weights x l),
+    from the homogeneity of the shape functions in l (module docstring)."""
+    ng = wl.shape[0]
+    a = np.empty(3)
+    b = np.empty(3)
+    da = np.empty(3)
+    db = np.empty(3)
+    ga = np.empty(3)
+    gb = np.empty(3)
+    Haa = np.empty((3, 3))
+    Hab = np.empty((3, 3))
+    Hbb = np.empty((3, 3))
+    dNa = np.empty(4)
+    dNb = np.empty(4)
+    for g in range(ng):
+        # l dN/dl at fixed xi (homogeneity); every term below is l x its d/dl, the caller
+        # divides by l once
+        for k in range(4):
+            dNa[k] = Na[g, k] * (k % 2 - 1.0)
+            dNb[k] = Nb[g, k] * (k % 2 - 2.0)
+        for i in range(3):
+            a[i] = b[i] = da[i] = db[i] = 0.0
+            for k in range(4):
+                a[i] += Na[g, k] * q0[k, i]
+                b[i] += Nb[g, k] * q0[k, i]
+                da[i] += dNa[k] * q0[k, i]
+                db[i] += dNb[k] * q0[k, i]
+        c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
+        d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
+        e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+        _, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _point_partials(c, d, e, EA, EI, m, slack)
+        _point_hessian(a, b, Wc, Wd, We, Wcc, Wcd, Wce, Wee, Haa, Hab, Hbb)
+        for i in range(3):
+            ga[i] = 2.0 * Wc * a[i] + We * b[i]
+            gb[i] = 2.0 * Wd * b[i] + We * a[i]
+        w = wl[g]
+        for k in range(4):
+            for i in range(3):
+                dga = 0.0
+                dgb = 0.0
+                for j in range(3):
+                    dga += Haa[i, j] * da[j] + Hab[i, j] * db[j]
+                    dgb += Hab[j, i] * da[j] + Hbb[i, j] * db[j]
+                # l d(w l)/dl = w l: the first term
+                out[k, i] += w * (Na[g, k] * ga[i] + Nb[g, k] * gb[i]) + w * (
+                    dNa[k] * ga[i] + dNb[k] * gb[i] + Na[g, k] * dga + Nb[g, k] * dgb
+                )
+
+
+def elastic_length_derivative(
+    tables: LengthTables, q0: np.ndarray, section: CableSection, curvature: str
+) -> np.ndarray:
+    """dQ_el/dl (4, 3) [N/m] of element 0 of ``tables`` at its nodal vectors q0 (4, 3),
+    both Gauss rules (axial with EA, bending with EI)."""
+    law = tables.law(section.EA, section.EI, curvature, section.slack)
+    l = float(tables.l[0])
+    out = np.zeros((4, 3))
+    q0 = np.ascontiguousarray(q0, dtype=float)
+    for Na, Nb, wl, EA, EI in (
+        (tables.Na_a[0], tables.Nb_a[0], tables.wl_a[0], law.EA, 0.0),
+        (tables.Na_b[0], tables.Nb_b[0], tables.wl_b[0], 0.0, law.EI),
+    ):
+        if EA == 0.0 and EI == 0.0:
+            continue
+        _top_length_derivative(
+            q0,
+            np.ascontiguousarray(Na),
+            np.ascontiguousarray(Nb),
+            np.ascontiguousarray(wl),
+            EA,
+            EI,
+            law.m,
+            law.slack,
+            out,
+        )
+    # every term of the loop is l dX/dl (w = wl / l times l): one division here
+    return out / l
+
+
+@dataclass(frozen=True)
+class WinchRope:
+    """The rope on a fixed sheave, hoisted by a winch drum (SI; module docstring).
+
+    mesh: the rope's Lagrangian nodes (``RopeMesh``; s_top = 0 at phi = 0); sheave (3,)
+    [m] the rope's top point; hook_mass [kg] on the bottom node; falls n >= 1."""
+
+    mesh: RopeMesh
+    section: CableSection
+    winch: WinchDrive
+    hook_mass: float
+    sheave: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    falls: int = 1
+    gravity: tuple[float, float, float] = GRAVITY_VECTOR
+    curvature: str = "paper"
+    quadrature: Quadrature = Quadrature()
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.falls, int) and self.falls >= 1):
+            raise ValueError(f"falls = {self.falls!r}: must be an integer >= 1")
+        if not (np.isfinite(self.hook_mass) and self.hook_mass >= 0):
+            raise ValueError(f"hook_mass = {self.hook_mass!r}: must be >= 0 [kg]")
+
+    @property
+    def n_nodes(self) -> int:
+        return self.mesh.n_elements + 1
+
+    @property
+    def ndof(self) -> int:
+        """6 per rope node + the drum angle."""
+        return 6 * self.n_nodes + 1
+
+    @property
+    def ratio(self) -> float:
+        """ds_top / dphi = r / n [m/rad]."""
+        return self.winch.drum_radius / self.falls
+
+    def material(self, phi: float, omega: float, alpha: float) -> tuple[np.ndarray, ...]:
+        """(s, s', s'', l) of the nodes [m, m/s, m/s^2] and element lengths [m] at the
+        drum's angle, speed and acceleration (C1)."""
+        s = np.concatenate([[self.ratio * phi], np.asarray(self.mesh.s_fixed, float)])
+        sd = np.zeros_like(s)
+        sdd = np.zeros_like(s)
+        sd[0], sdd[0] = self.ratio * omega, self.ratio * alpha
+        return s, sd, sdd, np.diff(s)
+
+    def system(self) -> WinchRopeSystem:
+        """A fresh system (the per-run data) of this model."""
+        return WinchRopeSystem(self)
+
+    def static_state(self) -> tuple[State, WinchRopeSystem]:
+        """The hung rope at rest with the drum held (phi = 0) by the motor's holding
+        torque tau_0 = r T_0 (bumpless start): (state, system)."""
+        nn = self.n_nodes
+        s = np.concatenate([[0.0], np.asarray(self.mesh.s_fixed, float)])
+        X = np.asarray(self.sheave, float)
+        down = np.asarray(self.gravity, float) / np.linalg.norm(self.gravity)
+        pos = X[None, :] + s[:, None] * down[None, :]
+        cab = Cable(pos, np.repeat(down[None, :], nn, axis=0), s, self.section, self.curvature)
+        cab.quadrature = self.quadrature
+        cab.fix(0, position=True).add_point_mass(-1, self.hook_mass).set_gravity(self.gravity)
+        q = cab.build().static_equilibrium()
+        sys_ = self.system()
+        x = np.concatenate([q, [0.0]])
+        zero = np.zeros_like(x)
+        op = sys_.step_operator(0.0)
+        R = op.evaluate(zero, x, zero, np.zeros(3), 1.0, tangent=False)[0]
+        lam = -R[:3]
+        sys_.tau0 = self.winch.drum_radius * op.last_tension
+        return State(0.0, x, zero.copy(), zero.copy(), zero.copy(), lam), sys_
+
+
+class WinchRopeSystem:
+    """The ``MechanicalSystem`` / ``StructuredSystem`` the integrator steps (the per-run
+    data of a ``WinchRope``): the rope's length tables, the drum's start angle phi_0 and
+    holding torque tau_0 [N m]."""
+
+    def __init__(self, model: WinchRope):
+        self.model = model
+        self.ndof = model.ndof
+        self.tables = LengthTables(model.quadrature)
+        self.phi0 = 0.0
+        self.tau0 = 0.0
+
+    def prescribed(self, t: float) -> Prescribed:
+        return _NONE
+
+    def step_operator(self, t: float) -> WinchStepOperator:
+        return WinchStepOperator(self, t)
+
+
+@dataclass
+class WinchTangent:
+    """What ``WinchStepOperator.jacobian`` needs of one evaluation (``Tangent``)."""
+
+    K: np.ndarray  # (ne, 12, 12) rope dF/dq
+    C: np.ndarray  # (ne, 12, 12) rope dF/dq'
+    M: np.ndarray  # (ne, 12, 12) rope element mass blocks (the hook mass apart)
+    dR_ds: np.ndarray  # (12,) top element's residual in s_top, s_top', s_top''
+    dR_dsd: np.ndarray
+    dR_dsdd: np.ndarray
+    dT_dq: np.ndarray  # (12,) line tension in the top element's coordinates [N/m]
+    dT_ds: float  # [N/m]
+    torques: DrumTorques
+    G: np.ndarray  # (3, ndof) constraint Jacobian
+
+    def absmax(self) -> float:
+        return float(np.max(np.abs(self.K))) if self.K.size else 0.0
+
+
+class _Factorised:
+    """A dense LU of the step Jacobian (``LinearSolver``): the rope of this path has a
+    few tens of elements, where LAPACK's dense factorisation is cheaper than assembling
+    a sparse matrix."""
+
+    def __init__(self, A: np.ndarray):
+        self.lu = sla.lu_factor(A)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return sla.lu_solve(self.lu, np.asarray(b, float))
+
+
+class WinchStepOperator:
+    """The coupled rope + drum equations at the end time t of a step (``StepOperator``)."""
+
+    def __init__(self, system: WinchRopeSystem, t: float):
+        self.sys, self.t = system, t
+        m = system.model
+        self.m = m
+        self.nr = 6 * m.n_nodes
+        G = np.zeros((3, m.ndof))
+        G[:, :3] = np.eye(3)
+        self.G = G
+        self.pm = np.zeros(self.nr)
+        self.pm.reshape(-1, 6)[-1, :3] = m.hook_mass
+        self.last_tension = 0.0
+
+    # the protocol's composed path is not used: ``saddle_residual`` always answers
+    def mass_times(self, qdd: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, WinchTangent]:
+        raise NotImplementedError
+
+    def residual_forces(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return q[:3] - np.asarray(self.m.sheave, float), self.G
+
+    def tension(self, q: np.ndarray, l0: float) -> tuple[float, float, np.ndarray, float]:
+        """(T, N'(eps), dT/dq0 (12,), dT/dl) of the axial force at the top of the rope."""
+        sec = self.m.section
+        Np = _TOP.shapes(gen.shape_N_p_1, l0)[0]
+        q0 = q[:12].reshape(4, 3)
+        a = Np @ q0
+        na = float(np.linalg.norm(a))
+        N, dN = axial_force(na - 1.0, sec.EA, sec.slack)
+        u = a / na
+        dT_dq = dN * np.outer(Np, u).ravel()
+        dT_dl = dN * float(u @ (((_E - 1.0) * Np / l0) @ q0))
+        return float(N), float(dN), dT_dq, dT_dl
+
+    def evaluate(
+        self,
+        qdd: np.ndarray,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
+    ) -> tuple[np.ndarray, float, float, WinchTangent | None]:
+        """R = [M q'' + F + Phi_q^T lambda; drum (W1); Phi / bp] at the iterate, the
+        scales of ``residual.saddle_residual`` and (with ``tangent``) the tangents."""
+        m, nr, sys_ = self.m, self.nr, self.sys
+        sec = m.section
+        q, qd, qdd_r = x[:nr], v[:nr], qdd[:nr]
+        phi, omega, alpha = float(x[nr]), float(v[nr]), float(qdd[nr])
+        _s, sd, sdd, l = m.material(phi, omega, alpha)
+        if not l[0] > 0.0:
+            raise ConvergenceError(
+                f"winch: the top rope element's length is {l[0]:.4g} m at t = {self.t:.6g} s "
+                "(reeled in past node 1; this path does not remesh)",
+                t=self.t,
+            )
+        tab = sys_.tables.update(l)
+        g = np.asarray(m.gravity, float)
+        fext = scatter(sec.rhoA * tab.load[:, :, None] * g[None, None, :], m.n_nodes)
+        fext.reshape(-1, 6)[:, :3] += self.pm.reshape(-1, 6)[:, :3] * g[None, :]
+        data = tab.chain_data(
+            sec,
+            m.curvature,
+            act=np.zeros(1, dtype=np.int64),
+            sd=sd,
+            sdd=sdd,
+            fext=fext,
+            load_factor=1.0,
+        )
+        Fr, K, C = LengthTables.chain_forces(
+            np.ascontiguousarray(q), np.ascontiguousarray(qd), data, tangent
+        )
+        Mm = sec.rhoA * tab.mass4
+        Mq_r = chain_kron_matvec(Mm, self.pm, np.ascontiguousarray(qdd_r))
+        T, _dN, dT_dq, dT_dl = self.tension(q, float(l[0]))
+        self.last_tension = T
+        w = m.winch
+        tq = w.torques(self.t, phi, omega, sys_.phi0, sys_.tau0)
+        J = w.inertia
+        F = np.concatenate([Fr, [-tq.tau + tq.tau_brake + w.drum_radius * T]])
+        Mq = np.concatenate([Mq_r, [J * alpha]])
+        R = np.empty(m.ndof + 3)
+        phi_c = q[:3] - np.asarray(m.sheave, float)
+        fmax, qmax = saddle_residual(Mq, F, self.G, np.asarray(lam, float), phi_c, bp, x, R)
+        if not tangent:
+            return R, fmax, qmax, None
+        assert K is not None and C is not None
+        # the top element's residual in the material state (module docstring)
+        l0 = float(l[0])
+        q0, qd0, qdd0 = q[:12].reshape(4, 3), qd[:12].reshape(4, 3), qdd_r[:12].reshape(4, 3)
+        s1d, s1dd = float(sd[0]), float(sdd[0])
+        M0, G1, H11, f0 = tab.mass4[0], tab.G1[0], tab.H11[0], tab.load[0]
+        dR_dl = sec.rhoA * (
+            (_DEG_M * M0 / l0) @ qdd0
+            + 2.0 * s1d * (_DEG_G * G1 / l0) @ qd0
+            + (s1d * s1d * (_DEG_H * H11 / l0) + s1dd * (_DEG_G * G1 / l0)) @ q0
+            - np.outer(_DEG_F * f0 / l0, g)
+        ) + elastic_length_derivative(tab, q0, sec, m.curvature)
+        dR_dsd = sec.rhoA * (2.0 * G1 @ qd0 + 2.0 * s1d * H11 @ q0)
+        dR_dsdd = sec.rhoA * (G1 @ q0)
+        tan = WinchTangent(
+            K=K,
+            C=C,
+            M=kron_i3(Mm),
+            dR_ds=-dR_dl.ravel(),
+            dR_dsd=dR_dsd.ravel(),
+            dR_dsdd=dR_dsdd.ravel(),
+            dT_dq=dT_dq,
+            dT_ds=-dT_dl,
+            torques=tq,
+            G=self.G,
+        )
+        return R, fmax, qmax, tan
+
+    def saddle_residual(
+        self,
+        qdd: np.ndarray,
+        q: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        bp: float,
+        tangent: bool,
+    ) -> tuple[np.ndarray, float, float, WinchTangent | None]:
+        return self.evaluate(qdd, q, v, lam, bp, tangent)
+
+    def jacobian_matrix(self, tan: WinchTangent, gp: float, bp: float) -> np.ndarray:
+        """d(R)/d(q'', phi'', lambda) (dense): [[M + gp C + bp K, c_phi, G^T],
+        [r bp dT/dq, j, 0], [G, 0, 0]] with the drum column c_phi = (r/n) (dR/ds''
+        + gp dR/ds' + bp dR/ds) on the top element's rows and j = J + gp (dtau_b/domega
+        - dtau/domega) + bp (r (r/n) dT/ds - dtau/dphi)."""
+        m, nr = self.m, self.nr
+        w = m.winch
+        n = m.ndof
+        A = np.zeros((n + 3, n + 3))
+        blocks = tan.M + gp * tan.C + bp * tan.K
+        for e in range(blocks.shape[0]):
+            A[6 * e : 6 * e + 12, 6 * e : 6 * e + 12] += blocks[e]
+        A[np.arange(nr), np.arange(nr)] += self.pm
+        A[:12, nr] = m.ratio * (tan.dR_dsdd + gp * tan.dR_dsd + bp * tan.dR_ds)
+        A[nr, :12] = w.drum_radius * bp * tan.dT_dq
+        tq = tan.torques
+        A[nr, nr] = (
+            w.inertia
+            + gp * (tq.dbrake_domega - tq.dtau_domega)
+            + bp * (w.drum_radius * m.ratio * tan.dT_ds - tq.dtau_dphi)
+        )
+        A[:n, n:] = tan.G.T
+        A[n:, :n] = tan.G
+        return A
+
+    def jacobian(self, tan: WinchTangent, gp: float, bp: float) -> _Factorised:
+        return _Factorised(self.jacobian_matrix(tan, gp, bp))
+
+
+@dataclass(frozen=True)
+class WinchRecord:
+    """The winch's outputs at the output times (SI): t [s]; phi [rad], omega [rad/s]
+    (drum angle and speed, + hoists), motor_speed [rad/s], motor_torque [N m] (motor
+    side, tau / G), drum_torque [N m] (tau), motor_power [W] (tau omega), brake_torque
+    [N m], brake (engaged), tension [N] (line tension at the top), hook_z [m] (the hook
+    node's z), energy [J] (rope kinetic + gravity + strain + drum kinetic), hoist_flux [W]
+    (the rope's energy inflow across the sheave minus r T omega, docs/hoisting.md),
+    rope_length [m] (free length s_end - s_top)."""
+
+    t: np.ndarray
+    phi: np.ndarray
+    omega: np.ndarray
+    motor_speed: np.ndarray
+    motor_torque: np.ndarray
+    drum_torque: np.ndarray
+    motor_power: np.ndarray
+    brake_torque: np.ndarray
+    brake: np.ndarray
+    tension: np.ndarray
+    hook_z: np.ndarray
+    energy: np.ndarray
+    hoist_flux: np.ndarray
+    rope_length: np.ndarray
+    stats: StepStats
+
+
+def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
+    """The winch's outputs (``WinchRecord``'s fields) of state s."""
+    m = system.model
+    nr = 6 * m.n_nodes
+    sec = m.section
+    w = m.winch
+    q, qd = s.q[:nr], s.v[:nr]
+    phi, omega, alpha = float(s.q[nr]), float(s.v[nr]), float(s.qdd[nr])
+    _s, sd, _sdd, l = m.material(phi, omega, alpha)
+    tab = LengthTables(m.quadrature).update(l)
+    op = WinchStepOperator(system, s.t)
+    T = op.tension(q, float(l[0]))[0]
+    tq = w.torques(s.t, phi, omega, system.phi0, system.tau0)
+    g = np.asarray(m.gravity, float)
+    pm = np.zeros(m.n_nodes)
+    pm[-1] = m.hook_mass
+    act = np.zeros(1, dtype=np.int64)
+    P11, P12, P22 = tab.kinetic_matrices()
+    Tk, Vg = _energy_sums(
+        q, qd, tab.mass4, tab.load, g, act, sd, tab.G1, tab.G2, P11, P12, P22, pm
+    )
+    qe = q.reshape(-1, 6)
+    qe = np.concatenate([qe[:-1], qe[1:]], axis=1).reshape(-1, 4, 3)
+    U = tab.strain_energy(qe, sec.EA, sec.EI, m.curvature, slack=sec.slack)
+    energy = (
+        0.5 * sec.rhoA * Tk[0] + 0.5 * Tk[1] - sec.rhoA * Vg[0] - Vg[1] + float(U.sum())
+        + 0.5 * w.inertia * omega * omega
+    )
+    Na = _TOP.shapes(gen.shape_N_p_1, float(l[0]))[0]
+    Nb = _TOP.shapes(gen.shape_N_pp_1, float(l[0]))[0]
+    law = tab.law(sec.EA, sec.EI, m.curvature, sec.slack)
+    p_hoist = _hoist_power(
+        np.ascontiguousarray(q), np.ascontiguousarray(qd), -np.asarray(s.lam, float),
+        float(sd[0]), Na, Nb, law.EA, law.EI, sec.rhoA, g, law.m, law.slack,
+    )  # fmt: skip
+    return {
+        "t": s.t,
+        "phi": phi,
+        "omega": omega,
+        "motor_speed": w.gear_ratio * omega,
+        "motor_torque": tq.tau / w.gear_ratio,
+        "drum_torque": tq.tau,
+        "motor_power": tq.tau * omega,
+        "brake_torque": tq.tau_brake,
+        "brake": float(tq.brake),
+        "tension": T,
+        "hook_z": float(q[-6 + 2]),
+        "energy": energy,
+        "hoist_flux": float(p_hoist) - w.drum_radius * T * omega,
+        "rope_length": float(m.mesh.s_end - m.ratio * phi),
+    }
+
+
+def run(
+    model: WinchRope,
+    t_end: float,
+    dt: float,
+    scheme: AlphaScheme | None = None,
+    options: NewtonOptions = NewtonOptions(),
+    output_every: int = 1,
+    on_state: Callable[[State], object] | None = None,
+) -> WinchRecord:
+    """From the static start (``WinchRope.static_state``) to t_end [s] with step dt [s];
+    the winch's outputs at every ``output_every``-th step."""
+    state, system = model.static_state()
+    rows: list[dict[str, float]] = []
+
+    def out(_sys: object, s: State) -> None:
+        rows.append(observe(system, s))
+        if on_state is not None:
+            on_state(s)
+
+    _, _, stats = simulate(
+        system,  # type: ignore[arg-type]
+        state,
+        t_end,
+        dt,
+        scheme or generalized_alpha(0.9),
+        options,
+        output_every,
+        on_output=out,
+        keep_outputs=False,
+    )
+    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    cols["brake"] = cols["brake"].astype(bool)
+    return WinchRecord(stats=stats, **cols)

@@ -96,7 +96,9 @@ def test_speed_loop_and_its_derivatives():
     # clipped by the curve at 2.5 rad/s (constant power: 20 kN m * 1.5 / 2.5)
     tq = d.torques(2.5, -5.0, 2.5, 0.0, 0.0)
     assert tq.clipped and tq.tau == pytest.approx(12000.0, rel=1e-14)
-    fd = (d.torques(2.5, -5.0, 2.5 + h, 0.0, 0.0).tau - d.torques(2.5, -5.0, 2.5 - h, 0.0, 0.0).tau) / (2 * h)
+    fd = (
+        d.torques(2.5, -5.0, 2.5 + h, 0.0, 0.0).tau - d.torques(2.5, -5.0, 2.5 - h, 0.0, 0.0).tau
+    ) / (2 * h)
     assert tq.dtau_domega == pytest.approx(fd, rel=1e-6)
 
 

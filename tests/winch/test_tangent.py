@@ -26,7 +26,9 @@ from cranedyn.system.winch_rope import (
 
 
 def _model(curvature="paper", slack=0.0, tension_only=False):
-    sec = CableSection(EA=1e7, EI=50.0, rhoA=2.0, tension_only=tension_only, slack_strain=slack or 1e-4)
+    sec = CableSection(
+        EA=1e7, EI=50.0, rhoA=2.0, tension_only=tension_only, slack_strain=slack or 1e-4
+    )
     mesh = RopeMesh.initial(10.0, RemeshRule(Ls=2.0), n_elements=5)
     w = WinchDrive(
         drum_radius=0.5,
@@ -94,7 +96,9 @@ def test_step_jacobian_matches_central_differences(curvature, tension_only):
     bp = gp = 1.0
 
     def R(d):
-        return op.evaluate(qdd0 + d[:n], x0 + bp * d[:n], v0 + gp * d[:n], lam0 + d[n:], bp, False)[0]
+        return op.evaluate(qdd0 + d[:n], x0 + bp * d[:n], v0 + gp * d[:n], lam0 + d[n:], bp, False)[
+            0
+        ]
 
     tan = op.evaluate(qdd0, x0, v0, lam0, bp, True)[3]
     A = op.jacobian_matrix(tan, gp, bp)

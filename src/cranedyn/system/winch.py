@@ -195,9 +195,7 @@ class WinchDrive:
             return DrumTorques(lim, 0.0, dlim, float(tb), float(dtb), brake, True, lim)
         if tau < -lim:
             return DrumTorques(-lim, 0.0, -dlim, float(tb), float(dtb), brake, True, lim)
-        return DrumTorques(
-            float(tau), -self.ki, -self.kp, float(tb), float(dtb), brake, False, lim
-        )
+        return DrumTorques(float(tau), -self.ki, -self.kp, float(tb), float(dtb), brake, False, lim)
 
 
 def speed_command(times: ArrayLike, speeds: ArrayLike) -> SpeedCommand:

@@ -60,7 +60,7 @@ import scipy.linalg as sla
 from numba import njit
 
 from ..cable import _generated as gen
-from ..cable.assembly import kron_i3, scatter
+from ..cable.assembly import gather, kron_i3, scatter
 from ..cable.element import (
     LengthTables,
     PointRule,
@@ -503,14 +503,16 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
     pm[-1] = m.hook_mass
     act = np.zeros(1, dtype=np.int64)
     P11, P12, P22 = tab.kinetic_matrices()
-    Tk, Vg = _energy_sums(
-        q, qd, tab.mass4, tab.load, g, act, sd, tab.G1, tab.G2, P11, P12, P22, pm
+    Tk, Vg = _energy_sums(q, qd, tab.mass4, tab.load, g, act, sd, tab.G1, tab.G2, P11, P12, P22, pm)
+    U = tab.strain_energy(
+        gather(q, m.mesh.n_elements), sec.EA, sec.EI, m.curvature, slack=sec.slack
     )
-    qe = q.reshape(-1, 6)
-    qe = np.concatenate([qe[:-1], qe[1:]], axis=1).reshape(-1, 4, 3)
-    U = tab.strain_energy(qe, sec.EA, sec.EI, m.curvature, slack=sec.slack)
     energy = (
-        0.5 * sec.rhoA * Tk[0] + 0.5 * Tk[1] - sec.rhoA * Vg[0] - Vg[1] + float(U.sum())
+        0.5 * sec.rhoA * Tk[0]
+        + 0.5 * Tk[1]
+        - sec.rhoA * Vg[0]
+        - Vg[1]
+        + float(U.sum())
         + 0.5 * w.inertia * omega * omega
     )
     Na = _TOP.shapes(gen.shape_N_p_1, float(l[0]))[0]

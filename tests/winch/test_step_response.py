@@ -40,7 +40,7 @@ T_STEP, RISE, W_CMD, T_END = 0.2, 0.05, 2.5, 0.8
 GRAV = 9.81
 
 
-def _model():
+def _model(w_cmd=W_CMD, rule=None):
     sec = CableSection(EA=EA, EI=1.0, rhoA=RHOA)
     mesh = RopeMesh.initial(L0, RemeshRule(Ls=2.5), n_elements=4)
     w = WinchDrive(
@@ -53,12 +53,12 @@ def _model():
         kp=KP,
         ki=KI,
         brake_torque=BRAKE,
-        command=SpeedCommand((T_STEP, T_STEP + RISE), (0.0, W_CMD)),
+        command=SpeedCommand((T_STEP, T_STEP + RISE), (0.0, w_cmd)),
     )
-    return WinchRope(mesh, sec, w, hook_mass=M_HOOK)
+    return WinchRope(mesh, sec, w, hook_mass=M_HOOK, rule=rule)
 
 
-def _reference(tau0, t_out):
+def _reference(tau0, t_out, w_cmd=W_CMD):
     """The ODE of the module docstring, in two pieces (braked, then driven)."""
     J = J_DRUM + G * G * J_MOTOR
 
@@ -71,8 +71,8 @@ def _reference(tau0, t_out):
         if u <= 0:
             return 0.0, 0.0
         if u < RISE:
-            return W_CMD * u / RISE, W_CMD * u * u / (2 * RISE)
-        return W_CMD, W_CMD * RISE / 2 + W_CMD * (u - RISE)
+            return w_cmd * u / RISE, w_cmd * u * u / (2 * RISE)
+        return w_cmd, w_cmd * RISE / 2 + w_cmd * (u - RISE)
 
     def rhs(t, y, driven):
         phi, om, z, zd = y
@@ -99,11 +99,11 @@ def _reference(tau0, t_out):
     return y[1], EA * (-y[2] - L) / L
 
 
-def _errors(dt):
-    model = _model()
+def _errors(dt, w_cmd=W_CMD, rule=None):
+    model = _model(w_cmd, rule)
     rec = run(model, T_END, dt, generalized_alpha(1.0), output_every=round(0.01 / dt))
     on = rec.t >= T_STEP
-    w_ref, T_ref = _reference(rec.drum_torque[0], rec.t[on])
+    w_ref, T_ref = _reference(rec.drum_torque[0], rec.t[on], w_cmd)
     return rec, np.abs(rec.omega[on] - w_ref).max(), np.abs(rec.tension[on] - T_ref).max()
 
 
@@ -129,3 +129,16 @@ def test_speed_step_converges_at_second_order():
     _, ew1, eT1 = _errors(1e-3)
     _, ew2, eT2 = _errors(2e-3)
     assert 2.8 < ew2 / ew1 < 4.5 and 2.8 < eT2 / eT1 < 4.5, (ew2 / ew1, eT2 / eT1)
+
+
+def test_paying_out_through_remeshing_against_the_ode():
+    """The step downwards (paying out at 2.5 rad/s = 1.25 m/s) with the crane's remesh
+    rule at Ls = 0.5 m: the 2.5 m top element is split at once and again as rope is
+    paid out (``rope.split_top``: exact, a cubic is the same cubic on two parts), and the
+    response still follows the ODE to the bounds of the hoisting case (measured: the
+    same 1.9e-4 rad/s and 9.0 N as without remeshing, to 1e-10 rad/s)."""
+    rec, ew, eT = _errors(1e-3, -W_CMD, RemeshRule(Ls=0.5))
+    assert rec.remeshes >= 5 and rec.n_elements[-1] > 4  # measured: 5 splits, 4 -> 9 elements
+    assert rec.omega.min() < -W_CMD  # overshoot of the PI loop
+    assert ew < 5e-4, ew
+    assert eT < 25.0, eT

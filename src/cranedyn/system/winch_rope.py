@@ -46,14 +46,16 @@ at xi = 0. Finite differences check every block (tests/winch/test_tangent.py).
 This is a path of its own, not the crane's: the step operator (``integrate.system.
 StepOperator``) assembles the Jacobian densely and factorises it with LAPACK (the crane's
 banded, bordered solver of ``system/crane.py`` does not take the drum's row and column
-yet), the sheave is fixed, and the rope is not remeshed: the top element must stay
-longer than zero (an error says so). docs/hoisting.md states what is left.
+yet) and the sheave is fixed. With a ``RemeshRule`` the top element is split and
+merged after each step as the crane's rope is (``rope.split_top`` / ``merge_top``);
+within a step it must stay longer than zero (an error says so). docs/hoisting.md
+states what is left.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -79,7 +81,7 @@ from ..integrate.residual import saddle_residual
 from ..integrate.scheme import AlphaScheme, generalized_alpha
 from ..integrate.system import ConvergenceError, Prescribed
 from .crane import _hoist_power
-from .rope import RopeMesh
+from .rope import RemeshRule, RopeMesh, merge_top, split_top
 from .winch import DrumTorques, WinchDrive
 
 _E = np.array([0.0, 1.0, 0.0, 1.0])  # 1 for the gradient slots of an element's 4 nodal vectors
@@ -180,7 +182,9 @@ class WinchRope:
     """The rope on a fixed sheave, hoisted by a winch drum (SI; module docstring).
 
     mesh: the rope's Lagrangian nodes (``RopeMesh``; s_top = 0 at phi = 0); sheave (3,)
-    [m] the rope's top point; hook_mass [kg] on the bottom node; falls n >= 1."""
+    [m] the rope's top point; hook_mass [kg] on the bottom node; falls n >= 1; rule:
+    the top element's split/merge rule (``RemeshRule``, as the crane's rope: ``run``
+    splits or merges after a step), None: no remeshing."""
 
     mesh: RopeMesh
     section: CableSection
@@ -191,6 +195,7 @@ class WinchRope:
     gravity: tuple[float, float, float] = GRAVITY_VECTOR
     curvature: str = "paper"
     quadrature: Quadrature = Quadrature()
+    rule: RemeshRule | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.falls, int) and self.falls >= 1):
@@ -357,7 +362,7 @@ class WinchStepOperator:
         if not l[0] > 0.0:
             raise ConvergenceError(
                 f"winch: the top rope element's length is {l[0]:.4g} m at t = {self.t:.6g} s "
-                "(reeled in past node 1; this path does not remesh)",
+                "(reeled in past node 1 within one step: a shorter step or a remesh rule)",
                 t=self.t,
             )
         tab = sys_.tables.update(l)
@@ -466,7 +471,8 @@ class WinchRecord:
     [N m], brake (engaged), tension [N] (line tension at the top), hook_z [m] (the hook
     node's z), energy [J] (rope kinetic + gravity + strain + drum kinetic), hoist_flux [W]
     (the rope's energy inflow across the sheave minus r T omega, docs/hoisting.md),
-    rope_length [m] (free length s_end - s_top)."""
+    rope_length [m] (free length s_end - s_top), n_elements (the rope's); remeshes: the
+    splits and merges of the run."""
 
     t: np.ndarray
     phi: np.ndarray
@@ -482,7 +488,9 @@ class WinchRecord:
     energy: np.ndarray
     hoist_flux: np.ndarray
     rope_length: np.ndarray
+    n_elements: np.ndarray
     stats: StepStats
+    remeshes: int = 0
 
 
 def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
@@ -537,7 +545,36 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         "energy": energy,
         "hoist_flux": float(p_hoist) - w.drum_radius * T * omega,
         "rope_length": float(m.mesh.s_end - m.ratio * phi),
+        "n_elements": float(m.mesh.n_elements),
     }
+
+
+def remesh(system: WinchRopeSystem, state: State) -> tuple[WinchRopeSystem, State, int]:
+    """Split or merge the top element when it leaves the rule's range (``rope.split_top``
+    / ``rope.merge_top``, at the material state of the drum's phi, phi', phi''): the
+    system of the new mesh (same phi_0, tau_0), the state mapped onto it, and the number
+    of operations (0: unchanged)."""
+    count = 0
+    while True:
+        m = system.model
+        rule = m.rule
+        if rule is None:
+            return system, state, count
+        nr = 6 * m.n_nodes
+        s, sd, sdd, l = m.material(float(state.q[nr]), float(state.v[nr]), float(state.qdd[nr]))
+        arrays = tuple(x[:nr] for x in (state.q, state.v, state.qdd, state.a))
+        if l[0] > rule.split * rule.Ls:
+            mesh, new = split_top(m.mesh, rule, arrays, s[0], sd[0], sdd[0])
+        elif l[0] < rule.merge * rule.Ls and m.mesh.n_elements > 1:
+            mesh, new = merge_top(m.mesh, arrays)
+        else:
+            return system, state, count
+        drum = tuple(x[nr:] for x in (state.q, state.v, state.qdd, state.a))
+        q, v, qdd, a = (np.concatenate([r, d]) for r, d in zip(new, drum))
+        new_system = replace(m, mesh=mesh).system()
+        new_system.phi0, new_system.tau0 = system.phi0, system.tau0
+        system, state = new_system, replace(state, q=q, v=v, qdd=qdd, a=a)
+        count += 1
 
 
 def run(
@@ -553,11 +590,17 @@ def run(
     the winch's outputs at every ``output_every``-th step."""
     state, system = model.static_state()
     rows: list[dict[str, float]] = []
+    remeshes = [0]
 
-    def out(_sys: object, s: State) -> None:
-        rows.append(observe(system, s))
+    def out(sys_: WinchRopeSystem, s: State) -> None:
+        rows.append(observe(sys_, s))
         if on_state is not None:
             on_state(s)
+
+    def after(sys_: WinchRopeSystem, s: State) -> tuple[WinchRopeSystem, State]:
+        sys_, s, k = remesh(sys_, s)
+        remeshes[0] += k
+        return sys_, s
 
     _, _, stats = simulate(
         system,  # type: ignore[arg-type]
@@ -567,9 +610,10 @@ def run(
         scheme or generalized_alpha(0.9),
         options,
         output_every,
-        on_output=out,
+        on_output=out,  # type: ignore[arg-type]
+        after_step=after,  # type: ignore[arg-type]
         keep_outputs=False,
     )
     cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     cols["brake"] = cols["brake"].astype(bool)
-    return WinchRecord(stats=stats, **cols)
+    return WinchRecord(stats=stats, remeshes=remeshes[0], **cols)

@@ -610,8 +610,8 @@ def run(
         scheme or generalized_alpha(0.9),
         options,
         output_every,
-        on_output=out,  # type: ignore[arg-type]
-        after_step=after,  # type: ignore[arg-type]
+        on_output=out,
+        after_step=after,
         keep_outputs=False,
     )
     cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}

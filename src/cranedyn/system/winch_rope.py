@@ -80,8 +80,14 @@ from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
 from ..integrate.scheme import AlphaScheme, generalized_alpha
 from ..integrate.system import ConvergenceError, Prescribed
-from .crane import _hoist_power
+from .crane import (
+    CraneModel,
+    CraneParts,
+    _hoist_power,
+    structure_forces,
+)
 from .rope import RemeshRule, RopeMesh, merge_top, split_top
+from .simulation import static_start
 from .winch import DrumTorques, WinchDrive
 
 _E = np.array([0.0, 1.0, 0.0, 1.0])  # 1 for the gradient slots of an element's 4 nodal vectors
@@ -92,6 +98,7 @@ _DEG_G = _E[:, None] + _E[None, :]
 _DEG_H = _DEG_G - 1.0
 _DEG_F = 1.0 + _E
 _TOP = PointRule(np.zeros(1))
+_EMPTY = np.zeros(0)
 _NONE = Prescribed(np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), np.zeros(0))
 
 
@@ -196,21 +203,73 @@ class WinchRope:
     curvature: str = "paper"
     quadrature: Quadrature = Quadrature()
     rule: RemeshRule | None = None
+    crane: CraneParts | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.falls, int) and self.falls >= 1):
             raise ValueError(f"falls = {self.falls!r}: must be an integer >= 1")
         if not (np.isfinite(self.hook_mass) and self.hook_mass >= 0):
             raise ValueError(f"hook_mass = {self.hook_mass!r}: must be >= 0 [kg]")
+        if self.section.damping != 0:
+            raise ValueError("winch: rope Kelvin-Voigt damping is not in the winch's path yet")
+        p = self.crane
+        if p is None:
+            return
+        missing = [
+            name
+            for name, on in (
+                ("a trolley mass", p.trolley_mass > 0),
+                ("slewing", p.slew_law is not None),
+                ("wind on the rope", p.aero is not None),
+                ("wind on the structure", p.structure_wind is not None),
+            )
+            if on
+        ]
+        if missing:
+            raise ValueError(
+                f"winch on the crane: {', '.join(missing)} is not in the winch's path yet "
+                "(docs/winch.md)"
+            )
+        L0 = float(p.rope_length(0.0)[0])
+        if abs(L0 - self.mesh.s_end) > 1e-9 * max(1.0, L0):
+            raise ValueError(
+                f"winch on the crane: the rope length law starts at {L0:g} m but the mesh is "
+                f"{self.mesh.s_end:g} m long (s_top = 0 at the start)"
+            )
+
+    @classmethod
+    def on_crane(
+        cls, parts: CraneParts, mesh: RopeMesh, winch: WinchDrive, falls: int = 1
+    ) -> WinchRope:
+        """The winch driving the crane's rope (its section, hook, gravity, element rules
+        and remeshing from ``parts``); the trolley and the structure as in ``parts``,
+        the rope length law only for the static start (at rest)."""
+        return cls(
+            mesh,
+            parts.section,
+            winch,
+            parts.hook_mass,
+            falls=falls,
+            gravity=parts.gravity,
+            curvature=parts.curvature,
+            quadrature=parts.quadrature,
+            rule=parts.rule,
+            crane=parts,
+        )
 
     @property
     def n_nodes(self) -> int:
         return self.mesh.n_elements + 1
 
     @property
+    def ns(self) -> int:
+        """The structure's modal coordinates in front of the rope's (0: fixed sheave)."""
+        return 0 if self.crane is None else int(self.crane.structure.n)
+
+    @property
     def ndof(self) -> int:
-        """6 per rope node + the drum angle."""
-        return 6 * self.n_nodes + 1
+        """The structure's modes, 6 per rope node, the drum angle."""
+        return self.ns + 6 * self.n_nodes + 1
 
     @property
     def ratio(self) -> float:
@@ -232,7 +291,18 @@ class WinchRope:
 
     def static_state(self) -> tuple[State, WinchRopeSystem]:
         """The hung rope at rest with the drum held (phi = 0) by the motor's holding
-        torque tau_0 = r T_0 (bumpless start): (state, system)."""
+        torque tau_0 = r T_0 (bumpless start): (state, system). On the crane: the crane's
+        static start (``simulation.static_start``) with the drum appended."""
+        if self.crane is not None:
+            st = static_start(CraneModel(self.crane, self.mesh))
+            sys_ = self.system()
+            x = np.concatenate([st.q, [0.0]])
+            zero = np.zeros_like(x)
+            op = sys_.step_operator(0.0)
+            op.evaluate(zero, x, zero, st.lam, 1.0, tangent=False)
+            sys_.tau0 = self.winch.drum_radius * op.last_tension
+            qdd = np.concatenate([st.qdd, [0.0]])
+            return State(0.0, x, zero.copy(), qdd, qdd.copy(), st.lam.copy()), sys_
         nn = self.n_nodes
         s = np.concatenate([[0.0], np.asarray(self.mesh.s_fixed, float)])
         X = np.asarray(self.sheave, float)
@@ -263,6 +333,10 @@ class WinchRopeSystem:
         self.tables = LengthTables(model.quadrature)
         self.phi0 = 0.0
         self.tau0 = 0.0
+        # the crane's trolley point, track Jacobian and structure terms (memoised per t)
+        self.crane = (
+            None if model.crane is None else CraneModel(model.crane, model.mesh).workspace()
+        )
 
     def prescribed(self, t: float) -> Prescribed:
         return _NONE
@@ -310,8 +384,19 @@ class WinchStepOperator:
         m = system.model
         self.m = m
         self.nr = 6 * m.n_nodes
+        self.ns = ns = m.ns
         G = np.zeros((3, m.ndof))
-        G[:, :3] = np.eye(3)
+        G[:, ns : ns + 3] = np.eye(3)
+        self.X0 = np.asarray(m.sheave, float)
+        self.J = np.zeros((3, 0))
+        self.track: tuple | None = None
+        if system.crane is not None:
+            ws = system.crane
+            self.track = ws.track_at(t)
+            self.X0, self.J = self.track[0], self.track[1]
+            G[:, :ns] = -self.J
+            self.k, self.c, _, _ = ws.structure_terms()
+            self.fs = ws.structure_load(t)
         self.G = G
         self.pm = np.zeros(self.nr)
         self.pm.reshape(-1, 6)[-1, :3] = m.hook_mass
@@ -328,7 +413,8 @@ class WinchStepOperator:
         raise NotImplementedError
 
     def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return q[:3] - np.asarray(self.m.sheave, float), self.G
+        ns = self.ns
+        return q[ns : ns + 3] - (self.X0 + self.J @ q[:ns]), self.G
 
     def tension(self, q: np.ndarray, l0: float) -> tuple[float, float, np.ndarray, float]:
         """(T, N'(eps), dT/dq0 (12,), dT/dl) of the axial force at the top of the rope."""
@@ -354,10 +440,10 @@ class WinchStepOperator:
     ) -> tuple[np.ndarray, float, float, WinchTangent | None]:
         """R = [M q'' + F + Phi_q^T lambda; drum (W1); Phi / bp] at the iterate, the
         scales of ``residual.saddle_residual`` and (with ``tangent``) the tangents."""
-        m, nr, sys_ = self.m, self.nr, self.sys
+        m, nr, sys_, ns = self.m, self.nr, self.sys, self.ns
         sec = m.section
-        q, qd, qdd_r = x[:nr], v[:nr], qdd[:nr]
-        phi, omega, alpha = float(x[nr]), float(v[nr]), float(qdd[nr])
+        q, qd, qdd_r = x[ns : ns + nr], v[ns : ns + nr], qdd[ns : ns + nr]
+        phi, omega, alpha = float(x[ns + nr]), float(v[ns + nr]), float(qdd[ns + nr])
         _s, sd, sdd, l = m.material(phi, omega, alpha)
         if not l[0] > 0.0:
             raise ConvergenceError(
@@ -388,10 +474,14 @@ class WinchStepOperator:
         w = m.winch
         tq = w.torques(self.t, phi, omega, sys_.phi0, sys_.tau0)
         J = w.inertia
-        F = np.concatenate([Fr, [-tq.tau + tq.tau_brake + w.drum_radius * T]])
-        Mq = np.concatenate([Mq_r, [J * alpha]])
+        Fs = _EMPTY
+        if self.track is not None:
+            assert sys_.crane is not None
+            Fs = structure_forces(sys_.crane, self.track, x[:ns], v[:ns], 1.0, None, self.fs)
+        F = np.concatenate([Fs, Fr, [-tq.tau + tq.tau_brake + w.drum_radius * T]])
+        Mq = np.concatenate([qdd[:ns], Mq_r, [J * alpha]])
         R = np.empty(m.ndof + 3)
-        phi_c = q[:3] - np.asarray(m.sheave, float)
+        phi_c = self.constraints(x, v)[0]
         fmax, qmax = saddle_residual(Mq, F, self.G, np.asarray(lam, float), phi_c, bp, x, R)
         if not tangent:
             return R, fmax, qmax, None
@@ -435,22 +525,27 @@ class WinchStepOperator:
         return self.evaluate(qdd, q, v, lam, bp, tangent)
 
     def jacobian_matrix(self, tan: WinchTangent, gp: float, bp: float) -> np.ndarray:
-        """d(R)/d(q'', phi'', lambda) (dense): [[M + gp C + bp K, c_phi, G^T],
+        """d(R)/d(eta'', q'', phi'', lambda) (dense; the modes' rows, when on the crane,
+        1 + gp 2 zeta omega + bp omega^2 on the diagonal): [[M + gp C + bp K, c_phi, G^T],
         [r bp dT/dq, j, 0], [G, 0, 0]] with the drum column c_phi = (r/n) (dR/ds''
         + gp dR/ds' + bp dR/ds) on the top element's rows and j = J + gp (dtau_b/domega
         - dtau/domega) + bp (r (r/n) dT/ds - dtau/dphi)."""
-        m, nr = self.m, self.nr
+        m, nr, ns = self.m, self.nr, self.ns
         w = m.winch
         n = m.ndof
         A = np.zeros((n + 3, n + 3))
+        if ns:  # the modes: unit mass, diag(2 zeta omega), diag(omega^2)
+            A[np.arange(ns), np.arange(ns)] = 1.0 + gp * self.c + bp * self.k
         blocks = tan.M + gp * tan.C + bp * tan.K
         for e in range(blocks.shape[0]):
-            A[6 * e : 6 * e + 12, 6 * e : 6 * e + 12] += blocks[e]
-        A[np.arange(nr), np.arange(nr)] += self.pm
-        A[:12, nr] = m.ratio * (tan.dR_dsdd + gp * tan.dR_dsd + bp * tan.dR_ds)
-        A[nr, :12] = w.drum_radius * bp * tan.dT_dq
+            o = ns + 6 * e
+            A[o : o + 12, o : o + 12] += blocks[e]
+        A[ns + np.arange(nr), ns + np.arange(nr)] += self.pm
+        d = ns + nr  # the drum's row and column
+        A[ns : ns + 12, d] = m.ratio * (tan.dR_dsdd + gp * tan.dR_dsd + bp * tan.dR_ds)
+        A[d, ns : ns + 12] = w.drum_radius * bp * tan.dT_dq
         tq = tan.torques
-        A[nr, nr] = (
+        A[d, d] = (
             w.inertia
             + gp * (tq.dbrake_domega - tq.dtau_domega)
             + bp * (w.drum_radius * m.ratio * tan.dT_ds - tq.dtau_dphi)
@@ -468,8 +563,9 @@ class WinchRecord:
     """The winch's outputs at the output times (SI): t [s]; phi [rad], omega [rad/s]
     (drum angle and speed, + hoists), motor_speed [rad/s], motor_torque [N m] (motor
     side, tau / G), drum_torque [N m] (tau), motor_power [W] (tau omega), brake_torque
-    [N m], brake (engaged), tension [N] (line tension at the top), hook_z [m] (the hook
-    node's z), energy [J] (rope kinetic + gravity + strain + drum kinetic), hoist_flux [W]
+    [N m], brake (engaged), tension [N] (line tension at the top), hook_x, hook_z [m]
+    (the hook node's x, z), trolley_power [W] (the trolley drive's power on the crane),
+    structure_damping [W] (the modes' damping loss), energy [J] (rope kinetic + gravity + strain + drum kinetic), hoist_flux [W]
     (the rope's energy inflow across the sheave minus r T omega, docs/hoisting.md),
     rope_length [m] (free length s_end - s_top), n_elements (the rope's); remeshes: the
     splits and merges of the run."""
@@ -484,7 +580,10 @@ class WinchRecord:
     brake_torque: np.ndarray
     brake: np.ndarray
     tension: np.ndarray
+    hook_x: np.ndarray
     hook_z: np.ndarray
+    trolley_power: np.ndarray
+    structure_damping: np.ndarray
     energy: np.ndarray
     hoist_flux: np.ndarray
     rope_length: np.ndarray
@@ -496,11 +595,12 @@ class WinchRecord:
 def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
     """The winch's outputs (``WinchRecord``'s fields) of state s."""
     m = system.model
-    nr = 6 * m.n_nodes
+    nr, ns = 6 * m.n_nodes, m.ns
     sec = m.section
     w = m.winch
-    q, qd = s.q[:nr], s.v[:nr]
-    phi, omega, alpha = float(s.q[nr]), float(s.v[nr]), float(s.qdd[nr])
+    q, qd = s.q[ns : ns + nr], s.v[ns : ns + nr]
+    d = ns + nr
+    phi, omega, alpha = float(s.q[d]), float(s.v[d]), float(s.qdd[d])
     _s, sd, _sdd, l = m.material(phi, omega, alpha)
     tab = LengthTables(m.quadrature).update(l)
     op = WinchStepOperator(system, s.t)
@@ -523,11 +623,21 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         + float(U.sum())
         + 0.5 * w.inertia * omega * omega
     )
+    F = -np.asarray(s.lam, float)  # the trolley's (sheave's) force on the rope [N]
+    p_trolley = damping = 0.0
+    if system.crane is not None:  # the structure's energy, the trolley's work, damping
+        ws = system.crane
+        eta, etad = s.q[:ns], s.v[:ns]
+        omega2, c2, f_g, _ = ws.structure_terms()
+        energy += 0.5 * float(etad @ etad) + float(0.5 * eta @ (omega2 * eta) - f_g @ eta)
+        _, _J, dJ, dX, (_x, xd, _xdd) = ws.track_at(s.t)
+        p_trolley = float(F @ (dX + dJ @ eta)) * xd
+        damping = float(etad @ (c2 * etad))
     Na = _TOP.shapes(gen.shape_N_p_1, float(l[0]))[0]
     Nb = _TOP.shapes(gen.shape_N_pp_1, float(l[0]))[0]
     law = tab.law(sec.EA, sec.EI, m.curvature, sec.slack)
     p_hoist = _hoist_power(
-        np.ascontiguousarray(q), np.ascontiguousarray(qd), -np.asarray(s.lam, float),
+        np.ascontiguousarray(q), np.ascontiguousarray(qd), F,
         float(sd[0]), Na, Nb, law.EA, law.EI, sec.rhoA, g, law.m, law.slack,
     )  # fmt: skip
     return {
@@ -541,7 +651,10 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         "brake_torque": tq.tau_brake,
         "brake": float(tq.brake),
         "tension": T,
+        "hook_x": float(q[-6]),
         "hook_z": float(q[-6 + 2]),
+        "trolley_power": p_trolley,
+        "structure_damping": damping,
         "energy": energy,
         "hoist_flux": float(p_hoist) - w.drum_radius * T * omega,
         "rope_length": float(m.mesh.s_end - m.ratio * phi),
@@ -560,17 +673,19 @@ def remesh(system: WinchRopeSystem, state: State) -> tuple[WinchRopeSystem, Stat
         rule = m.rule
         if rule is None:
             return system, state, count
-        nr = 6 * m.n_nodes
-        s, sd, sdd, l = m.material(float(state.q[nr]), float(state.v[nr]), float(state.qdd[nr]))
-        arrays = tuple(x[:nr] for x in (state.q, state.v, state.qdd, state.a))
+        nr, ns = 6 * m.n_nodes, m.ns
+        d = ns + nr
+        s, sd, sdd, l = m.material(float(state.q[d]), float(state.v[d]), float(state.qdd[d]))
+        arrays = tuple(x[ns:d] for x in (state.q, state.v, state.qdd, state.a))
         if l[0] > rule.split * rule.Ls:
             mesh, new = split_top(m.mesh, rule, arrays, s[0], sd[0], sdd[0])
         elif l[0] < rule.merge * rule.Ls and m.mesh.n_elements > 1:
             mesh, new = merge_top(m.mesh, arrays)
         else:
             return system, state, count
-        drum = tuple(x[nr:] for x in (state.q, state.v, state.qdd, state.a))
-        q, v, qdd, a = (np.concatenate([r, d]) for r, d in zip(new, drum))
+        head = tuple(x[:ns] for x in (state.q, state.v, state.qdd, state.a))
+        drum = tuple(x[d:] for x in (state.q, state.v, state.qdd, state.a))
+        q, v, qdd, a = (np.concatenate([h, r, e]) for h, r, e in zip(head, new, drum))
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
         system, state = new_system, replace(state, q=q, v=v, qdd=qdd, a=a)

@@ -8,7 +8,9 @@ The rope and hook are the T8063's (r = 10 mm, E = 50 GPa: EA = 15.7 MN, rhoA = 2
 (a 38 kW motor, 240 N m up to 1500 rpm, through a 50:1 gear onto a 0.3 m drum), not the
 maker's. The command hoists at 4 rad/s (1.2 m/s, above the base speed 3.14 rad/s: the
 constant-power range, where the curve leaves just enough torque for the hook), stops
-with the brake, lowers at 3 rad/s and stops again.
+with the brake, lowers at 3 rad/s and stops again. The drum lags the command while the
+motor is clipped and then overruns it: the integral winds up (no anti-windup, stated in
+system/winch.py); the brake then catches a moving drum, which the rope feels.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from cranedyn.system.winch_rope import WinchRope, run
 
 def main(out: str) -> None:
     sec = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
-    rule = RemeshRule(Ls=1.0)
+    rule = RemeshRule(Ls=2.0)
     cmd = SpeedCommand(
         (0.5, 1.5, 6.0, 7.0, 8.0, 9.0, 12.0, 13.0, 15.0),
         (0.0, 4.0, 4.0, 0.0, 0.0, -3.0, -3.0, 0.0, 0.0),
@@ -51,7 +53,7 @@ def main(out: str) -> None:
     )
     model = WinchRope(RopeMesh.initial(40.0, rule), sec, w, hook_mass=3103.0, rule=rule)
     t0 = time.perf_counter()
-    dt = 5e-3
+    dt = 1e-2  # the hook's bounce on 40 m: 11 rad/s, omega h = 0.11
     rec = run(model, 15.0, dt, generalized_alpha(0.9))
     wall = time.perf_counter() - t0
     t = rec.t

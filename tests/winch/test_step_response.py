@@ -74,22 +74,27 @@ def _reference(tau0, t_out, w_cmd=W_CMD):
             return w_cmd * u / RISE, w_cmd * u * u / (2 * RISE)
         return w_cmd, w_cmd * RISE / 2 + w_cmd * (u - RISE)
 
-    def rhs(t, y, driven):
+    def rhs(t, y, driven, tau0, phi0):
         phi, om, z, zd = y
         L = L0 - R * phi
         T = EA * (-z - L) / L
         wc, th = command(t)
-        tau = KP * (wc - om) + KI * (th - phi) + tau0
+        tau = KP * (wc - om) + KI * (th - (phi - phi0)) + tau0
         tau = min(max(tau, -lim(om)), lim(om))
         tb = 0.0 if driven else BRAKE * np.tanh(om / 1e-3)
         return [om, (tau - tb - R * T) / J, zd, T / M_HOOK - GRAV]
 
     y0 = [0.0, 0.0, -(L0 + M_HOOK * GRAV * L0 / EA), 0.0]  # massless rope at rest
     kw = dict(rtol=1e-11, atol=1e-12, method="DOP853")
-    a = solve_ivp(rhs, (0, T_STEP), y0, args=(False,), **kw)
+    a = solve_ivp(rhs, (0, T_STEP), y0, args=(False, tau0, 0.0), **kw)
+    # the brake opens at T_STEP: the loop is reset to the angle there and takes the
+    # load's torque r T over (system/winch.py, (W2))
+    phi1, _, z1, _ = a.y[:, -1]
+    L1 = L0 - R * phi1
+    reset = (True, R * EA * (-z1 - L1) / L1, phi1)
     pieces = [T_STEP + RISE]  # the ramp's end: a kink of the command
-    b = solve_ivp(rhs, (T_STEP, pieces[0]), a.y[:, -1], args=(True,), dense_output=True, **kw)
-    c = solve_ivp(rhs, (pieces[0], T_END), b.y[:, -1], args=(True,), dense_output=True, **kw)
+    b = solve_ivp(rhs, (T_STEP, pieces[0]), a.y[:, -1], args=reset, dense_output=True, **kw)
+    c = solve_ivp(rhs, (pieces[0], T_END), b.y[:, -1], args=reset, dense_output=True, **kw)
     y = np.where(
         t_out <= pieces[0],
         b.sol(np.clip(t_out, T_STEP, pieces[0])),

@@ -15,14 +15,18 @@ The drum's equation of motion, with T the line tension at the drum [N]:
 
 Motor (drum-side torque tau, the motor's own torque tau / G): a speed loop
 
-    tau_pi = k_p (omega_cmd(t) - omega) + k_i (Theta_cmd(t) - (phi - phi_0)) + tau_0
+    tau_pi = k_p (omega_cmd(t) - omega) + k_i ((Theta_cmd(t) - Theta_0) - (phi - phi_0)) + tau_0
     tau    = clip(tau_pi, -tau_lim(omega), +tau_lim(omega))            (W2)
 
-where Theta_cmd(t) = int_0^t omega_cmd is the commanded angle (exact for the
-piecewise-linear table), so the integral of the speed error is Theta_cmd - (phi -
-phi_0) exactly: no separate integrator state, no anti-windup (the integral keeps
-accumulating while the torque is clipped; stated limit). tau_0 is the holding torque at
-the start (bumpless start from equilibrium). The torque-speed curve of the motor,
+where Theta_cmd(t) = int omega_cmd is the commanded angle (exact for the
+piecewise-linear table), so the integral of the speed error since the reference
+(Theta_0, phi_0) is (Theta_cmd - Theta_0) - (phi - phi_0) exactly: no separate
+integrator state. The loop is reset when the brake releases: the reference becomes the
+angles there and tau_0 the load's torque r T there (the drive takes the load over from
+the brake, as hoist drives pre-torque before the brake opens; a reset while braking a
+moving drum would make the torque jump under motion, so there is none); at the start
+tau_0 = r T_0 of the static equilibrium. No anti-windup: while the torque is clipped the
+integral keeps accumulating (stated limit), and it is kept while the brake holds. The torque-speed curve of the motor,
 written at the drum, is the usual constant torque up to the base speed and constant
 power above it:
 
@@ -175,12 +179,18 @@ class WinchDrive:
         lim = G * self.rated_torque * self.base_speed / wm
         return lim, -lim / omega  # d/d omega of c/|omega| = -c sign(omega)/omega^2
 
-    def torques(self, t: float, phi: float, omega: float, phi0: float, tau0: float) -> DrumTorques:
+    def brake_engaged(self, t: float) -> bool:
+        """b(t) of (W4): the command is zero at t, or t is past the fault time."""
+        return self.command(t)[2] or (self.fault_time is not None and t >= self.fault_time)
+
+    def torques(
+        self, t: float, phi: float, omega: float, phi0: float, tau0: float, theta0: float = 0.0
+    ) -> DrumTorques:
         """The drum-side torques (W2)-(W4) at t [s], phi [rad], omega [rad/s], with the
-        start angle phi0 [rad] and holding torque tau0 [N m] (bumpless start)."""
-        w_cmd, theta, zero = self.command(t)
+        loop's reference angles phi0, theta0 [rad] and torque tau0 [N m] (W2)."""
+        w_cmd, theta, _ = self.command(t)
         fault = self.fault_time is not None and t >= self.fault_time
-        brake = zero or fault
+        brake = self.brake_engaged(t)
         if self.brake_torque > 0 and brake:
             th = np.tanh(omega / self.brake_slip_speed)
             tb = self.brake_torque * th
@@ -190,7 +200,7 @@ class WinchDrive:
         lim, dlim = self.torque_limit(omega)
         if fault:
             return DrumTorques(0.0, 0.0, 0.0, float(tb), float(dtb), brake, False, lim)
-        tau = self.kp * (w_cmd - omega) + self.ki * (theta - (phi - phi0)) + tau0
+        tau = self.kp * (w_cmd - omega) + self.ki * ((theta - theta0) - (phi - phi0)) + tau0
         if tau > lim:
             return DrumTorques(lim, 0.0, dlim, float(tb), float(dtb), brake, True, lim)
         if tau < -lim:

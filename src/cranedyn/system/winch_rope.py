@@ -324,14 +324,15 @@ class WinchRope:
 
 class WinchRopeSystem:
     """The ``MechanicalSystem`` / ``StructuredSystem`` the integrator steps (the per-run
-    data of a ``WinchRope``): the rope's length tables, the drum's start angle phi_0 and
-    holding torque tau_0 [N m]."""
+    data of a ``WinchRope``): the rope's length tables and the speed loop's reference
+    (phi_0, Theta_0 [rad], tau_0 [N m], system/winch.py (W2))."""
 
     def __init__(self, model: WinchRope):
         self.model = model
         self.ndof = model.ndof
         self.tables = LengthTables(model.quadrature)
-        self.phi0 = 0.0
+        self.phi0 = 0.0  # the speed loop's reference (W2): drum angle [rad],
+        self.theta0 = 0.0  # commanded angle [rad] and torque [N m]
         self.tau0 = 0.0
         # the crane's trolley point, track Jacobian and structure terms (memoised per t)
         self.crane = (
@@ -472,7 +473,7 @@ class WinchStepOperator:
         T, _dN, dT_dq, dT_dl = self.tension(q, float(l[0]))
         self.last_tension = T
         w = m.winch
-        tq = w.torques(self.t, phi, omega, sys_.phi0, sys_.tau0)
+        tq = w.torques(self.t, phi, omega, sys_.phi0, sys_.tau0, sys_.theta0)
         J = w.inertia
         Fs = _EMPTY
         if self.track is not None:
@@ -605,7 +606,7 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
     tab = LengthTables(m.quadrature).update(l)
     op = WinchStepOperator(system, s.t)
     T = op.tension(q, float(l[0]))[0]
-    tq = w.torques(s.t, phi, omega, system.phi0, system.tau0)
+    tq = w.torques(s.t, phi, omega, system.phi0, system.tau0, system.theta0)
     g = np.asarray(m.gravity, float)
     pm = np.zeros(m.n_nodes)
     pm[-1] = m.hook_mass
@@ -688,8 +689,26 @@ def remesh(system: WinchRopeSystem, state: State) -> tuple[WinchRopeSystem, Stat
         q, v, qdd, a = (np.concatenate([h, r, e]) for h, r, e in zip(head, new, drum))
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
+        new_system.theta0 = system.theta0
         system, state = new_system, replace(state, q=q, v=v, qdd=qdd, a=a)
         count += 1
+
+
+def reset_at_brake(system: WinchRopeSystem, s: State, dt: float) -> bool:
+    """Reset the speed loop (system/winch.py (W2)) at the state s when the brake releases
+    within the next step of dt [s]: phi_0 = phi, Theta_0 = Theta_cmd(t), tau_0 = r T (the
+    load's torque). The drum is held there (it creeps at most), so the torque's change
+    does almost no work. Returns whether it did."""
+    w = system.model.winch
+    if not (w.brake_engaged(s.t) and not w.brake_engaged(s.t + dt)):
+        return False
+    m = system.model
+    d = m.ns + 6 * m.n_nodes
+    l0 = m.mesh.s_fixed[0] - m.ratio * float(s.q[d])
+    T = WinchStepOperator(system, s.t).tension(s.q[m.ns : d], l0)[0]
+    system.phi0, system.theta0 = float(s.q[d]), w.command(s.t)[1]
+    system.tau0 = w.drum_radius * T
+    return True
 
 
 def run(
@@ -715,6 +734,7 @@ def run(
     def after(sys_: WinchRopeSystem, s: State) -> tuple[WinchRopeSystem, State]:
         sys_, s, k = remesh(sys_, s)
         remeshes[0] += k
+        reset_at_brake(sys_, s, dt)
         return sys_, s
 
     _, _, stats = simulate(

@@ -78,7 +78,10 @@ def test_energy_balance_on_the_flexible_t8063():
     """Hoisting 3103 kg at 0.9 m/s from the deforming jib while the trolley runs out at
     0.5 m/s: dE = W_motor - W_brake + X + W_trolley - D (docs/winch.md, "Energy";
     structure: 20 modes + static corrections, zeta = 1 %). rho_inf = 1: no numerical
-    dissipation. Bound: 1e-4 of the motor work (measured in the docstring of the run)."""
+    dissipation. Measured: |error| = 0.023 J = 3.3e-7 of the motor work (68 kJ; the
+    trolley's work -181 J, damping 0.57 J, the convected X = -2898 J: mostly the rope's
+    potential energy at the jib's height, rhoA g z_Q s', carried onto the drum; 2
+    remeshes); bound 2e-6 (6x)."""
     structure = reduced_t8063(20, True, 0.01)
     rule = RemeshRule(1.0)
     parts = CraneParts(
@@ -105,4 +108,4 @@ def test_energy_balance_on_the_flexible_t8063():
     dE = rec.energy[-1] - rec.energy[0]
     assert W_m > 1e4 and abs(W_t) > 10.0 and D > 0 and rec.remeshes >= 1
     err = dE - (W_m - W_b + X + W_t - D)
-    assert abs(err) < 1e-4 * W_m, (err, W_m, W_t, D, X)
+    assert abs(err) < 2e-6 * W_m, (err, W_m, W_t, D, X)

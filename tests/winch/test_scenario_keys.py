@@ -53,3 +53,14 @@ def test_missing_key_and_all_problems_at_once():
     msgs = err.value.errors
     assert any(m.startswith("winch.kp") and "missing" in m for m in msgs)
     assert any(m.startswith("winch.drum_inertia") and "0 .. 1e6" in m for m in msgs)
+
+
+def test_the_docs_table_is_valid():
+    import pathlib
+    import re
+    import tomllib
+
+    doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "winch.md").read_text()
+    block = re.search(r"```toml\n(.*?)```", doc, re.S).group(1)
+    d = winch_drive(tomllib.loads(block)["winch"])
+    assert d.gear_ratio == 50.0 and d.command.speeds == (0.0, 4.0, 4.0, 0.0)

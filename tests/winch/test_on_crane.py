@@ -109,3 +109,38 @@ def test_energy_balance_on_the_flexible_t8063():
     assert W_m > 1e4 and abs(W_t) > 10.0 and D > 0 and rec.remeshes >= 1
     err = dE - (W_m - W_b + X + W_t - D)
     assert abs(err) < 2e-6 * W_m, (err, W_m, W_t, D, X)
+
+
+@pytest.mark.slow  # paper-straight in full: 900 steps of the dense path (~1-4 min)
+def test_paper_straight_driven_by_the_winch_gives_the_prescribed_path():
+    """The winch commanded with the prescribed law's own rate, -L'(t)/r, on a stiff
+    loop (omega_n = 10 rad/s, zeta = 1) must reproduce the prescribed run: measured
+    (bench/winch_paper_straight.py) rmse_m 1.4437675 against 1.4437809 m, the rope
+    length within 4.4 mm of L(t), the hooks within 4.8 mm. Bounds: 1 mm on the RMSE
+    and 1 cm on the length (the loop's tracking error, ~ L''/omega_n^2 at the ramps)."""
+    from cranedyn.scenario import builtin_scenario
+    from cranedyn.scenario.build import build
+
+    setup = build(builtin_scenario("paper-straight"))
+    parts = setup.parts
+    r, J, wn = 0.3, 100.0 + 50.0**2 * 0.5, 10.0
+    ts = np.arange(0.0, 45.0 + 1e-9, 0.05)
+    cmd = SpeedCommand(tuple(ts), tuple(-parts.rope_length(t)[1] / r for t in ts))
+    w = WinchDrive(
+        drum_radius=r,
+        drum_inertia=100.0,
+        motor_inertia=0.5,
+        gear_ratio=50.0,
+        rated_torque=400.0,
+        base_speed=157.0,
+        kp=2.0 * wn * J,
+        ki=wn * wn * J,
+        command=cmd,
+    )
+    rec = run(WinchRope.on_crane(parts, setup.mesh, w), 45.0, 0.05, setup.scheme, setup.options)
+    ideal = np.array([setup.path(t)[0] for t in rec.t])
+    rmse = np.sqrt(np.mean((rec.hook_x - ideal[:, 0]) ** 2 + (rec.hook_z - ideal[:, 1]) ** 2))
+    assert abs(rmse - 1.4437808592) < 1e-3, rmse
+    L = np.array([parts.rope_length(t)[0] for t in rec.t])
+    assert np.max(np.abs(rec.rope_length - L)) < 1e-2
+    assert rec.remeshes == 20  # as the prescribed run's

@@ -144,3 +144,14 @@ def test_paper_straight_driven_by_the_winch_gives_the_prescribed_path():
     L = np.array([parts.rope_length(t)[0] for t in rec.t])
     assert np.max(np.abs(rec.rope_length - L)) < 1e-2
     assert rec.remeshes == 20  # as the prescribed run's
+
+
+def test_more_than_one_fall_is_refused_until_the_reeving():
+    with pytest.raises(ValueError, match="needs the reeving"):
+        WinchRope(
+            RopeMesh.initial(10.0, RemeshRule(), 5),
+            ROPE,
+            _winch(SpeedCommand((0.0,), (0.0,))),
+            M_HOOK,
+            falls=2,
+        )

@@ -189,7 +189,8 @@ class WinchRope:
     """The rope on a fixed sheave, hoisted by a winch drum (SI; module docstring).
 
     mesh: the rope's Lagrangian nodes (``RopeMesh``; s_top = 0 at phi = 0); sheave (3,)
-    [m] the rope's top point; hook_mass [kg] on the bottom node; falls n >= 1; rule:
+    [m] the rope's top point; hook_mass [kg] on the bottom node; falls n (1 for now: the
+    interface of (C1) for the reeving, refused above 1); rule:
     the top element's split/merge rule (``RemeshRule``, as the crane's rope: ``run``
     splits or merges after a step), None: no remeshing."""
 
@@ -208,6 +209,14 @@ class WinchRope:
     def __post_init__(self) -> None:
         if not (isinstance(self.falls, int) and self.falls >= 1):
             raise ValueError(f"falls = {self.falls!r}: must be an integer >= 1")
+        if self.falls != 1:
+            # (C1) and (W1) hold for n falls, but the modelled fall would then be one of n:
+            # its hook share, the n-fold energy and the n-fold load on the trolley are the
+            # reeving's (system/reeving.py, issue 14), not wired to this path yet
+            raise ValueError(
+                f"falls = {self.falls}: the winch's path models one fall; n > 1 needs the "
+                "reeving (docs/winch.md)"
+            )
         if not (np.isfinite(self.hook_mass) and self.hook_mass >= 0):
             raise ValueError(f"hook_mass = {self.hook_mass!r}: must be >= 0 [kg]")
         if self.section.damping != 0:

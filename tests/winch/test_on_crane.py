@@ -146,12 +146,9 @@ def test_paper_straight_driven_by_the_winch_gives_the_prescribed_path():
     assert rec.remeshes == 20  # as the prescribed run's
 
 
-def test_more_than_one_fall_is_refused_until_the_reeving():
+def test_more_than_one_fall_on_the_crane_is_refused_until_the_reeving():
+    parts = CraneParts(RigidTrack(20.0), ROPE, Constant(14.0), Constant(10.0), M_HOOK)
     with pytest.raises(ValueError, match="needs the reeving"):
-        WinchRope(
-            RopeMesh.initial(10.0, RemeshRule(), 5),
-            ROPE,
-            _winch(SpeedCommand((0.0,), (0.0,))),
-            M_HOOK,
-            falls=2,
+        WinchRope.on_crane(
+            parts, RopeMesh.initial(10.0, RemeshRule(), 5), _winch(SpeedCommand((0.0,), (0.0,))), 2
         )

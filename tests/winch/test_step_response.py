@@ -147,3 +147,49 @@ def test_paying_out_through_remeshing_against_the_ode():
     assert rec.omega.min() < -W_CMD  # overshoot of the PI loop
     assert ew < 5e-4, ew
     assert eT < 25.0, eT
+
+
+def test_two_falls_against_the_ode():
+    """Two falls as the bundle (2 EA, 2 rhoA, the whole hook): the drum reels in r phi,
+    each fall shortens by r phi / 2 (C1), the line tension is the bundle's force / 2. The
+    ODE of two parallel falls of EA: L = L0 - r phi / 2, T = EA (l - L) / L per fall,
+    m z'' = 2 T - m g, J phi'' = tau - tau_b - r T."""
+    sec = CableSection(EA=2 * EA, EI=2.0, rhoA=2 * RHOA)
+    mesh = RopeMesh.initial(L0, RemeshRule(Ls=2.5), n_elements=4)
+    base = _model()
+    model = WinchRope(mesh, sec, base.winch, hook_mass=M_HOOK, falls=2)
+    rec = run(model, 0.6, 1e-3, generalized_alpha(1.0), output_every=10)
+    J = J_DRUM + G * G * J_MOTOR
+
+    def lim(om):
+        wm = abs(G * om)
+        return G * TAU_R if wm <= W_BASE else G * TAU_R * W_BASE / wm
+
+    def rhs(t, y, tau0, phi0):
+        phi, om, z, zd = y
+        L = L0 - R * phi / 2
+        T = EA * (-z - L) / L
+        u = t - T_STEP
+        wc = 0.0 if u <= 0 else W_CMD * min(u / RISE, 1.0)
+        th = 0.0 if u <= 0 else (W_CMD * u * u / (2 * RISE) if u < RISE else W_CMD * (u - RISE / 2))
+        tau = KP * (wc - om) + KI * (th - (phi - phi0)) + tau0
+        tau = min(max(tau, -lim(om)), lim(om))
+        tb = BRAKE * np.tanh(om / 1e-3) if u <= 0 else 0.0
+        return [om, (tau - tb - R * T) / J, zd, 2 * T / M_HOOK - GRAV]
+
+    y0 = [0.0, 0.0, -(L0 + M_HOOK * GRAV * L0 / (2 * EA)), 0.0]
+    kw = dict(rtol=1e-11, atol=1e-12, method="DOP853")
+    tau0 = R * M_HOOK * GRAV / 2
+    a = solve_ivp(rhs, (0, T_STEP), y0, args=(tau0, 0.0), **kw)
+    phi1, _, z1, _ = a.y[:, -1]
+    L1 = L0 - R * phi1 / 2
+    reset = (R * EA * (-z1 - L1) / L1, phi1)
+    b = solve_ivp(rhs, (T_STEP, T_STEP + RISE), a.y[:, -1], args=reset, **kw)
+    c = solve_ivp(rhs, (T_STEP + RISE, 0.6), b.y[:, -1], args=reset, dense_output=True, **kw)
+    on = rec.t >= T_STEP + RISE
+    y = c.sol(rec.t[on])
+    L = L0 - R * y[0] / 2
+    # the static tension per fall, m g / 2, and the response (bounds of the one-fall case)
+    assert rec.tension[0] == pytest.approx(M_HOOK * GRAV / 2, rel=1e-4)
+    assert np.abs(rec.omega[on] - y[1]).max() < 5e-4
+    assert np.abs(rec.tension[on] - EA * (-y[2] - L) / L).max() < 25.0

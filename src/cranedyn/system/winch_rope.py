@@ -189,8 +189,10 @@ class WinchRope:
     """The rope on a fixed sheave, hoisted by a winch drum (SI; module docstring).
 
     mesh: the rope's Lagrangian nodes (``RopeMesh``; s_top = 0 at phi = 0); sheave (3,)
-    [m] the rope's top point; hook_mass [kg] on the bottom node; falls n (1 for now: the
-    interface of (C1) for the reeving, refused above 1); rule:
+    [m] the rope's top point; hook_mass [kg] on the bottom node (all of it); falls n: the
+    rope is the bundle of n parallel falls (section: n EA, n EI, n rhoA, as
+    ``Reeving.bundle_section``), its material coordinate per fall (C1), the line tension
+    its top force / n (on the crane only n = 1 for now); rule:
     the top element's split/merge rule (``RemeshRule``, as the crane's rope: ``run``
     splits or merges after a step), None: no remeshing."""
 
@@ -209,13 +211,12 @@ class WinchRope:
     def __post_init__(self) -> None:
         if not (isinstance(self.falls, int) and self.falls >= 1):
             raise ValueError(f"falls = {self.falls!r}: must be an integer >= 1")
-        if self.falls != 1:
-            # (C1) and (W1) hold for n falls, but the modelled fall would then be one of n:
-            # its hook share, the n-fold energy and the n-fold load on the trolley are the
-            # reeving's (system/reeving.py, issue 14), not wired to this path yet
+        if self.falls != 1 and self.crane is not None:
+            # on the crane the reeved falls load the jib through the runs' compliant
+            # constraint (system/reeving.py, issue 14), which this path does not have yet
             raise ValueError(
-                f"falls = {self.falls}: the winch's path models one fall; n > 1 needs the "
-                "reeving (docs/winch.md)"
+                f"falls = {self.falls}: on the crane the winch's path models one fall; "
+                "n > 1 needs the reeving's constraint (docs/winch.md)"
             )
         if not (np.isfinite(self.hook_mass) and self.hook_mass >= 0):
             raise ValueError(f"hook_mass = {self.hook_mass!r}: must be >= 0 [kg]")
@@ -427,13 +428,17 @@ class WinchStepOperator:
         return q[ns : ns + 3] - (self.X0 + self.J @ q[:ns]), self.G
 
     def tension(self, q: np.ndarray, l0: float) -> tuple[float, float, np.ndarray, float]:
-        """(T, N'(eps), dT/dq0 (12,), dT/dl) of the axial force at the top of the rope."""
+        """(T, N'(eps) / n, dT/dq0 (12,), dT/dl) of the line tension at the drum: the axial
+        force at the top of the rope over the falls n (the modelled rope is the bundle of
+        the n falls, reeve's convention: n EA, n rhoA, the hook whole at its end)."""
         sec = self.m.section
+        n = float(self.m.falls)
         Np = _TOP.shapes(gen.shape_N_p_1, l0)[0]
         q0 = q[:12].reshape(4, 3)
         a = Np @ q0
         na = float(np.linalg.norm(a))
         N, dN = axial_force(na - 1.0, sec.EA, sec.slack)
+        N, dN = N / n, dN / n
         u = a / na
         dT_dq = dN * np.outer(Np, u).ravel()
         dT_dl = dN * float(u @ (((_E - 1.0) * Np / l0) @ q0))

@@ -8,17 +8,18 @@ coordinate is a known s_top(t). Here it is the drum's:
     s_top = s_top,0 + (r / n) phi,   s_top' = (r / n) phi',   s_top'' = (r / n) phi''  (C1)
 
 (n falls: the drum reels in r phi of rope, each fall shortens by r phi / n; the modelled
-fall's tension T is the line tension at the drum). The coordinates are x = [q (6 per
-node), phi]; the equations are the rope's (``cable.element.chain_forces_kernel``:
+rope is then the bundle of the n falls, n EA and n rhoA, and the line tension at the
+drum is its top force / n). The coordinates are x = [q (6 per node), phi] (on the crane
+[eta, q, phi]); the equations are the rope's (``cable.element.chain_forces_kernel``:
 elastic + ALE + gravity, with the material state (C1)) and the drum's (W1) of
 ``system/winch.py``,
 
     J phi'' - tau(t, phi, phi') + tau_brake(t, phi') + r T(q, s_top) = 0,
 
-T = N(eps) the axial force at the top of the rope (xi = 0 of the top element, the
-rope's one axial law ``cable.element.axial_force``). Both are solved together in each
+T = N(eps) / n with N the axial force at the top of the rope (xi = 0 of the top element,
+the rope's one axial law ``cable.element.axial_force``). Both are solved together in each
 Newton iteration of generalized-alpha (``integrate.dynamics``), with the exact
-Jacobian in (q'', phi'', lambda) [docs/hoisting.md, "The winch"].
+Jacobian in (q'', phi'', lambda) (docs/winch.md).
 
 Tangent of the rope's forces in the material state. Only the top element [s_top, s_1]
 depends on s_top (node 1 and below are Lagrangian). Its residual is
@@ -48,8 +49,7 @@ StepOperator``) assembles the Jacobian densely and factorises it with LAPACK (th
 banded, bordered solver of ``system/crane.py`` does not take the drum's row and column
 yet) and the sheave is fixed. With a ``RemeshRule`` the top element is split and
 merged after each step as the crane's rope is (``rope.split_top`` / ``merge_top``);
-within a step it must stay longer than zero (an error says so). docs/hoisting.md
-states what is left.
+within a step it must stay longer than zero (an error says so). docs/winch.md states what is left.
 """
 
 from __future__ import annotations

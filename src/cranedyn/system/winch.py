@@ -1,5 +1,5 @@
 """The hoist winch as a drive: drum, gearbox, motor with a torque-speed curve, a PI
-speed loop on a speed command, and a holding brake (docs/hoisting.md, "The winch").
+speed loop on a speed command, and a holding brake (docs/winch.md).
 
 Conventions (SI). phi [rad] is the drum angle, positive when the drum *reels in*
 (hoists); omega = phi' [rad/s]. The drum reels in r phi of rope, so the free length of
@@ -127,7 +127,7 @@ class DrumTorques:
 
 @dataclass(frozen=True)
 class WinchDrive:
-    """The winch's data (SI; docs/hoisting.md, "The winch"): drum radius [m] and inertia
+    """The winch's data (SI; docs/winch.md): drum radius [m] and inertia
     [kg m^2], motor inertia [kg m^2] (motor side), gear ratio G [-], the motor's rated
     torque [N m] (motor side) and base speed [rad/s] (motor side; constant power above
     it), the speed loop's gains k_p [N m s/rad] and k_i [N m/rad] (drum side), the

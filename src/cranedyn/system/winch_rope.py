@@ -581,7 +581,7 @@ class WinchRecord:
     [N m], brake (engaged), tension [N] (line tension at the top), hook_x, hook_z [m]
     (the hook node's x, z), trolley_power [W] (the trolley drive's power on the crane),
     structure_damping [W] (the modes' damping loss), energy [J] (rope kinetic + gravity + strain + drum kinetic), hoist_flux [W]
-    (the rope's energy inflow across the sheave minus r T omega, docs/hoisting.md),
+    (the rope's energy inflow across the sheave minus r T omega, docs/winch.md),
     rope_length [m] (free length s_end - s_top), n_elements (the rope's); remeshes: the
     splits and merges of the run."""
 

@@ -50,14 +50,17 @@ from .io.results import (
     write_summary,
 )
 from .io.vtk import export_vtk
+from .io.winch_summary import winch_summary
 from .motion import motion_end
 from .scenario import Scenario, builtin_names, builtin_scenario, scenario_to_toml
 from .scenario.build import Setup, build
+from .scenario.winch import winch_drive
 from .system.crane import CraneModel
 from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
 from .system.observables import Observable, observables, slewing_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
+from .system.winch_run import WinchOutputs, run_winch
 from .wind.observables import wind_observables
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
@@ -317,6 +320,8 @@ def _run_locked(
                 *outputs,
                 *wind_observables(structure=setup.parts.structure_wind is not None),
             )
+        if scenario.winch is not None:  # [winch]: the drive's series (docs/winch.md)
+            outputs = (*outputs, WinchOutputs())
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -443,7 +448,7 @@ def _run_started(
     sig = None
     if state0 is not None:
         try:
-            run(
+            _winch_or_crane_run(scenario)(
                 setup.parts,
                 setup.mesh,
                 t_end,
@@ -529,6 +534,8 @@ def _run_started(
         )
         if setup.parts.slew_law is not None:
             summary.update(slew_summary(recorder, _motion_end(setup)))
+        if scenario.winch is not None:
+            summary.update(winch_summary(recorder))
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,
@@ -608,6 +615,21 @@ def _run_started(
     return outcome
 
 
+# --- [winch] (issue 14, docs/winch.md) ----------------------------------------------------
+def _winch_or_crane_run(scenario: Scenario) -> Callable[..., object]:
+    """The time loop of the scenario: ``simulation.run`` (the prescribed hoist), or with
+    a [winch] table ``winch_run.run_winch`` with its drive bound (the same arguments,
+    callbacks and exceptions; the crane's static start is the winch's, drum held)."""
+    if scenario.winch is None:
+        return run
+    drive = winch_drive(scenario.winch)
+
+    def winch_loop(parts: Any, mesh: Any, *args: Any, **kwargs: Any) -> object:
+        return run_winch(parts, mesh, drive, *args, **kwargs)
+
+    return winch_loop
+
+
 def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike[str]) -> list:
     """The summary printout of a run (lines), as `cranedyn run` prints it."""
     s = outcome.summary
@@ -645,6 +667,13 @@ def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike
         lines.append(
             f"  peak sway             radial {num('peak_sway_radial_deg', fmt='.2f', unit='deg')}"
             f", tangential {num('peak_sway_tangential_deg', fmt='.2f', unit='deg')}"
+        )
+    if "winch_peak_motor_torque_Nm" in s:  # a winch run (docs/winch.md)
+        lines.append(
+            f"  winch                 peak motor torque "
+            f"{num('winch_peak_motor_torque_Nm', fmt='.1f', unit='N m')}, power "
+            f"{num('winch_peak_motor_power_W', 1e3, '.1f', 'kW')}, line tension "
+            f"{num('winch_peak_line_tension_N', 1e3, '.1f', 'kN')}"
         )
     lines.append(
         f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "

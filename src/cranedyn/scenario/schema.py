@@ -52,6 +52,8 @@ __all__ = [
     "TablePathSpec",
     "TrapezoidalLaw",
     "TrolleySection",
+    "WinchCommand",
+    "WinchSection",
     "WindSection",
 ]
 
@@ -773,6 +775,63 @@ class WindSection(_Section):
     )
 
 
+# --- [winch] (issue 14, docs/winch.md): the hoist winch as a drive ---------------------
+class WinchCommand(_Section):
+    """The drum speed command: a piecewise-linear table, end values held."""
+
+    times: list[float] = F(..., "Times of the table, strictly increasing", "s", "finite")
+    speeds: list[float] = F(
+        ..., "Drum speeds at the times (+ hoists)", "rad/s", "|w| <= 100", min_length=1
+    )
+
+    @model_validator(mode="after")
+    def _table(self) -> WinchCommand:
+        if len(self.times) != len(self.speeds):
+            raise ValueError(
+                f"times has {len(self.times)} entries, speeds {len(self.speeds)}: "
+                "they must have the same length"
+            )
+        if any(b <= a for a, b in zip(self.times, self.times[1:])):
+            raise ValueError(f"times = {self.times}: must increase strictly [s]")
+        if any(abs(w) > 100.0 for w in self.speeds):
+            raise ValueError(f"speeds = {self.speeds}: |speed| must be <= 100 rad/s")
+        return self
+
+
+class WinchSection(_Section):
+    """The winch drive (system/winch.py; docs/winch.md). With this table the rope's
+    length is the drum's; [motion]'s hoist (or path) is the reference: the ideal path
+    and the start length L(0)."""
+
+    drum_radius: float = F(..., "Drum radius (to the rope's centre)", "m", "0 < r <= 2", gt=0, le=2)
+    drum_inertia: float = F(..., "Drum inertia", "kg m^2", "0 .. 1e6", ge=0, le=1e6)
+    motor_inertia: float = F(0.0, "Motor inertia (motor side)", "kg m^2", "0 .. 1e3", ge=0, le=1e3)
+    gear_ratio: float = F(1.0, "Motor speed / drum speed", "-", "1 .. 1000", ge=1, le=1000)
+    rated_torque: float = F(
+        ..., "Motor torque up to the base speed (motor side)", "N m", "0 < T <= 1e6", gt=0, le=1e6
+    )
+    base_speed: float = F(
+        ..., "Motor base speed (constant power above)", "rad/s", "0 < w <= 1e4", gt=0, le=1e4
+    )
+    kp: float = F(
+        ..., "Speed loop proportional gain (drum side)", "N m s/rad", "0 .. 1e9", ge=0, le=1e9
+    )
+    ki: float = F(
+        0.0, "Speed loop integral gain (drum side)", "N m/rad", "0 .. 1e10", ge=0, le=1e10
+    )
+    brake_torque: float = F(
+        0.0, "Brake holding torque (drum side)", "N m", "0 .. 1e8", ge=0, le=1e8
+    )
+    brake_slip_speed: float = F(
+        1e-3, "Brake regularisation speed", "rad/s", "1e-6 .. 1", ge=1e-6, le=1.0
+    )
+    fault_time: float | None = F(
+        None, "Time of a drive fault (motor off, brake on); none: no fault", "s", ">= 0", ge=0
+    )
+    falls: int = F(1, "Rope falls between trolley and hook", "-", "1 .. 8", ge=1, le=8)
+    command: WinchCommand
+
+
 # --------------------------------------------------------------------------------------
 class Scenario(_Section):
     """A complete, validated scenario (frozen): data only (see the module docstring)."""
@@ -786,6 +845,7 @@ class Scenario(_Section):
     solver: SolverSection = SolverSection()
     output: OutputSection = OutputSection()
     wind: WindSection | None = None  # no [wind] table: no air (docs/wind.md)
+    winch: WinchSection | None = None  # no [winch] table: the prescribed hoist
 
     _base_dir: str = PrivateAttr(default="")
 

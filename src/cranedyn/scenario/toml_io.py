@@ -273,6 +273,7 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         "solver",
         "output",
         *(("wind",) if "wind" in d else ()),  # only with a [wind] table (docs/wind.md)
+        *(("winch",) if "winch" in d else ()),  # only with a [winch] table (docs/winch.md)
     ):
         body = d.get(section, {})
         lines.append("")

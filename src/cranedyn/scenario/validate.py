@@ -25,6 +25,7 @@ from . import loadchart as lc
 from .build import motion_laws, slew_law
 from .errors import ScenarioError, validation_messages
 from .schema import Scenario
+from .winch import check_winch
 from .wind import check_wind
 
 __all__ = [
@@ -79,7 +80,7 @@ def check_scenario(s: Scenario) -> list[str]:
     errors = check_motion(s, trolley=trolley, rope=rope)
     if slew is not None:
         errors += check_slew(s, slew)
-    return errors + check_wind(s)
+    return errors + check_wind(s) + check_winch(s)
 
 
 def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:

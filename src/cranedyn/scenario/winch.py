@@ -1,93 +1,26 @@
-"""The [winch] table of a scenario: keys, units, allowed ranges, and the drive it builds.
+"""The [winch] table of a scenario: the drive it builds and what it is refused with.
 
-Data only, as ``schema.py``: ``WinchSection`` is the table, ``winch_drive`` validates a
-mapping (a parsed TOML table) and returns the ``system.winch.WinchDrive``, or raises one
-``ScenarioError`` naming every bad key with its allowed range. Not yet a key of the
-``Scenario`` model: ``cranedyn run`` does not run the winch's path (docs/winch.md).
+The keys (units, allowed ranges) are ``schema.WinchSection`` / ``schema.WinchCommand``
+(``Scenario.winch``). ``winch_drive`` validates a mapping (a parsed TOML table) or takes
+a validated section and returns the ``system.winch.WinchDrive``, or raises one
+``ScenarioError`` naming every bad key with its allowed range. ``check_winch`` lists the
+keys of a scenario that the winch's path (``system/winch_rope.py``) does not carry, so
+that such a scenario is refused at validation (exit 2), not at the run.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..system.winch import SpeedCommand, WinchDrive
 from .errors import ScenarioError, validation_messages
-from .schema import F, _Section
+from .schema import Scenario, WinchCommand, WinchSection
 
-
-class WinchCommand(_Section):
-    """The drum speed command: a piecewise-linear table, end values held."""
-
-    times: list[float] = F(..., "Times of the table, strictly increasing", "s", "finite")
-    speeds: list[float] = F(
-        ..., "Drum speeds at the times (+ hoists)", "rad/s", "|w| <= 100", min_length=1
-    )
-
-    @model_validator(mode="after")
-    def _table(self) -> WinchCommand:
-        if len(self.times) != len(self.speeds):
-            raise ValueError(
-                f"times has {len(self.times)} entries, speeds {len(self.speeds)}: "
-                "they must have the same length"
-            )
-        if any(b <= a for a, b in zip(self.times, self.times[1:])):
-            raise ValueError(f"times = {self.times}: must increase strictly [s]")
-        if any(abs(w) > 100.0 for w in self.speeds):
-            raise ValueError(f"speeds = {self.speeds}: |speed| must be <= 100 rad/s")
-        return self
-
-
-class WinchSection(_Section):
-    """The winch drive (system/winch.py; docs/winch.md)."""
-
-    drum_radius: float = F(..., "Drum radius (to the rope's centre)", "m", "0 < r <= 2", gt=0, le=2)
-    drum_inertia: float = F(..., "Drum inertia", "kg m^2", "0 .. 1e6", ge=0, le=1e6)
-    motor_inertia: float = F(0.0, "Motor inertia (motor side)", "kg m^2", "0 .. 1e3", ge=0, le=1e3)
-    gear_ratio: float = F(1.0, "Motor speed / drum speed", "-", "1 .. 1000", ge=1, le=1000)
-    rated_torque: float = F(
-        ..., "Motor torque up to the base speed (motor side)", "N m", "0 < T <= 1e6", gt=0, le=1e6
-    )
-    base_speed: float = F(
-        ..., "Motor base speed (constant power above)", "rad/s", "0 < w <= 1e4", gt=0, le=1e4
-    )
-    kp: float = F(
-        ..., "Speed loop proportional gain (drum side)", "N m s/rad", "0 .. 1e9", ge=0, le=1e9
-    )
-    ki: float = F(
-        0.0, "Speed loop integral gain (drum side)", "N m/rad", "0 .. 1e10", ge=0, le=1e10
-    )
-    brake_torque: float = F(
-        0.0, "Brake holding torque (drum side)", "N m", "0 .. 1e8", ge=0, le=1e8
-    )
-    brake_slip_speed: float = F(
-        1e-3, "Brake regularisation speed", "rad/s", "1e-6 .. 1", ge=1e-6, le=1.0
-    )
-    fault_time: float | None = F(
-        None, "Time of a drive fault (motor off, brake on); none: no fault", "s", ">= 0", ge=0
-    )
-    falls: int = F(1, "Rope falls between trolley and hook", "-", "1 .. 8", ge=1, le=8)
-    command: WinchCommand
-
-    def drive(self) -> WinchDrive:
-        """The ``WinchDrive`` of this table."""
-        c = self.command
-        return WinchDrive(
-            drum_radius=self.drum_radius,
-            drum_inertia=self.drum_inertia,
-            command=SpeedCommand(tuple(c.times), tuple(c.speeds)),
-            motor_inertia=self.motor_inertia,
-            gear_ratio=self.gear_ratio,
-            rated_torque=self.rated_torque,
-            base_speed=self.base_speed,
-            kp=self.kp,
-            ki=self.ki,
-            brake_torque=self.brake_torque,
-            brake_slip_speed=self.brake_slip_speed,
-            fault_time=self.fault_time,
-        )
+__all__ = ["WinchCommand", "WinchSection", "check_winch", "winch_drive", "winch_section"]
 
 
 class _WinchRoot(BaseModel):
@@ -106,6 +39,71 @@ def winch_section(table: Mapping[str, Any], source: str | None = None) -> WinchS
         raise ScenarioError(validation_messages(err, _WinchRoot), source) from None
 
 
-def winch_drive(table: Mapping[str, Any], source: str | None = None) -> WinchDrive:
-    """``winch_section(table).drive()``."""
-    return winch_section(table, source).drive()
+def winch_drive(table: Mapping[str, Any] | WinchSection, source: str | None = None) -> WinchDrive:
+    """The ``WinchDrive`` of a [winch] table (validated here) or of a validated section."""
+    sec = table if isinstance(table, WinchSection) else winch_section(table, source)
+    c = sec.command
+    return WinchDrive(
+        drum_radius=sec.drum_radius,
+        drum_inertia=sec.drum_inertia,
+        command=SpeedCommand(tuple(c.times), tuple(c.speeds)),
+        motor_inertia=sec.motor_inertia,
+        gear_ratio=sec.gear_ratio,
+        rated_torque=sec.rated_torque,
+        base_speed=sec.base_speed,
+        kp=sec.kp,
+        ki=sec.ki,
+        brake_torque=sec.brake_torque,
+        brake_slip_speed=sec.brake_slip_speed,
+        fault_time=sec.fault_time,
+    )
+
+
+def check_winch(s: Scenario) -> list[str]:
+    """The keys of ``s`` the winch's path refuses (``WinchRope.on_crane``: no trolley
+    mass, no slewing, no wind, no rope damping, one fall), each message naming the key,
+    its value and what is allowed with a [winch] table; empty without [winch]."""
+    w = s.winch
+    if w is None:
+        return []
+    errors: list[str] = []
+    why = "is not in the winch's path (docs/winch.md)"
+    if s.trolley.mass > 0:
+        errors.append(
+            f"trolley.mass: {s.trolley.mass:g} kg with a [winch] table: a trolley mass {why}; "
+            "allowed: 0"
+        )
+    if s.motion.slew is not None:
+        errors.append(f"motion.slew: slewing with a [winch] table {why}; allowed: no [motion.slew]")
+    if s.motion.path3d is not None:
+        errors.append(
+            f"motion.path3d: a slewing 3D path with a [winch] table {why}; "
+            "allowed: no [motion.path3d]"
+        )
+    if s.wind is not None:
+        errors.append(f"wind: wind with a [winch] table {why}; allowed: no [wind] table")
+    if s.rope.damping_time > 0:
+        errors.append(
+            f"rope.damping_time: {s.rope.damping_time:g} s with a [winch] table: rope damping "
+            f"{why}; allowed: 0"
+        )
+    if w.falls != 1:
+        errors.append(
+            f"winch.falls: {w.falls} on the crane: the winch's path models one fall (the "
+            "reeved falls' compliant runs are not in it yet); allowed: 1"
+        )
+    # tables of other rooms (issue 14) that the winch's path does not carry either; read
+    # by name so that this check stands whichever of them the scenario model has
+    hoist = getattr(s, "hoist", None)
+    reeving = getattr(hoist, "reeving", "single") if hoist is not None else "single"
+    if reeving not in (None, "single"):
+        errors.append(
+            f"hoist.reeving: {reeving!r} with a [winch] table: more than one fall on the crane "
+            f"{why}; allowed: 'single'"
+        )
+    if getattr(s, "payload", None) is not None:
+        errors.append(f"payload: a rigid payload with a [winch] table {why}; allowed: no [payload]")
+    times = w.command.times
+    if times and not (math.isfinite(times[0]) and math.isfinite(times[-1])):
+        errors.append(f"winch.command.times: {times}: must be finite [s]")
+    return errors

@@ -299,12 +299,17 @@ class WinchRope:
         """A fresh system (the per-run data) of this model."""
         return WinchRopeSystem(self)
 
-    def static_state(self) -> tuple[State, WinchRopeSystem]:
+    def static_state(
+        self, crane_state: State | None = None, options: NewtonOptions = NewtonOptions()
+    ) -> tuple[State, WinchRopeSystem]:
         """The hung rope at rest with the drum held (phi = 0) by the motor's holding
         torque tau_0 = r T_0 (bumpless start): (state, system). On the crane: the crane's
-        static start (``simulation.static_start``) with the drum appended."""
+        static start (``simulation.static_start`` with ``options``, or ``crane_state``
+        when given: that start) with the drum appended."""
         if self.crane is not None:
-            st = static_start(CraneModel(self.crane, self.mesh))
+            st = crane_state
+            if st is None:
+                st = static_start(CraneModel(self.crane, self.mesh), options=options)
             sys_ = self.system()
             x = np.concatenate([st.q, [0.0]])
             zero = np.zeros_like(x)
@@ -580,7 +585,8 @@ class WinchRecord:
     side, tau / G), drum_torque [N m] (tau), motor_power [W] (tau omega), brake_torque
     [N m], brake (engaged), tension [N] (line tension at the top), hook_x, hook_z [m]
     (the hook node's x, z), trolley_power [W] (the trolley drive's power on the crane),
-    structure_damping [W] (the modes' damping loss), energy [J] (rope kinetic + gravity + strain + drum kinetic), hoist_flux [W]
+    structure_damping [W] (the modes' damping loss), energy [J] (rope kinetic + gravity
+    + strain + drum kinetic), kinetic [J] (its kinetic part), hoist_flux [W]
     (the rope's energy inflow across the sheave minus r T omega, docs/winch.md),
     rope_length [m] (free length s_end - s_top), n_elements (the rope's); remeshes: the
     splits and merges of the run."""
@@ -600,6 +606,7 @@ class WinchRecord:
     trolley_power: np.ndarray
     structure_damping: np.ndarray
     energy: np.ndarray
+    kinetic: np.ndarray
     hoist_flux: np.ndarray
     rope_length: np.ndarray
     n_elements: np.ndarray
@@ -630,6 +637,7 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
     U = tab.strain_energy(
         gather(q, m.mesh.n_elements), sec.EA, sec.EI, m.curvature, slack=sec.slack
     )
+    kinetic = 0.5 * sec.rhoA * Tk[0] + 0.5 * Tk[1] + 0.5 * w.inertia * omega * omega
     energy = (
         0.5 * sec.rhoA * Tk[0]
         + 0.5 * Tk[1]
@@ -645,6 +653,7 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         eta, etad = s.q[:ns], s.v[:ns]
         omega2, c2, f_g, _ = ws.structure_terms()
         energy += 0.5 * float(etad @ etad) + float(0.5 * eta @ (omega2 * eta) - f_g @ eta)
+        kinetic += 0.5 * float(etad @ etad)
         _, _J, dJ, dX, (_x, xd, _xdd) = ws.track_at(s.t)
         p_trolley = float(F @ (dX + dJ @ eta)) * xd
         damping = float(etad @ (c2 * etad))
@@ -671,6 +680,7 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         "trolley_power": p_trolley,
         "structure_damping": damping,
         "energy": energy,
+        "kinetic": kinetic,
         "hoist_flux": float(p_hoist) - w.drum_radius * T * omega,
         "rope_length": float(m.mesh.s_end - m.ratio * phi),
         "n_elements": float(m.mesh.n_elements),
@@ -736,7 +746,7 @@ def run(
 ) -> WinchRecord:
     """From the static start (``WinchRope.static_state``) to t_end [s] with step dt [s];
     the winch's outputs at every ``output_every``-th step."""
-    state, system = model.static_state()
+    state, system = model.static_state(options=options)
     rows: list[dict[str, float]] = []
     remeshes = [0]
 

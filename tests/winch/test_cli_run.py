@@ -181,3 +181,20 @@ def test_bad_winch_input_exits_2_naming_the_field(tmp_path, capsys, old, new, fi
     assert field in err
     assert "Traceback" not in err
     assert not (tmp_path / "out" / "results.nc").exists()
+
+
+def test_recover_of_a_killed_winch_run_keeps_the_winch_summary(winch_run, tmp_path):
+    """A run killed outright leaves results.nc.part; `cranedyn recover` rebuilds the
+    summary from it, the winch's keys included (read from the same columns)."""
+    _path, out, _ = winch_run
+    folder = tmp_path / "killed"
+    folder.mkdir()
+    (folder / "results.nc.part").write_bytes((out / "results.nc").read_bytes())
+    (folder / "scenario.toml").write_text((out / "scenario.toml").read_text())
+    (folder / "summary.json").write_text(json.dumps({"status": "running"}))
+    assert main(["recover", str(folder)]) == 0
+    done = json.loads((out / "summary.json").read_text())
+    got = json.loads((folder / "summary.json").read_text())
+    assert got["status"] == "killed"
+    for key in ("winch_peak_line_tension_N", "winch_peak_motor_power_W", "winch_energy_residual_J"):
+        assert got[key] == done[key], key

@@ -21,6 +21,7 @@ from ..scenario import load_any_scenario
 from ..scenario.build import motion_laws
 from .lock import FolderLocked, RunLock
 from .results import Recorder, write_results
+from .winch_summary import has_winch_columns, winch_summary
 
 
 class RecoverError(RuntimeError):
@@ -121,6 +122,8 @@ def recover(folder: str | os.PathLike[str]) -> dict:
                 {"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"}
             )
         summary = rec.summary(motion_end, extra)
+        if has_winch_columns(rec):  # a [winch] run (docs/winch.md)
+            summary.update(winch_summary(rec))
         write_results(
             out,
             rec,

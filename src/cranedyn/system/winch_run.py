@@ -278,6 +278,9 @@ def run_winch(
         n0 = sys_.model.mesh.n_elements
         sys_, s, k = remesh(sys_, s)
         if k:
+            # the next step runs on the new mesh: its work starts from the powers there
+            # (the same physical state; the top element's discrete flux differs slightly)
+            meter.restart(obs_of(sys_, s))
             e1 = obs_of(sys_, s)["energy"]
             n1 = sys_.model.mesh.n_elements
             kind = "split" if n1 > n0 else "merge"

@@ -32,7 +32,7 @@ def winch_drive(r: Results) -> Figure | None:
     brake = r.series("winch_brake") > 0.5
     if brake.any():
         lo, hi = ax[0].get_ylim()
-        ax[0].fill_between(t, lo, hi, where=brake, color="0.85", step="mid", label="brake on")
+        ax[0].fill_between(t, lo, hi, where=brake, color="0.85", step="mid", label="brake engaged")
         ax[0].set_ylim(lo, hi)
     ax[0].legend(fontsize=8)
     ax[1].plot(t, r.series("winch_motor_torque"), color="C1", lw=1.4, label="motor torque")

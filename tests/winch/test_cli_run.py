@@ -198,3 +198,31 @@ def test_recover_of_a_killed_winch_run_keeps_the_winch_summary(winch_run, tmp_pa
     assert got["status"] == "killed"
     for key in ("winch_peak_line_tension_N", "winch_peak_motor_power_W", "winch_energy_residual_J"):
         assert got[key] == done[key], key
+
+
+def test_a_stopped_winch_run_ends_interrupted_with_its_results(tmp_path):
+    """The stop flag (what SIGINT sets) is asked between the winch's steps: the run ends
+    "interrupted" after the first step that follows the flag (raised at the output of
+    0.1 s, seen after the step to 0.11 s: simulation.run's order, checks before the
+    output), with readable results up to there."""
+    import tomllib
+
+    from cranedyn.runner import run_scenario
+    from cranedyn.scenario import validate_scenario
+
+    sc = validate_scenario(tomllib.loads(SCENARIO.replace("t_end = 0.6", "t_end = 0.3")))
+    seen: list[float] = []
+    outcome = run_scenario(
+        sc,
+        tmp_path / "out",
+        progress=lambda p: seen.append(p.t),
+        should_stop=lambda: "SIGINT" if seen and seen[-1] >= 0.1 - 1e-9 else None,
+        handle_signals=False,
+    )
+    assert outcome.status == "interrupted"
+    with xr.open_dataset(tmp_path / "out" / "results.nc") as ds:
+        t = ds["time"].values
+        assert t[-1] == pytest.approx(0.11, abs=1e-9)
+        assert np.diff(t).min() > 0
+        assert np.isfinite(ds["winch_line_tension"].values).all()
+    assert np.isfinite(outcome.summary["winch_peak_line_tension_N"])

@@ -226,3 +226,28 @@ def test_a_stopped_winch_run_ends_interrupted_with_its_results(tmp_path):
         assert np.diff(t).min() > 0
         assert np.isfinite(ds["winch_line_tension"].values).all()
     assert np.isfinite(outcome.summary["winch_peak_line_tension_N"])
+
+
+# slow: the whole paper-straight (900 steps, 100 modes + static corrections) on the
+# winch's dense path, ~1 min on one core
+@pytest.mark.slow
+def test_paper_straight_winch_example(tmp_path):
+    """examples/winch/paper-straight-winch.toml through `cranedyn run`: the drive follows
+    the paper's hoisting law (command -L'(t)/r) so closely that the payload path's RMSE is
+    the prescribed run's (1.4437808592 m) to 1 mm, as the Python path's slow test
+    (test_on_crane.py) bounds it (measured 1.3e-5 m); the energy balance closes to 1e-5 of
+    the largest energy term (measured 1.8e-6: the generalized-alpha dissipation and the
+    convected-flux quadrature at dt = 0.05 s)."""
+    import runpy
+
+    gen = pathlib.Path(__file__).resolve().parents[2] / "examples" / "winch"
+    toml = tmp_path / "paper-straight-winch.toml"
+    mod = runpy.run_path(str(gen / "make_paper_straight_winch.py"))
+    toml.write_text(mod["text"]())
+    assert toml.read_text() == (gen / "paper-straight-winch.toml").read_text()
+    out = tmp_path / "out"
+    assert main(["run", str(toml), "--out", str(out), "--quiet", "--no-plots"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert abs(s["rmse_m"] - 1.4437808592286934) < 1e-3
+    assert s["winch_energy_residual_rel"] < 1e-5
+    assert s["winch_peak_motor_torque_Nm"] <= 400.0 + 1e-9  # within the motor's rating

@@ -46,7 +46,13 @@ from ..motion import (
     drives_from_path,
     track_function,
 )
-from ..motion.paths3d import AxisLimits, SlewedPath, WaypointPath3D, drives_from_path3d
+from ..motion.paths3d import (
+    AxisLimits,
+    SlewedPath,
+    TablePath3D,
+    WaypointPath3D,
+    drives_from_path3d,
+)
 from ..structure import reduce
 from ..structure.check import trolley_load
 from ..structure.crane import T8063, TowerCraneParams, build_tower_crane, params_dict, preset
@@ -65,13 +71,16 @@ from .schema import (
     JerkLimitedLaw,
     LawSpec,
     Path3DSpec,
+    Path3DTableSpec,
     PathSpec,
     Scenario,
+    SlewDriveLaw,
     StraightPathSpec,
     TableLaw,
     TablePathSpec,
     TrapezoidalLaw,
 )
+from .slewing import path3d_table, slew_drive_law
 from .wind import rope_aero, structure_wind, wind_field
 
 __all__ = [
@@ -162,10 +171,12 @@ def _track(scenario: Scenario, z_track: ZTrack | None) -> ZTrack:
     return scenario.structure.track_height if z_track is None else z_track
 
 
-def path3d(scenario: Scenario, z_track: ZTrack | None = None) -> WaypointPath3D:
+def path3d(scenario: Scenario, z_track: ZTrack | None = None) -> WaypointPath3D | TablePath3D:
     """The 3D payload path of a ``[motion.path3d]`` scenario (``z_track`` as in
     :func:`payload_path`; heights = "track": z relative to the track at the first
-    waypoint's radius)."""
+    waypoint's (or row's) radius)."""
+    if isinstance(scenario.motion.path3d, Path3DTableSpec):
+        return path3d_table(scenario.motion.path3d, scenario, _track(scenario, z_track))
     spec = scenario.motion.path3d
     assert isinstance(spec, Path3DSpec)
     zt = _track(scenario, z_track)
@@ -189,6 +200,8 @@ def slew_law(scenario: Scenario, z_track: ZTrack | None = None) -> PlannedLaw | 
         return drives_from_path3d(path3d(scenario, z_track), _track(scenario, z_track))[2]
     if m.slew is None:
         return None
+    if isinstance(m.slew, SlewDriveLaw):  # the slewing drive (scenario/slewing.py)
+        return slew_drive_law(m.slew, scenario)
     return _law(m.slew, scenario, "motion.slew")
 
 

@@ -6,16 +6,21 @@ from pydantic import BaseModel
 
 from .schema import (
     AxisLimitsSpec,
+    BoxObstacle,
     ConstantLaw,
     ConstantSpeedLaw,
     CurvePathSpec,
+    CylinderObstacle,
     HookSection,
     JerkLimitedLaw,
     MotionSection,
     OutputSection,
     Path3DSpec,
+    Path3DTableSpec,
     RopeSection,
     ScenarioSection,
+    SiteSection,
+    SlewDriveLaw,
     SolverSection,
     StraightPathSpec,
     StructureSection,
@@ -48,8 +53,13 @@ def keys_markdown() -> str:
         ('path type = "table"', TablePathSpec),
         ('path3d type = "waypoints"', Path3DSpec),
         ("[motion.path3d.trolley], [motion.path3d.slew], [motion.path3d.hoist]", AxisLimitsSpec),
+        ('path3d type = "table"', Path3DTableSpec),
+        ('slew law type = "drive" ([motion.slew] only)', SlewDriveLaw),
         ("[solver]", SolverSection),
         ("[output]", OutputSection),
+        ("[site]", SiteSection),
+        ('site obstacle type = "box"', BoxObstacle),
+        ('site obstacle type = "cylinder"', CylinderObstacle),
     ]
     out = []
     for title, model in groups:

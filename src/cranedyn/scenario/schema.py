@@ -13,6 +13,7 @@ errors into messages naming the key and what is allowed is :mod:`.errors`.
 from __future__ import annotations
 
 import pathlib
+from collections.abc import Sequence
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -31,6 +32,7 @@ from .outputs import OutputPoints, points_field
 
 __all__ = [
     "DT_MIN",
+    "MAX_DRIVE_COMMANDS",
     "MAX_NAME_CHARS",
     "MAX_TEXT_CHARS",
     "ConstantLaw",
@@ -41,10 +43,14 @@ __all__ = [
     "LawSpec",
     "MotionSection",
     "OutputSection",
+    "Path3DTableSpec",
     "PathSpec",
     "RopeSection",
     "Scenario",
     "ScenarioSection",
+    "SiteSection",
+    "SlewDriveLaw",
+    "SlewLawSpec",
     "SolverSection",
     "StraightPathSpec",
     "StructureSection",
@@ -55,6 +61,7 @@ __all__ = [
     "WinchCommand",
     "WinchSection",
     "WindSection",
+    "drive_command_problems",
 ]
 
 # Smallest time step [s].  The state holds absolute positions (up to ~100 m), whose
@@ -213,6 +220,34 @@ class StructureSection(_Section):
         "0 < Q <= chart_max_load",
         gt=0,
         le=1e6,
+    )
+    # the crane's slewing limits (issue 13): the scenario's slew law is validated against
+    # speed and acceleration, the closed loop's slew drive commands within all three
+    # (control/crane_limits.py)
+    slew_max_speed: float = F(
+        lc.SLEW_MAX_SPEED,
+        "Crane data: the top slewing speed (0.8 rpm for the T8063)",
+        "rad/s",
+        "0 < w <= 0.5",
+        gt=0,
+        le=0.5,
+    )
+    slew_max_accel: float = F(
+        lc.SLEW_MAX_ACCEL,
+        "Crane data: the slewing acceleration limit (a model value: docs/crane.md §7.4)",
+        "rad/s^2",
+        "0 < a <= 0.1",
+        gt=0,
+        le=0.1,
+    )
+    slew_max_jerk: float = F(
+        lc.SLEW_MAX_JERK,
+        "Crane data: the slewing drive's jerk limit (the closed loop's slew drive; "
+        "scenario laws are not checked against it)",
+        "rad/s^3",
+        "0 < j <= 1",
+        gt=0,
+        le=1,
     )
     n_modes: int = F(100, "Number of retained structural modes", allowed="1 .. 400", ge=1, le=400)
     static_correction: bool = F(
@@ -568,6 +603,169 @@ class Path3DSpec(_Section):
     heights: Heights = F("ground", _HEIGHTS, allowed="'ground' or 'track'")
 
 
+class Path3DTableSpec(_Section):
+    """``[motion.path3d] type = "table"``: a 3D payload path through samples
+    (motion.paths3d.TablePath3D)."""
+
+    type: Literal["table"]
+    coordinates: Literal["cartesian", "cylindrical"] = F(
+        "cartesian",
+        "Columns of the table: 'cartesian' t, x, y, z (ground frame) or 'cylindrical' "
+        "t, r, theta, z (radius along the jib, slew angle counter-clockwise from +x)",
+        allowed="'cartesian' or 'cylindrical'",
+    )
+    csv: PathStr | None = F(
+        None,
+        "CSV file with header 't,x,y,z' (or 't,r,theta,z'; SI units: s, m, rad) relative "
+        "to the scenario file",
+        allowed="a readable CSV file (regular file, <= 16 MiB, <= 50000 rows); or give the "
+        "inline arrays",
+    )
+    t: tuple[float, ...] | None = F(None, "Inline times", "s", "strictly increasing, >= 3")
+    x: tuple[float, ...] | None = F(None, "Inline x values (cartesian)", "m", "as many as t")
+    y: tuple[float, ...] | None = F(None, "Inline y values (cartesian)", "m", "as many as t")
+    r: tuple[float, ...] | None = F(None, "Inline radii (cylindrical)", "m", "as many as t")
+    theta: tuple[float, ...] | None = F(
+        None, "Inline slew angles (cylindrical)", "rad", "as many as t"
+    )
+    z: tuple[float, ...] | None = F(None, "Inline payload heights", "m", "as many as t")
+    kind: TableKind = F(
+        "rest",
+        "Interpolation of each column (see the trolley/hoist table)",
+        allowed="'rest', 'clamped', 'natural'",
+    )
+    heights: Heights = F("ground", _HEIGHTS, allowed="'ground' or 'track'")
+
+    @model_validator(mode="after")
+    def _one_source(self) -> Any:
+        cols = ("t", "x", "y", "z") if self.coordinates == "cartesian" else ("t", "r", "theta", "z")
+        others = [c for c in ("x", "y", "r", "theta") if c not in cols]
+        given = [c for c in cols if getattr(self, c) is not None]
+        wrong = [c for c in others if getattr(self, c) is not None]
+        if wrong:
+            raise ScenarioError(
+                f"{', '.join(wrong)}: not columns of coordinates = {self.coordinates!r}; "
+                f"allowed: {', '.join(cols)}"
+            )
+        if (self.csv is None) != (len(given) == len(cols)) or (self.csv is not None and given):
+            raise ScenarioError(
+                f"give either csv = 'file.csv' (header {','.join(cols)!r}) or all of the "
+                f"inline arrays {', '.join(cols)}"
+            )
+        return self
+
+
+Path3DSpecs = Annotated[Path3DSpec | Path3DTableSpec, Field(discriminator="type")]
+
+
+# --- the slewing drive (issue 13): a speed command through the drive's limits ---------
+MAX_DRIVE_COMMANDS = 50_000  # as many as a motion table's rows (motion.tables)
+
+
+class SlewDriveLaw(_Section):
+    """``[motion.slew] type = "drive"``: the slewing drive commanded by speed
+    (motion.speed_drive.CommandedDrive; the crane's limits in validate.check_slew)."""
+
+    type: Literal["drive"]
+    start: float = F(0.0, "Slew angle at rest before the first command", "rad")
+    v_max: float = F(
+        ...,
+        "Drive's top speed",
+        "rad/s",
+        "> 0 and <= the crane's slew speed (0.0838 rad/s = 0.8 rpm)",
+        gt=0,
+    )
+    a_max: float = F(
+        ...,
+        "Drive's acceleration limit",
+        "rad/s^2",
+        "> 0 and <= the crane's slew acceleration (0.01 rad/s^2)",
+        gt=0,
+    )
+    j_max: float | None = F(
+        None,
+        "Jerk limit of the speed changes (none: no jerk limit)",
+        "rad/s^3",
+        "> 0; not with tau",
+        gt=0,
+    )
+    tau: float = F(
+        0.0,
+        "Time constant of the drive's first-order speed lag (0: no lag)",
+        "s",
+        "0 <= tau <= 60; not with j_max",
+        ge=0,
+        le=60,
+    )
+    t: tuple[float, ...] | None = F(
+        None,
+        "Command times (the command steps to speed[k] at t[k] and holds it)",
+        "s",
+        f">= 0, strictly increasing, 1 .. {MAX_DRIVE_COMMANDS} values; or give csv",
+    )
+    speed: tuple[float, ...] | None = F(
+        None,
+        "Speed commands (signed; counter-clockwise from above > 0)",
+        "rad/s",
+        "as many as t, abs(speed) <= v_max",
+    )
+    csv: PathStr | None = F(
+        None,
+        "CSV file of the commands, header 't,speed' (s, rad/s), relative to the scenario file",
+        allowed="a readable CSV file (regular file, <= 16 MiB, <= 50000 rows); or give t and speed",
+    )
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Any:
+        inline = (self.t is not None, self.speed is not None)
+        if (self.csv is None) != all(inline) or (self.csv is not None and any(inline)):
+            raise ScenarioError(
+                "give either csv = 'file.csv' (columns t, speed) or both inline "
+                "arrays t = [...] [s] and speed = [...] [rad/s]"
+            )
+        if self.j_max is not None and self.tau > 0:
+            raise ScenarioError(
+                f"j_max = {self.j_max} rad/s^3 and tau = {self.tau} s; allowed: "
+                "one of them (the lag already smooths the speed)"
+            )
+        if self.t is not None and self.speed is not None:
+            for msg in drive_command_problems(self.t, self.speed, self.v_max, "motion.slew"):
+                raise ScenarioError(msg)
+        return self
+
+
+def drive_command_problems(
+    t: Sequence[float], speed: Sequence[float], v_max: float, where: str
+) -> list[str]:
+    """The problems of a drive's speed commands (times t [s], speeds [rad/s]): each
+    names the key, the row and the allowed range."""
+    if not 1 <= len(t) <= MAX_DRIVE_COMMANDS:
+        return [f"{where}.t: {len(t)} values; allowed: 1 .. {MAX_DRIVE_COMMANDS}"]
+    if len(speed) != len(t):
+        return [f"{where}.speed: {len(speed)} values but t has {len(t)}; allowed: as many as t"]
+    if t[0] < 0:
+        return [f"{where}.t[0]: {t[0]!r} s; allowed: >= 0"]
+    for k in range(1, len(t)):
+        if not t[k] > t[k - 1]:
+            return [
+                f"{where}.t[{k}]: {t[k]!r} s after t[{k - 1}] = {t[k - 1]!r} s; allowed: "
+                "strictly increasing times"
+            ]
+    for k, v in enumerate(speed):
+        if abs(v) > v_max:
+            return [
+                f"{where}.speed[{k}]: {v!r} rad/s at t = {t[k]!r} s; allowed: |speed| <= "
+                f"v_max = {v_max!r} rad/s"
+            ]
+    return []
+
+
+SlewLawSpec = Annotated[
+    ConstantLaw | TrapezoidalLaw | JerkLimitedLaw | ConstantSpeedLaw | TableLaw | SlewDriveLaw,
+    Field(discriminator="type"),
+]
+
+
 class MotionSection(_Section):
     path: PathSpec | None = F(
         None,
@@ -580,16 +778,18 @@ class MotionSection(_Section):
     hoist: LawSpec | None = F(
         None, "Free rope length law L(t) (not the height!)", "m", "with trolley; not with path"
     )
-    slew: LawSpec | None = F(
+    slew: SlewLawSpec | None = F(
         None,
         "Slew angle law theta(t) about the mast (values in rad, rates in rad/s; "
-        "counter-clockwise from above, 0 = jib along +x)",
+        "counter-clockwise from above, 0 = jib along +x), or the slewing drive "
+        "(type = 'drive')",
         "rad",
         "with path or trolley + hoist; not with path3d",
     )
-    path3d: Path3DSpec | None = F(
+    path3d: Path3DSpecs | None = F(
         None,
-        "Ideal payload path in 3D (the trolley, slew and hoist laws follow from it)",
+        "Ideal payload path in 3D (the trolley, slew and hoist laws follow from it): "
+        "waypoints or a table (CSV)",
         allowed="a path3d table; not with path, trolley, hoist or slew",
     )
 
@@ -833,6 +1033,92 @@ class WinchSection(_Section):
 
 
 # --------------------------------------------------------------------------------------
+# --- the site's obstacles (issue 13): the payload path checked against them ----------
+MAX_OBSTACLES = 100
+Point3 = tuple[float, float, float]
+
+
+class BoxObstacle(_Section):
+    type: Literal["box"]
+    name: NameStr = F(
+        ..., "Obstacle name (in messages and the summary)", allowed=_NAME_CHARS, min_length=1
+    )
+    min: Point3 = F(..., "Lower corner [x, y, z] (ground frame)", "m", "< max on every axis")
+    max: Point3 = F(..., "Upper corner [x, y, z] (ground frame)", "m", "> min on every axis")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Any:
+        for ax, a, b in zip("xyz", self.min, self.max):
+            if not b > a:
+                raise ScenarioError(
+                    f"max: {ax} = {b!r} m is not above min's {a!r} m; allowed: max > min on "
+                    "every axis"
+                )
+        return self
+
+
+class CylinderObstacle(_Section):
+    type: Literal["cylinder"]
+    name: NameStr = F(
+        ..., "Obstacle name (in messages and the summary)", allowed=_NAME_CHARS, min_length=1
+    )
+    center: Point = F(..., "Axis position [x, y] (ground frame; vertical axis)", "m")
+    radius: float = F(..., "Radius", "m", "0 < r <= 1000", gt=0, le=1000)
+    z_min: float = F(0.0, "Bottom height", "m", "< z_max")
+    z_max: float = F(..., "Top height", "m", "> z_min")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Any:
+        if not self.z_max > self.z_min:
+            raise ScenarioError(
+                f"z_max: {self.z_max!r} m is not above z_min = {self.z_min!r} m; allowed: "
+                "z_max > z_min"
+            )
+        return self
+
+
+ObstacleSpec = Annotated[BoxObstacle | CylinderObstacle, Field(discriminator="type")]
+
+
+class SiteSection(_Section):
+    """``[site]``: obstacles the payload must keep clear of (scenario/site.py checks)."""
+
+    clearance: float = F(
+        1.0,
+        "Clearance the payload's envelope and the rope must keep from every obstacle",
+        "m",
+        "0 <= c <= 100",
+        ge=0,
+        le=100,
+    )
+    payload_radius: float = F(
+        1.0,
+        "Radius of the sphere about the payload point that holds the hook block and the "
+        "payload (their size)",
+        "m",
+        "0 <= r <= 50",
+        ge=0,
+        le=50,
+    )
+    obstacles: tuple[ObstacleSpec, ...] = F(
+        (),
+        "Obstacles: { type = 'box', name, min = [x, y, z], max = [x, y, z] } or "
+        "{ type = 'cylinder', name, center = [x, y], radius, z_min, z_max }",
+        allowed=f"at most {MAX_OBSTACLES}, names unique",
+        max_length=MAX_OBSTACLES,
+    )
+
+    @model_validator(mode="after")
+    def _unique(self) -> Any:
+        names = [o.name for o in self.obstacles]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ScenarioError(
+                f"the obstacle name(s) {dup} are given twice; allowed: unique names"
+            )
+        return self
+
+
 class Scenario(_Section):
     """A complete, validated scenario (frozen): data only (see the module docstring)."""
 
@@ -845,6 +1131,7 @@ class Scenario(_Section):
     solver: SolverSection = SolverSection()
     output: OutputSection = OutputSection()
     wind: WindSection | None = None  # no [wind] table: no air (docs/wind.md)
+    site: SiteSection | None = None  # no [site] table: no obstacles (docs/scenarios.md)
     winch: WinchSection | None = None  # no [winch] table: the prescribed hoist
 
     _base_dir: str = PrivateAttr(default="")

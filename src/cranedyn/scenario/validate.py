@@ -22,9 +22,10 @@ from pydantic import BaseModel, ValidationError
 
 from ..motion import PlannedLaw
 from . import loadchart as lc
-from .build import motion_laws, slew_law
+from .build import motion_laws, payload_path, slew_law
 from .errors import ScenarioError, validation_messages
-from .schema import Scenario
+from .schema import Scenario, SlewDriveLaw
+from .site import check_site
 from .winch import check_winch
 from .wind import check_wind
 
@@ -80,15 +81,23 @@ def check_scenario(s: Scenario) -> list[str]:
     errors = check_motion(s, trolley=trolley, rope=rope)
     if slew is not None:
         errors += check_slew(s, slew)
+    if s.site is not None and s.site.obstacles:  # the planned path clear of obstacles
+        bps = [*trolley.breakpoints, *rope.breakpoints, *(slew.breakpoints if slew else [])]
+        try:
+            errors += check_site(s, payload_path(s), bps)
+        except ScenarioError as err:  # pragma: no cover - the laws were built above
+            errors += err.errors
     return errors + check_wind(s) + check_winch(s)
 
 
 def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
     """The problems of the slew law theta(t) [rad] of ``s``: its speed and acceleration
-    within the crane's limits (``loadchart.SLEW_MAX_SPEED`` / ``SLEW_MAX_ACCEL``), the
+    within the crane's limits (``structure.slew_max_speed`` / ``slew_max_accel``), the
     time step resolving its acceleration phases, t_end not before it ends."""
     errors: list[str] = []
     where = "motion.path3d" if s.motion.path3d is not None else "motion.slew"
+    if isinstance(s.motion.slew, SlewDriveLaw):  # the drive's own limits, by key
+        errors += _drive_limit_problems(s.motion.slew)
     dt, t_end = s.solver.dt, s.scenario.t_end
     t_motion = slew.t_end
     if math.isfinite(t_motion) and t_end < t_motion - 1e-9:
@@ -102,15 +111,16 @@ def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
     t = np.unique(np.concatenate([np.linspace(0.0, t_hi, n), np.asarray(extra, float)]))
     _, w, wd = slew.sample(t)
     for vals, lim, what, unit in (
-        (w, lc.SLEW_MAX_SPEED, "slew speed", "rad/s"),
-        (wd, lc.SLEW_MAX_ACCEL, "slew acceleration", "rad/s^2"),
+        (w, s.structure.slew_max_speed, "slew speed", "rad/s"),
+        (wd, s.structure.slew_max_accel, "slew acceleration", "rad/s^2"),
     ):
         i = int(np.argmax(np.abs(vals)))
         if abs(vals[i]) > lim * (1 + 1e-6):
+            key = "slew_max_speed" if what == "slew speed" else "slew_max_accel"
             errors.append(
                 f"{where}: the {what} |{_fmt(vals[i], unit)}| at t = {_fmt(t[i], 's')} "
-                f"exceeds the T8063's limit; allowed: <= {_fmt(lim, unit)}"
-                + (" (0.8 rpm)" if what == "slew speed" else "")
+                f"exceeds the crane's limit structure.{key}; allowed: <= {_fmt(lim, unit)}"
+                + (f" ({lim * 60 / (2 * math.pi):.3g} rpm)" if what == "slew speed" else "")
             )
     phases = [p for p in slew.accel_phases if p > 1e-9]
     if phases and dt > min(phases) / DT_PHASE_FRACTION * (1 + 1e-9):
@@ -121,6 +131,21 @@ def check_slew(s: Scenario, slew: PlannedLaw) -> list[str]:
             f"{_fmt(pmin / DT_PHASE_FRACTION, 's')}"
         )
     return errors
+
+
+def _drive_limit_problems(spec: SlewDriveLaw) -> list[str]:
+    """The slewing drive's v_max and a_max against the crane's (loadchart)."""
+    out = []
+    for key, v, lim, unit, note in (
+        ("v_max", spec.v_max, lc.SLEW_MAX_SPEED, "rad/s", " (0.8 rpm)"),
+        ("a_max", spec.a_max, lc.SLEW_MAX_ACCEL, "rad/s^2", ""),
+    ):
+        if v > lim * (1 + 1e-6):
+            out.append(
+                f"motion.slew.{key}: {_fmt(v, unit)} exceeds the T8063's slewing limit; "
+                f"allowed: 0 < {key} <= {_fmt(lim, unit)}{note}"
+            )
+    return out
 
 
 def _fmt(v: float, unit: str = "") -> str:

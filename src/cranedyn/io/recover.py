@@ -117,13 +117,13 @@ def recover(folder: str | os.PathLike[str]) -> dict:
             "pid": previous.get("pid"),
             "recovered": True,
         }
+        if has_winch_columns(rec):  # a [winch] run (docs/winch.md): its summary keys
+            extra.update(winch_summary(rec))
         if why:
             extra["warnings"].append(
                 {"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"}
             )
         summary = rec.summary(motion_end, extra)
-        if has_winch_columns(rec):  # a [winch] run (docs/winch.md)
-            summary.update(winch_summary(rec))
         write_results(
             out,
             rec,

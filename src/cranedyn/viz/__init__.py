@@ -36,10 +36,10 @@ FIGURES = [
     "von_mises_field",
 ]
 STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_field"}
-# written as well for a slewing run (results with slew_angle; viz/slewing.py)
-SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
 # written as well for a winch-driven run (results with winch_drum_speed; viz/winch.py)
 WINCH_FIGURE_STEMS = ["winch_drive"]
+# written as well for a slewing run (results with slew_angle; viz/slewing.py)
+SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
 
 
 def plot_results(
@@ -108,11 +108,11 @@ def plot_results(
         r, scale if scale is not None else used if r.has_structure else None
     )
     save("von_mises_field", field_fig)
-    for stem, fn in SL.SLEW_FIGURES.items():  # each None for a planar run
-        save(stem, fn(r))
     from . import winch as W
 
     for stem, fn in W.WINCH_FIGURES.items():  # each None without a [winch] table
+        save(stem, fn(r))
+    for stem, fn in SL.SLEW_FIGURES.items():  # each None for a planar run
         save(stem, fn(r))
     if animate:
         from .animate import animate as _animate

@@ -54,10 +54,12 @@ from .io.results import (
     write_summary,
 )
 from .io.vtk import export_vtk
+from .io.winch_summary import winch_summary
 from .motion import motion_end
 from .scenario import Scenario, builtin_names, builtin_scenario, scenario_to_toml
 from .scenario.build import Setup, build
 from .scenario.site import site_obstacles
+from .scenario.winch import winch_drive
 from .system.crane import CraneModel
 from .system.hoist_observables import ReevingTensions
 from .system.limits import STATUSES as LIMIT_STATUSES
@@ -66,6 +68,7 @@ from .system.observables import Observable, observables, slewing_observables
 from .system.payload_loop import payload_static_start, run_with_payload
 from .system.payload_observables import payload_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
+from .system.winch_run import WinchOutputs, run_winch
 from .wind.observables import wind_observables
 
 # exit status of `cranedyn run` for each way a run ends ("interrupted": 128 + the signal)
@@ -239,10 +242,11 @@ def _start_state(setup: Setup, model: CraneModel) -> Any:
 
 
 def _time_loop(setup: Setup) -> Callable[..., object]:
-    """The run loop: ``system.simulation.run``, or with [payload] its payload twin
-    (``run_with_payload``: the same arguments, the bodies stepped along)."""
+    """The run loop: ``system.simulation.run``, with [payload] its payload twin
+    (``run_with_payload``: the same arguments, the bodies stepped along), with [winch]
+    the winch's (``_winch_or_crane_run``; validation refuses both tables together)."""
     if setup.payload is None:
-        return run
+        return _winch_or_crane_run(setup.scenario)
     return functools.partial(run_with_payload, spec=setup.payload)
 
 
@@ -364,6 +368,8 @@ def _run_locked(
             outputs = (*outputs, ReevingTensions(setup.parts.reeving))
         if setup.payload is not None:  # [payload]: the bodies' outputs (docs/payload.md)
             outputs = (*outputs, *payload_observables(setup.payload))
+        if scenario.winch is not None:  # [winch]: the drive's series (docs/winch.md)
+            outputs = (*outputs, WinchOutputs())
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -602,6 +608,8 @@ def _run_started(
             summary.update(reeving_summary(recorder, setup.parts.reeving.falls))
         if setup.payload is not None:
             summary.update(_payload_summary(recorder, setup))
+        if scenario.winch is not None:
+            summary.update(winch_summary(recorder))
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,
@@ -681,6 +689,21 @@ def _run_started(
     return outcome
 
 
+# --- [winch] (issue 14, docs/winch.md) ----------------------------------------------------
+def _winch_or_crane_run(scenario: Scenario) -> Callable[..., object]:
+    """The time loop of the scenario: ``simulation.run`` (the prescribed hoist), or with
+    a [winch] table ``winch_run.run_winch`` with its drive bound (the same arguments,
+    callbacks and exceptions; the crane's static start is the winch's, drum held)."""
+    if scenario.winch is None:
+        return run
+    drive = winch_drive(scenario.winch)
+
+    def winch_loop(parts: Any, mesh: Any, *args: Any, **kwargs: Any) -> object:
+        return run_winch(parts, mesh, drive, *args, **kwargs)
+
+    return winch_loop
+
+
 def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike[str]) -> list:
     """The summary printout of a run (lines), as `cranedyn run` prints it."""
     s = outcome.summary
@@ -720,6 +743,13 @@ def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike
         lines.append(
             f"  peak sway             radial {num('peak_sway_radial_deg', fmt='.2f', unit='deg')}"
             f", tangential {num('peak_sway_tangential_deg', fmt='.2f', unit='deg')}"
+        )
+    if "winch_peak_motor_torque_Nm" in s:  # a winch run (docs/winch.md)
+        lines.append(
+            f"  winch                 peak motor torque "
+            f"{num('winch_peak_motor_torque_Nm', fmt='.1f', unit='N m')}, power "
+            f"{num('winch_peak_motor_power_W', 1e3, '.1f', 'kW')}, line tension "
+            f"{num('winch_peak_line_tension_N', 1e3, '.1f', 'kN')}"
         )
     lines.append(
         f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "

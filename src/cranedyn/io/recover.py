@@ -23,6 +23,7 @@ from ..scenario.schema import PayloadSection
 from .lock import FolderLocked, RunLock
 from .payload_summary import payload_summary
 from .results import Recorder, write_results
+from .winch_summary import has_winch_columns, winch_summary
 
 
 class RecoverError(RuntimeError):
@@ -124,6 +125,8 @@ def recover(folder: str | os.PathLike[str]) -> dict:
             "pid": previous.get("pid"),
             "recovered": True,
         }
+        if has_winch_columns(rec):  # a [winch] run (docs/winch.md): its summary keys
+            extra.update(winch_summary(rec))
         if why:
             extra["warnings"].append(
                 {"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"}

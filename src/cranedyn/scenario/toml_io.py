@@ -286,6 +286,7 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         *(("wind",) if "wind" in d else ()),  # only with a [wind] table (docs/wind.md)
         *(("site",) if "site" in d else ()),  # only with a [site] table (obstacles)
         *(("payload",) if "payload" in d else ()),  # only with [payload] (docs/payload.md)
+        *(("winch",) if "winch" in d else ()),  # only with a [winch] table (docs/winch.md)
     ):
         body = d.get(section, {})
         lines.append("")

@@ -1,0 +1,106 @@
+"""The [winch] table of a scenario: the drive it builds and what it is refused with.
+
+The keys (units, allowed ranges) are ``schema.WinchSection`` / ``schema.WinchCommand``
+(``Scenario.winch``). ``winch_drive`` validates a mapping (a parsed TOML table) or takes
+a validated section and returns the ``system.winch.WinchDrive``, or raises one
+``ScenarioError`` naming every bad key with its allowed range. ``check_winch`` lists the
+keys of a scenario that the winch's path (``system/winch_rope.py``) does not carry, so
+that such a scenario is refused at validation (exit 2), not at the run.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from ..system.winch import SpeedCommand, WinchDrive
+from .errors import ScenarioError, validation_messages
+from .schema import Scenario, WinchCommand, WinchSection
+
+__all__ = ["WinchCommand", "WinchSection", "check_winch", "winch_drive", "winch_section"]
+
+
+class _WinchRoot(BaseModel):
+    """The root the messages' dotted keys start from (``winch.<key>``)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    winch: WinchSection
+
+
+def winch_section(table: Mapping[str, Any], source: str | None = None) -> WinchSection:
+    """The validated [winch] table, or a ``ScenarioError`` listing every bad key
+    (``winch.<key>: what, the value, what is allowed``)."""
+    try:
+        return _WinchRoot.model_validate({"winch": dict(table)}).winch
+    except ValidationError as err:
+        raise ScenarioError(validation_messages(err, _WinchRoot), source) from None
+
+
+def winch_drive(table: Mapping[str, Any] | WinchSection, source: str | None = None) -> WinchDrive:
+    """The ``WinchDrive`` of a [winch] table (validated here) or of a validated section."""
+    sec = table if isinstance(table, WinchSection) else winch_section(table, source)
+    c = sec.command
+    return WinchDrive(
+        drum_radius=sec.drum_radius,
+        drum_inertia=sec.drum_inertia,
+        command=SpeedCommand(tuple(c.times), tuple(c.speeds)),
+        motor_inertia=sec.motor_inertia,
+        gear_ratio=sec.gear_ratio,
+        rated_torque=sec.rated_torque,
+        base_speed=sec.base_speed,
+        kp=sec.kp,
+        ki=sec.ki,
+        brake_torque=sec.brake_torque,
+        brake_slip_speed=sec.brake_slip_speed,
+        fault_time=sec.fault_time,
+    )
+
+
+def check_winch(s: Scenario) -> list[str]:
+    """The keys of ``s`` the winch's path refuses (``WinchRope.on_crane``: no trolley
+    mass, no slewing, no wind, no rope damping, one fall), each message naming the key,
+    its value and what is allowed with a [winch] table; empty without [winch]."""
+    w = s.winch
+    if w is None:
+        return []
+    errors: list[str] = []
+    why = "is not in the winch's path (docs/winch.md)"
+    if s.trolley.mass > 0:
+        errors.append(
+            f"trolley.mass: {s.trolley.mass:g} kg with a [winch] table: a trolley mass {why}; "
+            "allowed: 0"
+        )
+    if s.motion.slew is not None:
+        errors.append(f"motion.slew: slewing with a [winch] table {why}; allowed: no [motion.slew]")
+    if s.motion.path3d is not None:
+        errors.append(
+            f"motion.path3d: a slewing 3D path with a [winch] table {why}; "
+            "allowed: no [motion.path3d]"
+        )
+    if s.wind is not None:
+        errors.append(f"wind: wind with a [winch] table {why}; allowed: no [wind] table")
+    if s.rope.damping_time > 0:
+        errors.append(
+            f"rope.damping_time: {s.rope.damping_time:g} s with a [winch] table: rope damping "
+            f"{why}; allowed: 0"
+        )
+    if w.falls != 1:
+        errors.append(
+            f"winch.falls: {w.falls} on the crane: the winch's path models one fall (the "
+            "reeved falls' compliant runs are not in it yet); allowed: 1"
+        )
+    reeving = s.hoist.reeving if s.hoist is not None else "single"
+    if reeving != "single":
+        errors.append(
+            f"hoist.reeving: {reeving!r} with a [winch] table: more than one fall on the crane "
+            f"{why}; allowed: 'single'"
+        )
+    if s.payload is not None:
+        errors.append(f"payload: a rigid payload with a [winch] table {why}; allowed: no [payload]")
+    times = w.command.times
+    if times and not (math.isfinite(times[0]) and math.isfinite(times[-1])):
+        errors.append(f"winch.command.times: {times}: must be finite [s]")
+    return errors

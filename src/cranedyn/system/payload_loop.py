@@ -18,18 +18,17 @@ does not balance by itself (``PayloadSystem.energies`` has the whole system's).
 
 from __future__ import annotations
 
-import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ..integrate.dynamics import State, StepStats, simulate
+from ..integrate.dynamics import State, StepStats
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneModel, CraneParts, CraneWorkspace
-from .limits import LimitChecker, LimitReached, PlausibilityLimits
+from .limits import LimitChecker, PlausibilityLimits
 from .payload import PayloadRemesher, PayloadSpec, PayloadSystem, StructuredPayloadSystem
 from .rope import RopeMesh
-from .simulation import RunStopped, WorkMeter
+from .simulation import LoopHooks, WorkMeter, monitored_simulate
 
 __all__ = [
     "CraneShare",
@@ -118,7 +117,6 @@ def run_with_payload(
     remesher = PayloadRemesher(events)
     meter = WorkMeter()
     meter.start(system.crane, crane_share(system, state))
-    checker = LimitChecker(limits, parts.structure) if limits is not None else None
     last: list[tuple[PayloadSystem, State]] = []
 
     def record(m: PayloadSystem, s: State) -> None:
@@ -126,54 +124,32 @@ def run_with_payload(
         if on_output:
             on_output(m.crane, crane_share(m, s), dict(meter.work))
 
-    def end_here(m: PayloadSystem, s: State, err: Exception) -> None:
-        if not (last and last[-1][1].t == s.t):
-            record(m, s)
-        raise err
-
-    def checks(m: PayloadSystem, s: State) -> None:
-        if checker is not None:
-            reached = checker.check(m.crane, crane_share(m, s))
-            if reached:
-                end_here(m, s, LimitReached(reached))
-        if should_stop is not None:
-            reason = should_stop()
-            if reason:
-                end_here(m, s, RunStopped(reason))
-
-    def after_step(m: PayloadSystem, s: State) -> tuple[PayloadSystem, State]:
+    def advance(m: PayloadSystem, s: State) -> tuple[PayloadSystem, State]:
         meter(m.crane, crane_share(m, s))  # on the state before remeshing (simulation.run)
-        m, s = remesher(m, s)
-        checks(m, s)
-        return m, s
+        return remesher(m, s)
 
-    started = False
+    def result() -> PayloadLoopRun | None:
+        return PayloadLoopRun(*last[-1], stats, remesher.events) if last else None
 
-    def on_start_or_output(m: PayloadSystem, s: State) -> None:
-        nonlocal started
-        record(m, s)
-        if not started:
-            started = True
-            checks(m, s)
-
-    try:
-        _, final, stats = simulate(
-            system,
-            state,
-            t_end,
-            dt,
-            scheme,
-            options,
-            output_every,
-            max_halvings,
-            on_output=on_start_or_output,
-            after_step=after_step,
-            stats=stats,
-            keep_outputs=False,
-        )
-    except Exception as err:
-        if last:
-            with contextlib.suppress(AttributeError):
-                err.run = PayloadLoopRun(last[-1][0], last[-1][1], stats, remesher.events)  # type: ignore[attr-defined]
-        raise
+    final = monitored_simulate(
+        system,
+        state,
+        t_end,
+        dt,
+        scheme,
+        options,
+        output_every,
+        max_halvings,
+        hooks=LoopHooks(
+            record=record,
+            last_t=lambda: last[-1][1].t if last else None,
+            advance=advance,
+            result=result,
+            check_view=lambda m, s: (m.crane, crane_share(m, s)),
+        ),
+        checker=LimitChecker(limits, parts.structure) if limits is not None else None,
+        should_stop=should_stop,
+        stats=stats,
+        keep_outputs=False,
+    )
     return PayloadLoopRun(last[-1][0] if last else system, final, stats, remesher.events)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -231,6 +232,105 @@ class CraneRun:
     final_state: State
 
 
+@dataclass(frozen=True)
+class LoopHooks:
+    """What a run loop (``run`` and its twins for the payload bodies and the winch) does
+    around ``integrate.simulate``'s steps; ``m`` is the loop's system, ``s`` its state.
+
+    record(m, s): record an output (the start state, every output step, the state a run
+    ends at); last_t(): the time [s] of the last recorded output, None before the first;
+    advance(m, s) -> (m, s): after a converged step, meter the work and remesh;
+    check_view(m, s) -> (model, state): what the limit checker is handed (default: the
+    same); result() -> what ``err.run`` carries when the run ends by an exception (None:
+    nothing recorded)."""
+
+    record: Callable[[Any, State], None]
+    last_t: Callable[[], float | None]
+    advance: Callable[[Any, State], tuple[Any, State]]
+    result: Callable[[], object]
+    check_view: Callable[[Any, State], tuple[Any, Any]] = lambda m, s: (m, s)
+
+
+def monitored_simulate(
+    system: Any,
+    state: State,
+    t_end: float,
+    dt: float,
+    scheme: AlphaScheme,
+    options: NewtonOptions,
+    output_every: int,
+    max_halvings: int,
+    *,
+    hooks: LoopHooks,
+    checker: LimitChecker | None,
+    should_stop: Callable[[], str | None] | None,
+    stats: StepStats,
+    keep_outputs: bool,
+    step_check: Any = None,
+) -> State:
+    """``integrate.simulate`` from ``state`` to t_end [s] with the run loop's rules: the
+    start state recorded and checked before the first step; after every step the work
+    metered and the rope remeshed (``hooks.advance``), then the plausibility limits
+    (``checker``) and ``should_stop`` asked, never inside a step. A limit reached or a
+    stop request records the state reached (unless it is already the last output) and
+    raises ``LimitReached`` / ``RunStopped``; any exception leaves ``hooks.result()`` in
+    ``err.run``. Returns the final state."""
+
+    def end_here(m: Any, s: State, err: Exception) -> None:
+        if hooks.last_t() != s.t:
+            hooks.record(m, s)
+        raise err
+
+    def checks(m: Any, s: State) -> None:
+        if checker is not None:
+            reached = checker.check(*hooks.check_view(m, s))
+            if reached:
+                end_here(m, s, LimitReached(reached))
+        if should_stop is not None:
+            reason = should_stop()
+            if reason:
+                end_here(m, s, RunStopped(reason))
+
+    def after_step(m: Any, s: State) -> tuple[Any, State]:
+        m, s = hooks.advance(m, s)
+        checks(m, s)
+        return m, s
+
+    started = False
+
+    def on_start_or_output(m: Any, s: State) -> None:
+        nonlocal started
+        hooks.record(m, s)
+        if not started:  # the start state: checked before the first step
+            started = True
+            checks(m, s)
+
+    try:
+        _, final, _ = simulate(
+            system,
+            state,
+            t_end,
+            dt,
+            scheme,
+            options,
+            output_every,
+            max_halvings,
+            on_output=on_start_or_output,
+            after_step=after_step,
+            stats=stats,
+            keep_outputs=keep_outputs,
+            step_check=step_check,
+        )
+    except Exception as err:
+        run_ = hooks.result()
+        if run_ is not None:
+            # an exception type that takes no attributes keeps its message only
+            with contextlib.suppress(AttributeError):
+                err.run = run_  # type: ignore[attr-defined]
+        raise
+    return final
+
+
 def run(
     parts: CraneParts,
     mesh: RopeMesh,
@@ -280,7 +380,6 @@ def run(
     accounts = EnergyAccounts()
     remesher, meter = Remesher([] if events is None else events), WorkMeter(accounts=accounts)
     meter.start(model, state)
-    checker = LimitChecker(limits, parts.structure) if limits is not None else None
 
     def record(m, s):
         if not keep:
@@ -291,61 +390,39 @@ def run(
         if on_output:
             on_output(m, s, work[-1])
 
-    def end_here(m, s, err):
-        """Record (m, s) unless it is already the last output, and raise err."""
-        if not (recorded and recorded[-1][1].t == s.t):
-            record(m, s)
-        raise err
-
-    def checks(m, s):
-        if checker is not None:
-            reached = checker.check(m, s)
-            if reached:
-                end_here(m, s, LimitReached(reached))
-        if should_stop is not None:
-            reason = should_stop()
-            if reason:
-                end_here(m, s, RunStopped(reason))
-
-    def after_step(m, s):
+    def advance(m, s):
         # the work is metered on the state before remeshing; a remesh leaves the
         # physical state (and so the power) unchanged up to its reported energy jump
         meter(m, s)
-        m, s = remesher(m, s)
-        checks(m, s)
-        return m, s
+        return remesher(m, s)
 
-    started = False
+    def result(final=None):
+        if not recorded:
+            return None
+        m, s = recorded[-1]
+        return CraneRun(recorded, remesher.events, stats, work, m, s if final is None else final)
 
-    def on_start_or_output(m, s):
-        nonlocal started
-        record(m, s)
-        if not started:  # the start state: checked before the first step
-            started = True
-            checks(m, s)
-
-    try:
-        _, final, stats = simulate(
-            model,
-            state,
-            t_end,
-            dt,
-            scheme,
-            options,
-            output_every,
-            max_halvings,
-            on_output=on_start_or_output,
-            after_step=after_step,
-            stats=stats,
-            keep_outputs=keep,
-            step_check=accounts,
-        )
-    except Exception as err:
-        if recorded:
-            # an exception type that takes no attributes keeps its message only
-            with contextlib.suppress(AttributeError):
-                err.run = CraneRun(  # type: ignore[attr-defined]
-                    recorded, remesher.events, stats, work, recorded[-1][0], recorded[-1][1]
-                )
-        raise
-    return CraneRun(recorded, remesher.events, stats, work, recorded[-1][0], final)
+    final = monitored_simulate(
+        model,
+        state,
+        t_end,
+        dt,
+        scheme,
+        options,
+        output_every,
+        max_halvings,
+        hooks=LoopHooks(
+            record=record,
+            last_t=lambda: recorded[-1][1].t if recorded else None,
+            advance=advance,
+            result=result,
+        ),
+        checker=LimitChecker(limits, parts.structure) if limits is not None else None,
+        should_stop=should_stop,
+        stats=stats,
+        keep_outputs=keep,
+        step_check=accounts,
+    )
+    run_ = result(final)
+    assert run_ is not None  # the start state is always recorded
+    return run_

@@ -28,20 +28,19 @@ into the rope and drum).
 
 from __future__ import annotations
 
-import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..integrate.dynamics import State, StepStats, simulate
+from ..integrate.dynamics import State, StepStats
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneParts
-from .limits import LimitChecker, LimitReached, PlausibilityLimits
+from .limits import LimitChecker, PlausibilityLimits
 from .observables import Column, Frame
 from .rope import RopeMesh
-from .simulation import RemeshEvent, RunStopped
+from .simulation import LoopHooks, RemeshEvent, monitored_simulate
 from .winch import WinchDrive
 from .winch_rope import WinchRope, WinchRopeSystem, observe, remesh, reset_at_brake
 
@@ -232,7 +231,6 @@ def run_winch(
     obs0 = observe(system, wstate)
     meter.start(obs0)
     last: dict[str, object] = {"obs": obs0, "state": wstate}
-    checker = LimitChecker(limits, parts.structure) if limits is not None else None
     recorded: list[tuple[WinchView, State]] = []
     work: list[dict] = []
     remesh_events: list = [] if events is None else events
@@ -254,23 +252,7 @@ def run_winch(
         if on_output:
             on_output(view, s, work[-1])
 
-    def end_here(sys_: WinchRopeSystem, s: State, err: Exception) -> None:
-        if not (recorded and recorded[-1][1].t == s.t):
-            record(sys_, s)
-        raise err
-
-    def checks(sys_: WinchRopeSystem, s: State) -> None:
-        if checker is not None:
-            view = WinchView(sys_, s, obs_of(sys_, s), meter)
-            reached = checker.check(view, s)  # type: ignore[arg-type]
-            if reached:
-                end_here(sys_, s, LimitReached(reached))
-        if should_stop is not None:
-            reason = should_stop()
-            if reason:
-                end_here(sys_, s, RunStopped(reason))
-
-    def after_step(sys_: WinchRopeSystem, s: State) -> tuple[WinchRopeSystem, State]:
+    def advance(sys_: WinchRopeSystem, s: State) -> tuple[WinchRopeSystem, State]:
         # metered on the state before remeshing (as simulation.run): a remesh leaves the
         # physical state unchanged up to its reported energy jump
         meter(obs_of(sys_, s))
@@ -290,38 +272,37 @@ def run_winch(
             # start from the torques after the reset
             last["state"] = None
             meter.restart(obs_of(sys_, s))
-        checks(sys_, s)
         return sys_, s
 
-    started = False
-
-    def on_start_or_output(sys_: WinchRopeSystem, s: State) -> None:
-        nonlocal started
-        record(sys_, s)
-        if not started:
-            started = True
-            checks(sys_, s)
-
-    try:
-        _, final, stats = simulate(
-            system,  # type: ignore[arg-type]
-            wstate,
-            t_end,
-            dt,
-            scheme,
-            options,
-            output_every,
-            max_halvings,
-            on_output=on_start_or_output,
-            after_step=after_step,
-            stats=stats,
-            keep_outputs=keep,
+    def result(final: State | None = None) -> WinchRun | None:
+        if not recorded:
+            return None
+        view, s = recorded[-1]
+        return WinchRun(
+            recorded, remesh_events, stats, work, view, s if final is None else final, meter
         )
-    except Exception as err:
-        if recorded:
-            with contextlib.suppress(AttributeError):
-                err.run = WinchRun(  # type: ignore[attr-defined]
-                    recorded, remesh_events, stats, work, recorded[-1][0], recorded[-1][1], meter
-                )
-        raise
-    return WinchRun(recorded, remesh_events, stats, work, recorded[-1][0], final, meter)
+
+    final = monitored_simulate(
+        system,
+        wstate,
+        t_end,
+        dt,
+        scheme,
+        options,
+        output_every,
+        max_halvings,
+        hooks=LoopHooks(
+            record=record,
+            last_t=lambda: recorded[-1][1].t if recorded else None,
+            advance=advance,
+            result=result,
+            check_view=lambda sys_, s: (WinchView(sys_, s, obs_of(sys_, s), meter), s),
+        ),
+        checker=LimitChecker(limits, parts.structure) if limits is not None else None,
+        should_stop=should_stop,
+        stats=stats,
+        keep_outputs=keep,
+    )
+    run_ = result(final)
+    assert run_ is not None  # the start state is always recorded
+    return run_

@@ -48,7 +48,7 @@ from ..integrate.system import ConvergenceError
 from ..io.results import strict_json
 from ..motion import MotionLaw
 from ..motion.paths import Path as PayloadPath
-from ..scenario import Scenario, load_any_scenario
+from ..scenario import Scenario, ScenarioError, load_any_scenario
 from ..scenario.build import Setup, build
 from ..structure.modal import ReducedStructure
 from ..system.as_built import AsBuilt
@@ -75,6 +75,7 @@ __all__ = [
     "LoopInfo",
     "LoopResult",
     "PlantFailure",
+    "closed_loop_refusals",
     "describe_failure",
     "load_any_scenario",
     "normalize_command",
@@ -446,6 +447,30 @@ class LoopResult:
         return out
 
 
+def closed_loop_refusals(sc: Scenario) -> list[str]:
+    """The scenario tables the closed loop's plants do not carry (their drives command
+    one fall's prescribed length on a point-mass hook), each naming its key: without
+    this a [winch], a reeved [hoist] or a [payload] would be ignored silently. Empty
+    when the loop can run ``sc``."""
+    out = []
+    if sc.winch is not None:
+        out.append(
+            "winch: the closed loop drives the hoist by its own drive model; a [winch] "
+            "table is for `cranedyn run` only (docs/winch.md); allowed: no [winch]"
+        )
+    if sc.hoist is not None and sc.hoist.reeving != "single":
+        out.append(
+            f"hoist.reeving: {sc.hoist.reeving!r}: the closed loop's plants hang a single "
+            "fall (docs/hoisting.md); allowed: 'single'"
+        )
+    if sc.payload is not None:
+        out.append(
+            "payload: the closed loop's plants carry a point-mass hook; a [payload] table "
+            "is for `cranedyn run` only (docs/payload.md); allowed: no [payload]"
+        )
+    return out
+
+
 class ClosedLoop:
     """Advance a plant by control periods while a controller sets the drives' commands."""
 
@@ -547,6 +572,9 @@ class ClosedLoop:
         if extra:
             overrides = {**(overrides or {}), **extra}
         sc = scenario_variant(scenario, overrides)
+        refused = closed_loop_refusals(sc)
+        if refused:
+            raise ScenarioError(refused, f"{sc.scenario.name!r} (closed loop)")
         setup = build(sc, use_cache=use_cache)
         plant: FlexiblePlant | RigidPlant
         if model == "flexible":

@@ -24,7 +24,8 @@ import sysconfig
 import tempfile
 from collections.abc import Mapping
 
-from ..scenario import Scenario, load_any_scenario, scenario_to_toml
+from ..control.loop import closed_loop_refusals
+from ..scenario import Scenario, ScenarioError, load_any_scenario, scenario_to_toml
 from .slave import CONFIG_FILE, SCENARIO_FILE, export_defaults, fmu_features
 
 __all__ = ["SCRIPT_NAME", "cranedyn_digest", "export_fmu", "runtime_paths"]
@@ -81,6 +82,9 @@ def export_fmu(
     if not (step_size > 0):
         raise ValueError(f"step_size = {step_size!r}: must be > 0 [s]")
     sc = load_any_scenario(scenario, overrides)
+    refused = closed_loop_refusals(sc)  # the FMU is the closed loop: refused at export
+    if refused:
+        raise ScenarioError(refused, f"{sc.scenario.name!r} (FMU)")
     defaults = export_defaults(sc)
     features = fmu_features(sc)
     drives = "trolley, hoist and slew drives" if "slew" in features else "trolley and hoist drives"

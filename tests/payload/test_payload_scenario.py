@@ -59,3 +59,11 @@ def test_without_payload_the_builtin_crane_is_unchanged():
     assert s.payload is None and payload_spec(s) is None
     assert rope_end_mass(s) == s.hook.hook_mass + s.hook.payload_mass
     assert s.payload_weight == s.hook.payload_mass * 9.81
+
+
+def test_wind_with_a_payload_is_refused():
+    # the bodies carry no drag: a windy [payload] run would leave the payload's drag out
+    text = EXAMPLE.read_text() + '\n[wind]\nspeed = 10.0\n'
+    with pytest.raises(ScenarioError) as err:
+        load_scenario_text(text)
+    assert "wind: a [wind] table with a [payload] table" in str(err.value)

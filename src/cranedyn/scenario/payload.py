@@ -40,6 +40,11 @@ def check_payload(s: Scenario) -> list[str]:
             "hook.hook_mass: 0 kg with payload.hook_block; allowed: > 0 kg (the rigid hook "
             "block's mass)"
         )
+    if s.wind is not None:  # the bodies carry no drag: a windy run would miss the payload's
+        errors.append(
+            "wind: a [wind] table with a [payload] table: the payload bodies carry no wind "
+            "drag yet (docs/payload.md); allowed: no [wind] with [payload]"
+        )
     return errors
 
 

@@ -33,6 +33,7 @@ from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
 from .loop import ClosedLoop
 from .metrics import METRIC_KEYS, compare_summaries
 from .shapers import InputShaper, Smoother
+from .slew_lqg import SlewLQG
 from .slew_summary import ideal_payload_3d
 
 __all__ = ["BASELINES", "compare"]
@@ -45,6 +46,7 @@ BASELINES = {
     "lowpass": lambda: Smoother("lowpass"),
     "pd": PDSwayDamping,
     "lqr": LQRSwayDamping,
+    "lqg": SlewLQG,
 }
 
 TABLE_KEYS = (

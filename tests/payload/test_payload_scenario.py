@@ -63,7 +63,7 @@ def test_without_payload_the_builtin_crane_is_unchanged():
 
 def test_wind_with_a_payload_is_refused():
     # the bodies carry no drag: a windy [payload] run would leave the payload's drag out
-    text = EXAMPLE.read_text() + '\n[wind]\nspeed = 10.0\n'
+    text = EXAMPLE.read_text() + "\n[wind]\nspeed = 10.0\n"
     with pytest.raises(ScenarioError) as err:
         load_scenario_text(text)
     assert "wind: a [wind] table with a [payload] table" in str(err.value)

@@ -232,6 +232,11 @@ class CraneRun:
     final_state: State
 
 
+def _as_is(m: Any, s: State) -> tuple[Any, State]:
+    """The limit checker's view of a loop whose system is the crane's workspace."""
+    return m, s
+
+
 @dataclass(frozen=True)
 class LoopHooks:
     """What a run loop (``run`` and its twins for the payload bodies and the winch) does
@@ -248,7 +253,7 @@ class LoopHooks:
     last_t: Callable[[], float | None]
     advance: Callable[[Any, State], tuple[Any, State]]
     result: Callable[[], object]
-    check_view: Callable[[Any, State], tuple[Any, Any]] = lambda m, s: (m, s)
+    check_view: Callable[[Any, State], tuple[Any, Any]] = field(default=_as_is)
 
 
 def monitored_simulate(

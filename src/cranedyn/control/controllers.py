@@ -139,12 +139,12 @@ class _SwayFeedback(Controller, _Reference):
         self._last = None
         self._last_t = None
 
-    def _slew_accel(self, t: float, m: Measurements) -> float:
-        """The slew drive's acceleration [rad/s^2] from the same gains (``gain(L)``) on
-        the tangential sway: the tangential pendulum L b'' = -g b - x_T theta'' is the
-        trolley's pendulum with the arc x_T theta in place of x (Coriolis and centrifugal
-        coupling neglected: second order in theta' / sqrt(g/L)); so theta'' = (x_T
-        a_ref - K [x_T e_theta, x_T e_theta', b, b']) / x_T."""
+    def _slew_reference_and_sway(
+        self, t: float, m: Measurements
+    ) -> tuple[float, float, float, float, float]:
+        """(theta_ref [rad], theta_ref' [rad/s], theta_ref'' [rad/s^2]) of the slew law at
+        t (at rest at the start angle without one) and the tangential sway b [rad] with its
+        rate b' [rad/s]: measured, or the backward difference of the measured angle."""
         info = self.info
         if info.slew_ref is not None:
             thr, wr, ar = self.ref(info.slew_ref, t)
@@ -153,9 +153,18 @@ class _SwayFeedback(Controller, _Reference):
         b = float(m["sway_tangential"])
         if "sway_tangential_rate" in m:
             bd = float(m["sway_tangential_rate"])
-        else:  # backward difference of the measured angle
+        else:
             bd = 0.0 if self._last_t is None else (b - self._last_t) / info.period
         self._last_t = b
+        return thr, wr, ar, b, bd
+
+    def _slew_accel(self, t: float, m: Measurements) -> float:
+        """The slew drive's acceleration [rad/s^2] from the same gains (``gain(L)``) on
+        the tangential sway: the tangential pendulum L b'' = -g b - x_T theta'' is the
+        trolley's pendulum with the arc x_T theta in place of x (Coriolis and centrifugal
+        coupling neglected: second order in theta' / sqrt(g/L)); so theta'' = (x_T
+        a_ref - K [x_T e_theta, x_T e_theta', b, b']) / x_T."""
+        thr, wr, ar, b, bd = self._slew_reference_and_sway(t, m)
         xT = max(abs(float(m["trolley_position"])), 1.0)  # [m] the arm of the tangential motion
         e = np.array([xT * (m["slew_angle"] - thr), xT * (m["slew_rate"] - wr), b, bd], dtype=float)
         return ar - float(self.gain(float(m["rope_length"])) @ e) / xT

@@ -222,16 +222,7 @@ class SlewLQG(LQRSwayDamping):
 
     def _slew_accel(self, t: float, m: Measurements) -> float:
         info = self.info
-        if info.slew_ref is not None:
-            thr, wr, ar = self.ref(info.slew_ref, t)
-        else:
-            thr, wr, ar = info.theta0, 0.0, 0.0
-        b = float(m["sway_tangential"])
-        if "sway_tangential_rate" in m:
-            bd = float(m["sway_tangential_rate"])
-        else:  # backward difference of the measured angle
-            bd = 0.0 if self._last_t is None else (b - self._last_t) / info.period
-        self._last_t = b
+        thr, wr, ar, b, bd = self._slew_reference_and_sway(t, m)
         y = np.array([float(m["slew_angle"]), float(m["slew_rate"]), b, bd])
         d = self.design(float(m["rope_length"]), float(m["trolley_position"]))
         if self._s is None:  # start: the structure at rest untwisted, the measured rest

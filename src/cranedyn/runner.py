@@ -589,8 +589,21 @@ def _run_started(
                     site_obstacles(scenario.site),
                     scenario.site.payload_radius,
                     setup.path,
+                    rope_radius=scenario.rope.radius,
                 )
             )
+            d_rope = summary["obstacle_clearance_rope_min_m"]
+            if d_rope < scenario.site.clearance:  # NaN (no rows): no warning
+                summary["warnings"].append(
+                    {
+                        "kind": "obstacle-clearance-rope",
+                        "t_s": summary["obstacle_clearance_rope_min_t_s"],
+                        "message": f"the rope came within {d_rope:.3f} m of obstacle "
+                        f"{summary['obstacle_clearance_rope_min_obstacle']!r} at t = "
+                        f"{summary['obstacle_clearance_rope_min_t_s']:.2f} s, less than "
+                        f"site.clearance = {scenario.site.clearance:g} m",
+                    }
+                )
             d_min = summary["obstacle_clearance_min_m"]
             if d_min < scenario.site.clearance:  # NaN (no rows): no warning
                 summary["warnings"].append(

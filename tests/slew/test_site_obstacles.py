@@ -94,14 +94,16 @@ def test_cli_check_exits_2_on_a_path_into_an_obstacle(tmp_path, capsys):
 class _Rows:
     """A recorder's ``columns`` over given rows (what obstacle_summary reads)."""
 
-    def __init__(self, t, p):
+    def __init__(self, t, p, rope=None):
         self.t, self.p = t, p
+        self.rope = np.full((len(t), 2, 3), np.nan) if rope is None else rope
 
-    def columns(self, names):
-        for i in range(0, len(self.t), 7):  # in chunks, as the Recorder
-            sl = slice(i, i + 7)
+    def columns(self, names, chunk=7):
+        for i in range(0, len(self.t), chunk):  # in chunks, as the Recorder
+            sl = slice(i, i + chunk)
             yield {"time": self.t[sl], "payload_x": self.p[sl, 0],
-                   "payload_y": self.p[sl, 1], "payload_z": self.p[sl, 2]}  # fmt: skip
+                   "payload_y": self.p[sl, 1], "payload_z": self.p[sl, 2],
+                   "rope_position": self.rope[sl]}  # fmt: skip
 
 
 def test_summary_clearance_of_the_simulated_hook():
@@ -120,4 +122,35 @@ def test_summary_clearance_of_the_simulated_hook():
     assert 40.0 <= out["obstacle_clearance_min_t_s"] < 50.0
     assert math.isnan(
         obstacle_summary(_Rows(t[:0], p[:0]), [box], 0.5, path)["obstacle_clearance_min_m"]
+    )
+
+
+def test_summary_clearance_of_the_simulated_rope_between_its_nodes():
+    # a rope chord from (0, 0, 10) to (10, 0, 0) (the line x + z = 10) past a box whose
+    # top corner edge is at x = 6, z = 3: the closest point is mid-chord, at (6.5, 0, 3.5),
+    # 1/sqrt(2) from the edge; the nodes themselves are > 5 m away, so a node-only check
+    # would miss it. The sampled minimum is above the exact one by at most ROPE_SAMPLE / 2
+    # (the distance is 1-Lipschitz along the chord), and never below it.
+    from cranedyn.io.obstacle_summary import ROPE_SAMPLE
+
+    box = Box("mast", (4.0, -1.0, -10.0), (6.0, 1.0, 3.0))
+    t = np.array([0.0, 1.0, 2.0])
+    rope = np.full((3, 4, 3), np.nan)  # NaN-padded as recorded: 2, 3, 2 nodes
+    rope[0, :2] = [[0.0, 0.0, 10.0], [0.0, 0.0, 0.0]]  # 4 m from the box
+    rope[1, :3] = [[0.0, 0.0, 10.0], [5.0, 0.0, 5.0], [10.0, 0.0, 0.0]]
+    rope[2, :2] = [[0.0, 0.0, 10.0], [-5.0, 0.0, 0.0]]
+    hook = np.array([[50.0, 0.0, 0.0]] * 3)
+    path = payload_path(builtin_scenario("pick-and-place"))
+    radius = 0.01
+    out = obstacle_summary(_Rows(t, hook, rope), [box], 0.5, path, rope_radius=radius)
+    exact = 1.0 / math.sqrt(2.0) - radius
+    assert exact <= out["obstacle_clearance_rope_min_m"] <= exact + ROPE_SAMPLE / 2
+    assert out["obstacle_clearance_rope_min_t_s"] == 1.0
+    assert out["obstacle_clearance_rope_min_obstacle"] == "mast"
+    # the hook's own clearance is reported apart (it is 44 m away)
+    assert out["obstacle_clearance_min_m"] == pytest.approx(44.0 - 0.5, abs=1e-12)
+    assert math.isnan(
+        obstacle_summary(_Rows(t[:0], hook[:0], rope[:0]), [box], 0.5, path)[
+            "obstacle_clearance_rope_min_m"
+        ]
     )

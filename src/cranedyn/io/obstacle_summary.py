@@ -8,7 +8,15 @@
 * ``obstacle_clearance_min_t_s`` [s] and ``obstacle_clearance_min_obstacle`` (its name):
   when and which;
 * ``obstacle_clearance_planned_min_m`` [m]: the same of the planned (ideal) path at the
-  recorded times, so the sway's share is the difference.
+  recorded times, so the sway's share is the difference;
+* ``obstacle_clearance_rope_min_m`` [m], ``obstacle_clearance_rope_min_t_s`` [s] and
+  ``obstacle_clearance_rope_min_obstacle``: the closest the simulated rope came, its
+  surface (the recorded nodes joined by chords, less the rope radius) against every
+  obstacle, at the recorded times. Each chord is sampled at most ``ROPE_SAMPLE`` apart:
+  the distance to a convex obstacle changes by at most the distance moved along the
+  chord (it is 1-Lipschitz), so the sampled minimum is at most ROPE_SAMPLE / 2 above the
+  chord's; a chord stands for the element's curve, whose sag between two nodes of a
+  taut rope is millimetres.
 """
 
 from __future__ import annotations
@@ -23,13 +31,43 @@ from ..motion import Path
 from ..motion.obstacles import Obstacle, min_clearance, path_positions
 from .results import Recorder
 
-__all__ = ["obstacle_summary"]
+__all__ = ["ROPE_SAMPLE", "obstacle_summary", "rope_clearance"]
+
+ROPE_SAMPLE = 0.05  # [m] the largest spacing of the samples along a rope chord
+_ROPE_CHUNK = 128  # rows of rope positions read at a time (n_nodes x samples x 3 each)
+
+
+def rope_clearance(
+    obstacles: Sequence[Obstacle], nodes: np.ndarray, rope_radius: float
+) -> tuple[float, int, int]:
+    """(clearance [m], obstacle index, row index) of the closest approach of the rope
+    surface to any obstacle over the rows of ``nodes`` (rows, n_nodes, 3) [m], NaN-padded
+    rope node positions; the nodes joined by chords sampled at most ROPE_SAMPLE apart
+    (module docstring). (inf, -1, -1) when no row has two nodes."""
+    best = (math.inf, -1, -1)
+    for r, p in enumerate(np.asarray(nodes, float)):
+        p = p[np.isfinite(p).all(axis=1)]
+        if len(p) < 2:
+            continue
+        a, b = p[:-1], p[1:]
+        m = max(1, math.ceil(float(np.linalg.norm(b - a, axis=1).max()) / ROPE_SAMPLE))
+        s = np.linspace(0.0, 1.0, m + 1)[None, :, None]
+        q = (a[:, None, :] + s * (b - a)[:, None, :]).reshape(-1, 3)
+        d, i, _ = min_clearance(obstacles, q, rope_radius)
+        if d < best[0]:
+            best = (d, i, r)
+    return best
 
 
 def obstacle_summary(
-    recorder: Recorder, obstacles: Sequence[Obstacle], payload_radius: float, path: Path
+    recorder: Recorder,
+    obstacles: Sequence[Obstacle],
+    payload_radius: float,
+    path: Path,
+    rope_radius: float = 0.0,
 ) -> dict[str, Any]:
-    """The summary keys above from the recorded hook positions (read in chunks)."""
+    """The summary keys above from the recorded hook and rope positions (read in chunks);
+    ``rope_radius`` [m] is subtracted from the rope's axis distance."""
     best = (math.inf, -1, math.nan)  # clearance [m], obstacle, time [s]
     planned = math.inf
     for c in recorder.columns(["time", "payload_x", "payload_y", "payload_z"]):
@@ -48,9 +86,20 @@ def obstacle_summary(
         planned = min(
             planned, min_clearance(obstacles, path_positions(path, pt), payload_radius)[0]
         )
-    return {
+    rope = (math.inf, -1, math.nan)  # clearance [m], obstacle, time [s]
+    for c in recorder.columns(["time", "rope_position"], chunk=_ROPE_CHUNK):
+        t = np.asarray(c["time"], float)
+        if t.size:
+            d, i, r = rope_clearance(obstacles, c["rope_position"], rope_radius)
+            if d < rope[0]:
+                rope = (d, i, float(t[r]))
+    out = {
         "obstacle_clearance_min_m": best[0] if best[1] >= 0 else math.nan,
         "obstacle_clearance_min_t_s": best[2],
         "obstacle_clearance_min_obstacle": obstacles[best[1]].name if best[1] >= 0 else None,
         "obstacle_clearance_planned_min_m": planned if math.isfinite(planned) else math.nan,
+        "obstacle_clearance_rope_min_m": rope[0] if rope[1] >= 0 else math.nan,
+        "obstacle_clearance_rope_min_t_s": rope[2],
+        "obstacle_clearance_rope_min_obstacle": obstacles[rope[1]].name if rope[1] >= 0 else None,
     }
+    return out

@@ -49,7 +49,7 @@ crane's own structured step and a rank-3 coupling update (``PayloadStepOperator`
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -69,6 +69,10 @@ from .simulation import Remesher, straight_rope_guess
 # the four tetrahedron vertices of the equimomental point set (sum 0, sum t t^T = 4 I)
 TETRAHEDRON = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]])
 _EDGES = ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))
+# the reeved statics' fixed point on the runs' stretch (``simulation._compliant_static``'s
+# values: it contracts by ~c times the rope's geometric stiffness, ~1e-6 per iteration)
+_COMPLIANT_TOL = 1e-12  # [m]
+_COMPLIANT_MAX_ITER = 20
 
 
 def _vec3(x: object, name: str) -> np.ndarray:
@@ -471,33 +475,77 @@ class PayloadSystem:
         that) until the points move by < 1e-10 m: the springs then carry < 1e-16 EA/L0 m
         of force, and the free turn stays where the initial guess put it (the spec's
         yaw). The stiff first springs carry a body whose slings start slack in the guess
-        to its tilt in a few well-conditioned steps."""
+        to its tilt in a few well-conditioned steps.
+
+        Reeved (a compliant trolley constraint r_Q - r_C - c lambda = 0, docs/hoisting.md
+        §2): the static solver knows rigid constraints only, so the runs' stretch is
+        iterated as a sheave offset d = R^T c mu until it changes by < 1e-12 m, as
+        ``system.simulation._compliant_static`` does for the crane alone (mu: the
+        static multiplier, the whole hung weight: hook block, payload and falls)."""
         ws = self.crane
-        # from the crane's own equilibrium (rope and its end mass alone): on the flexible
-        # crane, Newton from the straight-rope guess with the bodies diverged
-        x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
-        x_c = solve_static(ws, x0, t, 2, options)
-        assert isinstance(x_c, np.ndarray)
-        x = self.initial_guess(x_c)
-        k_sling = min(sg.EA / sg.length for sg in self.spec.slings)
+        c = ws.constraint_compliance(t)
+        x, mu = self._anchored_static(self, t, None, load_steps, options)
+        if c > 0.0:
+            sl = ws.slew_at(t)
+            R = np.eye(3) if sl is None else sl[3]
+            base = np.asarray(ws.parts.sheave_offset, float)
+            d = np.zeros(3)
+            for _ in range(_COMPLIANT_MAX_ITER):
+                d_new = R.T @ (c * mu)
+                change = float(np.max(np.abs(d_new - d)))
+                if change <= _COMPLIANT_TOL:
+                    break
+                d = d_new
+                offset = CraneModel(replace(ws.parts, sheave_offset=tuple(base + d)), ws.mesh)
+                x, mu = self._anchored_static(type(self)(offset, self.spec), t, x, 1, options)
+            else:
+                raise ValueError(
+                    f"reeved payload statics: the runs' stretch c lambda did not settle "
+                    f"({change:.3g} m)"
+                )
+        return consistent_state(self, t, x, np.zeros(self.ndof))
+
+    @staticmethod
+    def _anchored_static(
+        system: PayloadSystem,
+        t: float,
+        x: np.ndarray | None,
+        load_steps: int,
+        options: NewtonOptions,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(positions, trolley multipliers [N]) of ``system``'s equilibrium by the
+        anchored solves of ``static_start``, from x (None: from the crane's own
+        equilibrium with the bodies placed by ``initial_guess``)."""
+        if x is None:
+            ws = system.crane
+            # from the crane's own equilibrium (rope and its end mass alone): on the
+            # flexible crane, Newton from the straight-rope guess with the bodies diverged
+            x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
+            x_c = solve_static(ws, x0, t, 2, options)
+            assert isinstance(x_c, np.ndarray)
+            x = system.initial_guess(x_c)
+        n_c = system.n_c
+        k_sling = min(sg.EA / sg.length for sg in system.spec.slings)
         moved = math.inf
+        mu = np.zeros(3)
         for k in range(60):
-            anchored = _Anchored(self, x[self.n_c :].copy(), k_sling * 10.0 ** -min(2 + k, 6))
+            anchored = _Anchored(system, x[n_c:].copy(), k_sling * 10.0 ** -min(2 + k, 6))
             try:  # at full load: the crane is at its equilibrium already; a ramp from
                 # zero load would pass through a nearly slack (tension-only) rope
-                x_new = solve_static(anchored, x, t, 1, options)
+                x_new, mu = solve_static(anchored, x, t, 1, options, return_multipliers=True)
             except ConvergenceError:
                 if k:
                     raise
-                x_new = solve_static(anchored, x, t, load_steps, options)
-            assert isinstance(x_new, np.ndarray)
-            moved = float(np.max(np.abs(x_new[self.n_c :] - x[self.n_c :])))
+                x_new, mu = solve_static(
+                    anchored, x, t, load_steps, options, return_multipliers=True
+                )
+            moved = float(np.max(np.abs(x_new[n_c:] - x[n_c:])))
             x = x_new
             if moved < 1e-10 and k >= 4:
                 break
         else:
             raise ValueError(f"payload statics: the anchored solve did not settle ({moved:.3g} m)")
-        return consistent_state(self, t, x, np.zeros(self.ndof))
+        return x, np.asarray(mu, float)
 
 
 class StructuredPayloadSystem(PayloadSystem):
@@ -735,6 +783,13 @@ def run_payload(
     run does; structured: the crane's own step with the bodies coupled by a rank-3
     update (``StructuredPayloadSystem``), else the generic sparse path (the same
     equations)."""
+    if not structured and crane.workspace().constraint_compliance(0.0) > 0.0:
+        # the generic sparse path's constraint rows have no compliance block (the
+        # integrator's zero (2,2) block): it would run the reeved crane unreeved
+        raise ValueError(
+            "run_payload(structured=False): the reeved crane (a compliant trolley "
+            "constraint) runs on the structured path only; allowed: structured=True"
+        )
     system = (StructuredPayloadSystem if structured else PayloadSystem)(crane, spec)
     state = system.static_start(options=options) if state is None else state
     rec: dict[str, list] = {k: [] for k in ("t", "h", "p", "pa", "ha", "T", "lam", "E")}

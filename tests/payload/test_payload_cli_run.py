@@ -213,3 +213,21 @@ def test_point_hook_payload_at_rest_stays_in_its_static_equilibrium(tmp_path, ca
     assert s["residual_payload_sway_m"] < 1e-6
     assert s["residual_payload_pitch_deg"] < 1e-3  # level (symmetric), to the same order
     assert "residual payload sway" in capsys.readouterr().out
+
+
+def test_payload_energy_residual_keys_are_the_recorded_balance(cli_run):
+    # summary.json's payload_energy_residual_* are the recorded energy_residual_system
+    # (E - E(0) - the drives' net work of crane and bodies): the last value and the
+    # largest magnitude. Each step passed the check (<= 1 J + 1 % of the energy in
+    # motion); the balance itself holds far tighter: generalized-alpha's dissipation of
+    # the start's bar modes and Newton's tolerance (measured 0.037 J): asserted < 1 J
+    _, out = cli_run
+    s = json.loads((out / "summary.json").read_text())
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        res = ds["energy_residual_system"].values
+        assert ds["energy_residual_system"].attrs.get("units") == "J"
+    assert res[0] == 0.0
+    assert s["payload_energy_residual_J"] == pytest.approx(res[-1], rel=1e-12, abs=1e-12)
+    assert s["payload_energy_residual_max_J"] == pytest.approx(np.max(np.abs(res)), rel=1e-12)
+    assert math.isfinite(s["payload_energy_residual_rel"])
+    assert s["payload_energy_residual_max_J"] < 1.0

@@ -30,7 +30,13 @@ from cranedyn.integrate import generalized_alpha
 from cranedyn.integrate.dynamics import consistent_state, simulate
 from cranedyn.motion.profiles import Constant
 from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh
-from cranedyn.system.payload import HookBlock, PayloadSpec, RigidBody, Sling, StructuredPayloadSystem
+from cranedyn.system.payload import (
+    HookBlock,
+    PayloadSpec,
+    RigidBody,
+    Sling,
+    StructuredPayloadSystem,
+)
 from cranedyn.system.reeving import Reeving, RopePath
 
 from . import rig

@@ -14,6 +14,11 @@ summary keys are.
   horizontal distance of the payload's centre from its mean position there (NaN if the
   run stops before); ``residual_payload_pitch_deg`` / ``residual_payload_roll_deg``
   [deg]: the largest |pitch| / |roll| there.
+* ``payload_energy_residual_J`` [J]: the whole system's energy balance residual
+  E - E(t_0) - W (crane + bodies against the drives' net work; ``energy_residual_system``)
+  at the last output; ``payload_energy_residual_max_J`` [J]: its largest magnitude;
+  ``payload_energy_residual_rel`` [-]: that over the largest |E - E(t_0)|, |W_trolley|,
+  |W_hoist| (the winch's ``winch_energy_residual_*`` keys' meaning, on this system).
 """
 
 from __future__ import annotations
@@ -33,7 +38,8 @@ def payload_summary(recorder: Recorder, motion_end: float, n_slings: int, hook_b
     slings = [sling_column(i) for i in range(n_slings)]
     angles = ["payload_yaw", "payload_pitch", "payload_roll"]
     hook = ["hook_pitch", "hook_roll"] if hook_block else []
-    names = ["time", *slings, *angles, *hook, "payload_centre_x", "payload_centre_y"]
+    energy = ["energy_residual_system", "energy_system_total", "work_trolley", "work_hoist"]
+    names = ["time", *slings, *angles, *hook, "payload_centre_x", "payload_centre_y", *energy]
     peak_T = np.zeros(n_slings)
     min_T = np.full(n_slings, math.inf)
     last_T = np.full(n_slings, math.nan)
@@ -41,9 +47,20 @@ def payload_summary(recorder: Recorder, motion_end: float, n_slings: int, hook_b
     yaw0, yaw_change = math.nan, 0.0
     after_xy: list[np.ndarray] = []
     after_peak = {"payload_pitch": math.nan, "payload_roll": math.nan}
+    e0, res_max, res_last, scale = math.nan, 0.0, math.nan, 0.0
     for c in recorder.columns(names):
         if not len(c["time"]):
             continue
+        res = np.asarray(c["energy_residual_system"], float)
+        if np.isfinite(res).any():
+            res_max = max(res_max, float(np.nanmax(np.abs(res))))
+        res_last = float(res[-1])
+        if math.isnan(e0):
+            e0 = float(c["energy_system_total"][0])
+        for arr in (np.asarray(c["energy_system_total"]) - e0, c["work_trolley"], c["work_hoist"]):
+            a = np.abs(np.asarray(arr, float))
+            if np.isfinite(a).any():
+                scale = max(scale, float(np.nanmax(a)))
         T = np.column_stack([np.asarray(c[k], float) for k in slings])
         peak_T = np.fmax(peak_T, np.nanmax(T, axis=0))
         min_T = np.fmin(min_T, np.nanmin(T, axis=0))
@@ -82,4 +99,7 @@ def payload_summary(recorder: Recorder, motion_end: float, n_slings: int, hook_b
     out["residual_payload_sway_m"] = sway
     out["residual_payload_pitch_deg"] = math.degrees(after_peak["payload_pitch"])
     out["residual_payload_roll_deg"] = math.degrees(after_peak["payload_roll"])
+    out["payload_energy_residual_J"] = res_last
+    out["payload_energy_residual_max_J"] = res_max if not math.isnan(e0) else math.nan
+    out["payload_energy_residual_rel"] = res_max / scale if scale > 0 else math.nan
     return out

@@ -63,7 +63,7 @@ from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Constraints, ConvergenceError, Forces, Prescribed
-from .crane import CraneModel, CraneWorkspace
+from .crane import CraneModel, CraneWorkspace, step_energy_excess
 from .simulation import Remesher, straight_rope_guess
 
 # the four tetrahedron vertices of the equimomental point set (sum 0, sum t t^T = 4 I)
@@ -400,6 +400,17 @@ class PayloadSystem:
         out["total"] = float(sum(out.values()))
         return out
 
+    def energy_account(self, s: State) -> tuple[float, float, dict]:
+        """(E, E_moving, P) of the full state s for the step check and the work meter
+        (``PayloadEnergyAccounts``): the whole system's energy [J], its energy in motion
+        and strain [J] (gravity excluded), the drives' powers [W]."""
+        nc = self.n_c
+        share = State(s.t, s.q[:nc], s.v[:nc], s.qdd[:nc], s.a[:nc], s.lam)
+        _, moving, p = self.crane.energy_account(share)
+        e = self.energies(s.t, s.q, s.v)
+        moving += e["payload_kinetic"] + e["sling_strain"] + e["rigidity_strain"]
+        return e["total"], moving, p
+
     def sling_tensions(self, x: np.ndarray) -> np.ndarray:
         """The axial force of every sling (n_slings,) [N] (0 when slack)."""
         return self._laws(x)[3][self.n_bars_pins :].copy()
@@ -719,6 +730,50 @@ class _Anchored:
         return self.system.constraints(t, x, v)
 
 
+class PayloadEnergyAccounts:
+    """The per-step energy check of a payload run (``dynamics.simulate``'s step_check;
+    docs/payload.md §5), the crane's (``crane.step_energy_excess``) on the whole system:
+
+        E = the crane's energy + the bodies' kinetic and gravity energy + the strain of
+            slings, rigidity bars and pin (``PayloadSystem.energies``' total)
+        E_moving = the crane's (kinetic + rope and runs' strain) + the bodies' kinetic +
+            sling, bar and pin strain
+        P = the crane's drive powers (trolley, hoist, slew, structural damping, wind):
+            the drives act on the crane only, and the bodies exchange work with the
+            crane through the rope's bottom node alone, an internal force of the whole
+
+    so a step passes when E1 - E0 - W <= ENERGY_CHECK_TOL (E_moving0 + E_moving1 + |W|)
+    + 1 J, W the drives' net work by the trapezoidal rule. The account of the last state
+    is kept (each step costs one energy and one power evaluation), and the work meter
+    reads the powers from it (``WorkMeter(accounts=...)``: it is handed the crane's
+    workspace and a ``CraneShare``, whose ``system`` / ``full`` are unwrapped here)."""
+
+    def __init__(self) -> None:
+        self._last: tuple | None = None  # (system, q, v, t, account): identities held
+
+    def account(self, system: Any, state: State) -> tuple[float, float, dict]:
+        """(E [J], E_moving [J], P [W]) of the full state of ``system`` (or of the
+        ``CraneShare`` the work meter hands over)."""
+        full = getattr(state, "full", None)
+        if full is not None:
+            system, state = state.system, full  # type: ignore[attr-defined]
+        m = self._last
+        if (
+            m is not None
+            and m[0] is system
+            and m[1] is state.q
+            and m[2] is state.v
+            and m[3] == state.t
+        ):
+            return m[4]
+        a = system.energy_account(state)
+        self._last = (system, state.q, state.v, state.t, a)
+        return a
+
+    def __call__(self, system: Any, s0: State, s1: State) -> tuple[float, float]:
+        return step_energy_excess(self.account(system, s0), self.account(system, s1), s1.t - s0.t)
+
+
 class PayloadRemesher:
     """The after_step hook of a payload run: the crane's rope remesh
     (``system.simulation.Remesher``) on the crane's share of the state, the bodies'
@@ -819,6 +874,7 @@ def run_payload(
         on_output=on_output,
         after_step=remesh,
         keep_outputs=False,
+        step_check=PayloadEnergyAccounts(),
     )
     pa, ha = np.array(rec["pa"]), np.array(rec["ha"])
     pa[:, 0], ha[:, 0] = np.unwrap(pa[:, 0]), np.unwrap(ha[:, 0])

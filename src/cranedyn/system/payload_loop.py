@@ -10,10 +10,10 @@ constraint's multipliers), so the recorder, the limits and the work meter see a 
 state as in every run. The bodies ride along in ``CraneShare.system`` / ``.full`` for
 the payload observables (``system.payload_observables``).
 
-Not carried over from ``simulation.run``: the per-step energy check
-(``EnergyAccounts``), which balances the crane's energy alone: with the bodies the
-crane exchanges work with them through the rope's bottom node, so the crane's account
-does not balance by itself (``PayloadSystem.energies`` has the whole system's).
+The per-step energy check is the crane's on the whole system
+(``PayloadEnergyAccounts``: the crane's energy account plus the bodies' kinetic,
+gravity, sling and rigidity strain energy against the drives' work); a step that gains
+more than its bound is rejected and halved, as in ``simulation.run``.
 """
 
 from __future__ import annotations
@@ -26,7 +26,13 @@ from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneModel, CraneParts, CraneWorkspace
 from .limits import LimitChecker, PlausibilityLimits
-from .payload import PayloadRemesher, PayloadSpec, PayloadSystem, StructuredPayloadSystem
+from .payload import (
+    PayloadEnergyAccounts,
+    PayloadRemesher,
+    PayloadSpec,
+    PayloadSystem,
+    StructuredPayloadSystem,
+)
 from .rope import RopeMesh
 from .simulation import LoopHooks, WorkMeter, monitored_simulate
 
@@ -47,10 +53,13 @@ class CraneShare(State):
 
     system: PayloadSystem | None = None
     full: State | None = None
+    # the drives' cumulative work [J] at this state (the work meter's; None: not metered)
+    work: dict | None = None
 
 
-def crane_share(system: PayloadSystem, state: State) -> CraneShare:
-    """The crane's share of ``state`` of ``system`` (views, no copies)."""
+def crane_share(system: PayloadSystem, state: State, work: dict | None = None) -> CraneShare:
+    """The crane's share of ``state`` of ``system`` (views, no copies), with the drives'
+    cumulative work [J] when given."""
     nc = system.n_c
     return CraneShare(
         state.t,
@@ -61,6 +70,7 @@ def crane_share(system: PayloadSystem, state: State) -> CraneShare:
         state.lam,
         system,
         state,
+        work,
     )
 
 
@@ -115,14 +125,16 @@ def run_with_payload(
     if state is None:
         state = system.static_start(options=options)
     remesher = PayloadRemesher(events)
-    meter = WorkMeter()
+    accounts = PayloadEnergyAccounts()
+    meter = WorkMeter(accounts=accounts)
     meter.start(system.crane, crane_share(system, state))
     last: list[tuple[PayloadSystem, State]] = []
 
     def record(m: PayloadSystem, s: State) -> None:
         last[:] = [(m, s)]
         if on_output:
-            on_output(m.crane, crane_share(m, s), dict(meter.work))
+            work = dict(meter.work)
+            on_output(m.crane, crane_share(m, s, work), work)
 
     def advance(m: PayloadSystem, s: State) -> tuple[PayloadSystem, State]:
         meter(m.crane, crane_share(m, s))  # on the state before remeshing (simulation.run)
@@ -151,5 +163,6 @@ def run_with_payload(
         should_stop=should_stop,
         stats=stats,
         keep_outputs=False,
+        step_check=accounts,
     )
     return PayloadLoopRun(last[-1][0] if last else system, final, stats, remesher.events)

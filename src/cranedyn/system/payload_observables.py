@@ -14,7 +14,9 @@ the bodies ride along with it.
   of each sling (0 when slack).
 * ``energy_payload`` [J]: the bodies' kinetic energy + gravity potential + the strain
   energy of slings, rigidity bars and pin; ``energy_system_total`` [J]: that plus the
-  crane's ``energy_total`` (``PayloadSystem.energies``' total).
+  crane's ``energy_total`` (``PayloadSystem.energies``' total); ``energy_residual_system``
+  [J]: E - E(t_0) - the drives' net work since t_0 (the balance the per-step check holds
+  step by step, ``PayloadEnergyAccounts``).
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ __all__ = [
     "PayloadEnergy",
     "PayloadHook",
     "SlingTensions",
+    "net_work",
     "payload_observables",
     "sling_column",
 ]
@@ -136,11 +139,27 @@ class SlingTensions:
         return s.sling_tensions(q)
 
 
+def net_work(work: dict) -> float:
+    """The drives' net work [J] of a work meter's dict: trolley + hoist + slew - the
+    structure's damping + the wind's (``crane.step_energy_excess``'s net)."""
+    return (
+        work["trolley"]
+        + work["hoist"]
+        + work.get("slew", 0.0)
+        - work["structure_damping"]
+        + work.get("wind", 0.0)
+    )
+
+
 @dataclass(frozen=True)
 class PayloadEnergy:
-    """The bodies' energy [J] and the whole system's total [J]."""
+    """The bodies' energy [J], the whole system's total [J] and its energy residual [J]:
+    E(t) - E(t_0) - W(t), W the drives' net work since the first output (``net_work``;
+    NaN when the frame carries no work)."""
 
     name: str = "payload_energy"
+    # E(t_0) of the first output [J] (one run per observable)
+    _e0: list = field(default_factory=list, init=False, repr=False, compare=False)
 
     @property
     def columns(self) -> tuple[Column, ...]:
@@ -152,6 +171,12 @@ class PayloadEnergy:
                 0,
             ),
             Column("energy_system_total", "J", "total energy of crane, hook block and payload", 1),
+            Column(
+                "energy_residual_system",
+                "J",
+                "energy balance residual of crane and bodies: E - E(0) - net work of the drives",
+                2,
+            ),
         )
 
     def __call__(self, frame: Frame) -> np.ndarray:
@@ -159,7 +184,12 @@ class PayloadEnergy:
         e = s.energies(frame.state.t, q, v)
         bodies = e["payload_kinetic"] + e["payload_gravity"]
         bodies += e["sling_strain"] + e["rigidity_strain"]
-        return np.array([bodies, e["total"], 0.0])
+        work = getattr(frame.state, "work", None)
+        if work is None:
+            return np.array([bodies, e["total"], math.nan])
+        if not self._e0:
+            self._e0[:] = [e["total"] - net_work(work)]
+        return np.array([bodies, e["total"], e["total"] - self._e0[0] - net_work(work)])
 
 
 def payload_observables(spec: PayloadSpec) -> tuple[Observable, ...]:

@@ -64,7 +64,7 @@ from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Constraints, ConvergenceError, Forces, Prescribed
 from .crane import CraneModel, CraneWorkspace, step_energy_excess
-from .simulation import Remesher, straight_rope_guess
+from .simulation import EnergyAccounts, Remesher, straight_rope_guess
 
 # the four tetrahedron vertices of the equimomental point set (sum 0, sum t t^T = 4 I)
 TETRAHEDRON = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]])
@@ -730,7 +730,7 @@ class _Anchored:
         return self.system.constraints(t, x, v)
 
 
-class PayloadEnergyAccounts:
+class PayloadEnergyAccounts(EnergyAccounts):
     """The per-step energy check of a payload run (``dynamics.simulate``'s step_check;
     docs/payload.md §5), the crane's (``crane.step_energy_excess``) on the whole system:
 
@@ -747,9 +747,6 @@ class PayloadEnergyAccounts:
     is kept (each step costs one energy and one power evaluation), and the work meter
     reads the powers from it (``WorkMeter(accounts=...)``: it is handed the crane's
     workspace and a ``CraneShare``, whose ``system`` / ``full`` are unwrapped here)."""
-
-    def __init__(self) -> None:
-        self._last: tuple | None = None  # (system, q, v, t, account): identities held
 
     def account(self, system: Any, state: State) -> tuple[float, float, dict]:
         """(E [J], E_moving [J], P [W]) of the full state of ``system`` (or of the

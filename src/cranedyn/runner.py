@@ -66,7 +66,7 @@ from .system.limits import STATUSES as LIMIT_STATUSES
 from .system.limits import LimitChecker, LimitReached
 from .system.observables import Observable, observables, slewing_observables
 from .system.payload_loop import payload_static_start, run_with_payload
-from .system.payload_observables import payload_observables
+from .system.payload_observables import lowered_path, payload_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
 from .system.winch_run import WinchOutputs, run_winch
 from .wind.observables import wind_observables
@@ -250,6 +250,14 @@ def _time_loop(setup: Setup) -> Callable[..., object]:
     return functools.partial(run_with_payload, spec=setup.payload)
 
 
+def _recorded_path(setup: Setup) -> Any:
+    """The ideal path the run's payload point is recorded against: the scenario's, with
+    [payload] lowered by the rigging to the payload's centre (docs/payload.md §5)."""
+    if setup.payload is None:
+        return setup.path
+    return lowered_path(setup.path, setup.payload)
+
+
 def _payload_summary(recorder: Recorder, setup: Setup) -> dict:
     spec = setup.payload
     assert spec is not None
@@ -358,7 +366,7 @@ def _run_locked(
         # node nearest to given coordinates) before anything is written
         outputs = observables(scenario.output.points, setup.parts.structure)
         if setup.parts.slew_law is not None:  # the slewing outputs (docs/outputs.md)
-            outputs = (*outputs, *slewing_observables(setup.path))
+            outputs = (*outputs, *slewing_observables(_recorded_path(setup)))
         if setup.parts.aero is not None:  # [wind]: wind and drag series (docs/wind.md)
             outputs = (
                 *outputs,
@@ -367,7 +375,10 @@ def _run_locked(
         if setup.parts.reeving is not None:  # [hoist]: fall and run tensions (docs/hoisting.md)
             outputs = (*outputs, ReevingTensions(setup.parts.reeving))
         if setup.payload is not None:  # [payload]: the bodies' outputs (docs/payload.md)
-            outputs = (*outputs, *payload_observables(setup.payload))
+            outputs = (
+                *outputs,
+                *payload_observables(setup.payload, _recorded_path(setup), setup.path),
+            )
         if scenario.winch is not None:  # [winch]: the drive's series (docs/winch.md)
             outputs = (*outputs, WinchOutputs())
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
@@ -449,7 +460,7 @@ def _run_started(
 
     model = CraneModel(setup.parts, setup.mesh)
     # streamed to out/results.nc.part as it goes: a hard-killed run leaves that file
-    recorder = Recorder(setup.path, out_dir=out, observables=outputs)
+    recorder = Recorder(_recorded_path(setup), out_dir=out, observables=outputs)
     recorder._store.on_error = ballast.release  # a failed append gets the reserve's room
     # filled as the run goes: valid however it ends
     stats, events = StepStats(), cast("list[RemeshEvent]", [])

@@ -194,8 +194,9 @@ def test_point_hook_payload_at_rest_stays_in_its_static_equilibrium(tmp_path, ca
     T / EA) the stretched sling (solved here by fixed point); 5e-5 relative: the
     payload's rigidity bars give under the sling forces (at most F / k_bar = 8e-5 m at
     an attachment, the (f/f_r)^2 price of docs/payload.md §1), turning a sling by up to
-    4e-5 rad, tan(a) 4e-5 in T (measured 4.5e-8). The hook is the rope's node: hook_x ==
-    payload_x (the same coordinate); no hook-block angles are recorded."""
+    4e-5 rad, tan(a) 4e-5 in T (measured 4.5e-8). payload_x is the payload's centre
+    (docs/payload.md §5; it was the rope's node, the hook, before issue 14's payload
+    point); no hook-block angles are recorded."""
     sc = tmp_path / "point.toml"
     sc.write_text(_point_hook_at_rest())
     out = tmp_path / "out"
@@ -203,7 +204,7 @@ def test_point_hook_payload_at_rest_stays_in_its_static_equilibrium(tmp_path, ca
     s = json.loads((out / "summary.json").read_text())
     with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
         assert "hook_pitch" not in ds and "peak_hook_pitch_deg" not in s
-        np.testing.assert_array_equal(ds["hook_x"].values, ds["payload_x"].values)
+        np.testing.assert_array_equal(ds["payload_centre_x"].values, ds["payload_x"].values)
         T = np.column_stack([ds["sling_1_tension"].values, ds["sling_2_tension"].values])
     W, EA = 4000.0 * 9.81, 5e7
     T_ref = W / 2
@@ -231,3 +232,41 @@ def test_payload_energy_residual_keys_are_the_recorded_balance(cli_run):
     assert s["payload_energy_residual_max_J"] == pytest.approx(np.max(np.abs(res)), rel=1e-12)
     assert math.isfinite(s["payload_energy_residual_rel"])
     assert s["payload_energy_residual_max_J"] < 1.0
+
+
+def test_payload_point_and_rmse_are_the_payload_centres_against_the_lowered_path(cli_run):
+    # with [payload], payload_x/y/z are the payload's centre of mass, the ideal path is
+    # the scenario's (the rope end's: z = track height - rope length) lowered by the
+    # rigging's drop, and path_error / the RMSE measure the centre against it; the rope
+    # end keeps its own error against the scenario's path (rope_end_path_error). The
+    # drop of beam-lift's rigging (block upright, vertical slings), by hand: rope point
+    # 0.15 m above the block's centre, hook points 0.15 m below it, slings 2.0 m, the
+    # attachments 0.2 m above the beam's centre: 2.5 m. Tolerances: 1e-12 (the same
+    # floating-point values, copied), the RMSE 1e-9 relative (its sum over the rows).
+    _, out = cli_run
+    s = json.loads((out / "summary.json").read_text())
+    setup = build(load_any_scenario(str(EXAMPLE)))
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        t = ds["time"].values
+        P = np.column_stack([ds[f"payload_{c}"].values for c in "xyz"])
+        C = np.column_stack([ds[f"payload_centre_{c}"].values for c in "xyz"])
+        ideal = np.column_stack([ds["ideal_x"].values, 0 * t, ds["ideal_z"].values])
+        err, rope_err = ds["path_error"].values, ds["rope_end_path_error"].values
+        assert ds["rope_end_path_error"].attrs.get("units") == "m"
+        hook = np.column_stack([ds[f"hook_{c}"].values for c in "xyz"])
+    np.testing.assert_allclose(P, C, rtol=0, atol=1e-12)
+    scen = np.array([[*setup.path(ti)[0]] for ti in t])  # the scenario's (x, z)
+    np.testing.assert_allclose(ideal[:, 0], scen[:, 0], atol=1e-12)
+    np.testing.assert_allclose(ideal[:, 2], scen[:, 1] - 2.5, atol=1e-12)
+    np.testing.assert_allclose(err, np.linalg.norm(C - ideal, axis=1), atol=1e-12)
+    assert s["rmse_m"] == pytest.approx(np.sqrt(np.mean(err**2)), rel=1e-9)
+    # the rope end against the scenario's own path (what path_error is in a run without
+    # [payload]); at the start the block hangs upright at rest, the rope end at its rope
+    # point 0.15 m above its centre, up to the pin's stretch (5.5 t g / (1.5 t (2 pi
+    # 100 Hz)^2) = 9e-5 m) and the bars' give of the slender 4 m block loaded at +-1.5 m
+    # (the same order times its bending; measured 3.3e-4 m in all): 1e-3 m
+    rope_end0 = hook[0] + [0.0, 0.0, 0.15]
+    assert rope_err[0] == pytest.approx(
+        np.linalg.norm(rope_end0 - [scen[0, 0], 0.0, scen[0, 1]]), abs=1e-3
+    )
+    assert np.all(rope_err > 0.05)  # the rope's stretch under 5.5 t: ~0.1 m

@@ -208,6 +208,42 @@ class PayloadSpec:
             raise ValueError(f"slack_strain = {self.slack_strain!r}: must be in (0, 1e-2] [-]")
 
 
+def hang(spec: PayloadSpec, node: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
+    """(hook block's four points (12,) or None, payload's four points (12,)) [m] hung
+    from the rope's bottom node at ``node`` (3,) [m]: the hook block (if any) upright,
+    it and the payload turned by the spec's yaw, the payload centred under its hook
+    points at the height where the tightest sling is just at its length (unstretched;
+    the others not longer)."""
+    node = np.asarray(node, float)
+    R0 = Rotation.from_euler("z", spec.yaw).as_matrix()
+    block = None
+    if spec.hook is None:
+        hook_pts = node[None, :]
+    else:  # the block upright, turned with the payload (a lifting beam over it)
+        c_h = node - R0 @ np.asarray(spec.hook.rope_point, float)
+        block = (c_h + spec.hook.body.offsets @ R0.T).ravel()
+        hook_pts = c_h + np.asarray(spec.hook.hook_points, float) @ R0.T
+    att = np.array([R0 @ np.asarray(s.attach, float) for s in spec.slings])
+    top = np.array([hook_pts[s.hook_point] for s in spec.slings])
+    c_xy = (top[:, :2] - att[:, :2]).mean(axis=0)
+    dxy = top[:, :2] - (c_xy + att[:, :2])
+    L = np.array([s.length for s in spec.slings])
+    if np.any(np.hypot(dxy[:, 0], dxy[:, 1]) >= L):
+        raise ValueError("payload: a sling is shorter than the horizontal distance it spans")
+    c_z = np.max(top[:, 2] - np.sqrt(L**2 - np.sum(dxy**2, axis=1)) - att[:, 2])
+    c = np.array([c_xy[0], c_xy[1], c_z])
+    return block, (c + spec.body.offsets @ R0.T).ravel()
+
+
+def rigging_drop(spec: PayloadSpec) -> float:
+    """The depth [m] of the payload's centre of mass below the rope's bottom node in the
+    unstretched hang of ``hang`` (block upright, slings at their lengths): the offset of
+    the payload's ideal path below the rope end's (docs/payload.md §5). Exact for a
+    payload whose rigging is symmetric about its centre; an unsymmetric one tilts at rest
+    until its centre is under the hook, which moves the centre's depth by the tilt."""
+    return -float(hang(spec, np.zeros(3))[1].reshape(4, 3)[:, 2].mean())
+
+
 # element kinds
 _BAR, _SLING, _PIN = 0, 1, 2
 
@@ -446,30 +482,13 @@ class PayloadSystem:
 
     # ------------------------------------------------------------- start
     def initial_guess(self, x_crane: np.ndarray) -> np.ndarray:
-        """A system vector with the crane at x_crane, the hook block (if any) hanging
-        upright from the rope's bottom node and it and the payload turned by the spec's
-        yaw below the hook, centred under its hook points, at the height where the tightest
-        sling is just at its length (unstretched; the others not longer)."""
-        spec = self.spec
+        """A system vector with the crane at x_crane and the bodies hung from the rope's
+        bottom node as ``hang`` places them."""
         x = np.concatenate([np.asarray(x_crane, float), np.zeros(self.ndof - self.n_c)])
-        node = x[self.i_node : self.i_node + 3]
-        R0 = Rotation.from_euler("z", spec.yaw).as_matrix()
-        if spec.hook is None:
-            hook_pts = node[None, :]
-        else:  # the block upright, turned with the payload (a lifting beam over it)
-            c_h = node - R0 @ np.asarray(spec.hook.rope_point, float)
-            x[self.start[0] : self.start[0] + 12] = (c_h + spec.hook.body.offsets @ R0.T).ravel()
-            hook_pts = c_h + np.asarray(spec.hook.hook_points, float) @ R0.T
-        att = np.array([R0 @ np.asarray(s.attach, float) for s in spec.slings])
-        top = np.array([hook_pts[s.hook_point] for s in spec.slings])
-        c_xy = (top[:, :2] - att[:, :2]).mean(axis=0)
-        dxy = top[:, :2] - (c_xy + att[:, :2])
-        L = np.array([s.length for s in spec.slings])
-        if np.any(np.hypot(dxy[:, 0], dxy[:, 1]) >= L):
-            raise ValueError("payload: a sling is shorter than the horizontal distance it spans")
-        c_z = np.max(top[:, 2] - np.sqrt(L**2 - np.sum(dxy**2, axis=1)) - att[:, 2])
-        c = np.array([c_xy[0], c_xy[1], c_z])
-        x[self.start[-1] :] = (c + spec.body.offsets @ R0.T).ravel()
+        block, payload = hang(self.spec, x[self.i_node : self.i_node + 3])
+        if block is not None:
+            x[self.start[0] : self.start[0] + 12] = block
+        x[self.start[-1] :] = payload
         return x
 
     def static_start(

@@ -12,6 +12,12 @@ the bodies ride along with it.
   is unwrapped through turns against the previous output (a continuous series).
 * ``sling_<i>_tension`` [N] (i = 1..k, the [[payload.slings]] order): the axial force
   of each sling (0 when slack).
+* ``payload_x/y/z`` [m] and ``path_error`` [m] (``PayloadPathPoint``, replacing the
+  rope end's in the recorder's row): the payload's centre of mass and its distance from
+  the payload's ideal path, the scenario's ideal path lowered by the rigging's drop
+  (``LoweredPath``, ``payload.rigging_drop``); ``rope_end_path_error`` [m]: the rope's
+  bottom node's distance from the scenario's own ideal path (what ``path_error`` is in
+  a run without [payload]).
 * ``energy_payload`` [J]: the bodies' kinetic energy + gravity potential + the strain
   energy of slings, rigidity bars and pin; ``energy_system_total`` [J]: that plus the
   crane's ``energy_total`` (``PayloadSystem.energies``' total); ``energy_residual_system``
@@ -23,18 +29,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from ..motion.paths import Path
 from .observables import Column, Frame, Observable
-from .payload import PayloadSpec, PayloadSystem
+from .payload import PayloadSpec, PayloadSystem, rigging_drop
 
 __all__ = [
     "BodyAngles",
+    "LoweredPath",
     "PayloadCentre",
     "PayloadEnergy",
     "PayloadHook",
+    "PayloadPathPoint",
     "SlingTensions",
+    "lowered_path",
     "net_work",
     "payload_observables",
     "sling_column",
@@ -192,9 +203,121 @@ class PayloadEnergy:
         return np.array([bodies, e["total"], e["total"] - self._e0[0] - net_work(work)])
 
 
-def payload_observables(spec: PayloadSpec) -> tuple[Observable, ...]:
-    """The observables of a payload run of ``spec`` (the module docstring)."""
+class LoweredPath(Path):
+    """An ideal path (``motion.paths.Path``, planar (x, z) or 3D with ``position3d``)
+    lowered by ``drop`` [m]: the payload's centre's ideal path when the scenario's path
+    is the rope end's (docs/payload.md §5); its times and phases are the path's own."""
+
+    def __init__(self, path: Path, drop: float):
+        self.path, self.drop = path, float(drop)
+        self.t_start, self.t_end = path.t_start, path.t_end
+
+    def sample(self, t: object, /) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        p, pd, pdd = self.path.sample(t)  # type: ignore[arg-type]
+        p = np.array(p, float)
+        p[..., -1] -= self.drop  # the last component is z, planar or 3D
+        return p, pd, pdd
+
+    @property
+    def accel_phases(self) -> list[float]:
+        return self.path.accel_phases
+
+    @property
+    def breakpoints(self) -> list[float]:
+        return self.path.breakpoints
+
+    @property
+    def min_knot_spacing(self) -> float:
+        return self.path.min_knot_spacing
+
+
+def lowered_path(path: Path, spec: PayloadSpec) -> Path:
+    """The payload centre's ideal path of a [payload] run: ``path`` (the scenario's, the
+    rope end's) lowered by ``rigging_drop(spec)``; a 3D path stays one (``position3d``)."""
+    low = LoweredPath(path, rigging_drop(spec))
+    if not hasattr(path, "position3d"):
+        return low
+    return _Lowered3D(path, low.drop)
+
+
+class _Lowered3D(LoweredPath):
+    """``LoweredPath`` of a 3D path (``position3d`` and ``sample3d`` lowered too)."""
+
+    def position3d(self, t: float) -> np.ndarray:
+        """The 3D path's point at t [s] lowered [m]."""
+        base: Any = self.path
+        p = np.array(base.position3d(t), dtype=float)
+        p[2] -= self.drop
+        return p
+
+    def sample3d(self, t: object, /) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The 3D path's samples at t [s], the positions lowered [m]."""
+        base: Any = self.path
+        p, pd, pdd = base.sample3d(t)
+        p = np.array(p, float)
+        p[..., 2] -= self.drop
+        return p, pd, pdd
+
+
+@dataclass(frozen=True)
+class PayloadPathPoint:
+    """The payload's centre as the run's payload point: ``payload_x/y/z`` [m] and
+    ``path_error`` [m] against ``path`` (the lowered ideal path, planar (x, 0, z) or 3D),
+    and ``rope_end_path_error`` [m]: the rope's bottom node against ``rope_path`` (the
+    scenario's own). Its columns replace the rope end's of the recorder's row (an
+    observable's column of a core series' name is written after the core's)."""
+
+    path: Path
+    rope_path: Path
+    name: str = "payload_point"
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return (
+            *(
+                Column(f"payload_{c}", "m", f"payload centre of mass {c} position", i)
+                for i, c in enumerate("xyz")
+            ),
+            Column("path_error", "m", "distance of the payload's centre from its ideal path", 3),
+            Column(
+                "rope_end_path_error",
+                "m",
+                "distance of the rope's bottom node from the scenario's ideal path",
+                4,
+            ),
+        )
+
+    @staticmethod
+    def _ideal(path: Path, t: float) -> np.ndarray:
+        pos3 = getattr(path, "position3d", None)
+        if pos3 is not None:
+            return np.asarray(pos3(t), float)
+        (x, z), _, _ = path(t)
+        return np.array([x, 0.0, z])
+
+    def __call__(self, frame: Frame) -> np.ndarray:
+        s, q, _ = _payload(frame)
+        t = frame.state.t
+        c = s.payload_pose(q)[0]
+        rope_end = np.asarray(q[s.i_node : s.i_node + 3], float)
+        return np.array(
+            [
+                *c,
+                np.linalg.norm(c - self._ideal(self.path, t)),
+                np.linalg.norm(rope_end - self._ideal(self.rope_path, t)),
+            ]
+        )
+
+
+def payload_observables(
+    spec: PayloadSpec, path: Path | None = None, rope_path: Path | None = None
+) -> tuple[Observable, ...]:
+    """The observables of a payload run of ``spec`` (the module docstring); with
+    ``path`` (the lowered ideal path, ``lowered_path``) and ``rope_path`` (the
+    scenario's) the payload's centre is the run's payload point (``PayloadPathPoint``)."""
     obs: tuple[Observable, ...] = (PayloadHook(), PayloadCentre(), BodyAngles("payload"))
+    if path is not None and rope_path is not None:
+        obs = (PayloadPathPoint(path, rope_path), *obs)
     if spec.hook is not None:
         obs = (*obs, BodyAngles("hook"))
     return (*obs, SlingTensions(len(spec.slings)), PayloadEnergy())

@@ -61,9 +61,27 @@ def test_without_payload_the_builtin_crane_is_unchanged():
     assert s.payload_weight == s.hook.payload_mass * 9.81
 
 
-def test_wind_with_a_payload_is_refused():
-    # the bodies carry no drag: a windy [payload] run would leave the payload's drag out
-    text = EXAMPLE.read_text() + "\n[wind]\nspeed = 10.0\n"
+def test_wind_with_a_payload_builds_the_bodies_drag():
+    # [wind] + [payload] (refused before the bodies had drag): the payload's Cd A on its
+    # points; the hook block's drag stays wind.CdA on the rope's end unless the block has
+    # its own area, which then needs wind.CdA = 0 (else the hook's drag counts twice)
+    wind = "\n[wind]\nspeed = 10.0\n"
+    text = EXAMPLE.read_text().replace(
+        "sling_EA = 5e7              # N",
+        "sling_EA = 5e7              # N\ndrag_coefficient = 1.5\ndrag_area = 2.4",
+    )
+    s = load_scenario_text(text + wind)
+    spec = payload_spec(s)
+    assert spec is not None and spec.payload_CdA == pytest.approx(3.6) and spec.hook_CdA == 0.0
+    assert build(s).parts.aero is not None
+    block = text.replace(
+        "rope_point = [0.0, 0.0, 0.15]", "rope_point = [0.0, 0.0, 0.15]\ndrag_area = 1.2"
+    )
     with pytest.raises(ScenarioError) as err:
-        load_scenario_text(text)
-    assert "wind: a [wind] table with a [payload] table" in str(err.value)
+        load_scenario_text(block + wind)
+    assert "payload.hook_block.drag_area: 1.2 m^2 with wind.CdA = 1 m^2" in str(err.value)
+    s2 = load_scenario_text(block + wind + "CdA = 0.0\n")
+    assert payload_spec(s2).hook_CdA == pytest.approx(1.2)
+    with pytest.raises(ScenarioError) as err:
+        load_scenario_text(text.replace("drag_area = 2.4", "drag_area = -1") + wind)
+    assert "payload.drag_area" in str(err.value) and "0 .. 200" in str(err.value)

@@ -40,10 +40,13 @@ def check_payload(s: Scenario) -> list[str]:
             "hook.hook_mass: 0 kg with payload.hook_block; allowed: > 0 kg (the rigid hook "
             "block's mass)"
         )
-    if s.wind is not None:  # the bodies carry no drag: a windy run would miss the payload's
+    hb = p.hook_block
+    if hb is not None and hb.drag_area > 0 and s.wind is not None and s.wind.CdA > 0:
+        # the block's drag on its own points, and the rope end's hook drag: counted twice
         errors.append(
-            "wind: a [wind] table with a [payload] table: the payload bodies carry no wind "
-            "drag yet (docs/payload.md); allowed: no [wind] with [payload]"
+            f"payload.hook_block.drag_area: {hb.drag_area:g} m^2 with wind.CdA = "
+            f"{s.wind.CdA:g} m^2 (the hook's drag on the rope's end); allowed: one of the "
+            "two, set wind.CdA = 0 to give the block its own drag"
         )
     return errors
 
@@ -62,7 +65,19 @@ def payload_spec(s: Scenario) -> PayloadSpec | None:
         Sling(sg.attach, sg.length, p.sling_EA if sg.EA is None else sg.EA, sg.hook_point)
         for sg in p.slings
     )
-    return PayloadSpec(_body(p.mass, p), slings, hook, p.yaw, p.rigidity_frequency, p.slack_strain)
+    hook_CdA = (
+        0.0 if p.hook_block is None else p.hook_block.drag_coefficient * p.hook_block.drag_area
+    )
+    return PayloadSpec(
+        _body(p.mass, p),
+        slings,
+        hook,
+        p.yaw,
+        p.rigidity_frequency,
+        p.slack_strain,
+        payload_CdA=p.drag_coefficient * p.drag_area,
+        hook_CdA=hook_CdA,
+    )
 
 
 def rope_end_mass(s: Scenario) -> float:

@@ -1090,6 +1090,20 @@ class HookBlockSection(_Section):
         min_length=1,
         max_length=8,
     )
+    # drag in [wind] (docs/payload.md §2): Cd A on the block's points instead of wind.CdA
+    drag_coefficient: float = F(
+        1.0, "Drag coefficient of the hook block (with drag_area, in [wind])", "-", "0 .. 3",
+        ge=0, le=3,
+    )  # fmt: skip
+    drag_area: float = F(
+        0.0,
+        "Projected area of the hook block facing the wind (0: the block's drag is wind.CdA "
+        "on the rope's end)",
+        "m^2",
+        "0 .. 50; > 0 only with wind.CdA = 0",
+        ge=0,
+        le=50,
+    )
 
     @model_validator(mode="after")
     def _shape(self) -> Any:
@@ -1134,6 +1148,14 @@ class PayloadSection(_Section):
     hook_block: HookBlockSection | None = F(
         None,
         "The hook block as a rigid body of mass hook.hook_mass (none: today's point-mass hook)",
+    )
+    # drag in [wind] (docs/payload.md §2): Cd A shared by the payload's four points
+    drag_coefficient: float = F(
+        1.0, "Drag coefficient of the payload (with drag_area, in [wind])", "-", "0 .. 3",
+        ge=0, le=3,
+    )  # fmt: skip
+    drag_area: float = F(
+        0.0, "Projected area of the payload facing the wind", "m^2", "0 .. 200", ge=0, le=200
     )
 
     @model_validator(mode="after")

@@ -57,6 +57,7 @@ import scipy.linalg
 import scipy.sparse as sp
 from scipy.spatial.transform import Rotation
 
+from ..cable.drag import hook_drag
 from ..cable.element import _axial_partials, axial_force
 from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
@@ -184,7 +185,8 @@ class PayloadSpec:
     """The payload on its slings below the hook (hook None: the rope's bottom node with
     its point mass). yaw [rad]: the payload's initial turn about z; rigidity_frequency
     [Hz]: the bars' frequency f_r that keeps the bodies rigid; slack_strain [-]: the
-    slings' tension-only blend delta (as the rope's)."""
+    slings' tension-only blend delta (as the rope's); payload_CdA, hook_CdA [m^2]: the
+    bodies' drag areas in the crane's wind (``PayloadSystem`` "Drag")."""
 
     body: RigidBody
     slings: tuple[Sling, ...]
@@ -192,8 +194,18 @@ class PayloadSpec:
     yaw: float = 0.0
     rigidity_frequency: float = 100.0
     slack_strain: float = 1e-4
+    # drag areas Cd A [m^2] of the payload and of the hook block (its points share it;
+    # the crane's wind, ``CraneParts.aero``; 0: no drag on that body)
+    payload_CdA: float = 0.0
+    hook_CdA: float = 0.0
 
     def __post_init__(self) -> None:
+        for name in ("payload_CdA", "hook_CdA"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{name} = {v!r}: must be a finite number >= 0 [m^2]")
+        if self.hook is None and self.hook_CdA != 0.0:
+            raise ValueError("hook_CdA: a drag area of the hook block without a hook block")
         if not self.slings:
             raise ValueError("payload: at least one sling is needed")
         n_hp = 1 if self.hook is None else len(self.hook.hook_points)
@@ -242,6 +254,11 @@ def rigging_drop(spec: PayloadSpec) -> float:
     payload whose rigging is symmetric about its centre; an unsymmetric one tilts at rest
     until its centre is under the hook, which moves the centre's depth by the tilt."""
     return -float(hang(spec, np.zeros(3))[1].reshape(4, 3)[:, 2].mean())
+
+
+def _point_blocks(B: np.ndarray) -> sp.csr_matrix:
+    """The block-diagonal matrix of the 3 x 3 blocks stacked in B (3 m, 3)."""
+    return sp.block_diag([B[k : k + 3] for k in range(0, B.shape[0], 3)], format="csr")
 
 
 # element kinds
@@ -338,6 +355,13 @@ class PayloadSystem:
         self.kind, self.L0 = np.array(kind), np.array(L0)
         self.k, self.slack = np.array(kk), np.array(slack)
         self.gravity = np.asarray(ws.parts.gravity, float)
+        # drag: the rope's point law (cable.drag.hook_drag) at each of a body's four
+        # points with a quarter of its drag area, in the crane's wind (None: still air)
+        aero = ws.parts.aero
+        areas = ([] if spec.hook is None else [spec.hook_CdA]) + [spec.payload_CdA]
+        self._aero = tuple(
+            None if aero is None or a == 0.0 else replace(aero, hook_CdA=a / 4.0) for a in areas
+        )
         # the global coordinates of the local points, and the COO pattern of their block
         idx = (self.point_index[:, None] + np.arange(3)).ravel()
         self._local = idx
@@ -382,6 +406,40 @@ class PayloadSystem:
         """The bodies' gravity forces on their coordinates (12 per body) [N]."""
         return load_factor * self.point_mass * np.tile(self.gravity, len(self.bodies) * 4)
 
+    def drag(
+        self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """The wind's drag on the bodies' points: (F (n_b,) = -load_factor f [N] on the
+        bodies' coordinates, K (n_b, 3) and C (n_b, 3) the 3 x 3 diagonal blocks of
+        dF/dx [N/m] and dF/dv [N s/m] stacked per point, the drag's power sum f . v [W]
+        at load factor 1). Each point i of a body carries f_i = c |w_i| w_i, c = rho
+        (Cd A) / 8 (a quarter of the body's rho Cd A / 2), w_i = V(t, x_i) - v_i: the
+        relative velocity of the point, so a turning body's points see different air
+        and the drag also damps its rotation (``cable.drag.hook_drag``, the hook's law)."""
+        nb = self.ndof - self.n_c
+        F = np.zeros(nb)
+        K = np.zeros((nb, 3))
+        C = np.zeros((nb, 3))
+        P = 0.0
+        for b, aero in enumerate(self._aero):
+            if aero is None:
+                continue
+            i0 = self.start[b]
+            for i in range(4):
+                j = i0 + 3 * i
+                Fi, Ki, Ci, Pi = hook_drag(aero, t, x[j : j + 3], v[j : j + 3], load_factor)
+                k = j - self.n_c
+                F[k : k + 3] = Fi
+                K[k : k + 3] = Ki
+                C[k : k + 3] = Ci
+                P += Pi
+        return F, K, C, P
+
+    @property
+    def has_drag(self) -> bool:
+        """Whether any body carries drag (a drag area in a crane with wind)."""
+        return any(a is not None for a in self._aero)
+
     # ----------------------------------------------------- MechanicalSystem API
     def mass(self, t: float) -> sp.csr_matrix:
         return sp.csr_matrix(sp.block_diag([self.crane.mass(t), sp.diags(self.point_mass)]))
@@ -406,7 +464,13 @@ class PayloadSystem:
         F[:nc] += fc.F
         zero = sp.csr_matrix((n - nc, n - nc))
         K = sp.block_diag([fc.K, zero], format="csr") + Kp.tocsr()
-        C = sp.block_diag([fc.C, zero], format="csr")
+        if not self.has_drag:
+            return Forces(F, K, sp.block_diag([fc.C, zero], format="csr"))
+        Fd, Kd, Cd, _ = self.drag(t, x, v, load_factor)
+        F[nc:] += Fd
+        blocks_K, blocks_C = _point_blocks(Kd), _point_blocks(Cd)
+        K = K + sp.block_diag([sp.csr_matrix((nc, nc)), blocks_K], format="csr")
+        C = sp.block_diag([fc.C, blocks_C], format="csr")
         return Forces(F, K, C)
 
     def prescribed(self, t: float) -> Prescribed:
@@ -445,6 +509,10 @@ class PayloadSystem:
         _, moving, p = self.crane.energy_account(share)
         e = self.energies(s.t, s.q, s.v)
         moving += e["payload_kinetic"] + e["sling_strain"] + e["rigidity_strain"]
+        if self.has_drag:  # the wind's power on the bodies: an input, as on the rope
+            p = dict(p)
+            p["wind_payload"] = self.drag(s.t, s.q, s.v)[3]
+            p["wind"] = p.get("wind", 0.0) + p["wind_payload"]
         return e["total"], moving, p
 
     def sling_tensions(self, x: np.ndarray) -> np.ndarray:
@@ -514,7 +582,18 @@ class PayloadSystem:
         static multiplier, the whole hung weight: hook block, payload and falls)."""
         ws = self.crane
         c = ws.constraint_compliance(t)
-        x, mu = self._anchored_static(self, t, None, load_steps, options)
+        try:
+            x, mu = self._anchored_static(self, t, None, load_steps, options)
+        except (ValueError, ConvergenceError):
+            if not self.has_drag:
+                raise
+            # a wind that turns the bodies about the hook (turbulence across them, a
+            # yawed lifting beam whose payload swings beside the hook: weathervaning)
+            # leaves no static rest at the spec's yaw: the bodies start from their rest
+            # in still air (the crane and the rope's end in the wind), the wind's load
+            # on them acting from t on
+            still = replace(self.spec, payload_CdA=0.0, hook_CdA=0.0)
+            x, mu = self._anchored_static(type(self)(ws, still), t, None, load_steps, options)
         if c > 0.0:
             sl = ws.slew_at(t)
             R = np.eye(3) if sl is None else sl[3]
@@ -549,7 +628,11 @@ class PayloadSystem:
         if x is None:
             ws = system.crane
             # from the crane's own equilibrium (rope and its end mass alone): on the
-            # flexible crane, Newton from the straight-rope guess with the bodies diverged
+            # flexible crane, Newton from the straight-rope guess with the bodies diverged.
+            # In still air: the wind's drag on the hook would blow a rope whose end mass
+            # is the (absent) block's sideways, slack (the bodies' weight comes next)
+            if ws.parts.aero is not None:
+                ws = CraneModel(replace(ws.parts, aero=None), ws.mesh).workspace()
             x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
             x_c = solve_static(ws, x0, t, 2, options)
             assert isinstance(x_c, np.ndarray)
@@ -590,12 +673,12 @@ class StructuredPayloadSystem(PayloadSystem):
 
 class PayloadTangent:
     """The tangents of one force evaluation: the crane's (``CraneTangent``) and the
-    elements' local block K_loc (dense)."""
+    elements' local block K_loc (dense), with the bodies' drag damping C_loc (or None)."""
 
-    __slots__ = ("K_loc", "crane")
+    __slots__ = ("C_loc", "K_loc", "crane")
 
-    def __init__(self, crane: Any, K_loc: np.ndarray):
-        self.crane, self.K_loc = crane, K_loc
+    def __init__(self, crane: Any, K_loc: np.ndarray, C_loc: np.ndarray | None = None):
+        self.crane, self.K_loc, self.C_loc = crane, K_loc, C_loc
 
     def absmax(self) -> float:
         return max(self.crane.absmax(), float(np.max(np.abs(self.K_loc))))
@@ -626,14 +709,26 @@ class PayloadStepOperator:
         self.mb = system.point_mass
         self.weights = system.body_weights()
 
-    def _body_terms(self, qdd: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(R added to the full force rows (n,), K_loc) of the bodies and elements."""
+    def _body_terms(
+        self, qdd: np.ndarray, q: np.ndarray, v: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """(R added to the full force rows (n,), K_loc, C_loc or None) of the bodies and
+        elements (with the bodies' drag: its K in K_loc, its C in C_loc)."""
         nc = self.nc
-        fl, Kl = self.system.local_forces(q)
+        sys_ = self.system
+        fl, Kl = sys_.local_forces(q)
         R = np.zeros(q.shape[0])
-        R[self.system._local] += fl
+        R[sys_._local] += fl
         R[nc:] += self.mb * qdd[nc:] - self.weights
-        return R, Kl
+        if not sys_.has_drag:
+            return R, Kl, None
+        Fd, Kd, Cd, _ = sys_.drag(self.t, q, v)
+        R[nc:] += Fd
+        Cl = np.zeros_like(Kl)
+        for k in range(0, self.nb, 3):  # local order: the rope's node (3), then the bodies
+            Kl[3 + k : 6 + k, 3 + k : 6 + k] += Kd[k : k + 3]
+            Cl[3 + k : 6 + k, 3 + k : 6 + k] = Cd[k : k + 3]
+        return R, Kl, Cl
 
     def saddle_residual(
         self,
@@ -660,15 +755,17 @@ class PayloadStepOperator:
             fmax, qmax = _saddle(Mq, F, G, lam, phi, bp, q[:nc], Rc)
         else:
             Rc, fmax, qmax, tan_c = out
-        Rb, Kl = self._body_terms(qdd, q)
+        Rb, Kl, Cl = self._body_terms(qdd, q, v)
         R = np.concatenate([Rc[:nc] + Rb[:nc], Rb[nc:], Rc[nc:]])
         fb = float(np.max(np.abs(Rb[nc:] + self.weights))) if self.nb else 0.0
         fmax = max(fmax, fb, float(np.max(np.abs(Rb[:nc]))) if nc else 0.0)
         qmax = max(qmax, float(np.max(np.abs(q[nc:]))))
-        return R, fmax, qmax, (PayloadTangent(tan_c, Kl) if tangent else None)
+        return R, fmax, qmax, (PayloadTangent(tan_c, Kl, Cl) if tangent else None)
 
     def jacobian(self, tangent: PayloadTangent, gp: float, bp: float) -> _PayloadSolver:
-        return _PayloadSolver(self, self.crane.jacobian(tangent.crane, gp, bp), tangent.K_loc, bp)
+        return _PayloadSolver(
+            self, self.crane.jacobian(tangent.crane, gp, bp), tangent.K_loc, bp, tangent.C_loc, gp
+        )
 
     # the parts of the step, for a caller that composes them (``dynamics``' fallback)
     def mass_times(self, qdd: np.ndarray) -> np.ndarray:
@@ -676,12 +773,12 @@ class PayloadStepOperator:
 
     def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, PayloadTangent]:
         Fc, tan_c = self.crane.forces(q[: self.nc], v[: self.nc])
-        Rb, Kl = self._body_terms(np.zeros_like(q), q)
-        return np.concatenate([Fc, np.zeros(self.nb)]) + Rb, PayloadTangent(tan_c, Kl)
+        Rb, Kl, Cl = self._body_terms(np.zeros_like(q), q, v)
+        return np.concatenate([Fc, np.zeros(self.nb)]) + Rb, PayloadTangent(tan_c, Kl, Cl)
 
     def residual_forces(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         Fc = self.crane.residual_forces(q[: self.nc], v[: self.nc])
-        return np.concatenate([Fc, np.zeros(self.nb)]) + self._body_terms(np.zeros_like(q), q)[0]
+        return np.concatenate([Fc, np.zeros(self.nb)]) + self._body_terms(np.zeros_like(q), q, v)[0]
 
     def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         phi, G = self.crane.constraints(q[: self.nc], v[: self.nc])
@@ -691,10 +788,20 @@ class PayloadStepOperator:
 class _PayloadSolver:
     """The solver of ``PayloadStepOperator.jacobian`` (see there)."""
 
-    def __init__(self, op: PayloadStepOperator, crane_solver: Any, K_loc: np.ndarray, bp: float):
+    def __init__(
+        self,
+        op: PayloadStepOperator,
+        crane_solver: Any,
+        K_loc: np.ndarray,
+        bp: float,
+        C_loc: np.ndarray | None = None,
+        gp: float = 0.0,
+    ):
         nc, nb = op.nc, op.nb
         self.nc, self.nb, self.crane = nc, nb, crane_solver
         A = bp * K_loc
+        if C_loc is not None:  # the bodies' drag damping (the Jacobian's gamma' C)
+            A = A + gp * C_loc
         A[3:, 3:] += np.diag(op.mb)  # local order: the rope's node (3), then the bodies
         self.A_hh, self.A_hb, self.A_bh = A[:3, :3], A[:3, 3:], A[3:, :3]
         self.lu_bb = scipy.linalg.lu_factor(A[3:, 3:])

@@ -156,3 +156,34 @@ def test_structured_step_with_drag_equals_the_sparse_path():
         )
         finals.append(last)
     np.testing.assert_allclose(finals[1].q, finals[0].q, rtol=0, atol=1e-10)
+
+
+def test_cranedyn_run_of_a_payload_in_the_wind(tmp_path):
+    # [wind] + [payload] through the runner (refused before the bodies had drag): the
+    # example with a 2.4 m^2 payload in a steady 12 m/s wind across the jib, the beam
+    # along the jib (yaw 0: no weathervaning, so the static start carries the wind).
+    # The start hangs downwind; the energy balance with the wind's work holds step by
+    # step (each step's bound 1 J + 1 %; measured residual < 0.1 J): asserted < 1 J.
+    import json
+    import pathlib
+
+    import xarray as xr
+
+    from cranedyn.cli import main
+
+    example = (
+        pathlib.Path(__file__).resolve().parents[2] / "examples" / "payload" / "beam-lift.toml"
+    )
+    text = example.read_text().replace("yaw = 0.3 ", "yaw = 0.0 ")
+    text = text.replace("sling_EA = 5e7              # N", "sling_EA = 5e7\ndrag_area = 2.4")
+    text += "\n[wind]\nspeed = 12.0\ndirection = 90.0\nturbulence = 0.0\n"
+    sc = tmp_path / "wind.toml"
+    sc.write_text(text)
+    out = tmp_path / "out"
+    assert main(["run", str(sc), "--out", str(out), "--t-end", "0.5", "--quiet", "--no-plots"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        y0 = float(ds["payload_centre_y"].values[0])
+        hook_y0 = float(ds["hook_y"].values[0])
+    assert y0 > hook_y0 > 0.0  # blown downwind (+y), the payload further than the hook
+    assert s["payload_energy_residual_max_J"] < 1.0

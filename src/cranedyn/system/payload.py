@@ -656,6 +656,14 @@ class PayloadSystem:
             x = x_new
             if moved < 1e-10 and k >= 4:
                 break
+            if system.has_drag and moved < 1e-6 and k >= 4:
+                # the wind's drag gives the free turn a (weak) stiffness of its own, which
+                # the anchors approach only slowly: the system without anchors, from here
+                try:
+                    x, mu = solve_static(system, x, t, 1, options, return_multipliers=True)
+                    break
+                except ConvergenceError:
+                    pass
         else:
             raise ValueError(f"payload statics: the anchored solve did not settle ({moved:.3g} m)")
         return x, np.asarray(mu, float)

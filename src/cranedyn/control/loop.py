@@ -176,6 +176,7 @@ class FlexiblePlant:
     """The ALE-ANCF rope on the reduced crane structure (or a rigid track) with drives."""
 
     kind = "flexible"
+    carries_payload = False  # the [payload] bodies: control.payload_plant.PayloadPlant
 
     def __init__(
         self,
@@ -447,11 +448,12 @@ class LoopResult:
         return out
 
 
-def closed_loop_refusals(sc: Scenario) -> list[str]:
+def closed_loop_refusals(sc: Scenario, payload: bool = False) -> list[str]:
     """The scenario tables the closed loop's plants do not carry (their drives command
     one fall's prescribed length on a point-mass hook), each naming its key: without
     this a [winch], a reeved [hoist] or a [payload] would be ignored silently. Empty
-    when the loop can run ``sc``."""
+    when the loop can run ``sc``. payload: the plant carries the bodies
+    (``control.payload_plant.PayloadPlant``), so [payload] is not refused."""
     out = []
     if sc.winch is not None:
         out.append(
@@ -463,7 +465,7 @@ def closed_loop_refusals(sc: Scenario) -> list[str]:
             f"hoist.reeving: {sc.hoist.reeving!r}: the closed loop's plants hang a single "
             "fall (docs/hoisting.md); allowed: 'single'"
         )
-    if sc.payload is not None:
+    if sc.payload is not None and not payload:
         out.append(
             "payload: the closed loop's plants carry a point-mass hook; a [payload] table "
             "is for `cranedyn run` only (docs/payload.md); allowed: no [payload]"
@@ -550,6 +552,7 @@ class ClosedLoop:
         wind: Mapping[str, object] | None = None,
         wind_seed: int | None = None,
         keep_history: bool = True,
+        plant_type: type[FlexiblePlant] | None = None,
     ) -> ClosedLoop:
         """Build the loop on a scenario (object, built-in name or TOML path).
 
@@ -564,6 +567,10 @@ class ClosedLoop:
         Drag acts on the flexible plant only (the rigid pendulum has no air).
         keep_history: False keeps only the current instant (bounded memory; see
         ``ClosedLoop.__init__``): ``step``, ``truth`` and ``t`` work, ``result`` does not.
+        plant_type: the flexible plant's class (None: ``FlexiblePlant``); one that
+        ``carries_payload`` (``control.payload_plant.PayloadPlant``, through
+        ``payload_closed_loop``) runs a [payload] scenario's bodies, else [payload] is
+        refused, as the rigid plant always does.
         """
         # [wind] settings and seed as dotted overrides (issue 16, logged in CONTRACT.md)
         extra = {f"wind.{k}": v for k, v in (wind or {}).items()}
@@ -572,13 +579,15 @@ class ClosedLoop:
         if extra:
             overrides = {**(overrides or {}), **extra}
         sc = scenario_variant(scenario, overrides)
-        refused = closed_loop_refusals(sc)
+        flexible = FlexiblePlant if plant_type is None else plant_type
+        carries = model == "flexible" and bool(getattr(flexible, "carries_payload", False))
+        refused = closed_loop_refusals(sc, payload=carries)
         if refused:
             raise ScenarioError(refused, f"{sc.scenario.name!r} (closed loop)")
         setup = build(sc, use_cache=use_cache)
         plant: FlexiblePlant | RigidPlant
         if model == "flexible":
-            plant = FlexiblePlant(
+            plant = flexible(
                 setup,
                 trolley_limits,
                 hoist_limits,

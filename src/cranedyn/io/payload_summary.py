@@ -39,6 +39,9 @@ def payload_summary(recorder: Recorder, motion_end: float, n_slings: int, hook_b
     angles = ["payload_yaw", "payload_pitch", "payload_roll"]
     hook = ["hook_pitch", "hook_roll"] if hook_block else []
     energy = ["energy_residual_system", "energy_system_total", "work_trolley", "work_hoist"]
+    # a file written before the energy residual was recorded (recover): keys NaN
+    recorded = {name for name, _, _ in recorder.series}
+    energy = energy if all(k in recorded for k in energy) else []
     names = ["time", *slings, *angles, *hook, "payload_centre_x", "payload_centre_y", *energy]
     peak_T = np.zeros(n_slings)
     min_T = np.full(n_slings, math.inf)
@@ -51,16 +54,18 @@ def payload_summary(recorder: Recorder, motion_end: float, n_slings: int, hook_b
     for c in recorder.columns(names):
         if not len(c["time"]):
             continue
-        res = np.asarray(c["energy_residual_system"], float)
-        if np.isfinite(res).any():
-            res_max = max(res_max, float(np.nanmax(np.abs(res))))
-        res_last = float(res[-1])
-        if math.isnan(e0):
-            e0 = float(c["energy_system_total"][0])
-        for arr in (np.asarray(c["energy_system_total"]) - e0, c["work_trolley"], c["work_hoist"]):
-            a = np.abs(np.asarray(arr, float))
-            if np.isfinite(a).any():
-                scale = max(scale, float(np.nanmax(a)))
+        if energy:
+            res = np.asarray(c["energy_residual_system"], float)
+            if np.isfinite(res).any():
+                res_max = max(res_max, float(np.nanmax(np.abs(res))))
+            res_last = float(res[-1])
+            if math.isnan(e0):
+                e0 = float(c["energy_system_total"][0])
+            total = np.asarray(c["energy_system_total"], float)
+            for arr in (total - e0, c["work_trolley"], c["work_hoist"]):
+                a = np.abs(np.asarray(arr, float))
+                if np.isfinite(a).any():
+                    scale = max(scale, float(np.nanmax(a)))
         T = np.column_stack([np.asarray(c[k], float) for k in slings])
         peak_T = np.fmax(peak_T, np.nanmax(T, axis=0))
         min_T = np.fmin(min_T, np.nanmin(T, axis=0))

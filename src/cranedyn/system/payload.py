@@ -49,7 +49,7 @@ crane's own structured step and a rank-3 coupling update (``PayloadStepOperator`
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -57,18 +57,23 @@ import scipy.linalg
 import scipy.sparse as sp
 from scipy.spatial.transform import Rotation
 
+from ..cable.drag import hook_drag
 from ..cable.element import _axial_partials, axial_force
 from ..integrate.dynamics import State, StepStats, consistent_state, simulate
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Constraints, ConvergenceError, Forces, Prescribed
-from .crane import CraneModel, CraneWorkspace
-from .simulation import Remesher, straight_rope_guess
+from .crane import CraneModel, CraneWorkspace, step_energy_excess
+from .simulation import EnergyAccounts, Remesher, straight_rope_guess
 
 # the four tetrahedron vertices of the equimomental point set (sum 0, sum t t^T = 4 I)
 TETRAHEDRON = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]])
 _EDGES = ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))
+# the reeved statics' fixed point on the runs' stretch (``simulation._compliant_static``'s
+# values: it contracts by ~c times the rope's geometric stiffness, ~1e-6 per iteration)
+_COMPLIANT_TOL = 1e-12  # [m]
+_COMPLIANT_MAX_ITER = 20
 
 
 def _vec3(x: object, name: str) -> np.ndarray:
@@ -180,7 +185,8 @@ class PayloadSpec:
     """The payload on its slings below the hook (hook None: the rope's bottom node with
     its point mass). yaw [rad]: the payload's initial turn about z; rigidity_frequency
     [Hz]: the bars' frequency f_r that keeps the bodies rigid; slack_strain [-]: the
-    slings' tension-only blend delta (as the rope's)."""
+    slings' tension-only blend delta (as the rope's); payload_CdA, hook_CdA [m^2]: the
+    bodies' drag areas in the crane's wind (``PayloadSystem`` "Drag")."""
 
     body: RigidBody
     slings: tuple[Sling, ...]
@@ -188,8 +194,18 @@ class PayloadSpec:
     yaw: float = 0.0
     rigidity_frequency: float = 100.0
     slack_strain: float = 1e-4
+    # drag areas Cd A [m^2] of the payload and of the hook block (its points share it;
+    # the crane's wind, ``CraneParts.aero``; 0: no drag on that body)
+    payload_CdA: float = 0.0
+    hook_CdA: float = 0.0
 
     def __post_init__(self) -> None:
+        for name in ("payload_CdA", "hook_CdA"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{name} = {v!r}: must be a finite number >= 0 [m^2]")
+        if self.hook is None and self.hook_CdA != 0.0:
+            raise ValueError("hook_CdA: a drag area of the hook block without a hook block")
         if not self.slings:
             raise ValueError("payload: at least one sling is needed")
         n_hp = 1 if self.hook is None else len(self.hook.hook_points)
@@ -202,6 +218,47 @@ class PayloadSpec:
             raise ValueError(f"rigidity_frequency = {self.rigidity_frequency!r}: must be > 0 [Hz]")
         if not (0 < self.slack_strain <= 1e-2):
             raise ValueError(f"slack_strain = {self.slack_strain!r}: must be in (0, 1e-2] [-]")
+
+
+def hang(spec: PayloadSpec, node: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
+    """(hook block's four points (12,) or None, payload's four points (12,)) [m] hung
+    from the rope's bottom node at ``node`` (3,) [m]: the hook block (if any) upright,
+    it and the payload turned by the spec's yaw, the payload centred under its hook
+    points at the height where the tightest sling is just at its length (unstretched;
+    the others not longer)."""
+    node = np.asarray(node, float)
+    R0 = Rotation.from_euler("z", spec.yaw).as_matrix()
+    block = None
+    if spec.hook is None:
+        hook_pts = node[None, :]
+    else:  # the block upright, turned with the payload (a lifting beam over it)
+        c_h = node - R0 @ np.asarray(spec.hook.rope_point, float)
+        block = (c_h + spec.hook.body.offsets @ R0.T).ravel()
+        hook_pts = c_h + np.asarray(spec.hook.hook_points, float) @ R0.T
+    att = np.array([R0 @ np.asarray(s.attach, float) for s in spec.slings])
+    top = np.array([hook_pts[s.hook_point] for s in spec.slings])
+    c_xy = (top[:, :2] - att[:, :2]).mean(axis=0)
+    dxy = top[:, :2] - (c_xy + att[:, :2])
+    L = np.array([s.length for s in spec.slings])
+    if np.any(np.hypot(dxy[:, 0], dxy[:, 1]) >= L):
+        raise ValueError("payload: a sling is shorter than the horizontal distance it spans")
+    c_z = np.max(top[:, 2] - np.sqrt(L**2 - np.sum(dxy**2, axis=1)) - att[:, 2])
+    c = np.array([c_xy[0], c_xy[1], c_z])
+    return block, (c + spec.body.offsets @ R0.T).ravel()
+
+
+def rigging_drop(spec: PayloadSpec) -> float:
+    """The depth [m] of the payload's centre of mass below the rope's bottom node in the
+    unstretched hang of ``hang`` (block upright, slings at their lengths): the offset of
+    the payload's ideal path below the rope end's (docs/payload.md §5). Exact for a
+    payload whose rigging is symmetric about its centre; an unsymmetric one tilts at rest
+    until its centre is under the hook, which moves the centre's depth by the tilt."""
+    return -float(hang(spec, np.zeros(3))[1].reshape(4, 3)[:, 2].mean())
+
+
+def _point_blocks(B: np.ndarray) -> sp.csr_matrix:
+    """The block-diagonal matrix of the 3 x 3 blocks stacked in B (3 m, 3)."""
+    return sp.block_diag([B[k : k + 3] for k in range(0, B.shape[0], 3)], format="csr")
 
 
 # element kinds
@@ -298,6 +355,13 @@ class PayloadSystem:
         self.kind, self.L0 = np.array(kind), np.array(L0)
         self.k, self.slack = np.array(kk), np.array(slack)
         self.gravity = np.asarray(ws.parts.gravity, float)
+        # drag: the rope's point law (cable.drag.hook_drag) at each of a body's four
+        # points with a quarter of its drag area, in the crane's wind (None: still air)
+        aero = ws.parts.aero
+        areas = ([] if spec.hook is None else [spec.hook_CdA]) + [spec.payload_CdA]
+        self._aero = tuple(
+            None if aero is None or a == 0.0 else replace(aero, hook_CdA=a / 4.0) for a in areas
+        )
         # the global coordinates of the local points, and the COO pattern of their block
         idx = (self.point_index[:, None] + np.arange(3)).ravel()
         self._local = idx
@@ -342,6 +406,40 @@ class PayloadSystem:
         """The bodies' gravity forces on their coordinates (12 per body) [N]."""
         return load_factor * self.point_mass * np.tile(self.gravity, len(self.bodies) * 4)
 
+    def drag(
+        self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """The wind's drag on the bodies' points: (F (n_b,) = -load_factor f [N] on the
+        bodies' coordinates, K (n_b, 3) and C (n_b, 3) the 3 x 3 diagonal blocks of
+        dF/dx [N/m] and dF/dv [N s/m] stacked per point, the drag's power sum f . v [W]
+        at load factor 1). Each point i of a body carries f_i = c |w_i| w_i, c = rho
+        (Cd A) / 8 (a quarter of the body's rho Cd A / 2), w_i = V(t, x_i) - v_i: the
+        relative velocity of the point, so a turning body's points see different air
+        and the drag also damps its rotation (``cable.drag.hook_drag``, the hook's law)."""
+        nb = self.ndof - self.n_c
+        F = np.zeros(nb)
+        K = np.zeros((nb, 3))
+        C = np.zeros((nb, 3))
+        P = 0.0
+        for b, aero in enumerate(self._aero):
+            if aero is None:
+                continue
+            i0 = self.start[b]
+            for i in range(4):
+                j = i0 + 3 * i
+                Fi, Ki, Ci, Pi = hook_drag(aero, t, x[j : j + 3], v[j : j + 3], load_factor)
+                k = j - self.n_c
+                F[k : k + 3] = Fi
+                K[k : k + 3] = Ki
+                C[k : k + 3] = Ci
+                P += Pi
+        return F, K, C, P
+
+    @property
+    def has_drag(self) -> bool:
+        """Whether any body carries drag (a drag area in a crane with wind)."""
+        return any(a is not None for a in self._aero)
+
     # ----------------------------------------------------- MechanicalSystem API
     def mass(self, t: float) -> sp.csr_matrix:
         return sp.csr_matrix(sp.block_diag([self.crane.mass(t), sp.diags(self.point_mass)]))
@@ -366,7 +464,13 @@ class PayloadSystem:
         F[:nc] += fc.F
         zero = sp.csr_matrix((n - nc, n - nc))
         K = sp.block_diag([fc.K, zero], format="csr") + Kp.tocsr()
-        C = sp.block_diag([fc.C, zero], format="csr")
+        if not self.has_drag:
+            return Forces(F, K, sp.block_diag([fc.C, zero], format="csr"))
+        Fd, Kd, Cd, _ = self.drag(t, x, v, load_factor)
+        F[nc:] += Fd
+        blocks_K, blocks_C = _point_blocks(Kd), _point_blocks(Cd)
+        K = K + sp.block_diag([sp.csr_matrix((nc, nc)), blocks_K], format="csr")
+        C = sp.block_diag([fc.C, blocks_C], format="csr")
         return Forces(F, K, C)
 
     def prescribed(self, t: float) -> Prescribed:
@@ -395,6 +499,21 @@ class PayloadSystem:
         out["rigidity_strain"] = float(U[: self.n_bars_pins].sum())
         out["total"] = float(sum(out.values()))
         return out
+
+    def energy_account(self, s: State) -> tuple[float, float, dict]:
+        """(E, E_moving, P) of the full state s for the step check and the work meter
+        (``PayloadEnergyAccounts``): the whole system's energy [J], its energy in motion
+        and strain [J] (gravity excluded), the drives' powers [W]."""
+        nc = self.n_c
+        share = State(s.t, s.q[:nc], s.v[:nc], s.qdd[:nc], s.a[:nc], s.lam)
+        _, moving, p = self.crane.energy_account(share)
+        e = self.energies(s.t, s.q, s.v)
+        moving += e["payload_kinetic"] + e["sling_strain"] + e["rigidity_strain"]
+        if self.has_drag:  # the wind's power on the bodies: an input, as on the rope
+            p = dict(p)
+            p["wind_payload"] = self.drag(s.t, s.q, s.v)[3]
+            p["wind"] = p.get("wind", 0.0) + p["wind_payload"]
+        return e["total"], moving, p
 
     def sling_tensions(self, x: np.ndarray) -> np.ndarray:
         """The axial force of every sling (n_slings,) [N] (0 when slack)."""
@@ -431,30 +550,13 @@ class PayloadSystem:
 
     # ------------------------------------------------------------- start
     def initial_guess(self, x_crane: np.ndarray) -> np.ndarray:
-        """A system vector with the crane at x_crane, the hook block (if any) hanging
-        upright from the rope's bottom node and it and the payload turned by the spec's
-        yaw below the hook, centred under its hook points, at the height where the tightest
-        sling is just at its length (unstretched; the others not longer)."""
-        spec = self.spec
+        """A system vector with the crane at x_crane and the bodies hung from the rope's
+        bottom node as ``hang`` places them."""
         x = np.concatenate([np.asarray(x_crane, float), np.zeros(self.ndof - self.n_c)])
-        node = x[self.i_node : self.i_node + 3]
-        R0 = Rotation.from_euler("z", spec.yaw).as_matrix()
-        if spec.hook is None:
-            hook_pts = node[None, :]
-        else:  # the block upright, turned with the payload (a lifting beam over it)
-            c_h = node - R0 @ np.asarray(spec.hook.rope_point, float)
-            x[self.start[0] : self.start[0] + 12] = (c_h + spec.hook.body.offsets @ R0.T).ravel()
-            hook_pts = c_h + np.asarray(spec.hook.hook_points, float) @ R0.T
-        att = np.array([R0 @ np.asarray(s.attach, float) for s in spec.slings])
-        top = np.array([hook_pts[s.hook_point] for s in spec.slings])
-        c_xy = (top[:, :2] - att[:, :2]).mean(axis=0)
-        dxy = top[:, :2] - (c_xy + att[:, :2])
-        L = np.array([s.length for s in spec.slings])
-        if np.any(np.hypot(dxy[:, 0], dxy[:, 1]) >= L):
-            raise ValueError("payload: a sling is shorter than the horizontal distance it spans")
-        c_z = np.max(top[:, 2] - np.sqrt(L**2 - np.sum(dxy**2, axis=1)) - att[:, 2])
-        c = np.array([c_xy[0], c_xy[1], c_z])
-        x[self.start[-1] :] = (c + spec.body.offsets @ R0.T).ravel()
+        block, payload = hang(self.spec, x[self.i_node : self.i_node + 3])
+        if block is not None:
+            x[self.start[0] : self.start[0] + 12] = block
+        x[self.start[-1] :] = payload
         return x
 
     def static_start(
@@ -471,33 +573,100 @@ class PayloadSystem:
         that) until the points move by < 1e-10 m: the springs then carry < 1e-16 EA/L0 m
         of force, and the free turn stays where the initial guess put it (the spec's
         yaw). The stiff first springs carry a body whose slings start slack in the guess
-        to its tilt in a few well-conditioned steps."""
+        to its tilt in a few well-conditioned steps.
+
+        Reeved (a compliant trolley constraint r_Q - r_C - c lambda = 0, docs/hoisting.md
+        §2): the static solver knows rigid constraints only, so the runs' stretch is
+        iterated as a sheave offset d = R^T c mu until it changes by < 1e-12 m, as
+        ``system.simulation._compliant_static`` does for the crane alone (mu: the
+        static multiplier, the whole hung weight: hook block, payload and falls)."""
         ws = self.crane
-        # from the crane's own equilibrium (rope and its end mass alone): on the flexible
-        # crane, Newton from the straight-rope guess with the bodies diverged
-        x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
-        x_c = solve_static(ws, x0, t, 2, options)
-        assert isinstance(x_c, np.ndarray)
-        x = self.initial_guess(x_c)
-        k_sling = min(sg.EA / sg.length for sg in self.spec.slings)
+        c = ws.constraint_compliance(t)
+        try:
+            x, mu = self._anchored_static(self, t, None, load_steps, options)
+        except (ValueError, ConvergenceError):
+            if not self.has_drag:
+                raise
+            # a wind that turns the bodies about the hook (turbulence across them, a
+            # yawed lifting beam whose payload swings beside the hook: weathervaning)
+            # leaves no static rest at the spec's yaw: the bodies start from their rest
+            # in still air (the crane and the rope's end in the wind), the wind's load
+            # on them acting from t on
+            still = replace(self.spec, payload_CdA=0.0, hook_CdA=0.0)
+            x, mu = self._anchored_static(type(self)(ws, still), t, None, load_steps, options)
+        if c > 0.0:
+            sl = ws.slew_at(t)
+            R = np.eye(3) if sl is None else sl[3]
+            base = np.asarray(ws.parts.sheave_offset, float)
+            d = np.zeros(3)
+            for _ in range(_COMPLIANT_MAX_ITER):
+                d_new = R.T @ (c * mu)
+                change = float(np.max(np.abs(d_new - d)))
+                if change <= _COMPLIANT_TOL:
+                    break
+                d = d_new
+                offset = CraneModel(replace(ws.parts, sheave_offset=tuple(base + d)), ws.mesh)
+                x, mu = self._anchored_static(type(self)(offset, self.spec), t, x, 1, options)
+            else:
+                raise ValueError(
+                    f"reeved payload statics: the runs' stretch c lambda did not settle "
+                    f"({change:.3g} m)"
+                )
+        return consistent_state(self, t, x, np.zeros(self.ndof))
+
+    @staticmethod
+    def _anchored_static(
+        system: PayloadSystem,
+        t: float,
+        x: np.ndarray | None,
+        load_steps: int,
+        options: NewtonOptions,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(positions, trolley multipliers [N]) of ``system``'s equilibrium by the
+        anchored solves of ``static_start``, from x (None: from the crane's own
+        equilibrium with the bodies placed by ``initial_guess``)."""
+        if x is None:
+            ws = system.crane
+            # from the crane's own equilibrium (rope and its end mass alone): on the
+            # flexible crane, Newton from the straight-rope guess with the bodies diverged.
+            # In still air: the wind's drag on the hook would blow a rope whose end mass
+            # is the (absent) block's sideways, slack (the bodies' weight comes next)
+            if ws.parts.aero is not None:
+                ws = CraneModel(replace(ws.parts, aero=None), ws.mesh).workspace()
+            x0 = straight_rope_guess(ws, t, np.array(ws.parts.structure.eta_gravity))
+            x_c = solve_static(ws, x0, t, 2, options)
+            assert isinstance(x_c, np.ndarray)
+            x = system.initial_guess(x_c)
+        n_c = system.n_c
+        k_sling = min(sg.EA / sg.length for sg in system.spec.slings)
         moved = math.inf
+        mu = np.zeros(3)
         for k in range(60):
-            anchored = _Anchored(self, x[self.n_c :].copy(), k_sling * 10.0 ** -min(2 + k, 6))
+            anchored = _Anchored(system, x[n_c:].copy(), k_sling * 10.0 ** -min(2 + k, 6))
             try:  # at full load: the crane is at its equilibrium already; a ramp from
                 # zero load would pass through a nearly slack (tension-only) rope
-                x_new = solve_static(anchored, x, t, 1, options)
+                x_new, mu = solve_static(anchored, x, t, 1, options, return_multipliers=True)
             except ConvergenceError:
                 if k:
                     raise
-                x_new = solve_static(anchored, x, t, load_steps, options)
-            assert isinstance(x_new, np.ndarray)
-            moved = float(np.max(np.abs(x_new[self.n_c :] - x[self.n_c :])))
+                x_new, mu = solve_static(
+                    anchored, x, t, load_steps, options, return_multipliers=True
+                )
+            moved = float(np.max(np.abs(x_new[n_c:] - x[n_c:])))
             x = x_new
             if moved < 1e-10 and k >= 4:
                 break
+            if system.has_drag and moved < 1e-6 and k >= 4:
+                # the wind's drag gives the free turn a (weak) stiffness of its own, which
+                # the anchors approach only slowly: the system without anchors, from here
+                try:
+                    x, mu = solve_static(system, x, t, 1, options, return_multipliers=True)
+                    break
+                except ConvergenceError:
+                    pass
         else:
             raise ValueError(f"payload statics: the anchored solve did not settle ({moved:.3g} m)")
-        return consistent_state(self, t, x, np.zeros(self.ndof))
+        return x, np.asarray(mu, float)
 
 
 class StructuredPayloadSystem(PayloadSystem):
@@ -512,12 +681,12 @@ class StructuredPayloadSystem(PayloadSystem):
 
 class PayloadTangent:
     """The tangents of one force evaluation: the crane's (``CraneTangent``) and the
-    elements' local block K_loc (dense)."""
+    elements' local block K_loc (dense), with the bodies' drag damping C_loc (or None)."""
 
-    __slots__ = ("K_loc", "crane")
+    __slots__ = ("C_loc", "K_loc", "crane")
 
-    def __init__(self, crane: Any, K_loc: np.ndarray):
-        self.crane, self.K_loc = crane, K_loc
+    def __init__(self, crane: Any, K_loc: np.ndarray, C_loc: np.ndarray | None = None):
+        self.crane, self.K_loc, self.C_loc = crane, K_loc, C_loc
 
     def absmax(self) -> float:
         return max(self.crane.absmax(), float(np.max(np.abs(self.K_loc))))
@@ -548,14 +717,26 @@ class PayloadStepOperator:
         self.mb = system.point_mass
         self.weights = system.body_weights()
 
-    def _body_terms(self, qdd: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(R added to the full force rows (n,), K_loc) of the bodies and elements."""
+    def _body_terms(
+        self, qdd: np.ndarray, q: np.ndarray, v: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """(R added to the full force rows (n,), K_loc, C_loc or None) of the bodies and
+        elements (with the bodies' drag: its K in K_loc, its C in C_loc)."""
         nc = self.nc
-        fl, Kl = self.system.local_forces(q)
+        sys_ = self.system
+        fl, Kl = sys_.local_forces(q)
         R = np.zeros(q.shape[0])
-        R[self.system._local] += fl
+        R[sys_._local] += fl
         R[nc:] += self.mb * qdd[nc:] - self.weights
-        return R, Kl
+        if not sys_.has_drag:
+            return R, Kl, None
+        Fd, Kd, Cd, _ = sys_.drag(self.t, q, v)
+        R[nc:] += Fd
+        Cl = np.zeros_like(Kl)
+        for k in range(0, self.nb, 3):  # local order: the rope's node (3), then the bodies
+            Kl[3 + k : 6 + k, 3 + k : 6 + k] += Kd[k : k + 3]
+            Cl[3 + k : 6 + k, 3 + k : 6 + k] = Cd[k : k + 3]
+        return R, Kl, Cl
 
     def saddle_residual(
         self,
@@ -582,15 +763,17 @@ class PayloadStepOperator:
             fmax, qmax = _saddle(Mq, F, G, lam, phi, bp, q[:nc], Rc)
         else:
             Rc, fmax, qmax, tan_c = out
-        Rb, Kl = self._body_terms(qdd, q)
+        Rb, Kl, Cl = self._body_terms(qdd, q, v)
         R = np.concatenate([Rc[:nc] + Rb[:nc], Rb[nc:], Rc[nc:]])
         fb = float(np.max(np.abs(Rb[nc:] + self.weights))) if self.nb else 0.0
         fmax = max(fmax, fb, float(np.max(np.abs(Rb[:nc]))) if nc else 0.0)
         qmax = max(qmax, float(np.max(np.abs(q[nc:]))))
-        return R, fmax, qmax, (PayloadTangent(tan_c, Kl) if tangent else None)
+        return R, fmax, qmax, (PayloadTangent(tan_c, Kl, Cl) if tangent else None)
 
     def jacobian(self, tangent: PayloadTangent, gp: float, bp: float) -> _PayloadSolver:
-        return _PayloadSolver(self, self.crane.jacobian(tangent.crane, gp, bp), tangent.K_loc, bp)
+        return _PayloadSolver(
+            self, self.crane.jacobian(tangent.crane, gp, bp), tangent.K_loc, bp, tangent.C_loc, gp
+        )
 
     # the parts of the step, for a caller that composes them (``dynamics``' fallback)
     def mass_times(self, qdd: np.ndarray) -> np.ndarray:
@@ -598,12 +781,12 @@ class PayloadStepOperator:
 
     def forces(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, PayloadTangent]:
         Fc, tan_c = self.crane.forces(q[: self.nc], v[: self.nc])
-        Rb, Kl = self._body_terms(np.zeros_like(q), q)
-        return np.concatenate([Fc, np.zeros(self.nb)]) + Rb, PayloadTangent(tan_c, Kl)
+        Rb, Kl, Cl = self._body_terms(np.zeros_like(q), q, v)
+        return np.concatenate([Fc, np.zeros(self.nb)]) + Rb, PayloadTangent(tan_c, Kl, Cl)
 
     def residual_forces(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         Fc = self.crane.residual_forces(q[: self.nc], v[: self.nc])
-        return np.concatenate([Fc, np.zeros(self.nb)]) + self._body_terms(np.zeros_like(q), q)[0]
+        return np.concatenate([Fc, np.zeros(self.nb)]) + self._body_terms(np.zeros_like(q), q, v)[0]
 
     def constraints(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         phi, G = self.crane.constraints(q[: self.nc], v[: self.nc])
@@ -613,10 +796,20 @@ class PayloadStepOperator:
 class _PayloadSolver:
     """The solver of ``PayloadStepOperator.jacobian`` (see there)."""
 
-    def __init__(self, op: PayloadStepOperator, crane_solver: Any, K_loc: np.ndarray, bp: float):
+    def __init__(
+        self,
+        op: PayloadStepOperator,
+        crane_solver: Any,
+        K_loc: np.ndarray,
+        bp: float,
+        C_loc: np.ndarray | None = None,
+        gp: float = 0.0,
+    ):
         nc, nb = op.nc, op.nb
         self.nc, self.nb, self.crane = nc, nb, crane_solver
         A = bp * K_loc
+        if C_loc is not None:  # the bodies' drag damping (the Jacobian's gamma' C)
+            A = A + gp * C_loc
         A[3:, 3:] += np.diag(op.mb)  # local order: the rope's node (3), then the bodies
         self.A_hh, self.A_hb, self.A_bh = A[:3, :3], A[:3, 3:], A[3:, :3]
         self.lu_bb = scipy.linalg.lu_factor(A[3:, 3:])
@@ -669,6 +862,47 @@ class _Anchored:
 
     def constraints(self, t: float, x: np.ndarray, v: np.ndarray) -> Constraints:
         return self.system.constraints(t, x, v)
+
+
+class PayloadEnergyAccounts(EnergyAccounts):
+    """The per-step energy check of a payload run (``dynamics.simulate``'s step_check;
+    docs/payload.md §5), the crane's (``crane.step_energy_excess``) on the whole system:
+
+        E = the crane's energy + the bodies' kinetic and gravity energy + the strain of
+            slings, rigidity bars and pin (``PayloadSystem.energies``' total)
+        E_moving = the crane's (kinetic + rope and runs' strain) + the bodies' kinetic +
+            sling, bar and pin strain
+        P = the crane's drive powers (trolley, hoist, slew, structural damping, wind):
+            the drives act on the crane only, and the bodies exchange work with the
+            crane through the rope's bottom node alone, an internal force of the whole
+
+    so a step passes when E1 - E0 - W <= ENERGY_CHECK_TOL (E_moving0 + E_moving1 + |W|)
+    + 1 J, W the drives' net work by the trapezoidal rule. The account of the last state
+    is kept (each step costs one energy and one power evaluation), and the work meter
+    reads the powers from it (``WorkMeter(accounts=...)``: it is handed the crane's
+    workspace and a ``CraneShare``, whose ``system`` / ``full`` are unwrapped here)."""
+
+    def account(self, system: Any, state: State) -> tuple[float, float, dict]:
+        """(E [J], E_moving [J], P [W]) of the full state of ``system`` (or of the
+        ``CraneShare`` the work meter hands over)."""
+        full = getattr(state, "full", None)
+        if full is not None:
+            system, state = state.system, full  # type: ignore[attr-defined]
+        m = self._last
+        if (
+            m is not None
+            and m[0] is system
+            and m[1] is state.q
+            and m[2] is state.v
+            and m[3] == state.t
+        ):
+            return m[4]
+        a = system.energy_account(state)
+        self._last = (system, state.q, state.v, state.t, a)
+        return a
+
+    def __call__(self, system: Any, s0: State, s1: State) -> tuple[float, float]:
+        return step_energy_excess(self.account(system, s0), self.account(system, s1), s1.t - s0.t)
 
 
 class PayloadRemesher:
@@ -735,6 +969,13 @@ def run_payload(
     run does; structured: the crane's own step with the bodies coupled by a rank-3
     update (``StructuredPayloadSystem``), else the generic sparse path (the same
     equations)."""
+    if not structured and crane.workspace().constraint_compliance(0.0) > 0.0:
+        # the generic sparse path's constraint rows have no compliance block (the
+        # integrator's zero (2,2) block): it would run the reeved crane unreeved
+        raise ValueError(
+            "run_payload(structured=False): the reeved crane (a compliant trolley "
+            "constraint) runs on the structured path only; allowed: structured=True"
+        )
     system = (StructuredPayloadSystem if structured else PayloadSystem)(crane, spec)
     state = system.static_start(options=options) if state is None else state
     rec: dict[str, list] = {k: [] for k in ("t", "h", "p", "pa", "ha", "T", "lam", "E")}
@@ -764,6 +1005,7 @@ def run_payload(
         on_output=on_output,
         after_step=remesh,
         keep_outputs=False,
+        step_check=PayloadEnergyAccounts(),
     )
     pa, ha = np.array(rec["pa"]), np.array(rec["ha"])
     pa[:, 0], ha[:, 0] = np.unwrap(pa[:, 0]), np.unwrap(ha[:, 0])

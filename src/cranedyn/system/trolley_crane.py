@@ -130,7 +130,9 @@ class TrolleyCrane:
     def system(self) -> TrolleyCraneSystem:
         return TrolleyCraneSystem(self)
 
-    def static_state(self, options: NewtonOptions = NewtonOptions()) -> tuple[State, TrolleyCraneSystem]:
+    def static_state(
+        self, options: NewtonOptions = NewtonOptions()
+    ) -> tuple[State, TrolleyCraneSystem]:
         """The crane at rest with the trolley at ``s_start`` (the crane's static start,
         trolley mass included) and the drive holding it: tau_0 = r times the along-track
         load there (bumpless start)."""
@@ -272,7 +274,9 @@ class TrolleyStepOperator:
         etad, qd, sd = v[:ns], v[ns : ns + nr], float(v[-1])
         etadd, qdd_r, sdd = qdd[:ns], qdd[ns : ns + nr], float(qdd[-1])
         rp = ws.rope_ws
-        Fr, K, C = rp.element_forces(t, np.ascontiguousarray(q), np.ascontiguousarray(qd), 1.0, tangent)
+        Fr, K, C = rp.element_forces(
+            t, np.ascontiguousarray(q), np.ascontiguousarray(qd), 1.0, tangent
+        )
         Mb, pm = rp.mass_blocks(t)
         Mq_r = chain_kron_matvec(rp.mass_scalar_blocks(t), pm, np.ascontiguousarray(qdd_r))
         phi_c, G = self.constraints(x, v)

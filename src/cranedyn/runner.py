@@ -53,12 +53,14 @@ from .io.results import (
     write_csv,
     write_summary,
 )
+from .io.trolley_summary import trolley_summary
 from .io.vtk import export_vtk
 from .io.winch_summary import winch_summary
 from .motion import motion_end
 from .scenario import Scenario, builtin_names, builtin_scenario, scenario_to_toml
 from .scenario.build import Setup, build
 from .scenario.site import site_obstacles
+from .scenario.trolley_drive import trolley_drive
 from .scenario.winch import winch_drive
 from .system.crane import CraneModel
 from .system.hoist_observables import ReevingTensions
@@ -68,6 +70,7 @@ from .system.observables import Observable, observables, slewing_observables
 from .system.payload_loop import payload_static_start, run_with_payload
 from .system.payload_observables import payload_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
+from .system.trolley_run import TrolleyOutputs, run_trolley
 from .system.winch_run import WinchOutputs, run_winch
 from .wind.observables import wind_observables
 
@@ -370,6 +373,8 @@ def _run_locked(
             outputs = (*outputs, *payload_observables(setup.payload))
         if scenario.winch is not None:  # [winch]: the drive's series (docs/winch.md)
             outputs = (*outputs, WinchOutputs())
+        if scenario.trolley_drive is not None:  # the drive's series (docs/trolley.md)
+            outputs = (*outputs, TrolleyOutputs())
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -610,6 +615,8 @@ def _run_started(
             summary.update(_payload_summary(recorder, setup))
         if scenario.winch is not None:
             summary.update(winch_summary(recorder))
+        if scenario.trolley_drive is not None:
+            summary.update(trolley_summary(recorder))
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,
@@ -694,6 +701,8 @@ def _winch_or_crane_run(scenario: Scenario) -> Callable[..., object]:
     """The time loop of the scenario: ``simulation.run`` (the prescribed hoist), or with
     a [winch] table ``winch_run.run_winch`` with its drive bound (the same arguments,
     callbacks and exceptions; the crane's static start is the winch's, drum held)."""
+    if scenario.trolley_drive is not None:  # [trolley_drive] (docs/trolley.md)
+        return _trolley_run(scenario)
     if scenario.winch is None:
         return run
     drive = winch_drive(scenario.winch)
@@ -702,6 +711,19 @@ def _winch_or_crane_run(scenario: Scenario) -> Callable[..., object]:
         return run_winch(parts, mesh, drive, *args, **kwargs)
 
     return winch_loop
+
+
+# --- [trolley_drive] (issue 14, docs/trolley.md) --------------------------------------
+def _trolley_run(scenario: Scenario) -> Callable[..., object]:
+    """``trolley_run.run_trolley`` with the scenario's drive bound (``simulation.run``'s
+    arguments, callbacks and exceptions; validation refuses it with a [winch] table)."""
+    assert scenario.trolley_drive is not None
+    drive = trolley_drive(scenario.trolley_drive)
+
+    def trolley_loop(parts: Any, mesh: Any, *args: Any, **kwargs: Any) -> object:
+        return run_trolley(parts, mesh, drive, *args, **kwargs)
+
+    return trolley_loop
 
 
 def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike[str]) -> list:
@@ -750,6 +772,14 @@ def describe(outcome: RunOutcome, scenario: Scenario, out_dir: str | os.PathLike
             f"{num('winch_peak_motor_torque_Nm', fmt='.1f', unit='N m')}, power "
             f"{num('winch_peak_motor_power_W', 1e3, '.1f', 'kW')}, line tension "
             f"{num('winch_peak_line_tension_N', 1e3, '.1f', 'kN')}"
+        )
+    if "trolley_peak_motor_torque_Nm" in s:  # a driven-trolley run (docs/trolley.md)
+        lines.append(
+            f"  trolley drive         peak motor torque "
+            f"{num('trolley_peak_motor_torque_Nm', fmt='.1f', unit='N m')}, power "
+            f"{num('trolley_peak_motor_power_W', 1e3, '.2f', 'kW')}, drive force "
+            f"{num('trolley_peak_drive_force_N', 1e3, '.2f', 'kN')}, speed "
+            f"{num('trolley_peak_speed_m_s', fmt='.3f', unit='m/s')}"
         )
     lines.append(
         f"  wall time             {s['wall_time_s']:.1f} s, real-time factor "

@@ -12,6 +12,7 @@ errors into messages naming the key and what is allowed is :mod:`.errors`.
 
 from __future__ import annotations
 
+import math
 import pathlib
 from collections.abc import Sequence
 from typing import Annotated, Any, Literal
@@ -57,6 +58,8 @@ __all__ = [
     "TableLaw",
     "TablePathSpec",
     "TrapezoidalLaw",
+    "TrolleyCommand",
+    "TrolleyDriveSection",
     "TrolleySection",
     "WinchCommand",
     "WinchSection",
@@ -1207,6 +1210,73 @@ class WinchSection(_Section):
     command: WinchCommand
 
 
+# --- the trolley drive (issue 14, docs/trolley.md): s_T a coordinate of the DAE --------
+class TrolleyCommand(_Section):
+    """The trolley speed command: a piecewise-linear table, end values held."""
+
+    times: list[float] = F(..., "Times of the table, strictly increasing", "s", "finite")
+    speeds: list[float] = F(
+        ..., "Trolley speeds at the times (+ out along the jib)", "m/s", "|v| <= 5", min_length=1
+    )
+
+    @model_validator(mode="after")
+    def _table(self) -> TrolleyCommand:
+        if len(self.times) != len(self.speeds):
+            raise ValueError(
+                f"times has {len(self.times)} entries, speeds {len(self.speeds)}: "
+                "they must have the same length"
+            )
+        if any(not math.isfinite(t) for t in self.times):
+            raise ValueError(f"times = {self.times}: must be finite [s]")
+        if any(b <= a for a, b in zip(self.times, self.times[1:])):
+            raise ValueError(f"times = {self.times}: must increase strictly [s]")
+        if any(not abs(v) <= 5.0 for v in self.speeds):
+            raise ValueError(f"speeds = {self.speeds}: |speed| must be <= 5 m/s")
+        return self
+
+
+class TrolleyDriveSection(_Section):
+    """The trolley drive (system/trolley_drive.py; docs/trolley.md): the winch's motor,
+    torque-speed curve, PI speed loop and brake through a gear and a wheel (or rope
+    drum), with rolling resistance. With this table the trolley's position is the
+    drive's; [motion]'s trolley law is the reference: the ideal path and the start."""
+
+    wheel_radius: float = F(
+        ..., "Wheel (or rope-drum) radius: travel per radian", "m", "0 < r <= 1", gt=0, le=1
+    )
+    drum_inertia: float = F(..., "Wheel / drum inertia", "kg m^2", "0 .. 1e5", ge=0, le=1e5)
+    motor_inertia: float = F(0.0, "Motor inertia (motor side)", "kg m^2", "0 .. 1e3", ge=0, le=1e3)
+    gear_ratio: float = F(1.0, "Motor speed / wheel speed", "-", "1 .. 1000", ge=1, le=1000)
+    rated_torque: float = F(
+        ..., "Motor torque up to the base speed (motor side)", "N m", "0 < T <= 1e5", gt=0, le=1e5
+    )
+    base_speed: float = F(
+        ..., "Motor base speed (constant power above)", "rad/s", "0 < w <= 1e4", gt=0, le=1e4
+    )
+    kp: float = F(
+        ..., "Speed loop proportional gain (wheel side)", "N m s/rad", "0 .. 1e9", ge=0, le=1e9
+    )
+    ki: float = F(
+        0.0, "Speed loop integral gain (wheel side)", "N m/rad", "0 .. 1e10", ge=0, le=1e10
+    )
+    brake_torque: float = F(
+        0.0, "Brake holding torque (wheel side)", "N m", "0 .. 1e7", ge=0, le=1e7
+    )
+    brake_slip_speed: float = F(
+        1e-3, "Brake regularisation speed (wheel side)", "rad/s", "1e-6 .. 1", ge=1e-6, le=1.0
+    )
+    fault_time: float | None = F(
+        None, "Time of a drive fault (motor off, brake on); none: no fault", "s", ">= 0", ge=0
+    )
+    rolling_resistance: float = F(
+        0.0, "Rolling resistance coefficient (of the wheel load)", "-", "0 .. 0.1", ge=0, le=0.1
+    )
+    rolling_speed: float = F(
+        1e-2, "Rolling resistance regularisation speed", "m/s", "1e-4 .. 1", ge=1e-4, le=1.0
+    )
+    command: TrolleyCommand
+
+
 # --------------------------------------------------------------------------------------
 # --- the site's obstacles (issue 13): the payload path checked against them ----------
 MAX_OBSTACLES = 100
@@ -1310,6 +1380,7 @@ class Scenario(_Section):
     site: SiteSection | None = None  # no [site] table: no obstacles (docs/scenarios.md)
     payload: PayloadSection | None = None  # no [payload]: the point-mass hook (docs/payload.md)
     winch: WinchSection | None = None  # no [winch] table: the prescribed hoist
+    trolley_drive: TrolleyDriveSection | None = None  # none: the prescribed trolley law
 
     _base_dir: str = PrivateAttr(default="")
 

@@ -287,6 +287,7 @@ def scenario_to_toml(scenario: Scenario, *, inline_tables: bool = False) -> str:
         *(("site",) if "site" in d else ()),  # only with a [site] table (obstacles)
         *(("payload",) if "payload" in d else ()),  # only with [payload] (docs/payload.md)
         *(("winch",) if "winch" in d else ()),  # only with a [winch] table (docs/winch.md)
+        *(("trolley_drive",) if "trolley_drive" in d else ()),  # docs/trolley.md
     ):
         body = d.get(section, {})
         lines.append("")

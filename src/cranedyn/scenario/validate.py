@@ -27,6 +27,7 @@ from .errors import ScenarioError, validation_messages
 from .payload import check_payload
 from .schema import Scenario, SlewDriveLaw
 from .site import check_site
+from .trolley_drive import check_trolley_drive
 from .winch import check_winch
 from .wind import check_wind
 
@@ -89,6 +90,7 @@ def check_scenario(s: Scenario) -> list[str]:
         except ScenarioError as err:  # pragma: no cover - the laws were built above
             errors += err.errors
     errors += check_reeving(s, trolley)
+    errors += check_trolley_drive(s, trolley)  # [trolley_drive] (docs/trolley.md)
     return errors + check_wind(s) + check_payload(s) + check_winch(s)
 
 

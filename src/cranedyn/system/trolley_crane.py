@@ -49,7 +49,7 @@ from ..integrate.linear import chain_kron_matvec
 from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
 from ..integrate.scheme import AlphaScheme, generalized_alpha
-from ..integrate.system import Prescribed
+from ..integrate.system import ConvergenceError, Prescribed
 from ..motion.profiles import Constant
 from .crane import CraneModel, CraneParts, CraneWorkspace, structure_forces
 from .protocols import track_frame
@@ -131,14 +131,16 @@ class TrolleyCrane:
         return TrolleyCraneSystem(self)
 
     def static_state(
-        self, options: NewtonOptions = NewtonOptions()
+        self, options: NewtonOptions = NewtonOptions(), crane_state: State | None = None
     ) -> tuple[State, TrolleyCraneSystem]:
         """The crane at rest with the trolley at ``s_start`` (the crane's static start,
-        trolley mass included) and the drive holding it: tau_0 = r times the along-track
-        load there (bumpless start)."""
+        trolley mass included, or ``crane_state`` when given: that start) and the drive
+        holding it: tau_0 = r times the along-track load there (bumpless start)."""
         s0 = self.s_start
-        parts = replace(self.parts, trolley_law=Constant(s0))
-        st = static_start(CraneModel(parts, self.mesh), options=options)
+        st = crane_state
+        if st is None:
+            parts = replace(self.parts, trolley_law=Constant(s0))
+            st = static_start(CraneModel(parts, self.mesh), options=options)
         sys_ = self.system()
         x = np.concatenate([st.q, [s0]])
         zero = np.zeros_like(x)
@@ -232,9 +234,13 @@ class TrolleyStepOperator:
         raise NotImplementedError
 
     def track(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(r_P, J, J', t_P) at the iterate's s_T and eta [m, -, 1/m... per mode, -]."""
+        """(r_P [m], J, J' [1/m], t_P [-]) at the iterate's s_T and eta (J per unit modal
+        coordinate)."""
         ns = self.ns
-        X, J, dJ, dX = track_frame(self.m.parts.structure, float(x[-1]))
+        try:
+            X, J, dJ, dX = track_frame(self.m.parts.structure, float(x[-1]))
+        except ValueError as err:  # off the track: this step's iterate (or the run) left it
+            raise ConvergenceError(f"trolley drive: {err}", t=self.t) from None
         eta = x[:ns]
         rP = X + self.offset + (J @ eta if ns else 0.0)
         tP = dX + (dJ @ eta if ns else 0.0)

@@ -15,6 +15,7 @@ __all__ = [
     "FIGURES",
     "PAYLOAD_FIGURE_STEMS",
     "SLEW_FIGURE_STEMS",
+    "TROLLEY_FIGURE_STEMS",
     "WINCH_FIGURE_STEMS",
     "Results",
     "ResultsError",
@@ -39,6 +40,8 @@ FIGURES = [
 STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_field"}
 # written as well for a winch-driven run (results with winch_drum_speed; viz/winch.py)
 WINCH_FIGURE_STEMS = ["winch_drive"]
+# written as well for a driven-trolley run (results with trolley_drive_speed; viz/trolley.py)
+TROLLEY_FIGURE_STEMS = ["trolley_drive"]
 # written as well for a slewing run (results with slew_angle; viz/slewing.py)
 SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
 # written as well for a reeved run (results with fall_tension_1; viz/hoisting.py)
@@ -118,6 +121,10 @@ def plot_results(
     from . import winch as W
 
     for stem, fn in W.WINCH_FIGURES.items():  # each None without a [winch] table
+        save(stem, fn(r))
+    from . import trolley as TD
+
+    for stem, fn in TD.TROLLEY_FIGURES.items():  # each None without a [trolley_drive] table
         save(stem, fn(r))
     for stem, fn in SL.SLEW_FIGURES.items():  # each None for a planar run
         save(stem, fn(r))

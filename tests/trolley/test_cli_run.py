@@ -199,3 +199,17 @@ def test_a_reference_law_moving_at_the_start_is_refused():
     errors = check_trolley_drive(s, moving)
     assert len(errors) == 1 and errors[0].startswith("motion.trolley: moving at 0.5 m/s")
     assert check_trolley_drive(s, ConstantSpeed(14.0, 0.5, t_start=1.0, ramp=0.5)) == []
+
+
+def test_docs_list_every_trolley_drive_key():
+    """docs/trolley.md §6 has a row per key of the schema, with its unit and range."""
+    from cranedyn.scenario.schema import TrolleyCommand, TrolleyDriveSection
+
+    doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "trolley.md").read_text()
+    for model in (TrolleyDriveSection, TrolleyCommand):
+        for name, f in model.model_fields.items():
+            extra = f.json_schema_extra if isinstance(f.json_schema_extra, dict) else {}
+            row = f"| `{name}` | {extra.get('unit', '-')} |"
+            assert row in doc, row
+            allowed = str(extra.get("allowed", "") or "any").replace("|", "\\|")
+            assert allowed in doc, (name, allowed)

@@ -18,7 +18,7 @@ import pytest
 import xarray as xr
 
 from cranedyn.cli import main
-from cranedyn.scenario import builtin_scenario, load_scenario, scenario_to_toml
+from cranedyn.scenario import load_scenario, scenario_to_toml
 from cranedyn.scenario.build import build
 from cranedyn.scenario.trolley_drive import trolley_drive
 from cranedyn.system.simulation import run as crane_run
@@ -179,14 +179,18 @@ def test_bad_trolley_drive_input_exits_2_naming_the_field(tmp_path, capsys, old,
 def test_without_the_table_the_prescribed_law_runs_unchanged():
     """No [trolley_drive]: the runner's time loop is ``simulation.run`` itself (the
     prescribed trolley law, the same operations as before: paper-straight's rmse_m
-    1.4437808592286934 m on this branch, as on main), and a scenario's file has no
+    1.44378085922 m on this branch as on its base), and the scenario's file has no
     [trolley_drive] table."""
     from cranedyn.runner import _time_loop
+    from cranedyn.scenario import load_scenario_text
 
-    setup = build(builtin_scenario("paper-straight"), use_cache=True)
+    text = SCENARIO[: SCENARIO.index("[trolley_drive]")].replace("mass = 500.0\n", "")
+    setup = build(load_scenario_text(text))
     assert setup.scenario.trolley_drive is None
     assert _time_loop(setup) is crane_run
     assert "trolley_drive" not in scenario_to_toml(setup.scenario)
+    with_table = build(load_scenario_text(SCENARIO))
+    assert _time_loop(with_table) is not crane_run
 
 
 def test_a_reference_law_moving_at_the_start_is_refused():

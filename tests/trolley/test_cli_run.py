@@ -217,3 +217,22 @@ def test_docs_list_every_trolley_drive_key():
             assert row in doc, row
             allowed = str(extra.get("allowed", "") or "any").replace("|", "\\|")
             assert allowed in doc, (name, allowed)
+
+
+def test_recover_of_a_killed_run_keeps_the_trolley_summary(trolley_run, tmp_path):
+    """A run killed outright leaves results.nc.part; `cranedyn recover` rebuilds the
+    summary from it, the trolley drive's keys included (read from the same columns)."""
+    from cranedyn.io.trolley_summary import TROLLEY_SUMMARY_KEYS
+
+    _path, out, _ = trolley_run
+    folder = tmp_path / "killed"
+    folder.mkdir()
+    (folder / "results.nc.part").write_bytes((out / "results.nc").read_bytes())
+    (folder / "scenario.toml").write_text((out / "scenario.toml").read_text())
+    (folder / "summary.json").write_text(json.dumps({"status": "running"}))
+    assert main(["recover", str(folder)]) == 0
+    done = json.loads((out / "summary.json").read_text())
+    got = json.loads((folder / "summary.json").read_text())
+    assert got["status"] == "killed"
+    for key in TROLLEY_SUMMARY_KEYS:
+        assert got[key] == done[key], key

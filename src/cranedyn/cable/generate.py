@@ -186,7 +186,8 @@ the definitions (docs/model.md §1). Lengths in m; matrices are per unit rhoA (k
 from math import sqrt
 
 import numpy as np
-from numba import njit
+
+from ..jit import njit
 
 '''
 

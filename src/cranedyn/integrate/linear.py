@@ -32,7 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
-from numba import njit
+
+from ..jit import njit
 
 # half bandwidth of chained 12x12 blocks overlapping by 6 coordinates
 CHAIN_BANDWIDTH = 11

@@ -14,7 +14,8 @@ do, the system provides forces, tangent and mass; the integrator forms the step.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from ..jit import njit
 
 
 @njit(cache=True)

@@ -207,6 +207,11 @@ def main() -> None:
         default=None,
         help="empty folder for the caches (cranedyn/, numba/), kept for warm runs after",
     )
+    ap.add_argument(
+        "--warm-numba",
+        default=None,
+        help="a filled numba cache (NOT a cold start: the floor without compilation)",
+    )
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--t0", type=float, default=0.0, help=argparse.SUPPRESS)
@@ -221,7 +226,7 @@ def main() -> None:
             sys.exit(f"--keep-caches {d}: must be empty or absent (the run starts cold)")
     base = a.keep_caches or tempfile.mkdtemp()
     env["CRANEDYN_CACHE"] = os.path.join(base, "cranedyn")
-    env["NUMBA_CACHE_DIR"] = os.path.join(base, "numba")
+    env["NUMBA_CACHE_DIR"] = a.warm_numba or os.path.join(base, "numba")
     tree = pathlib.Path(a.tree).resolve() if a.tree else HERE.parent
     env["PYTHONPATH"] = str(tree / "src")
     if a.opt is not None:
@@ -245,6 +250,7 @@ def main() -> None:
         tree=str(tree),
         numba_opt=a.opt,
         callee_opt_env=os.environ.get("CRANEDYN_CALLEE_OPT"),
+        warm_numba_cache=a.warm_numba,
         load_avg=os.getloadavg(),
         date_utc=time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()),
     )

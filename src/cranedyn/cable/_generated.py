@@ -7,8 +7,7 @@ the definitions (docs/model.md §1). Lengths in m; matrices are per unit rhoA (k
 from math import sqrt
 
 import numpy as np
-
-from ..jit import njit
+from numba import njit
 
 
 

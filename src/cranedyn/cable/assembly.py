@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-
-from ..jit import njit
+from numba import njit
 
 
 @njit(cache=True)

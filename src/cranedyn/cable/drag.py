@@ -34,8 +34,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
-from ..jit import njit
 from . import _generated as gen
 
 # t [s], points (n, 3) [m] -> wind velocity V (n, 3) [m/s] and dV/dz (n, 3) [1/s]

@@ -51,9 +51,9 @@ from math import sqrt
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike
 
-from ..jit import njit
 from . import _generated as gen
 from .assembly import _gather, _scatter
 

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 from numpy.typing import ArrayLike
 
 from ..constants import GRAVITY_VECTOR
@@ -25,7 +26,6 @@ from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Forces, Prescribed
-from ..jit import njit
 from .assembly import ChainPattern, gather, scatter
 from .drag import DragShapes, RopeAero, hook_drag, rope_drag
 from .element import (

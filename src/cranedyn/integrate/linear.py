@@ -32,8 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
-
-from ..jit import njit
+from numba import njit
 
 # half bandwidth of chained 12x12 blocks overlapping by 6 coordinates
 CHAIN_BANDWIDTH = 11

@@ -14,8 +14,7 @@ do, the system provides forces, tangent and mass; the integrator forms the step.
 from __future__ import annotations
 
 import numpy as np
-
-from ..jit import njit
+from numba import njit
 
 
 @njit(cache=True)

@@ -35,12 +35,11 @@ import time
 import weakref
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import h5netcdf
 import h5py
 import numpy as np
-import xarray as xr
 
 from .. import __version__
 from ..motion.paths import Path as PayloadPath
@@ -54,6 +53,9 @@ from ..system.as_built import AsBuilt
 from ..system.observables import Frame, Observable, default_observables
 from ..system.track import RigidTrack
 from .cache import entry_path
+
+if TYPE_CHECKING:  # xarray (with pandas, ~0.6 s to import) only where it is used: reading
+    import xarray as xr
 
 # (name, unit, long name) of the scalar series, in CSV column order
 SERIES = [
@@ -695,6 +697,8 @@ class Recorder:
     # ------------------------------------------------------------------ output
     def dataset(self, attrs: dict | None = None) -> xr.Dataset:
         """All rows as an xarray Dataset (loads everything: for short runs and tests)."""
+        import xarray as xr
+
         names = ["time"] + [n for n, _, _ in self.series] + ["peak_stress_element", *ROPE_FIELDS]
         self.flush()
         has_eta = bool(self._store.n_modes) if self._store.n else False
@@ -1241,6 +1245,8 @@ def load_results(folder: str | os.PathLike[str]) -> Results:
         raise ResultsError(
             f"no results.nc in {str(folder)!r} (is it the --out folder of `cranedyn run`?)"
         )
+    import xarray as xr  # here, not at module import: a run writes with h5py alone
+
     try:
         with xr.open_dataset(nc, engine="h5netcdf") as ds:
             ds = ds.load()

@@ -38,10 +38,10 @@ from functools import cached_property
 from typing import Protocol
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from ..constants import G
-from ..jit import njit
 from .assembly import element_dofs, element_geometry, local_matrices
 from .model import StructureModel
 

@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 from ..cable import _generated as gen
 from ..cable.drag import RopeAero
@@ -56,7 +57,6 @@ from ..integrate.linear import (
 )
 from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
-from ..jit import njit
 from .protocols import DriveLaw, TrackStructure, track_frame
 from .reeving import Reeving
 from .rope import RemeshRule, RopeMesh, rope_model

@@ -49,10 +49,10 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
+from numba import njit
 
 from ..cable.assembly import gather
 from ..cable.element import axial_strain, gauss_rule
-from ..jit import njit
 from ..structure.stress import ModalBasis, StressMap, stress_map
 from .protocols import TrackStructure
 

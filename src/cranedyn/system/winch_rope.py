@@ -59,6 +59,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
+from numba import njit
 
 from ..cable import _generated as gen
 from ..cable.assembly import gather, kron_i3, scatter
@@ -79,7 +80,6 @@ from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
 from ..integrate.scheme import AlphaScheme, generalized_alpha
 from ..integrate.system import ConvergenceError, Prescribed
-from ..jit import njit
 from .crane import (
     CraneModel,
     CraneParts,

@@ -1,6 +1,6 @@
 """The closed loop (and so `cranedyn compare`, the Gymnasium env, campaigns and the FMU)
 refuses the scenario tables its plants do not carry, instead of ignoring them: a
-[winch], a reeved [hoist] and a [payload] each give a ScenarioError naming the key,
+[winch], a reeved [hoist], a [trolley_drive] and a [payload] each give a ScenarioError naming the key,
 and the CLI exits 2 before building anything."""
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ from cranedyn.scenario import (
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 WINCH = ROOT / "examples" / "winch" / "paper-straight-winch.toml"
 PAYLOAD = ROOT / "examples" / "payload" / "beam-lift.toml"
+TROLLEY = ROOT / "examples" / "trolley" / "rigid-trolley-drive.toml"
 
 
 def test_the_built_ins_are_accepted() -> None:
@@ -30,7 +31,9 @@ def test_the_built_ins_are_accepted() -> None:
 
 
 @pytest.mark.parametrize(
-    ("path", "key"), [(WINCH, "winch:"), (PAYLOAD, "payload:")], ids=["winch", "payload"]
+    ("path", "key"),
+    [(WINCH, "winch:"), (PAYLOAD, "payload:"), (TROLLEY, "trolley_drive:")],
+    ids=["winch", "payload", "trolley-drive"],
 )
 def test_winch_and_payload_are_refused_by_name(path: pathlib.Path, key: str) -> None:
     sc = load_scenario(path)
@@ -52,8 +55,9 @@ def test_reeving_is_refused_and_single_fall_accepted() -> None:
     [
         ["compare", str(PAYLOAD), "--out", "{tmp}/cmp"],
         ["fmu", "export", str(WINCH), "--out", "{tmp}/x.fmu"],
+        ["fmu", "export", str(TROLLEY), "--out", "{tmp}/t.fmu"],
     ],
-    ids=["compare-payload", "fmu-winch"],
+    ids=["compare-payload", "fmu-winch", "fmu-trolley-drive"],
 )
 def test_cli_exits_2_naming_the_key(argv: list[str], tmp_path: pathlib.Path, capsys) -> None:
     code = main([a.format(tmp=tmp_path) for a in argv])

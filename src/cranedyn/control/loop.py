@@ -451,7 +451,8 @@ class LoopResult:
 def closed_loop_refusals(sc: Scenario, payload: bool = False) -> list[str]:
     """The scenario tables the closed loop's plants do not carry (their drives command
     one fall's prescribed length on a point-mass hook), each naming its key: without
-    this a [winch], a reeved [hoist] or a [payload] would be ignored silently. Empty
+    this a [winch], a reeved [hoist], a [trolley_drive] or a [payload] would be ignored
+    silently. Empty
     when the loop can run ``sc``. payload: the plant carries the bodies
     (``control.payload_plant.PayloadPlant``), so [payload] is not refused."""
     out = []
@@ -464,6 +465,12 @@ def closed_loop_refusals(sc: Scenario, payload: bool = False) -> list[str]:
         out.append(
             f"hoist.reeving: {sc.hoist.reeving!r}: the closed loop's plants hang a single "
             "fall (docs/hoisting.md); allowed: 'single'"
+        )
+    if sc.trolley_drive is not None:
+        out.append(
+            "trolley_drive: the closed loop drives the trolley by its own drive model; a "
+            "[trolley_drive] table is for `cranedyn run` only (docs/trolley.md); allowed: "
+            "no [trolley_drive]"
         )
     if sc.payload is not None and not payload:
         out.append(

@@ -78,7 +78,12 @@ def modes(
         sigma = -1e-6 * float(np.mean(Kff.diagonal() / np.maximum(Mff.diagonal(), 1e-30)))
     lu = spla.splu((Kff - sigma * Mff).tocsc())
     op = spla.LinearOperator(Kff.shape, matvec=lu.solve, dtype=float)
-    w2, V = spla.eigsh(Kff, k=n, M=Mff, sigma=sigma, which="LM", OPinv=op, tol=1e-12)
+    # a fixed start vector: ARPACK's own is random (and advances from call to call), so
+    # the modes, and with them every run's last digits, would differ from one build of
+    # the same model to the next (a degenerate pair's basis even by O(1)); seeded normal
+    # entries, not ones, so that no symmetric structure's antisymmetric modes start at 0
+    v0 = np.random.default_rng(20251103).standard_normal(nf)
+    w2, V = spla.eigsh(Kff, k=n, M=Mff, sigma=sigma, which="LM", OPinv=op, tol=1e-12, v0=v0)
     return _finish(model, free, w2, V, Mff)
 
 

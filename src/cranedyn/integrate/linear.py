@@ -300,17 +300,34 @@ def _factor_leading(d, ul, bw, G_s, threshold):
 
 @njit(cache=True)
 def _leading_columns(ul, bw, m):
-    """Y = A_r^-1 [I_m; 0] (n_r, m) from the factors of ``band_ul``."""
+    """Y = A_r^-1 [I_m; 0] (n_r, m) from the factors of ``band_ul``: ``ul_solve`` of the
+    unit vectors e_c, the m columns in one pass (each column's operations the same, in
+    the same order: the same numbers; the m independent sums share the loads of the
+    factors). U^-1 e_c is nonzero in its first c + 1 entries only (U unit upper), so
+    the bottom-up pass starts at row m - 1; ``ul_solve`` skips the zero entries the same
+    way (x_j = 0 subtracts nothing)."""
     nr = ul.shape[1]
+    kv = 2 * bw
     Y = np.zeros((nr, m))
-    y = np.empty(nr)
     for c in range(m):
-        for i in range(nr):
-            y[i] = 0.0
-        y[c] = 1.0
-        ul_solve(ul, bw, y)
-        for i in range(nr):
-            Y[i, c] = y[i]
+        Y[c, c] = 1.0
+    for j in range(min(m, nr) - 1, -1, -1):  # z = U^-1 e_c, bottom up
+        for c in range(m):
+            xj = Y[j, c]
+            if xj != 0.0:
+                for i in range(max(0, j - bw), j):
+                    Y[i, c] -= ul[kv + i - j, j] * xj
+    acc = np.empty(m)
+    for j in range(nr):  # L^-1 z, top down
+        for c in range(m):
+            acc[c] = Y[j, c]
+        for k in range(max(0, j - bw), j):
+            f = ul[kv + j - k, k]
+            for c in range(m):
+                acc[c] -= f * Y[k, c]
+        piv = ul[kv, j]
+        for c in range(m):
+            Y[j, c] = acc[c] / piv
     return Y
 
 

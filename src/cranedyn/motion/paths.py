@@ -42,6 +42,7 @@ __all__ = [
     "ZTrack",
     "drives_from_path",
     "track_function",
+    "track_one",
 ]
 
 #: the height of the rope's top point along the track: a number (a level track) or a
@@ -49,6 +50,8 @@ __all__ = [
 ZTrack = float | Callable[[float], "float | tuple[float, float, float]"]
 #: the vectorised track height ``x_array -> (z, dz/dx, d2z/dx2)`` (see :func:`track_function`)
 TrackFunction = Callable[[np.ndarray], LawSamples]
+# a path at one time: ((x, z), (x', z'), (x'', z'')) [m, m/s, m/s^2], Python floats
+PointSample = tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
 
 
 class Path:
@@ -63,6 +66,17 @@ class Path:
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         p, pd, pdd = self.sample(np.asarray([t], dtype=float))
         return p[0], pd[0], pdd[0]
+
+    def at(self, t: float, /) -> PointSample:
+        """The path at one time t [s] in Python floats: ((x, z), (x', z'), (x'', z''))
+        [m, m/s, m/s^2], the numbers of ``sample`` (subclasses evaluate it without
+        arrays: the drive laws ask at one time per step)."""
+        p, pd, pdd = self.sample(np.asarray([t], dtype=float))
+        return (
+            (float(p[0, 0]), float(p[0, 1])),
+            (float(pd[0, 0]), float(pd[0, 1])),
+            (float(pdd[0, 0]), float(pdd[0, 1])),
+        )
 
     @property
     def accel_phases(self) -> list[float]:
@@ -180,11 +194,26 @@ class StraightPath(_ProfiledPath):
             profile=profile,
             who="StraightPath",
         )
+        # (p0, dp/dsigma, sigma at p0) as Python floats, for ``at``
+        self._one_floats = (
+            (float(self.p0[0]), float(self.p0[1])),
+            (float(self._dir[0]), float(self._dir[1])),
+            float(self._s0),
+        )
 
     def sample(self, t: ArrayLike, /) -> LawSamples:
         s, sd, sdd = self.law.sample(t)
         p = self.p0 + (s - self._s0)[:, None] * self._dir
         return p, sd[:, None] * self._dir, sdd[:, None] * self._dir
+
+    def at(self, t: float, /) -> PointSample:
+        """``sample``'s expressions at one time in Python floats (elementwise float64
+        arithmetic in the same order: the same numbers; ``law(t)`` equals its
+        ``sample``)."""
+        s, sd, sdd = self.law(t)
+        (x0, z0), (dx, dz), s0 = self._one_floats
+        u = s - s0
+        return (x0 + u * dx, z0 + u * dz), (sd * dx, sd * dz), (sdd * dx, sdd * dz)
 
 
 def _bernstein_curve(P: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -397,6 +426,10 @@ class OffsetPath(Path):
         p, pd, pdd = self.base.sample(t)
         return p + self.offset, pd, pdd
 
+    def at(self, t: float, /) -> PointSample:
+        (x, z), pd, pdd = self.base.at(t)
+        return (x + float(self.offset[0]), z + float(self.offset[1])), pd, pdd
+
 
 def track_function(z_track: ZTrack) -> TrackFunction:
     """Normalise ``z_track`` into a vectorised ``x -> (z, dz/dx, d2z/dx2)``.
@@ -415,6 +448,7 @@ def track_function(z_track: ZTrack) -> TrackFunction:
             return np.full(x.shape, zc), np.zeros(x.shape), np.zeros(x.shape)
 
         const.constant = zc  # type: ignore[attr-defined]
+        const.one = lambda xv: (zc, 0.0, 0.0)  # type: ignore[attr-defined]
         return const
     if not callable(z_track):
         raise TypeError(f"z_track must be a number or a callable, got {type(z_track).__name__}")
@@ -435,7 +469,22 @@ def track_function(z_track: ZTrack) -> TrackFunction:
         out = np.array([one(v) for v in x.ravel()], dtype=float).reshape(x.shape + (3,))
         return out[..., 0], out[..., 1], out[..., 2]
 
+    fn.one = one  # type: ignore[attr-defined]  # x -> (z, z', z'') at one x, floats
     return fn
+
+
+def track_one(zt: TrackFunction) -> Callable[[float], tuple[float, ...]]:
+    """The one-point form x -> (z, dz/dx, d2z/dx2) (Python floats) of a ``track_function``
+    result: the numbers of ``zt`` at that x, without its arrays."""
+    one = getattr(zt, "one", None)
+    if one is not None:
+        return one
+
+    def from_arrays(xv: float) -> tuple[float, ...]:
+        z, z1, z2 = zt(np.asarray([xv], dtype=float))
+        return float(np.ravel(z)[0]), float(np.ravel(z1)[0]), float(np.ravel(z2)[0])
+
+    return from_arrays
 
 
 def drives_from_path(path: Path, z_track: ZTrack) -> tuple[FunctionLaw, FunctionLaw]:
@@ -469,6 +518,26 @@ def drives_from_path(path: Path, z_track: ZTrack) -> tuple[FunctionLaw, Function
         z, z1, z2 = zt(x)
         return (z - p[:, 1], z1 * xd - pd[:, 1], z2 * xd**2 + z1 * xdd - pdd[:, 1])
 
+    # the same two laws at one time (each step asks at one t): ``rope``'s expressions in
+    # Python floats, elementwise in the same order (xd**2 as numpy's square, xd * xd),
+    # over the path's ``at`` and the track's one-point form: the same numbers
+    zt_one = track_one(zt)
+    last: list = [None, None]  # the last (t, path.at(t)): both laws ask at each t
+
+    def at(t: float) -> PointSample:
+        if last[0] != t:
+            last[0], last[1] = t, path.at(t)
+        return last[1]
+
+    def trolley_one(t: float) -> tuple[float, float, float]:
+        p, pd, pdd = at(t)
+        return p[0], pd[0], pdd[0]
+
+    def rope_one(t: float) -> tuple[float, float, float]:
+        (x, pz), (xd, pzd), (xdd, pzdd) = at(t)
+        z, z1, z2 = zt_one(x)
+        return z - pz, z1 * xd - pzd, z2 * (xd * xd) + z1 * xdd - pzdd
+
     tl, rl = (
         FunctionLaw(
             fn,
@@ -478,8 +547,12 @@ def drives_from_path(path: Path, z_track: ZTrack) -> tuple[FunctionLaw, Function
             breakpoints=path.breakpoints,
             min_knot_spacing=path.min_knot_spacing,
             name=name,
+            one=one,
         )
-        for fn, name in ((trolley, "PathTrolley"), (rope, "PathRopeLength"))
+        for fn, name, one in (
+            (trolley, "PathTrolley", trolley_one),
+            (rope, "PathRopeLength", rope_one),
+        )
     )
     return tl, rl
 

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .law import LawSamples, PlannedLaw
-from .paths import Path, ZTrack, track_function
+from .paths import Path, ZTrack, track_function, track_one
 from .profiles import FunctionLaw, JerkLimited
 from .tables import Table, TableError, read_csv_columns
 
@@ -371,6 +371,31 @@ def drives_from_path3d(
     def slew(t: np.ndarray) -> LawSamples:
         return path.cylindrical(t)[1]
 
+    # the three laws at one time (each step asks at one t): the path's cylindrical
+    # samples as Python floats, and ``rope``'s expressions on them elementwise in the
+    # same order (r1**2 as numpy's square, r1 * r1) over the track's one-point form:
+    # the same numbers without the arrays
+    zt_one = track_one(zt)
+    last: list = [None, None]  # the last (t, cylindrical samples as floats)
+
+    def cyl(t: float) -> tuple[tuple[float, float, float], ...]:
+        if last[0] != t:
+            c = path.cylindrical(np.asarray([t], dtype=float))
+            last[0] = t
+            last[1] = tuple(tuple(float(np.ravel(v)[0]) for v in axis) for axis in c)
+        return last[1]
+
+    def trolley_one(t: float) -> tuple[float, float, float]:
+        return cyl(t)[0]
+
+    def rope_one(t: float) -> tuple[float, float, float]:
+        (r, r1, r2), _, (z, z1, z2) = cyl(t)
+        h, h1, h2 = zt_one(r)
+        return h - z, h1 * r1 - z1, h2 * (r1 * r1) + h1 * r2 - z2
+
+    def slew_one(t: float) -> tuple[float, float, float]:
+        return cyl(t)[1]
+
     laws = tuple(
         FunctionLaw(
             fn,
@@ -380,11 +405,12 @@ def drives_from_path3d(
             breakpoints=path.breakpoints,
             min_knot_spacing=path.min_knot_spacing,
             name=name,
+            one=one,
         )
-        for fn, name in (
-            (trolley, "Path3DTrolley"),
-            (rope, "Path3DRopeLength"),
-            (slew, "Path3DSlew"),
+        for fn, name, one in (
+            (trolley, "Path3DTrolley", trolley_one),
+            (rope, "Path3DRopeLength", rope_one),
+            (slew, "Path3DSlew", slew_one),
         )
     )
     return laws[0], laws[1], laws[2]

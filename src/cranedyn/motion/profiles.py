@@ -430,8 +430,12 @@ class FunctionLaw(SampledLaw):
         breakpoints: Sequence[float] | None = None,
         min_knot_spacing: float = math.inf,
         name: str = "FunctionLaw",
+        one: Callable[[float], tuple[float, float, float]] | None = None,
     ):
         self._fn = fn
+        # one(t) -> (x, xd, xdd): fn at one time in Python floats, the same numbers
+        # (elementwise float64 arithmetic in the same order) without fn's arrays
+        self._one = one
         self.t_start = float(t_start)
         self.t_end = float(t_end)
         self._accel = list(accel_phases)
@@ -468,9 +472,12 @@ class FunctionLaw(SampledLaw):
         last = self._last
         if last is not None and last[0] == t:
             return last[1]
-        # one time: the function's first values, without ``sample``'s broadcast copies
-        x, xd, xdd = self._fn(np.asarray([t], dtype=float))
-        out = (float(np.ravel(x)[0]), float(np.ravel(xd)[0]), float(np.ravel(xdd)[0]))
+        if self._one is not None:
+            x1, xd1, xdd1 = self._one(float(t))
+            out = (float(x1), float(xd1), float(xdd1))
+        else:  # one time: the function's first values, without ``sample``'s broadcast copies
+            x, xd, xdd = self._fn(np.asarray([t], dtype=float))
+            out = (float(np.ravel(x)[0]), float(np.ravel(xd)[0]), float(np.ravel(xdd)[0]))
         self._last = (float(t), out)
         return out
 

@@ -154,12 +154,19 @@ class ReducedStructure:
         linear in x between stations a, b, so X_P and J interpolate the stations':
         J = (1 - xi) J_a + xi J_b (``_track_stations``).
         """
+        return self.track_frame(x)[:3]
+
+    def track_frame(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(X_P, J, dJ/dx, dX_P/dx) at x: ``track_jacobian`` and ``track_tangent`` from
+        one station look-up (the trolley point asks for all four at each time step)."""
         X, J = self._track_stations
         a, xi, l_ab = self._track.locate(x)
+        Xa, Xb, Ja, Jb = X[a], X[a + 1], J[a], J[a + 1]
         return (
-            (1.0 - xi) * X[a] + xi * X[a + 1],
-            (1.0 - xi) * J[a] + xi * J[a + 1],
-            (J[a + 1] - J[a]) / l_ab,
+            (1.0 - xi) * Xa + xi * Xb,
+            (1.0 - xi) * Ja + xi * Jb,
+            (Jb - Ja) / l_ab,
+            (Xb - Xa) / l_ab,
         )
 
     def track_tangent(self, x: float) -> np.ndarray:

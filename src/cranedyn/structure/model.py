@@ -6,6 +6,7 @@ node carries 6 DOFs [ux, uy, uz, rx, ry, rz] (global axes), DOF index 6*node + k
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Mapping, Sequence
 from dataclasses import KW_ONLY, dataclass, field
 from typing import TypeAlias
@@ -61,6 +62,9 @@ class Track:
         object.__setattr__(self, "chord_elements", _frozen(self.chord_elements, int))
         if np.any(np.diff(self.x) <= 0):
             raise ValueError("track stations must have strictly increasing x")
+        # the stations' x as Python floats, derived once (``locate`` bisects them: a
+        # look-up per time step, without numpy's per-call overhead)
+        object.__setattr__(self, "_x_floats", tuple(float(v) for v in self.x))
 
     @property
     def x_min(self) -> float:
@@ -76,13 +80,13 @@ class Track:
         Raises ValueError outside [x_min, x_max] (with a 1e-9 m tolerance).
         """
         x = float(x)
-        if not (self.x[0] - 1e-9 <= x <= self.x[-1] + 1e-9):
-            raise ValueError(
-                f"trolley x = {x} m outside the track [{self.x[0]:.3f}, {self.x[-1]:.3f}] m"
-            )
-        a = int(np.clip(np.searchsorted(self.x, x, side="right") - 1, 0, len(self.x) - 2))
-        l_ab = float(self.x[a + 1] - self.x[a])
-        return a, (x - self.x[a]) / l_ab, l_ab
+        xs: tuple[float, ...] = self._x_floats  # type: ignore[attr-defined]
+        if not (xs[0] - 1e-9 <= x <= xs[-1] + 1e-9):
+            raise ValueError(f"trolley x = {x} m outside the track [{xs[0]:.3f}, {xs[-1]:.3f}] m")
+        # np.searchsorted(x, side="right") - 1, clipped to a segment: the same index
+        a = min(max(bisect.bisect_right(xs, x) - 1, 0), len(xs) - 2)
+        l_ab = xs[a + 1] - xs[a]
+        return a, (x - xs[a]) / l_ab, l_ab
 
     def point_weights(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Nodes (2k,), weights (2k,) of r_P(x) and their x-derivatives d(weights)/dx [1/m]."""

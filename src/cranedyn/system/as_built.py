@@ -114,8 +114,8 @@ class AsBuilt:
         track height z_track(x_T)) and the trolley point ask at the same x_T(t)."""
         x = float(x)
         if self._frame_x != x:
-            X, J, dJ = self.base.track_jacobian(x)
-            frame = (X - J @ self._eta_g, J, dJ, self.base.track_tangent(x) - dJ @ self._eta_g)
+            X, J, dJ, dX = self.base.track_frame(x)
+            frame = (X - J @ self._eta_g, J, dJ, dX - dJ @ self._eta_g)
             for a in frame:
                 a.flags.writeable = False
             self._frame_x, self._frame = x, frame

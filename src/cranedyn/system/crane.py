@@ -843,15 +843,42 @@ def _slew_forces(Gy, G, P, fx, w, eta, etad, out):
         return
     wd, wdd = w[0], w[1]
     w2 = wd * wd
-    for i in range(n):
+    # four rows at a time: each row's three sums run over j in the same order as one
+    # row alone (the same numbers), and the twelve independent sums keep the floating
+    # point units busy (one row's three dependent sums wait on the adder's latency)
+    i = 0
+    while i + 4 <= n:
+        a0 = a1 = a2 = a3 = 0.0  # (G_y eta)_i ... _(i+3)
+        b0 = b1 = b2 = b3 = 0.0  # (P eta)_i ...
+        c0 = c1 = c2 = c3 = 0.0  # (G eta')_i ...
+        for j in range(n):
+            e, ed = eta[j], etad[j]
+            a0 += Gy[i, j] * e
+            a1 += Gy[i + 1, j] * e
+            a2 += Gy[i + 2, j] * e
+            a3 += Gy[i + 3, j] * e
+            b0 += P[i, j] * e
+            b1 += P[i + 1, j] * e
+            b2 += P[i + 2, j] * e
+            b3 += P[i + 3, j] * e
+            c0 += G[i, j] * ed
+            c1 += G[i + 1, j] * ed
+            c2 += G[i + 2, j] * ed
+            c3 += G[i + 3, j] * ed
+        out[i] += fx[i] + wdd * a0 - w2 * b0 + wd * c0
+        out[i + 1] += fx[i + 1] + wdd * a1 - w2 * b1 + wd * c1
+        out[i + 2] += fx[i + 2] + wdd * a2 - w2 * b2 + wd * c2
+        out[i + 3] += fx[i + 3] + wdd * a3 - w2 * b3 + wd * c3
+        i += 4
+    for r in range(i, n):
         ky = 0.0
         kp = 0.0
         cg = 0.0
         for j in range(n):
-            ky += Gy[i, j] * eta[j]
-            kp += P[i, j] * eta[j]
-            cg += G[i, j] * etad[j]
-        out[i] += fx[i] + wdd * ky - w2 * kp + wd * cg
+            ky += Gy[r, j] * eta[j]
+            kp += P[r, j] * eta[j]
+            cg += G[r, j] * etad[j]
+        out[r] += fx[r] + wdd * ky - w2 * kp + wd * cg
 
 
 @njit(cache=True)

@@ -779,6 +779,7 @@ class LengthTables:
         "_lP",
         "_rules",
         "l",
+        "last_change",
         "load",
         "mass4",
         "mass12",
@@ -792,6 +793,9 @@ class LengthTables:
     def __init__(self, quadrature: Quadrature):
         self.quadrature = quadrature
         self.version = 0  # incremented whenever ``update`` changes a table
+        # (version before, elements changed) of the last update that changed a table
+        # (None: all of them): a table derived from these can update just those rows
+        self.last_change: tuple[int, np.ndarray | None] = (-1, None)
         self._rules = tuple(
             PointRule(*gauss_rule(n)) for n in (quadrature.axial, quadrature.bending)
         )
@@ -825,9 +829,12 @@ class LengthTables:
         if self.version == 0 or self.l.shape != l.shape:
             self._set(self._compute(l))
             self.l = l.copy()
+            self.last_change = (self.version, None)
             self.version += 1
             return self
         changed = _changed(l, self.l)
+        if changed.size:
+            self.last_change = (self.version, changed)
         if changed.size == 1:
             i = int(changed[0])
             li = float(l[i])

@@ -172,6 +172,26 @@ def _compiled_path_vectors(q, v, ndof: int) -> bool:
 
 
 @njit(cache=True)
+def _gravity_nodes(F, load, rhoA, g, pm, elements):
+    """F's entries at the nodes of ``elements`` recomputed as ``external_forces`` sums
+    them: the scattered element loads (rhoA load_e) g (``assembly._scatter``'s order: the
+    element starting at the node, then the one ending there), plus the node's point
+    mass m g."""
+    ne = load.shape[0]
+    for k in range(elements.shape[0]):
+        for n in range(elements[k], elements[k] + 2):
+            for c in range(6):
+                v = 0.0
+                if n < ne:
+                    v += (rhoA * load[n, c // 3]) * g[c % 3]
+                if n >= 1:
+                    v += (rhoA * load[n - 1, 2 + c // 3]) * g[c % 3]
+                if c < 3:
+                    v += pm[n] * g[c]
+                F[6 * n + c] = v
+
+
+@njit(cache=True)
 def _element_lengths(s):
     """l_e = s_{e+1} - s_e (as np.diff) and the first e with l_e <= 0 (-1 if none)."""
     l = np.empty(s.shape[0] - 1)
@@ -549,6 +569,7 @@ class CableWorkspace:
         "_external",
         "_external_key",
         "_mass",
+        "_mass_change",
         "_mass_scalar",
         "_mass_version",
         "_material",
@@ -573,6 +594,8 @@ class CableWorkspace:
         self._external_key: object = None
         self._external = _NO_LOAD
         self._mass_version = -1
+        # (the blocks before, elements changed) of the last mass update (None: all)
+        self._mass_change: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
         self._mass: tuple[np.ndarray, np.ndarray] = (np.zeros((0, 12, 12)), _NO_LOAD)
         self._mass_scalar = np.zeros((0, 4, 4))
         self._drag_t: float | None = None
@@ -610,14 +633,32 @@ class CableWorkspace:
         tab = self.length_tables(t)
         if self._mass_version != tab.version:
             model = self.model
-            diag = np.zeros(model.ndof)
-            diag.reshape(-1, 6)[:, :3] = model.point_masses[:, None]
-            blocks = model.section.rhoA * tab.mass12
-            scalar = model.section.rhoA * tab.mass4
+            rhoA = model.section.rhoA
+            since, changed = tab.last_change
+            if since == self._mass_version and changed is not None:
+                # one update since these blocks (the hoisted top element, typically):
+                # new arrays with those rows only recomputed (the same products)
+                old, diag = self._mass
+                blocks, scalar = old.copy(), self._mass_scalar.copy()
+                blocks[changed] = rhoA * tab.mass12[changed]
+                scalar[changed] = rhoA * tab.mass4[changed]
+                self._mass_change = (old, changed)
+            else:
+                diag = np.zeros(model.ndof)
+                diag.reshape(-1, 6)[:, :3] = model.point_masses[:, None]
+                blocks = rhoA * tab.mass12
+                scalar = rhoA * tab.mass4
+                self._mass_change = (None, None)
             for x in (blocks, scalar, diag):
                 x.flags.writeable = False
             self._mass_version, self._mass, self._mass_scalar = tab.version, (blocks, diag), scalar
         return self._mass
+
+    def mass_change(self) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """(the mass blocks before, the elements whose blocks changed) of the last change
+        of ``mass_blocks`` ((None, None): all of them): what a matrix summed from the
+        blocks needs to update just their columns."""
+        return self._mass_change
 
     def mass_scalar_blocks(self, t: float) -> np.ndarray:
         """The element mass blocks of ``mass_blocks`` as their scalar factors m (ne, 4, 4)
@@ -635,12 +676,26 @@ class CableWorkspace:
         key = ("lengths", tab.version) if not model.point_loads else t
         if self._external_key == key:
             return self._external
-        fe = model.section.rhoA * tab.load[:, :, None] * model.gravity[None, None, :]
-        F = scatter(fe, model.n_nodes)
-        nodes = F.reshape(-1, 6)
-        nodes[:, :3] += model.point_masses[:, None] * model.gravity[None, :]
-        for node, f in model.point_loads:
-            nodes[node, :3] += f(t)
+        since, changed = tab.last_change
+        old = self._external_key
+        if (
+            not model.point_loads
+            and changed is not None
+            and isinstance(old, tuple)
+            and old[1] == since
+            and self._external.size == model.ndof
+        ):  # one update since: the nodes of the changed elements only (the same sums)
+            F = self._external.copy()
+            _gravity_nodes(
+                F, tab.load, model.section.rhoA, model.gravity, model.point_masses, changed
+            )
+        else:
+            fe = model.section.rhoA * tab.load[:, :, None] * model.gravity[None, None, :]
+            F = scatter(fe, model.n_nodes)
+            nodes = F.reshape(-1, 6)
+            nodes[:, :3] += model.point_masses[:, None] * model.gravity[None, :]
+            for node, f in model.point_loads:
+                nodes[node, :3] += f(t)
         F.flags.writeable = False
         self._external_key, self._external = key, F
         return F

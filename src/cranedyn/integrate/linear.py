@@ -58,6 +58,27 @@ def add_chain_blocks(ab, blocks, factor, bw):
 
 
 @njit(cache=True)
+def refresh_chain_columns(ab, blocks, diag, elements, bw):
+    """The columns of ab that the chained blocks ``elements`` touch, summed anew as
+    ``add_chain_blocks`` (factor 1) then ``add_band_diagonal`` (factor 1) sum them on a
+    zeroed ab: each entry 0 + the blocks covering it in element order + the diagonal,
+    so the matrix equals the one summed whole from the same blocks (ab holds that sum
+    for blocks that differ from ``blocks`` in these elements' only)."""
+    ne = blocks.shape[0]
+    d = 2 * bw
+    for k in range(elements.shape[0]):
+        e0 = elements[k]
+        for j in range(6 * e0, 6 * e0 + 12):
+            for r in range(ab.shape[0]):
+                ab[r, j] = 0.0
+            for e in range(max(0, j // 6 - 1), min(ne, j // 6 + 1)):  # blocks covering j
+                o = 6 * e
+                for i in range(12):
+                    ab[d + o + i - j, j] += 1.0 * blocks[e, i, j - o]
+            ab[d, j] += 1.0 * diag[j]
+
+
+@njit(cache=True)
 def band_newton_matrix(abM, abK, bp, C, gp, bw, out):
     """out = abM + bp abK, then += gp (chained blocks C (ne, 12, 12); C may be empty):
     the rope block M + gp C + bp K of the Newton matrix in band storage, in one pass

@@ -78,6 +78,12 @@ class _Path3D(Path):
     # output time
     _pos: tuple[float, np.ndarray] | None = None
 
+    def cylindrical_at(self, t: float) -> CylindricalFloats:
+        """``cylindrical`` at one time t [s] in Python floats: ((r, r', r''), (theta,
+        theta', theta''), (z, z', z'')) [m, rad, s], the numbers of the array form."""
+        c = self.cylindrical(np.asarray([t], dtype=float))  # type: ignore[attr-defined]
+        return tuple((float(a[0][0]), float(a[1][0]), float(a[2][0])) for a in c)  # type: ignore[return-value]
+
     def position3d(self, t: float) -> np.ndarray:
         """The ideal payload position (3,) [m] at t [s] (a new array)."""
         memo = self._pos
@@ -186,6 +192,32 @@ class WaypointPath3D(_Path3D):
     # recorder's ideal point all ask at a step's end time (a path is a pure function of t)
     _one: tuple[float, tuple[int, ...], tuple] | None = None
 
+    _floats: tuple[float, CylindricalFloats] | None = None  # the last (t, cylindrical_at(t))
+
+    def cylindrical_at(self, t: float) -> CylindricalFloats:
+        """``cylindrical`` at one time t [s] in Python floats (memoised for the last t):
+        the array form's sum in the same order (elementwise float64 arithmetic: the same
+        numbers), over the profiles' scalar ``_at`` (which equals their ``sample``)."""
+        tv = float(t)
+        memo = self._floats
+        if memo is not None and memo[0] == tv:
+            return memo[1]
+        acc = [[float(self.points[0][a]), 0.0, 0.0] for a in range(3)]
+        for prof, d in zip(self.profiles, self.deltas):
+            s = prof._at(tv)
+            for a in range(3):
+                da = float(d[a])
+                row = acc[a]
+                for k in range(3):
+                    row[k] += da * s[k]
+        out: CylindricalFloats = (
+            (acc[0][0], acc[0][1], acc[0][2]),
+            (acc[1][0], acc[1][1], acc[1][2]),
+            (acc[2][0], acc[2][1], acc[2][2]),
+        )
+        self._floats = (tv, out)
+        return out
+
     def _cylindrical_one(
         self, tv: float, shape: tuple[int, ...]
     ) -> tuple[LawSamples, LawSamples, LawSamples]:
@@ -196,15 +228,8 @@ class WaypointPath3D(_Path3D):
         memo = self._one
         if memo is not None and memo[0] == tv and memo[1] == shape:
             return memo[2]
-        acc = [[float(self.points[0][a]), 0.0, 0.0] for a in range(3)]
-        for prof, d in zip(self.profiles, self.deltas):
-            s = prof._at(tv)
-            for a in range(3):
-                da = float(d[a])
-                row = acc[a]
-                for k in range(3):
-                    row[k] += da * s[k]
-        arr = np.array(acc).reshape((3, 3, *shape))  # [axis, derivative, ...] as the array form
+        # [axis, derivative, ...] as the array form
+        arr = np.array(self.cylindrical_at(tv)).reshape((3, 3, *shape))
         arr.flags.writeable = False
         out = (
             (arr[0, 0], arr[0, 1], arr[0, 2]),
@@ -218,6 +243,11 @@ class WaypointPath3D(_Path3D):
         r, th, z = self.cylindrical(np.atleast_1d(np.asarray(t, float)))
         return _polar_to_xyz(r, th, z)
 
+
+#: a 3D path at one time: ((r, r', r''), (theta, theta', theta''), (z, z', z'')), floats
+CylindricalFloats = tuple[
+    tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]
+]
 
 #: the column sets of a 3D path table (SI: t [s], x, y, z, r [m], theta [rad])
 COORDINATES = {"cartesian": ("t", "x", "y", "z"), "cylindrical": ("t", "r", "theta", "z")}
@@ -376,14 +406,7 @@ def drives_from_path3d(
     # same order (r1**2 as numpy's square, r1 * r1) over the track's one-point form:
     # the same numbers without the arrays
     zt_one = track_one(zt)
-    last: list = [None, None]  # the last (t, cylindrical samples as floats)
-
-    def cyl(t: float) -> tuple[tuple[float, float, float], ...]:
-        if last[0] != t:
-            c = path.cylindrical(np.asarray([t], dtype=float))
-            last[0] = t
-            last[1] = tuple(tuple(float(np.ravel(v)[0]) for v in axis) for axis in c)
-        return last[1]
+    cyl = path.cylindrical_at
 
     def trolley_one(t: float) -> tuple[float, float, float]:
         return cyl(t)[0]

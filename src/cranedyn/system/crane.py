@@ -54,6 +54,7 @@ from ..integrate.linear import (
     band_storage,
     chain_absmax,
     chain_kron_matvec,
+    refresh_chain_columns,
 )
 from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
@@ -470,9 +471,16 @@ class CraneWorkspace:
         (the element lengths changed). Read-only."""
         Mb, pm = self.rope_ws.mass_blocks(t)
         if self._mass_band[0] is not Mb:
-            abM = band_storage(self.rope.ndof)
-            add_chain_blocks(abM, Mb, 1.0, CHAIN_BANDWIDTH)
-            add_band_diagonal(abM, pm, 1.0, CHAIN_BANDWIDTH)
+            before, changed = self.rope_ws.mass_change()
+            if changed is not None and before is self._mass_band[0]:
+                # the blocks of a few elements changed since (the hoisted top element):
+                # their columns summed anew, the same numbers as summing the whole band
+                abM = self._mass_band[1].copy(order="F")
+                refresh_chain_columns(abM, Mb, pm, changed, CHAIN_BANDWIDTH)
+            else:
+                abM = band_storage(self.rope.ndof)
+                add_chain_blocks(abM, Mb, 1.0, CHAIN_BANDWIDTH)
+                add_band_diagonal(abM, pm, 1.0, CHAIN_BANDWIDTH)
             abM.flags.writeable = False
             self._mass_band = (Mb, abM)
         return Mb, pm, self._mass_band[1]

@@ -58,6 +58,27 @@ def add_chain_blocks(ab, blocks, factor, bw):
 
 
 @njit(cache=True)
+def refresh_chain_columns(ab, blocks, diag, elements, bw):
+    """The columns of ab that the chained blocks ``elements`` touch, summed anew as
+    ``add_chain_blocks`` (factor 1) then ``add_band_diagonal`` (factor 1) sum them on a
+    zeroed ab: each entry 0 + the blocks covering it in element order + the diagonal,
+    so the matrix equals the one summed whole from the same blocks (ab holds that sum
+    for blocks that differ from ``blocks`` in these elements' only)."""
+    ne = blocks.shape[0]
+    d = 2 * bw
+    for k in range(elements.shape[0]):
+        e0 = elements[k]
+        for j in range(6 * e0, 6 * e0 + 12):
+            for r in range(ab.shape[0]):
+                ab[r, j] = 0.0
+            for e in range(max(0, j // 6 - 1), min(ne, j // 6 + 1)):  # blocks covering j
+                o = 6 * e
+                for i in range(12):
+                    ab[d + o + i - j, j] += 1.0 * blocks[e, i, j - o]
+            ab[d, j] += 1.0 * diag[j]
+
+
+@njit(cache=True)
 def band_newton_matrix(abM, abK, bp, C, gp, bw, out):
     """out = abM + bp abK, then += gp (chained blocks C (ne, 12, 12); C may be empty):
     the rope block M + gp C + bp K of the Newton matrix in band storage, in one pass
@@ -300,17 +321,34 @@ def _factor_leading(d, ul, bw, G_s, threshold):
 
 @njit(cache=True)
 def _leading_columns(ul, bw, m):
-    """Y = A_r^-1 [I_m; 0] (n_r, m) from the factors of ``band_ul``."""
+    """Y = A_r^-1 [I_m; 0] (n_r, m) from the factors of ``band_ul``: ``ul_solve`` of the
+    unit vectors e_c, the m columns in one pass (each column's operations the same, in
+    the same order: the same numbers; the m independent sums share the loads of the
+    factors). U^-1 e_c is nonzero in its first c + 1 entries only (U unit upper), so
+    the bottom-up pass starts at row m - 1; ``ul_solve`` skips the zero entries the same
+    way (x_j = 0 subtracts nothing)."""
     nr = ul.shape[1]
+    kv = 2 * bw
     Y = np.zeros((nr, m))
-    y = np.empty(nr)
     for c in range(m):
-        for i in range(nr):
-            y[i] = 0.0
-        y[c] = 1.0
-        ul_solve(ul, bw, y)
-        for i in range(nr):
-            Y[i, c] = y[i]
+        Y[c, c] = 1.0
+    for j in range(min(m, nr) - 1, -1, -1):  # z = U^-1 e_c, bottom up
+        for c in range(m):
+            xj = Y[j, c]
+            if xj != 0.0:
+                for i in range(max(0, j - bw), j):
+                    Y[i, c] -= ul[kv + i - j, j] * xj
+    acc = np.empty(m)
+    for j in range(nr):  # L^-1 z, top down
+        for c in range(m):
+            acc[c] = Y[j, c]
+        for k in range(max(0, j - bw), j):
+            f = ul[kv + j - k, k]
+            for c in range(m):
+                acc[c] -= f * Y[k, c]
+        piv = ul[kv, j]
+        for c in range(m):
+            Y[j, c] = acc[c] / piv
     return Y
 
 

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .law import LawSamples, PlannedLaw
-from .paths import Path, ZTrack, track_function
+from .paths import Path, ZTrack, track_function, track_one
 from .profiles import FunctionLaw, JerkLimited
 from .tables import Table, TableError, read_csv_columns
 
@@ -77,6 +77,12 @@ class _Path3D(Path):
     # the last position3d (t, p): the recorder and the ideal-point observable ask at each
     # output time
     _pos: tuple[float, np.ndarray] | None = None
+
+    def cylindrical_at(self, t: float) -> CylindricalFloats:
+        """``cylindrical`` at one time t [s] in Python floats: ((r, r', r''), (theta,
+        theta', theta''), (z, z', z'')) [m, rad, s], the numbers of the array form."""
+        c = self.cylindrical(np.asarray([t], dtype=float))  # type: ignore[attr-defined]
+        return tuple((float(a[0][0]), float(a[1][0]), float(a[2][0])) for a in c)  # type: ignore[return-value]
 
     def position3d(self, t: float) -> np.ndarray:
         """The ideal payload position (3,) [m] at t [s] (a new array)."""
@@ -186,6 +192,32 @@ class WaypointPath3D(_Path3D):
     # recorder's ideal point all ask at a step's end time (a path is a pure function of t)
     _one: tuple[float, tuple[int, ...], tuple] | None = None
 
+    _floats: tuple[float, CylindricalFloats] | None = None  # the last (t, cylindrical_at(t))
+
+    def cylindrical_at(self, t: float) -> CylindricalFloats:
+        """``cylindrical`` at one time t [s] in Python floats (memoised for the last t):
+        the array form's sum in the same order (elementwise float64 arithmetic: the same
+        numbers), over the profiles' scalar ``_at`` (which equals their ``sample``)."""
+        tv = float(t)
+        memo = self._floats
+        if memo is not None and memo[0] == tv:
+            return memo[1]
+        acc = [[float(self.points[0][a]), 0.0, 0.0] for a in range(3)]
+        for prof, d in zip(self.profiles, self.deltas):
+            s = prof._at(tv)
+            for a in range(3):
+                da = float(d[a])
+                row = acc[a]
+                for k in range(3):
+                    row[k] += da * s[k]
+        out: CylindricalFloats = (
+            (acc[0][0], acc[0][1], acc[0][2]),
+            (acc[1][0], acc[1][1], acc[1][2]),
+            (acc[2][0], acc[2][1], acc[2][2]),
+        )
+        self._floats = (tv, out)
+        return out
+
     def _cylindrical_one(
         self, tv: float, shape: tuple[int, ...]
     ) -> tuple[LawSamples, LawSamples, LawSamples]:
@@ -196,15 +228,8 @@ class WaypointPath3D(_Path3D):
         memo = self._one
         if memo is not None and memo[0] == tv and memo[1] == shape:
             return memo[2]
-        acc = [[float(self.points[0][a]), 0.0, 0.0] for a in range(3)]
-        for prof, d in zip(self.profiles, self.deltas):
-            s = prof._at(tv)
-            for a in range(3):
-                da = float(d[a])
-                row = acc[a]
-                for k in range(3):
-                    row[k] += da * s[k]
-        arr = np.array(acc).reshape((3, 3, *shape))  # [axis, derivative, ...] as the array form
+        # [axis, derivative, ...] as the array form
+        arr = np.array(self.cylindrical_at(tv)).reshape((3, 3, *shape))
         arr.flags.writeable = False
         out = (
             (arr[0, 0], arr[0, 1], arr[0, 2]),
@@ -218,6 +243,11 @@ class WaypointPath3D(_Path3D):
         r, th, z = self.cylindrical(np.atleast_1d(np.asarray(t, float)))
         return _polar_to_xyz(r, th, z)
 
+
+#: a 3D path at one time: ((r, r', r''), (theta, theta', theta''), (z, z', z'')), floats
+CylindricalFloats = tuple[
+    tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]
+]
 
 #: the column sets of a 3D path table (SI: t [s], x, y, z, r [m], theta [rad])
 COORDINATES = {"cartesian": ("t", "x", "y", "z"), "cylindrical": ("t", "r", "theta", "z")}
@@ -371,6 +401,24 @@ def drives_from_path3d(
     def slew(t: np.ndarray) -> LawSamples:
         return path.cylindrical(t)[1]
 
+    # the three laws at one time (each step asks at one t): the path's cylindrical
+    # samples as Python floats, and ``rope``'s expressions on them elementwise in the
+    # same order (r1**2 as numpy's square, r1 * r1) over the track's one-point form:
+    # the same numbers without the arrays
+    zt_one = track_one(zt)
+    cyl = path.cylindrical_at
+
+    def trolley_one(t: float) -> tuple[float, float, float]:
+        return cyl(t)[0]
+
+    def rope_one(t: float) -> tuple[float, float, float]:
+        (r, r1, r2), _, (z, z1, z2) = cyl(t)
+        h, h1, h2 = zt_one(r)
+        return h - z, h1 * r1 - z1, h2 * (r1 * r1) + h1 * r2 - z2
+
+    def slew_one(t: float) -> tuple[float, float, float]:
+        return cyl(t)[1]
+
     laws = tuple(
         FunctionLaw(
             fn,
@@ -380,11 +428,12 @@ def drives_from_path3d(
             breakpoints=path.breakpoints,
             min_knot_spacing=path.min_knot_spacing,
             name=name,
+            one=one,
         )
-        for fn, name in (
-            (trolley, "Path3DTrolley"),
-            (rope, "Path3DRopeLength"),
-            (slew, "Path3DSlew"),
+        for fn, name, one in (
+            (trolley, "Path3DTrolley", trolley_one),
+            (rope, "Path3DRopeLength", rope_one),
+            (slew, "Path3DSlew", slew_one),
         )
     )
     return laws[0], laws[1], laws[2]

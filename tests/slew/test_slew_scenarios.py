@@ -117,6 +117,17 @@ def test_slew_90_on_the_rigid_structure_records_the_slewing_outputs(tmp_path):
     assert summary["peak_sway_tangential_deg"] == pytest.approx(
         np.degrees(np.abs(d["sway_tangential"]).max()), rel=1e-8
     )
+    # the path measures are to the 3D path (not its x-z view): Pythagoras per point,
+    # RMSE^2 = RMSE_h^2 + RMSE_z^2 (to round-off), and d_j <= e_j (the ideal point
+    # is on the path; up to the polyline's chord error, < 1e-4 m for 2 cm chords on
+    # a 40 m radius)
+    assert summary["rmse_m"] ** 2 == pytest.approx(
+        summary["rmse_horizontal_m"] ** 2 + summary["rmse_height_m"] ** 2, rel=1e-9
+    )
+    dh = np.hypot(hook[:, 0] - ideal[:, 0], hook[:, 1] - ideal[:, 1])
+    assert summary["rmse_horizontal_m"] == pytest.approx(np.sqrt(np.mean(dh**2)), rel=1e-6)
+    assert summary["rmse_closest_m"] <= summary["rmse_m"] + 1e-4
+    assert summary["max_closest_distance_m"] <= summary["max_path_error_m"] + 1e-4
 
 
 def test_slew_from_a_table_and_its_csv(tmp_path):

@@ -441,6 +441,7 @@ class Recorder:
         observables: Sequence[Observable] | None = None,
     ):
         self.path = path
+        self._position3d = getattr(path, "position3d", None)  # a 3D (slewing) path's point
         # what is recorded of the crane besides the rope, trolley, energies and stresses:
         # the paper's points (payload_*, jib_tip_d*, cab_d*: columns of SERIES) and the
         # ``observables`` given (their columns follow SERIES)
@@ -740,9 +741,10 @@ class Recorder:
         emax = math.nan
         best = {k: math.nan for k in peaks}
         t_last = 0.0
-        for c in self.columns(["time", "path_error", *peaks, *_PAYLOAD, *_IDEAL]):
+        ideal_names = self._ideal_names()
+        for c in self.columns(["time", "path_error", *peaks, *_PAYLOAD, *ideal_names]):
             t, err = c["time"], c["path_error"]
-            stats.add(t, _xyz(c, _PAYLOAD), _xyz(c, _IDEAL))
+            stats.add(t, _xyz(c, _PAYLOAD), _xyz(c, ideal_names))
             during = t <= motion_end + 1e-9
             sq[0] += float(np.sum(err**2))
             cnt[0] += err.size
@@ -786,6 +788,12 @@ class Recorder:
         out.update(extra or {})
         return out
 
+    def _ideal_names(self) -> tuple[str, ...]:
+        """The columns of the ideal payload point: (x, y, z) of a 3D path when recorded
+        (a slewing run), else the planar (x, z)."""
+        names = {n for n, _, _ in self.series}
+        return _IDEAL_3D if all(n in names for n in _IDEAL_3D) else _IDEAL
+
     def _path_error_stats(self, motion_end: float) -> PathErrorStats:
         """The path-error measures' accumulator (``cranedyn.path_error``): the ideal
         path's curve from the scenario's path, or, over a file without one (``cranedyn
@@ -796,19 +804,38 @@ class Recorder:
             return PathErrorStats(None)
         t_first, t_last = float(self.rows[0]["time"]), float(self.rows[-1]["time"])
         if self.path is not None:
-            line = path_polyline(self.path, t_last)
+            sampled = self.path if self._position3d is None else _Sampled3D(self.path)
+            line = path_polyline(sampled, t_last)
             t_start = float(self.path.t_start)
         else:
-            ideal = [_xyz(c, _IDEAL) for c in self.columns(list(_IDEAL))]
+            names = self._ideal_names()
+            ideal = [_xyz(c, names) for c in self.columns(list(names))]
             line = Polyline(np.concatenate(ideal))
             t_start = t_first
         end = motion_end if math.isfinite(motion_end) else t_last
         return PathErrorStats(line, (t_start, end))
 
 
-# the columns of the payload and of the ideal path (planar: the ideal y is 0)
+# the columns of the payload and of the ideal path (planar: the ideal y is 0; a 3D
+# path's ideal point is recorded as payload_ideal_x, _y, _z: ``observables.IdealPayload3D``)
 _PAYLOAD = ("payload_x", "payload_y", "payload_z")
 _IDEAL = ("ideal_x", "ideal_z")
+_IDEAL_3D = ("payload_ideal_x", "payload_ideal_y", "payload_ideal_z")
+
+
+class _Sampled3D:
+    """A 3D path (``motion.paths3d``) as the sampled path of ``path_polyline``: its
+    points (x, y, z) [m] (its ``sample`` is the planar view (x, z), the inertial x and z
+    of a point that slews out of the x-z plane)."""
+
+    def __init__(self, path: Any) -> None:
+        self.path = path
+        self.t_start = float(path.t_start)
+        self.t_end = float(path.t_end)
+
+    def sample(self, t: Any, /) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        out: tuple[np.ndarray, np.ndarray, np.ndarray] = self.path.sample3d(t)
+        return out
 
 
 def _xyz(cols: dict[str, np.ndarray], names: Sequence[str]) -> np.ndarray:

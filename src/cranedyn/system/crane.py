@@ -62,6 +62,7 @@ from .reeving import Reeving
 from .rope import RemeshRule, RopeMesh, rope_model
 from .slewing import (
     E_Z_SKEW,
+    SlewProducts,
     SlewTerms,
     rotation_z,
     slew_terms,
@@ -341,6 +342,8 @@ class CraneWorkspace:
         self._slew: tuple = (None, None)  # (t, slew_at(t))
         self._wind: tuple = (None, None, None)  # (t, f_wind(t), f_gravity + f_wind(t))
         self._ctrack: tuple = (None, None)  # (J of track_at, J_C of constraint_track)
+        self._torque_memo: tuple | None = None  # ((t, x, v, lam, xdd), slew torque)
+        self._products_memo: tuple | None = None  # (eta, eta', SlewProducts)
 
     # ------------------------------------------------- the model's layout (read-only)
     @property
@@ -633,7 +636,9 @@ class CraneWorkspace:
             out["structure_kinetic"] = out["structure_potential"] = 0.0
         sl = self.slew_at(t)
         if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
-            out["structure_kinetic"] += self.model.slew.kinetic_extra(sl[1], eta, etad)
+            out["structure_kinetic"] += self.model.slew.kinetic_extra(
+                sl[1], eta, etad, self._slew_products(eta, etad)
+            )
         mT = self.parts.trolley_mass
         X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
         if n:
@@ -727,6 +732,25 @@ class CraneWorkspace:
         sl = self.slew_at(t)
         if sl is None:
             return 0.0
+        # kept for the last state (compared by value): the energy check's drive_power
+        # and the recorder's slew-drive output ask for the same state's torque
+        key = (t, x, v, lam, xdd)
+        m = self._torque_memo
+        if m is not None and _same_state(m[0], key):
+            return m[1]
+        tau = self._slew_torque(t, x, v, lam, xdd, sl)
+        self._torque_memo = (tuple(None if a is None else np.array(a) for a in key), tau)
+        return tau
+
+    def _slew_torque(
+        self,
+        t: float,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        xdd: np.ndarray | None,
+        sl: tuple,
+    ) -> float:
         n = self.n_struct
         eta, etad = x[:n], v[:n]
         X0, J, _, _, _ = self.track_at(t)
@@ -736,12 +760,26 @@ class CraneWorkspace:
         terms = self.model.slew
         if terms is not None:
             etadd = np.zeros(n) if xdd is None else xdd[:n]
-            tau += terms.angular_momentum_rate(sl[1], sl[2], eta, etad, etadd)
+            tau += terms.angular_momentum_rate(
+                sl[1], sl[2], eta, etad, etadd, self._slew_products(eta, etad)
+            )
         mT = self.parts.trolley_mass
         if mT > 0:  # the trolley's dH_T/dt = m_T (r_P x r_P'')_z (gravity has no z moment)
             aP = self.trolley_acceleration(t, x, v, xdd)[1]
             tau += mT * float(rP[0] * aP[1] - rP[1] * aP[0])
         return tau
+
+    def _slew_products(self, eta: np.ndarray, etad: np.ndarray) -> SlewProducts:
+        """``SlewTerms.state_products`` of (eta, eta'), kept for the last state (compared
+        by value): the kinetic energy and the drive torque of a state share them."""
+        m = self._products_memo
+        if m is not None and np.array_equal(m[0], eta) and np.array_equal(m[1], etad):
+            return m[2]
+        terms = self.model.slew
+        assert terms is not None
+        p = terms.state_products(eta, etad)
+        self._products_memo = (np.array(eta), np.array(etad), p)
+        return p
 
     def trolley_acceleration(
         self, t: float, x: np.ndarray, v: np.ndarray, xdd: np.ndarray | None = None
@@ -785,6 +823,19 @@ class CraneWorkspace:
     def step_energy_check(self, s0: State, s1: State) -> tuple[float, float]:
         """(excess, bound) [J] of the step from state s0 to s1 (``step_energy_excess``)."""
         return step_energy_excess(self.energy_account(s0), self.energy_account(s1), s1.t - s0.t)
+
+
+def _same_state(a: tuple, b: tuple) -> bool:
+    """Whether two (t, arrays or None ...) keys hold the same values."""
+    if a[0] != b[0]:
+        return False
+    for x, y in zip(a[1:], b[1:]):
+        if x is None or y is None:
+            if x is not y:
+                return False
+        elif not np.array_equal(x, y):
+            return False
+    return True
 
 
 def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:

@@ -30,7 +30,7 @@ import contextlib
 import weakref
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -115,23 +115,61 @@ class SlewTerms:
             + wd * (eta @ (self.Pm @ eta) + 2.0 * self.c @ eta + self.I_z)
         )
 
-    def angular_momentum_rate(
-        self, wd: float, wdd: float, eta: np.ndarray, etad: np.ndarray, etadd: np.ndarray
-    ) -> float:
-        """dH_s/dt [N m]: the torque the slewing drive puts into the structure."""
-        return float(
-            etadd @ (self.Gy @ eta + self.b)
-            + etad @ (self.Gy @ etad)
-            + wdd * (eta @ (self.Pm @ eta) + 2.0 * self.c @ eta + self.I_z)
-            + wd * 2.0 * etad @ (self.Pm @ eta + self.c)
+    def state_products(self, eta: np.ndarray, etad: np.ndarray) -> SlewProducts:
+        """The products of the state (eta, eta') with the dense terms that the kinetic
+        energy and the angular-momentum rate share (``SlewProducts``): three n x n
+        matrix-vector products, formed once per state (the energy check and the
+        recorder ask for the same state)."""
+        Pm_eta = self.Pm @ eta
+        return SlewProducts(
+            Gy_eta_b=self.Gy @ eta + self.b,
+            Gy_etad=self.Gy @ etad,
+            Pm_eta=Pm_eta,
+            inertia=float(eta @ Pm_eta + 2.0 * self.c @ eta + self.I_z),
         )
 
-    def kinetic_extra(self, wd: float, eta: np.ndarray, etad: np.ndarray) -> float:
-        """T - eta'^2 / 2 [J]: the kinetic energy that slewing adds."""
+    def angular_momentum_rate(
+        self,
+        wd: float,
+        wdd: float,
+        eta: np.ndarray,
+        etad: np.ndarray,
+        etadd: np.ndarray,
+        products: SlewProducts | None = None,
+    ) -> float:
+        """dH_s/dt [N m]: the torque the slewing drive puts into the structure;
+        ``products``: ``state_products(eta, etad)`` when already formed.
+
+        dH_s/dt = eta''^T (Gy eta + b) + eta'^T Gy eta'
+                  + Omega' (eta^T Pm eta + 2 c^T eta + I_z) + 2 Omega eta'^T (Pm eta + c)."""
+        p = self.state_products(eta, etad) if products is None else products
         return float(
-            wd * etad @ (self.Gy @ eta + self.b)
-            + 0.5 * wd * wd * (eta @ (self.Pm @ eta) + 2.0 * self.c @ eta + self.I_z)
+            etadd @ p.Gy_eta_b
+            + etad @ p.Gy_etad
+            + wdd * p.inertia
+            + wd * 2.0 * etad @ (p.Pm_eta + self.c)
         )
+
+    def kinetic_extra(
+        self, wd: float, eta: np.ndarray, etad: np.ndarray, products: SlewProducts | None = None
+    ) -> float:
+        """T - eta'^2 / 2 [J]: the kinetic energy that slewing adds,
+        Omega eta'^T (Gy eta + b) + Omega^2 (eta^T Pm eta + 2 c^T eta + I_z) / 2;
+        ``products``: ``state_products(eta, etad)`` when already formed."""
+        p = self.state_products(eta, etad) if products is None else products
+        return float(wd * etad @ p.Gy_eta_b + 0.5 * wd * wd * p.inertia)
+
+
+class SlewProducts(NamedTuple):
+    """What ``SlewTerms.kinetic_extra`` and ``angular_momentum_rate`` need of a state
+    (eta, eta'): Gy eta + b, Gy eta', Pm eta [sqrt(kg) m, sqrt(kg) m/s] (n,) and
+    eta^T Pm eta + 2 c^T eta + I_z [kg m^2] (the moment of inertia about z of the
+    deformed structure)."""
+
+    Gy_eta_b: np.ndarray
+    Gy_etad: np.ndarray
+    Pm_eta: np.ndarray
+    inertia: float
 
 
 def dof_fields(

@@ -506,11 +506,16 @@ class Recorder:
         nodes = model.rope.positions(q)
         hook = nodes[-1]
         assert self.path is not None, "a recorder over a file records no more rows"
-        (xi, zi), _, _ = self.path(state.t)
         L = model.rope_length_at(state.t)[0]
-        # a slewing run's path is 3D (motion.paths3d): the error is to its 3D point
-        pos3 = getattr(self.path, "position3d", None)
-        ideal = np.array([xi, 0.0, zi]) if pos3 is None else pos3(state.t)
+        # a slewing run's path is 3D (motion.paths3d): the error is to its 3D point, and
+        # its planar view (x, z) is that point's x and z (``_Path3D.sample``: the same
+        # sample3d at the same t), so the path is evaluated once
+        if self._position3d is None:
+            (xi, zi), _, _ = self.path(state.t)
+            ideal = np.array([xi, 0.0, zi])
+        else:
+            ideal = self._position3d(state.t)
+            xi, zi = ideal[0], ideal[2]
         row = {
             "time": state.t,
             "ideal_x": float(xi),

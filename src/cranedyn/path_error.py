@@ -90,11 +90,14 @@ class Polyline:
     """A polyline through ``vertices`` ((m, 2) = (x, z) or (m, 3) = (x, y, z) [m]) and the
     exact distance of points to it.
 
-    For a point p, the nearest vertex (k-d tree) is at d_v; the true distance d is at
-    least d_v - h/2 (h: the longest segment) and the segment that attains it has both
-    ends within d + h <= d_v + h of p. So the segments that touch a vertex within
-    d_v + h of p contain the answer, and the point-to-segment distance over those few
-    is exact (not an approximation by the vertices)."""
+    For a point p, the nearest vertex (k-d tree) is at d_v, so the true distance d is
+    at most d_v. Let the segment [a, b] (length <= h, the longest segment) attain d at
+    q: if q is an end point, that vertex is at d <= d_v from p; else p - q is normal to
+    the segment and the end point nearer to q is within h/2 of q, so at most
+    sqrt(d^2 + h^2/4) <= sqrt(d_v^2 + h^2/4) from p (Pythagoras). So the segments that
+    touch a vertex within sqrt(d_v^2 + h^2/4) of p contain the answer (a thin shell
+    beyond d_v for a point far from the path, not d_v + h), and the point-to-segment
+    distance over those few is exact (not an approximation by the vertices)."""
 
     def __init__(self, vertices: ArrayLike) -> None:
         v = _as_xyz(vertices)
@@ -127,9 +130,8 @@ class Polyline:
         d_v, _ = self._tree.query(p)
         if len(self._dd) == 0 or len(p) == 0:
             return np.asarray(d_v, float)
-        near = self._tree.query_ball_point(
-            p, d_v + self.h_max * (1 + 1e-9) + 1e-12, return_sorted=False
-        )
+        reach = np.sqrt(d_v * d_v + 0.25 * self.h_max * self.h_max)
+        near = self._tree.query_ball_point(p, reach * (1 + 1e-9) + 1e-12, return_sorted=False)
         counts = np.fromiter((len(n) for n in near), int, len(p))
         vert = np.fromiter(itertools.chain.from_iterable(near), int, int(counts.sum()))
         # each vertex i touches the segments i - 1 and i (clipped at the ends: a

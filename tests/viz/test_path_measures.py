@@ -137,6 +137,25 @@ def test_polyline_distance_is_exact_against_brute_force():
     np.testing.assert_allclose(line.distance(p), brute, rtol=0, atol=1e-12)
 
 
+def test_polyline_distance_far_off_a_dense_planar_path():
+    """Points far out of the plane of a densely sampled planar arc (vertices bunched
+    where it is slow): the search shell sqrt(d_v^2 + h^2/4) (Polyline's docstring) holds
+    the nearest segment, against brute force over every segment."""
+    rng = np.random.default_rng(11)
+    s = np.sort(rng.uniform(0.0, 1.0, 4000)) ** 3  # dense near s = 0
+    v = np.column_stack([40.0 * np.cos(s), np.zeros_like(s), 40.0 * np.sin(s)])
+    line = Polyline(v)
+    k = rng.integers(0, len(v), 300)
+    p = v[k] + np.column_stack(
+        [rng.normal(size=300), rng.uniform(-50.0, 50.0, 300), rng.normal(size=300)]
+    )
+    a, b = line.vertices[:-1], line.vertices[1:]
+    ab = b - a
+    u = np.clip(np.einsum("pij,ij->pi", p[:, None] - a, ab) / np.einsum("ij,ij->i", ab, ab), 0, 1)
+    brute = np.linalg.norm(p[:, None] - (a + u[..., None] * ab), axis=2).min(axis=1)
+    np.testing.assert_allclose(line.distance(p), brute, rtol=0, atol=1e-12)
+
+
 def test_points_that_are_not_finite_have_no_distance():
     """A NaN row gets a NaN distance; the others are unaffected."""
     line = Polyline([[0.0, 0.0], [10.0, 0.0]])

@@ -109,6 +109,8 @@ class _Store:
         # the datasets, opened once and kept while the file is open: an h5py object
         # freed on a full disk makes HDF5 retry its failing writes (and can crash)
         self._ds: dict[str, h5py.Dataset] = {}
+        # (variable, its time axis) of every variable on the time dimension (``_grow_time``)
+        self._time_axes: list[tuple[str, int]] | None = None
         self.f: h5netcdf.File | None = None
         self.n = 0  # rows on disk
         self.n_nodes = 0  # size of the rope_node dimension
@@ -188,27 +190,58 @@ class _Store:
         f, h5, i0, k = self.f, self.h5, self.n, len(rows)
         assert f is not None and h5 is not None
         i1 = i0 + k
-        f.resize_dimension("time", i1)
+        self._grow_time(i1)
         nmax = max(len(x) for x in nodes)
         if nmax > self.n_nodes:
             f.resize_dimension("rope_node", nmax)
             self.n_nodes = nmax
-        v = self._dataset
-        v("time")[i0:i1] = np.array([r["time"] for r in rows], float)
+        w = self._write_rows
+        w("time", i0, np.array([r["time"] for r in rows], float))
         for name, _, _ in self.series:
-            v(name)[i0:i1] = np.array([r[name] for r in rows], float)
+            w(name, i0, np.array([r[name] for r in rows], float))
         for name, per_row in (("rope_position", nodes), ("rope_velocity", node_v)):
             block = np.full((k, nmax, 3), np.nan)
             for j, x in enumerate(per_row):
                 block[j, : len(x)] = x
-            v(name)[i0:i1, :nmax] = block
+            w(name, i0, block)
         if self.n_modes:
-            v("eta")[i0:i1] = np.array(eta)
-            v("eta_dot")[i0:i1] = np.array(eta_dot)
-        v("peak_stress_element")[i0:i1] = np.array(peak, np.int64)
+            w("eta", i0, np.array(eta, float))
+            w("eta_dot", i0, np.array(eta_dot, float))
+        w("peak_stress_element", i0, np.array(peak, np.int64))
         f.flush()  # h5netcdf's own metadata
         h5.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
         self.n = i1
+
+    def _grow_time(self, n: int) -> None:
+        """Resize the time dimension to n rows: what h5netcdf's ``resize_dimension``
+        does (the dimension's scale, the coordinate variable ``time``, and every variable
+        on it, along their time axis), on the datasets this store keeps open, whose list
+        and time axes are read once from the file's netCDF variables (h5netcdf resolves
+        each variable's HDF5 object reference at every resize: ~1 ms per append)."""
+        if self._time_axes is None:
+            assert self.f is not None
+            self._time_axes = [
+                (name, var.dimensions.index("time"))
+                for name, var in self.f.variables.items()
+                if "time" in var.dimensions
+            ]
+        for name, axis in self._time_axes:
+            ds = self._dataset(name)
+            shape = list(ds.shape)
+            if shape[axis] != n:
+                shape[axis] = n
+                ds.id.set_extent(tuple(shape))
+
+    def _write_rows(self, name: str, i0: int, data: np.ndarray) -> None:
+        """Write ``data`` (k, ...) as the rows i0 .. i0 + k - 1 of variable ``name``
+        (from index 0 along its other axes): h5py's ``ds[i0:i0 + k, :m] = data`` at the
+        level it ends in (a hyperslab of the file space and the array as memory), without
+        its per-call selection parsing (~45 variables per append)."""
+        ds = self._dataset(name)
+        data = np.ascontiguousarray(data, dtype=ds.dtype)
+        fspace = ds.id.get_space()
+        fspace.select_hyperslab((i0,) + (0,) * (data.ndim - 1), data.shape)
+        ds.id.write(h5py.h5s.create_simple(data.shape), fspace, data)
 
     def abort(self) -> None:
         """After a failed append: cut the file back to the rows of the last complete

@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 import scipy.sparse as sp
 from numba import njit
+from numpy.typing import ArrayLike
 
 from ..cable import _generated as gen
 from ..cable.drag import RopeAero
@@ -609,7 +610,7 @@ class CraneWorkspace:
         Kept for the last (t, x, v) (compared by value): a step's energy check, the work
         meter and the recorder ask for the same state's energies, and pay once."""
         m = self._energies_memo
-        if m is not None and m[0] == t and np.array_equal(m[1], x) and np.array_equal(m[2], v):
+        if m is not None and m[0] == t and _same_bits(m[1], x) and _same_bits(m[2], v):
             return dict(m[3])
         out = self._energies(t, x, v)
         self._energies_memo = (t, np.array(x), np.array(v), out)
@@ -773,7 +774,7 @@ class CraneWorkspace:
         """``SlewTerms.state_products`` of (eta, eta'), kept for the last state (compared
         by value): the kinetic energy and the drive torque of a state share them."""
         m = self._products_memo
-        if m is not None and np.array_equal(m[0], eta) and np.array_equal(m[1], etad):
+        if m is not None and _same_bits(m[0], eta) and _same_bits(m[1], etad):
             return m[2]
         terms = self.model.slew
         assert terms is not None
@@ -825,15 +826,24 @@ class CraneWorkspace:
         return step_energy_excess(self.energy_account(s0), self.energy_account(s1), s1.t - s0.t)
 
 
+def _same_bits(a: ArrayLike, b: ArrayLike) -> bool:
+    """Whether two arrays hold the same numbers, bit for bit (the memos' key: equal
+    inputs give equal outputs; a NaN matches itself, -0.0 does not match 0.0, which
+    only costs a recomputation). A byte compare: ~10 times cheaper than
+    ``np.array_equal`` for the state vectors (~500 numbers)."""
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
 def _same_state(a: tuple, b: tuple) -> bool:
-    """Whether two (t, arrays or None ...) keys hold the same values."""
+    """Whether two (t, arrays or None ...) keys hold the same values (``_same_bits``)."""
     if a[0] != b[0]:
         return False
     for x, y in zip(a[1:], b[1:]):
         if x is None or y is None:
             if x is not y:
                 return False
-        elif not np.array_equal(x, y):
+        elif not _same_bits(x, y):
             return False
     return True
 

@@ -549,15 +549,18 @@ class Recorder:
         else:
             ideal = self._position3d(state.t)
             xi, zi = ideal[0], ideal[2]
+        # |d| as np.linalg.norm forms it for a vector (sqrt(d . d)), without its dispatch
+        d = hook - ideal
+        lam = np.asarray(state.lam, float).ravel()
         row = {
             "time": state.t,
             "ideal_x": float(xi),
             "ideal_z": float(zi),
-            "path_error": float(np.linalg.norm(hook - ideal)),
+            "path_error": math.sqrt(float(d.dot(d))),
             "trolley_x": model.track_at(state.t)[4][0],
             "rope_length": L,
             "rope_elements": model.mesh.n_elements,
-            "rope_tension": float(np.linalg.norm(state.lam)),
+            "rope_tension": math.sqrt(float(lam.dot(lam))),
         }
         frame = Frame(model, state, eta, q, eta_dot, qd)
         for obs, cols in self._columns:

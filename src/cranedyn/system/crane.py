@@ -683,7 +683,6 @@ class CraneWorkspace:
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
-        st = self.parts.structure
         _, _, dJ, dX, (_, xd, _) = self.track_at(t)
         F = -np.asarray(lam, float)
         tangent = dX + dJ @ eta if n else dX
@@ -709,7 +708,8 @@ class CraneWorkspace:
             2.0 if self.parts.curvature == "paper" else 3.0,
             sec.slack,
         )
-        damping = float(etad @ (2.0 * st.zeta * st.omega * etad)) if n else 0.0
+        # 2 zeta omega: the model's read-only term (the same product, formed once)
+        damping = float(etad @ (self.model.terms[1] * etad)) if n else 0.0
         out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
         sl = self.slew_at(t)
         if sl is not None:

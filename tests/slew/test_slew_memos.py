@@ -68,7 +68,7 @@ def test_memos_give_a_fresh_workspace_s_values(slewing_crane):
 def test_shared_products_are_the_products(slewing_crane):
     """kinetic_extra and angular_momentum_rate from ``state_products`` equal their
     own products, bit for bit (the same operations in the same order)."""
-    model, s0 = slewing_crane
+    model, _ = slewing_crane
     terms = model.slew
     rng = np.random.default_rng(5)
     n = model.n_struct

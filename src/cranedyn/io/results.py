@@ -111,6 +111,8 @@ class _Store:
         # the datasets, opened once and kept while the file is open: an h5py object
         # freed on a full disk makes HDF5 retry its failing writes (and can crash)
         self._ds: dict[str, h5py.Dataset] = {}
+        # (variable, its time axis) of every variable on the time dimension (``_grow_time``)
+        self._time_axes: list[tuple[str, int]] | None = None
         self.f: h5netcdf.File | None = None
         self.n = 0  # rows on disk
         self.n_nodes = 0  # size of the rope_node dimension
@@ -190,27 +192,58 @@ class _Store:
         f, h5, i0, k = self.f, self.h5, self.n, len(rows)
         assert f is not None and h5 is not None
         i1 = i0 + k
-        f.resize_dimension("time", i1)
+        self._grow_time(i1)
         nmax = max(len(x) for x in nodes)
         if nmax > self.n_nodes:
             f.resize_dimension("rope_node", nmax)
             self.n_nodes = nmax
-        v = self._dataset
-        v("time")[i0:i1] = np.array([r["time"] for r in rows], float)
+        w = self._write_rows
+        w("time", i0, np.array([r["time"] for r in rows], float))
         for name, _, _ in self.series:
-            v(name)[i0:i1] = np.array([r[name] for r in rows], float)
+            w(name, i0, np.array([r[name] for r in rows], float))
         for name, per_row in (("rope_position", nodes), ("rope_velocity", node_v)):
             block = np.full((k, nmax, 3), np.nan)
             for j, x in enumerate(per_row):
                 block[j, : len(x)] = x
-            v(name)[i0:i1, :nmax] = block
+            w(name, i0, block)
         if self.n_modes:
-            v("eta")[i0:i1] = np.array(eta)
-            v("eta_dot")[i0:i1] = np.array(eta_dot)
-        v("peak_stress_element")[i0:i1] = np.array(peak, np.int64)
+            w("eta", i0, np.array(eta, float))
+            w("eta_dot", i0, np.array(eta_dot, float))
+        w("peak_stress_element", i0, np.array(peak, np.int64))
         f.flush()  # h5netcdf's own metadata
         h5.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
         self.n = i1
+
+    def _grow_time(self, n: int) -> None:
+        """Resize the time dimension to n rows: what h5netcdf's ``resize_dimension``
+        does (the dimension's scale, the coordinate variable ``time``, and every variable
+        on it, along their time axis), on the datasets this store keeps open, whose list
+        and time axes are read once from the file's netCDF variables (h5netcdf resolves
+        each variable's HDF5 object reference at every resize: ~1 ms per append)."""
+        if self._time_axes is None:
+            assert self.f is not None
+            self._time_axes = [
+                (name, var.dimensions.index("time"))
+                for name, var in self.f.variables.items()
+                if "time" in var.dimensions
+            ]
+        for name, axis in self._time_axes:
+            ds = self._dataset(name)
+            shape = list(ds.shape)
+            if shape[axis] != n:
+                shape[axis] = n
+                ds.id.set_extent(tuple(shape))
+
+    def _write_rows(self, name: str, i0: int, data: np.ndarray) -> None:
+        """Write ``data`` (k, ...) as the rows i0 .. i0 + k - 1 of variable ``name``
+        (from index 0 along its other axes): h5py's ``ds[i0:i0 + k, :m] = data`` at the
+        level it ends in (a hyperslab of the file space and the array as memory), without
+        its per-call selection parsing (~45 variables per append)."""
+        ds = self._dataset(name)
+        data = np.ascontiguousarray(data, dtype=ds.dtype)
+        fspace = ds.id.get_space()
+        fspace.select_hyperslab((i0,) + (0,) * (data.ndim - 1), data.shape)
+        ds.id.write(h5py.h5s.create_simple(data.shape), fspace, data)
 
     def abort(self) -> None:
         """After a failed append: cut the file back to the rows of the last complete
@@ -443,6 +476,7 @@ class Recorder:
         observables: Sequence[Observable] | None = None,
     ):
         self.path = path
+        self._position3d = getattr(path, "position3d", None)  # a 3D (slewing) path's point
         # what is recorded of the crane besides the rope, trolley, energies and stresses:
         # the paper's points (payload_*, jib_tip_d*, cab_d*: columns of SERIES) and the
         # ``observables`` given (their columns follow SERIES)
@@ -507,20 +541,28 @@ class Recorder:
         nodes = model.rope.positions(q)
         hook = nodes[-1]
         assert self.path is not None, "a recorder over a file records no more rows"
-        (xi, zi), _, _ = self.path(state.t)
         L = model.rope_length_at(state.t)[0]
-        # a slewing run's path is 3D (motion.paths3d): the error is to its 3D point
-        pos3 = getattr(self.path, "position3d", None)
-        ideal = np.array([xi, 0.0, zi]) if pos3 is None else pos3(state.t)
+        # a slewing run's path is 3D (motion.paths3d): the error is to its 3D point, and
+        # its planar view (x, z) is that point's x and z (``_Path3D.sample``: the same
+        # sample3d at the same t), so the path is evaluated once
+        if self._position3d is None:
+            (xi, zi), _, _ = self.path(state.t)
+            ideal = np.array([xi, 0.0, zi])
+        else:
+            ideal = self._position3d(state.t)
+            xi, zi = ideal[0], ideal[2]
+        # |d| as np.linalg.norm forms it for a vector (sqrt(d . d)), without its dispatch
+        d = hook - ideal
+        lam = np.asarray(state.lam, float).ravel()
         row = {
             "time": state.t,
             "ideal_x": float(xi),
             "ideal_z": float(zi),
-            "path_error": float(np.linalg.norm(hook - ideal)),
+            "path_error": math.sqrt(float(d.dot(d))),
             "trolley_x": model.track_at(state.t)[4][0],
             "rope_length": L,
             "rope_elements": model.mesh.n_elements,
-            "rope_tension": float(np.linalg.norm(state.lam)),
+            "rope_tension": math.sqrt(float(lam.dot(lam))),
         }
         frame = Frame(model, state, eta, q, eta_dot, qd)
         for obs, cols in self._columns:
@@ -744,9 +786,10 @@ class Recorder:
         emax = math.nan
         best = {k: math.nan for k in peaks}
         t_last = 0.0
-        for c in self.columns(["time", "path_error", *peaks, *_PAYLOAD, *_IDEAL]):
+        ideal_names = self._ideal_names()
+        for c in self.columns(["time", "path_error", *peaks, *_PAYLOAD, *ideal_names]):
             t, err = c["time"], c["path_error"]
-            stats.add(t, _xyz(c, _PAYLOAD), _xyz(c, _IDEAL))
+            stats.add(t, _xyz(c, _PAYLOAD), _xyz(c, ideal_names))
             during = t <= motion_end + 1e-9
             sq[0] += float(np.sum(err**2))
             cnt[0] += err.size
@@ -790,6 +833,12 @@ class Recorder:
         out.update(extra or {})
         return out
 
+    def _ideal_names(self) -> tuple[str, ...]:
+        """The columns of the ideal payload point: (x, y, z) of a 3D path when recorded
+        (a slewing run), else the planar (x, z)."""
+        names = {n for n, _, _ in self.series}
+        return _IDEAL_3D if all(n in names for n in _IDEAL_3D) else _IDEAL
+
     def _path_error_stats(self, motion_end: float) -> PathErrorStats:
         """The path-error measures' accumulator (``cranedyn.path_error``): the ideal
         path's curve from the scenario's path, or, over a file without one (``cranedyn
@@ -800,19 +849,38 @@ class Recorder:
             return PathErrorStats(None)
         t_first, t_last = float(self.rows[0]["time"]), float(self.rows[-1]["time"])
         if self.path is not None:
-            line = path_polyline(self.path, t_last)
+            sampled = self.path if self._position3d is None else _Sampled3D(self.path)
+            line = path_polyline(sampled, t_last)
             t_start = float(self.path.t_start)
         else:
-            ideal = [_xyz(c, _IDEAL) for c in self.columns(list(_IDEAL))]
+            names = self._ideal_names()
+            ideal = [_xyz(c, names) for c in self.columns(list(names))]
             line = Polyline(np.concatenate(ideal))
             t_start = t_first
         end = motion_end if math.isfinite(motion_end) else t_last
         return PathErrorStats(line, (t_start, end))
 
 
-# the columns of the payload and of the ideal path (planar: the ideal y is 0)
+# the columns of the payload and of the ideal path (planar: the ideal y is 0; a 3D
+# path's ideal point is recorded as payload_ideal_x, _y, _z: ``observables.IdealPayload3D``)
 _PAYLOAD = ("payload_x", "payload_y", "payload_z")
 _IDEAL = ("ideal_x", "ideal_z")
+_IDEAL_3D = ("payload_ideal_x", "payload_ideal_y", "payload_ideal_z")
+
+
+class _Sampled3D:
+    """A 3D path (``motion.paths3d``) as the sampled path of ``path_polyline``: its
+    points (x, y, z) [m] (its ``sample`` is the planar view (x, z), the inertial x and z
+    of a point that slews out of the x-z plane)."""
+
+    def __init__(self, path: Any) -> None:
+        self.path = path
+        self.t_start = float(path.t_start)
+        self.t_end = float(path.t_end)
+
+    def sample(self, t: Any, /) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        out: tuple[np.ndarray, np.ndarray, np.ndarray] = self.path.sample3d(t)
+        return out
 
 
 def _xyz(cols: dict[str, np.ndarray], names: Sequence[str]) -> np.ndarray:

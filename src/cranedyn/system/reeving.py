@@ -19,9 +19,13 @@ Model (docs/hoisting.md §2):
   T L_runs / EA feeds n falls, so the hook drops by N_b L_runs / (n^2 EA): a series
   compliance c = L_runs / (n^2 EA) [m/N] between the trolley point and the bundle's top
   node, in the trolley constraint r_Q - r_P - c lambda = 0 (``system.crane``);
-* the fall tensions with a sheave efficiency eta < 1 follow the geometric series of a
-  quasi-static rope (``fall_tensions``); they are outputs, not fed back (the bundle's
-  total, the sum of the falls, is what the dynamics sees).
+* sheave friction (``SheaveFriction``, docs/hoisting.md §3): across a sheave over which
+  the rope runs at the speed w (from the dead end towards the winch) the tension grows by
+  the ratio a(w) = eta^(-tanh(w / w_s)), 1/eta hauling, eta paying out, 1 at rest, smooth
+  in w. The segments' tensions are then N_b times ratios rho_j(u, v) of the hoisting
+  speed u = -L_f' and the trolley speed v (``tension_ratios``, with their derivatives);
+  the bundle still carries their sum over the falls, N_b. The winch path
+  (``system/winch_rope.py``) feeds the line pull rho_winch N_b back on the drum.
 
 SI units throughout.
 """
@@ -47,6 +51,59 @@ REEVING_FALLS = {"single": 1, "2-fall": 2, "4-fall": 4}
 T8063_ROOT_SHEAVE_X = 1.0  # m (mast_width / 2: the jib root)
 T8063_JIB_HEAD_X = 80.0  # m (the jib tip)
 T8063_WINCH_LINE = 6.0  # m
+
+
+@dataclass(frozen=True)
+class SheaveFriction:
+    """Sheave efficiency eta in [0.5, 1] [-] and the regularisation speed w_s [m/s].
+
+    The tension ratio across one sheave, from the segment on the dead-end side to the one
+    on the winch side, with the rope running over it at the speed w [m/s] (positive
+    towards the winch, docs/hoisting.md §3):
+
+        a(w) = eta^(-tanh(w / w_s)):   1/eta for w >> w_s (the winch hauls: the pull
+        grows by the sheave's loss), eta for w << -w_s (paying out), 1 at w = 0,
+
+    smooth so that the step's tangent exists; |w| > 10 w_s is within 4e-9 of the
+    textbook's two-valued law (tanh(10) = 1 - 4.1e-9)."""
+
+    efficiency: float = 1.0
+    slip_speed: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if not (0.5 <= self.efficiency <= 1.0):
+            raise ValueError(
+                f"hoist.sheave_efficiency = {self.efficiency!r}: must be in [0.5, 1] [-]"
+            )
+        if not (math.isfinite(self.slip_speed) and self.slip_speed > 0.0):
+            raise ValueError(f"hoist.sheave_slip_speed = {self.slip_speed!r}: must be > 0 [m/s]")
+
+    @property
+    def frictionless(self) -> bool:
+        return self.efficiency == 1.0
+
+    def log_ratio(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(ln a(w), d ln a / dw [s/m]) for sheave speeds w [m/s]."""
+        w = np.asarray(w, float)
+        th = np.tanh(w / self.slip_speed)
+        k = -math.log(self.efficiency)  # ln(1/eta) >= 0
+        return k * th, k * (1.0 - th * th) / self.slip_speed
+
+    def chain(self, speeds: np.ndarray, falls: slice) -> tuple[np.ndarray, np.ndarray]:
+        """Tension ratios of a rope's segments j = 0..m over the m sheaves between them
+        (sheave k between segments k and k + 1 runs at ``speeds[k]`` [m/s]), normalised so
+        that the segments ``falls`` sum to 1: (rho (m + 1,), d rho / d speeds (m + 1, m)
+        [s/m]). rho_j = P_j / sum_falls P_i with P_j = prod_{k < j} a(w_k)."""
+        w = np.asarray(speeds, float)
+        la, dla = self.log_ratio(w)
+        lnP = np.concatenate([[0.0], np.cumsum(la)])
+        P = np.exp(lnP - lnP[falls].max())  # scaled: no overflow for long chains
+        rho = P / P[falls].sum()
+        m = w.size
+        # d ln P_j / d w_k = [k < j] d ln a / d w (w_k)
+        dlnP = np.tril(np.ones((m + 1, m)), -1) * dla[None, :]
+        mean = rho[falls] @ dlnP[falls]  # d ln(sum_falls P) / d w_k
+        return rho, rho[:, None] * (dlnP - mean[None, :])
 
 
 @dataclass(frozen=True)
@@ -103,22 +160,32 @@ class RopePath:
 class Reeving:
     """n falls of one rope (``rope``: the single rope's section) on a ``RopePath``.
 
-    efficiency: of one turning sheave, eta in (0, 1] (1: frictionless); it shapes the
-    fall and run tensions of the outputs (``fall_tensions``), not the dynamics.
+    efficiency: of one turning sheave, eta in [0.5, 1] (1: frictionless); slip_speed
+    w_s [m/s]: the friction law's regularisation (``SheaveFriction``). The tensions of the
+    falls and runs follow from the bundle's N_b and the rope's speeds over the sheaves
+    (``tension_ratios``): the runs' stretch (``compliance_at``), their pull on the jib and
+    the line pull at the winch.
     """
 
     falls: int
     rope: CableSection
     path: RopePath = RopePath()
     efficiency: float = 1.0
+    slip_speed: float = 1e-3
 
     def __post_init__(self) -> None:
         if self.falls not in (2, 4):
             raise ValueError(f"hoist.reeving: {self.falls} falls; allowed: 2 or 4")
-        if not (0.5 <= self.efficiency <= 1.0):
+        SheaveFriction(self.efficiency, self.slip_speed)  # the checks of its keys
+        if self.efficiency != 1.0 and self.path.both_runs_to_head:
             raise ValueError(
-                f"hoist.sheave_efficiency = {self.efficiency!r}: must be in [0.5, 1] [-]"
+                "hoist.sheave_efficiency < 1 is modelled on the standard rope path only "
+                "(both_runs_to_head is the issue's demonstration path)"
             )
+
+    @property
+    def friction(self) -> SheaveFriction:
+        return SheaveFriction(self.efficiency, self.slip_speed)
 
     # ------------------------------------------------------------------ the bundle
     def bundle_section(self) -> CableSection:
@@ -130,8 +197,23 @@ class Reeving:
 
     def compliance(self, x_T: float = 0.0) -> float:
         """c = L_runs / (n^2 EA) [m/N]: the hook's drop per newton of bundle tension from
-        the stretch of the runs (constant along the jib for this rope path)."""
+        the stretch of the runs (constant along the jib for this rope path), frictionless."""
         return self.path.runs_length(x_T) / (self.falls**2 * self.rope.EA)
+
+    def compliance_at(self, x_T: float, u: float = 0.0, v: float = 0.0) -> tuple[float, float]:
+        """(c, dc/du) [m/N, m s/(N m)]: the runs' series compliance with the tensions of
+        ``tension_ratios``: the runs stretch by sum_runs T_j L_j / EA, which n falls share,
+        so c = sum_runs rho_j L_j / (n EA) (docs/hoisting.md §3); the frictionless value
+        (``compliance``, to the bit) when eta = 1."""
+        if self.efficiency == 1.0:
+            return self.compliance(x_T), 0.0
+        n = self.falls
+        rho, drho_du, _ = self.tension_ratios(u, v)
+        L_w, L_in, L_out = self.path.run_lengths(x_T)
+        lengths = np.zeros(n + 3)
+        lengths[0], lengths[n + 1], lengths[n + 2] = L_out, L_in, L_w
+        s = n * self.rope.EA
+        return float(rho @ lengths) / s, float(drho_du @ lengths) / s
 
     # ------------------------------------------------------------------ kinematics
     def fall_length(self, payout: float, x_T: float) -> float:
@@ -170,42 +252,102 @@ class Reeving:
         return law
 
     # ------------------------------------------------------------------ tensions
+    def sheave_speeds(self, u: float, v: float = 0.0) -> np.ndarray:
+        """The rope's speeds over the n + 2 sheaves [m/s], positive towards the winch, with
+        the falls shortening at u = -L_f' [m/s] (hoisting) and the trolley running out at
+        v = x_T' [m/s]: sheave k (k = 0: the trolley's last sheave, from the out-run into
+        fall 1; k = 1..n-1 between falls k and k+1; k = n: the trolley's first sheave,
+        into the in-run) passes v + k u (the dead end and the hook block's sheaves follow
+        the trolley along the jib); the root sheave passes n u = -W' (docs/hoisting.md §3)."""
+        n = self.falls
+        w = np.empty(n + 2)
+        w[: n + 1] = v + np.arange(n + 1) * u
+        w[n + 1] = n * u
+        return w
+
+    def _speed_matrix(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.falls
+        A = np.concatenate([np.arange(n + 1, dtype=float), [float(n)]])  # d w / d u
+        B = np.concatenate([np.ones(n + 1), [0.0]])  # d w / d v
+        return A, B
+
+    def tension_ratios(self, u: float, v: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rho, d rho/du, d rho/dv) (n + 3,) [-, s/m, s/m]: each segment's tension over
+        the bundle's N_b, segment 0 the out-run (dead end), 1..n the falls (fall 1 at the
+        dead-end side), n + 1 the in-run, n + 2 the winch line; the falls' rho sum to 1.
+        Frictionless: 1/n each, derivatives 0."""
+        n = self.falls
+        if self.efficiency == 1.0:
+            z = np.zeros(n + 3)
+            return np.full(n + 3, 1.0 / n), z, z.copy()
+        rho, drho = self.friction.chain(self.sheave_speeds(u, v), slice(1, n + 1))
+        A, B = self._speed_matrix()
+        return rho, drho @ A, drho @ B
+
     def loss_factor(self, fall_rate: float) -> float:
-        """a [-]: the tension ratio across one turning sheave, from the dead end towards
-        the winch: 1/eta while hoisting (fall_rate < 0: the winch hauls, friction adds to
-        its pull), eta while lowering, 1 at rest (static friction is indeterminate)."""
+        """a [-]: the tension ratio across one sheave between two falls, from the dead
+        end towards the winch, at the fall-length rate L_f' [m/s] (``SheaveFriction``):
+        1/eta while hoisting fast (L_f' < 0), eta while lowering, 1 at rest."""
         if self.efficiency == 1.0 or fall_rate == 0.0:
             return 1.0
-        return 1.0 / self.efficiency if fall_rate < 0.0 else self.efficiency
+        return float(np.exp(self.friction.log_ratio(np.array(-fall_rate))[0]))
 
-    def fall_tensions(self, bundle_tension: float, fall_rate: float = 0.0) -> np.ndarray:
+    def segment_tensions(
+        self, bundle_tension: float, fall_rate: float = 0.0, trolley_rate: float = 0.0
+    ) -> np.ndarray:
+        """Tensions [N] of the out-run, the n falls, the in-run and the winch line
+        (``tension_ratios`` times N_b) at L_f' = fall_rate, x_T' = trolley_rate [m/s]."""
+        return bundle_tension * self.tension_ratios(-fall_rate, trolley_rate)[0]
+
+    def fall_tensions(
+        self, bundle_tension: float, fall_rate: float = 0.0, trolley_rate: float = 0.0
+    ) -> np.ndarray:
         """Tension in each fall [N], from the dead-end side (fall 1) to the winch side
         (fall n), whose sum is the bundle tension N_b [N].
 
-        Quasi-static rope over turning sheaves of efficiency eta (docs/hoisting.md §3):
-        T_k = a^(k-1) T_1, sum_k T_k = N_b, a = ``loss_factor`` (fall_rate = L_f' [m/s]).
-        The sheave between fall 1 and the out-run does not turn while the trolley stands
-        (that run's material is still), so the out-run carries T_1."""
-        a = self.loss_factor(fall_rate)
-        w = a ** np.arange(self.falls)
-        return bundle_tension * w / w.sum()
+        Over turning sheaves of efficiency eta (docs/hoisting.md §3): T_k = a^(k-1) T_1
+        once the rope runs fast against the slip speed (a = ``loss_factor``), equal at
+        rest. fall_rate = L_f', trolley_rate = x_T' [m/s]: the sheave between fall 1 and
+        the out-run turns only with the trolley."""
+        if self.efficiency == 1.0:
+            w = np.ones(self.falls)
+            return bundle_tension * w / w.sum()
+        return self.segment_tensions(bundle_tension, fall_rate, trolley_rate)[1:-2]
 
-    def run_tensions(self, bundle_tension: float, fall_rate: float = 0.0) -> dict[str, float]:
+    def run_tensions(
+        self, bundle_tension: float, fall_rate: float = 0.0, trolley_rate: float = 0.0
+    ) -> dict[str, float]:
         """Tensions of the straight runs [N]: winch line (drum to root sheave: the winch's
         rope pull), in-run (root sheave to the trolley), out-run (trolley to dead end)."""
-        a = self.loss_factor(fall_rate)
-        T = self.fall_tensions(bundle_tension, fall_rate)
-        t_in = float(T[-1] * a)  # over the trolley's first sheave
-        return {"winch_line": t_in * a, "in_run": t_in, "out_run": float(T[0])}
+        if self.efficiency == 1.0:
+            t = bundle_tension / self.falls
+            return {"winch_line": t, "in_run": t, "out_run": t}
+        T = self.segment_tensions(bundle_tension, fall_rate, trolley_rate)
+        return {"winch_line": float(T[-1]), "in_run": float(T[-2]), "out_run": float(T[0])}
 
-    def jib_loads(self, bundle_tension: float, fall_rate: float = 0.0) -> dict[str, float]:
+    def friction_power(
+        self, bundle_tension: float, fall_rate: float = 0.0, trolley_rate: float = 0.0
+    ) -> float:
+        """P_f = sum_k (T_{k+1} - T_k) w_k >= 0 [W]: the power the sheaves dissipate (the
+        tension step across each sheave times the rope's speed over it). Equal to
+        T_w n u - N_b u - (T_out - T_in) v: the winch's line power less what lifts the
+        block and what the runs do on the trolley (docs/hoisting.md §3)."""
+        if self.efficiency == 1.0:
+            return 0.0
+        T = self.segment_tensions(bundle_tension, fall_rate, trolley_rate)
+        w = self.sheave_speeds(-fall_rate, trolley_rate)
+        return float(np.diff(T) @ w)
+
+    def jib_loads(
+        self, bundle_tension: float, fall_rate: float = 0.0, trolley_rate: float = 0.0
+    ) -> dict[str, float]:
         """What the runs do to the jib [N], along the jib (+x towards the tip): the pull of
         the in-run on the root sheave (+x, towards the trolley), of the out-run on the jib
         head (-x), the runs' net force on the trolley along the jib (+x: outwards, held by
         the trolley drive), and the jib's largest compression from the runs: T_in between
         root sheave and trolley, T_out between trolley and jib head (equal without
         friction; the difference goes through the trolley)."""
-        r = self.run_tensions(bundle_tension, fall_rate)
+        r = self.run_tensions(bundle_tension, fall_rate, trolley_rate)
         return {
             "root_sheave_x": r["in_run"],
             "jib_head_x": -r["out_run"],
@@ -226,9 +368,10 @@ def reeving_of(
     rope: CableSection,
     efficiency: float = 1.0,
     path: RopePath = RopePath(),
+    slip_speed: float = 1e-3,
 ) -> Reeving | None:
     """The preset ``name`` (``REEVING_FALLS``): None for "single" (today's model)."""
     if name not in REEVING_FALLS:
         raise ValueError(f"hoist.reeving = {name!r}; allowed: {', '.join(REEVING_FALLS)}")
     n = REEVING_FALLS[name]
-    return None if n == 1 else Reeving(n, rope, path, efficiency)
+    return None if n == 1 else Reeving(n, rope, path, efficiency, slip_speed)

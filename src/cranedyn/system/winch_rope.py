@@ -86,6 +86,7 @@ from .crane import (
     _hoist_power,
     structure_forces,
 )
+from .reeving import SheaveFriction
 from .rope import RemeshRule, RopeMesh, merge_top, split_top
 from .simulation import static_start
 from .winch import DrumTorques, WinchDrive
@@ -194,7 +195,11 @@ class WinchRope:
     ``Reeving.bundle_section``), its material coordinate per fall (C1), the line tension
     its top force / n (on the crane only n = 1 for now); rule:
     the top element's split/merge rule (``RemeshRule``, as the crane's rope: ``run``
-    splits or merges after a step), None: no remeshing."""
+    splits or merges after a step), None: no remeshing; friction: the sheaves'
+    efficiency (``reeving.SheaveFriction``) on the rope's way from the dead end over the
+    n - 1 sheaves between the falls and the lead sheave to the drum, so that the drum
+    feels the line pull rho_w(u) N of ``line_ratio`` (docs/winch.md, "Sheave friction");
+    None: frictionless (T = N / n, the same operations as before)."""
 
     mesh: RopeMesh
     section: CableSection
@@ -207,6 +212,7 @@ class WinchRope:
     quadrature: Quadrature = Quadrature()
     rule: RemeshRule | None = None
     crane: CraneParts | None = None
+    friction: SheaveFriction | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.falls, int) and self.falls >= 1):
@@ -285,6 +291,40 @@ class WinchRope:
     def ratio(self) -> float:
         """ds_top / dphi = r / n [m/rad]."""
         return self.winch.drum_radius / self.falls
+
+    @property
+    def frictionless(self) -> bool:
+        return self.friction is None or self.friction.frictionless
+
+    def sheave_speeds(self, omega: float) -> np.ndarray:
+        """The rope's speeds over the n sheaves [m/s] (positive towards the drum) at the
+        drum speed omega [rad/s]: the falls shorten at u = (r/n) omega, so the sheave after
+        fall k passes k u (k = 1..n; k = n: the lead sheave to the drum)."""
+        return np.arange(1, self.falls + 1) * (self.ratio * omega)
+
+    def line_ratio(self, omega: float) -> tuple[float, float]:
+        """(rho_w, d rho_w / d omega [s/rad]): the line pull at the drum over the bundle's
+        top force N, at the drum speed omega [rad/s]: the last segment's ratio of the sheave
+        chain (``SheaveFriction.chain``, the n falls summing to N). Steady hoisting:
+        rho_w = 1 / sum_{i=1}^n eta^i; frictionless 1/n."""
+        n = self.falls
+        if self.frictionless:
+            return 1.0 / n, 0.0
+        assert self.friction is not None
+        rho, drho = self.friction.chain(self.sheave_speeds(omega), slice(0, n))
+        # d w_k / d omega = k r / n
+        dw = np.arange(1, n + 1) * self.ratio
+        return float(rho[-1]), float(drho[-1] @ dw)
+
+    def friction_power(self, N: float, omega: float) -> float:
+        """P_f = sum_k (T_{k+1} - T_k) w_k [W] of the sheave chain at the bundle's top
+        force N [N] and drum speed omega [rad/s] (>= 0; equal to r omega (T_w - N/n))."""
+        if self.frictionless:
+            return 0.0
+        assert self.friction is not None
+        w = self.sheave_speeds(omega)
+        rho = self.friction.chain(w, slice(0, self.falls))[0]
+        return float(N * (np.diff(rho) @ w))
 
     def material(self, phi: float, omega: float, alpha: float) -> tuple[np.ndarray, ...]:
         """(s, s', s'', l) of the nodes [m, m/s, m/s^2] and element lengths [m] at the
@@ -373,6 +413,7 @@ class WinchTangent:
     dR_dsdd: np.ndarray
     dT_dq: np.ndarray  # (12,) line tension in the top element's coordinates [N/m]
     dT_ds: float  # [N/m]
+    dT_domega: float  # [N s/rad]: sheave friction's dependence on the drum speed
     torques: DrumTorques
     G: np.ndarray  # (3, ndof) constraint Jacobian
 
@@ -417,6 +458,7 @@ class WinchStepOperator:
         self.pm = np.zeros(self.nr)
         self.pm.reshape(-1, 6)[-1, :3] = m.hook_mass
         self.last_tension = 0.0
+        self.last_bundle = 0.0  # N [N], the bundle's top force of the last ``tension``
 
     # the protocol's composed path is not used: ``saddle_residual`` always answers
     def mass_times(self, qdd: np.ndarray) -> np.ndarray:
@@ -432,10 +474,13 @@ class WinchStepOperator:
         ns = self.ns
         return q[ns : ns + 3] - (self.X0 + self.J @ q[:ns]), self.G
 
-    def tension(self, q: np.ndarray, l0: float) -> tuple[float, float, np.ndarray, float]:
-        """(T, N'(eps) / n, dT/dq0 (12,), dT/dl) of the line tension at the drum: the axial
-        force at the top of the rope over the falls n (the modelled rope is the bundle of
-        the n falls, reeve's convention: n EA, n rhoA, the hook whole at its end)."""
+    def tension(
+        self, q: np.ndarray, l0: float, omega: float = 0.0
+    ) -> tuple[float, float, np.ndarray, float, float]:
+        """(T, N'(eps) / n, dT/dq0 (12,), dT/dl, dT/domega) of the line tension at the
+        drum: the axial force N at the top of the rope (the modelled rope is the bundle of
+        the n falls, reeve's convention: n EA, n rhoA, the hook whole at its end) over the
+        falls, N / n, or with sheave friction rho_w(omega) N (``WinchRope.line_ratio``)."""
         sec = self.m.section
         n = float(self.m.falls)
         Np = _TOP.shapes(gen.shape_N_p_1, l0)[0]
@@ -443,11 +488,17 @@ class WinchStepOperator:
         a = Np @ q0
         na = float(np.linalg.norm(a))
         N, dN = axial_force(na - 1.0, sec.EA, sec.slack)
-        N, dN = N / n, dN / n
+        self.last_bundle = float(N)
+        dT_domega = 0.0
+        if self.m.frictionless:
+            N, dN = N / n, dN / n
+        else:
+            rho, drho = self.m.line_ratio(omega)
+            N, dN, dT_domega = rho * N, rho * dN, drho * N
         u = a / na
         dT_dq = dN * np.outer(Np, u).ravel()
         dT_dl = dN * float(u @ (((_E - 1.0) * Np / l0) @ q0))
-        return float(N), float(dN), dT_dq, dT_dl
+        return float(N), float(dN), dT_dq, dT_dl, float(dT_domega)
 
     def evaluate(
         self,
@@ -489,7 +540,7 @@ class WinchStepOperator:
         )
         Mm = sec.rhoA * tab.mass4
         Mq_r = chain_kron_matvec(Mm, self.pm, np.ascontiguousarray(qdd_r))
-        T, _dN, dT_dq, dT_dl = self.tension(q, float(l[0]))
+        T, _dN, dT_dq, dT_dl, dT_dw = self.tension(q, float(l[0]), omega)
         self.last_tension = T
         w = m.winch
         tq = w.torques(self.t, phi, omega, sys_.phi0, sys_.tau0, sys_.theta0)
@@ -528,6 +579,7 @@ class WinchStepOperator:
             dR_dsdd=dR_dsdd.ravel(),
             dT_dq=dT_dq,
             dT_ds=-dT_dl,
+            dT_domega=dT_dw,
             torques=tq,
             G=self.G,
         )
@@ -549,7 +601,7 @@ class WinchStepOperator:
         1 + gp 2 zeta omega + bp omega^2 on the diagonal): [[M + gp C + bp K, c_phi, G^T],
         [r bp dT/dq, j, 0], [G, 0, 0]] with the drum column c_phi = (r/n) (dR/ds''
         + gp dR/ds' + bp dR/ds) on the top element's rows and j = J + gp (dtau_b/domega
-        - dtau/domega) + bp (r (r/n) dT/ds - dtau/dphi)."""
+        - dtau/domega + r dT/domega) + bp (r (r/n) dT/ds - dtau/dphi)."""
         m, nr, ns = self.m, self.nr, self.ns
         w = m.winch
         n = m.ndof
@@ -567,7 +619,7 @@ class WinchStepOperator:
         tq = tan.torques
         A[d, d] = (
             w.inertia
-            + gp * (tq.dbrake_domega - tq.dtau_domega)
+            + gp * (tq.dbrake_domega - tq.dtau_domega + w.drum_radius * tan.dT_domega)
             + bp * (w.drum_radius * m.ratio * tan.dT_ds - tq.dtau_dphi)
         )
         A[:n, n:] = tan.G.T
@@ -587,7 +639,9 @@ class WinchRecord:
     (the hook node's x, z), trolley_power [W] (the trolley drive's power on the crane),
     structure_damping [W] (the modes' damping loss), energy [J] (rope kinetic + gravity
     + strain + drum kinetic), kinetic [J] (its kinetic part), hoist_flux [W]
-    (the rope's energy inflow across the sheave minus r T omega, docs/winch.md),
+    (the rope's energy inflow across the sheave minus r omega N/n, docs/winch.md),
+    friction_power [W] (the sheaves' loss r omega (T - N/n), 0 frictionless),
+    bundle_tension [N] (N, the bundle's top force),
     rope_length [m] (free length s_end - s_top), n_elements (the rope's); remeshes: the
     splits and merges of the run."""
 
@@ -608,6 +662,8 @@ class WinchRecord:
     energy: np.ndarray
     kinetic: np.ndarray
     hoist_flux: np.ndarray
+    friction_power: np.ndarray
+    bundle_tension: np.ndarray
     rope_length: np.ndarray
     n_elements: np.ndarray
     stats: StepStats
@@ -626,7 +682,11 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
     _s, sd, _sdd, l = m.material(phi, omega, alpha)
     tab = LengthTables(m.quadrature).update(l)
     op = WinchStepOperator(system, s.t)
-    T = op.tension(q, float(l[0]))[0]
+    T = op.tension(q, float(l[0]), omega)[0]
+    N_top = op.last_bundle
+    # the frictionless line tension N/n: the rope's flux is counted against it, the rest
+    # of the drum's load r (T - N/n) omega is the sheaves' loss (docs/winch.md)
+    T0 = T if m.frictionless else N_top / m.falls
     tq = w.torques(s.t, phi, omega, system.phi0, system.tau0, system.theta0)
     g = np.asarray(m.gravity, float)
     pm = np.zeros(m.n_nodes)
@@ -681,7 +741,9 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         "structure_damping": damping,
         "energy": energy,
         "kinetic": kinetic,
-        "hoist_flux": float(p_hoist) - w.drum_radius * T * omega,
+        "hoist_flux": float(p_hoist) - w.drum_radius * T0 * omega,
+        "friction_power": w.drum_radius * (T - T0) * omega,
+        "bundle_tension": N_top,
         "rope_length": float(m.mesh.s_end - m.ratio * phi),
         "n_elements": float(m.mesh.n_elements),
     }
@@ -729,7 +791,7 @@ def reset_at_brake(system: WinchRopeSystem, s: State, dt: float) -> bool:
     m = system.model
     d = m.ns + 6 * m.n_nodes
     l0 = m.mesh.s_fixed[0] - m.ratio * float(s.q[d])
-    T = WinchStepOperator(system, s.t).tension(s.q[m.ns : d], l0)[0]
+    T = WinchStepOperator(system, s.t).tension(s.q[m.ns : d], l0, float(s.v[d]))[0]
     system.phi0, system.theta0 = float(s.q[d]), w.command(s.t)[1]
     system.tau0 = w.drum_radius * T
     return True

@@ -20,10 +20,11 @@ metered per step (trapezoidal rule):
 
     W_motor = int tau omega dt,  W_brake = int tau_brake omega dt,
     W_flux = int X dt,  W_trolley = int P_trolley dt,  D = int eta'^T diag(2 zeta w) eta' dt,
-    residual = E(t) - E(0) - (W_motor - W_brake + W_flux + W_trolley - D)      [J]
+    W_friction = int P_f dt (the sheaves' loss, 0 without sheave friction),
+    residual = E(t) - E(0) - (W_motor - W_brake + W_flux - W_friction + W_trolley - D)  [J]
 
-(``work_hoist`` of the standard series is W_motor - W_brake + W_flux: what the hoist put
-into the rope and drum).
+(``work_hoist`` of the standard series is W_motor - W_brake + W_flux - W_friction: what
+the hoist put into the rope and drum).
 """
 
 from __future__ import annotations
@@ -100,6 +101,7 @@ class WinchWork:
     flux: float = 0.0
     trolley: float = 0.0
     damping: float = 0.0
+    friction: float = 0.0
     energy0: float = 0.0
     _last: tuple[float, dict[str, float]] | None = None
 
@@ -120,12 +122,14 @@ class WinchWork:
         self.flux += h * (o0["hoist_flux"] + obs["hoist_flux"])
         self.trolley += h * (o0["trolley_power"] + obs["trolley_power"])
         self.damping += h * (o0["structure_damping"] + obs["structure_damping"])
+        self.friction += h * (o0["friction_power"] + obs["friction_power"])
         self._last = (obs["t"], obs)
 
     @property
     def hoist(self) -> float:
-        """What the hoist put into rope and drum: W_motor - W_brake + W_flux [J]."""
-        return self.motor - self.brake + self.flux
+        """What the hoist put into rope and drum: W_motor - W_brake + W_flux - W_friction
+        [J] (the sheaves' loss is 0.0 without friction: the same number as before)."""
+        return self.motor - self.brake + self.flux - self.friction
 
     def residual(self, energy: float) -> float:
         """E - E(0) - (W_hoist + W_trolley - D) [J]."""
@@ -149,6 +153,8 @@ _WINCH_COLUMNS = (
     ("work_motor", "winch_work_motor", "J", "work of the winch motor"),
     ("work_brake", "winch_work_brake", "J", "energy dissipated by the winch brake"),
     ("work_flux", "winch_work_flux", "J", "energy carried across the sheave minus r T omega"),
+    ("friction_power", "winch_friction_power", "W", "power dissipated by sheave friction"),
+    ("work_friction", "winch_work_friction", "J", "energy dissipated by sheave friction"),
     ("residual", "winch_energy_residual", "J", "energy balance residual of the winch run"),
 )
 WINCH_COLUMN_NAMES = tuple(c[1] for c in _WINCH_COLUMNS)
@@ -181,6 +187,8 @@ def _value(view: WinchView, key: str) -> float:
         return work.brake
     if key == "work_flux":
         return work.flux
+    if key == "work_friction":
+        return work.friction
     if key == "residual":
         return work.residual(view.obs["energy"])
     return float(view.obs[key])

@@ -365,7 +365,8 @@ def _run_locked(
                 *wind_observables(structure=setup.parts.structure_wind is not None),
             )
         if setup.parts.reeving is not None:  # [hoist]: fall and run tensions (docs/hoisting.md)
-            outputs = (*outputs, ReevingTensions(setup.parts.reeving))
+            # with a [winch] the drum's winch_line_tension (WinchOutputs) is the line pull
+            outputs = (*outputs, ReevingTensions(setup.parts.reeving, scenario.winch is None))
         if setup.payload is not None:  # [payload]: the bodies' outputs (docs/payload.md)
             outputs = (*outputs, *payload_observables(setup.payload))
         if scenario.winch is not None:  # [winch]: the drive's series (docs/winch.md)

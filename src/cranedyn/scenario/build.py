@@ -518,7 +518,7 @@ def reeving_of_scenario(scenario: Scenario, rope: CableSection) -> Reeving | Non
     if h is None:
         return None
     path = RopePath(h.root_sheave_x, h.jib_head_x, h.winch_line)
-    return reeving_of(h.reeving, rope, h.sheave_efficiency, path)
+    return reeving_of(h.reeving, rope, h.sheave_efficiency, path, h.sheave_slip_speed)
 
 
 def _reeved(

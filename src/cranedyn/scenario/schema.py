@@ -422,11 +422,22 @@ class HoistSection(_Section):
     )
     sheave_efficiency: float = F(
         1.0,
-        "Efficiency of one turning sheave (fall and run tensions of the outputs: the "
-        "quasi-static geometric series; 1 = frictionless)",
+        "Efficiency of one turning sheave: the tension ratio across it is 1/eta where the "
+        "rope runs towards the winch, eta where it runs away (regularised around zero "
+        "speed by sheave_slip_speed); shapes the fall and run tensions and, with a "
+        "[winch], the line pull on the drum (docs/hoisting.md §3); 1 = frictionless",
         "-",
         "0.5 <= eta <= 1; only with reeving '2-fall' or '4-fall'",
         ge=0.5,
+        le=1.0,
+    )
+    sheave_slip_speed: float = F(
+        1e-3,
+        "Rope speed over a sheave below which the friction law is smoothed "
+        "(eta^(-tanh(w / w_s))): the regularisation that gives the step its tangent",
+        "m/s",
+        "1e-5 <= w_s <= 1",
+        ge=1e-5,
         le=1.0,
     )
     root_sheave_x: float = F(

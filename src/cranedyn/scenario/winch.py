@@ -61,8 +61,9 @@ def winch_drive(table: Mapping[str, Any] | WinchSection, source: str | None = No
 
 def check_winch(s: Scenario) -> list[str]:
     """The keys of ``s`` the winch's path refuses (``WinchRope.on_crane``: no trolley
-    mass, no slewing, no wind, no rope damping, one fall), each message naming the key,
-    its value and what is allowed with a [winch] table; empty without [winch]."""
+    mass, no slewing, no wind, no rope damping; the falls are [hoist] reeving's), each
+    message naming the key, its value and what is allowed with a [winch] table; empty
+    without [winch]."""
     w = s.winch
     if w is None:
         return []
@@ -87,16 +88,12 @@ def check_winch(s: Scenario) -> list[str]:
             f"rope.damping_time: {s.rope.damping_time:g} s with a [winch] table: rope damping "
             f"{why}; allowed: 0"
         )
-    if w.falls != 1:
-        errors.append(
-            f"winch.falls: {w.falls} on the crane: the winch's path models one fall (the "
-            "reeved falls' compliant runs are not in it yet); allowed: 1"
-        )
     reeving = s.hoist.reeving if s.hoist is not None else "single"
-    if reeving != "single":
+    n = {"single": 1, "2-fall": 2, "4-fall": 4}[reeving]
+    if w.falls not in (1, n):
         errors.append(
-            f"hoist.reeving: {reeving!r} with a [winch] table: more than one fall on the crane "
-            f"{why}; allowed: 'single'"
+            f"winch.falls: {w.falls} on the crane: the falls are hoist.reeving's "
+            f"({reeving!r}: {n}); allowed: 1 or {n}"
         )
     if s.payload is not None:
         errors.append(f"payload: a rigid payload with a [winch] table {why}; allowed: no [payload]")

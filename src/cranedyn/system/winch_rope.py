@@ -86,7 +86,7 @@ from .crane import (
     _hoist_power,
     structure_forces,
 )
-from .reeving import SheaveFriction
+from .reeving import Reeving, SheaveFriction
 from .rope import RemeshRule, RopeMesh, merge_top, split_top
 from .simulation import static_start
 from .winch import DrumTorques, WinchDrive
@@ -217,12 +217,18 @@ class WinchRope:
     def __post_init__(self) -> None:
         if not (isinstance(self.falls, int) and self.falls >= 1):
             raise ValueError(f"falls = {self.falls!r}: must be an integer >= 1")
-        if self.falls != 1 and self.crane is not None:
+        rv = None if self.crane is None else self.crane.reeving
+        if self.crane is not None and self.falls != (1 if rv is None else rv.falls):
             # on the crane the reeved falls load the jib through the runs' compliant
-            # constraint (system/reeving.py, issue 14), which this path does not have yet
+            # constraint of the reeving (system/reeving.py): the falls are its
             raise ValueError(
-                f"falls = {self.falls}: on the crane the winch's path models one fall; "
-                "n > 1 needs the reeving's constraint (docs/winch.md)"
+                f"falls = {self.falls}: on the crane the falls are the reeving's "
+                f"({1 if rv is None else rv.falls}; [hoist] reeving, docs/winch.md)"
+            )
+        if rv is not None and self.friction is not None:
+            raise ValueError(
+                "winch on the reeved crane: the sheave friction is the reeving's "
+                "(hoist.sheave_efficiency), not a friction of its own"
             )
         if not (np.isfinite(self.hook_mass) and self.hook_mass >= 0):
             raise ValueError(f"hook_mass = {self.hook_mass!r}: must be >= 0 [kg]")
@@ -255,11 +261,17 @@ class WinchRope:
 
     @classmethod
     def on_crane(
-        cls, parts: CraneParts, mesh: RopeMesh, winch: WinchDrive, falls: int = 1
+        cls, parts: CraneParts, mesh: RopeMesh, winch: WinchDrive, falls: int | None = None
     ) -> WinchRope:
         """The winch driving the crane's rope (its section, hook, gravity, element rules
         and remeshing from ``parts``); the trolley and the structure as in ``parts``,
-        the rope length law only for the static start (at rest)."""
+        the rope length law only for the static start (at rest). With a reeving
+        (``parts.reeving``) the rope is the falls' bundle, the falls n are the reeving's,
+        its runs are the compliant trolley constraint of the crane
+        (``CraneWorkspace.constraint_track`` / ``constraint_compliance``) and its sheave
+        efficiency shapes the line pull at the drum (docs/winch.md)."""
+        if falls is None:
+            falls = 1 if parts.reeving is None else parts.reeving.falls
         return cls(
             mesh,
             parts.section,
@@ -293,7 +305,14 @@ class WinchRope:
         return self.winch.drum_radius / self.falls
 
     @property
+    def reeving(self) -> Reeving | None:
+        return None if self.crane is None else self.crane.reeving
+
+    @property
     def frictionless(self) -> bool:
+        rv = self.reeving
+        if rv is not None:
+            return rv.efficiency == 1.0
         return self.friction is None or self.friction.frictionless
 
     def sheave_speeds(self, omega: float) -> np.ndarray:
@@ -302,25 +321,36 @@ class WinchRope:
         fall k passes k u (k = 1..n; k = n: the lead sheave to the drum)."""
         return np.arange(1, self.falls + 1) * (self.ratio * omega)
 
-    def line_ratio(self, omega: float) -> tuple[float, float]:
+    def line_ratio(self, omega: float, trolley_rate: float = 0.0) -> tuple[float, float]:
         """(rho_w, d rho_w / d omega [s/rad]): the line pull at the drum over the bundle's
         top force N, at the drum speed omega [rad/s]: the last segment's ratio of the sheave
         chain (``SheaveFriction.chain``, the n falls summing to N). Steady hoisting:
-        rho_w = 1 / sum_{i=1}^n eta^i; frictionless 1/n."""
+        rho_w = 1 / sum_{i=1}^n eta^i; frictionless 1/n. On the reeved crane the chain is
+        the reeving's (``Reeving.tension_ratios``: the dead-end sheave, the falls' sheaves,
+        the trolley's first sheave and the root sheave; trolley_rate x_T' [m/s]), steady
+        hoisting with the trolley standing rho_w = 1 / (eta sum_{i=1}^n eta^i)."""
         n = self.falls
         if self.frictionless:
             return 1.0 / n, 0.0
+        rv = self.reeving
+        if rv is not None:
+            rho_, drho_du, _ = rv.tension_ratios(self.ratio * omega, trolley_rate)
+            return float(rho_[-1]), float(drho_du[-1]) * self.ratio
         assert self.friction is not None
         rho, drho = self.friction.chain(self.sheave_speeds(omega), slice(0, n))
         # d w_k / d omega = k r / n
         dw = np.arange(1, n + 1) * self.ratio
         return float(rho[-1]), float(drho[-1] @ dw)
 
-    def friction_power(self, N: float, omega: float) -> float:
+    def friction_power(self, N: float, omega: float, trolley_rate: float = 0.0) -> float:
         """P_f = sum_k (T_{k+1} - T_k) w_k [W] of the sheave chain at the bundle's top
-        force N [N] and drum speed omega [rad/s] (>= 0; equal to r omega (T_w - N/n))."""
+        force N [N] and drum speed omega [rad/s] (>= 0; equal to r omega (T_w - N/n) with
+        the trolley standing, ``Reeving.friction_power`` on the reeved crane)."""
         if self.frictionless:
             return 0.0
+        rv = self.reeving
+        if rv is not None:
+            return rv.friction_power(N, -self.ratio * omega, trolley_rate)
         assert self.friction is not None
         w = self.sheave_speeds(omega)
         rho = self.friction.chain(w, slice(0, self.falls))[0]
@@ -447,10 +477,16 @@ class WinchStepOperator:
         self.X0 = np.asarray(m.sheave, float)
         self.J = np.zeros((3, 0))
         self.track: tuple | None = None
+        self.comp = 0.0  # [m/N]: the runs' series compliance (reeved crane), 0: rigid
+        self.trolley_rate = 0.0
         if system.crane is not None:
             ws = system.crane
             self.track = ws.track_at(t)
-            self.X0, self.J = self.track[0], self.track[1]
+            self.trolley_rate = float(self.track[4][1])
+            # reeved: r_C = X0 + (J + e_z a) eta and r_Q - r_C - c lambda = 0 (the runs'
+            # stretch and their pull on the jib, docs/hoisting.md §2-3); else J, 0
+            self.X0, self.J = ws.constraint_track(t)
+            self.comp = ws.constraint_compliance(t)
             G[:, :ns] = -self.J
             self.k, self.c, _, _ = ws.structure_terms()
             self.fs = ws.structure_load(t)
@@ -493,7 +529,7 @@ class WinchStepOperator:
         if self.m.frictionless:
             N, dN = N / n, dN / n
         else:
-            rho, drho = self.m.line_ratio(omega)
+            rho, drho = self.m.line_ratio(omega, self.trolley_rate)
             N, dN, dT_domega = rho * N, rho * dN, drho * N
         u = a / na
         dT_dq = dN * np.outer(Np, u).ravel()
@@ -553,6 +589,8 @@ class WinchStepOperator:
         Mq = np.concatenate([qdd[:ns], Mq_r, [J * alpha]])
         R = np.empty(m.ndof + 3)
         phi_c = self.constraints(x, v)[0]
+        if self.comp:
+            phi_c = phi_c - self.comp * np.asarray(lam, float)
         fmax, qmax = saddle_residual(Mq, F, self.G, np.asarray(lam, float), phi_c, bp, x, R)
         if not tangent:
             return R, fmax, qmax, None
@@ -624,6 +662,8 @@ class WinchStepOperator:
         )
         A[:n, n:] = tan.G.T
         A[n:, :n] = tan.G
+        if self.comp:  # the rows Phi / bp with Phi = ... - c lambda
+            A[n + np.arange(3), n + np.arange(3)] = -self.comp / bp
         return A
 
     def jacobian(self, tan: WinchTangent, gp: float, bp: float) -> _Factorised:
@@ -717,6 +757,9 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         _, _J, dJ, dX, (_x, xd, _xdd) = ws.track_at(s.t)
         p_trolley = float(F @ (dX + dJ @ eta)) * xd
         damping = float(etad @ (c2 * etad))
+        if op.comp:  # reeved: the runs' strain |r_Q - r_C|^2 / (2 c) = c |lambda|^2 / 2
+            dQ = q[:3] - (op.X0 + op.J @ eta)
+            energy += float(dQ @ dQ) / (2.0 * op.comp)
     Na = _TOP.shapes(gen.shape_N_p_1, float(l[0]))[0]
     Nb = _TOP.shapes(gen.shape_N_pp_1, float(l[0]))[0]
     law = tab.law(sec.EA, sec.EI, m.curvature, sec.slack)

@@ -1215,6 +1215,13 @@ class WinchSection(_Section):
         None, "Time of a drive fault (motor off, brake on); none: no fault", "s", ">= 0", ge=0
     )
     falls: int = F(1, "Rope falls between trolley and hook", "-", "1 .. 8", ge=1, le=8)
+    anti_windup: bool = F(
+        False,
+        "Hold the speed loop's integral at the torque limit while the motor is clipped "
+        "(back-calculation after each step, docs/winch.md); false: no anti-windup",
+        "-",
+        "true or false",
+    )
     command: WinchCommand
 
 

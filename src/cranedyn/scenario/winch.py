@@ -56,6 +56,7 @@ def winch_drive(table: Mapping[str, Any] | WinchSection, source: str | None = No
         brake_torque=sec.brake_torque,
         brake_slip_speed=sec.brake_slip_speed,
         fault_time=sec.fault_time,
+        anti_windup=sec.anti_windup,
     )
 
 

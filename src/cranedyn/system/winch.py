@@ -25,8 +25,14 @@ integrator state. The loop is reset when the brake releases: the reference becom
 angles there and tau_0 the load's torque r T there (the drive takes the load over from
 the brake, as hoist drives pre-torque before the brake opens; a reset while braking a
 moving drum would make the torque jump under motion, so there is none); at the start
-tau_0 = r T_0 of the static equilibrium. No anti-windup: while the torque is clipped the
-integral keeps accumulating (stated limit), and it is kept while the brake holds. The torque-speed curve of the motor,
+tau_0 = r T_0 of the static equilibrium. Without anti-windup, while the torque is clipped
+the integral keeps accumulating, and it is kept while the brake holds. With
+``anti_windup`` the integral is clamped (conditional integration, ``unwound_reference``,
+applied after each step): where the loop's tau_pi lies beyond +-tau_lim and the step
+grew the integral I = k_i ((Theta - Theta_0) - (phi - phi_0)) towards that side, Theta_0
+is moved so that I keeps its value of the step's start. I then winds up by at most one
+step's worth, and after the clip the loop recovers with the overshoot bound of
+docs/winch.md ("Anti-windup"). The torque-speed curve of the motor,
 written at the drum, is the usual constant torque up to the base speed and constant
 power above it:
 
@@ -132,7 +138,8 @@ class WinchDrive:
     torque [N m] (motor side) and base speed [rad/s] (motor side; constant power above
     it), the speed loop's gains k_p [N m s/rad] and k_i [N m/rad] (drum side), the
     brake's holding torque [N m] (drum side) and slip speed [rad/s], the fault time [s]
-    (None: no fault) and the speed command."""
+    (None: no fault), the speed command, and anti_windup (hold the integral at the
+    torque limit, ``unwound_reference``)."""
 
     drum_radius: float
     drum_inertia: float
@@ -146,6 +153,7 @@ class WinchDrive:
     brake_torque: float = 0.0
     brake_slip_speed: float = 1e-3
     fault_time: float | None = None
+    anti_windup: bool = False
 
     def __post_init__(self) -> None:
         _positive("drum_radius", self.drum_radius)
@@ -206,6 +214,37 @@ class WinchDrive:
         if tau < -lim:
             return DrumTorques(-lim, 0.0, -dlim, float(tb), float(dtb), brake, True, lim)
         return DrumTorques(float(tau), -self.ki, -self.kp, float(tb), float(dtb), brake, False, lim)
+
+    def integral(self, t: float, phi: float, phi0: float, theta0: float) -> float:
+        """I = k_i ((Theta_cmd(t) - Theta_0) - (phi - phi_0)) [N m], the loop's integral
+        term of (W2) at t [s], phi [rad]."""
+        return self.ki * ((self.command(t)[1] - theta0) - (phi - phi0))
+
+    def unwound_reference(
+        self,
+        t: float,
+        phi: float,
+        omega: float,
+        phi0: float,
+        tau0: float,
+        theta0: float,
+        held: float,
+    ) -> float | None:
+        """The anti-windup's new Theta_0 [rad] at (t, phi [rad], omega [rad/s]): where
+        the loop's tau_pi of (W2) lies beyond the curve's +-tau_lim and its integral I has
+        grown past ``held`` [N m] (its value at the step's start) towards that side, the
+        Theta_0 with which I = held (clamping); None where nothing is to be done
+        (anti_windup off, k_i = 0, brake engaged or fault, not clipped, or I moving back)."""
+        if not self.anti_windup or self.ki == 0.0 or self.brake_engaged(t):
+            return None
+        w_cmd, theta, _ = self.command(t)
+        I = self.ki * ((theta - theta0) - (phi - phi0))
+        tau = self.kp * (w_cmd - omega) + I + tau0
+        lim = self.torque_limit(omega)[0]
+        grew = I - held  # [N m] over the step
+        if not ((tau > lim and grew > 0.0) or (tau < -lim and grew < 0.0)):
+            return None
+        return theta0 + grew / self.ki
 
 
 def speed_command(times: ArrayLike, speeds: ArrayLike) -> SpeedCommand:

@@ -223,7 +223,8 @@ class WinchRope:
             # constraint of the reeving (system/reeving.py): the falls are its
             raise ValueError(
                 f"falls = {self.falls}: on the crane the falls are the reeving's "
-                f"({1 if rv is None else rv.falls}; [hoist] reeving, docs/winch.md)"
+                f"({1 if rv is None else rv.falls}): n > 1 needs the reeving ([hoist] "
+                "reeving, docs/winch.md)"
             )
         if rv is not None and self.friction is not None:
             raise ValueError(
@@ -419,6 +420,8 @@ class WinchRopeSystem:
         self.phi0 = 0.0  # the speed loop's reference (W2): drum angle [rad],
         self.theta0 = 0.0  # commanded angle [rad] and torque [N m]
         self.tau0 = 0.0
+        # the anti-windup's integral at the last step's end [N m] (None: not yet)
+        self.integral_held: float | None = None
         # the crane's trolley point, track Jacobian and structure terms (memoised per t)
         self.crane = (
             None if model.crane is None else CraneModel(model.crane, model.mesh).workspace()
@@ -819,6 +822,7 @@ def remesh(system: WinchRopeSystem, state: State) -> tuple[WinchRopeSystem, Stat
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
         new_system.theta0 = system.theta0
+        new_system.integral_held = system.integral_held
         system, state = new_system, replace(state, q=q, v=v, qdd=qdd, a=a)
         count += 1
 
@@ -837,7 +841,30 @@ def reset_at_brake(system: WinchRopeSystem, s: State, dt: float) -> bool:
     T = WinchStepOperator(system, s.t).tension(s.q[m.ns : d], l0, float(s.v[d]))[0]
     system.phi0, system.theta0 = float(s.q[d]), w.command(s.t)[1]
     system.tau0 = w.drum_radius * T
+    system.integral_held = None
     return True
+
+
+def unwind(system: WinchRopeSystem, s: State) -> bool:
+    """The speed loop's anti-windup after a step (``WinchDrive.unwound_reference``):
+    where the loop is clipped at the state s and the step grew its integral towards the
+    clip, the integral is put back to its value at the step's start (clamping). Returns
+    whether it moved Theta_0."""
+    m = system.model
+    w = m.winch
+    if not w.anti_windup:
+        return False
+    d = m.ns + 6 * m.n_nodes
+    phi = float(s.q[d])
+    held = system.integral_held
+    if held is None:  # the first step, or after the brake's reset: nothing held yet
+        system.integral_held = w.integral(s.t, phi, system.phi0, system.theta0)
+        return False
+    th = w.unwound_reference(s.t, phi, float(s.v[d]), system.phi0, system.tau0, system.theta0, held)
+    if th is not None:
+        system.theta0 = th
+    system.integral_held = w.integral(s.t, phi, system.phi0, system.theta0)
+    return th is not None
 
 
 def run(
@@ -864,6 +891,7 @@ def run(
         sys_, s, k = remesh(sys_, s)
         remeshes[0] += k
         reset_at_brake(sys_, s, dt)
+        unwind(sys_, s)
         return sys_, s
 
     _, _, stats = simulate(

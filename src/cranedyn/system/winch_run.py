@@ -43,7 +43,7 @@ from .observables import Column, Frame
 from .rope import RopeMesh
 from .simulation import LoopHooks, RemeshEvent, monitored_simulate
 from .winch import WinchDrive
-from .winch_rope import WinchRope, WinchRopeSystem, observe, remesh, reset_at_brake
+from .winch_rope import WinchRope, WinchRopeSystem, observe, remesh, reset_at_brake, unwind
 
 __all__ = ["WinchOutputs", "WinchRun", "WinchView", "WinchWork", "run_winch"]
 
@@ -278,6 +278,9 @@ def run_winch(
         if reset_at_brake(sys_, s, dt):
             # the speed loop's new reference: the outputs and the next step's work
             # start from the torques after the reset
+            last["state"] = None
+            meter.restart(obs_of(sys_, s))
+        if unwind(sys_, s):  # the integral held at the limit: the same torque at s
             last["state"] = None
             meter.restart(obs_of(sys_, s))
         return sys_, s

@@ -178,3 +178,42 @@ def test_falls_other_than_the_reeving_are_refused():
     _rv, model = _model()
     with pytest.raises(ValueError, match="falls are the reeving's"):
         WinchRope.on_crane(model.crane, model.mesh, model.winch, falls=1)
+
+
+@pytest.mark.slow  # the T8063's modes (cached: ~5 s to build fresh) and 600 steps (~20 s)
+def test_reeved_energy_balance_on_the_flexible_t8063():
+    """4 falls with friction on the deforming jib (20 modes + static corrections, 1 %
+    damping), hoisting while the trolley stands: the runs' pull on root sheave and jib
+    head goes through J_C = J + e_z a, their stretch through c. dE = W_motor - W_brake
+    + X - W_friction + W_trolley - D with E including the runs' strain; the bound of
+    the single fall's flexible case (tests/winch/test_on_crane.py, 2e-6 of W_motor)."""
+    from cranedyn.scenario.build import reduced_t8063
+
+    structure = reduced_t8063(20, True, 0.01)
+    rope = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
+    rv = Reeving(4, rope, RopePath(), ETA, W_SLIP)
+    rule = RemeshRule(1.0)
+    parts = CraneParts(
+        structure,
+        rv.bundle_section(),
+        Constant(30.0),
+        Constant(20.0),
+        M_HOOK,
+        rule=rule,
+        reeving=rv,
+    )
+    model = WinchRope.on_crane(
+        parts, RopeMesh.initial(20.0, rule), _winch(SpeedCommand((0.2, 1.2), (0.0, 2.0)))
+    )
+    rec = run(model, 3.0, 5e-3, generalized_alpha(1.0))
+    t = rec.t
+    W_m = _trapezoid(rec.motor_power, t)
+    W_b = _trapezoid(rec.brake_torque * rec.omega, t)
+    X = _trapezoid(rec.hoist_flux, t)
+    W_f = _trapezoid(rec.friction_power, t)
+    W_t = _trapezoid(rec.trolley_power, t)
+    D = _trapezoid(rec.structure_damping, t)
+    dE = rec.energy[-1] - rec.energy[0]
+    assert W_m > 1e4 and W_f > 0.05 * W_m and D > 0
+    err = dE - (W_m - W_b + X - W_f + W_t - D)
+    assert abs(err) < 2e-6 * W_m, (err, W_m, W_f, D, X)

@@ -47,7 +47,10 @@ at xi = 0. Finite differences check every block (tests/winch/test_tangent.py).
 This is a path of its own, not the crane's: the step operator (``integrate.system.
 StepOperator``) assembles the Jacobian densely and factorises it with LAPACK (the crane's
 banded, bordered solver of ``system/crane.py`` does not take the drum's row and column
-yet) and the sheave is fixed. With a ``RemeshRule`` the top element is split and
+yet); off the crane the sheave is fixed, on it the trolley point on the deforming jib
+(with a reeving the crane's compliant constraint r_Q - r_C - c lambda = 0, the runs'
+stretch and pull on the jib). Sheave friction makes the line tension rho_w(omega) N
+(``WinchRope.line_ratio``, docs/winch.md). With a ``RemeshRule`` the top element is split and
 merged after each step as the crane's rope is (``rope.split_top`` / ``merge_top``);
 within a step it must stay longer than zero (an error says so). docs/winch.md states what is left.
 """
@@ -193,7 +196,7 @@ class WinchRope:
     [m] the rope's top point; hook_mass [kg] on the bottom node (all of it); falls n: the
     rope is the bundle of n parallel falls (section: n EA, n EI, n rhoA, as
     ``Reeving.bundle_section``), its material coordinate per fall (C1), the line tension
-    its top force / n (on the crane only n = 1 for now); rule:
+    its top force / n (on the crane n is the reeving's, ``on_crane``); rule:
     the top element's split/merge rule (``RemeshRule``, as the crane's rope: ``run``
     splits or merges after a step), None: no remeshing; friction: the sheaves'
     efficiency (``reeving.SheaveFriction``) on the rope's way from the dead end over the

@@ -517,7 +517,7 @@ def reeving_of_scenario(scenario: Scenario, rope: CableSection) -> Reeving | Non
     h = scenario.hoist
     if h is None:
         return None
-    path = RopePath(h.root_sheave_x, h.jib_head_x, h.winch_line)
+    path = RopePath(h.root_sheave_x, h.jib_head_x, h.winch_line, winch_line_load=h.winch_line_load)
     return reeving_of(h.reeving, rope, h.sheave_efficiency, path, h.sheave_slip_speed)
 
 

@@ -440,6 +440,14 @@ class HoistSection(_Section):
         ge=1e-5,
         le=1.0,
     )
+    winch_line_load: bool = F(
+        False,
+        "Apply the winch line's pull to the structure: the line from the drum on the "
+        "counter-jib to the root sheave loads both through the trolley constraint "
+        "(docs/hoisting.md §3); false: only the runs' pair on root sheave and jib head",
+        "-",
+        "true or false",
+    )
     root_sheave_x: float = F(
         1.0,
         "Position of the sheave at the jib root that turns the winch line onto the jib "

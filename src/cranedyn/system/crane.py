@@ -58,7 +58,7 @@ from ..integrate.linear import (
 from ..integrate.residual import saddle_residual
 from ..integrate.system import Constraints, Forces, Prescribed
 from .protocols import DriveLaw, TrackStructure, track_frame
-from .reeving import Reeving
+from .reeving import Reeving, winch_line_row
 from .rope import RemeshRule, RopeMesh, rope_model
 from .slewing import (
     E_Z_SKEW,
@@ -111,6 +111,8 @@ def _runs_row(reeving: Reeving | None, structure: TrackStructure) -> np.ndarray 
     Xh, Jh = structure.track_jacobian(reeving.path.jib_head_x)[:2]
     e = (Xh - Xr) / np.linalg.norm(Xh - Xr)
     a = e @ (Jh - Jr) / reeving.falls
+    if reeving.path.winch_line_load:  # the winch line's pull on tower head / counter-jib
+        a = a + winch_line_row(reeving.path, structure) / reeving.falls
     a.flags.writeable = False
     return a
 

@@ -121,6 +121,9 @@ class RopePath:
     jib_head_x: float = T8063_JIB_HEAD_X
     winch_line: float = T8063_WINCH_LINE
     both_runs_to_head: bool = False
+    # the winch line's pull on the root sheave and on the drum (tower head / counter-jib)
+    # in the dynamics, through the constraint (``winch_line_row``); False: not applied
+    winch_line_load: bool = False
 
     def __post_init__(self) -> None:
         for name in ("root_sheave_x", "jib_head_x", "winch_line"):
@@ -361,6 +364,36 @@ class Reeving:
         stretched length L [m] in parallel with the runs in series (docs/hoisting.md §4)."""
         n = self.falls
         return n * n * self.rope.EA / (n * fall_length + self.path.runs_length(x_T))
+
+
+def winch_drum_point(structure: object) -> tuple[np.ndarray, np.ndarray]:
+    """(X_d (3,) [m], J_d (3, n_s)): the winch drum's point on the structure, the mean of
+    the nodes that carry the winch's mass (``StructureModel.point_mass_labels`` "winch",
+    the T8063's counter-jib frame at ``TowerCraneParams.winch_x``)."""
+    sm = getattr(structure, "model", None)
+    labels = tuple(getattr(sm, "point_mass_labels", ()))
+    nodes = [int(pm[0]) for pm, lab in zip(sm.point_masses, labels) if lab == "winch"] if sm else []
+    if not nodes:
+        raise ValueError(
+            "hoist.winch_line_load: the structure has no winch point (point masses labelled "
+            "'winch'); allowed: false for this structure"
+        )
+    X = np.mean([structure.point_jacobian(k)[0] for k in nodes], axis=0)  # type: ignore[attr-defined]
+    J = np.mean([structure.point_jacobian(k)[1] for k in nodes], axis=0)  # type: ignore[attr-defined]
+    return X, J
+
+
+def winch_line_row(path: RopePath, structure: object) -> np.ndarray:
+    """e_w . (J_root - J_drum) (n_s,): the winch line (drum -> root sheave, e_w its unit
+    vector on the undeformed structure) lengthens by this times eta when the structure
+    deforms; that rope comes out of the falls, each shortening by 1/n of it. In the
+    trolley constraint (``system.crane._runs_row``) the line's tension T then loads the
+    root sheave with -T e_w (towards the drum) and the drum with +T e_w (docs/hoisting.md
+    §3): the line's pull on the tower head and the counter-jib."""
+    Xr, Jr = structure.track_jacobian(path.root_sheave_x)[:2]  # type: ignore[attr-defined]
+    Xd, Jd = winch_drum_point(structure)
+    e = (Xr - Xd) / np.linalg.norm(Xr - Xd)
+    return np.asarray(e @ (Jr - Jd))
 
 
 def reeving_of(

@@ -18,6 +18,7 @@ The rope (EA = 1e9 N) adds its small bounce energy to V (passive, not counted).
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from cranedyn.cable.section import CableSection
 from cranedyn.integrate.scheme import generalized_alpha
@@ -37,6 +38,8 @@ def _run(anti_windup):
     return run(m, 2.4, 4e-3, generalized_alpha(1.0))
 
 
+# slow: two runs of 600 steps (~20 s); the quick sibling is the clamp's own rule below
+@pytest.mark.slow
 def test_saturation_then_recovery_within_the_derived_bound():
     out = {}
     for aw in (False, True):
@@ -64,6 +67,23 @@ def test_saturation_then_recovery_within_the_derived_bound():
     assert abs(I1 - S.R * S.M_HOOK * S.GRAV) < 0.05 * S.R * S.M_HOOK * S.GRAV
     assert over1 <= b1 < over0
     assert I0 > 3 * I1
+
+
+def test_the_clamp_keeps_the_integral_of_the_steps_start():
+    """unwound_reference: clipped high and the integral grew -> Theta_0 with I = held;
+    clipped high but I fell, or not clipped, or anti-windup off -> None."""
+    base = S._model()
+    w = replace(base.winch, anti_windup=True)
+    t, phi0, theta0, tau0 = 1.0, 0.0, 0.0, 4905.0
+    theta = w.command(t)[1]
+    phi = theta - 0.5  # 0.5 rad behind the command: I = 1e4 N m, tau_pi far past the limit
+    held = 2000.0
+    th = w.unwound_reference(t, phi, 0.1, phi0, tau0, theta0, held)
+    assert th is not None
+    assert w.integral(t, phi, phi0, th) == pytest.approx(held, rel=1e-12)
+    assert w.unwound_reference(t, phi, 0.1, phi0, tau0, theta0, 2e4) is None  # I fell
+    assert w.unwound_reference(t, theta, S.W_CMD, phi0, 0.0, theta0, -1.0) is None
+    assert base.winch.unwound_reference(t, phi, 0.1, phi0, tau0, theta0, held) is None
 
 
 def test_without_anti_windup_the_loop_is_unchanged_to_the_bit():

@@ -146,6 +146,8 @@ def _trapezoid(y, t):
     return float(np.sum(0.5 * np.diff(t) * (y[1:] + y[:-1])))
 
 
+# slow: 800 steps (~6 s); the quick sibling is the reeved speed step against its ODE
+@pytest.mark.slow
 def test_reeved_energy_balance_with_motor_work_and_sheave_loss():
     """dE = W_motor - W_brake + X - W_friction on the reeved crane, E with the runs'
     strain c |lambda|^2 / 2 (docs/winch.md): hoisting, then a fault (the brake stops

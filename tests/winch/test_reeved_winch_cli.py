@@ -25,6 +25,9 @@ REEVED = SCENARIO.replace(
 ).replace("hook_mass = 1000.0", "hook_mass = 4000.0")
 
 
+# slow: a cranedyn run and the winch path's run of the same scenario (~15 s); the quick
+# siblings: the bad-key refusals below and tests/winch/test_cli_run.py's bitwise check
+@pytest.mark.slow
 def test_reeved_winch_run_records_falls_friction_and_equals_the_winch_path(tmp_path):
     path = tmp_path / "reeved.toml"
     path.write_text(REEVED)

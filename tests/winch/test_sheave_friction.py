@@ -192,6 +192,9 @@ def _reference(tau0, t_out):
     return Y[1], Tw
 
 
+# slow: 900 steps (~12 s); the quick sibling with friction in the drum's dynamics is
+# tests/winch/test_reeved_winch.py::test_reeved_speed_step_against_the_motor_drum_hook_ode
+@pytest.mark.slow
 def test_speed_step_and_reversal_with_friction_against_the_ode():
     """Hoist at 1 rad/s, then reverse to lowering (the rope's speed crosses zero, through
     the regularised friction law). Tolerance: the bounds of the frictionless step test
@@ -228,6 +231,9 @@ def _trapezoid(y, t):
     return float(np.sum(0.5 * np.diff(t) * (y[1:] + y[:-1])))
 
 
+# slow: 900 steps (~8 s); the friction's tangent and closed forms stay in the default
+# suite (test_step_jacobian_with_friction..., test_line_pull_closed_forms...)
+@pytest.mark.slow
 def test_energy_balance_with_motor_work_and_sheave_loss():
     """dE/dt = tau omega - tau_b omega + X - P_f (docs/winch.md): hoisting, then a fault at
     0.5 s (the brake stops the load). Measured |residual| / W_motor: 7.9e-6 at h = 1e-3 s,

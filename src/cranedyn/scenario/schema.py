@@ -425,12 +425,31 @@ class HoistSection(_Section):
     )
     sheave_efficiency: float = F(
         1.0,
-        "Efficiency of one turning sheave (fall and run tensions of the outputs: the "
-        "quasi-static geometric series; 1 = frictionless)",
+        "Efficiency of one turning sheave: the tension ratio across it is 1/eta where the "
+        "rope runs towards the winch, eta where it runs away (regularised around zero "
+        "speed by sheave_slip_speed); shapes the fall and run tensions and, with a "
+        "[winch], the line pull on the drum (docs/hoisting.md §3); 1 = frictionless",
         "-",
         "0.5 <= eta <= 1; only with reeving '2-fall' or '4-fall'",
         ge=0.5,
         le=1.0,
+    )
+    sheave_slip_speed: float = F(
+        1e-3,
+        "Rope speed over a sheave below which the friction law is smoothed "
+        "(eta^(-tanh(w / w_s))): the regularisation that gives the step its tangent",
+        "m/s",
+        "1e-5 <= w_s <= 1",
+        ge=1e-5,
+        le=1.0,
+    )
+    winch_line_load: bool = F(
+        False,
+        "Apply the winch line's pull to the structure: the line from the drum on the "
+        "counter-jib to the root sheave loads both through the trolley constraint "
+        "(docs/hoisting.md §3); false: only the runs' pair on root sheave and jib head",
+        "-",
+        "true or false",
     )
     root_sheave_x: float = F(
         1.0,
@@ -1229,6 +1248,13 @@ class WinchSection(_Section):
         None, "Time of a drive fault (motor off, brake on); none: no fault", "s", ">= 0", ge=0
     )
     falls: int = F(1, "Rope falls between trolley and hook", "-", "1 .. 8", ge=1, le=8)
+    anti_windup: bool = F(
+        False,
+        "Hold the speed loop's integral at the torque limit while the motor is clipped "
+        "(back-calculation after each step, docs/winch.md); false: no anti-windup",
+        "-",
+        "true or false",
+    )
     command: WinchCommand
 
 

@@ -47,7 +47,10 @@ at xi = 0. Finite differences check every block (tests/winch/test_tangent.py).
 This is a path of its own, not the crane's: the step operator (``integrate.system.
 StepOperator``) assembles the Jacobian densely and factorises it with LAPACK (the crane's
 banded, bordered solver of ``system/crane.py`` does not take the drum's row and column
-yet) and the sheave is fixed. With a ``RemeshRule`` the top element is split and
+yet); off the crane the sheave is fixed, on it the trolley point on the deforming jib
+(with a reeving the crane's compliant constraint r_Q - r_C - c lambda = 0, the runs'
+stretch and pull on the jib). Sheave friction makes the line tension rho_w(omega) N
+(``WinchRope.line_ratio``, docs/winch.md). With a ``RemeshRule`` the top element is split and
 merged after each step as the crane's rope is (``rope.split_top`` / ``merge_top``);
 within a step it must stay longer than zero (an error says so). docs/winch.md states what is left.
 """
@@ -86,6 +89,7 @@ from .crane import (
     _hoist_power,
     structure_forces,
 )
+from .reeving import Reeving, SheaveFriction
 from .rope import RemeshRule, RopeMesh, merge_top, split_top
 from .simulation import static_start
 from .winch import DrumTorques, WinchDrive
@@ -192,9 +196,13 @@ class WinchRope:
     [m] the rope's top point; hook_mass [kg] on the bottom node (all of it); falls n: the
     rope is the bundle of n parallel falls (section: n EA, n EI, n rhoA, as
     ``Reeving.bundle_section``), its material coordinate per fall (C1), the line tension
-    its top force / n (on the crane only n = 1 for now); rule:
+    its top force / n (on the crane n is the reeving's, ``on_crane``); rule:
     the top element's split/merge rule (``RemeshRule``, as the crane's rope: ``run``
-    splits or merges after a step), None: no remeshing."""
+    splits or merges after a step), None: no remeshing; friction: the sheaves'
+    efficiency (``reeving.SheaveFriction``) on the rope's way from the dead end over the
+    n - 1 sheaves between the falls and the lead sheave to the drum, so that the drum
+    feels the line pull rho_w(u) N of ``line_ratio`` (docs/winch.md, "Sheave friction");
+    None: frictionless (T = N / n, the same operations as before)."""
 
     mesh: RopeMesh
     section: CableSection
@@ -207,16 +215,24 @@ class WinchRope:
     quadrature: Quadrature = Quadrature()
     rule: RemeshRule | None = None
     crane: CraneParts | None = None
+    friction: SheaveFriction | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.falls, int) and self.falls >= 1):
             raise ValueError(f"falls = {self.falls!r}: must be an integer >= 1")
-        if self.falls != 1 and self.crane is not None:
+        rv = None if self.crane is None else self.crane.reeving
+        if self.crane is not None and self.falls != (1 if rv is None else rv.falls):
             # on the crane the reeved falls load the jib through the runs' compliant
-            # constraint (system/reeving.py, issue 14), which this path does not have yet
+            # constraint of the reeving (system/reeving.py): the falls are its
             raise ValueError(
-                f"falls = {self.falls}: on the crane the winch's path models one fall; "
-                "n > 1 needs the reeving's constraint (docs/winch.md)"
+                f"falls = {self.falls}: on the crane the falls are the reeving's "
+                f"({1 if rv is None else rv.falls}): n > 1 needs the reeving ([hoist] "
+                "reeving, docs/winch.md)"
+            )
+        if rv is not None and self.friction is not None:
+            raise ValueError(
+                "winch on the reeved crane: the sheave friction is the reeving's "
+                "(hoist.sheave_efficiency), not a friction of its own"
             )
         if not (np.isfinite(self.hook_mass) and self.hook_mass >= 0):
             raise ValueError(f"hook_mass = {self.hook_mass!r}: must be >= 0 [kg]")
@@ -249,11 +265,17 @@ class WinchRope:
 
     @classmethod
     def on_crane(
-        cls, parts: CraneParts, mesh: RopeMesh, winch: WinchDrive, falls: int = 1
+        cls, parts: CraneParts, mesh: RopeMesh, winch: WinchDrive, falls: int | None = None
     ) -> WinchRope:
         """The winch driving the crane's rope (its section, hook, gravity, element rules
         and remeshing from ``parts``); the trolley and the structure as in ``parts``,
-        the rope length law only for the static start (at rest)."""
+        the rope length law only for the static start (at rest). With a reeving
+        (``parts.reeving``) the rope is the falls' bundle, the falls n are the reeving's,
+        its runs are the compliant trolley constraint of the crane
+        (``CraneWorkspace.constraint_track`` / ``constraint_compliance``) and its sheave
+        efficiency shapes the line pull at the drum (docs/winch.md)."""
+        if falls is None:
+            falls = 1 if parts.reeving is None else parts.reeving.falls
         return cls(
             mesh,
             parts.section,
@@ -285,6 +307,58 @@ class WinchRope:
     def ratio(self) -> float:
         """ds_top / dphi = r / n [m/rad]."""
         return self.winch.drum_radius / self.falls
+
+    @property
+    def reeving(self) -> Reeving | None:
+        return None if self.crane is None else self.crane.reeving
+
+    @property
+    def frictionless(self) -> bool:
+        rv = self.reeving
+        if rv is not None:
+            return rv.efficiency == 1.0
+        return self.friction is None or self.friction.frictionless
+
+    def sheave_speeds(self, omega: float) -> np.ndarray:
+        """The rope's speeds over the n sheaves [m/s] (positive towards the drum) at the
+        drum speed omega [rad/s]: the falls shorten at u = (r/n) omega, so the sheave after
+        fall k passes k u (k = 1..n; k = n: the lead sheave to the drum)."""
+        return np.arange(1, self.falls + 1) * (self.ratio * omega)
+
+    def line_ratio(self, omega: float, trolley_rate: float = 0.0) -> tuple[float, float]:
+        """(rho_w, d rho_w / d omega [s/rad]): the line pull at the drum over the bundle's
+        top force N, at the drum speed omega [rad/s]: the last segment's ratio of the sheave
+        chain (``SheaveFriction.chain``, the n falls summing to N). Steady hoisting:
+        rho_w = 1 / sum_{i=1}^n eta^i; frictionless 1/n. On the reeved crane the chain is
+        the reeving's (``Reeving.tension_ratios``: the dead-end sheave, the falls' sheaves,
+        the trolley's first sheave and the root sheave; trolley_rate x_T' [m/s]), steady
+        hoisting with the trolley standing rho_w = 1 / (eta sum_{i=1}^n eta^i)."""
+        n = self.falls
+        if self.frictionless:
+            return 1.0 / n, 0.0
+        rv = self.reeving
+        if rv is not None:
+            rho_, drho_du, _ = rv.tension_ratios(self.ratio * omega, trolley_rate)
+            return float(rho_[-1]), float(drho_du[-1]) * self.ratio
+        assert self.friction is not None
+        rho, drho = self.friction.chain(self.sheave_speeds(omega), slice(0, n))
+        # d w_k / d omega = k r / n
+        dw = np.arange(1, n + 1) * self.ratio
+        return float(rho[-1]), float(drho[-1] @ dw)
+
+    def friction_power(self, N: float, omega: float, trolley_rate: float = 0.0) -> float:
+        """P_f = sum_k (T_{k+1} - T_k) w_k [W] of the sheave chain at the bundle's top
+        force N [N] and drum speed omega [rad/s] (>= 0; equal to r omega (T_w - N/n) with
+        the trolley standing, ``Reeving.friction_power`` on the reeved crane)."""
+        if self.frictionless:
+            return 0.0
+        rv = self.reeving
+        if rv is not None:
+            return rv.friction_power(N, -self.ratio * omega, trolley_rate)
+        assert self.friction is not None
+        w = self.sheave_speeds(omega)
+        rho = self.friction.chain(w, slice(0, self.falls))[0]
+        return float(N * (np.diff(rho) @ w))
 
     def material(self, phi: float, omega: float, alpha: float) -> tuple[np.ndarray, ...]:
         """(s, s', s'', l) of the nodes [m, m/s, m/s^2] and element lengths [m] at the
@@ -349,6 +423,8 @@ class WinchRopeSystem:
         self.phi0 = 0.0  # the speed loop's reference (W2): drum angle [rad],
         self.theta0 = 0.0  # commanded angle [rad] and torque [N m]
         self.tau0 = 0.0
+        # the anti-windup's integral at the last step's end [N m] (None: not yet)
+        self.integral_held: float | None = None
         # the crane's trolley point, track Jacobian and structure terms (memoised per t)
         self.crane = (
             None if model.crane is None else CraneModel(model.crane, model.mesh).workspace()
@@ -373,6 +449,7 @@ class WinchTangent:
     dR_dsdd: np.ndarray
     dT_dq: np.ndarray  # (12,) line tension in the top element's coordinates [N/m]
     dT_ds: float  # [N/m]
+    dT_domega: float  # [N s/rad]: sheave friction's dependence on the drum speed
     torques: DrumTorques
     G: np.ndarray  # (3, ndof) constraint Jacobian
 
@@ -406,10 +483,16 @@ class WinchStepOperator:
         self.X0 = np.asarray(m.sheave, float)
         self.J = np.zeros((3, 0))
         self.track: tuple | None = None
+        self.comp = 0.0  # [m/N]: the runs' series compliance (reeved crane), 0: rigid
+        self.trolley_rate = 0.0
         if system.crane is not None:
             ws = system.crane
             self.track = ws.track_at(t)
-            self.X0, self.J = self.track[0], self.track[1]
+            self.trolley_rate = float(self.track[4][1])
+            # reeved: r_C = X0 + (J + e_z a) eta and r_Q - r_C - c lambda = 0 (the runs'
+            # stretch and their pull on the jib, docs/hoisting.md §2-3); else J, 0
+            self.X0, self.J = ws.constraint_track(t)
+            self.comp = ws.constraint_compliance(t)
             G[:, :ns] = -self.J
             self.k, self.c, _, _ = ws.structure_terms()
             self.fs = ws.structure_load(t)
@@ -417,6 +500,7 @@ class WinchStepOperator:
         self.pm = np.zeros(self.nr)
         self.pm.reshape(-1, 6)[-1, :3] = m.hook_mass
         self.last_tension = 0.0
+        self.last_bundle = 0.0  # N [N], the bundle's top force of the last ``tension``
 
     # the protocol's composed path is not used: ``saddle_residual`` always answers
     def mass_times(self, qdd: np.ndarray) -> np.ndarray:
@@ -432,10 +516,13 @@ class WinchStepOperator:
         ns = self.ns
         return q[ns : ns + 3] - (self.X0 + self.J @ q[:ns]), self.G
 
-    def tension(self, q: np.ndarray, l0: float) -> tuple[float, float, np.ndarray, float]:
-        """(T, N'(eps) / n, dT/dq0 (12,), dT/dl) of the line tension at the drum: the axial
-        force at the top of the rope over the falls n (the modelled rope is the bundle of
-        the n falls, reeve's convention: n EA, n rhoA, the hook whole at its end)."""
+    def tension(
+        self, q: np.ndarray, l0: float, omega: float = 0.0
+    ) -> tuple[float, float, np.ndarray, float, float]:
+        """(T, N'(eps) / n, dT/dq0 (12,), dT/dl, dT/domega) of the line tension at the
+        drum: the axial force N at the top of the rope (the modelled rope is the bundle of
+        the n falls, reeve's convention: n EA, n rhoA, the hook whole at its end) over the
+        falls, N / n, or with sheave friction rho_w(omega) N (``WinchRope.line_ratio``)."""
         sec = self.m.section
         n = float(self.m.falls)
         Np = _TOP.shapes(gen.shape_N_p_1, l0)[0]
@@ -443,11 +530,17 @@ class WinchStepOperator:
         a = Np @ q0
         na = float(np.linalg.norm(a))
         N, dN = axial_force(na - 1.0, sec.EA, sec.slack)
-        N, dN = N / n, dN / n
+        self.last_bundle = float(N)
+        dT_domega = 0.0
+        if self.m.frictionless:
+            N, dN = N / n, dN / n
+        else:
+            rho, drho = self.m.line_ratio(omega, self.trolley_rate)
+            N, dN, dT_domega = rho * N, rho * dN, drho * N
         u = a / na
         dT_dq = dN * np.outer(Np, u).ravel()
         dT_dl = dN * float(u @ (((_E - 1.0) * Np / l0) @ q0))
-        return float(N), float(dN), dT_dq, dT_dl
+        return float(N), float(dN), dT_dq, dT_dl, float(dT_domega)
 
     def evaluate(
         self,
@@ -489,7 +582,7 @@ class WinchStepOperator:
         )
         Mm = sec.rhoA * tab.mass4
         Mq_r = chain_kron_matvec(Mm, self.pm, np.ascontiguousarray(qdd_r))
-        T, _dN, dT_dq, dT_dl = self.tension(q, float(l[0]))
+        T, _dN, dT_dq, dT_dl, dT_dw = self.tension(q, float(l[0]), omega)
         self.last_tension = T
         w = m.winch
         tq = w.torques(self.t, phi, omega, sys_.phi0, sys_.tau0, sys_.theta0)
@@ -502,6 +595,8 @@ class WinchStepOperator:
         Mq = np.concatenate([qdd[:ns], Mq_r, [J * alpha]])
         R = np.empty(m.ndof + 3)
         phi_c = self.constraints(x, v)[0]
+        if self.comp:
+            phi_c = phi_c - self.comp * np.asarray(lam, float)
         fmax, qmax = saddle_residual(Mq, F, self.G, np.asarray(lam, float), phi_c, bp, x, R)
         if not tangent:
             return R, fmax, qmax, None
@@ -528,6 +623,7 @@ class WinchStepOperator:
             dR_dsdd=dR_dsdd.ravel(),
             dT_dq=dT_dq,
             dT_ds=-dT_dl,
+            dT_domega=dT_dw,
             torques=tq,
             G=self.G,
         )
@@ -549,7 +645,7 @@ class WinchStepOperator:
         1 + gp 2 zeta omega + bp omega^2 on the diagonal): [[M + gp C + bp K, c_phi, G^T],
         [r bp dT/dq, j, 0], [G, 0, 0]] with the drum column c_phi = (r/n) (dR/ds''
         + gp dR/ds' + bp dR/ds) on the top element's rows and j = J + gp (dtau_b/domega
-        - dtau/domega) + bp (r (r/n) dT/ds - dtau/dphi)."""
+        - dtau/domega + r dT/domega) + bp (r (r/n) dT/ds - dtau/dphi)."""
         m, nr, ns = self.m, self.nr, self.ns
         w = m.winch
         n = m.ndof
@@ -567,11 +663,13 @@ class WinchStepOperator:
         tq = tan.torques
         A[d, d] = (
             w.inertia
-            + gp * (tq.dbrake_domega - tq.dtau_domega)
+            + gp * (tq.dbrake_domega - tq.dtau_domega + w.drum_radius * tan.dT_domega)
             + bp * (w.drum_radius * m.ratio * tan.dT_ds - tq.dtau_dphi)
         )
         A[:n, n:] = tan.G.T
         A[n:, :n] = tan.G
+        if self.comp:  # the rows Phi / bp with Phi = ... - c lambda
+            A[n + np.arange(3), n + np.arange(3)] = -self.comp / bp
         return A
 
     def jacobian(self, tan: WinchTangent, gp: float, bp: float) -> _Factorised:
@@ -587,7 +685,9 @@ class WinchRecord:
     (the hook node's x, z), trolley_power [W] (the trolley drive's power on the crane),
     structure_damping [W] (the modes' damping loss), energy [J] (rope kinetic + gravity
     + strain + drum kinetic), kinetic [J] (its kinetic part), hoist_flux [W]
-    (the rope's energy inflow across the sheave minus r T omega, docs/winch.md),
+    (the rope's energy inflow across the sheave minus r omega N/n, docs/winch.md),
+    friction_power [W] (the sheaves' loss r omega (T - N/n), 0 frictionless),
+    bundle_tension [N] (N, the bundle's top force),
     rope_length [m] (free length s_end - s_top), n_elements (the rope's); remeshes: the
     splits and merges of the run."""
 
@@ -608,6 +708,8 @@ class WinchRecord:
     energy: np.ndarray
     kinetic: np.ndarray
     hoist_flux: np.ndarray
+    friction_power: np.ndarray
+    bundle_tension: np.ndarray
     rope_length: np.ndarray
     n_elements: np.ndarray
     stats: StepStats
@@ -626,7 +728,11 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
     _s, sd, _sdd, l = m.material(phi, omega, alpha)
     tab = LengthTables(m.quadrature).update(l)
     op = WinchStepOperator(system, s.t)
-    T = op.tension(q, float(l[0]))[0]
+    T = op.tension(q, float(l[0]), omega)[0]
+    N_top = op.last_bundle
+    # the frictionless line tension N/n: the rope's flux is counted against it, the rest
+    # of the drum's load r (T - N/n) omega is the sheaves' loss (docs/winch.md)
+    T0 = T if m.frictionless else N_top / m.falls
     tq = w.torques(s.t, phi, omega, system.phi0, system.tau0, system.theta0)
     g = np.asarray(m.gravity, float)
     pm = np.zeros(m.n_nodes)
@@ -657,6 +763,9 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         _, _J, dJ, dX, (_x, xd, _xdd) = ws.track_at(s.t)
         p_trolley = float(F @ (dX + dJ @ eta)) * xd
         damping = float(etad @ (c2 * etad))
+        if op.comp:  # reeved: the runs' strain |r_Q - r_C|^2 / (2 c) = c |lambda|^2 / 2
+            dQ = q[:3] - (op.X0 + op.J @ eta)
+            energy += float(dQ @ dQ) / (2.0 * op.comp)
     Na = _TOP.shapes(gen.shape_N_p_1, float(l[0]))[0]
     Nb = _TOP.shapes(gen.shape_N_pp_1, float(l[0]))[0]
     law = tab.law(sec.EA, sec.EI, m.curvature, sec.slack)
@@ -681,7 +790,9 @@ def observe(system: WinchRopeSystem, s: State) -> dict[str, float]:
         "structure_damping": damping,
         "energy": energy,
         "kinetic": kinetic,
-        "hoist_flux": float(p_hoist) - w.drum_radius * T * omega,
+        "hoist_flux": float(p_hoist) - w.drum_radius * T0 * omega,
+        "friction_power": w.drum_radius * (T - T0) * omega,
+        "bundle_tension": N_top,
         "rope_length": float(m.mesh.s_end - m.ratio * phi),
         "n_elements": float(m.mesh.n_elements),
     }
@@ -714,6 +825,7 @@ def remesh(system: WinchRopeSystem, state: State) -> tuple[WinchRopeSystem, Stat
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
         new_system.theta0 = system.theta0
+        new_system.integral_held = system.integral_held
         system, state = new_system, replace(state, q=q, v=v, qdd=qdd, a=a)
         count += 1
 
@@ -729,10 +841,33 @@ def reset_at_brake(system: WinchRopeSystem, s: State, dt: float) -> bool:
     m = system.model
     d = m.ns + 6 * m.n_nodes
     l0 = m.mesh.s_fixed[0] - m.ratio * float(s.q[d])
-    T = WinchStepOperator(system, s.t).tension(s.q[m.ns : d], l0)[0]
+    T = WinchStepOperator(system, s.t).tension(s.q[m.ns : d], l0, float(s.v[d]))[0]
     system.phi0, system.theta0 = float(s.q[d]), w.command(s.t)[1]
     system.tau0 = w.drum_radius * T
+    system.integral_held = None
     return True
+
+
+def unwind(system: WinchRopeSystem, s: State) -> bool:
+    """The speed loop's anti-windup after a step (``WinchDrive.unwound_reference``):
+    where the loop is clipped at the state s and the step grew its integral towards the
+    clip, the integral is put back to its value at the step's start (clamping). Returns
+    whether it moved Theta_0."""
+    m = system.model
+    w = m.winch
+    if not w.anti_windup:
+        return False
+    d = m.ns + 6 * m.n_nodes
+    phi = float(s.q[d])
+    held = system.integral_held
+    if held is None:  # the first step, or after the brake's reset: nothing held yet
+        system.integral_held = w.integral(s.t, phi, system.phi0, system.theta0)
+        return False
+    th = w.unwound_reference(s.t, phi, float(s.v[d]), system.phi0, system.tau0, system.theta0, held)
+    if th is not None:
+        system.theta0 = th
+    system.integral_held = w.integral(s.t, phi, system.phi0, system.theta0)
+    return th is not None
 
 
 def run(
@@ -759,6 +894,7 @@ def run(
         sys_, s, k = remesh(sys_, s)
         remeshes[0] += k
         reset_at_brake(sys_, s, dt)
+        unwind(sys_, s)
         return sys_, s
 
     _, _, stats = simulate(

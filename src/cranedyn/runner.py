@@ -53,7 +53,7 @@ from .io.results import (
     write_csv,
     write_summary,
 )
-from .io.trolley_summary import trolley_summary
+from .io.trolley_summary import has_trolley_rope_columns, trolley_rope_summary, trolley_summary
 from .io.vtk import export_vtk
 from .io.winch_summary import winch_summary
 from .motion import motion_end
@@ -70,7 +70,7 @@ from .system.observables import Observable, observables, slewing_observables
 from .system.payload_loop import payload_static_start, run_with_payload
 from .system.payload_observables import lowered_path, payload_observables
 from .system.simulation import RemeshEvent, RunStopped, run, static_start
-from .system.trolley_run import TrolleyOutputs, run_trolley
+from .system.trolley_run import TrolleyOutputs, TrolleyRopeOutputs, run_trolley
 from .system.winch_run import WinchOutputs, run_winch
 from .wind.observables import wind_observables
 
@@ -386,6 +386,8 @@ def _run_locked(
             outputs = (*outputs, WinchOutputs())
         if scenario.trolley_drive is not None:  # the drive's series (docs/trolley.md)
             outputs = (*outputs, TrolleyOutputs())
+            if scenario.trolley_drive.transmission == "rope":  # the trolley rope's runs
+                outputs = (*outputs, TrolleyRopeOutputs())
     except ValueError as err:  # a scenario the crane cannot be built from: bad input
         raise RunRefused(
             f"cannot build the crane of scenario {scenario.scenario.name!r}: {err}"
@@ -641,6 +643,8 @@ def _run_started(
             summary.update(winch_summary(recorder))
         if scenario.trolley_drive is not None:
             summary.update(trolley_summary(recorder))
+            if has_trolley_rope_columns(recorder):
+                summary.update(trolley_rope_summary(recorder))
     except Exception as err:
         summary = {
             "t_end_reached_s": 0.0,

@@ -23,7 +23,12 @@ from ..scenario.schema import PayloadSection
 from .lock import FolderLocked, RunLock
 from .payload_summary import payload_summary
 from .results import Recorder, write_results
-from .trolley_summary import has_trolley_columns, trolley_summary
+from .trolley_summary import (
+    has_trolley_columns,
+    has_trolley_rope_columns,
+    trolley_rope_summary,
+    trolley_summary,
+)
 from .winch_summary import has_winch_columns, winch_summary
 
 
@@ -130,6 +135,8 @@ def recover(folder: str | os.PathLike[str]) -> dict:
             extra.update(winch_summary(rec))
         if has_trolley_columns(rec):  # [trolley_drive] (docs/trolley.md): its keys
             extra.update(trolley_summary(rec))
+            if has_trolley_rope_columns(rec):
+                extra.update(trolley_rope_summary(rec))
         if why:
             extra["warnings"].append(
                 {"kind": "no-scenario", "message": f"{why}: the RMSE is over all outputs"}

@@ -12,7 +12,14 @@ from typing import Protocol
 
 import numpy as np
 
-__all__ = ["TROLLEY_SUMMARY_KEYS", "has_trolley_columns", "trolley_summary"]
+__all__ = [
+    "TROLLEY_ROPE_SUMMARY_KEYS",
+    "TROLLEY_SUMMARY_KEYS",
+    "has_trolley_columns",
+    "has_trolley_rope_columns",
+    "trolley_rope_summary",
+    "trolley_summary",
+]
 
 TROLLEY_SUMMARY_KEYS = (
     "trolley_peak_motor_torque_Nm",
@@ -107,4 +114,47 @@ def trolley_summary(recorder: _Columns) -> dict[str, float]:
         "trolley_energy_residual_J": last.get("trolley_energy_residual", math.nan),
         "trolley_energy_residual_max_J": peak["res"],
         "trolley_energy_residual_rel": peak["res"] / scale if scale > 0 else math.nan,
+    }
+
+
+TROLLEY_ROPE_SUMMARY_KEYS = (
+    "trolley_rope_min_tension_N",
+    "trolley_rope_max_tension_N",
+    "trolley_rope_slack_rows",
+    "trolley_peak_drum_speed_rad_s",
+    "trolley_rope_damping_work_J",
+)
+
+
+def has_trolley_rope_columns(recorder: _Columns) -> bool:
+    """Whether the recorder's series hold the trolley rope's columns (transmission "rope")."""
+    return any(name == "trolley_rope_tension_in" for name, _, _ in recorder.series)
+
+
+def trolley_rope_summary(recorder: _Columns) -> dict[str, float]:
+    """The trolley rope's runs (transmission "rope"): the least and the largest tension
+    of either run over the recorded rows [N], how many rows had a run slack (tension 0),
+    the peak |drum speed| [rad/s] and the runs' damping loss at the last row [J]."""
+    names = [
+        "trolley_rope_tension_in",
+        "trolley_rope_tension_out",
+        "trolley_drum_speed",
+        "trolley_work_rope_damping",
+    ]
+    lo, hi, peak, slack = math.inf, -math.inf, 0.0, 0
+    last = math.nan
+    for c in recorder.columns(names):  # type: ignore[attr-defined]
+        T = np.concatenate([np.asarray(c[n], float) for n in names[:2]])
+        if not T.size:
+            continue
+        lo, hi = min(lo, float(np.min(T))), max(hi, float(np.max(T)))
+        slack += int(np.sum(T <= 0.0))
+        peak = max(peak, float(np.max(np.abs(np.asarray(c["trolley_drum_speed"], float)))))
+        last = float(np.asarray(c["trolley_work_rope_damping"], float)[-1])
+    return {
+        "trolley_rope_min_tension_N": lo if math.isfinite(lo) else math.nan,
+        "trolley_rope_max_tension_N": hi if math.isfinite(hi) else math.nan,
+        "trolley_rope_slack_rows": float(slack),
+        "trolley_peak_drum_speed_rad_s": peak,
+        "trolley_rope_damping_work_J": last,
     }

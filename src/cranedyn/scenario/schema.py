@@ -1296,6 +1296,31 @@ class TrolleyDriveSection(_Section):
     rolling_speed: float = F(
         1e-2, "Rolling resistance regularisation speed", "m/s", "1e-4 .. 1", ge=1e-4, le=1.0
     )
+    # the drive through the trolley rope (docs/trolley.md §9): "wheel" keeps the drum
+    # turning with the trolley; "rope" makes the drum angle a coordinate of its own
+    transmission: Literal["wheel", "rope"] = F(
+        "wheel",
+        "Wheel: drum turns with the trolley; rope: drum pulls it by the trolley rope's runs",
+        "-",
+        "'wheel', 'rope'",
+    )
+    rope_ea: float | None = F(
+        None, "Trolley rope axial stiffness EA (required with rope)", "N", "0 < EA <= 1e9",
+        gt=0, le=1e9,
+    )  # fmt: skip
+    rope_pretension: float | None = F(
+        None, "Trolley rope pretension of both runs at the start (required with rope)", "N",
+        "0 < T0 <= 1e6", gt=0, le=1e6,
+    )  # fmt: skip
+    rope_drum_position: float = F(
+        0.0, "Trolley rope drum position along the track", "m", "-50 .. 100", ge=-50, le=100
+    )
+    rope_head_position: float = F(
+        80.0, "Jib-head sheave position along the track", "m", "-50 .. 200", ge=-50, le=200
+    )
+    rope_damping: float = F(
+        0.0, "Trolley rope axial damping time (force beta EA/L e')", "s", "0 .. 1", ge=0, le=1
+    )
     command: TrolleyCommand
 
 

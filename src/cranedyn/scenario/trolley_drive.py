@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..motion.law import PlannedLaw
-from ..system.trolley_drive import TrolleyDrive, trolley_speed_command
+from ..system.trolley_drive import TrolleyDrive, TrolleyRope, trolley_speed_command
 from ..system.winch import WinchDrive
 from . import loadchart as lc
 from .schema import Scenario, TrolleyDriveSection
@@ -39,7 +39,17 @@ def trolley_drive(sec: TrolleyDriveSection) -> TrolleyDrive:
         brake_slip_speed=sec.brake_slip_speed,
         fault_time=sec.fault_time,
     )
-    return TrolleyDrive(motor, sec.rolling_resistance, sec.rolling_speed)
+    rope = None
+    if sec.transmission == "rope":
+        assert sec.rope_ea is not None and sec.rope_pretension is not None  # validated
+        rope = TrolleyRope(
+            sec.rope_ea,
+            sec.rope_drum_position,
+            sec.rope_head_position,
+            sec.rope_pretension,
+            sec.rope_damping,
+        )
+    return TrolleyDrive(motor, sec.rolling_resistance, sec.rolling_speed, rope)
 
 
 def commanded_travel(sec: TrolleyDriveSection) -> tuple[float, float, float]:
@@ -101,6 +111,7 @@ def check_trolley_drive(s: Scenario, trolley: PlannedLaw | None = None) -> list[
             "trolley_drive.drum_inertia: 0 with trolley.mass = 0 and motor_inertia = 0: the "
             "trolley's coordinate has no inertia; allowed: trolley.mass > 0 or an inertia > 0"
         )
+    errors += _check_rope(s, d, trolley)
     if trolley is not None:
         x0, v0, _ = trolley(0.0)
         if abs(v0) > 1e-12:
@@ -119,5 +130,47 @@ def check_trolley_drive(s: Scenario, trolley: PlannedLaw | None = None) -> list[
                 f"trolley_drive.command.speeds: the command runs the trolley over "
                 f"{x0 + lo:.4g} .. {x0 + hi:.4g} m from x_T(0) = {x0:.4g} m (to t_end = "
                 f"{s.scenario.t_end:g} s), off the jib; allowed: {a} m .. {b} m (T8063 jib)"
+            )
+    return errors
+
+
+def _check_rope(s: Scenario, d: TrolleyDriveSection, trolley: PlannedLaw | None) -> list[str]:
+    """The trolley rope's keys (transmission "rope"): required values, the rigid track
+    only, the drum before the head sheave, the commanded travel between them, and both
+    runs able to take the start's pull (the pretension's slack-free range at rest)."""
+    if d.transmission != "rope":
+        return []
+    errors = []
+    for key in ("rope_ea", "rope_pretension"):
+        if getattr(d, key) is None:
+            errors.append(
+                f"trolley_drive.{key}: required with transmission = 'rope'; allowed: "
+                + ("0 < EA <= 1e9 N" if key == "rope_ea" else "0 < T0 <= 1e6 N")
+            )
+    if s.structure.model != "rigid":
+        errors.append(
+            f"trolley_drive.transmission: 'rope' on structure.model = "
+            f"{s.structure.model!r}: the trolley rope on the flexible jib is not in the "
+            "driven trolley's path yet (docs/trolley.md §9); allowed: 'wheel', or "
+            "structure.model = 'rigid'"
+        )
+    if d.rope_head_position <= d.rope_drum_position:
+        errors.append(
+            f"trolley_drive.rope_head_position: {d.rope_head_position:g} m at or before "
+            f"the drum's rope_drum_position = {d.rope_drum_position:g} m; allowed: > "
+            f"{d.rope_drum_position:g} m"
+        )
+    elif trolley is not None:
+        x0 = trolley(0.0)[0]
+        lo, hi, end = commanded_travel(d)
+        end += d.command.speeds[-1] * max(0.0, s.scenario.t_end - d.command.times[-1])
+        lo, hi = min(lo, end), max(hi, end)
+        a, b = d.rope_drum_position, d.rope_head_position
+        if x0 + lo <= a or x0 + hi >= b:
+            errors.append(
+                f"trolley_drive.command.speeds: the command runs the trolley over "
+                f"{x0 + lo:.4g} .. {x0 + hi:.4g} m, past the trolley rope's drum "
+                f"(rope_drum_position = {a:g} m) or head sheave (rope_head_position = "
+                f"{b:g} m); allowed: strictly between them"
             )
     return errors

@@ -55,7 +55,7 @@ from .crane import CraneModel, CraneParts, CraneWorkspace, structure_forces
 from .protocols import track_frame
 from .rope import RopeMesh, merge_top, split_top
 from .simulation import static_start
-from .trolley_drive import DriveForce, TrolleyDrive
+from .trolley_drive import DriveForce, RopeForces, TrolleyDrive
 
 __all__ = [
     "TrolleyCrane",
@@ -107,6 +107,23 @@ class TrolleyCrane:
             raise ValueError("trolley drive: trolley_mass must be >= 0 [kg]")
         if self.parts.trolley_mass + self.drive.mass <= 0:
             raise ValueError("trolley drive: trolley mass + J / r^2 must be > 0 [kg]")
+        rope = self.drive.rope
+        if rope is not None:
+            if self.ns:
+                raise ValueError(
+                    "trolley drive: transmission 'rope' on the flexible jib is not in the "
+                    "driven trolley's path yet (the rigid track only; docs/trolley.md §9)"
+                )
+            if self.parts.trolley_mass <= 0 or self.drive.motor.inertia <= 0:
+                raise ValueError(
+                    "trolley drive: transmission 'rope' needs trolley_mass > 0 and a drum + "
+                    "motor inertia > 0 (two masses on the rope)"
+                )
+            if min(rope.lengths(self.s_start)) <= 0:
+                raise ValueError(
+                    f"trolley drive: the trolley's start {self.s_start:g} m is outside the "
+                    f"rope's drum {rope.drum_position:g} m .. head {rope.head_position:g} m"
+                )
 
     @property
     def s_start(self) -> float:
@@ -123,9 +140,19 @@ class TrolleyCrane:
         return int(self.parts.structure.n)
 
     @property
+    def ntail(self) -> int:
+        """The drive's coordinates after the rope's: s_T (wheel), s_T and theta (rope)."""
+        return 1 if self.drive.rope is None else 2
+
+    @property
+    def i_s(self) -> int:
+        """The index of s_T in the state vector (the drum angle theta follows it)."""
+        return self.ns + 6 * (self.mesh.n_elements + 1)
+
+    @property
     def ndof(self) -> int:
-        """The modes, 6 per rope node, s_T."""
-        return self.ns + 6 * (self.mesh.n_elements + 1) + 1
+        """The modes, 6 per rope node, s_T (and the drum angle theta with the rope)."""
+        return self.ns + 6 * (self.mesh.n_elements + 1) + self.ntail
 
     def system(self) -> TrolleyCraneSystem:
         return TrolleyCraneSystem(self)
@@ -142,10 +169,28 @@ class TrolleyCrane:
             parts = replace(self.parts, trolley_law=Constant(s0))
             st = static_start(CraneModel(parts, self.mesh), options=options)
         sys_ = self.system()
-        x = np.concatenate([st.q, [s0]])
-        zero = np.zeros_like(x)
-        sys_.tau0 = self.drive.radius * sys_.step_operator(0.0).load_along_track(x, zero, st.lam)
-        qdd = np.concatenate([st.qdd, [0.0]])
+        rope = self.drive.rope
+        if rope is None:
+            x = np.concatenate([st.q, [s0]])
+            zero = np.zeros_like(x)
+            sys_.tau0 = self.drive.radius * sys_.step_operator(0.0).load_along_track(
+                x, zero, st.lam
+            )
+        else:  # the drum angle where the runs hold the trolley, the motor the drum
+            x = np.concatenate([st.q, [s0, 0.0]])
+            zero = np.zeros_like(x)
+            load = sys_.step_operator(0.0).load_along_track(x, zero, st.lam)
+            r, th = self.drive.radius, 0.0
+            for _ in range(50):  # dV/ds_T(s0, theta) = -load: V is quadratic in theta
+                f = rope.forces(s0, th, 0.0, 0.0, s0, r)
+                res = f.grad[0] + load
+                if abs(res) <= 1e-13 * max(1.0, abs(load), rope.pretension):
+                    break
+                th -= res / f.hess[0, 1]
+            x[-1] = th
+            f = rope.forces(s0, th, 0.0, 0.0, s0, r)
+            sys_.phi0, sys_.tau0 = th, float(f.grad[1])
+        qdd = np.concatenate([st.qdd, np.zeros(self.ntail)])
         return State(0.0, x, zero.copy(), qdd, qdd.copy(), st.lam.copy()), sys_
 
 
@@ -192,6 +237,7 @@ class TrolleyTangent:
     sd: float
     sdd: float
     drive: DriveForce
+    rope: RopeForces | None = None
 
     def absmax(self) -> float:
         return float(np.max(np.abs(self.K))) if self.K.size else 0.0
@@ -238,7 +284,7 @@ class TrolleyStepOperator:
         coordinate)."""
         ns = self.ns
         try:
-            X, J, dJ, dX = track_frame(self.m.parts.structure, float(x[-1]))
+            X, J, dJ, dX = track_frame(self.m.parts.structure, float(x[self.m.i_s]))
         except ValueError as err:  # off the track: this step's iterate (or the run) left it
             raise ConvergenceError(f"trolley drive: {err}", t=self.t) from None
         eta = x[:ns]
@@ -253,7 +299,7 @@ class TrolleyStepOperator:
         G = np.zeros((3, self.m.ndof))
         G[:, :ns] = -J
         G[:, ns : ns + 3] = np.eye(3)
-        G[:, -1] = -tP
+        G[:, self.m.i_s] = -tP
         return x[ns : ns + 3] - rP, G
 
     def load_along_track(self, x: np.ndarray, v: np.ndarray, lam: np.ndarray) -> float:
@@ -276,9 +322,10 @@ class TrolleyStepOperator:
         m, ns, nr, t = self.m, self.ns, self.nr, self.t
         ws = self.sys.ws
         lam = np.asarray(lam, float)
-        eta, q, s = x[:ns], x[ns : ns + nr], float(x[-1])
-        etad, qd, sd = v[:ns], v[ns : ns + nr], float(v[-1])
-        etadd, qdd_r, sdd = qdd[:ns], qdd[ns : ns + nr], float(qdd[-1])
+        i = ns + nr
+        eta, q, s = x[:ns], x[ns : ns + nr], float(x[i])
+        etad, qd, sd = v[:ns], v[ns : ns + nr], float(v[i])
+        etadd, qdd_r, sdd = qdd[:ns], qdd[ns : ns + nr], float(qdd[i])
         rp = ws.rope_ws
         Fr, K, C = rp.element_forces(
             t, np.ascontiguousarray(q), np.ascontiguousarray(qd), 1.0, tangent
@@ -295,13 +342,21 @@ class TrolleyStepOperator:
         if ns:
             Fs = structure_forces(ws, (None,) * 5, eta, etad, 1.0, None, self.fs) + J.T @ w
         dr = m.drive
-        df = dr.forces(
-            t, s, sd, float(lam[2]), self.mT, float(np.linalg.norm(self.g)), m.s_start,
-            self.sys.loop,
-        )  # fmt: skip
-        F_s = dr.mass * sdd + float(tP @ w) - df.q + df.rolling
-        F = np.concatenate([Fs, Fr, [F_s]])
-        Mq = np.concatenate([etadd, Mq_r, [0.0]])
+        rope = None
+        if dr.rope is None:
+            df = dr.forces(
+                t, s, sd, float(lam[2]), self.mT, float(np.linalg.norm(self.g)), m.s_start,
+                self.sys.loop,
+            )  # fmt: skip
+            F_s = dr.mass * sdd + float(tP @ w) - df.q + df.rolling
+            F = np.concatenate([Fs, Fr, [F_s]])
+            Mq = np.concatenate([etadd, Mq_r, [0.0]])
+        else:  # (T10): the runs' forces on s_T and theta, the motor's on theta
+            df, rope = self.rope_terms(x, v, lam)
+            F_s = float(tP @ w) + rope.grad[0] + df.rolling
+            F_th = dr.motor.inertia * float(qdd[i + 1]) + rope.grad[1] - df.q
+            F = np.concatenate([Fs, Fr, [F_s, F_th]])
+            Mq = np.concatenate([etadd, Mq_r, [0.0, 0.0]])
         R = np.empty(m.ndof + 3)
         fmax, qmax = saddle_residual(Mq, F, G, lam, phi_c, bp, x, R)
         if not tangent:
@@ -309,9 +364,36 @@ class TrolleyStepOperator:
         assert K is not None
         tan = TrolleyTangent(
             K=K, C=C, M=Mb, pm=pm, G=G, J=J, dJ=dJ, tP=tP, w=w, lam=lam,
-            etad=np.array(etad), etadd=np.array(etadd), sd=sd, sdd=sdd, drive=df,
+            etad=np.array(etad), etadd=np.array(etadd), sd=sd, sdd=sdd, drive=df, rope=rope,
         )  # fmt: skip
         return R, fmax, qmax, tan
+
+    def rope_terms(
+        self, x: np.ndarray, v: np.ndarray, lam: np.ndarray
+    ) -> tuple[DriveForce, RopeForces]:
+        """The drum's and the trolley's drive terms with the rope transmission: the
+        motor's drum-side torques at (theta, theta') as a ``DriveForce`` whose q, dq_ds,
+        dq_dsd are tau - tau_b [N m] and its derivatives in theta, theta' (the speed
+        loop's angle is theta), the rolling resistance on s_T, and the runs' forces."""
+        m = self.m
+        dr, rope = m.drive, m.drive.rope
+        assert rope is not None
+        i = m.i_s
+        s, th, sd, thd = float(x[i]), float(x[i + 1]), float(v[i]), float(v[i + 1])
+        phi0, tau0, theta0 = self.sys.loop
+        tq = dr.motor.torques(self.t, th, thd, phi0, tau0, theta0)
+        rr, drr_dsd, drr_dlz, N = dr.rolling_force(
+            sd, float(lam[2]), self.mT, float(np.linalg.norm(self.g))
+        )
+        df = DriveForce(
+            tq.tau - tq.tau_brake, tq.dtau_dphi, tq.dtau_domega - tq.dbrake_domega,
+            rr, drr_dsd, drr_dlz, N, tq,
+        )  # fmt: skip
+        try:
+            rf = rope.forces(s, th, sd, thd, m.s_start, dr.radius)
+        except ValueError as err:
+            raise ConvergenceError(f"trolley drive: {err}", t=self.t) from None
+        return df, rf
 
     def saddle_residual(
         self,
@@ -338,7 +420,8 @@ class TrolleyStepOperator:
             o = ns + 6 * e
             A[o : o + 12, o : o + 12] += blocks[e]
         A[ns + np.arange(nr), ns + np.arange(nr)] += tan.pm
-        y = np.r_[np.arange(ns), n - 1]  # the trolley's coordinates (eta, s_T)
+        i_s = m.i_s
+        y = np.r_[np.arange(ns), i_s]  # the trolley's coordinates (eta, s_T)
         P = np.column_stack([tan.J, tan.tP])  # dr_P/dy (3, ns + 1)
         mT = self.mT
         Ay = mT * P.T @ P  # d/dy''
@@ -350,10 +433,17 @@ class TrolleyStepOperator:
             Ay[:, ns] += bp * mT * (P.T @ (tan.dJ @ tan.etadd))  # d/ds_T through J eta''
             Ay[:ns, ns] += bp * (tan.dJ.T @ (tan.w - tan.lam))  # d(J^T (w - lambda))/ds_T
         df = tan.drive
-        Ay[ns, ns] += m.drive.mass + gp * (df.drr_dsd - df.dq_dsd) - bp * df.dq_ds
+        rf = tan.rope
+        if rf is None:
+            Ay[ns, ns] += m.drive.mass + gp * (df.drr_dsd - df.dq_dsd) - bp * df.dq_ds
+        else:  # (s_T, theta): the runs' Hessian and damping, the drum's inertia and torque
+            Ay[ns, ns] += gp * df.drr_dsd
+            z = np.array([i_s, i_s + 1])
+            A[np.ix_(z, z)] += bp * rf.hess + gp * rf.dgrad_dv
+            A[i_s + 1, i_s + 1] += m.drive.motor.inertia - gp * df.dq_dsd - bp * df.dq_ds
         A[np.ix_(y, y)] += Ay
         A[:n, n:] = tan.G.T
-        A[n - 1, n + 2] += df.drr_dlz
+        A[i_s, n + 2] += df.drr_dlz
         A[n:, :n] = tan.G
         return A
 
@@ -370,7 +460,11 @@ class TrolleyRecord:
     rolling_force [N] (F_rr), rope_force [N] (t_P . lambda: the rope's pull along the
     track), hook_x, hook_z [m], energy [J] (rope + hook + structure + trolley + drive),
     kinetic [J], hoist_power [W] (the rope's inflow across the sheave, ``drive_power``),
-    structure_damping [W], rolling_power [W] (F_rr s_T', dissipated), n_elements."""
+    structure_damping [W], rolling_power [W] (F_rr s_T', dissipated), n_elements;
+    drum_angle [rad], drum_speed [rad/s] (wheel: (s_T - s0) / r, s_T' / r; rope: theta,
+    theta'), tension_in, tension_out [N] (the trolley rope's runs, NaN with the wheel),
+    rope_damping_power [W] (the runs' axial damping, dissipated; 0 with the wheel).
+    With the rope, drive_force is the runs' net pull on the trolley along the track."""
 
     t: np.ndarray
     s: np.ndarray
@@ -393,6 +487,11 @@ class TrolleyRecord:
     structure_damping: np.ndarray
     rolling_power: np.ndarray
     n_elements: np.ndarray
+    drum_angle: np.ndarray
+    drum_speed: np.ndarray
+    tension_in: np.ndarray
+    tension_out: np.ndarray
+    rope_damping_power: np.ndarray
     stats: StepStats
     remeshes: int = 0
 
@@ -403,35 +502,50 @@ def observe(system: TrolleyCraneSystem, st: State) -> dict[str, float]:
     ws = system.ws
     ns = m.ns
     x, v = st.q, st.v
-    s, sd, sdd = float(x[-1]), float(v[-1]), float(st.qdd[-1])
+    i = m.i_s
+    s, sd, sdd = float(x[i]), float(v[i]), float(st.qdd[i])
     op = TrolleyStepOperator(system, st.t)
     rP, J, _dJ, tP = op.track(x)
     lam = np.asarray(st.lam, float)
     dr = m.drive
     r = dr.radius
-    df = dr.forces(
-        st.t, s, sd, float(lam[2]), op.mT, float(np.linalg.norm(op.g)), m.s_start, system.loop
-    )
-    tq = df.torques
-    e = ws.energies(st.t, x[:-1], v[:-1])  # rope + structure (the crane's, m_T = 0 there)
+    e = ws.energies(st.t, x[:i], v[:i])  # rope + structure (the crane's, m_T = 0 there)
     vP = tP * sd + (J @ v[:ns] if ns else 0.0)
-    t_kin = 0.5 * op.mT * float(vP @ vP) + 0.5 * dr.mass * sd * sd
-    energy = float(e["total"]) + t_kin - op.mT * float(op.g @ rP)
+    if dr.rope is None:
+        df = dr.forces(
+            st.t, s, sd, float(lam[2]), op.mT, float(np.linalg.norm(op.g)), m.s_start,
+            system.loop,
+        )  # fmt: skip
+        t_kin = 0.5 * op.mT * float(vP @ vP) + 0.5 * dr.mass * sd * sd
+        energy = float(e["total"]) + t_kin - op.mT * float(op.g @ rP)
+        drum = ((s - m.s_start) / r, sd / r)
+        rope = (float("nan"), float("nan"), 0.0)
+        drive_force = df.q
+    else:  # the drum's kinetic energy and the runs' strain energy (T11)
+        df, rf = op.rope_terms(x, v, lam)
+        drum = (float(x[i + 1]), float(v[i + 1]))
+        t_kin = 0.5 * op.mT * float(vP @ vP) + 0.5 * dr.motor.inertia * drum[1] ** 2
+        energy = float(e["total"]) + t_kin - op.mT * float(op.g @ rP) + rf.energy
+        rope = (rf.tension_in, rf.tension_out, rf.damping_power)
+        drive_force = -float(rf.grad[0])
+    tq = df.torques
     kinetic = float(e["rope_kinetic"] + e["structure_kinetic"]) + t_kin
-    p = ws.drive_power(st.t, x[:-1], v[:-1], lam)
-    q = x[ns:-1]
+    p = ws.drive_power(st.t, x[:i], v[:i], lam)
+    q = x[ns:i]
     return {
         "t": st.t,
         "s": s,
         "v": sd,
         "a": sdd,
-        "motor_speed": dr.motor.gear_ratio * sd / r,
+        "motor_speed": (
+            dr.motor.gear_ratio * sd / r if dr.rope is None else dr.motor.gear_ratio * drum[1]
+        ),
         "motor_torque": tq.tau / dr.motor.gear_ratio,
         "drum_torque": tq.tau,
-        "motor_power": tq.tau * sd / r,
+        "motor_power": tq.tau * sd / r if dr.rope is None else tq.tau * drum[1],
         "brake_torque": tq.tau_brake,
         "brake": float(tq.brake),
-        "drive_force": df.q,
+        "drive_force": drive_force,
         "rolling_force": df.rolling,
         "rope_force": float(tP @ lam),
         "hook_x": float(q[-6]),
@@ -442,6 +556,11 @@ def observe(system: TrolleyCraneSystem, st: State) -> dict[str, float]:
         "structure_damping": float(p["structure_damping"]),
         "rolling_power": df.rolling * sd,
         "n_elements": float(m.mesh.n_elements),
+        "drum_angle": drum[0],
+        "drum_speed": drum[1],
+        "tension_in": rope[0],
+        "tension_out": rope[1],
+        "rope_damping_power": rope[2],
     }
 
 
@@ -454,7 +573,7 @@ def remesh(system: TrolleyCraneSystem, state: State) -> tuple[TrolleyCraneSystem
     while True:
         m = system.model
         rule = m.parts.rule
-        ns, d = m.ns, m.ndof - 1
+        ns, d = m.ns, m.i_s
         s, sd, sdd, l = system.ws.material_state(state.t)
         arrays = tuple(x[ns:d] for x in (state.q, state.v, state.qdd, state.a))
         if l[0] > rule.split * rule.Ls:
@@ -482,9 +601,15 @@ def reset_at_brake(system: TrolleyCraneSystem, st: State, dt: float) -> bool:
     if not (w.brake_engaged(st.t) and not w.brake_engaged(st.t + dt)):
         return False
     op = TrolleyStepOperator(system, st.t)
-    system.phi0 = m.drive.angle(float(st.q[-1]), m.s_start)
     system.theta0 = w.command(st.t)[1]
-    system.tau0 = m.drive.radius * op.load_along_track(st.q, st.v, st.lam)
+    if m.drive.rope is None:
+        system.phi0 = m.drive.angle(float(st.q[-1]), m.s_start)
+        system.tau0 = m.drive.radius * op.load_along_track(st.q, st.v, st.lam)
+    else:  # the drum's angle, and the runs' torque on it that the brake was holding
+        i = m.i_s
+        system.phi0 = float(st.q[i + 1])
+        _df, rf = op.rope_terms(st.q, np.zeros_like(st.v), st.lam)
+        system.tau0 = float(rf.grad[1])
     return True
 
 
@@ -496,10 +621,12 @@ def run(
     options: NewtonOptions = NewtonOptions(),
     output_every: int = 1,
     on_state: Callable[[State], object] | None = None,
+    start: tuple[State, TrolleyCraneSystem] | None = None,
 ) -> TrolleyRecord:
-    """From the static start (``TrolleyCrane.static_state``) to t_end [s] with step dt
-    [s]; the outputs at every ``output_every``-th step."""
-    state, system = model.static_state(options=options)
+    """From the static start (``TrolleyCrane.static_state``; or ``start``, a state and
+    the system of ``model`` it belongs to) to t_end [s] with step dt [s]; the outputs
+    at every ``output_every``-th step."""
+    state, system = model.static_state(options=options) if start is None else start
     rows: list[dict[str, float]] = []
     remeshes = [0]
 

@@ -19,6 +19,8 @@ work is metered per step (trapezoidal rule):
     W_hoist = int P_hoist dt,    D = int eta'^T diag(2 zeta w) eta' dt,
     residual = E(t) - E(0) - (W_motor - W_brake - W_roll + W_hoist - D)          [J]
 
+(with the trolley rope, "rope" transmission, - W_rope_damping too).
+
 (``work_trolley`` of the standard series is W_motor - W_brake - W_roll: what the drive
 put in, net of its losses).
 """
@@ -42,7 +44,15 @@ from .simulation import LoopHooks, RemeshEvent, monitored_simulate
 from .trolley_crane import TrolleyCrane, TrolleyCraneSystem, observe, remesh, reset_at_brake
 from .trolley_drive import TrolleyDrive
 
-__all__ = ["TROLLEY_COLUMN_NAMES", "TrolleyOutputs", "TrolleyRun", "TrolleyView", "run_trolley"]
+__all__ = [
+    "TROLLEY_COLUMN_NAMES",
+    "TROLLEY_ROPE_COLUMN_NAMES",
+    "TrolleyOutputs",
+    "TrolleyRopeOutputs",
+    "TrolleyRun",
+    "TrolleyView",
+    "run_trolley",
+]
 
 
 class TrolleyView:
@@ -67,16 +77,17 @@ class TrolleyView:
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(eta, rope coordinates) of a driven-trolley state vector (s_T dropped)."""
-        return self._ws.split(x[:-1])
+        return self._ws.split(x[: self.system.model.i_s])
 
     def track_at(self, t: float) -> tuple:
         """(X_P + d, J, J', X_P', (s_T, s_T', s_T'')) at the state's s_T (``CraneWorkspace.
         track_at``'s layout)."""
         s = self.state
-        sT = float(s.q[-1])
+        i = self.system.model.i_s
+        sT = float(s.q[i])
         X, J, dJ, dX = track_frame(self.system.model.parts.structure, sT)
         X = X + np.asarray(self.system.model.parts.sheave_offset, float)
-        return X, J, dJ, dX, (sT, float(s.v[-1]), float(s.qdd[-1]))
+        return X, J, dJ, dX, (sT, float(s.v[i]), float(s.qdd[i]))
 
     def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict[str, float]:
         """The driven trolley path's energy [J] (``trolley_crane.observe``): its kinetic
@@ -98,6 +109,7 @@ class TrolleyWork:
     rolling: float = 0.0
     hoist: float = 0.0
     damping: float = 0.0
+    rope_damping: float = 0.0
     energy0: float = 0.0
     _last: tuple[float, dict[str, float]] | None = None
 
@@ -122,12 +134,14 @@ class TrolleyWork:
         self.rolling += h * (o0["rolling_power"] + obs["rolling_power"])
         self.hoist += h * (o0["hoist_power"] + obs["hoist_power"])
         self.damping += h * (o0["structure_damping"] + obs["structure_damping"])
+        self.rope_damping += h * (o0["rope_damping_power"] + obs["rope_damping_power"])
         self._last = (obs["t"], obs)
 
     @property
     def trolley(self) -> float:
-        """What the drive put in, net of its losses: W_motor - W_brake - W_roll [J]."""
-        return self.motor - self.brake - self.rolling
+        """What the drive put in, net of its losses: W_motor - W_brake - W_roll [J]
+        (- W_rope_damping, the trolley rope's axial damping, with the rope)."""
+        return self.motor - self.brake - self.rolling - self.rope_damping
 
     def residual(self, energy: float) -> float:
         """E - E(0) - (W_trolley + W_hoist - D) [J]."""
@@ -156,6 +170,15 @@ _COLUMNS = (
     ("residual", "trolley_energy_residual", "J", "energy balance residual of the run"),
 )
 TROLLEY_COLUMN_NAMES = tuple(c[1] for c in _COLUMNS)
+# the trolley rope's (transmission "rope" only: ``TrolleyRopeOutputs``)
+_ROPE_COLUMNS = (
+    ("drum_angle", "trolley_drum_angle", "rad", "trolley rope drum angle"),
+    ("drum_speed", "trolley_drum_speed", "rad/s", "trolley rope drum speed"),
+    ("tension_in", "trolley_rope_tension_in", "N", "trolley rope tension, run drum-trolley"),
+    ("tension_out", "trolley_rope_tension_out", "N", "trolley rope tension, run over the head"),
+    ("work_rope_damping", "trolley_work_rope_damping", "J", "trolley rope damping loss"),
+)
+TROLLEY_ROPE_COLUMN_NAMES = tuple(c[1] for c in _ROPE_COLUMNS)
 
 
 @dataclass(frozen=True)
@@ -175,8 +198,27 @@ class TrolleyOutputs:
         return np.array([_value(view, key) for key, *_ in _COLUMNS])
 
 
+@dataclass(frozen=True)
+class TrolleyRopeOutputs:
+    """The trolley rope's columns (transmission "rope"): drum angle and speed, the two
+    runs' tensions, the metered damping loss (an ``Observable``, as ``TrolleyOutputs``)."""
+
+    name: str = "trolley_rope"
+
+    @property
+    def columns(self) -> tuple[Column, ...]:
+        return tuple(Column(n, u, ln, k) for k, (_, n, u, ln) in enumerate(_ROPE_COLUMNS))
+
+    def __call__(self, frame: Frame) -> np.ndarray:
+        view = frame.model
+        assert isinstance(view, TrolleyView), "trolley outputs are of a driven run (run_trolley)"
+        return np.array([_value(view, key) for key, *_ in _ROPE_COLUMNS])
+
+
 def _value(view: TrolleyView, key: str) -> float:
     work = view.meter
+    if key == "work_rope_damping":
+        return work.rope_damping
     if key == "work_motor":
         return work.motor
     if key == "work_brake":

@@ -142,14 +142,17 @@ def test_drum_trolley_oscillation_is_the_closed_form():
 def test_energy_balance_with_the_motor_work_and_the_rope_damping():
     """dE = W_motor - W_brake - W_rolling - W_rope_damping + W_hoist over a run out and
     back with the brake holding at the end, c_rr = 0.02, the runs' damping beta = 2e-3
-    s (~7 % of critical on the 74 rad/s drum-trolley mode), trapezoidal rule, h = 0.005
-    s. E: rope, hook, trolley, drum kinetic, gravity and the runs' strain energy.
-    Bound 3e-5 of the positive motor work (as the wheel's: the integrator's energy
-    error and the trapezoidal metering of kinked powers, second order)."""
+    s (~7 % of critical on the 74 rad/s drum-trolley mode), trapezoidal rule, h = 0.01
+    s. E: rope, hook, trolley, drum kinetic, gravity and the runs' strain energy. Work:
+    motor 3432 J (4516 J positive), rolling 1697 J, brake 2.9 J, the runs' damping
+    0.28 J; runs 3.26-6.98 kN (in), 4.59-5.30 kN (out). Measured |dE - W| = 7.7e-6 of
+    the positive motor work (1.2e-6 at h = 0.005 s: second order, the integrator's
+    energy error and the trapezoidal metering of kinked powers, as the wheel's); bound
+    3e-5."""
     times, speeds = (0.3, 1.8, 4.0, 5.5, 6.0, 7.5, 8.5, 10.0), (0, 1.0, 1.0, 0, 0, -0.8, -0.8, 0)
     dr = rope_rig.drive(times, speeds, 3000.0, 5000.0, rolling=0.02, damping=2e-3)
     dr = replace(dr, motor=replace(dr.motor, brake_torque=800.0, brake_slip_speed=0.05))
-    rec = run(rig.model(dr), 12.0, 0.005, generalized_alpha(1.0))
+    rec = run(rig.model(dr), 12.0, 0.01, generalized_alpha(1.0))
     t = rec.t
     W_m = _trap(rec.motor_power, t)
     W_b = _trap(rec.brake_torque * rec.drum_speed, t)

@@ -128,3 +128,23 @@ def test_the_rope_example_runs_slack_free(tmp_path):
     assert s["trolley_rope_min_tension_N"] > 1000.0
     assert abs(s["trolley_energy_residual_rel"]) < 1e-3
     assert abs(s["trolley_end_position_m"] - 34.0) < 0.1
+
+
+def test_plot_draws_the_trolley_rope_figure(rope_run, tmp_path):
+    """`cranedyn plot` of a rope run draws figures/trolley_rope.png (the runs' tensions,
+    drum speed); a wheel run's results have no such figure (None: no rope columns)."""
+    import shutil
+    from dataclasses import replace
+
+    from cranedyn.io.results import load_results
+    from cranedyn.viz.trolley import trolley_rope
+
+    _path, out, _ = rope_run
+    folder = tmp_path / "plot"
+    shutil.copytree(out, folder)
+    assert main(["plot", str(folder)]) == 0
+    assert (folder / "figures" / "trolley_rope.png").stat().st_size > 10_000
+    assert (folder / "figures" / "trolley_drive.png").stat().st_size > 10_000
+    r = load_results(folder)
+    assert trolley_rope(r) is not None
+    assert trolley_rope(replace(r, ds=r.ds.drop_vars(["trolley_rope_tension_in"]))) is None

@@ -41,7 +41,7 @@ STRUCTURE_FIGURES = {"cab_dx", "jib_tip_dz", "von_mises_history", "von_mises_fie
 # written as well for a winch-driven run (results with winch_drum_speed; viz/winch.py)
 WINCH_FIGURE_STEMS = ["winch_drive"]
 # written as well for a driven-trolley run (results with trolley_drive_speed; viz/trolley.py)
-TROLLEY_FIGURE_STEMS = ["trolley_drive"]
+TROLLEY_FIGURE_STEMS = ["trolley_drive", "trolley_rope"]  # trolley_rope: transmission "rope"
 # written as well for a slewing run (results with slew_angle; viz/slewing.py)
 SLEW_FIGURE_STEMS = ["plan_view", "sway_components", "snapshots_3d"]
 # written as well for a reeved run (results with fall_tension_1; viz/hoisting.py)

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from ..io.results import Results
 from .figures import _title
 
-__all__ = ["TROLLEY_FIGURES", "trolley_drive", "trolley_run"]
+__all__ = ["TROLLEY_FIGURES", "trolley_drive", "trolley_rope", "trolley_run"]
 
 
 def trolley_run(r: Results) -> bool:
@@ -58,5 +58,33 @@ def trolley_drive(r: Results) -> Figure | None:
     return fig
 
 
+def trolley_rope(r: Results) -> Figure | None:
+    """The trolley rope's runs (transmission "rope", docs/trolley.md §9): the two runs'
+    tensions against time (zero: slack) and the drum's speed against the trolley's
+    (s_T' / r would be a rigid rope). None for results without the rope's columns."""
+    if "trolley_rope_tension_in" not in r.ds:
+        return None
+    t = r.time
+    fig, ax = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True, constrained_layout=True)
+    ax[0].plot(t, r.series("trolley_rope_tension_in") / 1e3, color="C0", lw=1.2,
+               label="in run (drum - trolley)")  # fmt: skip
+    ax[0].plot(t, r.series("trolley_rope_tension_out") / 1e3, color="C3", lw=1.2,
+               label="out run (drum - head sheave - trolley)")  # fmt: skip
+    ax[0].axhline(0.0, color="0.3", lw=0.8)
+    ax[0].set_ylabel("run tension [kN]")
+    ax[0].legend(fontsize=8)
+    ax[1].plot(t, r.series("trolley_drum_speed"), color="C1", lw=1.4, label="drum speed")
+    ax[1].set_ylabel("drum speed [rad/s]")
+    ax[1].set_xlabel("time [s]")
+    ax[1].legend(fontsize=8, loc="upper left")
+    a1 = ax[1].twinx()
+    a1.plot(t, r.series("trolley_drive_speed"), color="C7", lw=1.0, ls="--")
+    a1.set_ylabel("trolley speed [m/s]", color="C7")
+    for a in ax:
+        a.grid(alpha=0.3)
+    _title(fig, r, "trolley rope: the runs' tensions and the drum speed")
+    return fig
+
+
 # file stem -> figure function, written for a driven-trolley run (None otherwise)
-TROLLEY_FIGURES = {"trolley_drive": trolley_drive}
+TROLLEY_FIGURES = {"trolley_drive": trolley_drive, "trolley_rope": trolley_rope}

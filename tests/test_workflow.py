@@ -18,6 +18,8 @@ import xarray as xr
 
 from cranedyn.scenario import builtin_names
 
+from ._shared import shared_value
+
 CMD = [sys.executable, "-m", "cranedyn.cli"]
 
 
@@ -25,13 +27,18 @@ def cranedyn(*args, cwd=None, timeout=600):
     return subprocess.run([*CMD, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
-@pytest.fixture(scope="module")
-def paper_straight_toml():
-    """`cranedyn scenarios show paper-straight`, run once per test process: the text the
-    tests below edit (2.5 s of CPU per call, and the output is the same every time)."""
+def _show_paper_straight():
     r = cranedyn("scenarios", "show", "paper-straight")
     assert r.returncode == 0, r.stderr
     return r.stdout
+
+
+@pytest.fixture(scope="module")
+def paper_straight_toml():
+    """`cranedyn scenarios show paper-straight`, run once per test run (tests/_shared.py:
+    the other xdist worker reads it back): the text the tests below edit (2-2.5 s of CPU
+    per call, and the output is the same every time)."""
+    return shared_value("cli-scenarios-show-paper-straight", _show_paper_straight)
 
 
 def _readable(folder, t_reached):

@@ -7,8 +7,19 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..motion import Path, PlannedLaw
 from ..system.crane import CraneModel
-from ..system.payload import HookBlock, PayloadRun, PayloadSpec, RigidBody, Sling, run_payload
+from ..system.payload import (
+    HookBlock,
+    PayloadRun,
+    PayloadSpec,
+    RigidBody,
+    Sling,
+    lowest_depth,
+    rigging_drop,
+    run_payload,
+)
+from ..system.payload_observables import lowered_path
 from .schema import HookBlockSection, PayloadSection, Scenario
 
 if TYPE_CHECKING:
@@ -49,6 +60,55 @@ def check_payload(s: Scenario) -> list[str]:
             "two, set wind.CdA = 0 to give the block its own drag"
         )
     return errors
+
+
+def payload_centre_path(s: Scenario, path: Path) -> Path:
+    """The planned payload point's path: ``path`` (the scenario's, the rope end's)
+    lowered by the rigging's drop with [payload] (the payload's centre, as ``payload_x/
+    y/z`` of the run), ``path`` itself without (or when the rigging cannot hang)."""
+    spec = payload_spec(s)
+    if spec is None:
+        return path
+    try:
+        return lowered_path(path, spec)
+    except ValueError:  # a sling shorter than its horizontal span: the build says so
+        return path
+
+
+def check_payload_ground(s: Scenario, rope: PlannedLaw, hoist_key: str) -> list[str]:
+    """The planned payload against the ground (docs/payload.md §5): the scenario's hoist
+    law (or path) ``rope`` (L(t) [m]) places the rope's end at z = track height - L, the
+    payload's lowest point hangs ``lowest_depth`` (rigging drop + the body's extent below
+    its centre) lower and must stay at z >= 0. Sampled as ``check_motion`` samples the
+    laws; ``hoist_key`` names the law in the message. [] without [payload] or when the
+    rigging cannot hang (reported by the build)."""
+    spec = payload_spec(s)
+    if spec is None:
+        return []
+    try:
+        depth = lowest_depth(spec)
+    except ValueError:  # a sling shorter than its horizontal span: the build says so
+        return []
+    dt, t_end = s.solver.dt, s.scenario.t_end
+    t_hi = max(t_end, rope.t_end) if np.isfinite(rope.t_end) else t_end
+    n = int(min(max(np.ceil(t_hi / dt) + 1, 2001), 20001))
+    extra = [b for b in rope.breakpoints if np.isfinite(b) and 0 <= b <= t_hi]
+    t = np.unique(np.concatenate([np.linspace(0.0, t_hi, n), np.asarray(extra, float)]))
+    L = rope.sample(t)[0]
+    zt = s.structure.track_height
+    z = zt - L - depth
+    i = int(np.argmin(z))
+    if not z[i] < -1e-9:
+        return []
+    drop = rigging_drop(spec)
+    return [
+        f"{hoist_key}: the payload goes below the ground: its lowest point z = {z[i]:.6g} m "
+        f"at t = {t[i]:.6g} s (rope end at {zt - L[i]:.6g} m, rigging drop "
+        f"{drop:.6g} m from payload.slings, body {depth - drop:.6g} m below its centre "
+        f"from payload.box/inertia); allowed: rope length <= track height - "
+        f"{depth:.6g} m = {zt - depth:.6g} m (the rope end at z >= {depth:.6g} m), or "
+        "shorter payload.slings"
+    ]
 
 
 def payload_spec(s: Scenario) -> PayloadSpec | None:

@@ -24,7 +24,7 @@ from ..motion import PlannedLaw
 from . import loadchart as lc
 from .build import motion_laws, payload_path, slew_law
 from .errors import ScenarioError, validation_messages
-from .payload import check_payload
+from .payload import check_payload, check_payload_ground, payload_centre_path
 from .schema import Scenario, SlewDriveLaw
 from .site import check_site
 from .winch import check_winch
@@ -85,10 +85,14 @@ def check_scenario(s: Scenario) -> list[str]:
     if s.site is not None and s.site.obstacles:  # the planned path clear of obstacles
         bps = [*trolley.breakpoints, *rope.breakpoints, *(slew.breakpoints if slew else [])]
         try:
-            errors += check_site(s, payload_path(s), bps)
+            errors += check_site(s, payload_centre_path(s, payload_path(s)), bps)
         except ScenarioError as err:  # pragma: no cover - the laws were built above
             errors += err.errors
     errors += check_reeving(s, trolley)
+    # [payload]: the payload's lowest point (rigging drop + body) above the ground
+    style = "motion.path3d" if s.motion.path3d is not None else None
+    style = "motion.path" if s.motion.path is not None else style
+    errors += check_payload_ground(s, rope, style or "motion.hoist")
     return errors + check_wind(s) + check_payload(s) + check_winch(s)
 
 

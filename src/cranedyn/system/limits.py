@@ -31,6 +31,10 @@ Checked after every time step (and at the static start) by ``system.simulation.r
   So the exceedance is found on the step where it happens, not at a later output.
 * ``hook-on-ground``: the hook's z below ``ground_z`` [m] (z = 0 is the ground: the
   T8063 mast foot, and the rigid track's height is measured from it).
+* ``payload-on-ground``: with ``[payload]``, the lowest point of the payload body (its
+  equimomental box's lowest corner, ``system.payload.PayloadSystem.lowest_heights``)
+  below ``ground_z`` (:func:`body_on_ground`; checked by ``payload_loop``'s checker,
+  which gives a hook block's lowest point ``hook-on-ground``).
 * ``hook-at-sheave``: the hook closer to the trolley point (the sheave) than
   ``min_rope_length`` [m] (two-blocking: the hook block hits the trolley).
 
@@ -72,7 +76,13 @@ class ModalStructure(ModalBasis, Protocol):
 
 
 # statuses, in the order of precedence when several are reached at once
-STATUSES = ("structure-overloaded", "rope-overloaded", "hook-on-ground", "hook-at-sheave")
+STATUSES = (
+    "structure-overloaded",
+    "rope-overloaded",
+    "hook-on-ground",
+    "payload-on-ground",
+    "hook-at-sheave",
+)
 
 _EMPTY = np.zeros(0)
 GROUND_Z = 0.0  # [m] the ground (T8063 mast foot; the rigid track's height is above it)
@@ -282,6 +292,24 @@ class LimitChecker:
         peak = float(np.max(vm)) if not np.isnan(vm).any() else math.nan
         self._eta0, self._peak0 = eta.copy(), peak
         return peak
+
+
+def body_on_ground(
+    limits: PlausibilityLimits, t: float, z: float, what: str, status: str
+) -> Reached | None:
+    """The ground limit of a rigid body's lowest point z [m] at time t [s] (``what``
+    names it in the message, e.g. "the payload"; ``status``: "payload-on-ground" or
+    "hook-on-ground"); None when ``ground_z`` is None or z >= ground_z."""
+    g = limits.ground_z
+    if g is None or z >= g:
+        return None
+    return Reached(
+        status,
+        t,
+        z,
+        g,
+        f"{what} is on the ground: its lowest point z = {z:.3f} m < {g:.3f} m at t = {t:.3f} s",
+    )
 
 
 @njit(cache=True)

@@ -143,6 +143,19 @@ class RigidBody:
     def inertia_matrix(self) -> np.ndarray:
         return np.asarray(self.inertia, dtype=float)
 
+    @property
+    def corners(self) -> np.ndarray:
+        """The eight corners (8, 3) [m] (body axes, offsets from the centre of mass) of
+        the body's equimomental box: the homogeneous box of the same mass, centre and
+        inertia (edges sqrt(12 e_k / m) along the principal axes of E; for a ``box``
+        body the box itself). The four points a_i are four of its corners scaled by
+        1/sqrt(3), so the corners are sqrt(3) V diag(sqrt(e / m)) s, s in {-1, 1}^3.
+        Used for the body's lowest point (the ground checks, docs/payload.md §5)."""
+        J = self.inertia_matrix
+        e, V = np.linalg.eigh(0.5 * np.trace(J) * np.eye(3) - J)
+        s = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
+        return (V @ np.diag(np.sqrt(3.0 * e / self.mass)) @ s.T).T
+
     def weights(self, p: np.ndarray) -> np.ndarray:
         """Barycentric weights w (4,) of the body point p (3,) [m] (offset from the centre
         of mass, body axes): p = sum w_i a_i, sum w_i = 1."""
@@ -256,6 +269,15 @@ def rigging_drop(spec: PayloadSpec) -> float:
     return -float(hang(spec, np.zeros(3))[1].reshape(4, 3)[:, 2].mean())
 
 
+def lowest_depth(spec: PayloadSpec) -> float:
+    """The depth [m] of the payload's lowest point below the rope's bottom node in the
+    unstretched hang of ``hang``: ``rigging_drop(spec)`` plus the extent of its
+    equimomental box (``RigidBody.corners``) below its centre, the payload upright (the
+    yaw turns it about z, which leaves the extent unchanged). The scenario check of the
+    planned payload against the ground (``scenario.payload.check_payload_ground``)."""
+    return rigging_drop(spec) + float(-spec.body.corners[:, 2].min())
+
+
 def _point_blocks(B: np.ndarray) -> sp.csr_matrix:
     """The block-diagonal matrix of the 3 x 3 blocks stacked in B (3 m, 3)."""
     return sp.block_diag([B[k : k + 3] for k in range(0, B.shape[0], 3)], format="csr")
@@ -362,6 +384,8 @@ class PayloadSystem:
         self._aero = tuple(
             None if aero is None or a == 0.0 else replace(aero, hook_CdA=a / 4.0) for a in areas
         )
+        # each body's box corners as affine combinations of its points (the ground check)
+        self._corner_w = tuple(np.array([b.weights(c) for c in b.corners]) for b in bodies)
         # the global coordinates of the local points, and the COO pattern of their block
         idx = (self.point_index[:, None] + np.arange(3)).ravel()
         self._local = idx
@@ -386,6 +410,14 @@ class PayloadSystem:
         hook; with a hook block 0: the block, 1: the payload)."""
         i0 = self.start[body]
         return np.asarray(x[i0 : i0 + 12]).reshape(4, 3)
+
+    def lowest_heights(self, x: np.ndarray) -> np.ndarray:
+        """The height z [m] of each body's lowest point at x (``self.bodies`` order): the
+        lowest corner of its equimomental box (``RigidBody.corners``), exact under any
+        rigid motion of the four points (the corners are affine combinations of them)."""
+        return np.array(
+            [float((w @ self.points(x, b)[:, 2]).min()) for b, w in enumerate(self._corner_w)]
+        )
 
     def _laws(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``_element_laws`` of every element at x."""

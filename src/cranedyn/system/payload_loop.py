@@ -25,7 +25,7 @@ from ..integrate.dynamics import State, StepStats
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneModel, CraneParts, CraneWorkspace
-from .limits import LimitChecker, PlausibilityLimits
+from .limits import STATUSES, LimitChecker, PlausibilityLimits, Reached, body_on_ground
 from .payload import (
     PayloadEnergyAccounts,
     PayloadRemesher,
@@ -38,6 +38,7 @@ from .simulation import LoopHooks, WorkMeter, monitored_simulate
 
 __all__ = [
     "CraneShare",
+    "PayloadLimitChecker",
     "PayloadLoopRun",
     "crane_share",
     "payload_static_start",
@@ -72,6 +73,27 @@ def crane_share(system: PayloadSystem, state: State, work: dict | None = None) -
         state,
         work,
     )
+
+
+class PayloadLimitChecker(LimitChecker):
+    """The crane's plausibility limits plus the bodies' lowest points against the ground
+    (``limits.body_on_ground``: the payload ``payload-on-ground``, a hook block
+    ``hook-on-ground``), on the ``CraneShare`` that ``run_with_payload`` hands it."""
+
+    def check(self, model: CraneModel | CraneWorkspace, state: State) -> list[Reached]:
+        """Every limit reached by the crane's share ``state`` and by its bodies."""
+        out = super().check(model, state)
+        system, full = getattr(state, "system", None), getattr(state, "full", None)
+        if system is None or full is None or self.limits.ground_z is None:
+            return out
+        z = system.lowest_heights(full.q)
+        names = (["the hook block"] if system.spec.hook is not None else []) + ["the payload"]
+        for zb, name in zip(z, names, strict=True):
+            status = "payload-on-ground" if name == "the payload" else "hook-on-ground"
+            r = body_on_ground(self.limits, float(state.t), float(zb), name, status)
+            if r is not None:
+                out.append(r)
+        return sorted(out, key=lambda r: STATUSES.index(r.status))
 
 
 def payload_static_start(
@@ -159,7 +181,7 @@ def run_with_payload(
             result=result,
             check_view=lambda m, s: (m.crane, crane_share(m, s)),
         ),
-        checker=LimitChecker(limits, parts.structure) if limits is not None else None,
+        checker=PayloadLimitChecker(limits, parts.structure) if limits is not None else None,
         should_stop=should_stop,
         stats=stats,
         keep_outputs=False,

@@ -270,3 +270,52 @@ def test_payload_point_and_rmse_are_the_payload_centres_against_the_lowered_path
         np.linalg.norm(rope_end0 - [scen[0, 0], 0.0, scen[0, 1]]), abs=1e-3
     )
     assert np.all(rope_err > 0.05)  # the rope's stretch under 5.5 t: ~0.1 m
+
+
+def test_paraview_export_draws_the_bodies_at_the_recorded_poses(cli_run):
+    # `cranedyn export --vtk` of the beam-lift run: every exported time has a
+    # bodies_*.vtu whose boxes are centred on the recorded centres of mass (to round-off:
+    # the corners are c + R a with sum a = 0), keep the bodies' edges (rigid placement),
+    # turn the beam by the recorded yaw (0.3 rad at the start: its long edge along
+    # (cos 0.3, sin 0.3, 0)), and whose slings run from the lifting beam's hook points
+    # to the payload's attachments at the stretched length L0 (1 + N / EA) of the
+    # recorded tension N: the two bodies' orientations rebuilt from the recorded angles
+    # put both ends where the run had them. Tolerance of the lengths 5e-4 m: the drawn
+    # bodies are the rigid poses (Kabsch fit) of the four points, and the penalty bars
+    # give (docs/payload.md §1): at the 4 m lifting beam's hook points the points sit
+    # 2.4e-4 m below the rigid pose under the two 19.6 kN slings (measured at the static
+    # start), the payload's attachments 3.7e-5 m: 2.7e-4 m on each sling's length.
+    import meshio
+
+    from cranedyn.io.vtk import export_vtk, read_pvd
+
+    rc, out = cli_run
+    assert rc == 0
+    pvd = export_vtk(out)
+    entries = read_pvd(pvd)
+    bodies = [(t, f) for t, part, f in entries if part == 2]
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        c = np.column_stack([ds[f"payload_centre_{a}"].values for a in "xyz"])
+        ch = np.column_stack([ds[f"hook_{a}"].values for a in "xyz"])
+        N = np.column_stack([ds[f"sling_{k}_tension"].values for k in (1, 2)])
+        assert [t for t, _ in bodies] == pytest.approx(list(ds["time"].values), abs=1e-9)
+    assert len(bodies) == 6
+    for i, (_, f) in enumerate(bodies):
+        m = meshio.read(pvd.parent / f)
+        hexes, lines = m.cells_dict["hexahedron"], m.cells_dict["line"]
+        assert hexes.shape == (2, 8) and lines.shape == (2, 2)
+        block, beam = m.points[hexes[0]], m.points[hexes[1]]
+        np.testing.assert_allclose(block.mean(axis=0), ch[i], atol=1e-9)
+        np.testing.assert_allclose(beam.mean(axis=0), c[i], atol=1e-9)
+        # the VTK order: 0-1-2-3 one face, 4-7 the opposite one; edges of the boxes
+        edges = sorted(np.linalg.norm(beam[[1, 3, 4]] - beam[0], axis=1))
+        np.testing.assert_allclose(edges, [0.4, 0.4, 6.0], atol=1e-9)
+        edges = sorted(np.linalg.norm(block[[1, 3, 4]] - block[0], axis=1))
+        np.testing.assert_allclose(edges, [0.3, 0.3, 4.0], atol=1e-9)
+        length = np.linalg.norm(m.points[lines[:, 1]] - m.points[lines[:, 0]], axis=1)
+        np.testing.assert_allclose(length, 2.0 * (1 + N[i] / 5e7), atol=5e-4)
+        np.testing.assert_allclose(m.cell_data_dict["tension"]["line"], N[i])
+    m0 = meshio.read(pvd.parent / bodies[0][1])
+    beam = m0.points[m0.cells_dict["hexahedron"][1]]
+    axis = np.linalg.svd(beam - beam.mean(axis=0))[2][0]  # the box's long axis
+    assert abs(abs(axis @ np.array([math.cos(0.3), math.sin(0.3), 0.0])) - 1) < 1e-6

@@ -16,7 +16,9 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
         help="export a results folder for ParaView (--vtk)",
         description="Write DIR/paraview/crane.pvd and one .vtu per output time for the structure "
         "(line cells; point data displacement [m], velocity [m/s]; cell data von_mises [Pa]) "
-        "and the rope (polyline; point data displacement [m], velocity [m/s]).\n\n"
+        "and the rope (polyline; point data displacement [m], velocity [m/s]); with [payload] "
+        "the hook block and payload (hexahedra) and slings (lines; cell data part, tension "
+        "[N]).\n\n"
         "examples:\n  cranedyn export results --vtk\n  cranedyn export results --vtk --every 10",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

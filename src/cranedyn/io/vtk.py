@@ -30,8 +30,13 @@ turned to the inertial frame, R_z(theta) u, and the turning nodes' velocity gain
 frame's theta' e_z x R_z(theta) (X + u). The rope is recorded in the inertial frame
 already.
 
+bodies_NNNNN.vtu     ([payload] runs only, ``io.payload_vtk``) the hook block and the
+                     payload as hexahedra (their boxes' corners at the recorded pose)
+                     and the slings as lines, with cell data ``part`` and ``tension`` [N].
+
 crane.pvd lists them as a collection: one DataSet per file with its ``timestep`` [s]
-and ``part`` (0 structure, 1 rope), so ParaView shows both as one animated multiblock.
+and ``part`` (0 structure, 1 rope, 2 bodies), so ParaView shows them as one animated
+multiblock.
 """
 
 from __future__ import annotations
@@ -101,6 +106,12 @@ def export_vtk(
     for old in list(out.glob("structure_*.vtu")) + list(out.glob("rope_*.vtu")) + [out / PVD_NAME]:
         if old.exists():
             old.unlink()
+    # [payload]: the bodies and slings (io.payload_vtk); None for every other run
+    from .payload_vtk import BODY_PREFIX, body_frames
+
+    for old in out.glob(f"{BODY_PREFIX}*.vtu"):
+        old.unlink()
+    bodies = body_frames(r)
     t = r.time
     idx = list(range(0, len(t), int(every)))
     if idx[-1] != len(t) - 1:
@@ -140,6 +151,11 @@ def export_vtk(
             out / name
         )
         entries.append((t[i], 1, name))
+        if bodies is not None:  # [payload]
+            name = f"{BODY_PREFIX}{i:05d}.vtu"
+            bp, bc, bd = bodies.mesh(i)
+            meshio.Mesh(bp, bc, cell_data=bd).write(out / name)
+            entries.append((t[i], 2, name))
     pvd = out / PVD_NAME
     pvd.write_text(_pvd(entries))
     return pvd

@@ -19,7 +19,6 @@ from ..system.payload import (
     rigging_drop,
     run_payload,
 )
-from ..system.payload_observables import lowered_path
 from .schema import HookBlockSection, PayloadSection, Scenario
 
 if TYPE_CHECKING:
@@ -66,6 +65,10 @@ def payload_centre_path(s: Scenario, path: Path) -> Path:
     """The planned payload point's path: ``path`` (the scenario's, the rope end's)
     lowered by the rigging's drop with [payload] (the payload's centre, as ``payload_x/
     y/z`` of the run), ``path`` itself without (or when the rigging cannot hang)."""
+    # imported here: system.payload_observables imports system.observables, which
+    # imports this package (a cycle at module level)
+    from ..system.payload_observables import lowered_path
+
     spec = payload_spec(s)
     if spec is None:
         return path

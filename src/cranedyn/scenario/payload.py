@@ -140,6 +140,7 @@ def payload_spec(s: Scenario) -> PayloadSpec | None:
         p.slack_strain,
         payload_CdA=p.drag_coefficient * p.drag_area,
         hook_CdA=hook_CdA,
+        sling_damping_time=p.sling_damping_time,
     )
 
 

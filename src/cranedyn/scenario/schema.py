@@ -1142,6 +1142,11 @@ class PayloadSection(_Section):
     slack_strain: float = F(
         1e-4, "Tension-only blend strain of the slings", "-", "0 < eps <= 1e-2", gt=0, le=1e-2
     )
+    # the slings' material damping (docs/payload.md §2; 0: elastic slings)
+    sling_damping_time: float = F(
+        0.0, "Kelvin-Voigt damping time of the slings on their axial strain rate", "s",
+        "0 <= t <= 1", ge=0, le=1,
+    )  # fmt: skip
     slings: tuple[SlingSpec, ...] = F(
         ..., "The slings ([[payload.slings]] tables)", allowed="1 .. 8", min_length=1, max_length=8
     )

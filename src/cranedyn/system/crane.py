@@ -809,6 +809,7 @@ def step_energy_excess(a0: tuple, a1: tuple, h: float) -> tuple[float, float]:
             + p["hoist"]
             + p.get("slew", 0.0)
             - p["structure_damping"]
+            - p.get("sling_damping", 0.0)  # [payload]'s slings (system.payload)
             + p.get("wind", 0.0)
         )
 

@@ -211,8 +211,16 @@ class PayloadSpec:
     # the crane's wind, ``CraneParts.aero``; 0: no drag on that body)
     payload_CdA: float = 0.0
     hook_CdA: float = 0.0
+    # the slings' Kelvin-Voigt damping time tau [s] (``PayloadSystem.sling_damping``;
+    # 0: elastic slings)
+    sling_damping_time: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.sling_damping_time) and self.sling_damping_time >= 0):
+            raise ValueError(
+                f"sling_damping_time = {self.sling_damping_time!r}: must be a finite number "
+                ">= 0 [s]"
+            )
         for name in ("payload_CdA", "hook_CdA"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
@@ -468,6 +476,59 @@ class PayloadSystem:
         return F, K, C, P
 
     @property
+    def has_sling_damping(self) -> bool:
+        """Whether the slings carry material damping (``sling_damping_time`` > 0)."""
+        return self.spec.sling_damping_time > 0.0
+
+    def sling_damping(
+        self, x: np.ndarray, v: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """The slings' Kelvin-Voigt damping at the local points (``_local``): (f (n_loc,)
+        [N], K = df/dx and C = df/dv (n_loc, n_loc) [N/m, N s/m], the dissipated power
+        D >= 0 [W]). A sling of end-to-end vector d (length l, strain eps = l/L0 - 1,
+        rate eps' = d.d' / (l L0)) carries the damping force
+
+            N_d = tau EA s(eps) eps',   s = N'(eps) / EA  (the axial law's slope:
+                                        1 taut, 0 slack, the C1 blend between),
+
+        so a slack sling does not damp; on d it acts as f_d = N_d d / l = g d with
+        g = tau EA s (d.d') / (l^2 L0) (the gradient of the dissipation function
+        R = tau EA s L0 eps'^2 / 2 in d'), and it takes D = f_d . d' = N_d eps' L0 >= 0.
+        Exact tangents: df_d/dd' = tau EA s / (l^2 L0) d d^T and
+        df_d/dd = g I + d (dg/dd)^T, dg/dd = tau EA / L0 [s' (d.d') / (l^3 L0) d +
+        s (d' / l^2 - 2 (d.d') d / l^4)] (s' = N''/EA: 1/(2 delta) in the blend)."""
+        tau = self.spec.sling_damping_time
+        n_loc = self._local.size
+        W = self.W[self.n_bars_pins :]
+        X = x[self._local].reshape(-1, 3)
+        V = v[self._local].reshape(-1, 3)
+        D, Dd = W @ X, W @ V
+        fe = np.zeros_like(D)
+        Ke = np.zeros((D.shape[0], 3, 3))
+        Ce = np.zeros((D.shape[0], 3, 3))
+        power = 0.0
+        for e, sg in enumerate(self.spec.slings):
+            d, dd = D[e], Dd[e]
+            L0, EA, delta = sg.length, sg.EA, self.spec.slack_strain
+            l2 = float(d @ d)
+            l = math.sqrt(l2)
+            eps = l / L0 - 1.0
+            slope = axial_force(eps, EA, delta)[1] / EA
+            curv = 1.0 / (2.0 * delta) if abs(eps) < delta else 0.0
+            dv = float(d @ dd)
+            c = tau * EA / L0
+            g = c * slope * dv / l2
+            fe[e] = g * d
+            power += g * dv
+            Ce[e] = c * slope / l2 * np.outer(d, d)
+            dg = c * (curv * dv / (l2 * l * L0) * d + slope * (dd / l2 - 2.0 * dv * d / (l2 * l2)))
+            Ke[e] = g * np.eye(3) + np.outer(d, dg)
+        f = (W.T @ fe).ravel()
+        K = np.einsum("ep,eq,eij->piqj", W, W, Ke).reshape(n_loc, -1)
+        C = np.einsum("ep,eq,eij->piqj", W, W, Ce).reshape(n_loc, -1)
+        return f, K, C, power
+
+    @property
     def has_drag(self) -> bool:
         """Whether any body carries drag (a drag area in a crane with wind)."""
         return any(a is not None for a in self._aero)
@@ -496,13 +557,19 @@ class PayloadSystem:
         F[:nc] += fc.F
         zero = sp.csr_matrix((n - nc, n - nc))
         K = sp.block_diag([fc.K, zero], format="csr") + Kp.tocsr()
+        C = sp.block_diag([fc.C, zero], format="csr")
+        if self.has_sling_damping:  # the slings' material damping (sling_damping)
+            fs, Ks, Cs, _ = self.sling_damping(x, v)
+            F[self._local] += fs
+            K = K + sp.csr_matrix((Ks.ravel(), (self._rows, self._cols)), shape=(n, n))
+            C = C + sp.csr_matrix((Cs.ravel(), (self._rows, self._cols)), shape=(n, n))
         if not self.has_drag:
-            return Forces(F, K, sp.block_diag([fc.C, zero], format="csr"))
+            return Forces(F, K, C)
         Fd, Kd, Cd, _ = self.drag(t, x, v, load_factor)
         F[nc:] += Fd
         blocks_K, blocks_C = _point_blocks(Kd), _point_blocks(Cd)
         K = K + sp.block_diag([sp.csr_matrix((nc, nc)), blocks_K], format="csr")
-        C = sp.block_diag([fc.C, blocks_C], format="csr")
+        C = C + sp.block_diag([sp.csr_matrix((nc, nc)), blocks_C], format="csr")
         return Forces(F, K, C)
 
     def prescribed(self, t: float) -> Prescribed:
@@ -541,6 +608,9 @@ class PayloadSystem:
         _, moving, p = self.crane.energy_account(share)
         e = self.energies(s.t, s.q, s.v)
         moving += e["payload_kinetic"] + e["sling_strain"] + e["rigidity_strain"]
+        if self.has_sling_damping:  # the slings' damping loss (net: - sling_damping)
+            p = dict(p)
+            p["sling_damping"] = self.sling_damping(s.q, s.v)[3]
         if self.has_drag:  # the wind's power on the bodies: an input, as on the rope
             p = dict(p)
             p["wind_payload"] = self.drag(s.t, s.q, s.v)[3]
@@ -760,14 +830,20 @@ class PayloadStepOperator:
         R = np.zeros(q.shape[0])
         R[sys_._local] += fl
         R[nc:] += self.mb * qdd[nc:] - self.weights
+        Cl: np.ndarray | None = None
+        if sys_.has_sling_damping:  # the slings' material damping (sling_damping)
+            fs, Ks, Cs, _ = sys_.sling_damping(q, v)
+            R[sys_._local] += fs
+            Kl = Kl + Ks
+            Cl = Cs
         if not sys_.has_drag:
-            return R, Kl, None
+            return R, Kl, Cl
         Fd, Kd, Cd, _ = sys_.drag(self.t, q, v)
         R[nc:] += Fd
-        Cl = np.zeros_like(Kl)
+        Cl = np.zeros_like(Kl) if Cl is None else Cl
         for k in range(0, self.nb, 3):  # local order: the rope's node (3), then the bodies
             Kl[3 + k : 6 + k, 3 + k : 6 + k] += Kd[k : k + 3]
-            Cl[3 + k : 6 + k, 3 + k : 6 + k] = Cd[k : k + 3]
+            Cl[3 + k : 6 + k, 3 + k : 6 + k] += Cd[k : k + 3]
         return R, Kl, Cl
 
     def saddle_residual(

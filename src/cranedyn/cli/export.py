@@ -36,13 +36,13 @@ _fail = usage_error
 
 
 def _export(args: argparse.Namespace) -> int:
-    from ..io.vtk import export_vtk
-    from ..viz import ResultsError
-
     if not args.vtk:
         return _fail("export", "nothing to export: give a format (--vtk)")
     if args.every < 1:
         return _fail("export", f"--every = {args.every}: must be a positive integer")
+    from ..io.vtk import export_vtk  # after the option checks: a bad option answers at once
+    from ..viz import ResultsError
+
     try:
         pvd = export_vtk(args.folder, every=args.every)
     except ResultsError as err:

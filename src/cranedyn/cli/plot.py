@@ -58,8 +58,6 @@ _fail = usage_error
 
 
 def _plot(args: argparse.Namespace) -> int:
-    from ..viz import ResultsError, plot_results
-
     for name, v in (
         ("--snapshots", args.snapshots),
         ("--max-frames", args.max_frames),
@@ -69,6 +67,8 @@ def _plot(args: argparse.Namespace) -> int:
             return _fail("plot", f"{name} = {v}: must be a positive integer")
     if args.scale is not None and not args.scale > 0:
         return _fail("plot", f"--scale = {args.scale}: must be positive")
+    from ..viz import ResultsError, plot_results  # after the option checks (answer at once)
+
     notes: list = []
     try:
         paths = plot_results(

@@ -47,7 +47,9 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 
 
 def _run(args: argparse.Namespace) -> int:
-    from ..runner import RunRefused, StartError, describe, run_scenario
+    # The scenario and the --out folder are checked before ``runner`` is imported: a
+    # refusal then costs 0.4 s of CPU instead of 1.7 s (no numba, scipy, h5py; issue 12).
+    from ..io.folders import check_writable, make_output_folder
     from ..scenario import ScenarioError, load_any_scenario
 
     try:
@@ -63,6 +65,14 @@ def _run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
+    try:  # again in run_scenario (which then finds them done); same message, exit 2
+        make_output_folder(args.out)
+        check_writable(args.out)
+    except ValueError as err:
+        print(f"cranedyn run: error: {err}", file=sys.stderr)
+        return 2
+    from ..runner import RunRefused, StartError, describe, run_scenario
+
     bar = None
     if not args.quiet:
         from tqdm import tqdm

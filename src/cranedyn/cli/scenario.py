@@ -94,17 +94,18 @@ def _show(args: argparse.Namespace) -> int:
 
 
 def _check(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from ..scenario import ScenarioError, load_any_scenario
-    from ..scenario.build import motion_laws
 
     try:
         s = load_any_scenario(args.file, builtins=False)
+        from ..scenario.build import motion_laws  # the physics: only for a valid file
+
         trolley, rope = motion_laws(s)  # (reads the CSV tables again)
     except ScenarioError as err:
         print(f"cranedyn scenarios check: {err}", file=sys.stderr)
         return 2
+    import numpy as np
+
     t = np.linspace(0.0, s.scenario.t_end, 2001)
     x = trolley.sample(t)[0]
     L = rope.sample(t)[0]

@@ -9,8 +9,6 @@ import json
 import sys
 import time
 
-import numpy as np
-
 from .common import usage_error
 
 PRESETS = ("T8063", "T8063-paper")
@@ -184,6 +182,8 @@ def check(args: argparse.Namespace) -> int:
 
 def _jib_height(model) -> float:
     """Height [m] of the trolley track (the in-service limit's reference height)."""
+    import numpy as np  # here, not at module level: `cranedyn --help` stays quick
+
     return float(np.mean(model.nodes[np.unique(model.track.nodes), 2]))
 
 
@@ -257,6 +257,8 @@ def balance_cmd(args: argparse.Namespace) -> int:
 
 def _static_case(model, load: str, tip_load: float):
     """u (ndof,) and the self-weight factor for the chosen load case."""
+    import numpy as np  # here, not at module level: `cranedyn --help` stays quick
+
     from ..structure.assembly import gravity_load, point_load
     from ..structure.solve import static_solve
 
@@ -271,6 +273,8 @@ def _static_case(model, load: str, tip_load: float):
 
 
 def info(args: argparse.Namespace) -> int:
+    import numpy as np  # here, not at module level: `cranedyn --help` stays quick
+
     from ..structure.assembly import assemble, gravity_load, point_load
     from ..structure.describe import describe_modes
     from ..structure.solve import modes, static_solve

@@ -40,13 +40,16 @@ import os
 import pathlib
 import stat
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import BSpline, CubicSpline, PPoly, make_interp_spline
 
 from .law import LawSamples
 from .profiles import SampledLaw
+
+if TYPE_CHECKING:  # scipy.interpolate (0.5 s of imports) only where a table is built
+    from scipy.interpolate import BSpline, PPoly
 
 __all__ = [
     "MAX_TABLE_BYTES",
@@ -237,6 +240,8 @@ def read_csv_columns(path: str | os.PathLike[str], columns: Sequence[str]) -> di
 
 
 def _interpolant(t: np.ndarray, x: np.ndarray, kind: str) -> PPoly | BSpline:
+    from scipy.interpolate import CubicSpline, make_interp_spline
+
     if kind == "rest":
         return make_interp_spline(t, x, k=5, bc_type=([(1, 0.0), (2, 0.0)], [(1, 0.0), (2, 0.0)]))
     if kind == "clamped":

@@ -22,14 +22,8 @@ from pydantic import BaseModel, ValidationError
 
 from ..motion import PlannedLaw
 from . import loadchart as lc
-from .build import motion_laws, payload_path, slew_law
 from .errors import ScenarioError, validation_messages
-from .payload import check_payload
 from .schema import Scenario, SlewDriveLaw
-from .site import check_site
-from .trolley_drive import check_trolley_drive
-from .winch import check_winch
-from .wind import check_wind
 
 __all__ = [
     "DT_PERIOD_FRACTION",
@@ -75,6 +69,15 @@ def validate_scenario(
 def check_scenario(s: Scenario) -> list[str]:
     """The problems of the motion of ``s`` (its laws built as for a run, on the level
     track at ``structure.track_height``); an empty list if there are none."""
+    # These pull the physics (structure, rope, numba, scipy: 1.4 s of CPU): imported here,
+    # after the schema checks, so a file the schema refuses answers without them (issue 12)
+    from .build import motion_laws, payload_path, slew_law
+    from .payload import check_payload
+    from .site import check_site
+    from .trolley_drive import check_trolley_drive
+    from .winch import check_winch
+    from .wind import check_wind
+
     try:
         trolley, rope = motion_laws(s)
         slew = slew_law(s)

@@ -21,24 +21,83 @@ Second order, crane data and checks (docs/structure.md secs. 10-13):
     check.strength_check(model, params.load_chart, check.CheckFactors())
 """
 
-from .assembly import assemble, distributed_load, gravity_load, nodal_load, point_load
-from .crane import T8063, T8063_SIZES, TowerCraneParams, build_tower_crane, make_section, t8063
-from .describe import describe_modes
-from .material import Q345, Material
-from .modal import ReducedStructure, reduce
-from .model import StructureModel, Track
-from .sections import Section, angle, box, circular_hollow, solid_round
-from .solve import StaticResult, modes, static_solve
-from .stress import (
-    ModalBasis,
-    StressMap,
-    StressRecovery,
-    StressResult,
-    element_end_forces,
-    section_forces,
-    stress_map,
-    von_mises,
-)
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .assembly import assemble, distributed_load, gravity_load, nodal_load, point_load
+    from .crane import T8063, T8063_SIZES, TowerCraneParams, build_tower_crane, make_section, t8063
+    from .describe import describe_modes
+    from .material import Q345, Material
+    from .modal import ReducedStructure, reduce
+    from .model import StructureModel, Track
+    from .sections import Section, angle, box, circular_hollow, solid_round
+    from .solve import StaticResult, modes, static_solve
+    from .stress import (
+        ModalBasis,
+        StressMap,
+        StressRecovery,
+        StressResult,
+        element_end_forces,
+        section_forces,
+        stress_map,
+        von_mises,
+    )
+
+# Where each public name lives. The submodules are imported on first use (PEP 562):
+# ``scenario.loadchart`` needs only ``structure.chart``, and importing this package used to
+# cost 1.2 s of CPU (scipy.sparse/linalg, numba through .stress) for every `cranedyn` command
+# that only validates a scenario (issue 12).
+_WHERE = {
+    "assemble": "assembly",
+    "distributed_load": "assembly",
+    "gravity_load": "assembly",
+    "nodal_load": "assembly",
+    "point_load": "assembly",
+    "T8063": "crane",
+    "T8063_SIZES": "crane",
+    "TowerCraneParams": "crane",
+    "build_tower_crane": "crane",
+    "make_section": "crane",
+    "t8063": "crane",
+    "describe_modes": "describe",
+    "Q345": "material",
+    "Material": "material",
+    "ReducedStructure": "modal",
+    "reduce": "modal",
+    "StructureModel": "model",
+    "Track": "model",
+    "Section": "sections",
+    "angle": "sections",
+    "box": "sections",
+    "circular_hollow": "sections",
+    "solid_round": "sections",
+    "StaticResult": "solve",
+    "modes": "solve",
+    "static_solve": "solve",
+    "ModalBasis": "stress",
+    "StressMap": "stress",
+    "StressRecovery": "stress",
+    "StressResult": "stress",
+    "element_end_forces": "stress",
+    "section_forces": "stress",
+    "stress_map": "stress",
+    "von_mises": "stress",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_WHERE])
+
 
 __all__ = [
     "Q345",

@@ -17,6 +17,7 @@ from ..motion.law import PlannedLaw
 from ..system.trolley_drive import TrolleyDrive, TrolleyRope, trolley_speed_command
 from ..system.winch import WinchDrive
 from . import loadchart as lc
+from .drive_paths import refused_by_drive_paths
 from .schema import Scenario, TrolleyDriveSection
 
 __all__ = ["check_trolley_drive", "commanded_travel", "trolley_drive"]
@@ -83,20 +84,7 @@ def check_trolley_drive(s: Scenario, trolley: PlannedLaw | None = None) -> list[
             f"winch: a [winch] table with a [trolley_drive] table {why} (one drive per run); "
             "allowed: one of the two"
         )
-    if s.motion.slew is not None:
-        errors.append(f"motion.slew: slewing with [trolley_drive] {why}; allowed: no [motion.slew]")
-    if s.motion.path3d is not None:
-        errors.append(
-            f"motion.path3d: a slewing 3D path with [trolley_drive] {why}; "
-            "allowed: no [motion.path3d]"
-        )
-    if s.wind is not None:
-        errors.append(f"wind: wind with [trolley_drive] {why}; allowed: no [wind] table")
-    if s.rope.damping_time > 0:
-        errors.append(
-            f"rope.damping_time: {s.rope.damping_time:g} s with [trolley_drive]: rope damping "
-            f"{why}; allowed: 0"
-        )
+    errors += refused_by_drive_paths(s, "with [trolley_drive]", why)
     reeving = s.hoist.reeving if s.hoist is not None else "single"
     if reeving != "single":
         errors.append(

@@ -17,6 +17,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..system.winch import SpeedCommand, WinchDrive
+from .drive_paths import refused_by_drive_paths
 from .errors import ScenarioError, validation_messages
 from .schema import Scenario, WinchCommand, WinchSection
 
@@ -75,20 +76,7 @@ def check_winch(s: Scenario) -> list[str]:
             f"trolley.mass: {s.trolley.mass:g} kg with a [winch] table: a trolley mass {why}; "
             "allowed: 0"
         )
-    if s.motion.slew is not None:
-        errors.append(f"motion.slew: slewing with a [winch] table {why}; allowed: no [motion.slew]")
-    if s.motion.path3d is not None:
-        errors.append(
-            f"motion.path3d: a slewing 3D path with a [winch] table {why}; "
-            "allowed: no [motion.path3d]"
-        )
-    if s.wind is not None:
-        errors.append(f"wind: wind with a [winch] table {why}; allowed: no [wind] table")
-    if s.rope.damping_time > 0:
-        errors.append(
-            f"rope.damping_time: {s.rope.damping_time:g} s with a [winch] table: rope damping "
-            f"{why}; allowed: 0"
-        )
+    errors += refused_by_drive_paths(s, "with a [winch] table", why)
     reeving = s.hoist.reeving if s.hoist is not None else "single"
     n = {"single": 1, "2-fall": 2, "4-fall": 4}[reeving]
     if w.falls not in (1, n):

@@ -8,9 +8,10 @@ as ``winch_summary`` does, so a recovered run (``cranedyn recover``) gets the sa
 from __future__ import annotations
 
 import math
-from typing import Protocol
 
 import numpy as np
+
+from .drive_summary import Columns, scan_drive_columns
 
 __all__ = [
     "TROLLEY_ROPE_SUMMARY_KEYS",
@@ -37,19 +38,12 @@ TROLLEY_SUMMARY_KEYS = (
 )
 
 
-class _Columns(Protocol):
-    @property
-    def series(self) -> list[tuple[str, str, str]]: ...
-
-    def columns(self, names: list[str], chunk: int = ...) -> object: ...
-
-
-def has_trolley_columns(recorder: _Columns) -> bool:
+def has_trolley_columns(recorder: Columns) -> bool:
     """Whether the recorder's series hold the driven trolley's columns."""
     return any(name == "trolley_drive_speed" for name, _, _ in recorder.series)
 
 
-def trolley_summary(recorder: _Columns) -> dict[str, float]:
+def trolley_summary(recorder: Columns) -> dict[str, float]:
     """Peak |motor torque| [N m] (motor side), |motor power| [W], |drive force| and
     |rope force along the track| [N], |speed| [m/s]; the end position [m]; the motor's
     work, the brake's and the rolling resistance's losses [J] at the last row; the energy
@@ -69,51 +63,29 @@ def trolley_summary(recorder: _Columns) -> dict[str, float]:
         "trolley_energy_residual",
         "energy_total",
     ]
-    cols = (
-        ("tq", "trolley_motor_torque"),
-        ("p", "trolley_motor_power"),
-        ("F", "trolley_drive_force"),
-        ("R", "trolley_rope_force"),
-        ("v", "trolley_drive_speed"),
-        ("res", "trolley_energy_residual"),
+    tq, p, F, R, v, res = (
+        "trolley_motor_torque",
+        "trolley_motor_power",
+        "trolley_drive_force",
+        "trolley_rope_force",
+        "trolley_drive_speed",
+        "trolley_energy_residual",
     )
-    peak = dict.fromkeys((k for k, _ in cols), 0.0)
-    last: dict[str, float] = {}
-    e0 = math.nan
-    scale = 0.0
-    for c in recorder.columns(names):  # type: ignore[attr-defined]
-        if not len(c["time"]):
-            continue
-        for key, col in cols:
-            v = np.abs(np.asarray(c[col], float))
-            if np.isfinite(v).any():
-                peak[key] = max(peak[key], float(np.nanmax(v)))
-        if math.isnan(e0):
-            e0 = float(c["energy_total"][0])
-        de = np.abs(np.asarray(c["energy_total"], float) - e0)
-        for arr in (
-            c["trolley_work_motor"],
-            c["trolley_work_brake"],
-            c["trolley_work_rolling"],
-            de,
-        ):
-            a = np.abs(np.asarray(arr, float))
-            if np.isfinite(a).any():
-                scale = max(scale, float(np.nanmax(a)))
-        last = {k: float(np.asarray(v)[-1]) for k, v in c.items()}
+    terms = ("trolley_work_motor", "trolley_work_brake", "trolley_work_rolling")
+    peak, last, scale = scan_drive_columns(recorder, names, (tq, p, F, R, v, res), terms)
     return {
-        "trolley_peak_motor_torque_Nm": peak["tq"],
-        "trolley_peak_motor_power_W": peak["p"],
-        "trolley_peak_drive_force_N": peak["F"],
-        "trolley_peak_rope_force_N": peak["R"],
-        "trolley_peak_speed_m_s": peak["v"],
+        "trolley_peak_motor_torque_Nm": peak[tq],
+        "trolley_peak_motor_power_W": peak[p],
+        "trolley_peak_drive_force_N": peak[F],
+        "trolley_peak_rope_force_N": peak[R],
+        "trolley_peak_speed_m_s": peak[v],
         "trolley_end_position_m": last.get("trolley_drive_position", math.nan),
         "trolley_motor_work_J": last.get("trolley_work_motor", math.nan),
         "trolley_brake_work_J": last.get("trolley_work_brake", math.nan),
         "trolley_rolling_work_J": last.get("trolley_work_rolling", math.nan),
         "trolley_energy_residual_J": last.get("trolley_energy_residual", math.nan),
-        "trolley_energy_residual_max_J": peak["res"],
-        "trolley_energy_residual_rel": peak["res"] / scale if scale > 0 else math.nan,
+        "trolley_energy_residual_max_J": peak[res],
+        "trolley_energy_residual_rel": peak[res] / scale if scale > 0 else math.nan,
     }
 
 
@@ -126,12 +98,12 @@ TROLLEY_ROPE_SUMMARY_KEYS = (
 )
 
 
-def has_trolley_rope_columns(recorder: _Columns) -> bool:
+def has_trolley_rope_columns(recorder: Columns) -> bool:
     """Whether the recorder's series hold the trolley rope's columns (transmission "rope")."""
     return any(name == "trolley_rope_tension_in" for name, _, _ in recorder.series)
 
 
-def trolley_rope_summary(recorder: _Columns) -> dict[str, float]:
+def trolley_rope_summary(recorder: Columns) -> dict[str, float]:
     """The trolley rope's runs (transmission "rope"): the least and the largest tension
     of either run over the recorded rows [N], how many rows had a run slack (tension 0),
     the peak |drum speed| [rad/s] and the runs' damping loss at the last row [J]."""

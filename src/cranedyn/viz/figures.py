@@ -30,6 +30,15 @@ def _title(fig, r: Results, what: str):
     fig.suptitle(f"{r.name}: {what}", fontsize=11)
 
 
+def _shade_brake(ax, t: np.ndarray, engaged: np.ndarray) -> None:
+    """Shade the times [s] where a drive's brake is ``engaged`` over the axes' y range
+    (kept as it was), labelled for the legend (the winch's and the trolley's figures)."""
+    if engaged.any():
+        lo, hi = ax.get_ylim()
+        ax.fill_between(t, lo, hi, where=engaged, color="0.85", step="mid", label="brake engaged")
+        ax.set_ylim(lo, hi)
+
+
 def payload_path_xz(r: Results) -> Figure | None:
     """Payload path in the x-z plane, simulated vs ideal."""
     fig, ax = _fig(figsize=(6.5, 5.0))

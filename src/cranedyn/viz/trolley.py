@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 
 from ..io.results import Results
-from .figures import _title
+from .figures import _shade_brake, _title
 
 __all__ = ["TROLLEY_FIGURES", "trolley_drive", "trolley_rope", "trolley_run"]
 
@@ -30,11 +30,7 @@ def trolley_drive(r: Results) -> Figure | None:
     fig, ax = plt.subplots(4, 1, figsize=(7.5, 9.0), sharex=True, constrained_layout=True)
     ax[0].plot(t, r.series("trolley_drive_speed"), color="C0", lw=1.4, label="speed")
     ax[0].set_ylabel("trolley speed [m/s]")
-    brake = r.series("trolley_brake") > 0.5
-    if brake.any():
-        lo, hi = ax[0].get_ylim()
-        ax[0].fill_between(t, lo, hi, where=brake, color="0.85", step="mid", label="brake engaged")
-        ax[0].set_ylim(lo, hi)
+    _shade_brake(ax[0], t, r.series("trolley_brake") > 0.5)
     ax[0].legend(fontsize=8, loc="upper left")
     a0 = ax[0].twinx()
     a0.plot(t, r.series("trolley_drive_position"), color="C7", lw=1.0, ls="--")

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 
 from ..io.results import Results
-from .figures import _title
+from .figures import _shade_brake, _title
 
 __all__ = ["WINCH_FIGURES", "winch_drive", "winch_run"]
 
@@ -29,11 +29,7 @@ def winch_drive(r: Results) -> Figure | None:
     fig, ax = plt.subplots(4, 1, figsize=(7.5, 9.0), sharex=True, constrained_layout=True)
     ax[0].plot(t, r.series("winch_drum_speed"), color="C0", lw=1.4, label="drum speed")
     ax[0].set_ylabel("drum speed [rad/s]")
-    brake = r.series("winch_brake") > 0.5
-    if brake.any():
-        lo, hi = ax[0].get_ylim()
-        ax[0].fill_between(t, lo, hi, where=brake, color="0.85", step="mid", label="brake engaged")
-        ax[0].set_ylim(lo, hi)
+    _shade_brake(ax[0], t, r.series("winch_brake") > 0.5)
     ax[0].legend(fontsize=8)
     ax[1].plot(t, r.series("winch_motor_torque"), color="C1", lw=1.4, label="motor torque")
     ax[1].set_ylabel("motor torque [N m]")

@@ -192,3 +192,27 @@ def merge_top(
         raise ValueError("cannot merge: the rope has a single element")
     out = tuple(np.concatenate([x[:6], x[12:]]) for x in arrays)
     return RopeMesh(tuple(mesh.s_fixed[1:])), out
+
+
+def remesh_top_block(
+    mesh: RopeMesh,
+    rule: RemeshRule,
+    arrays: tuple[np.ndarray, ...],
+    i0: int,
+    i1: int,
+    top: tuple[float, float, float, float],
+) -> tuple[RopeMesh, tuple[np.ndarray, ...]] | None:
+    """One split or merge of the top element of a rope whose coordinates are the block
+    [i0:i1] of the state vectors ``arrays`` (q, v, qdd, a), when the top element's
+    length leaves the rule's range (module docstring): ``top`` is (s_top, s_top',
+    s_top'', l_top) [m, m/s, m/s^2, m]. Returns the new mesh and the full vectors with
+    the block replaced, or None (the length in range: nothing to do)."""
+    s_top, sd, sdd, l_top = top
+    block = tuple(x[i0:i1] for x in arrays)
+    if l_top > rule.split * rule.Ls:
+        mesh, new = split_top(mesh, rule, block, s_top, sd, sdd)
+    elif l_top < rule.merge * rule.Ls and mesh.n_elements > 1:
+        mesh, new = merge_top(mesh, block)
+    else:
+        return None
+    return mesh, tuple(np.concatenate([x[:i0], r, x[i1:]]) for x, r in zip(arrays, new))

@@ -21,7 +21,7 @@ from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from .crane import CraneModel, CraneParts, CraneWorkspace
 from .limits import LimitChecker, LimitReached, PlausibilityLimits
-from .rope import RopeMesh, merge_top, split_top
+from .rope import RopeMesh, remesh_top_block
 
 
 class RunStopped(Exception):
@@ -129,22 +129,14 @@ class Remesher:
         rule = model.parts.rule
         while True:
             s, sd, sdd, _ = model.rope_ws.material_state(state.t)
-            l0 = s[1] - s[0]
-            if l0 > rule.split * rule.Ls:
-                kind = "split"
-            elif l0 < rule.merge * rule.Ls and model.mesh.n_elements > 1:
-                kind = "merge"
-            else:
+            arrays = (state.q, state.v, state.qdd, state.a)
+            top = (s[0], sd[0], sdd[0], s[1] - s[0])
+            done = remesh_top_block(model.mesh, rule, arrays, model.n_struct, len(state.q), top)
+            if done is None:
                 return model, state
-            e0 = model.energies(state.t, state.q, state.v)["total"]
-            n = model.n_struct
-            arrays = tuple(x[n:] for x in (state.q, state.v, state.qdd, state.a))
-            if kind == "split":
-                mesh, new = split_top(model.mesh, rule, arrays, s[0], sd[0], sdd[0])
-            else:
-                mesh, new = merge_top(model.mesh, arrays)
-            head = tuple(x[:n] for x in (state.q, state.v, state.qdd, state.a))
-            q, v, qdd, a = (np.concatenate([h, r]) for h, r in zip(head, new))
+            mesh, (q, v, qdd, a) = done
+            kind = "split" if mesh.n_elements > model.mesh.n_elements else "merge"
+            e0 = model.energies(state.t, state.q, state.v)["total"]  # on the old mesh
             model = model.with_mesh(mesh)
             state = replace(state, q=q, v=v, qdd=qdd, a=a)
             e1 = model.energies(state.t, state.q, state.v)["total"]

@@ -53,7 +53,7 @@ from ..integrate.system import ConvergenceError, Prescribed
 from ..motion.profiles import Constant
 from .crane import CraneModel, CraneParts, CraneWorkspace, structure_forces
 from .protocols import track_frame
-from .rope import RopeMesh, merge_top, split_top
+from .rope import RopeMesh, remesh_top_block
 from .simulation import static_start
 from .trolley_drive import DriveForce, RopeForces, TrolleyDrive
 
@@ -575,16 +575,11 @@ def remesh(system: TrolleyCraneSystem, state: State) -> tuple[TrolleyCraneSystem
         rule = m.parts.rule
         ns, d = m.ns, m.i_s
         s, sd, sdd, l = system.ws.material_state(state.t)
-        arrays = tuple(x[ns:d] for x in (state.q, state.v, state.qdd, state.a))
-        if l[0] > rule.split * rule.Ls:
-            mesh, new = split_top(m.mesh, rule, arrays, s[0], sd[0], sdd[0])
-        elif l[0] < rule.merge * rule.Ls and m.mesh.n_elements > 1:
-            mesh, new = merge_top(m.mesh, arrays)
-        else:
+        arrays = (state.q, state.v, state.qdd, state.a)
+        done = remesh_top_block(m.mesh, rule, arrays, ns, d, (s[0], sd[0], sdd[0], l[0]))
+        if done is None:
             return system, state, count
-        head = tuple(x[:ns] for x in (state.q, state.v, state.qdd, state.a))
-        tail = tuple(x[d:] for x in (state.q, state.v, state.qdd, state.a))
-        q, v, qdd, a = (np.concatenate([h, r, e]) for h, r, e in zip(head, new, tail))
+        mesh, (q, v, qdd, a) = done
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
         new_system.theta0 = system.theta0

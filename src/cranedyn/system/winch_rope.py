@@ -90,7 +90,7 @@ from .crane import (
     structure_forces,
 )
 from .reeving import Reeving, SheaveFriction
-from .rope import RemeshRule, RopeMesh, merge_top, split_top
+from .rope import RemeshRule, RopeMesh, remesh_top_block
 from .simulation import static_start
 from .winch import DrumTorques, WinchDrive
 
@@ -812,16 +812,11 @@ def remesh(system: WinchRopeSystem, state: State) -> tuple[WinchRopeSystem, Stat
         nr, ns = 6 * m.n_nodes, m.ns
         d = ns + nr
         s, sd, sdd, l = m.material(float(state.q[d]), float(state.v[d]), float(state.qdd[d]))
-        arrays = tuple(x[ns:d] for x in (state.q, state.v, state.qdd, state.a))
-        if l[0] > rule.split * rule.Ls:
-            mesh, new = split_top(m.mesh, rule, arrays, s[0], sd[0], sdd[0])
-        elif l[0] < rule.merge * rule.Ls and m.mesh.n_elements > 1:
-            mesh, new = merge_top(m.mesh, arrays)
-        else:
+        arrays = (state.q, state.v, state.qdd, state.a)
+        done = remesh_top_block(m.mesh, rule, arrays, ns, d, (s[0], sd[0], sdd[0], l[0]))
+        if done is None:  # the drum's coordinates (after d) are kept as they are
             return system, state, count
-        head = tuple(x[:ns] for x in (state.q, state.v, state.qdd, state.a))
-        drum = tuple(x[d:] for x in (state.q, state.v, state.qdd, state.a))
-        q, v, qdd, a = (np.concatenate([h, r, e]) for h, r, e in zip(head, new, drum))
+        mesh, (q, v, qdd, a) = done
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
         new_system.theta0 = system.theta0

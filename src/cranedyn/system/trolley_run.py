@@ -28,7 +28,7 @@ put in, net of its losses).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,11 +36,10 @@ from ..integrate.dynamics import State, StepStats
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneParts
+from .drive_run import ColumnTable, DriveOutputs, DriveRun, DriveView, TrapezoidMeter, run_driven
 from .limits import LimitChecker, PlausibilityLimits
-from .observables import Column, Frame
 from .protocols import track_frame
 from .rope import RopeMesh
-from .simulation import LoopHooks, RemeshEvent, monitored_simulate
 from .trolley_crane import TrolleyCrane, TrolleyCraneSystem, observe, remesh, reset_at_brake
 from .trolley_drive import TrolleyDrive
 
@@ -55,21 +54,14 @@ __all__ = [
 ]
 
 
-class TrolleyView:
+class TrolleyView(DriveView):
     """The crane workspace of a driven-trolley state's mesh as the recorder and the
     limit checker see it (module docstring); other attributes are the workspace's."""
 
     def __init__(
         self, system: TrolleyCraneSystem, state: State, obs: dict[str, float], meter: TrolleyWork
     ):
-        self._ws = system.ws
-        self.system = system
-        self.state = state
-        self.obs = obs
-        self.meter = meter
-
-    def __getattr__(self, name: str) -> object:
-        return getattr(self._ws, name)
+        super().__init__(system.ws, system, state, obs, meter)
 
     @property
     def ndof(self) -> int:
@@ -89,19 +81,9 @@ class TrolleyView:
         X = X + np.asarray(self.system.model.parts.sheave_offset, float)
         return X, J, dJ, dX, (sT, float(s.v[i]), float(s.qdd[i]))
 
-    def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict[str, float]:
-        """The driven trolley path's energy [J] (``trolley_crane.observe``): its kinetic
-        part as "rope_kinetic" (it holds the structure's, trolley's and drive's too)."""
-        return {
-            "total": self.obs["energy"],
-            "rope_kinetic": self.obs["kinetic"],
-            "structure_kinetic": 0.0,
-            "trolley_kinetic": 0.0,
-        }
-
 
 @dataclass
-class TrolleyWork:
+class TrolleyWork(TrapezoidMeter):
     """The driven trolley run's work meter (module docstring) [J], trapezoidal per step."""
 
     motor: float = 0.0
@@ -110,32 +92,17 @@ class TrolleyWork:
     hoist: float = 0.0
     damping: float = 0.0
     rope_damping: float = 0.0
-    energy0: float = 0.0
-    _last: tuple[float, dict[str, float]] | None = None
 
-    def start(self, obs: dict[str, float]) -> None:
-        self.energy0 = obs["energy"]
-        self._last = (obs["t"], obs)
-
-    def restart(self, obs: dict[str, float]) -> None:
-        """The next step's start values (after a remesh or the speed loop's reset)."""
-        self._last = (obs["t"], obs)
-
-    def __call__(self, obs: dict[str, float]) -> None:
-        assert self._last is not None
-        t0, o0 = self._last
-        h = 0.5 * (obs["t"] - t0)
-
-        def brake(o: dict[str, float]) -> float:
-            return o["brake_torque"] * o["motor_speed"] / o["gear_ratio"]
-
-        self.motor += h * (o0["motor_power"] + obs["motor_power"])
-        self.brake += h * (brake(o0) + brake(obs))
-        self.rolling += h * (o0["rolling_power"] + obs["rolling_power"])
-        self.hoist += h * (o0["hoist_power"] + obs["hoist_power"])
-        self.damping += h * (o0["structure_damping"] + obs["structure_damping"])
-        self.rope_damping += h * (o0["rope_damping_power"] + obs["rope_damping_power"])
-        self._last = (obs["t"], obs)
+    def powers(self, obs: dict[str, float]) -> dict[str, float]:
+        """The metered powers [W] (module docstring)."""
+        return {
+            "motor": obs["motor_power"],
+            "brake": obs["brake_torque"] * obs["motor_speed"] / obs["gear_ratio"],
+            "rolling": obs["rolling_power"],
+            "hoist": obs["hoist_power"],
+            "damping": obs["structure_damping"],
+            "rope_damping": obs["rope_damping_power"],
+        }
 
     @property
     def trolley(self) -> float:
@@ -152,8 +119,8 @@ class TrolleyWork:
         return {"trolley": self.trolley, "hoist": self.hoist, "structure_damping": self.damping}
 
 
-# (observe key or TrolleyWork attribute, column name, unit, long name)
-_COLUMNS = (
+# (observe key or "work_<TrolleyWork attribute>", column name, unit, long name)
+_COLUMNS: ColumnTable = (
     ("s", "trolley_drive_position", "m", "trolley position along the track (driven)"),
     ("v", "trolley_drive_speed", "m/s", "trolley speed along the track (+ outwards)"),
     ("motor_speed", "trolley_motor_speed", "rad/s", "trolley motor speed"),
@@ -171,7 +138,7 @@ _COLUMNS = (
 )
 TROLLEY_COLUMN_NAMES = tuple(c[1] for c in _COLUMNS)
 # the trolley rope's (transmission "rope" only: ``TrolleyRopeOutputs``)
-_ROPE_COLUMNS = (
+_ROPE_COLUMNS: ColumnTable = (
     ("drum_angle", "trolley_drum_angle", "rad", "trolley rope drum angle"),
     ("drum_speed", "trolley_drum_speed", "rad/s", "trolley rope drum speed"),
     ("tension_in", "trolley_rope_tension_in", "N", "trolley rope tension, run drum-trolley"),
@@ -182,65 +149,24 @@ TROLLEY_ROPE_COLUMN_NAMES = tuple(c[1] for c in _ROPE_COLUMNS)
 
 
 @dataclass(frozen=True)
-class TrolleyOutputs:
+class TrolleyOutputs(DriveOutputs):
     """The driven trolley's columns of the results (an ``Observable`` for the recorder;
     module docstring). Only for a ``TrolleyView`` model (``run_trolley``)."""
 
     name: str = "trolley_drive"
-
-    @property
-    def columns(self) -> tuple[Column, ...]:
-        return tuple(Column(n, u, ln, k) for k, (_, n, u, ln) in enumerate(_COLUMNS))
-
-    def __call__(self, frame: Frame) -> np.ndarray:
-        view = frame.model
-        assert isinstance(view, TrolleyView), "trolley outputs are of a driven run (run_trolley)"
-        return np.array([_value(view, key) for key, *_ in _COLUMNS])
+    table: ColumnTable = _COLUMNS
 
 
 @dataclass(frozen=True)
-class TrolleyRopeOutputs:
+class TrolleyRopeOutputs(DriveOutputs):
     """The trolley rope's columns (transmission "rope"): drum angle and speed, the two
     runs' tensions, the metered damping loss (an ``Observable``, as ``TrolleyOutputs``)."""
 
     name: str = "trolley_rope"
-
-    @property
-    def columns(self) -> tuple[Column, ...]:
-        return tuple(Column(n, u, ln, k) for k, (_, n, u, ln) in enumerate(_ROPE_COLUMNS))
-
-    def __call__(self, frame: Frame) -> np.ndarray:
-        view = frame.model
-        assert isinstance(view, TrolleyView), "trolley outputs are of a driven run (run_trolley)"
-        return np.array([_value(view, key) for key, *_ in _ROPE_COLUMNS])
+    table: ColumnTable = _ROPE_COLUMNS
 
 
-def _value(view: TrolleyView, key: str) -> float:
-    work = view.meter
-    if key == "work_rope_damping":
-        return work.rope_damping
-    if key == "work_motor":
-        return work.motor
-    if key == "work_brake":
-        return work.brake
-    if key == "work_rolling":
-        return work.rolling
-    if key == "residual":
-        return work.residual(view.obs["energy"])
-    return float(view.obs[key])
-
-
-@dataclass
-class TrolleyRun:
-    """What ``run_trolley`` produced (``simulation.CraneRun``'s fields)."""
-
-    states: list
-    events: list
-    stats: StepStats
-    work: list
-    final_model: TrolleyView
-    final_state: State
-    meter: TrolleyWork = field(default_factory=TrolleyWork)
+TrolleyRun = DriveRun  # what ``run_trolley`` produced (its meter a ``TrolleyWork``)
 
 
 def run_trolley(
@@ -271,82 +197,30 @@ def run_trolley(
     stats = StepStats() if stats is None else stats
     model = TrolleyCrane(parts, mesh, drive)
     tstate, system = model.static_state(options, crane_state=state)
-    meter = TrolleyWork()
 
     def observed(sys_: TrolleyCraneSystem, s: State) -> dict[str, float]:
         o = observe(sys_, s)
         o["gear_ratio"] = drive.motor.gear_ratio
         return o
 
-    obs0 = observed(system, tstate)
-    meter.start(obs0)
-    last: dict[str, object] = {"obs": obs0, "state": tstate}
-    recorded: list[tuple[TrolleyView, State]] = []
-    work: list[dict] = []
-    remesh_events: list = [] if events is None else events
-
-    def obs_of(sys_: TrolleyCraneSystem, s: State) -> dict[str, float]:
-        if last["state"] is s:
-            return last["obs"]  # type: ignore[return-value]
-        o = observed(sys_, s)
-        last["obs"], last["state"] = o, s
-        return o
-
-    def record(sys_: TrolleyCraneSystem, s: State) -> None:
-        if not keep:
-            recorded.clear()
-            work.clear()
-        view = TrolleyView(sys_, s, obs_of(sys_, s), meter)
-        recorded.append((view, s))
-        work.append(meter.as_work())
-        if on_output:
-            on_output(view, s, work[-1])
-
-    def advance(sys_: TrolleyCraneSystem, s: State) -> tuple[TrolleyCraneSystem, State]:
-        meter(obs_of(sys_, s))  # on the state before remeshing, as simulation.run
-        e0 = last["obs"]["energy"]  # type: ignore[index]
-        n0 = sys_.model.mesh.n_elements
-        sys_, s, k = remesh(sys_, s)
-        if k:
-            meter.restart(obs_of(sys_, s))
-            e1 = obs_of(sys_, s)["energy"]
-            n1 = sys_.model.mesh.n_elements
-            kind = "split" if n1 > n0 else "merge"
-            remesh_events.append(RemeshEvent(s.t, kind, n1, float(e0), float(e1)))
-        if reset_at_brake(sys_, s, dt):
-            last["state"] = None
-            meter.restart(obs_of(sys_, s))
-        return sys_, s
-
-    def result(final: State | None = None) -> TrolleyRun | None:
-        if not recorded:
-            return None
-        view, s = recorded[-1]
-        return TrolleyRun(
-            recorded, remesh_events, stats, work, view, s if final is None else final, meter
-        )
-
-    final = monitored_simulate(
+    return run_driven(
         system,
         tstate,
-        t_end,
-        dt,
-        scheme,
-        options,
-        output_every,
-        max_halvings,
-        hooks=LoopHooks(
-            record=record,
-            last_t=lambda: recorded[-1][1].t if recorded else None,
-            advance=advance,
-            result=result,
-            check_view=lambda sys_, s: (TrolleyView(sys_, s, obs_of(sys_, s), meter), s),
-        ),
+        observe=observed,
+        view=TrolleyView,
+        meter=TrolleyWork(),
+        remesh=remesh,
+        resets=(lambda m, s: reset_at_brake(m, s, dt),),
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        options=options,
+        output_every=output_every,
+        max_halvings=max_halvings,
+        on_output=on_output,
+        stats=stats,
+        keep=keep,
+        events=events,
         checker=LimitChecker(limits, parts.structure) if limits is not None else None,
         should_stop=should_stop,
-        stats=stats,
-        keep_outputs=keep,
     )
-    run_ = result(final)
-    assert run_ is not None  # the start state is always recorded
-    return run_

@@ -30,7 +30,7 @@ the hoist put into the rope and drum).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,17 +38,16 @@ from ..integrate.dynamics import State, StepStats
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneParts
+from .drive_run import ColumnTable, DriveOutputs, DriveRun, DriveView, TrapezoidMeter, run_driven
 from .limits import LimitChecker, PlausibilityLimits
-from .observables import Column, Frame
 from .rope import RopeMesh
-from .simulation import LoopHooks, RemeshEvent, monitored_simulate
 from .winch import WinchDrive
 from .winch_rope import WinchRope, WinchRopeSystem, observe, remesh, reset_at_brake, unwind
 
 __all__ = ["WinchOutputs", "WinchRun", "WinchView", "WinchWork", "run_winch"]
 
 
-class WinchView:
+class WinchView(DriveView):
     """The crane workspace of a winch state's mesh as the recorder and the limit checker
     see it (module docstring): attributes other than the four below are the
     workspace's (``CraneWorkspace``); ``obs`` is ``winch_rope.observe`` of the state."""
@@ -57,14 +56,7 @@ class WinchView:
         self, system: WinchRopeSystem, state: State, obs: dict[str, float], meter: WinchWork
     ):
         assert system.crane is not None, "the winch's run loop is on the crane"
-        self._ws = system.crane
-        self.system = system
-        self.state = state
-        self.obs = obs
-        self.meter = meter
-
-    def __getattr__(self, name: str) -> object:
-        return getattr(self._ws, name)
+        super().__init__(system.crane, system, state, obs, meter)
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(eta, rope coordinates) of a winch state vector (the drum angle dropped)."""
@@ -81,19 +73,9 @@ class WinchView:
         k = m.ratio
         return (m.mesh.s_end - k * float(s.q[-1]), -k * float(s.v[-1]), -k * float(s.qdd[-1]))
 
-    def energies(self, t: float, q: np.ndarray, v: np.ndarray) -> dict[str, float]:
-        """The winch path's energy [J] (rope + hook + structure + drum; its kinetic part
-        as "rope_kinetic", which here also holds the structure's and the drum's)."""
-        return {
-            "total": self.obs["energy"],
-            "rope_kinetic": self.obs["kinetic"],
-            "structure_kinetic": 0.0,
-            "trolley_kinetic": 0.0,
-        }
-
 
 @dataclass
-class WinchWork:
+class WinchWork(TrapezoidMeter):
     """The winch run's work meter (module docstring) [J], trapezoidal per step."""
 
     motor: float = 0.0
@@ -102,28 +84,17 @@ class WinchWork:
     trolley: float = 0.0
     damping: float = 0.0
     friction: float = 0.0
-    energy0: float = 0.0
-    _last: tuple[float, dict[str, float]] | None = None
 
-    def start(self, obs: dict[str, float]) -> None:
-        self.energy0 = obs["energy"]
-        self._last = (obs["t"], obs)
-
-    def restart(self, obs: dict[str, float]) -> None:
-        """The next step's start values (after the speed loop's reset at the brake)."""
-        self._last = (obs["t"], obs)
-
-    def __call__(self, obs: dict[str, float]) -> None:
-        assert self._last is not None
-        t0, o0 = self._last
-        h = 0.5 * (obs["t"] - t0)
-        self.motor += h * (o0["motor_power"] + obs["motor_power"])
-        self.brake += h * (o0["brake_torque"] * o0["omega"] + obs["brake_torque"] * obs["omega"])
-        self.flux += h * (o0["hoist_flux"] + obs["hoist_flux"])
-        self.trolley += h * (o0["trolley_power"] + obs["trolley_power"])
-        self.damping += h * (o0["structure_damping"] + obs["structure_damping"])
-        self.friction += h * (o0["friction_power"] + obs["friction_power"])
-        self._last = (obs["t"], obs)
+    def powers(self, obs: dict[str, float]) -> dict[str, float]:
+        """The metered powers [W] (module docstring)."""
+        return {
+            "motor": obs["motor_power"],
+            "brake": obs["brake_torque"] * obs["omega"],
+            "flux": obs["hoist_flux"],
+            "trolley": obs["trolley_power"],
+            "damping": obs["structure_damping"],
+            "friction": obs["friction_power"],
+        }
 
     @property
     def hoist(self) -> float:
@@ -140,8 +111,8 @@ class WinchWork:
         return {"trolley": self.trolley, "hoist": self.hoist, "structure_damping": self.damping}
 
 
-# (observe key or WinchWork attribute, column name, unit, long name)
-_WINCH_COLUMNS = (
+# (observe key or "work_<WinchWork attribute>", column name, unit, long name)
+_WINCH_COLUMNS: ColumnTable = (
     ("omega", "winch_drum_speed", "rad/s", "winch drum speed (+ hoists)"),
     ("phi", "winch_drum_angle", "rad", "winch drum angle (+ hoists)"),
     ("motor_speed", "winch_motor_speed", "rad/s", "winch motor speed"),
@@ -161,50 +132,17 @@ WINCH_COLUMN_NAMES = tuple(c[1] for c in _WINCH_COLUMNS)
 
 
 @dataclass(frozen=True)
-class WinchOutputs:
+class WinchOutputs(DriveOutputs):
     """The winch's columns of the results (an ``Observable`` for the recorder): drum
     speed and angle, motor speed, torque and power, brake state and torque, line
     tension, the metered works and the energy balance residual (module docstring).
     Only for a ``WinchView`` model (``run_winch``)."""
 
     name: str = "winch"
-
-    @property
-    def columns(self) -> tuple[Column, ...]:
-        return tuple(Column(n, u, ln, k) for k, (_, n, u, ln) in enumerate(_WINCH_COLUMNS))
-
-    def __call__(self, frame: Frame) -> np.ndarray:
-        view = frame.model
-        assert isinstance(view, WinchView), "winch outputs are of a winch run (run_winch)"
-        return np.array([_value(view, key) for key, *_ in _WINCH_COLUMNS])
+    table: ColumnTable = _WINCH_COLUMNS
 
 
-def _value(view: WinchView, key: str) -> float:
-    work = view.meter
-    if key == "work_motor":
-        return work.motor
-    if key == "work_brake":
-        return work.brake
-    if key == "work_flux":
-        return work.flux
-    if key == "work_friction":
-        return work.friction
-    if key == "residual":
-        return work.residual(view.obs["energy"])
-    return float(view.obs[key])
-
-
-@dataclass
-class WinchRun:
-    """What ``run_winch`` produced (``simulation.CraneRun``'s fields)."""
-
-    states: list
-    events: list
-    stats: StepStats
-    work: list
-    final_model: WinchView
-    final_state: State
-    meter: WinchWork = field(default_factory=WinchWork)
+WinchRun = DriveRun  # what ``run_winch`` produced (its meter a ``WinchWork``)
 
 
 def run_winch(
@@ -235,85 +173,24 @@ def run_winch(
     stats = StepStats() if stats is None else stats
     model = WinchRope.on_crane(parts, mesh, winch)
     wstate, system = model.static_state(state, options)
-    meter = WinchWork()
-    obs0 = observe(system, wstate)
-    meter.start(obs0)
-    last: dict[str, object] = {"obs": obs0, "state": wstate}
-    recorded: list[tuple[WinchView, State]] = []
-    work: list[dict] = []
-    remesh_events: list = [] if events is None else events
-
-    def obs_of(sys_: WinchRopeSystem, s: State) -> dict[str, float]:
-        if last["state"] is s:
-            return last["obs"]  # type: ignore[return-value]
-        o = observe(sys_, s)
-        last["obs"], last["state"] = o, s
-        return o
-
-    def record(sys_: WinchRopeSystem, s: State) -> None:
-        if not keep:
-            recorded.clear()
-            work.clear()
-        view = WinchView(sys_, s, obs_of(sys_, s), meter)
-        recorded.append((view, s))
-        work.append(meter.as_work())
-        if on_output:
-            on_output(view, s, work[-1])
-
-    def advance(sys_: WinchRopeSystem, s: State) -> tuple[WinchRopeSystem, State]:
-        # metered on the state before remeshing (as simulation.run): a remesh leaves the
-        # physical state unchanged up to its reported energy jump
-        meter(obs_of(sys_, s))
-        e0 = last["obs"]["energy"]  # type: ignore[index]
-        n0 = sys_.model.mesh.n_elements
-        sys_, s, k = remesh(sys_, s)
-        if k:
-            # the next step runs on the new mesh: its work starts from the powers there
-            # (the same physical state; the top element's discrete flux differs slightly)
-            meter.restart(obs_of(sys_, s))
-            e1 = obs_of(sys_, s)["energy"]
-            n1 = sys_.model.mesh.n_elements
-            kind = "split" if n1 > n0 else "merge"
-            remesh_events.append(RemeshEvent(s.t, kind, n1, float(e0), float(e1)))
-        if reset_at_brake(sys_, s, dt):
-            # the speed loop's new reference: the outputs and the next step's work
-            # start from the torques after the reset
-            last["state"] = None
-            meter.restart(obs_of(sys_, s))
-        if unwind(sys_, s):  # the integral held at the limit: the same torque at s
-            last["state"] = None
-            meter.restart(obs_of(sys_, s))
-        return sys_, s
-
-    def result(final: State | None = None) -> WinchRun | None:
-        if not recorded:
-            return None
-        view, s = recorded[-1]
-        return WinchRun(
-            recorded, remesh_events, stats, work, view, s if final is None else final, meter
-        )
-
-    final = monitored_simulate(
+    return run_driven(
         system,
         wstate,
-        t_end,
-        dt,
-        scheme,
-        options,
-        output_every,
-        max_halvings,
-        hooks=LoopHooks(
-            record=record,
-            last_t=lambda: recorded[-1][1].t if recorded else None,
-            advance=advance,
-            result=result,
-            check_view=lambda sys_, s: (WinchView(sys_, s, obs_of(sys_, s), meter), s),
-        ),
+        observe=observe,
+        view=WinchView,
+        meter=WinchWork(),
+        remesh=remesh,
+        resets=(lambda m, s: reset_at_brake(m, s, dt), unwind),
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        options=options,
+        output_every=output_every,
+        max_halvings=max_halvings,
+        on_output=on_output,
+        stats=stats,
+        keep=keep,
+        events=events,
         checker=LimitChecker(limits, parts.structure) if limits is not None else None,
         should_stop=should_stop,
-        stats=stats,
-        keep_outputs=keep,
     )
-    run_ = result(final)
-    assert run_ is not None  # the start state is always recorded
-    return run_

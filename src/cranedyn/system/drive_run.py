@@ -21,9 +21,9 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..integrate.dynamics import State, StepStats
+from ..integrate.dynamics import State, StepStats, simulate
 from ..integrate.newton import NewtonOptions
-from ..integrate.scheme import AlphaScheme
+from ..integrate.scheme import AlphaScheme, generalized_alpha
 from .limits import LimitChecker
 from .observables import Column, Frame
 from .simulation import LoopHooks, RemeshEvent, monitored_simulate
@@ -35,6 +35,7 @@ __all__ = [
     "DriveRun",
     "DriveView",
     "TrapezoidMeter",
+    "observed_outputs",
     "run_driven",
 ]
 
@@ -262,3 +263,53 @@ def run_driven(
     assert run_ is not None  # the start state is always recorded
     return run_
 
+
+def observed_outputs(
+    system: Any,
+    state: State,
+    *,
+    observe: Callable[[Any, State], Obs],
+    remesh: Callable[[Any, State], tuple[Any, State, int]],
+    resets: Sequence[Callable[[Any, State], bool]],
+    t_end: float,
+    dt: float,
+    scheme: AlphaScheme | None,
+    options: NewtonOptions,
+    output_every: int,
+    on_state: Callable[[State], object] | None,
+) -> tuple[StepStats, int, dict[str, np.ndarray]]:
+    """A drive module's standalone ``run`` (no recorder, limits or meter): from ``state``
+    of ``system`` to t_end [s] with step dt [s] (scheme None: generalized-alpha with
+    rho_inf = 0.9), remeshed and reset after every step as ``run_driven``. Returns the
+    step stats, the number of remesh operations and ``observe``'s quantities at every
+    ``output_every``-th step as arrays by key ("brake" as booleans)."""
+    rows: list[Obs] = []
+    remeshes = [0]
+
+    def out(m: Any, s: State) -> None:
+        rows.append(observe(m, s))
+        if on_state is not None:
+            on_state(s)
+
+    def after(m: Any, s: State) -> tuple[Any, State]:
+        m, s, k = remesh(m, s)
+        remeshes[0] += k
+        for reset in resets:
+            reset(m, s)
+        return m, s
+
+    _, _, stats = simulate(
+        system,
+        state,
+        t_end,
+        dt,
+        scheme or generalized_alpha(0.9),
+        options,
+        output_every,
+        on_output=out,
+        after_step=after,
+        keep_outputs=False,
+    )
+    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    cols["brake"] = cols["brake"].astype(bool)
+    return stats, remeshes[0], cols

@@ -44,14 +44,15 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.linalg as sla
 
-from ..integrate.dynamics import State, StepStats, simulate
+from ..integrate.dynamics import State, StepStats
 from ..integrate.linear import chain_kron_matvec
 from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
-from ..integrate.scheme import AlphaScheme, generalized_alpha
+from ..integrate.scheme import AlphaScheme
 from ..integrate.system import ConvergenceError, Prescribed
 from ..motion.profiles import Constant
 from .crane import CraneModel, CraneParts, CraneWorkspace, structure_forces
+from .drive_run import observed_outputs
 from .protocols import track_frame
 from .rope import RopeMesh, remesh_top_block
 from .simulation import static_start
@@ -622,32 +623,17 @@ def run(
     the system of ``model`` it belongs to) to t_end [s] with step dt [s]; the outputs
     at every ``output_every``-th step."""
     state, system = model.static_state(options=options) if start is None else start
-    rows: list[dict[str, float]] = []
-    remeshes = [0]
-
-    def out(sys_: TrolleyCraneSystem, s: State) -> None:
-        rows.append(observe(sys_, s))
-        if on_state is not None:
-            on_state(s)
-
-    def after(sys_: TrolleyCraneSystem, s: State) -> tuple[TrolleyCraneSystem, State]:
-        sys_, s, k = remesh(sys_, s)
-        remeshes[0] += k
-        reset_at_brake(sys_, s, dt)
-        return sys_, s
-
-    _, _, stats = simulate(
-        system,  # type: ignore[arg-type]
+    stats, remeshes, cols = observed_outputs(
+        system,
         state,
-        t_end,
-        dt,
-        scheme or generalized_alpha(0.9),
-        options,
-        output_every,
-        on_output=out,
-        after_step=after,
-        keep_outputs=False,
+        observe=observe,
+        remesh=remesh,
+        resets=(lambda m, s: reset_at_brake(m, s, dt),),
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        options=options,
+        output_every=output_every,
+        on_state=on_state,
     )
-    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-    cols["brake"] = cols["brake"].astype(bool)
-    return TrolleyRecord(stats=stats, remeshes=remeshes[0], **cols)
+    return TrolleyRecord(stats=stats, remeshes=remeshes, **cols)

@@ -77,11 +77,11 @@ from ..cable.element import (
 from ..cable.model import Cable, _energy_sums
 from ..cable.section import CableSection
 from ..constants import GRAVITY_VECTOR
-from ..integrate.dynamics import State, StepStats, simulate
+from ..integrate.dynamics import State, StepStats
 from ..integrate.linear import chain_kron_matvec
 from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
-from ..integrate.scheme import AlphaScheme, generalized_alpha
+from ..integrate.scheme import AlphaScheme
 from ..integrate.system import ConvergenceError, Prescribed
 from .crane import (
     CraneModel,
@@ -89,6 +89,7 @@ from .crane import (
     _hoist_power,
     structure_forces,
 )
+from .drive_run import observed_outputs
 from .reeving import Reeving, SheaveFriction
 from .rope import RemeshRule, RopeMesh, remesh_top_block
 from .simulation import static_start
@@ -877,33 +878,17 @@ def run(
     """From the static start (``WinchRope.static_state``) to t_end [s] with step dt [s];
     the winch's outputs at every ``output_every``-th step."""
     state, system = model.static_state(options=options)
-    rows: list[dict[str, float]] = []
-    remeshes = [0]
-
-    def out(sys_: WinchRopeSystem, s: State) -> None:
-        rows.append(observe(sys_, s))
-        if on_state is not None:
-            on_state(s)
-
-    def after(sys_: WinchRopeSystem, s: State) -> tuple[WinchRopeSystem, State]:
-        sys_, s, k = remesh(sys_, s)
-        remeshes[0] += k
-        reset_at_brake(sys_, s, dt)
-        unwind(sys_, s)
-        return sys_, s
-
-    _, _, stats = simulate(
-        system,  # type: ignore[arg-type]
+    stats, remeshes, cols = observed_outputs(
+        system,
         state,
-        t_end,
-        dt,
-        scheme or generalized_alpha(0.9),
-        options,
-        output_every,
-        on_output=out,
-        after_step=after,
-        keep_outputs=False,
+        observe=observe,
+        remesh=remesh,
+        resets=(lambda m, s: reset_at_brake(m, s, dt), unwind),
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        options=options,
+        output_every=output_every,
+        on_state=on_state,
     )
-    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-    cols["brake"] = cols["brake"].astype(bool)
-    return WinchRecord(stats=stats, remeshes=remeshes[0], **cols)
+    return WinchRecord(stats=stats, remeshes=remeshes, **cols)

@@ -584,3 +584,15 @@ class BorderedBandedSolver:
         out[ns : ns + nr] = yr - self._Y @ lam
         if ns:
             out[:ns] = ys - self._Ys @ lam
+
+
+class DenseLU:
+    """A dense LU of a step Jacobian A (a ``LinearSolver``): for the small coupled paths
+    (the winch's rope + drum, the driven trolley's crane), a few tens of rope elements,
+    where LAPACK's dense factorisation is cheaper than assembling a sparse matrix."""
+
+    def __init__(self, A: np.ndarray):
+        self.lu = sla.lu_factor(A)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return sla.lu_solve(self.lu, np.asarray(b, float))

@@ -42,10 +42,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.linalg as sla
 
 from ..integrate.dynamics import State, StepStats
-from ..integrate.linear import chain_kron_matvec
+from ..integrate.linear import DenseLU, chain_kron_matvec
 from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
 from ..integrate.scheme import AlphaScheme
@@ -244,16 +243,6 @@ class TrolleyTangent:
         return float(np.max(np.abs(self.K))) if self.K.size else 0.0
 
 
-class _Factorised:
-    """A dense LU of the step Jacobian (``LinearSolver``)."""
-
-    def __init__(self, A: np.ndarray):
-        self.lu = sla.lu_factor(A)
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        return sla.lu_solve(self.lu, np.asarray(b, float))
-
-
 class TrolleyStepOperator:
     """The coupled crane + trolley equations at the end time t of a step (``StepOperator``)."""
 
@@ -448,8 +437,8 @@ class TrolleyStepOperator:
         A[n:, :n] = tan.G
         return A
 
-    def jacobian(self, tan: TrolleyTangent, gp: float, bp: float) -> _Factorised:
-        return _Factorised(self.jacobian_matrix(tan, gp, bp))
+    def jacobian(self, tan: TrolleyTangent, gp: float, bp: float) -> DenseLU:
+        return DenseLU(self.jacobian_matrix(tan, gp, bp))
 
 
 @dataclass(frozen=True)

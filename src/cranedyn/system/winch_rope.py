@@ -61,7 +61,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.linalg as sla
 from numba import njit
 
 from ..cable import _generated as gen
@@ -78,7 +77,7 @@ from ..cable.model import Cable, _energy_sums
 from ..cable.section import CableSection
 from ..constants import GRAVITY_VECTOR
 from ..integrate.dynamics import State, StepStats
-from ..integrate.linear import chain_kron_matvec
+from ..integrate.linear import DenseLU, chain_kron_matvec
 from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
 from ..integrate.scheme import AlphaScheme
@@ -458,18 +457,6 @@ class WinchTangent:
         return float(np.max(np.abs(self.K))) if self.K.size else 0.0
 
 
-class _Factorised:
-    """A dense LU of the step Jacobian (``LinearSolver``): the rope of this path has a
-    few tens of elements, where LAPACK's dense factorisation is cheaper than assembling
-    a sparse matrix."""
-
-    def __init__(self, A: np.ndarray):
-        self.lu = sla.lu_factor(A)
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        return sla.lu_solve(self.lu, np.asarray(b, float))
-
-
 class WinchStepOperator:
     """The coupled rope + drum equations at the end time t of a step (``StepOperator``)."""
 
@@ -673,8 +660,8 @@ class WinchStepOperator:
             A[n + np.arange(3), n + np.arange(3)] = -self.comp / bp
         return A
 
-    def jacobian(self, tan: WinchTangent, gp: float, bp: float) -> _Factorised:
-        return _Factorised(self.jacobian_matrix(tan, gp, bp))
+    def jacobian(self, tan: WinchTangent, gp: float, bp: float) -> DenseLU:
+        return DenseLU(self.jacobian_matrix(tan, gp, bp))
 
 
 @dataclass(frozen=True)

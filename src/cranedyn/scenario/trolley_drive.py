@@ -19,6 +19,7 @@ from ..system.winch import WinchDrive
 from . import loadchart as lc
 from .drive_paths import refused_by_drive_paths
 from .schema import Scenario, TrolleyDriveSection
+from .winch import motor_keys
 
 __all__ = ["check_trolley_drive", "commanded_travel", "trolley_drive"]
 
@@ -30,15 +31,7 @@ def trolley_drive(sec: TrolleyDriveSection) -> TrolleyDrive:
         drum_radius=sec.wheel_radius,
         drum_inertia=sec.drum_inertia,
         command=trolley_speed_command(c.times, c.speeds, sec.wheel_radius),
-        motor_inertia=sec.motor_inertia,
-        gear_ratio=sec.gear_ratio,
-        rated_torque=sec.rated_torque,
-        base_speed=sec.base_speed,
-        kp=sec.kp,
-        ki=sec.ki,
-        brake_torque=sec.brake_torque,
-        brake_slip_speed=sec.brake_slip_speed,
-        fault_time=sec.fault_time,
+        **motor_keys(sec),
     )
     rope = None
     if sec.transmission == "rope":

@@ -19,9 +19,16 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from ..system.winch import SpeedCommand, WinchDrive
 from .drive_paths import refused_by_drive_paths
 from .errors import ScenarioError, validation_messages
-from .schema import Scenario, WinchCommand, WinchSection
+from .schema import Scenario, TrolleyDriveSection, WinchCommand, WinchSection
 
-__all__ = ["WinchCommand", "WinchSection", "check_winch", "winch_drive", "winch_section"]
+__all__ = [
+    "WinchCommand",
+    "WinchSection",
+    "check_winch",
+    "motor_keys",
+    "winch_drive",
+    "winch_section",
+]
 
 
 class _WinchRoot(BaseModel):
@@ -48,17 +55,27 @@ def winch_drive(table: Mapping[str, Any] | WinchSection, source: str | None = No
         drum_radius=sec.drum_radius,
         drum_inertia=sec.drum_inertia,
         command=SpeedCommand(tuple(c.times), tuple(c.speeds)),
-        motor_inertia=sec.motor_inertia,
-        gear_ratio=sec.gear_ratio,
-        rated_torque=sec.rated_torque,
-        base_speed=sec.base_speed,
-        kp=sec.kp,
-        ki=sec.ki,
-        brake_torque=sec.brake_torque,
-        brake_slip_speed=sec.brake_slip_speed,
-        fault_time=sec.fault_time,
         anti_windup=sec.anti_windup,
+        **motor_keys(sec),
     )
+
+
+def motor_keys(sec: WinchSection | TrolleyDriveSection) -> dict[str, Any]:
+    """The ``WinchDrive`` arguments of the motor, speed loop, brake and fault that a
+    [winch] and a [trolley_drive] section name alike (the trolley's drive is the
+    winch's motor on a wheel or drum; each section's own ranges, scenario/schema.py)."""
+    names = (
+        "motor_inertia",
+        "gear_ratio",
+        "rated_torque",
+        "base_speed",
+        "kp",
+        "ki",
+        "brake_torque",
+        "brake_slip_speed",
+        "fault_time",
+    )
+    return {n: getattr(sec, n) for n in names}
 
 
 def check_winch(s: Scenario) -> list[str]:

@@ -42,18 +42,18 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.linalg as sla
 
-from ..integrate.dynamics import State, StepStats, simulate
-from ..integrate.linear import chain_kron_matvec
+from ..integrate.dynamics import State, StepStats
+from ..integrate.linear import DenseLU, chain_kron_matvec
 from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
-from ..integrate.scheme import AlphaScheme, generalized_alpha
+from ..integrate.scheme import AlphaScheme
 from ..integrate.system import ConvergenceError, Prescribed
 from ..motion.profiles import Constant
 from .crane import CraneModel, CraneParts, CraneWorkspace, structure_forces
+from .drive_run import observed_outputs
 from .protocols import track_frame
-from .rope import RopeMesh, merge_top, split_top
+from .rope import RopeMesh, remesh_top_block
 from .simulation import static_start
 from .trolley_drive import DriveForce, RopeForces, TrolleyDrive
 
@@ -241,16 +241,6 @@ class TrolleyTangent:
 
     def absmax(self) -> float:
         return float(np.max(np.abs(self.K))) if self.K.size else 0.0
-
-
-class _Factorised:
-    """A dense LU of the step Jacobian (``LinearSolver``)."""
-
-    def __init__(self, A: np.ndarray):
-        self.lu = sla.lu_factor(A)
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        return sla.lu_solve(self.lu, np.asarray(b, float))
 
 
 class TrolleyStepOperator:
@@ -447,8 +437,8 @@ class TrolleyStepOperator:
         A[n:, :n] = tan.G
         return A
 
-    def jacobian(self, tan: TrolleyTangent, gp: float, bp: float) -> _Factorised:
-        return _Factorised(self.jacobian_matrix(tan, gp, bp))
+    def jacobian(self, tan: TrolleyTangent, gp: float, bp: float) -> DenseLU:
+        return DenseLU(self.jacobian_matrix(tan, gp, bp))
 
 
 @dataclass(frozen=True)
@@ -575,16 +565,11 @@ def remesh(system: TrolleyCraneSystem, state: State) -> tuple[TrolleyCraneSystem
         rule = m.parts.rule
         ns, d = m.ns, m.i_s
         s, sd, sdd, l = system.ws.material_state(state.t)
-        arrays = tuple(x[ns:d] for x in (state.q, state.v, state.qdd, state.a))
-        if l[0] > rule.split * rule.Ls:
-            mesh, new = split_top(m.mesh, rule, arrays, s[0], sd[0], sdd[0])
-        elif l[0] < rule.merge * rule.Ls and m.mesh.n_elements > 1:
-            mesh, new = merge_top(m.mesh, arrays)
-        else:
+        arrays = (state.q, state.v, state.qdd, state.a)
+        done = remesh_top_block(m.mesh, rule, arrays, ns, d, (s[0], sd[0], sdd[0], l[0]))
+        if done is None:
             return system, state, count
-        head = tuple(x[:ns] for x in (state.q, state.v, state.qdd, state.a))
-        tail = tuple(x[d:] for x in (state.q, state.v, state.qdd, state.a))
-        q, v, qdd, a = (np.concatenate([h, r, e]) for h, r, e in zip(head, new, tail))
+        mesh, (q, v, qdd, a) = done
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
         new_system.theta0 = system.theta0
@@ -627,32 +612,17 @@ def run(
     the system of ``model`` it belongs to) to t_end [s] with step dt [s]; the outputs
     at every ``output_every``-th step."""
     state, system = model.static_state(options=options) if start is None else start
-    rows: list[dict[str, float]] = []
-    remeshes = [0]
-
-    def out(sys_: TrolleyCraneSystem, s: State) -> None:
-        rows.append(observe(sys_, s))
-        if on_state is not None:
-            on_state(s)
-
-    def after(sys_: TrolleyCraneSystem, s: State) -> tuple[TrolleyCraneSystem, State]:
-        sys_, s, k = remesh(sys_, s)
-        remeshes[0] += k
-        reset_at_brake(sys_, s, dt)
-        return sys_, s
-
-    _, _, stats = simulate(
-        system,  # type: ignore[arg-type]
+    stats, remeshes, cols = observed_outputs(
+        system,
         state,
-        t_end,
-        dt,
-        scheme or generalized_alpha(0.9),
-        options,
-        output_every,
-        on_output=out,
-        after_step=after,
-        keep_outputs=False,
+        observe=observe,
+        remesh=remesh,
+        resets=(lambda m, s: reset_at_brake(m, s, dt),),
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        options=options,
+        output_every=output_every,
+        on_state=on_state,
     )
-    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-    cols["brake"] = cols["brake"].astype(bool)
-    return TrolleyRecord(stats=stats, remeshes=remeshes[0], **cols)
+    return TrolleyRecord(stats=stats, remeshes=remeshes, **cols)

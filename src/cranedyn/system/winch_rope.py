@@ -61,7 +61,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.linalg as sla
 from numba import njit
 
 from ..cable import _generated as gen
@@ -77,11 +76,11 @@ from ..cable.element import (
 from ..cable.model import Cable, _energy_sums
 from ..cable.section import CableSection
 from ..constants import GRAVITY_VECTOR
-from ..integrate.dynamics import State, StepStats, simulate
-from ..integrate.linear import chain_kron_matvec
+from ..integrate.dynamics import State, StepStats
+from ..integrate.linear import DenseLU, chain_kron_matvec
 from ..integrate.newton import NewtonOptions
 from ..integrate.residual import saddle_residual
-from ..integrate.scheme import AlphaScheme, generalized_alpha
+from ..integrate.scheme import AlphaScheme
 from ..integrate.system import ConvergenceError, Prescribed
 from .crane import (
     CraneModel,
@@ -89,8 +88,9 @@ from .crane import (
     _hoist_power,
     structure_forces,
 )
+from .drive_run import observed_outputs
 from .reeving import Reeving, SheaveFriction
-from .rope import RemeshRule, RopeMesh, merge_top, split_top
+from .rope import RemeshRule, RopeMesh, remesh_top_block
 from .simulation import static_start
 from .winch import DrumTorques, WinchDrive
 
@@ -457,18 +457,6 @@ class WinchTangent:
         return float(np.max(np.abs(self.K))) if self.K.size else 0.0
 
 
-class _Factorised:
-    """A dense LU of the step Jacobian (``LinearSolver``): the rope of this path has a
-    few tens of elements, where LAPACK's dense factorisation is cheaper than assembling
-    a sparse matrix."""
-
-    def __init__(self, A: np.ndarray):
-        self.lu = sla.lu_factor(A)
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        return sla.lu_solve(self.lu, np.asarray(b, float))
-
-
 class WinchStepOperator:
     """The coupled rope + drum equations at the end time t of a step (``StepOperator``)."""
 
@@ -672,8 +660,8 @@ class WinchStepOperator:
             A[n + np.arange(3), n + np.arange(3)] = -self.comp / bp
         return A
 
-    def jacobian(self, tan: WinchTangent, gp: float, bp: float) -> _Factorised:
-        return _Factorised(self.jacobian_matrix(tan, gp, bp))
+    def jacobian(self, tan: WinchTangent, gp: float, bp: float) -> DenseLU:
+        return DenseLU(self.jacobian_matrix(tan, gp, bp))
 
 
 @dataclass(frozen=True)
@@ -812,16 +800,11 @@ def remesh(system: WinchRopeSystem, state: State) -> tuple[WinchRopeSystem, Stat
         nr, ns = 6 * m.n_nodes, m.ns
         d = ns + nr
         s, sd, sdd, l = m.material(float(state.q[d]), float(state.v[d]), float(state.qdd[d]))
-        arrays = tuple(x[ns:d] for x in (state.q, state.v, state.qdd, state.a))
-        if l[0] > rule.split * rule.Ls:
-            mesh, new = split_top(m.mesh, rule, arrays, s[0], sd[0], sdd[0])
-        elif l[0] < rule.merge * rule.Ls and m.mesh.n_elements > 1:
-            mesh, new = merge_top(m.mesh, arrays)
-        else:
+        arrays = (state.q, state.v, state.qdd, state.a)
+        done = remesh_top_block(m.mesh, rule, arrays, ns, d, (s[0], sd[0], sdd[0], l[0]))
+        if done is None:  # the drum's coordinates (after d) are kept as they are
             return system, state, count
-        head = tuple(x[:ns] for x in (state.q, state.v, state.qdd, state.a))
-        drum = tuple(x[d:] for x in (state.q, state.v, state.qdd, state.a))
-        q, v, qdd, a = (np.concatenate([h, r, e]) for h, r, e in zip(head, new, drum))
+        mesh, (q, v, qdd, a) = done
         new_system = replace(m, mesh=mesh).system()
         new_system.phi0, new_system.tau0 = system.phi0, system.tau0
         new_system.theta0 = system.theta0
@@ -882,33 +865,17 @@ def run(
     """From the static start (``WinchRope.static_state``) to t_end [s] with step dt [s];
     the winch's outputs at every ``output_every``-th step."""
     state, system = model.static_state(options=options)
-    rows: list[dict[str, float]] = []
-    remeshes = [0]
-
-    def out(sys_: WinchRopeSystem, s: State) -> None:
-        rows.append(observe(sys_, s))
-        if on_state is not None:
-            on_state(s)
-
-    def after(sys_: WinchRopeSystem, s: State) -> tuple[WinchRopeSystem, State]:
-        sys_, s, k = remesh(sys_, s)
-        remeshes[0] += k
-        reset_at_brake(sys_, s, dt)
-        unwind(sys_, s)
-        return sys_, s
-
-    _, _, stats = simulate(
-        system,  # type: ignore[arg-type]
+    stats, remeshes, cols = observed_outputs(
+        system,
         state,
-        t_end,
-        dt,
-        scheme or generalized_alpha(0.9),
-        options,
-        output_every,
-        on_output=out,
-        after_step=after,
-        keep_outputs=False,
+        observe=observe,
+        remesh=remesh,
+        resets=(lambda m, s: reset_at_brake(m, s, dt), unwind),
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        options=options,
+        output_every=output_every,
+        on_state=on_state,
     )
-    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-    cols["brake"] = cols["brake"].astype(bool)
-    return WinchRecord(stats=stats, remeshes=remeshes[0], **cols)
+    return WinchRecord(stats=stats, remeshes=remeshes, **cols)

@@ -996,18 +996,7 @@ class PayloadEnergyAccounts(EnergyAccounts):
         full = getattr(state, "full", None)
         if full is not None:
             system, state = state.system, full  # type: ignore[attr-defined]
-        m = self._last
-        if (
-            m is not None
-            and m[0] is system
-            and m[1] is state.q
-            and m[2] is state.v
-            and m[3] == state.t
-        ):
-            return m[4]
-        a = system.energy_account(state)
-        self._last = (system, state.q, state.v, state.t, a)
-        return a
+        return super().account(system, state)  # the crane's memo of the last state
 
     def __call__(self, system: Any, s0: State, s1: State) -> tuple[float, float]:
         return step_energy_excess(self.account(system, s0), self.account(system, s1), s1.t - s0.t)

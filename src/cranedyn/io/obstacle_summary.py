@@ -34,7 +34,7 @@ from .results import Recorder
 __all__ = ["ROPE_SAMPLE", "obstacle_summary", "rope_clearance"]
 
 ROPE_SAMPLE = 0.05  # [m] the largest spacing of the samples along a rope chord
-_ROPE_CHUNK = 128  # rows of rope positions read at a time (n_nodes x samples x 3 each)
+_ROPE_CHUNK = 128  # rows read at a time (the rope: n_nodes x samples x 3 points each)
 
 
 def rope_clearance(
@@ -68,9 +68,11 @@ def obstacle_summary(
 ) -> dict[str, Any]:
     """The summary keys above from the recorded hook and rope positions (read in chunks);
     ``rope_radius`` [m] is subtracted from the rope's axis distance."""
-    best = (math.inf, -1, math.nan)  # clearance [m], obstacle, time [s]
+    best = (math.inf, -1, math.nan)  # the hook: clearance [m], obstacle, time [s]
+    rope = (math.inf, -1, math.nan)  # the rope: the same
     planned = math.inf
-    for c in recorder.columns(["time", "payload_x", "payload_y", "payload_z"]):
+    names = ["time", "payload_x", "payload_y", "payload_z", "rope_position"]
+    for c in recorder.columns(names, chunk=_ROPE_CHUNK):  # one pass over the file
         t = np.asarray(c["time"], float)
         if not t.size:
             continue
@@ -86,14 +88,10 @@ def obstacle_summary(
         planned = min(
             planned, min_clearance(obstacles, path_positions(path, pt), payload_radius)[0]
         )
-    rope = (math.inf, -1, math.nan)  # clearance [m], obstacle, time [s]
-    for c in recorder.columns(["time", "rope_position"], chunk=_ROPE_CHUNK):
-        t = np.asarray(c["time"], float)
-        if t.size:
-            d, i, r = rope_clearance(obstacles, c["rope_position"], rope_radius)
-            if d < rope[0]:
-                rope = (d, i, float(t[r]))
-    out = {
+        d, i, r = rope_clearance(obstacles, c["rope_position"], rope_radius)
+        if d < rope[0]:
+            rope = (d, i, float(t[r]))
+    return {
         "obstacle_clearance_min_m": best[0] if best[1] >= 0 else math.nan,
         "obstacle_clearance_min_t_s": best[2],
         "obstacle_clearance_min_obstacle": obstacles[best[1]].name if best[1] >= 0 else None,
@@ -102,4 +100,3 @@ def obstacle_summary(
         "obstacle_clearance_rope_min_t_s": rope[2],
         "obstacle_clearance_rope_min_obstacle": obstacles[rope[1]].name if rope[1] >= 0 else None,
     }
-    return out

@@ -207,6 +207,42 @@ def test_sigint_at_random_moments_never_raises_inside_compiled_code(tmp_path):
         assert s["status"] == "interrupted" and s["signal"] == "SIGINT"
 
 
+SIGINT_AT_FOLDER_CHECK = textwrap.dedent("""\
+    import os, signal, sys
+    from cranedyn import runner
+    from cranedyn.scenario import load_scenario
+    real = runner.check_writable
+    def check_then_signal(*a, **k):  # the signal lands while the folder is checked
+        os.kill(os.getpid(), signal.SIGINT)
+        return real(*a, **k)
+    runner.check_writable = check_then_signal
+    try:
+        res = runner.run_scenario(load_scenario(sys.argv[1]), sys.argv[2], warn=lambda m: None)
+        print(res.status, res.signal)
+    except BaseException as err:  # what the test must never see
+        print("EXCEPTION", type(err).__name__)
+    """)
+
+
+def test_sigint_while_the_folder_is_checked_ends_interrupted(tmp_path):
+    """The CI failure of stop 23: a SIGINT 56 ms after a run was called, on a loaded
+    machine, landed before the handlers were in (while the output folder was checked and
+    locked) and escaped as a KeyboardInterrupt. The handlers now cover the whole call:
+    the same signal, sent from inside the folder check, ends the run "interrupted" with
+    readable results."""
+    script = write(tmp_path, SIGINT_AT_FOLDER_CHECK, "early.py")
+    out = tmp_path / "res"
+    r = subprocess.run(
+        [sys.executable, str(script), str(write(tmp_path, SLOW)), str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.stdout.split() == ["interrupted", str(int(signal.SIGINT))], r.stdout + r.stderr
+    s = readable(out)
+    assert s["status"] == "interrupted" and s["signal"] == "SIGINT"
+
+
 # ---------------------------------------------------------------- failures
 
 

@@ -307,32 +307,36 @@ def run_scenario(
     """
     warn = warn or _stderr_warning
     out = pathlib.Path(out_dir)
-    try:
-        make_output_folder(out, option)
-        check_writable(out, option)
-    except ValueError as err:
-        raise RunRefused(str(err)) from None
-    lock = RunLock(out)
-    try:
-        lock.acquire()
-    except FolderLocked as err:
-        raise RunRefused(f"{option} = {str(out)!r}: {err.reason}") from None
-    except OSError as err:
-        raise RunRefused(
-            f"{option} = {str(out)!r}: cannot make the run lock ({err.strerror or err})"
-        ) from None
-    notes: list[str] = []
-    if lock.stale:
-        notes.append(lock.stale_message())
-        warn(notes[-1])
+    # the handlers go in first: a signal that lands while the folder is checked and
+    # locked (tens of ms on a loaded machine) is then recorded like one mid-run, and the
+    # run ends "interrupted" at its first check, instead of a KeyboardInterrupt
+    # escaping from the folder code
     signals = StopSignals() if handle_signals else StopSignals(())
-    try:
-        with signals:
+    with signals:
+        try:
+            make_output_folder(out, option)
+            check_writable(out, option)
+        except ValueError as err:
+            raise RunRefused(str(err)) from None
+        lock = RunLock(out)
+        try:
+            lock.acquire()
+        except FolderLocked as err:
+            raise RunRefused(f"{option} = {str(out)!r}: {err.reason}") from None
+        except OSError as err:
+            raise RunRefused(
+                f"{option} = {str(out)!r}: cannot make the run lock ({err.strerror or err})"
+            ) from None
+        notes: list[str] = []
+        if lock.stale:
+            notes.append(lock.stale_message())
+            warn(notes[-1])
 
-            def stop() -> str | None:
-                reason = signals() or (should_stop() if should_stop is not None else None)
-                return str(reason) if reason else None
+        def stop() -> str | None:
+            reason = signals() or (should_stop() if should_stop is not None else None)
+            return str(reason) if reason else None
 
+        try:
             return _run_locked(
                 scenario,
                 out,
@@ -345,8 +349,8 @@ def run_scenario(
                 notes=notes,
                 option=option,
             )
-    finally:
-        lock.release()
+        finally:
+            lock.release()
 
 
 def _run_locked(

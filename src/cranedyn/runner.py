@@ -7,7 +7,8 @@ summary.json and scenario.toml. Every way a run can end leaves valid, readable r
 and a summary whose ``status`` says how (docs/outputs.md):
 
     completed | solver-failure | interrupted | out-of-disk | write-failure |
-    structure-overloaded | rope-overloaded | hook-on-ground | payload-on-ground | hook-at-sheave
+    structure-overloaded | rope-overloaded | sling-overloaded | hook-on-ground |
+    payload-on-ground | hook-at-sheave
 
 (and "killed", written by ``cranedyn recover`` for a run that could not say it itself).
 SIGINT, SIGTERM and SIGHUP are caught by handlers that only set a flag; the time loop

@@ -124,16 +124,17 @@ def payload_spec(s: Scenario) -> PayloadSpec | None:
     if p.hook_block is not None:
         hb = p.hook_block
         hook = HookBlock(_body(s.hook.hook_mass, hb), hb.rope_point, hb.hook_points)
-    slings = tuple(
-        Sling(sg.attach, sg.length, p.sling_EA if sg.EA is None else sg.EA, sg.hook_point)
-        for sg in p.slings
-    )
+    slings = []
+    for sg in p.slings:
+        EA = p.sling_EA if sg.EA is None else sg.EA
+        brk = EA * p.sling_breaking_strain if sg.breaking_load is None else sg.breaking_load
+        slings.append(Sling(sg.attach, sg.length, EA, sg.hook_point, brk))
     hook_CdA = (
         0.0 if p.hook_block is None else p.hook_block.drag_coefficient * p.hook_block.drag_area
     )
     return PayloadSpec(
         _body(p.mass, p),
-        slings,
+        tuple(slings),
         hook,
         p.yaw,
         p.rigidity_frequency,

@@ -1085,6 +1085,15 @@ class SlingSpec(_Section):
     EA: float | None = F(
         None, "Axial stiffness (none: payload.sling_EA)", "N", "1e3 .. 1e11", ge=1e3, le=1e11
     )
+    breaking_load: float | None = F(
+        None,
+        "Tension at which the sling breaks: a run that reaches it ends with status "
+        "'sling-overloaded' (none: EA times payload.sling_breaking_strain)",
+        "N",
+        "1e2 .. 1e9",
+        ge=1e2,
+        le=1e9,
+    )
     hook_point: int = F(
         0,
         "Index of the hook point it hangs from (payload.hook_block.hook_points; "
@@ -1163,6 +1172,15 @@ class PayloadSection(_Section):
     )
     slack_strain: float = F(
         1e-4, "Tension-only blend strain of the slings", "-", "0 < eps <= 1e-2", gt=0, le=1e-2
+    )
+    sling_breaking_strain: float = F(
+        0.02,
+        "Axial strain at which a sling without its own breaking_load breaks (its breaking "
+        "load is EA times this): a run that reaches it ends with status 'sling-overloaded'",
+        "-",
+        "0 < eps <= 0.2",
+        gt=0,
+        le=0.2,
     )
     # the slings' material damping (docs/payload.md §2; 0: elastic slings)
     sling_damping_time: float = F(

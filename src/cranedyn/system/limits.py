@@ -29,6 +29,12 @@ Checked after every time step (and at the static start) by ``system.simulation.r
   a rigorous bound that costs one dot product of length n_modes. Only when the bound
   reaches the yield stress are the exact stresses computed (and eta_0 moved there).
   So the exceedance is found on the step where it happens, not at a later output.
+* ``sling-overloaded``: with ``[payload]``, a sling's tension above its
+  ``breaking_load`` [N] (``payload.Sling``; from the scenario: its own
+  ``breaking_load`` or EA times ``payload.sling_breaking_strain``), checked by
+  ``payload_loop``'s checker (:func:`sling_overloaded`) on the tensions of the tension-only
+  sling law. A sling that fails drops its share onto the others at once, so a run cannot
+  go on meaningfully past it.
 * ``hook-on-ground``: the hook's z below ``ground_z`` [m] (z = 0 is the ground: the
   T8063 mast foot, and the rigid track's height is measured from it).
 * ``payload-on-ground``: with ``[payload]``, the lowest point of the payload body (its
@@ -49,6 +55,7 @@ is listed in the run's summary (``runner``), not checked here.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
@@ -79,6 +86,7 @@ class ModalStructure(ModalBasis, Protocol):
 STATUSES = (
     "structure-overloaded",
     "rope-overloaded",
+    "sling-overloaded",
     "hook-on-ground",
     "payload-on-ground",
     "hook-at-sheave",
@@ -310,6 +318,27 @@ def body_on_ground(
         g,
         f"{what} is on the ground: its lowest point z = {z:.3f} m < {g:.3f} m at t = {t:.3f} s",
     )
+
+
+def sling_overloaded(
+    t: float, tensions: np.ndarray, breaking: Sequence[float | None]
+) -> list[Reached]:
+    """The slings whose tension (n,) [N] at time t [s] is above their breaking load
+    [N] (None: that sling is not checked), as ``sling-overloaded`` limits, the most
+    loaded relative to its breaking load first (a non-finite tension counts as reached,
+    before any finite one)."""
+    over = []
+    for k, (T, b) in enumerate(zip(tensions, breaking, strict=True)):
+        T = float(T)
+        if b is None or b >= T:
+            continue
+        ratio = T / b if math.isfinite(T) else math.inf
+        msg = (
+            f"sling {k} is overloaded: tension {T / 1e3:.3f} kN > its breaking load "
+            f"{b / 1e3:.3f} kN at t = {t:.3f} s"
+        )
+        over.append((ratio, Reached("sling-overloaded", t, T, float(b), msg)))
+    return [r for _, r in sorted(over, key=lambda x: -x[0])]
 
 
 @njit(cache=True)

@@ -178,12 +178,15 @@ class HookBlock:
 class Sling:
     """A tension-only sling of unstretched length [m] and axial stiffness EA [N] from a
     hook point (index into ``HookBlock.hook_points``; 0 with the point-mass hook) to the
-    payload point ``attach`` (body axes, offset from its centre of mass [m])."""
+    payload point ``attach`` (body axes, offset from its centre of mass [m]).
+    breaking_load [N]: the tension at which it breaks (the plausibility limit
+    ``sling-overloaded``, ``payload_loop.PayloadLimitChecker``); None: not checked."""
 
     attach: tuple[float, float, float]
     length: float
     EA: float
     hook_point: int = 0
+    breaking_load: float | None = None
 
     def __post_init__(self) -> None:
         _vec3(self.attach, "sling attach")
@@ -191,6 +194,9 @@ class Sling:
             raise ValueError(f"sling length = {self.length!r}: must be > 0 [m]")
         if not (math.isfinite(self.EA) and self.EA > 0):
             raise ValueError(f"sling EA = {self.EA!r}: must be > 0 [N]")
+        b = self.breaking_load
+        if b is not None and not (math.isfinite(b) and b > 0):
+            raise ValueError(f"sling breaking_load = {b!r}: must be > 0 [N] (or None)")
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,14 @@ from ..integrate.dynamics import State, StepStats
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneModel, CraneParts, CraneWorkspace
-from .limits import STATUSES, LimitChecker, PlausibilityLimits, Reached, body_on_ground
+from .limits import (
+    STATUSES,
+    LimitChecker,
+    PlausibilityLimits,
+    Reached,
+    body_on_ground,
+    sling_overloaded,
+)
 from .payload import (
     PayloadEnergyAccounts,
     PayloadRemesher,
@@ -84,8 +91,13 @@ class PayloadLimitChecker(LimitChecker):
         """Every limit reached by the crane's share ``state`` and by its bodies."""
         out = super().check(model, state)
         system, full = getattr(state, "system", None), getattr(state, "full", None)
-        if system is None or full is None or self.limits.ground_z is None:
+        if system is None or full is None:
             return out
+        breaking = [s.breaking_load for s in system.spec.slings]
+        if any(b is not None for b in breaking):
+            out.extend(sling_overloaded(float(state.t), system.sling_tensions(full.q), breaking))
+        if self.limits.ground_z is None:
+            return sorted(out, key=lambda r: STATUSES.index(r.status))
         z = system.lowest_heights(full.q)
         names = (["the hook block"] if system.spec.hook is not None else []) + ["the payload"]
         for zb, name in zip(z, names, strict=True):

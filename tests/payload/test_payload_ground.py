@@ -106,3 +106,29 @@ def test_a_run_whose_payload_touches_the_ground_stops_with_the_limits_message():
     assert e.value < ground and e.limit == ground
     assert e.message.startswith("the payload is on the ground: its lowest point z = ")
     assert [r.status for r in e.reached] == ["payload-on-ground"]  # not the rope's end
+
+
+def test_a_hook_block_below_the_ground_is_hook_on_ground_listed_first():
+    # the ground put 5 cm above the hook block's lowest corner at rest: both bodies are
+    # below it (the payload hangs lower still), so the static start's check lists both,
+    # the block's as "hook-on-ground" (which precedes payload-on-ground in STATUSES)
+    from cranedyn.system.payload import HookBlock
+
+    hook = HookBlock(RigidBody.box(800.0, (1.0, 0.8, 0.6)))
+    spec = PayloadSpec(BODY, SLINGS, hook)
+    sys_ = rig.system(5.0, 0.0, spec)  # the block carries its own mass
+    st = sys_.static_start()
+    z_block, z_payload = (float(z) for z in sys_.lowest_heights(st.q))
+    assert z_payload < z_block  # the payload hangs below the block
+    ground = z_block + 0.05
+    crane = sys_.crane
+    with pytest.raises(LimitReached) as err:
+        run_with_payload(
+            crane.parts, crane.mesh, 0.1, 0.02, generalized_alpha(0.8), 1, spec=spec,
+            state=st, limits=PlausibilityLimits(ground_z=ground),
+        )  # fmt: skip
+    e = err.value
+    assert [r.status for r in e.reached] == ["hook-on-ground", "payload-on-ground"]
+    assert e.status == "hook-on-ground" and e.t == 0.0
+    assert e.value == pytest.approx(z_block, abs=1e-9)
+    assert e.message.startswith("the hook block is on the ground: its lowest point z = ")

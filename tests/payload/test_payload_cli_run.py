@@ -319,3 +319,26 @@ def test_paraview_export_draws_the_bodies_at_the_recorded_poses(cli_run):
     beam = m0.points[m0.cells_dict["hexahedron"][1]]
     axis = np.linalg.svd(beam - beam.mean(axis=0))[2][0]  # the box's long axis
     assert abs(abs(axis @ np.array([math.cos(0.3), math.sin(0.3), 0.0])) - 1) < 1e-6
+
+
+def test_animation_draws_the_bodies(cli_run, tmp_path):
+    # the animation's body layer is the x-z projection of the ParaView bodies: per output
+    # 12 edges for each of the two boxes (lifting beam, beam) and one line per sling; the
+    # payload's edges are centred on its recorded centre (x, z) (the corners are c + R a,
+    # sum a = 0, and every corner is on three edges), and the animation is written
+    from cranedyn.io.payload_vtk import body_frames
+    from cranedyn.io.results import load_results as load
+    from cranedyn.viz.animate import animate, body_segments
+
+    rc, out = cli_run
+    assert rc == 0
+    r = load(out)
+    frames = body_frames(r)
+    assert frames is not None
+    c = np.column_stack([r.series(f"payload_centre_{a}") for a in "xz"])
+    for i in (0, len(r.time) - 1):
+        seg = body_segments(frames, i)
+        assert seg.shape == (12 + 12 + 2, 2, 2)
+        np.testing.assert_allclose(seg[12:24].reshape(-1, 2).mean(axis=0), c[i], atol=1e-9)
+    paths = animate(r, tmp_path / "fig", max_frames=3)
+    assert paths and all(p.stat().st_size > 0 for p in paths)

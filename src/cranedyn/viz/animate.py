@@ -1,5 +1,7 @@
 """Animation of the crane and rope in the x-z plane: a GIF (matplotlib PillowWriter),
-or, without pillow, a numbered PNG frame sequence."""
+or, without pillow, a numbered PNG frame sequence. A [payload] run's hook block and
+payload are drawn as the x-z projection of their boxes' twelve edges, with the slings
+(the bodies of the ParaView export, ``io.payload_vtk.BodyFrames``)."""
 
 from __future__ import annotations
 
@@ -10,8 +12,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.collections import LineCollection
 from matplotlib.colors import Normalize
 
+from ..io.payload_vtk import BodyFrames, body_frames
 from ..io.results import Results
 from .snapshots import _segments, auto_scale, draw_crane, draw_rope, set_rope
 
@@ -22,6 +26,23 @@ def have_pillow() -> bool:
     except ImportError:
         return False
     return True
+
+
+# the twelve edges of a VTK hexahedron (0-1-2-3 one face, 4-5-6-7 the opposite one)
+_HEX_EDGES = np.array(
+    [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4], [0, 4], [1, 5], [2, 6], [3, 7]]
+)
+
+
+def body_segments(frames: BodyFrames, i: int) -> np.ndarray:
+    """The bodies of output i as x-z segments (n, 2, 2) [m]: the twelve edges of each
+    body's box (hook block first, then the payload), then each sling."""
+    pts, cells, _ = frames.mesh(i)
+    xz = pts[:, [0, 2]]
+    hexes = dict(cells)["hexahedron"]
+    lines = dict(cells)["line"]
+    edges = [h[_HEX_EDGES] for h in hexes] + [lines]
+    return xz[np.concatenate(edges)]
 
 
 def frame_indices(r: Results, max_frames: int) -> list[int]:
@@ -52,6 +73,11 @@ def animate(
     # hold the rope's own artists (not a slice of ax.lines, whose order depends on what
     # was drawn before) so that each frame moves the rope, the hook and the trolley
     rope_artists = draw_rope(ax, r.rope(idx[0]))
+    bodies = body_frames(r)
+    body_lines = None
+    if bodies is not None:
+        body_lines = LineCollection(list(body_segments(bodies, idx[0])), colors="C1", lw=1.0)
+        ax.add_collection(body_lines)
     if lc is not None:
         fig.colorbar(lc, ax=ax, shrink=0.8).set_label(
             f"structure displacement |u| [m]\nfrom {r.reference_state}"
@@ -72,6 +98,9 @@ def animate(
             lc.set_segments(list(_segments(r, i, scale)[order]))
             lc.set_array(v[order])
         set_rope(rope_artists, r.rope(i))
+        if body_lines is not None:
+            assert bodies is not None
+            body_lines.set_segments(list(body_segments(bodies, i)))
         trace.set_data(px[: i + 1], pz[: i + 1])
         title.set_text(f"{r.name}: t = {t[i]:.2f} s ({what})")
 

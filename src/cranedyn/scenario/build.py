@@ -68,7 +68,7 @@ from ..system.reeving import Reeving, RopePath, reeving_of
 from ..system.rope import RemeshRule, RopeMesh
 from ..system.track import RigidTrack
 from .errors import ScenarioError
-from .payload import hung_mass, payload_spec, rope_end_mass
+from .payload import hung_mass, payload_spec, planned_rise, rope_end_mass
 from .schema import (
     ConstantLaw,
     ConstantSpeedLaw,
@@ -165,11 +165,13 @@ def _path(spec: PathSpec, scenario: Scenario, z_track: ZTrack) -> Path:
             raise TypeError(f"unknown path spec {spec!r}")
     except (ValueError, TableError) as err:
         raise ScenarioError(f"{where}: {err}") from None
+    # heights relative to the track, and the payload's path raised to its rope end's
+    # (payload.path_point = "payload"): one offset
+    dz = planned_rise(scenario)
     if spec.heights == "track":
         x0 = float(path.start_point[0])
-        z0 = float(track_function(z_track)(np.array([x0]))[0][0])
-        path = OffsetPath(path, 0.0, z0)
-    return path
+        dz += float(track_function(z_track)(np.array([x0]))[0][0])
+    return OffsetPath(path, 0.0, dz) if dz != 0.0 else path
 
 
 def _track(scenario: Scenario, z_track: ZTrack | None) -> ZTrack:
@@ -186,6 +188,7 @@ def path3d(scenario: Scenario, z_track: ZTrack | None = None) -> WaypointPath3D 
     assert isinstance(spec, Path3DSpec)
     zt = _track(scenario, z_track)
     pts = np.array(spec.points, float)
+    pts[:, 2] += planned_rise(scenario)  # the payload's path -> its rope end's
     if spec.heights == "track":
         pts[:, 2] += float(track_function(zt)(np.array([pts[0, 0]]))[0][0])
     limits = tuple(

@@ -50,6 +50,12 @@ def check_payload(s: Scenario) -> list[str]:
             "hook.hook_mass: 0 kg with payload.hook_block; allowed: > 0 kg (the rigid hook "
             "block's mass)"
         )
+    if p.path_point == "payload" and s.motion.path is None and s.motion.path3d is None:
+        errors.append(
+            "payload.path_point: 'payload' without motion.path or motion.path3d (the "
+            "trolley and hoist laws are the drives' own: the hoist law is the rope's "
+            "length); allowed: 'rope_end', or give the payload's path"
+        )
     hb = p.hook_block
     if hb is not None and hb.drag_area > 0 and s.wind is not None and s.wind.CdA > 0:
         # the block's drag on its own points, and the rope end's hook drag: counted twice
@@ -112,6 +118,20 @@ def check_payload_ground(s: Scenario, rope: PlannedLaw, hoist_key: str) -> list[
         f"{depth:.6g} m = {zt - depth:.6g} m (the rope end at z >= {depth:.6g} m), or "
         "shorter payload.slings"
     ]
+
+
+def planned_rise(s: Scenario) -> float:
+    """How far [m] the scenario's path is raised to become the rope end's path: the
+    rigging's drop d (``rigging_drop``) when ``payload.path_point = "payload"`` (the path
+    given is the payload's centre, so the rope's end must run d above it), else 0. 0 too
+    when the rigging cannot hang (a sling shorter than its span: the build says so)."""
+    spec = payload_spec(s)
+    if spec is None or s.payload is None or s.payload.path_point != "payload":
+        return 0.0
+    try:
+        return rigging_drop(spec)
+    except ValueError:
+        return 0.0
 
 
 def payload_spec(s: Scenario) -> PayloadSpec | None:

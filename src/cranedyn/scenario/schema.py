@@ -1202,6 +1202,13 @@ class PayloadSection(_Section):
     drag_area: float = F(
         0.0, "Projected area of the payload facing the wind", "m^2", "0 .. 200", ge=0, le=200
     )
+    # what motion.path / motion.path3d places (docs/payload.md §5, "Planning")
+    path_point: Literal["rope_end", "payload"] = F(
+        "rope_end",
+        "The point motion.path or motion.path3d gives: the rope's end, or the payload's "
+        "centre of mass (the drives then planned with the rigging's drop)",
+        allowed="'rope_end' or 'payload' (with motion.path or motion.path3d)",
+    )
 
     @model_validator(mode="after")
     def _checks(self) -> Any:

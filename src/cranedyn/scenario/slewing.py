@@ -17,6 +17,7 @@ from ..motion import TableError, ZTrack, read_csv_columns, track_function
 from ..motion.paths3d import COORDINATES, TablePath3D
 from ..motion.speed_drive import CommandedDrive, DriveLimits
 from .errors import ScenarioError
+from .payload import planned_rise
 from .schema import Path3DTableSpec, Scenario, SlewDriveLaw, drive_command_problems
 
 __all__ = ["drive_limits", "path3d_table", "slew_drive_law"]
@@ -68,6 +69,7 @@ def path3d_table(spec: Path3DTableSpec, scenario: Scenario, z_track: ZTrack) -> 
             cols = {c: np.asarray(getattr(spec, c), float) for c in names}
             name = "inline 3D path table"
         t, a, b, z = (np.asarray(cols[c], float) for c in names)
+        z = z + planned_rise(scenario)  # the payload's path -> its rope end's
         if spec.heights == "track" and a.size:
             r0 = float(np.hypot(a[0], b[0])) if spec.coordinates == "cartesian" else float(a[0])
             z = z + float(track_function(z_track)(np.array([r0]))[0][0])

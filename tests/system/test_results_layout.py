@@ -66,3 +66,39 @@ def test_copied_layout_equals_written(tmp_path, monkeypatch):
     third._create(7)
     third._close()
     _compare(_layout(tmp_path / "a.nc"), _layout(tmp_path / "c.nc"))
+
+
+def test_grown_dimensions_are_h5netcdfs(tmp_path, monkeypatch):
+    """The appends grow the unlimited dimensions with h5py alone (``_Store._grow``): the
+    datasets and axes they resize are those h5netcdf's ``resize_dimension`` would (every
+    variable on the dimension, and its scale), and the file reads back as netCDF."""
+    monkeypatch.setenv("CRANEDYN_CACHE", str(tmp_path / "cache"))
+    series = [*SERIES, ("extra_m", "m", "an extra column")]
+    for n_modes in (0, 5):
+        path = tmp_path / f"m{n_modes}.nc"
+        store = _Store(path, series)
+        store._create(n_modes)
+        with h5netcdf.File(path, "r") as f:
+            for dim in ("time", "rope_node"):
+                want = {
+                    (name, var.dimensions.index(dim))
+                    for name, var in f.variables.items()
+                    if dim in var.dimensions
+                }
+                if dim not in f.variables:  # a dimension without a variable: its scale
+                    want.add((dim, 0))
+                assert set(store._dimension_axes(dim)) == want, (n_modes, dim)
+        rows = [{"time": t, **{name: t for name, _, _ in series}} for t in (0.0, 0.5)]
+        etas = [np.full(n_modes, 2.0)] * 2 if n_modes else []
+        store._append(
+            rows, [1, 2], etas, [np.ones((3, 3)), np.ones((5, 3))], etas, [np.ones((3, 3))] * 2
+        )
+        store.finish(path, {"software": "cranedyn", "status": "completed"})
+        with h5netcdf.File(path, "r") as f:
+            assert f.dimensions["time"].size == 2 and f.dimensions["rope_node"].size == 5
+            assert (
+                f["rope_position"].shape == (2, 5, 3) and np.isnan(f["rope_position"][0, 3:]).all()
+            )
+            assert f["extra_m"][1] == 0.5 and f.attrs["status"] == "completed"
+            if n_modes:
+                assert f["eta"].shape == (2, n_modes)

@@ -104,16 +104,15 @@ class _Store:
     def __init__(self, path: pathlib.Path, series: Sequence[tuple[str, str, str]] = SERIES):
         self.path = pathlib.Path(path)
         self.series = list(series)  # (name, unit, long name) of the scalar series
-        # the file through two public APIs: h5netcdf (netCDF dimensions, variables and
-        # attributes) over an h5py.File opened here (the datasets' rows: reads and
-        # writes without h5netcdf's per-access dimension checks, and the flush to disk)
+        # the file, opened with h5py: h5netcdf writes the empty layout (``_write_layout``:
+        # the netCDF dimensions, variables and attributes) and nothing after it, as the
+        # appends only write rows and grow the unlimited dimensions (``_grow``); opening
+        # the file with h5netcdf reads its whole structure (~30 ms, a few % of a
+        # paper-straight run), and an append-mode h5netcdf file writes nothing itself
         self.h5: h5py.File | None = None
         # the datasets, opened once and kept while the file is open: an h5py object
         # freed on a full disk makes HDF5 retry its failing writes (and can crash)
         self._ds: dict[str, h5py.Dataset] = {}
-        # (variable, its time axis) of every variable on the time dimension (``_grow_time``)
-        self._time_axes: list[tuple[str, int]] | None = None
-        self.f: h5netcdf.File | None = None
         self.n = 0  # rows on disk
         self.n_nodes = 0  # size of the rope_node dimension
         self.n_modes: int | None = None
@@ -131,16 +130,30 @@ class _Store:
             try:
                 shutil.copyfile(template, self.path)
                 self.h5 = h5py.File(self.path, "r+", rdcc_nbytes=self.CACHE_BYTES)
-                self.f, self.n_modes = h5netcdf.File(self.h5, "a"), n_modes
+                self.h5["time"]  # a readable layout (else: written here)
+                self.n_modes = n_modes
                 return
             except Exception:  # unreadable or removed meanwhile: write the layout here
                 if self.h5 is not None:
                     self.h5.close()
-                self.h5 = self.f = None
+                self.h5 = None
         self._write_layout(self.path, n_modes)
         _cache_layout(self.path, self.series, n_modes)
         self.h5 = h5py.File(self.path, "r+", rdcc_nbytes=self.CACHE_BYTES)
-        self.f, self.n_modes = h5netcdf.File(self.h5, "a"), n_modes
+        self.n_modes = n_modes
+
+    def _dimension_axes(self, dim: str) -> list[tuple[str, int]]:
+        """(dataset, its axis along ``dim``) of every dataset on the unlimited dimension
+        ``dim`` ("time" or "rope_node") of ``_write_layout``'s file: the variables on it
+        and its dimension scale ("time" is its own scale; "rope_node", a dimension without
+        a variable, has a scale dataset of that name). What h5netcdf's
+        ``resize_dimension`` resizes (tests/system/test_results_layout.py compares)."""
+        if dim == "time":
+            names = ["time", *(name for name, _, _ in self.series), *ROPE_FIELDS]
+            names += [*(MODAL_FIELDS if self.n_modes else ()), "peak_stress_element"]
+            return [(name, 0) for name in names]
+        assert dim == "rope_node", dim
+        return [("rope_node", 0), *((name, 1) for name in ROPE_FIELDS)]
 
     def _write_layout(self, path: pathlib.Path, n_modes: int) -> None:
         """Write the empty file of this store's layout at ``path`` (closed after)."""
@@ -187,15 +200,15 @@ class _Store:
     def _append(self, rows, peak, eta, nodes, eta_dot, node_v) -> None:
         if self.closed:
             raise RuntimeError(f"{self.path} is complete: a finished recorder takes no more rows")
-        if self.f is None:
+        if self.h5 is None:
             self._create(eta[0].size if eta else 0)
-        f, h5, i0, k = self.f, self.h5, self.n, len(rows)
-        assert f is not None and h5 is not None
+        h5, i0, k = self.h5, self.n, len(rows)
+        assert h5 is not None
         i1 = i0 + k
-        self._grow_time(i1)
+        self._grow("time", i1)
         nmax = max(len(x) for x in nodes)
         if nmax > self.n_nodes:
-            f.resize_dimension("rope_node", nmax)
+            self._grow("rope_node", nmax)
             self.n_nodes = nmax
         w = self._write_rows
         w("time", i0, np.array([r["time"] for r in rows], float))
@@ -210,24 +223,15 @@ class _Store:
             w("eta", i0, np.array(eta, float))
             w("eta_dot", i0, np.array(eta_dot, float))
         w("peak_stress_element", i0, np.array(peak, np.int64))
-        f.flush()  # h5netcdf's own metadata
-        h5.flush()  # and HDF5's buffers to disk: a killed run leaves a readable file
+        h5.flush()  # HDF5's buffers to disk: a killed run leaves a readable file
         self.n = i1
 
-    def _grow_time(self, n: int) -> None:
-        """Resize the time dimension to n rows: what h5netcdf's ``resize_dimension``
-        does (the dimension's scale, the coordinate variable ``time``, and every variable
-        on it, along their time axis), on the datasets this store keeps open, whose list
-        and time axes are read once from the file's netCDF variables (h5netcdf resolves
-        each variable's HDF5 object reference at every resize: ~1 ms per append)."""
-        if self._time_axes is None:
-            assert self.f is not None
-            self._time_axes = [
-                (name, var.dimensions.index("time"))
-                for name, var in self.f.variables.items()
-                if "time" in var.dimensions
-            ]
-        for name, axis in self._time_axes:
+    def _grow(self, dim: str, n: int) -> None:
+        """Resize the unlimited dimension ``dim`` to n: what h5netcdf's
+        ``resize_dimension`` does (its scale and every variable on it, along their axis
+        on it), on the datasets this store keeps open (h5netcdf resolves each variable's
+        HDF5 object reference at every resize: ~1 ms per append)."""
+        for name, axis in self._dimension_axes(dim):
             ds = self._dataset(name)
             shape = list(ds.shape)
             if shape[axis] != n:
@@ -252,19 +256,14 @@ class _Store:
         that still cannot be closed is left as it was at its last flush (``readable``
         says whether that opens); its h5py objects are kept alive, so that freeing them
         does not make HDF5 retry the failing writes."""
-        if self.f is not None:
+        if self.h5 is not None:
+            with contextlib.suppress(Exception):
+                self._grow("time", self.n)
             try:
-                if self.f.dimensions["time"].size != self.n:
-                    self.f.resize_dimension("time", self.n)
+                self.h5.close()
             except Exception:
-                pass
-            try:
-                self.f.close()
-                if self.h5 is not None:
-                    self.h5.close()
-            except Exception:
-                _UNCLOSABLE.append((self.f, self.h5, self._ds))
-            self.f = self.h5 = None
+                _UNCLOSABLE.append((self.h5, self._ds))
+            self.h5 = None
             self._ds = {}
         self.closed = True
 
@@ -298,12 +297,10 @@ class _Store:
         return self.h5
 
     def _close(self) -> None:
-        """Close the file (both handles; the h5netcdf one first, it writes metadata)."""
-        if self.f is not None:
-            self.f.close()
+        """Close the file."""
         if self.h5 is not None:
             self.h5.close()
-        self.f = self.h5 = None
+        self.h5 = None
         self._ds = {}  # after the close (which closed them): no write when they are freed
 
     def finish(self, target: pathlib.Path, attrs: dict, update_closed: bool = True) -> None:
@@ -311,7 +308,7 @@ class _Store:
         A store closed before (``abort``, a recovered file) gets its attributes set
         by reopening it, unless update_closed is false (after a failed write: the
         file is only moved)."""
-        if self.f is None and not self.closed:
+        if self.h5 is None and not self.closed:
             self._create(0)
         if self.closed:  # finished before: only move the file
             self._close()
@@ -319,8 +316,14 @@ class _Store:
                 with h5netcdf.File(self.path, "a") as f:
                     f.attrs.update(attrs)
         else:
-            assert self.f is not None
-            self.f.attrs.update(attrs)
+            assert self.h5 is not None
+            if all(isinstance(v, str) and k.islower() and k[0] != "_" for k, v in attrs.items()):
+                # what h5netcdf's attributes do with a str in a NETCDF4 file: h5py's
+                # (reserved netCDF names, _* and upper case, and other values: h5netcdf)
+                self.h5.attrs.update(attrs)
+            else:
+                with h5netcdf.File(self.h5, "a") as f:
+                    f.attrs.update(attrs)
             self._close()
         self.closed = True
         target = pathlib.Path(target)
@@ -330,7 +333,7 @@ class _Store:
             self.path = target
 
 
-_UNCLOSABLE: list = []  # (h5netcdf, h5py) files whose close failed (see ``_Store.abort``)
+_UNCLOSABLE: list = []  # (h5py file, its datasets) whose close failed (``_Store.abort``)
 
 
 # --- the empty results file of a layout, cached ---------------------------------------

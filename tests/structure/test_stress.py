@@ -129,3 +129,41 @@ def test_member_loop_equals_dense_recovery(crane):
             sig = N[:, None] / A[:, None] + My[:, None] * rec.zI - Mz[:, None] * rec.yI
             best = np.maximum(best, np.max(np.sqrt(sig**2 + 3 * tau[:, None] ** 2), axis=1))
         np.testing.assert_allclose(got[c], best, rtol=1e-12, atol=0)
+
+
+def test_member_loop_nan_rule(crane):
+    """A NaN at any recovery point makes the member's peak NaN, whatever the other points
+    give (the loop's peaks propagate NaN: ``np.maximum``), an overflow gives inf, and the
+    members not touching the spoilt dofs keep their stresses, bit for bit; against the
+    recovery in numpy (np.max propagates NaN too)."""
+    from cranedyn.structure.stress import StressRecovery
+
+    m, _, _ = crane
+    rec = StressRecovery.of(m)
+    rng = np.random.default_rng(3)
+    U = rng.normal(scale=1e-3, size=(m.n_nodes * 6, 3))
+    clean = rec.peak_von_mises(U, self_weight=1.0)
+    spoilt = (10, 500, 900)
+    U[spoilt[0], 0], U[spoilt[1], 1], U[spoilt[2], 2] = np.nan, np.inf, 1e300
+    got = rec.peak_von_mises(U, self_weight=1.0)
+    with np.errstate(all="ignore"):
+        for c, dof in enumerate(spoilt):
+            # kT's zeros skipped, as the loop does (0 * NaN would spoil every end force)
+            prod = rec.kT * U[rec.dofs, c][:, None, :]
+            prod[rec.kT == 0] = 0.0
+            f = prod.sum(axis=2) - rec.f_sw
+            want = np.zeros(rec.n_elements)
+            for end, sg in ((0, -1.0), (1, 1.0)):
+                N, Vy, Vz, T, My, Mz = (sg * f[:, 6 * end + k] for k in range(6))
+                A, Wt, Avy, Avz = (rec.props[:, j] for j in (0, 3, 4, 5))
+                tau = np.abs(T) / Wt + np.sqrt((Vy / Avy) ** 2 + (Vz / Avz) ** 2)
+                sig = N[:, None] / A[:, None] + My[:, None] * rec.zI - Mz[:, None] * rec.yI
+                want = np.maximum(want, np.max(np.sqrt(sig**2 + 3 * tau[:, None] ** 2), axis=1))
+            touched = (rec.dofs == dof).any(axis=1)
+            assert np.array_equal(np.isnan(got[c]), np.isnan(want))
+            assert np.array_equal(np.isinf(got[c]), np.isinf(want))
+            assert not np.isfinite(got[c, touched]).all()
+            ok = np.isfinite(want)
+            np.testing.assert_allclose(got[c, ok], want[ok], rtol=1e-12, atol=0)
+            assert np.array_equal(got[c, ~touched], clean[c, ~touched])
+    assert np.isnan(got[0]).any() and np.isinf(got[2]).any()

@@ -480,6 +480,9 @@ class Recorder:
     ):
         self.path = path
         self._position3d = getattr(path, "position3d", None)  # a 3D (slewing) path's point
+        # a planar path's point at one time in Python floats (``Path.at``: the numbers of
+        # ``sample``, without its arrays: ~3 instead of ~15 us per output)
+        self._at = getattr(path, "at", None)
         # what is recorded of the crane besides the rope, trolley, energies and stresses:
         # the paper's points (payload_*, jib_tip_d*, cab_d*: columns of SERIES) and the
         # ``observables`` given (their columns follow SERIES)
@@ -549,7 +552,7 @@ class Recorder:
         # its planar view (x, z) is that point's x and z (``_Path3D.sample``: the same
         # sample3d at the same t), so the path is evaluated once
         if self._position3d is None:
-            (xi, zi), _, _ = self.path(state.t)
+            (xi, zi), _, _ = self.path(state.t) if self._at is None else self._at(state.t)
             ideal = np.array([xi, 0.0, zi])
         else:
             ideal = self._position3d(state.t)

@@ -88,9 +88,13 @@ class _Path3D(Path):
         """The ideal payload position (3,) [m] at t [s] (a new array)."""
         memo = self._pos
         if memo is None or memo[0] != t:
-            memo = (float(t), self.sample3d(np.asarray([t], float))[0][0])
+            memo = (float(t), self._point3d(np.asarray([t], float))[0])
             self._pos = memo
         return memo[1].copy()
+
+    def _point3d(self, t: np.ndarray) -> np.ndarray:
+        """``sample3d(t)``'s positions (n, 3) [m] (subclasses: without the rates)."""
+        return self.sample3d(t)[0]
 
     def sample(self, t: ArrayLike, /) -> LawSamples:
         p, pd, pdd = self.sample3d(t)
@@ -101,14 +105,19 @@ def _polar_to_xyz(r: LawSamples, th: LawSamples, z: LawSamples) -> LawSamples:
     """(p, p', p'') (n, 3) of x = r cos theta, y = r sin theta and z, by the chain rule."""
     (r0, r1, r2), (a0, a1, a2), (z0, z1, z2) = r, th, z
     c, s = np.cos(a0), np.sin(a0)
+    p = _polar_point(r0, c, s, z0)
     # e_r' = a' e_t, e_t' = -a' e_r: p' = r' e_r + r a' e_t,
     # p'' = (r'' - r a'^2) e_r + (2 r' a' + r a'') e_t
     vr, vt = r1, r0 * a1
     ar, at = r2 - r0 * a1 * a1, 2 * r1 * a1 + r0 * a2
-    p = np.stack([r0 * c, r0 * s, z0], -1)
     pd = np.stack([vr * c - vt * s, vr * s + vt * c, z1], -1)
     pdd = np.stack([ar * c - at * s, ar * s + at * c, z2], -1)
     return p, pd, pdd
+
+
+def _polar_point(r: np.ndarray, c: np.ndarray, s: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The points (n, 3) [m] x = r cos theta, y = r sin theta, z (c, s: cos and sin)."""
+    return np.stack([r * c, r * s, z], -1)
 
 
 class WaypointPath3D(_Path3D):
@@ -242,6 +251,12 @@ class WaypointPath3D(_Path3D):
     def sample3d(self, t: ArrayLike, /) -> LawSamples:
         r, th, z = self.cylindrical(np.atleast_1d(np.asarray(t, float)))
         return _polar_to_xyz(r, th, z)
+
+    def _point3d(self, t: np.ndarray) -> np.ndarray:
+        # the positions of ``sample3d`` (the same samples and expressions), without the
+        # rates and accelerations: the recorder's ideal point at each output (~48 -> ~20 us)
+        r, th, z = self.cylindrical(t)
+        return _polar_point(r[0], np.cos(th[0]), np.sin(th[0]), z[0])
 
 
 #: a 3D path at one time: ((r, r', r''), (theta, theta', theta''), (z, z', z'')), floats

@@ -53,6 +53,7 @@ TIMED += [
 AFTER = [
     (results.Recorder, "summary", "summary (path measures, peaks)"),
     (runner, "slew_summary", "slew summary"),
+    (runner, "obstacle_summary", "obstacle summary (site obstacles: hook, path, rope)"),
     (runner, "write_csv", "timeseries.csv"),
     (results._Store, "finish", "results.nc finished and moved"),
     (runner, "write_summary", "summary.json"),

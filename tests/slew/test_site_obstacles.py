@@ -154,3 +154,46 @@ def test_summary_clearance_of_the_simulated_rope_between_its_nodes():
             "obstacle_clearance_rope_min_m"
         ]
     )
+
+
+def test_rope_clearance_grouped_rows_equal_row_by_row():
+    """``rope_clearance`` measures the rows with the same node count and chord sampling
+    together: the same clearance, obstacle and row as measuring each row alone (the
+    chords sampled, ``min_clearance`` per row, the first strict minimum over the rows),
+    bit for bit, over rows with NaN padding, different node counts and chord lengths."""
+    import math
+
+    from cranedyn.io.obstacle_summary import ROPE_SAMPLE, rope_clearance
+    from cranedyn.motion.obstacles import Box, Cylinder, min_clearance
+
+    obstacles = [
+        Box("shed", (8.0, -3.0, 0.0), (12.0, 3.0, 6.0)),
+        Cylinder("silo", (20.0, 5.0), 2.5, 0.0, 15.0),
+    ]
+    rng = np.random.default_rng(11)
+    nodes = np.full((40, 9, 3), np.nan)
+    for r in range(40):
+        n = (2, 5, 9, 9, 1)[r % 5]
+        top = np.array([15.0 + rng.normal(), rng.normal(), 30.0])
+        step = rng.uniform(0.5, 3.5) * np.array([0.1, 0.05, -1.0])
+        nodes[r, :n] = top + np.arange(n)[:, None] * step + rng.normal(scale=0.2, size=(n, 3))
+    nodes[7, 3] = np.nan  # a NaN node inside a row: its chords join the nodes left
+
+    def row_by_row(nodes):
+        best = (math.inf, -1, -1)
+        for r, p in enumerate(nodes):
+            p = p[np.isfinite(p).all(axis=1)]
+            if len(p) < 2:
+                continue
+            a, b = p[:-1], p[1:]
+            m = max(1, math.ceil(float(np.linalg.norm(b - a, axis=1).max()) / ROPE_SAMPLE))
+            s = np.linspace(0.0, 1.0, m + 1)[None, :, None]
+            q = (a[:, None, :] + s * (b - a)[:, None, :]).reshape(-1, 3)
+            d, i, _ = min_clearance(obstacles, q, 0.02)
+            if d < best[0]:
+                best = (d, i, r)
+        return best
+
+    for rows in (nodes, nodes[::-1], nodes[:1], nodes[4:5]):
+        assert rope_clearance(obstacles, rows, 0.02) == row_by_row(rows)
+    assert rope_clearance(obstacles, nodes[4:5], 0.02) == (math.inf, -1, -1)

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ..motion import Path
-from ..motion.obstacles import Obstacle, clearances, min_clearance, path_positions
+from ..motion.obstacles import Obstacle, min_clearance, path_positions
 from .results import Recorder
 
 __all__ = ["ROPE_SAMPLE", "obstacle_summary", "rope_clearance"]
@@ -43,37 +43,17 @@ def rope_clearance(
     """(clearance [m], obstacle index, row index) of the closest approach of the rope
     surface to any obstacle over the rows of ``nodes`` (rows, n_nodes, 3) [m], NaN-padded
     rope node positions; the nodes joined by chords sampled at most ROPE_SAMPLE apart
-    (module docstring). (inf, -1, -1) when no row has two nodes.
-
-    The rows with the same node count and samples per chord are sampled and measured
-    together (one array expression for the group instead of one per row: ~20 times fewer
-    numpy calls); every sample point and distance is the same elementwise expression as
-    for the row alone, and the rows are compared in order, so the result is the same."""
-    groups: dict[tuple[int, int], list[tuple[int, np.ndarray]]] = {}
+    (module docstring). (inf, -1, -1) when no row has two nodes."""
+    best = (math.inf, -1, -1)
     for r, p in enumerate(np.asarray(nodes, float)):
         p = p[np.isfinite(p).all(axis=1)]
         if len(p) < 2:
             continue
         a, b = p[:-1], p[1:]
         m = max(1, math.ceil(float(np.linalg.norm(b - a, axis=1).max()) / ROPE_SAMPLE))
-        groups.setdefault((len(p), m), []).append((r, p))
-    per_row: dict[int, tuple[float, int]] = {}
-    for (_, m), rows in groups.items():
-        P = np.stack([p for _, p in rows])  # (g, n, 3)
-        a, b = P[:, :-1], P[:, 1:]
-        s = np.linspace(0.0, 1.0, m + 1)[None, None, :, None]
-        q = (a[:, :, None, :] + s * (b - a)[:, :, None, :]).reshape(-1, 3)
-        c = clearances(obstacles, q, rope_radius)  # (obstacles, g * samples)
-        # per row, obstacle-major as ``min_clearance`` flattens it: the first minimum
-        c = c.reshape(len(obstacles), len(rows), -1).transpose(1, 0, 2).reshape(len(rows), -1)
-        j = np.argmin(c, axis=1)
-        d = c[np.arange(len(rows)), j]
-        per_sample = c.shape[1] // max(len(obstacles), 1)
-        for (r, _), dr, jr in zip(rows, d.tolist(), j.tolist()):
-            per_row[r] = (dr, jr // per_sample)
-    best = (math.inf, -1, -1)
-    for r in sorted(per_row):
-        d, i = per_row[r]
+        s = np.linspace(0.0, 1.0, m + 1)[None, :, None]
+        q = (a[:, None, :] + s * (b - a)[:, None, :]).reshape(-1, 3)
+        d, i, _ = min_clearance(obstacles, q, rope_radius)
         if d < best[0]:
             best = (d, i, r)
     return best

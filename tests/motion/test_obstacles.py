@@ -72,3 +72,22 @@ def test_first_violation_and_min_clearance():
     assert min_clearance(obs, p, 1.0)[1:] == (1, 3)  # inside the cylinder by 0.5: -1.5
     assert min_clearance(obs, p, 1.0)[0] == pytest.approx(-1.5)
     assert first_violation(clearances(obs, p[:2], 0.0)) is None
+
+
+def test_combine_equals_the_stacked_norm_form():
+    """The distance's combination of the per-axis parts, written elementwise, gives the
+    numbers of its stacked form (np.linalg.norm and max over the last axis) bit for bit,
+    for 2 and 3 parts, any length, and a NaN part (NaN either way)."""
+    from cranedyn.motion.obstacles import _combine
+
+    rng = np.random.default_rng(5)
+    for n in (1, 2, 7, 8, 9, 64, 1000, 4099):
+        for k in (2, 3):
+            parts = [rng.standard_normal(n) * 10.0 ** rng.integers(-3, 4, n) for _ in range(k)]
+            if n > 8:
+                parts[1][3] = np.nan
+            q = np.stack(parts, -1)
+            want = np.linalg.norm(np.maximum(q, 0.0), axis=-1) + np.minimum(q.max(axis=-1), 0.0)
+            got = _combine(parts)
+            assert np.array_equal(got, want, equal_nan=True)
+            assert np.array_equal(np.isnan(got), np.isnan(want))

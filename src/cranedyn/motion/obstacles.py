@@ -42,8 +42,18 @@ __all__ = [
 
 
 def _combine(parts: Sequence[np.ndarray]) -> np.ndarray:
-    q = np.stack(parts, -1)
-    return np.linalg.norm(np.maximum(q, 0.0), axis=-1) + np.minimum(q.max(axis=-1), 0.0)
+    """|max(q, 0)| + min(max_i q_i, 0) of the per-axis parts q_i (module docstring),
+    elementwise: the sum of squares in the order ``np.linalg.norm`` takes over a stacked
+    last axis ((q0^2 + q1^2) + q2^2: the same numbers), without its reduction over an axis
+    of 2-3 entries, which cost most of the rope clearance of a run's summary."""
+    pos = [np.maximum(q, 0.0) for q in parts]
+    sq = pos[0] * pos[0]
+    for x in pos[1:]:
+        sq = sq + x * x
+    top = parts[0]
+    for q in parts[1:]:
+        top = np.maximum(top, q)
+    return np.sqrt(sq) + np.minimum(top, 0.0)
 
 
 def _dz(z: np.ndarray, z_top: np.ndarray | None, z_min: float, z_max: float) -> np.ndarray:

@@ -63,7 +63,6 @@ from .protocols import DriveLaw, TrackStructure, track_frame
 from .reeving import Reeving, winch_line_row
 from .rope import RemeshRule, RopeMesh, rope_model
 from .slewing import (
-    E_Z_SKEW,
     SlewProducts,
     SlewTerms,
     rotation_z,
@@ -150,6 +149,66 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
         fd += F[i] * q[3 + i]
     e_top = 0.5 * rhoA * vv - rhoA * gr + w_strain
     return -sd0 * (fd + e_top)
+
+
+@njit(cache=True)
+def _frame_energies(eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, rP):
+    """(T_s, V_s, T_T, V_T) [J] of the structure and the trolley, and r_P into rP (3,):
+
+        T_s = eta'^T eta' / 2 (unit modal masses; slewing's share: ``SlewTerms.kinetic_extra``)
+        V_s = eta^T diag(omega^2) eta / 2 - f_g^T eta (strain + gravity, modal form)
+        r_P = X_P + J eta,  v_P = J eta' + (X_P' + J' eta) x_T' + Omega e_z x r_P
+        T_T = m_T |v_P|^2 / 2,  V_T = -m_T g . r_P
+
+    (Omega = wd [rad/s], 0 without slewing; J, dJ (3, n_s) in the inertial frame; n_s = 0:
+    r_P = X_P, v_P = X_P' x_T'). One compiled pass: the energy check's part of the crane
+    outside the rope (``CraneWorkspace._energies``) was ~15 small numpy operations."""
+    n = eta.shape[0]
+    kin = 0.0
+    strain = 0.0
+    grav = 0.0
+    for i in range(n):
+        kin += etad[i] * etad[i]
+        strain += eta[i] * (omega2[i] * eta[i])
+        grav += fg[i] * eta[i]
+    vP = np.empty(3)
+    for r in range(3):
+        x = X0[r]
+        u = dX[r]
+        w = 0.0
+        for i in range(n):
+            x += J[r, i] * eta[i]
+            u += dJ[r, i] * eta[i]
+            w += J[r, i] * etad[i]
+        rP[r] = x
+        vP[r] = w + u * xd
+    vP[0] -= wd * rP[1]  # Omega e_z x r_P = Omega (-y, x, 0)
+    vP[1] += wd * rP[0]
+    vv = vP[0] * vP[0] + vP[1] * vP[1] + vP[2] * vP[2]
+    gr = g[0] * rP[0] + g[1] * rP[1] + g[2] * rP[2]
+    return 0.5 * kin, 0.5 * strain - grav, 0.5 * mT * vv, -mT * gr
+
+
+@njit(cache=True)
+def _frame_powers(eta, etad, F, dJ, dX, xd, two_zeta_omega, fw):
+    """(F . (X_P' + J' eta) x_T', eta'^T diag(2 zeta omega) eta', f_w . eta') [W]: the
+    trolley drive's power on the rope's pull F [N] (without the trolley mass's share),
+    the structure's damping loss and the structure's wind power (fw empty: 0.0); the
+    parts of ``CraneWorkspace.drive_power`` outside the rope and the slew drive."""
+    n = eta.shape[0]
+    damp = 0.0
+    for i in range(n):
+        damp += etad[i] * (two_zeta_omega[i] * etad[i])
+    wind = 0.0
+    for i in range(fw.shape[0]):
+        wind += fw[i] * etad[i]
+    p = 0.0
+    for r in range(3):
+        u = dX[r]
+        for i in range(n):
+            u += dJ[r, i] * eta[i]
+        p += F[r] * u
+    return p * xd, damp, wind
 
 
 @dataclass(frozen=True)
@@ -627,40 +686,42 @@ class CraneWorkspace:
         return dict(out)
 
     def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
-        # once per step (the energy check): the model's read-only terms (omega^2, g) are
-        # used instead of recomputing them, and the structure's products are skipped
-        # without modes (they are 0.0 there): the same numbers, fewer small array ops
+        # once per step (the energy check): the structure's and trolley's terms in one
+        # compiled pass (``_frame_energies``) with the model's read-only terms
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         e = self.rope_ws.energies(t, q, qd)
+        omega2, _, f_gravity, g = self.model.terms
+        X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
+        sl = self.slew_at(t)
+        rP = np.empty(3)
+        Ts, Vs, Tt, Vt = _frame_energies(
+            eta,
+            etad,
+            omega2,
+            f_gravity,
+            X0,
+            J,
+            dJ,
+            dX,
+            float(xd),
+            0.0 if sl is None else sl[1],
+            float(self.parts.trolley_mass),
+            g,
+            rP,
+        )
+        if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
+            Ts += self.model.slew.kinetic_extra(sl[1], eta, etad, self._slew_products(eta, etad))
         out = {
             "rope_kinetic": e["kinetic"],
             "rope_gravity": e["gravity"],
             "rope_strain": e["strain"],
+            "structure_kinetic": Ts,
+            "structure_potential": Vs,
+            "trolley_kinetic": Tt,
+            "trolley_gravity": Vt,
         }
-        omega2, _, f_gravity, g = self.model.terms
-        if n:
-            out["structure_kinetic"] = 0.5 * float(etad @ etad)
-            out["structure_potential"] = float(0.5 * eta @ (omega2 * eta) - f_gravity @ eta)
-        else:
-            out["structure_kinetic"] = out["structure_potential"] = 0.0
-        sl = self.slew_at(t)
-        if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
-            out["structure_kinetic"] += self.model.slew.kinetic_extra(
-                sl[1], eta, etad, self._slew_products(eta, etad)
-            )
-        mT = self.parts.trolley_mass
-        X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
-        if n:
-            rP = X0 + J @ eta
-            vP = J @ etad + (dX + dJ @ eta) * xd
-        else:
-            rP, vP = X0, dX * xd
-        if sl is not None:
-            vP = vP + sl[1] * (E_Z_SKEW @ rP)
-        out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
-        out["trolley_gravity"] = -mT * float(g @ rP)
         comp = self.constraint_compliance(t)
         if comp > 0.0:  # the runs' strain energy: |r_Q - r_C|^2 / (2 c) = c |lambda|^2 / 2
             X0c, Jc = self.constraint_track(t)
@@ -688,17 +749,20 @@ class CraneWorkspace:
         brings its energy in, rope reeled in takes it out. Rope Kelvin-Voigt damping is
         not included in D.
         """
-        # once per step (the energy check): as ``_energies``, the track look-up and no
-        # structure products without modes (dJ eta = 0 there): the same numbers
+        # once per step (the energy check): the structure's and trolley's terms in one
+        # compiled pass (``_frame_powers``), as ``_energies``
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         _, _, dJ, dX, (_, xd, _) = self.track_at(t)
         F = -np.asarray(lam, float)
-        tangent = dX + dJ @ eta if n else dX
-        p_trolley = float(F @ tangent) * xd
+        fw = self.structure_wind(t)
+        p_trolley, damping, p_wind_s = _frame_powers(
+            eta, etad, F, dJ, dX, float(xd), self.model.terms[1], _EMPTY if fw is None else fw
+        )
         mT = self.parts.trolley_mass
         if mT > 0:
+            tangent = dX + dJ @ eta if n else dX
             aP = self.trolley_acceleration(t, x, v, xdd)[1]
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
         s, sd, _, _ = self.rope_ws.material_state(t)
@@ -718,8 +782,6 @@ class CraneWorkspace:
             2.0 if self.parts.curvature == "paper" else 3.0,
             sec.slack,
         )
-        # 2 zeta omega: the model's read-only term (the same product, formed once)
-        damping = float(etad @ (self.model.terms[1] * etad)) if n else 0.0
         out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
         sl = self.slew_at(t)
         if sl is not None:
@@ -727,9 +789,8 @@ class CraneWorkspace:
         if self.rope.aero is not None:  # the wind's power on rope and hook (cable.drag)
             d = self.rope_ws.drag(t, q, qd)
             out["wind"] = float(d["rope_power"]) + float(d["hook_power"])
-        fw = self.structure_wind(t)
         if fw is not None:  # on the structure: f_wind . eta' (docs/wind.md; in "wind" too)
-            out["wind_structure"] = float(fw @ etad)
+            out["wind_structure"] = p_wind_s
             out["wind"] = out.get("wind", 0.0) + out["wind_structure"]
         return out
 

@@ -1,5 +1,5 @@
 """The crane's energies and drive powers outside the rope (``CraneWorkspace._energies``,
-``drive_power``: one compiled pass each, ``crane._frame_energies`` / ``_frame_powers``)
+``drive_power``: one compiled pass, ``crane._frame_terms``)
 against independent computations: 0.5 eta'^T M_s eta' from the assembled mass matrix,
 eta'^T C_s eta' from the assembled damping matrix, the structure's own omega and f_g,
 and the trolley point's velocity with numpy's cross product on a slewing crane."""

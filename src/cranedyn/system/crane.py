@@ -98,6 +98,9 @@ _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
 _NONE_PRESCRIBED = Prescribed(np.zeros(0, dtype=int), _EMPTY, _EMPTY, _EMPTY)  # nothing is
 _NONE_PRESCRIBED.index.flags.writeable = False  # prescribed in the crane (at any t)
+# no pull on the trolley point (the energies read no powers); writable as the pull
+# -lambda, so that one compiled specialisation of ``_frame_terms`` serves both
+_ZERO3 = np.zeros(3)
 _E_Z = np.array([0.0, 0.0, 1.0])
 _E_Z.flags.writeable = False
 
@@ -152,26 +155,38 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
 
 
 @njit(cache=True)
-def _frame_energies(eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, rP):
-    """(T_s, V_s, T_T, V_T) [J] of the structure and the trolley, and r_P into rP (3,):
+def _frame_terms(eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zeta_omega, fw, rP):
+    """The structure's and the trolley's energy and power terms, and r_P into rP (3,):
 
         T_s = eta'^T eta' / 2 (unit modal masses; slewing's share: ``SlewTerms.kinetic_extra``)
         V_s = eta^T diag(omega^2) eta / 2 - f_g^T eta (strain + gravity, modal form)
         r_P = X_P + J eta,  v_P = J eta' + (X_P' + J' eta) x_T' + Omega e_z x r_P
-        T_T = m_T |v_P|^2 / 2,  V_T = -m_T g . r_P
+        T_T = m_T |v_P|^2 / 2,  V_T = -m_T g . r_P                                  [J]
+        P_T = F . (X_P' + J' eta) x_T'  (the trolley drive on the rope's pull F [N],
+              without the trolley mass's share),  D = eta'^T diag(2 zeta omega) eta',
+        P_w = f_w . eta' (the structure's wind; fw empty: 0.0)                      [W]
 
-    (Omega = wd [rad/s], 0 without slewing; J, dJ (3, n_s) in the inertial frame; n_s = 0:
-    r_P = X_P, v_P = X_P' x_T'). One compiled pass: the energy check's part of the crane
-    outside the rope (``CraneWorkspace._energies``) was ~15 small numpy operations."""
+    returned as (T_s, V_s, T_T, V_T, P_T, D, P_w) (Omega = wd [rad/s], 0 without
+    slewing; J, dJ (3, n_s) in the inertial frame; n_s = 0: r_P = X_P, v_P = X_P' x_T').
+    One compiled pass for ``CraneWorkspace._energies`` and ``drive_power`` (which read
+    the energies or the powers): the energy check's crane part outside the rope and the
+    slew drive was ~15 small numpy operations, and one kernel, not two, keeps a cold
+    start's compile bill (~0.1-0.4 s per kernel) as small as it can."""
     n = eta.shape[0]
     kin = 0.0
     strain = 0.0
     grav = 0.0
+    damp = 0.0
     for i in range(n):
         kin += etad[i] * etad[i]
         strain += eta[i] * (omega2[i] * eta[i])
         grav += fg[i] * eta[i]
+        damp += etad[i] * (two_zeta_omega[i] * etad[i])
+    wind = 0.0
+    for i in range(fw.shape[0]):
+        wind += fw[i] * etad[i]
     vP = np.empty(3)
+    p = 0.0
     for r in range(3):
         x = X0[r]
         u = dX[r]
@@ -182,33 +197,12 @@ def _frame_energies(eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, rP):
             w += J[r, i] * etad[i]
         rP[r] = x
         vP[r] = w + u * xd
+        p += F[r] * u
     vP[0] -= wd * rP[1]  # Omega e_z x r_P = Omega (-y, x, 0)
     vP[1] += wd * rP[0]
     vv = vP[0] * vP[0] + vP[1] * vP[1] + vP[2] * vP[2]
     gr = g[0] * rP[0] + g[1] * rP[1] + g[2] * rP[2]
-    return 0.5 * kin, 0.5 * strain - grav, 0.5 * mT * vv, -mT * gr
-
-
-@njit(cache=True)
-def _frame_powers(eta, etad, F, dJ, dX, xd, two_zeta_omega, fw):
-    """(F . (X_P' + J' eta) x_T', eta'^T diag(2 zeta omega) eta', f_w . eta') [W]: the
-    trolley drive's power on the rope's pull F [N] (without the trolley mass's share),
-    the structure's damping loss and the structure's wind power (fw empty: 0.0); the
-    parts of ``CraneWorkspace.drive_power`` outside the rope and the slew drive."""
-    n = eta.shape[0]
-    damp = 0.0
-    for i in range(n):
-        damp += etad[i] * (two_zeta_omega[i] * etad[i])
-    wind = 0.0
-    for i in range(fw.shape[0]):
-        wind += fw[i] * etad[i]
-    p = 0.0
-    for r in range(3):
-        u = dX[r]
-        for i in range(n):
-            u += dJ[r, i] * eta[i]
-        p += F[r] * u
-    return p * xd, damp, wind
+    return 0.5 * kin, 0.5 * strain - grav, 0.5 * mT * vv, -mT * gr, p * xd, damp, wind
 
 
 @dataclass(frozen=True)
@@ -687,30 +681,14 @@ class CraneWorkspace:
 
     def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
         # once per step (the energy check): the structure's and trolley's terms in one
-        # compiled pass (``_frame_energies``) with the model's read-only terms
+        # compiled pass (``_frame_terms``) with the model's read-only terms
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         e = self.rope_ws.energies(t, q, qd)
-        omega2, _, f_gravity, g = self.model.terms
-        X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
         sl = self.slew_at(t)
         rP = np.empty(3)
-        Ts, Vs, Tt, Vt = _frame_energies(
-            eta,
-            etad,
-            omega2,
-            f_gravity,
-            X0,
-            J,
-            dJ,
-            dX,
-            float(xd),
-            0.0 if sl is None else sl[1],
-            float(self.parts.trolley_mass),
-            g,
-            rP,
-        )
+        Ts, Vs, Tt, Vt = self._frame_terms(t, eta, etad, _ZERO3, sl, rP)[:4]
         if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
             Ts += self.model.slew.kinetic_extra(sl[1], eta, etad, self._slew_products(eta, etad))
         out = {
@@ -729,6 +707,39 @@ class CraneWorkspace:
             out["runs_strain"] = float(dQ @ dQ) / (2.0 * comp)
         out["total"] = sum(out.values())
         return out
+
+    def _frame_terms(
+        self,
+        t: float,
+        eta: np.ndarray,
+        etad: np.ndarray,
+        F: np.ndarray,
+        sl: tuple | None,
+        rP: np.ndarray,
+    ) -> tuple[float, ...]:
+        """``_frame_terms`` of the state (eta, eta') at t with the rope's pull F [N]
+        on the trolley point and the slew state sl (``slew_at``); r_P into rP."""
+        omega2, two_zeta_omega, f_gravity, g = self.model.terms
+        X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
+        fw = self.structure_wind(t)
+        return _frame_terms(
+            eta,
+            etad,
+            omega2,
+            f_gravity,
+            X0,
+            J,
+            dJ,
+            dX,
+            float(xd),
+            0.0 if sl is None else sl[1],
+            float(self.parts.trolley_mass),
+            g,
+            F,
+            two_zeta_omega,
+            _EMPTY if fw is None else fw,
+            rP,
+        )
 
     def drive_power(
         self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray, xdd: np.ndarray | None = None
@@ -750,16 +761,15 @@ class CraneWorkspace:
         not included in D.
         """
         # once per step (the energy check): the structure's and trolley's terms in one
-        # compiled pass (``_frame_powers``), as ``_energies``
+        # compiled pass (``_frame_terms``), as ``_energies``
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         _, _, dJ, dX, (_, xd, _) = self.track_at(t)
         F = -np.asarray(lam, float)
         fw = self.structure_wind(t)
-        p_trolley, damping, p_wind_s = _frame_powers(
-            eta, etad, F, dJ, dX, float(xd), self.model.terms[1], _EMPTY if fw is None else fw
-        )
+        sl = self.slew_at(t)
+        p_trolley, damping, p_wind_s = self._frame_terms(t, eta, etad, F, sl, np.empty(3))[4:]
         mT = self.parts.trolley_mass
         if mT > 0:
             tangent = dX + dJ @ eta if n else dX
@@ -783,7 +793,6 @@ class CraneWorkspace:
             sec.slack,
         )
         out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
-        sl = self.slew_at(t)
         if sl is not None:
             out["slew"] = sl[1] * self.slew_torque(t, x, v, lam, xdd)
         if self.rope.aero is not None:  # the wind's power on rope and hook (cable.drag)

@@ -63,7 +63,6 @@ from .protocols import DriveLaw, TrackStructure, track_frame
 from .reeving import Reeving, winch_line_row
 from .rope import RemeshRule, RopeMesh, rope_model
 from .slewing import (
-    E_Z_SKEW,
     SlewProducts,
     SlewTerms,
     rotation_z,
@@ -99,6 +98,9 @@ _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
 _NONE_PRESCRIBED = Prescribed(np.zeros(0, dtype=int), _EMPTY, _EMPTY, _EMPTY)  # nothing is
 _NONE_PRESCRIBED.index.flags.writeable = False  # prescribed in the crane (at any t)
+# no pull on the trolley point (the energies read no powers); writable as the pull
+# -lambda, so that one compiled specialisation of ``_frame_terms`` serves both
+_ZERO3 = np.zeros(3)
 _E_Z = np.array([0.0, 0.0, 1.0])
 _E_Z.flags.writeable = False
 
@@ -150,6 +152,57 @@ def _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, g, m, slack):
         fd += F[i] * q[3 + i]
     e_top = 0.5 * rhoA * vv - rhoA * gr + w_strain
     return -sd0 * (fd + e_top)
+
+
+@njit(cache=True)
+def _frame_terms(eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zeta_omega, fw, rP):
+    """The structure's and the trolley's energy and power terms, and r_P into rP (3,):
+
+        T_s = eta'^T eta' / 2 (unit modal masses; slewing's share: ``SlewTerms.kinetic_extra``)
+        V_s = eta^T diag(omega^2) eta / 2 - f_g^T eta (strain + gravity, modal form)
+        r_P = X_P + J eta,  v_P = J eta' + (X_P' + J' eta) x_T' + Omega e_z x r_P
+        T_T = m_T |v_P|^2 / 2,  V_T = -m_T g . r_P                                  [J]
+        P_T = F . (X_P' + J' eta) x_T'  (the trolley drive on the rope's pull F [N],
+              without the trolley mass's share),  D = eta'^T diag(2 zeta omega) eta',
+        P_w = f_w . eta' (the structure's wind; fw empty: 0.0)                      [W]
+
+    returned as (T_s, V_s, T_T, V_T, P_T, D, P_w) (Omega = wd [rad/s], 0 without
+    slewing; J, dJ (3, n_s) in the inertial frame; n_s = 0: r_P = X_P, v_P = X_P' x_T').
+    One compiled pass for ``CraneWorkspace._energies`` and ``drive_power`` (which read
+    the energies or the powers): the energy check's crane part outside the rope and the
+    slew drive was ~15 small numpy operations, and one kernel, not two, keeps a cold
+    start's compile bill (~0.1-0.4 s per kernel) as small as it can."""
+    n = eta.shape[0]
+    kin = 0.0
+    strain = 0.0
+    grav = 0.0
+    damp = 0.0
+    for i in range(n):
+        kin += etad[i] * etad[i]
+        strain += eta[i] * (omega2[i] * eta[i])
+        grav += fg[i] * eta[i]
+        damp += etad[i] * (two_zeta_omega[i] * etad[i])
+    wind = 0.0
+    for i in range(fw.shape[0]):
+        wind += fw[i] * etad[i]
+    vP = np.empty(3)
+    p = 0.0
+    for r in range(3):
+        x = X0[r]
+        u = dX[r]
+        w = 0.0
+        for i in range(n):
+            x += J[r, i] * eta[i]
+            u += dJ[r, i] * eta[i]
+            w += J[r, i] * etad[i]
+        rP[r] = x
+        vP[r] = w + u * xd
+        p += F[r] * u
+    vP[0] -= wd * rP[1]  # Omega e_z x r_P = Omega (-y, x, 0)
+    vP[1] += wd * rP[0]
+    vv = vP[0] * vP[0] + vP[1] * vP[1] + vP[2] * vP[2]
+    gr = g[0] * rP[0] + g[1] * rP[1] + g[2] * rP[2]
+    return 0.5 * kin, 0.5 * strain - grav, 0.5 * mT * vv, -mT * gr, p * xd, damp, wind
 
 
 @dataclass(frozen=True)
@@ -627,40 +680,26 @@ class CraneWorkspace:
         return dict(out)
 
     def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
-        # once per step (the energy check): the model's read-only terms (omega^2, g) are
-        # used instead of recomputing them, and the structure's products are skipped
-        # without modes (they are 0.0 there): the same numbers, fewer small array ops
+        # once per step (the energy check): the structure's and trolley's terms in one
+        # compiled pass (``_frame_terms``) with the model's read-only terms
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         e = self.rope_ws.energies(t, q, qd)
+        sl = self.slew_at(t)
+        rP = np.empty(3)
+        Ts, Vs, Tt, Vt = self._frame_terms(t, eta, etad, _ZERO3, sl, rP)[:4]
+        if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
+            Ts += self.model.slew.kinetic_extra(sl[1], eta, etad, self._slew_products(eta, etad))
         out = {
             "rope_kinetic": e["kinetic"],
             "rope_gravity": e["gravity"],
             "rope_strain": e["strain"],
+            "structure_kinetic": Ts,
+            "structure_potential": Vs,
+            "trolley_kinetic": Tt,
+            "trolley_gravity": Vt,
         }
-        omega2, _, f_gravity, g = self.model.terms
-        if n:
-            out["structure_kinetic"] = 0.5 * float(etad @ etad)
-            out["structure_potential"] = float(0.5 * eta @ (omega2 * eta) - f_gravity @ eta)
-        else:
-            out["structure_kinetic"] = out["structure_potential"] = 0.0
-        sl = self.slew_at(t)
-        if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
-            out["structure_kinetic"] += self.model.slew.kinetic_extra(
-                sl[1], eta, etad, self._slew_products(eta, etad)
-            )
-        mT = self.parts.trolley_mass
-        X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
-        if n:
-            rP = X0 + J @ eta
-            vP = J @ etad + (dX + dJ @ eta) * xd
-        else:
-            rP, vP = X0, dX * xd
-        if sl is not None:
-            vP = vP + sl[1] * (E_Z_SKEW @ rP)
-        out["trolley_kinetic"] = 0.5 * mT * float(vP @ vP)
-        out["trolley_gravity"] = -mT * float(g @ rP)
         comp = self.constraint_compliance(t)
         if comp > 0.0:  # the runs' strain energy: |r_Q - r_C|^2 / (2 c) = c |lambda|^2 / 2
             X0c, Jc = self.constraint_track(t)
@@ -668,6 +707,39 @@ class CraneWorkspace:
             out["runs_strain"] = float(dQ @ dQ) / (2.0 * comp)
         out["total"] = sum(out.values())
         return out
+
+    def _frame_terms(
+        self,
+        t: float,
+        eta: np.ndarray,
+        etad: np.ndarray,
+        F: np.ndarray,
+        sl: tuple | None,
+        rP: np.ndarray,
+    ) -> tuple[float, ...]:
+        """``_frame_terms`` of the state (eta, eta') at t with the rope's pull F [N]
+        on the trolley point and the slew state sl (``slew_at``); r_P into rP."""
+        omega2, two_zeta_omega, f_gravity, g = self.model.terms
+        X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
+        fw = self.structure_wind(t)
+        return _frame_terms(
+            eta,
+            etad,
+            omega2,
+            f_gravity,
+            X0,
+            J,
+            dJ,
+            dX,
+            float(xd),
+            0.0 if sl is None else sl[1],
+            float(self.parts.trolley_mass),
+            g,
+            F,
+            two_zeta_omega,
+            _EMPTY if fw is None else fw,
+            rP,
+        )
 
     def drive_power(
         self, t: float, x: np.ndarray, v: np.ndarray, lam: np.ndarray, xdd: np.ndarray | None = None
@@ -688,17 +760,19 @@ class CraneWorkspace:
         brings its energy in, rope reeled in takes it out. Rope Kelvin-Voigt damping is
         not included in D.
         """
-        # once per step (the energy check): as ``_energies``, the track look-up and no
-        # structure products without modes (dJ eta = 0 there): the same numbers
+        # once per step (the energy check): the structure's and trolley's terms in one
+        # compiled pass (``_frame_terms``), as ``_energies``
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         _, _, dJ, dX, (_, xd, _) = self.track_at(t)
         F = -np.asarray(lam, float)
-        tangent = dX + dJ @ eta if n else dX
-        p_trolley = float(F @ tangent) * xd
+        fw = self.structure_wind(t)
+        sl = self.slew_at(t)
+        p_trolley, damping, p_wind_s = self._frame_terms(t, eta, etad, F, sl, np.empty(3))[4:]
         mT = self.parts.trolley_mass
         if mT > 0:
+            tangent = dX + dJ @ eta if n else dX
             aP = self.trolley_acceleration(t, x, v, xdd)[1]
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
         s, sd, _, _ = self.rope_ws.material_state(t)
@@ -718,18 +792,14 @@ class CraneWorkspace:
             2.0 if self.parts.curvature == "paper" else 3.0,
             sec.slack,
         )
-        # 2 zeta omega: the model's read-only term (the same product, formed once)
-        damping = float(etad @ (self.model.terms[1] * etad)) if n else 0.0
         out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
-        sl = self.slew_at(t)
         if sl is not None:
             out["slew"] = sl[1] * self.slew_torque(t, x, v, lam, xdd)
         if self.rope.aero is not None:  # the wind's power on rope and hook (cable.drag)
             d = self.rope_ws.drag(t, q, qd)
             out["wind"] = float(d["rope_power"]) + float(d["hook_power"])
-        fw = self.structure_wind(t)
         if fw is not None:  # on the structure: f_wind . eta' (docs/wind.md; in "wind" too)
-            out["wind_structure"] = float(fw @ etad)
+            out["wind_structure"] = p_wind_s
             out["wind"] = out.get("wind", 0.0) + out["wind_structure"]
         return out
 

@@ -525,9 +525,11 @@ class CraneWorkspace:
         if n == 0:
             assert self.model.rigid_G is not None  # made with the model when n_struct == 0
             return self.model.rigid_G
+        # (written into the zeroed rows: a temporary -J and np.eye(3) cost more than the
+        # 3 x ndof values themselves, once per step)
         G = np.zeros((3, self.ndof))
-        G[:, :n] = -J
-        G[:, n : n + 3] = np.eye(3)
+        np.negative(J, out=G[:, :n])
+        G[0, n] = G[1, n + 1] = G[2, n + 2] = 1.0
         return G
 
     def step_operator(self, t: float) -> CraneStepOperator:
@@ -1027,16 +1029,25 @@ def structure_forces(
 
 class CraneTangent:
     """The tangents of one evaluation of the crane's forces, as ``CraneStepOperator.jacobian``
-    takes them (``integrate.system.Tangent``): the rope's K in band storage, its C as
-    element blocks (None: no moving element, C = 0), and the structure's max |K_s|."""
+    takes them (``integrate.system.Tangent``): the rope's K and C as element blocks
+    (ne, 12, 12) (C None: no moving element, C = 0), and the structure's max |K_s|."""
 
-    __slots__ = ("C", "_op", "abK")
+    __slots__ = ("C", "K", "_op")
 
-    def __init__(self, abK: np.ndarray, C: np.ndarray | None, op: CraneStepOperator):
-        self.abK, self.C, self._op = abK, C, op
+    def __init__(self, K: np.ndarray, C: np.ndarray | None, op: CraneStepOperator):
+        self.K, self.C, self._op = K, C, op
+
+    @property
+    def abK(self) -> np.ndarray:
+        """The rope's K summed into band storage (``add_chain_blocks``)."""
+        abK = band_storage(self._op.nr)
+        add_chain_blocks(abK, self.K, 1.0, CHAIN_BANDWIDTH)
+        return abK
 
     def absmax(self) -> float:
-        """max |K| [N/m] (the round-off floor of the residual test)."""
+        """max |K| [N/m] (the round-off floor of the residual test; the band is summed
+        here only: ``jacobian`` sums the blocks itself, and most tangents are never
+        asked for it)."""
         return max(self._op.structure_absmax(), float(chain_absmax(self.abK, CHAIN_BANDWIDTH)))
 
 
@@ -1119,9 +1130,7 @@ class CraneStepOperator:
         """F(t, x, v) and its tangents."""
         ns = self.ns
         Fr, Kb, Cb = self._rope_forces(x[ns:], v[ns:])
-        abK = band_storage(self.nr)
-        add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
-        return self._with_structure(x, v, Fr), CraneTangent(abK, Cb, self)
+        return self._with_structure(x, v, Fr), CraneTangent(Kb, Cb, self)
 
     def saddle_residual(
         self,
@@ -1153,9 +1162,7 @@ class CraneStepOperator:
         )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
-        abK = band_storage(self.nr)
-        add_chain_blocks(abK, K, 1.0, CHAIN_BANDWIDTH)
-        return R, fmax, qmax, CraneTangent(abK, C if moving else None, self)
+        return R, fmax, qmax, CraneTangent(K, C if moving else None, self)
 
     def _compliant_composed(
         self,
@@ -1207,7 +1214,7 @@ class CraneStepOperator:
         ab = np.empty(self.abM.shape, order="F")
         band_newton_matrix(
             self.abM,
-            tangent.abK,
+            tangent.K,
             bp,
             _NO_BLOCKS if tangent.C is None else tangent.C,
             gp,

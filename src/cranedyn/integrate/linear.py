@@ -79,25 +79,13 @@ def refresh_chain_columns(ab, blocks, diag, elements, bw):
 
 
 @njit(cache=True)
-def band_newton_matrix(abM, K, bp, C, gp, bw, out):
-    """out = abM + bp K_band, then += gp (chained blocks C (ne, 12, 12); C may be empty):
-    the rope block M + gp C + bp K of the Newton matrix in band storage, with K_band the
-    chained blocks K (ne, 12, 12) summed as ``add_chain_blocks`` (factor 1) sums them on
-    a zeroed band: the same operations, column by column (each entry 0 + its covering
-    blocks in element order, times bp, plus abM), without the band K_band in memory."""
-    ne = K.shape[0]
-    nrow = abM.shape[0]
-    d = 2 * bw
-    col = np.empty(nrow)
+def band_newton_matrix(abM, abK, bp, C, gp, bw, out):
+    """out = abM + bp abK, then += gp (chained blocks C (ne, 12, 12); C may be empty):
+    the rope block M + gp C + bp K of the Newton matrix in band storage, in one pass
+    (the same operations as ``abM + bp * abK`` followed by ``add_chain_blocks``)."""
     for j in range(abM.shape[1]):
-        for r in range(nrow):
-            col[r] = 0.0
-        for e in range(max(0, j // 6 - 1), min(ne, j // 6 + 1)):  # the blocks covering j
-            o = 6 * e
-            for i in range(12):
-                col[d + o + i - j] += 1.0 * K[e, i, j - o]
-        for r in range(nrow):
-            out[r, j] = abM[r, j] + bp * col[r]
+        for r in range(abM.shape[0]):
+            out[r, j] = abM[r, j] + bp * abK[r, j]
     add_chain_blocks(out, C, gp, bw)
 
 

@@ -1029,25 +1029,16 @@ def structure_forces(
 
 class CraneTangent:
     """The tangents of one evaluation of the crane's forces, as ``CraneStepOperator.jacobian``
-    takes them (``integrate.system.Tangent``): the rope's K and C as element blocks
-    (ne, 12, 12) (C None: no moving element, C = 0), and the structure's max |K_s|."""
+    takes them (``integrate.system.Tangent``): the rope's K in band storage, its C as
+    element blocks (None: no moving element, C = 0), and the structure's max |K_s|."""
 
-    __slots__ = ("C", "K", "_op")
+    __slots__ = ("C", "_op", "abK")
 
-    def __init__(self, K: np.ndarray, C: np.ndarray | None, op: CraneStepOperator):
-        self.K, self.C, self._op = K, C, op
-
-    @property
-    def abK(self) -> np.ndarray:
-        """The rope's K summed into band storage (``add_chain_blocks``)."""
-        abK = band_storage(self._op.nr)
-        add_chain_blocks(abK, self.K, 1.0, CHAIN_BANDWIDTH)
-        return abK
+    def __init__(self, abK: np.ndarray, C: np.ndarray | None, op: CraneStepOperator):
+        self.abK, self.C, self._op = abK, C, op
 
     def absmax(self) -> float:
-        """max |K| [N/m] (the round-off floor of the residual test; the band is summed
-        here only: ``jacobian`` sums the blocks itself, and most tangents are never
-        asked for it)."""
+        """max |K| [N/m] (the round-off floor of the residual test)."""
         return max(self._op.structure_absmax(), float(chain_absmax(self.abK, CHAIN_BANDWIDTH)))
 
 
@@ -1130,7 +1121,9 @@ class CraneStepOperator:
         """F(t, x, v) and its tangents."""
         ns = self.ns
         Fr, Kb, Cb = self._rope_forces(x[ns:], v[ns:])
-        return self._with_structure(x, v, Fr), CraneTangent(Kb, Cb, self)
+        abK = band_storage(self.nr)
+        add_chain_blocks(abK, Kb, 1.0, CHAIN_BANDWIDTH)
+        return self._with_structure(x, v, Fr), CraneTangent(abK, Cb, self)
 
     def saddle_residual(
         self,
@@ -1162,7 +1155,9 @@ class CraneStepOperator:
         )  # fmt: skip
         if not tangent:
             return R, fmax, qmax, None
-        return R, fmax, qmax, CraneTangent(K, C if moving else None, self)
+        abK = band_storage(self.nr)
+        add_chain_blocks(abK, K, 1.0, CHAIN_BANDWIDTH)
+        return R, fmax, qmax, CraneTangent(abK, C if moving else None, self)
 
     def _compliant_composed(
         self,
@@ -1214,7 +1209,7 @@ class CraneStepOperator:
         ab = np.empty(self.abM.shape, order="F")
         band_newton_matrix(
             self.abM,
-            tangent.K,
+            tangent.abK,
             bp,
             _NO_BLOCKS if tangent.C is None else tangent.C,
             gp,

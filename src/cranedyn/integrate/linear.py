@@ -196,6 +196,23 @@ def band_lu_solve(ab, bw, ipiv, B):
 PIVOT_THRESHOLD = 0.1
 
 
+@njit(cache=True, inline="always")
+def _ul_eliminate(ab, kv, j, w):
+    """One elimination step of ``band_ul``: the pivot column's w entries above the
+    diagonal (already divided by the pivot) times row j's entries left of it, taken
+    from the columns c = j - w ... j - 1 (a column's rows are contiguous). Called with
+    the literal ``CHAIN_BANDWIDTH`` for w where the band is full, the loops have a
+    trip count the compiler knows and unrolls: the same operations in the same order,
+    about half the time of the loop over a run-time bound (41 -> 23 us for n_r = 294)."""
+    i0 = j - w
+    for c in range(i0, j):
+        f = ab[kv + j - c, c]
+        if f != 0.0:
+            b = kv + i0 - c
+            for k in range(w):
+                ab[b + k, c] -= ab[kv - w + k, j] * f
+
+
 @njit(cache=True)
 def band_ul(ab, bw, threshold):
     """In-place UL factorisation A = U L without row exchanges, eliminating from the last
@@ -218,29 +235,49 @@ def band_ul(ab, bw, threshold):
             return False
         for i in range(i0, j):
             ab[kv + i - j, j] /= piv
-        for c in range(i0, j):
-            f = ab[kv + j - c, c]
-            if f != 0.0:
-                for i in range(i0, j):
-                    ab[kv + i - c, c] -= ab[kv + i - j, j] * f
+        if bw == CHAIN_BANDWIDTH and j - i0 == CHAIN_BANDWIDTH:  # a full band: known widths
+            _ul_eliminate(ab, 2 * CHAIN_BANDWIDTH, j, CHAIN_BANDWIDTH)
+        else:
+            _ul_eliminate(ab, kv, j, j - i0)
     return True
+
+
+@njit(cache=True, inline="always")
+def _ul_up(ab, kv, x, j, w):
+    """x[j - w : j] -= U[j - w : j, j] x[j]: a step of ``ul_solve``'s z = U^-1 x."""
+    xj = x[j]
+    if xj != 0.0:
+        for k in range(w):
+            x[j - w + k] -= ab[kv - w + k, j] * xj
+
+
+@njit(cache=True, inline="always")
+def _ul_down(ab, kv, x, j, w):
+    """x[j] = (x[j] - L[j, j - w : j] x[j - w : j]) / L[j, j]: a step of L^-1 z."""
+    acc = x[j]
+    for k in range(w):
+        acc -= ab[kv + w - k, j - w + k] * x[j - w + k]
+    x[j] = acc / ab[kv, j]
 
 
 @njit(cache=True)
 def ul_solve(ab, bw, x):
-    """x <- A^-1 x with the factors of ``band_ul``: z = U^-1 x (bottom up), then L^-1 z."""
+    """x <- A^-1 x with the factors of ``band_ul``: z = U^-1 x (bottom up), then L^-1 z.
+    (Where the band is full the steps take the literal ``CHAIN_BANDWIDTH``: loops of a
+    known trip count, as ``_ul_eliminate``; the same operations in the same order.)"""
     n = ab.shape[1]
     kv = 2 * bw
+    full = bw == CHAIN_BANDWIDTH
     for j in range(n - 1, -1, -1):
-        xj = x[j]
-        if xj != 0.0:
-            for i in range(max(0, j - bw), j):
-                x[i] -= ab[kv + i - j, j] * xj
+        if full and j >= CHAIN_BANDWIDTH:
+            _ul_up(ab, 2 * CHAIN_BANDWIDTH, x, j, CHAIN_BANDWIDTH)
+        else:
+            _ul_up(ab, kv, x, j, j - max(0, j - bw))
     for j in range(n):
-        acc = x[j]
-        for c in range(max(0, j - bw), j):
-            acc -= ab[kv + j - c, c] * x[c]
-        x[j] = acc / ab[kv, j]
+        if full and j >= CHAIN_BANDWIDTH:
+            _ul_down(ab, 2 * CHAIN_BANDWIDTH, x, j, CHAIN_BANDWIDTH)
+        else:
+            _ul_down(ab, kv, x, j, j - max(0, j - bw))
 
 
 @njit(cache=True)
@@ -339,17 +376,26 @@ def _leading_columns(ul, bw, m):
                 for i in range(max(0, j - bw), j):
                     Y[i, c] -= ul[kv + i - j, j] * xj
     acc = np.empty(m)
-    for j in range(nr):  # L^-1 z, top down
-        for c in range(m):
-            acc[c] = Y[j, c]
-        for k in range(max(0, j - bw), j):
-            f = ul[kv + j - k, k]
-            for c in range(m):
-                acc[c] -= f * Y[k, c]
-        piv = ul[kv, j]
-        for c in range(m):
-            Y[j, c] = acc[c] / piv
+    for j in range(nr):  # L^-1 z, top down (known trip counts where the band is full)
+        if bw == CHAIN_BANDWIDTH and m == 3 and j >= CHAIN_BANDWIDTH:
+            _columns_down(ul, 2 * CHAIN_BANDWIDTH, Y, acc, j, CHAIN_BANDWIDTH, 3)
+        else:
+            _columns_down(ul, kv, Y, acc, j, j - max(0, j - bw), m)
     return Y
+
+
+@njit(cache=True, inline="always")
+def _columns_down(ul, kv, Y, acc, j, w, m):
+    """Row j of L^-1 z for the m columns of ``_leading_columns`` (as ``_ul_down``)."""
+    for c in range(m):
+        acc[c] = Y[j, c]
+    for k in range(j - w, j):
+        f = ul[kv + j - k, k]
+        for c in range(m):
+            acc[c] -= f * Y[k, c]
+    piv = ul[kv, j]
+    for c in range(m):
+        Y[j, c] = acc[c] / piv
 
 
 @njit(cache=True)

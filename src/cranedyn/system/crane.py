@@ -1230,10 +1230,12 @@ class CraneStepOperator:
         # barely changes (measured: 2.09 iterations per step on pick-and-place with and
         # without them) while the diagonal structure keeps the fast factorisation; the
         # residual carries them exactly, so the converged step is the same
+        # G_s contiguous (a copy of 3 x n_s): the solver's kernels then index it as a
+        # C array, not through the strides of a column slice of G (~1.5 us per solve)
         return BorderedBandedSolver(
             d,
             np.asfortranarray(ab),
-            self.G[:, : self.ns],
+            np.ascontiguousarray(self.G[:, : self.ns]),
             self.G[:, self.ns :],
             U,
             W,

@@ -578,9 +578,11 @@ class CraneWorkspace:
         if n == 0:
             assert self.model.rigid_G is not None  # made with the model when n_struct == 0
             return self.model.rigid_G
+        # (written into the zeroed rows: a temporary -J and np.eye(3) cost more than the
+        # 3 x ndof values themselves, once per step)
         G = np.zeros((3, self.ndof))
-        G[:, :n] = -J
-        G[:, n : n + 3] = np.eye(3)
+        np.negative(J, out=G[:, :n])
+        G[0, n] = G[1, n + 1] = G[2, n + 2] = 1.0
         return G
 
     def step_operator(self, t: float) -> CraneStepOperator:
@@ -1298,10 +1300,12 @@ class CraneStepOperator:
         # barely changes (measured: 2.09 iterations per step on pick-and-place with and
         # without them) while the diagonal structure keeps the fast factorisation; the
         # residual carries them exactly, so the converged step is the same
+        # G_s contiguous (a copy of 3 x n_s): the solver's kernels then index it as a
+        # C array, not through the strides of a column slice of G (~1.5 us per solve)
         return BorderedBandedSolver(
             d,
             np.asfortranarray(ab),
-            self.G[:, : self.ns],
+            np.ascontiguousarray(self.G[:, : self.ns]),
             self.G[:, self.ns :],
             U,
             W,

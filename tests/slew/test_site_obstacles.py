@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cranedyn.io.obstacle_summary import obstacle_summary
-from cranedyn.motion.obstacles import Box
+from cranedyn.motion.obstacles import Box, Cylinder, min_clearance
 from cranedyn.scenario import ScenarioError, builtin_scenario, builtin_toml, load_scenario_text
 from cranedyn.scenario.build import payload_path
 
@@ -154,3 +154,66 @@ def test_summary_clearance_of_the_simulated_rope_between_its_nodes():
             "obstacle_clearance_rope_min_m"
         ]
     )
+
+
+def _rope_clearance_every_sample(obstacles, nodes, rope_radius):
+    """The rope clearance with every chord sampled (brute force): for each row its
+    finite nodes, each chord at the row's ROPE_SAMPLE spacing, min_clearance of all."""
+    from cranedyn.io.obstacle_summary import ROPE_SAMPLE
+
+    best = (math.inf, -1, -1)
+    for r, p in enumerate(nodes):
+        p = p[np.isfinite(p).all(axis=1)]
+        if len(p) < 2:
+            continue
+        a, b = p[:-1], p[1:]
+        m = max(1, math.ceil(float(np.linalg.norm(b - a, axis=1).max()) / ROPE_SAMPLE))
+        s = np.linspace(0.0, 1.0, m + 1)[None, :, None]
+        q = (a[:, None, :] + s * (b - a)[:, None, :]).reshape(-1, 3)
+        d, i, _ = min_clearance(obstacles, q, rope_radius)
+        if d < best[0]:
+            best = (d, i, r)
+    return best
+
+
+def test_rope_clearance_skips_only_chords_that_cannot_hold_the_minimum():
+    # the chords culled by their end nodes' bound: the same minimum, obstacle and row as
+    # sampling every chord, bit for bit, over boxes and cylinders, NaN and inf nodes inside
+    # a row, exact ties between obstacles (a list twice) and between rows (rows repeated);
+    # with a bound, the same below it and never a clearance below it otherwise
+    from cranedyn.io.obstacle_summary import rope_clearance
+
+    rng = np.random.default_rng(7)
+    for trial in range(200):
+        obs = []
+        for k in range(int(rng.integers(1, 4))):
+            if rng.random() < 0.5:
+                lo = rng.uniform(-10.0, 10.0, 3)
+                obs.append(Box(f"b{k}", tuple(lo), tuple(lo + rng.uniform(0.5, 8.0, 3))))
+            else:
+                z0 = float(rng.uniform(-5.0, 5.0))
+                obs.append(
+                    Cylinder(f"c{k}", tuple(rng.uniform(-10.0, 10.0, 2)),
+                             float(rng.uniform(0.3, 4.0)), z0, z0 + float(rng.uniform(1.0, 9.0)))
+                )  # fmt: skip
+        if trial % 10 == 0:
+            obs = obs + obs
+        rows, n = int(rng.integers(1, 30)), int(rng.integers(1, 25))
+        step = float(rng.choice([0.3, 1.5, 4.0]))
+        p = rng.uniform(-15.0, 15.0, (rows, 1, 3)) + np.cumsum(
+            rng.normal(0.0, step, (rows, n, 3)), axis=1
+        )
+        if trial % 7 == 0:
+            p[:] = p[0]
+        for r in range(rows):
+            p[r, int(rng.integers(0, n + 1)) :] = np.nan
+            if rng.random() < 0.2:
+                p[r, int(rng.integers(0, n))] = rng.choice([np.nan, np.inf])
+        radius = float(rng.uniform(0.0, 0.1))
+        every = _rope_clearance_every_sample(obs, p, radius)
+        assert rope_clearance(obs, p, radius) == every
+        if math.isfinite(every[0]):
+            for bound in (every[0] + 0.1, every[0] + 1e-12):
+                assert rope_clearance(obs, p, radius, bound) == every
+            for bound in (every[0], every[0] - 0.1):
+                assert rope_clearance(obs, p, radius, bound)[0] >= bound

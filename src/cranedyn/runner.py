@@ -22,6 +22,7 @@ import contextlib
 import datetime
 import errno
 import functools
+import gc
 import math
 import os
 import pathlib
@@ -30,7 +31,7 @@ import socket
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, cast
 
@@ -432,24 +433,44 @@ def _run_locked(
         ) from None
     ballast = Ballast(out, reserve)
     try:
-        return _run_started(
-            scenario,
-            out,
-            progress=progress,
-            setup=setup,
-            outputs=outputs,
-            t_setup=t_setup,
-            t_end=t_end,
-            every=every,
-            stop=stop,
-            signals=signals,
-            warn=warn,
-            notes=notes,
-            started=started,
-            ballast=ballast,
-        )
+        with _frozen_heap():
+            return _run_started(
+                scenario,
+                out,
+                progress=progress,
+                setup=setup,
+                outputs=outputs,
+                t_setup=t_setup,
+                t_end=t_end,
+                every=every,
+                stop=stop,
+                signals=signals,
+                warn=warn,
+                notes=notes,
+                started=started,
+                ballast=ballast,
+            )
     finally:
         ballast.release()
+
+
+@contextlib.contextmanager
+def _frozen_heap() -> Iterator[None]:
+    """The cyclic garbage collector's generations moved to its permanent one for the
+    run (``gc.freeze``) and back at its end (``gc.unfreeze``): its passes over the
+    oldest generation walk every tracked object of the process (the modules, numba's
+    and scipy's, the set-up: ~70 ms of CPU time in a pick-and-place run, most of it one
+    full collection), while what the run makes and drops is young. Frozen objects that
+    become garbage meanwhile are collected after the run. A heap the caller froze
+    (``gc.get_freeze_count() > 0``, e.g. before forking workers) is left as it is."""
+    if gc.get_freeze_count() or not gc.isenabled():
+        yield
+        return
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
 
 
 def _run_started(

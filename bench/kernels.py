@@ -103,6 +103,8 @@ def _element_calls(el, ne: int) -> dict:
         data = tab.chain_data(sec, "paper", act=act, sd=sd, sdd=sdd, fext=fext, load_factor=1.0)
     except TypeError:  # the trees before the grouped ChainForceData
         data = tab.chain_data(sec.EA, sec.EI, "paper", act, sec.rhoA, sd, sdd, fext, 1.0, 0.0)
+    # the kernel's argument: the plain tuple where the tree has one (``kernel_tuple``)
+    data = getattr(el, "kernel_tuple", lambda d: d)(data)
     F = np.empty(q.size)
     K = np.zeros((ne, 12, 12))
     C = np.zeros((ne, 12, 12))

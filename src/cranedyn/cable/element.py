@@ -415,14 +415,59 @@ def _energy_rule(qe, Na, Nb, wl, EA, EI, m, slack, U):
 
 
 @njit(cache=True)
+def _forces_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q):
+    """``_assemble_rule`` of the forces alone (Q_el,k += w (N_p,k dW/da + N_pp,k dW/db)
+    at every point), as a loop of its own for the residual evaluations of Newton: the
+    same operations on every entry of Q in the same order (the same bits), with a, b
+    and the gradients in scalars and, in the axial rule (EI = 0), without b = r_pp,
+    which W(c) does not need. Measured 19 -> 15 us for the two rules of 60 elements."""
+    ne, ng = wl.shape
+    bending = EI != 0.0
+    for el in range(ne):
+        for g in range(ng):
+            w = wl[el, g]
+            if not bending:
+                a0 = a1 = a2 = 0.0
+                for k in range(4):
+                    na = Na[el, g, k]
+                    a0 += na * qe[el, k, 0]
+                    a1 += na * qe[el, k, 1]
+                    a2 += na * qe[el, k, 2]
+                c = a0 * a0 + a1 * a1 + a2 * a2
+                Wc = _point_partials(c, 0.0, 0.0, EA, 0.0, m, slack)[1]
+                g0, g1, g2 = 2.0 * Wc * a0, 2.0 * Wc * a1, 2.0 * Wc * a2
+                for k in range(4):
+                    nak = Na[el, g, k]
+                    Q[el, k, 0] += w * (nak * g0)
+                    Q[el, k, 1] += w * (nak * g1)
+                    Q[el, k, 2] += w * (nak * g2)
+                continue
+            a0, a1, a2, b0, b1, b2, c, d, e = _point_invariants(qe, Na, Nb, el, g)
+            _, Wc, Wd, We, _, _, _, _ = _point_partials(c, d, e, EA, EI, m, slack)
+            ga0, ga1, ga2 = 2.0 * Wc * a0 + We * b0, 2.0 * Wc * a1 + We * b1, 2.0 * Wc * a2 + We * b2
+            gb0, gb1, gb2 = 2.0 * Wd * b0 + We * a0, 2.0 * Wd * b1 + We * a1, 2.0 * Wd * b2 + We * a2
+            for k in range(4):
+                nak = Na[el, g, k]
+                nbk = Nb[el, g, k]
+                Q[el, k, 0] += w * (nak * ga0 + nbk * gb0)
+                Q[el, k, 1] += w * (nak * ga1 + nbk * gb1)
+                Q[el, k, 2] += w * (nak * ga2 + nbk * gb2)
+
+
+@njit(cache=True)
 def _elastic(qe, rules, law, tangent, Q, K, U):
     """Q (ne,4,3), K (ne,12,12), U (ne,) (each skipped when empty) of the axial rule (EA
-    only) plus the bending rule (EI only): ``_assemble_rule`` twice; with TANGENT_UPPER
-    the lower block triangle of K is mirrored from the upper one."""
+    only) plus the bending rule (EI only): ``_assemble_rule`` twice (``_energy_rule`` /
+    ``_forces_rule`` for the energy or the forces alone); with TANGENT_UPPER the lower
+    block triangle of K is mirrored from the upper one."""
     r = rules
     if Q.shape[0] == 0 and tangent == TANGENT_NONE:
         _energy_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, U)
         _energy_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, U)
+        return
+    if U.shape[0] == 0 and tangent == TANGENT_NONE:
+        _forces_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, Q)
+        _forces_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, Q)
         return
     _assemble_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, tangent, Q, K, U)
     _assemble_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, tangent, Q, K, U)
@@ -524,13 +569,28 @@ class ChainForceData(NamedTuple):
         return self.ale.act
 
 
+def kernel_tuple(d: ChainForceData) -> tuple:
+    """``d`` as the compiled kernels take it (``chain_forces_kernel``): a plain tuple of
+    plain tuples. Numba's dispatcher types a plain tuple in its C code and a named tuple
+    in Python: ≈ 3 µs more per call for the 21 leaves of a ``ChainForceData`` (measured),
+    ≈ 10 % of a residual evaluation of the 60-element rope."""
+    return (tuple(d.rules), tuple(d.law), tuple(d.ale), d.fext, d.load_factor)
+
+
+@njit(cache=True, inline="always")
+def _chain_data(t):
+    """The ``ChainForceData`` of its ``kernel_tuple`` (the names back, in compiled code)."""
+    return ChainForceData(ElementRules(*t[0]), ElasticLaw(*t[1]), AleData(*t[2]), t[3], t[4])
+
+
 @njit(cache=True)
-def chain_forces_kernel(q, v, d, F, K, C):
+def chain_forces_kernel(q, v, data, F, K, C):
     """``LengthTables.chain_forces`` in one compiled call: gather the element vectors of
     q, v (6 per node), the elastic forces of both Gauss rules (``_elastic``; the upper
     triangle of the tangent K, mirrored, when K is not empty), the ALE inertia of the
     moving elements (``_add_ale``; with C when not empty), scattered into F, minus
-    load_factor * fext. d: ``ChainForceData``."""
+    load_factor * fext. data: the ``kernel_tuple`` of a ``ChainForceData``."""
+    d = _chain_data(data)
     ne = d.rules.wl_a.shape[0]
     qe = np.empty((ne, 4, 3))
     ve = np.empty((ne, 4, 3))
@@ -973,7 +1033,7 @@ class LengthTables:
         moving = data.ale.act.size > 0
         K = np.zeros((ne, 12, 12)) if tangent else _NO_BLOCKS
         C = np.zeros((ne, 12, 12)) if tangent and moving else _NO_BLOCKS
-        chain_forces_kernel(q, v, data, F, K, C)
+        chain_forces_kernel(q, v, kernel_tuple(data), F, K, C)
         if not tangent:
             return F, None, None
         return F, K, (C if moving else None)

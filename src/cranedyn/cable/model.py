@@ -35,6 +35,7 @@ from .element import (
     axial_forces,
     axial_strain,
     damping_forces,
+    kernel_tuple,
 )
 from .section import CableSection
 
@@ -122,27 +123,17 @@ class ForcesAt:
     (``valid`` false), a call goes through ``CableWorkspace.element_forces``.
     """
 
-    __slots__ = ("_tables", "_version", "data", "load_factor", "t", "workspace")
+    __slots__ = ("_tables", "_version", "args", "data", "load_factor", "t", "workspace")
 
     def __init__(self, workspace: CableWorkspace, t: float, load_factor: float = 1.0):
         self.workspace, self.t, self.load_factor = workspace, t, load_factor
         model = workspace.model
-        _, sd, sdd, _ = workspace.material_state(t)
         self._tables = tab = workspace.length_tables(t)
         self._version = tab.version
         self.data: ChainForceData | None = None
+        self.args: tuple | None = None  # data as the kernels take it (``kernel_tuple``)
         if model.section.damping == 0 and model.aero is None:
-            sec = model.section
-            fext = workspace.external_forces(t) if load_factor != 0.0 else _NO_LOAD
-            self.data = tab.chain_data(
-                sec,
-                model.curvature,
-                act=workspace.moving_elements(t),
-                sd=np.ascontiguousarray(sd),
-                sdd=np.ascontiguousarray(sdd),
-                fext=fext,
-                load_factor=load_factor,
-            )
+            self.data, self.args = workspace._chain_memo(t, load_factor)
 
     @property
     def valid(self) -> bool:
@@ -201,6 +192,24 @@ def _element_lengths(s):
         if bad < 0 and l[e] <= 0.0:
             bad = e
     return l, bad
+
+
+@njit(cache=True)
+def _same_bits(x, y):
+    """x and y hold the same floats bit for bit (the same size; -0.0 is not 0.0, a NaN is
+    never the same)."""
+    if x.shape[0] != y.shape[0]:
+        return False
+    for i in range(x.shape[0]):
+        if x[i] != y[i] or (x[i] == 0.0 and np.signbit(x[i]) != np.signbit(y[i])):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _same_material(s, sd, sdd, s0, sd0, sdd0):
+    """(s, sd, sdd) and (s0, sd0, sdd0) the same bit for bit (``_same_bits``)."""
+    return _same_bits(s, s0) and _same_bits(sd, sd0) and _same_bits(sdd, sdd0)
 
 
 @njit(cache=True)
@@ -574,9 +583,10 @@ class CableWorkspace:
         "_mass_version",
         "_material",
         "_material_t",
+        "_chain",
         "_moving",
-        "_moving_t",
-        "_tables_t",
+        "_moving_of",
+        "_tables_of",
         "model",
         "ndof",
         "tables",
@@ -588,9 +598,13 @@ class CableWorkspace:
         self.tables = LengthTables(model.quadrature)
         self._material_t: float | None = None
         self._material: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
-        self._tables_t: float | None = None
-        self._moving_t: float | None = None
+        # the material state (its tuple object) the tables and the moving elements
+        # were last brought to
+        self._tables_of: tuple | None = None
+        self._moving_of: tuple | None = None
         self._moving = np.zeros(0, dtype=np.int64)
+        # (key, (ChainForceData, its kernel_tuple)) of the last ``chain_data``
+        self._chain: tuple = (None, None)
         self._external_key: object = None
         self._external = _NO_LOAD
         self._mass_version = -1
@@ -604,27 +618,71 @@ class CableWorkspace:
     # --------------------------------------------------------------- material
     def material_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``CableModel.material_state`` (memoised for the last t: the material law is
-        a pure function of t, evaluated several times per Newton step)."""
+        a pure function of t, evaluated several times per Newton step). At a new t whose
+        (s, sd, sdd) are the same bits as the last ones (a rope of constant length), the
+        last tuple itself: what is derived from it (the tables, the moving elements, the
+        chain data) is then not looked at again."""
         if self._material is None or self._material_t != t:
-            self._material = self.model.material_state(t)
+            new = self.model.material_state(t)
+            old = self._material
+            if old is None or not _same_material(new[0], new[1], new[2], old[0], old[1], old[2]):
+                self._material = new
             self._material_t = t
         return self._material
 
     def length_tables(self, t: float) -> LengthTables:
         """The element tables of the lengths at t (``LengthTables.update`` of the
         workspace's tables: only the elements whose length changed are recomputed)."""
-        if self._tables_t != t:
-            self.tables.update(self.material_state(t)[3])
-            self._tables_t = t
+        material = self.material_state(t)
+        if self._tables_of is not material:
+            self.tables.update(material[3])
+            self._tables_of = material
         return self.tables
 
     def moving_elements(self, t: float) -> np.ndarray:
-        """``CableModel.moving_elements`` (memoised for the last t; do not modify)."""
-        if self._moving_t != t:
-            _, sd, sdd, _ = self.material_state(t)
+        """``CableModel.moving_elements`` (memoised for the material state; do not modify)."""
+        material = self.material_state(t)
+        if self._moving_of is not material:
+            _, sd, sdd, _ = material
             self._moving = _moving_elements(np.ascontiguousarray(sd), np.ascontiguousarray(sdd))
-            self._moving_t = t
+            self._moving_of = material
         return self._moving
+
+    def chain_data(self, t: float, load_factor: float = 1.0) -> ChainForceData:
+        """The ``ChainForceData`` of t (``LengthTables.chain_data``; no damping, no drag),
+        memoised while the material state, the tables and the loads are the same objects
+        (a rope of constant length: one for the whole run)."""
+        return self._chain_memo(t, load_factor)[0]
+
+    def _chain_memo(self, t: float, load_factor: float) -> tuple[ChainForceData, tuple]:
+        """(``chain_data``, its ``kernel_tuple``)."""
+        material = self.material_state(t)
+        tab = self.length_tables(t)
+        model = self.model
+        fext = self.external_forces(t) if load_factor != 0.0 else _NO_LOAD
+        key = (material, tab.version, fext, load_factor)
+        old, memo = self._chain
+        if (
+            old is not None
+            and old[0] is key[0]
+            and old[1] == key[1]
+            and old[2] is key[2]
+            and old[3] == key[3]
+        ):
+            return memo
+        _, sd, sdd, _ = material
+        data = tab.chain_data(
+            model.section,
+            model.curvature,
+            act=self.moving_elements(t),
+            sd=np.ascontiguousarray(sd),
+            sdd=np.ascontiguousarray(sdd),
+            fext=fext,
+            load_factor=load_factor,
+        )
+        memo = (data, kernel_tuple(data))
+        self._chain = (key, memo)
+        return memo
 
     def mass_blocks(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Element mass blocks (ne, 12, 12) [kg, kg m, kg m^2] and the nodal point-mass

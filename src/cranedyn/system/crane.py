@@ -965,6 +965,7 @@ def _crane_residual(
     handed to the one step residual ``residual.saddle_residual`` (G = Phi_q = [-J, I_Q]);
     reeved, J is the constraint point's J_C (``CraneWorkspace.constraint_track``) and
     comp > 0: Phi = r_Q - r_C - comp lambda, the runs' series compliance.
+    rope: the rope's ``ChainForceData`` as ``cable.element.kernel_tuple`` hands it over.
     Returns its max(max |F|, max |M qdd|) and max |x|."""
     ns = k.shape[0]
     nr = pm.shape[0]
@@ -1148,7 +1149,7 @@ class CraneStepOperator:
         R = np.empty(x.shape[0] + 3)
         Gy, Gs, P, fx, w = self._slew_args
         fmax, qmax = _crane_residual(
-            rf.data, self.Mm, self.pm, self.k, self.c, self.fg, Gy, Gs, P, fx, w,
+            rf.args, self.Mm, self.pm, self.k, self.c, self.fg, Gy, Gs, P, fx, w,
             self.X0, self.Jc, self.G, self.comp, qdd, x, v, lam, bp, R, K, C,
         )  # fmt: skip
         if not tangent:

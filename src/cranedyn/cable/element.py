@@ -548,7 +548,6 @@ def _add_ale(ale, qe, ve, Q, K, C):
 
 _NO_BLOCKS = np.zeros((0, 12, 12))
 _NO_VALUES = np.zeros(0)
-_NO_VECTORS = np.zeros((0, 4, 3))
 
 
 class ChainForceData(NamedTuple):
@@ -593,13 +592,13 @@ def chain_forces_kernel(q, v, data, F, K, C):
     d = _chain_data(data)
     ne = d.rules.wl_a.shape[0]
     qe = np.empty((ne, 4, 3))
-    ve = np.empty((ne, 4, 3))
     _gather(q, qe)
-    _gather(v, ve)
     Q = np.zeros((ne, 4, 3))
     tangent = TANGENT_UPPER if K.shape[0] > 0 else TANGENT_NONE
     _elastic(qe, d.rules, d.law, tangent, Q, K, np.zeros(0))
-    if d.ale.act.shape[0] > 0:
+    if d.ale.act.shape[0] > 0:  # the rates enter the ALE terms only
+        ve = np.empty((ne, 4, 3))
+        _gather(v, ve)
         _add_ale(d.ale, qe, ve, Q, K, C)
     _scatter(Q.reshape(ne, 12), F)
     if d.load_factor != 0.0:
@@ -964,7 +963,10 @@ class LengthTables:
         qe = np.ascontiguousarray(qe, dtype=float)
         Q = np.zeros((qe.shape[0], 4, 3))
         law = self.law(EA, EI, curvature, slack)
-        _elastic(qe, self.rules, law, TANGENT_NONE, Q, _NO_BLOCKS, _NO_VALUES)
+        # ``_elastic``'s two ``_forces_rule`` calls, made here: numba types the arrays
+        # and floats in C, the named tuples of rules and law in Python (≈ 2-3 µs)
+        _forces_rule(qe, self.Na_a, self.Nb_a, self.wl_a, law.EA, 0.0, law.m, law.slack, Q)
+        _forces_rule(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, law.EI, law.m, law.slack, Q)
         return Q
 
     def strain_energy(
@@ -980,7 +982,9 @@ class LengthTables:
         qe = np.ascontiguousarray(qe, dtype=float)
         U = np.zeros(qe.shape[0])
         law = self.law(EA, EI, curvature, slack)
-        _elastic(qe, self.rules, law, TANGENT_NONE, _NO_VECTORS, _NO_BLOCKS, U)
+        # ``_elastic``'s two ``_energy_rule`` calls (as in ``elastic_forces_only``)
+        _energy_rule(qe, self.Na_a, self.Nb_a, self.wl_a, law.EA, 0.0, law.m, law.slack, U)
+        _energy_rule(qe, self.Na_b, self.Nb_b, self.wl_b, 0.0, law.EI, law.m, law.slack, U)
         return U
 
     def ale_data(self, act: np.ndarray, rhoA: float, sd: np.ndarray, sdd: np.ndarray) -> AleData:

@@ -88,6 +88,11 @@ class Constant(SampledLaw):
         t = np.asarray(t, dtype=float)
         return np.full(t.shape, self.value), np.zeros(t.shape), np.zeros(t.shape)
 
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        # ``sample``'s floats at one t without its arrays (a rope-length law is asked
+        # once per time step)
+        return self.value, 0.0, 0.0
+
     def __repr__(self) -> str:
         return f"Constant({self.value!r})"
 

@@ -10,6 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+_NO_MODES = np.zeros((3, 0))  # J and dJ/dx of a track without modes
+
 
 @dataclass(frozen=True)
 class RigidTrack:
@@ -49,3 +51,11 @@ class RigidTrack:
 
     def track_tangent(self, x: float) -> np.ndarray:
         return np.array([1.0, 0.0, 0.0])
+
+    def track_frame(self, x: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(X_P, J, dJ/dx, dX_P/dx) at x in one look-up (``protocols.FramedTrack``): the
+        values of ``track_jacobian`` and ``track_tangent``, with the one pair of empty
+        Jacobians of this track (no modes: nothing to write into them)."""
+        if not (self.x_min - 1e-9 <= x <= self.x_max + 1e-9):
+            raise ValueError(f"trolley x = {x} m outside the track [{self.x_min}, {self.x_max}] m")
+        return np.array([float(x), 0.0, self.height]), _NO_MODES, _NO_MODES, np.array([1.0, 0.0, 0.0])

@@ -46,18 +46,19 @@ TIMED = [
 ]
 
 
-def instrument(acc: dict) -> None:
+def instrument(acc: dict, clock=time.perf_counter) -> None:
+    """Wrap every function of TIMED in a timer that adds its time (``clock``) to acc[label]."""
     for owner, name, label in TIMED:
         f = getattr(owner, name, None)
         if f is None:
             continue
 
         def timed(*a, _f=f, _label=label, **k):
-            t0 = time.perf_counter()
+            t0 = clock()
             try:
                 return _f(*a, **k)
             finally:
-                acc[_label] = acc.get(_label, 0.0) + time.perf_counter() - t0
+                acc[_label] = acc.get(_label, 0.0) + clock() - t0
 
         setattr(owner, name, timed)
 

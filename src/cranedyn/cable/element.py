@@ -444,8 +444,13 @@ def _forces_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q):
                 continue
             a0, a1, a2, b0, b1, b2, c, d, e = _point_invariants(qe, Na, Nb, el, g)
             _, Wc, Wd, We, _, _, _, _ = _point_partials(c, d, e, EA, EI, m, slack)
-            ga0, ga1, ga2 = 2.0 * Wc * a0 + We * b0, 2.0 * Wc * a1 + We * b1, 2.0 * Wc * a2 + We * b2
-            gb0, gb1, gb2 = 2.0 * Wd * b0 + We * a0, 2.0 * Wd * b1 + We * a1, 2.0 * Wd * b2 + We * a2
+            # dW/da = 2 W_c a + W_e b, dW/db = 2 W_d b + W_e a
+            ga0 = 2.0 * Wc * a0 + We * b0
+            ga1 = 2.0 * Wc * a1 + We * b1
+            ga2 = 2.0 * Wc * a2 + We * b2
+            gb0 = 2.0 * Wd * b0 + We * a0
+            gb1 = 2.0 * Wd * b1 + We * a1
+            gb2 = 2.0 * Wd * b2 + We * a2
             for k in range(4):
                 nak = Na[el, g, k]
                 nbk = Nb[el, g, k]

@@ -573,6 +573,7 @@ class CableWorkspace:
     """
 
     __slots__ = (
+        "_chain",
         "_drag",
         "_drag_t",
         "_external",
@@ -583,7 +584,6 @@ class CableWorkspace:
         "_mass_version",
         "_material",
         "_material_t",
-        "_chain",
         "_moving",
         "_moving_of",
         "_tables_of",
@@ -622,13 +622,13 @@ class CableWorkspace:
         (s, sd, sdd) are the same bits as the last ones (a rope of constant length), the
         last tuple itself: what is derived from it (the tables, the moving elements, the
         chain data) is then not looked at again."""
-        if self._material is None or self._material_t != t:
+        material = self._material
+        if material is None or self._material_t != t:
             new = self.model.material_state(t)
-            old = self._material
-            if old is None or not _same_material(new[0], new[1], new[2], old[0], old[1], old[2]):
-                self._material = new
+            if material is None or not _same_material(*new[:3], *material[:3]):
+                self._material = material = new
             self._material_t = t
-        return self._material
+        return material
 
     def length_tables(self, t: float) -> LengthTables:
         """The element tables of the lengths at t (``LengthTables.update`` of the

@@ -58,4 +58,9 @@ class RigidTrack:
         Jacobians of this track (no modes: nothing to write into them)."""
         if not (self.x_min - 1e-9 <= x <= self.x_max + 1e-9):
             raise ValueError(f"trolley x = {x} m outside the track [{self.x_min}, {self.x_max}] m")
-        return np.array([float(x), 0.0, self.height]), _NO_MODES, _NO_MODES, np.array([1.0, 0.0, 0.0])
+        return (
+            np.array([float(x), 0.0, self.height]),
+            _NO_MODES,
+            _NO_MODES,
+            np.array([1.0, 0.0, 0.0]),
+        )

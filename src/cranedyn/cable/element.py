@@ -258,7 +258,9 @@ def _add_gradient(Q, el, g, Na, Nb, w, a, b, Wc, Wd, We, bending, ga, gb):
 
 @njit(cache=True)
 def _assemble_rule(qe, Na, Nb, wl, EA, EI, m, slack, tangent, Q, K, U):
-    """The Gauss-point loop of the elastic element, one rule: every elastic path calls it.
+    """The Gauss-point loop of the elastic element with its tangent, one rule (the forces
+    or the energy alone have loops of their own, ``_forces_rule`` and ``_energy_rule``:
+    the same point partials and, per entry, the same operations).
 
     qe (ne,4,3) nodal vectors; Na, Nb (ne,ng,4) N_p and N_pp at the points; wl (ne,ng)
     weights times element length [m]; EA [N], EI [N m^2], m, slack: the energy density
@@ -269,7 +271,7 @@ def _assemble_rule(qe, Na, Nb, wl, EA, EI, m, slack, tangent, Q, K, U):
         K_el,kj += w (N_p,k N_p,j H_aa + N_p,k N_pp,j H_ab
                       + N_pp,k N_p,j H_ab^T + N_pp,k N_pp,j H_bb)   (``tangent``)
 
-    tangent: TANGENT_NONE, TANGENT_UPPER (blocks j >= k) or TANGENT_FULL. With EI = 0
+    tangent: TANGENT_UPPER (blocks j >= k) or TANGENT_FULL. With EI = 0
     (the axial rule) W depends on c alone: dW/db = 0, H_ab = H_bb = 0 and only the a-a
     coupling is accumulated (the terms skipped are exact zeros)."""
     ne, ng = wl.shape
@@ -283,24 +285,10 @@ def _assemble_rule(qe, Na, Nb, wl, EA, EI, m, slack, tangent, Q, K, U):
     Haa = np.empty((3, 3))
     Hab = np.empty((3, 3))
     Hbb = np.empty((3, 3))
-    # three sites, each computing only what it needs: energy alone (_point_energy), no
-    # tangent (the compiler drops the second partials), tangent
-    energy_only = energy and not forces and tangent == TANGENT_NONE
     for el in range(ne):
         for g in range(ng):
             w = wl[el, g]
-            if energy_only:
-                c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
-                U[el] += w * _point_energy(c, d, e, EA, EI, m, slack)
-                continue
             c, d, e = _point_vectors(qe, Na, Nb, el, g, a, b)
-            if tangent == TANGENT_NONE:
-                W, Wc, Wd, We, _, _, _, _ = _point_partials(c, d, e, EA, EI, m, slack)
-                if energy:
-                    U[el] += w * W
-                if forces:
-                    _add_gradient(Q, el, g, Na, Nb, w, a, b, Wc, Wd, We, bending, ga, gb)
-                continue
             W, Wc, Wd, We, Wcc, Wcd, Wce, Wee = _point_partials(c, d, e, EA, EI, m, slack)
             if energy:
                 U[el] += w * W
@@ -462,17 +450,17 @@ def _forces_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q):
 @njit(cache=True)
 def _elastic(qe, rules, law, tangent, Q, K, U):
     """Q (ne,4,3), K (ne,12,12), U (ne,) (each skipped when empty) of the axial rule (EA
-    only) plus the bending rule (EI only): ``_assemble_rule`` twice (``_energy_rule`` /
-    ``_forces_rule`` for the energy or the forces alone); with TANGENT_UPPER the lower
-    block triangle of K is mirrored from the upper one."""
+    only) plus the bending rule (EI only): ``_assemble_rule`` twice; without a tangent
+    ``_forces_rule`` and ``_energy_rule`` twice each (Q, then U); with TANGENT_UPPER the
+    lower block triangle of K is mirrored from the upper one."""
     r = rules
-    if Q.shape[0] == 0 and tangent == TANGENT_NONE:
-        _energy_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, U)
-        _energy_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, U)
-        return
-    if U.shape[0] == 0 and tangent == TANGENT_NONE:
-        _forces_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, Q)
-        _forces_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, Q)
+    if tangent == TANGENT_NONE:
+        if Q.shape[0] > 0:
+            _forces_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, Q)
+            _forces_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, Q)
+        if U.shape[0] > 0:
+            _energy_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, U)
+            _energy_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, U)
         return
     _assemble_rule(qe, r.Na_a, r.Nb_a, r.wl_a, law.EA, 0.0, law.m, law.slack, tangent, Q, K, U)
     _assemble_rule(qe, r.Na_b, r.Nb_b, r.wl_b, 0.0, law.EI, law.m, law.slack, tangent, Q, K, U)

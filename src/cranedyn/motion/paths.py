@@ -401,6 +401,7 @@ class OffsetPath(Path):
     def __init__(self, path: Path, dx: float = 0.0, dz: float = 0.0):
         self.base = path
         self.offset = np.array([dx, dz], dtype=float)
+        self._offset_floats = (float(self.offset[0]), float(self.offset[1]))  # for ``at``
 
     @property
     def t_start(self) -> float:  # type: ignore[override]
@@ -428,7 +429,8 @@ class OffsetPath(Path):
 
     def at(self, t: float, /) -> PointSample:
         (x, z), pd, pdd = self.base.at(t)
-        return (x + float(self.offset[0]), z + float(self.offset[1])), pd, pdd
+        dx, dz = self._offset_floats
+        return (x + dx, z + dz), pd, pdd
 
 
 def track_function(z_track: ZTrack) -> TrackFunction:
@@ -457,6 +459,9 @@ def track_function(z_track: ZTrack) -> TrackFunction:
 
     def one(xv: float) -> tuple[float, ...]:
         r = z_track(float(xv))
+        if type(r) is tuple and len(r) == 3:  # the usual triple, without np.size's array
+            z0, z1, z2 = r
+            return float(z0), float(z1), float(z2)
         if isinstance(r, (tuple, list, np.ndarray)) and np.size(r) == 3:
             return tuple(float(v) for v in r)
         z0 = float(cast(float, r))  # not a triple: the height alone

@@ -64,6 +64,7 @@ from ..system.as_built import AsBuilt
 from ..system.crane import CraneParts
 from ..system.limits import PlausibilityLimits
 from ..system.payload import PayloadSpec
+from ..system.protocols import track_frame
 from ..system.reeving import Reeving, RopePath, reeving_of
 from ..system.rope import RemeshRule, RopeMesh
 from ..system.track import RigidTrack
@@ -402,11 +403,20 @@ def self_weight_track(
     platform is there to show). The track is piecewise linear: d2z/dx2 = 0.
     """
     eta_g = np.asarray(structure.eta_gravity, float)
+    # the last (x, value): the rope-length law asks at x_T(t) once per time, and x_T
+    # stands still before and after the move
+    last: list = [None, None]
 
     def z_track(x: float) -> tuple[float, float, float]:
-        X, J, dJ = structure.track_jacobian(float(x))
-        dX = structure.track_tangent(float(x))
-        return float(X[2] + J[2] @ eta_g), float(dX[2] + dJ[2] @ eta_g), 0.0
+        x = float(x)
+        if last[0] == x:
+            return last[1]
+        # one look-up for the four (the trolley point asks for the same frame at x_T(t),
+        # which AsBuilt keeps); its dX_P/dx is track_tangent's number
+        X, J, dJ, dX = track_frame(structure, x)
+        out = (float(X[2] + J[2] @ eta_g), float(dX[2] + dJ[2] @ eta_g), 0.0)
+        last[0], last[1] = x, out
+        return out
 
     return z_track
 

@@ -80,3 +80,32 @@ def test_self_weight_track_rigid():
     zt = self_weight_track(rigid)
     xs = np.linspace(rigid.x_min, rigid.x_max, 33)
     assert np.array_equal(np.array([zt(float(v)) for v in xs]), _z_track_arrays(rigid, xs))
+
+
+@pytest.mark.parametrize(
+    "points",
+    [
+        [(14.0, 10.0), (25.0, 30.0), (36.0, 5.0), (45.0, 20.0)],  # cubic: u**3 by np.power
+        [(45.0, 20.0), (40.0, 2.0), (30.0, 33.0), (20.0, 8.0), (14.0, 10.0)],  # quartic, x falls
+    ],
+)
+def test_curve_path_at_equals_sample(points):
+    from cranedyn.motion.paths import CurvePath
+
+    path = CurvePath(points, v_max=1.0, a_max=0.5, j_max=0.7)
+    bp = np.asarray(path.breakpoints, float)
+    ts = np.concatenate(
+        [
+            np.linspace(path.t_start - 2.0, path.t_end + 2.0, 503),
+            bp,
+            np.nextafter(bp, -np.inf),
+            np.nextafter(bp, np.inf),
+        ]
+    )
+    # against ``sample`` at each time alone (what ``Path.at`` evaluated before): on many
+    # times at once the inversion iterates until every time has converged, so a time may
+    # take an extra Newton update there
+    for t in ts:
+        p, pd, pdd = (a[0] for a in path.sample(np.array([t])))
+        (x, z), (xd, zd), (xdd, zdd) = path.at(float(t))
+        assert (x, z, xd, zd, xdd, zdd) == (p[0], p[1], pd[0], pd[1], pdd[0], pdd[1])

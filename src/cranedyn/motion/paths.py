@@ -19,6 +19,7 @@ with derivatives by the chain rule.
 
 from __future__ import annotations
 
+import bisect
 import math
 import os
 from collections.abc import Callable, Sequence
@@ -301,6 +302,12 @@ class CurvePath(_ProfiledPath):
             profile=profile,
             who="CurvePath",
         )
+        # for ``at``: the tables and the control polygons of B, B', B'' as Python floats
+        self._gg_list = [float(v) for v in self._gg]
+        self._ug_list = [float(v) for v in self._ug]
+        self._one_rows = tuple(
+            tuple((float(a), float(b)) for a, b in Q) for Q in (P, self._P1, self._P2)
+        )
 
     def _arc_length(self) -> float:
         xg, wg = _gauss_legendre(16)
@@ -353,6 +360,67 @@ class CurvePath(_ProfiledPath):
         B1 = _bernstein_curve(self._P1, u)
         B2 = _bernstein_curve(self._P2, u)
         return B, B1 * ud[:, None], B2 * (ud**2)[:, None] + B1 * udd[:, None]
+
+    def at(self, t: float, /) -> PointSample:
+        """``sample`` at one time in Python floats (``along="x"``; the arc-length form
+        through ``sample``): the same operations in the same order on floats (the
+        powers as numpy's array power forms them, the Bernstein sums term by term), so
+        the same numbers without the inversion's arrays of one element."""
+        if self.along != "x":
+            return super().at(t)
+        s, sd, sdd = self.law(t)
+        sgn = self._sgn
+        gg = self._gg_list
+        target = sgn * s
+        target = gg[0] if target < gg[0] else (gg[-1] if target > gg[-1] else target)
+        k = min(max(bisect.bisect_right(gg, target) - 1, 0), len(gg) - 2)
+        lo, hi = self._ug_list[k], self._ug_list[k + 1]
+        u = lo + (target - gg[k]) / (gg[k + 1] - gg[k]) * (hi - lo)
+        for _ in range(8):
+            b = _bernstein_one(self._one_rows, u)
+            step = (sgn * b[0][0] - target) / (sgn * b[1][0])
+            u = u - step
+            u = lo if u < lo else (hi if u > hi else u)
+            if abs(step) < 1e-15:
+                break
+        (Bx, Bz), (B1x, B1z), (B2x, B2z) = _bernstein_one(self._one_rows, u)
+        ud = sgn * sd / (sgn * B1x)
+        udd = (sgn * sdd - (sgn * B2x) * (ud * ud)) / (sgn * B1x)
+        return (
+            (Bx, Bz),
+            (B1x * ud, B1z * ud),
+            (B2x * (ud * ud) + B1x * udd, B2z * (ud * ud) + B1z * udd),
+        )
+
+
+def _power_like_numpy(x: float, e: int) -> float:
+    """``x ** e`` as numpy's array power forms it for an integer exponent: 1, x and x*x
+    for 0, 1, 2 (its fast paths), ``np.power`` otherwise (whose rounding Python's ``**``
+    need not share)."""
+    if e == 0:
+        return 1.0
+    if e == 1:
+        return x
+    if e == 2:
+        return x * x
+    return float(np.power(x, e))
+
+
+def _bernstein_one(
+    rows: tuple[tuple[tuple[float, float], ...], ...], u: float
+) -> list[tuple[float, float]]:
+    """``_bernstein_curve`` at one parameter u for each control polygon in ``rows``
+    (Python floats, the same terms summed in the same order from 0)."""
+    out = []
+    for P in rows:
+        m = len(P) - 1
+        ax = az = 0.0
+        for i in range(m + 1):
+            b = math.comb(m, i) * _power_like_numpy(u, i) * _power_like_numpy(1 - u, m - i)
+            ax = ax + b * P[i][0]
+            az = az + b * P[i][1]
+        out.append((ax, az))
+    return out
 
 
 class TablePath(Path):

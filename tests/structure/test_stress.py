@@ -167,3 +167,20 @@ def test_member_loop_nan_rule(crane):
             np.testing.assert_allclose(got[c, ok], want[ok], rtol=1e-12, atol=0)
             assert np.array_equal(got[c, ~touched], clean[c, ~touched])
     assert np.isnan(got[0]).any() and np.isinf(got[2]).any()
+
+
+def test_block_stresses_do_not_depend_on_the_block(reduced):
+    # the recorder's blocks end at flush_every rows or at its wall-clock flush, so a
+    # state's stresses must not depend on how many states share its block: the same bits
+    # from blocks of 1, 3, 29, 100 and 256 states and from the whole set (OpenBLAS
+    # computes a partial last column tile with other kernels: without the padding of
+    # von_mises_block's product the columns differ in the last bits)
+    sm = stress_map(reduced)
+    rng = np.random.default_rng(3)
+    etas = rng.standard_normal((256, reduced.n)) * 0.02
+    whole = sm.von_mises_block(etas)
+    for size in (1, 3, 29, 100, 256):
+        parts = np.concatenate(
+            [sm.von_mises_block(etas[i : i + size]) for i in range(0, 256, size)]
+        )
+        np.testing.assert_array_equal(parts, whole)

@@ -238,8 +238,11 @@ class StressMap:
         return self.recovery.end_forces(self.Phi @ np.asarray(eta, float), self.self_weight)
 
     def von_mises(self, eta: ArrayLike) -> FloatArray:
-        """Peak von Mises stress (e,) [Pa] of every member (``von_mises_block`` of one eta)."""
-        return self.von_mises_block(np.asarray(eta, float)[None, :])[0]
+        """Peak von Mises stress (e,) [Pa] of every member for one modal state (n,): its
+        Phi eta as one matrix-vector product (a block's padded product would cost 32 of
+        them; the two agree to round-off)."""
+        u = self.Phi @ np.asarray(eta, float)
+        return self.recovery.peak_von_mises(u[:, None], self.self_weight)[0]
 
     def von_mises_block(self, etas: ArrayLike, *, self_weight: bool = True) -> FloatArray:
         """Peak von Mises stresses (k, e) [Pa] of every member for k modal states (k, n)
@@ -252,9 +255,26 @@ class StressMap:
         one compiled loop over the members (``_member_von_mises``).
         """
         etas = np.asarray(etas, float)
-        U = self.Phi @ etas.T  # (ndof, k): the states' columns
+        k = etas.shape[0]
+        # the product's width padded with zero states to a multiple of GEMM_COLUMNS:
+        # OpenBLAS computes the columns of a partial last micro-tile with other kernels,
+        # which round differently, so a state's stresses would depend on how many states
+        # share its block (the recorder's blocks end at flush_every rows, or earlier at
+        # its wall-clock flush: the results of a run would depend on the machine's
+        # speed). Every column of a padded product is a full tile's, the same bits in any
+        # block (tests/structure/test_stress.py); the member loop is column by column.
+        width = -(-k // GEMM_COLUMNS) * GEMM_COLUMNS
+        if width != k:
+            etas = np.concatenate([etas, np.zeros((width - k, etas.shape[1]))])
+        U = self.Phi @ etas.T  # (ndof, width): the states' columns
+        if width != k:
+            U = np.ascontiguousarray(U[:, :k])
         return self.recovery.peak_von_mises(U, self.self_weight if self_weight else 0.0)
 
+
+# von_mises_block's product width is a multiple of this (its comment): larger than any
+# OpenBLAS kernel's column unroll (4 or 8 for double on x86-64)
+GEMM_COLUMNS = 32
 
 # [(weakref to a structure, its StressMap)], the last few used
 _STRESS_MAPS: list[tuple[weakref.ref[ModalBasis], StressMap]] = []

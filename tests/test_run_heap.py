@@ -45,14 +45,21 @@ def test_same_numbers_without_the_freeze(tmp_path, monkeypatch):
         assert (math.isnan(a) and math.isnan(b)) or a == b, k
 
 
-def test_a_callers_frozen_heap_stays_frozen(tmp_path):
+def test_a_callers_frozen_heap_stays_frozen(tmp_path, monkeypatch):
+    # the run neither freezes nor thaws a heap the caller froze (the freeze count itself
+    # is no witness: frozen objects that are freed leave the permanent generation, so it
+    # can fall by a few during the run, as it did on CI: 613057 -> 613055)
+    calls: list[str] = []
+    for name in ("freeze", "unfreeze"):
+        real = getattr(gc, name)
+        monkeypatch.setattr(gc, name, lambda real=real, name=name: (calls.append(name), real())[1])
     gc.freeze()
+    calls.clear()
     try:
-        before = gc.get_freeze_count()
         res, seen = _run(tmp_path)
         assert res.status == "completed"
-        assert min(seen) >= before > 0
-        assert gc.get_freeze_count() >= before
+        assert calls == []  # the run left the caller's frozen heap alone
+        assert seen and min(seen) > 0 and gc.get_freeze_count() > 0
     finally:
         gc.unfreeze()
 

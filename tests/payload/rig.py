@@ -5,14 +5,18 @@ linear oscillator (the integrator's own period error and dissipation) and a sine
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy.optimize import least_squares
 
 from cranedyn.cable import CableSection
+from cranedyn.integrate import generalized_alpha
 from cranedyn.integrate.dynamics import State, consistent_state
 from cranedyn.integrate.scheme import AlphaScheme
 from cranedyn.motion.profiles import Constant
 from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh
+from cranedyn.system.limits import LimitReached, PlausibilityLimits
 from cranedyn.system.payload import PayloadSpec, PayloadSystem
+from cranedyn.system.payload_loop import run_with_payload
 
 G = 9.81
 H = 30.0  # track height [m]
@@ -61,6 +65,20 @@ def swing_state(
         v[i0 : i0 + 12] = vb.ravel()
         pivot, v_pivot = P.mean(axis=0), vb.mean(axis=0)
     return consistent_state(sys, st.t, x, v)
+
+
+def run_to_limit(
+    sys: PayloadSystem, state: State, t_end: float, dt: float, limits: PlausibilityLimits
+) -> LimitReached:
+    """The LimitReached that ends ``run_with_payload`` of the rig ``sys`` from ``state``
+    (generalized-alpha rho = 0.8, every step an output); fails the test if none does."""
+    crane = sys.crane
+    with pytest.raises(LimitReached) as err:
+        run_with_payload(
+            crane.parts, crane.mesh, t_end, dt, generalized_alpha(0.8), 1, spec=sys.spec,
+            state=state, limits=limits,
+        )  # fmt: skip
+    return err.value
 
 
 def amplification(scheme: AlphaScheme, wh: float) -> np.ndarray:

@@ -6,14 +6,12 @@ box corners against ``ground_z`` (``PayloadLimitChecker``, status ``payload-on-g
 import numpy as np
 import pytest
 
-from cranedyn.integrate import generalized_alpha
 from cranedyn.scenario.builtin import builtin_toml
 from cranedyn.scenario.errors import ScenarioError
 from cranedyn.scenario.payload import payload_spec
 from cranedyn.scenario.toml_io import load_scenario_text
-from cranedyn.system.limits import LimitReached, PlausibilityLimits
+from cranedyn.system.limits import PlausibilityLimits
 from cranedyn.system.payload import PayloadSpec, RigidBody, Sling, lowest_depth, rigging_drop
-from cranedyn.system.payload_loop import run_with_payload
 
 from . import rig
 
@@ -95,13 +93,7 @@ def test_a_run_whose_payload_touches_the_ground_stops_with_the_limits_message():
     assert z_rest == pytest.approx(centre_z - 0.3, abs=1e-4)
     s0 = rig.swing_state(sys_, st, np.zeros(3), [np.array([0.0, 0.3, 0.0])])
     ground = z_rest - 2e-3
-    crane = sys_.crane
-    with pytest.raises(LimitReached) as err:
-        run_with_payload(
-            crane.parts, crane.mesh, 3.0, 0.02, generalized_alpha(0.8), 1, spec=spec,
-            state=s0, limits=PlausibilityLimits(ground_z=ground),
-        )  # fmt: skip
-    e = err.value
+    e = rig.run_to_limit(sys_, s0, 3.0, 0.02, PlausibilityLimits(ground_z=ground))
     assert e.status == "payload-on-ground" and 0.0 < e.t < 3.0
     assert e.value < ground and e.limit == ground
     assert e.message.startswith("the payload is on the ground: its lowest point z = ")
@@ -121,13 +113,7 @@ def test_a_hook_block_below_the_ground_is_hook_on_ground_listed_first():
     z_block, z_payload = (float(z) for z in sys_.lowest_heights(st.q))
     assert z_payload < z_block  # the payload hangs below the block
     ground = z_block + 0.05
-    crane = sys_.crane
-    with pytest.raises(LimitReached) as err:
-        run_with_payload(
-            crane.parts, crane.mesh, 0.1, 0.02, generalized_alpha(0.8), 1, spec=spec,
-            state=st, limits=PlausibilityLimits(ground_z=ground),
-        )  # fmt: skip
-    e = err.value
+    e = rig.run_to_limit(sys_, st, 0.1, 0.02, PlausibilityLimits(ground_z=ground))
     assert [r.status for r in e.reached] == ["hook-on-ground", "payload-on-ground"]
     assert e.status == "hook-on-ground" and e.t == 0.0
     assert e.value == pytest.approx(z_block, abs=1e-9)

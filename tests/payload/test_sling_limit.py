@@ -11,9 +11,8 @@ from cranedyn.integrate import generalized_alpha
 from cranedyn.scenario.errors import ScenarioError
 from cranedyn.scenario.payload import payload_spec
 from cranedyn.scenario.toml_io import load_scenario_text
-from cranedyn.system.limits import LimitReached, PlausibilityLimits, sling_overloaded
+from cranedyn.system.limits import PlausibilityLimits, sling_overloaded
 from cranedyn.system.payload import PayloadSpec, RigidBody, Sling, run_payload
-from cranedyn.system.payload_loop import run_with_payload
 
 from . import rig
 from .test_payload_ground import pick_and_place
@@ -62,13 +61,7 @@ def test_a_swing_whose_tension_peak_crosses_the_breaking_load_stops_there():
 
     spec = _with_breaking(limit)
     sys_b, _, s0b = _swing(spec)
-    crane = sys_b.crane
-    with pytest.raises(LimitReached) as err:
-        run_with_payload(
-            crane.parts, crane.mesh, T_END, DT, generalized_alpha(0.8), 1, spec=spec,
-            state=s0b, limits=PlausibilityLimits(),
-        )  # fmt: skip
-    e = err.value
+    e = rig.run_to_limit(sys_b, s0b, T_END, DT, PlausibilityLimits())
     assert e.status == "sling-overloaded" and e.limit == limit
     assert e.t == pytest.approx(free.t[first], abs=1e-9)
     # the same state: the same tension, to the round-off of the two code paths

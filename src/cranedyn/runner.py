@@ -67,7 +67,7 @@ from .scenario.winch import winch_drive
 from .system.crane import CraneModel
 from .system.hoist_observables import ReevingTensions
 from .system.limits import STATUSES as LIMIT_STATUSES
-from .system.limits import LimitChecker, LimitReached
+from .system.limits import LimitChecker, LimitReached, SlingWatch
 from .system.observables import Observable, observables, slewing_observables
 from .system.payload_loop import payload_static_start, run_with_payload
 from .system.payload_observables import lowered_path, payload_observables
@@ -246,13 +246,21 @@ def _start_state(setup: Setup, model: CraneModel) -> Any:
     return payload_static_start(model, setup.payload, options=setup.options)
 
 
-def _time_loop(setup: Setup) -> Callable[..., object]:
+def _time_loop(setup: Setup, watch: SlingWatch | None = None) -> Callable[..., object]:
     """The run loop: ``system.simulation.run``, with [payload] its payload twin
-    (``run_with_payload``: the same arguments, the bodies stepped along), with [winch]
-    the winch's (``_winch_or_crane_run``; validation refuses both tables together)."""
+    (``run_with_payload``: the same arguments, the bodies stepped along, the slings'
+    tensions seen by ``watch`` at every step), with [winch] the winch's
+    (``_winch_or_crane_run``; validation refuses both tables together)."""
     if setup.payload is None:
         return _winch_or_crane_run(setup.scenario)
-    return functools.partial(run_with_payload, spec=setup.payload)
+    return functools.partial(run_with_payload, spec=setup.payload, watch=watch)
+
+
+def _sling_watch(setup: Setup) -> SlingWatch | None:
+    """The slings' working-load watch of a [payload] run (None without one)."""
+    if setup.payload is None:
+        return None
+    return SlingWatch(tuple(s.working_load_limit for s in setup.payload.slings))
 
 
 def _recorded_path(setup: Setup) -> Any:
@@ -499,6 +507,7 @@ def _run_started(
     # filled as the run goes: valid however it ends
     stats, events = StepStats(), cast("list[RemeshEvent]", [])
     status, message, reached, error = "completed", "", [], None
+    watch = _sling_watch(setup)
     state0 = None
     try:
         state0 = _start_state(setup, model)
@@ -541,7 +550,7 @@ def _run_started(
     sig = None
     if state0 is not None:
         try:
-            _time_loop(setup)(
+            _time_loop(setup, watch)(
                 setup.parts,
                 setup.mesh,
                 t_end,
@@ -666,6 +675,12 @@ def _run_started(
             summary.update(reeving_summary(recorder, setup.parts.reeving.falls))
         if setup.payload is not None:
             summary.update(_payload_summary(recorder, setup))
+        if watch is not None:
+            summary["sling_working_load_limits_N"] = list(watch.wll)
+            # NaN for a sling never seen (no step checked)
+            summary["peak_sling_tensions_every_step_N"] = [
+                float(v) if v > -math.inf else math.nan for v in watch.peak
+            ]
         if scenario.winch is not None:
             summary.update(winch_summary(recorder))
         if scenario.trolley_drive is not None:
@@ -692,6 +707,8 @@ def _run_started(
                 f"below yield): the run went on",
             }
         )
+    if watch is not None:
+        summary["warnings"] += watch.warnings()
     summary["warnings"] += [{"kind": "stale-lock", "message": n} for n in notes]
     # the crane data's warnings (issue 15: the static load over the members' allowable);
     # when the run itself saw a stress over the allowable, its warning carries the cause

@@ -108,6 +108,12 @@ def test_payload_summary_keys_match_the_recorded_columns(cli_run):
     assert "peak_hook_pitch_deg" in s and "payload_yaw_change_deg" in s
     # the run stops (0.5 s) before the trolley's motion ends: no residual sway yet
     assert s["residual_payload_sway_m"] is None
+    # the working load limits: the default breaking load EA * 0.02 over the design factor 5;
+    # the tensions seen at every step include the outputs' (every other step here)
+    assert s["sling_working_load_limits_N"] == [pytest.approx(5e7 * 0.02 / 5)] * 2
+    every = np.array(s["peak_sling_tensions_every_step_N"])
+    assert np.all(every >= T.max(axis=0))
+    assert not [w for w in s["warnings"] if w["kind"] == "sling-above-working-load"]
 
 
 def test_payload_figure_is_among_the_plots(cli_run):
@@ -129,6 +135,11 @@ def test_payload_figure_is_among_the_plots(cli_run):
             "payload.slings.0.length: Input should be greater than 0 (got -2.0); allowed: 0 < L",
         ),
         ("sling_EA = 5e7", "sling_EA = 0.0", "payload.sling_EA"),
+        (
+            "length = 2.0\nhook_point = 0",
+            "length = 2.0\nhook_point = 0\nworking_load_limit = 2e6",
+            "payload.slings[0].working_load_limit: 2e+06 N is above the sling's breaking load",
+        ),
     ],
 )
 def test_bad_payload_input_exits_2_naming_the_field(tmp_path, capsys, old, new, field):
@@ -141,6 +152,25 @@ def test_bad_payload_input_exits_2_naming_the_field(tmp_path, capsys, old, new, 
     err = capsys.readouterr().err
     assert field in err and "Traceback" not in err
     assert not (tmp_path / "out" / "results.nc").exists()
+
+
+def test_a_sling_above_its_working_load_limit_warns_and_the_run_goes_on(tmp_path, capsys):
+    # sling 1 carries about half of the 4 t beam (19.6 kN): a 15 kN working load limit is
+    # exceeded from the static start on, its 1 MN breaking load never
+    text = EXAMPLE.read_text()
+    old = "length = 2.0\nhook_point = 0"
+    assert old in text
+    sc = tmp_path / "wll.toml"
+    sc.write_text(text.replace(old, old + "\nworking_load_limit = 1.5e4", 1))
+    out = tmp_path / "out"
+    rc = main(["run", str(sc), "--out", str(out), "--t-end", "0.2", "--no-plots"])
+    assert rc == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "completed"
+    (w,) = [w for w in s["warnings"] if w["kind"] == "sling-above-working-load"]
+    assert w["sling"] == 0 and w["t_s"] == 0.0 and w["working_load_limit_N"] == 1.5e4
+    assert w["peak_N"] == s["peak_sling_tensions_every_step_N"][0] > 1.5e4
+    assert "working load limit 15.000 kN" in capsys.readouterr().out
 
 
 def test_interrupted_payload_run_keeps_its_results_and_recover_adds_the_payload_keys(tmp_path):

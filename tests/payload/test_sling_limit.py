@@ -1,6 +1,9 @@
 """The slings' breaking load (issue 14): the plausibility limit ``sling-overloaded``
 (``system.limits.sling_overloaded``, checked by ``PayloadLimitChecker`` after every step),
-and its scenario keys (``[[payload.slings]] breaking_load``, ``payload.sling_breaking_strain``)."""
+and its scenario keys (``[[payload.slings]] breaking_load``, ``payload.sling_breaking_strain``);
+the working load limit below it, watched at every step without stopping
+(``system.limits.SlingWatch``; ``[[payload.slings]] working_load_limit``,
+``payload.sling_design_factor``)."""
 
 import dataclasses
 
@@ -11,8 +14,9 @@ from cranedyn.integrate import generalized_alpha
 from cranedyn.scenario.errors import ScenarioError
 from cranedyn.scenario.payload import payload_spec
 from cranedyn.scenario.toml_io import load_scenario_text
-from cranedyn.system.limits import PlausibilityLimits, sling_overloaded
+from cranedyn.system.limits import PlausibilityLimits, SlingWatch, sling_overloaded
 from cranedyn.system.payload import PayloadSpec, RigidBody, Sling, run_payload
+from cranedyn.system.payload_loop import run_with_payload
 
 from . import rig
 from .test_payload_ground import pick_and_place
@@ -93,3 +97,68 @@ def test_scenario_breaking_loads():
         spec("breaking_load = -1.0\n")
     with pytest.raises(ScenarioError, match="sling_breaking_strain"):
         spec("", "sling_breaking_strain = 0.5\n")
+
+
+def test_the_working_load_watch_sees_the_first_step_above_and_the_peak():
+    # the same free swing, every step an output: with the working load limit set between
+    # the static tension and the peak, the run goes on to the end, and the watch's first
+    # time above and peak are the recorded history's (the same states: to round-off)
+    sys_, st, s0 = _swing(_with_breaking(None))
+    T_static = float(sys_.sling_tensions(st.q).max())
+    free = run_payload(sys_.crane, sys_.spec, T_END, DT, generalized_alpha(0.8), state=s0)
+    T = free.sling_tension  # (steps, slings) [N]
+    wll = 0.5 * (T_static + float(T.max()))
+    first = [int(np.argmax(wll < T[:, k])) for k in range(2)]
+    assert all(f > 0 for f in first)
+
+    spec = PayloadSpec(BODY, tuple(dataclasses.replace(s, working_load_limit=wll) for s in SLINGS))
+    sys_w, _, s0w = _swing(spec)
+    watch = SlingWatch((wll, wll))
+    crane = sys_w.crane
+    run = run_with_payload(
+        crane.parts, crane.mesh, T_END, DT, generalized_alpha(0.8), 1, spec=spec,
+        state=s0w, limits=PlausibilityLimits(), watch=watch,
+    )  # fmt: skip
+    assert run.final_state.t == pytest.approx(T_END, abs=1e-12)  # a warning, not a stop
+    for k in range(2):
+        assert watch.first_above[k] == pytest.approx(free.t[first[k]], abs=1e-9)
+        assert watch.peak[k] == pytest.approx(T[:, k].max(), rel=1e-9)
+    w = watch.warnings()
+    assert [x["sling"] for x in w] == [0, 1] and all(
+        x["kind"] == "sling-above-working-load" for x in w
+    )
+    assert w[0]["working_load_limit_N"] == wll and "the run went on" in w[0]["message"]
+
+
+def test_the_watch_without_limits_or_never_above_warns_nothing():
+    watch = SlingWatch((None, 2e4))
+    watch.see(0.0, np.array([5e4, 1e4]))
+    watch.see(0.1, np.array([6e4, 1.5e4]))
+    assert watch.warnings() == []  # sling 0 has no limit, sling 1 stays below its own
+    np.testing.assert_array_equal(watch.peak, [6e4, 1.5e4])
+    np.testing.assert_array_equal(watch.peak_t, [0.1, 0.1])
+    watch.see(0.2, np.array([1e3, np.nan]))  # a NaN tension is above any limit: the worst
+    assert watch.first_above == [None, 0.2] and np.isnan(watch.peak[1])
+    assert not SlingWatch((None, None)).watching
+
+
+def test_scenario_working_load_limits():
+    def spec(extra_first: str = "", extra_payload: str = ""):
+        t = pick_and_place(np.hypot(0.5, 0.3), site=False)
+        t = t.replace("mass = 3000.0\n", "mass = 3000.0\n" + extra_payload, 1)
+        t = t.replace("[[payload.slings]]\n", "[[payload.slings]]\n" + extra_first, 1)
+        return payload_spec(load_scenario_text(t))
+
+    brk = 5e7 * 0.02  # the default breaking load EA * sling_breaking_strain [N]
+    s = spec()  # the default design factor 5 (EN 13414-1, ASME B30.9 wire rope slings)
+    assert [x.working_load_limit for x in s.slings] == [pytest.approx(brk / 5)] * 2
+    s = spec("working_load_limit = 1.5e5\n", "sling_design_factor = 4.0\n")
+    assert [x.working_load_limit for x in s.slings] == [1.5e5, pytest.approx(brk / 4)]
+    with pytest.raises(
+        ScenarioError, match=r"payload\.slings\[0\]\.working_load_limit.*breaking load"
+    ):
+        spec("breaking_load = 2e5\nworking_load_limit = 3e5\n")
+    with pytest.raises(ScenarioError, match="sling_design_factor"):
+        spec("", "sling_design_factor = 0.5\n")
+    with pytest.raises(ValueError, match="working_load_limit"):
+        Sling((0.0, 0.0, 0.0), 1.0, 5e7, breaking_load=1e5, working_load_limit=2e5)

@@ -148,7 +148,10 @@ def payload_spec(s: Scenario) -> PayloadSpec | None:
     for sg in p.slings:
         EA = p.sling_EA if sg.EA is None else sg.EA
         brk = EA * p.sling_breaking_strain if sg.breaking_load is None else sg.breaking_load
-        slings.append(Sling(sg.attach, sg.length, EA, sg.hook_point, brk))
+        wll = (
+            brk / p.sling_design_factor if sg.working_load_limit is None else sg.working_load_limit
+        )
+        slings.append(Sling(sg.attach, sg.length, EA, sg.hook_point, brk, wll))
     hook_CdA = (
         0.0 if p.hook_block is None else p.hook_block.drag_coefficient * p.hook_block.drag_area
     )

@@ -1094,6 +1094,16 @@ class SlingSpec(_Section):
         ge=1e2,
         le=1e9,
     )
+    working_load_limit: float | None = F(
+        None,
+        "Largest tension it may carry in service: above it the run warns "
+        "(sling-above-working-load) and goes on (none: the breaking load over "
+        "payload.sling_design_factor)",
+        "N",
+        "1e2 .. 1e9, at most the breaking load",
+        ge=1e2,
+        le=1e9,
+    )
     hook_point: int = F(
         0,
         "Index of the hook point it hangs from (payload.hook_block.hook_points; "
@@ -1182,6 +1192,16 @@ class PayloadSection(_Section):
         gt=0,
         le=0.2,
     )
+    sling_design_factor: float = F(
+        5.0,
+        "Design factor of the slings: a sling without its own working_load_limit may carry "
+        "its breaking load over this in service (5: EN 13414-1 and ASME B30.9 for steel "
+        "wire rope slings)",
+        "-",
+        "1 .. 20",
+        ge=1,
+        le=20,
+    )
     # the slings' material damping (docs/payload.md §2; 0: elastic slings)
     sling_damping_time: float = F(
         0.0, "Kelvin-Voigt damping time of the slings on their axial strain rate", "s",
@@ -1220,6 +1240,13 @@ class PayloadSection(_Section):
                     f"payload.slings[{k}].hook_point: {sg.hook_point}; allowed: 0 .. {n_hp - 1} "
                     f"(the number of hook points"
                     + (")" if self.hook_block else "; the point hook has one)")
+                )
+            EA = self.sling_EA if sg.EA is None else sg.EA
+            brk = EA * self.sling_breaking_strain if sg.breaking_load is None else sg.breaking_load
+            if sg.working_load_limit is not None and sg.working_load_limit > brk:
+                raise ScenarioError(
+                    f"payload.slings[{k}].working_load_limit: {sg.working_load_limit:g} N is "
+                    f"above the sling's breaking load {brk:g} N; allowed: 1e2 .. {brk:g} N"
                 )
         return self
 

@@ -35,6 +35,9 @@ Checked after every time step (and at the static start) by ``system.simulation.r
   ``payload_loop``'s checker (:func:`sling_overloaded`) on the tensions of the tension-only
   sling law. A sling that fails drops its share onto the others at once, so a run cannot
   go on meaningfully past it.
+  Below the breaking load, a sling's ``working_load_limit`` (the breaking load over the
+  design factor) is watched at every step by :class:`SlingWatch`: a warning in the run's
+  summary, the run goes on.
 * ``hook-on-ground``: the hook's z below ``ground_z`` [m] (z = 0 is the ground: the
   T8063 mast foot, and the rigid track's height is measured from it).
 * ``payload-on-ground``: with ``[payload]``, the lowest point of the payload body (its
@@ -56,7 +59,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
@@ -339,6 +342,65 @@ def sling_overloaded(
         )
         over.append((ratio, Reached("sling-overloaded", t, T, float(b), msg)))
     return [r for _, r in sorted(over, key=lambda x: -x[0])]
+
+
+@dataclass
+class SlingWatch:
+    """The slings' tensions against their working load limits [N] (``payload.Sling``'s
+    ``working_load_limit``, None: not watched), seen at every step the limits are checked:
+    a warning, not a stop (the breaking load is the stop, :func:`sling_overloaded`).
+
+    ``peak`` (n,) [N] and ``peak_t`` (n,) [s]: each sling's largest tension over the
+    steps seen and when; ``first_above`` [s]: the first time each was above its working
+    load limit (None: never). Every step is seen, so a peak between two outputs counts."""
+
+    wll: tuple[float | None, ...]
+    peak: np.ndarray = field(init=False)
+    peak_t: np.ndarray = field(init=False)
+    first_above: list[float | None] = field(init=False)
+
+    def __post_init__(self) -> None:
+        n = len(self.wll)
+        self.peak = np.full(n, -math.inf)
+        self.peak_t = np.full(n, math.nan)
+        self.first_above = [None] * n
+
+    @property
+    def watching(self) -> bool:
+        """Whether any sling has a working load limit."""
+        return any(w is not None for w in self.wll)
+
+    def see(self, t: float, tensions: np.ndarray) -> None:
+        """Take the tensions (n,) [N] at time t [s]."""
+        for k, (T, w) in enumerate(zip(tensions, self.wll, strict=True)):
+            T = float(T)
+            if not self.peak[k] >= T:  # a NaN is kept: it is the worst
+                self.peak[k], self.peak_t[k] = T, t
+            if w is not None and self.first_above[k] is None and not w >= T:
+                self.first_above[k] = t
+
+    def warnings(self) -> list[dict]:
+        """One ``sling-above-working-load`` warning per sling that went above its limit
+        (kind, sling, t_s, peak_N, peak_t_s, working_load_limit_N, message)."""
+        out = []
+        for k, (t0, w) in enumerate(zip(self.first_above, self.wll, strict=True)):
+            if t0 is None or w is None:
+                continue
+            pk, tp = float(self.peak[k]), float(self.peak_t[k])
+            out.append(
+                {
+                    "kind": "sling-above-working-load",
+                    "sling": k,
+                    "t_s": t0,
+                    "peak_N": pk,
+                    "peak_t_s": tp,
+                    "working_load_limit_N": w,
+                    "message": f"sling {k} is above its working load limit {w / 1e3:.3f} kN "
+                    f"from t = {t0:.3f} s (peak {pk / 1e3:.3f} kN at t = {tp:.3f} s, "
+                    f"{pk / w:.2f} times the limit, below its breaking load): the run went on",
+                }
+            )
+        return out
 
 
 @njit(cache=True)

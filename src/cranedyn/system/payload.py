@@ -180,13 +180,17 @@ class Sling:
     hook point (index into ``HookBlock.hook_points``; 0 with the point-mass hook) to the
     payload point ``attach`` (body axes, offset from its centre of mass [m]).
     breaking_load [N]: the tension at which it breaks (the plausibility limit
-    ``sling-overloaded``, ``payload_loop.PayloadLimitChecker``); None: not checked."""
+    ``sling-overloaded``, ``payload_loop.PayloadLimitChecker``); None: not checked.
+    working_load_limit [N]: the largest tension it may carry in service (the breaking
+    load over the design factor); above it the run warns and goes on
+    (``limits.SlingWatch``); None: not watched."""
 
     attach: tuple[float, float, float]
     length: float
     EA: float
     hook_point: int = 0
     breaking_load: float | None = None
+    working_load_limit: float | None = None
 
     def __post_init__(self) -> None:
         _vec3(self.attach, "sling attach")
@@ -197,6 +201,12 @@ class Sling:
         b = self.breaking_load
         if b is not None and not (math.isfinite(b) and b > 0):
             raise ValueError(f"sling breaking_load = {b!r}: must be > 0 [N] (or None)")
+        w = self.working_load_limit
+        if w is not None and not (math.isfinite(w) and 0 < w <= (math.inf if b is None else b)):
+            raise ValueError(
+                f"sling working_load_limit = {w!r}: must be > 0 [N] and at most the "
+                f"breaking_load ({b!r} N)"
+            )
 
 
 @dataclass(frozen=True)

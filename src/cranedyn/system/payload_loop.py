@@ -30,6 +30,7 @@ from .limits import (
     LimitChecker,
     PlausibilityLimits,
     Reached,
+    SlingWatch,
     body_on_ground,
     sling_overloaded,
 )
@@ -40,6 +41,7 @@ from .payload import (
     PayloadSystem,
     StructuredPayloadSystem,
 )
+from .protocols import TrackStructure
 from .rope import RopeMesh
 from .simulation import LoopHooks, WorkMeter, monitored_simulate
 
@@ -87,15 +89,29 @@ class PayloadLimitChecker(LimitChecker):
     (``limits.body_on_ground``: the payload ``payload-on-ground``, a hook block
     ``hook-on-ground``), on the ``CraneShare`` that ``run_with_payload`` hands it."""
 
+    def __init__(
+        self,
+        limits: PlausibilityLimits,
+        structure: TrackStructure,
+        watch: SlingWatch | None = None,
+    ) -> None:
+        super().__init__(limits, structure)
+        self.watch = watch  # the slings' working load limits, seen at every check
+
     def check(self, model: CraneModel | CraneWorkspace, state: State) -> list[Reached]:
-        """Every limit reached by the crane's share ``state`` and by its bodies."""
+        """Every limit reached by the crane's share ``state`` and by its bodies (and the
+        slings' tensions handed to the working-load watch, if any)."""
         out = super().check(model, state)
         system, full = getattr(state, "system", None), getattr(state, "full", None)
         if system is None or full is None:
             return out
         breaking = [s.breaking_load for s in system.spec.slings]
-        if any(b is not None for b in breaking):
-            out.extend(sling_overloaded(float(state.t), system.sling_tensions(full.q), breaking))
+        watch = self.watch if self.watch is not None and self.watch.watching else None
+        if watch is not None or any(b is not None for b in breaking):
+            tensions = system.sling_tensions(full.q)
+            if watch is not None:
+                watch.see(float(state.t), tensions)
+            out.extend(sling_overloaded(float(state.t), tensions, breaking))
         if self.limits.ground_z is None:
             return sorted(out, key=lambda r: STATUSES.index(r.status))
         z = system.lowest_heights(full.q)
@@ -144,6 +160,7 @@ def run_with_payload(
     events: list | None = None,
     limits: PlausibilityLimits | None = None,
     should_stop: Callable[[], str | None] | None = None,
+    watch: SlingWatch | None = None,
 ) -> PayloadLoopRun:
     """Simulate the crane with the hook block and payload of ``spec`` (keyword: the
     positional arguments are ``simulation.run``'s) from static
@@ -152,7 +169,8 @@ def run_with_payload(
     The arguments are those of ``system.simulation.run`` (on_output, stats, events,
     limits, should_stop: the same meaning; on_output and the limits get the crane's
     workspace and a ``CraneShare``). LimitReached / RunStopped are raised after the
-    state that caused them was recorded, as there.
+    state that caused them was recorded, as there. ``watch``: the slings' working load
+    limits, seen at every step the limits are checked (with ``limits`` only).
     """
     stats = StepStats() if stats is None else stats
     system: PayloadSystem = StructuredPayloadSystem(CraneModel(parts, mesh), spec)
@@ -193,7 +211,9 @@ def run_with_payload(
             result=result,
             check_view=lambda m, s: (m.crane, crane_share(m, s)),
         ),
-        checker=PayloadLimitChecker(limits, parts.structure) if limits is not None else None,
+        checker=(
+            PayloadLimitChecker(limits, parts.structure, watch) if limits is not None else None
+        ),
         should_stop=should_stop,
         stats=stats,
         keep_outputs=False,

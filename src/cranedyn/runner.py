@@ -246,14 +246,17 @@ def _start_state(setup: Setup, model: CraneModel) -> Any:
     return payload_static_start(model, setup.payload, options=setup.options)
 
 
-def _time_loop(setup: Setup, watch: SlingWatch | None = None) -> Callable[..., object]:
+def _time_loop(
+    setup: Setup, watch: SlingWatch | None = None, breaks: list | None = None
+) -> Callable[..., object]:
     """The run loop: ``system.simulation.run``, with [payload] its payload twin
     (``run_with_payload``: the same arguments, the bodies stepped along, the slings'
-    tensions seen by ``watch`` at every step), with [winch] the winch's
-    (``_winch_or_crane_run``; validation refuses both tables together)."""
+    tensions seen by ``watch`` at every step, the slings that break appended to
+    ``breaks``), with [winch] the winch's (``_winch_or_crane_run``; validation refuses
+    both tables together)."""
     if setup.payload is None:
         return _winch_or_crane_run(setup.scenario)
-    return functools.partial(run_with_payload, spec=setup.payload, watch=watch)
+    return functools.partial(run_with_payload, spec=setup.payload, watch=watch, breaks=breaks)
 
 
 def _sling_watch(setup: Setup) -> SlingWatch | None:
@@ -508,6 +511,7 @@ def _run_started(
     stats, events = StepStats(), cast("list[RemeshEvent]", [])
     status, message, reached, error = "completed", "", [], None
     watch = _sling_watch(setup)
+    breaks: list = []  # the slings that broke (payload.sling_break = "drop")
     state0 = None
     try:
         state0 = _start_state(setup, model)
@@ -550,7 +554,7 @@ def _run_started(
     sig = None
     if state0 is not None:
         try:
-            _time_loop(setup, watch)(
+            _time_loop(setup, watch, breaks)(
                 setup.parts,
                 setup.mesh,
                 t_end,
@@ -681,6 +685,7 @@ def _run_started(
             summary["peak_sling_tensions_every_step_N"] = [
                 float(v) if v > -math.inf else math.nan for v in watch.peak
             ]
+            summary["sling_breaks"] = [b.as_dict() for b in breaks]
         if scenario.winch is not None:
             summary.update(winch_summary(recorder))
         if scenario.trolley_drive is not None:
@@ -709,6 +714,15 @@ def _run_started(
         )
     if watch is not None:
         summary["warnings"] += watch.warnings()
+    summary["warnings"] += [
+        {
+            "kind": "sling-broke",
+            "t_s": b.t,
+            "message": f"sling {b.sling} broke at t = {b.t:.3f} s (tension {b.tension / 1e3:.3f} "
+            f"kN > its breaking load {b.breaking_load / 1e3:.3f} kN): the run went on without it",
+        }
+        for b in breaks
+    ]
     summary["warnings"] += [{"kind": "stale-lock", "message": n} for n in notes]
     # the crane data's warnings (issue 15: the static load over the members' allowable);
     # when the run itself saw a stress over the allowable, its warning carries the cause

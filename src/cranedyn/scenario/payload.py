@@ -56,6 +56,12 @@ def check_payload(s: Scenario) -> list[str]:
             "trolley and hoist laws are the drives' own: the hoist law is the rope's "
             "length); allowed: 'rope_end', or give the payload's path"
         )
+    if p.sling_break == "drop" and s.hoist is not None and s.hoist.reeving != "single":
+        errors.append(
+            f"payload.sling_break: 'drop' with hoist.reeving = {s.hoist.reeving!r} (the "
+            "break's restart solves the unreeved crane's constraint); allowed: 'stop', or "
+            "hoist.reeving = 'single'"
+        )
     hb = p.hook_block
     if hb is not None and hb.drag_area > 0 and s.wind is not None and s.wind.CdA > 0:
         # the block's drag on its own points, and the rope end's hook drag: counted twice
@@ -165,6 +171,7 @@ def payload_spec(s: Scenario) -> PayloadSpec | None:
         payload_CdA=p.drag_coefficient * p.drag_area,
         hook_CdA=hook_CdA,
         sling_damping_time=p.sling_damping_time,
+        sling_break=p.sling_break,
     )
 
 

@@ -1202,6 +1202,13 @@ class PayloadSection(_Section):
         ge=1,
         le=20,
     )
+    sling_break: Literal["stop", "drop"] = F(
+        "stop",
+        "What a sling above its breaking load does: 'stop' ends the run "
+        "(sling-overloaded); 'drop' breaks it (it carries nothing from then on) and the "
+        "run goes on with the others, or the payload falls",
+        allowed="'stop' or 'drop' ('drop': single-fall reeving only)",
+    )
     # the slings' material damping (docs/payload.md §2; 0: elastic slings)
     sling_damping_time: float = F(
         0.0, "Kelvin-Voigt damping time of the slings on their axial strain rate", "s",

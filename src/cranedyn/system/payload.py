@@ -230,8 +230,20 @@ class PayloadSpec:
     # the slings' Kelvin-Voigt damping time tau [s] (``PayloadSystem.sling_damping``;
     # 0: elastic slings)
     sling_damping_time: float = 0.0
+    # what a sling above its breaking load does (``payload_loop.SlingBreaker``): "stop"
+    # ends the run (``sling-overloaded``), "drop" breaks it and the run goes on
+    sling_break: str = "stop"
+    # the indices of the slings that have broken (they carry nothing; a run's breaks)
+    broken: frozenset[int] = frozenset()
 
     def __post_init__(self) -> None:
+        if self.sling_break not in ("stop", "drop"):
+            raise ValueError(f"sling_break = {self.sling_break!r}: must be 'stop' or 'drop'")
+        if not all(isinstance(k, int) and 0 <= k < len(self.slings) for k in self.broken):
+            raise ValueError(
+                f"broken = {sorted(self.broken)!r}: must be sling indices in "
+                f"[0, {len(self.slings) - 1}]"
+            )
         if not (math.isfinite(self.sling_damping_time) and self.sling_damping_time >= 0):
             raise ValueError(
                 f"sling_damping_time = {self.sling_damping_time!r}: must be a finite number "
@@ -307,8 +319,8 @@ def _point_blocks(B: np.ndarray) -> sp.csr_matrix:
     return sp.block_diag([B[k : k + 3] for k in range(0, B.shape[0], 3)], format="csr")
 
 
-# element kinds
-_BAR, _SLING, _PIN = 0, 1, 2
+# element kinds (a broken sling carries nothing: no force, stiffness or energy)
+_BAR, _SLING, _PIN, _BROKEN = 0, 1, 2, 3
 
 
 def _element_laws(
@@ -326,6 +338,9 @@ def _element_laws(
     for e in range(ne):
         if kind[e] == _PIN:
             a[e], U[e], N[e] = k[e], 0.5 * k[e] * dd[e], k[e] * math.sqrt(dd[e])
+            continue
+        if kind[e] == _BROKEN:
+            a[e], U[e], N[e] = 0.0, 0.0, 0.0
             continue
         c = dd[e] / (L0[e] * L0[e])
         W, Wc, Wcc = _axial_partials(c, k[e], slack[e])
@@ -393,10 +408,11 @@ class PayloadSystem:
             element([0], [1.0], ph, w_rope, _PIN, 0.0, hb.mass * wr * wr, 0.0)
             hook_ends = [(ph, hb.weights(_vec3(p, "hook point"))) for p in spec.hook.hook_points]
         self.n_bars_pins = len(rows)
-        for sg in spec.slings:
+        for ks, sg in enumerate(spec.slings):
             pa, wa = hook_ends[sg.hook_point]
             wb = spec.body.weights(np.asarray(sg.attach, float))
-            element(pa, wa, pay, wb, _SLING, sg.length, sg.EA, spec.slack_strain)
+            kd = _BROKEN if ks in spec.broken else _SLING
+            element(pa, wa, pay, wb, kd, sg.length, sg.EA, spec.slack_strain)
         self.W = np.array(rows)
         self.kind, self.L0 = np.array(kind), np.array(L0)
         self.k, self.slack = np.array(kk), np.array(slack)
@@ -524,6 +540,8 @@ class PayloadSystem:
         Ce = np.zeros((D.shape[0], 3, 3))
         power = 0.0
         for e, sg in enumerate(self.spec.slings):
+            if e in self.spec.broken:
+                continue
             d, dd = D[e], Dd[e]
             L0, EA, delta = sg.length, sg.EA, self.spec.slack_strain
             l2 = float(d @ d)
@@ -632,6 +650,10 @@ class PayloadSystem:
             p["wind_payload"] = self.drag(s.t, s.q, s.v)[3]
             p["wind"] = p.get("wind", 0.0) + p["wind_payload"]
         return e["total"], moving, p
+
+    def sling_energies(self, x: np.ndarray) -> np.ndarray:
+        """The strain energy of every sling (n_slings,) [J] (0 when slack or broken)."""
+        return self._laws(x)[2][self.n_bars_pins :].copy()
 
     def sling_tensions(self, x: np.ndarray) -> np.ndarray:
         """The axial force of every sling (n_slings,) [N] (0 when slack)."""

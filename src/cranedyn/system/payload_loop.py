@@ -19,9 +19,9 @@ more than its bound is rejected and halved, as in ``simulation.run``.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from ..integrate.dynamics import State, StepStats
+from ..integrate.dynamics import State, StepStats, consistent_state
 from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from .crane import CraneModel, CraneParts, CraneWorkspace
@@ -124,6 +124,78 @@ class PayloadLimitChecker(LimitChecker):
         return sorted(out, key=lambda r: STATUSES.index(r.status))
 
 
+@dataclass(frozen=True)
+class SlingBreak:
+    """A sling that broke in a run with ``sling_break = "drop"``: at time t [s], sling
+    index ``sling``, its tension [N] at the break over its ``breaking_load`` [N], and the
+    strain energy [J] it held, which the break takes out of the system."""
+
+    t: float
+    sling: int
+    tension: float
+    breaking_load: float
+    released_energy: float
+
+    def as_dict(self) -> dict:
+        """The summary's record (SI units in the keys)."""
+        return {
+            "t_s": self.t,
+            "sling": self.sling,
+            "tension_N": self.tension,
+            "breaking_load_N": self.breaking_load,
+            "released_energy_J": self.released_energy,
+        }
+
+
+class SlingBreaker:
+    """The after-step hook of a run whose slings break (``PayloadSpec.sling_break =
+    "drop"``): after a converged step, every intact sling above its breaking load breaks.
+    The system is rebuilt with those slings broken (they carry nothing), the state's
+    accelerations are made consistent with it (``integrate.consistent_state``: the
+    generalized-alpha scheme restarts from the new forces, as at t = 0), the strain energy
+    they held is booked in the work meter as ``sling_break`` [J] (a loss, so the energy
+    balance stays closed), and a ``SlingBreak`` is appended to ``breaks``. With "stop"
+    it does nothing: the limit checker ends the run (``sling-overloaded``)."""
+
+    def __init__(
+        self, meter: WorkMeter, breaks: list | None = None, watch: SlingWatch | None = None
+    ) -> None:
+        self.meter = meter
+        self.breaks: list[SlingBreak] = [] if breaks is None else breaks
+        self.watch = watch
+
+    def __call__(self, system: PayloadSystem, state: State) -> tuple[PayloadSystem, State]:
+        spec = system.spec
+        if spec.sling_break != "drop":
+            return system, state
+        T = system.sling_tensions(state.q)
+        over = [
+            k
+            for k, (tk, sg) in enumerate(zip(T, spec.slings, strict=True))
+            if k not in spec.broken and sg.breaking_load is not None and not tk <= sg.breaking_load
+        ]
+        if not over:
+            return system, state
+        if system.crane.constraint_compliance(state.t) > 0.0:
+            # consistent_state's saddle system has no compliance block (the reeved crane)
+            raise ValueError(
+                "sling_break = 'drop' on the reeved crane (a compliant trolley constraint) "
+                "is not supported; allowed: sling_break = 'stop'"
+            )
+        t = float(state.t)
+        if self.watch is not None:
+            self.watch.see(t, T)  # the tensions at the break: the watch's peak
+        U = system.sling_energies(state.q)
+        new = type(system)(system.crane, replace(spec, broken=spec.broken | frozenset(over)))
+        for k in over:
+            brk = spec.slings[k].breaking_load
+            assert brk is not None
+            self.breaks.append(SlingBreak(t, k, float(T[k]), brk, float(U[k])))
+            self.meter.work["sling_break"] = self.meter.work.get("sling_break", 0.0) + float(U[k])
+        s1 = consistent_state(new, state.t, state.q, state.v)
+        return new, State(state.t, s1.q, s1.v, s1.qdd, s1.a, s1.lam)
+
+
 def payload_static_start(
     crane: CraneModel | CraneWorkspace, spec: PayloadSpec, options: NewtonOptions = NewtonOptions()
 ) -> State:
@@ -161,6 +233,7 @@ def run_with_payload(
     limits: PlausibilityLimits | None = None,
     should_stop: Callable[[], str | None] | None = None,
     watch: SlingWatch | None = None,
+    breaks: list | None = None,
 ) -> PayloadLoopRun:
     """Simulate the crane with the hook block and payload of ``spec`` (keyword: the
     positional arguments are ``simulation.run``'s) from static
@@ -170,7 +243,9 @@ def run_with_payload(
     limits, should_stop: the same meaning; on_output and the limits get the crane's
     workspace and a ``CraneShare``). LimitReached / RunStopped are raised after the
     state that caused them was recorded, as there. ``watch``: the slings' working load
-    limits, seen at every step the limits are checked (with ``limits`` only).
+    limits, seen at every step the limits are checked (with ``limits`` only). With ``spec.sling_break = "drop"`` a
+    sling above its breaking load breaks after the step (``SlingBreaker``; its
+    ``SlingBreak`` appended to ``breaks``) and the run goes on.
     """
     stats = StepStats() if stats is None else stats
     system: PayloadSystem = StructuredPayloadSystem(CraneModel(parts, mesh), spec)
@@ -179,6 +254,7 @@ def run_with_payload(
     remesher = PayloadRemesher(events)
     accounts = PayloadEnergyAccounts()
     meter = WorkMeter(accounts=accounts)
+    breaker = SlingBreaker(meter, breaks, watch)
     meter.start(system.crane, crane_share(system, state))
     last: list[tuple[PayloadSystem, State]] = []
 
@@ -190,7 +266,7 @@ def run_with_payload(
 
     def advance(m: PayloadSystem, s: State) -> tuple[PayloadSystem, State]:
         meter(m.crane, crane_share(m, s))  # on the state before remeshing (simulation.run)
-        return remesher(m, s)
+        return breaker(*remesher(m, s))
 
     def result() -> PayloadLoopRun | None:
         return PayloadLoopRun(*last[-1], stats, remesher.events) if last else None

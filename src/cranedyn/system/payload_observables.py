@@ -152,14 +152,15 @@ class SlingTensions:
 
 def net_work(work: dict) -> float:
     """The drives' net work [J] of a work meter's dict: trolley + hoist + slew - the
-    structure's damping - the slings' damping + the wind's (``crane.step_energy_excess``'s
-    net)."""
+    structure's damping - the slings' damping - the strain energy of slings that broke
+    (``payload_loop.SlingBreaker``) + the wind's (``crane.step_energy_excess``'s net)."""
     return (
         work["trolley"]
         + work["hoist"]
         + work.get("slew", 0.0)
         - work["structure_damping"]
         - work.get("sling_damping", 0.0)
+        - work.get("sling_break", 0.0)
         + work.get("wind", 0.0)
     )
 

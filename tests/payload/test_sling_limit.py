@@ -82,13 +82,16 @@ def test_the_check_lists_every_overloaded_sling_most_loaded_first():
     assert sling_overloaded(0.0, np.array([1.0, 2.0]), [None, None]) == []
 
 
-def test_scenario_breaking_loads():
-    def spec(extra_first: str = "", extra_payload: str = ""):
-        t = pick_and_place(np.hypot(0.5, 0.3), site=False)
-        t = t.replace("mass = 3000.0\n", "mass = 3000.0\n" + extra_payload, 1)
-        t = t.replace("[[payload.slings]]\n", "[[payload.slings]]\n" + extra_first, 1)
-        return payload_spec(load_scenario_text(t))
+def spec(extra_first: str = "", extra_payload: str = "") -> PayloadSpec | None:
+    """The payload of pick-and-place with two slings, with extra keys in the first
+    [[payload.slings]] table and in [payload]."""
+    t = pick_and_place(np.hypot(0.5, 0.3), site=False)
+    t = t.replace("mass = 3000.0\n", "mass = 3000.0\n" + extra_payload, 1)
+    t = t.replace("[[payload.slings]]\n", "[[payload.slings]]\n" + extra_first, 1)
+    return payload_spec(load_scenario_text(t))
 
+
+def test_scenario_breaking_loads():
     s = spec()
     assert [x.breaking_load for x in s.slings] == [pytest.approx(5e7 * 0.02)] * 2
     s = spec("breaking_load = 2.5e5\n", "sling_breaking_strain = 0.01\n")
@@ -143,12 +146,6 @@ def test_the_watch_without_limits_or_never_above_warns_nothing():
 
 
 def test_scenario_working_load_limits():
-    def spec(extra_first: str = "", extra_payload: str = ""):
-        t = pick_and_place(np.hypot(0.5, 0.3), site=False)
-        t = t.replace("mass = 3000.0\n", "mass = 3000.0\n" + extra_payload, 1)
-        t = t.replace("[[payload.slings]]\n", "[[payload.slings]]\n" + extra_first, 1)
-        return payload_spec(load_scenario_text(t))
-
     brk = 5e7 * 0.02  # the default breaking load EA * sling_breaking_strain [N]
     s = spec()  # the default design factor 5 (EN 13414-1, ASME B30.9 wire rope slings)
     assert [x.working_load_limit for x in s.slings] == [pytest.approx(brk / 5)] * 2

@@ -10,12 +10,14 @@ import dataclasses
 import json
 import pathlib
 
+import meshio
 import numpy as np
 import pytest
 import xarray as xr
 
 from cranedyn.cli import main
 from cranedyn.integrate import generalized_alpha
+from cranedyn.io.vtk import export_vtk, read_pvd
 from cranedyn.scenario.errors import ScenarioError
 from cranedyn.scenario.toml_io import load_scenario_text
 from cranedyn.system.limits import PlausibilityLimits
@@ -179,6 +181,11 @@ def test_cranedyn_run_reports_the_break_and_goes_on(tmp_path, capsys):
     after = t >= b["t_s"] - 1e-9
     assert after.any() and np.all(T1[after] == 0.0) and np.all(T1[~after] > 19e3)
     assert np.all(np.isfinite(T2)) and T2[after][0] > 0.0  # the other one still holds it
+    # the ParaView series draws the broken sling up to its break only
+    pvd = export_vtk(out)
+    frames = [f for _, part, f in read_pvd(pvd) if part == 2]
+    n_lines = [len(meshio.read(pvd.parent / f).cells_dict.get("line", [])) for f in frames]
+    assert n_lines == [1 if a else 2 for a in after]
 
 
 def test_drop_is_refused_on_the_reeved_crane_and_unknown_values_name_the_key():

@@ -10,7 +10,9 @@ At each exported time a ``bodies_NNNNN.vtu`` holds
 * each body as one hexahedron: the eight corners of its equimomental box
   (``RigidBody.corners``: the box itself for a ``box`` body) placed at c + R a;
 * each sling as a line from its hook point (the rope's bottom node ``hook_x/y/z`` for a
-  point hook; the block's hook point c_h + R_h p) to its attachment c + R p,
+  point hook; the block's hook point c_h + R_h p) to its attachment c + R p, but for a
+  sling that has broken (summary.json's ``sling_breaks``, ``payload.sling_break =
+  "drop"``) from its break on,
 
 with cell data ``part`` (0 hook block, 1 payload, 2 sling) and ``tension`` [N] (the
 sling's recorded axial force; 0 on the bodies). R = ``Rotation.from_euler("ZYX",
@@ -19,6 +21,7 @@ sling's recorded axial force; 0 on the bodies). R = ``Rotation.from_euler("ZYX",
 
 from __future__ import annotations
 
+import json
 import pathlib
 
 import numpy as np
@@ -39,9 +42,12 @@ class BodyFrames:
     """The bodies of a results folder, frame by frame (``mesh(i)``: points, cells and
     cell data of output i for meshio)."""
 
-    def __init__(self, r: Results, spec: PayloadSpec):
+    def __init__(self, r: Results, spec: PayloadSpec, breaks: dict[int, float] | None = None):
         self.spec = spec
         self._r = r
+        # sling index -> the time [s] it broke (not drawn from then on)
+        self.breaks = {} if breaks is None else dict(breaks)
+        self._t = np.asarray(r.time, float)
         self._c = np.column_stack([r.series(f"payload_centre_{a}") for a in "xyz"])
         self._a = np.column_stack([r.series(f"payload_{a}") for a in ("yaw", "pitch", "roll")])
         self._h = np.column_stack([r.series(f"hook_{a}") for a in "xyz"])
@@ -76,16 +82,19 @@ class BodyFrames:
         hexes.append(len(pts) + _HEX)
         pts += list(c + spec.body.corners @ R.T)
         parts.append(1)
-        lines = []
-        for sg in spec.slings:
+        lines, drawn = [], []
+        for k, sg in enumerate(spec.slings):
+            if self._t[i] >= self.breaks.get(k, np.inf):
+                continue
+            drawn.append(k)
             lines.append([len(pts), len(pts) + 1])
             pts += [tops[sg.hook_point], c + R @ np.asarray(sg.attach, float)]
-        cells = [("hexahedron", np.array(hexes, int)), ("line", np.array(lines, int))]
-        zeros = np.zeros(len(hexes))
-        data = {
-            "part": [np.array(parts, float), np.full(len(lines), 2.0)],
-            "tension": [zeros, np.asarray(self._N[i], float)],
-        }
+        cells = [("hexahedron", np.array(hexes, int))]
+        data = {"part": [np.array(parts, float)], "tension": [np.zeros(len(hexes))]}
+        if lines:  # none when every sling has broken
+            cells.append(("line", np.array(lines, int)))
+            data["part"].append(np.full(len(lines), 2.0))
+            data["tension"].append(np.asarray(self._N[i], float)[drawn])
         return np.array(pts, float), cells, data
 
 
@@ -99,4 +108,14 @@ def body_frames(r: Results) -> BodyFrames | None:
         spec = payload_spec(load_any_scenario(path, builtins=False))
     except (OSError, ScenarioError):
         return None
-    return None if spec is None else BodyFrames(r, spec)
+    return None if spec is None else BodyFrames(r, spec, _breaks(pathlib.Path(r.folder)))
+
+
+def _breaks(folder: pathlib.Path) -> dict[int, float]:
+    """The slings that broke in the run of ``folder`` (summary.json's ``sling_breaks``):
+    sling index -> time [s]; empty without a summary (a killed run: all are drawn)."""
+    try:
+        s = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        return {}
+    return {int(b["sling"]): float(b["t_s"]) for b in s.get("sling_breaks") or []}

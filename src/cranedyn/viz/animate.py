@@ -40,7 +40,7 @@ def body_segments(frames: BodyFrames, i: int) -> np.ndarray:
     pts, cells, _ = frames.mesh(i)
     xz = pts[:, [0, 2]]
     hexes = dict(cells)["hexahedron"]
-    lines = dict(cells)["line"]
+    lines = dict(cells).get("line", np.zeros((0, 2), int))  # none once every sling broke
     edges = [h[_HEX_EDGES] for h in hexes] + [lines]
     return xz[np.concatenate(edges)]
 

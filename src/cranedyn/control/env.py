@@ -55,6 +55,27 @@ reward's tracking error is the 3D distance from the ideal path, its sway term
 ``w_sway (theta_r^2 + theta_t^2)`` (radial and tangential) and its effort term adds
 ``(a_S/a_S,max)^2``; ``max-sway`` watches both components. The planar environment is
 unchanged (a slewing observation there is a ValueError naming it).
+
+Hook block and payload (issue 14, docs/payload.md): a scenario with ``[payload]`` on
+the flexible model runs the crane with its bodies (``payload_plant.PayloadPlant``, the
+same plant as ``payload_closed_loop``). The default observations then add
+:data:`PAYLOAD_OBSERVATIONS` (the hook's and the payload's position [m] and velocity
+[m/s] in the jib's plane, the payload's sway angle [rad] and rate [rad/s]; with
+slewing also their y components and the tangential payload sway: the keys of
+``sensors.PAYLOAD_MEASUREMENTS``), ``payload_x/z`` are the payload's centre of mass,
+``sway_angle`` the rope's chord to the hook, and the reference path is the payload
+centre's (the scenario's lowered by the rigging's drop, as ``cranedyn run`` records
+``path_error``). The reward's sway term adds the payload's sway,
+``w_sway (theta_hook^2 + theta_payload^2)`` (slewing: both components of each), and
+``max-sway`` watches the payload's sway too. The bodies' plausibility limits end the
+episode as terminated with ``reason`` ``"plausibility-limit"`` and ``status``
+``"payload-on-ground"``, ``"hook-on-ground"`` or ``"sling-overloaded"`` (the crane's
+``"rope-overloaded"``, ... as well): the limits of ``cranedyn run``, checked after every
+integrator step. A payload observation without ``[payload]`` is a ValueError naming
+it; the rigid reference (``model="rigid"``) refuses ``[payload]`` (it has no bodies).
+
+``observation_units`` (a tuple, one SI unit per entry of the observation vector) and
+``observation_keys`` say what each entry is.
 """
 
 from __future__ import annotations
@@ -69,11 +90,19 @@ from gymnasium import spaces
 
 from ..scenario.schema import Scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
-from .loop import ClosedLoop, PlantFailure
-from .sensors import SLEW_MEASUREMENTS, Measurements, Sensor
+from .loop import PlantFailure, scenario_variant
+from .payload_plant import closed_loop
+from .sensors import PAYLOAD_MEASUREMENTS, SLEW_MEASUREMENTS, Measurements, Sensor
 from .slew_summary import ideal_payload_3d
 
-__all__ = ["DEFAULT_OBSERVATIONS", "SLEW_OBSERVATIONS", "TowerCraneEnv", "TowerCraneSlewEnv"]
+__all__ = [
+    "DEFAULT_OBSERVATIONS",
+    "PAYLOAD_OBSERVATIONS",
+    "PAYLOAD_SLEW_OBSERVATIONS",
+    "SLEW_OBSERVATIONS",
+    "TowerCraneEnv",
+    "TowerCraneSlewEnv",
+]
 
 DEFAULT_OBSERVATIONS = (
     "trolley_position",
@@ -88,6 +117,27 @@ SLEW_OBSERVATIONS = DEFAULT_OBSERVATIONS + (
     "slew_rate",
     "sway_tangential",
     "sway_tangential_rate",
+)
+# added to the defaults with [payload] (module docstring)
+PAYLOAD_OBSERVATIONS = (
+    "hook_x",
+    "hook_z",
+    "hook_vx",
+    "hook_vz",
+    "payload_x",
+    "payload_z",
+    "payload_vx",
+    "payload_vz",
+    "payload_sway_angle",
+    "payload_sway_rate",
+)
+PAYLOAD_SLEW_OBSERVATIONS = PAYLOAD_OBSERVATIONS + (
+    "hook_y",
+    "hook_vy",
+    "payload_y",
+    "payload_vy",
+    "payload_sway_tangential",
+    "payload_sway_tangential_rate",
 )
 
 _BOUNDS = {
@@ -109,9 +159,59 @@ _BOUNDS = {
     "payload_y": 500.0,
     "slew_torque": 1e8,
     "slew_power": 1e8,
+    "hook_x": 500.0,
+    "hook_y": 500.0,
+    "hook_z": 500.0,
+    "hook_vx": 20.0,
+    "hook_vy": 20.0,
+    "hook_vz": 20.0,
+    "payload_vx": 20.0,
+    "payload_vy": 20.0,
+    "payload_vz": 20.0,
+    "payload_sway_angle": math.pi,
+    "payload_sway_rate": 20.0,
+    "payload_sway_tangential": math.pi,
+    "payload_sway_tangential_rate": 20.0,
     "ref_trolley_error": 200.0,
     "ref_rope_error": 200.0,
     "ref_slew_error": 100.0,
+}
+# the SI unit of every observation (``TowerCraneEnv.observation_units``)
+_UNITS = {
+    "trolley_position": "m",
+    "trolley_speed": "m/s",
+    "rope_length": "m",
+    "rope_speed": "m/s",
+    "rope_angle": "rad",
+    "sway_angle": "rad",
+    "sway_rate": "rad/s",
+    "payload_x": "m",
+    "payload_z": "m",
+    "tension": "N",
+    "tip_deflection": "m",
+    "slew_angle": "rad",
+    "slew_rate": "rad/s",
+    "sway_tangential": "rad",
+    "sway_tangential_rate": "rad/s",
+    "payload_y": "m",
+    "slew_torque": "N m",
+    "slew_power": "W",
+    "hook_x": "m",
+    "hook_y": "m",
+    "hook_z": "m",
+    "hook_vx": "m/s",
+    "hook_vy": "m/s",
+    "hook_vz": "m/s",
+    "payload_vx": "m/s",
+    "payload_vy": "m/s",
+    "payload_vz": "m/s",
+    "payload_sway_angle": "rad",
+    "payload_sway_rate": "rad/s",
+    "payload_sway_tangential": "rad",
+    "payload_sway_tangential_rate": "rad/s",
+    "ref_trolley_error": "m",
+    "ref_rope_error": "m",
+    "ref_slew_error": "rad",
 }
 
 
@@ -151,8 +251,15 @@ class TowerCraneEnv(gym.Env):
         wind_seed: int | None = None,
     ) -> None:
         slewing = bool(slewing)
+        # the scenario first: with [payload] on the flexible model the plant carries the
+        # bodies (payload_plant.closed_loop), which sets the default observations
+        sc = scenario_variant(scenario, overrides)
+        self.payload = model == "flexible" and sc.payload is not None
         if observations is None:
             observations = SLEW_OBSERVATIONS if slewing else DEFAULT_OBSERVATIONS
+            if self.payload:
+                extra = PAYLOAD_SLEW_OBSERVATIONS if slewing else PAYLOAD_OBSERVATIONS
+                observations = tuple(observations) + extra
         # check the settings before the (costly) set-up: a clear error naming the argument
         if action not in ("speed", "accel"):
             raise ValueError(f"action = {action!r}: 'speed' or 'accel'")
@@ -180,21 +287,30 @@ class TowerCraneEnv(gym.Env):
         if bad or not len(observations):
             allowed = ", ".join(k for k in _BOUNDS if not k.startswith("ref_"))
             raise ValueError(f"observations {bad or list(observations)}: choose from {allowed}")
-        planar_only = [k for k in observations if k in SLEW_MEASUREMENTS and not slewing]
+        planar_only = [
+            k
+            for k in observations
+            if k in SLEW_MEASUREMENTS and not slewing and not (k == "payload_y" and self.payload)
+        ]
         if planar_only:
             raise ValueError(
                 f"observations {planar_only}: slewing measurements need slewing=True "
                 "(or the id cranedyn/TowerCraneSlew-v0)"
+            )
+        no_bodies = [k for k in observations if k in PAYLOAD_MEASUREMENTS and not self.payload]
+        if no_bodies:
+            raise ValueError(
+                f"observations {no_bodies}: the hook block and payload measurements need "
+                "a scenario with [payload] on model='flexible' (docs/payload.md)"
             )
         noise, delay = dict(noise or {}), dict(delay or {})
         sensors = {k: Sensor(noise.get(k, 0.0), delay.get(k, 0.0)) for k in observations}
         # wind (issue 16, docs/wind.md): [wind] keys and a seed; reset(options={"wind_seed":
         # k}) rebuilds the loop with another turbulence seed (an RL user's randomisation)
         self._loop_args: dict[str, Any] = dict(
-            scenario=scenario,
+            scenario=sc,  # the overrides applied
             period=period,
             model=model,
-            overrides=dict(overrides) if overrides is not None else None,
             sensors=sensors,
             trolley_limits=trolley_limits,
             hoist_limits=hoist_limits,
@@ -204,7 +320,7 @@ class TowerCraneEnv(gym.Env):
             wind=dict(wind) if wind is not None else None,
         )
         self.slewing = slewing
-        self.loop = ClosedLoop.from_scenario(**self._loop_args, wind_seed=wind_seed)
+        self.loop = closed_loop(**self._loop_args, wind_seed=wind_seed)
         if not self.loop.t_end >= period:
             raise ValueError(
                 f"period = {period:g} s: must not exceed the scenario's t_end "
@@ -216,6 +332,8 @@ class TowerCraneEnv(gym.Env):
             + (("ref_slew_error",) if slewing else ())
         )
         self._n_ref = 3 if slewing else 2
+        self.observation_keys = self.obs_keys
+        self.observation_units = tuple(_UNITS[k] for k in self.obs_keys)
         hi = np.array([_BOUNDS[k] for k in self.obs_keys], np.float32)
         self.observation_space = spaces.Box(-hi, hi, dtype=np.float32)
         n = (2 if control_hoist else 1) + (1 if slewing else 0)
@@ -252,9 +370,7 @@ class TowerCraneEnv(gym.Env):
         """Start an episode (the crane at rest at the scenario's start): (observation, info)."""
         super().reset(seed=seed)
         if options and options.get("wind_seed") is not None:  # a new wind (docs/wind.md)
-            self.loop = ClosedLoop.from_scenario(
-                **self._loop_args, wind_seed=int(options["wind_seed"])
-            )
+            self.loop = closed_loop(**self._loop_args, wind_seed=int(options["wind_seed"]))
         noise_seed = int(self.np_random.integers(2**31 - 1))
         meas = self.loop.reset(seed=noise_seed)
         self._n_events = 0
@@ -344,6 +460,10 @@ class TowerCraneEnv(gym.Env):
         wt, ws, we = self.w
         effort = (aT / tl.a_max) ** 2 + (aH / hl.a_max) ** 2
         sway2 = tr["sway_angle"] ** 2
+        if self.payload:  # the payload's swing under the hook (module docstring)
+            sway2 += tr["payload_sway_angle"] ** 2
+            if self.slewing:
+                sway2 += tr["payload_sway_tangential"] ** 2
         if self.slewing and sl is not None:
             p3 = ideal_payload_3d(info, np.array([lp.t]))[0]
             e2 = (
@@ -382,6 +502,8 @@ class TowerCraneEnv(gym.Env):
             "sway_angle": tr["sway_angle"],
             "limit_events": new,
         }
+        if self.payload:
+            info_out["payload_sway_angle"] = tr["payload_sway_angle"]
         terminated = truncated = False
         if new:
             terminated = True
@@ -391,9 +513,9 @@ class TowerCraneEnv(gym.Env):
                 new[0][1],
                 "; ".join(f"{name} at t = {t:.6g} s (position {x:.6g} m)" for t, name, x in new),
             )
-        elif max(abs(tr["sway_angle"]), abs(tr.get("sway_tangential", 0.0))) > self.max_sway:
+        elif self._sway(tr) > self.max_sway:
             terminated = True
-            sway = max(abs(tr["sway_angle"]), abs(tr.get("sway_tangential", 0.0)))
+            sway = self._sway(tr)
             self._end(
                 info_out,
                 "max-sway",
@@ -408,9 +530,20 @@ class TowerCraneEnv(gym.Env):
             reward -= self.terminal_penalty
         self._last_obs, self._last_info = (
             obs,
-            {k: v for k, v in info_out.items() if k in ("t", "tracking_error", "sway_angle")},
+            {
+                k: v
+                for k, v in info_out.items()
+                if k in ("t", "tracking_error", "sway_angle", "payload_sway_angle")
+            },
         )
         return obs, float(reward), terminated, truncated, info_out
+
+    def _sway(self, tr: Mapping[str, float]) -> float:
+        """The largest |sway| [rad] that ``max-sway`` watches (module docstring)."""
+        keys = ["sway_angle"] + (["sway_tangential"] if self.slewing else [])
+        if self.payload:
+            keys += ["payload_sway_angle"] + (["payload_sway_tangential"] if self.slewing else [])
+        return max(abs(float(tr[k])) for k in keys)
 
     def _failed(
         self, failure: Mapping[str, Any]

@@ -143,7 +143,7 @@ class LoopInfo:
     period: float  # [s]
     t_end: float  # [s]
     g: float  # [m/s^2]
-    hook_mass: float  # [kg] hook + payload
+    hook_mass: float  # [kg] hook + payload (with [payload]: the hung bodies too)
     rope_mass_per_length: float  # [kg/m]
     track_height: float  # [m]
     trolley_limits: DriveLimits
@@ -158,6 +158,11 @@ class LoopInfo:
     slew_limits: DriveLimits | None = None  # [rad/s, rad/s^2, rad]
     slew_ref: MotionLaw | None = None  # theta(t) [rad] of the scenario (None: no slewing law)
     theta0: float = 0.0  # [rad] initial slew angle
+    # [payload] (a plant with the bodies): the payload centre's drop below the rope's
+    # end at rest [m] (payload.rigging_drop; 0 without); hook_mass is then the whole
+    # hung mass (hook block + payload + the rope end's point mass) and ``path`` the
+    # payload centre's ideal path (the scenario's lowered by this drop)
+    payload_drop: float = 0.0
 
     @property
     def slewing(self) -> bool:
@@ -264,21 +269,34 @@ class FlexiblePlant:
         for k in self.work:
             self.work[k] += r.work[-1][k]
 
+    def trolley_point_motion(self) -> tuple[np.ndarray, np.ndarray, float, float]:
+        """(r_P [m], v_P [m/s], x_T [m], x_T' [m/s]) at ``t``: the trolley point (the
+        rope's top node) and its velocity in the inertial frame (the structure's
+        deflection and, on a slewing plant, the turning w e_z x r_P included), the
+        trolley's position and speed along the jib."""
+        m, s, t = self.model, self.state, self.t
+        eta = m.split(s.q)[0]
+        etad = m.split(s.v)[0]
+        rP, J, dJ, dX, (xT, xd, _xdd) = m.trolley_point(t, eta)
+        vP = J @ etad + (dX + dJ @ eta) * xd
+        if self.slew is not None:
+            # the contract: rP, vP and the rope in the inertial frame
+            theta_d = self.slew(t)[1]
+            vP = vP + theta_d * np.array([-rP[1], rP[0], 0.0])  # the turning: w e_z x r_P
+        return rP, vP, xT, xd
+
     def truth(self) -> dict:
         m, s, t = self.model, self.state, self.t
         eta, q = m.split(s.q)
-        etad, qd = m.split(s.v)
-        rP, J, dJ, dX, (xT, xd, _xdd) = m.trolley_point(t, eta)
-        vP = J @ etad + (dX + dJ @ eta) * xd
+        qd = m.split(s.v)[1]
+        rP, vP, xT, xd = self.trolley_point_motion()
         nodes, vel = q.reshape(-1, 6), qd.reshape(-1, 6)
         p, pv = nodes[-1, :3], vel[-1, :3]
         th, thd = angle_and_rate(p[0] - rP[0], rP[2] - p[2], pv[0] - vP[0], vP[2] - pv[2])
         grad = nodes[0, 3:6]
         slew: dict[str, float] = {}
         if self.slew is not None:
-            # the contract: rP, vP and the rope in the inertial frame
             theta, theta_d, _ = self.slew(t)
-            vP = vP + theta_d * np.array([-rP[1], rP[0], 0.0])  # the turning: w e_z x r_P
             d = (float(p[0] - rP[0]), float(p[1] - rP[1]), float(p[2] - rP[2]))
             dv = (float(pv[0] - vP[0]), float(pv[1] - vP[1]), float(pv[2] - vP[2]))
             th, thd, tan, tan_d = sway_components(d, dv, theta, theta_d)
@@ -454,7 +472,8 @@ def closed_loop_refusals(sc: Scenario, payload: bool = False) -> list[str]:
     this a [winch], a reeved [hoist], a [trolley_drive] or a [payload] would be ignored
     silently. Empty
     when the loop can run ``sc``. payload: the plant carries the bodies
-    (``control.payload_plant.PayloadPlant``), so [payload] is not refused."""
+    (``control.payload_plant.PayloadPlant``, which ``payload_plant.closed_loop`` picks
+    for the flexible model), so [payload] is not refused."""
     out = []
     if sc.winch is not None:
         out.append(
@@ -474,8 +493,13 @@ def closed_loop_refusals(sc: Scenario, payload: bool = False) -> list[str]:
         )
     if sc.payload is not None and not payload:
         out.append(
-            "payload: the closed loop's plants carry a point-mass hook; a [payload] table "
-            "is for `cranedyn run` only (docs/payload.md); allowed: no [payload]"
+            "payload: this plant hangs a point-mass hook (the rigid reference pendulum, or "
+            "ClosedLoop.from_scenario without plant_type=PayloadPlant); the hook block and "
+            "payload bodies run on the flexible plant: model 'flexible' in the Gymnasium "
+            "environment, `cranedyn compare --models flexible`, campaigns' run.plants = "
+            "['flexible'], `cranedyn fmu export --model flexible`, "
+            "control.payload_plant.closed_loop / payload_closed_loop (docs/control.md, "
+            "'Hook block and payload'); allowed: model 'flexible', or no [payload]"
         )
     return out
 
@@ -508,21 +532,24 @@ class ClosedLoop:
         su = plant.setup
         tl, rl = su.parts.trolley_law, su.parts.rope_length
         motion_end = max(getattr(tl, "t_end", math.inf), getattr(rl, "t_end", math.inf))
+        # a plant with the [payload] bodies (PayloadPlant) hangs more than the rope end's
+        # point mass and tracks the payload's centre on the path lowered by the rigging
         self.info = LoopInfo(
             self.period,
             self.t_end,
             plant.g,
-            su.parts.hook_mass,
+            float(getattr(plant, "hung_mass", su.parts.hook_mass)),
             su.parts.section.rhoA,
             su.track_height,
             plant.trolley_limits,
             plant.hoist_limits,
             tl,
             rl,
-            su.path,
+            getattr(plant, "ideal_path", su.path),
             motion_end,
             float(tl(0.0)[0]),
             float(rl(0.0)[0]),
+            payload_drop=float(getattr(plant, "payload_drop", 0.0)),
         )
         if getattr(plant, "slewing", False):
             sl = getattr(su.parts, "slew_law", None)

@@ -27,11 +27,26 @@ sway_tangential_rate  its time derivative [rad/s]
 payload_y          payload (hook) position y [m] (inertial; 0 for a planar crane)
 slew_torque        the slew drive's torque about z [N m] (drive current)
 slew_power         its power [W] (torque x slew rate)
+hook_x/y/z         the hook's position [m]: the hook block's centre of mass, or the
+                   rope's bottom node with the point hook (a hook tracker)
+hook_vx/vy/vz      its velocity [m/s]
+payload_vx/vy/vz   the payload's centre-of-mass velocity [m/s] (``payload_x/y/z`` is
+                   then the payload's centre of mass, not the hook)
+payload_sway_angle angle of the line trolley point -> payload centre from the vertical
+                   [rad] (radial: in the vertical plane through the jib; a camera on
+                   the load), ``payload_sway_rate`` its rate [rad/s]
+payload_sway_tangential  the same line's angle in the vertical plane normal to the jib
+                   [rad] (positive towards +theta; on a planar crane: towards +y),
+                   ``payload_sway_tangential_rate`` its rate [rad/s]
 ================== ===================================================================
 
-The last seven exist only on a slewing plant (``plant.slewing``): a suite built with
-``sensors=None`` ("all") measures those the plant provides; naming one for a planar
-plant is a ValueError.
+``slew_angle`` .. ``slew_power`` exist only on a slewing plant (``plant.slewing``), the
+``hook_*`` / ``payload_v*`` / ``payload_sway_*`` ones (and ``payload_y``) only on the
+plant with the hook block and payload bodies (``payload_plant.PayloadPlant``: a
+scenario with ``[payload]`` on the flexible crane; there ``sway_angle`` and its kin are
+the rope's chord from the trolley to the rope's end, the hook): a suite built with
+``sensors=None`` ("all") measures those the plant provides; naming one the plant does
+not provide is a ValueError.
 
 Noise: ``value + std * N(0, 1)`` drawn from a seeded ``numpy.random.Generator``;
 delay: a FIFO of the past true values, the delay rounded to whole control periods
@@ -50,6 +65,7 @@ import numpy as np
 __all__ = [
     "ALL_MEASUREMENTS",
     "MEASUREMENTS",
+    "PAYLOAD_MEASUREMENTS",
     "SLEW_MEASUREMENTS",
     "Measurements",
     "Sensor",
@@ -80,7 +96,23 @@ SLEW_MEASUREMENTS = (
     "slew_torque",
     "slew_power",
 )
-ALL_MEASUREMENTS = MEASUREMENTS + SLEW_MEASUREMENTS
+# on the plant with the [payload] bodies only (module docstring; payload_y too)
+PAYLOAD_MEASUREMENTS = (
+    "hook_x",
+    "hook_y",
+    "hook_z",
+    "hook_vx",
+    "hook_vy",
+    "hook_vz",
+    "payload_vx",
+    "payload_vy",
+    "payload_vz",
+    "payload_sway_angle",
+    "payload_sway_rate",
+    "payload_sway_tangential",
+    "payload_sway_tangential_rate",
+)
+ALL_MEASUREMENTS = MEASUREMENTS + SLEW_MEASUREMENTS + PAYLOAD_MEASUREMENTS
 
 
 @dataclass(frozen=True)
@@ -137,7 +169,8 @@ class SensorSuite:
 
     def check(self, provided: Iterable[str]) -> None:
         """A ValueError naming the chosen measurements the plant does not provide (the
-        slewing ones on a planar plant); with ``sensors=None`` those are dropped."""
+        slewing ones on a planar plant, the payload ones without the [payload] bodies);
+        with ``sensors=None`` those are dropped."""
         have = set(provided)
         missing = [k for k in self.keys if k not in have]
         if not missing:
@@ -145,9 +178,17 @@ class SensorSuite:
         if self.all:
             self.sensors = {k: v for k, v in self.sensors.items() if k in have}
             return
+        why = []
+        if any(k in SLEW_MEASUREMENTS for k in missing):  # payload_y: either plant
+            why.append("this plant does not slew (no slewing law and slewing=False)")
+        if any(k in PAYLOAD_MEASUREMENTS or k == "payload_y" for k in missing):
+            why.append(
+                "this plant carries no hook block and payload bodies (a scenario with "
+                "[payload] on the flexible plant has them)"
+            )
         raise ValueError(
-            f"measurement(s) {missing}: this plant does not slew (no slewing law and "
-            "slewing=False); available: " + ", ".join(k for k in ALL_MEASUREMENTS if k in have)
+            f"measurement(s) {missing}: {'; '.join(why) or 'not provided by this plant'}; "
+            "available: " + ", ".join(k for k in ALL_MEASUREMENTS if k in have)
         )
 
     def reset(self, period: float, seed: int | None = None) -> None:

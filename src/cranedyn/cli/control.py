@@ -57,9 +57,11 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     )
     p.add_argument(
         "--models",
-        default="flexible,rigid",
+        default=None,
         help="comma-separated plants: flexible, rigid, windy (the flexible crane in the "
-        "wind of paper-straight-wind; docs/wind.md) (default: flexible,rigid)",
+        "wind of paper-straight-wind; docs/wind.md) (default: flexible,rigid; with "
+        "[payload] flexible, the crane with its hook block and payload bodies: the rigid "
+        "reference pendulum has none)",
     )
     p.add_argument("--period", type=float, default=0.1, help="control period [s] (default: 0.1)")
     p.add_argument(
@@ -89,10 +91,14 @@ def _compare(args: argparse.Namespace) -> int:
     bad = [n for n in names if n not in BASELINES]
     if not names or bad:
         return _fail(f"unknown controller(s) {bad or names}; available: {', '.join(BASELINES)}")
-    models = tuple(m.strip() for m in args.models.split(",") if m.strip())
-    badm = [m for m in models if m not in ("flexible", "rigid", "windy")]
-    if not models or badm:
-        return _fail(f"unknown model(s) {badm or list(models)}; available: flexible, rigid, windy")
+    models: tuple[str, ...] | None = None  # None: compare's default for the scenario
+    if args.models is not None:
+        models = tuple(m.strip() for m in args.models.split(",") if m.strip())
+        badm = [m for m in models if m not in ("flexible", "rigid", "windy")]
+        if not models or badm:
+            return _fail(
+                f"unknown model(s) {badm or list(models)}; available: flexible, rigid, windy"
+            )
     if not (args.period > 0 and math.isfinite(args.period)):
         return _fail(f"--period = {args.period}: must be > 0 [s]")
     t_end: float | str | None

@@ -14,6 +14,16 @@ differences) and the plots ``sway.png``, ``payload.png``, ``trolley_speed.png``,
 ``residual_sway.png``; on a slewing scenario (``slew-90``, ``pick-and-place``) the
 tables add the slewing summary keys (:data:`SLEW_TABLE_KEYS`) and the plots
 ``sway_tangential.png``.
+
+With ``[payload]`` (issue 14, docs/payload.md) the flexible (and windy) plant is the
+crane with its hook block and payload bodies (``payload_plant.PayloadPlant``): the
+tracking metrics are the payload centre's against the path lowered by the rigging's
+drop, ``peak_sway_deg`` / ``residual_sway_deg`` the hook's, and the tables add the
+payload's own sway (:data:`PAYLOAD_TABLE_KEYS`), the plots ``payload_sway.png``. The
+rigid reference pendulum has no bodies: the default models are then ``flexible``
+only, and asking for ``rigid`` is the loop's refusal (``closed_loop_refusals``). The
+controllers still design on the rigid pendulum of rope length L with the whole hung
+mass (``LoopInfo``; docs/control.md, "What the controller sees").
 """
 
 from __future__ import annotations
@@ -30,13 +40,14 @@ import numpy as np
 from ..io.results import strict_json
 from ..scenario import Scenario
 from .controllers import LQRSwayDamping, OpenLoop, PDSwayDamping
-from .loop import ClosedLoop
+from .loop import scenario_variant
 from .metrics import METRIC_KEYS, compare_summaries
+from .payload_plant import closed_loop
 from .shapers import InputShaper, Smoother
 from .slew_lqg import SlewLQG
 from .slew_summary import ideal_payload_3d
 
-__all__ = ["BASELINES", "compare"]
+__all__ = ["BASELINES", "PAYLOAD_TABLE_KEYS", "compare"]
 
 BASELINES = {
     "open-loop": OpenLoop,
@@ -74,7 +85,16 @@ TABLE_TITLES = {
     "peak_sway_tangential_deg": "peak tangential sway [deg]",
     "residual_sway_radial_deg": "residual radial sway [deg]",
     "residual_sway_tangential_deg": "residual tangential sway [deg]",
+    "peak_payload_sway_deg": "peak payload sway [deg]",
+    "residual_payload_sway_deg": "residual payload sway [deg]",
+    "residual_payload_sway_tangential_deg": "residual payload sway out of the jib's plane [deg]",
 }
+# the payload's swing (control/metrics.py), in the tables of a run with [payload]
+PAYLOAD_TABLE_KEYS = (
+    "peak_payload_sway_deg",
+    "residual_payload_sway_deg",
+    "residual_payload_sway_tangential_deg",
+)
 # the slewing summary's keys (control/slew_summary.py), in the tables of a slewing run
 SLEW_TABLE_KEYS = (
     "rmse_3d_m",
@@ -101,7 +121,7 @@ def compare(
     scenario: Scenario | str | os.PathLike[str],
     controllers: Mapping[str, Callable[[], Callable[..., Any]]] | None = None,
     out_dir: str | os.PathLike[str] = "compare-out",
-    models: Sequence[str] = ("flexible", "rigid"),
+    models: Sequence[str] | None = None,
     period: float = 0.1,
     overrides: Mapping[str, object] | None = None,
     plots: bool = True,
@@ -113,18 +133,23 @@ def compare(
     :data:`BASELINES`) on each model; returns {model: {name: LoopResult}} and writes the
     files listed in the module docstring. ``t_end``: simulated time [s]; 'auto': the
     motion end plus three sway periods (:meth:`ClosedLoop.settle_t_end`), or the
-    scenario's t_end if later; None: the scenario's t_end."""
+    scenario's t_end if later; None: the scenario's t_end. ``models``: None is
+    ('flexible', 'rigid'), or ('flexible',) for a scenario with [payload] (the rigid
+    pendulum has no bodies)."""
     controllers = controllers or BASELINES
+    if models is None:
+        has_payload = scenario_variant(scenario, overrides).payload is not None
+        models = ("flexible",) if has_payload else ("flexible", "rigid")
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     results: dict = {}
     for model in models:
         if model == "windy":  # the flexible plant in a wind (WINDY or ``wind``)
-            loop = ClosedLoop.from_scenario(
+            loop = closed_loop(
                 scenario, period, "flexible", overrides, wind=wind or WINDY, **loop_kw
             )
         else:
-            loop = ClosedLoop.from_scenario(scenario, period, model, overrides, **loop_kw)
+            loop = closed_loop(scenario, period, model, overrides, **loop_kw)
         if t_end == "auto":
             loop.set_t_end(loop.settle_t_end())
         elif t_end is not None:
@@ -173,6 +198,8 @@ def _write_tables(out, rows, diffs):
     table_keys = list(TABLE_KEYS)
     if any("residual_sway_tangential_deg" in r for r in rows):
         table_keys += list(SLEW_TABLE_KEYS)
+    if any("residual_payload_sway_deg" in r for r in rows):
+        table_keys += list(PAYLOAD_TABLE_KEYS)
     head = ["controller", "plant"] + table_keys + ["status"]
     lines = [",".join(head)] + [",".join(_fmt(r.get(k, math.nan)) for k in head) for r in rows]
     (out / "comparison.csv").write_text("\n".join(lines) + "\n")
@@ -268,6 +295,12 @@ def _plots(out, results):
             "sway_tangential.png",
             lambda r: np.degrees(r["sway_tangential"]),
             "tangential sway [deg]",
+        )
+    if all("payload_sway_angle" in r.series for runs in results.values() for r in runs.values()):
+        overlay(
+            "payload_sway.png",
+            lambda r: np.degrees(r["payload_sway_angle"]),
+            "payload sway (trolley -> payload centre) [deg]",
         )
     overlay("trolley_speed.png", lambda r: r["trolley_speed"], "trolley speed [m/s]")
 

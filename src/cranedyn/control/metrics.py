@@ -28,6 +28,14 @@ All from the time series at the control instants (``LoopResult.series``):
   ``t_failed`` [s]; the metrics then cover the run up to the last good instant;
 * ``notes``: {metric: why it is NaN} for every NaN metric (e.g. ``residual_sway_deg``
   when the run ends before the motion does: there is no residual window).
+
+With the hook block and payload bodies (``payload_plant.PayloadPlant``, a [payload]
+scenario) the payload point is the payload's centre of mass on the path lowered by the
+rigging's drop (``tracking_rmse``, ``final_position_error``), ``peak_sway_deg`` /
+``residual_sway_deg`` are the hook's (the rope's chord to its end), and the payload's
+swing adds ``peak_payload_sway_deg`` / ``residual_payload_sway_deg`` (the line trolley
+-> payload centre, in the jib's plane) and ``residual_payload_sway_tangential_deg``
+(out of it), over the same residual window.
 """
 
 from __future__ import annotations
@@ -147,6 +155,16 @@ def summarize(
         "peak_tension": float(s["tension"].max()),
         "sway_threshold_deg": sway_threshold_deg,
     }
+    if "payload_sway_angle" in s:  # the plant with the [payload] bodies
+        ph = np.degrees(s["payload_sway_angle"])
+        pt = np.degrees(s["payload_sway_tangential"])
+        out.update(
+            peak_payload_sway_deg=float(np.abs(ph).max()),
+            residual_payload_sway_deg=float(np.abs(ph[after]).max()) if after.any() else math.nan,
+            residual_payload_sway_tangential_deg=(
+                float(np.abs(pt[after]).max()) if after.any() else math.nan
+            ),
+        )
     if plant is not None:
         et = speed_variation(plant.trolley, t[0], t[-1])
         eh = speed_variation(plant.hoist, t[0], t[-1])
@@ -176,13 +194,18 @@ def nan_notes(summary: dict, motion_end: float, failure: dict | None = None) -> 
         v = summary.get(k)
         return isinstance(v, float) and math.isnan(v)
 
-    if nan("residual_sway_deg"):
-        me = f"{motion_end:.4g} s" if math.isfinite(motion_end) else "?"
-        notes["residual_sway_deg"] = (
-            f"n/a: {early}, before the motion ends ({me}): no "
-            "residual window; give t_end past the motion end + a "
-            "settle window (cranedyn compare --t-end auto)"
-        )
+    for k in (
+        "residual_sway_deg",
+        "residual_payload_sway_deg",
+        "residual_payload_sway_tangential_deg",
+    ):
+        if nan(k):
+            me = f"{motion_end:.4g} s" if math.isfinite(motion_end) else "?"
+            notes[k] = (
+                f"n/a: {early}, before the motion ends ({me}): no "
+                "residual window; give t_end past the motion end + a "
+                "settle window (cranedyn compare --t-end auto)"
+            )
     if nan("settling_after_stop"):
         notes["settling_after_stop"] = (
             f"n/a: the drives still move at the last instant, t = {t_end:.4g} s (no stop instant)"

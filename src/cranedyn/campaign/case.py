@@ -68,13 +68,14 @@ def _warm(case: Mapping[str, Any]) -> None:
     controller code loaded in this process."""
     if case["error"]:
         return
-    from ..control import ClosedLoop, OpenLoop
+    from ..control import OpenLoop
+    from ..control.payload_plant import closed_loop
     from ..scenario import validate_scenario
 
     scenario = validate_scenario(case["scenario"], base_dir=case["base_dir"])
     period = float(case["period"]) if case["kind"] == "closed-loop" else 0.1
     plant = case["plant"] or "flexible"
-    loop = ClosedLoop.from_scenario(scenario, period, plant, t_end=period)
+    loop = closed_loop(scenario, period, plant, t_end=period)
     loop.run(OpenLoop())
 
 
@@ -118,7 +119,8 @@ def _write_record(case_dir: pathlib.Path, record: dict) -> None:
 
 
 def _run_closed_loop(case: Mapping[str, Any], scenario: Any, case_dir: pathlib.Path) -> dict:
-    from ..control import ClosedLoop, Sensor
+    from ..control import Sensor
+    from ..control.payload_plant import closed_loop
     from .controllers import make_controller
 
     sensors = None
@@ -127,7 +129,8 @@ def _run_closed_loop(case: Mapping[str, Any], scenario: Any, case_dir: pathlib.P
             k: Sensor(float(v["noise"]), float(v["delay"])) for k, v in case["sensors"].items()
         }
     t_end = case["t_end"]
-    loop = ClosedLoop.from_scenario(
+    # with [payload] the flexible plant carries the bodies (payload_plant.PayloadPlant)
+    loop = closed_loop(
         scenario,
         float(case["period"]),
         case["plant"],

@@ -33,6 +33,7 @@ from pydantic import ValidationError
 from scipy.stats import qmc
 
 from .. import __version__
+from ..control.loop import closed_loop_refusals
 from ..control.sensors import MEASUREMENTS
 from ..io.cache import code_digest
 from ..scenario import Scenario, ScenarioError, load_any_scenario, validate_scenario
@@ -377,11 +378,16 @@ def plan_cases(
         d = json.loads(json.dumps(base_data))
         for k, v in c.base.set.items():
             apply_key(d, k, v)
-        validate_scenario(d, base_dir=base.base_dir)
+        based = validate_scenario(d, base_dir=base.base_dir)
     except ValueError as err:
         msgs = err.errors if isinstance(err, ScenarioError) else [str(err)]
         raise CampaignError([f"base.set: {m}" for m in msgs]) from None
     errors = check_factors(c, base)
+    if c.run.kind == "closed-loop":  # what the loop's plants refuse, before any case runs
+        for kind in c.run.plants:
+            # the flexible plant carries the [payload] bodies (payload_plant.closed_loop)
+            refused = closed_loop_refusals(based, payload=kind == "flexible")
+            errors.extend(f"run.plants ({kind!r}): base scenario {m}" for m in refused)
     if c.seeds.wind is not None:
         try:
             d2 = json.loads(json.dumps(d))

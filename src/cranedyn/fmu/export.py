@@ -82,7 +82,8 @@ def export_fmu(
     if not (step_size > 0):
         raise ValueError(f"step_size = {step_size!r}: must be > 0 [s]")
     sc = load_any_scenario(scenario, overrides)
-    refused = closed_loop_refusals(sc)  # the FMU is the closed loop: refused at export
+    # the FMU is the closed loop: refused at export; the flexible model carries [payload]
+    refused = closed_loop_refusals(sc, payload=model == "flexible")
     if refused:
         raise ScenarioError(refused, f"{sc.scenario.name!r} (FMU)")
     defaults = export_defaults(sc)

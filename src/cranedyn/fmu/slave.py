@@ -51,6 +51,7 @@ from typing import Any
 from ..control.crane_limits import scenario_slew_limits
 from ..control.drives import HOIST_LIMITS, SLEW_LIMITS, TROLLEY_LIMITS, DriveLimits
 from ..control.loop import ClosedLoop, FlexiblePlant, PlantFailure
+from ..control.payload_plant import closed_loop
 from .variables import INPUTS, OUTPUTS, PARAMETERS, Parameter, select
 
 __all__ = [
@@ -98,7 +99,9 @@ def rigid_drive_power(truth: dict[str, float]) -> tuple[float, float]:
 
 def fmu_features(scenario: Any) -> tuple[str, ...]:
     """The optional parts of the interface (``variables.SCOPES``) of a validated
-    Scenario's FMU: "slew" when it has a slewing law, "wind" when it has [wind]."""
+    Scenario's FMU: "slew" when it has a slewing law, "wind" when it has [wind],
+    "payload" when it has [payload] (the flexible model's bodies; the rigid
+    pendulum's FMU is refused at export)."""
     from ..scenario.build import slew_law
 
     out: list[str] = []
@@ -106,6 +109,8 @@ def fmu_features(scenario: Any) -> tuple[str, ...]:
         out.append("slew")
     if getattr(scenario, "wind", None) is not None:
         out.append("wind")
+    if getattr(scenario, "payload", None) is not None:
+        out.append("payload")
     return tuple(out)
 
 
@@ -317,7 +322,8 @@ class CraneCore:
         scenario = load_scenario(self.resources / SCENARIO_FILE)
         ov = self.overrides()
         try:
-            loop = ClosedLoop.from_scenario(
+            # with [payload] the flexible plant carries the bodies (PayloadPlant)
+            loop = closed_loop(
                 scenario,
                 period=float(self.params["internal_step"]),
                 model=self.model,

@@ -10,9 +10,11 @@ Units are the FMI 2.0 ``UnitDefinitions`` of :data:`UNITS` (SI base-unit exponen
 
 Each row has a ``scope``: ``""`` (every FMU), ``"slew"`` (only the FMU of a slewing
 scenario: one with ``[motion.slew]`` or a 3D path, e.g. ``slew-90``,
-``pick-and-place``) or ``"wind"`` (only the FMU of a scenario with a ``[wind]`` table,
-e.g. ``paper-straight-wind``); :func:`select` picks the rows of an FMU's features, so
-a planar scenario's FMU keeps exactly the variables it had before slewing and wind.
+``pick-and-place``), ``"wind"`` (only the FMU of a scenario with a ``[wind]`` table,
+e.g. ``paper-straight-wind``) or ``"payload"`` (only the FMU of a scenario with
+``[payload]``: the hook block's and payload's outputs); :func:`select` picks the rows
+of an FMU's features, so a planar scenario's FMU keeps exactly the variables it had
+before slewing, wind and payload.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ __all__ = [
 ]
 
 # the optional parts of the interface (a row's ``scope``; "" is every FMU's)
-SCOPES = ("slew", "wind")
+SCOPES = ("slew", "wind", "payload")
 
 # name -> exponents of the SI base units (kg, m, s, rad) for <UnitDefinitions>
 UNITS: dict[str, dict[str, float]] = {  # unit -> its <BaseUnit> attributes
@@ -111,11 +113,16 @@ class Parameter:
 
 def select(rows: tuple, features: tuple[str, ...] | list[str]) -> tuple:
     """The rows of ``rows`` (INPUTS, OUTPUTS or PARAMETERS) an FMU with ``features``
-    (a subset of :data:`SCOPES`) has: every row of scope "" and those of its features."""
+    (a subset of :data:`SCOPES`) has: every row of scope "" and those of its features,
+    a name once (``payload_y`` is a slewing and a payload output: the first row)."""
     bad = [f for f in features if f not in SCOPES]
     if bad:
         raise ValueError(f"FMU features {bad}: allowed {', '.join(SCOPES)}")
-    return tuple(r for r in rows if r.scope == "" or r.scope in features)
+    out: dict[str, object] = {}
+    for r in rows:
+        if (r.scope == "" or r.scope in features) and r.name not in out:
+            out[r.name] = r
+    return tuple(out.values())
 
 
 INPUTS: tuple[Input, ...] = (
@@ -277,6 +284,72 @@ OUTPUTS: tuple[Output, ...] = (
         "W",
         "Power the slew drive puts into the crane, slew_torque * slew_rate",
         scope="slew",
+    ),
+    # [payload]: payload_x/y/z are then the payload's centre of mass, sway_angle the
+    # rope's chord to the hook (control/payload_plant.py)
+    *(
+        Output(
+            f"hook_{c}",
+            f"hook_{c}",
+            "m",
+            f"Hook position {c}, inertial frame: the hook block's centre of mass "
+            "(the rope's bottom node with the point hook)",
+            scope="payload",
+        )
+        for c in "xyz"
+    ),
+    *(
+        Output(
+            f"hook_v{c}", f"hook_v{c}", "m/s", f"Hook velocity {c}, inertial frame", scope="payload"
+        )
+        for c in "xyz"
+    ),
+    Output(
+        "payload_y",
+        "payload_y",
+        "m",
+        "Payload position y, inertial frame (its centre of mass)",
+        scope="payload",
+    ),
+    *(
+        Output(
+            f"payload_v{c}",
+            f"payload_v{c}",
+            "m/s",
+            f"Payload centre-of-mass velocity {c}, inertial frame",
+            scope="payload",
+        )
+        for c in "xyz"
+    ),
+    Output(
+        "payload_sway_angle",
+        "payload_sway_angle",
+        "rad",
+        "Angle of the line trolley point -> payload centre from the downward vertical "
+        "in the jib's vertical plane (sway_angle is the rope's chord to the hook)",
+        scope="payload",
+    ),
+    Output(
+        "payload_sway_rate",
+        "payload_sway_rate",
+        "rad/s",
+        "Time derivative of payload_sway_angle",
+        scope="payload",
+    ),
+    Output(
+        "payload_sway_tangential",
+        "payload_sway_tangential",
+        "rad",
+        "Angle of the line trolley point -> payload centre from the downward vertical "
+        "in the vertical plane normal to the jib (planar crane: towards +y)",
+        scope="payload",
+    ),
+    Output(
+        "payload_sway_tangential_rate",
+        "payload_sway_tangential_rate",
+        "rad/s",
+        "Time derivative of payload_sway_tangential",
+        scope="payload",
     ),
 )
 

@@ -1,7 +1,9 @@
 """The closed loop (and so `cranedyn compare`, the Gymnasium env, campaigns and the FMU)
 refuses the scenario tables its plants do not carry, instead of ignoring them: a
 [winch], a reeved [hoist], a [trolley_drive] and a [payload] each give a ScenarioError naming the key,
-and the CLI exits 2 before building anything."""
+and the CLI exits 2 before building anything. Since issue 14 [payload] runs on the
+flexible plant (its bodies: tests/control/test_*_payload.py), so it is the rigid
+reference pendulum, which has none, that refuses it here."""
 
 from __future__ import annotations
 
@@ -53,7 +55,7 @@ def test_reeving_is_refused_and_single_fall_accepted() -> None:
 @pytest.mark.parametrize(
     "argv",
     [
-        ["compare", str(PAYLOAD), "--out", "{tmp}/cmp"],
+        ["compare", str(PAYLOAD), "--models", "rigid", "--out", "{tmp}/cmp"],
         ["fmu", "export", str(WINCH), "--out", "{tmp}/x.fmu"],
         ["fmu", "export", str(TROLLEY), "--out", "{tmp}/t.fmu"],
     ],

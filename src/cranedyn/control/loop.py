@@ -499,7 +499,7 @@ def closed_loop_refusals(sc: Scenario, payload: bool = False) -> list[str]:
             "environment, `cranedyn compare --models flexible`, campaigns' run.plants = "
             "['flexible'], `cranedyn fmu export --model flexible`, "
             "control.payload_plant.closed_loop / payload_closed_loop (docs/control.md, "
-            "'Hook block and payload'); allowed: model 'flexible', or no [payload]"
+            "'Hook block and payload'); allowed: no [payload], or model 'flexible'"
         )
     return out
 

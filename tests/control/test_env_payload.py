@@ -148,3 +148,27 @@ def test_bad_input_is_a_clear_error():
         TowerCraneEnv("paper-straight", observations=["payload_vx"], t_end=1.0)
     with pytest.raises(ScenarioError, match="payload"):
         TowerCraneEnv(EXAMPLE, model="rigid", t_end=1.0)
+
+
+def test_slewing_payload_observations_are_the_geometry():
+    # slewing=True on beam-lift (rigid track: the trolley point is (x_T cos th,
+    # x_T sin th, 68 m)): the payload's radial and tangential sway are the angles of
+    # the line trolley point -> payload centre in the jib's frame, d_r = c dx + s dy,
+    # d_t = -s dx + c dy, atan2(d, 68 - z_P), to round-off; the slew moves the payload
+    # off the x-z plane
+    env = TowerCraneEnv(EXAMPLE, period=0.1, t_end=1.0, slewing=True)
+    env.reset(seed=0)
+    assert {"payload_y", "hook_vy", "payload_sway_tangential"} <= set(env.observation_keys)
+    for _ in range(8):
+        _obs, _r, term, _trunc, _info = env.step(np.array([0.5, 0.0, 1.0]))
+        assert not term
+        tr = env.loop.truth
+        th, x_t = tr["slew_angle"], tr["trolley_position"]
+        dx = tr["payload_x"] - x_t * math.cos(th)
+        dy = tr["payload_y"] - x_t * math.sin(th)
+        d_r = math.cos(th) * dx + math.sin(th) * dy
+        d_t = -math.sin(th) * dx + math.cos(th) * dy
+        dz = 68.0 - tr["payload_z"]
+        assert tr["payload_sway_angle"] == pytest.approx(math.atan2(d_r, dz), abs=1e-9)
+        assert tr["payload_sway_tangential"] == pytest.approx(math.atan2(d_t, dz), abs=1e-9)
+    assert th > 1e-4 and abs(tr["payload_y"]) > 1e-5

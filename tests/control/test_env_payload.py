@@ -135,6 +135,36 @@ def test_overloaded_sling_terminates_the_episode(tmp_path):
     assert np.array_equal(obs, obs0) and info["t"] == 0.0
 
 
+def test_a_sling_that_breaks_stays_broken_and_the_episode_goes_on(tmp_path):
+    # payload.sling_break = "drop" with a breaking load of 19.64 kN on the first sling
+    # (19.62 kN at rest; the trolley's start loads it past that, docs/payload.md §5): it
+    # breaks inside one control interval and must stay broken in the later ones (each
+    # interval is a run_with_payload call of its own), the episode going on
+    def edit(text):
+        text = text.replace("hook_point = 0", "hook_point = 0\nbreaking_load = 19640.0", 1)
+        return text.replace("sling_EA = 5e7", 'sling_EA = 5e7\nsling_break = "drop"', 1)
+
+    env = TowerCraneEnv(_variant(tmp_path, edit), period=0.1, t_end=1.5)
+    env.reset(seed=0)
+    broken_at = None
+    for k in range(15):
+        _obs, _r, term, trunc, info = env.step(np.array([1.0, 0.0]))
+        plant = env.loop.plant
+        if plant.system.spec.broken:
+            broken_at = k if broken_at is None else broken_at
+            assert plant.system.spec.broken == {0}
+            assert plant.system.sling_tensions(plant.full.q)[0] == 0.0
+        assert broken_at is None or plant.system.spec.broken  # never restored
+        if term:
+            break
+    assert broken_at is not None and broken_at < k  # it broke, and steps followed
+    # to the time limit: a sling restored in the next interval would be over its
+    # breaking load at that interval's start and end the episode sling-overloaded
+    assert trunc and not term and info["reason"] == "time-limit"
+    (b,) = env.loop.plant.sling_breaks  # once: the next intervals start from it broken
+    assert b.sling == 0 and b.tension > 19640.0
+
+
 def test_bad_input_is_a_clear_error():
     env = TowerCraneEnv(EXAMPLE, period=0.1, t_end=0.5)
     env.reset(seed=0)

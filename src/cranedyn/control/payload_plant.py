@@ -54,7 +54,12 @@ from typing import Any
 from ..scenario import Scenario
 from ..system.crane import CraneModel
 from ..system.payload import PayloadSpec, PayloadSystem, StructuredPayloadSystem, rigging_drop
-from ..system.payload_loop import crane_share, payload_static_start, run_with_payload
+from ..system.payload_loop import (
+    SlingBreak,
+    crane_share,
+    payload_static_start,
+    run_with_payload,
+)
 from ..system.payload_observables import lowered_path
 from .loop import ClosedLoop, FlexiblePlant, scenario_variant
 from .sensors import sway_components
@@ -86,6 +91,8 @@ class PayloadPlant(FlexiblePlant):
         self.spec: PayloadSpec = su.payload
         self.full = payload_static_start(crane, self.spec, options=su.options)
         self.system: PayloadSystem = StructuredPayloadSystem(crane, self.spec)
+        # the slings that broke (payload.sling_break = "drop"; payload_loop.SlingBreak)
+        self.sling_breaks: list[SlingBreak] = []
         self.model = self.system.crane
         self.state = crane_share(self.system, self.full)
 
@@ -101,12 +108,14 @@ class PayloadPlant(FlexiblePlant):
             output_every=10**9,
             options=su.options,
             max_halvings=su.scenario.solver.max_step_halvings,
-            spec=self.spec,
+            spec=self.system.spec,  # with the slings that broke (sling_break = "drop")
             state=self.full,
             on_output=lambda _ws, _s, w: work.append(w),
             limits=su.limits,
+            breaks=self.sling_breaks,
         )
         self.system = r.final_system
+        self.spec = self.system.spec
         self.full = replace(r.final_state, t=float(t1))
         self.model = self.system.crane
         self.state = crane_share(self.system, self.full)

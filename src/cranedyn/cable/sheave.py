@@ -174,7 +174,9 @@ class Span:
         if not (math.isfinite(self.length) and self.length > 0.0):
             raise ValueError(f"span.length = {self.length!r}: must be > 0 [m]")
         if not (isinstance(self.n_elements, int) and 1 <= self.n_elements <= 200):
-            raise ValueError(f"span.n_elements = {self.n_elements!r}: must be an integer in [1, 200]")
+            raise ValueError(
+                f"span.n_elements = {self.n_elements!r}: must be an integer in [1, 200]"
+            )
 
 
 @dataclass(frozen=True)
@@ -221,9 +223,7 @@ def _elastic_kernel(Qe, B, Bl, Bll, Cc, Cl, Cll, w, l, EA, EI, m, slack, U, g, H
             c = a[0] * a[0] + a[1] * a[1] + a[2] * a[2]
             d = b[0] * b[0] + b[1] * b[1] + b[2] * b[2]
             e = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = energy_partials(
-                c, d, e, EA, EI, m, slack
-            )
+            W, Wc, Wd, We, Wcc, Wcd, Wce, Wdd, Wde, Wee = energy_partials(c, d, e, EA, EI, m, slack)
             Wz[0], Wz[1], Wz[2] = Wc, Wd, We
             Wzz[0, 0], Wzz[0, 1], Wzz[0, 2] = Wcc, Wcd, Wce
             Wzz[1, 0], Wzz[1, 1], Wzz[1, 2] = Wcd, Wdd, Wde
@@ -487,13 +487,18 @@ class SheaveRope:
         sdd = self._element_s(self._rates(xdd))
         Q, Qd, Qdd = self._gather(x), self._gather(xd), self._gather(xdd)
         ne = self.ne
+
         # the three components in one call of the generated operator (rows e, x/y/z)
         def comp(X: np.ndarray) -> np.ndarray:
             return X.transpose(0, 2, 1).reshape(3 * ne, 4)
 
         rep = np.repeat(np.arange(ne), 3)
-        L, K, C, M = sg.inertia_component(comp(Q), comp(Qd), comp(Qdd), l[rep], sd[rep], sdd[rep])
-        L, K, C, M = (X.reshape((ne, 3) + X.shape[1:]) for X in (L, K, C, M))
+        L6: np.ndarray = np.empty((3 * ne, 6))
+        K6, C6, M6 = (np.empty((3 * ne, 6, 6)) for _ in range(3))
+        sg.inertia_component(
+            comp(Q), comp(Qd), comp(Qdd), l[rep], sd[rep], sdd[rep], L6, K6, C6, M6
+        )
+        L, K, C, M = (X.reshape((ne, 3) + X.shape[1:]) for X in (L6, K6, C6, M6))
         Fin = np.zeros((ne, 14))
         Kin = np.zeros((ne, 14, 14))
         Cin = np.zeros((ne, 14, 14))
@@ -559,7 +564,9 @@ class SheaveRope:
             Finert[sl] += inert
             if tangent:
                 Mg[sl, sl] += body.mass * np.eye(3)
-        # sheave friction: T_b (exp(mu_theta tanh(w / w_s)) - 1) on S
+        # sheave friction on S: F_f = P(a N_b) - P(N_b), P(N) = N + N^2 / (2 EA), so that
+        # the s-equation's static balance P(N_a) = P(N_b) + F_f reads N_a = a(w) N_b
+        # (docs/sheave.md §4)
         for j, st in enumerate(self.stations):
             if st.friction is None:
                 continue
@@ -569,10 +576,11 @@ class SheaveRope:
             cg = float(np.linalg.norm(gb))
             Nb, dNb = axial_force(cg - 1.0, sec.EA, sec.slack)
             r, dr = st.friction.ratio(float(xd[kS]))
-            F[kS] += Nb * (r - 1.0)
+            F[kS] += (r - 1.0) * Nb + (r * r - 1.0) * Nb * Nb / (2.0 * sec.EA)
             if tangent:
-                Kg[kS, 6 * nb + 3 : 6 * nb + 6] += (r - 1.0) * dNb * gb / cg
-                Cg[kS, kS] += Nb * dr
+                dF_dN = (r - 1.0) + (r * r - 1.0) * Nb / sec.EA
+                Kg[kS, 6 * nb + 3 : 6 * nb + 6] += dF_dN * dNb * gb / cg
+                Cg[kS, kS] += (Nb + r * Nb * Nb / sec.EA) * dr
         if tangent:
             tan = DenseTangent(Mg, Kg, Cg)
         return Evaluation(F, Finert, tan)
@@ -627,15 +635,20 @@ class SheaveRope:
             Vg -= body.mass * float(self.gravity @ x[sl])
         return {"kinetic": T, "strain": float(U.sum()), "gravity": Vg}
 
+    def friction_force(self, x: np.ndarray, xd: np.ndarray, j: int) -> float:
+        """The friction's generalised force on S at sheave j [N] (0 without friction)."""
+        st = self.stations[j]
+        if st.friction is None:
+            return 0.0
+        Nb = self.sheave_tensions(x, j)[1]
+        r = st.friction.ratio(float(xd[self.sheave_index[j]]))[0]
+        return (r - 1.0) * Nb + (r * r - 1.0) * Nb * Nb / (2.0 * self.section.EA)
+
     def friction_power(self, x: np.ndarray, xd: np.ndarray) -> float:
-        """Power the sheaves' friction dissipates [W] (>= 0)."""
-        P = 0.0
-        for j, st in enumerate(self.stations):
-            if st.friction is None:
-                continue
-            w = float(xd[self.sheave_index[j]])
-            P += self.sheave_tensions(x, j)[1] * (st.friction.ratio(w)[0] - 1.0) * w
-        return P
+        """Power the sheaves' friction dissipates [W] (>= 0 for a rope in tension)."""
+        return sum(
+            self.friction_force(x, xd, j) * float(xd[k]) for j, k in self.sheave_index.items()
+        )
 
     def sheave_tensions(self, x: np.ndarray, j: int) -> tuple[float, float]:
         """Axial force [N] of the rope at sheave j: (span before it, span after it), from

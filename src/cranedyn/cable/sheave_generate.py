@@ -58,7 +58,10 @@ def kinetic_energy(pw: dict[str, list[sp.Expr]]) -> sp.Expr:
     M = [[_integrate(l * N[k] * N[j]) for j in range(4)] for k in range(4)]
     G = [[[_integrate(l * N[k] * dN[a][j]) for j in range(4)] for k in range(4)] for a in (0, 1)]
     P = [
-        [[[_integrate(l * dN[a][k] * dN[b][j]) for j in range(4)] for k in range(4)] for b in (0, 1)]
+        [
+            [[_integrate(l * dN[a][k] * dN[b][j]) for j in range(4)] for k in range(4)]
+            for b in (0, 1)
+        ]
         for a in (0, 1)
     ]
     T = sp.Rational(1, 2) * sum(V[k] * M[k][j] * V[j] for k in range(4) for j in range(4))
@@ -124,6 +127,7 @@ in m.
 # ruff: noqa
 
 import numpy as np
+from numba import njit
 
 '''
 
@@ -150,33 +154,36 @@ def _emit_inertia(L: list[sp.Expr], jac: list[list[list[sp.Expr]]]) -> str:
     flat = list(L) + [x for J in jac for row in J for x in row]
     subs, reduced = sp.cse(flat, symbols=sp.numbered_symbols("x"), optimizations="basic")
     lines = [
-        "def inertia_component(",
-        "    q: np.ndarray, v: np.ndarray, a: np.ndarray, l: np.ndarray, sd: np.ndarray,",
-        "    sdd: np.ndarray,",
-        ") -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:",
-        '    """Lagrange\'s operator of T_e / rhoA of one component: q, v, a (ne, 4) the',
-        "    component's nodal values and their first two rates, l (ne,) [m], sd, sdd (ne, 2)",
-        "    the material rates of (s1, s2). Returns L (ne, 6) [rows q0..q3, s1, s2] and its",
-        '    Jacobians K = dL/d(q, s), C = dL/d(v, sd), M = dL/d(a, sdd), each (ne, 6, 6)."""',
-        "    l = np.asarray(l, dtype=float)",
+        "@njit(cache=True)",
+        "def inertia_component(q, v, a, l, sd, sdd, L, K, C, M):",
+        '    """Lagrange\'s operator of T_e / rhoA of one component: q, v, a (n, 4) the',
+        "    component's nodal values and their first two rates, l (n,) [m], sd, sdd (n, 2)",
+        "    the material rates of (s1, s2). Writes L (n, 6) [rows q0..q3, s1, s2] and its",
+        '    Jacobians K = dL/d(q, s), C = dL/d(v, sd), M = dL/d(a, sdd), each (n, 6, 6)."""',
+        "    for i in range(l.shape[0]):",
     ]
-    for k, n in _ARGS.items():
-        lines.append(f"    {k} = {n}")
+    for k in range(4):
+        lines.append(f"        q{k} = q[i, {k}]")
+        lines.append(f"        v{k} = v[i, {k}]")
+        lines.append(f"        a{k} = a[i, {k}]")
+    for name, col in (
+        ("sd1", "sd[i, 0]"),
+        ("sd2", "sd[i, 1]"),
+        ("sdd1", "sdd[i, 0]"),
+        ("sdd2", "sdd[i, 1]"),
+    ):
+        lines.append(f"        {name} = {col}")
+    lines.append("        li = l[i]")
+    ren = {l: sp.Symbol("li")}
     for sym, ex in subs:
-        lines.append(f"    {sym} = {_code(ex)}")
-    lines.append("    zero = np.zeros_like(l)")
-    lines.append("    L = np.empty(l.shape + (6,))")
-    lines.append("    K = np.empty(l.shape + (6, 6))")
-    lines.append("    C = np.empty(l.shape + (6, 6))")
-    lines.append("    M = np.empty(l.shape + (6, 6))")
+        lines.append(f"        {sym} = {_code(ex.subs(ren))}")
     it = iter(reduced)
     for i in range(6):
-        lines.append(f"    L[..., {i}] = {_code(next(it))} + zero")
+        lines.append(f"        L[i, {i}] = {_code(next(it).subs(ren))}")
     for name in ("K", "C", "M"):
         for i in range(6):
             for j in range(6):
-                lines.append(f"    {name}[..., {i}, {j}] = {_code(next(it))} + zero")
-    lines.append("    return L, K, C, M")
+                lines.append(f"        {name}[i, {i}, {j}] = {_code(next(it).subs(ren))}")
     return "\n".join(lines) + "\n\n\n"
 
 

@@ -22,7 +22,7 @@ G = 9.81
 EPS = float(np.finfo(float).eps)
 
 
-def _atwood(m1, m2, y1, y2, section, friction=None, n=4, dx2=0.0):
+def _atwood(m1, m2, y1, y2, section, friction=None, n=4, dx2=0.0, inertia=0.0):
     """Two bodies on a rope over one fixed point sheave at the origin; body 1 hangs
     y1 below it on span a (material 0..y1), body 2 on span b, dx2 to the side."""
     p1, p2 = (0.0, 0.0, -y1), (dx2, 0.0, -y2)
@@ -30,7 +30,7 @@ def _atwood(m1, m2, y1, y2, section, friction=None, n=4, dx2=0.0):
         section,
         [
             S.rope_end(S.on_body(0, p1)),
-            S.sheave(S.fixed((0, 0, 0)), friction),
+            S.sheave(S.fixed((0, 0, 0)), friction, inertia),
             S.rope_end(S.on_body(1, p2)),
         ],
         [S.Span(y1, n), S.Span(math.hypot(dx2, y2), n)],
@@ -233,31 +233,33 @@ def test_friction_at_rest_leaves_the_tensions_equal():
 # ----------------------------------------------------------------- dynamics
 
 
-def test_atwood_machine_against_the_closed_form():
+@pytest.mark.parametrize(("inertia", "t_end"), [(0.0, 0.8), (3.0, 0.4)])
+def test_atwood_machine_against_the_closed_form(inertia, t_end):
     """m1 = 12 kg, m2 = 8 kg on a rope of rhoA = 0.5 kg/m hanging y1 = 2.5 m, y2 = 1.5 m
-    from a fixed frictionless sheave, from rest: y1'' = g (m1 - m2 + rhoA (y1 - y2)) /
-    (m1 + m2 + rhoA L) (docs/sheave.md §5), y1(t) = -A/B + (y1(0) + A/B) cosh(sqrt(B) t).
-    0.8 s at h = 0.01 s (trapezoidal rule). Tolerance 2e-5 m: the closed form's rope is
-    inextensible, this one stretches by m1 g y1 / EA = 3e-6 m; the time step's error is
-    7e-6 m at h = 0.01 and 4e-6 m at 0.005 (measured). The sheave's material coordinate
-    follows body 1 (S = y1 up to the stretch): the rope flows over the sheave."""
+    from a fixed frictionless sheave (rotary inertia J/R^2 = 0 or 3 kg), from rest:
+    y1'' = g (m1 - m2 + rhoA (y1 - y2)) / (m1 + m2 + rhoA L + J/R^2) (docs/sheave.md §5),
+    so y1(t) = -A/B + (y1(0) + A/B) cosh(sqrt(B) t). h = 0.01 s (trapezoidal rule).
+    Tolerance 2e-5 m: the closed form's rope is inextensible, this one stretches by
+    m1 g y1 / EA = 3e-6 m; the time step's error is 7e-6 m at h = 0.01 and 4e-6 m at
+    0.005 (measured, J = 0). The sheave's material coordinate follows body 1 (S = y1 up
+    to the stretch): the rope flows over the sheave."""
     sec = CableSection(EA=1e8, EI=10.0, rhoA=0.5)
     m1, m2, y1, y2 = 12.0, 8.0, 2.5, 1.5
     L, mu = y1 + y2, sec.rhoA
-    mt = m1 + m2 + mu * L
+    mt = m1 + m2 + mu * L + inertia
     A, B = G * (m1 - m2 - mu * L) / mt, 2 * mu * G / mt
-    rope = _atwood(m1, m2, y1, y2, sec)
+    rope = _atwood(m1, m2, y1, y2, sec, inertia=inertia)
     x0 = rope.initial_coordinates()
     out = []
     rope.simulate(
-        rope.consistent_state(0.0, x0, np.zeros_like(x0)), 0.8, 0.01,
+        rope.consistent_state(0.0, x0, np.zeros_like(x0)), t_end, 0.01,
         on_output=lambda _, s: out.append((s.t, -rope.body_position(s.q, 0)[2], s.q[rope.sheave_index[1]])),
     )  # fmt: skip
     t, y, Sk = np.array(out).T
     exact = -A / B + (y1 + A / B) * np.cosh(math.sqrt(B) * t)
     assert np.max(np.abs(y - exact)) < 2e-5
     assert np.max(np.abs(Sk - y)) < 1e-5
-    assert Sk[-1] - Sk[0] > 0.6
+    assert Sk[-1] - Sk[0] > 0.6 * t_end**2
 
 
 def _energy_drift(h, t_end=0.4):

@@ -146,11 +146,20 @@ class SheaveFriction:
 
 @dataclass(frozen=True)
 class Station:
-    """A rope end (material coordinate fixed) or a sheave (material coordinate free)."""
+    """A rope end (material coordinate fixed) or a sheave (material coordinate free).
+    inertia: a sheave's rotary inertia as the equivalent mass J / R^2 [kg] of the rope
+    running over it without slip on the sheave's groove (kinetic energy 1/2 J (w/R)^2)."""
 
     hold: Hold
     sheave: bool = False
     friction: SheaveFriction | None = None
+    inertia: float = 0.0
+
+    def __post_init__(self):
+        if not (math.isfinite(self.inertia) and self.inertia >= 0.0):
+            raise ValueError(f"sheave.inertia = {self.inertia!r}: must be >= 0 [kg] (J / R^2)")
+        if self.inertia and not self.sheave:
+            raise ValueError("sheave.inertia: only a sheave has a rotary inertia")
 
 
 def rope_end(hold: Hold) -> Station:
@@ -158,9 +167,10 @@ def rope_end(hold: Hold) -> Station:
     return Station(hold, sheave=False)
 
 
-def sheave(hold: Hold, friction: SheaveFriction | None = None) -> Station:
-    """A sheave on the hold, frictionless unless ``friction`` is given."""
-    return Station(hold, sheave=True, friction=friction)
+def sheave(hold: Hold, friction: SheaveFriction | None = None, inertia: float = 0.0) -> Station:
+    """A sheave on the hold, frictionless unless ``friction`` is given; ``inertia``: its
+    rotary inertia as J / R^2 [kg]."""
+    return Station(hold, sheave=True, friction=friction, inertia=inertia)
 
 
 @dataclass(frozen=True)
@@ -564,6 +574,14 @@ class SheaveRope:
             Finert[sl] += inert
             if tangent:
                 Mg[sl, sl] += body.mass * np.eye(3)
+        # the sheaves' rotary inertia: T = 1/2 (J / R^2) S'^2
+        for j, st in enumerate(self.stations):
+            if st.inertia:
+                kS = self.sheave_index[j]
+                F[kS] += st.inertia * xdd[kS]
+                Finert[kS] += st.inertia * xdd[kS]
+                if tangent:
+                    Mg[kS, kS] += st.inertia
         # sheave friction on S: F_f = P(a N_b) - P(N_b), P(N) = N + N^2 / (2 EA), so that
         # the s-equation's static balance P(N_a) = P(N_b) + F_f reads N_a = a(w) N_b
         # (docs/sheave.md §4)
@@ -629,6 +647,8 @@ class SheaveRope:
         )  # fmt: skip
         del ng
         Vg = -sec.rhoA * float(np.sum(sg.vector_f(l) * (Q @ self.gravity)))
+        for j, k in self.sheave_index.items():
+            T += 0.5 * self.stations[j].inertia * float(xd[k]) ** 2
         for b, body in enumerate(self.bodies):
             sl = slice(self.body0 + 3 * b, self.body0 + 3 * b + 3)
             T += 0.5 * body.mass * float(xd[sl] @ xd[sl])

@@ -369,3 +369,20 @@ def test_generated_code_is_current():
     from cranedyn.cable import sheave_generate
 
     assert sheave_generate.TARGET.read_text() == sheave_generate.render()
+
+
+def test_the_docs_example_runs(capsys):
+    """docs/sheave.md §8's example runs as printed, and friction makes the tight side
+    (span a, towards the falling m1) carry 1/eta = 1/0.95 times the slack side's tension
+    while slipping; in motion up to the S-row's inertia terms, of order rhoA w^2 / N =
+    0.5 x 0.53^2 / 40 = 3.5e-3 at the end (0.3 s): tolerance 5e-3 (measured 5.8e-4)."""
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).resolve().parents[2] / "docs/sheave.md").read_text()
+    block = re.findall(r"```python\n(.*?)```", text, re.S)[0]
+    exec(compile(block, "docs/sheave.md example", "exec"), {})
+    Ta, Tb = (
+        float(v) for v in re.findall(r"\(([-0-9.e+]+), ([-0-9.e+]+)\)", capsys.readouterr().out)[0]
+    )
+    assert Ta / Tb == pytest.approx(1 / 0.95, rel=5e-3)

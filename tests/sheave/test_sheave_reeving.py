@@ -57,3 +57,70 @@ def test_bad_reeving_input_is_named():
         reeved_sheave_rope(3, sec, 30.0, 1e4, 20.0)
     with pytest.raises(ValueError, match="falls = 0"):
         reeved_sheave_rope(0, sec, 30.0, 1e4, 20.0)
+
+
+@pytest.mark.slow
+def test_hoisting_through_sheave_friction_gives_unequal_fall_tensions():
+    """2 falls of 10 m, 3 t, T8063 rope, every sheave of efficiency 0.9 (w_s = 1 mm/s);
+    from the static state the drum end is hauled in along the winch line, its speed
+    ramped (half a cosine, 2 s) to 1 m/s: the falls shorten at 0.5 m/s. In the dynamics
+    every sheave's tension ratio is the capstan law at its own slip speed, N_a/N_b =
+    a(w) (docs/sheave.md (3)): 1/0.9 at the root sheave, the trolley's first sheave and
+    the block's sheave (w = 1, 1, 0.5 m/s), 1 at the trolley's last sheave (w = 0: the
+    out-run stands). The S-rows' inertia terms break the static law by a multiple of
+    rhoA w^2 / N (2.47 x 1^2 / 1.4e4 = 1.8e-4 at the fastest sheaves): tolerance 5 rhoA
+    V^2 / min N after 1 s (measured: 2.9e-4 at the trolley's first sheave, 2.6e-4 at the
+    root sheave, 1.2e-4 at the standing last sheave, 6e-7 at the block's). The falls'
+    tensions differ by 11 % (1/eta) while their sum swings about M g with the block's
+    bounce (undamped: friction while slipping does not damp it). ~20 s CPU."""
+    from cranedyn.cable.sheave import SheaveFriction
+    from cranedyn.integrate.scheme import generalized_alpha
+
+    sec = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
+    eta, V, Tr = 0.9, 1.0, 2.0
+    path = RopePath()
+    x_d = path.root_sheave_x - path.winch_line
+
+    def drum(t):
+        if t < Tr:
+            s = np.pi * t / Tr
+            d, v, a = (
+                V * (t / 2 - Tr / (2 * np.pi) * np.sin(s)),
+                V * (1 - np.cos(s)) / 2,
+                V * np.pi / Tr * np.sin(s) / 2,
+            )
+        else:
+            d, v, a = V * (Tr / 2 + t - Tr), V, 0.0
+        return np.array([x_d - d, 0, 0]), np.array([-v, 0, 0]), np.array([-a, 0, 0])
+
+    fr = SheaveFriction.efficiency(eta, 1e-3)
+    rr = reeved_sheave_rope(
+        2, sec, 10.0, 3000.0, 20.0, friction=fr, drum=drum, elements=(2, 4, 4, 8)
+    )
+    rope = rr.rope
+    xs, _ = rope.static_equilibrium()
+    worst = 0.0
+    spread = []
+    n_min = np.inf
+
+    def check(_, s):
+        nonlocal worst, n_min
+        if s.t < 1.0:
+            return
+        for j in rope.sheave_index:
+            Ta, Tb = rope.sheave_tensions(s.q, j)
+            n_min = min(n_min, Ta, Tb)
+            a = fr.ratio(float(s.v[rope.sheave_index[j]]))[0]
+            worst = max(worst, abs(Ta / Tb / a - 1.0))
+        ft = rr.fall_tensions_at_block(s.q)
+        spread.append(ft[1] / ft[0])
+
+    rope.simulate(
+        rope.consistent_state(0.0, xs, 0 * xs),
+        2.5,
+        0.01,
+        scheme=generalized_alpha(0.8),
+        on_output=check,
+    )
+    assert worst < 5 * sec.rhoA * V**2 / n_min
+    assert np.allclose(spread, 1 / eta, rtol=5 * sec.rhoA * V**2 / n_min)

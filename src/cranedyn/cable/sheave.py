@@ -638,14 +638,12 @@ class SheaveRope:
         )
         T *= sec.rhoA
         U = np.zeros(self.ne)
-        ng = self.xi.size
         _elastic_kernel(
             np.ascontiguousarray(Q), sg.point_B(self.xi, l), sg.point_B_l(self.xi, l),
             sg.point_B_ll(self.xi, l), sg.point_C(self.xi, l), sg.point_C_l(self.xi, l),
             sg.point_C_ll(self.xi, l), self.w, l, sec.EA, sec.EI, self.m_curv, sec.slack,
             U, np.zeros((self.ne, 13)), np.zeros((self.ne, 13, 13)),
         )  # fmt: skip
-        del ng
         Vg = -sec.rhoA * float(np.sum(sg.vector_f(l) * (Q @ self.gravity)))
         for j, k in self.sheave_index.items():
             T += 0.5 * self.stations[j].inertia * float(xd[k]) ** 2

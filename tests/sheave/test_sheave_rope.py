@@ -386,3 +386,59 @@ def test_the_docs_example_runs(capsys):
         float(v) for v in re.findall(r"\(([-0-9.e+]+), ([-0-9.e+]+)\)", capsys.readouterr().out)[0]
     )
     assert Ta / Tb == pytest.approx(1 / 0.95, rel=5e-3)
+
+
+def _lifted_atwood(h, t_end, ac=2.0):
+    """The Atwood machine of ``test_atwood_machine_against_the_closed_form`` on a sheave
+    lifted with the constant acceleration ac from rest: (t, y1 below the sheave, E, the
+    power the sheave's constraint force puts into the rope)."""
+    sec = CableSection(EA=1e8, EI=10.0, rhoA=0.5)
+    m1, m2, y1, y2 = 12.0, 8.0, 2.5, 1.5
+
+    def lift(t):
+        return np.array([0, 0, 0.5 * ac * t * t]), np.array([0, 0, ac * t]), np.array([0, 0, ac])
+
+    p1, p2 = (0.0, 0.0, -y1), (0.0, 0.0, -y2)
+    rope = S.SheaveRope(
+        sec,
+        [S.rope_end(S.on_body(0, p1)), S.sheave(S.moving(lift)), S.rope_end(S.on_body(1, p2))],
+        [S.Span(y1, 4), S.Span(y2, 4)],
+        bodies=[S.Body(m1, p1), S.Body(m2, p2)],
+    )
+    rows = [r for r, (_, j) in enumerate(rope.con_rows) if j == 1]
+    out = []
+
+    def rec(_, s):
+        cd = rope.holds(s.t)[1]
+        P = -sum(float(s.lam[3 * r : 3 * r + 3] @ cd[3 * r : 3 * r + 3]) for r in rows)
+        y = lift(s.t)[0][2] - rope.body_position(s.q, 0)[2]
+        out.append((s.t, y, sum(rope.energies(s.q, s.v).values()), P))
+
+    x0 = rope.initial_coordinates()
+    rope.simulate(rope.consistent_state(0.0, x0, 0 * x0), t_end, h, on_output=rec)
+    return np.array(out).T, (m1, m2, y1, y2, sec.rhoA)
+
+
+def test_a_moving_sheave_the_closed_form_in_its_frame_and_the_work_it_does():
+    """A sheave lifted at ac = 2 m/s^2 (a 'moving' hold, c'' in the constraint): in its
+    frame gravity is g + ac, so y1 (below the sheave) follows the closed form of the
+    fixed sheave with g -> g + ac; tolerance 2e-5 m as there (measured 7.0e-6 m at
+    h = 0.01 s). The energy grows by the work of the sheave's constraint force on the
+    rope, ∫ -lambda . c' dt (trapezoidal in time like the step): the balance is second
+    order, its largest error over 0.4 s 2.5e-2 J at h = 0.01 s and 6.1e-3 J at 0.005 s
+    of 40 J (measured; most of it from the start, where the unstretched rope snaps taut
+    and rings in its axial mode, omega = 1800 rad/s, which the step does not resolve);
+    required: below 5e-4 of the work at h = 0.005 s and a ratio above 3 (second order:
+    4)."""
+    bal = []
+    for h in (0.01, 0.005):
+        (t, y, E, P), (m1, m2, y1, y2, mu) = _lifted_atwood(h, 0.4)
+        ge, L = G + 2.0, y1 + y2
+        mt = m1 + m2 + mu * L
+        A, B = ge * (m1 - m2 - mu * L) / mt, 2 * mu * ge / mt
+        exact = -A / B + (y1 + A / B) * np.cosh(math.sqrt(B) * t)
+        assert np.max(np.abs(y - exact)) < 2e-5
+        W = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * np.diff(t))])
+        bal.append(float(np.max(np.abs(E - E[0] - W))))
+    assert bal[1] < 5e-4 * W[-1]
+    assert bal[0] / bal[1] > 3.0

@@ -736,7 +736,10 @@ class SheaveRope:
 
         xd (default 0): the rates the forces see, e.g. a slip speed on S to evaluate the
         friction law in a quasi-static slipping state. Converged when the update is below
-        tol [m] and the residual below tol times the force scale."""
+        tol [m] and the residual below tol times the force scale. Start from a taut rope
+        (spans whose chords exceed their unstretched lengths, as ``reeved_sheave_rope``
+        builds them): an untensioned span has no stiffness across itself but its EI, and
+        Newton's first update from there can throw the material out of its spans."""
         x = self.initial_coordinates() if x0 is None else np.array(x0, dtype=float)
         xd = np.zeros(self.ndof) if xd is None else np.asarray(xd, dtype=float)
         m = self.G.shape[0]

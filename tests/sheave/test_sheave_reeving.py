@@ -124,3 +124,84 @@ def test_hoisting_through_sheave_friction_gives_unequal_fall_tensions():
     )
     assert worst < 5 * sec.rhoA * V**2 / n_min
     assert np.allclose(spread, 1 / eta, rtol=5 * sec.rhoA * V**2 / n_min)
+
+
+@pytest.mark.slow
+def test_reeling_in_at_the_drum_lifts_the_block_by_w_over_n():
+    """The rope's material leaves the system at the drum (a rope end with a prescribed
+    material coordinate, reeled in at W' ramped by half a cosine over 2 s to 1 m/s),
+    2 falls of 10 m, 3 t, efficiency 0.9 at every sheave. (i) The rope runs over the root
+    sheave at W' (S' there, after the ramp, to 1e-2: the bounce's stretch rate). (ii) The
+    fall tensions differ by 1/eta (tolerance 5 rhoA V^2/min N, the S-rows' inertia).
+    (iii) The block rises by W/n less the rope that the runs' and falls' stretch and sag
+    take up under the friction's tensions (hoisting.md (F4): T_2 = M g/(1 + eta) on the
+    winch side, T_1 = eta T_2, T_in = T_2/eta, T_winch = T_2/eta^2, the out-run at T_1),
+    shared by the n falls: 2.1 mm computed from the static state with the parabolic sag
+    8 f^2/(3 c), f = rhoA g c^2/(8 T); tolerance 1 mm (the block's bounce about it:
+    +-0.5 mm measured) at 2.5 s, where W = 1.5 m. ~25 s CPU."""
+    import math
+
+    from cranedyn.cable.sheave import SheaveFriction
+    from cranedyn.integrate.scheme import generalized_alpha
+
+    sec = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
+    eta, V, Tr, M, Lf, x_T = 0.9, 1.0, 2.0, 3000.0, 10.0, 20.0
+
+    def reel(t):
+        if t < Tr:
+            s = math.pi * t / Tr
+            return (
+                V * (t / 2 - Tr / (2 * math.pi) * math.sin(s)),
+                V * (1 - math.cos(s)) / 2,
+                V * math.pi / Tr * math.sin(s) / 2,
+            )
+        return V * (Tr / 2 + t - Tr), V, 0.0
+
+    fr = SheaveFriction.efficiency(eta, 1e-3)
+    rr = reeved_sheave_rope(2, sec, Lf, M, x_T, friction=fr, reel_in=reel, elements=(2, 4, 4, 8))
+    rope = rr.rope
+    xs, _ = rope.static_equilibrium(t=0.0)
+    z0 = rr.block_position(xs)[2]
+    worst, n_min, out = 0.0, np.inf, []
+
+    def rec(_, s):
+        nonlocal worst, n_min
+        if s.t >= 1.0:
+            ft = rr.fall_tensions_at_block(s.q)
+            n_min = min(n_min, *ft)
+            worst = max(worst, abs(ft[1] / ft[0] * eta - 1.0))
+        out.append((s.t, rr.block_position(s.q)[2] - z0, s.v[rope.sheave_index[1]]))
+
+    rope.simulate(
+        rope.consistent_state(0.0, xs, 0 * xs),
+        2.5,
+        0.01,
+        scheme=generalized_alpha(0.8),
+        on_output=rec,
+    )
+    t, rise, w_root = np.array(out).T
+    assert np.max(np.abs(w_root[t >= 2.0] - V)) < 1e-2
+    assert worst < 5 * sec.rhoA * V**2 / n_min
+    # the quasi-static take-up of rope by stretch and sag under (F4), against the static state
+    path = RopePath()
+    T0 = M * G / 2
+    T2 = M * G / (1 + eta)
+    T1 = eta * T2
+    segs = [  # (length [m], tension static, hoisting, sags?)
+        (path.winch_line, T0, T2 / eta**2, False),
+        (x_T - path.root_sheave_x, T0, T2 / eta, True),
+        (Lf, T0, T2, False),
+        (Lf, T0, T1, False),
+        (path.jib_head_x - x_T, T0, T1, True),
+    ]
+    w = sec.rhoA * G
+
+    def sag(c, T):
+        return 8 * (w * c * c / (8 * T)) ** 2 / (3 * c)
+
+    take_up = sum(
+        c * (Th - Ts) / sec.EA + (sag(c, Th) - sag(c, Ts) if sags else 0.0)
+        for c, Ts, Th, sags in segs
+    )
+    W = reel(t[-1])[0]
+    assert abs(rise[-1] - (W - take_up) / 2) < 1e-3

@@ -146,25 +146,39 @@ class SheaveFriction:
 
 @dataclass(frozen=True)
 class Station:
-    """A rope end (material coordinate fixed) or a sheave (material coordinate free).
-    inertia: a sheave's rotary inertia as the equivalent mass J / R^2 [kg] of the rope
-    running over it without slip on the sheave's groove (kinetic energy 1/2 J (w/R)^2)."""
+    """A rope end (material coordinate fixed, or prescribed) or a sheave (material
+    coordinate free). inertia: a sheave's rotary inertia as the equivalent mass J / R^2
+    [kg] of the rope running over it without slip on the sheave's groove (kinetic energy
+    1/2 J (w/R)^2). material: a rope end's material law t -> (dsigma, sigma', sigma'')
+    [m, m/s, m/s^2], the change of its material coordinate since t = 0 (dsigma(0) = 0):
+    a winch drum reeling the rope in (the rope's material leaves the system there)."""
 
     hold: Hold
     sheave: bool = False
     friction: SheaveFriction | None = None
     inertia: float = 0.0
+    material: Motion | None = None
 
     def __post_init__(self):
         if not (math.isfinite(self.inertia) and self.inertia >= 0.0):
             raise ValueError(f"sheave.inertia = {self.inertia!r}: must be >= 0 [kg] (J / R^2)")
         if self.inertia and not self.sheave:
             raise ValueError("sheave.inertia: only a sheave has a rotary inertia")
+        if self.material is not None:
+            if self.sheave:
+                raise ValueError("station.material: only a rope end's material is prescribed")
+            d0 = float(np.asarray(self.material(0.0)[0]))
+            if d0 != 0.0:
+                raise ValueError(
+                    f"station.material(0) = {d0!r}: must be 0 (a change since t = 0) [m]"
+                )
 
 
-def rope_end(hold: Hold) -> Station:
-    """A rope end: its material point is attached to the hold."""
-    return Station(hold, sheave=False)
+def rope_end(hold: Hold, material: Motion | None = None) -> Station:
+    """A rope end: its material point is attached to the hold; with ``material`` the
+    material coordinate there moves by material(t) -> (dsigma, sigma', sigma'') [m, m/s,
+    m/s^2] (rope reeled in at a drum: dsigma > 0 at the first station)."""
+    return Station(hold, sheave=False, material=material)
 
 
 def sheave(hold: Hold, friction: SheaveFriction | None = None, inertia: float = 0.0) -> Station:
@@ -458,11 +472,28 @@ class SheaveRope:
             x[self.body0 + 3 * b : self.body0 + 3 * b + 3] = body.position
         return x
 
-    def material_coordinates(self, x: np.ndarray) -> np.ndarray:
-        """sigma of every station [m] (rope ends constant, sheaves from x)."""
+    def _prescribed_ends(self) -> list[int]:
+        return [j for j, st in enumerate(self.stations) if st.material is not None]
+
+    def _time(self, t: float | None) -> float:
+        if t is None:
+            if self._prescribed_ends():
+                raise ValueError(
+                    "t: a rope end's material is prescribed, so the time is needed [s]"
+                )
+            return 0.0
+        return float(t)
+
+    def material_coordinates(self, x: np.ndarray, t: float | None = None) -> np.ndarray:
+        """sigma of every station [m] at t [s] (rope ends constant or prescribed, sheaves
+        from x)."""
         sig = self.sigma0.copy()
         for j, k in self.sheave_index.items():
             sig[j] = x[k]
+        for j in self._prescribed_ends():
+            law = self.stations[j].material
+            assert law is not None
+            sig[j] += float(np.asarray(law(self._time(t))[0]))
         return sig
 
     def _element_s(self, sig: np.ndarray) -> np.ndarray:
@@ -470,10 +501,15 @@ class SheaveRope:
         ab = np.stack([sig[self.el_span], sig[self.el_span + 1]], axis=1)
         return np.einsum("eij,ej->ei", self.el_W, ab)
 
-    def _rates(self, xd: np.ndarray) -> np.ndarray:
+    def _rates(self, xd: np.ndarray, t: float | None = None, order: int = 1) -> np.ndarray:
+        """The stations' material rates of the given order (1: sigma', 2: sigma'')."""
         r = np.zeros(len(self.stations))
         for j, k in self.sheave_index.items():
             r[j] = xd[k]
+        for j in self._prescribed_ends():
+            law = self.stations[j].material
+            assert law is not None
+            r[j] = float(np.asarray(law(self._time(t))[order]))
         return r
 
     def _gather(self, x: np.ndarray) -> np.ndarray:
@@ -482,19 +518,25 @@ class SheaveRope:
 
     # ------------------------------------------------------------------ forces
     def evaluate(
-        self, x: np.ndarray, xd: np.ndarray, xdd: np.ndarray, tangent: bool = True
+        self,
+        x: np.ndarray,
+        xd: np.ndarray,
+        xdd: np.ndarray,
+        tangent: bool = True,
+        t: float | None = None,
     ) -> Evaluation:
-        """M(x) xdd + F(x, xd) [N] and, with ``tangent``, M, dF_all/dx, dF_all/dxd."""
+        """M(x) xdd + F(x, xd) [N] at t [s] (needed with a prescribed rope end) and, with
+        ``tangent``, M, dF_all/dx, dF_all/dxd."""
         sec = self.section
-        sig = self.material_coordinates(x)
+        sig = self.material_coordinates(x, t)
         s = self._element_s(sig)
         l = s[:, 1] - s[:, 0]
         if not np.all(l > 0.0):
             raise ConvergenceError(
                 f"a span's material length left (0, L): station coordinates {sig} [m]"
             )
-        sd = self._element_s(self._rates(xd))
-        sdd = self._element_s(self._rates(xdd))
+        sd = self._element_s(self._rates(xd, t, 1))
+        sdd = self._element_s(self._rates(xdd, t, 2))
         Q, Qd, Qdd = self._gather(x), self._gather(xd), self._gather(xdd)
         ne = self.ne
 
@@ -626,12 +668,13 @@ class SheaveRope:
         return K[:-1, :-1]
 
     # ------------------------------------------------------------------ outputs
-    def energies(self, x: np.ndarray, xd: np.ndarray) -> dict[str, float]:
-        """kinetic, strain and gravity energy [J] of rope and bodies."""
+    def energies(self, x: np.ndarray, xd: np.ndarray, t: float | None = None) -> dict[str, float]:
+        """kinetic, strain and gravity energy [J] of rope and bodies at t [s] (needed with
+        a prescribed rope end)."""
         sec = self.section
-        s = self._element_s(self.material_coordinates(x))
+        s = self._element_s(self.material_coordinates(x, t))
         l = s[:, 1] - s[:, 0]
-        sd = self._element_s(self._rates(xd))
+        sd = self._element_s(self._rates(xd, t, 1))
         Q, Qd = self._gather(x), self._gather(xd)
         T = sum(
             float(np.sum(sg.kinetic_component(Q[:, :, a], Qd[:, :, a], l, sd))) for a in range(3)
@@ -700,7 +743,7 @@ class SheaveRope:
 
     def forces(self, t: float, x: np.ndarray, v: np.ndarray, load_factor: float = 1.0) -> Forces:
         """F(x, xd) (the residual at xdd = 0) with its tangents (dense)."""
-        ev = self.evaluate(x, v, np.zeros_like(x), tangent=True)
+        ev = self.evaluate(x, v, np.zeros_like(x), tangent=True, t=t)
         assert ev.tangent is not None
         return Forces(ev.force, ev.tangent.K, ev.tangent.C)
 
@@ -715,7 +758,7 @@ class SheaveRope:
 
     def consistent_state(self, t: float, x: np.ndarray, xd: np.ndarray) -> State:
         """State at t with xdd and lambda from [[M, G^T], [G, 0]] [xdd; lam] = [-F; c'']."""
-        ev = self.evaluate(x, xd, np.zeros_like(x), tangent=True)
+        ev = self.evaluate(x, xd, np.zeros_like(x), tangent=True, t=t)
         assert ev.tangent is not None
         m = self.G.shape[0]
         J = np.block([[ev.tangent.M, self.G.T], [self.G, np.zeros((m, m))]])
@@ -746,7 +789,7 @@ class SheaveRope:
         lam = np.zeros(m)
         c, _, _ = self.holds(t)
         for _ in range(max_iter):
-            ev = self.evaluate(x, xd, np.zeros(self.ndof), tangent=True)
+            ev = self.evaluate(x, xd, np.zeros(self.ndof), tangent=True, t=t)
             assert ev.tangent is not None
             R = np.concatenate([ev.force + self.G.T @ lam, self.G @ x - c])
             J = np.block([[ev.tangent.K, self.G.T], [self.G, np.zeros((m, m))]])
@@ -791,7 +834,7 @@ class SheaveStep:
         tangent: bool,
     ) -> tuple[np.ndarray, float, float, DenseTangent | None]:
         """(R, max |force term|, max |q|, tangent or None)."""
-        ev = self.rope.evaluate(q, v, qdd, tangent)
+        ev = self.rope.evaluate(q, v, qdd, tangent, self.t)
         G = self.rope.G
         R = np.concatenate([ev.force + G.T @ lam, (G @ q - self.c) / bp])
         fmax = max(absmax(ev.inertia), absmax(ev.force - ev.inertia))

@@ -73,6 +73,7 @@ def reeved_sheave_rope(
     path: RopePath | None = None,
     friction: SheaveFriction | None = None,
     drum: Motion | None = None,
+    reel_in: Motion | None = None,
     elements: Sequence[int] = (2, 6, 4, 12),
     gravity: tuple[float, float, float] = (0.0, 0.0, -9.81),
 ) -> ReevedSheaveRope:
@@ -81,6 +82,8 @@ def reeved_sheave_rope(
     strictly between path.root_sheave_x and path.jib_head_x (path: the T8063's
     ``RopePath()`` by default); friction: the same law at
     every sheave (None: frictionless); drum: the drum end's path (None: fixed);
+    reel_in: t -> (W, W', W'') [m, m/s, m/s^2], the rope reeled in at the drum since t = 0
+    (its material leaves the system there; None: none);
     elements: per span of the winch line, the in-run, each fall and the out-run."""
     if not (isinstance(falls, int) and 1 <= falls <= 8):
         raise ValueError(f"falls = {falls!r}: must be an even integer in [2, 8]")
@@ -108,7 +111,7 @@ def reeved_sheave_rope(
     top, bottom = (x_T, 0.0, 0.0), (x_T, 0.0, -fall_length * (1.0 + e0))
     n_w, n_in, n_f, n_out = elements
     stations: list[Station] = [
-        rope_end(fixed(drum_p) if drum is None else moving(drum)),
+        rope_end(fixed(drum_p) if drum is None else moving(drum), material=reel_in),
         sheave(fixed((x_r, 0.0, 0.0)), friction),
         sheave(fixed(top), friction),
     ]

@@ -205,3 +205,45 @@ def test_reeling_in_at_the_drum_lifts_the_block_by_w_over_n():
     )
     W = reel(t[-1])[0]
     assert abs(rise[-1] - (W - take_up) / 2) < 1e-3
+
+
+@pytest.mark.parametrize("falls", [2, 4])
+def test_slipping_reeving_reproduces_the_bundles_friction_chain(falls):
+    """The sheave model's friction against the bundle's own formula (system/reeving.py,
+    hoisting.md (F2)-(F3), an independent implementation): a light rope (rhoA = 1e-6
+    kg/m: one tension per segment) on the reeving, 15.6 t, every sheave of efficiency
+    0.9, in the quasi-static state of steady hoisting at u = 0.5 m/s (the falls
+    shortening): the rope's rate over each sheave is (F2)'s w_k (n u at the root and the
+    trolley's first sheave, down by u per fall, 0 at the trolley's last one). Every
+    segment's tension equals Reeving.segment_tensions(N_b, L_f' = -u) with N_b the falls'
+    sum: tolerance 1e-8 relative (static_equilibrium's residual test, 1e-7 of its force
+    scale; measured 2.1e-9; the rates' inertia is rhoA w^2 = 4e-6 N)."""
+    from cranedyn.cable.sheave import SheaveFriction
+    from cranedyn.system.reeving import Reeving
+
+    rope_sec = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
+    sec = CableSection(EA=rope_sec.EA, EI=rope_sec.EI, rhoA=1e-6)
+    eta, u, ws = 0.9, 0.5, 1e-3
+    rr = reeved_sheave_rope(
+        falls, sec, 30.0, 15600.0, 20.0, friction=SheaveFriction.efficiency(eta, ws)
+    )
+    rope = rr.rope
+    xd = np.zeros(rope.ndof)
+    for (
+        j,
+        k,
+    ) in rope.sheave_index.items():  # stations: 1 root, 2 trolley first, ..., n + 2 trolley last
+        xd[k] = falls * u if j <= 2 else (falls + 2 - j) * u
+    x, _ = rope.static_equilibrium(xd=xd)
+
+    def span_tension(j):
+        return rope.node_tension(x, rope.node0[j] + rope.spans[j].n_elements // 2)
+
+    n = falls
+    ours = [span_tension(n + 2)] + [span_tension(n + 2 - k) for k in range(1, n + 1)]
+    ours += [span_tension(1), span_tension(0)]  # out-run, falls 1..n, in-run, winch line
+    ref = Reeving(falls, rope_sec, efficiency=eta, slip_speed=ws).segment_tensions(
+        sum(ours[1 : n + 1]), -u
+    )
+    np.testing.assert_allclose(ours, ref, rtol=1e-8)
+    assert ours[-1] / ours[0] > 1.2  # friction matters: the winch line pulls > 20 % more

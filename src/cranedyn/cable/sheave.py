@@ -727,6 +727,13 @@ class SheaveRope:
         eps = float(np.linalg.norm(x[6 * node + 3 : 6 * node + 6])) - 1.0
         return float(axial_force(eps, self.section.EA, self.section.slack)[0])
 
+    def hold_power(self, t: float, lam: np.ndarray) -> float:
+        """Power the holds put into the rope and its bodies [W] at t [s]: the constraint
+        forces' -lambda . c'(t) on the moving holds (the fixed and the body holds do no
+        work: c' = 0 there). With it E(t) - E(0) = integral of hold_power dt (no friction,
+        closed ends)."""
+        return -float(lam @ self.holds(t)[1])
+
     def body_position(self, x: np.ndarray, b: int) -> np.ndarray:
         """Position of body b [m]."""
         return x[self.body0 + 3 * b : self.body0 + 3 * b + 3]

@@ -57,6 +57,15 @@ def test_bad_reeving_input_is_named():
         reeved_sheave_rope(3, sec, 30.0, 1e4, 20.0)
     with pytest.raises(ValueError, match="falls = 0"):
         reeved_sheave_rope(0, sec, 30.0, 1e4, 20.0)
+    # a trolley law leaving the jib: named with the time when the rope asks for it
+    from cranedyn.motion.profiles import ConstantSpeed
+
+    rr = reeved_sheave_rope(2, sec, 30.0, 1e4, ConstantSpeed(20.0, 10.0))
+    rr.rope.holds(1.0)
+    with pytest.raises(ValueError, match=r"trolley_x\(7.0 s\) = 80"):
+        rr.rope.holds(7.0)
+    with pytest.raises(ValueError, match=r"trolley_x\(0.0 s\)"):
+        reeved_sheave_rope(2, sec, 30.0, 1e4, ConstantSpeed(-5.0, 1.0))
 
 
 @pytest.mark.slow

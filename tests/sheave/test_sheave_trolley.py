@@ -171,3 +171,45 @@ def test_energy_balance_with_the_moving_sheaves_work():
     assert W[-1] > 50.0  # the trolley did accelerate the block
     assert bal[1] < 1e-3 * W[-1]
     assert bal[0] / bal[1] > 3.0
+
+
+@pytest.mark.slow
+def test_smooth_start_the_hook_moves_only_by_the_swing_and_the_stretch():
+    """The trolley started from rest at 20 m (ConstantSpeed, 4 s ramp to 0.5 m/s, 6 m in
+    14 s; h = 0.1 s), 2 falls of 30 m, 15.6 t, from the static state: the block swings
+    (up to 0.026 rad, lifting it by 1.0 cm, as on the bundle model of
+    tests/hoist/test_trolley_travel.py). Its distance from the trolley point, ell, then
+    changes only by the runs' sag change (closed form, 1.0e-4 m over the 6 m) and the
+    stretch that follows the falls' tension, (N/N0 - 1) s0 with s0 the static stretch
+    of the falls and the runs that the hook's depth carries (docs/hoisting.md §4,
+    0.356 m) and N the falls' mean tension at the block (up to 8e-4 of N0: the pendulum's
+    Mg cos(theta) at the turning points, M(g + ell theta'^2) through the bottom, Mg /
+    cos(theta) while accelerated): that is 2.9e-4 m at most. Tolerance 10 % of it (the
+    bounce the ramp's tension change excites, 0.83 Hz against the ramp's 0.25 Hz, and
+    the runs' own mass lagging behind the falls' tension) plus twice the flux offset:
+    measured 2.1e-5 m. ~6 s CPU."""
+    law = ConstantSpeed(20.0, 0.5, t_start=0.0, ramp=4.0)
+    falls, L, M = 2, 30.0, 15600.0
+    rr = reeved_sheave_rope(falls, SEC, L, M, law)
+    rope = rr.rope
+    out = []
+
+    def rec(_, s):
+        b, xT = rr.block_position(s.q), rr.trolley_position(s.t)
+        out.append((xT, b[0] - xT, b[2], np.mean(rr.fall_tensions_at_block(s.q))))
+
+    rope.simulate(rr.quasi_static_state(0.0), 14.0, 0.1, on_output=rec)
+    xT, dxb, z, N = np.array(out).T
+    ell = np.hypot(dxb, z)
+    assert np.max(np.abs(np.arctan2(dxb, -z))) > 0.02  # it did swing
+    path = RopePath()
+    L_total = rope.sigma0[-1]
+    ref = np.array([_closed_form_depth(path, falls, M, L_total, x) for x in xT])
+    L_f = (L_total - path.runs_length(20.0)) / falls
+    N_b = (M + falls * SEC.rhoA * L_f) * G
+    s0 = (M * G * L_f / falls + SEC.rhoA * G * L_f**2 / 2) / SEC.EA
+    s0 += N_b * path.runs_length(20.0) / (falls**2 * SEC.EA)
+    stretch = (N / N[0] - 1) * s0
+    res = ell - ell[0] - (ref - ref[0]) - stretch
+    tol = 0.1 * np.max(np.abs(stretch)) + 2 * _flux_offset(falls, path, 20.0)
+    assert np.max(np.abs(res)) < tol

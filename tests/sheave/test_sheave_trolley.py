@@ -1,4 +1,4 @@
-"""Trolley travel on the reeving as ALE sheaves (docs/sheave.md §9.1): the trolley's
+"""Trolley travel on the reeving as ALE sheaves (docs/sheave.md §10): the trolley's
 sheaves move along the rigid jib with a prescribed law, the material flows over them and
 through the falls, and the hook's height follows the rope path (docs/hoisting.md §1:
 unchanged on the standard path, down by 2 dx/n with both runs to the jib head)."""

@@ -14,7 +14,7 @@ rope in (its material coordinate prescribed).
 The trolley stands at x_T or travels along the (rigid) jib with a prescribed law
 x_T(t): its sheaves are then ``moving`` holds on the trolley point (x_T(t), 0, 0), the
 block follows through the falls, and the material flows over the trolley's and the
-block's sheaves as the in-run and the out-run change their length (docs/sheave.md §9.1).
+block's sheaves as the in-run and the out-run change their length (docs/sheave.md §10).
 With ``RopePath(both_runs_to_head=True)`` (the issue's literal path, kept to show the
 difference, docs/hoisting.md §1) the line runs from the root sheave to a sheave at the
 jib head and back to the trolley, and the dead end is at the jib head.
@@ -82,7 +82,7 @@ class ReevedSheaveRope:
         translating with the trolley while the material flows through them), x'' and
         lambda from the equations of motion (``SheaveRope.consistent_state``). For a
         trolley at constant speed this is the steady travel (up to the rope's flux terms,
-        order rhoA v^2, docs/sheave.md §9.1); standing, the static state at rest."""
+        order rhoA v^2, docs/sheave.md §10); standing, the static state at rest."""
         rope = self.rope
         x, _ = rope.static_equilibrium(t=t)
         v = 0.0 if self.trolley is None else float(self.trolley(t)[1])

@@ -26,12 +26,13 @@ from ..integrate.newton import NewtonOptions
 from ..integrate.scheme import AlphaScheme
 from ..integrate.static import solve_static
 from ..integrate.system import Forces, Prescribed
-from .assembly import ChainPattern, gather, scatter
+from .assembly import ChainPattern, _gather, gather, scatter
 from .drag import DragShapes, RopeAero, hook_drag, rope_drag
 from .element import (
     ChainForceData,
     LengthTables,
     Quadrature,
+    _energy_rule,
     axial_forces,
     axial_strain,
     damping_forces,
@@ -111,6 +112,107 @@ def _energy_sums(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm):
         Tp += pm[n] * vv
         Vp += pm[n] * gq
     return (Te, Tp), (Ve, Vp)
+
+
+@njit(cache=True)
+def _pairwise_block(a, lo, n):
+    """numpy's ``pairwise_sum`` of a[lo:lo + n] for n <= 128: a plain sum below 8
+    numbers, else 8 accumulators, combined as ((r0 + r1) + (r2 + r3)) + ((r4 + r5) +
+    (r6 + r7)), then the rest."""
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[lo + i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i = 8
+    while i < n - n % 8:
+        r0 += a[lo + i]
+        r1 += a[lo + i + 1]
+        r2 += a[lo + i + 2]
+        r3 += a[lo + i + 3]
+        r4 += a[lo + i + 4]
+        r5 += a[lo + i + 5]
+        r6 += a[lo + i + 6]
+        r7 += a[lo + i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@njit(cache=True)
+def _pairwise_sum(a, lo, n):
+    """a[lo:lo + n].sum() as numpy adds it (``pairwise_sum`` of numpy's loops: blocks
+    of at most 128 numbers, ``_pairwise_block``; above, the sum of the two halves, the
+    first a multiple of 8 long), so that a compiled pass hands out the bits of
+    ``float(U.sum())`` (tests/cable/test_energy_fast.py checks it against numpy). The
+    halving runs on an explicit stack: numba's on-disk cache of a recursive function
+    crashed the process when loaded (numba 0.68)."""
+    if n <= 128:
+        return _pairwise_block(a, lo, n)
+    f_lo = np.empty(64, np.int64)  # a frame per halving: 64 cover any int64 n
+    f_n = np.empty(64, np.int64)
+    f_stage = np.empty(64, np.int64)  # 0: not split yet, 1: left half running, 2: right
+    f_left = np.empty(64)
+    d = 0
+    f_lo[0], f_n[0], f_stage[0] = lo, n, 0
+    ret = 0.0
+    while True:
+        stage = f_stage[d]
+        if stage == 0 and f_n[d] <= 128:
+            ret = _pairwise_block(a, f_lo[d], f_n[d])
+            d -= 1
+            if d < 0:
+                return ret
+            continue
+        n2 = f_n[d] // 2
+        n2 -= n2 % 8
+        if stage == 0:
+            f_stage[d] = 1
+            f_lo[d + 1], f_n[d + 1], f_stage[d + 1] = f_lo[d], n2, 0
+            d += 1
+        elif stage == 1:
+            f_left[d] = ret
+            f_stage[d] = 2
+            f_lo[d + 1], f_n[d + 1], f_stage[d + 1] = f_lo[d] + n2, f_n[d] - n2, 0
+            d += 1
+        else:
+            ret = f_left[d] + ret
+            d -= 1
+            if d < 0:
+                return ret
+
+
+def array_sum(a: np.ndarray) -> float:
+    """``_pairwise_sum`` of a whole 1-d float array [its unit] (what the tests compare
+    with numpy's ``a.sum()``)."""
+    a = np.ascontiguousarray(a, dtype=float)
+    return float(0.0 + _pairwise_sum(a, 0, a.size))
+
+
+@njit(cache=True)
+def _rope_energies(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm, rhoA, rules, law):
+    """(kinetic, gravity, strain) [J] of ``CableWorkspace.energies`` in one compiled pass:
+    ``_energy_sums`` and the strain energy of the two rules (``_energy_rule``, the
+    generated energy density of the forces) with their sum as numpy's ``U.sum()``. The
+    same operations in the same order as the numpy path they replace (the same bits);
+    rules = (Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b), law = (EA, EI, m, slack) as plain
+    tuples (numba types them in C)."""
+    T, Vg = _energy_sums(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm)
+    ne = mass4.shape[0]
+    qe = np.empty((ne, 4, 3))
+    _gather(q, qe)
+    U = np.zeros(ne)
+    Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b = rules
+    EA, EI, m, slack = law
+    _energy_rule(qe, Na_a, Nb_a, wl_a, EA, 0.0, m, slack, U)
+    _energy_rule(qe, Na_b, Nb_b, wl_b, 0.0, EI, m, slack, U)
+    strain = 0.0 + _pairwise_sum(U, 0, ne)
+    return 0.5 * rhoA * T[0] + 0.5 * T[1], -rhoA * Vg[0] - Vg[1], strain
 
 
 class ForcesAt:
@@ -895,6 +997,8 @@ class CableWorkspace:
         model = self.model
         _s, sd, _sdd, _l = self.material_state(t)
         ne = model.n_elements
+        if q.size % 6 or q.size < 6 * (ne + 1):  # as ``gather``, which this pass replaces
+            raise ValueError(f"vector of size {q.size}: needs 6 (n_elements + 1) = {6 * (ne + 1)}")
         q = np.ascontiguousarray(q, dtype=float)
         v = np.ascontiguousarray(v, dtype=float)
         sec = model.section
@@ -902,7 +1006,8 @@ class CableWorkspace:
         # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
         act = self.moving_elements(t)
         P11, P12, P22 = tab.kinetic_matrices() if act.size else (_NO_TABLE,) * 3
-        T, Vg = _energy_sums(
+        law = tab.law(sec.EA, sec.EI, model.curvature, sec.slack)
+        kinetic, gravity, strain = _rope_energies(
             q,
             v,
             tab.mass4,
@@ -916,13 +1021,11 @@ class CableWorkspace:
             P12,
             P22,
             model.point_masses,
+            float(sec.rhoA),
+            (tab.Na_a, tab.Nb_a, tab.wl_a, tab.Na_b, tab.Nb_b, tab.wl_b),
+            (law.EA, law.EI, law.m, law.slack),
         )
-        U = tab.strain_energy(gather(q, ne), sec.EA, sec.EI, model.curvature, slack=sec.slack)
-        return {
-            "kinetic": 0.5 * sec.rhoA * T[0] + 0.5 * T[1],
-            "gravity": -sec.rhoA * Vg[0] - Vg[1],
-            "strain": float(U.sum()),
-        }
+        return {"kinetic": kinetic, "gravity": gravity, "strain": strain}
 
 
 @dataclass(frozen=True)

@@ -681,16 +681,20 @@ class CraneWorkspace:
         self._energies_memo = (t, np.array(x), np.array(v), out)
         return dict(out)
 
-    def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
+    def _energies(self, t: float, x: np.ndarray, v: np.ndarray, frame: tuple | None = None) -> dict:
         # once per step (the energy check): the structure's and trolley's terms in one
-        # compiled pass (``_frame_terms``) with the model's read-only terms
+        # compiled pass (``_frame_terms``) with the model's read-only terms; frame: that
+        # pass's (terms, r_P) when the caller has made it (``energy_account``: T_s, V_s,
+        # T_T, V_T and r_P do not depend on the pull F it was made with)
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
         e = self.rope_ws.energies(t, q, qd)
         sl = self.slew_at(t)
-        rP = np.empty(3)
-        Ts, Vs, Tt, Vt = self._frame_terms(t, eta, etad, _ZERO3, sl, rP)[:4]
+        if frame is None:
+            rP = np.empty(3)
+            frame = (self._frame_terms(t, eta, etad, _ZERO3, sl, rP), rP)
+        (Ts, Vs, Tt, Vt), rP = frame[0][:4], frame[1]
         if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
             Ts += self.model.slew.kinetic_extra(sl[1], eta, etad, self._slew_products(eta, etad))
         out = {
@@ -762,16 +766,31 @@ class CraneWorkspace:
         brings its energy in, rope reeled in takes it out. Rope Kelvin-Voigt damping is
         not included in D.
         """
-        # once per step (the energy check): the structure's and trolley's terms in one
-        # compiled pass (``_frame_terms``), as ``_energies``
+        n = self.n_struct
+        F = -np.asarray(lam, float)
+        sl = self.slew_at(t)
+        terms = self._frame_terms(t, x[:n], v[:n], F, sl, np.empty(3))
+        return self._drive_power(t, x, v, lam, xdd, F, sl, terms)
+
+    def _drive_power(
+        self,
+        t: float,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        xdd: np.ndarray | None,
+        F: np.ndarray,
+        sl: tuple | None,
+        terms: tuple,
+    ) -> dict:
+        """``drive_power`` from the frame pass ``terms`` (``_frame_terms`` with the pull
+        F = -lambda [N] and the slew state sl of t): once per step (the energy check)."""
         n = self.n_struct
         eta, q = x[:n], x[n:]
-        etad, qd = v[:n], v[n:]
+        qd = v[n:]
         _, _, dJ, dX, (_, xd, _) = self.track_at(t)
-        F = -np.asarray(lam, float)
         fw = self.structure_wind(t)
-        sl = self.slew_at(t)
-        p_trolley, damping, p_wind_s = self._frame_terms(t, eta, etad, F, sl, np.empty(3))[4:]
+        p_trolley, damping, p_wind_s = terms[4:]
         mT = self.parts.trolley_mass
         if mT > 0:
             tangent = dX + dJ @ eta if n else dX
@@ -889,8 +908,22 @@ class CraneWorkspace:
         motion and rope strain [J] (kinetic + rope strain, gravity excluded: its level is
         arbitrary) and the drives' powers [W] (``drive_power``), for
         ``step_energy_excess`` and the work meter."""
-        e = self.energies(s.t, s.q, s.v)
-        p = self.drive_power(s.t, s.q, s.v, s.lam, s.qdd)
+        t, x, v = s.t, s.q, s.v
+        m = self._energies_memo
+        if m is not None and m[0] == t and _same_bits(m[1], x) and _same_bits(m[2], v):
+            e, p = m[3], self.drive_power(t, x, v, s.lam, s.qdd)
+        else:
+            # one frame pass for both: the energies' terms and r_P do not depend on the
+            # pull F; the energies are kept as ``energies`` keeps them (the recorder's
+            # output of this state reads them)
+            n = self.n_struct
+            F = -np.asarray(s.lam, float)
+            sl = self.slew_at(t)
+            rP = np.empty(3)
+            terms = self._frame_terms(t, x[:n], v[:n], F, sl, rP)
+            e = self._energies(t, x, v, (terms, rP))
+            self._energies_memo = (t, np.array(x), np.array(v), e)
+            p = self._drive_power(t, x, v, s.lam, s.qdd, F, sl, terms)
         moving = (
             e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
         )

@@ -124,15 +124,25 @@ class Remesher:
     """The after_step hook: split/merge the rope's top element when it leaves its range."""
 
     events: list = field(default_factory=list)
+    # (workspace, material state) of the last call that left the mesh as it was: whether
+    # to remesh is a function of the mesh (one per workspace), the rule and the top
+    # node's material state alone (``remesh_top_block``), so while the workspace hands
+    # out the same material tuple (a rope of constant length: ``material_state``) the
+    # answer is the same "nothing to do" (≈ 5 µs a step of the pendulum)
+    _kept: tuple = field(default=(None, None), repr=False, compare=False)
 
     def __call__(self, model: CraneWorkspace, state: State):
         rule = model.parts.rule
         while True:
-            s, sd, sdd, _ = model.rope_ws.material_state(state.t)
+            material = model.rope_ws.material_state(state.t)
+            if self._kept[0] is model and self._kept[1] is material:
+                return model, state
+            s, sd, sdd, _ = material
             arrays = (state.q, state.v, state.qdd, state.a)
             top = (s[0], sd[0], sdd[0], s[1] - s[0])
             done = remesh_top_block(model.mesh, rule, arrays, model.n_struct, len(state.q), top)
             if done is None:
+                self._kept = (model, material)
                 return model, state
             mesh, (q, v, qdd, a) = done
             kind = "split" if mesh.n_elements > model.mesh.n_elements else "merge"

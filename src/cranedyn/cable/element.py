@@ -392,13 +392,26 @@ class AleData(NamedTuple):
 def _energy_rule(qe, Na, Nb, wl, EA, EI, m, slack, U):
     """``_assemble_rule`` of the energy alone (U_el += w W at every point), as a loop of
     its own: measured 1.5x faster than the general loop's energy-only branch (which,
-    made a loop of its own inside it, slows the forces-only path by ~1.5x instead)."""
+    made a loop of its own inside it, slows the forces-only path by ~1.5x instead). The
+    axial rule (EI = 0) forms a and c = a.a alone, as ``_forces_rule`` does: the same
+    operations for c (the same bits), without b = r_pp, which W(c) does not use."""
     ne, ng = wl.shape
+    bending = EI != 0.0
     for el in range(ne):
         u = 0.0
         for g in range(ng):
-            c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
-            u += wl[el, g] * _point_energy(c, d, e, EA, EI, m, slack)
+            if bending:
+                c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
+                u += wl[el, g] * _point_energy(c, d, e, EA, EI, m, slack)
+                continue
+            a0 = a1 = a2 = 0.0
+            for k in range(4):
+                na = Na[el, g, k]
+                a0 += na * qe[el, k, 0]
+                a1 += na * qe[el, k, 1]
+                a2 += na * qe[el, k, 2]
+            c = a0 * a0 + a1 * a1 + a2 * a2
+            u += wl[el, g] * _point_energy(c, 0.0, 0.0, EA, 0.0, m, slack)
         U[el] += u
 
 

@@ -195,13 +195,16 @@ def array_sum(a: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def _rope_energies(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm, rhoA, rules, law):
+def _rope_energies(q, v, c):
     """(kinetic, gravity, strain) [J] of ``CableWorkspace.energies`` in one compiled pass:
     ``_energy_sums`` and the strain energy of the two rules (``_energy_rule``, the
     generated energy density of the forces) with their sum as numpy's ``U.sum()``. The
-    same operations in the same order as the numpy path they replace (the same bits);
-    rules = (Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b), law = (EA, EI, m, slack) as plain
-    tuples (numba types them in C)."""
+    same operations in the same order as the numpy path they replace (the same bits).
+    c = (mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm, rhoA, rules, law), what
+    depends on the material state alone (``CableWorkspace._energy_args``), with rules =
+    (Na_a, Nb_a, wl_a, Na_b, Nb_b, wl_b) and law = (EA, EI, m, slack): plain tuples,
+    which numba types in C."""
+    mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm, rhoA, rules, law = c
     T, Vg = _energy_sums(q, v, mass4, load, g, act, sd, G1, G2, P11, P12, P22, pm)
     ne = mass4.shape[0]
     qe = np.empty((ne, 4, 3))
@@ -678,6 +681,7 @@ class CableWorkspace:
         "_chain",
         "_drag",
         "_drag_t",
+        "_energy",
         "_external",
         "_external_key",
         "_mass",
@@ -707,6 +711,8 @@ class CableWorkspace:
         self._moving = np.zeros(0, dtype=np.int64)
         # (key, (ChainForceData, its kernel_tuple)) of the last ``chain_data``
         self._chain: tuple = (None, None)
+        # (key, args) of the last ``_energy_args``
+        self._energy: tuple = (None, None)
         self._external_key: object = None
         self._external = _NO_LOAD
         self._mass_version = -1
@@ -995,26 +1001,34 @@ class CableWorkspace:
         work is the user's to account for).
         """
         model = self.model
-        _s, sd, _sdd, _l = self.material_state(t)
         ne = model.n_elements
         if q.size % 6 or q.size < 6 * (ne + 1):  # as ``gather``, which this pass replaces
             raise ValueError(f"vector of size {q.size}: needs 6 (n_elements + 1) = {6 * (ne + 1)}")
         q = np.ascontiguousarray(q, dtype=float)
         v = np.ascontiguousarray(v, dtype=float)
-        sec = model.section
+        kinetic, gravity, strain = _rope_energies(q, v, self._energy_args(t))
+        return {"kinetic": kinetic, "gravity": gravity, "strain": strain}
+
+    def _energy_args(self, t: float) -> tuple:
+        """``_rope_energies``'s c at t, kept while the material state is the same tuple
+        and the tables the same version (a rope of constant length: one for the run)."""
+        material = self.material_state(t)
         tab = self.length_tables(t)  # the generated matrices of these lengths, cached
+        key, args = self._energy
+        if key is not None and key[0] is material and key[1] == tab.version:
+            return args
+        model = self.model
+        sec = model.section
         # the convective terms: only elements with a moving end (G = P = 0 elsewhere)
         act = self.moving_elements(t)
         P11, P12, P22 = tab.kinetic_matrices() if act.size else (_NO_TABLE,) * 3
         law = tab.law(sec.EA, sec.EI, model.curvature, sec.slack)
-        kinetic, gravity, strain = _rope_energies(
-            q,
-            v,
+        args = (
             tab.mass4,
             tab.load,
             model.gravity,
             act,
-            np.ascontiguousarray(sd),
+            np.ascontiguousarray(material[1]),
             tab.G1,
             tab.G2,
             P11,
@@ -1025,7 +1039,8 @@ class CableWorkspace:
             (tab.Na_a, tab.Nb_a, tab.wl_a, tab.Na_b, tab.Nb_b, tab.wl_b),
             (law.EA, law.EI, law.m, law.slack),
         )
-        return {"kinetic": kinetic, "gravity": gravity, "strain": strain}
+        self._energy = ((material, tab.version), args)
+        return args
 
 
 @dataclass(frozen=True)

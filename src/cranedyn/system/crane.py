@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike
 from ..cable import _generated as gen
 from ..cable.drag import RopeAero
 from ..cable.element import PointRule, Quadrature, chain_forces_kernel, energy_density
-from ..cable.model import CableModel
+from ..cable.model import CableModel, _rope_energies
 from ..cable.section import CableSection
 from ..constants import GRAVITY_VECTOR
 from ..integrate.linear import (
@@ -203,6 +203,26 @@ def _frame_terms(eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zet
     vv = vP[0] * vP[0] + vP[1] * vP[1] + vP[2] * vP[2]
     gr = g[0] * rP[0] + g[1] * rP[1] + g[2] * rP[2]
     return 0.5 * kin, 0.5 * strain - grav, 0.5 * mT * vv, -mT * gr, p * xd, damp, wind
+
+
+@njit(cache=True)
+def _account_pass(x, v, n, F, rope, frame, hoist, rP):
+    """The compiled part of ``CraneWorkspace.energy_account`` in one call: the rope's
+    (kinetic, gravity, strain) (``cable.model._rope_energies``), the seven terms of
+    ``_frame_terms`` with the pull F [N] (r_P into rP) and P_hoist (``_hoist_power``),
+    returned as (rope energies, frame terms, P_hoist): the kernels of the separate calls
+    of ``energies`` and ``drive_power`` (the same bits). x, v: the crane's state, n: its
+    modal coordinates; rope: ``CableWorkspace._energy_args``; frame, hoist: the other
+    arguments of ``_frame_terms`` and ``_hoist_power`` (``CraneWorkspace._frame_args``,
+    ``_hoist_args``), plain tuples (numba types them in C)."""
+    q, qd = x[n:], v[n:]
+    rope_e = _rope_energies(q, qd, rope)
+    omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, two_zeta_omega, fw = frame
+    terms = _frame_terms(
+        x[:n], v[:n], omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zeta_omega, fw, rP
+    )
+    sd0, Na, Nb, EA, EI, rhoA, gh, m, slack = hoist
+    return rope_e, terms, _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, gh, m, slack)
 
 
 @dataclass(frozen=True)
@@ -684,23 +704,25 @@ class CraneWorkspace:
     def _energies(self, t: float, x: np.ndarray, v: np.ndarray, frame: tuple | None = None) -> dict:
         # once per step (the energy check): the structure's and trolley's terms in one
         # compiled pass (``_frame_terms``) with the model's read-only terms; frame: that
-        # pass's (terms, r_P) when the caller has made it (``energy_account``: T_s, V_s,
-        # T_T, V_T and r_P do not depend on the pull F it was made with)
+        # pass's (terms, r_P) and the rope's (kinetic, gravity, strain) when the caller
+        # has made them (``energy_account``'s ``_account_pass``: T_s, V_s, T_T, V_T and
+        # r_P do not depend on the pull F it was made with)
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
-        e = self.rope_ws.energies(t, q, qd)
         sl = self.slew_at(t)
         if frame is None:
             rP = np.empty(3)
-            frame = (self._frame_terms(t, eta, etad, _ZERO3, sl, rP), rP)
-        (Ts, Vs, Tt, Vt), rP = frame[0][:4], frame[1]
+            e = self.rope_ws.energies(t, q, qd)
+            rope_e = (e["kinetic"], e["gravity"], e["strain"])
+            frame = (self._frame_terms(t, eta, etad, _ZERO3, sl, rP), rP, rope_e)
+        (Ts, Vs, Tt, Vt), rP, rope_e = frame[0][:4], frame[1], frame[2]
         if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
             Ts += self.model.slew.kinetic_extra(sl[1], eta, etad, self._slew_products(eta, etad))
         out = {
-            "rope_kinetic": e["kinetic"],
-            "rope_gravity": e["gravity"],
-            "rope_strain": e["strain"],
+            "rope_kinetic": rope_e[0],
+            "rope_gravity": rope_e[1],
+            "rope_strain": rope_e[2],
             "structure_kinetic": Ts,
             "structure_potential": Vs,
             "trolley_kinetic": Tt,
@@ -725,12 +747,18 @@ class CraneWorkspace:
     ) -> tuple[float, ...]:
         """``_frame_terms`` of the state (eta, eta') at t with the rope's pull F [N]
         on the trolley point and the slew state sl (``slew_at``); r_P into rP."""
+        omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, two_zeta_omega, fw = self._frame_args(t, sl)
+        return _frame_terms(
+            eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zeta_omega, fw, rP
+        )
+
+    def _frame_args(self, t: float, sl: tuple | None) -> tuple:
+        """``_frame_terms``'s arguments but the state, F and rP: (omega^2, f_g, X_P, J,
+        dJ, dX_P, x_T', Omega, m_T, g, 2 zeta omega, f_wind or empty) at t."""
         omega2, two_zeta_omega, f_gravity, g = self.model.terms
         X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
         fw = self.structure_wind(t)
-        return _frame_terms(
-            eta,
-            etad,
+        return (
             omega2,
             f_gravity,
             X0,
@@ -741,10 +769,8 @@ class CraneWorkspace:
             0.0 if sl is None else sl[1],
             float(self.parts.trolley_mass),
             g,
-            F,
             two_zeta_omega,
             _EMPTY if fw is None else fw,
-            rP,
         )
 
     def drive_power(
@@ -770,7 +796,30 @@ class CraneWorkspace:
         F = -np.asarray(lam, float)
         sl = self.slew_at(t)
         terms = self._frame_terms(t, x[:n], v[:n], F, sl, np.empty(3))
-        return self._drive_power(t, x, v, lam, xdd, F, sl, terms)
+        return self._drive_power(t, x, v, lam, xdd, F, sl, terms, self._hoist_power(t, x, v, F))
+
+    def _hoist_args(self, t: float) -> tuple:
+        """``_hoist_power``'s arguments after (q, q', F): (s_top', N_p, N_pp at xi = 0 of
+        the top element, EA, EI, rhoA, g, m, slack) at t."""
+        s, sd, _, _ = self.rope_ws.material_state(t)
+        sec = self.rope.section
+        Na, Nb = self._top_shape(s[1] - s[0])
+        return (
+            float(sd[0]),
+            Na[0, 0],
+            Nb[0, 0],
+            sec.EA,
+            sec.EI,
+            sec.rhoA,
+            self.model.terms[3],
+            2.0 if self.parts.curvature == "paper" else 3.0,
+            sec.slack,
+        )
+
+    def _hoist_power(self, t: float, x: np.ndarray, v: np.ndarray, F: np.ndarray) -> float:
+        """P_hoist [W] of ``drive_power`` (``_hoist_power``) with the pull F [N]."""
+        n = self.n_struct
+        return _hoist_power(x[n:], v[n:], F, *self._hoist_args(t))
 
     def _drive_power(
         self,
@@ -782,9 +831,11 @@ class CraneWorkspace:
         F: np.ndarray,
         sl: tuple | None,
         terms: tuple,
+        p_hoist: float,
     ) -> dict:
         """``drive_power`` from the frame pass ``terms`` (``_frame_terms`` with the pull
-        F = -lambda [N] and the slew state sl of t): once per step (the energy check)."""
+        F = -lambda [N] and the slew state sl of t) and P_hoist [W]: once per step (the
+        energy check)."""
         n = self.n_struct
         eta, q = x[:n], x[n:]
         qd = v[n:]
@@ -796,23 +847,6 @@ class CraneWorkspace:
             tangent = dX + dJ @ eta if n else dX
             aP = self.trolley_acceleration(t, x, v, xdd)[1]
             p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
-        s, sd, _, _ = self.rope_ws.material_state(t)
-        sec = self.rope.section
-        Na, Nb = self._top_shape(s[1] - s[0])
-        p_hoist = _hoist_power(
-            q,
-            qd,
-            F,
-            float(sd[0]),
-            Na[0, 0],
-            Nb[0, 0],
-            sec.EA,
-            sec.EI,
-            sec.rhoA,
-            self.model.terms[3],
-            2.0 if self.parts.curvature == "paper" else 3.0,
-            sec.slack,
-        )
         out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
         if sl is not None:
             out["slew"] = sl[1] * self.slew_torque(t, x, v, lam, xdd)
@@ -920,10 +954,19 @@ class CraneWorkspace:
             F = -np.asarray(s.lam, float)
             sl = self.slew_at(t)
             rP = np.empty(3)
-            terms = self._frame_terms(t, x[:n], v[:n], F, sl, rP)
-            e = self._energies(t, x, v, (terms, rP))
+            rope_e, terms, p_hoist = _account_pass(
+                np.ascontiguousarray(x, dtype=float),
+                np.ascontiguousarray(v, dtype=float),
+                n,
+                F,
+                self.rope_ws._energy_args(t),
+                self._frame_args(t, sl),
+                self._hoist_args(t),
+                rP,
+            )
+            e = self._energies(t, x, v, (terms, rP, rope_e))
             self._energies_memo = (t, np.array(x), np.array(v), e)
-            p = self._drive_power(t, x, v, s.lam, s.qdd, F, sl, terms)
+            p = self._drive_power(t, x, v, s.lam, s.qdd, F, sl, terms, p_hoist)
         moving = (
             e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
         )

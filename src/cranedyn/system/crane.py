@@ -205,26 +205,6 @@ def _frame_terms(eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zet
     return 0.5 * kin, 0.5 * strain - grav, 0.5 * mT * vv, -mT * gr, p * xd, damp, wind
 
 
-@njit(cache=True)
-def _account_pass(x, v, n, F, rope, frame, hoist, rP):
-    """The compiled part of ``CraneWorkspace.energy_account`` in one call: the rope's
-    (kinetic, gravity, strain) (``cable.model._rope_energies``), the seven terms of
-    ``_frame_terms`` with the pull F [N] (r_P into rP) and P_hoist (``_hoist_power``),
-    returned as (rope energies, frame terms, P_hoist): the kernels of the separate calls
-    of ``energies`` and ``drive_power`` (the same bits). x, v: the crane's state, n: its
-    modal coordinates; rope: ``CableWorkspace._energy_args``; frame, hoist: the other
-    arguments of ``_frame_terms`` and ``_hoist_power`` (``CraneWorkspace._frame_args``,
-    ``_hoist_args``), plain tuples (numba types them in C)."""
-    q, qd = x[n:], v[n:]
-    rope_e = _rope_energies(q, qd, rope)
-    omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, two_zeta_omega, fw = frame
-    terms = _frame_terms(
-        x[:n], v[:n], omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zeta_omega, fw, rP
-    )
-    sd0, Na, Nb, EA, EI, rhoA, gh, m, slack = hoist
-    return rope_e, terms, _hoist_power(q, qd, F, sd0, Na, Nb, EA, EI, rhoA, gh, m, slack)
-
-
 @dataclass(frozen=True)
 class CraneParts:
     """Everything that does not change when the rope is remeshed (SI units).
@@ -705,8 +685,8 @@ class CraneWorkspace:
         # once per step (the energy check): the structure's and trolley's terms in one
         # compiled pass (``_frame_terms``) with the model's read-only terms; frame: that
         # pass's (terms, r_P) and the rope's (kinetic, gravity, strain) when the caller
-        # has made them (``energy_account``'s ``_account_pass``: T_s, V_s, T_T, V_T and
-        # r_P do not depend on the pull F it was made with)
+        # has made them (``energy_account``: T_s, V_s, T_T, V_T and r_P do not depend on
+        # the pull F it was made with)
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
@@ -954,16 +934,16 @@ class CraneWorkspace:
             F = -np.asarray(s.lam, float)
             sl = self.slew_at(t)
             rP = np.empty(3)
-            rope_e, terms, p_hoist = _account_pass(
-                np.ascontiguousarray(x, dtype=float),
-                np.ascontiguousarray(v, dtype=float),
-                n,
-                F,
+            # three compiled calls, not one kernel calling the three: a compiled caller
+            # generates its callees' code again (measured +1.5-3.5 s of a cold start for
+            # ≈ 4 µs a step; docs/performance.md, "energy helper")
+            rope_e = _rope_energies(
+                np.ascontiguousarray(x[n:], dtype=float),
+                np.ascontiguousarray(v[n:], dtype=float),
                 self.rope_ws._energy_args(t),
-                self._frame_args(t, sl),
-                self._hoist_args(t),
-                rP,
             )
+            terms = self._frame_terms(t, x[:n], v[:n], F, sl, rP)
+            p_hoist = self._hoist_power(t, x, v, F)
             e = self._energies(t, x, v, (terms, rP, rope_e))
             self._energies_memo = (t, np.array(x), np.array(v), e)
             p = self._drive_power(t, x, v, s.lam, s.qdd, F, sl, terms, p_hoist)

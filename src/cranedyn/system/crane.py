@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike
 from ..cable import _generated as gen
 from ..cable.drag import RopeAero
 from ..cable.element import PointRule, Quadrature, chain_forces_kernel, energy_density
-from ..cable.model import CableModel
+from ..cable.model import CableModel, _rope_energies
 from ..cable.section import CableSection
 from ..constants import GRAVITY_VECTOR
 from ..integrate.linear import (
@@ -681,22 +681,28 @@ class CraneWorkspace:
         self._energies_memo = (t, np.array(x), np.array(v), out)
         return dict(out)
 
-    def _energies(self, t: float, x: np.ndarray, v: np.ndarray) -> dict:
+    def _energies(self, t: float, x: np.ndarray, v: np.ndarray, frame: tuple | None = None) -> dict:
         # once per step (the energy check): the structure's and trolley's terms in one
-        # compiled pass (``_frame_terms``) with the model's read-only terms
+        # compiled pass (``_frame_terms``) with the model's read-only terms; frame: that
+        # pass's (terms, r_P) and the rope's (kinetic, gravity, strain) when the caller
+        # has made them (``energy_account``: T_s, V_s, T_T, V_T and r_P do not depend on
+        # the pull F it was made with)
         n = self.n_struct
         eta, q = x[:n], x[n:]
         etad, qd = v[:n], v[n:]
-        e = self.rope_ws.energies(t, q, qd)
         sl = self.slew_at(t)
-        rP = np.empty(3)
-        Ts, Vs, Tt, Vt = self._frame_terms(t, eta, etad, _ZERO3, sl, rP)[:4]
+        if frame is None:
+            rP = np.empty(3)
+            e = self.rope_ws.energies(t, q, qd)
+            rope_e = (e["kinetic"], e["gravity"], e["strain"])
+            frame = (self._frame_terms(t, eta, etad, _ZERO3, sl, rP), rP, rope_e)
+        (Ts, Vs, Tt, Vt), rP, rope_e = frame[0][:4], frame[1], frame[2]
         if sl is not None and self.model.slew is not None:  # the frame's turning (slewing.py)
             Ts += self.model.slew.kinetic_extra(sl[1], eta, etad, self._slew_products(eta, etad))
         out = {
-            "rope_kinetic": e["kinetic"],
-            "rope_gravity": e["gravity"],
-            "rope_strain": e["strain"],
+            "rope_kinetic": rope_e[0],
+            "rope_gravity": rope_e[1],
+            "rope_strain": rope_e[2],
             "structure_kinetic": Ts,
             "structure_potential": Vs,
             "trolley_kinetic": Tt,
@@ -721,12 +727,18 @@ class CraneWorkspace:
     ) -> tuple[float, ...]:
         """``_frame_terms`` of the state (eta, eta') at t with the rope's pull F [N]
         on the trolley point and the slew state sl (``slew_at``); r_P into rP."""
+        omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, two_zeta_omega, fw = self._frame_args(t, sl)
+        return _frame_terms(
+            eta, etad, omega2, fg, X0, J, dJ, dX, xd, wd, mT, g, F, two_zeta_omega, fw, rP
+        )
+
+    def _frame_args(self, t: float, sl: tuple | None) -> tuple:
+        """``_frame_terms``'s arguments but the state, F and rP: (omega^2, f_g, X_P, J,
+        dJ, dX_P, x_T', Omega, m_T, g, 2 zeta omega, f_wind or empty) at t."""
         omega2, two_zeta_omega, f_gravity, g = self.model.terms
         X0, J, dJ, dX, (_xT, xd, _xdd) = self.track_at(t)
         fw = self.structure_wind(t)
-        return _frame_terms(
-            eta,
-            etad,
+        return (
             omega2,
             f_gravity,
             X0,
@@ -737,10 +749,8 @@ class CraneWorkspace:
             0.0 if sl is None else sl[1],
             float(self.parts.trolley_mass),
             g,
-            F,
             two_zeta_omega,
             _EMPTY if fw is None else fw,
-            rP,
         )
 
     def drive_power(
@@ -762,28 +772,19 @@ class CraneWorkspace:
         brings its energy in, rope reeled in takes it out. Rope Kelvin-Voigt damping is
         not included in D.
         """
-        # once per step (the energy check): the structure's and trolley's terms in one
-        # compiled pass (``_frame_terms``), as ``_energies``
         n = self.n_struct
-        eta, q = x[:n], x[n:]
-        etad, qd = v[:n], v[n:]
-        _, _, dJ, dX, (_, xd, _) = self.track_at(t)
         F = -np.asarray(lam, float)
-        fw = self.structure_wind(t)
         sl = self.slew_at(t)
-        p_trolley, damping, p_wind_s = self._frame_terms(t, eta, etad, F, sl, np.empty(3))[4:]
-        mT = self.parts.trolley_mass
-        if mT > 0:
-            tangent = dX + dJ @ eta if n else dX
-            aP = self.trolley_acceleration(t, x, v, xdd)[1]
-            p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
+        terms = self._frame_terms(t, x[:n], v[:n], F, sl, np.empty(3))
+        return self._drive_power(t, x, v, lam, xdd, F, sl, terms, self._hoist_power(t, x, v, F))
+
+    def _hoist_args(self, t: float) -> tuple:
+        """``_hoist_power``'s arguments after (q, q', F): (s_top', N_p, N_pp at xi = 0 of
+        the top element, EA, EI, rhoA, g, m, slack) at t."""
         s, sd, _, _ = self.rope_ws.material_state(t)
         sec = self.rope.section
         Na, Nb = self._top_shape(s[1] - s[0])
-        p_hoist = _hoist_power(
-            q,
-            qd,
-            F,
+        return (
             float(sd[0]),
             Na[0, 0],
             Nb[0, 0],
@@ -794,6 +795,38 @@ class CraneWorkspace:
             2.0 if self.parts.curvature == "paper" else 3.0,
             sec.slack,
         )
+
+    def _hoist_power(self, t: float, x: np.ndarray, v: np.ndarray, F: np.ndarray) -> float:
+        """P_hoist [W] of ``drive_power`` (``_hoist_power``) with the pull F [N]."""
+        n = self.n_struct
+        return _hoist_power(x[n:], v[n:], F, *self._hoist_args(t))
+
+    def _drive_power(
+        self,
+        t: float,
+        x: np.ndarray,
+        v: np.ndarray,
+        lam: np.ndarray,
+        xdd: np.ndarray | None,
+        F: np.ndarray,
+        sl: tuple | None,
+        terms: tuple,
+        p_hoist: float,
+    ) -> dict:
+        """``drive_power`` from the frame pass ``terms`` (``_frame_terms`` with the pull
+        F = -lambda [N] and the slew state sl of t) and P_hoist [W]: once per step (the
+        energy check)."""
+        n = self.n_struct
+        eta, q = x[:n], x[n:]
+        qd = v[n:]
+        _, _, dJ, dX, (_, xd, _) = self.track_at(t)
+        fw = self.structure_wind(t)
+        p_trolley, damping, p_wind_s = terms[4:]
+        mT = self.parts.trolley_mass
+        if mT > 0:
+            tangent = dX + dJ @ eta if n else dX
+            aP = self.trolley_acceleration(t, x, v, xdd)[1]
+            p_trolley += mT * float((aP - np.asarray(self.parts.gravity)) @ tangent) * xd
         out = {"trolley": p_trolley, "hoist": p_hoist, "structure_damping": damping}
         if sl is not None:
             out["slew"] = sl[1] * self.slew_torque(t, x, v, lam, xdd)
@@ -889,8 +922,31 @@ class CraneWorkspace:
         motion and rope strain [J] (kinetic + rope strain, gravity excluded: its level is
         arbitrary) and the drives' powers [W] (``drive_power``), for
         ``step_energy_excess`` and the work meter."""
-        e = self.energies(s.t, s.q, s.v)
-        p = self.drive_power(s.t, s.q, s.v, s.lam, s.qdd)
+        t, x, v = s.t, s.q, s.v
+        m = self._energies_memo
+        if m is not None and m[0] == t and _same_bits(m[1], x) and _same_bits(m[2], v):
+            e, p = m[3], self.drive_power(t, x, v, s.lam, s.qdd)
+        else:
+            # one frame pass for both: the energies' terms and r_P do not depend on the
+            # pull F; the energies are kept as ``energies`` keeps them (the recorder's
+            # output of this state reads them)
+            n = self.n_struct
+            F = -np.asarray(s.lam, float)
+            sl = self.slew_at(t)
+            rP = np.empty(3)
+            # three compiled calls, not one kernel calling the three: a compiled caller
+            # generates its callees' code again (measured +1.5-3.5 s of a cold start for
+            # ≈ 4 µs a step; docs/performance.md, "energy helper")
+            rope_e = _rope_energies(
+                np.ascontiguousarray(x[n:], dtype=float),
+                np.ascontiguousarray(v[n:], dtype=float),
+                self.rope_ws._energy_args(t),
+            )
+            terms = self._frame_terms(t, x[:n], v[:n], F, sl, rP)
+            p_hoist = self._hoist_power(t, x, v, F)
+            e = self._energies(t, x, v, (terms, rP, rope_e))
+            self._energies_memo = (t, np.array(x), np.array(v), e)
+            p = self._drive_power(t, x, v, s.lam, s.qdd, F, sl, terms, p_hoist)
         moving = (
             e["rope_kinetic"] + e["structure_kinetic"] + e["trolley_kinetic"] + e["rope_strain"]
         )

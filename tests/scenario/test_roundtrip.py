@@ -18,6 +18,7 @@ import annotated_types as at
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from cranedyn.constants import G
 from cranedyn.scenario import ScenarioError, load_scenario_text, loadchart, scenario_to_toml
 from cranedyn.scenario import schema as S
 from cranedyn.scenario import toml_io as T
@@ -95,6 +96,21 @@ def rope_sections(draw):
     d = draw(_section(S.RopeSection))
     # cross rule: split_factor >= merge_factor + 1
     d["split_factor"] = draw(st.floats(max(d["merge_factor"] + 1, math.nextafter(1.0, 2.0)), 3.0))
+    return d
+
+
+@st.composite
+def structure_sections(draw):
+    d = draw(
+        _section(S.StructureSection, track_height=st.floats(loadchart.MIN_ROPE_LENGTH + 3, 200.0))
+    )
+    # cross rules of the load chart: full-load radius M / Q on the jib, tip load <= Q (drawn
+    # independently, 19 of 20 charts broke them and the example was discarded after
+    # validating: most of this test's time)
+    q = d["chart_max_load"]
+    r1 = draw(st.floats(loadchart.JIB_MIN_RADIUS, loadchart.JIB_MAX_RADIUS, exclude_min=True))
+    d["chart_rated_moment"] = q * r1
+    d["chart_tip_load"] = draw(st.floats(0.0, q, exclude_min=True))
     return d
 
 
@@ -227,9 +243,7 @@ def scenario_texts(draw, csv_dir):
         min_size=1,
         max_size=12,
     ).map(lambda s: "f" + s)  # never "." / ".." / a leading "-"
-    structure = draw(
-        _section(S.StructureSection, track_height=st.floats(loadchart.MIN_ROPE_LENGTH + 3, 200.0))
-    )
+    structure = draw(structure_sections())
     h = structure["track_height"]
     if draw(st.booleans()):
         motion = {"path": draw(paths(h, csv_dir, csv_names))}
@@ -249,9 +263,8 @@ def scenario_texts(draw, csv_dir):
         "hook": draw(
             _section(
                 S.HookSection,
-                payload_mass=st.floats(
-                    0.0, 0.99 * loadchart.capacity_mass(loadchart.JIB_MAX_RADIUS)
-                ),
+                # the drawn chart's smallest capacity is its tip load (at the jib tip)
+                payload_mass=st.floats(0.0, 0.99 * structure["chart_tip_load"] / G),
             )
         ),
         "trolley": draw(_section(S.TrolleySection, initial_position=None)),

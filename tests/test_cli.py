@@ -1,5 +1,6 @@
 """The command line as a user drives it (subprocess)."""
 
+import functools
 import json
 import subprocess
 import sys
@@ -27,9 +28,16 @@ def test_help_lists_every_command():
         assert f"    {c}" in r.stdout, c
 
 
+@functools.cache
+def help_of(command):
+    """``cranedyn COMMAND --help``, run once per process: two tests read ``verify``'s
+    (a 2-3.5 s subprocess: the help counts the verification cases)."""
+    return cranedyn(command, "--help")
+
+
 @pytest.mark.parametrize("command", COMMANDS)
 def test_help_with_examples(command):
-    r = cranedyn(command, "--help")
+    r = help_of(command)
     assert r.returncode == 0, r.stderr
     assert "usage:" in r.stdout and "example" in r.stdout.lower()
 
@@ -103,7 +111,7 @@ def test_verify_help_states_the_case_counts():
     the case counts, read from the case list."""
     from cranedyn.verify.cases import CASES
 
-    r = cranedyn("verify", "--help")
+    r = help_of("verify")
     assert r.returncode == 0
     text = " ".join(r.stdout.split())
     assert f"only the {sum(c.quick for c in CASES)} fast cases of the {len(CASES)}" in text

@@ -7,6 +7,7 @@ input and interruptions end with a clear message and the documented exit status.
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -53,11 +54,19 @@ def _readable(folder, t_reached):
     return summary
 
 
-def test_default_run_writes_results_and_figures(tmp_path):
+@pytest.fixture(scope="module")
+def default_run(tmp_path_factory):
+    """`cranedyn run --t-end 0.5 --out res --quiet`: the built-in paper-straight case with
+    its figures, run once for the two tests that read it (each run is 5-9 s of CPU)."""
+    cwd = tmp_path_factory.mktemp("default-run")
+    r = cranedyn("run", "--t-end", "0.5", "--out", str(cwd / "res"), "--quiet", cwd=cwd)
+    return r, cwd / "res"
+
+
+def test_default_run_writes_results_and_figures(default_run):
     """`cranedyn run` with no scenario is the built-in paper-straight case."""
-    r = cranedyn("run", "--t-end", "0.5", "--out", str(tmp_path / "res"), "--quiet", cwd=tmp_path)
+    r, out = default_run
     assert r.returncode == 0, r.stderr
-    out = tmp_path / "res"
     s = _readable(out, 0.5)
     assert s["scenario"] == "paper-straight" and s["status"] == "completed"
     for line in (
@@ -75,7 +84,16 @@ def test_default_run_writes_results_and_figures(tmp_path):
     )
 
 
-@pytest.mark.parametrize("name", builtin_names())
+@pytest.mark.parametrize(
+    "name",
+    [
+        # paper-straight, the default scenario: run through the command line by
+        # test_default_run_writes_results_and_figures with the same checks (and its
+        # figures); --no-plots by the other built-ins. `make test-all` runs it here too.
+        pytest.param(n, marks=pytest.mark.slow) if n == "paper-straight" else n
+        for n in builtin_names()
+    ],
+)
 def test_each_builtin_runs(name, tmp_path):
     r = cranedyn("run", name, "--t-end", "0.3", "--out", str(tmp_path), "--quiet", "--no-plots")
     assert r.returncode == 0, r.stderr
@@ -167,12 +185,12 @@ def test_interrupted_run_leaves_readable_partial_results(tmp_path, paper_straigh
     assert summary["cranedyn_steps"] >= 1 and isinstance(summary["remeshes"], int)
 
 
-def test_plot_and_export_reread(tmp_path):
-    out = tmp_path / "res"
-    assert (
-        cranedyn("run", "--t-end", "0.2", "--out", str(out), "--quiet", "--no-plots").returncode
-        == 0
-    )
+def test_plot_and_export_reread(default_run, tmp_path):
+    run, done = default_run
+    assert run.returncode == 0, run.stderr
+    # the run's results without its figures: what `cranedyn run --no-plots` leaves
+    out = shutil.copytree(done, tmp_path / "res", ignore=shutil.ignore_patterns("figures"))
+    assert not (out / "figures").exists() and not (out / "paraview").exists()
     r = cranedyn("plot", str(out))
     assert r.returncode == 0, r.stderr
     import matplotlib.image as mpimg
@@ -181,7 +199,7 @@ def test_plot_and_export_reread(tmp_path):
     assert img.ndim == 3 and img.shape[0] > 200 and img.std() > 0  # a picture, not a blank
     r = cranedyn("export", str(out), "--vtk")
     assert r.returncode == 0, r.stderr
-    rope = meshio.read(out / "paraview" / "rope_00004.vtu")  # outputs at 0, .05, .., 0.2 s
+    rope = meshio.read(out / "paraview" / "rope_00004.vtu")  # outputs at 0, .05, .., 0.5 s
     assert rope.points.shape == (61, 3)  # 60 elements
     assert {"displacement", "velocity"} <= set(rope.point_data)
     assert cranedyn("plot", str(tmp_path / "missing")).returncode == 2

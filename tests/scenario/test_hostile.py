@@ -510,64 +510,70 @@ def cranedyn(*args, cwd=None, timeout=120):
     return subprocess.run([*CMD, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
-def test_cli_refuses_hostile_files_with_exit_2(tmp_path):
-    (tmp_path / "bin.toml").write_bytes(b"\x00\xff" * 100)
-    (tmp_path / "deep.toml").write_text("a = " + "[" * 3000 + "]" * 3000)
-    (tmp_path / "zero.toml").write_text(laws_with_csv(tmp_path, "/dev/zero"))
-    files = {
-        "bin.toml": "not UTF-8 text (byte 1)",
-        "deep.toml": "nested more than",
-        "zero.toml": "motion.hoist: CSV file '/dev/zero': is a character device",
-    }
-    if hasattr(os, "mkfifo"):
-        os.mkfifo(tmp_path / "fifo.toml")
-        files["fifo.toml"] = "is a FIFO"
-    runs = [("scenarios", "check", str(tmp_path / f)) for f in files]
-    runs.append(("run", str(tmp_path / "bin.toml"), "--out", str(tmp_path / "out")))
-    needles = list(files.values()) + [files["bin.toml"]]
-    for args, needle in zip(runs, needles):
-        r = cranedyn(*args, cwd=tmp_path)
-        assert r.returncode == 2, (args, r.stderr)
-        assert needle in r.stderr, (args, r.stderr)
-        assert "Traceback" not in r.stderr, r.stderr
+class TestCommandLine:
+    """Run as a unit of their own under ``pytest -n 2 --dist loadscope`` (a class is a
+    scope): a module of 50 tests is handed out first, and as its module these
+    subprocesses ran at the start of the suite and compiled the crane kernels in parallel
+    with the other worker's first tests compiling the same ones (measured: 19 s of CPU
+    compiled twice, docs/performance.md "Session of 2026-12-18 (b): suite helper")."""
 
+    def test_cli_refuses_hostile_files_with_exit_2(self, tmp_path):
+        (tmp_path / "bin.toml").write_bytes(b"\x00\xff" * 100)
+        (tmp_path / "deep.toml").write_text("a = " + "[" * 3000 + "]" * 3000)
+        (tmp_path / "zero.toml").write_text(laws_with_csv(tmp_path, "/dev/zero"))
+        files = {
+            "bin.toml": "not UTF-8 text (byte 1)",
+            "deep.toml": "nested more than",
+            "zero.toml": "motion.hoist: CSV file '/dev/zero': is a character device",
+        }
+        if hasattr(os, "mkfifo"):
+            os.mkfifo(tmp_path / "fifo.toml")
+            files["fifo.toml"] = "is a FIFO"
+        runs = [("scenarios", "check", str(tmp_path / f)) for f in files]
+        runs.append(("run", str(tmp_path / "bin.toml"), "--out", str(tmp_path / "out")))
+        needles = list(files.values()) + [files["bin.toml"]]
+        for args, needle in zip(runs, needles):
+            r = cranedyn(*args, cwd=tmp_path)
+            assert r.returncode == 2, (args, r.stderr)
+            assert needle in r.stderr, (args, r.stderr)
+            assert "Traceback" not in r.stderr, r.stderr
 
-def test_cli_short_run_at_the_smallest_dt_has_bounded_memory(tmp_path):
-    # an hour at dt = DT_MIN with an output every step: 3.6e8 steps and outputs; a run
-    # cut to 5 steps must not allocate anything per step or output up front
-    d = with_(with_(BASE, "solver.dt", S.DT_MIN), "scenario.t_end", 3600.0)
-    d = with_(with_(d, "output.every", S.DT_MIN), "structure.model", "rigid")
-    d = with_(with_(d, "rope.element_length", 6.0), "scenario.name", 'Kran "Süd" \\ 起重机')
-    (tmp_path / "tiny.toml").write_text(toml(d), encoding="utf-8")
-    code = (
-        "import resource, sys; from cranedyn.cli import main; rc = main(sys.argv[1:]); "
-        "print('maxrss_kB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); "
-        "sys.exit(rc)"
-    )
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-c",
-            code,
-            "run",
-            "tiny.toml",
-            "--t-end",
-            "5e-5",
-            "--out",
-            "out",
-            "--quiet",
-            "--no-plots",
-        ],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr
-    assert "Traceback" not in r.stderr
-    rss = int(r.stdout.split("maxrss_kB")[1].split()[0]) * 1024
-    # imports (numpy, scipy, numba, netCDF) take a few hundred MB; one float per step or
-    # output of the hour would add 2.9 GB
-    assert rss < 1.5e9, rss
-    back = load_scenario(tmp_path / "out" / "scenario.toml")  # written, read back
-    assert back.model_dump() == load_scenario(tmp_path / "tiny.toml").model_dump()
+    def test_cli_short_run_at_the_smallest_dt_has_bounded_memory(self, tmp_path):
+        # an hour at dt = DT_MIN with an output every step: 3.6e8 steps and outputs; a run
+        # cut to 5 steps must not allocate anything per step or output up front
+        d = with_(with_(BASE, "solver.dt", S.DT_MIN), "scenario.t_end", 3600.0)
+        d = with_(with_(d, "output.every", S.DT_MIN), "structure.model", "rigid")
+        d = with_(with_(d, "rope.element_length", 6.0), "scenario.name", 'Kran "Süd" \\ 起重机')
+        (tmp_path / "tiny.toml").write_text(toml(d), encoding="utf-8")
+        code = (
+            "import resource, sys; from cranedyn.cli import main; rc = main(sys.argv[1:]); "
+            "print('maxrss_kB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); "
+            "sys.exit(rc)"
+        )
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                code,
+                "run",
+                "tiny.toml",
+                "--t-end",
+                "5e-5",
+                "--out",
+                "out",
+                "--quiet",
+                "--no-plots",
+            ],
+            capture_output=True,
+            text=True,
+            cwd=tmp_path,
+            timeout=600,
+        )
+        assert r.returncode == 0, r.stderr
+        assert "Traceback" not in r.stderr
+        rss = int(r.stdout.split("maxrss_kB")[1].split()[0]) * 1024
+        # imports (numpy, scipy, numba, netCDF) take a few hundred MB; one float per step or
+        # output of the hour would add 2.9 GB
+        assert rss < 1.5e9, rss
+        back = load_scenario(tmp_path / "out" / "scenario.toml")  # written, read back
+        assert back.model_dump() == load_scenario(tmp_path / "tiny.toml").model_dump()

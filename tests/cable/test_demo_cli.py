@@ -5,6 +5,7 @@ of ``cranedyn run``, so ``cranedyn demo`` replaced a run's results.nc and summar
 """
 
 import json
+import shutil
 import subprocess
 import sys
 
@@ -58,9 +59,18 @@ def test_refuses_a_run_folder(tmp_path, keep):
     assert {p.name: p.read_bytes() for p in run.iterdir()} == before
 
 
-def test_rerun_into_its_own_folder_is_allowed(tmp_path):
-    out = tmp_path / "d"
-    assert cranedyn(*DEMO, "--out", str(out)).returncode == 0
+@pytest.fixture(scope="module")
+def demo_run(tmp_path_factory):
+    """``cranedyn demo ... --out d``: (the finished process, d), run once for the two
+    tests that start from it (a demo subprocess is 3-5 s of CPU)."""
+    out = tmp_path_factory.mktemp("demo") / "d"
+    return cranedyn(*DEMO, "--out", str(out)), out
+
+
+def test_rerun_into_its_own_folder_is_allowed(demo_run, tmp_path):
+    first, done = demo_run
+    assert first.returncode == 0, first.stderr
+    out = shutil.copytree(done, tmp_path / "d")  # a demo's folder, as the first run left it
     r = cranedyn(*DEMO, "--out", str(out))  # a demo's own folder: refreshed, not refused
     assert r.returncode == 0, r.stderr
 
@@ -74,14 +84,13 @@ def test_out_is_a_file_or_under_one(tmp_path, sub):
     assert f.read_text() == "x"
 
 
-def test_short_run_has_no_nan_period(tmp_path):
+def test_short_run_has_no_nan_period(demo_run):
     """--t-end shorter than the two upward zero crossings (~1.25 periods, ~19 s) cannot
     measure a period: the summary says null (strict JSON, not NaN) and the output says
     why, instead of printing 'nan s' and '+nan %'."""
-    out = tmp_path / "d"
-    r = cranedyn(*DEMO, "--out", str(out))
+    r, out = demo_run
     assert r.returncode == 0, r.stderr
-    printed = r.stdout.replace(str(out), "OUT")  # tmp_path holds the test's name
+    printed = r.stdout.replace(str(out), "OUT")  # a path may hold "nan"
     assert "nan" not in printed.lower() and "not measured" in printed
 
     def no_nan(c):

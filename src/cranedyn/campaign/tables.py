@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ..control.sensors import MEASUREMENTS
+from ..control.sensors import UNITS
 from ..io.results import strict_json
 
 __all__ = ["METRIC_UNITS", "factor_unit", "records_table", "write_tables"]
@@ -56,20 +56,6 @@ METRIC_UNITS = {
     "worker_setup_s": "s",
 }
 _SUFFIX_UNITS = {"_m": "m", "_s": "s", "_deg": "deg", "_Pa": "Pa", "_N": "N", "_J": "J", "_W": "W"}
-_MEASUREMENT_UNITS = {
-    "trolley_position": "m",
-    "trolley_speed": "m/s",
-    "rope_length": "m",
-    "rope_speed": "m/s",
-    "rope_angle": "rad",
-    "sway_angle": "rad",
-    "sway_rate": "rad/s",
-    "payload_x": "m",
-    "payload_z": "m",
-    "tension": "N",
-    "tip_deflection": "m",
-}
-assert set(_MEASUREMENT_UNITS) == set(MEASUREMENTS)
 
 
 def metric_unit(name: str) -> str:
@@ -85,7 +71,7 @@ def factor_unit(key: str) -> str:
     """The unit of a factor's key: the scenario schema's, the measurement's, or '-'."""
     parts = key.split(".")
     if parts[0] == "sensors" and len(parts) == 3:
-        return "s" if parts[2] == "delay" else _MEASUREMENT_UNITS.get(parts[1], "-")
+        return "s" if parts[2] == "delay" else UNITS.get(parts[1], "-")
     if parts[0] == "controller":
         return "-"
     from ..scenario import Scenario

@@ -92,7 +92,7 @@ from ..scenario.schema import Scenario
 from .drives import HOIST_LIMITS, TROLLEY_LIMITS, DriveLimits
 from .loop import PlantFailure, scenario_variant
 from .payload_plant import closed_loop
-from .sensors import PAYLOAD_MEASUREMENTS, SLEW_MEASUREMENTS, Measurements, Sensor
+from .sensors import PAYLOAD_MEASUREMENTS, SLEW_MEASUREMENTS, UNITS, Measurements, Sensor
 from .slew_summary import ideal_payload_3d
 
 __all__ = [
@@ -176,39 +176,10 @@ _BOUNDS = {
     "ref_rope_error": 200.0,
     "ref_slew_error": 100.0,
 }
-# the SI unit of every observation (``TowerCraneEnv.observation_units``)
+# the SI unit of every observation (``TowerCraneEnv.observation_units``): the
+# measurements' (``sensors.UNITS``) and the reference errors'
 _UNITS = {
-    "trolley_position": "m",
-    "trolley_speed": "m/s",
-    "rope_length": "m",
-    "rope_speed": "m/s",
-    "rope_angle": "rad",
-    "sway_angle": "rad",
-    "sway_rate": "rad/s",
-    "payload_x": "m",
-    "payload_z": "m",
-    "tension": "N",
-    "tip_deflection": "m",
-    "slew_angle": "rad",
-    "slew_rate": "rad/s",
-    "sway_tangential": "rad",
-    "sway_tangential_rate": "rad/s",
-    "payload_y": "m",
-    "slew_torque": "N m",
-    "slew_power": "W",
-    "hook_x": "m",
-    "hook_y": "m",
-    "hook_z": "m",
-    "hook_vx": "m/s",
-    "hook_vy": "m/s",
-    "hook_vz": "m/s",
-    "payload_vx": "m/s",
-    "payload_vy": "m/s",
-    "payload_vz": "m/s",
-    "payload_sway_angle": "rad",
-    "payload_sway_rate": "rad/s",
-    "payload_sway_tangential": "rad",
-    "payload_sway_tangential_rate": "rad/s",
+    **UNITS,
     "ref_trolley_error": "m",
     "ref_rope_error": "m",
     "ref_slew_error": "rad",

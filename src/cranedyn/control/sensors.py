@@ -67,6 +67,7 @@ __all__ = [
     "MEASUREMENTS",
     "PAYLOAD_MEASUREMENTS",
     "SLEW_MEASUREMENTS",
+    "UNITS",
     "Measurements",
     "Sensor",
     "SensorSuite",
@@ -113,6 +114,41 @@ PAYLOAD_MEASUREMENTS = (
     "payload_sway_tangential_rate",
 )
 ALL_MEASUREMENTS = MEASUREMENTS + SLEW_MEASUREMENTS + PAYLOAD_MEASUREMENTS
+# the SI unit of every measurement (the environment's observations, the campaigns' tables)
+UNITS = {
+    "trolley_position": "m",
+    "trolley_speed": "m/s",
+    "rope_length": "m",
+    "rope_speed": "m/s",
+    "rope_angle": "rad",
+    "sway_angle": "rad",
+    "sway_rate": "rad/s",
+    "payload_x": "m",
+    "payload_z": "m",
+    "tension": "N",
+    "tip_deflection": "m",
+    "slew_angle": "rad",
+    "slew_rate": "rad/s",
+    "sway_tangential": "rad",
+    "sway_tangential_rate": "rad/s",
+    "payload_y": "m",
+    "slew_torque": "N m",
+    "slew_power": "W",
+    "hook_x": "m",
+    "hook_y": "m",
+    "hook_z": "m",
+    "hook_vx": "m/s",
+    "hook_vy": "m/s",
+    "hook_vz": "m/s",
+    "payload_vx": "m/s",
+    "payload_vy": "m/s",
+    "payload_vz": "m/s",
+    "payload_sway_angle": "rad",
+    "payload_sway_rate": "rad/s",
+    "payload_sway_tangential": "rad",
+    "payload_sway_tangential_rate": "rad/s",
+}
+assert set(UNITS) == set(ALL_MEASUREMENTS)
 
 
 @dataclass(frozen=True)

@@ -388,6 +388,19 @@ class AleData(NamedTuple):
     H22: np.ndarray
 
 
+@njit(cache=True, inline="always")
+def _point_gradient(qe, Na, el, g):
+    """r' = sum_k N_p,k q_k at Gauss point g of element el, as three scalars (the axial
+    rule's only invariant is c = r'.r'; no r'' formed)."""
+    a0 = a1 = a2 = 0.0
+    for k in range(4):
+        na = Na[el, g, k]
+        a0 += na * qe[el, k, 0]
+        a1 += na * qe[el, k, 1]
+        a2 += na * qe[el, k, 2]
+    return a0, a1, a2
+
+
 @njit(cache=True)
 def _energy_rule(qe, Na, Nb, wl, EA, EI, m, slack, U):
     """``_assemble_rule`` of the energy alone (U_el += w W at every point), as a loop of
@@ -404,12 +417,7 @@ def _energy_rule(qe, Na, Nb, wl, EA, EI, m, slack, U):
                 c, d, e = _point_invariants(qe, Na, Nb, el, g)[6:]
                 u += wl[el, g] * _point_energy(c, d, e, EA, EI, m, slack)
                 continue
-            a0 = a1 = a2 = 0.0
-            for k in range(4):
-                na = Na[el, g, k]
-                a0 += na * qe[el, k, 0]
-                a1 += na * qe[el, k, 1]
-                a2 += na * qe[el, k, 2]
+            a0, a1, a2 = _point_gradient(qe, Na, el, g)
             c = a0 * a0 + a1 * a1 + a2 * a2
             u += wl[el, g] * _point_energy(c, 0.0, 0.0, EA, 0.0, m, slack)
         U[el] += u
@@ -428,12 +436,7 @@ def _forces_rule(qe, Na, Nb, wl, EA, EI, m, slack, Q):
         for g in range(ng):
             w = wl[el, g]
             if not bending:
-                a0 = a1 = a2 = 0.0
-                for k in range(4):
-                    na = Na[el, g, k]
-                    a0 += na * qe[el, k, 0]
-                    a1 += na * qe[el, k, 1]
-                    a2 += na * qe[el, k, 2]
+                a0, a1, a2 = _point_gradient(qe, Na, el, g)
                 c = a0 * a0 + a1 * a1 + a2 * a2
                 Wc = _point_partials(c, 0.0, 0.0, EA, 0.0, m, slack)[1]
                 g0, g1, g2 = 2.0 * Wc * a0, 2.0 * Wc * a1, 2.0 * Wc * a2

@@ -21,7 +21,6 @@ sling's recorded axial force; 0 on the bodies). R = ``Rotation.from_euler("ZYX",
 
 from __future__ import annotations
 
-import json
 import pathlib
 
 import numpy as np
@@ -108,14 +107,7 @@ def body_frames(r: Results) -> BodyFrames | None:
         spec = payload_spec(load_any_scenario(path, builtins=False))
     except (OSError, ScenarioError):
         return None
-    return None if spec is None else BodyFrames(r, spec, _breaks(pathlib.Path(r.folder)))
-
-
-def _breaks(folder: pathlib.Path) -> dict[int, float]:
-    """The slings that broke in the run of ``folder`` (summary.json's ``sling_breaks``):
-    sling index -> time [s]; empty without a summary (a killed run: all are drawn)."""
-    try:
-        s = json.loads((folder / "summary.json").read_text())
-    except (OSError, ValueError):
-        return {}
-    return {int(b["sling"]): float(b["t_s"]) for b in s.get("sling_breaks") or []}
+    # the slings that broke (summary.json's sling_breaks, as Results read it): sling
+    # index -> time [s]; none without a summary (a killed run: all are drawn)
+    breaks = {int(b["sling"]): float(b["t_s"]) for b in r.summary.get("sling_breaks") or []}
+    return None if spec is None else BodyFrames(r, spec, breaks)

@@ -38,12 +38,7 @@ import pathlib
 
 import sympy as sp
 
-from .generate import N, l, shape_derivatives, xi
-
-
-def _integrate(expr: sp.Expr) -> sp.Expr:
-    return sp.factor(sp.integrate(sp.expand(expr), (xi, 0, 1)))
-
+from .generate import N, _integrate, l, shape_derivatives, xi
 
 Q = sp.symbols("q0:4", real=True)
 V = sp.symbols("v0:4", real=True)

@@ -30,7 +30,9 @@ def test_forces_only_loop_gives_the_bits_of_the_tangent_loop(slack, curvature):
     assert np.array_equal(Q, Q_tangent_path)
 
 
-def _crane(length_law):
+def crane_workspace(length_law):
+    """A 12-element rope on a rigid track with the trolley moving and the rope length
+    given by ``length_law`` (the workspace; tests/system/test_remesher_kept.py too)."""
     rope = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
     parts = CraneParts(
         RigidTrack(66.5), rope, ConstantSpeed(14.0, 1.0, ramp=2.0), length_law, 3103.0,
@@ -40,13 +42,13 @@ def _crane(length_law):
 
 
 def test_constant_rope_keeps_its_chain_data_and_a_hoisted_one_does_not():
-    ws = _crane(Constant(12.0)).rope_ws
+    ws = crane_workspace(Constant(12.0)).rope_ws
     m0, d0 = ws.material_state(0.1), ws.chain_data(0.1)
     m1, d1 = ws.material_state(0.2), ws.chain_data(0.2)
     assert m1 is m0 and d1 is d0  # the same bits at a new t: nothing rebuilt
     fresh = ws.model.material_state(0.2)
     assert all(np.array_equal(a, b) for a, b in zip(m1, fresh))
-    hoisted = _crane(ConstantSpeed(12.0, -0.5)).rope_ws
+    hoisted = crane_workspace(ConstantSpeed(12.0, -0.5)).rope_ws
     m0, d0 = hoisted.material_state(0.1), hoisted.chain_data(0.1)
     m1, d1 = hoisted.material_state(0.2), hoisted.chain_data(0.2)
     assert m1 is not m0 and d1 is not d0
@@ -62,7 +64,7 @@ def test_same_bits_tells_signed_zeros_and_nans_apart():
 
 
 def test_kernel_on_the_plain_tuple_gives_the_forces_of_the_chain_path():
-    ws = _crane(ConstantSpeed(12.0, -0.5)).rope_ws  # a sliding top element: ALE terms on
+    ws = crane_workspace(ConstantSpeed(12.0, -0.5)).rope_ws  # a sliding top element: ALE terms on
     t = 0.3
     rng = np.random.default_rng(5)
     q = ws.model.q0 + 1e-3 * rng.standard_normal(ws.ndof)

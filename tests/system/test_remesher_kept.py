@@ -5,18 +5,14 @@ look-up must be one whose answer could not have changed."""
 from dataclasses import replace
 
 import cranedyn.system.simulation as simulation
-from cranedyn.cable import CableSection
 from cranedyn.motion.profiles import Constant, ConstantSpeed
-from cranedyn.system import CraneModel, CraneParts, RemeshRule, RigidTrack, RopeMesh, static_start
+from cranedyn.system import static_start
+
+from ..cable.test_rope_fast_step import crane_workspace
 
 
 def _crane(length_law):
-    rope = CableSection.circular(radius=0.01, E=50e9, rho=7850.0)
-    parts = CraneParts(
-        RigidTrack(66.5), rope, ConstantSpeed(14.0, 1.0, ramp=2.0), length_law, 3103.0,
-        rule=RemeshRule(1.0),
-    )  # fmt: skip
-    ws = CraneModel(parts, RopeMesh.initial(12.0, parts.rule, 12)).workspace()
+    ws = crane_workspace(length_law)
     return ws, static_start(ws)
 
 
